@@ -1,0 +1,1 @@
+"""The `lemmo` command line: a thin layer over library calls."""

@@ -1,0 +1,63 @@
+"""Entry point of the `lemmo` command. Each stage adds its commands here; the work is done by library calls."""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+from rich.console import Console
+
+from lemmo import __version__
+from rich.markup import escape
+
+from lemmo.errors import LemmoError
+
+app = typer.Typer(
+    name="lemmo",
+    help="Learn a task plan for contact-rich manipulation from one multi-modal demonstration, and plan new scenes.",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    add_completion=False,
+)
+err_console = Console(stderr=True)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"lemmo {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Print the version."),
+) -> None:
+    """lemmo command line."""
+
+
+from lemmo.cli import inspect as _inspect  # noqa: E402
+from lemmo.cli import scene as _scene  # noqa: E402
+
+_inspect.register(app)
+app.add_typer(_scene.app, name="scene")
+
+
+def run() -> None:
+    """Console-script entry: run the app and print lemmo's errors in colour, without a traceback."""
+    try:
+        app(standalone_mode=False)
+    except LemmoError as err:
+        err_console.print(f"[bold red]error:[/bold red] {escape(str(err))}", highlight=False)
+        sys.exit(1)
+    except typer.Exit as exit_:
+        sys.exit(exit_.exit_code)
+    except typer.Abort:
+        err_console.print("[red]aborted[/red]")
+        sys.exit(130)
+    except Exception as err:  # click's usage errors
+        import click
+
+        if isinstance(err, click.ClickException):
+            err.show()
+            sys.exit(err.exit_code)
+        raise

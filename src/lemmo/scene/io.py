@@ -1,0 +1,76 @@
+"""Reading and writing scene files (YAML)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+from pydantic import ValidationError
+
+from lemmo.errors import SceneError
+from lemmo.scene.model import Scene
+from lemmo.utils.atomic import write_text_atomic
+
+
+def _field_path(loc: tuple) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        elif part in ("cable", "clip", "bottle", "cap", "function-after[_consistent(), Scene]"):
+            continue  # pydantic's union tag, not a field of the file
+        else:
+            out += f".{part}" if out else str(part)
+    return out or "(scene)"
+
+
+def format_validation_error(err: ValidationError) -> str:
+    """One line per problem: the field path as written in the file, and what was expected."""
+    lines = []
+    for e in err.errors():
+        msg = e["msg"].removeprefix("Value error, ")
+        lines.append(f"{_field_path(tuple(e['loc']))}: {msg}")
+    return "; ".join(lines)
+
+
+def scene_from_dict(data: object, source: str | Path | None = None) -> Scene:
+    """Validate a parsed scene mapping; SceneError names the field and what was expected."""
+    if not isinstance(data, dict):
+        raise SceneError(source, f"expected a mapping at the top level, got {type(data).__name__}")
+    try:
+        return Scene.model_validate(data)
+    except ValidationError as err:
+        raise SceneError(source, format_validation_error(err)) from None
+
+
+def load_scene(path: str | Path) -> Scene:
+    """Read and validate a scene YAML file."""
+    path = Path(path)
+    if not path.is_file():
+        raise SceneError(path, "no such file")
+    try:
+        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    except yaml.YAMLError as err:
+        raise SceneError(path, f"not valid YAML: {err}") from None
+    return scene_from_dict(data, path)
+
+
+def scene_to_yaml(scene: Scene) -> str:
+    """The scene as YAML text, fields in schema order, defaults included."""
+    return yaml.safe_dump(scene.model_dump(mode="json"), sort_keys=False)
+
+
+def save_scene(scene: Scene, path: str | Path) -> Path:
+    """Write a scene YAML file atomically."""
+    return write_text_atomic(path, scene_to_yaml(scene))
+
+
+_DATA = Path(__file__).parent / "data"
+
+
+def default_scene_path(task: str) -> Path:
+    """The shipped scene file of the paper's demonstration for `task` ('cable' or 'cap')."""
+    path = _DATA / f"{task}_demo.yaml"
+    if not path.is_file():
+        raise SceneError(None, f"no default scene for task '{task}'; tasks: cable, cap")
+    return path

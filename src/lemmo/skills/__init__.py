@@ -1,0 +1,1 @@
+"""Object-centric skills and the robot interfaces they act through."""

@@ -1,0 +1,114 @@
+"""The interfaces a robot offers the skills: a `RobotController` that acts and a `Perception` that senses.
+
+The simulator implements both (`lemmo.sim`), and so would a bridge to a real robot. Everything that acts or senses
+goes through these, so a plan runs unchanged on either.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from lemmo.geometry import Pose
+
+
+class Outcome(str, Enum):
+    """How an action (and the skill that called it) ended."""
+
+    SUCCESS = "success"
+    FORCE_LIMIT = "force_limit"  # the resistance reached the action's force limit
+    TORQUE_LIMIT = "torque_limit"  # the resistance torque reached the action's torque limit
+    TIMEOUT = "timeout"  # the time budget ran out before the condition held
+    GRASP_LOST = "grasp_lost"  # the object slipped out of the hand
+    CONDITION_NEVER_MET = "condition_never_met"  # the motion ended (distance/angle budget) without the condition
+    UNREACHABLE = "unreachable"  # the target pose is outside what the arm reaches
+    PRECONDITION_FAILED = "precondition_failed"  # the skill's pre-condition did not hold when it was called
+
+
+@dataclass(frozen=True)
+class ActionResult:
+    """The return R of an action: success, or an error with its reason, plus what was sensed when it stopped."""
+
+    outcome: Outcome
+    message: str = ""
+    duration_s: float = 0.0
+    resistance_force_n: float = float("nan")
+    resistance_torque_nm: float = float("nan")
+    extra: dict = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        return self.outcome is Outcome.SUCCESS
+
+
+@runtime_checkable
+class Perception(Protocol):
+    """What sensors tell about one robot, as the paper's perception interface has it.
+
+    `robot=None` means the robot whose action is running (the one a success condition is evaluated for).
+    Resistance force/torque are the components of the wrist wrench that oppose the current commanded motion
+    (positive when opposing), with sensor bias removed at the start of the action.
+    """
+
+    def time_s(self) -> float: ...
+
+    def resistance_force_n(self, robot: str | None = None) -> float: ...
+
+    def resistance_torque_nm(self, robot: str | None = None) -> float: ...
+
+    def is_grasped(self, robot: str | None = None) -> bool: ...
+
+    def gripper_width_m(self, robot: str | None = None) -> float: ...
+
+    def ee_pose(self, robot: str | None = None) -> Pose: ...
+
+
+Condition = Callable[[Perception], bool]
+"""A success condition: evaluated on every F/T sample during an action; the action stops when it returns True."""
+
+
+@runtime_checkable
+class RobotController(Protocol):
+    """Actions on the robots. Each blocks until it ends and returns an ActionResult; none raises for a failed motion."""
+
+    @property
+    def robots(self) -> tuple[str, ...]: ...
+
+    @property
+    def perception(self) -> Perception: ...
+
+    def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult: ...
+
+    def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult: ...
+
+    def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult: ...
+
+    def push(
+        self,
+        robot: str,
+        direction: np.ndarray,
+        until: Condition,
+        force_limit_n: float,
+        speed_m_s: float = 0.01,
+        max_distance_m: float = 0.05,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
+        """Move along `direction` (table frame; pulling is a push away from the object) until `until` holds."""
+        ...
+
+    def twist(
+        self,
+        robot: str,
+        axis: np.ndarray,
+        until: Condition,
+        torque_limit_nm: float,
+        speed_rad_s: float = 0.5,
+        max_angle_rad: float = 1.5,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
+        """Rotate about `axis` (table frame, right hand) until `until` holds."""
+        ...
