@@ -55,9 +55,21 @@ def load_scene(path: str | Path) -> Scene:
     return scene_from_dict(data, path)
 
 
+class _SceneDumper(yaml.SafeDumper):
+    """Writes lists of numbers inline ([0.55, -0.2, 0.0]), as people write scene files."""
+
+
+def _represent_list(dumper: yaml.SafeDumper, data: list):
+    flow = all(isinstance(v, (int, float)) for v in data)
+    return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+
+
+_SceneDumper.add_representer(list, _represent_list)
+
+
 def scene_to_yaml(scene: Scene) -> str:
-    """The scene as YAML text, fields in schema order, defaults included."""
-    return yaml.safe_dump(scene.model_dump(mode="json"), sort_keys=False)
+    """The scene as YAML text, fields in schema order; unset optional fields left out."""
+    return yaml.dump(scene.model_dump(mode="json", exclude_none=True), Dumper=_SceneDumper, sort_keys=False, width=120)
 
 
 def save_scene(scene: Scene, path: str | Path) -> Path:

@@ -1,0 +1,36 @@
+"""`lemmo scene ...`: check scene files and draw random ones."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from lemmo.scene import load_scene, random_cable_scene, random_cap_scene, save_scene, scene_to_yaml
+
+app = typer.Typer(help="Scene files: check one, or draw a random new-task scene.", no_args_is_help=True)
+
+
+@app.command("check")
+def check(file: Path = typer.Argument(..., help="Scene YAML file.")) -> None:
+    """Validate a scene file; prints what is wrong, field by field, or 'ok'."""
+    scene = load_scene(file)
+    typer.echo(f"ok: {scene.task} scene, {len(scene.objects)} objects, goal {' -> '.join(scene.goal_order)}")
+
+
+@app.command("random")
+def random(
+    task: str = typer.Option("cable", help="cable | cap"),
+    seed: int = typer.Option(0, help="Seed of the draw (positions, kinds, physics)."),
+    clips: int = typer.Option(4, min=1, max=8, help="Number of clips (cable task)."),
+    out: Path | None = typer.Option(None, help="Write the scene here instead of printing it."),
+) -> None:
+    """A random new-task scene inside the workspace (docs/formats.md gives the ranges)."""
+    if task not in ("cable", "cap"):
+        raise typer.BadParameter(f"task must be 'cable' or 'cap', got '{task}'", param_hint="--task")
+    scene = random_cable_scene(seed, n_clips=clips) if task == "cable" else random_cap_scene(seed)
+    if out is None:
+        typer.echo(scene_to_yaml(scene), nl=False)
+    else:
+        save_scene(scene, out)
+        typer.echo(f"wrote {out}")
