@@ -1,0 +1,49 @@
+# Two commands on a fresh machine: `make demo` (the end-to-end job) and `make test` (the whole suite).
+# Both create .venv if it is absent and install what they need into it.
+
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+PIP    := $(PY) -m pip
+export MUJOCO_GL ?= egl
+export PYOPENGL_PLATFORM ?= egl
+
+.PHONY: demo test test-all bench install clean
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+
+# torch: where this platform holds torch 2.13.0 locally (a CPU build on our machines) install it first, so the
+# `ml` extra does not pull a multi-GB CUDA build; elsewhere pip picks the platform's normal torch.
+$(VENV)/.torch: | $(PY)
+	@$(PIP) install --quiet --no-index torch==2.13.0 2>/dev/null \
+		&& echo "torch 2.13.0 installed from the local wheel store" \
+		|| echo "no local torch 2.13.0 wheel here: pip will choose torch for this platform"
+	@touch $@
+
+$(VENV)/.installed-base: pyproject.toml | $(PY)
+	$(PIP) install --quiet -e .
+	@touch $@
+
+$(VENV)/.installed-all: pyproject.toml $(VENV)/.torch | $(PY)
+	$(PIP) install --quiet -e '.[ml,dev]'
+	@touch $@ $(VENV)/.installed-base
+
+install: $(VENV)/.installed-base
+
+demo: $(VENV)/.installed-base
+	@$(VENV)/bin/lemmo demo --help >/dev/null 2>&1 || { \
+		echo "this version of lemmo has no 'lemmo demo' yet: it needs the planning and execution stage"; exit 2; }
+	$(VENV)/bin/lemmo demo
+
+test: $(VENV)/.installed-all
+	$(PY) -m pytest
+
+test-all: $(VENV)/.installed-all
+	$(PY) -m pytest -m ''
+
+bench: $(VENV)/.installed-all
+	@for b in bench/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
+
+clean:
+	rm -rf $(VENV) .pytest_cache build dist src/*.egg-info

@@ -1,0 +1,43 @@
+"""Scene consistency rules beyond field types: what each task needs, and the goal order."""
+
+from __future__ import annotations
+
+import pytest
+from pydantic import ValidationError
+
+from lemmo.scene import Scene
+
+CAP = {
+    "task": "cap",
+    "objects": [
+        {"name": "bottle", "type": "bottle", "position": [0.55, 0.1, 0.0]},
+        {"name": "inner", "type": "cap", "role": "inner", "position": [0.5, -0.15, 0.0], "yaw_deg": 90},
+        {"name": "outer", "type": "cap", "role": "outer", "position": [0.6, -0.15, 0.0], "yaw_deg": 40},
+    ],
+}
+
+
+def test_cap_goal_defaults_to_caps_in_file_order():
+    assert Scene.model_validate(CAP).goal_order == ["inner", "outer"]
+
+
+def test_outer_cap_before_inner_cap_is_refused():
+    with pytest.raises(ValidationError, match="inner cap goes on first"):
+        Scene.model_validate({**CAP, "goal": ["outer", "inner"]})
+
+
+def test_each_task_needs_its_objects():
+    with pytest.raises(ValidationError, match="exactly one object of type 'bottle'"):
+        Scene.model_validate({**CAP, "objects": CAP["objects"][1:]})
+    with pytest.raises(ValidationError, match="at least one object of type 'clip'"):
+        Scene.model_validate({"task": "cable", "objects": [{"name": "cable", "type": "cable"}]})
+    with pytest.raises(ValidationError, match="each cap role may appear once"):
+        caps = [CAP["objects"][0], CAP["objects"][1], {**CAP["objects"][2], "role": "inner"}]
+        Scene.model_validate({**CAP, "objects": caps})
+
+
+def test_physics_overrides_must_be_known_numbers():
+    scene = Scene.model_validate({**CAP, "physics": {"seed": 3, "thread_pitch_m": 0.003}})
+    assert scene.physics.overrides == {"thread_pitch_m": 0.003}
+    with pytest.raises(ValidationError, match="must be a finite number"):
+        Scene.model_validate({**CAP, "physics": {"thread_pitch_m": "fine"}})
