@@ -56,7 +56,8 @@ def _read(path: Path, h5: h5py.File) -> Demonstration:
     if fmt != FORMAT:
         raise DemonstrationError(path, "/ (attribute 'format')", f"expected '{FORMAT}', got {fmt!r}: not a lemmo demonstration")
     version = h5.attrs.get("version")
-    if version is None or int(version) not in SUPPORTED_VERSIONS:
+    version = version.item() if hasattr(version, "item") else version
+    if not isinstance(version, int) or version not in SUPPORTED_VERSIONS:
         raise DemonstrationError(
             path, "/ (attribute 'version')", f"unknown schema version {version!r}; this lemmo reads {list(SUPPORTED_VERSIONS)}"
         )
@@ -136,7 +137,7 @@ def _check_time(path, where: str, ds) -> np.ndarray:
     if bad.size:
         i = int(bad[0])
         raise DemonstrationError(
-            path, where, f"timestamps not monotonic: t_s[{i + 1}] = {t[i + 1]!r} does not follow t_s[{i}] = {t[i]!r}"
+            path, where, f"timestamps not monotonic: t_s[{i + 1}] = {t[i + 1].item()} does not follow t_s[{i}] = {t[i].item()}"
         )
     return t
 
@@ -158,7 +159,7 @@ def _check_field(path, where: str, dtype, shape, spec: FieldSpec, n: int) -> Non
 def _check_finite(path, where: str, values: np.ndarray) -> np.ndarray:
     if not np.isfinite(values).all():
         row = int(np.flatnonzero(~np.isfinite(values.reshape(len(values), -1)).all(axis=1))[0])
-        raise DemonstrationError(path, where, f"NaN or inf in sample {row}: {values[row]!r}")
+        raise DemonstrationError(path, where, f"NaN or inf in sample {row}: {values[row].tolist()}")
     return values
 
 
@@ -263,7 +264,7 @@ class _StreamBuffer:
         if (steps <= 0).any():
             i = int(np.flatnonzero(steps <= 0)[0])
             before = self.last_t if i == 0 else t_s[i - 1]
-            raise DemonstrationError(self.file_path, where, f"timestamps not monotonic: {t_s[i]!r} after {before!r}")
+            raise DemonstrationError(self.file_path, where, f"timestamps not monotonic: {float(t_s[i])} after {float(before)}")
         for key, value in values.items():
             value = np.asarray(value)
             if len(value) != len(t_s):
