@@ -16,10 +16,10 @@ $(PY):
 # torch: where this platform holds torch 2.13.0 locally (a CPU build on our machines) install it first, so the
 # `ml` extra does not pull a multi-GB CUDA build; elsewhere pip picks the platform's normal torch.
 $(VENV)/.torch: | $(PY)
-	@$(PIP) install --quiet --no-index torch==2.13.0 2>/dev/null \
-		&& echo "torch 2.13.0 installed from the local wheel store" \
-		|| echo "no local torch 2.13.0 wheel here: pip will choose torch for this platform"
-	@touch $@
+	@if $(PIP) download --quiet --no-index --no-deps --dest $(VENV)/.wheels torch==2.13.0 >/dev/null 2>&1; then \
+		echo "installing torch 2.13.0 from the local wheel store"; $(PIP) install --quiet torch==2.13.0; \
+	else echo "no local torch 2.13.0 wheel here: pip will choose torch for this platform"; fi
+	@rm -rf $(VENV)/.wheels; touch $@
 
 $(VENV)/.installed-base: pyproject.toml | $(PY)
 	$(PIP) install --quiet -e .
