@@ -34,3 +34,23 @@ def random(
     else:
         save_scene(scene, out)
         typer.echo(f"wrote {out}")
+
+
+@app.command("ranges")
+def ranges(markdown: bool = typer.Option(False, "--markdown", help="Print the table docs/formats.md holds.")) -> None:
+    """The ranges the simulator draws each physical parameter from (fix one in a scene's `physics:` block)."""
+    from lemmo.scene.physics import PHYSICS_RANGES
+
+    rows = [(f"`{n}`" if markdown else n, f"{r.low:g}", f"{r.high:g}", r.unit, r.doc) for n, r in PHYSICS_RANGES.items()]
+    if markdown:
+        typer.echo("| parameter | low | high | unit | meaning |\n| --- | --- | --- | --- | --- |")
+        for row in rows:
+            typer.echo("| " + " | ".join(row) + " |")
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    table = Table("parameter", "low", "high", "unit", "meaning")
+    for row in rows:
+        table.add_row(*row)
+    Console().print(table)
