@@ -49,7 +49,7 @@ class GelPadConfig:
     normal_saturation_n: float = 15.0  # the radial peak flattens as F / (1 + F / F_sat)
     contact_radius_m: float = 0.003  # contact radius a_ref at contact_radius_ref_n
     contact_radius_ref_n: float = 10.0
-    shear_gain_px_per_n: float = 1.0
+    shear_gain_px_per_n: float = 2.0
     shear_falloff_m: float = 0.008  # rho_s
     friction_coefficient: float = 0.8  # gel-object friction: the gel slips beyond mu * F_n
     torsion_gain_rad_per_nm: float = 0.5
@@ -298,3 +298,59 @@ class TactileImageSynth:
         cv2.add(image, geo.noise[0][window], dst=image)
         cv2.subtract(image, geo.noise[1][window], dst=image)
         return image
+
+
+@dataclass(frozen=True)
+class LoadPhase:
+    """One phase of a scripted load: the load moves linearly to `end` over `duration_s`. `label` says what it does."""
+
+    duration_s: float
+    end: PadLoad
+    label: str = ""
+
+
+@dataclass(frozen=True)
+class LoadScript:
+    """A piecewise-linear load history, e.g. grasp ramp, hold, pull, release; for tests, benchmarks and datasets."""
+
+    phases: tuple[LoadPhase, ...]
+    start: PadLoad = PadLoad()
+
+    def __post_init__(self) -> None:
+        for k, phase in enumerate(self.phases):
+            if not (math.isfinite(phase.duration_s) and phase.duration_s > 0):
+                raise TactileError(f"LoadScript.phases[{k}].duration_s", f"got {phase.duration_s!r}, expected > 0")
+
+    @property
+    def duration_s(self) -> float:
+        return float(sum(p.duration_s for p in self.phases))
+
+    def phase_starts_s(self) -> list[float]:
+        """Start time of each phase."""
+        return [float(t) for t in np.cumsum([0.0] + [p.duration_s for p in self.phases])[:-1]]
+
+    def load_at(self, t_s: float) -> PadLoad:
+        """The load at `t_s` (clamped to the script's span)."""
+        before, elapsed = self.start, 0.0
+        for phase in self.phases:
+            if t_s <= elapsed + phase.duration_s:
+                s = min(max((t_s - elapsed) / phase.duration_s, 0.0), 1.0)
+                return _lerp(before, phase.end, s)
+            before, elapsed = phase.end, elapsed + phase.duration_s
+        return before
+
+    def render(self, synth: TactileImageSynth, fps: float = 30.0) -> tuple[np.ndarray, np.ndarray]:
+        """(t_s (N,), frames (N, H, W, 3) uint8) of the script sampled at `fps`, starting at t = 0."""
+        t_s = np.arange(0.0, self.duration_s, 1.0 / fps)
+        frames = np.stack([synth.render(self.load_at(float(t)), float(t)) for t in t_s])
+        return t_s, frames
+
+
+def _lerp(a: PadLoad, b: PadLoad, s: float) -> PadLoad:
+    mix = lambda x, y: (1.0 - s) * x + s * y  # noqa: E731
+    return PadLoad(
+        normal_force_n=max(mix(a.normal_force_n, b.normal_force_n), 0.0),
+        shear_force_n=(mix(a.shear_force_n[0], b.shear_force_n[0]), mix(a.shear_force_n[1], b.shear_force_n[1])),
+        torsion_nm=mix(a.torsion_nm, b.torsion_nm),
+        center_m=(mix(a.center_m[0], b.center_m[0]), mix(a.center_m[1], b.center_m[1])),
+    )

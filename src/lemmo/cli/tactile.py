@@ -1,0 +1,102 @@
+"""`lemmo segment FILE` and `lemmo tactile ...`: tactile events, key timestamps and object-status timelines."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from lemmo.tactile.segment import Segmentation
+
+console = Console() if sys.stdout.isatty() else Console(width=140)
+app = typer.Typer(help="Tactile perception: per-sensor patterns; the classifier's data set and training.",
+                  no_args_is_help=True)  # fmt: skip
+
+
+def _print_segmentation(seg: Segmentation) -> None:
+    console.print(f"classifier [cyan]{seg.classifier}[/cyan]; sensors {', '.join(seg.sensors)}")
+    events = Table(title="events", pad_edge=False)
+    for col in ("t s", "robot", "status", "fingers", "confidence", "note"):
+        events.add_column(col, justify="right" if col in ("t s", "confidence") else "left", no_wrap=True)
+    for e in seg.events:
+        events.add_row(f"{e.t_s:.3f}", e.robot, e.status.value, ", ".join(e.fingers) or "-", f"{e.confidence:.2f}",
+                       "after a gap" if e.after_gap else "")  # fmt: skip
+    console.print(events)
+    timeline = Table(title="object status", pad_edge=False)
+    for col in ("robot", "from s", "to s", "status"):
+        timeline.add_column(col, justify="right" if col.endswith(" s") else "left", no_wrap=True)
+    for i in seg.timeline:
+        timeline.add_row(i.robot, f"{i.start_s:.3f}", f"{i.end_s:.3f}", i.status.value)
+    console.print(timeline)
+
+
+def segment(
+    file: Path = typer.Argument(..., help="A demonstration file (.h5) with tactile streams."),
+    classifier: str = typer.Option("analytic", help="analytic | timesformer"),
+    checkpoint: Path | None = typer.Option(None, help="TimeSformer checkpoint directory (default: the shipped one)."),
+    as_json: bool = typer.Option(False, "--json", help="Print the segmentation as one JSON object."),
+    preview: Path | None = typer.Option(None, help="Write timeline.png and the camera key frames into this folder."),
+    first_frame_reference: bool = typer.Option(
+        False, "--first-frame-reference", help="Use a stream's first frame where it has no reference image."
+    ),
+    workers: int = typer.Option(1, min=1, max=8, help="Sensors analysed in parallel."),
+) -> None:
+    """Events (grasped, released, under linear force, under torque, contact ended), key timestamps, timeline."""
+    from lemmo.demonstration import load
+    from lemmo.tactile.pipeline import segment_demonstration
+
+    if classifier not in ("analytic", "timesformer"):
+        raise typer.BadParameter(f"expected 'analytic' or 'timesformer', got '{classifier}'", param_hint="--classifier")
+    with load(file) as demo:
+        seg = segment_demonstration(demo, classifier, checkpoint, first_frame_reference, workers=workers)
+        written = []
+        if preview is not None:
+            from lemmo.tactile.preview import write_preview
+
+            written = write_preview(demo, seg, preview)
+    if as_json:
+        typer.echo(seg.model_dump_json())
+    else:
+        _print_segmentation(seg)
+        if written:
+            console.print(f"preview: {len(written)} files in {preview}")
+
+
+@app.command("patterns")
+def patterns(
+    file: Path = typer.Argument(..., help="A demonstration file (.h5) with tactile streams."),
+    classifier: str = typer.Option("analytic", help="analytic | timesformer"),
+    checkpoint: Path | None = typer.Option(None, help="TimeSformer checkpoint directory (default: the shipped one)."),
+    as_json: bool = typer.Option(False, "--json", help="Print {sensor: [runs]} as one JSON object."),
+    first_frame_reference: bool = typer.Option(
+        False, "--first-frame-reference", help="Use a stream's first frame where it has no reference image."
+    ),
+) -> None:
+    """Each sensor's own pattern stream, as runs of equal patterns (before merging fingers and debouncing)."""
+    import json
+
+    from lemmo.demonstration import load
+    from lemmo.tactile.pipeline import demonstration_patterns
+
+    with load(file) as demo:
+        streams = demonstration_patterns(demo, classifier, checkpoint, first_frame_reference)
+    runs = {name: stream.runs() for name, stream in streams.items()}
+    if as_json:
+        typer.echo(json.dumps({name: [r.model_dump(mode="json") for r in rs] for name, rs in runs.items()}))
+        return
+    for name, rs in runs.items():
+        table = Table(title=f"tactile/{name}", pad_edge=False)
+        for col in ("from s", "to s", "frames", "pattern", "confidence"):
+            table.add_column(col, justify="left" if col == "pattern" else "right", no_wrap=True)
+        for r in rs:
+            table.add_row(f"{r.start_s:.3f}", f"{r.end_s:.3f}", str(r.frames), r.pattern.value if r.pattern else "gap",
+                          "-" if r.mean_confidence is None else f"{r.mean_confidence:.2f}")  # fmt: skip
+        console.print(table)
+
+
+def register(main: typer.Typer) -> None:
+    """Add `segment` to the main app (the `tactile` sub-app is added as `app`)."""
+    main.command("segment")(segment)

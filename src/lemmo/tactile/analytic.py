@@ -1,0 +1,106 @@
+"""Analytic pattern classifier: thresholds on marker-field statistics, no training.
+
+Two kinds of evidence, because the patterns are about how markers move and a held load stops moving:
+
+- *state*, the field relative to the no-contact reference at the frame: a rotation (twisted flow) or a translation
+  (uniform flow) that stands out from the contact's own expansion, otherwise an outward field (sourcing) or
+  nothing (no contact). A held grasp, pull or twist so keeps its pattern for as long as it is held;
+- *change* over a short window centred on the frame: the expansion falling (markers moving inward) is sinking. Once
+  released the field is back at the reference, so sinking can only be seen as a change.
+
+Uniform and twisted flow also count their change over the window, so that a pull or twist is seen as it starts
+(and as it eases off), not only once the load is large. Each test is a soft threshold (a logistic of the ratio to
+the threshold, with width `softness`), and the
+probabilities multiply along a decision tree: sinking first, then contact or not, then twisted / uniform / sourcing,
+where twisted flow and uniform flow share by how far each stands above its threshold.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lemmo.tactile.field import FieldStats
+from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
+
+
+@dataclass(frozen=True)
+class AnalyticParams:
+    """Thresholds in px of marker displacement (GelSight Mini-like scale) and the change window."""
+
+    window_s: float = 0.3  # changes are measured from t - window/2 to t + window/2
+    max_hole_s: float = 0.1  # a window end farther than this from a usable frame gives no change evidence
+    contact_px: float = 0.4  # rms marker displacement of a contact
+    unload_px: float = 0.6  # expansion drop over the window that is a release ...
+    unload_fraction: float = 0.3  # ... and at least this fraction of the expansion at the window's start
+    shear_px: float = 1.0  # translation of a linear force ...
+    shear_change_px: float = 0.6  # ... or its change over the window ...
+    shear_per_expansion: float = 0.3  # ... plus this much per px of expansion (an off-centre contact shifts the mean)
+    torsion_px: float = 0.6  # rotation of a torque ...
+    torsion_change_px: float = 0.4  # ... or its change over the window ...
+    torsion_per_expansion: float = 0.1  # ... plus this much per px of expansion
+    softness: float = 0.25  # logistic width, relative to the threshold
+
+
+def _logistic(x: np.ndarray) -> np.ndarray:
+    return 1.0 / (1.0 + np.exp(-np.clip(x, -50.0, 50.0)))
+
+
+def _window_ends(stats: FieldStats, values: np.ndarray, params: AnalyticParams) -> tuple[np.ndarray, np.ndarray]:
+    """values at t - window/2 and t + window/2 for each frame (interpolated over usable frames), NaN where a window
+    end is more than `max_hole_s` from usable data."""
+    ok = stats.valid
+    if ok.sum() < 2:
+        nan = np.full(len(stats), np.nan)
+        return nan, nan.copy()
+    tv, vv = stats.t_s[ok], values[ok]
+    ends = []
+    for shift in (-params.window_s / 2.0, params.window_s / 2.0):
+        at = np.clip(stats.t_s + shift, tv[0], tv[-1])
+        idx = np.clip(np.searchsorted(tv, at), 1, len(tv) - 1)
+        nearest = np.minimum(np.abs(tv[idx] - at), np.abs(tv[idx - 1] - at))
+        value = np.interp(at, tv, vv)
+        value[nearest > params.max_hole_s] = np.nan
+        ends.append(value)
+    return ends[0], ends[1]
+
+
+def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams()) -> PatternStream:
+    """Per-frame pattern probabilities of one sensor from its field statistics."""
+    s = params.softness
+    e_before, e_after = _window_ends(stats, stats.expansion_px, params)
+    tu_before, tu_after = _window_ends(stats, stats.translation_px[:, 0], params)
+    tv_before, tv_after = _window_ends(stats, stats.translation_px[:, 1], params)
+    r_before, r_after = _window_ends(stats, stats.rotation_px, params)
+    e_change = np.nan_to_num(e_after - e_before)
+    shear_change = np.nan_to_num(np.hypot(tu_after - tu_before, tv_after - tv_before))
+    torsion_change = np.nan_to_num(np.abs(r_after - r_before))
+
+    drop_threshold = np.maximum(params.unload_px, params.unload_fraction * np.abs(np.nan_to_num(e_before)))
+    p_sink = _logistic((-e_change / drop_threshold - 1.0) / s)
+    p_contact = _logistic((stats.magnitude_px / params.contact_px - 1.0) / s)
+
+    load, load_change = np.abs(stats.expansion_px), np.abs(e_change)
+    shear_ratio = np.maximum(
+        np.linalg.norm(stats.translation_px, axis=1) / (params.shear_px + params.shear_per_expansion * load),
+        shear_change / (params.shear_change_px + params.shear_per_expansion * load_change),
+    )
+    torsion_ratio = np.maximum(
+        np.abs(stats.rotation_px) / (params.torsion_px + params.torsion_per_expansion * load),
+        torsion_change / (params.torsion_change_px + params.torsion_per_expansion * load_change),
+    )
+    p_shear, p_twist = _logistic((shear_ratio - 1.0) / s), _logistic((torsion_ratio - 1.0) / s)
+    twist_share = _logistic((torsion_ratio - shear_ratio) / s)  # which of the two stands out more
+    q_twist, q_shear = p_twist * twist_share, p_shear * (1.0 - twist_share)
+
+    probs = np.empty((len(stats), len(PATTERNS)))
+    column = {p: PATTERNS.index(p) for p in PATTERNS}
+    stay = 1.0 - p_sink
+    probs[:, column[Pattern.SINKING]] = p_sink
+    probs[:, column[Pattern.NO_CONTACT]] = stay * (1.0 - p_contact)
+    probs[:, column[Pattern.TWISTED_FLOW]] = stay * p_contact * q_twist
+    probs[:, column[Pattern.UNIFORM_FLOW]] = stay * p_contact * q_shear
+    probs[:, column[Pattern.SOURCING]] = stay * p_contact * (1.0 - q_twist - q_shear)
+    probs[~stats.valid] = np.nan
+    return PatternStream(stats.t_s, probs)

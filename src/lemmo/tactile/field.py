@@ -1,0 +1,93 @@
+"""Statistics of a marker field per frame: expansion, rotation and translation, the quantities the patterns rest on.
+
+Each frame's displacement d_i at reference position p_i is fitted (least squares over the markers found) with
+d_i = t + a (p_i - p_mean) + b R90 (p_i - p_mean) + residual, R90 turning +u onto +v; a is half the divergence and
+b half the curl of the best linear field, and the translation is that field at the grid's centre (the mean
+displacement when every marker is found). Scaled by the grid's rms
+radius L, they become displacements in px at a typical marker: `expansion_px` = a L (outward: sourcing),
+`rotation_px` = b L (positive: turning from +u towards +v).
+
+`dense_field` turns the scattered marker displacements into an image-aligned (u, v) field, e.g. as a learned
+classifier's input channels.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.interpolate import griddata
+
+from lemmo.tactile.markers import MarkerField
+
+MIN_MARKERS_FOR_STATS = 6  # fewer found markers cannot pin translation, expansion and rotation
+
+
+@dataclass
+class FieldStats:
+    """Per-frame field statistics of one sensor; NaN where the frame is unusable (`valid` False)."""
+
+    t_s: np.ndarray  # (N,)
+    translation_px: np.ndarray  # (N, 2) mean displacement (u, v)
+    expansion_px: np.ndarray  # (N,) outward displacement at the rms radius (half divergence x L)
+    rotation_px: np.ndarray  # (N,) tangential displacement at the rms radius (half curl x L)
+    magnitude_px: np.ndarray  # (N,) rms marker displacement
+    valid: np.ndarray  # (N,) bool
+
+    def __len__(self) -> int:
+        return len(self.t_s)
+
+
+def field_stats(field: MarkerField) -> FieldStats:
+    """Translation, expansion, rotation and rms magnitude of every frame of `field`."""
+    d = field.displacement_px.astype(np.float64)  # (N, M, 2)
+    w = field.tracked & field.frame_ok[:, None]  # (N, M)
+    count = w.sum(1)
+    valid = count >= MIN_MARKERS_FOR_STATS
+    safe = np.maximum(count, 1)[:, None]
+    d0 = np.where(w[..., None], d, 0.0)
+    p = np.broadcast_to(field.reference_px, d.shape)
+    p_mean = np.einsum("nm,nmk->nk", w, p) / safe
+    t = d0.sum(1) / safe
+    q = np.where(w[..., None], p - p_mean[:, None], 0.0)
+    e = np.where(w[..., None], d0 - t[:, None], 0.0)
+    qq = np.maximum(np.sum(q * q, axis=(1, 2)), 1e-9)
+    a = np.sum(e * q, axis=(1, 2)) / qq
+    b = np.sum(e[..., 1] * q[..., 0] - e[..., 0] * q[..., 1], axis=1) / qq
+    centre = field.reference_px.mean(0)
+    centred = field.reference_px - centre
+    rms_radius = float(np.sqrt(np.mean(np.sum(centred**2, 1))))
+    # The fitted field at the grid's centre, so that markers lost on one side do not shift the translation.
+    offset = centre - p_mean
+    t = t + a[:, None] * offset + b[:, None] * np.stack([-offset[:, 1], offset[:, 0]], 1)
+    magnitude = np.sqrt(np.sum(d0 * d0, axis=(1, 2)) / safe[:, 0])
+    nan = np.where(valid, 1.0, np.nan)
+    return FieldStats(
+        t_s=field.t_s,
+        translation_px=t * nan[:, None],
+        expansion_px=a * rms_radius * nan,
+        rotation_px=b * rms_radius * nan,
+        magnitude_px=magnitude * nan,
+        valid=valid,
+    )
+
+
+def dense_field(field: MarkerField, frame: int, size_px: tuple[int, int], image_size_px: tuple[int, int]) -> np.ndarray:
+    """(h, w, 2) float32 (u, v) displacement of frame `frame` on an h x w grid covering the image.
+
+    Linear interpolation between the markers found, nearest marker outside their hull; zeros for an unusable frame.
+    `size_px` is (w, h) of the output, `image_size_px` (W, H) of the tactile image.
+    """
+    w_out, h_out = size_px
+    found = field.tracked[frame] & field.frame_ok[frame]
+    if found.sum() < 3:
+        return np.zeros((h_out, w_out, 2), np.float32)
+    width, height = image_size_px
+    uu, vv = np.meshgrid((np.arange(w_out) + 0.5) * width / w_out, (np.arange(h_out) + 0.5) * height / h_out)
+    points = field.reference_px[found]
+    values = field.displacement_px[frame][found].astype(np.float64)
+    dense = griddata(points, values, (uu, vv), method="linear")
+    holes = ~np.isfinite(dense[..., 0])
+    if holes.any():
+        dense[holes] = griddata(points, values, (uu[holes], vv[holes]), method="nearest")
+    return dense.astype(np.float32)

@@ -1,0 +1,103 @@
+"""The analytic classifier: each pattern from its statistic, with a confidence; on images of scripted loads."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lemmo.sim.tactile import LoadPhase, LoadScript, PadLoad, TactileImageSynth
+from lemmo.tactile.analytic import classify_analytic
+from lemmo.tactile.field import FieldStats, field_stats
+from lemmo.tactile.markers import marker_field
+from lemmo.tactile.patterns import PATTERNS, Pattern
+
+N = 30  # one second at 30 fps
+
+
+def _stats(expansion=0.0, translation=(0.0, 0.0), rotation=0.0, magnitude=None, valid=None) -> FieldStats:
+    """Per-frame statistics: scalars are held constant, arrays give a profile over the N frames."""
+    e = np.broadcast_to(np.asarray(expansion, float), (N,)).copy()
+    t = np.broadcast_to(np.asarray(translation, float), (N, 2)).copy()
+    r = np.broadcast_to(np.asarray(rotation, float), (N,)).copy()
+    m = np.sqrt(e**2 + np.sum(t**2, 1) + r**2) if magnitude is None else np.broadcast_to(magnitude, (N,)).copy()
+    v = np.ones(N, bool) if valid is None else np.asarray(valid)
+    return FieldStats(np.arange(N) / 30.0, t, e, r, m, v)
+
+
+def _mid(stats: FieldStats) -> tuple[Pattern, float]:
+    stream = classify_analytic(stats)
+    return stream.patterns()[N // 2], float(stream.confidence[N // 2])
+
+
+@pytest.mark.parametrize(
+    "stats, expected",
+    [
+        (_stats(), Pattern.NO_CONTACT),
+        (_stats(expansion=3.0), Pattern.SOURCING),
+        (_stats(expansion=np.linspace(0.0, 3.0, N)), Pattern.SOURCING),  # loading
+        (_stats(expansion=np.linspace(3.0, 0.0, N)), Pattern.SINKING),  # unloading
+        (_stats(expansion=3.0, translation=(4.0, 1.0)), Pattern.UNIFORM_FLOW),  # held pull
+        (_stats(expansion=3.0, translation=np.linspace([0, 0], [2.5, 0], N)), Pattern.UNIFORM_FLOW),  # pull starts
+        (_stats(expansion=3.0, rotation=-2.0), Pattern.TWISTED_FLOW),
+        (_stats(expansion=3.0, rotation=np.linspace(0.0, 2.0, N)), Pattern.TWISTED_FLOW),
+    ],
+    ids=["rest", "held-grasp", "loading", "unloading", "held-pull", "pull-onset", "held-twist", "twist-onset"],
+)
+def test_each_pattern_is_recognised_confidently(stats, expected):
+    pattern, confidence = _mid(stats)
+    assert pattern is expected
+    assert confidence > 0.7
+
+
+def test_an_off_centre_grasp_is_not_a_pull():
+    """An off-centre contact shifts the mean displacement somewhat (the radial field is cut by the pad's edge)."""
+    assert _mid(_stats(expansion=4.0, translation=(1.0, 0.6), rotation=0.3))[0] is Pattern.SOURCING
+
+
+def test_probabilities_sum_to_one_and_gaps_are_nan():
+    valid = np.ones(N, bool)
+    valid[10:13] = False
+    stats = _stats(expansion=np.linspace(0.0, 3.0, N), valid=valid)
+    stats.expansion_px[~valid] = np.nan
+    stream = classify_analytic(stats)
+    assert stream.probabilities.shape == (N, len(PATTERNS))
+    assert np.allclose(stream.probabilities[valid].sum(1), 1.0)
+    assert np.isnan(stream.probabilities[~valid]).all()
+    assert stream.labels[11] == -1 and stream.patterns()[11] is None
+
+
+def _phase_patterns(script: LoadScript, seed: int) -> dict[str, Pattern]:
+    synth = TactileImageSynth(seed=seed)
+    t_s, frames = script.render(synth)
+    stream = classify_analytic(field_stats(marker_field(t_s, frames, synth.reference_image())))
+    out, patterns = {}, stream.patterns()
+    for start, phase in zip(script.phase_starts_s(), script.phases):
+        k = int(np.argmin(np.abs(t_s - (start + phase.duration_s * 0.75))))  # late in the phase
+        out[phase.label] = patterns[k]
+    return out
+
+
+def test_images_of_each_phase_give_its_pattern():
+    grip = PadLoad(15.0, center_m=(0.002, 0.001))
+    script = LoadScript(
+        (
+            LoadPhase(0.5, PadLoad(center_m=grip.center_m), "rest"),
+            LoadPhase(0.5, grip, "grasp"),
+            LoadPhase(0.5, grip, "hold"),
+            LoadPhase(0.5, PadLoad(15.0, shear_force_n=(0.0, -3.0), center_m=grip.center_m), "pull"),
+            LoadPhase(0.5, grip, "ease"),
+            LoadPhase(0.5, grip, "hold2"),
+            LoadPhase(0.5, PadLoad(15.0, torsion_nm=-0.1, center_m=grip.center_m), "twist"),
+            LoadPhase(0.4, grip, "untwist"),
+            LoadPhase(0.5, grip, "hold3"),
+            LoadPhase(0.6, PadLoad(center_m=grip.center_m), "release"),
+            LoadPhase(0.5, PadLoad(center_m=grip.center_m), "rest2"),
+        )
+    )
+    got = _phase_patterns(script, seed=3)
+    assert got == {
+        "rest": Pattern.NO_CONTACT, "grasp": Pattern.SOURCING, "hold": Pattern.SOURCING,
+        "pull": Pattern.UNIFORM_FLOW, "ease": Pattern.UNIFORM_FLOW, "hold2": Pattern.SOURCING,
+        "twist": Pattern.TWISTED_FLOW, "untwist": Pattern.TWISTED_FLOW, "hold3": Pattern.SOURCING,
+        "release": Pattern.SINKING, "rest2": Pattern.NO_CONTACT,
+    }  # fmt: skip
