@@ -5,7 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lemmo.sim.tactile import GelPadConfig, PadLoad, TactileImageSynth
+from lemmo.sim.tactile import (
+    GelPadConfig,
+    LoadPhase,
+    LoadScript,
+    PadLoad,
+    TactileImageSynth,
+    status_changes,
+    task_script,
+)
 from lemmo.tactile.errors import TactileError
 
 GRASP = PadLoad(normal_force_n=20.0)
@@ -162,3 +170,26 @@ def test_bad_configurations_are_refused():
         GelPadConfig(pad_width_m=-0.01)
     with pytest.raises(TactileError, match="render.t_s"):
         TactileImageSynth().render(GRASP, float("nan"))
+
+
+def test_a_load_script_interpolates_its_phases_and_renders_at_the_frame_rate():
+    script = LoadScript((LoadPhase(1.0, PadLoad(10.0), "grasp"), LoadPhase(0.5, PadLoad(10.0, torsion_nm=0.1), "twist")))
+    assert script.duration_s == 1.5 and script.phase_starts_s() == [0.0, 1.0]
+    assert script.load_at(0.25).normal_force_n == pytest.approx(2.5)
+    assert script.load_at(1.25).torsion_nm == pytest.approx(0.05)
+    assert script.load_at(9.0) == PadLoad(10.0, torsion_nm=0.1)
+    t_s, frames = script.render(TactileImageSynth(seed=0), fps=20.0)
+    assert len(t_s) == 30 and frames.shape == (30, 240, 320, 3)
+    with pytest.raises(TactileError, match=r"phases\[0\].duration_s"):
+        LoadScript((LoadPhase(0.0, PadLoad()),))
+
+
+def test_task_scripts_list_the_status_changes_they_make():
+    cable = status_changes(task_script("cable", hold_s=0.7))
+    assert [s for _, s in cable] == ["grasped", "under_linear_force", "grasped", "released", "contact_ended"]
+    assert [round(t, 2) for t, _ in cable] == [0.6, 1.7, 3.2, 3.9, 4.2]
+    assert "under_torque" in [s for _, s in status_changes(task_script("cap"))]
+    left, right = task_script("cable"), task_script("cable", mirror=True)
+    assert left.phases[3].end.shear_force_n[0] == -right.phases[3].end.shear_force_n[0]
+    with pytest.raises(TactileError, match="kind"):
+        task_script("peg")

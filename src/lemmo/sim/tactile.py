@@ -354,3 +354,67 @@ def _lerp(a: PadLoad, b: PadLoad, s: float) -> PadLoad:
         torsion_nm=mix(a.torsion_nm, b.torsion_nm),
         center_m=(mix(a.center_m[0], b.center_m[0]), mix(a.center_m[1], b.center_m[1])),
     )
+
+
+# What each labelled phase does to the object's status (the pipeline's event names), and whether the change is
+# complete at the phase's start or its end: a pull is under way as it starts, an ease is over when it ends.
+PHASE_STATUS_CHANGES: dict[str, tuple[str, str]] = {
+    "grasp": ("grasped", "start"),
+    "pull": ("under_linear_force", "start"),
+    "ease": ("grasped", "end"),
+    "twist": ("under_torque", "start"),
+    "untwist": ("grasped", "end"),
+    "release": ("released", "start"),
+}
+
+
+def status_changes(script: LoadScript) -> list[tuple[float, str]]:
+    """(t_s, status) of every status change a labelled script makes; contact ends as a release phase ends."""
+    changes = []
+    for start, phase in zip(script.phase_starts_s(), script.phases):
+        if phase.label in PHASE_STATUS_CHANGES:
+            status, when = PHASE_STATUS_CHANGES[phase.label]
+            changes.append((start if when == "start" else start + phase.duration_s, status))
+        if phase.label == "release":
+            changes.append((start + phase.duration_s, "contact_ended"))
+    return changes
+
+
+def task_script(
+    kind: str,
+    grip_n: float = 18.0,
+    centre_m: tuple[float, float] = (0.001, -0.001),
+    load: float = 1.0,
+    mirror: bool = False,
+    hold_s: float = 0.7,
+) -> LoadScript:
+    """One finger's load in a cable-like (grasp, pull, ease, release) or cap-like (grasp, twist, untwist, release) task.
+
+    `load` scales the pull (4 N along u, 1 N along v) or the twist (0.12 N*m); `mirror` flips the shear's u
+    component, as the facing finger of a parallel gripper sees it.
+    """
+    sign = -1.0 if mirror else 1.0
+    grip = PadLoad(grip_n, center_m=centre_m)
+    free = PadLoad(0.0, center_m=centre_m)
+    if kind == "cable":
+        loaded = PadLoad(grip_n, shear_force_n=(sign * 4.0 * load, 1.0 * load), center_m=centre_m)
+        action, undo = LoadPhase(0.5, loaded, "pull"), LoadPhase(0.4, grip, "ease")
+    elif kind == "cap":
+        loaded = PadLoad(grip_n, torsion_nm=0.12 * load, center_m=centre_m)
+        action, undo = LoadPhase(0.6, loaded, "twist"), LoadPhase(0.3, grip, "untwist")
+    else:
+        raise TactileError("task_script.kind", f"got '{kind}', expected 'cable' or 'cap'")
+    return LoadScript(
+        (
+            LoadPhase(0.6, free, "idle"),
+            LoadPhase(0.4, grip, "grasp"),
+            LoadPhase(hold_s, grip, "hold"),
+            action,
+            LoadPhase(hold_s - 0.1, action.end, "hold"),
+            undo,
+            LoadPhase(hold_s, grip, "hold"),
+            LoadPhase(0.3, free, "release"),
+            LoadPhase(0.6, free, "idle"),
+        ),
+        start=free,
+    )

@@ -219,8 +219,8 @@ def segment_robot(
     statuses = [STATUS_OF_PATTERN[PATTERNS[k]] if k >= 0 else ObjectStatus.GAP for k in labels]
     runs = _debounce(_runs(statuses), period, params)
 
-    def time_at(index: int) -> float:
-        return float(grid[index]) if index < len(grid) else float(grid[-1] + period)
+    def time_at(index: int) -> float:  # to the microsecond, so that key timestamps are the events' times
+        return round(float(grid[index]) if index < len(grid) else float(grid[-1] + period), 6)
 
     timeline = [StatusInterval(robot=robot, status=r.status, start_s=time_at(r.start), end_s=time_at(r.end)) for r in runs]
     events = []
@@ -270,5 +270,22 @@ def segment(
         sensors=sorted(streams),
         events=events,
         timeline=timeline,
-        key_timestamps_s=sorted({round(e.t_s, 6) for e in events}),
+        key_timestamps_s=sorted({e.t_s for e in events}),
     )
+
+
+def score_events(
+    detected: list[tuple[float, str]], truth: list[tuple[float, str]], tolerance_s: float = 0.3
+) -> tuple[float, float]:
+    """(precision, recall) of detected (t_s, status) events: a detection is right when a true event of the same
+    status, not yet matched, lies within `tolerance_s` (the nearest is taken)."""
+    used: set[int] = set()
+    hits = 0
+    for t, status in detected:
+        near = [k for k, (tt, ts) in enumerate(truth) if k not in used and ts == status and abs(tt - t) <= tolerance_s]
+        if near:
+            used.add(min(near, key=lambda k: abs(truth[k][0] - t)))
+            hits += 1
+    precision = hits / len(detected) if detected else 1.0
+    recall = hits / len(truth) if truth else 1.0
+    return precision, recall

@@ -1,0 +1,70 @@
+"""From a demonstration (in memory or an HDF5 file) to its segmentation; missing references and bad streams."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lemmo.demonstration import CameraStream, Demonstration, DemonstrationMeta, TactileStream, WrenchStream, save
+from lemmo.sim.tactile import status_changes
+from lemmo.tactile.errors import TactileError
+from lemmo.tactile.pipeline import classifier_by_name, demonstration_patterns, segment_demonstration, segment_file
+from lemmo.tactile.segment import score_events
+
+
+def tactile_demonstration(recordings, with_reference: bool = True) -> Demonstration:
+    """The recordings as tactile streams, plus a small camera and a wrench stream per robot."""
+    robots = sorted({name.split("/")[0] for name in recordings})
+    demo = Demonstration(meta=DemonstrationMeta(task="cable", robots=robots, source="test"))
+    span = max(float(r.t_s[-1]) for r in recordings.values())
+    for name, rec in recordings.items():
+        demo.add(TactileStream(name, rec.t_s, frames=rec.frames, reference=rec.reference if with_reference else None))
+    t_cam = np.arange(0.0, span, 0.1)
+    demo.add(CameraStream("top", t_cam, frames=np.full((len(t_cam), 24, 32, 3), 90, np.uint8)))
+    t_ft = np.arange(0.0, span, 0.01)
+    for robot in robots:
+        demo.add(WrenchStream(robot, t_ft, wrench=np.random.default_rng(0).normal(0, 0.1, (len(t_ft), 6))))
+    return demo
+
+
+@pytest.fixture(scope="module")
+def cable_file(cable_pair, tmp_path_factory):
+    return save(tactile_demonstration(cable_pair), tmp_path_factory.mktemp("demo") / "cable.h5")
+
+
+def test_a_demonstration_file_is_segmented_like_its_arrays(cable_pair, cable_file):
+    seg = segment_file(cable_file)
+    truth = status_changes(cable_pair["leader/left"].script)
+    assert score_events([(e.t_s, e.status.value) for e in seg.events], truth) == (1.0, 1.0)
+    assert seg.sensors == ["leader/left", "leader/right"] and seg.classifier == "analytic"
+    assert segment_demonstration(tactile_demonstration(cable_pair)) == seg
+    assert segment_file(cable_file, workers=2) == seg
+
+
+def test_a_missing_reference_is_an_error_unless_the_first_frame_may_stand_in(cable_pair):
+    demo = tactile_demonstration(cable_pair, with_reference=False)
+    with pytest.raises(TactileError, match=r"tactile/leader/left: reference: missing.*--first-frame-reference"):
+        segment_demonstration(demo)
+    seg = segment_demonstration(demo, first_frame_reference=True)  # the script starts without contact
+    truth = status_changes(cable_pair["leader/left"].script)
+    assert score_events([(e.t_s, e.status.value) for e in seg.events], truth) == (1.0, 1.0)
+
+
+def test_wrong_image_size_names_the_stream(cable_pair):
+    demo = tactile_demonstration(cable_pair)
+    stream = demo.tactile["leader/right"]
+    stream.reference = stream.reference[::2, ::2]
+    with pytest.raises(TactileError, match=r"tactile/leader/right: frames: frame shape \(240, 320, 3\)"):
+        demonstration_patterns(demo)
+
+
+def test_a_demonstration_without_tactile_streams_is_refused():
+    from lemmo.errors import LemmoError
+
+    with pytest.raises(LemmoError, match="no tactile stream"):
+        segment_demonstration(Demonstration(meta=DemonstrationMeta(task="cable")))
+
+
+def test_an_unknown_classifier_is_refused():
+    with pytest.raises(TactileError, match="'svm' is unknown"):
+        classifier_by_name("svm")
