@@ -1,0 +1,82 @@
+"""`lemmo import bag` and `lemmo export bag`: ROS bags to demonstration files and back (docs/ros.md)."""
+
+from __future__ import annotations
+
+import warnings
+from enum import Enum
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+from lemmo.demonstration.rosbag import MAPPING_NAME, MappingError, export_bag, import_bag
+
+import_app = typer.Typer(help="Bring recordings made with other tools into lemmo.", no_args_is_help=True)
+export_app = typer.Typer(help="Write lemmo files for other tools.", no_args_is_help=True)
+err_console = Console(stderr=True)
+
+
+class OnDisorder(str, Enum):
+    error = "error"
+    drop = "drop"
+
+
+class Storage(str, Enum):
+    mcap = "mcap"
+    sqlite3 = "sqlite3"
+
+
+class Images(str, Enum):
+    raw = "raw"
+    png = "png"
+    jpeg = "jpeg"
+
+
+def _mapping_for(bag: Path, mapping: Path | None) -> Path:
+    if mapping is not None:
+        return mapping
+    if (bag / MAPPING_NAME).is_file():
+        return bag / MAPPING_NAME
+    raise MappingError(None, "--map", f"give the mapping file (a bag exported by lemmo has {MAPPING_NAME} inside)")
+
+
+@import_app.command("bag")
+def import_bag_command(
+    bag: Path = typer.Argument(..., help="ROS 2 bag folder (sqlite3 or MCAP) or ROS 1 .bag file."),
+    mapping: Path = typer.Option(None, "--map", help=f"Mapping YAML (default: {MAPPING_NAME} inside the bag folder)."),
+    out: Path = typer.Option(..., "--out", help="Demonstration file to write (.h5)."),
+    on_disorder: OnDisorder = typer.Option(
+        OnDisorder.error, "--on-disorder", help="Header stamps that do not increase: fail, or drop the message."
+    ),
+) -> None:
+    """Convert a ROS bag into a demonstration file, streaming message by message."""
+    columns = (TextColumn("reading"), BarColumn(), MofNCompleteColumn(), TextColumn("messages"), TimeRemainingColumn())
+    with warnings.catch_warnings(record=True) as caught, Progress(*columns, console=err_console, transient=True) as bar:
+        warnings.simplefilter("always")
+        task = bar.add_task("import", total=None)
+        result = import_bag(bag, _mapping_for(bag, mapping), out, on_disorder=on_disorder.value,
+                            progress=lambda done, total: bar.update(task, completed=done, total=total))
+    for warning in caught:
+        err_console.print(f"[yellow]warning:[/yellow] {warning.message}", highlight=False)
+    samples = ", ".join(f"{path} {n}" for path, n in result.samples.items())
+    typer.echo(f"wrote {result.out}: {result.messages} messages from a {result.storage} bag "
+               f"({result.bag_bytes / 1e6:.1f} MB, {result.mb_per_s:.0f} MB/s); samples: {samples}")
+
+
+@export_app.command("bag")
+def export_bag_command(
+    file: Path = typer.Argument(..., help="Demonstration file (.h5)."),
+    out: Path = typer.Option(..., "--out", help="Bag folder to create (must not exist)."),
+    storage: Storage = typer.Option(Storage.mcap, "--storage", help="ROS 2 storage plugin."),
+    images: Images = typer.Option(Images.raw, "--images", help="raw Image (exact), png (exact) or jpeg (lossy)."),
+) -> None:
+    """Write a demonstration as a ROS 2 bag, with the mapping that imports it back."""
+    result = export_bag(file, out, storage=storage.value, images=images.value)
+    typer.echo(f"wrote {result.out}: {result.messages} messages on {len(result.topics)} topics; "
+               f"mapping {result.mapping_path}")
+
+
+def register(app: typer.Typer) -> None:
+    app.add_typer(import_app, name="import")
+    app.add_typer(export_app, name="export")
