@@ -1,0 +1,140 @@
+"""Log a demonstration to Rerun on one timeline ('time', seconds of the demonstration's own clock).
+
+Entity paths follow the file's stream paths:
+  camera/<name>                         RGB frames (Image)
+  tactile/<robot>/<finger>              marker images (Image); .../markers: marker displacement (Arrows2D)
+  wrench/<robot>/force, .../torque      F/T in N and N*m (Scalars, three series each)
+  gripper/<robot>/width, .../command    measured and commanded width in m (Scalars)
+  ee_pose/<robot>, objects/<name>       poses (Transform3D)
+  events/<robot>                        tactile events (TextLog), when a segmentation is given
+  events/key_timestamps                 one TextLog per key timestamp
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import rerun as rr
+
+from lemmo.demonstration.hdf5 import load
+from lemmo.demonstration.model import Demonstration
+from lemmo.demonstration.streams import Stream
+from lemmo.tactile.markers import MarkerField, marker_field
+from lemmo.tactile.pipeline import segment_demonstration
+from lemmo.tactile.segment import Segmentation
+
+TIMELINE = "time"
+APPLICATION_ID = "lemmo"
+_FRAMES_PER_READ = 32
+
+
+@dataclass
+class Logged:
+    """What was logged: entity paths and how many rows each got (images: frames; series: samples)."""
+
+    rows: dict[str, int] = field(default_factory=dict)
+
+    def add(self, entity: str, n: int) -> None:
+        self.rows[entity] = self.rows.get(entity, 0) + n
+
+
+def _times(t_s: np.ndarray) -> list[rr.TimeColumn]:
+    return [rr.TimeColumn(TIMELINE, duration=np.asarray(t_s, dtype=np.float64))]
+
+
+def _frames(stream: Stream) -> Iterator[tuple[int, float, np.ndarray]]:
+    for start in range(0, len(stream), _FRAMES_PER_READ):
+        block = np.asarray(stream.frames[start : start + _FRAMES_PER_READ])
+        for k, (t, frame) in enumerate(zip(stream.t_s[start : start + _FRAMES_PER_READ], block), start):
+            yield k, float(t), frame
+
+
+def _log_images(rec: rr.RecordingStream, entity: str, stream: Stream, logged: Logged) -> None:
+    for _, t, frame in _frames(stream):
+        rec.set_time(TIMELINE, duration=t)
+        rec.log(entity, rr.Image(frame))
+    logged.add(entity, len(stream))
+
+
+def log_marker_field(rec: rr.RecordingStream, entity: str, markers: MarkerField, logged: Logged) -> None:
+    """Arrows from each marker's reference position to where it is in each frame (lost markers left out)."""
+    for k, t in enumerate(markers.t_s):
+        ok = np.isfinite(markers.displacement_px[k, :, 0])
+        rec.set_time(TIMELINE, duration=float(t))
+        rec.log(entity, rr.Arrows2D(origins=markers.reference_px[ok], vectors=markers.displacement_px[k, ok]))
+    logged.add(entity, len(markers.t_s))
+
+
+def _log_series(rec: rr.RecordingStream, entity: str, t_s: np.ndarray, values: np.ndarray, names: list[str],
+                logged: Logged) -> None:
+    rec.log(entity, rr.SeriesLines(names=names), static=True)
+    rec.send_columns(entity, indexes=_times(t_s), columns=rr.Scalars.columns(scalars=np.asarray(values, np.float64)))
+    logged.add(entity, len(t_s))
+
+
+def log_segmentation(rec: rr.RecordingStream, segmentation: Segmentation, logged: Logged) -> None:
+    """Each event as a TextLog on events/<robot>, each key timestamp on events/key_timestamps."""
+    for event in segmentation.events:
+        rec.set_time(TIMELINE, duration=event.t_s)
+        text = (f"{event.robot}: {event.status.value} (fingers {', '.join(event.fingers) or '-'}, "
+                f"confidence {event.confidence:.2f}{', after a gap' if event.after_gap else ''})")
+        rec.log(f"events/{event.robot}", rr.TextLog(text, level="INFO"))
+        logged.add(f"events/{event.robot}", 1)
+    for i, t in enumerate(segmentation.key_timestamps_s):
+        rec.set_time(TIMELINE, duration=t)
+        rec.log("events/key_timestamps", rr.TextLog(f"key timestamp {i}: {t:.3f} s", level="INFO"))
+        logged.add("events/key_timestamps", 1)
+
+
+def log_demonstration(rec: rr.RecordingStream, demo: Demonstration, *, markers: bool = True,
+                      segmentation: Segmentation | None = None) -> Logged:
+    """Log every stream of `demo` (and marker arrows of tactile streams that have a reference, and `segmentation`)."""
+    logged = Logged()
+    for name, cam in demo.cameras.items():
+        _log_images(rec, f"camera/{name}", cam, logged)
+    for name, tac in demo.tactile.items():
+        _log_images(rec, f"tactile/{name}", tac, logged)
+        if markers and tac.reference is not None and len(tac):
+            field_ = marker_field(np.asarray(tac.t_s), tac.frames, tac.reference, where=f"tactile/{name}")
+            log_marker_field(rec, f"tactile/{name}/markers", field_, logged)
+    for name, ft in demo.wrench.items():
+        _log_series(rec, f"wrench/{name}/force", ft.t_s, ft.force_n, ["fx (N)", "fy (N)", "fz (N)"], logged)
+        _log_series(rec, f"wrench/{name}/torque", ft.t_s, ft.torque_nm, ["tx (N*m)", "ty (N*m)", "tz (N*m)"], logged)
+    for name, gr in demo.gripper.items():
+        _log_series(rec, f"gripper/{name}/width", gr.t_s, np.asarray(gr.width_m)[:, None], ["width (m)"], logged)
+        _log_series(rec, f"gripper/{name}/command", gr.t_s, np.asarray(gr.command_width_m)[:, None],
+                    ["command (m)"], logged)
+    for entity, stream in [*((f"ee_pose/{n}", s) for n, s in demo.ee_pose.items()),
+                           *((f"objects/{n}", s) for n, s in demo.objects.items())]:
+        pose = np.asarray(stream.pose)
+        quaternion_xyzw = pose[:, [4, 5, 6, 3]]  # lemmo stores (w, x, y, z)
+        rec.send_columns(entity, indexes=_times(stream.t_s),
+                         columns=rr.Transform3D.columns(translation=pose[:, :3], quaternion=quaternion_xyzw))
+        logged.add(entity, len(stream))
+    if segmentation is not None:
+        log_segmentation(rec, segmentation, logged)
+    return logged
+
+
+def view_demonstration(path: str | Path, *, save: str | Path | None = None, events: bool = False,
+                       markers: bool = True) -> Logged:
+    """Log the demonstration file at `path` to a Rerun viewer it spawns, or to the `.rrd` file `save`.
+
+    `events` runs the tactile segmentation (lemmo.tactile, analytic classifier) and logs its events.
+    """
+    with load(path) as demo:
+        segmentation = segment_demonstration(demo) if events else None
+        rec = rr.RecordingStream(APPLICATION_ID)
+        if save is not None:
+            Path(save).parent.mkdir(parents=True, exist_ok=True)
+            rec.save(save)
+        else:
+            rec.spawn()
+        rec.send_recording_name(f"{demo.meta.task}: {Path(path).name}")
+        logged = log_demonstration(rec, demo, markers=markers, segmentation=segmentation)
+        rec.flush()
+        rec.disconnect()
+    return logged
