@@ -1,0 +1,156 @@
+"""The cable-mounting world built from a Scene: table, cable fixed at one end, clips at the scene's poses, two hands.
+
+Layout (table frame): the cable's fixture stands on the table before the first goal clip, in line with its slot;
+the cable lies straight from it, diagonally in front of the clip row, and the *leader* holds it `hold_arc_m` from
+the fixture, far enough along to reach the last clip. The *follower* waits on the fixture's side. Physical parameters are drawn per scene from
+`lemmo.scene.physics` (the scene's `physics.seed` and overrides).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from lemmo.geometry import Pose
+from lemmo.scene.model import Scene
+from lemmo.scene.physics import draw_physics
+from lemmo.sim.cable import CableIds, CableSpec, add_cable
+from lemmo.sim.clips import ClipIds, ClipSpec, add_clip
+from lemmo.sim.robot import CONTACT_BIT_CABLE, CONTACT_BIT_RIGID, HandSpec, ImpedanceHand, mat_to_quat, add_hand, downward_grasp_rotation
+from lemmo.sim.sensors import WrenchNoise, WrenchSensor
+from lemmo.sim.world import DT_S, SensorRates, SimWorld
+
+ROBOTS = ("leader", "follower")
+ANCHOR_BEFORE_FIRST_CLIP_M = 0.20  # the fixture stands this far before the first clip, along its slot
+LAY_DIRECTION = (-0.5, 1.0)  # the cable first lies from the fixture diagonally in front of the clip row
+LAY_HEIGHT_M = 0.009  # the cable starts this high, held by the leader at its pads' centre, and settles onto the table
+SETTLE_S = 0.6
+HOLD_MARGIN_M = 0.06  # the leader holds the cable this far beyond the last clip (along the route)
+FOLLOWER_HOME_M = (0.40, -0.30, 0.15)
+GRASP_FORCE_N = 20.0  # per pad
+
+
+@dataclass(frozen=True)
+class CableWorldSpec:
+    """Everything the cable world is built from: the scene's geometry plus the drawn physics."""
+
+    cable: CableSpec
+    clips: tuple[ClipSpec, ...]
+    hold_arc_m: float
+    wrench_noise: dict[str, WrenchNoise]
+    physics: dict[str, float]
+
+
+def world_spec(scene: Scene) -> CableWorldSpec:
+    """Geometry and physics of a cable scene (parameters from its physics seed and overrides)."""
+    if scene.task != "cable":
+        raise ValueError(f"a cable world needs a cable scene, got task '{scene.task}'")
+    p = draw_physics(scene.physics.seed, scene.physics.overrides)
+    cable_obj = scene.of_type("cable")[0]
+    diameter = p["cable_diameter_m"]
+    clips = []
+    for name in scene.goal_order + [c.name for c in scene.of_type("clip") if c.name not in scene.goal_order]:
+        c = scene.object(name)
+        kind = c.kind
+        clips.append(
+            ClipSpec(
+                name=c.name, kind=kind, position_m=tuple(c.position), yaw_rad=math.radians(c.yaw_deg),
+                stiffness_n_per_m=p[f"clip_{kind.lower()}_stiffness_n_per_m"],
+                interference_m=p[f"clip_{kind.lower()}_interference_m"],
+                preload_n=p["clip_c_preload_n"] if kind == "C" else 0.0, cable_diameter_m=diameter,
+            )
+        )  # fmt: skip
+    first = clips[0]
+    slot = np.array([-math.sin(first.yaw_rad), math.cos(first.yaw_rad)])
+    anchor_xy = np.array(first.position_m[:2]) - ANCHOR_BEFORE_FIRST_CLIP_M * slot
+    anchor = (float(anchor_xy[0]), float(anchor_xy[1]), LAY_HEIGHT_M)
+    # The route the cable will take: fixture -> each goal clip in order; the leader holds beyond the last one.
+    route = np.array([anchor_xy] + [scene.object(n).position[:2] for n in scene.goal_order])
+    hold = float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()) + HOLD_MARGIN_M
+    if hold > cable_obj.length_m - 0.05:
+        raise ValueError(f"the cable ({cable_obj.length_m} m) is too short for the clips' route ({hold:.2f} m needed)")
+    lay = np.r_[LAY_DIRECTION, 0.0] / np.linalg.norm(LAY_DIRECTION)
+    cable = CableSpec(
+        length_m=cable_obj.length_m, diameter_m=diameter, bend_stiffness_nm_per_rad=p["cable_bend_stiffness"],
+        friction=p["cable_friction"], anchor_m=anchor, direction=tuple(lay),
+    )  # fmt: skip
+    noise = {
+        robot: WrenchNoise(
+            force_bias_n=tuple(p["wrench_force_bias_n"] * _axis_signs(robot, i) for i in range(3)),
+            torque_bias_nm=tuple(p["wrench_torque_bias_nm"] * _axis_signs(robot, i + 3) for i in range(3)),
+            force_std_n=p["wrench_force_noise_n"], torque_std_nm=p["wrench_torque_noise_nm"],
+        )  # fmt: skip
+        for robot in ROBOTS
+    }
+    return CableWorldSpec(cable=cable, clips=tuple(clips), hold_arc_m=hold, wrench_noise=noise, physics=p)
+
+
+def _axis_signs(robot: str, axis: int) -> float:
+    """A fixed per-robot, per-axis factor in [-1, 1] so the two sensors' biases differ (the range bounds the size)."""
+    return math.cos(1.7 * axis + (0.0 if robot == "leader" else 2.3))
+
+
+class CableWorld(SimWorld):
+    """The cable task's SimWorld, with the cable's and the clips' state for the ground truth."""
+
+    def __init__(self, spec: CableWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()):
+        mj = build_mjspec(spec, hand)
+        model = mj.compile()
+        hands = {name: ImpedanceHand(model, name, hand) for name in ROBOTS}
+        rng = np.random.default_rng(seed)
+        sensors = {
+            name: WrenchSensor(h.ids.force_sensor_adr, h.ids.torque_sensor_adr, spec.wrench_noise[name], rng) for name, h in hands.items()
+        }
+        super().__init__(model, hands, sensors, rates)
+        self.spec = spec
+        self.cable = CableIds(model, spec.cable)
+        self.clips = {c.name: ClipIds(model, c) for c in spec.clips}
+        self._grasp_initial()
+
+    def _grasp_initial(self) -> None:
+        """Start with the leader's fingers closed on the cable at its hold point, then let the cable settle."""
+        leader = self.hands["leader"]
+        self.data.qpos[leader.ids.finger_qpos] = self.spec.cable.radius_m - 0.0001
+        mujoco.mj_forward(self.model, self.data)
+        leader.command.grasp_force_n = GRASP_FORCE_N
+        self.run(SETTLE_S)
+
+    def seated(self) -> dict[str, bool]:
+        """Per clip: is the cable seated in it now?"""
+        pts = self.cable.points(self.data)
+        return {name: ids.seated(self.data, pts) for name, ids in self.clips.items()}
+
+
+def leader_hold_pose(spec: CableWorldSpec, hand: HandSpec = HandSpec()) -> Pose:
+    """The leader's TCP on the cable's initial line at the hold point."""
+    cable = spec.cable
+    pos = np.array(cable.anchor_m) + np.array(cable.direction) * spec.hold_arc_m
+    yaw = math.atan2(-cable.direction[0], cable.direction[1])  # the hand's x along the cable
+    return Pose(pos, mat_to_quat(downward_grasp_rotation(yaw)))
+
+
+def build_mjspec(spec: CableWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.MjSpec:
+    """The MjSpec of the cable world: options, table, light, cable, clips, hands."""
+    mj = mujoco.MjSpec()
+    mj.modelname = "lemmo_cable"
+    mj.option.timestep = DT_S
+    mj.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    mj.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    mj.option.impratio = 1.0
+    mj.visual.global_.offwidth = 640
+    mj.visual.global_.offheight = 480
+    world = mj.worldbody
+    world.add_light(pos=[0.5, 0.0, 1.5], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8])
+    world.add_geom(
+        name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.6, 0.8, 0.02], pos=[0.45, 0.0, -0.02], rgba=[0.78, 0.74, 0.68, 1],
+        friction=[0.5, 0.005, 0.0001], contype=CONTACT_BIT_RIGID, conaffinity=CONTACT_BIT_RIGID | CONTACT_BIT_CABLE,
+    )  # fmt: skip
+    add_cable(mj, spec.cable)
+    for clip in spec.clips:
+        add_clip(mj, clip)
+    add_hand(mj, "leader", leader_hold_pose(spec, hand), hand)
+    add_hand(mj, "follower", Pose(np.array(FOLLOWER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0))), hand)
+    return mj

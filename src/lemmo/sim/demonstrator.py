@@ -1,0 +1,222 @@
+"""The scripted demonstrator that stands in for the teleoperator of the cable task.
+
+Per goal clip it performs the paper's demonstration: the leader moves the cable over the clip, the follower grasps
+it on the other side, the follower stretches it against the leader, both insert, the follower releases and backs
+off. Like a person at the sigma.7 it sees the scene (it reads the simulated cable and clip state, which only
+`sim/` may), hesitates, misses a little and pushes a little harder or softer each time (`Variation`). Every action
+goes through `SimRobot`, and each becomes a ground-truth `Segment`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lemmo.demonstration.ground_truth import GroundTruth, Segment
+from lemmo.geometry import Pose
+from lemmo.sim.cable_world import GRASP_FORCE_N, CableWorld
+from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
+from lemmo.sim.sim_robot import REACH, SimRobot
+from lemmo.skills.controller import ActionResult
+
+GRIP_OFFSET_M = 0.045  # each hand holds the cable this far from the clip's centre, along the slot
+HOVER_M = 0.012  # the cable's centre line this far above the closed lips before inserting
+SAG_M = 0.01  # the leader stops this much short of the cable's length along its route, then draws it taut
+TAUT_N = 1.5
+MAX_LEADER_BEYOND_M = 0.35
+MOVE_TIMEOUT_S = 6.0
+STRETCH_LIMIT_N = 25.0
+INSERT_LIMIT_N = 40.0
+
+
+@dataclass(frozen=True)
+class Variation:
+    """How much a human demonstration varies: pauses (s), approach error (m), stretch tension (N), speed factor."""
+
+    pause_s: tuple[float, float] = (0.15, 0.6)
+    approach_std_m: float = 0.0015
+    tension_n: tuple[float, float] = (9.0, 13.0)
+    speed_factor: tuple[float, float] = (0.8, 1.25)
+    overpush_m: tuple[float, float] = (0.0005, 0.0015)  # a person pushes on a little after the snap
+
+
+@dataclass
+class ClipReport:
+    """What happened at one clip (for tests and ground truth)."""
+
+    clip: str
+    seated: bool
+    results: dict[str, ActionResult] = field(default_factory=dict)
+
+
+class CableDemonstrator:
+    """Performs the cable demonstration on a CableWorld through a SimRobot and logs the segments."""
+
+    def __init__(self, world: CableWorld, robot: SimRobot, seed: int = 0, variation: Variation = Variation()):
+        self.world = world
+        self.robot = robot
+        self.rng = np.random.default_rng(seed)
+        self.var = variation
+        self.segments: list[Segment] = []
+        anchor = np.asarray(world.spec.cable.anchor_m)
+        self._fixed = (anchor[:2], float(anchor[2]), 0.0)  # last point where the cable is held: xy, z, arc length
+
+    # -------------------------------------------------------------------------------------------- helpers
+
+    def _u(self, bounds: tuple[float, float]) -> float:
+        return float(self.rng.uniform(*bounds))
+
+    def pause(self) -> None:
+        """A person's hesitation between two motions: the hands hold still."""
+        self.world.run(self._u(self.var.pause_s))
+
+    def _log(self, skill: str, robot: str, result: ActionResult, target: str | None = None, context: str | None = None) -> ActionResult:
+        end = self.world.t_s
+        self.segments.append(Segment(skill=skill, robot=robot, start_s=end - result.duration_s, end_s=end, target=target, context=context))
+        return result
+
+    def _pose(self, position_m: np.ndarray, yaw_rad: float) -> Pose:
+        return Pose(position_m, mat_to_quat(downward_grasp_rotation(yaw_rad)))
+
+    def _noise(self) -> np.ndarray:
+        return np.r_[self.rng.normal(0.0, self.var.approach_std_m, 2), 0.0]
+
+    def _speed(self, nominal: float) -> float:
+        return nominal * self._u(self.var.speed_factor)
+
+    # ------------------------------------------------------------------------------------------ the steps
+
+    def clip_frame(self, clip: str) -> tuple[np.ndarray, np.ndarray, float]:
+        """Centre (table frame), unit slot direction (towards the leader's side) and yaw of a clip."""
+        spec = self.world.clips[clip].clip
+        yaw = spec.yaw_rad
+        return np.array(spec.position_m), np.array([-np.sin(yaw), np.cos(yaw), 0.0]), yaw
+
+    def leader_target(self, clip: str) -> np.ndarray:
+        """Where the leader holds the cable so that it runs nearly straight from the last fixed point over the slot."""
+        centre, along, _ = self.clip_frame(clip)
+        spec = self.world.clips[clip].clip
+        height = spec.entry_height_m + HOVER_M
+        fixed_xy, fixed_z, fixed_arc = self._fixed
+        span = float(np.linalg.norm(centre[:2] - fixed_xy))
+        beyond = self.world.spec.hold_arc_m - fixed_arc - span - SAG_M
+        beyond = float(np.clip(beyond, GRIP_OFFSET_M, MAX_LEADER_BEYOND_M))
+        xy = centre[:2] + beyond * along[:2]
+        z = fixed_z + (height - fixed_z) * (span + beyond) / max(span, 1e-6)
+        return np.r_[xy, min(z, REACH.z_m[1] - 0.05)]
+
+    def move_cable_over(self, clip: str) -> ActionResult:
+        """Leader: lift the cable and carry it so that it runs over the clip's slot, HOVER_M above the lips."""
+        _, _, yaw = self.clip_frame(clip)
+        leader = self.robot.ee_pose("leader").position_m
+        target = self.leader_target(clip) + self._noise()
+        t0 = self.world.t_s
+        via = np.r_[leader[:2], max(leader[2], target[2]) + 0.05]
+        result = self.robot.move_to("leader", self._pose(via, yaw), speed_m_s=self._speed(0.15), timeout_s=MOVE_TIMEOUT_S)
+        if result.ok:
+            above = np.r_[target[:2], target[2] + 0.05]
+            result = self.robot.move_to("leader", self._pose(above, yaw), speed_m_s=self._speed(0.15), timeout_s=MOVE_TIMEOUT_S)
+        if result.ok:
+            result = self.robot.move_to("leader", self._pose(target, yaw), speed_m_s=self._speed(0.05), timeout_s=MOVE_TIMEOUT_S)
+        if result.ok:  # take up the slack: draw the cable on until it pulls back lightly
+            _, along, _ = self.clip_frame(clip)
+            result = self.robot.push(
+                "leader", along, until=lambda p: p.resistance_force_n() >= TAUT_N, force_limit_n=STRETCH_LIMIT_N,
+                speed_m_s=self._speed(0.02), max_distance_m=0.08,
+            )  # fmt: skip
+        return self._log("move_object", "leader", _span(result, self.world.t_s - t0), target="cable", context=clip)
+
+    def follower_grasp(self, clip: str) -> ActionResult:
+        """Follower: come down over the cable on the fixture's side of the clip and close on it."""
+        centre, along, yaw = self.clip_frame(clip)
+        goal = centre - GRIP_OFFSET_M * along
+        t0 = self.world.t_s
+        # The operator sees where the cable hangs there.
+        seen, _ = self.world.cable.nearest(self.world.data, goal)
+        grasp_z = max(float(seen[2]), self.world.hands["follower"].spec.pad_height_m / 2 + 0.002)
+        grasp_at = np.r_[goal[:2], grasp_z] + self._noise()
+        result = self.robot.release("follower", width_m=0.06)
+        if result.ok:
+            result = self.robot.move_to("follower", self._pose(np.r_[grasp_at[:2], grasp_z + 0.05], yaw), speed_m_s=self._speed(0.2), timeout_s=MOVE_TIMEOUT_S)
+        if result.ok:
+            result = self.robot.move_to("follower", self._pose(grasp_at, yaw), speed_m_s=self._speed(0.05), timeout_s=MOVE_TIMEOUT_S)
+        self._log("move", "follower", _span(result, self.world.t_s - t0), context=clip)
+        if not result.ok:
+            return result
+        self.pause()
+        return self._log("grasp", "follower", self.robot.grasp("follower", force_n=GRASP_FORCE_N * self._u((0.9, 1.1))), target="cable")
+
+    def stretch(self, clip: str) -> ActionResult:
+        """Follower: pull away from the leader along the slot until the tension feels right."""
+        _, along, _ = self.clip_frame(clip)
+        tension = self._u(self.var.tension_n)
+        result = self.robot.push(
+            "follower", -along, until=lambda p: p.resistance_force_n() >= tension, force_limit_n=STRETCH_LIMIT_N,
+            speed_m_s=self._speed(0.01), max_distance_m=0.04,
+        )  # fmt: skip
+        return self._log("stretch", "follower", result, target="cable", context=clip)
+
+    def insert(self, clip: str) -> ActionResult:
+        """Both hands push the stretched cable down into the clip until it snaps in, and a little beyond."""
+        seated_at: list[float] = []
+        overpush = self._u(self.var.overpush_m)
+        speed = self._speed(0.006)
+
+        def done(_p) -> bool:
+            if not seated_at and self.world.seated()[clip]:
+                seated_at.append(self.world.t_s)
+            return bool(seated_at) and (self.world.t_s - seated_at[0]) * speed >= overpush
+
+        result = self.robot.push_together(
+            ("leader", "follower"), np.array([0.0, 0.0, -1.0]), until=done, force_limit_n=INSERT_LIMIT_N, speed_m_s=speed,
+            max_distance_m=0.025,
+        )  # fmt: skip
+        self._log("insert", "leader", result, target="cable", context=clip)
+        self._log("insert", "follower", result, target="cable", context=clip)
+        return result
+
+    def follower_release(self, clip: str) -> ActionResult:
+        """Follower: open and back away upwards."""
+        result = self._log("release", "follower", self.robot.release("follower", width_m=0.05), target="cable", context=clip)
+        up = self.robot.ee_pose("follower").position_m + np.array([0.0, 0.0, 0.06])
+        self.robot.move_to("follower", Pose(up, self.robot.ee_pose("follower").quat_wxyz), speed_m_s=self._speed(0.1))
+        return result
+
+    def mount(self, clip: str) -> ClipReport:
+        """The whole procedure at one clip."""
+        report = ClipReport(clip=clip, seated=False)
+        for name, step in (
+            ("move_object", self.move_cable_over),
+            ("grasp", self.follower_grasp),
+            ("stretch", self.stretch),
+            ("insert", self.insert),
+            ("release", self.follower_release),
+        ):
+            report.results[name] = step(clip)
+            self.pause()
+        report.seated = self.world.seated()[clip]
+        if report.seated:
+            centre, _, _ = self.clip_frame(clip)
+            _, arc = self.world.cable.nearest(self.world.data, centre)
+            self._fixed = (centre[:2], self.world.clips[clip].clip.seat_height_m, arc)
+        return report
+
+    def demonstrate(self, clips: list[str]) -> list[ClipReport]:
+        """Mount the cable on `clips` in order; the leader lifts the cable away from the last one at the end."""
+        self.world.run(self._u(self.var.pause_s))
+        reports = [self.mount(clip) for clip in clips]
+        return reports
+
+    def ground_truth(self) -> GroundTruth:
+        """Segments so far and each clip's seated state now."""
+        states = {name: {"seated": bool(s)} for name, s in self.world.seated().items()}
+        return GroundTruth(segments=list(self.segments), object_states=states, extra={"physics": self.world.spec.physics})
+
+
+def _span(result: ActionResult, duration_s: float) -> ActionResult:
+    """`result` with its duration replaced by the span of a composite step."""
+    return ActionResult(
+        outcome=result.outcome, message=result.message, duration_s=duration_s, resistance_force_n=result.resistance_force_n,
+        resistance_torque_nm=result.resistance_torque_nm, extra=result.extra,
+    )  # fmt: skip

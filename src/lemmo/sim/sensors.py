@@ -1,0 +1,109 @@
+"""Sensor models: each reads the physics state, adds the imperfections of the real device, and keeps its own rate.
+
+- `WrenchSensor`: a 6-axis wrist F/T (Bota SensOne class) from MuJoCo `force`/`torque` sensors on the flange site,
+  reported as the wrench the tool's load puts on the sensor (force N, torque N*m, sensor frame), plus a constant
+  bias and white noise.
+- `pad_load`: the load an object puts on a finger's gel pad, from the MuJoCo contacts on the pad geom, in the pad
+  frame (normal, shear, torsion, centre of pressure) - what the tactile synthesiser turns into an image.
+- `Rate`: decimation of the physics step to a sensor's rate.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from lemmo.sim.tactile import PadLoad
+
+
+@dataclass(frozen=True)
+class Rate:
+    """A sensor sampled every `every` physics steps: rate_hz = 1 / (every * dt)."""
+
+    every: int
+
+    @classmethod
+    def of(cls, rate_hz: float, dt_s: float) -> Rate:
+        every = max(1, int(round(1.0 / (rate_hz * dt_s))))
+        return cls(every)
+
+    def due(self, step: int) -> bool:
+        return step % self.every == 0
+
+    def hz(self, dt_s: float) -> float:
+        return 1.0 / (self.every * dt_s)
+
+
+@dataclass(frozen=True)
+class WrenchNoise:
+    """Imperfections of a wrist F/T: constant bias per axis and white noise std. Force N, torque N*m."""
+
+    force_bias_n: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    torque_bias_nm: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    force_std_n: float = 0.3
+    torque_std_nm: float = 0.02
+
+
+class WrenchSensor:
+    """Reads the flange wrench of one hand: -(MuJoCo's parent-on-child force) is the load on the sensor's tool side."""
+
+    def __init__(self, force_adr: int, torque_adr: int, noise: WrenchNoise, rng: np.random.Generator):
+        self.force_adr, self.torque_adr = force_adr, torque_adr
+        self.noise = noise
+        self.rng = rng
+        self._bias = np.r_[noise.force_bias_n, noise.torque_bias_nm]
+        self._std = np.r_[np.full(3, noise.force_std_n), np.full(3, noise.torque_std_nm)]
+
+    def true_wrench(self, data: mujoco.MjData) -> np.ndarray:
+        """The noiseless wrench (6,) in the sensor frame."""
+        f = data.sensordata[self.force_adr : self.force_adr + 3]
+        t = data.sensordata[self.torque_adr : self.torque_adr + 3]
+        return -np.r_[f, t]
+
+    def read(self, data: mujoco.MjData) -> np.ndarray:
+        """One sample as the device gives it: true wrench + bias + noise, (6,)."""
+        return self.true_wrench(data) + self._bias + self._std * self.rng.standard_normal(6)
+
+
+def pad_load(model: mujoco.MjModel, data: mujoco.MjData, pad_geom: int, pad_site: int) -> PadLoad:
+    """The load on a gel pad from every contact on `pad_geom`, expressed in the pad frame of `pad_site`.
+
+    Normal force presses into the gel (>= 0); shear is the tangential force the object exerts on the gel along
+    (u, v); torsion is the moment about the pad normal (out of the gel) about the centre of pressure.
+    """
+    r_pad = data.site_xmat[pad_site].reshape(3, 3)
+    origin = data.site_xpos[pad_site]
+    total = np.zeros(3)
+    moment = np.zeros(3)
+    weighted_pos = np.zeros(3)
+    frame_force = np.zeros(6)
+    for i in range(data.ncon):
+        con = data.contact[i]
+        if con.geom1 == pad_geom:
+            sign = -1.0  # contact frame normal points from geom1 to geom2: force on geom1 is -f
+        elif con.geom2 == pad_geom:
+            sign = 1.0
+        else:
+            continue
+        mujoco.mj_contactForce(model, data, i, frame_force)
+        frame = con.frame.reshape(3, 3)  # rows: normal, tangent1, tangent2 (world)
+        force_w = sign * frame.T @ frame_force[:3]
+        torque_w = sign * frame.T @ frame_force[3:]
+        pos_pad = r_pad.T @ (con.pos - origin)
+        force_pad = r_pad.T @ force_w
+        total += force_pad
+        moment += np.cross(pos_pad, force_pad) + r_pad.T @ torque_w
+        weighted_pos += pos_pad * max(-force_pad[2], 0.0)
+    # The object presses into the gel along -n: normal force is -F_n.
+    normal = max(-total[2], 0.0)
+    centre = weighted_pos / normal if normal > 1e-9 else np.zeros(3)
+    # Moment about the centre of pressure, normal component (right hand about n).
+    torsion = moment[2] - (centre[0] * total[1] - centre[1] * total[0])
+    return PadLoad(
+        normal_force_n=float(normal),
+        shear_force_n=(float(total[0]), float(total[1])),
+        torsion_nm=float(torsion),
+        center_m=(float(centre[0]), float(centre[1])),
+    )

@@ -1,0 +1,312 @@
+"""`SimRobot`: the `RobotController` and `Perception` of lemmo.skills, implemented on a SimWorld.
+
+Actions move each hand's impedance set-point (the TCP lags it by force / stiffness, so contact forces stay
+compliant), run the physics at the controller rate and check the action's condition at every wrist F/T sample.
+Perception reads only what a real robot reports: the noisy, biased F/T samples (tared at the start of each
+action), the gripper width and the TCP pose - never the simulator's ground truth.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from lemmo.geometry import Pose
+from lemmo.scene.workspace import Box
+from lemmo.sim.robot import quat_to_mat, rotation_error
+from lemmo.sim.world import Sample, SimWorld
+from lemmo.skills.controller import ActionResult, Condition, Outcome
+
+# What each 6-DoF wrist reaches, table frame (the arm's workspace with the hand pointing down, with a margin).
+REACH = Box(x_m=(0.15, 0.90), y_m=(-0.70, 0.70), z_m=(0.0, 0.50))
+MIN_GRASP_WIDTH_M = 0.0015  # below this the fingers have closed on nothing
+POSITION_TOLERANCE_M = 0.002
+SETTLE_SPEED_M_S = 0.002
+GRASP_SETTLE_S = 0.05  # the fingers have stopped when the width changed less than GRASP_SETTLE_M in this time
+GRASP_SETTLE_M = 0.0002
+
+
+@dataclass
+class _Motion:
+    """The motion a robot's resistance is measured against, and the wrench tare taken when it started."""
+
+    direction: np.ndarray  # unit, table frame (force) or axis (torque)
+    force_tare_n: np.ndarray
+    torque_tare_nm: np.ndarray
+
+
+class SimRobot:
+    """Both protocols of lemmo.skills.controller over one SimWorld (it is its own `perception`)."""
+
+    def __init__(self, world: SimWorld):
+        self.world = world
+        self._wrench = {name: np.zeros(6) for name in world.hands}
+        self._motion: dict[str, _Motion] = {}
+        self._current: str | None = None
+        world.listeners.append(self._on_sample)
+        world.step()  # a first F/T sample
+
+    # ---------------------------------------------------------------------------------------------- perception
+
+    def _on_sample(self, sample: Sample) -> None:
+        if sample.stream.startswith("wrench/"):
+            self._wrench[sample.stream.split("/", 1)[1]] = sample.fields["wrench"]
+
+    def _robot(self, robot: str | None) -> str:
+        name = robot or self._current or self.robots[0]
+        if name not in self.world.hands:
+            raise KeyError(f"no robot '{name}'; robots: {list(self.robots)}")
+        return name
+
+    def wrench_table(self, robot: str | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """The latest F/T sample (load on the tool) rotated into the table frame: force N, torque N*m."""
+        name = self._robot(robot)
+        r = self.world.hands[name].tcp_rotation(self.world.data)  # the flange shares the hand's axes
+        w = self._wrench[name]
+        return r @ w[:3], r @ w[3:]
+
+    def time_s(self) -> float:
+        return self.world.t_s
+
+    def resistance_force_n(self, robot: str | None = None) -> float:
+        name = self._robot(robot)
+        motion = self._motion.get(name)
+        if motion is None:
+            return 0.0
+        force, _ = self.wrench_table(name)
+        return float(-(force - motion.force_tare_n) @ motion.direction)
+
+    def resistance_torque_nm(self, robot: str | None = None) -> float:
+        name = self._robot(robot)
+        motion = self._motion.get(name)
+        if motion is None:
+            return 0.0
+        _, torque = self.wrench_table(name)
+        return float(-(torque - motion.torque_tare_nm) @ motion.direction)
+
+    def is_grasped(self, robot: str | None = None) -> bool:
+        hand = self.world.hands[self._robot(robot)]
+        return hand.command.grasp_force_n is not None and hand.width_m(self.world.data) > MIN_GRASP_WIDTH_M
+
+    def gripper_width_m(self, robot: str | None = None) -> float:
+        return self.world.hands[self._robot(robot)].width_m(self.world.data)
+
+    def ee_pose(self, robot: str | None = None) -> Pose:
+        return self.world.hands[self._robot(robot)].pose(self.world.data)
+
+    # ------------------------------------------------------------------------------------------------ actions
+
+    @property
+    def robots(self) -> tuple[str, ...]:
+        return tuple(self.world.hands)
+
+    @property
+    def perception(self) -> SimRobot:
+        return self
+
+    def _start(self, robots: tuple[str, ...], direction: np.ndarray) -> None:
+        for name in robots:
+            self._robot(name)
+            force, torque = self.wrench_table(name)
+            self._motion[name] = _Motion(direction, force.copy(), torque.copy())
+        self._current = robots[0]
+
+    def _result(self, outcome: Outcome, message: str, t0: float, robot: str, **extra) -> ActionResult:
+        return ActionResult(
+            outcome=outcome, message=message, duration_s=self.world.t_s - t0,
+            resistance_force_n=self.resistance_force_n(robot), resistance_torque_nm=self.resistance_torque_nm(robot), extra=extra,
+        )  # fmt: skip
+
+    def _grasp_lost(self, robots: tuple[str, ...]) -> str | None:
+        for name in robots:
+            hand = self.world.hands[name]
+            if hand.command.grasp_force_n is not None and hand.width_m(self.world.data) <= MIN_GRASP_WIDTH_M:
+                return name
+        return None
+
+    def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult:
+        """Move the TCP to `pose` along a straight line at `speed_m_s`, the orientation interpolated on the way."""
+        t0 = self.world.t_s
+        if not REACH.contains(pose.position_m):
+            return self._result(Outcome.UNREACHABLE, f"{robot}: {np.round(pose.position_m, 3).tolist()} is outside {REACH.describe()}", t0, robot)
+        if speed_m_s <= 0:
+            raise ValueError(f"speed_m_s must be > 0, got {speed_m_s}")
+        hand = self.world.hands[self._robot(robot)]
+        direction = pose.position_m - hand.command.position_m
+        self._start((robot,), direction / max(np.linalg.norm(direction), 1e-9))
+        start_pos = hand.command.position_m.copy()
+        start_rot = hand.command.rotation.copy()
+        target_rot = quat_to_mat(pose.quat_wxyz)
+        rot_vec = rotation_error(target_rot, start_rot)
+        duration = max(np.linalg.norm(pose.position_m - start_pos) / speed_m_s, np.linalg.norm(rot_vec) / 0.5, 1e-3)
+        dt = self.world.model.opt.timestep
+        velocity = (pose.position_m - start_pos) / duration
+        while True:
+            elapsed = self.world.t_s - t0
+            s = min(elapsed / duration, 1.0)
+            hand.command.position_m = start_pos + s * (pose.position_m - start_pos)
+            hand.command.rotation = _rotate(rot_vec * s) @ start_rot
+            hand.command.velocity_m_s = velocity if s < 1.0 else np.zeros(3)
+            self.world.step()
+            if (lost := self._grasp_lost((robot,))) is not None:
+                return self._result(Outcome.GRASP_LOST, f"{lost}: the object slipped out of the hand", t0, robot)
+            error = np.linalg.norm(hand.tcp_position(self.world.data) - pose.position_m)
+            speed = np.linalg.norm(self.world.data.qvel[hand.ids.wrist_dofs[:3]])
+            if s >= 1.0 and error < POSITION_TOLERANCE_M and speed < SETTLE_SPEED_M_S:
+                return self._result(Outcome.SUCCESS, "", t0, robot)
+            if elapsed + dt > timeout_s:
+                return self._result(Outcome.TIMEOUT, f"{robot}: {error * 1000:.1f} mm from the target after {timeout_s} s", t0, robot)
+
+    def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult:
+        """Close the fingers with `force_n` until they stop; fails if they close on nothing."""
+        t0 = self.world.t_s
+        hand = self.world.hands[self._robot(robot)]
+        self._start((robot,), np.array([0.0, 0.0, 1.0]))
+        hand.command.grasp_force_n = float(force_n)
+        window = max(1, int(round(GRASP_SETTLE_S / self.world.model.opt.timestep)))
+        widths = [hand.width_m(self.world.data)]
+        still = False
+        while self.world.t_s - t0 < timeout_s and not still:
+            self.world.step()
+            widths.append(hand.width_m(self.world.data))
+            still = len(widths) > window and abs(widths[-1] - widths[-1 - window]) < GRASP_SETTLE_M
+        if hand.width_m(self.world.data) <= MIN_GRASP_WIDTH_M:
+            return self._result(Outcome.GRASP_LOST, f"{robot}: the fingers closed on nothing", t0, robot)
+        if not still:
+            return self._result(Outcome.TIMEOUT, f"{robot}: the fingers were still moving after {timeout_s} s", t0, robot)
+        return self._result(Outcome.SUCCESS, "", t0, robot, width_m=hand.width_m(self.world.data))
+
+    def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult:
+        """Open the fingers to `width_m`."""
+        t0 = self.world.t_s
+        hand = self.world.hands[self._robot(robot)]
+        self._start((robot,), np.array([0.0, 0.0, 1.0]))
+        hand.command.grasp_force_n = None
+        hand.command.width_m = float(width_m)
+        while self.world.t_s - t0 < timeout_s:
+            self.world.step()
+            if abs(hand.width_m(self.world.data) - min(width_m, hand.spec.max_width_m)) < 0.001:
+                return self._result(Outcome.SUCCESS, "", t0, robot)
+        return self._result(Outcome.TIMEOUT, f"{robot}: the fingers did not reach {width_m * 1000:.0f} mm in {timeout_s} s", t0, robot)
+
+    def push(
+        self,
+        robot: str,
+        direction: np.ndarray,
+        until: Condition,
+        force_limit_n: float,
+        speed_m_s: float = 0.01,
+        max_distance_m: float = 0.05,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
+        """Move along `direction` until `until` holds (checked at every F/T sample), stopping at `force_limit_n`."""
+        return self.push_together((robot,), direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s)
+
+    def push_together(
+        self,
+        robots: tuple[str, ...],
+        direction: np.ndarray,
+        until: Condition,
+        force_limit_n: float,
+        speed_m_s: float = 0.01,
+        max_distance_m: float = 0.05,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
+        """`push` with several robots moving together (e.g. both hands inserting a stretched cable).
+
+        `direction` is one unit vector for all or one per robot, (len(robots), 3). The condition sees the first
+        robot as the current one; the force limit holds for each.
+        """
+        robots = tuple(self._robot(r) for r in robots)
+        dirs = np.broadcast_to(np.asarray(direction, dtype=float), (len(robots), 3)).copy()
+        norms = np.linalg.norm(dirs, axis=1)
+        if (norms < 1e-9).any():
+            raise ValueError(f"direction must be non-zero, got {direction}")
+        dirs /= norms[:, None]
+        t0 = self.world.t_s
+        for name, d in zip(robots, dirs):
+            self._start((name,), d)
+        self._current = robots[0]
+        hands = [self.world.hands[n] for n in robots]
+        starts = [h.command.position_m.copy() for h in hands]
+        dt = self.world.model.opt.timestep
+        while True:
+            elapsed = self.world.t_s - t0
+            travelled = min(elapsed * speed_m_s, max_distance_m)
+            for hand, start, d in zip(hands, starts, dirs):
+                hand.command.position_m = start + travelled * d
+                hand.command.velocity_m_s = d * speed_m_s if travelled < max_distance_m else np.zeros(3)
+            if not self.world.step():
+                continue
+            if (lost := self._grasp_lost(robots)) is not None:
+                return self._stop(hands, Outcome.GRASP_LOST, f"{lost}: the object slipped out of the hand", t0, robots[0])
+            if until(self):
+                return self._stop(hands, Outcome.SUCCESS, "", t0, robots[0], distance_m=travelled)
+            for name in robots:
+                f_r = self.resistance_force_n(name)
+                if f_r >= force_limit_n:
+                    return self._stop(hands, Outcome.FORCE_LIMIT, f"{name}: resistance {f_r:.1f} N reached the limit {force_limit_n} N", t0, robots[0], distance_m=travelled)
+            if travelled >= max_distance_m:
+                return self._stop(hands, Outcome.CONDITION_NEVER_MET, f"moved {max_distance_m * 1000:.0f} mm without the condition", t0, robots[0], distance_m=travelled)
+            if elapsed + dt > timeout_s:
+                return self._stop(hands, Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, robots[0], distance_m=travelled)
+
+    def _stop(self, hands, outcome: Outcome, message: str, t0: float, robot: str, **extra) -> ActionResult:
+        """End a motion: a force-limited stop backs the set-point onto the TCP (the arm's safety stop); others hold."""
+        result = self._result(outcome, message, t0, robot, **extra)
+        for hand in hands:
+            hand.command.velocity_m_s = np.zeros(3)
+            if outcome is Outcome.FORCE_LIMIT or outcome is Outcome.TORQUE_LIMIT:
+                hand.command.position_m = hand.tcp_position(self.world.data).copy()
+                hand.command.rotation = hand.tcp_rotation(self.world.data).copy()
+        return result
+
+    def twist(
+        self,
+        robot: str,
+        axis: np.ndarray,
+        until: Condition,
+        torque_limit_nm: float,
+        speed_rad_s: float = 0.5,
+        max_angle_rad: float = 1.5,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
+        """Rotate the TCP about `axis` (table frame, through the TCP) until `until` holds, stopping at the limit."""
+        robot = self._robot(robot)
+        axis = np.asarray(axis, dtype=float)
+        if np.linalg.norm(axis) < 1e-9:
+            raise ValueError(f"axis must be non-zero, got {axis}")
+        axis = axis / np.linalg.norm(axis)
+        t0 = self.world.t_s
+        self._start((robot,), axis)
+        hand = self.world.hands[robot]
+        start_rot = hand.command.rotation.copy()
+        dt = self.world.model.opt.timestep
+        while True:
+            elapsed = self.world.t_s - t0
+            angle = min(elapsed * speed_rad_s, max_angle_rad)
+            hand.command.rotation = _rotate(axis * angle) @ start_rot
+            if not self.world.step():
+                continue
+            if (lost := self._grasp_lost((robot,))) is not None:
+                return self._stop([hand], Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0, robot)
+            if until(self):
+                return self._stop([hand], Outcome.SUCCESS, "", t0, robot, angle_rad=angle)
+            tau = self.resistance_torque_nm(robot)
+            if tau >= torque_limit_nm:
+                return self._stop([hand], Outcome.TORQUE_LIMIT, f"{robot}: resistance torque {tau:.2f} N*m reached the limit {torque_limit_nm} N*m", t0, robot, angle_rad=angle)
+            if angle >= max_angle_rad:
+                return self._stop([hand], Outcome.CONDITION_NEVER_MET, f"turned {max_angle_rad:.2f} rad without the condition", t0, robot, angle_rad=angle)
+            if elapsed + dt > timeout_s:
+                return self._stop([hand], Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, robot, angle_rad=angle)
+
+
+def _rotate(rot_vec: np.ndarray) -> np.ndarray:
+    """Rotation matrix of a rotation vector (rad)."""
+    angle = float(np.linalg.norm(rot_vec))
+    quat = np.array([1.0, 0.0, 0.0, 0.0])
+    if angle > 1e-12:
+        mujoco.mju_axisAngle2Quat(quat, rot_vec / angle, angle)
+    return quat_to_mat(quat)
