@@ -77,33 +77,49 @@ def to_gray(image: np.ndarray, where: str) -> np.ndarray:
     raise TactileError(where, f"shape {image.shape}, expected (H, W) or (H, W, 3)")
 
 
-def detect_blobs(gray: np.ndarray, params: MarkerParams = MarkerParams()) -> Blobs:
-    """Dark blobs of a grey image: outer contours of the adaptive-threshold mask, with polygon area and centroid.
-
-    Contours are cheaper than connected-component statistics on these images, and the polygon centroid of a blob's
-    boundary is as precise as its pixel centroid (about 0.1 px on GelSight Mini-like markers).
-    """
+def _contours(gray: np.ndarray, params: MarkerParams) -> Sequence[np.ndarray]:
+    """Outer contours of the dark-blob mask (adaptive threshold)."""
     binary = cv2.adaptiveThreshold(
         gray, 255, cv2.ADAPTIVE_THRESH_MEAN_C, cv2.THRESH_BINARY_INV, params.block_px, params.offset_gray
     )
-    contours, _ = cv2.findContours(binary, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_NONE)
-    contours = [c for c in contours if len(c) >= 4]
-    if not contours:
-        return Blobs(np.zeros((0, 2)), np.zeros(0))
-    lengths = np.fromiter((len(c) for c in contours), np.int64, len(contours))
-    points = np.concatenate(contours).reshape(-1, 2).astype(np.float64)
+    # SIMPLE drops only points inside straight runs, which changes neither a polygon's area nor its centroid.
+    return cv2.findContours(binary, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)[0]
+
+
+def _blobs_from_contours(per_image: list[Sequence[np.ndarray]], params: MarkerParams) -> list[Blobs]:
+    """Polygon area and centroid (shoelace) of every contour of several images at once, as Blobs per image."""
+    counts = [len(contours) for contours in per_image]
+    flat = [c for contours in per_image for c in contours]
+    if not flat:
+        return [Blobs(np.zeros((0, 2)), np.zeros(0)) for _ in per_image]
+    lengths = np.fromiter(map(len, flat), np.int64, len(flat))
+    points = np.concatenate(flat).reshape(-1, 2).astype(np.float64)
     starts = np.concatenate([[0], np.cumsum(lengths)[:-1]])
     following = np.arange(1, len(points) + 1)
     following[starts + lengths - 1] = starts  # each polygon closes on its first point
     x, y = points[:, 0], points[:, 1]
     xn, yn = x[following], y[following]
     cross = x * yn - xn * y
-    area2 = np.add.reduceat(cross, starts)  # twice the signed area (shoelace)
-    keep = np.abs(area2) >= 2.0 * params.min_area_px
+    area2 = np.add.reduceat(cross, starts)  # twice the signed area
     with np.errstate(divide="ignore", invalid="ignore"):
         cu = np.add.reduceat((x + xn) * cross, starts) / (3.0 * area2)
         cv = np.add.reduceat((y + yn) * cross, starts) / (3.0 * area2)
-    return Blobs(np.stack([cu[keep], cv[keep]], 1), np.abs(area2[keep]) / 2.0)
+    keep = np.abs(area2) >= 2.0 * params.min_area_px
+    out, first = [], 0
+    for n in counts:
+        k = slice(first, first + n)
+        out.append(Blobs(np.stack([cu[k][keep[k]], cv[k][keep[k]]], 1), np.abs(area2[k][keep[k]]) / 2.0))
+        first += n
+    return out
+
+
+def detect_blobs(gray: np.ndarray, params: MarkerParams = MarkerParams()) -> Blobs:
+    """Dark blobs of a grey image: outer contours of the adaptive-threshold mask, with polygon area and centroid.
+
+    Contours are cheaper than connected-component statistics on these images, and the polygon centroid of a blob's
+    boundary is as precise as its pixel centroid (about 0.1 px on GelSight Mini-like markers).
+    """
+    return _blobs_from_contours([_contours(gray, params)], params)[0]
 
 
 def _frame_issue(gray: np.ndarray, params: MarkerParams) -> str:
@@ -160,30 +176,49 @@ class MarkerTracker:
 
     def track(self, frame: np.ndarray, where: str = "frame") -> tuple[np.ndarray, str]:
         """(M, 2) marker positions in `frame` (NaN where lost or merged) and the frame's issue ('' when good)."""
-        gray = to_gray(frame, where)
-        if gray.shape != self.shape:
-            raise TactileError(where, f"image size {gray.shape[1]}x{gray.shape[0]}, expected the reference's "
-                               f"{self.shape[1]}x{self.shape[0]}")  # fmt: skip
-        nan = np.full_like(self.reference_px, np.nan)
-        issue = _frame_issue(gray, self.params)
-        if issue:
-            return nan, issue
-        blobs = detect_blobs(gray, self.params)
+        positions, issues = self.track_many([frame], [where])
+        return positions[0], issues[0]
+
+    def track_many(self, frames: Sequence[np.ndarray], wheres: Sequence[str]) -> tuple[np.ndarray, list[str]]:
+        """`track` over consecutive frames: (n, M, 2) positions and n issues. Blob geometry is computed in one go."""
+        issues, contours = [], []
+        for frame, where in zip(frames, wheres):
+            gray = to_gray(frame, where)
+            if gray.shape != self.shape:
+                raise TactileError(where, f"image size {gray.shape[1]}x{gray.shape[0]}, expected the reference's "
+                                   f"{self.shape[1]}x{self.shape[0]}")  # fmt: skip
+            issue = _frame_issue(gray, self.params)
+            issues.append(issue)
+            contours.append(() if issue else _contours(gray, self.params))
+        positions = np.full((len(issues), len(self.reference_px), 2), np.nan)
+        for k, blobs in enumerate(_blobs_from_contours(contours, self.params)):
+            if not issues[k]:
+                positions[k], issues[k] = self._follow(blobs)
+        return positions, issues
+
+    def _follow(self, blobs: Blobs) -> tuple[np.ndarray, str]:
+        """Match the blobs of the next good frame to the markers and update the motion model."""
         gate = self.params.gate_fraction * self.pitch_px
         merged = self.params.merge_area_factor * self.marker_area_px
         positions = _match(self._predict(), blobs, gate, merged)
         found = np.isfinite(positions[:, 0])
-        if found.mean() < 0.9:  # after a jump or a gap the markers may be nearer to where they rest
+        n_found = int(found.sum())
+        if n_found < 0.9 * len(found):  # after a jump or a gap the markers may be nearer to where they rest
             at_rest = _match(self.reference_px, blobs, gate, merged)
-            if np.isfinite(at_rest[:, 0]).sum() > found.sum():
+            if np.isfinite(at_rest[:, 0]).sum() > n_found:
                 positions, found = at_rest, np.isfinite(at_rest[:, 0])
-        if found.mean() < self.params.min_tracked_fraction:
-            return nan, "markers lost"
-        self._velocity[found] = positions[found] - self._last[found]
-        self._velocity[~found] = 0.0
-        self._last[found] = positions[found]
-        common_shift = np.median(positions[found] - self.reference_px[found], axis=0)
-        self._last[~found] = self.reference_px[~found] + common_shift  # unseen markers follow the others
+                n_found = int(found.sum())
+        if n_found < self.params.min_tracked_fraction * len(found):
+            return np.full_like(positions, np.nan), "markers lost"
+        if n_found == len(found):
+            self._velocity = positions - self._last
+            self._last = positions.copy()
+        else:
+            self._velocity[found] = positions[found] - self._last[found]
+            self._velocity[~found] = 0.0
+            self._last[found] = positions[found]
+            common_shift = np.median(positions[found] - self.reference_px[found], axis=0)
+            self._last[~found] = self.reference_px[~found] + common_shift  # unseen markers follow the others
         return positions, ""
 
     def _predict(self) -> np.ndarray:
@@ -215,8 +250,7 @@ def marker_field(
         block = np.asarray(frames[start : start + chunk])
         if block.shape[1:] != ref_shape:
             raise TactileError(f"{where}: frames", f"frame shape {block.shape[1:]}, expected the reference's {ref_shape}")
-        for k, frame in enumerate(block, start):
-            positions, issue = tracker.track(frame, f"{where}: frame {k}")
-            issues.append(issue)
-            displacement[k] = positions - tracker.reference_px
+        positions, block_issues = tracker.track_many(block, [f"{where}: frame {k}" for k in range(start, start + len(block))])
+        issues += block_issues
+        displacement[start : start + len(block)] = positions - tracker.reference_px
     return MarkerField(t_s, tracker.reference_px, tracker.pitch_px, displacement, issues)
