@@ -34,13 +34,17 @@ def bench_synth(frames: int = 600) -> dict:
     return {"ms_per_image": ms, "realtime_factor_4_sensors_30fps": 1e3 / (ms * 4 * FPS)}
 
 
-def _four_sensors(seed: int, config: GelPadConfig = GelPadConfig(), **script) -> dict[str, tuple]:
-    """Two robots x two fingers: a cable-like task on one robot, a cap-like task on the other."""
+def _four_sensors(seed: int, config: GelPadConfig = GelPadConfig(), centre_spread_m: float = 0.001, **script):
+    """Two robots x two fingers: a cable-like task on one robot, a cap-like task on the other.
+
+    Each finger's contact centre is drawn uniformly within +-`centre_spread_m` of the pad centre.
+    """
     out = {}
+    rng = np.random.default_rng(seed)
     for r, (robot, kind) in enumerate((("leader", "cable"), ("follower", "cap"))):
         for f, finger in enumerate(("left", "right")):
             synth = TactileImageSynth(config, seed=seed * 10 + 2 * r + f)
-            centre = (0.001 * (1 - 2 * f), -0.001 + 0.0015 * f)
+            centre = tuple(rng.uniform(-centre_spread_m, centre_spread_m, 2))
             load_script = task_script(kind, centre_m=centre, mirror=bool(f), **script)
             t_s, frames = load_script.render(synth, FPS)
             out[f"{robot}/{finger}"] = (t_s, frames, synth.reference_image(), load_script)
@@ -68,7 +72,8 @@ def bench_perception(repeats: int = 3) -> dict:
 
 
 def bench_events(episodes: int) -> dict:
-    """Event precision and recall (tolerance 0.3 s) over randomised episodes: loads, contact centres, imaging."""
+    """Event precision and recall (tolerance 0.3 s) over randomised episodes: grip, load, hold time, contact centre
+    (within +-3 mm), noise, blur and illumination drift."""
     rng = np.random.default_rng(2025)
     detected_total = hits_p = truth_total = hits_r = 0
     per_episode = []
@@ -81,7 +86,7 @@ def bench_events(episodes: int) -> dict:
         )
         script = dict(grip_n=float(rng.uniform(8.0, 25.0)), load=float(rng.uniform(0.6, 1.5)),
                       hold_s=float(rng.uniform(0.5, 1.2)))  # fmt: skip
-        sensors = _four_sensors(seed=100 + k, config=config, **script)
+        sensors = _four_sensors(seed=100 + k, config=config, centre_spread_m=0.003, **script)
         seg = segment({name: sensor_patterns(t, fr, ref) for name, (t, fr, ref, _) in sensors.items()})
         episode = {}
         for robot in ("leader", "follower"):
