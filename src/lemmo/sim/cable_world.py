@@ -9,7 +9,7 @@ the fixture, far enough along to reach the last clip. The *follower* waits on th
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import mujoco
 import numpy as np
@@ -19,6 +19,7 @@ from lemmo.scene.model import Scene
 from lemmo.scene.physics import draw_physics
 from lemmo.sim.cable import CableIds, CableSpec, add_cable
 from lemmo.sim.clips import ClipIds, ClipSpec, add_clip
+from lemmo.sim.recorder import add_scene_camera
 from lemmo.sim.robot import CONTACT_BIT_CABLE, CONTACT_BIT_RIGID, HandSpec, ImpedanceHand, mat_to_quat, add_hand, downward_grasp_rotation
 from lemmo.sim.sensors import WrenchNoise, WrenchSensor
 from lemmo.sim.world import DT_S, SensorRates, SimWorld
@@ -40,6 +41,7 @@ class CableWorldSpec:
     cable: CableSpec
     clips: tuple[ClipSpec, ...]
     hold_arc_m: float
+    grasp_arcs_m: dict[str, float]  # robots that start closed on the cable, and where (arc length from the fixture)
     wrench_noise: dict[str, WrenchNoise]
     physics: dict[str, float]
 
@@ -85,7 +87,19 @@ def world_spec(scene: Scene) -> CableWorldSpec:
         )  # fmt: skip
         for robot in ROBOTS
     }
-    return CableWorldSpec(cable=cable, clips=tuple(clips), hold_arc_m=hold, wrench_noise=noise, physics=p)
+    return CableWorldSpec(cable=cable, clips=tuple(clips), hold_arc_m=hold, grasp_arcs_m={"leader": hold}, wrench_noise=noise, physics=p)
+
+
+def over_clip(spec: CableWorldSpec, clip: str, hover_m: float, grip_offset_m: float, robots: tuple[str, ...] = ROBOTS) -> CableWorldSpec:
+    """The same world started at one clip: the cable straight along its slot `hover_m` above the lips, held by
+    `robots` (leader `grip_offset_m` beyond the clip, follower as far before it), its fixture 0.2 m before it."""
+    c = next(c for c in spec.clips if c.name == clip)
+    along = np.array([-math.sin(c.yaw_rad), math.cos(c.yaw_rad), 0.0])
+    height = c.entry_height_m + hover_m
+    anchor = np.r_[np.array(c.position_m[:2]) - ANCHOR_BEFORE_FIRST_CLIP_M * along[:2], height]
+    cable = replace(spec.cable, anchor_m=tuple(anchor), direction=tuple(along))
+    arcs = {"leader": ANCHOR_BEFORE_FIRST_CLIP_M + grip_offset_m, "follower": ANCHOR_BEFORE_FIRST_CLIP_M - grip_offset_m}
+    return replace(spec, cable=cable, grasp_arcs_m={r: arcs[r] for r in robots})
 
 
 def _axis_signs(robot: str, axis: int) -> float:
@@ -111,11 +125,12 @@ class CableWorld(SimWorld):
         self._grasp_initial()
 
     def _grasp_initial(self) -> None:
-        """Start with the leader's fingers closed on the cable at its hold point, then let the cable settle."""
-        leader = self.hands["leader"]
-        self.data.qpos[leader.ids.finger_qpos] = self.spec.cable.radius_m - 0.0001
+        """Start with the holding hands' fingers closed on the cable, then let the cable settle."""
+        for robot in self.spec.grasp_arcs_m:
+            hand = self.hands[robot]
+            self.data.qpos[hand.ids.finger_qpos] = self.spec.cable.radius_m - 0.0001
+            hand.command.grasp_force_n = GRASP_FORCE_N
         mujoco.mj_forward(self.model, self.data)
-        leader.command.grasp_force_n = GRASP_FORCE_N
         self.run(SETTLE_S)
 
     def seated(self) -> dict[str, bool]:
@@ -124,10 +139,10 @@ class CableWorld(SimWorld):
         return {name: ids.seated(self.data, pts) for name, ids in self.clips.items()}
 
 
-def leader_hold_pose(spec: CableWorldSpec, hand: HandSpec = HandSpec()) -> Pose:
-    """The leader's TCP on the cable's initial line at the hold point."""
+def hold_pose(spec: CableWorldSpec, arc_m: float) -> Pose:
+    """A TCP on the cable's initial line at arc length `arc_m`, fingers across the cable."""
     cable = spec.cable
-    pos = np.array(cable.anchor_m) + np.array(cable.direction) * spec.hold_arc_m
+    pos = np.array(cable.anchor_m) + np.array(cable.direction) * arc_m
     yaw = math.atan2(-cable.direction[0], cable.direction[1])  # the hand's x along the cable
     return Pose(pos, mat_to_quat(downward_grasp_rotation(yaw)))
 
@@ -148,9 +163,12 @@ def build_mjspec(spec: CableWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.Mj
         name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.6, 0.8, 0.02], pos=[0.45, 0.0, -0.02], rgba=[0.78, 0.74, 0.68, 1],
         friction=[0.5, 0.005, 0.0001], contype=CONTACT_BIT_RIGID, conaffinity=CONTACT_BIT_RIGID | CONTACT_BIT_CABLE,
     )  # fmt: skip
+    add_scene_camera(mj)
     add_cable(mj, spec.cable)
     for clip in spec.clips:
         add_clip(mj, clip)
-    add_hand(mj, "leader", leader_hold_pose(spec, hand), hand)
-    add_hand(mj, "follower", Pose(np.array(FOLLOWER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0))), hand)
+    homes = {"leader": None, "follower": Pose(np.array(FOLLOWER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0)))}
+    for robot in ROBOTS:
+        arc = spec.grasp_arcs_m.get(robot)
+        add_hand(mj, robot, hold_pose(spec, arc) if arc is not None else homes[robot] or hold_pose(spec, spec.hold_arc_m), hand)
     return mj

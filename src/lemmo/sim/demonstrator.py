@@ -9,13 +9,18 @@ goes through `SimRobot`, and each becomes a ground-truth `Segment`.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from lemmo.demonstration.ground_truth import GroundTruth, Segment
 from lemmo.geometry import Pose
-from lemmo.sim.cable_world import GRASP_FORCE_N, CableWorld
+from lemmo.demonstration import DemonstrationWriter
+from lemmo.scene.model import Scene
+from lemmo.sim.cable_world import GRASP_FORCE_N, CableWorld, world_spec
+from lemmo.sim.recorder import Recorder, camera_calibration, demonstration_meta
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import REACH, SimRobot
 from lemmo.skills.controller import ActionResult
@@ -220,3 +225,30 @@ def _span(result: ActionResult, duration_s: float) -> ActionResult:
         outcome=result.outcome, message=result.message, duration_s=duration_s, resistance_force_n=result.resistance_force_n,
         resistance_torque_nm=result.resistance_torque_nm, extra=result.extra,
     )  # fmt: skip
+
+
+@dataclass(frozen=True)
+class RecordReport:
+    """What `record_cable` did: the file, the simulated and wall durations, each clip's final state."""
+
+    path: Path
+    duration_s: float
+    wall_s: float
+    seated: dict[str, bool]
+
+
+def record_cable(scene: Scene, out: str | Path, seed: int = 0) -> RecordReport:
+    """Record the paper's cable demonstration in `scene` (every sensor, camera included) into `out` (HDF5)."""
+    started = time.perf_counter()
+    world = CableWorld(world_spec(scene), seed=seed)
+    robot = SimRobot(world)
+    demonstrator = CableDemonstrator(world, robot, seed=seed)
+    calibration = camera_calibration(world.model, world.data, 320, 240)
+    with DemonstrationWriter(out, demonstration_meta(scene, world, calibration)) as writer:
+        recorder = Recorder(world, writer, seed=seed)
+        t0 = world.t_s
+        demonstrator.demonstrate(scene.goal_order)
+        recorder.close()
+        writer.set_ground_truth(demonstrator.ground_truth())
+    seated = world.seated()
+    return RecordReport(path=Path(out), duration_s=world.t_s - t0, wall_s=time.perf_counter() - started, seated=seated)

@@ -1,0 +1,49 @@
+"""Simulation speed: physics with every sensor but the camera (real-time factor), and recording the default demo.
+
+Run: .venv/bin/python bench/bench_sim.py [--skip-record]. Prints a table and writes bench/results/bench_sim.json.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from lemmo.scene import default_scene_path, load_scene
+from lemmo.sim.cable_world import CableWorld, world_spec
+from lemmo.sim.demonstrator import record_cable
+from lemmo.sim.sim_robot import SimRobot
+
+SIM_S = 5.0
+
+
+def physics_realtime_factor(scene) -> float:
+    """Simulated seconds per wall second, hands holding, F/T + state + pad loads (no images) published."""
+    world = CableWorld(world_spec(scene))
+    SimRobot(world)
+    world.tactile_enabled = True  # pad loads computed at 25 Hz; image synthesis is the recorder's cost
+    start = time.perf_counter()
+    world.run(SIM_S)
+    return SIM_S / (time.perf_counter() - start)
+
+
+def main() -> None:
+    scene = load_scene(default_scene_path("cable"))
+    rows = {"physics_realtime_factor": physics_realtime_factor(scene)}
+    if "--skip-record" not in sys.argv:
+        with tempfile.TemporaryDirectory() as tmp:
+            report = record_cable(scene, Path(tmp) / "demo.h5", seed=3)
+            rows["record_wall_s"] = report.wall_s
+            rows["record_simulated_s"] = report.duration_s
+    print(f"{'measure':28s} value")
+    for key, value in rows.items():
+        print(f"{key:28s} {value:8.2f}")
+    out = Path(__file__).parent / "results" / "bench_sim.json"
+    out.parent.mkdir(exist_ok=True)
+    out.write_text(json.dumps({"note": "2-core machine shared with other jobs", **rows}, indent=2))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,1 @@
+"""PDDL for skill libraries: the domain model, reading reasoners' text, problems from scenes, planning, validation."""

@@ -1,0 +1,216 @@
+"""The PDDL domain as typed data: types, predicates and actions whose preconditions and effects are literals.
+
+This is the one representation every path shares: a skill library's declarations build it, a reasoner's PDDL text
+is parsed into it (`lemmo.pddl.reader`), a learned precondition is added to it (`Domain.with_precondition`), and
+`to_pddl()` writes it back as text. Conditions are conjunctions of literals (STRIPS with negative preconditions),
+which is what both planners lemmo drives accept and what plan validation can explain atom by atom.
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, replace
+
+from lemmo.pddl.errors import Issue, PddlError
+
+ROOT_TYPE = "object"  # PDDL's implicit root; never written in parameter lists (the `pddl` parser rejects it there)
+
+_NAME = r"[A-Za-z][A-Za-z0-9_\-]*"
+_LITERAL = re.compile(rf"^\(\s*(?:(not)\s*\(\s*({_NAME})((?:\s+\??{_NAME})*)\s*\)|({_NAME})((?:\s+\??{_NAME})*))\s*\)$")
+_TYPED_PARAMS = re.compile(rf"((?:\?{_NAME}\s+)*\?{_NAME})\s*-\s*({_NAME})")
+
+
+@dataclass(frozen=True)
+class Parameter:
+    """A typed parameter of an action or predicate; `name` without the leading '?'."""
+
+    name: str
+    type: str
+
+    def to_pddl(self) -> str:
+        return f"?{self.name} - {self.type}"
+
+
+@dataclass(frozen=True)
+class Predicate:
+    """A declared predicate and the types of its arguments."""
+
+    name: str
+    parameters: tuple[Parameter, ...] = ()
+
+    @property
+    def arity(self) -> int:
+        return len(self.parameters)
+
+    def to_pddl(self) -> str:
+        return "(" + " ".join([self.name, *(p.to_pddl() for p in self.parameters)]) + ")"
+
+    @classmethod
+    def parse(cls, text: str) -> Predicate:
+        """From a declaration such as '(inserted ?cable - cable ?clip - clip)'; every argument must be typed."""
+        match = re.fullmatch(rf"\(\s*({_NAME})(.*)\)", text.strip(), flags=re.S)
+        if not match:
+            raise PddlError(Issue(f"'{text}' is not a predicate declaration like '(name ?x - type)'"))
+        name, rest = match.group(1), match.group(2).strip()
+        params: list[Parameter] = []
+        consumed = 0
+        for group in _TYPED_PARAMS.finditer(rest):
+            if rest[consumed : group.start()].strip():
+                break
+            params.extend(Parameter(v.lstrip("?"), group.group(2)) for v in group.group(1).split())
+            consumed = group.end()
+        if rest[consumed:].strip():
+            raise PddlError(Issue(f"predicate '{text}': every argument needs a type ('?x - type'), got '{rest[consumed:].strip()}'"))
+        return cls(name, tuple(params))
+
+
+@dataclass(frozen=True)
+class Atom:
+    """A predicate applied to arguments: variables ('?target') in a domain, object names in a problem or state."""
+
+    predicate: str
+    args: tuple[str, ...] = ()
+
+    def to_pddl(self) -> str:
+        return "(" + " ".join([self.predicate, *self.args]) + ")"
+
+    def ground(self, binding: Mapping[str, str]) -> Atom:
+        """Replace each variable by the object `binding` gives for it (variable names without '?')."""
+        return Atom(self.predicate, tuple(binding[a[1:]] if a.startswith("?") else a for a in self.args))
+
+    @classmethod
+    def parse(cls, text: str) -> Atom:
+        """From '(inserted cable clip1)'; a negated literal is not an atom."""
+        literal = Literal.parse(text)
+        if not literal.positive:
+            raise PddlError(Issue(f"'{text}' is negated; a fact is a positive atom"))
+        return literal.atom
+
+    def __str__(self) -> str:
+        return self.to_pddl()
+
+
+@dataclass(frozen=True)
+class Literal:
+    """An atom or its negation: one conjunct of a precondition, or one add (positive) / delete (negative) effect."""
+
+    atom: Atom
+    positive: bool = True
+
+    def to_pddl(self) -> str:
+        return self.atom.to_pddl() if self.positive else f"(not {self.atom.to_pddl()})"
+
+    def ground(self, binding: Mapping[str, str]) -> Literal:
+        return Literal(self.atom.ground(binding), self.positive)
+
+    @classmethod
+    def parse(cls, text: str) -> Literal:
+        """From '(stretched ?target)' or '(not (grasped ?target))'."""
+        match = _LITERAL.match(text.strip())
+        if not match:
+            raise PddlError(Issue(f"'{text}' is not a literal like '(name ?x obj)' or '(not (name ?x))'"))
+        if match.group(1):
+            return cls(Atom(match.group(2), tuple(match.group(3).split())), positive=False)
+        return cls(Atom(match.group(4), tuple(match.group(5).split())))
+
+    def __str__(self) -> str:
+        return self.to_pddl()
+
+
+def _literals(values: Iterable[Literal | str]) -> tuple[Literal, ...]:
+    return tuple(v if isinstance(v, Literal) else Literal.parse(v) for v in values)
+
+
+@dataclass(frozen=True)
+class Action:
+    """A skill as PDDL: typed parameters (O_t, then O_e), its pre-condition C_p and its effect C_s."""
+
+    name: str
+    parameters: tuple[Parameter, ...]
+    precondition: tuple[Literal, ...] = ()
+    effect: tuple[Literal, ...] = ()
+
+    def parameter(self, name: str) -> Parameter | None:
+        return next((p for p in self.parameters if p.name == name), None)
+
+    def with_precondition(self, literal: Literal | str) -> Action:
+        """This action with one more precondition literal (no change if it already has it)."""
+        (literal,) = _literals([literal])
+        if literal in self.precondition:
+            return self
+        return replace(self, precondition=(*self.precondition, literal))
+
+    def to_pddl(self) -> str:
+        def conj(literals: tuple[Literal, ...]) -> str:
+            return "(and " + " ".join(lit.to_pddl() for lit in literals) + ")" if literals else "(and)"
+
+        return (
+            f"  (:action {self.name}\n"
+            f"    :parameters ({' '.join(p.to_pddl() for p in self.parameters)})\n"
+            f"    :precondition {conj(self.precondition)}\n"
+            f"    :effect {conj(self.effect)})"
+        )
+
+
+@dataclass(frozen=True)
+class Domain:
+    """A PDDL domain: `types` maps each declared type to its parent (ROOT_TYPE for a top-level type)."""
+
+    name: str
+    types: Mapping[str, str]
+    predicates: tuple[Predicate, ...]
+    actions: tuple[Action, ...]
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "types", dict(self.types))
+
+    def action(self, name: str) -> Action | None:
+        return next((a for a in self.actions if a.name == name), None)
+
+    def predicate(self, name: str) -> Predicate | None:
+        return next((p for p in self.predicates if p.name == name), None)
+
+    def is_subtype(self, type_: str, ancestor: str) -> bool:
+        """True when `type_` is `ancestor` or below it in the type hierarchy (every type is below ROOT_TYPE)."""
+        if ancestor == ROOT_TYPE:
+            return True
+        seen: set[str] = set()
+        while type_ != ROOT_TYPE and type_ not in seen:
+            if type_ == ancestor:
+                return True
+            seen.add(type_)
+            type_ = self.types.get(type_, ROOT_TYPE)
+        return False
+
+    @property
+    def requirements(self) -> tuple[str, ...]:
+        """What the domain uses: always STRIPS with typing; negative preconditions when any precondition is negated."""
+        reqs = [":strips", ":typing"]
+        if any(not lit.positive for a in self.actions for lit in a.precondition):
+            reqs.append(":negative-preconditions")
+        return tuple(reqs)
+
+    def with_precondition(self, action: str, literal: Literal | str) -> Domain:
+        """This domain with one more precondition on `action`, e.g. a precondition learned from a demonstration."""
+        if self.action(action) is None:
+            raise PddlError(Issue(f"no action '{action}' in domain '{self.name}'; actions: {[a.name for a in self.actions]}", action=action))
+        return replace(self, actions=tuple(a.with_precondition(literal) if a.name == action else a for a in self.actions))
+
+    def to_pddl(self) -> str:
+        by_parent: dict[str, list[str]] = {}
+        for child, parent in self.types.items():
+            by_parent.setdefault(parent, []).append(child)
+        groups = [f"{' '.join(children)} - {parent}" for parent, children in by_parent.items() if parent != ROOT_TYPE]
+        groups += by_parent.get(ROOT_TYPE, [])  # top-level types last, untyped: they are of type object
+        lines = [
+            f"(define (domain {self.name})",
+            f"  (:requirements {' '.join(self.requirements)})",
+            f"  (:types {' '.join(groups)})",
+            "  (:predicates",
+            *(f"    {p.to_pddl()}" for p in self.predicates),
+            "  )",
+            *(a.to_pddl() for a in self.actions),
+            ")",
+        ]
+        return "\n".join(lines) + "\n"

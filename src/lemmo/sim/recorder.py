@@ -1,0 +1,118 @@
+"""Records a SimWorld's sensor samples into a demonstration file, as the real rig's logger would.
+
+Wrench, gripper and pose samples are written as they are published; tactile pad loads are turned into GelSight
+images by `TactileImageSynth` (one synthesiser per pad, its own seed); camera frames come from an offscreen MuJoCo
+renderer with a pinhole calibration written into `meta.cameras`.
+"""
+
+from __future__ import annotations
+
+import os
+
+import mujoco
+import numpy as np
+
+from lemmo.demonstration import CameraCalibration, DemonstrationMeta, DemonstrationWriter
+from lemmo.scene.model import Scene
+from lemmo.sim.robot import FINGERS
+from lemmo.sim.tactile import GelPadConfig, TactileImageSynth
+from lemmo.sim.world import Sample, SimWorld
+
+CAMERA_NAME = "scene"
+CAMERA_POS_M = (1.25, 0.0, 0.75)  # beyond the table, looking back at the clips and the robots
+CAMERA_TARGET_M = (0.5, 0.0, 0.0)
+CAMERA_FOVY_DEG = 45.0
+
+
+def add_scene_camera(spec: mujoco.MjSpec) -> None:
+    """The third-person camera (a RealSense in front of the table), looking at the workspace."""
+    pos = np.array(CAMERA_POS_M)
+    forward = np.array(CAMERA_TARGET_M) - pos
+    forward /= np.linalg.norm(forward)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    # MuJoCo cameras look along -z with y up.
+    mat = np.column_stack([right, up, -forward])
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, mat.reshape(-1))
+    spec.worldbody.add_camera(name=CAMERA_NAME, pos=pos.tolist(), quat=quat.tolist(), fovy=CAMERA_FOVY_DEG)
+
+
+def camera_calibration(model: mujoco.MjModel, data: mujoco.MjData, width_px: int, height_px: int) -> CameraCalibration:
+    """Pinhole intrinsics from the camera's fovy and its pose in OpenCV axes (x right, y down, z forward)."""
+    cam = model.camera(CAMERA_NAME).id
+    fy = 0.5 * height_px / np.tan(np.radians(model.cam_fovy[cam]) / 2)
+    r_mj = data.cam_xmat[cam].reshape(3, 3)
+    r_cv = r_mj @ np.diag([1.0, -1.0, -1.0])
+    transform = np.eye(4)
+    transform[:3, :3] = r_cv
+    transform[:3, 3] = data.cam_xpos[cam]
+    return CameraCalibration(
+        width_px=width_px, height_px=height_px, fx_px=float(fy), fy_px=float(fy), cx_px=width_px / 2, cy_px=height_px / 2,
+        table_from_camera=transform.tolist(),
+    )  # fmt: skip
+
+
+class Recorder:
+    """Listens to a SimWorld and streams every sample into a DemonstrationWriter."""
+
+    def __init__(self, world: SimWorld, writer: DemonstrationWriter, camera_size_px: tuple[int, int] = (320, 240), seed: int = 0, pad: GelPadConfig = GelPadConfig()):
+        self.world = world
+        self.writer = writer
+        self.synths = {}
+        for i, robot in enumerate(world.hands):
+            for j, finger in enumerate(FINGERS):
+                synth = TactileImageSynth(pad, seed=seed * 16 + 2 * i + j)
+                self.synths[f"tactile/{robot}/{finger}"] = synth
+                writer.set_reference(f"tactile/{robot}/{finger}", synth.reference_image())
+        for robot in world.hands:
+            writer.set_attr(f"wrench/{robot}", "frame", f"{robot}_flange")
+            writer.set_attr(f"ee_pose/{robot}", "frame", "table")
+        self.width, self.height = camera_size_px
+        os.environ.setdefault("MUJOCO_GL", "egl")
+        self.renderer = mujoco.Renderer(world.model, height=self.height, width=self.width)
+        self.loads: dict[str, list] = {}  # tactile loads as recorded, for the preview's arrows
+        world.listeners.append(self._on_sample)
+        world.camera_listeners.append(self._on_camera)
+        world.tactile_enabled = True
+
+    def _on_sample(self, sample: Sample) -> None:
+        if sample.stream.startswith("tactile/"):
+            load = sample.fields["load"]
+            self.loads.setdefault(sample.stream, []).append((sample.t_s, load))
+            self.writer.append(sample.stream, sample.t_s, frames=self.synths[sample.stream].render(load, sample.t_s))
+        else:
+            self.writer.append(sample.stream, sample.t_s, **sample.fields)
+
+    def _on_camera(self, sample: Sample) -> None:
+        self.renderer.update_scene(self.world.data, camera=CAMERA_NAME)
+        self.writer.append(f"camera/{CAMERA_NAME}", sample.t_s, frames=self.renderer.render())
+
+    def close(self) -> None:
+        self.renderer.close()
+        self.world.listeners.remove(self._on_sample)
+        self.world.camera_listeners.remove(self._on_camera)
+        self.world.tactile_enabled = False
+
+
+def demonstration_meta(scene: Scene, world: SimWorld, calibration: CameraCalibration, pad: GelPadConfig = GelPadConfig()) -> DemonstrationMeta:
+    """The meta record of a simulated recording: scene, robots, each stream's rate, calibration, sensor details."""
+    robots = list(world.hands)
+    rates = {}
+    sensors = {}
+    for robot in robots:
+        rates[f"wrench/{robot}"] = world.rate_hz("wrench")
+        rates[f"gripper/{robot}"] = world.rate_hz("state")
+        rates[f"ee_pose/{robot}"] = world.rate_hz("state")
+        noise = world.wrench_sensors[robot].noise
+        sensors[f"wrench/{robot}"] = {"model": "simulated 6-axis F/T (Bota SensOne class)", "force_noise_std_n": noise.force_std_n, "torque_noise_std_nm": noise.torque_std_nm}
+        for finger in FINGERS:
+            rates[f"tactile/{robot}/{finger}"] = world.rate_hz("tactile")
+            sensors[f"tactile/{robot}/{finger}"] = {"model": "simulated GelSight", "marker_rows": pad.marker_rows, "marker_cols": pad.marker_cols}
+    rates[f"camera/{CAMERA_NAME}"] = world.rate_hz("camera")
+    return DemonstrationMeta(
+        task=scene.task, task_description=scene.description,
+        object_descriptions={o.name: o.description for o in scene.objects if o.description},
+        scene=scene, robots=robots, rates_hz=rates, cameras={CAMERA_NAME: calibration}, sensors=sensors, source="sim",
+    )  # fmt: skip

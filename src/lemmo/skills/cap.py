@@ -1,0 +1,75 @@
+"""`CapSkillLibrary`: tightening caps onto a bottle with one robot (the paper's second task).
+
+The robot grasps a cap, carries it onto the bottle's neck (`move_object`) and turns it down the thread
+(`tighten`). One `tighten` is one wrist stroke: when the stroke ends before the cap seats, the skill returns
+CONDITION_NEVER_MET and the plan goes on with release -> grasp -> tighten, as the demonstration does.
+The inner cap goes on before the outer one: the scene's goal order says so, and planning keeps it. A bottle's neck
+takes one loose cap at a time (`(occupied ?bottle)` until the cap on it is tightened), so the outer cap is not
+set on the bottle before the inner one is tightened.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lemmo.scene.model import Scene
+from lemmo.skills.conditions import TorqueAbove
+from lemmo.skills.library import skill
+from lemmo.skills.object_skills import MoveParams, ObjectSkillLibrary
+
+_TIGHTEN_AXIS = np.array([0.0, 0.0, -1.0])  # clockwise seen from above: a right-hand thread goes down
+
+
+@dataclass(frozen=True)
+class TightenParams:
+    """One wrist stroke turning the cap down its thread, and the torque it may not exceed."""
+
+    torque_limit_nm: float = 3.0
+    speed_rad_s: float = 0.5
+    max_angle_rad: float = 1.5
+    timeout_s: float = 10.0
+
+
+class CapSkillLibrary(ObjectSkillLibrary):
+    """Cap-centric skill tighten, with the object-agnostic grasp, move_object and release."""
+
+    NAME = "cap"
+    TYPES = {"cap": "thing", "bottle": "thing"}
+    PREDICATES = ("(tightened ?c - cap ?b - bottle)", "(occupied ?b - bottle)")
+    PARAM_DEFAULTS = {"move_object": {"place_height_m": 0.12}}  # hand height when the cap sits on the neck
+
+    @classmethod
+    def goal_atoms(cls, scene: Scene) -> tuple[str, ...]:
+        bottle = scene.of_type("bottle")[0].name
+        return tuple(f"(tightened {cap} {bottle})" for cap in scene.goal_order)
+
+    @skill(
+        target="cap",
+        context="bottle",
+        pre=("(grasped ?target)", "(not (placed ?target))", "(not (occupied ?context))"),
+        effect=("(at ?target ?context)", "(placed ?target)", "(occupied ?context)"),
+        params=MoveParams,
+    )
+    def move_object(self, target, context, p):
+        """Carry the held cap onto the bottle's neck and set it there, still holding it."""
+        self.carry_to(self.hand("move_object"), target, context, p)
+
+    @skill(
+        target="cap",
+        context="bottle",
+        pre=("(at ?target ?context)", "(grasped ?target)"),
+        effect=("(tightened ?target ?context)", "(not (occupied ?context))"),
+        params=TightenParams,
+        success=TorqueAbove(0.02),
+    )
+    def tighten(self, target, context, p):
+        """Turn the held cap clockwise about the bottle's axis until the success condition holds."""
+        hand = self.hand("tighten")
+        self.require(self.controller.perception.is_grasped(hand), f"tighten: {hand} does not hold '{target}'")
+        self.act(
+            self.controller.twist(
+                hand, _TIGHTEN_AXIS, self.condition("tighten"), p.torque_limit_nm, p.speed_rad_s, p.max_angle_rad, p.timeout_s
+            )
+        )

@@ -1,0 +1,54 @@
+"""Threshold success conditions on the perception interface: the naive defaults library authors write.
+
+Each is a small frozen dataclass, so a condition prints as what it tests (`f_r > 10 N`) in logs and prompts, and
+compares equal to another with the same threshold. A reasoner replaces them with learned ones through
+`SkillLibrary.set_condition`; any callable on a `Perception` will do.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from lemmo.skills.controller import Perception
+
+
+@dataclass(frozen=True)
+class ForceAbove:
+    """Holds once the resistance force exceeds `threshold_n` (e.g. a stretched cable pulls back)."""
+
+    threshold_n: float
+    robot: str | None = None
+
+    def __call__(self, perception: Perception) -> bool:
+        return perception.resistance_force_n(self.robot) > self.threshold_n
+
+    def __str__(self) -> str:
+        return f"f_r > {self.threshold_n:g} N"
+
+
+@dataclass(frozen=True)
+class ForceBelow:
+    """Holds while the resistance force is under `threshold_n` (e.g. it drops once a cable snaps into a clip)."""
+
+    threshold_n: float
+    robot: str | None = None
+
+    def __call__(self, perception: Perception) -> bool:
+        return perception.resistance_force_n(self.robot) < self.threshold_n
+
+    def __str__(self) -> str:
+        return f"f_r < {self.threshold_n:g} N"
+
+
+@dataclass(frozen=True)
+class TorqueAbove:
+    """Holds once the resistance torque exceeds `threshold_nm` (e.g. a cap seats on its thread)."""
+
+    threshold_nm: float
+    robot: str | None = None
+
+    def __call__(self, perception: Perception) -> bool:
+        return perception.resistance_torque_nm(self.robot) > self.threshold_nm
+
+    def __str__(self) -> str:
+        return f"tau_r > {self.threshold_nm:g} N*m"

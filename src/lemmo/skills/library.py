@@ -1,0 +1,315 @@
+"""Object-centric skills ξ = (O_t, O_e, C_p, C_s, A, R, P) and the base class a skill library is written with.
+
+A library is a `SkillLibrary` subclass; each skill is a method decorated with `@skill`, which declares
+- O_t / O_e: the types of the target and contextual object (the method's `target` and `context` arguments),
+- C_p / C_s as PDDL literals over `?target` and `?context` (`pre=`, `effect=`): what the planner reasons with,
+- P: a frozen dataclass of typed parameters with the author's defaults (`params=`),
+- the default success condition C_s on the `Perception` interface (`success=`), replaceable at run time.
+The method body is the action A: calls on the `RobotController`, each passed through `self.act(...)`, which stops
+the skill at the first failed action. Running a skill returns R, a `SkillReturn`: success, or the reason it failed.
+
+Declarations are plain strings here; `lemmo.pddl.skill_domain` turns a library into a PDDL domain.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import inspect
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+
+from lemmo.errors import LemmoError
+from lemmo.geometry import Pose
+from lemmo.scene.model import Scene
+from lemmo.skills.controller import ActionResult, Condition, Outcome, RobotController
+
+ROOT_TYPE = "thing"  # the type every object of a scene has; object-agnostic skills take it
+
+
+class SkillError(LemmoError):
+    """A skill called with bad arguments, or a library declared inconsistently."""
+
+
+@dataclass(frozen=True)
+class SkillSpec:
+    """Everything a skill declares besides its body; `success` maps a variant ('' for all) to its default C_s."""
+
+    name: str
+    target_type: str
+    context_type: str | None
+    precondition: tuple[str, ...]
+    effect: tuple[str, ...]
+    params_type: type
+    success: Mapping[str, Condition]
+    doc: str
+
+    @property
+    def pddl_parameters(self) -> tuple[tuple[str, str], ...]:
+        """(variable, type) pairs in PDDL order: ?target, then ?context when the skill has one."""
+        params = (("target", self.target_type),)
+        return params + ((("context", self.context_type),) if self.context_type else ())
+
+
+@dataclass(frozen=True)
+class NoParams:
+    """The parameters of a skill that has none."""
+
+
+@dataclass(frozen=True)
+class SkillReturn:
+    """R: how a skill ended (its last action's outcome, or a failed pre-condition) and every action it ran."""
+
+    skill: str
+    target: str
+    context: str | None
+    outcome: Outcome
+    message: str = ""
+    actions: tuple[ActionResult, ...] = ()
+
+    @property
+    def ok(self) -> bool:
+        return self.outcome is Outcome.SUCCESS
+
+    @property
+    def duration_s(self) -> float:
+        return float(sum(a.duration_s for a in self.actions))
+
+
+class _Stop(Exception):
+    """Raised inside a skill body to end it with `result` (a failed action or a failed pre-condition)."""
+
+    def __init__(self, result: ActionResult):
+        self.result = result
+
+
+def skill(
+    *,
+    target: str,
+    context: str | None = None,
+    pre: tuple[str, ...] | list[str] = (),
+    effect: tuple[str, ...] | list[str] = (),
+    params: type = NoParams,
+    success: Condition | Mapping[str, Condition] | None = None,
+) -> Callable:
+    """Declare a method of a `SkillLibrary` as a skill (see the module docstring for what each argument is)."""
+    if not (dataclasses.is_dataclass(params) and isinstance(params, type)):
+        raise SkillError(f"params= must be a dataclass type, got {params!r}")
+    if success is None:
+        success_map: dict[str, Condition] = {}
+    elif isinstance(success, Mapping):
+        success_map = dict(success)
+    else:
+        success_map = {"": success}
+
+    def decorate(body: Callable) -> Callable:
+        spec = SkillSpec(
+            name=body.__name__,
+            target_type=target,
+            context_type=context,
+            precondition=tuple(pre),
+            effect=tuple(effect),
+            params_type=params,
+            success=success_map,
+            doc=inspect.getdoc(body) or "",
+        )
+        expected = ["self", "target", *(["context"] if context else []), "p"]
+        got = list(inspect.signature(body).parameters)
+        if got != expected:
+            raise SkillError(f"skill '{spec.name}': its method takes ({', '.join(got)}), expected ({', '.join(expected)})")
+
+        @functools.wraps(body)
+        def run(self: SkillLibrary, target_name: str, *args: Any, **overrides: Any) -> SkillReturn:
+            return self.run(spec.name, target_name, *args, **overrides)
+
+        run.__skill_spec__ = spec  # type: ignore[attr-defined]
+        run.__skill_body__ = body  # type: ignore[attr-defined]
+        return run
+
+    return decorate
+
+
+class SkillLibrary:
+    """Base of every skill library: declarations are read from the class, execution needs a controller and a scene.
+
+    Class attributes a library sets: `NAME` (the PDDL domain name), `TYPES` (type -> parent, merged along the
+    class hierarchy), `PREDICATES` (PDDL declarations, merged likewise), `PARAM_DEFAULTS` (skill -> parameter
+    values that replace the skill's dataclass defaults in this library, e.g. a cap library's placing height).
+    """
+
+    NAME: ClassVar[str] = "skills"
+    TYPES: ClassVar[Mapping[str, str]] = {}
+    PREDICATES: ClassVar[tuple[str, ...]] = ()
+    PARAM_DEFAULTS: ClassVar[Mapping[str, Mapping[str, Any]]] = {}
+
+    def __init__(self, controller: RobotController, scene: Scene):
+        self.controller = controller
+        self.scene = scene
+        self._conditions: dict[tuple[str, str], Condition] = {}
+        self._params: dict[str, dict[str, Any]] = {}
+        self._actions: list[ActionResult] = []
+
+    # --- declarations (class level: no robot needed) ---
+
+    @classmethod
+    def skill_specs(cls) -> dict[str, SkillSpec]:
+        """The library's skills by name, base-class skills first; a subclass redefining a skill replaces it."""
+        specs: dict[str, SkillSpec] = {}
+        for klass in reversed(cls.__mro__):
+            for attr in vars(klass).values():
+                spec = getattr(attr, "__skill_spec__", None)
+                if spec is not None:
+                    specs[spec.name] = spec
+        return specs
+
+    @classmethod
+    def spec(cls, name: str) -> SkillSpec:
+        specs = cls.skill_specs()
+        if name not in specs:
+            raise SkillError(f"library '{cls.NAME}' has no skill '{name}'; skills: {sorted(specs)}")
+        return specs[name]
+
+    @classmethod
+    def types(cls) -> dict[str, str]:
+        """Type -> parent for every type the library's skills use; ROOT_TYPE is the top."""
+        merged: dict[str, str] = {ROOT_TYPE: "object"}
+        for klass in reversed(cls.__mro__):
+            merged.update(vars(klass).get("TYPES", {}))
+        return merged
+
+    @classmethod
+    def predicates(cls) -> tuple[str, ...]:
+        """Predicate declarations along the class hierarchy, base classes first, each name once."""
+        seen: dict[str, str] = {}
+        for klass in reversed(cls.__mro__):
+            for decl in vars(klass).get("PREDICATES", ()):
+                seen.setdefault(decl.strip("( ").split()[0].rstrip(")"), decl)
+        return tuple(seen.values())
+
+    @classmethod
+    def goal_atoms(cls, scene: Scene) -> tuple[str, ...]:
+        """The scene's goal as ground atoms, in the scene's goal order; a task library overrides this."""
+        raise SkillError(f"library '{cls.NAME}' defines no goal; a task library (cable, cap) does")
+
+    # --- run-time configuration ---
+
+    def set_condition(self, skill_name: str, condition: Condition, variant: str = "") -> None:
+        """Replace a skill's success condition (for one variant, e.g. a clip kind, or all with '')."""
+        self.spec(skill_name)
+        if not callable(condition):
+            raise SkillError(f"success condition for '{skill_name}' must be callable on a Perception, got {condition!r}")
+        self._conditions[(skill_name, variant)] = condition
+
+    def condition(self, skill_name: str, variant: str = "") -> Condition:
+        """The success condition in force: set at run time (variant, then all) before the author's default."""
+        spec = self.spec(skill_name)
+        for found in (
+            self._conditions.get((skill_name, variant)),
+            self._conditions.get((skill_name, "")),
+            spec.success.get(variant),
+            spec.success.get(""),
+        ):
+            if found is not None:
+                return found
+        raise SkillError(f"skill '{skill_name}' has no success condition for variant '{variant}'")
+
+    def set_params(self, skill_name: str, **values: Any) -> None:
+        """Change a skill's parameter defaults for this library instance (checked against its parameter type)."""
+        self._resolve_params(self.spec(skill_name), values)
+        self._params.setdefault(skill_name, {}).update(values)
+
+    def params(self, skill_name: str, **overrides: Any) -> Any:
+        """The parameters a run of the skill uses: the author's defaults, then `set_params`, then `overrides`."""
+        spec = self.spec(skill_name)
+        return self._resolve_params(
+            spec, {**self.param_defaults(skill_name), **self._params.get(skill_name, {}), **overrides}
+        )
+
+    @classmethod
+    def param_defaults(cls, skill_name: str) -> dict[str, Any]:
+        """PARAM_DEFAULTS for one skill, merged along the class hierarchy."""
+        merged: dict[str, Any] = {}
+        for klass in reversed(cls.__mro__):
+            merged.update(vars(klass).get("PARAM_DEFAULTS", {}).get(skill_name, {}))
+        return merged
+
+    @staticmethod
+    def _resolve_params(spec: SkillSpec, values: Mapping[str, Any]) -> Any:
+        known = {f.name for f in dataclasses.fields(spec.params_type)}
+        unknown = sorted(set(values) - known)
+        if unknown:
+            raise SkillError(f"skill '{spec.name}' has no parameter(s) {unknown}; parameters: {sorted(known)}")
+        return spec.params_type(**values)
+
+    # --- execution ---
+
+    def run(self, skill_name: str, target: str, context: str | None = None, **overrides: Any) -> SkillReturn:
+        """Execute a skill on `target` (and `context`); R says how it ended. Objects are scene object names."""
+        spec = self.spec(skill_name)
+        self._check_object(spec, "target", target, spec.target_type)
+        if spec.context_type is None:
+            if context is not None:
+                raise SkillError(f"skill '{spec.name}' takes no contextual object, got '{context}'")
+            args: tuple[str, ...] = (target,)
+        else:
+            if context is None:
+                raise SkillError(f"skill '{spec.name}' needs a contextual object of type '{spec.context_type}'")
+            self._check_object(spec, "context", context, spec.context_type)
+            args = (target, context)
+        p = self.params(skill_name, **overrides)
+        body = getattr(type(self), skill_name).__skill_body__
+        self._actions = []
+        try:
+            body(self, *args, p)
+        except _Stop as stop:
+            result = stop.result
+            return SkillReturn(spec.name, target, context, result.outcome, result.message, tuple(self._actions))
+        return SkillReturn(spec.name, target, context, Outcome.SUCCESS, "", tuple(self._actions))
+
+    def _check_object(self, spec: SkillSpec, role: str, name: str, type_: str) -> None:
+        try:
+            obj = self.scene.object(name)
+        except KeyError as err:
+            raise SkillError(f"skill '{spec.name}': {role} {err.args[0]}") from None
+        if not self.is_a(obj.type, type_):
+            raise SkillError(f"skill '{spec.name}': {role} '{name}' is a {obj.type}, expected a {type_}")
+
+    @classmethod
+    def is_a(cls, type_: str, ancestor: str) -> bool:
+        """True when `type_` is `ancestor` or below it in the library's type hierarchy."""
+        types = cls.types()
+        while True:
+            if type_ == ancestor or ancestor == ROOT_TYPE:
+                return True
+            if type_ not in types or types[type_] == type_:
+                return False
+            type_ = types[type_]
+
+    def act(self, result: ActionResult) -> ActionResult:
+        """Record an action's result; a failed action ends the skill with that result as its return."""
+        self._actions.append(result)
+        if not result.ok:
+            raise _Stop(result)
+        return result
+
+    def require(self, holds: bool, message: str) -> None:
+        """End the skill with PRECONDITION_FAILED unless `holds` (a check of its pre-condition on perception)."""
+        if not holds:
+            self.fail(Outcome.PRECONDITION_FAILED, message)
+
+    def fail(self, outcome: Outcome, message: str) -> None:
+        """End the skill now with `outcome` (e.g. GRASP_LOST when perception shows the hand closed on nothing)."""
+        raise _Stop(ActionResult(outcome, message))
+
+    # --- where things are: the scene, and what this library did with them ---
+
+    def object_pose(self, name: str) -> Pose:
+        """Pose of a placed scene object (position and yaw as the scene file gives them)."""
+        obj = self.scene.object(name)
+        if not hasattr(obj, "position"):
+            raise SkillError(f"object '{name}' ({obj.type}) has no position in the scene; it is held, not placed")
+        return Pose.from_xyz_yaw(obj.position, np.deg2rad(obj.yaw_deg))
+

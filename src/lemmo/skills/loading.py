@@ -1,0 +1,74 @@
+"""Finding a skill library by name: a shipped one ('objects', 'cable', 'cap') or a user's module.
+
+A user's library is a Python file (`my_skills.py`) or an importable module (`mypkg.skills`), optionally followed
+by `:ClassName` when the module defines more than one `SkillLibrary` subclass.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import inspect
+import sys
+from pathlib import Path
+from types import ModuleType
+
+from lemmo.skills.cable import CableSkillLibrary
+from lemmo.skills.cap import CapSkillLibrary
+from lemmo.skills.library import SkillError, SkillLibrary
+from lemmo.skills.object_skills import ObjectSkillLibrary
+
+SHIPPED: dict[str, type[SkillLibrary]] = {
+    "objects": ObjectSkillLibrary,
+    "cable": CableSkillLibrary,
+    "cap": CapSkillLibrary,
+}
+
+
+def _module_from_file(path: Path) -> ModuleType:
+    name = f"lemmo_user_library_{path.stem}"
+    spec = importlib.util.spec_from_file_location(name, path)
+    if spec is None or spec.loader is None:
+        raise SkillError(f"{path}: not a Python module")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    try:
+        spec.loader.exec_module(module)
+    except SkillError as err:
+        raise SkillError(f"{path}: {err}") from None
+    except Exception as err:
+        raise SkillError(f"{path}: importing it failed: {type(err).__name__}: {err}") from None
+    return module
+
+
+def load_library(name_or_path: str) -> type[SkillLibrary]:
+    """The SkillLibrary class for a shipped name, a file path or a module name (each with optional ':Class')."""
+    if name_or_path in SHIPPED:
+        return SHIPPED[name_or_path]
+    where, _, class_name = name_or_path.partition(":")
+    path = Path(where)
+    if where.endswith(".py") or path.exists():
+        if not path.is_file():
+            raise SkillError(f"{path}: no such file (shipped libraries: {', '.join(SHIPPED)})")
+        module = _module_from_file(path)
+    else:
+        try:
+            module = importlib.import_module(where)
+        except ImportError as err:
+            raise SkillError(
+                f"'{name_or_path}' is not a shipped library ({', '.join(SHIPPED)}), a file, or an importable module: {err}"
+            ) from None
+    found = {
+        obj.__name__: obj
+        for obj in vars(module).values()
+        if inspect.isclass(obj) and issubclass(obj, SkillLibrary) and obj.__module__ == module.__name__
+    }
+    if class_name:
+        if class_name not in found:
+            raise SkillError(f"{where}: no SkillLibrary subclass '{class_name}'; found: {sorted(found)}")
+        return found[class_name]
+    if len(found) != 1:
+        raise SkillError(
+            f"{where}: defines {len(found)} SkillLibrary subclasses {sorted(found)}; name one as '{where}:ClassName'"
+        )
+    return next(iter(found.values()))

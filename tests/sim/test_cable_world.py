@@ -1,0 +1,44 @@
+import numpy as np
+import pytest
+
+from lemmo.scene import random_cable_scene
+from lemmo.sim.cable_world import CableWorld, world_spec
+
+
+def test_world_follows_the_scene_and_starts_with_the_leader_holding_the_cable(demo_scene, robot):
+    world = robot.world
+    assert set(world.clips) == {"clip1", "clip2"}
+    for name, ids in world.clips.items():
+        assert np.allclose(world.data.xpos[ids.body], demo_scene.object(name).position, atol=1e-9)
+    assert robot.is_grasped("leader") and not robot.is_grasped("follower")
+    assert world.seated() == {"clip1": False, "clip2": False}
+    width = robot.gripper_width_m("leader")
+    assert width == pytest.approx(world.spec.cable.diameter_m, abs=0.0015)
+
+
+def test_cable_rests_stably_without_sinking_into_the_table(robot):
+    world = robot.world
+    world.run(0.5)
+    points = world.cable.points(world.data)
+    assert np.isfinite(points).all()
+    assert points[:, 2].min() > world.spec.cable.radius_m - 0.001
+    assert min(world.data.contact[i].dist for i in range(world.data.ncon)) > -0.002
+
+
+def test_physics_parameters_are_drawn_per_scene_from_their_ranges():
+    specs = [world_spec(random_cable_scene(seed, n_clips=2, kinds=["U", "C"])) for seed in range(4)]
+    u_stiffness = {s.clips[0].stiffness_n_per_m for s in specs}
+    assert len(u_stiffness) == 4
+    assert all(1500.0 <= k <= 3000.0 for k in u_stiffness)
+    for s in specs:
+        u, c = s.clips
+        assert u.preload_n == 0.0 and c.preload_n > 0.0
+        assert c.gap_m < s.cable.diameter_m and u.gap_m < s.cable.diameter_m
+
+
+def test_a_cable_too_short_for_the_route_is_refused(demo_scene):
+    data = demo_scene.model_dump()
+    data["objects"][0]["length_m"] = 0.4
+    scene = type(demo_scene).model_validate(data)
+    with pytest.raises(ValueError, match="too short"):
+        CableWorld(world_spec(scene))

@@ -1,0 +1,50 @@
+import numpy as np
+import pytest
+
+from lemmo.sim.sensors import Rate, WrenchNoise, WrenchSensor, pad_load
+from lemmo.sim.world import Sample
+
+
+def test_rate_decimates_the_physics_step():
+    rate = Rate.of(500.0, 0.001)
+    assert rate.every == 2 and rate.hz(0.001) == 500.0
+    assert [rate.due(k) for k in range(1, 5)] == [False, True, False, True]
+
+
+def test_grasped_cable_presses_both_pads_with_the_grasp_force(robot):
+    world = robot.world
+    hand = world.hands["leader"]
+    for finger in ("left", "right"):
+        load = pad_load(world.model, world.data, hand.ids.pad_geoms[finger], hand.ids.pad_sites[finger])
+        assert load.normal_force_n == pytest.approx(hand.command.grasp_force_n, rel=0.1)
+        assert abs(load.center_m[0]) < hand.spec.pad_width_m / 2 and abs(load.center_m[1]) < hand.spec.pad_height_m / 2
+    follower = world.hands["follower"]
+    assert pad_load(world.model, world.data, follower.ids.pad_geoms["left"], follower.ids.pad_sites["left"]).normal_force_n == 0.0
+
+
+def test_wrench_sensor_adds_its_bias_and_noise_to_the_true_wrench(robot):
+    world = robot.world
+    hand = world.hands["follower"]  # empty hand at rest: the true wrench is the hand's weight
+    noise = WrenchNoise(force_bias_n=(1.0, -0.5, 0.2), torque_bias_nm=(0.01, 0.0, -0.02), force_std_n=0.4, torque_std_nm=0.03)
+    sensor = WrenchSensor(hand.ids.force_sensor_adr, hand.ids.torque_sensor_adr, noise, np.random.default_rng(0))
+    samples = np.array([sensor.read(world.data) for _ in range(4000)])
+    error = samples - sensor.true_wrench(world.data)
+    assert error[:, :3].mean(axis=0) == pytest.approx([1.0, -0.5, 0.2], abs=0.03)
+    assert error[:, :3].std(axis=0) == pytest.approx([0.4] * 3, rel=0.1)
+    assert error[:, 3:].std(axis=0) == pytest.approx([0.03] * 3, rel=0.1)
+    # The hand weighs on the sensor along the hand's approach axis (down).
+    assert np.linalg.norm(sensor.true_wrench(world.data)[:3]) == pytest.approx(9.81 * 0.8, rel=0.1)
+
+
+def test_world_publishes_each_stream_at_its_rate(robot):
+    world = robot.world
+    seen: list[Sample] = []
+    world.listeners.append(seen.append)
+    t0 = world.t_s
+    world.run(0.2)
+    counts = {}
+    for s in seen:
+        counts[s.stream] = counts.get(s.stream, 0) + 1
+    assert counts["wrench/leader"] == pytest.approx(0.2 * world.rate_hz("wrench"), abs=1)
+    assert counts["gripper/follower"] == pytest.approx(0.2 * world.rate_hz("state"), abs=1)
+    assert all(s.t_s > t0 for s in seen)

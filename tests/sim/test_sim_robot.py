@@ -1,0 +1,52 @@
+import numpy as np
+
+from lemmo.geometry import Pose
+from lemmo.skills.controller import Outcome, Perception, RobotController
+
+
+def test_sim_robot_implements_both_protocols(robot):
+    assert isinstance(robot, RobotController) and isinstance(robot.perception, Perception)
+    assert robot.robots == ("leader", "follower")
+
+
+def test_move_to_reaches_the_pose_and_refuses_what_the_arm_cannot_reach(robot):
+    start = robot.ee_pose("follower")
+    target = Pose(start.position_m + np.array([0.03, 0.02, -0.02]), start.quat_wxyz)
+    result = robot.move_to("follower", target, speed_m_s=0.1)
+    assert result.ok, result.message
+    assert np.linalg.norm(robot.ee_pose("follower").position_m - target.position_m) < 0.002
+    far = robot.move_to("follower", Pose(np.array([2.0, 0.0, 0.1])))
+    assert far.outcome is Outcome.UNREACHABLE and "outside" in far.message
+
+
+def test_grasping_nothing_fails_with_its_reason(robot):
+    assert robot.release("follower", width_m=0.05).ok
+    result = robot.grasp("follower", force_n=20.0)
+    assert result.outcome is Outcome.GRASP_LOST and "nothing" in result.message
+    assert not robot.is_grasped("follower")
+
+
+def test_pushing_into_the_table_stops_at_the_force_limit_with_an_error(robot):
+    start = robot.ee_pose("follower")
+    assert robot.move_to("follower", Pose(np.r_[start.position_m[:2], 0.03], start.quat_wxyz)).ok
+    result = robot.push("follower", np.array([0.0, 0.0, -1.0]), until=lambda p: False, force_limit_n=15.0, speed_m_s=0.02, max_distance_m=0.06)
+    assert result.outcome is Outcome.FORCE_LIMIT, result.message
+    assert result.resistance_force_n >= 15.0
+    assert robot.ee_pose("follower").position_m[2] > 0.0
+
+
+def test_condition_stops_a_push_as_soon_as_it_holds(robot):
+    t_stop = robot.time_s() + 0.2
+    result = robot.push("follower", np.array([0.0, 1.0, 0.0]), until=lambda p: p.time_s() >= t_stop, force_limit_n=30.0)
+    assert result.ok
+    assert abs(robot.time_s() - t_stop) <= 0.0021  # checked at every 500 Hz F/T sample
+
+
+def test_pulling_the_held_cable_shows_as_resistance(robot):
+    # The cable is fixed at one end: drawing the leader's hand away from the fixture builds tension.
+    anchor = np.array(robot.world.spec.cable.anchor_m)
+    away = robot.ee_pose("leader").position_m - anchor
+    away[2] = 0.0
+    result = robot.push("leader", away, until=lambda p: p.resistance_force_n() >= 3.0, force_limit_n=20.0, speed_m_s=0.02, max_distance_m=0.05)
+    assert result.ok, result.message
+    assert robot.is_grasped("leader")

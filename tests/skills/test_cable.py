@@ -1,0 +1,133 @@
+"""The cable library: the leader carries, the follower joins, both tension and insert; returns say what went wrong."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lemmo.geometry import Pose
+from lemmo.scene import default_scene_path, load_scene, random_cable_scene
+from lemmo.skills import CableSkillLibrary, ForceAbove, ForceBelow
+from lemmo.skills.controller import Outcome
+
+
+@pytest.fixture
+def scene():
+    return load_scene(default_scene_path("cable"))  # clip1 (U) at y = -0.15, clip2 (C) at y = 0.10, yaw 0
+
+
+@pytest.fixture
+def lib(two_robots, scene):
+    return CableSkillLibrary(two_robots, scene)
+
+
+def _joined(lib, controller, clip="clip1"):
+    """Carry the cable over `clip` and have the follower join; the recorded calls start afresh."""
+    assert lib.move_object("cable", clip).ok
+    assert lib.grasp("cable").ok
+    controller.calls.clear()
+
+
+def test_the_leader_carries_the_cable_past_the_clip_along_its_slot(two_robots, lib, scene):
+    two_robots.perception.poses["leader"] = Pose(np.array([0.55, -0.40, 0.2]))
+    assert lib.move_object("cable", "clip1").ok
+    assert {c.robot for c in two_robots.calls} == {"leader"}
+    final = two_robots.calls[-1].args["pose"].position_m
+    clip = np.array(scene.object("clip1").position)
+    assert np.allclose(final, clip + [0.0, 0.06, 0.05])  # 6 cm past the clip along +y (the way it travelled), 5 cm up
+
+
+def test_the_follower_joins_before_the_clip_on_the_other_side(two_robots, lib, scene):
+    two_robots.perception.poses["leader"] = Pose(np.array([0.55, -0.40, 0.2]))
+    lib.move_object("cable", "clip1")
+    two_robots.calls.clear()
+    assert lib.grasp("cable").ok
+    assert [(c.action, c.robot) for c in two_robots.calls] == [("move_to", "follower"), ("move_to", "follower"), ("grasp", "follower")]
+    at = two_robots.calls[1].args["pose"].position_m
+    assert np.allclose(at, np.array(scene.object("clip1").position) + [0.0, -0.06, 0.05])
+
+
+def test_grasp_before_the_cable_is_over_a_clip_fails_its_precondition(two_robots, lib):
+    result = lib.grasp("cable")
+    assert result.outcome is Outcome.PRECONDITION_FAILED
+    assert "has not been carried over a clip" in result.message
+
+
+def test_stretch_pulls_the_follower_away_from_the_leader_until_the_cable_is_taut(two_robots, lib):
+    _joined(lib, two_robots)
+    two_robots.perception.grasped["leader"] = True
+    two_robots.profiles["follower"] = [2.0, 6.0, 10.5]
+    result = lib.stretch("cable")
+    assert result.ok
+    (push,) = two_robots.calls
+    assert push.robot == "follower"
+    assert np.allclose(push.args["direction"], [0, -1, 0])  # follower before the clip, leader past it: pull along -y
+    assert push.args["until"] == ForceAbove(10.0)
+    assert push.args["force_limit_n"] == 30.0
+
+
+def test_stretch_uses_the_condition_set_at_run_time(two_robots, lib):
+    _joined(lib, two_robots)
+    two_robots.perception.grasped["leader"] = True
+    learned = ForceAbove(9.5)
+    lib.set_condition("stretch", learned)
+    two_robots.profiles["follower"] = [9.7]
+    assert lib.stretch("cable").ok
+    assert two_robots.calls[0].args["until"] is learned
+
+
+def test_stretch_that_never_gets_taut_reports_the_condition_never_met(two_robots, lib):
+    _joined(lib, two_robots)
+    two_robots.perception.grasped["leader"] = True
+    two_robots.profiles["follower"] = [1.0, 2.0]
+    assert lib.stretch("cable").outcome is Outcome.CONDITION_NEVER_MET
+
+
+def test_stretch_and_insert_need_both_hands_on_the_cable(two_robots, lib):
+    _joined(lib, two_robots)
+    two_robots.perception.grasped["leader"] = False
+    for result in (lib.stretch("cable"), lib.insert("cable", "clip1")):
+        assert result.outcome is Outcome.PRECONDITION_FAILED
+        assert "leader holds nothing" in result.message
+    assert two_robots.calls == []
+
+
+@pytest.mark.parametrize(("clip", "engage_n", "default"), [("clip1", 6.0, ForceBelow(5.0)), ("clip2", 12.0, ForceBelow(10.0))])
+def test_insert_presses_onto_the_lips_then_pushes_until_the_clip_kinds_condition(two_robots, lib, scene, clip, engage_n, default):
+    _joined(lib, two_robots, clip)
+    two_robots.perception.grasped["leader"] = True
+    two_robots.profiles["follower"] = [1.0, engage_n + 1.0, engage_n + 3.0, default.threshold_n - 1.0]
+    result = lib.insert("cable", clip)
+    assert result.ok
+    lower_leader, lower_follower, engage, push = two_robots.calls
+    clip_z = scene.object(clip).position[2]
+    assert (lower_leader.robot, lower_follower.robot) == ("leader", "follower")
+    assert lower_leader.args["pose"].position_m[2] == pytest.approx(clip_z + 0.03)
+    assert engage.args["until"] == ForceAbove(engage_n)
+    assert push.args["until"] == default
+    assert np.allclose(push.args["direction"], [0, 0, -1])
+    assert two_robots.profiles["follower"] == []  # the second push started pressed on the lips
+
+
+def test_insert_that_hits_the_force_limit_says_so(two_robots, lib):
+    _joined(lib, two_robots)
+    two_robots.perception.grasped["leader"] = True
+    two_robots.profiles["follower"] = [7.0, 20.0, 31.0]
+    result = lib.insert("cable", "clip1")
+    assert result.outcome is Outcome.FORCE_LIMIT
+    assert len(result.actions) == 4  # two moves down, the push onto the lips, the push that hit the limit
+    assert result.actions[-1].outcome is Outcome.FORCE_LIMIT
+
+
+def test_release_lets_the_follower_go(two_robots, lib):
+    _joined(lib, two_robots)
+    assert lib.release("cable").ok
+    assert [(c.action, c.robot) for c in two_robots.calls] == [("release", "follower"), ("move_to", "follower")]
+    assert lib.observed_facts() == ()
+
+
+def test_the_goal_is_the_cable_inserted_in_each_clip_in_goal_order():
+    scene = random_cable_scene(5, n_clips=3)
+    assert CableSkillLibrary.goal_atoms(scene) == tuple(f"(inserted cable clip{i})" for i in (1, 2, 3))
+    reordered = scene.model_copy(update={"goal": ["clip3", "clip1", "clip2"]})
+    assert CableSkillLibrary.goal_atoms(reordered)[0] == "(inserted cable clip3)"

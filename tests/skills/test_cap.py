@@ -1,0 +1,66 @@
+"""The cap library: one robot sets caps on the bottle's neck and turns them down the thread, inner cap first."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lemmo.scene import default_scene_path, load_scene, random_cap_scene
+from lemmo.skills import CapSkillLibrary, TorqueAbove
+from lemmo.skills.controller import Outcome
+
+
+@pytest.fixture
+def scene():
+    return random_cap_scene(1)
+
+
+def _on_bottle(lib, controller, cap="inner_cap"):
+    assert lib.grasp(cap).ok and lib.move_object(cap, "bottle").ok
+    controller.calls.clear()
+
+
+def test_move_object_sets_the_cap_on_the_bottle_neck(one_robot, scene):
+    lib = CapSkillLibrary(one_robot, scene)
+    lib.grasp("inner_cap")
+    assert lib.move_object("inner_cap", "bottle").ok
+    bottle = np.array(scene.object("bottle").position)
+    assert np.allclose(one_robot.calls[-1].args["pose"].position_m, bottle + [0, 0, 0.12])  # the cap library's height
+
+
+def test_tighten_turns_clockwise_seen_from_above_until_the_cap_seats(one_robot, scene):
+    lib = CapSkillLibrary(one_robot, scene)
+    _on_bottle(lib, one_robot)
+    one_robot.profiles["robot"] = [0.005, 0.01, 0.03]
+    result = lib.tighten("inner_cap", "bottle")
+    assert result.ok
+    (twist,) = one_robot.calls
+    assert np.allclose(twist.args["axis"], [0, 0, -1])
+    assert twist.args["until"] == TorqueAbove(0.02)
+    assert (twist.args["torque_limit_nm"], twist.args["max_angle_rad"]) == (3.0, 1.5)
+
+
+def test_a_stroke_that_ends_before_the_cap_seats_is_returned_for_replanning(one_robot, scene):
+    lib = CapSkillLibrary(one_robot, scene)
+    _on_bottle(lib, one_robot)
+    lib.set_condition("tighten", TorqueAbove(2.0))  # the threshold learned from the demonstration
+    one_robot.profiles["robot"] = [0.01, 0.5]
+    assert lib.tighten("inner_cap", "bottle").outcome is Outcome.CONDITION_NEVER_MET
+
+
+def test_tighten_past_the_torque_limit_says_so(one_robot, scene):
+    lib = CapSkillLibrary(one_robot, scene)
+    _on_bottle(lib, one_robot)
+    lib.set_condition("tighten", TorqueAbove(5.0))
+    one_robot.profiles["robot"] = [1.0, 3.2]
+    assert lib.tighten("inner_cap", "bottle").outcome is Outcome.TORQUE_LIMIT
+
+
+def test_tighten_with_an_empty_hand_fails_its_precondition(one_robot, scene):
+    result = CapSkillLibrary(one_robot, scene).tighten("inner_cap", "bottle")
+    assert result.outcome is Outcome.PRECONDITION_FAILED
+
+
+def test_the_goal_is_each_cap_tightened_in_goal_order():
+    assert CapSkillLibrary.goal_atoms(random_cap_scene(0)) == ("(tightened inner_cap bottle)", "(tightened outer_cap bottle)")
+    assert CapSkillLibrary.goal_atoms(load_scene(default_scene_path("cap"))) == ("(tightened cap bottle)",)
