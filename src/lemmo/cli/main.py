@@ -38,6 +38,7 @@ def _root(
 from lemmo.cli import inspect as _inspect  # noqa: E402
 from lemmo.cli import scene as _scene  # noqa: E402
 from lemmo.cli import tactile as _tactile  # noqa: E402
+from lemmo.cli import pddl as _pddl  # noqa: E402
 from lemmo.cli import bag as _bag  # noqa: E402
 from lemmo.cli import view as _view  # noqa: E402
 from lemmo.cli import record as _record  # noqa: E402
@@ -46,6 +47,7 @@ _inspect.register(app)
 app.add_typer(_scene.app, name="scene")
 _tactile.register(app)
 app.add_typer(_tactile.app, name="tactile")
+app.add_typer(_pddl.app, name="pddl")
 _bag.register(app)
 _record.register(app)
 _view.register(app)
