@@ -147,3 +147,16 @@ def test_require_names_the_missing_modality(tmp_path):
         demo.require("wrench")
         with pytest.raises(DemonstrationError, match="no tactile stream"):
             demo.require("tactile")
+
+
+@pytest.mark.parametrize("compression", ["lzf", "gzip", "none"])
+def test_image_compression_is_a_choice_and_lossless(tmp_path, make_demonstration, compression):
+    original = make_demonstration()
+    path = save(original, tmp_path / "d.h5", image_compression=compression)
+    with load(path) as demo:
+        frames = demo.cameras["top"].frames
+        assert frames.compression == (None if compression == "none" else compression)
+        assert frames.chunks == (1, 24, 32, 3)
+        np.testing.assert_array_equal(frames[:], original.cameras["top"].frames)
+    with pytest.raises(ValueError, match="image_compression must be"):
+        DemonstrationWriter(tmp_path / "x.h5", original.meta, image_compression="zstd")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import h5py
 import numpy as np
@@ -23,6 +23,8 @@ SCHEMA_VERSION = 1
 SUPPORTED_VERSIONS = (1,)
 EXTRAS_GROUP = "extras"  # free space for a lab's own data; lemmo ignores it
 _FLUSH_SAMPLES = 256
+_FLUSH_BYTES = 16 * 2**20  # image streams flush by size, so a buffer stays small whatever the resolution
+ImageCompression = Literal["lzf", "gzip", "none"]
 
 
 # ----------------------------------------------------------------------------------------------------------- reading
@@ -173,12 +175,16 @@ class DemonstrationWriter:
     ...     w.append("wrench/leader", t_s, wrench=np.zeros(6))
     ...     w.append("camera/top", t_s, frames=image)
 
-    If the block raises, nothing appears under the final name.
+    If the block raises, nothing appears under the final name. Image streams are compressed with `image_compression`:
+    'lzf' (default: ~100 MB/s, read by h5py everywhere), 'gzip' (slower, read by every HDF5 tool) or 'none'.
     """
 
-    def __init__(self, path: str | Path, meta: DemonstrationMeta):
+    def __init__(self, path: str | Path, meta: DemonstrationMeta, image_compression: ImageCompression = "lzf"):
+        if image_compression not in ("lzf", "gzip", "none"):
+            raise ValueError(f"image_compression must be 'lzf', 'gzip' or 'none', got {image_compression!r}")
         self.path = Path(path)
         self.meta = meta
+        self.image_compression = image_compression
         self._atomic = atomic_path(self.path)
         self._h5: h5py.File | None = None
         self._buffers: dict[str, _StreamBuffer] = {}
@@ -211,7 +217,9 @@ class DemonstrationWriter:
         """Add a block of samples to a stream: `t_s` (N,) and each field (N, ...)."""
         buf = self._buffers.get(stream_path)
         if buf is None:
-            buf = self._buffers[stream_path] = _StreamBuffer(self._h5, stream_path, stream_type(stream_path), self.path)
+            buf = self._buffers[stream_path] = _StreamBuffer(
+                self._h5, stream_path, stream_type(stream_path), self.path, self.image_compression
+            )
         buf.extend(np.asarray(t_s, dtype=np.float64).reshape(-1), values)
 
     def set_attr(self, stream_path: str, key: str, value: str) -> None:
@@ -244,10 +252,11 @@ class DemonstrationWriter:
 class _StreamBuffer:
     """Pending samples of one stream and the resizable datasets they are flushed into."""
 
-    def __init__(self, h5: h5py.File, stream_path: str, cls: type[Stream], file_path: Path):
+    def __init__(self, h5: h5py.File, stream_path: str, cls: type[Stream], file_path: Path, compression: str):
         if len(stream_path.split("/")) != cls.NAME_PARTS + 1:
             raise DemonstrationError(file_path, stream_path, f"a {cls.GROUP} stream path has {cls.NAME_PARTS} name part(s) after '{cls.GROUP}/'")
-        self.h5, self.path, self.cls, self.file_path = h5, stream_path, cls, file_path
+        self.h5, self.path, self.cls, self.file_path, self.compression = h5, stream_path, cls, file_path, compression
+        self.pending_bytes = 0
         self.times: list[np.ndarray] = []
         self.values: dict[str, list[np.ndarray]] = {k: [] for k in cls.FIELDS}
         self.pending = 0
@@ -270,10 +279,11 @@ class _StreamBuffer:
             if len(value) != len(t_s):
                 raise DemonstrationError(self.file_path, f"{self.path}/{key}", f"shape mismatch: {len(value)} samples for {len(t_s)} timestamps")
             self.values[key].append(value)
+            self.pending_bytes += value.nbytes
         self.last_t = float(t_s[-1]) if len(t_s) else self.last_t
         self.times.append(t_s)
         self.pending += len(t_s)
-        if self.pending >= _FLUSH_SAMPLES:
+        if self.pending >= _FLUSH_SAMPLES or self.pending_bytes >= _FLUSH_BYTES:
             self.flush()
 
     def _create(self) -> dict[str, h5py.Dataset]:
@@ -286,7 +296,9 @@ class _StreamBuffer:
             _check_field(self.file_path, where, first.dtype, (1, *sample), spec, 1)
             dtype = np.uint8 if spec.dtype_kinds == "u" else np.float64
             chunks = (1, *sample) if spec.image else (max(1, 16384 // max(1, int(np.prod(sample)))), *sample)
-            compression = {"compression": "gzip", "compression_opts": 1} if spec.image else {}
+            compression = {}
+            if spec.image and self.compression != "none":
+                compression = {"compression": self.compression, **({"compression_opts": 1} if self.compression == "gzip" else {})}
             datasets[key] = grp.create_dataset(
                 key, shape=(0, *sample), maxshape=(None, *sample), dtype=dtype, chunks=chunks, **compression
             )
@@ -318,11 +330,12 @@ class _StreamBuffer:
         for values in self.values.values():
             values.clear()
         self.pending = 0
+        self.pending_bytes = 0
 
 
-def save(demo: Demonstration, path: str | Path) -> Path:
+def save(demo: Demonstration, path: str | Path, image_compression: ImageCompression = "lzf") -> Path:
     """Write `demo` to `path` atomically (a crash never leaves a half-written file under that name)."""
-    with DemonstrationWriter(path, demo.meta) as writer:
+    with DemonstrationWriter(path, demo.meta, image_compression=image_compression) as writer:
         for stream in demo.streams.all():
             writer.write_stream(stream)
     return Path(path)
