@@ -1,0 +1,15 @@
+"""The LLM side of the reasoner: a client for any OpenAI-compatible chat endpoint with validated structured
+answers, retries, an on-disk cache and a usage ledger; messages with images; prompt templates."""
+
+from lemmo.llm.cache import CacheEntry, ResponseCache, request_key
+from lemmo.llm.client import LLMClient, Validate
+from lemmo.llm.config import LLMConfig, ReasonerSpec, StructuredMode, parse_reasoner_spec
+from lemmo.llm.errors import LLMAnswerError, LLMConfigError, LLMError
+from lemmo.llm.messages import Message, assistant, image_data_url, system, user
+from lemmo.llm.usage import StageUsage, UsageLedger
+
+__all__ = [
+    "CacheEntry", "LLMAnswerError", "LLMClient", "LLMConfig", "LLMConfigError", "LLMError", "Message",
+    "ReasonerSpec", "ResponseCache", "StageUsage", "StructuredMode", "UsageLedger", "Validate", "assistant",
+    "image_data_url", "parse_reasoner_spec", "request_key", "system", "user",
+]

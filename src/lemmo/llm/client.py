@@ -1,0 +1,230 @@
+"""The LLM client: one validated, structured answer per `ask`, through the official `openai` SDK.
+
+Per request: the schema goes in the prompt and, where the endpoint supports it, in `response_format` as a JSON
+schema (else JSON mode); the answer is validated with pydantic and an optional caller check, and a rejected answer
+gets one repair round that quotes the reason. 429, 5xx and timeouts are retried with exponential backoff (or the
+server's Retry-After). Accepted answers are cached on disk by the exact request; usage is booked per stage.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import re
+import time
+from collections.abc import Callable, Sequence
+from typing import TypeVar
+
+import openai
+from pydantic import BaseModel, ValidationError
+
+from lemmo.llm import prompts
+from lemmo.llm.cache import CacheEntry, ResponseCache, request_key
+from lemmo.llm.config import LLMConfig
+from lemmo.llm.errors import LLMAnswerError, LLMError
+from lemmo.llm.messages import Message, assistant, system, user
+from lemmo.llm.usage import StageUsage, UsageLedger
+
+log = logging.getLogger(__name__)
+T = TypeVar("T", bound=BaseModel)
+Validate = Callable[[T], str | None]
+"""A caller's semantic check of a parsed answer: None accepts it, a reason rejects it (and goes to the repair)."""
+_FENCE = re.compile(r"^\s*```(?:json)?\s*\n(.*?)\n\s*```\s*$", re.DOTALL)
+
+
+class LLMClient:
+    """Asks an OpenAI-compatible chat endpoint for answers that validate against a pydantic schema.
+
+    `sleep` and `clock` are injectable so backoff can be tested without waiting.
+    """
+
+    def __init__(self, config: LLMConfig, *, ledger: UsageLedger | None = None,
+                 sleep: Callable[[float], None] = time.sleep, clock: Callable[[], float] = time.monotonic):
+        self.config = config
+        self.ledger = ledger if ledger is not None else UsageLedger()
+        self._sleep = sleep
+        self._clock = clock
+        self._cache = ResponseCache(config.cache_dir) if config.cache_dir is not None else None
+        self._json_schema_refused = config.structured == "json_object"
+        self._sdk = openai.OpenAI(base_url=config.base_url, api_key=config.key_value(), timeout=config.timeout_s,
+                                  max_retries=0)  # retries are ours: backoff with an injectable sleep
+
+    def close(self) -> None:
+        self._sdk.close()
+
+    def __enter__(self) -> LLMClient:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    @property
+    def uses_json_schema(self) -> bool:
+        """Whether requests carry the schema in `response_format` (False once the endpoint refused it)."""
+        return not self._json_schema_refused
+
+    def ask(self, stage: str, messages: Sequence[Message], schema: type[T], validate: Validate | None = None) -> T:
+        """The answer to `messages` as a `schema` instance, checked by `validate` if given; booked under `stage`.
+
+        Raises `LLMAnswerError` when the answer and its single repair both fail, `LLMError` when the endpoint
+        cannot serve the request.
+        """
+        usage = self.ledger.stage(stage)
+        conversation = self._with_answer_format(messages, schema)
+        key = request_key(self._cache_request(conversation, schema))
+        cached = self._from_cache(key, schema, validate)
+        if cached is not None:
+            usage.cache_hits += 1
+            return cached
+        problems: list[str] = []
+        prompt_tokens = completion_tokens = 0
+        for round_ in range(2):
+            content, finish_reason, tokens = self._complete(stage, conversation, schema, usage)
+            prompt_tokens, completion_tokens = prompt_tokens + tokens[0], completion_tokens + tokens[1]
+            answer, problem = _check(content, finish_reason, schema, validate)
+            if problem is None:
+                if self._cache is not None:
+                    self._cache.put(CacheEntry(key=key, stage=stage, model=self.config.model, content=content,
+                                               prompt_tokens=prompt_tokens, completion_tokens=completion_tokens))
+                return answer
+            problems.append(problem)
+            log.info("stage %s: answer rejected (%s)", stage, problem)
+            if round_ == 0:
+                usage.repairs += 1
+                conversation = [*conversation, assistant(content), user(prompts.render("repair", problem=problem))]
+        raise LLMAnswerError(stage, schema.__name__, problems)
+
+    # request building -----------------------------------------------------------------------------------------
+    @staticmethod
+    def _with_answer_format(messages: Sequence[Message], schema: type[BaseModel]) -> list[Message]:
+        """The messages with the schema stated in the system prompt (every endpoint sees it, JSON mode needs it)."""
+        instruction = prompts.render("json_answer", schema=json.dumps(schema.model_json_schema(), indent=1))
+        if messages and messages[0].role == "system":
+            first = messages[0]
+            return [Message("system", f"{first.text}\n\n{instruction}", first.image_urls), *messages[1:]]
+        return [system(instruction), *messages]
+
+    def _body(self, conversation: Sequence[Message], schema: type[BaseModel], json_schema: bool) -> dict:
+        body: dict = {"model": self.config.model, "messages": [m.to_wire() for m in conversation],
+                      "temperature": self.config.temperature}
+        if self.config.seed is not None:
+            body["seed"] = self.config.seed
+        if self.config.max_tokens is not None:
+            body["max_tokens"] = self.config.max_tokens
+        if json_schema:
+            body["response_format"] = {"type": "json_schema", "json_schema": {
+                "name": _schema_name(schema), "schema": schema.model_json_schema(), "strict": False}}
+        else:
+            body["response_format"] = {"type": "json_object"}
+        return body
+
+    def _cache_request(self, conversation: Sequence[Message], schema: type[BaseModel]) -> dict:
+        """The request as asked for (configured structured mode, not the one a fallback settled on), so a re-run
+        of the same question hits the cache whatever this process learnt about the endpoint."""
+        body = self._body(conversation, schema, json_schema=self.config.structured != "json_object")
+        return {**body, "structured": self.config.structured}
+
+    # one completion, with retries -----------------------------------------------------------------------------
+    def _complete(self, stage: str, conversation: Sequence[Message], schema: type[BaseModel],
+                  usage: StageUsage) -> tuple[str, str | None, tuple[int, int]]:
+        images = sum(len(m.image_urls) for m in conversation)
+        started = self._clock()
+        attempt = 0
+        try:
+            while True:
+                body = self._body(conversation, schema, json_schema=not self._json_schema_refused)
+                usage.requests += 1
+                usage.images += images
+                try:
+                    completion = self._sdk.chat.completions.create(**body)
+                except openai.BadRequestError as exc:
+                    if self._may_fall_back(exc):
+                        self._json_schema_refused = True
+                        log.info("%s refused response_format json_schema; using JSON mode from now on",
+                                 self.config.base_url)
+                        continue
+                    raise LLMError(f"stage {stage!r}: {self.config.base_url} rejected the request (HTTP 400): "
+                                   f"{exc.message}") from None
+                except (openai.APITimeoutError, openai.RateLimitError, openai.InternalServerError) as exc:
+                    if attempt >= self.config.max_retries:
+                        raise LLMError(f"stage {stage!r}: {self.config.base_url} failed {attempt + 1} attempts "
+                                       f"(max_retries={self.config.max_retries}); last: {_describe(exc)}") from None
+                    delay = self._backoff(attempt, exc)
+                    log.info("stage %s: %s, retrying in %.2f s", stage, _describe(exc), delay)
+                    usage.retries += 1
+                    attempt += 1
+                    self._sleep(delay)
+                    continue
+                except openai.APIStatusError as exc:
+                    raise LLMError(f"stage {stage!r}: {self.config.base_url} refused the request: "
+                                   f"{_describe(exc)}") from None
+                except openai.APIConnectionError as exc:
+                    raise LLMError(f"stage {stage!r}: cannot reach {self.config.base_url} ({exc.message}); is the "
+                                   f"server running and the base URL right?") from None
+                break
+        finally:
+            usage.latency_s += self._clock() - started
+        tokens = (0, 0)
+        if completion.usage is not None:
+            tokens = (completion.usage.prompt_tokens or 0, completion.usage.completion_tokens or 0)
+        usage.prompt_tokens += tokens[0]
+        usage.completion_tokens += tokens[1]
+        if not completion.choices:
+            return "", None, tokens
+        choice = completion.choices[0]
+        return choice.message.content or choice.message.refusal or "", choice.finish_reason, tokens
+
+    def _may_fall_back(self, exc: openai.BadRequestError) -> bool:
+        text = f"{exc.message} {json.dumps(exc.body, default=str)}"
+        return (self.config.structured == "auto" and not self._json_schema_refused
+                and ("response_format" in text or "json_schema" in text))
+
+    def _backoff(self, attempt: int, exc: openai.APIError) -> float:
+        """The server's Retry-After if it sent one, else backoff_s * 2**attempt; capped at backoff_max_s."""
+        delay = self.config.backoff_s * 2 ** attempt
+        response = getattr(exc, "response", None)
+        if response is not None:
+            try:
+                delay = float(response.headers.get("retry-after", delay))
+            except ValueError:
+                pass
+        return min(max(delay, 0.0), self.config.backoff_max_s)
+
+    def _from_cache(self, key: str, schema: type[T], validate: Validate | None) -> T | None:
+        entry = self._cache.get(key) if self._cache is not None else None
+        if entry is None:
+            return None
+        answer, problem = _check(entry.content, "stop", schema, validate)
+        if problem is not None:
+            log.info("cached answer %s no longer accepted (%s); asking again", key[:12], problem)
+        return answer
+
+
+def _check(content: str, finish_reason: str | None, schema: type[T],
+           validate: Validate | None) -> tuple[T | None, str | None]:
+    """The parsed answer, or the reason it is not acceptable."""
+    match = _FENCE.match(content)
+    text = match.group(1) if match else content
+    try:
+        answer = schema.model_validate_json(text)
+    except ValidationError as exc:
+        problems = "; ".join(f"{'.'.join(map(str, e['loc'])) or 'answer'}: {e['msg']}"
+                             for e in exc.errors(include_url=False))
+        cut = " (the answer was cut off at max_tokens)" if finish_reason == "length" else ""
+        return None, f"not a valid {schema.__name__}{cut}: {problems}"
+    if validate is not None:
+        reason = validate(answer)
+        if reason:
+            return None, reason
+    return answer, None
+
+
+def _describe(exc: openai.APIError) -> str:
+    if isinstance(exc, openai.APIStatusError):
+        return f"HTTP {exc.status_code}: {exc.message}"
+    return exc.message
+
+
+def _schema_name(schema: type[BaseModel]) -> str:
+    """The name response_format requires: [a-zA-Z0-9_-], at most 64 characters."""
+    return re.sub(r"[^a-zA-Z0-9_-]", "_", schema.__name__)[:64] or "answer"

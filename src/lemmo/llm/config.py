@@ -1,0 +1,102 @@
+"""Which endpoint and model the LLM reasoner talks to, from options or the environment, and the reasoner spec string.
+
+Any OpenAI-compatible chat endpoint works (OpenAI, vLLM, Ollama, llama.cpp server, LM Studio, ...): only
+`base_url`, `model` and, where the server checks one, the key differ. The key is a `SecretStr`, so it never shows
+in a repr, a log line or a dumped config.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, SecretStr, ValidationError, field_validator
+
+from lemmo.llm.errors import LLMConfigError
+
+DEFAULT_BASE_URL = "https://api.openai.com/v1"
+ENV_BASE_URL = "LEMMO_LLM_BASE_URL"
+ENV_MODEL = "LEMMO_LLM_MODEL"
+ENV_API_KEYS = ("LEMMO_LLM_API_KEY", "OPENAI_API_KEY")
+ENV_CACHE_DIR = "LEMMO_LLM_CACHE_DIR"
+
+StructuredMode = Literal["auto", "json_schema", "json_object"]
+"""`json_schema`: the endpoint enforces the schema; `json_object`: JSON mode, the schema goes in the prompt;
+`auto`: json_schema, falling back to json_object (remembered) when the endpoint rejects it."""
+
+
+class LLMConfig(BaseModel):
+    """Everything that decides how a request is made. Build it with `LLMConfig.from_environment(...)`."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    model: str = Field(min_length=1)
+    base_url: str = DEFAULT_BASE_URL
+    api_key: SecretStr | None = None
+    timeout_s: float = Field(60.0, gt=0)
+    max_retries: int = Field(4, ge=0, le=20)
+    backoff_s: float = Field(1.0, ge=0)
+    backoff_max_s: float = Field(30.0, ge=0)
+    structured: StructuredMode = "auto"
+    cache_dir: Path | None = None
+    temperature: float = Field(0.0, ge=0, le=2)
+    seed: int | None = 0
+    max_tokens: int | None = Field(None, gt=0)
+
+    @field_validator("base_url")
+    @classmethod
+    def _http_url(cls, value: str) -> str:
+        if not value.startswith(("http://", "https://")):
+            raise ValueError(f"expected an http:// or https:// URL, got {value!r}")
+        return value.rstrip("/")
+
+    @classmethod
+    def from_environment(cls, environ: Mapping[str, str] | None = None, **options: object) -> LLMConfig:
+        """Options win; missing ones come from LEMMO_LLM_BASE_URL, LEMMO_LLM_MODEL, LEMMO_LLM_API_KEY (else
+        OPENAI_API_KEY) and LEMMO_LLM_CACHE_DIR. Options set to None count as missing."""
+        env = os.environ if environ is None else environ
+        values = {k: v for k, v in options.items() if v is not None}
+        fallbacks = {"base_url": env.get(ENV_BASE_URL), "model": env.get(ENV_MODEL),
+                     "api_key": next((env[k] for k in ENV_API_KEYS if env.get(k)), None),
+                     "cache_dir": env.get(ENV_CACHE_DIR)}
+        for key, value in fallbacks.items():
+            if key not in values and value:
+                values[key] = value
+        if "model" not in values:
+            raise LLMConfigError(f"no LLM model given: pass model=... (or llm:MODEL as the reasoner) "
+                                 f"or set {ENV_MODEL}")
+        try:
+            return cls(**values)
+        except ValidationError as exc:
+            problems = "; ".join(f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors())
+            raise LLMConfigError(f"bad LLM configuration: {problems}") from None
+
+    def key_value(self) -> str:
+        """The key to send; servers that check none (Ollama, llama.cpp, vLLM by default) get a placeholder."""
+        return self.api_key.get_secret_value() if self.api_key else "no-key"
+
+
+@dataclass(frozen=True)
+class ReasonerSpec:
+    """A parsed reasoner choice: `symbolic` (no model) or `llm:MODEL`."""
+
+    kind: Literal["symbolic", "llm"]
+    model: str | None = None
+
+    def __str__(self) -> str:
+        return self.kind if self.model is None else f"{self.kind}:{self.model}"
+
+
+def parse_reasoner_spec(spec: str) -> ReasonerSpec:
+    """`symbolic` or `llm:MODEL` (the model may itself hold colons, as Ollama tags do: `llm:llava:13b`)."""
+    text = spec.strip() if isinstance(spec, str) else ""
+    kind, sep, model = text.partition(":")
+    if kind == "symbolic" and not sep:
+        return ReasonerSpec("symbolic")
+    if kind == "llm" and model.strip():
+        return ReasonerSpec("llm", model.strip())
+    raise LLMConfigError(f"bad reasoner {spec!r}: expected 'symbolic' or 'llm:MODEL' (e.g. llm:gpt-4o, "
+                         f"llm:llava:13b)")

@@ -1,0 +1,1 @@
+"""Test support shared by test folders: the loopback chat-completions server."""
