@@ -166,6 +166,26 @@ def test_a_client_error_is_not_retried(chat_server, make_client, sleeps):
     assert len(chat_server.requests) == 1 and sleeps == []
 
 
+@pytest.mark.parametrize("body", ['{"choices": "oops"}', '{"choices": []}', '{"object": "chat.completion"}',
+                                  "not json at all"])
+def test_a_malformed_completion_is_an_error_naming_the_endpoint(chat_server, make_client, body):
+    chat_server.script(Reply.raw(body))
+    with pytest.raises(LLMError, match=f"{chat_server.base_url} sent a malformed"):
+        ask(make_client())
+
+
+@pytest.mark.parametrize("stage,messages,schema,message", [
+    ("", [user("q")], SkillChoice, "stage must be a non-empty name"),
+    ("skills", [{"role": "user", "content": "q"}], SkillChoice, r"lemmo.llm.Message .*got \['dict'\]"),
+    ("skills", [], SkillChoice, "non-empty sequence"),
+    ("skills", [user("q")], dict, "pydantic BaseModel class"),
+])
+def test_a_malformed_ask_is_an_error_before_any_request(chat_server, make_client, stage, messages, schema, message):
+    with pytest.raises(LLMError, match=message):
+        make_client().ask(stage, messages, schema)
+    assert chat_server.requests == []
+
+
 def test_an_unreachable_endpoint_is_named():
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))

@@ -29,11 +29,17 @@ class Reply:
     prompt_tokens: int = 11
     completion_tokens: int = 7
     finish_reason: str = "stop"
+    raw_body: str | None = None
 
     @classmethod
     def answer(cls, content: str | dict, **kwargs) -> Reply:
         """A 200 with this assistant message (a dict is sent as its JSON text)."""
         return cls(content=content if isinstance(content, str) else json.dumps(content), **kwargs)
+
+    @classmethod
+    def raw(cls, body: str, status: int = 200) -> Reply:
+        """This body exactly, as a broken server might send it."""
+        return cls(status=status, raw_body=body)
 
     @classmethod
     def failure(cls, status: int, message: str, **kwargs) -> Reply:
@@ -124,6 +130,8 @@ def _handler(server: ChatServer) -> type[BaseHTTPRequestHandler]:
 
 
 def _payload(reply: Reply, model: str) -> bytes:
+    if reply.raw_body is not None:
+        return reply.raw_body.encode()
     if reply.status != 200:
         return json.dumps({"error": {"message": reply.error, "type": "invalid_request_error", "param": None,
                                      "code": None}}).encode()

@@ -69,6 +69,7 @@ class LLMClient:
         Raises `LLMAnswerError` when the answer and its single repair both fail, `LLMError` when the endpoint
         cannot serve the request.
         """
+        _check_request(stage, messages, schema)
         usage = self.ledger.stage(stage)
         conversation = self._with_answer_format(messages, schema)
         key = request_key(self._cache_request(conversation, schema))
@@ -161,18 +162,25 @@ class LLMClient:
                 except openai.APIConnectionError as exc:
                     raise LLMError(f"stage {stage!r}: cannot reach {self.config.base_url} ({exc.message}); is the "
                                    f"server running and the base URL right?") from None
+                except (openai.OpenAIError, ValueError) as exc:  # the SDK lets a non-JSON body's JSONDecodeError out
+                    raise LLMError(f"stage {stage!r}: {self.config.base_url} sent a malformed response "
+                                   f"({type(exc).__name__}: {exc})") from None
                 break
         finally:
             usage.latency_s += self._clock() - started
-        tokens = (0, 0)
-        if completion.usage is not None:
-            tokens = (completion.usage.prompt_tokens or 0, completion.usage.completion_tokens or 0)
-        usage.prompt_tokens += tokens[0]
-        usage.completion_tokens += tokens[1]
-        if not completion.choices:
-            return "", None, tokens
-        choice = completion.choices[0]
-        return choice.message.content or choice.message.refusal or "", choice.finish_reason, tokens
+        try:  # the SDK does not check a 200 body's shape; a broken server must not surface as an AttributeError
+            tokens = (0, 0)
+            if completion.usage is not None:
+                tokens = (completion.usage.prompt_tokens or 0, completion.usage.completion_tokens or 0)
+            choice = completion.choices[0]
+            content = choice.message.content or choice.message.refusal or ""
+            finish_reason = choice.finish_reason
+        except (AttributeError, IndexError, TypeError, KeyError) as exc:
+            raise LLMError(f"stage {stage!r}: {self.config.base_url} sent a malformed chat completion "
+                           f"({type(exc).__name__}: {exc}); expected choices[0].message.content") from None
+        usage.prompt_tokens += int(tokens[0])
+        usage.completion_tokens += int(tokens[1])
+        return str(content), finish_reason, tokens
 
     def _may_fall_back(self, exc: openai.BadRequestError) -> bool:
         text = f"{exc.message} {json.dumps(exc.body, default=str)}"
@@ -198,6 +206,17 @@ class LLMClient:
         if problem is not None:
             log.info("cached answer %s no longer accepted (%s); asking again", key[:12], problem)
         return answer
+
+
+def _check_request(stage: object, messages: Sequence[object], schema: object) -> None:
+    if not isinstance(stage, str) or not stage:
+        raise LLMError(f"the stage must be a non-empty name (it books the usage), got {stage!r}")
+    if not (isinstance(schema, type) and issubclass(schema, BaseModel)):
+        raise LLMError(f"stage {stage!r}: the schema must be a pydantic BaseModel class, got {schema!r}")
+    odd = [type(m).__name__ for m in messages if not isinstance(m, Message)]
+    if odd or not messages:
+        raise LLMError(f"stage {stage!r}: expected a non-empty sequence of lemmo.llm.Message (build them with "
+                       f"system(...) and user(text, *images)), got {odd or 'none'}")
 
 
 def _check(content: str, finish_reason: str | None, schema: type[T],

@@ -148,7 +148,7 @@ class SandboxPose:
         return iter(self._values)
 
     def __len__(self) -> int:
-        return 7
+        return len(self._values)
 
 
 class SandboxPerception:
@@ -471,7 +471,8 @@ class _Checker:
             if self.bad_identifier(func, func.id):
                 return
             if func.id not in BARE_FUNCTIONS:
-                self.reject(func, f"call to {func.id}", f"not an allowed function (allowed: {', '.join(BARE_FUNCTIONS)})")
+                self.reject(func, f"call to {func.id}",
+                            f"not an allowed function (allowed: {', '.join(BARE_FUNCTIONS)})")
                 return
             if node.keywords:
                 self.reject(node, f"keyword argument to {func.id}", "pass arguments by position")
