@@ -90,16 +90,19 @@ def world_spec(scene: Scene) -> CableWorldSpec:
     return CableWorldSpec(cable=cable, clips=tuple(clips), hold_arc_m=hold, grasp_arcs_m={"leader": hold}, wrench_noise=noise, physics=p)
 
 
-def over_clip(spec: CableWorldSpec, clip: str, hover_m: float, grip_offset_m: float, robots: tuple[str, ...] = ROBOTS) -> CableWorldSpec:
-    """The same world started at one clip: the cable straight along its slot `hover_m` above the lips, held by
-    `robots` (leader `grip_offset_m` beyond the clip, follower as far before it), its fixture 0.2 m before it."""
+def over_clip(spec: CableWorldSpec, clip: str, hover_m: float, grip_offset_m: float, stretched: bool, slack_m: float = 0.0) -> CableWorldSpec:
+    """The same world started at one clip: the cable laid straight along its slot `hover_m` above the lips from a
+    fixture 0.2 m before the clip, the leader holding it `grip_offset_m + slack_m` beyond the clip and, if
+    `stretched`, the follower `grip_offset_m` before it. (The trial moves the leader back by `slack_m`.)"""
     c = next(c for c in spec.clips if c.name == clip)
     along = np.array([-math.sin(c.yaw_rad), math.cos(c.yaw_rad), 0.0])
     height = c.entry_height_m + hover_m
     anchor = np.r_[np.array(c.position_m[:2]) - ANCHOR_BEFORE_FIRST_CLIP_M * along[:2], height]
     cable = replace(spec.cable, anchor_m=tuple(anchor), direction=tuple(along))
-    arcs = {"leader": ANCHOR_BEFORE_FIRST_CLIP_M + grip_offset_m, "follower": ANCHOR_BEFORE_FIRST_CLIP_M - grip_offset_m}
-    return replace(spec, cable=cable, grasp_arcs_m={r: arcs[r] for r in robots})
+    arcs = {"leader": ANCHOR_BEFORE_FIRST_CLIP_M + grip_offset_m + slack_m}
+    if stretched:
+        arcs["follower"] = ANCHOR_BEFORE_FIRST_CLIP_M - grip_offset_m
+    return replace(spec, cable=cable, grasp_arcs_m=arcs)
 
 
 def _axis_signs(robot: str, axis: int) -> float:

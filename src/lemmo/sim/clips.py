@@ -22,12 +22,12 @@ from lemmo.sim.robot import CONTACT_BIT_CABLE, CONTACT_BIT_RIGID
 
 FLOOR_HEIGHT_M = 0.02  # seat floor above the table
 CHANNEL_HALF_WIDTH_M = 0.0036  # walls of the seat channel, wide enough for the largest cable
-LIP_RADIUS_M = 0.002
+LIP_RADIUS_M = 0.003
 LIP_HALF_LENGTH_M = 0.006
-LIP_HEIGHT_M = FLOOR_HEIGHT_M + 0.0075  # lip axis above the table
+LIP_HEIGHT_M = FLOOR_HEIGHT_M + 0.008  # lip axis above the table: clear of the largest seated cable
 LIP_TRAVEL_M = 0.004
 LIP_MASS_KG = 0.05  # heavy enough that the stiffest spring is stable at a 1 ms step
-BASE_HALF_LENGTH_M = 0.010
+BASE_HALF_LENGTH_M = LIP_HALF_LENGTH_M  # no longer than the lips: a bent cable must not bottom out on the ends
 
 
 @dataclass(frozen=True)

@@ -25,8 +25,8 @@ from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import REACH, SimRobot
 from lemmo.skills.controller import ActionResult
 
-GRIP_OFFSET_M = 0.045  # each hand holds the cable this far from the clip's centre, along the slot
-HOVER_M = 0.012  # the cable's centre line this far above the closed lips before inserting
+GRIP_OFFSET_M = 0.03  # each hand holds the cable this far from the clip's centre, along the slot
+HOVER_M = 0.008  # the cable's centre line this far above the closed lips before inserting
 SAG_M = 0.01  # the leader stops this much short of the cable's length along its route, then draws it taut
 TAUT_N = 1.5
 MAX_LEADER_BEYOND_M = 0.35

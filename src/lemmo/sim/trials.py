@@ -1,0 +1,116 @@
+"""Insertion trials at one clip: the experiments that pin the physics the method depends on.
+
+A trial starts with the cable over the clip (`cable_world.over_clip`): *stretched* - both hands hold it either side
+and the follower pulls it to a tension; *slack* - only the leader holds it and has given it some slack. Then the
+holding hands push down together, and the trial records the resistance each F/T sample and whether the cable is
+seated (simulator ground truth: trials are sim-side evaluation, not pipeline code).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from lemmo.geometry import Pose
+from lemmo.scene.model import Scene
+from lemmo.sim.cable_world import CableWorld, over_clip, world_spec
+from lemmo.sim.sim_robot import SimRobot
+from lemmo.skills.controller import ActionResult, Outcome
+
+GRIP_OFFSET_M = 0.03
+HOVER_M = 0.008
+
+
+@dataclass(frozen=True)
+class TrialConfig:
+    """How a trial is run: tension (N, stretched only), slack (m, slack only), push speed, limits, lateral miss."""
+
+    stretched: bool
+    tension_n: float = 10.0
+    slack_m: float = 0.04
+    lateral_offset_m: float = 0.0
+    speed_m_s: float = 0.006
+    force_limit_n: float = 30.0
+    max_distance_m: float = 0.04
+    stop_when_seated: bool = False
+
+
+@dataclass
+class InsertionTrace:
+    """Per F/T sample during the insertion push: time, leader resistance (N), seated; plus how the push ended."""
+
+    t_s: np.ndarray
+    resistance_n: np.ndarray
+    seated: np.ndarray
+    result: ActionResult
+    stretch: ActionResult | None
+    cable_motion_m: float  # how far the cable at the clip moved while stretching
+
+    @property
+    def ever_seated(self) -> bool:
+        return bool(self.seated.any())
+
+    @property
+    def seated_index(self) -> int | None:
+        return int(np.argmax(self.seated)) if self.ever_seated else None
+
+    def peak_before_seat_n(self) -> float:
+        i = self.seated_index
+        return float(self.resistance_n[: i if i else None].max())
+
+    def drop_n(self, window_s: float = 0.05) -> float:
+        """Largest fall of the resistance within `window_s` around the moment of seating (the snap)."""
+        i = self.seated_index
+        if i is None:
+            return 0.0
+        n = max(1, int(round(window_s / np.median(np.diff(self.t_s)))))
+        lo = max(0, i - 4 * n)
+        segment = self.resistance_n[lo : i + 2 * n]
+        before = np.maximum.accumulate(segment)
+        return float(np.max(before[:-n] - segment[n:])) if len(segment) > n else 0.0
+
+
+def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0) -> InsertionTrace:
+    """Run one insertion trial at `clip` of `scene` and return its trace."""
+    base = world_spec(scene)
+    spec = over_clip(base, clip, HOVER_M, GRIP_OFFSET_M, stretched=config.stretched, slack_m=0.0 if config.stretched else config.slack_m)
+    world = CableWorld(spec, seed=seed)
+    robot = SimRobot(world)
+    c = world.clips[clip].clip
+    centre = np.array(c.position_m)
+    along = np.array([-np.sin(c.yaw_rad), np.cos(c.yaw_rad), 0.0])
+    across = np.array([np.cos(c.yaw_rad), np.sin(c.yaw_rad), 0.0])
+    robots: tuple[str, ...] = ("leader",)
+    stretch = None
+    before, _ = world.cable.nearest(world.data, centre)
+    if config.stretched:
+        robots = ("leader", "follower")
+        stretch = robot.push(
+            "follower", -along, until=lambda p: p.resistance_force_n() >= config.tension_n, force_limit_n=config.tension_n * 2.5,
+            speed_m_s=0.01, max_distance_m=0.03,
+        )  # fmt: skip
+    else:
+        pose = robot.ee_pose("leader")
+        back = pose.position_m - config.slack_m * along + config.lateral_offset_m * across
+        robot.move_to("leader", Pose(back, pose.quat_wxyz), speed_m_s=0.05)
+    after, _ = world.cable.nearest(world.data, centre)
+    times, forces, seated = [], [], []
+
+    def record(p) -> bool:
+        times.append(p.time_s())
+        forces.append(p.resistance_force_n("leader"))
+        seated.append(world.seated()[clip])
+        return config.stop_when_seated and seated[-1]
+
+    result = robot.push_together(
+        robots, np.array([0.0, 0.0, -1.0]), until=record, force_limit_n=config.force_limit_n, speed_m_s=config.speed_m_s,
+        max_distance_m=config.max_distance_m,
+    )  # fmt: skip
+    return InsertionTrace(
+        t_s=np.array(times), resistance_n=np.array(forces), seated=np.array(seated, dtype=bool), result=result, stretch=stretch,
+        cable_motion_m=float(np.linalg.norm(after - before)),
+    )  # fmt: skip
+
+
+__all__ = ["InsertionTrace", "Outcome", "TrialConfig", "insertion_trial"]
