@@ -1,0 +1,151 @@
+"""The demonstration task plan (JSON): what the analyzer learned from one demonstration, and the planner's example.
+
+It holds the PDDL domain (with the preconditions learned from the demonstration), the skill sequence the
+demonstrator performed, the success conditions (source and thresholds before and after the F/T update), and
+provenance. Both reasoners write it; everything downstream reads only it. Layout: docs/formats.md.
+"""
+
+from __future__ import annotations
+
+import json
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from lemmo import __version__
+from lemmo.errors import LemmoError
+from lemmo.utils.atomic import write_text_atomic
+
+DEMO_PLAN_VERSION = 1
+Ablation = Literal["none", "A", "B", "C", "D"]
+"""The paper's control groups: A key frames without status, B uniform frames without status, C no F/T update,
+D no demonstration; 'none' is the full pipeline."""
+
+
+class DemoPlanError(LemmoError):
+    """A demonstration task plan file is missing or malformed."""
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class DemoStep(_Model):
+    """One skill the demonstrator performed: ξ's target and contextual object, its parameters, and when it happened."""
+
+    skill: str
+    target: str
+    context: str | None = None
+    robot: str | None = Field(default=None, description="the robot that performed it, where the reasoner tells")
+    params: dict[str, Any] = Field(default_factory=dict, description="parameters P observed or chosen for this step")
+    start_s: float | None = Field(default=None, description="time span in the demonstration (None under ablation D)")
+    end_s: float | None = None
+    status: str | None = Field(default=None, description="target object status at this step's event, if seen")
+
+    def to_pddl(self) -> str:
+        return "(" + " ".join([self.skill, self.target, *([self.context] if self.context else [])]) + ")"
+
+
+class ConditionVersion(_Model):
+    """A success condition as sandbox source, with the numeric thresholds it uses (name -> value)."""
+
+    source: str
+    thresholds: dict[str, float] = Field(default_factory=dict)
+
+
+class LearnedCondition(_Model):
+    """The success condition C_s of one skill (and variant, e.g. the clip kind), before and after the F/T update."""
+
+    skill: str
+    variant: str = Field(default="", description="'' for every use of the skill, else e.g. 'U' or 'C'")
+    signal: str = Field(description="the perception signal it is built on, e.g. 'resistance_force_n'")
+    initial: ConditionVersion
+    updated: ConditionVersion | None = Field(default=None, description="after the F/T update; None under ablation C")
+    rationale: str = ""
+
+    @property
+    def active(self) -> ConditionVersion:
+        """The version execution uses: the updated one where there is one."""
+        return self.updated or self.initial
+
+
+class LearnedPrecondition(_Model):
+    """A precondition the analyzer added to an action of the library's domain, and why."""
+
+    action: str
+    literal: str = Field(description="PDDL literal over the action's parameters, e.g. '(stretched ?target)'")
+    evidence: str = ""
+
+
+class StageUsage(_Model):
+    """What one reasoning stage cost."""
+
+    requests: int = 0
+    prompt_tokens: int = 0
+    completion_tokens: int = 0
+    images: int = 0
+    cache_hits: int = 0
+    duration_s: float = 0.0
+    prompt_hashes: list[str] = Field(default_factory=list)
+
+
+class Provenance(_Model):
+    reasoner: str = Field(description="'symbolic' or 'llm'")
+    model: str | None = None
+    ablation: Ablation = "none"
+    demonstration: str | None = Field(default=None, description="the demonstration file analyzed (None under D)")
+    stages: dict[str, StageUsage] = Field(default_factory=dict, description="per stage: translate, skills, conditions")
+    created_utc: str = Field(default_factory=lambda: datetime.now(timezone.utc).isoformat(timespec="seconds"))
+    lemmo_version: str = __version__
+
+
+class DemoTaskPlan(_Model):
+    """Everything learned from one demonstration."""
+
+    version: Literal[1] = DEMO_PLAN_VERSION
+    task: str
+    task_description: str = ""
+    library: str = Field(description="the skill library: a shipped name ('cable', 'cap') or a module path")
+    domain_pddl: str = Field(description="the PDDL domain, learned preconditions included")
+    learned_preconditions: list[LearnedPrecondition] = Field(default_factory=list)
+    steps: list[DemoStep] = Field(default_factory=list)
+    conditions: list[LearnedCondition] = Field(default_factory=list)
+    provenance: Provenance
+
+    @model_validator(mode="after")
+    def _one_condition_per_skill_variant(self) -> DemoTaskPlan:
+        keys = [(c.skill, c.variant) for c in self.conditions]
+        repeated = sorted({k for k in keys if keys.count(k) > 1})
+        if repeated:
+            raise ValueError(f"conditions: more than one condition for (skill, variant) {repeated}")
+        return self
+
+    def condition(self, skill: str, variant: str = "") -> LearnedCondition | None:
+        """The learned condition for a skill's variant, falling back to the skill's all-variant one."""
+        for key in ((skill, variant), (skill, "")):
+            for c in self.conditions:
+                if (c.skill, c.variant) == key:
+                    return c
+        return None
+
+    def save(self, path: str | Path) -> Path:
+        """Write the plan as indented JSON, atomically."""
+        return write_text_atomic(path, self.model_dump_json(indent=2) + "\n")
+
+
+def load_demo_plan(path: str | Path) -> DemoTaskPlan:
+    """Read a demonstration task plan; DemoPlanError names the file and each bad field."""
+    path = Path(path)
+    if not path.is_file():
+        raise DemoPlanError(f"{path}: no such file")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as err:
+        raise DemoPlanError(f"{path}: not valid JSON: {err}") from None
+    try:
+        return DemoTaskPlan.model_validate(data)
+    except ValidationError as err:
+        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc']) or '(plan)'}: {e['msg']}" for e in err.errors())
+        raise DemoPlanError(f"{path}: {problems}") from None
