@@ -115,3 +115,24 @@ def test_effects_delete_before_they_add(cable):
     final = check.states[-1]
     assert Atom("inserted", ("cable", "clip1")) in final
     assert Atom("at", ("cable", "clip1")) not in final and Atom("placed", ("cable",)) not in final
+
+
+def test_unified_plannings_validator_agrees_on_valid_and_invalid_plans(cable, learned):
+    from unified_planning.io import PDDLReader
+    from unified_planning.plans import ActionInstance, SequentialPlan
+    from unified_planning.shortcuts import PlanValidator, get_environment
+
+    env = get_environment()  # UP's grounder works in the global environment only
+    saved = env.error_used_name
+    env.error_used_name = False  # the object named like its type
+    try:
+        for (domain, problem), text in ((learned, DEMO_PLAN), (learned, INSERT_UNSTRETCHED), (cable, DEMO_PLAN)):
+            with pytest.warns(UserWarning, match="already"):
+                up = PDDLReader(env).parse_problem_string(domain.to_pddl(), problem.to_pddl())
+            plan = parse_plan(text)
+            up_plan = SequentialPlan([ActionInstance(up.action(s.name), [up.object(a) for a in s.args]) for s in plan])
+            with PlanValidator(name="sequential_plan_validator") as validator:
+                up_valid = validator.validate(up, up_plan).status.name == "VALID"
+            assert up_valid == validate_plan(domain, problem, plan, ordered_goals=False).ok
+    finally:
+        env.error_used_name = saved

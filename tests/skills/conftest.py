@@ -114,6 +114,19 @@ class RecordingController:
         return self._run_profile(Outcome.TORQUE_LIMIT, robot, until, torque_limit_nm, "torque_nm")
 
 
+class TwoHandController(RecordingController):
+    """The same, and it can push several robots at once (`PushesTogether`)."""
+
+    def push_together(self, robots, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
+        self.calls.append(Call("push_together", robots[0], {"robots": tuple(robots), "direction": np.asarray(direction), "until": until}))
+        return self._run_profile(Outcome.FORCE_LIMIT, robots[0], until, force_limit_n, "force_n")
+
+
+@pytest.fixture
+def two_hand_robots():
+    return TwoHandController(("leader", "follower"))
+
+
 @pytest.fixture
 def two_robots():
     return RecordingController(("leader", "follower"))

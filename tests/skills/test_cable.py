@@ -23,28 +23,49 @@ def lib(two_robots, scene):
 
 def _joined(lib, controller, clip="clip1"):
     """Carry the cable over `clip` and have the follower join; the recorded calls start afresh."""
+    controller.profiles["leader"] = [3.5]  # the cable pulls back as soon as the leader draws it on
     assert lib.move_object("cable", clip).ok
     assert lib.grasp("cable").ok
     controller.calls.clear()
 
 
-def test_the_leader_carries_the_cable_past_the_clip_along_its_slot(two_robots, lib, scene):
-    two_robots.perception.poses["leader"] = Pose(np.array([0.55, -0.40, 0.2]))
+def test_the_leader_carries_the_cable_past_the_clip_and_draws_it_taut_along_the_slot(two_robots, lib, scene):
+    two_robots.profiles["leader"] = [0.5, 1.0, 3.5]
     assert lib.move_object("cable", "clip1").ok
     assert {c.robot for c in two_robots.calls} == {"leader"}
-    final = two_robots.calls[-1].args["pose"].position_m
+    *moves, draw = two_robots.calls
     clip = np.array(scene.object("clip1").position)
-    assert np.allclose(final, clip + [0.0, 0.06, 0.05])  # 6 cm past the clip along +y (the way it travelled), 5 cm up
+    assert np.allclose(moves[-1].args["pose"].position_m, clip + [0.0, 0.03, 0.045])  # 3 cm past the clip along +y
+    assert moves[0].args["pose"].position_m[2] == pytest.approx(0.12)  # lifted to the travel height first
+    assert draw.action == "push" and np.allclose(draw.args["direction"], [0, 1, 0])
+    assert draw.args["until"] == ForceAbove(3.0)
+
+
+def test_a_cable_that_never_pulls_back_is_not_over_the_clip(two_robots, lib):
+    two_robots.profiles["leader"] = [0.2, 0.4]
+    result = lib.move_object("cable", "clip1")
+    assert result.outcome is Outcome.CONDITION_NEVER_MET
+    assert lib.grasp("cable").outcome is Outcome.PRECONDITION_FAILED  # the follower has no clip to join at
+
+
+def test_the_cable_runs_along_each_slot_towards_the_next_goal_clip(two_robots):
+    scene = random_cable_scene(7, n_clips=3).model_copy(update={"goal": ["clip3", "clip2", "clip1"]})
+    lib = CableSkillLibrary(two_robots, scene)
+    for clip in ("clip3", "clip2", "clip1"):  # clips stand in a row along +y; this goal order runs along -y
+        direction = lib.run_direction(clip)
+        yaw = np.deg2rad(scene.object(clip).yaw_deg)
+        assert direction[1] < 0
+        assert np.allclose(np.abs(direction[:2]), np.abs([-np.sin(yaw), np.cos(yaw)]))
 
 
 def test_the_follower_joins_before_the_clip_on_the_other_side(two_robots, lib, scene):
-    two_robots.perception.poses["leader"] = Pose(np.array([0.55, -0.40, 0.2]))
+    two_robots.profiles["leader"] = [3.5]
     lib.move_object("cable", "clip1")
     two_robots.calls.clear()
     assert lib.grasp("cable").ok
     assert [(c.action, c.robot) for c in two_robots.calls] == [("move_to", "follower"), ("move_to", "follower"), ("grasp", "follower")]
     at = two_robots.calls[1].args["pose"].position_m
-    assert np.allclose(at, np.array(scene.object("clip1").position) + [0.0, -0.06, 0.05])
+    assert np.allclose(at, np.array(scene.object("clip1").position) + [0.0, -0.03, 0.04])
 
 
 def test_grasp_before_the_cable_is_over_a_clip_fails_its_precondition(two_robots, lib):
@@ -107,6 +128,18 @@ def test_insert_presses_onto_the_lips_then_pushes_until_the_clip_kinds_condition
     assert push.args["until"] == default
     assert np.allclose(push.args["direction"], [0, 0, -1])
     assert two_robots.profiles["follower"] == []  # the second push started pressed on the lips
+
+
+def test_insert_pushes_both_hands_together_where_the_controller_can(two_hand_robots, scene):
+    controller = two_hand_robots
+    lib = CableSkillLibrary(controller, scene)
+    _joined(lib, controller)
+    controller.perception.grasped["leader"] = True
+    controller.profiles["follower"] = [7.0, 4.0]
+    assert lib.insert("cable", "clip1").ok
+    pushes = [c for c in controller.calls if c.action.startswith("push")]
+    assert [(c.action, c.args["robots"]) for c in pushes] == [("push_together", ("follower", "leader"))] * 2
+    assert pushes[1].args["until"] == ForceBelow(5.0)
 
 
 def test_insert_that_hits_the_force_limit_says_so(two_robots, lib):

@@ -17,14 +17,17 @@ def scene():
     return random_cap_scene(3)
 
 
-def test_top_down_points_the_hand_down_turned_by_the_yaw():
-    pose = top_down([0.5, 0.0, 0.1], np.pi / 2)
-    w, x, y, z = pose.quat_wxyz
-    # rotate the hand's z axis (0, 0, 1) by the quaternion: it must point along the table's -z
-    rot_z = np.array([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)])
-    rot_x = np.array([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)])
-    assert np.allclose(rot_z, [0, 0, -1])
-    assert np.allclose(rot_x, [0, 1, 0])  # the hand's x axis turned by 90 degrees about the table's z
+@pytest.mark.parametrize(("yaw", "along"), [(0.0, [0, 1, 0]), (np.pi / 2, [-1, 0, 0]), (0.3, [-np.sin(0.3), np.cos(0.3), 0])])
+def test_top_down_points_the_hand_down_with_its_x_axis_along_the_slot(yaw, along):
+    w, x, y, z = top_down([0.5, 0.0, 0.1], yaw).quat_wxyz
+    hand = np.array([  # the rotation matrix of the quaternion; columns are the hand's axes in the table frame
+        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+    ])
+    assert np.allclose(hand[:, 0], along)
+    assert np.allclose(hand[:, 2], [0, 0, -1])
+    assert np.allclose(hand[:, 1], np.cross(hand[:, 2], hand[:, 0]))  # a right-handed frame: fingers across the slot
 
 
 def test_grasp_comes_down_on_the_object_where_the_scene_puts_it(one_robot, scene):
@@ -102,3 +105,11 @@ def test_observed_facts_report_the_grasp_perception_confirms(one_robot, scene):
 def test_a_library_needs_the_robots_it_acts_with(one_robot):
     with pytest.raises(SkillError, match=r"acts with robot 'leader'; the controller has \['robot'\]"):
         CableSkillLibrary(one_robot, load_scene(default_scene_path("cable")))
+
+
+def test_an_unreachable_pose_ends_the_skill_with_that_reason(one_robot, scene):
+    one_robot.fail_next["move_to"] = Outcome.UNREACHABLE
+    result = ObjectSkillLibrary(one_robot, scene).grasp("inner_cap")
+    assert result.outcome is Outcome.UNREACHABLE
+    assert [c.action for c in one_robot.calls] == ["move_to"]
+    assert len(result.actions) == 1

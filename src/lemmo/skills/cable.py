@@ -1,6 +1,7 @@
 """`CableSkillLibrary`: mounting a cable onto clips with two robots, "leader" and "follower" (the paper's task).
 
-The leader holds the cable throughout and carries it over each clip (`move_object`); the follower joins the grasp
+The leader holds the cable throughout and carries it over each clip, drawing it taut along the slot (`move_object`;
+the cable runs along each slot towards the next goal clip); the follower joins the grasp
 near the clip (`grasp`), both pull the cable taut (`stretch`), push it down into the clip (`insert`), and the
 follower lets go (`release`). `(grasped cable)` is the follower's grasp: the leader's never changes.
 
@@ -17,6 +18,7 @@ import numpy as np
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.skills.conditions import ForceAbove, ForceBelow
+from lemmo.skills.controller import ActionResult, PushesTogether
 from lemmo.skills.object_skills import GraspParams, ObjectSkillLibrary, ReleaseParams, top_down, yaw_of
 from lemmo.skills.library import skill
 
@@ -27,21 +29,25 @@ _UP = np.array([0.0, 0.0, 1.0])
 
 @dataclass(frozen=True)
 class CarryParams:
-    """How the leader brings the cable over a clip."""
+    """How the leader brings the cable over a clip and draws it taut along the slot."""
 
-    carry_height_m: float = 0.05  # leader's hand above the clip's base while the cable lies over the slot
-    lead_m: float = 0.06  # leader's hand this far past the clip along the slot, so the cable spans it
+    carry_height_m: float = 0.045  # leader's hand above the clip's base while the cable lies over the slot
+    lead_m: float = 0.03  # leader's hand this far past the clip along the slot when it comes down
     approach_height_m: float = 0.12  # travel height above the clip's base
+    taut_force_n: float = 3.0  # then the leader draws the cable on along the slot until it pulls back this much
+    draw_max_m: float = 0.35
+    draw_speed_m_s: float = 0.03
+    draw_force_limit_n: float = 15.0
     speed_m_s: float = 0.1
-    timeout_s: float = 10.0
+    timeout_s: float = 20.0
 
 
 @dataclass(frozen=True)
 class JoinParams(GraspParams):
     """Where the follower joins the grasp: `join_m` before the clip along the slot, at the carry height."""
 
-    join_m: float = 0.06
-    grasp_height_m: float = 0.05
+    join_m: float = 0.03
+    grasp_height_m: float = 0.04
 
 
 @dataclass(frozen=True)
@@ -97,18 +103,17 @@ class CableSkillLibrary(ObjectSkillLibrary):
         params=CarryParams,
     )
     def move_object(self, target, context, p):
-        """The leader carries the cable over the clip, its hand past the clip along the slot, the follower free."""
+        """The leader carries the cable over the clip, comes down past it and draws the cable taut along the slot."""
         here = self.controller.perception.ee_pose(LEADER)
         clip = self.object_pose(context)
-        slot = np.array([-np.sin(yaw_of(clip)), np.cos(yaw_of(clip)), 0.0])  # yaw 0: slot along +y
-        if np.dot(clip.position_m[:2] - here.position_m[:2], slot[:2]) < 0.0:
-            slot = -slot  # point the slot along the leader's travel, so the cable trails over the clip
+        slot = self.run_direction(context)
         dest = clip.position_m + p.lead_m * slot
         travel_z = clip.position_m[2] + p.approach_height_m
         hand = top_down(dest, yaw_of(clip))
-        for position in (np.r_[here.position_m[:2], travel_z], np.r_[dest[:2], travel_z]):
+        for position in (np.r_[here.position_m[:2], travel_z], np.r_[dest[:2], travel_z], dest + p.carry_height_m * _UP):
             self.act(self.controller.move_to(LEADER, Pose(position, hand.quat_wxyz), p.speed_m_s, p.timeout_s))
-        self.act(self.controller.move_to(LEADER, Pose(dest + p.carry_height_m * _UP, hand.quat_wxyz), p.speed_m_s, p.timeout_s))
+        taut = ForceAbove(p.taut_force_n)
+        self.act(self.controller.push(LEADER, slot, taut, p.draw_force_limit_n, p.draw_speed_m_s, p.draw_max_m, p.timeout_s))
         self._over[target] = (context, slot)
 
     @skill(target="cable", pre=("(not (holding))",), effect=("(grasped ?target)", "(holding)"), params=JoinParams)
@@ -154,7 +159,7 @@ class CableSkillLibrary(ObjectSkillLibrary):
         success={"U": ForceBelow(5.0), "C": ForceBelow(10.0)},
     )
     def insert(self, target, context, p):
-        """Both hands come down over the clip; the follower presses the cable onto the lips, then through them.
+        """Both hands come down over the clip and press the cable onto the lips, then through them.
 
         The success condition is evaluated only in the second push, which starts pressed on the lips: a condition
         such as "f_r < 5 N" then means the force fell after the cable snapped in. Variants are the clip kinds.
@@ -169,12 +174,30 @@ class CableSkillLibrary(ObjectSkillLibrary):
             self.act(self.controller.move_to(robot, low, p.speed_m_s, p.timeout_s))
         down = -_UP
         engage = ForceAbove(p.engage_force_u_n if kind == "U" else p.engage_force_c_n)
-        self.act(self.controller.push(FOLLOWER, down, engage, p.force_limit_n, p.speed_m_s, p.max_depth_m, p.timeout_s))
-        self.act(
-            self.controller.push(
-                FOLLOWER, down, self.condition("insert", kind), p.force_limit_n, p.speed_m_s, p.max_depth_m, p.timeout_s
+        for until in (engage, self.condition("insert", kind)):
+            self.act(self._push_down(down, until, p))
+
+    def _push_down(self, down: np.ndarray, until, p: InsertParams) -> ActionResult:
+        """Both hands together where the controller can (follower first: the condition reads it), else the follower."""
+        if isinstance(self.controller, PushesTogether):
+            return self.controller.push_together(
+                (FOLLOWER, LEADER), down, until, p.force_limit_n, p.speed_m_s, p.max_depth_m, p.timeout_s
             )
-        )
+        return self.controller.push(FOLLOWER, down, until, p.force_limit_n, p.speed_m_s, p.max_depth_m, p.timeout_s)
+
+    def run_direction(self, clip: str) -> np.ndarray:
+        """The clip's slot direction (-sin yaw, cos yaw, 0), pointed the way the cable runs: to the next goal clip."""
+        pose = self.object_pose(clip)
+        slot = np.array([-np.sin(yaw_of(pose)), np.cos(yaw_of(pose)), 0.0])  # yaw 0: the slot runs along +y
+        order = self.scene.goal_order
+        i = order.index(clip) if clip in order else -1
+        if 0 <= i < len(order) - 1:
+            run = self.object_pose(order[i + 1]).position_m - pose.position_m
+        elif i > 0:
+            run = pose.position_m - self.object_pose(order[i - 1]).position_m
+        else:
+            return slot
+        return slot if np.dot(run[:2], slot[:2]) >= 0.0 else -slot
 
     def _require_both_hands(self, target: str) -> None:
         perception = self.controller.perception

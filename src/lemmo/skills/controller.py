@@ -112,3 +112,23 @@ class RobotController(Protocol):
     ) -> ActionResult:
         """Rotate about `axis` (table frame, right hand) until `until` holds."""
         ...
+
+
+@runtime_checkable
+class PushesTogether(Protocol):
+    """A controller that can also push several robots at once (both hands inserting a stretched cable).
+
+    Optional: skills use it where a controller offers it (the simulator's `SimRobot` does), and push with one
+    robot otherwise. The condition sees the first robot as the current one; the force limit holds for each.
+    """
+
+    def push_together(
+        self,
+        robots: tuple[str, ...],
+        direction: np.ndarray,
+        until: Condition,
+        force_limit_n: float,
+        speed_m_s: float = 0.01,
+        max_distance_m: float = 0.05,
+        timeout_s: float = 10.0,
+    ) -> ActionResult: ...

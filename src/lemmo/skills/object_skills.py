@@ -5,7 +5,7 @@ Predicates (object status, as the paper frames skills): `(grasped ?o)` the objec
 worked in, `(at ?o ?e)` it is at contextual object ?e.
 
 Hand poses are tool-centre-point poses in the table frame; a top-down pose has the TCP z axis pointing down the
-table's -z, turned by the object's yaw (see `top_down`).
+table's -z and the fingers closing across the object's slot, turned by the object's yaw (see `top_down`).
 """
 
 from __future__ import annotations
@@ -22,9 +22,14 @@ _UP = np.array([0.0, 0.0, 1.0])
 
 
 def top_down(position_m: np.ndarray, yaw_rad: float) -> Pose:
-    """A hand pose pointing straight down at `position_m`, turned by `yaw_rad` about the table's z axis."""
+    """A hand pose pointing straight down at `position_m`, for an object whose slot runs at `yaw_rad` from table y.
+
+    Hand axes: x along the slot (-sin yaw, cos yaw, 0), y across it (the fingers close along y), z down the
+    table's -z — the hand frame the simulator's grippers use.
+    """
     c, s = np.cos(yaw_rad / 2.0), np.sin(yaw_rad / 2.0)
-    return Pose(np.asarray(position_m, dtype=float), np.array([0.0, c, s, 0.0]))  # yaw(z) * 180 deg about x
+    h = np.sqrt(0.5)
+    return Pose(np.asarray(position_m, dtype=float), np.array([0.0, h * (c - s), h * (c + s), 0.0]))  # yaw(z) * 180 deg about (1, 1, 0)
 
 
 def yaw_of(pose: Pose) -> float:
