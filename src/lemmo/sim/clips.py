@@ -27,6 +27,7 @@ LIP_HALF_LENGTH_M = 0.006
 LIP_HEIGHT_M = FLOOR_HEIGHT_M + 0.008  # lip axis above the table: clear of the largest seated cable
 LIP_TRAVEL_M = 0.004
 LIP_MASS_KG = 0.05  # heavy enough that the stiffest spring is stable at a 1 ms step
+SEATED_BELOW_LIPS_M = 0.001  # seated: the centre line is this far below the lips' axis (past their waist)
 BASE_HALF_LENGTH_M = LIP_HALF_LENGTH_M  # no longer than the lips: a bent cable must not bottom out on the ends
 
 
@@ -116,7 +117,7 @@ class ClipIds:
         if not inside.any():
             return False
         pts = dense[inside]
-        below = pts[:, 2] < LIP_HEIGHT_M - 0.5 * LIP_RADIUS_M
+        below = pts[:, 2] < LIP_HEIGHT_M - SEATED_BELOW_LIPS_M
         within = np.abs(pts[:, 0]) < CHANNEL_HALF_WIDTH_M
         return bool((below & within).all())
 

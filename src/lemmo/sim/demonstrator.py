@@ -19,14 +19,12 @@ from lemmo.demonstration.ground_truth import GroundTruth, Segment
 from lemmo.geometry import Pose
 from lemmo.demonstration import DemonstrationWriter
 from lemmo.scene.model import Scene
-from lemmo.sim.cable_world import GRASP_FORCE_N, CableWorld, world_spec
+from lemmo.sim.cable_world import GRASP_FORCE_N, GRIP_OFFSET_M, HOVER_M, CableWorld, world_spec
 from lemmo.sim.recorder import Recorder, camera_calibration, demonstration_meta
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import REACH, SimRobot
 from lemmo.skills.controller import ActionResult
 
-GRIP_OFFSET_M = 0.03  # each hand holds the cable this far from the clip's centre, along the slot
-HOVER_M = 0.008  # the cable's centre line this far above the closed lips before inserting
 SAG_M = 0.01  # the leader stops this much short of the cable's length along its route, then draws it taut
 TAUT_N = 1.5
 MAX_LEADER_BEYOND_M = 0.35

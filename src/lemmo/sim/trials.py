@@ -14,12 +14,14 @@ import numpy as np
 
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.sim.cable_world import CableWorld, over_clip, world_spec
+from lemmo.sim.cable_world import GRIP_OFFSET_M, HOVER_M, CableWorld, over_clip, world_spec
+from lemmo.sim.robot import FINGERS
+from lemmo.sim.sensors import pad_load
+from lemmo.sim.tactile import PadLoad
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.skills.controller import ActionResult, Outcome
+from lemmo.skills.controller import ActionResult
 
-GRIP_OFFSET_M = 0.03
-HOVER_M = 0.008
+SMOOTH_S = 0.05
 
 
 @dataclass(frozen=True)
@@ -38,14 +40,17 @@ class TrialConfig:
 
 @dataclass
 class InsertionTrace:
-    """Per F/T sample during the insertion push: time, leader resistance (N), seated; plus how the push ended."""
+    """Per F/T sample during the insertion push: time, total resistance of the pushing hands (N), seated, the
+    cable's height at the clip centre (clip frame, m); plus how the push ended."""
 
     t_s: np.ndarray
     resistance_n: np.ndarray
     seated: np.ndarray
+    cable_height_m: np.ndarray
     result: ActionResult
     stretch: ActionResult | None
     cable_motion_m: float  # how far the cable at the clip moved while stretching
+    stretch_loads: dict[str, PadLoad]  # the follower's pad loads when the stretch ended (empty for slack)
 
     @property
     def ever_seated(self) -> bool:
@@ -55,20 +60,25 @@ class InsertionTrace:
     def seated_index(self) -> int | None:
         return int(np.argmax(self.seated)) if self.ever_seated else None
 
-    def peak_before_seat_n(self) -> float:
-        i = self.seated_index
-        return float(self.resistance_n[: i if i else None].max())
-
-    def drop_n(self, window_s: float = 0.05) -> float:
-        """Largest fall of the resistance within `window_s` around the moment of seating (the snap)."""
-        i = self.seated_index
-        if i is None:
-            return 0.0
+    def smoothed_n(self, window_s: float = SMOOTH_S) -> np.ndarray:
+        """The resistance averaged over `window_s` (the F/T noise removed)."""
         n = max(1, int(round(window_s / np.median(np.diff(self.t_s)))))
-        lo = max(0, i - 4 * n)
-        segment = self.resistance_n[lo : i + 2 * n]
-        before = np.maximum.accumulate(segment)
-        return float(np.max(before[:-n] - segment[n:])) if len(segment) > n else 0.0
+        return np.convolve(self.resistance_n, np.ones(n) / n, mode="same")
+
+    def peak_index(self) -> int:
+        """Sample of the largest (smoothed) resistance before the cable was seated (or over the whole push)."""
+        end = self.seated_index if self.ever_seated else len(self.t_s)
+        return int(np.argmax(self.smoothed_n()[: max(end, 1)]))
+
+    def peak_n(self) -> float:
+        return float(self.smoothed_n()[self.peak_index()])
+
+    def snap_drop_fraction(self, window_s: float = 0.15) -> float:
+        """How much of the peak resistance is lost within `window_s` after the peak: large for a snap."""
+        f = self.smoothed_n()
+        i = self.peak_index()
+        after = f[i : i + max(1, int(round(window_s / np.median(np.diff(self.t_s)))))]
+        return float((f[i] - after.min()) / max(f[i], 1e-9))
 
 
 def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0) -> InsertionTrace:
@@ -95,12 +105,15 @@ def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0)
         back = pose.position_m - config.slack_m * along + config.lateral_offset_m * across
         robot.move_to("leader", Pose(back, pose.quat_wxyz), speed_m_s=0.05)
     after, _ = world.cable.nearest(world.data, centre)
-    times, forces, seated = [], [], []
+    follower = world.hands["follower"]
+    loads = {f: pad_load(world.model, world.data, follower.ids.pad_geoms[f], follower.ids.pad_sites[f]) for f in FINGERS} if config.stretched else {}
+    times, forces, seated, depth = [], [], [], []
 
     def record(p) -> bool:
         times.append(p.time_s())
-        forces.append(p.resistance_force_n("leader"))
+        forces.append(sum(p.resistance_force_n(r) for r in robots))
         seated.append(world.seated()[clip])
+        depth.append(float(world.clips[clip].to_local(world.data, world.cable.nearest(world.data, centre)[0])[0, 2]))
         return config.stop_when_seated and seated[-1]
 
     result = robot.push_together(
@@ -108,9 +121,8 @@ def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0)
         max_distance_m=config.max_distance_m,
     )  # fmt: skip
     return InsertionTrace(
-        t_s=np.array(times), resistance_n=np.array(forces), seated=np.array(seated, dtype=bool), result=result, stretch=stretch,
-        cable_motion_m=float(np.linalg.norm(after - before)),
+        t_s=np.array(times), resistance_n=np.array(forces), seated=np.array(seated, dtype=bool), cable_height_m=np.array(depth),
+        result=result, stretch=stretch,
+        cable_motion_m=float(np.linalg.norm(after - before)), stretch_loads=loads,
     )  # fmt: skip
 
-
-__all__ = ["InsertionTrace", "Outcome", "TrialConfig", "insertion_trial"]
