@@ -27,6 +27,7 @@ class Outcome(str, Enum):
     CONDITION_NEVER_MET = "condition_never_met"  # the motion ended (distance/angle budget) without the condition
     UNREACHABLE = "unreachable"  # the target pose is outside what the arm reaches
     PRECONDITION_FAILED = "precondition_failed"  # the skill's pre-condition did not hold when it was called
+    CONDITION_ERROR = "condition_error"  # the success condition itself failed while evaluated (the motion stopped)
 
 
 @dataclass(frozen=True)

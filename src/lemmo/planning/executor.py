@@ -1,0 +1,218 @@
+"""Running a plan skill by skill on a `RobotController`, with the planner monitoring every return.
+
+Conditions are compiled once through the sandbox and set on the library per skill and variant; the controller is
+wrapped in a `MonitoredController`, so every action's F/T samples, as the condition saw them, go into the log.
+After each skill its return R goes to the planner's `next_step`, which continues, retries or re-plans (within
+`ExecutionBounds`). The same code runs on the simulator and on a robot bridge: it uses only the controller and
+its perception.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from lemmo.errors import LemmoError
+from lemmo.pddl.problem import Problem
+from lemmo.planning.log import ActionRecord, ExecutionLog, SkillRecord
+from lemmo.planning.monitor import ActionTrace, MonitoredController, monitored
+from lemmo.planning.plan import Plan, PlanStep
+from lemmo.planning.planner import Planner, StepDecision
+from lemmo.planning.state import after_skill, initial_state, perceived
+from lemmo.reasoning.sandbox import CompiledCondition, SandboxError, compile_condition
+from lemmo.scene.model import Scene
+from lemmo.skills.controller import RobotController
+from lemmo.skills.library import SkillLibrary, SkillReturn
+from lemmo.skills.loading import load_library
+
+SAMPLES_KEPT = 2000  # per action in the log: longer traces are thinned evenly (plots need no more)
+
+
+class ExecutionError(LemmoError):
+    """A plan cannot be run: a condition does not compile, or the controller lacks a robot the library needs."""
+
+
+@dataclass(frozen=True)
+class ExecutionBounds:
+    """How far the monitor may deviate from the plan before it gives up."""
+
+    max_retries_per_step: int = 2
+    max_replans: int = 3
+    max_skills: int = 200
+
+
+Progress = Callable[[SkillRecord], None]
+
+
+def compile_conditions(plan: Plan) -> dict[tuple[str, str], CompiledCondition]:
+    """Each distinct attached condition compiled once, keyed by (skill, variant); ExecutionError names a bad one."""
+    compiled: dict[tuple[str, str], CompiledCondition] = {}
+    for i, step in enumerate(plan.steps):
+        c = step.condition
+        if c is None or (c.skill, c.variant) in compiled:
+            continue
+        try:
+            compiled[(c.skill, c.variant)] = compile_condition(c.source, f"{c.skill}{'_' + c.variant if c.variant else ''}")
+        except SandboxError as err:
+            raise ExecutionError(f"plan steps.{i}.condition: {err}") from None
+    return compiled
+
+
+def _thin(values: list, keep: int) -> list:
+    if len(values) <= keep:
+        return list(values)
+    stride = math.ceil(len(values) / keep)
+    return list(values[::stride])
+
+
+def _action_record(trace: ActionTrace) -> ActionRecord:
+    result = trace.result
+    return ActionRecord(
+        kind=trace.kind, robots=list(trace.robots), start_s=trace.start_s, end_s=trace.end_s,
+        outcome=result.outcome.value if result else "unknown", message=result.message if result else "",
+        condition=trace.condition, learned_condition=trace.learned,
+        condition_at_stop=trace.value[-1] if trace.value else None,
+        met_at_first_sample=bool(trace.value) and trace.value[0],
+        resistance_force_n=_finite(result.resistance_force_n) if result else None,
+        resistance_torque_nm=_finite(result.resistance_torque_nm) if result else None,
+        peak_force_n=max(trace.force_n) if trace.force_n else None,
+        peak_torque_nm=max(trace.torque_nm) if trace.torque_nm else None,
+        samples_t_s=_thin(trace.t_s, SAMPLES_KEPT), samples_force_n=_thin(trace.force_n, SAMPLES_KEPT),
+        samples_torque_nm=_thin(trace.torque_nm, SAMPLES_KEPT),
+    )
+
+
+def _finite(value: float) -> float | None:
+    return float(value) if math.isfinite(value) else None
+
+
+def diagnose(ret: SkillReturn, actions: list[ActionRecord]) -> str | None:
+    """Why a skill ended as it did, from what perception recorded (the learned condition's action)."""
+    watched = [a for a in actions if a.learned_condition] or [a for a in actions if a.condition is not None]
+    if not watched:
+        return None if ret.ok else ret.message or None
+    a = watched[-1]
+    force = f"{a.resistance_force_n:.2f} N" if a.resistance_force_n is not None else "unknown"
+    peak = f"{a.peak_force_n:.2f} N" if a.peak_force_n is not None else "unknown"
+    if a.outcome == "success" and a.met_at_first_sample:
+        return (f"condition met too early: '{a.condition}' held at the first F/T sample of the {a.kind} "
+                f"(f_r = {force}), so the motion stopped before the contact changed")
+    if a.outcome == "force_limit":
+        return f"force limit reached before the condition '{a.condition}' held (f_r = {force}, peak {peak})"
+    if a.outcome == "torque_limit":
+        return f"torque limit reached before the condition '{a.condition}' held"
+    if a.outcome == "condition_never_met":
+        return f"the motion ended without the condition '{a.condition}' holding (peak f_r {peak})"
+    if a.outcome == "condition_error":
+        return f"the success condition failed: {a.message}"
+    if a.outcome == "success":
+        return f"condition held after {a.end_s - a.start_s:.2f} s (f_r = {force}, peak {peak})"
+    return ret.message or None
+
+
+class Executor:
+    """Runs one plan on one controller for one scene, with a planner deciding after every skill."""
+
+    def __init__(self, plan: Plan, controller: RobotController, scene: Scene, planner: Planner,
+                 bounds: ExecutionBounds = ExecutionBounds(), progress: Progress | None = None):
+        plan.check_scene(scene)
+        self.plan = plan
+        self.scene = scene
+        self.planner = planner
+        self.bounds = bounds
+        self.progress = progress
+        self.conditions = compile_conditions(plan)
+        learned = {id(c) for c in self.conditions.values()}
+        self.controller: MonitoredController = monitored(controller, lambda c: id(c) in learned)
+        library_type: type[SkillLibrary] = load_library(plan.library)
+        try:
+            self.library = library_type(self.controller, scene)
+        except LemmoError as err:
+            raise ExecutionError(str(err)) from None
+        for (skill, variant), condition in self.conditions.items():
+            self.library.set_condition(skill, condition, variant)
+
+    def _run_step(self, step: PlanStep, index: int, attempt: int) -> tuple[SkillRecord, SkillReturn]:
+        perception = self.controller.perception
+        first = len(self.controller.traces)
+        start = perception.time_s()
+        ret = self.library.run(step.skill, step.target, step.context, **step.params)
+        actions = [_action_record(t) for t in self.controller.traces[first:]]
+        watched = [a for a in actions if a.learned_condition]
+        stop = watched[-1] if watched else None
+        record = SkillRecord(
+            index=index, step=str(step), skill=step.skill, target=step.target, context=step.context,
+            variant=step.variant, attempt=attempt, start_s=start, end_s=perception.time_s(),
+            outcome=ret.outcome.value, message=ret.message,
+            condition=step.condition.source if step.condition else None,
+            condition_thresholds=dict(step.condition.thresholds) if step.condition else {},
+            condition_at_stop=stop.condition_at_stop if stop else None,
+            resistance_force_n=stop.resistance_force_n if stop else None,
+            peak_force_n=stop.peak_force_n if stop else None,
+            diagnosis=diagnose(ret, actions), actions=actions,
+        )
+        return record, ret
+
+    def run(self) -> ExecutionLog:
+        """Execute until the plan is done, the planner aborts, or a bound is reached."""
+        wall = time.perf_counter()
+        t0 = self.controller.perception.time_s()
+        domain = self.planner.domain
+        problem: Problem = self.planner.problem(self.scene)
+        state = initial_state(problem)
+        queue = list(self.plan.steps)
+        history: list[SkillRecord] = []
+        attempts: dict[str, int] = {}
+        replans = retries = 0
+        status, reason = "completed", ""
+        while queue:
+            if len(history) >= self.bounds.max_skills:
+                status, reason = "aborted", f"{self.bounds.max_skills} skills run without finishing the plan"
+                break
+            step = queue.pop(0)
+            key = str(step)
+            attempts[key] = attempts.get(key, 0) + 1
+            record, ret = self._run_step(step, len(history), attempts[key])
+            if ret.ok:
+                state = after_skill(state, domain, problem, step.grounded())
+            state = perceived(state, domain, problem, self.library.observed_facts())
+            history.append(record)
+            decision = self.planner.next_step(self.scene, state, history, queue)
+            decision = self._bounded(decision, step, attempts, replans)
+            record.decision, record.decision_reason = decision.decision, decision.reason
+            if self.progress is not None:
+                self.progress(record)
+            if decision.decision == "abort":
+                status, reason = "aborted", decision.reason
+                break
+            if decision.decision == "retry":
+                retries += 1
+                queue = list(decision.steps)
+            elif decision.decision == "replan":
+                replans += 1
+                queue = list(decision.steps)
+        if status == "completed" and not state.done:
+            status, reason = "aborted", "the plan ran out before every goal held"
+        return ExecutionLog(
+            task=self.plan.task, planner=self.planner.name, status=status, reason=reason, skills=history,
+            replans=replans, retries=retries, goals_believed_reached=[g.to_pddl() for g in state.goals_reached],
+            final_state=state.describe(), duration_s=self.controller.perception.time_s() - t0,
+            wall_s=time.perf_counter() - wall,
+        )
+
+    def _bounded(self, decision: StepDecision, step: PlanStep, attempts: dict[str, int], replans: int) -> StepDecision:
+        """The planner's decision, or an abort once it would pass a bound."""
+        if decision.decision == "retry" and attempts[str(step)] > self.bounds.max_retries_per_step:
+            return StepDecision("abort", f"{step} failed {attempts[str(step)]} times "
+                                         f"(at most {self.bounds.max_retries_per_step} retries): {decision.reason}")
+        if decision.decision == "replan" and replans >= self.bounds.max_replans:
+            return StepDecision("abort", f"{self.bounds.max_replans} re-plans used up: {decision.reason}")
+        return decision
+
+
+def execute(plan: Plan, controller: RobotController, scene: Scene, planner: Planner,
+            bounds: ExecutionBounds = ExecutionBounds(), progress: Progress | None = None) -> ExecutionLog:
+    """Run `plan` on `controller` in `scene`, `planner` monitoring each skill's return."""
+    return Executor(plan, controller, scene, planner, bounds, progress).run()

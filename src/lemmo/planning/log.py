@@ -1,0 +1,100 @@
+"""The execution log (JSON): every skill run — when, its return R, its condition at the stop, the forces — and
+every decision the planner made on it."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from lemmo.planning.errors import PlanError
+from lemmo.utils.atomic import write_text_atomic
+
+Decision = Literal["continue", "retry", "replan", "abort"]
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class ActionRecord(_Model):
+    """One controller action inside a skill, with the F/T samples its condition was evaluated on."""
+
+    kind: str
+    robots: list[str]
+    start_s: float
+    end_s: float
+    outcome: str
+    message: str = ""
+    condition: str | None = None
+    learned_condition: bool = False
+    condition_at_stop: bool | None = None
+    met_at_first_sample: bool = False
+    resistance_force_n: float | None = None
+    resistance_torque_nm: float | None = None
+    peak_force_n: float | None = None
+    peak_torque_nm: float | None = None
+    samples_t_s: list[float] = Field(default_factory=list)
+    samples_force_n: list[float] = Field(default_factory=list)
+    samples_torque_nm: list[float] = Field(default_factory=list)
+
+
+class SkillRecord(_Model):
+    """One executed skill: its return R, the learned condition's state at the stop, a diagnosis, the decision."""
+
+    index: int = Field(description="position in execution order, 0-based")
+    step: str = Field(description="the grounded skill, e.g. '(insert cable clip1)'")
+    skill: str
+    target: str
+    context: str | None = None
+    variant: str = ""
+    attempt: int = Field(default=1, description="1 for the first run of this step, 2 for its first retry, ...")
+    start_s: float
+    end_s: float
+    outcome: str
+    message: str = ""
+    condition: str | None = Field(default=None, description="the learned condition's source, if one was attached")
+    condition_thresholds: dict[str, float] = Field(default_factory=dict)
+    condition_at_stop: bool | None = None
+    resistance_force_n: float | None = Field(default=None, description="at the stop of the condition's action")
+    peak_force_n: float | None = None
+    diagnosis: str | None = Field(default=None, description="why the skill ended as it did, from perception only")
+    decision: Decision = "continue"
+    decision_reason: str = ""
+    actions: list[ActionRecord] = Field(default_factory=list)
+
+    @property
+    def ok(self) -> bool:
+        return self.outcome == "success"
+
+
+class ExecutionLog(_Model):
+    """A whole execution: the skills in the order they ran, re-plans, and how it ended."""
+
+    version: Literal[1] = 1
+    task: str
+    planner: str
+    status: Literal["completed", "aborted"]
+    reason: str = ""
+    skills: list[SkillRecord] = Field(default_factory=list)
+    replans: int = 0
+    retries: int = 0
+    goals_believed_reached: list[str] = Field(default_factory=list, description="per the abstract state")
+    final_state: list[str] = Field(default_factory=list)
+    duration_s: float = Field(default=0.0, description="on the controller's clock")
+    wall_s: float = 0.0
+
+    def save(self, path: str | Path) -> Path:
+        return write_text_atomic(path, self.model_dump_json(indent=1) + "\n")
+
+
+def load_execution_log(path: str | Path) -> ExecutionLog:
+    path = Path(path)
+    if not path.is_file():
+        raise PlanError(f"{path}: no such file")
+    try:
+        return ExecutionLog.model_validate(json.loads(path.read_text(encoding="utf-8")))
+    except (json.JSONDecodeError, ValidationError) as err:
+        raise PlanError(f"{path}: not an execution log: {err}") from None

@@ -1,0 +1,136 @@
+"""Watching the robot while a skill runs: every action's start, end and return, and the F/T samples seen by its
+success condition.
+
+`MonitoredController` stands between a skill library and any `RobotController` (the simulator, a robot bridge).
+It passes every call through, timing it on the perception clock; for `push`, `twist` and `push_together` it wraps
+the action's condition in a `Probe` that resets a stateful condition at the start of the action and records, at
+every F/T sample the controller evaluates it on, the time, resistance force and torque and the condition's value.
+A condition that raises `ConditionError` stops the motion at once and the action returns `CONDITION_ERROR`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lemmo.geometry import Pose
+from lemmo.reasoning.sandbox import ConditionError
+from lemmo.skills.controller import ActionResult, Condition, Outcome, Perception, PushesTogether, RobotController
+
+
+@dataclass
+class ActionTrace:
+    """One action as the monitor saw it; `t_s`, `force_n`, `torque_nm`, `value` hold one entry per F/T sample."""
+
+    kind: str
+    robots: tuple[str, ...]
+    start_s: float
+    condition: str | None = None
+    learned: bool = False
+    end_s: float = float("nan")
+    result: ActionResult | None = None
+    t_s: list[float] = field(default_factory=list)
+    force_n: list[float] = field(default_factory=list)
+    torque_nm: list[float] = field(default_factory=list)
+    value: list[bool] = field(default_factory=list)
+    error: str | None = None
+
+
+class Probe:
+    """A condition wrapped to record each evaluation into an `ActionTrace` (and to stop on a broken condition)."""
+
+    def __init__(self, condition: Condition, trace: ActionTrace):
+        self.condition = condition
+        self.trace = trace
+        reset = getattr(condition, "reset", None)
+        if callable(reset):
+            reset()  # a stateful (sandboxed) condition starts every action fresh
+
+    def __call__(self, perception: Perception) -> bool:
+        trace = self.trace
+        try:
+            value = bool(self.condition(perception))
+        except ConditionError as err:
+            trace.error = str(err)
+            value = True  # stop the motion here; the action's return says why
+        trace.t_s.append(perception.time_s())
+        trace.force_n.append(perception.resistance_force_n())
+        trace.torque_nm.append(perception.resistance_torque_nm())
+        trace.value.append(value)
+        return value
+
+
+class MonitoredController:
+    """A `RobotController` that records every action into `traces` and passes it on to `inner`."""
+
+    def __init__(self, inner: RobotController, learned: Callable[[Condition], bool] = lambda c: False):
+        self.inner = inner
+        self.is_learned = learned
+        self.traces: list[ActionTrace] = []
+
+    @property
+    def robots(self) -> tuple[str, ...]:
+        return self.inner.robots
+
+    @property
+    def perception(self) -> Perception:
+        return self.inner.perception
+
+    def _begin(self, kind: str, robots: tuple[str, ...], condition: Condition | None = None) -> ActionTrace:
+        trace = ActionTrace(kind, robots, self.perception.time_s(), None if condition is None else str(condition),
+                            condition is not None and self.is_learned(condition))
+        self.traces.append(trace)
+        return trace
+
+    def _end(self, trace: ActionTrace, result: ActionResult) -> ActionResult:
+        trace.end_s = self.perception.time_s()
+        if trace.error is not None:
+            result = ActionResult(Outcome.CONDITION_ERROR, trace.error, result.duration_s, result.resistance_force_n,
+                                  result.resistance_torque_nm, result.extra)
+        trace.result = result
+        return result
+
+    def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult:
+        trace = self._begin("move_to", (robot,))
+        return self._end(trace, self.inner.move_to(robot, pose, speed_m_s, timeout_s))
+
+    def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult:
+        trace = self._begin("grasp", (robot,))
+        return self._end(trace, self.inner.grasp(robot, force_n, timeout_s))
+
+    def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult:
+        trace = self._begin("release", (robot,))
+        return self._end(trace, self.inner.release(robot, width_m, timeout_s))
+
+    def push(self, robot: str, direction: np.ndarray, until: Condition, force_limit_n: float, speed_m_s: float = 0.01,
+             max_distance_m: float = 0.05, timeout_s: float = 10.0) -> ActionResult:
+        trace = self._begin("push", (robot,), until)
+        result = self.inner.push(robot, direction, Probe(until, trace), force_limit_n, speed_m_s, max_distance_m,
+                                 timeout_s)
+        return self._end(trace, result)
+
+    def twist(self, robot: str, axis: np.ndarray, until: Condition, torque_limit_nm: float, speed_rad_s: float = 0.5,
+              max_angle_rad: float = 1.5, timeout_s: float = 10.0) -> ActionResult:
+        trace = self._begin("twist", (robot,), until)
+        result = self.inner.twist(robot, axis, Probe(until, trace), torque_limit_nm, speed_rad_s, max_angle_rad,
+                                  timeout_s)
+        return self._end(trace, result)
+
+
+class MonitoredTogetherController(MonitoredController):
+    """The monitor for a controller that also pushes several robots at once (`PushesTogether`)."""
+
+    def push_together(self, robots: tuple[str, ...], direction: np.ndarray, until: Condition, force_limit_n: float,
+                      speed_m_s: float = 0.01, max_distance_m: float = 0.05, timeout_s: float = 10.0) -> ActionResult:
+        trace = self._begin("push_together", tuple(robots), until)
+        result = self.inner.push_together(robots, direction, Probe(until, trace), force_limit_n, speed_m_s,
+                                          max_distance_m, timeout_s)
+        return self._end(trace, result)
+
+
+def monitored(inner: RobotController, learned: Callable[[Condition], bool] = lambda c: False) -> MonitoredController:
+    """The monitor for `inner`, offering `push_together` exactly when `inner` does."""
+    cls = MonitoredTogetherController if isinstance(inner, PushesTogether) else MonitoredController
+    return cls(inner, learned)

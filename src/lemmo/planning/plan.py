@@ -1,0 +1,137 @@
+"""The Plan (JSON): a new scene's grounded skills with their parameters, object poses and learned conditions.
+
+A planner writes it from a demonstration task plan and a scene; the executor runs it. Every plan in a file was
+validated against its domain from the scene's initial state before it was written.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from datetime import datetime, timezone
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from lemmo import __version__
+from lemmo.pddl.plan import GroundedSkill
+from lemmo.planning.errors import PlanError
+from lemmo.scene.model import Scene
+from lemmo.utils.atomic import write_text_atomic
+
+PLAN_VERSION = 1
+POSE_TOLERANCE_M = 0.001  # a plan's object poses must match the scene it runs in to within this
+
+
+class _Model(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class ObjectPose(_Model):
+    """Where a placed scene object stands (table frame)."""
+
+    position_m: list[float] = Field(min_length=3, max_length=3)
+    yaw_rad: float
+
+
+class StepCondition(_Model):
+    """The learned success condition attached to a step: sandbox source and the thresholds it uses."""
+
+    skill: str
+    variant: str = ""
+    signal: str
+    source: str
+    thresholds: dict[str, float] = Field(default_factory=dict)
+    version: Literal["updated", "initial"] = Field(description="'initial' when the F/T update gave none (group C)")
+
+
+class PlanStep(_Model):
+    """One grounded skill: target, contextual object, their poses, parameters P and success condition C_s."""
+
+    skill: str
+    target: str
+    context: str | None = None
+    variant: str = Field(default="", description="the condition variant, e.g. the clip kind")
+    params: dict[str, Any] = Field(default_factory=dict, description="overrides of the skill's parameter defaults")
+    target_pose: ObjectPose | None = None
+    context_pose: ObjectPose | None = None
+    condition: StepCondition | None = None
+
+    def grounded(self) -> GroundedSkill:
+        return GroundedSkill(self.skill, (self.target, *([self.context] if self.context else [])))
+
+    def __str__(self) -> str:
+        return self.grounded().to_pddl()
+
+
+class PlanProvenance(_Model):
+    reasoner: str = Field(description="'symbolic' or 'llm:MODEL'")
+    demo_plan_reasoner: str
+    demo_plan_ablation: str
+    rounds: int = Field(default=1, description="planning rounds: 1 plus one per rejected answer")
+    rejected: list[str] = Field(default_factory=list, description="the validator's reason for each rejected plan")
+    duration_s: float = 0.0
+    created_utc: str = Field(default_factory=lambda: datetime.now(timezone.utc).isoformat(timespec="seconds"))
+    lemmo_version: str = __version__
+
+
+class Plan(_Model):
+    """A validated plan for one scene."""
+
+    version: Literal[1] = PLAN_VERSION
+    task: str
+    library: str
+    scene_description: str = ""
+    goal: list[str] = Field(description="goal atoms in the scene's order")
+    domain_pddl: str
+    steps: list[PlanStep]
+    provenance: PlanProvenance
+
+    def grounded(self) -> tuple[GroundedSkill, ...]:
+        return tuple(step.grounded() for step in self.steps)
+
+    def save(self, path: str | Path) -> Path:
+        """Write the plan as indented JSON, atomically."""
+        return write_text_atomic(path, self.model_dump_json(indent=2) + "\n")
+
+    def check_scene(self, scene: Scene, source: str | Path | None = None) -> None:
+        """PlanError unless `scene` is the scene this plan was made for: same task, objects and poses."""
+        where = f"{source}: " if source else ""
+        if scene.task != self.task:
+            raise PlanError(f"{where}task: the plan is for a '{self.task}' task, the scene is a '{scene.task}' scene")
+        for i, step in enumerate(self.steps):
+            for role in ("target", "context"):
+                name, pose = getattr(step, role), getattr(step, f"{role}_pose")
+                if name is None:
+                    continue
+                try:
+                    obj = scene.object(name)
+                except KeyError:
+                    raise PlanError(f"{where}steps.{i}.{role}: '{name}' is not an object of the scene") from None
+                if pose is None:
+                    continue
+                moved = math.dist(pose.position_m, obj.position)
+                turned = abs(math.remainder(pose.yaw_rad - math.radians(obj.yaw_deg), math.tau))
+                if moved > POSE_TOLERANCE_M or turned > 1e-3:
+                    raise PlanError(
+                        f"{where}steps.{i}.{role}_pose: '{name}' stands at {obj.position} (yaw {obj.yaw_deg} deg) in "
+                        f"the scene, the plan expected {pose.position_m} (yaw {math.degrees(pose.yaw_rad):.2f} deg): "
+                        f"the plan was made for another scene"
+                    )
+
+
+def load_plan(path: str | Path) -> Plan:
+    """Read a plan file; PlanError names the file and each bad field."""
+    path = Path(path)
+    if not path.is_file():
+        raise PlanError(f"{path}: no such file")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except json.JSONDecodeError as err:
+        raise PlanError(f"{path}: not valid JSON: {err}") from None
+    try:
+        return Plan.model_validate(data)
+    except ValidationError as err:
+        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc']) or '(plan)'}: {e['msg']}" for e in err.errors())
+        raise PlanError(f"{path}: {problems}") from None

@@ -1,0 +1,282 @@
+"""Planners: a demonstration task plan and a new scene -> a validated Plan; during execution, each skill's return
+-> continue, retry, re-plan or abort.
+
+- `SymbolicPlanner` plans with the learned domain (a classical planner through `lemmo.pddl`) and re-plans from the
+  abstract state after a failed skill.
+- `LLMPlanner` asks a chat model, with the demonstration task plan as its in-context example and the new scene's
+  camera image and description. Its plan is validated against the domain; an invalid one goes back with the
+  validator's reason, for at most `max_rounds` rounds, and is never returned. After a failed skill it gets the
+  skill's return and the state and decides; its new steps are validated the same way.
+
+`make_planner(spec, demo_plan, ...)` picks one from a reasoner spec (`symbolic`, `llm:MODEL`).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Literal, Protocol
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from lemmo.errors import LemmoError
+from lemmo.llm import LLMClient, LLMConfig, assistant, parse_reasoner_spec, system, user
+from lemmo.llm.prompts import PromptLibrary
+from lemmo.pddl.domain import Domain
+from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.planner import PlanningError, solve
+from lemmo.pddl.problem import Problem, problem_from_scene
+from lemmo.pddl.reader import parse_domain
+from lemmo.pddl.validate import validate_plan
+from lemmo.planning.errors import PlanningFailed
+from lemmo.planning.grounding import ground_steps
+from lemmo.planning.log import Decision, SkillRecord
+from lemmo.planning.plan import Plan, PlanProvenance, PlanStep
+from lemmo.planning.state import AbstractState
+from lemmo.reasoning.demo_plan import DemoTaskPlan
+from lemmo.scene.model import Scene
+from lemmo.skills.library import SkillLibrary
+from lemmo.skills.loading import load_library
+
+PROMPTS = PromptLibrary(Path(__file__).parent / "prompts")
+DEFAULT_MAX_ROUNDS = 3
+
+
+@dataclass(frozen=True)
+class StepDecision:
+    """What to do after a skill: go on with the remaining steps, or run `steps` from here (retry / re-plan)."""
+
+    decision: Decision
+    reason: str = ""
+    steps: tuple[PlanStep, ...] = ()
+
+
+class Planner(Protocol):
+    """Plans a scene and decides after every executed skill."""
+
+    name: str
+    domain: Domain
+
+    def problem(self, scene: Scene, state: AbstractState | None = None) -> Problem: ...
+
+    def plan(self, scene: Scene, image: np.ndarray | None = None) -> Plan: ...
+
+    def next_step(self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord],
+                  remaining: Sequence[PlanStep]) -> StepDecision: ...
+
+
+class _FromDemonstration:
+    """What both planners share: the demonstration task plan, its library and learned domain, problems, grounding."""
+
+    name = "planner"
+
+    def __init__(self, demo_plan: DemoTaskPlan):
+        self.demo_plan = demo_plan
+        self.library: type[SkillLibrary] = load_library(demo_plan.library)
+        self.domain: Domain = parse_domain(demo_plan.domain_pddl, self.library, source="demonstration task plan: domain_pddl")
+
+    def problem(self, scene: Scene, state: AbstractState | None = None) -> Problem:
+        problem = problem_from_scene(scene, self.domain, self.library)
+        return problem if state is None else problem.with_state(state.facts)
+
+    def _plan(self, scene: Scene, grounded: Sequence[GroundedSkill], started: float, rejected: list[str],
+              params: dict[int, dict[str, Any]] | None = None) -> Plan:
+        problem = self.problem(scene)
+        return Plan(
+            task=scene.task, library=self.demo_plan.library, scene_description=scene.description,
+            goal=[g.to_pddl() for g in problem.goal], domain_pddl=self.domain.to_pddl(),
+            steps=ground_steps(self.library, self.demo_plan, scene, grounded, params),
+            provenance=PlanProvenance(
+                reasoner=self.name, demo_plan_reasoner=self.demo_plan.provenance.reasoner,
+                demo_plan_ablation=self.demo_plan.provenance.ablation, rounds=len(rejected) + 1, rejected=rejected,
+                duration_s=round(time.perf_counter() - started, 3)),
+        )
+
+    def remaining_invalid(self, scene: Scene, state: AbstractState, remaining: Sequence[PlanStep]) -> str | None:
+        """Why the remaining steps no longer reach the goals from `state` (None when they still do)."""
+        check = validate_plan(self.domain, self.problem(scene, state), [s.grounded() for s in remaining])
+        return None if check.ok else str(check.failure)
+
+
+class SymbolicPlanner(_FromDemonstration):
+    """Plans with the learned domain; after a failure, re-plans from the abstract state (a retry when the new plan
+    starts with the failed step). A broken success condition ends the execution: re-planning cannot mend it."""
+
+    name = "symbolic"
+
+    def __init__(self, demo_plan: DemoTaskPlan, engine: str = "auto"):
+        super().__init__(demo_plan)
+        self.engine = engine
+
+    def _solve(self, scene: Scene, state: AbstractState | None = None) -> tuple[GroundedSkill, ...]:
+        try:
+            return solve(self.domain, self.problem(scene, state), self.engine)
+        except PlanningError as err:
+            raise PlanningFailed(f"no plan for the {scene.task} scene: {err}") from None
+
+    def plan(self, scene: Scene, image: np.ndarray | None = None) -> Plan:
+        started = time.perf_counter()
+        return self._plan(scene, self._solve(scene), started, [])
+
+    def next_step(self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord],
+                  remaining: Sequence[PlanStep]) -> StepDecision:
+        last = history[-1]
+        if last.ok:
+            why = self.remaining_invalid(scene, state, remaining)
+            if why is None:
+                return StepDecision("continue")
+            reason = f"the remaining plan no longer holds from the perceived state ({why})"
+        elif last.outcome == "condition_error":
+            return StepDecision("abort", f"the success condition of {last.step} failed: {last.message}")
+        else:
+            reason = f"{last.step} returned {last.outcome}" + (f" ({last.diagnosis})" if last.diagnosis else "")
+        if state.done:
+            return StepDecision("continue", "every goal holds")
+        try:
+            grounded = self._solve(scene, state)
+        except PlanningFailed as err:
+            return StepDecision("abort", f"{reason}; {err}")
+        steps = tuple(ground_steps(self.library, self.demo_plan, scene, grounded))
+        kind: Decision = "retry" if steps and not last.ok and steps[0].grounded().to_pddl() == last.step else "replan"
+        return StepDecision(kind, reason, steps)
+
+
+# ------------------------------------------------------------------------------------------------- the LLM planner
+
+
+class _Answer(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class StepAnswer(_Answer):
+    skill: str = Field(description="a skill (PDDL action) of the domain")
+    target: str = Field(description="the target object O_t, a scene object name")
+    context: str | None = Field(default=None, description="the contextual object O_e, for skills that take one")
+    params: dict[str, float] = Field(default_factory=dict, description="parameter overrides, SI units")
+
+    def grounded(self) -> GroundedSkill:
+        return GroundedSkill(self.skill, (self.target, *([self.context] if self.context else [])))
+
+
+class PlanAnswer(_Answer):
+    reasoning: str = Field(default="", description="one or two sentences on how the plan follows the example")
+    steps: list[StepAnswer]
+
+
+class MonitorAnswer(_Answer):
+    decision: Literal["continue", "retry", "replan", "abort"]
+    reason: str
+    steps: list[StepAnswer] = Field(default_factory=list, description="for retry/replan: every step from now on")
+
+
+def _demo_example(demo_plan: DemoTaskPlan) -> str:
+    lines = [f"- {s.to_pddl()}" + (f" params {s.params}" if s.params else "") for s in demo_plan.steps]
+    conditions = [f"- {c.skill}{f' [{c.variant}]' if c.variant else ''}: {c.active.source.strip()}"
+                  for c in demo_plan.conditions]
+    return "\n".join(["Demonstrated skill sequence:", *lines, "Learned success conditions:", *conditions])
+
+
+def _scene_text(scene: Scene) -> str:
+    rows = []
+    for o in scene.objects:
+        where = ""
+        if hasattr(o, "position"):
+            where = f" at ({o.position[0]:.3f}, {o.position[1]:.3f}, {o.position[2]:.3f}) m, yaw {o.yaw_deg:.1f} deg"
+        extra = f" kind {o.kind}" if hasattr(o, "kind") else (f" role {o.role}" if hasattr(o, "role") else "")
+        rows.append(f"- {o.name}: {o.type}{extra}{where}" + (f" ({o.description})" if o.description else ""))
+    return "\n".join(rows)
+
+
+class LLMPlanner(_FromDemonstration):
+    """Plans by asking a chat model; every answer is validated against the domain before it is used."""
+
+    def __init__(self, demo_plan: DemoTaskPlan, client: LLMClient, max_rounds: int = DEFAULT_MAX_ROUNDS):
+        super().__init__(demo_plan)
+        if max_rounds < 1:
+            raise LemmoError(f"max_rounds must be at least 1, got {max_rounds}")
+        self.client = client
+        self.max_rounds = max_rounds
+        self.name = f"llm:{client.config.model}"
+
+    def _check(self, scene: Scene, state: AbstractState | None, answer: Sequence[StepAnswer]) -> str | None:
+        """The validator's reason an answer's steps do not reach the goals from `state` (None when they do)."""
+        grounded = [s.grounded() for s in answer]
+        check = validate_plan(self.domain, self.problem(scene, state), grounded)
+        if not check.ok:
+            return str(check.failure)
+        try:
+            ground_steps(self.library, self.demo_plan, scene, grounded, {i: s.params for i, s in enumerate(answer)})
+        except LemmoError as err:
+            return str(err)
+        return None
+
+    def _ask(self, stage: str, messages: list, schema: type, check) -> tuple[Any, list[str]]:
+        """Ask up to `max_rounds` times; each answer `check` rejects goes back with the validator's reason."""
+        rejected: list[str] = []
+        for _ in range(self.max_rounds):
+            answer = self.client.ask(stage, messages, schema)
+            reason = check(answer)
+            if reason is None:
+                return answer, rejected
+            rejected.append(reason)
+            messages = [*messages, assistant(answer.model_dump_json()),
+                        user(PROMPTS.render("plan_rejected", reason=reason))]
+        raise PlanningFailed(f"the LLM planner ({self.name}) gave no valid plan in {self.max_rounds} round(s); "
+                             f"nothing was executed", tuple(rejected))
+
+    def plan(self, scene: Scene, image: np.ndarray | None = None) -> Plan:
+        started = time.perf_counter()
+        problem = self.problem(scene)
+        request = PROMPTS.render(
+            "plan_request", task_description=self.demo_plan.task_description or self.demo_plan.task,
+            example=_demo_example(self.demo_plan), scene=_scene_text(scene), description=scene.description,
+            goal=" ".join(g.to_pddl() for g in problem.goal),
+            image_note="The image shows the new scene from the third-person camera." if image is not None
+            else "No camera image of the new scene is available.")
+        messages = [system(PROMPTS.render("plan_system", domain=self.domain.to_pddl())),
+                    user(request, *([image] if image is not None else []))]
+        answer, rejected = self._ask("plan", messages, PlanAnswer, lambda a: self._check(scene, None, a.steps))
+        grounded = [s.grounded() for s in answer.steps]
+        return self._plan(scene, grounded, started, rejected, {i: s.params for i, s in enumerate(answer.steps)})
+
+    def next_step(self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord],
+                  remaining: Sequence[PlanStep]) -> StepDecision:
+        last = history[-1]
+        if last.ok and self.remaining_invalid(scene, state, remaining) is None:
+            return StepDecision("continue")
+        request = PROMPTS.render(
+            "monitor_request", step=last.step, outcome=last.outcome, message=last.message or "-",
+            diagnosis=last.diagnosis or "-", state=" ".join(state.describe()) or "(nothing)",
+            remaining="\n".join(f"- {s}" for s in remaining) or "(none)",
+            goal=" ".join(g.to_pddl() for g in state.goal))
+        messages = [system(PROMPTS.render("plan_system", domain=self.domain.to_pddl())), user(request)]
+
+        def check(answer: MonitorAnswer) -> str | None:
+            if answer.decision == "abort":
+                return None
+            if answer.decision == "continue":
+                return self.remaining_invalid(scene, state, remaining)
+            return self._check(scene, state, answer.steps)
+
+        try:
+            answer, _ = self._ask("monitor", messages, MonitorAnswer, check)
+        except PlanningFailed as err:
+            return StepDecision("abort", str(err))
+        if answer.decision in ("continue", "abort"):
+            return StepDecision(answer.decision, answer.reason)
+        steps = tuple(ground_steps(self.library, self.demo_plan, scene, [s.grounded() for s in answer.steps],
+                                   {i: s.params for i, s in enumerate(answer.steps)}))
+        return StepDecision(answer.decision, answer.reason, steps)
+
+
+def make_planner(spec: str, demo_plan: DemoTaskPlan, *, engine: str = "auto", llm: LLMConfig | None = None,
+                 max_rounds: int = DEFAULT_MAX_ROUNDS) -> Planner:
+    """`symbolic` -> SymbolicPlanner; `llm:MODEL` -> LLMPlanner on `llm` (default: from the environment)."""
+    reasoner = parse_reasoner_spec(spec)
+    if reasoner.kind == "symbolic":
+        return SymbolicPlanner(demo_plan, engine)
+    config = llm if llm is not None else LLMConfig.from_environment(model=reasoner.model)
+    return LLMPlanner(demo_plan, LLMClient(config), max_rounds)
