@@ -43,6 +43,7 @@ class DemoStep(_Model):
     start_s: float | None = Field(default=None, description="time span in the demonstration (None under ablation D)")
     end_s: float | None = None
     status: str | None = Field(default=None, description="target object status at this step's event, if seen")
+    observed: bool = Field(default=True, description="False: not seen in the demonstration, inferred to fill a gap")
 
     def to_pddl(self) -> str:
         return "(" + " ".join([self.skill, self.target, *([self.context] if self.context else [])]) + ")"

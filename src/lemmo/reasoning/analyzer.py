@@ -1,0 +1,153 @@
+"""The analyzer: one demonstration -> DemoTaskPlan, through the reasoner's stages.
+
+segmentation (`lemmo.tactile`) -> key timestamps -> key frames and abstract states -> translate -> skill sequence
+-> learned preconditions -> success conditions (initial, then updated on each skill's demonstrated F/T segment).
+Ablations, as the paper's control groups: A key frames without status, B uniformly sampled frames without status,
+C no F/T update (conditions keep their initial thresholds), D no demonstration (library and task description only;
+the scene is the one the demonstration was recorded in).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from functools import partial
+from pathlib import Path
+
+from lemmo.demonstration import Demonstration, load
+from lemmo.pddl.domain import Domain
+from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.problem import problem_from_scene
+from lemmo.reasoning import recognition
+from lemmo.reasoning.abstract_state import observe
+from lemmo.reasoning.conditions import ConditionSlot, slots
+from lemmo.reasoning.demo_plan import DemoStep, DemoTaskPlan, LearnedCondition, Provenance, StageUsage
+from lemmo.reasoning.errors import ReasoningError
+from lemmo.reasoning.frames import key_frames, uniform_times
+from lemmo.reasoning.reasoner import Reasoner, SkillEvidence
+from lemmo.reasoning.signals import resistance, track
+from lemmo.skills.library import SkillLibrary
+from lemmo.skills.loading import load_library
+from lemmo.tactile import pipeline
+from lemmo.tactile.segment import Segmentation
+
+ABLATIONS = ("none", "A", "B", "C", "D")
+Progress = Callable[[str], None]
+
+
+@contextmanager
+def _opened(demo: str | Path | Demonstration) -> Iterator[Demonstration]:
+    if isinstance(demo, Demonstration):
+        yield demo
+        return
+    with load(demo) as loaded:
+        yield loaded
+
+
+def analyze(
+    demo: str | Path | Demonstration,
+    library: str | type[SkillLibrary],
+    reasoner: Reasoner,
+    ablation: str = "none",
+    segmentation: Segmentation | None = None,
+    progress: Progress | None = None,
+) -> DemoTaskPlan:
+    """Learn the demonstration task plan. `segmentation` skips the tactile stage (it is computed otherwise)."""
+    if ablation not in ABLATIONS:
+        raise ReasoningError(f"ablation: '{ablation}' is unknown; expected one of {', '.join(ABLATIONS)}")
+    say = progress or (lambda message: None)
+    lib = load_library(library) if isinstance(library, str) else library
+    durations: dict[str, float] = {}
+    with _opened(demo) as d:
+        where = str(d.path) if d.path else "(in memory)"
+        scene = d.meta.scene
+        if scene is None:
+            raise ReasoningError(f"{where}: meta.scene: missing; the analyzer needs the scene the demonstration was recorded in")
+
+        started = time.perf_counter()
+        say(f"translate: library '{lib.NAME}' -> PDDL domain ({reasoner.name})")
+        domain = reasoner.translate(lib)
+        durations["translate"] = time.perf_counter() - started
+
+        started = time.perf_counter()
+        evidence = _evidence(d, lib, domain, ablation, segmentation, say)
+        say(f"skills: {len(evidence.frames)} frame(s) to the {reasoner.name} reasoner")
+        steps = reasoner.skill_sequence(evidence)
+        learned = []
+        if ablation != "D":
+            problem = problem_from_scene(scene, domain, lib)
+            sequence = [GroundedSkill(s.skill, (s.target, *([s.context] if s.context else []))) for s in steps]
+            learned = recognition.learned_preconditions(domain, problem, sequence)
+            for pre in learned:
+                domain = domain.with_precondition(pre.action, pre.literal)
+        durations["skills"] = time.perf_counter() - started
+        say(f"skills: {' '.join(s.to_pddl() for s in steps)}; learned {[f'{p.action}: {p.literal}' for p in learned]}")
+
+        started = time.perf_counter()
+        conditions = [_condition(d, lib, domain, reasoner, slot, steps, ablation, say) for slot in slots(lib)]
+        durations["conditions"] = time.perf_counter() - started
+
+    used = reasoner.usage()
+    stages = {name: used.get(name, StageUsage()).model_copy(update={"duration_s": round(durations[name], 4)})
+              for name in durations}
+    return DemoTaskPlan(
+        task=scene.task, task_description=d.meta.task_description or scene.description,
+        library=library if isinstance(library, str) else lib.NAME, domain_pddl=domain.to_pddl(),
+        learned_preconditions=learned, steps=steps, conditions=conditions,
+        provenance=Provenance(reasoner=reasoner.name, model=reasoner.model, ablation=ablation,
+                              demonstration=None if ablation == "D" else where, stages=stages),
+    )  # fmt: skip
+
+
+def _evidence(d: Demonstration, lib: type[SkillLibrary], domain: Domain, ablation: str,
+              segmentation: Segmentation | None, say: Progress) -> SkillEvidence:
+    scene = d.meta.scene
+    base = dict(library=lib, domain=domain, scene=scene, task_description=d.meta.task_description or scene.description,
+                object_descriptions=d.meta.object_descriptions or {o.name: o.description for o in scene.objects if o.description})
+    if ablation == "D":
+        return SkillEvidence(**base)
+    if segmentation is None:
+        say("segment: tactile streams -> events and key timestamps")
+        segmentation = pipeline.segment_demonstration(d)
+    keys = segmentation.key_timestamps_s
+    say(f"segment: {len(segmentation.events)} event(s), {len(keys)} key timestamp(s)")
+    with_status = ablation in ("none", "C")
+    times = keys if ablation != "B" else uniform_times(d.t_start_s, d.t_end_s, max(len(keys), 1))
+    states = observe(d, [d.t_start_s, *times], segmentation if with_status else None)
+    frames = key_frames(d, times, [s.statuses() for s in states[1:]])
+    return SkillEvidence(**base, frames=frames, states=states, end_s=d.t_end_s, tracks=partial(track, d))
+
+
+def _segment_step(scene, slot: ConditionSlot, steps: list[DemoStep]) -> DemoStep | None:
+    """The first observed step of the slot's skill (and variant: the contextual object's kind)."""
+    for step in steps:
+        if step.skill != slot.skill or step.start_s is None or step.end_s is None:
+            continue
+        kind = getattr(scene.object(step.context), "kind", "") if step.context else ""
+        if not slot.variant or kind == slot.variant:
+            return step
+    return None
+
+
+def _condition(d: Demonstration, lib: type[SkillLibrary], domain: Domain, reasoner: Reasoner, slot: ConditionSlot,
+               steps: list[DemoStep], ablation: str, say: Progress) -> LearnedCondition:
+    initial = reasoner.initial_condition(lib, domain, slot)
+    learned = LearnedCondition(skill=slot.skill, variant=slot.variant, signal=initial.signal, initial=initial.version,
+                               rationale=initial.rationale)
+    if ablation in ("C", "D"):
+        return learned
+    step = _segment_step(d.meta.scene, slot, steps)
+    if step is None:
+        say(f"conditions: {slot.name}: no demonstrated segment; the initial condition stays")
+        return learned.model_copy(update={"rationale": f"{initial.rationale}; not seen in the demonstration, not updated"})
+    kind = "torque" if initial.signal == "resistance_torque_nm" else "force"
+    robots = [step.robot] if step.robot else sorted(d.wrench)
+    signals = [s for s in (resistance(d, r, step.start_s, step.end_s, kind) for r in robots) if s is not None]
+    if not signals:
+        say(f"conditions: {slot.name}: the hand did not move in its segment; the initial condition stays")
+        return learned
+    signal = max(signals, key=lambda s: float(s.values.max() - s.values.min()))
+    updated = reasoner.update_condition(slot, initial, signal)
+    say(f"conditions: {slot.name}: {initial.version.thresholds} -> {updated.thresholds}")
+    return learned.model_copy(update={"updated": updated})

@@ -1,0 +1,83 @@
+"""The reasoner seam: the analyzer's stages behind one protocol, with a symbolic and an LLM implementation.
+
+Stages: `translate` (skill library -> PDDL domain), `skill_sequence` (what the demonstrator did, from key frames
+and abstract states), `initial_condition` and `update_condition` (a success condition per skill variant, then its
+thresholds from the demonstrated F/T signal). `make_reasoner('symbolic' | 'llm:MODEL')` builds one.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from lemmo.llm import LLMConfig, parse_reasoner_spec
+from lemmo.pddl.domain import Domain
+from lemmo.reasoning.abstract_state import AbstractState
+from lemmo.reasoning.conditions import ConditionSlot
+from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
+from lemmo.reasoning.frames import KeyFrame
+from lemmo.reasoning.signals import ResistanceSignal, Track
+from lemmo.scene.model import Scene
+from lemmo.skills.library import SkillLibrary
+
+STAGES = ("translate", "skills", "conditions")
+
+
+@dataclass(frozen=True)
+class SkillEvidence:
+    """What the skill-sequence stage sees. Under ablation D `frames` and `states` are empty and `tracks` is None."""
+
+    library: type[SkillLibrary]
+    domain: Domain
+    scene: Scene
+    task_description: str
+    object_descriptions: dict[str, str]
+    frames: list[KeyFrame] = field(default_factory=list)
+    states: list[AbstractState] = field(default_factory=list)  # the start state, then one per frame
+    end_s: float | None = None
+    tracks: Callable[[str, float, float], Track] | None = None
+
+    @property
+    def has_demonstration(self) -> bool:
+        return bool(self.states)
+
+
+@dataclass(frozen=True)
+class InitialCondition:
+    version: ConditionVersion
+    signal: str  # 'resistance_force_n' or 'resistance_torque_nm'
+    rationale: str = ""
+
+
+class Reasoner(Protocol):
+    """One implementation per way of reasoning; every stage's answer is checked before it is returned."""
+
+    name: str
+    model: str | None
+
+    def translate(self, library: type[SkillLibrary]) -> Domain: ...
+
+    def skill_sequence(self, evidence: SkillEvidence) -> list[DemoStep]: ...
+
+    def initial_condition(self, library: type[SkillLibrary], domain: Domain, slot: ConditionSlot) -> InitialCondition: ...
+
+    def update_condition(self, slot: ConditionSlot, initial: InitialCondition, signal: ResistanceSignal) -> ConditionVersion: ...
+
+    def usage(self) -> dict[str, StageUsage]:
+        """Requests, tokens, images, cache hits and prompt hashes per stage (durations are the analyzer's)."""
+        ...
+
+
+def make_reasoner(spec: str, *, stateful: bool = False, llm_config: LLMConfig | None = None, **llm_options) -> Reasoner:
+    """'symbolic' or 'llm:MODEL'. `stateful` gives the symbolic reasoner the peak-then-drop indicator for
+    "force below" conditions; `llm_config` (or options for `LLMConfig.from_environment`) configures the LLM one."""
+    parsed = parse_reasoner_spec(spec)
+    if parsed.kind == "symbolic":
+        from lemmo.reasoning.symbolic import SymbolicReasoner
+
+        return SymbolicReasoner(stateful=stateful)
+    from lemmo.reasoning.llm_reasoner import LLMReasoner
+
+    config = llm_config or LLMConfig.from_environment(model=parsed.model, **llm_options)
+    return LLMReasoner(config)

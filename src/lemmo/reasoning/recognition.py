@@ -1,0 +1,288 @@
+"""Plan recognition: the skill sequence of a demonstration from its abstract states, and the preconditions it
+teaches.
+
+1. Observations. Between consecutive abstract states a hand that starts to hold something shows a grasp, one that
+   lets go a release; a hand under linear force or torque (tactile status) shows a force or torque skill; a
+   holding hand that arrives at another scene object shows a move to it. Only *acting* hands (those whose grasp
+   changes during the demonstration) give grasps, releases and forces: a hand that holds throughout (the cable's
+   leader) is part of the set-up and moves only. A force that holds across two motions of the hand is two force
+   skills: a push down onto an object (towards a contextual object), and a pull across the table.
+2. Skills. Each skill's signature comes from its declarations: an effect that adds (grasped ?target) is a grasp,
+   one that deletes it a release, a default success condition on the resistance force (torque) a force (torque)
+   skill, a contextual object without any of these a move.
+3. Gaps. For each observation, breadth-first search over the domain's grounded actions finds the shortest sequence
+   that makes a matching skill applicable from the state so far; the skills on the way are inferred (not seen).
+   After the last observation the scene's goal is reached the same way.
+4. Learned preconditions. When every occurrence of a skill is immediately preceded by the same skill, that skill's
+   positive effects over the follower's parameters become the follower's preconditions, unless the precondition
+   already has them or implies them (added and deleted by exactly the same actions as one of its atoms).
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections import deque
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+from typing import Literal as TypingLiteral
+
+import numpy as np
+
+from lemmo.pddl.domain import Action, Atom, Domain, Literal
+from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.problem import Problem
+from lemmo.pddl.validate import apply, bind, unmet_preconditions
+from lemmo.reasoning.abstract_state import AbstractState, nearest_object
+from lemmo.reasoning.demo_plan import LearnedPrecondition
+from lemmo.reasoning.signals import Track
+from lemmo.scene.model import Scene
+from lemmo.skills.conditions import ForceAbove, ForceBelow, TorqueAbove
+from lemmo.skills.library import SkillLibrary
+
+Kind = TypingLiteral["grasp", "release", "force", "torque", "move"]
+MAX_GAP = 4  # at most this many inferred skills before an observed one
+MAX_GOAL_STEPS = 12
+MIN_PIECE_M = 0.002  # a motion piece of a force skill moves the hand at least this far
+MIN_SPEED_M_S = 0.001
+
+
+@dataclass(frozen=True)
+class Observation:
+    """Evidence of one skill: when, which hand, what kind, and the object it went to or pushed onto."""
+
+    t_s: float
+    end_s: float
+    robot: str
+    kind: Kind
+    near: str | None = None
+    toward_context: bool | None = None  # force skills: the hand pushed down onto `near`
+
+
+@dataclass(frozen=True)
+class RecognizedStep:
+    skill: GroundedSkill
+    observation: Observation | None  # None: inferred to fill a gap
+
+
+def acting_hands(states: list[AbstractState]) -> list[str]:
+    """Robots whose grasp changes over the states; all robots if none does."""
+    robots = sorted(states[0].hands) if states else []
+    acting = [r for r in robots if len({s.hands[r].holding for s in states}) > 1]
+    return acting or robots
+
+
+def motion_pieces(hand: Track) -> list[tuple[float, float, bool]]:
+    """(start_s, end_s, downward) for each stretch of the track moving one way: down, or across the table."""
+    if len(hand.t_s) < 3:
+        return []
+    v = np.gradient(hand.position_m, hand.t_s, axis=0)
+    speed = np.linalg.norm(v, axis=1)
+    labels = np.where(speed < MIN_SPEED_M_S, 0, np.where(-v[:, 2] > 0.7 * speed, 2, 1))  # 0 still, 1 across, 2 down
+    pieces = []
+    for label, group in itertools.groupby(range(len(labels)), key=lambda i: labels[i]):
+        idx = list(group)
+        if label == 0:
+            continue
+        moved = float(np.linalg.norm(hand.position_m[idx[-1]] - hand.position_m[idx[0]]))
+        if moved < MIN_PIECE_M:
+            continue
+        if pieces and pieces[-1][2] == (label == 2):
+            pieces[-1] = (pieces[-1][0], float(hand.t_s[idx[-1]]), pieces[-1][2])
+        else:
+            pieces.append((float(hand.t_s[idx[0]]), float(hand.t_s[idx[-1]]), label == 2))
+    return pieces
+
+
+def observations(states: list[AbstractState], end_s: float, tracks: Callable[[str, float, float], Track],
+                 scene: Scene | None) -> list[Observation]:
+    """Observations between consecutive abstract states (see the module docstring); `states[0]` is the start."""
+    acting = acting_hands(states)
+    found: list[Observation] = []
+    for k in range(1, len(states)):
+        before, now = states[k - 1], states[k]
+        until = states[k + 1].t_s if k + 1 < len(states) else end_s
+        for robot, hand in sorted(now.hands.items()):
+            prev = before.hands[robot]
+            if robot in acting and hand.holding != prev.holding:
+                found.append(Observation(now.t_s, until, robot, "grasp" if hand.holding else "release", hand.near))
+                continue
+            if hand.holding and prev.holding and hand.near is not None and hand.near != prev.near:
+                found.append(Observation(now.t_s, until, robot, "move", hand.near))
+            if robot not in acting or not hand.holding or hand.status == prev.status:
+                continue
+            if hand.status == "under_torque":
+                found.append(Observation(now.t_s, until, robot, "torque", hand.near))
+            elif hand.status == "under_linear_force":
+                pieces = motion_pieces(tracks(robot, now.t_s, until)) or [(now.t_s, until, False)]
+                for start, end, down in pieces:
+                    near = nearest_object(scene, tracks(robot, start, end).position_m[-1]) if down else None
+                    found.append(Observation(start, end, robot, "force", near, down))
+    return sorted(found, key=lambda o: o.t_s)
+
+
+def skill_kinds(library: type[SkillLibrary]) -> dict[str, set[str]]:
+    """Each skill's signature kinds, from its declared effects and default success conditions."""
+    kinds: dict[str, set[str]] = {}
+    for name, spec in library.skill_specs().items():
+        found = set()
+        effects = [Literal.parse(e) for e in spec.effect]
+        if Literal(Atom("grasped", ("?target",)), True) in effects:
+            found.add("grasp")
+        if Literal(Atom("grasped", ("?target",)), False) in effects:
+            found.add("release")
+        conditions = list(spec.success.values())
+        if any(isinstance(c, ForceAbove | ForceBelow) for c in conditions):
+            found.add("force")
+        if any(isinstance(c, TorqueAbove) for c in conditions):
+            found.add("torque")
+        if not found and spec.context_type is not None:
+            found.add("move")
+        kinds[name] = found
+    return kinds
+
+
+def grounded_actions(domain: Domain, problem: Problem) -> list[GroundedSkill]:
+    """Every grounding of every action with the problem's objects, type-checked."""
+    out = []
+    for action in domain.actions:
+        choices = [[n for n, t in problem.objects if domain.is_subtype(t, p.type)] for p in action.parameters]
+        for args in itertools.product(*choices):
+            out.append(GroundedSkill(action.name, tuple(args)))
+    return out
+
+
+class _Stepper:
+    """Applies grounded skills to states, with the bindings cached."""
+
+    def __init__(self, domain: Domain, problem: Problem):
+        self.bound: dict[GroundedSkill, tuple[Action, dict[str, str]]] = {}
+        for step in grounded_actions(domain, problem):
+            result = bind(domain, problem, step)
+            if not isinstance(result, str):
+                self.bound[step] = result
+
+    def applicable(self, step: GroundedSkill, state: frozenset[Atom]) -> bool:
+        action, binding = self.bound[step]
+        return not unmet_preconditions(action, binding, state)
+
+    def apply(self, step: GroundedSkill, state: frozenset[Atom]) -> frozenset[Atom]:
+        action, binding = self.bound[step]
+        return apply(action, binding, state)
+
+    def shortest(self, state: frozenset[Atom], done: Callable[[frozenset[Atom]], GroundedSkill | bool | None],
+                 depth: int) -> list[GroundedSkill] | None:
+        """Breadth-first: the fewest steps after which `done(state)` is truthy (a final skill, or True)."""
+        queue: deque[tuple[frozenset[Atom], list[GroundedSkill]]] = deque([(state, [])])
+        seen = {state}
+        while queue:
+            current, path = queue.popleft()
+            final = done(current)
+            if isinstance(final, GroundedSkill):
+                return [*path, final]
+            if final:
+                return path
+            if len(path) >= depth:
+                continue
+            for step in self.bound:
+                if self.applicable(step, current):
+                    nxt = self.apply(step, current)
+                    if nxt not in seen:
+                        seen.add(nxt)
+                        queue.append((nxt, [*path, step]))
+        return None
+
+
+def candidates(observation: Observation, kinds: dict[str, set[str]], domain: Domain, steps: Iterable[GroundedSkill]) -> list[GroundedSkill]:
+    """Grounded skills that fit an observation: its kind, and its object where the skill has a contextual object."""
+    fitting = [s for s in steps if observation.kind in kinds.get(s.name, set())]
+
+    def has_context(step: GroundedSkill) -> bool:
+        return len(domain.action(step.name).parameters) > 1
+
+    if observation.kind in ("move", "torque") or observation.toward_context:
+        with_context = [s for s in fitting if has_context(s) and (observation.near is None or s.args[1] == observation.near)]
+        return with_context or fitting
+    if observation.kind == "force":
+        return [s for s in fitting if not has_context(s)] or fitting
+    return fitting
+
+
+def recognize(domain: Domain, problem: Problem, library: type[SkillLibrary], observed: list[Observation]) -> list[RecognizedStep]:
+    """The skill sequence that explains the observations in order, gaps filled by the shortest skill sequences."""
+    stepper = _Stepper(domain, problem)
+    kinds = skill_kinds(library)
+    state = problem.init
+    steps: list[RecognizedStep] = []
+    for obs in observed:
+        options = candidates(obs, kinds, domain, stepper.bound)
+        path = stepper.shortest(state, lambda s: next((c for c in options if stepper.applicable(c, s)), None), MAX_GAP)
+        if path is None:
+            continue  # nothing in the domain explains it from here: a spurious observation
+        for step in path[:-1]:
+            steps.append(RecognizedStep(step, None))
+            state = stepper.apply(step, state)
+        steps.append(RecognizedStep(path[-1], obs))
+        state = stepper.apply(path[-1], state)
+    goal = set(problem.goal)
+    rest = stepper.shortest(state, lambda s: goal <= s, MAX_GOAL_STEPS)
+    steps += [RecognizedStep(step, None) for step in rest or []]
+    return steps
+
+
+def learned_preconditions(domain: Domain, problem: Problem, sequence: list[GroundedSkill]) -> list[LearnedPrecondition]:
+    """Preconditions taught by the order of skills in the sequence (rule 4 of the module docstring)."""
+    stepper = _Stepper(domain, problem)
+    learned = []
+    for action in domain.actions:
+        at = [i for i, s in enumerate(sequence) if s.name == action.name]
+        before = {sequence[i - 1].name if i > 0 else None for i in at}
+        if not at or len(before) != 1 or None in before:
+            continue
+        (previous,) = before
+        for literal in _lifted_effects(domain, sequence, at, action):
+            if literal in action.precondition or _implied(stepper, sequence, at, action, literal):
+                continue
+            learned.append(LearnedPrecondition(
+                action=action.name, literal=literal.to_pddl(),
+                evidence=f"each of the {len(at)} '{action.name}' in the demonstration directly follows '{previous}', "
+                         f"whose effect {literal.to_pddl()} it then finds",
+            ))  # fmt: skip
+    return learned
+
+
+def _lifted_effects(domain: Domain, sequence: list[GroundedSkill], at: list[int], action: Action) -> list[Literal]:
+    """Positive effects of the preceding skill, written over `action`'s parameters, common to every occurrence."""
+    common: set[Literal] | None = None
+    for i in at:
+        previous, current = sequence[i - 1], sequence[i]
+        variable = {obj: f"?{p.name}" for p, obj in zip(action.parameters, current.args)}
+        prev_action = domain.action(previous.name)
+        binding = {p.name: obj for p, obj in zip(prev_action.parameters, previous.args)}
+        lifted = set()
+        for lit in prev_action.effect:
+            ground = lit.ground(binding)
+            if lit.positive and all(a in variable for a in ground.atom.args):
+                lifted.add(Literal(Atom(ground.atom.predicate, tuple(variable[a] for a in ground.atom.args))))
+        common = lifted if common is None else common & lifted
+    return sorted(common or (), key=lambda lit: lit.to_pddl())
+
+
+def _implied(stepper: _Stepper, sequence: list[GroundedSkill], at: list[int], action: Action, literal: Literal) -> bool:
+    """True when, grounded as in the demonstration, the atom is added and deleted by exactly the same skills as one
+    of the action's positive precondition atoms (so requiring it adds nothing)."""
+    for i in at:
+        binding = {p.name: obj for p, obj in zip(action.parameters, sequence[i].args)}
+        atom = literal.ground(binding).atom
+        touched = _touching(stepper, atom)
+        if not any(_touching(stepper, pre.ground(binding).atom) == touched for pre in action.precondition if pre.positive):
+            return False
+    return True
+
+
+def _touching(stepper: _Stepper, atom: Atom) -> tuple[frozenset, frozenset]:
+    adds, deletes = set(), set()
+    for step, (action, binding) in stepper.bound.items():
+        for lit in action.effect:
+            if lit.ground(binding).atom == atom:
+                (adds if lit.positive else deletes).add(step)
+    return frozenset(adds), frozenset(deletes)

@@ -1,0 +1,70 @@
+"""The symbolic reasoner: no model. The domain from the library's declarations, the skill sequence by plan
+recognition over abstract states (`recognition`), thresholds by change-point analysis (`thresholds`).
+
+Without tactile statuses (ablations A and B) it sees only what the gripper and the hands' positions show: grasps,
+releases and moves; skills recognised only by their force or torque are then inferred from the scene's goal, or
+missed. Without a demonstration (D) the sequence is the plan for the demonstration scene's goal.
+"""
+
+from __future__ import annotations
+
+from lemmo.pddl.domain import Domain
+from lemmo.pddl.planner import solve
+from lemmo.pddl.problem import problem_from_scene
+from lemmo.pddl.skill_domain import domain_from_library
+from lemmo.reasoning import recognition, thresholds
+from lemmo.reasoning.conditions import ConditionSlot, peak_drop_source, threshold_source, version, with_thresholds
+from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
+from lemmo.reasoning.reasoner import InitialCondition, SkillEvidence
+from lemmo.reasoning.signals import ResistanceSignal
+from lemmo.skills.library import SkillLibrary
+
+
+class SymbolicReasoner:
+    """Plan recognition and change-point thresholds; `stateful` writes "force below" conditions as peak-then-drop."""
+
+    name = "symbolic"
+    model = None
+
+    def __init__(self, stateful: bool = False):
+        self.stateful = stateful
+
+    def translate(self, library: type[SkillLibrary]) -> Domain:
+        return domain_from_library(library)
+
+    def skill_sequence(self, evidence: SkillEvidence) -> list[DemoStep]:
+        problem = problem_from_scene(evidence.scene, evidence.domain, evidence.library)
+        if not evidence.has_demonstration:
+            return [DemoStep(skill=s.name, target=s.args[0], context=(s.args[1] if len(s.args) > 1 else None))
+                    for s in solve(evidence.domain, problem)]
+        observed = recognition.observations(evidence.states, evidence.end_s, evidence.tracks, evidence.scene)
+        steps = []
+        for found in recognition.recognize(evidence.domain, problem, evidence.library, observed):
+            obs = found.observation
+            skill = found.skill
+            steps.append(DemoStep(
+                skill=skill.name, target=skill.args[0], context=skill.args[1] if len(skill.args) > 1 else None,
+                robot=obs.robot if obs else None, start_s=obs.t_s if obs else None, end_s=obs.end_s if obs else None,
+                status=next((s.hands[obs.robot].status for s in evidence.states if obs and s.t_s == obs.t_s), None),
+                observed=obs is not None,
+            ))  # fmt: skip
+        return steps
+
+    def initial_condition(self, library: type[SkillLibrary], domain: Domain, slot: ConditionSlot) -> InitialCondition:
+        return InitialCondition(version(threshold_source(slot), slot.name), slot.signal,
+                                f"the library's default, {slot.default}")
+
+    def update_condition(self, slot: ConditionSlot, initial: InitialCondition, signal: ResistanceSignal) -> ConditionVersion:
+        if slot.rises:
+            placed = thresholds.rise(signal.t_s, signal.values)
+            (name,) = initial.version.thresholds
+            return with_thresholds(initial.version, slot.name, {name: round(placed.threshold, 4)})
+        if self.stateful:
+            peak_n, fraction = thresholds.peak_drop(signal.t_s, signal.values)
+            return version(peak_drop_source(slot, round(peak_n, 4), round(fraction, 4)), slot.name)
+        placed = thresholds.drop(signal.t_s, signal.values)
+        (name,) = initial.version.thresholds
+        return with_thresholds(initial.version, slot.name, {name: round(placed.threshold, 4)})
+
+    def usage(self) -> dict[str, StageUsage]:
+        return {}
