@@ -1,0 +1,157 @@
+"""A kinematic two-hand cable bench: a `RobotController` + `Perception` test double with a simple contact model.
+
+Not the simulator: hands jump to their targets (the clock advances by distance / speed), and pushes produce
+resistance forces from a few springs, sampled at 500 Hz like a wrist F/T sensor:
+- the leader drawing the cable along a slot meets the cable's pull after `DRAW_SLACK_M`;
+- the follower pulling away from the leader tensions the cable (`STRETCH_N_PER_M` after `STRETCH_SLACK_M`);
+- pushing down over a clip presses the cable on its lips (a spring), which give at the clip's snap compression
+  if the cable is stretched; the force then falls to the seat's, and rises again on the seat floor.
+Resistance is tared at the start of every action, as `Perception` says. `seated` is this bench's ground truth.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from lemmo.geometry import Pose
+from lemmo.scene.model import Scene
+from lemmo.skills.controller import ActionResult, Outcome
+
+RATE_HZ = 500.0
+DRAW_SLACK_M = 0.02
+DRAW_N_PER_M = 300.0
+STRETCH_SLACK_M = 0.004
+STRETCH_N_PER_M = 500.0
+STRETCHED_N = 8.0  # below this tension the cable bends over the lips instead of snapping in
+LIP_HEIGHT_M = 0.025  # hand height above the clip base where the cable touches the lips
+LIPS = {"U": (2000.0, 0.005), "C": (3000.0, 0.006)}  # stiffness N/m, compression at the snap
+SEAT_N = 0.5
+SEAT_GAP_M = 0.004  # after the snap the cable travels this far before it sits on the seat floor
+SEAT_N_PER_M = 5000.0
+
+
+class CableBench:
+    """Both controller protocols (it is its own perception) over a scene's clips; robots 'leader' and 'follower'."""
+
+    def __init__(self, scene: Scene, fail_grasps: int = 0):
+        self.scene = scene
+        self.t = 0.0
+        self.pose = {r: Pose(np.array([0.4, y, 0.15])) for r, y in (("leader", 0.3), ("follower", -0.3))}
+        self.closed = {"leader": True, "follower": False}
+        self.tension_n = 0.0
+        self.seated = {c.name: False for c in scene.of_type("clip")}
+        self.fail_grasps = fail_grasps  # the next this many follower grasps close on nothing
+        self._current = "leader"
+        self._force = 0.0  # raw resistance model output of the current action
+        self._tare = 0.0
+        self.grasps = 0
+
+    # perception
+    def time_s(self) -> float:
+        return self.t
+
+    def resistance_force_n(self, robot=None) -> float:
+        return self._force - self._tare
+
+    def resistance_torque_nm(self, robot=None) -> float:
+        return 0.0
+
+    def is_grasped(self, robot=None) -> bool:
+        return self.closed[robot or self._current]
+
+    def gripper_width_m(self, robot=None) -> float:
+        return 0.004 if self.is_grasped(robot) else 0.04
+
+    def ee_pose(self, robot=None) -> Pose:
+        return self.pose[robot or self._current]
+
+    # controller
+    @property
+    def robots(self):
+        return ("leader", "follower")
+
+    @property
+    def perception(self):
+        return self
+
+    def _result(self, outcome, message="", t0=None, **extra):
+        return ActionResult(outcome, message, self.t - (self.t if t0 is None else t0), self.resistance_force_n(), 0.0, extra)
+
+    def move_to(self, robot, pose, speed_m_s=0.1, timeout_s=10.0):
+        t0 = self.t
+        self.t += float(np.linalg.norm(pose.position_m - self.pose[robot].position_m)) / speed_m_s
+        self.pose[robot] = pose
+        self._force = self._tare = 0.0
+        return self._result(Outcome.SUCCESS, t0=t0)
+
+    def grasp(self, robot, force_n=20.0, timeout_s=3.0):
+        self.t += 0.3
+        if robot == "follower":
+            self.grasps += 1
+            if self.fail_grasps > 0:
+                self.fail_grasps -= 1
+                return self._result(Outcome.GRASP_LOST, f"{robot}: the fingers closed on nothing")
+        self.closed[robot] = True
+        return self._result(Outcome.SUCCESS)
+
+    def release(self, robot, width_m=0.04, timeout_s=3.0):
+        self.t += 0.3
+        self.closed[robot] = False
+        if robot == "follower":
+            self.tension_n = 0.0
+        return self._result(Outcome.SUCCESS)
+
+    def _clip_below(self, robot):
+        xy = self.pose[robot].position_m[:2]
+        clip = min(self.scene.of_type("clip"), key=lambda c: math.dist(c.position[:2], xy))
+        return clip
+
+    def _model(self, robot, direction, travelled):
+        """Raw resistance after `travelled` metres of this push."""
+        if direction[2] < -0.9:  # down over a clip
+            clip = self._clip_below(robot)
+            k, snap = LIPS[clip.kind]
+            z = self.pose[robot].position_m[2] - travelled
+            c = LIP_HEIGHT_M - z
+            if self.seated[clip.name]:
+                return SEAT_N + SEAT_N_PER_M * max(0.0, c - snap - SEAT_GAP_M)
+            if c >= snap and self.tension_n >= STRETCHED_N:
+                self.seated[clip.name] = True
+                return SEAT_N
+            return k * max(0.0, c)
+        if robot == "leader":
+            return DRAW_N_PER_M * max(0.0, travelled - DRAW_SLACK_M)
+        self.tension_n = STRETCH_N_PER_M * max(0.0, travelled - STRETCH_SLACK_M) + self._start_tension
+        return self.tension_n
+
+    def push(self, robot, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
+        return self.push_together((robot,), direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s)
+
+    def push_together(self, robots, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
+        robots = tuple(robots)
+        direction = np.asarray(direction, dtype=float)
+        self._current = robots[0]
+        self._start_tension = self.tension_n
+        self._force = self._model(robots[0], direction, 0.0)
+        self._tare = self._force
+        t0, travelled = self.t, 0.0
+        while True:
+            self.t += 1.0 / RATE_HZ
+            travelled = min((self.t - t0) * speed_m_s, max_distance_m)
+            self._force = self._model(robots[0], direction, travelled)
+            if until(self):
+                outcome, message = Outcome.SUCCESS, ""
+            elif self.resistance_force_n() >= force_limit_n:
+                outcome, message = Outcome.FORCE_LIMIT, f"resistance reached the limit {force_limit_n} N"
+            elif travelled >= max_distance_m:
+                outcome, message = Outcome.CONDITION_NEVER_MET, f"moved {max_distance_m * 1000:.0f} mm without the condition"
+            else:
+                continue
+            for r in robots:
+                self.pose[r] = Pose(self.pose[r].position_m + travelled * direction, self.pose[r].quat_wxyz)
+            return self._result(outcome, message, t0, distance_m=travelled)
+
+    def twist(self, robot, axis, until, torque_limit_nm, speed_rad_s=0.5, max_angle_rad=1.5, timeout_s=10.0):
+        raise NotImplementedError("the cable bench has no twisting task")

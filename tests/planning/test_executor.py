@@ -1,0 +1,99 @@
+"""The executor on a kinematic cable bench (tests' `CableBench`): the plan runs skill by skill, every return goes
+to the planner, failures are retried or re-planned within bounds, and the log says why a skill ended."""
+
+from __future__ import annotations
+
+import pytest
+from planning.bench_double import CableBench
+from planning.fixtures import cable_demo_plan, llm_client
+from support.chat_server import Reply
+
+from lemmo.planning import ExecutionBounds, ExecutionError, LLMPlanner, PlanningFailed, SymbolicPlanner, execute
+from lemmo.scene import random_cable_scene
+
+
+def _run(scene, demo, bench=None, bounds=ExecutionBounds(), planner=None):
+    planner = planner or SymbolicPlanner(demo)
+    plan = planner.plan(scene)
+    bench = bench or CableBench(scene)
+    return execute(plan, bench, scene, planner, bounds), bench
+
+
+@pytest.mark.parametrize("seed, n_clips", [(21, 3), (22, 5)])
+def test_with_the_learned_conditions_every_clip_is_mounted_without_a_skill_error(seed, n_clips):
+    scene = random_cable_scene(seed, n_clips)
+    log, bench = _run(scene, cable_demo_plan())
+    assert log.status == "completed" and log.replans == log.retries == 0
+    assert all(r.ok for r in log.skills) and all(bench.seated.values())
+    assert log.goals_believed_reached == [f"(inserted cable clip{i})" for i in range(1, n_clips + 1)]
+    insert = next(r for r in log.skills if r.skill == "insert")
+    assert insert.condition_at_stop is True and insert.peak_force_n > 2.0 > insert.resistance_force_n
+    assert insert.end_s > insert.start_s and "condition held" in insert.diagnosis
+    push = next(a for a in insert.actions if a.learned_condition)
+    assert len(push.samples_t_s) == len(push.samples_force_n) > 10
+
+
+def test_with_the_initial_conditions_the_insert_stops_at_once_and_nothing_is_mounted():
+    scene = random_cable_scene(21, 3)
+    log, bench = _run(scene, cable_demo_plan(updated=False))
+    assert log.status == "completed" and all(r.ok for r in log.skills)  # executable, as group C in the paper ...
+    assert not any(bench.seated.values())  # ... but no clip is mounted
+    for r in (r for r in log.skills if r.skill == "insert"):
+        assert r.diagnosis.startswith("condition met too early"), r.diagnosis
+
+
+def test_a_condition_that_never_holds_ends_at_the_force_limit_and_the_retries_are_bounded():
+    never = "def is_inserted(p, s):\n    return p.resistance_force_n() < -100.0\n"
+    scene = random_cable_scene(21, 3)
+    log, bench = _run(scene, cable_demo_plan(insert_source=never), bounds=ExecutionBounds(max_retries_per_step=1))
+    inserts = [r for r in log.skills if r.skill == "insert"]
+    assert [r.outcome for r in inserts] == ["force_limit", "force_limit"]
+    assert [r.attempt for r in inserts] == [1, 2] and inserts[0].decision == "retry"
+    assert inserts[0].diagnosis.startswith("force limit reached before the condition")
+    assert log.status == "aborted" and "(insert cable clip1) failed 2 times (at most 1 retries)" in log.reason
+    assert bench.seated["clip1"]  # pushed blindly through, as the paper's failure mode: mounted, yet an error
+
+
+def test_a_lost_grasp_is_retried_from_the_perceived_state():
+    scene = random_cable_scene(23, 2)
+    log, bench = _run(scene, cable_demo_plan(), bench=CableBench(scene, fail_grasps=1))
+    grasps = [r for r in log.skills if r.skill == "grasp"]
+    assert [r.outcome for r in grasps[:2]] == ["grasp_lost", "success"]
+    assert grasps[0].decision == "retry" and log.retries == 1
+    assert log.status == "completed" and all(bench.seated.values())
+
+
+def test_a_condition_that_does_not_compile_stops_before_anything_moves():
+    scene = random_cable_scene(21, 2)
+    planner = SymbolicPlanner(cable_demo_plan(insert_source="__import__('os')"))
+    plan = planner.plan(scene)
+    bench = CableBench(scene)
+    with pytest.raises(ExecutionError, match=r"plan steps\.\d+\.condition: condition 'insert_\w' rejected"):
+        execute(plan, bench, scene, planner)
+    assert bench.t == 0.0
+
+
+def test_the_llm_planner_decides_after_a_failed_skill(chat_server):
+    scene = random_cable_scene(23, 2)
+    symbolic = SymbolicPlanner(cable_demo_plan()).plan(scene)
+    steps = [{"skill": s.skill, "target": s.target, "context": s.context} for s in symbolic.steps]
+    retry = {"decision": "retry", "reason": "the follower closed on nothing; grasp again", "steps": steps[1:]}
+    chat_server.script(Reply.answer({"steps": steps}), Reply.answer({"decision": "continue", "reason": "go on"}),
+                       Reply.answer(retry))
+    with llm_client(chat_server) as client:
+        log, bench = _run(scene, cable_demo_plan(), bench=CableBench(scene, fail_grasps=1),
+                          planner=LLMPlanner(cable_demo_plan(), client))
+    assert log.status == "completed" and all(bench.seated.values())
+    assert log.skills[1].outcome == "grasp_lost" and log.skills[1].decision == "retry"
+    monitor_requests = chat_server.requests[1:]
+    assert "returned grasp_lost" in monitor_requests[0].body["messages"][-1]["content"]
+    assert "precondition unmet: (grasped cable)" in monitor_requests[1].body["messages"][-1]["content"]
+
+
+def test_an_llm_plan_that_stays_invalid_is_never_executed(chat_server):
+    scene = random_cable_scene(23, 2)
+    chat_server.script(*[Reply.answer({"steps": [{"skill": "release", "target": "cable"}]})] * 2)
+    bench = CableBench(scene)
+    with llm_client(chat_server) as client, pytest.raises(PlanningFailed, match="nothing was executed"):
+        _run(scene, cable_demo_plan(), bench=bench, planner=LLMPlanner(cable_demo_plan(), client, max_rounds=2))
+    assert bench.t == 0.0 and bench.grasps == 0
