@@ -42,6 +42,7 @@ from lemmo.cli import pddl as _pddl  # noqa: E402
 from lemmo.cli import bag as _bag  # noqa: E402
 from lemmo.cli import view as _view  # noqa: E402
 from lemmo.cli import record as _record  # noqa: E402
+from lemmo.cli import analyze as _analyze  # noqa: E402
 
 _inspect.register(app)
 app.add_typer(_scene.app, name="scene")
@@ -51,6 +52,7 @@ app.add_typer(_pddl.app, name="pddl")
 _bag.register(app)
 _record.register(app)
 _view.register(app)
+_analyze.register(app)
 
 
 def run() -> None:

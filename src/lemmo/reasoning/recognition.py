@@ -2,7 +2,7 @@
 teaches.
 
 1. Observations. Between consecutive abstract states a hand that starts to hold something shows a grasp, one that
-   lets go a release; a hand under linear force or torque (tactile status) shows a force or torque skill; a
+   lets go a release (held: by its tactile status where there is one, by its gripper otherwise); a hand under linear force or torque (tactile status) shows a force or torque skill; a
    holding hand that arrives at another scene object shows a move to it. Only *acting* hands (those whose grasp
    changes during the demonstration) give grasps, releases and forces: a hand that holds throughout (the cable's
    leader) is part of the set-up and moves only. A force that holds across two motions of the hand is two force
@@ -32,7 +32,7 @@ from lemmo.pddl.domain import Action, Atom, Domain, Literal
 from lemmo.pddl.plan import GroundedSkill
 from lemmo.pddl.problem import Problem
 from lemmo.pddl.validate import apply, bind, unmet_preconditions
-from lemmo.reasoning.abstract_state import AbstractState, nearest_object
+from lemmo.reasoning.abstract_state import AbstractState, HandState, nearest_object
 from lemmo.reasoning.demo_plan import LearnedPrecondition
 from lemmo.reasoning.signals import Track
 from lemmo.scene.model import Scene
@@ -71,6 +71,14 @@ def acting_hands(states: list[AbstractState]) -> list[str]:
     return acting or robots
 
 
+HELD_STATUSES = ("grasped", "under_linear_force", "under_torque")
+
+
+def _held(hand: HandState) -> bool:
+    """Whether the hand holds something: its tactile status says so where there is one, else its gripper."""
+    return hand.holding if hand.status is None else hand.status in HELD_STATUSES
+
+
 def motion_pieces(hand: Track) -> list[tuple[float, float, bool]]:
     """(start_s, end_s, downward) for each stretch of the track moving one way: down, or across the table."""
     if len(hand.t_s) < 3:
@@ -103,12 +111,12 @@ def observations(states: list[AbstractState], end_s: float, tracks: Callable[[st
         until = states[k + 1].t_s if k + 1 < len(states) else end_s
         for robot, hand in sorted(now.hands.items()):
             prev = before.hands[robot]
-            if robot in acting and hand.holding != prev.holding:
-                found.append(Observation(now.t_s, until, robot, "grasp" if hand.holding else "release", hand.near))
-                continue
-            if hand.holding and prev.holding and hand.near is not None and hand.near != prev.near:
+            held, held_before = _held(hand), _held(prev)
+            if robot in acting and held != held_before:
+                found.append(Observation(now.t_s, until, robot, "grasp" if held else "release", hand.near))
+            if held and held_before and hand.near is not None and hand.near != prev.near:
                 found.append(Observation(now.t_s, until, robot, "move", hand.near))
-            if robot not in acting or not hand.holding or hand.status == prev.status:
+            if robot not in acting or not held or hand.status == prev.status:
                 continue
             if hand.status == "under_torque":
                 found.append(Observation(now.t_s, until, robot, "torque", hand.near))

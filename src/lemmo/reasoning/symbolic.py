@@ -35,7 +35,8 @@ class SymbolicReasoner:
     def skill_sequence(self, evidence: SkillEvidence) -> list[DemoStep]:
         problem = problem_from_scene(evidence.scene, evidence.domain, evidence.library)
         if not evidence.has_demonstration:
-            return [DemoStep(skill=s.name, target=s.args[0], context=(s.args[1] if len(s.args) > 1 else None))
+            return [DemoStep(skill=s.name, target=s.args[0], context=(s.args[1] if len(s.args) > 1 else None),
+                             observed=False)
                     for s in solve(evidence.domain, problem)]
         observed = recognition.observations(evidence.states, evidence.end_s, evidence.tracks, evidence.scene)
         steps = []

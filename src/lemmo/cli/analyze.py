@@ -1,0 +1,29 @@
+"""`lemmo analyze`: learn the demonstration task plan (DemoTaskPlan JSON) from one demonstration file."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("analyze")
+    def analyze_cmd(
+        demo: Path = typer.Argument(..., help="Demonstration file (HDF5)."),
+        out: Path = typer.Option(..., "--out", "-o", help="DemoTaskPlan JSON to write."),
+        reasoner: str = typer.Option("symbolic", "--reasoner", help="symbolic | llm:MODEL"),
+        ablation: str = typer.Option("none", "--ablation", help="none | A | B | C | D (the paper's control groups)."),
+        library: str | None = typer.Option(None, "--library", help="Skill library (default: the demonstration's task)."),
+        stateful: bool = typer.Option(False, "--stateful", help="Symbolic: peak-then-drop indicator for 'force below' conditions."),
+    ) -> None:
+        """Segment, reason the skill sequence and the success conditions, and write the task plan."""
+        from lemmo.demonstration import load
+        from lemmo.reasoning.analyzer import analyze
+        from lemmo.reasoning.reasoner import make_reasoner
+
+        with load(demo) as loaded:
+            plan = analyze(loaded, library or loaded.meta.task, make_reasoner(reasoner, stateful=stateful), ablation,
+                           progress=typer.echo)
+        plan.save(out)
+        typer.echo(f"wrote {out}: {len(plan.steps)} steps, {len(plan.conditions)} conditions")

@@ -1,0 +1,54 @@
+"""Plan recognition on observations alone: gaps are filled by the shortest skill sequence, preconditions learned."""
+
+from __future__ import annotations
+
+from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.problem import problem_from_scene
+from lemmo.pddl.skill_domain import domain_from_library
+from lemmo.reasoning.recognition import Observation, learned_preconditions, recognize, skill_kinds
+from lemmo.scene import default_scene_path, load_scene
+from lemmo.skills import CableSkillLibrary, CapSkillLibrary
+
+
+def _setup(library, task):
+    scene = load_scene(default_scene_path(task))
+    domain = domain_from_library(library)
+    return domain, problem_from_scene(scene, domain, library)
+
+
+def test_signatures_come_from_the_declarations():
+    kinds = skill_kinds(CableSkillLibrary)
+    assert kinds == {"grasp": {"grasp"}, "move_object": {"move"}, "release": {"release"}, "stretch": {"force"},
+                     "insert": {"force"}}
+    assert skill_kinds(CapSkillLibrary)["tighten"] == {"torque"}
+
+
+def test_a_missing_observation_is_filled_by_the_shortest_sequence():
+    domain, problem = _setup(CableSkillLibrary, "cable")
+    domain = domain.with_precondition("grasp", "(placed ?target)")  # the follower joins only once the cable is over a clip
+    seen = [Observation(1.0, 2.0, "follower", "grasp"), Observation(3.0, 4.0, "follower", "release")]
+    steps = recognize(domain, problem, CableSkillLibrary, seen)
+    text = [(s.skill.to_pddl(), s.observation is not None) for s in steps]
+    assert text[:2] == [("(move_object cable clip1)", False), ("(grasp cable)", True)]
+    assert ("(release cable)", True) in text
+    assert all(step.observation is None for step in steps[3:])  # the rest reaches the goal
+
+
+def test_the_cap_sequence_with_a_repeated_stroke():
+    domain, problem = _setup(CapSkillLibrary, "cap")
+    seen = [Observation(1, 2, "robot", "grasp"), Observation(2, 3, "robot", "move", "bottle"),
+            Observation(3, 4, "robot", "torque", "bottle"), Observation(4, 5, "robot", "release"),
+            Observation(5, 6, "robot", "grasp"), Observation(6, 7, "robot", "torque", "bottle"),
+            Observation(7, 8, "robot", "release")]
+    steps = recognize(domain, problem, CapSkillLibrary, seen)
+    assert [s.skill.name for s in steps] == ["grasp", "move_object", "tighten", "release", "grasp", "tighten", "release"]
+
+
+def test_an_always_preceding_skill_gives_its_effect_but_not_an_implied_one():
+    domain, problem = _setup(CableSkillLibrary, "cable")
+    clip = ["move_object cable {c}", "grasp cable", "stretch cable", "insert cable {c}", "release cable"]
+    sequence = [GroundedSkill.parse(f"({s.format(c=c)})") for c in ("clip1", "clip2") for s in clip]
+    learned = {(p.action, p.literal) for p in learned_preconditions(domain, problem, sequence)}
+    assert ("insert", "(stretched ?target)") in learned
+    assert ("stretch", "(holding)") not in learned  # holding comes and goes with (grasped ?target)
+    assert not any(action == "move_object" for action, _ in learned)  # the first has no predecessor
