@@ -36,10 +36,10 @@ def test_a_missing_observation_is_filled_by_the_shortest_sequence():
 
 def test_the_cap_sequence_with_a_repeated_stroke():
     domain, problem = _setup(CapSkillLibrary, "cap")
-    seen = [Observation(1, 2, "robot", "grasp"), Observation(2, 3, "robot", "move", "bottle"),
-            Observation(3, 4, "robot", "torque", "bottle"), Observation(4, 5, "robot", "release"),
-            Observation(5, 6, "robot", "grasp"), Observation(6, 7, "robot", "torque", "bottle"),
-            Observation(7, 8, "robot", "release")]
+    seen = [Observation(1, 2, "robot", "grasp", "cap"), Observation(2, 3, "robot", "move", "bottle"),
+            Observation(3, 4, "robot", "torque", "bottle"), Observation(4, 5, "robot", "release", "bottle"),
+            Observation(5, 6, "robot", "grasp", "bottle"), Observation(6, 7, "robot", "torque", "bottle"),
+            Observation(7, 8, "robot", "release", "bottle")]
     steps = recognize(domain, problem, CapSkillLibrary, seen)
     assert [s.skill.name for s in steps] == ["grasp", "move_object", "tighten", "release", "grasp", "tighten", "release"]
 

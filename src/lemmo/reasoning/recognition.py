@@ -10,7 +10,7 @@ teaches.
 2. Skills. Each skill's signature comes from its declarations: an effect that adds (grasped ?target) is a grasp,
    one that deletes it a release, a default success condition on the resistance force (torque) a force (torque)
    skill, a contextual object without any of these a move.
-3. Gaps. For each observation, breadth-first search over the domain's grounded actions finds the shortest sequence
+3. Gaps. Skills whose target is at the object the hand is at come first, then those whose target it is. For each observation, breadth-first search over the domain's grounded actions finds the shortest sequence
    that makes a matching skill applicable from the state so far; the skills on the way are inferred (not seen).
    After the last observation the scene's goal is reached the same way.
 4. Learned preconditions. When every occurrence of a skill is immediately preceded by the same skill, that skill's
@@ -215,6 +215,15 @@ def candidates(observation: Observation, kinds: dict[str, set[str]], domain: Dom
     return fitting
 
 
+def _at_hand(step: GroundedSkill, observation: Observation, state: frozenset[Atom]) -> int:
+    """Preference rank: 0 the skill's target is at the object the hand is at (a cap set on the bottle), 1 it is that
+    object, 2 neither."""
+    near = observation.near
+    if near is not None and Atom("at", (step.args[0], near)) in state:
+        return 0
+    return 1 if step.args[0] == near else 2
+
+
 def recognize(domain: Domain, problem: Problem, library: type[SkillLibrary], observed: list[Observation]) -> list[RecognizedStep]:
     """The skill sequence that explains the observations in order, gaps filled by the shortest skill sequences."""
     stepper = _Stepper(domain, problem)
@@ -222,7 +231,7 @@ def recognize(domain: Domain, problem: Problem, library: type[SkillLibrary], obs
     state = problem.init
     steps: list[RecognizedStep] = []
     for obs in observed:
-        options = candidates(obs, kinds, domain, stepper.bound)
+        options = sorted(candidates(obs, kinds, domain, stepper.bound), key=lambda c: _at_hand(c, obs, state))
         path = stepper.shortest(state, lambda s: next((c for c in options if stepper.applicable(c, s)), None), MAX_GAP)
         if path is None:
             continue  # nothing in the domain explains it from here: a spurious observation
