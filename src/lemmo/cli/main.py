@@ -43,6 +43,9 @@ from lemmo.cli import bag as _bag  # noqa: E402
 from lemmo.cli import view as _view  # noqa: E402
 from lemmo.cli import record as _record  # noqa: E402
 from lemmo.cli import analyze as _analyze  # noqa: E402
+from lemmo.cli import plan as _plan  # noqa: E402
+from lemmo.cli import execute as _execute  # noqa: E402
+from lemmo.cli import demo as _demo  # noqa: E402
 
 _inspect.register(app)
 app.add_typer(_scene.app, name="scene")
@@ -53,6 +56,9 @@ _bag.register(app)
 _record.register(app)
 _view.register(app)
 _analyze.register(app)
+_plan.register(app)
+_execute.register(app)
+_demo.register(app)
 
 
 def run() -> None:

@@ -1,0 +1,158 @@
+"""`lemmo demo`: the whole method end to end in the simulator, into runs/<UTC time>/ with a report.html.
+
+Stages (each a library call): record the default demonstration (`lemmo.sim`), segment its tactile streams
+(`lemmo.tactile`), analyze it into a demonstration task plan (`lemmo.reasoning`), plan a new randomised scene
+(`lemmo.planning`), execute the plan in the simulator with the planner monitoring, and write the report
+(`lemmo.report`). Every number printed is one computed in this run.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+from lemmo.errors import LemmoError
+
+KEY_FRAMES_MAX = 8
+
+
+class _Stages:
+    """Runs the stages with a spinner each and keeps their wall times."""
+
+    def __init__(self, console: Console):
+        self.console = console
+        self.seconds: dict[str, float] = {}
+
+    def run(self, name: str, what: str, call: Callable):
+        started = time.perf_counter()
+        with self.console.status(f"[bold]{name}[/bold]: {what}"):
+            result = call()
+        self.seconds[name] = time.perf_counter() - started
+        self.console.print(f"[green]done[/green] {name} ({self.seconds[name]:.1f} s): {what}", highlight=False)
+        return result
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("demo")
+    def demo(
+        task: str = typer.Option("cable", "--task", help="cable or cap."),
+        reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' (default, no network) or 'llm:MODEL'."),
+        seed: int = typer.Option(0, "--seed", help="Seed of the new scene and of the simulated noise."),
+        clips: int = typer.Option(4, "--clips", min=1, max=8, help="Clips in the new cable scene (U and C mixed)."),
+        runs: Path = typer.Option(Path("runs"), "--runs", help="Folder the run folder is created in."),
+        video: bool = typer.Option(True, "--video/--no-video", help="Record the execution camera video."),
+    ) -> None:
+        """Record, segment, analyze, plan a new scene, execute it and write runs/<time>/report.html."""
+        if task == "cap":
+            raise LemmoError("lemmo demo --task cap: the simulator has no cap world yet, so there is no cap "
+                             "demonstration to record nor a cap scene to execute")
+        if task != "cable":
+            raise LemmoError(f"--task {task!r}: expected cable or cap")
+        from lemmo.cli.execute import SimExecution, print_record
+        from lemmo.demonstration import load
+        from lemmo.planning import execute as run_plan
+        from lemmo.planning import make_planner
+        from lemmo.reasoning.analyzer import analyze
+        from lemmo.reasoning.frames import key_frames
+        from lemmo.reasoning.reasoner import make_reasoner
+        from lemmo.report import plots
+        from lemmo.report.html import ReportInputs, render_report
+        from lemmo.report.run import create_run
+        from lemmo.scene import default_scene_path, load_scene, random_cable_scene, scene_to_yaml
+        from lemmo.sim.demonstrator import record_cable
+        from lemmo.tactile.pipeline import segment_file
+
+        console = Console()
+        run = create_run(runs)
+        console.print(f"run folder: {run.path}", highlight=False)
+        stages = _Stages(console)
+        demo_scene = load_scene(default_scene_path(task))
+        demo_file = run.file("demonstration.h5")
+        recorded = stages.run("record", f"the {task} demonstration ({', '.join(demo_scene.goal_order)})",
+                              lambda: record_cable(demo_scene, demo_file, seed=seed))
+        segmentation = stages.run("segment", "tactile patterns -> object status events",
+                                  lambda: segment_file(demo_file))
+        run.write_model("segmentation.json", segmentation)
+        demo_plan = stages.run("analyze", f"demonstration -> task plan ({reasoner} reasoner)",
+                               lambda: analyze(demo_file, task, make_reasoner(reasoner), segmentation=segmentation))
+        run.write_model("demo_plan.json", demo_plan)
+
+        scene = random_cable_scene(seed, clips)
+        run.write_text("scene.yaml", scene_to_yaml(scene))
+        sim = SimExecution(scene, seed=seed, video=video)
+        try:
+            image = sim.image()
+            run.write_bytes("scene.png", plots.png(image))
+            planner = make_planner(reasoner, demo_plan)
+            plan = stages.run("plan", f"new scene: {len(scene.goal_order)} clips "
+                              f"({' '.join(scene.object(c).kind for c in scene.goal_order)})",
+                              lambda: planner.plan(scene, image=image))
+            run.write_model("plan.json", plan)
+            console.print(f"plan: {len(plan.steps)} steps, {plan.provenance.rounds} round(s)", highlight=False)
+            log = stages.run("execute", "the plan in the simulator, the planner monitoring each return",
+                             lambda: run_plan(plan, sim.robot, scene, planner, progress=lambda r: print_record(console, r)))
+            outcome = sim.outcome()
+            frames, fps = sim.frames, sim.fps
+        finally:
+            sim.close()
+        run.write_model("execution_log.json", log)
+
+        def report() -> Path:
+            skill_plots = {}
+            for record in log.skills:
+                figure = plots.skill_forces_png(record)
+                if figure is not None:
+                    name = f"plots/skill_{record.index + 1:03d}.png"
+                    run.write_bytes(name, figure)
+                    skill_plots[record.index] = name
+            run.write_bytes("plots/segmentation.png", plots.segmentation_png(segmentation))
+            times = segmentation.key_timestamps_s[:KEY_FRAMES_MAX]
+            frames_out = []
+            with load(demo_file) as d:
+                for i, kf in enumerate(key_frames(d, times, [None] * len(times))):
+                    run.write_bytes(f"frames/key_{i + 1:02d}.png", plots.png(kf.image))
+                    frames_out.append((f"frames/key_{i + 1:02d}.png", f"t = {kf.t_s:.2f} s"))
+            video_name = None
+            if frames:
+                plots.write_video(frames, fps, run.file("execution.mp4"))
+                video_name = "execution.mp4"
+            return run.write_text("report.html", render_report(ReportInputs(
+                title=f"lemmo demo: {task}, {len(scene.goal_order)} clips, {reasoner} reasoner",
+                scene_description=scene.description, demo_plan=demo_plan, plan=plan, log=log,
+                outcome=outcome.to_dict(), demonstration_file="demonstration.h5", key_frames=frames_out,
+                timeline_png="plots/segmentation.png", skill_plots=skill_plots, video=video_name,
+                scene_image="scene.png", stage_seconds=dict(stages.seconds))))
+
+        page = stages.run("report", "plots, key frames, video, report.html", report)
+        _summary(console, scene, log, outcome, recorded, stages.seconds)
+        console.print(f"report: {page}", highlight=False)
+
+
+def _summary(console: Console, scene, log, outcome, recorded, seconds: dict[str, float]) -> None:
+    clips = Table(title="new scene: per clip")
+    for column in ("clip", "kind", "insert returns", "executor believes", "simulator says"):
+        clips.add_column(column)
+    believed = set(log.goals_believed_reached)
+    for clip in scene.goal_order:
+        returns = [s.outcome for s in log.skills if s.skill == "insert" and s.context == clip]
+        clips.add_row(clip, scene.object(clip).kind, ", ".join(returns) or "not run",
+                      "mounted" if f"(inserted cable {clip})" in believed else "-",
+                      "[green]seated[/green]" if outcome.done[clip] else "[red]not seated[/red]")
+    console.print(clips)
+    stages = Table(title="stages")
+    stages.add_column("stage")
+    stages.add_column("wall (s)", justify="right")
+    for name, value in seconds.items():
+        stages.add_row(name, f"{value:.1f}")
+    stages.add_row("total", f"{sum(seconds.values()):.1f}")
+    console.print(stages)
+    errors = sum(1 for s in log.skills if not s.ok)
+    console.print(f"demonstration: {recorded.duration_s:.1f} s simulated, clips seated "
+                  f"{sum(recorded.seated.values())}/{len(recorded.seated)}; execution {log.status}, "
+                  f"{len(log.skills)} skills, {errors} skill error(s); task "
+                  f"{'succeeded' if outcome.success else 'failed'} per the simulator", highlight=False)

@@ -1,0 +1,35 @@
+"""`lemmo plan`: a demonstration task plan and a new scene -> a validated plan (JSON)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("plan")
+    def plan(
+        demo_plan: Path = typer.Argument(..., help="Demonstration task plan (JSON, from `lemmo analyze`)."),
+        scene: Path = typer.Option(..., "--scene", help="The new scene (YAML)."),
+        out: Path = typer.Option(..., "--out", help="Plan file to write (JSON)."),
+        reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL'."),
+        max_rounds: int = typer.Option(3, "--max-rounds", min=1, help="LLM planner: answers checked before giving up."),
+        engine: str = typer.Option("auto", "--engine", help="Symbolic planner engine: auto, fast-downward, pyperplan."),
+    ) -> None:
+        """Plan a new scene from one demonstration; the plan is validated against the learned domain."""
+        from lemmo.planning import make_planner
+        from lemmo.reasoning.demo_plan import load_demo_plan
+        from lemmo.scene import load_scene
+
+        from lemmo.cli.execute import scene_image
+
+        loaded = load_scene(scene)
+        planner = make_planner(reasoner, load_demo_plan(demo_plan), engine=engine, max_rounds=max_rounds)
+        image = scene_image(loaded) if reasoner != "symbolic" else None
+        result = planner.plan(loaded, image=image)
+        result.save(out)
+        typer.echo(f"wrote {out}: {len(result.steps)} steps for {len(result.goal)} goal(s), "
+                   f"{result.provenance.rounds} round(s) with {result.provenance.reasoner}")
+        for i, step in enumerate(result.steps, start=1):
+            typer.echo(f"  {i:3d} {step}")
