@@ -118,3 +118,12 @@ def build_cable_demonstration(seed: int = 0, peak_drop: bool = True) -> tuple[De
 @pytest.fixture
 def cable_demo():
     return build_cable_demonstration()
+
+
+@pytest.fixture
+def chat_server():
+    """The loopback chat-completions server (tests/support), scripted per test."""
+    from support.chat_server import ChatServer
+
+    with ChatServer() as server:
+        yield server
