@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from lemmo.sim.tactile import GelPadConfig, LoadScript, PadLoad, TactileImageSynth, status_changes, task_script
-from lemmo.tactile.pipeline import sensor_patterns
+from lemmo.tactile.pipeline import classifier_by_name, sensor_patterns
 from lemmo.tactile.segment import score_events, segment
 
 FPS = 30.0
@@ -51,15 +51,16 @@ def _four_sensors(seed: int, config: GelPadConfig = GelPadConfig(), centre_sprea
     return out
 
 
-def bench_perception(repeats: int = 3) -> dict:
-    """Wall time of the analytic path (marker field, statistics, classifier, segmentation) for 4 sensors."""
+def bench_perception(classifier: str, repeats: int = 3) -> dict:
+    """Wall time of the whole path (marker field, classifier, segmentation) for 4 sensors."""
+    run = classifier_by_name(classifier)
     sensors = _four_sensors(seed=1, hold_s=2.0)
     recorded_s = max(float(v[0][-1]) + 1.0 / FPS for v in sensors.values())
     frames = sum(len(v[0]) for v in sensors.values())
     best = np.inf
     for _ in range(repeats):
         start = time.perf_counter()
-        segment({name: sensor_patterns(t, fr, ref) for name, (t, fr, ref, _) in sensors.items()})
+        segment({name: sensor_patterns(t, fr, ref, run) for name, (t, fr, ref, _) in sensors.items()})
         best = min(best, time.perf_counter() - start)
     return {
         "sensors": len(sensors),
@@ -71,9 +72,10 @@ def bench_perception(repeats: int = 3) -> dict:
     }
 
 
-def bench_events(episodes: int) -> dict:
+def bench_events(episodes: int, classifier: str) -> dict:
     """Event precision and recall (tolerance 0.3 s) over randomised episodes: grip, load, hold time, contact centre
     (within +-3 mm), noise, blur and illumination drift."""
+    run = classifier_by_name(classifier)
     rng = np.random.default_rng(2025)
     detected_total = hits_p = truth_total = hits_r = 0
     per_episode = []
@@ -87,7 +89,7 @@ def bench_events(episodes: int) -> dict:
         script = dict(grip_n=float(rng.uniform(8.0, 25.0)), load=float(rng.uniform(0.6, 1.5)),
                       hold_s=float(rng.uniform(0.5, 1.2)))  # fmt: skip
         sensors = _four_sensors(seed=100 + k, config=config, centre_spread_m=0.003, **script)
-        seg = segment({name: sensor_patterns(t, fr, ref) for name, (t, fr, ref, _) in sensors.items()})
+        seg = segment({name: sensor_patterns(t, fr, ref, run) for name, (t, fr, ref, _) in sensors.items()})
         episode = {}
         for robot in ("leader", "follower"):
             truth = status_changes(sensors[f"{robot}/left"][3])
@@ -112,27 +114,30 @@ def bench_events(episodes: int) -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--episodes", type=int, default=10)
+    parser.add_argument("--episodes", type=int, default=16)
+    parser.add_argument("--classifiers", default="analytic,timesformer", help="comma-separated")
     args = parser.parse_args()
     synth = bench_synth()
-    perception = bench_perception()
-    events = bench_events(args.episodes)
-    rows = [
-        ("synthesiser", f"{synth['ms_per_image']:.3f} ms/image", f"{synth['realtime_factor_4_sensors_30fps']:.1f}x real time (4 sensors, 30 fps)"),
-        ("analytic perception", f"{perception['ms_per_frame']:.3f} ms/frame",
-         f"{perception['realtime_factor']:.1f}x real time ({perception['sensors']} sensors, {perception['recorded_s']:.1f} s)"),
-        ("events (+-0.3 s)", f"P {events['precision']:.3f} R {events['recall']:.3f}",
-         f"{events['events_true']} true, {events['events_detected']} detected, {events['episodes']} episodes x 2 robots"),
-    ]  # fmt: skip
+    rows = [("synthesiser", f"{synth['ms_per_image']:.3f} ms/image",
+             f"{synth['realtime_factor_4_sensors_30fps']:.1f}x real time (4 sensors, 30 fps)")]  # fmt: skip
+    result = {
+        "machine": {"cpus": os.cpu_count(), "python": platform.python_version(), "load_avg_start": os.getloadavg()},
+        "synthesiser": synth,
+    }
+    for classifier in args.classifiers.split(","):
+        perception = bench_perception(classifier)
+        events = bench_events(args.episodes, classifier)
+        rows += [
+            (f"{classifier} path", f"{perception['ms_per_frame']:.3f} ms/frame",
+             f"{perception['realtime_factor']:.1f}x real time ({perception['sensors']} sensors, {perception['recorded_s']:.1f} s)"),
+            (f"{classifier} events +-0.3 s", f"P {events['precision']:.3f} R {events['recall']:.3f}",
+             f"{events['events_true']} true, {events['events_detected']} detected, {events['episodes']} episodes x 2 robots"),
+        ]  # fmt: skip
+        result[classifier] = {"perception": perception, "events": events}
+    result["machine"]["load_avg_end"] = os.getloadavg()
     width = max(len(r[0]) for r in rows)
     for name, value, note in rows:
         print(f"{name:<{width}}  {value:>20}  {note}")
-    result = {
-        "machine": {"cpus": os.cpu_count(), "python": platform.python_version(), "load_avg": os.getloadavg()},
-        "synthesiser": synth,
-        "perception": perception,
-        "events": events,
-    }
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(json.dumps(result, indent=2))
     print(f"wrote {RESULTS}")

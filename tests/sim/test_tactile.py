@@ -11,6 +11,9 @@ from lemmo.sim.tactile import (
     LoadScript,
     PadLoad,
     TactileImageSynth,
+    pattern_labels,
+    random_episode,
+    random_task_script,
     status_changes,
     task_script,
 )
@@ -193,3 +196,25 @@ def test_task_scripts_list_the_status_changes_they_make():
     assert left.phases[3].end.shear_force_n[0] == -right.phases[3].end.shear_force_n[0]
     with pytest.raises(TactileError, match="kind"):
         task_script("peg")
+
+
+def test_pattern_labels_follow_the_phases_and_what_they_leave_held():
+    script = task_script("cap", hold_s=0.7)  # idle .6, grasp .4, hold .7, twist .6, hold .6, untwist .3, hold .7, ...
+    times = [0.3, 0.8, 1.4, 2.0, 2.6, 3.1, 3.5, 4.0, 4.5]
+    assert pattern_labels(script, times) == [
+        "no_contact", "sourcing", "sourcing", "twisted_flow", "twisted_flow", "twisted_flow", "sourcing", "sinking",
+        "no_contact",
+    ]  # fmt: skip
+    with pytest.raises(TactileError, match="'wiggle' is not one of"):
+        pattern_labels(LoadScript((LoadPhase(1.0, PadLoad(), "wiggle"),)), [0.5])
+
+
+def test_random_episodes_are_labelled_recordings_of_valid_scripts():
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        script = random_task_script(rng)
+        assert script.phases[1].label == "grasp" and script.phases[-2].label == "release"
+        assert all(p.end.normal_force_n >= 0 for p in script.phases)
+    t_s, frames, reference, labels = random_episode(np.random.default_rng(1))
+    assert frames.shape == (len(t_s), 240, 320, 3) and reference.shape == (240, 320, 3)
+    assert len(labels) == len(t_s) and labels[0] == "no_contact" and "sourcing" in labels

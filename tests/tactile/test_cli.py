@@ -58,3 +58,27 @@ def test_a_missing_reference_is_a_one_line_error(tmp_path):
                           capture_output=True, text=True)  # fmt: skip
     assert proc.returncode == 1
     assert "tactile/leader/left: reference: missing" in proc.stderr and "Traceback" not in proc.stderr
+
+
+def test_segment_with_the_shipped_timesformer(cap_file):
+    pytest.importorskip("transformers")
+    result = runner.invoke(app, ["segment", str(cap_file), "--classifier", "timesformer", "--json"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output[result.output.index("{"):])
+    assert data["classifier"] == "timesformer"
+    assert "under_torque" in [e["status"] for e in data["events"]]
+
+
+def test_dataset_then_train_writes_a_checkpoint(tmp_path):
+    pytest.importorskip("transformers")
+    result = runner.invoke(app, ["tactile", "dataset", str(tmp_path / "d.npz"), "--episodes", "2", "--seed", "3"])
+    assert result.exit_code == 0, result.output
+    result = runner.invoke(app, ["tactile", "train", str(tmp_path / "d.npz"), "--out", str(tmp_path / "ck"),
+                                 "--epochs", "1", "--threads", "1"])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert "--episodes 2 --seed 3" in (tmp_path / "ck" / "README.md").read_text()
+
+
+def test_an_unknown_classifier_is_a_usage_error(cap_file):
+    result = runner.invoke(app, ["segment", str(cap_file), "--classifier", "svm"])
+    assert result.exit_code != 0 and "svm" in result.output

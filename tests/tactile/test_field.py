@@ -15,7 +15,7 @@ RMS_RADIUS = float(np.sqrt(np.mean(np.sum(CENTRED**2, 1))))
 
 def _field(displacements: list[np.ndarray], issues: list[str] | None = None) -> MarkerField:
     d = np.stack(displacements).astype(np.float32)
-    return MarkerField(np.arange(len(d)) / 30.0, GRID, 35.0, d, issues or [""] * len(d))
+    return MarkerField(np.arange(len(d)) / 30.0, GRID, 35.0, d, issues or [""] * len(d), (320, 240))
 
 
 def test_each_elementary_field_shows_in_its_own_statistic():
@@ -46,10 +46,12 @@ def test_unusable_frames_and_too_few_markers_give_no_statistics():
     assert np.isnan(stats.expansion_px[1:]).all() and np.isnan(stats.translation_px[1:]).all()
 
 
-def test_dense_field_interpolates_between_markers():
+def test_dense_field_follows_the_markers_and_fills_lost_ones():
     d = np.tile([3.0, -2.0], (63, 1))
     d[5] = np.nan
-    dense = dense_field(_field([d]), 0, (32, 24), (320, 240))
-    assert dense.shape == (24, 32, 2)
-    assert np.allclose(dense[..., 0], 3.0, atol=1e-4) and np.allclose(dense[..., 1], -2.0, atol=1e-4)
-    assert not dense_field(_field([np.full((63, 2), np.nan)], ["blank"]), 0, (32, 24), (320, 240)).any()
+    ramp = 0.02 * CENTRED
+    dense = dense_field(_field([d, ramp, np.full((63, 2), np.nan)], ["", "", "blank"]), (32, 24))
+    assert dense.shape == (3, 24, 32, 2)
+    assert np.allclose(dense[0, ..., 0], 3.0, atol=1e-4) and np.allclose(dense[0, ..., 1], -2.0, atol=1e-4)
+    assert dense[1, 12, 31, 0] > 1.0 > -1.0 > dense[1, 12, 0, 0]  # outward: right side right, left side left
+    assert not dense[2].any()

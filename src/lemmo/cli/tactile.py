@@ -97,6 +97,46 @@ def patterns(
         console.print(table)
 
 
+@app.command("dataset")
+def dataset(
+    out: Path = typer.Argument(..., help="Data set file to write (.npz)."),
+    episodes: int = typer.Option(80, min=2, help="Randomised synthetic sensor recordings."),
+    seed: int = typer.Option(0, help="Seed of the randomisation."),
+) -> None:
+    """Labelled clips for the TimeSformer: synthesised recordings (random loads and imaging) through the marker field."""
+    import numpy as np
+
+    from lemmo.sim.tactile import random_episode
+    from lemmo.tactile.markers import marker_field
+    from lemmo.tactile.timesformer import build_dataset
+
+    rng = np.random.default_rng(seed)
+    labelled = []
+    for k in range(episodes):
+        t_s, frames, reference, labels = random_episode(rng)
+        labelled.append((marker_field(t_s, frames, reference, where=f"episode {k}"), labels))
+    build_dataset(labelled, out, source=f"lemmo tactile dataset {out.name} --episodes {episodes} --seed {seed}")
+    typer.echo(f"wrote {out}: {episodes} episodes, {sum(len(lab) for _, lab in labelled)} frames")
+
+
+@app.command("train")
+def train(
+    data: Path = typer.Argument(..., help="Data set from `lemmo tactile dataset`."),
+    out: Path = typer.Option(..., help="Checkpoint directory to write."),
+    init: Path | None = typer.Option(None, help="Fine-tune this TimeSformer checkpoint instead of training from scratch."),
+    epochs: int = typer.Option(8, min=1),
+    batch_size: int = typer.Option(64, min=1),
+    learning_rate: float = typer.Option(2e-3),
+    threads: int = typer.Option(2, min=1, help="CPU threads for torch."),
+    seed: int = typer.Option(0),
+) -> None:
+    """Train the TimeSformer pattern classifier (or fine-tune a checkpoint); writes the model and its model card."""
+    from lemmo.tactile.timesformer import train as train_model
+
+    report = train_model(data, out, init, epochs, batch_size, learning_rate, seed=seed, threads=threads)
+    typer.echo(report.model_dump_json(indent=2))
+
+
 def register(main: typer.Typer) -> None:
     """Add `segment` to the main app (the `tactile` sub-app is added as `app`)."""
     main.command("segment")(segment)

@@ -418,3 +418,76 @@ def task_script(
         ),
         start=free,
     )
+
+
+# The marker-flow pattern during each labelled phase, and the one it leaves while the load is then held ('hold').
+PHASE_PATTERNS: dict[str, tuple[str, str]] = {
+    "idle": ("no_contact", "no_contact"),
+    "grasp": ("sourcing", "sourcing"),
+    "pull": ("uniform_flow", "uniform_flow"),
+    "ease": ("uniform_flow", "sourcing"),
+    "twist": ("twisted_flow", "twisted_flow"),
+    "untwist": ("twisted_flow", "sourcing"),
+    "release": ("sinking", "no_contact"),
+}
+
+
+def pattern_labels(script: LoadScript, t_s: np.ndarray) -> list[str]:
+    """The true pattern at each time of a script whose phases are labelled as in PHASE_PATTERNS (or 'hold')."""
+    spans, held = [], "no_contact"
+    for start, phase in zip(script.phase_starts_s(), script.phases):
+        if phase.label == "hold":
+            spans.append((start + phase.duration_s, held))
+            continue
+        if phase.label not in PHASE_PATTERNS:
+            raise TactileError("LoadScript phase label", f"'{phase.label}' is not one of {sorted(PHASE_PATTERNS)} or 'hold'")
+        during, held = PHASE_PATTERNS[phase.label]
+        spans.append((start + phase.duration_s, during))
+    ends = np.array([end for end, _ in spans])
+    index = np.minimum(np.searchsorted(ends, np.asarray(t_s, dtype=float), side="right"), len(spans) - 1)
+    return [spans[k][1] for k in index]
+
+
+def random_pad_config(rng: np.random.Generator) -> GelPadConfig:
+    """A GelSight Mini-like pad with randomised imaging nuisances and gel gains (for training data)."""
+    return GelPadConfig(
+        noise_std_gray=float(rng.uniform(1.0, 4.0)),
+        blur_sigma_px=float(rng.uniform(0.5, 1.3)),
+        illumination_drift=float(rng.uniform(0.02, 0.12)),
+        illumination_period_s=float(rng.uniform(4.0, 30.0)),
+        normal_gain_px_per_n=float(rng.uniform(0.8, 1.2)),
+        shear_gain_px_per_n=float(rng.uniform(1.6, 2.4)),
+        torsion_gain_rad_per_nm=float(rng.uniform(0.4, 0.6)),
+    )
+
+
+def random_task_script(rng: np.random.Generator) -> LoadScript:
+    """A grasp, one to three pulls or twists in any direction (each held, then eased), and a release, with random
+    grip, loads, contact centre and timing."""
+    centre = tuple(float(c) for c in rng.uniform(-0.003, 0.003, 2))
+    grip_n = float(rng.uniform(6.0, 28.0))
+    grip = PadLoad(grip_n, center_m=centre)
+    free = PadLoad(0.0, center_m=centre)
+    phases = [LoadPhase(float(rng.uniform(0.3, 0.8)), free, "idle"), LoadPhase(float(rng.uniform(0.2, 0.6)), grip, "grasp"),
+              LoadPhase(float(rng.uniform(0.3, 1.0)), grip, "hold")]  # fmt: skip
+    for _ in range(int(rng.integers(1, 4))):
+        if rng.random() < 0.5:
+            angle = rng.uniform(0.0, 2.0 * math.pi)
+            force = float(rng.uniform(1.5, 6.0))
+            loaded = PadLoad(grip_n, shear_force_n=(force * math.cos(angle), force * math.sin(angle)), center_m=centre)
+            action, undo = "pull", "ease"
+        else:
+            loaded = PadLoad(grip_n, torsion_nm=float(rng.choice([-1.0, 1.0]) * rng.uniform(0.05, 0.2)), center_m=centre)
+            action, undo = "twist", "untwist"
+        phases += [LoadPhase(float(rng.uniform(0.3, 0.8)), loaded, action), LoadPhase(float(rng.uniform(0.2, 0.8)), loaded, "hold"),
+                   LoadPhase(float(rng.uniform(0.2, 0.5)), grip, undo), LoadPhase(float(rng.uniform(0.3, 0.8)), grip, "hold")]  # fmt: skip
+    phases += [LoadPhase(float(rng.uniform(0.15, 0.5)), free, "release"), LoadPhase(float(rng.uniform(0.3, 0.8)), free, "idle")]
+    return LoadScript(tuple(phases), start=free)
+
+
+def random_episode(rng: np.random.Generator, fps: float = 30.0) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:
+    """One randomised sensor recording for training data: (t_s, frames, reference image, true pattern per frame)."""
+    synth = TactileImageSynth(random_pad_config(rng), seed=int(rng.integers(2**31)))
+    script = random_task_script(rng)
+    t_s, frames = script.render(synth, fps)
+    return t_s, frames, synth.reference_image(), pattern_labels(script, t_s)

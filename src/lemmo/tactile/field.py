@@ -16,7 +16,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.interpolate import griddata
 
 from lemmo.tactile.markers import MarkerField
 
@@ -72,22 +71,21 @@ def field_stats(field: MarkerField) -> FieldStats:
     )
 
 
-def dense_field(field: MarkerField, frame: int, size_px: tuple[int, int], image_size_px: tuple[int, int]) -> np.ndarray:
-    """(h, w, 2) float32 (u, v) displacement of frame `frame` on an h x w grid covering the image.
+def dense_field(field: MarkerField, size_px: tuple[int, int]) -> np.ndarray:
+    """(N, h, w, 2) float32 (u, v) displacement of every frame on an h x w grid (`size_px` = (w, h)) over the image.
 
-    Linear interpolation between the markers found, nearest marker outside their hull; zeros for an unusable frame.
-    `size_px` is (w, h) of the output, `image_size_px` (W, H) of the tactile image.
+    Gaussian-kernel regression over the markers found (width: the marker pitch), so lost markers leave no hole;
+    zeros for an unusable frame.
     """
     w_out, h_out = size_px
-    found = field.tracked[frame] & field.frame_ok[frame]
-    if found.sum() < 3:
-        return np.zeros((h_out, w_out, 2), np.float32)
-    width, height = image_size_px
+    width, height = field.image_size_px
     uu, vv = np.meshgrid((np.arange(w_out) + 0.5) * width / w_out, (np.arange(h_out) + 0.5) * height / h_out)
-    points = field.reference_px[found]
-    values = field.displacement_px[frame][found].astype(np.float64)
-    dense = griddata(points, values, (uu, vv), method="linear")
-    holes = ~np.isfinite(dense[..., 0])
-    if holes.any():
-        dense[holes] = griddata(points, values, (uu[holes], vv[holes]), method="nearest")
-    return dense.astype(np.float32)
+    cells = np.stack([uu.ravel(), vv.ravel()], 1)
+    d2 = np.sum((cells[:, None, :] - field.reference_px[None, :, :]) ** 2, axis=2)
+    kernel = np.exp(-d2 / (2.0 * field.pitch_px**2)).astype(np.float32)  # (h*w, M)
+    found = (field.tracked & field.frame_ok[:, None]).astype(np.float32)  # (N, M)
+    values = np.nan_to_num(field.displacement_px) * found[..., None]
+    weight = found @ kernel.T  # (N, h*w)
+    dense = np.einsum("cm,nmk->nck", kernel, values) / np.maximum(weight, 1e-6)[..., None]
+    dense[weight < 1e-3] = 0.0
+    return dense.reshape(len(found), h_out, w_out, 2).astype(np.float32)

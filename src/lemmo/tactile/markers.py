@@ -54,6 +54,7 @@ class MarkerField:
     pitch_px: float  # median distance between neighbouring reference markers
     displacement_px: np.ndarray  # (N, M, 2) float32
     frame_issue: list[str]  # '' (good), 'blank', 'saturated' or 'markers lost'
+    image_size_px: tuple[int, int]  # (W, H) of the images
 
     @property
     def frame_ok(self) -> np.ndarray:
@@ -253,4 +254,5 @@ def marker_field(
         positions, block_issues = tracker.track_many(block, [f"{where}: frame {k}" for k in range(start, start + len(block))])
         issues += block_issues
         displacement[start : start + len(block)] = positions - tracker.reference_px
-    return MarkerField(t_s, tracker.reference_px, tracker.pitch_px, displacement, issues)
+    height, width = tracker.shape
+    return MarkerField(t_s, tracker.reference_px, tracker.pitch_px, displacement, issues, (width, height))

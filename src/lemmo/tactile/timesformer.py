@@ -1,0 +1,316 @@
+"""A learned pattern classifier: Hugging Face TimeSformer on short clips of the dense marker field.
+
+Input: for each frame, a clip of `num_frames` frames centred on it (every `frame_stride`-th frame), each frame the
+dense (u, v) displacement field and its magnitude as three channels, `image_size` square, scaled by
+`DISPLACEMENT_SCALE_PX`. Three channels so that a video checkpoint pretrained on RGB (e.g. a Kinetics TimeSformer)
+can be fine-tuned unchanged; the shipped model is a small configuration trained from scratch on synthesised clips.
+
+A dataset (`.npz`) holds the per-frame fields of whole episodes and a true pattern per frame; clips are cut from
+it at training time, so every frame of every episode is a training example.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydantic import BaseModel
+
+from lemmo.tactile.errors import TactileError
+from lemmo.tactile.field import MIN_MARKERS_FOR_STATS, dense_field
+from lemmo.tactile.markers import MarkerField
+from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
+from lemmo.utils.atomic import atomic_path, write_text_atomic
+
+DISPLACEMENT_SCALE_PX = 5.0
+SHIPPED_CHECKPOINT = Path(__file__).parent / "models" / "timesformer-tactile"
+LEMMO_SETTINGS = "lemmo_tactile.json"  # clip settings stored beside a checkpoint's config.json
+
+
+@dataclass(frozen=True)
+class ClipSettings:
+    """How clips are cut from a field: frames per clip, frame stride, side of the square field image."""
+
+    num_frames: int = 8
+    frame_stride: int = 2
+    image_size: int = 16
+
+
+def field_video(field: MarkerField, image_size: int) -> np.ndarray:
+    """(N, 3, s, s) float32: dense u, v and magnitude of every frame, scaled; zeros for unusable frames."""
+    dense = dense_field(field, (image_size, image_size)) / DISPLACEMENT_SCALE_PX
+    magnitude = np.linalg.norm(dense, axis=-1, keepdims=True)
+    return np.concatenate([dense, magnitude], -1).transpose(0, 3, 1, 2).astype(np.float32)
+
+
+def clip_index(n_frames: int, settings: ClipSettings) -> np.ndarray:
+    """(n_frames, num_frames) frame indices of the clip centred on each frame, clamped to the recording."""
+    offsets = (np.arange(settings.num_frames) - settings.num_frames // 2) * settings.frame_stride
+    return np.clip(np.arange(n_frames)[:, None] + offsets[None, :], 0, max(n_frames - 1, 0))
+
+
+def small_config(settings: ClipSettings = ClipSettings()):
+    """The shipped model's configuration: two divided space-time layers, 64 wide (about 0.1 M parameters)."""
+    from transformers import TimesformerConfig
+
+    return TimesformerConfig(
+        image_size=settings.image_size, patch_size=4, num_channels=3, num_frames=settings.num_frames,
+        hidden_size=64, num_hidden_layers=2, num_attention_heads=4, intermediate_size=128,
+        attention_type="divided_space_time", num_labels=len(PATTERNS),
+        id2label={k: p.value for k, p in enumerate(PATTERNS)}, label2id={p.value: k for k, p in enumerate(PATTERNS)},
+    )  # fmt: skip
+
+
+# --- data set ------------------------------------------------------------------------------------------------------
+
+
+def build_dataset(
+    episodes: list[tuple[MarkerField, list[str]]],
+    path: str | Path,
+    settings: ClipSettings = ClipSettings(),
+    source: str = "",
+) -> Path:
+    """Write the per-frame field videos and pattern labels of labelled episodes to an .npz data set.
+
+    `source` says how the episodes were made (e.g. the command line); model cards quote it.
+    """
+    videos, labels, starts = [], [], [0]
+    for k, (field, names) in enumerate(episodes):
+        if len(names) != len(field.t_s):
+            raise TactileError(f"episode {k}", f"{len(names)} labels for {len(field.t_s)} frames, expected one per frame")
+        try:
+            labels.append(np.array([PATTERNS.index(Pattern(n)) for n in names], np.int8))
+        except ValueError as err:
+            raise TactileError(f"episode {k} labels", f"{err}; expected one of {[p.value for p in PATTERNS]}") from None
+        videos.append(field_video(field, settings.image_size).astype(np.float16))
+        starts.append(starts[-1] + len(names))
+    with atomic_path(path) as tmp:
+        with open(tmp, "wb") as fh:
+            np.savez_compressed(
+                fh, video=np.concatenate(videos), labels=np.concatenate(labels), episode_starts=np.array(starts),
+                settings=np.array(json.dumps(settings.__dict__)), source=np.array(source),
+            )  # fmt: skip
+    return Path(path)
+
+
+@dataclass
+class ClipDataset:
+    """A loaded data set: field video (F, 3, s, s), labels (F,), episode boundaries, clip settings."""
+
+    video: np.ndarray
+    labels: np.ndarray
+    episode_starts: np.ndarray
+    settings: ClipSettings
+    source: str = ""
+
+    @classmethod
+    def load(cls, path: str | Path) -> ClipDataset:
+        try:
+            data = np.load(path)
+            source = str(data["source"]) if "source" in data else ""
+            return cls(data["video"], data["labels"].astype(np.int64), data["episode_starts"],
+                       ClipSettings(**json.loads(str(data["settings"]))), source)  # fmt: skip
+        except (OSError, KeyError, ValueError) as err:
+            raise TactileError(str(path), f"not a tactile clip data set ({err}); make one with `lemmo tactile dataset`") from None
+
+    @property
+    def episodes(self) -> int:
+        return len(self.episode_starts) - 1
+
+    def clip_frames(self, episodes: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(C, num_frames) global frame indices of every clip of the given episodes, and their labels (C,)."""
+        index, labels = [], []
+        for e in episodes:
+            a, b = int(self.episode_starts[e]), int(self.episode_starts[e + 1])
+            index.append(a + clip_index(b - a, self.settings))
+            labels.append(self.labels[a:b])
+        return np.concatenate(index), np.concatenate(labels)
+
+
+# --- training ------------------------------------------------------------------------------------------------------
+
+
+class TrainReport(BaseModel):
+    """What a training run did and how well the model does on the held-out episodes."""
+
+    epochs: int
+    train_clips: int
+    validation_clips: int
+    seconds: float
+    final_loss: float
+    validation_accuracy: float
+    per_pattern_recall: dict[str, float]
+    init: str
+
+
+def train(
+    dataset: str | Path,
+    out_dir: str | Path,
+    init: str | Path | None = None,
+    epochs: int = 8,
+    batch_size: int = 64,
+    learning_rate: float = 2e-3,
+    validation_fraction: float = 0.2,
+    seed: int = 0,
+    threads: int = 2,
+) -> TrainReport:
+    """Train (from scratch, or fine-tune the checkpoint at `init`) and save the model with a model card in `out_dir`.
+
+    Classes are balanced by sampling each epoch's clips with weights 1/frequency.
+    """
+    import torch
+    from transformers import TimesformerForVideoClassification
+
+    torch.manual_seed(seed)
+    torch.set_num_threads(threads)
+    data = ClipDataset.load(dataset)
+    if data.episodes < 2:
+        raise TactileError(str(dataset), f"{data.episodes} episode(s); training needs at least 2 (one held out)")
+    rng = np.random.default_rng(seed)
+    order = rng.permutation(data.episodes)
+    n_val = max(1, int(round(validation_fraction * data.episodes)))
+    train_idx, train_y = data.clip_frames(order[n_val:])
+    val_idx, val_y = data.clip_frames(order[:n_val])
+
+    if init is None:
+        model = TimesformerForVideoClassification(small_config(data.settings))
+    else:
+        model = TimesformerForVideoClassification.from_pretrained(
+            str(init), num_labels=len(PATTERNS), ignore_mismatched_sizes=True,
+            id2label={k: p.value for k, p in enumerate(PATTERNS)}, label2id={p.value: k for k, p in enumerate(PATTERNS)},
+        )  # fmt: skip
+    cfg = model.config
+    settings = ClipSettings(cfg.num_frames, data.settings.frame_stride, cfg.image_size)
+    video = torch.from_numpy(_resize_video(data.video, cfg.image_size).astype(np.float32))
+
+    def batch(index: np.ndarray) -> torch.Tensor:
+        return video[torch.from_numpy(index)]  # (B, T, 3, s, s)
+
+    frequency = np.bincount(train_y, minlength=len(PATTERNS)).astype(float)
+    weights = 1.0 / np.maximum(frequency[train_y], 1.0)
+    weights /= weights.sum()
+    optimiser = torch.optim.AdamW(model.parameters(), lr=learning_rate, weight_decay=0.01)
+    steps_per_epoch = max(1, len(train_idx) // batch_size)
+    scheduler = torch.optim.lr_scheduler.OneCycleLR(optimiser, learning_rate, total_steps=epochs * steps_per_epoch)
+    start, loss_value = time.perf_counter(), float("nan")
+    model.train()
+    for _ in range(epochs):
+        picks = rng.choice(len(train_idx), size=steps_per_epoch * batch_size, p=weights)
+        for step in range(steps_per_epoch):
+            chosen = picks[step * batch_size : (step + 1) * batch_size]
+            out = model(pixel_values=batch(train_idx[chosen]), labels=torch.from_numpy(train_y[chosen]))
+            out.loss.backward()
+            optimiser.step()
+            optimiser.zero_grad()
+            scheduler.step()
+            loss_value = out.loss.item()
+    seconds = time.perf_counter() - start
+
+    predicted = _predict(model, lambda i: batch(val_idx[i]), len(val_idx), batch_size)
+    recall = {p.value: float(np.mean(predicted[val_y == k] == k)) for k, p in enumerate(PATTERNS) if np.any(val_y == k)}
+    report = TrainReport(
+        epochs=epochs, train_clips=len(train_idx), validation_clips=len(val_idx), seconds=seconds,
+        final_loss=loss_value, validation_accuracy=float(np.mean(predicted == val_y)), per_pattern_recall=recall,
+        init=str(init) if init else "scratch",
+    )  # fmt: skip
+    save_checkpoint(model, settings, report, out_dir, data, Path(dataset).name)
+    return report
+
+
+def _resize_video(video: np.ndarray, size: int) -> np.ndarray:
+    """Video frames (F, 3, s, s) resized to size x size (a pretrained checkpoint's image size)."""
+    if video.shape[-1] == size:
+        return video
+    import cv2
+
+    frames = video.astype(np.float32).transpose(0, 2, 3, 1)
+    resized = np.stack([cv2.resize(f, (size, size), interpolation=cv2.INTER_LINEAR) for f in frames])
+    return resized.transpose(0, 3, 1, 2)
+
+
+def _predict(model, get_batch, n: int, batch_size: int, probabilities: bool = False) -> np.ndarray:
+    import torch
+
+    model.eval()
+    outputs = []
+    with torch.no_grad():
+        for a in range(0, n, batch_size):
+            logits = model(pixel_values=get_batch(np.arange(a, min(a + batch_size, n)))).logits
+            outputs.append(torch.softmax(logits, -1).numpy() if probabilities else logits.argmax(-1).numpy())
+    if not outputs:
+        return np.zeros((0, len(PATTERNS))) if probabilities else np.zeros(0, np.int64)
+    return np.concatenate(outputs)
+
+
+def save_checkpoint(
+    model, settings: ClipSettings, report: TrainReport, out_dir: str | Path, data: ClipDataset, data_name: str
+) -> Path:
+    """config.json + model.safetensors (Hugging Face layout), the clip settings and a model card README.md."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    model.save_pretrained(out_dir, safe_serialization=True)
+    write_text_atomic(out_dir / LEMMO_SETTINGS, json.dumps({**settings.__dict__, "displacement_scale_px": DISPLACEMENT_SCALE_PX,
+                                                             "train_report": report.model_dump()}, indent=2))  # fmt: skip
+    params = sum(p.numel() for p in model.parameters())
+    recall = ", ".join(f"{k} {v:.2f}" for k, v in report.per_pattern_recall.items())
+    write_text_atomic(out_dir / "README.md", f"""# lemmo tactile TimeSformer
+
+Classifies a short clip of a GelSight-style sensor's marker field into one of {', '.join(p.value for p in PATTERNS)}.
+
+- Architecture: Hugging Face `TimesformerForVideoClassification`, divided space-time attention, {model.config.num_hidden_layers}
+  layers, hidden size {model.config.hidden_size}, {params} parameters; initialised from {report.init}.
+- Input: `pixel_values` (batch, {settings.num_frames}, 3, {settings.image_size}, {settings.image_size}): clips of frames
+  {settings.frame_stride} apart, centred on the frame classified; channels are the dense marker displacement u, v and its
+  magnitude, in px / {DISPLACEMENT_SCALE_PX} (`lemmo.tactile.timesformer.field_video`).
+- Training data: `{data_name}`, {data.episodes} episodes synthesised by `lemmo.sim.tactile` (random grasp / pull / twist /
+  release scripts, random gel gains, noise, blur and illumination drift; `lemmo tactile dataset`), labels from the
+  scripted loads; {report.train_clips} training clips, {report.epochs} epochs, {report.seconds:.0f} s on CPU.
+- Held-out episodes: {report.validation_clips} clips, accuracy {report.validation_accuracy:.3f}; recall per pattern: {recall}.
+- Reproduce: `{data.source or 'lemmo tactile dataset ' + data_name}`, then
+  `lemmo tactile train {data_name} --out DIR --epochs {report.epochs}` (`--init CHECKPOINT` fine-tunes instead).
+- Limits: trained only on synthesised images; not validated on a real sensor. Use with `lemmo segment FILE
+  --classifier timesformer`.
+""")
+    return out_dir
+
+
+# --- inference -----------------------------------------------------------------------------------------------------
+
+
+class TimesformerClassifier:
+    """Pattern stream of a marker field from a trained checkpoint (callable like the analytic classifier)."""
+
+    def __init__(self, checkpoint: str | Path | None = None, batch_size: int = 256, threads: int = 2):
+        import torch
+        from transformers import TimesformerForVideoClassification
+
+        path = Path(checkpoint) if checkpoint else SHIPPED_CHECKPOINT
+        if not (path / "config.json").is_file() or not (path / LEMMO_SETTINGS).is_file():
+            raise TactileError(str(path), f"no TimeSformer checkpoint here (config.json and {LEMMO_SETTINGS}); "
+                               "train one with `lemmo tactile train`")  # fmt: skip
+        torch.set_num_threads(threads)
+        self.model = TimesformerForVideoClassification.from_pretrained(str(path))
+        stored = json.loads((path / LEMMO_SETTINGS).read_text())
+        self.settings = ClipSettings(stored["num_frames"], stored["frame_stride"], stored["image_size"])
+        labels = [self.model.config.id2label[k] for k in range(self.model.config.num_labels)]
+        if labels != [p.value for p in PATTERNS]:
+            raise TactileError(str(path / "config.json"), f"labels {labels}, expected {[p.value for p in PATTERNS]}")
+        self.batch_size = batch_size
+
+    def __call__(self, field: MarkerField) -> PatternStream:
+        import torch
+
+        video = torch.from_numpy(field_video(field, self.settings.image_size))
+        index = clip_index(len(field.t_s), self.settings)
+        probs = _predict(self.model, lambda i: video[torch.from_numpy(index[i])], len(index), self.batch_size, True)
+        probs = probs.astype(np.float64).reshape(len(field.t_s), len(PATTERNS))
+        probs[~(field.frame_ok & (field.tracked.sum(1) >= MIN_MARKERS_FOR_STATS))] = np.nan  # no pattern where the field is unusable
+        return PatternStream(field.t_s, probs)
+
+
+def timesformer_classifier(checkpoint: str | Path | None = None) -> TimesformerClassifier:
+    """The classifier from `checkpoint`, or the shipped one."""
+    return TimesformerClassifier(checkpoint)
