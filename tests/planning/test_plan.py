@@ -46,3 +46,11 @@ def test_a_plan_runs_only_in_the_scene_it_was_made_for(plan_and_scene):
     fewer = scene.model_validate({**scene.model_dump(), "objects": [o.model_dump() for o in scene.objects if o.name != "clip3"]})
     with pytest.raises(PlanError, match=r"'clip3' is not an object of the scene"):
         plan.check_scene(fewer)
+
+
+def test_a_plan_carries_what_re_planning_needs(plan_and_scene):
+    from lemmo.planning.grounding import knowledge_of
+
+    plan, scene = plan_and_scene
+    again = SymbolicPlanner(knowledge_of(plan)).plan(scene)
+    assert again.steps == plan.steps and again.domain_pddl == plan.domain_pddl

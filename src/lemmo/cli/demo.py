@@ -8,6 +8,7 @@ Stages (each a library call): record the default demonstration (`lemmo.sim`), se
 
 from __future__ import annotations
 
+import json
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -129,6 +130,13 @@ def register(app: typer.Typer) -> None:
                 scene_image="scene.png", stage_seconds=dict(stages.seconds))))
 
         page = stages.run("report", "plots, key frames, video, report.html", report)
+        run.write_text("run.json", json.dumps({
+            "task": task, "reasoner": reasoner, "seed": seed, "clips": clips,
+            "stage_wall_s": {k: round(v, 2) for k, v in stages.seconds.items()},
+            "demonstration": {"simulated_s": round(recorded.duration_s, 2), "seated": recorded.seated},
+            "execution": {"status": log.status, "skills": len(log.skills), "skill_errors": sum(not s.ok for s in log.skills),
+                          "simulated_s": round(log.duration_s, 2)},
+            "outcome": outcome.to_dict()}, indent=1) + "\n")
         _summary(console, scene, log, outcome, recorded, stages.seconds)
         console.print(f"report: {page}", highlight=False)
 

@@ -75,7 +75,8 @@ def print_record(console: Console, record) -> None:
     line = (f"{record.index + 1:3d} {record.step:<28} [{colour}]{record.outcome}[/{colour}] "
             f"{record.end_s - record.start_s:6.2f} s  -> {record.decision}")
     console.print(line, highlight=False)
-    if record.diagnosis and not record.ok or (record.diagnosis or "").startswith("condition met too early"):
+    early = (record.diagnosis or "").startswith("condition met too early")
+    if record.diagnosis and (early or not record.ok):
         console.print(f"      {record.diagnosis}", style="yellow", highlight=False)
 
 
