@@ -16,6 +16,7 @@ def register(app: typer.Typer) -> None:
         task: str = typer.Option("cable", "--task", help="Task to demonstrate: cable."),
         scene: Path | None = typer.Option(None, "--scene", help="Scene file (default: the task's shipped demonstration scene)."),
         seed: int = typer.Option(0, "--seed", help="Seed of the demonstrator's variation and the sensor noise."),
+        preview: Path | None = typer.Option(None, "--preview", help="Also write a contact sheet (PNG) and a video (MP4) into this folder."),
     ) -> None:
         """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
         from lemmo.errors import SceneError
@@ -26,6 +27,8 @@ def register(app: typer.Typer) -> None:
         loaded = load_scene(scene or default_scene_path(task))
         if loaded.task != task:
             raise SceneError(scene, f"task: the scene is a '{loaded.task}' scene, --task asked for '{task}'")
-        report = record_cable(loaded, out, seed=seed)
+        report = record_cable(loaded, out, seed=seed, preview_dir=preview)
         seated = ", ".join(f"{k}: {'seated' if v else 'not seated'}" for k, v in report.seated.items())
         typer.echo(f"wrote {report.path} ({report.duration_s:.1f} s simulated in {report.wall_s:.1f} s; {seated})")
+        if report.preview is not None:
+            typer.echo(f"preview: {report.preview[0]}, {report.preview[1]}")

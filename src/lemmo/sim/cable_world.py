@@ -1,8 +1,9 @@
 """The cable-mounting world built from a Scene: table, cable fixed at one end, clips at the scene's poses, two hands.
 
-Layout (table frame): the cable's fixture stands on the table before the first goal clip, in line with its slot;
-the cable lies straight from it, diagonally in front of the clip row, and the *leader* holds it `hold_arc_m` from
-the fixture, far enough along to reach the last clip. The *follower* waits on the fixture's side. Physical parameters are drawn per scene from
+Layout (table frame): the cable's fixture (a connector on a bracket) stands before the first goal clip, in line
+with its slot, holding the cable's end HOVER_M above the clip's lips; the cable starts straight and level from it,
+diagonally in front of the clip row (it then settles onto the table), and the *leader* holds it just far enough
+along to lay it over the first clip (`grasp_arcs_m`); for each later clip it takes the cable again further along. The *follower* waits on the fixture's side. Physical parameters are drawn per scene from
 `lemmo.scene.physics` (the scene's `physics.seed` and overrides).
 """
 
@@ -27,13 +28,14 @@ from lemmo.sim.world import DT_S, SensorRates, SimWorld
 ROBOTS = ("leader", "follower")
 ANCHOR_BEFORE_FIRST_CLIP_M = 0.20  # the fixture stands this far before the first clip, along its slot
 LAY_DIRECTION = (-0.5, 1.0)  # the cable first lies from the fixture diagonally in front of the clip row
-LAY_HEIGHT_M = 0.009  # the cable starts this high, held by the leader at its pads' centre, and settles onto the table
 SETTLE_S = 0.6
 GRIP_OFFSET_M = 0.03  # at a clip, each hand holds the cable this far from the clip's centre, along the slot
 HOVER_M = 0.008  # before inserting, the cable's centre line is this far above the closed lips
 HOLD_MARGIN_M = 0.06  # the leader holds the cable this far beyond the last clip (along the route)
 FOLLOWER_HOME_M = (0.40, -0.30, 0.15)
-GRASP_FORCE_N = 20.0  # per pad
+LEADER_HOME_M = (0.40, 0.30, 0.15)
+LEADER_SLACK_M = 0.03  # the leader's hold leaves this much cable beyond the straight line over the clip
+GRASP_FORCE_N = 40.0  # per pad: holds the stretch tension at the lowest cable friction
 
 
 @dataclass(frozen=True)
@@ -42,7 +44,6 @@ class CableWorldSpec:
 
     cable: CableSpec
     clips: tuple[ClipSpec, ...]
-    hold_arc_m: float
     grasp_arcs_m: dict[str, float]  # robots that start closed on the cable, and where (arc length from the fixture)
     wrench_noise: dict[str, WrenchNoise]
     physics: dict[str, float]
@@ -70,12 +71,13 @@ def world_spec(scene: Scene) -> CableWorldSpec:
     first = clips[0]
     slot = np.array([-math.sin(first.yaw_rad), math.cos(first.yaw_rad)])
     anchor_xy = np.array(first.position_m[:2]) - ANCHOR_BEFORE_FIRST_CLIP_M * slot
-    anchor = (float(anchor_xy[0]), float(anchor_xy[1]), LAY_HEIGHT_M)
-    # The route the cable will take: fixture -> each goal clip in order; the leader holds beyond the last one.
+    anchor = (float(anchor_xy[0]), float(anchor_xy[1]), first.entry_height_m + HOVER_M)
+    # The route the cable will take: fixture -> each goal clip in order; the leader must reach beyond the last one.
     route = np.array([anchor_xy] + [scene.object(n).position[:2] for n in scene.goal_order])
-    hold = float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()) + HOLD_MARGIN_M
-    if hold > cable_obj.length_m - 0.05:
-        raise ValueError(f"the cable ({cable_obj.length_m} m) is too short for the clips' route ({hold:.2f} m needed)")
+    needed = float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()) + HOLD_MARGIN_M
+    if needed > cable_obj.length_m - 0.05:
+        raise ValueError(f"the cable ({cable_obj.length_m} m) is too short for the clips' route ({needed:.2f} m needed)")
+    hold = ANCHOR_BEFORE_FIRST_CLIP_M + GRIP_OFFSET_M + LEADER_SLACK_M
     lay = np.r_[LAY_DIRECTION, 0.0] / np.linalg.norm(LAY_DIRECTION)
     cable = CableSpec(
         length_m=cable_obj.length_m, diameter_m=diameter, bend_stiffness_nm_per_rad=p["cable_bend_stiffness"],
@@ -89,7 +91,7 @@ def world_spec(scene: Scene) -> CableWorldSpec:
         )  # fmt: skip
         for robot in ROBOTS
     }
-    return CableWorldSpec(cable=cable, clips=tuple(clips), hold_arc_m=hold, grasp_arcs_m={"leader": hold}, wrench_noise=noise, physics=p)
+    return CableWorldSpec(cable=cable, clips=tuple(clips), grasp_arcs_m={"leader": hold}, wrench_noise=noise, physics=p)
 
 
 def over_clip(spec: CableWorldSpec, clip: str, hover_m: float, grip_offset_m: float, stretched: bool, slack_m: float = 0.0) -> CableWorldSpec:
@@ -172,8 +174,8 @@ def build_mjspec(spec: CableWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.Mj
     add_cable(mj, spec.cable)
     for clip in spec.clips:
         add_clip(mj, clip)
-    homes = {"leader": None, "follower": Pose(np.array(FOLLOWER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0)))}
+    homes = {"leader": Pose(np.array(LEADER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0))), "follower": Pose(np.array(FOLLOWER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0)))}
     for robot in ROBOTS:
         arc = spec.grasp_arcs_m.get(robot)
-        add_hand(mj, robot, hold_pose(spec, arc) if arc is not None else homes[robot] or hold_pose(spec, spec.hold_arc_m), hand)
+        add_hand(mj, robot, hold_pose(spec, arc) if arc is not None else homes[robot], hand)
     return mj

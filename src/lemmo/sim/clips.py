@@ -1,12 +1,13 @@
 """Snap-fit cable clips: a seat channel under two spring-loaded lips that the cable must force apart.
 
 Clip frame: origin on the table at the clip's centre, the slot along local y (the cable's run), local x across,
-z up. Each lip is a rounded bar (capsule along y) on a slide joint across the slot, its spring in N/m:
+z up. Each lip is a bar along y on a slide joint across the slot, its spring in N/m:
 
-- **U-type**: a gap `interference_m` narrower than the cable, unloaded springs: the push rises with the lip
-  opening and falls once the cable passes the lips' waist and drops into the seat;
-- **C-type**: a narrower gap, stiffer springs, and lips preloaded against their stops (`preload_n` each): the
-  push jumps to a higher peak and drops abruptly as the stored spring energy snaps the cable in.
+- **U-type**: rounded bars (capsules), a gap `interference_m` narrower than the cable, unloaded springs: the push
+  rises with the lip opening and falls smoothly as the cable passes the lips' waist into the seat;
+- **C-type**: square bars standing on an edge (45 deg ramps ending in a sharp waist), stiffer springs preloaded
+  against their stops (`preload_n` each): the push climbs to a higher peak along the ramps and drops at once as
+  the cable passes the edges and the springs snap it in.
 
 Under the lips a channel holds the seated cable; pushing on after seating presses the cable onto the floor.
 """
@@ -87,10 +88,13 @@ def add_clip(spec: mujoco.MjSpec, clip: ClipSpec) -> None:
             damping=0.5 * 2.0 * np.sqrt(clip.stiffness_n_per_m * LIP_MASS_KG), armature=LIP_MASS_KG,
             solref_limit=[0.004, 1.0], solimp_limit=[0.99, 0.999, 0.0005, 0.5, 2.0],
         )  # fmt: skip
+        if clip.kind == "U":  # a rounded bar: the push rises and falls smoothly
+            shape = {"type": mujoco.mjtGeom.mjGEOM_CAPSULE, "size": [LIP_RADIUS_M, LIP_HALF_LENGTH_M, 0], "quat": [np.cos(np.pi / 4), np.sin(np.pi / 4), 0, 0]}
+        else:  # a square bar on its edge: a 45 deg ramp that ends in a sharp waist, so the push drops at once
+            half = LIP_RADIUS_M / np.sqrt(2.0)
+            shape = {"type": mujoco.mjtGeom.mjGEOM_BOX, "size": [half, LIP_HALF_LENGTH_M, half], "quat": [np.cos(np.pi / 8), 0, np.sin(np.pi / 8), 0]}
         lip.add_geom(
-            name=f"{clip.name}_lipgeom{'L' if side < 0 else 'R'}", type=mujoco.mjtGeom.mjGEOM_CAPSULE,
-            size=[LIP_RADIUS_M, LIP_HALF_LENGTH_M, 0], quat=[np.cos(np.pi / 4), np.sin(np.pi / 4), 0, 0],
-            mass=0.002, friction=[0.3, 0.005, 0.0001], rgba=colour, **rigid,
+            name=f"{clip.name}_lipgeom{'L' if side < 0 else 'R'}", mass=0.002, friction=[0.3, 0.005, 0.0001], rgba=colour, **shape, **rigid,
         )  # fmt: skip
 
 

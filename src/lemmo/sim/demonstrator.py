@@ -20,13 +20,16 @@ from lemmo.geometry import Pose
 from lemmo.demonstration import DemonstrationWriter
 from lemmo.scene.model import Scene
 from lemmo.sim.cable_world import GRASP_FORCE_N, GRIP_OFFSET_M, HOVER_M, CableWorld, world_spec
+from lemmo.sim.preview import write_preview
 from lemmo.sim.recorder import Recorder, camera_calibration, demonstration_meta
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import REACH, SimRobot
 from lemmo.skills.controller import ActionResult
 
-SAG_M = 0.01  # the leader stops this much short of the cable's length along its route, then draws it taut
+SAG_M = 0.02  # the leader stops this much short of the cable's length along its route, then draws it taut
 TAUT_N = 1.5
+SNAG_N = 8.0  # drawing the cable taut stops if it pulls back this hard (caught on something)
+LIFT_M = 0.04  # the leader carries the cable this much above its final height, so it comes down onto the clip
 MAX_LEADER_BEYOND_M = 0.35
 MOVE_TIMEOUT_S = 6.0
 STRETCH_LIMIT_N = 25.0
@@ -64,6 +67,7 @@ class CableDemonstrator:
         self.segments: list[Segment] = []
         anchor = np.asarray(world.spec.cable.anchor_m)
         self._fixed = (anchor[:2], float(anchor[2]), 0.0)  # last point where the cable is held: xy, z, arc length
+        self._leader_arc = world.spec.grasp_arcs_m["leader"]  # where along the cable the leader holds it
 
     # -------------------------------------------------------------------------------------------- helpers
 
@@ -103,52 +107,81 @@ class CableDemonstrator:
         height = spec.entry_height_m + HOVER_M
         fixed_xy, fixed_z, fixed_arc = self._fixed
         span = float(np.linalg.norm(centre[:2] - fixed_xy))
-        beyond = self.world.spec.hold_arc_m - fixed_arc - span - SAG_M
-        beyond = float(np.clip(beyond, GRIP_OFFSET_M, MAX_LEADER_BEYOND_M))
+        beyond = float(np.clip(self._leader_arc - fixed_arc - span - SAG_M, GRIP_OFFSET_M, MAX_LEADER_BEYOND_M))
         xy = centre[:2] + beyond * along[:2]
+        # On the straight line from the fixed point through the cable's height over the clip.
         z = fixed_z + (height - fixed_z) * (span + beyond) / max(span, 1e-6)
-        return np.r_[xy, min(z, REACH.z_m[1] - 0.05)]
+        return np.r_[xy, float(np.clip(z, height, REACH.z_m[1] - LIFT_M))]
+
+    def leader_regrasp(self, clip: str) -> ActionResult | None:
+        """Leader: if the cable in hand will not reach beyond `clip`, let go and take it again further along.
+
+        Returns None when no regrasp is needed."""
+        centre, _, _ = self.clip_frame(clip)
+        fixed_xy, _, fixed_arc = self._fixed
+        wanted = fixed_arc + float(np.linalg.norm(centre[:2] - fixed_xy)) + GRIP_OFFSET_M + SAG_M
+        if self._leader_arc >= wanted - 0.02:
+            return None
+        release = self._log("release", "leader", self.robot.release("leader", width_m=0.05), target="cable")
+        pose = self.robot.ee_pose("leader")
+        self.robot.move_to("leader", Pose(pose.position_m + np.array([0.0, 0.0, 0.04]), pose.quat_wxyz), speed_m_s=self._speed(0.1), timeout_s=MOVE_TIMEOUT_S)
+        if not release.ok:
+            return release
+        point = self.world.cable.point_at(self.world.data, wanted)
+        tangent = self.world.cable.point_at(self.world.data, wanted + 0.01) - self.world.cable.point_at(self.world.data, wanted - 0.01)
+        result = self._approach_and_grasp("leader", point, float(np.arctan2(-tangent[0], tangent[1])), context=clip)
+        if result.ok:
+            self._leader_arc = wanted
+        return result
+
+    def _approach_and_grasp(self, robot: str, point: np.ndarray, yaw: float, context: str) -> ActionResult:
+        """Open, come down over `point` (where the operator sees the cable) from above, and close on it."""
+        grasp_z = max(float(point[2]), self.world.hands[robot].spec.pad_height_m / 2 + 0.002)
+        grasp_at = np.r_[point[:2], grasp_z] + self._noise()
+        t0 = self.world.t_s
+        result = self.robot.release(robot, width_m=0.06)
+        if result.ok:
+            result = self.robot.move_to(robot, self._pose(np.r_[grasp_at[:2], grasp_z + 0.05], yaw), speed_m_s=self._speed(0.2), timeout_s=MOVE_TIMEOUT_S)
+        if result.ok:
+            result = self.robot.move_to(robot, self._pose(grasp_at, yaw), speed_m_s=self._speed(0.05), timeout_s=MOVE_TIMEOUT_S)
+        self._log("move", robot, _span(result, self.world.t_s - t0), context=context)
+        if not result.ok:
+            return result
+        self.pause()
+        return self._log("grasp", robot, self.robot.grasp(robot, force_n=GRASP_FORCE_N * self._u((0.9, 1.1))), target="cable")
 
     def move_cable_over(self, clip: str) -> ActionResult:
-        """Leader: lift the cable and carry it so that it runs over the clip's slot, HOVER_M above the lips."""
-        _, _, yaw = self.clip_frame(clip)
+        """Leader: carry the cable high over the clip, draw it taut, lower it to HOVER_M above the lips, draw it taut."""
+        _, along, yaw = self.clip_frame(clip)
         leader = self.robot.ee_pose("leader").position_m
         target = self.leader_target(clip) + self._noise()
         t0 = self.world.t_s
-        via = np.r_[leader[:2], max(leader[2], target[2]) + 0.05]
-        result = self.robot.move_to("leader", self._pose(via, yaw), speed_m_s=self._speed(0.15), timeout_s=MOVE_TIMEOUT_S)
-        if result.ok:
-            above = np.r_[target[:2], target[2] + 0.05]
-            result = self.robot.move_to("leader", self._pose(above, yaw), speed_m_s=self._speed(0.15), timeout_s=MOVE_TIMEOUT_S)
-        if result.ok:
-            result = self.robot.move_to("leader", self._pose(target, yaw), speed_m_s=self._speed(0.05), timeout_s=MOVE_TIMEOUT_S)
-        if result.ok:  # take up the slack: draw the cable on until it pulls back lightly
-            _, along, _ = self.clip_frame(clip)
-            result = self.robot.push(
-                "leader", along, until=lambda p: p.resistance_force_n() >= TAUT_N, force_limit_n=STRETCH_LIMIT_N,
-                speed_m_s=self._speed(0.02), max_distance_m=0.08,
-            )  # fmt: skip
+        high = target[2] + LIFT_M
+        steps = [
+            lambda: self.robot.move_to("leader", self._pose(np.r_[leader[:2], max(leader[2], high)], yaw), speed_m_s=self._speed(0.15), timeout_s=MOVE_TIMEOUT_S),
+            lambda: self.robot.move_to("leader", self._pose(np.r_[target[:2], high], yaw), speed_m_s=self._speed(0.15), timeout_s=MOVE_TIMEOUT_S),
+            lambda: self._draw_taut(along),
+            lambda: self.robot.move_to("leader", self._pose(np.r_[self.robot.ee_pose("leader").position_m[:2], target[2]], yaw), speed_m_s=self._speed(0.04), timeout_s=MOVE_TIMEOUT_S),
+            lambda: self._draw_taut(along),
+        ]
+        for step in steps:
+            result = step()
+            if not result.ok:
+                break
         return self._log("move_object", "leader", _span(result, self.world.t_s - t0), target="cable", context=clip)
+
+    def _draw_taut(self, along: np.ndarray) -> ActionResult:
+        """Leader: draw the cable on along the slot until it pulls back lightly (the slack taken up)."""
+        return self.robot.push(
+            "leader", along, until=lambda p: p.resistance_force_n() >= TAUT_N, force_limit_n=SNAG_N,
+            speed_m_s=self._speed(0.03), max_distance_m=0.12,
+        )  # fmt: skip
 
     def follower_grasp(self, clip: str) -> ActionResult:
         """Follower: come down over the cable on the fixture's side of the clip and close on it."""
         centre, along, yaw = self.clip_frame(clip)
-        goal = centre - GRIP_OFFSET_M * along
-        t0 = self.world.t_s
-        # The operator sees where the cable hangs there.
-        seen, _ = self.world.cable.nearest(self.world.data, goal)
-        grasp_z = max(float(seen[2]), self.world.hands["follower"].spec.pad_height_m / 2 + 0.002)
-        grasp_at = np.r_[goal[:2], grasp_z] + self._noise()
-        result = self.robot.release("follower", width_m=0.06)
-        if result.ok:
-            result = self.robot.move_to("follower", self._pose(np.r_[grasp_at[:2], grasp_z + 0.05], yaw), speed_m_s=self._speed(0.2), timeout_s=MOVE_TIMEOUT_S)
-        if result.ok:
-            result = self.robot.move_to("follower", self._pose(grasp_at, yaw), speed_m_s=self._speed(0.05), timeout_s=MOVE_TIMEOUT_S)
-        self._log("move", "follower", _span(result, self.world.t_s - t0), context=clip)
-        if not result.ok:
-            return result
-        self.pause()
-        return self._log("grasp", "follower", self.robot.grasp("follower", force_n=GRASP_FORCE_N * self._u((0.9, 1.1))), target="cable")
+        seen, _ = self.world.cable.nearest(self.world.data, centre - GRIP_OFFSET_M * along)
+        return self._approach_and_grasp("follower", np.r_[(centre - GRIP_OFFSET_M * along)[:2], seen[2]], yaw, context=clip)
 
     def stretch(self, clip: str) -> ActionResult:
         """Follower: pull away from the leader along the slot until the tension feels right."""
@@ -173,7 +206,7 @@ class CableDemonstrator:
 
         result = self.robot.push_together(
             ("leader", "follower"), np.array([0.0, 0.0, -1.0]), until=done, force_limit_n=INSERT_LIMIT_N, speed_m_s=speed,
-            max_distance_m=0.025,
+            max_distance_m=0.04,
         )  # fmt: skip
         self._log("insert", "leader", result, target="cable", context=clip)
         self._log("insert", "follower", result, target="cable", context=clip)
@@ -189,6 +222,10 @@ class CableDemonstrator:
     def mount(self, clip: str) -> ClipReport:
         """The whole procedure at one clip."""
         report = ClipReport(clip=clip, seated=False)
+        regrasp = self.leader_regrasp(clip)
+        if regrasp is not None:
+            report.results["regrasp"] = regrasp
+            self.pause()
         for name, step in (
             ("move_object", self.move_cable_over),
             ("grasp", self.follower_grasp),
@@ -233,10 +270,12 @@ class RecordReport:
     duration_s: float
     wall_s: float
     seated: dict[str, bool]
+    preview: tuple[Path, Path] | None = None
 
 
-def record_cable(scene: Scene, out: str | Path, seed: int = 0) -> RecordReport:
-    """Record the paper's cable demonstration in `scene` (every sensor, camera included) into `out` (HDF5)."""
+def record_cable(scene: Scene, out: str | Path, seed: int = 0, preview_dir: str | Path | None = None) -> RecordReport:
+    """Record the paper's cable demonstration in `scene` (every sensor, camera included) into `out` (HDF5);
+    with `preview_dir`, also a contact sheet and a video of it there."""
     started = time.perf_counter()
     world = CableWorld(world_spec(scene), seed=seed)
     robot = SimRobot(world)
@@ -247,6 +286,8 @@ def record_cable(scene: Scene, out: str | Path, seed: int = 0) -> RecordReport:
         t0 = world.t_s
         demonstrator.demonstrate(scene.goal_order)
         recorder.close()
-        writer.set_ground_truth(demonstrator.ground_truth())
+        truth = demonstrator.ground_truth()
+        writer.set_ground_truth(truth)
+    preview = write_preview(out, preview_dir, truth, recorder.loads, recorder.synths) if preview_dir is not None else None
     seated = world.seated()
-    return RecordReport(path=Path(out), duration_s=world.t_s - t0, wall_s=time.perf_counter() - started, seated=seated)
+    return RecordReport(path=Path(out), duration_s=world.t_s - t0, wall_s=time.perf_counter() - started, seated=seated, preview=preview)

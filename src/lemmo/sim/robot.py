@@ -41,7 +41,7 @@ class HandSpec:
     damping_ratio: float = 1.0
     finger_max_force_n: float = 70.0  # Franka Hand continuous grasp force
     finger_position_gain_n_per_m: float = 4000.0
-    finger_damping_n_s_per_m: float = 40.0
+    finger_damping_n_s_per_m: float = 800.0  # joint damping (implicit): a 40 N grasp closes at 0.05 m/s per finger
 
 
 FINGERS = ("left", "right")
@@ -90,7 +90,8 @@ def add_hand(spec: mujoco.MjSpec, name: str, home: Pose, hand: HandSpec = HandSp
         fb = body.add_body(name=f"{name}_{finger}_finger", gravcomp=1.0)
         fb.add_joint(
             name=f"{name}_{finger}_finger", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, sign, 0],
-            range=[0.0, hand.max_width_m / 2], limited=1, armature=0.05, damping=0.0,
+            range=[0.0, hand.max_width_m / 2], limited=1, armature=0.05, damping=hand.finger_damping_n_s_per_m,
+            solref_limit=[0.004, 1.0], solimp_limit=[0.99, 0.999, 0.0005, 0.5, 2.0],
         )  # fmt: skip
         half_t = hand.pad_thickness_m / 2
         # Finger beam (no contact with the cable's slot) and the gel pad at its tip; pad surface at q along ±y.
@@ -199,10 +200,11 @@ class ImpedanceHand:
         fdofs = self.ids.finger_dofs
         q = data.qpos[self.ids.finger_qpos]
         if cmd.grasp_force_n is not None:
-            per_finger = -np.full(2, min(cmd.grasp_force_n, self.spec.finger_max_force_n))  # each pad squeezes with it
+            # Against the fingers' (implicit) joint damping this closes at force / damping; stopped, it squeezes.
+            per_finger = -np.full(2, min(cmd.grasp_force_n, self.spec.finger_max_force_n))
         else:
             target = np.clip(cmd.width_m, 0.0, self.spec.max_width_m) / 2.0
-            raw = self.spec.finger_position_gain_n_per_m * (target - q) - self.spec.finger_damping_n_s_per_m * data.qvel[fdofs]
+            raw = self.spec.finger_position_gain_n_per_m * (target - q)
             per_finger = np.clip(raw, -self.spec.finger_max_force_n, self.spec.finger_max_force_n)
         data.qfrc_applied[fdofs] = per_finger
 

@@ -2,12 +2,14 @@
 
 Actions move each hand's impedance set-point (the TCP lags it by force / stiffness, so contact forces stay
 compliant), run the physics at the controller rate and check the action's condition at every wrist F/T sample.
-Perception reads only what a real robot reports: the noisy, biased F/T samples (tared at the start of each
-action), the gripper width and the TCP pose - never the simulator's ground truth.
+Perception reads only what a real robot reports: the noisy, biased F/T samples, averaged over the last
+`FT_AVERAGE_SAMPLES` (as a robot bridge low-passes its F/T) and tared at the start of each action, the gripper
+width and the TCP pose - never the simulator's ground truth.
 """
 
 from __future__ import annotations
 
+from collections import deque
 from dataclasses import dataclass
 
 import mujoco
@@ -24,6 +26,7 @@ REACH = Box(x_m=(0.15, 0.90), y_m=(-0.70, 0.70), z_m=(0.0, 0.50))
 MIN_GRASP_WIDTH_M = 0.0015  # below this the fingers have closed on nothing
 POSITION_TOLERANCE_M = 0.002
 SETTLE_SPEED_M_S = 0.002
+FT_AVERAGE_SAMPLES = 10  # 20 ms at 500 Hz
 GRASP_SETTLE_S = 0.05  # the fingers have stopped when the width changed less than GRASP_SETTLE_M in this time
 GRASP_SETTLE_M = 0.0002
 
@@ -42,17 +45,18 @@ class SimRobot:
 
     def __init__(self, world: SimWorld):
         self.world = world
-        self._wrench = {name: np.zeros(6) for name in world.hands}
+        self._wrench = {name: deque(maxlen=FT_AVERAGE_SAMPLES) for name in world.hands}
         self._motion: dict[str, _Motion] = {}
         self._current: str | None = None
         world.listeners.append(self._on_sample)
-        world.step()  # a first F/T sample
+        while len(self._wrench[self.robots[0]]) < FT_AVERAGE_SAMPLES:
+            world.step()
 
     # ---------------------------------------------------------------------------------------------- perception
 
     def _on_sample(self, sample: Sample) -> None:
         if sample.stream.startswith("wrench/"):
-            self._wrench[sample.stream.split("/", 1)[1]] = sample.fields["wrench"]
+            self._wrench[sample.stream.split("/", 1)[1]].append(sample.fields["wrench"])
 
     def _robot(self, robot: str | None) -> str:
         name = robot or self._current or self.robots[0]
@@ -61,10 +65,10 @@ class SimRobot:
         return name
 
     def wrench_table(self, robot: str | None = None) -> tuple[np.ndarray, np.ndarray]:
-        """The latest F/T sample (load on the tool) rotated into the table frame: force N, torque N*m."""
+        """The F/T (load on the tool, averaged over the last samples) rotated into the table frame: force N, torque N*m."""
         name = self._robot(robot)
         r = self.world.hands[name].tcp_rotation(self.world.data)  # the flange shares the hand's axes
-        w = self._wrench[name]
+        w = np.mean(self._wrench[name], axis=0)
         return r @ w[:3], r @ w[3:]
 
     def time_s(self) -> float:

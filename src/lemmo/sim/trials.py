@@ -73,12 +73,15 @@ class InsertionTrace:
     def peak_n(self) -> float:
         return float(self.smoothed_n()[self.peak_index()])
 
-    def snap_drop_fraction(self, window_s: float = 0.15) -> float:
-        """How much of the peak resistance is lost within `window_s` after the peak: large for a snap."""
+    def steepest_drop_n(self, window_s: float = 0.1) -> float:
+        """The steepest fall of the resistance between its peak and seating: the largest loss (N) within any
+        `window_s`. Large for a snap, small for a gradual release."""
         f = self.smoothed_n()
-        i = self.peak_index()
-        after = f[i : i + max(1, int(round(window_s / np.median(np.diff(self.t_s)))))]
-        return float((f[i] - after.min()) / max(f[i], 1e-9))
+        n = max(1, int(round(window_s / np.median(np.diff(self.t_s)))))
+        start = self.peak_index()
+        end = (self.seated_index if self.ever_seated else len(f)) + n
+        falls = [f[i] - f[i : i + n].min() for i in range(start, min(end, len(f)))]
+        return float(max(falls, default=0.0))
 
 
 def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0) -> InsertionTrace:
