@@ -3,13 +3,15 @@ to the planner, failures are retried or re-planned within bounds, and the log sa
 
 from __future__ import annotations
 
+import math
+
 import pytest
-from planning.bench_double import CableBench
-from planning.fixtures import cable_demo_plan, llm_client
+from planning.doubles import SEAT_N_M_PER_RAD, THREAD_N_M, CableBench, CapBench
+from planning.fixtures import cable_demo_plan, cap_demo_plan, llm_client
 from support.chat_server import Reply
 
 from lemmo.planning import ExecutionBounds, ExecutionError, LLMPlanner, PlanningFailed, SymbolicPlanner, execute
-from lemmo.scene import random_cable_scene
+from lemmo.scene import random_cable_scene, random_cap_scene
 
 
 def _run(scene, demo, bench=None, bounds=ExecutionBounds(), planner=None):
@@ -97,3 +99,30 @@ def test_an_llm_plan_that_stays_invalid_is_never_executed(chat_server):
     with llm_client(chat_server) as client, pytest.raises(PlanningFailed, match="nothing was executed"):
         _run(scene, cable_demo_plan(), bench=bench, planner=LLMPlanner(cable_demo_plan(), client, max_rounds=2))
     assert bench.t == 0.0 and bench.grasps == 0
+
+
+def _run_cap(seed, demo):
+    scene = random_cap_scene(seed)
+    planner = SymbolicPlanner(demo)
+    bench = CapBench(scene)
+    return execute(planner.plan(scene), bench, scene, planner, ExecutionBounds(max_retries_per_step=3)), bench, scene
+
+
+@pytest.mark.parametrize("seed", [1, 2])
+def test_caps_are_tightened_stroke_by_stroke_inner_first(seed):
+    log, bench, scene = _run_cap(seed, cap_demo_plan())
+    assert log.status == "completed" and all(bench.tight.values())
+    tightens = [r for r in log.skills if r.skill == "tighten"]
+    assert [r.target for r in tightens if r.ok] == ["inner_cap", "outer_cap"]
+    past_seat_rad = (2.0 - THREAD_N_M) / SEAT_N_M_PER_RAD  # until the learned "tau_r > 2 N*m" holds
+    strokes = {c.name: math.ceil((math.radians(c.yaw_deg) + past_seat_rad) / 1.5) for c in scene.of_type("cap")}
+    assert [sum(r.target == cap for r in tightens) for cap in strokes] == list(strokes.values())
+    assert all(r.outcome == "condition_never_met" and r.decision == "retry" for r in tightens if not r.ok)
+
+
+def test_with_the_initial_tighten_condition_the_caps_stay_loose_and_the_executor_says_why():
+    demo = cap_demo_plan()
+    demo.conditions[0].updated = None
+    log, bench, _ = _run_cap(1, demo)
+    assert log.status == "completed" and not any(bench.tight.values())
+    assert all(r.diagnosis.startswith("condition met too early") for r in log.skills if r.skill == "tighten")

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from planning.bench_double import CableBench
+from planning.doubles import CableBench
 
 from lemmo.planning.monitor import MonitoredTogetherController, monitored
 from lemmo.reasoning.sandbox import compile_condition

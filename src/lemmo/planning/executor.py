@@ -28,6 +28,7 @@ from lemmo.skills.library import SkillLibrary, SkillReturn
 from lemmo.skills.loading import load_library
 
 SAMPLES_KEPT = 2000  # per action in the log: longer traces are thinned evenly (plots need no more)
+EARLY_S = 0.05  # a condition that holds this soon after its action started was met before the contact could change
 
 
 class ExecutionError(LemmoError):
@@ -74,7 +75,7 @@ def _action_record(trace: ActionTrace) -> ActionRecord:
         outcome=result.outcome.value if result else "unknown", message=result.message if result else "",
         condition=trace.condition, learned_condition=trace.learned,
         condition_at_stop=trace.value[-1] if trace.value else None,
-        met_at_first_sample=bool(trace.value) and trace.value[0],
+        condition_first_held_s=next((t - trace.start_s for t, v in zip(trace.t_s, trace.value) if v), None),
         resistance_force_n=_finite(result.resistance_force_n) if result else None,
         resistance_torque_nm=_finite(result.resistance_torque_nm) if result else None,
         peak_force_n=max(trace.force_n) if trace.force_n else None,
@@ -88,6 +89,10 @@ def _finite(value: float) -> float | None:
     return float(value) if math.isfinite(value) else None
 
 
+def _f(value: float | None) -> str:
+    return "unknown" if value is None else f"{value:.2f}"
+
+
 def diagnose(ret: SkillReturn, actions: list[ActionRecord]) -> str | None:
     """Why a skill ended as it did, from what perception recorded (the learned condition's action)."""
     watched = [a for a in actions if a.learned_condition] or [a for a in actions if a.condition is not None]
@@ -96,9 +101,9 @@ def diagnose(ret: SkillReturn, actions: list[ActionRecord]) -> str | None:
     a = watched[-1]
     force = f"{a.resistance_force_n:.2f} N" if a.resistance_force_n is not None else "unknown"
     peak = f"{a.peak_force_n:.2f} N" if a.peak_force_n is not None else "unknown"
-    if a.outcome == "success" and a.met_at_first_sample:
-        return (f"condition met too early: '{a.condition}' held at the first F/T sample of the {a.kind} "
-                f"(f_r = {force}), so the motion stopped before the contact changed")
+    if a.outcome == "success" and a.condition_first_held_s is not None and a.condition_first_held_s <= EARLY_S:
+        return (f"condition met too early: '{a.condition}' held {a.condition_first_held_s * 1000:.0f} ms into the "
+                f"{a.kind} (f_r = {force}, tau_r = {_f(a.resistance_torque_nm)} N*m), before the contact could change")
     if a.outcome == "force_limit":
         return f"force limit reached before the condition '{a.condition}' held (f_r = {force}, peak {peak})"
     if a.outcome == "torque_limit":

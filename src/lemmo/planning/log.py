@@ -31,7 +31,7 @@ class ActionRecord(_Model):
     condition: str | None = None
     learned_condition: bool = False
     condition_at_stop: bool | None = None
-    met_at_first_sample: bool = False
+    condition_first_held_s: float | None = Field(default=None, description="after the action's start")
     resistance_force_n: float | None = None
     resistance_torque_nm: float | None = None
     peak_force_n: float | None = None

@@ -1,4 +1,6 @@
-"""A kinematic two-hand cable bench: a `RobotController` + `Perception` test double with a simple contact model.
+"""Kinematic test doubles of the robot (`RobotController` + `Perception`) with simple contact models.
+
+`CableBench`: a two-hand cable bench. `CapBench`: one hand tightening caps on a bottle.
 
 Not the simulator: hands jump to their targets (the clock advances by distance / speed), and pushes produce
 resistance forces from a few springs, sampled at 500 Hz like a wrist F/T sensor:
@@ -155,3 +157,96 @@ class CableBench:
 
     def twist(self, robot, axis, until, torque_limit_nm, speed_rad_s=0.5, max_angle_rad=1.5, timeout_s=10.0):
         raise NotImplementedError("the cable bench has no twisting task")
+
+
+THREAD_N_M = 0.1  # friction torque while a cap runs down its thread
+SEAT_N_M_PER_RAD = 40.0  # the torque rises this steeply once the cap is seated
+SEATED_N_M = 1.5  # a cap turned past its seat to at least this torque is tight
+
+
+class CapBench:
+    """One arm ('arm') tightening caps on a bottle; each cap is `yaw_deg` of turning from seated (the scene's
+    "30-180 deg from the thread start"). `tight` is this bench's ground truth."""
+
+    def __init__(self, scene: Scene):
+        self.scene = scene
+        self.t = 0.0
+        self.hand = Pose(np.array([0.4, 0.0, 0.3]))
+        self.closed = False
+        self.held: str | None = None
+        self.where = {c.name: np.array(c.position, dtype=float) for c in scene.of_type("cap")}
+        self.remaining_rad = {c.name: math.radians(c.yaw_deg) for c in scene.of_type("cap")}
+        self.tight = {c.name: False for c in scene.of_type("cap")}
+        self._torque = self._tare = 0.0
+
+    def time_s(self):
+        return self.t
+
+    def resistance_force_n(self, robot=None):
+        return 0.0
+
+    def resistance_torque_nm(self, robot=None):
+        return self._torque - self._tare
+
+    def is_grasped(self, robot=None):
+        return self.closed and self.held is not None
+
+    def gripper_width_m(self, robot=None):
+        return 0.03 if self.is_grasped() else 0.08
+
+    def ee_pose(self, robot=None):
+        return self.hand
+
+    @property
+    def robots(self):
+        return ("arm",)
+
+    @property
+    def perception(self):
+        return self
+
+    def move_to(self, robot, pose, speed_m_s=0.1, timeout_s=10.0):
+        t0 = self.t
+        self.t += float(np.linalg.norm(pose.position_m - self.hand.position_m)) / speed_m_s
+        self.hand = pose
+        if self.held is not None:
+            self.where[self.held] = pose.position_m.copy()
+        self._torque = self._tare = 0.0
+        return ActionResult(Outcome.SUCCESS, "", self.t - t0)
+
+    def grasp(self, robot, force_n=20.0, timeout_s=3.0):
+        self.t += 0.3
+        near = min(self.where, key=lambda c: float(np.linalg.norm(self.where[c][:2] - self.hand.position_m[:2])))
+        self.closed = True
+        if float(np.linalg.norm(self.where[near][:2] - self.hand.position_m[:2])) < 0.01:
+            self.held = near
+        return ActionResult(Outcome.SUCCESS, "", 0.3)
+
+    def release(self, robot, width_m=0.04, timeout_s=3.0):
+        self.t += 0.3
+        self.closed, self.held = False, None
+        return ActionResult(Outcome.SUCCESS, "", 0.3)
+
+    def push(self, *args, **kwargs):
+        raise NotImplementedError("the cap bench only twists")
+
+    def twist(self, robot, axis, until, torque_limit_nm, speed_rad_s=0.5, max_angle_rad=1.5, timeout_s=10.0):
+        cap, t0 = self.held, self.t
+        start = self.remaining_rad[cap]
+        self._torque = self._tare = 0.0
+        while True:
+            self.t += 1.0 / RATE_HZ
+            angle = min((self.t - t0) * speed_rad_s, max_angle_rad)
+            self.remaining_rad[cap] = start - angle
+            over = -self.remaining_rad[cap]
+            self._torque = THREAD_N_M * (1.0 - math.exp(-angle / 0.005)) + SEAT_N_M_PER_RAD * max(0.0, over)
+            self.tight[cap] = over > 0.0 and self._torque >= SEATED_N_M
+            if until(self):
+                outcome, message = Outcome.SUCCESS, ""
+            elif self.resistance_torque_nm() >= torque_limit_nm:
+                outcome, message = Outcome.TORQUE_LIMIT, f"resistance torque reached the limit {torque_limit_nm} N*m"
+            elif angle >= max_angle_rad:
+                outcome, message = Outcome.CONDITION_NEVER_MET, f"turned {max_angle_rad:.2f} rad without the condition"
+            else:
+                continue
+            return ActionResult(outcome, message, self.t - t0, 0.0, self.resistance_torque_nm(), {"angle_rad": angle})
