@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from planning.bench_double import CableBench
+from planning.doubles import CableBench
 from planning.fixtures import cable_demo_plan
 
 from lemmo.planning import SymbolicPlanner, execute
