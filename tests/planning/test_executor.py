@@ -126,3 +126,15 @@ def test_with_the_initial_tighten_condition_the_caps_stay_loose_and_the_executor
     log, bench, _ = _run_cap(1, demo)
     assert log.status == "completed" and not any(bench.tight.values())
     assert all(r.diagnosis.startswith("condition met too early") for r in log.skills if r.skill == "tighten")
+
+
+def test_an_llm_endpoint_that_fails_during_execution_stops_it_cleanly(chat_server):
+    scene = random_cable_scene(23, 2)
+    steps = [{"skill": s.skill, "target": s.target, "context": s.context}
+             for s in SymbolicPlanner(cable_demo_plan()).plan(scene).steps]
+    chat_server.script(Reply.answer({"steps": steps}), Reply.failure(500, "model crashed"))
+    with llm_client(chat_server) as client:
+        log, bench = _run(scene, cable_demo_plan(), bench=CableBench(scene, fail_grasps=1),
+                          planner=LLMPlanner(cable_demo_plan(), client))
+    assert log.status == "aborted" and [r.step for r in log.skills] == ["(move_object cable clip1)", "(grasp cable)"]
+    assert "(grasp cable) returned grasp_lost; the LLM planner gave no decision" in log.reason

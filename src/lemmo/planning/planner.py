@@ -23,7 +23,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.errors import LemmoError
-from lemmo.llm import LLMClient, LLMConfig, assistant, parse_reasoner_spec, system, user
+from lemmo.llm import LLMClient, LLMConfig, LLMError, assistant, parse_reasoner_spec, system, user
 from lemmo.llm.prompts import PromptLibrary
 from lemmo.pddl.domain import Domain
 from lemmo.pddl.plan import GroundedSkill
@@ -263,8 +263,8 @@ class LLMPlanner(_FromDemonstration):
 
         try:
             answer, _ = self._ask("monitor", messages, MonitorAnswer, check)
-        except PlanningFailed as err:
-            return StepDecision("abort", str(err))
+        except (PlanningFailed, LLMError) as err:  # the robot stops where it is: no unchecked step runs
+            return StepDecision("abort", f"{last.step} returned {last.outcome}; the LLM planner gave no decision: {err}")
         if answer.decision in ("continue", "abort"):
             return StepDecision(answer.decision, answer.reason)
         steps = tuple(ground_steps(self.library, self.demo_plan, scene, [s.grounded() for s in answer.steps],
