@@ -40,6 +40,16 @@ class _Placed(_Object):
 class CableObject(_Object):
     type: Literal["cable"]
     length_m: float = Field(default=1.0, gt=0.2, le=2.0)
+    fixture_position: Position | None = Field(
+        default=None, description="where the cable's fixed end is clamped (metres, table frame), as a harness is fixed"
+    )
+
+    @field_validator("fixture_position")
+    @classmethod
+    def _finite_fixture(cls, value: list[float] | None) -> list[float] | None:
+        if value is not None and not all(math.isfinite(v) for v in value):
+            raise ValueError(f"fixture_position must be finite, got {value}")
+        return value
 
 
 class ClipObject(_Placed):
