@@ -12,10 +12,11 @@ import pytest
 from planning.fixtures import cable_demo_plan
 
 from lemmo.planning import SymbolicPlanner, execute
-from lemmo.scene import random_cable_scene
+from lemmo.scene import Scene, random_cable_scene
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 SWEEP = [(100 + i, 3 + i % 4) for i in range(10)]  # (seed, clips): 3-6 clips, U and C mixed, random poses
+CABLE_LENGTH_M = 1.6  # random_cable_scene's 1 m cable is too short for the route over some 6-clip rows
 
 
 def _execute(seed, n_clips, updated):
@@ -23,7 +24,9 @@ def _execute(seed, n_clips, updated):
     from lemmo.sim.outcome import task_outcome
     from lemmo.sim.sim_robot import SimRobot
 
-    scene = random_cable_scene(seed, n_clips)
+    drawn = random_cable_scene(seed, n_clips).model_dump()
+    drawn["objects"][0]["length_m"] = CABLE_LENGTH_M
+    scene = Scene.model_validate(drawn)
     planner = SymbolicPlanner(cable_demo_plan(updated=updated))
     plan = planner.plan(scene)
     robot = SimRobot(CableWorld(world_spec(scene), seed=seed))

@@ -54,7 +54,7 @@ def register(app: typer.Typer) -> None:
                              "demonstration to record nor a cap scene to execute")
         if task != "cable":
             raise LemmoError(f"--task {task!r}: expected cable or cap")
-        from lemmo.cli.execute import SimExecution, print_record
+        from lemmo.cli.execute import VIDEO_RATE_HZ, VIDEO_SPEEDUP, SimExecution, print_record
         from lemmo.demonstration import load
         from lemmo.planning import execute as run_plan
         from lemmo.planning import make_planner
@@ -127,6 +127,7 @@ def register(app: typer.Typer) -> None:
                 scene_description=scene.description, demo_plan=demo_plan, plan=plan, log=log,
                 outcome=outcome.to_dict(), demonstration_file="demonstration.h5", key_frames=frames_out,
                 timeline_png="plots/segmentation.png", skill_plots=skill_plots, video=video_name,
+                video_note=f"{VIDEO_RATE_HZ:g} frames per simulated second, played {VIDEO_SPEEDUP:g}x faster",
                 scene_image="scene.png", stage_seconds=dict(stages.seconds))))
 
         page = stages.run("report", "plots, key frames, video, report.html", report)

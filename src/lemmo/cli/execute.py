@@ -18,6 +18,8 @@ from lemmo.errors import LemmoError
 from lemmo.scene.model import Scene
 
 VIDEO_SIZE_PX = (320, 240)
+VIDEO_RATE_HZ = 2.0  # frames per simulated second: offscreen rendering costs ~0.14 s a frame on a 2-core machine
+VIDEO_SPEEDUP = 5.0  # the video plays this much faster than the execution
 
 
 class SimExecution:
@@ -36,13 +38,19 @@ class SimExecution:
         self.scene = scene
         self.world = CableWorld(world_spec(scene), seed=seed)
         self.robot = SimRobot(self.world)
-        self.fps = self.world.rate_hz("camera")
+        self.fps = VIDEO_RATE_HZ * VIDEO_SPEEDUP
         self.frames: list[np.ndarray] = []
+        self._next_frame_s = 0.0
         width, height = VIDEO_SIZE_PX
         self._renderer = mujoco.Renderer(self.world.model, height=height, width=width)
         self._camera = CAMERA_NAME
         if video:
-            self.world.camera_listeners.append(lambda sample: self.frames.append(self.image()))
+            self.world.camera_listeners.append(self._on_camera)
+
+    def _on_camera(self, sample) -> None:
+        if sample.t_s >= self._next_frame_s:
+            self.frames.append(self.image())
+            self._next_frame_s = sample.t_s + 1.0 / VIDEO_RATE_HZ
 
     def image(self) -> np.ndarray:
         """The third-person camera's view now (RGB)."""

@@ -32,6 +32,7 @@ class ReportInputs:
     timeline_png: str | None = None
     skill_plots: dict[int, str] = field(default_factory=dict)  # execution index -> file
     video: str | None = None
+    video_note: str = ""
     scene_image: str | None = None
     stage_seconds: dict[str, float] = field(default_factory=dict)
 
@@ -116,7 +117,7 @@ def render_report(r: ReportInputs) -> str:
         parts.append(f"<h3>{_e(log.skills[index].step)} (try {log.skills[index].attempt})</h3>"
                      f"<img src='{_e(plot)}' alt='F/T trace'>")
     if r.video:
-        parts.append(f"<h3>Camera</h3><video controls width='640' src='{_e(r.video)}'></video>")
+        parts.append(f"<h3>Camera</h3><p>{_e(r.video_note)}</p><video controls width='640' src='{_e(r.video)}'></video>")
 
     parts.append("<h2>6. Outcome</h2>")
     parts.append(f"<p>Goals the executor believes reached: <code>{_e(' '.join(log.goals_believed_reached) or 'none')}"
