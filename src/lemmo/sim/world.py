@@ -13,11 +13,30 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from lemmo.sim.robot import FINGERS, ImpedanceHand
+from lemmo.sim.robot import CONTACT_BIT_CABLE, CONTACT_BIT_RIGID, FINGERS, ImpedanceHand
 from lemmo.sim.sensors import Rate, WrenchSensor, pad_load
 from lemmo.sim.tactile import PadLoad
 
 DT_S = 0.001
+
+
+def new_mjspec(model_name: str, table_friction: float = 0.5) -> mujoco.MjSpec:
+    """An MjSpec with the physics options every task world uses (1 ms, implicitfast, elliptic cones), a light
+    and the table (top at z = 0, the table frame)."""
+    mj = mujoco.MjSpec()
+    mj.modelname = model_name
+    mj.option.timestep = DT_S
+    mj.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
+    mj.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
+    mj.option.impratio = 1.0
+    mj.visual.global_.offwidth = 640
+    mj.visual.global_.offheight = 480
+    mj.worldbody.add_light(pos=[0.5, 0.0, 1.5], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8])
+    mj.worldbody.add_geom(
+        name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.6, 0.8, 0.02], pos=[0.45, 0.0, -0.02], rgba=[0.78, 0.74, 0.68, 1],
+        friction=[table_friction, 0.005, 0.0001], contype=CONTACT_BIT_RIGID, conaffinity=CONTACT_BIT_RIGID | CONTACT_BIT_CABLE,
+    )  # fmt: skip
+    return mj
 
 
 @dataclass(frozen=True)
@@ -104,13 +123,16 @@ class SimWorld:
                 self._publish(Sample(f"ee_pose/{name}", t, {"pose": hand.pose(self.data).as_array()}))
         if self.tactile_enabled and self._tactile_rate.due(k):
             for name, hand in self.hands.items():
-                for finger in FINGERS:
-                    load = pad_load(self.model, self.data, hand.ids.pad_geoms[finger], hand.ids.pad_sites[finger])
+                for finger, load in self.pad_loads(hand).items():
                     self._publish(Sample(f"tactile/{name}/{finger}", t, {"load": load}))
         if self.camera_listeners and self._camera_rate.due(k):
             for listener in self.camera_listeners:
                 listener(Sample("camera", t))
         return wrench_due
+
+    def pad_loads(self, hand: ImpedanceHand) -> dict[str, PadLoad]:
+        """The load on each gel pad of `hand` now (a task world may refine how contacts load the gel)."""
+        return {f: pad_load(self.model, self.data, hand.ids.pad_geoms[f], hand.ids.pad_sites[f]) for f in FINGERS}
 
     def _publish(self, sample: Sample) -> None:
         for listener in self.listeners:
