@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -107,3 +108,14 @@ def pad_load(model: mujoco.MjModel, data: mujoco.MjData, pad_geom: int, pad_site
         torsion_nm=float(torsion),
         center_m=(float(centre[0]), float(centre[1])),
     )
+
+
+def wrench_noise_from_physics(physics: dict[str, float], phase_rad: float = 0.0) -> WrenchNoise:
+    """A sensor's imperfections from a scene's drawn physics: the bias range bounds each axis' bias, scaled by a fixed
+    factor cos(1.7 axis + phase_rad) in [-1, 1] (so sensors with different phases differ); noise std as drawn."""
+    factors = [math.cos(1.7 * axis + phase_rad) for axis in range(6)]
+    return WrenchNoise(
+        force_bias_n=tuple(physics["wrench_force_bias_n"] * f for f in factors[:3]),
+        torque_bias_nm=tuple(physics["wrench_torque_bias_nm"] * f for f in factors[3:]),
+        force_std_n=physics["wrench_force_noise_n"], torque_std_nm=physics["wrench_torque_noise_nm"],
+    )  # fmt: skip
