@@ -13,10 +13,7 @@ from __future__ import annotations
 
 import functools
 import warnings
-
-from unified_planning.engines import CompilationKind, PlanGenerationResultStatus
-from unified_planning.environment import Environment
-from unified_planning.io import PDDLReader
+from typing import TYPE_CHECKING
 
 from lemmo.errors import LemmoError
 from lemmo.pddl.domain import Domain
@@ -25,6 +22,11 @@ from lemmo.pddl.plan import GroundedSkill
 from lemmo.pddl.problem import Problem
 from lemmo.pddl.validate import validate_plan
 
+if TYPE_CHECKING:
+    from unified_planning.environment import Environment
+
+# unified-planning takes about a second to import; it is imported when a plan is first asked for, so the `lemmo`
+# command starts fast.
 ENGINES = ("fast-downward", "pyperplan")
 _ENGINE_PARAMS = {
     "fast-downward": {"fast_downward_alias": "lama-first"},
@@ -38,6 +40,8 @@ class PlanningError(LemmoError):
 
 @functools.cache
 def _environment() -> Environment:
+    from unified_planning.environment import Environment
+
     env = Environment()
     env.credits_stream = None
     env.error_used_name = False  # scene objects are often named like their type ('cable' of type cable)
@@ -65,6 +69,9 @@ def resolve_engine(engine: str) -> str:
 
 
 def _solve_once(domain: Domain, problem: Problem, engine: str, timeout_s: float) -> list[GroundedSkill]:
+    from unified_planning.engines import CompilationKind, PlanGenerationResultStatus
+    from unified_planning.io import PDDLReader
+
     env = _environment()
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message=".*already (defined|used)")  # allowed: see _environment
