@@ -68,3 +68,26 @@ def test_a_demonstration_without_tactile_streams_is_refused():
 def test_an_unknown_classifier_is_refused():
     with pytest.raises(TactileError, match="'svm' is unknown"):
         classifier_by_name("svm")
+
+
+@pytest.mark.slow
+def test_a_simulated_cable_demonstration_has_events_at_its_grasps_stretches_and_releases(tmp_path):
+    """End to end on the simulator's recording (about 2 min): ground truth skills against tactile events."""
+    import os
+
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    from lemmo.demonstration.ground_truth import read_ground_truth
+    from lemmo.scene import default_scene_path, load_scene
+    from lemmo.sim.demonstrator import record_cable
+
+    report = record_cable(load_scene(default_scene_path("cable")), tmp_path / "cable.h5", seed=0)
+    seg = segment_file(report.path, workers=2)
+    expected = {"grasp": "grasped", "release": "released", "stretch": "under_linear_force"}
+    checked = 0
+    for skill in read_ground_truth(report.path).segments:
+        if skill.skill in expected:
+            near = [e for e in seg.events if e.robot == skill.robot and e.status.value == expected[skill.skill]
+                    and skill.start_s - 0.3 <= e.t_s <= skill.end_s + 0.3]  # fmt: skip
+            assert near, f"no '{expected[skill.skill]}' event for {skill.robot} {skill.skill} at {skill.start_s:.2f} s"
+            checked += 1
+    assert checked >= 6

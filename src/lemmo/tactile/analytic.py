@@ -2,17 +2,19 @@
 
 Two kinds of evidence, because the patterns are about how markers move and a held load stops moving:
 
+- *change* over a short window centred on the frame: the expansion falling together with the whole field
+  (markers moving inward, the gel emptying) is sinking; the expansion rising (markers moving outward, the gel being
+  pressed) is sourcing. Once released the field is back at the reference, so sinking can only be seen as a change;
+  and a grasp that closes on an object already pulling on the fingers is still seen as a grasp first;
 - *state*, the field relative to the no-contact reference at the frame: a rotation (twisted flow) or a translation
   (uniform flow) that stands out from the contact's own expansion, otherwise an outward field (sourcing) or
-  nothing (no contact). A held grasp, pull or twist so keeps its pattern for as long as it is held;
-- *change* over a short window centred on the frame: the expansion falling (markers moving inward) is sinking. Once
-  released the field is back at the reference, so sinking can only be seen as a change.
+  nothing (no contact). A held grasp, pull or twist so keeps its pattern for as long as it is held. Uniform and
+  twisted flow also count their change over the window, so that a pull or twist is seen as it starts (and as it
+  eases off), not only once the load is large.
 
-Uniform and twisted flow also count their change over the window, so that a pull or twist is seen as it starts
-(and as it eases off), not only once the load is large. Each test is a soft threshold (a logistic of the ratio to
-the threshold, with width `softness`), and the
-probabilities multiply along a decision tree: sinking first, then contact or not, then twisted / uniform / sourcing,
-where twisted flow and uniform flow share by how far each stands above its threshold.
+Each test is a soft threshold (a logistic of the ratio to the threshold, with width `softness`), and the
+probabilities multiply along a decision tree: sinking, then loading, then contact or not, then twisted / uniform /
+sourcing, where twisted flow and uniform flow share by how far each stands above its threshold.
 """
 
 from __future__ import annotations
@@ -32,8 +34,9 @@ class AnalyticParams:
     window_s: float = 0.3  # changes are measured from t - window/2 to t + window/2
     max_hole_s: float = 0.1  # a window end farther than this from a usable frame gives no change evidence
     contact_px: float = 0.4  # rms marker displacement of a contact
-    unload_px: float = 0.6  # expansion drop over the window that is a release ...
-    unload_fraction: float = 0.3  # ... and at least this fraction of the expansion at the window's start
+    load_change_px: float = 0.6  # expansion rise (a grasp) or drop (a release) over the window ...
+    load_change_fraction: float = 0.3  # ... and at least this fraction of the expansion (and, for a release, of
+    # the rms displacement) at the loaded end of the window
     shear_px: float = 1.0  # translation of a linear force ...
     shear_change_px: float = 0.6  # ... or its change over the window ...
     shear_per_expansion: float = 0.3  # ... plus this much per px of expansion (an off-centre contact shifts the mean)
@@ -77,8 +80,14 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     shear_change = np.nan_to_num(np.hypot(tu_after - tu_before, tv_after - tv_before))
     torsion_change = np.nan_to_num(np.abs(r_after - r_before))
 
-    drop_threshold = np.maximum(params.unload_px, params.unload_fraction * np.abs(np.nan_to_num(e_before)))
-    p_sink = _logistic((-e_change / drop_threshold - 1.0) / s)
+    m_before, m_after = _window_ends(stats, stats.magnitude_px, params)
+    e_drop = -e_change / np.maximum(params.load_change_px, params.load_change_fraction * np.abs(np.nan_to_num(e_before)))
+    m_drop = -np.nan_to_num(m_after - m_before) / np.maximum(
+        params.load_change_px, params.load_change_fraction * np.nan_to_num(m_before)
+    )
+    e_rise = e_change / np.maximum(params.load_change_px, params.load_change_fraction * np.abs(np.nan_to_num(e_after)))
+    p_sink = _logistic((np.minimum(e_drop, m_drop) - 1.0) / s)  # a release empties the field, not just the expansion
+    p_load = _logistic((e_rise - 1.0) / s)
     p_contact = _logistic((stats.magnitude_px / params.contact_px - 1.0) / s)
 
     load, load_change = np.abs(stats.expansion_px), np.abs(e_change)
@@ -96,11 +105,11 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
 
     probs = np.empty((len(stats), len(PATTERNS)))
     column = {p: PATTERNS.index(p) for p in PATTERNS}
-    stay = 1.0 - p_sink
+    settled = (1.0 - p_sink) * (1.0 - p_load)
     probs[:, column[Pattern.SINKING]] = p_sink
-    probs[:, column[Pattern.NO_CONTACT]] = stay * (1.0 - p_contact)
-    probs[:, column[Pattern.TWISTED_FLOW]] = stay * p_contact * q_twist
-    probs[:, column[Pattern.UNIFORM_FLOW]] = stay * p_contact * q_shear
-    probs[:, column[Pattern.SOURCING]] = stay * p_contact * (1.0 - q_twist - q_shear)
+    probs[:, column[Pattern.NO_CONTACT]] = settled * (1.0 - p_contact)
+    probs[:, column[Pattern.TWISTED_FLOW]] = settled * p_contact * q_twist
+    probs[:, column[Pattern.UNIFORM_FLOW]] = settled * p_contact * q_shear
+    probs[:, column[Pattern.SOURCING]] = (1.0 - p_sink) * p_load + settled * p_contact * (1.0 - q_twist - q_shear)
     probs[~stats.valid] = np.nan
     return PatternStream(stats.t_s, probs)
