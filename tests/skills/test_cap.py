@@ -25,7 +25,7 @@ def test_move_object_sets_the_cap_on_the_bottle_neck(one_robot, scene):
     lib.grasp("inner_cap")
     assert lib.move_object("inner_cap", "bottle").ok
     bottle = np.array(scene.object("bottle").position)
-    assert np.allclose(one_robot.calls[-1].args["pose"].position_m, bottle + [0, 0, 0.12])  # the cap library's height
+    assert np.allclose(one_robot.calls[-1].args["pose"].position_m, bottle + [0, 0, 0.097])  # the cap library's height
 
 
 def test_tighten_turns_clockwise_seen_from_above_until_the_cap_seats(one_robot, scene):

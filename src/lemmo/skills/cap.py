@@ -6,6 +6,9 @@ CONDITION_NEVER_MET and the plan goes on with release -> grasp -> tighten, as th
 The inner cap goes on before the outer one: the scene's goal order says so, and planning keeps it. A bottle's neck
 takes one loose cap at a time (`(occupied ?bottle)` until the cap on it is tightened), so the outer cap is not
 set on the bottle before the inner one is tightened.
+
+A wrist turns a limited angle per grasp, so between strokes the hand lets go and takes the cap again where it
+is, the wrist turned back to the cap's first grasp orientation (a round cap can be held at any yaw).
 """
 
 from __future__ import annotations
@@ -16,8 +19,8 @@ import numpy as np
 
 from lemmo.scene.model import Scene
 from lemmo.skills.conditions import TorqueAbove
-from lemmo.skills.library import skill
-from lemmo.skills.object_skills import MoveParams, ObjectSkillLibrary
+from lemmo.skills.library import ROOT_TYPE, skill
+from lemmo.skills.object_skills import GraspParams, MoveParams, ObjectSkillLibrary, top_down, yaw_of
 
 _TIGHTEN_AXIS = np.array([0.0, 0.0, -1.0])  # clockwise seen from above: a right-hand thread goes down
 
@@ -38,12 +41,24 @@ class CapSkillLibrary(ObjectSkillLibrary):
     NAME = "cap"
     TYPES = {"cap": "thing", "bottle": "thing"}
     PREDICATES = ("(tightened ?c - cap ?b - bottle)", "(occupied ?b - bottle)")
-    PARAM_DEFAULTS = {"move_object": {"place_height_m": 0.12}}  # hand height when the cap sits on the neck
+    PARAM_DEFAULTS = {
+        "grasp": {"force_n": 40.0},  # a firm grasp: the fingers carry the tightening torque by friction
+        "move_object": {"place_height_m": 0.097},  # hand height that presses a cap onto a neck ~0.09 m tall
+        "release": {"width_m": 0.06},  # clears a 38 mm outer cap
+    }
 
     @classmethod
     def goal_atoms(cls, scene: Scene) -> tuple[str, ...]:
         bottle = scene.of_type("bottle")[0].name
         return tuple(f"(tightened {cap} {bottle})" for cap in scene.goal_order)
+
+    @skill(target=ROOT_TYPE, pre=("(not (holding))",), effect=("(grasped ?target)", "(holding)"), params=GraspParams)
+    def grasp(self, target, p):
+        """Come down on the cap from above and close on it; on the bottle, where it was let go, wrist turned back."""
+        first = self.object_pose(target)
+        known = self._grasp_pose.get(target)
+        position = first.position_m + p.grasp_height_m * np.array([0.0, 0.0, 1.0]) if known is None else known.position_m
+        self.grasp_at(self.hand("grasp"), target, top_down(position, yaw_of(first)), p)
 
     @skill(
         target="cap",
