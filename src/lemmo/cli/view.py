@@ -1,4 +1,5 @@
-"""`lemmo view FILE.h5`: a demonstration in Rerun (a spawned viewer, or an .rrd file with --save)."""
+"""`lemmo view FILE.h5 | RUN_DIR`: a demonstration or an execution run in Rerun (a spawned viewer, or an .rrd file
+with --save)."""
 
 from __future__ import annotations
 
@@ -6,19 +7,33 @@ from pathlib import Path
 
 import typer
 
-from lemmo.viz import view_demonstration
+from lemmo.errors import LemmoError
+from lemmo.viz import view_demonstration, view_run
 
 
 def view(
-    file: Path = typer.Argument(..., help="Demonstration file (.h5)."),
-    events: bool = typer.Option(False, "--events", help="Run the tactile segmentation and show its events."),
+    path: Path = typer.Argument(..., help="A demonstration file (.h5) or a run folder (runs/<id>/)."),
+    events: bool = typer.Option(False, "--events", help="Demonstration: run the tactile segmentation and show its "
+                                "events (a run shows its segmentation.json)."),
     markers: bool = typer.Option(True, "--markers/--no-markers", help="Marker arrows on tactile images."),
+    demonstration: bool = typer.Option(True, "--demonstration/--no-demonstration",
+                                       help="Run folder: also show the run's demonstration."),
     save: Path = typer.Option(None, "--save", help="Write this .rrd file instead of spawning a viewer."),
 ) -> None:
-    """Camera and tactile images, marker arrows, wrench, gripper widths, poses and events on one timeline."""
-    logged = view_demonstration(file, save=save, events=events, markers=markers)
+    """Demonstration: every stream and its events. Run folder: each executed skill, its F/T samples, condition and
+    thresholds, the video and the demonstration. One timeline."""
+    if not path.exists():
+        raise LemmoError(f"{path}: no such file or folder")
+    if path.is_dir():
+        logged = view_run(path, save=save, demonstration=demonstration, markers=markers)
+    elif path.suffix == ".h5":
+        logged = view_demonstration(path, save=save, events=events, markers=markers)
+    else:
+        raise LemmoError(f"{path}: expected a demonstration file (.h5) or a run folder")
     where = f"wrote {save}" if save is not None else "sent to the viewer"
     typer.echo(f"{where}: {len(logged.rows)} entities, {sum(logged.rows.values())} rows")
+    for note in logged.left_out:
+        typer.echo(f"left out: {note}")
 
 
 def register(app: typer.Typer) -> None:

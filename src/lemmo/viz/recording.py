@@ -8,6 +8,7 @@ Entity paths follow the file's stream paths:
   ee_pose/<robot>, objects/<name>       poses (Transform3D)
   events/<robot>                        tactile events (TextLog), when a segmentation is given
   events/key_timestamps                 one TextLog per key timestamp
+Under a `prefix` (e.g. 'demonstration' in a run's recording) every path starts with '<prefix>/'.
 """
 
 from __future__ import annotations
@@ -33,12 +34,31 @@ _FRAMES_PER_READ = 32
 
 @dataclass
 class Logged:
-    """What was logged: entity paths and how many rows each got (images: frames; series: samples)."""
+    """What was logged: entity paths and how many rows each got (images: frames; series: samples), and the inputs
+    that were left out (e.g. a run file the folder does not have)."""
 
     rows: dict[str, int] = field(default_factory=dict)
+    left_out: list[str] = field(default_factory=list)
 
     def add(self, entity: str, n: int) -> None:
         self.rows[entity] = self.rows.get(entity, 0) + n
+
+
+def under(prefix: str, entity: str) -> str:
+    """`entity` below `prefix` ('' for the root)."""
+    return f"{prefix}/{entity}" if prefix else entity
+
+
+def open_recording(name: str, save: str | Path | None) -> rr.RecordingStream:
+    """A recording named `name`, sent to the `.rrd` file `save`, or to a viewer it spawns."""
+    rec = rr.RecordingStream(APPLICATION_ID)
+    if save is not None:
+        Path(save).parent.mkdir(parents=True, exist_ok=True)
+        rec.save(save)
+    else:
+        rec.spawn()
+    rec.send_recording_name(name)
+    return rec
 
 
 def _times(t_s: np.ndarray) -> list[rr.TimeColumn]:
@@ -75,47 +95,53 @@ def _log_series(rec: rr.RecordingStream, entity: str, t_s: np.ndarray, values: n
     logged.add(entity, len(t_s))
 
 
-def log_segmentation(rec: rr.RecordingStream, segmentation: Segmentation, logged: Logged) -> None:
+def log_segmentation(rec: rr.RecordingStream, segmentation: Segmentation, logged: Logged, prefix: str = "") -> None:
     """Each event as a TextLog on events/<robot>, each key timestamp on events/key_timestamps."""
     for event in segmentation.events:
+        entity = under(prefix, f"events/{event.robot}")
         rec.set_time(TIMELINE, duration=event.t_s)
         text = (f"{event.robot}: {event.status.value} (fingers {', '.join(event.fingers) or '-'}, "
                 f"confidence {event.confidence:.2f}{', after a gap' if event.after_gap else ''})")
-        rec.log(f"events/{event.robot}", rr.TextLog(text, level="INFO"))
-        logged.add(f"events/{event.robot}", 1)
+        rec.log(entity, rr.TextLog(text, level="INFO"))
+        logged.add(entity, 1)
+    keys = under(prefix, "events/key_timestamps")
     for i, t in enumerate(segmentation.key_timestamps_s):
         rec.set_time(TIMELINE, duration=t)
-        rec.log("events/key_timestamps", rr.TextLog(f"key timestamp {i}: {t:.3f} s", level="INFO"))
-        logged.add("events/key_timestamps", 1)
+        rec.log(keys, rr.TextLog(f"key timestamp {i}: {t:.3f} s", level="INFO"))
+        logged.add(keys, 1)
 
 
 def log_demonstration(rec: rr.RecordingStream, demo: Demonstration, *, markers: bool = True,
-                      segmentation: Segmentation | None = None) -> Logged:
-    """Log every stream of `demo` (and marker arrows of tactile streams that have a reference, and `segmentation`)."""
+                      segmentation: Segmentation | None = None, prefix: str = "") -> Logged:
+    """Log every stream of `demo` (and marker arrows of tactile streams that have a reference, and `segmentation`)
+    below `prefix`."""
     logged = Logged()
     for name, cam in demo.cameras.items():
-        _log_images(rec, f"camera/{name}", cam, logged)
+        _log_images(rec, under(prefix, f"camera/{name}"), cam, logged)
     for name, tac in demo.tactile.items():
-        _log_images(rec, f"tactile/{name}", tac, logged)
+        _log_images(rec, under(prefix, f"tactile/{name}"), tac, logged)
         if markers and tac.reference is not None and len(tac):
             field_ = marker_field(np.asarray(tac.t_s), tac.frames, tac.reference, where=f"tactile/{name}")
-            log_marker_field(rec, f"tactile/{name}/markers", field_, logged)
+            log_marker_field(rec, under(prefix, f"tactile/{name}/markers"), field_, logged)
     for name, ft in demo.wrench.items():
-        _log_series(rec, f"wrench/{name}/force", ft.t_s, ft.force_n, ["fx (N)", "fy (N)", "fz (N)"], logged)
-        _log_series(rec, f"wrench/{name}/torque", ft.t_s, ft.torque_nm, ["tx (N*m)", "ty (N*m)", "tz (N*m)"], logged)
+        _log_series(rec, under(prefix, f"wrench/{name}/force"), ft.t_s, ft.force_n, ["fx (N)", "fy (N)", "fz (N)"],
+                    logged)
+        _log_series(rec, under(prefix, f"wrench/{name}/torque"), ft.t_s, ft.torque_nm,
+                    ["tx (N*m)", "ty (N*m)", "tz (N*m)"], logged)
     for name, gr in demo.gripper.items():
-        _log_series(rec, f"gripper/{name}/width", gr.t_s, np.asarray(gr.width_m)[:, None], ["width (m)"], logged)
-        _log_series(rec, f"gripper/{name}/command", gr.t_s, np.asarray(gr.command_width_m)[:, None],
+        _log_series(rec, under(prefix, f"gripper/{name}/width"), gr.t_s, np.asarray(gr.width_m)[:, None],
+                    ["width (m)"], logged)
+        _log_series(rec, under(prefix, f"gripper/{name}/command"), gr.t_s, np.asarray(gr.command_width_m)[:, None],
                     ["command (m)"], logged)
-    for entity, stream in [*((f"ee_pose/{n}", s) for n, s in demo.ee_pose.items()),
-                           *((f"objects/{n}", s) for n, s in demo.objects.items())]:
+    for entity, stream in [*((under(prefix, f"ee_pose/{n}"), s) for n, s in demo.ee_pose.items()),
+                           *((under(prefix, f"objects/{n}"), s) for n, s in demo.objects.items())]:
         pose = np.asarray(stream.pose)
         quaternion_xyzw = pose[:, [4, 5, 6, 3]]  # lemmo stores (w, x, y, z)
         rec.send_columns(entity, indexes=_times(stream.t_s),
                          columns=rr.Transform3D.columns(translation=pose[:, :3], quaternion=quaternion_xyzw))
         logged.add(entity, len(stream))
     if segmentation is not None:
-        log_segmentation(rec, segmentation, logged)
+        log_segmentation(rec, segmentation, logged, prefix)
     return logged
 
 
@@ -127,13 +153,7 @@ def view_demonstration(path: str | Path, *, save: str | Path | None = None, even
     """
     with load(path) as demo:
         segmentation = segment_demonstration(demo) if events else None
-        rec = rr.RecordingStream(APPLICATION_ID)
-        if save is not None:
-            Path(save).parent.mkdir(parents=True, exist_ok=True)
-            rec.save(save)
-        else:
-            rec.spawn()
-        rec.send_recording_name(f"{demo.meta.task}: {Path(path).name}")
+        rec = open_recording(f"{demo.meta.task}: {Path(path).name}", save)
         logged = log_demonstration(rec, demo, markers=markers, segmentation=segmentation)
         rec.flush()
         rec.disconnect()
