@@ -4,7 +4,9 @@ The bag is what the paper's rig records: a 640x480 RGB camera and two 240x320 RG
 wrench at 1 kHz, gripper joint states and TF at 100 Hz. Camera frames are a smooth scene with sensor noise
 (`--noise` grey levels); tactile frames come from the marker-image synthesiser.
 
-Usage: python bench/bench_bag_import.py [--seconds S] [--noise N]. Prints a table, writes bench/results/bag_import.json.
+Usage: python bench/bench_bag_import.py [--seconds S] [--noise N]. Prints a table, writes bench/results/bag_import.json
+(with the 1-minute load average before and after each import, and the import's CPU time: the machine may be
+shared, and MB per CPU second is what the import would reach on a core of its own).
 """
 
 from __future__ import annotations
@@ -111,17 +113,22 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for storage in ("mcap", "sqlite3", "ros1"):
             bag = write_bag(Path(tmp) / ("demo.bag" if storage == "ros1" else storage), storage, args.seconds, args.noise)
+            load_before, cpu_before = os.getloadavg()[0], time.process_time()
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", BagWarning)
                 result = import_bag(bag, mapping, Path(tmp) / f"{storage}.h5")
+            load_after, cpu_s = os.getloadavg()[0], time.process_time() - cpu_before
             out_mb = (Path(tmp) / f"{storage}.h5").stat().st_size / 1e6
             rows.append({"storage": result.storage, "bag_mb": result.bag_bytes / 1e6, "messages": result.messages,
-                         "seconds": result.seconds, "mb_per_s": result.mb_per_s, "h5_mb": out_mb,
-                         "read_decode_mb_per_s": read_and_decode(bag)})
-    print(f"{'storage':<14}{'bag MB':>9}{'messages':>10}{'s':>8}{'MB/s':>8}{'h5 MB':>8}{'read+decode MB/s':>18}")
+                         "seconds": result.seconds, "mb_per_s": result.mb_per_s, "cpu_seconds": cpu_s,
+                         "mb_per_cpu_s": result.bag_bytes / 1e6 / cpu_s, "h5_mb": out_mb,
+                         "read_decode_mb_per_s": read_and_decode(bag),
+                         "load_avg_1min": [round(load_before, 2), round(load_after, 2)]})
+    print(f"{'storage':<14}{'bag MB':>9}{'messages':>10}{'s':>8}{'MB/s':>8}{'MB/CPU-s':>10}{'h5 MB':>8}"
+          f"{'read+decode MB/s':>18}{'load before/after':>19}")
     for r in rows:
         print(f"{r['storage']:<14}{r['bag_mb']:>9.1f}{r['messages']:>10}{r['seconds']:>8.2f}{r['mb_per_s']:>8.1f}"
-              f"{r['h5_mb']:>8.1f}{r['read_decode_mb_per_s']:>18.1f}")
+              f"{r['mb_per_cpu_s']:>10.1f}{r['h5_mb']:>8.1f}{r['read_decode_mb_per_s']:>18.1f}{'%.2f / %.2f' % tuple(r['load_avg_1min']):>19}")
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(json.dumps({
         "target_mb_per_s": 50, "seconds_recorded": args.seconds, "camera_noise": args.noise, "rows": rows,
