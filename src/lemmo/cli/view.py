@@ -8,7 +8,6 @@ from pathlib import Path
 import typer
 
 from lemmo.errors import LemmoError
-from lemmo.viz import view_demonstration, view_run
 
 
 def view(
@@ -22,6 +21,8 @@ def view(
 ) -> None:
     """Demonstration: every stream and its events. Run folder: each executed skill, its F/T samples, condition and
     thresholds, the video and the demonstration. One timeline."""
+    from lemmo.viz import view_demonstration, view_run  # rerun takes half a second to import: only when viewing
+
     if not path.exists():
         raise LemmoError(f"{path}: no such file or folder")
     if path.is_dir():
