@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import typer
@@ -19,6 +20,7 @@ def register(app: typer.Typer) -> None:
         preview: Path | None = typer.Option(None, "--preview", help="Also write a contact sheet (PNG) and a video (MP4) into this folder."),
     ) -> None:
         """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
+        os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the recorder renders offscreen
         from lemmo.errors import SceneError
         from lemmo.sim.cap_demonstrator import record_cap
         from lemmo.sim.demonstrator import record_cable
