@@ -1,0 +1,36 @@
+"""The README's results section from `lemmo eval` results files: our Tables I and II beside the paper's, and where
+they differ (the paper's value outside our 95 % interval) with the most common cause in our trials.
+
+    python scripts/results_tables.py runs/eval/cable.json [runs/eval/cap.json] [--out results.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from lemmo.errors import LemmoError
+from lemmo.eval.report import readme_section
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("results", nargs="+", type=Path, help="results files of `lemmo eval --json` (one per task)")
+    parser.add_argument("--out", type=Path, help="write the section here instead of printing it")
+    args = parser.parse_args()
+    results = {}
+    for path in args.results:
+        data = json.loads(path.read_text())
+        if data.get("task") in results:
+            raise LemmoError(f"{path}: a second results file of task '{data['task']}'")
+        results[data["task"]] = data
+    section = readme_section(results)
+    if args.out:
+        args.out.write_text(section)
+    else:
+        print(section, end="")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,76 @@
+"""`lemmo eval`: the paper's evaluation (Tables I and II) in the simulator; the work is `lemmo.eval`."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+from lemmo.errors import LemmoError
+
+
+def _clips(text: str) -> tuple[int, int]:
+    try:
+        lo, _, hi = text.partition("-")
+        return int(lo), int(hi or lo)
+    except ValueError:
+        raise LemmoError(f"--clips {text!r}: expected N or MIN-MAX, e.g. 2-4") from None
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("eval")
+    def eval_(
+        task: str = typer.Option(..., "--task", help="cable or cap."),
+        json_out: Path = typer.Option(..., "--json", help="Write the results (JSON) here."),
+        trials: int | None = typer.Option(None, "--trials", help="Trials per group (default 20, or one per --scenes file)."),
+        groups: str = typer.Option("ours,A,B,C,D", "--groups", help="Comma-separated: ours, A, B, C, D."),
+        reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL' (analyzer and planner)."),
+        seed: int = typer.Option(0, "--seed", help="Seed every trial's seeds are derived from."),
+        scenes: Path | None = typer.Option(None, "--scenes", help="Folder of scene files (YAML) used instead of random scenes."),
+        clips: str = typer.Option("2-4", "--clips", help="Clips per random cable scene: N or MIN-MAX."),
+        condition_trials: int | None = typer.Option(None, "--condition-trials", help="Table I trials per row and version (default --trials; 0 skips)."),
+        workers: int = typer.Option(1, "--workers", min=1, help="Run trials in this many processes."),
+        ray: bool = typer.Option(False, "--ray", help="Run trials as Ray tasks (a local cluster unless --ray-address)."),
+        ray_address: str | None = typer.Option(None, "--ray-address", help="Address of a running Ray cluster."),
+        report: Path | None = typer.Option(None, "--report", help="Folder for tables.md, bar charts and report.html."),
+    ) -> None:
+        """Evaluate groups ours/A-D on new scenes (Table II) and the learned conditions (Table I)."""
+        from lemmo.eval.report import results_json, write_report
+        from lemmo.eval.runner import EvalConfig, Tally, evaluate
+        from lemmo.scene import load_scene
+
+        scene_dicts = None
+        if scenes is not None:
+            files = sorted(p for p in scenes.glob("*.y*ml")) if scenes.is_dir() else []
+            if not files:
+                raise LemmoError(f"--scenes {scenes}: no scene files (*.yaml) there")
+            scene_dicts = [load_scene(p).model_dump(mode="json") for p in files]
+        n = trials if trials is not None else (len(scene_dicts) if scene_dicts else 20)
+        config = EvalConfig(
+            task=task, trials=n, groups=tuple(g.strip() for g in groups.split(",") if g.strip()), reasoner=reasoner,
+            seed=seed, scenes=scene_dicts, clips=_clips(clips), condition_trials=n if condition_trials is None else condition_trials,
+            workers=workers, ray_address=(ray_address or "local") if ray or ray_address else None,
+        )  # fmt: skip
+        console = Console(stderr=True)
+        tally = Tally(config.groups)
+        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                      TextColumn("{task.fields[tally]}"), console=console) as bar:
+            current = {}
+
+            def phase(name: str, total: int) -> None:
+                current["id"] = bar.add_task(name, total=total, tally="")
+
+            def done(result) -> None:
+                tally.add(result)
+                bar.update(current["id"], advance=1, tally=tally.line())
+
+            result = evaluate(config, on_result=done, on_phase=phase)
+        out = results_json(result)
+        json_out.parent.mkdir(parents=True, exist_ok=True)
+        json_out.write_text(json.dumps(out, indent=1) + "\n")
+        console.print(f"results: {json_out} ({result.wall_s:.0f} s)", highlight=False)
+        if report is not None:
+            console.print(f"report: {write_report(out, report)}", highlight=False)

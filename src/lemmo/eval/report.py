@@ -1,0 +1,252 @@
+"""Evaluation output: the results JSON, Markdown tables laid out like the paper's Tables I and II, bar charts with
+95 % intervals, report.html, and the README's results section (ours beside the paper's)."""
+
+from __future__ import annotations
+
+import html
+import io
+import json
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+from lemmo.eval import paper
+from lemmo.eval.conditions import ROWS, VERSIONS
+from lemmo.eval.metrics import METRICS, rate, summarize
+from lemmo.eval.runner import EvalResult
+
+ROW_NAMES = {"insert_U": "Stretch + Insert U", "insert_C": "Stretch + Insert C", "tighten": "Tighten"}
+GROUP_NAMES = {"ours": "Ours", "A": "Group A", "B": "Group B", "C": "Group C", "D": "Group D"}
+
+
+def results_json(result: EvalResult) -> dict[str, Any]:
+    """The results object: the required keys, plus intervals of every rate, failure reasons and stage times."""
+    config = result.config
+    groups: dict[str, Any] = {}
+    for g in config.groups:
+        trials = [t.groups[g] for t in result.trials]
+        s = summarize(g, trials)
+        groups[g] = {
+            "reasonableness": round(s.reasonableness.rate, 4), "executability": round(s.executability.rate, 4),
+            "success": round(s.success.rate, 4), "overall": round(s.overall, 4), "n": s.n,
+            "ci95": {m: [round(x, 4) for x in getattr(s, m).ci95] for m in METRICS},
+            "errors": s.errors, "failures": _failures(trials),
+        }  # fmt: skip
+    conditions: dict[str, Any] = {}
+    for row, texts in result.condition_texts.items():
+        entry: dict[str, Any] = {}
+        for version in VERSIONS:
+            runs = [c for c in result.condition_trials if c.row == row and c.version == version]
+            if version not in texts or not runs:
+                continue
+            r = rate(sum(c.success for c in runs), len(runs))
+            entry[version] = {"condition": texts[version], "success": round(r.rate, 4), "n": r.n,
+                              "ci95": [round(x, 4) for x in r.ci95],
+                              "returns": dict(Counter(", ".join(c.returns) + ("" if c.seated else " (not seated)")
+                                                      if c.error is None else c.error for c in runs).most_common(3))}
+        entry["n"] = max((v["n"] for v in entry.values()), default=0)
+        conditions[row] = entry
+    stage_s: Counter = Counter()
+    for t in result.trials:
+        stage_s.update(t.stage_s)
+        for g in t.groups.values():
+            stage_s.update({f"{k}/{g.group}": v for k, v in g.stage_s.items()})
+    return {
+        "task": config.task, "reasoner": config.reasoner, "seed": config.seed, "trials": config.trials,
+        "groups": groups, "conditions": conditions, "condition_note": result.condition_note,
+        "wall_s": round(result.wall_s, 1), "stage_s_total": {k: round(v, 1) for k, v in sorted(stage_s.items())},
+        "clips": list(config.clips), "workers": config.workers, "ray": config.ray_address,
+        "per_trial": [{"index": t.index, "seeds": t.seeds, "clips": [o["name"] + ":" + str(o.get("kind")) for o in t.scene["objects"][1:]],
+                       "error": t.error, "groups": {g: gt.model_dump(mode="json", exclude={"stage_s"}) for g, gt in t.groups.items()}}
+                      for t in result.trials],
+    }  # fmt: skip
+
+
+def _failures(trials) -> dict[str, int]:
+    """The most common reasons a group's trials were not a success (first cause per trial)."""
+    reasons = Counter()
+    for t in trials:
+        if t.success:
+            continue
+        why = t.error or (t.skill_errors[0] if t.skill_errors else None) or (None if t.reasonable else f"unreasonable: {t.reason}")
+        reasons[_generic(why or f"not done per the simulator: {t.done}")] += 1
+    return dict(reasons.most_common(3))
+
+
+def _generic(reason: str) -> str:
+    """A reason without the object names, so equal causes count together."""
+    import re
+
+    return re.sub(r"\b(clip|cap)\d+\b", r"\1N", reason)[:200]
+
+
+def _f(x: float | None) -> str:
+    return "-" if x is None else f"{x:.2f}"
+
+
+def table_ii(results: dict[str, dict], with_paper: bool = True) -> str:
+    """Markdown like the paper's Table II: per group, each metric for each task (ours, and the paper's beside)."""
+    tasks = [t for t in ("cable", "cap") if t in results]
+    head = "| |" + "|".join(f" {m.capitalize()} {t.capitalize()} " for m in (*METRICS, "overall") for t in tasks) + "|"
+    lines = [head, "|---|" + "---:|" * (4 * len(tasks))]
+    groups = [g for g in GROUP_NAMES if any(g in results[t]["groups"] for t in tasks)]
+    for g in groups:
+        cells = []
+        for m in (*METRICS, "overall"):
+            for t in tasks:
+                ours = results[t]["groups"].get(g, {}).get(m)
+                cell = _f(ours)
+                if with_paper:
+                    cell += f" ({_f(paper.TABLE_II[t][g][m])})"
+                cells.append(cell)
+        lines.append(f"| {GROUP_NAMES[g]} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def table_i(results: dict[str, dict], with_paper: bool = True) -> str:
+    """Markdown like the paper's Table I: per row, the condition and its success before and after the update."""
+    lines = ["| | Before: condition | Success | After: condition | Success |", "|---|---|---:|---|---:|"]
+    for row in ROWS:
+        entry = next((r["conditions"][row] for r in results.values() if row in r.get("conditions", {})), None)
+        cells = []
+        for version in VERSIONS:
+            ours = (entry or {}).get(version)
+            text = ours["condition"] if ours else "not run"
+            value = _f(ours["success"]) + f" (n = {ours['n']})" if ours else "-"
+            if with_paper:
+                text += f"<br>paper: {paper.TABLE_I[row][version][0]}"
+                value += f" ({_f(paper.TABLE_I[row][version][1])})"
+            cells += [text, value]
+        lines.append(f"| {ROW_NAMES[row]} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def intervals(result: dict) -> str:
+    """Markdown: every rate of one task with its trial count and 95 % Wilson interval."""
+    lines = ["| group | n | " + " | ".join(METRICS) + " |", "|---|---:|" + "---|" * len(METRICS)]
+    for g, s in result["groups"].items():
+        cells = [f"{s[m]:.2f} [{s['ci95'][m][0]:.2f}, {s['ci95'][m][1]:.2f}]" for m in METRICS]
+        lines.append(f"| {GROUP_NAMES[g]} | {s['n']} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def differences(results: dict[str, dict]) -> list[str]:
+    """Where ours and the paper differ beyond our 95 % interval, with the most common cause from our trials."""
+    out = []
+    for task, r in results.items():
+        for g, s in r["groups"].items():
+            for m in METRICS:
+                theirs = paper.TABLE_II[task][g][m]
+                lo, hi = s["ci95"][m]
+                if not lo <= theirs <= hi:
+                    why = "; ".join(f"{k} ({n}x)" for k, n in s["failures"].items()) or "-"
+                    out.append(f"{task}, {GROUP_NAMES[g]}, {m}: ours {s[m]:.2f} [{lo:.2f}, {hi:.2f}] vs paper "
+                               f"{theirs:.2f}; our failures: {why}")
+        for row, entry in r.get("conditions", {}).items():
+            for version in VERSIONS:
+                if version in entry:
+                    lo, hi = entry[version]["ci95"]
+                    theirs = paper.TABLE_I[row][version][1]
+                    if not lo <= theirs <= hi:
+                        why = "; ".join(f"{k} ({n}x)" for k, n in entry[version]["returns"].items())
+                        out.append(f"Table I {ROW_NAMES[row]} {version}: ours {entry[version]['success']:.2f} "
+                                   f"[{lo:.2f}, {hi:.2f}] vs paper {theirs:.2f}; our trials ended: {why}")
+    return out
+
+
+def bar_charts(result: dict, out: Path) -> list[Path]:
+    """PNG bar charts: per group the three rates with their 95 % intervals; Table I before/after."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    written = []
+    groups = list(result["groups"])
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    width = 0.8 / len(METRICS)
+    for i, m in enumerate(METRICS):
+        values = np.array([result["groups"][g][m] for g in groups])
+        ci = np.array([result["groups"][g]["ci95"][m] for g in groups])
+        x = np.arange(len(groups)) + (i - 1) * width
+        ax.bar(x, values, width, label=m, yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3)
+    ax.set_xticks(np.arange(len(groups)), [GROUP_NAMES[g] for g in groups])
+    ax.set_ylim(0, 1.05)
+    ax.set_ylabel("rate (95 % Wilson interval)")
+    ax.set_title(f"{result['task']}: {result['trials']} trials, {result['reasoner']} reasoner")
+    ax.legend(fontsize=8)
+    written.append(_save(fig, out / f"table2_{result['task']}.png"))
+    rows = [r for r, e in result["conditions"].items() if any(v in e for v in VERSIONS)]
+    if rows:
+        fig, ax = plt.subplots(figsize=(5, 3.2))
+        for i, version in enumerate(VERSIONS):
+            values = np.array([result["conditions"][r].get(version, {}).get("success", 0.0) for r in rows])
+            ci = np.array([result["conditions"][r].get(version, {}).get("ci95", [0.0, 0.0]) for r in rows])
+            ax.bar(np.arange(len(rows)) + (i - 0.5) * 0.4, values, 0.4, label=f"{version} update",
+                   yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3)
+        ax.set_xticks(np.arange(len(rows)), [ROW_NAMES[r] for r in rows])
+        ax.set_ylim(0, 1.05)
+        ax.set_ylabel("success (95 % Wilson interval)")
+        ax.legend(fontsize=8)
+        written.append(_save(fig, out / f"table1_{result['task']}.png"))
+    return written
+
+
+def _save(fig, path: Path) -> Path:
+    import matplotlib.pyplot as plt
+
+    buffer = io.BytesIO()
+    fig.tight_layout()
+    fig.savefig(buffer, format="png", dpi=110)
+    plt.close(fig)
+    path.write_bytes(buffer.getvalue())
+    return path
+
+
+def write_report(result: dict, out: Path) -> Path:
+    """tables.md, the bar charts and report.html into `out`; the page's path."""
+    out.mkdir(parents=True, exist_ok=True)
+    sections = {
+        "Table II: task planning (ours, paper in parentheses)": table_ii({result["task"]: result}),
+        "Rates with 95 % Wilson intervals": intervals(result),
+        "Table I: skill conditions (ours, paper in parentheses)": table_i({result["task"]: result}),
+    }
+    markdown = "\n\n".join(f"### {title}\n\n{table}" for title, table in sections.items())
+    diffs = differences({result["task"]: result})
+    markdown += "\n\n### Where ours differs from the paper (beyond our 95 % interval)\n\n" + ("\n".join(f"- {d}" for d in diffs) or "nowhere")
+    (out / "tables.md").write_text(markdown + "\n")
+    images = bar_charts(result, out)
+    body = [f"<h1>lemmo eval: {html.escape(result['task'])}</h1>",
+            f"<p>{result['trials']} trials, {html.escape(result['reasoner'])} reasoner, seed {result['seed']}, "
+            f"wall {result['wall_s']} s. {html.escape(result['condition_note'])}</p>"]
+    for title, table in sections.items():
+        body += [f"<h2>{html.escape(title)}</h2>", _html_table(table)]
+    body += ["<h2>Where ours differs from the paper</h2>", "<ul>" + "".join(f"<li>{html.escape(d)}</li>" for d in diffs) + "</ul>"]
+    body += [f'<p><img src="{p.name}" alt="{p.stem}"></p>' for p in images]
+    body += ["<h2>Trials</h2>", "<pre>" + html.escape(json.dumps(result["per_trial"], indent=1)[:200_000]) + "</pre>"]
+    page = out / "report.html"
+    page.write_text("<!doctype html><meta charset=utf-8><title>lemmo eval</title>"
+                    "<style>body{font-family:sans-serif;max-width:70em;margin:auto}td,th{border:1px solid #ccc;padding:3px 6px}"
+                    "table{border-collapse:collapse}</style>\n" + "\n".join(body) + "\n")
+    return page
+
+
+def _html_table(markdown: str) -> str:
+    rows = [line.strip("|").split("|") for line in markdown.splitlines() if not line.startswith("|---")]
+    cell = lambda c, tag: f"<{tag}>{html.escape(c.strip()).replace('&lt;br&gt;', '<br>')}</{tag}>"  # noqa: E731
+    return ("<table><tr>" + "".join(cell(c, "th") for c in rows[0]) + "</tr>"
+            + "".join("<tr>" + "".join(cell(c, "td") for c in r) + "</tr>" for r in rows[1:]) + "</table>")
+
+
+def readme_section(results: dict[str, dict]) -> str:
+    """The README's results section from the results files: tables beside the paper's and where they differ."""
+    runs = ", ".join(f"{t}: {r['trials']} trials, {r['reasoner']} reasoner, seed {r['seed']}" for t, r in results.items())
+    diffs = differences(results)
+    return "\n\n".join([
+        f"Ours ({runs}; simulator), the paper's in parentheses ({paper.SOURCE}; real robots, GPT-4o).",
+        "**Table II - task planning**\n\n" + table_ii(results),
+        "**Table I - skill conditions**\n\n" + table_i(results),
+        "**Where we differ** (the paper's value outside our 95 % Wilson interval), with the most common cause in our "
+        "trials:\n\n" + ("\n".join(f"- {d}" for d in diffs) or "- nowhere"),
+    ]) + "\n"

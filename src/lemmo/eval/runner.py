@@ -1,0 +1,171 @@
+"""Running an evaluation: the trials (then Table I's condition trials) sequentially, in worker processes, or as
+Ray tasks - the same top-level trial functions everywhere, each trial seeded from the run's seed and its index, so
+the results do not depend on where or in which order the trials ran."""
+
+from __future__ import annotations
+
+import multiprocessing
+import time
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from lemmo.errors import LemmoError
+from lemmo.eval import conditions as table1
+from lemmo.eval.trial import GROUPS, TrialResult, TrialSpec, check_groups, run_trial
+from lemmo.eval.world import check_task
+from lemmo.reasoning.demo_plan import DemoTaskPlan
+
+CONDITION_ROWS = {"cable": ("insert_U", "insert_C"), "cap": ("tighten",)}
+
+
+class EvalConfig(BaseModel):
+    """An evaluation run."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    task: str
+    trials: int = Field(20, ge=1)
+    groups: tuple[str, ...] = tuple(GROUPS)
+    reasoner: str = "symbolic"
+    seed: int = 0
+    scenes: list[dict[str, Any]] | None = Field(default=None, description="scene files' contents: trial i uses scene i mod n")
+    clips: tuple[int, int] = (2, 4)
+    condition_trials: int = Field(20, ge=0, description="per Table I row and version; 0 skips Table I")
+    workers: int = Field(1, ge=1)
+    ray_address: str | None = Field(default=None, description="'local' for a local cluster, else a cluster address")
+    workdir: str | None = None
+
+    def check(self) -> None:
+        check_task(self.task)
+        check_groups(self.groups)
+        if not 1 <= self.clips[0] <= self.clips[1] <= 8:
+            raise LemmoError(f"--clips {self.clips[0]}-{self.clips[1]}: expected 1 <= min <= max <= 8")
+        if self.ray_address is not None and self.workers > 1:
+            raise LemmoError("--workers and --ray: choose one way to run trials in parallel")
+        if self.scenes is not None:
+            for i, scene in enumerate(self.scenes):
+                if scene.get("task") != self.task:
+                    raise LemmoError(f"--scenes: scene {i} is a {scene.get('task')!r} scene, the evaluation is of {self.task!r}")
+
+
+class EvalResult(BaseModel):
+    """Everything an evaluation produced: its config, each trial, each condition trial, the wall time."""
+
+    config: EvalConfig
+    trials: list[TrialResult]
+    condition_texts: dict[str, dict[str, str]] = Field(default_factory=dict, description="row -> version -> condition")
+    condition_trials: list[table1.ConditionTrial] = Field(default_factory=list)
+    condition_note: str = ""
+    wall_s: float = 0.0
+
+
+def trial_specs(config: EvalConfig) -> list[TrialSpec]:
+    """The trials of a run; trial 0 keeps its demonstration task plan (Table I's conditions)."""
+    return [
+        TrialSpec(task=config.task, index=i, seed=config.seed, groups=config.groups, reasoner=config.reasoner,
+                  scene=config.scenes[i % len(config.scenes)] if config.scenes else None, clips=config.clips,
+                  workdir=config.workdir, keep_demo_plan=i == 0)
+        for i in range(config.trials)
+    ]  # fmt: skip
+
+
+def map_tasks(fn: Callable, items: Sequence, workers: int = 1, ray_address: str | None = None,
+              on_result: Callable[[Any], None] | None = None) -> list:
+    """fn over items, in order of items: in this process, in `workers` processes, or as Ray tasks."""
+    done = on_result or (lambda result: None)
+    if ray_address is not None:
+        return _ray_map(fn, items, ray_address, done)
+    if workers <= 1:
+        results = []
+        for item in items:
+            results.append(fn(item))
+            done(results[-1])
+        return results
+    out: list = [None] * len(items)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+        futures = {pool.submit(fn, item): i for i, item in enumerate(items)}
+        for future in as_completed(futures):
+            out[futures[future]] = future.result()
+            done(out[futures[future]])
+    return out
+
+
+def _ray_map(fn: Callable, items: Sequence, address: str, done: Callable[[Any], None]) -> list:
+    try:
+        import ray
+    except ImportError:
+        raise LemmoError("--ray: the 'ray' package is not installed (pip install 'ray[default]')") from None
+    started_here = not ray.is_initialized()
+    if started_here:
+        ray.init(address=None if address == "local" else address, ignore_reinit_error=True, log_to_driver=False)
+    try:
+        remote = ray.remote(fn)
+        refs = [remote.remote(item) for item in items]
+        index = {ref: i for i, ref in enumerate(refs)}
+        out: list = [None] * len(items)
+        pending = list(refs)
+        while pending:
+            ready, pending = ray.wait(pending, num_returns=1)
+            out[index[ready[0]]] = ray.get(ready[0])
+            done(out[index[ready[0]]])
+        return out
+    finally:
+        if started_here:
+            ray.shutdown()
+
+
+class Tally:
+    """Running tallies for the progress line: per group, successes so far of the trials done."""
+
+    def __init__(self, groups: Sequence[str]):
+        self.groups = list(groups)
+        self.success = dict.fromkeys(self.groups, 0)
+        self.trials = 0
+        self.conditions: dict[str, list[int]] = {}
+
+    def add(self, result: TrialResult | table1.ConditionTrial) -> None:
+        if isinstance(result, TrialResult):
+            self.trials += 1
+            for g, trial in result.groups.items():
+                self.success[g] += trial.success
+        else:
+            k = self.conditions.setdefault(f"{result.row} {result.version}", [0, 0])
+            k[0] += result.success
+            k[1] += 1
+
+    def line(self) -> str:
+        parts = [f"{g} {self.success[g]}/{self.trials}" for g in self.groups]
+        parts += [f"{name} {k}/{n}" for name, (k, n) in self.conditions.items()]
+        return "success: " + ", ".join(parts)
+
+
+def evaluate(config: EvalConfig, on_result: Callable[[Any], None] | None = None,
+             on_phase: Callable[[str, int], None] | None = None) -> EvalResult:
+    """Run the evaluation: the trials, then (from trial 0's demonstration task plan) Table I's condition trials."""
+    config.check()
+    started = time.perf_counter()
+    specs = trial_specs(config)
+    if on_phase:
+        on_phase("trials", len(specs))
+    trials = map_tasks(run_trial, specs, config.workers, config.ray_address, on_result)
+    result = EvalResult(config=config, trials=trials)
+    if config.condition_trials:
+        demo_plan = trials[0].demo_plan
+        if demo_plan is None:
+            why = trials[0].groups["ours"].error if "ours" in trials[0].groups else "the ours group is not evaluated"
+            result.condition_note = f"Table I not run: trial 0 gave no demonstration task plan ({why})"
+        else:
+            plan = DemoTaskPlan.model_validate(demo_plan)
+            rows = CONDITION_ROWS[config.task]
+            for row in rows:
+                texts = {v: found[0] for v in table1.VERSIONS if (found := table1.condition_text(plan, row, v))}
+                result.condition_texts[row] = texts
+            cspecs = table1.specs(plan, rows, config.condition_trials, config.seed)
+            if on_phase:
+                on_phase("conditions", len(cspecs))
+            result.condition_trials = map_tasks(table1.run_condition_trial, cspecs, config.workers, config.ray_address, on_result)
+    result.wall_s = time.perf_counter() - started
+    return result

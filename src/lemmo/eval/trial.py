@@ -1,0 +1,158 @@
+"""One evaluation trial: record a demonstration once, then per group analyze -> plan -> execute -> metrics.
+
+All groups of a trial share its demonstration (and its segmentation) and its new scene, so the comparison between
+groups is paired. A failure inside one group (the reasoner, the planner, the executor) is that group's failure,
+recorded with the stage and the reason; it never ends the trial. With the symbolic reasoner a plan identical to
+an earlier group's (ignoring provenance) is not executed again: the world, its seed and the planner's knowledge are
+the same, so the execution is too, and the group records whose it shares.
+"""
+
+from __future__ import annotations
+
+import json
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from lemmo.errors import LemmoError
+from lemmo.eval import world as sim
+from lemmo.eval.metrics import GroupTrial
+from lemmo.eval.reference import EXPECTED_RETURNS, Step, judge
+from lemmo.scene import Scene, default_scene_path, load_scene
+
+GROUPS: dict[str, str] = {"ours": "none", "A": "A", "B": "B", "C": "C", "D": "D"}  # group -> analyzer ablation
+
+
+class TrialSpec(BaseModel):
+    """What one trial runs: its index and seed, the groups, the reasoner, and its scene (None: a random one)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    task: str
+    index: int
+    seed: int = Field(description="the trial's own seed, derived from the run's --seed")
+    groups: tuple[str, ...]
+    reasoner: str = "symbolic"
+    scene: dict[str, Any] | None = Field(default=None, description="a scene file's content; None: drawn at random")
+    clips: tuple[int, int] = (2, 4)
+    workdir: str | None = Field(default=None, description="where the demonstration file is written (then removed)")
+    keep_demo_plan: bool = Field(default=False, description="return the ours group's demonstration task plan")
+
+    def seeds(self) -> dict[str, int]:
+        """Independent seeds of the demonstration, the new scene and the executions."""
+        demo, scene, execution = (int(s) for s in np.random.SeedSequence([self.seed, self.index]).generate_state(3) % 2**31)
+        return {"demonstration": demo, "scene": scene, "execution": execution}
+
+
+class TrialResult(BaseModel):
+    """A trial's groups, the scene they shared and what the shared stages took."""
+
+    index: int
+    seed: int
+    seeds: dict[str, int]
+    scene: dict[str, Any]
+    demonstration: dict[str, Any] = Field(default_factory=dict, description="simulated_s and per clip seated")
+    error: str | None = Field(default=None, description="a shared stage (record, segment) that failed")
+    stage_s: dict[str, float] = Field(default_factory=dict)
+    groups: dict[str, GroupTrial]
+    demo_plan: dict[str, Any] | None = None
+
+
+def check_groups(groups: tuple[str, ...]) -> None:
+    unknown = [g for g in groups if g not in GROUPS]
+    if unknown or not groups:
+        raise LemmoError(f"--groups: {', '.join(unknown) or '(none)'}: expected a comma-separated subset of {', '.join(GROUPS)}")
+
+
+def _failed(group: str, error: str, reasonable: bool = False, **kwargs) -> GroupTrial:
+    return GroupTrial(group=group, reasonable=reasonable, executable=False, success=False, error=error, **kwargs)
+
+
+def _why(err: BaseException) -> str:
+    return f"{type(err).__name__}: {err}" if not isinstance(err, LemmoError) else str(err)
+
+
+def run_trial(spec: TrialSpec) -> TrialResult:
+    """Run one trial (a top-level function, so worker processes and Ray tasks can run it)."""
+    check_groups(spec.groups)
+    seeds = spec.seeds()
+    scene = Scene.model_validate(spec.scene) if spec.scene is not None else sim.new_scene(spec.task, seeds["scene"], spec.clips)
+    result = TrialResult(index=spec.index, seed=spec.seed, seeds=seeds, scene=scene.model_dump(mode="json"), groups={})
+    with tempfile.TemporaryDirectory(prefix="lemmo-eval-", dir=spec.workdir) as tmp:
+        demo_file = Path(tmp) / "demonstration.h5"
+        try:
+            started = time.perf_counter()
+            report = sim.record(spec.task, load_scene(default_scene_path(spec.task)), demo_file, seeds["demonstration"])
+            result.stage_s["record"] = time.perf_counter() - started
+            result.demonstration = {"simulated_s": round(report.duration_s, 3), "seated": dict(report.seated)}
+            from lemmo.tactile.pipeline import segment_file
+
+            started = time.perf_counter()
+            segmentation = segment_file(demo_file)
+            result.stage_s["segment"] = time.perf_counter() - started
+        except Exception as err:  # noqa: BLE001 - the trial records what went wrong and goes on
+            result.error = f"record: {_why(err)}"
+            result.groups = {g: _failed(g, result.error) for g in spec.groups}
+            return result
+        executions: dict[str, tuple[str, GroupTrial]] = {}
+        for group in spec.groups:
+            trial, demo_plan = _group(spec, group, scene, demo_file, segmentation, seeds["execution"], executions)
+            result.groups[group] = trial
+            if group == "ours" and spec.keep_demo_plan and demo_plan is not None:
+                result.demo_plan = demo_plan.model_dump(mode="json")
+    return result
+
+
+def _group(spec: TrialSpec, group: str, scene: Scene, demo_file: Path, segmentation, execution_seed: int,
+           executions: dict[str, tuple[str, GroupTrial]]):
+    """One group: analyze under its ablation, plan the scene, judge the plan, execute it. Never raises."""
+    from lemmo.planning import execute, make_planner
+    from lemmo.reasoning.analyzer import analyze
+    from lemmo.reasoning.reasoner import make_reasoner
+
+    stage_s: dict[str, float] = {}
+    stage = "analyze"
+    demo_plan = None
+    try:
+        started = time.perf_counter()
+        demo_plan = analyze(demo_file, spec.task, make_reasoner(spec.reasoner), ablation=GROUPS[group], segmentation=segmentation)
+        stage_s["analyze"] = time.perf_counter() - started
+        stage = "plan"
+        started = time.perf_counter()
+        planner = make_planner(spec.reasoner, demo_plan)
+        image = sim.World(scene, execution_seed).image() if spec.reasoner.startswith("llm:") else None
+        plan = planner.plan(scene, image=image)
+        stage_s["plan"] = time.perf_counter() - started
+    except Exception as err:  # noqa: BLE001 - recorded as this group's failure
+        return _failed(group, f"{stage}: {_why(err)}", stage_s=stage_s), demo_plan
+    verdict = judge(scene, [Step(s.skill, s.target, s.context) for s in plan.steps])
+    planned = [str(s) for s in plan.steps]
+    key = json.dumps(plan.model_dump(mode="json", exclude={"provenance"}), sort_keys=True)
+    if spec.reasoner == "symbolic" and key in executions:
+        first, shared = executions[key]
+        return shared.model_copy(update={"group": group, "stage_s": stage_s, "shared_execution_with": first}), demo_plan
+    try:
+        started = time.perf_counter()
+        world = sim.World(scene, execution_seed)
+        log = execute(plan, world.robot, scene, planner)
+        done = world.done()
+        stage_s["execute"] = time.perf_counter() - started
+    except Exception as err:  # noqa: BLE001 - recorded as this group's failure
+        return _failed(group, f"execute: {_why(err)}", reasonable=verdict.reasonable, reason=verdict.reason,
+                       plan=planned, stage_s=stage_s), demo_plan
+    expected = EXPECTED_RETURNS[spec.task]
+    errors = [f"{s.step}: {s.outcome}" + (f" ({s.diagnosis or s.message})" if s.diagnosis or s.message else "")
+              for s in log.skills if not s.ok and (s.skill, s.outcome) not in expected]
+    trial = GroupTrial(
+        group=group, reasonable=verdict.reasonable, reason=verdict.reason, executable=bool(log.skills) and not errors,
+        success=bool(done) and all(done.values()), plan=planned, executed=[f"{s.step}: {s.outcome}" for s in log.skills],
+        skill_errors=errors, execution_status=log.status + (f": {log.reason}" if log.reason else ""), done=done,
+        stage_s=stage_s,
+    )  # fmt: skip
+    if spec.reasoner == "symbolic":
+        executions[key] = (group, trial)
+    return trial, demo_plan

@@ -1,0 +1,55 @@
+"""Stand-ins for the slow parts of a trial (recording, segmentation, the simulated world), so the trial logic and
+the runner are tested in seconds: the analyzer gives the test fixture's task plan (group C: initial conditions),
+the world is the kinematic `CableBench`, whose `seated` is its ground truth."""
+
+from __future__ import annotations
+
+from types import SimpleNamespace
+
+from planning.doubles import CableBench
+from planning.fixtures import cable_demo_plan
+
+from lemmo.eval import trial as trial_module
+from lemmo.eval import world
+
+
+class BenchWorld:
+    def __init__(self, scene, seed):
+        self.robot = CableBench(scene)
+
+    def image(self):
+        return None
+
+    def done(self):
+        return dict(self.robot.seated)
+
+
+def fake_record(task, scene, out, seed):
+    out.write_bytes(b"")
+    return SimpleNamespace(duration_s=1.0, seated={"clip1": True})
+
+
+def fake_analyze(demo, library, reasoner, ablation="none", segmentation=None, progress=None):
+    if ablation == "A":
+        raise RuntimeError("the reasoner's endpoint is down")
+    return cable_demo_plan(updated=ablation != "C", ablation=ablation)
+
+
+def install(monkeypatch=None) -> None:
+    """Replace record, segment, analyze and the world (with a pytest monkeypatch, or for good in a worker)."""
+    import lemmo.reasoning.analyzer as analyzer
+    import lemmo.tactile.pipeline as pipeline
+
+    targets = [(world, "record", fake_record), (world, "World", BenchWorld), (pipeline, "segment_file", lambda path: None),
+               (analyzer, "analyze", fake_analyze)]
+    for module, name, value in targets:
+        if monkeypatch is not None:
+            monkeypatch.setattr(module, name, value)
+        else:
+            setattr(module, name, value)
+
+
+def stub_trial(spec):
+    """run_trial with the stand-ins installed (top-level, for worker processes)."""
+    install()
+    return trial_module.run_trial(spec)

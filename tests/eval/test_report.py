@@ -1,0 +1,73 @@
+import json
+
+from eval import stubs
+from typer.testing import CliRunner
+
+from lemmo.cli.main import app
+from lemmo.eval import paper
+from lemmo.eval.conditions import ConditionTrial
+from lemmo.eval.report import readme_section, results_json, write_report
+from lemmo.eval.runner import EvalConfig, EvalResult, map_tasks, trial_specs
+from lemmo.scene import random_cable_scene
+
+REQUIRED = {"task", "reasoner", "seed", "trials", "groups", "conditions"}
+GROUP_KEYS = {"reasonableness", "executability", "success", "overall", "n", "ci95"}
+
+
+def result(monkeypatch):
+    stubs.install(monkeypatch)
+    config = EvalConfig(task="cable", trials=2, groups=("ours", "A", "C"), scenes=[random_cable_scene(4, 2).model_dump(mode="json")],
+                        condition_trials=0)
+    out = EvalResult(config=config, trials=map_tasks(stubs.stub_trial, trial_specs(config)))
+    out.condition_texts = {"insert_U": {"before": "stretch: f < 10", "after": "stretch: f < 9.5"}}
+    out.condition_trials = [ConditionTrial(row="insert_U", version=v, index=i, success=v == "after" and i < 3, seated=True,
+                                           returns=["stretch: success", "insert: success"]) for v in ("before", "after") for i in range(4)]
+    return out
+
+
+def test_the_json_has_the_required_keys_and_consistent_values(monkeypatch):
+    out = results_json(result(monkeypatch))
+    assert REQUIRED <= set(out) and (out["task"], out["trials"]) == ("cable", 2)
+    assert set(out["groups"]) == {"ours", "A", "C"}
+    for g in out["groups"].values():
+        assert GROUP_KEYS <= set(g) and set(g["ci95"]) >= {"success"} and g["n"] == 2
+        assert g["overall"] == round((g["reasonableness"] + g["executability"] + g["success"]) / 3, 4)
+    assert out["groups"]["ours"]["success"] == 1.0 and out["groups"]["A"]["errors"] == 2
+    u = out["conditions"]["insert_U"]
+    assert (u["before"]["success"], u["after"]["success"], u["n"]) == (0.0, 0.75, 4)
+    assert u["after"]["condition"] == "stretch: f < 9.5"
+    json.dumps(out)
+
+
+def test_report_files_and_readme_section(monkeypatch, tmp_path):
+    out = results_json(result(monkeypatch))
+    page = write_report(out, tmp_path)
+    assert page.read_text().count("<table>") == 3
+    assert {p.name for p in tmp_path.iterdir()} == {"report.html", "tables.md", "table2_cable.png", "table1_cable.png"}
+    section = readme_section({"cable": out})
+    assert f"({paper.TABLE_II['cable']['ours']['overall']:.2f})" in section  # the paper's 0.94 beside ours
+    assert "cable, Group A, reasonableness" not in section  # 0.00 is inside our interval around 0.00
+    assert "Table I" not in section.split("Where we differ")[1]  # 0.00 and 0.90 lie inside our intervals
+    assert ("cable, Group A, executability: ours 0.00 [0.00, 0.66] vs paper 0.95; our failures: analyze: RuntimeError: "
+            "the reasoner's endpoint is down (2x)") in section
+
+
+def test_lemmo_eval_writes_the_json_and_the_report(monkeypatch, tmp_path):
+    stubs.install(monkeypatch)
+    scenes = tmp_path / "scenes"
+    scenes.mkdir()
+    (scenes / "a.yaml").write_text(json.dumps(random_cable_scene(4, 1).model_dump(mode="json")))
+    args = ["eval", "--task", "cable", "--scenes", str(scenes), "--groups", "ours,C", "--condition-trials", "0",
+            "--json", str(tmp_path / "out.json"), "--report", str(tmp_path / "report")]
+    run = CliRunner().invoke(app, args)
+    assert run.exit_code == 0, run.output
+    out = json.loads((tmp_path / "out.json").read_text())
+    assert out["trials"] == 1 and out["groups"]["ours"]["success"] == 1.0 and out["groups"]["C"]["success"] == 0.0
+    assert (tmp_path / "report" / "report.html").is_file()
+
+
+def test_lemmo_eval_names_bad_options(tmp_path):
+    run = CliRunner().invoke(app, ["eval", "--task", "cable", "--groups", "ours,X", "--json", str(tmp_path / "o.json")])
+    assert "--groups: X" in str(run.exception)
+    run = CliRunner().invoke(app, ["eval", "--task", "cable", "--clips", "two", "--json", str(tmp_path / "o.json")])
+    assert "--clips 'two'" in str(run.exception)
