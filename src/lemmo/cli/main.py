@@ -46,6 +46,7 @@ from lemmo.cli import analyze as _analyze  # noqa: E402
 from lemmo.cli import plan as _plan  # noqa: E402
 from lemmo.cli import execute as _execute  # noqa: E402
 from lemmo.cli import demo as _demo  # noqa: E402
+from lemmo.cli import eval as _eval  # noqa: E402
 
 _inspect.register(app)
 app.add_typer(_scene.app, name="scene")
@@ -59,6 +60,7 @@ _analyze.register(app)
 _plan.register(app)
 _execute.register(app)
 _demo.register(app)
+_eval.register(app)
 
 
 def run() -> None:
