@@ -8,6 +8,7 @@ import pytest
 from lemmo.geometry import Pose
 from lemmo.scene import default_scene_path, load_scene, random_cable_scene
 from lemmo.skills import CableSkillLibrary, ForceAbove, ForceBelow
+from lemmo.skills.cable import Engaged
 from lemmo.skills.controller import Outcome
 
 
@@ -23,25 +24,36 @@ def lib(two_robots, scene):
 
 def _joined(lib, controller, clip="clip1"):
     """Carry the cable over `clip` and have the follower join; the recorded calls start afresh."""
-    controller.profiles["leader"] = [3.5]  # the cable pulls back as soon as the leader draws it on
+    controller.perception.grasped["leader"] = True
+    controller.profiles["leader"] = [3.5, 3.5]  # the cable pulls back as soon as the leader draws it on
     assert lib.move_object("cable", clip).ok
     assert lib.grasp("cable").ok
     controller.calls.clear()
 
 
-def test_the_leader_carries_the_cable_past_the_clip_and_draws_it_taut_along_the_slot(two_robots, lib, scene):
-    two_robots.profiles["leader"] = [0.5, 1.0, 3.5]
+def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_the_fixture(two_robots, lib, scene):
+    two_robots.perception.grasped["leader"] = True
+    two_robots.profiles["leader"] = [0.5, 1.0, 3.5, 0.2, 3.5]
     assert lib.move_object("cable", "clip1").ok
     assert {c.robot for c in two_robots.calls} == {"leader"}
-    *moves, draw = two_robots.calls
+    assert [c.args["force_n"] for c in two_robots.calls if c.action == "grasp"] == [2.0, 40.0]  # slide, then hold
+    low, slide, fed, hold, up, over, high, draw_high, lower, draw = two_robots.calls
+    assert low.args["pose"].position_m[2] == pytest.approx(0.01)  # the cable slides through near the table
+    fixture = np.array(scene.object("cable").fixture_position)
+    start = np.array([0.5, -0.3, 0.01])
+    assert np.linalg.norm(fed.args["pose"].position_m - fixture) > np.linalg.norm(start - fixture)  # away from it
     clip = np.array(scene.object("clip1").position)
-    assert np.allclose(moves[-1].args["pose"].position_m, clip + [0.0, 0.03, 0.045])  # 3 cm past the clip along +y
-    assert moves[0].args["pose"].position_m[2] == pytest.approx(0.12)  # lifted to the travel height first
-    assert draw.action == "push" and np.allclose(draw.args["direction"], [0, 1, 0])
-    assert draw.args["until"] == ForceAbove(3.0)
+    assert np.allclose(high.args["pose"].position_m[:2], clip[:2] + [0.0, 0.06])  # 6 cm past the clip along +y
+    assert up.args["pose"].position_m[2] == pytest.approx(0.12)  # lifted to the travel height first
+    assert draw_high.action == "push" and np.allclose(draw_high.args["direction"], [0, 1, 0])
+    assert draw.args["until"] == ForceAbove(1.5)
+    # Lowered onto the straight run from the fixture over the clip's lips, and drawn on along it.
+    run = draw.args["direction"]
+    assert run[1] > 0.99 and lower.args["pose"].position_m[2] == pytest.approx(0.04 + 0.004 * 0.26 / 0.2 + 0.006, abs=1e-3)
 
 
 def test_a_cable_that_never_pulls_back_is_not_over_the_clip(two_robots, lib):
+    two_robots.perception.grasped["leader"] = True
     two_robots.profiles["leader"] = [0.2, 0.4]
     result = lib.move_object("cable", "clip1")
     assert result.outcome is Outcome.CONDITION_NEVER_MET
@@ -58,14 +70,19 @@ def test_the_cable_runs_along_each_slot_towards_the_next_goal_clip(two_robots):
         assert np.allclose(np.abs(direction[:2]), np.abs([-np.sin(yaw), np.cos(yaw)]))
 
 
-def test_the_follower_joins_before_the_clip_on_the_other_side(two_robots, lib, scene):
-    two_robots.profiles["leader"] = [3.5]
+def test_the_follower_joins_before_the_clip_where_the_cable_runs_to_the_leader(two_robots, lib, scene):
+    two_robots.perception.grasped["leader"] = True
+    two_robots.profiles["leader"] = [3.5, 3.5]
     lib.move_object("cable", "clip1")
     two_robots.calls.clear()
     assert lib.grasp("cable").ok
-    assert [(c.action, c.robot) for c in two_robots.calls] == [("move_to", "follower"), ("move_to", "follower"), ("grasp", "follower")]
-    at = two_robots.calls[1].args["pose"].position_m
-    assert np.allclose(at, np.array(scene.object("clip1").position) + [0.0, -0.03, 0.04])
+    assert [(c.action, c.robot) for c in two_robots.calls] == [
+        ("release", "follower"), ("move_to", "follower"), ("move_to", "follower"), ("grasp", "follower")]
+    at = two_robots.calls[2].args["pose"].position_m
+    fixture = np.array(scene.object("cable").fixture_position)
+    leader = two_robots.perception.poses["leader"].position_m - [0.0, 0.0, 0.006]  # the cable in the leader's hand
+    on_run = fixture + (leader - fixture) * (-0.18 - fixture[1]) / (leader[1] - fixture[1])
+    assert np.allclose(at, on_run - [0.0, 0.0, 0.005])  # 3 cm before the clip, a sag below the straight run
 
 
 def test_grasp_before_the_cable_is_over_a_clip_fails_its_precondition(two_robots, lib):
@@ -113,21 +130,18 @@ def test_stretch_and_insert_need_both_hands_on_the_cable(two_robots, lib):
     assert two_robots.calls == []
 
 
-@pytest.mark.parametrize(("clip", "engage_n", "default"), [("clip1", 6.0, ForceBelow(5.0)), ("clip2", 12.0, ForceBelow(10.0))])
-def test_insert_presses_onto_the_lips_then_pushes_until_the_clip_kinds_condition(two_robots, lib, scene, clip, engage_n, default):
+@pytest.mark.parametrize(("clip", "engage_n", "default"), [("clip1", 3.5, ForceBelow(5.0)), ("clip2", 6.0, ForceBelow(10.0))])
+def test_insert_pushes_down_once_and_consults_the_clip_kinds_condition_once_on_the_lips(two_robots, lib, clip, engage_n, default):
     _joined(lib, two_robots, clip)
     two_robots.perception.grasped["leader"] = True
-    two_robots.profiles["follower"] = [1.0, engage_n + 1.0, engage_n + 3.0, default.threshold_n - 1.0]
+    # Under the threshold before the cable meets the lips (not consulted), over it at the peak, under it after the snap.
+    two_robots.profiles["follower"] = [0.5, default.threshold_n + 2.0, default.threshold_n - 1.0, 0.0]
     result = lib.insert("cable", clip)
     assert result.ok
-    lower_leader, lower_follower, engage, push = two_robots.calls
-    clip_z = scene.object(clip).position[2]
-    assert (lower_leader.robot, lower_follower.robot) == ("leader", "follower")
-    assert lower_leader.args["pose"].position_m[2] == pytest.approx(clip_z + 0.03)
-    assert engage.args["until"] == ForceAbove(engage_n)
-    assert push.args["until"] == default
+    (push,) = two_robots.calls
+    assert push.args["until"] == Engaged(default, engage_n)
     assert np.allclose(push.args["direction"], [0, 0, -1])
-    assert two_robots.profiles["follower"] == []  # the second push started pressed on the lips
+    assert two_robots.profiles["follower"] == [0.0]  # it stopped when the force fell after the peak
 
 
 def test_insert_pushes_both_hands_together_where_the_controller_can(two_hand_robots, scene):
@@ -138,8 +152,8 @@ def test_insert_pushes_both_hands_together_where_the_controller_can(two_hand_rob
     controller.profiles["follower"] = [7.0, 4.0]
     assert lib.insert("cable", "clip1").ok
     pushes = [c for c in controller.calls if c.action.startswith("push")]
-    assert [(c.action, c.args["robots"]) for c in pushes] == [("push_together", ("follower", "leader"))] * 2
-    assert pushes[1].args["until"] == ForceBelow(5.0)
+    assert [(c.action, c.args["robots"]) for c in pushes] == [("push_together", ("follower", "leader"))]
+    assert pushes[0].args["until"].condition == ForceBelow(5.0)
 
 
 def test_insert_that_hits_the_force_limit_says_so(two_robots, lib):
@@ -148,7 +162,7 @@ def test_insert_that_hits_the_force_limit_says_so(two_robots, lib):
     two_robots.profiles["follower"] = [7.0, 20.0, 31.0]
     result = lib.insert("cable", "clip1")
     assert result.outcome is Outcome.FORCE_LIMIT
-    assert len(result.actions) == 4  # two moves down, the push onto the lips, the push that hit the limit
+    assert len(result.actions) == 1  # the one push down
     assert result.actions[-1].outcome is Outcome.FORCE_LIMIT
 
 

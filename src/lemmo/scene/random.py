@@ -16,6 +16,10 @@ from lemmo.scene.workspace import (
     CLIP_YAW_DEG,
 )
 
+FIXTURE_BEFORE_FIRST_CLIP_M = 0.20  # the cable's fixture stands this far before the first clip, in line with its slot
+FIXTURE_HEIGHT_M = 0.04  # it holds the cable's end at about the height of a clip's lips
+CABLE_SPARE_M = 0.35  # cable beyond the route over the clips: the leader's hold and a free end
+MAX_CABLE_LENGTH_M = 2.0
 CABLE_DESCRIPTION = "Two robots mount a cable onto several clips in order: the leader holds the cable, the follower joins at each clip."
 CAP_DESCRIPTION = "One robot tightens the inner cap onto the bottle, then the outer cap over it."
 
@@ -23,7 +27,8 @@ CAP_DESCRIPTION = "One robot tightens the inner cap onto the bottle, then the ou
 def random_cable_scene(
     seed: int, n_clips: int = 4, kinds: Sequence[str] | None = None, physics_seed: int | None = None
 ) -> Scene:
-    """Clips in a row along y (the cable's run) with random spacing, x offset and yaw; kinds mixed unless given."""
+    """Clips in a row along y (the cable's run) with random spacing, x offset and yaw; kinds mixed unless given; the
+    cable's fixture before the first clip and a cable long enough for the route."""
     if not 1 <= n_clips <= 8:
         raise ValueError(f"n_clips must be between 1 and 8, got {n_clips}")
     if kinds is not None and len(kinds) != n_clips:
@@ -39,9 +44,9 @@ def random_cable_scene(
         kinds = list(rng.choice(["U", "C"], size=n_clips))
         if n_clips >= 2 and len(set(kinds)) == 1:
             kinds[int(rng.integers(n_clips))] = "C" if kinds[0] == "U" else "U"
-    objects: list[dict] = [{"name": "cable", "type": "cable"}]
+    clips: list[dict] = []
     for i, (y, kind) in enumerate(zip(ys, kinds), start=1):
-        objects.append(
+        clips.append(
             {
                 "name": f"clip{i}",
                 "type": "clip",
@@ -50,6 +55,7 @@ def random_cable_scene(
                 "yaw_deg": round(float(rng.uniform(*CLIP_YAW_DEG)), 2),
             }
         )
+    objects: list[dict] = [_cable(clips)] + clips
     return Scene.model_validate(
         {
             "task": "cable",
@@ -58,6 +64,18 @@ def random_cable_scene(
             "physics": {"seed": seed if physics_seed is None else physics_seed},
         }
     )
+
+
+def _cable(clips: list[dict]) -> dict:
+    """The cable: fixed FIXTURE_BEFORE_FIRST_CLIP_M before the first clip along its slot, long enough for the route."""
+    first = np.array(clips[0]["position"])
+    yaw = np.radians(clips[0]["yaw_deg"])
+    fixture = first - FIXTURE_BEFORE_FIRST_CLIP_M * np.array([-np.sin(yaw), np.cos(yaw), 0.0])
+    points = np.array([fixture[:2]] + [c["position"][:2] for c in clips])
+    route = float(np.linalg.norm(np.diff(points, axis=0), axis=1).sum())
+    length = min(np.ceil((route + CABLE_SPARE_M) * 10.0) / 10.0, MAX_CABLE_LENGTH_M)
+    position = [round(float(fixture[0]), 4), round(float(fixture[1]), 4), FIXTURE_HEIGHT_M]
+    return {"name": "cable", "type": "cable", "length_m": float(length), "fixture_position": position}
 
 
 def random_cap_scene(seed: int, roles: Sequence[str] = ("inner", "outer"), physics_seed: int | None = None) -> Scene:

@@ -1,7 +1,8 @@
 """The cable-mounting world built from a Scene: table, cable fixed at one end, clips at the scene's poses, two hands.
 
-Layout (table frame): the cable's fixture (a connector on a bracket) stands before the first goal clip, in line
-with its slot, holding the cable's end HOVER_M above the clip's lips; the cable starts straight and level from it,
+Layout (table frame): the cable's fixture (a connector on a bracket) stands where the scene's cable
+`fixture_position` says, or else before the first goal clip, in line with its slot, holding the cable's end HOVER_M
+above the clip's lips; the cable starts straight and level from it,
 diagonally in front of the clip row (it then settles onto the table), and the *leader* holds it just far enough
 along to lay it over the first clip (`grasp_arcs_m`); for each later clip it takes the cable again further along. The *follower* waits on the fixture's side. Physical parameters are drawn per scene from
 `lemmo.scene.physics` (the scene's `physics.seed` and overrides).
@@ -69,15 +70,19 @@ def world_spec(scene: Scene) -> CableWorldSpec:
             )
         )  # fmt: skip
     first = clips[0]
-    slot = np.array([-math.sin(first.yaw_rad), math.cos(first.yaw_rad)])
-    anchor_xy = np.array(first.position_m[:2]) - ANCHOR_BEFORE_FIRST_CLIP_M * slot
-    anchor = (float(anchor_xy[0]), float(anchor_xy[1]), first.entry_height_m + HOVER_M)
+    if cable_obj.fixture_position is not None:  # where the scene says the harness is clamped
+        anchor = tuple(float(v) for v in cable_obj.fixture_position)
+    else:  # before the first clip, in line with its slot, HOVER_M above its lips
+        slot = np.array([-math.sin(first.yaw_rad), math.cos(first.yaw_rad)])
+        xy = np.array(first.position_m[:2]) - ANCHOR_BEFORE_FIRST_CLIP_M * slot
+        anchor = (float(xy[0]), float(xy[1]), first.entry_height_m + HOVER_M)
+    anchor_xy = np.array(anchor[:2])
     # The route the cable will take: fixture -> each goal clip in order; the leader must reach beyond the last one.
     route = np.array([anchor_xy] + [scene.object(n).position[:2] for n in scene.goal_order])
     needed = float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()) + HOLD_MARGIN_M
     if needed > cable_obj.length_m - 0.05:
         raise ValueError(f"the cable ({cable_obj.length_m} m) is too short for the clips' route ({needed:.2f} m needed)")
-    hold = ANCHOR_BEFORE_FIRST_CLIP_M + GRIP_OFFSET_M + LEADER_SLACK_M
+    hold = float(np.linalg.norm(np.array(first.position_m[:2]) - anchor_xy)) + GRIP_OFFSET_M + LEADER_SLACK_M
     lay = np.r_[LAY_DIRECTION, 0.0] / np.linalg.norm(LAY_DIRECTION)
     cable = CableSpec(
         length_m=cable_obj.length_m, diameter_m=diameter, bend_stiffness_nm_per_rad=p["cable_bend_stiffness"],

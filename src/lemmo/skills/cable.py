@@ -11,14 +11,14 @@ demonstration, and added with `Domain.with_precondition("insert", "(stretched ?t
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.skills.conditions import ForceAbove, ForceBelow
-from lemmo.skills.controller import ActionResult, PushesTogether
+from lemmo.skills.controller import ActionResult, Condition, Perception, PushesTogether
 from lemmo.skills.object_skills import GraspParams, ObjectSkillLibrary, ReleaseParams, top_down, yaw_of
 from lemmo.skills.library import skill
 
@@ -29,25 +29,35 @@ _UP = np.array([0.0, 0.0, 1.0])
 
 @dataclass(frozen=True)
 class CarryParams:
-    """How the leader brings the cable over a clip and draws it taut along the slot."""
+    """How the leader lays the cable over a clip: it feeds cable through a light grip, carries it past the clip and
+    draws it taut, so that the cable runs straight from where it is fixed over the clip's lips."""
 
-    carry_height_m: float = 0.045  # leader's hand above the clip's base while the cable lies over the slot
-    lead_m: float = 0.03  # leader's hand this far past the clip along the slot when it comes down
+    over_height_m: float = 0.044  # the cable's straight run over the clip's base (a taut cable sags ~4 mm below it)
+    lead_m: float = 0.06  # the leader's hand this far past the clip along the slot
+    lift_m: float = 0.04  # the cable is first drawn taut this much higher, then lowered onto its line
     approach_height_m: float = 0.12  # travel height above the clip's base
-    taut_force_n: float = 3.0  # then the leader draws the cable on along the slot until it pulls back this much
-    draw_max_m: float = 0.35
+    feed_height_m: float = 0.01  # the hand's height above the table (the clip's base) while feeding
+    slide_force_n: float = 2.0  # grip per pad while feeding: the cable slides through the fingers
+    hold_force_n: float = 40.0  # grip per pad otherwise: holds the stretch tension
+    feed_margin_m: float = 0.05  # cable fed beyond the straight run to the hand, so the carry never pulls it taut
+    feed_min_m: float = 0.02  # fed at least this much, so the cable always lies where a feed leaves it
+    held_below_tcp_m: float = 0.006  # after a feed the cable lies this far below the leader's TCP
+    taut_force_n: float = 1.5  # the leader draws the cable on until it pulls back this much
+    draw_max_m: float = 0.15
     draw_speed_m_s: float = 0.03
-    draw_force_limit_n: float = 15.0
+    draw_force_limit_n: float = 8.0  # a cable that pulls back this hard is caught on something
     speed_m_s: float = 0.1
     timeout_s: float = 20.0
 
 
 @dataclass(frozen=True)
 class JoinParams(GraspParams):
-    """Where the follower joins the grasp: `join_m` before the clip along the slot, at the carry height."""
+    """Where the follower joins the grasp: `join_m` before the clip along the slot, on the cable's run there."""
 
     join_m: float = 0.03
-    grasp_height_m: float = 0.04
+    below_run_m: float = 0.005  # the cable sags below its straight run; the follower closes this much lower
+    open_width_m: float = 0.05  # the fingers open this wide before coming down over the cable
+    force_n: float = 40.0
 
 
 @dataclass(frozen=True)
@@ -62,15 +72,41 @@ class StretchParams:
 
 @dataclass(frozen=True)
 class InsertParams:
-    """How the cable is pushed down into the clip: to the lips, then until the success condition holds."""
+    """How the cable is pushed down into the clip: one push from where the hands hold it over the lips; the success
+    condition is consulted once the cable presses on the lips (the resistance passed the engage force)."""
 
-    engage_height_m: float = 0.03  # both hands come down to this height above the clip's base first
-    engage_force_u_n: float = 6.0  # the push presses the cable onto the clip's lips until this force (U clip) ...
-    engage_force_c_n: float = 12.0  # ... or this one (C clip, stiffer lips)
+    engage_force_u_n: float = 3.5  # the cable presses on the clip's lips with this force (U clip) ...
+    engage_force_c_n: float = 6.0  # ... or this one (C clip, stiffer lips)
+    seat_height_m: float = 0.023  # a seated cable's centre line above the clip's base: it is fixed there afterwards
     force_limit_n: float = 30.0
-    speed_m_s: float = 0.01
+    speed_m_s: float = 0.006
     max_depth_m: float = 0.03
     timeout_s: float = 10.0
+
+
+@dataclass(frozen=True)
+class Engaged:
+    """`condition`, consulted only once the resistance has exceeded `engage_n` during the action (then it is latched)."""
+
+    condition: Condition
+    engage_n: float
+    _state: list = field(default_factory=lambda: [False], compare=False, repr=False)
+
+    def reset(self) -> None:
+        self._state[0] = False
+        inner = getattr(self.condition, "reset", None)
+        if callable(inner):
+            inner()
+
+    def __call__(self, perception: Perception) -> bool:
+        if not self._state[0]:
+            self._state[0] = perception.resistance_force_n() > self.engage_n
+            if not self._state[0]:
+                return False
+        return bool(self.condition(perception))
+
+    def __str__(self) -> str:
+        return f"{self.condition} (once f_r > {self.engage_n:g} N)"
 
 
 class CableSkillLibrary(ObjectSkillLibrary):
@@ -83,6 +119,8 @@ class CableSkillLibrary(ObjectSkillLibrary):
     def __init__(self, controller, scene):
         super().__init__(controller, scene)
         self._over: dict[str, tuple[str, np.ndarray]] = {}  # cable -> (clip it was carried over, slot direction)
+        self._fixed: dict[str, np.ndarray] = {}  # cable -> where it is fixed now: the last clip it was inserted into
+        self._held_below = 0.0  # how far below the leader's TCP the cable lies (set by move_object's feed)
 
     def robots_needed(self) -> tuple[str, ...]:
         return (LEADER, FOLLOWER)
@@ -95,6 +133,14 @@ class CableSkillLibrary(ObjectSkillLibrary):
         cable = scene.of_type("cable")[0].name
         return tuple(f"(inserted {cable} {clip})" for clip in scene.goal_order)
 
+    def fixed_point(self, cable: str) -> np.ndarray:
+        """Where the cable is fixed now: in the last clip it was inserted into, else at the scene's fixture."""
+        if cable in self._fixed:
+            return self._fixed[cable]
+        fixture = self.scene.object(cable).fixture_position
+        self.require(fixture is not None, f"the scene gives no fixture_position for '{cable}', so its run is unknown")
+        return np.asarray(fixture, dtype=float)
+
     @skill(
         target="cable",
         context="clip",
@@ -103,27 +149,58 @@ class CableSkillLibrary(ObjectSkillLibrary):
         params=CarryParams,
     )
     def move_object(self, target, context, p):
-        """The leader carries the cable over the clip, comes down past it and draws the cable taut along the slot."""
-        here = self.controller.perception.ee_pose(LEADER)
+        """The leader lays the cable over the clip: it feeds cable through its fingers, carries it past the clip and
+        draws it taut there, so that it runs straight from where it is fixed over the lips."""
+        perception = self.controller.perception
+        self.require(perception.is_grasped(LEADER), f"move_object: the leader holds nothing, so it cannot carry '{target}'")
+        fixed = self.fixed_point(target)
         clip = self.object_pose(context)
         slot = self.run_direction(context)
-        dest = clip.position_m + p.lead_m * slot
+        over = clip.position_m + p.over_height_m * _UP
+        dest = over + p.lead_m * slot
+        dest[2] = _height_on_line(fixed, over, dest)
+        here = perception.ee_pose(LEADER).position_m
+        away = _flat(here - fixed)
+        feed = max(float(np.linalg.norm(dest - fixed)) + p.feed_margin_m - float(np.linalg.norm(here - fixed)), p.feed_min_m)
+        hand = top_down(dest, yaw_of(clip)).quat_wxyz
+        # Feed near the table, so the cable slides level through the fingers; it then lies low between the pads.
+        quat = perception.ee_pose(LEADER).quat_wxyz
+        low = np.r_[here[:2], clip.position_m[2] + p.feed_height_m]
+        self.act(self.controller.move_to(LEADER, Pose(low, quat), p.speed_m_s, p.timeout_s))
+        self.act(self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s))
+        fed = low + feed * away / max(float(np.linalg.norm(away)), 1e-9)
+        self.act(self.controller.move_to(LEADER, Pose(fed, quat), p.speed_m_s, p.timeout_s))
+        self.act(self.controller.grasp(LEADER, p.hold_force_n, p.timeout_s))
+        dest[2] += p.held_below_tcp_m
+        here = perception.ee_pose(LEADER).position_m
         travel_z = clip.position_m[2] + p.approach_height_m
-        hand = top_down(dest, yaw_of(clip))
-        for position in (np.r_[here.position_m[:2], travel_z], np.r_[dest[:2], travel_z], dest + p.carry_height_m * _UP):
-            self.act(self.controller.move_to(LEADER, Pose(position, hand.quat_wxyz), p.speed_m_s, p.timeout_s))
-        taut = ForceAbove(p.taut_force_n)
-        self.act(self.controller.push(LEADER, slot, taut, p.draw_force_limit_n, p.draw_speed_m_s, p.draw_max_m, p.timeout_s))
+        for position in (np.r_[here[:2], max(travel_z, here[2])], np.r_[dest[:2], travel_z], dest + p.lift_m * _UP):
+            self.act(self.controller.move_to(LEADER, Pose(position, hand), p.speed_m_s, p.timeout_s))
+        self._draw_taut(slot, p)
+        high = perception.ee_pose(LEADER).position_m
+        low = np.r_[high[:2], _height_on_line(fixed, over, high) + p.held_below_tcp_m]
+        self.act(self.controller.move_to(LEADER, Pose(low, hand), p.speed_m_s, p.timeout_s))
+        run = low - p.held_below_tcp_m * _UP - fixed
+        self._draw_taut(run / np.linalg.norm(run), p)
         self._over[target] = (context, slot)
+        self._held_below = p.held_below_tcp_m
+
+    def _draw_taut(self, direction: np.ndarray, p: CarryParams) -> None:
+        taut = ForceAbove(p.taut_force_n)
+        self.act(self.controller.push(LEADER, direction, taut, p.draw_force_limit_n, p.draw_speed_m_s, p.draw_max_m, p.timeout_s))
 
     @skill(target="cable", pre=("(not (holding))",), effect=("(grasped ?target)", "(holding)"), params=JoinParams)
     def grasp(self, target, p):
-        """The follower joins the grasp on the cable just before the clip the leader carried it over."""
+        """The follower joins the grasp just before the clip, where the cable runs from its fixed point to the leader."""
         self.require(target in self._over, f"grasp: '{target}' has not been carried over a clip, so there is no join point")
         clip_name, slot = self._over[target]
         clip = self.object_pose(clip_name)
-        at = top_down(clip.position_m - p.join_m * slot + p.grasp_height_m * _UP, yaw_of(clip))
-        self.grasp_at(FOLLOWER, target, at, p)
+        fixed = self.fixed_point(target)
+        leader = self.controller.perception.ee_pose(LEADER).position_m - self._held_below * _UP
+        join = _nearest_on_segment(fixed, leader, clip.position_m - p.join_m * slot) - p.below_run_m * _UP
+        run = _flat(leader - fixed)
+        self.act(self.controller.release(FOLLOWER, p.open_width_m, p.timeout_s))
+        self.grasp_at(FOLLOWER, target, top_down(join, float(np.arctan2(-run[0], run[1]))), p)
 
     @skill(
         target="cable",
@@ -140,8 +217,7 @@ class CableSkillLibrary(ObjectSkillLibrary):
         """The follower pulls away from the leader along the cable until the cable is taut."""
         self._require_both_hands(target)
         perception = self.controller.perception
-        apart = perception.ee_pose(FOLLOWER).position_m - perception.ee_pose(LEADER).position_m
-        apart[2] = 0.0
+        apart = _flat(perception.ee_pose(FOLLOWER).position_m - perception.ee_pose(LEADER).position_m)
         norm = float(np.linalg.norm(apart))
         self.require(norm > 1e-3, "stretch: the hands are at the same place, so there is no direction to pull in")
         self.act(
@@ -159,23 +235,18 @@ class CableSkillLibrary(ObjectSkillLibrary):
         success={"U": ForceBelow(5.0), "C": ForceBelow(10.0)},
     )
     def insert(self, target, context, p):
-        """Both hands come down over the clip and press the cable onto the lips, then through them.
+        """Both hands push the cable down from over the lips into the clip, in one push tared at its start.
 
-        The success condition is evaluated only in the second push, which starts pressed on the lips: a condition
-        such as "f_r < 5 N" then means the force fell after the cable snapped in. Variants are the clip kinds.
+        The success condition reads the resistance tared where the push starts, as the demonstration's insert
+        segment is, and is consulted once the cable presses on the lips (`Engaged`): "f_r < 5 N" then means the
+        force fell under 5 N after the cable met the lips. Variants are the clip kinds.
         """
         self._require_both_hands(target)
         kind = self.scene.object(context).kind
-        clip_z = self.object_pose(context).position_m[2]
-        perception = self.controller.perception
-        for robot in (LEADER, FOLLOWER):
-            here = perception.ee_pose(robot)
-            low = Pose(np.r_[here.position_m[:2], clip_z + p.engage_height_m], here.quat_wxyz)
-            self.act(self.controller.move_to(robot, low, p.speed_m_s, p.timeout_s))
-        down = -_UP
-        engage = ForceAbove(p.engage_force_u_n if kind == "U" else p.engage_force_c_n)
-        for until in (engage, self.condition("insert", kind)):
-            self.act(self._push_down(down, until, p))
+        until = Engaged(self.condition("insert", kind), p.engage_force_u_n if kind == "U" else p.engage_force_c_n)
+        self.act(self._push_down(-_UP, until, p))
+        clip = self.object_pose(context).position_m
+        self._fixed[target] = clip + p.seat_height_m * _UP  # the cable is fixed there for the next clip
 
     def _push_down(self, down: np.ndarray, until, p: InsertParams) -> ActionResult:
         """Both hands together where the controller can (follower first: the condition reads it), else the follower."""
@@ -203,3 +274,22 @@ class CableSkillLibrary(ObjectSkillLibrary):
         perception = self.controller.perception
         for robot in (LEADER, FOLLOWER):
             self.require(perception.is_grasped(robot), f"both hands must hold '{target}'; {robot} holds nothing")
+
+
+def _flat(v: np.ndarray) -> np.ndarray:
+    """`v` with its vertical component removed."""
+    return np.r_[v[:2], 0.0]
+
+
+def _height_on_line(start: np.ndarray, through: np.ndarray, at: np.ndarray) -> float:
+    """Height at `at`'s horizontal place of the straight line from `start` through `through` (extended beyond it)."""
+    span = float(np.linalg.norm(_flat(through - start)))
+    reach = float(np.linalg.norm(_flat(at - start)))
+    return float(start[2] + (through[2] - start[2]) * reach / max(span, 1e-9))
+
+
+def _nearest_on_segment(a: np.ndarray, b: np.ndarray, point: np.ndarray) -> np.ndarray:
+    """The point of segment a-b nearest to `point` in the horizontal plane."""
+    ab = _flat(b - a)
+    s = float(np.clip(np.dot(_flat(point - a), ab) / max(float(ab @ ab), 1e-12), 0.0, 1.0))
+    return a + s * (b - a)
