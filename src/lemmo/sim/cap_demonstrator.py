@@ -28,7 +28,7 @@ from lemmo.skills.controller import ActionResult
 
 GRASP_Z_M = 0.01  # grasp point above the cap's base
 PLACE_PRESS_M = 0.002  # the hand comes down this far below the cap's seat height, pressing it onto the thread
-TORQUE_LIMIT_NM = 1.0  # under what the fingers hold (40 N per pad) before the cap turns in them
+TORQUE_LIMIT_NM = 0.4  # under what the fingers hold (about 0.45 N*m at 40 N per pad) before the cap turns in them
 MAX_STROKES = 12
 MOVE_TIMEOUT_S = 8.0
 
@@ -41,7 +41,7 @@ class CapVariation:
     pause_s: tuple[float, float] = (0.15, 0.5)
     approach_std_m: float = 0.0008
     stroke_rad: tuple[float, float] = (1.0, 1.35)
-    firm_torque_nm: tuple[float, float] = (0.25, 0.45)
+    firm_torque_nm: tuple[float, float] = (0.2, 0.35)
     grasp_force_n: tuple[float, float] = (36.0, 44.0)
     speed_factor: tuple[float, float] = (0.8, 1.25)
 
