@@ -12,7 +12,9 @@ import time
 from pathlib import Path
 
 from lemmo.scene import default_scene_path, load_scene
+from lemmo.sim import cap_world
 from lemmo.sim.cable_world import CableWorld, world_spec
+from lemmo.sim.cap_demonstrator import record_cap
 from lemmo.sim.demonstrator import record_cable
 from lemmo.sim.sim_robot import SimRobot
 
@@ -21,7 +23,7 @@ SIM_S = 5.0
 
 def physics_realtime_factor(scene) -> float:
     """Simulated seconds per wall second, hands holding, F/T + state + pad loads (no images) published."""
-    world = CableWorld(world_spec(scene))
+    world = CableWorld(world_spec(scene)) if scene.task == "cable" else cap_world.CapWorld(cap_world.world_spec(scene))
     SimRobot(world)
     world.tactile_enabled = True  # pad loads computed at 25 Hz; image synthesis is the recorder's cost
     start = time.perf_counter()
@@ -31,12 +33,16 @@ def physics_realtime_factor(scene) -> float:
 
 def main() -> None:
     scene = load_scene(default_scene_path("cable"))
-    rows = {"physics_realtime_factor": physics_realtime_factor(scene)}
+    cap_scene = load_scene(default_scene_path("cap"))
+    rows = {"physics_realtime_factor": physics_realtime_factor(scene), "cap_physics_realtime_factor": physics_realtime_factor(cap_scene)}
     if "--skip-record" not in sys.argv:
         with tempfile.TemporaryDirectory() as tmp:
             report = record_cable(scene, Path(tmp) / "demo.h5", seed=3)
             rows["record_wall_s"] = report.wall_s
             rows["record_simulated_s"] = report.duration_s
+            report = record_cap(cap_scene, Path(tmp) / "cap.h5", seed=3)
+            rows["cap_record_wall_s"] = report.wall_s
+            rows["cap_record_simulated_s"] = report.duration_s
     print(f"{'measure':28s} value")
     for key, value in rows.items():
         print(f"{key:28s} {value:8.2f}")
