@@ -40,14 +40,15 @@ def test_tallies_count_successes_per_group():
     assert tally.line() == "success: ours 2/2, C 0/2"
 
 
-def test_bad_configurations_name_the_option():
+def test_bad_configurations_name_the_option(monkeypatch):
     with pytest.raises(LemmoError, match="--task"):
         EvalConfig(task="sock").check()
     with pytest.raises(LemmoError, match="--clips"):
         EvalConfig(task="cable", clips=(3, 2)).check()
     with pytest.raises(LemmoError, match="--workers and --ray"):
         EvalConfig(task="cable", workers=2, ray_address="local").check()
-    with pytest.raises(LemmoError, match="cap world"):
+    monkeypatch.setattr("importlib.util.find_spec", lambda name: None)  # a simulator without a cap world
+    with pytest.raises(LemmoError, match="no cap world"):
         EvalConfig(task="cap").check()
 
 

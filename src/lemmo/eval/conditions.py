@@ -3,7 +3,8 @@
 Rows: stretch + insert at a U clip, stretch + insert at a C clip (stretch cannot be judged alone, so it is judged
 with the insert that follows, as in the paper), and tighten. "before" is each condition as first written (group C
 keeps it), "after" the one updated on the demonstrated F/T signal. Each trial is a single clip (one cap) at a
-random position, started as the simulator's insertion trials start (`lemmo.sim.cable_world.over_clip` with the
+random position (tighten: one cap, 30-180 deg from its thread start, grasped, set on the bottle and tightened
+stroke by stroke), started as the simulator's insertion trials start (`lemmo.sim.cable_world.over_clip` with the
 trials' hover and grip offsets: both hands hold the cable over the clip); the cable library's `stretch` then
 `insert` run with the condition under test. A trial succeeds when both skills return success and the simulator
 says the cable is seated: "met too early" (success returned, clip empty) and "force limit" (an error) both fail.
@@ -17,7 +18,7 @@ from pydantic import BaseModel, Field
 from lemmo.errors import LemmoError
 from lemmo.eval.world import check_task
 from lemmo.reasoning.demo_plan import DemoTaskPlan
-from lemmo.scene import random_cable_scene
+from lemmo.scene import random_cable_scene, random_cap_scene
 
 ROWS: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {  # row -> (task, (skill, variant) in order)
     "insert_U": ("cable", (("stretch", ""), ("insert", "U"))),
@@ -25,6 +26,7 @@ ROWS: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {  # row -> (task, (s
     "tighten": ("cap", (("tighten", ""),)),
 }
 VERSIONS = ("before", "after")
+MAX_STROKES = 4  # tighten strokes per cap trial: a stroke turns at most max_angle_rad (1.5 rad), caps start <= 180 deg
 
 
 class ConditionSpec(BaseModel):
@@ -90,14 +92,55 @@ def run_condition_trial(spec: ConditionSpec) -> ConditionTrial:
     task, chain = ROWS[spec.row]
     try:
         check_task(task)
-        return _cable_trial(spec, chain)
+        return _cap_trial(spec) if task == "cap" else _cable_trial(spec, chain)
     except Exception as err:  # noqa: BLE001 - recorded as this trial's failure
         return ConditionTrial(row=spec.row, version=spec.version, index=spec.index, success=False,
                               error=str(err) if isinstance(err, LemmoError) else f"{type(err).__name__}: {err}")
 
 
-def _cable_trial(spec: ConditionSpec, chain) -> ConditionTrial:
+def _condition(spec: ConditionSpec, skill: str, variant: str = ""):
     from lemmo.reasoning.sandbox import compile_condition
+
+    return compile_condition(spec.conditions[_key(skill, variant)], f"{skill}{'_' + variant if variant else ''}")
+
+
+def _cap_trial(spec: ConditionSpec) -> ConditionTrial:
+    """One cap at a random position and 30-180 deg from its thread start: grasp, onto the bottle, then tighten
+    strokes (release, grasp, tighten again after a stroke that ends unseated) up to MAX_STROKES."""
+    from lemmo.eval.world import sim_world
+    from lemmo.sim.sim_robot import SimRobot
+    from lemmo.skills.cap import CapSkillLibrary
+
+    scene = random_cap_scene(spec.seed, roles=("inner",))
+    cap, bottle = scene.goal_order[0], scene.of_type("bottle")[0].name
+    world = sim_world(scene, spec.seed)
+    library = CapSkillLibrary(SimRobot(world), scene)
+    condition = _condition(spec, "tighten")
+    library.set_condition("tighten", condition)
+    returns: list[str] = []
+
+    def run(skill: str, *args: str):
+        if skill == "tighten":
+            condition.reset()
+        result = library.run(skill, *args, **spec.params.get(skill, {}))
+        returns.append(f"{skill}: {result.outcome.value}")
+        return result
+
+    ok = run("grasp", cap).ok and run("move_object", cap, bottle).ok
+    stroke = run("tighten", cap, bottle) if ok else None
+    for _ in range(MAX_STROKES - 1):
+        if stroke is None or stroke.outcome.value != "condition_never_met":
+            break
+        if not (run("release", cap).ok and run("grasp", cap).ok):
+            stroke = None
+            break
+        stroke = run("tighten", cap, bottle)
+    seated = bool(world.seated()[cap])
+    return ConditionTrial(row=spec.row, version=spec.version, index=spec.index, success=bool(stroke and stroke.ok) and seated,
+                          returns=returns, seated=seated)
+
+
+def _cable_trial(spec: ConditionSpec, chain) -> ConditionTrial:
     from lemmo.sim.cable_world import CableWorld, over_clip, world_spec
     from lemmo.sim.sim_robot import SimRobot
     from lemmo.sim.trials import GRIP_OFFSET_M, HOVER_M
@@ -111,7 +154,7 @@ def _cable_trial(spec: ConditionSpec, chain) -> ConditionTrial:
     returns = []
     ok = True
     for skill, variant in chain:
-        condition = compile_condition(spec.conditions[_key(skill, variant)], f"{skill}{'_' + variant if variant else ''}")
+        condition = _condition(spec, skill, variant)
         library.set_condition(skill, condition, variant)
         condition.reset()
         result = library.run(skill, "cable", clip if skill == "insert" else None, **spec.params.get(skill, {}))

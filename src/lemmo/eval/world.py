@@ -3,6 +3,7 @@ world a plan runs in, read its ground truth. Evaluation may use `lemmo.sim`; the
 
 from __future__ import annotations
 
+import importlib.util
 import os
 from pathlib import Path
 
@@ -14,25 +15,37 @@ from lemmo.scene import Scene, random_cable_scene, random_cap_scene
 TASKS = ("cable", "cap")
 
 
-def _no_cap_world() -> LemmoError:
-    return LemmoError("--task cap: the simulator has no cap world yet, so there is no cap demonstration to record "
-                      "nor a cap scene to execute")
-
-
 def check_task(task: str) -> None:
     """LemmoError unless `task` is known and the simulator has a world for it."""
     if task not in TASKS:
         raise LemmoError(f"--task {task!r}: expected one of {', '.join(TASKS)}")
-    if task == "cap":
-        raise _no_cap_world()
+    if task == "cap" and importlib.util.find_spec("lemmo.sim.cap_demonstrator") is None:
+        raise LemmoError("--task cap: the simulator has no cap world yet, so there is no cap demonstration to record "
+                         "nor a cap scene to execute")
 
 
 def record(task: str, scene: Scene, out: Path, seed: int):
     """Record the scripted demonstration of `task` in `scene` into `out`; the recorder's report."""
     check_task(task)
+    if task == "cap":
+        from lemmo.sim.cap_demonstrator import record_cap
+
+        return record_cap(scene, out, seed=seed)
     from lemmo.sim.demonstrator import record_cable
 
     return record_cable(scene, out, seed=seed)
+
+
+def sim_world(scene: Scene, seed: int):
+    """The task's simulated world for `scene` (CableWorld or CapWorld)."""
+    check_task(scene.task)
+    if scene.task == "cap":
+        from lemmo.sim import cap_world
+
+        return cap_world.CapWorld(cap_world.world_spec(scene), seed=seed)
+    from lemmo.sim import cable_world
+
+    return cable_world.CableWorld(cable_world.world_spec(scene), seed=seed)
 
 
 def new_scene(task: str, seed: int, clips: tuple[int, int]) -> Scene:
@@ -47,12 +60,10 @@ class World:
     """A simulated world for a scene: `robot` is the controller the executor drives."""
 
     def __init__(self, scene: Scene, seed: int):
-        check_task(scene.task)
-        from lemmo.sim.cable_world import CableWorld, world_spec
         from lemmo.sim.sim_robot import SimRobot
 
         self.scene = scene
-        self.robot = SimRobot(CableWorld(world_spec(scene), seed=seed))
+        self.robot = SimRobot(sim_world(scene, seed))
 
     def image(self) -> np.ndarray:
         """The scene camera's view now (for an LLM planner)."""
