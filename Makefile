@@ -32,8 +32,6 @@ $(VENV)/.installed-all: pyproject.toml $(VENV)/.torch | $(PY)
 install: $(VENV)/.installed-base
 
 demo: $(VENV)/.installed-base
-	@$(VENV)/bin/lemmo demo --help >/dev/null 2>&1 || { \
-		echo "this version of lemmo has no 'lemmo demo' yet: it needs the planning and execution stage"; exit 2; }
 	$(VENV)/bin/lemmo demo
 
 test: $(VENV)/.installed-all
