@@ -1,12 +1,13 @@
 """A look at a simulated recording: a contact sheet (PNG) and a video of camera + tactile side by side (MP4).
 
-The contact sheet has camera frames through the demonstration, the four tactile images at the moment of the
-strongest shear with their marker displacement arrows, and the wrist force of each robot with the ground-truth
-segments shaded. Arrows come from the pad loads the recorder synthesised the images from (sim-side knowledge).
+The contact sheet has camera frames through the demonstration, the tactile images at the moment of the strongest
+shear (in a recording with tighten segments: the strongest torsion within them, the twisted flow) with their marker
+displacement arrows, and the wrist force of each robot with the ground-truth segments shaded. Arrows come from the pad loads the recorder synthesised the images from (sim-side knowledge).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import cv2
@@ -23,7 +24,8 @@ from lemmo.sim.tactile import PadLoad, TactileImageSynth  # noqa: E402
 
 CAMERA_FRAMES = 6
 ARROW_GAIN = 4.0  # arrows drawn this many times their displacement
-SKILL_COLOURS = {"move_object": "#9ecae1", "move": "#deebf7", "grasp": "#a1d99b", "stretch": "#fdae6b", "insert": "#fc9272", "release": "#bcbddc"}
+SKILL_COLOURS = {"move_object": "#9ecae1", "move": "#deebf7", "grasp": "#a1d99b", "stretch": "#fdae6b", "insert": "#fc9272", "release": "#bcbddc",
+                 "tighten": "#fdd049"}
 
 
 def write_preview(
@@ -40,14 +42,27 @@ def write_preview(
     return sheet, video
 
 
-def _strongest_shear_time(loads: dict[str, list[tuple[float, PadLoad]]]) -> float:
+def _strongest_time(loads: dict[str, list[tuple[float, PadLoad]]], strength: Callable[[PadLoad], float],
+                    spans: list[tuple[float, float]] | None = None) -> float:
+    """The time of the pad load with the largest `strength` (within `spans` where given)."""
     best_t, best = 0.0, -1.0
     for samples in loads.values():
         for t, pad in samples:
-            shear = float(np.hypot(*pad.shear_force_n))
-            if shear > best:
-                best_t, best = t, shear
+            if spans is not None and not any(a <= t <= b for a, b in spans):
+                continue
+            value = strength(pad)
+            if value > best:
+                best_t, best = t, value
     return best_t
+
+
+def shown_time(loads: dict[str, list[tuple[float, PadLoad]]], truth: GroundTruth) -> float:
+    """When the tactile images are shown: the strongest torsion within the tighten segments where there are any,
+    else the strongest shear."""
+    tighten = [(s.start_s, s.end_s) for s in truth.segments if s.skill == "tighten"]
+    if tighten:
+        return _strongest_time(loads, lambda pad: abs(pad.torsion_nm), tighten)
+    return _strongest_time(loads, lambda pad: float(np.hypot(*pad.shear_force_n)))
 
 
 def _contact_sheet(demo, camera, tactile, truth, loads, synths, path: Path) -> Path:
@@ -59,7 +74,7 @@ def _contact_sheet(demo, camera, tactile, truth, loads, synths, path: Path) -> P
         ax.imshow(camera.frames[i])
         ax.set_title(f"camera t = {camera.t_s[i]:.1f} s", fontsize=9)
         ax.axis("off")
-    t_show = _strongest_shear_time(loads)
+    t_show = shown_time(loads, truth)
     for col, (name, stream) in enumerate(tactile.items()):
         i = int(np.argmin(np.abs(stream.t_s - t_show)))
         ax = fig.add_subplot(grid[1, col])
