@@ -33,15 +33,18 @@ def test_with_the_learned_conditions_every_clip_is_mounted_without_a_skill_error
     assert insert.end_s > insert.start_s and "condition held" in insert.diagnosis
     push = next(a for a in insert.actions if a.learned_condition)
     assert len(push.samples_t_s) == len(push.samples_force_n) > 10
+    assert push.condition_first_held_s > push.condition_consulted_s > 0.0  # consulted once engaged, held later
 
 
-def test_with_the_initial_conditions_the_insert_stops_at_once_and_nothing_is_mounted():
+def test_with_the_initial_conditions_the_insert_stops_as_the_cable_meets_the_lips_and_nothing_is_mounted():
     scene = random_cable_scene(21, 3)
     log, bench = _run(scene, cable_demo_plan(updated=False))
     assert log.status == "completed" and all(r.ok for r in log.skills)  # executable, as group C in the paper ...
     assert not any(bench.seated.values())  # ... but no clip is mounted
     for r in (r for r in log.skills if r.skill == "insert"):
         assert r.diagnosis.startswith("condition met too early"), r.diagnosis
+        push = next(a for a in r.actions if a.learned_condition)  # "f_r < 5 N" holds as soon as it is consulted:
+        assert push.condition_first_held_s == push.condition_consulted_s > 0.5  # at the engage force, not at once
 
 
 def test_a_condition_that_never_holds_ends_at_the_force_limit_and_the_retries_are_bounded():

@@ -1,5 +1,5 @@
 """The monitored controller: each action timed and recorded, stateful conditions reset per action, and a broken
-condition stops the motion with CONDITION_ERROR."""
+condition stops the motion with CONDITION_ERROR; a gated condition reports when it was first consulted."""
 
 from __future__ import annotations
 
@@ -9,6 +9,8 @@ from planning.doubles import CableBench
 
 from lemmo.planning.monitor import MonitoredTogetherController, monitored
 from lemmo.reasoning.sandbox import compile_condition
+from lemmo.skills.cable import Engaged
+from lemmo.skills.conditions import ForceAbove, ForceBelow
 from lemmo.scene import random_cable_scene
 from lemmo.skills.controller import Outcome, PushesTogether
 
@@ -34,6 +36,17 @@ def test_every_sample_the_condition_sees_is_recorded_and_state_is_fresh_per_acti
     assert len(a.t_s) == len(a.force_n) == len(a.value) > 10
     assert a.force_n[-1] > 5.0 and b.start_s == pytest.approx(a.end_s)
     assert len(b.value) > 1  # the peak from the first push was forgotten: it had to build up again
+
+
+def test_a_gated_condition_reports_the_first_sample_its_inner_condition_was_consulted_on():
+    bench = _bench()
+    gated = Engaged(ForceBelow(100.0), engage_n=5.0)  # holds the moment it is consulted
+    ctl = monitored(bench)
+    assert ctl.push("follower", PULL, gated, force_limit_n=30.0).ok
+    (trace,) = ctl.traces
+    assert trace.consulted_from_s == trace.t_s[-1] > trace.t_s[0] and trace.force_n[-1] > 5.0 > trace.force_n[-2]
+    plain = ctl.push("follower", PULL, ForceAbove(8.0), force_limit_n=30.0)
+    assert plain.ok and ctl.traces[1].consulted_from_s == ctl.traces[1].t_s[0]
 
 
 def test_a_condition_that_breaks_stops_the_motion_with_condition_error():

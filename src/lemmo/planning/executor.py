@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 from lemmo.errors import LemmoError
@@ -28,7 +28,7 @@ from lemmo.skills.library import SkillLibrary, SkillReturn
 from lemmo.skills.loading import load_library
 
 SAMPLES_KEPT = 2000  # per action in the log: longer traces are thinned evenly (plots need no more)
-EARLY_S = 0.05  # a condition that holds this soon after its action started was met before the contact could change
+EARLY_S = 0.05  # a condition that holds this soon after it was first consulted was met before the contact could change
 
 
 class ExecutionError(LemmoError):
@@ -61,6 +61,15 @@ def compile_conditions(plan: Plan) -> dict[tuple[str, str], CompiledCondition]:
     return compiled
 
 
+def _unwrapped(condition: object) -> Iterator[object]:
+    """`condition` and every condition it wraps (through `.condition`, as `Engaged` wraps the learned one)."""
+    seen: set[int] = set()
+    while condition is not None and id(condition) not in seen:
+        seen.add(id(condition))
+        yield condition
+        condition = getattr(condition, "condition", None)
+
+
 def _thin(values: list, keep: int) -> list:
     if len(values) <= keep:
         return list(values)
@@ -76,6 +85,7 @@ def _action_record(trace: ActionTrace) -> ActionRecord:
         condition=trace.condition, learned_condition=trace.learned,
         condition_at_stop=trace.value[-1] if trace.value else None,
         condition_first_held_s=next((t - trace.start_s for t, v in zip(trace.t_s, trace.value) if v), None),
+        condition_consulted_s=None if trace.consulted_from_s is None else trace.consulted_from_s - trace.start_s,
         resistance_force_n=_finite(result.resistance_force_n) if result else None,
         resistance_torque_nm=_finite(result.resistance_torque_nm) if result else None,
         peak_force_n=max(trace.force_n) if trace.force_n else None,
@@ -101,9 +111,14 @@ def diagnose(ret: SkillReturn, actions: list[ActionRecord]) -> str | None:
     a = watched[-1]
     force = f"{a.resistance_force_n:.2f} N" if a.resistance_force_n is not None else "unknown"
     peak = f"{a.peak_force_n:.2f} N" if a.peak_force_n is not None else "unknown"
-    if a.outcome == "success" and a.condition_first_held_s is not None and a.condition_first_held_s <= EARLY_S:
+    consulted_s = a.condition_consulted_s or 0.0
+    if (a.outcome == "success" and a.condition_first_held_s is not None
+            and a.condition_first_held_s - consulted_s <= EARLY_S):
+        since = f", {(a.condition_first_held_s - consulted_s) * 1000:.0f} ms after it was first consulted" \
+            if consulted_s > 0.0 else ""
         return (f"condition met too early: '{a.condition}' held {a.condition_first_held_s * 1000:.0f} ms into the "
-                f"{a.kind} (f_r = {force}, tau_r = {_f(a.resistance_torque_nm)} N*m), before the contact could change")
+                f"{a.kind}{since} (f_r = {force}, tau_r = {_f(a.resistance_torque_nm)} N*m), before the contact "
+                f"could change")
     if a.outcome == "force_limit":
         return f"force limit reached before the condition '{a.condition}' held (f_r = {force}, peak {peak})"
     if a.outcome == "torque_limit":
@@ -130,7 +145,8 @@ class Executor:
         self.progress = progress
         self.conditions = compile_conditions(plan)
         learned = {id(c) for c in self.conditions.values()}
-        self.controller: MonitoredController = monitored(controller, lambda c: id(c) in learned)
+        self.controller: MonitoredController = monitored(
+            controller, lambda c: any(id(inner) in learned for inner in _unwrapped(c)))
         library_type: type[SkillLibrary] = load_library(plan.library)
         try:
             self.library = library_type(self.controller, scene)

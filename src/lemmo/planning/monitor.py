@@ -5,7 +5,9 @@ success condition.
 It passes every call through, timing it on the perception clock; for `push`, `twist` and `push_together` it wraps
 the action's condition in a `Probe` that resets a stateful condition at the start of the action and records, at
 every F/T sample the controller evaluates it on, the time, resistance force and torque and the condition's value.
-A condition that raises `ConditionError` stops the motion at once and the action returns `CONDITION_ERROR`.
+A gated condition (one that exposes `consulted`, e.g. consulted only once the contact engaged) also reports the
+first sample its inner condition was consulted on. A condition that raises `ConditionError` stops the motion at
+once and the action returns `CONDITION_ERROR`.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ class ActionTrace:
     force_n: list[float] = field(default_factory=list)
     torque_nm: list[float] = field(default_factory=list)
     value: list[bool] = field(default_factory=list)
+    consulted_from_s: float | None = None  # the first sample the (inner) condition was consulted on
     error: str | None = None
 
 
@@ -55,7 +58,10 @@ class Probe:
         except ConditionError as err:
             trace.error = str(err)
             value = True  # stop the motion here; the action's return says why
-        trace.t_s.append(perception.time_s())
+        t_s = perception.time_s()
+        if trace.consulted_from_s is None and getattr(self.condition, "consulted", True):
+            trace.consulted_from_s = t_s
+        trace.t_s.append(t_s)
         trace.force_n.append(perception.resistance_force_n())
         trace.torque_nm.append(perception.resistance_torque_nm())
         trace.value.append(value)

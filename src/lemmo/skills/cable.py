@@ -98,6 +98,11 @@ class Engaged:
         if callable(inner):
             inner()
 
+    @property
+    def consulted(self) -> bool:
+        """Whether `condition` is consulted now (the resistance passed `engage_n` earlier in the action)."""
+        return self._state[0]
+
     def __call__(self, perception: Perception) -> bool:
         if not self._state[0]:
             self._state[0] = perception.resistance_force_n() > self.engage_n
