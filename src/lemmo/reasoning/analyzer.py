@@ -119,15 +119,28 @@ def _evidence(d: Demonstration, lib: type[SkillLibrary], domain: Domain, ablatio
     return SkillEvidence(**base, frames=frames, states=states, end_s=d.t_end_s, tracks=partial(track, d))
 
 
-def _segment_step(scene, slot: ConditionSlot, steps: list[DemoStep]) -> DemoStep | None:
-    """The first observed step of the slot's skill (and variant: the contextual object's kind)."""
+def _segment_step(lib: type[SkillLibrary], scene, slot: ConditionSlot, steps: list[DemoStep]) -> DemoStep | None:
+    """The observed step of the slot's skill (and variant: the contextual object's kind) that ended on its condition:
+    the first such step, or its last repetition on the same objects with only grasps and releases in between
+    (a stroke that ended without the condition is done again after a regrasp, as a cap is tightened)."""
+    kinds = recognition.skill_kinds(lib)
+    chosen: DemoStep | None = None
+    between: set[str] = set()
     for step in steps:
-        if step.skill != slot.skill or step.start_s is None or step.end_s is None:
+        matches = step.skill == slot.skill and step.start_s is not None and step.end_s is not None
+        if matches and slot.variant:
+            matches = (getattr(scene.object(step.context), "kind", "") if step.context else "") == slot.variant
+        if not matches:
+            between |= kinds.get(step.skill, {"other"}) if chosen is not None else set()
             continue
-        kind = getattr(scene.object(step.context), "kind", "") if step.context else ""
-        if not slot.variant or kind == slot.variant:
-            return step
-    return None
+        if chosen is None:
+            chosen = step
+        elif (step.target, step.context) == (chosen.target, chosen.context) and between <= {"grasp", "release"}:
+            chosen = step
+        else:
+            break
+        between = set()
+    return chosen
 
 
 def _condition(d: Demonstration, lib: type[SkillLibrary], domain: Domain, reasoner: Reasoner, slot: ConditionSlot,
@@ -137,7 +150,7 @@ def _condition(d: Demonstration, lib: type[SkillLibrary], domain: Domain, reason
                                rationale=initial.rationale)
     if ablation in ("C", "D"):
         return learned
-    step = _segment_step(d.meta.scene, slot, steps)
+    step = _segment_step(lib, d.meta.scene, slot, steps)
     if step is None:
         say(f"conditions: {slot.name}: no demonstrated segment; the initial condition stays")
         return learned.model_copy(update={"rationale": f"{initial.rationale}; not seen in the demonstration, not updated"})

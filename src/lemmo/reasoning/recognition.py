@@ -6,7 +6,10 @@ teaches.
    holding hand that arrives at another scene object shows a move to it. Only *acting* hands (those whose grasp
    changes during the demonstration) give grasps, releases and forces: a hand that holds throughout (the cable's
    leader) is part of the set-up and moves only. A force that holds across two motions of the hand is two force
-   skills: a push down onto an object (towards a contextual object), and a pull across the table.
+   skills: a push down onto an object (towards a contextual object), and a pull across the table. An acting hand
+   that turns while it holds (its track's orientation) shows a torque skill per turn, whether or not the tactile
+   status shows the twist (a cap running down its thread twists the pads faintly); a tactile torque status within
+   such a turn is the same skill.
 2. Skills. Each skill's signature comes from its declarations: an effect that adds (grasped ?target) is a grasp,
    one that deletes it a release, a default success condition on the resistance force (torque) a force (torque)
    skill, a contextual object without any of these a move.
@@ -27,6 +30,7 @@ from dataclasses import dataclass
 from typing import Literal as TypingLiteral
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from lemmo.pddl.domain import Action, Atom, Domain, Literal
 from lemmo.pddl.plan import GroundedSkill
@@ -44,6 +48,9 @@ MAX_GAP = 4  # at most this many inferred skills before an observed one
 MAX_GOAL_STEPS = 12
 MIN_PIECE_M = 0.002  # a motion piece of a force skill moves the hand at least this far
 MIN_SPEED_M_S = 0.001
+MIN_TURN_RAD = 0.2  # a held hand turning less than this in one go shows no torque skill
+MIN_TURN_SPEED_RAD_S = 0.1
+TURN_GAP_S = 0.2  # turns closer than this are one turn
 
 
 @dataclass(frozen=True)
@@ -101,11 +108,60 @@ def motion_pieces(hand: Track) -> list[tuple[float, float, bool]]:
     return pieces
 
 
+def turns(hand: Track) -> list[tuple[float, float]]:
+    """(start_s, end_s) of each stretch of the track turning faster than MIN_TURN_SPEED_RAD_S, at least
+    MIN_TURN_RAD in all (pauses under TURN_GAP_S joined); a turn ends where its speed falls below half its median,
+    not where the hand has coasted to rest after the stop."""
+    if len(hand.t_s) < 3:
+        return []
+    rotation = Rotation.from_quat(hand.quat_wxyz, scalar_first=True)
+    step = np.linalg.norm((rotation[1:] * rotation[:-1].inv()).as_rotvec(), axis=1)
+    speed = step / np.maximum(np.diff(hand.t_s), 1e-9)
+    spans: list[list[float]] = []  # [start_s, end_s, angle_rad]
+    for on, group in itertools.groupby(range(len(speed)), key=lambda i: bool(speed[i] > MIN_TURN_SPEED_RAD_S)):
+        idx = np.array(list(group))
+        if not on:
+            continue
+        last = idx[speed[idx] >= 0.5 * float(np.median(speed[idx]))][-1]
+        start, end, angle = float(hand.t_s[idx[0]]), float(hand.t_s[last + 1]), float(step[idx].sum())
+        if spans and start - spans[-1][1] < TURN_GAP_S:
+            spans[-1][1:] = [end, spans[-1][2] + angle]
+        else:
+            spans.append([start, end, angle])
+    return [(start, end) for start, end, angle in spans if angle >= MIN_TURN_RAD]
+
+
+def _held_spans(states: list[AbstractState], robot: str, end_s: float) -> list[tuple[float, float]]:
+    """(start_s, end_s) of each stretch between consecutive states over which the robot holds something."""
+    spans: list[tuple[float, float]] = []
+    for k in range(1, len(states)):
+        if not _held(states[k].hands[robot]):
+            continue
+        until = states[k + 1].t_s if k + 1 < len(states) else end_s
+        if spans and spans[-1][1] == states[k].t_s:
+            spans[-1] = (spans[-1][0], until)
+        else:
+            spans.append((states[k].t_s, until))
+    return spans
+
+
+def _turn_observations(states: list[AbstractState], acting: list[str], end_s: float,
+                       tracks: Callable[[str, float, float], Track], scene: Scene | None) -> list[Observation]:
+    """A torque observation for each turn of an acting hand while it holds, at the object it turns at."""
+    found = []
+    for robot in acting:
+        for start_s, until_s in _held_spans(states, robot, end_s):
+            for t0, t1 in turns(tracks(robot, start_s, until_s)):
+                found.append(Observation(t0, t1, robot, "torque", nearest_object(scene, tracks(robot, t0, t1).position_m[-1])))
+    return found
+
+
 def observations(states: list[AbstractState], end_s: float, tracks: Callable[[str, float, float], Track],
                  scene: Scene | None) -> list[Observation]:
     """Observations between consecutive abstract states (see the module docstring); `states[0]` is the start."""
     acting = acting_hands(states)
-    found: list[Observation] = []
+    turned = _turn_observations(states, acting, end_s, tracks, scene)
+    found: list[Observation] = list(turned)
     for k in range(1, len(states)):
         before, now = states[k - 1], states[k]
         until = states[k + 1].t_s if k + 1 < len(states) else end_s
@@ -119,7 +175,8 @@ def observations(states: list[AbstractState], end_s: float, tracks: Callable[[st
             if robot not in acting or not held or hand.status == prev.status:
                 continue
             if hand.status == "under_torque":
-                found.append(Observation(now.t_s, until, robot, "torque", hand.near))
+                if not any(o.robot == robot and o.t_s - TURN_GAP_S <= now.t_s <= o.end_s for o in turned):
+                    found.append(Observation(now.t_s, until, robot, "torque", hand.near))
             elif hand.status == "under_linear_force":
                 pieces = motion_pieces(tracks(robot, now.t_s, until)) or [(now.t_s, until, False)]
                 for start, end, down in pieces:
