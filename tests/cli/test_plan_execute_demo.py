@@ -5,12 +5,13 @@ from __future__ import annotations
 import json
 
 import pytest
-from planning.fixtures import cable_demo_plan
+from planning.fixtures import cable_demo_plan, cap_demo_plan
 from typer.testing import CliRunner
 
 from lemmo.cli.main import app
 from lemmo.planning import load_plan
-from lemmo.scene import random_cable_scene, save_scene
+from lemmo.reasoning.demo_plan import ConditionVersion
+from lemmo.scene import random_cable_scene, random_cap_scene, save_scene
 
 runner = CliRunner()
 
@@ -43,9 +44,28 @@ def test_bad_inputs_are_named(files):
     assert result.exit_code != 0 and "the plan was made for another scene" in str(result.exception)
 
 
-def test_the_cap_demo_says_the_cap_world_is_missing():
-    result = runner.invoke(app, ["demo", "--task", "cap"])
-    assert result.exit_code != 0 and "no cap world yet" in str(result.exception)
+def test_execute_json_on_a_cap_scene_seats_the_cap_stroke_by_stroke(tmp_path):
+    seated_at = ConditionVersion(source="p.resistance_torque_nm() > 0.25")
+    demo = cap_demo_plan()
+    demo = demo.model_copy(update={"conditions": [demo.conditions[0].model_copy(update={"updated": seated_at})]})
+    demo.save(tmp_path / "demo_plan.json")
+    scene = save_scene(random_cap_scene(3, roles=("inner",)), tmp_path / "scene.yaml")
+    result = runner.invoke(app, ["plan", str(tmp_path / "demo_plan.json"), "--scene", str(scene),
+                                 "--out", str(tmp_path / "plan.json")])
+    assert result.exit_code == 0, result.output
+    result = runner.invoke(app, ["execute", str(tmp_path / "plan.json"), "--scene", str(scene), "--json"])
+    report = json.loads(result.output)
+    strokes = [s for s in report["skills"] if s["step"] == "(tighten inner_cap bottle)"]
+    assert [s["outcome"] for s in strokes[:-1]] == ["condition_never_met"] * (len(strokes) - 1)
+    assert len(strokes) >= 2 and strokes[-1]["outcome"] == "success"
+    assert report["status"] == "completed" and report["goals_believed_reached"] == ["(tightened inner_cap bottle)"]
+    assert report["outcome"]["done"] == {"inner_cap": True}
+    assert 0.25 <= report["outcome"]["final_torque_nm"]["inner_cap"] < 0.45
+
+
+def test_demo_refuses_an_unknown_task():
+    result = runner.invoke(app, ["demo", "--task", "knot"])
+    assert result.exit_code != 0 and "expected cable or cap" in str(result.exception)
 
 
 def test_execute_json_reports_every_skill_and_the_simulators_ground_truth(files):
@@ -70,3 +90,14 @@ def test_demo_runs_end_to_end_into_a_run_folder(tmp_path):
     assert {"demonstration.h5", "segmentation.json", "demo_plan.json", "scene.yaml", "plan.json",
             "execution_log.json", "execution.mp4", "report.html", "plots/segmentation.png"} <= names
     assert "new scene: per clip" in result.output and "stages" in result.output
+
+
+@pytest.mark.slow
+def test_the_cap_demo_seats_both_caps_of_a_new_scene(tmp_path):
+    result = runner.invoke(app, ["demo", "--task", "cap", "--runs", str(tmp_path), "--no-video"])
+    assert result.exit_code == 0, result.output
+    (run,) = list(tmp_path.iterdir())
+    summary = json.loads((run / "run.json").read_text())
+    assert summary["demonstration"]["seated"] == {"cap": True}
+    assert summary["outcome"]["done"] == {"inner_cap": True, "outer_cap": True}
+    assert "new scene: per cap" in result.output

@@ -2,13 +2,15 @@
 
 Stages (each a library call): record the default demonstration (`lemmo.sim`), segment its tactile streams
 (`lemmo.tactile`), analyze it into a demonstration task plan (`lemmo.reasoning`), plan a new randomised scene
-(`lemmo.planning`), execute the plan in the simulator with the planner monitoring, and write the report
+(`lemmo.planning`: cable, `--clips` clips; cap, an inner and an outer cap), execute the plan in the simulator with
+the planner monitoring (a cap's tighten stroke that ends before the cap seats is retried), and write the report
 (`lemmo.report`). Every number printed is one computed in this run.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -20,6 +22,7 @@ from rich.table import Table
 from lemmo.errors import LemmoError
 
 KEY_FRAMES_MAX = 8
+_GOALS = {"cable": "clips", "cap": "caps"}
 
 
 class _Stages:
@@ -49,12 +52,10 @@ def register(app: typer.Typer) -> None:
         video: bool = typer.Option(True, "--video/--no-video", help="Record the execution camera video."),
     ) -> None:
         """Record, segment, analyze, plan a new scene, execute it and write runs/<time>/report.html."""
-        if task == "cap":
-            raise LemmoError("lemmo demo --task cap: the simulator has no cap world yet, so there is no cap "
-                             "demonstration to record nor a cap scene to execute")
-        if task != "cable":
+        if task not in ("cable", "cap"):
             raise LemmoError(f"--task {task!r}: expected cable or cap")
-        from lemmo.cli.execute import VIDEO_RATE_HZ, VIDEO_SPEEDUP, SimExecution, print_record
+        os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: recording and video render offscreen
+        from lemmo.cli.execute import VIDEO_RATE_HZ, VIDEO_SPEEDUP, SimExecution, execution_bounds, print_record
         from lemmo.demonstration import load
         from lemmo.planning import execute as run_plan
         from lemmo.planning import make_planner
@@ -64,8 +65,10 @@ def register(app: typer.Typer) -> None:
         from lemmo.report import plots
         from lemmo.report.html import ReportInputs, render_report
         from lemmo.report.run import create_run
-        from lemmo.scene import default_scene_path, load_scene, random_cable_scene, scene_to_yaml
+        from lemmo.scene import default_scene_path, load_scene, random_cable_scene, random_cap_scene, scene_to_yaml
+        from lemmo.sim.cap_demonstrator import record_cap
         from lemmo.sim.demonstrator import record_cable
+        from lemmo.skills.loading import load_library
         from lemmo.tactile.pipeline import segment_file
 
         console = Console()
@@ -75,7 +78,7 @@ def register(app: typer.Typer) -> None:
         demo_scene = load_scene(default_scene_path(task))
         demo_file = run.file("demonstration.h5")
         recorded = stages.run("record", f"the {task} demonstration ({', '.join(demo_scene.goal_order)})",
-                              lambda: record_cable(demo_scene, demo_file, seed=seed))
+                              lambda: (record_cable if task == "cable" else record_cap)(demo_scene, demo_file, seed=seed))
         segmentation = stages.run("segment", "tactile patterns -> object status events",
                                   lambda: segment_file(demo_file))
         run.write_model("segmentation.json", segmentation)
@@ -83,20 +86,21 @@ def register(app: typer.Typer) -> None:
                                lambda: analyze(demo_file, task, make_reasoner(reasoner), segmentation=segmentation))
         run.write_model("demo_plan.json", demo_plan)
 
-        scene = random_cable_scene(seed, clips)
+        scene = random_cable_scene(seed, clips) if task == "cable" else random_cap_scene(seed)
+        goals = " ".join(scene.object(g).kind if task == "cable" else g for g in scene.goal_order)
         run.write_text("scene.yaml", scene_to_yaml(scene))
         sim = SimExecution(scene, seed=seed, video=video)
         try:
             image = sim.image()
             run.write_bytes("scene.png", plots.png(image))
             planner = make_planner(reasoner, demo_plan)
-            plan = stages.run("plan", f"new scene: {len(scene.goal_order)} clips "
-                              f"({' '.join(scene.object(c).kind for c in scene.goal_order)})",
+            plan = stages.run("plan", f"new scene: {len(scene.goal_order)} {_GOALS[task]} ({goals})",
                               lambda: planner.plan(scene, image=image))
             run.write_model("plan.json", plan)
             console.print(f"plan: {len(plan.steps)} steps, {plan.provenance.rounds} round(s)", highlight=False)
             log = stages.run("execute", "the plan in the simulator, the planner monitoring each return",
-                             lambda: run_plan(plan, sim.robot, scene, planner, progress=lambda r: print_record(console, r)))
+                             lambda: run_plan(plan, sim.robot, scene, planner, execution_bounds(scene),
+                                              progress=lambda r: print_record(console, r)))
             outcome = sim.outcome()
             frames, fps = sim.frames, sim.fps
         finally:
@@ -123,7 +127,7 @@ def register(app: typer.Typer) -> None:
                 plots.write_video(frames, fps, run.file("execution.mp4"))
                 video_name = "execution.mp4"
             return run.write_text("report.html", render_report(ReportInputs(
-                title=f"lemmo demo: {task}, {len(scene.goal_order)} clips, {reasoner} reasoner",
+                title=f"lemmo demo: {task}, {len(scene.goal_order)} {_GOALS[task]}, {reasoner} reasoner",
                 scene_description=scene.description, demo_plan=demo_plan, plan=plan, log=log,
                 outcome=outcome.to_dict(), demonstration_file="demonstration.h5", key_frames=frames_out,
                 timeline_png="plots/segmentation.png", skill_plots=skill_plots, video=video_name,
@@ -132,27 +136,32 @@ def register(app: typer.Typer) -> None:
 
         page = stages.run("report", "plots, key frames, video, report.html", report)
         run.write_text("run.json", json.dumps({
-            "task": task, "reasoner": reasoner, "seed": seed, "clips": clips,
+            "task": task, "reasoner": reasoner, "seed": seed, "clips": clips if task == "cable" else None,
             "stage_wall_s": {k: round(v, 2) for k, v in stages.seconds.items()},
             "demonstration": {"simulated_s": round(recorded.duration_s, 2), "seated": recorded.seated},
             "execution": {"status": log.status, "skills": len(log.skills), "skill_errors": sum(not s.ok for s in log.skills),
                           "simulated_s": round(log.duration_s, 2)},
             "outcome": outcome.to_dict()}, indent=1) + "\n")
-        _summary(console, scene, log, outcome, recorded, stages.seconds)
+        _summary(console, scene, load_library(task).goal_atoms(scene), log, outcome, recorded, stages.seconds)
         console.print(f"report: {page}", highlight=False)
 
 
-def _summary(console: Console, scene, log, outcome, recorded, seconds: dict[str, float]) -> None:
-    clips = Table(title="new scene: per clip")
-    for column in ("clip", "kind", "insert returns", "executor believes", "simulator says"):
-        clips.add_column(column)
+def _summary(console: Console, scene, goal_atoms: tuple[str, ...], log, outcome, recorded,
+             seconds: dict[str, float]) -> None:
+    cable = scene.task == "cable"
+    skill = "insert" if cable else "tighten"
+    per_goal = Table(title=f"new scene: per {_GOALS[scene.task][:-1]}")
+    for column in (_GOALS[scene.task][:-1], "kind" if cable else "final torque (N*m)", f"{skill} returns",
+                   "executor believes", "simulator says"):
+        per_goal.add_column(column)
     believed = set(log.goals_believed_reached)
-    for clip in scene.goal_order:
-        returns = [s.outcome for s in log.skills if s.skill == "insert" and s.context == clip]
-        clips.add_row(clip, scene.object(clip).kind, ", ".join(returns) or "not run",
-                      "mounted" if f"(inserted cable {clip})" in believed else "-",
-                      "[green]seated[/green]" if outcome.done[clip] else "[red]not seated[/red]")
-    console.print(clips)
+    for goal, atom in zip(scene.goal_order, goal_atoms):
+        returns = [s.outcome for s in log.skills if s.skill == skill and goal in (s.target, s.context)]
+        per_goal.add_row(goal, scene.object(goal).kind if cable else f"{outcome.final_torque_nm[goal]:.3f}",
+                         ", ".join(returns) or "not run",
+                         ("mounted" if cable else "tightened") if atom in believed else "-",
+                         "[green]seated[/green]" if outcome.done[goal] else "[red]not seated[/red]")
+    console.print(per_goal)
     stages = Table(title="stages")
     stages.add_column("stage")
     stages.add_column("wall (s)", justify="right")
@@ -161,7 +170,7 @@ def _summary(console: Console, scene, log, outcome, recorded, seconds: dict[str,
     stages.add_row("total", f"{sum(seconds.values()):.1f}")
     console.print(stages)
     errors = sum(1 for s in log.skills if not s.ok)
-    console.print(f"demonstration: {recorded.duration_s:.1f} s simulated, clips seated "
+    console.print(f"demonstration: {recorded.duration_s:.1f} s simulated, {_GOALS[scene.task]} seated "
                   f"{sum(recorded.seated.values())}/{len(recorded.seated)}; execution {log.status}, "
                   f"{len(log.skills)} skills, {errors} skill error(s); task "
                   f"{'succeeded' if outcome.success else 'failed'} per the simulator", highlight=False)

@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import typer
@@ -17,9 +18,22 @@ from rich.console import Console
 from lemmo.errors import LemmoError
 from lemmo.scene.model import Scene
 
+if TYPE_CHECKING:
+    from lemmo.planning.executor import ExecutionBounds
+
 VIDEO_SIZE_PX = (320, 240)
 VIDEO_RATE_HZ = 2.0  # frames per simulated second: offscreen rendering costs ~0.14 s a frame on a 2-core machine
 VIDEO_SPEEDUP = 5.0  # the video plays this much faster than the execution
+# A tighten stroke turns at most 1.5 rad; a cap 30-180 deg from its thread start is 210-360 deg from its seat, so
+# the planner's retries of the stroke (the hand keeps the cap) may need five strokes and the seating one.
+CAP_RETRIES_PER_STEP = 8
+
+
+def execution_bounds(scene: Scene) -> ExecutionBounds:
+    """The executor's bounds for a scene: the defaults, with room for every tighten stroke of a cap scene."""
+    from lemmo.planning.executor import ExecutionBounds
+
+    return ExecutionBounds(max_retries_per_step=CAP_RETRIES_PER_STEP) if scene.task == "cap" else ExecutionBounds()
 
 
 class SimExecution:
@@ -27,16 +41,19 @@ class SimExecution:
 
     def __init__(self, scene: Scene, seed: int = 0, video: bool = False):
         os.environ.setdefault("MUJOCO_GL", "egl")
-        if scene.task != "cable":
-            raise LemmoError(f"the simulator has no {scene.task} world yet: only cable scenes can be executed")
+        if scene.task not in ("cable", "cap"):
+            raise LemmoError(f"the simulator has no {scene.task} world: only cable and cap scenes can be executed")
         import mujoco
 
-        from lemmo.sim.cable_world import CableWorld, world_spec
+        from lemmo.sim import cable_world, cap_world
         from lemmo.sim.recorder import CAMERA_NAME
         from lemmo.sim.sim_robot import SimRobot
 
         self.scene = scene
-        self.world = CableWorld(world_spec(scene), seed=seed)
+        if scene.task == "cable":
+            self.world = cable_world.CableWorld(cable_world.world_spec(scene), seed=seed)
+        else:
+            self.world = cap_world.CapWorld(cap_world.world_spec(scene), seed=seed)
         self.robot = SimRobot(self.world)
         self.fps = VIDEO_RATE_HZ * VIDEO_SPEEDUP
         self.frames: list[np.ndarray] = []
@@ -68,7 +85,7 @@ class SimExecution:
 
 def scene_image(scene: Scene) -> np.ndarray | None:
     """The camera image of a new scene for the LLM planner (None where the simulator has no world for it)."""
-    if scene.task != "cable":
+    if scene.task not in ("cable", "cap"):
         return None
     sim = SimExecution(scene)
     try:
@@ -123,7 +140,7 @@ def register(app: typer.Typer) -> None:
         console = Console()
         sim = SimExecution(loaded, seed=seed)
         try:
-            log = run_plan(loaded_plan, sim.robot, loaded, planner,
+            log = run_plan(loaded_plan, sim.robot, loaded, planner, execution_bounds(loaded),
                            progress=None if as_json else (lambda r: print_record(console, r)))
             outcome = sim.outcome()
         finally:
