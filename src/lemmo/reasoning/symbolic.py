@@ -1,8 +1,8 @@
 """The symbolic reasoner: no model. The domain from the library's declarations, the skill sequence by plan
 recognition over abstract states (`recognition`), thresholds by change-point analysis (`thresholds`).
 
-Without tactile statuses (ablations A and B) it sees only what the gripper and the hands' positions show: grasps,
-releases and moves; skills recognised only by their force or torque are then inferred from the scene's goal, or
+Without tactile statuses (ablations A and B) it sees only what the gripper and the hands' poses show: grasps,
+releases, moves and turns; skills recognised only by their force are then inferred from the scene's goal, or
 missed. Without a demonstration (D) the sequence is the plan for the demonstration scene's goal.
 """
 
