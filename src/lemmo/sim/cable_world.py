@@ -21,12 +21,15 @@ from lemmo.scene.model import Scene
 from lemmo.scene.physics import draw_physics
 from lemmo.sim.cable import CableIds, CableSpec, add_cable
 from lemmo.sim.clips import ClipIds, ClipSpec, add_clip
+from lemmo.sim.grip import GripWelds, add_grip_welds
 from lemmo.sim.recorder import add_scene_camera
 from lemmo.sim.robot import CONTACT_BIT_CABLE, CONTACT_BIT_RIGID, HandSpec, ImpedanceHand, mat_to_quat, add_hand, downward_grasp_rotation
 from lemmo.sim.sensors import WrenchNoise, WrenchSensor
 from lemmo.sim.world import DT_S, SensorRates, SimWorld
 
 ROBOTS = ("leader", "follower")
+WELDED = ("leader",)  # the carrying hand's firm grip is welded (`lemmo.sim.grip`); the follower's stays friction,
+# so its pads carry the stretch's shear that the tactile signals show
 ANCHOR_BEFORE_FIRST_CLIP_M = 0.20  # the fixture stands this far before the first clip, along its slot
 LAY_DIRECTION = (-0.5, 1.0)  # the cable first lies from the fixture diagonally in front of the clip row
 SETTLE_S = 0.6
@@ -134,7 +137,13 @@ class CableWorld(SimWorld):
         self.spec = spec
         self.cable = CableIds(model, spec.cable)
         self.clips = {c.name: ClipIds(model, c) for c in spec.clips}
+        self.grip = GripWelds(model, {r: hands[r] for r in WELDED}, spec.cable.n_links)
         self._grasp_initial()
+
+    def step(self) -> bool:
+        """One physics step, a firm grasp welding the cable link between the pads (`lemmo.sim.grip`)."""
+        self.grip.update(self.model, self.data)
+        return super().step()
 
     def _grasp_initial(self) -> None:
         """Start with the holding hands' fingers closed on the cable, then let the cable settle."""
@@ -183,4 +192,5 @@ def build_mjspec(spec: CableWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.Mj
     for robot in ROBOTS:
         arc = spec.grasp_arcs_m.get(robot)
         add_hand(mj, robot, hold_pose(spec, arc) if arc is not None else homes[robot], hand)
+    add_grip_welds(mj, WELDED, spec.cable.n_links)
     return mj

@@ -166,20 +166,26 @@ class CableSkillLibrary(ObjectSkillLibrary):
         dest[2] = _height_on_line(fixed, over, dest)
         here = perception.ee_pose(LEADER).position_m
         away = _flat(here - fixed)
-        feed = max(float(np.linalg.norm(dest - fixed)) + p.feed_margin_m - float(np.linalg.norm(here - fixed)), p.feed_min_m)
+        away /= max(float(np.linalg.norm(away)), 1e-9)
+        travel_z = clip.position_m[2] + p.approach_height_m
+        lifted = dest + (p.held_below_tcp_m + p.lift_m) * _UP
+        needed = max(float(np.linalg.norm(np.r_[dest[:2], travel_z] - fixed)), float(np.linalg.norm(lifted - fixed)))
         hand = top_down(dest, yaw_of(clip)).quat_wxyz
         # Feed near the table, so the cable slides level through the fingers; it then lies low between the pads.
         quat = perception.ee_pose(LEADER).quat_wxyz
         low = np.r_[here[:2], clip.position_m[2] + p.feed_height_m]
+        feed = max(needed + p.feed_margin_m - float(np.linalg.norm(low - fixed)), p.feed_min_m)
         self.act(self.controller.move_to(LEADER, Pose(low, quat), p.speed_m_s, p.timeout_s))
         self.act(self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s))
-        fed = low + feed * away / max(float(np.linalg.norm(away)), 1e-9)
+        fed = low + feed * away
         self.act(self.controller.move_to(LEADER, Pose(fed, quat), p.speed_m_s, p.timeout_s))
         self.act(self.controller.grasp(LEADER, p.hold_force_n, p.timeout_s))
         dest[2] += p.held_below_tcp_m
-        here = perception.ee_pose(LEADER).position_m
-        travel_z = clip.position_m[2] + p.approach_height_m
-        for position in (np.r_[here[:2], max(travel_z, here[2])], np.r_[dest[:2], travel_z], dest + p.lift_m * _UP):
+        # The held cable reaches at most as far as the feed left it: rise inside that reach, then carry.
+        reach = float(np.linalg.norm(perception.ee_pose(LEADER).position_m - fixed)) - p.feed_margin_m / 2
+        rise = travel_z - fixed[2]
+        up = fixed + float(np.sqrt(max(reach**2 - rise**2, 0.0))) * away + rise * _UP
+        for position in (up, np.r_[dest[:2], travel_z], dest + p.lift_m * _UP):
             self.act(self.controller.move_to(LEADER, Pose(position, hand), p.speed_m_s, p.timeout_s))
         self._draw_taut(slot, p)
         high = perception.ee_pose(LEADER).position_m
@@ -244,7 +250,8 @@ class CableSkillLibrary(ObjectSkillLibrary):
 
         The success condition reads the resistance tared where the push starts, as the demonstration's insert
         segment is, and is consulted once the cable presses on the lips (`Engaged`): "f_r < 5 N" then means the
-        force fell under 5 N after the cable met the lips. Variants are the clip kinds.
+        force fell under 5 N after the cable met the lips.
+        Variants are the clip kinds.
         """
         self._require_both_hands(target)
         kind = self.scene.object(context).kind
