@@ -11,7 +11,7 @@ import json
 from pathlib import Path
 
 from lemmo.errors import LemmoError
-from lemmo.eval.report import readme_section
+from lemmo.eval.report import readme_section, regroup
 
 
 def main() -> None:
@@ -24,7 +24,7 @@ def main() -> None:
         data = json.loads(path.read_text())
         if data.get("task") in results:
             raise LemmoError(f"{path}: a second results file of task '{data['task']}'")
-        results[data["task"]] = data
+        results[data["task"]] = regroup(data)
     section = readme_section(results)
     if args.out:
         args.out.write_text(section)

@@ -6,7 +6,7 @@ from typer.testing import CliRunner
 from lemmo.cli.main import app
 from lemmo.eval import paper
 from lemmo.eval.conditions import ConditionTrial
-from lemmo.eval.report import readme_section, results_json, write_report
+from lemmo.eval.report import readme_section, regroup, results_json, write_report
 from lemmo.eval.runner import EvalConfig, EvalResult, map_tasks, trial_specs
 from lemmo.scene import random_cable_scene
 
@@ -36,7 +36,7 @@ def test_the_json_has_the_required_keys_and_consistent_values(monkeypatch):
     u = out["conditions"]["insert_U"]
     assert (u["before"]["success"], u["after"]["success"], u["n"]) == (0.0, 0.75, 4)
     assert u["after"]["condition"] == "stretch: f < 9.5"
-    json.dumps(out)
+    assert regroup(json.loads(json.dumps(out)))["groups"] == out["groups"]  # the summaries follow from the per-trial records
 
 
 def test_report_files_and_readme_section(monkeypatch, tmp_path):

@@ -12,7 +12,7 @@ from typing import Any
 
 from lemmo.eval import paper
 from lemmo.eval.conditions import ROWS, VERSIONS
-from lemmo.eval.metrics import METRICS, rate, summarize
+from lemmo.eval.metrics import METRICS, GroupTrial, rate, summarize
 from lemmo.eval.runner import EvalResult
 
 ROW_NAMES = {"insert_U": "Stretch + Insert U", "insert_C": "Stretch + Insert C", "tighten": "Tighten"}
@@ -22,16 +22,7 @@ GROUP_NAMES = {"ours": "Ours", "A": "Group A", "B": "Group B", "C": "Group C", "
 def results_json(result: EvalResult) -> dict[str, Any]:
     """The results object: the required keys, plus intervals of every rate, failure reasons and stage times."""
     config = result.config
-    groups: dict[str, Any] = {}
-    for g in config.groups:
-        trials = [t.groups[g] for t in result.trials]
-        s = summarize(g, trials)
-        groups[g] = {
-            "reasonableness": round(s.reasonableness.rate, 4), "executability": round(s.executability.rate, 4),
-            "success": round(s.success.rate, 4), "overall": round(s.overall, 4), "n": s.n,
-            "ci95": {m: [round(x, 4) for x in getattr(s, m).ci95] for m in METRICS},
-            "errors": s.errors, "failures": _failures(trials),
-        }  # fmt: skip
+    groups = {g: _group_entry(g, [t.groups[g] for t in result.trials]) for g in config.groups}
     conditions: dict[str, Any] = {}
     for row, texts in result.condition_texts.items():
         entry: dict[str, Any] = {}
@@ -56,21 +47,44 @@ def results_json(result: EvalResult) -> dict[str, Any]:
         "groups": groups, "conditions": conditions, "condition_note": result.condition_note,
         "wall_s": round(result.wall_s, 1), "stage_s_total": {k: round(v, 1) for k, v in sorted(stage_s.items())},
         "clips": list(config.clips), "workers": config.workers, "ray": config.ray_address,
-        "per_trial": [{"index": t.index, "seeds": t.seeds, "clips": [o["name"] + ":" + str(o.get("kind")) for o in t.scene["objects"][1:]],
+        "per_trial": [{"index": t.index, "seeds": t.seeds, "objects": [f"{o['name']}:{o.get('kind') or o.get('role') or o['type']}" for o in t.scene["objects"]],
                        "error": t.error, "groups": {g: gt.model_dump(mode="json", exclude={"stage_s"}) for g, gt in t.groups.items()}}
                       for t in result.trials],
     }  # fmt: skip
 
 
-def _failures(trials) -> dict[str, int]:
-    """The most common reasons a group's trials were not a success (first cause per trial)."""
-    reasons = Counter()
+def _group_entry(group: str, trials: list[GroupTrial]) -> dict[str, Any]:
+    s = summarize(group, trials)
+    return {
+        "reasonableness": round(s.reasonableness.rate, 4), "executability": round(s.executability.rate, 4),
+        "success": round(s.success.rate, 4), "overall": round(s.overall, 4), "n": s.n,
+        "ci95": {m: [round(x, 4) for x in getattr(s, m).ci95] for m in METRICS},
+        "errors": s.errors, "causes": _causes(trials),
+    }  # fmt: skip
+
+
+def regroup(data: dict[str, Any]) -> dict[str, Any]:
+    """A results object with its group summaries recomputed from its per-trial records (by this version's
+    aggregation: rates, intervals, causes), e.g. for a file written before the summaries gained a field."""
+    per_group: dict[str, list[GroupTrial]] = {}
+    for t in data["per_trial"]:
+        for g, record in t["groups"].items():
+            per_group.setdefault(g, []).append(GroupTrial.model_validate(record))
+    return {**data, "groups": {g: _group_entry(g, trials) for g, trials in per_group.items()}}
+
+
+def _causes(trials) -> dict[str, dict[str, int]]:
+    """Per metric, the most common reasons a group's trials failed it (the first cause in each trial)."""
+    found = {m: Counter() for m in METRICS}
     for t in trials:
-        if t.success:
-            continue
-        why = t.error or (t.skill_errors[0] if t.skill_errors else None) or (None if t.reasonable else f"unreasonable: {t.reason}")
-        reasons[_generic(why or f"not done per the simulator: {t.done}")] += 1
-    return dict(reasons.most_common(3))
+        first_error = t.error or (t.skill_errors[0] if t.skill_errors else None)
+        if not t.reasonable:
+            found["reasonableness"][_generic(t.error or t.reason)] += 1
+        if not t.executable:
+            found["executability"][_generic(first_error or f"execution {t.execution_status}")] += 1
+        if not t.success:
+            found["success"][_generic(first_error or f"not done per the simulator: {t.done}")] += 1
+    return {m: dict(c.most_common(3)) for m, c in found.items()}
 
 
 def _generic(reason: str) -> str:
@@ -139,7 +153,7 @@ def differences(results: dict[str, dict]) -> list[str]:
                 theirs = paper.TABLE_II[task][g][m]
                 lo, hi = s["ci95"][m]
                 if not lo <= theirs <= hi:
-                    why = "; ".join(f"{k} ({n}x)" for k, n in s["failures"].items()) or "-"
+                    why = "; ".join(f"{k} ({n}x)" for k, n in s["causes"][m].items()) or "none failed"
                     out.append(f"{task}, {GROUP_NAMES[g]}, {m}: ours {s[m]:.2f} [{lo:.2f}, {hi:.2f}] vs paper "
                                f"{theirs:.2f}; our failures: {why}")
         for row, entry in r.get("conditions", {}).items():

@@ -148,7 +148,7 @@ def _group(spec: TrialSpec, group: str, scene: Scene, demo_file: Path, segmentat
     errors = [f"{s.step}: {s.outcome}" + (f" ({s.diagnosis or s.message})" if s.diagnosis or s.message else "")
               for s in log.skills if not s.ok and (s.skill, s.outcome) not in expected]
     trial = GroupTrial(
-        group=group, reasonable=verdict.reasonable, reason=verdict.reason, executable=bool(log.skills) and not errors,
+        group=group, reasonable=verdict.reasonable, reason=verdict.reason, executable=bool(log.skills) and not errors and log.status == "completed",
         success=bool(done) and all(done.values()), plan=planned, executed=[f"{s.step}: {s.outcome}" for s in log.skills],
         skill_errors=errors, execution_status=log.status + (f": {log.reason}" if log.reason else ""), done=done,
         stage_s=stage_s,
