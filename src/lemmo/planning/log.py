@@ -3,14 +3,14 @@ every decision the planner made on it."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.planning.errors import PlanError
 from lemmo.utils.atomic import write_text_atomic
+from lemmo.utils.jsonio import read_json_model
 
 Decision = Literal["continue", "retry", "replan", "abort"]
 
@@ -94,10 +94,5 @@ class ExecutionLog(_Model):
 
 
 def load_execution_log(path: str | Path) -> ExecutionLog:
-    path = Path(path)
-    if not path.is_file():
-        raise PlanError(f"{path}: no such file")
-    try:
-        return ExecutionLog.model_validate(json.loads(path.read_text(encoding="utf-8")))
-    except (json.JSONDecodeError, ValidationError) as err:
-        raise PlanError(f"{path}: not an execution log: {err}") from None
+    """Read an execution log; PlanError names the file and each bad field."""
+    return read_json_model(path, ExecutionLog, PlanError, "an execution log")

@@ -6,19 +6,19 @@ validated against its domain from the scene's initial state before it was writte
 
 from __future__ import annotations
 
-import json
 import math
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo import __version__
 from lemmo.pddl.plan import GroundedSkill
 from lemmo.planning.errors import PlanError
 from lemmo.scene.model import Scene
 from lemmo.utils.atomic import write_text_atomic
+from lemmo.utils.jsonio import read_json_model
 
 PLAN_VERSION = 1
 POSE_TOLERANCE_M = 0.001  # a plan's object poses must match the scene it runs in to within this
@@ -123,15 +123,4 @@ class Plan(_Model):
 
 def load_plan(path: str | Path) -> Plan:
     """Read a plan file; PlanError names the file and each bad field."""
-    path = Path(path)
-    if not path.is_file():
-        raise PlanError(f"{path}: no such file")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as err:
-        raise PlanError(f"{path}: not valid JSON: {err}") from None
-    try:
-        return Plan.model_validate(data)
-    except ValidationError as err:
-        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc']) or '(plan)'}: {e['msg']}" for e in err.errors())
-        raise PlanError(f"{path}: {problems}") from None
+    return read_json_model(path, Plan, PlanError, "a plan")

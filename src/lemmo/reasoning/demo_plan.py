@@ -7,16 +7,16 @@ provenance. Both reasoners write it; everything downstream reads only it. Layout
 
 from __future__ import annotations
 
-import json
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from lemmo import __version__
 from lemmo.errors import LemmoError
 from lemmo.utils.atomic import write_text_atomic
+from lemmo.utils.jsonio import read_json_model
 
 DEMO_PLAN_VERSION = 1
 Ablation = Literal["none", "A", "B", "C", "D"]
@@ -138,15 +138,4 @@ class DemoTaskPlan(_Model):
 
 def load_demo_plan(path: str | Path) -> DemoTaskPlan:
     """Read a demonstration task plan; DemoPlanError names the file and each bad field."""
-    path = Path(path)
-    if not path.is_file():
-        raise DemoPlanError(f"{path}: no such file")
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as err:
-        raise DemoPlanError(f"{path}: not valid JSON: {err}") from None
-    try:
-        return DemoTaskPlan.model_validate(data)
-    except ValidationError as err:
-        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc']) or '(plan)'}: {e['msg']}" for e in err.errors())
-        raise DemoPlanError(f"{path}: {problems}") from None
+    return read_json_model(path, DemoTaskPlan, DemoPlanError, "a demonstration task plan")

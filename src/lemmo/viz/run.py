@@ -16,18 +16,17 @@ The execution is on the controller's clock; the run's demonstration keeps its ow
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
 import rerun as rr
-from pydantic import ValidationError
 
 from lemmo.demonstration.hdf5 import load
 from lemmo.errors import LemmoError
 from lemmo.planning.log import ActionRecord, ExecutionLog, SkillRecord, load_execution_log
 from lemmo.planning.plan import Plan, load_plan
 from lemmo.tactile.segment import Segmentation
+from lemmo.utils.jsonio import read_json_model
 from lemmo.viz.recording import TIMELINE, Logged, log_demonstration, open_recording
 
 EXECUTION_LOG = "execution_log.json"
@@ -167,10 +166,7 @@ def log_video(rec: rr.RecordingStream, path: Path, duration_s: float, logged: Lo
 
 
 def _segmentation(path: Path) -> Segmentation:
-    try:
-        return Segmentation.model_validate(json.loads(path.read_text(encoding="utf-8")))
-    except (json.JSONDecodeError, ValidationError) as err:
-        raise RunFolderError(f"{path}: not a segmentation: {err}") from None
+    return read_json_model(path, Segmentation, RunFolderError, "a segmentation")
 
 
 def _execution_log(run_dir: Path) -> ExecutionLog:

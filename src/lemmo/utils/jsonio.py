@@ -1,0 +1,33 @@
+"""Reading a JSON artifact into its pydantic model, with errors that name the file and each bad field."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import TypeVar
+
+from pydantic import BaseModel, ValidationError
+
+from lemmo.errors import LemmoError
+
+M = TypeVar("M", bound=BaseModel)
+
+
+def validation_problems(err: ValidationError) -> str:
+    """'field.path: what was expected' for each problem, joined by '; '."""
+    return "; ".join(f"{'.'.join(str(p) for p in e['loc']) or '(top level)'}: {e['msg']}" for e in err.errors())
+
+
+def read_json_model(path: str | Path, model: type[M], error: type[LemmoError], what: str) -> M:
+    """Read `path` as a `model`; `error(message)` says which file, and which field, is wrong. `what` names the artifact."""
+    path = Path(path)
+    if not path.is_file():
+        raise error(f"{path}: no such file (expected {what})")
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+    except (json.JSONDecodeError, UnicodeDecodeError) as err:
+        raise error(f"{path}: not valid JSON ({what}): {err}") from None
+    try:
+        return model.model_validate(data)
+    except ValidationError as err:
+        raise error(f"{path}: not {what}: {validation_problems(err)}") from None
