@@ -2,8 +2,9 @@
 
 `CableBench`: a two-hand cable bench. `CapBench`: one hand tightening caps on a bottle.
 
-Not the simulator: hands jump to their targets (the clock advances by distance / speed), and pushes produce
-resistance forces from a few springs, sampled at 500 Hz like a wrist F/T sensor:
+Not the simulator: hands jump to their targets (the clock advances by distance / speed); pushes move the pushing
+hands along at their speed, sample by sample, and produce resistance forces from a few springs, sampled at 500 Hz
+like a wrist F/T sensor:
 - the leader drawing the cable along a slot meets the cable's pull after `DRAW_SLACK_M`;
 - the follower pulling away from the leader tensions the cable (`STRETCH_N_PER_M` after `STRETCH_SLACK_M`);
 - pushing down over a clip presses the cable on its lips (a spring), which give at the clip's snap compression
@@ -48,6 +49,7 @@ class CableBench:
         self._current = "leader"
         self._force = 0.0  # raw resistance model output of the current action
         self._tare = 0.0
+        self._start: dict[str, Pose] = {}  # where the current push's hands started
         self.grasps = 0
 
     # perception
@@ -115,7 +117,7 @@ class CableBench:
         if direction[2] < -0.9:  # down over a clip
             clip = self._clip_below(robot)
             k, snap = LIPS[clip.kind]
-            z = self.pose[robot].position_m[2] - travelled
+            z = self._start[robot].position_m[2] - travelled
             c = LIP_HEIGHT_M - z
             if self.seated[clip.name]:
                 return SEAT_N + SEAT_N_PER_M * max(0.0, c - snap - SEAT_GAP_M)
@@ -135,6 +137,7 @@ class CableBench:
         robots = tuple(robots)
         direction = np.asarray(direction, dtype=float)
         self._current = robots[0]
+        self._start = {r: self.pose[r] for r in robots}
         self._start_tension = self.tension_n
         self._force = self._model(robots[0], direction, 0.0)
         self._tare = self._force
@@ -142,6 +145,8 @@ class CableBench:
         while True:
             self.t += 1.0 / RATE_HZ
             travelled = min((self.t - t0) * speed_m_s, max_distance_m)
+            for r, start in self._start.items():
+                self.pose[r] = Pose(start.position_m + travelled * direction, start.quat_wxyz)
             self._force = self._model(robots[0], direction, travelled)
             if until(self):
                 outcome, message = Outcome.SUCCESS, ""
@@ -151,8 +156,6 @@ class CableBench:
                 outcome, message = Outcome.CONDITION_NEVER_MET, f"moved {max_distance_m * 1000:.0f} mm without the condition"
             else:
                 continue
-            for r in robots:
-                self.pose[r] = Pose(self.pose[r].position_m + travelled * direction, self.pose[r].quat_wxyz)
             return self._result(outcome, message, t0, distance_m=travelled)
 
     def twist(self, robot, axis, until, torque_limit_nm, speed_rad_s=0.5, max_angle_rad=1.5, timeout_s=10.0):

@@ -53,6 +53,7 @@ def felt(demo_scene):
     lib = CableSkillLibrary(SimRobot(world), demo_scene)
     feel = Feel(world, "clip1")
     lib.set_condition("insert", feel, variant="U")
+    lib.set_params("insert", push_on_m=0.0)  # the feel stop already is the person's push on
     returns = [lib.run(n, "cable", "clip1" if n in ("move_object", "insert") else None) for n in SEQUENCE]
     return world, feel, returns
 

@@ -48,9 +48,13 @@ class ScriptedPerception:
         return self.poses[robot or self.active]
 
 
+STEP_M = 0.001  # a push moves the pushing hands this far along its direction per sample
+
+
 class RecordingController:
     """Implements RobotController: move_to/grasp/release succeed (grasp holds when `grasp_holds`), and push/twist
-    consume `profiles[robot]` (force or torque samples) until the condition holds or the samples run out."""
+    consume `profiles[robot]` (force or torque samples) until the condition holds or the samples run out; each push
+    sample moves the pushing hands `STEP_M` along the push."""
 
     def __init__(self, robots=("leader", "follower")):
         self._robots = tuple(robots)
@@ -91,12 +95,15 @@ class RecordingController:
         self.perception_.grasped[robot] = False
         return ActionResult(Outcome.SUCCESS, duration_s=0.5)
 
-    def _run_profile(self, kind, robot, until, limit, attr):
+    def _run_profile(self, kind, robot, until, limit, attr, moving=(), direction=None):
         self.perception_.active = robot
         samples = self.profiles.setdefault(robot, [])
         while samples:
             value = samples.pop(0)
             setattr(self.perception_, attr, value)
+            for r in moving:
+                pose = self.perception_.poses[r]
+                self.perception_.poses[r] = Pose(pose.position_m + STEP_M * np.asarray(direction, dtype=float), pose.quat_wxyz)
             if value >= limit:
                 return ActionResult(kind, "limit reached")
             if until(self.perception_):
@@ -106,7 +113,7 @@ class RecordingController:
     def push(self, robot, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
         self.calls.append(Call("push", robot, {"direction": np.asarray(direction), "until": until, "force_limit_n": force_limit_n,
                                                "max_distance_m": max_distance_m}))
-        return self._run_profile(Outcome.FORCE_LIMIT, robot, until, force_limit_n, "force_n")
+        return self._run_profile(Outcome.FORCE_LIMIT, robot, until, force_limit_n, "force_n", (robot,), direction)
 
     def twist(self, robot, axis, until, torque_limit_nm, speed_rad_s=0.5, max_angle_rad=1.5, timeout_s=10.0):
         self.calls.append(Call("twist", robot, {"axis": np.asarray(axis), "until": until, "torque_limit_nm": torque_limit_nm,
@@ -118,8 +125,9 @@ class TwoHandController(RecordingController):
     """The same, and it can push several robots at once (`PushesTogether`)."""
 
     def push_together(self, robots, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
-        self.calls.append(Call("push_together", robots[0], {"robots": tuple(robots), "direction": np.asarray(direction), "until": until}))
-        return self._run_profile(Outcome.FORCE_LIMIT, robots[0], until, force_limit_n, "force_n")
+        self.calls.append(Call("push_together", robots[0], {"robots": tuple(robots), "direction": np.asarray(direction), "until": until,
+                                                            "max_distance_m": max_distance_m}))
+        return self._run_profile(Outcome.FORCE_LIMIT, robots[0], until, force_limit_n, "force_n", tuple(robots), direction)
 
 
 @pytest.fixture

@@ -17,7 +17,7 @@ import numpy as np
 
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.skills.conditions import ForceAbove, ForceBelow
+from lemmo.skills.conditions import ForceAbove, ForceBelow, Travelled
 from lemmo.skills.controller import ActionResult, Condition, Perception, PushesTogether
 from lemmo.skills.object_skills import GraspParams, ObjectSkillLibrary, ReleaseParams, top_down, yaw_of
 from lemmo.skills.library import skill
@@ -72,11 +72,13 @@ class StretchParams:
 
 @dataclass(frozen=True)
 class InsertParams:
-    """How the cable is pushed down into the clip: one push from where the hands hold it over the lips; the success
-    condition is consulted once the cable presses on the lips (the resistance passed the engage force)."""
+    """How the cable is pushed down into the clip: one push from where the hands hold it over the lips until the
+    success condition holds (consulted once the cable presses on the lips: the resistance passed the engage force),
+    then `push_on_m` further, as a person pushes on after feeling the snap."""
 
     engage_force_u_n: float = 3.5  # the cable presses on the clip's lips with this force (U clip) ...
     engage_force_c_n: float = 6.0  # ... or this one (C clip, stiffer lips)
+    push_on_m: float = 0.002  # pushed on this far after the condition held: the force falls before the cable seats
     seat_height_m: float = 0.023  # a seated cable's centre line above the clip's base: it is fixed there afterwards
     force_limit_n: float = 30.0
     speed_m_s: float = 0.006
@@ -246,7 +248,8 @@ class CableSkillLibrary(ObjectSkillLibrary):
         success={"U": ForceBelow(5.0), "C": ForceBelow(10.0)},
     )
     def insert(self, target, context, p):
-        """Both hands push the cable down from over the lips into the clip, in one push tared at its start.
+        """Both hands push the cable down from over the lips into the clip, tared at the push's start, then push on
+        `push_on_m` (the force falls as the cable passes the lips' narrowest point, before it is seated).
 
         The success condition reads the resistance tared where the push starts, as the demonstration's insert
         segment is, and is consulted once the cable presses on the lips (`Engaged`): "f_r < 5 N" then means the
@@ -256,17 +259,19 @@ class CableSkillLibrary(ObjectSkillLibrary):
         self._require_both_hands(target)
         kind = self.scene.object(context).kind
         until = Engaged(self.condition("insert", kind), p.engage_force_u_n if kind == "U" else p.engage_force_c_n)
-        self.act(self._push_down(-_UP, until, p))
+        self.act(self._push_down(-_UP, until, p, p.max_depth_m))
+        if p.push_on_m > 0.0:
+            self.act(self._push_down(-_UP, Travelled(p.push_on_m), p, 2.0 * p.push_on_m))
         clip = self.object_pose(context).position_m
         self._fixed[target] = clip + p.seat_height_m * _UP  # the cable is fixed there for the next clip
 
-    def _push_down(self, down: np.ndarray, until, p: InsertParams) -> ActionResult:
+    def _push_down(self, down: np.ndarray, until, p: InsertParams, depth_m: float) -> ActionResult:
         """Both hands together where the controller can (follower first: the condition reads it), else the follower."""
         if isinstance(self.controller, PushesTogether):
             return self.controller.push_together(
-                (FOLLOWER, LEADER), down, until, p.force_limit_n, p.speed_m_s, p.max_depth_m, p.timeout_s
+                (FOLLOWER, LEADER), down, until, p.force_limit_n, p.speed_m_s, depth_m, p.timeout_s
             )
-        return self.controller.push(FOLLOWER, down, until, p.force_limit_n, p.speed_m_s, p.max_depth_m, p.timeout_s)
+        return self.controller.push(FOLLOWER, down, until, p.force_limit_n, p.speed_m_s, depth_m, p.timeout_s)
 
     def run_direction(self, clip: str) -> np.ndarray:
         """The clip's slot direction (-sin yaw, cos yaw, 0), pointed the way the cable runs: to the next goal clip."""

@@ -7,7 +7,9 @@ compares equal to another with the same threshold. A reasoner replaces them with
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+import numpy as np
 
 from lemmo.skills.controller import Perception
 
@@ -52,3 +54,25 @@ class TorqueAbove:
 
     def __str__(self) -> str:
         return f"tau_r > {self.threshold_nm:g} N*m"
+
+
+@dataclass(frozen=True)
+class Travelled:
+    """Holds once the hand has moved `distance_m` from where it was when first consulted (e.g. a push on after a
+    snap). Stateful: `reset` (called before every action) forgets the start."""
+
+    distance_m: float
+    robot: str | None = None
+    _start: list = field(default_factory=lambda: [None], compare=False, repr=False)
+
+    def reset(self) -> None:
+        self._start[0] = None
+
+    def __call__(self, perception: Perception) -> bool:
+        here = np.asarray(perception.ee_pose(self.robot).position_m, dtype=float)
+        if self._start[0] is None:
+            self._start[0] = here
+        return float(np.linalg.norm(here - self._start[0])) >= self.distance_m
+
+    def __str__(self) -> str:
+        return f"moved > {self.distance_m * 1000:g} mm"
