@@ -23,13 +23,13 @@ from lemmo.sim.cable import CableIds, CableSpec, add_cable
 from lemmo.sim.clips import ClipIds, ClipSpec, add_clip
 from lemmo.sim.grip import GripWelds, add_grip_welds
 from lemmo.sim.recorder import add_scene_camera
-from lemmo.sim.robot import CONTACT_BIT_CABLE, CONTACT_BIT_RIGID, HandSpec, ImpedanceHand, mat_to_quat, add_hand, downward_grasp_rotation
-from lemmo.sim.sensors import WrenchNoise, WrenchSensor
+from lemmo.sim.robot import CONTACT_BIT_CABLE, CONTACT_BIT_RIGID, FINGERS, HandSpec, ImpedanceHand, mat_to_quat, add_hand, downward_grasp_rotation
+from lemmo.sim.sensors import WrenchNoise, WrenchSensor, pad_load
+from lemmo.sim.tactile import PadLoad
 from lemmo.sim.world import DT_S, SensorRates, SimWorld
 
 ROBOTS = ("leader", "follower")
-WELDED = ("leader",)  # the carrying hand's firm grip is welded (`lemmo.sim.grip`); the follower's stays friction,
-# so its pads carry the stretch's shear that the tactile signals show
+WELDED = ROBOTS  # a firm grip is welded (`lemmo.sim.grip`); the pads report the weld's load (`CableWorld.pad_loads`)
 ANCHOR_BEFORE_FIRST_CLIP_M = 0.20  # the fixture stands this far before the first clip, along its slot
 LAY_DIRECTION = (-0.5, 1.0)  # the cable first lies from the fixture diagonally in front of the clip row
 SETTLE_S = 0.6
@@ -144,6 +144,14 @@ class CableWorld(SimWorld):
         """One physics step, a firm grasp welding the cable link between the pads (`lemmo.sim.grip`)."""
         self.grip.update(self.model, self.data)
         return super().step()
+
+    def pad_loads(self, hand: ImpedanceHand) -> dict[str, PadLoad]:
+        """The pads' loads from their contacts, plus, while the grip is welded, the weld's force on the hand split
+        evenly between the two pads: the load friction would carry, so the tactile images show what the hand feels."""
+        name = next(n for n, h in self.hands.items() if h is hand)
+        held = self.grip.force_on_hand(self.data, name) if name in self.grip.hands else None
+        share = None if held is None else held / len(FINGERS)
+        return {f: pad_load(self.model, self.data, hand.ids.pad_geoms[f], hand.ids.pad_sites[f], share) for f in FINGERS}
 
     def _grasp_initial(self) -> None:
         """Start with the holding hands' fingers closed on the cable, then let the cable settle."""

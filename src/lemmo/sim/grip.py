@@ -1,6 +1,6 @@
 """A firm grasp holds the cable link between the pads with a weld, as many manipulation simulators model grasps.
 
-The cable world welds the leader's grip, the hand that carries the cable (`cable_world.WELDED`).
+The cable world welds both hands' firm grips (`cable_world.WELDED`).
 
 Friction alone lets the coarse, light cable links roll and ride up out of the pads when the hand moves the cable
 against the table or a clip just seated. So, once a hand squeezes with at least `WELD_GRIP_N` per pad, both pads
@@ -8,6 +8,8 @@ touch the cable and the fingers have stopped, the link between the pads is welde
 then (an inactive `mjEQ_WELD` per hand and link, switched on with `eq_active`); the weld is switched off as soon
 as the grip is lowered or the hand opens (a light feed grip lets the cable slide). Contacts still press on the pads,
 so the tactile signals stay; the wrist F/T still measures the cable's tension, carried through the weld.
+What the weld carries is load the pads would carry by friction: `force_on_hand` gives it, and the cable world
+reports it on the pads (`CableWorld.pad_loads`).
 """
 
 from __future__ import annotations
@@ -91,3 +93,16 @@ class GripWelds:
         model.eq_data[eq, :11] = np.r_[np.zeros(3), rot.T @ (data.xpos[other] - data.xpos[body]), relative, 1.0]
         data.eq_active[eq] = 1
         self.held[hand] = link
+
+    def force_on_hand(self, data: mujoco.MjData, hand: str) -> np.ndarray | None:
+        """The force (N, world frame) the held link exerts on `hand` through its weld now; None when not welded.
+
+        A weld's first three constraint rows are the world-frame offset of its anchor on the hand from the one on
+        the link, with Jacobian J_hand - J_link: the rows' force acts on the hand, and its opposite on the link.
+        """
+        link = self.held[hand]
+        if link is None:
+            return None
+        eq = self.eqs[hand][link]
+        rows = np.flatnonzero((data.efc_type[: data.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY) & (data.efc_id[: data.nefc] == eq))
+        return np.array(data.efc_force[rows[:3]]) if len(rows) >= 3 else None

@@ -68,11 +68,13 @@ class WrenchSensor:
         return self.true_wrench(data) + self._bias + self._std * self.rng.standard_normal(6)
 
 
-def pad_load(model: mujoco.MjModel, data: mujoco.MjData, pad_geom: int, pad_site: int) -> PadLoad:
+def pad_load(model: mujoco.MjModel, data: mujoco.MjData, pad_geom: int, pad_site: int, held_force_w: np.ndarray | None = None) -> PadLoad:
     """The load on a gel pad from every contact on `pad_geom`, expressed in the pad frame of `pad_site`.
 
     Normal force presses into the gel (>= 0); shear is the tangential force the object exerts on the gel along
     (u, v); torsion is the moment about the pad normal (out of the gel) about the centre of pressure.
+    `held_force_w` (N, world frame) is load the held object puts on the pad through a grip constraint instead of
+    contact (a weld): it is added at the contacts' centre of pressure.
     """
     r_pad = data.site_xmat[pad_site].reshape(3, 3)
     origin = data.site_xpos[pad_site]
@@ -97,9 +99,14 @@ def pad_load(model: mujoco.MjModel, data: mujoco.MjData, pad_geom: int, pad_site
         total += force_pad
         moment += np.cross(pos_pad, force_pad) + r_pad.T @ torque_w
         weighted_pos += pos_pad * max(-force_pad[2], 0.0)
+    pressed = max(-total[2], 0.0)
+    centre = weighted_pos / pressed if pressed > 1e-9 else np.zeros(3)
+    if held_force_w is not None:
+        held = r_pad.T @ np.asarray(held_force_w, dtype=float)
+        total += held
+        moment += np.cross(centre, held)
     # The object presses into the gel along -n: normal force is -F_n.
     normal = max(-total[2], 0.0)
-    centre = weighted_pos / normal if normal > 1e-9 else np.zeros(3)
     # Moment about the centre of pressure, normal component (right hand about n).
     torsion = moment[2] - (centre[0] * total[1] - centre[1] * total[0])
     return PadLoad(

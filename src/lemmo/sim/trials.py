@@ -15,8 +15,6 @@ import numpy as np
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.sim.cable_world import GRIP_OFFSET_M, HOVER_M, CableWorld, over_clip, world_spec
-from lemmo.sim.robot import FINGERS
-from lemmo.sim.sensors import pad_load
 from lemmo.sim.tactile import PadLoad
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.skills.controller import ActionResult
@@ -109,7 +107,7 @@ def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0)
         robot.move_to("leader", Pose(back, pose.quat_wxyz), speed_m_s=0.05)
     after, _ = world.cable.nearest(world.data, centre)
     follower = world.hands["follower"]
-    loads = {f: pad_load(world.model, world.data, follower.ids.pad_geoms[f], follower.ids.pad_sites[f]) for f in FINGERS} if config.stretched else {}
+    loads = world.pad_loads(follower) if config.stretched else {}
     times, forces, seated, depth = [], [], [], []
 
     def record(p) -> bool:
