@@ -25,7 +25,8 @@ VIDEO_SIZE_PX = (320, 240)
 VIDEO_RATE_HZ = 2.0  # frames per simulated second: offscreen rendering costs ~0.14 s a frame on a 2-core machine
 VIDEO_SPEEDUP = 5.0  # the video plays this much faster than the execution
 # A tighten stroke turns at most 1.5 rad; a cap 30-180 deg from its thread start is 210-360 deg from its seat, so
-# the planner's retries of the stroke (the hand keeps the cap) may need five strokes and the seating one.
+# it may need five strokes. The executor counts each stroke after the first as a retry of the step, whether the
+# planner cycles it (release, grasp, tighten, bounded per cap by the planner) or retries it with the cap held.
 CAP_RETRIES_PER_STEP = 8
 
 

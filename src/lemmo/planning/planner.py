@@ -2,7 +2,9 @@
 -> continue, retry, re-plan or abort.
 
 - `SymbolicPlanner` plans with the learned domain (a classical planner through `lemmo.pddl`) and re-plans from the
-  abstract state after a failed skill.
+  abstract state after a failed skill; a skill whose motion ran out before its condition held, and which the
+  demonstration repeated after a recovery (e.g. release, grasp), gets that recovery and the skill again, a bounded
+  number of times per target (`RecoveryCycle`).
 - `LLMPlanner` asks a chat model, with the demonstration task plan as its in-context example and the new scene's
   camera image and description. Its plan is validated against the domain; an invalid one goes back with the
   validator's reason, for at most `max_rounds` rounds, and is never returned. After a failed skill it gets the
@@ -43,6 +45,11 @@ from lemmo.skills.loading import load_library
 
 PROMPTS = PromptLibrary(Path(__file__).parent / "prompts")
 DEFAULT_MAX_ROUNDS = 3
+# A new target may lie anywhere in the range the demonstrated one was drawn from, so it may need more cycles than
+# the demonstration showed: at most this many times as many, and never fewer than MIN_CYCLES (the recorded cap
+# demonstration makes 4 cycles, so 8; a new cap 210-360 deg from its seat needs at most 4 with 1.5 rad strokes).
+CYCLES_PER_DEMONSTRATED = 2
+MIN_CYCLES = 2
 
 
 @dataclass(frozen=True)
@@ -52,6 +59,45 @@ class StepDecision:
     decision: Decision
     reason: str = ""
     steps: tuple[PlanStep, ...] = ()
+
+
+@dataclass(frozen=True)
+class RecoveryCycle:
+    """A skill the demonstration repeated on the same objects after `recovery`, skills on its target alone."""
+
+    skill: str
+    recovery: tuple[str, ...]
+    demonstrated: int  # the most cycles the demonstration made on one target
+
+    @property
+    def max_cycles(self) -> int:
+        """How many cycles a target of a new scene may get."""
+        return max(MIN_CYCLES, CYCLES_PER_DEMONSTRATED * self.demonstrated)
+
+    def steps(self, target: str, context: str | None) -> tuple[GroundedSkill, ...]:
+        """The recovery on `target`, then the skill again."""
+        return (*(GroundedSkill(s, (target,)) for s in self.recovery),
+                GroundedSkill(self.skill, (target, *([context] if context else []))))
+
+
+def recovery_cycles(demo_plan: DemoTaskPlan) -> dict[str, RecoveryCycle]:
+    """Per skill, the cycle the demonstration shows: the same grounded step again after a non-empty run of steps
+    whose only object is that step's target (tighten cap bottle, release cap, grasp cap, tighten cap bottle)."""
+    recoveries: dict[str, tuple[str, ...]] = {}
+    counts: dict[tuple[str, str], int] = {}
+    steps = demo_plan.steps
+    for i, step in enumerate(steps):
+        j = i + 1
+        while j < len(steps) and steps[j].to_pddl() != step.to_pddl() and steps[j].target == step.target \
+                and steps[j].context is None:
+            j += 1
+        if j == i + 1 or j == len(steps) or steps[j].to_pddl() != step.to_pddl():
+            continue
+        recovery = recoveries.setdefault(step.skill, tuple(s.skill for s in steps[i + 1:j]))
+        if recovery == tuple(s.skill for s in steps[i + 1:j]):
+            counts[(step.skill, step.target)] = counts.get((step.skill, step.target), 0) + 1
+    return {skill: RecoveryCycle(skill, recovery, max(n for (k, _), n in counts.items() if k == skill))
+            for skill, recovery in recoveries.items()}
 
 
 class Planner(Protocol):
@@ -110,6 +156,7 @@ class SymbolicPlanner(_FromDemonstration):
     def __init__(self, demo_plan: DemoTaskPlan, engine: str = "auto"):
         super().__init__(demo_plan)
         self.engine = engine
+        self.cycles = recovery_cycles(demo_plan)
 
     def _solve(self, scene: Scene, state: AbstractState | None = None) -> tuple[GroundedSkill, ...]:
         try:
@@ -133,6 +180,9 @@ class SymbolicPlanner(_FromDemonstration):
             return StepDecision("abort", f"the success condition of {last.step} failed: {last.message}")
         else:
             reason = f"{last.step} returned {last.outcome}" + (f" ({last.diagnosis})" if last.diagnosis else "")
+            cycle = self.cycles.get(last.skill) if last.outcome == "condition_never_met" else None
+            if cycle is not None:
+                return self._cycle(scene, state, history, remaining, cycle, reason)
         if state.done:
             return StepDecision("continue", "every goal holds")
         try:
@@ -142,6 +192,25 @@ class SymbolicPlanner(_FromDemonstration):
         steps = tuple(ground_steps(self.library, self.demo_plan, scene, grounded))
         kind: Decision = "retry" if steps and not last.ok and steps[0].grounded().to_pddl() == last.step else "replan"
         return StepDecision(kind, reason, steps)
+
+    def _cycle(self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord],
+               remaining: Sequence[PlanStep], cycle: RecoveryCycle, reason: str) -> StepDecision:
+        """The demonstrated recovery and the failed skill again, then the remaining steps (a retry of the skill);
+        an abort once the target has had `cycle.max_cycles` cycles or the cycle does not hold from `state`."""
+        last = history[-1]
+        done = sum(r.skill == last.skill and r.target == last.target and r.outcome == "condition_never_met"
+                   for r in history[:-1])
+        if done >= cycle.max_cycles:
+            return StepDecision("abort", f"{reason}; {done} demonstrated cycles of {last.skill} on {last.target} "
+                                         f"used up (at most {cycle.max_cycles})")
+        steps = (*ground_steps(self.library, self.demo_plan, scene, cycle.steps(last.target, last.context)),
+                 *remaining)
+        why = self.remaining_invalid(scene, state, steps)
+        if why is not None:
+            return StepDecision("abort", f"{reason}; the demonstrated cycle does not hold from the state ({why})")
+        names = " -> ".join((*cycle.recovery, cycle.skill))
+        return StepDecision("retry", f"{reason}; cycle {done + 1} of at most {cycle.max_cycles}: {names}, "
+                                     f"as the demonstration does", steps)
 
 
 # ------------------------------------------------------------------------------------------------- the LLM planner
