@@ -26,14 +26,15 @@ RESULTS = Path(__file__).parent / "results" / "eval.json"
 def _from_run(path: Path) -> dict:
     """Per-stage means from a results file's per-stage totals; the run's wall time as measured."""
     run = json.loads(path.read_text())
-    totals, n = run["stage_s_total"], run["trials"]
+    totals, n = dict(run["stage_s_total"]), run["trials"]
+    condition_s = totals.pop("condition_trials", None)  # absent from files written before it was recorded
     per_trial = {k: v / n for k, v in totals.items()}
     trial_s = sum(per_trial.values())
     workers = run["workers"]
     return {"source": str(path), "task": run["task"], "trials": n, "groups": list(run["groups"]), "workers": workers,
             "wall_s": run["wall_s"], "per_trial_s": per_trial, "trial_s": trial_s,
             "table2_estimated_wall_s": trial_s * n / workers,
-            "table1_estimated_wall_s": run["wall_s"] - trial_s * n / workers,
+            "table1_estimated_wall_s": run["wall_s"] - trial_s * n / workers, "condition_trials_s": condition_s,
             "condition_trials": sum(e.get(v, {}).get("n", 0) for e in run["conditions"].values() for v in ("before", "after"))}
 
 
@@ -46,6 +47,7 @@ def _run_here(trials: int, clips: str, condition_trials: int) -> dict:
     result = evaluate(EvalConfig(task="cable", trials=trials, clips=(int(lo), int(hi or lo)), condition_trials=condition_trials))
     wall = time.perf_counter() - started
     per_trial: dict[str, float] = defaultdict(float)
+    condition_s = sum(c.wall_s for c in result.condition_trials)
     for t in result.trials:
         for stage, s in t.stage_s.items():
             per_trial[stage] += s / trials
@@ -55,7 +57,8 @@ def _run_here(trials: int, clips: str, condition_trials: int) -> dict:
     trial_s = sum(per_trial.values())
     return {"source": "this process", "task": "cable", "trials": trials, "groups": list(result.config.groups), "workers": 1,
             "wall_s": wall, "per_trial_s": dict(per_trial), "trial_s": trial_s, "table2_estimated_wall_s": trial_s * trials,
-            "table1_estimated_wall_s": wall - trial_s * trials, "condition_trials": len(result.condition_trials)}
+            "table1_estimated_wall_s": wall - trial_s * trials, "condition_trials_s": condition_s,
+            "condition_trials": len(result.condition_trials)}
 
 
 def main() -> None:
@@ -70,7 +73,7 @@ def main() -> None:
     out.update({
         "machine": f"{platform.node()} ({os.cpu_count()} cores), load average {os.getloadavg()[0]:.1f} at the end",
         "extrapolated_20x5_s": {"sequential": round(twenty), "workers_2": round(twenty / 2)}, "target_s": TARGET_S,
-        "per_condition_trial_s": round(out["table1_estimated_wall_s"] * out["workers"] / max(out["condition_trials"], 1), 1),
+        "per_condition_trial_s": None if out["condition_trials_s"] is None else round(out["condition_trials_s"] / max(out["condition_trials"], 1), 1),
     })  # fmt: skip
     out = {k: ({s: round(x, 2) for s, x in v.items()} if k == "per_trial_s" else round(v, 1) if isinstance(v, float) else v)
            for k, v in out.items()}
@@ -82,7 +85,7 @@ def main() -> None:
     print(f"{'one trial, all groups':<28}{out['trial_s']:>10.1f}")
     print(f"run: {out['wall_s']:.0f} s wall for {out['trials']} trials with {out['workers']} worker(s); Table II part "
           f"~{out['table2_estimated_wall_s']:.0f} s, Table I part ~{out['table1_estimated_wall_s']:.0f} s "
-          f"({out['condition_trials']} condition trials, ~{out['per_condition_trial_s']} s each)")
+          f"({out['condition_trials']} condition trials, {out['per_condition_trial_s'] or 'unrecorded'} s each)")
     print(f"20 x 5: {twenty / 60:.1f} min sequential, {twenty / 120:.1f} min with 2 workers (target {TARGET_S / 60:.0f} min)")
     print(f"written: {RESULTS}")
 

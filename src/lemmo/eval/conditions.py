@@ -12,6 +12,8 @@ says the cable is seated: "met too early" (success returned, clip empty) and "fo
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 from pydantic import BaseModel, Field
 
@@ -50,6 +52,7 @@ class ConditionTrial(BaseModel):
     returns: list[str] = Field(default_factory=list, description="'skill: outcome' in order")
     seated: bool | None = None
     error: str | None = None
+    wall_s: float = 0.0
 
 
 def _key(skill: str, variant: str) -> str:
@@ -90,12 +93,14 @@ def specs(demo_plan: DemoTaskPlan, rows: tuple[str, ...], trials: int, seed: int
 def run_condition_trial(spec: ConditionSpec) -> ConditionTrial:
     """Run one condition trial (top-level, for worker processes and Ray). A failure is recorded, never raised."""
     task, chain = ROWS[spec.row]
+    started = time.perf_counter()
     try:
         check_task(task)
-        return _cap_trial(spec) if task == "cap" else _cable_trial(spec, chain)
+        trial = _cap_trial(spec) if task == "cap" else _cable_trial(spec, chain)
     except Exception as err:  # noqa: BLE001 - recorded as this trial's failure
-        return ConditionTrial(row=spec.row, version=spec.version, index=spec.index, success=False,
-                              error=str(err) if isinstance(err, LemmoError) else f"{type(err).__name__}: {err}")
+        trial = ConditionTrial(row=spec.row, version=spec.version, index=spec.index, success=False,
+                               error=str(err) if isinstance(err, LemmoError) else f"{type(err).__name__}: {err}")
+    return trial.model_copy(update={"wall_s": time.perf_counter() - started})
 
 
 def _condition(spec: ConditionSpec, skill: str, variant: str = ""):

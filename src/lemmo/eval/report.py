@@ -37,7 +37,7 @@ def results_json(result: EvalResult) -> dict[str, Any]:
                                                       if c.error is None else c.error for c in runs).most_common(3))}
         entry["n"] = max((v["n"] for v in entry.values()), default=0)
         conditions[row] = entry
-    stage_s: Counter = Counter()
+    stage_s: Counter = Counter({"condition_trials": sum(c.wall_s for c in result.condition_trials)})
     for t in result.trials:
         stage_s.update(t.stage_s)
         for g in t.groups.values():
