@@ -109,3 +109,16 @@ def test_on_the_bench_every_stroke_after_the_first_follows_a_release_and_a_grasp
             assert [r.skill for r in runs[i - 2:i]] == ["release", "grasp"] and runs[i - 3].skill == "tighten"
             assert runs[i - 3].outcome == "condition_never_met" and runs[i - 3].decision == "retry"
         assert runs[strokes[-1]].ok
+
+
+def test_the_executor_leaves_demonstrated_cycles_to_the_planners_bound():
+    """A cycled retry is not capped by the per-step retry bound (the planner bounds cycles per target)."""
+    from lemmo.planning.executor import ExecutionBounds, Executor
+    from lemmo.planning.planner import StepDecision
+
+    bounded = Executor._bounded
+    self = type("E", (), {"bounds": ExecutionBounds(max_retries_per_step=2)})()
+    step = "(tighten cap bottle)"
+    attempts = {step: 5}
+    assert bounded(self, StepDecision("retry", "ran out", cycle=True), step, attempts, 0).decision == "retry"
+    assert bounded(self, StepDecision("retry", "ran out"), step, attempts, 0).decision == "abort"

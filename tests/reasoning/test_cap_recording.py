@@ -72,7 +72,7 @@ def test_the_learned_tighten_threshold_lies_between_the_running_and_the_seating_
 
 def test_the_learned_plan_seats_both_caps_of_a_new_scene(cap_recording):
     """Record -> analyze -> plan a new scene -> execute: the recording is the session's, the execution ~20 s."""
-    from lemmo.cli.execute import SimExecution, execution_bounds
+    from lemmo.cli.execute import SimExecution
     from lemmo.planning import execute, make_planner
     from lemmo.scene import random_cap_scene
 
@@ -82,7 +82,7 @@ def test_the_learned_plan_seats_both_caps_of_a_new_scene(cap_recording):
     plan = planner.plan(scene)
     sim = SimExecution(scene, seed=1)
     try:
-        log = execute(plan, sim.robot, scene, planner, execution_bounds(scene))
+        log = execute(plan, sim.robot, scene, planner)
         outcome = sim.outcome()
     finally:
         sim.close()

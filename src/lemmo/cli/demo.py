@@ -55,7 +55,7 @@ def register(app: typer.Typer) -> None:
         if task not in ("cable", "cap"):
             raise LemmoError(f"--task {task!r}: expected cable or cap")
         os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: recording and video render offscreen
-        from lemmo.cli.execute import VIDEO_RATE_HZ, VIDEO_SPEEDUP, SimExecution, execution_bounds, print_record
+        from lemmo.cli.execute import VIDEO_RATE_HZ, VIDEO_SPEEDUP, SimExecution, print_record
         from lemmo.demonstration import load
         from lemmo.planning import execute as run_plan
         from lemmo.planning import make_planner
@@ -99,7 +99,7 @@ def register(app: typer.Typer) -> None:
             run.write_model("plan.json", plan)
             console.print(f"plan: {len(plan.steps)} steps, {plan.provenance.rounds} round(s)", highlight=False)
             log = stages.run("execute", "the plan in the simulator, the planner monitoring each return",
-                             lambda: run_plan(plan, sim.robot, scene, planner, execution_bounds(scene),
+                             lambda: run_plan(plan, sim.robot, scene, planner,
                                               progress=lambda r: print_record(console, r)))
             outcome = sim.outcome()
             frames, fps = sim.frames, sim.fps

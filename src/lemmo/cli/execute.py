@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
 import typer
@@ -18,25 +17,9 @@ from rich.console import Console
 from lemmo.errors import LemmoError
 from lemmo.scene.model import Scene
 
-if TYPE_CHECKING:
-    from lemmo.planning.executor import ExecutionBounds
-
 VIDEO_SIZE_PX = (320, 240)
 VIDEO_RATE_HZ = 2.0  # frames per simulated second: offscreen rendering costs ~0.14 s a frame on a 2-core machine
 VIDEO_SPEEDUP = 5.0  # the video plays this much faster than the execution
-# A tighten stroke turns at most 1.5 rad; a cap 30-180 deg from its thread start is 210-360 deg from its seat, so
-# it may need five strokes. The executor counts each stroke after the first as a retry of the step, whether the
-# planner cycles it (release, grasp, tighten, bounded per cap by the planner) or retries it with the cap held.
-CAP_RETRIES_PER_STEP = 8
-
-
-def execution_bounds(scene: Scene) -> ExecutionBounds:
-    """The executor's bounds for a scene: the defaults, with room for every tighten stroke of a cap scene."""
-    from lemmo.planning.executor import ExecutionBounds
-
-    return ExecutionBounds(max_retries_per_step=CAP_RETRIES_PER_STEP) if scene.task == "cap" else ExecutionBounds()
-
-
 class SimExecution:
     """A simulated world for a scene: `robot` is the RobotController the executor drives."""
 
@@ -141,7 +124,7 @@ def register(app: typer.Typer) -> None:
         console = Console()
         sim = SimExecution(loaded, seed=seed)
         try:
-            log = run_plan(loaded_plan, sim.robot, loaded, planner, execution_bounds(loaded),
+            log = run_plan(loaded_plan, sim.robot, loaded, planner,
                            progress=None if as_json else (lambda r: print_record(console, r)))
             outcome = sim.outcome()
         finally:

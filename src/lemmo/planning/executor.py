@@ -225,7 +225,7 @@ class Executor:
 
     def _bounded(self, decision: StepDecision, step: PlanStep, attempts: dict[str, int], replans: int) -> StepDecision:
         """The planner's decision, or an abort once it would pass a bound."""
-        if decision.decision == "retry" and attempts[str(step)] > self.bounds.max_retries_per_step:
+        if decision.decision == "retry" and not decision.cycle and attempts[str(step)] > self.bounds.max_retries_per_step:
             return StepDecision("abort", f"{step} failed {attempts[str(step)]} times "
                                          f"(at most {self.bounds.max_retries_per_step} retries): {decision.reason}")
         if decision.decision == "replan" and replans >= self.bounds.max_replans:

@@ -59,6 +59,7 @@ class StepDecision:
     decision: Decision
     reason: str = ""
     steps: tuple[PlanStep, ...] = ()
+    cycle: bool = False  # a demonstrated recovery cycle: bounded by the planner per target, not per step
 
 
 @dataclass(frozen=True)
@@ -210,7 +211,7 @@ class SymbolicPlanner(_FromDemonstration):
             return StepDecision("abort", f"{reason}; the demonstrated cycle does not hold from the state ({why})")
         names = " -> ".join((*cycle.recovery, cycle.skill))
         return StepDecision("retry", f"{reason}; cycle {done + 1} of at most {cycle.max_cycles}: {names}, "
-                                     f"as the demonstration does", steps)
+                                     f"as the demonstration does", steps, cycle=True)
 
 
 # ------------------------------------------------------------------------------------------------- the LLM planner
