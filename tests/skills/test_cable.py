@@ -144,7 +144,7 @@ def test_insert_pushes_down_until_the_clip_kinds_condition_holds_on_the_lips_the
     push, push_on = two_robots.calls
     assert push.args["until"] == Engaged(default, engage_n)
     assert push_on.args["until"] == Travelled(0.002)
-    assert push_on.args["max_distance_m"] == pytest.approx(0.004)
+    assert push_on.args["max_distance_m"] == pytest.approx(0.008)
     assert all(np.allclose(c.args["direction"], [0, 0, -1]) for c in (push, push_on))
     assert two_robots.profiles["follower"] == [0.0]  # 3 samples into the push: the first, then 2 mm on
     assert two_robots.perception.poses["follower"].position_m[2] == pytest.approx(start_z - 0.006)
