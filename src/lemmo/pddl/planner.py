@@ -38,8 +38,8 @@ class PlanningError(LemmoError):
     """No plan was found (unsolvable, or the engine gave up), or the engine asked for is not installed."""
 
 
-@functools.cache
 def _environment() -> Environment:
+    """A fresh environment per solve: one shared across problems keeps their names and refuses to reuse them."""
     from unified_planning.environment import Environment
 
     env = Environment()
@@ -48,6 +48,7 @@ def _environment() -> Environment:
     return env
 
 
+@functools.cache
 def available_engines() -> tuple[str, ...]:
     """The engines of ENGINES that are installed here, in order of preference."""
     installed = set(_environment().factory.engines)
