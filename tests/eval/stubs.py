@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from types import SimpleNamespace
 
+import pytest
 from planning.doubles import CableBench
 from planning.fixtures import cable_demo_plan
 
@@ -50,6 +51,8 @@ def install(monkeypatch=None) -> None:
 
 
 def stub_trial(spec):
-    """run_trial with the stand-ins installed (top-level, for worker processes)."""
-    install()
-    return trial_module.run_trial(spec)
+    """run_trial with the stand-ins installed (top-level, for worker processes); the originals come back after, so a
+    sequential run in the test process leaves nothing patched."""
+    with pytest.MonkeyPatch.context() as patch:
+        install(patch)
+        return trial_module.run_trial(spec)
