@@ -8,20 +8,16 @@ skill becomes a ground-truth `Segment`. Reuses the cable demonstrator's pieces (
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from lemmo.demonstration import DemonstrationWriter
 from lemmo.demonstration.ground_truth import GroundTruth, Segment
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.sim.cap_world import ROBOT, CapWorld, world_spec
-from lemmo.sim.demonstrator import RecordReport, _span
-from lemmo.sim.preview import write_preview
-from lemmo.sim.recorder import Recorder, camera_calibration, demonstration_meta
+from lemmo.sim.demonstrator import RecordReport, _span, record_demonstration
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.skills.controller import ActionResult
@@ -161,19 +157,6 @@ class CapDemonstrator:
 
 
 def record_cap(scene: Scene, out: str | Path, seed: int = 0, preview_dir: str | Path | None = None) -> RecordReport:
-    """Record the cap demonstration in `scene` (every sensor, camera included) into `out` (HDF5); with
-    `preview_dir`, also a contact sheet and a video of it there."""
-    started = time.perf_counter()
-    world = CapWorld(world_spec(scene), seed=seed)
-    robot = SimRobot(world)
-    demonstrator = CapDemonstrator(world, robot, seed=seed)
-    calibration = camera_calibration(world.model, world.data, 320, 240)
-    with DemonstrationWriter(out, demonstration_meta(scene, world, calibration)) as writer:
-        recorder = Recorder(world, writer, seed=seed)
-        t0 = world.t_s
-        demonstrator.demonstrate(scene.goal_order)
-        recorder.close()
-        truth = demonstrator.ground_truth()
-        writer.set_ground_truth(truth)
-    preview = write_preview(out, preview_dir, truth, recorder.loads, recorder.synths) if preview_dir is not None else None
-    return RecordReport(path=Path(out), duration_s=world.t_s - t0, wall_s=time.perf_counter() - started, seated=world.seated(), preview=preview)
+    """Record the cap demonstration in `scene` into `out` (see `record_demonstration`)."""
+    return record_demonstration(scene, out, lambda: CapWorld(world_spec(scene), seed=seed), CapDemonstrator,
+                                seed, preview_dir)

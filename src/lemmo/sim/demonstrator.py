@@ -10,6 +10,7 @@ goes through `SimRobot`, and each becomes a ground-truth `Segment`.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -24,6 +25,7 @@ from lemmo.sim.preview import write_preview
 from lemmo.sim.recorder import Recorder, camera_calibration, demonstration_meta
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import REACH, SimRobot
+from lemmo.sim.world import SimWorld
 from lemmo.skills.controller import ActionResult
 
 SAG_M = 0.02  # the leader stops this much short of the cable's length along its route, then draws it taut
@@ -264,7 +266,7 @@ def _span(result: ActionResult, duration_s: float) -> ActionResult:
 
 @dataclass(frozen=True)
 class RecordReport:
-    """What `record_cable` did: the file, the simulated and wall durations, each clip's final state."""
+    """What a recording did: the file, the simulated and wall durations, each clip's final state."""
 
     path: Path
     duration_s: float
@@ -273,13 +275,16 @@ class RecordReport:
     preview: tuple[Path, Path] | None = None
 
 
-def record_cable(scene: Scene, out: str | Path, seed: int = 0, preview_dir: str | Path | None = None) -> RecordReport:
-    """Record the paper's cable demonstration in `scene` (every sensor, camera included) into `out` (HDF5);
-    with `preview_dir`, also a contact sheet and a video of it there."""
+def record_demonstration(
+    scene: Scene, out: str | Path, make_world: Callable[[], SimWorld], demonstrator_type: type,
+    seed: int = 0, preview_dir: str | Path | None = None,
+) -> RecordReport:
+    """Record a scripted demonstration of `scene` in the world `make_world` builds (every sensor, camera included)
+    into `out` (HDF5), ground truth beside it; with `preview_dir`, also a contact sheet and a video there."""
     started = time.perf_counter()
-    world = CableWorld(world_spec(scene), seed=seed)
+    world = make_world()
     robot = SimRobot(world)
-    demonstrator = CableDemonstrator(world, robot, seed=seed)
+    demonstrator = demonstrator_type(world, robot, seed=seed)
     calibration = camera_calibration(world.model, world.data, 320, 240)
     with DemonstrationWriter(out, demonstration_meta(scene, world, calibration)) as writer:
         recorder = Recorder(world, writer, seed=seed)
@@ -289,5 +294,11 @@ def record_cable(scene: Scene, out: str | Path, seed: int = 0, preview_dir: str 
         truth = demonstrator.ground_truth()
         writer.set_ground_truth(truth)
     preview = write_preview(out, preview_dir, truth, recorder.loads, recorder.synths) if preview_dir is not None else None
-    seated = world.seated()
-    return RecordReport(path=Path(out), duration_s=world.t_s - t0, wall_s=time.perf_counter() - started, seated=seated, preview=preview)
+    return RecordReport(path=Path(out), duration_s=world.t_s - t0, wall_s=time.perf_counter() - started,
+                        seated=world.seated(), preview=preview)
+
+
+def record_cable(scene: Scene, out: str | Path, seed: int = 0, preview_dir: str | Path | None = None) -> RecordReport:
+    """Record the paper's cable demonstration in `scene` into `out` (see `record_demonstration`)."""
+    return record_demonstration(scene, out, lambda: CableWorld(world_spec(scene), seed=seed), CableDemonstrator,
+                                seed, preview_dir)
