@@ -23,10 +23,10 @@ from lemmo.sim.cable import CableIds, CableSpec, add_cable
 from lemmo.sim.clips import ClipIds, ClipSpec, add_clip
 from lemmo.sim.grip import GripWelds, add_grip_welds
 from lemmo.sim.recorder import add_scene_camera
-from lemmo.sim.robot import CONTACT_BIT_CABLE, CONTACT_BIT_RIGID, FINGERS, HandSpec, ImpedanceHand, mat_to_quat, add_hand, downward_grasp_rotation
+from lemmo.sim.robot import FINGERS, HandSpec, ImpedanceHand, mat_to_quat, add_hand, downward_grasp_rotation
 from lemmo.sim.sensors import WrenchNoise, WrenchSensor, pad_load
 from lemmo.sim.tactile import PadLoad
-from lemmo.sim.world import DT_S, SensorRates, SimWorld
+from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
 
 ROBOTS = ("leader", "follower")
 WELDED = ROBOTS  # a firm grip is welded (`lemmo.sim.grip`); the pads report the weld's load (`CableWorld.pad_loads`)
@@ -178,20 +178,7 @@ def hold_pose(spec: CableWorldSpec, arc_m: float) -> Pose:
 
 def build_mjspec(spec: CableWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.MjSpec:
     """The MjSpec of the cable world: options, table, light, cable, clips, hands."""
-    mj = mujoco.MjSpec()
-    mj.modelname = "lemmo_cable"
-    mj.option.timestep = DT_S
-    mj.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    mj.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    mj.option.impratio = 1.0
-    mj.visual.global_.offwidth = 640
-    mj.visual.global_.offheight = 480
-    world = mj.worldbody
-    world.add_light(pos=[0.5, 0.0, 1.5], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8])
-    world.add_geom(
-        name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.6, 0.8, 0.02], pos=[0.45, 0.0, -0.02], rgba=[0.78, 0.74, 0.68, 1],
-        friction=[0.5, 0.005, 0.0001], contype=CONTACT_BIT_RIGID, conaffinity=CONTACT_BIT_RIGID | CONTACT_BIT_CABLE,
-    )  # fmt: skip
+    mj = new_mjspec("lemmo_cable")
     add_scene_camera(mj)
     add_cable(mj, spec.cable)
     for clip in spec.clips:

@@ -75,20 +75,20 @@ class SimRobot:
         return self.world.t_s
 
     def resistance_force_n(self, robot: str | None = None) -> float:
-        name = self._robot(robot)
-        motion = self._motion.get(name)
-        if motion is None:
-            return 0.0
-        force, _ = self.wrench_table(name)
-        return float(-(force - motion.force_tare_n) @ motion.direction)
+        return self._resistance(robot, torque=False)
 
     def resistance_torque_nm(self, robot: str | None = None) -> float:
+        return self._resistance(robot, torque=True)
+
+    def _resistance(self, robot: str | None, torque: bool) -> float:
+        """The tared force (or torque) component opposing the running motion; 0 with no motion running."""
         name = self._robot(robot)
         motion = self._motion.get(name)
         if motion is None:
             return 0.0
-        _, torque = self.wrench_table(name)
-        return float(-(torque - motion.torque_tare_nm) @ motion.direction)
+        force, moment = self.wrench_table(name)
+        value, tare = (moment, motion.torque_tare_nm) if torque else (force, motion.force_tare_n)
+        return float(-(value - tare) @ motion.direction)
 
     def is_grasped(self, robot: str | None = None) -> bool:
         hand = self.world.hands[self._robot(robot)]
