@@ -292,6 +292,7 @@ def record_demonstration(
         demonstrator.demonstrate(scene.goal_order)
         recorder.close()
         truth = demonstrator.ground_truth()
+        truth.tactile_loads = recorder.load_tracks()
         writer.set_ground_truth(truth)
     preview = write_preview(out, preview_dir, truth, recorder.loads, recorder.synths) if preview_dir is not None else None
     return RecordReport(path=Path(out), duration_s=world.t_s - t0, wall_s=time.perf_counter() - started,

@@ -13,6 +13,7 @@ import mujoco
 import numpy as np
 
 from lemmo.demonstration import CameraCalibration, DemonstrationMeta, DemonstrationWriter
+from lemmo.demonstration.ground_truth import PadLoadTrack
 from lemmo.scene.model import Scene
 from lemmo.sim.robot import FINGERS
 from lemmo.sim.tactile import GelPadConfig, TactileImageSynth
@@ -72,7 +73,7 @@ class Recorder:
         self.width, self.height = camera_size_px
         os.environ.setdefault("MUJOCO_GL", "egl")
         self.renderer = mujoco.Renderer(world.model, height=self.height, width=self.width)
-        self.loads: dict[str, list] = {}  # tactile loads as recorded, for the preview's arrows
+        self.loads: dict[str, list] = {}  # tactile loads as recorded, for the preview's arrows and the ground truth
         world.listeners.append(self._on_sample)
         world.camera_listeners.append(self._on_camera)
         world.tactile_enabled = True
@@ -88,6 +89,18 @@ class Recorder:
     def _on_camera(self, sample: Sample) -> None:
         self.renderer.update_scene(self.world.data, camera=CAMERA_NAME)
         self.writer.append(f"camera/{CAMERA_NAME}", sample.t_s, frames=self.renderer.render())
+
+    def load_tracks(self) -> dict[str, PadLoadTrack]:
+        """The pad loads as recorded, keyed '<robot>/<finger>', for the ground truth (tactile evaluation)."""
+        return {
+            stream.removeprefix("tactile/"): PadLoadTrack(
+                t_s=[t for t, _ in samples], normal_force_n=[p.normal_force_n for _, p in samples],
+                shear_u_n=[p.shear_force_n[0] for _, p in samples], shear_v_n=[p.shear_force_n[1] for _, p in samples],
+                torsion_nm=[p.torsion_nm for _, p in samples], center_u_m=[p.center_m[0] for _, p in samples],
+                center_v_m=[p.center_m[1] for _, p in samples],
+            )  # fmt: skip
+            for stream, samples in self.loads.items()
+        }
 
     def close(self) -> None:
         self.renderer.close()
