@@ -19,7 +19,7 @@ sourcing, where twisted flow and uniform flow share by how far each stands above
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -41,8 +41,17 @@ class AnalyticParams:
     shear_change_px: float = 0.6  # ... or its change over the window ...
     shear_per_expansion: float = 0.3  # ... plus this much per px of expansion (an off-centre contact shifts the mean)
     torsion_px: float = 0.6  # rotation of a torque ...
-    torsion_change_px: float = 0.4  # ... or its change over the window ...
-    torsion_per_expansion: float = 0.1  # ... plus this much per px of expansion
+    torsion_change_px: float = 0.1  # ... or its change over the window ...
+    torsion_per_expansion: float = 0.1  # ... plus this much per px of expansion (the change: per px of its change) ...
+    torsion_per_shear: float = 0.03  # ... and per px of translation (a shear off the contact's centre turns the
+    # fitted field a little)
+    grip_shear_px: float = 0.8  # translation since the grip settled (its own offset, scaled with the expansion,
+    # removed) of a linear force ...
+    grip_shear_per_expansion: float = 0.02  # ... plus this much per px of expansion
+    grip_torsion_px: float = 0.1  # rotation since the grip settled of a torque (about 4 mN*m on a GelSight Mini-like
+    # gel) ...
+    grip_torsion_per_expansion: float = 0.002  # ... plus this much per px of expansion
+    spike_frames: int = 3  # field statistics are median-filtered over this many frames: a one-frame jolt is no pattern
     softness: float = 0.25  # logistic width, relative to the threshold
 
 
@@ -69,8 +78,61 @@ def _window_ends(stats: FieldStats, values: np.ndarray, params: AnalyticParams) 
     return ends[0], ends[1]
 
 
+def _despiked(stats: FieldStats, frames: int) -> FieldStats:
+    """`stats` with each statistic replaced by its running median over `frames` usable frames (odd; 1: unchanged),
+    so that a load held for a single frame (a jolt as the fingers settle) moves nothing."""
+    if frames <= 1 or stats.valid.sum() < frames:
+        return stats
+    ok = np.flatnonzero(stats.valid)
+    half = frames // 2
+
+    def median(values: np.ndarray) -> np.ndarray:
+        usable = values[ok]
+        padded = np.concatenate([usable[:1].repeat(half, 0), usable, usable[-1:].repeat(half, 0)])
+        windows = np.stack([padded[k : k + len(usable)] for k in range(frames)])
+        out = values.copy()
+        out[ok] = np.median(windows, axis=0)
+        return out
+
+    return replace(
+        stats, translation_px=median(stats.translation_px), expansion_px=median(stats.expansion_px),
+        rotation_px=median(stats.rotation_px), magnitude_px=median(stats.magnitude_px),
+    )  # fmt: skip
+
+
+def _since_grip(
+    stats: FieldStats, contact: np.ndarray, loading: np.ndarray, params: AnalyticParams
+) -> tuple[np.ndarray, np.ndarray]:
+    """Translation (N, 2) and rotation (N,) since the grip settled; NaN outside contacts and before it settles.
+
+    In each run of contact frames the grip has settled where the expansion first reaches 90 % of what it is when
+    it stops rising (at once for a contact already there as the recording starts). The field then is the
+    contact's own offset (an off-centre contact shifts the mean and may turn the fit a little); it is scaled with
+    the expansion (a firmer grip, a larger offset) and taken off, so that a small pull or twist stands out from a
+    large grip.
+    """
+    translation = np.full((len(stats), 2), np.nan)
+    rotation = np.full(len(stats), np.nan)
+    usable = contact & stats.valid
+    edges = np.flatnonzero(np.diff(np.r_[0, usable.astype(np.int8), 0]))
+    for start, end in zip(edges[::2], edges[1::2]):
+        settled = start
+        if start > 0 or loading[start]:
+            rising = np.flatnonzero(~loading[start:end])
+            if not len(rising):
+                continue
+            held = start + rising[0]
+            reached = stats.expansion_px[start : held + 1] >= 0.9 * stats.expansion_px[held]
+            settled = start + int(np.argmax(reached))
+        scale = np.clip(stats.expansion_px[settled:end] / max(abs(float(stats.expansion_px[settled])), 1e-6), 0.0, 2.0)
+        translation[settled:end] = stats.translation_px[settled:end] - scale[:, None] * stats.translation_px[settled]
+        rotation[settled:end] = stats.rotation_px[settled:end] - scale * stats.rotation_px[settled]
+    return translation, rotation
+
+
 def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams()) -> PatternStream:
     """Per-frame pattern probabilities of one sensor from its field statistics."""
+    stats = _despiked(stats, params.spike_frames)
     s = params.softness
     e_before, e_after = _window_ends(stats, stats.expansion_px, params)
     tu_before, tu_after = _window_ends(stats, stats.translation_px[:, 0], params)
@@ -91,13 +153,25 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     p_contact = _logistic((stats.magnitude_px / params.contact_px - 1.0) / s)
 
     load, load_change = np.abs(stats.expansion_px), np.abs(e_change)
-    shear_ratio = np.maximum(
-        np.linalg.norm(stats.translation_px, axis=1) / (params.shear_px + params.shear_per_expansion * load),
-        shear_change / (params.shear_change_px + params.shear_per_expansion * load_change),
+    shear = np.linalg.norm(stats.translation_px, axis=1)
+    grip_translation, grip_rotation = _since_grip(stats, p_contact > 0.5, p_load > 0.5, params)
+    grip_shear = np.linalg.norm(grip_translation, axis=1)
+    shear_ratio = np.nanmax(
+        [
+            shear / (params.shear_px + params.shear_per_expansion * load),
+            shear_change / (params.shear_change_px + params.shear_per_expansion * load_change),
+            grip_shear / (params.grip_shear_px + params.grip_shear_per_expansion * load),
+        ],
+        axis=0,
     )
-    torsion_ratio = np.maximum(
-        np.abs(stats.rotation_px) / (params.torsion_px + params.torsion_per_expansion * load),
-        torsion_change / (params.torsion_change_px + params.torsion_per_expansion * load_change),
+    shear_turn = params.torsion_per_shear * np.fmax(shear, np.nan_to_num(grip_shear))
+    torsion_ratio = np.nanmax(
+        [
+            np.abs(stats.rotation_px) / (params.torsion_px + params.torsion_per_expansion * load + shear_turn),
+            torsion_change / (params.torsion_change_px + params.torsion_per_expansion * load_change + params.torsion_per_shear * shear_change),
+            np.abs(grip_rotation) / (params.grip_torsion_px + params.grip_torsion_per_expansion * load + params.torsion_per_shear * np.nan_to_num(grip_shear)),
+        ],
+        axis=0,
     )
     p_shear, p_twist = _logistic((shear_ratio - 1.0) / s), _logistic((torsion_ratio - 1.0) / s)
     twist_share = _logistic((torsion_ratio - shear_ratio) / s)  # which of the two stands out more
