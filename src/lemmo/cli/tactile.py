@@ -9,6 +9,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from lemmo.eval.tactile import HELD_OUT_SEEDS, TactileEvalReport
 from lemmo.tactile.segment import Segmentation
 
 console = Console() if sys.stdout.isatty() else Console(width=140)
@@ -135,6 +136,85 @@ def train(
 
     report = train_model(data, out, init, epochs, batch_size, learning_rate, seed=seed, threads=threads)
     typer.echo(report.model_dump_json(indent=2))
+
+
+def _choice(value: str, options: tuple[str, ...], flag: str) -> list[str]:
+    """'both' or one of `options`, as a list."""
+    if value == "both":
+        return list(options)
+    if value not in options:
+        raise typer.BadParameter(f"expected {', '.join(options)} or both, got '{value}'", param_hint=flag)
+    return [value]
+
+
+def _seeds(text: str) -> list[int]:
+    try:
+        seeds = [int(part) for part in text.split(",") if part.strip()]
+    except ValueError:
+        raise typer.BadParameter(f"expected comma-separated integers, e.g. 101,102,103, got '{text}'", param_hint="--seeds") from None
+    if not seeds:
+        raise typer.BadParameter("expected at least one seed", param_hint="--seeds")
+    return seeds
+
+
+@app.command("eval")
+def eval_(
+    classifier: str = typer.Option("both", help="analytic | timesformer | both"),
+    task: str = typer.Option("both", help="cable | cap | both"),
+    seeds: str = typer.Option(",".join(map(str, HELD_OUT_SEEDS)), help="Held-out demonstration seeds, comma-separated (never used for "
+                              "training the shipped TimeSformer or setting the analytic thresholds)."),  # fmt: skip
+    demos: Path | None = typer.Option(None, help="Folder caching the recordings by task and seed (default: a "
+                                      "temporary folder, removed afterwards)."),  # fmt: skip
+    json_out: Path | None = typer.Option(None, "--json", help="Write the report (JSON) here."),
+    tolerance_s: float = typer.Option(0.3, min=0.0, help="Event match window, +- seconds."),
+) -> None:
+    """Measured quality on held-out simulated demonstrations: clip-level confusion and event precision/recall/F1."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from lemmo.eval.tactile import CLASSIFIERS, TASKS, evaluate_tactile
+    from lemmo.utils.atomic import write_text_atomic
+
+    classifiers, tasks, seed_list = _choice(classifier, CLASSIFIERS, "--classifier"), _choice(task, TASKS, "--task"), _seeds(seeds)
+    steps = len(tasks) * len(seed_list) * (1 + len(classifiers))
+    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
+                  console=Console(stderr=True)) as bar:  # fmt: skip
+        job = bar.add_task("tactile eval", total=steps)
+        started = []
+
+        def progress(description: str) -> None:
+            if started:
+                bar.advance(job)
+            started.append(description)
+            bar.update(job, description=description)
+
+        report = evaluate_tactile(tasks, classifiers, seed_list, demos, tolerance_s, progress=progress)
+        bar.advance(job)
+    _print_report(report)
+    if json_out is not None:
+        write_text_atomic(json_out, report.model_dump_json(indent=2))
+        console.print(f"wrote {json_out}")
+
+
+def _print_report(report: TactileEvalReport) -> None:
+    table = Table(title=f"tactile events (match +-{report.tolerance_s:g} s) and clips, held-out simulated demonstrations",
+                  pad_edge=False)  # fmt: skip
+    for col in ("task", "classifier", "seeds", "true", "detected", "precision", "recall", "F1", "clip accuracy"):
+        table.add_column(col, justify="left" if col in ("task", "classifier", "seeds") else "right", no_wrap=True)
+    for r in report.results:
+        best = report.best_classifier.get(r.task) == r.classifier
+        table.add_row(r.task, r.classifier + (" *" if best else ""), ",".join(map(str, r.seeds)), str(r.events.true_events),
+                      str(r.events.detected), f"{r.events.precision:.3f}", f"{r.events.recall:.3f}", f"{r.events.f1:.3f}",
+                      f"{r.clip_accuracy:.3f}")  # fmt: skip
+    console.print(table)
+    for r in report.results:
+        confusion = Table(title=f"{r.task} / {r.classifier}: clips, true (rows) x predicted", pad_edge=False)
+        confusion.add_column("true", no_wrap=True)
+        for label in r.confusion.labels:
+            confusion.add_column(label, justify="right", no_wrap=True)
+        for label, row in zip(r.confusion.labels, r.confusion.counts):
+            confusion.add_row(label, *map(str, row))
+        console.print(confusion)
+    console.print("* the better classifier of the task (higher event F1)")
 
 
 def register(main: typer.Typer) -> None:

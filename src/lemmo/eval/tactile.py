@@ -1,0 +1,452 @@
+"""Measured tactile quality on held-out simulated demonstrations (`lemmo tactile eval`).
+
+The truth comes from the pad loads the simulator synthesised the tactile images from (`GroundTruth.tactile_loads`),
+never from the images: thresholds on the physical load (normal force, shear, torsion) give
+
+- per sensor and frame, the true marker-flow pattern of the clip centred on the frame (for the clip-level
+  confusion matrix): the normal force rising or falling across the window is sourcing or sinking; otherwise
+  torsion is twisted flow, shear uniform flow, a held contact sourcing, nothing no contact;
+- per robot (fingers merged: contact on one finger is contact, the larger load of the two counts), the true
+  events in the vocabulary of `lemmo.tactile.segment`: grasped when contact starts, under_linear_force /
+  under_torque while the shear / torsion is held above its threshold (with hysteresis), grasped again when it
+  falls back, released when the normal force starts falling to zero and contact_ended when it gets there.
+  Loads held for less than `min_hold_s` (contact chatter, a one-frame spike as the fingers settle) are no status.
+
+Detected events are matched one-to-one to true events of the same robot and kind within +-`tolerance_s`.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from collections.abc import Callable, Iterable
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from lemmo.demonstration.ground_truth import PadLoadTrack, read_ground_truth
+from lemmo.errors import LemmoError
+from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
+from lemmo.tactile.segment import EventStatus
+
+TASKS = ("cable", "cap")
+CLASSIFIERS = ("analytic", "timesformer")
+# Never used to train the shipped TimeSformer (trained on synthetic episodes only, `lemmo tactile dataset --seed 0`)
+# nor to set the analytic thresholds (simulator recordings of seed 0, and seeds 1-2 while building this evaluation).
+HELD_OUT_SEEDS = (101, 102, 103)
+
+
+@dataclass(frozen=True)
+class TruthParams:
+    """Thresholds on the physical pad load that define the true patterns and events.
+
+    The simulated pads carry exactly zero torsion and shear on a bare grip; `shear_n` (1 N, a tenth of the cable's
+    stretch tension, about a cable's weight dragging in the hand) and `torsion_nm` (5 mN*m, below a cap running
+    down its thread and above the 3 mN*m the cable's own weight twists it by in the leader's hand) are what
+    counts as the object being under a linear force or a torque.
+    """
+
+    contact_n: float = 1.0  # normal force of a contact
+    shear_n: float = 1.0  # shear of a linear force (per pad)
+    torsion_nm: float = 0.005  # torsion of a torque (per pad)
+    release_fraction: float = 0.5  # within the clip window the normal force halves: sinking (doubles: sourcing)
+    off_fraction: float = 0.7  # a force or torque status ends below this fraction of its threshold
+    falling_fraction: float = 0.05  # a release starts where the normal force falls by more than this per frame
+    min_hold_s: float = 0.15  # statuses (and contacts) held for less are none
+    window_s: float = 0.3  # the clip a frame's true pattern is about, centred on the frame
+
+
+class TrueEvent(BaseModel):
+    """An event the pad loads say happened."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    t_s: float
+    robot: str
+    status: EventStatus
+
+
+# ------------------------------------------------------------------------------------------------- truth
+
+
+def _columns(track: PadLoadTrack) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(t_s, normal N, |shear| N, |torsion| N*m) of one pad."""
+    a = track.array()
+    return a[:, 0], np.maximum(a[:, 1], 0.0), np.hypot(a[:, 2], a[:, 3]), np.abs(a[:, 4])
+
+
+def true_patterns(track: PadLoadTrack, params: TruthParams = TruthParams()) -> list[Pattern]:
+    """The true pattern of the clip centred on each frame of one pad's load track."""
+    t, normal, shear, torsion = _columns(track)
+    before = np.interp(t - params.window_s / 2, t, normal)
+    after = np.interp(t + params.window_s / 2, t, normal)
+    out = []
+    for k in range(len(t)):
+        if before[k] >= params.contact_n and after[k] < params.release_fraction * before[k]:
+            out.append(Pattern.SINKING)
+        elif after[k] >= params.contact_n and before[k] < params.release_fraction * after[k]:
+            out.append(Pattern.SOURCING)
+        elif normal[k] < params.contact_n:
+            out.append(Pattern.NO_CONTACT)
+        elif torsion[k] >= params.torsion_nm and torsion[k] / params.torsion_nm >= shear[k] / params.shear_n:
+            out.append(Pattern.TWISTED_FLOW)
+        elif shear[k] >= params.shear_n:
+            out.append(Pattern.UNIFORM_FLOW)
+        else:
+            out.append(Pattern.SOURCING)
+    return out
+
+
+def _runs(values: np.ndarray) -> list[tuple[int, int, int]]:
+    """(value, start, end) runs of an integer sequence."""
+    edges = np.flatnonzero(np.diff(values)) + 1
+    starts = np.r_[0, edges]
+    ends = np.r_[edges, len(values)]
+    return [(int(values[s]), int(s), int(e)) for s, e in zip(starts, ends)]
+
+
+def _drop_short(values: np.ndarray, min_len: int) -> np.ndarray:
+    """Runs shorter than `min_len` take the value of their longer neighbour, shortest first."""
+    values = values.copy()
+    while True:
+        runs = _runs(values)
+        short = [k for k, (_, s, e) in enumerate(runs) if e - s < min_len]
+        if len(runs) < 2 or not short:
+            return values
+        k = min(short, key=lambda i: runs[i][2] - runs[i][1])
+        neighbours = [j for j in (k - 1, k + 1) if 0 <= j < len(runs)]
+        j = max(neighbours, key=lambda i: runs[i][2] - runs[i][1])
+        values[runs[k][1] : runs[k][2]] = runs[j][0]
+
+
+_GRASPED, _LINEAR, _TORQUE = 0, 1, 2
+_LEVEL_EVENT = {_GRASPED: EventStatus.GRASPED, _LINEAR: EventStatus.UNDER_LINEAR_FORCE, _TORQUE: EventStatus.UNDER_TORQUE}
+
+
+def _levels(shear: np.ndarray, torsion: np.ndarray, params: TruthParams) -> np.ndarray:
+    """Per frame of a contact: grasped, linear force or torque, with hysteresis (the larger ratio wins)."""
+    out = np.empty(len(shear), dtype=np.int64)
+    state = _GRASPED
+    for k in range(len(shear)):
+        s, q = shear[k] / params.shear_n, torsion[k] / params.torsion_nm
+        on = {_LINEAR: s >= 1.0, _TORQUE: q >= 1.0}
+        holding = state != _GRASPED and (s if state == _LINEAR else q) >= params.off_fraction
+        if any(on.values()):
+            state = _TORQUE if q >= s and on[_TORQUE] else _LINEAR if on[_LINEAR] else _TORQUE
+        elif not holding:
+            state = _GRASPED
+        out[k] = state
+    return out
+
+
+def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParams = TruthParams()) -> list[TrueEvent]:
+    """The true events of one robot from its fingers' pad loads (keyed by finger), fingers merged."""
+    if not fingers:
+        raise LemmoError(f"ground truth of robot {robot}: no pad-load track; expected one per finger")
+    tracks = [_columns(track) for track in fingers.values()]
+    t = tracks[0][0]
+    if len(t) < 2:
+        return []
+    on_grid = [[np.interp(t, tt, column) for column in (normal, shear, torsion)] for tt, normal, shear, torsion in tracks]
+    normal, shear, torsion = (np.max([f[c] for f in on_grid], axis=0) for c in range(3))
+    period = float(np.median(np.diff(t)))
+    min_len = max(int(round(params.min_hold_s / period)), 1)
+    contact = _drop_short((normal >= params.contact_n).astype(np.int64), min_len)
+    events = []
+    for value, start, end in _runs(contact):
+        if not value:
+            continue
+        if start > 0:  # a contact already there as the recording starts was grasped before it: no event
+            events.append(TrueEvent(t_s=float(t[start]), robot=robot, status=EventStatus.GRASPED))
+        levels = _drop_short(_levels(shear[start:end], torsion[start:end], params), min_len)
+        for level, s, _ in _runs(levels):
+            if s > 0 or (level != _GRASPED and start > 0):
+                events.append(TrueEvent(t_s=float(t[start + s]), robot=robot, status=_LEVEL_EVENT[level]))
+        if end == len(t):
+            continue  # still in contact as the recording ends
+        fall = end - 1
+        while fall > start and normal[fall - 1] > (1.0 + params.falling_fraction) * normal[fall]:
+            fall -= 1  # back to where the normal force started falling
+        events.append(TrueEvent(t_s=float(t[fall]), robot=robot, status=EventStatus.RELEASED))
+        events.append(TrueEvent(t_s=float(t[end]), robot=robot, status=EventStatus.CONTACT_ENDED))
+    return events
+
+
+def demonstration_truth(
+    loads: dict[str, PadLoadTrack], params: TruthParams = TruthParams()
+) -> tuple[list[TrueEvent], dict[str, list[Pattern]]]:
+    """True events of every robot and true patterns of every sensor, from pad loads keyed '<robot>/<finger>'."""
+    by_robot: dict[str, dict[str, PadLoadTrack]] = {}
+    for name, track in loads.items():
+        robot, _, finger = name.partition("/")
+        by_robot.setdefault(robot, {})[finger] = track
+    events = [e for robot in sorted(by_robot) for e in true_events(robot, by_robot[robot], params)]
+    events.sort(key=lambda e: (e.t_s, e.robot))
+    return events, {name: true_patterns(track, params) for name, track in loads.items()}
+
+
+# ------------------------------------------------------------------------------------------------ scores
+
+
+class EventScore(BaseModel):
+    """Event detection counts and rates (precision and recall are 1 where nothing was to be found or found)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    true_events: int
+    detected: int
+    tp: int
+    fp: int
+    fn: int
+    precision: float
+    recall: float
+    f1: float
+
+    @classmethod
+    def of(cls, tp: int, fp: int, fn: int) -> "EventScore":
+        precision = tp / (tp + fp) if tp + fp else 1.0
+        recall = tp / (tp + fn) if tp + fn else 1.0
+        f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
+        return cls(true_events=tp + fn, detected=tp + fp, tp=tp, fp=fp, fn=fn, precision=precision, recall=recall, f1=f1)
+
+    def __add__(self, other: "EventScore") -> "EventScore":
+        return EventScore.of(self.tp + other.tp, self.fp + other.fp, self.fn + other.fn)
+
+
+class EventMiss(BaseModel):
+    """A true event nothing matched (fn) or a detection no true event matched (fp)."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    kind: str  # 'fn' or 'fp'
+    t_s: float
+    robot: str
+    status: EventStatus
+
+
+@dataclass(frozen=True)
+class Matching:
+    """Matched (truth, detection) index pairs and the unmatched ones, over lists of (t_s, robot, status)."""
+
+    pairs: list[tuple[int, int]]
+    missed: list[int]  # true events without a detection
+    spurious: list[int]  # detections without a true event
+
+    def score(self) -> EventScore:
+        return EventScore.of(len(self.pairs), len(self.spurious), len(self.missed))
+
+
+def match_events(
+    truth: list[tuple[float, str, str]], detected: list[tuple[float, str, str]], tolerance_s: float = 0.3
+) -> Matching:
+    """One-to-one matching of (t_s, robot, status) events of the same robot and status within +-`tolerance_s`.
+
+    Per robot and status, in time order, each true event takes the earliest unmatched detection within the window
+    (for events on a line this greedy matching is a maximum matching).
+    """
+    pairs = []
+    keys = {(r, s) for _, r, s in truth} | {(r, s) for _, r, s in detected}
+    for key in sorted(keys):
+        ts = sorted((i for i, e in enumerate(truth) if e[1:] == key), key=lambda i: truth[i][0])
+        ds = sorted((j for j, e in enumerate(detected) if e[1:] == key), key=lambda j: detected[j][0])
+        d = 0
+        for i in ts:
+            while d < len(ds) and detected[ds[d]][0] < truth[i][0] - tolerance_s:
+                d += 1  # too early for this and every later true event
+            if d < len(ds) and detected[ds[d]][0] <= truth[i][0] + tolerance_s:
+                pairs.append((i, ds[d]))
+                d += 1
+    matched_t, matched_d = {i for i, _ in pairs}, {j for _, j in pairs}
+    return Matching(
+        pairs=sorted(pairs),
+        missed=[i for i in range(len(truth)) if i not in matched_t],
+        spurious=[j for j in range(len(detected)) if j not in matched_d],
+    )
+
+
+class Confusion(BaseModel):
+    """Clip-level confusion matrix: counts[true][predicted] over PATTERNS; clips in a gap are counted apart."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    labels: list[str] = Field(default_factory=lambda: [p.value for p in PATTERNS])
+    counts: list[list[int]] = Field(default_factory=lambda: [[0] * len(PATTERNS) for _ in PATTERNS])
+    unclassified: int = 0  # clips whose frame the classifier could not use (a gap)
+
+    @property
+    def accuracy(self) -> float:
+        total = sum(map(sum, self.counts))
+        return sum(self.counts[k][k] for k in range(len(self.labels))) / total if total else 1.0
+
+    def add(self, truth: list[Pattern], predicted: PatternStream) -> None:
+        if len(truth) != len(predicted):
+            raise LemmoError(f"confusion: {len(truth)} true patterns for {len(predicted)} classified frames; expected one each")
+        for true, k in zip(truth, predicted.labels):
+            if k < 0:
+                self.unclassified += 1
+            else:
+                self.counts[PATTERNS.index(true)][int(k)] += 1
+
+    def __add__(self, other: "Confusion") -> "Confusion":
+        counts = [[a + b for a, b in zip(ra, rb)] for ra, rb in zip(self.counts, other.counts)]
+        return Confusion(counts=counts, unclassified=self.unclassified + other.unclassified)
+
+
+# ---------------------------------------------------------------------------------------------- the report
+
+
+class DemoResult(BaseModel):
+    """One classifier on one demonstration."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    task: str
+    seed: int
+    classifier: str
+    file: str
+    duration_s: float
+    events: EventScore
+    by_status: dict[str, EventScore]
+    clip_accuracy: float
+    confusion: Confusion
+    misses: list[EventMiss] = Field(description="true events not detected (fn) and detections not true (fp)")
+
+
+class TaskResult(BaseModel):
+    """One classifier on all held-out demonstrations of one task."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    task: str
+    classifier: str
+    seeds: list[int]
+    events: EventScore
+    by_status: dict[str, EventScore]
+    clip_accuracy: float
+    confusion: Confusion
+
+
+class TactileEvalReport(BaseModel):
+    """What `lemmo tactile eval` measured."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    tolerance_s: float
+    truth: dict[str, float] = Field(description="the TruthParams the true patterns and events come from")
+    results: list[TaskResult]
+    demos: list[DemoResult]
+    best_classifier: dict[str, str] = Field(description="per task, the classifier with the higher event F1")
+
+
+def evaluate_demonstration(
+    path: str | Path, task: str, seed: int, classifier: str, tolerance_s: float = 0.3, params: TruthParams = TruthParams()
+) -> DemoResult:
+    """Segment the demonstration at `path` with `classifier` and score it against its pad-load ground truth."""
+    from lemmo.demonstration import load
+    from lemmo.tactile.pipeline import demonstration_patterns
+    from lemmo.tactile.segment import segment
+
+    truth = read_ground_truth(path)
+    if truth is None or not truth.tactile_loads:
+        raise LemmoError(f"{path}: ground_truth/tactile_loads: missing; expected the pad loads of a simulated recording "
+                         "(record it again with this version of lemmo)")  # fmt: skip
+    true_ev, true_pat = demonstration_truth(truth.tactile_loads, params)
+    with load(path) as demo:
+        streams = demonstration_patterns(demo, classifier)
+        duration = max(float(s.t_s[-1]) - float(s.t_s[0]) for s in demo.tactile.values())
+    missing = sorted(set(streams) ^ set(true_pat))
+    if missing:
+        raise LemmoError(f"{path}: tactile streams {missing} are not both in the recording and in its ground truth")
+    seg = segment(streams, classifier)
+    confusion = Confusion()
+    for name in sorted(streams):
+        confusion.add(true_pat[name], streams[name])
+    t_list = [(e.t_s, e.robot, e.status.value) for e in true_ev]
+    d_list = [(e.t_s, e.robot, e.status.value) for e in seg.events]
+    matching = match_events(t_list, d_list, tolerance_s)
+    by_status = {}
+    for status in EventStatus:
+        m = match_events([e for e in t_list if e[2] == status.value], [e for e in d_list if e[2] == status.value], tolerance_s)
+        by_status[status.value] = m.score()
+    misses = [EventMiss(kind="fn", t_s=t_list[i][0], robot=t_list[i][1], status=t_list[i][2]) for i in matching.missed]
+    misses += [EventMiss(kind="fp", t_s=d_list[j][0], robot=d_list[j][1], status=d_list[j][2]) for j in matching.spurious]
+    return DemoResult(
+        task=task, seed=seed, classifier=classifier, file=str(path), duration_s=duration, events=matching.score(),
+        by_status=by_status, clip_accuracy=confusion.accuracy, confusion=confusion, misses=sorted(misses, key=lambda m: m.t_s),
+    )  # fmt: skip
+
+
+def summarise(demos: list[DemoResult], tolerance_s: float, params: TruthParams) -> TactileEvalReport:
+    """Per task and classifier totals over the demonstrations, and the better classifier per task."""
+    results = []
+    for task in TASKS:
+        for classifier in CLASSIFIERS:
+            mine = [d for d in demos if d.task == task and d.classifier == classifier]
+            if not mine:
+                continue
+            events = sum((d.events for d in mine[1:]), mine[0].events)
+            by_status = {s: sum((d.by_status[s] for d in mine[1:]), mine[0].by_status[s]) for s in mine[0].by_status}
+            confusion = sum((d.confusion for d in mine[1:]), mine[0].confusion)
+            results.append(TaskResult(task=task, classifier=classifier, seeds=[d.seed for d in mine], events=events,
+                                      by_status=by_status, clip_accuracy=confusion.accuracy, confusion=confusion))  # fmt: skip
+    best = {}
+    for task in TASKS:
+        scored = [r for r in results if r.task == task]
+        if scored:
+            best[task] = max(scored, key=lambda r: (r.events.f1, r.clip_accuracy)).classifier
+    return TactileEvalReport(tolerance_s=tolerance_s, truth=asdict(params), results=results, demos=demos, best_classifier=best)
+
+
+def held_out_demonstration(task: str, seed: int, demos_dir: Path) -> Path:
+    """The recording of `task` with `seed` in `demos_dir`, recorded there first if it is not yet (a cache by seed)."""
+    if task not in TASKS:
+        raise LemmoError(f"--task {task!r}: expected one of {list(TASKS)}")
+    path = Path(demos_dir) / f"{task}_seed{seed}.h5"
+    if path.exists():
+        truth = read_ground_truth(path)
+        if truth is not None and truth.tactile_loads:
+            return path
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    from lemmo.scene import default_scene_path, load_scene
+    from lemmo.sim.cap_demonstrator import record_cap
+    from lemmo.sim.demonstrator import record_cable
+
+    record = {"cable": record_cable, "cap": record_cap}[task]
+    record(load_scene(default_scene_path(task)), path, seed=seed)
+    return path
+
+
+def evaluate_tactile(
+    tasks: Iterable[str] = TASKS,
+    classifiers: Iterable[str] = CLASSIFIERS,
+    seeds: Iterable[int] = HELD_OUT_SEEDS,
+    demos_dir: str | Path | None = None,
+    tolerance_s: float = 0.3,
+    params: TruthParams = TruthParams(),
+    progress: Callable[[str], None] | None = None,
+) -> TactileEvalReport:
+    """Record (or reuse from `demos_dir`) each task's held-out demonstrations and score each classifier on them.
+
+    `progress(description)` is called before each step (recording or segmenting one demonstration). Without
+    `demos_dir` the recordings go to a temporary folder that is removed afterwards.
+    """
+    tasks, classifiers, seeds = list(tasks), list(classifiers), list(seeds)
+    for classifier in classifiers:
+        if classifier not in CLASSIFIERS:
+            raise LemmoError(f"--classifier {classifier!r}: expected one of {list(CLASSIFIERS)}")
+    with tempfile.TemporaryDirectory(prefix="lemmo-tactile-eval-") as scratch:
+        folder = Path(demos_dir) if demos_dir is not None else Path(scratch)
+        folder.mkdir(parents=True, exist_ok=True)
+        demos = []
+        for task in tasks:
+            for seed in seeds:
+                if progress:
+                    progress(f"{task} seed {seed}: recording (or reusing)")
+                path = held_out_demonstration(task, seed, folder)
+                for classifier in classifiers:
+                    if progress:
+                        progress(f"{task} seed {seed}: {classifier}")
+                    demos.append(evaluate_demonstration(path, task, seed, classifier, tolerance_s, params))
+    return summarise(demos, tolerance_s, params)
