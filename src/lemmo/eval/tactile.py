@@ -32,6 +32,7 @@ from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
 from lemmo.tactile.segment import EventStatus
 
 TASKS = ("cable", "cap")
+POOLED = "all"  # the report's totals over every task (the default classifier is the better one here)
 CLASSIFIERS = ("analytic", "timesformer")
 # Never used to train the shipped TimeSformer (trained on synthetic episodes only, `lemmo tactile dataset --seed 0`)
 # nor to set the analytic thresholds (simulator recordings of seed 0, and seeds 1-2 while building this evaluation).
@@ -337,7 +338,7 @@ class TactileEvalReport(BaseModel):
     truth: dict[str, float] = Field(description="the TruthParams the true patterns and events come from")
     results: list[TaskResult]
     demos: list[DemoResult]
-    best_classifier: dict[str, str] = Field(description="per task, the classifier with the higher event F1")
+    best_classifier: dict[str, str] = Field(description="per task and over all ('all'), the classifier with the higher event F1")
 
 
 def evaluate_demonstration(
@@ -379,12 +380,13 @@ def evaluate_demonstration(
 
 
 def summarise(demos: list[DemoResult], tolerance_s: float, params: TruthParams) -> TactileEvalReport:
-    """Per task and classifier totals over the demonstrations, and the better classifier per task."""
+    """Per task (and, over several tasks, pooled as 'all') and classifier totals over the demonstrations, and the
+    better classifier of each."""
     results = []
-    for task in TASKS:
+    for task in (*TASKS, POOLED):
         for classifier in CLASSIFIERS:
-            mine = [d for d in demos if d.task == task and d.classifier == classifier]
-            if not mine:
+            mine = [d for d in demos if task in (d.task, POOLED) and d.classifier == classifier]
+            if not mine or (task == POOLED and len({d.task for d in mine}) < 2):
                 continue
             events = sum((d.events for d in mine[1:]), mine[0].events)
             by_status = {s: sum((d.by_status[s] for d in mine[1:]), mine[0].by_status[s]) for s in mine[0].by_status}
@@ -392,7 +394,7 @@ def summarise(demos: list[DemoResult], tolerance_s: float, params: TruthParams) 
             results.append(TaskResult(task=task, classifier=classifier, seeds=[d.seed for d in mine], events=events,
                                       by_status=by_status, clip_accuracy=confusion.accuracy, confusion=confusion))  # fmt: skip
     best = {}
-    for task in TASKS:
+    for task in (*TASKS, POOLED):
         scored = [r for r in results if r.task == task]
         if scored:
             best[task] = max(scored, key=lambda r: (r.events.f1, r.clip_accuracy)).classifier
