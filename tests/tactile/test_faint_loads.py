@@ -10,6 +10,7 @@ from lemmo.tactile.analytic import AnalyticParams, classify_analytic
 from lemmo.tactile.field import field_stats
 from lemmo.tactile.markers import marker_field
 from lemmo.tactile.patterns import Pattern
+from lemmo.tactile.segment import segment
 
 FPS = 25.0
 
@@ -31,10 +32,15 @@ def firm_grip_then(load: PadLoad, centre_m=(0.0005, -0.0005)) -> LoadScript:
 
 @pytest.mark.parametrize("torsion_nm", [0.006, -0.006])
 def test_a_cap_running_down_its_thread_is_twisted_flow_under_a_firm_grip(torsion_nm):
+    """6 mN*m (the simulator's cap runs down its thread at 6-12 mN*m) turns the markers by about 0.14 px: at the
+    edge of what is seen (a frame or two may flicker), but the segmentation has its under_torque event."""
     stream = patterns(firm_grip_then(PadLoad(torsion_nm=torsion_nm)))
     held = (stream.t_s > 1.6) & (stream.t_s < 2.8)
     found = [p for p, h in zip(stream.patterns(), held) if h]
-    assert np.mean([p is Pattern.TWISTED_FLOW for p in found]) > 0.9
+    assert np.mean([p is Pattern.TWISTED_FLOW for p in found]) > 0.8
+    events = segment({"robot/left": stream}).events
+    assert [e.status.value for e in events] == ["grasped", "under_torque", "released", "contact_ended"]
+    assert abs(events[1].t_s - 1.42) <= 0.3  # the torque comes on at 1.38-1.42 s
     before = (stream.t_s > 0.9) & (stream.t_s < 1.2)
     assert all(p is Pattern.SOURCING for p, h in zip(stream.patterns(), before) if h)
 
@@ -73,3 +79,16 @@ def test_a_one_frame_jolt_is_filtered_out_and_a_step_is_kept():
     assert np.all(out.translation_px[valid] == 0.0)
     np.testing.assert_array_equal(out.expansion_px, expansion)
     assert _despiked(stats, 1) is stats
+
+
+def test_a_contact_sliding_along_the_pads_edge_is_no_twist():
+    """A cable held near the pad's edge (6 mm off centre) that slides 0.7 mm along it turns the fitted field by
+    about 0.2 px with no torque at all; the rotation a twist needs grows with the grip's own offset, so this stays
+    a grip (and without that allowance it would read as twisted flow)."""
+    c0, c1 = (-0.0009, 0.006), (-0.0002, 0.006)
+    script = LoadScript((LoadPhase(0.5, PadLoad(center_m=c0)), LoadPhase(0.08, PadLoad(40.0, center_m=c0)),
+                         LoadPhase(0.8, PadLoad(40.0, center_m=c0)), LoadPhase(1.0, PadLoad(40.0, center_m=c1)),
+                         LoadPhase(0.5, PadLoad(40.0, center_m=c1)), LoadPhase(0.04, PadLoad(center_m=c1)),
+                         LoadPhase(0.5, PadLoad(center_m=c1))), start=PadLoad(center_m=c0))  # fmt: skip
+    assert Pattern.TWISTED_FLOW not in patterns(script).patterns()
+    assert Pattern.TWISTED_FLOW in patterns(script, params=AnalyticParams(grip_torsion_per_offset=0.0)).patterns()

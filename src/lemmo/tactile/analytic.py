@@ -6,11 +6,18 @@ Two kinds of evidence, because the patterns are about how markers move and a hel
   (markers moving inward, the gel emptying) is sinking; the expansion rising (markers moving outward, the gel being
   pressed) is sourcing. Once released the field is back at the reference, so sinking can only be seen as a change;
   and a grasp that closes on an object already pulling on the fingers is still seen as a grasp first;
-- *state*, the field relative to the no-contact reference at the frame: a rotation (twisted flow) or a translation
-  (uniform flow) that stands out from the contact's own expansion, otherwise an outward field (sourcing) or
-  nothing (no contact). A held grasp, pull or twist so keeps its pattern for as long as it is held. Uniform and
-  twisted flow also count their change over the window, so that a pull or twist is seen as it starts (and as it
-  eases off), not only once the load is large.
+- *state*: a rotation (twisted flow) or a translation (uniform flow), otherwise an outward field (sourcing) or
+  nothing (no contact). A held grasp, pull or twist so keeps its pattern for as long as it is held. Once a grasp
+  has been seen closing, rotation and translation are measured *since the grip settled*: the grip's own field (an
+  off-centre contact shifts the mean and turns the fit a little) is taken off, scaled with the expansion, so a
+  small pull or twist under a firm grip stands out (a cap running down its thread: 6 mN*m, 0.14 px). The rotation
+  a twist needs grows with the grip's own offset, since a contact near the pad's edge turns the fitted field as it
+  slides. A contact already there as the recording starts is measured against the no-contact reference, with
+  allowances for the contact's own expansion. Uniform and twisted flow also count their change over the window,
+  so that a pull or twist is seen as it starts (and as it eases off), not only once the load is large.
+
+The field statistics are first median-filtered over three frames: the simulator's contacts jolt for a single
+frame as the fingers settle, and a load held for one frame is no pattern.
 
 Each test is a soft threshold (a logistic of the ratio to the threshold, with width `softness`), and the
 probabilities multiply along a decision tree: sinking, then loading, then contact or not, then twisted / uniform /
@@ -48,9 +55,12 @@ class AnalyticParams:
     grip_shear_px: float = 0.8  # translation since the grip settled (its own offset, scaled with the expansion,
     # removed) of a linear force ...
     grip_shear_per_expansion: float = 0.02  # ... plus this much per px of expansion
-    grip_torsion_px: float = 0.1  # rotation since the grip settled of a torque (about 4 mN*m on a GelSight Mini-like
+    grip_torsion_px: float = 0.08  # rotation since the grip settled of a torque (about 3.5 mN*m on a GelSight Mini-like
     # gel) ...
-    grip_torsion_per_expansion: float = 0.002  # ... plus this much per px of expansion
+    grip_torsion_per_expansion: float = 0.002  # ... plus this much per px of expansion ...
+    grip_torsion_per_offset: float = 0.1  # ... and per px of the grip's own offset (a contact near the pad's edge
+    # turns the fitted field as it slides)
+    grip_frames: int = 3  # the grip's own field is the median of its first frames (the contact still settles)
     spike_frames: int = 3  # field statistics are median-filtered over this many frames: a one-frame jolt is no pattern
     softness: float = 0.25  # logistic width, relative to the threshold
 
@@ -102,32 +112,40 @@ def _despiked(stats: FieldStats, frames: int) -> FieldStats:
 
 def _since_grip(
     stats: FieldStats, contact: np.ndarray, loading: np.ndarray, params: AnalyticParams
-) -> tuple[np.ndarray, np.ndarray]:
-    """Translation (N, 2) and rotation (N,) since the grip settled; NaN outside contacts and before it settles.
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Translation (N, 2) and rotation (N,) since the grip settled (NaN outside grips and before one settles), the
+    grip's own offset (N,) px, and (N,) whether that grip was seen being made.
 
-    In each run of contact frames the grip has settled where the expansion first reaches 90 % of what it is when
-    it stops rising (at once for a contact already there as the recording starts). The field then is the
-    contact's own offset (an off-centre contact shifts the mean and may turn the fit a little); it is scaled with
-    the expansion (a firmer grip, a larger offset) and taken off, so that a small pull or twist stands out from a
-    large grip.
+    In each run of contact frames the grip has closed where the expansion first reaches 90 % of what it is when
+    it stops rising; a contact already there as the recording starts counts from its first frame, but its grip
+    was not seen being made (it may already carry a pull). The median field of the grip's first `grip_frames`
+    frames is the contact's own offset (an off-centre contact shifts the mean and may turn the fit a little); it
+    is scaled with the expansion (a firmer grip, a larger offset) and taken off, so that a small pull or twist
+    stands out from a large grip.
     """
     translation = np.full((len(stats), 2), np.nan)
     rotation = np.full(len(stats), np.nan)
+    seen = np.zeros(len(stats), bool)
+    offset = np.zeros(len(stats))
     usable = contact & stats.valid
     edges = np.flatnonzero(np.diff(np.r_[0, usable.astype(np.int8), 0]))
     for start, end in zip(edges[::2], edges[1::2]):
         settled = start
-        if start > 0 or loading[start]:
+        if start > 0:
             rising = np.flatnonzero(~loading[start:end])
             if not len(rising):
                 continue
             held = start + rising[0]
-            reached = stats.expansion_px[start : held + 1] >= 0.9 * stats.expansion_px[held]
-            settled = start + int(np.argmax(reached))
-        scale = np.clip(stats.expansion_px[settled:end] / max(abs(float(stats.expansion_px[settled])), 1e-6), 0.0, 2.0)
-        translation[settled:end] = stats.translation_px[settled:end] - scale[:, None] * stats.translation_px[settled]
-        rotation[settled:end] = stats.rotation_px[settled:end] - scale * stats.rotation_px[settled]
-    return translation, rotation
+            settled = start + int(np.argmax(stats.expansion_px[start : held + 1] >= 0.9 * stats.expansion_px[held]))
+            seen[settled:end] = True
+        first = slice(settled, min(settled + params.grip_frames, end))  # the grip's field: its first frames' median
+        base_e = max(abs(float(np.median(stats.expansion_px[first]))), 1e-6)
+        base_t, base_r = np.median(stats.translation_px[first], axis=0), float(np.median(stats.rotation_px[first]))
+        scale = np.clip(stats.expansion_px[settled:end] / base_e, 0.0, 2.0)
+        translation[settled:end] = stats.translation_px[settled:end] - scale[:, None] * base_t
+        rotation[settled:end] = stats.rotation_px[settled:end] - scale * base_r
+        offset[settled:end] = float(np.hypot(*base_t))
+    return translation, rotation, offset, seen
 
 
 def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams()) -> PatternStream:
@@ -154,25 +172,22 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
 
     load, load_change = np.abs(stats.expansion_px), np.abs(e_change)
     shear = np.linalg.norm(stats.translation_px, axis=1)
-    grip_translation, grip_rotation = _since_grip(stats, p_contact > 0.5, p_load > 0.5, params)
+    grip_translation, grip_rotation, grip_offset, seen = _since_grip(stats, p_contact > 0.5, p_load > 0.5, params)
     grip_shear = np.linalg.norm(grip_translation, axis=1)
-    shear_ratio = np.nanmax(
-        [
-            shear / (params.shear_px + params.shear_per_expansion * load),
-            shear_change / (params.shear_change_px + params.shear_per_expansion * load_change),
-            grip_shear / (params.grip_shear_px + params.grip_shear_per_expansion * load),
-        ],
-        axis=0,
+    # State evidence: since the grip where it was seen being made; else the larger of since the grip and since contact.
+    shear_grip = grip_shear / (params.grip_shear_px + params.grip_shear_per_expansion * load)
+    shear_raw = shear / (params.shear_px + params.shear_per_expansion * load)
+    shear_state = np.where(seen, shear_grip, np.fmax(shear_grip, shear_raw))
+    shear_ratio = np.fmax(shear_state, shear_change / (params.shear_change_px + params.shear_per_expansion * load_change))
+    torsion_grip = np.abs(grip_rotation) / (
+        params.grip_torsion_px + params.grip_torsion_per_expansion * load + params.grip_torsion_per_offset * grip_offset
     )
-    shear_turn = params.torsion_per_shear * np.fmax(shear, np.nan_to_num(grip_shear))
-    torsion_ratio = np.nanmax(
-        [
-            np.abs(stats.rotation_px) / (params.torsion_px + params.torsion_per_expansion * load + shear_turn),
-            torsion_change / (params.torsion_change_px + params.torsion_per_expansion * load_change + params.torsion_per_shear * shear_change),
-            np.abs(grip_rotation) / (params.grip_torsion_px + params.grip_torsion_per_expansion * load + params.torsion_per_shear * np.nan_to_num(grip_shear)),
-        ],
-        axis=0,
+    torsion_raw = np.abs(stats.rotation_px) / (params.torsion_px + params.torsion_per_expansion * load + params.torsion_per_shear * shear)
+    torsion_state = np.where(seen, torsion_grip, np.fmax(torsion_grip, torsion_raw))
+    torsion_change_ratio = torsion_change / (
+        params.torsion_change_px + params.torsion_per_expansion * load_change + params.torsion_per_shear * shear_change
     )
+    torsion_ratio = np.fmax(torsion_state, torsion_change_ratio)
     p_shear, p_twist = _logistic((shear_ratio - 1.0) / s), _logistic((torsion_ratio - 1.0) / s)
     twist_share = _logistic((torsion_ratio - shear_ratio) / s)  # which of the two stands out more
     q_twist, q_shear = p_twist * twist_share, p_shear * (1.0 - twist_share)
