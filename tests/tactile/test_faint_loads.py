@@ -1,4 +1,4 @@
-"""Faint loads under a firm grip (a cap running down its thread) and one-frame jolts, through images and the field."""
+"""Faint loads under a firm grip (a cap running down its thread), one-frame jolts and touches, through images."""
 
 from __future__ import annotations
 
@@ -92,3 +92,15 @@ def test_a_contact_sliding_along_the_pads_edge_is_no_twist():
                          LoadPhase(0.5, PadLoad(center_m=c1))), start=PadLoad(center_m=c0))  # fmt: skip
     assert Pattern.TWISTED_FLOW not in patterns(script).patterns()
     assert Pattern.TWISTED_FLOW in patterns(script, params=AnalyticParams(grip_torsion_per_offset=0.0)).patterns()
+
+
+def test_fingers_chattering_on_a_missed_grasp_are_touches_not_grasps():
+    """Two-frame contacts (the simulator's fingers chatter on a cable they miss) are shorter than a grasp can be:
+    no events, where without the touch rule each would be a grasp and a release."""
+    touch = PadLoad(35.0)
+    phases = [LoadPhase(0.5, PadLoad())]
+    for _ in range(3):
+        phases += [LoadPhase(0.02, touch), LoadPhase(0.04, touch), LoadPhase(0.02, PadLoad()), LoadPhase(0.4, PadLoad())]
+    script = LoadScript(tuple(phases))
+    assert segment({"robot/left": patterns(script)}).events == []
+    assert segment({"robot/left": patterns(script, params=AnalyticParams(min_contact_s=0.0))}).events

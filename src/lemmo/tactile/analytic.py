@@ -11,8 +11,8 @@ Two kinds of evidence, because the patterns are about how markers move and a hel
   has been seen closing, rotation and translation are measured *since the grip settled*: the grip's own field (an
   off-centre contact shifts the mean and turns the fit a little) is taken off, scaled with the expansion, so a
   small pull or twist under a firm grip stands out (a cap running down its thread: 6 mN*m, 0.14 px). The rotation
-  a twist needs grows with the grip's own offset, since a contact near the pad's edge turns the fitted field as it
-  slides. A contact already there as the recording starts is measured against the no-contact reference, with
+  a twist needs grows with the square of the grip's own offset, since a contact near the pad's edge turns the
+  fitted field as it slides. A contact already there as the recording starts is measured against the no-contact reference, with
   allowances for the contact's own expansion. Uniform and twisted flow also count their change over the window,
   so that a pull or twist is seen as it starts (and as it eases off), not only once the load is large.
 
@@ -41,6 +41,7 @@ class AnalyticParams:
     window_s: float = 0.3  # changes are measured from t - window/2 to t + window/2
     max_hole_s: float = 0.1  # a window end farther than this from a usable frame gives no change evidence
     contact_px: float = 0.4  # rms marker displacement of a contact
+    min_contact_s: float = 0.15  # a shorter contact is a touch, no grasp (as a status must hold this long to count)
     load_change_px: float = 0.6  # expansion rise (a grasp) or drop (a release) over the window ...
     load_change_fraction: float = 0.3  # ... and at least this fraction of the expansion (and, for a release, of
     # the rms displacement) at the loaded end of the window
@@ -58,8 +59,10 @@ class AnalyticParams:
     grip_torsion_px: float = 0.08  # rotation since the grip settled of a torque (about 3.5 mN*m on a GelSight Mini-like
     # gel) ...
     grip_torsion_per_expansion: float = 0.002  # ... plus this much per px of expansion ...
-    grip_torsion_per_offset: float = 0.1  # ... and per px of the grip's own offset (a contact near the pad's edge
-    # turns the fitted field as it slides)
+    grip_torsion_per_offset: float = 0.03  # ... and per px² of the grip's own offset (a contact near the pad's edge
+    # turns the fitted field as it slides, by its offset times how far it slides, and farther out it rolls more)
+    grip_torsion_per_shear: float = 0.01  # ... and per px of translation since the grip (a pull off the contact's
+    # centre turns the fitted field a little)
     grip_frames: int = 3  # the grip's own field is the median of its first frames (the contact still settles)
     spike_frames: int = 3  # field statistics are median-filtered over this many frames: a one-frame jolt is no pattern
     softness: float = 0.25  # logistic width, relative to the threshold
@@ -180,7 +183,8 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     shear_state = np.where(seen, shear_grip, np.fmax(shear_grip, shear_raw))
     shear_ratio = np.fmax(shear_state, shear_change / (params.shear_change_px + params.shear_per_expansion * load_change))
     torsion_grip = np.abs(grip_rotation) / (
-        params.grip_torsion_px + params.grip_torsion_per_expansion * load + params.grip_torsion_per_offset * grip_offset
+        params.grip_torsion_px + params.grip_torsion_per_expansion * load + params.grip_torsion_per_offset * grip_offset**2
+        + params.grip_torsion_per_shear * grip_shear
     )
     torsion_raw = np.abs(stats.rotation_px) / (params.torsion_px + params.torsion_per_expansion * load + params.torsion_per_shear * shear)
     torsion_state = np.where(seen, torsion_grip, np.fmax(torsion_grip, torsion_raw))
@@ -200,5 +204,30 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     probs[:, column[Pattern.TWISTED_FLOW]] = settled * p_contact * q_twist
     probs[:, column[Pattern.UNIFORM_FLOW]] = settled * p_contact * q_shear
     probs[:, column[Pattern.SOURCING]] = (1.0 - p_sink) * p_load + settled * p_contact * (1.0 - q_twist - q_shear)
+    touch = _touches(stats, p_contact > 0.5, params)
+    probs[touch] = 0.0
+    probs[touch, column[Pattern.NO_CONTACT]] = 1.0
     probs[~stats.valid] = np.nan
     return PatternStream(stats.t_s, probs)
+
+
+def _touches(stats: FieldStats, contact: np.ndarray, params: AnalyticParams) -> np.ndarray:
+    """(N,) frames of touches: contacts shorter than `min_contact_s` (fingers brushing or chattering on an object
+    they miss), and the frames around them whose change window sees only that touch. A touch is no grasp."""
+    out = np.zeros(len(stats), bool)
+    usable = contact & stats.valid
+    edges = np.flatnonzero(np.diff(np.r_[0, usable.astype(np.int8), 0]))
+    starts, ends = edges[::2], edges[1::2]
+    if not len(starts):
+        return out
+    period = float(np.median(np.diff(stats.t_s))) if len(stats) > 1 else 0.0
+    span = stats.t_s[ends - 1] - stats.t_s[starts] + period
+    half = params.window_s / 2.0
+    near_long = np.zeros(len(stats), bool)
+    for start, end, long in zip(starts, ends, span >= params.min_contact_s):
+        near = (stats.t_s >= stats.t_s[start] - half) & (stats.t_s <= stats.t_s[end - 1] + half)
+        if long:
+            near_long |= near
+        else:
+            out |= near
+    return out & ~near_long
