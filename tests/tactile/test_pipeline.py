@@ -72,22 +72,35 @@ def test_an_unknown_classifier_is_refused():
 
 @pytest.mark.slow
 def test_a_simulated_cable_demonstration_has_events_at_its_grasps_stretches_and_releases(tmp_path):
-    """End to end on the simulator's recording (about 2 min): ground truth skills against tactile events."""
+    """End to end on the simulator's recording (about 2 min): ground truth skills against tactile events.
+
+    A skill the pads did not feel (a grasp whose fingers only chattered on the cable, for a fraction of a second,
+    and the stretch and release that followed it) has no event in the pad-load truth either, and none is asked
+    for; every skill the pads felt must have its event, and a skill they did not feel must not."""
     import os
 
     os.environ.setdefault("MUJOCO_GL", "egl")
     from lemmo.demonstration.ground_truth import read_ground_truth
+    from lemmo.eval.tactile import demonstration_truth
     from lemmo.scene import default_scene_path, load_scene
     from lemmo.sim.demonstrator import record_cable
 
     report = record_cable(load_scene(default_scene_path("cable")), tmp_path / "cable.h5", seed=0)
     seg = segment_file(report.path, workers=2)
+    truth = read_ground_truth(report.path)
+    felt, _ = demonstration_truth(truth.tactile_loads)
     expected = {"grasp": "grasped", "release": "released", "stretch": "under_linear_force"}
     checked = 0
-    for skill in read_ground_truth(report.path).segments:
+    for skill in truth.segments:
         if skill.skill in expected:
-            near = [e for e in seg.events if e.robot == skill.robot and e.status.value == expected[skill.skill]
-                    and skill.start_s - 0.3 <= e.t_s <= skill.end_s + 0.3]  # fmt: skip
-            assert near, f"no '{expected[skill.skill]}' event for {skill.robot} {skill.skill} at {skill.start_s:.2f} s"
-            checked += 1
-    assert checked >= 6
+            def within(events, skill=skill):
+                return [e for e in events if e.robot == skill.robot and e.status.value == expected[skill.skill]
+                        and skill.start_s - 0.3 <= e.t_s <= skill.end_s + 0.3]  # fmt: skip
+
+            where = f"'{expected[skill.skill]}' event for {skill.robot} {skill.skill} at {skill.start_s:.2f} s"
+            if within(felt):
+                assert within(seg.events), f"no {where}"
+                checked += 1
+            else:
+                assert not within(seg.events), f"a {where}, which the pads did not feel"
+    assert checked >= 5

@@ -391,7 +391,7 @@ def summarise(demos: list[DemoResult], tolerance_s: float, params: TruthParams) 
             events = sum((d.events for d in mine[1:]), mine[0].events)
             by_status = {s: sum((d.by_status[s] for d in mine[1:]), mine[0].by_status[s]) for s in mine[0].by_status}
             confusion = sum((d.confusion for d in mine[1:]), mine[0].confusion)
-            results.append(TaskResult(task=task, classifier=classifier, seeds=[d.seed for d in mine], events=events,
+            results.append(TaskResult(task=task, classifier=classifier, seeds=sorted({d.seed for d in mine}), events=events,
                                       by_status=by_status, clip_accuracy=confusion.accuracy, confusion=confusion))  # fmt: skip
     best = {}
     for task in (*TASKS, POOLED):
