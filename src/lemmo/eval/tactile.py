@@ -35,8 +35,9 @@ TASKS = ("cable", "cap")
 POOLED = "all"  # the report's totals over every task (the default classifier is the better one here)
 CLASSIFIERS = ("analytic", "timesformer")
 # Never used to train the shipped TimeSformer (trained on synthetic episodes only, `lemmo tactile dataset --seed 0`)
-# nor to set the analytic thresholds (simulator recordings of seed 0, and seeds 1-2 while building this evaluation).
-HELD_OUT_SEEDS = (101, 102, 103)
+# nor to set the analytic thresholds (set on the simulator recordings of seed 0, seeds 1-3 of the cable and 1-2 of
+# the cap; seeds 101-103 measured the classifier while it was being changed, so they are no clean held-out seeds).
+HELD_OUT_SEEDS = (201, 202, 203)
 
 
 @dataclass(frozen=True)
@@ -44,9 +45,9 @@ class TruthParams:
     """Thresholds on the physical pad load that define the true patterns and events.
 
     The simulated pads carry exactly zero torsion and shear on a bare grip; `shear_n` (1 N, a tenth of the cable's
-    stretch tension, about a cable's weight dragging in the hand) and `torsion_nm` (5 mN*m, below a cap running
-    down its thread and above the 3 mN*m the cable's own weight twists it by in the leader's hand) are what
-    counts as the object being under a linear force or a torque.
+    stretch tension, about the cable dragging in the leader's hand as it is carried) and `torsion_nm` (5 mN*m,
+    below a cap running down its thread, 6-12 mN*m, and above the 2-3 mN*m the leader's pads carry while it
+    carries the cable) are what counts as the object being under a linear force or a torque.
     """
 
     contact_n: float = 1.0  # normal force of a contact
