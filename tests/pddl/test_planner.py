@@ -12,6 +12,7 @@ from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import validate_plan
 from lemmo.scene import default_scene_path, load_scene, random_cable_scene, random_cap_scene
+from lemmo.scene.workspace import MAX_RANDOM_CLIPS
 from lemmo.skills import CableSkillLibrary, CapSkillLibrary
 
 ENGINES_HERE = available_engines()
@@ -26,8 +27,8 @@ def test_pyperplan_is_always_there_and_auto_prefers_fast_downward():
 
 
 @pytest.mark.parametrize("engine", ENGINES_HERE)
-@pytest.mark.parametrize("n_clips", range(1, 9))
-def test_cable_scenes_of_one_to_eight_clips_plan_clip_by_clip_in_goal_order(engine, n_clips):
+@pytest.mark.parametrize("n_clips", range(1, MAX_RANDOM_CLIPS + 1))
+def test_cable_scenes_of_any_clip_count_plan_clip_by_clip_in_goal_order(engine, n_clips):
     scene = random_cable_scene(10 + n_clips, n_clips=n_clips)
     kinds = {c.kind for c in scene.of_type("clip")}
     assert n_clips == 1 or kinds == {"U", "C"}  # U/C mixes

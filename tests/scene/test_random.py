@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from lemmo.scene import random_cable_scene, random_cap_scene
-from lemmo.scene.workspace import CAP_MIN_SPACING_M, CAP_YAW_DEG, CLIP_MIN_SPACING_M, CLIP_YAW_DEG
+from lemmo.scene.workspace import CAP_MIN_SPACING_M, CAP_YAW_DEG, CLIP_MIN_SPACING_M, CLIP_YAW_DEG, MAX_RANDOM_CLIPS
 
 
-@pytest.mark.parametrize("n_clips", range(1, 9))
+@pytest.mark.parametrize("n_clips", range(1, MAX_RANDOM_CLIPS + 1))
 def test_cable_scenes_space_clips_and_mix_kinds(n_clips):
     for seed in range(10):
         scene = random_cable_scene(seed, n_clips=n_clips)
@@ -39,7 +39,7 @@ def test_same_seed_same_scene_and_different_seed_different_scene():
 
 
 def test_bad_counts_are_refused():
-    with pytest.raises(ValueError, match="between 1 and 8"):
-        random_cable_scene(0, n_clips=9)
+    with pytest.raises(ValueError, match=f"between 1 and {MAX_RANDOM_CLIPS}"):
+        random_cable_scene(0, n_clips=MAX_RANDOM_CLIPS + 1)
     with pytest.raises(ValueError, match="kinds has 1 entries for 2 clips"):
         random_cable_scene(0, n_clips=2, kinds=["U"])
