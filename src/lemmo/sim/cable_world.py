@@ -4,7 +4,7 @@ Layout (table frame): the cable's fixture (a connector on a bracket) stands wher
 `fixture_position` says, or else before the first goal clip, in line with its slot, holding the cable's end HOVER_M
 above the clip's lips; the cable starts straight and level from it,
 diagonally in front of the clip row (it then settles onto the table), and the *leader* holds it just far enough
-along to lay it over the first clip (`grasp_arcs_m`); for each later clip it takes the cable again further along. The *follower* waits on the fixture's side. Physical parameters are drawn per scene from
+along to lay it over the first clip (`grasp_arcs_m`); for each later clip it takes the cable again further along. The *follower* waits high behind the fixture, out of the route. Physical parameters are drawn per scene from
 `lemmo.scene.physics` (the scene's `physics.seed` and overrides).
 """
 
@@ -25,6 +25,7 @@ from lemmo.sim.grip import GripWelds, add_grip_welds
 from lemmo.sim.recorder import add_scene_camera
 from lemmo.sim.robot import FINGERS, HandSpec, ImpedanceHand, mat_to_quat, add_hand, downward_grasp_rotation
 from lemmo.sim.sensors import WrenchNoise, WrenchSensor, pad_load
+from lemmo.sim.sim_robot import REACH
 from lemmo.sim.tactile import PadLoad
 from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
 
@@ -36,7 +37,8 @@ SETTLE_S = 0.6
 GRIP_OFFSET_M = 0.03  # at a clip, each hand holds the cable this far from the clip's centre, along the slot
 HOVER_M = 0.008  # before inserting, the cable's centre line is this far above the closed lips
 HOLD_MARGIN_M = 0.06  # the leader holds the cable this far beyond the last clip (along the route)
-FOLLOWER_HOME_M = (0.40, -0.30, 0.15)
+FOLLOWER_WAIT_BEHIND_M = 0.08  # the follower waits this far behind the fixture (away from the first clip) ...
+FOLLOWER_WAIT_HEIGHT_M = 0.20  # ... this high: clear of the leader's hand and of the cable it carries
 LEADER_HOME_M = (0.40, 0.30, 0.15)
 LEADER_SLACK_M = 0.03  # the leader's hold leaves this much cable beyond the straight line over the clip
 GRASP_FORCE_N = 40.0  # per pad: holds the stretch tension at the lowest cable friction
@@ -51,6 +53,7 @@ class CableWorldSpec:
     grasp_arcs_m: dict[str, float]  # robots that start closed on the cable, and where (arc length from the fixture)
     wrench_noise: dict[str, WrenchNoise]
     physics: dict[str, float]
+    follower_home_m: tuple[float, float, float] = (0.40, -0.30, 0.15)  # where a follower not holding the cable waits
 
 
 def world_spec(scene: Scene) -> CableWorldSpec:
@@ -99,7 +102,12 @@ def world_spec(scene: Scene) -> CableWorldSpec:
         )  # fmt: skip
         for robot in ROBOTS
     }
-    return CableWorldSpec(cable=cable, clips=tuple(clips), grasp_arcs_m={"leader": hold}, wrench_noise=noise, physics=p)
+    slot = np.array([-math.sin(first.yaw_rad), math.cos(first.yaw_rad)])
+    wait = np.clip(anchor_xy - FOLLOWER_WAIT_BEHIND_M * slot, [REACH.x_m[0], REACH.y_m[0]], [REACH.x_m[1], REACH.y_m[1]])
+    return CableWorldSpec(
+        cable=cable, clips=tuple(clips), grasp_arcs_m={"leader": hold}, wrench_noise=noise, physics=p,
+        follower_home_m=(float(wait[0]), float(wait[1]), FOLLOWER_WAIT_HEIGHT_M),
+    )  # fmt: skip
 
 
 def over_clip(spec: CableWorldSpec, clip: str, hover_m: float, grip_offset_m: float, stretched: bool, slack_m: float = 0.0) -> CableWorldSpec:
@@ -183,7 +191,7 @@ def build_mjspec(spec: CableWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.Mj
     add_cable(mj, spec.cable)
     for clip in spec.clips:
         add_clip(mj, clip)
-    homes = {"leader": Pose(np.array(LEADER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0))), "follower": Pose(np.array(FOLLOWER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0)))}
+    homes = {"leader": Pose(np.array(LEADER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0))), "follower": Pose(np.array(spec.follower_home_m), mat_to_quat(downward_grasp_rotation(0.0)))}
     for robot in ROBOTS:
         arc = spec.grasp_arcs_m.get(robot)
         add_hand(mj, robot, hold_pose(spec, arc) if arc is not None else homes[robot], hand)

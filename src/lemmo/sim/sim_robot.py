@@ -25,6 +25,8 @@ from lemmo.skills.controller import ActionResult, Condition, Outcome
 REACH = Box(x_m=(0.15, 0.90), y_m=(-0.70, 0.70), z_m=(0.0, 0.50))
 MIN_GRASP_WIDTH_M = 0.0015  # below this the fingers have closed on nothing
 POSITION_TOLERANCE_M = 0.002
+LOADED_TOLERANCE_M = 0.006  # under a load the compliant TCP settles off its set-point (F / stiffness): still arrived
+LOADED_SETTLE_S = 0.3  # ... once it has stayed still this long after the set-point arrived
 SETTLE_SPEED_M_S = 0.002
 FT_AVERAGE_SAMPLES = 10  # 20 ms at 500 Hz
 GRASP_SETTLE_S = 0.05  # the fingers have stopped when the width changed less than GRASP_SETTLE_M in this time
@@ -158,8 +160,9 @@ class SimRobot:
                 return self._result(Outcome.GRASP_LOST, f"{lost}: the object slipped out of the hand", t0, robot)
             error = np.linalg.norm(hand.tcp_position(self.world.data) - pose.position_m)
             speed = np.linalg.norm(self.world.data.qvel[hand.ids.wrist_dofs[:3]])
-            if s >= 1.0 and error < POSITION_TOLERANCE_M and speed < SETTLE_SPEED_M_S:
-                return self._result(Outcome.SUCCESS, "", t0, robot)
+            if s >= 1.0 and speed < SETTLE_SPEED_M_S:
+                if error < POSITION_TOLERANCE_M or (error < LOADED_TOLERANCE_M and elapsed - duration > LOADED_SETTLE_S):
+                    return self._result(Outcome.SUCCESS, "", t0, robot, offset_m=float(error))
             if elapsed + dt > timeout_s:
                 return self._result(Outcome.TIMEOUT, f"{robot}: {error * 1000:.1f} mm from the target after {timeout_s} s", t0, robot)
 
