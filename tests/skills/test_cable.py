@@ -37,20 +37,22 @@ def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_
     two_robots.profiles["leader"] = [0.5, 1.0, 3.5, 0.2, 3.5]
     assert lib.move_object("cable", "clip1").ok
     assert {c.robot for c in two_robots.calls} == {"leader"}
-    assert [c.args["force_n"] for c in two_robots.calls if c.action == "grasp"] == [2.0, 40.0]  # slide, then hold
-    low, slide, fed, hold, up, over, high, draw_high, lower, draw = two_robots.calls
-    assert low.args["pose"].position_m[2] == pytest.approx(0.01)  # the cable slides through near the table
+    assert [c.args["force_n"] for c in two_robots.calls if c.action == "grasp"] == [1.0, 40.0]  # slide, then hold
+    slide, low, fed, hold, up, over, high, draw_high, lower, draw = two_robots.calls
+    assert slide.action == "grasp" and low.action == "move_to"  # the grip is light before the hand comes down
+    assert low.args["pose"].position_m[2] == pytest.approx(0.045)  # the cable slides through above the clips
     fixture = np.array(scene.object("cable").fixture_position)
-    start = np.array([0.5, -0.3, 0.01])
+    start = np.array([0.5, -0.3, 0.045])
     assert np.linalg.norm(fed.args["pose"].position_m - fixture) > np.linalg.norm(start - fixture)  # away from it
     clip = np.array(scene.object("clip1").position)
-    assert np.allclose(high.args["pose"].position_m[:2], clip[:2] + [0.0, 0.06])  # 6 cm past the clip along +y
+    line = (clip - fixture)[:2] / np.linalg.norm((clip - fixture)[:2])  # the cable's line from the fixture over the clip
+    assert np.allclose(high.args["pose"].position_m[:2], clip[:2] + 0.06 * line)  # 6 cm past the clip on that line
     assert up.args["pose"].position_m[2] == pytest.approx(0.12)  # lifted to the travel height first
-    assert draw_high.action == "push" and np.allclose(draw_high.args["direction"], [0, 1, 0])
+    assert draw_high.action == "push" and np.allclose(draw_high.args["direction"][:2], line)
     assert draw.args["until"] == ForceAbove(1.5)
-    # Lowered onto the straight run from the fixture over the clip's lips, and drawn on along it.
+    # Lowered level with the run over the clip's lips, and drawn on along the run from the fixture.
     run = draw.args["direction"]
-    assert run[1] > 0.99 and lower.args["pose"].position_m[2] == pytest.approx(0.04 + 0.004 * 0.26 / 0.2 + 0.006, abs=1e-3)
+    assert run[1] > 0.99 and lower.args["pose"].position_m[2] == pytest.approx(0.044, abs=1e-3)
 
 
 def test_a_cable_that_never_pulls_back_is_not_over_the_clip(two_robots, lib):
@@ -81,7 +83,7 @@ def test_the_follower_joins_before_the_clip_where_the_cable_runs_to_the_leader(t
         ("release", "follower"), ("move_to", "follower"), ("move_to", "follower"), ("grasp", "follower")]
     at = two_robots.calls[2].args["pose"].position_m
     fixture = np.array(scene.object("cable").fixture_position)
-    leader = two_robots.perception.poses["leader"].position_m - [0.0, 0.0, 0.006]  # the cable in the leader's hand
+    leader = two_robots.perception.poses["leader"].position_m  # the cable in the leader's hand, at its TCP
     on_run = fixture + (leader - fixture) * (-0.18 - fixture[1]) / (leader[1] - fixture[1])
     assert np.allclose(at, on_run - [0.0, 0.0, 0.005])  # 3 cm before the clip, a sag below the straight run
 
@@ -131,7 +133,7 @@ def test_stretch_and_insert_need_both_hands_on_the_cable(two_robots, lib):
     assert two_robots.calls == []
 
 
-@pytest.mark.parametrize(("clip", "engage_n", "default"), [("clip1", 3.5, ForceBelow(5.0)), ("clip2", 6.0, ForceBelow(10.0))])
+@pytest.mark.parametrize(("clip", "engage_n", "default"), [("clip1", 1.5, ForceBelow(5.0)), ("clip2", 6.0, ForceBelow(10.0))])
 def test_insert_pushes_down_until_the_clip_kinds_condition_holds_on_the_lips_then_pushes_on_2_mm(two_robots, lib, clip, engage_n, default):
     _joined(lib, two_robots, clip)
     two_robots.perception.grasped["leader"] = True

@@ -1,7 +1,7 @@
 """`CableSkillLibrary`: mounting a cable onto clips with two robots, "leader" and "follower" (the paper's task).
 
-The leader holds the cable throughout and carries it over each clip, drawing it taut along the slot (`move_object`;
-the cable runs along each slot towards the next goal clip); the follower joins the grasp
+The leader holds the cable throughout and carries it over each clip, drawing it taut along the line from where the
+cable is fixed over the clip's centre (`move_object`); the follower joins the grasp
 near the clip (`grasp`), both pull the cable taut (`stretch`), push it down into the clip (`insert`), and the
 follower lets go (`release`). `(grasped cable)` is the follower's grasp: the leader's never changes.
 
@@ -33,15 +33,15 @@ class CarryParams:
     draws it taut, so that the cable runs straight from where it is fixed over the clip's lips."""
 
     over_height_m: float = 0.044  # the cable's straight run over the clip's base (a taut cable sags ~4 mm below it)
-    lead_m: float = 0.06  # the leader's hand this far past the clip along the slot
+    lead_m: float = 0.06  # the leader's hand this far past the clip, on the cable's line over it
     lift_m: float = 0.04  # the cable is first drawn taut this much higher, then lowered onto its line
     approach_height_m: float = 0.12  # travel height above the clip's base
-    feed_height_m: float = 0.01  # the hand's height above the table (the clip's base) while feeding
-    slide_force_n: float = 2.0  # grip per pad while feeding: the cable slides through the fingers
+    feed_height_m: float = 0.045  # the hand's height above the clip's base while feeding: the pads pass over clips
+    slide_force_n: float = 1.0  # grip per pad while feeding: the cable slides through the fingers ...
+    feed_speed_m_s: float = 0.04  # ... gently, so the cable already seated is not pulled out
     hold_force_n: float = 40.0  # grip per pad otherwise: holds the stretch tension
     feed_margin_m: float = 0.05  # cable fed beyond the straight run to the hand, so the carry never pulls it taut
     feed_min_m: float = 0.02  # fed at least this much, so the cable always lies where a feed leaves it
-    held_below_tcp_m: float = 0.006  # after a feed the cable lies this far below the leader's TCP
     taut_force_n: float = 1.5  # the leader draws the cable on until it pulls back this much
     draw_max_m: float = 0.15
     draw_speed_m_s: float = 0.03
@@ -52,7 +52,7 @@ class CarryParams:
 
 @dataclass(frozen=True)
 class JoinParams(GraspParams):
-    """Where the follower joins the grasp: `join_m` before the clip along the slot, on the cable's run there."""
+    """Where the follower joins the grasp: `join_m` before the clip along the cable's line, on its run there."""
 
     join_m: float = 0.03
     below_run_m: float = 0.005  # the cable sags below its straight run; the follower closes this much lower
@@ -76,7 +76,7 @@ class InsertParams:
     success condition holds (consulted once the cable presses on the lips: the resistance passed the engage force),
     then `push_on_m` further, as a person pushes on after feeling the snap."""
 
-    engage_force_u_n: float = 3.5  # the cable presses on the clip's lips with this force (U clip) ...
+    engage_force_u_n: float = 1.5  # the cable presses on the clip's lips with this force (U clip; the softest U peak ~3 N) ...
     engage_force_c_n: float = 6.0  # ... or this one (C clip, stiffer lips)
     push_on_m: float = 0.002  # pushed on this far after the condition held: the force falls before the cable seats
     push_on_max_m: float = 0.008  # the push on's commanded travel at most (a compliant hand lags its set-point)
@@ -94,6 +94,9 @@ class Engaged:
     condition: Condition
     engage_n: float
     _state: list = field(default_factory=lambda: [False], compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        self.reset()  # a stateful condition starts every insert fresh, whoever runs the skill
 
     def reset(self) -> None:
         self._state[0] = False
@@ -126,9 +129,8 @@ class CableSkillLibrary(ObjectSkillLibrary):
 
     def __init__(self, controller, scene):
         super().__init__(controller, scene)
-        self._over: dict[str, tuple[str, np.ndarray]] = {}  # cable -> (clip it was carried over, slot direction)
+        self._over: dict[str, tuple[str, np.ndarray]] = {}  # cable -> (clip it was carried over, the line over it)
         self._fixed: dict[str, np.ndarray] = {}  # cable -> where it is fixed now: the last clip it was inserted into
-        self._held_below = 0.0  # how far below the leader's TCP the cable lies (set by move_object's feed)
 
     def robots_needed(self) -> tuple[str, ...]:
         return (LEADER, FOLLOWER)
@@ -163,41 +165,38 @@ class CableSkillLibrary(ObjectSkillLibrary):
         self.require(perception.is_grasped(LEADER), f"move_object: the leader holds nothing, so it cannot carry '{target}'")
         fixed = self.fixed_point(target)
         clip = self.object_pose(context)
-        slot = self.run_direction(context)
+        line = self.line_over(context, fixed)
         over = clip.position_m + p.over_height_m * _UP
-        dest = over + p.lead_m * slot
-        dest[2] = _height_on_line(fixed, over, dest)
+        dest = over + p.lead_m * line
         here = perception.ee_pose(LEADER).position_m
         away = _flat(here - fixed)
         away /= max(float(np.linalg.norm(away)), 1e-9)
         travel_z = clip.position_m[2] + p.approach_height_m
-        lifted = dest + (p.held_below_tcp_m + p.lift_m) * _UP
+        lifted = dest + p.lift_m * _UP
         needed = max(float(np.linalg.norm(np.r_[dest[:2], travel_z] - fixed)), float(np.linalg.norm(lifted - fixed)))
-        hand = top_down(dest, yaw_of(clip)).quat_wxyz
-        # Feed near the table, so the cable slides level through the fingers; it then lies low between the pads.
+        hand = top_down(dest, float(np.arctan2(-line[0], line[1]))).quat_wxyz
+        # Feed above the clips: the light grip lets the cable slide through the fingers as the hand moves on.
         quat = perception.ee_pose(LEADER).quat_wxyz
         low = np.r_[here[:2], clip.position_m[2] + p.feed_height_m]
         feed = max(needed + p.feed_margin_m - float(np.linalg.norm(low - fixed)), p.feed_min_m)
+        self.act(self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s))  # the cable slides as the hand goes down
         self.act(self.controller.move_to(LEADER, Pose(low, quat), p.speed_m_s, p.timeout_s))
-        self.act(self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s))
         fed = low + feed * away
-        self.act(self.controller.move_to(LEADER, Pose(fed, quat), p.speed_m_s, p.timeout_s))
+        self.act(self.controller.move_to(LEADER, Pose(fed, quat), p.feed_speed_m_s, p.timeout_s))
         self.act(self.controller.grasp(LEADER, p.hold_force_n, p.timeout_s))
-        dest[2] += p.held_below_tcp_m
         # The held cable reaches at most as far as the feed left it: rise inside that reach, then carry.
         reach = float(np.linalg.norm(perception.ee_pose(LEADER).position_m - fixed)) - p.feed_margin_m / 2
         rise = travel_z - fixed[2]
         up = fixed + float(np.sqrt(max(reach**2 - rise**2, 0.0))) * away + rise * _UP
         for position in (up, np.r_[dest[:2], travel_z], dest + p.lift_m * _UP):
             self.act(self.controller.move_to(LEADER, Pose(position, hand), p.speed_m_s, p.timeout_s))
-        self._draw_taut(slot, p)
+        self._draw_taut(line, p)
         high = perception.ee_pose(LEADER).position_m
-        low = np.r_[high[:2], _height_on_line(fixed, over, high) + p.held_below_tcp_m]
+        low = np.r_[high[:2], over[2]]  # level past the clip: the cable crosses it level
         self.act(self.controller.move_to(LEADER, Pose(low, hand), p.speed_m_s, p.timeout_s))
-        run = low - p.held_below_tcp_m * _UP - fixed
+        run = low - fixed
         self._draw_taut(run / np.linalg.norm(run), p)
-        self._over[target] = (context, slot)
-        self._held_below = p.held_below_tcp_m
+        self._over[target] = (context, line)
 
     def _draw_taut(self, direction: np.ndarray, p: CarryParams) -> None:
         taut = ForceAbove(p.taut_force_n)
@@ -207,11 +206,11 @@ class CableSkillLibrary(ObjectSkillLibrary):
     def grasp(self, target, p):
         """The follower joins the grasp just before the clip, where the cable runs from its fixed point to the leader."""
         self.require(target in self._over, f"grasp: '{target}' has not been carried over a clip, so there is no join point")
-        clip_name, slot = self._over[target]
+        clip_name, line = self._over[target]
         clip = self.object_pose(clip_name)
         fixed = self.fixed_point(target)
-        leader = self.controller.perception.ee_pose(LEADER).position_m - self._held_below * _UP
-        join = _nearest_on_segment(fixed, leader, clip.position_m - p.join_m * slot) - p.below_run_m * _UP
+        leader = self.controller.perception.ee_pose(LEADER).position_m
+        join = _nearest_on_segment(fixed, leader, clip.position_m - p.join_m * line) - p.below_run_m * _UP
         run = _flat(leader - fixed)
         self.act(self.controller.release(FOLLOWER, p.open_width_m, p.timeout_s))
         self.grasp_at(FOLLOWER, target, top_down(join, float(np.arctan2(-run[0], run[1]))), p)
@@ -274,6 +273,13 @@ class CableSkillLibrary(ObjectSkillLibrary):
             )
         return self.controller.push(FOLLOWER, down, until, p.force_limit_n, p.speed_m_s, depth_m, p.timeout_s)
 
+    def line_over(self, clip: str, fixed: np.ndarray) -> np.ndarray:
+        """The horizontal direction in which a cable taut from `fixed` runs over the clip's centre (the slot's run
+        direction where the cable is fixed at the clip itself)."""
+        run = _flat(self.object_pose(clip).position_m - fixed)
+        norm = float(np.linalg.norm(run))
+        return run / norm if norm > 1e-3 else self.run_direction(clip)
+
     def run_direction(self, clip: str) -> np.ndarray:
         """The clip's slot direction (-sin yaw, cos yaw, 0), pointed the way the cable runs: to the next goal clip."""
         pose = self.object_pose(clip)
@@ -297,13 +303,6 @@ class CableSkillLibrary(ObjectSkillLibrary):
 def _flat(v: np.ndarray) -> np.ndarray:
     """`v` with its vertical component removed."""
     return np.r_[v[:2], 0.0]
-
-
-def _height_on_line(start: np.ndarray, through: np.ndarray, at: np.ndarray) -> float:
-    """Height at `at`'s horizontal place of the straight line from `start` through `through` (extended beyond it)."""
-    span = float(np.linalg.norm(_flat(through - start)))
-    reach = float(np.linalg.norm(_flat(at - start)))
-    return float(start[2] + (through[2] - start[2]) * reach / max(span, 1e-9))
 
 
 def _nearest_on_segment(a: np.ndarray, b: np.ndarray, point: np.ndarray) -> np.ndarray:
