@@ -71,3 +71,5 @@ def test_lemmo_eval_names_bad_options(tmp_path):
     assert "--groups: X" in str(run.exception)
     run = CliRunner().invoke(app, ["eval", "--task", "cable", "--clips", "two", "--json", str(tmp_path / "o.json")])
     assert "--clips 'two'" in str(run.exception)
+    run = CliRunner().invoke(app, ["eval", "--task", "cable", "--clips", "3-9", "--json", str(tmp_path / "o.json")])
+    assert "--clips '3-9': expected clip counts between 1 and 6" in str(run.exception)

@@ -20,6 +20,7 @@ from rich.console import Console
 from rich.table import Table
 
 from lemmo.errors import LemmoError
+from lemmo.scene.workspace import MAX_RANDOM_CLIPS
 
 KEY_FRAMES_MAX = 8
 _GOALS = {"cable": "clips", "cap": "caps"}
@@ -47,7 +48,7 @@ def register(app: typer.Typer) -> None:
         task: str = typer.Option("cable", "--task", help="cable or cap."),
         reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' (default, no network) or 'llm:MODEL'."),
         seed: int = typer.Option(0, "--seed", help="Seed of the new scene and of the simulated noise."),
-        clips: int = typer.Option(4, "--clips", min=1, max=8, help="Clips in the new cable scene (U and C mixed)."),
+        clips: int = typer.Option(4, "--clips", min=1, max=MAX_RANDOM_CLIPS, help="Clips in the new cable scene (U and C mixed)."),
         runs: Path = typer.Option(Path("runs"), "--runs", help="Folder the run folder is created in."),
         video: bool = typer.Option(True, "--video/--no-video", help="Record the execution camera video."),
     ) -> None:

@@ -13,11 +13,16 @@ from lemmo.errors import LemmoError
 
 
 def _clips(text: str) -> tuple[int, int]:
+    from lemmo.scene.workspace import MAX_RANDOM_CLIPS
+
     try:
         lo, _, hi = text.partition("-")
-        return int(lo), int(hi or lo)
+        bounds = int(lo), int(hi or lo)
     except ValueError:
         raise LemmoError(f"--clips {text!r}: expected N or MIN-MAX, e.g. 2-4") from None
+    if not 1 <= bounds[0] <= bounds[1] <= MAX_RANDOM_CLIPS:
+        raise LemmoError(f"--clips {text!r}: expected clip counts between 1 and {MAX_RANDOM_CLIPS}, the smaller first")
+    return bounds
 
 
 def register(app: typer.Typer) -> None:

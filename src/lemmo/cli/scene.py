@@ -7,6 +7,7 @@ from pathlib import Path
 import typer
 
 from lemmo.scene import load_scene, random_cable_scene, random_cap_scene, save_scene, scene_to_yaml
+from lemmo.scene.workspace import MAX_RANDOM_CLIPS
 
 app = typer.Typer(help="Scene files: check one, or draw a random new-task scene.", no_args_is_help=True)
 
@@ -22,7 +23,7 @@ def check(file: Path = typer.Argument(..., help="Scene YAML file.")) -> None:
 def random(
     task: str = typer.Option("cable", help="cable | cap"),
     seed: int = typer.Option(0, help="Seed of the draw (positions, kinds, physics)."),
-    clips: int = typer.Option(4, min=1, max=8, help="Number of clips (cable task)."),
+    clips: int = typer.Option(4, min=1, max=MAX_RANDOM_CLIPS, help="Number of clips (cable task)."),
     out: Path | None = typer.Option(None, help="Write the scene here instead of printing it."),
 ) -> None:
     """A random new-task scene inside the workspace (docs/formats.md gives the ranges)."""
