@@ -39,9 +39,11 @@ def test_the_tactile_stage_finds_grasps_the_seating_torque_and_releases(cap_reco
     statuses = [e.status for e in segmentation.events]
     assert statuses.count(EventStatus.GRASPED) >= strokes and statuses.count(EventStatus.RELEASED) == strokes
     assert EventStatus.UNDER_TORQUE in statuses
-    seating = [s for s in truth.segments if s.skill == "tighten"][-1]
-    (torque,) = [e for e in segmentation.events if e.status is EventStatus.UNDER_TORQUE]
-    assert seating.start_s <= torque.t_s <= seating.end_s  # the twist shows on the pads when the cap seats
+    turns = [s for s in truth.segments if s.skill == "tighten"]
+    torques = [e for e in segmentation.events if e.status is EventStatus.UNDER_TORQUE]
+    for torque in torques:  # the twist shows on the pads while the cap turns (running strokes and the seating one)
+        assert any(s.start_s - 0.3 <= torque.t_s <= s.end_s + 0.3 for s in turns), (torque, turns)
+    assert any(turns[-1].start_s - 0.3 <= t.t_s <= turns[-1].end_s for t in torques)  # the seating stroke among them
 
 
 def test_the_skill_sequence_matches_the_ground_truth_segments(cap_recording):

@@ -21,7 +21,7 @@ from lemmo.reasoning.errors import ReasoningError
 SMOOTH_S = 0.03
 RISE_MARGIN = 0.05
 DROP_MARGIN = 0.25
-PEAK_FRACTION = 0.6
+PEAK_FRACTION = 0.3  # of the demonstrated peak: clips of one kind differ (the softest U peaks at half the stiffest)
 DROP_FRACTION_MARGIN = 0.5
 
 
