@@ -9,7 +9,10 @@ teaches.
    skills: a push down onto an object (towards a contextual object), and a pull across the table. An acting hand
    that turns while it holds (its track's orientation) shows a torque skill per turn, whether or not the tactile
    status shows the twist (a cap running down its thread twists the pads faintly); a tactile torque status within
-   such a turn is the same skill.
+   such a turn is the same skill. A hand that holds something when the demonstration starts is not acting, even
+   where it lets go and takes hold again further along (the cable's leader when the cable in hand runs short). An
+   observation lasts until that hand's own state changes, not until the other hand's next event. A holding hand's
+   move spans its carry (its motion since it left the old object), not the key timestamp where its arrival shows.
 2. Skills. Each skill's signature comes from its declarations: an effect that adds (grasped ?target) is a grasp,
    one that deletes it a release, a default success condition on the resistance force (torque) a force (torque)
    skill, a contextual object without any of these a move.
@@ -46,7 +49,8 @@ from lemmo.skills.library import SkillLibrary
 Kind = TypingLiteral["grasp", "release", "force", "torque", "move"]
 MAX_GAP = 4  # at most this many inferred skills before an observed one
 MAX_GOAL_STEPS = 12
-MIN_PIECE_M = 0.002  # a motion piece of a force skill moves the hand at least this far
+MIN_PIECE_M = 0.001  # a motion piece of a force skill moves the hand at least this far
+MIN_STEP_M = 0.0003  # a step of the hand shorter than this is jitter: it neither makes nor breaks a piece
 MIN_SPEED_M_S = 0.001
 MIN_TURN_RAD = 0.2  # a held hand turning less than this in one go shows no torque skill
 MIN_TURN_SPEED_RAD_S = 0.1
@@ -72,10 +76,14 @@ class RecognizedStep:
 
 
 def acting_hands(states: list[AbstractState]) -> list[str]:
-    """Robots whose grasp changes over the states; all robots if none does."""
+    """Robots whose grasp changes over the states and that hold nothing at the start; a hand that already holds
+    something when the demonstration starts holds it as set-up (the cable's leader carries the cable, and takes it
+    again further along when it runs short: that regrasp is part of its carry, not a skill of the domain's one
+    grasping hand). Failing those, the robots whose grasp changes; failing those, all robots."""
     robots = sorted(states[0].hands) if states else []
-    acting = [r for r in robots if len({s.hands[r].holding for s in states}) > 1]
-    return acting or robots
+    changing = [r for r in robots if len({s.hands[r].holding for s in states}) > 1]
+    empty_at_start = [r for r in changing if not states[0].hands[r].holding]
+    return empty_at_start or changing or robots
 
 
 HELD_STATUSES = ("grasped", "under_linear_force", "under_torque")
@@ -87,25 +95,29 @@ def _held(hand: HandState) -> bool:
 
 
 def motion_pieces(hand: Track) -> list[tuple[float, float, bool]]:
-    """(start_s, end_s, downward) for each stretch of the track moving one way: down, or across the table."""
+    """(start_s, end_s, downward) for each stretch of the track moving one way: down, or across the table.
+
+    A hand pressing on something stiff moves in small steps with stops between (a compliant hand pushing a cable
+    into a C clip descends about 2 mm in jerks): stops are skipped, steps of the same way are joined, a step of
+    under MIN_STEP_M the other way does not interrupt them, and the joined piece counts if it moved MIN_PIECE_M."""
     if len(hand.t_s) < 3:
         return []
     v = np.gradient(hand.position_m, hand.t_s, axis=0)
     speed = np.linalg.norm(v, axis=1)
     labels = np.where(speed < MIN_SPEED_M_S, 0, np.where(-v[:, 2] > 0.7 * speed, 2, 1))  # 0 still, 1 across, 2 down
-    pieces = []
-    for label, group in itertools.groupby(range(len(labels)), key=lambda i: labels[i]):
-        idx = list(group)
-        if label == 0:
-            continue
-        moved = float(np.linalg.norm(hand.position_m[idx[-1]] - hand.position_m[idx[0]]))
-        if moved < MIN_PIECE_M:
-            continue
-        if pieces and pieces[-1][2] == (label == 2):
-            pieces[-1] = (pieces[-1][0], float(hand.t_s[idx[-1]]), pieces[-1][2])
-        else:
-            pieces.append((float(hand.t_s[idx[0]]), float(hand.t_s[idx[-1]]), label == 2))
-    return pieces
+    groups = [list(g) for label, g in itertools.groupby(range(len(labels)), key=lambda i: labels[i]) if label]
+    steps = [(g[0], g[-1], bool(labels[g[0]] == 2)) for g in groups]
+    for least in (MIN_STEP_M, MIN_PIECE_M):  # join across jitter, then across short steps the other way
+        joined: list[tuple[int, int, bool]] = []
+        for i, j, down in steps:
+            if float(np.linalg.norm(hand.position_m[j] - hand.position_m[i])) < least:
+                continue
+            if joined and joined[-1][2] == down:
+                joined[-1] = (joined[-1][0], j, down)
+            else:
+                joined.append((i, j, down))
+        steps = joined
+    return [(float(hand.t_s[i]), float(hand.t_s[j]), down) for i, j, down in steps]
 
 
 def turns(hand: Track) -> list[tuple[float, float]]:
@@ -156,22 +168,54 @@ def _turn_observations(states: list[AbstractState], acting: list[str], end_s: fl
     return found
 
 
+def _until(states: list[AbstractState], k: int, robot: str, end_s: float) -> float:
+    """When the robot's own state at `states[k]` ends: the next state where its status or grasp differs (a key
+    timestamp of the other hand does not end it), else `end_s`."""
+    here = states[k].hands[robot]
+    for later in states[k + 1:]:
+        hand = later.hands[robot]
+        if (hand.status, _held(hand)) != (here.status, _held(here)):
+            return later.t_s
+    return end_s
+
+
+def _carry(states: list[AbstractState], k: int, robot: str, tracks: Callable[[str, float, float], Track],
+           scene: Scene | None) -> tuple[float, float]:
+    """(start_s, end_s) of the motion that brought a holding hand from the object it was at (or none) to the one it
+    is at in `states[k]`: the hand's motion pieces since it last was at the old object (since the run of held
+    states at the old place began, when it was at none); the carry happens long before the other hand's next event
+    shows where it went."""
+    old = states[k - 1].hands[robot].near
+    j = k - 1
+    while j > 0 and _held(states[j - 1].hands[robot]) and states[j - 1].hands[robot].near == old:
+        j -= 1
+    hand = tracks(robot, states[j].t_s, states[k].t_s)
+    left_s = hand.t_s[0]
+    if old is not None:
+        there = [i for i, p in enumerate(hand.position_m) if nearest_object(scene, p) == old]
+        left_s = hand.t_s[there[-1]] if there else left_s
+    pieces = [p for p in motion_pieces(hand) if p[1] > left_s]
+    return (pieces[0][0], pieces[-1][1]) if pieces else (states[k].t_s, states[k].t_s)
+
+
 def observations(states: list[AbstractState], end_s: float, tracks: Callable[[str, float, float], Track],
                  scene: Scene | None) -> list[Observation]:
-    """Observations between consecutive abstract states (see the module docstring); `states[0]` is the start."""
+    """Observations between consecutive abstract states (see the module docstring); `states[0]` is the start. Each
+    observation lasts until the hand's own state changes."""
     acting = acting_hands(states)
     turned = _turn_observations(states, acting, end_s, tracks, scene)
     found: list[Observation] = list(turned)
     for k in range(1, len(states)):
         before, now = states[k - 1], states[k]
-        until = states[k + 1].t_s if k + 1 < len(states) else end_s
         for robot, hand in sorted(now.hands.items()):
             prev = before.hands[robot]
+            until = _until(states, k, robot, end_s)
             held, held_before = _held(hand), _held(prev)
             if robot in acting and held != held_before:
                 found.append(Observation(now.t_s, until, robot, "grasp" if held else "release", hand.near))
             if held and held_before and hand.near is not None and hand.near != prev.near:
-                found.append(Observation(now.t_s, until, robot, "move", hand.near))
+                start, stop = _carry(states, k, robot, tracks, scene) if robot not in acting else (now.t_s, until)
+                found.append(Observation(start, stop, robot, "move", hand.near))
             if robot not in acting or not held or hand.status == prev.status:
                 continue
             if hand.status == "under_torque":
@@ -179,9 +223,10 @@ def observations(states: list[AbstractState], end_s: float, tracks: Callable[[st
                     found.append(Observation(now.t_s, until, robot, "torque", hand.near))
             elif hand.status == "under_linear_force":
                 pieces = motion_pieces(tracks(robot, now.t_s, until)) or [(now.t_s, until, False)]
-                for start, end, down in pieces:
+                for i, (start, end, down) in enumerate(pieces):
                     near = nearest_object(scene, tracks(robot, start, end).position_m[-1]) if down else None
-                    found.append(Observation(start, end, robot, "force", near, down))
+                    lasts = pieces[i + 1][0] if i + 1 < len(pieces) else until  # the force holds on after the motion
+                    found.append(Observation(start, lasts, robot, "force", near, down))
     return sorted(found, key=lambda o: o.t_s)
 
 

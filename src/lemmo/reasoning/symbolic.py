@@ -46,7 +46,7 @@ class SymbolicReasoner:
             steps.append(DemoStep(
                 skill=skill.name, target=skill.args[0], context=skill.args[1] if len(skill.args) > 1 else None,
                 robot=obs.robot if obs else None, start_s=obs.t_s if obs else None, end_s=obs.end_s if obs else None,
-                status=next((s.hands[obs.robot].status for s in evidence.states if obs and s.t_s == obs.t_s), None),
+                status=_status(evidence, obs),
                 observed=obs is not None,
             ))  # fmt: skip
         return steps
@@ -69,3 +69,11 @@ class SymbolicReasoner:
 
     def usage(self) -> dict[str, StageUsage]:
         return {}
+
+
+def _status(evidence: SkillEvidence, obs: recognition.Observation | None) -> str | None:
+    """The acting hand's tactile status in the abstract state in force when the observation starts."""
+    if obs is None:
+        return None
+    current = [s for s in evidence.states if s.t_s <= obs.t_s + 1e-9]
+    return current[-1].hands[obs.robot].status if current else None
