@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import replace
 
 import pytest
@@ -90,3 +91,31 @@ def test_an_unreachable_goal_is_a_planning_error(engine):
 def test_unknown_engines_are_rejected():
     with pytest.raises(PlanningError, match="unknown engine 'lama'"):
         resolve_engine("lama")
+
+
+@pytest.mark.parametrize("engine", ENGINES_HERE)
+def test_engines_run_in_a_private_working_directory_so_parallel_solves_do_not_share_files(engine, monkeypatch, tmp_path):
+    import lemmo.pddl.planner as planner
+
+    seen = []
+    enter = planner._private_cwd
+
+    def spy():
+        context = enter()
+
+        class Spy:
+            def __enter__(self):
+                context.__enter__()
+                seen.append(os.getcwd())
+
+            def __exit__(self, *exc):
+                return context.__exit__(*exc)
+
+        return Spy()
+
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(planner, "_private_cwd", spy)
+    scene = load_scene(default_scene_path("cable"))
+    assert solve(LEARNED, problem_from_scene(scene, LEARNED), engine)
+    assert seen and all(d != str(tmp_path) and not os.path.exists(d) for d in seen)  # a fresh directory, removed after
+    assert os.getcwd() == str(tmp_path) and not list(tmp_path.iterdir())

@@ -11,7 +11,11 @@ step against the original domain before it is returned.
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import os
+import tempfile
+import threading
 import warnings
 from typing import TYPE_CHECKING
 
@@ -32,6 +36,22 @@ _ENGINE_PARAMS = {
     "fast-downward": {"fast_downward_alias": "lama-first"},
     "pyperplan": {"search": "gbf", "heuristic": "hff"},
 }
+
+
+_CWD_LOCK = threading.Lock()
+
+
+@contextlib.contextmanager
+def _private_cwd():
+    """Run the engine in a fresh temporary directory: Fast Downward's driver writes its translated task
+    (output.sas) into the working directory, so two solves sharing one (parallel evaluation workers) clash."""
+    with _CWD_LOCK, tempfile.TemporaryDirectory(prefix="lemmo-plan-") as tmp:
+        here = os.getcwd()
+        os.chdir(tmp)
+        try:
+            yield
+        finally:
+            os.chdir(here)
 
 
 class PlanningError(LemmoError):
@@ -84,7 +104,7 @@ def _solve_once(domain: Domain, problem: Problem, engine: str, timeout_s: float)
             with env.factory.Compiler(problem_kind=up_problem.kind, compilation_kind=kind) as compiler:
                 compiled = compiler.compile(up_problem, kind)
             up_problem = compiled.problem
-        with env.factory.OneshotPlanner(name=engine, params=_ENGINE_PARAMS[engine]) as planner:
+        with _private_cwd(), env.factory.OneshotPlanner(name=engine, params=_ENGINE_PARAMS[engine]) as planner:
             result = planner.solve(up_problem, timeout=timeout_s)
     if result.status not in (PlanGenerationResultStatus.SOLVED_SATISFICING, PlanGenerationResultStatus.SOLVED_OPTIMALLY):
         goals = " ".join(g.to_pddl() for g in problem.goal)
