@@ -51,6 +51,10 @@ def register(app: typer.Typer) -> None:
         clips: int = typer.Option(4, "--clips", min=1, max=MAX_RANDOM_CLIPS, help="Clips in the new cable scene (U and C mixed)."),
         runs: Path = typer.Option(Path("runs"), "--runs", help="Folder the run folder is created in."),
         video: bool = typer.Option(True, "--video/--no-video", help="Record the execution camera video."),
+        stateful: bool = typer.Option(
+            True, "--stateful/--plain",
+            help="Symbolic: 'force below' conditions (insert) as peak-then-drop (default; a plain threshold stops at the engage force).",
+        ),
     ) -> None:
         """Record, segment, analyze, plan a new scene, execute it and write runs/<time>/report.html."""
         if task not in ("cable", "cap"):
@@ -84,7 +88,7 @@ def register(app: typer.Typer) -> None:
                                   lambda: segment_file(demo_file))
         run.write_model("segmentation.json", segmentation)
         demo_plan = stages.run("analyze", f"demonstration -> task plan ({reasoner} reasoner)",
-                               lambda: analyze(demo_file, task, make_reasoner(reasoner), segmentation=segmentation))
+                               lambda: analyze(demo_file, task, make_reasoner(reasoner, stateful=stateful), segmentation=segmentation))
         run.write_model("demo_plan.json", demo_plan)
 
         scene = random_cable_scene(seed, clips) if task == "cable" else random_cap_scene(seed)
@@ -137,7 +141,7 @@ def register(app: typer.Typer) -> None:
 
         page = stages.run("report", "plots, key frames, video, report.html", report)
         run.write_text("run.json", json.dumps({
-            "task": task, "reasoner": reasoner, "seed": seed, "clips": clips if task == "cable" else None,
+            "task": task, "reasoner": reasoner, "stateful": stateful, "seed": seed, "clips": clips if task == "cable" else None,
             "stage_wall_s": {k: round(v, 2) for k, v in stages.seconds.items()},
             "demonstration": {"simulated_s": round(recorded.duration_s, 2), "seated": recorded.seated},
             "execution": {"status": log.status, "skills": len(log.skills), "skill_errors": sum(not s.ok for s in log.skills),
