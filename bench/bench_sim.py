@@ -6,6 +6,7 @@ Run: .venv/bin/python bench/bench_sim.py [--skip-record]. Prints a table and wri
 from __future__ import annotations
 
 import json
+import os
 import sys
 import tempfile
 import time
@@ -34,6 +35,7 @@ def physics_realtime_factor(scene) -> float:
 def main() -> None:
     scene = load_scene(default_scene_path("cable"))
     cap_scene = load_scene(default_scene_path("cap"))
+    load_start = os.getloadavg()
     rows = {"physics_realtime_factor": physics_realtime_factor(scene), "cap_physics_realtime_factor": physics_realtime_factor(cap_scene)}
     if "--skip-record" not in sys.argv:
         with tempfile.TemporaryDirectory() as tmp:
@@ -48,7 +50,8 @@ def main() -> None:
         print(f"{key:28s} {value:8.2f}")
     out = Path(__file__).parent / "results" / "bench_sim.json"
     out.parent.mkdir(exist_ok=True)
-    out.write_text(json.dumps({"note": "2-core machine shared with other jobs", **rows}, indent=2))
+    machine = {"cpus": os.cpu_count(), "load_avg_start": load_start, "load_avg_end": os.getloadavg()}
+    out.write_text(json.dumps({"machine": machine, **rows}, indent=2))
 
 
 if __name__ == "__main__":
