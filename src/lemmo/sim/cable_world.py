@@ -53,7 +53,7 @@ class CableWorldSpec:
     grasp_arcs_m: dict[str, float]  # robots that start closed on the cable, and where (arc length from the fixture)
     wrench_noise: dict[str, WrenchNoise]
     physics: dict[str, float]
-    follower_home_m: tuple[float, float, float] = (0.40, -0.30, 0.15)  # where a follower not holding the cable waits
+    follower_home_m: tuple[float, float, float]  # where a follower not holding the cable waits (table frame, m)
 
 
 def world_spec(scene: Scene) -> CableWorldSpec:
