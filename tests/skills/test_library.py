@@ -136,3 +136,21 @@ def test_objects_are_checked_against_the_skill_types(two_robots, cable_scene):
 def test_a_library_without_a_task_has_no_goal(cable_scene):
     with pytest.raises(SkillError, match="defines no goal"):
         PokeLibrary.goal_atoms(cable_scene)
+
+
+def test_a_stateful_condition_starts_fresh_each_time_a_skill_takes_it(two_robots, cable_scene):
+    class Remembers:
+        resets = 0
+
+        def reset(self):
+            self.resets += 1
+
+        def __call__(self, perception):
+            return False
+
+    lib = CableSkillLibrary(two_robots, cable_scene)
+    stateful = Remembers()
+    lib.set_condition("insert", stateful, variant="U")
+    assert lib.condition("insert", "U") is stateful and stateful.resets == 1
+    lib.condition("insert", "U")
+    assert stateful.resets == 2

@@ -95,9 +95,6 @@ class Engaged:
     engage_n: float
     _state: list = field(default_factory=lambda: [False], compare=False, repr=False)
 
-    def __post_init__(self) -> None:
-        self.reset()  # a stateful condition starts every insert fresh, whoever runs the skill
-
     def reset(self) -> None:
         self._state[0] = False
         inner = getattr(self.condition, "reset", None)
@@ -179,7 +176,7 @@ class CableSkillLibrary(ObjectSkillLibrary):
         quat = perception.ee_pose(LEADER).quat_wxyz
         low = np.r_[here[:2], clip.position_m[2] + p.feed_height_m]
         feed = max(needed + p.feed_margin_m - float(np.linalg.norm(low - fixed)), p.feed_min_m)
-        self.act(self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s))  # the cable slides as the hand goes down
+        self.act(self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s))  # light first: the cable slides as the hand moves to the feed height
         self.act(self.controller.move_to(LEADER, Pose(low, quat), p.speed_m_s, p.timeout_s))
         fed = low + feed * away
         self.act(self.controller.move_to(LEADER, Pose(fed, quat), p.feed_speed_m_s, p.timeout_s))
@@ -188,7 +185,7 @@ class CableSkillLibrary(ObjectSkillLibrary):
         reach = float(np.linalg.norm(perception.ee_pose(LEADER).position_m - fixed)) - p.feed_margin_m / 2
         rise = travel_z - fixed[2]
         up = fixed + float(np.sqrt(max(reach**2 - rise**2, 0.0))) * away + rise * _UP
-        for position in (up, np.r_[dest[:2], travel_z], dest + p.lift_m * _UP):
+        for position in (up, np.r_[dest[:2], travel_z], lifted):
             self.act(self.controller.move_to(LEADER, Pose(position, hand), p.speed_m_s, p.timeout_s))
         self._draw_taut(line, p)
         high = perception.ee_pose(LEADER).position_m

@@ -204,7 +204,8 @@ class SkillLibrary:
         self._conditions[(skill_name, variant)] = condition
 
     def condition(self, skill_name: str, variant: str = "") -> Condition:
-        """The success condition in force: set at run time (variant, then all) before the author's default."""
+        """The success condition in force for the action a skill starts now: set at run time (variant, then all)
+        before the author's default; a stateful one is reset, so it starts every action fresh, whoever runs the skill."""
         spec = self.spec(skill_name)
         for found in (
             self._conditions.get((skill_name, variant)),
@@ -213,6 +214,9 @@ class SkillLibrary:
             spec.success.get(""),
         ):
             if found is not None:
+                reset = getattr(found, "reset", None)
+                if callable(reset):
+                    reset()
                 return found
         raise SkillError(f"skill '{skill_name}' has no success condition for variant '{variant}'")
 
