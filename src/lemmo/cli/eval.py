@@ -10,11 +10,10 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from lemmo.errors import LemmoError
+from lemmo.scene.workspace import MAX_RANDOM_CLIPS
 
 
 def _clips(text: str) -> tuple[int, int]:
-    from lemmo.scene.workspace import MAX_RANDOM_CLIPS
-
     try:
         lo, _, hi = text.partition("-")
         bounds = int(lo), int(hi or lo)
