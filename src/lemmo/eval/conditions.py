@@ -12,6 +12,7 @@ says the cable is seated: "met too early" (success returned, clip empty) and "fo
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
@@ -21,6 +22,7 @@ from lemmo.errors import LemmoError
 from lemmo.eval.world import check_task
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.scene import random_cable_scene, random_cap_scene
+from lemmo.scene.workspace import CAP_YAW_DEG
 
 ROWS: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {  # row -> (task, (skill, variant) in order)
     "insert_U": ("cable", (("stretch", ""), ("insert", "U"))),
@@ -28,7 +30,6 @@ ROWS: dict[str, tuple[str, tuple[tuple[str, str], ...]]] = {  # row -> (task, (s
     "tighten": ("cap", (("tighten", ""),)),
 }
 VERSIONS = ("before", "after")
-MAX_STROKES = 4  # tighten strokes per cap trial: a stroke turns at most max_angle_rad (1.5 rad), caps start <= 180 deg
 
 
 class ConditionSpec(BaseModel):
@@ -109,12 +110,24 @@ def _condition(spec: ConditionSpec, skill: str, variant: str = ""):
     return compile_condition(spec.conditions[_key(skill, variant)], f"{skill}{'_' + variant if variant else ''}")
 
 
+def max_strokes(max_angle_rad: float) -> int:
+    """Tighten strokes a cap trial may make: enough for the farthest cap of the range (CAP_YAW_DEG back to its
+    thread start, then the thread's run to the seat: 2 pi) at `max_angle_rad` a stroke, and one more for the angle
+    the wrist's compliance loses (a 1.5 rad stroke turns the cap about 1.44 rad). 1.5 rad strokes: 6; a cap 176 deg
+    from its thread start takes 5."""
+    from lemmo.sim.threads import ThreadSpec
+
+    farthest_rad = math.radians(CAP_YAW_DEG[1]) + ThreadSpec.run_rad
+    return math.ceil(farthest_rad / max_angle_rad) + 1
+
+
 def _cap_trial(spec: ConditionSpec) -> ConditionTrial:
     """One cap at a random position and 30-180 deg from its thread start: grasp, onto the bottle, then tighten
-    strokes (release, grasp, tighten again after a stroke that ends unseated) up to MAX_STROKES."""
+    strokes (release, grasp, tighten again after a stroke that ends unseated) up to `max_strokes`, so a trial
+    judges the condition, not the number of strokes."""
     from lemmo.eval.world import sim_world
     from lemmo.sim.sim_robot import SimRobot
-    from lemmo.skills.cap import CapSkillLibrary
+    from lemmo.skills.cap import CapSkillLibrary, TightenParams
 
     scene = random_cap_scene(spec.seed, roles=("inner",))
     cap, bottle = scene.goal_order[0], scene.of_type("bottle")[0].name
@@ -133,7 +146,8 @@ def _cap_trial(spec: ConditionSpec) -> ConditionTrial:
 
     ok = run("grasp", cap).ok and run("move_object", cap, bottle).ok
     stroke = run("tighten", cap, bottle) if ok else None
-    for _ in range(MAX_STROKES - 1):
+    strokes = max_strokes(spec.params.get("tighten", {}).get("max_angle_rad", TightenParams.max_angle_rad))
+    for _ in range(strokes - 1):
         if stroke is None or stroke.outcome.value != "condition_never_met":
             break
         if not (run("release", cap).ok and run("grasp", cap).ok):

@@ -47,7 +47,8 @@ PROMPTS = PromptLibrary(Path(__file__).parent / "prompts")
 DEFAULT_MAX_ROUNDS = 3
 # A new target may lie anywhere in the range the demonstrated one was drawn from, so it may need more cycles than
 # the demonstration showed: at most this many times as many, and never fewer than MIN_CYCLES (the recorded cap
-# demonstration makes 4 cycles, so 8; a new cap 210-360 deg from its seat needs at most 4 with 1.5 rad strokes).
+# demonstration makes 4 cycles, so 8; a new cap 210-360 deg from its seat needs at most 4 cycles: 5 strokes of
+# about 1.44 rad, what a 1.5 rad stroke turns the held cap).
 CYCLES_PER_DEMONSTRATED = 2
 MIN_CYCLES = 2
 
