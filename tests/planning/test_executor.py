@@ -121,6 +121,9 @@ def test_caps_are_tightened_stroke_by_stroke_inner_first(seed):
     strokes = {c.name: math.ceil((math.radians(c.yaw_deg) + past_seat_rad) / 1.5) for c in scene.of_type("cap")}
     assert [sum(r.target == cap for r in tightens) for cap in strokes] == list(strokes.values())
     assert all(r.outcome == "condition_never_met" and r.decision == "retry" for r in tightens if not r.ok)
+    # a stroke that ran out is explained by the torque its condition reads, not the force
+    assert all(r.diagnosis.startswith("the twist ended without the condition") and "peak tau_r" in r.diagnosis
+               and "f_r" not in r.diagnosis.replace("tau_r", "") for r in tightens if not r.ok)
 
 
 def test_with_the_initial_tighten_condition_the_caps_stay_loose_and_the_executor_says_why():

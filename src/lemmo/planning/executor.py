@@ -124,6 +124,8 @@ def diagnose(ret: SkillReturn, actions: list[ActionRecord]) -> str | None:
     if a.outcome == "torque_limit":
         return f"torque limit reached before the condition '{a.condition}' held"
     if a.outcome == "condition_never_met":
+        if a.kind == "twist":  # a twist's condition reads the torque (a cap's tighten)
+            return f"the twist ended without the condition '{a.condition}' holding (peak tau_r {_f(a.peak_torque_nm)} N*m)"
         return f"the motion ended without the condition '{a.condition}' holding (peak f_r {peak})"
     if a.outcome == "condition_error":
         return f"the success condition failed: {a.message}"
