@@ -2,7 +2,8 @@
 
 The bottle stands at its scene position; the caps lie upright on the table at theirs, each at its scene yaw (its
 angle from the thread start). The inner cap threads onto the bottle's neck; the outer cap threads over the inner
-one, and only once the inner cap is seated (`threads.py`). Thread pitch, seating stiffness and running friction are
+one, and only once the inner cap is seated; set over a loose inner cap it sits on it without threading
+(`threads.py`). Thread pitch, seating stiffness and running friction are
 drawn per scene from `lemmo.scene.physics`.
 
 Pads and twist: a cap held by its sides resists a twist of the hand with a couple of tangential forces on the two
@@ -107,9 +108,17 @@ class CapWorld(SimWorld):
             return True
         return any(c.cap.role == "inner" and c.seated(self.data) for c in self.caps.values())
 
+    def _loose_host(self, cap: ThreadedCap) -> ThreadedCap | None:
+        """The inner cap an outer cap would sit on without threading: on the neck's thread, not seated."""
+        if cap.cap.role != "outer":
+            return None
+        return next((c for c in self.caps.values() if c.cap.role == "inner" and c.engaged and not c.seated(self.data)), None)
+
     def step(self) -> bool:
         for cap in self.caps.values():
-            cap.try_engage(self.model, self.data, self._host_ready(cap))
+            ready = self._host_ready(cap)
+            if not cap.try_engage(self.model, self.data, ready) and not ready and (host := self._loose_host(cap)) is not None:
+                cap.try_rest(self.model, self.data, host)
             cap.apply(self.model, self.data)
         return super().step()
 
@@ -118,10 +127,11 @@ class CapWorld(SimWorld):
         return {name: cap.seated(self.data) for name, cap in self.caps.items()}
 
     def cap_states(self) -> dict[str, dict]:
-        """Per cap: engaged on its thread, seated, turn left to the seat (rad) and the torque to turn it on (N*m)."""
+        """Per cap: engaged on its thread, resting on a loose inner cap, seated, turn left to the seat (rad) and the
+        torque to turn it on (N*m)."""
         return {
             name: {
-                "engaged": cap.engaged, "seated": cap.seated(self.data),
+                "engaged": cap.engaged, "resting": cap.resting, "seated": cap.seated(self.data),
                 "to_seat_rad": round(cap.to_seat_rad(self.data), 4) if cap.engaged else None,
                 "final_torque_nm": round(cap.torque_to_turn_nm(self.model, self.data), 4),
             }

@@ -12,6 +12,11 @@ acts on the hinge every step:
   delta, and the seat's friction adds k * delta (k = `seating_stiffness`) to the running friction: the steep rise.
   A real seat also springs back a little; that angle is neglected (a released cap keeps its preload).
 
+An outer cap set down over an inner cap that is on its thread but not seated finds no thread (`try_rest`): it sits on
+the loose inner cap, on the axis (the same x, y constraints; z pinned where it sits), and stays there when let go.
+Turning it meets the running friction (plus the axial load's share), as turning the loose inner cap under it would;
+the inner cap itself is not turned (neglected), and the resting cap never threads.
+
 Angles: psi is the cap's yaw about the table's +z; tightening (clockwise seen from above) decreases it.
 """
 
@@ -45,7 +50,7 @@ class ThreadSpec:
     run_rad: float = math.pi  # from the thread start to the seat
     load_arm_m: float = 0.004  # running torque per newton of axial load (mean thread radius x thread friction)
     capture_radius_m: float = 0.004  # the cap's chamfer centres it on the neck from this far off the axis
-    capture_height_m: float = 0.002  # engages once its base is this close above the thread (it finds the start)
+    capture_height_m: float = 0.002  # engages once its base, coming down, is this close to the thread start
 
     def angle_to_seat_rad(self, psi_rad: float) -> float:
         """Turn still needed from yaw `psi_rad` when it engages: back to the thread start (0), then the run."""
@@ -104,6 +109,7 @@ class ThreadedCap:
         self.geom = model.geom(f"cap_{cap.name}").id
         self._eq = {k: model.equality(f"cap_{cap.name}_{k}").id for k in ("on_axis_x", "on_axis_y", "screw")}
         self.engaged = False
+        self.resting = False  # sits on a loose inner cap (`try_rest`)
         self.psi_seat_rad = 0.0
 
     def position_m(self, data: mujoco.MjData) -> np.ndarray:
@@ -132,26 +138,50 @@ class ThreadedCap:
 
     def try_engage(self, model: mujoco.MjModel, data: mujoco.MjData, host_ready: bool) -> bool:
         """Engage the thread when the cap is over the axis and its base has come down onto the thread start."""
-        if self.engaged or not host_ready:
+        if self.engaged or self.resting or not host_ready:
             return self.engaged
         pos = self.position_m(data)
-        if np.linalg.norm(pos[:2] - self.axis_xy_m) > self.thread.capture_radius_m:
+        if not self._over_axis(pos):
             return False
         psi = self.yaw_rad(data)
         to_seat = self.thread.angle_to_seat_rad(psi)
         a1 = self.thread.pitch_m / TWO_PI
-        thread_z = self.cap.seat_z_m + a1 * to_seat
-        if pos[2] > thread_z + self.thread.capture_height_m:
+        if not self._coming_down(pos, self.cap.seat_z_m + a1 * to_seat):
             return False
         self.psi_seat_rad = psi - to_seat
-        model.eq_data[self._eq["on_axis_x"], 0] = self.axis_xy_m[0] - self.cap.position_m[0]
-        model.eq_data[self._eq["on_axis_y"], 0] = self.axis_xy_m[1] - self.cap.position_m[1]
         # slide_z = a0 + a1 * hinge, with psi = yaw0 + hinge: z = seat_z + a1 (psi - psi_seat).
-        model.eq_data[self._eq["screw"], :2] = [self.cap.seat_z_m + a1 * (self.cap.yaw_rad - self.psi_seat_rad), a1]
-        for eq in self._eq.values():
-            data.eq_active[eq] = 1
+        self._pin(model, data, self.cap.seat_z_m + a1 * (self.cap.yaw_rad - self.psi_seat_rad), a1)
         self.engaged = True
         return True
+
+    def try_rest(self, model: mujoco.MjModel, data: mujoco.MjData, host: ThreadedCap) -> bool:
+        """Set the cap down on `host`, a loose cap on the axis: once over the axis with its base down at the height
+        it covers the host at (its own seat height plus how far the host stands above its seat), it sits there."""
+        if self.engaged or self.resting:
+            return self.resting
+        pos = self.position_m(data)
+        rest_z = self.cap.seat_z_m + (host.position_m(data)[2] - host.cap.seat_z_m)
+        if not self._over_axis(pos) or not self._coming_down(pos, rest_z):
+            return False
+        self._pin(model, data, rest_z, 0.0)  # z stays where it sits, whatever the turn
+        self.resting = True
+        return True
+
+    def _over_axis(self, pos: np.ndarray) -> bool:
+        return bool(np.linalg.norm(pos[:2] - self.axis_xy_m) <= self.thread.capture_radius_m)
+
+    def _coming_down(self, pos: np.ndarray, z_m: float) -> bool:
+        """The base is within the capture height of `z_m`, as a cap set down from above passes it (a cap that fell
+        through the bottle onto the table is not taken up)."""
+        return bool(abs(pos[2] - z_m) <= self.thread.capture_height_m)
+
+    def _pin(self, model: mujoco.MjModel, data: mujoco.MjData, a0: float, a1: float) -> None:
+        """Switch on the constraints: x, y on the axis and slide_z = a0 + a1 * hinge."""
+        model.eq_data[self._eq["on_axis_x"], 0] = self.axis_xy_m[0] - self.cap.position_m[0]
+        model.eq_data[self._eq["on_axis_y"], 0] = self.axis_xy_m[1] - self.cap.position_m[1]
+        model.eq_data[self._eq["screw"], :2] = [a0, a1]
+        for eq in self._eq.values():
+            data.eq_active[eq] = 1
 
     def axial_load_n(self, data: mujoco.MjData) -> float:
         """The force the screw coupling carries now (N, magnitude)."""
@@ -160,8 +190,8 @@ class ThreadedCap:
         return float(np.abs(data.efc_force[:n][rows]).sum())
 
     def apply(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        """This step's thread resistance on the hinge: running friction plus the seat's."""
-        if not self.engaged:
+        """This step's thread resistance on the hinge: running friction plus the seat's (resting: running only)."""
+        if not (self.engaged or self.resting):
             return
         running = self.thread.friction_nm + self.thread.load_arm_m * self.axial_load_n(data)
         model.dof_frictionloss[self.hinge_dof] = running + self.thread.seating_stiffness_nm_per_rad * self.overturn_rad(data)
