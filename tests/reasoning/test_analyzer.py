@@ -26,9 +26,9 @@ def test_the_full_pipeline_recognises_the_cable_sequence_and_learns_stretch_befo
     assert "(stretched ?target)" in plan.domain_pddl.split("(:action insert")[1]
 
 
-def test_thresholds_move_from_the_defaults_onto_the_demonstrated_signal(cable_demo):
+def test_plain_thresholds_move_from_the_defaults_onto_the_demonstrated_signal(cable_demo):
     demo, segmentation = cable_demo
-    plan = analyze(demo, "cable", SymbolicReasoner(), segmentation=segmentation)
+    plan = analyze(demo, "cable", SymbolicReasoner(stateful=False), segmentation=segmentation)
     stretch, insert_u, insert_c = (plan.condition("stretch"), plan.condition("insert", "U"), plan.condition("insert", "C"))
     assert stretch.initial.thresholds == {"threshold_n": 10.0}
     assert 9.0 < stretch.updated.thresholds["threshold_n"] < 11.0  # just under the demonstrated 11 N tension
@@ -37,9 +37,9 @@ def test_thresholds_move_from_the_defaults_onto_the_demonstrated_signal(cable_de
     assert insert_c.updated.thresholds["threshold_n"] > insert_u.updated.thresholds["threshold_n"]
 
 
-def test_the_stateful_option_writes_peak_then_drop_for_insert(cable_demo):
+def test_by_default_insert_is_written_as_peak_then_drop(cable_demo):
     demo, segmentation = cable_demo
-    plan = analyze(demo, "cable", SymbolicReasoner(stateful=True), segmentation=segmentation)
+    plan = analyze(demo, "cable", SymbolicReasoner(), segmentation=segmentation)
     updated = plan.condition("insert", "C").updated
     assert "s.dropped_from_peak" in updated.source and set(updated.thresholds) == {"peak_n", "drop_fraction"}
     assert 0.0 < updated.thresholds["peak_n"] < 16.0

@@ -31,8 +31,8 @@ def cable_recording(tmp_path_factory):
     path = tmp_path_factory.mktemp("cable") / "cable.h5"
     report = record_cable(load_scene(default_scene_path("cable")), path, seed=0)
     segmentation = segment_file(path)
-    plain = analyze(path, CableSkillLibrary, SymbolicReasoner(), segmentation=segmentation)
-    stateful = analyze(path, CableSkillLibrary, SymbolicReasoner(stateful=True), segmentation=segmentation)
+    plain = analyze(path, CableSkillLibrary, SymbolicReasoner(stateful=False), segmentation=segmentation)
+    stateful = analyze(path, CableSkillLibrary, SymbolicReasoner(), segmentation=segmentation)
     return path, report, plain, stateful
 
 

@@ -21,7 +21,9 @@ def test_a_peak_then_drop_is_placed_between_the_level_after_and_the_peak():
     assert placed.peak == pytest.approx(15.0, abs=0.6) and placed.level_after == pytest.approx(2.0, abs=0.3)
     assert placed.threshold == pytest.approx(2.0 + 0.25 * 13.0, abs=0.6)
     peak_n, fraction = thresholds.peak_drop(T, f)
-    assert peak_n == pytest.approx(thresholds.PEAK_FRACTION * placed.peak) and 0.3 < fraction < 0.5
+    relative = (placed.peak - placed.level_after) / placed.peak  # 13/15 of the peak
+    assert peak_n == pytest.approx(thresholds.PEAK_FRACTION * placed.peak)
+    assert fraction == pytest.approx(thresholds.DROP_FRACTION_MARGIN * relative)
 
 
 def test_too_short_a_signal_is_refused():

@@ -15,7 +15,7 @@ def register(app: typer.Typer) -> None:
         reasoner: str = typer.Option("symbolic", "--reasoner", help="symbolic | llm:MODEL"),
         ablation: str = typer.Option("none", "--ablation", help="none | A | B | C | D (the paper's control groups)."),
         library: str | None = typer.Option(None, "--library", help="Skill library (default: the demonstration's task)."),
-        stateful: bool = typer.Option(False, "--stateful", help="Symbolic: peak-then-drop indicator for 'force below' conditions."),
+        stateful: bool = typer.Option(True, "--stateful/--plain", help="Symbolic: peak-then-drop indicator for 'force below' conditions (default), or the paper's plain threshold."),
     ) -> None:
         """Segment, reason the skill sequence and the success conditions, and write the task plan."""
         from lemmo.demonstration import load

@@ -32,6 +32,7 @@ def register(app: typer.Typer) -> None:
         trials: int | None = typer.Option(None, "--trials", help="Trials per group (default 20, or one per --scenes file)."),
         groups: str = typer.Option("ours,A,B,C,D", "--groups", help="Comma-separated: ours, A, B, C, D."),
         reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL' (analyzer and planner)."),
+        stateful: bool = typer.Option(True, "--stateful/--plain", help="Symbolic: insert conditions as peak-then-drop (default) or the paper's plain threshold."),
         seed: int = typer.Option(0, "--seed", help="Seed every trial's seeds are derived from."),
         scenes: Path | None = typer.Option(None, "--scenes", help="Folder of scene files (YAML) used instead of random scenes."),
         clips: str = typer.Option("2-4", "--clips", help="Clips per random cable scene: N or MIN-MAX."),
@@ -55,7 +56,7 @@ def register(app: typer.Typer) -> None:
         n = trials if trials is not None else (len(scene_dicts) if scene_dicts else 20)
         config = EvalConfig(
             task=task, trials=n, groups=tuple(g.strip() for g in groups.split(",") if g.strip()), reasoner=reasoner,
-            seed=seed, scenes=scene_dicts, clips=_clips(clips), condition_trials=n if condition_trials is None else condition_trials,
+            stateful=stateful, seed=seed, scenes=scene_dicts, clips=_clips(clips), condition_trials=n if condition_trials is None else condition_trials,
             workers=workers, ray_address=(ray_address or "local") if ray or ray_address else None,
         )  # fmt: skip
         console = Console(stderr=True)

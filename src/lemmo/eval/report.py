@@ -43,7 +43,7 @@ def results_json(result: EvalResult) -> dict[str, Any]:
         for g in t.groups.values():
             stage_s.update({f"{k}/{g.group}": v for k, v in g.stage_s.items()})
     return {
-        "task": config.task, "reasoner": config.reasoner, "seed": config.seed, "trials": config.trials,
+        "task": config.task, "reasoner": config.reasoner, "stateful": config.stateful, "seed": config.seed, "trials": config.trials,
         "groups": groups, "conditions": conditions, "condition_note": result.condition_note,
         "wall_s": round(result.wall_s, 1), "stage_s_total": {k: round(v, 1) for k, v in sorted(stage_s.items())},
         "clips": list(config.clips), "workers": config.workers, "ray": config.ray_address,

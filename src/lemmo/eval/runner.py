@@ -30,6 +30,7 @@ class EvalConfig(BaseModel):
     trials: int = Field(20, ge=1)
     groups: tuple[str, ...] = tuple(GROUPS)
     reasoner: str = "symbolic"
+    stateful: bool = Field(True, description="symbolic: peak-then-drop insert conditions (False: plain thresholds)")
     seed: int = 0
     scenes: list[dict[str, Any]] | None = Field(default=None, description="scene files' contents: trial i uses scene i mod n")
     clips: tuple[int, int] = (2, 4)
@@ -65,7 +66,7 @@ class EvalResult(BaseModel):
 def trial_specs(config: EvalConfig) -> list[TrialSpec]:
     """The trials of a run; trial 0 keeps its demonstration task plan (Table I's conditions)."""
     return [
-        TrialSpec(task=config.task, index=i, seed=config.seed, groups=config.groups, reasoner=config.reasoner,
+        TrialSpec(task=config.task, index=i, seed=config.seed, groups=config.groups, reasoner=config.reasoner, stateful=config.stateful,
                   scene=config.scenes[i % len(config.scenes)] if config.scenes else None, clips=config.clips,
                   workdir=config.workdir, keep_demo_plan=i == 0)
         for i in range(config.trials)

@@ -37,6 +37,7 @@ class TrialSpec(BaseModel):
     seed: int = Field(description="the trial's own seed, derived from the run's --seed")
     groups: tuple[str, ...]
     reasoner: str = "symbolic"
+    stateful: bool = True
     scene: dict[str, Any] | None = Field(default=None, description="a scene file's content; None: drawn at random")
     clips: tuple[int, int] = (2, 4)
     workdir: str | None = Field(default=None, description="where the demonstration file is written (then removed)")
@@ -119,7 +120,7 @@ def _group(spec: TrialSpec, group: str, scene: Scene, demo_file: Path, segmentat
     demo_plan = None
     try:
         started = time.perf_counter()
-        demo_plan = analyze(demo_file, spec.task, make_reasoner(spec.reasoner), ablation=GROUPS[group], segmentation=segmentation)
+        demo_plan = analyze(demo_file, spec.task, make_reasoner(spec.reasoner, stateful=spec.stateful), ablation=GROUPS[group], segmentation=segmentation)
         stage_s["analyze"] = time.perf_counter() - started
         stage = "plan"
         started = time.perf_counter()

@@ -69,9 +69,9 @@ class Reasoner(Protocol):
         ...
 
 
-def make_reasoner(spec: str, *, stateful: bool = False, llm_config: LLMConfig | None = None, **llm_options) -> Reasoner:
-    """'symbolic' or 'llm:MODEL'. `stateful` gives the symbolic reasoner the peak-then-drop indicator for
-    "force below" conditions; `llm_config` (or options for `LLMConfig.from_environment`) configures the LLM one."""
+def make_reasoner(spec: str, *, stateful: bool = True, llm_config: LLMConfig | None = None, **llm_options) -> Reasoner:
+    """'symbolic' or 'llm:MODEL'. `stateful` (default) gives the symbolic reasoner the peak-then-drop indicator
+    for "force below" conditions (False: the paper's plain threshold); `llm_config` (or options for `LLMConfig.from_environment`) configures the LLM one."""
     parsed = parse_reasoner_spec(spec)
     if parsed.kind == "symbolic":
         from lemmo.reasoning.symbolic import SymbolicReasoner

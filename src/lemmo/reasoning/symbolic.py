@@ -21,12 +21,13 @@ from lemmo.skills.library import SkillLibrary
 
 
 class SymbolicReasoner:
-    """Plan recognition and change-point thresholds; `stateful` writes "force below" conditions as peak-then-drop."""
+    """Plan recognition and change-point thresholds; `stateful` (the default) writes "force below" conditions as
+    peak-then-drop, else as the paper's plain threshold."""
 
     name = "symbolic"
     model = None
 
-    def __init__(self, stateful: bool = False):
+    def __init__(self, stateful: bool = True):
         self.stateful = stateful
 
     def translate(self, library: type[SkillLibrary]) -> Domain:

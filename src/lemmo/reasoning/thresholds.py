@@ -21,8 +21,10 @@ from lemmo.reasoning.errors import ReasoningError
 SMOOTH_S = 0.03
 RISE_MARGIN = 0.05
 DROP_MARGIN = 0.25
-PEAK_FRACTION = 0.3  # of the demonstrated peak: clips of one kind differ (the softest U peaks at half the stiffest)
-DROP_FRACTION_MARGIN = 0.5
+PEAK_FRACTION = 0.4  # of the demonstrated peak: clips of one kind differ (executed U pushes peak at 0.45-1.5 of it)
+# of the demonstrated relative drop: the cable seats near the end of the fall (a U clip's falls smoothly), so the
+# indicator waits for most of it; at 0.5 it stopped U pushes up to 2 mm above the seat (bench/bench_reasoning.py)
+DROP_FRACTION_MARGIN = 0.7
 
 
 @dataclass(frozen=True)
