@@ -1,7 +1,9 @@
 """Plans executed in the simulated cable world, judged by the world's ground truth (`lemmo.sim.outcome`).
 
-The demonstration task plan is the test fixture (library domain + learned "(stretched ?target)" + sandbox
-conditions). The sweeps over 10 random scenes are slow (each clip takes tens of simulated seconds).
+The fast test plans with a fixture task plan (library domain + learned "(stretched ?target)" + sandbox
+conditions). The sweeps over 10 random scenes (3-6 clips, U and C mixed, random poses) are slow: they plan from
+one recorded demonstration analyzed by the symbolic reasoner, as `lemmo demo` does, and each clip takes tens of
+simulated seconds.
 """
 
 from __future__ import annotations
@@ -12,22 +14,36 @@ import pytest
 from planning.fixtures import cable_demo_plan
 
 from lemmo.planning import SymbolicPlanner, execute
-from lemmo.scene import Scene, random_cable_scene
+from lemmo.scene import random_cable_scene
 
 os.environ.setdefault("MUJOCO_GL", "egl")
-SWEEP = [(100 + i, 3 + i % 4) for i in range(10)]  # (seed, clips): 3-6 clips, U and C mixed, random poses
-CABLE_LENGTH_M = 1.6  # random_cable_scene's 1 m cable is too short for the route over some 6-clip rows
+SWEEP = [(i, 3 + i % 4) for i in range(10)]  # (seed, clips)
 
 
-def _execute(seed, n_clips, updated):
+@pytest.fixture(scope="module")
+def learned(tmp_path_factory):
+    """The default cable demonstration (seed 0) analyzed by the symbolic reasoner: ours, and group C (no F/T update)."""
+    from lemmo.reasoning.analyzer import analyze
+    from lemmo.reasoning.symbolic import SymbolicReasoner
+    from lemmo.scene import default_scene_path, load_scene
+    from lemmo.sim.demonstrator import record_cable
+    from lemmo.skills import CableSkillLibrary
+    from lemmo.tactile.pipeline import segment_file
+
+    path = tmp_path_factory.mktemp("demo") / "cable.h5"
+    record_cable(load_scene(default_scene_path("cable")), path, seed=0)
+    segmentation = segment_file(path)
+    return {ablation: analyze(path, CableSkillLibrary, SymbolicReasoner(), ablation, segmentation=segmentation)
+            for ablation in ("none", "C")}
+
+
+def _execute(seed, n_clips, demo_plan):
     from lemmo.sim.cable_world import CableWorld, world_spec
     from lemmo.sim.outcome import task_outcome
     from lemmo.sim.sim_robot import SimRobot
 
-    drawn = random_cable_scene(seed, n_clips).model_dump()
-    drawn["objects"][0]["length_m"] = CABLE_LENGTH_M
-    scene = Scene.model_validate(drawn)
-    planner = SymbolicPlanner(cable_demo_plan(updated=updated))
+    scene = random_cable_scene(seed, n_clips)
+    planner = SymbolicPlanner(demo_plan)
     plan = planner.plan(scene)
     robot = SimRobot(CableWorld(world_spec(scene), seed=seed))
     log = execute(plan, robot, scene, planner)
@@ -35,7 +51,7 @@ def _execute(seed, n_clips, updated):
 
 
 def test_the_executor_drives_the_simulator_and_the_log_matches_what_it_did():
-    log, outcome = _execute(7, 1, updated=True)
+    log, outcome = _execute(7, 1, cable_demo_plan(updated=True))
     assert list(outcome.done) == ["clip1"]
     assert log.skills[0].step == "(move_object cable clip1)"
     for record in log.skills:
@@ -46,8 +62,9 @@ def test_the_executor_drives_the_simulator_and_the_log_matches_what_it_did():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("seed, n_clips", SWEEP)
-def test_with_the_learned_conditions_every_clip_is_mounted_without_a_skill_error(seed, n_clips):
-    log, outcome = _execute(seed, n_clips, updated=True)
+def test_with_the_learned_conditions_every_clip_is_mounted_without_a_skill_error(learned, seed, n_clips):
+    log, outcome = _execute(seed, n_clips, learned["none"])
+    print(f"seed {seed}: {sum(outcome.done.values())}/{len(outcome.done)} clips seated, {log.status}")
     errors = [f"{s.step}: {s.outcome} ({s.diagnosis or s.message})" for s in log.skills if not s.ok]
     assert not errors and log.status == "completed", errors or log.reason
     assert outcome.success, outcome.done
@@ -55,8 +72,8 @@ def test_with_the_learned_conditions_every_clip_is_mounted_without_a_skill_error
 
 @pytest.mark.slow
 @pytest.mark.parametrize("seed, n_clips", SWEEP)
-def test_with_the_initial_conditions_the_task_fails_and_the_executor_says_why(seed, n_clips):
-    log, outcome = _execute(seed, n_clips, updated=False)
+def test_with_the_initial_conditions_the_task_fails_and_the_executor_says_why(learned, seed, n_clips):
+    log, outcome = _execute(seed, n_clips, learned["C"])
     assert not outcome.success
     inserts = [s for s in log.skills if s.skill == "insert"]
     assert inserts and all(s.diagnosis.startswith(("condition met too early", "force limit reached"))
