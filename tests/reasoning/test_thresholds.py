@@ -26,6 +26,12 @@ def test_a_peak_then_drop_is_placed_between_the_level_after_and_the_peak():
     assert fraction == pytest.approx(thresholds.DROP_FRACTION_MARGIN * relative)
 
 
+def test_a_push_that_shows_no_drop_still_waits_for_a_clear_one():
+    f = np.interp(T, [0, 0.9, 1.0], [0.0, 15.0, 14.6])  # the snap hidden under the tension ramp
+    _, fraction = thresholds.peak_drop(T, f)
+    assert fraction == thresholds.MIN_DROP_FRACTION
+
+
 def test_too_short_a_signal_is_refused():
     with pytest.raises(ReasoningError, match="at least 4"):
         thresholds.rise(T[:3], T[:3])
