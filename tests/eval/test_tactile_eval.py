@@ -207,3 +207,58 @@ def test_a_recorded_cap_demonstration_is_scored_against_its_pad_loads(tmp_path):
     assert read_ground_truth(tmp_path / "cap_seed104.h5").tactile_loads
     assert cap.events.true_events >= 12  # grasp, torque, release and contact end for each of several strokes
     assert cap.events.f1 >= 0.9
+
+
+def _array_track(normal, shear_u=0.0, torsion=0.0, fps: float = FPS) -> PadLoadTrack:
+    """A pad-load track from per-frame arrays (scalars are held)."""
+    normal = np.asarray(normal, float)
+    n = len(normal)
+    shear_u, torsion = (np.broadcast_to(np.asarray(v, float), (n,)) for v in (shear_u, torsion))
+    zeros = [0.0] * n
+    return PadLoadTrack(t_s=(np.arange(n) / fps).tolist(), normal_force_n=normal.tolist(), shear_u_n=shear_u.tolist(),
+                        shear_v_n=zeros, torsion_nm=torsion.tolist(), center_u_m=zeros, center_v_m=zeros)  # fmt: skip
+
+
+def _held(seconds: float) -> int:
+    return int(round(seconds * FPS))
+
+
+def test_a_pull_let_go_to_a_residual_ends_where_it_drops_and_a_new_pull_needs_the_threshold_above_the_residual():
+    """The follower lets go: the leader's 6 N falls to a seated cable's 1.1 N residual, which is no pull (it would
+    be above the 1 N threshold on its own); a later rise of 2 N on top of it is."""
+    shear = np.r_[np.zeros(_held(1.0)), np.full(_held(1.0), 6.0), np.full(_held(1.0), 1.1), np.full(_held(1.0), 3.1),
+                  np.full(_held(1.0), 1.1)]  # fmt: skip
+    normal = np.r_[np.zeros(_held(0.5)), np.full(len(shear) - _held(0.5), 40.0)]
+    events = [(round(e.t_s, 2), e.status.value) for e in true_events("leader", {"left": _array_track(normal, shear)})]
+    assert [s for _, s in events] == ["grasped", "under_linear_force", "grasped", "under_linear_force", "grasped"]
+    assert events[2][0] == pytest.approx(2.0, abs=0.1)  # at the drop, not once the residual creeps below 0.7 N
+
+
+def test_a_torque_held_for_less_than_a_clip_is_no_status():
+    """A cable bent for 0.2 s as it is lowered onto a clip carries 5-8 mN*m: no under_torque; held 0.6 s it is one."""
+
+    def statuses(torque_s: float) -> list[str]:
+        n = _held(1.0) + _held(torque_s) + _held(1.0)
+        torsion = np.zeros(n)
+        torsion[_held(1.0) : _held(1.0) + _held(torque_s)] = 0.008
+        normal = np.r_[np.zeros(_held(0.5)), np.full(n - _held(0.5), 40.0)]
+        return [e.status.value for e in true_events("leader", {"left": _array_track(normal, torsion=torsion)})]
+
+    assert statuses(0.2) == ["grasped"]
+    assert statuses(0.6) == ["grasped", "under_torque", "grasped"]
+
+
+def test_a_torque_chattering_from_frame_to_frame_is_one_status_by_what_it_carries_on_average():
+    """A cable rolling in the pads: 15 mN*m in every other frame for 0.6 s (7.5 on average) is one under_torque,
+    not a string of them; 8 mN*m in every fourth frame (2 on average) is none."""
+
+    def statuses(every: int) -> list[str]:
+        n = _held(3.0)
+        torsion = np.zeros(n)
+        chatter = np.arange(_held(1.0), _held(1.6))
+        torsion[chatter[::every]] = 0.015 if every == 2 else 0.008
+        normal = np.r_[np.zeros(_held(0.5)), np.full(n - _held(0.5), 40.0)]
+        return [e.status.value for e in true_events("leader", {"left": _array_track(normal, torsion=torsion)})]
+
+    assert statuses(2) == ["grasped", "under_torque", "grasped"]
+    assert statuses(4) == ["grasped"]

@@ -8,9 +8,10 @@ never from the images: thresholds on the physical load (normal force, shear, tor
   torsion is twisted flow, shear uniform flow, a held contact sourcing, nothing no contact;
 - per robot (fingers merged: contact on one finger is contact, the larger load of the two counts), the true
   events in the vocabulary of `lemmo.tactile.segment`: grasped when contact starts, under_linear_force /
-  under_torque while the shear / torsion is held above its threshold (with hysteresis), grasped again when it
-  falls back, released when the normal force starts falling to zero and contact_ended when it gets there.
-  Loads held for less than `min_hold_s` (contact chatter, a one-frame spike as the fingers settle) are no status.
+  under_torque while the shear / torsion (averaged over `min_hold_s`) is held above its threshold (with
+  hysteresis) for at least `min_load_s`, grasped again when it falls back or is let go (falls to a fraction of its
+  peak), released when the normal force starts falling to zero and contact_ended when it gets there. Contacts and
+  statuses held for less than `min_hold_s` (contact chatter, a one-frame spike as the fingers settle) are none.
 
 Detected events are matched one-to-one to true events of the same robot and kind within +-`tolerance_s`.
 """
@@ -48,6 +49,13 @@ class TruthParams:
     stretch tension, about the cable dragging in the leader's hand as it is carried) and `torsion_nm` (5 mN*m,
     below a cap running down its thread, 6-12 mN*m, and above the 2-3 mN*m the leader's pads carry while it
     carries the cable) are what counts as the object being under a linear force or a torque.
+
+    A force or torque status ends where its load falls below `off_fraction` of the threshold or to less than
+    `let_go_fraction` of its peak in that status (the pull or twist was let go, most of it at once; what is left,
+    such as a seated cable's residual pull of about 1 N, is the grip's own load, and a new status needs the
+    threshold on top of it). The load is averaged over `min_hold_s` (a cable chattering in the pads counts by what
+    it carries on average), and a force or torque held for less than `min_load_s` (a cable bent for a moment as it
+    is lowered onto a clip) is no status.
     """
 
     contact_n: float = 1.0  # normal force of a contact
@@ -58,6 +66,8 @@ class TruthParams:
     falling_fraction: float = 0.05  # a release starts where the normal force falls by more than this per frame
     min_hold_s: float = 0.15  # statuses (and contacts) held for less are none
     window_s: float = 0.3  # the clip a frame's true pattern is about, centred on the frame
+    let_go_fraction: float = 0.3  # a force or torque status ends where its load falls below this fraction of its peak
+    min_load_s: float = 0.3  # a force or torque status held for less (no whole clip sees it held) is none
 
 
 class TrueEvent(BaseModel):
@@ -128,19 +138,64 @@ _LEVEL_EVENT = {_GRASPED: EventStatus.GRASPED, _LINEAR: EventStatus.UNDER_LINEAR
 
 
 def _levels(shear: np.ndarray, torsion: np.ndarray, params: TruthParams) -> np.ndarray:
-    """Per frame of a contact: grasped, linear force or torque, with hysteresis (the larger ratio wins)."""
+    """Per frame of a contact: grasped, linear force or torque, with hysteresis (the larger ratio wins).
+
+    A status ends below `off_fraction` of its threshold or where its load falls to less than `let_go_fraction` of
+    its peak in the status; the load left then is the grip's own (a baseline, lowered as the load falls further),
+    and a new status needs the threshold above it.
+    """
     out = np.empty(len(shear), dtype=np.int64)
-    state = _GRASPED
+    state, peak = _GRASPED, 0.0
+    base = {_LINEAR: 0.0, _TORQUE: 0.0}
+    scale = {_LINEAR: params.shear_n, _TORQUE: params.torsion_nm}
     for k in range(len(shear)):
-        s, q = shear[k] / params.shear_n, torsion[k] / params.torsion_nm
+        raw = {_LINEAR: float(shear[k]), _TORQUE: float(torsion[k])}
+        for key in base:
+            base[key] = min(base[key], raw[key])
+        if state != _GRASPED:
+            load = raw[state] - base[state]
+            peak = max(peak, load)
+            if load < params.let_go_fraction * peak:  # let go: what is left is the grip's own
+                base[state] = raw[state]
+                state = _GRASPED
+        s, q = ((raw[key] - base[key]) / scale[key] for key in (_LINEAR, _TORQUE))
         on = {_LINEAR: s >= 1.0, _TORQUE: q >= 1.0}
         holding = state != _GRASPED and (s if state == _LINEAR else q) >= params.off_fraction
         if any(on.values()):
-            state = _TORQUE if q >= s and on[_TORQUE] else _LINEAR if on[_LINEAR] else _TORQUE
+            new = _TORQUE if q >= s and on[_TORQUE] else _LINEAR if on[_LINEAR] else _TORQUE
+            if new != state:
+                peak = raw[new] - base[new]
+            state = new
         elif not holding:
             state = _GRASPED
         out[k] = state
     return out
+
+
+def _held_load(values: np.ndarray, frames: int) -> np.ndarray:
+    """The load a status holds: the running mean over `frames` frames (odd, ends padded with the end values), so that
+    a contact chattering from frame to frame (a cable rolling in the pads) counts by what it carries on average and
+    a one-frame jolt by a fraction of itself."""
+    if frames <= 1 or len(values) < frames:
+        return values
+    half = frames // 2
+    padded = np.concatenate([values[:1].repeat(half), values, values[-1:].repeat(half)])
+    return np.convolve(padded, np.full(frames, 1.0 / frames), mode="valid")
+
+
+def _drop_short_loads(levels: np.ndarray, min_load_len: int) -> np.ndarray:
+    """Force and torque statuses shorter than `min_load_len`, shortest first, take the status of their longer force
+    or torque neighbour (a torque jolt inside a pull), or else are grasped."""
+    levels = levels.copy()
+    while True:
+        runs = _runs(levels)
+        short = [k for k, (value, s, e) in enumerate(runs) if value != _GRASPED and e - s < min_load_len]
+        if not short:
+            return levels
+        k = min(short, key=lambda i: runs[i][2] - runs[i][1])
+        loads = [j for j in (k - 1, k + 1) if 0 <= j < len(runs) and runs[j][0] != _GRASPED]
+        value = runs[max(loads, key=lambda i: runs[i][2] - runs[i][1])][0] if loads else _GRASPED
+        levels[runs[k][1] : runs[k][2]] = value
 
 
 def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParams = TruthParams()) -> list[TrueEvent]:
@@ -155,6 +210,9 @@ def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParam
     normal, shear, torsion = (np.max([f[c] for f in on_grid], axis=0) for c in range(3))
     period = float(np.median(np.diff(t)))
     min_len = max(int(round(params.min_hold_s / period)), 1)
+    min_load_len = max(int(round(params.min_load_s / period)), 1)
+    held = 2 * (min_len // 2) + 1
+    shear, torsion = _held_load(shear, held), _held_load(torsion, held)
     contact = _drop_short((normal >= params.contact_n).astype(np.int64), min_len)
     events = []
     for value, start, end in _runs(contact):
@@ -162,7 +220,8 @@ def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParam
             continue
         if start > 0:  # a contact already there as the recording starts was grasped before it: no event
             events.append(TrueEvent(t_s=float(t[start]), robot=robot, status=EventStatus.GRASPED))
-        levels = _drop_short(_levels(shear[start:end], torsion[start:end], params), min_len)
+        levels = _drop_short_loads(_levels(shear[start:end], torsion[start:end], params), min_load_len)
+        levels = _drop_short(levels, min_len)
         for level, s, _ in _runs(levels):
             if s > 0 or (level != _GRASPED and start > 0):
                 events.append(TrueEvent(t_s=float(t[start + s]), robot=robot, status=_LEVEL_EVENT[level]))
