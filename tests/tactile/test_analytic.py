@@ -101,3 +101,47 @@ def test_images_of_each_phase_give_its_pattern():
         "twist": Pattern.TWISTED_FLOW, "untwist": Pattern.TWISTED_FLOW, "hold3": Pattern.SOURCING,
         "release": Pattern.SINKING, "rest2": Pattern.NO_CONTACT,
     }  # fmt: skip
+
+
+def test_a_grip_sliding_along_the_pads_edge_is_not_a_twist_but_a_twist_there_is():
+    """A contact 6 mm off centre that slides 2 mm along the edge turns the fitted field by about 0.6 px without any
+    torque (as the leader's pads do on the cable); a 50 mN*m twist at the same place is still twisted flow."""
+    here, there = (0.0012, 0.006), (-0.0008, 0.006)
+    script = LoadScript(
+        (
+            LoadPhase(0.5, PadLoad(center_m=here), "rest"),
+            LoadPhase(0.3, PadLoad(38.0, center_m=here), "grasp"),
+            LoadPhase(1.0, PadLoad(38.0, center_m=here), "hold"),
+            LoadPhase(2.0, PadLoad(38.0, center_m=there), "slide"),
+            LoadPhase(1.0, PadLoad(38.0, center_m=there), "held"),
+            LoadPhase(0.3, PadLoad(38.0, torsion_nm=0.05, center_m=there), "twist"),
+            LoadPhase(1.0, PadLoad(38.0, torsion_nm=0.05, center_m=there), "twisted"),
+        )
+    )
+    synth = TactileImageSynth(seed=3)
+    t_s, frames = script.render(synth)
+    patterns = classify_analytic(field_stats(marker_field(t_s, frames, synth.reference_image()))).patterns()
+    starts = dict(zip((p.label for p in script.phases), script.phase_starts_s()))
+    slid = (t_s >= starts["slide"]) & (t_s < starts["twist"] - 0.2)  # the twist's change window reaches 0.15 s back
+    twisted = t_s >= starts["twist"] + 0.2
+    assert not any(p is Pattern.TWISTED_FLOW for p, k in zip(patterns, slid) if k)
+    assert all(p is Pattern.TWISTED_FLOW for p, k in zip(patterns, twisted) if k)
+
+
+def test_a_pull_let_go_to_a_residual_is_a_grip_again_and_a_new_pull_on_top_of_it_is_a_pull():
+    """The follower opens: the leader's translation since the grip falls from 6 px to a seated cable's residual
+    1.2 px (above the pull threshold on its own); once the change has passed that is a grip, a pull is 2 px more."""
+    fps, t_s = 30.0, np.arange(0.0, 6.0, 1.0 / 30.0)
+    expansion = np.clip(t_s / 0.3, 0.0, 1.0) * 3.0  # a grasp closing, seen being made
+    pull = np.interp(t_s, [0.0, 0.8, 1.1, 2.1, 2.17, 4.0, 4.3, 6.0], [0.0, 0.0, 6.0, 6.0, 1.2, 1.2, 3.2, 3.2])
+    translation = np.stack([pull, np.zeros_like(pull)], 1)
+    magnitude = np.sqrt(expansion**2 + pull**2)
+    stats = FieldStats(t_s, translation, expansion, np.zeros_like(t_s), magnitude, np.ones(len(t_s), bool))
+    patterns = classify_analytic(stats).patterns()
+
+    def at(t: float) -> Pattern:
+        return patterns[int(round(t * fps))]
+
+    assert at(1.6) is Pattern.UNIFORM_FLOW
+    assert at(3.0) is Pattern.SOURCING and at(3.8) is Pattern.SOURCING
+    assert at(5.0) is Pattern.UNIFORM_FLOW

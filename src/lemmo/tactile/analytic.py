@@ -14,7 +14,10 @@ Two kinds of evidence, because the patterns are about how markers move and a hel
   a twist needs grows with the square of the grip's own offset, since a contact near the pad's edge turns the
   fitted field as it slides. A contact already there as the recording starts is measured against the no-contact reference, with
   allowances for the contact's own expansion. Uniform and twisted flow also count their change over the window,
-  so that a pull or twist is seen as it starts (and as it eases off), not only once the load is large.
+  so that a pull or twist is seen as it starts (and as it eases off), not only once the load is large. A pull let
+  go (its translation since the grip falls below a fraction of its peak: the follower opens and the leader keeps
+  only a seated cable's residual pull) leaves a grip: what is left is the grip's own, as in the truth of
+  `lemmo.eval.tactile`.
 
 The field statistics are first median-filtered over three frames: the simulator's contacts jolt for a single
 frame as the fingers settle, and a load held for one frame is no pattern.
@@ -59,10 +62,13 @@ class AnalyticParams:
     grip_torsion_px: float = 0.08  # rotation since the grip settled of a torque (about 3.5 mN*m on a GelSight Mini-like
     # gel) ...
     grip_torsion_per_expansion: float = 0.002  # ... plus this much per px of expansion ...
-    grip_torsion_per_offset: float = 0.03  # ... and per px² of the grip's own offset (a contact near the pad's edge
-    # turns the fitted field as it slides, by its offset times how far it slides, and farther out it rolls more)
+    grip_torsion_per_offset: float = 0.04  # ... and per px² of the grip's own offset (a contact near the pad's edge
+    # turns the fitted field as it slides, by its offset times how far it slides, and farther out it rolls more: a
+    # radial field 6 mm off centre turns it by 0.3 px per mm the contact slides along the edge, as much as 25 mN*m)
     grip_torsion_per_shear: float = 0.01  # ... and per px of translation since the grip (a pull off the contact's
     # centre turns the fitted field a little)
+    let_go_fraction: float = 0.3  # a pull whose translation since the grip falls below this fraction of its peak
+    # was let go; what is left is the grip's own
     grip_frames: int = 3  # the grip's own field is the median of its first frames (the contact still settles)
     spike_frames: int = 3  # field statistics are median-filtered over this many frames: a one-frame jolt is no pattern
     softness: float = 0.25  # logistic width, relative to the threshold
@@ -176,9 +182,11 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     load, load_change = np.abs(stats.expansion_px), np.abs(e_change)
     shear = np.linalg.norm(stats.translation_px, axis=1)
     grip_translation, grip_rotation, grip_offset, seen = _since_grip(stats, p_contact > 0.5, p_load > 0.5, params)
+    pull_px = params.grip_shear_px + params.grip_shear_per_expansion * load
     grip_shear = np.linalg.norm(grip_translation, axis=1)
+    pull = _let_go(grip_shear, pull_px, params)
     # State evidence: since the grip where it was seen being made; else the larger of since the grip and since contact.
-    shear_grip = grip_shear / (params.grip_shear_px + params.grip_shear_per_expansion * load)
+    shear_grip = pull / pull_px
     shear_raw = shear / (params.shear_px + params.shear_per_expansion * load)
     shear_state = np.where(seen, shear_grip, np.fmax(shear_grip, shear_raw))
     shear_ratio = np.fmax(shear_state, shear_change / (params.shear_change_px + params.shear_per_expansion * load_change))
@@ -209,6 +217,30 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     probs[touch, column[Pattern.NO_CONTACT]] = 1.0
     probs[~stats.valid] = np.nan
     return PatternStream(stats.t_s, probs)
+
+
+def _let_go(grip_shear: np.ndarray, threshold_px: np.ndarray, params: AnalyticParams) -> np.ndarray:
+    """(N,) translation since the grip with what a pull leaves once let go taken off.
+
+    A pull (at least the threshold) is let go where its translation since the grip falls to less than
+    `let_go_fraction` of its peak (the follower opens: the leader's 6 N falls to a seated cable's 1 N); what is left
+    is the grip's own (a baseline, lowered as it falls further), so a new pull needs the threshold on top of it.
+    The change the window sees there still reads as flow for half a window (a pull eased off is uniform flow while
+    it changes), then the grip is a grip again.
+    """
+    out = np.full(len(grip_shear), np.nan)
+    valid = np.isfinite(grip_shear)
+    edges = np.flatnonzero(np.diff(np.r_[0, valid.astype(np.int8), 0]))
+    for start, end in zip(edges[::2], edges[1::2]):
+        base, peak = 0.0, 0.0
+        for k in range(start, end):
+            g = float(grip_shear[k])
+            base = min(base, g)
+            peak = max(peak, g - base)
+            if peak >= threshold_px[k] and g - base < params.let_go_fraction * peak:
+                base, peak = g, 0.0
+            out[k] = g - base
+    return out
 
 
 def _touches(stats: FieldStats, contact: np.ndarray, params: AnalyticParams) -> np.ndarray:
