@@ -9,9 +9,10 @@ never from the images: thresholds on the physical load (normal force, shear, tor
 - per robot (fingers merged: contact on one finger is contact, the larger load of the two counts), the true
   events in the vocabulary of `lemmo.tactile.segment`: grasped when contact starts, under_linear_force /
   under_torque while the shear / torsion (averaged over `min_hold_s`) is held above its threshold (with
-  hysteresis) for at least `min_load_s`, grasped again when it falls back or is let go (falls to a fraction of its
-  peak), released when the normal force starts falling to zero and contact_ended when it gets there. Contacts and
-  statuses held for less than `min_hold_s` (contact chatter, a one-frame spike as the fingers settle) are none.
+  hysteresis) for at least `min_load_s`, grasped again when it falls back or a pull is let go (falls to a
+  fraction of its peak), released when the normal force starts falling to zero and contact_ended when it gets
+  there. Contacts and statuses held for less than `min_hold_s` (contact chatter, a one-frame spike as the fingers
+  settle) are none.
 
 Detected events are matched one-to-one to true events of the same robot and kind within +-`tolerance_s`.
 """
@@ -50,10 +51,10 @@ class TruthParams:
     below a cap running down its thread, 6-12 mN*m, and above the 2-3 mN*m the leader's pads carry while it
     carries the cable) are what counts as the object being under a linear force or a torque.
 
-    A force or torque status ends where its load falls below `off_fraction` of the threshold or to less than
-    `let_go_fraction` of its peak in that status (the pull or twist was let go, most of it at once; what is left,
-    such as a seated cable's residual pull of about 1 N, is the grip's own load, and a new status needs the
-    threshold on top of it). The load is averaged over `min_hold_s` (a cable chattering in the pads counts by what
+    A force or torque status ends where its load falls below `off_fraction` of the threshold; a linear force also
+    where the shear falls to less than `let_go_fraction` of its peak in the status (the pull was let go: what is
+    left, a seated cable's residual pull of about 1 N, is the grip's own load, and a new pull needs the threshold on
+    top of it). The load is averaged over `min_hold_s` (a cable chattering in the pads counts by what
     it carries on average), and a force or torque held for less than `min_load_s` (a cable bent for a moment as it
     is lowered onto a clip) is no status.
     """
@@ -66,7 +67,7 @@ class TruthParams:
     falling_fraction: float = 0.05  # a release starts where the normal force falls by more than this per frame
     min_hold_s: float = 0.15  # statuses (and contacts) held for less are none
     window_s: float = 0.3  # the clip a frame's true pattern is about, centred on the frame
-    let_go_fraction: float = 0.3  # a force or torque status ends where its load falls below this fraction of its peak
+    let_go_fraction: float = 0.3  # a linear force ends where the shear falls below this fraction of its peak
     min_load_s: float = 0.3  # a force or torque status held for less (no whole clip sees it held) is none
 
 
@@ -140,9 +141,10 @@ _LEVEL_EVENT = {_GRASPED: EventStatus.GRASPED, _LINEAR: EventStatus.UNDER_LINEAR
 def _levels(shear: np.ndarray, torsion: np.ndarray, params: TruthParams) -> np.ndarray:
     """Per frame of a contact: grasped, linear force or torque, with hysteresis (the larger ratio wins).
 
-    A status ends below `off_fraction` of its threshold or where its load falls to less than `let_go_fraction` of
-    its peak in the status; the load left then is the grip's own (a baseline, lowered as the load falls further),
-    and a new status needs the threshold above it.
+    A status ends below `off_fraction` of its threshold; a linear force also where the shear falls to less than
+    `let_go_fraction` of its peak in the status, the shear left then being the grip's own (a baseline, lowered as
+    the shear falls further), so that a new one needs the threshold above it. (A torque has no such residual: a
+    cap's seating torque falls off to nothing, through 8 times the threshold 0.1 s before.)
     """
     out = np.empty(len(shear), dtype=np.int64)
     state, peak = _GRASPED, 0.0
@@ -155,7 +157,7 @@ def _levels(shear: np.ndarray, torsion: np.ndarray, params: TruthParams) -> np.n
         if state != _GRASPED:
             load = raw[state] - base[state]
             peak = max(peak, load)
-            if load < params.let_go_fraction * peak:  # let go: what is left is the grip's own
+            if state == _LINEAR and load < params.let_go_fraction * peak:  # let go: what is left is the grip's own
                 base[state] = raw[state]
                 state = _GRASPED
         s, q = ((raw[key] - base[key]) / scale[key] for key in (_LINEAR, _TORQUE))
