@@ -28,7 +28,9 @@ def _recorded(task: str, seed: int, folder):
     path = folder / f"{task}_{seed}.h5"
     report = record(load_scene(default_scene_path(task)), path, seed=seed)
     plan = analyze(path, library, SymbolicReasoner(), segmentation=segment_file(path))
-    return report, plan, read_ground_truth(path).segments, library
+    truth = read_ground_truth(path).segments
+    path.unlink()  # about 1 GB each
+    return report, plan, truth, library
 
 
 @pytest.mark.parametrize("seed", SEEDS)
