@@ -23,7 +23,7 @@ def test_a_peak_then_drop_is_placed_between_the_level_after_and_the_peak():
     peak_n, fraction = thresholds.peak_drop(T, f)
     relative = (placed.peak - placed.level_after) / placed.peak  # 13/15 of the peak
     assert peak_n == pytest.approx(thresholds.PEAK_FRACTION * placed.peak)
-    assert fraction == pytest.approx(thresholds.DROP_FRACTION_MARGIN * relative)
+    assert fraction == pytest.approx(min(thresholds.DROP_FRACTION_MARGIN * relative, thresholds.MAX_DROP_FRACTION))
 
 
 def test_a_push_that_shows_no_drop_still_waits_for_a_clear_one():

@@ -25,9 +25,12 @@ PEAK_FRACTION = 0.4  # of the demonstrated peak: clips of one kind differ (execu
 # of the demonstrated relative drop: the cable seats near the end of the fall (a U clip's falls smoothly), so the
 # indicator waits for most of it; at 0.5 it stopped U pushes up to 2 mm above the seat (bench/bench_reasoning.py)
 DROP_FRACTION_MARGIN = 0.7
-# a demonstrated push that shows no drop (the snap hidden under the cable's tension) still waits for a clear one: a
-# few-percent dip is noise or the tension ramp wavering, not a snap
-MIN_DROP_FRACTION = 0.4
+# The drop fraction stays within these: a demonstrated push that shows little drop (the snap hidden under the cable's
+# tension) still waits for a clear one, and one that fell to nothing does not ask every push to (in execution the
+# tension keeps part of the force). Replayed on felt pushes (bench/bench_reasoning.py), 0.45-0.6 misses at most one
+# push per clip kind in 19-23 and stops at most 3 more than 2 mm above the seat; 0.4 or 0.7 do worse on C or U.
+MIN_DROP_FRACTION = 0.45
+MAX_DROP_FRACTION = 0.6
 
 
 @dataclass(frozen=True)
@@ -96,4 +99,4 @@ def peak_drop(t_s: np.ndarray, values: np.ndarray, peak_fraction: float = PEAK_F
     if placed.peak <= 0.0:
         raise ReasoningError(f"peak-drop indicator: the signal never rises above 0 (peak {placed.peak:.3g})")
     relative = (placed.peak - placed.level_after) / placed.peak
-    return peak_fraction * placed.peak, float(np.clip(drop_margin * relative, MIN_DROP_FRACTION, 0.9))
+    return peak_fraction * placed.peak, float(np.clip(drop_margin * relative, MIN_DROP_FRACTION, MAX_DROP_FRACTION))
