@@ -140,8 +140,9 @@ def main() -> None:
         plans = {name: analyze(demo, CableSkillLibrary, SymbolicReasoner(stateful=stateful), segmentation=segmentation)
                  for name, stateful in (("plain", False), ("stateful", True))}
     record_s = time.perf_counter() - started
+    traces_from = "recorded in this run"
     if args.traces is not None and args.traces.exists():
-        traces = json.loads(args.traces.read_text())
+        traces, traces_from = json.loads(args.traces.read_text()), f"read from {args.traces}"
     else:
         traces = record_traces(args.scenes)
         if args.traces is not None:
@@ -167,7 +168,7 @@ def main() -> None:
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(json.dumps({
         "benchmark": "reasoning: plain vs stateful insert conditions", "demo_seed": args.demo_seed,
-        "scenes": args.scenes, "traces": len(traces), "push_on_m": params.push_on_m, "engage_n": engage,
+        "scenes": args.scenes, "traces": len(traces), "traces_from": traces_from, "push_on_m": params.push_on_m, "engage_n": engage,
         "wall_s": round(time.perf_counter() - started, 1), "record_and_analyze_s": round(record_s, 1),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores", "python": platform.python_version(),
         "results": rows}, indent=2) + "\n")
