@@ -7,7 +7,8 @@
 - A *peak then drop* (a condition "signal < threshold" once the cable snapped in): the threshold sits `margin` of
   the way from the level after the drop to the peak.
 - The stateful indicator for the same drop: the running peak must pass `peak_fraction` of the demonstrated peak,
-  and the signal must then fall by `drop_margin` of the demonstrated relative drop.
+  and the signal must then fall by `drop_margin` of the demonstrated relative drop (kept within MIN_DROP_FRACTION and
+  MAX_DROP_FRACTION).
 """
 
 from __future__ import annotations
