@@ -33,6 +33,11 @@ def test_sequential_and_two_workers_give_identical_results():
     assert sorted(seen) == [0, 1] and [r.index for r in parallel] == [0, 1]
 
 
+def test_every_trial_analyzes_with_the_runs_kind_of_insert_condition():
+    assert all(s.stateful for s in trial_specs(config()))  # the stateful indicator by default
+    assert not any(s.stateful for s in trial_specs(config(stateful=False)))  # --plain: the paper's threshold
+
+
 def test_tallies_count_successes_per_group():
     specs = trial_specs(config())
     tally = Tally(("ours", "C"))
