@@ -35,28 +35,12 @@ OVERPUSH_S = 0.5
 SEQUENCE = ("move_object", "grasp", "stretch", "insert", "release")
 
 
-class _Feel:
-    """Stops the push OVERPUSH_S after the simulator reports the clip seated; records what the condition saw."""
-
-    def __init__(self, world, clip: str):
-        self.world, self.clip = world, clip
-        self.t_s, self.f_n, self.z_m = [], [], []
-        self.seated_s: float | None = None
-
-    def __call__(self, p) -> bool:
-        self.t_s.append(p.time_s())
-        self.f_n.append(p.resistance_force_n())
-        self.z_m.append(float(p.ee_pose("follower").position_m[2]))
-        if self.seated_s is None and self.world.seated()[self.clip]:
-            self.seated_s = p.time_s()
-        return self.seated_s is not None and p.time_s() - self.seated_s >= OVERPUSH_S
-
-
 def record_traces(scenes: int) -> list[dict]:
     """The insert traces of every clip mounted on `scenes` random scenes (a scene stops at its first failed skill)."""
     from lemmo.scene import random_cable_scene
     from lemmo.sim.cable_world import CableWorld, world_spec
     from lemmo.sim.sim_robot import SimRobot
+    from lemmo.sim.trials import FeelStop
     from lemmo.skills import CableSkillLibrary
 
     traces = []
@@ -67,7 +51,7 @@ def record_traces(scenes: int) -> list[dict]:
         lib.set_params("insert", push_on_m=0.0)
         started = time.perf_counter()
         for clip in scene.goal_order:
-            feel = _Feel(world, clip)
+            feel = FeelStop(world, clip, OVERPUSH_S)
             lib.set_condition("insert", feel, variant=scene.object(clip).kind)
             returns = []
             for name in SEQUENCE:

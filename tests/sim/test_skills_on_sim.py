@@ -15,6 +15,7 @@ from lemmo.reasoning.thresholds import peak_drop
 from lemmo.scene import random_cable_scene
 from lemmo.sim.cable_world import CableWorld, world_spec
 from lemmo.sim.sim_robot import SimRobot
+from lemmo.sim.trials import FeelStop
 from lemmo.skills import CableSkillLibrary
 from lemmo.skills.controller import Outcome
 
@@ -22,26 +23,9 @@ SEQUENCE = ("move_object", "grasp", "stretch", "insert", "release")
 OVERPUSH_S = 0.15  # a person pushes on ~1 mm after the snap
 
 
-class Feel:
-    """Stops the insert push shortly after the cable is seated; records the resistance it was consulted with."""
-
-    def __init__(self, world: CableWorld, clip: str):
-        self.world, self.clip = world, clip
-        self.t_s: list[float] = []
-        self.f_n: list[float] = []
-        self.seated_at: float | None = None
-
-    def __call__(self, p) -> bool:
-        self.t_s.append(p.time_s())
-        self.f_n.append(p.resistance_force_n())
-        if self.seated_at is None and self.world.seated()[self.clip]:
-            self.seated_at = p.time_s()
-        return self.seated_at is not None and p.time_s() - self.seated_at >= OVERPUSH_S
-
-
 def _mount_all(scene, seed, conditions=None, feel=False):
     """Every goal clip in order; stops at the first skill that fails. Returns the world, each clip's returns and
-    (with `feel`) each clip's Feel."""
+    (with `feel`) each clip's FeelStop."""
     world = CableWorld(world_spec(scene), seed=seed)
     lib = CableSkillLibrary(SimRobot(world), scene)
     for kind, condition in (conditions or {}).items():
@@ -51,7 +35,7 @@ def _mount_all(scene, seed, conditions=None, feel=False):
     returns, feels = {}, {}
     for clip in scene.goal_order:
         if feel:
-            feels[clip] = Feel(world, clip)
+            feels[clip] = FeelStop(world, clip, OVERPUSH_S)
             lib.set_condition("insert", feels[clip], variant=scene.object(clip).kind)
         returns[clip] = []
         for name in SEQUENCE:
@@ -89,7 +73,7 @@ def test_with_a_feel_stop_the_skills_seat_both_clips_of_the_demo_scene(felt, dem
     world, returns, feels = felt
     assert not _failures(returns), _failures(returns)
     assert {demo_scene.object(c).kind for c in feels} == {"U", "C"}
-    assert all(world.seated().values()) and all(f.seated_at is not None for f in feels.values())
+    assert all(world.seated().values()) and all(f.seated_s is not None for f in feels.values())
 
 
 def test_thresholds_placed_on_the_felt_signals_with_the_push_on_seat_both_clips_in_another_run(demo_scene, placed):

@@ -82,6 +82,27 @@ class InsertionTrace:
         return float(max(falls, default=0.0))
 
 
+class FeelStop:
+    """A success condition that stops an insert push `overpush_s` after the simulator reports `clip` seated, as a
+    teleoperator feels the snap and pushes on a little; it records what a learned condition would have read: each
+    sample's time, the acting hand's resistance (N) and the follower's height (m)."""
+
+    def __init__(self, world: CableWorld, clip: str, overpush_s: float):
+        self.world, self.clip, self.overpush_s = world, clip, overpush_s
+        self.t_s: list[float] = []
+        self.f_n: list[float] = []
+        self.z_m: list[float] = []
+        self.seated_s: float | None = None
+
+    def __call__(self, p) -> bool:
+        self.t_s.append(p.time_s())
+        self.f_n.append(p.resistance_force_n())
+        self.z_m.append(float(p.ee_pose("follower").position_m[2]))
+        if self.seated_s is None and self.world.seated()[self.clip]:
+            self.seated_s = p.time_s()
+        return self.seated_s is not None and p.time_s() - self.seated_s >= self.overpush_s
+
+
 def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0) -> InsertionTrace:
     """Run one insertion trial at `clip` of `scene` and return its trace."""
     base = world_spec(scene)
