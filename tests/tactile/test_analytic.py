@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
@@ -52,6 +54,14 @@ def test_each_pattern_is_recognised_confidently(stats, expected):
 def test_an_off_centre_grasp_is_not_a_pull():
     """An off-centre contact shifts the mean displacement somewhat (the radial field is cut by the pad's edge)."""
     assert _mid(_stats(expansion=4.0, translation=(1.0, 0.6), rotation=0.3))[0] is Pattern.SOURCING
+
+
+@pytest.mark.parametrize("contact_rotation", [0.0, -2.0])
+def test_a_twist_is_what_both_rotations_show(contact_rotation):
+    """The grid fit turning by 2 px while the rotation about the contact's centre stays (a contact sliding along
+    the pad's edge) is no twist; both turning, whichever way the contact's reads, is."""
+    stats = replace(_stats(expansion=3.0, rotation=2.0), contact_rotation_px=np.full(N, contact_rotation))
+    assert _mid(stats)[0] is (Pattern.TWISTED_FLOW if contact_rotation else Pattern.SOURCING)
 
 
 def test_probabilities_sum_to_one_and_gaps_are_nan():

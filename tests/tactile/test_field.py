@@ -55,3 +55,27 @@ def test_dense_field_follows_the_markers_and_fills_lost_ones():
     assert np.allclose(dense[0, ..., 0], 3.0, atol=1e-4) and np.allclose(dense[0, ..., 1], -2.0, atol=1e-4)
     assert dense[1, 12, 31, 0] > 1.0 > -1.0 > dense[1, 12, 0, 0]  # outward: right side right, left side left
     assert not dense[2].any()
+
+
+def _edge_contact(centre: np.ndarray, twist: float = 0.0) -> np.ndarray:
+    """A 40 N-like grip's radial field (peak 10 px at 80 px) about `centre`, turned by `twist` rad about it."""
+    r = GRID - centre
+    radial = 10.0 * (r / 80.0) * np.exp(0.5 * (1.0 - np.sum(r * r, 1, keepdims=True) / 80.0**2))
+    return radial + twist * np.stack([-r[:, 1], r[:, 0]], 1)
+
+
+def test_the_rotation_about_the_contact_does_not_follow_a_contact_sliding_along_the_edge():
+    """A grip 100 px off centre (near the pad's edge) sliding 50 px along it: the grid fit turns by its lever times
+    its net displacement, the rotation about the contact's centre stays near zero."""
+    centre = GRID.mean(0)
+    slid = field_stats(_field([_edge_contact(centre + [u, 100.0]) for u in (-50.0, -25.0, 0.0, 25.0, 50.0)]))
+    assert np.ptp(slid.rotation_px) > 0.5
+    assert np.abs(slid.contact_rotation_px).max() < 0.05
+
+
+def test_the_rotation_about_the_contact_measures_a_twist_about_an_off_centre_point():
+    """The same grip twisted by 2 mrad about its own centre: 2 mrad x the rms radius about the contact's centre
+    within 30 % wherever along the edge it is (the centre estimated from the field sits a little inward)."""
+    centre = GRID.mean(0)
+    twisted = field_stats(_field([_edge_contact(centre + [u, 100.0], twist=0.002) for u in (-50.0, 0.0, 50.0)]))
+    assert twisted.contact_rotation_px == pytest.approx(0.002 * RMS_RADIUS, rel=0.3)

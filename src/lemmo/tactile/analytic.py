@@ -10,10 +10,12 @@ Two kinds of evidence, because the patterns are about how markers move and a hel
   nothing (no contact). A held grasp, pull or twist so keeps its pattern for as long as it is held. Once a grasp
   has been seen closing, rotation and translation are measured *since the grip settled*: the grip's own field (an
   off-centre contact shifts the mean and turns the fit a little) is taken off, scaled with the expansion, so a
-  small pull or twist under a firm grip stands out (a cap running down its thread: 6 mN*m, 0.14 px). The rotation
-  a twist needs grows with the square of the grip's own offset, since a contact near the pad's edge turns the
-  fitted field as it slides. A contact already there as the recording starts is measured against the no-contact reference, with
-  allowances for the contact's own expansion. Uniform and twisted flow also count their change over the window,
+  small pull or twist under a firm grip stands out (a cap running down its thread: 6 mN*m, 0.14 px). A rotation
+  counts as far as both the grid fit and the rotation about the contact's centre show it (`FieldStats`): a contact
+  sliding near the pad's edge turns the first but not the second, a shear there turns the two opposite ways, a
+  twist turns both. The rotation a twist needs still grows a little with the square of the grip's own offset. A
+  contact already there as the recording starts is measured against the no-contact reference, with allowances for
+  the contact's own expansion. Uniform and twisted flow also count their change over the window,
   so that a pull or twist is seen as it starts (and as it eases off), not only once the load is large. A pull let
   go (its translation since the grip falls below a fraction of its peak: the follower opens and the leader keeps
   only a seated cable's residual pull) leaves a grip: what is left is the grip's own, as in the truth of
@@ -62,9 +64,9 @@ class AnalyticParams:
     grip_torsion_px: float = 0.08  # rotation since the grip settled of a torque (about 3.5 mN*m on a GelSight Mini-like
     # gel) ...
     grip_torsion_per_expansion: float = 0.002  # ... plus this much per px of expansion ...
-    grip_torsion_per_offset: float = 0.04  # ... and per px² of the grip's own offset (a contact near the pad's edge
-    # turns the fitted field as it slides, by its offset times how far it slides, and farther out it rolls more: a
-    # radial field 6 mm off centre turns it by 0.3 px per mm the contact slides along the edge, as much as 25 mN*m)
+    grip_torsion_per_offset: float = 0.03  # ... and per px² of the grip's own offset (a contact near the pad's edge
+    # turns the grid fit as it slides, 0.3 px per mm 6 mm off centre, as much as 25 mN*m; the rotation about the
+    # contact's centre bounds that, this allows for what is left: a misplaced centre, rolling, a shear there)
     grip_torsion_per_shear: float = 0.01  # ... and per px of translation since the grip (a pull off the contact's
     # centre turns the fitted field a little)
     let_go_fraction: float = 0.3  # a pull whose translation since the grip falls below this fraction of its peak
@@ -116,6 +118,7 @@ def _despiked(stats: FieldStats, frames: int) -> FieldStats:
     return replace(
         stats, translation_px=median(stats.translation_px), expansion_px=median(stats.expansion_px),
         rotation_px=median(stats.rotation_px), magnitude_px=median(stats.magnitude_px),
+        contact_rotation_px=median(stats.contact_rotation_px),
     )  # fmt: skip
 
 
@@ -150,11 +153,25 @@ def _since_grip(
         first = slice(settled, min(settled + params.grip_frames, end))  # the grip's field: its first frames' median
         base_e = max(abs(float(np.median(stats.expansion_px[first]))), 1e-6)
         base_t, base_r = np.median(stats.translation_px[first], axis=0), float(np.median(stats.rotation_px[first]))
+        base_c = float(np.median(stats.contact_rotation_px[first]))
         scale = np.clip(stats.expansion_px[settled:end] / base_e, 0.0, 2.0)
         translation[settled:end] = stats.translation_px[settled:end] - scale[:, None] * base_t
-        rotation[settled:end] = stats.rotation_px[settled:end] - scale * base_r
+        rotation[settled:end] = _both_turn(
+            stats.rotation_px[settled:end] - scale * base_r, stats.contact_rotation_px[settled:end] - scale * base_c
+        )
         offset[settled:end] = float(np.hypot(*base_t))
     return translation, rotation, offset, seen
+
+
+def _both_turn(grid: np.ndarray, contact: np.ndarray) -> np.ndarray:
+    """The rotation about the grid's centre, no larger than the one about the contact's centre.
+
+    A contact sliding near the pad's edge turns the grid fit (its lever times its net displacement) but not the
+    rotation about its own centre; a shear off the contact's centre turns the two opposite ways (a cable rolling in
+    the pads, twisted and pulled at once, can read the other way about its centre); a twist turns both alike. So:
+    the magnitude both show, in the grid fit's direction.
+    """
+    return np.sign(grid) * np.minimum(np.abs(grid), np.abs(contact))
 
 
 def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams()) -> PatternStream:
@@ -165,9 +182,10 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     tu_before, tu_after = _window_ends(stats, stats.translation_px[:, 0], params)
     tv_before, tv_after = _window_ends(stats, stats.translation_px[:, 1], params)
     r_before, r_after = _window_ends(stats, stats.rotation_px, params)
+    c_before, c_after = _window_ends(stats, stats.contact_rotation_px, params)
     e_change = np.nan_to_num(e_after - e_before)
     shear_change = np.nan_to_num(np.hypot(tu_after - tu_before, tv_after - tv_before))
-    torsion_change = np.nan_to_num(np.abs(r_after - r_before))
+    torsion_change = np.nan_to_num(np.abs(_both_turn(r_after - r_before, c_after - c_before)))
 
     m_before, m_after = _window_ends(stats, stats.magnitude_px, params)
     e_drop = -e_change / np.maximum(params.load_change_px, params.load_change_fraction * np.abs(np.nan_to_num(e_before)))
@@ -194,7 +212,8 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
         params.grip_torsion_px + params.grip_torsion_per_expansion * load + params.grip_torsion_per_offset * grip_offset**2
         + params.grip_torsion_per_shear * grip_shear
     )
-    torsion_raw = np.abs(stats.rotation_px) / (params.torsion_px + params.torsion_per_expansion * load + params.torsion_per_shear * shear)
+    rotation = np.abs(_both_turn(stats.rotation_px, stats.contact_rotation_px))
+    torsion_raw = rotation / (params.torsion_px + params.torsion_per_expansion * load + params.torsion_per_shear * shear)
     torsion_state = np.where(seen, torsion_grip, np.fmax(torsion_grip, torsion_raw))
     torsion_change_ratio = torsion_change / (
         params.torsion_change_px + params.torsion_per_expansion * load_change + params.torsion_per_shear * shear_change

@@ -7,6 +7,15 @@ displacement when every marker is found). Scaled by the grid's rms
 radius L, they become displacements in px at a typical marker: `expansion_px` = a L (outward: sourcing),
 `rotation_px` = b L (positive: turning from +u towards +v).
 
+`contact_rotation_px` is the rotation about the contact's centre instead: the moment of the raw displacements
+about c, sum (p_i - c) x d_i / sum |p_i - c|^2, times L. A normal load's radial field about c has no moment about
+c wherever the contact is and however much of it is off the grid, whereas the linear fit about the grid's centre
+turns by the contact's lever times its net displacement (0.3 px per mm a contact 6 mm off centre slides, as much as
+a 25 mN*m twist). c is the centroid of the markers weighted by the square of their displacement less the mean one
+(the mean taken off, so that a shear shifts it little). A shear off the contact's centre still gives a moment
+(of the other sign than the grid fit's), and a contact that jumps misplaces c for a frame, so neither statistic is
+enough alone: `lemmo.tactile.analytic` takes a twist to be what both show.
+
 `dense_field` turns the scattered marker displacements into an image-aligned (u, v) field, e.g. as a learned
 classifier's input channels.
 """
@@ -32,6 +41,11 @@ class FieldStats:
     rotation_px: np.ndarray  # (N,) tangential displacement at the rms radius (half curl x L)
     magnitude_px: np.ndarray  # (N,) rms marker displacement
     valid: np.ndarray  # (N,) bool
+    contact_rotation_px: np.ndarray | None = None  # (N,) rotation about the contact's centre; None: rotation_px
+
+    def __post_init__(self) -> None:
+        if self.contact_rotation_px is None:
+            self.contact_rotation_px = self.rotation_px.copy()
 
     def __len__(self) -> int:
         return len(self.t_s)
@@ -60,6 +74,11 @@ def field_stats(field: MarkerField) -> FieldStats:
     offset = centre - p_mean
     t = t + a[:, None] * offset + b[:, None] * np.stack([-offset[:, 1], offset[:, 0]], 1)
     magnitude = np.sqrt(np.sum(d0 * d0, axis=(1, 2)) / safe[:, 0])
+    weight = np.where(w, np.sum((d0 - d0.sum(1, keepdims=True) / safe[:, None]) ** 2, axis=2), 0.0)  # (N, M)
+    c = np.einsum("nm,nmk->nk", weight, p) / np.maximum(weight.sum(1), 1e-12)[:, None]
+    qc = np.where(w[..., None], p - c[:, None], 0.0)
+    moment = np.sum(qc[..., 0] * d0[..., 1] - qc[..., 1] * d0[..., 0], axis=1)
+    contact_b = moment / np.maximum(np.sum(qc * qc, axis=(1, 2)), 1e-9)
     nan = np.where(valid, 1.0, np.nan)
     return FieldStats(
         t_s=field.t_s,
@@ -68,6 +87,7 @@ def field_stats(field: MarkerField) -> FieldStats:
         rotation_px=b * rms_radius * nan,
         magnitude_px=magnitude * nan,
         valid=valid,
+        contact_rotation_px=contact_b * rms_radius * nan,
     )
 
 
