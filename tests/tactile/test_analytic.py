@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import numpy as np
 import pytest
 
@@ -56,12 +54,20 @@ def test_an_off_centre_grasp_is_not_a_pull():
     assert _mid(_stats(expansion=4.0, translation=(1.0, 0.6), rotation=0.3))[0] is Pattern.SOURCING
 
 
-@pytest.mark.parametrize("contact_rotation", [0.0, -2.0])
-def test_a_twist_is_what_both_rotations_show(contact_rotation):
-    """The grid fit turning by 2 px while the rotation about the contact's centre stays (a contact sliding along
-    the pad's edge) is no twist; both turning, whichever way the contact's reads, is."""
-    stats = replace(_stats(expansion=3.0, rotation=2.0), contact_rotation_px=np.full(N, contact_rotation))
-    assert _mid(stats)[0] is (Pattern.TWISTED_FLOW if contact_rotation else Pattern.SOURCING)
+@pytest.mark.parametrize("contact_rotation", [0.0, -0.8])
+def test_a_twist_near_the_pads_edge_is_what_both_rotations_show(contact_rotation):
+    """A grip closing near the pad's edge (its own translation 3.5 px), then the grid fit turning by 0.8 px: with
+    the rotation about the contact's centre unchanged (the contact sliding along the edge) that is no twist; with
+    both turning, whichever way the contact's reads, it is."""
+    frames = np.arange(N)
+    expansion = np.clip(frames / 5.0, 0.0, 1.0) * 3.0
+    translation = np.outer(expansion / 3.0, [0.0, -3.5])
+    turned = np.where(frames >= 12, 1.0, 0.0)
+    magnitude = np.hypot(expansion, translation[:, 1])
+    stats = FieldStats(frames / 30.0, translation, expansion, 0.8 * turned, magnitude, np.ones(N, bool),
+                       contact_rotation * turned)  # fmt: skip
+    got = classify_analytic(stats).patterns()[24]
+    assert got is (Pattern.TWISTED_FLOW if contact_rotation else Pattern.SOURCING)
 
 
 def test_probabilities_sum_to_one_and_gaps_are_nan():

@@ -69,6 +69,9 @@ class AnalyticParams:
     # contact's centre bounds that, this allows for what is left: a misplaced centre, rolling, a shear there)
     grip_torsion_per_shear: float = 0.01  # ... and per px of translation since the grip (a pull off the contact's
     # centre turns the fitted field a little)
+    edge_offset_px: float = 1.0  # a grip whose own translation is at least this (a contact near the pad's edge: the
+    # leader's on the cable, 3.4-3.6 px; a cap's, central, at most 0.5) has its rotation bounded by the one about
+    # the contact's centre
     let_go_fraction: float = 0.3  # a pull whose translation since the grip falls below this fraction of its peak
     # was let go; what is left is the grip's own
     grip_frames: int = 3  # the grip's own field is the median of its first frames (the contact still settles)
@@ -156,22 +159,25 @@ def _since_grip(
         base_c = float(np.median(stats.contact_rotation_px[first]))
         scale = np.clip(stats.expansion_px[settled:end] / base_e, 0.0, 2.0)
         translation[settled:end] = stats.translation_px[settled:end] - scale[:, None] * base_t
-        rotation[settled:end] = _both_turn(
-            stats.rotation_px[settled:end] - scale * base_r, stats.contact_rotation_px[settled:end] - scale * base_c
-        )
         offset[settled:end] = float(np.hypot(*base_t))
+        rotation[settled:end] = _both_turn(
+            stats.rotation_px[settled:end] - scale * base_r, stats.contact_rotation_px[settled:end] - scale * base_c,
+            offset[settled:end], params,
+        )  # fmt: skip
     return translation, rotation, offset, seen
 
 
-def _both_turn(grid: np.ndarray, contact: np.ndarray) -> np.ndarray:
-    """The rotation about the grid's centre, no larger than the one about the contact's centre.
+def _both_turn(grid: np.ndarray, contact: np.ndarray, offset: np.ndarray, params: AnalyticParams) -> np.ndarray:
+    """The rotation about the grid's centre, no larger than the one about the contact's centre where the grip's own
+    offset is at least `edge_offset_px` (elsewhere the grid fit's lever is short, and it is the steadier of the two).
 
     A contact sliding near the pad's edge turns the grid fit (its lever times its net displacement) but not the
     rotation about its own centre; a shear off the contact's centre turns the two opposite ways (a cable rolling in
     the pads, twisted and pulled at once, can read the other way about its centre); a twist turns both alike. So:
     the magnitude both show, in the grid fit's direction.
     """
-    return np.sign(grid) * np.minimum(np.abs(grid), np.abs(contact))
+    both = np.sign(grid) * np.minimum(np.abs(grid), np.abs(contact))
+    return np.where(offset >= params.edge_offset_px, both, grid)
 
 
 def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams()) -> PatternStream:
@@ -185,7 +191,6 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     c_before, c_after = _window_ends(stats, stats.contact_rotation_px, params)
     e_change = np.nan_to_num(e_after - e_before)
     shear_change = np.nan_to_num(np.hypot(tu_after - tu_before, tv_after - tv_before))
-    torsion_change = np.nan_to_num(np.abs(_both_turn(r_after - r_before, c_after - c_before)))
 
     m_before, m_after = _window_ends(stats, stats.magnitude_px, params)
     e_drop = -e_change / np.maximum(params.load_change_px, params.load_change_fraction * np.abs(np.nan_to_num(e_before)))
@@ -200,6 +205,7 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     load, load_change = np.abs(stats.expansion_px), np.abs(e_change)
     shear = np.linalg.norm(stats.translation_px, axis=1)
     grip_translation, grip_rotation, grip_offset, seen = _since_grip(stats, p_contact > 0.5, p_load > 0.5, params)
+    torsion_change = np.nan_to_num(np.abs(_both_turn(r_after - r_before, c_after - c_before, grip_offset, params)))
     pull_px = params.grip_shear_px + params.grip_shear_per_expansion * load
     grip_shear = np.linalg.norm(grip_translation, axis=1)
     pull = _let_go(grip_shear, pull_px, params)
@@ -212,7 +218,7 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
         params.grip_torsion_px + params.grip_torsion_per_expansion * load + params.grip_torsion_per_offset * grip_offset**2
         + params.grip_torsion_per_shear * grip_shear
     )
-    rotation = np.abs(_both_turn(stats.rotation_px, stats.contact_rotation_px))
+    rotation = np.abs(_both_turn(stats.rotation_px, stats.contact_rotation_px, grip_offset, params))
     torsion_raw = rotation / (params.torsion_px + params.torsion_per_expansion * load + params.torsion_per_shear * shear)
     torsion_state = np.where(seen, torsion_grip, np.fmax(torsion_grip, torsion_raw))
     torsion_change_ratio = torsion_change / (
