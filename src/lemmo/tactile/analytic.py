@@ -10,12 +10,13 @@ Two kinds of evidence, because the patterns are about how markers move and a hel
   nothing (no contact). A held grasp, pull or twist so keeps its pattern for as long as it is held. Once a grasp
   has been seen closing, rotation and translation are measured *since the grip settled*: the grip's own field (an
   off-centre contact shifts the mean and turns the fit a little) is taken off, scaled with the expansion, so a
-  small pull or twist under a firm grip stands out (a cap running down its thread: 6 mN*m, 0.14 px). A rotation
-  counts as far as both the grid fit and the rotation about the contact's centre show it (`FieldStats`): a contact
-  sliding near the pad's edge turns the first but not the second, a shear there turns the two opposite ways, a
-  twist turns both. The rotation a twist needs still grows a little with the square of the grip's own offset. A
-  contact already there as the recording starts is measured against the no-contact reference, with allowances for
-  the contact's own expansion. Uniform and twisted flow also count their change over the window,
+  small pull or twist under a firm grip stands out (a cap running down its thread: 6 mN*m, 0.14 px). The rotation
+  a twist needs grows with the square of the grip's own offset, since a contact near the pad's edge turns the
+  fitted field as it slides. Optionally (`edge_offset_px`, off by default) a rotation near the edge counts only as
+  far as the rotation about the contact's centre also shows it (`FieldStats`): a contact sliding there turns the
+  grid fit but not that one, a shear there turns the two opposite ways, a twist turns both. A contact already
+  there as the recording starts is measured against the no-contact reference, with allowances for the contact's
+  own expansion. Uniform and twisted flow also count their change over the window,
   so that a pull or twist is seen as it starts (and as it eases off), not only once the load is large. A pull let
   go (its translation since the grip falls below a fraction of its peak: the follower opens and the leader keeps
   only a seated cable's residual pull) leaves a grip: what is left is the grip's own, as in the truth of
@@ -31,6 +32,7 @@ sourcing, where twisted flow and uniform flow share by how far each stands above
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -64,14 +66,15 @@ class AnalyticParams:
     grip_torsion_px: float = 0.08  # rotation since the grip settled of a torque (about 3.5 mN*m on a GelSight Mini-like
     # gel) ...
     grip_torsion_per_expansion: float = 0.002  # ... plus this much per px of expansion ...
-    grip_torsion_per_offset: float = 0.03  # ... and per px² of the grip's own offset (a contact near the pad's edge
-    # turns the grid fit as it slides, 0.3 px per mm 6 mm off centre, as much as 25 mN*m; the rotation about the
-    # contact's centre bounds that, this allows for what is left: a misplaced centre, rolling, a shear there)
+    grip_torsion_per_offset: float = 0.04  # ... and per px² of the grip's own offset (a contact near the pad's edge
+    # turns the grid fit as it slides, by its offset times how far it slides, and farther out it rolls more: a
+    # radial field 6 mm off centre turns it by 0.3 px per mm the contact slides along the edge, as much as 25 mN*m)
     grip_torsion_per_shear: float = 0.01  # ... and per px of translation since the grip (a pull off the contact's
     # centre turns the fitted field a little)
-    edge_offset_px: float = 1.0  # a grip whose own translation is at least this (a contact near the pad's edge: the
-    # leader's on the cable, 3.4-3.6 px; a cap's, central, at most 0.5) has its rotation bounded by the one about
-    # the contact's centre
+    edge_offset_px: float = math.inf  # a grip whose own translation is at least this (near the pad's edge: the
+    # leader's on the cable 3.4-3.6 px, a cap's at most 0.5) has its rotation bounded by the one about the contact's
+    # centre. Off by default: 1.0 (with grip_torsion_per_offset 0.03) takes the cable's false twists away but leaves
+    # the translation change under them, read as pulls (held-out cable F1 0.942 -> 0.926, docs/tactile.md)
     let_go_fraction: float = 0.3  # a pull whose translation since the grip falls below this fraction of its peak
     # was let go; what is left is the grip's own
     grip_frames: int = 3  # the grip's own field is the median of its first frames (the contact still settles)

@@ -74,11 +74,14 @@ def field_stats(field: MarkerField) -> FieldStats:
     offset = centre - p_mean
     t = t + a[:, None] * offset + b[:, None] * np.stack([-offset[:, 1], offset[:, 0]], 1)
     magnitude = np.sqrt(np.sum(d0 * d0, axis=(1, 2)) / safe[:, 0])
-    weight = np.where(w, np.sum((d0 - d0.sum(1, keepdims=True) / safe[:, None]) ** 2, axis=2), 0.0)  # (N, M)
-    c = np.einsum("nm,nmk->nk", weight, p) / np.maximum(weight.sum(1), 1e-12)[:, None]
-    qc = np.where(w[..., None], p - c[:, None], 0.0)
-    moment = np.sum(qc[..., 0] * d0[..., 1] - qc[..., 1] * d0[..., 0], axis=1)
-    contact_b = moment / np.maximum(np.sum(qc * qc, axis=(1, 2)), 1e-9)
+    # The contact's centre c and the moment about it, sum (p_i - c) x d_i / sum |p_i - c|^2 over the found markers.
+    ref = field.reference_px
+    weight = np.sum(e * e, axis=2)  # (N, M): squared displacement less the mean, 0 for markers not found
+    c = (weight @ ref) / np.maximum(weight.sum(1), 1e-12)[:, None]
+    sum_d = d0.sum(1)
+    moment = d0[..., 1] @ ref[:, 0] - d0[..., 0] @ ref[:, 1] - c[:, 0] * sum_d[:, 1] + c[:, 1] * sum_d[:, 0]
+    spread = w @ np.sum(ref * ref, 1) - 2.0 * np.sum(c * (w @ ref), 1) + count * np.sum(c * c, 1)
+    contact_b = moment / np.maximum(spread, 1e-9)
     nan = np.where(valid, 1.0, np.nan)
     return FieldStats(
         t_s=field.t_s,
