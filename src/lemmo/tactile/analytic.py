@@ -12,9 +12,10 @@ Two kinds of evidence, because the patterns are about how markers move and a hel
   off-centre contact shifts the mean and turns the fit a little) is taken off, scaled with the expansion, so a
   small pull or twist under a firm grip stands out (a cap running down its thread: 6 mN*m, 0.14 px). The rotation
   a twist needs grows with the square of the grip's own offset, since a contact near the pad's edge turns the
-  fitted field as it slides. Optionally (`edge_offset_px`, off by default) a rotation near the edge counts only as
-  far as the rotation about the contact's centre also shows it (`FieldStats`): a contact sliding there turns the
-  grid fit but not that one, a shear there turns the two opposite ways, a twist turns both. A contact already
+  fitted field as it slides; and near the edge (`edge_offset_px`) a rotation is a twist only as far as the
+  rotation about the contact's centre also shows it (`FieldStats`): a contact sliding there turns the grid fit but
+  not that one, a shear there turns the two opposite ways, a twist turns both. Which of twist and pull stands out
+  more is still judged on the grid fit, so a bounded rotation never leaves a pull behind. A contact already
   there as the recording starts is measured against the no-contact reference, with allowances for the contact's
   own expansion. Uniform and twisted flow also count their change over the window,
   so that a pull or twist is seen as it starts (and as it eases off), not only once the load is large. A pull let
@@ -32,7 +33,6 @@ sourcing, where twisted flow and uniform flow share by how far each stands above
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -71,10 +71,8 @@ class AnalyticParams:
     # radial field 6 mm off centre turns it by 0.3 px per mm the contact slides along the edge, as much as 25 mN*m)
     grip_torsion_per_shear: float = 0.01  # ... and per px of translation since the grip (a pull off the contact's
     # centre turns the fitted field a little)
-    edge_offset_px: float = math.inf  # a grip whose own translation is at least this (near the pad's edge: the
-    # leader's on the cable 3.4-3.6 px, a cap's at most 0.5) has its rotation bounded by the one about the contact's
-    # centre. Off by default: 1.0 (with grip_torsion_per_offset 0.03) takes the cable's false twists away but leaves
-    # the translation change under them, read as pulls (held-out cable F1 0.942 -> 0.926, docs/tactile.md)
+    edge_offset_px: float = 1.0  # a grip whose own translation is at least this (near the pad's edge: the leader's
+    # on the cable 3.4-3.6 px, a cap's at most 0.5) has its rotation bounded by the one about the contact's centre
     let_go_fraction: float = 0.3  # a pull whose translation since the grip falls below this fraction of its peak
     # was let go; what is left is the grip's own
     grip_frames: int = 3  # the grip's own field is the median of its first frames (the contact still settles)
@@ -131,8 +129,9 @@ def _despiked(stats: FieldStats, frames: int) -> FieldStats:
 def _since_grip(
     stats: FieldStats, contact: np.ndarray, loading: np.ndarray, params: AnalyticParams
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Translation (N, 2) and rotation (N,) since the grip settled (NaN outside grips and before one settles), the
-    grip's own offset (N,) px, and (N,) whether that grip was seen being made.
+    """Translation (N, 2), rotation (N,) and rotation about the contact's centre (N,) since the grip settled (NaN
+    outside grips and before one settles), the grip's own offset (N,) px, and (N,) whether that grip was seen being
+    made.
 
     In each run of contact frames the grip has closed where the expansion first reaches 90 % of what it is when
     it stops rising; a contact already there as the recording starts counts from its first frame, but its grip
@@ -143,6 +142,7 @@ def _since_grip(
     """
     translation = np.full((len(stats), 2), np.nan)
     rotation = np.full(len(stats), np.nan)
+    contact_rotation = np.full(len(stats), np.nan)
     seen = np.zeros(len(stats), bool)
     offset = np.zeros(len(stats))
     usable = contact & stats.valid
@@ -163,11 +163,9 @@ def _since_grip(
         scale = np.clip(stats.expansion_px[settled:end] / base_e, 0.0, 2.0)
         translation[settled:end] = stats.translation_px[settled:end] - scale[:, None] * base_t
         offset[settled:end] = float(np.hypot(*base_t))
-        rotation[settled:end] = _both_turn(
-            stats.rotation_px[settled:end] - scale * base_r, stats.contact_rotation_px[settled:end] - scale * base_c,
-            offset[settled:end], params,
-        )  # fmt: skip
-    return translation, rotation, offset, seen
+        rotation[settled:end] = stats.rotation_px[settled:end] - scale * base_r
+        contact_rotation[settled:end] = stats.contact_rotation_px[settled:end] - scale * base_c
+    return translation, rotation, contact_rotation, offset, seen
 
 
 def _both_turn(grid: np.ndarray, contact: np.ndarray, offset: np.ndarray, params: AnalyticParams) -> np.ndarray:
@@ -207,8 +205,9 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
 
     load, load_change = np.abs(stats.expansion_px), np.abs(e_change)
     shear = np.linalg.norm(stats.translation_px, axis=1)
-    grip_translation, grip_rotation, grip_offset, seen = _since_grip(stats, p_contact > 0.5, p_load > 0.5, params)
-    torsion_change = np.nan_to_num(np.abs(_both_turn(r_after - r_before, c_after - c_before, grip_offset, params)))
+    grip_translation, grip_rotation, grip_contact_rotation, grip_offset, seen = _since_grip(
+        stats, p_contact > 0.5, p_load > 0.5, params
+    )
     pull_px = params.grip_shear_px + params.grip_shear_per_expansion * load
     grip_shear = np.linalg.norm(grip_translation, axis=1)
     pull = _let_go(grip_shear, pull_px, params)
@@ -217,19 +216,31 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     shear_raw = shear / (params.shear_px + params.shear_per_expansion * load)
     shear_state = np.where(seen, shear_grip, np.fmax(shear_grip, shear_raw))
     shear_ratio = np.fmax(shear_state, shear_change / (params.shear_change_px + params.shear_per_expansion * load_change))
-    torsion_grip = np.abs(grip_rotation) / (
-        params.grip_torsion_px + params.grip_torsion_per_expansion * load + params.grip_torsion_per_offset * grip_offset**2
-        + params.grip_torsion_per_shear * grip_shear
-    )
-    rotation = np.abs(_both_turn(stats.rotation_px, stats.contact_rotation_px, grip_offset, params))
-    torsion_raw = rotation / (params.torsion_px + params.torsion_per_expansion * load + params.torsion_per_shear * shear)
-    torsion_state = np.where(seen, torsion_grip, np.fmax(torsion_grip, torsion_raw))
-    torsion_change_ratio = torsion_change / (
-        params.torsion_change_px + params.torsion_per_expansion * load_change + params.torsion_per_shear * shear_change
-    )
-    torsion_ratio = np.fmax(torsion_state, torsion_change_ratio)
-    p_shear, p_twist = _logistic((shear_ratio - 1.0) / s), _logistic((torsion_ratio - 1.0) / s)
-    twist_share = _logistic((torsion_ratio - shear_ratio) / s)  # which of the two stands out more
+
+    def torsion_ratio(since_grip: np.ndarray, raw: np.ndarray, change: np.ndarray) -> np.ndarray:
+        grip = np.abs(since_grip) / (
+            params.grip_torsion_px + params.grip_torsion_per_expansion * load
+            + params.grip_torsion_per_offset * grip_offset**2 + params.grip_torsion_per_shear * grip_shear
+        )  # fmt: skip
+        state = np.where(seen, grip, np.fmax(grip, np.abs(raw) / (
+            params.torsion_px + params.torsion_per_expansion * load + params.torsion_per_shear * shear
+        )))  # fmt: skip
+        return np.fmax(state, np.nan_to_num(np.abs(change)) / (
+            params.torsion_change_px + params.torsion_per_expansion * load_change + params.torsion_per_shear * shear_change
+        ))  # fmt: skip
+
+    def bounded(grid: np.ndarray, contact: np.ndarray) -> np.ndarray:
+        return _both_turn(grid, contact, grip_offset, params)
+
+    # Whether there is a twist: the rotation bounded near the edge; which of twist and pull stands out more: the
+    # grid fit's, so that bounding a rotation never turns what it leaves into a pull.
+    grid_ratio = torsion_ratio(grip_rotation, stats.rotation_px, r_after - r_before)
+    torsion = torsion_ratio(
+        bounded(grip_rotation, grip_contact_rotation), bounded(stats.rotation_px, stats.contact_rotation_px),
+        bounded(r_after - r_before, c_after - c_before),
+    )  # fmt: skip
+    p_shear, p_twist = _logistic((shear_ratio - 1.0) / s), _logistic((torsion - 1.0) / s)
+    twist_share = _logistic((grid_ratio - shear_ratio) / s)
     q_twist, q_shear = p_twist * twist_share, p_shear * (1.0 - twist_share)
 
     probs = np.empty((len(stats), len(PATTERNS)))
