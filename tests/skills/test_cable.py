@@ -37,7 +37,7 @@ def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_
     two_robots.profiles["leader"] = [0.5, 1.0, 3.5, 0.2, 3.5]
     assert lib.move_object("cable", "clip1").ok
     assert {c.robot for c in two_robots.calls} == {"leader"}
-    assert [c.args["force_n"] for c in two_robots.calls if c.action == "grasp"] == [1.0, 40.0]  # slide, then hold
+    assert [c.args["force_n"] for c in two_robots.calls if c.action == "grasp"] == [0.3, 40.0]  # slide, then hold
     slide, low, fed, hold, up, over, high, draw_high, lower, draw = two_robots.calls
     assert slide.action == "grasp" and low.action == "move_to"  # the grip is light before the hand comes down
     assert low.args["pose"].position_m[2] == pytest.approx(0.045)  # the cable slides through above the clips
@@ -47,6 +47,10 @@ def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_
     clip = np.array(scene.object("clip1").position)
     line = (clip - fixture)[:2] / np.linalg.norm((clip - fixture)[:2])  # the cable's line from the fixture over the clip
     assert np.allclose(high.args["pose"].position_m[:2], clip[:2] + 0.06 * line)  # 6 cm past the clip on that line
+    # The feed rises away from the fixture until the cable reaches the lifted hand 6 cm past the clip, and 3 cm more.
+    lifted = high.args["pose"].position_m
+    assert fed.args["pose"].position_m[2] > low.args["pose"].position_m[2]
+    assert np.linalg.norm(fed.args["pose"].position_m - fixture) == pytest.approx(np.linalg.norm(lifted - fixture) + 0.03)
     assert up.args["pose"].position_m[2] == pytest.approx(0.12)  # lifted to the travel height first
     assert draw_high.action == "push" and np.allclose(draw_high.args["direction"][:2], line)
     assert draw.args["until"] == ForceAbove(1.5)

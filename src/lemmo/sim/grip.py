@@ -10,7 +10,7 @@ link, switched on with `eq_active`):
 - a **firm** grip (at least `WELD_GRIP_N` per pad) welds the link to the hand in the pose it has then: it holds
   the stretch tension and the insertion push without slip;
 - a **light** grip (a feed) connects the cable's centre line to the pads at one point and lets it slide through
-  them as friction would: when the cable pulls along its axis harder than the pads' friction, 2 * mu * grip force,
+  them as friction would: when the cable pulls along the pads' channel (the hand's x) harder than the pads' friction, 2 * mu * grip force,
   the point slides along the cable at a rate that grows with the excess (`SLIP_RATE_M_S_PER_N`), handed on to the
   neighbouring link at a link's end; past the free end the cable has left the hand. Across its axis the cable
   cannot leave the pads, and it may turn between them.
@@ -71,6 +71,8 @@ class GripWelds:
         self.mode: dict[str, str] = {h: FIRM for h in hands}
         self.along_m: dict[str, float] = {h: 0.0 for h in hands}  # where the pads hold the held link, from its start
         self.pull_n: dict[str, float] = {h: 0.0 for h in hands}  # the low-passed pull along the cable
+        # +1 or -1: which way along the hand's x (the channel between the pads) the cable runs away from its anchor
+        self.channel_sign: dict[str, float] = {h: 1.0 for h in hands}
 
     def update(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         """Tie, switch, slide or free, per hand, for this step."""
@@ -86,9 +88,11 @@ class GripWelds:
                 link = self._between_pads(data, hand)
                 if link is not None:
                     self._tie(model, data, name, link, mode)
+                    self._orient_channel(data, name, link)
             elif mode != self.mode[name]:
                 self._free(data, name)
                 self._tie(model, data, name, held, mode)
+                self._orient_channel(data, name, held)
             elif mode == LIGHT:
                 self._slide(model, data, name, 2.0 * hand.spec.pad_friction * force)
 
@@ -128,6 +132,11 @@ class GripWelds:
         data.eq_active[eq] = 1
         self.held[hand], self.mode[hand], self.along_m[hand] = link, mode, along
 
+    def _orient_channel(self, data: mujoco.MjData, hand: str, link: int) -> None:
+        """Which way the cable runs through the pads, from the link the hand closed on (kept while it slides on)."""
+        channel = data.xmat[self.hand_body[hand]].reshape(3, 3)[:, 0]
+        self.channel_sign[hand] = 1.0 if channel @ data.xmat[self.links[link]].reshape(3, 3)[:, 0] >= 0.0 else -1.0
+
     def _free(self, data: mujoco.MjData, hand: str) -> None:
         data.eq_active[self.eqs[hand, self.mode[hand]][self.held[hand]]] = 0
         self.held[hand] = None
@@ -138,9 +147,10 @@ class GripWelds:
         pull = self.force_on_hand(data, hand)
         if pull is None:
             return
-        axis = data.xmat[self.links[link]].reshape(3, 3)[:, 0]
+        # Friction acts along the channel between the pads, whichever way the held link has turned at the grip point.
+        channel = self.channel_sign[hand] * data.xmat[self.hand_body[hand]].reshape(3, 3)[:, 0]
         alpha = min(1.0, model.opt.timestep / SLIP_FILTER_S)
-        self.pull_n[hand] += alpha * (float(pull @ axis) - self.pull_n[hand])
+        self.pull_n[hand] += alpha * (float(pull @ channel) - self.pull_n[hand])
         along = self.pull_n[hand]  # < 0: the cable pulls the hand towards its anchor, so the pads slide away from it
         excess = abs(along) - friction_n
         if excess <= 0.0:

@@ -35,12 +35,13 @@ class CarryParams:
     over_height_m: float = 0.044  # the cable's straight run over the clip's base (a taut cable sags ~4 mm below it)
     lead_m: float = 0.06  # the leader's hand this far past the clip, on the cable's line over it
     lift_m: float = 0.04  # the cable is first drawn taut this much higher, then lowered onto its line
-    approach_height_m: float = 0.12  # travel height above the clip's base
+    approach_height_m: float = 0.12  # travel height above the clip's base, where the fed cable reaches that high
     feed_height_m: float = 0.045  # the hand's height above the clip's base while feeding: the pads pass over clips
-    slide_force_n: float = 1.0  # grip per pad while feeding: the cable slides through the fingers ...
+    slide_force_n: float = 0.3  # grip per pad while feeding: the cable slides through the fingers ...
     feed_speed_m_s: float = 0.04  # ... gently, so the cable already seated is not pulled out
+    feed_rise_deg: float = 20.0  # the feed rises this steeply away from the clip: the cable taken in hangs below the hand
     hold_force_n: float = 40.0  # grip per pad otherwise: holds the stretch tension
-    feed_margin_m: float = 0.05  # cable fed beyond the straight run to the hand, so the carry never pulls it taut
+    feed_margin_m: float = 0.03  # cable fed beyond the reach to the lifted hand: the draw taut takes it up
     feed_min_m: float = 0.02  # fed at least this much, so the cable always lies where a feed leaves it
     taut_force_n: float = 1.5  # the leader draws the cable on until it pulls back this much
     draw_max_m: float = 0.15
@@ -168,21 +169,24 @@ class CableSkillLibrary(ObjectSkillLibrary):
         here = perception.ee_pose(LEADER).position_m
         away = _flat(here - fixed)
         away /= max(float(np.linalg.norm(away)), 1e-9)
-        travel_z = clip.position_m[2] + p.approach_height_m
         lifted = dest + p.lift_m * _UP
-        needed = max(float(np.linalg.norm(np.r_[dest[:2], travel_z] - fixed)), float(np.linalg.norm(lifted - fixed)))
         hand = top_down(dest, float(np.arctan2(-line[0], line[1]))).quat_wxyz
-        # Feed above the clips: the light grip lets the cable slide through the fingers as the hand moves on.
+        # Feed above the clips: the light grip lets the cable slide through the fingers as the hand moves on, until
+        # the cable reaches from where it is fixed to the highest point of the lay, and a margin.
         quat = perception.ee_pose(LEADER).quat_wxyz
         low = np.r_[here[:2], clip.position_m[2] + p.feed_height_m]
-        feed = max(needed + p.feed_margin_m - float(np.linalg.norm(low - fixed)), p.feed_min_m)
+        rising = away + float(np.tan(np.radians(p.feed_rise_deg))) * _UP
+        along = _reach_along(low - fixed, rising, float(np.linalg.norm(lifted - fixed)) + p.feed_margin_m)
         self.act(self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s))  # light first: the cable slides as the hand moves to the feed height
         self.act(self.controller.move_to(LEADER, Pose(low, quat), p.speed_m_s, p.timeout_s))
-        fed = low + feed * away
+        fed = low + max(along, p.feed_min_m) * rising
         self.act(self.controller.move_to(LEADER, Pose(fed, quat), p.feed_speed_m_s, p.timeout_s))
         self.act(self.controller.grasp(LEADER, p.hold_force_n, p.timeout_s))
-        # The held cable reaches at most as far as the feed left it: rise inside that reach, then carry.
+        # The held cable reaches at most as far as the feed left it: carry inside that reach, as high as it allows.
         reach = float(np.linalg.norm(perception.ee_pose(LEADER).position_m - fixed)) - p.feed_margin_m / 2
+        span = float(np.linalg.norm(_flat(dest - fixed)))
+        travel_z = min(clip.position_m[2] + p.approach_height_m, fixed[2] + float(np.sqrt(max(reach**2 - span**2, 0.0))))
+        travel_z = max(travel_z, lifted[2])
         rise = travel_z - fixed[2]
         up = fixed + float(np.sqrt(max(reach**2 - rise**2, 0.0))) * away + rise * _UP
         for position in (up, np.r_[dest[:2], travel_z], lifted):
@@ -300,6 +304,17 @@ class CableSkillLibrary(ObjectSkillLibrary):
 def _flat(v: np.ndarray) -> np.ndarray:
     """`v` with its vertical component removed."""
     return np.r_[v[:2], 0.0]
+
+
+def _reach_along(start: np.ndarray, direction: np.ndarray, reach_m: float) -> float:
+    """How far along `direction` (per unit of it) from `start` the distance from the origin grows to `reach_m`
+    (0 if it is that far already)."""
+    a = float(direction @ direction)
+    b = 2.0 * float(start @ direction)
+    c = float(start @ start) - reach_m**2
+    if c >= 0.0:
+        return 0.0
+    return (-b + float(np.sqrt(b * b - 4.0 * a * c))) / (2.0 * a)
 
 
 def _nearest_on_segment(a: np.ndarray, b: np.ndarray, point: np.ndarray) -> np.ndarray:
