@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from lemmo.sim.tactile import LoadPhase, LoadScript, PadLoad, TactileImageSynth
-from lemmo.tactile.analytic import classify_analytic
+from lemmo.tactile.analytic import AnalyticParams, classify_analytic
 from lemmo.tactile.field import FieldStats, field_stats
 from lemmo.tactile.markers import marker_field
 from lemmo.tactile.patterns import PATTERNS, Pattern
@@ -56,8 +56,8 @@ def test_an_off_centre_grasp_is_not_a_pull():
 
 @pytest.mark.parametrize("contact_rotation", [0.0, -0.8])
 def test_a_twist_near_the_pads_edge_is_what_both_rotations_show(contact_rotation):
-    """A grip closing near the pad's edge (its own translation 3.5 px), then the grid fit turning by 0.8 px: with
-    the rotation about the contact's centre unchanged (the contact sliding along the edge) that is no twist; with
+    """With the rotation bounded near the edge (`edge_offset_px`): a grip closing near the pad's edge (its own
+    translation 3.5 px), then the grid fit turning by 0.8 px: with the rotation about the contact's centre unchanged (the contact sliding along the edge) that is no twist; with
     both turning, whichever way the contact's reads, it is."""
     frames = np.arange(N)
     expansion = np.clip(frames / 5.0, 0.0, 1.0) * 3.0
@@ -66,7 +66,7 @@ def test_a_twist_near_the_pads_edge_is_what_both_rotations_show(contact_rotation
     magnitude = np.hypot(expansion, translation[:, 1])
     stats = FieldStats(frames / 30.0, translation, expansion, 0.8 * turned, magnitude, np.ones(N, bool),
                        contact_rotation * turned)  # fmt: skip
-    got = classify_analytic(stats).patterns()[24]
+    got = classify_analytic(stats, AnalyticParams(edge_offset_px=1.0)).patterns()[24]
     assert got is (Pattern.TWISTED_FLOW if contact_rotation else Pattern.SOURCING)
 
 

@@ -83,9 +83,9 @@ def test_a_one_frame_jolt_is_filtered_out_and_a_step_is_kept():
 
 def test_a_contact_sliding_along_the_pads_edge_is_no_twist():
     """A cable held near the pad's edge (6 mm off centre) that slides 0.7 mm along it turns the grid fit by about
-    0.2 px with no torque at all, but not the rotation about the contact's centre: a grip, even without the
-    allowance for the grip's offset, as long as the rotation near the edge is bounded by the one about the
-    contact's centre."""
+    0.2 px with no torque at all, but not the rotation about the contact's centre. The allowance for the grip's
+    offset keeps it a grip; without it, it is twisted flow unless the rotation near the edge is bounded by the one
+    about the contact's centre (`edge_offset_px`)."""
     c0, c1 = (-0.0009, 0.006), (-0.0002, 0.006)
     script = LoadScript((LoadPhase(0.5, PadLoad(center_m=c0)), LoadPhase(0.08, PadLoad(40.0, center_m=c0)),
                          LoadPhase(0.8, PadLoad(40.0, center_m=c0)), LoadPhase(1.0, PadLoad(40.0, center_m=c1)),
@@ -98,9 +98,9 @@ def test_a_contact_sliding_along_the_pads_edge_is_no_twist():
     assert abs(stats.rotation_px[after] - stats.rotation_px[before]) > 0.15
     assert abs(stats.contact_rotation_px[after] - stats.contact_rotation_px[before]) < 0.05
     assert Pattern.TWISTED_FLOW not in patterns(script).patterns()
-    assert Pattern.TWISTED_FLOW not in patterns(script, params=AnalyticParams(grip_torsion_per_offset=0.0)).patterns()
-    unbounded = AnalyticParams(grip_torsion_per_offset=0.0, edge_offset_px=np.inf)
-    assert Pattern.TWISTED_FLOW in patterns(script, params=unbounded).patterns()
+    assert Pattern.TWISTED_FLOW in patterns(script, params=AnalyticParams(grip_torsion_per_offset=0.0)).patterns()
+    bounded = AnalyticParams(grip_torsion_per_offset=0.0, edge_offset_px=1.0)
+    assert Pattern.TWISTED_FLOW not in patterns(script, params=bounded).patterns()
 
 
 def test_fingers_chattering_on_a_missed_grasp_are_touches_not_grasps():

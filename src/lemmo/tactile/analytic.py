@@ -12,12 +12,12 @@ Two kinds of evidence, because the patterns are about how markers move and a hel
   off-centre contact shifts the mean and turns the fit a little) is taken off, scaled with the expansion, so a
   small pull or twist under a firm grip stands out (a cap running down its thread: 6 mN*m, 0.14 px). The rotation
   a twist needs grows with the square of the grip's own offset, since a contact near the pad's edge turns the
-  fitted field as it slides; and near the edge (`edge_offset_px`) a rotation is a twist only as far as the
-  rotation about the contact's centre also shows it (`FieldStats`): a contact sliding there turns the grid fit but
-  not that one, a shear there turns the two opposite ways, a twist turns both. Which of twist and pull stands out
-  more is still judged on the grid fit, so a bounded rotation never leaves a pull behind. A contact already
-  there as the recording starts is measured against the no-contact reference, with allowances for the contact's
-  own expansion. Uniform and twisted flow also count their change over the window,
+  fitted field as it slides. Optionally (`edge_offset_px`, off by default) a rotation near the edge is a twist
+  only as far as the rotation about the contact's centre also shows it (`FieldStats`): a contact sliding there
+  turns the grid fit but not that one, a shear there turns the two opposite ways, a twist turns both. Which of
+  twist and pull stands out more is still judged on the grid fit, so a bounded rotation never leaves a pull
+  behind. A contact already there as the recording starts is measured against the no-contact reference, with
+  allowances for the contact's own expansion. Uniform and twisted flow also count their change over the window,
   so that a pull or twist is seen as it starts (and as it eases off), not only once the load is large. A pull let
   go (its translation since the grip falls below a fraction of its peak: the follower opens and the leader keeps
   only a seated cable's residual pull) leaves a grip: what is left is the grip's own, as in the truth of
@@ -33,6 +33,7 @@ sourcing, where twisted flow and uniform flow share by how far each stands above
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -71,8 +72,10 @@ class AnalyticParams:
     # radial field 6 mm off centre turns it by 0.3 px per mm the contact slides along the edge, as much as 25 mN*m)
     grip_torsion_per_shear: float = 0.01  # ... and per px of translation since the grip (a pull off the contact's
     # centre turns the fitted field a little)
-    edge_offset_px: float = 1.0  # a grip whose own translation is at least this (near the pad's edge: the leader's
-    # on the cable 3.4-3.6 px, a cap's at most 0.5) has its rotation bounded by the one about the contact's centre
+    edge_offset_px: float = math.inf  # a grip whose own translation is at least this (near the pad's edge: the
+    # leader's on the cable 3.4-3.6 px, a cap's at most 0.5) has its rotation bounded by the one about the contact's
+    # centre. Off by default: 1.0 takes the cable's false twists away on the tuning seeds (F1 0.961 -> 0.990) but
+    # not on the held-out ones (0.942 -> 0.941, other errors in their place; docs/tactile.md)
     let_go_fraction: float = 0.3  # a pull whose translation since the grip falls below this fraction of its peak
     # was let go; what is left is the grip's own
     grip_frames: int = 3  # the grip's own field is the median of its first frames (the contact still settles)
