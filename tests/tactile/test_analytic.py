@@ -57,8 +57,9 @@ def test_an_off_centre_grasp_is_not_a_pull():
 @pytest.mark.parametrize("contact_rotation", [0.0, -0.8])
 def test_a_twist_near_the_pads_edge_is_what_both_rotations_show(contact_rotation):
     """With the rotation bounded near the edge (`edge_offset_px`): a grip closing near the pad's edge (its own
-    translation 3.5 px), then the grid fit turning by 0.8 px: with the rotation about the contact's centre unchanged (the contact sliding along the edge) that is no twist; with
-    both turning, whichever way the contact's reads, it is."""
+    translation 3.5 px), then the grid fit turning by 0.8 px. With the rotation about the contact's centre
+    unchanged (the contact sliding along the edge) that is no twist; with both turning, whichever way the
+    contact's reads, it is."""
     frames = np.arange(N)
     expansion = np.clip(frames / 5.0, 0.0, 1.0) * 3.0
     translation = np.outer(expansion / 3.0, [0.0, -3.5])
@@ -68,6 +69,21 @@ def test_a_twist_near_the_pads_edge_is_what_both_rotations_show(contact_rotation
                        contact_rotation * turned)  # fmt: skip
     got = classify_analytic(stats, AnalyticParams(edge_offset_px=1.0)).patterns()[24]
     assert got is (Pattern.TWISTED_FLOW if contact_rotation else Pattern.SOURCING)
+
+
+def test_a_rotation_bounded_near_the_edge_leaves_no_pull_behind():
+    """A contact jumping along the pad's edge shifts the translation too (1 px here, a pull's worth) as the grid
+    fit turns by 1.2 px: with the rotation bounded by the one about the contact's centre there is no twist, and the
+    translation, which stood out less than that rotation, is no pull either."""
+    frames = np.arange(N)
+    expansion = np.clip(frames / 5.0, 0.0, 1.0) * 3.0
+    translation = np.outer(expansion / 3.0, [0.0, -3.5])
+    jumped = np.where(frames >= 12, 1.0, 0.0)
+    translation[:, 0] += jumped
+    stats = FieldStats(frames / 30.0, translation, expansion, 1.2 * jumped, np.hypot(expansion, translation[:, 1]),
+                       np.ones(N, bool), np.zeros(N))  # fmt: skip
+    patterns = classify_analytic(stats, AnalyticParams(edge_offset_px=1.0)).patterns()[8:]
+    assert set(patterns) == {Pattern.SOURCING}
 
 
 def test_probabilities_sum_to_one_and_gaps_are_nan():
