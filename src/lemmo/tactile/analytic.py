@@ -131,7 +131,7 @@ def _despiked(stats: FieldStats, frames: int) -> FieldStats:
 
 def _since_grip(
     stats: FieldStats, contact: np.ndarray, loading: np.ndarray, params: AnalyticParams
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Translation (N, 2), rotation (N,) and rotation about the contact's centre (N,) since the grip settled (NaN
     outside grips and before one settles), the grip's own offset (N,) px, and (N,) whether that grip was seen being
     made.

@@ -14,7 +14,7 @@ turns by the contact's lever times its net displacement (0.3 px per mm a contact
 a 25 mN*m twist). c is the centroid of the markers weighted by the square of their displacement less the mean one
 (the mean taken off, so that a shear shifts it little). A shear off the contact's centre still gives a moment
 (of the other sign than the grid fit's), and a contact that jumps misplaces c for a frame, so neither statistic is
-enough alone: `lemmo.tactile.analytic` takes a twist to be what both show.
+enough alone: `lemmo.tactile.analytic` can (`edge_offset_px`) take a twist near the pad's edge to be what both show.
 
 `dense_field` turns the scattered marker displacements into an image-aligned (u, v) field, e.g. as a learned
 classifier's input channels.
