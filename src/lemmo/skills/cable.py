@@ -17,7 +17,7 @@ import numpy as np
 
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.skills.conditions import ForceAbove, ForceBelow, Travelled
+from lemmo.skills.conditions import AnyOf, ForceAbove, ForceBelow, Travelled
 from lemmo.skills.controller import ActionResult, Condition, Perception, PushesTogether
 from lemmo.skills.object_skills import GraspParams, ObjectSkillLibrary, ReleaseParams, top_down, yaw_of
 from lemmo.skills.library import skill
@@ -79,8 +79,9 @@ class InsertParams:
 
     engage_force_u_n: float = 1.5  # the cable presses on the clip's lips with this force (U clip; the softest U peak ~3 N) ...
     engage_force_c_n: float = 6.0  # ... or this one (C clip, stiffer lips)
-    push_on_m: float = 0.002  # pushed on this far after the condition held: the force falls before the cable seats
+    push_on_m: float = 0.0035  # pushed on this far after the condition held: the force falls before the cable seats
     push_on_max_m: float = 0.008  # the push on's commanded travel at most (a compliant hand lags its set-point)
+    home_force_n: float = 6.0  # the push on also ends once it meets this much more resistance: the cable is home
     seat_height_m: float = 0.023  # a seated cable's centre line above the clip's base: it is fixed there afterwards
     force_limit_n: float = 30.0
     speed_m_s: float = 0.006
@@ -262,7 +263,8 @@ class CableSkillLibrary(ObjectSkillLibrary):
         until = Engaged(self.condition("insert", kind), p.engage_force_u_n if kind == "U" else p.engage_force_c_n)
         self.act(self._push_down(-_UP, until, p, p.max_depth_m))
         if p.push_on_m > 0.0:
-            self.act(self._push_down(-_UP, Travelled(p.push_on_m), p, p.push_on_max_m))
+            home = AnyOf((Travelled(p.push_on_m), ForceAbove(p.home_force_n)))
+            self.act(self._push_down(-_UP, home, p, p.push_on_max_m))
         clip = self.object_pose(context).position_m
         self._fixed[target] = clip + p.seat_height_m * _UP  # the cable is fixed there for the next clip
 

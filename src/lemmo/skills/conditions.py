@@ -76,3 +76,23 @@ class Travelled:
 
     def __str__(self) -> str:
         return f"moved > {self.distance_m * 1000:g} mm"
+
+
+@dataclass(frozen=True)
+class AnyOf:
+    """Holds once any of `conditions` holds (e.g. pushed on far enough, or pressed home). Every one is consulted on
+    every sample, so stateful ones keep their state; `reset` resets each."""
+
+    conditions: tuple
+
+    def reset(self) -> None:
+        for condition in self.conditions:
+            inner = getattr(condition, "reset", None)
+            if callable(inner):
+                inner()
+
+    def __call__(self, perception: Perception) -> bool:
+        return any([bool(condition(perception)) for condition in self.conditions])
+
+    def __str__(self) -> str:
+        return " or ".join(str(c) for c in self.conditions)
