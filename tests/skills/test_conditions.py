@@ -2,7 +2,11 @@
 
 from __future__ import annotations
 
+import numpy as np
+
+from lemmo.geometry import Pose
 from lemmo.skills import ForceAbove, ForceBelow, TorqueAbove
+from lemmo.skills.conditions import AnyOf, Travelled
 
 
 class _Sensed:
@@ -42,3 +46,26 @@ def test_a_condition_asks_about_its_robot_or_the_acting_one():
 
 def test_conditions_print_as_the_paper_writes_them():
     assert [str(ForceAbove(10.0)), str(ForceBelow(2.5)), str(TorqueAbove(0.02))] == ["f_r > 10 N", "f_r < 2.5 N", "tau_r > 0.02 N*m"]
+
+
+def test_any_of_holds_once_one_holds_and_keeps_every_stateful_one_up_to_date():
+    class _Moving(_Sensed):
+        def __init__(self):
+            super().__init__()
+            self.z_m = 0.0
+
+        def ee_pose(self, robot=None):
+            return Pose(np.array([0.0, 0.0, self.z_m]), np.array([1.0, 0.0, 0.0, 0.0]))
+
+    sensed = _Moving()
+    home = AnyOf((Travelled(0.0035), ForceAbove(6.0)))
+    assert not home(sensed)  # the push on starts here: Travelled takes its start even though nothing holds
+    sensed.z_m, sensed.force_n = -0.002, 7.0
+    assert home(sensed)  # pressed home after 2 mm
+    sensed.force_n = 0.0
+    assert not home(sensed)
+    sensed.z_m = -0.004
+    assert home(sensed)  # or pushed on far enough
+    home.reset()
+    assert not home(sensed)  # a new action: a new start
+    assert str(home) == "moved > 3.5 mm or f_r > 6 N"
