@@ -10,10 +10,10 @@ link, switched on with `eq_active`):
 - a **firm** grip (at least `WELD_GRIP_N` per pad) welds the link to the hand in the pose it has then: it holds
   the stretch tension and the insertion push without slip;
 - a **light** grip (a feed) connects the cable's centre line to the pads at one point and lets it slide through
-  them as friction would: when the cable pulls along the pads' channel (the hand's x) harder than the pads' friction, 2 * mu * grip force,
-  the point slides along the cable at a rate that grows with the excess (`SLIP_RATE_M_S_PER_N`), handed on to the
-  neighbouring link at a link's end; past the free end the cable has left the hand. Across its axis the cable
-  cannot leave the pads, and it may turn between them.
+  them as friction would: when the cable pulls along the channel between the pads (the hand's x) harder than the
+  pads' friction, 2 * mu * grip force, the point slides along the cable at a rate that grows with the excess
+  (`SLIP_RATE_M_S_PER_N`), handed on to the neighbouring link at a link's end; past the free end the cable has
+  left the hand. Across its axis the cable cannot leave the pads, and it may turn between them.
 
 Opening the hand frees the cable. Contacts still press on the pads, so the tactile signals stay; the wrist F/T still
 measures the cable's tension, carried through the constraint. What it carries is load the pads would carry by
