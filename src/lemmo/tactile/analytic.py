@@ -238,10 +238,10 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     # Whether there is a twist: the rotation bounded near the edge; which of twist and pull stands out more: the
     # grid fit's, so that bounding a rotation never turns what it leaves into a pull.
     grid_ratio = torsion_ratio(grip_rotation, stats.rotation_px, r_after - r_before)
-    torsion = torsion_ratio(
+    torsion = grid_ratio if not np.isfinite(params.edge_offset_px) else torsion_ratio(
         bounded(grip_rotation, grip_contact_rotation), bounded(stats.rotation_px, stats.contact_rotation_px),
         bounded(r_after - r_before, c_after - c_before),
-    )  # fmt: skip
+    )  # fmt: skip  (off by default: the bound changes nothing, so the ratio is not worked out twice)
     p_shear, p_twist = _logistic((shear_ratio - 1.0) / s), _logistic((torsion - 1.0) / s)
     twist_share = _logistic((grid_ratio - shear_ratio) / s)
     q_twist, q_shear = p_twist * twist_share, p_shear * (1.0 - twist_share)
