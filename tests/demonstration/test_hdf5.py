@@ -149,14 +149,28 @@ def test_require_names_the_missing_modality(tmp_path):
             demo.require("tactile")
 
 
+def _write_camera(path, frames, compression):
+    with DemonstrationWriter(path, DemonstrationMeta(task="cable"), image_compression=compression) as w:
+        for i, frame in enumerate(frames):
+            w.append("camera/top", 0.1 * i, frames=frame)
+    return path
+
+
 @pytest.mark.parametrize("compression", ["lzf", "gzip", "none"])
-def test_image_compression_is_a_choice_and_lossless(tmp_path, make_demonstration, compression):
-    original = make_demonstration()
-    path = save(original, tmp_path / "d.h5", image_compression=compression)
-    with load(path) as demo:
+def test_image_compression_is_a_choice_and_lossless(tmp_path, compression):
+    smooth = np.broadcast_to(np.linspace(0, 255, 32, dtype=np.uint8)[None, :, None], (4, 24, 32, 3)).copy()
+    with load(_write_camera(tmp_path / "d.h5", smooth, compression)) as demo:
         frames = demo.cameras["top"].frames
         assert frames.compression == (None if compression == "none" else compression)
         assert frames.chunks == (1, 24, 32, 3)
-        np.testing.assert_array_equal(frames[:], original.cameras["top"].frames)
+        np.testing.assert_array_equal(frames[:], smooth)
     with pytest.raises(ValueError, match="image_compression must be"):
-        DemonstrationWriter(tmp_path / "x.h5", original.meta, image_compression="zstd")
+        DemonstrationWriter(tmp_path / "x.h5", DemonstrationMeta(task="cable"), image_compression="zstd")
+
+
+def test_images_that_do_not_compress_are_stored_raw(tmp_path):
+    noise = np.random.default_rng(0).integers(0, 256, (4, 24, 32, 3), dtype=np.uint8)
+    with load(_write_camera(tmp_path / "d.h5", noise, "lzf")) as demo:
+        frames = demo.cameras["top"].frames
+        assert frames.compression is None
+        np.testing.assert_array_equal(frames[:], noise)

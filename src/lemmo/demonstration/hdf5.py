@@ -24,6 +24,16 @@ SUPPORTED_VERSIONS = (1,)
 EXTRAS_GROUP = "extras"  # free space for a lab's own data; lemmo ignores it
 _FLUSH_SAMPLES = 256
 _FLUSH_BYTES = 16 * 2**20  # image streams flush by size, so a buffer stays small whatever the resolution
+_WORTH_COMPRESSING = 0.9  # an image stream is compressed when a frame shrinks below this fraction of its size
+
+
+def compresses(frame: np.ndarray, compression: str) -> bool:
+    """Whether an image frame shrinks under `compression` (written once to an in-memory HDF5 file) enough to be worth
+    the time it costs."""
+    options = {"compression": compression, **({"compression_opts": 1} if compression == "gzip" else {})}
+    with h5py.File(f"probe-{id(frame)}", "w", driver="core", backing_store=False) as probe:
+        stored = probe.create_dataset("frame", data=frame[None], chunks=(1, *frame.shape), **options)
+        return stored.id.get_storage_size() < _WORTH_COMPRESSING * frame.nbytes
 ImageCompression = Literal["lzf", "gzip", "none"]
 
 
@@ -176,7 +186,9 @@ class DemonstrationWriter:
     ...     w.append("camera/top", t_s, frames=image)
 
     If the block raises, nothing appears under the final name. Image streams are compressed with `image_compression`:
-    'lzf' (default: ~100 MB/s, read by h5py everywhere), 'gzip' (slower, read by every HDF5 tool) or 'none'.
+    'lzf' (default: ~100 MB/s, read by h5py everywhere), 'gzip' (slower, read by every HDF5 tool) or 'none'. A stream
+    whose first frame does not compress (`compresses`: sensor noise, as in the simulated tactile images, which lzf
+    shrank by 2 % at 3.6 ms a frame) is stored raw.
     """
 
     def __init__(self, path: str | Path, meta: DemonstrationMeta, image_compression: ImageCompression = "lzf"):
@@ -297,7 +309,7 @@ class _StreamBuffer:
             dtype = np.uint8 if spec.dtype_kinds == "u" else np.float64
             chunks = (1, *sample) if spec.image else (max(1, 16384 // max(1, int(np.prod(sample)))), *sample)
             compression = {}
-            if spec.image and self.compression != "none":
+            if spec.image and self.compression != "none" and compresses(first[0], self.compression):
                 compression = {"compression": self.compression, **({"compression_opts": 1} if self.compression == "gzip" else {})}
             datasets[key] = grp.create_dataset(
                 key, shape=(0, *sample), maxshape=(None, *sample), dtype=dtype, chunks=chunks, **compression

@@ -22,7 +22,8 @@ DT_S = 0.001
 
 def new_mjspec(model_name: str, table_friction: float = 0.5) -> mujoco.MjSpec:
     """An MjSpec with the physics options every task world uses (1 ms, implicitfast, elliptic cones), a light
-    and the table (top at z = 0, the table frame)."""
+    and the table (top at z = 0, the table frame). The light casts no shadow: a shadow map made a 320 x 240 camera
+    frame cost 83 ms instead of 18 ms in Mesa's software renderer, most of a recording's time."""
     mj = mujoco.MjSpec()
     mj.modelname = model_name
     mj.option.timestep = DT_S
@@ -31,7 +32,7 @@ def new_mjspec(model_name: str, table_friction: float = 0.5) -> mujoco.MjSpec:
     mj.option.impratio = 1.0
     mj.visual.global_.offwidth = 640
     mj.visual.global_.offheight = 480
-    mj.worldbody.add_light(pos=[0.5, 0.0, 1.5], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8])
+    mj.worldbody.add_light(pos=[0.5, 0.0, 1.5], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8], castshadow=False)
     mj.worldbody.add_geom(
         name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.6, 0.8, 0.02], pos=[0.45, 0.0, -0.02], rgba=[0.78, 0.74, 0.68, 1],
         friction=[table_friction, 0.005, 0.0001], contype=CONTACT_BIT_RIGID, conaffinity=CONTACT_BIT_RIGID | CONTACT_BIT_CABLE,
