@@ -35,8 +35,9 @@ OVERPUSH_S = 0.5
 SEQUENCE = ("move_object", "grasp", "stretch", "insert", "release")
 
 
-def record_traces(scenes: int) -> list[dict]:
-    """The insert traces of every clip mounted on `scenes` random scenes (a scene stops at its first failed skill)."""
+def record_traces(seeds) -> list[dict]:
+    """The insert traces of every clip mounted on the random scenes of `seeds` (a scene stops at its first failed
+    skill), each from the push's start (no engage gate while recording: the replay applies it)."""
     from lemmo.scene import random_cable_scene
     from lemmo.sim.cable_world import CableWorld, world_spec
     from lemmo.sim.sim_robot import SimRobot
@@ -44,11 +45,11 @@ def record_traces(scenes: int) -> list[dict]:
     from lemmo.skills import CableSkillLibrary
 
     traces = []
-    for seed in range(scenes):
+    for seed in seeds:
         scene = random_cable_scene(seed, n_clips=3 + seed % 4)
         world = CableWorld(world_spec(scene), seed=seed)
         lib = CableSkillLibrary(SimRobot(world), scene)
-        lib.set_params("insert", push_on_m=0.0)
+        lib.set_params("insert", push_on_m=0.0, engage_force_u_n=0.0, engage_force_c_n=0.0)
         started = time.perf_counter()
         for clip in scene.goal_order:
             feel = FeelStop(world, clip, OVERPUSH_S)
@@ -128,7 +129,7 @@ def main() -> None:
     if args.traces is not None and args.traces.exists():
         traces, traces_from = json.loads(args.traces.read_text()), f"read from {args.traces}"
     else:
-        traces = record_traces(args.scenes)
+        traces = record_traces(range(args.scenes))
         if args.traces is not None:
             write_text_atomic(args.traces, json.dumps(traces))
     params = InsertParams()

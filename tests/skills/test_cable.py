@@ -137,7 +137,7 @@ def test_stretch_and_insert_need_both_hands_on_the_cable(two_robots, lib):
     assert two_robots.calls == []
 
 
-@pytest.mark.parametrize(("clip", "engage_n", "default"), [("clip1", 1.5, ForceBelow(5.0)), ("clip2", 6.0, ForceBelow(10.0))])
+@pytest.mark.parametrize(("clip", "engage_n", "default"), [("clip1", 0.8, ForceBelow(5.0)), ("clip2", 2.0, ForceBelow(10.0))])
 def test_insert_pushes_down_until_the_clip_kinds_condition_holds_on_the_lips_then_pushes_on_3_5_mm(two_robots, lib, clip, engage_n, default):
     _joined(lib, two_robots, clip)
     two_robots.perception.grasped["leader"] = True

@@ -22,16 +22,20 @@ from lemmo.reasoning.errors import ReasoningError
 SMOOTH_S = 0.03
 RISE_MARGIN = 0.05
 DROP_MARGIN = 0.25
-PEAK_FRACTION = 0.4  # of the demonstrated peak: clips of one kind differ (executed U pushes peak at 0.45-1.5 of it)
+# of the demonstrated peak: clips of one kind differ (lip stiffness x interference spans 2.3x over the simulator's
+# ranges) and a demonstrator's push may feel twice what the executing follower feels at the same clip: executed U
+# pushes peaked at 0.18-1.2 of the default demonstration's 4.35 N (bench/bench_reasoning.py and Table I's trials)
+PEAK_FRACTION = 0.2
 # of the demonstrated relative drop: the cable seats near the end of the fall (a U clip's falls smoothly), so the
 # indicator waits for most of it; at 0.5 it stopped U pushes up to 2 mm above the seat (bench/bench_reasoning.py)
 DROP_FRACTION_MARGIN = 0.7
 # The drop fraction stays within these: a demonstrated push that shows little drop (the snap hidden under the cable's
 # tension) still waits for a clear one, and one that fell to nothing does not ask every push to (in execution the
-# tension keeps part of the force). Replayed on felt pushes (bench/bench_reasoning.py), 0.45-0.6 misses at most one
-# push per clip kind in 19-23 and stops at most 3 more than 2 mm above the seat; 0.4 or 0.7 do worse on C or U.
+# tension keeps part of the force). Replayed on felt pushes from the push's start (bench/bench_reasoning.py), with
+# the insert's engage gate: executed U pushes fell by only 46-47 % at the seat on 3 of 17 clips, so at 0.55-0.6 one
+# or two missed; 0.45 stopped one U push early.
 MIN_DROP_FRACTION = 0.45
-MAX_DROP_FRACTION = 0.6
+MAX_DROP_FRACTION = 0.5
 
 
 @dataclass(frozen=True)

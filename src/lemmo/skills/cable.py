@@ -77,8 +77,10 @@ class InsertParams:
     success condition holds (consulted once the cable presses on the lips: the resistance passed the engage force),
     then `push_on_m` further, as a person pushes on after feeling the snap."""
 
-    engage_force_u_n: float = 1.5  # the cable presses on the clip's lips with this force (U clip; the softest U peak ~3 N) ...
-    engage_force_c_n: float = 6.0  # ... or this one (C clip, stiffer lips)
+    # the cable presses on the clip's lips with this force (U clip: executed pushes peaked at 0.8-5.4 N before the
+    # seat; under 0.8 N the gate opened on bumps before the lips, and a drop from them stopped the push early) ...
+    engage_force_u_n: float = 0.8
+    engage_force_c_n: float = 2.0  # ... or this one (C clip, stiffer lips: its pushes peaked at 3.7-16 N)
     push_on_m: float = 0.0035  # pushed on this far after the condition held: the force falls before the cable seats
     push_on_max_m: float = 0.008  # the push on's commanded travel at most (a compliant hand lags its set-point)
     home_force_n: float = 6.0  # the push on also ends once it meets this much more resistance: the cable is home
