@@ -39,6 +39,8 @@ def test_grasp_comes_down_on_the_object_where_the_scene_puts_it(one_robot, scene
     assert np.allclose(at.position_m, np.array(cap.position) + [0, 0, 0.01])
     assert np.allclose(above.position_m, at.position_m + [0, 0, 0.08])
     assert np.allclose(at.quat_wxyz, top_down(at.position_m, np.deg2rad(cap.yaw_deg)).quat_wxyz)
+    # the empty hand travels at 0.1 m/s, and comes down onto the object at half that
+    assert [c.args["speed_m_s"] for c in one_robot.calls[:2]] == [0.1, 0.05]
 
 
 def test_yaw_of_reads_back_the_yaw_of_a_scene_pose():

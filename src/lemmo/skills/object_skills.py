@@ -45,7 +45,8 @@ class GraspParams:
     approach_height_m: float = 0.08  # how far above the grasp point the hand comes in from
     grasp_height_m: float = 0.01  # grasp point above the object's base
     force_n: float = 20.0
-    speed_m_s: float = 0.05
+    travel_speed_m_s: float = 0.1  # the empty hand's move to above the grasp point ...
+    speed_m_s: float = 0.05  # ... and its way down onto the object
     timeout_s: float = 10.0
 
 
@@ -142,7 +143,7 @@ class ObjectSkillLibrary(SkillLibrary):
     def grasp_at(self, hand: str, target: str, at: Pose, p: GraspParams) -> None:
         """Approach `at` from above, close the hand, and check perception that something is held."""
         above = Pose(at.position_m + p.approach_height_m * _UP, at.quat_wxyz)
-        self.act(self.controller.move_to(hand, above, p.speed_m_s, p.timeout_s))
+        self.act(self.controller.move_to(hand, above, p.travel_speed_m_s, p.timeout_s))
         self.act(self.controller.move_to(hand, at, p.speed_m_s, p.timeout_s))
         self.act(self.controller.grasp(hand, p.force_n, p.timeout_s))
         if not self.controller.perception.is_grasped(hand):
