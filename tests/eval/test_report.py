@@ -6,6 +6,7 @@ from typer.testing import CliRunner
 from lemmo.cli.main import app
 from lemmo.eval import paper
 from lemmo.eval.conditions import ConditionTrial
+from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.report import readme_section, regroup, results_json, write_report
 from lemmo.eval.runner import EvalConfig, EvalResult, map_tasks, trial_specs
 from lemmo.scene import random_cable_scene
@@ -73,3 +74,12 @@ def test_lemmo_eval_names_bad_options(tmp_path):
     assert "--clips 'two'" in str(run.exception)
     run = CliRunner().invoke(app, ["eval", "--task", "cable", "--clips", "3-9", "--json", str(tmp_path / "o.json")])
     assert "--clips '3-9': expected clip counts between 1 and 6" in str(run.exception)
+
+
+def test_a_completed_run_that_left_parts_undone_counts_by_how_many_not_which():
+    trials = [GroupTrial(group="ours", reasonable=True, executable=True, success=False, done=done)
+              for done in ({"clip1": True, "clip2": False}, {"clip4": False, "clip7": True}, {"clip1": False, "clip2": False})]
+    data = {"per_trial": [{"groups": {"ours": t.model_dump()}} for t in trials]}
+    causes = regroup(data)["groups"]["ours"]["causes"]["success"]
+    assert causes == {"not done per the simulator: 1 of 2 goal parts not in place": 2,
+                      "not done per the simulator: 2 of 2 goal parts not in place": 1}

@@ -6,6 +6,7 @@ from __future__ import annotations
 import html
 import io
 import json
+import re
 from collections import Counter
 from pathlib import Path
 from typing import Any
@@ -83,14 +84,18 @@ def _causes(trials) -> dict[str, dict[str, int]]:
         if not t.executable:
             found["executability"][_generic(first_error or f"execution {t.execution_status}")] += 1
         if not t.success:
-            found["success"][_generic(first_error or f"not done per the simulator: {t.done}")] += 1
+            found["success"][_generic(first_error or _not_done(t.done))] += 1
     return {m: dict(c.most_common(3)) for m, c in found.items()}
+
+
+def _not_done(done: dict[str, bool]) -> str:
+    """Why a completed execution failed per the simulator, without naming the parts (so equal causes count together)."""
+    missing = sum(not ok for ok in done.values())
+    return f"not done per the simulator: {missing} of {len(done)} goal parts not in place"
 
 
 def _generic(reason: str) -> str:
     """A reason without the object names, so equal causes count together."""
-    import re
-
     return re.sub(r"\b(clip|cap)\d+\b", r"\1N", reason)[:200]
 
 
