@@ -190,11 +190,11 @@ def bar_charts(result: dict, out: Path) -> list[Path]:
         ci = np.array([result["groups"][g]["ci95"][m] for g in groups])
         x = np.arange(len(groups)) + (i - 1) * width
         ax.bar(x, values, width, label=m, yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3)
+        reported = paper.TABLE_II.get(result["task"], {})
+        _paper_marks(ax, x, [reported.get(g, {}).get(m) for g in groups], first=i == 0)
     ax.set_xticks(np.arange(len(groups)), [GROUP_NAMES[g] for g in groups])
-    ax.set_ylim(0, 1.05)
-    ax.set_ylabel("rate (95 % Wilson interval)")
+    _rate_axis(ax, "rate (95 % Wilson interval)", len(METRICS) + 1)
     ax.set_title(f"{result['task']}: {result['trials']} trials, {result['reasoner']} reasoner")
-    ax.legend(fontsize=8)
     written.append(_save(fig, out / f"table2_{result['task']}.png"))
     rows = [r for r, e in result["conditions"].items() if any(v in e for v in VERSIONS)]
     if rows:
@@ -202,14 +202,29 @@ def bar_charts(result: dict, out: Path) -> list[Path]:
         for i, version in enumerate(VERSIONS):
             values = np.array([result["conditions"][r].get(version, {}).get("success", 0.0) for r in rows])
             ci = np.array([result["conditions"][r].get(version, {}).get("ci95", [0.0, 0.0]) for r in rows])
-            ax.bar(np.arange(len(rows)) + (i - 0.5) * 0.4, values, 0.4, label=f"{version} update",
-                   yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3)
+            x = np.arange(len(rows)) + (i - 0.5) * 0.4
+            ax.bar(x, values, 0.4, label=f"{version} update", yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3)
+            _paper_marks(ax, x, [paper.TABLE_I.get(r, {}).get(version, (None, None))[1] for r in rows], first=i == 0)
         ax.set_xticks(np.arange(len(rows)), [ROW_NAMES[r] for r in rows])
-        ax.set_ylim(0, 1.05)
-        ax.set_ylabel("success (95 % Wilson interval)")
-        ax.legend(fontsize=8)
+        _rate_axis(ax, "success (95 % Wilson interval)", len(VERSIONS) + 1)
         written.append(_save(fig, out / f"table1_{result['task']}.png"))
     return written
+
+
+def _paper_marks(ax, x, values: list[float | None], first: bool) -> None:
+    """The paper's value over each bar that has one (a black diamond; labelled once)."""
+    shown = [(xi, v) for xi, v in zip(x, values) if v is not None]
+    if shown:
+        xs, vs = zip(*shown)
+        ax.scatter(xs, vs, marker="D", s=18, color="black", zorder=3, label="paper" if first else None)
+
+
+def _rate_axis(ax, label: str, legend_columns: int) -> None:
+    """A 0-1 rate axis with the legend in a row above the bars, clear of the intervals."""
+    ax.set_ylim(0, 1.22)
+    ax.set_yticks([0.0, 0.2, 0.4, 0.6, 0.8, 1.0])
+    ax.set_ylabel(label)
+    ax.legend(fontsize=8, ncol=legend_columns, loc="upper center", frameon=False)
 
 
 def _save(fig, path: Path) -> Path:
