@@ -1,4 +1,7 @@
 import json
+import runpy
+import sys
+from pathlib import Path
 
 from eval import stubs
 from typer.testing import CliRunner
@@ -83,3 +86,14 @@ def test_a_completed_run_that_left_parts_undone_counts_by_how_many_not_which():
     causes = regroup(data)["groups"]["ours"]["causes"]["success"]
     assert causes == {"not done per the simulator: 1 of 2 goal parts not in place": 2,
                       "not done per the simulator: 2 of 2 goal parts not in place": 1}
+
+
+def test_the_results_script_writes_the_readme_section_and_the_charts(monkeypatch, tmp_path):
+    results = tmp_path / "cable.json"
+    results.write_text(json.dumps(results_json(result(monkeypatch))))
+    script = Path(__file__).parents[2] / "scripts" / "results_tables.py"
+    monkeypatch.setattr(sys, "argv", [str(script), str(results), "--out", str(tmp_path / "section.md"),
+                                      "--charts", str(tmp_path / "charts")])
+    runpy.run_path(str(script), run_name="__main__")
+    assert "**Table II - task planning**" in (tmp_path / "section.md").read_text()
+    assert {p.name for p in (tmp_path / "charts").iterdir()} == {"table2_cable.png", "table1_cable.png"}
