@@ -344,3 +344,10 @@ def test_the_interface_description_names_everything_a_condition_may_use():
     text = allowed_interface()
     for name in [*PERCEPTION_METHODS, *STATE_HELPERS, *BARE_FUNCTIONS]:
         assert name in text
+
+
+def test_a_condition_prints_as_its_name_with_its_named_constants():
+    named = compile_condition("def insert_U(p, s):\n    peak_n = 0.869\n    drop_fraction = 0.5\n"
+                              "    return p.resistance_force_n() > peak_n * drop_fraction\n")
+    assert str(named) == "insert_U(peak_n=0.869, drop_fraction=0.5)"
+    assert str(compile_condition("p.resistance_force_n() > 5.0", "stretch")) == "stretch"  # no named constant

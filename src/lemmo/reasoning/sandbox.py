@@ -669,7 +669,9 @@ class CompiledCondition:
         return f"CompiledCondition({self.name!r}, constants={[c.value for c in self.constants]})"
 
     def __str__(self) -> str:
-        return self.name
+        """The name with its named constants, as a person reads it in a log: `insert_U(peak_n=0.869, drop_fraction=0.5)`."""
+        named = ", ".join(f"{c.name}={c.value:g}" for c in self.constants if c.name)
+        return f"{self.name}({named})" if named else self.name
 
 
 def _condition_line(tb: TracebackType | None, name: str) -> int | None:
