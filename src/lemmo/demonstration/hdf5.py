@@ -34,6 +34,8 @@ def compresses(frame: np.ndarray, compression: str) -> bool:
     with h5py.File(f"probe-{id(frame)}", "w", driver="core", backing_store=False) as probe:
         stored = probe.create_dataset("frame", data=frame[None], chunks=(1, *frame.shape), **options)
         return stored.id.get_storage_size() < _WORTH_COMPRESSING * frame.nbytes
+
+
 ImageCompression = Literal["lzf", "gzip", "none"]
 
 
