@@ -27,12 +27,16 @@ _FLUSH_BYTES = 16 * 2**20  # image streams flush by size, so a buffer stays smal
 _WORTH_COMPRESSING = 0.9  # an image stream is compressed when a frame shrinks below this fraction of its size
 
 
+def _compression_options(compression: str) -> dict:
+    """h5py dataset options for an image compression ('lzf' or 'gzip'; gzip at its fastest level)."""
+    return {"compression": compression, **({"compression_opts": 1} if compression == "gzip" else {})}
+
+
 def compresses(frame: np.ndarray, compression: str) -> bool:
     """Whether an image frame shrinks under `compression` (written once to an in-memory HDF5 file) enough to be worth
     the time it costs."""
-    options = {"compression": compression, **({"compression_opts": 1} if compression == "gzip" else {})}
     with h5py.File(f"probe-{id(frame)}", "w", driver="core", backing_store=False) as probe:
-        stored = probe.create_dataset("frame", data=frame[None], chunks=(1, *frame.shape), **options)
+        stored = probe.create_dataset("frame", data=frame[None], chunks=(1, *frame.shape), **_compression_options(compression))
         return stored.id.get_storage_size() < _WORTH_COMPRESSING * frame.nbytes
 
 
@@ -312,7 +316,7 @@ class _StreamBuffer:
             chunks = (1, *sample) if spec.image else (max(1, 16384 // max(1, int(np.prod(sample)))), *sample)
             compression = {}
             if spec.image and self.compression != "none" and compresses(first[0], self.compression):
-                compression = {"compression": self.compression, **({"compression_opts": 1} if self.compression == "gzip" else {})}
+                compression = _compression_options(self.compression)
             datasets[key] = grp.create_dataset(
                 key, shape=(0, *sample), maxshape=(None, *sample), dtype=dtype, chunks=chunks, **compression
             )

@@ -185,12 +185,12 @@ def bar_charts(result: dict, out: Path) -> list[Path]:
     groups = list(result["groups"])
     fig, ax = plt.subplots(figsize=(7, 3.5))
     width = 0.8 / len(METRICS)
+    reported = paper.TABLE_II.get(result["task"], {})
     for i, m in enumerate(METRICS):
         values = np.array([result["groups"][g][m] for g in groups])
         ci = np.array([result["groups"][g]["ci95"][m] for g in groups])
         x = np.arange(len(groups)) + (i - 1) * width
         ax.bar(x, values, width, label=m, yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3)
-        reported = paper.TABLE_II.get(result["task"], {})
         _paper_marks(ax, x, [reported.get(g, {}).get(m) for g in groups], first=i == 0)
     ax.set_xticks(np.arange(len(groups)), [GROUP_NAMES[g] for g in groups])
     _rate_axis(ax, "rate (95 % Wilson interval)", len(METRICS) + 1)
