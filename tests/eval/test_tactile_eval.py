@@ -262,3 +262,19 @@ def test_a_torque_chattering_from_frame_to_frame_is_one_status_by_what_it_carrie
 
     assert statuses(2) == ["grasped", "under_torque", "grasped"]
     assert statuses(4) == ["grasped"]
+
+
+def test_a_grasp_between_a_torque_and_the_release_counts_only_if_it_is_held():
+    """A cap's last stroke: the torque falls off and the hand opens. The grip held 0.1 s between them is no grasped
+    status (statuses held for less than 0.15 s are none, the release is a status of its own); held 0.5 s it is."""
+
+    def statuses(grip_s: float) -> list[str]:
+        n_twist, n_grip, n_open = _held(1.0), _held(grip_s), 5
+        normal = np.r_[np.zeros(_held(0.5)), np.full(_held(0.5) + n_twist + n_grip, 40.0), np.geomspace(30.0, 2.0, n_open),
+                       np.zeros(_held(0.5))]  # fmt: skip
+        torsion = np.zeros(len(normal))
+        torsion[_held(1.0) : _held(1.0) + n_twist] = 0.1
+        return [e.status.value for e in true_events("robot", {"left": _array_track(normal, torsion=torsion)})]
+
+    assert statuses(0.1) == ["grasped", "under_torque", "released", "contact_ended"]
+    assert statuses(0.5) == ["grasped", "under_torque", "grasped", "released", "contact_ended"]

@@ -143,3 +143,19 @@ def test_event_scoring_counts_each_true_event_once():
     truth = [(1.0, "grasped"), (2.0, "released")]
     assert score_events([(1.1, "grasped"), (1.2, "grasped"), (2.5, "released")], truth, 0.3) == (1 / 3, 1 / 2)
     assert score_events([], truth) == (1.0, 0.0)
+
+
+def test_a_load_shorter_than_a_change_window_is_no_event_and_one_inside_another_load_joins_it():
+    """A contact that jolts or settles turns the field for one change window (0.3 s): a 0.25 s twist in a grasp is
+    no event, a 0.4 s one is; a 0.25 s twist inside a pull is part of the pull."""
+
+    def events(labels: list[Pattern]) -> list[EventStatus]:
+        return [e.status for e in segment({"r/a": _stream([Pattern.NO_CONTACT] * 20 + labels + [Pattern.SOURCING] * 30)}).events]
+
+    grasp = [Pattern.SOURCING] * 30
+    assert events(grasp + [Pattern.TWISTED_FLOW] * 8) == [EventStatus.GRASPED]
+    assert events(grasp + [Pattern.TWISTED_FLOW] * 12) == [EventStatus.GRASPED, EventStatus.UNDER_TORQUE, EventStatus.GRASPED]
+    pull = [Pattern.UNIFORM_FLOW] * 20
+    assert events(grasp + pull + [Pattern.TWISTED_FLOW] * 8 + pull) == [
+        EventStatus.GRASPED, EventStatus.UNDER_LINEAR_FORCE, EventStatus.GRASPED
+    ]  # fmt: skip

@@ -222,16 +222,20 @@ def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParam
             continue
         if start > 0:  # a contact already there as the recording starts was grasped before it: no event
             events.append(TrueEvent(t_s=float(t[start]), robot=robot, status=EventStatus.GRASPED))
-        levels = _drop_short_loads(_levels(shear[start:end], torsion[start:end], params), min_load_len)
+        fall = end  # still in contact as the recording ends: held to the end
+        if end < len(t):
+            fall = end - 1
+            while fall > start and normal[fall - 1] > (1.0 + params.falling_fraction) * normal[fall]:
+                fall -= 1  # back to where the normal force started falling
+        # The statuses while the contact is held (the release is a status of its own, so a load let go less than
+        # `min_hold_s` before the release leaves no grasp between them)
+        levels = _drop_short_loads(_levels(shear[start:fall], torsion[start:fall], params), min_load_len)
         levels = _drop_short(levels, min_len)
-        for level, s, _ in _runs(levels):
+        for level, s, _ in _runs(levels) if len(levels) else []:
             if s > 0 or (level != _GRASPED and start > 0):
                 events.append(TrueEvent(t_s=float(t[start + s]), robot=robot, status=_LEVEL_EVENT[level]))
         if end == len(t):
-            continue  # still in contact as the recording ends
-        fall = end - 1
-        while fall > start and normal[fall - 1] > (1.0 + params.falling_fraction) * normal[fall]:
-            fall -= 1  # back to where the normal force started falling
+            continue
         events.append(TrueEvent(t_s=float(t[fall]), robot=robot, status=EventStatus.RELEASED))
         events.append(TrueEvent(t_s=float(t[end]), robot=robot, status=EventStatus.CONTACT_ENDED))
     return events

@@ -15,8 +15,8 @@ Two kinds of evidence, because the patterns are about how markers move and a hel
   fitted field as it slides. Optionally (`edge_offset_px`, off by default) a rotation near the edge is a twist
   only as far as the rotation about the contact's centre also shows it (`FieldStats`): a contact sliding there
   turns the grid fit but not that one, a shear there turns the two opposite ways, a twist turns both. Which of
-  twist and pull stands out more is still judged on the grid fit, so a bounded rotation never leaves a pull
-  behind. A contact already there as the recording starts is measured against the no-contact reference, with
+  twist and pull stands out more is judged on a blend of the two rotations in which a pull's own turn cancels,
+  so that a pull off the contact's centre is not taken for a twist (nor a bounded rotation for a pull). A contact already there as the recording starts is measured against the no-contact reference, with
   allowances for the contact's own expansion. Uniform and twisted flow also count their change over the window,
   so that a pull or twist is seen as it starts (and as it eases off), not only once the load is large. A pull let
   go (its translation since the grip falls below a fraction of its peak: the follower opens and the leader keeps
@@ -61,8 +61,9 @@ class AnalyticParams:
     torsion_per_expansion: float = 0.1  # ... plus this much per px of expansion (the change: per px of its change) ...
     torsion_per_shear: float = 0.03  # ... and per px of translation (a shear off the contact's centre turns the
     # fitted field a little)
-    grip_shear_px: float = 0.8  # translation since the grip settled (its own offset, scaled with the expansion,
-    # removed) of a linear force ...
+    grip_shear_px: float = 1.1  # translation since the grip settled (its own offset, scaled with the expansion,
+    # removed) of a linear force: 1 N on a centred contact (1.25-1.28 px per N measured on the simulated cap and
+    # cable-follower pads, less the allowance below at a 40 N grip) ...
     grip_shear_per_expansion: float = 0.02  # ... plus this much per px of expansion
     grip_torsion_px: float = 0.08  # rotation since the grip settled of a torque (about 3.5 mN*m on a GelSight Mini-like
     # gel) ...
@@ -76,6 +77,9 @@ class AnalyticParams:
     # leader's on the cable 3.4-3.6 px, a cap's at most 0.5) has its rotation bounded by the one about the contact's
     # centre. Off by default: 1.0 takes the cable's false twists away on the tuning seeds (F1 0.961 -> 0.990) but
     # not on the held-out ones (0.942 -> 0.941, other errors in their place; docs/tactile.md)
+    share_grid_weight: float = 0.6  # which of twist and pull stands out more is judged on this blend of the grid
+    # fit's rotation with the rotation about the contact's centre: a shear off the contact's centre turns the two
+    # opposite ways, by about 0.4 : 0.6 (a 3 N pull 2 mm off centre: -0.42 and +0.53 px), a twist both alike
     let_go_fraction: float = 0.3  # a pull whose translation since the grip falls below this fraction of its peak
     # was let go; what is left is the grip's own
     grip_frames: int = 3  # the grip's own field is the median of its first frames (the contact still settles)
@@ -235,15 +239,24 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     def bounded(grid: np.ndarray, contact: np.ndarray) -> np.ndarray:
         return _both_turn(grid, contact, grip_offset, params)
 
-    # Whether there is a twist: the rotation bounded near the edge; which of twist and pull stands out more: the
-    # grid fit's, so that bounding a rotation never turns what it leaves into a pull.
-    grid_ratio = torsion_ratio(grip_rotation, stats.rotation_px, r_after - r_before)
-    torsion = grid_ratio if not np.isfinite(params.edge_offset_px) else torsion_ratio(
-        bounded(grip_rotation, grip_contact_rotation), bounded(stats.rotation_px, stats.contact_rotation_px),
-        bounded(r_after - r_before, c_after - c_before),
-    )  # fmt: skip  (off by default: the bound changes nothing, so the ratio is not worked out twice)
+    def blended(grid: np.ndarray, contact: np.ndarray) -> np.ndarray:
+        return params.share_grid_weight * grid + (1.0 - params.share_grid_weight) * contact
+
+    # Whether there is a twist: the grid fit's rotation (bounded near the edge); which of twist and pull stands out
+    # more: the blend in which a pull's own turn cancels, so that neither a pull off the contact's centre nor
+    # bounding a rotation turns one into the other.
+    torsion = torsion_ratio(grip_rotation, stats.rotation_px, r_after - r_before)
+    if np.isfinite(params.edge_offset_px):  # off by default
+        torsion = torsion_ratio(
+            bounded(grip_rotation, grip_contact_rotation), bounded(stats.rotation_px, stats.contact_rotation_px),
+            bounded(r_after - r_before, c_after - c_before),
+        )  # fmt: skip
+    share_ratio = torsion_ratio(
+        blended(grip_rotation, grip_contact_rotation), blended(stats.rotation_px, stats.contact_rotation_px),
+        blended(r_after - r_before, c_after - c_before),
+    )  # fmt: skip
     p_shear, p_twist = _logistic((shear_ratio - 1.0) / s), _logistic((torsion - 1.0) / s)
-    twist_share = _logistic((grid_ratio - shear_ratio) / s)
+    twist_share = _logistic((share_ratio - shear_ratio) / s)
     q_twist, q_shear = p_twist * twist_share, p_shear * (1.0 - twist_share)
 
     probs = np.empty((len(stats), len(PATTERNS)))

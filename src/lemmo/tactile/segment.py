@@ -4,7 +4,7 @@ Per robot, the two fingers' pattern probabilities are put on a common time grid 
 there does not vote; contact on one finger is contact). The most probable pattern gives the object's status
 (sourcing: grasped, uniform flow: under linear force, twisted flow: under torque, sinking: released). The status
 sequence is then debounced: gaps shorter than `bridge_gap_s` are bridged, runs shorter than `min_run_s` join their
-neighbour. Every change of status is an event at the time the new status starts (a key timestamp); the status
+neighbour, and force or torque runs shorter than `min_load_run_s` join a force or torque neighbour or are a grasp. Every change of status is an event at the time the new status starts (a key timestamp); the status
 after contact is 'contact_ended'. Where neither finger has data the timeline says 'gap'; a change across a gap is
 reported at the gap's end and marked `after_gap`, since its exact time is unknown.
 """
@@ -63,6 +63,8 @@ class SegmentParams:
     """Debouncing and merging settings."""
 
     min_run_s: float = 0.15  # a status must hold this long to count
+    min_load_run_s: float = 0.3  # a linear force or torque must hold this long to count: a contact that jolts
+    # or settles turns the field for one change window (0.3 s) and is no load (nor is it in `lemmo.eval.tactile`)
     bridge_gap_s: float = 0.2  # shorter gaps (a few blank frames) are bridged
     max_sample_age_s: float = 0.1  # a finger's frame farther than this from a grid time leaves it without data
 
@@ -199,7 +201,24 @@ def _debounce(runs: list[_Run], period_s: float, params: SegmentParams) -> list[
             j = max(neighbours, key=lambda i: runs[i].end - runs[i].start)
             runs[k] = _Run(runs[j].status, runs[k].start, runs[k].end)
         runs = _coalesce(runs)
-    return runs
+    return _drop_short_loads(runs, params.min_load_run_s / period_s)
+
+
+_LOADS = (ObjectStatus.UNDER_LINEAR_FORCE, ObjectStatus.UNDER_TORQUE)
+
+
+def _drop_short_loads(runs: list[_Run], min_len: float) -> list[_Run]:
+    """Force and torque runs shorter than `min_len` grid steps, shortest first, take the status of their longer
+    force or torque neighbour (a torque jolt inside a pull), or else the object is just grasped."""
+    while True:
+        short = [k for k, r in enumerate(runs) if r.status in _LOADS and r.end - r.start < min_len]
+        if not short:
+            return runs
+        k = min(short, key=lambda i: runs[i].end - runs[i].start)
+        loads = [j for j in (k - 1, k + 1) if 0 <= j < len(runs) and runs[j].status in _LOADS]
+        status = runs[max(loads, key=lambda i: runs[i].end - runs[i].start)].status if loads else ObjectStatus.GRASPED
+        runs[k] = _Run(status, runs[k].start, runs[k].end)
+        runs = _coalesce(runs)
 
 
 def segment_robot(
