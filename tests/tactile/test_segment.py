@@ -147,7 +147,8 @@ def test_event_scoring_counts_each_true_event_once():
 
 def test_a_load_shorter_than_a_change_window_is_no_event_and_one_inside_another_load_joins_it():
     """A contact that jolts or settles turns the field for one change window (0.3 s): a 0.25 s twist in a grasp is
-    no event, a 0.4 s one is; a 0.25 s twist inside a pull is part of the pull."""
+    no event, a 0.4 s one is; a 0.25 s twist inside a pull is part of the pull, and one just before a pull leaves
+    the pull starting where it starts."""
 
     def events(labels: list[Pattern]) -> list[EventStatus]:
         return [e.status for e in segment({"r/a": _stream([Pattern.NO_CONTACT] * 20 + labels + [Pattern.SOURCING] * 30)}).events]
@@ -159,3 +160,5 @@ def test_a_load_shorter_than_a_change_window_is_no_event_and_one_inside_another_
     assert events(grasp + pull + [Pattern.TWISTED_FLOW] * 8 + pull) == [
         EventStatus.GRASPED, EventStatus.UNDER_LINEAR_FORCE, EventStatus.GRASPED
     ]  # fmt: skip
+    seg = segment({"r/a": _stream([Pattern.NO_CONTACT] * 20 + grasp + [Pattern.TWISTED_FLOW] * 8 + pull + grasp)})
+    assert [(round(e.t_s, 3), e.status) for e in seg.events][1] == (round(58 / 30, 3), EventStatus.UNDER_LINEAR_FORCE)

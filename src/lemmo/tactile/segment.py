@@ -4,8 +4,9 @@ Per robot, the two fingers' pattern probabilities are put on a common time grid 
 there does not vote; contact on one finger is contact). The most probable pattern gives the object's status
 (sourcing: grasped, uniform flow: under linear force, twisted flow: under torque, sinking: released). The status
 sequence is then debounced: gaps shorter than `bridge_gap_s` are bridged, runs shorter than `min_run_s` join their
-neighbour, and force or torque runs shorter than `min_load_run_s` join a force or torque neighbour or are a grasp. Every change of status is an event at the time the new status starts (a key timestamp); the status
-after contact is 'contact_ended'. Where neither finger has data the timeline says 'gap'; a change across a gap is
+neighbour, and force or torque runs shorter than `min_load_run_s` are no change (the status before them carries
+on). Every change of status is an event at the time the new status starts (a key timestamp); the status after
+contact is 'contact_ended'. Where neither finger has data the timeline says 'gap'; a change across a gap is
 reported at the gap's end and marked `after_gap`, since its exact time is unknown.
 """
 
@@ -205,18 +206,19 @@ def _debounce(runs: list[_Run], period_s: float, params: SegmentParams) -> list[
 
 
 _LOADS = (ObjectStatus.UNDER_LINEAR_FORCE, ObjectStatus.UNDER_TORQUE)
+_HELD = (ObjectStatus.GRASPED, *_LOADS)
 
 
 def _drop_short_loads(runs: list[_Run], min_len: float) -> list[_Run]:
-    """Force and torque runs shorter than `min_len` grid steps, shortest first, take the status of their longer
-    force or torque neighbour (a torque jolt inside a pull), or else the object is just grasped."""
+    """Force and torque runs shorter than `min_len` grid steps, shortest first, are no change of status: the status
+    before them carries on (a grasp, or the pull a torque jolt happened in; at a contact's start: a grasp)."""
     while True:
         short = [k for k, r in enumerate(runs) if r.status in _LOADS and r.end - r.start < min_len]
         if not short:
             return runs
         k = min(short, key=lambda i: runs[i].end - runs[i].start)
-        loads = [j for j in (k - 1, k + 1) if 0 <= j < len(runs) and runs[j].status in _LOADS]
-        status = runs[max(loads, key=lambda i: runs[i].end - runs[i].start)].status if loads else ObjectStatus.GRASPED
+        before = runs[k - 1].status if k > 0 else ObjectStatus.GAP
+        status = before if before in _HELD else ObjectStatus.GRASPED
         runs[k] = _Run(status, runs[k].start, runs[k].end)
         runs = _coalesce(runs)
 
