@@ -20,7 +20,7 @@ import os
 import platform
 import tempfile
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 os.environ.setdefault("MUJOCO_GL", "egl")
@@ -84,7 +84,12 @@ def main() -> None:
     else:
         demo_plan_json, source = learn(args.demo_seed).model_dump_json(), f"default cable demonstration, seed {args.demo_seed}"
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
-        rows = list(pool.map(mount, range(args.scenes), [demo_plan_json] * args.scenes))
+        futures = [pool.submit(mount, seed, demo_plan_json) for seed in range(args.scenes)]
+        for done in as_completed(futures):  # each scene as it finishes: a long run shows where it is
+            r = done.result()
+            print(f"scene {r['seed']} ({r['kinds']}): {r['seated']}/{r['clips']} seated, {r['status']}, "
+                  f"{r['wall_s']:.0f} s", flush=True)
+        rows = [f.result() for f in futures]
     print(f"{'seed':>4}  {'kinds':6}  seated  {'status':9}  inserted, not seated  failed skills")
     for r in rows:
         failed = "; ".join(r["failed_skills"][:2])
