@@ -54,8 +54,7 @@ STEP_M = 0.001  # a push moves the pushing hands this far along its direction pe
 class RecordingController:
     """Implements RobotController: move_to/grasp/release succeed (grasp holds when `grasp_holds`), and push/twist
     consume `profiles[robot]` (force or torque samples) until the condition holds or the samples run out; each push
-    sample moves the pushing hands `STEP_M` along the push, at most its `max_distance_m` (a None sample: all the way
-    there without resistance)."""
+    sample moves the pushing hands `STEP_M` along the push."""
 
     def __init__(self, robots=("leader", "follower")):
         self._robots = tuple(robots)
@@ -96,35 +95,25 @@ class RecordingController:
         self.perception_.grasped[robot] = False
         return ActionResult(Outcome.SUCCESS, duration_s=0.5)
 
-    def _run_profile(self, kind, robot, until, limit, attr, moving=(), direction=None, max_distance_m=np.inf):
-        """Consume `robot`'s samples until the condition holds, the limit is reached, the samples run out or (a push)
-        the hands have moved `max_distance_m`; a push's result carries the distance moved, as a robot's does."""
+    def _run_profile(self, kind, robot, until, limit, attr, moving=(), direction=None):
         self.perception_.active = robot
         samples = self.profiles.setdefault(robot, [])
-        moved = 0.0
-        extra = (lambda: {"distance_m": moved}) if moving else dict
         while samples:
             value = samples.pop(0)
-            step = STEP_M
-            if value is None:  # no resistance to the end of the push
-                value, step = 0.0, max_distance_m - moved
             setattr(self.perception_, attr, value)
             for r in moving:
                 pose = self.perception_.poses[r]
-                self.perception_.poses[r] = Pose(pose.position_m + step * np.asarray(direction, dtype=float), pose.quat_wxyz)
-            moved += step if moving else 0.0
+                self.perception_.poses[r] = Pose(pose.position_m + STEP_M * np.asarray(direction, dtype=float), pose.quat_wxyz)
             if value >= limit:
-                return ActionResult(kind, "limit reached", extra=extra())
+                return ActionResult(kind, "limit reached")
             if until(self.perception_):
-                return ActionResult(Outcome.SUCCESS, duration_s=1.0, extra=extra())
-            if moved >= max_distance_m - 1e-12:
-                return ActionResult(Outcome.CONDITION_NEVER_MET, "moved the whole distance", extra=extra())
-        return ActionResult(Outcome.CONDITION_NEVER_MET, "motion budget spent", extra=extra())
+                return ActionResult(Outcome.SUCCESS, duration_s=1.0)
+        return ActionResult(Outcome.CONDITION_NEVER_MET, "motion budget spent")
 
     def push(self, robot, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
         self.calls.append(Call("push", robot, {"direction": np.asarray(direction), "until": until, "force_limit_n": force_limit_n,
                                                "max_distance_m": max_distance_m}))
-        return self._run_profile(Outcome.FORCE_LIMIT, robot, until, force_limit_n, "force_n", (robot,), direction, max_distance_m)
+        return self._run_profile(Outcome.FORCE_LIMIT, robot, until, force_limit_n, "force_n", (robot,), direction)
 
     def twist(self, robot, axis, until, torque_limit_nm, speed_rad_s=0.5, max_angle_rad=1.5, timeout_s=10.0):
         self.calls.append(Call("twist", robot, {"axis": np.asarray(axis), "until": until, "torque_limit_nm": torque_limit_nm,
@@ -138,8 +127,7 @@ class TwoHandController(RecordingController):
     def push_together(self, robots, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
         self.calls.append(Call("push_together", robots[0], {"robots": tuple(robots), "direction": np.asarray(direction), "until": until,
                                                             "max_distance_m": max_distance_m}))
-        return self._run_profile(Outcome.FORCE_LIMIT, robots[0], until, force_limit_n, "force_n", tuple(robots), direction,
-                                 max_distance_m)
+        return self._run_profile(Outcome.FORCE_LIMIT, robots[0], until, force_limit_n, "force_n", tuple(robots), direction)
 
 
 @pytest.fixture

@@ -26,7 +26,7 @@ def lib(two_robots, scene):
 def _joined(lib, controller, clip="clip1"):
     """Carry the cable over `clip` and have the follower join; the recorded calls start afresh."""
     controller.perception.grasped["leader"] = True
-    controller.profiles["leader"] = [None, 3.5, 3.5]  # fed freely; the cable pulls back as soon as it is drawn on
+    controller.profiles["leader"] = [3.5, 3.5]  # the cable pulls back as soon as the leader draws it on
     assert lib.move_object("cable", clip).ok
     assert lib.grasp("cable").ok
     controller.calls.clear()
@@ -34,26 +34,23 @@ def _joined(lib, controller, clip="clip1"):
 
 def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_the_fixture(two_robots, lib, scene):
     two_robots.perception.grasped["leader"] = True
-    two_robots.profiles["leader"] = [None, 0.5, 1.0, 3.5, 0.2, 3.5]  # the feed meets no resistance
+    two_robots.profiles["leader"] = [0.5, 1.0, 3.5, 0.2, 3.5]
     assert lib.move_object("cable", "clip1").ok
     assert {c.robot for c in two_robots.calls} == {"leader"}
     assert [c.args["force_n"] for c in two_robots.calls if c.action == "grasp"] == [0.3, 40.0]  # slide, then hold
-    slide, low, feed, hold, up, over, high, draw_high, lower, draw = two_robots.calls
+    slide, low, fed, hold, up, over, high, draw_high, lower, draw = two_robots.calls
     assert slide.action == "grasp" and low.action == "move_to"  # the grip is light before the hand comes down
     assert low.args["pose"].position_m[2] == pytest.approx(0.045)  # the cable slides through above the clips
-    assert feed.action == "push" and feed.args["force_limit_n"] == 2.5  # it slows down where the cable catches
-    assert np.linalg.norm(feed.args["direction"]) == pytest.approx(1.0)
-    fed = low.args["pose"].position_m + feed.args["max_distance_m"] * feed.args["direction"]
     fixture = np.array(scene.object("cable").fixture_position)
     start = np.array([0.5, -0.3, 0.045])
-    assert np.linalg.norm(fed - fixture) > np.linalg.norm(start - fixture)  # away from it
+    assert np.linalg.norm(fed.args["pose"].position_m - fixture) > np.linalg.norm(start - fixture)  # away from it
     clip = np.array(scene.object("clip1").position)
     line = (clip - fixture)[:2] / np.linalg.norm((clip - fixture)[:2])  # the cable's line from the fixture over the clip
     assert np.allclose(high.args["pose"].position_m[:2], clip[:2] + 0.06 * line)  # 6 cm past the clip on that line
     # The feed rises away from the fixture until the cable reaches the lifted hand 6 cm past the clip, and 3 cm more.
     lifted = high.args["pose"].position_m
-    assert fed[2] > low.args["pose"].position_m[2]
-    assert np.linalg.norm(fed - fixture) == pytest.approx(np.linalg.norm(lifted - fixture) + 0.03)
+    assert fed.args["pose"].position_m[2] > low.args["pose"].position_m[2]
+    assert np.linalg.norm(fed.args["pose"].position_m - fixture) == pytest.approx(np.linalg.norm(lifted - fixture) + 0.03)
     assert up.args["pose"].position_m[2] == pytest.approx(0.12)  # lifted to the travel height first
     assert draw_high.action == "push" and np.allclose(draw_high.args["direction"][:2], line)
     assert draw.args["until"] == ForceAbove(1.5)
@@ -62,33 +59,9 @@ def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_
     assert run[1] > 0.99 and lower.args["pose"].position_m[2] == pytest.approx(0.044, abs=1e-3)
 
 
-def _feed_pushes(controller):
-    """The leader's pushes between its light grip and its firm one (the feed)."""
-    grasps = [i for i, c in enumerate(controller.calls) if c.action == "grasp"]
-    return [c for c in controller.calls[grasps[0]:grasps[1]] if c.action == "push"]
-
-
-def test_a_feed_whose_cable_catches_goes_on_slowly_past_the_pads_then_at_its_speed(two_robots, lib):
-    two_robots.perception.grasped["leader"] = True
-    two_robots.profiles["leader"] = [0.5, 3.0, None, None, 3.5, 3.5]  # caught 2 mm in; the slow 2 cm frees it
-    assert lib.move_object("cable", "clip1").ok
-    fast, slow, rest = _feed_pushes(two_robots)
-    assert [c.args["force_limit_n"] for c in (fast, slow, rest)] == [2.5, 2.0, 2.5]
-    assert slow.args["max_distance_m"] == pytest.approx(0.02)
-    assert rest.args["max_distance_m"] == pytest.approx(fast.args["max_distance_m"] - 0.002 - 0.02)
-    assert all(np.allclose(c.args["direction"], fast.args["direction"]) for c in (slow, rest))
-
-
-def test_a_feed_stuck_even_when_slow_ends_there_and_the_carry_goes_on(two_robots, lib):
-    two_robots.perception.grasped["leader"] = True
-    two_robots.profiles["leader"] = [3.0, 2.5, 3.5, 3.5]  # caught at once, and stuck 1 mm on
-    assert lib.move_object("cable", "clip1").ok
-    assert len(_feed_pushes(two_robots)) == 2  # the cable is not dragged on from where it is fixed
-
-
 def test_a_cable_that_never_pulls_back_is_not_over_the_clip(two_robots, lib):
     two_robots.perception.grasped["leader"] = True
-    two_robots.profiles["leader"] = [None, 0.2, 0.4]
+    two_robots.profiles["leader"] = [0.2, 0.4]
     result = lib.move_object("cable", "clip1")
     assert result.outcome is Outcome.CONDITION_NEVER_MET
     assert lib.grasp("cable").outcome is Outcome.PRECONDITION_FAILED  # the follower has no clip to join at
@@ -106,7 +79,7 @@ def test_the_cable_runs_along_each_slot_towards_the_next_goal_clip(two_robots):
 
 def test_the_follower_joins_before_the_clip_where_the_cable_runs_to_the_leader(two_robots, lib, scene):
     two_robots.perception.grasped["leader"] = True
-    two_robots.profiles["leader"] = [None, 3.5, 3.5]
+    two_robots.profiles["leader"] = [3.5, 3.5]
     lib.move_object("cable", "clip1")
     two_robots.calls.clear()
     assert lib.grasp("cable").ok

@@ -18,7 +18,7 @@ import numpy as np
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.skills.conditions import AnyOf, ForceAbove, ForceBelow, Travelled
-from lemmo.skills.controller import ActionResult, Condition, Outcome, Perception, PushesTogether
+from lemmo.skills.controller import ActionResult, Condition, Perception, PushesTogether
 from lemmo.skills.object_skills import GraspParams, ObjectSkillLibrary, ReleaseParams, top_down, yaw_of
 from lemmo.skills.library import skill
 
@@ -40,14 +40,6 @@ class CarryParams:
     slide_force_n: float = 0.3  # grip per pad while feeding: the cable slides through the fingers ...
     feed_speed_m_s: float = 0.04  # ... gently, so the cable already seated is not pulled out
     feed_rise_deg: float = 20.0  # the feed rises this steeply away from the clip: the cable taken in hangs below the hand
-    # A tail bent sideways where it leaves the pads catches on their edge, and the cable is then dragged from where it
-    # is fixed (out of the clip seated last): a feed that meets this much resistance goes on slowly, so that the
-    # compliant fingers open and let the bend in, ...
-    feed_catch_n: float = 2.5
-    feed_slow_speed_m_s: float = 0.005
-    feed_slow_m: float = 0.02  # ... for this far (past the pads' 19 mm), then at the feed speed again
-    feed_stuck_n: float = 2.0  # the slow feed stops at this much more resistance: stuck, the feed ends there
-    feed_catches: int = 4  # at most this many slow passages per feed
     hold_force_n: float = 40.0  # grip per pad otherwise: holds the stretch tension
     feed_margin_m: float = 0.03  # cable fed beyond the reach to the lifted hand: the draw taut takes it up
     feed_min_m: float = 0.02  # fed at least this much, so the cable always lies where a feed leaves it
@@ -190,7 +182,8 @@ class CableSkillLibrary(ObjectSkillLibrary):
         along = _reach_along(low - fixed, rising, float(np.linalg.norm(lifted - fixed)) + p.feed_margin_m)
         self.act(self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s))  # light first: the cable slides as the hand moves to the feed height
         self.act(self.controller.move_to(LEADER, Pose(low, quat), p.speed_m_s, p.timeout_s))
-        self._feed(rising / np.linalg.norm(rising), max(along, p.feed_min_m) * float(np.linalg.norm(rising)), p)
+        fed = low + max(along, p.feed_min_m) * rising
+        self.act(self.controller.move_to(LEADER, Pose(fed, quat), p.feed_speed_m_s, p.timeout_s))
         self.act(self.controller.grasp(LEADER, p.hold_force_n, p.timeout_s))
         # The held cable reaches at most as far as the feed left it: carry inside that reach, as high as it allows.
         reach = float(np.linalg.norm(perception.ee_pose(LEADER).position_m - fixed)) - p.feed_margin_m / 2
@@ -208,32 +201,6 @@ class CableSkillLibrary(ObjectSkillLibrary):
         run = low - fixed
         self._draw_taut(run / np.linalg.norm(run), p)
         self._over[target] = (context, line)
-
-    def _feed(self, direction: np.ndarray, distance_m: float, p: CarryParams) -> None:
-        """The light-gripping leader moves `distance_m` along `direction`, the cable sliding through its fingers;
-        where the cable catches (resistance past `feed_catch_n`) it goes on slowly for `feed_slow_m`, and it stops
-        feeding where the cable is stuck even then (the carry then reaches only as far as what was fed)."""
-        never = _Never()
-        left = distance_m
-        for _ in range(p.feed_catches + 1):
-            fast = self.controller.push(LEADER, direction, never, p.feed_catch_n, p.feed_speed_m_s, left, p.timeout_s)
-            left -= float(fast.extra.get("distance_m", 0.0))
-            if fast.outcome is not Outcome.FORCE_LIMIT or left <= 1e-3:
-                self._fed(fast)
-                return
-            slow_m = min(p.feed_slow_m, left)
-            slow = self.controller.push(LEADER, direction, never, p.feed_stuck_n, p.feed_slow_speed_m_s, slow_m,
-                                        slow_m / p.feed_slow_speed_m_s + p.timeout_s)
-            left -= float(slow.extra.get("distance_m", 0.0))
-            if slow.outcome is not Outcome.CONDITION_NEVER_MET or left <= 1e-3:
-                self._fed(slow)
-                return
-
-    def _fed(self, result: ActionResult) -> None:
-        """The feed's last motion: travelled out (condition never met, as `_Never` says) or stopped at its force
-        limit both end the feed; anything else (the cable lost, a timeout) ends the skill."""
-        if result.outcome not in (Outcome.CONDITION_NEVER_MET, Outcome.FORCE_LIMIT):
-            self.act(result)
 
     def _draw_taut(self, direction: np.ndarray, p: CarryParams) -> None:
         taut = ForceAbove(p.taut_force_n)
@@ -336,16 +303,6 @@ class CableSkillLibrary(ObjectSkillLibrary):
         perception = self.controller.perception
         for robot in (LEADER, FOLLOWER):
             self.require(perception.is_grasped(robot), f"both hands must hold '{target}'; {robot} holds nothing")
-
-
-class _Never:
-    """A condition that never holds: a motion that only its distance or force limit ends (the feed)."""
-
-    def __call__(self, perception: Perception) -> bool:
-        return False
-
-    def __str__(self) -> str:
-        return "never (travel or force limit)"
 
 
 def _flat(v: np.ndarray) -> np.ndarray:
