@@ -245,12 +245,13 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     # Whether there is a twist: the grid fit's rotation (bounded near the edge); which of twist and pull stands out
     # more: the blend in which a pull's own turn cancels, so that neither a pull off the contact's centre nor
     # bounding a rotation turns one into the other.
-    torsion = torsion_ratio(grip_rotation, stats.rotation_px, r_after - r_before)
     if np.isfinite(params.edge_offset_px):  # off by default
         torsion = torsion_ratio(
             bounded(grip_rotation, grip_contact_rotation), bounded(stats.rotation_px, stats.contact_rotation_px),
             bounded(r_after - r_before, c_after - c_before),
         )  # fmt: skip
+    else:
+        torsion = torsion_ratio(grip_rotation, stats.rotation_px, r_after - r_before)
     share_ratio = torsion_ratio(
         blended(grip_rotation, grip_contact_rotation), blended(stats.rotation_px, stats.contact_rotation_px),
         blended(r_after - r_before, c_after - c_before),
