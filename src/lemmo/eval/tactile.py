@@ -114,7 +114,9 @@ def true_patterns(track: PadLoadTrack, params: TruthParams = TruthParams()) -> l
 
 
 def _runs(values: np.ndarray) -> list[tuple[int, int, int]]:
-    """(value, start, end) runs of an integer sequence."""
+    """(value, start, end) runs of an integer sequence (none for an empty one)."""
+    if not len(values):
+        return []
     edges = np.flatnonzero(np.diff(values)) + 1
     starts = np.r_[0, edges]
     ends = np.r_[edges, len(values)]
@@ -232,7 +234,7 @@ def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParam
         # `min_hold_s` before the release leaves no grasp between them)
         levels = _drop_short_loads(_levels(shear[start:fall], torsion[start:fall], params), min_load_len)
         levels = _drop_short(levels, min_len)
-        for level, s, _ in _runs(levels) if len(levels) else []:
+        for level, s, _ in _runs(levels):
             if s > 0 or (level != _GRASPED and start > 0):
                 events.append(TrueEvent(t_s=float(t[start + s]), robot=robot, status=_LEVEL_EVENT[level]))
         if end == len(t):
