@@ -79,7 +79,7 @@ class RecordingController:
         return None if outcome is None else ActionResult(outcome, f"scripted {outcome.value}")
 
     def move_to(self, robot, pose, speed_m_s=0.1, timeout_s=10.0):
-        self.calls.append(Call("move_to", robot, {"pose": pose, "speed_m_s": speed_m_s}))
+        self.calls.append(Call("move_to", robot, {"pose": pose, "speed_m_s": speed_m_s, "timeout_s": timeout_s}))
         if (failed := self._scripted_failure("move_to")) is not None:
             return failed
         self.perception_.poses[robot] = pose

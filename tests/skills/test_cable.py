@@ -13,6 +13,39 @@ from lemmo.skills.conditions import AnyOf, Travelled
 from lemmo.skills.controller import Outcome
 
 
+class _PeakDrop:
+    """A stand-in for the learned stateful indicator: the force passed `peak_n`, then fell by `fraction` of its peak."""
+
+    def __init__(self, peak_n, fraction):
+        self.peak_n, self.fraction, self.top = peak_n, fraction, 0.0
+
+    def reset(self):
+        self.top = 0.0
+
+    def __call__(self, perception):
+        f = perception.resistance_force_n()
+        self.top = max(self.top, f)
+        return self.top > self.peak_n and f <= (1.0 - self.fraction) * self.top
+
+
+class _Pushed:
+    """A perception whose hand goes down `step_m` with every reading it is set to."""
+
+    def __init__(self, step_m):
+        self.step_m, self.z_m, self.force_n = step_m, 0.1, 0.0
+
+    def at(self, force_n):
+        self.z_m -= self.step_m
+        self.force_n = force_n
+        return self
+
+    def resistance_force_n(self, robot=None):
+        return self.force_n
+
+    def ee_pose(self, robot=None):
+        return Pose(np.array([0.0, 0.0, self.z_m]))
+
+
 @pytest.fixture
 def scene():
     return load_scene(default_scene_path("cable"))  # clip1 (U) at y = -0.15, clip2 (C) at y = 0.10, yaw 0
@@ -44,6 +77,9 @@ def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_
     fixture = np.array(scene.object("cable").fixture_position)
     start = np.array([0.5, -0.3, 0.045])
     assert np.linalg.norm(fed.args["pose"].position_m - fixture) > np.linalg.norm(start - fixture)  # away from it
+    feed_m = np.linalg.norm(fed.args["pose"].position_m - low.args["pose"].position_m)
+    # slowly, and given its travel time on top of a move's 20 s allowance (a long feed timed out at 20 s)
+    assert fed.args["speed_m_s"] == 0.02 and fed.args["timeout_s"] == pytest.approx(feed_m / 0.02 + 20.0)
     clip = np.array(scene.object("clip1").position)
     line = (clip - fixture)[:2] / np.linalg.norm((clip - fixture)[:2])  # the cable's line from the fixture over the clip
     assert np.allclose(high.args["pose"].position_m[:2], clip[:2] + 0.06 * line)  # 6 cm past the clip on that line
@@ -138,22 +174,39 @@ def test_stretch_and_insert_need_both_hands_on_the_cable(two_robots, lib):
 
 
 @pytest.mark.parametrize(("clip", "engage_n", "default"), [("clip1", 0.8, ForceBelow(5.0)), ("clip2", 2.0, ForceBelow(10.0))])
-def test_insert_pushes_down_until_the_clip_kinds_condition_holds_on_the_lips_then_pushes_on_3_5_mm(two_robots, lib, clip, engage_n, default):
+def test_insert_pushes_down_until_the_clip_kinds_condition_holds_on_the_lips_then_pushes_on_5_mm(two_robots, lib, clip, engage_n, default):
     _joined(lib, two_robots, clip)
     two_robots.perception.grasped["leader"] = True
     # Under the threshold before the cable meets the lips (not consulted), over it at the peak, under it after the
     # snap; then the push on: 1 mm a sample, from the first sample it is consulted on.
-    two_robots.profiles["follower"] = [0.5, default.threshold_n + 2.0, default.threshold_n - 1.0] + [0.0] * 6
+    two_robots.profiles["follower"] = [0.5, default.threshold_n + 2.0, default.threshold_n - 1.0] + [0.0] * 7
     start_z = two_robots.perception.poses["follower"].position_m[2]
     result = lib.insert("cable", clip)
     assert result.ok
     push, push_on = two_robots.calls
-    assert push.args["until"] == Engaged(default, engage_n)
-    assert push_on.args["until"] == AnyOf((Travelled(0.0035), ForceAbove(6.0)))  # pushed on, or pressed home
+    assert push.args["until"] == Engaged(default, engage_n, bump_m=0.0005)
+    assert push_on.args["until"] == AnyOf((Travelled(0.005), ForceAbove(6.0)))  # pushed on, or pressed home
     assert push_on.args["max_distance_m"] == pytest.approx(0.008)
     assert all(np.allclose(c.args["direction"], [0, 0, -1]) for c in (push, push_on))
-    assert two_robots.profiles["follower"] == [0.0]  # 3 samples into the push: the first, then 4 mm on
-    assert two_robots.perception.poses["follower"].position_m[2] == pytest.approx(start_z - 0.008)
+    assert two_robots.profiles["follower"] == [0.0]  # 3 samples into the push: the first, then 5 mm on
+    assert two_robots.perception.poses["follower"].position_m[2] == pytest.approx(start_z - 0.009)
+
+
+def test_a_gated_condition_that_holds_on_a_bump_just_past_the_gate_re_arms_and_waits_for_the_lips():
+    # The gate opens on a bump (0.9 N) that falls away 0.2 mm on, where a peak-then-drop indicator holds. The gate
+    # re-arms; the cable meets the lips lower down, the force peaks and drops as it snaps in.
+    gate = Engaged(_PeakDrop(peak_n=0.5, fraction=0.5), engage_n=0.8, bump_m=0.0005)
+    perception = _Pushed(step_m=0.0002)
+    held = [gate(perception.at(f)) for f in (0.9, 0.3, 0.2, 0.5, 3.0, 4.0, 3.0, 1.5)]
+    assert held == [False] * 7 + [True]
+    gate.reset()
+    assert [gate(perception.at(f)) for f in (0.9, 0.3)] == [False, False]  # each action re-arms once afresh
+
+
+def test_a_gated_condition_that_holds_wherever_it_is_consulted_still_stops_on_the_second_opening():
+    gate = Engaged(ForceBelow(5.0), engage_n=0.8, bump_m=0.0005)  # the naive condition holds on every sample
+    perception = _Pushed(step_m=0.0002)
+    assert [gate(perception.at(f)) for f in (0.5, 1.0, 1.0)] == [False, False, True]  # re-armed once, not forever
 
 
 def test_insert_whose_push_on_presses_the_cable_home_ends_there(two_robots, lib):
@@ -165,7 +218,7 @@ def test_insert_whose_push_on_presses_the_cable_home_ends_there(two_robots, lib)
     assert two_robots.profiles["follower"] == [0.0, 0.0]
 
 
-def test_insert_whose_push_on_never_moves_3_5_mm_nor_meets_the_floor_says_so(two_robots, lib):
+def test_insert_whose_push_on_never_moves_5_mm_nor_meets_the_floor_says_so(two_robots, lib):
     _joined(lib, two_robots)
     two_robots.perception.grasped["leader"] = True
     two_robots.profiles["follower"] = [7.0, 4.0, 0.0, 0.0]  # the push on ends after 1 mm
@@ -179,13 +232,13 @@ def test_insert_pushes_both_hands_together_where_the_controller_can(two_hand_rob
     lib = CableSkillLibrary(controller, scene)
     _joined(lib, controller)
     controller.perception.grasped["leader"] = True
-    controller.profiles["follower"] = [7.0, 4.0] + [0.0] * 5
+    controller.profiles["follower"] = [7.0, 4.0] + [0.0] * 6
     leader_z = controller.perception.poses["leader"].position_m[2]
     assert lib.insert("cable", "clip1").ok
     pushes = [c for c in controller.calls if c.action.startswith("push")]
     assert [(c.action, c.args["robots"]) for c in pushes] == [("push_together", ("follower", "leader"))] * 2
     assert pushes[0].args["until"].condition == ForceBelow(5.0)
-    assert controller.perception.poses["leader"].position_m[2] == pytest.approx(leader_z - 0.007)  # the leader went along
+    assert controller.perception.poses["leader"].position_m[2] == pytest.approx(leader_z - 0.008)  # the leader went along
 
 
 def test_insert_that_hits_the_force_limit_says_so(two_robots, lib):

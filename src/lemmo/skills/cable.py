@@ -38,7 +38,7 @@ class CarryParams:
     approach_height_m: float = 0.12  # travel height above the clip's base, where the fed cable reaches that high
     feed_height_m: float = 0.045  # the hand's height above the clip's base while feeding: the pads pass over clips
     slide_force_n: float = 0.3  # grip per pad while feeding: the cable slides through the fingers ...
-    feed_speed_m_s: float = 0.04  # ... gently, so the cable already seated is not pulled out
+    feed_speed_m_s: float = 0.02  # ... gently, so the cable already seated is not pulled out
     feed_rise_deg: float = 20.0  # the feed rises this steeply away from the clip: the cable taken in hangs below the hand
     hold_force_n: float = 40.0  # grip per pad otherwise: holds the stretch tension
     feed_margin_m: float = 0.03  # cable fed beyond the reach to the lifted hand: the draw taut takes it up
@@ -81,9 +81,14 @@ class InsertParams:
     # seat; under 0.8 N the gate opened on bumps before the lips, and a drop from them stopped the push early) ...
     engage_force_u_n: float = 0.8
     engage_force_c_n: float = 2.0  # ... or this one (C clip, stiffer lips: its pushes peaked at 3.7-16 N)
-    push_on_m: float = 0.0035  # pushed on this far after the condition held: the force falls before the cable seats
+    # pushed on this far after the condition held: the force falls before the cable seats (and may fall while the
+    # cable still presses the lips: 3.5 mm left one 1 mm above them); a cable already seated meets `home_force_n` first
+    push_on_m: float = 0.005
     push_on_max_m: float = 0.008  # the push on's commanded travel at most (a compliant hand lags its set-point)
     home_force_n: float = 6.0  # the push on also ends once it meets this much more resistance: the cable is home
+    # a condition that holds within this travel of the engage gate read a bump before the lips (a hold 0.1 mm after
+    # the gate left a cable above them), so the gate re-arms once (`Engaged`)
+    bump_m: float = 0.0005
     seat_height_m: float = 0.023  # a seated cable's centre line above the clip's base: it is fixed there afterwards
     force_limit_n: float = 30.0
     speed_m_s: float = 0.006
@@ -93,14 +98,20 @@ class InsertParams:
 
 @dataclass(frozen=True)
 class Engaged:
-    """`condition`, consulted only once the resistance has exceeded `engage_n` during the action (then it is latched)."""
+    """`condition`, consulted only once the resistance has exceeded `engage_n` during the action (then it is latched).
+
+    A hold within `bump_m` of the hand's travel from where the gate opened is a bump before the contact that matters,
+    not its change: the gate re-arms (the condition starts afresh) and opens again on the next rise past `engage_n`.
+    Once per action, so a condition that holds wherever it is consulted still stops the motion there.
+    """
 
     condition: Condition
     engage_n: float
-    _state: list = field(default_factory=lambda: [False], compare=False, repr=False)
+    bump_m: float = 0.0
+    _state: dict = field(default_factory=dict, compare=False, repr=False)
 
     def reset(self) -> None:
-        self._state[0] = False
+        self._state.clear()
         inner = getattr(self.condition, "reset", None)
         if callable(inner):
             inner()
@@ -108,14 +119,21 @@ class Engaged:
     @property
     def consulted(self) -> bool:
         """Whether `condition` is consulted now (the resistance passed `engage_n` earlier in the action)."""
-        return self._state[0]
+        return "opened_at" in self._state
 
     def __call__(self, perception: Perception) -> bool:
-        if not self._state[0]:
-            self._state[0] = perception.resistance_force_n() > self.engage_n
-            if not self._state[0]:
+        state = self._state
+        if "opened_at" not in state:
+            if perception.resistance_force_n() <= self.engage_n:
                 return False
-        return bool(self.condition(perception))
+            state["opened_at"] = np.asarray(perception.ee_pose().position_m, dtype=float)
+        held = bool(self.condition(perception))
+        travelled_m = float(np.linalg.norm(perception.ee_pose().position_m - state["opened_at"]))
+        if held and not state.get("rearmed") and travelled_m < self.bump_m:
+            self.reset()
+            state["rearmed"] = True
+            return False
+        return held
 
     def __str__(self) -> str:
         return f"{self.condition} (once f_r > {self.engage_n:g} N)"
@@ -183,7 +201,8 @@ class CableSkillLibrary(ObjectSkillLibrary):
         self.act(self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s))  # light first: the cable slides as the hand moves to the feed height
         self.act(self.controller.move_to(LEADER, Pose(low, quat), p.speed_m_s, p.timeout_s))
         fed = low + max(along, p.feed_min_m) * rising
-        self.act(self.controller.move_to(LEADER, Pose(fed, quat), p.feed_speed_m_s, p.timeout_s))
+        feed_s = float(np.linalg.norm(fed - low)) / p.feed_speed_m_s + p.timeout_s  # a long, slow feed takes its time
+        self.act(self.controller.move_to(LEADER, Pose(fed, quat), p.feed_speed_m_s, feed_s))
         self.act(self.controller.grasp(LEADER, p.hold_force_n, p.timeout_s))
         # The held cable reaches at most as far as the feed left it: carry inside that reach, as high as it allows.
         reach = float(np.linalg.norm(perception.ee_pose(LEADER).position_m - fixed)) - p.feed_margin_m / 2
@@ -262,7 +281,8 @@ class CableSkillLibrary(ObjectSkillLibrary):
         """
         self._require_both_hands(target)
         kind = self.scene.object(context).kind
-        until = Engaged(self.condition("insert", kind), p.engage_force_u_n if kind == "U" else p.engage_force_c_n)
+        engage_n = p.engage_force_u_n if kind == "U" else p.engage_force_c_n
+        until = Engaged(self.condition("insert", kind), engage_n, p.bump_m)
         self.act(self._push_down(-_UP, until, p, p.max_depth_m))
         if p.push_on_m > 0.0:
             home = AnyOf((Travelled(p.push_on_m), ForceAbove(p.home_force_n)))
