@@ -38,7 +38,9 @@ class CarryParams:
     approach_height_m: float = 0.12  # travel height above the clip's base, where the fed cable reaches that high
     feed_height_m: float = 0.045  # the hand's height above the clip's base while feeding: the pads pass over clips
     slide_force_n: float = 0.3  # grip per pad while feeding: the cable slides through the fingers ...
-    feed_speed_m_s: float = 0.02  # ... gently, so the cable already seated is not pulled out
+    # ... gently, so the cable already seated is not pulled out: where the tail catches on a pad's edge the damped
+    # fingers open at about 6 mm/s under the load, and at 40 mm/s the hand dragged the last clip's cable out first
+    feed_speed_m_s: float = 0.02
     feed_rise_deg: float = 20.0  # the feed rises this steeply away from the clip: the cable taken in hangs below the hand
     hold_force_n: float = 40.0  # grip per pad otherwise: holds the stretch tension
     feed_margin_m: float = 0.03  # cable fed beyond the reach to the lifted hand: the draw taut takes it up
@@ -128,12 +130,15 @@ class Engaged:
                 return False
             state["opened_at"] = np.asarray(perception.ee_pose().position_m, dtype=float)
         held = bool(self.condition(perception))
-        travelled_m = float(np.linalg.norm(perception.ee_pose().position_m - state["opened_at"]))
-        if held and not state.get("rearmed") and travelled_m < self.bump_m:
+        if held and not state.get("rearmed") and self._travelled_m(perception) < self.bump_m:
             self.reset()
             state["rearmed"] = True
             return False
         return held
+
+    def _travelled_m(self, perception: Perception) -> float:
+        """How far the hand has moved since the gate opened."""
+        return float(np.linalg.norm(perception.ee_pose().position_m - self._state["opened_at"]))
 
     def __str__(self) -> str:
         return f"{self.condition} (once f_r > {self.engage_n:g} N)"
