@@ -6,26 +6,13 @@ import numpy as np
 import pytest
 
 from lemmo.geometry import Pose
+from lemmo.reasoning.conditions import ConditionSlot, peak_drop_source
+from lemmo.reasoning.sandbox import compile_condition
 from lemmo.scene import default_scene_path, load_scene, random_cable_scene
 from lemmo.skills import CableSkillLibrary, ForceAbove, ForceBelow
 from lemmo.skills.cable import Engaged
 from lemmo.skills.conditions import AnyOf, Travelled
 from lemmo.skills.controller import Outcome
-
-
-class _PeakDrop:
-    """A stand-in for the learned stateful indicator: the force passed `peak_n`, then fell by `fraction` of its peak."""
-
-    def __init__(self, peak_n, fraction):
-        self.peak_n, self.fraction, self.top = peak_n, fraction, 0.0
-
-    def reset(self):
-        self.top = 0.0
-
-    def __call__(self, perception):
-        f = perception.resistance_force_n()
-        self.top = max(self.top, f)
-        return self.top > self.peak_n and f <= (1.0 - self.fraction) * self.top
 
 
 class _Pushed:
@@ -193,9 +180,10 @@ def test_insert_pushes_down_until_the_clip_kinds_condition_holds_on_the_lips_the
 
 
 def test_a_gated_condition_that_holds_on_a_bump_just_past_the_gate_re_arms_and_waits_for_the_lips():
-    # The gate opens on a bump (0.9 N) that falls away 0.2 mm on, where a peak-then-drop indicator holds. The gate
+    # The gate opens on a bump (0.9 N) that falls away 0.2 mm on, where the learned peak-then-drop indicator holds. The gate
     # re-arms; the cable meets the lips lower down, the force peaks and drops as it snaps in.
-    gate = Engaged(_PeakDrop(peak_n=0.5, fraction=0.5), engage_n=0.8, bump_m=0.0005)
+    learned = compile_condition(peak_drop_source(ConditionSlot("insert", "U", ForceBelow(5.0)), 0.5, 0.5), "insert_U")
+    gate = Engaged(learned, engage_n=0.8, bump_m=0.0005)
     perception = _Pushed(step_m=0.0002)
     held = [gate(perception.at(f)) for f in (0.9, 0.3, 0.2, 0.5, 3.0, 4.0, 3.0, 1.5)]
     assert held == [False] * 7 + [True]
