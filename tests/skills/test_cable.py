@@ -77,9 +77,27 @@ def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_
     assert up.args["pose"].position_m[2] == pytest.approx(0.12)  # lifted to the travel height first
     assert draw_high.action == "push" and np.allclose(draw_high.args["direction"][:2], line)
     assert draw.args["until"] == ForceAbove(1.5)
-    # Lowered level with the run over the clip's lips, and drawn on along the run from the fixture.
+    # Lowered onto the line from the fixture that crosses the clip 44 mm over its base, and drawn on along it.
     run = draw.args["direction"]
-    assert run[1] > 0.99 and lower.args["pose"].position_m[2] == pytest.approx(0.044, abs=1e-3)
+    lowered = lower.args["pose"].position_m
+    assert lowered[2] == pytest.approx(0.040 + 0.004 * (lowered[1] - fixture[1]) / (clip[1] - fixture[1]))
+    assert np.allclose(run, (lowered - fixture) / np.linalg.norm(lowered - fixture))
+
+
+def test_past_a_clip_the_cable_is_fixed_at_its_seat_so_the_leader_comes_down_higher_after_the_next(two_robots, lib, scene):
+    # Level at 44 mm, the run from clip1's seat (23 mm) crossed clip2 6 mm lower and the cable hung on a lip's side.
+    _joined(lib, two_robots, "clip1")
+    two_robots.perception.grasped["leader"] = True
+    two_robots.profiles["follower"] = [0.5, 7.0, 4.0] + [0.0] * 7
+    assert lib.insert("cable", "clip1").ok and lib.release("cable").ok
+    two_robots.profiles["leader"] = [3.5, 3.5]
+    two_robots.calls.clear()
+    assert lib.move_object("cable", "clip2").ok
+    lowered = two_robots.calls[8].args["pose"].position_m
+    seat = np.array(scene.object("clip1").position) + [0.0, 0.0, 0.023]
+    clip2 = np.array(scene.object("clip2").position)
+    assert lowered[2] == pytest.approx(0.023 + 0.021 * (lowered[1] - seat[1]) / (clip2[1] - seat[1]))
+    assert lowered[2] > 0.049  # 6 cm past a clip 25 cm on
 
 
 def test_a_cable_that_never_pulls_back_is_not_over_the_clip(two_robots, lib):
@@ -113,6 +131,27 @@ def test_the_follower_joins_before_the_clip_where_the_cable_runs_to_the_leader(t
     leader = two_robots.perception.poses["leader"].position_m  # the cable in the leader's hand, at its TCP
     on_run = fixture + (leader - fixture) * (-0.18 - fixture[1]) / (leader[1] - fixture[1])
     assert np.allclose(at, on_run - [0.0, 0.0, 0.005])  # 3 cm before the clip, a sag below the straight run
+
+
+def test_over_a_clip_turned_from_the_cables_line_the_hands_lay_the_cable_along_its_slot(two_robots, scene):
+    # A cable laid straight from the fixture would cross this slot 10 deg askew and bend to pass the lips.
+    objects = [o.model_copy(update={"yaw_deg": 10.0}) if o.name == "clip1" else o for o in scene.objects]
+    lib = CableSkillLibrary(two_robots, scene.model_copy(update={"objects": objects}))
+    two_robots.perception.grasped["leader"] = True
+    two_robots.profiles["leader"] = [3.5, 3.5]
+    assert lib.move_object("cable", "clip1").ok
+    clip = np.array(scene.object("clip1").position)
+    slot = np.array([-np.sin(np.radians(10.0)), np.cos(np.radians(10.0))])  # pointed away from the fixture
+    high = two_robots.calls[6]
+    assert np.allclose(high.args["pose"].position_m[:2], clip[:2] + 0.06 * slot)  # 6 cm past the clip on its slot
+    two_robots.calls.clear()
+    assert lib.grasp("cable").ok
+    at = two_robots.calls[2].args["pose"].position_m
+    assert np.allclose(at[:2], clip[:2] - 0.03 * slot)  # 3 cm before it on the slot's line: closing draws the cable there
+    fixture = np.array(scene.object("cable").fixture_position)
+    leader = two_robots.perception.poses["leader"].position_m
+    low, high_z = sorted((fixture[2], leader[2]))
+    assert low - 0.005 <= at[2] <= high_z - 0.005  # at the height of the cable's run there, a sag below it
 
 
 def test_grasp_before_the_cable_is_over_a_clip_fails_its_precondition(two_robots, lib):

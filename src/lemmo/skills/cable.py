@@ -30,10 +30,13 @@ _UP = np.array([0.0, 0.0, 1.0])
 @dataclass(frozen=True)
 class CarryParams:
     """How the leader lays the cable over a clip: it feeds cable through a light grip, carries it past the clip and
-    draws it taut, so that the cable runs straight from where it is fixed over the clip's lips."""
+    draws it taut, so that the cable runs from where it is fixed over the clip's lips, along its slot."""
 
-    over_height_m: float = 0.044  # the cable's straight run over the clip's base (a taut cable sags ~4 mm below it)
-    lead_m: float = 0.06  # the leader's hand this far past the clip, on the cable's line over it
+    # the cable's straight run from where it is fixed crosses the clip this high over its base (a taut cable sags ~4 mm
+    # below it); the leader comes down onto that line past the clip (a previous clip fixes the cable low, at its seat:
+    # with the hand at this height the run crossed the next clip 6 mm lower and the cable hung on a lip's side)
+    over_height_m: float = 0.044
+    lead_m: float = 0.06  # the leader's hand this far past the clip, on its slot's line
     lift_m: float = 0.04  # the cable is first drawn taut this much higher, then lowered onto its line
     approach_height_m: float = 0.12  # travel height above the clip's base, where the fed cable reaches that high
     feed_height_m: float = 0.045  # the hand's height above the clip's base while feeding: the pads pass over clips
@@ -183,8 +186,8 @@ class CableSkillLibrary(ObjectSkillLibrary):
         params=CarryParams,
     )
     def move_object(self, target, context, p):
-        """The leader lays the cable over the clip: it feeds cable through its fingers, carries it past the clip and
-        draws it taut there, so that it runs straight from where it is fixed over the lips."""
+        """The leader lays the cable over the clip: it feeds cable through its fingers, carries it past the clip on the
+        slot's line and draws it taut there, so that it runs from where it is fixed over the lips, along the slot."""
         perception = self.controller.perception
         self.require(perception.is_grasped(LEADER), f"move_object: the leader holds nothing, so it cannot carry '{target}'")
         fixed = self.fixed_point(target)
@@ -220,7 +223,7 @@ class CableSkillLibrary(ObjectSkillLibrary):
             self.act(self.controller.move_to(LEADER, Pose(position, hand), p.speed_m_s, p.timeout_s))
         self._draw_taut(line, p)
         high = perception.ee_pose(LEADER).position_m
-        low = np.r_[high[:2], over[2]]  # level past the clip: the cable crosses it level
+        low = np.r_[high[:2], _height_on_line(fixed, over, high)]  # the run crosses the clip `over_height_m` up
         self.act(self.controller.move_to(LEADER, Pose(low, hand), p.speed_m_s, p.timeout_s))
         run = low - fixed
         self._draw_taut(run / np.linalg.norm(run), p)
@@ -232,16 +235,18 @@ class CableSkillLibrary(ObjectSkillLibrary):
 
     @skill(target="cable", pre=("(not (holding))",), effect=("(grasped ?target)", "(holding)"), params=JoinParams)
     def grasp(self, target, p):
-        """The follower joins the grasp just before the clip, where the cable runs from its fixed point to the leader."""
+        """The follower joins the grasp just before the clip on its slot's line, at the height of the cable's run from its
+        fixed point to the leader: the fingers closing there bring the cable onto the slot's line."""
         self.require(target in self._over, f"grasp: '{target}' has not been carried over a clip, so there is no join point")
         clip_name, line = self._over[target]
         clip = self.object_pose(clip_name)
         fixed = self.fixed_point(target)
         leader = self.controller.perception.ee_pose(LEADER).position_m
-        join = _nearest_on_segment(fixed, leader, clip.position_m - p.join_m * line) - p.below_run_m * _UP
-        run = _flat(leader - fixed)
+        before = clip.position_m - p.join_m * line  # on the slot's line: closing there brings the cable onto it
+        on_run = _nearest_on_segment(fixed, leader, before)
+        join = np.r_[before[:2], on_run[2] - p.below_run_m]
         self.act(self.controller.release(FOLLOWER, p.open_width_m, p.timeout_s))
-        self.grasp_at(FOLLOWER, target, top_down(join, float(np.arctan2(-run[0], run[1]))), p)
+        self.grasp_at(FOLLOWER, target, top_down(join, float(np.arctan2(-line[0], line[1]))), p)
 
     @skill(
         target="cable",
@@ -304,11 +309,15 @@ class CableSkillLibrary(ObjectSkillLibrary):
         return self.controller.push(FOLLOWER, down, until, p.force_limit_n, p.speed_m_s, depth_m, p.timeout_s)
 
     def line_over(self, clip: str, fixed: np.ndarray) -> np.ndarray:
-        """The horizontal direction in which a cable taut from `fixed` runs over the clip's centre (the slot's run
-        direction where the cable is fixed at the clip itself)."""
+        """The horizontal direction in which the cable is laid over the clip: along its slot, pointed away from
+        `fixed` (where the cable is fixed at the clip itself, the way the cable runs). A cable laid straight from
+        `fixed` crosses a slot turned from that line askew, must bend to pass the lips, and the bending load hides
+        their snap in the force (11 deg askew: a drop of 0.17 of the peak, against the learned 0.5)."""
+        slot = self.run_direction(clip)
         run = _flat(self.object_pose(clip).position_m - fixed)
-        norm = float(np.linalg.norm(run))
-        return run / norm if norm > 1e-3 else self.run_direction(clip)
+        if float(np.linalg.norm(run)) <= 1e-3:
+            return slot
+        return slot if float(np.dot(run, slot)) >= 0.0 else -slot
 
     def run_direction(self, clip: str) -> np.ndarray:
         """The clip's slot direction (-sin yaw, cos yaw, 0), pointed the way the cable runs: to the next goal clip."""
@@ -333,6 +342,15 @@ class CableSkillLibrary(ObjectSkillLibrary):
 def _flat(v: np.ndarray) -> np.ndarray:
     """`v` with its vertical component removed."""
     return np.r_[v[:2], 0.0]
+
+
+def _height_on_line(start: np.ndarray, through: np.ndarray, at: np.ndarray) -> float:
+    """The height above `at` of the line from `start` through `through`, continued in the horizontal plane (the
+    height of `through` where it lies above `start`)."""
+    span = float(np.linalg.norm(_flat(through - start)))
+    if span <= 1e-3:
+        return float(through[2])
+    return float(start[2] + (through[2] - start[2]) * float(np.linalg.norm(_flat(at - start))) / span)
 
 
 def _reach_along(start: np.ndarray, direction: np.ndarray, reach_m: float) -> float:
