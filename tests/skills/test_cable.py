@@ -200,22 +200,22 @@ def test_stretch_and_insert_need_both_hands_on_the_cable(two_robots, lib):
 
 
 @pytest.mark.parametrize(("clip", "engage_n", "default"), [("clip1", 0.8, ForceBelow(5.0)), ("clip2", 2.0, ForceBelow(10.0))])
-def test_insert_pushes_down_until_the_clip_kinds_condition_holds_on_the_lips_then_pushes_on_5_mm(two_robots, lib, clip, engage_n, default):
+def test_insert_pushes_down_until_the_clip_kinds_condition_holds_on_the_lips_then_pushes_on_3_5_mm(two_robots, lib, clip, engage_n, default):
     _joined(lib, two_robots, clip)
     two_robots.perception.grasped["leader"] = True
     # Under the threshold before the cable meets the lips (not consulted), over it at the peak, under it after the
     # snap; then the push on: 1 mm a sample, from the first sample it is consulted on.
-    two_robots.profiles["follower"] = [0.5, default.threshold_n + 2.0, default.threshold_n - 1.0] + [0.0] * 7
+    two_robots.profiles["follower"] = [0.5, default.threshold_n + 2.0, default.threshold_n - 1.0] + [0.0] * 6
     start_z = two_robots.perception.poses["follower"].position_m[2]
     result = lib.insert("cable", clip)
     assert result.ok
     push, push_on = two_robots.calls
     assert push.args["until"] == Engaged(default, engage_n, bump_m=0.0005)
-    assert push_on.args["until"] == AnyOf((Travelled(0.005), ForceAbove(6.0)))  # pushed on, or pressed home
+    assert push_on.args["until"] == AnyOf((Travelled(0.0035), ForceAbove(6.0)))  # pushed on, or pressed home
     assert push_on.args["max_distance_m"] == pytest.approx(0.008)
     assert all(np.allclose(c.args["direction"], [0, 0, -1]) for c in (push, push_on))
-    assert two_robots.profiles["follower"] == [0.0]  # 3 samples into the push: the first, then 5 mm on
-    assert two_robots.perception.poses["follower"].position_m[2] == pytest.approx(start_z - 0.009)
+    assert two_robots.profiles["follower"] == [0.0]  # 3 samples into the push: the first, then 4 mm on
+    assert two_robots.perception.poses["follower"].position_m[2] == pytest.approx(start_z - 0.008)
 
 
 def test_a_gated_condition_that_holds_on_a_bump_just_past_the_gate_re_arms_and_waits_for_the_lips():
@@ -245,7 +245,7 @@ def test_insert_whose_push_on_presses_the_cable_home_ends_there(two_robots, lib)
     assert two_robots.profiles["follower"] == [0.0, 0.0]
 
 
-def test_insert_whose_push_on_never_moves_5_mm_nor_meets_the_floor_says_so(two_robots, lib):
+def test_insert_whose_push_on_never_moves_3_5_mm_nor_meets_the_floor_says_so(two_robots, lib):
     _joined(lib, two_robots)
     two_robots.perception.grasped["leader"] = True
     two_robots.profiles["follower"] = [7.0, 4.0, 0.0, 0.0]  # the push on ends after 1 mm
@@ -259,13 +259,13 @@ def test_insert_pushes_both_hands_together_where_the_controller_can(two_hand_rob
     lib = CableSkillLibrary(controller, scene)
     _joined(lib, controller)
     controller.perception.grasped["leader"] = True
-    controller.profiles["follower"] = [7.0, 4.0] + [0.0] * 6
+    controller.profiles["follower"] = [7.0, 4.0] + [0.0] * 5
     leader_z = controller.perception.poses["leader"].position_m[2]
     assert lib.insert("cable", "clip1").ok
     pushes = [c for c in controller.calls if c.action.startswith("push")]
     assert [(c.action, c.args["robots"]) for c in pushes] == [("push_together", ("follower", "leader"))] * 2
     assert pushes[0].args["until"].condition == ForceBelow(5.0)
-    assert controller.perception.poses["leader"].position_m[2] == pytest.approx(leader_z - 0.008)  # the leader went along
+    assert controller.perception.poses["leader"].position_m[2] == pytest.approx(leader_z - 0.007)  # the leader went along
 
 
 def test_insert_that_hits_the_force_limit_says_so(two_robots, lib):

@@ -86,9 +86,10 @@ class InsertParams:
     # seat; under 0.8 N the gate opened on bumps before the lips, and a drop from them stopped the push early) ...
     engage_force_u_n: float = 0.8
     engage_force_c_n: float = 2.0  # ... or this one (C clip, stiffer lips: its pushes peaked at 3.7-16 N)
-    # pushed on this far after the condition held: the force falls before the cable seats (and may fall while the
-    # cable still presses the lips: 3.5 mm left one 1 mm above them); a cable already seated meets `home_force_n` first
-    push_on_m: float = 0.005
+    # pushed on this far after the condition held: the force falls before the cable seats; a cable already seated
+    # meets `home_force_n` first. Short enough that a condition met as the cable first presses on the lips does not
+    # carry it through (5 mm seated every single U clip after the naive "f_r < 5 N" had stopped on the lips)
+    push_on_m: float = 0.0035
     push_on_max_m: float = 0.008  # the push on's commanded travel at most (a compliant hand lags its set-point)
     home_force_n: float = 6.0  # the push on also ends once it meets this much more resistance: the cable is home
     # a condition that holds within this travel of the engage gate read a bump before the lips (a hold 0.1 mm after
