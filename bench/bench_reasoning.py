@@ -13,7 +13,7 @@ from one recorded demonstration, would stop the insert push on the clips of rand
 
 Prints a table (per indicator and clip kind, with 95 % Wilson intervals) and writes bench/results/reasoning.json.
 
-    python bench/bench_reasoning.py [--scenes 10] [--demo-seed 0] [--traces bench/results/insert_traces.npz]
+    python bench/bench_reasoning.py [--scenes 10] [--demo-seed 0] [--traces insert_traces.json]
 """
 
 from __future__ import annotations

@@ -11,7 +11,7 @@ from lemmo.reasoning.sandbox import compile_condition
 from lemmo.scene import default_scene_path, load_scene, random_cable_scene
 from lemmo.skills import CableSkillLibrary, ForceAbove, ForceBelow
 from lemmo.skills.cable import Engaged
-from lemmo.skills.conditions import AnyOf, Travelled
+from lemmo.skills.conditions import AllOf, AnyOf, Travelled
 from lemmo.skills.controller import Outcome
 
 
@@ -43,10 +43,13 @@ def lib(two_robots, scene):
     return CableSkillLibrary(two_robots, scene)
 
 
+DRAWN = [3.5] * 5  # a draw whose cable pulls back as soon as its force counts: 3 mm on (1 mm a sample, and a margin)
+
+
 def _joined(lib, controller, clip="clip1"):
     """Carry the cable over `clip` and have the follower join; the recorded calls start afresh."""
     controller.perception.grasped["leader"] = True
-    controller.profiles["leader"] = [3.5, 3.5]  # the cable pulls back as soon as the leader draws it on
+    controller.profiles["leader"] = DRAWN * 2
     assert lib.move_object("cable", clip).ok
     assert lib.grasp("cable").ok
     controller.calls.clear()
@@ -54,8 +57,10 @@ def _joined(lib, controller, clip="clip1"):
 
 def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_the_fixture(two_robots, lib, scene):
     two_robots.perception.grasped["leader"] = True
-    two_robots.profiles["leader"] = [0.5, 1.0, 3.5, 0.2, 3.5]
+    # Each draw reads 3.5 N at its start (the hand's own start-up), which counts only once the hand has drawn 3 mm.
+    two_robots.profiles["leader"] = [3.5, 1.0, 0.5, 0.5, 3.5] + [3.5, 0.2, 0.2, 0.2, 3.5]
     assert lib.move_object("cable", "clip1").ok
+    assert two_robots.profiles["leader"] == []
     assert {c.robot for c in two_robots.calls} == {"leader"}
     assert [c.args["force_n"] for c in two_robots.calls if c.action == "grasp"] == [0.3, 40.0]  # slide, then hold
     slide, low, fed, hold, up, over, high, draw_high, lower, draw = two_robots.calls
@@ -76,7 +81,7 @@ def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_
     assert np.linalg.norm(fed.args["pose"].position_m - fixture) == pytest.approx(np.linalg.norm(lifted - fixture) + 0.03)
     assert up.args["pose"].position_m[2] == pytest.approx(0.12)  # lifted to the travel height first
     assert draw_high.action == "push" and np.allclose(draw_high.args["direction"][:2], line)
-    assert draw.args["until"] == ForceAbove(1.5)
+    assert draw.args["until"] == AllOf((Travelled(0.003, "leader"), ForceAbove(1.5)))
     # Lowered onto the line from the fixture that crosses the clip 44 mm over its base, and drawn on along it.
     run = draw.args["direction"]
     lowered = lower.args["pose"].position_m
@@ -90,7 +95,7 @@ def test_past_a_clip_the_cable_is_fixed_at_its_seat_so_the_leader_comes_down_hig
     two_robots.perception.grasped["leader"] = True
     two_robots.profiles["follower"] = [0.5, 7.0, 4.0] + [0.0] * 7
     assert lib.insert("cable", "clip1").ok and lib.release("cable").ok
-    two_robots.profiles["leader"] = [3.5, 3.5]
+    two_robots.profiles["leader"] = DRAWN * 2
     two_robots.calls.clear()
     assert lib.move_object("cable", "clip2").ok
     lowered = two_robots.calls[8].args["pose"].position_m
@@ -120,7 +125,7 @@ def test_the_cable_runs_along_each_slot_towards_the_next_goal_clip(two_robots):
 
 def test_the_follower_joins_before_the_clip_where_the_cable_runs_to_the_leader(two_robots, lib, scene):
     two_robots.perception.grasped["leader"] = True
-    two_robots.profiles["leader"] = [3.5, 3.5]
+    two_robots.profiles["leader"] = DRAWN * 2
     lib.move_object("cable", "clip1")
     two_robots.calls.clear()
     assert lib.grasp("cable").ok
@@ -138,7 +143,7 @@ def test_over_a_clip_turned_from_the_cables_line_the_hands_lay_the_cable_along_i
     objects = [o.model_copy(update={"yaw_deg": 10.0}) if o.name == "clip1" else o for o in scene.objects]
     lib = CableSkillLibrary(two_robots, scene.model_copy(update={"objects": objects}))
     two_robots.perception.grasped["leader"] = True
-    two_robots.profiles["leader"] = [3.5, 3.5]
+    two_robots.profiles["leader"] = DRAWN * 2
     assert lib.move_object("cable", "clip1").ok
     clip = np.array(scene.object("clip1").position)
     slot = np.array([-np.sin(np.radians(10.0)), np.cos(np.radians(10.0))])  # pointed away from the fixture

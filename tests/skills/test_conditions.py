@@ -6,7 +6,7 @@ import numpy as np
 
 from lemmo.geometry import Pose
 from lemmo.skills import ForceAbove, ForceBelow, TorqueAbove
-from lemmo.skills.conditions import AnyOf, Travelled
+from lemmo.skills.conditions import AllOf, AnyOf, Travelled
 
 
 class _Sensed:
@@ -48,15 +48,16 @@ def test_conditions_print_as_the_paper_writes_them():
     assert [str(ForceAbove(10.0)), str(ForceBelow(2.5)), str(TorqueAbove(0.02))] == ["f_r > 10 N", "f_r < 2.5 N", "tau_r > 0.02 N*m"]
 
 
+class _Moving(_Sensed):
+    def __init__(self):
+        super().__init__()
+        self.z_m = 0.0
+
+    def ee_pose(self, robot=None):
+        return Pose(np.array([0.0, 0.0, self.z_m]), np.array([1.0, 0.0, 0.0, 0.0]))
+
+
 def test_any_of_holds_once_one_holds_and_keeps_every_stateful_one_up_to_date():
-    class _Moving(_Sensed):
-        def __init__(self):
-            super().__init__()
-            self.z_m = 0.0
-
-        def ee_pose(self, robot=None):
-            return Pose(np.array([0.0, 0.0, self.z_m]), np.array([1.0, 0.0, 0.0, 0.0]))
-
     sensed = _Moving()
     home = AnyOf((Travelled(0.0035), ForceAbove(6.0)))
     assert not home(sensed)  # the push on starts here: Travelled takes its start even though nothing holds
@@ -69,3 +70,17 @@ def test_any_of_holds_once_one_holds_and_keeps_every_stateful_one_up_to_date():
     home.reset()
     assert not home(sensed)  # a new action: a new start
     assert str(home) == "moved > 3.5 mm or f_r > 6 N"
+
+
+def test_all_of_holds_once_every_one_holds_on_the_same_sample_and_keeps_every_stateful_one_up_to_date():
+    sensed = _Moving()
+    taut = AllOf((Travelled(0.003), ForceAbove(1.5)))
+    sensed.force_n = 2.0
+    assert not taut(sensed)  # the draw's start-up pulls, but the hand has not moved: Travelled takes its start here
+    sensed.z_m, sensed.force_n = 0.004, 0.5
+    assert not taut(sensed)  # far enough, but slack
+    sensed.force_n = 1.6
+    assert taut(sensed)
+    taut.reset()
+    assert not taut(sensed)  # a new action: a new start
+    assert str(taut) == "moved > 3 mm and f_r > 1.5 N"

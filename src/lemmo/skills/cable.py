@@ -17,7 +17,7 @@ import numpy as np
 
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.skills.conditions import AnyOf, ForceAbove, ForceBelow, Travelled
+from lemmo.skills.conditions import AllOf, AnyOf, ForceAbove, ForceBelow, Travelled
 from lemmo.skills.controller import ActionResult, Condition, Perception, PushesTogether
 from lemmo.skills.object_skills import GraspParams, ObjectSkillLibrary, ReleaseParams, top_down, yaw_of
 from lemmo.skills.library import skill
@@ -48,7 +48,10 @@ class CarryParams:
     hold_force_n: float = 40.0  # grip per pad otherwise: holds the stretch tension
     feed_margin_m: float = 0.03  # cable fed beyond the reach to the lifted hand: the draw taut takes it up
     feed_min_m: float = 0.02  # fed at least this much, so the cable always lies where a feed leaves it
-    taut_force_n: float = 1.5  # the leader draws the cable on until it pulls back this much
+    taut_force_n: float = 1.5  # the leader draws the cable on until it pulls back this much ...
+    # ... once it has drawn this far: the hand's own start reads 1.5 N within 20 ms at 30 mm/s, and a draw that
+    # stopped there left 6 mm of slack, the cable sagging 20 mm below its run where the follower closed on nothing
+    draw_settle_m: float = 0.003
     draw_max_m: float = 0.15
     draw_speed_m_s: float = 0.03
     draw_force_limit_n: float = 8.0  # a cable that pulls back this hard is caught on something
@@ -231,7 +234,7 @@ class CableSkillLibrary(ObjectSkillLibrary):
         self._over[target] = (context, line)
 
     def _draw_taut(self, direction: np.ndarray, p: CarryParams) -> None:
-        taut = ForceAbove(p.taut_force_n)
+        taut = AllOf((Travelled(p.draw_settle_m, LEADER), ForceAbove(p.taut_force_n)))
         self.act(self.controller.push(LEADER, direction, taut, p.draw_force_limit_n, p.draw_speed_m_s, p.draw_max_m, p.timeout_s))
 
     @skill(target="cable", pre=("(not (holding))",), effect=("(grasped ?target)", "(holding)"), params=JoinParams)

@@ -86,13 +86,34 @@ class AnyOf:
     conditions: tuple
 
     def reset(self) -> None:
-        for condition in self.conditions:
-            inner = getattr(condition, "reset", None)
-            if callable(inner):
-                inner()
+        _reset_each(self.conditions)
 
     def __call__(self, perception: Perception) -> bool:
         return any([bool(condition(perception)) for condition in self.conditions])
 
     def __str__(self) -> str:
         return " or ".join(str(c) for c in self.conditions)
+
+
+@dataclass(frozen=True)
+class AllOf:
+    """Holds once all of `conditions` hold on one sample (e.g. moved far enough that the hand's own start-up no
+    longer shows in the force, and pulled back). Every one is consulted on every sample; `reset` resets each."""
+
+    conditions: tuple
+
+    def reset(self) -> None:
+        _reset_each(self.conditions)
+
+    def __call__(self, perception: Perception) -> bool:
+        return all([bool(condition(perception)) for condition in self.conditions])
+
+    def __str__(self) -> str:
+        return " and ".join(str(c) for c in self.conditions)
+
+
+def _reset_each(conditions: tuple) -> None:
+    for condition in conditions:
+        inner = getattr(condition, "reset", None)
+        if callable(inner):
+            inner()
