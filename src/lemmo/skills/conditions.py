@@ -79,41 +79,37 @@ class Travelled:
 
 
 @dataclass(frozen=True)
-class AnyOf:
-    """Holds once any of `conditions` holds (e.g. pushed on far enough, or pressed home). Every one is consulted on
-    every sample, so stateful ones keep their state; `reset` resets each."""
+class _Combined:
+    """Conditions combined sample by sample. Every one is consulted on every sample, so stateful ones keep their
+    state; `reset` resets each."""
 
     conditions: tuple
 
     def reset(self) -> None:
-        _reset_each(self.conditions)
+        for condition in self.conditions:
+            inner = getattr(condition, "reset", None)
+            if callable(inner):
+                inner()
 
     def __call__(self, perception: Perception) -> bool:
-        return any([bool(condition(perception)) for condition in self.conditions])
+        return self._combine([bool(condition(perception)) for condition in self.conditions])
 
     def __str__(self) -> str:
-        return " or ".join(str(c) for c in self.conditions)
+        return self._joiner.join(str(c) for c in self.conditions)
 
 
 @dataclass(frozen=True)
-class AllOf:
+class AnyOf(_Combined):
+    """Holds once any of `conditions` holds (e.g. pushed on far enough, or pressed home)."""
+
+    _combine = staticmethod(any)
+    _joiner = " or "
+
+
+@dataclass(frozen=True)
+class AllOf(_Combined):
     """Holds once all of `conditions` hold on one sample (e.g. moved far enough that the hand's own start-up no
-    longer shows in the force, and pulled back). Every one is consulted on every sample; `reset` resets each."""
+    longer shows in the force, and pulled back)."""
 
-    conditions: tuple
-
-    def reset(self) -> None:
-        _reset_each(self.conditions)
-
-    def __call__(self, perception: Perception) -> bool:
-        return all([bool(condition(perception)) for condition in self.conditions])
-
-    def __str__(self) -> str:
-        return " and ".join(str(c) for c in self.conditions)
-
-
-def _reset_each(conditions: tuple) -> None:
-    for condition in conditions:
-        inner = getattr(condition, "reset", None)
-        if callable(inner):
-            inner()
+    _combine = staticmethod(all)
+    _joiner = " and "
