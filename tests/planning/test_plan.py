@@ -5,10 +5,12 @@ from __future__ import annotations
 import json
 
 import pytest
-from planning.fixtures import cable_demo_plan
+from planning.fixtures import cable_demo_plan, cap_demo_plan
 
-from lemmo.planning import PlanError, SymbolicPlanner, load_plan
-from lemmo.scene import random_cable_scene
+from lemmo.planning import PlanError, SymbolicPlanner, load_plan, planner_for
+from lemmo.planning.planner import recovery_cycles
+from lemmo.reasoning.demo_plan import DemoStep
+from lemmo.scene import random_cable_scene, random_cap_scene
 
 
 @pytest.fixture(scope="module")
@@ -48,9 +50,48 @@ def test_a_plan_runs_only_in_the_scene_it_was_made_for(plan_and_scene):
         plan.check_scene(fewer)
 
 
-def test_a_plan_carries_what_re_planning_needs(plan_and_scene):
-    from lemmo.planning.grounding import knowledge_of
-
+def test_a_plan_carries_what_re_planning_needs(tmp_path, plan_and_scene):
     plan, scene = plan_and_scene
-    again = SymbolicPlanner(knowledge_of(plan)).plan(scene)
-    assert again.steps == plan.steps and again.domain_pddl == plan.domain_pddl
+    loaded = load_plan(plan.save(tmp_path / "plan.json"))
+    assert loaded.demonstration == cable_demo_plan()
+    again = planner_for(loaded)
+    assert isinstance(again, SymbolicPlanner) and again.engine == plan.provenance.engine == "auto"
+    assert again.plan(scene).steps == plan.steps
+
+
+def test_a_plan_remembers_its_planner_settings(plan_and_scene):
+    _, scene = plan_and_scene
+    plan = SymbolicPlanner(cable_demo_plan(), engine="pyperplan").plan(scene)
+    assert plan.provenance.engine == "pyperplan" and plan.provenance.max_rounds is None
+    assert planner_for(plan).engine == "pyperplan"
+    assert planner_for(plan, "symbolic").engine == "pyperplan"
+
+
+def test_the_recovery_cycles_travel_with_the_plan(tmp_path):
+    """The cap demonstration's release-grasp-tighten cycle reaches `lemmo execute` through the plan file alone."""
+    demo = cap_demo_plan()
+    again = [DemoStep(skill="grasp", target="cap"), DemoStep(skill="tighten", target="cap", context="bottle"),
+             DemoStep(skill="release", target="cap")]
+    demo.steps += again + again  # two strokes more, each after a regrasp
+    plan = SymbolicPlanner(demo).plan(random_cap_scene(3))
+    rebuilt = planner_for(load_plan(plan.save(tmp_path / "plan.json")))
+    assert rebuilt.cycles == recovery_cycles(demo)
+    assert rebuilt.cycles["tighten"].recovery == ("release", "grasp") and rebuilt.cycles["tighten"].demonstrated == 2
+
+
+def test_a_plan_and_its_demonstration_are_for_one_task(tmp_path, plan_and_scene):
+    data = json.loads(plan_and_scene[0].model_dump_json())
+    data["demonstration"]["library"] = "cap"
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(PlanError, match=r"demonstration\.library: the plan is for 'cable', its demonstration task plan for 'cap'"):
+        load_plan(path)
+
+
+def test_a_plan_of_the_first_format_is_refused_by_name(tmp_path, plan_and_scene):
+    data = json.loads(plan_and_scene[0].model_dump_json())
+    data["version"] = 1
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(data))
+    with pytest.raises(PlanError, match=r"plan\.json: not a plan: version: Input should be 2"):
+        load_plan(path)

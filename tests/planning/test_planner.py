@@ -45,7 +45,7 @@ def test_without_the_ft_update_the_plan_carries_the_initial_conditions():
         ("insert", "U"): ("initial", "p.resistance_force_n() < 5.0"),
         ("insert", "C"): ("initial", "p.resistance_force_n() < 10.0"),
     }  # random scenes of two or more clips mix U and C
-    assert plan.provenance.demo_plan_ablation == "C"
+    assert plan.demonstration.provenance.ablation == "C"
 
 
 def test_demonstrated_parameters_go_into_every_step_of_the_skill():

@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from rerun.chunk import RrdReader
+from planning.fixtures import cable_demo_plan
 from typer.testing import CliRunner
 
 from lemmo.cli.main import app
@@ -58,8 +59,7 @@ def run_dir(tmp_path, make_demonstration):
                                               source=CONDITION, thresholds={"mounted_n": 8.0}, version="updated"))]
     run.write_model("plan.json", Plan(task="cable", library="cable", goal=["(inserted cable clip1)"],
                                       domain_pddl="(define (domain cable))", steps=steps,
-                                      provenance=PlanProvenance(reasoner="symbolic", demo_plan_reasoner="symbolic",
-                                                                demo_plan_ablation="none")))
+                                      demonstration=cable_demo_plan(), provenance=PlanProvenance(reasoner="symbolic")))
     frames = [np.full((48, 64, 3), 40 * k, np.uint8) for k in range(6)]
     plots.write_video(frames, 10.0, run.file("execution.mp4"))
     save(make_demonstration(seconds=1.0), run.file("demonstration.h5"))

@@ -16,14 +16,17 @@ def register(app: typer.Typer) -> None:
         ablation: str = typer.Option("none", "--ablation", help="none | A | B | C | D (the paper's control groups)."),
         library: str | None = typer.Option(None, "--library", help="Skill library (default: the demonstration's task)."),
         stateful: bool = typer.Option(True, "--stateful/--plain", help="Symbolic: peak-then-drop indicator for 'force below' conditions (default), or the paper's plain threshold."),
+        segmentation: Path | None = typer.Option(None, "--segmentation", help="Use this segmentation (JSON, from `lemmo segment --json`) instead of segmenting with the analytic classifier."),
     ) -> None:
         """Segment, reason the skill sequence and the success conditions, and write the task plan."""
         from lemmo.demonstration import load
         from lemmo.reasoning.analyzer import analyze
         from lemmo.reasoning.reasoner import make_reasoner
+        from lemmo.tactile.segment import load_segmentation
 
+        given = load_segmentation(segmentation) if segmentation is not None else None
         with load(demo) as loaded:
             plan = analyze(loaded, library or loaded.meta.task, make_reasoner(reasoner, stateful=stateful), ablation,
-                           progress=typer.echo)
+                           segmentation=given, progress=typer.echo)
         plan.save(out)
         typer.echo(f"wrote {out}: {len(plan.steps)} steps, {len(plan.conditions)} conditions")

@@ -113,14 +113,13 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Execute a plan in the simulator; each skill's return goes to the planner (continue/retry/re-plan)."""
         from lemmo.planning import execute as run_plan
-        from lemmo.planning import load_plan, make_planner
-        from lemmo.planning.grounding import knowledge_of
+        from lemmo.planning import load_plan, planner_for
         from lemmo.scene import load_scene
 
         loaded_plan = load_plan(plan)
         loaded = load_scene(scene)
         loaded_plan.check_scene(loaded, plan)
-        planner = make_planner(reasoner or loaded_plan.provenance.reasoner, knowledge_of(loaded_plan))
+        planner = planner_for(loaded_plan, reasoner)
         console = Console()
         sim = SimExecution(loaded, seed=seed)
         try:

@@ -3,8 +3,9 @@
 All groups of a trial share its demonstration (and its segmentation) and its new scene, so the comparison between
 groups is paired. A failure inside one group (the reasoner, the planner, the executor) is that group's failure,
 recorded with the stage and the reason; it never ends the trial. With the symbolic reasoner a plan identical to
-an earlier group's (ignoring provenance) is not executed again: the world, its seed and the planner's knowledge are
-the same, so the execution is too, and the group records whose it shares.
+an earlier group's (its steps and the demonstration task plan it carries, ignoring provenance) is not executed
+again: the world, its seed and the planner's knowledge are the same, so the execution is too, and the group records
+whose it shares.
 """
 
 from __future__ import annotations
@@ -132,7 +133,8 @@ def _group(spec: TrialSpec, group: str, scene: Scene, demo_file: Path, segmentat
         return _failed(group, f"{stage}: {_why(err)}", stage_s=stage_s), demo_plan
     verdict = judge(scene, [Step(s.skill, s.target, s.context) for s in plan.steps])
     planned = [str(s) for s in plan.steps]
-    key = json.dumps(plan.model_dump(mode="json", exclude={"provenance"}), sort_keys=True)
+    key = json.dumps(plan.model_dump(mode="json", exclude={"provenance": True, "demonstration": {"provenance"}}),
+                     sort_keys=True)  # the steps and the planner's knowledge: what decides the execution
     if spec.reasoner == "symbolic" and key in executions:
         first, shared = executions[key]
         return shared.model_copy(update={"group": group, "stage_s": stage_s, "shared_execution_with": first}), demo_plan

@@ -9,10 +9,10 @@ from lemmo.planning.errors import PlanError, PlanningFailed
 from lemmo.planning.executor import ExecutionBounds, ExecutionError, Executor, execute
 from lemmo.planning.log import ExecutionLog, SkillRecord, load_execution_log
 from lemmo.planning.plan import Plan, PlanStep, load_plan
-from lemmo.planning.planner import LLMPlanner, Planner, StepDecision, SymbolicPlanner, make_planner
+from lemmo.planning.planner import LLMPlanner, Planner, StepDecision, SymbolicPlanner, make_planner, planner_for
 
 __all__ = [
     "ExecutionBounds", "ExecutionError", "ExecutionLog", "Executor", "LLMPlanner", "Plan", "PlanError", "PlanStep",
     "Planner", "PlanningFailed", "SkillRecord", "StepDecision", "SymbolicPlanner", "execute", "load_execution_log",
-    "load_plan", "make_planner",
+    "load_plan", "make_planner", "planner_for",
 ]

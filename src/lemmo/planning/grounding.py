@@ -15,8 +15,8 @@ from typing import Any
 
 from lemmo.pddl.plan import GroundedSkill
 from lemmo.planning.errors import PlanError
-from lemmo.planning.plan import ObjectPose, Plan, PlanStep, StepCondition
-from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, DemoTaskPlan, LearnedCondition, Provenance
+from lemmo.planning.plan import ObjectPose, PlanStep, StepCondition
+from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.scene.model import Scene
 from lemmo.skills.library import SkillLibrary
 
@@ -86,25 +86,3 @@ def _check_params(library: type[SkillLibrary], skill: str, values: dict[str, Any
     for name, value in values.items():
         if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
             raise PlanError(f"step '{skill}': parameter '{name}' must be a finite number, got {value!r}")
-
-
-def knowledge_of(plan: Plan) -> DemoTaskPlan:
-    """What a plan carries for re-planning, as a demonstration task plan: its domain, the active condition of each
-    skill variant and the parameters of each skill's first step. (Only active conditions travel with a plan, so a
-    condition the F/T update produced stands as both versions.)"""
-    conditions: dict[tuple[str, str], LearnedCondition] = {}
-    steps: dict[str, DemoStep] = {}
-    for step in plan.steps:
-        c = step.condition
-        if c is not None and (c.skill, c.variant) not in conditions:
-            version = ConditionVersion(source=c.source, thresholds=dict(c.thresholds))
-            conditions[(c.skill, c.variant)] = LearnedCondition(
-                skill=c.skill, variant=c.variant, signal=c.signal, initial=version,
-                updated=version if c.version == "updated" else None)
-        steps.setdefault(step.skill, DemoStep(skill=step.skill, target=step.target, context=step.context,
-                                              params=dict(step.params)))
-    return DemoTaskPlan(
-        task=plan.task, task_description=plan.scene_description, library=plan.library, domain_pddl=plan.domain_pddl,
-        steps=list(steps.values()), conditions=list(conditions.values()),
-        provenance=Provenance(reasoner=plan.provenance.demo_plan_reasoner, ablation=plan.provenance.demo_plan_ablation),
-    )

@@ -1,7 +1,9 @@
 """The Plan (JSON): a new scene's grounded skills with their parameters, object poses and learned conditions.
 
 A planner writes it from a demonstration task plan and a scene; the executor runs it. Every plan in a file was
-validated against its domain from the scene's initial state before it was written.
+validated against its domain from the scene's initial state before it was written. A plan carries the whole
+demonstration task plan it was made from, and the planner's settings, so that executing it from the file re-plans
+exactly as the planner that made it would (recovery cycles, demonstrated parameters, both condition versions).
 """
 
 from __future__ import annotations
@@ -11,16 +13,17 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from lemmo import __version__
 from lemmo.pddl.plan import GroundedSkill
 from lemmo.planning.errors import PlanError
+from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.scene.model import Scene
 from lemmo.utils.atomic import write_text_atomic
 from lemmo.utils.jsonio import read_json_model
 
-PLAN_VERSION = 1
+PLAN_VERSION = 2
 POSE_TOLERANCE_M = 0.001  # a plan's object poses must match the scene it runs in to within this
 
 
@@ -67,8 +70,8 @@ class PlanStep(_Model):
 
 class PlanProvenance(_Model):
     reasoner: str = Field(description="'symbolic' or 'llm:MODEL'")
-    demo_plan_reasoner: str
-    demo_plan_ablation: str
+    engine: str | None = Field(default=None, description="the symbolic planner's engine (it re-plans with it too)")
+    max_rounds: int | None = Field(default=None, ge=1, description="the LLM planner's answers checked per request")
     rounds: int = Field(default=1, description="planning rounds: 1 plus one per rejected answer")
     rejected: list[str] = Field(default_factory=list, description="the validator's reason for each rejected plan")
     duration_s: float = 0.0
@@ -79,14 +82,24 @@ class PlanProvenance(_Model):
 class Plan(_Model):
     """A validated plan for one scene."""
 
-    version: Literal[1] = PLAN_VERSION
+    version: Literal[2] = PLAN_VERSION
     task: str
     library: str
     scene_description: str = ""
     goal: list[str] = Field(description="goal atoms in the scene's order")
     domain_pddl: str
     steps: list[PlanStep]
+    demonstration: DemoTaskPlan = Field(description="the demonstration task plan the plan was made from")
     provenance: PlanProvenance
+
+    @model_validator(mode="after")
+    def _made_from_its_demonstration(self) -> Plan:
+        for field in ("task", "library"):
+            ours, theirs = getattr(self, field), getattr(self.demonstration, field)
+            if ours != theirs:
+                raise ValueError(f"demonstration.{field}: the plan is for '{ours}', its demonstration task plan for "
+                                 f"'{theirs}'")
+        return self
 
     def grounded(self) -> tuple[GroundedSkill, ...]:
         return tuple(step.grounded() for step in self.steps)

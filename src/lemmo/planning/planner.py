@@ -10,7 +10,8 @@
   validator's reason, for at most `max_rounds` rounds, and is never returned. After a failed skill it gets the
   skill's return and the state and decides; its new steps are validated the same way.
 
-`make_planner(spec, demo_plan, ...)` picks one from a reasoner spec (`symbolic`, `llm:MODEL`).
+`make_planner(spec, demo_plan, ...)` picks one from a reasoner spec (`symbolic`, `llm:MODEL`); `planner_for(plan)`
+rebuilds the planner that made a plan from what the plan carries (its demonstration task plan and settings).
 """
 
 from __future__ import annotations
@@ -120,6 +121,7 @@ class _FromDemonstration:
     """What both planners share: the demonstration task plan, its library and learned domain, problems, grounding."""
 
     name = "planner"
+    settings: dict[str, Any] = {}  # what the plan's provenance records of how this planner plans
 
     def __init__(self, demo_plan: DemoTaskPlan):
         self.demo_plan = demo_plan
@@ -136,10 +138,9 @@ class _FromDemonstration:
         return Plan(
             task=scene.task, library=self.demo_plan.library, scene_description=scene.description,
             goal=[g.to_pddl() for g in problem.goal], domain_pddl=self.domain.to_pddl(),
-            steps=ground_steps(self.library, self.demo_plan, scene, grounded, params),
+            steps=ground_steps(self.library, self.demo_plan, scene, grounded, params), demonstration=self.demo_plan,
             provenance=PlanProvenance(
-                reasoner=self.name, demo_plan_reasoner=self.demo_plan.provenance.reasoner,
-                demo_plan_ablation=self.demo_plan.provenance.ablation, rounds=len(rejected) + 1, rejected=rejected,
+                reasoner=self.name, **self.settings, rounds=len(rejected) + 1, rejected=rejected,
                 duration_s=round(time.perf_counter() - started, 3)),
         )
 
@@ -158,6 +159,7 @@ class SymbolicPlanner(_FromDemonstration):
     def __init__(self, demo_plan: DemoTaskPlan, engine: str = "auto"):
         super().__init__(demo_plan)
         self.engine = engine
+        self.settings = {"engine": engine}
         self.cycles = recovery_cycles(demo_plan)
 
     def _solve(self, scene: Scene, state: AbstractState | None = None) -> tuple[GroundedSkill, ...]:
@@ -270,6 +272,7 @@ class LLMPlanner(_FromDemonstration):
             raise LemmoError(f"max_rounds must be at least 1, got {max_rounds}")
         self.client = client
         self.max_rounds = max_rounds
+        self.settings = {"max_rounds": max_rounds}
         self.name = f"llm:{client.config.model}"
 
     def _check(self, scene: Scene, state: AbstractState | None, answer: Sequence[StepAnswer]) -> str | None:
@@ -351,3 +354,12 @@ def make_planner(spec: str, demo_plan: DemoTaskPlan, *, engine: str = "auto", ll
         return SymbolicPlanner(demo_plan, engine)
     config = llm if llm is not None else LLMConfig.from_environment(model=reasoner.model)
     return LLMPlanner(demo_plan, LLMClient(config), max_rounds)
+
+
+def planner_for(plan: Plan, spec: str | None = None, *, llm: LLMConfig | None = None) -> Planner:
+    """The planner that made `plan`, from the demonstration task plan and settings the plan carries; `spec` monitors
+    with another reasoner instead (its settings then take their defaults)."""
+    same = spec is None or spec == plan.provenance.reasoner
+    settings = plan.provenance if same else PlanProvenance(reasoner=spec)
+    return make_planner(spec or plan.provenance.reasoner, plan.demonstration, llm=llm,
+                        engine=settings.engine or "auto", max_rounds=settings.max_rounds or DEFAULT_MAX_ROUNDS)

@@ -110,6 +110,8 @@ def _evidence(d: Demonstration, lib: type[SkillLibrary], domain: Domain, ablatio
     if segmentation is None:
         say("segment: tactile streams -> events and key timestamps")
         segmentation = pipeline.segment_demonstration(d)
+    else:
+        _check_segmentation(d, segmentation)
     keys = segmentation.key_timestamps_s
     say(f"segment: {len(segmentation.events)} event(s), {len(keys)} key timestamp(s)")
     with_status = ablation in ("none", "C")
@@ -117,6 +119,19 @@ def _evidence(d: Demonstration, lib: type[SkillLibrary], domain: Domain, ablatio
     states = observe(d, [d.t_start_s, *times], segmentation if with_status else None)
     frames = key_frames(d, times, [s.statuses() for s in states[1:]])
     return SkillEvidence(**base, frames=frames, states=states, end_s=d.t_end_s, tracks=partial(track, d))
+
+
+def _check_segmentation(d: Demonstration, segmentation: Segmentation) -> None:
+    """ReasoningError unless `segmentation` can be this demonstration's: its sensors are the demonstration's tactile
+    streams and its key timestamps lie within the recording."""
+    where = str(d.path) if d.path else "(in memory)"
+    if set(segmentation.sensors) != set(d.tactile):
+        raise ReasoningError(f"segmentation: sensors {sorted(segmentation.sensors)}, but {where} has the tactile "
+                             f"streams {sorted(d.tactile)}: it is the segmentation of another demonstration")
+    outside = [t for t in segmentation.key_timestamps_s if not d.t_start_s - 1e-6 <= t <= d.t_end_s + 1e-6]
+    if outside:
+        raise ReasoningError(f"segmentation: key timestamps {outside[:3]} s lie outside {where}'s recording "
+                             f"({d.t_start_s:.3f}-{d.t_end_s:.3f} s): it is the segmentation of another demonstration")
 
 
 def _segment_step(lib: type[SkillLibrary], scene, slot: ConditionSlot, steps: list[DemoStep]) -> DemoStep | None:

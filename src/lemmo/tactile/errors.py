@@ -15,3 +15,7 @@ class TactileError(LemmoError):
         self.where = where
         self.problem = problem
         super().__init__(f"{where}: {problem}")
+
+
+class SegmentationFileError(LemmoError):
+    """A segmentation file is missing or malformed."""

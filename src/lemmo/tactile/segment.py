@@ -14,12 +14,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from enum import Enum
+from pathlib import Path
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from lemmo.tactile.errors import TactileError
+from lemmo.tactile.errors import SegmentationFileError, TactileError
 from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
+from lemmo.utils.jsonio import read_json_model
 
 
 class ObjectStatus(str, Enum):
@@ -104,6 +106,13 @@ class Segmentation(BaseModel):
     events: list[TactileEvent]
     timeline: list[StatusInterval]
     key_timestamps_s: list[float] = Field(description="times of the events, sorted, each once")
+
+
+
+def load_segmentation(path: str | Path) -> Segmentation:
+    """Read a segmentation (`lemmo segment --json`, a run folder's segmentation.json); TactileError names the file
+    and each bad field."""
+    return read_json_model(path, Segmentation, SegmentationFileError, "a segmentation (JSON)")
 
 
 @dataclass
