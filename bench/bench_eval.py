@@ -5,7 +5,7 @@ version) or reads a finished run's results file (`--from runs/eval/cable.json`, 
 table, the 20 trials x 5 groups figure (measured, or extrapolated from the mean trial: sequential, and with 2
 workers assuming the trials parallelise perfectly) against the 30 min target, and writes bench/results/eval.json.
 
-    python bench/bench_eval.py [--trials 1] [--clips 2-4] [--condition-trials 1]
+    python bench/bench_eval.py [--trials 1] [--goals 2-4] [--condition-trials 1]
     python bench/bench_eval.py --from runs/eval/cable.json
 """
 
@@ -38,13 +38,13 @@ def _from_run(path: Path) -> dict:
             "condition_trials": sum(e.get(v, {}).get("n", 0) for e in run["conditions"].values() for v in ("before", "after"))}
 
 
-def _run_here(trials: int, clips: str, condition_trials: int) -> dict:
+def _run_here(trials: int, goals: str, condition_trials: int) -> dict:
     from lemmo.eval.runner import EvalConfig, evaluate
 
     os.environ.setdefault("MUJOCO_GL", "egl")
-    lo, _, hi = clips.partition("-")
+    lo, _, hi = goals.partition("-")
     started = time.perf_counter()
-    result = evaluate(EvalConfig(task="cable", trials=trials, clips=(int(lo), int(hi or lo)), condition_trials=condition_trials))
+    result = evaluate(EvalConfig(task="cable", trials=trials, goals=(int(lo), int(hi or lo)), condition_trials=condition_trials))
     wall = time.perf_counter() - started
     per_trial: dict[str, float] = defaultdict(float)
     condition_s = sum(c.wall_s for c in result.condition_trials)
@@ -65,10 +65,10 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--from", dest="source", type=Path, help="a finished `lemmo eval --json` results file")
     parser.add_argument("--trials", type=int, default=1)
-    parser.add_argument("--clips", default="2-4")
+    parser.add_argument("--goals", "--clips", default="2-4")
     parser.add_argument("--condition-trials", type=int, default=1)
     args = parser.parse_args()
-    out = _from_run(args.source) if args.source else _run_here(args.trials, args.clips, args.condition_trials)
+    out = _from_run(args.source) if args.source else _run_here(args.trials, args.goals, args.condition_trials)
     twenty = 20 * out["trial_s"]
     out.update({
         "machine": f"{platform.node()} ({os.cpu_count()} cores), load average {os.getloadavg()[0]:.1f} at the end",

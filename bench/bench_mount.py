@@ -33,7 +33,7 @@ def learn(demo_seed: int):
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.sim.demonstrator import record_cable
+    from lemmo.tasks.cable.demonstrator import record_cable
     from lemmo.skills import CableSkillLibrary
     from lemmo.tactile.pipeline import segment_file
 
@@ -47,8 +47,8 @@ def mount(seed: int, demo_plan_json: str) -> dict:
     """Plan and execute scene `seed`; what the ground truth says about it."""
     from lemmo.planning import SymbolicPlanner, execute
     from lemmo.reasoning.demo_plan import DemoTaskPlan
-    from lemmo.scene import random_cable_scene
-    from lemmo.sim.cable_world import CableWorld, world_spec
+    from lemmo.tasks.cable.scene import random_cable_scene
+    from lemmo.tasks.cable.world import CableWorld, world_spec
     from lemmo.sim.outcome import task_outcome
     from lemmo.sim.sim_robot import SimRobot
 

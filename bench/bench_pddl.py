@@ -19,8 +19,10 @@ from lemmo.pddl.planner import available_engines, solve
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import validate_plan
-from lemmo.scene import random_cable_scene, random_cap_scene
-from lemmo.skills import CableSkillLibrary, CapSkillLibrary
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.utils.atomic import write_text_atomic
 
 RESULTS = Path(__file__).parent / "results" / "pddl.json"

@@ -38,10 +38,10 @@ SEQUENCE = ("move_object", "grasp", "stretch", "insert", "release")
 def record_traces(seeds) -> list[dict]:
     """The insert traces of every clip mounted on the random scenes of `seeds` (a scene stops at its first failed
     skill), each from the push's start (no engage gate while recording: the replay applies it)."""
-    from lemmo.scene import random_cable_scene
-    from lemmo.sim.cable_world import CableWorld, world_spec
+    from lemmo.tasks.cable.scene import random_cable_scene
+    from lemmo.tasks.cable.world import CableWorld, world_spec
     from lemmo.sim.sim_robot import SimRobot
-    from lemmo.sim.trials import FeelStop
+    from lemmo.tasks.cable.trials import FeelStop
     from lemmo.skills import CableSkillLibrary
 
     traces = []
@@ -84,7 +84,7 @@ class _Replay:
 
 def stop_outcome(condition, engage_n: float, trace: dict, push_on_m: float) -> tuple[str, float | None]:
     """'ok' / 'early' / 'missed' and how far above the seat the hand stopped (mm)."""
-    from lemmo.skills.cable import Engaged
+    from lemmo.tasks.cable.skills import Engaged
 
     gate = Engaged(condition, engage_n)
     gate.reset()
@@ -111,9 +111,9 @@ def main() -> None:
     from lemmo.reasoning.sandbox import compile_condition
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.sim.demonstrator import record_cable
+    from lemmo.tasks.cable.demonstrator import record_cable
     from lemmo.skills import CableSkillLibrary
-    from lemmo.skills.cable import InsertParams
+    from lemmo.tasks.cable.skills import InsertParams
     from lemmo.tactile.pipeline import segment_file
     from lemmo.utils.atomic import write_text_atomic
 

@@ -13,10 +13,10 @@ import time
 from pathlib import Path
 
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.sim import cap_world
-from lemmo.sim.cable_world import CableWorld, world_spec
-from lemmo.sim.cap_demonstrator import record_cap
-from lemmo.sim.demonstrator import record_cable
+from lemmo.tasks.cap import world as cap_world
+from lemmo.tasks.cable.world import CableWorld, world_spec
+from lemmo.tasks.cap.demonstrator import record_cap
+from lemmo.tasks.cable.demonstrator import record_cable
 from lemmo.sim.sim_robot import SimRobot
 
 SIM_S = 5.0

@@ -1,4 +1,5 @@
-"""The pipeline sees only what real sensors give: nothing outside sim/ and eval/ reaches the simulator or its truth."""
+"""The layering, asserted: the pipeline sees only what real sensors give (nothing outside sim/, eval/ and the tasks
+reaches the simulator or its truth), and the core names no task (a task is a plugin found through the registry)."""
 
 from __future__ import annotations
 
@@ -8,14 +9,15 @@ from pathlib import Path
 import lemmo
 
 PACKAGE = Path(lemmo.__file__).parent
-WORLD_SIDE = ("sim", "eval")  # may read simulator internals and ground truth
+WORLD_SIDE = ("sim", "eval", "tasks")  # may read simulator internals and ground truth
 FORBIDDEN = {
     "lemmo.sim": "simulator internals",
     "lemmo.demonstration.ground_truth.read_ground_truth": "simulator ground truth",
     "lemmo.scene.physics.draw_physics": "the simulated world's physical parameters",
 }
-# Formats and the CLI may name these (the CLI's `record` command drives the simulator, as a user would).
-ALLOWED_ELSEWHERE = {"cli"}
+# The CLI and the end-to-end pipeline may name these (they drive the simulator, as a user would).
+ALLOWED_ELSEWHERE = {"cli", "pipeline.py"}
+REGISTRY = {"lemmo.tasks", "lemmo.tasks.spec"}  # what the core may import of lemmo.tasks
 
 
 def _imports(path: Path) -> set[str]:
@@ -41,4 +43,33 @@ def test_no_pipeline_module_reads_the_simulated_world():
             for forbidden, what in FORBIDDEN.items():
                 if name == forbidden or name.startswith(forbidden + "."):
                     offenders.append(f"{path.relative_to(PACKAGE)} imports {name} ({what})")
+    assert not offenders, "\n".join(offenders)
+
+
+def _core_modules():
+    for path in PACKAGE.rglob("*.py"):
+        if path.relative_to(PACKAGE).parts[0] != "tasks":
+            yield path
+
+
+def test_the_core_imports_no_task():
+    offenders = []
+    for path in _core_modules():
+        for name in _imports(path):
+            if name.startswith("lemmo.tasks.") and not any(name == r or name.startswith(r + ".") for r in REGISTRY) \
+                    and name.rsplit(".", 1)[0] not in REGISTRY:
+                offenders.append(f"{path.relative_to(PACKAGE)} imports {name}")
+    assert not offenders, "\n".join(offenders)
+
+
+def test_the_core_names_no_registered_task():
+    from lemmo.tasks import task_names
+
+    names = set(task_names())
+    assert {"cable", "cap"} <= names  # the shipped tasks are registered, through their entry points
+    offenders = []
+    for path in _core_modules():
+        for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+            if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in names:
+                offenders.append(f"{path.relative_to(PACKAGE)}:{node.lineno} names the task '{node.value}'")
     assert not offenders, "\n".join(offenders)

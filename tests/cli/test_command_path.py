@@ -6,7 +6,7 @@ from __future__ import annotations
 import pytest
 from typer.testing import CliRunner
 
-from lemmo.cli.execute import SimExecution
+from lemmo.sim.session import SimSession
 from lemmo.cli.main import app
 from lemmo.planning import execute, load_execution_log, load_plan, make_planner
 from lemmo.reasoning.analyzer import analyze
@@ -43,7 +43,7 @@ def _library_path(tmp, task: str):
     demo_plan = analyze(demo_file, task, make_reasoner("symbolic", stateful=True), segmentation=segment_file(demo_file))
     planner = make_planner("symbolic", demo_plan)
     plan = planner.plan(scene)
-    sim = SimExecution(scene, seed=EXECUTION_SEED)
+    sim = SimSession(scene, seed=EXECUTION_SEED)
     try:
         log = execute(plan, sim.robot, scene, planner)
     finally:

@@ -11,7 +11,9 @@ from typer.testing import CliRunner
 from lemmo.cli.main import app
 from lemmo.planning import load_plan
 from lemmo.reasoning.demo_plan import ConditionVersion
-from lemmo.scene import random_cable_scene, random_cap_scene, save_scene
+from lemmo.scene import save_scene
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cap.scene import random_cap_scene
 
 runner = CliRunner()
 
@@ -65,7 +67,7 @@ def test_execute_json_on_a_cap_scene_seats_the_cap_stroke_by_stroke(tmp_path):
 
 def test_demo_refuses_an_unknown_task():
     result = runner.invoke(app, ["demo", "--task", "knot"])
-    assert result.exit_code != 0 and "expected cable or cap" in str(result.exception)
+    assert result.exit_code != 0 and "task 'knot' is not registered; registered tasks: cable, cap" in str(result.exception)
 
 
 def test_execute_json_reports_every_skill_and_the_simulators_ground_truth(files):

@@ -15,7 +15,9 @@ from lemmo.eval import world
 
 
 class BenchWorld:
-    def __init__(self, scene, seed):
+    """Stands in for `lemmo.sim.session.SimSession`."""
+
+    def __init__(self, scene, seed=0, video=False):
         self.robot = CableBench(scene)
 
     def image(self):
@@ -23,6 +25,12 @@ class BenchWorld:
 
     def done(self):
         return dict(self.robot.seated)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        return None
 
 
 def fake_record(task, scene, out, seed):
@@ -39,9 +47,10 @@ def fake_analyze(demo, library, reasoner, ablation="none", segmentation=None, pr
 def install(monkeypatch=None) -> None:
     """Replace record, segment, analyze and the world (with a pytest monkeypatch, or for good in a worker)."""
     import lemmo.reasoning.analyzer as analyzer
+    import lemmo.sim.session as session
     import lemmo.tactile.pipeline as pipeline
 
-    targets = [(world, "record", fake_record), (world, "World", BenchWorld), (pipeline, "segment_file", lambda path: None),
+    targets = [(world, "record", fake_record), (session, "SimSession", BenchWorld), (pipeline, "segment_file", lambda path: None),
                (analyzer, "analyze", fake_analyze)]
     for module, name, value in targets:
         if monkeypatch is not None:

@@ -1,5 +1,6 @@
 from lemmo.eval.reference import Step, judge
-from lemmo.scene import random_cable_scene, random_cap_scene
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cap.scene import random_cap_scene
 
 
 def cable_plan(clips, skip=()):

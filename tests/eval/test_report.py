@@ -12,7 +12,7 @@ from lemmo.eval.conditions import ConditionTrial
 from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.report import readme_section, regroup, results_json, write_report
 from lemmo.eval.runner import EvalConfig, EvalResult, map_tasks, trial_specs
-from lemmo.scene import random_cable_scene
+from lemmo.tasks.cable.scene import random_cable_scene
 
 REQUIRED = {"task", "reasoner", "seed", "trials", "groups", "conditions"}
 GROUP_KEYS = {"reasonableness", "executability", "success", "overall", "n", "ci95"}
@@ -49,7 +49,7 @@ def test_report_files_and_readme_section(monkeypatch, tmp_path):
     assert page.read_text().count("<table>") == 3
     assert {p.name for p in tmp_path.iterdir()} == {"report.html", "tables.md", "table2_cable.png", "table1_cable.png"}
     section = readme_section({"cable": out})
-    assert f"({paper.TABLE_II['cable']['ours']['overall']:.2f})" in section  # the paper's 0.94 beside ours
+    assert f"({paper.table_ii('cable')['ours']['overall']:.2f})" in section  # the paper's 0.94 beside ours
     assert "cable, Group A, reasonableness" not in section  # 0.00 is inside our interval around 0.00
     assert "Table I" not in section.split("Where we differ")[1]  # 0.00 and 0.90 lie inside our intervals
     assert ("cable, Group A, executability: ours 0.00 [0.00, 0.66] vs paper 0.95; our failures: analyze: RuntimeError: "
@@ -74,9 +74,9 @@ def test_lemmo_eval_names_bad_options(tmp_path):
     run = CliRunner().invoke(app, ["eval", "--task", "cable", "--groups", "ours,X", "--json", str(tmp_path / "o.json")])
     assert "--groups: X" in str(run.exception)
     run = CliRunner().invoke(app, ["eval", "--task", "cable", "--clips", "two", "--json", str(tmp_path / "o.json")])
-    assert "--clips 'two'" in str(run.exception)
+    assert "--goals 'two': expected N or MIN-MAX" in str(run.exception)
     run = CliRunner().invoke(app, ["eval", "--task", "cable", "--clips", "3-9", "--json", str(tmp_path / "o.json")])
-    assert "--clips '3-9': expected clip counts between 1 and 6" in str(run.exception)
+    assert "--goals 3-9: expected 1 <= min <= max <= 6" in str(run.exception)
 
 
 def test_a_completed_run_that_left_parts_undone_counts_by_how_many_not_which():

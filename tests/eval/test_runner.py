@@ -5,7 +5,7 @@ from eval import stubs
 
 from lemmo.errors import LemmoError
 from lemmo.eval.runner import EvalConfig, Tally, map_tasks, trial_specs
-from lemmo.scene import random_cable_scene
+from lemmo.tasks.cable.scene import random_cable_scene
 
 
 def config(**kwargs):
@@ -48,13 +48,12 @@ def test_tallies_count_successes_per_group():
 def test_bad_configurations_name_the_option(monkeypatch):
     with pytest.raises(LemmoError, match="--task"):
         EvalConfig(task="sock").check()
-    with pytest.raises(LemmoError, match="--clips"):
-        EvalConfig(task="cable", clips=(3, 2)).check()
+    with pytest.raises(LemmoError, match="--goals 3-2: expected 1 <= min <= max <= 6"):
+        EvalConfig(task="cable", goals=(3, 2)).check()
+    with pytest.raises(LemmoError, match="--goals 1-3: expected 1 <= min <= max <= 2"):
+        EvalConfig(task="cap", goals=(1, 3)).check()
     with pytest.raises(LemmoError, match="--workers and --ray"):
         EvalConfig(task="cable", workers=2, ray_address="local").check()
-    monkeypatch.setattr("importlib.util.find_spec", lambda name: None)  # a simulator without a cap world
-    with pytest.raises(LemmoError, match="no cap world"):
-        EvalConfig(task="cap").check()
 
 
 @pytest.mark.slow

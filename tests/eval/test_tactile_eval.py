@@ -39,7 +39,7 @@ def fingers(kind: str, **script) -> dict[str, PadLoadTrack]:
     return {"left": track(task_script(kind, **script)), "right": track(task_script(kind, mirror=True, **script))}
 
 
-@pytest.mark.parametrize("kind", ["cable", "cap"])
+@pytest.mark.parametrize("kind", ["pull", "twist"])
 def test_scripted_loads_give_the_scripts_events_in_order_and_near_their_times(kind):
     events = true_events("leader", fingers(kind))
     expected = status_changes(task_script(kind))
@@ -63,10 +63,10 @@ def test_a_contact_at_the_start_is_no_grasp_and_a_one_frame_jolt_is_no_event():
 
 
 def test_fingers_are_merged_contact_on_one_finger_is_contact():
-    one = track(task_script("cap"))
-    none = track(LoadScript((LoadPhase(task_script("cap").duration_s, PadLoad()),)))
+    one = track(task_script("twist"))
+    none = track(LoadScript((LoadPhase(task_script("twist").duration_s, PadLoad()),)))
     merged = [e.status.value for e in true_events("robot", {"left": one, "right": none})]
-    assert merged == [status for _, status in status_changes(task_script("cap"))]
+    assert merged == [status for _, status in status_changes(task_script("twist"))]
 
 
 def test_a_torque_below_the_threshold_is_no_event_and_above_it_is():
@@ -83,7 +83,7 @@ def test_a_torque_below_the_threshold_is_no_event_and_above_it_is():
 
 
 def test_true_patterns_follow_the_scripts_phases():
-    script = task_script("cable")
+    script = task_script("pull")
     truth = true_patterns(track(script))
     t_s = np.arange(0.0, script.duration_s, 1.0 / FPS)
     labels = pattern_labels(script, t_s)
@@ -140,7 +140,7 @@ def _write_demo(path, task: str = "cap") -> None:
     loads = {}
     with DemonstrationWriter(path, DemonstrationMeta(task=task, robots=[robot], source="test")) as writer:
         for k, (finger, mirror) in enumerate((("left", False), ("right", True))):
-            script = task_script("cap", mirror=mirror)
+            script = task_script("twist", mirror=mirror)
             synth = TactileImageSynth(seed=40 + k)
             name = f"tactile/{robot}/{finger}"
             writer.set_reference(name, synth.reference_image())
@@ -155,12 +155,12 @@ def test_pad_loads_round_trip_through_the_ground_truth_and_stay_out_of_the_demon
     _write_demo(path)
     truth = read_ground_truth(path)
     assert sorted(truth.tactile_loads) == ["robot/left", "robot/right"]
-    expected = track(task_script("cap"))
+    expected = track(task_script("twist"))
     np.testing.assert_allclose(truth.tactile_loads["robot/left"].array(), expected.array())
     with load(path) as demo:
         assert sorted(demo.tactile) == ["robot/left", "robot/right"]
     events, patterns = demonstration_truth(truth.tactile_loads)
-    assert [e.status.value for e in events] == [s for _, s in status_changes(task_script("cap"))]
+    assert [e.status.value for e in events] == [s for _, s in status_changes(task_script("twist"))]
     assert len(patterns["robot/left"]) == len(expected.t_s)
 
 
@@ -181,9 +181,9 @@ def test_cli_scores_a_cached_recording_and_writes_the_report(tmp_path):
     report = json.loads(out.read_text())
     (cap,) = report["results"]
     assert cap["task"] == "cap" and cap["classifier"] == "analytic" and cap["seeds"] == [7]
-    assert cap["events"]["true_events"] == len(status_changes(task_script("cap")))
+    assert cap["events"]["true_events"] == len(status_changes(task_script("twist")))
     assert cap["events"]["f1"] == 1.0  # a clean scripted grasp-twist-untwist-release
-    assert sum(map(sum, cap["confusion"]["counts"])) == 2 * len(np.arange(0.0, task_script("cap").duration_s, 1 / FPS))
+    assert sum(map(sum, cap["confusion"]["counts"])) == 2 * len(np.arange(0.0, task_script("twist").duration_s, 1 / FPS))
     assert report["best_classifier"] == {"cap": "analytic"}
     assert "under_torque" in json.dumps(report["demos"][0]["by_status"])
 

@@ -3,7 +3,7 @@ from eval import stubs
 
 from lemmo.errors import LemmoError
 from lemmo.eval.trial import TrialSpec, run_trial
-from lemmo.scene import random_cable_scene
+from lemmo.tasks.cable.scene import random_cable_scene
 
 
 def spec(groups=("ours", "A", "C"), index=0):

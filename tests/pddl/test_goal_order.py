@@ -8,8 +8,8 @@ from lemmo.pddl.plan import GroundedSkill, parse_plan
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import validate_plan
-from lemmo.scene import random_cable_scene
-from lemmo.skills import CableSkillLibrary
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cable.skills import CableSkillLibrary
 
 
 def _compiled(n_clips=3):

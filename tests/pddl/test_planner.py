@@ -12,9 +12,12 @@ from lemmo.pddl.planner import ENGINES, PlanningError, available_engines, resolv
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import validate_plan
-from lemmo.scene import default_scene_path, load_scene, random_cable_scene, random_cap_scene
-from lemmo.scene.workspace import MAX_RANDOM_CLIPS
-from lemmo.skills import CableSkillLibrary, CapSkillLibrary
+from lemmo.scene import default_scene_path, load_scene
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.tasks.cable.scene import MAX_RANDOM_CLIPS
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 ENGINES_HERE = available_engines()
 CABLE = domain_from_library(CableSkillLibrary)

@@ -9,8 +9,11 @@ from lemmo.pddl.domain import Atom
 from lemmo.pddl.errors import PddlError
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
-from lemmo.scene import default_scene_path, load_scene, random_cable_scene, random_cap_scene
-from lemmo.skills import CableSkillLibrary, CapSkillLibrary
+from lemmo.scene import default_scene_path, load_scene
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 
 @pytest.fixture

@@ -7,7 +7,8 @@ import pytest
 from lemmo.pddl.errors import PddlError
 from lemmo.pddl.reader import parse_domain, read_domain
 from lemmo.pddl.skill_domain import domain_from_library
-from lemmo.skills import CableSkillLibrary, CapSkillLibrary
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 LLM_DOMAIN = """\
 (define (domain cable)

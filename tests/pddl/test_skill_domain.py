@@ -7,7 +7,9 @@ import pytest
 from lemmo.pddl.domain import Literal, Parameter
 from lemmo.pddl.errors import PddlError
 from lemmo.pddl.skill_domain import check_domain, domain_from_library
-from lemmo.skills import CableSkillLibrary, CapSkillLibrary, SkillLibrary, skill
+from lemmo.skills import SkillLibrary, skill
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 
 def test_the_cable_domain_translates_each_skill():

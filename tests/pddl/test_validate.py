@@ -9,8 +9,10 @@ from lemmo.pddl.plan import parse_plan
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import PlanRejected, validate_plan
-from lemmo.scene import default_scene_path, load_scene, random_cap_scene
-from lemmo.skills import CableSkillLibrary, CapSkillLibrary
+from lemmo.scene import default_scene_path, load_scene
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 DEMO_PLAN = """
 (move_object cable clip1)

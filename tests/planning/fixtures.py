@@ -6,7 +6,8 @@ from __future__ import annotations
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, DemoTaskPlan, LearnedCondition, LearnedPrecondition, Provenance
 from lemmo.scene import load_scene, default_scene_path
-from lemmo.skills import CableSkillLibrary, CapSkillLibrary
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 INSERTED = '''def is_inserted(p, s):
     f = p.resistance_force_n()

@@ -11,7 +11,8 @@ from planning.fixtures import cable_demo_plan, cap_demo_plan, llm_client
 from support.chat_server import Reply
 
 from lemmo.planning import ExecutionBounds, ExecutionError, LLMPlanner, PlanningFailed, SymbolicPlanner, execute
-from lemmo.scene import random_cable_scene, random_cap_scene
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cap.scene import random_cap_scene
 
 
 def _run(scene, demo, bench=None, bounds=ExecutionBounds(), planner=None):

@@ -9,9 +9,9 @@ from planning.doubles import CableBench
 
 from lemmo.planning.monitor import MonitoredTogetherController, monitored
 from lemmo.reasoning.sandbox import compile_condition
-from lemmo.skills.cable import Engaged
+from lemmo.tasks.cable.skills import Engaged
 from lemmo.skills.conditions import ForceAbove, ForceBelow
-from lemmo.scene import random_cable_scene
+from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.skills.controller import Outcome, PushesTogether
 
 PULL = np.array([0.0, -1.0, 0.0])

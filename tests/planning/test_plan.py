@@ -10,7 +10,8 @@ from planning.fixtures import cable_demo_plan, cap_demo_plan
 from lemmo.planning import PlanError, SymbolicPlanner, load_plan, planner_for
 from lemmo.planning.planner import recovery_cycles
 from lemmo.reasoning.demo_plan import DemoStep
-from lemmo.scene import random_cable_scene, random_cap_scene
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cap.scene import random_cap_scene
 
 
 @pytest.fixture(scope="module")

@@ -14,7 +14,8 @@ from support.chat_server import Reply
 from lemmo.llm import LLMConfigError
 from lemmo.pddl.validate import validate_plan
 from lemmo.planning import LLMPlanner, PlanningFailed, SymbolicPlanner, make_planner
-from lemmo.scene import random_cable_scene, random_cap_scene
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cap.scene import random_cap_scene
 
 
 @pytest.mark.parametrize("seed, n_clips", [(11, 3), (12, 6)])

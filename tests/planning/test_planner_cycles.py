@@ -16,7 +16,7 @@ from lemmo.planning.log import SkillRecord
 from lemmo.planning.planner import CYCLES_PER_DEMONSTRATED, MIN_CYCLES, RecoveryCycle, recovery_cycles
 from lemmo.planning.state import after_skill, initial_state
 from lemmo.reasoning.demo_plan import DemoStep, DemoTaskPlan
-from lemmo.scene import random_cap_scene
+from lemmo.tasks.cap.scene import random_cap_scene
 
 
 def cycling_demo_plan(cycles: int) -> DemoTaskPlan:

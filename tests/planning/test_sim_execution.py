@@ -14,7 +14,7 @@ import pytest
 from planning.fixtures import cable_demo_plan
 
 from lemmo.planning import SymbolicPlanner, execute
-from lemmo.scene import random_cable_scene
+from lemmo.tasks.cable.scene import random_cable_scene
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 SWEEP = [(i, 3 + i % 4) for i in range(10)]  # (seed, clips)
@@ -26,7 +26,7 @@ def learned(tmp_path_factory):
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.sim.demonstrator import record_cable
+    from lemmo.tasks.cable.demonstrator import record_cable
     from lemmo.skills import CableSkillLibrary
     from lemmo.tactile.pipeline import segment_file
 
@@ -38,7 +38,7 @@ def learned(tmp_path_factory):
 
 
 def _execute(seed, n_clips, demo_plan):
-    from lemmo.sim.cable_world import CableWorld, world_spec
+    from lemmo.tasks.cable.world import CableWorld, world_spec
     from lemmo.sim.outcome import task_outcome
     from lemmo.sim.sim_robot import SimRobot
 

@@ -8,7 +8,7 @@ from lemmo.pddl.domain import Atom
 from lemmo.pddl.plan import GroundedSkill
 from lemmo.planning import SymbolicPlanner
 from lemmo.planning.state import after_skill, initial_state, perceived
-from lemmo.scene import random_cable_scene
+from lemmo.tasks.cable.scene import random_cable_scene
 
 
 def _setup():

@@ -14,7 +14,7 @@ from lemmo.reasoning.analyzer import analyze
 from lemmo.reasoning.signals import resistance
 from lemmo.reasoning.symbolic import SymbolicReasoner
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.skills import CableSkillLibrary
+from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.tactile.pipeline import segment_file
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the recorder renders the camera offscreen
@@ -26,7 +26,7 @@ pytestmark = pytest.mark.slow
 @pytest.fixture(scope="module")
 def cable_recording(tmp_path_factory):
     """The seed-0 cable demonstration and the symbolic task plans (plain and stateful insert), made once."""
-    from lemmo.sim.demonstrator import record_cable
+    from lemmo.tasks.cable.demonstrator import record_cable
 
     path = tmp_path_factory.mktemp("cable") / "cable.h5"
     report = record_cable(load_scene(default_scene_path("cable")), path, seed=0)

@@ -11,7 +11,7 @@ from lemmo.demonstration.ground_truth import read_ground_truth
 from lemmo.reasoning.analyzer import analyze
 from lemmo.reasoning.reasoner import make_reasoner
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.skills import CapSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.tactile.pipeline import segment_file
 from lemmo.tactile.segment import EventStatus
 
@@ -22,7 +22,7 @@ LIBRARY_SKILLS = set(CapSkillLibrary.skill_specs())
 @pytest.fixture(scope="session")
 def cap_recording(tmp_path_factory):
     """The cap demonstration (seed 3), its segmentation and the symbolic reasoner's task plan, made once."""
-    from lemmo.sim.cap_demonstrator import record_cap
+    from lemmo.tasks.cap.demonstrator import record_cap
 
     path = tmp_path_factory.mktemp("cap") / "cap.h5"
     report = record_cap(load_scene(default_scene_path("cap")), path, seed=3)
@@ -74,15 +74,15 @@ def test_the_learned_tighten_threshold_lies_between_the_running_and_the_seating_
 
 def test_the_learned_plan_seats_both_caps_of_a_new_scene(cap_recording):
     """Record -> analyze -> plan a new scene -> execute: the recording is the session's, the execution ~20 s."""
-    from lemmo.cli.execute import SimExecution
+    from lemmo.sim.session import SimSession
     from lemmo.planning import execute, make_planner
-    from lemmo.scene import random_cap_scene
+    from lemmo.tasks.cap.scene import random_cap_scene
 
     _, _, _, demo_plan = cap_recording
     scene = random_cap_scene(1)
     planner = make_planner("symbolic", demo_plan)
     plan = planner.plan(scene)
-    sim = SimExecution(scene, seed=1)
+    sim = SimSession(scene, seed=1)
     try:
         log = execute(plan, sim.robot, scene, planner)
         outcome = sim.outcome()

@@ -12,7 +12,7 @@ from lemmo.llm import LLMAnswerError, LLMClient, LLMConfig, LLMError
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.reasoning.analyzer import analyze
 from lemmo.reasoning.llm_reasoner import LLMReasoner
-from lemmo.skills import CableSkillLibrary
+from lemmo.tasks.cable.skills import CableSkillLibrary
 
 SEQUENCE = ["move_object", "grasp", "stretch", "insert", "release"]
 

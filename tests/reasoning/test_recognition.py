@@ -7,7 +7,8 @@ from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.reasoning.recognition import Observation, learned_preconditions, recognize, skill_kinds
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.skills import CableSkillLibrary, CapSkillLibrary
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 
 def _setup(library, task):

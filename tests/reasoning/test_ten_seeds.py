@@ -12,7 +12,8 @@ from lemmo.demonstration.ground_truth import read_ground_truth
 from lemmo.reasoning.analyzer import analyze
 from lemmo.reasoning.symbolic import SymbolicReasoner
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.skills import CableSkillLibrary, CapSkillLibrary
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.tactile.pipeline import segment_file
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the recorder renders the camera offscreen
@@ -21,8 +22,8 @@ SEEDS = range(10)
 
 
 def _recorded(task: str, seed: int, folder):
-    from lemmo.sim.cap_demonstrator import record_cap
-    from lemmo.sim.demonstrator import record_cable
+    from lemmo.tasks.cap.demonstrator import record_cap
+    from lemmo.tasks.cable.demonstrator import record_cable
 
     record, library = (record_cable, CableSkillLibrary) if task == "cable" else (record_cap, CapSkillLibrary)
     path = folder / f"{task}_{seed}.h5"

@@ -10,7 +10,7 @@ from planning.fixtures import cable_demo_plan
 from lemmo.planning import SymbolicPlanner, execute
 from lemmo.report import plots
 from lemmo.report.html import ReportInputs, render_report
-from lemmo.scene import random_cable_scene
+from lemmo.tasks.cable.scene import random_cable_scene
 
 PNG = b"\x89PNG\r\n\x1a\n"
 

@@ -48,12 +48,12 @@ def test_round_trip_through_yaml(tmp_path):
         ("position: [0.55,  0.05, 0.0]", "position: [2.0, 0.05, 0.0]", r"objects\[2\]\.position: .*outside the reachable workspace"),
         ("yaw_deg: 10}", "yaw_deg: ten}", r"objects\[2\]\.yaw_deg: Input should be a valid number"),
         ("version: 1", "version: 2", r"version: Input should be 1"),
-        ("task: cable ", "task: knot ", r"task: Input should be 'cable' or 'cap'"),
+        ("task: cable ", "task: knot ", r"task: task 'knot' is not registered; registered tasks: cable, cap$"),
         ("goal: [clip1, clip2]", "goal: [clip1, clip9]", r"goal\[1\] names 'clip9', which is not an object"),
         ("goal: [clip1, clip2]", "goal: [cable]", r"goal\[0\] names 'cable' of type 'cable'; goals are clips"),
         ("name: clip2", "name: clip1", r"object names must be unique; repeated: \['clip1'\]"),
         ("physics: {seed: 7}", "physics: {seed: 7, gravity: 3}", r"physics: .*unknown physics parameter 'gravity'"),
-        ("{name: cable, type: cable}", "{name: cable, type: rope}", r"objects\[0\]: .*'cable', 'clip', 'bottle', 'cap'"),
+        ("{name: cable, type: cable}", "{name: cable, type: rope}", r"objects\[0\] \('cable'\) has type 'rope', a cable scene takes \['cable', 'clip'\]"),
         ("{name: cable, type: cable}", "{name: cable, type: cable, colour: blue}", r"objects\[0\]\.colour: Extra inputs"),
         ("{name: cable, type: cable}", "{name: bottle, type: bottle, position: [0.5, 0, 0]}", r"objects\[0\] \('bottle'\) has type 'bottle'"),
     ],
@@ -76,5 +76,5 @@ def test_unreadable_files_are_named(tmp_path):
 
 
 def test_unknown_default_task_is_named():
-    with pytest.raises(SceneError, match="no default scene for task 'knot'"):
+    with pytest.raises(SceneError, match="task 'knot' is not registered"):
         default_scene_path("knot")

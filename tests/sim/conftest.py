@@ -1,7 +1,7 @@
 import pytest
 
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.sim.cable_world import CableWorld, world_spec
+from lemmo.tasks.cable.world import CableWorld, world_spec
 from lemmo.sim.sim_robot import SimRobot
 
 

@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-from lemmo.scene import random_cable_scene
-from lemmo.sim.cable_world import CableWorld, world_spec
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cable.world import CableWorld, world_spec
 
 
 def test_world_follows_the_scene_and_starts_with_the_leader_holding_the_cable(demo_scene, robot):

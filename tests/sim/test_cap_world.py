@@ -5,10 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lemmo.scene import random_cap_scene
-from lemmo.sim.cap_world import ROBOT, CapWorld, world_spec
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.tasks.cap.world import ROBOT, CapWorld, world_spec
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.skills import CapSkillLibrary, TorqueAbove
+from lemmo.skills import TorqueAbove
+from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.skills.controller import Outcome
 
 

@@ -12,11 +12,11 @@ import pytest
 from lemmo.reasoning.conditions import ConditionSlot, peak_drop_source
 from lemmo.reasoning.sandbox import compile_condition
 from lemmo.reasoning.thresholds import peak_drop
-from lemmo.scene import random_cable_scene
-from lemmo.sim.cable_world import CableWorld, world_spec
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cable.world import CableWorld, world_spec
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.sim.trials import FeelStop
-from lemmo.skills import CableSkillLibrary
+from lemmo.tasks.cable.trials import FeelStop
+from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.skills.controller import Outcome
 
 SEQUENCE = ("move_object", "grasp", "stretch", "insert", "release")

@@ -188,18 +188,18 @@ def test_a_load_script_interpolates_its_phases_and_renders_at_the_frame_rate():
 
 
 def test_task_scripts_list_the_status_changes_they_make():
-    cable = status_changes(task_script("cable", hold_s=0.7))
+    cable = status_changes(task_script("pull", hold_s=0.7))
     assert [s for _, s in cable] == ["grasped", "under_linear_force", "grasped", "released", "contact_ended"]
     assert [round(t, 2) for t, _ in cable] == [0.6, 1.7, 3.2, 3.9, 4.2]
-    assert "under_torque" in [s for _, s in status_changes(task_script("cap"))]
-    left, right = task_script("cable"), task_script("cable", mirror=True)
+    assert "under_torque" in [s for _, s in status_changes(task_script("twist"))]
+    left, right = task_script("pull"), task_script("pull", mirror=True)
     assert left.phases[3].end.shear_force_n[0] == -right.phases[3].end.shear_force_n[0]
     with pytest.raises(TactileError, match="kind"):
         task_script("peg")
 
 
 def test_pattern_labels_follow_the_phases_and_what_they_leave_held():
-    script = task_script("cap", hold_s=0.7)  # idle .6, grasp .4, hold .7, twist .6, hold .6, untwist .3, hold .7, ...
+    script = task_script("twist", hold_s=0.7)  # idle .6, grasp .4, hold .7, twist .6, hold .6, untwist .3, hold .7, ...
     times = [0.3, 0.8, 1.4, 2.0, 2.6, 3.1, 3.5, 4.0, 4.5]
     assert pattern_labels(script, times) == [
         "no_contact", "sourcing", "sourcing", "twisted_flow", "twisted_flow", "twisted_flow", "sourcing", "sinking",

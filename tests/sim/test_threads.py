@@ -7,10 +7,11 @@ import pytest
 
 from lemmo.scene import default_scene_path, load_scene
 from lemmo.scene.model import Scene
-from lemmo.sim.cap_world import CapWorld, world_spec
+from lemmo.tasks.cap.world import CapWorld, world_spec
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.sim.threads import ThreadSpec
-from lemmo.skills import CapSkillLibrary, TorqueAbove
+from lemmo.tasks.cap.threads import ThreadSpec
+from lemmo.skills import TorqueAbove
+from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.skills.controller import Outcome
 
 

@@ -8,9 +8,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from lemmo.scene import random_cable_scene
+from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.sim.tactile import TactileImageSynth
-from lemmo.sim.trials import TrialConfig, insertion_trial
+from lemmo.tasks.cable.trials import TrialConfig, insertion_trial
 from lemmo.skills.controller import Outcome
 
 

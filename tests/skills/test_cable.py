@@ -8,9 +8,11 @@ import pytest
 from lemmo.geometry import Pose
 from lemmo.reasoning.conditions import ConditionSlot, peak_drop_source
 from lemmo.reasoning.sandbox import compile_condition
-from lemmo.scene import default_scene_path, load_scene, random_cable_scene
-from lemmo.skills import CableSkillLibrary, ForceAbove, ForceBelow
-from lemmo.skills.cable import Engaged
+from lemmo.scene import default_scene_path, load_scene
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.skills import ForceAbove, ForceBelow
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cable.skills import Engaged
 from lemmo.skills.conditions import AllOf, AnyOf, Travelled
 from lemmo.skills.controller import Outcome
 

@@ -5,8 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lemmo.scene import default_scene_path, load_scene, random_cap_scene
-from lemmo.skills import CapSkillLibrary, TorqueAbove
+from lemmo.scene import default_scene_path, load_scene
+
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.skills import TorqueAbove
+from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.skills.controller import Outcome
 
 

@@ -7,8 +7,10 @@ from dataclasses import dataclass
 import pytest
 
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.skills import CableSkillLibrary, CapSkillLibrary, ForceAbove, ForceBelow, SkillError, SkillLibrary, skill
+from lemmo.skills import ForceAbove, ForceBelow, SkillError, SkillLibrary, skill
 from lemmo.skills.controller import Outcome
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 
 @dataclass(frozen=True)

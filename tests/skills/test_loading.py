@@ -6,7 +6,11 @@ import textwrap
 
 import pytest
 
-from lemmo.skills import SHIPPED, CableSkillLibrary, CapSkillLibrary, ObjectSkillLibrary, SkillError, load_library
+from lemmo.skills import ObjectSkillLibrary, SkillError, load_library, named_libraries
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 USER_LIBRARY = '''
 from dataclasses import dataclass
@@ -30,7 +34,7 @@ def test_shipped_libraries_by_name():
     assert load_library("cable") is CableSkillLibrary
     assert load_library("cap") is CapSkillLibrary
     assert load_library("objects") is ObjectSkillLibrary
-    assert set(SHIPPED) == {"objects", "cable", "cap"}
+    assert {"objects", "cable", "cap"} <= set(named_libraries())  # the generic one and every registered task's
 
 
 def test_a_users_library_file(tmp_path):
@@ -52,13 +56,13 @@ def test_a_file_with_two_libraries_needs_a_class_name(tmp_path):
 
 
 def test_a_module_by_import_name():
-    assert load_library("lemmo.skills.cap") is CapSkillLibrary
+    assert load_library("lemmo.tasks.cap.skills") is CapSkillLibrary
 
 
 def test_unknown_names_and_broken_files_are_reported(tmp_path):
     with pytest.raises(SkillError, match="no such file"):
         load_library(str(tmp_path / "missing.py"))
-    with pytest.raises(SkillError, match="not a shipped library"):
+    with pytest.raises(SkillError, match="not a library by name"):
         load_library("no_such_library_module")
     broken = tmp_path / "broken.py"
     broken.write_text(textwrap.dedent("""

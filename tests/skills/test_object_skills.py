@@ -6,8 +6,10 @@ import numpy as np
 import pytest
 
 from lemmo.geometry import Pose
-from lemmo.scene import default_scene_path, load_scene, random_cap_scene
-from lemmo.skills import CableSkillLibrary, ObjectSkillLibrary, SkillError
+from lemmo.scene import default_scene_path, load_scene
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.skills import ObjectSkillLibrary, SkillError
+from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.skills.controller import Outcome
 from lemmo.skills.object_skills import top_down, yaw_of
 

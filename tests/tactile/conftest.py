@@ -34,9 +34,9 @@ def recorder():
 
 @pytest.fixture(scope="session")
 def cable_pair():
-    return two_fingers("cable", seed=21)
+    return two_fingers("pull", seed=21)
 
 
 @pytest.fixture(scope="session")
 def cap_pair():
-    return two_fingers("cap", seed=31)
+    return two_fingers("twist", seed=31)

@@ -83,7 +83,7 @@ def test_a_simulated_cable_demonstration_has_events_at_its_grasps_stretches_and_
     from lemmo.demonstration.ground_truth import read_ground_truth
     from lemmo.eval.tactile import demonstration_truth
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.sim.demonstrator import record_cable
+    from lemmo.tasks.cable.demonstrator import record_cable
 
     report = record_cable(load_scene(default_scene_path("cable")), tmp_path / "cable.h5", seed=0)
     seg = segment_file(report.path, workers=2)

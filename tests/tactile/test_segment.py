@@ -33,7 +33,7 @@ def test_scripted_tasks_give_every_event_within_the_tolerance(pair, request):
     assert ObjectStatus.GAP not in statuses
 
 
-@pytest.mark.parametrize("kind", ["cable", "cap"])
+@pytest.mark.parametrize("kind", ["pull", "twist"])
 def test_harsher_imaging_and_lighter_loads_still_segment(kind, recorder):
     """More noise and blur, faster illumination drift, a lighter grip and a smaller pull or twist than the defaults."""
     harsh = GelPadConfig(noise_std_gray=4.0, blur_sigma_px=1.3, illumination_drift=0.15, illumination_period_s=4.0)

@@ -10,24 +10,23 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from lemmo.errors import LemmoError
-from lemmo.scene.workspace import MAX_RANDOM_CLIPS
 
 
-def _clips(text: str) -> tuple[int, int]:
+def _goals(text: str | None) -> tuple[int, int] | None:
+    if text is None:
+        return None
     try:
         lo, _, hi = text.partition("-")
         bounds = int(lo), int(hi or lo)
     except ValueError:
-        raise LemmoError(f"--clips {text!r}: expected N or MIN-MAX, e.g. 2-4") from None
-    if not 1 <= bounds[0] <= bounds[1] <= MAX_RANDOM_CLIPS:
-        raise LemmoError(f"--clips {text!r}: expected clip counts between 1 and {MAX_RANDOM_CLIPS}, the smaller first")
+        raise LemmoError(f"--goals {text!r}: expected N or MIN-MAX, e.g. 2-4") from None
     return bounds
 
 
 def register(app: typer.Typer) -> None:
     @app.command("eval")
     def eval_(
-        task: str = typer.Option(..., "--task", help="cable or cap."),
+        task: str = typer.Option(..., "--task", help="A task with a simulator (lemmo task list)."),
         json_out: Path = typer.Option(..., "--json", help="Write the results (JSON) here."),
         trials: int | None = typer.Option(None, "--trials", help="Trials per group (default 20, or one per --scenes file)."),
         groups: str = typer.Option("ours,A,B,C,D", "--groups", help="Comma-separated: ours, A, B, C, D."),
@@ -35,7 +34,7 @@ def register(app: typer.Typer) -> None:
         stateful: bool = typer.Option(True, "--stateful/--plain", help="Symbolic: insert conditions as peak-then-drop (default) or the paper's plain threshold."),
         seed: int = typer.Option(0, "--seed", help="Seed every trial's seeds are derived from."),
         scenes: Path | None = typer.Option(None, "--scenes", help="Folder of scene files (YAML) used instead of random scenes."),
-        clips: str = typer.Option("2-4", "--clips", help="Clips per random cable scene: N or MIN-MAX."),
+        goals: str | None = typer.Option(None, "--goals", "--clips", help="Goal objects per random scene (a cable scene's clips): N or MIN-MAX; default: the task's own."),
         condition_trials: int | None = typer.Option(None, "--condition-trials", help="Table I trials per row and version (default --trials; 0 skips)."),
         workers: int = typer.Option(1, "--workers", min=1, help="Run trials in this many processes."),
         ray: bool = typer.Option(False, "--ray", help="Run trials as Ray tasks (a local cluster unless --ray-address)."),
@@ -56,7 +55,7 @@ def register(app: typer.Typer) -> None:
         n = trials if trials is not None else (len(scene_dicts) if scene_dicts else 20)
         config = EvalConfig(
             task=task, trials=n, groups=tuple(g.strip() for g in groups.split(",") if g.strip()), reasoner=reasoner,
-            stateful=stateful, seed=seed, scenes=scene_dicts, clips=_clips(clips), condition_trials=n if condition_trials is None else condition_trials,
+            stateful=stateful, seed=seed, scenes=scene_dicts, goals=_goals(goals), condition_trials=n if condition_trials is None else condition_trials,
             workers=workers, ray_address=(ray_address or "local") if ray or ray_address else None,
         )  # fmt: skip
         console = Console(stderr=True)

@@ -1,82 +1,16 @@
 """`lemmo execute`: run a plan in the simulated world, skill by skill, with the planner monitoring each return.
 
-This module is also where the CLI meets the simulator (`SimExecution`): the world built from the scene, its
-robot, the camera frames for the video, and the ground-truth outcome — none of which the pipeline sees.
+The simulated world comes from `lemmo.sim.session.SimSession` (the task's world, its robot, the simulator's
+ground truth, which the pipeline never sees).
 """
 
 from __future__ import annotations
 
 import json
-import os
 from pathlib import Path
 
-import numpy as np
 import typer
 from rich.console import Console
-
-from lemmo.errors import LemmoError
-from lemmo.scene.model import Scene
-
-VIDEO_SIZE_PX = (320, 240)
-VIDEO_RATE_HZ = 2.0  # frames per simulated second: offscreen rendering costs ~0.14 s a frame on a 2-core machine
-VIDEO_SPEEDUP = 5.0  # the video plays this much faster than the execution
-class SimExecution:
-    """A simulated world for a scene: `robot` is the RobotController the executor drives."""
-
-    def __init__(self, scene: Scene, seed: int = 0, video: bool = False):
-        os.environ.setdefault("MUJOCO_GL", "egl")
-        if scene.task not in ("cable", "cap"):
-            raise LemmoError(f"the simulator has no {scene.task} world: only cable and cap scenes can be executed")
-        import mujoco
-
-        from lemmo.sim import cable_world, cap_world
-        from lemmo.sim.recorder import CAMERA_NAME
-        from lemmo.sim.sim_robot import SimRobot
-
-        self.scene = scene
-        if scene.task == "cable":
-            self.world = cable_world.CableWorld(cable_world.world_spec(scene), seed=seed)
-        else:
-            self.world = cap_world.CapWorld(cap_world.world_spec(scene), seed=seed)
-        self.robot = SimRobot(self.world)
-        self.fps = VIDEO_RATE_HZ * VIDEO_SPEEDUP
-        self.frames: list[np.ndarray] = []
-        self._next_frame_s = 0.0
-        width, height = VIDEO_SIZE_PX
-        self._renderer = mujoco.Renderer(self.world.model, height=height, width=width)
-        self._camera = CAMERA_NAME
-        if video:
-            self.world.camera_listeners.append(self._on_camera)
-
-    def _on_camera(self, sample) -> None:
-        if sample.t_s >= self._next_frame_s:
-            self.frames.append(self.image())
-            self._next_frame_s = sample.t_s + 1.0 / VIDEO_RATE_HZ
-
-    def image(self) -> np.ndarray:
-        """The third-person camera's view now (RGB)."""
-        self._renderer.update_scene(self.world.data, camera=self._camera)
-        return self._renderer.render().copy()
-
-    def outcome(self):
-        from lemmo.sim.outcome import task_outcome
-
-        return task_outcome(self.robot, self.scene)
-
-    def close(self) -> None:
-        self._renderer.close()
-
-
-def scene_image(scene: Scene) -> np.ndarray | None:
-    """The camera image of a new scene for the LLM planner (None where the simulator has no world for it)."""
-    if scene.task not in ("cable", "cap"):
-        return None
-    sim = SimExecution(scene)
-    try:
-        return sim.image()
-    finally:
-        sim.close()
-
 
 def print_record(console: Console, record) -> None:
     """One line per executed skill."""
@@ -115,19 +49,19 @@ def register(app: typer.Typer) -> None:
         from lemmo.planning import execute as run_plan
         from lemmo.planning import load_plan, planner_for
         from lemmo.scene import load_scene
+        from lemmo.sim.session import SimSession
+        from lemmo.tasks import simulated_task
 
         loaded_plan = load_plan(plan)
         loaded = load_scene(scene)
         loaded_plan.check_scene(loaded, plan)
         planner = planner_for(loaded_plan, reasoner)
+        simulated_task(loaded.task)
         console = Console()
-        sim = SimExecution(loaded, seed=seed)
-        try:
+        with SimSession(loaded, seed=seed) as sim:
             log = run_plan(loaded_plan, sim.robot, loaded, planner,
                            progress=None if as_json else (lambda r: print_record(console, r)))
             outcome = sim.outcome()
-        finally:
-            sim.close()
         if log_out is not None:
             log.save(log_out)
         if as_json:

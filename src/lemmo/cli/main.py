@@ -47,6 +47,7 @@ from lemmo.cli import plan as _plan  # noqa: E402
 from lemmo.cli import execute as _execute  # noqa: E402
 from lemmo.cli import demo as _demo  # noqa: E402
 from lemmo.cli import eval as _eval  # noqa: E402
+from lemmo.cli import task as _task  # noqa: E402
 
 _inspect.register(app)
 app.add_typer(_scene.app, name="scene")
@@ -61,6 +62,7 @@ _plan.register(app)
 _execute.register(app)
 _demo.register(app)
 _eval.register(app)
+app.add_typer(_task.app, name="task")
 
 
 def run() -> None:

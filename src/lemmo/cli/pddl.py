@@ -15,12 +15,12 @@ from lemmo.pddl.reader import read_domain
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import validate_plan
 from lemmo.scene import load_scene
-from lemmo.skills import SHIPPED, load_library
+from lemmo.skills import load_library, named_libraries
 from lemmo.utils.atomic import write_text_atomic
 
 app = typer.Typer(help="PDDL domains from skill libraries, planning and plan validation.", no_args_is_help=True)
 
-_LIBRARY_HELP = f"a shipped library ({', '.join(SHIPPED)}), a .py file or a module, optionally ':ClassName'"
+_LIBRARY_HELP = "a library by name (a registered task's, or 'objects'), a .py file or a module, optionally ':ClassName'"
 
 
 def _with_preconditions(domain: Domain, added: list[str]) -> Domain:

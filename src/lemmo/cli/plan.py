@@ -21,8 +21,7 @@ def register(app: typer.Typer) -> None:
         from lemmo.planning import make_planner
         from lemmo.reasoning.demo_plan import load_demo_plan
         from lemmo.scene import load_scene
-
-        from lemmo.cli.execute import scene_image
+        from lemmo.sim.session import scene_image
 
         loaded = load_scene(scene)
         planner = make_planner(reasoner, load_demo_plan(demo_plan), engine=engine, max_rounds=max_rounds)

@@ -8,13 +8,14 @@ from pathlib import Path
 import typer
 
 from lemmo.scene import default_scene_path, load_scene
+from lemmo.tasks import DEFAULT_TASK
 
 
 def register(app: typer.Typer) -> None:
     @app.command("record")
     def record(
         out: Path = typer.Option(..., "--out", help="Demonstration file to write (HDF5)."),
-        task: str = typer.Option("cable", "--task", help="Task to demonstrate: cable or cap."),
+        task: str = typer.Option(DEFAULT_TASK, "--task", help="Task to demonstrate: a task with a simulator (lemmo task list)."),
         scene: Path | None = typer.Option(None, "--scene", help="Scene file (default: the task's shipped demonstration scene)."),
         seed: int = typer.Option(0, "--seed", help="Seed of the demonstrator's variation and the sensor noise."),
         preview: Path | None = typer.Option(None, "--preview", help="Also write a contact sheet (PNG) and a video (MP4) into this folder."),
@@ -22,16 +23,13 @@ def register(app: typer.Typer) -> None:
         """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
         os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the recorder renders offscreen
         from lemmo.errors import SceneError
-        from lemmo.sim.cap_demonstrator import record_cap
-        from lemmo.sim.demonstrator import record_cable
+        from lemmo.tasks import simulated_task
 
-        recorders = {"cable": record_cable, "cap": record_cap}
-        if task not in recorders:
-            raise SceneError(None, f"--task {task!r}: simulated tasks are {sorted(recorders)}")
+        simulator = simulated_task(task).simulator
         loaded = load_scene(scene or default_scene_path(task))
         if loaded.task != task:
             raise SceneError(scene, f"task: the scene is a '{loaded.task}' scene, --task asked for '{task}'")
-        report = recorders[task](loaded, out, seed=seed, preview_dir=preview)
+        report = simulator.record(loaded, out, seed=seed, preview_dir=preview)
         seated = ", ".join(f"{k}: {'seated' if v else 'not seated'}" for k, v in report.seated.items())
         typer.echo(f"wrote {report.path} ({report.duration_s:.1f} s simulated in {report.wall_s:.1f} s; {seated})")
         if report.preview is not None:

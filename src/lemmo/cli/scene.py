@@ -6,8 +6,8 @@ from pathlib import Path
 
 import typer
 
-from lemmo.scene import load_scene, random_cable_scene, random_cap_scene, save_scene, scene_to_yaml
-from lemmo.scene.workspace import MAX_RANDOM_CLIPS
+from lemmo.scene import load_scene, random_scene, save_scene, scene_to_yaml
+from lemmo.tasks import DEFAULT_TASK
 
 app = typer.Typer(help="Scene files: check one, or draw a random new-task scene.", no_args_is_help=True)
 
@@ -21,15 +21,13 @@ def check(file: Path = typer.Argument(..., help="Scene YAML file.")) -> None:
 
 @app.command("random")
 def random(
-    task: str = typer.Option("cable", help="cable | cap"),
+    task: str = typer.Option(DEFAULT_TASK, help="A registered task (lemmo task list)."),
     seed: int = typer.Option(0, help="Seed of the draw (positions, kinds, physics)."),
-    clips: int = typer.Option(4, min=1, max=MAX_RANDOM_CLIPS, help="Number of clips (cable task)."),
+    goals: int | None = typer.Option(None, "--goals", "--clips", help="Number of goal objects (a cable scene's clips), where the task takes one; default: the task's."),
     out: Path | None = typer.Option(None, help="Write the scene here instead of printing it."),
 ) -> None:
-    """A random new-task scene inside the workspace (docs/formats.md gives the ranges)."""
-    if task not in ("cable", "cap"):
-        raise typer.BadParameter(f"task must be 'cable' or 'cap', got '{task}'", param_hint="--task")
-    scene = random_cable_scene(seed, n_clips=clips) if task == "cable" else random_cap_scene(seed)
+    """A random new-task scene inside the workspace (`lemmo task show TASK` gives the ranges)."""
+    scene = random_scene(task, seed, goals)
     if out is None:
         typer.echo(scene_to_yaml(scene), nl=False)
     else:

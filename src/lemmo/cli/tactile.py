@@ -160,7 +160,7 @@ def _seeds(text: str) -> list[int]:
 @app.command("eval")
 def eval_(
     classifier: str = typer.Option("both", help="analytic | timesformer | both"),
-    task: str = typer.Option("both", help="cable | cap | both"),
+    task: str = typer.Option("both", help="a task with a simulator (lemmo task list), or both: every one"),
     seeds: str = typer.Option(",".join(map(str, HELD_OUT_SEEDS)), help="Held-out demonstration seeds, comma-separated (never used for "
                               "training the shipped TimeSformer or setting the analytic thresholds)."),  # fmt: skip
     demos: Path | None = typer.Option(None, help="Folder caching the recordings by task and seed (default: a "
@@ -171,10 +171,10 @@ def eval_(
     """Measured quality on held-out simulated demonstrations: clip-level confusion and event precision/recall/F1."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from lemmo.eval.tactile import CLASSIFIERS, TASKS, evaluate_tactile
+    from lemmo.eval.tactile import CLASSIFIERS, evaluate_tactile, simulated_tasks
     from lemmo.utils.atomic import write_text_atomic
 
-    classifiers, tasks, seed_list = _choice(classifier, CLASSIFIERS, "--classifier"), _choice(task, TASKS, "--task"), _seeds(seeds)
+    classifiers, tasks, seed_list = _choice(classifier, CLASSIFIERS, "--classifier"), _choice(task, tuple(simulated_tasks()), "--task"), _seeds(seeds)
     steps = len(tasks) * len(seed_list) * (1 + len(classifiers))
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                   console=Console(stderr=True)) as bar:  # fmt: skip

@@ -2,36 +2,26 @@
 
 Table II is `\\label{tab: evaluation_task}` ("Evaluation on Task Planning"), Table I `\\label{tab: skill_condition}`
 ("Evaluation on Skill Condition"); values are read off those tables as printed (two decimals; real-robot trials,
-GPT-4o as analyzer and planner; Table I with 20 trials per row).
+GPT-4o as analyzer and planner; Table I with 20 trials per row). Each task that the paper evaluates carries its
+numbers in its TaskSpec (`TaskSimulator.paper_table_ii`, `ConditionRow.paper`).
 """
 
 from __future__ import annotations
 
+from lemmo.tasks import get_task
+
 SOURCE = "LEMMo-Plan (ICRA 2025), Table II 'Evaluation on Task Planning' and Table I 'Evaluation on Skill Condition'"
 
-# task -> group -> metric -> value (Table II)
-TABLE_II: dict[str, dict[str, dict[str, float]]] = {
-    "cable": {
-        "ours": {"reasonableness": 1.00, "executability": 0.91, "success": 0.91, "overall": 0.94},
-        "A": {"reasonableness": 0.00, "executability": 0.95, "success": 0.15, "overall": 0.36},
-        "B": {"reasonableness": 0.00, "executability": 0.95, "success": 0.15, "overall": 0.36},
-        "C": {"reasonableness": 1.00, "executability": 1.00, "success": 0.00, "overall": 0.66},
-        "D": {"reasonableness": 0.00, "executability": 0.90, "success": 0.00, "overall": 0.30},
-    },
-    "cap": {
-        "ours": {"reasonableness": 1.00, "executability": 1.00, "success": 1.00, "overall": 1.00},
-        "A": {"reasonableness": 0.00, "executability": 0.00, "success": 0.00, "overall": 0.00},
-        "B": {"reasonableness": 0.00, "executability": 0.00, "success": 0.00, "overall": 0.00},
-        "C": {"reasonableness": 1.00, "executability": 1.00, "success": 0.00, "overall": 0.66},
-        "D": {"reasonableness": 1.00, "executability": 1.00, "success": 0.00, "overall": 0.66},
-    },
-}
 
-# row -> version -> (condition as printed, success) (Table I; stretch is judged together with the insert)
-TABLE_I: dict[str, dict[str, tuple[str, float]]] = {
-    "insert_U": {"before": ("stretch f_r > 10 N; insert U f_r < 5 N", 0.00),
-                 "after": ("stretch f_r > 9.5 N; insert U f_r < 2.5 N", 0.90)},
-    "insert_C": {"before": ("stretch f_r > 10 N; insert C f_r < 10 N", 0.00),
-                 "after": ("stretch f_r > 9.5 N; insert C f_r < 4.5 N", 0.50)},
-    "tighten": {"before": ("tau_r > 0.02 N*m", 0.00), "after": ("tau_r > 2 N*m", 1.00)},
-}
+
+def table_ii(task: str) -> dict[str, dict[str, float]]:
+    """The paper's Table II for `task`: group -> metric -> value (empty where the paper reports none)."""
+    spec = get_task(task)
+    return {g: dict(m) for g, m in spec.simulator.paper_table_ii.items()} if spec.simulator else {}
+
+
+def table_i(task: str, row: str) -> dict[str, tuple[str, float]]:
+    """The paper's Table I row of `task`: version -> (condition as printed, success) (empty where it has none)."""
+    spec = get_task(task)
+    found = spec.simulator.condition_rows.get(row) if spec.simulator else None
+    return dict(found.paper) if found else {}

@@ -12,11 +12,10 @@ from pathlib import Path
 from typing import Any
 
 from lemmo.eval import paper
-from lemmo.eval.conditions import ROWS, VERSIONS
+from lemmo.eval.conditions import VERSIONS, condition_rows
 from lemmo.eval.metrics import METRICS, GroupTrial, rate, summarize
 from lemmo.eval.runner import EvalResult
 
-ROW_NAMES = {"insert_U": "Stretch + Insert U", "insert_C": "Stretch + Insert C", "tighten": "Tighten"}
 GROUP_NAMES = {"ours": "Ours", "A": "Group A", "B": "Group B", "C": "Group C", "D": "Group D"}
 
 
@@ -47,7 +46,7 @@ def results_json(result: EvalResult) -> dict[str, Any]:
         "task": config.task, "reasoner": config.reasoner, "stateful": config.stateful, "seed": config.seed, "trials": config.trials,
         "groups": groups, "conditions": conditions, "condition_note": result.condition_note,
         "wall_s": round(result.wall_s, 1), "stage_s_total": {k: round(v, 1) for k, v in sorted(stage_s.items())},
-        "clips": list(config.clips), "workers": config.workers, "ray": config.ray_address,
+        "goals": None if config.goals is None else list(config.goals), "workers": config.workers, "ray": config.ray_address,
         "per_trial": [{"index": t.index, "seeds": t.seeds, "objects": [f"{o['name']}:{o.get('kind') or o.get('role') or o['type']}" for o in t.scene["objects"]],
                        "error": t.error, "groups": {g: gt.model_dump(mode="json", exclude={"stage_s"}) for g, gt in t.groups.items()}}
                       for t in result.trials],
@@ -105,7 +104,7 @@ def _f(x: float | None) -> str:
 
 def table_ii(results: dict[str, dict], with_paper: bool = True) -> str:
     """Markdown like the paper's Table II: per group, each metric for each task (ours, and the paper's beside)."""
-    tasks = [t for t in ("cable", "cap") if t in results]
+    tasks = sorted(results)
     head = "| |" + "|".join(f" {m.capitalize()} {t.capitalize()} " for m in (*METRICS, "overall") for t in tasks) + "|"
     lines = [head, "|---|" + "---:|" * (4 * len(tasks))]
     groups = [g for g in GROUP_NAMES if any(g in results[t]["groups"] for t in tasks)]
@@ -116,7 +115,7 @@ def table_ii(results: dict[str, dict], with_paper: bool = True) -> str:
                 ours = results[t]["groups"].get(g, {}).get(m)
                 cell = _f(ours)
                 if with_paper:
-                    cell += f" ({_f(paper.TABLE_II[t][g][m])})"
+                    cell += f" ({_f(paper.table_ii(t)[g][m])})"
                 cells.append(cell)
         lines.append(f"| {GROUP_NAMES[g]} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
@@ -125,19 +124,28 @@ def table_ii(results: dict[str, dict], with_paper: bool = True) -> str:
 def table_i(results: dict[str, dict], with_paper: bool = True) -> str:
     """Markdown like the paper's Table I: per row, the condition and its success before and after the update."""
     lines = ["| | Before: condition | Success | After: condition | Success |", "|---|---|---:|---|---:|"]
-    for row in ROWS:
-        entry = next((r["conditions"][row] for r in results.values() if row in r.get("conditions", {})), None)
+    for task, row, title in _rows(results):
+        entry = results[task].get("conditions", {}).get(row)
         cells = []
         for version in VERSIONS:
             ours = (entry or {}).get(version)
             text = ours["condition"] if ours else "not run"
             value = _f(ours["success"]) + f" (n = {ours['n']})" if ours else "-"
             if with_paper:
-                text += f"<br>paper: {paper.TABLE_I[row][version][0]}"
-                value += f" ({_f(paper.TABLE_I[row][version][1])})"
+                text += f"<br>paper: {paper.table_i(task, row)[version][0]}"
+                value += f" ({_f(paper.table_i(task, row)[version][1])})"
             cells += [text, value]
-        lines.append(f"| {ROW_NAMES[row]} | " + " | ".join(cells) + " |")
+        lines.append(f"| {title} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
+
+
+def _rows(results: dict[str, dict]) -> list[tuple[str, str, str]]:
+    """(task, row, title) of every Table I row of the tasks in `results`, task by task in name order."""
+    return [(task, row, spec.title) for task in sorted(results) for row, spec in condition_rows(task).items()]
+
+
+def _row_title(task: str, row: str) -> str:
+    return condition_rows(task)[row].title
 
 
 def intervals(result: dict) -> str:
@@ -155,7 +163,7 @@ def differences(results: dict[str, dict]) -> list[str]:
     for task, r in results.items():
         for g, s in r["groups"].items():
             for m in METRICS:
-                theirs = paper.TABLE_II[task][g][m]
+                theirs = paper.table_ii(task)[g][m]
                 lo, hi = s["ci95"][m]
                 if not lo <= theirs <= hi:
                     why = "; ".join(f"{k} ({n}x)" for k, n in s["causes"][m].items()) or "none failed"
@@ -165,10 +173,10 @@ def differences(results: dict[str, dict]) -> list[str]:
             for version in VERSIONS:
                 if version in entry:
                     lo, hi = entry[version]["ci95"]
-                    theirs = paper.TABLE_I[row][version][1]
+                    theirs = paper.table_i(task, row)[version][1]
                     if not lo <= theirs <= hi:
                         why = "; ".join(f"{k} ({n}x)" for k, n in entry[version]["returns"].items())
-                        out.append(f"Table I {ROW_NAMES[row]} {version}: ours {entry[version]['success']:.2f} "
+                        out.append(f"Table I {_row_title(task, row)} {version}: ours {entry[version]['success']:.2f} "
                                    f"[{lo:.2f}, {hi:.2f}] vs paper {theirs:.2f}; our trials ended: {why}")
     return out
 
@@ -185,7 +193,7 @@ def bar_charts(result: dict, out: Path) -> list[Path]:
     groups = list(result["groups"])
     fig, ax = plt.subplots(figsize=(7, 3.5))
     width = 0.8 / len(METRICS)
-    reported = paper.TABLE_II.get(result["task"], {})
+    reported = paper.table_ii(result["task"])
     for i, m in enumerate(METRICS):
         values = np.array([result["groups"][g][m] for g in groups])
         ci = np.array([result["groups"][g]["ci95"][m] for g in groups])
@@ -204,8 +212,8 @@ def bar_charts(result: dict, out: Path) -> list[Path]:
             ci = np.array([result["conditions"][r].get(version, {}).get("ci95", [0.0, 0.0]) for r in rows])
             x = np.arange(len(rows)) + (i - 0.5) * 0.4
             ax.bar(x, values, 0.4, label=f"{version} update", yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3)
-            _paper_marks(ax, x, [paper.TABLE_I.get(r, {}).get(version, (None, None))[1] for r in rows], first=i == 0)
-        ax.set_xticks(np.arange(len(rows)), [ROW_NAMES[r] for r in rows])
+            _paper_marks(ax, x, [paper.table_i(result["task"], r).get(version, (None, None))[1] for r in rows], first=i == 0)
+        ax.set_xticks(np.arange(len(rows)), [_row_title(result["task"], r) for r in rows])
         _rate_axis(ax, "success (95 % Wilson interval)", len(VERSIONS) + 1)
         written.append(_save(fig, out / f"table1_{result['task']}.png"))
     return written

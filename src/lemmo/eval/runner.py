@@ -17,8 +17,7 @@ from lemmo.eval import conditions as table1
 from lemmo.eval.trial import GROUPS, TrialResult, TrialSpec, check_groups, run_trial
 from lemmo.eval.world import check_task
 from lemmo.reasoning.demo_plan import DemoTaskPlan
-
-CONDITION_ROWS = {"cable": ("insert_U", "insert_C"), "cap": ("tighten",)}
+from lemmo.tasks import simulated_task
 
 
 class EvalConfig(BaseModel):
@@ -33,7 +32,7 @@ class EvalConfig(BaseModel):
     stateful: bool = Field(True, description="symbolic: peak-then-drop insert conditions (False: plain thresholds)")
     seed: int = 0
     scenes: list[dict[str, Any]] | None = Field(default=None, description="scene files' contents: trial i uses scene i mod n")
-    clips: tuple[int, int] = (2, 4)
+    goals: tuple[int, int] | None = Field(default=None, description="goal objects per random scene (lowest, highest); None: the task's evaluation default")
     condition_trials: int = Field(20, ge=0, description="per Table I row and version; 0 skips Table I")
     workers: int = Field(1, ge=1)
     ray_address: str | None = Field(default=None, description="'local' for a local cluster, else a cluster address")
@@ -42,8 +41,12 @@ class EvalConfig(BaseModel):
     def check(self) -> None:
         check_task(self.task)
         check_groups(self.groups)
-        if not 1 <= self.clips[0] <= self.clips[1] <= 8:
-            raise LemmoError(f"--clips {self.clips[0]}-{self.clips[1]}: expected 1 <= min <= max <= 8")
+        counts = simulated_task(self.task).goal_counts
+        if self.goals is not None:
+            if counts is None:
+                raise LemmoError(f"--goals: the {self.task} task draws its own number of goals")
+            if not counts[0] <= self.goals[0] <= self.goals[1] <= counts[1]:
+                raise LemmoError(f"--goals {self.goals[0]}-{self.goals[1]}: expected {counts[0]} <= min <= max <= {counts[1]}")
         if self.ray_address is not None and self.workers > 1:
             raise LemmoError("--workers and --ray: choose one way to run trials in parallel")
         if self.scenes is not None:
@@ -67,7 +70,8 @@ def trial_specs(config: EvalConfig) -> list[TrialSpec]:
     """The trials of a run; trial 0 keeps its demonstration task plan (Table I's conditions)."""
     return [
         TrialSpec(task=config.task, index=i, seed=config.seed, groups=config.groups, reasoner=config.reasoner, stateful=config.stateful,
-                  scene=config.scenes[i % len(config.scenes)] if config.scenes else None, clips=config.clips,
+                  scene=config.scenes[i % len(config.scenes)] if config.scenes else None,
+                  goals=config.goals if config.goals is not None else simulated_task(config.task).eval_goals,
                   workdir=config.workdir, keep_demo_plan=i == 0)
         for i in range(config.trials)
     ]  # fmt: skip
@@ -160,7 +164,7 @@ def evaluate(config: EvalConfig, on_result: Callable[[Any], None] | None = None,
             result.condition_note = f"Table I not run: trial 0 gave no demonstration task plan ({why})"
         else:
             plan = DemoTaskPlan.model_validate(demo_plan)
-            rows = CONDITION_ROWS[config.task]
+            rows = tuple(table1.condition_rows(config.task))
             for row in rows:
                 texts = {v: found[0] for v in table1.VERSIONS if (found := table1.condition_text(plan, row, v))}
                 result.condition_texts[row] = texts

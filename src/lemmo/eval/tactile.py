@@ -32,8 +32,8 @@ from lemmo.demonstration.ground_truth import PadLoadTrack, read_ground_truth
 from lemmo.errors import LemmoError
 from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
 from lemmo.tactile.segment import EventStatus
+from lemmo.tasks import get_task, simulated_task, task_names
 
-TASKS = ("cable", "cap")
 POOLED = "all"  # the report's totals over every task (the default classifier is the better one here)
 CLASSIFIERS = ("analytic", "timesformer")
 # Never used to train the shipped TimeSformer (trained on synthetic episodes only, `lemmo tactile dataset --seed 0`)
@@ -452,7 +452,7 @@ def summarise(demos: list[DemoResult], tolerance_s: float, params: TruthParams) 
     """Per task (and, over several tasks, pooled as 'all') and classifier totals over the demonstrations, and the
     better classifier of each."""
     results = []
-    for task in (*TASKS, POOLED):
+    for task in (*sorted({d.task for d in demos}), POOLED):
         for classifier in CLASSIFIERS:
             mine = [d for d in demos if task in (d.task, POOLED) and d.classifier == classifier]
             if not mine or (task == POOLED and len({d.task for d in mine}) < 2):
@@ -463,7 +463,7 @@ def summarise(demos: list[DemoResult], tolerance_s: float, params: TruthParams) 
             results.append(TaskResult(task=task, classifier=classifier, seeds=sorted({d.seed for d in mine}), events=events,
                                       by_status=by_status, clip_accuracy=confusion.accuracy, confusion=confusion))  # fmt: skip
     best = {}
-    for task in (*TASKS, POOLED):
+    for task in (*sorted({d.task for d in demos}), POOLED):
         scored = [r for r in results if r.task == task]
         if scored:
             best[task] = max(scored, key=lambda r: (r.events.f1, r.clip_accuracy)).classifier
@@ -472,8 +472,8 @@ def summarise(demos: list[DemoResult], tolerance_s: float, params: TruthParams) 
 
 def held_out_demonstration(task: str, seed: int, demos_dir: Path) -> Path:
     """The recording of `task` with `seed` in `demos_dir`, recorded there first if it is not yet (a cache by seed)."""
-    if task not in TASKS:
-        raise LemmoError(f"--task {task!r}: expected one of {list(TASKS)}")
+    if task not in simulated_tasks():
+        raise LemmoError(f"--task {task!r}: expected one of {simulated_tasks()}")
     path = Path(demos_dir) / f"{task}_seed{seed}.h5"
     if path.exists():
         truth = read_ground_truth(path)
@@ -481,16 +481,18 @@ def held_out_demonstration(task: str, seed: int, demos_dir: Path) -> Path:
             return path
     os.environ.setdefault("MUJOCO_GL", "egl")
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.sim.cap_demonstrator import record_cap
-    from lemmo.sim.demonstrator import record_cable
 
-    record = {"cable": record_cable, "cap": record_cap}[task]
-    record(load_scene(default_scene_path(task)), path, seed=seed)
+    simulated_task(task).simulator.record(load_scene(default_scene_path(task)), path, seed=seed)
     return path
 
 
+def simulated_tasks() -> list[str]:
+    """The registered tasks with a simulator: the ones whose demonstrations can be recorded with tactile truth."""
+    return [name for name in task_names() if get_task(name).simulator is not None]
+
+
 def evaluate_tactile(
-    tasks: Iterable[str] = TASKS,
+    tasks: Iterable[str] | None = None,
     classifiers: Iterable[str] = CLASSIFIERS,
     seeds: Iterable[int] = HELD_OUT_SEEDS,
     demos_dir: str | Path | None = None,
@@ -503,7 +505,7 @@ def evaluate_tactile(
     `progress(description)` is called before each step (recording or segmenting one demonstration). Without
     `demos_dir` the recordings go to a temporary folder that is removed afterwards.
     """
-    tasks, classifiers, seeds = list(tasks), list(classifiers), list(seeds)
+    tasks, classifiers, seeds = list(tasks or simulated_tasks()), list(classifiers), list(seeds)
     for classifier in classifiers:
         if classifier not in CLASSIFIERS:
             raise LemmoError(f"--classifier {classifier!r}: expected one of {list(CLASSIFIERS)}")

@@ -22,7 +22,8 @@ from pydantic import BaseModel, ConfigDict, Field
 from lemmo.errors import LemmoError
 from lemmo.eval import world as sim
 from lemmo.eval.metrics import GroupTrial
-from lemmo.eval.reference import EXPECTED_RETURNS, Step, judge
+from lemmo.eval.reference import Step, judge
+from lemmo.tasks import simulated_task
 from lemmo.scene import Scene, default_scene_path, load_scene
 
 GROUPS: dict[str, str] = {"ours": "none", "A": "A", "B": "B", "C": "C", "D": "D"}  # group -> analyzer ablation
@@ -40,7 +41,7 @@ class TrialSpec(BaseModel):
     reasoner: str = "symbolic"
     stateful: bool = True
     scene: dict[str, Any] | None = Field(default=None, description="a scene file's content; None: drawn at random")
-    clips: tuple[int, int] = (2, 4)
+    goals: tuple[int, int] | None = Field(default=None, description="goal objects of a random scene; None: the task's own draw")
     workdir: str | None = Field(default=None, description="where the demonstration file is written (then removed)")
     keep_demo_plan: bool = Field(default=False, description="return the ours group's demonstration task plan")
 
@@ -82,7 +83,7 @@ def run_trial(spec: TrialSpec) -> TrialResult:
     """Run one trial (a top-level function, so worker processes and Ray tasks can run it)."""
     check_groups(spec.groups)
     seeds = spec.seeds()
-    scene = Scene.model_validate(spec.scene) if spec.scene is not None else sim.new_scene(spec.task, seeds["scene"], spec.clips)
+    scene = Scene.model_validate(spec.scene) if spec.scene is not None else sim.new_scene(spec.task, seeds["scene"], spec.goals)
     result = TrialResult(index=spec.index, seed=spec.seed, seeds=seeds, scene=scene.model_dump(mode="json"), groups={})
     with tempfile.TemporaryDirectory(prefix="lemmo-eval-", dir=spec.workdir) as tmp:
         demo_file = Path(tmp) / "demonstration.h5"
@@ -113,6 +114,7 @@ def _group(spec: TrialSpec, group: str, scene: Scene, demo_file: Path, segmentat
            executions: dict[str, tuple[str, GroupTrial]]):
     """One group: analyze under its ablation, plan the scene, judge the plan, execute it. Never raises."""
     from lemmo.planning import execute, make_planner
+    from lemmo.sim.session import SimSession, scene_image
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.reasoner import make_reasoner
 
@@ -126,7 +128,7 @@ def _group(spec: TrialSpec, group: str, scene: Scene, demo_file: Path, segmentat
         stage = "plan"
         started = time.perf_counter()
         planner = make_planner(spec.reasoner, demo_plan)
-        image = sim.World(scene, execution_seed).image() if spec.reasoner.startswith("llm:") else None
+        image = scene_image(scene, execution_seed) if spec.reasoner.startswith("llm:") else None
         plan = planner.plan(scene, image=image)
         stage_s["plan"] = time.perf_counter() - started
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
@@ -140,14 +142,14 @@ def _group(spec: TrialSpec, group: str, scene: Scene, demo_file: Path, segmentat
         return shared.model_copy(update={"group": group, "stage_s": stage_s, "shared_execution_with": first}), demo_plan
     try:
         started = time.perf_counter()
-        world = sim.World(scene, execution_seed)
-        log = execute(plan, world.robot, scene, planner)
-        done = world.done()
+        with SimSession(scene, execution_seed) as session:
+            log = execute(plan, session.robot, scene, planner)
+            done = session.done()
         stage_s["execute"] = time.perf_counter() - started
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
         return _failed(group, f"execute: {_why(err)}", reasonable=verdict.reasonable, reason=verdict.reason,
                        plan=planned, stage_s=stage_s), demo_plan
-    expected = EXPECTED_RETURNS[spec.task]
+    expected = simulated_task(spec.task).simulator.expected_returns
     errors = [f"{s.step}: {s.outcome}" + (f" ({s.diagnosis or s.message})" if s.diagnosis or s.message else "")
               for s in log.skills if not s.ok and (s.skill, s.outcome) not in expected]
     trial = GroupTrial(

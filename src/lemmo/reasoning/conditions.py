@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from lemmo.reasoning.demo_plan import ConditionVersion
 from lemmo.reasoning.errors import ReasoningError
 from lemmo.reasoning.sandbox import CompiledCondition, compile_condition
-from lemmo.skills.conditions import ForceAbove, ForceBelow, TorqueAbove
+from lemmo.skills.conditions import FORCE_SIGNAL, TORQUE_SIGNAL, ThresholdCondition
 from lemmo.skills.library import SkillLibrary
 
 
@@ -21,16 +21,16 @@ class ConditionSlot:
 
     skill: str
     variant: str
-    default: object
+    default: ThresholdCondition
 
     @property
     def signal(self) -> str:
-        return "resistance_torque_nm" if isinstance(self.default, TorqueAbove) else "resistance_force_n"
+        return self.default.signal
 
     @property
     def rises(self) -> bool:
         """True for "signal > threshold" conditions; False for "signal < threshold" (the drop after a snap)."""
-        return not isinstance(self.default, ForceBelow)
+        return self.default.rises
 
     @property
     def name(self) -> str:
@@ -42,7 +42,7 @@ def slots(library: type[SkillLibrary]) -> list[ConditionSlot]:
     found = []
     for name, spec in library.skill_specs().items():
         for variant, condition in spec.success.items():
-            if isinstance(condition, ForceAbove | ForceBelow | TorqueAbove):
+            if isinstance(condition, ThresholdCondition) and condition.signal in (FORCE_SIGNAL, TORQUE_SIGNAL):
                 found.append(ConditionSlot(name, variant, condition))
     return found
 
@@ -50,9 +50,9 @@ def slots(library: type[SkillLibrary]) -> list[ConditionSlot]:
 def threshold_source(slot: ConditionSlot, value: float | None = None) -> str:
     """The default condition (or the same with another threshold) as a sandbox function."""
     default = slot.default
-    unit = "nm" if isinstance(default, TorqueAbove) else "n"
-    threshold = default.threshold_nm if isinstance(default, TorqueAbove) else default.threshold_n
-    op = "<" if isinstance(default, ForceBelow) else ">"
+    unit = "nm" if slot.signal == TORQUE_SIGNAL else "n"
+    threshold = default.threshold
+    op = ">" if slot.rises else "<"
     return (f"def {slot.name}(p, s):\n"
             f'    """{slot.skill}{f" ({slot.variant})" if slot.variant else ""}: {default}."""\n'
             f"    threshold_{unit} = {float(threshold if value is None else value)!r}\n"

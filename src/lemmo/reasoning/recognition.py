@@ -13,7 +13,8 @@ teaches.
    where it lets go and takes hold again further along (the cable's leader when the cable in hand runs short). An
    observation lasts until that hand's own state changes, not until the other hand's next event. A holding hand's
    move spans its carry (its motion since it left the old object), not the key timestamp where its arrival shows.
-2. Skills. Each skill's signature comes from its declarations: an effect that adds (grasped ?target) is a grasp,
+2. Skills. Each skill's signature comes from its declarations: an effect that adds the library's held predicate
+   (`SkillLibrary.HELD_PREDICATE`, e.g. (grasped ?target)) is a grasp,
    one that deletes it a release, a default success condition on the resistance force (torque) a force (torque)
    skill, a contextual object without any of these a move.
 3. Gaps. Skills whose target is at the object the hand is at come first, then those whose target it is. For each observation, breadth-first search over the domain's grounded actions finds the shortest sequence
@@ -43,7 +44,7 @@ from lemmo.reasoning.abstract_state import AbstractState, HandState, nearest_obj
 from lemmo.reasoning.demo_plan import LearnedPrecondition
 from lemmo.reasoning.signals import Track
 from lemmo.scene.model import Scene
-from lemmo.skills.conditions import ForceAbove, ForceBelow, TorqueAbove
+from lemmo.skills.conditions import FORCE_SIGNAL, TORQUE_SIGNAL, ThresholdCondition
 from lemmo.skills.library import SkillLibrary
 
 Kind = TypingLiteral["grasp", "release", "force", "torque", "move"]
@@ -236,14 +237,15 @@ def skill_kinds(library: type[SkillLibrary]) -> dict[str, set[str]]:
     for name, spec in library.skill_specs().items():
         found = set()
         effects = [Literal.parse(e) for e in spec.effect]
-        if Literal(Atom("grasped", ("?target",)), True) in effects:
+        held = Atom(library.HELD_PREDICATE, ("?target",))
+        if Literal(held, True) in effects:
             found.add("grasp")
-        if Literal(Atom("grasped", ("?target",)), False) in effects:
+        if Literal(held, False) in effects:
             found.add("release")
-        conditions = list(spec.success.values())
-        if any(isinstance(c, ForceAbove | ForceBelow) for c in conditions):
+        signals = {c.signal for c in spec.success.values() if isinstance(c, ThresholdCondition)}
+        if FORCE_SIGNAL in signals:
             found.add("force")
-        if any(isinstance(c, TorqueAbove) for c in conditions):
+        if TORQUE_SIGNAL in signals:
             found.add("torque")
         if not found and spec.context_type is not None:
             found.add("move")

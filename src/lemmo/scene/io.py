@@ -8,7 +8,7 @@ import yaml
 from pydantic import ValidationError
 
 from lemmo.errors import SceneError
-from lemmo.scene.model import Scene
+from lemmo.scene.model import Scene, object_type_name
 from lemmo.utils.atomic import write_text_atomic
 
 
@@ -17,11 +17,24 @@ def _field_path(loc: tuple) -> str:
     for part in loc:
         if isinstance(part, int):
             out += f"[{part}]"
-        elif part in ("cable", "clip", "bottle", "cap", "function-after[_consistent(), Scene]"):
+        elif part in _object_type_names() or part == "function-after[_consistent(), Scene]":
             continue  # pydantic's union tag, not a field of the file
         else:
             out += f".{part}" if out else str(part)
     return out or "(scene)"
+
+
+def _object_type_names() -> set[str]:
+    """Every registered task's object type names (a task whose registration is broken has none here)."""
+    from lemmo.tasks import TaskError, get_task, task_names
+
+    names = set()
+    for task in task_names():
+        try:
+            names.update(object_type_name(t) for t in get_task(task).object_types)
+        except TaskError:
+            continue
+    return names
 
 
 def format_validation_error(err: ValidationError) -> str:
@@ -77,12 +90,28 @@ def save_scene(scene: Scene, path: str | Path) -> Path:
     return write_text_atomic(path, scene_to_yaml(scene))
 
 
-_DATA = Path(__file__).parent / "data"
-
-
 def default_scene_path(task: str) -> Path:
-    """The shipped scene file of the paper's demonstration for `task` ('cable' or 'cap')."""
-    path = _DATA / f"{task}_demo.yaml"
-    if not path.is_file():
-        raise SceneError(None, f"no default scene for task '{task}'; tasks: cable, cap")
-    return path
+    """The shipped scene file of `task`'s demonstration (its TaskSpec's `demo_scene`)."""
+    from lemmo.tasks import TaskError, get_task
+
+    try:
+        path = get_task(task).demo_scene
+    except TaskError as err:
+        raise SceneError(None, str(err)) from None
+    if path is None or not Path(path).is_file():
+        raise SceneError(None, f"task '{task}' ships no demonstration scene")
+    return Path(path)
+
+
+def random_scene(task: str, seed: int, goals: int | None = None) -> Scene:
+    """A new random scene of `task` (its TaskSpec's generator): `goals` goal objects where the task takes a number."""
+    from lemmo.tasks import get_task
+
+    spec = get_task(task)
+    if goals is not None:
+        if spec.goal_counts is None:
+            raise SceneError(None, f"task '{task}' draws its own number of {spec.goals_label}: give no count")
+        lo, hi = spec.goal_counts
+        if not lo <= goals <= hi:
+            raise SceneError(None, f"{spec.goals_label}: {goals}; a random {task} scene has {lo} to {hi}")
+    return spec.random_scene(seed, goals)

@@ -1,14 +1,16 @@
 """The scene file (YAML): which objects stand where on the table, what the task is, and optional physics.
 
-Field names are fixed (tools outside lemmo read them); see docs/formats.md.
+Field names are fixed (tools outside lemmo read them); see docs/formats.md. `task` is any registered task
+(`lemmo.tasks`); the task declares the object types its scenes take and any rules beyond them.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Annotated, Literal, Union
+from functools import cache
+from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, SerializeAsAny, TypeAdapter, ValidationInfo, field_validator, model_validator
 
 from lemmo.scene.physics import PHYSICS_RANGES
 from lemmo.scene.workspace import REACHABLE
@@ -16,14 +18,23 @@ from lemmo.scene.workspace import REACHABLE
 Position = Annotated[list[float], Field(min_length=3, max_length=3, description="metres, table frame")]
 
 
-class _Object(BaseModel):
+class SceneObject(BaseModel):
+    """Base of every scene object type; a task's types set `type` to a Literal of their name and add fields."""
+
     model_config = ConfigDict(extra="forbid")
 
     name: str = Field(pattern=r"^[A-Za-z][A-Za-z0-9_]*$", description="unique; a PDDL object name")
+    type: str
     description: str | None = Field(default=None, description="free text for the planner, e.g. 'the blue cable'")
 
+    def summary(self) -> str:
+        """The object in a word, for tables (a clip's kind, a cap's role); its name unless a type says more."""
+        return self.name
 
-class _Placed(_Object):
+
+class PlacedObject(SceneObject):
+    """An object standing on the table at `position` (metres, table frame), turned by `yaw_deg` about z."""
+
     position: Position
     yaw_deg: float = 0.0
 
@@ -35,41 +46,6 @@ class _Placed(_Object):
         if not REACHABLE.contains(value):
             raise ValueError(f"position {value} is outside the reachable workspace ({REACHABLE.describe()})")
         return value
-
-
-class CableObject(_Object):
-    type: Literal["cable"]
-    length_m: float = Field(default=1.0, gt=0.2, le=2.0)
-    fixture_position: Position | None = Field(
-        default=None, description="where the cable's fixed end is clamped (metres, table frame), as a harness is fixed"
-    )
-
-    @field_validator("fixture_position")
-    @classmethod
-    def _finite_fixture(cls, value: list[float] | None) -> list[float] | None:
-        if value is not None and not all(math.isfinite(v) for v in value):
-            raise ValueError(f"fixture_position must be finite, got {value}")
-        return value
-
-
-class ClipObject(_Placed):
-    type: Literal["clip"]
-    kind: Literal["U", "C"]
-
-
-class BottleObject(_Placed):
-    type: Literal["bottle"]
-
-
-class CapObject(_Placed):
-    type: Literal["cap"]
-    role: Literal["inner", "outer"]
-
-
-SceneObject = Annotated[Union[CableObject, ClipObject, BottleObject, CapObject], Field(discriminator="type")]
-
-_TASK_OBJECTS = {"cable": {"cable", "clip"}, "cap": {"bottle", "cap"}}
-_GOAL_TYPE = {"cable": "clip", "cap": "cap"}
 
 
 class PhysicsSpec(BaseModel):
@@ -93,56 +69,84 @@ class PhysicsSpec(BaseModel):
         return {k: float(v) for k, v in (self.model_extra or {}).items()}
 
 
+def object_type_name(object_type: type[SceneObject]) -> str:
+    """The `type:` value a scene object type takes (its `type: Literal["..."]`)."""
+    return object_type.model_fields["type"].annotation.__args__[0]
+
+
+@cache
+def _objects_of(task: str) -> TypeAdapter:
+    from lemmo.tasks import get_task
+
+    types = get_task(task).object_types
+    union = types[0] if len(types) == 1 else Annotated[Union[types], Field(discriminator="type")]  # noqa: UP007
+    return TypeAdapter(list[union])
+
+
+def _name_of(obj: Any) -> str:
+    return str(obj.get("name") if isinstance(obj, dict) else getattr(obj, "name", "?"))
+
+
 class Scene(BaseModel):
     """A task configuration: the objects on the table and the order in which the goal objects are to be done."""
 
     model_config = ConfigDict(extra="forbid")
 
     version: Literal[1] = 1
-    task: Literal["cable", "cap"]
+    task: str = Field(description="a registered task (lemmo task list)")
     description: str = ""
-    objects: list[SceneObject] = Field(min_length=1)
-    goal: list[str] | None = Field(default=None, description="goal objects in order; default: clips (caps) in file order")
+    objects: list[SerializeAsAny[SceneObject]] = Field(min_length=1)
+    goal: list[str] | None = Field(default=None, description="goal objects in order; default: the task's goal type in file order")
     physics: PhysicsSpec = Field(default_factory=PhysicsSpec)
+
+    @field_validator("task")
+    @classmethod
+    def _registered(cls, value: str) -> str:
+        from lemmo.tasks import TaskError, get_task
+
+        try:
+            get_task(value)
+        except TaskError as err:
+            raise ValueError(str(err)) from None
+        return value
+
+    @field_validator("objects", mode="before")
+    @classmethod
+    def _task_types(cls, value: Any, info: ValidationInfo) -> Any:
+        task = info.data.get("task")
+        if not isinstance(value, list):
+            return value
+        if task is None:  # the task is not registered (said once, for `task`): the objects cannot be judged
+            return [SceneObject.model_construct(**o) if isinstance(o, dict) else o for o in value]
+        from lemmo.tasks import get_task
+
+        allowed = sorted(object_type_name(t) for t in get_task(task).object_types)
+        for i, obj in enumerate(value):
+            kind = obj.get("type") if isinstance(obj, dict) else getattr(obj, "type", None)
+            if isinstance(kind, str) and kind not in allowed:
+                raise ValueError(f"objects[{i}] ('{_name_of(obj)}') has type '{kind}', a {task} scene takes {allowed}")
+        return _objects_of(task).validate_python(value)
 
     @model_validator(mode="after")
     def _consistent(self) -> Scene:
+        from lemmo.tasks import get_task
+
+        spec = get_task(self.task)
         names = [o.name for o in self.objects]
         duplicates = sorted({n for n in names if names.count(n) > 1})
         if duplicates:
             raise ValueError(f"object names must be unique; repeated: {duplicates}")
-        allowed = _TASK_OBJECTS[self.task]
-        for i, obj in enumerate(self.objects):
-            if obj.type not in allowed:
-                raise ValueError(f"objects[{i}] ('{obj.name}') has type '{obj.type}', a {self.task} scene takes {sorted(allowed)}")
-        if self.task == "cable":
-            if len(self.of_type("cable")) != 1:
-                raise ValueError("a cable scene needs exactly one object of type 'cable'")
-            if not self.of_type("clip"):
-                raise ValueError("a cable scene needs at least one object of type 'clip'")
-        else:
-            if len(self.of_type("bottle")) != 1:
-                raise ValueError("a cap scene needs exactly one object of type 'bottle'")
-            caps = self.of_type("cap")
-            if not caps:
-                raise ValueError("a cap scene needs at least one object of type 'cap'")
-            roles = [c.role for c in caps]
-            if len(set(roles)) != len(roles):
-                raise ValueError(f"each cap role may appear once per bottle, got {roles}")
         if self.goal is not None:
-            goal_type = _GOAL_TYPE[self.task]
             by_name = {o.name: o for o in self.objects}
             for i, name in enumerate(self.goal):
                 if name not in by_name:
                     raise ValueError(f"goal[{i}] names '{name}', which is not an object of this scene")
-                if by_name[name].type != goal_type:
-                    raise ValueError(f"goal[{i}] names '{name}' of type '{by_name[name].type}'; goals are {goal_type}s")
+                if by_name[name].type != spec.goal_type:
+                    raise ValueError(f"goal[{i}] names '{name}' of type '{by_name[name].type}'; goals are {spec.goal_type}s")
             if len(set(self.goal)) != len(self.goal):
                 raise ValueError(f"goal lists an object twice: {self.goal}")
-        if self.task == "cap":
-            roles = [self.object(n).role for n in self.goal_order]
-            if "inner" in roles and "outer" in roles and roles.index("outer") < roles.index("inner"):
-                raise ValueError("the outer cap comes before the inner cap in the goal order; the inner cap goes on first")
+        if spec.check_scene is not None:
+            spec.check_scene(self)
         return self
 
     def of_type(self, type_: str) -> list:
@@ -158,7 +162,9 @@ class Scene(BaseModel):
 
     @property
     def goal_order(self) -> list[str]:
-        """Goal object names in order: `goal` if given, else clips (cable) or caps (cap) in file order."""
+        """Goal object names in order: `goal` if given, else the task's goal type in file order."""
         if self.goal is not None:
             return list(self.goal)
-        return [o.name for o in self.of_type(_GOAL_TYPE[self.task])]
+        from lemmo.tasks import get_task
+
+        return [o.name for o in self.of_type(get_task(self.task).goal_type)]

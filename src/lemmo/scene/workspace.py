@@ -29,15 +29,3 @@ class Box:
 
 # Where objects may stand: what both arms reach with the hand pointing down.
 REACHABLE = Box(x_m=(0.30, 0.80), y_m=(-0.45, 0.45), z_m=(0.0, 0.30))
-
-# Where random scenes put their objects: a margin inside REACHABLE.
-CABLE_CLIP_REGION = Box(x_m=(0.45, 0.65), y_m=(-0.40, 0.40), z_m=(0.0, 0.0))
-CAP_REGION = Box(x_m=(0.40, 0.70), y_m=(-0.30, 0.30), z_m=(0.0, 0.0))
-
-CLIP_YAW_DEG = (-20.0, 20.0)  # yaw 0: the clip's slot runs along the table's y axis
-ROUTE_TURN_DEG = 15.0  # a random route turns by at most this much at each clip (harness boards route smoothly)
-CLIP_ALIGN_DEG = 5.0  # a clip's slot lies within this of the route's direction through it
-CLIP_MIN_SPACING_M = 0.14  # centre to centre, along y: the leader's hand fits between two clips
-MAX_RANDOM_CLIPS = 1 + int((CABLE_CLIP_REGION.y_m[1] - CABLE_CLIP_REGION.y_m[0]) / CLIP_MIN_SPACING_M + 1e-9)
-CAP_YAW_DEG = (30.0, 180.0)  # cap's initial angle from its thread start (the paper's evaluation range)
-CAP_MIN_SPACING_M = 0.12  # centre to centre between any two of bottle and caps

@@ -388,7 +388,8 @@ def task_script(
     mirror: bool = False,
     hold_s: float = 0.7,
 ) -> LoadScript:
-    """One finger's load in a cable-like (grasp, pull, ease, release) or cap-like (grasp, twist, untwist, release) task.
+    """One finger's load in a pulling (grasp, pull, ease, release: a cable's) or twisting (grasp, twist, untwist,
+    release: a cap's) manipulation; `kind` is 'pull' or 'twist'.
 
     `load` scales the pull (4 N along u, 1 N along v) or the twist (0.12 N*m); `mirror` flips the shear's u
     component, as the facing finger of a parallel gripper sees it.
@@ -396,14 +397,14 @@ def task_script(
     sign = -1.0 if mirror else 1.0
     grip = PadLoad(grip_n, center_m=centre_m)
     free = PadLoad(0.0, center_m=centre_m)
-    if kind == "cable":
+    if kind == "pull":
         loaded = PadLoad(grip_n, shear_force_n=(sign * 4.0 * load, 1.0 * load), center_m=centre_m)
         action, undo = LoadPhase(0.5, loaded, "pull"), LoadPhase(0.4, grip, "ease")
-    elif kind == "cap":
+    elif kind == "twist":
         loaded = PadLoad(grip_n, torsion_nm=0.12 * load, center_m=centre_m)
         action, undo = LoadPhase(0.6, loaded, "twist"), LoadPhase(0.3, grip, "untwist")
     else:
-        raise TactileError("task_script.kind", f"got '{kind}', expected 'cable' or 'cap'")
+        raise TactileError("task_script.kind", f"got '{kind}', expected 'pull' or 'twist'")
     return LoadScript(
         (
             LoadPhase(0.6, free, "idle"),

@@ -2,16 +2,35 @@
 
 Each is a small frozen dataclass, so a condition prints as what it tests (`f_r > 10 N`) in logs and prompts, and
 compares equal to another with the same threshold. A reasoner replaces them with learned ones through
-`SkillLibrary.set_condition`; any callable on a `Perception` will do.
+`SkillLibrary.set_condition`; any callable on a `Perception` will do. A threshold condition declares what it reads
+(`signal`, a Perception method), which way it fires (`rises`) and its `threshold`: that is what the reasoners learn
+from, so a library's own threshold condition needs only these three to be learned too (`ThresholdCondition`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
 from lemmo.skills.controller import Perception
+
+FORCE_SIGNAL = "resistance_force_n"
+TORQUE_SIGNAL = "resistance_torque_nm"
+
+
+@runtime_checkable
+class ThresholdCondition(Protocol):
+    """A success condition `signal() > threshold` (`rises`) or `signal() < threshold` on one Perception signal."""
+
+    signal: ClassVar[str]
+    rises: ClassVar[bool]
+
+    @property
+    def threshold(self) -> float: ...
+
+    def __call__(self, perception: Perception) -> bool: ...
 
 
 @dataclass(frozen=True)
@@ -20,6 +39,12 @@ class ForceAbove:
 
     threshold_n: float
     robot: str | None = None
+    signal: ClassVar[str] = FORCE_SIGNAL
+    rises: ClassVar[bool] = True
+
+    @property
+    def threshold(self) -> float:
+        return self.threshold_n
 
     def __call__(self, perception: Perception) -> bool:
         return perception.resistance_force_n(self.robot) > self.threshold_n
@@ -34,6 +59,12 @@ class ForceBelow:
 
     threshold_n: float
     robot: str | None = None
+    signal: ClassVar[str] = FORCE_SIGNAL
+    rises: ClassVar[bool] = False
+
+    @property
+    def threshold(self) -> float:
+        return self.threshold_n
 
     def __call__(self, perception: Perception) -> bool:
         return perception.resistance_force_n(self.robot) < self.threshold_n
@@ -48,6 +79,12 @@ class TorqueAbove:
 
     threshold_nm: float
     robot: str | None = None
+    signal: ClassVar[str] = TORQUE_SIGNAL
+    rises: ClassVar[bool] = True
+
+    @property
+    def threshold(self) -> float:
+        return self.threshold_nm
 
     def __call__(self, perception: Perception) -> bool:
         return perception.resistance_torque_nm(self.robot) > self.threshold_nm

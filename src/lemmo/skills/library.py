@@ -135,12 +135,14 @@ def skill(
 class SkillLibrary:
     """Base of every skill library: declarations are read from the class, execution needs a controller and a scene.
 
-    Class attributes a library sets: `NAME` (the PDDL domain name), `TYPES` (type -> parent, merged along the
+    Class attributes a library sets: `NAME` (the PDDL domain name), `HELD_PREDICATE` (the predicate whose effects
+    make a skill a grasp or a release, for recognition), `TYPES` (type -> parent, merged along the
     class hierarchy), `PREDICATES` (PDDL declarations, merged likewise), `PARAM_DEFAULTS` (skill -> parameter
     values that replace the skill's dataclass defaults in this library, e.g. a cap library's placing height).
     """
 
     NAME: ClassVar[str] = "skills"
+    HELD_PREDICATE: ClassVar[str] = "grasped"  # "(P ?target)" added by an effect: a grasp; deleted: a release
     TYPES: ClassVar[Mapping[str, str]] = {}
     PREDICATES: ClassVar[tuple[str, ...]] = ()
     PARAM_DEFAULTS: ClassVar[Mapping[str, Mapping[str, Any]]] = {}

@@ -1,4 +1,4 @@
-"""Finding a skill library by name: a shipped one ('objects', 'cable', 'cap') or a user's module.
+"""Finding a skill library by name: a registered task's (`lemmo task list`), the generic 'objects', or a user's module.
 
 A user's library is a Python file (`my_skills.py`) or an importable module (`mypkg.skills`), optionally followed
 by `:ClassName` when the module defines more than one `SkillLibrary` subclass.
@@ -13,16 +13,25 @@ import sys
 from pathlib import Path
 from types import ModuleType
 
-from lemmo.skills.cable import CableSkillLibrary
-from lemmo.skills.cap import CapSkillLibrary
 from lemmo.skills.library import SkillError, SkillLibrary
 from lemmo.skills.object_skills import ObjectSkillLibrary
 
-SHIPPED: dict[str, type[SkillLibrary]] = {
-    "objects": ObjectSkillLibrary,
-    "cable": CableSkillLibrary,
-    "cap": CapSkillLibrary,
-}
+GENERIC: dict[str, type[SkillLibrary]] = {"objects": ObjectSkillLibrary}
+
+
+def named_libraries() -> list[str]:
+    """The libraries found by name: the generic ones and every registered task's."""
+    from lemmo.tasks import task_names
+
+    return sorted({*GENERIC, *task_names()})
+
+
+def _by_name(name: str) -> type[SkillLibrary] | None:
+    if name in GENERIC:
+        return GENERIC[name]
+    from lemmo.tasks import get_task, task_names
+
+    return get_task(name).library if name in task_names() else None
 
 
 def _module_from_file(path: Path) -> ModuleType:
@@ -43,20 +52,21 @@ def _module_from_file(path: Path) -> ModuleType:
 
 def load_library(name_or_path: str) -> type[SkillLibrary]:
     """The SkillLibrary class for a shipped name, a file path or a module name (each with optional ':Class')."""
-    if name_or_path in SHIPPED:
-        return SHIPPED[name_or_path]
+    named = _by_name(name_or_path)
+    if named is not None:
+        return named
     where, _, class_name = name_or_path.partition(":")
     path = Path(where)
     if where.endswith(".py") or path.exists():
         if not path.is_file():
-            raise SkillError(f"{path}: no such file (shipped libraries: {', '.join(SHIPPED)})")
+            raise SkillError(f"{path}: no such file (libraries by name: {', '.join(named_libraries())})")
         module = _module_from_file(path)
     else:
         try:
             module = importlib.import_module(where)
         except ImportError as err:
             raise SkillError(
-                f"'{name_or_path}' is not a shipped library ({', '.join(SHIPPED)}), a file, or an importable module: {err}"
+                f"'{name_or_path}' is not a library by name ({', '.join(named_libraries())}), a file, or an importable module: {err}"
             ) from None
     found = {
         obj.__name__: obj

@@ -20,7 +20,7 @@ from lemmo.demonstration.ground_truth import GroundTruth, Segment
 from lemmo.geometry import Pose
 from lemmo.demonstration import DemonstrationWriter
 from lemmo.scene.model import Scene
-from lemmo.sim.cable_world import GRASP_FORCE_N, GRIP_OFFSET_M, HOVER_M, CableWorld, world_spec
+from lemmo.tasks.cable.world import GRASP_FORCE_N, GRIP_OFFSET_M, HOVER_M, CableWorld, world_spec
 from lemmo.sim.preview import write_preview
 from lemmo.sim.recorder import Recorder, camera_calibration, demonstration_meta
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat

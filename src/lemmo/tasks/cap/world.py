@@ -28,7 +28,7 @@ from lemmo.sim.recorder import add_scene_camera
 from lemmo.sim.robot import CONTACT_BIT_RIGID, FINGERS, HandSpec, ImpedanceHand, add_hand, downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sensors import WrenchNoise, WrenchSensor, wrench_noise_from_physics
 from lemmo.sim.tactile import PadLoad
-from lemmo.sim.threads import CapSpec, ThreadedCap, ThreadSpec, add_cap
+from lemmo.tasks.cap.threads import CapSpec, ThreadedCap, ThreadSpec, add_cap
 from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
 
 ROBOT = "robot"

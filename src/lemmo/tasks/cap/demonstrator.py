@@ -16,8 +16,8 @@ import numpy as np
 from lemmo.demonstration.ground_truth import GroundTruth, Segment
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.sim.cap_world import ROBOT, CapWorld, world_spec
-from lemmo.sim.demonstrator import RecordReport, _span, record_demonstration
+from lemmo.tasks.cap.world import ROBOT, CapWorld, world_spec
+from lemmo.tasks.cable.demonstrator import RecordReport, _span, record_demonstration
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.skills.controller import ActionResult

@@ -25,7 +25,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from lemmo.sim.cable import link_name
+from lemmo.tasks.cable.body import link_name
 from lemmo.sim.robot import ImpedanceHand
 
 WELD_GRIP_N = 10.0  # per pad: a grip this firm holds the cable without slip (the feed's 2 N lets it slide)

@@ -14,7 +14,7 @@ import numpy as np
 
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.sim.cable_world import GRIP_OFFSET_M, HOVER_M, CableWorld, over_clip, world_spec
+from lemmo.tasks.cable.world import GRIP_OFFSET_M, HOVER_M, CableWorld, over_clip, world_spec
 from lemmo.sim.tactile import PadLoad
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.skills.controller import ActionResult

@@ -19,9 +19,9 @@ import numpy as np
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.scene.physics import draw_physics
-from lemmo.sim.cable import CableIds, CableSpec, add_cable
-from lemmo.sim.clips import ClipIds, ClipSpec, add_clip
-from lemmo.sim.grip import GripWelds, add_grip_welds
+from lemmo.tasks.cable.body import CableIds, CableSpec, add_cable
+from lemmo.tasks.cable.clips import ClipIds, ClipSpec, add_clip
+from lemmo.tasks.cable.grip import GripWelds, add_grip_welds
 from lemmo.sim.recorder import add_scene_camera
 from lemmo.sim.robot import FINGERS, HandSpec, ImpedanceHand, mat_to_quat, add_hand, downward_grasp_rotation
 from lemmo.sim.sensors import WrenchNoise, WrenchSensor, pad_load
@@ -30,7 +30,7 @@ from lemmo.sim.tactile import PadLoad
 from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
 
 ROBOTS = ("leader", "follower")
-WELDED = ROBOTS  # a firm grip is welded (`lemmo.sim.grip`); the pads report the weld's load (`CableWorld.pad_loads`)
+WELDED = ROBOTS  # a firm grip is welded (`lemmo.tasks.cable.grip`); the pads report the weld's load (`CableWorld.pad_loads`)
 ANCHOR_BEFORE_FIRST_CLIP_M = 0.20  # the fixture stands this far before the first clip, along its slot
 LAY_DIRECTION = (-0.5, 1.0)  # the cable first lies from the fixture diagonally in front of the clip row
 SETTLE_S = 0.6
@@ -149,7 +149,7 @@ class CableWorld(SimWorld):
         self._grasp_initial()
 
     def step(self) -> bool:
-        """One physics step, a firm grasp welding the cable link between the pads (`lemmo.sim.grip`)."""
+        """One physics step, a firm grasp welding the cable link between the pads (`lemmo.tasks.cable.grip`)."""
         self.grip.update(self.model, self.data)
         return super().step()
 

@@ -1,30 +1,61 @@
-"""Random new-task scenes inside the workspace, as the paper's evaluation draws them."""
+"""The cable task's scenes: the cable and its clips, the rules of a cable scene, and random scenes as the paper's
+evaluation draws them (clips along a smooth route in the clip region, U and C mixed)."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
+from pydantic import Field, field_validator
 
-from lemmo.scene.model import Scene
-from lemmo.scene.workspace import (
-    CABLE_CLIP_REGION,
-    CAP_MIN_SPACING_M,
-    CAP_REGION,
-    CAP_YAW_DEG,
-    CLIP_ALIGN_DEG,
-    CLIP_MIN_SPACING_M,
-    CLIP_YAW_DEG,
-    MAX_RANDOM_CLIPS,
-    ROUTE_TURN_DEG,
-)
+from lemmo.scene.model import PlacedObject, Position, Scene, SceneObject
+from lemmo.scene.workspace import Box
 
+# Where random scenes put the clips: a margin inside the reachable workspace.
+CABLE_CLIP_REGION = Box(x_m=(0.45, 0.65), y_m=(-0.40, 0.40), z_m=(0.0, 0.0))
+CLIP_YAW_DEG = (-20.0, 20.0)  # yaw 0: the clip's slot runs along the table's y axis
+ROUTE_TURN_DEG = 15.0  # a random route turns by at most this much at each clip (harness boards route smoothly)
+CLIP_ALIGN_DEG = 5.0  # a clip's slot lies within this of the route's direction through it
+CLIP_MIN_SPACING_M = 0.14  # centre to centre, along y: the leader's hand fits between two clips
+MAX_RANDOM_CLIPS = 1 + int((CABLE_CLIP_REGION.y_m[1] - CABLE_CLIP_REGION.y_m[0]) / CLIP_MIN_SPACING_M + 1e-9)
 FIXTURE_BEFORE_FIRST_CLIP_M = 0.20  # the cable's fixture stands this far before the first clip, in line with its slot
 FIXTURE_HEIGHT_M = 0.04  # it holds the cable's end at about the height of a clip's lips
 CABLE_SPARE_M = 0.35  # cable beyond the route over the clips: the leader's hold and a free end
 MAX_CABLE_LENGTH_M = 2.0
 CABLE_DESCRIPTION = "Two robots mount a cable onto several clips in order: the leader holds the cable, the follower joins at each clip."
-CAP_DESCRIPTION = "One robot tightens the inner cap onto the bottle, then the outer cap over it."
+
+
+class CableObject(SceneObject):
+    type: Literal["cable"]
+    length_m: float = Field(default=1.0, gt=0.2, le=2.0)
+    fixture_position: Position | None = Field(
+        default=None, description="where the cable's fixed end is clamped (metres, table frame), as a harness is fixed"
+    )
+
+    @field_validator("fixture_position")
+    @classmethod
+    def _finite_fixture(cls, value: list[float] | None) -> list[float] | None:
+        if value is not None and not all(math.isfinite(v) for v in value):
+            raise ValueError(f"fixture_position must be finite, got {value}")
+        return value
+
+
+class ClipObject(PlacedObject):
+    type: Literal["clip"]
+    kind: Literal["U", "C"]
+
+    def summary(self) -> str:
+        return self.kind
+
+
+def check_cable_scene(scene: Scene) -> None:
+    """Exactly one cable and at least one clip."""
+    if len(scene.of_type("cable")) != 1:
+        raise ValueError("a cable scene needs exactly one object of type 'cable'")
+    if not scene.of_type("clip"):
+        raise ValueError("a cable scene needs at least one object of type 'clip'")
 
 
 def random_cable_scene(
@@ -95,34 +126,3 @@ def _cable(clips: list[dict]) -> dict:
     length = min(np.ceil((route + CABLE_SPARE_M) * 10.0) / 10.0, MAX_CABLE_LENGTH_M)
     position = [round(float(fixture[0]), 4), round(float(fixture[1]), 4), FIXTURE_HEIGHT_M]
     return {"name": "cable", "type": "cable", "length_m": float(length), "fixture_position": position}
-
-
-def random_cap_scene(seed: int, roles: Sequence[str] = ("inner", "outer"), physics_seed: int | None = None) -> Scene:
-    """A bottle and its caps at random, well-separated positions; caps at 30-180 deg from their thread start."""
-    rng = np.random.default_rng(seed)
-    positions: list[np.ndarray] = []
-    while len(positions) < 1 + len(roles):
-        p = np.array([rng.uniform(*CAP_REGION.x_m), rng.uniform(*CAP_REGION.y_m)])
-        if all(np.linalg.norm(p - q) >= CAP_MIN_SPACING_M for q in positions):
-            positions.append(p)
-    objects: list[dict] = [
-        {"name": "bottle", "type": "bottle", "position": [round(float(positions[0][0]), 4), round(float(positions[0][1]), 4), 0.0]}
-    ]
-    for role, p in zip(roles, positions[1:]):
-        objects.append(
-            {
-                "name": f"{role}_cap",
-                "type": "cap",
-                "role": role,
-                "position": [round(float(p[0]), 4), round(float(p[1]), 4), 0.0],
-                "yaw_deg": round(float(rng.uniform(*CAP_YAW_DEG)), 2),
-            }
-        )
-    return Scene.model_validate(
-        {
-            "task": "cap",
-            "description": CAP_DESCRIPTION,
-            "objects": objects,
-            "physics": {"seed": seed if physics_seed is None else physics_seed},
-        }
-    )

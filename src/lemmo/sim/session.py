@@ -1,0 +1,84 @@
+"""A simulated session: the task's world built from a scene, the robot a plan drives, the camera, the ground truth.
+
+The one place a simulated execution is assembled (`lemmo execute`, `lemmo demo`, the evaluation). The pipeline
+drives `robot` only; `outcome()` is simulator truth, for reports and evaluation.
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from lemmo.scene.model import Scene
+from lemmo.tasks import get_task, simulated_task
+
+VIDEO_SIZE_PX = (320, 240)
+VIDEO_RATE_HZ = 2.0  # frames per simulated second: offscreen rendering costs ~0.14 s a frame on a 2-core machine
+VIDEO_SPEEDUP = 5.0  # the video plays this much faster than the execution
+
+
+class SimSession:
+    """The task's simulated world for `scene`: `robot` is the RobotController the executor drives; with `video`,
+    camera frames are kept at VIDEO_RATE_HZ of simulated time (`frames`, to play at `fps`)."""
+
+    def __init__(self, scene: Scene, seed: int = 0, video: bool = False):
+        os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the camera renders offscreen
+        import mujoco
+
+        from lemmo.sim.recorder import CAMERA_NAME
+        from lemmo.sim.sim_robot import SimRobot
+
+        self.scene = scene
+        self.world = simulated_task(scene.task).simulator.world(scene, seed)
+        self.robot = SimRobot(self.world)
+        self.fps = VIDEO_RATE_HZ * VIDEO_SPEEDUP
+        self.frames: list[np.ndarray] = []
+        self._next_frame_s = 0.0
+        self._renderer = None
+        self._camera = CAMERA_NAME
+        self._mujoco = mujoco
+        if video:
+            self.world.camera_listeners.append(self._on_camera)
+
+    def _on_camera(self, sample) -> None:
+        if sample.t_s >= self._next_frame_s:
+            self.frames.append(self.image())
+            self._next_frame_s = sample.t_s + 1.0 / VIDEO_RATE_HZ
+
+    def image(self) -> np.ndarray:
+        """The third-person camera's view now (RGB)."""
+        if self._renderer is None:
+            width, height = VIDEO_SIZE_PX
+            self._renderer = self._mujoco.Renderer(self.world.model, height=height, width=width)
+        self._renderer.update_scene(self.world.data, camera=self._camera)
+        return self._renderer.render().copy()
+
+    def outcome(self):
+        """Simulator truth: which goals are done now (`lemmo.sim.outcome.TaskOutcome`)."""
+        from lemmo.sim.outcome import task_outcome
+
+        return task_outcome(self.robot, self.scene)
+
+    def done(self) -> dict[str, bool]:
+        """Per goal object, whether the world says it is done (ground truth)."""
+        return dict(self.outcome().done)
+
+    def close(self) -> None:
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def __enter__(self) -> SimSession:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def scene_image(scene: Scene, seed: int = 0) -> np.ndarray | None:
+    """The camera image of a new scene for an LLM planner (None where its task has no simulator)."""
+    if get_task(scene.task).simulator is None:
+        return None
+    with SimSession(scene, seed) as session:
+        return session.image()

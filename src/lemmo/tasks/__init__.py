@@ -1,0 +1,67 @@
+"""Tasks are plugins: each is a `TaskSpec` registered under the entry-point group `lemmo.tasks`, found by name.
+
+lemmo's own tasks (`lemmo.tasks.cable`, `lemmo.tasks.cap`) register the same way a user's package does, in its
+pyproject: `[project.entry-points."lemmo.tasks"] mytask = "mypkg.task:TASK"`. The stages import only this
+registry, never a task's folder. docs/tasks.md says how to write one.
+"""
+
+from __future__ import annotations
+
+from functools import cache
+from importlib.metadata import entry_points
+
+from lemmo.errors import LemmoError
+from lemmo.tasks.spec import ConditionRow, RandomScene, TaskSimulator, TaskSpec
+
+ENTRY_POINT_GROUP = "lemmo.tasks"
+DEFAULT_TASK = "cable"  # what `lemmo demo`, `lemmo record` and `lemmo scene random` run when no task is named: the paper's first
+
+
+class TaskError(LemmoError):
+    """A task is not registered, or its registration is broken."""
+
+
+@cache
+def _entry_points() -> dict[str, object]:
+    found = {}
+    for point in entry_points(group=ENTRY_POINT_GROUP):
+        found.setdefault(point.name, point)
+    return found
+
+
+@cache
+def get_task(name: str) -> TaskSpec:
+    """The registered task called `name`; TaskError naming the registered ones otherwise."""
+    point = _entry_points().get(name)
+    if point is None:
+        known = ", ".join(task_names()) or "none (is lemmo installed, e.g. `pip install -e .`?)"
+        raise TaskError(f"task '{name}' is not registered; registered tasks: {known}")
+    try:
+        spec = point.load()
+    except Exception as err:
+        raise TaskError(f"task '{name}': loading its entry point '{point.value}' failed: "
+                        f"{type(err).__name__}: {err}") from None
+    if not isinstance(spec, TaskSpec):
+        raise TaskError(f"task '{name}': entry point '{point.value}' is a {type(spec).__name__}, expected a TaskSpec")
+    if spec.name != name:
+        raise TaskError(f"task '{name}': entry point '{point.value}' holds the task '{spec.name}'")
+    return spec
+
+
+def task_names() -> list[str]:
+    """Every registered task's name, sorted."""
+    return sorted(_entry_points())
+
+
+def simulated_task(name: str) -> TaskSpec:
+    """The registered task `name`, which must have a simulator; TaskError saying which tasks have one otherwise."""
+    spec = get_task(name)
+    if spec.simulator is None:
+        with_sim = [n for n in task_names() if get_task(n).simulator is not None]
+        raise TaskError(f"task '{name}' has no simulator: it can be analyzed and planned from a real recording, "
+                        f"not recorded or executed here; simulated tasks: {', '.join(with_sim)}")
+    return spec
+
+
+__all__ = ["DEFAULT_TASK", "ENTRY_POINT_GROUP", "ConditionRow", "RandomScene", "TaskError", "TaskSimulator", "TaskSpec",
+           "get_task", "simulated_task", "task_names"]

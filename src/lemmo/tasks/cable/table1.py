@@ -1,0 +1,33 @@
+"""Table I's cable rows: stretch and insert at a single clip of a kind, the cable held over it as the insertion
+trials start (`lemmo.tasks.cable.world.over_clip`)."""
+
+from __future__ import annotations
+
+from lemmo.eval.conditions import ConditionSpec, ConditionTrial, row_condition
+from lemmo.sim.sim_robot import SimRobot
+from lemmo.tasks import ConditionRow
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cable.trials import GRIP_OFFSET_M, HOVER_M
+from lemmo.tasks.cable.world import CableWorld, over_clip, world_spec
+
+
+def cable_trial(spec: ConditionSpec, row: ConditionRow) -> ConditionTrial:
+    kind = row.skills[-1][1]
+    scene = random_cable_scene(spec.seed, 1, kinds=[kind])
+    clip = scene.goal_order[0]
+    world = CableWorld(over_clip(world_spec(scene), clip, HOVER_M, GRIP_OFFSET_M, stretched=True), seed=spec.seed)
+    library = CableSkillLibrary(SimRobot(world), scene)
+    returns = []
+    ok = True
+    for skill, variant in row.skills:
+        condition = row_condition(spec, skill, variant)
+        library.set_condition(skill, condition, variant)
+        condition.reset()
+        result = library.run(skill, "cable", clip if skill == "insert" else None, **spec.params.get(skill, {}))
+        returns.append(f"{skill}: {result.outcome.value}")
+        if not result.ok:
+            ok = False
+            break
+    seated = bool(world.seated()[clip])
+    return ConditionTrial(row=spec.row, version=spec.version, index=spec.index, success=ok and seated, returns=returns, seated=seated)
