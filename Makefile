@@ -1,4 +1,4 @@
-# Two commands on a fresh machine: `make demo` (the end-to-end job) and `make test` (the whole suite).
+# Two commands on a fresh machine: `make demo` (the end-to-end job) and `make test` (ruff, then the suite).
 # Both create .venv if it is absent and install what they need into it.
 
 PYTHON ?= python3
@@ -8,7 +8,7 @@ PIP    := $(PY) -m pip
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 
-.PHONY: demo test test-all bench install clean
+.PHONY: demo test test-all lint format bench install clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -34,7 +34,15 @@ install: $(VENV)/.installed-base
 demo: $(VENV)/.installed-base
 	$(VENV)/bin/lemmo demo
 
-test: $(VENV)/.installed-all
+lint: $(VENV)/.installed-all
+	$(VENV)/bin/ruff format --check src tests bench scripts
+	$(VENV)/bin/ruff check src tests bench scripts
+
+format: $(VENV)/.installed-all
+	$(VENV)/bin/ruff format src tests bench scripts
+	$(VENV)/bin/ruff check --fix src tests bench scripts
+
+test: lint
 	$(PY) -m pytest
 
 test-all: $(VENV)/.installed-all

@@ -34,7 +34,10 @@ RESULTS = Path(__file__).parent / "results" / "bag_import.json"
 MAPPING = {
     "task": "cable",
     "camera": {"top": {"topic": "/camera/image_raw"}},
-    "tactile": {"leader/left": {"topic": "/tactile/left/image_raw"}, "leader/right": {"topic": "/tactile/right/image_raw"}},
+    "tactile": {
+        "leader/left": {"topic": "/tactile/left/image_raw"},
+        "leader/right": {"topic": "/tactile/right/image_raw"},
+    },
     "wrench": {"leader": {"topic": "/ft"}},
     "gripper": {"leader": {"topic": "/joint_states"}},
     "ee_pose": {"leader": {"topic": "/tf", "parent": "world", "child": "panda_hand"}},
@@ -112,28 +115,55 @@ def main() -> None:
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         for storage in ("mcap", "sqlite3", "ros1"):
-            bag = write_bag(Path(tmp) / ("demo.bag" if storage == "ros1" else storage), storage, args.seconds, args.noise)
+            bag = write_bag(
+                Path(tmp) / ("demo.bag" if storage == "ros1" else storage), storage, args.seconds, args.noise
+            )
             load_before, cpu_before = os.getloadavg()[0], time.process_time()
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", BagWarning)
                 result = import_bag(bag, mapping, Path(tmp) / f"{storage}.h5")
             load_after, cpu_s = os.getloadavg()[0], time.process_time() - cpu_before
             out_mb = (Path(tmp) / f"{storage}.h5").stat().st_size / 1e6
-            rows.append({"storage": result.storage, "bag_mb": result.bag_bytes / 1e6, "messages": result.messages,
-                         "seconds": result.seconds, "mb_per_s": result.mb_per_s, "cpu_seconds": cpu_s,
-                         "mb_per_cpu_s": result.bag_bytes / 1e6 / cpu_s, "h5_mb": out_mb,
-                         "read_decode_mb_per_s": read_and_decode(bag),
-                         "load_avg_1min": [round(load_before, 2), round(load_after, 2)]})
-    print(f"{'storage':<14}{'bag MB':>9}{'messages':>10}{'s':>8}{'MB/s':>8}{'MB/CPU-s':>10}{'h5 MB':>8}"
-          f"{'read+decode MB/s':>18}{'load before/after':>19}")
+            rows.append(
+                {
+                    "storage": result.storage,
+                    "bag_mb": result.bag_bytes / 1e6,
+                    "messages": result.messages,
+                    "seconds": result.seconds,
+                    "mb_per_s": result.mb_per_s,
+                    "cpu_seconds": cpu_s,
+                    "mb_per_cpu_s": result.bag_bytes / 1e6 / cpu_s,
+                    "h5_mb": out_mb,
+                    "read_decode_mb_per_s": read_and_decode(bag),
+                    "load_avg_1min": [round(load_before, 2), round(load_after, 2)],
+                }
+            )
+    print(
+        f"{'storage':<14}{'bag MB':>9}{'messages':>10}{'s':>8}{'MB/s':>8}{'MB/CPU-s':>10}{'h5 MB':>8}"
+        f"{'read+decode MB/s':>18}{'load before/after':>19}"
+    )
     for r in rows:
-        print(f"{r['storage']:<14}{r['bag_mb']:>9.1f}{r['messages']:>10}{r['seconds']:>8.2f}{r['mb_per_s']:>8.1f}"
-              f"{r['mb_per_cpu_s']:>10.1f}{r['h5_mb']:>8.1f}{r['read_decode_mb_per_s']:>18.1f}{'%.2f / %.2f' % tuple(r['load_avg_1min']):>19}")
+        print(
+            f"{r['storage']:<14}{r['bag_mb']:>9.1f}{r['messages']:>10}{r['seconds']:>8.2f}{r['mb_per_s']:>8.1f}"
+            f"{r['mb_per_cpu_s']:>10.1f}{r['h5_mb']:>8.1f}{r['read_decode_mb_per_s']:>18.1f}{'{:.2f} / {:.2f}'.format(*r['load_avg_1min']):>19}"
+        )
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps({
-        "target_mb_per_s": 50, "seconds_recorded": args.seconds, "camera_noise": args.noise, "rows": rows,
-        "machine": {"cpus": os.cpu_count(), "platform": platform.platform(), "python": platform.python_version()},
-    }, indent=2))
+    RESULTS.write_text(
+        json.dumps(
+            {
+                "target_mb_per_s": 50,
+                "seconds_recorded": args.seconds,
+                "camera_noise": args.noise,
+                "rows": rows,
+                "machine": {
+                    "cpus": os.cpu_count(),
+                    "platform": platform.platform(),
+                    "python": platform.python_version(),
+                },
+            },
+            indent=2,
+        )
+    )
     print(f"wrote {RESULTS}")
 
 

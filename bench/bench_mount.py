@@ -33,9 +33,9 @@ def learn(demo_seed: int):
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.tasks.cable.demonstrator import record_cable
     from lemmo.skills import CableSkillLibrary
     from lemmo.tactile.pipeline import segment_file
+    from lemmo.tasks.cable.demonstrator import record_cable
 
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "cable.h5"
@@ -47,10 +47,10 @@ def mount(seed: int, demo_plan_json: str) -> dict:
     """Plan and execute scene `seed`; what the ground truth says about it."""
     from lemmo.planning import SymbolicPlanner, execute
     from lemmo.reasoning.demo_plan import DemoTaskPlan
-    from lemmo.tasks.cable.scene import random_cable_scene
-    from lemmo.tasks.cable.world import CableWorld, world_spec
     from lemmo.sim.outcome import task_outcome
     from lemmo.sim.sim_robot import SimRobot
+    from lemmo.tasks.cable.scene import random_cable_scene
+    from lemmo.tasks.cable.world import CableWorld, world_spec
 
     started = time.perf_counter()
     scene = random_cable_scene(seed, 3 + seed % 4)
@@ -82,19 +82,27 @@ def main() -> None:
     if args.demo_plan is not None:
         demo_plan_json, source = args.demo_plan.read_text(), str(args.demo_plan)
     else:
-        demo_plan_json, source = learn(args.demo_seed).model_dump_json(), f"default cable demonstration, seed {args.demo_seed}"
+        demo_plan_json, source = (
+            learn(args.demo_seed).model_dump_json(),
+            f"default cable demonstration, seed {args.demo_seed}",
+        )
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         futures = [pool.submit(mount, seed, demo_plan_json) for seed in range(args.scenes)]
         for done in as_completed(futures):  # each scene as it finishes: a long run shows where it is
             r = done.result()
-            print(f"scene {r['seed']} ({r['kinds']}): {r['seated']}/{r['clips']} seated, {r['status']}, "
-                  f"{r['wall_s']:.0f} s", flush=True)
+            print(
+                f"scene {r['seed']} ({r['kinds']}): {r['seated']}/{r['clips']} seated, {r['status']}, "
+                f"{r['wall_s']:.0f} s",
+                flush=True,
+            )
         rows = [f.result() for f in futures]
     print(f"{'seed':>4}  {'kinds':6}  seated  {'status':9}  inserted, not seated  failed skills")
     for r in rows:
         failed = "; ".join(r["failed_skills"][:2])
-        print(f"{r['seed']:>4}  {r['kinds']:6}  {r['seated']}/{r['clips']}     {r['status']:9}  "
-              f"{','.join(r['inserted_not_seated']) or '-':20}  {failed[:90]}")
+        print(
+            f"{r['seed']:>4}  {r['kinds']:6}  {r['seated']}/{r['clips']}     {r['status']:9}  "
+            f"{','.join(r['inserted_not_seated']) or '-':20}  {failed[:90]}"
+        )
     seated, clips = sum(r["seated"] for r in rows), sum(r["clips"] for r in rows)
     complete = sum(r["seated"] == r["clips"] for r in rows)
     wall = time.perf_counter() - started

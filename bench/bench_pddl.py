@@ -20,8 +20,8 @@ from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import validate_plan
 from lemmo.tasks.cable.scene import random_cable_scene
-from lemmo.tasks.cap.scene import random_cap_scene
 from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.scene import random_cap_scene
 from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.utils.atomic import write_text_atomic
 
@@ -51,7 +51,15 @@ def main() -> None:
                 plan = solve(domain, problem, engine)
                 times.append(time.perf_counter() - t0)
             assert validate_plan(domain, problem, plan).ok
-            rows.append({"engine": engine, "case": name, "steps": len(plan), "median_s": statistics.median(times), "max_s": max(times)})
+            rows.append(
+                {
+                    "engine": engine,
+                    "case": name,
+                    "steps": len(plan),
+                    "median_s": statistics.median(times),
+                    "max_s": max(times),
+                }
+            )
     print(f"{'engine':<14} {'case':<20} {'steps':>5} {'median s':>9} {'max s':>7}")
     for r in rows:
         print(f"{r['engine']:<14} {r['case']:<20} {r['steps']:>5} {r['median_s']:>9.3f} {r['max_s']:>7.3f}")
@@ -59,8 +67,12 @@ def main() -> None:
     for r in eight:
         verdict = "meets" if r["max_s"] <= TARGET_8_CLIPS_S else "MISSES"
         print(f"{r['engine']}: 8 clips worst {r['max_s']:.3f} s, {verdict} the {TARGET_8_CLIPS_S:g} s target")
-    machine = {"platform": platform.platform(), "python": platform.python_version(), "cpus": os.cpu_count(),
-               "load_1min": os.getloadavg()[0]}
+    machine = {
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "cpus": os.cpu_count(),
+        "load_1min": os.getloadavg()[0],
+    }
     write_text_atomic(RESULTS, json.dumps({"machine": machine, "repeats": args.repeats, "rows": rows}, indent=2) + "\n")
     print(f"wrote {RESULTS}")
 

@@ -38,11 +38,11 @@ SEQUENCE = ("move_object", "grasp", "stretch", "insert", "release")
 def record_traces(seeds) -> list[dict]:
     """The insert traces of every clip mounted on the random scenes of `seeds` (a scene stops at its first failed
     skill), each from the push's start (no engage gate while recording: the replay applies it)."""
-    from lemmo.tasks.cable.scene import random_cable_scene
-    from lemmo.tasks.cable.world import CableWorld, world_spec
     from lemmo.sim.sim_robot import SimRobot
-    from lemmo.tasks.cable.trials import FeelStop
     from lemmo.skills import CableSkillLibrary
+    from lemmo.tasks.cable.scene import random_cable_scene
+    from lemmo.tasks.cable.trials import FeelStop
+    from lemmo.tasks.cable.world import CableWorld, world_spec
 
     traces = []
     for seed in seeds:
@@ -60,12 +60,24 @@ def record_traces(seeds) -> list[dict]:
                 if not returns[-1].ok:
                     break
             if feel.seated_s is not None:
-                traces.append({"scene": seed, "clip": clip, "kind": scene.object(clip).kind, "t_s": feel.t_s,
-                               "f_n": feel.f_n, "z_m": feel.z_m, "seated_s": feel.seated_s})
+                traces.append(
+                    {
+                        "scene": seed,
+                        "clip": clip,
+                        "kind": scene.object(clip).kind,
+                        "t_s": feel.t_s,
+                        "f_n": feel.f_n,
+                        "z_m": feel.z_m,
+                        "seated_s": feel.seated_s,
+                    }
+                )
             if not returns[-1].ok:
                 break
-        print(f"scene {seed}: {sum(t['scene'] == seed for t in traces)} insert traces "
-              f"({time.perf_counter() - started:.0f} s)", flush=True)
+        print(
+            f"scene {seed}: {sum(t['scene'] == seed for t in traces)} insert traces "
+            f"({time.perf_counter() - started:.0f} s)",
+            flush=True,
+        )
     return traces
 
 
@@ -106,15 +118,15 @@ def main() -> None:
     parser.add_argument("--traces", type=Path, default=None, help="cache of the insert traces (JSON)")
     args = parser.parse_args()
 
+    from lemmo.conditions.sandbox import compile_condition
     from lemmo.eval.metrics import wilson
     from lemmo.reasoning.analyzer import analyze
-    from lemmo.reasoning.sandbox import compile_condition
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.tasks.cable.demonstrator import record_cable
     from lemmo.skills import CableSkillLibrary
-    from lemmo.tasks.cable.skills import InsertParams
     from lemmo.tactile.pipeline import segment_file
+    from lemmo.tasks.cable.demonstrator import record_cable
+    from lemmo.tasks.cable.skills import InsertParams
     from lemmo.utils.atomic import write_text_atomic
 
     started = time.perf_counter()
@@ -122,8 +134,10 @@ def main() -> None:
         demo = Path(tmp) / "cable.h5"
         record_cable(load_scene(default_scene_path("cable")), demo, seed=args.demo_seed)
         segmentation = segment_file(demo)
-        plans = {name: analyze(demo, CableSkillLibrary, SymbolicReasoner(stateful=stateful), segmentation=segmentation)
-                 for name, stateful in (("plain", False), ("stateful", True))}
+        plans = {
+            name: analyze(demo, CableSkillLibrary, SymbolicReasoner(stateful=stateful), segmentation=segmentation)
+            for name, stateful in (("plain", False), ("stateful", True))
+        }
     record_s = time.perf_counter() - started
     traces_from = "recorded in this run"
     if args.traces is not None and args.traces.exists():
@@ -145,18 +159,43 @@ def main() -> None:
             counts = {k: sum(o == k for o, _ in outcomes) for k in ("ok", "early", "missed")}
             n = len(outcomes)
             low, high = wilson(counts["ok"], n)
-            rows.append({"indicator": name, "kind": kind, "n": n, **counts, "ok_rate": round(counts["ok"] / max(n, 1), 3),
-                         "ci95": [round(low, 3), round(high, 3)], "thresholds": learned.thresholds,
-                         "stop_above_seat_mm": [mm for _, mm in outcomes]})
-            print(f"{name:9s} {kind:4s} {n:3d} {counts['ok']:3d} {counts['early']:5d} {counts['missed']:6d}  "
-                  f"{counts['ok'] / max(n, 1):.2f} [{low:.2f}, {high:.2f}]  {learned.thresholds}")
+            rows.append(
+                {
+                    "indicator": name,
+                    "kind": kind,
+                    "n": n,
+                    **counts,
+                    "ok_rate": round(counts["ok"] / max(n, 1), 3),
+                    "ci95": [round(low, 3), round(high, 3)],
+                    "thresholds": learned.thresholds,
+                    "stop_above_seat_mm": [mm for _, mm in outcomes],
+                }
+            )
+            print(
+                f"{name:9s} {kind:4s} {n:3d} {counts['ok']:3d} {counts['early']:5d} {counts['missed']:6d}  "
+                f"{counts['ok'] / max(n, 1):.2f} [{low:.2f}, {high:.2f}]  {learned.thresholds}"
+            )
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps({
-        "benchmark": "reasoning: plain vs stateful insert conditions", "demo_seed": args.demo_seed,
-        "scenes": args.scenes, "traces": len(traces), "traces_from": traces_from, "push_on_m": params.push_on_m, "engage_n": engage,
-        "wall_s": round(time.perf_counter() - started, 1), "record_and_analyze_s": round(record_s, 1),
-        "machine": f"{platform.machine()}, {os.cpu_count()} cores", "python": platform.python_version(),
-        "results": rows}, indent=2) + "\n")
+    RESULTS.write_text(
+        json.dumps(
+            {
+                "benchmark": "reasoning: plain vs stateful insert conditions",
+                "demo_seed": args.demo_seed,
+                "scenes": args.scenes,
+                "traces": len(traces),
+                "traces_from": traces_from,
+                "push_on_m": params.push_on_m,
+                "engage_n": engage,
+                "wall_s": round(time.perf_counter() - started, 1),
+                "record_and_analyze_s": round(record_s, 1),
+                "machine": f"{platform.machine()}, {os.cpu_count()} cores",
+                "python": platform.python_version(),
+                "results": rows,
+            },
+            indent=2,
+        )
+        + "\n"
+    )
     print(f"wrote {RESULTS}")
 
 

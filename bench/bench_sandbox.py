@@ -13,9 +13,9 @@ from pathlib import Path
 
 import numpy as np
 
+from lemmo.conditions.builtin import ForceAbove
+from lemmo.conditions.sandbox import compile_condition
 from lemmo.geometry import Pose
-from lemmo.reasoning.sandbox import compile_condition
-from lemmo.skills.conditions import ForceAbove
 
 SAMPLES = 20_000
 REPEATS = 5
@@ -23,7 +23,7 @@ TARGET_US = 20.0
 RESULTS = Path(__file__).parent / "results" / "sandbox.json"
 
 THRESHOLD = "p.resistance_force_n() > 30.0"
-STATEFUL = '''
+STATEFUL = """
 def is_inserted(p, s):
     t = p.time_s()
     f = p.resistance_force_n()
@@ -31,7 +31,7 @@ def is_inserted(p, s):
     falling = s.rate("f", f, t, 0.02) < -50.0
     dropped = s.dropped_from_peak("f", f, 0.5)
     return p.is_grasped() and s.held("drop", pressed and (dropped or falling), 0.005, t)
-'''
+"""
 
 
 class StreamPerception:
@@ -93,9 +93,21 @@ def main() -> None:
         results.append({"condition": label, "us_per_eval": round(us, 3), "within_target": us <= TARGET_US})
         print(f"{label:36s} {us:9.2f}  {'ok' if us <= TARGET_US else 'OVER'}")
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps({"benchmark": "sandbox", "samples": SAMPLES, "repeats": REPEATS,
-                                   "target_us": TARGET_US, "python": platform.python_version(),
-                                   "machine": platform.machine(), "results": results}, indent=2) + "\n")
+    RESULTS.write_text(
+        json.dumps(
+            {
+                "benchmark": "sandbox",
+                "samples": SAMPLES,
+                "repeats": REPEATS,
+                "target_us": TARGET_US,
+                "python": platform.python_version(),
+                "machine": platform.machine(),
+                "results": results,
+            },
+            indent=2,
+        )
+        + "\n"
+    )
     print(f"wrote {RESULTS}")
 
 

@@ -13,11 +13,11 @@ import time
 from pathlib import Path
 
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.tasks.cap import world as cap_world
-from lemmo.tasks.cable.world import CableWorld, world_spec
-from lemmo.tasks.cap.demonstrator import record_cap
-from lemmo.tasks.cable.demonstrator import record_cable
 from lemmo.sim.sim_robot import SimRobot
+from lemmo.tasks.cable.demonstrator import record_cable
+from lemmo.tasks.cable.world import CableWorld, world_spec
+from lemmo.tasks.cap import world as cap_world
+from lemmo.tasks.cap.demonstrator import record_cap
 
 SIM_S = 5.0
 
@@ -36,7 +36,10 @@ def main() -> None:
     scene = load_scene(default_scene_path("cable"))
     cap_scene = load_scene(default_scene_path("cap"))
     load_start = os.getloadavg()
-    rows = {"physics_realtime_factor": physics_realtime_factor(scene), "cap_physics_realtime_factor": physics_realtime_factor(cap_scene)}
+    rows = {
+        "physics_realtime_factor": physics_realtime_factor(scene),
+        "cap_physics_realtime_factor": physics_realtime_factor(cap_scene),
+    }
     if "--skip-record" not in sys.argv:
         with tempfile.TemporaryDirectory() as tmp:
             report = record_cable(scene, Path(tmp) / "demo.h5", seed=3)

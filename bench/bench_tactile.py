@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lemmo.sim.tactile import GelPadConfig, LoadScript, PadLoad, TactileImageSynth, status_changes, task_script
+from lemmo.sim.tactile import GelPadConfig, PadLoad, TactileImageSynth, status_changes, task_script
 from lemmo.tactile.pipeline import classifier_by_name, sensor_patterns
 from lemmo.tactile.segment import score_events, segment
 

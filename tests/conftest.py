@@ -18,6 +18,7 @@ from lemmo.demonstration import (
     save,
 )
 from lemmo.scene import default_scene_path, load_scene
+from support.controllers import RecordingController, TwoHandController
 
 
 def build_demonstration(seconds: float = 2.0, seed: int = 0) -> Demonstration:
@@ -37,18 +38,35 @@ def build_demonstration(seconds: float = 2.0, seed: int = 0) -> Demonstration:
         object_descriptions={o.name: o.description or "" for o in scene.objects},
         scene=scene,
         robots=["leader", "follower"],
-        rates_hz={"camera/top": 10, "tactile/leader/left": 30, "wrench/leader": 1000, "gripper/leader": 100,
-                  "ee_pose/leader": 100, "objects/cable": 100},
-        cameras={"top": CameraCalibration(width_px=32, height_px=24, fx_px=30, fy_px=30, cx_px=16, cy_px=12,
-                                          table_from_camera=np.eye(4).tolist())},
+        rates_hz={
+            "camera/top": 10,
+            "tactile/leader/left": 30,
+            "wrench/leader": 1000,
+            "gripper/leader": 100,
+            "ee_pose/leader": 100,
+            "objects/cable": 100,
+        },
+        cameras={
+            "top": CameraCalibration(
+                width_px=32, height_px=24, fx_px=30, fy_px=30, cx_px=16, cy_px=12, table_from_camera=np.eye(4).tolist()
+            )
+        },
         source="test",
     )
     demo = Demonstration(meta=meta)
     demo.add(CameraStream("top", t_cam, frames=rng.integers(0, 255, (len(t_cam), 24, 32, 3), dtype=np.uint8)))
-    demo.add(TactileStream("leader/left", t_tac, frames=rng.integers(0, 255, (len(t_tac), 24, 32, 3), dtype=np.uint8),
-                           reference=np.full((24, 32, 3), 128, np.uint8)))
+    demo.add(
+        TactileStream(
+            "leader/left",
+            t_tac,
+            frames=rng.integers(0, 255, (len(t_tac), 24, 32, 3), dtype=np.uint8),
+            reference=np.full((24, 32, 3), 128, np.uint8),
+        )
+    )
     demo.add(WrenchStream("leader", t_ft, wrench=rng.normal(0, 1, (len(t_ft), 6)), frame="leader_wrist"))
-    demo.add(GripperStream("leader", t_100, width_m=np.full(len(t_100), 0.04), command_width_m=np.full(len(t_100), 0.0)))
+    demo.add(
+        GripperStream("leader", t_100, width_m=np.full(len(t_100), 0.04), command_width_m=np.full(len(t_100), 0.0))
+    )
     demo.add(PoseStream("leader", t_100, pose=pose))
     demo.add(ObjectPoseStream("cable", t_100, pose=pose.copy()))
     return demo
@@ -64,3 +82,36 @@ def make_demonstration():
 def demo_file(tmp_path):
     """Path of a valid demonstration file with every stream kind."""
     return save(build_demonstration(), tmp_path / "demo.h5")
+
+
+# Stand-ins for a robot (skills tests) and the default cable world behind its SimRobot (simulator and cable tests).
+
+
+@pytest.fixture
+def two_hand_robots():
+    return TwoHandController(("leader", "follower"))
+
+
+@pytest.fixture
+def two_robots():
+    return RecordingController(("leader", "follower"))
+
+
+@pytest.fixture
+def one_robot():
+    return RecordingController(("robot",))
+
+
+@pytest.fixture(scope="module")
+def demo_scene():
+    """The shipped cable demonstration scene."""
+    return load_scene(default_scene_path("cable"))
+
+
+@pytest.fixture()
+def robot(demo_scene):
+    """A fresh default cable world (leader holding the cable) behind its SimRobot."""
+    from lemmo.sim.sim_robot import SimRobot
+    from lemmo.tasks.cable.world import CableWorld, world_spec
+
+    return SimRobot(CableWorld(world_spec(demo_scene), seed=1))

@@ -56,8 +56,11 @@ def test_the_core_imports_no_task():
     offenders = []
     for path in _core_modules():
         for name in _imports(path):
-            if name.startswith("lemmo.tasks.") and not any(name == r or name.startswith(r + ".") for r in REGISTRY) \
-                    and name.rsplit(".", 1)[0] not in REGISTRY:
+            if (
+                name.startswith("lemmo.tasks.")
+                and not any(name == r or name.startswith(r + ".") for r in REGISTRY)
+                and name.rsplit(".", 1)[0] not in REGISTRY
+            ):
                 offenders.append(f"{path.relative_to(PACKAGE)} imports {name}")
     assert not offenders, "\n".join(offenders)
 

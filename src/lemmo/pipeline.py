@@ -41,18 +41,26 @@ def segment(demo_file: str | Path) -> Segmentation:
     return segment_file(demo_file)
 
 
-def learn(demo_file: str | Path, task: str, reasoner: str = "symbolic", stateful: bool = True, ablation: str = "none",
-          segmentation: Segmentation | None = None) -> DemoTaskPlan:
+def learn(
+    demo_file: str | Path,
+    task: str,
+    reasoner: str = "symbolic",
+    stateful: bool = True,
+    ablation: str = "none",
+    segmentation: Segmentation | None = None,
+) -> DemoTaskPlan:
     """The demonstration task plan of `demo_file`, learned with the task's skill library."""
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.reasoner import make_reasoner
 
-    return analyze(demo_file, task, make_reasoner(reasoner, stateful=stateful), ablation=ablation,
-                   segmentation=segmentation)
+    return analyze(
+        demo_file, task, make_reasoner(reasoner, stateful=stateful), ablation=ablation, segmentation=segmentation
+    )
 
 
-def plan_scene(demo_plan: DemoTaskPlan, scene: Scene, reasoner: str = "symbolic",
-               image: np.ndarray | None = None) -> tuple[Plan, Planner]:
+def plan_scene(
+    demo_plan: DemoTaskPlan, scene: Scene, reasoner: str = "symbolic", image: np.ndarray | None = None
+) -> tuple[Plan, Planner]:
     """A validated plan for `scene` from the demonstration task plan, and the planner that monitors its execution."""
     planner = make_planner(reasoner, demo_plan)
     return planner.plan(scene, image=image), planner
@@ -68,8 +76,9 @@ class Execution:
     fps: float = 0.0
 
 
-def execute_in_sim(plan: Plan, scene: Scene, planner: Planner, seed: int = 0, video: bool = False,
-                   progress: Callable | None = None) -> Execution:
+def execute_in_sim(
+    plan: Plan, scene: Scene, planner: Planner, seed: int = 0, video: bool = False, progress: Callable | None = None
+) -> Execution:
     """Execute `plan` in a simulated session of `scene`, the planner monitoring each return."""
     from lemmo.sim.session import SimSession
 
@@ -106,8 +115,9 @@ class PipelineResult:
     stage_seconds: dict[str, float] = field(default_factory=dict)
 
 
-def run_pipeline(config: PipelineConfig, run: RunFolder, stage: Stage = _plain,
-                 progress: Callable | None = None) -> PipelineResult:
+def run_pipeline(
+    config: PipelineConfig, run: RunFolder, stage: Stage = _plain, progress: Callable | None = None
+) -> PipelineResult:
     """Record the task's demonstration, segment and analyze it, draw a new scene, plan and execute it; every
     artifact goes into `run` (demonstration.h5, segmentation.json, demo_plan.json, scene.yaml, plan.json,
     execution_log.json). `stage` wraps each stage (a spinner); `progress` gets each executed skill's record."""
@@ -125,22 +135,34 @@ def run_pipeline(config: PipelineConfig, run: RunFolder, stage: Stage = _plain,
 
     demo_file = run.file("demonstration.h5")
     demo_scene = load_scene(default_scene_path(config.task))
-    recorded = timed("record", f"the {config.task} demonstration ({', '.join(demo_scene.goal_order)})",
-                     lambda: record_demonstration(config.task, demo_file, config.seed))
+    recorded = timed(
+        "record",
+        f"the {config.task} demonstration ({', '.join(demo_scene.goal_order)})",
+        lambda: record_demonstration(config.task, demo_file, config.seed),
+    )
     segmentation = timed("segment", "tactile patterns -> object status events", lambda: segment(demo_file))
     run.write_model("segmentation.json", segmentation)
-    demo_plan = timed("analyze", f"demonstration -> task plan ({config.reasoner} reasoner)",
-                      lambda: learn(demo_file, config.task, config.reasoner, config.stateful, segmentation=segmentation))
+    demo_plan = timed(
+        "analyze",
+        f"demonstration -> task plan ({config.reasoner} reasoner)",
+        lambda: learn(demo_file, config.task, config.reasoner, config.stateful, segmentation=segmentation),
+    )
     run.write_model("demo_plan.json", demo_plan)
     scene = random_scene(config.task, config.seed, config.goals)
     run.write_text("scene.yaml", scene_to_yaml(scene))
     image = scene_image(scene, config.seed)
     run.write_bytes("scene.png", plots.png(image))
     goals = " ".join(scene.object(g).summary() for g in scene.goal_order)
-    plan, planner = timed("plan", f"new scene: {len(scene.goal_order)} {spec.goals_label} ({goals})",
-                          lambda: plan_scene(demo_plan, scene, config.reasoner, image))
+    plan, planner = timed(
+        "plan",
+        f"new scene: {len(scene.goal_order)} {spec.goals_label} ({goals})",
+        lambda: plan_scene(demo_plan, scene, config.reasoner, image),
+    )
     run.write_model("plan.json", plan)
-    execution = timed("execute", "the plan in the simulator, the planner monitoring each return",
-                      lambda: execute_in_sim(plan, scene, planner, config.seed, config.video, progress))
+    execution = timed(
+        "execute",
+        "the plan in the simulator, the planner monitoring each return",
+        lambda: execute_in_sim(plan, scene, planner, config.seed, config.video, progress),
+    )
     run.write_model("execution_log.json", execution.log)
     return PipelineResult(config, demo_file, recorded, segmentation, demo_plan, scene, image, plan, execution, seconds)

@@ -6,13 +6,13 @@ from __future__ import annotations
 import pytest
 from typer.testing import CliRunner
 
-from lemmo.sim.session import SimSession
 from lemmo.cli.main import app
 from lemmo.planning import execute, load_execution_log, load_plan, make_planner
 from lemmo.reasoning.analyzer import analyze
 from lemmo.reasoning.demo_plan import load_demo_plan
 from lemmo.reasoning.reasoner import make_reasoner
 from lemmo.scene import load_scene
+from lemmo.sim.session import SimSession
 from lemmo.tactile.pipeline import segment_file
 
 runner = CliRunner()
@@ -31,8 +31,19 @@ def _command_path(tmp, task: str, record_seed: int, scene_args: tuple[str, ...])
     _invoke("analyze", str(tmp / "demo.h5"), "--out", str(tmp / "demo_plan.json"))
     _invoke("scene", "random", "--task", task, *scene_args, "--out", str(tmp / "scene.yaml"))
     _invoke("plan", str(tmp / "demo_plan.json"), "--scene", str(tmp / "scene.yaml"), "--out", str(tmp / "plan.json"))
-    result = runner.invoke(app, ["execute", str(tmp / "plan.json"), "--scene", str(tmp / "scene.yaml"),
-                                 "--seed", str(EXECUTION_SEED), "--log", str(tmp / "log.json")])
+    result = runner.invoke(
+        app,
+        [
+            "execute",
+            str(tmp / "plan.json"),
+            "--scene",
+            str(tmp / "scene.yaml"),
+            "--seed",
+            str(EXECUTION_SEED),
+            "--log",
+            str(tmp / "log.json"),
+        ],
+    )
     assert result.exception is None or isinstance(result.exception, SystemExit), result.output
     return load_demo_plan(tmp / "demo_plan.json"), load_plan(tmp / "plan.json"), load_execution_log(tmp / "log.json")
 
@@ -55,8 +66,9 @@ def _same_run(tmp, task: str, record_seed: int, scene_args: tuple[str, ...]):
     cli_demo, cli_plan, cli_log = _command_path(tmp, task, record_seed, scene_args)
     lib_demo, lib_plan, lib_log = _library_path(tmp, task)
     assert cli_demo.model_dump(exclude={"provenance"}) == lib_demo.model_dump(exclude={"provenance"})
-    assert cli_plan.model_dump(exclude={"provenance", "demonstration"}) == \
-        lib_plan.model_dump(exclude={"provenance", "demonstration"})
+    assert cli_plan.model_dump(exclude={"provenance", "demonstration"}) == lib_plan.model_dump(
+        exclude={"provenance", "demonstration"}
+    )
     assert [s.step for s in cli_log.skills] == [s.step for s in lib_log.skills]
     assert cli_log.model_dump(exclude={"wall_s"}) == lib_log.model_dump(exclude={"wall_s"})
     return cli_log
@@ -66,7 +78,7 @@ def test_a_cap_scene_that_needs_several_strokes_runs_the_same_from_the_files(tmp
     log = _same_run(tmp_path, "cap", 31337, ("--seed", "77"))
     strokes = [s for s in log.skills if s.skill == "tighten" and s.target == "inner_cap"]
     assert len(strokes) > 1 and [s.outcome for s in strokes[:-1]] == ["condition_never_met"] * (len(strokes) - 1)
-    regrasps = [s.skill for s in log.skills[log.skills.index(strokes[0]) + 1:][:2]]
+    regrasps = [s.skill for s in log.skills[log.skills.index(strokes[0]) + 1 :][:2]]
     assert regrasps == ["release", "grasp"], "the demonstrated recovery cycle follows a stroke that ran out"
     assert log.status == "completed"
 

@@ -39,7 +39,10 @@ def test_scene_files_are_validated_and_printed(tmp_path):
 def test_console_script_prints_named_error_and_exits_nonzero(tmp_path):
     bad = tmp_path / "bad.h5"
     bad.write_bytes(b"\x89HDF\r\n\x1a\n" + b"\0" * 64)
-    proc = subprocess.run([sys.executable, "-c", "from lemmo.cli.main import run; run()", "inspect", str(bad)],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-c", "from lemmo.cli.main import run; run()", "inspect", str(bad)],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 1
     assert "error:" in proc.stderr and str(bad) in proc.stderr and "Traceback" not in proc.stderr

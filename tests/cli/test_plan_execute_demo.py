@@ -5,7 +5,6 @@ from __future__ import annotations
 import json
 
 import pytest
-from planning.fixtures import cable_demo_plan, cap_demo_plan
 from typer.testing import CliRunner
 
 from lemmo.cli.main import app
@@ -14,6 +13,7 @@ from lemmo.reasoning.demo_plan import ConditionVersion
 from lemmo.scene import save_scene
 from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.tasks.cap.scene import random_cap_scene
+from planning.fixtures import cable_demo_plan, cap_demo_plan
 
 runner = CliRunner()
 
@@ -30,8 +30,12 @@ def test_plan_writes_a_validated_plan_and_lists_its_steps(files):
     result = runner.invoke(app, ["plan", str(demo), "--scene", str(scene), "--out", str(tmp / "plan.json")])
     assert result.exit_code == 0, result.output
     plan = load_plan(tmp / "plan.json")
-    assert [str(s) for s in plan.steps] == ["(move_object cable clip1)", "(grasp cable)", "(stretch cable)",
-                                            "(insert cable clip1)"]
+    assert [str(s) for s in plan.steps] == [
+        "(move_object cable clip1)",
+        "(grasp cable)",
+        "(stretch cable)",
+        "(insert cable clip1)",
+    ]
     assert "1 round(s) with symbolic" in result.output and "(insert cable clip1)" in result.output
 
 
@@ -52,8 +56,9 @@ def test_execute_json_on_a_cap_scene_seats_the_cap_stroke_by_stroke(tmp_path):
     demo = demo.model_copy(update={"conditions": [demo.conditions[0].model_copy(update={"updated": seated_at})]})
     demo.save(tmp_path / "demo_plan.json")
     scene = save_scene(random_cap_scene(3, roles=("inner",)), tmp_path / "scene.yaml")
-    result = runner.invoke(app, ["plan", str(tmp_path / "demo_plan.json"), "--scene", str(scene),
-                                 "--out", str(tmp_path / "plan.json")])
+    result = runner.invoke(
+        app, ["plan", str(tmp_path / "demo_plan.json"), "--scene", str(scene), "--out", str(tmp_path / "plan.json")]
+    )
     assert result.exit_code == 0, result.output
     result = runner.invoke(app, ["execute", str(tmp_path / "plan.json"), "--scene", str(scene), "--json"])
     report = json.loads(result.output)
@@ -67,14 +72,17 @@ def test_execute_json_on_a_cap_scene_seats_the_cap_stroke_by_stroke(tmp_path):
 
 def test_demo_refuses_an_unknown_task():
     result = runner.invoke(app, ["demo", "--task", "knot"])
-    assert result.exit_code != 0 and "task 'knot' is not registered; registered tasks: cable, cap" in str(result.exception)
+    assert result.exit_code != 0 and "task 'knot' is not registered; registered tasks: cable, cap" in str(
+        result.exception
+    )
 
 
 def test_execute_json_reports_every_skill_and_the_simulators_ground_truth(files):
     tmp, demo, scene = files
     runner.invoke(app, ["plan", str(demo), "--scene", str(scene), "--out", str(tmp / "plan.json")])
-    result = runner.invoke(app, ["execute", str(tmp / "plan.json"), "--scene", str(scene), "--json",
-                                 "--log", str(tmp / "log.json")])
+    result = runner.invoke(
+        app, ["execute", str(tmp / "plan.json"), "--scene", str(scene), "--json", "--log", str(tmp / "log.json")]
+    )
     report = json.loads(result.output)
     assert report["outcome"]["task"] == "cable" and list(report["outcome"]["done"]) == ["clip1"]
     assert report["skills"][0]["step"] == "(move_object cable clip1)"
@@ -89,8 +97,17 @@ def test_demo_runs_end_to_end_into_a_run_folder(tmp_path):
     assert result.exit_code == 0, result.output
     (run,) = list(tmp_path.iterdir())
     names = {p.relative_to(run).as_posix() for p in run.rglob("*") if p.is_file()}
-    assert {"demonstration.h5", "segmentation.json", "demo_plan.json", "scene.yaml", "plan.json",
-            "execution_log.json", "execution.mp4", "report.html", "plots/segmentation.png"} <= names
+    assert {
+        "demonstration.h5",
+        "segmentation.json",
+        "demo_plan.json",
+        "scene.yaml",
+        "plan.json",
+        "execution_log.json",
+        "execution.mp4",
+        "report.html",
+        "plots/segmentation.png",
+    } <= names
     assert "new scene: per clip" in result.output and "stages" in result.output
 
 

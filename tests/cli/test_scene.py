@@ -18,6 +18,8 @@ def test_check_accepts_the_shipped_scenes():
 
 def test_random_writes_a_valid_scene(tmp_path):
     out = tmp_path / "s.yaml"
-    result = runner.invoke(app, ["scene", "random", "--task", "cable", "--clips", "6", "--seed", "4", "--out", str(out)])
+    result = runner.invoke(
+        app, ["scene", "random", "--task", "cable", "--clips", "6", "--seed", "4", "--out", str(out)]
+    )
     assert result.exit_code == 0, result.output
     assert len(load_scene(out).of_type("clip")) == 6

@@ -116,8 +116,11 @@ def test_new_fills_in_every_template(tmp_path):
     assert result.exit_code == 0, result.output
     files = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
     package = "src/lemmo_task_press_fit"
-    assert files == ["README.md", "pyproject.toml", *(f"{package}/{n}" for n in
-                     ("__init__.py", "demo_scene.yaml", "scene.py", "skills.py"))]
+    assert files == [
+        "README.md",
+        "pyproject.toml",
+        *(f"{package}/{n}" for n in ("__init__.py", "demo_scene.yaml", "scene.py", "skills.py")),
+    ]
     for path in out.rglob("*.*"):
         assert "{{" not in path.read_text(), path
     for path in out.rglob("*.py"):
@@ -170,8 +173,13 @@ def installed_skeleton(tmp_path):
     assert result.exit_code == 0, result.output
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
     try:
-        subprocess.run([*pip, "install", "--no-deps", "--no-build-isolation", "--no-index", "-e", str(out)],
-                       check=True, capture_output=True, text=True, timeout=300)
+        subprocess.run(
+            [*pip, "install", "--no-deps", "--no-build-isolation", "--no-index", "-e", str(out)],
+            check=True,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
         yield out
     finally:
         subprocess.run([*pip, "uninstall", "-y", "lemmo-task-mytask"], capture_output=True, timeout=300)
@@ -202,8 +210,12 @@ def test_new_task_installs_and_the_commands_take_it(installed_skeleton, tmp_path
     assert checked.returncode == 0 and checked.stdout.startswith("ok: mytask scene, 2 objects"), checked.stderr
 
     drawn = tmp_path / "random.yaml"
-    assert lemmo("scene", "random", "--task", "mytask", "--goals", "3", "--seed", "5", "--out", str(drawn),
-                 cwd=tmp_path).returncode == 0
+    assert (
+        lemmo(
+            "scene", "random", "--task", "mytask", "--goals", "3", "--seed", "5", "--out", str(drawn), cwd=tmp_path
+        ).returncode
+        == 0
+    )
     checked = lemmo("scene", "check", str(drawn), cwd=tmp_path)
     assert checked.returncode == 0 and "goal part1 -> part2 -> part3" in checked.stdout, checked.stderr
 
@@ -214,5 +226,6 @@ def test_new_task_installs_and_the_commands_take_it(installed_skeleton, tmp_path
     ran = subprocess.run([sys.executable, "-c", _RUN_PRESS], capture_output=True, text=True, cwd=tmp_path, timeout=120)
     assert ran.returncode == 0, ran.stderr
     # over part2's top (0.03 m tall) by the approach height, down until it pushes back, and up again
-    assert ran.stdout.strip() == ("success; move_to arm [0.55, 0.1, 0.08]; push arm [-0.0, -0.0, -1.0]; "
-                                  "move_to arm [0.55, 0.1, 0.08]")
+    assert ran.stdout.strip() == (
+        "success; move_to arm [0.55, 0.1, 0.08]; push arm [-0.0, -0.0, -1.0]; move_to arm [0.55, 0.1, 0.08]"
+    )

@@ -5,6 +5,7 @@ from __future__ import annotations
 import h5py
 import numpy as np
 import pytest
+
 from lemmo.demonstration import DemonstrationMeta, DemonstrationWriter, load, save
 from lemmo.demonstration.ground_truth import GroundTruth, Segment, read_ground_truth
 from lemmo.errors import DemonstrationError
@@ -35,8 +36,10 @@ def test_frames_stay_on_disk_until_indexed(demo_file):
 
 def test_loading_does_not_expose_ground_truth(tmp_path):
     meta = DemonstrationMeta(task="cable")
-    truth = GroundTruth(segments=[Segment(skill="grasp", robot="follower", start_s=1.0, end_s=2.0)],
-                        object_states={"clip1": {"seated": True}})
+    truth = GroundTruth(
+        segments=[Segment(skill="grasp", robot="follower", start_s=1.0, end_s=2.0)],
+        object_states={"clip1": {"seated": True}},
+    )
     with DemonstrationWriter(tmp_path / "d.h5", meta) as w:
         w.append("wrench/leader", 0.0, wrench=np.zeros(6))
         w.set_ground_truth(truth)
@@ -97,22 +100,46 @@ def _replace(h5, name, data):
         (lambda h5: h5.__delitem__("gripper"), "/gripper/leader", "missing stream"),
         (lambda h5: h5.__delitem__("wrench/leader/t_s"), "/wrench/leader/t_s", "missing dataset"),
         (lambda h5: h5.__delitem__("ee_pose/leader/pose"), "/ee_pose/leader/pose", "missing dataset"),
-        (lambda h5: _replace(h5, "wrench/leader/t_s", np.r_[np.arange(2000.0)[:501], 3.0, np.arange(2000.0)[502:]]),
-         "/wrench/leader/t_s", r"not monotonic: t_s\[501\] = 3.0"),
-        (lambda h5: _replace(h5, "wrench/leader/t_s", np.arange(2000, dtype=np.float32)), "/wrench/leader/t_s",
-         "float64"),
-        (lambda h5: h5["wrench/leader/wrench"].__setitem__((7, 2), np.nan), "/wrench/leader/wrench",
-         "NaN or inf in sample 7"),
-        (lambda h5: h5["wrench/leader/wrench"].__setitem__((9, 0), np.inf), "/wrench/leader/wrench",
-         "NaN or inf in sample 9"),
-        (lambda h5: _replace(h5, "wrench/leader/wrench", np.zeros((2000, 5))), "/wrench/leader/wrench",
-         r"expected \(N, 6\), got \(2000, 5\)"),
-        (lambda h5: _replace(h5, "gripper/leader/width_m", np.zeros(150)), "/gripper/leader/width_m",
-         "150 samples, t_s has 200"),
-        (lambda h5: _replace(h5, "camera/top/frames", np.zeros((20, 24, 32, 3), np.float32)), "/camera/top/frames",
-         "expected uint8, got float32"),
-        (lambda h5: _replace(h5, "tactile/leader/left/reference", np.zeros((8, 8, 3), np.uint8)),
-         "/tactile/leader/left/reference", "like one frame"),
+        (
+            lambda h5: _replace(h5, "wrench/leader/t_s", np.r_[np.arange(2000.0)[:501], 3.0, np.arange(2000.0)[502:]]),
+            "/wrench/leader/t_s",
+            r"not monotonic: t_s\[501\] = 3.0",
+        ),
+        (
+            lambda h5: _replace(h5, "wrench/leader/t_s", np.arange(2000, dtype=np.float32)),
+            "/wrench/leader/t_s",
+            "float64",
+        ),
+        (
+            lambda h5: h5["wrench/leader/wrench"].__setitem__((7, 2), np.nan),
+            "/wrench/leader/wrench",
+            "NaN or inf in sample 7",
+        ),
+        (
+            lambda h5: h5["wrench/leader/wrench"].__setitem__((9, 0), np.inf),
+            "/wrench/leader/wrench",
+            "NaN or inf in sample 9",
+        ),
+        (
+            lambda h5: _replace(h5, "wrench/leader/wrench", np.zeros((2000, 5))),
+            "/wrench/leader/wrench",
+            r"expected \(N, 6\), got \(2000, 5\)",
+        ),
+        (
+            lambda h5: _replace(h5, "gripper/leader/width_m", np.zeros(150)),
+            "/gripper/leader/width_m",
+            "150 samples, t_s has 200",
+        ),
+        (
+            lambda h5: _replace(h5, "camera/top/frames", np.zeros((20, 24, 32, 3), np.float32)),
+            "/camera/top/frames",
+            "expected uint8, got float32",
+        ),
+        (
+            lambda h5: _replace(h5, "tactile/leader/left/reference", np.zeros((8, 8, 3), np.uint8)),
+            "/tactile/leader/left/reference",
+            "like one frame",
+        ),
         (lambda h5: h5.create_group("lidar"), "/lidar", "unexpected group"),
     ],
 )

@@ -10,8 +10,14 @@ from lemmo.demonstration.summary import summarize
 def test_summary_reports_each_stream_as_written(demo_file):
     s = summarize(demo_file)
     by_path = {st.path: st for st in s.streams}
-    assert set(by_path) == {"camera/top", "tactile/leader/left", "wrench/leader", "gripper/leader", "ee_pose/leader",
-                            "objects/cable"}
+    assert set(by_path) == {
+        "camera/top",
+        "tactile/leader/left",
+        "wrench/leader",
+        "gripper/leader",
+        "ee_pose/leader",
+        "objects/cable",
+    }
     assert by_path["wrench/leader"].samples == 2000
     assert by_path["wrench/leader"].rate_hz == pytest.approx(1000.0, rel=1e-6)
     assert by_path["camera/top"].rate_hz == pytest.approx(10.0, rel=1e-6)

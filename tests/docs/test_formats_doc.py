@@ -12,8 +12,10 @@ DOC = Path(__file__).parents[2] / "docs" / "formats.md"
 
 def test_physics_table_matches_the_code():
     text = DOC.read_text()
-    table = text[text.index("<!-- physics-ranges:start -->"):text.index("<!-- physics-ranges:end -->")]
-    rows = {m[0]: (float(m[1]), float(m[2]), m[3].strip()) for m in
-            re.findall(r"^\| `(\w+)` \| ([-\d.e]+) \| ([-\d.e]+) \| ([^|]+) \|", table, flags=re.M)}
+    table = text[text.index("<!-- physics-ranges:start -->") : text.index("<!-- physics-ranges:end -->")]
+    rows = {
+        m[0]: (float(m[1]), float(m[2]), m[3].strip())
+        for m in re.findall(r"^\| `(\w+)` \| ([-\d.e]+) \| ([-\d.e]+) \| ([^|]+) \|", table, flags=re.M)
+    }
     expected = {name: (r.low, r.high, r.unit) for name, r in PHYSICS_RANGES.items()}
     assert rows == expected, "regenerate the table with `lemmo scene ranges --markdown`"

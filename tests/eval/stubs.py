@@ -7,11 +7,11 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 import pytest
-from planning.doubles import CableBench
-from planning.fixtures import cable_demo_plan
 
 from lemmo.eval import trial as trial_module
 from lemmo.eval import world
+from planning.doubles import CableBench
+from planning.fixtures import cable_demo_plan
 
 
 class BenchWorld:
@@ -50,8 +50,12 @@ def install(monkeypatch=None) -> None:
     import lemmo.sim.session as session
     import lemmo.tactile.pipeline as pipeline
 
-    targets = [(world, "record", fake_record), (session, "SimSession", BenchWorld), (pipeline, "segment_file", lambda path: None),
-               (analyzer, "analyze", fake_analyze)]
+    targets = [
+        (world, "record", fake_record),
+        (session, "SimSession", BenchWorld),
+        (pipeline, "segment_file", lambda path: None),
+        (analyzer, "analyze", fake_analyze),
+    ]
     for module, name, value in targets:
         if monkeypatch is not None:
             monkeypatch.setattr(module, name, value)

@@ -6,7 +6,13 @@ from lemmo.tasks.cap.scene import random_cap_scene
 def cable_plan(clips, skip=()):
     steps = []
     for clip in clips:
-        for skill, context in (("move_object", clip), ("grasp", None), ("stretch", None), ("insert", clip), ("release", None)):
+        for skill, context in (
+            ("move_object", clip),
+            ("grasp", None),
+            ("stretch", None),
+            ("insert", clip),
+            ("release", None),
+        ):
             if (skill, clip) not in skip:
                 steps.append(Step(skill, "cable", context))
     return steps

@@ -3,15 +3,15 @@ import runpy
 import sys
 from pathlib import Path
 
-from eval import stubs
 from typer.testing import CliRunner
 
+from eval import stubs
 from lemmo.cli.main import app
 from lemmo.eval import paper
-from lemmo.eval.conditions import ConditionTrial
 from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.report import readme_section, regroup, results_json, write_report
 from lemmo.eval.runner import EvalConfig, EvalResult, map_tasks, trial_specs
+from lemmo.eval.table1 import ConditionTrial
 from lemmo.tasks.cable.scene import random_cable_scene
 
 REQUIRED = {"task", "reasoner", "seed", "trials", "groups", "conditions"}
@@ -20,12 +20,27 @@ GROUP_KEYS = {"reasonableness", "executability", "success", "overall", "n", "ci9
 
 def result(monkeypatch):
     stubs.install(monkeypatch)
-    config = EvalConfig(task="cable", trials=2, groups=("ours", "A", "C"), scenes=[random_cable_scene(4, 2).model_dump(mode="json")],
-                        condition_trials=0)
+    config = EvalConfig(
+        task="cable",
+        trials=2,
+        groups=("ours", "A", "C"),
+        scenes=[random_cable_scene(4, 2).model_dump(mode="json")],
+        condition_trials=0,
+    )
     out = EvalResult(config=config, trials=map_tasks(stubs.stub_trial, trial_specs(config)))
     out.condition_texts = {"insert_U": {"before": "stretch: f < 10", "after": "stretch: f < 9.5"}}
-    out.condition_trials = [ConditionTrial(row="insert_U", version=v, index=i, success=v == "after" and i < 3, seated=True,
-                                           returns=["stretch: success", "insert: success"]) for v in ("before", "after") for i in range(4)]
+    out.condition_trials = [
+        ConditionTrial(
+            row="insert_U",
+            version=v,
+            index=i,
+            success=v == "after" and i < 3,
+            seated=True,
+            returns=["stretch: success", "insert: success"],
+        )
+        for v in ("before", "after")
+        for i in range(4)
+    ]
     return out
 
 
@@ -40,7 +55,9 @@ def test_the_json_has_the_required_keys_and_consistent_values(monkeypatch):
     u = out["conditions"]["insert_U"]
     assert (u["before"]["success"], u["after"]["success"], u["n"]) == (0.0, 0.75, 4)
     assert u["after"]["condition"] == "stretch: f < 9.5"
-    assert regroup(json.loads(json.dumps(out)))["groups"] == out["groups"]  # the summaries follow from the per-trial records
+    assert (
+        regroup(json.loads(json.dumps(out)))["groups"] == out["groups"]
+    )  # the summaries follow from the per-trial records
 
 
 def test_report_files_and_readme_section(monkeypatch, tmp_path):
@@ -52,8 +69,10 @@ def test_report_files_and_readme_section(monkeypatch, tmp_path):
     assert f"({paper.table_ii('cable')['ours']['overall']:.2f})" in section  # the paper's 0.94 beside ours
     assert "cable, Group A, reasonableness" not in section  # 0.00 is inside our interval around 0.00
     assert "Table I" not in section.split("Where we differ")[1]  # 0.00 and 0.90 lie inside our intervals
-    assert ("cable, Group A, executability: ours 0.00 [0.00, 0.66] vs paper 0.95; our failures: analyze: RuntimeError: "
-            "the reasoner's endpoint is down (2x)") in section
+    assert (
+        "cable, Group A, executability: ours 0.00 [0.00, 0.66] vs paper 0.95; our failures: analyze: RuntimeError: "
+        "the reasoner's endpoint is down (2x)"
+    ) in section
 
 
 def test_lemmo_eval_writes_the_json_and_the_report(monkeypatch, tmp_path):
@@ -61,8 +80,21 @@ def test_lemmo_eval_writes_the_json_and_the_report(monkeypatch, tmp_path):
     scenes = tmp_path / "scenes"
     scenes.mkdir()
     (scenes / "a.yaml").write_text(json.dumps(random_cable_scene(4, 1).model_dump(mode="json")))
-    args = ["eval", "--task", "cable", "--scenes", str(scenes), "--groups", "ours,C", "--condition-trials", "0",
-            "--json", str(tmp_path / "out.json"), "--report", str(tmp_path / "report")]
+    args = [
+        "eval",
+        "--task",
+        "cable",
+        "--scenes",
+        str(scenes),
+        "--groups",
+        "ours,C",
+        "--condition-trials",
+        "0",
+        "--json",
+        str(tmp_path / "out.json"),
+        "--report",
+        str(tmp_path / "report"),
+    ]
     run = CliRunner().invoke(app, args)
     assert run.exit_code == 0, run.output
     out = json.loads((tmp_path / "out.json").read_text())
@@ -80,20 +112,27 @@ def test_lemmo_eval_names_bad_options(tmp_path):
 
 
 def test_a_completed_run_that_left_parts_undone_counts_by_how_many_not_which():
-    trials = [GroupTrial(group="ours", reasonable=True, executable=True, success=False, done=done)
-              for done in ({"clip1": True, "clip2": False}, {"clip4": False, "clip7": True}, {"clip1": False, "clip2": False})]
+    trials = [
+        GroupTrial(group="ours", reasonable=True, executable=True, success=False, done=done)
+        for done in ({"clip1": True, "clip2": False}, {"clip4": False, "clip7": True}, {"clip1": False, "clip2": False})
+    ]
     data = {"per_trial": [{"groups": {"ours": t.model_dump()}} for t in trials]}
     causes = regroup(data)["groups"]["ours"]["causes"]["success"]
-    assert causes == {"not done per the simulator: 1 of 2 goal parts not in place": 2,
-                      "not done per the simulator: 2 of 2 goal parts not in place": 1}
+    assert causes == {
+        "not done per the simulator: 1 of 2 goal parts not in place": 2,
+        "not done per the simulator: 2 of 2 goal parts not in place": 1,
+    }
 
 
 def test_the_results_script_writes_the_readme_section_and_the_charts(monkeypatch, tmp_path):
     results = tmp_path / "cable.json"
     results.write_text(json.dumps(results_json(result(monkeypatch))))
     script = Path(__file__).parents[2] / "scripts" / "results_tables.py"
-    monkeypatch.setattr(sys, "argv", [str(script), str(results), "--out", str(tmp_path / "section.md"),
-                                      "--charts", str(tmp_path / "charts")])
+    monkeypatch.setattr(
+        sys,
+        "argv",
+        [str(script), str(results), "--out", str(tmp_path / "section.md"), "--charts", str(tmp_path / "charts")],
+    )
     runpy.run_path(str(script), run_name="__main__")
     assert "**Table II - task planning**" in (tmp_path / "section.md").read_text()
     assert {p.name for p in (tmp_path / "charts").iterdir()} == {"table2_cable.png", "table1_cable.png"}

@@ -1,8 +1,8 @@
 import importlib.util
 
 import pytest
-from eval import stubs
 
+from eval import stubs
 from lemmo.errors import LemmoError
 from lemmo.eval.runner import EvalConfig, Tally, map_tasks, trial_specs
 from lemmo.tasks.cable.scene import random_cable_scene
@@ -64,8 +64,9 @@ def test_ray_tasks_give_the_same_results_as_the_sequential_run():
     ray.init(num_cpus=1, include_dashboard=False)
     try:
         specs = trial_specs(config())
-        assert [r.groups["ours"].executed for r in map_tasks(stubs.stub_trial, specs, ray_address="local")] == \
-               [r.groups["ours"].executed for r in map_tasks(stubs.stub_trial, specs)]
+        assert [r.groups["ours"].executed for r in map_tasks(stubs.stub_trial, specs, ray_address="local")] == [
+            r.groups["ours"].executed for r in map_tasks(stubs.stub_trial, specs)
+        ]
     finally:
         ray.shutdown()
 

@@ -18,7 +18,15 @@ from lemmo.eval.tactile import (
     true_events,
     true_patterns,
 )
-from lemmo.sim.tactile import LoadPhase, LoadScript, PadLoad, TactileImageSynth, pattern_labels, status_changes, task_script
+from lemmo.sim.tactile import (
+    LoadPhase,
+    LoadScript,
+    PadLoad,
+    TactileImageSynth,
+    pattern_labels,
+    status_changes,
+    task_script,
+)
 from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
 
 FPS = 25.0
@@ -89,7 +97,13 @@ def test_true_patterns_follow_the_scripts_phases():
     labels = pattern_labels(script, t_s)
     starts = script.phase_starts_s()
     # mid-phase frames: idle, grasp hold, pull hold, release, idle again
-    for phase, expected in ((0, Pattern.NO_CONTACT), (2, Pattern.SOURCING), (4, Pattern.UNIFORM_FLOW), (7, Pattern.SINKING), (8, Pattern.NO_CONTACT)):
+    for phase, expected in (
+        (0, Pattern.NO_CONTACT),
+        (2, Pattern.SOURCING),
+        (4, Pattern.UNIFORM_FLOW),
+        (7, Pattern.SINKING),
+        (8, Pattern.NO_CONTACT),
+    ):
         mid = starts[phase] + script.phases[phase].duration_s / 2
         k = int(np.argmin(np.abs(t_s - mid)))
         assert truth[k] is expected and labels[k] == expected.value, (phase, truth[k], labels[k])
@@ -97,7 +111,12 @@ def test_true_patterns_follow_the_scripts_phases():
 
 
 def test_matcher_counts_true_and_false_positives_and_misses_within_the_window():
-    truth = [(1.0, "leader", "grasped"), (3.0, "leader", "released"), (5.0, "follower", "grasped"), (7.0, "leader", "grasped")]
+    truth = [
+        (1.0, "leader", "grasped"),
+        (3.0, "leader", "released"),
+        (5.0, "follower", "grasped"),
+        (7.0, "leader", "grasped"),
+    ]
     detected = [
         (1.29, "leader", "grasped"),  # inside +-0.3 s: TP
         (1.1, "leader", "grasped"),  # a second detection of the same event: FP (one-to-one)
@@ -183,7 +202,9 @@ def test_cli_scores_a_cached_recording_and_writes_the_report(tmp_path):
     assert cap["task"] == "cap" and cap["classifier"] == "analytic" and cap["seeds"] == [7]
     assert cap["events"]["true_events"] == len(status_changes(task_script("twist")))
     assert cap["events"]["f1"] == 1.0  # a clean scripted grasp-twist-untwist-release
-    assert sum(map(sum, cap["confusion"]["counts"])) == 2 * len(np.arange(0.0, task_script("twist").duration_s, 1 / FPS))
+    assert sum(map(sum, cap["confusion"]["counts"])) == 2 * len(
+        np.arange(0.0, task_script("twist").duration_s, 1 / FPS)
+    )
     assert report["best_classifier"] == {"cap": "analytic"}
     assert "under_torque" in json.dumps(report["demos"][0]["by_status"])
 

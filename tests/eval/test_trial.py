@@ -1,13 +1,15 @@
 import pytest
-from eval import stubs
 
+from eval import stubs
 from lemmo.errors import LemmoError
 from lemmo.eval.trial import TrialSpec, run_trial
 from lemmo.tasks.cable.scene import random_cable_scene
 
 
 def spec(groups=("ours", "A", "C"), index=0):
-    return TrialSpec(task="cable", index=index, seed=5, groups=groups, scene=random_cable_scene(2, 2).model_dump(mode="json"))
+    return TrialSpec(
+        task="cable", index=index, seed=5, groups=groups, scene=random_cable_scene(2, 2).model_dump(mode="json")
+    )
 
 
 def test_groups_share_the_scene_and_each_is_judged_on_its_own(monkeypatch):
@@ -15,7 +17,13 @@ def test_groups_share_the_scene_and_each_is_judged_on_its_own(monkeypatch):
     result = run_trial(spec())
     ours, a, c = (result.groups[g] for g in ("ours", "A", "C"))
     assert ours.reasonable and ours.executable and ours.success and ours.done == {"clip1": True, "clip2": True}
-    assert ours.plan[:5] == ["(move_object cable clip1)", "(grasp cable)", "(stretch cable)", "(insert cable clip1)", "(release cable)"]
+    assert ours.plan[:5] == [
+        "(move_object cable clip1)",
+        "(grasp cable)",
+        "(stretch cable)",
+        "(insert cable clip1)",
+        "(release cable)",
+    ]
     # initial conditions (group C): the insert's "force below" holds at once, so nothing is seated
     assert c.reasonable and not c.success and c.done == {"clip1": False, "clip2": False}
 

@@ -14,9 +14,9 @@ import cv2
 import numpy as np
 import pytest
 from pydantic import BaseModel
-from support.chat_server import Reply
 
 from lemmo.llm import LLMAnswerError, LLMClient, LLMConfig, LLMError, system, user
+from support.chat_server import Reply
 
 KEY = "sk-test-9f8e7d6c5b4a-never-log-me"
 
@@ -40,8 +40,17 @@ def make_client(chat_server, tmp_path, sleeps):
     clients = []
 
     def make(clock=time.monotonic, **options) -> LLMClient:
-        config = LLMConfig(**{"model": "test-model", "base_url": chat_server.base_url, "api_key": KEY,
-                              "timeout_s": 0.3, "max_retries": 2, "cache_dir": tmp_path / "cache", **options})
+        config = LLMConfig(
+            **{
+                "model": "test-model",
+                "base_url": chat_server.base_url,
+                "api_key": KEY,
+                "timeout_s": 0.3,
+                "max_retries": 2,
+                "cache_dir": tmp_path / "cache",
+                **options,
+            }
+        )
         clients.append(LLMClient(config, sleep=sleeps.append, clock=clock))
         return clients[-1]
 
@@ -58,8 +67,9 @@ def ask(client: LLMClient, *images, validate=None, stage: str = "skills") -> Ski
 def decode_png_url(url: str) -> np.ndarray:
     prefix = "data:image/png;base64,"
     assert url.startswith(prefix)
-    return cv2.cvtColor(cv2.imdecode(np.frombuffer(base64.b64decode(url[len(prefix):]), np.uint8),
-                                     cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
+    return cv2.cvtColor(
+        cv2.imdecode(np.frombuffer(base64.b64decode(url[len(prefix) :]), np.uint8), cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB
+    )
 
 
 def test_text_images_schema_and_parameters_reach_the_request_body_as_sent(chat_server, make_client):
@@ -166,20 +176,24 @@ def test_a_client_error_is_not_retried(chat_server, make_client, sleeps):
     assert len(chat_server.requests) == 1 and sleeps == []
 
 
-@pytest.mark.parametrize("body", ['{"choices": "oops"}', '{"choices": []}', '{"object": "chat.completion"}',
-                                  "not json at all"])
+@pytest.mark.parametrize(
+    "body", ['{"choices": "oops"}', '{"choices": []}', '{"object": "chat.completion"}', "not json at all"]
+)
 def test_a_malformed_completion_is_an_error_naming_the_endpoint(chat_server, make_client, body):
     chat_server.script(Reply.raw(body))
     with pytest.raises(LLMError, match=f"{chat_server.base_url} sent a malformed"):
         ask(make_client())
 
 
-@pytest.mark.parametrize("stage,messages,schema,message", [
-    ("", [user("q")], SkillChoice, "stage must be a non-empty name"),
-    ("skills", [{"role": "user", "content": "q"}], SkillChoice, r"lemmo.llm.Message .*got \['dict'\]"),
-    ("skills", [], SkillChoice, "non-empty sequence"),
-    ("skills", [user("q")], dict, "pydantic BaseModel class"),
-])
+@pytest.mark.parametrize(
+    "stage,messages,schema,message",
+    [
+        ("", [user("q")], SkillChoice, "stage must be a non-empty name"),
+        ("skills", [{"role": "user", "content": "q"}], SkillChoice, r"lemmo.llm.Message .*got \['dict'\]"),
+        ("skills", [], SkillChoice, "non-empty sequence"),
+        ("skills", [user("q")], dict, "pydantic BaseModel class"),
+    ],
+)
 def test_a_malformed_ask_is_an_error_before_any_request(chat_server, make_client, stage, messages, schema, message):
     with pytest.raises(LLMError, match=message):
         make_client().ask(stage, messages, schema)
@@ -196,8 +210,11 @@ def test_an_unreachable_endpoint_is_named():
 
 
 def test_json_schema_refused_falls_back_to_json_mode_and_remembers(chat_server, make_client):
-    chat_server.script(Reply.failure(400, "response_format of type json_schema is not supported"),
-                       Reply.answer(GOOD), Reply.answer({"skill": "grasp", "target": "cable"}))
+    chat_server.script(
+        Reply.failure(400, "response_format of type json_schema is not supported"),
+        Reply.answer(GOOD),
+        Reply.answer({"skill": "grasp", "target": "cable"}),
+    )
     client = make_client()
     assert ask(client) == SkillChoice(**GOOD)
     assert not client.uses_json_schema
@@ -248,8 +265,12 @@ def test_a_cached_answer_the_callers_check_now_rejects_is_asked_again(chat_serve
 
 def test_the_key_is_sent_but_never_cached_logged_or_booked(chat_server, make_client, tmp_path, caplog):
     caplog.set_level(logging.DEBUG)  # every logger, the SDK's and httpx's included
-    chat_server.script(Reply.failure(400, "unknown field response_format"), Reply.failure(429, "later"),
-                       Reply.answer("no json"), Reply.answer(GOOD))
+    chat_server.script(
+        Reply.failure(400, "unknown field response_format"),
+        Reply.failure(429, "later"),
+        Reply.answer("no json"),
+        Reply.answer(GOOD),
+    )
     client = make_client()
     ask(client, np.zeros((4, 4, 3), np.uint8))
     assert all(r.headers["authorization"] == f"Bearer {KEY}" for r in chat_server.requests)
@@ -263,8 +284,10 @@ def test_the_key_is_sent_but_never_cached_logged_or_booked(chat_server, make_cli
 
 def test_usage_is_booked_per_stage_with_a_total(chat_server, make_client):
     clock = iter([0.0, 1.5, 10.0, 10.25])
-    chat_server.script(Reply.answer(GOOD, prompt_tokens=100, completion_tokens=20),
-                       Reply.answer(GOOD, prompt_tokens=30, completion_tokens=5))
+    chat_server.script(
+        Reply.answer(GOOD, prompt_tokens=100, completion_tokens=20),
+        Reply.answer(GOOD, prompt_tokens=30, completion_tokens=5),
+    )
     client = make_client(clock=lambda: next(clock))  # two asks, 1.5 s and 0.25 s on the endpoint
     ask(client, np.zeros((4, 4, 3), np.uint8), np.zeros((4, 4, 3), np.uint8), stage="skills")
     ask(client, stage="conditions")

@@ -17,8 +17,12 @@ def test_options_win_over_the_environment():
 
 
 def test_missing_options_come_from_the_environment():
-    env = {"LEMMO_LLM_BASE_URL": "http://vllm:8000/v1", "LEMMO_LLM_MODEL": "qwen2-vl", "OPENAI_API_KEY": "k-openai",
-           "LEMMO_LLM_CACHE_DIR": "/tmp/lemmo-cache"}
+    env = {
+        "LEMMO_LLM_BASE_URL": "http://vllm:8000/v1",
+        "LEMMO_LLM_MODEL": "qwen2-vl",
+        "OPENAI_API_KEY": "k-openai",
+        "LEMMO_LLM_CACHE_DIR": "/tmp/lemmo-cache",
+    }
     config = LLMConfig.from_environment(env, model=None)
     assert (config.model, config.base_url, config.key_value()) == ("qwen2-vl", "http://vllm:8000/v1", "k-openai")
     assert config.cache_dir == Path("/tmp/lemmo-cache")
@@ -47,23 +51,29 @@ def test_a_missing_model_is_an_error_that_says_how_to_give_one():
         LLMConfig.from_environment({})
 
 
-@pytest.mark.parametrize("options,message", [
-    ({"base_url": "localhost:8000"}, "base_url: Value error, expected an http:// or https:// URL"),
-    ({"timeout_s": 0}, "timeout_s: Input should be greater than 0"),
-    ({"structured": "xml"}, "structured: Input should be 'auto', 'json_schema' or 'json_object'"),
-    ({"temprature": 0.5}, "temprature: Extra inputs are not permitted"),
-])
+@pytest.mark.parametrize(
+    "options,message",
+    [
+        ({"base_url": "localhost:8000"}, "base_url: Value error, expected an http:// or https:// URL"),
+        ({"timeout_s": 0}, "timeout_s: Input should be greater than 0"),
+        ({"structured": "xml"}, "structured: Input should be 'auto', 'json_schema' or 'json_object'"),
+        ({"temprature": 0.5}, "temprature: Extra inputs are not permitted"),
+    ],
+)
 def test_bad_options_are_errors_naming_the_field(options, message):
     with pytest.raises(LLMConfigError, match=message):
         LLMConfig.from_environment({}, model="m", **options)
 
 
-@pytest.mark.parametrize("spec,expected", [
-    ("symbolic", ReasonerSpec("symbolic")),
-    ("llm:gpt-4o", ReasonerSpec("llm", "gpt-4o")),
-    ("llm:llava:13b", ReasonerSpec("llm", "llava:13b")),
-    (" llm:qwen2-vl ", ReasonerSpec("llm", "qwen2-vl")),
-])
+@pytest.mark.parametrize(
+    "spec,expected",
+    [
+        ("symbolic", ReasonerSpec("symbolic")),
+        ("llm:gpt-4o", ReasonerSpec("llm", "gpt-4o")),
+        ("llm:llava:13b", ReasonerSpec("llm", "llava:13b")),
+        (" llm:qwen2-vl ", ReasonerSpec("llm", "qwen2-vl")),
+    ],
+)
 def test_reasoner_specs_parse(spec, expected):
     parsed = parse_reasoner_spec(spec)
     assert parsed == expected and parse_reasoner_spec(str(parsed)) == parsed

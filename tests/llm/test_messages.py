@@ -33,13 +33,16 @@ def test_a_grey_array_and_png_bytes_are_accepted():
     assert png_of(image_data_url(png)) == png  # sent byte for byte
 
 
-@pytest.mark.parametrize("image,message", [
-    (np.zeros((4, 4, 3), np.float32), "dtype float32"),
-    (np.zeros((4, 4, 4), np.uint8), r"shape \(4, 4, 4\)"),
-    (np.zeros((0, 4, 3), np.uint8), "empty"),
-    (b"\xff\xd8\xff\xe0 a jpeg", "not a PNG"),
-    ("frame.png", "is a str"),
-])
+@pytest.mark.parametrize(
+    "image,message",
+    [
+        (np.zeros((4, 4, 3), np.float32), "dtype float32"),
+        (np.zeros((4, 4, 4), np.uint8), r"shape \(4, 4, 4\)"),
+        (np.zeros((0, 4, 3), np.uint8), "empty"),
+        (b"\xff\xd8\xff\xe0 a jpeg", "not a PNG"),
+        ("frame.png", "is a str"),
+    ],
+)
 def test_a_bad_image_is_an_error_saying_what_is_expected(image, message):
     with pytest.raises(LLMError, match=message):
         image_data_url(image)

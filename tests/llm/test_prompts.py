@@ -18,7 +18,8 @@ def library(tmp_path):
 
 def test_a_template_is_filled_with_its_variables(library):
     assert library.render("skills/system", task="route the cable", skills="grasp, insert") == (
-        "Task: route the cable\nSkills: grasp, insert. Costs $5.\n")
+        "Task: route the cable\nSkills: grasp, insert. Costs $5.\n"
+    )
     assert library.names() == ["broken", "skills/system"]
 
 
@@ -27,9 +28,14 @@ def test_missing_and_unused_variables_are_errors_naming_them(library):
         library.render("skills/system", task="t", tsk="typo")
 
 
-@pytest.mark.parametrize("name,message", [("nope", "no prompt template 'nope'.*have: broken, skills/system"),
-                                          ("../secrets", "bad prompt name"),
-                                          ("broken", "malformed")])
+@pytest.mark.parametrize(
+    "name,message",
+    [
+        ("nope", "no prompt template 'nope'.*have: broken, skills/system"),
+        ("../secrets", "bad prompt name"),
+        ("broken", "malformed"),
+    ],
+)
 def test_bad_templates_are_errors(library, name, message):
     with pytest.raises(LLMError, match=message):
         library.render(name)

@@ -15,8 +15,7 @@ def test_stages_add_up_to_the_total_and_serialise():
     ledger.stage("conditions").latency_s += 0.5
     ledger.stage("skills").cache_hits += 1
     assert list(ledger.stages) == ["skills", "conditions"]
-    assert ledger.total() == StageUsage(prompt_tokens=100, completion_tokens=30, images=4, cache_hits=1,
-                                        latency_s=0.5)
+    assert ledger.total() == StageUsage(prompt_tokens=100, completion_tokens=30, images=4, cache_hits=1, latency_s=0.5)
     data = json.loads(json.dumps(ledger.as_dict()))
     assert data["stages"]["skills"]["images"] == 4 and data["total"]["completion_tokens"] == 30
 

@@ -40,14 +40,20 @@ def test_plan_prints_one_grounded_skill_per_line(learned_domain, tmp_path):
     result = runner.invoke(app, ["plan", str(learned_domain), CABLE_SCENE, "--problem-out", str(problem)])
     assert result.exit_code == 0, result.output
     assert result.output.splitlines()[:5] == [
-        "(move_object cable clip1)", "(grasp cable)", "(stretch cable)", "(insert cable clip1)", "(release cable)"
+        "(move_object cable clip1)",
+        "(grasp cable)",
+        "(stretch cable)",
+        "(insert cable clip1)",
+        "(release cable)",
     ]
     assert len(result.output.splitlines()) == 9
     assert "(:goal (and (inserted cable clip1) (inserted cable clip2)))" in problem.read_text()
 
 
 def test_plan_starts_from_facts_given_on_the_command_line(learned_domain):
-    result = runner.invoke(app, ["plan", str(learned_domain), CABLE_SCENE, "--fact", "(inserted cable clip1)", "-e", "pyperplan"])
+    result = runner.invoke(
+        app, ["plan", str(learned_domain), CABLE_SCENE, "--fact", "(inserted cable clip1)", "-e", "pyperplan"]
+    )
     assert result.exit_code == 0, result.output
     assert result.output.splitlines()[0] == "(move_object cable clip2)"
 
@@ -65,7 +71,10 @@ def test_validate_accepts_a_good_plan_and_names_the_step_of_a_bad_one(learned_do
 
 
 def test_check_names_actions_that_are_no_skill_of_the_library(learned_domain):
-    assert "matches library 'cable' (5 actions)" in runner.invoke(app, ["check", str(learned_domain), "-l", "cable"]).output
+    assert (
+        "matches library 'cable' (5 actions)"
+        in runner.invoke(app, ["check", str(learned_domain), "-l", "cable"]).output
+    )
     result = runner.invoke(app, ["check", str(learned_domain), "-l", "cap"])
     assert isinstance(result.exception, PddlError)
     assert "action 'stretch': names no skill of library 'cap'" in str(result.exception)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from lemmo.pddl.domain import Atom
 from lemmo.pddl.goal_order import compile_goal_order, original_action
-from lemmo.pddl.plan import GroundedSkill, parse_plan
+from lemmo.pddl.grounded import GroundedSkill, parse_plan
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import validate_plan
@@ -21,7 +21,16 @@ def _compiled(n_clips=3):
 def test_the_action_reaching_goals_is_split_per_goal_and_other_actions_stay():
     domain, problem, (compiled, compiled_problem) = _compiled(3)
     names = [a.name for a in compiled.actions]
-    assert names == ["grasp", "move_object", "release", "stretch", "insert__lemmo_other", "insert__lemmo_1", "insert__lemmo_2", "insert__lemmo_3"]
+    assert names == [
+        "grasp",
+        "move_object",
+        "release",
+        "stretch",
+        "insert__lemmo_other",
+        "insert__lemmo_1",
+        "insert__lemmo_2",
+        "insert__lemmo_3",
+    ]
     assert {original_action(n) for n in names} == {a.name for a in domain.actions}
     second = compiled.action("insert__lemmo_2")
     assert [str(lit) for lit in second.precondition[-2:]] == ["(lemmo-goal-2 ?target ?context)", "(lemmo-open-2)"]
@@ -32,11 +41,17 @@ def test_the_action_reaching_goals_is_split_per_goal_and_other_actions_stay():
 
 def test_in_the_compiled_task_a_later_goal_first_is_impossible():
     _, _, (compiled, problem) = _compiled(2)
-    out_of_order = [GroundedSkill("move_object", ("cable", "clip2")), GroundedSkill("grasp", ("cable",)), GroundedSkill("insert__lemmo_2", ("cable", "clip2"))]
+    out_of_order = [
+        GroundedSkill("move_object", ("cable", "clip2")),
+        GroundedSkill("grasp", ("cable",)),
+        GroundedSkill("insert__lemmo_2", ("cable", "clip2")),
+    ]
     check = validate_plan(compiled, problem, out_of_order, ordered_goals=False)
     assert check.failure.index == 3 and [str(u) for u in check.failure.unmet] == ["(lemmo-open-2)"]
-    in_order = parse_plan("(move_object cable clip1)\n(grasp cable)\n(insert__lemmo_1 cable clip1)\n(release cable)\n"
-                          "(move_object cable clip2)\n(grasp cable)\n(insert__lemmo_2 cable clip2)")
+    in_order = parse_plan(
+        "(move_object cable clip1)\n(grasp cable)\n(insert__lemmo_1 cable clip1)\n(release cable)\n"
+        "(move_object cable clip2)\n(grasp cable)\n(insert__lemmo_2 cable clip2)"
+    )
     assert validate_plan(compiled, problem, in_order).ok
 
 

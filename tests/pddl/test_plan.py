@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from lemmo.pddl.errors import PddlError
-from lemmo.pddl.plan import GroundedSkill, parse_plan, plan_to_text, read_plan
+from lemmo.pddl.grounded import GroundedSkill, parse_plan, plan_to_text, read_plan
 
 
 def test_a_grounded_skill_renders_as_a_pddl_action_term():

@@ -13,10 +13,9 @@ from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import validate_plan
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.tasks.cable.scene import random_cable_scene
-from lemmo.tasks.cap.scene import random_cap_scene
-from lemmo.tasks.cable.scene import MAX_RANDOM_CLIPS
+from lemmo.tasks.cable.scene import MAX_RANDOM_CLIPS, random_cable_scene
 from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.scene import random_cap_scene
 from lemmo.tasks.cap.skills import CapSkillLibrary
 
 ENGINES_HERE = available_engines()
@@ -79,7 +78,13 @@ def test_replanning_from_the_current_state_skips_what_is_done(engine):
     scene = load_scene(default_scene_path("cable"))
     facts = ["(inserted cable clip1)", "(grasped cable)", "(holding)"]
     plan = solve(LEARNED, problem_from_scene(scene, LEARNED, facts=facts), engine)
-    assert [str(s) for s in plan] == ["(release cable)", "(move_object cable clip2)", "(grasp cable)", "(stretch cable)", "(insert cable clip2)"]
+    assert [str(s) for s in plan] == [
+        "(release cable)",
+        "(move_object cable clip2)",
+        "(grasp cable)",
+        "(stretch cable)",
+        "(insert cable clip2)",
+    ]
 
 
 @pytest.mark.parametrize("engine", ENGINES_HERE)
@@ -97,7 +102,9 @@ def test_unknown_engines_are_rejected():
 
 
 @pytest.mark.parametrize("engine", ENGINES_HERE)
-def test_engines_run_in_a_private_working_directory_so_parallel_solves_do_not_share_files(engine, monkeypatch, tmp_path):
+def test_engines_run_in_a_private_working_directory_so_parallel_solves_do_not_share_files(
+    engine, monkeypatch, tmp_path
+):
     import lemmo.pddl.planner as planner
 
     seen = []

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-from pddl import parse_problem
 
 from lemmo.pddl.domain import Atom
 from lemmo.pddl.errors import PddlError
@@ -11,9 +10,10 @@ from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.scene import default_scene_path, load_scene
 from lemmo.tasks.cable.scene import random_cable_scene
-from lemmo.tasks.cap.scene import random_cap_scene
 from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.scene import random_cap_scene
 from lemmo.tasks.cap.skills import CapSkillLibrary
+from pddl import parse_problem
 
 
 @pytest.fixture
@@ -52,7 +52,9 @@ def test_facts_that_do_not_fit_the_domain_or_scene_are_rejected(cable_domain):
 
 
 def test_a_scene_whose_types_the_domain_lacks_is_rejected(cable_domain):
-    with pytest.raises(PddlError, match="scene object 'bottle' has type 'bottle', which domain 'cable' does not declare"):
+    with pytest.raises(
+        PddlError, match="scene object 'bottle' has type 'bottle', which domain 'cable' does not declare"
+    ):
         problem_from_scene(random_cap_scene(0), cable_domain, CapSkillLibrary)
 
 

@@ -68,14 +68,21 @@ def test_an_action_that_names_no_skill_is_rejected_by_name_and_line():
 
 
 def test_an_untyped_parameter_is_rejected_by_name_and_line():
-    err = _issues(LLM_DOMAIN.replace(":parameters (?c - cable)\n    :precondition (and (grasped ?c))", ":parameters (?c)\n    :precondition (and (grasped ?c))"))
+    err = _issues(
+        LLM_DOMAIN.replace(
+            ":parameters (?c - cable)\n    :precondition (and (grasped ?c))",
+            ":parameters (?c)\n    :precondition (and (grasped ?c))",
+        )
+    )
     (issue,) = err.issues
     assert (issue.action, issue.line) == ("stretch", 18)
     assert issue.reason == "parameter ?c has no type; write '?c - TYPE'"
 
 
 def test_an_undeclared_predicate_is_rejected_by_name_and_line():
-    err = _issues(LLM_DOMAIN.replace("(and (at ?c ?k) (grasped ?c) (stretched ?c))", "(and (at ?c ?k) (grasped ?c) (taut ?c))"))
+    err = _issues(
+        LLM_DOMAIN.replace("(and (at ?c ?k) (grasped ?c) (stretched ?c))", "(and (at ?c ?k) (grasped ?c) (taut ?c))")
+    )
     (issue,) = err.issues
     assert (issue.action, issue.line) == ("insert", 24)
     assert "uses predicate 'taut', which is not declared" in issue.reason
@@ -94,8 +101,17 @@ def test_wrong_arity_free_variables_and_wrong_argument_types_are_rejected():
 
 
 def test_parameters_that_do_not_fit_the_skill_are_rejected():
-    err = _issues(LLM_DOMAIN.replace(":parameters (?c - cable ?k - clip)\n    :precondition (and (at", ":parameters (?c - cable)\n    :precondition (and (at"))
-    assert any(i.action == "insert" and "has 1 parameter(s); skill 'insert' takes target (cable) and context (clip)" in i.reason for i in err.issues)
+    err = _issues(
+        LLM_DOMAIN.replace(
+            ":parameters (?c - cable ?k - clip)\n    :precondition (and (at",
+            ":parameters (?c - cable)\n    :precondition (and (at",
+        )
+    )
+    assert any(
+        i.action == "insert"
+        and "has 1 parameter(s); skill 'insert' takes target (cable) and context (clip)" in i.reason
+        for i in err.issues
+    )
 
 
 def test_disjunctions_and_quantifiers_are_not_taken():

@@ -5,13 +5,13 @@ from __future__ import annotations
 import pytest
 
 from lemmo.pddl.domain import Atom, Literal
-from lemmo.pddl.plan import parse_plan
+from lemmo.pddl.grounded import parse_plan
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import PlanRejected, validate_plan
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.tasks.cap.scene import random_cap_scene
 from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.scene import random_cap_scene
 from lemmo.tasks.cap.skills import CapSkillLibrary
 
 DEMO_PLAN = """
@@ -61,7 +61,9 @@ def test_inserting_before_stretching_is_rejected_once_the_domain_has_that_precon
 
 
 def test_a_rejected_plan_raises_with_the_step_on_request(learned):
-    with pytest.raises(PlanRejected, match=r"plan rejected: step 3 \(insert cable clip1\): precondition unmet: \(stretched cable\)"):
+    with pytest.raises(
+        PlanRejected, match=r"plan rejected: step 3 \(insert cable clip1\): precondition unmet: \(stretched cable\)"
+    ):
         validate_plan(*learned, parse_plan(INSERT_UNSTRETCHED)).raise_if_failed()
 
 
@@ -106,14 +108,20 @@ def test_goals_must_be_reached_in_the_scenes_order():
 def test_a_cap_cannot_go_on_a_bottle_whose_neck_holds_a_loose_cap():
     domain = domain_from_library(CapSkillLibrary)
     problem = problem_from_scene(random_cap_scene(0), domain)
-    plan = parse_plan("(grasp outer_cap)\n(move_object outer_cap bottle)\n(release outer_cap)\n(grasp inner_cap)\n(move_object inner_cap bottle)\n")
+    plan = parse_plan(
+        "(grasp outer_cap)\n(move_object outer_cap bottle)\n(release outer_cap)\n(grasp inner_cap)\n(move_object inner_cap bottle)\n"
+    )
     check = validate_plan(domain, problem, plan)
     assert (check.failure.index, [str(u) for u in check.failure.unmet]) == (5, ["(not (occupied bottle))"])
 
 
 def test_effects_delete_before_they_add(cable):
     domain, problem = cable
-    check = validate_plan(domain, problem.with_state((), problem.goal[:1]), parse_plan("(move_object cable clip1)\n(grasp cable)\n(insert cable clip1)"))
+    check = validate_plan(
+        domain,
+        problem.with_state((), problem.goal[:1]),
+        parse_plan("(move_object cable clip1)\n(grasp cable)\n(insert cable clip1)"),
+    )
     final = check.states[-1]
     assert Atom("inserted", ("cable", "clip1")) in final
     assert Atom("at", ("cable", "clip1")) not in final and Atom("placed", ("cable",)) not in final

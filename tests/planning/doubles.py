@@ -81,7 +81,9 @@ class CableBench:
         return self
 
     def _result(self, outcome, message="", t0=None, **extra):
-        return ActionResult(outcome, message, self.t - (self.t if t0 is None else t0), self.resistance_force_n(), 0.0, extra)
+        return ActionResult(
+            outcome, message, self.t - (self.t if t0 is None else t0), self.resistance_force_n(), 0.0, extra
+        )
 
     def move_to(self, robot, pose, speed_m_s=0.1, timeout_s=10.0):
         t0 = self.t
@@ -133,7 +135,9 @@ class CableBench:
     def push(self, robot, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
         return self.push_together((robot,), direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s)
 
-    def push_together(self, robots, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
+    def push_together(
+        self, robots, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0
+    ):
         robots = tuple(robots)
         direction = np.asarray(direction, dtype=float)
         self._current = robots[0]
@@ -153,7 +157,10 @@ class CableBench:
             elif self.resistance_force_n() >= force_limit_n:
                 outcome, message = Outcome.FORCE_LIMIT, f"resistance reached the limit {force_limit_n} N"
             elif travelled >= max_distance_m:
-                outcome, message = Outcome.CONDITION_NEVER_MET, f"moved {max_distance_m * 1000:.0f} mm without the condition"
+                outcome, message = (
+                    Outcome.CONDITION_NEVER_MET,
+                    f"moved {max_distance_m * 1000:.0f} mm without the condition",
+                )
             else:
                 continue
             return self._result(outcome, message, t0, distance_m=travelled)

@@ -4,15 +4,22 @@
 from __future__ import annotations
 
 from lemmo.pddl.skill_domain import domain_from_library
-from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, DemoTaskPlan, LearnedCondition, LearnedPrecondition, Provenance
-from lemmo.scene import load_scene, default_scene_path
+from lemmo.reasoning.demo_plan import (
+    ConditionVersion,
+    DemoStep,
+    DemoTaskPlan,
+    LearnedCondition,
+    LearnedPrecondition,
+    Provenance,
+)
+from lemmo.scene import default_scene_path, load_scene
 from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.tasks.cap.skills import CapSkillLibrary
 
-INSERTED = '''def is_inserted(p, s):
+INSERTED = """def is_inserted(p, s):
     f = p.resistance_force_n()
     return s.dropped_from_peak("f", f, 0.5)
-'''
+"""
 
 
 def cable_demo_plan(updated: bool = True, insert_source: str = INSERTED, ablation: str = "none") -> DemoTaskPlan:
@@ -20,36 +27,60 @@ def cable_demo_plan(updated: bool = True, insert_source: str = INSERTED, ablatio
     domain = domain_from_library(CableSkillLibrary).with_precondition("insert", "(stretched ?target)")
     steps = []
     for clip in ("clip1", "clip2"):
-        steps += [DemoStep(skill="move_object", target="cable", context=clip), DemoStep(skill="grasp", target="cable"),
-                  DemoStep(skill="stretch", target="cable"), DemoStep(skill="insert", target="cable", context=clip),
-                  DemoStep(skill="release", target="cable")]
+        steps += [
+            DemoStep(skill="move_object", target="cable", context=clip),
+            DemoStep(skill="grasp", target="cable"),
+            DemoStep(skill="stretch", target="cable"),
+            DemoStep(skill="insert", target="cable", context=clip),
+            DemoStep(skill="release", target="cable"),
+        ]
 
     def condition(skill, variant, initial, after):
-        return LearnedCondition(skill=skill, variant=variant, signal="resistance_force_n",
-                                initial=ConditionVersion(source=initial),
-                                updated=ConditionVersion(source=after) if updated else None)
+        return LearnedCondition(
+            skill=skill,
+            variant=variant,
+            signal="resistance_force_n",
+            initial=ConditionVersion(source=initial),
+            updated=ConditionVersion(source=after) if updated else None,
+        )
 
     return DemoTaskPlan(
-        task="cable", task_description=load_scene(default_scene_path("cable")).description, library="cable",
+        task="cable",
+        task_description=load_scene(default_scene_path("cable")).description,
+        library="cable",
         domain_pddl=domain.to_pddl(),
         learned_preconditions=[LearnedPrecondition(action="insert", literal="(stretched ?target)")],
         steps=steps,
-        conditions=[condition("stretch", "", "p.resistance_force_n() > 10.0", "p.resistance_force_n() > 9.5"),
-                    condition("insert", "U", "p.resistance_force_n() < 5.0", insert_source),
-                    condition("insert", "C", "p.resistance_force_n() < 10.0", insert_source)],
+        conditions=[
+            condition("stretch", "", "p.resistance_force_n() > 10.0", "p.resistance_force_n() > 9.5"),
+            condition("insert", "U", "p.resistance_force_n() < 5.0", insert_source),
+            condition("insert", "C", "p.resistance_force_n() < 10.0", insert_source),
+        ],
         provenance=Provenance(reasoner="symbolic", ablation="none" if updated else "C"),
     )
 
 
 def cap_demo_plan() -> DemoTaskPlan:
     domain = domain_from_library(CapSkillLibrary)
-    steps = [DemoStep(skill="grasp", target="cap"), DemoStep(skill="move_object", target="cap", context="bottle"),
-             DemoStep(skill="tighten", target="cap", context="bottle"), DemoStep(skill="release", target="cap")]
+    steps = [
+        DemoStep(skill="grasp", target="cap"),
+        DemoStep(skill="move_object", target="cap", context="bottle"),
+        DemoStep(skill="tighten", target="cap", context="bottle"),
+        DemoStep(skill="release", target="cap"),
+    ]
     return DemoTaskPlan(
-        task="cap", library="cap", domain_pddl=domain.to_pddl(), steps=steps,
-        conditions=[LearnedCondition(skill="tighten", signal="resistance_torque_nm",
-                                     initial=ConditionVersion(source="p.resistance_torque_nm() > 0.02"),
-                                     updated=ConditionVersion(source="p.resistance_torque_nm() > 2.0"))],
+        task="cap",
+        library="cap",
+        domain_pddl=domain.to_pddl(),
+        steps=steps,
+        conditions=[
+            LearnedCondition(
+                skill="tighten",
+                signal="resistance_torque_nm",
+                initial=ConditionVersion(source="p.resistance_torque_nm() > 0.02"),
+                updated=ConditionVersion(source="p.resistance_torque_nm() > 2.0"),
+            )
+        ],
         provenance=Provenance(reasoner="symbolic"),
     )
 

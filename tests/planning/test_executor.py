@@ -6,13 +6,13 @@ from __future__ import annotations
 import math
 
 import pytest
-from planning.doubles import SEAT_N_M_PER_RAD, THREAD_N_M, CableBench, CapBench
-from planning.fixtures import cable_demo_plan, cap_demo_plan, llm_client
-from support.chat_server import Reply
 
 from lemmo.planning import ExecutionBounds, ExecutionError, LLMPlanner, PlanningFailed, SymbolicPlanner, execute
 from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.tasks.cap.scene import random_cap_scene
+from planning.doubles import SEAT_N_M_PER_RAD, THREAD_N_M, CableBench, CapBench
+from planning.fixtures import cable_demo_plan, cap_demo_plan, llm_client
+from support.chat_server import Reply
 
 
 def _run(scene, demo, bench=None, bounds=ExecutionBounds(), planner=None):
@@ -84,11 +84,16 @@ def test_the_llm_planner_decides_after_a_failed_skill(chat_server):
     symbolic = SymbolicPlanner(cable_demo_plan()).plan(scene)
     steps = [{"skill": s.skill, "target": s.target, "context": s.context} for s in symbolic.steps]
     retry = {"decision": "retry", "reason": "the follower closed on nothing; grasp again", "steps": steps[1:]}
-    chat_server.script(Reply.answer({"steps": steps}), Reply.answer({"decision": "continue", "reason": "go on"}),
-                       Reply.answer(retry))
+    chat_server.script(
+        Reply.answer({"steps": steps}), Reply.answer({"decision": "continue", "reason": "go on"}), Reply.answer(retry)
+    )
     with llm_client(chat_server) as client:
-        log, bench = _run(scene, cable_demo_plan(), bench=CableBench(scene, fail_grasps=1),
-                          planner=LLMPlanner(cable_demo_plan(), client))
+        log, bench = _run(
+            scene,
+            cable_demo_plan(),
+            bench=CableBench(scene, fail_grasps=1),
+            planner=LLMPlanner(cable_demo_plan(), client),
+        )
     assert log.status == "completed" and all(bench.seated.values())
     assert log.skills[1].outcome == "grasp_lost" and log.skills[1].decision == "retry"
     monitor_requests = chat_server.requests[1:]
@@ -123,8 +128,13 @@ def test_caps_are_tightened_stroke_by_stroke_inner_first(seed):
     assert [sum(r.target == cap for r in tightens) for cap in strokes] == list(strokes.values())
     assert all(r.outcome == "condition_never_met" and r.decision == "retry" for r in tightens if not r.ok)
     # a stroke that ran out is explained by the torque its condition reads, not the force
-    assert all(r.diagnosis.startswith("the twist ended without the condition") and "peak tau_r" in r.diagnosis
-               and "f_r" not in r.diagnosis.replace("tau_r", "") for r in tightens if not r.ok)
+    assert all(
+        r.diagnosis.startswith("the twist ended without the condition")
+        and "peak tau_r" in r.diagnosis
+        and "f_r" not in r.diagnosis.replace("tau_r", "")
+        for r in tightens
+        if not r.ok
+    )
 
 
 def test_with_the_initial_tighten_condition_the_caps_stay_loose_and_the_executor_says_why():
@@ -137,11 +147,17 @@ def test_with_the_initial_tighten_condition_the_caps_stay_loose_and_the_executor
 
 def test_an_llm_endpoint_that_fails_during_execution_stops_it_cleanly(chat_server):
     scene = random_cable_scene(23, 2)
-    steps = [{"skill": s.skill, "target": s.target, "context": s.context}
-             for s in SymbolicPlanner(cable_demo_plan()).plan(scene).steps]
+    steps = [
+        {"skill": s.skill, "target": s.target, "context": s.context}
+        for s in SymbolicPlanner(cable_demo_plan()).plan(scene).steps
+    ]
     chat_server.script(Reply.answer({"steps": steps}), Reply.failure(500, "model crashed"))
     with llm_client(chat_server) as client:
-        log, bench = _run(scene, cable_demo_plan(), bench=CableBench(scene, fail_grasps=1),
-                          planner=LLMPlanner(cable_demo_plan(), client))
+        log, bench = _run(
+            scene,
+            cable_demo_plan(),
+            bench=CableBench(scene, fail_grasps=1),
+            planner=LLMPlanner(cable_demo_plan(), client),
+        )
     assert log.status == "aborted" and [r.step for r in log.skills] == ["(move_object cable clip1)", "(grasp cable)"]
     assert "(grasp cable) returned grasp_lost; the LLM planner gave no decision" in log.reason

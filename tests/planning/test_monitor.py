@@ -5,14 +5,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from planning.doubles import CableBench
 
+from lemmo.conditions.builtin import ForceAbove, ForceBelow
+from lemmo.conditions.sandbox import compile_condition
 from lemmo.planning.monitor import MonitoredTogetherController, monitored
-from lemmo.reasoning.sandbox import compile_condition
-from lemmo.tasks.cable.skills import Engaged
-from lemmo.skills.conditions import ForceAbove, ForceBelow
-from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.skills.controller import Outcome, PushesTogether
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cable.skills import Engaged
+from planning.doubles import CableBench
 
 PULL = np.array([0.0, -1.0, 0.0])
 
@@ -25,7 +25,9 @@ def _bench():
 
 def test_every_sample_the_condition_sees_is_recorded_and_state_is_fresh_per_action():
     bench = _bench()
-    cond = compile_condition("def taut(p, s):\n    return s.peak('f', p.resistance_force_n()) > 5.0 and p.time_s() > 0.0")
+    cond = compile_condition(
+        "def taut(p, s):\n    return s.peak('f', p.resistance_force_n()) > 5.0 and p.time_s() > 0.0"
+    )
     ctl = monitored(bench, learned=lambda c: c is cond)
     assert isinstance(ctl, MonitoredTogetherController) and isinstance(ctl, PushesTogether)
     first = ctl.push("follower", PULL, cond, force_limit_n=30.0)
@@ -51,7 +53,9 @@ def test_a_gated_condition_reports_the_first_sample_its_inner_condition_was_cons
 
 def test_a_condition_that_breaks_stops_the_motion_with_condition_error():
     bench = _bench()
-    broken = compile_condition("def bad(p, s):\n    return 1.0 / (p.resistance_force_n() - p.resistance_force_n()) > 0.0")
+    broken = compile_condition(
+        "def bad(p, s):\n    return 1.0 / (p.resistance_force_n() - p.resistance_force_n()) > 0.0"
+    )
     ctl = monitored(bench)
     result = ctl.push("follower", PULL, broken, force_limit_n=30.0)
     assert result.outcome is Outcome.CONDITION_ERROR

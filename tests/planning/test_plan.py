@@ -5,13 +5,13 @@ from __future__ import annotations
 import json
 
 import pytest
-from planning.fixtures import cable_demo_plan, cap_demo_plan
 
 from lemmo.planning import PlanError, SymbolicPlanner, load_plan, planner_for
 from lemmo.planning.planner import recovery_cycles
 from lemmo.reasoning.demo_plan import DemoStep
 from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.tasks.cap.scene import random_cap_scene
+from planning.fixtures import cable_demo_plan, cap_demo_plan
 
 
 @pytest.fixture(scope="module")
@@ -36,7 +36,9 @@ def test_bad_plan_files_are_named(tmp_path, plan_and_scene):
     data["steps"][0]["skill"] = None
     data["steps"][1]["context_pose"] = {"position_m": [0.0], "yaw_rad": 0.0}
     path.write_text(json.dumps(data))
-    with pytest.raises(PlanError, match=r"steps\.0\.skill: Input should be a valid string.*steps\.1\.context_pose\.position_m"):
+    with pytest.raises(
+        PlanError, match=r"steps\.0\.skill: Input should be a valid string.*steps\.1\.context_pose\.position_m"
+    ):
         load_plan(path)
 
 
@@ -44,9 +46,13 @@ def test_a_plan_runs_only_in_the_scene_it_was_made_for(plan_and_scene):
     plan, scene = plan_and_scene
     plan.check_scene(scene)
     other = random_cable_scene(6, 3)
-    with pytest.raises(PlanError, match=r"steps\.0\.context_pose: 'clip1' stands at .* the plan was made for another scene"):
+    with pytest.raises(
+        PlanError, match=r"steps\.0\.context_pose: 'clip1' stands at .* the plan was made for another scene"
+    ):
         plan.check_scene(other, "plan.json")
-    fewer = scene.model_validate({**scene.model_dump(), "objects": [o.model_dump() for o in scene.objects if o.name != "clip3"]})
+    fewer = scene.model_validate(
+        {**scene.model_dump(), "objects": [o.model_dump() for o in scene.objects if o.name != "clip3"]}
+    )
     with pytest.raises(PlanError, match=r"'clip3' is not an object of the scene"):
         plan.check_scene(fewer)
 
@@ -54,7 +60,9 @@ def test_a_plan_runs_only_in_the_scene_it_was_made_for(plan_and_scene):
 def test_a_plan_carries_what_re_planning_needs(tmp_path, plan_and_scene):
     plan, scene = plan_and_scene
     loaded = load_plan(plan.save(tmp_path / "plan.json"))
-    assert loaded.demonstration == cable_demo_plan()
+    assert loaded.demonstration.model_dump(exclude={"provenance"}) == cable_demo_plan().model_dump(
+        exclude={"provenance"}
+    )
     again = planner_for(loaded)
     assert isinstance(again, SymbolicPlanner) and again.engine == plan.provenance.engine == "auto"
     assert again.plan(scene).steps == plan.steps
@@ -71,8 +79,11 @@ def test_a_plan_remembers_its_planner_settings(plan_and_scene):
 def test_the_recovery_cycles_travel_with_the_plan(tmp_path):
     """The cap demonstration's release-grasp-tighten cycle reaches `lemmo execute` through the plan file alone."""
     demo = cap_demo_plan()
-    again = [DemoStep(skill="grasp", target="cap"), DemoStep(skill="tighten", target="cap", context="bottle"),
-             DemoStep(skill="release", target="cap")]
+    again = [
+        DemoStep(skill="grasp", target="cap"),
+        DemoStep(skill="tighten", target="cap", context="bottle"),
+        DemoStep(skill="release", target="cap"),
+    ]
     demo.steps += again + again  # two strokes more, each after a regrasp
     plan = SymbolicPlanner(demo).plan(random_cap_scene(3))
     rebuilt = planner_for(load_plan(plan.save(tmp_path / "plan.json")))
@@ -85,7 +96,9 @@ def test_a_plan_and_its_demonstration_are_for_one_task(tmp_path, plan_and_scene)
     data["demonstration"]["library"] = "cap"
     path = tmp_path / "plan.json"
     path.write_text(json.dumps(data))
-    with pytest.raises(PlanError, match=r"demonstration\.library: the plan is for 'cable', its demonstration task plan for 'cap'"):
+    with pytest.raises(
+        PlanError, match=r"demonstration\.library: the plan is for 'cable', its demonstration task plan for 'cap'"
+    ):
         load_plan(path)
 
 

@@ -8,14 +8,14 @@ import math
 
 import numpy as np
 import pytest
-from planning.fixtures import cable_demo_plan, cap_demo_plan, llm_client
-from support.chat_server import Reply
 
 from lemmo.llm import LLMConfigError
 from lemmo.pddl.validate import validate_plan
 from lemmo.planning import LLMPlanner, PlanningFailed, SymbolicPlanner, make_planner
 from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.tasks.cap.scene import random_cap_scene
+from planning.fixtures import cable_demo_plan, cap_demo_plan, llm_client
+from support.chat_server import Reply
 
 
 @pytest.mark.parametrize("seed, n_clips", [(11, 3), (12, 6)])
@@ -99,7 +99,10 @@ def test_an_llm_that_never_corrects_its_plan_ends_with_a_clear_error(chat_server
     with llm_client(chat_server) as client, pytest.raises(PlanningFailed) as err:
         LLMPlanner(cable_demo_plan(), client, max_rounds=3).plan(scene)
     assert "gave no valid plan in 3 round(s); nothing was executed" in str(err.value)
-    assert err.value.reasons == ("step 1 (insert cable clip1): precondition unmet: (at cable clip1) (grasped cable) (stretched cable)",) * 3
+    assert (
+        err.value.reasons
+        == ("step 1 (insert cable clip1): precondition unmet: (at cable clip1) (grasped cable) (stretched cable)",) * 3
+    )
     assert len(chat_server.requests) == 3
 
 
@@ -108,7 +111,9 @@ def test_unknown_objects_and_parameters_are_rejected_too(chat_server):
     good = _steps(SymbolicPlanner(cable_demo_plan()).plan(scene))
     bad_param = [dict(s) for s in good]
     bad_param[0]["params"] = {"wiggle_m": 0.1}
-    chat_server.script(_answer([{"skill": "move_object", "target": "cable", "context": "clip9"}]), _answer(bad_param), _answer(good))
+    chat_server.script(
+        _answer([{"skill": "move_object", "target": "cable", "context": "clip9"}]), _answer(bad_param), _answer(good)
+    )
     with llm_client(chat_server) as client:
         plan = LLMPlanner(cable_demo_plan(), client).plan(scene)
     assert plan.provenance.rejected[0] == "step 1 (move_object cable clip9): 'clip9' is not an object of the problem"

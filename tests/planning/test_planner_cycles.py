@@ -6,10 +6,6 @@ from __future__ import annotations
 
 import math
 
-import pytest
-from planning.doubles import SEAT_N_M_PER_RAD, THREAD_N_M, CapBench
-from planning.fixtures import cable_demo_plan, cap_demo_plan
-
 from lemmo.planning import SymbolicPlanner, execute
 from lemmo.planning.executor import ExecutionBounds
 from lemmo.planning.log import SkillRecord
@@ -17,6 +13,8 @@ from lemmo.planning.planner import CYCLES_PER_DEMONSTRATED, MIN_CYCLES, Recovery
 from lemmo.planning.state import after_skill, initial_state
 from lemmo.reasoning.demo_plan import DemoStep, DemoTaskPlan
 from lemmo.tasks.cap.scene import random_cap_scene
+from planning.doubles import SEAT_N_M_PER_RAD, THREAD_N_M, CapBench
+from planning.fixtures import cable_demo_plan, cap_demo_plan
 
 
 def cycling_demo_plan(cycles: int) -> DemoTaskPlan:
@@ -39,8 +37,10 @@ def test_the_cycle_is_derived_from_the_demonstrated_steps():
     demo = cap_demo_plan()
     grasp, move, tighten, release = demo.steps
     assert recovery_cycles(demo.model_copy(update={"steps": [grasp, move, tighten, tighten, release]})) == {}
-    renamed = [DemoStep(skill=s.skill, target="lid" if s.skill == "tighten" else s.target, context=s.context)
-               for s in cycling_demo_plan(2).steps]
+    renamed = [
+        DemoStep(skill=s.skill, target="lid" if s.skill == "tighten" else s.target, context=s.context)
+        for s in cycling_demo_plan(2).steps
+    ]
     assert recovery_cycles(demo.model_copy(update={"steps": renamed})) == {}  # the recovery is on another object
 
 
@@ -54,12 +54,20 @@ def _at_the_first_stroke(demo: DemoTaskPlan):
     first = next(i for i, s in enumerate(plan.steps) if s.skill == "tighten")
     for step in plan.steps[:first]:
         state = after_skill(state, planner.domain, problem, step.grounded())
-    return scene, planner, plan.steps[first], list(plan.steps[first + 1:]), state
+    return scene, planner, plan.steps[first], list(plan.steps[first + 1 :]), state
 
 
 def _ran_out(step, index: int = 0, outcome: str = "condition_never_met") -> SkillRecord:
-    return SkillRecord(index=index, step=str(step), skill=step.skill, target=step.target, context=step.context,
-                       start_s=0.0, end_s=3.0, outcome=outcome)
+    return SkillRecord(
+        index=index,
+        step=str(step),
+        skill=step.skill,
+        target=step.target,
+        context=step.context,
+        start_s=0.0,
+        end_s=3.0,
+        outcome=outcome,
+    )
 
 
 def test_a_tighten_that_ran_out_is_followed_by_release_grasp_tighten_then_the_rest_of_the_plan():
@@ -106,7 +114,7 @@ def test_on_the_bench_every_stroke_after_the_first_follows_a_release_and_a_grasp
         strokes = [i for i, r in enumerate(runs) if r.skill == "tighten"]
         assert len(strokes) == math.ceil((math.radians(cap.yaw_deg) + past_seat_rad) / 1.5) > 1
         for i in strokes[1:]:
-            assert [r.skill for r in runs[i - 2:i]] == ["release", "grasp"] and runs[i - 3].skill == "tighten"
+            assert [r.skill for r in runs[i - 2 : i]] == ["release", "grasp"] and runs[i - 3].skill == "tighten"
             assert runs[i - 3].outcome == "condition_never_met" and runs[i - 3].decision == "retry"
         assert runs[strokes[-1]].ok
 

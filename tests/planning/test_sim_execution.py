@@ -11,10 +11,10 @@ from __future__ import annotations
 import os
 
 import pytest
-from planning.fixtures import cable_demo_plan
 
 from lemmo.planning import SymbolicPlanner, execute
 from lemmo.tasks.cable.scene import random_cable_scene
+from planning.fixtures import cable_demo_plan
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 SWEEP = [(i, 3 + i % 4) for i in range(10)]  # (seed, clips)
@@ -26,21 +26,23 @@ def learned(tmp_path_factory):
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.tasks.cable.demonstrator import record_cable
     from lemmo.skills import CableSkillLibrary
     from lemmo.tactile.pipeline import segment_file
+    from lemmo.tasks.cable.demonstrator import record_cable
 
     path = tmp_path_factory.mktemp("demo") / "cable.h5"
     record_cable(load_scene(default_scene_path("cable")), path, seed=0)
     segmentation = segment_file(path)
-    return {ablation: analyze(path, CableSkillLibrary, SymbolicReasoner(), ablation, segmentation=segmentation)
-            for ablation in ("none", "C")}
+    return {
+        ablation: analyze(path, CableSkillLibrary, SymbolicReasoner(), ablation, segmentation=segmentation)
+        for ablation in ("none", "C")
+    }
 
 
 def _execute(seed, n_clips, demo_plan):
-    from lemmo.tasks.cable.world import CableWorld, world_spec
     from lemmo.sim.outcome import task_outcome
     from lemmo.sim.sim_robot import SimRobot
+    from lemmo.tasks.cable.world import CableWorld, world_spec
 
     scene = random_cable_scene(seed, n_clips)
     planner = SymbolicPlanner(demo_plan)
@@ -76,6 +78,6 @@ def test_with_the_initial_conditions_the_task_fails_and_the_executor_says_why(le
     log, outcome = _execute(seed, n_clips, learned["C"])
     assert not outcome.success
     inserts = [s for s in log.skills if s.skill == "insert"]
-    assert inserts and all(s.diagnosis.startswith(("condition met too early", "force limit reached"))
-                           for s in inserts), [s.diagnosis for s in inserts]
-
+    assert inserts and all(
+        s.diagnosis.startswith(("condition met too early", "force limit reached")) for s in inserts
+    ), [s.diagnosis for s in inserts]

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-from planning.fixtures import cable_demo_plan
-
 from lemmo.pddl.domain import Atom
-from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.planning import SymbolicPlanner
 from lemmo.planning.state import after_skill, initial_state, perceived
 from lemmo.tasks.cable.scene import random_cable_scene
+from planning.fixtures import cable_demo_plan
 
 
 def _setup():

@@ -9,7 +9,13 @@ import numpy as np
 import pytest
 
 from lemmo.demonstration import (
-    CameraCalibration, CameraStream, Demonstration, DemonstrationMeta, GripperStream, PoseStream, WrenchStream,
+    CameraCalibration,
+    CameraStream,
+    Demonstration,
+    DemonstrationMeta,
+    GripperStream,
+    PoseStream,
+    WrenchStream,
 )
 from lemmo.scene import default_scene_path, load_scene
 from lemmo.tactile.segment import EventStatus, ObjectStatus, Segmentation, StatusInterval, TactileEvent
@@ -54,20 +60,36 @@ def cable_script(scene, peak_drop=True):
         clip = scene.object(name)
         x, y, _ = clip.position
         s.phase(1.0, moves={"leader": [x, y + 0.05, 0.06]})
-        s.phase(0.4, moves={"leader": [x, y + 0.08, 0.06]}, forces={"leader": [0, 0, 0]},
-                statuses={"leader": ObjectStatus.UNDER_LINEAR_FORCE})
+        s.phase(
+            0.4,
+            moves={"leader": [x, y + 0.08, 0.06]},
+            forces={"leader": [0, 0, 0]},
+            statuses={"leader": ObjectStatus.UNDER_LINEAR_FORCE},
+        )
         s.phase(0.6, moves={"follower": [x, y - 0.03, 0.04]}, statuses={"leader": ObjectStatus.GRASPED})
         s.phase(0.3, widths={"follower": (0.006, 0.0)}, statuses={"follower": ObjectStatus.GRASPED})
-        s.phase(0.6, moves={"follower": [x, y - 0.036, 0.04]}, forces={"follower": [0, TENSION_N, 0]},
-                statuses={"follower": ObjectStatus.UNDER_LINEAR_FORCE})
+        s.phase(
+            0.6,
+            moves={"follower": [x, y - 0.036, 0.04]},
+            forces={"follower": [0, TENSION_N, 0]},
+            statuses={"follower": ObjectStatus.UNDER_LINEAR_FORCE},
+        )
         s.phase(0.3)
         # Pushing down: the resistance (along -z, so +z on the sensor) peaks on the lips, then drops.
         down = {"follower": [x, y - 0.036, 0.025], "leader": [x, y + 0.08, 0.045]}
         s.phase(0.5, moves=down, forces={"follower": [0, TENSION_N, PEAK_N[clip.kind]]})
-        s.phase(0.1, moves={"follower": [x, y - 0.036, 0.022]}, forces={"follower": [0, TENSION_N, 1.0 if peak_drop else PEAK_N[clip.kind]]})
+        s.phase(
+            0.1,
+            moves={"follower": [x, y - 0.036, 0.022]},
+            forces={"follower": [0, TENSION_N, 1.0 if peak_drop else PEAK_N[clip.kind]]},
+        )
         s.phase(0.3, moves={"follower": [x, y - 0.036, 0.021]})
-        s.phase(0.3, widths={"follower": (0.06, 0.06)}, forces={"follower": [0, 0, 0]},
-                statuses={"follower": ObjectStatus.RELEASED})
+        s.phase(
+            0.3,
+            widths={"follower": (0.06, 0.06)},
+            forces={"follower": [0, 0, 0]},
+            statuses={"follower": ObjectStatus.RELEASED},
+        )
         s.phase(0.5, moves={"follower": [x, y - 0.036, 0.1]}, statuses={"follower": ObjectStatus.NO_CONTACT})
     s.phase(0.5)
     return s
@@ -98,8 +120,14 @@ def build_cable_demonstration(seed: int = 0, peak_drop: bool = True) -> tuple[De
         demo.add(PoseStream(robot, t_pose, pose=pose))
         widths = script.width[robot]
         idx = np.searchsorted([w[0] for w in widths], t_pose, side="right") - 1
-        demo.add(GripperStream(robot, t_pose, width_m=np.array([widths[i][1] for i in idx]),
-                               command_width_m=np.array([widths[i][2] for i in idx])))
+        demo.add(
+            GripperStream(
+                robot,
+                t_pose,
+                width_m=np.array([widths[i][1] for i in idx]),
+                command_width_m=np.array([widths[i][2] for i in idx]),
+            )
+        )
         force = _interp(script.force[robot], t_ft) + rng.normal(0, 0.05, (len(t_ft), 3)) + rng.uniform(-1, 1, 3)
         demo.add(WrenchStream(robot, t_ft, wrench=np.hstack([force, rng.normal(0, 0.002, (len(t_ft), 3))])))
         statuses = script.status[robot]
@@ -110,8 +138,13 @@ def build_cable_demonstration(seed: int = 0, peak_drop: bool = True) -> tuple[De
                 kind = EventStatus.CONTACT_ENDED if status is ObjectStatus.NO_CONTACT else EventStatus(status.value)
                 events.append(TactileEvent(t_s=t0, robot=robot, status=kind, fingers=["left", "right"], confidence=0.9))
     events.sort(key=lambda e: e.t_s)
-    segmentation = Segmentation(classifier="script", sensors=[], events=events, timeline=intervals,
-                                key_timestamps_s=sorted({e.t_s for e in events}))
+    segmentation = Segmentation(
+        classifier="script",
+        sensors=[],
+        events=events,
+        timeline=intervals,
+        key_timestamps_s=sorted({e.t_s for e in events}),
+    )
     return demo, segmentation
 
 

@@ -19,7 +19,12 @@ def test_the_full_pipeline_recognises_the_cable_sequence_and_learns_stretch_befo
     demo, segmentation = cable_demo
     plan = analyze(demo, "cable", SymbolicReasoner(), segmentation=segmentation)
     assert _skills(plan) == PER_CLIP * 2
-    assert [s.context for s in plan.steps if s.skill in ("move_object", "insert")] == ["clip1", "clip1", "clip2", "clip2"]
+    assert [s.context for s in plan.steps if s.skill in ("move_object", "insert")] == [
+        "clip1",
+        "clip1",
+        "clip2",
+        "clip2",
+    ]
     assert all(s.observed and s.start_s is not None for s in plan.steps)
     learned = {(p.action, p.literal) for p in plan.learned_preconditions}
     assert ("insert", "(stretched ?target)") in learned
@@ -29,7 +34,11 @@ def test_the_full_pipeline_recognises_the_cable_sequence_and_learns_stretch_befo
 def test_plain_thresholds_move_from_the_defaults_onto_the_demonstrated_signal(cable_demo):
     demo, segmentation = cable_demo
     plan = analyze(demo, "cable", SymbolicReasoner(stateful=False), segmentation=segmentation)
-    stretch, insert_u, insert_c = (plan.condition("stretch"), plan.condition("insert", "U"), plan.condition("insert", "C"))
+    stretch, insert_u, insert_c = (
+        plan.condition("stretch"),
+        plan.condition("insert", "U"),
+        plan.condition("insert", "C"),
+    )
     assert stretch.initial.thresholds == {"threshold_n": 10.0}
     assert 9.0 < stretch.updated.thresholds["threshold_n"] < 11.0  # just under the demonstrated 11 N tension
     assert 1.0 < insert_u.updated.thresholds["threshold_n"] < 8.0  # between the level after the snap and the peak

@@ -14,8 +14,8 @@ from lemmo.reasoning.analyzer import analyze
 from lemmo.reasoning.signals import resistance
 from lemmo.reasoning.symbolic import SymbolicReasoner
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.tactile.pipeline import segment_file
+from lemmo.tasks.cable.skills import CableSkillLibrary
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the recorder renders the camera offscreen
 PER_CLIP = ["move_object", "grasp", "stretch", "insert", "release"]
@@ -55,9 +55,13 @@ def test_thresholds_sit_on_the_follower_pull_and_push(cable_recording):
     updated = {(c.skill, c.variant): c.updated.thresholds for c in plain.conditions}
     placed = {(c.skill, c.variant): c.updated.thresholds for c in stateful.conditions}
     with load(path) as demo:
+
         def peak(skill, clip_kind=""):
-            step = next(s for s in plain.steps if s.skill == skill
-                        and (not clip_kind or demo.meta.scene.object(s.context).kind == clip_kind))
+            step = next(
+                s
+                for s in plain.steps
+                if s.skill == skill and (not clip_kind or demo.meta.scene.object(s.context).kind == clip_kind)
+            )
             return float(resistance(demo, "follower", step.start_s, step.end_s, "force").values.max())
 
         pull = peak("stretch")

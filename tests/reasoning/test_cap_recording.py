@@ -11,9 +11,9 @@ from lemmo.demonstration.ground_truth import read_ground_truth
 from lemmo.reasoning.analyzer import analyze
 from lemmo.reasoning.reasoner import make_reasoner
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.tactile.pipeline import segment_file
 from lemmo.tactile.segment import EventStatus
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the recorder renders the camera offscreen
 LIBRARY_SKILLS = set(CapSkillLibrary.skill_specs())
@@ -74,8 +74,8 @@ def test_the_learned_tighten_threshold_lies_between_the_running_and_the_seating_
 
 def test_the_learned_plan_seats_both_caps_of_a_new_scene(cap_recording):
     """Record -> analyze -> plan a new scene -> execute: the recording is the session's, the execution ~20 s."""
-    from lemmo.sim.session import SimSession
     from lemmo.planning import execute, make_planner
+    from lemmo.sim.session import SimSession
     from lemmo.tasks.cap.scene import random_cap_scene
 
     _, _, _, demo_plan = cap_recording

@@ -29,8 +29,9 @@ def test_analyze_takes_the_segmentation_lemmo_segment_wrote(cable_demo, tmp_path
     demo_file = save(demo, tmp_path / "demo.h5")
     (tmp_path / "seg.json").write_text(segmentation.model_dump_json())
     out = tmp_path / "plan.json"
-    result = CliRunner().invoke(app, ["analyze", str(demo_file), "--segmentation", str(tmp_path / "seg.json"),
-                                      "--out", str(out)])
+    result = CliRunner().invoke(
+        app, ["analyze", str(demo_file), "--segmentation", str(tmp_path / "seg.json"), "--out", str(out)]
+    )
     assert result.exit_code == 0, result.output
     expected = analyze(demo_file, "cable", make_reasoner("symbolic"), segmentation=segmentation)
     assert load_demo_plan(out).steps == expected.steps and len(expected.steps) > 4
@@ -43,16 +44,22 @@ def test_a_segmentation_of_another_demonstration_is_refused(cable_demo, tmp_path
     demo_file = save(demo, tmp_path / "demo.h5")
     other = segmentation.model_copy(update={"sensors": ["leader/left", "leader/right"]})
     (tmp_path / "seg.json").write_text(other.model_dump_json())
-    result = CliRunner().invoke(app, ["analyze", str(demo_file), "--segmentation", str(tmp_path / "seg.json"),
-                                      "--out", str(tmp_path / "p.json")])
+    result = CliRunner().invoke(
+        app,
+        ["analyze", str(demo_file), "--segmentation", str(tmp_path / "seg.json"), "--out", str(tmp_path / "p.json")],
+    )
     assert result.exit_code != 0 and "it is the segmentation of another demonstration" in str(result.exception)
     late = segmentation.model_copy(update={"key_timestamps_s": [*segmentation.key_timestamps_s, 1e4]})
     (tmp_path / "seg.json").write_text(late.model_dump_json())
-    result = CliRunner().invoke(app, ["analyze", str(demo_file), "--segmentation", str(tmp_path / "seg.json"),
-                                      "--out", str(tmp_path / "p.json")])
+    result = CliRunner().invoke(
+        app,
+        ["analyze", str(demo_file), "--segmentation", str(tmp_path / "seg.json"), "--out", str(tmp_path / "p.json")],
+    )
     assert "key timestamps [10000.0] s lie outside" in str(result.exception)
     (tmp_path / "seg.json").write_text('{"classifier": 3}')
-    result = CliRunner().invoke(app, ["analyze", str(demo_file), "--segmentation", str(tmp_path / "seg.json"),
-                                      "--out", str(tmp_path / "p.json")])
+    result = CliRunner().invoke(
+        app,
+        ["analyze", str(demo_file), "--segmentation", str(tmp_path / "seg.json"), "--out", str(tmp_path / "p.json")],
+    )
     assert "seg.json: not a segmentation (JSON): classifier: Input should be a valid string" in str(result.exception)
     assert not (tmp_path / "p.json").exists()

@@ -24,11 +24,18 @@ def _plan(**changes) -> DemoTaskPlan:
         domain_pddl="(define (domain cable))",
         steps=[DemoStep(skill="insert", target="cable", context="clip1", start_s=3.0, end_s=4.5)],
         conditions=[
-            LearnedCondition(skill="insert", variant="C", signal="resistance_force_n",
-                             initial=ConditionVersion(source="p.resistance_force_n() < 10.0", thresholds={"t0": 10.0}),
-                             updated=ConditionVersion(source="p.resistance_force_n() < 4.2", thresholds={"t0": 4.2})),
-            LearnedCondition(skill="stretch", signal="resistance_force_n",
-                             initial=ConditionVersion(source="p.resistance_force_n() > 10.0")),
+            LearnedCondition(
+                skill="insert",
+                variant="C",
+                signal="resistance_force_n",
+                initial=ConditionVersion(source="p.resistance_force_n() < 10.0", thresholds={"t0": 10.0}),
+                updated=ConditionVersion(source="p.resistance_force_n() < 4.2", thresholds={"t0": 4.2}),
+            ),
+            LearnedCondition(
+                skill="stretch",
+                signal="resistance_force_n",
+                initial=ConditionVersion(source="p.resistance_force_n() > 10.0"),
+            ),
         ],
         provenance=Provenance(reasoner="symbolic"),
     )

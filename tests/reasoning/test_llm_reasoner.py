@@ -3,16 +3,14 @@ answer or failure ends (a retry, a repair, or a named error; never silently acce
 
 from __future__ import annotations
 
-import json
-
 import pytest
-from support.chat_server import Reply
 
 from lemmo.llm import LLMAnswerError, LLMClient, LLMConfig, LLMError
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.reasoning.analyzer import analyze
 from lemmo.reasoning.llm_reasoner import LLMReasoner
 from lemmo.tasks.cable.skills import CableSkillLibrary
+from support.chat_server import Reply
 
 SEQUENCE = ["move_object", "grasp", "stretch", "insert", "release"]
 
@@ -29,7 +27,7 @@ def _domain_reply():
 def _steps_reply(frames: int):
     steps = []
     for k, clip in enumerate(("clip1", "clip2")):
-        for j, skill in enumerate(SEQUENCE):
+        for skill in SEQUENCE:
             ctx = clip if skill in ("move_object", "insert") else None
             event = 6 * k + {"move_object": 1, "grasp": 3, "stretch": 4, "insert": 4, "release": 5}[skill]
             steps.append({"event": min(event, frames), "skill": skill, "target": "cable", "env_object": ctx})
@@ -77,8 +75,10 @@ def test_ablation_a_sends_no_status_and_d_sends_no_frames(chat_server, cable_dem
     analyze(demo, "cable", _reasoner(chat_server), "A", segmentation=segmentation)
     text = _user_parts(chat_server.requests[1])[0]["text"]
     assert "status not available" in text and "grasped" not in text.split("The demonstration")[1]
-    d_steps = [{"skill": s, "target": "cable", "env_object": "clip1" if s in ("move_object", "insert") else None}
-               for s in SEQUENCE]
+    d_steps = [
+        {"skill": s, "target": "cable", "env_object": "clip1" if s in ("move_object", "insert") else None}
+        for s in SEQUENCE
+    ]
     chat_server.script(_domain_reply(), Reply.answer({"steps": d_steps}), *_conditions_replies()[::2])
     plan = analyze(demo, "cable", _reasoner(chat_server), "D", segmentation=segmentation)
     request = chat_server.requests[-4]
@@ -87,11 +87,17 @@ def test_ablation_a_sends_no_status_and_d_sends_no_frames(chat_server, cable_dem
     assert all(c.updated is None for c in plan.conditions)
 
 
-@pytest.mark.parametrize("bad, reason", [
-    ("not json at all", "not a valid SkillSequenceAnswer"),
-    ({"steps": [{"event": 1, "skill": "teleport", "target": "cable"}]}, "unknown skill 'teleport'"),
-    ({"steps": [{"event": 1, "skill": "insert", "target": "cable", "env_object": "clip9"}]}, "'clip9' is not an object"),
-])
+@pytest.mark.parametrize(
+    "bad, reason",
+    [
+        ("not json at all", "not a valid SkillSequenceAnswer"),
+        ({"steps": [{"event": 1, "skill": "teleport", "target": "cable"}]}, "unknown skill 'teleport'"),
+        (
+            {"steps": [{"event": 1, "skill": "insert", "target": "cable", "env_object": "clip9"}]},
+            "'clip9' is not an object",
+        ),
+    ],
+)
 def test_a_bad_skill_answer_is_repaired_with_its_reason(chat_server, cable_demo, bad, reason):
     demo, segmentation = cable_demo
     frames = len(segmentation.key_timestamps_s)
@@ -103,10 +109,12 @@ def test_a_bad_skill_answer_is_repaired_with_its_reason(chat_server, cable_demo,
 
 def test_a_condition_escaping_the_sandbox_is_repaired_then_refused(chat_server):
     escape = "def stretch(p, s):\n    import os\n    return os.system('rm -rf /') == 0\n"
-    chat_server.script(Reply.answer({"signal": "resistance_force_n", "source": escape}),
-                       Reply.answer({"signal": "resistance_force_n", "source": "p.__class__ is None"}))
+    chat_server.script(
+        Reply.answer({"signal": "resistance_force_n", "source": escape}),
+        Reply.answer({"signal": "resistance_force_n", "source": "p.__class__ is None"}),
+    )
     reasoner = _reasoner(chat_server)
-    from lemmo.reasoning.conditions import slots
+    from lemmo.reasoning.condition_source import slots
 
     slot = next(s for s in slots(CableSkillLibrary) if s.skill == "stretch")
     with pytest.raises(LLMAnswerError, match="sandbox rejects"):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.reasoning.recognition import Observation, learned_preconditions, recognize, skill_kinds
@@ -19,14 +19,21 @@ def _setup(library, task):
 
 def test_signatures_come_from_the_declarations():
     kinds = skill_kinds(CableSkillLibrary)
-    assert kinds == {"grasp": {"grasp"}, "move_object": {"move"}, "release": {"release"}, "stretch": {"force"},
-                     "insert": {"force"}}
+    assert kinds == {
+        "grasp": {"grasp"},
+        "move_object": {"move"},
+        "release": {"release"},
+        "stretch": {"force"},
+        "insert": {"force"},
+    }
     assert skill_kinds(CapSkillLibrary)["tighten"] == {"torque"}
 
 
 def test_a_missing_observation_is_filled_by_the_shortest_sequence():
     domain, problem = _setup(CableSkillLibrary, "cable")
-    domain = domain.with_precondition("grasp", "(placed ?target)")  # the follower joins only once the cable is over a clip
+    domain = domain.with_precondition(
+        "grasp", "(placed ?target)"
+    )  # the follower joins only once the cable is over a clip
     seen = [Observation(1.0, 2.0, "follower", "grasp"), Observation(3.0, 4.0, "follower", "release")]
     steps = recognize(domain, problem, CableSkillLibrary, seen)
     text = [(s.skill.to_pddl(), s.observation is not None) for s in steps]
@@ -37,12 +44,25 @@ def test_a_missing_observation_is_filled_by_the_shortest_sequence():
 
 def test_the_cap_sequence_with_a_repeated_stroke():
     domain, problem = _setup(CapSkillLibrary, "cap")
-    seen = [Observation(1, 2, "robot", "grasp", "cap"), Observation(2, 3, "robot", "move", "bottle"),
-            Observation(3, 4, "robot", "torque", "bottle"), Observation(4, 5, "robot", "release", "bottle"),
-            Observation(5, 6, "robot", "grasp", "bottle"), Observation(6, 7, "robot", "torque", "bottle"),
-            Observation(7, 8, "robot", "release", "bottle")]
+    seen = [
+        Observation(1, 2, "robot", "grasp", "cap"),
+        Observation(2, 3, "robot", "move", "bottle"),
+        Observation(3, 4, "robot", "torque", "bottle"),
+        Observation(4, 5, "robot", "release", "bottle"),
+        Observation(5, 6, "robot", "grasp", "bottle"),
+        Observation(6, 7, "robot", "torque", "bottle"),
+        Observation(7, 8, "robot", "release", "bottle"),
+    ]
     steps = recognize(domain, problem, CapSkillLibrary, seen)
-    assert [s.skill.name for s in steps] == ["grasp", "move_object", "tighten", "release", "grasp", "tighten", "release"]
+    assert [s.skill.name for s in steps] == [
+        "grasp",
+        "move_object",
+        "tighten",
+        "release",
+        "grasp",
+        "tighten",
+        "release",
+    ]
 
 
 def test_an_always_preceding_skill_gives_its_effect_but_not_an_implied_one():

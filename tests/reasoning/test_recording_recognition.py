@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from lemmo.reasoning.abstract_state import AbstractState, HandState
+from lemmo.reasoning.observed_state import HandState, ObservedState
 from lemmo.reasoning.recognition import acting_hands, motion_pieces, observations
 from lemmo.reasoning.signals import Track
 
@@ -18,7 +18,7 @@ def _hand(robot, status, holding, near=None):
 
 
 def _state(t, leader, follower):
-    return AbstractState(t, {"leader": _hand("leader", *leader), "follower": _hand("follower", *follower)})
+    return ObservedState(t, {"leader": _hand("leader", *leader), "follower": _hand("follower", *follower)})
 
 
 def _track(keys):
@@ -36,36 +36,58 @@ def _tracks(paths):
         if not inside.any():
             inside[int(np.clip(np.searchsorted(full.t_s, t0), 0, len(full.t_s) - 1))] = True
         return Track(full.t_s[inside], full.position_m[inside], full.quat_wxyz[inside])
+
     return get
 
 
 def test_a_hand_holding_at_the_start_is_not_acting_even_when_it_regrasps():
-    states = [_state(0.0, ("no_contact", True), ("no_contact", False)),
-              _state(1.0, ("grasped", True), ("grasped", True)),
-              _state(2.0, ("released", False), ("released", False)),
-              _state(3.0, ("grasped", True), ("no_contact", False))]
+    states = [
+        _state(0.0, ("no_contact", True), ("no_contact", False)),
+        _state(1.0, ("grasped", True), ("grasped", True)),
+        _state(2.0, ("released", False), ("released", False)),
+        _state(3.0, ("grasped", True), ("no_contact", False)),
+    ]
     assert acting_hands(states) == ["follower"]
-    alone = [_state(0.0, ("grasped", True), ("no_contact", False)), _state(1.0, ("released", False), ("no_contact", False))]
+    alone = [
+        _state(0.0, ("grasped", True), ("no_contact", False)),
+        _state(1.0, ("released", False), ("no_contact", False)),
+    ]
     assert acting_hands(alone) == ["leader"]  # nothing else changes: the holding hand is the one that acts
 
 
 def test_the_follower_force_is_not_cut_by_the_leader_event_and_splits_into_pull_and_push():
     # The follower pulls along -y (9.3-10.5 s), rests, then pushes down 1.7 mm in jerks with stops (10.8-12.6 s);
     # the leader's status changes at 9.32 s (it feels the pull), inside the follower's force.
-    follower = _track([(8.0, (0.55, -0.18, 0.028)), (9.3, (0.55, -0.18, 0.028)), (10.5, (0.55, -0.19, 0.028)),
-                       (10.8, (0.55, -0.19, 0.028)), (11.1, (0.55, -0.19, 0.0272)), (11.5, (0.55, -0.19, 0.0272)),
-                       (11.8, (0.55, -0.19, 0.0266)), (12.2, (0.55, -0.19, 0.0266)), (12.6, (0.55, -0.19, 0.0263)),
-                       (14.0, (0.55, -0.19, 0.0263))])
+    follower = _track(
+        [
+            (8.0, (0.55, -0.18, 0.028)),
+            (9.3, (0.55, -0.18, 0.028)),
+            (10.5, (0.55, -0.19, 0.028)),
+            (10.8, (0.55, -0.19, 0.028)),
+            (11.1, (0.55, -0.19, 0.0272)),
+            (11.5, (0.55, -0.19, 0.0272)),
+            (11.8, (0.55, -0.19, 0.0266)),
+            (12.2, (0.55, -0.19, 0.0266)),
+            (12.6, (0.55, -0.19, 0.0263)),
+            (14.0, (0.55, -0.19, 0.0263)),
+        ]
+    )
     leader = _track([(0.0, (0.55, -0.09, 0.04)), (14.0, (0.55, -0.09, 0.04))])
-    states = [_state(0.0, ("grasped", True, "clip1"), ("no_contact", False)),
-              _state(8.9, ("grasped", True, "clip1"), ("grasped", True, "clip1")),
-              _state(9.2, ("grasped", True, "clip1"), ("under_linear_force", True, "clip1")),
-              _state(9.32, ("under_linear_force", True, "clip1"), ("under_linear_force", True, "clip1")),
-              _state(12.7, ("under_linear_force", True, "clip1"), ("released", False, "clip1"))]
+    states = [
+        _state(0.0, ("grasped", True, "clip1"), ("no_contact", False)),
+        _state(8.9, ("grasped", True, "clip1"), ("grasped", True, "clip1")),
+        _state(9.2, ("grasped", True, "clip1"), ("under_linear_force", True, "clip1")),
+        _state(9.32, ("under_linear_force", True, "clip1"), ("under_linear_force", True, "clip1")),
+        _state(12.7, ("under_linear_force", True, "clip1"), ("released", False, "clip1")),
+    ]
     found = observations(states, 14.0, _tracks({"leader": leader, "follower": follower}), None)
     kinds = [(o.robot, o.kind, o.toward_context) for o in found]
-    assert kinds == [("follower", "grasp", None), ("follower", "force", False), ("follower", "force", True),
-                     ("follower", "release", None)]
+    assert kinds == [
+        ("follower", "grasp", None),
+        ("follower", "force", False),
+        ("follower", "force", True),
+        ("follower", "release", None),
+    ]
     pull, push = found[1], found[2]
     assert abs(pull.t_s - 9.3) < 0.05 and abs(push.t_s - 10.8) < 0.05
     assert push.end_s == 12.7  # the force lasts until the follower's own status changes, not the leader's 9.32
@@ -73,11 +95,19 @@ def test_the_follower_force_is_not_cut_by_the_leader_event_and_splits_into_pull_
 
 def test_a_carry_is_timed_by_the_hand_motion_not_by_the_next_event():
     # The leader carries the cable over clip1 (1-4 s); the next key timestamp is the follower's grasp at 8.9 s.
-    leader = _track([(0.0, (0.43, -0.12, 0.04)), (1.0, (0.43, -0.12, 0.04)), (4.0, (0.55, -0.09, 0.04)),
-                     (10.0, (0.55, -0.09, 0.04))])
+    leader = _track(
+        [
+            (0.0, (0.43, -0.12, 0.04)),
+            (1.0, (0.43, -0.12, 0.04)),
+            (4.0, (0.55, -0.09, 0.04)),
+            (10.0, (0.55, -0.09, 0.04)),
+        ]
+    )
     follower = _track([(0.0, (0.55, -0.43, 0.2)), (10.0, (0.55, -0.43, 0.2))])
-    states = [_state(0.0, ("grasped", True, None), ("no_contact", False)),
-              _state(8.9, ("grasped", True, "clip1"), ("grasped", True, "clip1"))]
+    states = [
+        _state(0.0, ("grasped", True, None), ("no_contact", False)),
+        _state(8.9, ("grasped", True, "clip1"), ("grasped", True, "clip1")),
+    ]
     found = observations(states, 10.0, _tracks({"leader": leader, "follower": follower}), None)
     assert [(o.robot, o.kind) for o in found] == [("leader", "move"), ("follower", "grasp")]
     move = found[0]
@@ -85,9 +115,20 @@ def test_a_carry_is_timed_by_the_hand_motion_not_by_the_next_event():
 
 
 def test_motion_pieces_join_the_jerks_of_a_stiff_push_and_ignore_jitter():
-    jerky = _track([(0.0, (0, 0, 0.03)), (0.2, (0, 0, 0.03)), (0.3, (0, 0, 0.0292)), (0.6, (0, 0, 0.0292)),
-                    (0.62, (0, 0.0002, 0.0292)), (0.9, (0, 0.0002, 0.0292)), (1.0, (0, 0.0002, 0.0287)),
-                    (1.5, (0, 0.0002, 0.0287)), (1.6, (0, 0.0002, 0.0283)), (2.0, (0, 0.0002, 0.0283))])
+    jerky = _track(
+        [
+            (0.0, (0, 0, 0.03)),
+            (0.2, (0, 0, 0.03)),
+            (0.3, (0, 0, 0.0292)),
+            (0.6, (0, 0, 0.0292)),
+            (0.62, (0, 0.0002, 0.0292)),
+            (0.9, (0, 0.0002, 0.0292)),
+            (1.0, (0, 0.0002, 0.0287)),
+            (1.5, (0, 0.0002, 0.0287)),
+            (1.6, (0, 0.0002, 0.0283)),
+            (2.0, (0, 0.0002, 0.0283)),
+        ]
+    )
     (piece,) = motion_pieces(jerky)
     assert piece[2] and abs(piece[0] - 0.2) < 0.02 and abs(piece[1] - 1.6) < 0.02
     still = _track([(0.0, (0, 0, 0.03)), (0.5, (0, 0, 0.0296)), (1.0, (0, 0, 0.0296))])  # 0.4 mm: no piece

@@ -12,9 +12,9 @@ from lemmo.demonstration.ground_truth import read_ground_truth
 from lemmo.reasoning.analyzer import analyze
 from lemmo.reasoning.symbolic import SymbolicReasoner
 from lemmo.scene import default_scene_path, load_scene
+from lemmo.tactile.pipeline import segment_file
 from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.tasks.cap.skills import CapSkillLibrary
-from lemmo.tactile.pipeline import segment_file
 
 os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the recorder renders the camera offscreen
 pytestmark = pytest.mark.slow
@@ -22,8 +22,8 @@ SEEDS = range(10)
 
 
 def _recorded(task: str, seed: int, folder):
-    from lemmo.tasks.cap.demonstrator import record_cap
     from lemmo.tasks.cable.demonstrator import record_cable
+    from lemmo.tasks.cap.demonstrator import record_cap
 
     record, library = (record_cable, CableSkillLibrary) if task == "cable" else (record_cap, CapSkillLibrary)
     path = folder / f"{task}_{seed}.h5"
@@ -41,7 +41,8 @@ def test_the_cable_sequence_per_clip_equals_the_ground_truth(seed, tmp_path):
     per_clip = ["move_object", "grasp", "stretch", "insert", "release"]
     assert [s.skill for s in plan.steps] == per_clip * len(report.seated)
     assert [s.context for s in plan.steps if s.skill in ("move_object", "insert")] == [
-        c for c in report.seated for _ in range(2)]
+        c for c in report.seated for _ in range(2)
+    ]
     assert ("insert", "(stretched ?target)") in {(p.action, p.literal) for p in plan.learned_preconditions}
     performed = [s for s in truth if s.skill in per_clip and s.robot in ("leader", "follower")]
     for step in plan.steps:  # each step's span overlaps the demonstrator's segment of that skill by that hand

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 
 import pytest
 
@@ -11,7 +11,7 @@ from lemmo.report.run import create_run
 
 
 def test_each_run_gets_its_own_folder_named_by_utc_time(tmp_path):
-    now = datetime(2026, 12, 13, 11, 22, 33, tzinfo=timezone.utc)
+    now = datetime(2026, 12, 13, 11, 22, 33, tzinfo=UTC)
     first, second = create_run(tmp_path, now), create_run(tmp_path, now)
     assert first.path.name == "20261213T112233Z" and second.path.name == "20261213T112233Z-1"
     written = first.write_text("notes/a.txt", "hello")

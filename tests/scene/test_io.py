@@ -44,8 +44,16 @@ def test_round_trip_through_yaml(tmp_path):
     ("old", "new", "message"),
     [
         ("kind: C,", "kind: X,", r"objects\[2\]\.kind: Input should be 'U' or 'C'"),
-        ("position: [0.55,  0.05, 0.0]", "position: [0.55, 0.05]", r"objects\[2\]\.position: List should have at least 3"),
-        ("position: [0.55,  0.05, 0.0]", "position: [2.0, 0.05, 0.0]", r"objects\[2\]\.position: .*outside the reachable workspace"),
+        (
+            "position: [0.55,  0.05, 0.0]",
+            "position: [0.55, 0.05]",
+            r"objects\[2\]\.position: List should have at least 3",
+        ),
+        (
+            "position: [0.55,  0.05, 0.0]",
+            "position: [2.0, 0.05, 0.0]",
+            r"objects\[2\]\.position: .*outside the reachable workspace",
+        ),
         ("yaw_deg: 10}", "yaw_deg: ten}", r"objects\[2\]\.yaw_deg: Input should be a valid number"),
         ("version: 1", "version: 2", r"version: Input should be 1"),
         ("task: cable ", "task: knot ", r"task: task 'knot' is not registered; registered tasks: cable, cap$"),
@@ -53,9 +61,21 @@ def test_round_trip_through_yaml(tmp_path):
         ("goal: [clip1, clip2]", "goal: [cable]", r"goal\[0\] names 'cable' of type 'cable'; goals are clips"),
         ("name: clip2", "name: clip1", r"object names must be unique; repeated: \['clip1'\]"),
         ("physics: {seed: 7}", "physics: {seed: 7, gravity: 3}", r"physics: .*unknown physics parameter 'gravity'"),
-        ("{name: cable, type: cable}", "{name: cable, type: rope}", r"objects\[0\] \('cable'\) has type 'rope', a cable scene takes \['cable', 'clip'\]"),
-        ("{name: cable, type: cable}", "{name: cable, type: cable, colour: blue}", r"objects\[0\]\.colour: Extra inputs"),
-        ("{name: cable, type: cable}", "{name: bottle, type: bottle, position: [0.5, 0, 0]}", r"objects\[0\] \('bottle'\) has type 'bottle'"),
+        (
+            "{name: cable, type: cable}",
+            "{name: cable, type: rope}",
+            r"objects\[0\] \('cable'\) has type 'rope', a cable scene takes \['cable', 'clip'\]",
+        ),
+        (
+            "{name: cable, type: cable}",
+            "{name: cable, type: cable, colour: blue}",
+            r"objects\[0\]\.colour: Extra inputs",
+        ),
+        (
+            "{name: cable, type: cable}",
+            "{name: bottle, type: bottle, position: [0.5, 0, 0]}",
+            r"objects\[0\] \('bottle'\) has type 'bottle'",
+        ),
     ],
 )
 def test_bad_fields_are_named(tmp_path, old, new, message):

@@ -44,8 +44,13 @@ def test_physics_overrides_must_be_known_numbers():
 
 
 def test_cable_fixture_is_optional_and_must_be_finite():
-    cable = {"task": "cable", "objects": [{"name": "cable", "type": "cable", "fixture_position": [0.55, -0.35, 0.02]},
-                                          {"name": "clip1", "type": "clip", "kind": "U", "position": [0.55, -0.15, 0.0]}]}
+    cable = {
+        "task": "cable",
+        "objects": [
+            {"name": "cable", "type": "cable", "fixture_position": [0.55, -0.35, 0.02]},
+            {"name": "clip1", "type": "clip", "kind": "U", "position": [0.55, -0.15, 0.0]},
+        ],
+    }
     assert Scene.model_validate(cable).object("cable").fixture_position == [0.55, -0.35, 0.02]
     cable["objects"][0]["fixture_position"] = [0.55, float("nan"), 0.0]
     with pytest.raises(ValidationError, match="fixture_position must be finite"):

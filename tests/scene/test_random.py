@@ -7,11 +7,8 @@ import itertools
 import numpy as np
 import pytest
 
-from lemmo.tasks.cable.scene import random_cable_scene
-
-from lemmo.tasks.cap.scene import random_cap_scene
-from lemmo.tasks.cable.scene import CLIP_MIN_SPACING_M, CLIP_YAW_DEG, MAX_RANDOM_CLIPS
-from lemmo.tasks.cap.scene import CAP_MIN_SPACING_M, CAP_YAW_DEG
+from lemmo.tasks.cable.scene import CLIP_MIN_SPACING_M, CLIP_YAW_DEG, MAX_RANDOM_CLIPS, random_cable_scene
+from lemmo.tasks.cap.scene import CAP_MIN_SPACING_M, CAP_YAW_DEG, random_cap_scene
 
 
 @pytest.mark.parametrize("n_clips", range(1, MAX_RANDOM_CLIPS + 1))

@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from lemmo.tasks.cap.scene import random_cap_scene
-from lemmo.tasks.cap.world import CapWorld, world_spec
 from lemmo.sim.outcome import task_outcome
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.skills import TorqueAbove
-from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.skills.controller import Outcome
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.tasks.cap.skills import CapSkillLibrary
+from lemmo.tasks.cap.world import CapWorld, world_spec
 
 
 def test_a_cap_is_done_once_seated_and_its_final_torque_is_reported():

@@ -19,13 +19,18 @@ def test_grasped_cable_presses_both_pads_with_the_grasp_force(robot):
         assert load.normal_force_n == pytest.approx(hand.command.grasp_force_n, rel=0.1)
         assert abs(load.center_m[0]) < hand.spec.pad_width_m / 2 and abs(load.center_m[1]) < hand.spec.pad_height_m / 2
     follower = world.hands["follower"]
-    assert pad_load(world.model, world.data, follower.ids.pad_geoms["left"], follower.ids.pad_sites["left"]).normal_force_n == 0.0
+    assert (
+        pad_load(world.model, world.data, follower.ids.pad_geoms["left"], follower.ids.pad_sites["left"]).normal_force_n
+        == 0.0
+    )
 
 
 def test_wrench_sensor_adds_its_bias_and_noise_to_the_true_wrench(robot):
     world = robot.world
     hand = world.hands["follower"]  # empty hand at rest: the true wrench is the hand's weight
-    noise = WrenchNoise(force_bias_n=(1.0, -0.5, 0.2), torque_bias_nm=(0.01, 0.0, -0.02), force_std_n=0.4, torque_std_nm=0.03)
+    noise = WrenchNoise(
+        force_bias_n=(1.0, -0.5, 0.2), torque_bias_nm=(0.01, 0.0, -0.02), force_std_n=0.4, torque_std_nm=0.03
+    )
     sensor = WrenchSensor(hand.ids.force_sensor_adr, hand.ids.torque_sensor_adr, noise, np.random.default_rng(0))
     samples = np.array([sensor.read(world.data) for _ in range(4000)])
     error = samples - sensor.true_wrench(world.data)

@@ -29,7 +29,14 @@ def test_grasping_nothing_fails_with_its_reason(robot):
 def test_pushing_into_the_table_stops_at_the_force_limit_with_an_error(robot):
     start = robot.ee_pose("follower")
     assert robot.move_to("follower", Pose(np.r_[start.position_m[:2], 0.03], start.quat_wxyz)).ok
-    result = robot.push("follower", np.array([0.0, 0.0, -1.0]), until=lambda p: False, force_limit_n=15.0, speed_m_s=0.02, max_distance_m=0.06)
+    result = robot.push(
+        "follower",
+        np.array([0.0, 0.0, -1.0]),
+        until=lambda p: False,
+        force_limit_n=15.0,
+        speed_m_s=0.02,
+        max_distance_m=0.06,
+    )
     assert result.outcome is Outcome.FORCE_LIMIT, result.message
     assert result.resistance_force_n >= 15.0
     assert robot.ee_pose("follower").position_m[2] > 0.0
@@ -47,6 +54,13 @@ def test_pulling_the_held_cable_shows_as_resistance(robot):
     anchor = np.array(robot.world.spec.cable.anchor_m)
     away = robot.ee_pose("leader").position_m - anchor
     away[2] = 0.0
-    result = robot.push("leader", away, until=lambda p: p.resistance_force_n() >= 3.0, force_limit_n=20.0, speed_m_s=0.02, max_distance_m=0.05)
+    result = robot.push(
+        "leader",
+        away,
+        until=lambda p: p.resistance_force_n() >= 3.0,
+        force_limit_n=20.0,
+        speed_m_s=0.02,
+        max_distance_m=0.05,
+    )
     assert result.ok, result.message
     assert robot.is_grasped("leader")

@@ -9,15 +9,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lemmo.reasoning.conditions import ConditionSlot, peak_drop_source
-from lemmo.reasoning.sandbox import compile_condition
+from lemmo.conditions.sandbox import compile_condition
+from lemmo.reasoning.condition_source import ConditionSlot, peak_drop_source
 from lemmo.reasoning.thresholds import peak_drop
-from lemmo.tasks.cable.scene import random_cable_scene
-from lemmo.tasks.cable.world import CableWorld, world_spec
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.tasks.cable.trials import FeelStop
-from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.skills.controller import Outcome
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cable.trials import FeelStop
+from lemmo.tasks.cable.world import CableWorld, world_spec
 
 SEQUENCE = ("move_object", "grasp", "stretch", "insert", "release")
 OVERPUSH_S = 0.15  # a person pushes on ~1 mm after the snap

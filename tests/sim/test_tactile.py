@@ -93,7 +93,9 @@ def test_loading_pushes_markers_outward_from_the_contact_centre(synth):
 
 
 def test_radial_field_grows_with_load_and_saturates(synth):
-    peak = [np.linalg.norm(synth.marker_displacement_px(PadLoad(normal_force_n=f)), axis=1).max() for f in (2, 10, 40, 80)]
+    peak = [
+        np.linalg.norm(synth.marker_displacement_px(PadLoad(normal_force_n=f)), axis=1).max() for f in (2, 10, 40, 80)
+    ]
     assert peak[0] < peak[1] < peak[2] < peak[3]
     assert (peak[3] - peak[2]) / 40 < 0.5 * (peak[1] - peak[0]) / 8  # stiffer per newton at high load
     assert peak[3] < synth.config.normal_gain_px_per_n * synth.config.normal_saturation_n
@@ -176,7 +178,9 @@ def test_bad_configurations_are_refused():
 
 
 def test_a_load_script_interpolates_its_phases_and_renders_at_the_frame_rate():
-    script = LoadScript((LoadPhase(1.0, PadLoad(10.0), "grasp"), LoadPhase(0.5, PadLoad(10.0, torsion_nm=0.1), "twist")))
+    script = LoadScript(
+        (LoadPhase(1.0, PadLoad(10.0), "grasp"), LoadPhase(0.5, PadLoad(10.0, torsion_nm=0.1), "twist"))
+    )
     assert script.duration_s == 1.5 and script.phase_starts_s() == [0.0, 1.0]
     assert script.load_at(0.25).normal_force_n == pytest.approx(2.5)
     assert script.load_at(1.25).torsion_nm == pytest.approx(0.05)

@@ -31,7 +31,11 @@ class PokeLibrary(SkillLibrary):
     def poke(self, target, context, p):
         """Push down twice."""
         for _ in range(2):
-            self.act(self.controller.push("leader", [0, 0, -1], self.condition("poke"), p.force_limit_n, max_distance_m=p.depth_m))
+            self.act(
+                self.controller.push(
+                    "leader", [0, 0, -1], self.condition("poke"), p.force_limit_n, max_distance_m=p.depth_m
+                )
+            )
 
 
 @pytest.fixture
@@ -84,7 +88,9 @@ def test_parameters_resolve_from_defaults_library_defaults_instance_settings_and
     lib.set_params("poke", depth_m=0.02)
     assert lib.params("poke") == PokeParams(depth_m=0.02, force_limit_n=7.0)
     assert lib.params("poke", force_limit_n=9.0) == PokeParams(depth_m=0.02, force_limit_n=9.0)
-    with pytest.raises(SkillError, match=r"no parameter\(s\) \['depth_mm'\]; parameters: \['depth_m', 'force_limit_n'\]"):
+    with pytest.raises(
+        SkillError, match=r"no parameter\(s\) \['depth_mm'\]; parameters: \['depth_m', 'force_limit_n'\]"
+    ):
         lib.set_params("poke", depth_mm=2)
 
 

@@ -9,8 +9,6 @@ import pytest
 from lemmo.skills import ObjectSkillLibrary, SkillError, load_library, named_libraries
 from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.tasks.cap.skills import CapSkillLibrary
-from lemmo.tasks.cable.skills import CableSkillLibrary
-from lemmo.tasks.cap.skills import CapSkillLibrary
 
 USER_LIBRARY = '''
 from dataclasses import dataclass
@@ -65,12 +63,14 @@ def test_unknown_names_and_broken_files_are_reported(tmp_path):
     with pytest.raises(SkillError, match="not a library by name"):
         load_library("no_such_library_module")
     broken = tmp_path / "broken.py"
-    broken.write_text(textwrap.dedent("""
+    broken.write_text(
+        textwrap.dedent("""
         from lemmo.skills import SkillLibrary, skill
         class Bad(SkillLibrary):
             @skill(target="thing")
             def bad(self, target):
                 pass
-    """))
+    """)
+    )
     with pytest.raises(SkillError, match=r"broken.py: skill 'bad': its method takes \(self, target\)"):
         load_library(str(broken))

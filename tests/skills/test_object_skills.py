@@ -7,11 +7,11 @@ import pytest
 
 from lemmo.geometry import Pose
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.tasks.cap.scene import random_cap_scene
 from lemmo.skills import ObjectSkillLibrary, SkillError
-from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.skills.controller import Outcome
 from lemmo.skills.object_skills import top_down, yaw_of
+from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.cap.scene import random_cap_scene
 
 
 @pytest.fixture
@@ -19,14 +19,18 @@ def scene():
     return random_cap_scene(3)
 
 
-@pytest.mark.parametrize(("yaw", "along"), [(0.0, [0, 1, 0]), (np.pi / 2, [-1, 0, 0]), (0.3, [-np.sin(0.3), np.cos(0.3), 0])])
+@pytest.mark.parametrize(
+    ("yaw", "along"), [(0.0, [0, 1, 0]), (np.pi / 2, [-1, 0, 0]), (0.3, [-np.sin(0.3), np.cos(0.3), 0])]
+)
 def test_top_down_points_the_hand_down_with_its_x_axis_along_the_slot(yaw, along):
     w, x, y, z = top_down([0.5, 0.0, 0.1], yaw).quat_wxyz
-    hand = np.array([  # the rotation matrix of the quaternion; columns are the hand's axes in the table frame
-        [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-        [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-        [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
-    ])
+    hand = np.array(
+        [  # the rotation matrix of the quaternion; columns are the hand's axes in the table frame
+            [1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)],
+        ]
+    )
     assert np.allclose(hand[:, 0], along)
     assert np.allclose(hand[:, 2], [0, 0, -1])
     assert np.allclose(hand[:, 1], np.cross(hand[:, 2], hand[:, 0]))  # a right-handed frame: fingers across the slot

@@ -22,7 +22,9 @@ def two_fingers(kind: str, robot: str = "leader", seed: int = 0, config: GelPadC
     """Left and right finger of one gripper: facing pads (mirrored shear), slightly different contact centres."""
     return {
         f"{robot}/left": record(task_script(kind, centre_m=(0.001, -0.001), **script), seed, config),
-        f"{robot}/right": record(task_script(kind, centre_m=(-0.0015, 0.0005), mirror=True, **script), seed + 1, config),
+        f"{robot}/right": record(
+            task_script(kind, centre_m=(-0.0015, 0.0005), mirror=True, **script), seed + 1, config
+        ),
     }
 
 

@@ -64,7 +64,7 @@ def test_segment_with_the_shipped_timesformer(cap_file):
     pytest.importorskip("transformers")
     result = runner.invoke(app, ["segment", str(cap_file), "--classifier", "timesformer", "--json"])
     assert result.exit_code == 0, result.output
-    data = json.loads(result.output[result.output.index("{"):])
+    data = json.loads(result.output[result.output.index("{") :])
     assert data["classifier"] == "timesformer"
     assert "under_torque" in [e["status"] for e in data["events"]]
 

@@ -109,7 +109,12 @@ def test_fingers_chattering_on_a_missed_grasp_are_touches_not_grasps():
     touch = PadLoad(35.0)
     phases = [LoadPhase(0.5, PadLoad())]
     for _ in range(3):
-        phases += [LoadPhase(0.02, touch), LoadPhase(0.04, touch), LoadPhase(0.02, PadLoad()), LoadPhase(0.4, PadLoad())]
+        phases += [
+            LoadPhase(0.02, touch),
+            LoadPhase(0.04, touch),
+            LoadPhase(0.02, PadLoad()),
+            LoadPhase(0.4, PadLoad()),
+        ]
     script = LoadScript(tuple(phases))
     assert segment({"robot/left": patterns(script)}).events == []
     assert segment({"robot/left": patterns(script, params=AnalyticParams(min_contact_s=0.0))}).events

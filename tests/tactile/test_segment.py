@@ -119,7 +119,9 @@ def test_contact_on_one_finger_is_contact():
 
 
 def test_a_recording_that_starts_in_a_gap_reports_no_invented_change():
-    seg = segment({"r/a": _stream([None] * 30 + [Pattern.SOURCING] * 30 + [Pattern.SINKING] * 10 + [Pattern.NO_CONTACT] * 20)})
+    seg = segment(
+        {"r/a": _stream([None] * 30 + [Pattern.SOURCING] * 30 + [Pattern.SINKING] * 10 + [Pattern.NO_CONTACT] * 20)}
+    )
     assert [e.status for e in seg.events] == [EventStatus.RELEASED, EventStatus.CONTACT_ENDED]
     assert seg.timeline[0].status is ObjectStatus.GAP
 
@@ -151,11 +153,18 @@ def test_a_load_shorter_than_a_change_window_is_no_event_and_one_inside_another_
     the pull starting where it starts."""
 
     def events(labels: list[Pattern]) -> list[EventStatus]:
-        return [e.status for e in segment({"r/a": _stream([Pattern.NO_CONTACT] * 20 + labels + [Pattern.SOURCING] * 30)}).events]
+        return [
+            e.status
+            for e in segment({"r/a": _stream([Pattern.NO_CONTACT] * 20 + labels + [Pattern.SOURCING] * 30)}).events
+        ]
 
     grasp = [Pattern.SOURCING] * 30
     assert events(grasp + [Pattern.TWISTED_FLOW] * 8) == [EventStatus.GRASPED]
-    assert events(grasp + [Pattern.TWISTED_FLOW] * 12) == [EventStatus.GRASPED, EventStatus.UNDER_TORQUE, EventStatus.GRASPED]
+    assert events(grasp + [Pattern.TWISTED_FLOW] * 12) == [
+        EventStatus.GRASPED,
+        EventStatus.UNDER_TORQUE,
+        EventStatus.GRASPED,
+    ]
     pull = [Pattern.UNIFORM_FLOW] * 20
     assert events(grasp + pull + [Pattern.TWISTED_FLOW] * 8 + pull) == [
         EventStatus.GRASPED, EventStatus.UNDER_LINEAR_FORCE, EventStatus.GRASPED

@@ -81,7 +81,9 @@ def test_bad_labels_and_files_are_refused(episodes, tmp_path):
 
 def test_training_writes_a_checkpoint_the_classifier_and_a_fine_tuning_run_load(episodes, tiny_dataset, tmp_path):
     report = train(tiny_dataset, tmp_path / "scratch", epochs=1, batch_size=32, threads=1)
-    assert report.init == "scratch" and report.train_clips + report.validation_clips == len(ClipDataset.load(tiny_dataset).labels)
+    assert report.init == "scratch" and report.train_clips + report.validation_clips == len(
+        ClipDataset.load(tiny_dataset).labels
+    )
     for name in ("config.json", "model.safetensors", "lemmo_tactile.json", "README.md"):
         assert (tmp_path / "scratch" / name).is_file()
     assert "Held-out episodes" in (tmp_path / "scratch" / "README.md").read_text()

@@ -25,7 +25,7 @@ def test_a_valid_file_is_read(tmp_path):
         (None, r"t.json: no such file \(expected a thing\)"),
         ("{", r"t.json: not valid JSON \(a thing\)"),
         ('{"name": "cap", "mass_kg": "heavy"}', r"t.json: not a thing: mass_kg: Input should be a valid number"),
-        ('[1]', r"t.json: not a thing: \(top level\): Input should be a valid dictionary"),
+        ("[1]", r"t.json: not a thing: \(top level\): Input should be a valid dictionary"),
     ],
 )
 def test_bad_files_are_named(tmp_path, text, message):

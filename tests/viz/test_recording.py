@@ -12,13 +12,15 @@ from lemmo.sim.tactile import LoadPhase, LoadScript, PadLoad, TactileImageSynth
 from lemmo.tactile.pipeline import segment_file
 from lemmo.viz import view_demonstration
 
-GRASP = LoadScript((
-    LoadPhase(0.4, PadLoad(), "rest"),
-    LoadPhase(0.2, PadLoad(15.0), "grasp"),
-    LoadPhase(0.8, PadLoad(15.0), "hold"),
-    LoadPhase(0.2, PadLoad(), "release"),
-    LoadPhase(0.4, PadLoad(), "rest"),
-))
+GRASP = LoadScript(
+    (
+        LoadPhase(0.4, PadLoad(), "rest"),
+        LoadPhase(0.2, PadLoad(15.0), "grasp"),
+        LoadPhase(0.8, PadLoad(15.0), "hold"),
+        LoadPhase(0.2, PadLoad(), "release"),
+        LoadPhase(0.4, PadLoad(), "rest"),
+    )
+)
 
 
 def _contents(path) -> dict[str, set[str]]:

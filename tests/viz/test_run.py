@@ -6,7 +6,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from rerun.chunk import RrdReader
-from planning.fixtures import cable_demo_plan
 from typer.testing import CliRunner
 
 from lemmo.cli.main import app
@@ -17,55 +16,146 @@ from lemmo.report import plots
 from lemmo.report.run import create_run
 from lemmo.tactile.segment import Segmentation, TactileEvent
 from lemmo.viz import RunFolderError, view_run
+from planning.fixtures import cable_demo_plan
 
 CONDITION = "def condition(s):\n    return s.resistance_force_n > MOUNTED_N\n"
 
 
 def _push(start_s: float, n: int, held: bool, robots: list[str]) -> ActionRecord:
     t = np.linspace(start_s, start_s + 0.5, n)
-    return ActionRecord(kind="push_together" if len(robots) > 1 else "push", robots=robots, start_s=start_s,
-                        end_s=start_s + 0.5, outcome="success" if held else "force_limit", condition=CONDITION,
-                        learned_condition=True, condition_at_stop=held, samples_t_s=t.tolist(),
-                        samples_force_n=np.linspace(0.0, 9.0, n).tolist(),
-                        samples_torque_nm=np.linspace(0.0, 0.01, n).tolist())
+    return ActionRecord(
+        kind="push_together" if len(robots) > 1 else "push",
+        robots=robots,
+        start_s=start_s,
+        end_s=start_s + 0.5,
+        outcome="success" if held else "force_limit",
+        condition=CONDITION,
+        learned_condition=True,
+        condition_at_stop=held,
+        samples_t_s=t.tolist(),
+        samples_force_n=np.linspace(0.0, 9.0, n).tolist(),
+        samples_torque_nm=np.linspace(0.0, 0.01, n).tolist(),
+    )
 
 
-def _skill(index: int, step: str, target: str, context: str | None, start_s: float, actions: list[ActionRecord],
-           outcome: str = "success", **fields) -> SkillRecord:
+def _skill(
+    index: int,
+    step: str,
+    target: str,
+    context: str | None,
+    start_s: float,
+    actions: list[ActionRecord],
+    outcome: str = "success",
+    **fields,
+) -> SkillRecord:
     skill = step.strip("()").split()[0]
-    return SkillRecord(index=index, step=step, skill=skill, target=target, context=context, start_s=start_s,
-                       end_s=start_s + 1.0, outcome=outcome, actions=actions, **fields)
+    return SkillRecord(
+        index=index,
+        step=step,
+        skill=skill,
+        target=target,
+        context=context,
+        start_s=start_s,
+        end_s=start_s + 1.0,
+        outcome=outcome,
+        actions=actions,
+        **fields,
+    )
 
 
 @pytest.fixture
 def run_dir(tmp_path, make_demonstration):
     """A run folder as `lemmo demo` writes it: execution log, plan, video, demonstration and its segmentation."""
     run = create_run(tmp_path / "runs")
-    log = ExecutionLog(task="cable", planner="symbolic", status="aborted", reason="step 2 failed 3 times", skills=[
-        _skill(0, "(grasp leader cable)", "leader", "cable", 0.0,
-               [ActionRecord(kind="grasp", robots=["leader"], start_s=0.1, end_s=0.4, outcome="success")]),
-        _skill(1, "(insert cable clip1)", "cable", "clip1", 1.0, [_push(1.2, 40, True, ["leader", "follower"])],
-               variant="U", condition=CONDITION, condition_thresholds={"mounted_n": 8.0, "window_s": 0.05},
-               condition_at_stop=True, resistance_force_n=9.0),
-        _skill(2, "(insert cable clip2)", "cable", "clip2", 2.0, [_push(2.1, 30, False, ["leader"])],
-               outcome="force_limit", variant="C", condition=CONDITION, condition_thresholds={"mounted_n": 6.0},
-               condition_at_stop=False, diagnosis="force limit reached before the condition held",
-               decision="abort", decision_reason="no plan reaches the goal"),
-    ], duration_s=3.0)
+    log = ExecutionLog(
+        task="cable",
+        planner="symbolic",
+        status="aborted",
+        reason="step 2 failed 3 times",
+        skills=[
+            _skill(
+                0,
+                "(grasp leader cable)",
+                "leader",
+                "cable",
+                0.0,
+                [ActionRecord(kind="grasp", robots=["leader"], start_s=0.1, end_s=0.4, outcome="success")],
+            ),
+            _skill(
+                1,
+                "(insert cable clip1)",
+                "cable",
+                "clip1",
+                1.0,
+                [_push(1.2, 40, True, ["leader", "follower"])],
+                variant="U",
+                condition=CONDITION,
+                condition_thresholds={"mounted_n": 8.0, "window_s": 0.05},
+                condition_at_stop=True,
+                resistance_force_n=9.0,
+            ),
+            _skill(
+                2,
+                "(insert cable clip2)",
+                "cable",
+                "clip2",
+                2.0,
+                [_push(2.1, 30, False, ["leader"])],
+                outcome="force_limit",
+                variant="C",
+                condition=CONDITION,
+                condition_thresholds={"mounted_n": 6.0},
+                condition_at_stop=False,
+                diagnosis="force limit reached before the condition held",
+                decision="abort",
+                decision_reason="no plan reaches the goal",
+            ),
+        ],
+        duration_s=3.0,
+    )
     run.write_model("execution_log.json", log)
-    steps = [PlanStep(skill="grasp", target="leader", context="cable"),
-             PlanStep(skill="insert", target="cable", context="clip1", variant="U",
-                      condition=StepCondition(skill="insert", variant="U", signal="resistance_force_n",
-                                              source=CONDITION, thresholds={"mounted_n": 8.0}, version="updated"))]
-    run.write_model("plan.json", Plan(task="cable", library="cable", goal=["(inserted cable clip1)"],
-                                      domain_pddl="(define (domain cable))", steps=steps,
-                                      demonstration=cable_demo_plan(), provenance=PlanProvenance(reasoner="symbolic")))
+    steps = [
+        PlanStep(skill="grasp", target="leader", context="cable"),
+        PlanStep(
+            skill="insert",
+            target="cable",
+            context="clip1",
+            variant="U",
+            condition=StepCondition(
+                skill="insert",
+                variant="U",
+                signal="resistance_force_n",
+                source=CONDITION,
+                thresholds={"mounted_n": 8.0},
+                version="updated",
+            ),
+        ),
+    ]
+    run.write_model(
+        "plan.json",
+        Plan(
+            task="cable",
+            library="cable",
+            goal=["(inserted cable clip1)"],
+            domain_pddl="(define (domain cable))",
+            steps=steps,
+            demonstration=cable_demo_plan(),
+            provenance=PlanProvenance(reasoner="symbolic"),
+        ),
+    )
     frames = [np.full((48, 64, 3), 40 * k, np.uint8) for k in range(6)]
     plots.write_video(frames, 10.0, run.file("execution.mp4"))
     save(make_demonstration(seconds=1.0), run.file("demonstration.h5"))
-    run.write_model("segmentation.json", Segmentation(
-        classifier="analytic", sensors=["leader/left"], timeline=[], key_timestamps_s=[0.5],
-        events=[TactileEvent(t_s=0.5, robot="leader", status="grasped", fingers=["left"], confidence=0.9)]))
+    run.write_model(
+        "segmentation.json",
+        Segmentation(
+            classifier="analytic",
+            sensors=["leader/left"],
+            timeline=[],
+            key_timestamps_s=[0.5],
+            events=[TactileEvent(t_s=0.5, robot="leader", status="grasped", fingers=["left"], confidence=0.9)],
+        ),
+    )
     return run.path
 
 
@@ -146,8 +236,9 @@ def test_view_command_takes_a_run_folder_or_a_demonstration_file(tmp_path, run_d
     assert result.exit_code == 0, result.output
     assert "left out: demonstration.h5: left out on request" in result.output
     assert "execution/skills" in _read(tmp_path / "r.rrd")
-    result = CliRunner().invoke(app, ["view", str(run_dir / "demonstration.h5"), "--no-markers",
-                                      "--save", str(tmp_path / "d.rrd")])
+    result = CliRunner().invoke(
+        app, ["view", str(run_dir / "demonstration.h5"), "--no-markers", "--save", str(tmp_path / "d.rrd")]
+    )
     assert result.exit_code == 0, result.output
     assert "camera/top" in _read(tmp_path / "d.rrd")
     result = CliRunner().invoke(app, ["view", str(run_dir / "plan.json")])

@@ -14,9 +14,19 @@ def register(app: typer.Typer) -> None:
         out: Path = typer.Option(..., "--out", "-o", help="DemoTaskPlan JSON to write."),
         reasoner: str = typer.Option("symbolic", "--reasoner", help="symbolic | llm:MODEL"),
         ablation: str = typer.Option("none", "--ablation", help="none | A | B | C | D (the paper's control groups)."),
-        library: str | None = typer.Option(None, "--library", help="Skill library (default: the demonstration's task)."),
-        stateful: bool = typer.Option(True, "--stateful/--plain", help="Symbolic: peak-then-drop indicator for 'force below' conditions (default), or the paper's plain threshold."),
-        segmentation: Path | None = typer.Option(None, "--segmentation", help="Use this segmentation (JSON, from `lemmo segment --json`) instead of segmenting with the analytic classifier."),
+        library: str | None = typer.Option(
+            None, "--library", help="Skill library (default: the demonstration's task)."
+        ),
+        stateful: bool = typer.Option(
+            True,
+            "--stateful/--plain",
+            help="Symbolic: peak-then-drop indicator for 'force below' conditions (default), or the paper's plain threshold.",
+        ),
+        segmentation: Path | None = typer.Option(
+            None,
+            "--segmentation",
+            help="Use this segmentation (JSON, from `lemmo segment --json`) instead of segmenting with the analytic classifier.",
+        ),
     ) -> None:
         """Segment, reason the skill sequence and the success conditions, and write the task plan."""
         from lemmo.demonstration import load
@@ -26,7 +36,13 @@ def register(app: typer.Typer) -> None:
 
         given = load_segmentation(segmentation) if segmentation is not None else None
         with load(demo) as loaded:
-            plan = analyze(loaded, library or loaded.meta.task, make_reasoner(reasoner, stateful=stateful), ablation,
-                           segmentation=given, progress=typer.echo)
+            plan = analyze(
+                loaded,
+                library or loaded.meta.task,
+                make_reasoner(reasoner, stateful=stateful),
+                ablation,
+                segmentation=given,
+                progress=typer.echo,
+            )
         plan.save(out)
         typer.echo(f"wrote {out}: {len(plan.steps)} steps, {len(plan.conditions)} conditions")

@@ -55,13 +55,20 @@ def import_bag_command(
     with warnings.catch_warnings(record=True) as caught, Progress(*columns, console=err_console, transient=True) as bar:
         warnings.simplefilter("always")
         task = bar.add_task("import", total=None)
-        result = import_bag(bag, _mapping_for(bag, mapping), out, on_disorder=on_disorder.value,
-                            progress=lambda done, total: bar.update(task, completed=done, total=total))
+        result = import_bag(
+            bag,
+            _mapping_for(bag, mapping),
+            out,
+            on_disorder=on_disorder.value,
+            progress=lambda done, total: bar.update(task, completed=done, total=total),
+        )
     for warning in caught:
         err_console.print(f"[yellow]warning:[/yellow] {warning.message}", highlight=False)
     samples = ", ".join(f"{path} {n}" for path, n in result.samples.items())
-    typer.echo(f"wrote {result.out}: {result.messages} messages from a {result.storage} bag "
-               f"({result.bag_bytes / 1e6:.1f} MB, {result.mb_per_s:.0f} MB/s); samples: {samples}")
+    typer.echo(
+        f"wrote {result.out}: {result.messages} messages from a {result.storage} bag "
+        f"({result.bag_bytes / 1e6:.1f} MB, {result.mb_per_s:.0f} MB/s); samples: {samples}"
+    )
 
 
 @export_app.command("bag")
@@ -73,8 +80,9 @@ def export_bag_command(
 ) -> None:
     """Write a demonstration as a ROS 2 bag, with the mapping that imports it back."""
     result = export_bag(file, out, storage=storage.value, images=images.value)
-    typer.echo(f"wrote {result.out}: {result.messages} messages on {len(result.topics)} topics; "
-               f"mapping {result.mapping_path}")
+    typer.echo(
+        f"wrote {result.out}: {result.messages} messages on {len(result.topics)} topics; mapping {result.mapping_path}"
+    )
 
 
 def register(app: typer.Typer) -> None:

@@ -43,18 +43,25 @@ def register(app: typer.Typer) -> None:
         task: str = typer.Option(DEFAULT_TASK, "--task", help="A task with a simulator (lemmo task list)."),
         reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' (default, no network) or 'llm:MODEL'."),
         seed: int = typer.Option(0, "--seed", help="Seed of the new scene and of the simulated noise."),
-        goals: int | None = typer.Option(None, "--goals", "--clips", min=1, help="Goal objects in the new scene (a cable scene's clips, U and C mixed; default: the task's)."),
+        goals: int | None = typer.Option(
+            None,
+            "--goals",
+            "--clips",
+            min=1,
+            help="Goal objects in the new scene (a cable scene's clips, U and C mixed; default: the task's).",
+        ),
         runs: Path = typer.Option(Path("runs"), "--runs", help="Folder the run folder is created in."),
         video: bool = typer.Option(True, "--video/--no-video", help="Record the execution camera video."),
         stateful: bool = typer.Option(
-            True, "--stateful/--plain",
+            True,
+            "--stateful/--plain",
             help="Symbolic: 'force below' conditions (insert) as peak-then-drop (default; a plain threshold stops at the engage force).",
         ),
     ) -> None:
         """Record, segment, analyze, plan a new scene, execute it and write runs/<time>/report.html."""
+        from lemmo.cli.execute import print_record
         from lemmo.demonstration import load
         from lemmo.pipeline import PipelineConfig, run_pipeline
-        from lemmo.cli.execute import print_record
         from lemmo.reasoning.frames import key_frames
         from lemmo.report import plots
         from lemmo.report.html import ReportInputs, render_report
@@ -71,8 +78,15 @@ def register(app: typer.Typer) -> None:
         stages = _Stages(console)
         config = PipelineConfig(task=task, reasoner=reasoner, stateful=stateful, seed=seed, goals=goals, video=video)
         result = run_pipeline(config, run, stages.run, progress=lambda r: print_record(console, r))
-        console.print(f"plan: {len(result.plan.steps)} steps, {result.plan.provenance.rounds} round(s)", highlight=False)
-        scene, log, outcome, segmentation = result.scene, result.execution.log, result.execution.outcome, result.segmentation
+        console.print(
+            f"plan: {len(result.plan.steps)} steps, {result.plan.provenance.rounds} round(s)", highlight=False
+        )
+        scene, log, outcome, segmentation = (
+            result.scene,
+            result.execution.log,
+            result.execution.outcome,
+            result.segmentation,
+        )
 
         def report() -> Path:
             skill_plots = {}
@@ -93,22 +107,55 @@ def register(app: typer.Typer) -> None:
             if result.execution.frames:
                 plots.write_video(result.execution.frames, result.execution.fps, run.file("execution.mp4"))
                 video_name = "execution.mp4"
-            return run.write_text("report.html", render_report(ReportInputs(
-                title=f"lemmo demo: {task}, {len(scene.goal_order)} {spec.goals_label}, {reasoner} reasoner",
-                scene_description=scene.description, demo_plan=result.demo_plan, plan=result.plan, log=log,
-                outcome=outcome.to_dict(), demonstration_file="demonstration.h5", key_frames=frames_out,
-                timeline_png="plots/segmentation.png", skill_plots=skill_plots, video=video_name,
-                video_note=f"{VIDEO_RATE_HZ:g} frames per simulated second, played {VIDEO_SPEEDUP:g}x faster",
-                scene_image="scene.png", stage_seconds=dict(stages.seconds))))
+            return run.write_text(
+                "report.html",
+                render_report(
+                    ReportInputs(
+                        title=f"lemmo demo: {task}, {len(scene.goal_order)} {spec.goals_label}, {reasoner} reasoner",
+                        scene_description=scene.description,
+                        demo_plan=result.demo_plan,
+                        plan=result.plan,
+                        log=log,
+                        outcome=outcome.to_dict(),
+                        demonstration_file="demonstration.h5",
+                        key_frames=frames_out,
+                        timeline_png="plots/segmentation.png",
+                        skill_plots=skill_plots,
+                        video=video_name,
+                        video_note=f"{VIDEO_RATE_HZ:g} frames per simulated second, played {VIDEO_SPEEDUP:g}x faster",
+                        scene_image="scene.png",
+                        stage_seconds=dict(stages.seconds),
+                    )
+                ),
+            )
 
         page = stages.run("report", "plots, key frames, video, report.html", report)
-        run.write_text("run.json", json.dumps({
-            "task": task, "reasoner": reasoner, "stateful": stateful, "seed": seed, "goals": len(scene.goal_order),
-            "stage_wall_s": {k: round(v, 2) for k, v in stages.seconds.items()},
-            "demonstration": {"simulated_s": round(result.recorded.duration_s, 2), "seated": result.recorded.seated},
-            "execution": {"status": log.status, "skills": len(log.skills), "skill_errors": sum(not s.ok for s in log.skills),
-                          "simulated_s": round(log.duration_s, 2)},
-            "outcome": outcome.to_dict()}, indent=1) + "\n")
+        run.write_text(
+            "run.json",
+            json.dumps(
+                {
+                    "task": task,
+                    "reasoner": reasoner,
+                    "stateful": stateful,
+                    "seed": seed,
+                    "goals": len(scene.goal_order),
+                    "stage_wall_s": {k: round(v, 2) for k, v in stages.seconds.items()},
+                    "demonstration": {
+                        "simulated_s": round(result.recorded.duration_s, 2),
+                        "seated": result.recorded.seated,
+                    },
+                    "execution": {
+                        "status": log.status,
+                        "skills": len(log.skills),
+                        "skill_errors": sum(not s.ok for s in log.skills),
+                        "simulated_s": round(log.duration_s, 2),
+                    },
+                    "outcome": outcome.to_dict(),
+                },
+                indent=1,
+            )
+            + "\n",
+        )
         _summary(console, spec, log, outcome, result.recorded, stages.seconds, scene)
         console.print(f"report: {page}", highlight=False)
 
@@ -117,16 +164,28 @@ def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, 
     goal = spec.goal_type
     measured = sorted({k for k, v in outcome.to_dict().items() if isinstance(v, dict) and k != "done"})
     per_goal = Table(title=f"new scene: per {goal}")
-    for column in (goal, "is", *measured, "returns of the skill that reaches it", "executor believes", "simulator says"):
+    for column in (
+        goal,
+        "is",
+        *measured,
+        "returns of the skill that reaches it",
+        "executor believes",
+        "simulator says",
+    ):
         per_goal.add_column(column)
     believed = set(log.goals_believed_reached)
     values = outcome.to_dict()
     for name, atom in zip(scene.goal_order, spec.library.goal_atoms(scene)):
         reaching = _reaching(spec.library, atom)
         returns = [s.outcome for s in log.skills if s.skill in reaching and name in (s.target, s.context)]
-        per_goal.add_row(name, scene.object(name).summary(), *(f"{values[m][name]:.3f}" for m in measured),
-                         ", ".join(returns) or "not run", "done" if atom in believed else "-",
-                         "[green]done[/green]" if outcome.done[name] else "[red]not done[/red]")
+        per_goal.add_row(
+            name,
+            scene.object(name).summary(),
+            *(f"{values[m][name]:.3f}" for m in measured),
+            ", ".join(returns) or "not run",
+            "done" if atom in believed else "-",
+            "[green]done[/green]" if outcome.done[name] else "[red]not done[/red]",
+        )
     console.print(per_goal)
     stages = Table(title="stages")
     stages.add_column("stage")
@@ -136,14 +195,20 @@ def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, 
     stages.add_row("total", f"{sum(seconds.values()):.1f}")
     console.print(stages)
     errors = sum(1 for s in log.skills if not s.ok)
-    console.print(f"demonstration: {recorded.duration_s:.1f} s simulated, {spec.goals_label} seated "
-                  f"{sum(recorded.seated.values())}/{len(recorded.seated)}; execution {log.status}, "
-                  f"{len(log.skills)} skills, {errors} skill error(s); task "
-                  f"{'succeeded' if outcome.success else 'failed'} per the simulator", highlight=False)
+    console.print(
+        f"demonstration: {recorded.duration_s:.1f} s simulated, {spec.goals_label} seated "
+        f"{sum(recorded.seated.values())}/{len(recorded.seated)}; execution {log.status}, "
+        f"{len(log.skills)} skills, {errors} skill error(s); task "
+        f"{'succeeded' if outcome.success else 'failed'} per the simulator",
+        highlight=False,
+    )
 
 
 def _reaching(library, atom: str) -> set[str]:
     """The skills whose effects make a goal atom's predicate true (a cable's insert, a cap's tighten)."""
     predicate = atom.strip("()").split()[0]
-    return {name for name, skill in library.skill_specs().items()
-            if any(e.strip("()").split()[0] == predicate for e in skill.effect)}
+    return {
+        name
+        for name, skill in library.skill_specs().items()
+        if any(e.strip("()").split()[0] == predicate for e in skill.effect)
+    }

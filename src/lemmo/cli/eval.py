@@ -28,16 +28,35 @@ def register(app: typer.Typer) -> None:
     def eval_(
         task: str = typer.Option(..., "--task", help="A task with a simulator (lemmo task list)."),
         json_out: Path = typer.Option(..., "--json", help="Write the results (JSON) here."),
-        trials: int | None = typer.Option(None, "--trials", help="Trials per group (default 20, or one per --scenes file)."),
+        trials: int | None = typer.Option(
+            None, "--trials", help="Trials per group (default 20, or one per --scenes file)."
+        ),
         groups: str = typer.Option("ours,A,B,C,D", "--groups", help="Comma-separated: ours, A, B, C, D."),
-        reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL' (analyzer and planner)."),
-        stateful: bool = typer.Option(True, "--stateful/--plain", help="Symbolic: insert conditions as peak-then-drop (default) or the paper's plain threshold."),
+        reasoner: str = typer.Option(
+            "symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL' (analyzer and planner)."
+        ),
+        stateful: bool = typer.Option(
+            True,
+            "--stateful/--plain",
+            help="Symbolic: insert conditions as peak-then-drop (default) or the paper's plain threshold.",
+        ),
         seed: int = typer.Option(0, "--seed", help="Seed every trial's seeds are derived from."),
-        scenes: Path | None = typer.Option(None, "--scenes", help="Folder of scene files (YAML) used instead of random scenes."),
-        goals: str | None = typer.Option(None, "--goals", "--clips", help="Goal objects per random scene (a cable scene's clips): N or MIN-MAX; default: the task's own."),
-        condition_trials: int | None = typer.Option(None, "--condition-trials", help="Table I trials per row and version (default --trials; 0 skips)."),
+        scenes: Path | None = typer.Option(
+            None, "--scenes", help="Folder of scene files (YAML) used instead of random scenes."
+        ),
+        goals: str | None = typer.Option(
+            None,
+            "--goals",
+            "--clips",
+            help="Goal objects per random scene (a cable scene's clips): N or MIN-MAX; default: the task's own.",
+        ),
+        condition_trials: int | None = typer.Option(
+            None, "--condition-trials", help="Table I trials per row and version (default --trials; 0 skips)."
+        ),
         workers: int = typer.Option(1, "--workers", min=1, help="Run trials in this many processes."),
-        ray: bool = typer.Option(False, "--ray", help="Run trials as Ray tasks (a local cluster unless --ray-address)."),
+        ray: bool = typer.Option(
+            False, "--ray", help="Run trials as Ray tasks (a local cluster unless --ray-address)."
+        ),
         ray_address: str | None = typer.Option(None, "--ray-address", help="Address of a running Ray cluster."),
         report: Path | None = typer.Option(None, "--report", help="Folder for tables.md, bar charts and report.html."),
     ) -> None:
@@ -60,8 +79,14 @@ def register(app: typer.Typer) -> None:
         )  # fmt: skip
         console = Console(stderr=True)
         tally = Tally(config.groups)
-        with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                      TextColumn("{task.fields[tally]}"), console=console) as bar:
+        with Progress(
+            TextColumn("{task.description}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TimeElapsedColumn(),
+            TextColumn("{task.fields[tally]}"),
+            console=console,
+        ) as bar:
             current = {}
 
             def phase(name: str, total: int) -> None:

@@ -12,11 +12,14 @@ from pathlib import Path
 import typer
 from rich.console import Console
 
+
 def print_record(console: Console, record) -> None:
     """One line per executed skill."""
     colour = "green" if record.ok else "red"
-    line = (f"{record.index + 1:3d} {record.step:<28} [{colour}]{record.outcome}[/{colour}] "
-            f"{record.end_s - record.start_s:6.2f} s  -> {record.decision}")
+    line = (
+        f"{record.index + 1:3d} {record.step:<28} [{colour}]{record.outcome}[/{colour}] "
+        f"{record.end_s - record.start_s:6.2f} s  -> {record.decision}"
+    )
     console.print(line, highlight=False)
     early = (record.diagnosis or "").startswith("condition met too early")
     if record.diagnosis and (early or not record.ok):
@@ -26,10 +29,24 @@ def print_record(console: Console, record) -> None:
 def summary_json(log, outcome) -> dict:
     """The object `--json` prints: per-skill returns, how the execution ended, the world's ground truth."""
     return {
-        "status": log.status, "reason": log.reason, "planner": log.planner, "retries": log.retries,
-        "replans": log.replans, "duration_s": round(log.duration_s, 3), "wall_s": round(log.wall_s, 3),
-        "skills": [{"step": s.step, "attempt": s.attempt, "outcome": s.outcome, "message": s.message,
-                    "diagnosis": s.diagnosis, "decision": s.decision} for s in log.skills],
+        "status": log.status,
+        "reason": log.reason,
+        "planner": log.planner,
+        "retries": log.retries,
+        "replans": log.replans,
+        "duration_s": round(log.duration_s, 3),
+        "wall_s": round(log.wall_s, 3),
+        "skills": [
+            {
+                "step": s.step,
+                "attempt": s.attempt,
+                "outcome": s.outcome,
+                "message": s.message,
+                "diagnosis": s.diagnosis,
+                "decision": s.decision,
+            }
+            for s in log.skills
+        ],
         "goals_believed_reached": log.goals_believed_reached,
         "outcome": None if outcome is None else outcome.to_dict(),
     }
@@ -42,7 +59,9 @@ def register(app: typer.Typer) -> None:
         scene: Path = typer.Option(..., "--scene", help="The scene the plan was made for (YAML)."),
         seed: int = typer.Option(0, "--seed", help="Seed of the simulated sensors' noise."),
         as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of progress lines."),
-        reasoner: str | None = typer.Option(None, "--reasoner", help="Planner monitoring the returns (default: the plan's)."),
+        reasoner: str | None = typer.Option(
+            None, "--reasoner", help="Planner monitoring the returns (default: the plan's)."
+        ),
         log_out: Path | None = typer.Option(None, "--log", help="Also write the execution log (JSON)."),
     ) -> None:
         """Execute a plan in the simulator; each skill's return goes to the planner (continue/retry/re-plan)."""
@@ -59,8 +78,13 @@ def register(app: typer.Typer) -> None:
         simulated_task(loaded.task)
         console = Console()
         with SimSession(loaded, seed=seed) as sim:
-            log = run_plan(loaded_plan, sim.robot, loaded, planner,
-                           progress=None if as_json else (lambda r: print_record(console, r)))
+            log = run_plan(
+                loaded_plan,
+                sim.robot,
+                loaded,
+                planner,
+                progress=None if as_json else (lambda r: print_record(console, r)),
+            )
             outcome = sim.outcome()
         if log_out is not None:
             log.save(log_out)
@@ -68,7 +92,10 @@ def register(app: typer.Typer) -> None:
             typer.echo(json.dumps(summary_json(log, outcome), indent=1))
             return
         done = ", ".join(f"{k}: {'done' if v else 'not done'}" for k, v in outcome.done.items())
-        console.print(f"execution {log.status}{': ' + log.reason if log.reason else ''}; "
-                      f"simulator ground truth: {'success' if outcome.success else 'failure'} ({done})", highlight=False)
+        console.print(
+            f"execution {log.status}{': ' + log.reason if log.reason else ''}; "
+            f"simulator ground truth: {'success' if outcome.success else 'failure'} ({done})",
+            highlight=False,
+        )
         if not outcome.success:
             raise typer.Exit(1)

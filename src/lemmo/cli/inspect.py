@@ -21,17 +21,32 @@ console = Console() if sys.stdout.isatty() else Console(width=140)
 def _print_demonstration(s: DemonstrationSummary) -> None:
     console.print(f"[bold]{s.file}[/bold]  {format_bytes(s.file_bytes)}, schema v{s.schema_version}, source {s.source}")
     console.print(f"task [cyan]{s.task}[/cyan]: {s.task_description or '(no description)'}")
-    console.print(f"robots {', '.join(s.robots) or '-'}; objects {', '.join(s.objects) or '-'}; "
-                  f"duration {s.duration_s:.2f} s; ground truth {'yes' if s.has_ground_truth else 'no'}")
+    console.print(
+        f"robots {', '.join(s.robots) or '-'}; objects {', '.join(s.objects) or '-'}; "
+        f"duration {s.duration_s:.2f} s; ground truth {'yes' if s.has_ground_truth else 'no'}"
+    )
     table = Table(show_lines=False, pad_edge=False)
-    for col, justify in [("stream", "left"), ("n", "right"), ("Hz", "right"), ("nominal", "right"),
-                         ("span s", "right"), ("fields", "left"), ("size", "right")]:
+    for col, justify in [
+        ("stream", "left"),
+        ("n", "right"),
+        ("Hz", "right"),
+        ("nominal", "right"),
+        ("span s", "right"),
+        ("fields", "left"),
+        ("size", "right"),
+    ]:
         table.add_column(col, justify=justify, no_wrap=True)
     for st in s.streams:
-        fields = ", ".join(f"{k} {'x'.join(map(str, v['shape'])) or 'scalar'} {v['dtype']}" for k, v in st.fields.items())
+        fields = ", ".join(
+            f"{k} {'x'.join(map(str, v['shape'])) or 'scalar'} {v['dtype']}" for k, v in st.fields.items()
+        )
         table.add_row(
-            st.path, str(st.samples), f"{st.rate_hz:.1f}" if st.rate_hz else "-",
-            f"{st.nominal_rate_hz:g}" if st.nominal_rate_hz else "-", f"{st.duration_s:.2f}", fields,
+            st.path,
+            str(st.samples),
+            f"{st.rate_hz:.1f}" if st.rate_hz else "-",
+            f"{st.nominal_rate_hz:g}" if st.nominal_rate_hz else "-",
+            f"{st.duration_s:.2f}",
+            fields,
             format_bytes(st.stored_bytes),
         )
     console.print(table)

@@ -6,10 +6,9 @@ import sys
 
 import typer
 from rich.console import Console
-
-from lemmo import __version__
 from rich.markup import escape
 
+from lemmo import __version__
 from lemmo.errors import LemmoError
 
 app = typer.Typer(
@@ -35,19 +34,19 @@ def _root(
     """lemmo command line."""
 
 
-from lemmo.cli import inspect as _inspect  # noqa: E402
-from lemmo.cli import scene as _scene  # noqa: E402
-from lemmo.cli import tactile as _tactile  # noqa: E402
-from lemmo.cli import pddl as _pddl  # noqa: E402
-from lemmo.cli import bag as _bag  # noqa: E402
-from lemmo.cli import view as _view  # noqa: E402
-from lemmo.cli import record as _record  # noqa: E402
 from lemmo.cli import analyze as _analyze  # noqa: E402
-from lemmo.cli import plan as _plan  # noqa: E402
-from lemmo.cli import execute as _execute  # noqa: E402
+from lemmo.cli import bag as _bag  # noqa: E402
 from lemmo.cli import demo as _demo  # noqa: E402
 from lemmo.cli import eval as _eval  # noqa: E402
+from lemmo.cli import execute as _execute  # noqa: E402
+from lemmo.cli import inspect as _inspect  # noqa: E402
+from lemmo.cli import pddl as _pddl  # noqa: E402
+from lemmo.cli import plan as _plan  # noqa: E402
+from lemmo.cli import record as _record  # noqa: E402
+from lemmo.cli import scene as _scene  # noqa: E402
+from lemmo.cli import tactile as _tactile  # noqa: E402
 from lemmo.cli import task as _task  # noqa: E402
+from lemmo.cli import view as _view  # noqa: E402
 
 _inspect.register(app)
 app.add_typer(_scene.app, name="scene")

@@ -8,14 +8,14 @@ import typer
 
 from lemmo.pddl.domain import Domain
 from lemmo.pddl.errors import Issue, PddlError
-from lemmo.pddl.plan import plan_to_text, read_plan
+from lemmo.pddl.grounded import plan_to_text, read_plan
 from lemmo.pddl.planner import ENGINES, solve
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.reader import read_domain
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.pddl.validate import validate_plan
 from lemmo.scene import load_scene
-from lemmo.skills import load_library, named_libraries
+from lemmo.skills import load_library
 from lemmo.utils.atomic import write_text_atomic
 
 app = typer.Typer(help="PDDL domains from skill libraries, planning and plan validation.", no_args_is_help=True)
@@ -27,7 +27,9 @@ def _with_preconditions(domain: Domain, added: list[str]) -> Domain:
     for item in added:
         action, sep, literal = item.partition(":")
         if not sep:
-            raise PddlError(Issue(f"--precondition '{item}': expected ACTION:LITERAL, e.g. 'insert:(stretched ?target)'"))
+            raise PddlError(
+                Issue(f"--precondition '{item}': expected ACTION:LITERAL, e.g. 'insert:(stretched ?target)'")
+            )
         domain = domain.with_precondition(action.strip(), literal.strip())
     return domain
 
@@ -42,7 +44,9 @@ def _emit(text: str, output: Path | None) -> None:
 @app.command("domain")
 def domain_cmd(
     library: str = typer.Argument(..., help=_LIBRARY_HELP),
-    precondition: list[str] = typer.Option([], "--precondition", "-p", help="add ACTION:LITERAL (repeatable), e.g. a learned one"),
+    precondition: list[str] = typer.Option(
+        [], "--precondition", "-p", help="add ACTION:LITERAL (repeatable), e.g. a learned one"
+    ),
     output: Path | None = typer.Option(None, "--output", "-o", help="write the domain here instead of printing it"),
 ) -> None:
     """Print the PDDL domain a skill library declares."""

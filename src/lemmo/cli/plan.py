@@ -28,7 +28,9 @@ def register(app: typer.Typer) -> None:
         image = scene_image(loaded) if reasoner != "symbolic" else None
         result = planner.plan(loaded, image=image)
         result.save(out)
-        typer.echo(f"wrote {out}: {len(result.steps)} steps for {len(result.goal)} goal(s), "
-                   f"{result.provenance.rounds} round(s) with {result.provenance.reasoner}")
+        typer.echo(
+            f"wrote {out}: {len(result.steps)} steps for {len(result.goal)} goal(s), "
+            f"{result.provenance.rounds} round(s) with {result.provenance.reasoner}"
+        )
         for i, step in enumerate(result.steps, start=1):
             typer.echo(f"  {i:3d} {step}")

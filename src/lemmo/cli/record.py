@@ -15,10 +15,16 @@ def register(app: typer.Typer) -> None:
     @app.command("record")
     def record(
         out: Path = typer.Option(..., "--out", help="Demonstration file to write (HDF5)."),
-        task: str = typer.Option(DEFAULT_TASK, "--task", help="Task to demonstrate: a task with a simulator (lemmo task list)."),
-        scene: Path | None = typer.Option(None, "--scene", help="Scene file (default: the task's shipped demonstration scene)."),
+        task: str = typer.Option(
+            DEFAULT_TASK, "--task", help="Task to demonstrate: a task with a simulator (lemmo task list)."
+        ),
+        scene: Path | None = typer.Option(
+            None, "--scene", help="Scene file (default: the task's shipped demonstration scene)."
+        ),
         seed: int = typer.Option(0, "--seed", help="Seed of the demonstrator's variation and the sensor noise."),
-        preview: Path | None = typer.Option(None, "--preview", help="Also write a contact sheet (PNG) and a video (MP4) into this folder."),
+        preview: Path | None = typer.Option(
+            None, "--preview", help="Also write a contact sheet (PNG) and a video (MP4) into this folder."
+        ),
     ) -> None:
         """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
         os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the recorder renders offscreen

@@ -23,7 +23,12 @@ def check(file: Path = typer.Argument(..., help="Scene YAML file.")) -> None:
 def random(
     task: str = typer.Option(DEFAULT_TASK, help="A registered task (lemmo task list)."),
     seed: int = typer.Option(0, help="Seed of the draw (positions, kinds, physics)."),
-    goals: int | None = typer.Option(None, "--goals", "--clips", help="Number of goal objects (a cable scene's clips), where the task takes one; default: the task's."),
+    goals: int | None = typer.Option(
+        None,
+        "--goals",
+        "--clips",
+        help="Number of goal objects (a cable scene's clips), where the task takes one; default: the task's.",
+    ),
     out: Path | None = typer.Option(None, help="Write the scene here instead of printing it."),
 ) -> None:
     """A random new-task scene inside the workspace (`lemmo task show TASK` gives the ranges)."""
@@ -40,7 +45,9 @@ def ranges(markdown: bool = typer.Option(False, "--markdown", help="Print the ta
     """The ranges the simulator draws each physical parameter from (fix one in a scene's `physics:` block)."""
     from lemmo.scene.physics import PHYSICS_RANGES
 
-    rows = [(f"`{n}`" if markdown else n, f"{r.low:g}", f"{r.high:g}", r.unit, r.doc) for n, r in PHYSICS_RANGES.items()]
+    rows = [
+        (f"`{n}`" if markdown else n, f"{r.low:g}", f"{r.high:g}", r.unit, r.doc) for n, r in PHYSICS_RANGES.items()
+    ]
     if markdown:
         typer.echo("| parameter | low | high | unit | meaning |\n| --- | --- | --- | --- | --- |")
         for row in rows:

@@ -124,7 +124,9 @@ def dataset(
 def train(
     data: Path = typer.Argument(..., help="Data set from `lemmo tactile dataset`."),
     out: Path = typer.Option(..., help="Checkpoint directory to write."),
-    init: Path | None = typer.Option(None, help="Fine-tune this TimeSformer checkpoint instead of training from scratch."),
+    init: Path | None = typer.Option(
+        None, help="Fine-tune this TimeSformer checkpoint instead of training from scratch."
+    ),
     epochs: int = typer.Option(8, min=1),
     batch_size: int = typer.Option(64, min=1),
     learning_rate: float = typer.Option(2e-3),
@@ -151,7 +153,9 @@ def _seeds(text: str) -> list[int]:
     try:
         seeds = [int(part) for part in text.split(",") if part.strip()]
     except ValueError:
-        raise typer.BadParameter(f"expected comma-separated integers, e.g. 101,102,103, got '{text}'", param_hint="--seeds") from None
+        raise typer.BadParameter(
+            f"expected comma-separated integers, e.g. 101,102,103, got '{text}'", param_hint="--seeds"
+        ) from None
     if not seeds:
         raise typer.BadParameter("expected at least one seed", param_hint="--seeds")
     return seeds
@@ -161,10 +165,14 @@ def _seeds(text: str) -> list[int]:
 def eval_(
     classifier: str = typer.Option("both", help="analytic | timesformer | both"),
     task: str = typer.Option("both", help="a task with a simulator (lemmo task list), or both: every one"),
-    seeds: str = typer.Option(",".join(map(str, HELD_OUT_SEEDS)), help="Held-out demonstration seeds, comma-separated (never used for "
-                              "training the shipped TimeSformer or setting the analytic thresholds)."),  # fmt: skip
-    demos: Path | None = typer.Option(None, help="Folder caching the recordings by task and seed (default: a "
-                                      "temporary folder, removed afterwards)."),  # fmt: skip
+    seeds: str = typer.Option(
+        ",".join(map(str, HELD_OUT_SEEDS)),
+        help="Held-out demonstration seeds, comma-separated (never used for "
+        "training the shipped TimeSformer or setting the analytic thresholds).",
+    ),  # fmt: skip
+    demos: Path | None = typer.Option(
+        None, help="Folder caching the recordings by task and seed (default: a temporary folder, removed afterwards)."
+    ),  # fmt: skip
     json_out: Path | None = typer.Option(None, "--json", help="Write the report (JSON) here."),
     tolerance_s: float = typer.Option(0.3, min=0.0, help="Event match window, +- seconds."),
 ) -> None:
@@ -174,7 +182,11 @@ def eval_(
     from lemmo.eval.tactile import CLASSIFIERS, evaluate_tactile, simulated_tasks
     from lemmo.utils.atomic import write_text_atomic
 
-    classifiers, tasks, seed_list = _choice(classifier, CLASSIFIERS, "--classifier"), _choice(task, tuple(simulated_tasks()), "--task"), _seeds(seeds)
+    classifiers, tasks, seed_list = (
+        _choice(classifier, CLASSIFIERS, "--classifier"),
+        _choice(task, tuple(simulated_tasks()), "--task"),
+        _seeds(seeds),
+    )
     steps = len(tasks) * len(seed_list) * (1 + len(classifiers))
     with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
                   console=Console(stderr=True)) as bar:  # fmt: skip

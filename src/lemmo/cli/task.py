@@ -26,8 +26,9 @@ from lemmo.errors import LemmoError
 from lemmo.scene.model import SceneObject, object_type_name
 from lemmo.tasks import TaskError, TaskSpec, get_task, task_names
 
-app = typer.Typer(help="Tasks: list the registered ones, show one, write a skeleton package for a new one.",
-                  no_args_is_help=True)
+app = typer.Typer(
+    help="Tasks: list the registered ones, show one, write a skeleton package for a new one.", no_args_is_help=True
+)
 
 _NAME = re.compile(r"^[a-z][a-z0-9_]*$")
 _PDDL_WORDS = {"define", "domain", "problem", "object", "either", "forall", "exists", "when", "imply"}
@@ -114,8 +115,14 @@ def describe(spec: TaskSpec) -> dict[str, Any]:
         "description": spec.description,
         "library": {"class": f"{lib.__module__}.{lib.__qualname__}", "domain": lib.NAME, "types": lib.types()},
         "skills": [
-            {"name": s.name, "target": s.target_type, "context": s.context_type, "precondition": list(s.precondition),
-             "effect": list(s.effect), "doc": " ".join(s.doc.split("\n\n")[0].split())}
+            {
+                "name": s.name,
+                "target": s.target_type,
+                "context": s.context_type,
+                "precondition": list(s.precondition),
+                "effect": list(s.effect),
+                "doc": " ".join(s.doc.split("\n\n")[0].split()),
+            }
             for s in lib.skill_specs().values()
         ],
         "object_types": [_object_type(t) for t in spec.object_types],
@@ -126,8 +133,13 @@ def describe(spec: TaskSpec) -> dict[str, Any]:
         "demo_scene": str(spec.demo_scene) if spec.demo_scene is not None else None,
         "simulator": sim is not None,
         "condition_rows": [
-            {"row": key, "title": row.title, "skills": [list(s) for s in row.skills], "seed_stream": row.seed_stream,
-             "paper": {v: {"condition": c, "success": s} for v, (c, s) in row.paper.items()}}
+            {
+                "row": key,
+                "title": row.title,
+                "skills": [list(s) for s in row.skills],
+                "seed_stream": row.seed_stream,
+                "paper": {v: {"condition": c, "success": s} for v, (c, s) in row.paper.items()},
+            }
             for key, row in (sim.condition_rows.items() if sim is not None else ())
         ],
     }
@@ -136,8 +148,11 @@ def describe(spec: TaskSpec) -> dict[str, Any]:
 def _print(info: dict[str, Any]) -> None:
     console = _console()
     lib = info["library"]
-    counts = [f"{span[0]}-{span[1]} {where}" for span, where in ((info["goal_counts"], "in a random scene"),
-                                                                  (info["eval_goals"], "in the evaluation's")) if span]
+    counts = [
+        f"{span[0]}-{span[1]} {where}"
+        for span, where in ((info["goal_counts"], "in a random scene"), (info["eval_goals"], "in the evaluation's"))
+        if span
+    ]
     goals = info["goal_type"] + (f" ({', '.join(counts)})" if counts else "")
     console.print(f"[bold]{info['name']}[/bold]: {escape(info['description'])}")
     for key, value in (
@@ -148,12 +163,25 @@ def _print(info: dict[str, Any]) -> None:
     ):
         console.print(f"  {key:<11}{escape(value)}")
 
-    skills = Table("skill", "target", "context", "what it does", title="skills (lemmo pddl domain "
-                   f"{info['name']}: their pre-conditions and effects)", title_justify="left")
+    skills = Table(
+        "skill",
+        "target",
+        "context",
+        "what it does",
+        title=f"skills (lemmo pddl domain {info['name']}: their pre-conditions and effects)",
+        title_justify="left",
+    )
     for s in info["skills"]:
         skills.add_row(s["name"], s["target"], s["context"] or "-", escape(s["doc"]))
-    types = Table("type", "field", "field type", "default", "meaning", title="scene object types (besides name, "
-                  "type, description)", title_justify="left")
+    types = Table(
+        "type",
+        "field",
+        "field type",
+        "default",
+        "meaning",
+        title="scene object types (besides name, type, description)",
+        title_justify="left",
+    )
     for t in info["object_types"]:
         if not t["fields"]:
             types.add_row(t["type"], "-", "", "", "")
@@ -244,5 +272,7 @@ def new_cmd(
         raise LemmoError(f"--out {out}: exists and is not an empty folder; give a new or empty one")
     for path in write_skeleton(name, out):
         typer.echo(f"wrote {path}")
-    typer.echo(f"\nnext: pip install -e {out}  (then: lemmo task show {name}; lemmo pddl domain {name}; "
-               f"README.md says what to fill in)")
+    typer.echo(
+        f"\nnext: pip install -e {out}  (then: lemmo task show {name}; lemmo pddl domain {name}; "
+        f"README.md says what to fill in)"
+    )

@@ -12,11 +12,15 @@ from lemmo.errors import LemmoError
 
 def view(
     path: Path = typer.Argument(..., help="A demonstration file (.h5) or a run folder (runs/<id>/)."),
-    events: bool = typer.Option(False, "--events", help="Demonstration: run the tactile segmentation and show its "
-                                "events (a run shows its segmentation.json)."),
+    events: bool = typer.Option(
+        False,
+        "--events",
+        help="Demonstration: run the tactile segmentation and show its events (a run shows its segmentation.json).",
+    ),
     markers: bool = typer.Option(True, "--markers/--no-markers", help="Marker arrows on tactile images."),
-    demonstration: bool = typer.Option(True, "--demonstration/--no-demonstration",
-                                       help="Run folder: also show the run's demonstration."),
+    demonstration: bool = typer.Option(
+        True, "--demonstration/--no-demonstration", help="Run folder: also show the run's demonstration."
+    ),
     save: Path = typer.Option(None, "--save", help="Write this .rrd file instead of spawning a viewer."),
 ) -> None:
     """Demonstration: every stream and its events. Run folder: each executed skill, its F/T samples, condition and

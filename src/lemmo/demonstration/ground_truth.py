@@ -50,7 +50,7 @@ class PadLoadTrack(BaseModel):
     center_v_m: list[float]
 
     @model_validator(mode="after")
-    def _equal_lengths(self) -> "PadLoadTrack":
+    def _equal_lengths(self) -> PadLoadTrack:
         lengths = {name: len(getattr(self, name)) for name in LOAD_COLUMNS}
         if len(set(lengths.values())) > 1:
             raise ValueError(f"columns have unequal lengths {lengths}; expected one value per frame in each")
@@ -58,10 +58,12 @@ class PadLoadTrack(BaseModel):
 
     def array(self) -> np.ndarray:
         """(N, 7) float64 in LOAD_COLUMNS order."""
-        return np.column_stack([np.asarray(getattr(self, name), dtype=np.float64) for name in LOAD_COLUMNS]).reshape(-1, len(LOAD_COLUMNS))
+        return np.column_stack([np.asarray(getattr(self, name), dtype=np.float64) for name in LOAD_COLUMNS]).reshape(
+            -1, len(LOAD_COLUMNS)
+        )
 
     @classmethod
-    def from_array(cls, values: np.ndarray) -> "PadLoadTrack":
+    def from_array(cls, values: np.ndarray) -> PadLoadTrack:
         return cls(**{name: values[:, k].tolist() for k, name in enumerate(LOAD_COLUMNS)})
 
 
@@ -116,5 +118,9 @@ def _load_track(path: str | Path, name: str, dataset: h5py.Dataset) -> PadLoadTr
     where = f"{GROUP}/{TACTILE_LOADS}/{name}"
     columns = tuple(str(dataset.attrs.get("columns", "")).split(","))
     if dataset.ndim != 2 or dataset.shape[1] != len(LOAD_COLUMNS) or columns != LOAD_COLUMNS:
-        raise DemonstrationError(path, where, f"shape {dataset.shape}, columns {columns}; expected (N, {len(LOAD_COLUMNS)}) with columns {LOAD_COLUMNS}")
+        raise DemonstrationError(
+            path,
+            where,
+            f"shape {dataset.shape}, columns {columns}; expected (N, {len(LOAD_COLUMNS)}) with columns {LOAD_COLUMNS}",
+        )
     return PadLoadTrack.from_array(np.asarray(dataset[()], dtype=np.float64))

@@ -36,7 +36,9 @@ def compresses(frame: np.ndarray, compression: str) -> bool:
     """Whether an image frame shrinks under `compression` (written once to an in-memory HDF5 file) enough to be worth
     the time it costs."""
     with h5py.File(f"probe-{id(frame)}", "w", driver="core", backing_store=False) as probe:
-        stored = probe.create_dataset("frame", data=frame[None], chunks=(1, *frame.shape), **_compression_options(compression))
+        stored = probe.create_dataset(
+            "frame", data=frame[None], chunks=(1, *frame.shape), **_compression_options(compression)
+        )
         return stored.id.get_storage_size() < _WORTH_COMPRESSING * frame.nbytes
 
 
@@ -72,12 +74,16 @@ def load(path: str | Path) -> Demonstration:
 def _read(path: Path, h5: h5py.File) -> Demonstration:
     fmt = h5.attrs.get("format")
     if fmt != FORMAT:
-        raise DemonstrationError(path, "/ (attribute 'format')", f"expected '{FORMAT}', got {fmt!r}: not a lemmo demonstration")
+        raise DemonstrationError(
+            path, "/ (attribute 'format')", f"expected '{FORMAT}', got {fmt!r}: not a lemmo demonstration"
+        )
     version = h5.attrs.get("version")
     version = version.item() if hasattr(version, "item") else version
     if not isinstance(version, int) or version not in SUPPORTED_VERSIONS:
         raise DemonstrationError(
-            path, "/ (attribute 'version')", f"unknown schema version {version!r}; this lemmo reads {list(SUPPORTED_VERSIONS)}"
+            path,
+            "/ (attribute 'version')",
+            f"unknown schema version {version!r}; this lemmo reads {list(SUPPORTED_VERSIONS)}",
         )
     meta = _read_meta(path, h5)
     streams = StreamSet()
@@ -85,13 +91,17 @@ def _read(path: Path, h5: h5py.File) -> Demonstration:
         if group in (GROUND_TRUTH_GROUP, EXTRAS_GROUP, "meta"):
             continue
         if group not in STREAM_TYPES:
-            raise DemonstrationError(path, f"/{group}", f"unexpected group; expected one of {sorted(STREAM_TYPES)}, 'meta', '{EXTRAS_GROUP}'")
+            raise DemonstrationError(
+                path, f"/{group}", f"unexpected group; expected one of {sorted(STREAM_TYPES)}, 'meta', '{EXTRAS_GROUP}'"
+            )
         for name, grp in _stream_groups(h5[group], STREAM_TYPES[group].NAME_PARTS):
             streams.add(_read_stream(path, STREAM_TYPES[group], name, grp))
     present = {s.path for s in streams.all()}
     for stream_path in meta.rates_hz:
         if stream_path not in present:
-            raise DemonstrationError(path, f"/{stream_path}", "missing stream: meta.rates_hz lists it but the file has no such group")
+            raise DemonstrationError(
+                path, f"/{stream_path}", "missing stream: meta.rates_hz lists it but the file has no such group"
+            )
     return Demonstration(meta=meta, streams=streams, path=path, _file=h5)
 
 
@@ -139,7 +149,9 @@ def _read_stream(path: Path, cls: type[Stream], name: str, grp: h5py.Group) -> S
         ref = grp["reference"]
         if ref.dtype != np.uint8 or ref.shape != fields["frames"].shape[1:]:
             raise DemonstrationError(
-                path, f"{where}/reference", f"expected uint8 {fields['frames'].shape[1:]} like one frame, got {ref.dtype} {ref.shape}"
+                path,
+                f"{where}/reference",
+                f"expected uint8 {fields['frames'].shape[1:]} like one frame, got {ref.dtype} {ref.shape}",
             )
         stream.reference = ref[()]
     return stream
@@ -150,12 +162,16 @@ def _check_time(path, where: str, ds) -> np.ndarray:
     if t.ndim != 1 or t.dtype != np.float64:
         raise DemonstrationError(path, where, f"expected a 1-D float64 array of seconds, got {t.dtype} {t.shape}")
     if not np.isfinite(t).all():
-        raise DemonstrationError(path, where, f"timestamps must be finite; first bad index {int(np.flatnonzero(~np.isfinite(t))[0])}")
+        raise DemonstrationError(
+            path, where, f"timestamps must be finite; first bad index {int(np.flatnonzero(~np.isfinite(t))[0])}"
+        )
     bad = np.flatnonzero(np.diff(t) <= 0)
     if bad.size:
         i = int(bad[0])
         raise DemonstrationError(
-            path, where, f"timestamps not monotonic: t_s[{i + 1}] = {t[i + 1].item()} does not follow t_s[{i}] = {t[i].item()}"
+            path,
+            where,
+            f"timestamps not monotonic: t_s[{i + 1}] = {t[i + 1].item()} does not follow t_s[{i}] = {t[i].item()}",
         )
     return t
 
@@ -165,12 +181,16 @@ def _check_field(path, where: str, dtype, shape, spec: FieldSpec, n: int) -> Non
         expected = "uint8" if spec.dtype_kinds == "u" else "float"
         raise DemonstrationError(path, where, f"dtype mismatch: expected {expected}, got {dtype}")
     if len(shape) == 0 or shape[0] != n:
-        raise DemonstrationError(path, where, f"shape mismatch: {shape} has {shape[0] if shape else 0} samples, t_s has {n}")
+        raise DemonstrationError(
+            path, where, f"shape mismatch: {shape} has {shape[0] if shape else 0} samples, t_s has {n}"
+        )
     sample = shape[1:]
     if not any(
         len(sample) == len(ok) and all(o is None or o == s for o, s in zip(ok, sample)) for ok in spec.sample_shapes
     ):
-        wanted = " or ".join("(N, " + ", ".join("*" if o is None else str(o) for o in ok) + ")" for ok in spec.sample_shapes)
+        wanted = " or ".join(
+            "(N, " + ", ".join("*" if o is None else str(o) for o in ok) + ")" for ok in spec.sample_shapes
+        )
         raise DemonstrationError(path, where, f"shape mismatch: expected {wanted.replace(', )', ')')}, got {shape}")
 
 
@@ -229,7 +249,9 @@ class DemonstrationWriter:
 
     def append(self, stream_path: str, t_s: float, **values: Any) -> None:
         """Add one sample to a stream ('camera/top', 'tactile/leader/left', 'wrench/leader', ...)."""
-        self.extend(stream_path, np.array([t_s], dtype=np.float64), **{k: np.asarray(v)[None] for k, v in values.items()})
+        self.extend(
+            stream_path, np.array([t_s], dtype=np.float64), **{k: np.asarray(v)[None] for k, v in values.items()}
+        )
 
     def extend(self, stream_path: str, t_s: np.ndarray, **values: np.ndarray) -> None:
         """Add a block of samples to a stream: `t_s` (N,) and each field (N, ...)."""
@@ -264,7 +286,11 @@ class DemonstrationWriter:
         arrays = stream.arrays()
         for start in range(0, len(stream), chunk_samples):
             stop = min(start + chunk_samples, len(stream))
-            self.extend(stream.path, np.asarray(stream.t_s[start:stop]), **{k: np.asarray(v[start:stop]) for k, v in arrays.items()})
+            self.extend(
+                stream.path,
+                np.asarray(stream.t_s[start:stop]),
+                **{k: np.asarray(v[start:stop]) for k, v in arrays.items()},
+            )
 
 
 class _StreamBuffer:
@@ -272,7 +298,11 @@ class _StreamBuffer:
 
     def __init__(self, h5: h5py.File, stream_path: str, cls: type[Stream], file_path: Path, compression: str):
         if len(stream_path.split("/")) != cls.NAME_PARTS + 1:
-            raise DemonstrationError(file_path, stream_path, f"a {cls.GROUP} stream path has {cls.NAME_PARTS} name part(s) after '{cls.GROUP}/'")
+            raise DemonstrationError(
+                file_path,
+                stream_path,
+                f"a {cls.GROUP} stream path has {cls.NAME_PARTS} name part(s) after '{cls.GROUP}/'",
+            )
         self.h5, self.path, self.cls, self.file_path, self.compression = h5, stream_path, cls, file_path, compression
         self.pending_bytes = 0
         self.times: list[np.ndarray] = []
@@ -283,19 +313,29 @@ class _StreamBuffer:
 
     def extend(self, t_s: np.ndarray, values: dict[str, Any]) -> None:
         if set(values) != set(self.cls.FIELDS):
-            raise DemonstrationError(self.file_path, self.path, f"expected fields {sorted(self.cls.FIELDS)}, got {sorted(values)}")
+            raise DemonstrationError(
+                self.file_path, self.path, f"expected fields {sorted(self.cls.FIELDS)}, got {sorted(values)}"
+            )
         where = f"{self.path}/t_s"
         if not np.isfinite(t_s).all():
-            raise DemonstrationError(self.file_path, where, f"timestamps must be finite, got {t_s[~np.isfinite(t_s)][:3]}")
+            raise DemonstrationError(
+                self.file_path, where, f"timestamps must be finite, got {t_s[~np.isfinite(t_s)][:3]}"
+            )
         steps = np.diff(np.r_[self.last_t, t_s])
         if (steps <= 0).any():
             i = int(np.flatnonzero(steps <= 0)[0])
             before = self.last_t if i == 0 else t_s[i - 1]
-            raise DemonstrationError(self.file_path, where, f"timestamps not monotonic: {float(t_s[i])} after {float(before)}")
+            raise DemonstrationError(
+                self.file_path, where, f"timestamps not monotonic: {float(t_s[i])} after {float(before)}"
+            )
         for key, value in values.items():
             value = np.asarray(value)
             if len(value) != len(t_s):
-                raise DemonstrationError(self.file_path, f"{self.path}/{key}", f"shape mismatch: {len(value)} samples for {len(t_s)} timestamps")
+                raise DemonstrationError(
+                    self.file_path,
+                    f"{self.path}/{key}",
+                    f"shape mismatch: {len(value)} samples for {len(t_s)} timestamps",
+                )
             self.values[key].append(value)
             self.pending_bytes += value.nbytes
         self.last_t = float(t_s[-1]) if len(t_s) else self.last_t
@@ -334,10 +374,14 @@ class _StreamBuffer:
             block = np.concatenate(values)
             where = f"{self.path}/{key}"
             if block.shape[1:] != ds.shape[1:]:
-                raise DemonstrationError(self.file_path, where, f"shape mismatch: sample shape {block.shape[1:]} after {ds.shape[1:]}")
+                raise DemonstrationError(
+                    self.file_path, where, f"shape mismatch: sample shape {block.shape[1:]} after {ds.shape[1:]}"
+                )
             if ds.dtype == np.uint8:
                 if block.dtype != np.uint8:
-                    raise DemonstrationError(self.file_path, where, f"dtype mismatch: expected uint8, got {block.dtype}")
+                    raise DemonstrationError(
+                        self.file_path, where, f"dtype mismatch: expected uint8, got {block.dtype}"
+                    )
             else:
                 _check_finite(self.file_path, where, block.astype(np.float64))
             ds.resize((n0 + n, *ds.shape[1:]))

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
@@ -45,5 +45,5 @@ class DemonstrationMeta(BaseModel):
         default_factory=dict, description="free-form sensor details keyed by stream path (model, noise, grid ...)"
     )
     source: str = Field(default="unknown", description="where the recording came from: 'sim', 'ros2 bag', ...")
-    created_utc: str = Field(default_factory=lambda: datetime.now(timezone.utc).isoformat(timespec="seconds"))
+    created_utc: str = Field(default_factory=lambda: datetime.now(UTC).isoformat(timespec="seconds"))
     lemmo_version: str = __version__

@@ -111,7 +111,10 @@ class GripperStream(Stream):
     """Gripper opening of one robot: measured width and commanded width, metres."""
 
     GROUP: ClassVar[str] = "gripper"
-    FIELDS: ClassVar[dict[str, FieldSpec]] = {"width_m": FieldSpec("f", ((),)), "command_width_m": FieldSpec("f", ((),))}
+    FIELDS: ClassVar[dict[str, FieldSpec]] = {
+        "width_m": FieldSpec("f", ((),)),
+        "command_width_m": FieldSpec("f", ((),)),
+    }
 
     width_m: ArrayLike = None
     command_width_m: ArrayLike = None
@@ -163,8 +166,12 @@ class StreamSet:
     objects: dict[str, ObjectPoseStream] = field(default_factory=dict)
 
     _BY_GROUP: ClassVar[dict[str, str]] = {
-        "camera": "cameras", "tactile": "tactile", "wrench": "wrench",
-        "gripper": "gripper", "ee_pose": "ee_pose", "objects": "objects",
+        "camera": "cameras",
+        "tactile": "tactile",
+        "wrench": "wrench",
+        "gripper": "gripper",
+        "ee_pose": "ee_pose",
+        "objects": "objects",
     }
 
     def add(self, stream: Stream) -> None:

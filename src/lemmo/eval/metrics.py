@@ -47,7 +47,9 @@ class GroupTrial(BaseModel):
     skill_errors: list[str] = Field(default_factory=list)
     execution_status: str | None = None
     done: dict[str, bool] = Field(default_factory=dict, description="per goal object, the simulator's ground truth")
-    shared_execution_with: str | None = Field(default=None, description="the group whose identical plan's execution this is")
+    shared_execution_with: str | None = Field(
+        default=None, description="the group whose identical plan's execution this is"
+    )
     stage_s: dict[str, float] = Field(default_factory=dict)
 
     @property

@@ -13,7 +13,6 @@ from lemmo.tasks import get_task
 SOURCE = "LEMMo-Plan (ICRA 2025), Table II 'Evaluation on Task Planning' and Table I 'Evaluation on Skill Condition'"
 
 
-
 def table_ii(task: str) -> dict[str, dict[str, float]]:
     """The paper's Table II for `task`: group -> metric -> value (empty where the paper reports none)."""
     spec = get_task(task)

@@ -12,9 +12,9 @@ from pathlib import Path
 from typing import Any
 
 from lemmo.eval import paper
-from lemmo.eval.conditions import VERSIONS, condition_rows
 from lemmo.eval.metrics import METRICS, GroupTrial, rate, summarize
 from lemmo.eval.runner import EvalResult
+from lemmo.eval.table1 import VERSIONS, condition_rows
 
 GROUP_NAMES = {"ours": "Ours", "A": "Group A", "B": "Group B", "C": "Group C", "D": "Group D"}
 
@@ -31,10 +31,18 @@ def results_json(result: EvalResult) -> dict[str, Any]:
             if version not in texts or not runs:
                 continue
             r = rate(sum(c.success for c in runs), len(runs))
-            entry[version] = {"condition": texts[version], "success": round(r.rate, 4), "n": r.n,
-                              "ci95": [round(x, 4) for x in r.ci95],
-                              "returns": dict(Counter(", ".join(c.returns) + ("" if c.seated else " (not seated)")
-                                                      if c.error is None else c.error for c in runs).most_common(3))}
+            entry[version] = {
+                "condition": texts[version],
+                "success": round(r.rate, 4),
+                "n": r.n,
+                "ci95": [round(x, 4) for x in r.ci95],
+                "returns": dict(
+                    Counter(
+                        ", ".join(c.returns) + ("" if c.seated else " (not seated)") if c.error is None else c.error
+                        for c in runs
+                    ).most_common(3)
+                ),
+            }
         entry["n"] = max((v["n"] for v in entry.values()), default=0)
         conditions[row] = entry
     stage_s: Counter = Counter({"condition_trials": sum(c.wall_s for c in result.condition_trials)})
@@ -167,8 +175,10 @@ def differences(results: dict[str, dict]) -> list[str]:
                 lo, hi = s["ci95"][m]
                 if not lo <= theirs <= hi:
                     why = "; ".join(f"{k} ({n}x)" for k, n in s["causes"][m].items()) or "none failed"
-                    out.append(f"{task}, {GROUP_NAMES[g]}, {m}: ours {s[m]:.2f} [{lo:.2f}, {hi:.2f}] vs paper "
-                               f"{theirs:.2f}; our failures: {why}")
+                    out.append(
+                        f"{task}, {GROUP_NAMES[g]}, {m}: ours {s[m]:.2f} [{lo:.2f}, {hi:.2f}] vs paper "
+                        f"{theirs:.2f}; our failures: {why}"
+                    )
         for row, entry in r.get("conditions", {}).items():
             for version in VERSIONS:
                 if version in entry:
@@ -176,8 +186,10 @@ def differences(results: dict[str, dict]) -> list[str]:
                     theirs = paper.table_i(task, row)[version][1]
                     if not lo <= theirs <= hi:
                         why = "; ".join(f"{k} ({n}x)" for k, n in entry[version]["returns"].items())
-                        out.append(f"Table I {_row_title(task, row)} {version}: ours {entry[version]['success']:.2f} "
-                                   f"[{lo:.2f}, {hi:.2f}] vs paper {theirs:.2f}; our trials ended: {why}")
+                        out.append(
+                            f"Table I {_row_title(task, row)} {version}: ours {entry[version]['success']:.2f} "
+                            f"[{lo:.2f}, {hi:.2f}] vs paper {theirs:.2f}; our trials ended: {why}"
+                        )
     return out
 
 
@@ -212,7 +224,9 @@ def bar_charts(result: dict, out: Path) -> list[Path]:
             ci = np.array([result["conditions"][r].get(version, {}).get("ci95", [0.0, 0.0]) for r in rows])
             x = np.arange(len(rows)) + (i - 0.5) * 0.4
             ax.bar(x, values, 0.4, label=f"{version} update", yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3)
-            _paper_marks(ax, x, [paper.table_i(result["task"], r).get(version, (None, None))[1] for r in rows], first=i == 0)
+            _paper_marks(
+                ax, x, [paper.table_i(result["task"], r).get(version, (None, None))[1] for r in rows], first=i == 0
+            )
         ax.set_xticks(np.arange(len(rows)), [_row_title(result["task"], r) for r in rows])
         _rate_axis(ax, "success (95 % Wilson interval)", len(VERSIONS) + 1)
         written.append(_save(fig, out / f"table1_{result['task']}.png"))
@@ -256,39 +270,60 @@ def write_report(result: dict, out: Path) -> Path:
     }
     markdown = "\n\n".join(f"### {title}\n\n{table}" for title, table in sections.items())
     diffs = differences({result["task"]: result})
-    markdown += "\n\n### Where ours differs from the paper (beyond our 95 % interval)\n\n" + ("\n".join(f"- {d}" for d in diffs) or "nowhere")
+    markdown += "\n\n### Where ours differs from the paper (beyond our 95 % interval)\n\n" + (
+        "\n".join(f"- {d}" for d in diffs) or "nowhere"
+    )
     (out / "tables.md").write_text(markdown + "\n")
     images = bar_charts(result, out)
-    body = [f"<h1>lemmo eval: {html.escape(result['task'])}</h1>",
-            f"<p>{result['trials']} trials, {html.escape(result['reasoner'])} reasoner, seed {result['seed']}, "
-            f"wall {result['wall_s']} s. {html.escape(result['condition_note'])}</p>"]
+    body = [
+        f"<h1>lemmo eval: {html.escape(result['task'])}</h1>",
+        f"<p>{result['trials']} trials, {html.escape(result['reasoner'])} reasoner, seed {result['seed']}, "
+        f"wall {result['wall_s']} s. {html.escape(result['condition_note'])}</p>",
+    ]
     for title, table in sections.items():
         body += [f"<h2>{html.escape(title)}</h2>", _html_table(table)]
-    body += ["<h2>Where ours differs from the paper</h2>", "<ul>" + "".join(f"<li>{html.escape(d)}</li>" for d in diffs) + "</ul>"]
+    body += [
+        "<h2>Where ours differs from the paper</h2>",
+        "<ul>" + "".join(f"<li>{html.escape(d)}</li>" for d in diffs) + "</ul>",
+    ]
     body += [f'<p><img src="{p.name}" alt="{p.stem}"></p>' for p in images]
     body += ["<h2>Trials</h2>", "<pre>" + html.escape(json.dumps(result["per_trial"], indent=1)[:200_000]) + "</pre>"]
     page = out / "report.html"
-    page.write_text("<!doctype html><meta charset=utf-8><title>lemmo eval</title>"
-                    "<style>body{font-family:sans-serif;max-width:70em;margin:auto}td,th{border:1px solid #ccc;padding:3px 6px}"
-                    "table{border-collapse:collapse}</style>\n" + "\n".join(body) + "\n")
+    page.write_text(
+        "<!doctype html><meta charset=utf-8><title>lemmo eval</title>"
+        "<style>body{font-family:sans-serif;max-width:70em;margin:auto}td,th{border:1px solid #ccc;padding:3px 6px}"
+        "table{border-collapse:collapse}</style>\n" + "\n".join(body) + "\n"
+    )
     return page
 
 
 def _html_table(markdown: str) -> str:
     rows = [line.strip("|").split("|") for line in markdown.splitlines() if not line.startswith("|---")]
     cell = lambda c, tag: f"<{tag}>{html.escape(c.strip()).replace('&lt;br&gt;', '<br>')}</{tag}>"  # noqa: E731
-    return ("<table><tr>" + "".join(cell(c, "th") for c in rows[0]) + "</tr>"
-            + "".join("<tr>" + "".join(cell(c, "td") for c in r) + "</tr>" for r in rows[1:]) + "</table>")
+    return (
+        "<table><tr>"
+        + "".join(cell(c, "th") for c in rows[0])
+        + "</tr>"
+        + "".join("<tr>" + "".join(cell(c, "td") for c in r) + "</tr>" for r in rows[1:])
+        + "</table>"
+    )
 
 
 def readme_section(results: dict[str, dict]) -> str:
     """The README's results section from the results files: tables beside the paper's and where they differ."""
-    runs = ", ".join(f"{t}: {r['trials']} trials, {r['reasoner']} reasoner, seed {r['seed']}" for t, r in results.items())
+    runs = ", ".join(
+        f"{t}: {r['trials']} trials, {r['reasoner']} reasoner, seed {r['seed']}" for t, r in results.items()
+    )
     diffs = differences(results)
-    return "\n\n".join([
-        f"Ours ({runs}; simulator), the paper's in parentheses ({paper.SOURCE}; real robots, GPT-4o).",
-        "**Table II - task planning**\n\n" + table_ii(results),
-        "**Table I - skill conditions**\n\n" + table_i(results),
-        "**Where we differ** (the paper's value outside our 95 % Wilson interval), with the most common cause in our "
-        "trials:\n\n" + ("\n".join(f"- {d}" for d in diffs) or "- nowhere"),
-    ]) + "\n"
+    return (
+        "\n\n".join(
+            [
+                f"Ours ({runs}; simulator), the paper's in parentheses ({paper.SOURCE}; real robots, GPT-4o).",
+                "**Table II - task planning**\n\n" + table_ii(results),
+                "**Table I - skill conditions**\n\n" + table_i(results),
+                "**Where we differ** (the paper's value outside our 95 % Wilson interval), with the most common cause in our "
+                "trials:\n\n" + ("\n".join(f"- {d}" for d in diffs) or "- nowhere"),
+            ]
+        )
+        + "\n"
+    )

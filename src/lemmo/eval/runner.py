@@ -13,7 +13,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.errors import LemmoError
-from lemmo.eval import conditions as table1
+from lemmo.eval import table1
 from lemmo.eval.trial import GROUPS, TrialResult, TrialSpec, check_groups, run_trial
 from lemmo.eval.world import check_task
 from lemmo.reasoning.demo_plan import DemoTaskPlan
@@ -31,8 +31,12 @@ class EvalConfig(BaseModel):
     reasoner: str = "symbolic"
     stateful: bool = Field(True, description="symbolic: peak-then-drop insert conditions (False: plain thresholds)")
     seed: int = 0
-    scenes: list[dict[str, Any]] | None = Field(default=None, description="scene files' contents: trial i uses scene i mod n")
-    goals: tuple[int, int] | None = Field(default=None, description="goal objects per random scene (lowest, highest); None: the task's evaluation default")
+    scenes: list[dict[str, Any]] | None = Field(
+        default=None, description="scene files' contents: trial i uses scene i mod n"
+    )
+    goals: tuple[int, int] | None = Field(
+        default=None, description="goal objects per random scene (lowest, highest); None: the task's evaluation default"
+    )
     condition_trials: int = Field(20, ge=0, description="per Table I row and version; 0 skips Table I")
     workers: int = Field(1, ge=1)
     ray_address: str | None = Field(default=None, description="'local' for a local cluster, else a cluster address")
@@ -46,13 +50,17 @@ class EvalConfig(BaseModel):
             if counts is None:
                 raise LemmoError(f"--goals: the {self.task} task draws its own number of goals")
             if not counts[0] <= self.goals[0] <= self.goals[1] <= counts[1]:
-                raise LemmoError(f"--goals {self.goals[0]}-{self.goals[1]}: expected {counts[0]} <= min <= max <= {counts[1]}")
+                raise LemmoError(
+                    f"--goals {self.goals[0]}-{self.goals[1]}: expected {counts[0]} <= min <= max <= {counts[1]}"
+                )
         if self.ray_address is not None and self.workers > 1:
             raise LemmoError("--workers and --ray: choose one way to run trials in parallel")
         if self.scenes is not None:
             for i, scene in enumerate(self.scenes):
                 if scene.get("task") != self.task:
-                    raise LemmoError(f"--scenes: scene {i} is a {scene.get('task')!r} scene, the evaluation is of {self.task!r}")
+                    raise LemmoError(
+                        f"--scenes: scene {i} is a {scene.get('task')!r} scene, the evaluation is of {self.task!r}"
+                    )
 
 
 class EvalResult(BaseModel):
@@ -77,8 +85,13 @@ def trial_specs(config: EvalConfig) -> list[TrialSpec]:
     ]  # fmt: skip
 
 
-def map_tasks(fn: Callable, items: Sequence, workers: int = 1, ray_address: str | None = None,
-              on_result: Callable[[Any], None] | None = None) -> list:
+def map_tasks(
+    fn: Callable,
+    items: Sequence,
+    workers: int = 1,
+    ray_address: str | None = None,
+    on_result: Callable[[Any], None] | None = None,
+) -> list:
     """fn over items, in order of items: in this process, in `workers` processes, or as Ray tasks."""
     done = on_result or (lambda result: None)
     if ray_address is not None:
@@ -147,8 +160,11 @@ class Tally:
         return "success: " + ", ".join(parts)
 
 
-def evaluate(config: EvalConfig, on_result: Callable[[Any], None] | None = None,
-             on_phase: Callable[[str, int], None] | None = None) -> EvalResult:
+def evaluate(
+    config: EvalConfig,
+    on_result: Callable[[Any], None] | None = None,
+    on_phase: Callable[[str, int], None] | None = None,
+) -> EvalResult:
     """Run the evaluation: the trials, then (from trial 0's demonstration task plan) Table I's condition trials."""
     config.check()
     started = time.perf_counter()
@@ -171,6 +187,8 @@ def evaluate(config: EvalConfig, on_result: Callable[[Any], None] | None = None,
             cspecs = table1.specs(plan, rows, config.condition_trials, config.seed)
             if on_phase:
                 on_phase("conditions", len(cspecs))
-            result.condition_trials = map_tasks(table1.run_condition_trial, cspecs, config.workers, config.ray_address, on_result)
+            result.condition_trials = map_tasks(
+                table1.run_condition_trial, cspecs, config.workers, config.ray_address, on_result
+            )
     result.wall_s = time.perf_counter() - started
     return result

@@ -138,7 +138,11 @@ def _drop_short(values: np.ndarray, min_len: int) -> np.ndarray:
 
 
 _GRASPED, _LINEAR, _TORQUE = 0, 1, 2
-_LEVEL_EVENT = {_GRASPED: EventStatus.GRASPED, _LINEAR: EventStatus.UNDER_LINEAR_FORCE, _TORQUE: EventStatus.UNDER_TORQUE}
+_LEVEL_EVENT = {
+    _GRASPED: EventStatus.GRASPED,
+    _LINEAR: EventStatus.UNDER_LINEAR_FORCE,
+    _TORQUE: EventStatus.UNDER_TORQUE,
+}
 
 
 def _levels(shear: np.ndarray, torsion: np.ndarray, params: TruthParams) -> np.ndarray:
@@ -211,7 +215,9 @@ def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParam
     t = tracks[0][0]
     if len(t) < 2:
         return []
-    on_grid = [[np.interp(t, tt, column) for column in (normal, shear, torsion)] for tt, normal, shear, torsion in tracks]
+    on_grid = [
+        [np.interp(t, tt, column) for column in (normal, shear, torsion)] for tt, normal, shear, torsion in tracks
+    ]
     normal, shear, torsion = (np.max([f[c] for f in on_grid], axis=0) for c in range(3))
     period = float(np.median(np.diff(t)))
     min_len = max(int(round(params.min_hold_s / period)), 1)
@@ -275,13 +281,15 @@ class EventScore(BaseModel):
     f1: float
 
     @classmethod
-    def of(cls, tp: int, fp: int, fn: int) -> "EventScore":
+    def of(cls, tp: int, fp: int, fn: int) -> EventScore:
         precision = tp / (tp + fp) if tp + fp else 1.0
         recall = tp / (tp + fn) if tp + fn else 1.0
         f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
-        return cls(true_events=tp + fn, detected=tp + fp, tp=tp, fp=fp, fn=fn, precision=precision, recall=recall, f1=f1)
+        return cls(
+            true_events=tp + fn, detected=tp + fp, tp=tp, fp=fp, fn=fn, precision=precision, recall=recall, f1=f1
+        )
 
-    def __add__(self, other: "EventScore") -> "EventScore":
+    def __add__(self, other: EventScore) -> EventScore:
         return EventScore.of(self.tp + other.tp, self.fp + other.fp, self.fn + other.fn)
 
 
@@ -352,14 +360,16 @@ class Confusion(BaseModel):
 
     def add(self, truth: list[Pattern], predicted: PatternStream) -> None:
         if len(truth) != len(predicted):
-            raise LemmoError(f"confusion: {len(truth)} true patterns for {len(predicted)} classified frames; expected one each")
+            raise LemmoError(
+                f"confusion: {len(truth)} true patterns for {len(predicted)} classified frames; expected one each"
+            )
         for true, k in zip(truth, predicted.labels):
             if k < 0:
                 self.unclassified += 1
             else:
                 self.counts[PATTERNS.index(true)][int(k)] += 1
 
-    def __add__(self, other: "Confusion") -> "Confusion":
+    def __add__(self, other: Confusion) -> Confusion:
         counts = [[a + b for a, b in zip(ra, rb)] for ra, rb in zip(self.counts, other.counts)]
         return Confusion(counts=counts, unclassified=self.unclassified + other.unclassified)
 
@@ -407,11 +417,18 @@ class TactileEvalReport(BaseModel):
     truth: dict[str, float] = Field(description="the TruthParams the true patterns and events come from")
     results: list[TaskResult]
     demos: list[DemoResult]
-    best_classifier: dict[str, str] = Field(description="per task and over all ('all'), the classifier with the higher event F1")
+    best_classifier: dict[str, str] = Field(
+        description="per task and over all ('all'), the classifier with the higher event F1"
+    )
 
 
 def evaluate_demonstration(
-    path: str | Path, task: str, seed: int, classifier: str, tolerance_s: float = 0.3, params: TruthParams = TruthParams()
+    path: str | Path,
+    task: str,
+    seed: int,
+    classifier: str,
+    tolerance_s: float = 0.3,
+    params: TruthParams = TruthParams(),
 ) -> DemoResult:
     """Segment the demonstration at `path` with `classifier` and score it against its pad-load ground truth."""
     from lemmo.demonstration import load
@@ -438,10 +455,14 @@ def evaluate_demonstration(
     matching = match_events(t_list, d_list, tolerance_s)
     by_status = {}
     for status in EventStatus:
-        m = match_events([e for e in t_list if e[2] == status.value], [e for e in d_list if e[2] == status.value], tolerance_s)
+        m = match_events(
+            [e for e in t_list if e[2] == status.value], [e for e in d_list if e[2] == status.value], tolerance_s
+        )
         by_status[status.value] = m.score()
     misses = [EventMiss(kind="fn", t_s=t_list[i][0], robot=t_list[i][1], status=t_list[i][2]) for i in matching.missed]
-    misses += [EventMiss(kind="fp", t_s=d_list[j][0], robot=d_list[j][1], status=d_list[j][2]) for j in matching.spurious]
+    misses += [
+        EventMiss(kind="fp", t_s=d_list[j][0], robot=d_list[j][1], status=d_list[j][2]) for j in matching.spurious
+    ]
     return DemoResult(
         task=task, seed=seed, classifier=classifier, file=str(path), duration_s=duration, events=matching.score(),
         by_status=by_status, clip_accuracy=confusion.accuracy, confusion=confusion, misses=sorted(misses, key=lambda m: m.t_s),
@@ -467,7 +488,9 @@ def summarise(demos: list[DemoResult], tolerance_s: float, params: TruthParams) 
         scored = [r for r in results if r.task == task]
         if scored:
             best[task] = max(scored, key=lambda r: (r.events.f1, r.clip_accuracy)).classifier
-    return TactileEvalReport(tolerance_s=tolerance_s, truth=asdict(params), results=results, demos=demos, best_classifier=best)
+    return TactileEvalReport(
+        tolerance_s=tolerance_s, truth=asdict(params), results=results, demos=demos, best_classifier=best
+    )
 
 
 def held_out_demonstration(task: str, seed: int, demos_dir: Path) -> Path:

@@ -23,8 +23,8 @@ from lemmo.errors import LemmoError
 from lemmo.eval import world as sim
 from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.reference import Step, judge
-from lemmo.tasks import simulated_task
 from lemmo.scene import Scene, default_scene_path, load_scene
+from lemmo.tasks import simulated_task
 
 GROUPS: dict[str, str] = {"ours": "none", "A": "A", "B": "B", "C": "C", "D": "D"}  # group -> analyzer ablation
 
@@ -41,13 +41,17 @@ class TrialSpec(BaseModel):
     reasoner: str = "symbolic"
     stateful: bool = True
     scene: dict[str, Any] | None = Field(default=None, description="a scene file's content; None: drawn at random")
-    goals: tuple[int, int] | None = Field(default=None, description="goal objects of a random scene; None: the task's own draw")
+    goals: tuple[int, int] | None = Field(
+        default=None, description="goal objects of a random scene; None: the task's own draw"
+    )
     workdir: str | None = Field(default=None, description="where the demonstration file is written (then removed)")
     keep_demo_plan: bool = Field(default=False, description="return the ours group's demonstration task plan")
 
     def seeds(self) -> dict[str, int]:
         """Independent seeds of the demonstration, the new scene and the executions."""
-        demo, scene, execution = (int(s) for s in np.random.SeedSequence([self.seed, self.index]).generate_state(3) % 2**31)
+        demo, scene, execution = (
+            int(s) for s in np.random.SeedSequence([self.seed, self.index]).generate_state(3) % 2**31
+        )
         return {"demonstration": demo, "scene": scene, "execution": execution}
 
 
@@ -68,7 +72,9 @@ class TrialResult(BaseModel):
 def check_groups(groups: tuple[str, ...]) -> None:
     unknown = [g for g in groups if g not in GROUPS]
     if unknown or not groups:
-        raise LemmoError(f"--groups: {', '.join(unknown) or '(none)'}: expected a comma-separated subset of {', '.join(GROUPS)}")
+        raise LemmoError(
+            f"--groups: {', '.join(unknown) or '(none)'}: expected a comma-separated subset of {', '.join(GROUPS)}"
+        )
 
 
 def _failed(group: str, error: str, reasonable: bool = False, **kwargs) -> GroupTrial:
@@ -83,7 +89,11 @@ def run_trial(spec: TrialSpec) -> TrialResult:
     """Run one trial (a top-level function, so worker processes and Ray tasks can run it)."""
     check_groups(spec.groups)
     seeds = spec.seeds()
-    scene = Scene.model_validate(spec.scene) if spec.scene is not None else sim.new_scene(spec.task, seeds["scene"], spec.goals)
+    scene = (
+        Scene.model_validate(spec.scene)
+        if spec.scene is not None
+        else sim.new_scene(spec.task, seeds["scene"], spec.goals)
+    )
     result = TrialResult(index=spec.index, seed=spec.seed, seeds=seeds, scene=scene.model_dump(mode="json"), groups={})
     with tempfile.TemporaryDirectory(prefix="lemmo-eval-", dir=spec.workdir) as tmp:
         demo_file = Path(tmp) / "demonstration.h5"
@@ -110,20 +120,33 @@ def run_trial(spec: TrialSpec) -> TrialResult:
     return result
 
 
-def _group(spec: TrialSpec, group: str, scene: Scene, demo_file: Path, segmentation, execution_seed: int,
-           executions: dict[str, tuple[str, GroupTrial]]):
+def _group(
+    spec: TrialSpec,
+    group: str,
+    scene: Scene,
+    demo_file: Path,
+    segmentation,
+    execution_seed: int,
+    executions: dict[str, tuple[str, GroupTrial]],
+):
     """One group: analyze under its ablation, plan the scene, judge the plan, execute it. Never raises."""
     from lemmo.planning import execute, make_planner
-    from lemmo.sim.session import SimSession, scene_image
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.reasoner import make_reasoner
+    from lemmo.sim.session import SimSession, scene_image
 
     stage_s: dict[str, float] = {}
     stage = "analyze"
     demo_plan = None
     try:
         started = time.perf_counter()
-        demo_plan = analyze(demo_file, spec.task, make_reasoner(spec.reasoner, stateful=spec.stateful), ablation=GROUPS[group], segmentation=segmentation)
+        demo_plan = analyze(
+            demo_file,
+            spec.task,
+            make_reasoner(spec.reasoner, stateful=spec.stateful),
+            ablation=GROUPS[group],
+            segmentation=segmentation,
+        )
         stage_s["analyze"] = time.perf_counter() - started
         stage = "plan"
         started = time.perf_counter()
@@ -135,8 +158,9 @@ def _group(spec: TrialSpec, group: str, scene: Scene, demo_file: Path, segmentat
         return _failed(group, f"{stage}: {_why(err)}", stage_s=stage_s), demo_plan
     verdict = judge(scene, [Step(s.skill, s.target, s.context) for s in plan.steps])
     planned = [str(s) for s in plan.steps]
-    key = json.dumps(plan.model_dump(mode="json", exclude={"provenance": True, "demonstration": {"provenance"}}),
-                     sort_keys=True)  # the steps and the planner's knowledge: what decides the execution
+    key = json.dumps(
+        plan.model_dump(mode="json", exclude={"provenance": True, "demonstration": {"provenance"}}), sort_keys=True
+    )  # the steps and the planner's knowledge: what decides the execution
     if spec.reasoner == "symbolic" and key in executions:
         first, shared = executions[key]
         return shared.model_copy(update={"group": group, "stage_s": stage_s, "shared_execution_with": first}), demo_plan
@@ -147,11 +171,20 @@ def _group(spec: TrialSpec, group: str, scene: Scene, demo_file: Path, segmentat
             done = session.done()
         stage_s["execute"] = time.perf_counter() - started
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
-        return _failed(group, f"execute: {_why(err)}", reasonable=verdict.reasonable, reason=verdict.reason,
-                       plan=planned, stage_s=stage_s), demo_plan
+        return _failed(
+            group,
+            f"execute: {_why(err)}",
+            reasonable=verdict.reasonable,
+            reason=verdict.reason,
+            plan=planned,
+            stage_s=stage_s,
+        ), demo_plan
     expected = simulated_task(spec.task).simulator.expected_returns
-    errors = [f"{s.step}: {s.outcome}" + (f" ({s.diagnosis or s.message})" if s.diagnosis or s.message else "")
-              for s in log.skills if not s.ok and (s.skill, s.outcome) not in expected]
+    errors = [
+        f"{s.step}: {s.outcome}" + (f" ({s.diagnosis or s.message})" if s.diagnosis or s.message else "")
+        for s in log.skills
+        if not s.ok and (s.skill, s.outcome) not in expected
+    ]
     trial = GroupTrial(
         group=group, reasonable=verdict.reasonable, reason=verdict.reason, executable=bool(log.skills) and not errors and log.status == "completed",
         success=bool(done) and all(done.values()), plan=planned, executed=[f"{s.step}: {s.outcome}" for s in log.skills],

@@ -9,7 +9,23 @@ from lemmo.llm.messages import Message, assistant, image_data_url, system, user
 from lemmo.llm.usage import StageUsage, UsageLedger
 
 __all__ = [
-    "CacheEntry", "LLMAnswerError", "LLMClient", "LLMConfig", "LLMConfigError", "LLMError", "Message",
-    "ReasonerSpec", "ResponseCache", "StageUsage", "StructuredMode", "UsageLedger", "Validate", "assistant",
-    "image_data_url", "parse_reasoner_spec", "request_key", "system", "user",
+    "CacheEntry",
+    "LLMAnswerError",
+    "LLMClient",
+    "LLMConfig",
+    "LLMConfigError",
+    "LLMError",
+    "Message",
+    "ReasonerSpec",
+    "ResponseCache",
+    "StageUsage",
+    "StructuredMode",
+    "UsageLedger",
+    "Validate",
+    "assistant",
+    "image_data_url",
+    "parse_reasoner_spec",
+    "request_key",
+    "system",
+    "user",
 ]

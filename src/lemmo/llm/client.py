@@ -38,16 +38,23 @@ class LLMClient:
     `sleep` and `clock` are injectable so backoff can be tested without waiting.
     """
 
-    def __init__(self, config: LLMConfig, *, ledger: UsageLedger | None = None,
-                 sleep: Callable[[float], None] = time.sleep, clock: Callable[[], float] = time.monotonic):
+    def __init__(
+        self,
+        config: LLMConfig,
+        *,
+        ledger: UsageLedger | None = None,
+        sleep: Callable[[float], None] = time.sleep,
+        clock: Callable[[], float] = time.monotonic,
+    ):
         self.config = config
         self.ledger = ledger if ledger is not None else UsageLedger()
         self._sleep = sleep
         self._clock = clock
         self._cache = ResponseCache(config.cache_dir) if config.cache_dir is not None else None
         self._json_schema_refused = config.structured == "json_object"
-        self._sdk = openai.OpenAI(base_url=config.base_url, api_key=config.key_value(), timeout=config.timeout_s,
-                                  max_retries=0)  # retries are ours: backoff with an injectable sleep
+        self._sdk = openai.OpenAI(
+            base_url=config.base_url, api_key=config.key_value(), timeout=config.timeout_s, max_retries=0
+        )  # retries are ours: backoff with an injectable sleep
 
     def close(self) -> None:
         self._sdk.close()
@@ -85,8 +92,16 @@ class LLMClient:
             answer, problem = _check(content, finish_reason, schema, validate)
             if problem is None:
                 if self._cache is not None:
-                    self._cache.put(CacheEntry(key=key, stage=stage, model=self.config.model, content=content,
-                                               prompt_tokens=prompt_tokens, completion_tokens=completion_tokens))
+                    self._cache.put(
+                        CacheEntry(
+                            key=key,
+                            stage=stage,
+                            model=self.config.model,
+                            content=content,
+                            prompt_tokens=prompt_tokens,
+                            completion_tokens=completion_tokens,
+                        )
+                    )
                 return answer
             problems.append(problem)
             log.info("stage %s: answer rejected (%s)", stage, problem)
@@ -106,15 +121,20 @@ class LLMClient:
         return [system(instruction), *messages]
 
     def _body(self, conversation: Sequence[Message], schema: type[BaseModel], json_schema: bool) -> dict:
-        body: dict = {"model": self.config.model, "messages": [m.to_wire() for m in conversation],
-                      "temperature": self.config.temperature}
+        body: dict = {
+            "model": self.config.model,
+            "messages": [m.to_wire() for m in conversation],
+            "temperature": self.config.temperature,
+        }
         if self.config.seed is not None:
             body["seed"] = self.config.seed
         if self.config.max_tokens is not None:
             body["max_tokens"] = self.config.max_tokens
         if json_schema:
-            body["response_format"] = {"type": "json_schema", "json_schema": {
-                "name": _schema_name(schema), "schema": schema.model_json_schema(), "strict": False}}
+            body["response_format"] = {
+                "type": "json_schema",
+                "json_schema": {"name": _schema_name(schema), "schema": schema.model_json_schema(), "strict": False},
+            }
         else:
             body["response_format"] = {"type": "json_object"}
         return body
@@ -126,8 +146,9 @@ class LLMClient:
         return {**body, "structured": self.config.structured}
 
     # one completion, with retries -----------------------------------------------------------------------------
-    def _complete(self, stage: str, conversation: Sequence[Message], schema: type[BaseModel],
-                  usage: StageUsage) -> tuple[str, str | None, tuple[int, int]]:
+    def _complete(
+        self, stage: str, conversation: Sequence[Message], schema: type[BaseModel], usage: StageUsage
+    ) -> tuple[str, str | None, tuple[int, int]]:
         images = sum(len(m.image_urls) for m in conversation)
         started = self._clock()
         attempt = 0
@@ -141,15 +162,19 @@ class LLMClient:
                 except openai.BadRequestError as exc:
                     if self._may_fall_back(exc):
                         self._json_schema_refused = True
-                        log.info("%s refused response_format json_schema; using JSON mode from now on",
-                                 self.config.base_url)
+                        log.info(
+                            "%s refused response_format json_schema; using JSON mode from now on", self.config.base_url
+                        )
                         continue
-                    raise LLMError(f"stage {stage!r}: {self.config.base_url} rejected the request (HTTP 400): "
-                                   f"{exc.message}") from None
+                    raise LLMError(
+                        f"stage {stage!r}: {self.config.base_url} rejected the request (HTTP 400): {exc.message}"
+                    ) from None
                 except (openai.APITimeoutError, openai.RateLimitError, openai.InternalServerError) as exc:
                     if attempt >= self.config.max_retries:
-                        raise LLMError(f"stage {stage!r}: {self.config.base_url} failed {attempt + 1} attempts "
-                                       f"(max_retries={self.config.max_retries}); last: {_describe(exc)}") from None
+                        raise LLMError(
+                            f"stage {stage!r}: {self.config.base_url} failed {attempt + 1} attempts "
+                            f"(max_retries={self.config.max_retries}); last: {_describe(exc)}"
+                        ) from None
                     delay = self._backoff(attempt, exc)
                     log.info("stage %s: %s, retrying in %.2f s", stage, _describe(exc), delay)
                     usage.retries += 1
@@ -157,14 +182,19 @@ class LLMClient:
                     self._sleep(delay)
                     continue
                 except openai.APIStatusError as exc:
-                    raise LLMError(f"stage {stage!r}: {self.config.base_url} refused the request: "
-                                   f"{_describe(exc)}") from None
+                    raise LLMError(
+                        f"stage {stage!r}: {self.config.base_url} refused the request: {_describe(exc)}"
+                    ) from None
                 except openai.APIConnectionError as exc:
-                    raise LLMError(f"stage {stage!r}: cannot reach {self.config.base_url} ({exc.message}); is the "
-                                   f"server running and the base URL right?") from None
+                    raise LLMError(
+                        f"stage {stage!r}: cannot reach {self.config.base_url} ({exc.message}); is the "
+                        f"server running and the base URL right?"
+                    ) from None
                 except (openai.OpenAIError, ValueError) as exc:  # the SDK lets a non-JSON body's JSONDecodeError out
-                    raise LLMError(f"stage {stage!r}: {self.config.base_url} sent a malformed response "
-                                   f"({type(exc).__name__}: {exc})") from None
+                    raise LLMError(
+                        f"stage {stage!r}: {self.config.base_url} sent a malformed response "
+                        f"({type(exc).__name__}: {exc})"
+                    ) from None
                 break
         finally:
             usage.latency_s += self._clock() - started
@@ -176,20 +206,25 @@ class LLMClient:
             content = choice.message.content or choice.message.refusal or ""
             finish_reason = choice.finish_reason
         except (AttributeError, IndexError, TypeError, KeyError) as exc:
-            raise LLMError(f"stage {stage!r}: {self.config.base_url} sent a malformed chat completion "
-                           f"({type(exc).__name__}: {exc}); expected choices[0].message.content") from None
+            raise LLMError(
+                f"stage {stage!r}: {self.config.base_url} sent a malformed chat completion "
+                f"({type(exc).__name__}: {exc}); expected choices[0].message.content"
+            ) from None
         usage.prompt_tokens += int(tokens[0])
         usage.completion_tokens += int(tokens[1])
         return str(content), finish_reason, tokens
 
     def _may_fall_back(self, exc: openai.BadRequestError) -> bool:
         text = f"{exc.message} {json.dumps(exc.body, default=str)}"
-        return (self.config.structured == "auto" and not self._json_schema_refused
-                and ("response_format" in text or "json_schema" in text))
+        return (
+            self.config.structured == "auto"
+            and not self._json_schema_refused
+            and ("response_format" in text or "json_schema" in text)
+        )
 
     def _backoff(self, attempt: int, exc: openai.APIError) -> float:
         """The server's Retry-After if it sent one, else backoff_s * 2**attempt; capped at backoff_max_s."""
-        delay = self.config.backoff_s * 2 ** attempt
+        delay = self.config.backoff_s * 2**attempt
         response = getattr(exc, "response", None)
         if response is not None:
             try:
@@ -215,20 +250,24 @@ def _check_request(stage: object, messages: Sequence[object], schema: object) ->
         raise LLMError(f"stage {stage!r}: the schema must be a pydantic BaseModel class, got {schema!r}")
     odd = [type(m).__name__ for m in messages if not isinstance(m, Message)]
     if odd or not messages:
-        raise LLMError(f"stage {stage!r}: expected a non-empty sequence of lemmo.llm.Message (build them with "
-                       f"system(...) and user(text, *images)), got {odd or 'none'}")
+        raise LLMError(
+            f"stage {stage!r}: expected a non-empty sequence of lemmo.llm.Message (build them with "
+            f"system(...) and user(text, *images)), got {odd or 'none'}"
+        )
 
 
-def _check(content: str, finish_reason: str | None, schema: type[T],
-           validate: Validate | None) -> tuple[T | None, str | None]:
+def _check(
+    content: str, finish_reason: str | None, schema: type[T], validate: Validate | None
+) -> tuple[T | None, str | None]:
     """The parsed answer, or the reason it is not acceptable."""
     match = _FENCE.match(content)
     text = match.group(1) if match else content
     try:
         answer = schema.model_validate_json(text)
     except ValidationError as exc:
-        problems = "; ".join(f"{'.'.join(map(str, e['loc'])) or 'answer'}: {e['msg']}"
-                             for e in exc.errors(include_url=False))
+        problems = "; ".join(
+            f"{'.'.join(map(str, e['loc'])) or 'answer'}: {e['msg']}" for e in exc.errors(include_url=False)
+        )
         cut = " (the answer was cut off at max_tokens)" if finish_reason == "length" else ""
         return None, f"not a valid {schema.__name__}{cut}: {problems}"
     if validate is not None:

@@ -59,15 +59,19 @@ class LLMConfig(BaseModel):
         OPENAI_API_KEY) and LEMMO_LLM_CACHE_DIR. Options set to None count as missing."""
         env = os.environ if environ is None else environ
         values = {k: v for k, v in options.items() if v is not None}
-        fallbacks = {"base_url": env.get(ENV_BASE_URL), "model": env.get(ENV_MODEL),
-                     "api_key": next((env[k] for k in ENV_API_KEYS if env.get(k)), None),
-                     "cache_dir": env.get(ENV_CACHE_DIR)}
+        fallbacks = {
+            "base_url": env.get(ENV_BASE_URL),
+            "model": env.get(ENV_MODEL),
+            "api_key": next((env[k] for k in ENV_API_KEYS if env.get(k)), None),
+            "cache_dir": env.get(ENV_CACHE_DIR),
+        }
         for key, value in fallbacks.items():
             if key not in values and value:
                 values[key] = value
         if "model" not in values:
-            raise LLMConfigError(f"no LLM model given: pass model=... (or llm:MODEL as the reasoner) "
-                                 f"or set {ENV_MODEL}")
+            raise LLMConfigError(
+                f"no LLM model given: pass model=... (or llm:MODEL as the reasoner) or set {ENV_MODEL}"
+            )
         try:
             return cls(**values)
         except ValidationError as exc:
@@ -98,5 +102,4 @@ def parse_reasoner_spec(spec: str) -> ReasonerSpec:
         return ReasonerSpec("symbolic")
     if kind == "llm" and model.strip():
         return ReasonerSpec("llm", model.strip())
-    raise LLMConfigError(f"bad reasoner {spec!r}: expected 'symbolic' or 'llm:MODEL' (e.g. llm:gpt-4o, "
-                         f"llm:llava:13b)")
+    raise LLMConfigError(f"bad reasoner {spec!r}: expected 'symbolic' or 'llm:MODEL' (e.g. llm:gpt-4o, llm:llava:13b)")

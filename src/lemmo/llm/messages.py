@@ -20,13 +20,16 @@ def image_data_url(image: Image) -> str:
     """`data:image/png;base64,...` for an RGB uint8 array (encoded with OpenCV) or PNG bytes (sent as they are)."""
     if isinstance(image, bytes | bytearray):
         if not bytes(image[:8]) == PNG_SIGNATURE:
-            raise LLMError(f"image bytes are not a PNG file (they start {bytes(image[:8])!r}); expected PNG bytes "
-                           f"or a uint8 HxWx3 RGB array")
+            raise LLMError(
+                f"image bytes are not a PNG file (they start {bytes(image[:8])!r}); expected PNG bytes "
+                f"or a uint8 HxWx3 RGB array"
+            )
         png = bytes(image)
     elif isinstance(image, np.ndarray):
         if image.dtype != np.uint8 or not (image.ndim == 2 or (image.ndim == 3 and image.shape[2] == 3)):
-            raise LLMError(f"image array has dtype {image.dtype} and shape {image.shape}; expected uint8 HxWx3 (RGB) "
-                           f"or HxW")
+            raise LLMError(
+                f"image array has dtype {image.dtype} and shape {image.shape}; expected uint8 HxWx3 (RGB) or HxW"
+            )
         if image.size == 0:
             raise LLMError(f"image array is empty (shape {image.shape})")
         bgr = image if image.ndim == 2 else cv2.cvtColor(np.ascontiguousarray(image), cv2.COLOR_RGB2BGR)

@@ -61,7 +61,9 @@ class Predicate:
             params.extend(Parameter(v.lstrip("?"), group.group(2)) for v in group.group(1).split())
             consumed = group.end()
         if rest[consumed:].strip():
-            raise PddlError(Issue(f"predicate '{text}': every argument needs a type ('?x - type'), got '{rest[consumed:].strip()}'"))
+            raise PddlError(
+                Issue(f"predicate '{text}': every argument needs a type ('?x - type'), got '{rest[consumed:].strip()}'")
+            )
         return cls(name, tuple(params))
 
 
@@ -194,8 +196,15 @@ class Domain:
     def with_precondition(self, action: str, literal: Literal | str) -> Domain:
         """This domain with one more precondition on `action`, e.g. a precondition learned from a demonstration."""
         if self.action(action) is None:
-            raise PddlError(Issue(f"no action '{action}' in domain '{self.name}'; actions: {[a.name for a in self.actions]}", action=action))
-        return replace(self, actions=tuple(a.with_precondition(literal) if a.name == action else a for a in self.actions))
+            raise PddlError(
+                Issue(
+                    f"no action '{action}' in domain '{self.name}'; actions: {[a.name for a in self.actions]}",
+                    action=action,
+                )
+            )
+        return replace(
+            self, actions=tuple(a.with_precondition(literal) if a.name == action else a for a in self.actions)
+        )
 
     def to_pddl(self) -> str:
         by_parent: dict[str, list[str]] = {}

@@ -35,7 +35,9 @@ def compile_goal_order(domain: Domain, problem: Problem) -> tuple[Domain, Proble
     if len(problem.goal) < 2:
         return None
     goal_preds = {g.predicate for g in problem.goal}
-    adders = {a.name: [lit for lit in a.effect if lit.positive and lit.atom.predicate in goal_preds] for a in domain.actions}
+    adders = {
+        a.name: [lit for lit in a.effect if lit.positive and lit.atom.predicate in goal_preds] for a in domain.actions
+    }
     if any(len(lits) > 1 for lits in adders.values()):
         return None
     n = len(problem.goal)
@@ -63,7 +65,11 @@ def compile_goal_order(domain: Domain, problem: Problem) -> tuple[Domain, Proble
             continue
         added = adders[action.name][0].atom
         actions.append(
-            replace(action, name=f"{action.name}{_MARK}other", precondition=(*action.precondition, Literal(Atom(f"lemmo-other-{added.predicate}", added.args))))
+            replace(
+                action,
+                name=f"{action.name}{_MARK}other",
+                precondition=(*action.precondition, Literal(Atom(f"lemmo-other-{added.predicate}", added.args))),
+            )
         )
         for k, goal in enumerate(problem.goal, start=1):
             if goal.predicate != added.predicate:
@@ -72,10 +78,13 @@ def compile_goal_order(domain: Domain, problem: Problem) -> tuple[Domain, Proble
                 replace(
                     action,
                     name=f"{action.name}{_MARK}{k}",
-                    precondition=(*action.precondition, Literal(Atom(f"lemmo-goal-{k}", added.args)), Literal(Atom(f"lemmo-open-{k}"))),
+                    precondition=(
+                        *action.precondition,
+                        Literal(Atom(f"lemmo-goal-{k}", added.args)),
+                        Literal(Atom(f"lemmo-open-{k}")),
+                    ),
                     effect=(*action.effect, Literal(Atom(f"lemmo-open-{k + 1}"))),
                 )
             )
     compiled_domain = Domain(domain.name, domain.types, tuple(predicates), tuple(actions))
     return compiled_domain, replace(problem, init=frozenset(init))
-

@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING
 from lemmo.errors import LemmoError
 from lemmo.pddl.domain import Domain
 from lemmo.pddl.goal_order import compile_goal_order, original_action
-from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import Problem
 from lemmo.pddl.validate import validate_plan
 
@@ -106,7 +106,10 @@ def _solve_once(domain: Domain, problem: Problem, engine: str, timeout_s: float)
             up_problem = compiled.problem
         with _private_cwd(), env.factory.OneshotPlanner(name=engine, params=_ENGINE_PARAMS[engine]) as planner:
             result = planner.solve(up_problem, timeout=timeout_s)
-    if result.status not in (PlanGenerationResultStatus.SOLVED_SATISFICING, PlanGenerationResultStatus.SOLVED_OPTIMALLY):
+    if result.status not in (
+        PlanGenerationResultStatus.SOLVED_SATISFICING,
+        PlanGenerationResultStatus.SOLVED_OPTIMALLY,
+    ):
         goals = " ".join(g.to_pddl() for g in problem.goal)
         raise PlanningError(f"{engine} found no plan for {goals}: {result.status.name.lower()}")
     plan = result.plan

@@ -85,7 +85,9 @@ def problem_from_scene(
         library = load_library(scene.task)
     objects = {o.name: o.type for o in scene.objects}
     issues = [
-        Issue(f"scene object '{n}' has type '{t}', which domain '{domain.name}' does not declare (types: {', '.join(domain.types)})")
+        Issue(
+            f"scene object '{n}' has type '{t}', which domain '{domain.name}' does not declare (types: {', '.join(domain.types)})"
+        )
         for n, t in objects.items()
         if t not in domain.types
     ]

@@ -140,7 +140,9 @@ def parse_domain(text: str, library: type[SkillLibrary] | None = None, source: s
     predicates = []
     for pred in parsed.predicates:
         line = lines(None, str(pred.name))
-        params = tuple(_typed(t.name, t.type_tags, f"predicate '{pred.name}' argument", line, None, issues) for t in pred.terms)
+        params = tuple(
+            _typed(t.name, t.type_tags, f"predicate '{pred.name}' argument", line, None, issues) for t in pred.terms
+        )
         predicates.append((line or 0, Predicate(str(pred.name), params)))
     actions = []
     for act in parsed.actions:
@@ -157,12 +159,12 @@ def parse_domain(text: str, library: type[SkillLibrary] | None = None, source: s
         tuple(a for _, a in sorted(actions, key=lambda x: (x[0], x[1].name))),
     )
     if issues:  # untyped parameters and unsupported constructs: further checks would only repeat them
-        raise PddlError(sorted(issues, key=lambda i: (i.line or 0)), source)
+        raise PddlError(sorted(issues, key=lambda i: i.line or 0), source)
     issues += consistency_issues(domain, lines)
     if library is not None:
         issues += library_issues(domain, library, lines)
     if issues:
-        raise PddlError(sorted(issues, key=lambda i: (i.line or 0)), source)
+        raise PddlError(sorted(issues, key=lambda i: i.line or 0), source)
     return domain
 
 

@@ -51,11 +51,22 @@ def consistency_issues(domain: Domain, lines: Callable[[str, str | None], int | 
     for pred in domain.predicates:
         for param in pred.parameters:
             if param.type not in known_types:
-                issues.append(Issue(f"predicate '{pred.name}' argument ?{param.name} has undeclared type '{param.type}'", where(None, pred.name)))
+                issues.append(
+                    Issue(
+                        f"predicate '{pred.name}' argument ?{param.name} has undeclared type '{param.type}'",
+                        where(None, pred.name),
+                    )
+                )
     for action in domain.actions:
         for param in action.parameters:
             if param.type not in known_types:
-                issues.append(Issue(f"parameter ?{param.name} has undeclared type '{param.type}'", where(action.name, None), action.name))
+                issues.append(
+                    Issue(
+                        f"parameter ?{param.name} has undeclared type '{param.type}'",
+                        where(action.name, None),
+                        action.name,
+                    )
+                )
         for part, literals in (("precondition", action.precondition), ("effect", action.effect)):
             for lit in literals:
                 issues.extend(_literal_issues(domain, action, part, lit, where))
@@ -67,17 +78,35 @@ def _literal_issues(domain: Domain, action: Action, part: str, lit: Literal, whe
     pred = domain.predicate(lit.atom.predicate)
     if pred is None:
         declared = ", ".join(p.name for p in domain.predicates)
-        return [Issue(f"{part} uses predicate '{lit.atom.predicate}', which is not declared (declared: {declared})", line, action.name)]
+        return [
+            Issue(
+                f"{part} uses predicate '{lit.atom.predicate}', which is not declared (declared: {declared})",
+                line,
+                action.name,
+            )
+        ]
     if len(lit.atom.args) != pred.arity:
-        return [Issue(f"{part} {lit} gives {len(lit.atom.args)} argument(s); '{pred.name}' takes {pred.arity}", line, action.name)]
+        return [
+            Issue(
+                f"{part} {lit} gives {len(lit.atom.args)} argument(s); '{pred.name}' takes {pred.arity}",
+                line,
+                action.name,
+            )
+        ]
     issues = []
     for arg, declared in zip(lit.atom.args, pred.parameters):
         param = action.parameter(arg[1:]) if arg.startswith("?") else None
         if param is None:
-            issues.append(Issue(f"{part} {lit} uses '{arg}', which is not a parameter of the action", line, action.name))
+            issues.append(
+                Issue(f"{part} {lit} uses '{arg}', which is not a parameter of the action", line, action.name)
+            )
         elif not domain.is_subtype(param.type, declared.type):
             issues.append(
-                Issue(f"{part} {lit}: ?{param.name} is a {param.type}, '{pred.name}' expects a {declared.type} there", line, action.name)
+                Issue(
+                    f"{part} {lit}: ?{param.name} is a {param.type}, '{pred.name}' expects a {declared.type} there",
+                    line,
+                    action.name,
+                )
             )
     return issues
 
@@ -90,21 +119,41 @@ def library_issues(domain: Domain, library: type[SkillLibrary], lines: Callable 
     for action in domain.actions:
         spec = specs.get(action.name)
         if spec is None:
-            issues.append(Issue(f"names no skill of library '{library.NAME}' (skills: {', '.join(specs)})", where(action.name, None), action.name))
+            issues.append(
+                Issue(
+                    f"names no skill of library '{library.NAME}' (skills: {', '.join(specs)})",
+                    where(action.name, None),
+                    action.name,
+                )
+            )
             continue
         expected = spec.pddl_parameters
         if len(action.parameters) != len(expected):
             roles = " and ".join(f"{role} ({type_})" for role, type_ in expected)
-            issues.append(Issue(f"has {len(action.parameters)} parameter(s); skill '{spec.name}' takes {roles}", where(action.name, None), action.name))
+            issues.append(
+                Issue(
+                    f"has {len(action.parameters)} parameter(s); skill '{spec.name}' takes {roles}",
+                    where(action.name, None),
+                    action.name,
+                )
+            )
             continue
         for param, (role, type_) in zip(action.parameters, expected):
             fits = type_ == ROOT_TYPE and ROOT_TYPE not in domain.types or domain.is_subtype(param.type, type_)
             if not fits:
                 issues.append(
-                    Issue(f"parameter ?{param.name} is a {param.type}; skill '{spec.name}' takes a {type_} as its {role}", where(action.name, None), action.name)
+                    Issue(
+                        f"parameter ?{param.name} is a {param.type}; skill '{spec.name}' takes a {type_} as its {role}",
+                        where(action.name, None),
+                        action.name,
+                    )
                 )
     covered = {a.name for a in domain.actions}
-    issues.extend(Issue(f"skill '{name}' of library '{library.NAME}' has no action in the domain") for name in specs if name not in covered)
+    issues.extend(
+        Issue(f"skill '{name}' of library '{library.NAME}' has no action in the domain")
+        for name in specs
+        if name not in covered
+    )
     return issues
 
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 from lemmo.errors import LemmoError
 from lemmo.pddl.domain import Action, Atom, Domain, Literal
-from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import Problem
 
 
@@ -91,7 +91,9 @@ def apply(action: Action, binding: dict[str, str], state: frozenset[Atom]) -> fr
     return frozenset((state - deleted) | added)
 
 
-def validate_plan(domain: Domain, problem: Problem, plan: Sequence[GroundedSkill], ordered_goals: bool = True) -> PlanCheck:
+def validate_plan(
+    domain: Domain, problem: Problem, plan: Sequence[GroundedSkill], ordered_goals: bool = True
+) -> PlanCheck:
     """Step the plan through the domain from the problem's state (see the module docstring)."""
     state = problem.init
     states = [state]
@@ -121,11 +123,18 @@ def validate_plan(domain: Domain, problem: Problem, plan: Sequence[GroundedSkill
     return PlanCheck(None, tuple(states))
 
 
-def _order_failure(goals: Iterable[Atom], first_reached: dict[Atom, int], index: int, step: GroundedSkill) -> StepFailure | None:
+def _order_failure(
+    goals: Iterable[Atom], first_reached: dict[Atom, int], index: int, step: GroundedSkill
+) -> StepFailure | None:
     pending: Atom | None = None
     for goal in goals:
         if goal not in first_reached:
             pending = pending or goal
         elif pending is not None and first_reached[goal] == index:
-            return StepFailure(index, step, f"reaches goal {goal} before {pending}, which the problem orders first", (Literal(pending),))
+            return StepFailure(
+                index,
+                step,
+                f"reaches goal {goal} before {pending}, which the problem orders first",
+                (Literal(pending),),
+            )
     return None

@@ -12,7 +12,22 @@ from lemmo.planning.plan import Plan, PlanStep, load_plan
 from lemmo.planning.planner import LLMPlanner, Planner, StepDecision, SymbolicPlanner, make_planner, planner_for
 
 __all__ = [
-    "ExecutionBounds", "ExecutionError", "ExecutionLog", "Executor", "LLMPlanner", "Plan", "PlanError", "PlanStep",
-    "Planner", "PlanningFailed", "SkillRecord", "StepDecision", "SymbolicPlanner", "execute", "load_execution_log",
-    "load_plan", "make_planner", "planner_for",
+    "ExecutionBounds",
+    "ExecutionError",
+    "ExecutionLog",
+    "Executor",
+    "LLMPlanner",
+    "Plan",
+    "PlanError",
+    "PlanStep",
+    "Planner",
+    "PlanningFailed",
+    "SkillRecord",
+    "StepDecision",
+    "SymbolicPlanner",
+    "execute",
+    "load_execution_log",
+    "load_plan",
+    "make_planner",
+    "planner_for",
 ]

@@ -14,6 +14,7 @@ import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
+from lemmo.conditions.sandbox import CompiledCondition, SandboxError, compile_condition
 from lemmo.errors import LemmoError
 from lemmo.pddl.problem import Problem
 from lemmo.planning.log import ActionRecord, ExecutionLog, SkillRecord
@@ -21,7 +22,6 @@ from lemmo.planning.monitor import ActionTrace, MonitoredController, monitored
 from lemmo.planning.plan import Plan, PlanStep
 from lemmo.planning.planner import Planner, StepDecision
 from lemmo.planning.state import after_skill, initial_state, perceived
-from lemmo.reasoning.sandbox import CompiledCondition, SandboxError, compile_condition
 from lemmo.scene.model import Scene
 from lemmo.skills.controller import RobotController
 from lemmo.skills.library import SkillLibrary, SkillReturn
@@ -55,7 +55,9 @@ def compile_conditions(plan: Plan) -> dict[tuple[str, str], CompiledCondition]:
         if c is None or (c.skill, c.variant) in compiled:
             continue
         try:
-            compiled[(c.skill, c.variant)] = compile_condition(c.source, f"{c.skill}{'_' + c.variant if c.variant else ''}")
+            compiled[(c.skill, c.variant)] = compile_condition(
+                c.source, f"{c.skill}{'_' + c.variant if c.variant else ''}"
+            )
         except SandboxError as err:
             raise ExecutionError(f"plan steps.{i}.condition: {err}") from None
     return compiled
@@ -80,9 +82,14 @@ def _thin(values: list, keep: int) -> list:
 def _action_record(trace: ActionTrace) -> ActionRecord:
     result = trace.result
     return ActionRecord(
-        kind=trace.kind, robots=list(trace.robots), start_s=trace.start_s, end_s=trace.end_s,
-        outcome=result.outcome.value if result else "unknown", message=result.message if result else "",
-        condition=trace.condition, learned_condition=trace.learned,
+        kind=trace.kind,
+        robots=list(trace.robots),
+        start_s=trace.start_s,
+        end_s=trace.end_s,
+        outcome=result.outcome.value if result else "unknown",
+        message=result.message if result else "",
+        condition=trace.condition,
+        learned_condition=trace.learned,
         condition_at_stop=trace.value[-1] if trace.value else None,
         condition_first_held_s=next((t - trace.start_s for t, v in zip(trace.t_s, trace.value) if v), None),
         condition_consulted_s=None if trace.consulted_from_s is None else trace.consulted_from_s - trace.start_s,
@@ -90,7 +97,8 @@ def _action_record(trace: ActionTrace) -> ActionRecord:
         resistance_torque_nm=_finite(result.resistance_torque_nm) if result else None,
         peak_force_n=max(trace.force_n) if trace.force_n else None,
         peak_torque_nm=max(trace.torque_nm) if trace.torque_nm else None,
-        samples_t_s=_thin(trace.t_s, SAMPLES_KEPT), samples_force_n=_thin(trace.force_n, SAMPLES_KEPT),
+        samples_t_s=_thin(trace.t_s, SAMPLES_KEPT),
+        samples_force_n=_thin(trace.force_n, SAMPLES_KEPT),
         samples_torque_nm=_thin(trace.torque_nm, SAMPLES_KEPT),
     )
 
@@ -112,20 +120,30 @@ def diagnose(ret: SkillReturn, actions: list[ActionRecord]) -> str | None:
     force = f"{a.resistance_force_n:.2f} N" if a.resistance_force_n is not None else "unknown"
     peak = f"{a.peak_force_n:.2f} N" if a.peak_force_n is not None else "unknown"
     consulted_s = a.condition_consulted_s or 0.0
-    if (a.outcome == "success" and a.condition_first_held_s is not None
-            and a.condition_first_held_s - consulted_s <= EARLY_S):
-        since = f", {(a.condition_first_held_s - consulted_s) * 1000:.0f} ms after it was first consulted" \
-            if consulted_s > 0.0 else ""
-        return (f"condition met too early: '{a.condition}' held {a.condition_first_held_s * 1000:.0f} ms into the "
-                f"{a.kind}{since} (f_r = {force}, tau_r = {_f(a.resistance_torque_nm)} N*m), before the contact "
-                f"could change")
+    if (
+        a.outcome == "success"
+        and a.condition_first_held_s is not None
+        and a.condition_first_held_s - consulted_s <= EARLY_S
+    ):
+        since = (
+            f", {(a.condition_first_held_s - consulted_s) * 1000:.0f} ms after it was first consulted"
+            if consulted_s > 0.0
+            else ""
+        )
+        return (
+            f"condition met too early: '{a.condition}' held {a.condition_first_held_s * 1000:.0f} ms into the "
+            f"{a.kind}{since} (f_r = {force}, tau_r = {_f(a.resistance_torque_nm)} N*m), before the contact "
+            f"could change"
+        )
     if a.outcome == "force_limit":
         return f"force limit reached before the condition '{a.condition}' held (f_r = {force}, peak {peak})"
     if a.outcome == "torque_limit":
         return f"torque limit reached before the condition '{a.condition}' held"
     if a.outcome == "condition_never_met":
         if a.kind == "twist":  # a twist's condition reads the torque (a cap's tighten)
-            return f"the twist ended without the condition '{a.condition}' holding (peak tau_r {_f(a.peak_torque_nm)} N*m)"
+            return (
+                f"the twist ended without the condition '{a.condition}' holding (peak tau_r {_f(a.peak_torque_nm)} N*m)"
+            )
         return f"the motion ended without the condition '{a.condition}' holding (peak f_r {peak})"
     if a.outcome == "condition_error":
         return f"the success condition failed: {a.message}"
@@ -137,8 +155,15 @@ def diagnose(ret: SkillReturn, actions: list[ActionRecord]) -> str | None:
 class Executor:
     """Runs one plan on one controller for one scene, with a planner deciding after every skill."""
 
-    def __init__(self, plan: Plan, controller: RobotController, scene: Scene, planner: Planner,
-                 bounds: ExecutionBounds = ExecutionBounds(), progress: Progress | None = None):
+    def __init__(
+        self,
+        plan: Plan,
+        controller: RobotController,
+        scene: Scene,
+        planner: Planner,
+        bounds: ExecutionBounds = ExecutionBounds(),
+        progress: Progress | None = None,
+    ):
         plan.check_scene(scene)
         self.plan = plan
         self.scene = scene
@@ -148,7 +173,8 @@ class Executor:
         self.conditions = compile_conditions(plan)
         learned = {id(c) for c in self.conditions.values()}
         self.controller: MonitoredController = monitored(
-            controller, lambda c: any(id(inner) in learned for inner in _unwrapped(c)))
+            controller, lambda c: any(id(inner) in learned for inner in _unwrapped(c))
+        )
         library_type: type[SkillLibrary] = load_library(plan.library)
         try:
             self.library = library_type(self.controller, scene)
@@ -166,15 +192,24 @@ class Executor:
         watched = [a for a in actions if a.learned_condition]
         stop = watched[-1] if watched else None
         record = SkillRecord(
-            index=index, step=str(step), skill=step.skill, target=step.target, context=step.context,
-            variant=step.variant, attempt=attempt, start_s=start, end_s=perception.time_s(),
-            outcome=ret.outcome.value, message=ret.message,
+            index=index,
+            step=str(step),
+            skill=step.skill,
+            target=step.target,
+            context=step.context,
+            variant=step.variant,
+            attempt=attempt,
+            start_s=start,
+            end_s=perception.time_s(),
+            outcome=ret.outcome.value,
+            message=ret.message,
             condition=step.condition.source if step.condition else None,
             condition_thresholds=dict(step.condition.thresholds) if step.condition else {},
             condition_at_stop=stop.condition_at_stop if stop else None,
             resistance_force_n=stop.resistance_force_n if stop else None,
             peak_force_n=stop.peak_force_n if stop else None,
-            diagnosis=diagnose(ret, actions), actions=actions,
+            diagnosis=diagnose(ret, actions),
+            actions=actions,
         )
         return record, ret
 
@@ -219,23 +254,43 @@ class Executor:
         if status == "completed" and not state.done:
             status, reason = "aborted", "the plan ran out before every goal held"
         return ExecutionLog(
-            task=self.plan.task, planner=self.planner.name, status=status, reason=reason, skills=history,
-            replans=replans, retries=retries, goals_believed_reached=[g.to_pddl() for g in state.goals_reached],
-            final_state=state.describe(), duration_s=self.controller.perception.time_s() - t0,
+            task=self.plan.task,
+            planner=self.planner.name,
+            status=status,
+            reason=reason,
+            skills=history,
+            replans=replans,
+            retries=retries,
+            goals_believed_reached=[g.to_pddl() for g in state.goals_reached],
+            final_state=state.describe(),
+            duration_s=self.controller.perception.time_s() - t0,
             wall_s=time.perf_counter() - wall,
         )
 
     def _bounded(self, decision: StepDecision, step: PlanStep, attempts: dict[str, int], replans: int) -> StepDecision:
         """The planner's decision, or an abort once it would pass a bound."""
-        if decision.decision == "retry" and not decision.cycle and attempts[str(step)] > self.bounds.max_retries_per_step:
-            return StepDecision("abort", f"{step} failed {attempts[str(step)]} times "
-                                         f"(at most {self.bounds.max_retries_per_step} retries): {decision.reason}")
+        if (
+            decision.decision == "retry"
+            and not decision.cycle
+            and attempts[str(step)] > self.bounds.max_retries_per_step
+        ):
+            return StepDecision(
+                "abort",
+                f"{step} failed {attempts[str(step)]} times "
+                f"(at most {self.bounds.max_retries_per_step} retries): {decision.reason}",
+            )
         if decision.decision == "replan" and replans >= self.bounds.max_replans:
             return StepDecision("abort", f"{self.bounds.max_replans} re-plans used up: {decision.reason}")
         return decision
 
 
-def execute(plan: Plan, controller: RobotController, scene: Scene, planner: Planner,
-            bounds: ExecutionBounds = ExecutionBounds(), progress: Progress | None = None) -> ExecutionLog:
+def execute(
+    plan: Plan,
+    controller: RobotController,
+    scene: Scene,
+    planner: Planner,
+    bounds: ExecutionBounds = ExecutionBounds(),
+    progress: Progress | None = None,
+) -> ExecutionLog:
     """Run `plan` on `controller` in `scene`, `planner` monitoring each skill's return."""
     return Executor(plan, controller, scene, planner, bounds, progress).run()

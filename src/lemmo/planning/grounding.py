@@ -13,7 +13,7 @@ import math
 from collections.abc import Iterable
 from typing import Any
 
-from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.planning.errors import PlanError
 from lemmo.planning.plan import ObjectPose, PlanStep, StepCondition
 from lemmo.reasoning.demo_plan import DemoTaskPlan
@@ -29,7 +29,9 @@ def object_pose(scene: Scene, name: str) -> ObjectPose | None:
     return ObjectPose(position_m=[float(v) for v in obj.position], yaw_rad=math.radians(obj.yaw_deg))
 
 
-def variant_of(library: type[SkillLibrary], demo_plan: DemoTaskPlan, scene: Scene, skill: str, context: str | None) -> str:
+def variant_of(
+    library: type[SkillLibrary], demo_plan: DemoTaskPlan, scene: Scene, skill: str, context: str | None
+) -> str:
     """The condition variant a step uses: its contextual object's kind where the skill has per-kind conditions."""
     kind = getattr(scene.object(context), "kind", None) if context else None
     if kind is None:
@@ -46,8 +48,10 @@ def demonstrated_params(library: type[SkillLibrary], demo_plan: DemoTaskPlan, sk
     known = {f.name for f in dataclasses.fields(library.spec(skill).params_type)}
     unknown = sorted(set(step.params) - known)
     if unknown:
-        raise PlanError(f"demonstration task plan: steps of '{skill}' set parameter(s) {unknown}, which the skill "
-                        f"does not take (parameters: {sorted(known)})")
+        raise PlanError(
+            f"demonstration task plan: steps of '{skill}' set parameter(s) {unknown}, which the skill "
+            f"does not take (parameters: {sorted(known)})"
+        )
     return dict(step.params)
 
 
@@ -57,12 +61,23 @@ def attached_condition(demo_plan: DemoTaskPlan, skill: str, variant: str) -> Ste
     if learned is None:
         return None
     active = learned.active
-    return StepCondition(skill=skill, variant=learned.variant, signal=learned.signal, source=active.source,
-                         thresholds=dict(active.thresholds), version="updated" if learned.updated else "initial")
+    return StepCondition(
+        skill=skill,
+        variant=learned.variant,
+        signal=learned.signal,
+        source=active.source,
+        thresholds=dict(active.thresholds),
+        version="updated" if learned.updated else "initial",
+    )
 
 
-def ground_steps(library: type[SkillLibrary], demo_plan: DemoTaskPlan, scene: Scene, plan: Iterable[GroundedSkill],
-                 params: dict[int, dict[str, Any]] | None = None) -> list[PlanStep]:
+def ground_steps(
+    library: type[SkillLibrary],
+    demo_plan: DemoTaskPlan,
+    scene: Scene,
+    plan: Iterable[GroundedSkill],
+    params: dict[int, dict[str, Any]] | None = None,
+) -> list[PlanStep]:
     """Plan steps for grounded skills (already validated against the domain); `params` adds per-step overrides."""
     steps = []
     for i, grounded in enumerate(plan):
@@ -70,11 +85,18 @@ def ground_steps(library: type[SkillLibrary], demo_plan: DemoTaskPlan, scene: Sc
         variant = variant_of(library, demo_plan, scene, grounded.name, context)
         merged = {**demonstrated_params(library, demo_plan, grounded.name), **(params or {}).get(i, {})}
         _check_params(library, grounded.name, merged)
-        steps.append(PlanStep(
-            skill=grounded.name, target=target, context=context, variant=variant, params=merged,
-            target_pose=object_pose(scene, target), context_pose=object_pose(scene, context) if context else None,
-            condition=attached_condition(demo_plan, grounded.name, variant),
-        ))
+        steps.append(
+            PlanStep(
+                skill=grounded.name,
+                target=target,
+                context=context,
+                variant=variant,
+                params=merged,
+                target_pose=object_pose(scene, target),
+                context_pose=object_pose(scene, context) if context else None,
+                condition=attached_condition(demo_plan, grounded.name, variant),
+            )
+        )
     return steps
 
 

@@ -33,8 +33,10 @@ class ActionRecord(_Model):
     condition_at_stop: bool | None = None
     condition_first_held_s: float | None = Field(default=None, description="after the action's start")
     condition_consulted_s: float | None = Field(
-        default=None, description="after the action's start: the first sample the condition was consulted on (a gated "
-                                  "condition is consulted only once its gate opened, e.g. the contact engaged)")
+        default=None,
+        description="after the action's start: the first sample the condition was consulted on (a gated "
+        "condition is consulted only once its gate opened, e.g. the contact engaged)",
+    )
     resistance_force_n: float | None = None
     resistance_torque_nm: float | None = None
     peak_force_n: float | None = None

@@ -17,8 +17,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lemmo.conditions.sandbox import ConditionError
 from lemmo.geometry import Pose
-from lemmo.reasoning.sandbox import ConditionError
 from lemmo.skills.controller import ActionResult, Condition, Outcome, Perception, PushesTogether, RobotController
 
 
@@ -85,16 +85,27 @@ class MonitoredController:
         return self.inner.perception
 
     def _begin(self, kind: str, robots: tuple[str, ...], condition: Condition | None = None) -> ActionTrace:
-        trace = ActionTrace(kind, robots, self.perception.time_s(), None if condition is None else str(condition),
-                            condition is not None and self.is_learned(condition))
+        trace = ActionTrace(
+            kind,
+            robots,
+            self.perception.time_s(),
+            None if condition is None else str(condition),
+            condition is not None and self.is_learned(condition),
+        )
         self.traces.append(trace)
         return trace
 
     def _end(self, trace: ActionTrace, result: ActionResult) -> ActionResult:
         trace.end_s = self.perception.time_s()
         if trace.error is not None:
-            result = ActionResult(Outcome.CONDITION_ERROR, trace.error, result.duration_s, result.resistance_force_n,
-                                  result.resistance_torque_nm, result.extra)
+            result = ActionResult(
+                Outcome.CONDITION_ERROR,
+                trace.error,
+                result.duration_s,
+                result.resistance_force_n,
+                result.resistance_torque_nm,
+                result.extra,
+            )
         trace.result = result
         return result
 
@@ -110,29 +121,56 @@ class MonitoredController:
         trace = self._begin("release", (robot,))
         return self._end(trace, self.inner.release(robot, width_m, timeout_s))
 
-    def push(self, robot: str, direction: np.ndarray, until: Condition, force_limit_n: float, speed_m_s: float = 0.01,
-             max_distance_m: float = 0.05, timeout_s: float = 10.0) -> ActionResult:
+    def push(
+        self,
+        robot: str,
+        direction: np.ndarray,
+        until: Condition,
+        force_limit_n: float,
+        speed_m_s: float = 0.01,
+        max_distance_m: float = 0.05,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
         trace = self._begin("push", (robot,), until)
-        result = self.inner.push(robot, direction, Probe(until, trace), force_limit_n, speed_m_s, max_distance_m,
-                                 timeout_s)
+        result = self.inner.push(
+            robot, direction, Probe(until, trace), force_limit_n, speed_m_s, max_distance_m, timeout_s
+        )
         return self._end(trace, result)
 
-    def twist(self, robot: str, axis: np.ndarray, until: Condition, torque_limit_nm: float, speed_rad_s: float = 0.5,
-              max_angle_rad: float = 1.5, timeout_s: float = 10.0) -> ActionResult:
+    def twist(
+        self,
+        robot: str,
+        axis: np.ndarray,
+        until: Condition,
+        torque_limit_nm: float,
+        speed_rad_s: float = 0.5,
+        max_angle_rad: float = 1.5,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
         trace = self._begin("twist", (robot,), until)
-        result = self.inner.twist(robot, axis, Probe(until, trace), torque_limit_nm, speed_rad_s, max_angle_rad,
-                                  timeout_s)
+        result = self.inner.twist(
+            robot, axis, Probe(until, trace), torque_limit_nm, speed_rad_s, max_angle_rad, timeout_s
+        )
         return self._end(trace, result)
 
 
 class MonitoredTogetherController(MonitoredController):
     """The monitor for a controller that also pushes several robots at once (`PushesTogether`)."""
 
-    def push_together(self, robots: tuple[str, ...], direction: np.ndarray, until: Condition, force_limit_n: float,
-                      speed_m_s: float = 0.01, max_distance_m: float = 0.05, timeout_s: float = 10.0) -> ActionResult:
+    def push_together(
+        self,
+        robots: tuple[str, ...],
+        direction: np.ndarray,
+        until: Condition,
+        force_limit_n: float,
+        speed_m_s: float = 0.01,
+        max_distance_m: float = 0.05,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
         trace = self._begin("push_together", tuple(robots), until)
-        result = self.inner.push_together(robots, direction, Probe(until, trace), force_limit_n, speed_m_s,
-                                          max_distance_m, timeout_s)
+        result = self.inner.push_together(
+            robots, direction, Probe(until, trace), force_limit_n, speed_m_s, max_distance_m, timeout_s
+        )
         return self._end(trace, result)
 
 

@@ -9,14 +9,14 @@ exactly as the planner that made it would (recovery cycles, demonstrated paramet
 from __future__ import annotations
 
 import math
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from lemmo import __version__
-from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.planning.errors import PlanError
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.scene.model import Scene
@@ -75,7 +75,7 @@ class PlanProvenance(_Model):
     rounds: int = Field(default=1, description="planning rounds: 1 plus one per rejected answer")
     rejected: list[str] = Field(default_factory=list, description="the validator's reason for each rejected plan")
     duration_s: float = 0.0
-    created_utc: str = Field(default_factory=lambda: datetime.now(timezone.utc).isoformat(timespec="seconds"))
+    created_utc: str = Field(default_factory=lambda: datetime.now(UTC).isoformat(timespec="seconds"))
     lemmo_version: str = __version__
 
 
@@ -97,8 +97,9 @@ class Plan(_Model):
         for field in ("task", "library"):
             ours, theirs = getattr(self, field), getattr(self.demonstration, field)
             if ours != theirs:
-                raise ValueError(f"demonstration.{field}: the plan is for '{ours}', its demonstration task plan for "
-                                 f"'{theirs}'")
+                raise ValueError(
+                    f"demonstration.{field}: the plan is for '{ours}', its demonstration task plan for '{theirs}'"
+                )
         return self
 
     def grounded(self) -> tuple[GroundedSkill, ...]:

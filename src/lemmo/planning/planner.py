@@ -29,7 +29,7 @@ from lemmo.errors import LemmoError
 from lemmo.llm import LLMClient, LLMConfig, LLMError, assistant, parse_reasoner_spec, system, user
 from lemmo.llm.prompts import PromptLibrary
 from lemmo.pddl.domain import Domain
-from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.planner import PlanningError, solve
 from lemmo.pddl.problem import Problem, problem_from_scene
 from lemmo.pddl.reader import parse_domain
@@ -79,8 +79,10 @@ class RecoveryCycle:
 
     def steps(self, target: str, context: str | None) -> tuple[GroundedSkill, ...]:
         """The recovery on `target`, then the skill again."""
-        return (*(GroundedSkill(s, (target,)) for s in self.recovery),
-                GroundedSkill(self.skill, (target, *([context] if context else []))))
+        return (
+            *(GroundedSkill(s, (target,)) for s in self.recovery),
+            GroundedSkill(self.skill, (target, *([context] if context else []))),
+        )
 
 
 def recovery_cycles(demo_plan: DemoTaskPlan) -> dict[str, RecoveryCycle]:
@@ -91,16 +93,22 @@ def recovery_cycles(demo_plan: DemoTaskPlan) -> dict[str, RecoveryCycle]:
     steps = demo_plan.steps
     for i, step in enumerate(steps):
         j = i + 1
-        while j < len(steps) and steps[j].to_pddl() != step.to_pddl() and steps[j].target == step.target \
-                and steps[j].context is None:
+        while (
+            j < len(steps)
+            and steps[j].to_pddl() != step.to_pddl()
+            and steps[j].target == step.target
+            and steps[j].context is None
+        ):
             j += 1
         if j == i + 1 or j == len(steps) or steps[j].to_pddl() != step.to_pddl():
             continue
-        recovery = recoveries.setdefault(step.skill, tuple(s.skill for s in steps[i + 1:j]))
-        if recovery == tuple(s.skill for s in steps[i + 1:j]):
+        recovery = recoveries.setdefault(step.skill, tuple(s.skill for s in steps[i + 1 : j]))
+        if recovery == tuple(s.skill for s in steps[i + 1 : j]):
             counts[(step.skill, step.target)] = counts.get((step.skill, step.target), 0) + 1
-    return {skill: RecoveryCycle(skill, recovery, max(n for (k, _), n in counts.items() if k == skill))
-            for skill, recovery in recoveries.items()}
+    return {
+        skill: RecoveryCycle(skill, recovery, max(n for (k, _), n in counts.items() if k == skill))
+        for skill, recovery in recoveries.items()
+    }
 
 
 class Planner(Protocol):
@@ -113,8 +121,9 @@ class Planner(Protocol):
 
     def plan(self, scene: Scene, image: np.ndarray | None = None) -> Plan: ...
 
-    def next_step(self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord],
-                  remaining: Sequence[PlanStep]) -> StepDecision: ...
+    def next_step(
+        self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord], remaining: Sequence[PlanStep]
+    ) -> StepDecision: ...
 
 
 class _FromDemonstration:
@@ -126,22 +135,38 @@ class _FromDemonstration:
     def __init__(self, demo_plan: DemoTaskPlan):
         self.demo_plan = demo_plan
         self.library: type[SkillLibrary] = load_library(demo_plan.library)
-        self.domain: Domain = parse_domain(demo_plan.domain_pddl, self.library, source="demonstration task plan: domain_pddl")
+        self.domain: Domain = parse_domain(
+            demo_plan.domain_pddl, self.library, source="demonstration task plan: domain_pddl"
+        )
 
     def problem(self, scene: Scene, state: AbstractState | None = None) -> Problem:
         problem = problem_from_scene(scene, self.domain, self.library)
         return problem if state is None else problem.with_state(state.facts)
 
-    def _plan(self, scene: Scene, grounded: Sequence[GroundedSkill], started: float, rejected: list[str],
-              params: dict[int, dict[str, Any]] | None = None) -> Plan:
+    def _plan(
+        self,
+        scene: Scene,
+        grounded: Sequence[GroundedSkill],
+        started: float,
+        rejected: list[str],
+        params: dict[int, dict[str, Any]] | None = None,
+    ) -> Plan:
         problem = self.problem(scene)
         return Plan(
-            task=scene.task, library=self.demo_plan.library, scene_description=scene.description,
-            goal=[g.to_pddl() for g in problem.goal], domain_pddl=self.domain.to_pddl(),
-            steps=ground_steps(self.library, self.demo_plan, scene, grounded, params), demonstration=self.demo_plan,
+            task=scene.task,
+            library=self.demo_plan.library,
+            scene_description=scene.description,
+            goal=[g.to_pddl() for g in problem.goal],
+            domain_pddl=self.domain.to_pddl(),
+            steps=ground_steps(self.library, self.demo_plan, scene, grounded, params),
+            demonstration=self.demo_plan,
             provenance=PlanProvenance(
-                reasoner=self.name, **self.settings, rounds=len(rejected) + 1, rejected=rejected,
-                duration_s=round(time.perf_counter() - started, 3)),
+                reasoner=self.name,
+                **self.settings,
+                rounds=len(rejected) + 1,
+                rejected=rejected,
+                duration_s=round(time.perf_counter() - started, 3),
+            ),
         )
 
     def remaining_invalid(self, scene: Scene, state: AbstractState, remaining: Sequence[PlanStep]) -> str | None:
@@ -172,8 +197,9 @@ class SymbolicPlanner(_FromDemonstration):
         started = time.perf_counter()
         return self._plan(scene, self._solve(scene), started, [])
 
-    def next_step(self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord],
-                  remaining: Sequence[PlanStep]) -> StepDecision:
+    def next_step(
+        self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord], remaining: Sequence[PlanStep]
+    ) -> StepDecision:
         last = history[-1]
         if last.ok:
             why = self.remaining_invalid(scene, state, remaining)
@@ -197,24 +223,39 @@ class SymbolicPlanner(_FromDemonstration):
         kind: Decision = "retry" if steps and not last.ok and steps[0].grounded().to_pddl() == last.step else "replan"
         return StepDecision(kind, reason, steps)
 
-    def _cycle(self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord],
-               remaining: Sequence[PlanStep], cycle: RecoveryCycle, reason: str) -> StepDecision:
+    def _cycle(
+        self,
+        scene: Scene,
+        state: AbstractState,
+        history: Sequence[SkillRecord],
+        remaining: Sequence[PlanStep],
+        cycle: RecoveryCycle,
+        reason: str,
+    ) -> StepDecision:
         """The demonstrated recovery and the failed skill again, then the remaining steps (a retry of the skill);
         an abort once the target has had `cycle.max_cycles` cycles or the cycle does not hold from `state`."""
         last = history[-1]
-        done = sum(r.skill == last.skill and r.target == last.target and r.outcome == "condition_never_met"
-                   for r in history[:-1])
+        done = sum(
+            r.skill == last.skill and r.target == last.target and r.outcome == "condition_never_met"
+            for r in history[:-1]
+        )
         if done >= cycle.max_cycles:
-            return StepDecision("abort", f"{reason}; {done} demonstrated cycles of {last.skill} on {last.target} "
-                                         f"used up (at most {cycle.max_cycles})")
-        steps = (*ground_steps(self.library, self.demo_plan, scene, cycle.steps(last.target, last.context)),
-                 *remaining)
+            return StepDecision(
+                "abort",
+                f"{reason}; {done} demonstrated cycles of {last.skill} on {last.target} "
+                f"used up (at most {cycle.max_cycles})",
+            )
+        steps = (*ground_steps(self.library, self.demo_plan, scene, cycle.steps(last.target, last.context)), *remaining)
         why = self.remaining_invalid(scene, state, steps)
         if why is not None:
             return StepDecision("abort", f"{reason}; the demonstrated cycle does not hold from the state ({why})")
         names = " -> ".join((*cycle.recovery, cycle.skill))
-        return StepDecision("retry", f"{reason}; cycle {done + 1} of at most {cycle.max_cycles}: {names}, "
-                                     f"as the demonstration does", steps, cycle=True)
+        return StepDecision(
+            "retry",
+            f"{reason}; cycle {done + 1} of at most {cycle.max_cycles}: {names}, as the demonstration does",
+            steps,
+            cycle=True,
+        )
 
 
 # ------------------------------------------------------------------------------------------------- the LLM planner
@@ -247,8 +288,9 @@ class MonitorAnswer(_Answer):
 
 def _demo_example(demo_plan: DemoTaskPlan) -> str:
     lines = [f"- {s.to_pddl()}" + (f" params {s.params}" if s.params else "") for s in demo_plan.steps]
-    conditions = [f"- {c.skill}{f' [{c.variant}]' if c.variant else ''}: {c.active.source.strip()}"
-                  for c in demo_plan.conditions]
+    conditions = [
+        f"- {c.skill}{f' [{c.variant}]' if c.variant else ''}: {c.active.source.strip()}" for c in demo_plan.conditions
+    ]
     return "\n".join(["Demonstrated skill sequence:", *lines, "Learned success conditions:", *conditions])
 
 
@@ -296,36 +338,54 @@ class LLMPlanner(_FromDemonstration):
             if reason is None:
                 return answer, rejected
             rejected.append(reason)
-            messages = [*messages, assistant(answer.model_dump_json()),
-                        user(PROMPTS.render("plan_rejected", reason=reason))]
-        raise PlanningFailed(f"the LLM planner ({self.name}) gave no valid plan in {self.max_rounds} round(s); "
-                             f"nothing was executed", tuple(rejected))
+            messages = [
+                *messages,
+                assistant(answer.model_dump_json()),
+                user(PROMPTS.render("plan_rejected", reason=reason)),
+            ]
+        raise PlanningFailed(
+            f"the LLM planner ({self.name}) gave no valid plan in {self.max_rounds} round(s); nothing was executed",
+            tuple(rejected),
+        )
 
     def plan(self, scene: Scene, image: np.ndarray | None = None) -> Plan:
         started = time.perf_counter()
         problem = self.problem(scene)
         request = PROMPTS.render(
-            "plan_request", task_description=self.demo_plan.task_description or self.demo_plan.task,
-            example=_demo_example(self.demo_plan), scene=_scene_text(scene), description=scene.description,
+            "plan_request",
+            task_description=self.demo_plan.task_description or self.demo_plan.task,
+            example=_demo_example(self.demo_plan),
+            scene=_scene_text(scene),
+            description=scene.description,
             goal=" ".join(g.to_pddl() for g in problem.goal),
-            image_note="The image shows the new scene from the third-person camera." if image is not None
-            else "No camera image of the new scene is available.")
-        messages = [system(PROMPTS.render("plan_system", domain=self.domain.to_pddl())),
-                    user(request, *([image] if image is not None else []))]
+            image_note="The image shows the new scene from the third-person camera."
+            if image is not None
+            else "No camera image of the new scene is available.",
+        )
+        messages = [
+            system(PROMPTS.render("plan_system", domain=self.domain.to_pddl())),
+            user(request, *([image] if image is not None else [])),
+        ]
         answer, rejected = self._ask("plan", messages, PlanAnswer, lambda a: self._check(scene, None, a.steps))
         grounded = [s.grounded() for s in answer.steps]
         return self._plan(scene, grounded, started, rejected, {i: s.params for i, s in enumerate(answer.steps)})
 
-    def next_step(self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord],
-                  remaining: Sequence[PlanStep]) -> StepDecision:
+    def next_step(
+        self, scene: Scene, state: AbstractState, history: Sequence[SkillRecord], remaining: Sequence[PlanStep]
+    ) -> StepDecision:
         last = history[-1]
         if last.ok and self.remaining_invalid(scene, state, remaining) is None:
             return StepDecision("continue")
         request = PROMPTS.render(
-            "monitor_request", step=last.step, outcome=last.outcome, message=last.message or "-",
-            diagnosis=last.diagnosis or "-", state=" ".join(state.describe()) or "(nothing)",
+            "monitor_request",
+            step=last.step,
+            outcome=last.outcome,
+            message=last.message or "-",
+            diagnosis=last.diagnosis or "-",
+            state=" ".join(state.describe()) or "(nothing)",
             remaining="\n".join(f"- {s}" for s in remaining) or "(none)",
-            goal=" ".join(g.to_pddl() for g in state.goal))
+            goal=" ".join(g.to_pddl() for g in state.goal),
+        )
         messages = [system(PROMPTS.render("plan_system", domain=self.domain.to_pddl())), user(request)]
 
         def check(answer: MonitorAnswer) -> str | None:
@@ -338,16 +398,31 @@ class LLMPlanner(_FromDemonstration):
         try:
             answer, _ = self._ask("monitor", messages, MonitorAnswer, check)
         except (PlanningFailed, LLMError) as err:  # the robot stops where it is: no unchecked step runs
-            return StepDecision("abort", f"{last.step} returned {last.outcome}; the LLM planner gave no decision: {err}")
+            return StepDecision(
+                "abort", f"{last.step} returned {last.outcome}; the LLM planner gave no decision: {err}"
+            )
         if answer.decision in ("continue", "abort"):
             return StepDecision(answer.decision, answer.reason)
-        steps = tuple(ground_steps(self.library, self.demo_plan, scene, [s.grounded() for s in answer.steps],
-                                   {i: s.params for i, s in enumerate(answer.steps)}))
+        steps = tuple(
+            ground_steps(
+                self.library,
+                self.demo_plan,
+                scene,
+                [s.grounded() for s in answer.steps],
+                {i: s.params for i, s in enumerate(answer.steps)},
+            )
+        )
         return StepDecision(answer.decision, answer.reason, steps)
 
 
-def make_planner(spec: str, demo_plan: DemoTaskPlan, *, engine: str = "auto", llm: LLMConfig | None = None,
-                 max_rounds: int = DEFAULT_MAX_ROUNDS) -> Planner:
+def make_planner(
+    spec: str,
+    demo_plan: DemoTaskPlan,
+    *,
+    engine: str = "auto",
+    llm: LLMConfig | None = None,
+    max_rounds: int = DEFAULT_MAX_ROUNDS,
+) -> Planner:
     """`symbolic` -> SymbolicPlanner; `llm:MODEL` -> LLMPlanner on `llm` (default: from the environment)."""
     reasoner = parse_reasoner_spec(spec)
     if reasoner.kind == "symbolic":
@@ -361,5 +436,10 @@ def planner_for(plan: Plan, spec: str | None = None, *, llm: LLMConfig | None = 
     with another reasoner instead (its settings then take their defaults)."""
     same = spec is None or spec == plan.provenance.reasoner
     settings = plan.provenance if same else PlanProvenance(reasoner=spec)
-    return make_planner(spec or plan.provenance.reasoner, plan.demonstration, llm=llm,
-                        engine=settings.engine or "auto", max_rounds=settings.max_rounds or DEFAULT_MAX_ROUNDS)
+    return make_planner(
+        spec or plan.provenance.reasoner,
+        plan.demonstration,
+        llm=llm,
+        engine=settings.engine or "auto",
+        max_rounds=settings.max_rounds or DEFAULT_MAX_ROUNDS,
+    )

@@ -13,7 +13,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from lemmo.pddl.domain import Atom, Domain
-from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import Problem
 from lemmo.pddl.validate import apply, bind
 
@@ -58,8 +58,9 @@ def perceived(state: AbstractState, domain: Domain, problem: Problem, observed: 
     seen = {Atom.parse(a) for a in observed}
     facts = set(state.facts)
     for atom in sorted(a for a in state.facts if a.predicate == "grasped" and a not in seen):
-        released = after_skill(AbstractState(frozenset(facts), state.goal), domain, problem,
-                               GroundedSkill("release", atom.args))
+        released = after_skill(
+            AbstractState(frozenset(facts), state.goal), domain, problem, GroundedSkill("release", atom.args)
+        )
         facts = set(released.facts)
     facts = {a for a in facts if a.predicate not in PERCEIVED} | {a for a in seen if a.predicate in PERCEIVED}
     return AbstractState(frozenset(facts), state.goal)

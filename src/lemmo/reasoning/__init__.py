@@ -1,4 +1,4 @@
 """Reasoning about a demonstration: the stages that turn skills, key frames and F/T signals into a task plan.
 
-`lemmo.reasoning.sandbox` checks and runs the success conditions a reasoner writes as source text.
+`lemmo.conditions.sandbox` checks and runs the success conditions a reasoner writes as source text.
 """

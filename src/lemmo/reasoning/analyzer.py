@@ -17,14 +17,14 @@ from pathlib import Path
 
 from lemmo.demonstration import Demonstration, load
 from lemmo.pddl.domain import Domain
-from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.reasoning import recognition
-from lemmo.reasoning.abstract_state import observe
-from lemmo.reasoning.conditions import ConditionSlot, slots
+from lemmo.reasoning.condition_source import ConditionSlot, slots
 from lemmo.reasoning.demo_plan import DemoStep, DemoTaskPlan, LearnedCondition, Provenance, StageUsage
 from lemmo.reasoning.errors import ReasoningError
 from lemmo.reasoning.frames import key_frames, uniform_times
+from lemmo.reasoning.observed_state import observe
 from lemmo.reasoning.reasoner import Reasoner, SkillEvidence
 from lemmo.reasoning.signals import resistance, track
 from lemmo.skills.library import SkillLibrary
@@ -63,7 +63,9 @@ def analyze(
         where = str(d.path) if d.path else "(in memory)"
         scene = d.meta.scene
         if scene is None:
-            raise ReasoningError(f"{where}: meta.scene: missing; the analyzer needs the scene the demonstration was recorded in")
+            raise ReasoningError(
+                f"{where}: meta.scene: missing; the analyzer needs the scene the demonstration was recorded in"
+            )
 
         started = time.perf_counter()
         say(f"translate: library '{lib.NAME}' -> PDDL domain ({reasoner.name})")
@@ -89,8 +91,10 @@ def analyze(
         durations["conditions"] = time.perf_counter() - started
 
     used = reasoner.usage()
-    stages = {name: used.get(name, StageUsage()).model_copy(update={"duration_s": round(durations[name], 4)})
-              for name in durations}
+    stages = {
+        name: used.get(name, StageUsage()).model_copy(update={"duration_s": round(durations[name], 4)})
+        for name in durations
+    }
     return DemoTaskPlan(
         task=scene.task, task_description=d.meta.task_description or scene.description,
         library=library if isinstance(library, str) else lib.NAME, domain_pddl=domain.to_pddl(),
@@ -100,11 +104,23 @@ def analyze(
     )  # fmt: skip
 
 
-def _evidence(d: Demonstration, lib: type[SkillLibrary], domain: Domain, ablation: str,
-              segmentation: Segmentation | None, say: Progress) -> SkillEvidence:
+def _evidence(
+    d: Demonstration,
+    lib: type[SkillLibrary],
+    domain: Domain,
+    ablation: str,
+    segmentation: Segmentation | None,
+    say: Progress,
+) -> SkillEvidence:
     scene = d.meta.scene
-    base = dict(library=lib, domain=domain, scene=scene, task_description=d.meta.task_description or scene.description,
-                object_descriptions=d.meta.object_descriptions or {o.name: o.description for o in scene.objects if o.description})
+    base = dict(
+        library=lib,
+        domain=domain,
+        scene=scene,
+        task_description=d.meta.task_description or scene.description,
+        object_descriptions=d.meta.object_descriptions
+        or {o.name: o.description for o in scene.objects if o.description},
+    )
     if ablation == "D":
         return SkillEvidence(**base)
     if segmentation is None:
@@ -126,12 +142,16 @@ def _check_segmentation(d: Demonstration, segmentation: Segmentation) -> None:
     streams and its key timestamps lie within the recording."""
     where = str(d.path) if d.path else "(in memory)"
     if set(segmentation.sensors) != set(d.tactile):
-        raise ReasoningError(f"segmentation: sensors {sorted(segmentation.sensors)}, but {where} has the tactile "
-                             f"streams {sorted(d.tactile)}: it is the segmentation of another demonstration")
+        raise ReasoningError(
+            f"segmentation: sensors {sorted(segmentation.sensors)}, but {where} has the tactile "
+            f"streams {sorted(d.tactile)}: it is the segmentation of another demonstration"
+        )
     outside = [t for t in segmentation.key_timestamps_s if not d.t_start_s - 1e-6 <= t <= d.t_end_s + 1e-6]
     if outside:
-        raise ReasoningError(f"segmentation: key timestamps {outside[:3]} s lie outside {where}'s recording "
-                             f"({d.t_start_s:.3f}-{d.t_end_s:.3f} s): it is the segmentation of another demonstration")
+        raise ReasoningError(
+            f"segmentation: key timestamps {outside[:3]} s lie outside {where}'s recording "
+            f"({d.t_start_s:.3f}-{d.t_end_s:.3f} s): it is the segmentation of another demonstration"
+        )
 
 
 def _segment_step(lib: type[SkillLibrary], scene, slot: ConditionSlot, steps: list[DemoStep]) -> DemoStep | None:
@@ -158,17 +178,32 @@ def _segment_step(lib: type[SkillLibrary], scene, slot: ConditionSlot, steps: li
     return chosen
 
 
-def _condition(d: Demonstration, lib: type[SkillLibrary], domain: Domain, reasoner: Reasoner, slot: ConditionSlot,
-               steps: list[DemoStep], ablation: str, say: Progress) -> LearnedCondition:
+def _condition(
+    d: Demonstration,
+    lib: type[SkillLibrary],
+    domain: Domain,
+    reasoner: Reasoner,
+    slot: ConditionSlot,
+    steps: list[DemoStep],
+    ablation: str,
+    say: Progress,
+) -> LearnedCondition:
     initial = reasoner.initial_condition(lib, domain, slot)
-    learned = LearnedCondition(skill=slot.skill, variant=slot.variant, signal=initial.signal, initial=initial.version,
-                               rationale=initial.rationale)
+    learned = LearnedCondition(
+        skill=slot.skill,
+        variant=slot.variant,
+        signal=initial.signal,
+        initial=initial.version,
+        rationale=initial.rationale,
+    )
     if ablation in ("C", "D"):
         return learned
     step = _segment_step(lib, d.meta.scene, slot, steps)
     if step is None:
         say(f"conditions: {slot.name}: no demonstrated segment; the initial condition stays")
-        return learned.model_copy(update={"rationale": f"{initial.rationale}; not seen in the demonstration, not updated"})
+        return learned.model_copy(
+            update={"rationale": f"{initial.rationale}; not seen in the demonstration, not updated"}
+        )
     kind = "torque" if initial.signal == "resistance_torque_nm" else "force"
     robots = [step.robot] if step.robot else sorted(d.wrench)
     signals = [s for s in (resistance(d, r, step.start_s, step.end_s, kind) for r in robots) if s is not None]

@@ -7,7 +7,7 @@ provenance. Both reasoners write it; everything downstream reads only it. Layout
 
 from __future__ import annotations
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any, Literal
 
@@ -98,7 +98,7 @@ class Provenance(_Model):
     ablation: Ablation = "none"
     demonstration: str | None = Field(default=None, description="the demonstration file analyzed (None under D)")
     stages: dict[str, StageUsage] = Field(default_factory=dict, description="per stage: translate, skills, conditions")
-    created_utc: str = Field(default_factory=lambda: datetime.now(timezone.utc).isoformat(timespec="seconds"))
+    created_utc: str = Field(default_factory=lambda: datetime.now(UTC).isoformat(timespec="seconds"))
     lemmo_version: str = __version__
 
 

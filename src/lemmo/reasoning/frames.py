@@ -44,8 +44,9 @@ def project(calibration: CameraCalibration, points_m: np.ndarray) -> np.ndarray:
     return pixels
 
 
-def annotate(image: np.ndarray, calibration: CameraCalibration, scene: Scene | None, t_s: float,
-             statuses: dict[str, str] | None) -> np.ndarray:
+def annotate(
+    image: np.ndarray, calibration: CameraCalibration, scene: Scene | None, t_s: float, statuses: dict[str, str] | None
+) -> np.ndarray:
     """A copy of `image` with each placed object's name at its projected position and the statuses on top."""
     out = np.ascontiguousarray(np.asarray(image, dtype=np.uint8).copy())
     placed = [o for o in (scene.objects if scene else []) if hasattr(o, "position")]
@@ -55,7 +56,16 @@ def annotate(image: np.ndarray, calibration: CameraCalibration, scene: Scene | N
             if np.isfinite(u) and np.isfinite(v):
                 centre = (int(round(u * sx)), int(round(v * sy)))
                 cv2.circle(out, centre, 3, _LABEL, -1)
-                cv2.putText(out, obj.name, (centre[0] + 4, centre[1] - 4), cv2.FONT_HERSHEY_SIMPLEX, 0.35, _LABEL, 1, cv2.LINE_AA)
+                cv2.putText(
+                    out,
+                    obj.name,
+                    (centre[0] + 4, centre[1] - 4),
+                    cv2.FONT_HERSHEY_SIMPLEX,
+                    0.35,
+                    _LABEL,
+                    1,
+                    cv2.LINE_AA,
+                )
     lines = [f"t = {t_s:.2f} s"]
     if statuses is not None:
         lines += [f"{robot}: {status}" for robot, status in sorted(statuses.items())]
@@ -69,17 +79,23 @@ def frame_index(t_frames_s: np.ndarray, t_s: float) -> int:
     return int(min(np.searchsorted(t_frames_s, t_s - 1e-9), len(t_frames_s) - 1))
 
 
-def key_frames(demo, times_s: list[float], statuses: list[dict[str, str] | None], camera: str | None = None) -> list[KeyFrame]:
+def key_frames(
+    demo, times_s: list[float], statuses: list[dict[str, str] | None], camera: str | None = None
+) -> list[KeyFrame]:
     """Annotated frames of `camera` (default: the demonstration's first) at `times_s`, statuses one per time."""
     if not demo.cameras:
         raise ReasoningError(f"{demo.path or '(in memory)'}: camera: no camera stream; key frames need one")
     name = camera or sorted(demo.cameras)[0]
     if name not in demo.cameras:
-        raise ReasoningError(f"{demo.path or '(in memory)'}: camera/{name}: no such stream; cameras: {sorted(demo.cameras)}")
+        raise ReasoningError(
+            f"{demo.path or '(in memory)'}: camera/{name}: no such stream; cameras: {sorted(demo.cameras)}"
+        )
     calibration = demo.meta.cameras.get(name)
     if calibration is None:
-        raise ReasoningError(f"{demo.path or '(in memory)'}: meta.cameras.{name}: missing calibration; "
-                             "key frames are annotated by projecting the scene through it")
+        raise ReasoningError(
+            f"{demo.path or '(in memory)'}: meta.cameras.{name}: missing calibration; "
+            "key frames are annotated by projecting the scene through it"
+        )
     stream = demo.cameras[name]
     t_frames = np.asarray(stream.t_s)
     frames = []

@@ -13,20 +13,20 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
+from lemmo.conditions.sandbox import SandboxError, allowed_interface
 from lemmo.errors import LemmoError
 from lemmo.llm import LLMClient, LLMConfig, Message, system, user
 from lemmo.llm.prompts import PromptLibrary
 from lemmo.pddl.domain import Domain
 from lemmo.pddl.errors import PddlError
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.reader import parse_domain
 from lemmo.pddl.validate import bind
-from lemmo.pddl.plan import GroundedSkill
-from lemmo.reasoning.conditions import ConditionSlot, version, with_thresholds
+from lemmo.reasoning.condition_source import ConditionSlot, version, with_thresholds
 from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
 from lemmo.reasoning.plots import signal_png
 from lemmo.reasoning.reasoner import InitialCondition, SkillEvidence
-from lemmo.reasoning.sandbox import SandboxError, allowed_interface
 from lemmo.reasoning.signals import ResistanceSignal
 from lemmo.skills.library import SkillLibrary
 
@@ -113,22 +113,36 @@ class LLMReasoner:
 
     def skill_sequence(self, evidence: SkillEvidence) -> list[DemoStep]:
         scene = evidence.scene
-        objects = "\n".join(f"- {o.name} ({o.type}{f', {o.kind}' if getattr(o, 'kind', None) else ''})"
-                            f"{': ' + evidence.object_descriptions[o.name] if o.name in evidence.object_descriptions else ''}"
-                            for o in scene.objects)
+        objects = "\n".join(
+            f"- {o.name} ({o.type}{f', {o.kind}' if getattr(o, 'kind', None) else ''})"
+            f"{': ' + evidence.object_descriptions[o.name] if o.name in evidence.object_descriptions else ''}"
+            for o in scene.objects
+        )
         frames = evidence.frames
         if frames:
-            lines = [f"The demonstration was segmented into {len(frames)} events; image k below is the camera frame "
-                     "at event k, with the scene objects labelled on it."]
+            lines = [
+                f"The demonstration was segmented into {len(frames)} events; image k below is the camera frame "
+                "at event k, with the scene objects labelled on it."
+            ]
             for k, frame in enumerate(frames, start=1):
-                status = ("statuses: " + ", ".join(f"{r}: {s}" for r, s in sorted(frame.statuses.items()))
-                          if frame.statuses is not None else "status not available")
+                status = (
+                    "statuses: " + ", ".join(f"{r}: {s}" for r, s in sorted(frame.statuses.items()))
+                    if frame.statuses is not None
+                    else "status not available"
+                )
                 lines.append(f"- event {k} at t = {frame.t_s:.2f} s; {status}")
             evidence_text = "\n".join(lines)
         else:
-            evidence_text = "No demonstration is available: give the skill sequence that performs the task in this scene."
-        text = PROMPTS.render("skills", task=evidence.task_description or scene.description, objects=objects,
-                              domain=evidence.domain.to_pddl(), evidence=evidence_text)
+            evidence_text = (
+                "No demonstration is available: give the skill sequence that performs the task in this scene."
+            )
+        text = PROMPTS.render(
+            "skills",
+            task=evidence.task_description or scene.description,
+            objects=objects,
+            domain=evidence.domain.to_pddl(),
+            evidence=evidence_text,
+        )
         problem = problem_from_scene(scene, evidence.domain, evidence.library)
 
         def validate(answer: SkillSequenceAnswer) -> str | None:
@@ -136,12 +150,16 @@ class LLMReasoner:
             names = {o.name for o in scene.objects}
             for i, step in enumerate(answer.steps, start=1):
                 if evidence.domain.action(step.skill) is None:
-                    problems.append(f"step {i}: unknown skill '{step.skill}' (skills: "
-                                    f"{', '.join(a.name for a in evidence.domain.actions)})")
+                    problems.append(
+                        f"step {i}: unknown skill '{step.skill}' (skills: "
+                        f"{', '.join(a.name for a in evidence.domain.actions)})"
+                    )
                     continue
                 for role, obj in (("target", step.target), ("env_object", step.env_object)):
                     if obj is not None and obj not in names:
-                        problems.append(f"step {i}: {role} '{obj}' is not an object of the scene ({', '.join(sorted(names))})")
+                        problems.append(
+                            f"step {i}: {role} '{obj}' is not an object of the scene ({', '.join(sorted(names))})"
+                        )
                 args = (step.target, *([step.env_object] if step.env_object else []))
                 bound = bind(evidence.domain, problem, GroundedSkill(step.skill, args))
                 if isinstance(bound, str) and not problems:
@@ -158,19 +176,33 @@ class LLMReasoner:
         for step in answer.steps:
             frame = frames[step.event - 1] if frames and step.event else None
             nxt = frames[step.event].t_s if frame and step.event < len(frames) else evidence.end_s
-            steps.append(DemoStep(skill=step.skill, target=step.target, context=step.env_object,
-                                  start_s=frame.t_s if frame else None, end_s=nxt if frame else None,
-                                  status=", ".join(f"{r}: {s}" for r, s in sorted(frame.statuses.items()))
-                                  if frame and frame.statuses else None))
+            steps.append(
+                DemoStep(
+                    skill=step.skill,
+                    target=step.target,
+                    context=step.env_object,
+                    start_s=frame.t_s if frame else None,
+                    end_s=nxt if frame else None,
+                    status=", ".join(f"{r}: {s}" for r, s in sorted(frame.statuses.items()))
+                    if frame and frame.statuses
+                    else None,
+                )
+            )
         return steps
 
     # --- conditions ---
 
     def initial_condition(self, library: type[SkillLibrary], domain: Domain, slot: ConditionSlot) -> InitialCondition:
         spec = library.spec(slot.skill)
-        text = PROMPTS.render("condition_initial", skill=slot.skill, variant=f" (variant {slot.variant})" if slot.variant else "",
-                              domain=domain.to_pddl(), doc=spec.doc or "(none)", default=str(slot.default),
-                              interface=allowed_interface())
+        text = PROMPTS.render(
+            "condition_initial",
+            skill=slot.skill,
+            variant=f" (variant {slot.variant})" if slot.variant else "",
+            domain=domain.to_pddl(),
+            doc=spec.doc or "(none)",
+            default=str(slot.default),
+            interface=allowed_interface(),
+        )
         checked: dict[str, ConditionVersion] = {}
 
         def validate(answer: ConditionAnswer) -> str | None:
@@ -187,10 +219,18 @@ class LLMReasoner:
         answer = self._ask("conditions", [system(SYSTEM), user(text)], ConditionAnswer, validate)
         return InitialCondition(checked["version"], answer.signal, answer.rationale)
 
-    def update_condition(self, slot: ConditionSlot, initial: InitialCondition, signal: ResistanceSignal) -> ConditionVersion:
+    def update_condition(
+        self, slot: ConditionSlot, initial: InitialCondition, signal: ResistanceSignal
+    ) -> ConditionVersion:
         variant = f" (variant {slot.variant})" if slot.variant else ""
-        text = PROMPTS.render("condition_update", signal=signal.name, skill=slot.skill, variant=variant,
-                              source=initial.version.source, names=", ".join(sorted(initial.version.thresholds)))
+        text = PROMPTS.render(
+            "condition_update",
+            signal=signal.name,
+            skill=slot.skill,
+            variant=variant,
+            source=initial.version.source,
+            names=", ".join(sorted(initial.version.thresholds)),
+        )
         plot = signal_png(signal, f"{slot.skill}{variant}: {signal.name}", initial.version.thresholds)
         updated: dict[str, ConditionVersion] = {}
 
@@ -207,7 +247,12 @@ class LLMReasoner:
     def usage(self) -> dict[str, StageUsage]:
         out = {}
         for stage, used in self.client.ledger.stages.items():
-            out[stage] = StageUsage(requests=used.requests, prompt_tokens=used.prompt_tokens,
-                                    completion_tokens=used.completion_tokens, images=used.images,
-                                    cache_hits=used.cache_hits, prompt_hashes=self._hashes.get(stage, []))
+            out[stage] = StageUsage(
+                requests=used.requests,
+                prompt_tokens=used.prompt_tokens,
+                completion_tokens=used.completion_tokens,
+                images=used.images,
+                cache_hits=used.cache_hits,
+                prompt_hashes=self._hashes.get(stage, []),
+            )
         return out

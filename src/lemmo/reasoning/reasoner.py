@@ -13,10 +13,10 @@ from typing import Protocol
 
 from lemmo.llm import LLMConfig, parse_reasoner_spec
 from lemmo.pddl.domain import Domain
-from lemmo.reasoning.abstract_state import AbstractState
-from lemmo.reasoning.conditions import ConditionSlot
+from lemmo.reasoning.condition_source import ConditionSlot
 from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
 from lemmo.reasoning.frames import KeyFrame
+from lemmo.reasoning.observed_state import ObservedState
 from lemmo.reasoning.signals import ResistanceSignal, Track
 from lemmo.scene.model import Scene
 from lemmo.skills.library import SkillLibrary
@@ -34,7 +34,7 @@ class SkillEvidence:
     task_description: str
     object_descriptions: dict[str, str]
     frames: list[KeyFrame] = field(default_factory=list)
-    states: list[AbstractState] = field(default_factory=list)  # the start state, then one per frame
+    states: list[ObservedState] = field(default_factory=list)  # the start state, then one per frame
     end_s: float | None = None
     tracks: Callable[[str, float, float], Track] | None = None
 
@@ -60,9 +60,13 @@ class Reasoner(Protocol):
 
     def skill_sequence(self, evidence: SkillEvidence) -> list[DemoStep]: ...
 
-    def initial_condition(self, library: type[SkillLibrary], domain: Domain, slot: ConditionSlot) -> InitialCondition: ...
+    def initial_condition(
+        self, library: type[SkillLibrary], domain: Domain, slot: ConditionSlot
+    ) -> InitialCondition: ...
 
-    def update_condition(self, slot: ConditionSlot, initial: InitialCondition, signal: ResistanceSignal) -> ConditionVersion: ...
+    def update_condition(
+        self, slot: ConditionSlot, initial: InitialCondition, signal: ResistanceSignal
+    ) -> ConditionVersion: ...
 
     def usage(self) -> dict[str, StageUsage]:
         """Requests, tokens, images, cache hits and prompt hashes per stage (durations are the analyzer's)."""

@@ -36,15 +36,15 @@ from typing import Literal as TypingLiteral
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from lemmo.conditions.builtin import FORCE_SIGNAL, TORQUE_SIGNAL, ThresholdCondition
 from lemmo.pddl.domain import Action, Atom, Domain, Literal
-from lemmo.pddl.plan import GroundedSkill
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import Problem
 from lemmo.pddl.validate import apply, bind, unmet_preconditions
-from lemmo.reasoning.abstract_state import AbstractState, HandState, nearest_object
 from lemmo.reasoning.demo_plan import LearnedPrecondition
+from lemmo.reasoning.observed_state import HandState, ObservedState, nearest_object
 from lemmo.reasoning.signals import Track
 from lemmo.scene.model import Scene
-from lemmo.skills.conditions import FORCE_SIGNAL, TORQUE_SIGNAL, ThresholdCondition
 from lemmo.skills.library import SkillLibrary
 
 Kind = TypingLiteral["grasp", "release", "force", "torque", "move"]
@@ -76,7 +76,7 @@ class RecognizedStep:
     observation: Observation | None  # None: inferred to fill a gap
 
 
-def acting_hands(states: list[AbstractState]) -> list[str]:
+def acting_hands(states: list[ObservedState]) -> list[str]:
     """Robots whose grasp changes over the states and that hold nothing at the start; a hand that already holds
     something when the demonstration starts holds it as set-up (the cable's leader carries the cable, and takes it
     again further along when it runs short: that regrasp is part of its carry, not a skill of the domain's one
@@ -144,7 +144,7 @@ def turns(hand: Track) -> list[tuple[float, float]]:
     return [(start, end) for start, end, angle in spans if angle >= MIN_TURN_RAD]
 
 
-def _held_spans(states: list[AbstractState], robot: str, end_s: float) -> list[tuple[float, float]]:
+def _held_spans(states: list[ObservedState], robot: str, end_s: float) -> list[tuple[float, float]]:
     """(start_s, end_s) of each stretch between consecutive states over which the robot holds something."""
     spans: list[tuple[float, float]] = []
     for k in range(1, len(states)):
@@ -158,30 +158,38 @@ def _held_spans(states: list[AbstractState], robot: str, end_s: float) -> list[t
     return spans
 
 
-def _turn_observations(states: list[AbstractState], acting: list[str], end_s: float,
-                       tracks: Callable[[str, float, float], Track], scene: Scene | None) -> list[Observation]:
+def _turn_observations(
+    states: list[ObservedState],
+    acting: list[str],
+    end_s: float,
+    tracks: Callable[[str, float, float], Track],
+    scene: Scene | None,
+) -> list[Observation]:
     """A torque observation for each turn of an acting hand while it holds, at the object it turns at."""
     found = []
     for robot in acting:
         for start_s, until_s in _held_spans(states, robot, end_s):
             for t0, t1 in turns(tracks(robot, start_s, until_s)):
-                found.append(Observation(t0, t1, robot, "torque", nearest_object(scene, tracks(robot, t0, t1).position_m[-1])))
+                found.append(
+                    Observation(t0, t1, robot, "torque", nearest_object(scene, tracks(robot, t0, t1).position_m[-1]))
+                )
     return found
 
 
-def _until(states: list[AbstractState], k: int, robot: str, end_s: float) -> float:
+def _until(states: list[ObservedState], k: int, robot: str, end_s: float) -> float:
     """When the robot's own state at `states[k]` ends: the next state where its status or grasp differs (a key
     timestamp of the other hand does not end it), else `end_s`."""
     here = states[k].hands[robot]
-    for later in states[k + 1:]:
+    for later in states[k + 1 :]:
         hand = later.hands[robot]
         if (hand.status, _held(hand)) != (here.status, _held(here)):
             return later.t_s
     return end_s
 
 
-def _carry(states: list[AbstractState], k: int, robot: str, tracks: Callable[[str, float, float], Track],
-           scene: Scene | None) -> tuple[float, float]:
+def _carry(
+    states: list[ObservedState], k: int, robot: str, tracks: Callable[[str, float, float], Track], scene: Scene | None
+) -> tuple[float, float]:
     """(start_s, end_s) of the motion that brought a holding hand from the object it was at (or none) to the one it
     is at in `states[k]`: the hand's motion pieces since it last was at the old object (since the run of held
     states at the old place began, when it was at none); the carry happens long before the other hand's next event
@@ -199,8 +207,9 @@ def _carry(states: list[AbstractState], k: int, robot: str, tracks: Callable[[st
     return (pieces[0][0], pieces[-1][1]) if pieces else (states[k].t_s, states[k].t_s)
 
 
-def observations(states: list[AbstractState], end_s: float, tracks: Callable[[str, float, float], Track],
-                 scene: Scene | None) -> list[Observation]:
+def observations(
+    states: list[ObservedState], end_s: float, tracks: Callable[[str, float, float], Track], scene: Scene | None
+) -> list[Observation]:
     """Observations between consecutive abstract states (see the module docstring); `states[0]` is the start. Each
     observation lasts until the hand's own state changes."""
     acting = acting_hands(states)
@@ -281,8 +290,9 @@ class _Stepper:
         action, binding = self.bound[step]
         return apply(action, binding, state)
 
-    def shortest(self, state: frozenset[Atom], done: Callable[[frozenset[Atom]], GroundedSkill | bool | None],
-                 depth: int) -> list[GroundedSkill] | None:
+    def shortest(
+        self, state: frozenset[Atom], done: Callable[[frozenset[Atom]], GroundedSkill | bool | None], depth: int
+    ) -> list[GroundedSkill] | None:
         """Breadth-first: the fewest steps after which `done(state)` is truthy (a final skill, or True)."""
         queue: deque[tuple[frozenset[Atom], list[GroundedSkill]]] = deque([(state, [])])
         seen = {state}
@@ -304,7 +314,9 @@ class _Stepper:
         return None
 
 
-def candidates(observation: Observation, kinds: dict[str, set[str]], domain: Domain, steps: Iterable[GroundedSkill]) -> list[GroundedSkill]:
+def candidates(
+    observation: Observation, kinds: dict[str, set[str]], domain: Domain, steps: Iterable[GroundedSkill]
+) -> list[GroundedSkill]:
     """Grounded skills that fit an observation: its kind, and its object where the skill has a contextual object."""
     fitting = [s for s in steps if observation.kind in kinds.get(s.name, set())]
 
@@ -312,7 +324,9 @@ def candidates(observation: Observation, kinds: dict[str, set[str]], domain: Dom
         return len(domain.action(step.name).parameters) > 1
 
     if observation.kind in ("move", "torque") or observation.toward_context:
-        with_context = [s for s in fitting if has_context(s) and (observation.near is None or s.args[1] == observation.near)]
+        with_context = [
+            s for s in fitting if has_context(s) and (observation.near is None or s.args[1] == observation.near)
+        ]
         return with_context or fitting
     if observation.kind == "force":
         return [s for s in fitting if not has_context(s)] or fitting
@@ -328,7 +342,9 @@ def _at_hand(step: GroundedSkill, observation: Observation, state: frozenset[Ato
     return 1 if step.args[0] == near else 2
 
 
-def recognize(domain: Domain, problem: Problem, library: type[SkillLibrary], observed: list[Observation]) -> list[RecognizedStep]:
+def recognize(
+    domain: Domain, problem: Problem, library: type[SkillLibrary], observed: list[Observation]
+) -> list[RecognizedStep]:
     """The skill sequence that explains the observations in order, gaps filled by the shortest skill sequences."""
     stepper = _Stepper(domain, problem)
     kinds = skill_kinds(library)
@@ -336,7 +352,7 @@ def recognize(domain: Domain, problem: Problem, library: type[SkillLibrary], obs
     steps: list[RecognizedStep] = []
     for obs in observed:
         options = sorted(candidates(obs, kinds, domain, stepper.bound), key=lambda c: _at_hand(c, obs, state))
-        path = stepper.shortest(state, lambda s: next((c for c in options if stepper.applicable(c, s)), None), MAX_GAP)
+        path = stepper.shortest(state, lambda s: next((c for c in options if stepper.applicable(c, s)), None), MAX_GAP)  # noqa: B023 - used within this iteration
         if path is None:
             continue  # nothing in the domain explains it from here: a spurious observation
         for step in path[:-1]:
@@ -395,7 +411,9 @@ def _implied(stepper: _Stepper, sequence: list[GroundedSkill], at: list[int], ac
         binding = {p.name: obj for p, obj in zip(action.parameters, sequence[i].args)}
         atom = literal.ground(binding).atom
         touched = _touching(stepper, atom)
-        if not any(_touching(stepper, pre.ground(binding).atom) == touched for pre in action.precondition if pre.positive):
+        if not any(
+            _touching(stepper, pre.ground(binding).atom) == touched for pre in action.precondition if pre.positive
+        ):
             return False
     return True
 

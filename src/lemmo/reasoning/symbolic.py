@@ -13,7 +13,7 @@ from lemmo.pddl.planner import solve
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.reasoning import recognition, thresholds
-from lemmo.reasoning.conditions import ConditionSlot, peak_drop_source, threshold_source, version, with_thresholds
+from lemmo.reasoning.condition_source import ConditionSlot, peak_drop_source, threshold_source, version, with_thresholds
 from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
 from lemmo.reasoning.reasoner import InitialCondition, SkillEvidence
 from lemmo.reasoning.signals import ResistanceSignal
@@ -36,9 +36,12 @@ class SymbolicReasoner:
     def skill_sequence(self, evidence: SkillEvidence) -> list[DemoStep]:
         problem = problem_from_scene(evidence.scene, evidence.domain, evidence.library)
         if not evidence.has_demonstration:
-            return [DemoStep(skill=s.name, target=s.args[0], context=(s.args[1] if len(s.args) > 1 else None),
-                             observed=False)
-                    for s in solve(evidence.domain, problem)]
+            return [
+                DemoStep(
+                    skill=s.name, target=s.args[0], context=(s.args[1] if len(s.args) > 1 else None), observed=False
+                )
+                for s in solve(evidence.domain, problem)
+            ]
         observed = recognition.observations(evidence.states, evidence.end_s, evidence.tracks, evidence.scene)
         steps = []
         for found in recognition.recognize(evidence.domain, problem, evidence.library, observed):
@@ -53,10 +56,13 @@ class SymbolicReasoner:
         return steps
 
     def initial_condition(self, library: type[SkillLibrary], domain: Domain, slot: ConditionSlot) -> InitialCondition:
-        return InitialCondition(version(threshold_source(slot), slot.name), slot.signal,
-                                f"the library's default, {slot.default}")
+        return InitialCondition(
+            version(threshold_source(slot), slot.name), slot.signal, f"the library's default, {slot.default}"
+        )
 
-    def update_condition(self, slot: ConditionSlot, initial: InitialCondition, signal: ResistanceSignal) -> ConditionVersion:
+    def update_condition(
+        self, slot: ConditionSlot, initial: InitialCondition, signal: ResistanceSignal
+    ) -> ConditionVersion:
         if slot.rises:
             placed = thresholds.rise(signal.t_s, signal.values)
             (name,) = initial.version.thresholds

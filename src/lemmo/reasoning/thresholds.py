@@ -92,13 +92,14 @@ def drop(t_s: np.ndarray, values: np.ndarray, margin: float = DROP_MARGIN) -> Pl
     f = smoothed(t_s, values)
     top = int(np.argmax(f))
     after_part = f[top:]
-    after = float(after_part.min()) if len(after_part) < 4 else float(np.median(after_part[split_index(after_part):]))
+    after = float(after_part.min()) if len(after_part) < 4 else float(np.median(after_part[split_index(after_part) :]))
     peak = float(f[top])
     return Placement(after + margin * (peak - after), float(t_s[top]), float(np.median(f[: max(top, 1)])), after, peak)
 
 
-def peak_drop(t_s: np.ndarray, values: np.ndarray, peak_fraction: float = PEAK_FRACTION,
-              drop_margin: float = DROP_FRACTION_MARGIN) -> tuple[float, float]:
+def peak_drop(
+    t_s: np.ndarray, values: np.ndarray, peak_fraction: float = PEAK_FRACTION, drop_margin: float = DROP_FRACTION_MARGIN
+) -> tuple[float, float]:
     """(peak level, drop fraction) for the stateful indicator "peak passed, then fell by the fraction"."""
     placed = drop(t_s, values)
     if placed.peak <= 0.0:

@@ -59,10 +59,14 @@ def _f(value: float | None, unit: str = "") -> str:
 
 def render_report(r: ReportInputs) -> str:
     demo, plan, log = r.demo_plan, r.plan, r.log
-    parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>{_e(r.title)}</title>",
-             f"<style>{_STYLE}</style></head><body><h1>{_e(r.title)}</h1>"]
-    parts.append(f"<h2>1. The task</h2><p>{_e(demo.task_description or demo.task)}</p>"
-                 f"<p>New scene: {_e(r.scene_description)}</p>")
+    parts = [
+        f"<!doctype html><html><head><meta charset='utf-8'><title>{_e(r.title)}</title>",
+        f"<style>{_STYLE}</style></head><body><h1>{_e(r.title)}</h1>",
+    ]
+    parts.append(
+        f"<h2>1. The task</h2><p>{_e(demo.task_description or demo.task)}</p>"
+        f"<p>New scene: {_e(r.scene_description)}</p>"
+    )
     if r.scene_image:
         parts.append(f"<img src='{_e(r.scene_image)}' alt='the new scene'>")
     if r.stage_seconds:
@@ -72,56 +76,129 @@ def render_report(r: ReportInputs) -> str:
     if r.demonstration_file:
         parts.append(f"<p>Recording: <code>{_e(r.demonstration_file)}</code></p>")
     if r.timeline_png:
-        parts.append(f"<p>Object status in each hand from the tactile images, with the key timestamps:</p>"
-                     f"<img src='{_e(r.timeline_png)}' alt='segmentation timeline'>")
+        parts.append(
+            f"<p>Object status in each hand from the tactile images, with the key timestamps:</p>"
+            f"<img src='{_e(r.timeline_png)}' alt='segmentation timeline'>"
+        )
     if r.key_frames:
-        parts.append("<div class='frames'>" + "".join(
-            f"<figure style='display:inline-block'><img src='{_e(f)}'><figcaption>{_e(c)}</figcaption></figure>"
-            for f, c in r.key_frames) + "</div>")
+        parts.append(
+            "<div class='frames'>"
+            + "".join(
+                f"<figure style='display:inline-block'><img src='{_e(f)}'><figcaption>{_e(c)}</figcaption></figure>"
+                for f, c in r.key_frames
+            )
+            + "</div>"
+        )
 
     parts.append("<h2>3. What was learned: the demonstration task plan</h2>")
     parts.append(f"<p>Reasoner: {_e(demo.provenance.reasoner)}, ablation {_e(demo.provenance.ablation)}.</p>")
-    parts.append(_table(["#", "skill", "time in the demonstration (s)"], [
-        [str(i + 1), _e(s.to_pddl()), "–" if s.start_s is None else f"{s.start_s:.2f} – {s.end_s:.2f}"]
-        for i, s in enumerate(demo.steps)]))
+    parts.append(
+        _table(
+            ["#", "skill", "time in the demonstration (s)"],
+            [
+                [str(i + 1), _e(s.to_pddl()), "–" if s.start_s is None else f"{s.start_s:.2f} – {s.end_s:.2f}"]
+                for i, s in enumerate(demo.steps)
+            ],
+        )
+    )
     if demo.learned_preconditions:
-        parts.append("<p>Learned preconditions: " + ", ".join(
-            f"<code>{_e(p.action)}: {_e(p.literal)}</code>" for p in demo.learned_preconditions) + "</p>")
-    parts.append(_table(["skill", "variant", "initial condition", "after the F/T update"], [
-        [_e(c.skill), _e(c.variant or "all"), f"<pre>{_e(c.initial.source.strip())}</pre>",
-         f"<pre>{_e(c.updated.source.strip())}</pre>" if c.updated else "<i>not updated</i>"]
-        for c in demo.conditions]))
+        parts.append(
+            "<p>Learned preconditions: "
+            + ", ".join(f"<code>{_e(p.action)}: {_e(p.literal)}</code>" for p in demo.learned_preconditions)
+            + "</p>"
+        )
+    parts.append(
+        _table(
+            ["skill", "variant", "initial condition", "after the F/T update"],
+            [
+                [
+                    _e(c.skill),
+                    _e(c.variant or "all"),
+                    f"<pre>{_e(c.initial.source.strip())}</pre>",
+                    f"<pre>{_e(c.updated.source.strip())}</pre>" if c.updated else "<i>not updated</i>",
+                ]
+                for c in demo.conditions
+            ],
+        )
+    )
 
-    parts.append(f"<h2>4. The plan for the new scene</h2><p>Planner {_e(plan.provenance.reasoner)}, "
-                 f"{plan.provenance.rounds} round(s); goals in order: <code>{_e(' '.join(plan.goal))}</code></p>")
+    parts.append(
+        f"<h2>4. The plan for the new scene</h2><p>Planner {_e(plan.provenance.reasoner)}, "
+        f"{plan.provenance.rounds} round(s); goals in order: <code>{_e(' '.join(plan.goal))}</code></p>"
+    )
     for reason in plan.provenance.rejected:
         parts.append(f"<p class='bad'>rejected: {_e(reason)}</p>")
-    parts.append(_table(["#", "skill", "object pose", "parameters", "condition"], [
-        [str(i + 1), _e(s), _e("" if s.context_pose is None else
-                               f"({', '.join(f'{v:.3f}' for v in s.context_pose.position_m)}) m, "
-                               f"yaw {s.context_pose.yaw_rad:.3f} rad"),
-         _e(s.params or ""), _e("" if s.condition is None else f"{s.condition.version}: {s.condition.source.strip()}")]
-        for i, s in enumerate(plan.steps)]))
+    parts.append(
+        _table(
+            ["#", "skill", "object pose", "parameters", "condition"],
+            [
+                [
+                    str(i + 1),
+                    _e(s),
+                    _e(
+                        ""
+                        if s.context_pose is None
+                        else f"({', '.join(f'{v:.3f}' for v in s.context_pose.position_m)}) m, "
+                        f"yaw {s.context_pose.yaw_rad:.3f} rad"
+                    ),
+                    _e(s.params or ""),
+                    _e("" if s.condition is None else f"{s.condition.version}: {s.condition.source.strip()}"),
+                ]
+                for i, s in enumerate(plan.steps)
+            ],
+        )
+    )
 
-    parts.append(f"<h2>5. Execution</h2><p>Status: {_ok(log.status == 'completed', 'completed', 'aborted')} "
-                 f"{_e(log.reason)}; {len(log.skills)} skills run, {log.retries} retries, {log.replans} re-plans, "
-                 f"{log.duration_s:.1f} s on the robot clock.</p>")
-    parts.append(_table(["#", "skill", "try", "start–end (s)", "return R", "condition at stop", "f_r at stop",
-                         "peak f_r", "why", "decision"], [
-        [str(s.index + 1), _e(s.step), str(s.attempt), f"{s.start_s:.2f} – {s.end_s:.2f}",
-         _ok(s.ok, "success", _e(s.outcome)) + (f"<br>{_e(s.message)}" if s.message else ""),
-         _e("–" if s.condition_at_stop is None else s.condition_at_stop), _f(s.resistance_force_n, " N"),
-         _f(s.peak_force_n, " N"), _e(s.diagnosis or ""), _e(s.decision + (f": {s.decision_reason}" if s.decision_reason else ""))]
-        for s in log.skills]))
+    parts.append(
+        f"<h2>5. Execution</h2><p>Status: {_ok(log.status == 'completed', 'completed', 'aborted')} "
+        f"{_e(log.reason)}; {len(log.skills)} skills run, {log.retries} retries, {log.replans} re-plans, "
+        f"{log.duration_s:.1f} s on the robot clock.</p>"
+    )
+    parts.append(
+        _table(
+            [
+                "#",
+                "skill",
+                "try",
+                "start–end (s)",
+                "return R",
+                "condition at stop",
+                "f_r at stop",
+                "peak f_r",
+                "why",
+                "decision",
+            ],
+            [
+                [
+                    str(s.index + 1),
+                    _e(s.step),
+                    str(s.attempt),
+                    f"{s.start_s:.2f} – {s.end_s:.2f}",
+                    _ok(s.ok, "success", _e(s.outcome)) + (f"<br>{_e(s.message)}" if s.message else ""),
+                    _e("–" if s.condition_at_stop is None else s.condition_at_stop),
+                    _f(s.resistance_force_n, " N"),
+                    _f(s.peak_force_n, " N"),
+                    _e(s.diagnosis or ""),
+                    _e(s.decision + (f": {s.decision_reason}" if s.decision_reason else "")),
+                ]
+                for s in log.skills
+            ],
+        )
+    )
     for index, plot in sorted(r.skill_plots.items()):
-        parts.append(f"<h3>{_e(log.skills[index].step)} (try {log.skills[index].attempt})</h3>"
-                     f"<img src='{_e(plot)}' alt='F/T trace'>")
+        parts.append(
+            f"<h3>{_e(log.skills[index].step)} (try {log.skills[index].attempt})</h3>"
+            f"<img src='{_e(plot)}' alt='F/T trace'>"
+        )
     if r.video:
-        parts.append(f"<h3>Camera</h3><p>{_e(r.video_note)}</p><video controls width='640' src='{_e(r.video)}'></video>")
+        parts.append(
+            f"<h3>Camera</h3><p>{_e(r.video_note)}</p><video controls width='640' src='{_e(r.video)}'></video>"
+        )
 
     parts.append("<h2>6. Outcome</h2>")
-    parts.append(f"<p>Goals the executor believes reached: <code>{_e(' '.join(log.goals_believed_reached) or 'none')}"
-                 "</code></p>")
+    parts.append(
+        f"<p>Goals the executor believes reached: <code>{_e(' '.join(log.goals_believed_reached) or 'none')}</code></p>"
+    )
     if r.outcome is not None:
         parts.append(f"<p>The simulator's ground truth: task {_ok(r.outcome['success'], 'succeeded', 'failed')}</p>")
         parts.append(_table(["goal object", "done"], [[_e(k), _ok(v)] for k, v in r.outcome["done"].items()]))

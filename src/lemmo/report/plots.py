@@ -17,8 +17,14 @@ from lemmo.planning.log import SkillRecord  # noqa: E402
 from lemmo.tactile.segment import Segmentation  # noqa: E402
 from lemmo.utils.atomic import atomic_path  # noqa: E402
 
-_STATUS_COLOURS = {"grasped": "#4c9be8", "released": "#bbbbbb", "under_linear_force": "#e8a33c",
-                   "under_torque": "#9b59b6", "no_contact": "#eeeeee", "gap": "#ffffff"}
+_STATUS_COLOURS = {
+    "grasped": "#4c9be8",
+    "released": "#bbbbbb",
+    "under_linear_force": "#e8a33c",
+    "under_torque": "#9b59b6",
+    "no_contact": "#eeeeee",
+    "gap": "#ffffff",
+}
 
 
 def _png(fig) -> bytes:
@@ -46,8 +52,9 @@ def skill_forces_png(record: SkillRecord) -> bytes | None:
         ax.plot(a.samples_t_s[-1], a.samples_force_n[-1], "o", color="black", ms=4)
     for name, value in force_thresholds(record).items():
         ax.axhline(value, ls="--", lw=1, color="crimson")
-        ax.annotate(f"{name} = {value:g} N", (actions[0].samples_t_s[0], value), color="crimson", fontsize=8,
-                    va="bottom")
+        ax.annotate(
+            f"{name} = {value:g} N", (actions[0].samples_t_s[0], value), color="crimson", fontsize=8, va="bottom"
+        )
     ax.set_xlabel("time (s)")
     ax.set_ylabel("resistance force f_r (N)")
     ax.set_title(f"{record.step} attempt {record.attempt}: {record.outcome}", fontsize=10)
@@ -63,8 +70,14 @@ def segmentation_png(segmentation: Segmentation) -> bytes:
     fig, ax = plt.subplots(figsize=(8.0, 0.6 + 0.5 * max(1, len(robots))))
     for row, robot in enumerate(robots):
         for i in (i for i in segmentation.timeline if i.robot == robot):
-            ax.barh(row, i.end_s - i.start_s, left=i.start_s, color=_STATUS_COLOURS.get(i.status.value, "#888"),
-                    edgecolor="white", height=0.6)
+            ax.barh(
+                row,
+                i.end_s - i.start_s,
+                left=i.start_s,
+                color=_STATUS_COLOURS.get(i.status.value, "#888"),
+                edgecolor="white",
+                height=0.6,
+            )
     for t in segmentation.key_timestamps_s:
         ax.axvline(t, color="black", lw=0.6, alpha=0.6)
     ax.set_yticks(range(len(robots)), robots)

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 
 from pydantic import BaseModel
@@ -39,7 +39,7 @@ class RunFolder:
 
 def create_run(root: str | Path = "runs", now: datetime | None = None) -> RunFolder:
     """A new, empty folder `root/<UTC time>` (e.g. runs/20261213T112233Z); a suffix keeps two runs apart."""
-    stamp = (now or datetime.now(timezone.utc)).strftime("%Y%m%dT%H%M%SZ")
+    stamp = (now or datetime.now(UTC)).strftime("%Y%m%dT%H%M%SZ")
     root = Path(root)
     root.mkdir(parents=True, exist_ok=True)
     for n in range(100):

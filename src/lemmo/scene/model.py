@@ -10,7 +10,16 @@ import math
 from functools import cache
 from typing import Annotated, Any, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, SerializeAsAny, TypeAdapter, ValidationInfo, field_validator, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    SerializeAsAny,
+    TypeAdapter,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from lemmo.scene.physics import PHYSICS_RANGES
 from lemmo.scene.workspace import REACHABLE
@@ -96,7 +105,9 @@ class Scene(BaseModel):
     task: str = Field(description="a registered task (lemmo task list)")
     description: str = ""
     objects: list[SerializeAsAny[SceneObject]] = Field(min_length=1)
-    goal: list[str] | None = Field(default=None, description="goal objects in order; default: the task's goal type in file order")
+    goal: list[str] | None = Field(
+        default=None, description="goal objects in order; default: the task's goal type in file order"
+    )
     physics: PhysicsSpec = Field(default_factory=PhysicsSpec)
 
     @field_validator("task")
@@ -142,7 +153,9 @@ class Scene(BaseModel):
                 if name not in by_name:
                     raise ValueError(f"goal[{i}] names '{name}', which is not an object of this scene")
                 if by_name[name].type != spec.goal_type:
-                    raise ValueError(f"goal[{i}] names '{name}' of type '{by_name[name].type}'; goals are {spec.goal_type}s")
+                    raise ValueError(
+                        f"goal[{i}] names '{name}' of type '{by_name[name].type}'; goals are {spec.goal_type}s"
+                    )
             if len(set(self.goal)) != len(self.goal):
                 raise ValueError(f"goal lists an object twice: {self.goal}")
         if spec.check_scene is not None:

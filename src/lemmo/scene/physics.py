@@ -54,5 +54,7 @@ def draw_physics(seed: int, overrides: dict[str, float] | None = None) -> dict[s
         raise KeyError(f"unknown physics parameter(s) {unknown}; known: {sorted(PHYSICS_RANGES)}")
     drawn = {}
     for name, rng in PHYSICS_RANGES.items():
-        drawn[name] = float(overrides[name]) if name in overrides else rng.low + (rng.high - rng.low) * _unit_draw(seed, name)
+        drawn[name] = (
+            float(overrides[name]) if name in overrides else rng.low + (rng.high - rng.low) * _unit_draw(seed, name)
+        )
     return drawn

@@ -19,9 +19,7 @@ class Box:
 
     def contains(self, position: tuple[float, float, float] | list[float]) -> bool:
         x, y, z = position
-        return (
-            self.x_m[0] <= x <= self.x_m[1] and self.y_m[0] <= y <= self.y_m[1] and self.z_m[0] <= z <= self.z_m[1]
-        )
+        return self.x_m[0] <= x <= self.x_m[1] and self.y_m[0] <= y <= self.y_m[1] and self.z_m[0] <= z <= self.z_m[1]
 
     def describe(self) -> str:
         return f"x in [{self.x_m[0]}, {self.x_m[1]}], y in [{self.y_m[0]}, {self.y_m[1]}], z in [{self.z_m[0]}, {self.z_m[1]}] m"

@@ -7,7 +7,6 @@ world (`TaskSimulator.outcome`); a task may add a per-goal number (the cap task'
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-
 from typing import TYPE_CHECKING
 
 from lemmo.scene.model import Scene

@@ -24,12 +24,23 @@ from lemmo.sim.tactile import PadLoad, TactileImageSynth  # noqa: E402
 
 CAMERA_FRAMES = 6
 ARROW_GAIN = 4.0  # arrows drawn this many times their displacement
-SKILL_COLOURS = {"move_object": "#9ecae1", "move": "#deebf7", "grasp": "#a1d99b", "stretch": "#fdae6b", "insert": "#fc9272", "release": "#bcbddc",
-                 "tighten": "#fdd049"}
+SKILL_COLOURS = {
+    "move_object": "#9ecae1",
+    "move": "#deebf7",
+    "grasp": "#a1d99b",
+    "stretch": "#fdae6b",
+    "insert": "#fc9272",
+    "release": "#bcbddc",
+    "tighten": "#fdd049",
+}
 
 
 def write_preview(
-    demo_path: str | Path, out_dir: str | Path, truth: GroundTruth, loads: dict[str, list[tuple[float, PadLoad]]], synths: dict[str, TactileImageSynth]
+    demo_path: str | Path,
+    out_dir: str | Path,
+    truth: GroundTruth,
+    loads: dict[str, list[tuple[float, PadLoad]]],
+    synths: dict[str, TactileImageSynth],
 ) -> tuple[Path, Path]:
     """Write `contact_sheet.png` and `video.mp4` for a recording into `out_dir`; returns both paths."""
     out = Path(out_dir)
@@ -42,8 +53,11 @@ def write_preview(
     return sheet, video
 
 
-def _strongest_time(loads: dict[str, list[tuple[float, PadLoad]]], strength: Callable[[PadLoad], float],
-                    spans: list[tuple[float, float]] | None = None) -> float:
+def _strongest_time(
+    loads: dict[str, list[tuple[float, PadLoad]]],
+    strength: Callable[[PadLoad], float],
+    spans: list[tuple[float, float]] | None = None,
+) -> float:
     """The time of the pad load with the largest `strength` (within `spans` where given)."""
     best_t, best = 0.0, -1.0
     for samples in loads.values():
@@ -83,7 +97,17 @@ def _contact_sheet(demo, camera, tactile, truth, loads, synths, path: Path) -> P
         pad = samples[int(np.argmin([abs(t - stream.t_s[i]) for t, _ in samples]))][1]
         rest = synths[stream.path].marker_rest_px
         d = synths[stream.path].marker_displacement_px(pad) * ARROW_GAIN
-        ax.quiver(rest[:, 0], rest[:, 1], d[:, 0], d[:, 1], color="lime", angles="xy", scale_units="xy", scale=1.0, width=0.006)
+        ax.quiver(
+            rest[:, 0],
+            rest[:, 1],
+            d[:, 0],
+            d[:, 1],
+            color="lime",
+            angles="xy",
+            scale_units="xy",
+            scale=1.0,
+            width=0.006,
+        )
         ax.set_title(f"{name} t = {stream.t_s[i]:.1f} s (arrows x{ARROW_GAIN:g})", fontsize=9)
         ax.axis("off")
     ax = fig.add_subplot(grid[2, :])
@@ -91,7 +115,14 @@ def _contact_sheet(demo, camera, tactile, truth, loads, synths, path: Path) -> P
         ax.plot(stream.t_s, np.linalg.norm(stream.force_n, axis=1), lw=0.6, label=f"|F| {name}")
     for seg in truth.segments:
         ax.axvspan(seg.start_s, seg.end_s, color=SKILL_COLOURS.get(seg.skill, "#eeeeee"), alpha=0.35, lw=0)
-        ax.text((seg.start_s + seg.end_s) / 2, ax.get_ylim()[1] * 0.97, f"{seg.skill}\n{seg.robot}", ha="center", va="top", fontsize=6)
+        ax.text(
+            (seg.start_s + seg.end_s) / 2,
+            ax.get_ylim()[1] * 0.97,
+            f"{seg.skill}\n{seg.robot}",
+            ha="center",
+            va="top",
+            fontsize=6,
+        )
     ax.set_xlabel("t (s)")
     ax.set_ylabel("wrist force (N)")
     ax.legend(loc="upper left", fontsize=8)

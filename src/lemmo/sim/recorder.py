@@ -58,7 +58,14 @@ def camera_calibration(model: mujoco.MjModel, data: mujoco.MjData, width_px: int
 class Recorder:
     """Listens to a SimWorld and streams every sample into a DemonstrationWriter."""
 
-    def __init__(self, world: SimWorld, writer: DemonstrationWriter, camera_size_px: tuple[int, int] = (320, 240), seed: int = 0, pad: GelPadConfig = GelPadConfig()):
+    def __init__(
+        self,
+        world: SimWorld,
+        writer: DemonstrationWriter,
+        camera_size_px: tuple[int, int] = (320, 240),
+        seed: int = 0,
+        pad: GelPadConfig = GelPadConfig(),
+    ):
         self.world = world
         self.writer = writer
         self.synths = {}
@@ -94,9 +101,12 @@ class Recorder:
         """The pad loads as recorded, keyed '<robot>/<finger>', for the ground truth (tactile evaluation)."""
         return {
             stream.removeprefix("tactile/"): PadLoadTrack(
-                t_s=[t for t, _ in samples], normal_force_n=[p.normal_force_n for _, p in samples],
-                shear_u_n=[p.shear_force_n[0] for _, p in samples], shear_v_n=[p.shear_force_n[1] for _, p in samples],
-                torsion_nm=[p.torsion_nm for _, p in samples], center_u_m=[p.center_m[0] for _, p in samples],
+                t_s=[t for t, _ in samples],
+                normal_force_n=[p.normal_force_n for _, p in samples],
+                shear_u_n=[p.shear_force_n[0] for _, p in samples],
+                shear_v_n=[p.shear_force_n[1] for _, p in samples],
+                torsion_nm=[p.torsion_nm for _, p in samples],
+                center_u_m=[p.center_m[0] for _, p in samples],
                 center_v_m=[p.center_m[1] for _, p in samples],
             )  # fmt: skip
             for stream, samples in self.loads.items()
@@ -109,7 +119,9 @@ class Recorder:
         self.world.tactile_enabled = False
 
 
-def demonstration_meta(scene: Scene, world: SimWorld, calibration: CameraCalibration, pad: GelPadConfig = GelPadConfig()) -> DemonstrationMeta:
+def demonstration_meta(
+    scene: Scene, world: SimWorld, calibration: CameraCalibration, pad: GelPadConfig = GelPadConfig()
+) -> DemonstrationMeta:
     """The meta record of a simulated recording: scene, robots, each stream's rate, calibration, sensor details."""
     robots = list(world.hands)
     rates = {}
@@ -119,10 +131,18 @@ def demonstration_meta(scene: Scene, world: SimWorld, calibration: CameraCalibra
         rates[f"gripper/{robot}"] = world.rate_hz("state")
         rates[f"ee_pose/{robot}"] = world.rate_hz("state")
         noise = world.wrench_sensors[robot].noise
-        sensors[f"wrench/{robot}"] = {"model": "simulated 6-axis F/T (Bota SensOne class)", "force_noise_std_n": noise.force_std_n, "torque_noise_std_nm": noise.torque_std_nm}
+        sensors[f"wrench/{robot}"] = {
+            "model": "simulated 6-axis F/T (Bota SensOne class)",
+            "force_noise_std_n": noise.force_std_n,
+            "torque_noise_std_nm": noise.torque_std_nm,
+        }
         for finger in FINGERS:
             rates[f"tactile/{robot}/{finger}"] = world.rate_hz("tactile")
-            sensors[f"tactile/{robot}/{finger}"] = {"model": "simulated GelSight", "marker_rows": pad.marker_rows, "marker_cols": pad.marker_cols}
+            sensors[f"tactile/{robot}/{finger}"] = {
+                "model": "simulated GelSight",
+                "marker_rows": pad.marker_rows,
+                "marker_cols": pad.marker_cols,
+            }
     rates[f"camera/{CAMERA_NAME}"] = world.rate_hz("camera")
     return DemonstrationMeta(
         task=scene.task, task_description=scene.description,

@@ -81,8 +81,14 @@ def add_hand(spec: mujoco.MjSpec, name: str, home: Pose, hand: HandSpec = HandSp
     body = wrist.add_body(name=f"{name}_hand", quat=list(home.quat_wxyz), gravcomp=1.0)
     body.add_site(name=f"{name}_ft", size=[0.01, 0, 0])
     body.add_geom(
-        name=f"{name}_palm", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.02, 0.06, 0.025], pos=[0, 0, 0.035],
-        mass=hand.hand_mass_kg, rgba=[0.9, 0.9, 0.92, 1], contype=CONTACT_BIT_RIGID, conaffinity=CONTACT_BIT_RIGID | CONTACT_BIT_CABLE,
+        name=f"{name}_palm",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[0.02, 0.06, 0.025],
+        pos=[0, 0, 0.035],
+        mass=hand.hand_mass_kg,
+        rgba=[0.9, 0.9, 0.92, 1],
+        contype=CONTACT_BIT_RIGID,
+        conaffinity=CONTACT_BIT_RIGID | CONTACT_BIT_CABLE,
     )
     body.add_site(name=f"{name}_tcp", pos=[0, 0, hand.tcp_offset_m], size=[0.003, 0, 0])
     finger_len = hand.tcp_offset_m + hand.pad_height_m / 2 - 0.06
@@ -110,17 +116,32 @@ def add_hand(spec: mujoco.MjSpec, name: str, home: Pose, hand: HandSpec = HandSp
         u = np.array([sign, 0.0, 0.0])
         v = np.array([0.0, 0.0, 1.0])
         n = np.cross(u, v)
-        fb.add_site(name=f"{name}_{finger}_pad", pos=[0, 0, hand.tcp_offset_m], quat=mat_to_quat(np.column_stack([u, v, n])).tolist(), size=[0.002, 0, 0])
+        fb.add_site(
+            name=f"{name}_{finger}_pad",
+            pos=[0, 0, hand.tcp_offset_m],
+            quat=mat_to_quat(np.column_stack([u, v, n])).tolist(),
+            size=[0.002, 0, 0],
+        )
     eq = spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name1=f"{name}_left_finger", name2=f"{name}_right_finger")
     eq.data[:5] = [0, 1, 0, 0, 0]
-    spec.add_sensor(name=f"{name}_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{name}_ft")
-    spec.add_sensor(name=f"{name}_torque", type=mujoco.mjtSensor.mjSENS_TORQUE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{name}_ft")
+    spec.add_sensor(
+        name=f"{name}_force", type=mujoco.mjtSensor.mjSENS_FORCE, objtype=mujoco.mjtObj.mjOBJ_SITE, objname=f"{name}_ft"
+    )
+    spec.add_sensor(
+        name=f"{name}_torque",
+        type=mujoco.mjtSensor.mjSENS_TORQUE,
+        objtype=mujoco.mjtObj.mjOBJ_SITE,
+        objname=f"{name}_ft",
+    )
 
 
 def resolve_hand(model: mujoco.MjModel, name: str) -> HandIds:
     """Look up the indices of hand `name` in a compiled model."""
     jid = lambda j: model.joint(j).id  # noqa: E731
-    wrist = [f"{name}_{k}_{a}" for k, a in (("slide", "x"), ("slide", "y"), ("slide", "z"), ("hinge", "z"), ("hinge", "y"), ("hinge", "x"))]
+    wrist = [
+        f"{name}_{k}_{a}"
+        for k, a in (("slide", "x"), ("slide", "y"), ("slide", "z"), ("hinge", "z"), ("hinge", "y"), ("hinge", "x"))
+    ]
     fingers = [f"{name}_{f}_finger" for f in FINGERS]
     return HandIds(
         wrist_dofs=np.array([model.jnt_dofadr[jid(j)] for j in wrist]),

@@ -68,7 +68,9 @@ class WrenchSensor:
         return self.true_wrench(data) + self._bias + self._std * self.rng.standard_normal(6)
 
 
-def pad_load(model: mujoco.MjModel, data: mujoco.MjData, pad_geom: int, pad_site: int, held_force_w: np.ndarray | None = None) -> PadLoad:
+def pad_load(
+    model: mujoco.MjModel, data: mujoco.MjData, pad_geom: int, pad_site: int, held_force_w: np.ndarray | None = None
+) -> PadLoad:
     """The load on a gel pad from every contact on `pad_geom`, expressed in the pad frame of `pad_site`.
 
     Normal force presses into the gel (>= 0); shear is the tangential force the object exerts on the gel along

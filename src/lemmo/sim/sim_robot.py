@@ -136,7 +136,12 @@ class SimRobot:
         """Move the TCP to `pose` along a straight line at `speed_m_s`, the orientation interpolated on the way."""
         t0 = self.world.t_s
         if not REACH.contains(pose.position_m):
-            return self._result(Outcome.UNREACHABLE, f"{robot}: {np.round(pose.position_m, 3).tolist()} is outside {REACH.describe()}", t0, robot)
+            return self._result(
+                Outcome.UNREACHABLE,
+                f"{robot}: {np.round(pose.position_m, 3).tolist()} is outside {REACH.describe()}",
+                t0,
+                robot,
+            )
         if speed_m_s <= 0:
             raise ValueError(f"speed_m_s must be > 0, got {speed_m_s}")
         hand = self.world.hands[self._robot(robot)]
@@ -161,10 +166,14 @@ class SimRobot:
             error = np.linalg.norm(hand.tcp_position(self.world.data) - pose.position_m)
             speed = np.linalg.norm(self.world.data.qvel[hand.ids.wrist_dofs[:3]])
             if s >= 1.0 and speed < SETTLE_SPEED_M_S:
-                if error < POSITION_TOLERANCE_M or (error < LOADED_TOLERANCE_M and elapsed - duration > LOADED_SETTLE_S):
+                if error < POSITION_TOLERANCE_M or (
+                    error < LOADED_TOLERANCE_M and elapsed - duration > LOADED_SETTLE_S
+                ):
                     return self._result(Outcome.SUCCESS, "", t0, robot, offset_m=float(error))
             if elapsed + dt > timeout_s:
-                return self._result(Outcome.TIMEOUT, f"{robot}: {error * 1000:.1f} mm from the target after {timeout_s} s", t0, robot)
+                return self._result(
+                    Outcome.TIMEOUT, f"{robot}: {error * 1000:.1f} mm from the target after {timeout_s} s", t0, robot
+                )
 
     def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult:
         """Close the fingers with `force_n` until they stop; fails if they close on nothing."""
@@ -182,7 +191,9 @@ class SimRobot:
         if hand.width_m(self.world.data) <= MIN_GRASP_WIDTH_M:
             return self._result(Outcome.GRASP_LOST, f"{robot}: the fingers closed on nothing", t0, robot)
         if not still:
-            return self._result(Outcome.TIMEOUT, f"{robot}: the fingers were still moving after {timeout_s} s", t0, robot)
+            return self._result(
+                Outcome.TIMEOUT, f"{robot}: the fingers were still moving after {timeout_s} s", t0, robot
+            )
         return self._result(Outcome.SUCCESS, "", t0, robot, width_m=hand.width_m(self.world.data))
 
     def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult:
@@ -196,7 +207,9 @@ class SimRobot:
             self.world.step()
             if abs(hand.width_m(self.world.data) - min(width_m, hand.spec.max_width_m)) < 0.001:
                 return self._result(Outcome.SUCCESS, "", t0, robot)
-        return self._result(Outcome.TIMEOUT, f"{robot}: the fingers did not reach {width_m * 1000:.0f} mm in {timeout_s} s", t0, robot)
+        return self._result(
+            Outcome.TIMEOUT, f"{robot}: the fingers did not reach {width_m * 1000:.0f} mm in {timeout_s} s", t0, robot
+        )
 
     def push(
         self,
@@ -248,17 +261,35 @@ class SimRobot:
             if not self.world.step():
                 continue
             if (lost := self._grasp_lost(robots)) is not None:
-                return self._stop(hands, Outcome.GRASP_LOST, f"{lost}: the object slipped out of the hand", t0, robots[0])
+                return self._stop(
+                    hands, Outcome.GRASP_LOST, f"{lost}: the object slipped out of the hand", t0, robots[0]
+                )
             if until(self):
                 return self._stop(hands, Outcome.SUCCESS, "", t0, robots[0], distance_m=travelled)
             for name in robots:
                 f_r = self.resistance_force_n(name)
                 if f_r >= force_limit_n:
-                    return self._stop(hands, Outcome.FORCE_LIMIT, f"{name}: resistance {f_r:.1f} N reached the limit {force_limit_n} N", t0, robots[0], distance_m=travelled)
+                    return self._stop(
+                        hands,
+                        Outcome.FORCE_LIMIT,
+                        f"{name}: resistance {f_r:.1f} N reached the limit {force_limit_n} N",
+                        t0,
+                        robots[0],
+                        distance_m=travelled,
+                    )
             if travelled >= max_distance_m:
-                return self._stop(hands, Outcome.CONDITION_NEVER_MET, f"moved {max_distance_m * 1000:.0f} mm without the condition", t0, robots[0], distance_m=travelled)
+                return self._stop(
+                    hands,
+                    Outcome.CONDITION_NEVER_MET,
+                    f"moved {max_distance_m * 1000:.0f} mm without the condition",
+                    t0,
+                    robots[0],
+                    distance_m=travelled,
+                )
             if elapsed + dt > timeout_s:
-                return self._stop(hands, Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, robots[0], distance_m=travelled)
+                return self._stop(
+                    hands, Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, robots[0], distance_m=travelled
+                )
 
     def _stop(self, hands, outcome: Outcome, message: str, t0: float, robot: str, **extra) -> ActionResult:
         """End a motion: a force-limited stop backs the set-point onto the TCP (the arm's safety stop); others hold."""
@@ -297,17 +328,33 @@ class SimRobot:
             hand.command.rotation = _rotate(axis * angle) @ start_rot
             if not self.world.step():
                 continue
-            if (lost := self._grasp_lost((robot,))) is not None:
+            if self._grasp_lost((robot,)) is not None:
                 return self._stop([hand], Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0, robot)
             if until(self):
                 return self._stop([hand], Outcome.SUCCESS, "", t0, robot, angle_rad=angle)
             tau = self.resistance_torque_nm(robot)
             if tau >= torque_limit_nm:
-                return self._stop([hand], Outcome.TORQUE_LIMIT, f"{robot}: resistance torque {tau:.2f} N*m reached the limit {torque_limit_nm} N*m", t0, robot, angle_rad=angle)
+                return self._stop(
+                    [hand],
+                    Outcome.TORQUE_LIMIT,
+                    f"{robot}: resistance torque {tau:.2f} N*m reached the limit {torque_limit_nm} N*m",
+                    t0,
+                    robot,
+                    angle_rad=angle,
+                )
             if angle >= max_angle_rad:
-                return self._stop([hand], Outcome.CONDITION_NEVER_MET, f"turned {max_angle_rad:.2f} rad without the condition", t0, robot, angle_rad=angle)
+                return self._stop(
+                    [hand],
+                    Outcome.CONDITION_NEVER_MET,
+                    f"turned {max_angle_rad:.2f} rad without the condition",
+                    t0,
+                    robot,
+                    angle_rad=angle,
+                )
             if elapsed + dt > timeout_s:
-                return self._stop([hand], Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, robot, angle_rad=angle)
+                return self._stop(
+                    [hand], Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, robot, angle_rad=angle
+                )
 
 
 def _rotate(rot_vec: np.ndarray) -> np.ndarray:

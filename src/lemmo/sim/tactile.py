@@ -441,7 +441,9 @@ def pattern_labels(script: LoadScript, t_s: np.ndarray) -> list[str]:
             spans.append((start + phase.duration_s, held))
             continue
         if phase.label not in PHASE_PATTERNS:
-            raise TactileError("LoadScript phase label", f"'{phase.label}' is not one of {sorted(PHASE_PATTERNS)} or 'hold'")
+            raise TactileError(
+                "LoadScript phase label", f"'{phase.label}' is not one of {sorted(PHASE_PATTERNS)} or 'hold'"
+            )
         during, held = PHASE_PATTERNS[phase.label]
         spans.append((start + phase.duration_s, during))
     ends = np.array([end for end, _ in spans])
@@ -478,11 +480,16 @@ def random_task_script(rng: np.random.Generator) -> LoadScript:
             loaded = PadLoad(grip_n, shear_force_n=(force * math.cos(angle), force * math.sin(angle)), center_m=centre)
             action, undo = "pull", "ease"
         else:
-            loaded = PadLoad(grip_n, torsion_nm=float(rng.choice([-1.0, 1.0]) * rng.uniform(0.05, 0.2)), center_m=centre)
+            loaded = PadLoad(
+                grip_n, torsion_nm=float(rng.choice([-1.0, 1.0]) * rng.uniform(0.05, 0.2)), center_m=centre
+            )
             action, undo = "twist", "untwist"
         phases += [LoadPhase(float(rng.uniform(0.3, 0.8)), loaded, action), LoadPhase(float(rng.uniform(0.2, 0.8)), loaded, "hold"),
                    LoadPhase(float(rng.uniform(0.2, 0.5)), grip, undo), LoadPhase(float(rng.uniform(0.3, 0.8)), grip, "hold")]  # fmt: skip
-    phases += [LoadPhase(float(rng.uniform(0.15, 0.5)), free, "release"), LoadPhase(float(rng.uniform(0.3, 0.8)), free, "idle")]
+    phases += [
+        LoadPhase(float(rng.uniform(0.15, 0.5)), free, "release"),
+        LoadPhase(float(rng.uniform(0.3, 0.8)), free, "idle"),
+    ]
     return LoadScript(tuple(phases), start=free)
 
 

@@ -96,9 +96,12 @@ class SimWorld:
 
     def rate_hz(self, kind: str) -> float:
         """Actual rate of 'wrench', 'state', 'tactile' or 'camera' after decimation."""
-        return {"wrench": self._wrench_rate, "state": self._state_rate, "tactile": self._tactile_rate, "camera": self._camera_rate}[kind].hz(
-            self.model.opt.timestep
-        )
+        return {
+            "wrench": self._wrench_rate,
+            "state": self._state_rate,
+            "tactile": self._tactile_rate,
+            "camera": self._camera_rate,
+        }[kind].hz(self.model.opt.timestep)
 
     def step(self) -> bool:
         """One physics step; returns True when a wrench sample was published this step."""
@@ -120,7 +123,13 @@ class SimWorld:
             for name, hand in self.hands.items():
                 cmd = hand.command
                 command_width = 0.0 if cmd.grasp_force_n is not None else cmd.width_m
-                self._publish(Sample(f"gripper/{name}", t, {"width_m": np.float64(hand.width_m(self.data)), "command_width_m": np.float64(command_width)}))
+                self._publish(
+                    Sample(
+                        f"gripper/{name}",
+                        t,
+                        {"width_m": np.float64(hand.width_m(self.data)), "command_width_m": np.float64(command_width)},
+                    )
+                )
                 self._publish(Sample(f"ee_pose/{name}", t, {"pose": hand.pose(self.data).as_array()}))
         if self.tactile_enabled and self._tactile_rate.due(k):
             for name, hand in self.hands.items():

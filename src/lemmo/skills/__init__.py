@@ -5,7 +5,7 @@
 `load_library` finds one by name or path.
 """
 
-from lemmo.skills.conditions import ForceAbove, ForceBelow, TorqueAbove
+from lemmo.conditions.builtin import ForceAbove, ForceBelow, TorqueAbove
 from lemmo.skills.library import SkillError, SkillLibrary, SkillReturn, SkillSpec, skill
 from lemmo.skills.loading import load_library, named_libraries
 from lemmo.skills.object_skills import ObjectSkillLibrary

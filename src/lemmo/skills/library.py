@@ -119,7 +119,9 @@ def skill(
         expected = ["self", "target", *(["context"] if context else []), "p"]
         got = list(inspect.signature(body).parameters)
         if got != expected:
-            raise SkillError(f"skill '{spec.name}': its method takes ({', '.join(got)}), expected ({', '.join(expected)})")
+            raise SkillError(
+                f"skill '{spec.name}': its method takes ({', '.join(got)}), expected ({', '.join(expected)})"
+            )
 
         @functools.wraps(body)
         def run(self: SkillLibrary, target_name: str, *args: Any, **overrides: Any) -> SkillReturn:
@@ -202,7 +204,9 @@ class SkillLibrary:
         """Replace a skill's success condition (for one variant, e.g. a clip kind, or all with '')."""
         self.spec(skill_name)
         if not callable(condition):
-            raise SkillError(f"success condition for '{skill_name}' must be callable on a Perception, got {condition!r}")
+            raise SkillError(
+                f"success condition for '{skill_name}' must be callable on a Perception, got {condition!r}"
+            )
         self._conditions[(skill_name, variant)] = condition
 
     def condition(self, skill_name: str, variant: str = "") -> Condition:
@@ -318,4 +322,3 @@ class SkillLibrary:
         if not hasattr(obj, "position"):
             raise SkillError(f"object '{name}' ({obj.type}) has no position in the scene; it is held, not placed")
         return Pose.from_xyz_yaw(obj.position, np.deg2rad(obj.yaw_deg))
-

@@ -29,7 +29,9 @@ def top_down(position_m: np.ndarray, yaw_rad: float) -> Pose:
     """
     c, s = np.cos(yaw_rad / 2.0), np.sin(yaw_rad / 2.0)
     h = np.sqrt(0.5)
-    return Pose(np.asarray(position_m, dtype=float), np.array([0.0, h * (c - s), h * (c + s), 0.0]))  # yaw(z) * 180 deg about (1, 1, 0)
+    return Pose(
+        np.asarray(position_m, dtype=float), np.array([0.0, h * (c - s), h * (c + s), 0.0])
+    )  # yaw(z) * 180 deg about (1, 1, 0)
 
 
 def yaw_of(pose: Pose) -> float:
@@ -87,7 +89,9 @@ class ObjectSkillLibrary(SkillLibrary):
         self._held: dict[str, str] = {}  # robot -> the object its last successful grasp closed on
         for robot in self.robots_needed():
             if robot not in controller.robots:
-                raise SkillError(f"library '{self.NAME}' acts with robot '{robot}'; the controller has {list(controller.robots)}")
+                raise SkillError(
+                    f"library '{self.NAME}' acts with robot '{robot}'; the controller has {list(controller.robots)}"
+                )
 
     def robots_needed(self) -> tuple[str, ...]:
         """The robots this library's skills act with."""

@@ -201,7 +201,9 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     shear_change = np.nan_to_num(np.hypot(tu_after - tu_before, tv_after - tv_before))
 
     m_before, m_after = _window_ends(stats, stats.magnitude_px, params)
-    e_drop = -e_change / np.maximum(params.load_change_px, params.load_change_fraction * np.abs(np.nan_to_num(e_before)))
+    e_drop = -e_change / np.maximum(
+        params.load_change_px, params.load_change_fraction * np.abs(np.nan_to_num(e_before))
+    )
     m_drop = -np.nan_to_num(m_after - m_before) / np.maximum(
         params.load_change_px, params.load_change_fraction * np.nan_to_num(m_before)
     )
@@ -222,7 +224,9 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     shear_grip = pull / pull_px
     shear_raw = shear / (params.shear_px + params.shear_per_expansion * load)
     shear_state = np.where(seen, shear_grip, np.fmax(shear_grip, shear_raw))
-    shear_ratio = np.fmax(shear_state, shear_change / (params.shear_change_px + params.shear_per_expansion * load_change))
+    shear_ratio = np.fmax(
+        shear_state, shear_change / (params.shear_change_px + params.shear_per_expansion * load_change)
+    )
 
     def torsion_ratio(since_grip: np.ndarray, raw: np.ndarray, change: np.ndarray) -> np.ndarray:
         grip = np.abs(since_grip) / (

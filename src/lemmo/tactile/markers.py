@@ -250,8 +250,12 @@ def marker_field(
     for start in range(0, len(t_s), chunk):
         block = np.asarray(frames[start : start + chunk])
         if block.shape[1:] != ref_shape:
-            raise TactileError(f"{where}: frames", f"frame shape {block.shape[1:]}, expected the reference's {ref_shape}")
-        positions, block_issues = tracker.track_many(block, [f"{where}: frame {k}" for k in range(start, start + len(block))])
+            raise TactileError(
+                f"{where}: frames", f"frame shape {block.shape[1:]}, expected the reference's {ref_shape}"
+            )
+        positions, block_issues = tracker.track_many(
+            block, [f"{where}: frame {k}" for k in range(start, start + len(block))]
+        )
         issues += block_issues
         displacement[start : start + len(block)] = positions - tracker.reference_px
     height, width = tracker.shape

@@ -108,7 +108,6 @@ class Segmentation(BaseModel):
     key_timestamps_s: list[float] = Field(description="times of the events, sorted, each once")
 
 
-
 def load_segmentation(path: str | Path) -> Segmentation:
     """Read a segmentation (`lemmo segment --json`, a run folder's segmentation.json); TactileError names the file
     and each bad field."""
@@ -252,7 +251,9 @@ def segment_robot(
     def time_at(index: int) -> float:  # to the microsecond, so that key timestamps are the events' times
         return round(float(grid[index]) if index < len(grid) else float(grid[-1] + period), 6)
 
-    timeline = [StatusInterval(robot=robot, status=r.status, start_s=time_at(r.start), end_s=time_at(r.end)) for r in runs]
+    timeline = [
+        StatusInterval(robot=robot, status=r.status, start_s=time_at(r.start), end_s=time_at(r.end)) for r in runs
+    ]
     events = []
     names = list(fingers)
     for k, run in enumerate(runs):
@@ -269,8 +270,12 @@ def segment_robot(
         confidence = float(np.nanmean(merged[run.start : run.end, column]))
         events.append(
             TactileEvent(
-                t_s=time_at(run.start), robot=robot, status=_EVENT_OF_STATUS[run.status], fingers=agree,
-                confidence=min(max(confidence, 0.0), 1.0), after_gap=after_gap,
+                t_s=time_at(run.start),
+                robot=robot,
+                status=_EVENT_OF_STATUS[run.status],
+                fingers=agree,
+                confidence=min(max(confidence, 0.0), 1.0),
+                after_gap=after_gap,
             )  # fmt: skip
         )
     return events, timeline

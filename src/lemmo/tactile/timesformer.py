@@ -80,7 +80,9 @@ def build_dataset(
     videos, labels, starts = [], [], [0]
     for k, (field, names) in enumerate(episodes):
         if len(names) != len(field.t_s):
-            raise TactileError(f"episode {k}", f"{len(names)} labels for {len(field.t_s)} frames, expected one per frame")
+            raise TactileError(
+                f"episode {k}", f"{len(names)} labels for {len(field.t_s)} frames, expected one per frame"
+            )
         try:
             labels.append(np.array([PATTERNS.index(Pattern(n)) for n in names], np.int8))
         except ValueError as err:
@@ -114,7 +116,9 @@ class ClipDataset:
             return cls(data["video"], data["labels"].astype(np.int64), data["episode_starts"],
                        ClipSettings(**json.loads(str(data["settings"]))), source)  # fmt: skip
         except (OSError, KeyError, ValueError) as err:
-            raise TactileError(str(path), f"not a tactile clip data set ({err}); make one with `lemmo tactile dataset`") from None
+            raise TactileError(
+                str(path), f"not a tactile clip data set ({err}); make one with `lemmo tactile dataset`"
+            ) from None
 
     @property
     def episodes(self) -> int:
@@ -256,9 +260,11 @@ def save_checkpoint(
                                                              "train_report": report.model_dump()}, indent=2))  # fmt: skip
     params = sum(p.numel() for p in model.parameters())
     recall = ", ".join(f"{k} {v:.2f}" for k, v in report.per_pattern_recall.items())
-    write_text_atomic(out_dir / "README.md", f"""# lemmo tactile TimeSformer
+    write_text_atomic(
+        out_dir / "README.md",
+        f"""# lemmo tactile TimeSformer
 
-Classifies a short clip of a GelSight-style sensor's marker field into one of {', '.join(p.value for p in PATTERNS)}.
+Classifies a short clip of a GelSight-style sensor's marker field into one of {", ".join(p.value for p in PATTERNS)}.
 
 - Architecture: Hugging Face `TimesformerForVideoClassification`, divided space-time attention, {model.config.num_hidden_layers}
   layers, hidden size {model.config.hidden_size}, {params} parameters; initialised from {report.init}.
@@ -269,11 +275,12 @@ Classifies a short clip of a GelSight-style sensor's marker field into one of {'
   release scripts, random gel gains, noise, blur and illumination drift; `lemmo tactile dataset`), labels from the
   scripted loads; {report.train_clips} training clips, {report.epochs} epochs, {report.seconds:.0f} s on CPU.
 - Held-out episodes: {report.validation_clips} clips, accuracy {report.validation_accuracy:.3f}; recall per pattern: {recall}.
-- Reproduce: `{data.source or 'lemmo tactile dataset ' + data_name}`, then
+- Reproduce: `{data.source or "lemmo tactile dataset " + data_name}`, then
   `lemmo tactile train {data_name} --out DIR --epochs {report.epochs}` (`--init CHECKPOINT` fine-tunes instead).
 - Limits: trained only on synthesised images; not validated on a real sensor. Use with `lemmo segment FILE
   --classifier timesformer`.
-""")
+""",
+    )
     return out_dir
 
 
@@ -307,7 +314,9 @@ class TimesformerClassifier:
         index = clip_index(len(field.t_s), self.settings)
         probs = _predict(self.model, lambda i: video[torch.from_numpy(index[i])], len(index), self.batch_size, True)
         probs = probs.astype(np.float64).reshape(len(field.t_s), len(PATTERNS))
-        probs[~(field.frame_ok & (field.tracked.sum(1) >= MIN_MARKERS_FOR_STATS))] = np.nan  # no pattern where the field is unusable
+        probs[~(field.frame_ok & (field.tracked.sum(1) >= MIN_MARKERS_FOR_STATS))] = (
+            np.nan
+        )  # no pattern where the field is unusable
         return PatternStream(field.t_s, probs)
 
 

@@ -7,6 +7,7 @@ simulator (a user's real rig) still registers: its recordings can be analyzed an
 
 from __future__ import annotations
 
+import importlib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -15,6 +16,18 @@ from typing import TYPE_CHECKING, Any, Protocol
 if TYPE_CHECKING:
     from lemmo.scene.model import Scene, SceneObject
     from lemmo.skills.library import SkillLibrary
+
+
+def lazy(target: str) -> Callable[..., Any]:
+    """`module:function`, imported on its first call: a task's simulator pieces import MuJoCo, which neither
+    registering a task nor reading its scenes should."""
+
+    def call(*args: Any, **kwargs: Any) -> Any:
+        module, _, name = target.partition(":")
+        return getattr(importlib.import_module(module), name)(*args, **kwargs)
+
+    call.__qualname__ = call.__name__ = target
+    return call
 
 
 class RandomScene(Protocol):
@@ -26,7 +39,7 @@ class RandomScene(Protocol):
 @dataclass(frozen=True)
 class ConditionRow:
     """A row of the paper's Table I: the skills (and variants) judged together, and the trial that judges them
-    (simulator truth; `run(spec)` takes and returns `lemmo.eval.conditions` records)."""
+    (simulator truth; `run(spec)` takes and returns `lemmo.eval.table1` records)."""
 
     title: str
     skills: tuple[tuple[str, str], ...]
@@ -81,6 +94,31 @@ class TaskSpec:
     demo_scene: Path | None = None
     """The shipped scene the task's demonstration is recorded in."""
     simulator: TaskSimulator | None = None
+
+    def problem(self) -> str:
+        """What is wrong with this spec ('' when nothing): checked when the task is loaded, so that its author hears
+        of a mistake at once and not in a later stage."""
+        from lemmo.scene.model import PlacedObject, SceneObject, object_type_name
+        from lemmo.skills.library import SkillLibrary
+
+        if not isinstance(self.library, type) or not issubclass(self.library, SkillLibrary):
+            return f"library: {self.library!r} is not a SkillLibrary subclass"
+        if not self.object_types:
+            return "object_types: the task declares no scene object type"
+        for t in self.object_types:
+            if not isinstance(t, type) or not issubclass(t, SceneObject) or t in (SceneObject, PlacedObject):
+                return f"object_types: {t!r} is not a subclass of lemmo.scene.SceneObject with its own type"
+        try:
+            names = [object_type_name(t) for t in self.object_types]
+        except (AttributeError, IndexError, KeyError):
+            return "object_types: each type sets `type: Literal['its name']`"
+        if len(set(names)) != len(names):
+            return f"object_types: a type name appears twice: {names}"
+        if self.goal_type not in names:
+            return f"goal_type: '{self.goal_type}' is not one of the task's object types {names}"
+        if self.goal_counts is not None and not 1 <= self.goal_counts[0] <= self.goal_counts[1]:
+            return f"goal_counts: {self.goal_counts}; expected (lowest, highest) with 1 <= lowest <= highest"
+        return ""
 
     @property
     def goals_label(self) -> str:

@@ -88,8 +88,9 @@ def log_marker_field(rec: rr.RecordingStream, entity: str, markers: MarkerField,
     logged.add(entity, len(markers.t_s))
 
 
-def _log_series(rec: rr.RecordingStream, entity: str, t_s: np.ndarray, values: np.ndarray, names: list[str],
-                logged: Logged) -> None:
+def _log_series(
+    rec: rr.RecordingStream, entity: str, t_s: np.ndarray, values: np.ndarray, names: list[str], logged: Logged
+) -> None:
     rec.log(entity, rr.SeriesLines(names=names), static=True)
     rec.send_columns(entity, indexes=_times(t_s), columns=rr.Scalars.columns(scalars=np.asarray(values, np.float64)))
     logged.add(entity, len(t_s))
@@ -100,8 +101,10 @@ def log_segmentation(rec: rr.RecordingStream, segmentation: Segmentation, logged
     for event in segmentation.events:
         entity = under(prefix, f"events/{event.robot}")
         rec.set_time(TIMELINE, duration=event.t_s)
-        text = (f"{event.robot}: {event.status.value} (fingers {', '.join(event.fingers) or '-'}, "
-                f"confidence {event.confidence:.2f}{', after a gap' if event.after_gap else ''})")
+        text = (
+            f"{event.robot}: {event.status.value} (fingers {', '.join(event.fingers) or '-'}, "
+            f"confidence {event.confidence:.2f}{', after a gap' if event.after_gap else ''})"
+        )
         rec.log(entity, rr.TextLog(text, level="INFO"))
         logged.add(entity, 1)
     keys = under(prefix, "events/key_timestamps")
@@ -111,8 +114,14 @@ def log_segmentation(rec: rr.RecordingStream, segmentation: Segmentation, logged
         logged.add(keys, 1)
 
 
-def log_demonstration(rec: rr.RecordingStream, demo: Demonstration, *, markers: bool = True,
-                      segmentation: Segmentation | None = None, prefix: str = "") -> Logged:
+def log_demonstration(
+    rec: rr.RecordingStream,
+    demo: Demonstration,
+    *,
+    markers: bool = True,
+    segmentation: Segmentation | None = None,
+    prefix: str = "",
+) -> Logged:
     """Log every stream of `demo` (and marker arrows of tactile streams that have a reference, and `segmentation`)
     below `prefix`."""
     logged = Logged()
@@ -124,29 +133,49 @@ def log_demonstration(rec: rr.RecordingStream, demo: Demonstration, *, markers: 
             field_ = marker_field(np.asarray(tac.t_s), tac.frames, tac.reference, where=f"tactile/{name}")
             log_marker_field(rec, under(prefix, f"tactile/{name}/markers"), field_, logged)
     for name, ft in demo.wrench.items():
-        _log_series(rec, under(prefix, f"wrench/{name}/force"), ft.t_s, ft.force_n, ["fx (N)", "fy (N)", "fz (N)"],
-                    logged)
-        _log_series(rec, under(prefix, f"wrench/{name}/torque"), ft.t_s, ft.torque_nm,
-                    ["tx (N*m)", "ty (N*m)", "tz (N*m)"], logged)
+        _log_series(
+            rec, under(prefix, f"wrench/{name}/force"), ft.t_s, ft.force_n, ["fx (N)", "fy (N)", "fz (N)"], logged
+        )
+        _log_series(
+            rec,
+            under(prefix, f"wrench/{name}/torque"),
+            ft.t_s,
+            ft.torque_nm,
+            ["tx (N*m)", "ty (N*m)", "tz (N*m)"],
+            logged,
+        )
     for name, gr in demo.gripper.items():
-        _log_series(rec, under(prefix, f"gripper/{name}/width"), gr.t_s, np.asarray(gr.width_m)[:, None],
-                    ["width (m)"], logged)
-        _log_series(rec, under(prefix, f"gripper/{name}/command"), gr.t_s, np.asarray(gr.command_width_m)[:, None],
-                    ["command (m)"], logged)
-    for entity, stream in [*((under(prefix, f"ee_pose/{n}"), s) for n, s in demo.ee_pose.items()),
-                           *((under(prefix, f"objects/{n}"), s) for n, s in demo.objects.items())]:
+        _log_series(
+            rec, under(prefix, f"gripper/{name}/width"), gr.t_s, np.asarray(gr.width_m)[:, None], ["width (m)"], logged
+        )
+        _log_series(
+            rec,
+            under(prefix, f"gripper/{name}/command"),
+            gr.t_s,
+            np.asarray(gr.command_width_m)[:, None],
+            ["command (m)"],
+            logged,
+        )
+    for entity, stream in [
+        *((under(prefix, f"ee_pose/{n}"), s) for n, s in demo.ee_pose.items()),
+        *((under(prefix, f"objects/{n}"), s) for n, s in demo.objects.items()),
+    ]:
         pose = np.asarray(stream.pose)
         quaternion_xyzw = pose[:, [4, 5, 6, 3]]  # lemmo stores (w, x, y, z)
-        rec.send_columns(entity, indexes=_times(stream.t_s),
-                         columns=rr.Transform3D.columns(translation=pose[:, :3], quaternion=quaternion_xyzw))
+        rec.send_columns(
+            entity,
+            indexes=_times(stream.t_s),
+            columns=rr.Transform3D.columns(translation=pose[:, :3], quaternion=quaternion_xyzw),
+        )
         logged.add(entity, len(stream))
     if segmentation is not None:
         log_segmentation(rec, segmentation, logged, prefix)
     return logged
 
 
-def view_demonstration(path: str | Path, *, save: str | Path | None = None, events: bool = False,
-                       markers: bool = True) -> Logged:
+def view_demonstration(
+    path: str | Path, *, save: str | Path | None = None, events: bool = False, markers: bool = True
+) -> Logged:
     """Log the demonstration file at `path` to a Rerun viewer it spawns, or to the `.rrd` file `save`.
 
     `events` runs the tactile segmentation (lemmo.tactile, analytic classifier) and logs its events.

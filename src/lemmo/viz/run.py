@@ -56,16 +56,22 @@ def _objects(record: SkillRecord) -> str:
 
 
 def _skill_started(record: SkillRecord) -> str:
-    condition = f"\n\ncondition ({record.variant or 'any variant'}):\n\n    {record.condition}" if record.condition else ""
-    return (f"## #{record.index + 1} {record.step} — running\n\nskill `{record.skill}` on {_objects(record)}, "
-            f"attempt {record.attempt}, from {record.start_s:.2f} s{condition}")
+    condition = (
+        f"\n\ncondition ({record.variant or 'any variant'}):\n\n    {record.condition}" if record.condition else ""
+    )
+    return (
+        f"## #{record.index + 1} {record.step} — running\n\nskill `{record.skill}` on {_objects(record)}, "
+        f"attempt {record.attempt}, from {record.start_s:.2f} s{condition}"
+    )
 
 
 def _skill_ended(record: SkillRecord) -> str:
-    lines = [f"## #{record.index + 1} {record.step} — {record.outcome}",
-             f"skill `{record.skill}` on {_objects(record)}, attempt {record.attempt}, "
-             f"{record.start_s:.2f}–{record.end_s:.2f} s",
-             f"return: **{record.outcome}**" + (f": {record.message}" if record.message else "")]
+    lines = [
+        f"## #{record.index + 1} {record.step} — {record.outcome}",
+        f"skill `{record.skill}` on {_objects(record)}, attempt {record.attempt}, "
+        f"{record.start_s:.2f}–{record.end_s:.2f} s",
+        f"return: **{record.outcome}**" + (f": {record.message}" if record.message else ""),
+    ]
     if record.condition_at_stop is not None:
         force = f", f_r = {record.resistance_force_n:.2f} N" if record.resistance_force_n is not None else ""
         lines.append(f"condition at the stop: {'held' if record.condition_at_stop else 'not held'}{force}")
@@ -104,11 +110,19 @@ def _log_action(rec: rr.RecordingStream, action: ActionRecord, logged: Logged) -
         if action.samples_t_s:
             _series(rec, f"{_robot(robot)}/force", action.samples_t_s, action.samples_force_n, "f_r (N)", logged)
             if len(action.samples_torque_nm) == len(action.samples_t_s):
-                _series(rec, f"{_robot(robot)}/torque", action.samples_t_s, action.samples_torque_nm, "tau_r (N*m)",
-                        logged)
+                _series(
+                    rec, f"{_robot(robot)}/torque", action.samples_t_s, action.samples_torque_nm, "tau_r (N*m)", logged
+                )
         if action.condition_at_stop is not None:
-            _series(rec, f"{_robot(robot)}/condition", [action.end_s], [float(action.condition_at_stop)],
-                    "condition at the stop", logged, points=True)
+            _series(
+                rec,
+                f"{_robot(robot)}/condition",
+                [action.end_s],
+                [float(action.condition_at_stop)],
+                "condition at the stop",
+                logged,
+                points=True,
+            )
 
 
 def _log_thresholds(rec: rr.RecordingStream, record: SkillRecord, logged: Logged) -> None:
@@ -120,10 +134,15 @@ def _log_thresholds(rec: rr.RecordingStream, record: SkillRecord, logged: Logged
             continue  # neither a force nor a torque: no axis to draw it against
         for action in watched:
             for robot in action.robots:
-                entity = (f"{_robot(robot)}/{signal[0]}/skill_{record.index + 1:03d}/"
-                          f"{rr.escape_entity_path_part(name)}")
-                _series(rec, entity, [action.start_s, action.end_s], [value, value],
-                        f"{name} = {value:g} {signal[1]}", logged)
+                entity = f"{_robot(robot)}/{signal[0]}/skill_{record.index + 1:03d}/{rr.escape_entity_path_part(name)}"
+                _series(
+                    rec,
+                    entity,
+                    [action.start_s, action.end_s],
+                    [value, value],
+                    f"{name} = {value:g} {signal[1]}",
+                    logged,
+                )
 
 
 def log_execution(rec: rr.RecordingStream, log: ExecutionLog, logged: Logged) -> None:
@@ -134,16 +153,21 @@ def log_execution(rec: rr.RecordingStream, log: ExecutionLog, logged: Logged) ->
             _log_action(rec, action, logged)
         _log_thresholds(rec, record, logged)
     rec.set_time(TIMELINE, duration=log.duration_s)
-    status = f"execution {log.status}" + (f": {log.reason}" if log.reason else "") + (
-        f" ({len(log.skills)} skills, {log.retries} retries, {log.replans} re-plans)")
+    status = (
+        f"execution {log.status}"
+        + (f": {log.reason}" if log.reason else "")
+        + (f" ({len(log.skills)} skills, {log.retries} retries, {log.replans} re-plans)")
+    )
     rec.log(f"{EXECUTION}/status", rr.TextLog(status, level="INFO" if log.status == "completed" else "WARN"))
     logged.add(f"{EXECUTION}/status", 1)
 
 
 def log_plan(rec: rr.RecordingStream, plan: Plan, logged: Logged) -> None:
     """The plan's steps, in order, as a static document."""
-    steps = "\n".join(f"{i + 1}. `{step}`" + (f" (variant {step.variant})" if step.variant else "")
-                      for i, step in enumerate(plan.steps))
+    steps = "\n".join(
+        f"{i + 1}. `{step}`" + (f" (variant {step.variant})" if step.variant else "")
+        for i, step in enumerate(plan.steps)
+    )
     text = f"## plan: {plan.task}, {plan.provenance.reasoner} planner\n\ngoal: {' '.join(plan.goal)}\n\n{steps}"
     rec.log(f"{EXECUTION}/plan", rr.TextDocument(text, media_type=rr.MediaType.MARKDOWN), static=True)
     logged.add(f"{EXECUTION}/plan", 1)
@@ -160,8 +184,7 @@ def log_video(rec: rr.RecordingStream, path: Path, duration_s: float, logged: Lo
     n = len(frames_ns)
     length_ns = float(frames_ns[-1]) * n / (n - 1) if n > 1 else 0.0
     scale = duration_s / length_ns if length_ns > 0 else 0.0
-    rec.send_columns(entity, indexes=_times(frames_ns * scale),
-                     columns=rr.VideoFrameReference.columns_nanos(frames_ns))
+    rec.send_columns(entity, indexes=_times(frames_ns * scale), columns=rr.VideoFrameReference.columns_nanos(frames_ns))
     logged.add(entity, n)
 
 
@@ -178,8 +201,9 @@ def _execution_log(run_dir: Path) -> ExecutionLog:
     return load_execution_log(path)
 
 
-def log_run(rec: rr.RecordingStream, run_dir: str | Path, *, demonstration: bool = True,
-            markers: bool = True) -> Logged:
+def log_run(
+    rec: rr.RecordingStream, run_dir: str | Path, *, demonstration: bool = True, markers: bool = True
+) -> Logged:
     """Log the run folder `run_dir`: its execution log (required), and the plan, execution video, demonstration
     and segmentation where the folder holds them (`demonstration=False` leaves the demonstration out)."""
     run_dir = Path(run_dir)
@@ -204,16 +228,18 @@ def _log_run(rec: rr.RecordingStream, run_dir: Path, log: ExecutionLog, demonstr
         if segmentation is None:
             logged.left_out.append(f"{SEGMENTATION}: not in the folder")
         with load(run_dir / DEMONSTRATION) as demo:
-            shown = log_demonstration(rec, demo, markers=markers, segmentation=segmentation,
-                                      prefix=DEMONSTRATION_PREFIX)
+            shown = log_demonstration(
+                rec, demo, markers=markers, segmentation=segmentation, prefix=DEMONSTRATION_PREFIX
+            )
         logged.rows.update(shown.rows)
     else:
         logged.left_out.append(f"{DEMONSTRATION}: not in the folder")
     return logged
 
 
-def view_run(run_dir: str | Path, *, save: str | Path | None = None, demonstration: bool = True,
-             markers: bool = True) -> Logged:
+def view_run(
+    run_dir: str | Path, *, save: str | Path | None = None, demonstration: bool = True, markers: bool = True
+) -> Logged:
     """Log the run folder `run_dir` to a Rerun viewer it spawns, or to the `.rrd` file `save`."""
     run_dir = Path(run_dir)
     log = _execution_log(run_dir)  # before a viewer is spawned or a file written

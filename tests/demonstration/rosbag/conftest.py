@@ -15,7 +15,9 @@ from lemmo.demonstration.rosbag import MessageFactory
 
 ROS2 = get_typestore(Stores.ROS2_HUMBLE)
 ROS1 = get_typestore(Stores.ROS1_NOETIC)
-ROS1.register(get_types_from_msg("geometry_msgs/TransformStamped[] transforms", "tf2_msgs/msg/TFMessage"))  # not in noetic's store
+ROS1.register(
+    get_types_from_msg("geometry_msgs/TransformStamped[] transforms", "tf2_msgs/msg/TFMessage")
+)  # not in noetic's store
 
 
 def _write_ros2_bag(path: Path, messages: list[tuple[str, Any]], storage: str = "mcap") -> Path:
@@ -68,6 +70,8 @@ def wrench_bag(tmp_path, ros2):
     """make(stamps): a ROS 2 bag with one WrenchStamped per stamp on /ft (frame 'ft_sensor')."""
 
     def make(stamps) -> Path:
-        return _write_ros2_bag(tmp_path / "bag", [("/ft", ros2.wrench(t, "ft_sensor", np.arange(6) + t)) for t in stamps])
+        return _write_ros2_bag(
+            tmp_path / "bag", [("/ft", ros2.wrench(t, "ft_sensor", np.arange(6) + t)) for t in stamps]
+        )
 
     return make

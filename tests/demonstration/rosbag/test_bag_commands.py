@@ -30,9 +30,22 @@ def test_a_bad_bag_prints_a_named_error_without_traceback(tmp_path, demo_file):
     mapping = tmp_path / "map.yaml"
     mapping.write_text("task: cable\nwrench:\n  leader: {topic: /ft}\n")
     proc = subprocess.run(
-        [sys.executable, "-c", "from lemmo.cli.main import run; run()", "import", "bag", str(tmp_path / "nothing"),
-         "--map", str(mapping), "--out", str(tmp_path / "o.h5"), "--on-disorder", "drop"],
-        capture_output=True, text=True,
+        [
+            sys.executable,
+            "-c",
+            "from lemmo.cli.main import run; run()",
+            "import",
+            "bag",
+            str(tmp_path / "nothing"),
+            "--map",
+            str(mapping),
+            "--out",
+            str(tmp_path / "o.h5"),
+            "--on-disorder",
+            "drop",
+        ],
+        capture_output=True,
+        text=True,
     )
     assert proc.returncode == 1
     stderr = "".join(proc.stderr.split())  # rich wraps long lines

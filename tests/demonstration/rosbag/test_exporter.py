@@ -71,12 +71,16 @@ def test_the_bag_uses_the_ros_message_types_in_stamp_order(tmp_path, simulated):
         types = {topic: info.msgtype for topic, info in reader.topics.items()}
         stamps = [t for _, t, _ in reader.messages()]
     assert types == {
-        "/camera/top/image": "sensor_msgs/msg/Image", "/camera/top/camera_info": "sensor_msgs/msg/CameraInfo",
-        "/tactile/leader/left/image": "sensor_msgs/msg/Image", "/tactile/leader/left/reference": "sensor_msgs/msg/Image",
+        "/camera/top/image": "sensor_msgs/msg/Image",
+        "/camera/top/camera_info": "sensor_msgs/msg/CameraInfo",
+        "/tactile/leader/left/image": "sensor_msgs/msg/Image",
+        "/tactile/leader/left/reference": "sensor_msgs/msg/Image",
         "/tactile/leader/right/image": "sensor_msgs/msg/Image",
         "/tactile/leader/right/reference": "sensor_msgs/msg/Image",
-        "/leader/wrench": "geometry_msgs/msg/WrenchStamped", "/leader/gripper/joint_states": "sensor_msgs/msg/JointState",
-        "/leader/gripper/command": "sensor_msgs/msg/JointState", "/tf": "tf2_msgs/msg/TFMessage",
+        "/leader/wrench": "geometry_msgs/msg/WrenchStamped",
+        "/leader/gripper/joint_states": "sensor_msgs/msg/JointState",
+        "/leader/gripper/command": "sensor_msgs/msg/JointState",
+        "/tf": "tf2_msgs/msg/TFMessage",
         "/objects/cable/pose": "geometry_msgs/msg/PoseStamped",
     }
     assert stamps == sorted(stamps)

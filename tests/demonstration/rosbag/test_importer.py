@@ -39,12 +39,17 @@ def test_ros1_bag_gives_rgb_frames_tf_poses_and_summed_finger_widths(tmp_path, r
             ("/tactile", ros1.image(t, "pad", np.full((5, 5), 10 * k, np.uint8))),
             ("/tf", ros1.tf(t, "world", "panda_hand", POSE)),
             ("/tf", ros1.tf(t, "world", "other", POSE * 0)),
-            ("/joints", ros1.joint_state(t, ["panda_joint1", "panda_finger_joint1", "panda_finger_joint2"],
-                                         [1.0, 0.01 * k, 0.01 * k])),
+            (
+                "/joints",
+                ros1.joint_state(
+                    t, ["panda_joint1", "panda_finger_joint1", "panda_finger_joint2"], [1.0, 0.01 * k, 0.01 * k]
+                ),
+            ),
         ]
     bag = write_ros1_bag(tmp_path / "demo.bag", messages)
     mapping = _mapping(
-        camera={"top": {"topic": "/cam"}}, tactile={"leader/left": {"topic": "/tactile", "reference_first_frame": True}},
+        camera={"top": {"topic": "/cam"}},
+        tactile={"leader/left": {"topic": "/tactile", "reference_first_frame": True}},
         ee_pose={"leader": {"topic": "/tf", "parent": "world", "child": "panda_hand"}},
         gripper={"leader": {"topic": "/joints", "scale": 2.0}},
     )
@@ -71,8 +76,9 @@ def test_command_width_is_held_from_the_latest_command_at_or_before_each_measure
             messages.append(("/cmd", ros2.joint_state(t, ["g"], [0.02])))  # same stamp as the measurement
         messages.append(("/joints", ros2.joint_state(t, ["g"], [0.05])))
     bag = write_ros2_bag(tmp_path / "bag", messages, storage="sqlite3")
-    mapping = _mapping(gripper={"leader": {"topic": "/joints", "joints": ["g"],
-                                           "command": {"topic": "/cmd", "joints": ["g"]}}})
+    mapping = _mapping(
+        gripper={"leader": {"topic": "/joints", "joints": ["g"], "command": {"topic": "/cmd", "joints": ["g"]}}}
+    )
     result = import_bag(bag, mapping, tmp_path / "out.h5")
     assert result.storage == "ros2 sqlite3"
     with load(tmp_path / "out.h5") as demo:
@@ -82,10 +88,13 @@ def test_command_width_is_held_from_the_latest_command_at_or_before_each_measure
 def test_camera_calibration_comes_from_camera_info_and_the_mapped_pose(tmp_path, ros2, write_ros2_bag):
     from lemmo.demonstration import CameraCalibration
 
-    cal = CameraCalibration(width_px=6, height_px=4, fx_px=50, fy_px=51, cx_px=3, cy_px=2,
-                            table_from_camera=np.eye(4).tolist())
-    bag = write_ros2_bag(tmp_path / "bag", [("/cam", ros2.image(0.0, "c", np.zeros((4, 6, 3), np.uint8))),
-                                             ("/info", ros2.camera_info(0.0, "c", cal))])
+    cal = CameraCalibration(
+        width_px=6, height_px=4, fx_px=50, fy_px=51, cx_px=3, cy_px=2, table_from_camera=np.eye(4).tolist()
+    )
+    bag = write_ros2_bag(
+        tmp_path / "bag",
+        [("/cam", ros2.image(0.0, "c", np.zeros((4, 6, 3), np.uint8))), ("/info", ros2.camera_info(0.0, "c", cal))],
+    )
     pose = (np.eye(4) * 2).tolist()
     mapping = _mapping(camera={"top": {"topic": "/cam", "info_topic": "/info", "table_from_camera": pose}})
     import_bag(bag, mapping, tmp_path / "out.h5")
@@ -113,7 +122,9 @@ def test_bag_start_origin_counts_time_from_the_first_received_message(tmp_path, 
 
 def test_wrong_message_type_names_the_topic_and_both_types(tmp_path, ros2, write_ros2_bag):
     bag = write_ros2_bag(tmp_path / "bag", [("/ft", ros2.joint_state(0.0, ["a"], [0.0]))])
-    with pytest.raises(MessageTypeError, match=r"/ft: .*expected geometry_msgs/WrenchStamped, got sensor_msgs/JointState"):
+    with pytest.raises(
+        MessageTypeError, match=r"/ft: .*expected geometry_msgs/WrenchStamped, got sensor_msgs/JointState"
+    ):
         import_bag(bag, _mapping(wrench={"leader": {"topic": "/ft"}}), tmp_path / "out.h5")
     assert not (tmp_path / "out.h5").exists()
 
@@ -121,8 +132,11 @@ def test_wrong_message_type_names_the_topic_and_both_types(tmp_path, ros2, write
 def test_missing_topic_is_named_with_what_the_bag_has(tmp_path, wrench_bag):
     bag = wrench_bag([0.0])
     with pytest.raises(MissingTopicError, match=r"/camera/image: mapped but not in the bag.*the bag has: /ft"):
-        import_bag(bag, _mapping(wrench={"leader": {"topic": "/ft"}}, camera={"top": {"topic": "/camera/image"}}),
-                   tmp_path / "out.h5")
+        import_bag(
+            bag,
+            _mapping(wrench={"leader": {"topic": "/ft"}}, camera={"top": {"topic": "/camera/image"}}),
+            tmp_path / "out.h5",
+        )
 
 
 def test_tf_topic_without_the_asked_transform_lists_the_transforms_seen(tmp_path, ros2, write_ros2_bag):
@@ -156,13 +170,17 @@ def test_a_stream_policy_overrides_the_import_policy(tmp_path, wrench_bag):
 
 
 def test_unmapped_topics_are_named_in_a_warning_unless_ignored(tmp_path, ros2, write_ros2_bag):
-    bag = write_ros2_bag(tmp_path / "bag", [("/ft", ros2.wrench(0.0, "s", np.zeros(6))),
-                                             ("/rosout_like", ros2.joint_state(0.0, ["a"], [0.0]))])
+    bag = write_ros2_bag(
+        tmp_path / "bag",
+        [("/ft", ros2.wrench(0.0, "s", np.zeros(6))), ("/rosout_like", ros2.joint_state(0.0, ["a"], [0.0]))],
+    )
     with pytest.warns(BagWarning, match=r"not in the mapping, skipped: /rosout_like \(sensor_msgs/JointState\)"):
         import_bag(bag, _mapping(wrench={"leader": {"topic": "/ft"}}), tmp_path / "a.h5")
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        import_bag(bag, _mapping(wrench={"leader": {"topic": "/ft"}}, ignore_topics=["/rosout_like"]), tmp_path / "b.h5")
+        import_bag(
+            bag, _mapping(wrench={"leader": {"topic": "/ft"}}, ignore_topics=["/rosout_like"]), tmp_path / "b.h5"
+        )
 
 
 def test_unsupported_image_encoding_names_topic_and_encoding(tmp_path, ros2, write_ros2_bag):
@@ -188,5 +206,7 @@ def test_a_path_that_is_no_bag_is_an_error(tmp_path):
 def test_progress_reports_every_mapped_message(tmp_path, wrench_bag):
     bag = wrench_bag(np.arange(100) / 100)
     calls = []
-    import_bag(bag, _mapping(wrench={"leader": {"topic": "/ft"}}), tmp_path / "out.h5", progress=lambda *a: calls.append(a))
+    import_bag(
+        bag, _mapping(wrench={"leader": {"topic": "/ft"}}), tmp_path / "out.h5", progress=lambda *a: calls.append(a)
+    )
     assert calls[-1] == (100, 100) and len(calls) >= 2

@@ -36,9 +36,18 @@ def test_a_relative_scene_path_is_read_from_the_mapping_folder(tmp_path):
     ("text", "field"),
     [
         ("wrench:\n  leader: {topic: /ft}\n", "task: Field required"),
-        (MINIMAL + "tactile:\n  leader: {topic: /tac}\n", "tactile: tactile stream 'leader' must be named '<robot>/<finger>'"),
-        (MINIMAL + "camera:\n  top: {topic: /c, info_topic: /ci}\n", "camera.top: 'info_topic' and 'table_from_camera'"),
-        (MINIMAL + "ee_pose:\n  leader: {topic: /tf, parent: world}\n", "ee_pose.leader: 'parent' and 'child' go together"),
+        (
+            MINIMAL + "tactile:\n  leader: {topic: /tac}\n",
+            "tactile: tactile stream 'leader' must be named '<robot>/<finger>'",
+        ),
+        (
+            MINIMAL + "camera:\n  top: {topic: /c, info_topic: /ci}\n",
+            "camera.top: 'info_topic' and 'table_from_camera'",
+        ),
+        (
+            MINIMAL + "ee_pose:\n  leader: {topic: /tf, parent: world}\n",
+            "ee_pose.leader: 'parent' and 'child' go together",
+        ),
         (MINIMAL + "wrench_frame: x\n", "wrench_frame: Extra inputs are not permitted"),
         ("task: cable\n", "maps no topic"),
         (MINIMAL + "time_origin: first\n", "time_origin: Input should be 'stamp' or 'bag_start'"),
@@ -59,11 +68,19 @@ def test_a_file_that_is_not_yaml_or_not_there_is_named(tmp_path):
 
 
 def test_a_saved_mapping_loads_back_equal(tmp_path):
-    mapping = mapping_from_dict({
-        "task": "cap", "object_descriptions": {"cap": "a red cap"},
-        "camera": {"top": {"topic": "/c", "info_topic": "/ci", "table_from_camera": [[1, 0, 0, 0.5], [0, 1, 0, 0],
-                                                                                      [0, 0, 1, 0], [0, 0, 0, 1]]}},
-        "gripper": {"leader": {"topic": "/j", "command": {"topic": "/cmd", "joints": ["a"], "scale": 0.5}}},
-    })
+    mapping = mapping_from_dict(
+        {
+            "task": "cap",
+            "object_descriptions": {"cap": "a red cap"},
+            "camera": {
+                "top": {
+                    "topic": "/c",
+                    "info_topic": "/ci",
+                    "table_from_camera": [[1, 0, 0, 0.5], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]],
+                }
+            },
+            "gripper": {"leader": {"topic": "/j", "command": {"topic": "/cmd", "joints": ["a"], "scale": 0.5}}},
+        }
+    )
     assert load_mapping(save_mapping(mapping, tmp_path / "m.yaml")) == mapping
     assert isinstance(mapping, BagMapping)

@@ -91,16 +91,22 @@ class _Messages:
 
     def __init__(self, demo: Demonstration, factory: MessageFactory, images: ImageFormat):
         self.demo, self.f, self.images = demo, factory, images
-        self.sources: dict[str, dict[str, Any]] = {g: {} for g in ("camera", "tactile", "wrench", "gripper", "ee_pose", "objects")}
+        self.sources: dict[str, dict[str, Any]] = {
+            g: {} for g in ("camera", "tactile", "wrench", "gripper", "ee_pose", "objects")
+        }
         self.ignored: set[str] = set()  # topics for ROS tools only (CameraInfo: the mapping holds the calibration)
 
     def mapping(self) -> BagMapping:
         """The mapping that imports the bag back: every source added so far and the meta record's content."""
         meta = self.demo.meta
         return BagMapping(
-            task=meta.task, task_description=meta.task_description, object_descriptions=meta.object_descriptions,
-            scene=Path(SCENE_NAME) if meta.scene is not None else None, robots=list(meta.robots),
-            ignore_topics=sorted(self.ignored), **self.sources,
+            task=meta.task,
+            task_description=meta.task_description,
+            object_descriptions=meta.object_descriptions,
+            scene=Path(SCENE_NAME) if meta.scene is not None else None,
+            robots=list(meta.robots),
+            ignore_topics=sorted(self.ignored),
+            **self.sources,
         )
 
     def _common(self, path: str) -> dict[str, Any]:
@@ -193,7 +199,9 @@ def export_bag(
     return BagExport(out=out, mapping_path=out / MAPPING_NAME, messages=result[0], topics=result[1])
 
 
-def _write(demo: Demonstration, streams: list[Stream], bag: Path, storage: str, images: ImageFormat) -> tuple[int, dict[str, str]]:
+def _write(
+    demo: Demonstration, streams: list[Stream], bag: Path, storage: str, images: ImageFormat
+) -> tuple[int, dict[str, str]]:
     typestore = get_typestore(ROS_DISTRO)
     messages = _Messages(demo, MessageFactory(typestore), images)
     plugin = StoragePlugin.MCAP if storage == "mcap" else StoragePlugin.SQLITE3

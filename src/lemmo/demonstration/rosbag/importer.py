@@ -134,7 +134,8 @@ class _Order:
             return True
         if self.policy == "error":
             raise DisorderError(
-                self.bag, self.topic,
+                self.bag,
+                self.topic,
                 f"header stamps out of order for {self.stream}: message {self.seen - 1} is stamped {ns / 1e9:.9f} s, "
                 f"not after {self.last / 1e9:.9f} s; use --on-disorder drop (or on_disorder: drop) to drop such messages",
             )
@@ -186,8 +187,12 @@ class _ImageSink:
             if isinstance(self.source, TactileSource) and self.source.reference_first_frame:
                 self.run.writer.set_reference(self.stream, image)
         elif image.shape != self.shape:
-            raise BagError(self.run.bag, self.source.topic, f"image shape changed from {self.shape} to {image.shape} "
-                                                            f"at stamp {ns / 1e9:.9f} s; a stream keeps one size")
+            raise BagError(
+                self.run.bag,
+                self.source.topic,
+                f"image shape changed from {self.shape} to {image.shape} "
+                f"at stamp {ns / 1e9:.9f} s; a stream keeps one size",
+            )
         self.run.append(self.stream, ns, frames=image)
 
 
@@ -199,7 +204,9 @@ class _ReferenceSink:
 
     def __call__(self, msg: Any, msgtype: str) -> None:
         if not self.done:
-            self.run.writer.set_reference(self.stream, decode_image(msg, msgtype, rgb=False, bag=self.run.bag, topic=self.topic))
+            self.run.writer.set_reference(
+                self.stream, decode_image(msg, msgtype, rgb=False, bag=self.run.bag, topic=self.topic)
+            )
             self.done = True
 
 
@@ -317,13 +324,17 @@ class _GripperSink:
         ns = stamp_ns(msg.header)
         if self.command_order.accept(ns):
             cmd = self.source.command
-            self._write(self.hold.command(ns, joint_width(msg, cmd.joints, cmd.scale, bag=self.run.bag, topic=cmd.topic)))
+            self._write(
+                self.hold.command(ns, joint_width(msg, cmd.joints, cmd.scale, bag=self.run.bag, topic=cmd.topic))
+            )
 
     def finish(self) -> None:
         if self.hold is None:
             return
         if self.hold.pending and not self.hold.commands:
-            raise MissingTopicError(self.run.bag, self.source.command.topic, f"no usable command message for {self.stream}")
+            raise MissingTopicError(
+                self.run.bag, self.source.command.topic, f"no usable command message for {self.stream}"
+            )
         self._write(self.hold.finish())
 
     def _write(self, rows: list[tuple[int, float, float]]) -> None:
@@ -345,19 +356,28 @@ def _check_topics(bag: Path, reader: AnyReader, mapping: BagMapping) -> dict[str
     missing = sorted({t for t, _, _ in wanted if t not in topics or topics[t].msgcount == 0})
     if missing:
         have = ", ".join(f"{t} ({topics[t].msgcount} msgs)" for t in sorted(topics)) or "none"
-        raise MissingTopicError(bag, ", ".join(missing), f"mapped but not in the bag or without messages; the bag has: {have}")
+        raise MissingTopicError(
+            bag, ", ".join(missing), f"mapped but not in the bag or without messages; the bag has: {have}"
+        )
     types: dict[str, str] = {}
     for topic, role, path in wanted:
         msgtype = topics[topic].msgtype
         accepted = ACCEPTED_TYPES[role]
         if msgtype not in accepted:
             got = short_type(msgtype) if msgtype else "several message types"
-            raise MessageTypeError(bag, topic, f"mapped as {role} of {path}: expected "
-                                               f"{' or '.join(short_type(a) for a in accepted)}, got {got}")
+            raise MessageTypeError(
+                bag,
+                topic,
+                f"mapped as {role} of {path}: expected {' or '.join(short_type(a) for a in accepted)}, got {got}",
+            )
         types[topic] = msgtype
     for path, source in mapping.sources().items():
         if isinstance(source, PoseSource) and (types[source.topic] == TF) != (source.parent is not None):
-            need = "give 'parent' and 'child' to pick a transform" if source.parent is None else "'parent'/'child' apply to TF topics only"
+            need = (
+                "give 'parent' and 'child' to pick a transform"
+                if source.parent is None
+                else "'parent'/'child' apply to TF topics only"
+            )
             raise MessageTypeError(bag, source.topic, f"{path} reads a {short_type(types[source.topic])} topic: {need}")
     unmapped = sorted(set(topics) - mapping.topics() - set(mapping.ignore_topics))
     if unmapped:
@@ -474,10 +494,23 @@ def import_bag(
     for order in run.orders:
         if order.dropped:
             dropped[order.topic] = dropped.get(order.topic, 0) + order.dropped
-            warnings.warn(BagWarning(f"{bag}: topic {order.topic}: dropped {order.dropped} of {order.seen} messages of "
-                                     f"{order.stream} whose header stamps did not increase"), stacklevel=2)
-    return BagImport(bag=bag, out=out, storage=storage, bag_bytes=bag_bytes(bag), messages=total,
-                     samples=dict(run.samples), dropped=dropped, seconds=time.perf_counter() - start)
+            warnings.warn(
+                BagWarning(
+                    f"{bag}: topic {order.topic}: dropped {order.dropped} of {order.seen} messages of "
+                    f"{order.stream} whose header stamps did not increase"
+                ),
+                stacklevel=2,
+            )
+    return BagImport(
+        bag=bag,
+        out=out,
+        storage=storage,
+        bag_bytes=bag_bytes(bag),
+        messages=total,
+        samples=dict(run.samples),
+        dropped=dropped,
+        seconds=time.perf_counter() - start,
+    )
 
 
 def _require_samples(bag: Path, run: _Run, mapping: BagMapping, sinks: list[Any]) -> None:
@@ -487,8 +520,11 @@ def _require_samples(bag: Path, run: _Run, mapping: BagMapping, sinks: list[Any]
             continue
         if isinstance(sink, _PoseSink) and sink.source.parent is not None:
             seen = ", ".join(f"{p}->{c}" for p, c in sorted(sink.pairs_seen)) or "none"
-            raise MissingTopicError(bag, sink.source.topic, f"no transform {sink.source.parent}->{sink.source.child} "
-                                                            f"for {sink.stream}; transforms seen: {seen}")
+            raise MissingTopicError(
+                bag,
+                sink.source.topic,
+                f"no transform {sink.source.parent}->{sink.source.child} for {sink.stream}; transforms seen: {seen}",
+            )
         raise MissingTopicError(bag, sink.source.topic, f"no message kept for {sink.stream}")
     for name, source in mapping.camera.items():
         if source.info_topic and name not in run.calibrations:

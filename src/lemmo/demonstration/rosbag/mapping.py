@@ -172,7 +172,9 @@ class BagMapping(_Strict):
         """`robots` if given, else the robots the streams name, in order of appearance."""
         if self.robots is not None:
             return list(self.robots)
-        names = [p.split("/")[1] for p in self.sources() if p.split("/")[0] in ("tactile", "wrench", "gripper", "ee_pose")]
+        names = [
+            p.split("/")[1] for p in self.sources() if p.split("/")[0] in ("tactile", "wrench", "gripper", "ee_pose")
+        ]
         return list(dict.fromkeys(names))
 
 
@@ -190,7 +192,9 @@ def mapping_from_dict(data: object, source: str | Path | None = None) -> BagMapp
         first, *more = err.errors()
         problem = first["msg"].removeprefix("Value error, ")
         if more:
-            problem += "; also " + "; ".join(f"{_field(e['loc'])}: {e['msg'].removeprefix('Value error, ')}" for e in more)
+            problem += "; also " + "; ".join(
+                f"{_field(e['loc'])}: {e['msg'].removeprefix('Value error, ')}" for e in more
+            )
         raise MappingError(source, _field(first["loc"]), problem) from None
 
 
@@ -229,4 +233,3 @@ def mapping_to_yaml(mapping: BagMapping) -> str:
 def save_mapping(mapping: BagMapping, path: str | Path) -> Path:
     """Write a mapping YAML file atomically."""
     return write_text_atomic(path, mapping_to_yaml(mapping))
-

@@ -69,13 +69,19 @@ def decode_image(msg: Any, msgtype: str, *, rgb: bool, bag: str | Path, topic: s
 def _decode_raw(msg: Any, bag: str | Path, topic: str) -> np.ndarray:
     encoding = msg.encoding.lower()
     if encoding not in RAW_ENCODINGS:
-        raise EncodingError(bag, topic, f"encoding '{msg.encoding}' not supported; expected one of {sorted(RAW_ENCODINGS)}")
+        raise EncodingError(
+            bag, topic, f"encoding '{msg.encoding}' not supported; expected one of {sorted(RAW_ENCODINGS)}"
+        )
     channels, conversion = RAW_ENCODINGS[encoding]
     h, w, step = int(msg.height), int(msg.width), int(msg.step)
     data = np.asarray(msg.data, dtype=np.uint8)
     if step < w * channels or data.size < h * step:
-        raise EncodingError(bag, topic, f"{h}x{w} {encoding} image needs step >= {w * channels} and {h * step} bytes, "
-                                        f"got step {step} and {data.size} bytes")
+        raise EncodingError(
+            bag,
+            topic,
+            f"{h}x{w} {encoding} image needs step >= {w * channels} and {h * step} bytes, "
+            f"got step {step} and {data.size} bytes",
+        )
     image = data[: h * step].reshape(h, step)[:, : w * channels].reshape(h, w, channels)
     if conversion is not None:
         return cv2.cvtColor(image, conversion)
@@ -110,8 +116,13 @@ def calibration_from_info(msg: Any, table_from_camera: list[list[float]]) -> Cam
     """Intrinsics of a CameraInfo (ROS 2 `k`, ROS 1 `K`: row-major 3x3) with the camera pose given in the mapping."""
     k = np.asarray(msg.k if hasattr(msg, "k") else msg.K, dtype=np.float64)
     return CameraCalibration(
-        width_px=int(msg.width), height_px=int(msg.height), fx_px=float(k[0]), fy_px=float(k[4]),
-        cx_px=float(k[2]), cy_px=float(k[5]), table_from_camera=table_from_camera,
+        width_px=int(msg.width),
+        height_px=int(msg.height),
+        fx_px=float(k[0]),
+        fy_px=float(k[4]),
+        cx_px=float(k[2]),
+        cy_px=float(k[5]),
+        table_from_camera=table_from_camera,
     )
 
 
@@ -144,8 +155,13 @@ class MessageFactory:
         h, w = pixels.shape[:2]
         channels = 1 if pixels.ndim == 2 else pixels.shape[2]
         return self.types[IMAGE](
-            header=self.header(t_s, frame_id), height=h, width=w, encoding="mono8" if channels == 1 else "rgb8",
-            is_bigendian=0, step=w * channels, data=pixels.reshape(-1),
+            header=self.header(t_s, frame_id),
+            height=h,
+            width=w,
+            encoding="mono8" if channels == 1 else "rgb8",
+            is_bigendian=0,
+            step=w * channels,
+            data=pixels.reshape(-1),
         )
 
     def compressed_image(self, t_s: float, frame_id: str, pixels: np.ndarray, fmt: str = "jpeg") -> Any:
@@ -161,25 +177,38 @@ class MessageFactory:
         """CameraInfo with the pinhole intrinsics (no distortion: lemmo's calibration has none)."""
         k = np.array([cal.fx_px, 0, cal.cx_px, 0, cal.fy_px, cal.cy_px, 0, 0, 1], dtype=np.float64)
         p = np.array([cal.fx_px, 0, cal.cx_px, 0, 0, cal.fy_px, cal.cy_px, 0, 0, 0, 1, 0], dtype=np.float64)
-        roi = self.types["sensor_msgs/msg/RegionOfInterest"](x_offset=0, y_offset=0, height=0, width=0, do_rectify=False)
+        roi = self.types["sensor_msgs/msg/RegionOfInterest"](
+            x_offset=0, y_offset=0, height=0, width=0, do_rectify=False
+        )
         arrays = {"d": np.zeros(5), "k": k, "r": np.eye(3).reshape(-1), "p": p}
         if any(name == "K" for name, _ in self.ts.fielddefs[CAMERA_INFO][1]):  # ROS 1 spells them D, K, R, P
             arrays = {key.upper(): value for key, value in arrays.items()}
         return self.types[CAMERA_INFO](
-            header=self.header(t_s, frame_id), height=cal.height_px, width=cal.width_px, distortion_model="plumb_bob",
-            binning_x=0, binning_y=0, roi=roi, **arrays,
+            header=self.header(t_s, frame_id),
+            height=cal.height_px,
+            width=cal.width_px,
+            distortion_model="plumb_bob",
+            binning_x=0,
+            binning_y=0,
+            roi=roi,
+            **arrays,
         )
 
     def wrench(self, t_s: float, frame_id: str, wrench: np.ndarray) -> Any:
         v3 = self.types["geometry_msgs/msg/Vector3"]
         w = [float(x) for x in wrench]
-        body = self.types["geometry_msgs/msg/Wrench"](force=v3(x=w[0], y=w[1], z=w[2]), torque=v3(x=w[3], y=w[4], z=w[5]))
+        body = self.types["geometry_msgs/msg/Wrench"](
+            force=v3(x=w[0], y=w[1], z=w[2]), torque=v3(x=w[3], y=w[4], z=w[5])
+        )
         return self.types[WRENCH](header=self.header(t_s, frame_id), wrench=body)
 
     def joint_state(self, t_s: float, names: list[str], positions: list[float]) -> Any:
         return self.types[JOINT_STATE](
-            header=self.header(t_s, ""), name=list(names), position=np.asarray(positions, dtype=np.float64),
-            velocity=np.zeros(0), effort=np.zeros(0),
+            header=self.header(t_s, ""),
+            name=list(names),
+            position=np.asarray(positions, dtype=np.float64),
+            velocity=np.zeros(0),
+            effort=np.zeros(0),
         )
 
     def _point_quaternion(self, pose: np.ndarray, point_type: str) -> tuple[Any, Any]:

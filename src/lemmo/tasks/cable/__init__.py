@@ -15,41 +15,11 @@ from lemmo.tasks.cable.scene import (
     random_cable_scene,
 )
 from lemmo.tasks.cable.skills import CableSkillLibrary
-from lemmo.tasks.spec import ConditionRow, TaskSimulator, TaskSpec
+from lemmo.tasks.spec import ConditionRow, TaskSimulator, TaskSpec, lazy
 
 
 def _random_scene(seed: int, goals: int | None = None):
     return random_cable_scene(seed, 4 if goals is None else goals)
-
-
-def _world(scene, seed: int):
-    from lemmo.tasks.cable.world import CableWorld, world_spec
-
-    return CableWorld(world_spec(scene), seed=seed)
-
-
-def _record(scene, out, seed: int = 0, preview_dir=None):
-    from lemmo.tasks.cable.demonstrator import record_cable
-
-    return record_cable(scene, out, seed=seed, preview_dir=preview_dir)
-
-
-def _outcome(world, scene):
-    from lemmo.tasks.cable.judge import outcome
-
-    return outcome(world, scene)
-
-
-def _reference(scene, steps) -> None:
-    from lemmo.tasks.cable.judge import reference
-
-    reference(scene, steps)
-
-
-def _table1(spec, row):
-    from lemmo.tasks.cable.table1 import cable_trial
-
-    return cable_trial(spec, row)
 
 
 TASK = TaskSpec(
@@ -70,14 +40,31 @@ TASK = TaskSpec(
     },
     demo_scene=Path(__file__).parent / "demo_scene.yaml",
     simulator=TaskSimulator(
-        world=_world, record=_record, outcome=_outcome, reference=_reference,
+        world=lazy("lemmo.tasks.cable.world:build_world"),
+        record=lazy("lemmo.tasks.cable.demonstrator:record_cable"),
+        outcome=lazy("lemmo.tasks.cable.judge:outcome"),
+        reference=lazy("lemmo.tasks.cable.judge:reference"),
         condition_rows={
-            "insert_U": ConditionRow("Stretch + Insert U", (("stretch", ""), ("insert", "U")), _table1, seed_stream=0, paper={
-                "before": ("stretch f_r > 10 N; insert U f_r < 5 N", 0.00),
-                "after": ("stretch f_r > 9.5 N; insert U f_r < 2.5 N", 0.90)}),
-            "insert_C": ConditionRow("Stretch + Insert C", (("stretch", ""), ("insert", "C")), _table1, seed_stream=1, paper={
-                "before": ("stretch f_r > 10 N; insert C f_r < 10 N", 0.00),
-                "after": ("stretch f_r > 9.5 N; insert C f_r < 4.5 N", 0.50)}),
+            "insert_U": ConditionRow(
+                "Stretch + Insert U",
+                (("stretch", ""), ("insert", "U")),
+                lazy("lemmo.tasks.cable.table1:cable_trial"),
+                seed_stream=0,
+                paper={
+                    "before": ("stretch f_r > 10 N; insert U f_r < 5 N", 0.00),
+                    "after": ("stretch f_r > 9.5 N; insert U f_r < 2.5 N", 0.90),
+                },
+            ),
+            "insert_C": ConditionRow(
+                "Stretch + Insert C",
+                (("stretch", ""), ("insert", "C")),
+                lazy("lemmo.tasks.cable.table1:cable_trial"),
+                seed_stream=1,
+                paper={
+                    "before": ("stretch f_r > 10 N; insert C f_r < 10 N", 0.00),
+                    "after": ("stretch f_r > 9.5 N; insert C f_r < 4.5 N", 0.50),
+                },
+            ),
         },
         paper_table_ii={
             "ours": {"reasonableness": 1.00, "executability": 0.91, "success": 0.91, "overall": 0.94},

@@ -62,7 +62,11 @@ def add_cable(spec: mujoco.MjSpec, cable: CableSpec) -> None:
     parent = fixture
     quat = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
     for i in range(cable.n_links):
-        body = parent.add_body(name=link_name(i), pos=[0.0, 0.0, 0.0] if i == 0 else [link_len, 0.0, 0.0], quat=quat if i == 0 else [1, 0, 0, 0])
+        body = parent.add_body(
+            name=link_name(i),
+            pos=[0.0, 0.0, 0.0] if i == 0 else [link_len, 0.0, 0.0],
+            quat=quat if i == 0 else [1, 0, 0, 0],
+        )
         stiffness = cable.bend_stiffness_nm_per_rad
         body.add_joint(
             name=f"cable_joint{i:02d}", type=mujoco.mjtJoint.mjJNT_BALL, stiffness=stiffness,

@@ -65,7 +65,9 @@ class ClipSpec:
 def add_clip(spec: mujoco.MjSpec, clip: ClipSpec) -> None:
     """Add the clip body, its channel and its two sprung lips to `spec`."""
     yaw = clip.yaw_rad
-    body = spec.worldbody.add_body(name=clip.name, pos=list(clip.position_m), quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)])
+    body = spec.worldbody.add_body(
+        name=clip.name, pos=list(clip.position_m), quat=[np.cos(yaw / 2), 0, 0, np.sin(yaw / 2)]
+    )
     rigid = {"contype": CONTACT_BIT_RIGID, "conaffinity": CONTACT_BIT_RIGID | CONTACT_BIT_CABLE}
     colour = [0.85, 0.55, 0.15, 1] if clip.kind == "U" else [0.75, 0.2, 0.2, 1]
     body.add_geom(
@@ -80,7 +82,10 @@ def add_clip(spec: mujoco.MjSpec, clip: ClipSpec) -> None:
             size=[0.003, BASE_HALF_LENGTH_M, wall_half_h],
             pos=[side * (CHANNEL_HALF_WIDTH_M + 0.003), 0, FLOOR_HEIGHT_M + wall_half_h], rgba=colour, **rigid,
         )  # fmt: skip
-        lip = body.add_body(name=f"{clip.name}_lip{'L' if side < 0 else 'R'}", pos=[side * (clip.gap_m / 2 + LIP_RADIUS_M), 0, LIP_HEIGHT_M])
+        lip = body.add_body(
+            name=f"{clip.name}_lip{'L' if side < 0 else 'R'}",
+            pos=[side * (clip.gap_m / 2 + LIP_RADIUS_M), 0, LIP_HEIGHT_M],
+        )
         lip.add_joint(
             name=f"{clip.name}_lip{'L' if side < 0 else 'R'}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[side, 0, 0],
             range=[0.0, LIP_TRAVEL_M], limited=1, stiffness=clip.stiffness_n_per_m,
@@ -89,10 +94,18 @@ def add_clip(spec: mujoco.MjSpec, clip: ClipSpec) -> None:
             solref_limit=[0.004, 1.0], solimp_limit=[0.99, 0.999, 0.0005, 0.5, 2.0],
         )  # fmt: skip
         if clip.kind == "U":  # a rounded bar: the push rises and falls smoothly
-            shape = {"type": mujoco.mjtGeom.mjGEOM_CAPSULE, "size": [LIP_RADIUS_M, LIP_HALF_LENGTH_M, 0], "quat": [np.cos(np.pi / 4), np.sin(np.pi / 4), 0, 0]}
+            shape = {
+                "type": mujoco.mjtGeom.mjGEOM_CAPSULE,
+                "size": [LIP_RADIUS_M, LIP_HALF_LENGTH_M, 0],
+                "quat": [np.cos(np.pi / 4), np.sin(np.pi / 4), 0, 0],
+            }
         else:  # a square bar on its edge: a 45 deg ramp that ends in a sharp waist, so the push drops at once
             half = LIP_RADIUS_M / np.sqrt(2.0)
-            shape = {"type": mujoco.mjtGeom.mjGEOM_BOX, "size": [half, LIP_HALF_LENGTH_M, half], "quat": [np.cos(np.pi / 8), 0, np.sin(np.pi / 8), 0]}
+            shape = {
+                "type": mujoco.mjtGeom.mjGEOM_BOX,
+                "size": [half, LIP_HALF_LENGTH_M, half],
+                "quat": [np.cos(np.pi / 8), 0, np.sin(np.pi / 8), 0],
+            }
         lip.add_geom(
             name=f"{clip.name}_lipgeom{'L' if side < 0 else 'R'}", mass=0.002, friction=[0.3, 0.005, 0.0001], rgba=colour, **shape, **rigid,
         )  # fmt: skip

@@ -16,17 +16,17 @@ from pathlib import Path
 
 import numpy as np
 
+from lemmo.demonstration import DemonstrationWriter
 from lemmo.demonstration.ground_truth import GroundTruth, Segment
 from lemmo.geometry import Pose
-from lemmo.demonstration import DemonstrationWriter
 from lemmo.scene.model import Scene
-from lemmo.tasks.cable.world import GRASP_FORCE_N, GRIP_OFFSET_M, HOVER_M, CableWorld, world_spec
 from lemmo.sim.preview import write_preview
 from lemmo.sim.recorder import Recorder, camera_calibration, demonstration_meta
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import REACH, SimRobot
 from lemmo.sim.world import SimWorld
 from lemmo.skills.controller import ActionResult
+from lemmo.tasks.cable.world import GRASP_FORCE_N, GRIP_OFFSET_M, HOVER_M, CableWorld, build_world
 
 SAG_M = 0.02  # the leader stops this much short of the cable's length along its route, then draws it taut
 TAUT_N = 1.5
@@ -80,9 +80,15 @@ class CableDemonstrator:
         """A person's hesitation between two motions: the hands hold still."""
         self.world.run(self._u(self.var.pause_s))
 
-    def _log(self, skill: str, robot: str, result: ActionResult, target: str | None = None, context: str | None = None) -> ActionResult:
+    def _log(
+        self, skill: str, robot: str, result: ActionResult, target: str | None = None, context: str | None = None
+    ) -> ActionResult:
         end = self.world.t_s
-        self.segments.append(Segment(skill=skill, robot=robot, start_s=end - result.duration_s, end_s=end, target=target, context=context))
+        self.segments.append(
+            Segment(
+                skill=skill, robot=robot, start_s=end - result.duration_s, end_s=end, target=target, context=context
+            )
+        )
         return result
 
     def _pose(self, position_m: np.ndarray, yaw_rad: float) -> Pose:
@@ -126,11 +132,18 @@ class CableDemonstrator:
             return None
         release = self._log("release", "leader", self.robot.release("leader", width_m=0.05), target="cable")
         pose = self.robot.ee_pose("leader")
-        self.robot.move_to("leader", Pose(pose.position_m + np.array([0.0, 0.0, 0.04]), pose.quat_wxyz), speed_m_s=self._speed(0.1), timeout_s=MOVE_TIMEOUT_S)
+        self.robot.move_to(
+            "leader",
+            Pose(pose.position_m + np.array([0.0, 0.0, 0.04]), pose.quat_wxyz),
+            speed_m_s=self._speed(0.1),
+            timeout_s=MOVE_TIMEOUT_S,
+        )
         if not release.ok:
             return release
         point = self.world.cable.point_at(self.world.data, wanted)
-        tangent = self.world.cable.point_at(self.world.data, wanted + 0.01) - self.world.cable.point_at(self.world.data, wanted - 0.01)
+        tangent = self.world.cable.point_at(self.world.data, wanted + 0.01) - self.world.cable.point_at(
+            self.world.data, wanted - 0.01
+        )
         result = self._approach_and_grasp("leader", point, float(np.arctan2(-tangent[0], tangent[1])), context=clip)
         if result.ok:
             self._leader_arc = wanted
@@ -143,14 +156,23 @@ class CableDemonstrator:
         t0 = self.world.t_s
         result = self.robot.release(robot, width_m=0.06)
         if result.ok:
-            result = self.robot.move_to(robot, self._pose(np.r_[grasp_at[:2], grasp_z + 0.05], yaw), speed_m_s=self._speed(0.2), timeout_s=MOVE_TIMEOUT_S)
+            result = self.robot.move_to(
+                robot,
+                self._pose(np.r_[grasp_at[:2], grasp_z + 0.05], yaw),
+                speed_m_s=self._speed(0.2),
+                timeout_s=MOVE_TIMEOUT_S,
+            )
         if result.ok:
-            result = self.robot.move_to(robot, self._pose(grasp_at, yaw), speed_m_s=self._speed(0.05), timeout_s=MOVE_TIMEOUT_S)
+            result = self.robot.move_to(
+                robot, self._pose(grasp_at, yaw), speed_m_s=self._speed(0.05), timeout_s=MOVE_TIMEOUT_S
+            )
         self._log("move", robot, _span(result, self.world.t_s - t0), context=context)
         if not result.ok:
             return result
         self.pause()
-        return self._log("grasp", robot, self.robot.grasp(robot, force_n=GRASP_FORCE_N * self._u((0.9, 1.1))), target="cable")
+        return self._log(
+            "grasp", robot, self.robot.grasp(robot, force_n=GRASP_FORCE_N * self._u((0.9, 1.1))), target="cable"
+        )
 
     def move_cable_over(self, clip: str) -> ActionResult:
         """Leader: carry the cable high over the clip, draw it taut, lower it to HOVER_M above the lips, draw it taut."""
@@ -160,10 +182,25 @@ class CableDemonstrator:
         t0 = self.world.t_s
         high = target[2] + LIFT_M
         steps = [
-            lambda: self.robot.move_to("leader", self._pose(np.r_[leader[:2], max(leader[2], high)], yaw), speed_m_s=self._speed(0.15), timeout_s=MOVE_TIMEOUT_S),
-            lambda: self.robot.move_to("leader", self._pose(np.r_[target[:2], high], yaw), speed_m_s=self._speed(0.15), timeout_s=MOVE_TIMEOUT_S),
+            lambda: self.robot.move_to(
+                "leader",
+                self._pose(np.r_[leader[:2], max(leader[2], high)], yaw),
+                speed_m_s=self._speed(0.15),
+                timeout_s=MOVE_TIMEOUT_S,
+            ),
+            lambda: self.robot.move_to(
+                "leader",
+                self._pose(np.r_[target[:2], high], yaw),
+                speed_m_s=self._speed(0.15),
+                timeout_s=MOVE_TIMEOUT_S,
+            ),
             lambda: self._draw_taut(along),
-            lambda: self.robot.move_to("leader", self._pose(np.r_[self.robot.ee_pose("leader").position_m[:2], target[2]], yaw), speed_m_s=self._speed(0.04), timeout_s=MOVE_TIMEOUT_S),
+            lambda: self.robot.move_to(
+                "leader",
+                self._pose(np.r_[self.robot.ee_pose("leader").position_m[:2], target[2]], yaw),
+                speed_m_s=self._speed(0.04),
+                timeout_s=MOVE_TIMEOUT_S,
+            ),
             lambda: self._draw_taut(along),
         ]
         for step in steps:
@@ -183,7 +220,9 @@ class CableDemonstrator:
         """Follower: come down over the cable on the fixture's side of the clip and close on it."""
         centre, along, yaw = self.clip_frame(clip)
         seen, _ = self.world.cable.nearest(self.world.data, centre - GRIP_OFFSET_M * along)
-        return self._approach_and_grasp("follower", np.r_[(centre - GRIP_OFFSET_M * along)[:2], seen[2]], yaw, context=clip)
+        return self._approach_and_grasp(
+            "follower", np.r_[(centre - GRIP_OFFSET_M * along)[:2], seen[2]], yaw, context=clip
+        )
 
     def stretch(self, clip: str) -> ActionResult:
         """Follower: pull away from the leader along the slot until the tension feels right."""
@@ -216,7 +255,9 @@ class CableDemonstrator:
 
     def follower_release(self, clip: str) -> ActionResult:
         """Follower: open and back away upwards."""
-        result = self._log("release", "follower", self.robot.release("follower", width_m=0.05), target="cable", context=clip)
+        result = self._log(
+            "release", "follower", self.robot.release("follower", width_m=0.05), target="cable", context=clip
+        )
         up = self.robot.ee_pose("follower").position_m + np.array([0.0, 0.0, 0.06])
         self.robot.move_to("follower", Pose(up, self.robot.ee_pose("follower").quat_wxyz), speed_m_s=self._speed(0.1))
         return result
@@ -253,7 +294,9 @@ class CableDemonstrator:
     def ground_truth(self) -> GroundTruth:
         """Segments so far and each clip's seated state now."""
         states = {name: {"seated": bool(s)} for name, s in self.world.seated().items()}
-        return GroundTruth(segments=list(self.segments), object_states=states, extra={"physics": self.world.spec.physics})
+        return GroundTruth(
+            segments=list(self.segments), object_states=states, extra={"physics": self.world.spec.physics}
+        )
 
 
 def _span(result: ActionResult, duration_s: float) -> ActionResult:
@@ -276,8 +319,12 @@ class RecordReport:
 
 
 def record_demonstration(
-    scene: Scene, out: str | Path, make_world: Callable[[], SimWorld], demonstrator_type: type,
-    seed: int = 0, preview_dir: str | Path | None = None,
+    scene: Scene,
+    out: str | Path,
+    make_world: Callable[[], SimWorld],
+    demonstrator_type: type,
+    seed: int = 0,
+    preview_dir: str | Path | None = None,
 ) -> RecordReport:
     """Record a scripted demonstration of `scene` in the world `make_world` builds (every sensor, camera included)
     into `out` (HDF5), ground truth beside it; with `preview_dir`, also a contact sheet and a video there."""
@@ -294,12 +341,18 @@ def record_demonstration(
         truth = demonstrator.ground_truth()
         truth.tactile_loads = recorder.load_tracks()
         writer.set_ground_truth(truth)
-    preview = write_preview(out, preview_dir, truth, recorder.loads, recorder.synths) if preview_dir is not None else None
-    return RecordReport(path=Path(out), duration_s=world.t_s - t0, wall_s=time.perf_counter() - started,
-                        seated=world.seated(), preview=preview)
+    preview = (
+        write_preview(out, preview_dir, truth, recorder.loads, recorder.synths) if preview_dir is not None else None
+    )
+    return RecordReport(
+        path=Path(out),
+        duration_s=world.t_s - t0,
+        wall_s=time.perf_counter() - started,
+        seated=world.seated(),
+        preview=preview,
+    )
 
 
 def record_cable(scene: Scene, out: str | Path, seed: int = 0, preview_dir: str | Path | None = None) -> RecordReport:
     """Record the paper's cable demonstration in `scene` into `out` (see `record_demonstration`)."""
-    return record_demonstration(scene, out, lambda: CableWorld(world_spec(scene), seed=seed), CableDemonstrator,
-                                seed, preview_dir)
+    return record_demonstration(scene, out, lambda: build_world(scene, seed), CableDemonstrator, seed, preview_dir)

@@ -25,8 +25,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from lemmo.tasks.cable.body import link_name
 from lemmo.sim.robot import ImpedanceHand
+from lemmo.tasks.cable.body import link_name
 
 WELD_GRIP_N = 10.0  # per pad: a grip this firm holds the cable without slip (the feed's 2 N lets it slide)
 SLIP_RATE_M_S_PER_N = 0.2  # how fast a light grip slides along the cable per newton of pull beyond its friction
@@ -47,8 +47,13 @@ def add_grip_welds(spec: mujoco.MjSpec, hands: tuple[str, ...], n_links: int) ->
     for hand in hands:
         for i in range(n_links):
             for mode, kind in ((FIRM, mujoco.mjtEq.mjEQ_WELD), (LIGHT, mujoco.mjtEq.mjEQ_CONNECT)):
-                eq = spec.add_equality(type=kind, name=grip_weld_name(hand, i, mode), name1=f"{hand}_hand",
-                                       name2=link_name(i), objtype=mujoco.mjtObj.mjOBJ_BODY)
+                eq = spec.add_equality(
+                    type=kind,
+                    name=grip_weld_name(hand, i, mode),
+                    name1=f"{hand}_hand",
+                    name2=link_name(i),
+                    objtype=mujoco.mjtObj.mjOBJ_BODY,
+                )
                 eq.active = False
                 eq.solref = list(SOLREF)
                 eq.solimp = list(SOLIMP)
@@ -66,7 +71,9 @@ class GripWelds:
         self.links = np.array([model.body(link_name(i)).id for i in range(n_links)])
         self.link_length_m = float(np.linalg.norm(model.body_pos[self.links[1]])) if n_links > 1 else 0.0
         self.hand_body = {h: model.body(f"{h}_hand").id for h in hands}
-        self.link_of_geom = {int(g): i for i in range(n_links) for g in np.flatnonzero(model.geom_bodyid == self.links[i])}
+        self.link_of_geom = {
+            int(g): i for i in range(n_links) for g in np.flatnonzero(model.geom_bodyid == self.links[i])
+        }
         self.held: dict[str, int | None] = {h: None for h in hands}
         self.mode: dict[str, str] = {h: FIRM for h in hands}
         self.along_m: dict[str, float] = {h: 0.0 for h in hands}  # where the pads hold the held link, from its start
@@ -176,5 +183,7 @@ class GripWelds:
         if link is None:
             return None
         eq = self.eqs[hand, self.mode[hand]][link]
-        rows = np.flatnonzero((data.efc_type[: data.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY) & (data.efc_id[: data.nefc] == eq))
+        rows = np.flatnonzero(
+            (data.efc_type[: data.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY) & (data.efc_id[: data.nefc] == eq)
+        )
         return np.array(data.efc_force[rows[:3]]) if len(rows) >= 3 else None

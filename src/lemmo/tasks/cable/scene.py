@@ -24,7 +24,9 @@ FIXTURE_BEFORE_FIRST_CLIP_M = 0.20  # the cable's fixture stands this far before
 FIXTURE_HEIGHT_M = 0.04  # it holds the cable's end at about the height of a clip's lips
 CABLE_SPARE_M = 0.35  # cable beyond the route over the clips: the leader's hold and a free end
 MAX_CABLE_LENGTH_M = 2.0
-CABLE_DESCRIPTION = "Two robots mount a cable onto several clips in order: the leader holds the cable, the follower joins at each clip."
+CABLE_DESCRIPTION = (
+    "Two robots mount a cable onto several clips in order: the leader holds the cable, the follower joins at each clip."
+)
 
 
 class CableObject(SceneObject):
@@ -66,7 +68,9 @@ def random_cable_scene(
     and each clip's slot within CLIP_ALIGN_DEG of the route through it; kinds mixed unless given; the cable's
     fixture before the first clip and a cable long enough for the route."""
     if not 1 <= n_clips <= MAX_RANDOM_CLIPS:
-        raise ValueError(f"n_clips must be between 1 and {MAX_RANDOM_CLIPS} (clips {CLIP_MIN_SPACING_M} m apart in the clip region), got {n_clips}")
+        raise ValueError(
+            f"n_clips must be between 1 and {MAX_RANDOM_CLIPS} (clips {CLIP_MIN_SPACING_M} m apart in the clip region), got {n_clips}"
+        )
     if kinds is not None and len(kinds) != n_clips:
         raise ValueError(f"kinds has {len(kinds)} entries for {n_clips} clips")
     rng = np.random.default_rng(seed)
@@ -84,7 +88,13 @@ def random_cable_scene(
     clips: list[dict] = []
     for i, (x, y, yaw, kind) in enumerate(zip(xs, ys, yaws, kinds), start=1):
         clips.append(
-            {"name": f"clip{i}", "type": "clip", "kind": str(kind), "position": [round(float(x), 4), round(float(y), 4), 0.0], "yaw_deg": round(float(yaw), 2)}
+            {
+                "name": f"clip{i}",
+                "type": "clip",
+                "kind": str(kind),
+                "position": [round(float(x), 4), round(float(y), 4), 0.0],
+                "yaw_deg": round(float(yaw), 2),
+            }
         )
     objects: list[dict] = [_cable(clips)] + clips
     return Scene.model_validate(

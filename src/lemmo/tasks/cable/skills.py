@@ -15,12 +15,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lemmo.conditions.builtin import AllOf, AnyOf, ForceAbove, ForceBelow, Travelled
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.skills.conditions import AllOf, AnyOf, ForceAbove, ForceBelow, Travelled
 from lemmo.skills.controller import ActionResult, Condition, Perception, PushesTogether
-from lemmo.skills.object_skills import GraspParams, ObjectSkillLibrary, ReleaseParams, top_down, yaw_of
 from lemmo.skills.library import skill
+from lemmo.skills.object_skills import GraspParams, ObjectSkillLibrary, ReleaseParams, top_down, yaw_of
 
 LEADER = "leader"
 FOLLOWER = "follower"
@@ -44,7 +44,9 @@ class CarryParams:
     # ... gently, so the cable already seated is not pulled out: where the tail catches on a pad's edge the damped
     # fingers open at about 6 mm/s under the load, and at 40 mm/s the hand dragged the last clip's cable out first
     feed_speed_m_s: float = 0.02
-    feed_rise_deg: float = 20.0  # the feed rises this steeply away from the clip: the cable taken in hangs below the hand
+    feed_rise_deg: float = (
+        20.0  # the feed rises this steeply away from the clip: the cable taken in hangs below the hand
+    )
     hold_force_n: float = 40.0  # grip per pad otherwise: holds the stretch tension
     feed_margin_m: float = 0.03  # cable fed beyond the reach to the lifted hand: the draw taut takes it up
     feed_min_m: float = 0.02  # fed at least this much, so the cable always lies where a feed leaves it
@@ -193,7 +195,9 @@ class CableSkillLibrary(ObjectSkillLibrary):
         """The leader lays the cable over the clip: it feeds cable through its fingers, carries it past the clip on the
         slot's line and draws it taut there, so that it runs from where it is fixed over the lips, along the slot."""
         perception = self.controller.perception
-        self.require(perception.is_grasped(LEADER), f"move_object: the leader holds nothing, so it cannot carry '{target}'")
+        self.require(
+            perception.is_grasped(LEADER), f"move_object: the leader holds nothing, so it cannot carry '{target}'"
+        )
         fixed = self.fixed_point(target)
         clip = self.object_pose(context)
         line = self.line_over(context, fixed)
@@ -210,7 +214,9 @@ class CableSkillLibrary(ObjectSkillLibrary):
         low = np.r_[here[:2], clip.position_m[2] + p.feed_height_m]
         rising = away + float(np.tan(np.radians(p.feed_rise_deg))) * _UP
         along = _reach_along(low - fixed, rising, float(np.linalg.norm(lifted - fixed)) + p.feed_margin_m)
-        self.act(self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s))  # light first: the cable slides as the hand moves to the feed height
+        self.act(
+            self.controller.grasp(LEADER, p.slide_force_n, p.timeout_s)
+        )  # light first: the cable slides as the hand moves to the feed height
         self.act(self.controller.move_to(LEADER, Pose(low, quat), p.speed_m_s, p.timeout_s))
         fed = low + max(along, p.feed_min_m) * rising
         feed_s = float(np.linalg.norm(fed - low)) / p.feed_speed_m_s + p.timeout_s  # a long, slow feed takes its time
@@ -219,7 +225,9 @@ class CableSkillLibrary(ObjectSkillLibrary):
         # The held cable reaches at most as far as the feed left it: carry inside that reach, as high as it allows.
         reach = float(np.linalg.norm(perception.ee_pose(LEADER).position_m - fixed)) - p.feed_margin_m / 2
         span = float(np.linalg.norm(_flat(dest - fixed)))
-        travel_z = min(clip.position_m[2] + p.approach_height_m, fixed[2] + float(np.sqrt(max(reach**2 - span**2, 0.0))))
+        travel_z = min(
+            clip.position_m[2] + p.approach_height_m, fixed[2] + float(np.sqrt(max(reach**2 - span**2, 0.0)))
+        )
         travel_z = max(travel_z, lifted[2])
         rise = travel_z - fixed[2]
         up = fixed + float(np.sqrt(max(reach**2 - rise**2, 0.0))) * away + rise * _UP
@@ -235,13 +243,19 @@ class CableSkillLibrary(ObjectSkillLibrary):
 
     def _draw_taut(self, direction: np.ndarray, p: CarryParams) -> None:
         taut = AllOf((Travelled(p.draw_settle_m, LEADER), ForceAbove(p.taut_force_n)))
-        self.act(self.controller.push(LEADER, direction, taut, p.draw_force_limit_n, p.draw_speed_m_s, p.draw_max_m, p.timeout_s))
+        self.act(
+            self.controller.push(
+                LEADER, direction, taut, p.draw_force_limit_n, p.draw_speed_m_s, p.draw_max_m, p.timeout_s
+            )
+        )
 
     @skill(target="cable", pre=("(not (holding))",), effect=("(grasped ?target)", "(holding)"), params=JoinParams)
     def grasp(self, target, p):
         """The follower joins the grasp just before the clip on its slot's line, at the height of the cable's run from its
         fixed point to the leader: the fingers closing there bring the cable onto the slot's line."""
-        self.require(target in self._over, f"grasp: '{target}' has not been carried over a clip, so there is no join point")
+        self.require(
+            target in self._over, f"grasp: '{target}' has not been carried over a clip, so there is no join point"
+        )
         clip_name, line = self._over[target]
         clip = self.object_pose(clip_name)
         fixed = self.fixed_point(target)
@@ -262,7 +276,13 @@ class CableSkillLibrary(ObjectSkillLibrary):
         """The follower lets go of the cable (its tension goes with it) and backs off."""
         self.release_from(FOLLOWER, target, p)
 
-    @skill(target="cable", pre=("(grasped ?target)",), effect=("(stretched ?target)",), params=StretchParams, success=ForceAbove(10.0))
+    @skill(
+        target="cable",
+        pre=("(grasped ?target)",),
+        effect=("(stretched ?target)",),
+        params=StretchParams,
+        success=ForceAbove(10.0),
+    )
     def stretch(self, target, p):
         """The follower pulls away from the leader along the cable until the cable is taut."""
         self._require_both_hands(target)
@@ -272,7 +292,13 @@ class CableSkillLibrary(ObjectSkillLibrary):
         self.require(norm > 1e-3, "stretch: the hands are at the same place, so there is no direction to pull in")
         self.act(
             self.controller.push(
-                FOLLOWER, apart / norm, self.condition("stretch"), p.force_limit_n, p.speed_m_s, p.max_distance_m, p.timeout_s
+                FOLLOWER,
+                apart / norm,
+                self.condition("stretch"),
+                p.force_limit_n,
+                p.speed_m_s,
+                p.max_distance_m,
+                p.timeout_s,
             )
         )
 

@@ -3,7 +3,7 @@ trials start (`lemmo.tasks.cable.world.over_clip`)."""
 
 from __future__ import annotations
 
-from lemmo.eval.conditions import ConditionSpec, ConditionTrial, row_condition
+from lemmo.eval.table1 import ConditionSpec, ConditionTrial, row_condition
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.tasks import ConditionRow
 from lemmo.tasks.cable.scene import random_cable_scene
@@ -30,4 +30,6 @@ def cable_trial(spec: ConditionSpec, row: ConditionRow) -> ConditionTrial:
             ok = False
             break
     seated = bool(world.seated()[clip])
-    return ConditionTrial(row=spec.row, version=spec.version, index=spec.index, success=ok and seated, returns=returns, seated=seated)
+    return ConditionTrial(
+        row=spec.row, version=spec.version, index=spec.index, success=ok and seated, returns=returns, seated=seated
+    )

@@ -14,10 +14,10 @@ import numpy as np
 
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.tasks.cable.world import GRIP_OFFSET_M, HOVER_M, CableWorld, over_clip, world_spec
-from lemmo.sim.tactile import PadLoad
 from lemmo.sim.sim_robot import SimRobot
+from lemmo.sim.tactile import PadLoad
 from lemmo.skills.controller import ActionResult
+from lemmo.tasks.cable.world import GRIP_OFFSET_M, HOVER_M, CableWorld, over_clip, world_spec
 
 SMOOTH_S = 0.05
 
@@ -106,7 +106,14 @@ class FeelStop:
 def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0) -> InsertionTrace:
     """Run one insertion trial at `clip` of `scene` and return its trace."""
     base = world_spec(scene)
-    spec = over_clip(base, clip, HOVER_M, GRIP_OFFSET_M, stretched=config.stretched, slack_m=0.0 if config.stretched else config.slack_m)
+    spec = over_clip(
+        base,
+        clip,
+        HOVER_M,
+        GRIP_OFFSET_M,
+        stretched=config.stretched,
+        slack_m=0.0 if config.stretched else config.slack_m,
+    )
     world = CableWorld(spec, seed=seed)
     robot = SimRobot(world)
     c = world.clips[clip].clip
@@ -147,4 +154,3 @@ def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0)
         result=result, stretch=stretch,
         cable_motion_m=float(np.linalg.norm(after - before)), stretch_loads=loads,
     )  # fmt: skip
-

@@ -19,18 +19,20 @@ import numpy as np
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.scene.physics import draw_physics
-from lemmo.tasks.cable.body import CableIds, CableSpec, add_cable
-from lemmo.tasks.cable.clips import ClipIds, ClipSpec, add_clip
-from lemmo.tasks.cable.grip import GripWelds, add_grip_welds
 from lemmo.sim.recorder import add_scene_camera
-from lemmo.sim.robot import FINGERS, HandSpec, ImpedanceHand, mat_to_quat, add_hand, downward_grasp_rotation
+from lemmo.sim.robot import FINGERS, HandSpec, ImpedanceHand, add_hand, downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sensors import WrenchNoise, WrenchSensor, pad_load
 from lemmo.sim.sim_robot import REACH
 from lemmo.sim.tactile import PadLoad
 from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
+from lemmo.tasks.cable.body import CableIds, CableSpec, add_cable
+from lemmo.tasks.cable.clips import ClipIds, ClipSpec, add_clip
+from lemmo.tasks.cable.grip import GripWelds, add_grip_welds
 
 ROBOTS = ("leader", "follower")
-WELDED = ROBOTS  # a firm grip is welded (`lemmo.tasks.cable.grip`); the pads report the weld's load (`CableWorld.pad_loads`)
+WELDED = (
+    ROBOTS  # a firm grip is welded (`lemmo.tasks.cable.grip`); the pads report the weld's load (`CableWorld.pad_loads`)
+)
 ANCHOR_BEFORE_FIRST_CLIP_M = 0.20  # the fixture stands this far before the first clip, along its slot
 LAY_DIRECTION = (-0.5, 1.0)  # the cable first lies from the fixture diagonally in front of the clip row
 SETTLE_S = 0.6
@@ -87,7 +89,9 @@ def world_spec(scene: Scene) -> CableWorldSpec:
     route = np.array([anchor_xy] + [scene.object(n).position[:2] for n in scene.goal_order])
     needed = float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()) + HOLD_MARGIN_M
     if needed > cable_obj.length_m - 0.05:
-        raise ValueError(f"the cable ({cable_obj.length_m} m) is too short for the clips' route ({needed:.2f} m needed)")
+        raise ValueError(
+            f"the cable ({cable_obj.length_m} m) is too short for the clips' route ({needed:.2f} m needed)"
+        )
     hold = float(np.linalg.norm(np.array(first.position_m[:2]) - anchor_xy)) + GRIP_OFFSET_M + LEADER_SLACK_M
     lay = np.r_[LAY_DIRECTION, 0.0] / np.linalg.norm(LAY_DIRECTION)
     cable = CableSpec(
@@ -98,19 +102,24 @@ def world_spec(scene: Scene) -> CableWorldSpec:
         robot: WrenchNoise(
             force_bias_n=tuple(p["wrench_force_bias_n"] * _axis_signs(robot, i) for i in range(3)),
             torque_bias_nm=tuple(p["wrench_torque_bias_nm"] * _axis_signs(robot, i + 3) for i in range(3)),
-            force_std_n=p["wrench_force_noise_n"], torque_std_nm=p["wrench_torque_noise_nm"],
+            force_std_n=p["wrench_force_noise_n"],
+            torque_std_nm=p["wrench_torque_noise_nm"],
         )  # fmt: skip
         for robot in ROBOTS
     }
     slot = np.array([-math.sin(first.yaw_rad), math.cos(first.yaw_rad)])
-    wait = np.clip(anchor_xy - FOLLOWER_WAIT_BEHIND_M * slot, [REACH.x_m[0], REACH.y_m[0]], [REACH.x_m[1], REACH.y_m[1]])
+    wait = np.clip(
+        anchor_xy - FOLLOWER_WAIT_BEHIND_M * slot, [REACH.x_m[0], REACH.y_m[0]], [REACH.x_m[1], REACH.y_m[1]]
+    )
     return CableWorldSpec(
         cable=cable, clips=tuple(clips), grasp_arcs_m={"leader": hold}, wrench_noise=noise, physics=p,
         follower_home_m=(float(wait[0]), float(wait[1]), FOLLOWER_WAIT_HEIGHT_M),
     )  # fmt: skip
 
 
-def over_clip(spec: CableWorldSpec, clip: str, hover_m: float, grip_offset_m: float, stretched: bool, slack_m: float = 0.0) -> CableWorldSpec:
+def over_clip(
+    spec: CableWorldSpec, clip: str, hover_m: float, grip_offset_m: float, stretched: bool, slack_m: float = 0.0
+) -> CableWorldSpec:
     """The same world started at one clip: the cable laid straight along its slot `hover_m` above the lips from a
     fixture 0.2 m before the clip, the leader holding it `grip_offset_m + slack_m` beyond the clip and, if
     `stretched`, the follower `grip_offset_m` before it. (The trial moves the leader back by `slack_m`.)"""
@@ -133,13 +142,16 @@ def _axis_signs(robot: str, axis: int) -> float:
 class CableWorld(SimWorld):
     """The cable task's SimWorld, with the cable's and the clips' state for the ground truth."""
 
-    def __init__(self, spec: CableWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()):
+    def __init__(
+        self, spec: CableWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()
+    ):
         mj = build_mjspec(spec, hand)
         model = mj.compile()
         hands = {name: ImpedanceHand(model, name, hand) for name in ROBOTS}
         rng = np.random.default_rng(seed)
         sensors = {
-            name: WrenchSensor(h.ids.force_sensor_adr, h.ids.torque_sensor_adr, spec.wrench_noise[name], rng) for name, h in hands.items()
+            name: WrenchSensor(h.ids.force_sensor_adr, h.ids.torque_sensor_adr, spec.wrench_noise[name], rng)
+            for name, h in hands.items()
         }
         super().__init__(model, hands, sensors, rates)
         self.spec = spec
@@ -159,7 +171,9 @@ class CableWorld(SimWorld):
         name = next(n for n, h in self.hands.items() if h is hand)
         held = self.grip.force_on_hand(self.data, name) if name in self.grip.hands else None
         share = None if held is None else held / len(FINGERS)
-        return {f: pad_load(self.model, self.data, hand.ids.pad_geoms[f], hand.ids.pad_sites[f], share) for f in FINGERS}
+        return {
+            f: pad_load(self.model, self.data, hand.ids.pad_geoms[f], hand.ids.pad_sites[f], share) for f in FINGERS
+        }
 
     def _grasp_initial(self) -> None:
         """Start with the holding hands' fingers closed on the cable, then let the cable settle."""
@@ -191,9 +205,17 @@ def build_mjspec(spec: CableWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.Mj
     add_cable(mj, spec.cable)
     for clip in spec.clips:
         add_clip(mj, clip)
-    homes = {"leader": Pose(np.array(LEADER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0))), "follower": Pose(np.array(spec.follower_home_m), mat_to_quat(downward_grasp_rotation(0.0)))}
+    homes = {
+        "leader": Pose(np.array(LEADER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0))),
+        "follower": Pose(np.array(spec.follower_home_m), mat_to_quat(downward_grasp_rotation(0.0))),
+    }
     for robot in ROBOTS:
         arc = spec.grasp_arcs_m.get(robot)
         add_hand(mj, robot, hold_pose(spec, arc) if arc is not None else homes[robot], hand)
     add_grip_welds(mj, WELDED, spec.cable.n_links)
     return mj
+
+
+def build_world(scene: Scene, seed: int = 0) -> CableWorld:
+    """The world a plan runs in for `scene` (the task's `TaskSimulator.world`)."""
+    return CableWorld(world_spec(scene), seed=seed)

@@ -14,41 +14,11 @@ from lemmo.tasks.cap.scene import (
     random_cap_scene,
 )
 from lemmo.tasks.cap.skills import CapSkillLibrary
-from lemmo.tasks.spec import ConditionRow, TaskSimulator, TaskSpec
+from lemmo.tasks.spec import ConditionRow, TaskSimulator, TaskSpec, lazy
 
 
 def _random_scene(seed: int, goals: int | None = None):
     return random_cap_scene(seed) if goals is None else random_cap_scene(seed, roles=("inner", "outer")[:goals])
-
-
-def _world(scene, seed: int):
-    from lemmo.tasks.cap.world import CapWorld, world_spec
-
-    return CapWorld(world_spec(scene), seed=seed)
-
-
-def _record(scene, out, seed: int = 0, preview_dir=None):
-    from lemmo.tasks.cap.demonstrator import record_cap
-
-    return record_cap(scene, out, seed=seed, preview_dir=preview_dir)
-
-
-def _outcome(world, scene):
-    from lemmo.tasks.cap.judge import outcome
-
-    return outcome(world, scene)
-
-
-def _reference(scene, steps) -> None:
-    from lemmo.tasks.cap.judge import reference
-
-    reference(scene, steps)
-
-
-def _table1(spec, row):
-    from lemmo.tasks.cap.table1 import cap_trial
-
-    return cap_trial(spec, row)
 
 
 TASK = TaskSpec(
@@ -68,10 +38,18 @@ TASK = TaskSpec(
     },
     demo_scene=Path(__file__).parent / "demo_scene.yaml",
     simulator=TaskSimulator(
-        world=_world, record=_record, outcome=_outcome, reference=_reference,
+        world=lazy("lemmo.tasks.cap.world:build_world"),
+        record=lazy("lemmo.tasks.cap.demonstrator:record_cap"),
+        outcome=lazy("lemmo.tasks.cap.judge:outcome"),
+        reference=lazy("lemmo.tasks.cap.judge:reference"),
         condition_rows={
-            "tighten": ConditionRow("Tighten", (("tighten", ""),), _table1, seed_stream=2, paper={
-                "before": ("tau_r > 0.02 N*m", 0.00), "after": ("tau_r > 2 N*m", 1.00)}),
+            "tighten": ConditionRow(
+                "Tighten",
+                (("tighten", ""),),
+                lazy("lemmo.tasks.cap.table1:cap_trial"),
+                seed_stream=2,
+                paper={"before": ("tau_r > 0.02 N*m", 0.00), "after": ("tau_r > 2 N*m", 1.00)},
+            ),
         },
         expected_returns=frozenset({("tighten", "condition_never_met")}),
         paper_table_ii={

@@ -16,11 +16,11 @@ import numpy as np
 from lemmo.demonstration.ground_truth import GroundTruth, Segment
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.tasks.cap.world import ROBOT, CapWorld, world_spec
-from lemmo.tasks.cable.demonstrator import RecordReport, _span, record_demonstration
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.skills.controller import ActionResult
+from lemmo.tasks.cable.demonstrator import RecordReport, _span, record_demonstration
+from lemmo.tasks.cap.world import ROBOT, CapWorld, build_world
 
 GRASP_Z_M = 0.01  # grasp point above the cap's base
 PLACE_PRESS_M = 0.002  # the hand comes down this far below the cap's seat height, pressing it onto the thread
@@ -58,14 +58,22 @@ class CapDemonstrator:
     def pause(self) -> None:
         self.world.run(self._u(self.var.pause_s))
 
-    def _log(self, skill: str, result: ActionResult, target: str | None = None, context: str | None = None) -> ActionResult:
+    def _log(
+        self, skill: str, result: ActionResult, target: str | None = None, context: str | None = None
+    ) -> ActionResult:
         end = self.world.t_s
-        self.segments.append(Segment(skill=skill, robot=ROBOT, start_s=end - result.duration_s, end_s=end, target=target, context=context))
+        self.segments.append(
+            Segment(
+                skill=skill, robot=ROBOT, start_s=end - result.duration_s, end_s=end, target=target, context=context
+            )
+        )
         return result
 
     def _move(self, position_m: np.ndarray, yaw_rad: float, speed_m_s: float) -> ActionResult:
         pose = Pose(np.asarray(position_m, dtype=float), mat_to_quat(downward_grasp_rotation(yaw_rad)))
-        return self.robot.move_to(ROBOT, pose, speed_m_s=speed_m_s * self._u(self.var.speed_factor), timeout_s=MOVE_TIMEOUT_S)
+        return self.robot.move_to(
+            ROBOT, pose, speed_m_s=speed_m_s * self._u(self.var.speed_factor), timeout_s=MOVE_TIMEOUT_S
+        )
 
     def _steps(self, skill: str, steps, target: str, context: str | None = None) -> ActionResult:
         """Run motion steps in order (stop at a failed one) and log them as one skill segment."""
@@ -111,7 +119,14 @@ class CapDemonstrator:
         def tight(p) -> bool:
             return ids.seated(self.world.data) and p.resistance_torque_nm() >= firm
 
-        result = self.robot.twist(ROBOT, np.array([0.0, 0.0, -1.0]), tight, TORQUE_LIMIT_NM, speed_rad_s=0.5 * self._u(self.var.speed_factor), max_angle_rad=self._u(self.var.stroke_rad))
+        result = self.robot.twist(
+            ROBOT,
+            np.array([0.0, 0.0, -1.0]),
+            tight,
+            TORQUE_LIMIT_NM,
+            speed_rad_s=0.5 * self._u(self.var.speed_factor),
+            max_angle_rad=self._u(self.var.stroke_rad),
+        )
         return self._log("tighten", result, target=cap, context="bottle")
 
     def regrasp(self, cap: str, yaw_rad: float) -> ActionResult:
@@ -153,10 +168,13 @@ class CapDemonstrator:
 
     def ground_truth(self) -> GroundTruth:
         """Segments so far and each cap's final state (seated, final torque to turn it on)."""
-        return GroundTruth(segments=list(self.segments), object_states=self.world.cap_states(), extra={"physics": self.world.spec.physics})
+        return GroundTruth(
+            segments=list(self.segments),
+            object_states=self.world.cap_states(),
+            extra={"physics": self.world.spec.physics},
+        )
 
 
 def record_cap(scene: Scene, out: str | Path, seed: int = 0, preview_dir: str | Path | None = None) -> RecordReport:
     """Record the cap demonstration in `scene` into `out` (see `record_demonstration`)."""
-    return record_demonstration(scene, out, lambda: CapWorld(world_spec(scene), seed=seed), CapDemonstrator,
-                                seed, preview_dir)
+    return record_demonstration(scene, out, lambda: build_world(scene, seed), CapDemonstrator, seed, preview_dir)

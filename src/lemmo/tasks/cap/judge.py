@@ -17,8 +17,11 @@ from lemmo.sim.outcome import TaskOutcome
 def outcome(world, scene: Scene) -> TaskOutcome:
     """Per goal cap, whether it is turned down onto its seat, and the torque to turn it on now (N*m)."""
     states = world.cap_states()
-    return TaskOutcome(scene.task, {cap: bool(states[cap]["seated"]) for cap in scene.goal_order},
-                       {cap: float(states[cap]["final_torque_nm"]) for cap in scene.goal_order})
+    return TaskOutcome(
+        scene.task,
+        {cap: bool(states[cap]["seated"]) for cap in scene.goal_order},
+        {cap: float(states[cap]["final_torque_nm"]) for cap in scene.goal_order},
+    )
 
 
 def reference(scene: Scene, steps: Sequence[Step]) -> None:

@@ -54,7 +54,11 @@ def random_cap_scene(seed: int, roles: Sequence[str] = ("inner", "outer"), physi
         if all(np.linalg.norm(p - q) >= CAP_MIN_SPACING_M for q in positions):
             positions.append(p)
     objects: list[dict] = [
-        {"name": "bottle", "type": "bottle", "position": [round(float(positions[0][0]), 4), round(float(positions[0][1]), 4), 0.0]}
+        {
+            "name": "bottle",
+            "type": "bottle",
+            "position": [round(float(positions[0][0]), 4), round(float(positions[0][1]), 4), 0.0],
+        }
     ]
     for role, p in zip(roles, positions[1:]):
         objects.append(

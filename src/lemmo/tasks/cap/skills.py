@@ -17,8 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from lemmo.conditions.builtin import TorqueAbove
 from lemmo.scene.model import Scene
-from lemmo.skills.conditions import TorqueAbove
 from lemmo.skills.library import ROOT_TYPE, skill
 from lemmo.skills.object_skills import GraspParams, MoveParams, ObjectSkillLibrary, top_down, yaw_of
 
@@ -57,7 +57,9 @@ class CapSkillLibrary(ObjectSkillLibrary):
         """Come down on the cap from above and close on it; on the bottle, where it was let go, wrist turned back."""
         first = self.object_pose(target)
         known = self._grasp_pose.get(target)
-        position = first.position_m + p.grasp_height_m * np.array([0.0, 0.0, 1.0]) if known is None else known.position_m
+        position = (
+            first.position_m + p.grasp_height_m * np.array([0.0, 0.0, 1.0]) if known is None else known.position_m
+        )
         self.grasp_at(self.hand("grasp"), target, top_down(position, yaw_of(first)), p)
 
     @skill(
@@ -85,6 +87,12 @@ class CapSkillLibrary(ObjectSkillLibrary):
         self.require(self.controller.perception.is_grasped(hand), f"tighten: {hand} does not hold '{target}'")
         self.act(
             self.controller.twist(
-                hand, _TIGHTEN_AXIS, self.condition("tighten"), p.torque_limit_nm, p.speed_rad_s, p.max_angle_rad, p.timeout_s
+                hand,
+                _TIGHTEN_AXIS,
+                self.condition("tighten"),
+                p.torque_limit_nm,
+                p.speed_rad_s,
+                p.max_angle_rad,
+                p.timeout_s,
             )
         )

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import math
 
-from lemmo.eval.conditions import ConditionSpec, ConditionTrial, row_condition
+from lemmo.eval.table1 import ConditionSpec, ConditionTrial, row_condition
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.tasks import ConditionRow
 from lemmo.tasks.cap.scene import CAP_YAW_DEG, random_cap_scene
 from lemmo.tasks.cap.skills import CapSkillLibrary, TightenParams
 from lemmo.tasks.cap.threads import ThreadSpec
-from lemmo.tasks.cap.world import CapWorld, world_spec
+from lemmo.tasks.cap.world import build_world
 
 
 def max_strokes(max_angle_rad: float) -> int:
@@ -28,7 +28,7 @@ def cap_trial(spec: ConditionSpec, row: ConditionRow) -> ConditionTrial:
     judges the condition, not the number of strokes."""
     scene = random_cap_scene(spec.seed, roles=("inner",))
     cap, bottle = scene.goal_order[0], scene.of_type("bottle")[0].name
-    world = CapWorld(world_spec(scene), seed=spec.seed)
+    world = build_world(scene, spec.seed)
     library = CapSkillLibrary(SimRobot(world), scene)
     condition = row_condition(spec, "tighten")
     library.set_condition("tighten", condition)
@@ -52,5 +52,11 @@ def cap_trial(spec: ConditionSpec, row: ConditionRow) -> ConditionTrial:
             break
         stroke = run("tighten", cap, bottle)
     seated = bool(world.seated()[cap])
-    return ConditionTrial(row=spec.row, version=spec.version, index=spec.index, success=bool(stroke and stroke.ok) and seated,
-                          returns=returns, seated=seated)
+    return ConditionTrial(
+        row=spec.row,
+        version=spec.version,
+        index=spec.index,
+        success=bool(stroke and stroke.ok) and seated,
+        returns=returns,
+        seated=seated,
+    )

@@ -75,7 +75,9 @@ class CapSpec:
 
 def add_cap(spec: mujoco.MjSpec, cap: CapSpec) -> None:
     """Add a cap body on the table with its joints and the three (inactive) thread constraints."""
-    body = spec.worldbody.add_body(name=f"cap_{cap.name}", pos=[cap.position_m[0], cap.position_m[1], 0.0], quat=_yaw_quat(cap.yaw_rad))
+    body = spec.worldbody.add_body(
+        name=f"cap_{cap.name}", pos=[cap.position_m[0], cap.position_m[1], 0.0], quat=_yaw_quat(cap.yaw_rad)
+    )
     for axis, kind in (("x", "slide"), ("y", "slide"), ("z", "slide"), ("z", "hinge")):
         # Slides along the table axes regardless of the body's yaw (they come before the hinge).
         vec = {"x": [1, 0, 0], "y": [0, 1, 0], "z": [0, 0, 1]}[axis]
@@ -90,9 +92,13 @@ def add_cap(spec: mujoco.MjSpec, cap: CapSpec) -> None:
         mass=cap.mass_kg, friction=[cap.friction, 0.005, 0.0001], condim=4, priority=1, solref=list(CAP_SOLREF), solimp=list(CAP_SOLIMP), rgba=[0.85, 0.25, 0.2, 1] if cap.role == "inner" else [0.2, 0.45, 0.85, 1],
         contype=CONTACT_BIT_RIGID, conaffinity=0,  # touches the table and the hand, not the bottle or the other cap
     )  # fmt: skip
-    pairs = [(f"on_axis_{a}", f"cap_{cap.name}_slide_{a}", "") for a in ("x", "y")] + [("screw", f"cap_{cap.name}_slide_z", f"cap_{cap.name}_hinge_z")]
+    pairs = [(f"on_axis_{a}", f"cap_{cap.name}_slide_{a}", "") for a in ("x", "y")] + [
+        ("screw", f"cap_{cap.name}_slide_z", f"cap_{cap.name}_hinge_z")
+    ]
     for name, joint1, joint2 in pairs:
-        eq = spec.add_equality(type=mujoco.mjtEq.mjEQ_JOINT, name=f"cap_{cap.name}_{name}", name1=joint1, name2=joint2, active=0)
+        eq = spec.add_equality(
+            type=mujoco.mjtEq.mjEQ_JOINT, name=f"cap_{cap.name}_{name}", name1=joint1, name2=joint2, active=0
+        )
         eq.solref, eq.solimp = list(THREAD_SOLREF), list(THREAD_SOLIMP)
 
 
@@ -115,7 +121,13 @@ class ThreadedCap:
     def position_m(self, data: mujoco.MjData) -> np.ndarray:
         """The centre of the cap's base, table frame."""
         q = data.qpos
-        return np.array([self.cap.position_m[0] + q[self._qpos["slide_x"]], self.cap.position_m[1] + q[self._qpos["slide_y"]], q[self._qpos["slide_z"]]])
+        return np.array(
+            [
+                self.cap.position_m[0] + q[self._qpos["slide_x"]],
+                self.cap.position_m[1] + q[self._qpos["slide_y"]],
+                q[self._qpos["slide_z"]],
+            ]
+        )
 
     def yaw_rad(self, data: mujoco.MjData) -> float:
         return self.cap.yaw_rad + float(data.qpos[self._qpos["hinge_z"]])
@@ -194,7 +206,9 @@ class ThreadedCap:
         if not (self.engaged or self.resting):
             return
         running = self.thread.friction_nm + self.thread.load_arm_m * self.axial_load_n(data)
-        model.dof_frictionloss[self.hinge_dof] = running + self.thread.seating_stiffness_nm_per_rad * self.overturn_rad(data)
+        model.dof_frictionloss[self.hinge_dof] = running + self.thread.seating_stiffness_nm_per_rad * self.overturn_rad(
+            data
+        )
 
 
 def _yaw_quat(yaw_rad: float) -> list[float]:

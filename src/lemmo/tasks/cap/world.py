@@ -25,11 +25,19 @@ from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.scene.physics import draw_physics
 from lemmo.sim.recorder import add_scene_camera
-from lemmo.sim.robot import CONTACT_BIT_RIGID, FINGERS, HandSpec, ImpedanceHand, add_hand, downward_grasp_rotation, mat_to_quat
+from lemmo.sim.robot import (
+    CONTACT_BIT_RIGID,
+    FINGERS,
+    HandSpec,
+    ImpedanceHand,
+    add_hand,
+    downward_grasp_rotation,
+    mat_to_quat,
+)
 from lemmo.sim.sensors import WrenchNoise, WrenchSensor, wrench_noise_from_physics
 from lemmo.sim.tactile import PadLoad
-from lemmo.tasks.cap.threads import CapSpec, ThreadedCap, ThreadSpec, add_cap
 from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
+from lemmo.tasks.cap.threads import CapSpec, ThreadedCap, ThreadSpec, add_cap
 
 ROBOT = "robot"
 HOME_M = (0.45, 0.0, 0.20)
@@ -62,7 +70,17 @@ def world_spec(scene: Scene) -> CapWorldSpec:
     caps = []
     for obj in scene.of_type("cap"):
         radius, height, seat_z = CAP_GEOMETRY_M[obj.role]
-        caps.append(CapSpec(obj.name, obj.role, (obj.position[0], obj.position[1]), math.radians(obj.yaw_deg), radius, height, seat_z))
+        caps.append(
+            CapSpec(
+                obj.name,
+                obj.role,
+                (obj.position[0], obj.position[1]),
+                math.radians(obj.yaw_deg),
+                radius,
+                height,
+                seat_z,
+            )
+        )
     thread = ThreadSpec(p["thread_pitch_m"], p["cap_seating_stiffness_nm_per_rad"], p["cap_thread_friction_nm"])
     return CapWorldSpec((bottle.position[0], bottle.position[1]), tuple(caps), thread, wrench_noise_from_physics(p), p)
 
@@ -74,7 +92,10 @@ def build_mjspec(spec: CapWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.MjSp
     bx, by = spec.bottle_xy_m
     bottle = mj.worldbody.add_body(name="bottle", pos=[bx, by, 0.0])
     # Static; the hand can touch it, the caps cannot (their threads are the constraints in threads.py).
-    for name, radius, z0, z1 in (("bottle", BOTTLE_RADIUS_M, 0.0, SHOULDER_Z_M), ("bottle_neck", NECK_RADIUS_M, SHOULDER_Z_M, NECK_TOP_Z_M)):
+    for name, radius, z0, z1 in (
+        ("bottle", BOTTLE_RADIUS_M, 0.0, SHOULDER_Z_M),
+        ("bottle_neck", NECK_RADIUS_M, SHOULDER_Z_M, NECK_TOP_Z_M),
+    ):
         bottle.add_geom(
             name=name, type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[radius, (z1 - z0) / 2, 0], pos=[0, 0, (z0 + z1) / 2],
             rgba=[0.55, 0.8, 0.6, 0.9], contype=CONTACT_BIT_RIGID, conaffinity=0,
@@ -88,10 +109,17 @@ def build_mjspec(spec: CapWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.MjSp
 class CapWorld(SimWorld):
     """The cap task's SimWorld: threads stepped with the physics, caps' state for the ground truth."""
 
-    def __init__(self, spec: CapWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()):
+    def __init__(
+        self, spec: CapWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()
+    ):
         model = build_mjspec(spec, hand).compile()
         hands = {ROBOT: ImpedanceHand(model, ROBOT, hand)}
-        sensor = WrenchSensor(hands[ROBOT].ids.force_sensor_adr, hands[ROBOT].ids.torque_sensor_adr, spec.wrench_noise, np.random.default_rng(seed))
+        sensor = WrenchSensor(
+            hands[ROBOT].ids.force_sensor_adr,
+            hands[ROBOT].ids.torque_sensor_adr,
+            spec.wrench_noise,
+            np.random.default_rng(seed),
+        )
         super().__init__(model, hands, {ROBOT: sensor}, rates)
         self.spec = spec
         self.caps = {c.name: ThreadedCap(model, c, spec.thread, spec.bottle_xy_m) for c in spec.caps}
@@ -112,12 +140,18 @@ class CapWorld(SimWorld):
         """The inner cap an outer cap would sit on without threading: on the neck's thread, not seated."""
         if cap.cap.role != "outer":
             return None
-        return next((c for c in self.caps.values() if c.cap.role == "inner" and c.engaged and not c.seated(self.data)), None)
+        return next(
+            (c for c in self.caps.values() if c.cap.role == "inner" and c.engaged and not c.seated(self.data)), None
+        )
 
     def step(self) -> bool:
         for cap in self.caps.values():
             ready = self._host_ready(cap)
-            if not cap.try_engage(self.model, self.data, ready) and not ready and (host := self._loose_host(cap)) is not None:
+            if (
+                not cap.try_engage(self.model, self.data, ready)
+                and not ready
+                and (host := self._loose_host(cap)) is not None
+            ):
                 cap.try_rest(self.model, self.data, host)
             cap.apply(self.model, self.data)
         return super().step()
@@ -163,3 +197,8 @@ class CapWorld(SimWorld):
             if len(fingers) == len(FINGERS):
                 return self._cap_by_geom[geom]
         return None
+
+
+def build_world(scene: Scene, seed: int = 0) -> CapWorld:
+    """The world a plan runs in for `scene` (the task's `TaskSimulator.world`)."""
+    return CapWorld(world_spec(scene), seed=seed)

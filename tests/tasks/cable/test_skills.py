@@ -5,16 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from lemmo.conditions.builtin import AllOf, AnyOf, Travelled
+from lemmo.conditions.sandbox import compile_condition
 from lemmo.geometry import Pose
-from lemmo.reasoning.conditions import ConditionSlot, peak_drop_source
-from lemmo.reasoning.sandbox import compile_condition
+from lemmo.reasoning.condition_source import ConditionSlot, peak_drop_source
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.skills import ForceAbove, ForceBelow
-from lemmo.tasks.cable.skills import CableSkillLibrary
-from lemmo.tasks.cable.skills import Engaged
-from lemmo.skills.conditions import AllOf, AnyOf, Travelled
 from lemmo.skills.controller import Outcome
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cable.skills import CableSkillLibrary, Engaged
 
 
 class _Pushed:
@@ -75,12 +74,16 @@ def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_
     # slowly, and given its travel time on top of a move's 20 s allowance (a long feed timed out at 20 s)
     assert fed.args["speed_m_s"] == 0.02 and fed.args["timeout_s"] == pytest.approx(feed_m / 0.02 + 20.0)
     clip = np.array(scene.object("clip1").position)
-    line = (clip - fixture)[:2] / np.linalg.norm((clip - fixture)[:2])  # the cable's line from the fixture over the clip
+    line = (clip - fixture)[:2] / np.linalg.norm(
+        (clip - fixture)[:2]
+    )  # the cable's line from the fixture over the clip
     assert np.allclose(high.args["pose"].position_m[:2], clip[:2] + 0.06 * line)  # 6 cm past the clip on that line
     # The feed rises away from the fixture until the cable reaches the lifted hand 6 cm past the clip, and 3 cm more.
     lifted = high.args["pose"].position_m
     assert fed.args["pose"].position_m[2] > low.args["pose"].position_m[2]
-    assert np.linalg.norm(fed.args["pose"].position_m - fixture) == pytest.approx(np.linalg.norm(lifted - fixture) + 0.03)
+    assert np.linalg.norm(fed.args["pose"].position_m - fixture) == pytest.approx(
+        np.linalg.norm(lifted - fixture) + 0.03
+    )
     assert up.args["pose"].position_m[2] == pytest.approx(0.12)  # lifted to the travel height first
     assert draw_high.action == "push" and np.allclose(draw_high.args["direction"][:2], line)
     assert draw.args["until"] == AllOf((Travelled(0.003, "leader"), ForceAbove(1.5)))
@@ -91,7 +94,9 @@ def test_the_leader_feeds_cable_carries_it_past_the_clip_and_draws_it_taut_from_
     assert np.allclose(run, (lowered - fixture) / np.linalg.norm(lowered - fixture))
 
 
-def test_past_a_clip_the_cable_is_fixed_at_its_seat_so_the_leader_comes_down_higher_after_the_next(two_robots, lib, scene):
+def test_past_a_clip_the_cable_is_fixed_at_its_seat_so_the_leader_comes_down_higher_after_the_next(
+    two_robots, lib, scene
+):
     # Level at 44 mm, the run from clip1's seat (23 mm) crossed clip2 6 mm lower and the cable hung on a lip's side.
     _joined(lib, two_robots, "clip1")
     two_robots.perception.grasped["leader"] = True
@@ -132,7 +137,11 @@ def test_the_follower_joins_before_the_clip_where_the_cable_runs_to_the_leader(t
     two_robots.calls.clear()
     assert lib.grasp("cable").ok
     assert [(c.action, c.robot) for c in two_robots.calls] == [
-        ("release", "follower"), ("move_to", "follower"), ("move_to", "follower"), ("grasp", "follower")]
+        ("release", "follower"),
+        ("move_to", "follower"),
+        ("move_to", "follower"),
+        ("grasp", "follower"),
+    ]
     at = two_robots.calls[2].args["pose"].position_m
     fixture = np.array(scene.object("cable").fixture_position)
     leader = two_robots.perception.poses["leader"].position_m  # the cable in the leader's hand, at its TCP
@@ -154,7 +163,9 @@ def test_over_a_clip_turned_from_the_cables_line_the_hands_lay_the_cable_along_i
     two_robots.calls.clear()
     assert lib.grasp("cable").ok
     at = two_robots.calls[2].args["pose"].position_m
-    assert np.allclose(at[:2], clip[:2] - 0.03 * slot)  # 3 cm before it on the slot's line: closing draws the cable there
+    assert np.allclose(
+        at[:2], clip[:2] - 0.03 * slot
+    )  # 3 cm before it on the slot's line: closing draws the cable there
     fixture = np.array(scene.object("cable").fixture_position)
     leader = two_robots.perception.poses["leader"].position_m
     low, high_z = sorted((fixture[2], leader[2]))
@@ -206,8 +217,12 @@ def test_stretch_and_insert_need_both_hands_on_the_cable(two_robots, lib):
     assert two_robots.calls == []
 
 
-@pytest.mark.parametrize(("clip", "engage_n", "default"), [("clip1", 0.8, ForceBelow(5.0)), ("clip2", 2.0, ForceBelow(10.0))])
-def test_insert_pushes_down_until_the_clip_kinds_condition_holds_on_the_lips_then_pushes_on_3_5_mm(two_robots, lib, clip, engage_n, default):
+@pytest.mark.parametrize(
+    ("clip", "engage_n", "default"), [("clip1", 0.8, ForceBelow(5.0)), ("clip2", 2.0, ForceBelow(10.0))]
+)
+def test_insert_pushes_down_until_the_clip_kinds_condition_holds_on_the_lips_then_pushes_on_3_5_mm(
+    two_robots, lib, clip, engage_n, default
+):
     _joined(lib, two_robots, clip)
     two_robots.perception.grasped["leader"] = True
     # Under the threshold before the cable meets the lips (not consulted), over it at the peak, under it after the
@@ -272,7 +287,9 @@ def test_insert_pushes_both_hands_together_where_the_controller_can(two_hand_rob
     pushes = [c for c in controller.calls if c.action.startswith("push")]
     assert [(c.action, c.args["robots"]) for c in pushes] == [("push_together", ("follower", "leader"))] * 2
     assert pushes[0].args["until"].condition == ForceBelow(5.0)
-    assert controller.perception.poses["leader"].position_m[2] == pytest.approx(leader_z - 0.007)  # the leader went along
+    assert controller.perception.poses["leader"].position_m[2] == pytest.approx(
+        leader_z - 0.007
+    )  # the leader went along
 
 
 def test_insert_that_hits_the_force_limit_says_so(two_robots, lib):

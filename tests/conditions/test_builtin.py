@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from lemmo.conditions.builtin import AllOf, AnyOf, Travelled
 from lemmo.geometry import Pose
 from lemmo.skills import ForceAbove, ForceBelow, TorqueAbove
-from lemmo.skills.conditions import AllOf, AnyOf, Travelled
 
 
 class _Sensed:
@@ -45,7 +45,11 @@ def test_a_condition_asks_about_its_robot_or_the_acting_one():
 
 
 def test_conditions_print_as_the_paper_writes_them():
-    assert [str(ForceAbove(10.0)), str(ForceBelow(2.5)), str(TorqueAbove(0.02))] == ["f_r > 10 N", "f_r < 2.5 N", "tau_r > 0.02 N*m"]
+    assert [str(ForceAbove(10.0)), str(ForceBelow(2.5)), str(TorqueAbove(0.02))] == [
+        "f_r > 10 N",
+        "f_r < 2.5 N",
+        "tau_r > 0.02 N*m",
+    ]
 
 
 class _Moving(_Sensed):

@@ -6,11 +6,10 @@ import numpy as np
 import pytest
 
 from lemmo.scene import default_scene_path, load_scene
-
-from lemmo.tasks.cap.scene import random_cap_scene
 from lemmo.skills import TorqueAbove
-from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.skills.controller import Outcome
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.tasks.cap.skills import CapSkillLibrary
 
 
 @pytest.fixture
@@ -65,5 +64,8 @@ def test_tighten_with_an_empty_hand_fails_its_precondition(one_robot, scene):
 
 
 def test_the_goal_is_each_cap_tightened_in_goal_order():
-    assert CapSkillLibrary.goal_atoms(random_cap_scene(0)) == ("(tightened inner_cap bottle)", "(tightened outer_cap bottle)")
+    assert CapSkillLibrary.goal_atoms(random_cap_scene(0)) == (
+        "(tightened inner_cap bottle)",
+        "(tightened outer_cap bottle)",
+    )
     assert CapSkillLibrary.goal_atoms(load_scene(default_scene_path("cap"))) == ("(tightened cap bottle)",)

@@ -1,4 +1,4 @@
-"""The abstract state at a time, from what sensors give: per robot the tactile status, whether the hand holds
+"""The observed state at a time, from what sensors give: per robot the tactile status, whether the hand holds
 something (gripper), where the hand is, and the scene object it is at.
 
 The symbolic reasoner recognises skills from changes between these states; nothing here reads the simulator.
@@ -31,7 +31,7 @@ class HandState:
 
 
 @dataclass(frozen=True)
-class AbstractState:
+class ObservedState:
     t_s: float
     hands: dict[str, HandState]
 
@@ -71,7 +71,9 @@ def nearest_object(scene: Scene | None, position_m: np.ndarray, radius_m: float 
     return placed[best].name if distances[best] <= radius_m else None
 
 
-def observe(demo, times_s: list[float], segmentation: Segmentation | None, robots: list[str] | None = None) -> list[AbstractState]:
+def observe(
+    demo, times_s: list[float], segmentation: Segmentation | None, robots: list[str] | None = None
+) -> list[ObservedState]:
     """The abstract state at each time; `segmentation=None` withholds the tactile statuses (ablations A, B)."""
     robots = robots or sorted(demo.ee_pose)
     scene = demo.meta.scene
@@ -81,7 +83,12 @@ def observe(demo, times_s: list[float], segmentation: Segmentation | None, robot
         for robot in robots:
             position = position_at(demo, robot, t)
             status = status_at(segmentation, robot, t) if segmentation is not None else None
-            hands[robot] = HandState(robot, status, holding_at(demo, robot, t), tuple(float(v) for v in position),
-                                     nearest_object(scene, position))
-        states.append(AbstractState(float(t), hands))
+            hands[robot] = HandState(
+                robot,
+                status,
+                holding_at(demo, robot, t),
+                tuple(float(v) for v in position),
+                nearest_object(scene, position),
+            )
+        states.append(ObservedState(float(t), hands))
     return states

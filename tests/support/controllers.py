@@ -1,11 +1,10 @@
-"""A recording stand-in for the robot: it logs every action, and scripts what the sensors report."""
+"""Stand-ins for a robot: a recording controller that logs every action and scripts what the sensors report."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 import numpy as np
-import pytest
 
 from lemmo.geometry import Pose
 from lemmo.skills.controller import ActionResult, Outcome
@@ -103,7 +102,9 @@ class RecordingController:
             setattr(self.perception_, attr, value)
             for r in moving:
                 pose = self.perception_.poses[r]
-                self.perception_.poses[r] = Pose(pose.position_m + STEP_M * np.asarray(direction, dtype=float), pose.quat_wxyz)
+                self.perception_.poses[r] = Pose(
+                    pose.position_m + STEP_M * np.asarray(direction, dtype=float), pose.quat_wxyz
+                )
             if value >= limit:
                 return ActionResult(kind, "limit reached")
             if until(self.perception_):
@@ -111,35 +112,54 @@ class RecordingController:
         return ActionResult(Outcome.CONDITION_NEVER_MET, "motion budget spent")
 
     def push(self, robot, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
-        self.calls.append(Call("push", robot, {"direction": np.asarray(direction), "until": until, "force_limit_n": force_limit_n,
-                                               "max_distance_m": max_distance_m}))
+        self.calls.append(
+            Call(
+                "push",
+                robot,
+                {
+                    "direction": np.asarray(direction),
+                    "until": until,
+                    "force_limit_n": force_limit_n,
+                    "max_distance_m": max_distance_m,
+                },
+            )
+        )
         return self._run_profile(Outcome.FORCE_LIMIT, robot, until, force_limit_n, "force_n", (robot,), direction)
 
     def twist(self, robot, axis, until, torque_limit_nm, speed_rad_s=0.5, max_angle_rad=1.5, timeout_s=10.0):
-        self.calls.append(Call("twist", robot, {"axis": np.asarray(axis), "until": until, "torque_limit_nm": torque_limit_nm,
-                                                "max_angle_rad": max_angle_rad}))
+        self.calls.append(
+            Call(
+                "twist",
+                robot,
+                {
+                    "axis": np.asarray(axis),
+                    "until": until,
+                    "torque_limit_nm": torque_limit_nm,
+                    "max_angle_rad": max_angle_rad,
+                },
+            )
+        )
         return self._run_profile(Outcome.TORQUE_LIMIT, robot, until, torque_limit_nm, "torque_nm")
 
 
 class TwoHandController(RecordingController):
     """The same, and it can push several robots at once (`PushesTogether`)."""
 
-    def push_together(self, robots, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0):
-        self.calls.append(Call("push_together", robots[0], {"robots": tuple(robots), "direction": np.asarray(direction), "until": until,
-                                                            "max_distance_m": max_distance_m}))
-        return self._run_profile(Outcome.FORCE_LIMIT, robots[0], until, force_limit_n, "force_n", tuple(robots), direction)
-
-
-@pytest.fixture
-def two_hand_robots():
-    return TwoHandController(("leader", "follower"))
-
-
-@pytest.fixture
-def two_robots():
-    return RecordingController(("leader", "follower"))
-
-
-@pytest.fixture
-def one_robot():
-    return RecordingController(("robot",))
+    def push_together(
+        self, robots, direction, until, force_limit_n, speed_m_s=0.01, max_distance_m=0.05, timeout_s=10.0
+    ):
+        self.calls.append(
+            Call(
+                "push_together",
+                robots[0],
+                {
+                    "robots": tuple(robots),
+                    "direction": np.asarray(direction),
+                    "until": until,
+                    "max_distance_m": max_distance_m,
+                },
+            )
+        )
+        return self._run_profile(
+            Outcome.FORCE_LIMIT, robots[0], until, force_limit_n, "force_n", tuple(robots), direction
+        )

@@ -8,10 +8,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.sim.tactile import TactileImageSynth
-from lemmo.tasks.cable.trials import TrialConfig, insertion_trial
 from lemmo.skills.controller import Outcome
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cable.trials import TrialConfig, insertion_trial
 
 
 def scene(seed: int, kind: str):

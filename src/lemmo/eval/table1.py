@@ -82,8 +82,20 @@ def specs(demo_plan: DemoTaskPlan, rows: tuple[str, ...], trials: int, seed: int
             if found is None:
                 continue
             for i in range(trials):
-                trial_seed = int(np.random.SeedSequence([seed, 7, known[row].seed_stream, i]).generate_state(1)[0] % 2**31)
-                out.append(ConditionSpec(task=demo_plan.task, row=row, version=version, index=i, seed=trial_seed, conditions=found[1], params=params))
+                trial_seed = int(
+                    np.random.SeedSequence([seed, 7, known[row].seed_stream, i]).generate_state(1)[0] % 2**31
+                )
+                out.append(
+                    ConditionSpec(
+                        task=demo_plan.task,
+                        row=row,
+                        version=version,
+                        index=i,
+                        seed=trial_seed,
+                        conditions=found[1],
+                        params=params,
+                    )
+                )
     return out
 
 
@@ -94,13 +106,18 @@ def run_condition_trial(spec: ConditionSpec) -> ConditionTrial:
         row = condition_rows(spec.task)[spec.row]
         trial = row.run(spec, row)
     except Exception as err:  # noqa: BLE001 - recorded as this trial's failure
-        trial = ConditionTrial(row=spec.row, version=spec.version, index=spec.index, success=False,
-                               error=str(err) if isinstance(err, LemmoError) else f"{type(err).__name__}: {err}")
+        trial = ConditionTrial(
+            row=spec.row,
+            version=spec.version,
+            index=spec.index,
+            success=False,
+            error=str(err) if isinstance(err, LemmoError) else f"{type(err).__name__}: {err}",
+        )
     return trial.model_copy(update={"wall_s": time.perf_counter() - started})
 
 
 def row_condition(spec: ConditionSpec, skill: str, variant: str = ""):
     """The trial's condition for a skill (and variant), compiled through the sandbox."""
-    from lemmo.reasoning.sandbox import compile_condition
+    from lemmo.conditions.sandbox import compile_condition
 
     return compile_condition(spec.conditions[_key(skill, variant)], f"{skill}{'_' + variant if variant else ''}")

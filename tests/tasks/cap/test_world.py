@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lemmo.tasks.cap.scene import random_cap_scene
-from lemmo.tasks.cap.world import ROBOT, CapWorld, world_spec
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.skills import TorqueAbove
-from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.skills.controller import Outcome
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.tasks.cap.skills import CapSkillLibrary
+from lemmo.tasks.cap.world import ROBOT, CapWorld, world_spec
 
 
 def _tighten(lib, cap, max_strokes=8) -> int:
@@ -80,7 +80,11 @@ def test_an_outer_cap_set_over_a_loose_inner_cap_sits_on_it_without_threading():
     world = CapWorld(world_spec(scene), seed=1)
     inner, outer = world.caps["inner_cap"], world.caps["outer_cap"]
     thread = world.spec.thread
-    _put_on_the_axis(world, "inner_cap", inner.cap.seat_z_m + thread.pitch_m / (2 * np.pi) * thread.angle_to_seat_rad(inner.yaw_rad(world.data)))
+    _put_on_the_axis(
+        world,
+        "inner_cap",
+        inner.cap.seat_z_m + thread.pitch_m / (2 * np.pi) * thread.angle_to_seat_rad(inner.yaw_rad(world.data)),
+    )
     world.run(0.05)
     assert inner.engaged and not inner.seated(world.data)
     above_seat_m = inner.position_m(world.data)[2] - inner.cap.seat_z_m

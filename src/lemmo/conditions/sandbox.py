@@ -22,9 +22,12 @@ from collections import deque
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass
 from types import SimpleNamespace, TracebackType
+from typing import TYPE_CHECKING
 
 from lemmo.errors import LemmoError
-from lemmo.skills.controller import Perception
+
+if TYPE_CHECKING:  # lemmo.skills imports these conditions: only the type, to keep the packages acyclic
+    from lemmo.skills.controller import Perception
 
 MAX_SOURCE_CHARS = 8_000
 """Longer sources are rejected: a success condition is a few lines."""
@@ -35,7 +38,7 @@ class SandboxError(LemmoError):
 
 
 @dataclass(frozen=True)
-class Problem:
+class SourceProblem:
     """One reason a source was rejected, at a 1-based line and 0-based column of the source."""
 
     line: int
@@ -50,7 +53,7 @@ class Problem:
 class ConditionRejected(SandboxError):
     """The source uses something outside the allow-list (or does not parse); `problems` lists every violation."""
 
-    def __init__(self, name: str, problems: list[Problem]):
+    def __init__(self, name: str, problems: list[SourceProblem]):
         self.name = name
         self.problems = tuple(problems)
         listed = "\n".join(f"  {p}" for p in self.problems)
@@ -189,47 +192,81 @@ def _public_methods(cls: type) -> dict[str, inspect.Signature]:
 PERCEPTION_METHODS = _public_methods(SandboxPerception)
 STATE_HELPERS = _public_methods(ConditionState)
 MATH_FUNCTIONS: dict[str, Callable[..., float]] = {
-    "sqrt": math.sqrt, "exp": math.exp, "log": math.log, "fabs": math.fabs, "hypot": math.hypot,
+    "sqrt": math.sqrt,
+    "exp": math.exp,
+    "log": math.log,
+    "fabs": math.fabs,
+    "hypot": math.hypot,
 }
 BARE_FUNCTIONS: dict[str, Callable[..., float]] = {"abs": abs, "min": min, "max": max, **MATH_FUNCTIONS}
 _ALLOWED_BINOPS = (ast.Add, ast.Sub, ast.Mult, ast.Div, ast.FloorDiv, ast.Mod, ast.Pow)
 _ALLOWED_COMPARE = (ast.Eq, ast.NotEq, ast.Lt, ast.LtE, ast.Gt, ast.GtE)
 _ALLOWED_UNARY = (ast.Not, ast.USub, ast.UAdd)
 _REASONS = {
-    ast.Import: "conditions cannot import modules", ast.ImportFrom: "conditions cannot import modules",
+    ast.Import: "conditions cannot import modules",
+    ast.ImportFrom: "conditions cannot import modules",
     ast.While: "no loops: a condition runs once per F/T sample; keep history with s.<helper>(...)",
     ast.For: "no loops: a condition runs once per F/T sample; keep history with s.<helper>(...)",
 }
 _CONSTRUCT_NAMES = {
-    ast.Import: "import", ast.ImportFrom: "import", ast.While: "while loop", ast.For: "for loop",
-    ast.Lambda: "lambda", ast.ListComp: "list comprehension", ast.SetComp: "set comprehension",
-    ast.DictComp: "dict comprehension", ast.GeneratorExp: "generator expression", ast.JoinedStr: "f-string",
-    ast.FunctionDef: "nested function", ast.ClassDef: "class", ast.Global: "global", ast.Nonlocal: "nonlocal",
-    ast.Try: "try", ast.With: "with", ast.Raise: "raise", ast.Delete: "del", ast.Assert: "assert",
-    ast.Yield: "yield", ast.Await: "await", ast.NamedExpr: "walrus (:=)", ast.Starred: "starred argument",
-    ast.List: "list", ast.Dict: "dict", ast.Set: "set", ast.Slice: "slice", ast.AsyncFunctionDef: "async function",
+    ast.Import: "import",
+    ast.ImportFrom: "import",
+    ast.While: "while loop",
+    ast.For: "for loop",
+    ast.Lambda: "lambda",
+    ast.ListComp: "list comprehension",
+    ast.SetComp: "set comprehension",
+    ast.DictComp: "dict comprehension",
+    ast.GeneratorExp: "generator expression",
+    ast.JoinedStr: "f-string",
+    ast.FunctionDef: "nested function",
+    ast.ClassDef: "class",
+    ast.Global: "global",
+    ast.Nonlocal: "nonlocal",
+    ast.Try: "try",
+    ast.With: "with",
+    ast.Raise: "raise",
+    ast.Delete: "del",
+    ast.Assert: "assert",
+    ast.Yield: "yield",
+    ast.Await: "await",
+    ast.NamedExpr: "walrus (:=)",
+    ast.Starred: "starred argument",
+    ast.List: "list",
+    ast.Dict: "dict",
+    ast.Set: "set",
+    ast.Slice: "slice",
+    ast.AsyncFunctionDef: "async function",
 }
 
 
 def allowed_interface() -> str:
     """What a condition may use, in words, generated from the allow-list itself (for prompts and error messages)."""
-    lines = ["A success condition is `def name(p, s): ...` returning a bool (or one bool expression on p and s).",
-             "p (perception of the running action):"]
+    lines = [
+        "A success condition is `def name(p, s): ...` returning a bool (or one bool expression on p and s).",
+        "p (perception of the running action):",
+    ]
     lines += [f"  p.{n}{_describe(sig)}" for n, sig in PERCEPTION_METHODS.items()]
     lines.append("  p.ee_pose() gives (x, y, z, qw, qx, qy, qz): index it with a constant or unpack it.")
     lines.append("s (state, fresh for each action; the first argument is a string naming the quantity):")
-    lines += [f"  s.{n}{_describe(sig)}: {' '.join(inspect.getdoc(getattr(ConditionState, n)).split())}"
-              for n, sig in STATE_HELPERS.items()]
+    lines += [
+        f"  s.{n}{_describe(sig)}: {' '.join(inspect.getdoc(getattr(ConditionState, n)).split())}"
+        for n, sig in STATE_HELPERS.items()
+    ]
     lines.append(f"functions: {', '.join(BARE_FUNCTIONS)}; also as math.{', math.'.join(MATH_FUNCTIONS)}")
-    lines.append("allowed: numbers, True/False, local variables, + - * / // % **, comparisons, and/or/not, "
-                 "if/else, return. No loops, imports, strings, other attributes or calls.")
+    lines.append(
+        "allowed: numbers, True/False, local variables, + - * / // % **, comparisons, and/or/not, "
+        "if/else, return. No loops, imports, strings, other attributes or calls."
+    )
     return "\n".join(lines)
 
 
 def _describe(signature: inspect.Signature) -> str:
     """`(name, value, t_s, window_s=0.05) -> float`: the parameters a condition passes, without annotations."""
-    params = ", ".join(p.name if p.default is inspect.Parameter.empty else f"{p.name}={p.default!r}"
-                       for p in signature.parameters.values())
+    params = ", ".join(
+        p.name if p.default is inspect.Parameter.empty else f"{p.name}={p.default!r}"
+        for p in signature.parameters.values()
+    )
     return f"({params}) -> {signature.return_annotation}"
 
 
@@ -264,7 +301,7 @@ class _Checker:
         self.state: str | None = "s"
         self.params: set[str] = set()
         self.locals: set[str] = set()
-        self.problems: list[Problem] = []
+        self.problems: list[SourceProblem] = []
         self.constants: list[tuple[float, _Span, str | None]] = []
 
     def function(self, fn: ast.FunctionDef, is_expression: bool) -> int:
@@ -275,8 +312,14 @@ class _Checker:
             self.reject(fn.decorator_list[0], "decorator", "decorators are not allowed")
         if fn.returns is not None or any(a.annotation is not None for a in args.args):
             self.reject(fn, "annotation", "annotations are not allowed: write `def name(p, s):`")
-        if (args.posonlyargs or args.vararg or args.kwonlyargs or args.kwarg or args.defaults
-                or not 1 <= len(params) <= 2):
+        if (
+            args.posonlyargs
+            or args.vararg
+            or args.kwonlyargs
+            or args.kwarg
+            or args.defaults
+            or not 1 <= len(params) <= 2
+        ):
             self.reject(fn, f"def {fn.name}", "takes exactly (p) or (p, s): the perception and the state")
         for ident in [fn.name, *params]:
             self.bad_identifier(fn, ident)
@@ -289,7 +332,9 @@ class _Checker:
         return len(params)
 
     def reject(self, node: ast.AST, construct: str, reason: str) -> None:
-        self.problems.append(Problem(getattr(node, "lineno", 1), getattr(node, "col_offset", 0), construct, reason))
+        self.problems.append(
+            SourceProblem(getattr(node, "lineno", 1), getattr(node, "col_offset", 0), construct, reason)
+        )
 
     # names ------------------------------------------------------------------------------------------------------
     def bad_identifier(self, node: ast.AST, ident: str) -> bool:
@@ -310,8 +355,13 @@ class _Checker:
     # statements -------------------------------------------------------------------------------------------------
     def statements(self, body: list[ast.stmt], docstring_allowed: bool = False) -> None:
         for i, node in enumerate(body):
-            is_docstring = (docstring_allowed and i == 0 and isinstance(node, ast.Expr)
-                            and isinstance(node.value, ast.Constant) and isinstance(node.value.value, str))
+            is_docstring = (
+                docstring_allowed
+                and i == 0
+                and isinstance(node, ast.Expr)
+                and isinstance(node.value, ast.Constant)
+                and isinstance(node.value.value, str)
+            )
             if not is_docstring:
                 self.statement(node)
 
@@ -349,8 +399,11 @@ class _Checker:
         elif isinstance(node, ast.AnnAssign):
             self.reject(node, "annotated assignment", "annotations are not allowed: write `name = value`")
         else:
-            self.reject(node, _CONSTRUCT_NAMES.get(type(node), type(node).__name__),
-                        _REASONS.get(type(node), "not allowed in a condition (allowed: assignment, if/else, return)"))
+            self.reject(
+                node,
+                _CONSTRUCT_NAMES.get(type(node), type(node).__name__),
+                _REASONS.get(type(node), "not allowed in a condition (allowed: assignment, if/else, return)"),
+            )
 
     def target(self, node: ast.expr) -> None:
         if isinstance(node, ast.Tuple):
@@ -362,8 +415,11 @@ class _Checker:
             if node.id in self.params or node.id in BARE_FUNCTIONS or node.id == "math":
                 self.reject(node, f"assignment to {node.id}", "parameters and allowed functions cannot be rebound")
         else:
-            self.reject(node, f"assignment to {_CONSTRUCT_NAMES.get(type(node), type(node).__name__)}",
-                        "only plain local names (or a tuple of them) can be assigned")
+            self.reject(
+                node,
+                f"assignment to {_CONSTRUCT_NAMES.get(type(node), type(node).__name__)}",
+                "only plain local names (or a tuple of them) can be assigned",
+            )
 
     def name_constant(self, value: ast.expr, name: str) -> None:
         """Give the constant of `limit_n = 12.0` (or `= -12.0`), just recorded, the name `limit_n`."""
@@ -372,8 +428,12 @@ class _Checker:
 
     # expressions ------------------------------------------------------------------------------------------------
     def is_state_call(self, node: ast.expr) -> bool:
-        return (isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute)
-                and isinstance(node.func.value, ast.Name) and node.func.value.id == self.state)
+        return (
+            isinstance(node, ast.Call)
+            and isinstance(node.func, ast.Attribute)
+            and isinstance(node.func.value, ast.Name)
+            and node.func.value.id == self.state
+        )
 
     def expr(self, node: ast.expr) -> None:
         if isinstance(node, ast.Constant):
@@ -421,8 +481,11 @@ class _Checker:
             self.call(node)
         elif isinstance(node, ast.Attribute):
             if not self.bad_identifier(node, node.attr):
-                self.reject(node, f"attribute .{node.attr}",
-                            "attributes are only allowed as p.<method>(...), s.<helper>(...) or math.<function>(...)")
+                self.reject(
+                    node,
+                    f"attribute .{node.attr}",
+                    "attributes are only allowed as p.<method>(...), s.<helper>(...) or math.<function>(...)",
+                )
             self.hidden_names_inside(node.value)
         elif isinstance(node, ast.Tuple):
             self.reject(node, "tuple", "tuples may only be unpacked in an assignment (`a, b = x, y`)")
@@ -444,8 +507,11 @@ class _Checker:
             sign = -1.0 if spanned is not node else 1.0
             self.constants.append((sign * float(value), _span(spanned), None))
         elif isinstance(value, str):
-            self.reject(node, "string", "strings are only allowed as a robot name in p.<method>(...) or a quantity "
-                                        "name in s.<helper>(...)")
+            self.reject(
+                node,
+                "string",
+                "strings are only allowed as a robot name in p.<method>(...) or a quantity name in s.<helper>(...)",
+            )
         else:
             self.reject(node, f"{type(value).__name__} constant", "only numbers, True, False and None are allowed")
 
@@ -471,8 +537,9 @@ class _Checker:
             if self.bad_identifier(func, func.id):
                 return
             if func.id not in BARE_FUNCTIONS:
-                self.reject(func, f"call to {func.id}",
-                            f"not an allowed function (allowed: {', '.join(BARE_FUNCTIONS)})")
+                self.reject(
+                    func, f"call to {func.id}", f"not an allowed function (allowed: {', '.join(BARE_FUNCTIONS)})"
+                )
                 return
             if node.keywords:
                 self.reject(node, f"keyword argument to {func.id}", "pass arguments by position")
@@ -497,11 +564,15 @@ class _Checker:
             if node.keywords:
                 self.reject(node, f"keyword argument to math.{method}", "pass arguments by position")
         else:
-            self.reject(func, f"attribute .{method}",
-                        "calls are only allowed as p.<method>(...), s.<helper>(...) or math.<function>(...)")
+            self.reject(
+                func,
+                f"attribute .{method}",
+                "calls are only allowed as p.<method>(...), s.<helper>(...) or math.<function>(...)",
+            )
 
-    def method_call(self, node: ast.Call, owner: str, method: str, table: dict[str, inspect.Signature],
-                    literal_param: str) -> None:
+    def method_call(
+        self, node: ast.Call, owner: str, method: str, table: dict[str, inspect.Signature], literal_param: str
+    ) -> None:
         """`owner.method(...)` with arguments that fit its signature; `literal_param` must be a string literal."""
         if method not in table:
             self.reject(node.func, f"{owner}.{method}", f"no such method (allowed: {', '.join(table)})")
@@ -532,36 +603,53 @@ def _parse(source: str, name: str) -> tuple[ast.FunctionDef, bool]:
     try:
         module = ast.parse(source, filename=f"<condition {name}>", mode="exec")
     except SyntaxError as exc:
-        raise ConditionRejected(name, [Problem(exc.lineno or 1, (exc.offset or 1) - 1, "syntax error",
-                                               exc.msg)]) from None
+        raise ConditionRejected(
+            name, [SourceProblem(exc.lineno or 1, (exc.offset or 1) - 1, "syntax error", exc.msg)]
+        ) from None
     except (ValueError, RecursionError, MemoryError) as exc:
-        raise ConditionRejected(name, [Problem(1, 0, "source", f"cannot be parsed: {exc}")]) from None
+        raise ConditionRejected(name, [SourceProblem(1, 0, "source", f"cannot be parsed: {exc}")]) from None
     body = module.body
     if len(body) == 1 and isinstance(body[0], ast.FunctionDef):
         return body[0], False
     if len(body) == 1 and isinstance(body[0], ast.Expr):
-        fn = ast.FunctionDef(name=name, args=_EXPRESSION_TEMPLATE.args, body=[ast.Return(body[0].value)],
-                             decorator_list=[], returns=None, type_comment=None)
+        fn = ast.FunctionDef(
+            name=name,
+            args=_EXPRESSION_TEMPLATE.args,
+            body=[ast.Return(body[0].value)],
+            decorator_list=[],
+            returns=None,
+            type_comment=None,
+        )
         for field in _EXPRESSION_TEMPLATE._fields:  # fields newer Pythons add (type_params)
             if not hasattr(fn, field):
                 setattr(fn, field, getattr(_EXPRESSION_TEMPLATE, field))
         return ast.copy_location(fn, body[0]), True
-    problems = [Problem(node.lineno, node.col_offset, "import", _REASONS[ast.Import])
-                for node in body if isinstance(node, ast.Import | ast.ImportFrom)]
+    problems = [
+        SourceProblem(node.lineno, node.col_offset, "import", _REASONS[ast.Import])
+        for node in body
+        if isinstance(node, ast.Import | ast.ImportFrom)
+    ]
     if not problems:
         kinds = ", ".join(_CONSTRUCT_NAMES.get(type(node), type(node).__name__) for node in body) or "nothing"
-        problems.append(Problem(body[0].lineno if body else 1, 0, "source",
-                                f"a condition is one function definition or one expression, found: {kinds}"))
+        problems.append(
+            SourceProblem(
+                body[0].lineno if body else 1,
+                0,
+                "source",
+                f"a condition is one function definition or one expression, found: {kinds}",
+            )
+        )
     raise ConditionRejected(name, problems)
 
 
 def _float_literals(fn: ast.FunctionDef) -> None:
     """Turn integer literals outside indices into floats, so no arithmetic in a condition works on big ints."""
     indices = {id(n.slice) for n in ast.walk(fn) if isinstance(n, ast.Subscript)}
-    indices |= {id(n.slice.operand) for n in ast.walk(fn)
-                if isinstance(n, ast.Subscript) and isinstance(n.slice, ast.UnaryOp)}
+    indices |= {
+        id(n.slice.operand) for n in ast.walk(fn) if isinstance(n, ast.Subscript) and isinstance(n.slice, ast.UnaryOp)
+    }
     for node in ast.walk(fn):
-        if (isinstance(node, ast.Constant) and type(node.value) is int and id(node) not in indices):
+        if isinstance(node, ast.Constant) and type(node.value) is int and id(node) not in indices:
             node.value = float(node.value)
 
 
@@ -576,27 +664,36 @@ def compile_condition(source: str, name: str = "condition") -> CompiledCondition
     `name`). Raises `ConditionRejected` listing every violation with its line, column and reason.
     """
     if not isinstance(source, str):
-        raise ConditionRejected(name, [Problem(1, 0, "source", f"expected the condition as text, got "
-                                                               f"{type(source).__name__}")])
+        raise ConditionRejected(
+            name, [SourceProblem(1, 0, "source", f"expected the condition as text, got {type(source).__name__}")]
+        )
     source = textwrap.dedent(source)
     if len(source) > MAX_SOURCE_CHARS:
-        raise ConditionRejected(name, [Problem(1, 0, "source", f"{len(source)} characters, more than the "
-                                                               f"{MAX_SOURCE_CHARS} a condition may have")])
+        raise ConditionRejected(
+            name,
+            [
+                SourceProblem(
+                    1, 0, "source", f"{len(source)} characters, more than the {MAX_SOURCE_CHARS} a condition may have"
+                )
+            ],
+        )
     fn, is_expression = _parse(source, name)
     name = fn.name
     checker = _Checker()
     arity = checker.function(fn, is_expression)
     if checker.problems:
         raise ConditionRejected(name, checker.problems)
-    constants = tuple(NumericConstant(i, value, span.line, span.col, local)
-                      for i, (value, span, local) in enumerate(checker.constants))
+    constants = tuple(
+        NumericConstant(i, value, span.line, span.col, local)
+        for i, (value, span, local) in enumerate(checker.constants)
+    )
     spans = tuple(span for _, span, _ in checker.constants)
     _float_literals(fn)
     module = ast.fix_missing_locations(ast.Module(body=[fn], type_ignores=[]))
     try:
         code = compile(module, filename=f"<condition {name}>", mode="exec")
     except (SyntaxError, ValueError, RecursionError, MemoryError) as exc:
-        raise ConditionRejected(name, [Problem(1, 0, "source", f"cannot be compiled: {exc}")]) from None
+        raise ConditionRejected(name, [SourceProblem(1, 0, "source", f"cannot be compiled: {exc}")]) from None
     namespace = _sandbox_globals()
     exec(code, namespace)  # the checked definition only: binds the function, runs none of its body
     return CompiledCondition(name, source, constants, spans, namespace[name], arity)
@@ -608,8 +705,15 @@ class CompiledCondition:
     Call `reset()` at the start of every action execution; the stateful helpers remember samples until then.
     """
 
-    def __init__(self, name: str, source: str, constants: tuple[NumericConstant, ...], spans: tuple[_Span, ...],
-                 function: Callable[..., object], arity: int):
+    def __init__(
+        self,
+        name: str,
+        source: str,
+        constants: tuple[NumericConstant, ...],
+        spans: tuple[_Span, ...],
+        function: Callable[..., object],
+        arity: int,
+    ):
         self.name = name
         self.source = source
         self.constants = constants
@@ -630,8 +734,9 @@ class CompiledCondition:
         try:
             result = self._function(self._view, self.state) if self._arity == 2 else self._function(self._view)
         except Exception as exc:  # noqa: BLE001 - every failure inside generated code becomes a named error
-            raise ConditionError(self.name, f"{type(exc).__name__}: {exc}", _condition_line(exc.__traceback__,
-                                                                                            self.name)) from exc
+            raise ConditionError(
+                self.name, f"{type(exc).__name__}: {exc}", _condition_line(exc.__traceback__, self.name)
+            ) from exc
         if result is True or result is False:
             return result
         raise ConditionError(self.name, f"returned {result!r} ({type(result).__name__}), expected True or False")
@@ -650,8 +755,8 @@ class CompiledCondition:
             span, value = self._spans[position], replacements[position]
             text = repr(value) if value >= 0 else f"({value!r})"
             first, last = lines[span.line - 1], lines[span.end_line - 1]
-            merged = first[:span.col] + text.encode() + last[span.end_col:]
-            lines[span.line - 1:span.end_line] = [merged]
+            merged = first[: span.col] + text.encode() + last[span.end_col :]
+            lines[span.line - 1 : span.end_line] = [merged]
         return compile_condition(b"\n".join(lines).decode("utf-8"), self.name)
 
     def _positions(self, key: int | str) -> list[int]:

@@ -8,10 +8,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from lemmo.conditions.builtin import FORCE_SIGNAL, TORQUE_SIGNAL, ThresholdCondition
+from lemmo.conditions.sandbox import CompiledCondition, compile_condition
 from lemmo.reasoning.demo_plan import ConditionVersion
 from lemmo.reasoning.errors import ReasoningError
-from lemmo.reasoning.sandbox import CompiledCondition, compile_condition
-from lemmo.skills.conditions import FORCE_SIGNAL, TORQUE_SIGNAL, ThresholdCondition
 from lemmo.skills.library import SkillLibrary
 
 
@@ -53,21 +53,25 @@ def threshold_source(slot: ConditionSlot, value: float | None = None) -> str:
     unit = "nm" if slot.signal == TORQUE_SIGNAL else "n"
     threshold = default.threshold
     op = ">" if slot.rises else "<"
-    return (f"def {slot.name}(p, s):\n"
-            f'    """{slot.skill}{f" ({slot.variant})" if slot.variant else ""}: {default}."""\n'
-            f"    threshold_{unit} = {float(threshold if value is None else value)!r}\n"
-            f"    return p.{slot.signal}() {op} threshold_{unit}\n")
+    return (
+        f"def {slot.name}(p, s):\n"
+        f'    """{slot.skill}{f" ({slot.variant})" if slot.variant else ""}: {default}."""\n'
+        f"    threshold_{unit} = {float(threshold if value is None else value)!r}\n"
+        f"    return p.{slot.signal}() {op} threshold_{unit}\n"
+    )
 
 
 def peak_drop_source(slot: ConditionSlot, peak_n: float, drop_fraction: float) -> str:
     """The stateful indicator: the resistance passed a peak level, then fell by a fraction of its running peak."""
-    return (f"def {slot.name}(p, s):\n"
-            f'    """{slot.skill}{f" ({slot.variant})" if slot.variant else ""}: the resistance rose past the lips\' '
-            f'peak, then dropped as the object snapped in."""\n'
-            f"    peak_n = {float(peak_n)!r}\n"
-            f"    drop_fraction = {float(drop_fraction)!r}\n"
-            f"    f = p.resistance_force_n()\n"
-            f'    return s.peak("f", f) > peak_n and s.dropped_from_peak("f", f, drop_fraction)\n')
+    return (
+        f"def {slot.name}(p, s):\n"
+        f'    """{slot.skill}{f" ({slot.variant})" if slot.variant else ""}: the resistance rose past the lips\' '
+        f'peak, then dropped as the object snapped in."""\n'
+        f"    peak_n = {float(peak_n)!r}\n"
+        f"    drop_fraction = {float(drop_fraction)!r}\n"
+        f"    f = p.resistance_force_n()\n"
+        f'    return s.peak("f", f) > peak_n and s.dropped_from_peak("f", f, drop_fraction)\n'
+    )
 
 
 def version(source: str, name: str) -> ConditionVersion:

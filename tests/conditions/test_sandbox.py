@@ -6,9 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lemmo.errors import LemmoError
-from lemmo.geometry import Pose
-from lemmo.reasoning.sandbox import (
+from lemmo.conditions.sandbox import (
     BARE_FUNCTIONS,
     PERCEPTION_METHODS,
     STATE_HELPERS,
@@ -19,14 +17,17 @@ from lemmo.reasoning.sandbox import (
     allowed_interface,
     compile_condition,
 )
+from lemmo.errors import LemmoError
+from lemmo.geometry import Pose
 from lemmo.skills.controller import Perception
 
 
 class ScriptedPerception:
     """A test double of the perception interface: one sample per `step()`, every robot argument recorded."""
 
-    def __init__(self, force_n=(), torque_nm=(), rate_hz: float = 1000.0, grasped: bool = True,
-                 position_m=(0.5, 0.0, 0.2)):
+    def __init__(
+        self, force_n=(), torque_nm=(), rate_hz: float = 1000.0, grasped: bool = True, position_m=(0.5, 0.0, 0.2)
+    ):
         n = max(len(force_n), len(torque_nm), 1)
         self.force_n = np.resize(np.asarray(force_n if len(force_n) else [0.0], float), n)
         self.torque_nm = np.resize(np.asarray(torque_nm if len(torque_nm) else [0.0], float), n)
@@ -147,8 +148,7 @@ def test_a_rejection_names_the_condition_line_and_column_of_every_violation():
         compile_condition(source)
     err = info.value
     assert err.name == "is_inserted"
-    assert [(p.line, p.column, p.construct) for p in err.problems] == [(3, 21, "call to open"),
-                                                                         (3, 35, "call to eval")]
+    assert [(p.line, p.column, p.construct) for p in err.problems] == [(3, 21, "call to open"), (3, 35, "call to eval")]
     assert "is_inserted" in str(err) and "line 3, column 21: call to open" in str(err)
 
 
@@ -163,6 +163,7 @@ def test_a_source_that_is_not_text_is_rejected():
 
 
 # --- evaluation ------------------------------------------------------------------------------------------------
+
 
 def test_a_threshold_expression_holds_from_the_first_sample_over_the_threshold():
     cond = compile_condition("p.resistance_force_n() > 10", name="is_stretched")
@@ -200,11 +201,11 @@ def test_reset_forgets_the_previous_execution():
     assert cond(press.step(2)) is False  # 5 N alone is a new peak, not a drop
 
 
-RATE_BASED = '''
+RATE_BASED = """
 def is_tightened(p, s):
     tau = p.resistance_torque_nm()
     return s.rate("tau", tau, p.time_s(), 0.05) > 2.0
-'''
+"""
 
 
 def test_a_rate_condition_reads_the_slope_through_sensor_noise():
@@ -228,11 +229,11 @@ def test_rate_is_zero_until_the_samples_span_the_window_and_time_going_back_is_a
         cond(perception.step(0))
 
 
-HELD = '''
+HELD = """
 def is_stretched(p, s):
     t = p.time_s()
     return s.held("taut", p.resistance_force_n() > 5, 0.1, t)
-'''
+"""
 
 
 def test_held_needs_the_condition_true_without_a_break_for_the_duration():
@@ -243,12 +244,12 @@ def test_held_needs_the_condition_true_without_a_break_for_the_duration():
 
 
 def test_first_gives_a_baseline_and_stateless_helpers_can_stand_alone():
-    source = '''
+    source = """
 def moved_up(p, s):
     z = p.ee_pose()[2]
     s.peak("z", z)
     return z - s.first("z", z) > 0.01
-'''
+"""
     cond = compile_condition(source)
     perception = ScriptedPerception(position_m=(0.5, 0.0, 0.2))
     assert cond(perception) is False
@@ -258,18 +259,18 @@ def moved_up(p, s):
 
 
 def test_the_pose_unpacks_and_the_robot_argument_reaches_the_perception():
-    source = '''
+    source = """
 def near(p, s):
     x, y, z, qw, qx, qy, qz = p.ee_pose("follower")
     return hypot(x - 0.5, y) < 0.01 and math.fabs(z - 0.2) < 0.01 and qw > 0.99 and p.is_grasped(robot="leader")
-'''
+"""
     perception = ScriptedPerception()
     assert compile_condition(source)(perception) is True
     assert perception.robots_asked == ["follower", "leader"]
 
 
 def test_integer_arithmetic_cannot_run_away():
-    squaring = "def f(p, s):\n    a = 1000000\n" + "".join(f"    a = a * a\n" for _ in range(40)) + "    return a > 0"
+    squaring = "def f(p, s):\n    a = 1000000\n" + "".join("    a = a * a\n" for _ in range(40)) + "    return a > 0"
     assert compile_condition(squaring)(ScriptedPerception()) is True  # floats: inf after a few lines, not 2**40 digits
     with pytest.raises(ConditionError, match="OverflowError"):
         compile_condition("10 ** 10 ** 10 > 1", name="power")(ScriptedPerception())
@@ -302,18 +303,21 @@ def test_an_indented_source_with_a_docstring_is_accepted():
 
 # --- constants ---------------------------------------------------------------------------------------------------
 
-THRESHOLDS = '''
+THRESHOLDS = """
 def is_inserted(p, s):
     limit_n = 8  # the press must exceed this
     f = p.resistance_force_n()
     return s.peak("f", f) > limit_n and s.dropped_from_peak("f", f, 0.5) and p.ee_pose()[2] > -0.1
-'''
+"""
 
 
 def test_the_numbers_a_condition_uses_are_listed_in_source_order_with_their_names():
     cond = compile_condition(THRESHOLDS)
-    assert [(c.position, c.value, c.name) for c in cond.constants] == [(0, 8.0, "limit_n"), (1, 0.5, None),
-                                                                       (2, -0.1, None)]
+    assert [(c.position, c.value, c.name) for c in cond.constants] == [
+        (0, 8.0, "limit_n"),
+        (1, 0.5, None),
+        (2, -0.1, None),
+    ]
     assert (cond.constants[0].line, cond.constants[0].column) == (3, 14)
 
 
@@ -329,16 +333,22 @@ def test_with_constants_rewrites_thresholds_by_name_or_position_and_keeps_the_so
     assert first_true(tuned, press) is None  # a 10 N peak no longer counts as a press
 
 
-@pytest.mark.parametrize("values,message", [({"limit": 1.0}, "no constant named 'limit'"),
-                                             ({7: 1.0}, "no 7"),
-                                             ({0: float("nan")}, "finite number"),
-                                             ({0: "8"}, "finite number")])
+@pytest.mark.parametrize(
+    "values,message",
+    [
+        ({"limit": 1.0}, "no constant named 'limit'"),
+        ({7: 1.0}, "no 7"),
+        ({0: float("nan")}, "finite number"),
+        ({0: "8"}, "finite number"),
+    ],
+)
 def test_a_bad_substitution_is_an_error_naming_what_exists(values, message):
     with pytest.raises(SandboxError, match=message):
         compile_condition(THRESHOLDS).with_constants(values)
 
 
 # --- documentation of the interface -----------------------------------------------------------------------------
+
 
 def test_the_interface_description_names_everything_a_condition_may_use():
     text = allowed_interface()
@@ -347,7 +357,9 @@ def test_the_interface_description_names_everything_a_condition_may_use():
 
 
 def test_a_condition_prints_as_its_name_with_its_named_constants():
-    named = compile_condition("def insert_U(p, s):\n    peak_n = 0.869\n    drop_fraction = 0.5\n"
-                              "    return p.resistance_force_n() > peak_n * drop_fraction\n")
+    named = compile_condition(
+        "def insert_U(p, s):\n    peak_n = 0.869\n    drop_fraction = 0.5\n"
+        "    return p.resistance_force_n() > peak_n * drop_fraction\n"
+    )
     assert str(named) == "insert_U(peak_n=0.869, drop_fraction=0.5)"
     assert str(compile_condition("p.resistance_force_n() > 5.0", "stretch")) == "stretch"  # no named constant

@@ -10,11 +10,13 @@ from, so a library's own threshold condition needs only these three to be learne
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import ClassVar, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
-from lemmo.skills.controller import Perception
+if TYPE_CHECKING:  # lemmo.skills imports these conditions: only the type, to keep the packages acyclic
+    from lemmo.skills.controller import Perception
+
 
 FORCE_SIGNAL = "resistance_force_n"
 TORQUE_SIGNAL = "resistance_torque_nm"

@@ -7,12 +7,12 @@ import pytest
 
 from lemmo.scene import default_scene_path, load_scene
 from lemmo.scene.model import Scene
-from lemmo.tasks.cap.world import CapWorld, world_spec
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.tasks.cap.threads import ThreadSpec
 from lemmo.skills import TorqueAbove
-from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.skills.controller import Outcome
+from lemmo.tasks.cap.skills import CapSkillLibrary
+from lemmo.tasks.cap.threads import ThreadSpec
+from lemmo.tasks.cap.world import CapWorld, world_spec
 
 
 def _on_the_neck(physics: dict | None = None):
@@ -52,7 +52,9 @@ def test_turning_runs_the_cap_down_one_pitch_per_turn():
     lib.tighten("cap", "bottle")
     turned = psi0 - cap.yaw_rad(world.data)
     assert turned > 1.2  # the stroke turned the cap (not only the fingers)
-    assert z0 - cap.position_m(world.data)[2] == pytest.approx(world.spec.thread.pitch_m * turned / (2 * np.pi), rel=0.15)
+    assert z0 - cap.position_m(world.data)[2] == pytest.approx(
+        world.spec.thread.pitch_m * turned / (2 * np.pi), rel=0.15
+    )
 
 
 def test_the_papers_initial_threshold_stops_with_the_cap_loose():

@@ -1,0 +1,92 @@
+"""The task registry: tasks are found by name through entry points, and a broken registration is named at once."""
+
+from __future__ import annotations
+
+from importlib.metadata import EntryPoint
+from typing import Literal
+
+import pytest
+
+import lemmo.tasks as registry
+from lemmo.scene.model import PlacedObject
+from lemmo.skills import ObjectSkillLibrary
+from lemmo.tasks import TaskError, TaskSpec, get_task, task_names
+
+
+class Widget(PlacedObject):
+    type: Literal["widget"]
+
+
+def _spec(name: str = "widgets", **changes) -> TaskSpec:
+    fields = dict(
+        name=name,
+        description="put widgets down",
+        library=ObjectSkillLibrary,
+        object_types=(Widget,),
+        goal_type="widget",
+        random_scene=lambda seed, goals=None: None,
+    )
+    return TaskSpec(**{**fields, **changes})
+
+
+GOOD = _spec()
+NO_SUCH_GOAL = _spec(goal_type="gadget")
+NOT_A_LIBRARY = _spec(library=dict)
+MISNAMED = _spec(name="gadgets")
+NOT_A_SPEC = object()
+
+
+@pytest.fixture
+def registered(monkeypatch):
+    """Register entry points {name: [value, ...]} (this module's attributes) instead of the installed ones."""
+
+    def register(points: dict[str, list[str]]) -> None:
+        found = [
+            EntryPoint(name, value, registry.ENTRY_POINT_GROUP) for name, values in points.items() for value in values
+        ]
+        monkeypatch.setattr(registry, "entry_points", lambda group: [p for p in found if p.group == group])
+        registry.refresh()
+
+    yield register
+    monkeypatch.undo()
+    registry.refresh()
+
+
+def test_the_shipped_tasks_are_found_by_name_through_their_entry_points():
+    assert {"cable", "cap"} <= set(task_names())
+    cable = get_task("cable")
+    assert cable.name == "cable" and cable.goal_type == "clip" and cable.simulator is not None
+    assert get_task("cap").library.NAME != cable.library.NAME
+
+
+def test_a_users_task_registers_like_the_shipped_ones(registered):
+    registered({"widgets": [f"{__name__}:GOOD"]})
+    assert task_names() == ["widgets"] and get_task("widgets") is GOOD
+
+
+def test_an_unknown_task_names_the_registered_ones(registered):
+    registered({"widgets": [f"{__name__}:GOOD"]})
+    with pytest.raises(TaskError, match="task 'knot' is not registered; registered tasks: widgets"):
+        get_task("knot")
+
+
+@pytest.mark.parametrize(
+    ("value", "message"),
+    [
+        ("NO_SUCH_GOAL", r"goal_type: 'gadget' is not one of the task's object types \['widget'\]"),
+        ("NOT_A_LIBRARY", "library: .* is not a SkillLibrary subclass"),
+        ("MISNAMED", "holds the task 'gadgets'"),
+        ("NOT_A_SPEC", "is a object, expected a TaskSpec"),
+        ("NO_SUCH_ATTRIBUTE", "loading its entry point .* failed: AttributeError"),
+    ],
+)
+def test_a_broken_registration_is_named_when_the_task_is_loaded(registered, value, message):
+    registered({"widgets": [f"{__name__}:{value}"]})
+    with pytest.raises(TaskError, match=message):
+        get_task("widgets")
+
+
+def test_two_packages_registering_one_name_are_refused(registered):
+    registered({"widgets": [f"{__name__}:GOOD", "someone_else.tasks:TASK"]})
+    with pytest.raises(TaskError, match="task 'widgets' is registered twice, by .*GOOD' and 'someone_else.tasks:TASK'"):
+        get_task("widgets")
