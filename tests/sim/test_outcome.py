@@ -28,5 +28,6 @@ def test_a_cap_is_done_once_seated_and_its_final_torque_is_reported():
     assert result.ok, result.message
     after = task_outcome(robot, scene)
     assert after.done == {"inner_cap": True, "outer_cap": False} and not after.success
-    assert 0.2 <= after.final_torque_nm["inner_cap"] < 0.45 and after.final_torque_nm["outer_cap"] == 0.0
-    assert after.to_dict()["final_torque_nm"] == after.final_torque_nm
+    torque = after.measures["final_torque_nm"]
+    assert 0.2 <= torque["inner_cap"] < 0.45 and torque["outer_cap"] == 0.0
+    assert after.to_dict()["final_torque_nm"] == torque

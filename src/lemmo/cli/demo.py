@@ -162,7 +162,7 @@ def register(app: typer.Typer) -> None:
 
 def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, float], scene) -> None:
     goal = spec.goal_type
-    measured = sorted({k for k, v in outcome.to_dict().items() if isinstance(v, dict) and k != "done"})
+    measured = sorted(outcome.measures)
     per_goal = Table(title=f"new scene: per {goal}")
     for column in (
         goal,
@@ -174,14 +174,13 @@ def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, 
     ):
         per_goal.add_column(column)
     believed = set(log.goals_believed_reached)
-    values = outcome.to_dict()
     for name, atom in zip(scene.goal_order, spec.library.goal_atoms(scene)):
         reaching = _reaching(spec.library, atom)
         returns = [s.outcome for s in log.skills if s.skill in reaching and name in (s.target, s.context)]
         per_goal.add_row(
             name,
             scene.object(name).summary(),
-            *(f"{values[m][name]:.3f}" for m in measured),
+            *(f"{outcome.measures[m][name]:.3f}" for m in measured),
             ", ".join(returns) or "not run",
             "done" if atom in believed else "-",
             "[green]done[/green]" if outcome.done[name] else "[red]not done[/red]",

@@ -18,12 +18,13 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class TaskOutcome:
-    """Per goal object (in the scene's goal order) whether it is done, and whether all are; caps also carry the
-    torque to turn each on now (N*m)."""
+    """Per goal object (in the scene's goal order) whether it is done, and whether all are; a task may add
+    per-goal measures (name with its unit -> goal -> value: the cap task's `final_torque_nm`, the torque to turn
+    each cap on now)."""
 
     task: str
     done: dict[str, bool]
-    final_torque_nm: dict[str, float] = field(default_factory=dict)
+    measures: dict[str, dict[str, float]] = field(default_factory=dict)
 
     @property
     def success(self) -> bool:
@@ -31,8 +32,7 @@ class TaskOutcome:
 
     def to_dict(self) -> dict:
         out = {"task": self.task, "success": self.success, "done": dict(self.done)}
-        if self.final_torque_nm:
-            out["final_torque_nm"] = dict(self.final_torque_nm)
+        out.update({name: dict(values) for name, values in self.measures.items()})
         return out
 
 

@@ -20,7 +20,7 @@ def outcome(world, scene: Scene) -> TaskOutcome:
     return TaskOutcome(
         scene.task,
         {cap: bool(states[cap]["seated"]) for cap in scene.goal_order},
-        {cap: float(states[cap]["final_torque_nm"]) for cap in scene.goal_order},
+        {"final_torque_nm": {cap: float(states[cap]["final_torque_nm"]) for cap in scene.goal_order}},
     )
 
 
