@@ -33,7 +33,7 @@ def learn(demo_seed: int):
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.skills import CableSkillLibrary
+    from lemmo.tasks.cable.skills import CableSkillLibrary
     from lemmo.tactile.pipeline import segment_file
     from lemmo.tasks.cable.demonstrator import record_cable
 

@@ -39,7 +39,7 @@ def record_traces(seeds) -> list[dict]:
     """The insert traces of every clip mounted on the random scenes of `seeds` (a scene stops at its first failed
     skill), each from the push's start (no engage gate while recording: the replay applies it)."""
     from lemmo.sim.sim_robot import SimRobot
-    from lemmo.skills import CableSkillLibrary
+    from lemmo.tasks.cable.skills import CableSkillLibrary
     from lemmo.tasks.cable.scene import random_cable_scene
     from lemmo.tasks.cable.trials import FeelStop
     from lemmo.tasks.cable.world import CableWorld, world_spec
@@ -123,7 +123,7 @@ def main() -> None:
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.skills import CableSkillLibrary
+    from lemmo.tasks.cable.skills import CableSkillLibrary
     from lemmo.tactile.pipeline import segment_file
     from lemmo.tasks.cable.demonstrator import record_cable
     from lemmo.tasks.cable.skills import InsertParams

@@ -229,3 +229,30 @@ def test_new_task_installs_and_the_commands_take_it(installed_skeleton, tmp_path
     assert ran.stdout.strip() == (
         "success; move_to arm [0.55, 0.1, 0.08]; push arm [-0.0, -0.0, -1.0]; move_to arm [0.55, 0.1, 0.08]"
     )
+
+
+_ANALYZE_AND_PLAN = """
+from lemmo.demonstration.meta import DemonstrationMeta
+from lemmo.demonstration.model import Demonstration
+from lemmo.planning import SymbolicPlanner
+from lemmo.reasoning.analyzer import analyze
+from lemmo.reasoning.reasoner import make_reasoner
+from lemmo.scene import default_scene_path, load_scene, random_scene
+
+scene = load_scene(default_scene_path("mytask"))
+demo = Demonstration(meta=DemonstrationMeta(task="mytask", scene=scene, robots=["arm"], source="a real rig"))
+demo_plan = analyze(demo, "mytask", make_reasoner("symbolic"), ablation="D")
+plan = SymbolicPlanner(demo_plan).plan(random_scene("mytask", 3, 3))
+print(demo_plan.library, *[str(step) for step in plan.steps], sep="; ")
+"""
+
+
+def test_a_task_without_a_simulator_is_analyzed_and_planned_not_recorded(installed_skeleton, tmp_path):
+    ran = subprocess.run(
+        [sys.executable, "-c", _ANALYZE_AND_PLAN], capture_output=True, text=True, cwd=tmp_path, timeout=120
+    )
+    assert ran.returncode == 0, ran.stderr
+    assert ran.stdout.strip() == "mytask; (press part1); (press part2); (press part3)"
+    recorded = lemmo("record", "--task", "mytask", "--out", str(tmp_path / "d.h5"), cwd=tmp_path)
+    assert recorded.returncode != 0 and "task 'mytask' has no simulator" in recorded.stderr + recorded.stdout
+    assert not (tmp_path / "d.h5").exists()
