@@ -181,7 +181,7 @@ def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, 
             name,
             scene.object(name).summary(),
             *(f"{outcome.measures[m][name]:.3f}" for m in measured),
-            ", ".join(returns) or "not run",
+            _runs(returns) or "not run",
             "done" if atom in believed else "-",
             "[green]done[/green]" if outcome.done[name] else "[red]not done[/red]",
         )
@@ -201,6 +201,17 @@ def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, 
         f"{'succeeded' if outcome.success else 'failed'} per the simulator",
         highlight=False,
     )
+
+
+def _runs(returns: list[str]) -> str:
+    """Returns in order, each run of the same one counted: '4x condition_never_met, success'."""
+    runs: list[list] = []
+    for r in returns:
+        if runs and runs[-1][0] == r:
+            runs[-1][1] += 1
+        else:
+            runs.append([r, 1])
+    return ", ".join(f"{n}x {r}" if n > 1 else r for r, n in runs)
 
 
 def _reaching(library, atom: str) -> set[str]:
