@@ -1,7 +1,8 @@
 """The method end to end as library calls: record -> segment -> analyze -> plan -> execute, in the simulator.
 
-`run_pipeline(config, run)` is what `lemmo demo` does (the report is the CLI's last stage); the stage functions are
-what the evaluation runs per trial and group. Each artifact is written into the run folder as it is made.
+`run_pipeline(config, run)` is what `lemmo demo` does (the report is the CLI's last stage); the stage functions
+(`record_demonstration`, `segment`, `learn`, `plan_scene`, `execute_in_sim`) are what the evaluation runs per trial
+and group (`lemmo.eval.trial`). Each artifact of `run_pipeline` is written into the run folder as it is made.
 """
 
 from __future__ import annotations

@@ -9,7 +9,6 @@ from types import SimpleNamespace
 import pytest
 
 from lemmo.eval import trial as trial_module
-from lemmo.eval import world
 from planning.doubles import CableBench
 from planning.fixtures import cable_demo_plan
 
@@ -26,6 +25,12 @@ class BenchWorld:
     def done(self):
         return dict(self.robot.seated)
 
+    def outcome(self):
+        return SimpleNamespace(done=self.done())
+
+    frames: list = []
+    fps = 0.0
+
     def __enter__(self):
         return self
 
@@ -33,7 +38,7 @@ class BenchWorld:
         return None
 
 
-def fake_record(task, scene, out, seed):
+def fake_record(task, out, seed=0):
     out.write_bytes(b"")
     return SimpleNamespace(duration_s=1.0, seated={"clip1": True})
 
@@ -46,12 +51,13 @@ def fake_analyze(demo, library, reasoner, ablation="none", segmentation=None, pr
 
 def install(monkeypatch=None) -> None:
     """Replace record, segment, analyze and the world (with a pytest monkeypatch, or for good in a worker)."""
+    import lemmo.pipeline as lemmo_pipeline
     import lemmo.reasoning.analyzer as analyzer
     import lemmo.sim.session as session
     import lemmo.tactile.pipeline as pipeline
 
     targets = [
-        (world, "record", fake_record),
+        (lemmo_pipeline, "record_demonstration", fake_record),
         (session, "SimSession", BenchWorld),
         (pipeline, "segment_file", lambda path: None),
         (analyzer, "analyze", fake_analyze),

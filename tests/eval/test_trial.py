@@ -41,7 +41,7 @@ def test_a_failed_recording_fails_every_group_with_the_reason(monkeypatch):
     def broken(*args):
         raise OSError("disk full")
 
-    monkeypatch.setattr("lemmo.eval.world.record", broken)
+    monkeypatch.setattr("lemmo.pipeline.record_demonstration", broken)
     result = run_trial(spec(("ours", "C")))
     assert result.error == "record: OSError: disk full"
     assert all(g.error == result.error and not g.success for g in result.groups.values())

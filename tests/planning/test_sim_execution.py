@@ -26,9 +26,9 @@ def learned(tmp_path_factory):
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.tasks.cable.skills import CableSkillLibrary
     from lemmo.tactile.pipeline import segment_file
     from lemmo.tasks.cable.demonstrator import record_cable
+    from lemmo.tasks.cable.skills import CableSkillLibrary
 
     path = tmp_path_factory.mktemp("demo") / "cable.h5"
     record_cable(load_scene(default_scene_path("cable")), path, seed=0)

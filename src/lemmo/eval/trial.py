@@ -19,11 +19,12 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from lemmo import pipeline
 from lemmo.errors import LemmoError
 from lemmo.eval import world as sim
 from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.reference import Step, judge
-from lemmo.scene import Scene, default_scene_path, load_scene
+from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
 
 GROUPS: dict[str, str] = {"ours": "none", "A": "A", "B": "B", "C": "C", "D": "D"}  # group -> analyzer ablation
@@ -99,13 +100,11 @@ def run_trial(spec: TrialSpec) -> TrialResult:
         demo_file = Path(tmp) / "demonstration.h5"
         try:
             started = time.perf_counter()
-            report = sim.record(spec.task, load_scene(default_scene_path(spec.task)), demo_file, seeds["demonstration"])
+            report = pipeline.record_demonstration(spec.task, demo_file, seeds["demonstration"])
             result.stage_s["record"] = time.perf_counter() - started
             result.demonstration = {"simulated_s": round(report.duration_s, 3), "seated": dict(report.seated)}
-            from lemmo.tactile.pipeline import segment_file
-
             started = time.perf_counter()
-            segmentation = segment_file(demo_file)
+            segmentation = pipeline.segment(demo_file)
             result.stage_s["segment"] = time.perf_counter() - started
         except Exception as err:  # noqa: BLE001 - the trial records what went wrong and goes on
             result.error = f"record: {_why(err)}"
@@ -130,29 +129,19 @@ def _group(
     executions: dict[str, tuple[str, GroupTrial]],
 ):
     """One group: analyze under its ablation, plan the scene, judge the plan, execute it. Never raises."""
-    from lemmo.planning import execute, make_planner
-    from lemmo.reasoning.analyzer import analyze
-    from lemmo.reasoning.reasoner import make_reasoner
-    from lemmo.sim.session import SimSession, scene_image
+    from lemmo.sim.session import scene_image
 
     stage_s: dict[str, float] = {}
     stage = "analyze"
     demo_plan = None
     try:
         started = time.perf_counter()
-        demo_plan = analyze(
-            demo_file,
-            spec.task,
-            make_reasoner(spec.reasoner, stateful=spec.stateful),
-            ablation=GROUPS[group],
-            segmentation=segmentation,
-        )
+        demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, spec.stateful, GROUPS[group], segmentation)
         stage_s["analyze"] = time.perf_counter() - started
         stage = "plan"
         started = time.perf_counter()
-        planner = make_planner(spec.reasoner, demo_plan)
         image = scene_image(scene, execution_seed) if spec.reasoner.startswith("llm:") else None
-        plan = planner.plan(scene, image=image)
+        plan, planner = pipeline.plan_scene(demo_plan, scene, spec.reasoner, image)
         stage_s["plan"] = time.perf_counter() - started
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
         return _failed(group, f"{stage}: {_why(err)}", stage_s=stage_s), demo_plan
@@ -166,9 +155,8 @@ def _group(
         return shared.model_copy(update={"group": group, "stage_s": stage_s, "shared_execution_with": first}), demo_plan
     try:
         started = time.perf_counter()
-        with SimSession(scene, execution_seed) as session:
-            log = execute(plan, session.robot, scene, planner)
-            done = session.done()
+        execution = pipeline.execute_in_sim(plan, scene, planner, execution_seed)
+        log, done = execution.log, dict(execution.outcome.done)
         stage_s["execute"] = time.perf_counter() - started
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
         return _failed(

@@ -4,8 +4,6 @@ comes from the task's simulator (`lemmo.tasks`)."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from lemmo.errors import LemmoError
@@ -19,12 +17,6 @@ def check_task(task: str) -> None:
         simulated_task(task)
     except TaskError as err:
         raise LemmoError(f"--task {task!r}: {err}") from None
-
-
-def record(task: str, scene: Scene, out: Path, seed: int):
-    """Record the scripted demonstration of `task` in `scene` into `out`; the recorder's report."""
-    check_task(task)
-    return simulated_task(task).simulator.record(scene, out, seed=seed)
 
 
 def sim_world(scene: Scene, seed: int):
