@@ -33,9 +33,9 @@ def learn(demo_seed: int):
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.tasks.cable.skills import CableSkillLibrary
     from lemmo.tactile.pipeline import segment_file
     from lemmo.tasks.cable.demonstrator import record_cable
+    from lemmo.tasks.cable.skills import CableSkillLibrary
 
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "cable.h5"

@@ -39,8 +39,8 @@ def record_traces(seeds) -> list[dict]:
     """The insert traces of every clip mounted on the random scenes of `seeds` (a scene stops at its first failed
     skill), each from the push's start (no engage gate while recording: the replay applies it)."""
     from lemmo.sim.sim_robot import SimRobot
-    from lemmo.tasks.cable.skills import CableSkillLibrary
     from lemmo.tasks.cable.scene import random_cable_scene
+    from lemmo.tasks.cable.skills import CableSkillLibrary
     from lemmo.tasks.cable.trials import FeelStop
     from lemmo.tasks.cable.world import CableWorld, world_spec
 
@@ -123,10 +123,9 @@ def main() -> None:
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.tasks.cable.skills import CableSkillLibrary
     from lemmo.tactile.pipeline import segment_file
     from lemmo.tasks.cable.demonstrator import record_cable
-    from lemmo.tasks.cable.skills import InsertParams
+    from lemmo.tasks.cable.skills import CableSkillLibrary, InsertParams
     from lemmo.utils.atomic import write_text_atomic
 
     started = time.perf_counter()
