@@ -6,14 +6,11 @@ from __future__ import annotations
 import pytest
 from typer.testing import CliRunner
 
+from lemmo import pipeline
 from lemmo.cli.main import app
-from lemmo.planning import execute, load_execution_log, load_plan, make_planner
-from lemmo.reasoning.analyzer import analyze
+from lemmo.planning import load_execution_log, load_plan
 from lemmo.reasoning.demo_plan import load_demo_plan
-from lemmo.reasoning.reasoner import make_reasoner
 from lemmo.scene import load_scene
-from lemmo.sim.session import SimSession
-from lemmo.tactile.pipeline import segment_file
 
 runner = CliRunner()
 EXECUTION_SEED = 3
@@ -49,17 +46,11 @@ def _command_path(tmp, task: str, record_seed: int, scene_args: tuple[str, ...])
 
 
 def _library_path(tmp, task: str):
-    """What `lemmo demo` does in memory with the same demonstration file, scene and seed."""
+    """What `lemmo demo` does in memory (`lemmo.pipeline`'s stages) with the same demonstration file, scene and seed."""
     demo_file, scene = tmp / "demo.h5", load_scene(tmp / "scene.yaml")
-    demo_plan = analyze(demo_file, task, make_reasoner("symbolic", stateful=True), segmentation=segment_file(demo_file))
-    planner = make_planner("symbolic", demo_plan)
-    plan = planner.plan(scene)
-    sim = SimSession(scene, seed=EXECUTION_SEED)
-    try:
-        log = execute(plan, sim.robot, scene, planner)
-    finally:
-        sim.close()
-    return demo_plan, plan, log
+    demo_plan = pipeline.learn(demo_file, task, segmentation=pipeline.segment(demo_file))
+    plan, planner = pipeline.plan_scene(demo_plan, scene)
+    return demo_plan, plan, pipeline.execute_in_sim(plan, scene, planner, EXECUTION_SEED).log
 
 
 def _same_run(tmp, task: str, record_seed: int, scene_args: tuple[str, ...]):
