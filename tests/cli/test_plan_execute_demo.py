@@ -86,7 +86,10 @@ def test_execute_json_reports_every_skill_and_the_simulators_ground_truth(files)
     report = json.loads(result.output)
     assert report["outcome"]["task"] == "cable" and list(report["outcome"]["done"]) == ["clip1"]
     assert report["skills"][0]["step"] == "(move_object cable clip1)"
-    assert all(set(s) == {"step", "attempt", "outcome", "message", "diagnosis", "decision"} for s in report["skills"])
+    assert all(
+        set(s) == {"step", "attempt", "outcome", "message", "diagnosis", "decision", "recovery"}
+        for s in report["skills"]
+    )
     assert report["status"] in ("completed", "aborted")
     assert (report["status"] == "completed") == (report["goals_believed_reached"] == ["(inserted cable clip1)"])
 

@@ -130,3 +130,26 @@ def test_the_executor_leaves_demonstrated_cycles_to_the_planners_bound():
     attempts = {step: 5}
     assert bounded(self, StepDecision("retry", "ran out", cycle=True), step, attempts, 0).decision == "retry"
     assert bounded(self, StepDecision("retry", "ran out"), step, attempts, 0).decision == "abort"
+
+
+def test_a_stroke_the_demonstrated_cycle_follows_is_a_recovery_not_a_skill_error():
+    scene = random_cap_scene(7)
+    planner = SymbolicPlanner(cycling_demo_plan(2))
+    log = execute(planner.plan(scene), CapBench(scene), scene, planner, ExecutionBounds(max_retries_per_step=4))
+    ran_out = [r for r in log.skills if r.outcome == "condition_never_met"]
+    assert ran_out and all(r.recovery and not r.error for r in ran_out)
+    assert log.skill_errors == [] and log.recoveries == ran_out
+    assert f"{len(ran_out)} ended as the demonstrated recovery expects" in log.summary()
+    assert log.summary().endswith("0 skill error(s)")
+    assert {r.condition_signal for r in log.skills if r.skill == "tighten"} == {"resistance_torque_nm"}
+    seated = next(r for r in log.skills if r.skill == "tighten" and r.ok)
+    assert seated.diagnosis.startswith("condition held after") and "tau_r = " in seated.diagnosis  # what it reads
+
+
+def test_a_stroke_retried_in_place_without_a_demonstrated_cycle_is_a_skill_error():
+    scene = random_cap_scene(7)
+    planner = SymbolicPlanner(cap_demo_plan())  # the demonstration tightened once: no cycle to follow
+    log = execute(planner.plan(scene), CapBench(scene), scene, planner, ExecutionBounds(max_retries_per_step=4))
+    ran_out = [r for r in log.skills if r.outcome == "condition_never_met"]
+    assert ran_out and all(r.error and not r.recovery for r in ran_out)
+    assert log.skill_errors == ran_out and f"{len(ran_out)} skill error(s): (tighten" in log.summary()

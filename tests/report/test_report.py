@@ -3,37 +3,41 @@
 from __future__ import annotations
 
 import numpy as np
-import pytest
 
-from lemmo.planning import SymbolicPlanner, execute
 from lemmo.report import plots
 from lemmo.report.html import ReportInputs, render_report
-from lemmo.tasks.cable.scene import random_cable_scene
-from planning.doubles import CableBench
-from planning.fixtures import cable_demo_plan
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
-@pytest.fixture(scope="module")
-def executed():
-    scene = random_cable_scene(31, 3)
-    demo = cable_demo_plan()
-    demo.conditions[
-        0
-    ].updated.source = "def stretch(p, s):\n    threshold_n = 9.5\n    return p.resistance_force_n() > threshold_n\n"
-    demo.conditions[0].updated.thresholds = {"threshold_n": 9.5}
-    planner = SymbolicPlanner(demo)
-    plan = planner.plan(scene)
-    return scene, demo, plan, execute(plan, CableBench(scene), scene, planner)
-
-
-def test_a_skill_plot_draws_its_learned_force_thresholds(executed):
+def test_a_skill_plot_shows_the_force_its_condition_reads_with_its_thresholds(executed):
     *_, log = executed
     stretch = next(r for r in log.skills if r.skill == "stretch")
-    assert plots.force_thresholds(stretch) == {"threshold_n": 9.5}
-    assert plots.skill_forces_png(stretch).startswith(PNG)
-    assert plots.skill_forces_png(next(r for r in log.skills if r.skill == "release")) is None  # nothing monitored
+    assert plots.skill_signal(stretch) is plots.FORCE and plots.signal_thresholds(stretch) == {"threshold_n": 9.5}
+    assert plots.skill_signal_png(stretch).startswith(PNG)
+    assert "resistance force f_r (N)" in plots.signal_caption(
+        stretch
+    ) and "threshold_n = 9.5 N" in plots.signal_caption(stretch)
+    assert plots.skill_signal_png(next(r for r in log.skills if r.skill == "release")) is None  # nothing monitored
+
+
+def test_a_tighten_plot_shows_the_torque_its_condition_reads(tightened):
+    *_, log = tightened
+    stroke = next(r for r in log.skills if r.skill == "tighten")
+    assert plots.skill_signal(stroke) is plots.TORQUE and plots.signal_thresholds(stroke) == {"threshold_nm": 2.0}
+    caption = plots.signal_caption(stroke)
+    assert caption.startswith("resistance torque tau_r (N*m)") and "threshold_nm = 2 N*m" in caption
+    assert plots.skill_signal_png(stroke).startswith(PNG)
+
+
+def test_the_report_tells_demonstrated_recoveries_from_skill_errors(tightened):
+    scene, demo, plan, log = tightened
+    assert log.recoveries and not log.skill_errors
+    page = render_report(ReportInputs(title="cap", scene_description="", demo_plan=demo, plan=plan, log=log,
+                                      skill_plots={log.recoveries[0].index: "plots/skill.png"}))  # fmt: skip
+    assert f"{len(log.recoveries)} ended as the demonstrated recovery expects" in page and "0 skill error(s)" in page
+    assert page.count("<i>demonstrated recovery</i>") == len(log.recoveries)
+    assert "<figcaption>resistance torque tau_r (N*m) in each monitored action" in page
 
 
 def test_the_video_is_an_mp4_of_the_frames(tmp_path):

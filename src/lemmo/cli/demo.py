@@ -91,7 +91,7 @@ def register(app: typer.Typer) -> None:
         def report() -> Path:
             skill_plots = {}
             for record in log.skills:
-                figure = plots.skill_forces_png(record)
+                figure = plots.skill_signal_png(record)
                 if figure is not None:
                     name = f"plots/skill_{record.index + 1:03d}.png"
                     run.write_bytes(name, figure)
@@ -147,7 +147,8 @@ def register(app: typer.Typer) -> None:
                     "execution": {
                         "status": log.status,
                         "skills": len(log.skills),
-                        "skill_errors": sum(not s.ok for s in log.skills),
+                        "skill_errors": len(log.skill_errors),
+                        "demonstrated_recoveries": len(log.recoveries),
                         "simulated_s": round(log.duration_s, 2),
                     },
                     "outcome": outcome.to_dict(),
@@ -193,11 +194,9 @@ def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, 
         stages.add_row(name, f"{value:.1f}")
     stages.add_row("total", f"{sum(seconds.values()):.1f}")
     console.print(stages)
-    errors = sum(1 for s in log.skills if not s.ok)
     console.print(
         f"demonstration: {recorded.duration_s:.1f} s simulated, {spec.goals_label} seated "
-        f"{sum(recorded.seated.values())}/{len(recorded.seated)}; execution {log.status}, "
-        f"{len(log.skills)} skills, {errors} skill error(s); task "
+        f"{sum(recorded.seated.values())}/{len(recorded.seated)}; execution {log.status}, {log.summary()}; task "
         f"{'succeeded' if outcome.success else 'failed'} per the simulator",
         highlight=False,
     )

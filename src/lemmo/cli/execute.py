@@ -14,11 +14,12 @@ from rich.console import Console
 
 
 def print_record(console: Console, record) -> None:
-    """One line per executed skill."""
-    colour = "green" if record.ok else "red"
+    """One line per executed skill; a demonstrated recovery (an expected end) in yellow, a skill error in red."""
+    colour = "green" if record.ok else ("yellow" if record.recovery else "red")
     line = (
         f"{record.index + 1:3d} {record.step:<28} [{colour}]{record.outcome}[/{colour}] "
         f"{record.end_s - record.start_s:6.2f} s  -> {record.decision}"
+        + (" (the demonstrated recovery)" if record.recovery else "")
     )
     console.print(line, highlight=False)
     early = (record.diagnosis or "").startswith("condition met too early")
@@ -44,9 +45,12 @@ def summary_json(log, outcome) -> dict:
                 "message": s.message,
                 "diagnosis": s.diagnosis,
                 "decision": s.decision,
+                "recovery": s.recovery,
             }
             for s in log.skills
         ],
+        "skill_errors": len(log.skill_errors),
+        "recoveries": len(log.recoveries),
         "goals_believed_reached": log.goals_believed_reached,
         "outcome": None if outcome is None else outcome.to_dict(),
     }
@@ -93,7 +97,7 @@ def register(app: typer.Typer) -> None:
             return
         done = ", ".join(f"{k}: {'done' if v else 'not done'}" for k, v in outcome.done.items())
         console.print(
-            f"execution {log.status}{': ' + log.reason if log.reason else ''}; "
+            f"execution {log.status}{': ' + log.reason if log.reason else ''}; {log.summary()}; "
             f"simulator ground truth: {'success' if outcome.success else 'failure'} ({done})",
             highlight=False,
         )

@@ -14,6 +14,7 @@ import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
+from lemmo.conditions.builtin import ThresholdCondition
 from lemmo.conditions.sandbox import CompiledCondition, SandboxError, compile_condition
 from lemmo.errors import LemmoError
 from lemmo.pddl.problem import Problem
@@ -148,6 +149,9 @@ def diagnose(ret: SkillReturn, actions: list[ActionRecord]) -> str | None:
     if a.outcome == "condition_error":
         return f"the success condition failed: {a.message}"
     if a.outcome == "success":
+        if a.kind == "twist":
+            torque = f"tau_r = {_f(a.resistance_torque_nm)} N*m, peak {_f(a.peak_torque_nm)} N*m"
+            return f"condition held after {a.end_s - a.start_s:.2f} s ({torque})"
         return f"condition held after {a.end_s - a.start_s:.2f} s (f_r = {force}, peak {peak})"
     return ret.message or None
 
@@ -205,6 +209,7 @@ class Executor:
             message=ret.message,
             condition=step.condition.source if step.condition else None,
             condition_thresholds=dict(step.condition.thresholds) if step.condition else {},
+            condition_signal=step.condition.signal if step.condition else self._default_signal(step),
             condition_at_stop=stop.condition_at_stop if stop else None,
             resistance_force_n=stop.resistance_force_n if stop else None,
             peak_force_n=stop.peak_force_n if stop else None,
@@ -240,6 +245,7 @@ class Executor:
             decision = self.planner.next_step(self.scene, state, history, queue)
             decision = self._bounded(decision, step, attempts, replans)
             record.decision, record.decision_reason = decision.decision, decision.reason
+            record.recovery = decision.cycle
             if self.progress is not None:
                 self.progress(record)
             if decision.decision == "abort":
@@ -266,6 +272,12 @@ class Executor:
             duration_s=self.controller.perception.time_s() - t0,
             wall_s=time.perf_counter() - wall,
         )
+
+    def _default_signal(self, step: PlanStep) -> str | None:
+        """What the library's own condition for the step reads, where it declares it (a threshold condition)."""
+        success = self.library.spec(step.skill).success
+        condition = success.get(step.variant, success.get(""))
+        return condition.signal if isinstance(condition, ThresholdCondition) else None
 
     def _bounded(self, decision: StepDecision, step: PlanStep, attempts: dict[str, int], replans: int) -> StepDecision:
         """The planner's decision, or an abort once it would pass a bound."""

@@ -62,17 +62,30 @@ class SkillRecord(_Model):
     message: str = ""
     condition: str | None = Field(default=None, description="the learned condition's source, if one was attached")
     condition_thresholds: dict[str, float] = Field(default_factory=dict)
+    condition_signal: str | None = Field(
+        default=None, description="the Perception signal the condition reads, e.g. 'resistance_torque_nm'"
+    )
     condition_at_stop: bool | None = None
     resistance_force_n: float | None = Field(default=None, description="at the stop of the condition's action")
     peak_force_n: float | None = None
     diagnosis: str | None = Field(default=None, description="why the skill ended as it did, from perception only")
     decision: Decision = "continue"
     decision_reason: str = ""
+    recovery: bool = Field(
+        default=False,
+        description="the planner answered with the demonstrated recovery cycle: an expected end (a stroke that ran "
+        "out before the cap seated), no skill error",
+    )
     actions: list[ActionRecord] = Field(default_factory=list)
 
     @property
     def ok(self) -> bool:
         return self.outcome == "success"
+
+    @property
+    def error(self) -> bool:
+        """A skill error: the skill failed, and not as a demonstrated recovery expects."""
+        return not self.ok and not self.recovery
 
 
 class ExecutionLog(_Model):
@@ -93,6 +106,27 @@ class ExecutionLog(_Model):
 
     def save(self, path: str | Path) -> Path:
         return write_text_atomic(path, self.model_dump_json(indent=1) + "\n")
+
+    @property
+    def skill_errors(self) -> list[SkillRecord]:
+        """Skills that failed other than as a demonstrated recovery expects (force limit, grasp lost, ...)."""
+        return [s for s in self.skills if s.error]
+
+    @property
+    def recoveries(self) -> list[SkillRecord]:
+        """Skills that ended as the demonstrated recovery cycle expects (then the cycle, and the skill again)."""
+        return [s for s in self.skills if s.recovery]
+
+    def summary(self) -> str:
+        """How the skills ended, demonstrated recoveries told apart from skill errors."""
+        errors, recoveries = self.skill_errors, self.recoveries
+        text = (
+            f"{len(self.skills)} skills: {sum(s.ok for s in self.skills)} succeeded, {len(recoveries)} ended as the "
+            f"demonstrated recovery expects (the cycle followed), {len(errors)} skill error(s)"
+        )
+        if errors:
+            text += ": " + "; ".join(f"{s.step} {s.outcome}" for s in errors[:3]) + ("; ..." if len(errors) > 3 else "")
+        return text
 
 
 def load_execution_log(path: str | Path) -> ExecutionLog:

@@ -10,11 +10,12 @@ from dataclasses import dataclass, field
 from lemmo.planning.log import ExecutionLog
 from lemmo.planning.plan import Plan
 from lemmo.reasoning.demo_plan import DemoTaskPlan
+from lemmo.report.plots import FORCE, signal_caption, skill_signal
 
 _STYLE = """body{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222;line-height:1.4}
 table{border-collapse:collapse;margin:0.5em 0}td,th{border:1px solid #ccc;padding:3px 8px;font-size:0.9em;
 vertical-align:top}th{background:#f2f2f2}pre{background:#f7f7f7;padding:6px;overflow-x:auto;font-size:0.85em}
-.ok{color:#1a7f37}.bad{color:#c62828}img{max-width:100%}.frames img{width:240px;margin:2px}"""
+.ok{color:#1a7f37}.bad{color:#c62828}.expected{color:#9a6700}img{max-width:100%}.frames img{width:240px;margin:2px}"""
 
 
 @dataclass
@@ -55,6 +56,16 @@ def _table(head: list[str], rows: list[list[str]]) -> str:
 
 def _f(value: float | None, unit: str = "") -> str:
     return "–" if value is None else f"{value:.2f}{unit}"
+
+
+def _at_stop_and_peak(record) -> list[str]:
+    """The signal the skill's condition reads, at the stop and at its peak, in its unit."""
+    signal = skill_signal(record)
+    if signal is FORCE:
+        return [_f(record.resistance_force_n, " N"), _f(record.peak_force_n, " N")]
+    watched = [a for a in record.actions if a.learned_condition]
+    stop = watched[-1] if watched else None
+    return [_f(stop and stop.resistance_torque_nm, " N*m"), _f(stop and stop.peak_torque_nm, " N*m")]
 
 
 def render_report(r: ReportInputs) -> str:
@@ -152,7 +163,7 @@ def render_report(r: ReportInputs) -> str:
     parts.append(
         f"<h2>5. Execution</h2><p>Status: {_ok(log.status == 'completed', 'completed', 'aborted')} "
         f"{_e(log.reason)}; {len(log.skills)} skills run, {log.retries} retries, {log.replans} re-plans, "
-        f"{log.duration_s:.1f} s on the robot clock.</p>"
+        f"{log.duration_s:.1f} s on the robot clock.</p><p>{_e(log.summary())}</p>"
     )
     parts.append(
         _table(
@@ -163,8 +174,8 @@ def render_report(r: ReportInputs) -> str:
                 "start–end (s)",
                 "return R",
                 "condition at stop",
-                "f_r at stop",
-                "peak f_r",
+                "its signal at stop",
+                "peak",
                 "why",
                 "decision",
             ],
@@ -174,10 +185,14 @@ def render_report(r: ReportInputs) -> str:
                     _e(s.step),
                     str(s.attempt),
                     f"{s.start_s:.2f} – {s.end_s:.2f}",
-                    _ok(s.ok, "success", _e(s.outcome)) + (f"<br>{_e(s.message)}" if s.message else ""),
+                    (
+                        f"<span class='expected'>{_e(s.outcome)}</span><br><i>demonstrated recovery</i>"
+                        if s.recovery
+                        else _ok(s.ok, "success", _e(s.outcome))
+                    )
+                    + (f"<br>{_e(s.message)}" if s.message else ""),
                     _e("–" if s.condition_at_stop is None else s.condition_at_stop),
-                    _f(s.resistance_force_n, " N"),
-                    _f(s.peak_force_n, " N"),
+                    *_at_stop_and_peak(s),
                     _e(s.diagnosis or ""),
                     _e(s.decision + (f": {s.decision_reason}" if s.decision_reason else "")),
                 ]
@@ -186,9 +201,10 @@ def render_report(r: ReportInputs) -> str:
         )
     )
     for index, plot in sorted(r.skill_plots.items()):
+        record = log.skills[index]
         parts.append(
-            f"<h3>{_e(log.skills[index].step)} (try {log.skills[index].attempt})</h3>"
-            f"<img src='{_e(plot)}' alt='F/T trace'>"
+            f"<h3>{_e(record.step)} (try {record.attempt})</h3><figure><img src='{_e(plot)}' "
+            f"alt='F/T trace of {_e(record.step)}'><figcaption>{_e(signal_caption(record))}</figcaption></figure>"
         )
     if r.video:
         parts.append(
