@@ -77,7 +77,7 @@ def signal_caption(record: SkillRecord) -> str:
     return (
         f"{signal.label} ({signal.unit}) in each monitored action"
         + (f"; dashed: {lines}" if lines else "")
-        + "; dotted: where the condition first held; black dot: the stop"
+        + "; dotted: where the skill's condition first held; black dot: each action's stop"
         + ("; triangle: the peak the condition's drop is measured from" if _reads_peak(record) else "")
     )
 
@@ -93,6 +93,7 @@ def skill_signal_png(record: SkillRecord) -> bytes | None:
     if not actions:
         return None
     signal = skill_signal(record)
+    judged = [a for a in actions if a.learned_condition] or actions  # the markers belong to the skill's condition
     fig, ax = plt.subplots(figsize=(6.4, 2.8))
     for a in actions:
         values = signal.samples(a)
@@ -101,6 +102,8 @@ def skill_signal_png(record: SkillRecord) -> bytes | None:
         label = f"{a.kind}: {a.condition}" + (" (learned)" if a.learned_condition else "")
         (line,) = ax.plot(a.samples_t_s, values, lw=1.2, label=label)
         ax.plot(a.samples_t_s[-1], values[-1], "o", color="black", ms=4)
+        if a not in judged:
+            continue
         if a.condition_first_held_s is not None:
             ax.axvline(a.start_s + a.condition_first_held_s, ls=":", lw=1, color=line.get_color())
         if _reads_peak(record) and values:
