@@ -65,21 +65,10 @@ app.add_typer(_task.app, name="task")
 
 
 def run() -> None:
-    """Console-script entry: run the app and print lemmo's errors in colour, without a traceback."""
+    """Console-script entry: usage errors print the usage and the problem and exit 2 (typer's own handling);
+    lemmo's errors print in colour, without a traceback, and exit 1."""
     try:
-        app(standalone_mode=False)
+        app()
     except LemmoError as err:
         err_console.print(f"[bold red]error:[/bold red] {escape(str(err))}", highlight=False)
         sys.exit(1)
-    except typer.Exit as exit_:
-        sys.exit(exit_.exit_code)
-    except typer.Abort:
-        err_console.print("[red]aborted[/red]")
-        sys.exit(130)
-    except Exception as err:  # click's usage errors
-        import click
-
-        if isinstance(err, click.ClickException):
-            err.show()
-            sys.exit(err.exit_code)
-        raise
