@@ -84,8 +84,12 @@ def execute_in_sim(
     from lemmo.sim.session import SimSession
 
     with SimSession(scene, seed=seed, video=video) as session:
-        log = execute(plan, session.robot, scene, planner, progress=progress)
-        return Execution(log, session.outcome(), session.frames, session.fps)
+        return _execute(plan, scene, planner, session, progress)
+
+
+def _execute(plan: Plan, scene: Scene, planner: Planner, session, progress: Callable | None) -> Execution:
+    log = execute(plan, session.robot, scene, planner, progress=progress)
+    return Execution(log, session.outcome(), session.frames, session.fps)
 
 
 @dataclass(frozen=True)
@@ -123,7 +127,7 @@ def run_pipeline(
     artifact goes into `run` (demonstration.h5, segmentation.json, demo_plan.json, scene.yaml, plan.json,
     execution_log.json). `stage` wraps each stage (a spinner); `progress` gets each executed skill's record."""
     from lemmo.report import plots
-    from lemmo.sim.session import scene_image
+    from lemmo.sim.session import SimSession
 
     spec = simulated_task(config.task)
     seconds: dict[str, float] = {}
@@ -151,19 +155,20 @@ def run_pipeline(
     run.write_model("demo_plan.json", demo_plan)
     scene = random_scene(config.task, config.seed, config.goals)
     run.write_text("scene.yaml", scene_to_yaml(scene))
-    image = scene_image(scene, config.seed)
-    run.write_bytes("scene.png", plots.png(image))
     goals = " ".join(scene.object(g).summary() for g in scene.goal_order)
-    plan, planner = timed(
-        "plan",
-        f"new scene: {len(scene.goal_order)} {spec.goals_label} ({goals})",
-        lambda: plan_scene(demo_plan, scene, config.reasoner, image),
-    )
-    run.write_model("plan.json", plan)
-    execution = timed(
-        "execute",
-        "the plan in the simulator, the planner monitoring each return",
-        lambda: execute_in_sim(plan, scene, planner, config.seed, config.video, progress),
-    )
+    with SimSession(scene, seed=config.seed, video=config.video) as session:  # one world: its view, then the run
+        image = session.image()
+        run.write_bytes("scene.png", plots.png(image))
+        plan, planner = timed(
+            "plan",
+            f"new scene: {len(scene.goal_order)} {spec.goals_label} ({goals})",
+            lambda: plan_scene(demo_plan, scene, config.reasoner, image),
+        )
+        run.write_model("plan.json", plan)
+        execution = timed(
+            "execute",
+            "the plan in the simulator, the planner monitoring each return",
+            lambda: _execute(plan, scene, planner, session, progress),
+        )
     run.write_model("execution_log.json", execution.log)
     return PipelineResult(config, demo_file, recorded, segmentation, demo_plan, scene, image, plan, execution, seconds)

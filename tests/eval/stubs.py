@@ -22,11 +22,8 @@ class BenchWorld:
     def image(self):
         return None
 
-    def done(self):
-        return dict(self.robot.seated)
-
     def outcome(self):
-        return SimpleNamespace(done=self.done())
+        return SimpleNamespace(done=dict(self.robot.seated))
 
     frames: list = []
     fps = 0.0

@@ -7,6 +7,7 @@ scene, execute it with the planner monitoring); this command shows each with a s
 
 from __future__ import annotations
 
+import itertools
 import json
 import time
 from collections.abc import Callable
@@ -16,6 +17,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from lemmo.pddl.domain import Atom, Literal
 from lemmo.tasks import DEFAULT_TASK
 
 KEY_FRAMES_MAX = 8
@@ -204,20 +206,15 @@ def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, 
 
 def _runs(returns: list[str]) -> str:
     """Returns in order, each run of the same one counted: '4x condition_never_met, success'."""
-    runs: list[list] = []
-    for r in returns:
-        if runs and runs[-1][0] == r:
-            runs[-1][1] += 1
-        else:
-            runs.append([r, 1])
+    runs = [(r, len(list(same))) for r, same in itertools.groupby(returns)]
     return ", ".join(f"{n}x {r}" if n > 1 else r for r, n in runs)
 
 
 def _reaching(library, atom: str) -> set[str]:
     """The skills whose effects make a goal atom's predicate true (a cable's insert, a cap's tighten)."""
-    predicate = atom.strip("()").split()[0]
+    predicate = Atom.parse(atom).predicate
     return {
         name
         for name, skill in library.skill_specs().items()
-        if any(e.strip("()").split()[0] == predicate for e in skill.effect)
+        if any(lit.positive and lit.atom.predicate == predicate for lit in map(Literal.parse, skill.effect))
     }

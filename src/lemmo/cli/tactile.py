@@ -179,12 +179,13 @@ def eval_(
     """Measured quality on held-out simulated demonstrations: clip-level confusion and event precision/recall/F1."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from lemmo.eval.tactile import CLASSIFIERS, evaluate_tactile, simulated_tasks
+    from lemmo.eval.tactile import CLASSIFIERS, evaluate_tactile
+    from lemmo.tasks import simulated_task_names
     from lemmo.utils.atomic import write_text_atomic
 
     classifiers, tasks, seed_list = (
         _choice(classifier, CLASSIFIERS, "--classifier"),
-        _choice(task, tuple(simulated_tasks()), "--task"),
+        _choice(task, tuple(simulated_task_names()), "--task"),
         _seeds(seeds),
     )
     steps = len(tasks) * len(seed_list) * (1 + len(classifiers))

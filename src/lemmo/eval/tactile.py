@@ -32,7 +32,7 @@ from lemmo.demonstration.ground_truth import PadLoadTrack, read_ground_truth
 from lemmo.errors import LemmoError
 from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
 from lemmo.tactile.segment import EventStatus
-from lemmo.tasks import get_task, simulated_task, task_names
+from lemmo.tasks import simulated_task, simulated_task_names
 
 POOLED = "all"  # the report's totals over every task (the default classifier is the better one here)
 CLASSIFIERS = ("analytic", "timesformer")
@@ -495,8 +495,8 @@ def summarise(demos: list[DemoResult], tolerance_s: float, params: TruthParams) 
 
 def held_out_demonstration(task: str, seed: int, demos_dir: Path) -> Path:
     """The recording of `task` with `seed` in `demos_dir`, recorded there first if it is not yet (a cache by seed)."""
-    if task not in simulated_tasks():
-        raise LemmoError(f"--task {task!r}: expected one of {simulated_tasks()}")
+    if task not in simulated_task_names():
+        raise LemmoError(f"--task {task!r}: expected one of {simulated_task_names()}")
     path = Path(demos_dir) / f"{task}_seed{seed}.h5"
     if path.exists():
         truth = read_ground_truth(path)
@@ -507,11 +507,6 @@ def held_out_demonstration(task: str, seed: int, demos_dir: Path) -> Path:
 
     simulated_task(task).simulator.record(load_scene(default_scene_path(task)), path, seed=seed)
     return path
-
-
-def simulated_tasks() -> list[str]:
-    """The registered tasks with a simulator: the ones whose demonstrations can be recorded with tactile truth."""
-    return [name for name in task_names() if get_task(name).simulator is not None]
 
 
 def evaluate_tactile(
@@ -528,7 +523,7 @@ def evaluate_tactile(
     `progress(description)` is called before each step (recording or segmenting one demonstration). Without
     `demos_dir` the recordings go to a temporary folder that is removed afterwards.
     """
-    tasks, classifiers, seeds = list(tasks or simulated_tasks()), list(classifiers), list(seeds)
+    tasks, classifiers, seeds = list(tasks or simulated_task_names()), list(classifiers), list(seeds)
     for classifier in classifiers:
         if classifier not in CLASSIFIERS:
             raise LemmoError(f"--classifier {classifier!r}: expected one of {list(CLASSIFIERS)}")

@@ -1,6 +1,5 @@
-"""The simulated world per task, as the evaluator uses it: record a demonstration, draw a new scene, build the
-world a plan runs in, read its ground truth. Evaluation may use `lemmo.sim`; the pipeline never does. Each piece
-comes from the task's simulator (`lemmo.tasks`)."""
+"""The evaluator's view of a task: whether it has a simulator to evaluate in, and the new random scenes of its
+trials (recording and executing go through `lemmo.pipeline`)."""
 
 from __future__ import annotations
 
@@ -17,12 +16,6 @@ def check_task(task: str) -> None:
         simulated_task(task)
     except TaskError as err:
         raise LemmoError(f"--task {task!r}: {err}") from None
-
-
-def sim_world(scene: Scene, seed: int):
-    """The task's simulated world for `scene`."""
-    check_task(scene.task)
-    return simulated_task(scene.task).simulator.world(scene, seed)
 
 
 def new_scene(task: str, seed: int, goals: tuple[int, int] | None) -> Scene:

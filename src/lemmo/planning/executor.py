@@ -18,7 +18,7 @@ from lemmo.conditions.builtin import ThresholdCondition
 from lemmo.conditions.sandbox import CompiledCondition, SandboxError, compile_condition
 from lemmo.errors import LemmoError
 from lemmo.pddl.problem import Problem
-from lemmo.planning.log import ActionRecord, ExecutionLog, SkillRecord
+from lemmo.planning.log import ActionRecord, ExecutionLog, SkillRecord, learned_action
 from lemmo.planning.monitor import ActionTrace, MonitoredController, monitored
 from lemmo.planning.plan import Plan, PlanStep
 from lemmo.planning.planner import Planner, StepDecision
@@ -193,8 +193,7 @@ class Executor:
         start = perception.time_s()
         ret = self.library.run(step.skill, step.target, step.context, **step.params)
         actions = [_action_record(t) for t in self.controller.traces[first:]]
-        watched = [a for a in actions if a.learned_condition]
-        stop = watched[-1] if watched else None
+        stop = learned_action(actions)
         record = SkillRecord(
             index=index,
             step=str(step),

@@ -46,6 +46,12 @@ class ActionRecord(_Model):
     samples_torque_nm: list[float] = Field(default_factory=list)
 
 
+def learned_action(actions: list[ActionRecord]) -> ActionRecord | None:
+    """The action the learned condition was watched in (the last such), or None."""
+    watched = [a for a in actions if a.learned_condition]
+    return watched[-1] if watched else None
+
+
 class SkillRecord(_Model):
     """One executed skill: its return R, the learned condition's state at the stop, a diagnosis, the decision."""
 
@@ -81,6 +87,11 @@ class SkillRecord(_Model):
     @property
     def ok(self) -> bool:
         return self.outcome == "success"
+
+    @property
+    def learned_action(self) -> ActionRecord | None:
+        """The action the learned condition was watched in (the last such), or None."""
+        return learned_action(self.actions)
 
     @property
     def error(self) -> bool:

@@ -63,8 +63,7 @@ def _at_stop_and_peak(record) -> list[str]:
     signal = skill_signal(record)
     if signal is FORCE:
         return [_f(record.resistance_force_n, " N"), _f(record.peak_force_n, " N")]
-    watched = [a for a in record.actions if a.learned_condition]
-    stop = watched[-1] if watched else None
+    stop = record.learned_action
     return [_f(stop and stop.resistance_torque_nm, " N*m"), _f(stop and stop.peak_torque_nm, " N*m")]
 
 

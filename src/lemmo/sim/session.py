@@ -60,10 +60,6 @@ class SimSession:
 
         return task_outcome(self.robot, self.scene)
 
-    def done(self) -> dict[str, bool]:
-        """Per goal object, whether the world says it is done (ground truth)."""
-        return dict(self.outcome().done)
-
     def close(self) -> None:
         if self._renderer is not None:
             self._renderer.close()

@@ -72,14 +72,18 @@ def task_names() -> list[str]:
     return sorted(_entry_points())
 
 
+def simulated_task_names() -> list[str]:
+    """The registered tasks that have a simulator, sorted."""
+    return [name for name in task_names() if get_task(name).simulator is not None]
+
+
 def simulated_task(name: str) -> TaskSpec:
     """The registered task `name`, which must have a simulator; TaskError saying which tasks have one otherwise."""
     spec = get_task(name)
     if spec.simulator is None:
-        with_sim = [n for n in task_names() if get_task(n).simulator is not None]
         raise TaskError(
             f"task '{name}' has no simulator: it can be analyzed and planned from a real recording, "
-            f"not recorded or executed here; simulated tasks: {', '.join(with_sim)}"
+            f"not recorded or executed here; simulated tasks: {', '.join(simulated_task_names())}"
         )
     return spec
 
@@ -95,5 +99,6 @@ __all__ = [
     "get_task",
     "refresh",
     "simulated_task",
+    "simulated_task_names",
     "task_names",
 ]
