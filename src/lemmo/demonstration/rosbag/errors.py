@@ -38,6 +38,15 @@ class MessageTypeError(BagError):
     """A mapped topic carries a message type its stream cannot be built from."""
 
 
+class DefinitionError(LemmoError):
+    """A folder of `.msg` definitions (`--msg-dir`) is missing, empty, or holds a file that does not parse."""
+
+    def __init__(self, path: str | Path, problem: str):
+        self.path = str(path)
+        self.problem = problem
+        super().__init__(f"{self.path}: {problem}")
+
+
 class EncodingError(BagError):
     """An image topic uses a pixel encoding or compression format lemmo does not decode."""
 

@@ -18,15 +18,25 @@ from typing import Any
 from rosbags.highlevel import AnyReader, AnyReaderError
 from rosbags.rosbag1 import ReaderError as Ros1ReaderError
 from rosbags.rosbag2 import ReaderError as Ros2ReaderError
-from rosbags.typesys import Stores, get_typestore
+from rosbags.typesys import get_typestore
+from rosbags.typesys.store import Typestore
 
 from lemmo.demonstration.hdf5 import DemonstrationWriter
 from lemmo.demonstration.meta import CameraCalibration, DemonstrationMeta
+from lemmo.demonstration.rosbag.definitions import (
+    BUILT_IN,
+    complete,
+    msg_dir_types,
+    typestore_with,
+    undefined_types,
+)
 from lemmo.demonstration.rosbag.errors import BagError, BagWarning, DisorderError, MessageTypeError, MissingTopicError
+from lemmo.demonstration.rosbag.fields import FieldReader, resolve_field
 from lemmo.demonstration.rosbag.mapping import (
     BagMapping,
     CameraSource,
     Disorder,
+    FieldSource,
     GripperSource,
     PoseSource,
     TactileSource,
@@ -92,8 +102,11 @@ def bag_bytes(path: Path) -> int:
 
 
 @contextmanager
-def open_bag(path: str | Path) -> Iterator[AnyReader]:
-    """An open `rosbags` reader for a ROS 1 `.bag` file or a ROS 2 bag folder; BagError if it is neither."""
+def open_bag(path: str | Path, typestore: Typestore | None = None) -> Iterator[AnyReader]:
+    """An open `rosbags` reader for a ROS 1 `.bag` file or a ROS 2 bag folder; BagError if it is neither.
+
+    `typestore` holds the definitions used when the bag carries none (default: the built-in standard messages).
+    """
     path = Path(path)
     if not path.exists():
         raise BagError(path, "(bag)", "no such file or folder")
@@ -102,7 +115,7 @@ def open_bag(path: str | Path) -> Iterator[AnyReader]:
     if path.is_file() and path.suffix != ".bag":
         raise BagError(path, "(bag)", "expected a ROS 1 .bag file or a ROS 2 bag folder (metadata.yaml + .db3/.mcap)")
     try:
-        reader = AnyReader([path], default_typestore=get_typestore(Stores.LATEST))
+        reader = AnyReader([path], default_typestore=typestore or get_typestore(BUILT_IN))
         reader.open()
     except _ROS_ERRORS as err:
         raise BagError(path, "(bag)", f"cannot be read: {err}") from None
@@ -222,52 +235,57 @@ class _CameraInfoSink:
 
 
 class _FramedSink:
-    """A stream with a `frame` attribute: the mapping's, else the first accepted message's header frame_id."""
+    """A stream with a `frame` attribute: the mapping's, else the first accepted message's header frame_id.
 
-    def __init__(self, run: _Run, stream: str, source: WrenchSource | PoseSource):
-        self.run, self.stream, self.source = run, stream, source
+    With a `field` reader, the value and the header that stamps it come from a field inside the message.
+    """
+
+    def __init__(self, run: _Run, stream: str, source: WrenchSource | PoseSource, field: FieldReader | None):
+        self.run, self.stream, self.source, self.field = run, stream, source, field
         self.order = run.order(source.topic, stream, source)
         self.frame_set = False
 
-    def _frame(self, frame_id: str) -> None:
+    def _sample(self, header: Any, **values: Any) -> None:
+        ns = stamp_ns(header)
+        if not self.order.accept(ns):
+            return
         if not self.frame_set:
-            frame = self.source.frame or frame_id.lstrip("/")
+            frame = self.source.frame or header.frame_id.lstrip("/")
             if frame:
                 self.run.writer.set_attr(self.stream, "frame", frame)
             self.frame_set = True
+        self.run.append(self.stream, ns, **values)
 
 
 class _WrenchSink(_FramedSink):
+    """WrenchStamped, or a field read as a wrench."""
+
     def __call__(self, msg: Any, msgtype: str) -> None:
-        ns = stamp_ns(msg.header)
-        if self.order.accept(ns):
-            self._frame(msg.header.frame_id)
-            self.run.append(self.stream, ns, wrench=wrench_array(msg))
+        header, wrench = self.field.read(msg) if self.field else (msg.header, wrench_array(msg.wrench))
+        self._sample(header, wrench=wrench)
 
 
 class _PoseSink(_FramedSink):
-    """PoseStamped, or from TF the one transform `parent` -> `child` (leading '/' of ROS 1 frame names ignored)."""
+    """PoseStamped, a field read as a pose, or from TF the one transform `parent` -> `child` (leading '/' of ROS 1
+    frame names ignored)."""
 
-    def __init__(self, run: _Run, stream: str, source: PoseSource):
-        super().__init__(run, stream, source)
+    def __init__(self, run: _Run, stream: str, source: PoseSource, field: FieldReader | None):
+        super().__init__(run, stream, source, field)
         self.pairs_seen: set[tuple[str, str]] = set()
 
     def __call__(self, msg: Any, msgtype: str) -> None:
-        if msgtype == POSE:
-            self._sample(msg.header, msg.pose.position, msg.pose.orientation)
-            return
-        for tf in msg.transforms:
-            pair = (tf.header.frame_id.lstrip("/"), tf.child_frame_id.lstrip("/"))
-            if pair == (self.source.parent, self.source.child):
-                self._sample(tf.header, tf.transform.translation, tf.transform.rotation)
-            elif len(self.pairs_seen) < 64:
-                self.pairs_seen.add(pair)
-
-    def _sample(self, header: Any, position: Any, orientation: Any) -> None:
-        ns = stamp_ns(header)
-        if self.order.accept(ns):
-            self._frame(header.frame_id)
-            self.run.append(self.stream, ns, pose=pose_array(position, orientation))
+        if self.field is not None:
+            header, pose = self.field.read(msg)
+            self._sample(header, pose=pose)
+        elif msgtype == POSE:
+            self._sample(msg.header, pose=pose_array(msg.pose.position, msg.pose.orientation))
+        else:
+            for tf in msg.transforms:
+                pair = (tf.header.frame_id.lstrip("/"), tf.child_frame_id.lstrip("/"))
+                if pair == (self.source.parent, self.source.child):
+                    self._sample(tf.header, pose=pose_array(tf.transform.translation, tf.transform.rotation))
+                elif len(self.pairs_seen) < 64:
+                    self.pairs_seen.add(pair)
 
 
 class _SampleHold:
@@ -360,19 +378,28 @@ def _check_topics(bag: Path, reader: AnyReader, mapping: BagMapping) -> dict[str
             bag, ", ".join(missing), f"mapped but not in the bag or without messages; the bag has: {have}"
         )
     types: dict[str, str] = {}
+    sources = mapping.sources()
     for topic, role, path in wanted:
         msgtype = topics[topic].msgtype
         accepted = ACCEPTED_TYPES[role]
-        if msgtype not in accepted:
+        reads_field = topic == sources[path].topic and isinstance(sources[path], FieldSource) and sources[path].field
+        if msgtype is None or (msgtype not in accepted and not reads_field):
             got = short_type(msgtype) if msgtype else "several message types"
+            hint = (
+                "; or give 'field' to read a field inside the message" if isinstance(sources[path], FieldSource) else ""
+            )
             raise MessageTypeError(
                 bag,
                 topic,
-                f"mapped as {role} of {path}: expected {' or '.join(short_type(a) for a in accepted)}, got {got}",
+                f"mapped as {role} of {path}: expected {' or '.join(short_type(a) for a in accepted)}, got {got}{hint}",
             )
         types[topic] = msgtype
-    for path, source in mapping.sources().items():
-        if isinstance(source, PoseSource) and (types[source.topic] == TF) != (source.parent is not None):
+    for path, source in sources.items():
+        if (
+            isinstance(source, PoseSource)
+            and source.field is None
+            and (types[source.topic] == TF) != (source.parent is not None)
+        ):
             need = (
                 "give 'parent' and 'child' to pick a transform"
                 if source.parent is None
@@ -386,7 +413,50 @@ def _check_topics(bag: Path, reader: AnyReader, mapping: BagMapping) -> dict[str
     return types
 
 
-def _handlers(run: _Run, mapping: BagMapping) -> tuple[dict[str, list[Callable[[Any, str], None]]], list[Any]]:
+def _field_readers(
+    bag: Path,
+    reader: AnyReader,
+    mapping: BagMapping,
+    types: dict[str, str],
+    definitions: Typestore,
+    msg_dir: Path | None,
+) -> dict[str, FieldReader]:
+    """Check every mapped topic's type is defined (`definitions` fills what the bag lacks), and resolve each `field`.
+
+    MessageTypeError naming the topic: a type without definition, or a field path that does not fit its type.
+    """
+    complete(reader.typestore, definitions, sorted(set(types.values())))
+    for topic, msgtype in types.items():
+        missing = undefined_types(reader.typestore, msgtype)
+        if missing:
+            names = ", ".join(short_type(m) for m in missing)
+            what = (
+                f"has no definition of {names}" if missing == [msgtype] else f"uses {names}, which have no definition"
+            )
+            places = "the bag carries none" + (f" and --msg-dir {msg_dir} has none" if msg_dir else "")
+            files = ", ".join(f"{m}.msg" for m in missing)
+            raise MessageTypeError(
+                bag, topic, f"message type {short_type(msgtype)} {what}: {places}; give --msg-dir DIR holding {files}"
+            )
+    readers: dict[str, FieldReader] = {}
+    for path, source in mapping.sources().items():
+        if isinstance(source, FieldSource) and source.field is not None:
+            readers[path] = resolve_field(
+                reader.typestore.fielddefs,
+                types[source.topic],
+                source.field,
+                "wrench" if path.startswith("wrench/") else "pose",
+                source.layout,
+                bag=bag,
+                topic=source.topic,
+                stream=path,
+            )
+    return readers
+
+
+def _handlers(
+    run: _Run, mapping: BagMapping, fields: dict[str, FieldReader]
+) -> tuple[dict[str, list[Callable[[Any, str], None]]], list[Any]]:
     """Handlers per topic (a topic may feed several streams), and the sinks to check or finish at the end."""
     handlers: dict[str, list[Callable[[Any, str], None]]] = {}
     sinks: list[Any] = []
@@ -404,7 +474,7 @@ def _handlers(run: _Run, mapping: BagMapping) -> tuple[dict[str, list[Callable[[
             if isinstance(source, TactileSource) and source.reference_topic:
                 on(source.reference_topic, _ReferenceSink(run, path, source.reference_topic))
         elif group == "wrench":
-            sink = _WrenchSink(run, path, source)
+            sink = _WrenchSink(run, path, source, fields.get(path))
             on(source.topic, sink)
         elif group == "gripper":
             sink = _GripperSink(run, path, source)
@@ -412,7 +482,7 @@ def _handlers(run: _Run, mapping: BagMapping) -> tuple[dict[str, list[Callable[[
             if source.command is not None:
                 on(source.command.topic, sink.command)
         else:
-            sink = _PoseSink(run, path, source)
+            sink = _PoseSink(run, path, source, fields.get(path))
             on(source.topic, sink)
         sinks.append(sink)
     return handlers, sinks
@@ -447,12 +517,14 @@ def import_bag(
     out: str | Path,
     *,
     on_disorder: Disorder = "error",
+    msg_dir: str | Path | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> BagImport:
     """Read the mapped topics of `bag` into the demonstration file `out` (written atomically).
 
     `on_disorder` is the policy for header stamps that do not increase ('error' or 'drop'; a stream's own
-    `on_disorder` wins). `progress(read, total)` is called now and then with the messages read so far and the
+    `on_disorder` wins). `msg_dir`: a folder of `<package>/msg/<Name>.msg` files defining the message types the bag
+    does not (custom types in a ROS 2 bag recorded without definitions). `progress(read, total)` is called now and then with the messages read so far and the
     number of messages on mapped topics.
     Unmapped topics and dropped messages give a BagWarning naming the topic.
     """
@@ -461,9 +533,12 @@ def import_bag(
         mapping = load_mapping(mapping)
     if mapping.scene is not None:
         load_scene(mapping.scene)  # fail before reading the bag
+    msg_dir = None if msg_dir is None else Path(msg_dir)
+    definitions = typestore_with(msg_dir_types(msg_dir)) if msg_dir is not None else get_typestore(BUILT_IN)
     start = time.perf_counter()
-    with open_bag(bag) as reader:
+    with open_bag(bag, definitions) as reader:
         types = _check_topics(bag, reader, mapping)
+        fields = _field_readers(bag, reader, mapping, types, definitions, msg_dir)
         storage = _storage(bag, reader)
         origin = reader.start_time if mapping.time_origin == "bag_start" else 0
         connections = [c for c in reader.connections if c.topic in types]
@@ -472,7 +547,7 @@ def import_bag(
         placeholder = DemonstrationMeta(task=mapping.task)
         with DemonstrationWriter(out, placeholder) as writer:
             run = _Run(bag, writer, origin, on_disorder)
-            handlers, sinks = _handlers(run, mapping)
+            handlers, sinks = _handlers(run, mapping, fields)
             try:
                 for connection, _, raw in reader.messages(connections=connections):
                     msg = reader.deserialize(raw, connection.msgtype)

@@ -14,6 +14,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from lemmo.demonstration.meta import CameraCalibration
 from lemmo.demonstration.rosbag.errors import MappingError
+from lemmo.demonstration.rosbag.fields import Layout, parse_field
 from lemmo.utils.atomic import write_text_atomic
 
 MAPPING_VERSION = 1
@@ -64,10 +65,34 @@ class TactileSource(TopicSource):
         return self
 
 
-class WrenchSource(TopicSource):
-    """Wrist F/T (`geometry_msgs/WrenchStamped`); `frame` overrides the header's frame_id."""
+class FieldSource(TopicSource):
+    """A stream that may be read from a field inside the topic's messages (`field`, a dotted path such as
+    `O_F_ext_hat_K` or `o_t_ee.pose`); a plain array field is read in `layout`, which defaults to the one layout
+    the stream takes. `frame` overrides the frame_id of the header that stamps the value."""
 
+    field: str | None = None
+    layout: Layout | None = None
     frame: str | None = None
+
+    @field_validator("field")
+    @classmethod
+    def _field_path(cls, value: str | None) -> str | None:
+        if value is not None:
+            parse_field(value)
+        return value
+
+    @model_validator(mode="after")
+    def _layout_with_field(self) -> FieldSource:
+        if self.layout is not None and self.field is None:
+            raise ValueError("'layout' says how to read a plain array 'field'; give the 'field'")
+        return self
+
+
+class WrenchSource(FieldSource):
+    """Wrist F/T: a `geometry_msgs/WrenchStamped` topic, or `field` of any message: a Wrench, a WrenchStamped or
+    a 6-vector in layout `wrench6` ([fx, fy, fz, tx, ty, tz], N and N*m)."""
+
+    layout: Literal["wrench6"] | None = None
 
 
 FRANKA_FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]
@@ -91,18 +116,22 @@ class GripperSource(TopicSource):
     command: JointWidth | None = None
 
 
-class PoseSource(TopicSource):
-    """A pose (`geometry_msgs/PoseStamped`, or `tf2_msgs/TFMessage` with `parent` and `child` naming the one direct
-    transform to take). `frame` overrides the header's frame_id (PoseStamped) or `parent` (TF)."""
+class PoseSource(FieldSource):
+    """A pose: a `geometry_msgs/PoseStamped` topic, a `tf2_msgs/TFMessage` topic with `parent` and `child` naming
+    the one direct transform to take, or `field` of any message: a Pose, PoseStamped, Transform, TransformStamped or
+    a 16-vector in layout `column_major_4x4` (a 4x4 homogeneous transform column by column, metres).
+    `frame` overrides the header's frame_id (or `parent`, for TF)."""
 
+    layout: Literal["column_major_4x4"] | None = None
     parent: str | None = None
     child: str | None = None
-    frame: str | None = None
 
     @model_validator(mode="after")
     def _parent_with_child(self) -> PoseSource:
         if (self.parent is None) != (self.child is None):
             raise ValueError("'parent' and 'child' go together (they pick one transform of a TF topic)")
+        if self.parent is not None and self.field is not None:
+            raise ValueError("give either 'parent'/'child' (a TF topic) or 'field', not both")
         return self
 
 

@@ -11,6 +11,7 @@ from typing import Any
 
 import cv2
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from lemmo.demonstration.meta import CameraCalibration
 from lemmo.demonstration.rosbag.errors import BagError, EncodingError
@@ -22,6 +23,7 @@ WRENCH = "geometry_msgs/msg/WrenchStamped"
 JOINT_STATE = "sensor_msgs/msg/JointState"
 POSE = "geometry_msgs/msg/PoseStamped"
 TF = "tf2_msgs/msg/TFMessage"
+HEADER = "std_msgs/msg/Header"
 
 # Raw encodings lemmo decodes: channels in the message, and the OpenCV conversion to RGB (None: already RGB/mono).
 RAW_ENCODINGS: dict[str, tuple[int, int | None]] = {
@@ -88,9 +90,9 @@ def _decode_raw(msg: Any, bag: str | Path, topic: str) -> np.ndarray:
     return image[:, :, 0] if channels == 1 else image
 
 
-def wrench_array(msg: Any) -> np.ndarray:
-    """WrenchStamped -> (6,) force (N) then torque (N*m)."""
-    f, t = msg.wrench.force, msg.wrench.torque
+def wrench_array(wrench: Any) -> np.ndarray:
+    """Wrench (the body of a WrenchStamped) -> (6,) force (N) then torque (N*m)."""
+    f, t = wrench.force, wrench.torque
     return np.array([f.x, f.y, f.z, t.x, t.y, t.z], dtype=np.float64)
 
 
@@ -98,6 +100,29 @@ def pose_array(position: Any, orientation: Any) -> np.ndarray:
     """ROS position + (x, y, z, w) quaternion -> lemmo's (7,) position then (w, x, y, z)."""
     p, q = position, orientation
     return np.array([p.x, p.y, p.z, q.w, q.x, q.y, q.z], dtype=np.float64)
+
+
+RIGID_ATOL = 1e-4  # how far a pose matrix's rotation may be from orthonormal, and its last row from [0, 0, 0, 1]
+
+
+def pose_from_column_major(values: np.ndarray) -> np.ndarray:
+    """A 4x4 homogeneous transform stored column by column (16 values, libfranka's O_T_EE) -> lemmo's (7,) pose.
+
+    ValueError when the matrix is not a rigid transform (a row-major matrix shows as a last row that is not
+    [0, 0, 0, 1]).
+    """
+    matrix = np.asarray(values, dtype=np.float64).reshape(4, 4).T
+    last_row = matrix[3]
+    if not np.allclose(last_row, [0, 0, 0, 1], atol=RIGID_ATOL):
+        raise ValueError(
+            f"not a column-major 4x4 pose: its last row is {np.round(last_row, 6).tolist()}, expected [0, 0, 0, 1] "
+            "(translation in values 12-14)"
+        )
+    rotation = matrix[:3, :3]
+    if not np.allclose(rotation.T @ rotation, np.eye(3), atol=RIGID_ATOL) or np.linalg.det(rotation) < 0:
+        raise ValueError("not a column-major 4x4 pose: its upper-left 3x3 block is not a rotation matrix")
+    quat_wxyz = Rotation.from_matrix(rotation).as_quat(canonical=True, scalar_first=True)
+    return np.concatenate([matrix[:3, 3], quat_wxyz])
 
 
 def joint_width(msg: Any, joints: list[str], scale: float, *, bag: str | Path, topic: str) -> float:
