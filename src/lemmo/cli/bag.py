@@ -49,6 +49,11 @@ def import_bag_command(
     on_disorder: OnDisorder = typer.Option(
         OnDisorder.error, "--on-disorder", help="Header stamps that do not increase: fail, or drop the message."
     ),
+    msg_dir: Path = typer.Option(
+        None,
+        "--msg-dir",
+        help="Folder of .msg files (<package>/msg/<Name>.msg) for message types the bag does not define.",
+    ),
 ) -> None:
     """Convert a ROS bag into a demonstration file, streaming message by message."""
     columns = (TextColumn("reading"), BarColumn(), MofNCompleteColumn(), TextColumn("messages"), TimeRemainingColumn())
@@ -60,6 +65,7 @@ def import_bag_command(
             _mapping_for(bag, mapping),
             out,
             on_disorder=on_disorder.value,
+            msg_dir=msg_dir,
             progress=lambda done, total: bar.update(task, completed=done, total=total),
         )
     for warning in caught:

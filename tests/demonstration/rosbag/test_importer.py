@@ -210,3 +210,154 @@ def test_progress_reports_every_mapped_message(tmp_path, wrench_bag):
         bag, _mapping(wrench={"leader": {"topic": "/ft"}}), tmp_path / "out.h5", progress=lambda *a: calls.append(a)
     )
     assert calls[-1] == (100, 100) and len(calls) >= 2
+
+
+# ------------------------------------------------------------------------------------- fields of any message type
+
+QUAT_WXYZ = np.array([np.cos(np.pi / 8), 0.0, 0.0, np.sin(np.pi / 8)])  # 45 degrees about z
+O_T_EE = np.array(  # the end effector at (0.4, -0.1, 0.3) m, turned 45 degrees about z, row by row
+    [
+        [np.cos(np.pi / 4), -np.sin(np.pi / 4), 0.0, 0.4],
+        [np.sin(np.pi / 4), np.cos(np.pi / 4), 0.0, -0.1],
+        [0.0, 0.0, 1.0, 0.3],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+)
+COLUMN_MAJOR = O_T_EE.flatten(order="F")  # libfranka's O_T_EE: the matrix column by column
+EE_POSE = np.concatenate([[0.4, -0.1, 0.3], QUAT_WXYZ])
+STAMPS = [1.0, 1.001, 1.002]
+FRANKA_ROS = {  # franka_ros's state topic, both streams read from fields of franka_msgs/FrankaState
+    "wrench": {"leader": {"topic": "/franka_state_controller/franka_states", "field": "O_F_ext_hat_K"}},
+    "ee_pose": {
+        "leader": {"topic": "/franka_state_controller/franka_states", "field": "O_T_EE", "frame": "panda_link0"}
+    },
+}
+
+
+def _franka_wrenches():
+    return [np.array([1.0, -2.0, 3.0, 0.1, -0.2, 0.3]) * (k + 1) for k in range(len(STAMPS))]
+
+
+def _franka_state_messages(franka, o_t_ee=COLUMN_MAJOR):
+    topic = "/franka_state_controller/franka_states"
+    return [(topic, franka.state(t, w, o_t_ee)) for t, w in zip(STAMPS, _franka_wrenches())]
+
+
+def test_franka_state_arrays_in_a_ros1_bag_become_the_wrench_and_the_end_effector_pose(
+    tmp_path, franka1, write_ros1_bag
+):
+    bag = write_ros1_bag(tmp_path / "franka.bag", _franka_state_messages(franka1))
+    mapping = _mapping(
+        wrench={"leader": {**FRANKA_ROS["wrench"]["leader"], "frame": "panda_link0"}}, ee_pose=FRANKA_ROS["ee_pose"]
+    )
+    import_bag(bag, mapping, tmp_path / "out.h5")  # FrankaState's definition comes from the bag itself
+    with load(tmp_path / "out.h5") as demo:
+        wrench, pose = demo.wrench["leader"], demo.ee_pose["leader"]
+        np.testing.assert_allclose(wrench.wrench, _franka_wrenches())  # N then N*m, in the order recorded
+        np.testing.assert_allclose(pose.pose, np.tile(EE_POSE, (3, 1)), atol=1e-12)  # metres, (w, x, y, z)
+        np.testing.assert_allclose(wrench.t_s, STAMPS)
+        np.testing.assert_allclose(pose.t_s, STAMPS)
+        assert wrench.frame == pose.frame == "panda_link0"  # franka_ros leaves the header's frame_id empty
+
+
+def test_a_ros2_bag_without_definitions_takes_custom_types_from_msg_dir(
+    tmp_path, franka2, write_ros2_bag, without_definitions, franka_msg_dir
+):
+    bag = without_definitions(write_ros2_bag(tmp_path / "bag", _franka_state_messages(franka2), storage="sqlite3"))
+    mapping = _mapping(**FRANKA_ROS)
+    with pytest.raises(
+        MessageTypeError,
+        match=r"/franka_state_controller/franka_states: message type franka_msgs/FrankaState has no definition of "
+        r"franka_msgs/FrankaState: the bag carries none; give --msg-dir DIR holding franka_msgs/msg/FrankaState.msg",
+    ):
+        import_bag(bag, mapping, tmp_path / "out.h5")
+    import_bag(bag, mapping, tmp_path / "out.h5", msg_dir=franka_msg_dir)
+    with load(tmp_path / "out.h5") as demo:
+        np.testing.assert_allclose(demo.wrench["leader"].wrench, _franka_wrenches())
+        np.testing.assert_allclose(demo.ee_pose["leader"].pose[0], EE_POSE, atol=1e-12)
+
+
+def test_a_nested_custom_type_missing_from_msg_dir_is_named(
+    tmp_path, franka2, write_ros2_bag, without_definitions, franka_msg_dir
+):
+    bag = without_definitions(write_ros2_bag(tmp_path / "bag", _franka_state_messages(franka2), storage="sqlite3"))
+    (franka_msg_dir / "franka_msgs" / "msg" / "Errors.msg").unlink()
+    with pytest.raises(
+        MessageTypeError, match=r"FrankaState uses franka_msgs/Errors, which have no definition: .* --msg-dir .*msgs"
+    ):
+        import_bag(bag, _mapping(**FRANKA_ROS), tmp_path / "out.h5", msg_dir=franka_msg_dir)
+    assert not (tmp_path / "out.h5").exists()
+
+
+def test_a_stamped_field_takes_its_own_header_stamp_and_frame(tmp_path, franka2, write_ros2_bag):
+    topic = "/franka_robot_state_broadcaster/robot_state"
+    messages = [
+        (topic, franka2.robot_state(t, t - 0.0005, "fr3_link0", w, EE_POSE)) for t, w in zip(STAMPS, _franka_wrenches())
+    ]
+    bag = write_ros2_bag(tmp_path / "bag", messages)  # MCAP: the bag carries FrankaRobotState's definition
+    mapping = _mapping(
+        wrench={"leader": {"topic": topic, "field": "o_f_ext_hat_k"}},
+        ee_pose={"leader": {"topic": topic, "field": "o_t_ee.pose"}},
+    )
+    import_bag(bag, mapping, tmp_path / "out.h5")
+    with load(tmp_path / "out.h5") as demo:
+        np.testing.assert_allclose(demo.wrench["leader"].wrench, _franka_wrenches())
+        np.testing.assert_allclose(demo.wrench["leader"].t_s, np.array(STAMPS) - 0.0005)  # the WrenchStamped's
+        np.testing.assert_allclose(demo.ee_pose["leader"].t_s, np.array(STAMPS) - 0.0005)  # the Pose's PoseStamped
+        np.testing.assert_allclose(demo.ee_pose["leader"].pose, np.tile(EE_POSE, (3, 1)))
+        assert demo.wrench["leader"].frame == demo.ee_pose["leader"].frame == "fr3_link0"
+
+
+def test_an_indexed_field_reads_one_element_of_an_array_of_messages(tmp_path, ros2, write_ros2_bag):
+    messages = []
+    for t in STAMPS:
+        msg = ros2.tf(t, "world", "hand", POSE)
+        msg.transforms.append(ros2.tf(t + 0.01, "world", "cable", EE_POSE).transforms[0])
+        messages.append(("/tf", msg))
+    bag = write_ros2_bag(tmp_path / "bag", messages)
+    mapping = _mapping(objects={"cable": {"topic": "/tf", "field": "transforms[1].transform"}})
+    import_bag(bag, mapping, tmp_path / "out.h5")
+    with load(tmp_path / "out.h5") as demo:
+        np.testing.assert_allclose(demo.objects["cable"].pose, np.tile(EE_POSE, (3, 1)))
+        np.testing.assert_allclose(demo.objects["cable"].t_s, np.array(STAMPS) + 0.01)  # the element's header
+        assert demo.objects["cable"].frame == "world"
+    mapping = _mapping(objects={"cable": {"topic": "/tf", "field": "transforms[2].transform"}})
+    with pytest.raises(BagError, match=r"/tf: field 'transforms\[2\].transform': 'transforms' has 2 elements"):
+        import_bag(bag, mapping, tmp_path / "out.h5")
+
+
+def test_a_field_the_message_type_lacks_is_named_with_the_fields_it_has(tmp_path, franka1, write_ros1_bag):
+    bag = write_ros1_bag(tmp_path / "franka.bag", _franka_state_messages(franka1))
+    mapping = _mapping(wrench={"leader": {"topic": "/franka_state_controller/franka_states", "field": "O_F_ext"}})
+    with pytest.raises(
+        MessageTypeError,
+        match=r"franka.bag: /franka_state_controller/franka_states: field 'O_F_ext' of franka_msgs/FrankaState for "
+        r"wrench/leader: franka_msgs/FrankaState has no field 'O_F_ext'; "
+        r"its fields: header, O_F_ext_hat_K, O_T_EE, time, current_errors",
+    ):
+        import_bag(bag, mapping, tmp_path / "out.h5")
+
+
+def test_a_fixed_array_of_the_wrong_length_for_the_layout_is_refused_before_reading(tmp_path, franka1, write_ros1_bag):
+    bag = write_ros1_bag(tmp_path / "franka.bag", _franka_state_messages(franka1))
+    topic = "/franka_state_controller/franka_states"
+    with pytest.raises(MessageTypeError, match=r"it is a float64\[6\]; layout column_major_4x4 expects 16 values"):
+        import_bag(bag, _mapping(ee_pose={"leader": {"topic": topic, "field": "O_F_ext_hat_K"}}), tmp_path / "o.h5")
+    with pytest.raises(MessageTypeError, match=r"it is a float64\[16\]; layout wrench6 expects 6 values"):
+        import_bag(bag, _mapping(wrench={"leader": {"topic": topic, "field": "O_T_EE"}}), tmp_path / "o.h5")
+
+
+def test_a_variable_array_of_the_wrong_length_is_named_at_the_message(tmp_path, ros2, write_ros2_bag):
+    bag = write_ros2_bag(tmp_path / "bag", [("/joints", ros2.joint_state(0.5, ["a", "b", "c"], [1.0, 2.0, 3.0]))])
+    with pytest.raises(
+        BagError,
+        match=r"/joints: field 'position' has 3 values in the message stamped 0.500000000 s; "
+        r"layout wrench6 expects 6 \(\[fx, fy, fz, tx, ty, tz\]\)",
+    ):
+        import_bag(bag, _mapping(wrench={"leader": {"topic": "/joints", "field": "position"}}), tmp_path / "out.h5")
+
+
+def test_a_row_major_matrix_is_not_taken_for_a_pose(tmp_path, franka1, write_ros1_bag):
+    bag = write_ros1_bag(tmp_path / "franka.bag", _franka_state_messages(franka1, o_t_ee=O_T_EE.flatten()))
+    with pytest.raises(BagError, match=r"field 'O_T_EE' in the message stamped 1.000000000 s: not a column-major"):
+        import_bag(bag, _mapping(ee_pose=FRANKA_ROS["ee_pose"]), tmp_path / "out.h5")

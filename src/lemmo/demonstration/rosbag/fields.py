@@ -95,11 +95,12 @@ class FieldReader:
             value = getattr(value, step.name)
             if step.index is not None:
                 if step.index >= len(value):
+                    where = "a message" if header is None else f"the message stamped {stamp_ns(header) / 1e9:.9f} s"
                     raise BagError(
                         self.bag,
                         self.topic,
-                        f"field '{self.path}': '{step.name}' has {len(value)} elements in the message stamped "
-                        f"{stamp_ns(header) / 1e9:.9f} s, no index {step.index}",
+                        f"field '{self.path}': '{step.name}' has {len(value)} elements in {where}, "
+                        f"no index {step.index}",
                     )
                 value = value[step.index]
             if depth == self.header_depth:
