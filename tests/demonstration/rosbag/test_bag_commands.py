@@ -50,3 +50,17 @@ def test_a_bad_bag_prints_a_named_error_without_traceback(tmp_path, demo_file):
     assert proc.returncode == 1
     stderr = "".join(proc.stderr.split())  # rich wraps long lines
     assert "nothing:(bag):nosuchfileorfolder" in stderr and "Traceback" not in stderr
+
+
+def test_import_reads_custom_types_from_msg_dir(tmp_path, franka2, write_ros2_bag, without_definitions, franka_msg_dir):
+    topic = "/franka_state_controller/franka_states"
+    messages = [(topic, franka2.state(t, np.arange(6.0) + t, np.eye(4).flatten(order="F"))) for t in (1.0, 1.001)]
+    bag = without_definitions(write_ros2_bag(tmp_path / "bag", messages, storage="sqlite3"))
+    mapping = tmp_path / "franka.yaml"
+    mapping.write_text(f"task: cable\nwrench:\n  leader: {{topic: {topic}, field: O_F_ext_hat_K}}\n")
+    args = ["import", "bag", str(bag), "--map", str(mapping), "--out", str(tmp_path / "o.h5")]
+    result = runner.invoke(app, [*args, "--msg-dir", str(franka_msg_dir)])
+    assert result.exit_code == 0, result.output
+    assert "wrench/leader 2" in result.output
+    with load(tmp_path / "o.h5") as demo:
+        np.testing.assert_allclose(demo.wrench["leader"].wrench[1], np.arange(6.0) + 1.001)

@@ -51,6 +51,20 @@ def test_a_relative_scene_path_is_read_from_the_mapping_folder(tmp_path):
         (MINIMAL + "wrench_frame: x\n", "wrench_frame: Extra inputs are not permitted"),
         ("task: cable\n", "maps no topic"),
         (MINIMAL + "time_origin: first\n", "time_origin: Input should be 'stamp' or 'bag_start'"),
+        ("task: t\nwrench:\n  leader: {topic: /s, field: 'a..b'}\n", "wrench.leader.field: 'a..b' is not a field path"),
+        ("task: t\nwrench:\n  leader: {topic: /s, layout: wrench6}\n", "wrench.leader: 'layout' says how to read"),
+        (
+            "task: t\nwrench:\n  leader: {topic: /s, field: O_T_EE, layout: column_major_4x4}\n",
+            "wrench.leader.layout: Input should be 'wrench6'",
+        ),
+        (
+            "task: t\nee_pose:\n  leader: {topic: /s, field: O_F_ext_hat_K, layout: wrench6}\n",
+            "ee_pose.leader.layout: Input should be 'column_major_4x4'",
+        ),
+        (
+            "task: t\nee_pose:\n  leader: {topic: /tf, field: 'transforms[0]', parent: a, child: b}\n",
+            "ee_pose.leader: give either 'parent'/'child' (a TF topic) or 'field', not both",
+        ),
     ],
 )
 def test_bad_mappings_name_the_file_and_the_field(tmp_path, text, field):

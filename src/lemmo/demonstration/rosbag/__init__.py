@@ -3,6 +3,7 @@
 from lemmo.demonstration.rosbag.errors import (
     BagError,
     BagWarning,
+    DefinitionError,
     DisorderError,
     EncodingError,
     MappingError,
@@ -21,6 +22,7 @@ __all__ = [
     "BagImport",
     "BagMapping",
     "BagWarning",
+    "DefinitionError",
     "DisorderError",
     "EncodingError",
     "MappingError",
