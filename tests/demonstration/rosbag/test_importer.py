@@ -267,8 +267,8 @@ def test_a_ros2_bag_without_definitions_takes_custom_types_from_msg_dir(
     mapping = _mapping(**FRANKA_ROS)
     with pytest.raises(
         MessageTypeError,
-        match=r"/franka_state_controller/franka_states: message type franka_msgs/FrankaState has no definition of "
-        r"franka_msgs/FrankaState: the bag carries none; give --msg-dir DIR holding franka_msgs/msg/FrankaState.msg",
+        match=r"/franka_state_controller/franka_states: message type franka_msgs/FrankaState has no definition: "
+        r"the bag carries none; give --msg-dir DIR holding franka_msgs/msg/FrankaState.msg",
     ):
         import_bag(bag, mapping, tmp_path / "out.h5")
     import_bag(bag, mapping, tmp_path / "out.h5", msg_dir=franka_msg_dir)
@@ -283,7 +283,9 @@ def test_a_nested_custom_type_missing_from_msg_dir_is_named(
     bag = without_definitions(write_ros2_bag(tmp_path / "bag", _franka_state_messages(franka2), storage="sqlite3"))
     (franka_msg_dir / "franka_msgs" / "msg" / "Errors.msg").unlink()
     with pytest.raises(
-        MessageTypeError, match=r"FrankaState uses franka_msgs/Errors, which have no definition: .* --msg-dir .*msgs"
+        MessageTypeError,
+        match=r"FrankaState uses franka_msgs/Errors, which has no definition: not in the bag nor in --msg-dir .*msgs; "
+        r"add franka_msgs/msg/Errors.msg there",
     ):
         import_bag(bag, _mapping(**FRANKA_ROS), tmp_path / "out.h5", msg_dir=franka_msg_dir)
     assert not (tmp_path / "out.h5").exists()

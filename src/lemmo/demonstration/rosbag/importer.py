@@ -382,12 +382,10 @@ def _check_topics(bag: Path, reader: AnyReader, mapping: BagMapping) -> dict[str
     for topic, role, path in wanted:
         msgtype = topics[topic].msgtype
         accepted = ACCEPTED_TYPES[role]
-        reads_field = topic == sources[path].topic and isinstance(sources[path], FieldSource) and sources[path].field
-        if msgtype is None or (msgtype not in accepted and not reads_field):
+        fielded = isinstance(sources[path], FieldSource)  # FieldSources read no auxiliary topic
+        if msgtype is None or (msgtype not in accepted and not (fielded and sources[path].field)):
             got = short_type(msgtype) if msgtype else "several message types"
-            hint = (
-                "; or give 'field' to read a field inside the message" if isinstance(sources[path], FieldSource) else ""
-            )
+            hint = "; or give 'field' to read a field inside the message" if fielded else ""
             raise MessageTypeError(
                 bag,
                 topic,
@@ -430,14 +428,15 @@ def _field_readers(
         missing = undefined_types(reader.typestore, msgtype)
         if missing:
             names = ", ".join(short_type(m) for m in missing)
-            what = (
-                f"has no definition of {names}" if missing == [msgtype] else f"uses {names}, which have no definition"
-            )
-            places = "the bag carries none" + (f" and --msg-dir {msg_dir} has none" if msg_dir else "")
+            which = "has" if len(missing) == 1 else "have"
+            what = "has no definition" if missing == [msgtype] else f"uses {names}, which {which} no definition"
             files = ", ".join(f"{m}.msg" for m in missing)
-            raise MessageTypeError(
-                bag, topic, f"message type {short_type(msgtype)} {what}: {places}; give --msg-dir DIR holding {files}"
+            where = (
+                f"not in the bag nor in --msg-dir {msg_dir}; add {files} there"
+                if msg_dir
+                else f"the bag carries none; give --msg-dir DIR holding {files}"
             )
+            raise MessageTypeError(bag, topic, f"message type {short_type(msgtype)} {what}: {where}")
     readers: dict[str, FieldReader] = {}
     for path, source in mapping.sources().items():
         if isinstance(source, FieldSource) and source.field is not None:
