@@ -20,11 +20,12 @@ from lemmo.demonstration.rosbag import MessageFactory
 FRANKA_MSGS = {
     "franka_msgs/msg/Errors": "bool joint_position_limits_violation\nbool cartesian_reflex\n",
     "franka_msgs/msg/FrankaState": (
-        "std_msgs/Header header\nfloat64[6] O_F_ext_hat_K\nfloat64[16] O_T_EE\nfloat64 time\nErrors current_errors\n"
+        "std_msgs/Header header\nfloat64[6] K_F_ext_hat_K\nfloat64[6] O_F_ext_hat_K\nfloat64[16] O_T_EE\nfloat64 time\n"
+        "Errors current_errors\n"
     ),
     "franka_msgs/msg/FrankaRobotState": (
-        "std_msgs/Header header\ngeometry_msgs/WrenchStamped o_f_ext_hat_k\ngeometry_msgs/PoseStamped o_t_ee\n"
-        "Errors current_errors\n"
+        "std_msgs/Header header\ngeometry_msgs/WrenchStamped k_f_ext_hat_k\ngeometry_msgs/WrenchStamped o_f_ext_hat_k\n"
+        "geometry_msgs/PoseStamped o_t_ee\nErrors current_errors\n"
     ),
 }
 
@@ -108,10 +109,12 @@ class FrankaMessages:
     def _errors(self) -> Any:
         return self.types["franka_msgs/msg/Errors"](joint_position_limits_violation=False, cartesian_reflex=False)
 
-    def state(self, t_s: float, wrench: Any, o_t_ee: Any, frame_id: str = "") -> Any:
-        """FrankaState: `wrench` [fx, fy, fz, tx, ty, tz] as O_F_ext_hat_K, `o_t_ee` the 16 values of O_T_EE."""
+    def state(self, t_s: float, wrench: Any, o_t_ee: Any) -> Any:
+        """FrankaState: `wrench` [fx, fy, fz, tx, ty, tz] as O_F_ext_hat_K and, negated, as K_F_ext_hat_K; `o_t_ee`
+        the 16 values of O_T_EE. The header's frame_id is empty, as franka_ros leaves it."""
         return self.types["franka_msgs/msg/FrankaState"](
-            header=self.factory.header(t_s, frame_id),
+            header=self.factory.header(t_s, ""),
+            K_F_ext_hat_K=-np.asarray(wrench, dtype=np.float64),
             O_F_ext_hat_K=np.asarray(wrench, dtype=np.float64),
             O_T_EE=np.asarray(o_t_ee, dtype=np.float64),
             time=t_s,
@@ -119,9 +122,11 @@ class FrankaMessages:
         )
 
     def robot_state(self, t_s: float, field_t_s: float, frame_id: str, wrench: Any, pose: Any) -> Any:
-        """FrankaRobotState stamped `t_s`, its wrench and pose fields stamped `field_t_s` in `frame_id`."""
+        """FrankaRobotState stamped `t_s`; its fields stamped `field_t_s`: `wrench` as o_f_ext_hat_k in `frame_id`
+        and, negated, as k_f_ext_hat_k in 'fr3_K'; `pose` as o_t_ee in `frame_id`."""
         return self.types["franka_msgs/msg/FrankaRobotState"](
             header=self.factory.header(t_s, ""),
+            k_f_ext_hat_k=self.factory.wrench(field_t_s, "fr3_K", -np.asarray(wrench)),
             o_f_ext_hat_k=self.factory.wrench(field_t_s, frame_id, wrench),
             o_t_ee=self.factory.pose(field_t_s, frame_id, pose),
             current_errors=self._errors(),

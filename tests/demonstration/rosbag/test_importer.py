@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import re
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
+import yaml
 
 from lemmo.demonstration import load
 from lemmo.demonstration.rosbag import (
@@ -19,6 +22,7 @@ from lemmo.demonstration.rosbag import (
     mapping_from_dict,
 )
 
+FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]
 POSE = np.array([0.5, -0.1, 0.3, 0.7071067811865476, 0.0, 0.7071067811865476, 0.0])
 
 
@@ -335,7 +339,7 @@ def test_a_field_the_message_type_lacks_is_named_with_the_fields_it_has(tmp_path
         MessageTypeError,
         match=r"franka.bag: /franka_state_controller/franka_states: field 'O_F_ext' of franka_msgs/FrankaState for "
         r"wrench/leader: franka_msgs/FrankaState has no field 'O_F_ext'; "
-        r"its fields: header, O_F_ext_hat_K, O_T_EE, time, current_errors",
+        r"its fields: header, K_F_ext_hat_K, O_F_ext_hat_K, O_T_EE, time, current_errors",
     ):
         import_bag(bag, mapping, tmp_path / "out.h5")
 
@@ -363,3 +367,40 @@ def test_a_row_major_matrix_is_not_taken_for_a_pose(tmp_path, franka1, write_ros
     bag = write_ros1_bag(tmp_path / "franka.bag", _franka_state_messages(franka1, o_t_ee=O_T_EE.flatten()))
     with pytest.raises(BagError, match=r"field 'O_T_EE' in the message stamped 1.000000000 s: not a column-major"):
         import_bag(bag, _mapping(ee_pose=FRANKA_ROS["ee_pose"]), tmp_path / "out.h5")
+
+
+def _documented_mapping(name):
+    """The YAML block of docs/ros.md that starts with '# <name>'."""
+    text = (Path(__file__).resolve().parents[3] / "docs" / "ros.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```yaml\n(.*?)```", text, flags=re.DOTALL)
+    (block,) = [b for b in blocks if b.startswith(f"# {name}\n")]
+    return mapping_from_dict(yaml.safe_load(block), f"docs/ros.md ({name})")
+
+
+def test_the_documented_franka_mappings_import(tmp_path, franka1, franka2, ros1, ros2, write_ros1_bag, write_ros2_bag):
+    fingers = [0.01, 0.02, 0.03]
+    ros1_messages = [
+        message
+        for (topic, state), t, f in zip(_franka_state_messages(franka1), STAMPS, fingers)
+        for message in [(topic, state), ("/franka_gripper/joint_states", ros1.joint_state(t, FINGERS, [f, f]))]
+    ]
+    import_bag(
+        write_ros1_bag(tmp_path / "a.bag", ros1_messages), _documented_mapping("franka_ros.yaml"), tmp_path / "a.h5"
+    )
+    ros2_messages = [
+        message
+        for t, w, f in zip(STAMPS, _franka_wrenches(), fingers)
+        for message in [
+            ("/franka_robot_state_broadcaster/robot_state", franka2.robot_state(t, t, "fr3_link0", w, EE_POSE)),
+            ("/fr3_gripper/joint_states", ros2.joint_state(t, ["fr3_finger_joint1", "fr3_finger_joint2"], [f, f])),
+        ]
+    ]
+    bag2 = write_ros2_bag(tmp_path / "b", ros2_messages)
+    import_bag(bag2, _documented_mapping("franka_ros2.yaml"), tmp_path / "b.h5")
+    for out, frames in (("a.h5", ("panda_K", "panda_link0")), ("b.h5", ("fr3_K", "fr3_link0"))):
+        with load(tmp_path / out) as demo:
+            np.testing.assert_allclose(demo.wrench["leader"].wrench, -np.array(_franka_wrenches()))  # K_F_ext_hat_K
+            np.testing.assert_allclose(demo.ee_pose["leader"].pose, np.tile(EE_POSE, (3, 1)), atol=1e-12)
+            np.testing.assert_allclose(demo.gripper["leader"].width_m, [0.02, 0.04, 0.06])
+            np.testing.assert_allclose(demo.wrench["leader"].t_s, STAMPS)
+            assert (demo.wrench["leader"].frame, demo.ee_pose["leader"].frame) == frames
