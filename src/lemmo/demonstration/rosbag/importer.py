@@ -419,11 +419,14 @@ def _field_readers(
     definitions: Typestore,
     msg_dir: Path | None,
 ) -> dict[str, FieldReader]:
-    """Check every mapped topic's type is defined (`definitions` fills what the bag lacks), and resolve each `field`.
+    """Check every mapped topic's type is defined, and resolve each `field`.
 
-    MessageTypeError naming the topic: a type without definition, or a field path that does not fit its type.
+    A ROS 2 bag's missing definitions are taken from `definitions` (the built-in standard messages and `msg_dir`);
+    a ROS 1 bag's are its own. MessageTypeError naming the topic: a type without definition, or a field path that
+    does not fit its type.
     """
-    complete(reader.typestore, definitions, sorted(set(types.values())))
+    if reader.is2:
+        complete(reader.typestore, definitions, sorted(set(types.values())))
     for topic, msgtype in types.items():
         missing = undefined_types(reader.typestore, msgtype)
         if missing:
@@ -431,11 +434,12 @@ def _field_readers(
             which = "has" if len(missing) == 1 else "have"
             what = "has no definition" if missing == [msgtype] else f"uses {names}, which {which} no definition"
             files = ", ".join(f"{m}.msg" for m in missing)
-            where = (
-                f"not in the bag nor in --msg-dir {msg_dir}; add {files} there"
-                if msg_dir
-                else f"the bag carries none; give --msg-dir DIR holding {files}"
-            )
+            if not reader.is2:
+                where = "the bag's own definitions lack it (a ROS 1 bag is read with the definitions it carries)"
+            elif msg_dir:
+                where = f"not in the bag nor in --msg-dir {msg_dir}; add {files} there"
+            else:
+                where = f"the bag carries none; give --msg-dir DIR holding {files}"
             raise MessageTypeError(bag, topic, f"message type {short_type(msgtype)} {what}: {where}")
     readers: dict[str, FieldReader] = {}
     for path, source in mapping.sources().items():
@@ -522,9 +526,10 @@ def import_bag(
     """Read the mapped topics of `bag` into the demonstration file `out` (written atomically).
 
     `on_disorder` is the policy for header stamps that do not increase ('error' or 'drop'; a stream's own
-    `on_disorder` wins). `msg_dir`: a folder of `<package>/msg/<Name>.msg` files defining the message types the bag
-    does not (custom types in a ROS 2 bag recorded without definitions). `progress(read, total)` is called now and then with the messages read so far and the
-    number of messages on mapped topics.
+    `on_disorder` wins). `msg_dir`: a folder of `<package>/msg/<Name>.msg` files defining the message types a ROS 2
+    bag does not (custom types in a bag recorded without definitions; a ROS 1 bag defines all its types).
+    `progress(read, total)` is called now and then with the messages read so far and the number of messages on
+    mapped topics.
     Unmapped topics and dropped messages give a BagWarning naming the topic.
     """
     bag, out = Path(bag), Path(out)
