@@ -94,6 +94,8 @@ def test_a_saved_mapping_loads_back_equal(tmp_path):
                 }
             },
             "gripper": {"leader": {"topic": "/j", "command": {"topic": "/cmd", "joints": ["a"], "scale": 0.5}}},
+            "wrench": {"leader": {"topic": "/s", "field": "O_F_ext_hat_K", "layout": "wrench6"}},
+            "ee_pose": {"leader": {"topic": "/tf", "field": "transforms[0].transform", "frame": "world"}},
         }
     )
     assert load_mapping(save_mapping(mapping, tmp_path / "m.yaml")) == mapping
