@@ -3,12 +3,19 @@
 from __future__ import annotations
 
 import os
+from enum import Enum
 from pathlib import Path
 
 import typer
 
 from lemmo.scene import default_scene_path, load_scene
 from lemmo.tasks import DEFAULT_TASK
+
+
+class ImageStorageOption(str, Enum):
+    video = "video"
+    lossless = "lossless"
+    raw = "raw"
 
 
 def register(app: typer.Typer) -> None:
@@ -25,6 +32,12 @@ def register(app: typer.Typer) -> None:
         preview: Path | None = typer.Option(
             None, "--preview", help="Also write a contact sheet (PNG) and a video (MP4) into this folder."
         ),
+        images: ImageStorageOption = typer.Option(
+            ImageStorageOption.video,
+            "--images",
+            help="Image streams as video (H.264, lossy, small), lossless (FFV1, exact) or raw frames (exact, large).",
+        ),
+        lossless: bool = typer.Option(False, "--lossless", help="Shorthand for --images lossless."),
     ) -> None:
         """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
         os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the recorder renders offscreen
@@ -35,7 +48,8 @@ def register(app: typer.Typer) -> None:
         loaded = load_scene(scene or default_scene_path(task))
         if loaded.task != task:
             raise SceneError(scene, f"task: the scene is a '{loaded.task}' scene, --task asked for '{task}'")
-        report = simulator.record(loaded, out, seed=seed, preview_dir=preview)
+        storage = "lossless" if lossless else images.value
+        report = simulator.record(loaded, out, seed=seed, preview_dir=preview, images=storage)
         seated = ", ".join(f"{k}: {'seated' if v else 'not seated'}" for k, v in report.seated.items())
         typer.echo(f"wrote {report.path} ({report.duration_s:.1f} s simulated in {report.wall_s:.1f} s; {seated})")
         if report.preview is not None:

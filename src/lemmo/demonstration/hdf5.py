@@ -15,12 +15,13 @@ from lemmo.demonstration.ground_truth import GroundTruth, write_ground_truth
 from lemmo.demonstration.meta import DemonstrationMeta
 from lemmo.demonstration.model import Demonstration
 from lemmo.demonstration.streams import STREAM_TYPES, FieldSpec, Stream, StreamSet, TactileStream, stream_type
+from lemmo.demonstration.video import IMAGE_STORAGES, ImageStorage, VideoSink, open_video
 from lemmo.errors import DemonstrationError
 from lemmo.utils.atomic import atomic_path
 
 FORMAT = "lemmo.demonstration"
-SCHEMA_VERSION = 1
-SUPPORTED_VERSIONS = (1,)
+SCHEMA_VERSION = 2  # 2: image fields may be video-coded; a file without video is written as version 1
+SUPPORTED_VERSIONS = (1, 2)
 EXTRAS_GROUP = "extras"  # free space for a lab's own data; lemmo ignores it
 _FLUSH_SAMPLES = 256
 _FLUSH_BYTES = 16 * 2**20  # image streams flush by size, so a buffer stays small whatever the resolution
@@ -139,7 +140,7 @@ def _read_stream(path: Path, cls: type[Stream], name: str, grp: h5py.Group) -> S
     for key, spec in cls.FIELDS.items():
         if key not in grp:
             raise DemonstrationError(path, f"{where}/{key}", f"missing dataset of stream {cls.GROUP}/{name}")
-        ds = grp[key]
+        ds = open_video(path, grp[key], len(t_s)) if spec.image and isinstance(grp[key], h5py.Group) else grp[key]
         _check_field(path, f"{where}/{key}", ds.dtype, ds.shape, spec, len(t_s))
         # Small arrays are read now (and checked for NaN); images stay on disk.
         fields[key] = ds if spec.image else _check_finite(path, f"{where}/{key}", ds[()])
@@ -211,18 +212,29 @@ class DemonstrationWriter:
     ...     w.append("wrench/leader", t_s, wrench=np.zeros(6))
     ...     w.append("camera/top", t_s, frames=image)
 
-    If the block raises, nothing appears under the final name. Image streams are compressed with `image_compression`:
-    'lzf' (default: ~100 MB/s, read by h5py everywhere), 'gzip' (slower, read by every HDF5 tool) or 'none'. A stream
-    whose first frame does not compress (`compresses`: sensor noise, as in the simulated tactile images, which lzf
-    shrank by 2 % at 3.6 ms a frame) is stored raw.
+    If the block raises, nothing appears under the final name. `images` says how image streams are stored: 'raw'
+    (default: frame arrays, exact), 'video' (H.264, lossy, about a fiftieth of the size) or 'lossless' (FFV1, exact);
+    see `lemmo.demonstration.video`. Raw frames are compressed with `image_compression`: 'lzf' (default: ~100 MB/s,
+    read by h5py everywhere), 'gzip' (slower, read by every HDF5 tool) or 'none'. A raw stream whose first frame does
+    not compress (`compresses`: sensor noise, as in the simulated tactile images, which lzf shrank by 2 % at 3.6 ms a
+    frame) is stored uncompressed.
     """
 
-    def __init__(self, path: str | Path, meta: DemonstrationMeta, image_compression: ImageCompression = "lzf"):
+    def __init__(
+        self,
+        path: str | Path,
+        meta: DemonstrationMeta,
+        image_compression: ImageCompression = "lzf",
+        images: ImageStorage = "raw",
+    ):
         if image_compression not in ("lzf", "gzip", "none"):
             raise ValueError(f"image_compression must be 'lzf', 'gzip' or 'none', got {image_compression!r}")
+        if images not in IMAGE_STORAGES:
+            raise ValueError(f"images must be one of {list(IMAGE_STORAGES)}, got {images!r}")
         self.path = Path(path)
         self.meta = meta
         self.image_compression = image_compression
+        self.images = images
         self._atomic = atomic_path(self.path)
         self._h5: h5py.File | None = None
         self._buffers: dict[str, _StreamBuffer] = {}
@@ -232,14 +244,16 @@ class DemonstrationWriter:
         tmp = self._atomic.__enter__()
         self._h5 = h5py.File(tmp, "w")
         self._h5.attrs["format"] = FORMAT
-        self._h5.attrs["version"] = SCHEMA_VERSION
+        self._h5.attrs["version"] = 1
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
         try:
             if exc_type is None:
                 for buf in self._buffers.values():
-                    buf.flush()
+                    buf.close()
+                if any(buf.videos for buf in self._buffers.values()):
+                    self._h5.attrs["version"] = SCHEMA_VERSION
                 self._h5.create_dataset("meta", data=self.meta.model_dump_json())
                 if self._ground_truth is not None:
                     write_ground_truth(self._h5, self._ground_truth)
@@ -258,7 +272,7 @@ class DemonstrationWriter:
         buf = self._buffers.get(stream_path)
         if buf is None:
             buf = self._buffers[stream_path] = _StreamBuffer(
-                self._h5, stream_path, stream_type(stream_path), self.path, self.image_compression
+                self._h5, stream_path, stream_type(stream_path), self.path, self.image_compression, self.images
             )
         buf.extend(np.asarray(t_s, dtype=np.float64).reshape(-1), values)
 
@@ -296,7 +310,9 @@ class DemonstrationWriter:
 class _StreamBuffer:
     """Pending samples of one stream and the resizable datasets they are flushed into."""
 
-    def __init__(self, h5: h5py.File, stream_path: str, cls: type[Stream], file_path: Path, compression: str):
+    def __init__(
+        self, h5: h5py.File, stream_path: str, cls: type[Stream], file_path: Path, compression: str, images: str
+    ):
         if len(stream_path.split("/")) != cls.NAME_PARTS + 1:
             raise DemonstrationError(
                 file_path,
@@ -304,6 +320,8 @@ class _StreamBuffer:
                 f"a {cls.GROUP} stream path has {cls.NAME_PARTS} name part(s) after '{cls.GROUP}/'",
             )
         self.h5, self.path, self.cls, self.file_path, self.compression = h5, stream_path, cls, file_path, compression
+        self.images = images
+        self.videos: dict[str, VideoSink] = {}  # image fields stored as video
         self.pending_bytes = 0
         self.times: list[np.ndarray] = []
         self.values: dict[str, list[np.ndarray]] = {k: [] for k in cls.FIELDS}
@@ -352,6 +370,9 @@ class _StreamBuffer:
             sample = first.shape[1:]
             where = f"{self.path}/{key}"
             _check_field(self.file_path, where, first.dtype, (1, *sample), spec, 1)
+            if spec.image and self.images != "raw":
+                self.videos[key] = VideoSink(grp, key, sample, self.images)
+                continue
             dtype = np.uint8 if spec.dtype_kinds == "u" else np.float64
             chunks = (1, *sample) if spec.image else (max(1, 16384 // max(1, int(np.prod(sample)))), *sample)
             compression = {}
@@ -370,20 +391,25 @@ class _StreamBuffer:
         times = np.concatenate(self.times)
         n0, n = self.datasets["t_s"].shape[0], len(times)
         for key, values in self.values.items():
-            ds = self.datasets[key]
             block = np.concatenate(values)
             where = f"{self.path}/{key}"
-            if block.shape[1:] != ds.shape[1:]:
+            video = self.videos.get(key)
+            sample = video.sample_shape if video else self.datasets[key].shape[1:]
+            if block.shape[1:] != sample:
                 raise DemonstrationError(
-                    self.file_path, where, f"shape mismatch: sample shape {block.shape[1:]} after {ds.shape[1:]}"
+                    self.file_path, where, f"shape mismatch: sample shape {block.shape[1:]} after {sample}"
                 )
-            if ds.dtype == np.uint8:
+            if self.cls.FIELDS[key].dtype_kinds == "u":
                 if block.dtype != np.uint8:
                     raise DemonstrationError(
                         self.file_path, where, f"dtype mismatch: expected uint8, got {block.dtype}"
                     )
             else:
                 _check_finite(self.file_path, where, block.astype(np.float64))
+            if video:
+                video.append(block)
+                continue
+            ds = self.datasets[key]
             ds.resize((n0 + n, *ds.shape[1:]))
             ds[n0:] = block
         self.datasets["t_s"].resize((n0 + n,))
@@ -394,10 +420,19 @@ class _StreamBuffer:
         self.pending = 0
         self.pending_bytes = 0
 
+    def close(self) -> None:
+        """Write what is pending and drain the video encoders."""
+        self.flush()
+        for video in self.videos.values():
+            video.close()
 
-def save(demo: Demonstration, path: str | Path, image_compression: ImageCompression = "lzf") -> Path:
-    """Write `demo` to `path` atomically (a crash never leaves a half-written file under that name)."""
-    with DemonstrationWriter(path, demo.meta, image_compression=image_compression) as writer:
+
+def save(
+    demo: Demonstration, path: str | Path, image_compression: ImageCompression = "lzf", images: ImageStorage = "raw"
+) -> Path:
+    """Write `demo` to `path` atomically (a crash never leaves a half-written file under that name); `images` as in
+    `DemonstrationWriter` (a video-coded demonstration saved with 'raw' is decoded, one saved with 'video' re-encoded)."""
+    with DemonstrationWriter(path, demo.meta, image_compression=image_compression, images=images) as writer:
         for stream in demo.streams.all():
             writer.write_stream(stream)
     return Path(path)

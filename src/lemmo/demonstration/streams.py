@@ -40,6 +40,11 @@ class Stream:
     def __len__(self) -> int:
         return len(self.t_s)
 
+    def index_at(self, t_s: float) -> int:
+        """The sample shown at time `t_s`: the last one stamped at or before it (the first, before the stream starts).
+        With video-coded frames, `frames[stream.index_at(t)]` decodes exactly that frame."""
+        return max(0, int(np.searchsorted(self.t_s, t_s, side="right")) - 1)
+
     def arrays(self) -> dict[str, ArrayLike]:
         return {k: getattr(self, k) for k in self.FIELDS}
 

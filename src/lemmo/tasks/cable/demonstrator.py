@@ -18,6 +18,7 @@ import numpy as np
 
 from lemmo.demonstration import DemonstrationWriter
 from lemmo.demonstration.ground_truth import GroundTruth, Segment
+from lemmo.demonstration.video import ImageStorage
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.sim.preview import write_preview
@@ -325,15 +326,17 @@ def record_demonstration(
     demonstrator_type: type,
     seed: int = 0,
     preview_dir: str | Path | None = None,
+    images: ImageStorage = "video",
 ) -> RecordReport:
     """Record a scripted demonstration of `scene` in the world `make_world` builds (every sensor, camera included)
-    into `out` (HDF5), ground truth beside it; with `preview_dir`, also a contact sheet and a video there."""
+    into `out` (HDF5, images stored as `images`), ground truth beside it; with `preview_dir`, also a contact sheet and
+    a video there."""
     started = time.perf_counter()
     world = make_world()
     robot = SimRobot(world)
     demonstrator = demonstrator_type(world, robot, seed=seed)
     calibration = camera_calibration(world.model, world.data, 320, 240)
-    with DemonstrationWriter(out, demonstration_meta(scene, world, calibration)) as writer:
+    with DemonstrationWriter(out, demonstration_meta(scene, world, calibration), images=images) as writer:
         recorder = Recorder(world, writer, seed=seed)
         t0 = world.t_s
         demonstrator.demonstrate(scene.goal_order)
@@ -353,6 +356,14 @@ def record_demonstration(
     )
 
 
-def record_cable(scene: Scene, out: str | Path, seed: int = 0, preview_dir: str | Path | None = None) -> RecordReport:
+def record_cable(
+    scene: Scene,
+    out: str | Path,
+    seed: int = 0,
+    preview_dir: str | Path | None = None,
+    images: ImageStorage = "video",
+) -> RecordReport:
     """Record the paper's cable demonstration in `scene` into `out` (see `record_demonstration`)."""
-    return record_demonstration(scene, out, lambda: build_world(scene, seed), CableDemonstrator, seed, preview_dir)
+    return record_demonstration(
+        scene, out, lambda: build_world(scene, seed), CableDemonstrator, seed, preview_dir, images
+    )

@@ -14,6 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from lemmo.demonstration.ground_truth import GroundTruth, Segment
+from lemmo.demonstration.video import ImageStorage
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
@@ -175,6 +176,14 @@ class CapDemonstrator:
         )
 
 
-def record_cap(scene: Scene, out: str | Path, seed: int = 0, preview_dir: str | Path | None = None) -> RecordReport:
+def record_cap(
+    scene: Scene,
+    out: str | Path,
+    seed: int = 0,
+    preview_dir: str | Path | None = None,
+    images: ImageStorage = "video",
+) -> RecordReport:
     """Record the cap demonstration in `scene` into `out` (see `record_demonstration`)."""
-    return record_demonstration(scene, out, lambda: build_world(scene, seed), CapDemonstrator, seed, preview_dir)
+    return record_demonstration(
+        scene, out, lambda: build_world(scene, seed), CapDemonstrator, seed, preview_dir, images
+    )

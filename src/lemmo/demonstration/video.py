@@ -1,0 +1,260 @@
+"""Image streams stored as video inside a demonstration file (PyAV): one encoded packet per frame, decoded a group of
+pictures at a time, so frame *i* (or the frame shown at time *t*) is found exactly and a reader that iterates holds
+only a few frames decoded.
+
+Lossy by default: H.264 (libx264, x264's default quality, no B-frames, so packets are in frame order), a keyframe
+every `GOP_FRAMES` frames. Lossless as an option: FFV1, every frame a keyframe, bit-exact. Layout: docs/formats.md.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+from typing import Literal
+
+import av
+import h5py
+import numpy as np
+
+from lemmo.errors import DemonstrationError
+
+ImageStorage = Literal["video", "lossless", "raw"]
+IMAGE_STORAGES: tuple[str, ...] = ("video", "lossless", "raw")
+PACKETS = "packets"  # (N,) variable-length uint8: the encoded frame i
+KEYFRAMES = "keyframe"  # (N,) bool: decoding may start at frame i
+GOP_FRAMES = 25  # frames per group of pictures: seeking decodes at most 24 frames it does not return
+X264_CRF = 23  # x264's own default quality
+X264_PRESET = "veryfast"
+_CACHED_GROUPS = 2  # decoded groups kept per stream: a reader that iterates decodes each group once
+_DECODERS = {"libx264": "h264", "ffv1": "ffv1"}  # encoder -> the decoder of its bit stream
+
+
+@dataclass(frozen=True)
+class VideoFormat:
+    """How one image stream is encoded: encoder, pixel format of the bit stream, encoder options."""
+
+    encoder: str
+    pix_fmt: str
+    options: dict[str, str]
+    lossless: bool
+
+    @property
+    def decoder(self) -> str:
+        return _DECODERS[self.encoder]
+
+
+def video_format(storage: ImageStorage, sample_shape: tuple[int, ...]) -> VideoFormat:
+    """The encoding of a stream of `sample_shape` frames ((H, W) grey or (H, W, 3) RGB) for 'video' or 'lossless'."""
+    grey = len(sample_shape) == 2
+    if storage == "lossless":
+        return VideoFormat("ffv1", "gray" if grey else "bgr0", {}, lossless=True)
+    if storage != "video":
+        raise ValueError(f"image storage {storage!r} is not a video; expected 'video' or 'lossless'")
+    even = sample_shape[0] % 2 == 0 and sample_shape[1] % 2 == 0
+    # Grey frames go through YUV too: x264's own grey mode is decoded with a different range (measured: a shift of
+    # 4-6 levels), YUV keeps it within a level. 4:2:0 needs even sides.
+    pix_fmt = "yuv420p" if even else "yuv444p"
+    params = f"keyint={GOP_FRAMES}:min-keyint={GOP_FRAMES}:scenecut=0:bframes=0"
+    return VideoFormat(
+        "libx264", pix_fmt, {"crf": str(X264_CRF), "preset": X264_PRESET, "x264-params": params}, lossless=False
+    )
+
+
+def _input_format(sample_shape: tuple[int, ...]) -> str:
+    return "gray" if len(sample_shape) == 2 else "rgb24"
+
+
+class VideoSink:
+    """Encodes the frames of one image field into `<stream>/<field>/packets` and `keyframe` as they are appended."""
+
+    def __init__(self, group: h5py.Group, key: str, sample_shape: tuple[int, ...], storage: ImageStorage):
+        self.sample_shape = tuple(sample_shape)
+        self.format = video_format(storage, self.sample_shape)
+        self.grp = group.create_group(key)
+        height, width = self.sample_shape[:2]
+        self.grp.attrs.update(
+            codec=self.format.decoder, pix_fmt=self.format.pix_fmt, width_px=width, height_px=height,
+            channels=1 if len(self.sample_shape) == 2 else 3, lossless=self.format.lossless,
+        )  # fmt: skip
+        self.packets = self.grp.create_dataset(
+            PACKETS, shape=(0,), maxshape=(None,), dtype=h5py.vlen_dtype(np.uint8), chunks=(64,)
+        )
+        self.keyframes = self.grp.create_dataset(KEYFRAMES, shape=(0,), maxshape=(None,), dtype=bool, chunks=(4096,))
+        self.codec = av.CodecContext.create(self.format.encoder, "w")
+        self.codec.width, self.codec.height, self.codec.pix_fmt = width, height, self.format.pix_fmt
+        self.codec.time_base = Fraction(1, 1000)
+        self.codec.options = dict(self.format.options)
+        self.codec.open()
+        self.sent = 0
+        self.stored = 0
+
+    def append(self, frames: np.ndarray) -> None:
+        """Encode a block of frames (n, *sample_shape) uint8; packets are stored as the encoder gives them back."""
+        out = []
+        for image in frames:
+            frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(image), format=_input_format(self.sample_shape))
+            frame = frame.reformat(format=self.format.pix_fmt)
+            frame.pts = self.sent
+            self.sent += 1
+            out += self.codec.encode(frame)
+        self._store(out)
+
+    def close(self) -> None:
+        """Drain the encoder; afterwards the stream has one packet per appended frame."""
+        self._store(self.codec.encode(None))
+        if self.codec.extradata:
+            self.grp.attrs["extradata"] = np.void(bytes(self.codec.extradata))
+
+    def _store(self, packets: list[av.Packet]) -> None:
+        if not packets:
+            return
+        n0 = self.stored
+        self.packets.resize((n0 + len(packets),))
+        self.keyframes.resize((n0 + len(packets),))
+        for i, packet in enumerate(packets):
+            if packet.pts != n0 + i:  # no B-frames: the encoder returns frames in order, one packet each
+                raise RuntimeError(f"{self.format.encoder} returned frame {packet.pts} where {n0 + i} was expected")
+            self.packets[n0 + i] = np.frombuffer(bytes(packet), dtype=np.uint8)
+            self.keyframes[n0 + i] = packet.is_keyframe
+        self.stored += len(packets)
+
+
+class VideoFrames:
+    """The frames of a video-coded image field, read like an array ((N, H, W[, 3]) uint8): index, slice, `shape`.
+
+    Frames are decoded a group of pictures at a time (from a keyframe to the next) and the last
+    `_CACHED_GROUPS` groups are kept, so iterating in order decodes every frame once and holds at most a few
+    seconds of frames. A packet that cannot be decoded raises DemonstrationError naming the file, the frame and
+    the codec.
+    """
+
+    dtype = np.dtype(np.uint8)
+
+    def __init__(self, file_path: Path | str, grp: h5py.Group, count: int):
+        self.file_path, self.where = file_path, grp.name
+        self.packets = grp[PACKETS]
+        self.codec = str(grp.attrs["codec"])
+        self.channels = int(grp.attrs["channels"])
+        height, width = int(grp.attrs["height_px"]), int(grp.attrs["width_px"])
+        self.lossless = bool(grp.attrs.get("lossless", False))
+        self.extradata = bytes(grp.attrs["extradata"].tobytes()) if "extradata" in grp.attrs else None
+        keyframes = np.asarray(grp[KEYFRAMES][()], dtype=bool)
+        self.group_starts = np.flatnonzero(keyframes)
+        self.shape = (count, height, width) if self.channels == 1 else (count, height, width, 3)
+        self._groups: OrderedDict[int, np.ndarray] = OrderedDict()
+
+    @property
+    def frames_held(self) -> int:
+        """How many decoded frames are held in memory now (at most `_CACHED_GROUPS` groups)."""
+        return sum(len(g) for g in self._groups.values())
+
+    @property
+    def ndim(self) -> int:
+        return len(self.shape)
+
+    def __len__(self) -> int:
+        return self.shape[0]
+
+    def __array__(self, dtype=None, copy=None) -> np.ndarray:
+        frames = self[:]
+        return frames if dtype is None else frames.astype(dtype)
+
+    def __getitem__(self, index) -> np.ndarray:
+        if isinstance(index, (int, np.integer)):
+            i = int(index) + (len(self) if index < 0 else 0)
+            if not 0 <= i < len(self):
+                raise IndexError(f"{self.where}: frame {int(index)} of {len(self)}")
+            start = self._group_start(i)
+            return self._group(start)[i - start]
+        if isinstance(index, slice):
+            indices = range(*index.indices(len(self)))
+        else:
+            indices = [int(i) + (len(self) if i < 0 else 0) for i in np.asarray(index).reshape(-1)]
+        out = np.empty((len(indices), *self.shape[1:]), dtype=np.uint8)
+        for j, i in enumerate(indices):
+            out[j] = self[i]
+        return out
+
+    def _group_start(self, i: int) -> int:
+        return int(self.group_starts[np.searchsorted(self.group_starts, i, side="right") - 1])
+
+    def _group(self, start: int) -> np.ndarray:
+        if start in self._groups:
+            self._groups.move_to_end(start)
+            return self._groups[start]
+        nxt = np.searchsorted(self.group_starts, start, side="right")
+        stop = int(self.group_starts[nxt]) if nxt < len(self.group_starts) else len(self)
+        frames = self._decode(start, stop)
+        self._groups[start] = frames
+        while len(self._groups) > _CACHED_GROUPS:
+            self._groups.popitem(last=False)
+        return frames
+
+    def _decode(self, start: int, stop: int) -> np.ndarray:
+        out_format = "gray" if self.channels == 1 else "rgb24"
+        decoded: list[np.ndarray] = []
+        i = start
+        try:
+            codec = av.CodecContext.create(self.codec, "r")
+            codec.width, codec.height = self.shape[2], self.shape[1]  # FFV1 takes the size from outside its bit stream
+            if self.extradata:
+                codec.extradata = self.extradata
+            for i in range(start, stop):
+                data = bytes(np.asarray(self.packets[i], dtype=np.uint8))
+                if not data:
+                    raise DemonstrationError(self.file_path, f"{self.where}/{PACKETS}", f"frame {i} is empty")
+                decoded += [f.to_ndarray(format=out_format) for f in codec.decode(av.Packet(data))]
+            decoded += [f.to_ndarray(format=out_format) for f in codec.decode(None)]
+        except (av.FFmpegError, ValueError) as err:
+            raise DemonstrationError(
+                self.file_path, f"{self.where}/{PACKETS}", f"frame {i} cannot be decoded as {self.codec}: {err}"
+            ) from None
+        if len(decoded) != stop - start:
+            raise DemonstrationError(
+                self.file_path,
+                f"{self.where}/{PACKETS}",
+                f"frames {start}-{stop - 1} decoded to {len(decoded)} images as {self.codec}, expected {stop - start}",
+            )
+        frames = np.stack(decoded)
+        if frames.shape[1:] != self.shape[1:]:
+            raise DemonstrationError(
+                self.file_path,
+                f"{self.where}/{PACKETS}",
+                f"decoded frames are {frames.shape[1:]}, the attributes say {self.shape[1:]}",
+            )
+        return frames
+
+
+def open_video(file_path: Path | str, grp: h5py.Group, count: int) -> VideoFrames:
+    """Check a video-coded field against the schema (one packet and flag per timestamp, a keyframe first, a codec this
+    lemmo decodes, its first frame decodable) and return it, read lazily."""
+    where = grp.name
+    for key in (PACKETS, KEYFRAMES):
+        if key not in grp or not isinstance(grp[key], h5py.Dataset):
+            raise DemonstrationError(file_path, f"{where}/{key}", "missing dataset of a video-coded image field")
+    missing = [a for a in ("codec", "channels", "width_px", "height_px") if a not in grp.attrs]
+    if missing:
+        raise DemonstrationError(file_path, where, f"missing attribute(s) {missing} of a video-coded image field")
+    codec = str(grp.attrs["codec"])
+    if codec not in _DECODERS.values() or codec not in av.codecs_available:
+        raise DemonstrationError(
+            file_path, f"{where} (attribute 'codec')", f"expected one of {sorted(_DECODERS.values())}, got {codec!r}"
+        )
+    if int(grp.attrs["channels"]) not in (1, 3):
+        raise DemonstrationError(
+            file_path, f"{where} (attribute 'channels')", f"expected 1 or 3, got {grp.attrs['channels']!r}"
+        )
+    for key in (PACKETS, KEYFRAMES):
+        if grp[key].shape != (count,):
+            raise DemonstrationError(
+                file_path, f"{where}/{key}", f"shape mismatch: {grp[key].shape}, expected ({count},) like t_s"
+            )
+    if count == 0:
+        raise DemonstrationError(file_path, f"{where}/{PACKETS}", "empty stream: expected at least one encoded frame")
+    if not grp[KEYFRAMES][0]:
+        raise DemonstrationError(file_path, f"{where}/{KEYFRAMES}", "frame 0 is not a keyframe; decoding starts there")
+    frames = VideoFrames(file_path, grp, count)
+    frames[0]  # a stream that does not decode is refused on load, not in the middle of an analysis
+    return frames

@@ -1,0 +1,132 @@
+"""Image streams stored as video: lossless is exact, lossy is close and small, any frame is found exactly by index or
+time, a reader that iterates holds only a few frames decoded, and a stream that cannot be decoded is named."""
+
+from __future__ import annotations
+
+import h5py
+import numpy as np
+import pytest
+
+from lemmo.demonstration import CameraStream, Demonstration, DemonstrationMeta, TactileStream, load, save
+from lemmo.demonstration.video import GOP_FRAMES, VideoFrames
+from lemmo.errors import DemonstrationError
+
+FRAMES = 2 * GOP_FRAMES + 7  # three groups of pictures, the last one short
+
+
+def _scene_frames(n: int, height: int = 48, width: int = 64, grey: bool = False) -> np.ndarray:
+    """Smooth moving images (a shaded gradient and a bright dot), like a camera's rather than noise."""
+    y, x = np.mgrid[0:height, 0:width]
+    frames = []
+    for k in range(n):
+        image = 60 + 0.8 * x + 0.5 * y + 40 * np.exp(-((x - 10 - k * 0.7) ** 2 + (y - 20) ** 2) / 30.0)
+        frames.append(np.clip(image, 0, 255).astype(np.uint8))
+    frames = np.stack(frames)
+    return frames if grey else np.stack([frames, frames // 2 + 40, 255 - frames], axis=-1)
+
+
+def _demo() -> Demonstration:
+    t_s = np.arange(FRAMES) / 25.0 + 0.5
+    demo = Demonstration(meta=DemonstrationMeta(task="cable"))
+    demo.add(CameraStream("top", t_s, frames=_scene_frames(FRAMES)))
+    grey = _scene_frames(FRAMES, grey=True)
+    demo.add(TactileStream("leader/left", t_s, frames=grey, reference=grey[0]))
+    return demo
+
+
+@pytest.fixture(scope="module")
+def files(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("video")
+    demo = _demo()
+    return demo, {images: save(demo, folder / f"{images}.h5", images=images) for images in ("raw", "video", "lossless")}
+
+
+def test_lossless_video_is_exact(files):
+    demo, paths = files
+    with load(paths["lossless"]) as back:
+        for stream in demo.streams.all():
+            frames = back.streams.get(stream.path).frames
+            assert isinstance(frames, VideoFrames) and frames.shape == stream.frames.shape
+            np.testing.assert_array_equal(frames[:], stream.frames)
+
+
+def test_lossy_video_is_close_and_much_smaller_than_raw(files):
+    demo, paths = files
+    with load(paths["video"]) as back:
+        for stream in demo.streams.all():
+            decoded = back.streams.get(stream.path).frames[:]
+            assert decoded.shape == stream.frames.shape
+            assert np.abs(decoded.astype(int) - stream.frames).mean() < 3.0  # grey levels of 255
+    assert paths["video"].stat().st_size < paths["raw"].stat().st_size / 2
+
+
+def test_any_frame_is_found_exactly_by_index_or_time(files):
+    _, paths = files
+    with load(paths["video"]) as back:
+        stream = back.cameras["top"]
+        in_order = stream.frames[:]
+        for i in np.random.default_rng(0).permutation(FRAMES):
+            np.testing.assert_array_equal(stream.frames[int(i)], in_order[i])
+            np.testing.assert_array_equal(stream.frames[stream.index_at(stream.t_s[i] + 0.01)], in_order[i])
+        np.testing.assert_array_equal(stream.frames[[5, -1, 30]], in_order[[5, -1, 30]])
+        np.testing.assert_array_equal(stream.frames[40:3:-9], in_order[40:3:-9])
+
+
+def test_a_reader_that_iterates_holds_at_most_two_groups_decoded(files):
+    _, paths = files
+    with load(paths["video"]) as back:
+        frames = back.tactile["leader/left"].frames
+        for start in range(0, FRAMES, 8):
+            frames[start : start + 8]
+            assert frames.frames_held <= 2 * GOP_FRAMES
+
+
+def test_files_with_video_say_version_2_and_raw_files_stay_version_1(files):
+    _, paths = files
+    versions = {images: int(h5py.File(p, "r").attrs["version"]) for images, p in paths.items()}
+    assert versions == {"raw": 1, "video": 2, "lossless": 2}
+
+
+def test_a_video_saved_raw_is_decoded_and_reads_like_any_older_file(files, tmp_path):
+    _, paths = files
+    with load(paths["video"]) as video:
+        again = save(video, tmp_path / "raw_again.h5", images="raw")
+        with load(again) as raw:
+            assert isinstance(raw.cameras["top"].frames, h5py.Dataset)
+            np.testing.assert_array_equal(raw.cameras["top"].frames[:], video.cameras["top"].frames[:])
+
+
+def _damaged(src, tmp_path, action) -> str:
+    path = tmp_path / "damaged.h5"
+    path.write_bytes(src.read_bytes())
+    with h5py.File(path, "r+") as h5:
+        action(h5["camera/top/frames"])
+    return path
+
+
+def _garble_first_packet(grp):
+    grp["packets"][0] = np.frombuffer(b"\x00\x00\x00\x01not h264 at all" * 4, dtype=np.uint8)
+
+
+def _empty(grp):
+    grp["packets"].resize((0,))
+    grp["keyframe"].resize((0,))
+    del grp.parent["t_s"]
+    grp.parent.create_dataset("t_s", data=np.zeros(0))
+
+
+@pytest.mark.parametrize(
+    "damage, problem",
+    [
+        (_garble_first_packet, r"/camera/top/frames/packets: frame 0 cannot be decoded as h264"),
+        (_empty, r"/camera/top/frames/packets: empty stream: expected at least one encoded frame"),
+        (lambda g: g.attrs.__setitem__("codec", "vp9"), r"/camera/top/frames \(attribute 'codec'\): expected one of"),
+        (lambda g: g["keyframe"].__setitem__(0, False), r"/camera/top/frames/keyframe: frame 0 is not a keyframe"),
+        (lambda g: g.__delitem__("keyframe"), r"/camera/top/frames/keyframe: missing dataset"),
+    ],
+)
+def test_a_video_that_cannot_be_decoded_is_named(files, tmp_path, damage, problem):
+    _, paths = files
+    path = _damaged(paths["video"], tmp_path, damage)
+    with pytest.raises(DemonstrationError, match=rf"damaged\.h5: {problem}"):
+        load(path)
