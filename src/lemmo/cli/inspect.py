@@ -38,7 +38,8 @@ def _print_demonstration(s: DemonstrationSummary) -> None:
         table.add_column(col, justify=justify, no_wrap=True)
     for st in s.streams:
         fields = ", ".join(
-            f"{k} {'x'.join(map(str, v['shape'])) or 'scalar'} {v['dtype']}" for k, v in st.fields.items()
+            f"{k} {'x'.join(map(str, v['shape'])) or 'scalar'} {v['dtype']}{' ' + v['codec'] if 'codec' in v else ''}"
+            for k, v in st.fields.items()
         )
         table.add_row(
             st.path,

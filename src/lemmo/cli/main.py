@@ -40,6 +40,7 @@ from lemmo.cli import demo as _demo  # noqa: E402
 from lemmo.cli import eval as _eval  # noqa: E402
 from lemmo.cli import execute as _execute  # noqa: E402
 from lemmo.cli import inspect as _inspect  # noqa: E402
+from lemmo.cli import lerobot as _lerobot  # noqa: E402
 from lemmo.cli import pddl as _pddl  # noqa: E402
 from lemmo.cli import plan as _plan  # noqa: E402
 from lemmo.cli import record as _record  # noqa: E402
@@ -54,6 +55,7 @@ _tactile.register(app)
 app.add_typer(_tactile.app, name="tactile")
 app.add_typer(_pddl.app, name="pddl")
 _bag.register(app)
+_lerobot.register(_bag.import_app, _bag.export_app)
 _record.register(app)
 _view.register(app)
 _analyze.register(app)

@@ -20,7 +20,7 @@ class StreamSummary(BaseModel):
     nominal_rate_hz: float | None  # as the recording's meta states it
     t_start_s: float | None
     duration_s: float
-    fields: dict[str, dict]  # field -> {"shape": per-sample shape, "dtype": ...}
+    fields: dict[str, dict]  # field -> {"shape": per-sample shape, "dtype": ..., "codec": video-coded fields only}
     stored_bytes: int
 
 
@@ -39,7 +39,17 @@ class DemonstrationSummary(BaseModel):
 
 
 def _stored_bytes(ds) -> int:
+    if isinstance(ds, h5py.Group):  # a video-coded image field: its packets and keyframe flags
+        return sum(_stored_bytes(item) for item in ds.values())
     return int(ds.id.get_storage_size()) if isinstance(ds, h5py.Dataset) else int(np.asarray(ds).nbytes)
+
+
+def _field(stored, value) -> dict:
+    """Per-sample shape and dtype of a field, and for a video-coded one its codec."""
+    field = {"shape": list(value.shape[1:]), "dtype": str(value.dtype)}
+    if isinstance(stored, h5py.Group):
+        field["codec"] = str(stored.attrs["codec"])
+    return field
 
 
 def summarize(path: str | Path) -> DemonstrationSummary:
@@ -52,7 +62,7 @@ def summarize(path: str | Path) -> DemonstrationSummary:
             n = len(s)
             span = float(s.t_s[-1] - s.t_s[0]) if n else 0.0
             arrays = {k: h5[f"{s.path}/{k}"] for k in s.FIELDS}
-            fields = {k: {"shape": list(a.shape[1:]), "dtype": str(a.dtype)} for k, a in arrays.items()}
+            fields = {k: _field(a, getattr(s, k)) for k, a in arrays.items()}
             streams.append(
                 StreamSummary(
                     path=s.path,
