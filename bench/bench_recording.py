@@ -2,7 +2,7 @@
 
 For each: file size (MB, MB per recorded minute), what the images change against raw (marker positions, px, and
 tactile event F1 against the simulator's pad loads, analytic classifier) and the wall time of `lemmo segment`'s work
-(`segment_demonstration`, analytic, best of `--repeats`).
+(`segment_demonstration`, analytic: wall and CPU seconds, best of `--repeats` interleaved runs).
 
 Usage: python bench/bench_recording.py [--demo RAW.h5] [--repeats 2]. Without --demo it records the cable task's
 demonstration (seed 3) raw first. Prints a table and writes bench/results/recording.json.
@@ -65,11 +65,12 @@ def marker_error_px(raw: Path, other: Path) -> dict:
             "markers_compared": int(e.size), "tracked_raw": tracked[0], "tracked": tracked[1]}  # fmt: skip
 
 
-def segment_s(path: Path) -> float:
-    started = time.perf_counter()
+def segment_s(path: Path) -> tuple[float, float]:
+    """Wall and CPU (every thread of the process) seconds of segmenting `path`."""
+    wall, cpu = time.perf_counter(), time.process_time()
     with load(path) as demo:
         segment_demonstration(demo, "analytic")
-    return time.perf_counter() - started
+    return time.perf_counter() - wall, time.process_time() - cpu
 
 
 def main() -> None:
@@ -99,19 +100,26 @@ def main() -> None:
                              "clip_accuracy": result.clip_accuracy}  # fmt: skip
             if images != "raw":
                 rows[images]["marker_error"] = marker_error_px(raw, files[images])
+        runs = {images: [] for images in STORAGES}
+        for _ in range(args.repeats):  # interleaved, so a change in the machine's load touches every storage alike
+            for images in STORAGES:
+                runs[images].append(segment_s(files[images]))
         for images in STORAGES:
-            rows[images]["segment_s"] = min(segment_s(files[images]) for _ in range(args.repeats))
-    print(f"{'storage':10} {'MB':>8} {'MB/min':>8} {'F1':>6} {'seg s':>7} {'marker err median/p95/max px':>30}")
+            rows[images]["segment_s"] = min(wall for wall, _ in runs[images])
+            rows[images]["segment_cpu_s"] = min(cpu for _, cpu in runs[images])
+    print(
+        f"{'storage':10} {'MB':>8} {'MB/min':>8} {'F1':>6} {'seg s':>7} {'cpu s':>7} {'marker err median/p95/max px':>30}"
+    )
     for images, r in rows.items():
         m = r.get("marker_error")
         err = f"{m['median_px']:.3f}/{m['p95_px']:.3f}/{m['max_px']:.2f}" if m else "-"
         print(
-            f"{images:10} {r['size_mb']:8.1f} {r['mb_per_min']:8.1f} {r['event_f1']:6.3f} {r['segment_s']:7.2f} {err:>30}"
+            f"{images:10} {r['size_mb']:8.1f} {r['mb_per_min']:8.1f} {r['event_f1']:6.3f} {r['segment_s']:7.2f} {r['segment_cpu_s']:7.2f} {err:>30}"
         )
     RESULTS.parent.mkdir(exist_ok=True)
     RESULTS.write_text(json.dumps({"task": TASK, "seed": SEED, "duration_s": duration_min * 60, "repeats": args.repeats,
                                    "machine": platform.platform(), "cpus": os.cpu_count(),
-                                   "load_average": os.getloadavg(), "storages": rows}, indent=2))  # fmt: skip
+                                   "load_average_1_5_15_min": os.getloadavg(), "storages": rows}, indent=2))  # fmt: skip
     print(f"wrote {RESULTS}")
 
 

@@ -76,3 +76,39 @@ def test_the_core_names_no_registered_task():
             if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in names:
                 offenders.append(f"{path.relative_to(PACKAGE)}:{node.lineno} names the task '{node.value}'")
     assert not offenders, "\n".join(offenders)
+
+
+def _lemmo_packages(path: Path) -> set[str]:
+    """The lemmo packages a module imports ('lemmo.scene', 'lemmo.errors', 'lemmo' for the package itself)."""
+    return {".".join(name.split(".")[:2]) for name in _imports(path) if name == "lemmo" or name.startswith("lemmo.")}
+
+
+def test_the_demonstration_format_depends_on_no_stage():
+    """Recordings are read and written below every stage; video coding and bag conversion live there too."""
+    allowed = {"lemmo", "lemmo.demonstration", "lemmo.errors", "lemmo.utils", "lemmo.scene", "lemmo.__version__"}
+    offenders = [
+        f"{path.relative_to(PACKAGE)} imports {sorted(_lemmo_packages(path) - allowed)}"
+        for path in (PACKAGE / "demonstration").rglob("*.py")
+        if _lemmo_packages(path) - allowed
+    ]
+    assert not offenders, "\n".join(offenders)
+
+
+def test_interchange_formats_are_used_only_by_the_command_line():
+    """lemmo.interop (LeRobot data sets) sits above the format and the tactile stage; only the CLI reaches it."""
+    offenders = []
+    for path in PACKAGE.rglob("*.py"):
+        top = path.relative_to(PACKAGE).parts[0]
+        if top not in ("interop", "cli") and "lemmo.interop" in _lemmo_packages(path):
+            offenders.append(f"{path.relative_to(PACKAGE)} imports lemmo.interop")
+    for path in (PACKAGE / "interop").rglob("*.py"):
+        below = _lemmo_packages(path) - {
+            "lemmo.interop",
+            "lemmo.demonstration",
+            "lemmo.tactile",
+            "lemmo.errors",
+            "lemmo.utils",
+        }
+        if below:
+            offenders.append(f"{path.relative_to(PACKAGE)} imports {sorted(below)}")
+    assert not offenders, "\n".join(offenders)

@@ -72,13 +72,15 @@ def test_any_frame_is_found_exactly_by_index_or_time(files):
         np.testing.assert_array_equal(stream.frames[40:3:-9], in_order[40:3:-9])
 
 
-def test_a_reader_that_iterates_holds_at_most_two_groups_decoded(files):
-    _, paths = files
-    with load(paths["video"]) as back:
-        frames = back.tactile["leader/left"].frames
-        for start in range(0, FRAMES, 8):
-            frames[start : start + 8]
-            assert frames.frames_held <= 2 * GOP_FRAMES
+def test_a_reader_that_iterates_holds_at_most_five_groups_decoded(tmp_path):
+    n = 12 * GOP_FRAMES
+    demo = Demonstration(meta=DemonstrationMeta(task="cable"))
+    demo.add(CameraStream("top", np.arange(n) / 25.0, frames=_scene_frames(n, 16, 24)))
+    with load(save(demo, tmp_path / "long.h5", images="video")) as back:
+        frames = back.cameras["top"].frames
+        for start in range(0, n, 64):
+            frames[start : start + 64]
+            assert frames.frames_held <= 5 * GOP_FRAMES < n
 
 
 def test_files_with_video_say_version_2_and_raw_files_stay_version_1(files):
@@ -118,7 +120,10 @@ def _empty(grp):
 @pytest.mark.parametrize(
     "damage, problem",
     [
-        (_garble_first_packet, r"/camera/top/frames/packets: frame 0 cannot be decoded as h264"),
+        (
+            _garble_first_packet,
+            r"/camera/top/frames/packets: frames 0-24 \(a group of pictures\) cannot be decoded as h264",
+        ),
         (_empty, r"/camera/top/frames/packets: empty stream: expected at least one encoded frame"),
         (lambda g: g.attrs.__setitem__("codec", "vp9"), r"/camera/top/frames \(attribute 'codec'\): expected one of"),
         (lambda g: g["keyframe"].__setitem__(0, False), r"/camera/top/frames/keyframe: frame 0 is not a keyframe"),

@@ -9,12 +9,14 @@ every `GOP_FRAMES` frames. Lossless as an option: FFV1, every frame a keyframe, 
 from __future__ import annotations
 
 from collections import OrderedDict
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
 from typing import Literal
 
 import av
+import cv2
 import h5py
 import numpy as np
 
@@ -27,7 +29,10 @@ KEYFRAMES = "keyframe"  # (N,) bool: decoding may start at frame i
 GOP_FRAMES = 25  # frames per group of pictures: seeking decodes at most 24 frames it does not return
 X264_CRF = 23  # x264's own default quality
 X264_PRESET = "veryfast"
-_CACHED_GROUPS = 2  # decoded groups kept per stream: a reader that iterates decodes each group once
+X264_TUNE = "fastdecode"  # decoding is what `lemmo segment` waits for; see docs/formats.md for what it costs
+_CACHED_GROUPS = (
+    4  # decoded groups kept per stream: a reader that iterates in chunks of up to 3 groups decodes each once
+)
 _DECODERS = {"libx264": "h264", "ffv1": "ffv1"}  # encoder -> the decoder of its bit stream
 
 
@@ -57,9 +62,8 @@ def video_format(storage: ImageStorage, sample_shape: tuple[int, ...]) -> VideoF
     # 4-6 levels), YUV keeps it within a level. 4:2:0 needs even sides.
     pix_fmt = "yuv420p" if even else "yuv444p"
     params = f"keyint={GOP_FRAMES}:min-keyint={GOP_FRAMES}:scenecut=0:bframes=0"
-    return VideoFormat(
-        "libx264", pix_fmt, {"crf": str(X264_CRF), "preset": X264_PRESET, "x264-params": params}, lossless=False
-    )
+    options = {"crf": str(X264_CRF), "preset": X264_PRESET, "tune": X264_TUNE, "x264-params": params}
+    return VideoFormat("libx264", pix_fmt, options, lossless=False)
 
 
 def _input_format(sample_shape: tuple[int, ...]) -> str:
@@ -144,11 +148,15 @@ class VideoFrames:
         self.group_starts = np.flatnonzero(keyframes)
         self.shape = (count, height, width) if self.channels == 1 else (count, height, width, 3)
         self._groups: OrderedDict[int, np.ndarray] = OrderedDict()
+        self._pending: dict[int, Future] = {}  # the next group, decoding on the worker
+        self._worker: ThreadPoolExecutor | None = None
 
     @property
     def frames_held(self) -> int:
-        """How many decoded frames are held in memory now (at most `_CACHED_GROUPS` groups)."""
-        return sum(len(g) for g in self._groups.values())
+        """How many decoded frames are held in memory now (at most `_CACHED_GROUPS` groups and the next one)."""
+        return sum(len(g) for g in self._groups.values()) + sum(
+            len(p.result()) for p in self._pending.values() if p.done() and p.exception() is None
+        )
 
     @property
     def ndim(self) -> int:
@@ -169,7 +177,10 @@ class VideoFrames:
             start = self._group_start(i)
             return self._group(start)[i - start]
         if isinstance(index, slice):
-            indices = range(*index.indices(len(self)))
+            start, stop, step = index.indices(len(self))
+            if step == 1:
+                return self._range(start, max(start, stop))
+            indices = range(start, stop, step)
         else:
             indices = [int(i) + (len(self) if i < 0 else 0) for i in np.asarray(index).reshape(-1)]
         out = np.empty((len(indices), *self.shape[1:]), dtype=np.uint8)
@@ -177,39 +188,72 @@ class VideoFrames:
             out[j] = self[i]
         return out
 
+    def _range(self, start: int, stop: int) -> np.ndarray:
+        """Frames start..stop-1, copied out of the groups that hold them."""
+        out = np.empty((stop - start, *self.shape[1:]), dtype=np.uint8)
+        i = start
+        while i < stop:
+            first = self._group_start(i)
+            group = self._group(first)
+            n = min(stop, first + len(group)) - i
+            out[i - start : i - start + n] = group[i - first : i - first + n]
+            i += n
+        return out
+
     def _group_start(self, i: int) -> int:
         return int(self.group_starts[np.searchsorted(self.group_starts, i, side="right") - 1])
 
+    def _group_stop(self, start: int) -> int:
+        nxt = np.searchsorted(self.group_starts, start, side="right")
+        return int(self.group_starts[nxt]) if nxt < len(self.group_starts) else len(self)
+
     def _group(self, start: int) -> np.ndarray:
+        """The decoded group from keyframe `start`; the next group is then decoded on a worker thread (FFmpeg and
+        OpenCV release the interpreter lock), so a reader that iterates analyses one group while the next decodes."""
         if start in self._groups:
             self._groups.move_to_end(start)
-            return self._groups[start]
-        nxt = np.searchsorted(self.group_starts, start, side="right")
-        stop = int(self.group_starts[nxt]) if nxt < len(self.group_starts) else len(self)
-        frames = self._decode(start, stop)
-        self._groups[start] = frames
-        while len(self._groups) > _CACHED_GROUPS:
-            self._groups.popitem(last=False)
+            frames = self._groups[start]
+        else:
+            pending = self._pending.pop(start, None)
+            frames = pending.result() if pending is not None else self._decode(start, self._group_stop(start))
+            self._groups[start] = frames
+            while len(self._groups) > _CACHED_GROUPS:
+                self._groups.popitem(last=False)
+        nxt = self._group_stop(start)
+        if nxt < len(self) and nxt not in self._groups and nxt not in self._pending:
+            if self._worker is None:
+                self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="lemmo-video")
+            self._pending = {nxt: self._worker.submit(self._decode, nxt, self._group_stop(nxt))}
         return frames
 
+    def _image(self, frame: av.VideoFrame) -> np.ndarray:
+        """A decoded picture as uint8 grey or RGB. 4:2:0 to RGB goes through OpenCV's conversion, faster than
+        FFmpeg's here (0.66 against 0.75-0.92 ms a 320 x 240 frame, decoding included) and as close to the original."""
+        if frame.format.name == "yuv420p" and self.channels == 3:
+            return cv2.cvtColor(frame.to_ndarray(), cv2.COLOR_YUV2RGB_I420)
+        return frame.reformat(format="gray" if self.channels == 1 else "rgb24").to_ndarray()
+
     def _decode(self, start: int, stop: int) -> np.ndarray:
-        out_format = "gray" if self.channels == 1 else "rgb24"
         decoded: list[np.ndarray] = []
         i = start
         try:
             codec = av.CodecContext.create(self.codec, "r")
             codec.width, codec.height = self.shape[2], self.shape[1]  # FFV1 takes the size from outside its bit stream
+            codec.thread_type = "AUTO"  # a group is decoded to its end anyway, so frame threads cost no latency
             if self.extradata:
                 codec.extradata = self.extradata
-            for i in range(start, stop):
-                data = bytes(np.asarray(self.packets[i], dtype=np.uint8))
+            for i, packet in enumerate(self.packets[start:stop], start):
+                data = packet.tobytes()
                 if not data:
                     raise DemonstrationError(self.file_path, f"{self.where}/{PACKETS}", f"frame {i} is empty")
-                decoded += [f.to_ndarray(format=out_format) for f in codec.decode(av.Packet(data))]
-            decoded += [f.to_ndarray(format=out_format) for f in codec.decode(None)]
+                decoded += [self._image(f) for f in codec.decode(av.Packet(data))]
+            decoded += [self._image(f) for f in codec.decode(None)]
         except (av.FFmpegError, ValueError) as err:
             raise DemonstrationError(
-                self.file_path, f"{self.where}/{PACKETS}", f"frame {i} cannot be decoded as {self.codec}: {err}"
+                self.file_path,
+                f"{self.where}/{PACKETS}",
+                f"frames {start}-{stop - 1} (a group of pictures) cannot be decoded as {self.codec}, "
+                f"stopped at frame {i}: {err}",
             ) from None
         if len(decoded) != stop - start:
             raise DemonstrationError(
@@ -217,14 +261,13 @@ class VideoFrames:
                 f"{self.where}/{PACKETS}",
                 f"frames {start}-{stop - 1} decoded to {len(decoded)} images as {self.codec}, expected {stop - start}",
             )
-        frames = np.stack(decoded)
-        if frames.shape[1:] != self.shape[1:]:
+        if any(image.shape != self.shape[1:] for image in decoded):
             raise DemonstrationError(
                 self.file_path,
                 f"{self.where}/{PACKETS}",
-                f"decoded frames are {frames.shape[1:]}, the attributes say {self.shape[1:]}",
+                f"decoded frames are {decoded[0].shape}, the attributes say {self.shape[1:]}",
             )
-        return frames
+        return np.stack(decoded)
 
 
 def open_video(file_path: Path | str, grp: h5py.Group, count: int) -> VideoFrames:
