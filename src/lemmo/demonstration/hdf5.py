@@ -213,7 +213,7 @@ class DemonstrationWriter:
     ...     w.append("camera/top", t_s, frames=image)
 
     If the block raises, nothing appears under the final name. `images` says how image streams are stored: 'raw'
-    (default: frame arrays, exact), 'video' (H.264, lossy, about a fiftieth of the size) or 'lossless' (FFV1, exact);
+    (default: frame arrays, exact), 'video' (H.264, lossy, small) or 'lossless' (FFV1, exact);
     see `lemmo.demonstration.video`. Raw frames are compressed with `image_compression`: 'lzf' (default: ~100 MB/s,
     read by h5py everywhere), 'gzip' (slower, read by every HDF5 tool) or 'none'. A raw stream whose first frame does
     not compress (`compresses`: sensor noise, as in the simulated tactile images, which lzf shrank by 2 % at 3.6 ms a

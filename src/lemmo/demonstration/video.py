@@ -227,8 +227,7 @@ class VideoFrames:
         return frames
 
     def _image(self, frame: av.VideoFrame) -> np.ndarray:
-        """A decoded picture as uint8 grey or RGB. 4:2:0 to RGB goes through OpenCV's conversion, faster than
-        FFmpeg's here (0.66 against 0.75-0.92 ms a 320 x 240 frame, decoding included) and as close to the original."""
+        """A decoded picture as uint8 grey or RGB (4:2:0 to RGB by OpenCV, faster than FFmpeg's conversion)."""
         if frame.format.name == "yuv420p" and self.channels == 3:
             return cv2.cvtColor(frame.to_ndarray(), cv2.COLOR_YUV2RGB_I420)
         return frame.reformat(format="gray" if self.channels == 1 else "rgb24").to_ndarray()
