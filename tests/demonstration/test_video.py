@@ -135,3 +135,14 @@ def test_a_video_that_cannot_be_decoded_is_named(files, tmp_path, damage, proble
     path = _damaged(paths["video"], tmp_path, damage)
     with pytest.raises(DemonstrationError, match=rf"damaged\.h5: {problem}"):
         load(path)
+
+
+def test_a_summary_counts_the_encoded_frames_and_names_the_codec(files):
+    from lemmo.demonstration.summary import summarize
+
+    _, paths = files
+    stream = next(s for s in summarize(paths["video"]).streams if s.path == "camera/top")
+    with h5py.File(paths["video"], "r") as h5:
+        encoded = sum(len(p) for p in h5["camera/top/frames/packets"][()])
+    assert stream.stored_bytes > encoded > 0
+    assert stream.fields["frames"] == {"shape": [48, 64, 3], "dtype": "uint8", "codec": "h264"}

@@ -41,6 +41,8 @@ class DemonstrationSummary(BaseModel):
 def _stored_bytes(ds) -> int:
     if isinstance(ds, h5py.Group):  # a video-coded image field: its packets and keyframe flags
         return sum(_stored_bytes(item) for item in ds.values())
+    if isinstance(ds, h5py.Dataset) and h5py.check_vlen_dtype(ds.dtype) is not None:  # data in the file's heap
+        return int(ds.id.get_storage_size()) + sum(len(packet) for packet in ds[()])
     return int(ds.id.get_storage_size()) if isinstance(ds, h5py.Dataset) else int(np.asarray(ds).nbytes)
 
 
