@@ -62,7 +62,9 @@ def video_format(storage: ImageStorage, sample_shape: tuple[int, ...]) -> VideoF
     # 4-6 levels), YUV keeps it within a level. 4:2:0 needs even sides.
     pix_fmt = "yuv420p" if even else "yuv444p"
     params = f"keyint={GOP_FRAMES}:min-keyint={GOP_FRAMES}:scenecut=0:bframes=0"
-    options = {"crf": str(X264_CRF), "preset": X264_PRESET, "tune": X264_TUNE, "x264-params": params}
+    # One thread per encoder: a recording runs one encoder per image stream beside the simulator, and x264's own
+    # threads only added CPU time there.
+    options = {"crf": str(X264_CRF), "preset": X264_PRESET, "tune": X264_TUNE, "threads": "1", "x264-params": params}
     return VideoFormat("libx264", pix_fmt, options, lossless=False)
 
 
