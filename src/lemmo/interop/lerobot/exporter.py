@@ -198,12 +198,20 @@ def _write(demo: Demonstration, root: Path, fps: float, seg: Segmentation | None
     pq.write_table(_tasks_table(task), root / layout.TASKS)
     _write_episode(root, n, fps, task, videos)
     info = {
-        "codebase_version": layout.CODEBASE_VERSION, "robot_type": "+".join(demo.meta.robots) or None,
-        "total_episodes": 1, "total_frames": n, "total_tasks": 1, "chunks_size": layout.CHUNKS_SIZE,
-        "data_files_size_in_mb": layout.DATA_FILES_SIZE_MB, "video_files_size_in_mb": layout.VIDEO_FILES_SIZE_MB,
-        "fps": int(fps) if fps.is_integer() else fps, "splits": {"train": "0:1"},  # lerobot's fps is an int "data_path": layout.DATA_PATH,
-        "video_path": layout.VIDEO_PATH if videos else None, "features": features,
-    }  # fmt: skip
+        "codebase_version": layout.CODEBASE_VERSION,
+        "robot_type": "+".join(demo.meta.robots) or None,
+        "total_episodes": 1,
+        "total_frames": n,
+        "total_tasks": 1,
+        "chunks_size": layout.CHUNKS_SIZE,
+        "data_files_size_in_mb": layout.DATA_FILES_SIZE_MB,
+        "video_files_size_in_mb": layout.VIDEO_FILES_SIZE_MB,
+        "fps": int(fps) if fps.is_integer() else fps,
+        "splits": {"train": "0:1"},
+        "data_path": layout.DATA_PATH,
+        "video_path": layout.VIDEO_PATH if videos else None,
+        "features": features,
+    }  # fmt: skip; lerobot's fps is an int
     (root / layout.INFO).write_text(json.dumps(info, indent=2), encoding="utf-8")
     (root / layout.STATS).write_text(json.dumps(stats, indent=2), encoding="utf-8")
     lemmo_meta = {"t_start_s": t0, "meta": demo.meta.model_dump(mode="json")}

@@ -105,7 +105,10 @@ def import_lerobot(
         if entry.feature not in features:
             raise LeRobotError(info_path, f"features: no feature '{entry.feature}' (mapped to {path}); "
                                           f"features: {sorted(features)}")  # fmt: skip
-        is_video = features[entry.feature]["dtype"] in ("video", "image")
+        if features[entry.feature]["dtype"] == "image":
+            raise LeRobotError(info_path, f"features.{entry.feature}: an image feature (PNG frames); this lemmo "
+                                          "reads camera and tactile streams from video features")  # fmt: skip
+        is_video = features[entry.feature]["dtype"] == "video"
         if is_video != (stream_type(path) in (CameraStream, TactileStream)):
             raise LeRobotError(info_path, f"features.{entry.feature}: a {features[entry.feature]['dtype']} feature "
                                           f"cannot become {path}")  # fmt: skip
@@ -126,8 +129,11 @@ def import_lerobot(
     exported = root / layout.LEMMO_META
     t0, meta = 0.0, None
     if exported.is_file():
-        record = json.loads(exported.read_text(encoding="utf-8"))
-        t0, meta = float(record["t_start_s"]), DemonstrationMeta.model_validate(record["meta"])
+        try:
+            record = json.loads(exported.read_text(encoding="utf-8"))
+            t0, meta = float(record["t_start_s"]), DemonstrationMeta.model_validate(record["meta"])
+        except (ValueError, KeyError, TypeError) as err:  # ValidationError is a ValueError
+            raise LeRobotError(exported, f"expected lemmo's meta record and t_start_s: {err}") from None
     t_s = t0 + np.asarray(table["timestamp"].to_numpy(), dtype=np.float64)
     meta = _meta(meta, plan, row, fps)
     with DemonstrationWriter(out, meta, images=images) as writer:
