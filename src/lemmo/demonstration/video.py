@@ -2,8 +2,9 @@
 pictures at a time, so frame *i* (or the frame shown at time *t*) is found exactly and a reader that iterates holds
 only a few frames decoded.
 
-Lossy by default: H.264 (libx264, x264's default quality, no B-frames, so packets are in frame order), a keyframe
-every `GOP_FRAMES` frames. Lossless as an option: FFV1, every frame a keyframe, bit-exact. Layout: docs/formats.md.
+'video' (what `lemmo record` writes): H.264 (libx264, x264's default quality, no B-frames, so packets are in frame
+order), a keyframe every `GOP_FRAMES` frames. 'lossless': FFV1, every frame a keyframe, bit-exact. Layout and
+measurements: docs/formats.md.
 """
 
 from __future__ import annotations
