@@ -153,10 +153,7 @@ class MarkerTracker:
     """Follows the reference markers through a sequence of frames of one sensor (call `track` in time order)."""
 
     def __init__(self, reference: np.ndarray, params: MarkerParams = MarkerParams(), where: str = "reference"):
-        self.params = params
-        self.where = where
         gray = to_gray(reference, f"{where}: reference")
-        self.shape = gray.shape
         issue = _frame_issue(gray, params)
         if issue:
             raise TactileError(f"{where}: reference", f"the no-contact image is {issue}; expected a marker image")
@@ -167,12 +164,40 @@ class MarkerTracker:
             )
         area = float(np.median(blobs.areas_px))
         marker = (blobs.areas_px >= 0.3 * area) & (blobs.areas_px <= params.merge_area_factor * area)
-        self.reference_px = blobs.centroids_px[marker]
-        self.marker_area_px = float(np.median(blobs.areas_px[marker]))
+        reference_px = blobs.centroids_px[marker]
+        self._setup(gray.shape, reference_px, reference_px, float(np.median(blobs.areas_px[marker])), params, where)
+
+    @classmethod
+    def from_positions(
+        cls,
+        shape: tuple[int, int],
+        reference_px: np.ndarray,
+        start_px: np.ndarray,
+        marker_area_px: float,
+        params: MarkerParams = MarkerParams(),
+        where: str = "reference",
+        counted: np.ndarray | None = None,
+    ) -> MarkerTracker:
+        """A tracker of markers whose reference positions are given (e.g. an undeformed lattice estimated from a
+        frame in contact) rather than measured on a no-contact image. `start_px` (NaN: unseen) is where they are
+        in the frame before the first tracked one; `counted` (default all) are the markers whose share found
+        decides whether a frame has lost its markers (markers expected just outside the image are not)."""
+        tracker = cls.__new__(cls)
+        tracker._setup(shape, reference_px, start_px, marker_area_px, params, where, counted)
+        return tracker
+
+    def _setup(self, shape, reference_px, start_px, marker_area_px, params, where, counted=None) -> None:
+        self.params = params
+        self.where = where
+        self.shape = tuple(shape)
+        self.reference_px = np.asarray(reference_px, dtype=np.float64)
+        self.marker_area_px = marker_area_px
+        self.counted = np.ones(len(self.reference_px), bool) if counted is None else np.asarray(counted, bool)
         d2 = np.sum((self.reference_px[:, None] - self.reference_px[None]) ** 2, axis=2)
         np.fill_diagonal(d2, np.inf)
         self.pitch_px = float(np.median(np.sqrt(d2.min(axis=1))))
-        self._last = self.reference_px.copy()
+        start = np.asarray(start_px, dtype=np.float64)
+        self._last = np.where(np.isfinite(start), start, self.reference_px)
         self._velocity = np.zeros_like(self.reference_px)
 
     def track(self, frame: np.ndarray, where: str = "frame") -> tuple[np.ndarray, str]:
@@ -182,7 +207,7 @@ class MarkerTracker:
 
     def track_many(self, frames: Sequence[np.ndarray], wheres: Sequence[str]) -> tuple[np.ndarray, list[str]]:
         """`track` over consecutive frames: (n, M, 2) positions and n issues. Blob geometry is computed in one go."""
-        issues, contours = [], []
+        issues, contours, grays = [], [], []
         for frame, where in zip(frames, wheres):
             gray = to_gray(frame, where)
             if gray.shape != self.shape:
@@ -191,27 +216,28 @@ class MarkerTracker:
             issue = _frame_issue(gray, self.params)
             issues.append(issue)
             contours.append(() if issue else _contours(gray, self.params))
+            grays.append(gray)
         positions = np.full((len(issues), len(self.reference_px), 2), np.nan)
         for k, blobs in enumerate(_blobs_from_contours(contours, self.params)):
             if not issues[k]:
-                positions[k], issues[k] = self._follow(blobs)
+                positions[k], issues[k] = self._follow(blobs, grays[k])
         return positions, issues
 
-    def _follow(self, blobs: Blobs) -> tuple[np.ndarray, str]:
-        """Match the blobs of the next good frame to the markers and update the motion model."""
+    def _follow(self, blobs: Blobs, gray: np.ndarray) -> tuple[np.ndarray, str]:
+        """Match the blobs of the next good frame (`gray`) to the markers and update the motion model."""
         gate = self.params.gate_fraction * self.pitch_px
         merged = self.params.merge_area_factor * self.marker_area_px
-        positions = _match(self._predict(), blobs, gate, merged)
+        positions = _match(self._predict(gray), blobs, gate, merged)
         found = np.isfinite(positions[:, 0])
-        n_found = int(found.sum())
-        if n_found < 0.9 * len(found):  # after a jump or a gap the markers may be nearer to where they rest
+        n_found, n_counted = int(found[self.counted].sum()), int(self.counted.sum())
+        if n_found < 0.9 * n_counted:  # after a jump or a gap the markers may be nearer to where they rest
             at_rest = _match(self.reference_px, blobs, gate, merged)
-            if np.isfinite(at_rest[:, 0]).sum() > n_found:
+            if np.isfinite(at_rest[self.counted, 0]).sum() > n_found:
                 positions, found = at_rest, np.isfinite(at_rest[:, 0])
-                n_found = int(found.sum())
-        if n_found < self.params.min_tracked_fraction * len(found):
+                n_found = int(found[self.counted].sum())
+        if n_found < self.params.min_tracked_fraction * n_counted:
             return np.full_like(positions, np.nan), "markers lost"
-        if n_found == len(found):
+        if found.all():
             self._velocity = positions - self._last
             self._last = positions.copy()
         else:
@@ -222,8 +248,8 @@ class MarkerTracker:
             self._last[~found] = self.reference_px[~found] + common_shift  # unseen markers follow the others
         return positions, ""
 
-    def _predict(self) -> np.ndarray:
-        """Where each marker should be in the next frame: last position plus last velocity."""
+    def _predict(self, gray: np.ndarray) -> np.ndarray:
+        """Where each marker should be in the next frame (`gray`): last position plus last velocity."""
         return self._last + self._velocity
 
 
