@@ -98,6 +98,61 @@ def patterns(
         console.print(table)
 
 
+_CLIP_HELP = "A video (any OpenCV or PyAV reads) or FILE.h5:tactile/<robot>/<finger>."
+_NO_REFERENCE_HELP = (
+    "The clip starts in contact: estimate the undeformed marker lattice from its first frame instead of taking "
+    "that frame (or the recorded no-contact image) as the reference."
+)
+
+
+@app.command("track")
+def track(
+    clip: str = typer.Argument(..., help=_CLIP_HELP),
+    json_out: Path | None = typer.Option(None, "--json", help="Write every frame's markers (JSON) here."),
+    no_reference: bool = typer.Option(False, "--no-reference", help=_NO_REFERENCE_HELP),
+) -> None:
+    """Marker positions in every frame of a real clip: rest and current position of each marker found."""
+    from lemmo.tactile.clip import open_clip, track_clip, tracked_clip
+    from lemmo.tactile.realclip import Reference
+    from lemmo.utils.atomic import write_text_atomic
+
+    with open_clip(clip) as opened:
+        result = track_clip(opened, Reference.LATTICE if no_reference else Reference.AT_REST)
+        tracked = tracked_clip(opened, result)
+    found = result.field.tracked[:, result.seen_first].sum(1)
+    console.print(f"{clip}: {len(tracked.frames)} frames at {tracked.fps:g} fps, {tracked.width_px}x"
+                  f"{tracked.height_px} px; grid {result.rows} x {result.cols} (rows x columns); markers found per "
+                  f"frame {found.min()}-{found.max()} of {int(result.seen_first.sum())}")  # fmt: skip
+    if json_out is not None:
+        write_text_atomic(json_out, tracked.model_dump_json())
+        console.print(f"wrote {json_out}")
+
+
+@app.command("classify")
+def classify(
+    clip: str = typer.Argument(..., help=_CLIP_HELP),
+    json_out: Path | None = typer.Option(None, "--json", help="Write the runs and the dominant pattern (JSON) here."),
+    no_reference: bool = typer.Option(False, "--no-reference", help=_NO_REFERENCE_HELP),
+    window: bool = typer.Option(False, "--window", help="Classify the whole clip as one window (a short clip)."),
+) -> None:
+    """Patterns of a real clip (no_contact, sourcing, sinking, uniform_flow, twisted_flow) over time."""
+    from lemmo.tactile.clip import classify_track, open_clip, track_clip
+    from lemmo.tactile.realclip import Reference
+    from lemmo.utils.atomic import write_text_atomic
+
+    with open_clip(clip) as opened:
+        result = classify_track(track_clip(opened, Reference.LATTICE if no_reference else Reference.AT_REST), window)
+    table = Table(title=f"{clip}: dominant pattern {result.pattern.value}", pad_edge=False)
+    for col in ("from s", "to s", "pattern"):
+        table.add_column(col, justify="left" if col == "pattern" else "right", no_wrap=True)
+    for run in result.runs:
+        table.add_row(f"{run.start_s:.3f}", f"{run.end_s:.3f}", run.pattern.value)
+    console.print(table)
+    if json_out is not None:
+        write_text_atomic(json_out, result.model_dump_json())
+        console.print(f"wrote {json_out}")
+
+
 @app.command("dataset")
 def dataset(
     out: Path = typer.Argument(..., help="Data set file to write (.npz)."),

@@ -105,10 +105,14 @@ def detect_grid(centroids_px: np.ndarray, where: str, tolerance: float = 0.3) ->
                 step_col_px=col_step, step_row_px=row_step)  # fmt: skip
 
 
+LATTICE_DEGREE = 2
+
+
 def _design(index: np.ndarray) -> np.ndarray:
-    """Degree-2 polynomial terms of (row, column)."""
+    """Polynomial terms of (row, column) up to LATTICE_DEGREE."""
     r, c = index[:, 0].astype(np.float64), index[:, 1].astype(np.float64)
-    return np.stack([np.ones_like(r), c, r, c * c, c * r, r * r], 1)
+    terms = [np.ones_like(r), c, r, c * c, c * r, r * r]
+    return np.stack(terms[: 3 if LATTICE_DEGREE == 1 else 6], 1)
 
 
 @dataclass(frozen=True)

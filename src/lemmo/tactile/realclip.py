@@ -35,7 +35,7 @@ CHUNK_FRAMES = 64  # frames read (and cleaned) at a time from a lazily stored st
 class Reference(str, Enum):
     """Where the markers' rest positions come from."""
 
-    FIRST_FRAME = "first_frame"  # the clip starts without contact: its first frame is at rest
+    AT_REST = "at_rest"  # the recorded no-contact image, else the first frame (the clip starts without contact)
     LATTICE = "lattice"  # the clip starts in contact: the undeformed lattice estimated from its first frame
 
 
@@ -49,7 +49,15 @@ class RealTrack:
     rows: int  # the grid found in the first frame
     cols: int
     lattice: Lattice
+    reference: Reference
     drawn_fraction: float  # mean share of pixels an overlay covered (0 for raw frames)
+
+    def seen_field(self) -> MarkerField:
+        """The field of the markers the reference showed (the ring outside the image left out): what the patterns
+        are measured on, since an entering marker's rest position is extrapolated, not seen."""
+        f, seen = self.field, self.seen_first
+        return MarkerField(f.t_s, f.reference_px[seen], f.pitch_px, f.displacement_px[:, seen], f.frame_issue,
+                           f.image_size_px)  # fmt: skip
 
 
 class FlowMarkerTracker(MarkerTracker):
@@ -92,7 +100,7 @@ def _grid_nodes(
     (M, 2) lattice positions, the grid, the lattice and the markers' median area."""
     issue = _frame_issue(gray, params)
     if issue:
-        raise TactileError(where, f"the first frame is {issue}; expected an image of the gel's markers")
+        raise TactileError(where, f"the image is {issue}; expected an image of the gel's markers")
     blobs = detect_blobs(gray, params)
     if len(blobs.areas_px):
         area = float(np.median(blobs.areas_px))
@@ -121,11 +129,16 @@ def _grid_nodes(
 def track_real(
     t_s: np.ndarray,
     frames: Sequence[np.ndarray] | np.ndarray,
-    reference: Reference = Reference.FIRST_FRAME,
+    reference: Reference = Reference.AT_REST,
     params: MarkerParams = REAL_MARKER_PARAMS,
     where: str = "clip",
+    reference_image: np.ndarray | None = None,
 ) -> RealTrack:
-    """The marker field of a real clip (frames (N, H, W[, 3]) uint8, RGB; an array or a lazily read dataset)."""
+    """The marker field of a real clip (frames (N, H, W[, 3]) uint8, RGB; an array or a lazily read dataset).
+
+    The grid is found in `reference_image` (a recorded no-contact image) where given, else in the first frame; with
+    `Reference.LATTICE` the rest positions are the lattice fitted to it instead of its markers' positions.
+    """
     t_s = np.asarray(t_s, dtype=np.float64)
     if len(t_s) != len(frames):
         raise TactileError(f"{where}: t_s", f"{len(t_s)} times for {len(frames)} frames, expected one per frame")
@@ -133,8 +146,9 @@ def track_real(
         raise TactileError(where, "no frames, expected a clip of marker images")
     if len(t_s) > 1 and not np.all(np.diff(t_s) > 0):
         raise TactileError(f"{where}: t_s", "times must be strictly increasing")
-    first, _ = clean_gray(frames[0], f"{where}: frame 0")
-    index, seen, at_rest, grid, lattice, area = _grid_nodes(first, params, f"{where}: frame 0")
+    origin = "frame 0" if reference_image is None else "reference"
+    first, _ = clean_gray(frames[0] if reference_image is None else reference_image, f"{where}: {origin}")
+    index, seen, at_rest, grid, lattice, area = _grid_nodes(first, params, f"{where}: {origin}")
     seen_first = np.isfinite(seen[:, 0])
     if reference is Reference.LATTICE:
         reference_px = at_rest
@@ -162,12 +176,4 @@ def track_real(
     height, width = first.shape
     field = MarkerField(t_s, reference_px, tracker.pitch_px, displacement, issues, (width, height))
     return RealTrack(field=field, index=index, seen_first=seen_first, rows=grid.rows, cols=grid.cols,
-                     lattice=lattice, drawn_fraction=float(np.mean(drawn)))  # fmt: skip
-
-
-def frame_markers(track: RealTrack, frame: int) -> list[list[float]]:
-    """[[x0, y0, x, y], ...] of the markers found in `frame`: reference and current position, px."""
-    field = track.field
-    found = field.tracked[frame] & field.frame_ok[frame]
-    now = field.reference_px[found] + field.displacement_px[frame, found]
-    return np.concatenate([field.reference_px[found], now], axis=1).round(3).tolist()
+                     lattice=lattice, reference=reference, drawn_fraction=float(np.mean(drawn)))  # fmt: skip
