@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections import namedtuple
+from pathlib import Path
 
 import pytest
 
@@ -42,3 +43,14 @@ def cable_pair():
 @pytest.fixture(scope="session")
 def cap_pair():
     return two_fingers("twist", seed=31)
+
+
+REAL_GELSIGHT = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "real" / "gelsight-mini"
+
+
+@pytest.fixture(scope="session")
+def real_gelsight() -> Path:
+    """The real GelSight Mini clips (videos and reference marker positions) of ../shared; skips where absent."""
+    if not REAL_GELSIGHT.is_dir():
+        pytest.skip(f"real GelSight Mini data absent: {REAL_GELSIGHT} (../shared next to the repository)")
+    return REAL_GELSIGHT

@@ -106,6 +106,9 @@ def detect_grid(centroids_px: np.ndarray, where: str, tolerance: float = 0.3) ->
 
 
 LATTICE_DEGREE = 2
+TUKEY_C = 3.0  # Tukey's biweight cut-off, in robust standard deviations of the residual: a hard one, since a
+# contact's markers move by a few px, not by many standard deviations
+PRINT_TOLERANCE = 0.03  # the least residual scale, as a fraction of the pitch (markers are printed to about 1 px)
 
 
 def _design(index: np.ndarray) -> np.ndarray:
@@ -131,8 +134,8 @@ class Lattice:
 def fit_lattice(points_px: np.ndarray, index: np.ndarray, pitch_px: float, iterations: int = 20) -> Lattice:
     """Robust fit of the undeformed lattice to markers at `points_px` (K, 2) with grid indices `index` (K, 2).
 
-    Tukey's biweight with a scale of 4.685 x the median absolute residual (at least 0.05 pitch, the printing
-    tolerance), so that markers moved by a contact, which lie off the smooth lattice, get no weight.
+    Tukey's biweight cut off at TUKEY_C robust standard deviations of the residual (at least PRINT_TOLERANCE x
+    pitch), so that markers moved by a contact, which lie off the smooth lattice, get no weight.
     """
     design = _design(index)
     weight = np.ones(len(points_px))
@@ -140,7 +143,7 @@ def fit_lattice(points_px: np.ndarray, index: np.ndarray, pitch_px: float, itera
         sw = np.sqrt(weight)[:, None]
         coefficients = np.linalg.lstsq(design * sw, points_px * sw, rcond=None)[0]
         residual = np.linalg.norm(points_px - design @ coefficients, axis=1)
-        scale = 4.685 * max(1.4826 * float(np.median(residual)), 0.05 * pitch_px)
+        scale = TUKEY_C * max(1.4826 * float(np.median(residual)), PRINT_TOLERANCE * pitch_px)
         weight = np.clip(1.0 - (residual / scale) ** 2, 0.0, None) ** 2
     inliers = weight > 0
     rms = float(np.sqrt(np.mean(residual[inliers] ** 2))) if inliers.any() else float("nan")

@@ -19,9 +19,10 @@ INPAINT_RADIUS_PX = 3
 
 def overlay_mask(rgb: np.ndarray) -> np.ndarray:
     """(H, W) uint8 mask (255) of the drawn pixels of an (H, W, 3) uint8 frame."""
-    ordered = np.sort(rgb, axis=2)
-    gap = ordered[..., 2].astype(np.int16) - ordered[..., 1].astype(np.int16)
-    mask = (gap >= OVERLAY_CHANNEL_GAP).astype(np.uint8) * 255
+    r, g, b = cv2.split(rgb)
+    low, high = cv2.min(cv2.min(r, g), b), cv2.max(cv2.max(r, g), b)
+    middle = r.astype(np.int16) + g + b - low - high  # the second strongest channel
+    mask = ((high - middle) >= OVERLAY_CHANNEL_GAP).astype(np.uint8) * 255
     if OVERLAY_GROW_PX > 0 and mask.any():
         size = 2 * OVERLAY_GROW_PX + 1
         mask = cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (size, size)))
