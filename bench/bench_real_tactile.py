@@ -13,14 +13,33 @@ import platform
 import time
 from pathlib import Path
 
+import numpy as np
+
 from lemmo.tactile.agreement import agreement, read_marker_locations
 from lemmo.tactile.clip import classify_track, track_clip
-from lemmo.tactile.realclip import Reference
+from lemmo.tactile.field import field_stats
+from lemmo.tactile.realclip import Reference, track_real
 from lemmo.tactile.video import read_video
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / ".." / "shared" / "data" / "real" / "gelsight-mini"
 RESULTS = ROOT / "bench" / "results" / "real_tactile.json"
+
+
+def lattice_from_contact(clip, track, every: int = 10) -> dict | None:
+    """Rest positions estimated as a lattice from single frames in contact (rms field >= 2 px), against the first
+    frame's: median distance per frame, px. What `--no-reference` costs where a clip starts in contact."""
+    stats = field_stats(track.seen_field())
+    frames = [k for k in range(0, len(clip.t_s), every) if stats.magnitude_px[k] >= 2.0]
+    if not frames:
+        return None
+    rest = track.field.reference_px[track.seen_first]
+    errors = []
+    for k in frames:
+        one = track_real(clip.t_s[k : k + 1], clip.frames[k : k + 1], Reference.LATTICE)
+        estimate = one.field.reference_px[one.seen_first]
+        errors.append(float(np.median(np.min(np.linalg.norm(estimate[:, None] - rest[None], axis=2), axis=1))))
+    return {"frames": frames, "median_rest_error_px": errors}
 
 
 def bench_clip(video: Path) -> dict:
@@ -33,6 +52,7 @@ def bench_clip(video: Path) -> dict:
         "drawn_share": track.drawn_fraction, "ms_per_frame": ms,
         "runs": [r.pattern.value for r in classify_track(track).runs],
         "window": classify_track(track, window=True).pattern.value,
+        "lattice_from_contact": lattice_from_contact(clip, track),
     }  # fmt: skip
     csv = video.with_name(video.stem.replace("video", "marker_locations") + ".csv")
     if csv.is_file():
@@ -56,6 +76,11 @@ def main() -> None:
             f"{'-':>9} {'-':>9} {'-':>6} {'-':>7} {'-':>15}"  # fmt: skip
         print(f"{r['clip']:<17} {r['frames']:>6} {r['grid']:>5} {r['drawn_share']:6.3f} {r['ms_per_frame']:6.2f} "
               f"{cells}  {' > '.join(r['runs'])} ({r['window']})")  # fmt: skip
+    for r in rows:
+        if r["lattice_from_contact"]:
+            errors = r["lattice_from_contact"]["median_rest_error_px"]
+            print(f"{r['clip']}: lattice from one frame in contact vs the first frame's rest positions, median "
+                  f"{min(errors):.2f}-{max(errors):.2f} px over {len(errors)} frames")  # fmt: skip
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     meta = {"host": platform.node(), "cpus": os.cpu_count(), "load_avg": os.getloadavg()[0]}
     RESULTS.write_text(json.dumps({"meta": meta, "clips": rows}, indent=2))

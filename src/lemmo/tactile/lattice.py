@@ -105,17 +105,15 @@ def detect_grid(centroids_px: np.ndarray, where: str, tolerance: float = 0.3) ->
                 step_col_px=col_step, step_row_px=row_step)  # fmt: skip
 
 
-LATTICE_DEGREE = 2
 TUKEY_C = 3.0  # Tukey's biweight cut-off, in robust standard deviations of the residual: a hard one, since a
 # contact's markers move by a few px, not by many standard deviations
 PRINT_TOLERANCE = 0.03  # the least residual scale, as a fraction of the pitch (markers are printed to about 1 px)
 
 
 def _design(index: np.ndarray) -> np.ndarray:
-    """Polynomial terms of (row, column) up to LATTICE_DEGREE."""
+    """Degree-2 polynomial terms of (row, column)."""
     r, c = index[:, 0].astype(np.float64), index[:, 1].astype(np.float64)
-    terms = [np.ones_like(r), c, r, c * c, c * r, r * r]
-    return np.stack(terms[: 3 if LATTICE_DEGREE == 1 else 6], 1)
+    return np.stack([np.ones_like(r), c, r, c * c, c * r, r * r], 1)
 
 
 @dataclass(frozen=True)
