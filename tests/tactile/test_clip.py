@@ -100,3 +100,16 @@ def test_an_unknown_stream_names_the_ones_there(cap_h5):
     with pytest.raises(TactileError, match="no such tactile stream; expected one of tactile/leader/left, tactile/"):
         with open_clip(f"{cap_h5}:tactile/leader/middle"):
             pass
+
+
+def test_pyav_reads_a_video_where_opencv_cannot(cap_pair, tmp_path, monkeypatch):
+    pytest.importorskip("av")
+    from lemmo.tactile import video as video_module
+
+    path = tmp_path / "clip.avi"
+    frames = cap_pair["leader/left"].frames[:12]
+    _write_video(path, frames)
+    monkeypatch.setattr(video_module, "_read_opencv", lambda path: None)
+    clip = video_module.read_video(path)
+    assert clip.fps == pytest.approx(25.0) and clip.frames.shape == frames.shape
+    assert np.abs(clip.frames.astype(int) - frames).mean() < 6  # the same frames, through a lossy codec
