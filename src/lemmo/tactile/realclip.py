@@ -67,9 +67,15 @@ class FlowMarkerTracker(MarkerTracker):
 
     _previous: np.ndarray | None = None
 
+    def _follow(self, blobs, gray: np.ndarray) -> tuple[np.ndarray, str]:
+        positions, issue = super()._follow(blobs, gray)
+        if not issue:  # the flow starts from the frame the last positions were measured in
+            self._previous = gray
+        return positions, issue
+
     def _predict(self, gray: np.ndarray) -> np.ndarray:
         guess = super()._predict(gray)
-        previous, self._previous = self._previous, gray
+        previous = self._previous
         if previous is None:
             return guess
         window = int(self.pitch_px) | 1
