@@ -18,6 +18,7 @@ from lemmo.demonstration import Demonstration, DemonstrationMeta, TactileStream,
 from lemmo.tactile.clip import open_clip, track_clip
 from lemmo.tactile.errors import TactileError
 from lemmo.tactile.patterns import Pattern
+from lemmo.tactile.video import read_video
 
 runner = CliRunner()
 PATTERN_NAMES = {p.value for p in Pattern}
@@ -109,7 +110,19 @@ def test_pyav_reads_a_video_where_opencv_cannot(cap_pair, tmp_path, monkeypatch)
     path = tmp_path / "clip.avi"
     frames = cap_pair["leader/left"].frames[:12]
     _write_video(path, frames)
-    monkeypatch.setattr(video_module, "_read_opencv", lambda path: None)
+    monkeypatch.setattr(video_module, "_opencv_frames", lambda path: iter(()))
     clip = video_module.read_video(path)
-    assert clip.fps == pytest.approx(25.0) and clip.frames.shape == frames.shape
-    assert np.abs(clip.frames.astype(int) - frames).mean() < 6  # the same frames, through a lossy codec
+    decoded = clip.frames[:]
+    assert clip.fps == pytest.approx(25.0) and decoded.shape == frames.shape
+    assert np.abs(decoded.astype(int) - frames).mean() < 6  # the same frames, through a lossy codec
+
+
+def test_a_video_is_decoded_as_its_frames_are_read(cap_pair, tmp_path):
+    path = tmp_path / "clip.avi"
+    frames = cap_pair["leader/left"].frames[:20]
+    _write_video(path, frames)
+    clip = read_video(path)
+    assert len(clip.frames) == 20 and clip.size_px == (320, 240)
+    chunks = np.concatenate([clip.frames[0:8], clip.frames[8:20]])
+    assert np.array_equal(chunks, clip.frames[:]) and np.array_equal(clip.frames[-1], chunks[-1])
+    assert np.array_equal(clip.frames[3], chunks[3])  # going back decodes from the start again

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import importlib.util
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -30,54 +32,116 @@ class TactileClip:
         return int(shape[1]), int(shape[0])
 
 
-def _read_opencv(path: Path) -> tuple[list[np.ndarray], float] | None:
+def _opencv_frames(path: Path) -> Iterator[np.ndarray]:
+    """RGB frames of a video, in order, as OpenCV decodes them."""
     capture = cv2.VideoCapture(str(path))
     try:
-        if not capture.isOpened():
-            return None
-        fps = float(capture.get(cv2.CAP_PROP_FPS))
-        frames = []
-        while True:
+        while capture.isOpened():
             ok, bgr = capture.read()
             if not ok:
-                break
-            frames.append(cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB))
+                return
+            yield cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
     finally:
         capture.release()
-    return (frames, fps) if frames else None
 
 
-def _read_pyav(path: Path) -> tuple[list[np.ndarray], float] | None:
+def _pyav_frames(path: Path) -> Iterator[np.ndarray]:
+    """RGB frames of a video, in order, as PyAV (FFmpeg) decodes them."""
+    import av
+
+    with av.open(str(path)) as container:
+        for frame in container.decode(container.streams.video[0]):
+            yield frame.to_ndarray(format="rgb24")
+
+
+def _opencv_fps(path: Path) -> float:
+    capture = cv2.VideoCapture(str(path))
     try:
+        return float(capture.get(cv2.CAP_PROP_FPS))
+    finally:
+        capture.release()
+
+
+def _pyav_fps(path: Path) -> float:
+    import av
+
+    with av.open(str(path)) as container:
+        stream = container.streams.video[0]
+        return float(stream.average_rate or stream.guessed_rate or 0.0)
+
+
+class VideoFrames:
+    """The frames of a video file, decoded in order as they are asked for, so a long video need not fit in memory.
+
+    Supports `len`, an index and a slice without step; going backwards decodes from the start again.
+    """
+
+    def __init__(self, path: Path, decode: Callable[[Path], Iterator[np.ndarray]], count: int):
+        self.path, self._decode, self._count = path, decode, count
+        self._frames: Iterator[np.ndarray] | None = None
+        self._position = 0
+
+    def __len__(self) -> int:
+        return self._count
+
+    def _read(self, start: int, stop: int) -> list[np.ndarray]:
+        if self._frames is None or start < self._position:
+            self._frames, self._position = self._decode(self.path), 0
+        out = []
+        for frame in self._frames:
+            self._position += 1
+            if self._position > start:
+                out.append(frame)
+            if self._position >= stop:
+                break
+        return out
+
+    def __getitem__(self, key: int | slice) -> np.ndarray:
+        if isinstance(key, slice):
+            start, stop, step = key.indices(self._count)
+            if step != 1:
+                raise TactileError(str(self.path), f"frames read with step {step}, expected consecutive frames")
+            frames = self._read(start, stop) if stop > start else []
+            return np.stack(frames) if frames else np.zeros((0, 0, 0, 3), np.uint8)
+        index = key + self._count if key < 0 else key
+        if not 0 <= index < self._count:
+            raise IndexError(key)
+        return self._read(index, index + 1)[0]
+
+
+def _count(decode: Callable[[Path], Iterator[np.ndarray]], path: Path) -> int:
+    """Frames a decoder gets out of a video (0 where it cannot open or decode it)."""
+    failures: tuple[type[BaseException], ...] = (OSError, ValueError, IndexError, cv2.error)
+    if importlib.util.find_spec("av") is not None:
         import av
-    except ImportError:
-        return None
+
+        failures += (av.FFmpegError,)
     try:
-        with av.open(str(path)) as container:
-            stream = container.streams.video[0]
-            frames = [frame.to_ndarray(format="rgb24") for frame in container.decode(stream)]
-            fps = float(stream.average_rate or stream.guessed_rate or 0.0)
-    except (av.FFmpegError, IndexError, ValueError):
-        return None
-    return (frames, fps) if frames else None
+        return sum(1 for _ in decode(path))
+    except failures:
+        return 0
 
 
 def read_video(path: str | Path) -> TactileClip:
-    """Every frame of a video OpenCV (or else PyAV) decodes, timed by its frame rate."""
+    """A video OpenCV (or else PyAV) decodes, timed by its frame rate; frames decoded as they are read."""
     path = Path(path)
     if not path.is_file():
         raise TactileError(
             str(path), "no such file; expected a video (e.g. .avi, .mp4) or FILE.h5:tactile/<robot>/<finger>"
         )
-    decoded = _read_opencv(path) or _read_pyav(path)
-    if decoded is None:
-        raise TactileError(
-            str(path), "OpenCV (and PyAV) cannot decode a frame of it; expected a video such as .avi or .mp4"
-        )
-    frames, fps = decoded
-    if not fps > 0:
-        raise TactileError(str(path), f"frame rate {fps}, expected a positive frame rate in the video's header")
-    return TactileClip(str(path), np.arange(len(frames)) / fps, np.stack(frames), fps)
+    decoders = [(_opencv_frames, _opencv_fps)]
+    if importlib.util.find_spec("av") is not None:
+        decoders.append((_pyav_frames, _pyav_fps))
+    for decode, fps_of in decoders:
+        count = _count(decode, path)
+        if count:
+            fps = fps_of(path)
+            if not fps > 0:
+                raise TactileError(str(path), f"frame rate {fps}, expected a positive frame rate in the video's header")
+            return TactileClip(str(path), np.arange(count) / fps, VideoFrames(path, decode, count), fps)
+    raise TactileError(
+        str(path), "OpenCV (and PyAV) cannot decode a frame of it; expected a video such as .avi or .mp4"
+    )
 
 
 def read_h5_stream(path: str | Path, stream: str, demo) -> TactileClip:
