@@ -43,6 +43,7 @@ from lemmo.cli import inspect as _inspect  # noqa: E402
 from lemmo.cli import pddl as _pddl  # noqa: E402
 from lemmo.cli import plan as _plan  # noqa: E402
 from lemmo.cli import record as _record  # noqa: E402
+from lemmo.cli import robot as _robot  # noqa: E402
 from lemmo.cli import scene as _scene  # noqa: E402
 from lemmo.cli import tactile as _tactile  # noqa: E402
 from lemmo.cli import task as _task  # noqa: E402
@@ -62,13 +63,15 @@ _execute.register(app)
 _demo.register(app)
 _eval.register(app)
 app.add_typer(_task.app, name="task")
+app.add_typer(_robot.app, name="robot")
 
 
 def run() -> None:
     """Console-script entry: usage errors print the usage and the problem and exit 2 (typer's own handling);
-    lemmo's errors print in colour, without a traceback, and exit 1."""
+    lemmo's errors print in colour, without a traceback, and exit 1 (or the error's own `exit_code`: 3 when the
+    link to a remote robot dropped, docs/robots.md)."""
     try:
         app()
     except LemmoError as err:
         err_console.print(f"[bold red]error:[/bold red] {escape(str(err))}", highlight=False)
-        sys.exit(1)
+        sys.exit(getattr(err, "exit_code", 1))

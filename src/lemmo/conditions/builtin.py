@@ -2,13 +2,14 @@
 
 Each is a small frozen dataclass, so a condition prints as what it tests (`f_r > 10 N`) in logs and prompts, and
 compares equal to another with the same threshold. A reasoner replaces them with learned ones through
-`SkillLibrary.set_condition`; any callable on a `Perception` will do. A threshold condition declares what it reads
+`SkillLibrary.set_condition`; any callable on a `Perception` will do. `Engaged` gates a condition on a contact. A threshold condition declares what it reads
 (`signal`, a Perception method), which way it fires (`rises`) and its `threshold`: that is what the reasoners learn
 from, so a library's own threshold condition needs only these three to be learned too (`ThresholdCondition`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, ClassVar, Protocol, runtime_checkable
 
@@ -152,3 +153,49 @@ class AllOf(_Combined):
 
     _combine = staticmethod(all)
     _joiner = " and "
+
+
+@dataclass(frozen=True)
+class Engaged:
+    """`condition`, consulted only once the resistance has exceeded `engage_n` during the action (then it is latched).
+
+    A hold within `bump_m` of the hand's travel from where the gate opened is a bump before the contact that matters,
+    not its change: the gate re-arms (the condition starts afresh) and opens again on the next rise past `engage_n`.
+    Once per action, so a condition that holds wherever it is consulted still stops the motion there.
+    """
+
+    condition: Callable[[Perception], bool]
+    engage_n: float
+    bump_m: float = 0.0
+    _state: dict = field(default_factory=dict, compare=False, repr=False)
+
+    def reset(self) -> None:
+        self._state.clear()
+        inner = getattr(self.condition, "reset", None)
+        if callable(inner):
+            inner()
+
+    @property
+    def consulted(self) -> bool:
+        """Whether `condition` is consulted now (the resistance passed `engage_n` earlier in the action)."""
+        return "opened_at" in self._state
+
+    def __call__(self, perception: Perception) -> bool:
+        state = self._state
+        if "opened_at" not in state:
+            if perception.resistance_force_n() <= self.engage_n:
+                return False
+            state["opened_at"] = np.asarray(perception.ee_pose().position_m, dtype=float)
+        held = bool(self.condition(perception))
+        if held and not state.get("rearmed") and self._travelled_m(perception) < self.bump_m:
+            self.reset()
+            state["rearmed"] = True
+            return False
+        return held
+
+    def _travelled_m(self, perception: Perception) -> float:
+        """How far the hand has moved since the gate opened."""
+        return float(np.linalg.norm(perception.ee_pose().position_m - self._state["opened_at"]))
+
+    def __str__(self) -> str:
+        return f"{self.condition} (once f_r > {self.engage_n:g} N)"

@@ -67,6 +67,27 @@ class Probe:
         trace.value.append(value)
         return value
 
+    def take(
+        self,
+        t_s: list[float],
+        force_n: list[float],
+        torque_nm: list[float],
+        value: list[bool],
+        consulted_from_s: float | None,
+        error: str | None,
+    ) -> None:
+        """Record evaluations made elsewhere as this probe's own: a remote robot evaluates the condition beside its
+        control loop, in a probe of its own, and sends back what that probe recorded."""
+        trace = self.trace
+        trace.t_s.extend(t_s)
+        trace.force_n.extend(force_n)
+        trace.torque_nm.extend(torque_nm)
+        trace.value.extend(value)
+        if trace.consulted_from_s is None:
+            trace.consulted_from_s = consulted_from_s
+        if error is not None:
+            trace.error = error
+
 
 class MonitoredController:
     """A `RobotController` that records every action into `traces` and passes it on to `inner`."""

@@ -9,6 +9,7 @@ width and the TCP pose - never the simulator's ground truth.
 
 from __future__ import annotations
 
+import threading
 from collections import deque
 from dataclasses import dataclass
 
@@ -19,7 +20,7 @@ from lemmo.geometry import Pose
 from lemmo.scene.workspace import Box
 from lemmo.sim.robot import quat_to_mat, rotation_error
 from lemmo.sim.world import Sample, SimWorld
-from lemmo.skills.controller import ActionResult, Condition, Outcome
+from lemmo.skills.controller import ActionResult, Condition, MotionStopped, Outcome
 
 # What each 6-DoF wrist reaches, table frame (the arm's workspace with the hand pointing down, with a margin).
 REACH = Box(x_m=(0.15, 0.90), y_m=(-0.70, 0.70), z_m=(0.0, 0.50))
@@ -50,6 +51,7 @@ class SimRobot:
         self._wrench = {name: deque(maxlen=FT_AVERAGE_SAMPLES) for name in world.hands}
         self._motion: dict[str, _Motion] = {}
         self._current: str | None = None
+        self._stop_requested = threading.Event()
         world.listeners.append(self._on_sample)
         while len(self._wrench[self.robots[0]]) < FT_AVERAGE_SAMPLES:
             world.step()
@@ -103,6 +105,23 @@ class SimRobot:
         return self.world.hands[self._robot(robot)].pose(self.world.data)
 
     # ------------------------------------------------------------------------------------------------ actions
+
+    def stop(self) -> None:
+        """Stop the running action at its next physics step, from any thread (`lemmo robot serve` calls it when
+        the link to the planning side drops): every hand holds where it is and the action raises MotionStopped."""
+        self._stop_requested.set()
+
+    def _step(self) -> bool:
+        """One physics step of an action (True at an F/T sample), or the stop `stop()` asked for."""
+        sampled = self.world.step()
+        if self._stop_requested.is_set():
+            self._stop_requested.clear()
+            for hand in self.world.hands.values():
+                hand.command.velocity_m_s = np.zeros(3)
+                hand.command.position_m = hand.tcp_position(self.world.data).copy()
+                hand.command.rotation = hand.tcp_rotation(self.world.data).copy()
+            raise MotionStopped(f"stopped on request at t = {self.world.t_s:.3f} s")
+        return sampled
 
     @property
     def robots(self) -> tuple[str, ...]:
@@ -160,7 +179,7 @@ class SimRobot:
             hand.command.position_m = start_pos + s * (pose.position_m - start_pos)
             hand.command.rotation = _rotate(rot_vec * s) @ start_rot
             hand.command.velocity_m_s = velocity if s < 1.0 else np.zeros(3)
-            self.world.step()
+            self._step()
             if (lost := self._grasp_lost((robot,))) is not None:
                 return self._result(Outcome.GRASP_LOST, f"{lost}: the object slipped out of the hand", t0, robot)
             error = np.linalg.norm(hand.tcp_position(self.world.data) - pose.position_m)
@@ -185,7 +204,7 @@ class SimRobot:
         widths = [hand.width_m(self.world.data)]
         still = False
         while self.world.t_s - t0 < timeout_s and not still:
-            self.world.step()
+            self._step()
             widths.append(hand.width_m(self.world.data))
             still = len(widths) > window and abs(widths[-1] - widths[-1 - window]) < GRASP_SETTLE_M
         if hand.width_m(self.world.data) <= MIN_GRASP_WIDTH_M:
@@ -204,7 +223,7 @@ class SimRobot:
         hand.command.grasp_force_n = None
         hand.command.width_m = float(width_m)
         while self.world.t_s - t0 < timeout_s:
-            self.world.step()
+            self._step()
             if abs(hand.width_m(self.world.data) - min(width_m, hand.spec.max_width_m)) < 0.001:
                 return self._result(Outcome.SUCCESS, "", t0, robot)
         return self._result(
@@ -258,7 +277,7 @@ class SimRobot:
             for hand, start, d in zip(hands, starts, dirs):
                 hand.command.position_m = start + travelled * d
                 hand.command.velocity_m_s = d * speed_m_s if travelled < max_distance_m else np.zeros(3)
-            if not self.world.step():
+            if not self._step():
                 continue
             if (lost := self._grasp_lost(robots)) is not None:
                 return self._stop(
@@ -326,7 +345,7 @@ class SimRobot:
             elapsed = self.world.t_s - t0
             angle = min(elapsed * speed_rad_s, max_angle_rad)
             hand.command.rotation = _rotate(axis * angle) @ start_rot
-            if not self.world.step():
+            if not self._step():
                 continue
             if self._grasp_lost((robot,)) is not None:
                 return self._stop([hand], Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0, robot)

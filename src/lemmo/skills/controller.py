@@ -13,6 +13,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
 
 
@@ -28,6 +29,11 @@ class Outcome(str, Enum):
     UNREACHABLE = "unreachable"  # the target pose is outside what the arm reaches
     PRECONDITION_FAILED = "precondition_failed"  # the skill's pre-condition did not hold when it was called
     CONDITION_ERROR = "condition_error"  # the success condition itself failed while evaluated (the motion stopped)
+
+
+class MotionStopped(LemmoError):
+    """An action was stopped from outside before it ended (a robot server whose link to the planning side dropped):
+    not a return of the action, so no skill sees it as one."""
 
 
 @dataclass(frozen=True)

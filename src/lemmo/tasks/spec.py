@@ -30,6 +30,32 @@ def lazy(target: str) -> Callable[..., Any]:
     return call
 
 
+@dataclass(frozen=True)
+class TaskOutcome:
+    """Per goal object (in the scene's goal order) whether it is done, and whether all are; a task may add
+    per-goal measures (name with its unit -> goal -> value: the cap task's `final_torque_nm`, the torque to turn
+    each cap on now)."""
+
+    task: str
+    done: dict[str, bool]
+    measures: dict[str, dict[str, float]] = field(default_factory=dict)
+
+    @property
+    def success(self) -> bool:
+        return all(self.done.values())
+
+    def to_dict(self) -> dict:
+        out = {"task": self.task, "success": self.success, "done": dict(self.done)}
+        out.update({name: dict(values) for name, values in self.measures.items()})
+        return out
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> TaskOutcome:
+        """The outcome `to_dict` wrote (every key but task, success and done is a measure)."""
+        measures = {k: dict(v) for k, v in data.items() if k not in ("task", "success", "done")}
+        return cls(str(data["task"]), {k: bool(v) for k, v in data["done"].items()}, measures)
+
+
 class RandomScene(Protocol):
     """A new scene drawn from `seed`; `goals` goal objects where the task takes a number, else the task's own."""
 
@@ -56,7 +82,7 @@ class TaskSimulator:
 
     `world(scene, seed)` builds the MuJoCo world a plan runs in (a `lemmo.sim.world.SimWorld`); `record(scene, out,
     seed, preview_dir)` runs the scripted demonstrator and writes a demonstration file; `outcome(world, scene)`
-    says which goals are done (`lemmo.sim.outcome.TaskOutcome`); `reference(scene, steps)` judges a planned
+    says which goals are done (a `TaskOutcome`); `reference(scene, steps)` judges a planned
     sequence as reasonable or not (`lemmo.eval.reference`); `condition_rows` are its Table I rows.
     """
 

@@ -11,14 +11,14 @@ demonstration, and added with `Domain.with_precondition("insert", "(stretched ?t
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
-from lemmo.conditions.builtin import AllOf, AnyOf, ForceAbove, ForceBelow, Travelled
+from lemmo.conditions.builtin import AllOf, AnyOf, Engaged, ForceAbove, ForceBelow, Travelled
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.skills.controller import ActionResult, Condition, Perception, PushesTogether
+from lemmo.skills.controller import ActionResult, PushesTogether
 from lemmo.skills.library import skill
 from lemmo.skills.object_skills import GraspParams, ObjectSkillLibrary, ReleaseParams, top_down, yaw_of
 
@@ -105,52 +105,6 @@ class InsertParams:
     speed_m_s: float = 0.006
     max_depth_m: float = 0.03
     timeout_s: float = 10.0
-
-
-@dataclass(frozen=True)
-class Engaged:
-    """`condition`, consulted only once the resistance has exceeded `engage_n` during the action (then it is latched).
-
-    A hold within `bump_m` of the hand's travel from where the gate opened is a bump before the contact that matters,
-    not its change: the gate re-arms (the condition starts afresh) and opens again on the next rise past `engage_n`.
-    Once per action, so a condition that holds wherever it is consulted still stops the motion there.
-    """
-
-    condition: Condition
-    engage_n: float
-    bump_m: float = 0.0
-    _state: dict = field(default_factory=dict, compare=False, repr=False)
-
-    def reset(self) -> None:
-        self._state.clear()
-        inner = getattr(self.condition, "reset", None)
-        if callable(inner):
-            inner()
-
-    @property
-    def consulted(self) -> bool:
-        """Whether `condition` is consulted now (the resistance passed `engage_n` earlier in the action)."""
-        return "opened_at" in self._state
-
-    def __call__(self, perception: Perception) -> bool:
-        state = self._state
-        if "opened_at" not in state:
-            if perception.resistance_force_n() <= self.engage_n:
-                return False
-            state["opened_at"] = np.asarray(perception.ee_pose().position_m, dtype=float)
-        held = bool(self.condition(perception))
-        if held and not state.get("rearmed") and self._travelled_m(perception) < self.bump_m:
-            self.reset()
-            state["rearmed"] = True
-            return False
-        return held
-
-    def _travelled_m(self, perception: Perception) -> float:
-        """How far the hand has moved since the gate opened."""
-        return float(np.linalg.norm(perception.ee_pose().position_m - self._state["opened_at"]))
-
-    def __str__(self) -> str:
-        return f"{self.condition} (once f_r > {self.engage_n:g} N)"
 
 
 class CableSkillLibrary(ObjectSkillLibrary):

@@ -1,0 +1,110 @@
+"""Success conditions as data, to send with an action to a robot that evaluates them beside its control loop.
+
+A sandboxed condition travels as its source and its numeric constants; the robot side compiles the source through
+the sandbox again (no other code is run) and checks that it finds the same constants. lemmo's built-in conditions
+travel as their kind and fields and are rebuilt from lemmo's own classes. Any other callable cannot travel:
+`ConditionWireError` says which.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+
+from lemmo.conditions.builtin import AllOf, AnyOf, Engaged, ForceAbove, ForceBelow, TorqueAbove, Travelled
+from lemmo.conditions.sandbox import CompiledCondition, SandboxError, compile_condition
+
+Condition = Callable[..., bool]
+
+
+class ConditionWireError(SandboxError):
+    """A condition cannot be sent to a robot (a plain Python callable), or what arrived is not the one sent."""
+
+
+class _Wire(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class SandboxWire(_Wire):
+    """A sandboxed condition: its source and, to check the robot side compiled the same one, its constants."""
+
+    kind: Literal["sandbox"] = "sandbox"
+    name: str
+    source: str
+    constants: list[float]
+
+
+class ThresholdWire(_Wire):
+    kind: Literal["force_above", "force_below", "torque_above"]
+    threshold: float
+    robot: str | None = None
+
+
+class TravelledWire(_Wire):
+    kind: Literal["travelled"] = "travelled"
+    distance_m: float
+    robot: str | None = None
+
+
+class CombinedWire(_Wire):
+    kind: Literal["any_of", "all_of"]
+    conditions: list[ConditionWire]
+
+
+class EngagedWire(_Wire):
+    kind: Literal["engaged"] = "engaged"
+    condition: ConditionWire
+    engage_n: float
+    bump_m: float
+
+
+ConditionWire = Annotated[
+    SandboxWire | ThresholdWire | TravelledWire | CombinedWire | EngagedWire, Field(discriminator="kind")
+]
+CombinedWire.model_rebuild()
+EngagedWire.model_rebuild()
+
+_THRESHOLDS = {"force_above": ForceAbove, "force_below": ForceBelow, "torque_above": TorqueAbove}
+
+
+def to_wire(condition: Condition) -> ConditionWire:
+    """`condition` as data; ConditionWireError for a callable that is neither sandboxed nor built in."""
+    if isinstance(condition, CompiledCondition):
+        return SandboxWire(
+            name=condition.name, source=condition.source, constants=[c.value for c in condition.constants]
+        )
+    for kind, cls in _THRESHOLDS.items():
+        if type(condition) is cls:
+            return ThresholdWire(kind=kind, threshold=condition.threshold, robot=condition.robot)
+    if type(condition) is Travelled:
+        return TravelledWire(distance_m=condition.distance_m, robot=condition.robot)
+    if type(condition) in (AnyOf, AllOf):
+        kind = "any_of" if type(condition) is AnyOf else "all_of"
+        return CombinedWire(kind=kind, conditions=[to_wire(c) for c in condition.conditions])
+    if type(condition) is Engaged:
+        return EngagedWire(condition=to_wire(condition.condition), engage_n=condition.engage_n, bump_m=condition.bump_m)
+    raise ConditionWireError(
+        f"condition {condition!s} ({type(condition).__name__}) cannot be sent to a robot: only sandboxed conditions "
+        f"(lemmo.conditions.compile_condition) and lemmo's built-in ones travel"
+    )
+
+
+def from_wire(wire: ConditionWire) -> Condition:
+    """The condition `to_wire` described, rebuilt: a sandboxed one compiled through the sandbox again."""
+    if isinstance(wire, SandboxWire):
+        compiled = compile_condition(wire.source, wire.name)
+        found = [c.value for c in compiled.constants]
+        if found != wire.constants:
+            raise ConditionWireError(
+                f"condition {wire.name!r}: compiled with the constants {found}, but {wire.constants} were sent"
+            )
+        return compiled
+    if isinstance(wire, ThresholdWire):
+        return _THRESHOLDS[wire.kind](wire.threshold, wire.robot)
+    if isinstance(wire, TravelledWire):
+        return Travelled(wire.distance_m, wire.robot)
+    if isinstance(wire, CombinedWire):
+        return (AnyOf if wire.kind == "any_of" else AllOf)(tuple(from_wire(c) for c in wire.conditions))
+    return Engaged(from_wire(wire.condition), wire.engage_n, wire.bump_m)

@@ -1,0 +1,324 @@
+"""`lemmo robot serve`: a registered robot served to a planning computer, the control loop on the robot's side.
+
+One ZeroMQ ROUTER socket takes requests; a worker thread runs them on the robot session, one at a time, so the
+socket loop stays free to exchange heartbeats. An action's success condition arrives as data
+(`lemmo.conditions.wire`), is rebuilt (a sandboxed one compiled through the sandbox), and is evaluated here on
+every F/T sample inside a `Probe`, whose samples go back with the result. While a request runs, the planning side
+must be heard from at least every `link_timeout_s`: when it falls silent, the running motion is stopped
+(`Stoppable.stop`) and its reply dropped; the server then waits for the next session.
+"""
+
+from __future__ import annotations
+
+import base64
+import queue
+import threading
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+import yaml
+
+from lemmo.conditions.wire import from_wire
+from lemmo.errors import LemmoError
+from lemmo.planning.monitor import ActionTrace, Probe
+from lemmo.robots.remote.protocol import (
+    HEARTBEAT_S,
+    LINK_TIMEOUT_S,
+    ActionReply,
+    ConditionSamples,
+    GraspParams,
+    Heartbeat,
+    ImageReply,
+    MoveToParams,
+    Opened,
+    OpenParams,
+    PerceiveParams,
+    PushParams,
+    ReleaseParams,
+    Reply,
+    Request,
+    TwistParams,
+    decode,
+    encode,
+    pose_from_lists,
+)
+from lemmo.robots.spec import RobotSession, Stoppable
+from lemmo.scene.io import scene_from_dict
+from lemmo.skills.controller import MotionStopped, PushesTogether
+
+MOTIONS = frozenset({"move_to", "grasp", "release", "push", "twist"})
+
+Connect = Callable[..., RobotSession]
+"""(scene, seed) -> a session on the served robot."""
+
+
+@dataclass(frozen=True)
+class LinkLoss:
+    """A motion stopped because the planning side fell silent: when it was last heard, when the stop was asked
+    for and when the motion had stopped (time.monotonic seconds), and what was running."""
+
+    method: str
+    last_heard_s: float
+    stop_requested_s: float
+    stopped_s: float
+
+    @property
+    def stopped_after_silence_s(self) -> float:
+        return self.stopped_s - self.last_heard_s
+
+
+@dataclass
+class _Running:
+    identity: bytes
+    request: Request
+    last_heard_s: float
+    lost_at_s: float | None = None
+
+
+@dataclass
+class ServerLog:
+    """What the server did, for `lemmo robot serve`'s output and for tests."""
+
+    link_losses: list[LinkLoss] = field(default_factory=list)
+    served: int = 0
+
+
+class RobotServer:
+    """Serves sessions opened by `connect(scene, seed)` on tcp://HOST:PORT until `shutdown()`."""
+
+    def __init__(
+        self,
+        connect: Connect,
+        name: str,
+        port: int,
+        host: str = "*",
+        link_timeout_s: float = LINK_TIMEOUT_S,
+        say: Callable[[str], None] = lambda line: None,
+    ):
+        import zmq
+
+        self._zmq = zmq
+        self.connect = connect
+        self.name = name
+        self.link_timeout_s = link_timeout_s
+        self.say = say
+        self.log = ServerLog()
+        self.session: RobotSession | None = None
+        self._context = zmq.Context()
+        self._socket = self._context.socket(zmq.ROUTER)
+        self._socket.setsockopt(zmq.LINGER, 0)
+        try:
+            self._socket.bind(f"tcp://{host}:{port}")
+        except zmq.ZMQError as err:
+            self._context.destroy(linger=0)
+            raise LemmoError(f"lemmo robot serve: cannot listen on {host}:{port}: {err}") from None
+        self.port = port
+        self._done = self._context.socket(zmq.PAIR)  # the worker says "reply ready" through it
+        self._done.bind(f"inproc://done-{id(self)}")
+        self._jobs: queue.Queue[Request | None] = queue.Queue()
+        self._replies: queue.Queue[Reply] = queue.Queue()
+        self._stopping = threading.Event()
+        self._worker = threading.Thread(target=self._work, name="robot-worker", daemon=True)
+
+    # ----------------------------------------------------------------------------------------- socket loop
+
+    def serve_forever(self) -> None:
+        """Answer requests until `shutdown()` (from another thread) or a KeyboardInterrupt."""
+        zmq = self._zmq
+        self._worker.start()
+        poller = zmq.Poller()
+        poller.register(self._socket, zmq.POLLIN)
+        poller.register(self._done, zmq.POLLIN)
+        running: _Running | None = None
+        last_beat = 0.0
+        try:
+            while not self._stopping.is_set():
+                events = dict(poller.poll(HEARTBEAT_S * 1000))
+                now = time.monotonic()
+                if self._socket in events:
+                    identity, payload = self._socket.recv_multipart()
+                    running = self._on_message(identity, payload, running, now)
+                if self._done in events:
+                    self._done.recv()
+                    reply = self._replies.get()
+                    if running is not None and running.lost_at_s is None:
+                        self._socket.send_multipart([running.identity, encode(reply)])
+                    running = None
+                if running is not None and running.lost_at_s is None:
+                    if now - running.last_heard_s > self.link_timeout_s:
+                        self._lost(running, now)
+                    elif now - last_beat >= HEARTBEAT_S:
+                        self._socket.send_multipart([running.identity, encode(Heartbeat())])
+                        last_beat = now
+        finally:
+            self._jobs.put(None)
+            self._worker.join(timeout=5.0)
+            self._close_session()
+            self._context.destroy(linger=0)
+
+    def shutdown(self) -> None:
+        self._stopping.set()
+
+    def _on_message(self, identity: bytes, payload: bytes, running: _Running | None, now: float) -> _Running | None:
+        try:
+            message = decode(payload)
+        except ValueError as err:
+            self.say(f"ignored a message that is not lemmo's: {err}")
+            return running
+        if running is not None and running.identity == identity:
+            running.last_heard_s = now
+        if not isinstance(message, Request):
+            return running
+        if running is not None:
+            busy = Reply(id=message.id, error=f"busy with {running.request.method}", error_type="RobotBusy")
+            self._socket.send_multipart([identity, encode(busy)])
+            return running
+        self._jobs.put(message)
+        return _Running(identity, message, now)
+
+    def _lost(self, running: _Running, now: float) -> None:
+        """The planning side fell silent: stop the motion, wait for it to end, drop its reply."""
+        running.lost_at_s = now
+        method = running.request.method
+        if method not in MOTIONS:
+            self.say(f"link lost during {method}: its reply is dropped")
+            return
+        robot = self.session.robot if self.session is not None else None
+        if isinstance(robot, Stoppable):
+            robot.stop()
+        self._done.poll(timeout=None)  # the worker finishes the stopped motion
+        stopped = time.monotonic()
+        self.log.link_losses.append(LinkLoss(method, running.last_heard_s, now, stopped))
+        self.say(
+            f"link lost during {method}: heard nothing for {(now - running.last_heard_s) * 1000:.0f} ms, the motion "
+            f"stopped {(stopped - running.last_heard_s) * 1000:.0f} ms after the last message"
+        )
+
+    # ------------------------------------------------------------------------------------------------ worker
+
+    def _work(self) -> None:
+        done = self._context.socket(self._zmq.PAIR)
+        done.connect(f"inproc://done-{id(self)}")
+        try:
+            while (request := self._jobs.get()) is not None:
+                self._replies.put(self._answer(request))
+                done.send(b"")
+        finally:
+            done.close(linger=0)
+
+    def _answer(self, request: Request) -> Reply:
+        try:
+            result = self._call(request.method, request.params)
+        except MotionStopped as err:
+            return Reply(id=request.id, error=str(err), error_type="MotionStopped")
+        except (LemmoError, ValueError, KeyError) as err:
+            return Reply(id=request.id, error=str(err), error_type=type(err).__name__)
+        self.log.served += 1
+        return Reply(id=request.id, result=result)
+
+    def _robot(self):
+        if self.session is None:
+            raise LemmoError("no session is open: the planning side opens one first")
+        return self.session.robot
+
+    def _call(self, method: str, params: dict):
+        if method == "open":
+            p = OpenParams.model_validate(params)
+            self._close_session()
+            scene = scene_from_dict(yaml.safe_load(p.scene_yaml), "the scene the planning side sent")
+            self.session = self.connect(scene, p.seed)
+            robot = self.session.robot
+            self.say(f"session opened: {scene.task} scene, robots {', '.join(robot.robots)}")
+            return Opened(
+                robots=list(robot.robots),
+                pushes_together=isinstance(robot, PushesTogether),
+                link_timeout_s=self.link_timeout_s,
+                robot=self.name,
+            ).model_dump()
+        if method == "close":
+            self._close_session()
+            return None
+        robot = self._robot()
+        if method == "perceive":
+            p = PerceiveParams.model_validate(params)
+            value = (
+                getattr(robot.perception, p.what)()
+                if p.what == "time_s"
+                else getattr(robot.perception, p.what)(p.robot)
+            )
+            if p.what == "ee_pose":
+                return {"position_m": value.position_m.tolist(), "quat_wxyz": value.quat_wxyz.tolist()}
+            return bool(value) if p.what == "is_grasped" else float(value)
+        if method == "outcome":
+            outcome = self.session.outcome()
+            return None if outcome is None else outcome.to_dict()
+        if method == "image":
+            image = self.session.image()
+            if image is None:
+                return None
+            image = np.ascontiguousarray(image, dtype=np.uint8)
+            return ImageReply(
+                height_px=image.shape[0], width_px=image.shape[1], rgb_base64=base64.b64encode(image.tobytes()).decode()
+            ).model_dump()
+        if method == "move_to":
+            p = MoveToParams.model_validate(params)
+            result = robot.move_to(p.robot, pose_from_lists(p.position_m, p.quat_wxyz), p.speed_m_s, p.timeout_s)
+            return ActionReply.of(result).model_dump()
+        if method == "grasp":
+            p = GraspParams.model_validate(params)
+            return ActionReply.of(robot.grasp(p.robot, p.force_n, p.timeout_s)).model_dump()
+        if method == "release":
+            p = ReleaseParams.model_validate(params)
+            return ActionReply.of(robot.release(p.robot, p.width_m, p.timeout_s)).model_dump()
+        if method == "push":
+            p = PushParams.model_validate(params)
+            probe = self._probe("push_together" if p.together else "push", p.robots, p.until)
+            direction = np.asarray(p.direction, dtype=float)
+            if p.together:
+                if not isinstance(robot, PushesTogether):
+                    raise LemmoError(f"robot '{self.name}' cannot push several robots at once")
+                result = robot.push_together(
+                    tuple(p.robots), direction, probe, p.force_limit_n, p.speed_m_s, p.max_distance_m, p.timeout_s
+                )
+            else:
+                result = robot.push(
+                    p.robots[0], direction, probe, p.force_limit_n, p.speed_m_s, p.max_distance_m, p.timeout_s
+                )
+            return ActionReply.of(result, _samples(probe.trace)).model_dump()
+        if method == "twist":
+            p = TwistParams.model_validate(params)
+            probe = self._probe("twist", [p.robot], p.until)
+            result = robot.twist(
+                p.robot,
+                np.asarray(p.axis, dtype=float),
+                probe,
+                p.torque_limit_nm,
+                p.speed_rad_s,
+                p.max_angle_rad,
+                p.timeout_s,
+            )
+            return ActionReply.of(result, _samples(probe.trace)).model_dump()
+        raise LemmoError(f"no request '{method}'")  # fmt: skip
+
+    def _probe(self, kind: str, robots: list[str], until) -> Probe:
+        """The condition rebuilt from its wire form, in a probe that records every evaluation (as the executor's
+        monitor does on the planning side)."""
+        return Probe(from_wire(until), ActionTrace(kind, tuple(robots), self._robot().perception.time_s()))
+
+    def _close_session(self) -> None:
+        if self.session is not None:
+            self.session.close()
+            self.session = None
+
+
+def _samples(trace: ActionTrace) -> ConditionSamples:
+    return ConditionSamples(
+        t_s=trace.t_s,
+        force_n=trace.force_n,
+        torque_nm=trace.torque_nm,
+        value=trace.value,
+        consulted_from_s=trace.consulted_from_s,
+        error=trace.error,
+    )
