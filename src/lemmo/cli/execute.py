@@ -1,7 +1,8 @@
-"""`lemmo execute`: run a plan in the simulated world, skill by skill, with the planner monitoring each return.
+"""`lemmo execute`: run a plan on a registered robot, skill by skill, with the planner monitoring each return.
 
-The simulated world comes from `lemmo.sim.session.SimSession` (the task's world, its robot, the simulator's
-ground truth, which the pipeline never sees).
+The robot is `--robot NAME[:OPTIONS]` (`lemmo.robots`; default `sim`, a `lemmo.sim.session.SimSession` of the
+task's world). Where the robot's session knows the world's truth about the goals (a simulator) it is reported
+beside the executor's belief; the pipeline never sees it.
 """
 
 from __future__ import annotations
@@ -11,6 +12,8 @@ from pathlib import Path
 
 import typer
 from rich.console import Console
+
+from lemmo.robots import DEFAULT_ROBOT
 
 
 def print_record(console: Console, record) -> None:
@@ -67,39 +70,47 @@ def register(app: typer.Typer) -> None:
             None, "--reasoner", help="Planner monitoring the returns (default: the plan's)."
         ),
         log_out: Path | None = typer.Option(None, "--log", help="Also write the execution log (JSON)."),
+        robot: str = typer.Option(
+            DEFAULT_ROBOT,
+            "--robot",
+            help="NAME[:OPTIONS] of a registered robot (lemmo robot list): sim, remote:HOST:PORT.",
+        ),
     ) -> None:
-        """Execute a plan in the simulator; each skill's return goes to the planner (continue/retry/re-plan)."""
+        """Execute a plan on a robot (the simulator by default); each skill's return goes to the planner
+        (continue/retry/re-plan). Exit 1 when the task failed, 3 when the link to a remote robot dropped."""
         from lemmo.planning import execute as run_plan
         from lemmo.planning import load_plan, planner_for
+        from lemmo.robots import open_robot
         from lemmo.scene import load_scene
-        from lemmo.sim.session import SimSession
-        from lemmo.tasks import simulated_task
 
         loaded_plan = load_plan(plan)
         loaded = load_scene(scene)
         loaded_plan.check_scene(loaded, plan)
         planner = planner_for(loaded_plan, reasoner)
-        simulated_task(loaded.task)
         console = Console()
-        with SimSession(loaded, seed=seed) as sim:
+        with open_robot(robot, loaded, seed) as session:
             log = run_plan(
                 loaded_plan,
-                sim.robot,
+                session.robot,
                 loaded,
                 planner,
                 progress=None if as_json else (lambda r: print_record(console, r)),
             )
-            outcome = sim.outcome()
+            outcome = session.outcome()
         if log_out is not None:
             log.save(log_out)
         if as_json:
             typer.echo(json.dumps(summary_json(log, outcome), indent=1))
             return
-        done = ", ".join(f"{k}: {'done' if v else 'not done'}" for k, v in outcome.done.items())
         console.print(
             f"execution {log.status}{': ' + log.reason if log.reason else ''}; {log.summary()}; "
-            f"simulator ground truth: {'success' if outcome.success else 'failure'} ({done})",
+            + (f"{robot}: no ground truth" if outcome is None else f"ground truth from {robot}: " + _truth(outcome)),
             highlight=False,
         )
-        if not outcome.success:
+        if not (log.status == "completed" if outcome is None else outcome.success):
             raise typer.Exit(1)
+
+
+def _truth(outcome) -> str:
+    done = ", ".join(f"{k}: {'done' if v else 'not done'}" for k, v in outcome.done.items())
+    return f"{'success' if outcome.success else 'failure'} ({done})"

@@ -15,7 +15,7 @@ def connect(scene: Scene, options: str, seed: int = 0, video: bool = False):
 
 ROBOT = RobotSpec(
     name="sim",
-    description="The MuJoCo simulator: the scene's task world with two impedance-controlled hands, noisy wrist F/T "
+    description="The MuJoCo simulator: the scene's task world with impedance-controlled hands, noisy wrist F/T "
     "at 500 Hz, and the world's truth about the goals",
     connect=connect,
 )

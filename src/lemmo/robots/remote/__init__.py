@@ -45,3 +45,19 @@ ROBOT = RobotSpec(
     connect=connect,
     options="HOST:PORT of the computer running `lemmo robot serve --robot NAME --port PORT`",
 )
+
+
+def serve(spec: RobotSpec, options: str, port: int, host: str = "*", link_timeout_s: float | None = None, say=None):
+    """A server for the robot `spec` (with its `options`) on HOST:PORT; `serve_forever()` runs it."""
+    _zmq_needed()
+    from lemmo.robots.remote.protocol import LINK_TIMEOUT_S
+    from lemmo.robots.remote.server import RobotServer
+
+    return RobotServer(
+        lambda scene, seed: spec.connect(scene, options, seed, False),
+        f"{spec.name}:{options}" if options else spec.name,
+        port,
+        host,
+        LINK_TIMEOUT_S if link_timeout_s is None else link_timeout_s,
+        say or (lambda line: None),
+    )

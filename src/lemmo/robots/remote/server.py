@@ -153,6 +153,8 @@ class RobotServer:
                         self._socket.send_multipart([running.identity, encode(Heartbeat())])
                         last_beat = now
         finally:
+            if running is not None and running.request.method in MOTIONS:
+                self._stop_motion()  # a server that stops leaves no motion running
             self._jobs.put(None)
             self._worker.join(timeout=5.0)
             self._close_session()
@@ -178,6 +180,11 @@ class RobotServer:
         self._jobs.put(message)
         return _Running(identity, message, now)
 
+    def _stop_motion(self) -> None:
+        robot = self.session.robot if self.session is not None else None
+        if isinstance(robot, Stoppable):
+            robot.stop()
+
     def _lost(self, running: _Running, now: float) -> None:
         """The planning side fell silent: stop the motion, wait for it to end, drop its reply."""
         running.lost_at_s = now
@@ -185,9 +192,7 @@ class RobotServer:
         if method not in MOTIONS:
             self.say(f"link lost during {method}: its reply is dropped")
             return
-        robot = self.session.robot if self.session is not None else None
-        if isinstance(robot, Stoppable):
-            robot.stop()
+        self._stop_motion()
         self._done.poll(timeout=None)  # the worker finishes the stopped motion
         stopped = time.monotonic()
         self.log.link_losses.append(LinkLoss(method, running.last_heard_s, now, stopped))

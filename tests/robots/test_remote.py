@@ -1,0 +1,224 @@
+"""A plan executed on `--robot remote:HOST:PORT`, the simulator behind `lemmo robot serve` on loopback, ends as it
+does on the simulator itself; a dropped link is an error on the planning side and a stop on the robot side."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from lemmo.conditions.sandbox import compile_condition
+from lemmo.planning import SymbolicPlanner, execute
+from lemmo.reasoning.demo_plan import ConditionVersion
+from lemmo.robots import open_robot
+from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cap.scene import random_cap_scene
+from planning.fixtures import cable_demo_plan, cap_demo_plan
+from robots.conftest import free_port
+
+pytest.importorskip("zmq")
+os.environ.setdefault("MUJOCO_GL", "egl")
+REPO = Path(__file__).resolve().parents[2]
+LEMMO = str(Path(sys.executable).parent / "lemmo")  # the console script of this environment
+
+
+def _cap_plan():
+    seated_at = ConditionVersion(source="p.resistance_torque_nm() > 0.25")
+    demo = cap_demo_plan()
+    demo = demo.model_copy(update={"conditions": [demo.conditions[0].model_copy(update={"updated": seated_at})]})
+    scene = random_cap_scene(3, roles=("inner",))
+    planner = SymbolicPlanner(demo)
+    return planner.plan(scene), scene, planner
+
+
+def _run(robot: str, plan, scene, planner):
+    with open_robot(robot, scene, seed=0) as session:
+        log = execute(plan, session.robot, scene, planner)
+        return log, session.outcome()
+
+
+def _returns(log) -> list:
+    """Everything a log says about each skill and action, but the wall time."""
+    return [
+        (
+            s.step,
+            s.outcome,
+            s.message,
+            s.decision,
+            s.start_s,
+            s.end_s,
+            s.diagnosis,
+            [(a.kind, a.outcome, a.message, a.start_s, a.end_s, a.samples_t_s, a.samples_force_n, a.samples_torque_nm, a.condition_first_held_s, a.condition_consulted_s) for a in s.actions],
+        )
+        for s in log.skills
+    ]  # fmt: skip
+
+
+def test_a_cap_plan_run_remotely_ends_exactly_as_it_does_locally(served_sim):
+    port, server = served_sim
+    plan, scene, planner = _cap_plan()
+    local_log, local_outcome = _run("sim", plan, scene, planner)
+    remote_log, remote_outcome = _run(f"remote:127.0.0.1:{port}", plan, scene, planner)
+    assert remote_outcome == local_outcome and remote_outcome.done == {"inner_cap": True}
+    assert remote_log.status == local_log.status == "completed"
+    assert _returns(remote_log) == _returns(local_log)
+    strokes = [s for s in remote_log.skills if s.skill == "tighten"]
+    assert len(strokes) >= 2 and all(a.samples_t_s for s in strokes for a in s.actions if a.kind == "twist")
+
+
+@pytest.mark.slow
+def test_a_cable_clip_run_remotely_ends_exactly_as_it_does_locally(served_sim):
+    """The cable task sends every kind of condition: the learned (sandboxed) one inside the insert's gate, the
+    built-in ones combined, and both hands pushing together."""
+    port, _ = served_sim
+    scene = random_cable_scene(7, 1)
+    planner = SymbolicPlanner(cable_demo_plan(updated=True))
+    plan = planner.plan(scene)
+    local_log, local_outcome = _run("sim", plan, scene, planner)
+    remote_log, remote_outcome = _run(f"remote:127.0.0.1:{port}", plan, scene, planner)
+    assert remote_outcome == local_outcome
+    assert remote_log.status == local_log.status
+    assert _returns(remote_log) == _returns(local_log)
+    assert any(a.kind == "push_together" for s in remote_log.skills for a in s.actions)
+
+
+def test_a_condition_that_fails_on_the_robot_side_stops_the_motion_and_returns_condition_error(served_sim):
+    from lemmo.planning.monitor import monitored
+
+    port, _ = served_sim
+    _, scene, _ = _cap_plan()
+    with open_robot(f"remote:127.0.0.1:{port}", scene) as session:
+        robot = monitored(session.robot)
+        broken = compile_condition("p.resistance_force_n() / 0.0 > 1.0", "broken")
+        result = robot.push(robot.robots[0], np.array([0.0, 0.0, 1.0]), broken, 20.0, 0.01, 0.01, 5.0)
+    assert result.outcome.value == "condition_error" and "ZeroDivisionError" in result.message
+    assert len(robot.traces[0].t_s) == 1
+
+
+def test_a_plain_python_condition_cannot_travel_and_says_so(served_sim):
+    from lemmo.conditions.wire import ConditionWireError
+
+    port, _ = served_sim
+    _, scene, _ = _cap_plan()
+    with open_robot(f"remote:127.0.0.1:{port}", scene) as session:
+        with pytest.raises(ConditionWireError, match="cannot be sent to a robot"):
+            session.robot.push(session.robot.robots[0], np.array([0.0, 0.0, 1.0]), lambda p: True, 20.0)
+
+
+def _serve(port: int) -> subprocess.Popen:
+    env = {**os.environ, "MUJOCO_GL": "egl", "PYTHONUNBUFFERED": "1"}
+    command = [LEMMO, "robot", "serve", "--robot", "sim", "--port", str(port)]
+    command += ["--host", "127.0.0.1", "--link-timeout-ms", "2000"]
+    return subprocess.Popen(command, cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+
+
+def test_a_server_gone_mid_action_ends_lemmo_execute_with_the_link_error_and_exit_code_3(tmp_path, monkeypatch):
+    """`lemmo execute` in this process (its console entry, `run`), the server stopping under it mid-plan."""
+    import threading
+
+    from lemmo.cli.main import run
+    from lemmo.robots import get_robot
+    from lemmo.robots.remote import serve
+    from lemmo.scene import save_scene
+
+    plan, scene, _ = _cap_plan()
+    plan.save(tmp_path / "plan.json")
+    save_scene(scene, tmp_path / "scene.yaml")
+    port = free_port()
+    server = serve(get_robot("sim"), "", port, "127.0.0.1", link_timeout_s=0.5)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    threading.Timer(2.0, server.shutdown).start()  # the plan takes ~15 s; it is in an action nearly all that time
+    argv = ["lemmo", "execute", str(tmp_path / "plan.json"), "--scene", str(tmp_path / "scene.yaml")]
+    monkeypatch.setattr(sys, "argv", [*argv, "--robot", f"remote:127.0.0.1:{port}"])
+    with pytest.raises(SystemExit) as exit:
+        run()
+    thread.join(timeout=10)
+    assert exit.value.code == 3
+
+
+@pytest.mark.slow
+def test_killing_the_server_mid_action_is_a_link_error_with_exit_code_3(tmp_path):
+    from lemmo.scene import save_scene
+
+    plan, scene, _ = _cap_plan()
+    plan.save(tmp_path / "plan.json")
+    save_scene(scene, tmp_path / "scene.yaml")
+    port = free_port()
+    server = _serve(port)
+    try:
+        command = [LEMMO, "execute", str(tmp_path / "plan.json")]
+        command += ["--scene", str(tmp_path / "scene.yaml"), "--robot", f"remote:127.0.0.1:{port}"]
+        planning = subprocess.Popen(command, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        assert "session opened" in server.stdout.readline() + server.stdout.readline()
+        time.sleep(1.0)  # into the plan: nearly all of its time is spent in actions
+        server.send_signal(signal.SIGKILL)
+        out, err = planning.communicate(timeout=30)
+    finally:
+        server.kill()
+        server.wait()
+    assert planning.returncode == 3, out + err
+    assert "the link dropped" in " ".join(err.split()) and "robot at 127.0.0.1" in err
+
+
+def test_a_server_that_is_not_there_is_a_link_error_not_a_hang(monkeypatch):
+    from lemmo.robots.remote import client
+    from lemmo.robots.remote.client import RobotLinkError
+
+    monkeypatch.setattr(client, "CONNECT_TIMEOUT_S", 0.3)
+    _, scene, _ = _cap_plan()
+    started = time.monotonic()
+    with pytest.raises(RobotLinkError, match="is `lemmo robot serve` running there"):
+        open_robot(f"remote:127.0.0.1:{free_port()}", scene)
+    assert time.monotonic() - started < 5.0
+
+
+CLIENT = """
+import sys, numpy as np
+from lemmo.robots import open_robot
+from lemmo.tasks.cap.scene import random_cap_scene
+from lemmo.conditions import compile_condition
+session = open_robot(sys.argv[1], random_cap_scene(3, roles=("inner",)))
+print("pushing", flush=True)
+session.robot.push(session.robot.robots[0], np.array([0.0, 0.0, 1.0]), compile_condition("p.time_s() < 0.0"), 50.0, 0.001, 0.05, 60.0)
+"""
+
+
+def test_the_robot_side_stops_the_motion_within_100_ms_of_the_last_word_from_a_killed_planner(tmp_path):
+    """The stop is measured from the last message heard: the link timeout (50 ms by default) and the stop after it."""
+    pytest.importorskip("zmq")
+    import threading
+
+    from lemmo.robots import get_robot
+    from lemmo.robots.remote import serve
+
+    port = free_port()
+    server = serve(get_robot("sim"), "", port, "127.0.0.1")
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    script = tmp_path / "client.py"
+    script.write_text(CLIENT)
+    planner = subprocess.Popen(
+        [sys.executable, str(script), f"remote:127.0.0.1:{port}"], cwd=REPO, stdout=subprocess.PIPE, text=True
+    )
+    try:
+        assert planner.stdout.readline().strip() == "pushing"
+        time.sleep(0.5)
+        planner.send_signal(signal.SIGKILL)
+        planner.wait()
+        deadline = time.monotonic() + 10.0
+        while not server.log.link_losses and time.monotonic() < deadline:
+            time.sleep(0.01)
+    finally:
+        planner.kill()
+        server.shutdown()
+        thread.join(timeout=10)
+    (loss,) = server.log.link_losses
+    assert loss.method == "push"
+    assert loss.stopped_after_silence_s < 0.1
