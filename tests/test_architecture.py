@@ -76,3 +76,19 @@ def test_the_core_names_no_registered_task():
             if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in names:
                 offenders.append(f"{path.relative_to(PACKAGE)}:{node.lineno} names the task '{node.value}'")
     assert not offenders, "\n".join(offenders)
+
+
+def test_the_stages_reach_a_robot_only_through_the_registry():
+    """A robot is a plugin too: outside robots/ and the command line nothing imports a robot implementation."""
+    robots = PACKAGE / "robots"
+    implementations = {p.stem for p in robots.iterdir() if p.stem not in ("__init__", "spec", "__pycache__")}
+    assert {"remote", "conformance"} <= implementations
+    offenders = []
+    for path in PACKAGE.rglob("*.py"):
+        if path.relative_to(PACKAGE).parts[0] in ("robots", "cli"):
+            continue
+        for name in _imports(path):
+            parts = name.split(".")
+            if parts[:2] == ["lemmo", "robots"] and len(parts) > 2 and parts[2] in implementations:
+                offenders.append(f"{path.relative_to(PACKAGE)} imports {name}")
+    assert not offenders, "\n".join(offenders)

@@ -1,4 +1,5 @@
-"""The method end to end as library calls: record -> segment -> analyze -> plan -> execute, in the simulator.
+"""The method end to end as library calls: record -> segment -> analyze -> plan -> execute (the demonstration in
+the simulator, the new scene on any registered robot, the simulator by default).
 
 `run_pipeline(config, run)` is what `lemmo demo` does (the report is the CLI's last stage); the stage functions
 (`record_demonstration`, `segment`, `learn`, `plan_scene`, `execute_in_sim`) are what the evaluation runs per trial
@@ -18,6 +19,7 @@ import numpy as np
 from lemmo.planning import ExecutionLog, Plan, Planner, execute, make_planner
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.report.run import RunFolder
+from lemmo.robots import DEFAULT_ROBOT, open_robot
 from lemmo.scene import Scene, default_scene_path, load_scene, random_scene, scene_to_yaml
 from lemmo.tactile.segment import Segmentation
 from lemmo.tasks import simulated_task
@@ -69,7 +71,8 @@ def plan_scene(
 
 @dataclass
 class Execution:
-    """A plan executed in the simulator: the log, the simulator's truth, the camera frames (with `video`)."""
+    """A plan executed: the log, the world's truth where the robot knows it (the simulator), the camera frames
+    (with `video`, where the robot keeps them)."""
 
     log: ExecutionLog
     outcome: Any
@@ -89,7 +92,8 @@ def execute_in_sim(
 
 def _execute(plan: Plan, scene: Scene, planner: Planner, session, progress: Callable | None) -> Execution:
     log = execute(plan, session.robot, scene, planner, progress=progress)
-    return Execution(log, session.outcome(), session.frames, session.fps)
+    frames = getattr(session, "frames", [])  # a simulated session's video; a robot's camera stays on its side
+    return Execution(log, session.outcome(), frames, getattr(session, "fps", 0.0))
 
 
 @dataclass(frozen=True)
@@ -102,6 +106,8 @@ class PipelineConfig:
     seed: int = 0
     goals: int | None = None
     video: bool = False
+    robot: str = DEFAULT_ROBOT
+    """NAME[:OPTIONS] of the registered robot the new scene is executed on (`lemmo.robots`)."""
 
 
 @dataclass
@@ -114,7 +120,7 @@ class PipelineResult:
     segmentation: Segmentation
     demo_plan: DemoTaskPlan
     scene: Scene
-    scene_image: np.ndarray
+    scene_image: np.ndarray | None
     plan: Plan
     execution: Execution
     stage_seconds: dict[str, float] = field(default_factory=dict)
@@ -127,7 +133,6 @@ def run_pipeline(
     artifact goes into `run` (demonstration.h5, segmentation.json, demo_plan.json, scene.yaml, plan.json,
     execution_log.json). `stage` wraps each stage (a spinner); `progress` gets each executed skill's record."""
     from lemmo.report import plots
-    from lemmo.sim.session import SimSession
 
     spec = simulated_task(config.task)
     seconds: dict[str, float] = {}
@@ -156,9 +161,11 @@ def run_pipeline(
     scene = random_scene(config.task, config.seed, config.goals)
     run.write_text("scene.yaml", scene_to_yaml(scene))
     goals = " ".join(scene.object(g).summary() for g in scene.goal_order)
-    with SimSession(scene, seed=config.seed, video=config.video) as session:  # one world: its view, then the run
+    # one session: the scene's view from its camera, then the run
+    with open_robot(config.robot, scene, seed=config.seed, video=config.video) as session:
         image = session.image()
-        run.write_bytes("scene.png", plots.png(image))
+        if image is not None:
+            run.write_bytes("scene.png", plots.png(image))
         plan, planner = timed(
             "plan",
             f"new scene: {len(scene.goal_order)} {spec.goals_label} ({goals})",
@@ -167,7 +174,7 @@ def run_pipeline(
         run.write_model("plan.json", plan)
         execution = timed(
             "execute",
-            "the plan in the simulator, the planner monitoring each return",
+            f"the plan on robot '{config.robot}', the planner monitoring each return",
             lambda: _execute(plan, scene, planner, session, progress),
         )
     run.write_model("execution_log.json", execution.log)

@@ -18,6 +18,7 @@ from rich.console import Console
 from rich.table import Table
 
 from lemmo.pddl.domain import Atom, Literal
+from lemmo.robots import DEFAULT_ROBOT
 from lemmo.tasks import DEFAULT_TASK
 
 KEY_FRAMES_MAX = 8
@@ -54,6 +55,11 @@ def register(app: typer.Typer) -> None:
         ),
         runs: Path = typer.Option(Path("runs"), "--runs", help="Folder the run folder is created in."),
         video: bool = typer.Option(True, "--video/--no-video", help="Record the execution camera video."),
+        robot: str = typer.Option(
+            DEFAULT_ROBOT,
+            "--robot",
+            help="NAME[:OPTIONS] of the robot the new scene runs on (lemmo robot list): sim, remote:HOST:PORT.",
+        ),
         stateful: bool = typer.Option(
             True,
             "--stateful/--plain",
@@ -78,7 +84,9 @@ def register(app: typer.Typer) -> None:
         run = create_run(runs)
         console.print(f"run folder: {run.path}", highlight=False)
         stages = _Stages(console)
-        config = PipelineConfig(task=task, reasoner=reasoner, stateful=stateful, seed=seed, goals=goals, video=video)
+        config = PipelineConfig(
+            task=task, reasoner=reasoner, stateful=stateful, seed=seed, goals=goals, video=video, robot=robot
+        )
         result = run_pipeline(config, run, stages.run, progress=lambda r: print_record(console, r))
         console.print(
             f"plan: {len(result.plan.steps)} steps, {result.plan.provenance.rounds} round(s)", highlight=False
@@ -118,14 +126,14 @@ def register(app: typer.Typer) -> None:
                         demo_plan=result.demo_plan,
                         plan=result.plan,
                         log=log,
-                        outcome=outcome.to_dict(),
+                        outcome=None if outcome is None else outcome.to_dict(),
                         demonstration_file="demonstration.h5",
                         key_frames=frames_out,
                         timeline_png="plots/segmentation.png",
                         skill_plots=skill_plots,
                         video=video_name,
                         video_note=f"{VIDEO_RATE_HZ:g} frames per simulated second, played {VIDEO_SPEEDUP:g}x faster",
-                        scene_image="scene.png",
+                        scene_image=None if result.scene_image is None else "scene.png",
                         stage_seconds=dict(stages.seconds),
                     )
                 ),
@@ -138,6 +146,7 @@ def register(app: typer.Typer) -> None:
                 {
                     "task": task,
                     "reasoner": reasoner,
+                    "robot": robot,
                     "stateful": stateful,
                     "seed": seed,
                     "goals": len(scene.goal_order),
@@ -153,7 +162,7 @@ def register(app: typer.Typer) -> None:
                         "demonstrated_recoveries": len(log.recoveries),
                         "simulated_s": round(log.duration_s, 2),
                     },
-                    "outcome": outcome.to_dict(),
+                    "outcome": None if outcome is None else outcome.to_dict(),
                 },
                 indent=1,
             )
@@ -165,7 +174,7 @@ def register(app: typer.Typer) -> None:
 
 def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, float], scene) -> None:
     goal = spec.goal_type
-    measured = sorted(outcome.measures)
+    measured = sorted(outcome.measures) if outcome is not None else []
     per_goal = Table(title=f"new scene: per {goal}")
     for column in (
         goal,
@@ -186,7 +195,7 @@ def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, 
             *(f"{outcome.measures[m][name]:.3f}" for m in measured),
             _runs(returns) or "not run",
             "done" if atom in believed else "-",
-            "[green]done[/green]" if outcome.done[name] else "[red]not done[/red]",
+            "-" if outcome is None else "[green]done[/green]" if outcome.done[name] else "[red]not done[/red]",
         )
     console.print(per_goal)
     stages = Table(title="stages")
@@ -198,8 +207,12 @@ def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, 
     console.print(stages)
     console.print(
         f"demonstration: {recorded.duration_s:.1f} s simulated, {spec.goals_label} seated "
-        f"{sum(recorded.seated.values())}/{len(recorded.seated)}; execution {log.status}, {log.summary()}; task "
-        f"{'succeeded' if outcome.success else 'failed'} per the simulator",
+        f"{sum(recorded.seated.values())}/{len(recorded.seated)}; execution {log.status}, {log.summary()}; "
+        + (
+            "no ground truth from the robot"
+            if outcome is None
+            else f"task {'succeeded' if outcome.success else 'failed'} per the simulator"
+        ),
         highlight=False,
     )
 

@@ -1,0 +1,73 @@
+"""The robot registry: robots are found by name through entry points, `--robot NAME[:OPTIONS]` is parsed and
+checked, and a broken registration is named at once."""
+
+from __future__ import annotations
+
+from importlib.metadata import EntryPoint
+
+import pytest
+from typer.testing import CliRunner
+
+import lemmo.robots as registry
+from lemmo.cli.main import app
+from lemmo.robots import RobotError, RobotSpec, get_robot, parse_robot, robot_names
+
+GOOD = RobotSpec(name="arm", description="an arm", connect=lambda scene, options, seed, video: None)
+MISNAMED = RobotSpec(name="other", description="an arm", connect=lambda scene, options, seed, video: None)
+NOT_A_SPEC = object()
+
+
+@pytest.fixture
+def registered(monkeypatch):
+    """Register entry points {name: [value, ...]} (this module's attributes) instead of the installed ones."""
+
+    def register(points: dict[str, list[str]]) -> None:
+        found = [
+            EntryPoint(name, value, registry.ENTRY_POINT_GROUP) for name, values in points.items() for value in values
+        ]
+        monkeypatch.setattr(registry, "entry_points", lambda group: [p for p in found if p.group == group])
+        registry.refresh()
+
+    yield register
+    monkeypatch.undo()
+    registry.refresh()
+
+
+def test_the_shipped_robots_are_found_by_name_and_sim_is_the_default():
+    assert {"sim", "remote"} <= set(robot_names())
+    assert registry.DEFAULT_ROBOT == "sim" and get_robot("sim").options == ""
+    assert get_robot("remote").options.startswith("HOST:PORT")
+
+
+def test_robot_options_follow_the_first_colon():
+    spec, options = parse_robot("remote:192.168.1.20:5555")
+    assert spec.name == "remote" and options == "192.168.1.20:5555"
+    assert parse_robot("sim") == (get_robot("sim"), "")
+
+
+def test_bad_robot_names_and_options_are_named():
+    with pytest.raises(RobotError, match="robot 'arm' is not registered; registered robots: remote, sim"):
+        parse_robot("arm")
+    with pytest.raises(RobotError, match="robot 'sim' takes no options, got 'fast'"):
+        parse_robot("sim:fast")
+    with pytest.raises(RobotError, match="expected remote:HOST:PORT"):
+        registry.open_robot("remote:nohost", scene=None)
+
+
+def test_a_broken_registration_is_named(registered):
+    module = __name__
+    registered({"arm": [f"{module}:GOOD"], "other": [f"{module}:GOOD"], "bad": [f"{module}:NOT_A_SPEC"]})
+    assert get_robot("arm") is GOOD
+    with pytest.raises(RobotError, match="holds the robot 'arm'"):
+        get_robot("other")
+    with pytest.raises(RobotError, match="is a object, expected a RobotSpec"):
+        get_robot("bad")
+    registered({"arm": [f"{module}:GOOD", f"{module}:MISNAMED"]})
+    with pytest.raises(RobotError, match="registered twice"):
+        get_robot("arm")
+
+
+def test_lemmo_robot_list_shows_every_registered_robot_and_its_options():
+    result = CliRunner().invoke(app, ["robot", "list"], terminal_width=200)
+    assert result.exit_code == 0, result.output
+    assert "sim" in result.output and "remote" in result.output and "HOST:PORT" in result.output
