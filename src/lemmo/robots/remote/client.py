@@ -146,7 +146,7 @@ class RemoteRobot:
     def _act(self, method: str, params: dict[str, Any], until: Condition | None = None) -> ActionResult:
         reply = ActionReply.model_validate(self.link.call(method, params))
         if isinstance(until, Probe) and reply.samples is not None:
-            until.take(**reply.samples.model_dump())
+            until.take(**reply.samples.unpacked())
         return reply.result()
 
     @staticmethod

@@ -7,6 +7,7 @@ JSON numbers (exact: Python writes the shortest repr that reads back to the same
 
 from __future__ import annotations
 
+import base64
 import json
 from typing import Any, Literal
 
@@ -111,14 +112,45 @@ class TwistParams(_Message):
 
 
 class ConditionSamples(_Message):
-    """Every evaluation of an action's condition on the robot side, one entry per F/T sample (as `ActionTrace`)."""
+    """Every evaluation of an action's condition on the robot side, one entry per F/T sample (as `ActionTrace`):
+    times, resistance force and torque as little-endian float64 and the condition's values as bytes, each in
+    base64 (exact, and thousands of samples cost no JSON number parsing)."""
 
-    t_s: list[float]
-    force_n: list[float]
-    torque_nm: list[float]
-    value: list[bool]
+    t_s: str
+    force_n: str
+    torque_nm: str
+    value: str
     consulted_from_s: float | None
     error: str | None
+
+    @classmethod
+    def of(cls, t_s, force_n, torque_nm, value, consulted_from_s, error) -> ConditionSamples:
+        def packed(values, dtype) -> str:
+            return base64.b64encode(np.asarray(values, dtype=dtype).tobytes()).decode()
+
+        return cls(
+            t_s=packed(t_s, "<f8"),
+            force_n=packed(force_n, "<f8"),
+            torque_nm=packed(torque_nm, "<f8"),
+            value=packed(value, "u1"),
+            consulted_from_s=consulted_from_s,
+            error=error,
+        )
+
+    def unpacked(self) -> dict[str, Any]:
+        """The samples as the lists `Probe.take` takes."""
+
+        def values(text: str, dtype) -> list:
+            return np.frombuffer(base64.b64decode(text), dtype=dtype).tolist()
+
+        return {
+            "t_s": values(self.t_s, "<f8"),
+            "force_n": values(self.force_n, "<f8"),
+            "torque_nm": values(self.torque_nm, "<f8"),
+            "value": [bool(v) for v in values(self.value, "u1")],
+            "consulted_from_s": self.consulted_from_s,
+            "error": self.error,
+        }
 
 
 class ActionReply(_Message):

@@ -319,11 +319,6 @@ class RobotServer:
 
 
 def _samples(trace: ActionTrace) -> ConditionSamples:
-    return ConditionSamples(
-        t_s=trace.t_s,
-        force_n=trace.force_n,
-        torque_nm=trace.torque_nm,
-        value=trace.value,
-        consulted_from_s=trace.consulted_from_s,
-        error=trace.error,
+    return ConditionSamples.of(
+        trace.t_s, trace.force_n, trace.torque_nm, trace.value, trace.consulted_from_s, trace.error
     )
