@@ -1,4 +1,4 @@
-"""`lemmo plan`: a demonstration task plan and a new scene -> a validated plan (JSON)."""
+"""`lemmo plan`: a demonstration task plan and a new scene -> a validated plan (JSON, or a Python script)."""
 
 from __future__ import annotations
 
@@ -12,7 +12,12 @@ def register(app: typer.Typer) -> None:
     def plan(
         demo_plan: Path = typer.Argument(..., help="Demonstration task plan (JSON, from `lemmo analyze`)."),
         scene: Path = typer.Option(..., "--scene", help="The new scene (YAML)."),
-        out: Path = typer.Option(..., "--out", help="Plan file to write (JSON)."),
+        out: Path = typer.Option(..., "--out", help="Plan file to write (JSON, or Python with --format python)."),
+        format_: str = typer.Option(
+            "json",
+            "--format",
+            help="json (for lemmo execute) or python (a script calling the skill library, one line per step).",
+        ),
         reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL'."),
         max_rounds: int = typer.Option(3, "--max-rounds", min=1, help="LLM planner: answers checked before giving up."),
         engine: str = typer.Option("auto", "--engine", help="Symbolic planner engine: auto, fast-downward, pyperplan."),
@@ -23,11 +28,19 @@ def register(app: typer.Typer) -> None:
         from lemmo.scene import load_scene
         from lemmo.sim.session import scene_image
 
+        if format_ not in ("json", "python"):
+            raise typer.BadParameter(f"'{format_}': expected json or python", param_hint="--format")
         loaded = load_scene(scene)
         planner = make_planner(reasoner, load_demo_plan(demo_plan), engine=engine, max_rounds=max_rounds)
         image = scene_image(loaded) if reasoner != "symbolic" else None
         result = planner.plan(loaded, image=image)
-        result.save(out)
+        if format_ == "python":
+            from lemmo.planning.script import plan_script
+            from lemmo.utils.atomic import write_text_atomic
+
+            write_text_atomic(out, plan_script(result, scene))
+        else:
+            result.save(out)
         typer.echo(
             f"wrote {out}: {len(result.steps)} steps for {len(result.goal)} goal(s), "
             f"{result.provenance.rounds} round(s) with {result.provenance.reasoner}"
