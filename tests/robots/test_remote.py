@@ -222,3 +222,15 @@ def test_the_robot_side_stops_the_motion_within_100_ms_of_the_last_word_from_a_k
     (loss,) = server.log.link_losses
     assert loss.method == "push"
     assert loss.stopped_after_silence_s < 0.1
+
+
+def test_a_served_robot_passes_the_conformance_suite_over_the_link(served_sim):
+    from lemmo.robots.conformance import run_checks
+    from lemmo.scene import default_scene_path, load_scene
+
+    port, _ = served_sim
+    scene = load_scene(default_scene_path("cap"))
+    with open_robot(f"remote:127.0.0.1:{port}", scene) as session:
+        results = run_checks(session.robot, scene)
+    assert [f"{r.name}: {r.detail}" for r in results if not r.passed] == []
+    assert "push_together" in [r.name for r in results]

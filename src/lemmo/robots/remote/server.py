@@ -229,83 +229,94 @@ class RobotServer:
         return self.session.robot
 
     def _call(self, method: str, params: dict):
-        if method == "open":
-            p = OpenParams.model_validate(params)
-            self._close_session()
-            scene = scene_from_dict(yaml.safe_load(p.scene_yaml), "the scene the planning side sent")
-            self.session = self.connect(scene, p.seed)
-            robot = self.session.robot
-            self.say(f"session opened: {scene.task} scene, robots {', '.join(robot.robots)}")
-            return Opened(
-                robots=list(robot.robots),
-                pushes_together=isinstance(robot, PushesTogether),
-                link_timeout_s=self.link_timeout_s,
-                robot=self.name,
-            ).model_dump()
-        if method == "close":
-            self._close_session()
+        handler = {
+            "open": self._open,
+            "close": self._close,
+            "perceive": self._perceive,
+            "outcome": self._outcome,
+            "image": self._image,
+            "move_to": self._move_to,
+            "grasp": self._grasp,
+            "release": self._release,
+            "push": self._push,
+            "twist": self._twist,
+        }.get(method)
+        if handler is None:
+            raise LemmoError(f"no request '{method}'")
+        return handler(params)
+
+    def _open(self, params: dict) -> dict:
+        p = OpenParams.model_validate(params)
+        self._close_session()
+        scene = scene_from_dict(yaml.safe_load(p.scene_yaml), "the scene the planning side sent")
+        self.session = self.connect(scene, p.seed)
+        robot = self.session.robot
+        self.say(f"session opened: {scene.task} scene, robots {', '.join(robot.robots)}")
+        return Opened(
+            robots=list(robot.robots),
+            pushes_together=isinstance(robot, PushesTogether),
+            link_timeout_s=self.link_timeout_s,
+            robot=self.name,
+        ).model_dump()
+
+    def _close(self, params: dict) -> None:
+        self._close_session()
+
+    def _perceive(self, params: dict):
+        p = PerceiveParams.model_validate(params)
+        read = getattr(self._robot().perception, p.what)
+        value = read() if p.what == "time_s" else read(p.robot)
+        if p.what == "ee_pose":
+            return {"position_m": value.position_m.tolist(), "quat_wxyz": value.quat_wxyz.tolist()}
+        return bool(value) if p.what == "is_grasped" else float(value)
+
+    def _outcome(self, params: dict) -> dict | None:
+        self._robot()
+        outcome = self.session.outcome()
+        return None if outcome is None else outcome.to_dict()
+
+    def _image(self, params: dict) -> dict | None:
+        self._robot()
+        image = self.session.image()
+        if image is None:
             return None
+        image = np.ascontiguousarray(image, dtype=np.uint8)
+        encoded = base64.b64encode(image.tobytes()).decode()
+        return ImageReply(height_px=image.shape[0], width_px=image.shape[1], rgb_base64=encoded).model_dump()
+
+    def _move_to(self, params: dict) -> dict:
+        p = MoveToParams.model_validate(params)
+        pose = pose_from_lists(p.position_m, p.quat_wxyz)
+        return ActionReply.of(self._robot().move_to(p.robot, pose, p.speed_m_s, p.timeout_s)).model_dump()
+
+    def _grasp(self, params: dict) -> dict:
+        p = GraspParams.model_validate(params)
+        return ActionReply.of(self._robot().grasp(p.robot, p.force_n, p.timeout_s)).model_dump()
+
+    def _release(self, params: dict) -> dict:
+        p = ReleaseParams.model_validate(params)
+        return ActionReply.of(self._robot().release(p.robot, p.width_m, p.timeout_s)).model_dump()
+
+    def _push(self, params: dict) -> dict:
+        p = PushParams.model_validate(params)
         robot = self._robot()
-        if method == "perceive":
-            p = PerceiveParams.model_validate(params)
-            value = (
-                getattr(robot.perception, p.what)()
-                if p.what == "time_s"
-                else getattr(robot.perception, p.what)(p.robot)
-            )
-            if p.what == "ee_pose":
-                return {"position_m": value.position_m.tolist(), "quat_wxyz": value.quat_wxyz.tolist()}
-            return bool(value) if p.what == "is_grasped" else float(value)
-        if method == "outcome":
-            outcome = self.session.outcome()
-            return None if outcome is None else outcome.to_dict()
-        if method == "image":
-            image = self.session.image()
-            if image is None:
-                return None
-            image = np.ascontiguousarray(image, dtype=np.uint8)
-            return ImageReply(
-                height_px=image.shape[0], width_px=image.shape[1], rgb_base64=base64.b64encode(image.tobytes()).decode()
-            ).model_dump()
-        if method == "move_to":
-            p = MoveToParams.model_validate(params)
-            result = robot.move_to(p.robot, pose_from_lists(p.position_m, p.quat_wxyz), p.speed_m_s, p.timeout_s)
-            return ActionReply.of(result).model_dump()
-        if method == "grasp":
-            p = GraspParams.model_validate(params)
-            return ActionReply.of(robot.grasp(p.robot, p.force_n, p.timeout_s)).model_dump()
-        if method == "release":
-            p = ReleaseParams.model_validate(params)
-            return ActionReply.of(robot.release(p.robot, p.width_m, p.timeout_s)).model_dump()
-        if method == "push":
-            p = PushParams.model_validate(params)
-            probe = self._probe("push_together" if p.together else "push", p.robots, p.until)
-            direction = np.asarray(p.direction, dtype=float)
-            if p.together:
-                if not isinstance(robot, PushesTogether):
-                    raise LemmoError(f"robot '{self.name}' cannot push several robots at once")
-                result = robot.push_together(
-                    tuple(p.robots), direction, probe, p.force_limit_n, p.speed_m_s, p.max_distance_m, p.timeout_s
-                )
-            else:
-                result = robot.push(
-                    p.robots[0], direction, probe, p.force_limit_n, p.speed_m_s, p.max_distance_m, p.timeout_s
-                )
-            return ActionReply.of(result, _samples(probe.trace)).model_dump()
-        if method == "twist":
-            p = TwistParams.model_validate(params)
-            probe = self._probe("twist", [p.robot], p.until)
-            result = robot.twist(
-                p.robot,
-                np.asarray(p.axis, dtype=float),
-                probe,
-                p.torque_limit_nm,
-                p.speed_rad_s,
-                p.max_angle_rad,
-                p.timeout_s,
-            )
-            return ActionReply.of(result, _samples(probe.trace)).model_dump()
-        raise LemmoError(f"no request '{method}'")  # fmt: skip
+        probe = self._probe("push_together" if p.together else "push", p.robots, p.until)
+        direction = np.asarray(p.direction, dtype=float)
+        limits = (p.force_limit_n, p.speed_m_s, p.max_distance_m, p.timeout_s)
+        if not p.together:
+            result = robot.push(p.robots[0], direction, probe, *limits)
+        elif isinstance(robot, PushesTogether):
+            result = robot.push_together(tuple(p.robots), direction, probe, *limits)
+        else:
+            raise LemmoError(f"robot '{self.name}' cannot push several robots at once")
+        return ActionReply.of(result, _samples(probe.trace)).model_dump()
+
+    def _twist(self, params: dict) -> dict:
+        p = TwistParams.model_validate(params)
+        probe = self._probe("twist", [p.robot], p.until)
+        limits = (p.torque_limit_nm, p.speed_rad_s, p.max_angle_rad, p.timeout_s)
+        result = self._robot().twist(p.robot, np.asarray(p.axis, dtype=float), probe, *limits)
+        return ActionReply.of(result, _samples(probe.trace)).model_dump()
 
     def _probe(self, kind: str, robots: list[str], until) -> Probe:
         """The condition rebuilt from its wire form, in a probe that records every evaluation (as the executor's
