@@ -64,3 +64,31 @@ def test_pulling_the_held_cable_shows_as_resistance(robot):
     )
     assert result.ok, result.message
     assert robot.is_grasped("leader")
+
+
+def test_stop_from_another_thread_ends_the_running_action_with_the_hand_holding_where_it_is(robot):
+    import threading
+
+    import pytest
+
+    from lemmo.skills.controller import MotionStopped
+
+    start = robot.ee_pose("follower").position_m.copy()
+    stopped_at = []
+
+    def stop_after_10_mm(p):
+        if not stopped_at and np.linalg.norm(p.ee_pose("follower").position_m - start) > 0.01:
+            stopped_at.append(p.time_s())
+            threading.Thread(target=robot.stop).start()
+        return False
+
+    with pytest.raises(MotionStopped, match="stopped on request"):
+        robot.push("follower", np.array([0.0, 0.0, 1.0]), stop_after_10_mm, 30.0, 0.02, 0.2, 20.0)
+    assert robot.time_s() - stopped_at[0] < 0.5  # the stop lands at the next physics step once asked (simulated time)
+    held = robot.ee_pose("follower").position_m.copy()
+    assert robot.move_to("follower", Pose(held, robot.ee_pose("follower").quat_wxyz)).ok
+    assert np.linalg.norm(robot.ee_pose("follower").position_m - held) < 0.002
+    assert (
+        robot.push("follower", np.array([0.0, 0.0, -1.0]), lambda p: False, 30.0, 0.02, 0.005).outcome
+        is Outcome.CONDITION_NEVER_MET
+    )  # a later action runs as usual
