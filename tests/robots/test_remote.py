@@ -234,3 +234,21 @@ def test_a_served_robot_passes_the_conformance_suite_over_the_link(served_sim):
         results = run_checks(session.robot, scene)
     assert [f"{r.name}: {r.detail}" for r in results if not r.passed] == []
     assert "push_together" in [r.name for r in results]
+
+
+@pytest.mark.slow
+def test_the_cap_demo_runs_its_new_scene_on_a_served_robot(served_sim, tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    from lemmo.cli.main import app
+
+    port, server = served_sim
+    robot = f"remote:127.0.0.1:{port}"
+    result = CliRunner().invoke(app, ["demo", "--task", "cap", "--runs", str(tmp_path), "--no-video", "--robot", robot])
+    assert result.exit_code == 0, result.output
+    (run,) = list(tmp_path.iterdir())
+    summary = json.loads((run / "run.json").read_text())
+    assert summary["robot"] == robot and summary["outcome"]["done"] == {"inner_cap": True, "outer_cap": True}
+    assert (run / "scene.png").is_file() and server.log.served > 0  # the scene's view came from the served camera
