@@ -15,6 +15,7 @@ indexing and unpacking, so the work per sample is bounded by the length of the s
 from __future__ import annotations
 
 import ast
+import functools
 import inspect
 import math
 import textwrap
@@ -667,7 +668,13 @@ def compile_condition(source: str, name: str = "condition") -> CompiledCondition
         raise ConditionRejected(
             name, [SourceProblem(1, 0, "source", f"expected the condition as text, got {type(source).__name__}")]
         )
-    source = textwrap.dedent(source)
+    return CompiledCondition(*_checked_and_compiled(textwrap.dedent(source), name))
+
+
+@functools.lru_cache(maxsize=256)
+def _checked_and_compiled(source: str, name: str) -> tuple:
+    """The checked, compiled pieces of a condition: kept for sources seen before (a robot server gets the same
+    condition with every action), each `CompiledCondition` built on them keeps its own state."""
     if len(source) > MAX_SOURCE_CHARS:
         raise ConditionRejected(
             name,
@@ -696,7 +703,7 @@ def compile_condition(source: str, name: str = "condition") -> CompiledCondition
         raise ConditionRejected(name, [SourceProblem(1, 0, "source", f"cannot be compiled: {exc}")]) from None
     namespace = _sandbox_globals()
     exec(code, namespace)  # the checked definition only: binds the function, runs none of its body
-    return CompiledCondition(name, source, constants, spans, namespace[name], arity)
+    return name, source, constants, spans, namespace[name], arity
 
 
 class CompiledCondition:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import base64
 import queue
+import sys
 import threading
 import time
 from collections.abc import Callable
@@ -48,6 +49,9 @@ from lemmo.robots.spec import RobotSession, Stoppable
 from lemmo.scene.io import scene_from_dict
 from lemmo.skills.controller import MotionStopped, PushesTogether
 
+SWITCH_INTERVAL_S = 0.0005
+"""While serving, the interpreter switches threads this often (Python's default is 5 ms): the socket loop, woken
+by every heartbeat, gets it promptly from the worker running an action, and hands it back as promptly."""
 MOTIONS = frozenset({"move_to", "grasp", "release", "push", "twist"})
 
 Connect = Callable[..., RobotSession]
@@ -127,6 +131,8 @@ class RobotServer:
     def serve_forever(self) -> None:
         """Answer requests until `shutdown()` (from another thread) or a KeyboardInterrupt."""
         zmq = self._zmq
+        switch_interval_s = sys.getswitchinterval()
+        sys.setswitchinterval(SWITCH_INTERVAL_S)
         self._worker.start()
         poller = zmq.Poller()
         poller.register(self._socket, zmq.POLLIN)
@@ -159,6 +165,7 @@ class RobotServer:
             self._worker.join(timeout=5.0)
             self._close_session()
             self._context.destroy(linger=0)
+            sys.setswitchinterval(switch_interval_s)
 
     def shutdown(self) -> None:
         self._stopping.set()
