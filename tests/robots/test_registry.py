@@ -71,3 +71,18 @@ def test_lemmo_robot_list_shows_every_registered_robot_and_its_options():
     result = CliRunner().invoke(app, ["robot", "list"], terminal_width=200)
     assert result.exit_code == 0, result.output
     assert "sim" in result.output and "remote" in result.output and "HOST:PORT" in result.output
+
+
+def test_lemmo_execute_names_an_unknown_robot(tmp_path):
+    from lemmo.planning import SymbolicPlanner
+    from lemmo.scene import save_scene
+    from lemmo.tasks.cap.scene import random_cap_scene
+    from planning.fixtures import cap_demo_plan
+
+    scene = random_cap_scene(3, roles=("inner",))
+    SymbolicPlanner(cap_demo_plan()).plan(scene).save(tmp_path / "plan.json")
+    save_scene(scene, tmp_path / "scene.yaml")
+    args = ["execute", str(tmp_path / "plan.json"), "--scene", str(tmp_path / "scene.yaml"), "--robot", "arm:fast"]
+    result = CliRunner().invoke(app, args)
+    assert isinstance(result.exception, RobotError)
+    assert "robot 'arm' is not registered; registered robots: remote, sim" in str(result.exception)
