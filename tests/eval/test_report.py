@@ -23,7 +23,7 @@ def result(monkeypatch):
     config = EvalConfig(
         task="cable",
         trials=2,
-        groups=("ours", "A", "C"),
+        groups=("ours", "ours_plain", "A", "C"),
         scenes=[random_cable_scene(4, 2).model_dump(mode="json")],
         condition_trials=0,
     )
@@ -47,7 +47,7 @@ def result(monkeypatch):
 def test_the_json_has_the_required_keys_and_consistent_values(monkeypatch):
     out = results_json(result(monkeypatch))
     assert REQUIRED <= set(out) and (out["task"], out["trials"]) == ("cable", 2)
-    assert set(out["groups"]) == {"ours", "A", "C"}
+    assert set(out["groups"]) == {"ours", "ours_plain", "A", "C"}
     for g in out["groups"].values():
         assert GROUP_KEYS <= set(g) and set(g["ci95"]) >= {"success"} and g["n"] == 2
         assert g["overall"] == round((g["reasonableness"] + g["executability"] + g["success"]) / 3, 4)
@@ -63,10 +63,13 @@ def test_the_json_has_the_required_keys_and_consistent_values(monkeypatch):
 def test_report_files_and_readme_section(monkeypatch, tmp_path):
     out = results_json(result(monkeypatch))
     page = write_report(out, tmp_path)
-    assert page.read_text().count("<table>") == 3
+    assert page.read_text().count("<table>") == 4
     assert {p.name for p in tmp_path.iterdir()} == {"report.html", "tables.md", "table2_cable.png", "table1_cable.png"}
     section = readme_section({"cable": out})
-    assert f"({paper.table_ii('cable')['ours']['overall']:.2f})" in section  # the paper's 0.94 beside ours
+    rows = {line.split("|")[1].strip(): line for line in section.splitlines() if line.startswith("| ")}
+    paper_overall = f"({paper.table_ii('cable')['ours']['overall']:.2f})"  # the paper's 0.94
+    assert paper_overall in rows["Ours (paper: plain thresholds)"]  # beside the paper's method, plain thresholds
+    assert paper_overall not in rows["Ours (stateful)"] and "(-)" in rows["Ours (stateful)"]  # the extension: none
     assert "cable, Group A, reasonableness" not in section  # 0.00 is inside our interval around 0.00
     assert "Table I" not in section.split("Where we differ")[1]  # 0.00 and 0.90 lie inside our intervals
     assert (

@@ -24,8 +24,8 @@ def test_sequential_and_two_workers_give_identical_results():
         for r in results:
             d = r.model_dump(exclude={"stage_s"})
             d["groups"] = {g: {k: v for k, v in t.items() if k != "stage_s"} for g, t in d["groups"].items()}
-            if d["demo_plan"]:
-                d["demo_plan"]["provenance"].pop("created_utc")
+            for plan in d["demo_plans"].values():
+                plan["provenance"].pop("created_utc")
             out.append(d)
         return out
 

@@ -31,14 +31,19 @@ def register(app: typer.Typer) -> None:
         trials: int | None = typer.Option(
             None, "--trials", help="Trials per group (default 20, or one per --scenes file)."
         ),
-        groups: str = typer.Option("ours,A,B,C,D", "--groups", help="Comma-separated: ours, A, B, C, D."),
+        groups: str = typer.Option(
+            "ours,ours_plain,A,B,C,D",
+            "--groups",
+            help="Comma-separated: ours (stateful), ours_plain (the paper's plain thresholds), A, B, C, D.",
+        ),
         reasoner: str = typer.Option(
             "symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL' (analyzer and planner)."
         ),
         stateful: bool = typer.Option(
             True,
             "--stateful/--plain",
-            help="Symbolic: insert conditions as peak-then-drop (default) or the paper's plain threshold.",
+            help="Symbolic: ours' and A-D's insert conditions as peak-then-drop (default) or the paper's plain "
+            "threshold (ours_plain has the plain one either way).",
         ),
         seed: int = typer.Option(0, "--seed", help="Seed every trial's seeds are derived from."),
         scenes: Path | None = typer.Option(
@@ -59,8 +64,14 @@ def register(app: typer.Typer) -> None:
         ),
         ray_address: str | None = typer.Option(None, "--ray-address", help="Address of a running Ray cluster."),
         report: Path | None = typer.Option(None, "--report", help="Folder for tables.md, bar charts and report.html."),
+        cache: Path | None = typer.Option(
+            None,
+            "--cache",
+            help="Keep each trial's demonstration and segmentation in this folder, keyed by content, and take them "
+            "from it when recorded before (0.3-1 GB each).",
+        ),
     ) -> None:
-        """Evaluate groups ours/A-D on new scenes (Table II) and the learned conditions (Table I)."""
+        """Evaluate groups ours, ours_plain and A-D on new scenes (Table II) and the learned conditions (Table I)."""
         from lemmo.eval.report import results_json, write_report
         from lemmo.eval.runner import EvalConfig, Tally, evaluate
         from lemmo.scene import load_scene
@@ -76,6 +87,7 @@ def register(app: typer.Typer) -> None:
             task=task, trials=n, groups=tuple(g.strip() for g in groups.split(",") if g.strip()), reasoner=reasoner,
             stateful=stateful, seed=seed, scenes=scene_dicts, goals=_goals(goals), condition_trials=n if condition_trials is None else condition_trials,
             workers=workers, ray_address=(ray_address or "local") if ray or ray_address else None,
+            cache_dir=None if cache is None else str(cache.resolve()),
         )  # fmt: skip
         console = Console(stderr=True)
         tally = Tally(config.groups)

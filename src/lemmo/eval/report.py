@@ -15,19 +15,39 @@ from lemmo.eval import paper
 from lemmo.eval.metrics import METRICS, GroupTrial, rate, summarize
 from lemmo.eval.runner import EvalResult
 from lemmo.eval.table1 import VERSIONS, condition_rows
+from lemmo.eval.trial import TrialResult
+from lemmo.scene import Scene
 
-GROUP_NAMES = {"ours": "Ours", "A": "Group A", "B": "Group B", "C": "Group C", "D": "Group D"}
+GROUP_NAMES = {
+    "ours": "Ours (stateful)",
+    "ours_plain": "Ours (paper: plain thresholds)",
+    "A": "Group A",
+    "B": "Group B",
+    "C": "Group C",
+    "D": "Group D",
+}
+PAPER_ROW = {"ours_plain": "ours", "A": "A", "B": "B", "C": "C", "D": "D"}
+"""Our group -> the paper's Table II row it reproduces: the paper's method is the plain threshold (ours_plain);
+ours (the stateful indicator) is lemmo's extension and has no row in the paper."""
+PAPER_VERSION = {"before": "before", "after_plain": "after"}
+"""Our Table I version -> the paper's: its "after" is the plain threshold; our stateful "after" has none."""
+VERSION_NAMES = {"before": "Before", "after": "After (ours: stateful)", "after_plain": "After (paper: plain)"}
+PREDATES = "predates the frozen protocol (no fingerprint)"
 
 
 def results_json(result: EvalResult) -> dict[str, Any]:
     """The results object: the required keys, plus intervals of every rate, failure reasons and stage times."""
     config = result.config
-    groups = {g: _group_entry(g, [t.groups[g] for t in result.trials]) for g in config.groups}
+    groups = {g: _group_entry(g, [t.groups for t in result.trials]) for g in config.groups}
     conditions: dict[str, Any] = {}
     for row, texts in result.condition_texts.items():
         entry: dict[str, Any] = {}
         for version in VERSIONS:
             runs = [c for c in result.condition_trials if c.row == row and c.version == version]
+            same = next((v for v in VERSIONS if v != version and texts.get(v) == texts.get(version)), None)
+            if version in texts and not runs and same in entry:  # the same conditions: run once (table1.specs)
+                entry[version] = {**entry[same], "same_trials_as": same}
+                continue
             if version not in texts or not runs:
                 continue
             r = rate(sum(c.success for c in runs), len(runs))
@@ -52,18 +72,75 @@ def results_json(result: EvalResult) -> dict[str, Any]:
             stage_s.update({f"{k}/{g.group}": v for k, v in g.stage_s.items()})
     return {
         "task": config.task, "reasoner": config.reasoner, "stateful": config.stateful, "seed": config.seed, "trials": config.trials,
+        "commit": result.commit, "fingerprint": result.fingerprint,
         "groups": groups, "conditions": conditions, "condition_note": result.condition_note,
+        "seat_rates": seat_rates(result.trials, "ours") if "ours" in config.groups else {},
+        "seat_rates_by_group": {g: seat_rates(result.trials, g) for g in config.groups},
         "wall_s": round(result.wall_s, 1), "stage_s_total": {k: round(v, 1) for k, v in sorted(stage_s.items())},
         "goals": None if config.goals is None else list(config.goals), "workers": config.workers, "ray": config.ray_address,
         "per_trial": [{"index": t.index, "seeds": t.seeds, "objects": [f"{o['name']}:{o.get('kind') or o.get('role') or o['type']}" for o in t.scene["objects"]],
-                       "error": t.error, "groups": {g: gt.model_dump(mode="json", exclude={"stage_s"}) for g, gt in t.groups.items()}}
+                       "error": t.error, "shared_executions": shared_executions(t.groups),
+                       "groups": {g: gt.model_dump(mode="json", exclude={"stage_s"}) for g, gt in t.groups.items()}}
                       for t in result.trials],
     }  # fmt: skip
 
 
-def _group_entry(group: str, trials: list[GroupTrial]) -> dict[str, Any]:
+def shared_executions(groups: dict[str, GroupTrial]) -> list[list[str]]:
+    """The groups of one trial that executed one plan together (an identical plan, executed once), each list
+    starting with the group that ran it; groups that executed on their own are not listed."""
+    together: dict[str, list[str]] = {}
+    for g, trial in groups.items():
+        if trial.shared_execution_with is not None:
+            together.setdefault(trial.shared_execution_with, [trial.shared_execution_with]).append(g)
+    return list(together.values())
+
+
+def _shared_groups(groups: dict[str, GroupTrial]) -> set[str]:
+    return {g for shared in shared_executions(groups) for g in shared}
+
+
+_STEP_OBJECT = re.compile(r"\(\w+((?: [\w-]+)*)\)")
+
+
+def seat_rates(trials: list[TrialResult], group: str) -> dict[str, dict[str, Any]]:
+    """Per goal-object kind (cable: U, C; cap: inner, outer), how often a goal object that `group`'s execution
+    worked on ended done (seated) per the simulator, over the whole-task trials; and the same by its position in
+    the scene's goal order ('by_position': '1', '2', ...). A goal the execution never reached (it ended before
+    any step named it) is not counted."""
+    counts: dict[str, dict[str, list[int]]] = {}
+    for t in trials:
+        trial = t.groups.get(group)
+        if trial is None or not trial.done:
+            continue
+        scene = Scene.model_validate(t.scene)
+        named = {name for step in trial.executed if (m := _STEP_OBJECT.match(step)) for name in m.group(1).split()}
+        for position, goal in enumerate(scene.goal_order, start=1):
+            if goal not in named or goal not in trial.done:
+                continue
+            obj = scene.object(goal)
+            kind = getattr(obj, "kind", None) or getattr(obj, "role", None) or obj.type
+            for key in ("all", str(position)):
+                k = counts.setdefault(kind, {}).setdefault(key, [0, 0])
+                k[0] += trial.done[goal]
+                k[1] += 1
+    out = {}
+    for kind, by in sorted(counts.items()):
+        k, n = by.pop("all")
+        r = rate(k, n)
+        out[kind] = {
+            "rate": round(r.rate, 4), "n": n, "ci95": [round(x, 4) for x in r.ci95],
+            "by_position": {p: {"rate": round(v[0] / v[1], 4), "n": v[1]} for p, v in sorted(by.items(), key=lambda kv: int(kv[0]))},
+        }  # fmt: skip
+    return out
+
+
+def _group_entry(group: str, per_trial: list[dict[str, GroupTrial]]) -> dict[str, Any]:
+    """A group's summary over the trials' groups; `distinct_executions`: its trials whose execution (or failure
+    before one) no other group shared."""
+    trials = [t[group] for t in per_trial if group in t]
     s = summarize(group, trials)
     return {
+        "distinct_executions": sum(group in t and group not in _shared_groups(t) for t in per_trial),
         "reasonableness": round(s.reasonableness.rate, 4), "executability": round(s.executability.rate, 4),
         "success": round(s.success.rate, 4), "overall": round(s.overall, 4), "n": s.n,
         "ci95": {m: [round(x, 4) for x in getattr(s, m).ci95] for m in METRICS},
@@ -74,11 +151,9 @@ def _group_entry(group: str, trials: list[GroupTrial]) -> dict[str, Any]:
 def regroup(data: dict[str, Any]) -> dict[str, Any]:
     """A results object with its group summaries recomputed from its per-trial records (by this version's
     aggregation: rates, intervals, causes), e.g. for a file written before the summaries gained a field."""
-    per_group: dict[str, list[GroupTrial]] = {}
-    for t in data["per_trial"]:
-        for g, record in t["groups"].items():
-            per_group.setdefault(g, []).append(GroupTrial.model_validate(record))
-    return {**data, "groups": {g: _group_entry(g, trials) for g, trials in per_group.items()}}
+    per_trial = [{g: GroupTrial.model_validate(r) for g, r in t["groups"].items()} for t in data["per_trial"]]
+    names = dict.fromkeys(g for t in per_trial for g in t)
+    return {**data, "groups": {g: _group_entry(g, per_trial) for g in names}}
 
 
 def _causes(trials) -> dict[str, dict[str, int]]:
@@ -123,15 +198,29 @@ def table_ii(results: dict[str, dict], with_paper: bool = True) -> str:
                 ours = results[t]["groups"].get(g, {}).get(m)
                 cell = _f(ours)
                 if with_paper:
-                    cell += f" ({_f(paper.table_ii(t)[g][m])})"
+                    cell += f" ({_f(_paper_ii(t, g, m))})"
                 cells.append(cell)
         lines.append(f"| {GROUP_NAMES[g]} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 
+def _paper_ii(task: str, group: str, metric: str) -> float | None:
+    """The paper's Table II value for our group (None for ours, the stateful extension the paper has no row of)."""
+    row = PAPER_ROW.get(group)
+    return paper.table_ii(task).get(row, {}).get(metric) if row else None
+
+
+def _paper_i(task: str, row: str, version: str) -> tuple[str, float] | None:
+    """The paper's Table I (condition, success) for our version (None for our stateful 'after')."""
+    theirs = PAPER_VERSION.get(version)
+    return paper.table_i(task, row).get(theirs) if theirs else None
+
+
 def table_i(results: dict[str, dict], with_paper: bool = True) -> str:
-    """Markdown like the paper's Table I: per row, the condition and its success before and after the update."""
-    lines = ["| | Before: condition | Success | After: condition | Success |", "|---|---|---:|---|---:|"]
+    """Markdown like the paper's Table I: per row, the condition and its success before the update, after it
+    (ours: the stateful indicator) and after it with the paper's plain threshold (ours_plain)."""
+    head = "".join(f" {VERSION_NAMES[v]}: condition | Success |" for v in VERSIONS)
+    lines = ["| |" + head, "|---|" + "---|---:|" * len(VERSIONS)]
     for task, row, title in _rows(results):
         entry = results[task].get("conditions", {}).get(row)
         cells = []
@@ -139,11 +228,28 @@ def table_i(results: dict[str, dict], with_paper: bool = True) -> str:
             ours = (entry or {}).get(version)
             text = ours["condition"] if ours else "not run"
             value = _f(ours["success"]) + f" (n = {ours['n']})" if ours else "-"
-            if with_paper:
-                text += f"<br>paper: {paper.table_i(task, row)[version][0]}"
-                value += f" ({_f(paper.table_i(task, row)[version][1])})"
+            theirs = _paper_i(task, row, version)
+            if with_paper and theirs:
+                text += f"<br>paper: {theirs[0]}"
+                value += f" ({_f(theirs[1])})"
             cells += [text, value]
         lines.append(f"| {title} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def seat_table(results: dict[str, dict]) -> str:
+    """Markdown: per task, group and goal-object kind, the whole-task seat rate (`seat_rates_by_group`) overall and
+    by position in the goal order, to set beside Table I's single-clip trials."""
+    lines = ["| task | group | kind | seated (n) | by position: seated (n) |", "|---|---|---|---:|---|"]
+    for task in sorted(results):
+        by_group = results[task].get("seat_rates_by_group")
+        if by_group is None:
+            lines.append(f"| {task} | - | - | - | not in this results file ({PREDATES}) |")
+            continue
+        for g, kinds in by_group.items():
+            for kind, r in kinds.items():
+                where = ", ".join(f"{p}: {v['rate']:.2f} ({v['n']})" for p, v in r["by_position"].items())
+                lines.append(f"| {task} | {GROUP_NAMES[g]} | {kind} | {r['rate']:.2f} ({r['n']}) | {where} |")
     return "\n".join(lines)
 
 
@@ -171,9 +277,9 @@ def differences(results: dict[str, dict]) -> list[str]:
     for task, r in results.items():
         for g, s in r["groups"].items():
             for m in METRICS:
-                theirs = paper.table_ii(task)[g][m]
+                theirs = _paper_ii(task, g, m)
                 lo, hi = s["ci95"][m]
-                if not lo <= theirs <= hi:
+                if theirs is not None and not lo <= theirs <= hi:
                     why = "; ".join(f"{k} ({n}x)" for k, n in s["causes"][m].items()) or "none failed"
                     out.append(
                         f"{task}, {GROUP_NAMES[g]}, {m}: ours {s[m]:.2f} [{lo:.2f}, {hi:.2f}] vs paper "
@@ -181,13 +287,14 @@ def differences(results: dict[str, dict]) -> list[str]:
                     )
         for row, entry in r.get("conditions", {}).items():
             for version in VERSIONS:
-                if version in entry:
+                found = _paper_i(task, row, version)
+                if version in entry and found:
                     lo, hi = entry[version]["ci95"]
-                    theirs = paper.table_i(task, row)[version][1]
+                    theirs = found[1]
                     if not lo <= theirs <= hi:
                         why = "; ".join(f"{k} ({n}x)" for k, n in entry[version]["returns"].items())
                         out.append(
-                            f"Table I {_row_title(task, row)} {version}: ours {entry[version]['success']:.2f} "
+                            f"Table I {_row_title(task, row)} {VERSION_NAMES[version]}: ours {entry[version]['success']:.2f} "
                             f"[{lo:.2f}, {hi:.2f}] vs paper {theirs:.2f}; our trials ended: {why}"
                         )
     return out
@@ -205,30 +312,31 @@ def bar_charts(result: dict, out: Path) -> list[Path]:
     groups = list(result["groups"])
     fig, ax = plt.subplots(figsize=(7, 3.5))
     width = 0.8 / len(METRICS)
-    reported = paper.table_ii(result["task"])
     for i, m in enumerate(METRICS):
         values = np.array([result["groups"][g][m] for g in groups])
         ci = np.array([result["groups"][g]["ci95"][m] for g in groups])
         x = np.arange(len(groups)) + (i - 1) * width
         ax.bar(x, values, width, label=m, yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3)
-        _paper_marks(ax, x, [reported.get(g, {}).get(m) for g in groups], first=i == 0)
+        _paper_marks(ax, x, [_paper_ii(result["task"], g, m) for g in groups], first=i == 0)
     ax.set_xticks(np.arange(len(groups)), [GROUP_NAMES[g] for g in groups])
     _rate_axis(ax, "rate (95 % Wilson interval)", len(METRICS) + 1)
     ax.set_title(f"{result['task']}: {result['trials']} trials, {result['reasoner']} reasoner")
     written.append(_save(fig, out / f"table2_{result['task']}.png"))
     rows = [r for r, e in result["conditions"].items() if any(v in e for v in VERSIONS)]
     if rows:
-        fig, ax = plt.subplots(figsize=(5, 3.2))
+        fig, ax = plt.subplots(figsize=(6, 3.2))
         for i, version in enumerate(VERSIONS):
             values = np.array([result["conditions"][r].get(version, {}).get("success", 0.0) for r in rows])
             ci = np.array([result["conditions"][r].get(version, {}).get("ci95", [0.0, 0.0]) for r in rows])
-            x = np.arange(len(rows)) + (i - 0.5) * 0.4
-            ax.bar(x, values, 0.4, label=f"{version} update", yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3)
-            _paper_marks(
-                ax, x, [paper.table_i(result["task"], r).get(version, (None, None))[1] for r in rows], first=i == 0
+            width = 0.8 / len(VERSIONS)
+            x = np.arange(len(rows)) + (i - (len(VERSIONS) - 1) / 2) * width
+            ax.bar(
+                x, values, width, label=VERSION_NAMES[version], yerr=[values - ci[:, 0], ci[:, 1] - values], capsize=3
             )
+            marks = [found[1] if (found := _paper_i(result["task"], r, version)) else None for r in rows]
+            _paper_marks(ax, x, marks, first=i == 0)
         ax.set_xticks(np.arange(len(rows)), [_row_title(result["task"], r) for r in rows])
-        _rate_axis(ax, "success (95 % Wilson interval)", len(VERSIONS) + 1)
+        _rate_axis(ax, "success (95 % Wilson interval)", 2)
         written.append(_save(fig, out / f"table1_{result['task']}.png"))
     return written
 
@@ -267,6 +375,7 @@ def write_report(result: dict, out: Path) -> Path:
         "Table II: task planning (ours, paper in parentheses)": table_ii({result["task"]: result}),
         "Rates with 95 % Wilson intervals": intervals(result),
         "Table I: skill conditions (ours, paper in parentheses)": table_i({result["task"]: result}),
+        "Seat rates in whole tasks, by goal-object kind and position": seat_table({result["task"]: result}),
     }
     markdown = "\n\n".join(f"### {title}\n\n{table}" for title, table in sections.items())
     diffs = differences({result["task"]: result})
@@ -312,15 +421,21 @@ def _html_table(markdown: str) -> str:
 def readme_section(results: dict[str, dict]) -> str:
     """The README's results section from the results files: tables beside the paper's and where they differ."""
     runs = ", ".join(
-        f"{t}: {r['trials']} trials, {r['reasoner']} reasoner, seed {r['seed']}" for t, r in results.items()
+        f"{t}: {r['trials']} trials, {r['reasoner']} reasoner, seed {r['seed']}, "
+        + (f"commit {r['commit'][:12]}, fingerprint {r['fingerprint']}" if r.get("fingerprint") else f"**{PREDATES}**")
+        for t, r in results.items()
     )
     diffs = differences(results)
     return (
         "\n\n".join(
             [
-                f"Ours ({runs}; simulator), the paper's in parentheses ({paper.SOURCE}; real robots, GPT-4o).",
+                f"Ours ({runs}; simulator), the paper's in parentheses ({paper.SOURCE}; real robots, GPT-4o). "
+                "The paper's method is the plain threshold (`Ours (paper: plain thresholds)`, Table I's `After (paper: "
+                "plain)`); `Ours (stateful)` is lemmo's extension, which the paper has no number for.",
                 "**Table II - task planning**\n\n" + table_ii(results),
                 "**Table I - skill conditions**\n\n" + table_i(results),
+                "**Seat rates in whole tasks** (a goal object the execution worked on, done at its end; Table I starts "
+                "each trial from an idealised hold over a single clip)\n\n" + seat_table(results),
                 "**Where we differ** (the paper's value outside our 95 % Wilson interval), with the most common cause in our "
                 "trials:\n\n" + ("\n".join(f"- {d}" for d in diffs) or "- nowhere"),
             ]

@@ -13,7 +13,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.errors import LemmoError
-from lemmo.eval import table1
+from lemmo.eval import protocol, table1
 from lemmo.eval.trial import GROUPS, TrialResult, TrialSpec, check_groups, run_trial
 from lemmo.eval.world import check_task
 from lemmo.reasoning.demo_plan import DemoTaskPlan
@@ -41,6 +41,7 @@ class EvalConfig(BaseModel):
     workers: int = Field(1, ge=1)
     ray_address: str | None = Field(default=None, description="'local' for a local cluster, else a cluster address")
     workdir: str | None = None
+    cache_dir: str | None = Field(default=None, description="demonstrations cached by content in this folder")
 
     def check(self) -> None:
         check_task(self.task)
@@ -72,6 +73,8 @@ class EvalResult(BaseModel):
     condition_trials: list[table1.ConditionTrial] = Field(default_factory=list)
     condition_note: str = ""
     wall_s: float = 0.0
+    commit: str = Field("", description="the code's git commit (lemmo.eval.protocol.commit)")
+    fingerprint: str = Field("", description="the hash of every tunable parameter (lemmo.eval.protocol.fingerprint)")
 
 
 def trial_specs(config: EvalConfig) -> list[TrialSpec]:
@@ -80,7 +83,7 @@ def trial_specs(config: EvalConfig) -> list[TrialSpec]:
         TrialSpec(task=config.task, index=i, seed=config.seed, groups=config.groups, reasoner=config.reasoner, stateful=config.stateful,
                   scene=config.scenes[i % len(config.scenes)] if config.scenes else None,
                   goals=config.goals if config.goals is not None else simulated_task(config.task).eval_goals,
-                  workdir=config.workdir, keep_demo_plan=i == 0)
+                  workdir=config.workdir, cache_dir=config.cache_dir, keep_demo_plan=i == 0)
         for i in range(config.trials)
     ]  # fmt: skip
 
@@ -172,19 +175,17 @@ def evaluate(
     if on_phase:
         on_phase("trials", len(specs))
     trials = map_tasks(run_trial, specs, config.workers, config.ray_address, on_result)
-    result = EvalResult(config=config, trials=trials)
+    result = EvalResult(config=config, trials=trials, commit=protocol.commit(), fingerprint=protocol.fingerprint())
     if config.condition_trials:
-        demo_plan = trials[0].demo_plan
-        if demo_plan is None:
+        plans = {g: DemoTaskPlan.model_validate(p) for g, p in trials[0].demo_plans.items()}
+        if "ours" not in plans:
             why = trials[0].groups["ours"].error if "ours" in trials[0].groups else "the ours group is not evaluated"
             result.condition_note = f"Table I not run: trial 0 gave no demonstration task plan ({why})"
         else:
-            plan = DemoTaskPlan.model_validate(demo_plan)
             rows = tuple(table1.condition_rows(config.task))
             for row in rows:
-                texts = {v: found[0] for v in table1.VERSIONS if (found := table1.condition_text(plan, row, v))}
-                result.condition_texts[row] = texts
-            cspecs = table1.specs(plan, rows, config.condition_trials, config.seed)
+                result.condition_texts[row] = table1.texts(plans["ours"], plans.get("ours_plain"), row)
+            cspecs = table1.specs(plans["ours"], plans.get("ours_plain"), rows, config.condition_trials, config.seed)
             if on_phase:
                 on_phase("conditions", len(cspecs))
             result.condition_trials = map_tasks(

@@ -18,7 +18,9 @@ from lemmo.errors import LemmoError
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.tasks import ConditionRow, simulated_task
 
-VERSIONS = ("before", "after")
+VERSIONS = ("before", "after", "after_plain")
+"""before: each condition as first written (what group C keeps); after: updated on the demonstrated F/T by ours
+(the stateful indicator); after_plain: updated by ours_plain (the paper's plain threshold)."""
 
 
 class ConditionSpec(BaseModel):
@@ -56,7 +58,8 @@ def condition_rows(task: str) -> dict[str, ConditionRow]:
 
 
 def condition_text(demo_plan: DemoTaskPlan, row: str, version: str) -> tuple[str, dict[str, str]] | None:
-    """The row's conditions in a version, as (display text, key -> source); None when the plan lacks one."""
+    """The row's conditions in a version of one plan ('before': as first written, 'after': as updated), as
+    (display text, key -> source); None when the plan lacks one."""
     texts, sources = [], {}
     for skill, variant in condition_rows(demo_plan.task)[row].skills:
         learned = demo_plan.condition(skill, variant)
@@ -69,32 +72,51 @@ def condition_text(demo_plan: DemoTaskPlan, row: str, version: str) -> tuple[str
     return "; ".join(texts), sources
 
 
-def specs(demo_plan: DemoTaskPlan, rows: tuple[str, ...], trials: int, seed: int) -> list[ConditionSpec]:
-    """The condition trials of each row and version; the same positions (seeds) before and after."""
+def versions(ours: DemoTaskPlan, plain: DemoTaskPlan | None, row: str) -> dict[str, tuple[str, dict[str, str]]]:
+    """Each version of the row that the plans have: 'before' and 'after' from ours' plan, 'after_plain' from
+    ours_plain's (the paper's plain threshold), as (display text, key -> source)."""
+    found = {v: condition_text(ours, row, v) for v in ("before", "after")}
+    if plain is not None:
+        found["after_plain"] = condition_text(plain, row, "after")
+    return {v: text for v, text in found.items() if text is not None}
+
+
+def texts(ours: DemoTaskPlan, plain: DemoTaskPlan | None, row: str) -> dict[str, str]:
+    """The row's condition per version, as displayed."""
+    return {v: text for v, (text, _) in versions(ours, plain, row).items()}
+
+
+def specs(
+    ours: DemoTaskPlan, plain: DemoTaskPlan | None, rows: tuple[str, ...], trials: int, seed: int
+) -> list[ConditionSpec]:
+    """The condition trials of each row and version; the same positions (seeds) in every version. A version whose
+    conditions are those of an earlier one (ours_plain's where the row has no stateful indicator) is not run again:
+    the report gives it the earlier one's trials."""
     out = []
-    known = condition_rows(demo_plan.task)
+    known = condition_rows(ours.task)
     for row in rows:
         if row not in known:
             raise LemmoError(f"conditions: row '{row}' is unknown; expected one of {', '.join(known)}")
-        params = {s.skill: dict(s.params) for s in reversed(demo_plan.steps) if s.params}
-        for version in VERSIONS:
-            found = condition_text(demo_plan, row, version)
-            if found is None:
+        params = {s.skill: dict(s.params) for s in reversed(ours.steps) if s.params}
+        run: list[dict[str, str]] = []
+        for version, (_, sources) in versions(ours, plain, row).items():
+            if sources in run:
                 continue
+            run.append(sources)
             for i in range(trials):
                 trial_seed = int(
                     np.random.SeedSequence([seed, 7, known[row].seed_stream, i]).generate_state(1)[0] % 2**31
                 )
                 out.append(
                     ConditionSpec(
-                        task=demo_plan.task,
+                        task=ours.task,
                         row=row,
                         version=version,
                         index=i,
                         seed=trial_seed,
-                        conditions=found[1],
+                        conditions=sources,
                         params=params,
-                    )
+                    )  # fmt: skip
                 )
     return out
 

@@ -5,7 +5,8 @@ groups is paired. A failure inside one group (the reasoner, the planner, the exe
 recorded with the stage and the reason; it never ends the trial. With the symbolic reasoner a plan identical to
 an earlier group's (its steps and the demonstration task plan it carries, ignoring provenance) is not executed
 again: the world, its seed and the planner's knowledge are the same, so the execution is too, and the group records
-whose it shares.
+whose it shares. With a cache folder (`--cache`) a demonstration recorded before with the same seed and code is
+taken from it instead of recorded again (`lemmo.eval.cache`).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ from __future__ import annotations
 import json
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -22,12 +24,30 @@ from pydantic import BaseModel, ConfigDict, Field
 from lemmo import pipeline
 from lemmo.errors import LemmoError
 from lemmo.eval import world as sim
+from lemmo.eval.cache import record_and_segment
 from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.reference import Step, judge
 from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
 
-GROUPS: dict[str, str] = {"ours": "none", "A": "A", "B": "B", "C": "C", "D": "D"}  # group -> analyzer ablation
+
+@dataclass(frozen=True)
+class Group:
+    """What a group's analyzer is given: its ablation (docs/reasoning.md), and whether its insert conditions are the
+    paper's plain thresholds whatever the run's `stateful` (`ours_plain`: the paper's own method)."""
+
+    ablation: str
+    plain: bool = False
+
+
+GROUPS: dict[str, Group] = {
+    "ours": Group("none"),
+    "ours_plain": Group("none", plain=True),
+    "A": Group("A"),
+    "B": Group("B"),
+    "C": Group("C"),
+    "D": Group("D"),
+}
 
 
 class TrialSpec(BaseModel):
@@ -46,7 +66,10 @@ class TrialSpec(BaseModel):
         default=None, description="goal objects of a random scene; None: the task's own draw"
     )
     workdir: str | None = Field(default=None, description="where the demonstration file is written (then removed)")
-    keep_demo_plan: bool = Field(default=False, description="return the ours group's demonstration task plan")
+    cache_dir: str | None = Field(
+        default=None, description="demonstrations cached by content here (kept); None: a temporary folder"
+    )
+    keep_demo_plan: bool = Field(default=False, description="return ours' (and ours_plain's) demonstration task plans")
 
     def seeds(self) -> dict[str, int]:
         """Independent seeds of the demonstration, the new scene and the executions."""
@@ -67,7 +90,9 @@ class TrialResult(BaseModel):
     error: str | None = Field(default=None, description="a shared stage (record, segment) that failed")
     stage_s: dict[str, float] = Field(default_factory=dict)
     groups: dict[str, GroupTrial]
-    demo_plan: dict[str, Any] | None = None
+    demo_plans: dict[str, dict[str, Any]] = Field(
+        default_factory=dict, description="with keep_demo_plan: ours' and ours_plain's demonstration task plans"
+    )
 
 
 def check_groups(groups: tuple[str, ...]) -> None:
@@ -97,25 +122,24 @@ def run_trial(spec: TrialSpec) -> TrialResult:
     )
     result = TrialResult(index=spec.index, seed=spec.seed, seeds=seeds, scene=scene.model_dump(mode="json"), groups={})
     with tempfile.TemporaryDirectory(prefix="lemmo-eval-", dir=spec.workdir) as tmp:
-        demo_file = Path(tmp) / "demonstration.h5"
         try:
-            started = time.perf_counter()
-            report = pipeline.record_demonstration(spec.task, demo_file, seeds["demonstration"])
-            result.stage_s["record"] = time.perf_counter() - started
-            result.demonstration = {"simulated_s": round(report.duration_s, 3), "seated": dict(report.seated)}
-            started = time.perf_counter()
-            segmentation = pipeline.segment(demo_file)
-            result.stage_s["segment"] = time.perf_counter() - started
+            folder = Path(spec.cache_dir) if spec.cache_dir else Path(tmp)
+            recorded = record_and_segment(
+                spec.task, seeds["demonstration"], folder, result.stage_s, keep=spec.cache_dir is not None
+            )
+            result.demonstration = {**recorded.report, "cached": recorded.cached}
         except Exception as err:  # noqa: BLE001 - the trial records what went wrong and goes on
             result.error = f"record: {_why(err)}"
             result.groups = {g: _failed(g, result.error) for g in spec.groups}
             return result
         executions: dict[str, tuple[str, GroupTrial]] = {}
         for group in spec.groups:
-            trial, demo_plan = _group(spec, group, scene, demo_file, segmentation, seeds["execution"], executions)
+            trial, demo_plan = _group(
+                spec, group, scene, recorded.path, recorded.segmentation, seeds["execution"], executions
+            )
             result.groups[group] = trial
-            if group == "ours" and spec.keep_demo_plan and demo_plan is not None:
-                result.demo_plan = demo_plan.model_dump(mode="json")
+            if group in ("ours", "ours_plain") and spec.keep_demo_plan and demo_plan is not None:
+                result.demo_plans[group] = demo_plan.model_dump(mode="json")
     return result
 
 
@@ -136,7 +160,9 @@ def _group(
     demo_plan = None
     try:
         started = time.perf_counter()
-        demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, spec.stateful, GROUPS[group], segmentation)
+        given = GROUPS[group]
+        stateful = spec.stateful and not given.plain
+        demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, stateful, given.ablation, segmentation)
         stage_s["analyze"] = time.perf_counter() - started
         stage = "plan"
         started = time.perf_counter()
