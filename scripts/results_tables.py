@@ -1,6 +1,10 @@
 """The README's results section from `lemmo eval` results files: our Tables I and II beside the paper's, and where
 they differ (the paper's value outside our 95 % interval) with the most common cause in our trials.
 
+A results file measured with other tunable parameters than the code's (its `fingerprint` differs from
+`lemmo.eval.protocol.fingerprint()`) is refused; one written before results files carried a fingerprint is rendered
+with a visible "predates the frozen protocol" mark.
+
     python scripts/results_tables.py runs/eval/cable.json [runs/eval/cap.json] [--out results.md] [--charts DIR]
 """
 
@@ -11,6 +15,7 @@ import json
 from pathlib import Path
 
 from lemmo.errors import LemmoError
+from lemmo.eval.protocol import fingerprint
 from lemmo.eval.report import bar_charts, readme_section, regroup
 
 
@@ -21,8 +26,14 @@ def main() -> None:
     parser.add_argument("--charts", type=Path, help="also write each task's bar charts (PNG) into this folder")
     args = parser.parse_args()
     results = {}
+    code = fingerprint()
     for path in args.results:
         data = json.loads(path.read_text())
+        if data.get("fingerprint") and data["fingerprint"] != code:
+            raise LemmoError(
+                f"{path}: fingerprint {data['fingerprint']} (commit {data.get('commit', '?')}) differs from the code's "
+                f"{code}: its tunable parameters are not the code's; re-run the evaluation (scripts/reported_run.sh)"
+            )
         if data.get("task") in results:
             raise LemmoError(f"{path}: a second results file of task '{data['task']}'")
         results[data["task"]] = regroup(data)

@@ -12,6 +12,16 @@ from lemmo.eval import trial as trial_module
 from planning.doubles import CableBench
 from planning.fixtures import cable_demo_plan
 
+__all__ = [
+    "BenchWorld",
+    "cable_demo_plan",
+    "empty_segmentation",
+    "fake_analyze",
+    "fake_record",
+    "install",
+    "stub_trial",
+]
+
 
 class BenchWorld:
     """Stands in for `lemmo.sim.session.SimSession`."""
@@ -38,6 +48,13 @@ class BenchWorld:
 def fake_record(task, out, seed=0):
     out.write_bytes(b"")
     return SimpleNamespace(duration_s=1.0, seated={"clip1": True})
+
+
+def empty_segmentation():
+    """A segmentation with no events (what a cached one needs to be: a real Segmentation)."""
+    from lemmo.tactile.segment import Segmentation
+
+    return Segmentation(classifier="analytic", sensors=[], events=[], timeline=[], key_timestamps_s=[])
 
 
 def fake_analyze(demo, library, reasoner, ablation="none", segmentation=None, progress=None):

@@ -139,3 +139,52 @@ def test_the_results_script_writes_the_readme_section_and_the_charts(monkeypatch
     runpy.run_path(str(script), run_name="__main__")
     assert "**Table II - task planning**" in (tmp_path / "section.md").read_text()
     assert {p.name for p in (tmp_path / "charts").iterdir()} == {"table2_cable.png", "table1_cable.png"}
+
+
+def test_each_groups_row_counts_its_distinct_executions_and_each_trial_names_who_shared(monkeypatch):
+    out = results_json(result(monkeypatch))  # the stand-in gives ours and ours_plain one plan; A fails to analyze
+    assert [t["shared_executions"] for t in out["per_trial"]] == [[["ours", "ours_plain"]]] * 2
+    distinct = {g: s["distinct_executions"] for g, s in out["groups"].items()}
+    assert distinct == {"ours": 0, "ours_plain": 0, "A": 2, "C": 2}
+    assert regroup(json.loads(json.dumps(out)))["groups"] == out["groups"]
+
+
+def test_seat_rates_count_the_goals_an_execution_worked_on_by_kind_and_position():
+    from lemmo.eval.report import seat_rates
+    from lemmo.eval.trial import TrialResult
+
+    scene = random_cable_scene(4, 2)
+    kinds = [scene.object(g).kind for g in scene.goal_order]
+    first, second = scene.goal_order
+    worked_both = GroupTrial(group="C", reasonable=True, executable=True, success=False, done={first: True, second: False},
+                             executed=[f"(insert cable {first}): success", f"(insert cable {second}): success"])  # fmt: skip
+    ended_early = worked_both.model_copy(update={"executed": [f"(move_object cable {first}): success"],
+                                                 "done": {first: False, second: False}})  # fmt: skip
+    trials = [
+        TrialResult(index=i, seed=0, seeds={}, scene=scene.model_dump(mode="json"), groups={"C": t})
+        for i, t in enumerate((worked_both, ended_early))
+    ]
+    rates = seat_rates(trials, "C")
+    by_kind_position = {(k, p): v for k, r in rates.items() for p, v in r["by_position"].items()}
+    assert by_kind_position[(kinds[0], "1")] == {"rate": 0.5, "n": 2}  # seated once in two trials
+    assert by_kind_position[(kinds[1], "2")] == {"rate": 0.0, "n": 1}  # the early end never reached it: not counted
+    assert sum(r["n"] for r in rates.values()) == 3
+
+
+def test_a_table_i_version_with_the_conditions_of_another_is_run_once_and_reported_with_its_trials(monkeypatch):
+    from lemmo.eval import table1
+    from planning.fixtures import cable_demo_plan
+
+    plan = cable_demo_plan()
+    specs = table1.specs(plan, plan, ("insert_U",), trials=3, seed=0)  # ours_plain learned the same conditions
+    assert sorted({s.version for s in specs}) == ["after", "before"] and len(specs) == 6
+    assert {s.seed for s in specs if s.version == "before"} == {s.seed for s in specs if s.version == "after"}
+    done = result(monkeypatch)
+    done.condition_texts = {"insert_U": table1.texts(plan, plan, "insert_U")}
+    done.condition_same = {"insert_U": table1.same_as(plan, plan, "insert_U")}
+    done.condition_trials = [
+        table1.ConditionTrial(row="insert_U", version=s.version, index=s.index, success=s.version == "after")
+        for s in specs
+    ]
+    entry = results_json(done)["conditions"]["insert_U"]
+    assert entry["after_plain"]["same_trials_as"] == "after" and entry["after_plain"]["success"] == 1.0

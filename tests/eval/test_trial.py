@@ -62,3 +62,38 @@ def test_per_trial_seeds_depend_on_the_run_seed_and_index_only():
 def test_unknown_groups_are_refused():
     with pytest.raises(LemmoError, match="--groups: E"):
         run_trial(spec(("ours", "E")))
+
+
+def test_ours_plain_analyzes_with_the_papers_plain_threshold_whatever_the_runs_kind(monkeypatch):
+    stubs.install(monkeypatch)
+    seen = []
+    monkeypatch.setattr(
+        "lemmo.pipeline.learn",
+        lambda demo, task, reasoner, stateful, ablation, segmentation: (
+            seen.append((ablation, stateful)) or stubs.cable_demo_plan()
+        ),
+    )
+    run_trial(spec(("ours", "ours_plain", "C")))
+    assert seen == [("none", True), ("none", False), ("C", True)]  # A-D: the run's kind, as ours
+
+
+def test_groups_with_one_plan_are_one_execution_and_say_so(monkeypatch):
+    from lemmo.eval.report import shared_executions
+
+    stubs.install(monkeypatch)
+    result = run_trial(spec(("ours", "ours_plain", "B", "C")))  # the stand-in gives ours, ours_plain and B one plan
+    assert shared_executions(result.groups) == [["ours", "ours_plain", "B"]]
+    assert result.groups["C"].shared_execution_with is None
+
+
+def test_a_trial_with_a_cache_folder_records_its_seed_once(monkeypatch, tmp_path):
+    stubs.install(monkeypatch)
+    recorded = []
+    monkeypatch.setattr(
+        "lemmo.pipeline.record_demonstration", lambda *a, **k: recorded.append(1) or stubs.fake_record(*a, **k)
+    )
+    monkeypatch.setattr("lemmo.pipeline.segment", lambda path: stubs.empty_segmentation())
+    cached = spec(("ours",)).model_copy(update={"cache_dir": str(tmp_path)})
+    first, second = run_trial(cached), run_trial(cached)
+    assert len(recorded) == 1 and not first.demonstration["cached"] and second.demonstration["cached"]
+    assert first.groups["ours"].executed == second.groups["ours"].executed

@@ -44,8 +44,8 @@ def results_json(result: EvalResult) -> dict[str, Any]:
         entry: dict[str, Any] = {}
         for version in VERSIONS:
             runs = [c for c in result.condition_trials if c.row == row and c.version == version]
-            same = next((v for v in VERSIONS if v != version and texts.get(v) == texts.get(version)), None)
-            if version in texts and not runs and same in entry:  # the same conditions: run once (table1.specs)
+            same = result.condition_same.get(row, {}).get(version)
+            if same in entry:  # the same conditions as an earlier version: run once (table1.specs)
                 entry[version] = {**entry[same], "same_trials_as": same}
                 continue
             if version not in texts or not runs:
@@ -244,7 +244,7 @@ def seat_table(results: dict[str, dict]) -> str:
     for task in sorted(results):
         by_group = results[task].get("seat_rates_by_group")
         if by_group is None:
-            lines.append(f"| {task} | - | - | - | not in this results file ({PREDATES}) |")
+            lines.append(f"| {task} | - | - | - | not in this results file (written before seat rates were) |")
             continue
         for g, kinds in by_group.items():
             for kind, r in kinds.items():

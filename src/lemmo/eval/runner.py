@@ -71,6 +71,9 @@ class EvalResult(BaseModel):
     trials: list[TrialResult]
     condition_texts: dict[str, dict[str, str]] = Field(default_factory=dict, description="row -> version -> condition")
     condition_trials: list[table1.ConditionTrial] = Field(default_factory=list)
+    condition_same: dict[str, dict[str, str]] = Field(
+        default_factory=dict, description="row -> version -> the version whose trials it shares (the same conditions)"
+    )
     condition_note: str = ""
     wall_s: float = 0.0
     commit: str = Field("", description="the code's git commit (lemmo.eval.protocol.commit)")
@@ -185,6 +188,7 @@ def evaluate(
             rows = tuple(table1.condition_rows(config.task))
             for row in rows:
                 result.condition_texts[row] = table1.texts(plans["ours"], plans.get("ours_plain"), row)
+                result.condition_same[row] = table1.same_as(plans["ours"], plans.get("ours_plain"), row)
             cspecs = table1.specs(plans["ours"], plans.get("ours_plain"), rows, config.condition_trials, config.seed)
             if on_phase:
                 on_phase("conditions", len(cspecs))

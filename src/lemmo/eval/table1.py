@@ -86,6 +86,19 @@ def texts(ours: DemoTaskPlan, plain: DemoTaskPlan | None, row: str) -> dict[str,
     return {v: text for v, (text, _) in versions(ours, plain, row).items()}
 
 
+def same_as(ours: DemoTaskPlan, plain: DemoTaskPlan | None, row: str) -> dict[str, str]:
+    """Versions of the row whose conditions (their sources) are an earlier version's: version -> that version."""
+    seen: dict[str, str] = {}
+    out = {}
+    for version, (_, sources) in versions(ours, plain, row).items():
+        key = repr(sorted(sources.items()))
+        if key in seen:
+            out[version] = seen[key]
+        else:
+            seen[key] = version
+    return out
+
+
 def specs(
     ours: DemoTaskPlan, plain: DemoTaskPlan | None, rows: tuple[str, ...], trials: int, seed: int
 ) -> list[ConditionSpec]:
@@ -98,11 +111,10 @@ def specs(
         if row not in known:
             raise LemmoError(f"conditions: row '{row}' is unknown; expected one of {', '.join(known)}")
         params = {s.skill: dict(s.params) for s in reversed(ours.steps) if s.params}
-        run: list[dict[str, str]] = []
+        repeated = same_as(ours, plain, row)
         for version, (_, sources) in versions(ours, plain, row).items():
-            if sources in run:
+            if version in repeated:
                 continue
-            run.append(sources)
             for i in range(trials):
                 trial_seed = int(
                     np.random.SeedSequence([seed, 7, known[row].seed_stream, i]).generate_state(1)[0] % 2**31
