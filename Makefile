@@ -26,7 +26,7 @@ $(VENV)/.installed-base: pyproject.toml | $(PY)
 	@touch $@
 
 $(VENV)/.installed-all: pyproject.toml $(VENV)/.torch | $(PY)
-	$(PIP) install --quiet -e '.[ml,dev]'
+	$(PIP) install --quiet -e '.[ml,dev,scale]'
 	@touch $@ $(VENV)/.installed-base
 
 install: $(VENV)/.installed-base

@@ -1,9 +1,12 @@
 """Where the time of `lemmo eval` goes, per trial and per stage: record and segment (shared by a trial's groups),
 and per group analyze, plan and execute (an execution shared with an identical plan costs nothing). Either runs a
-small evaluation in this process (default: 1 trial, all five groups, 1 condition trial per Table I row and
-version) or reads a finished run's results file (`--from runs/eval/cable.json`, the 20 x 5 run itself). Prints a
-table, the 20 trials x 5 groups figure (measured, or extrapolated from the mean trial: sequential, and with 2
-workers assuming the trials parallelise perfectly) against the 30 min target, and writes bench/results/eval.json.
+small evaluation in this process twice, before and after on one host in one run (default: 1 trial, every group,
+1 condition trial per Table I row and version; before: every demonstration recorded and segmented; after: the same
+seeds again, each demonstration taken from the content cache `--cache` keeps), with wall and CPU seconds per stage,
+or reads a finished run's results file (`--from runs/eval/cable.json`, the 20-trial run itself). Prints a table,
+the 20-trial figure (measured, or extrapolated from the mean trial: sequential, and with 2 workers assuming the
+trials parallelise perfectly) against the 30 min target, and writes bench/results/eval.json. Wall time on a shared
+host includes other processes' load (the load average is printed); CPU time is this process's own.
 
     python bench/bench_eval.py [--trials 1] [--goals 2-4] [--condition-trials 1]
     python bench/bench_eval.py --from runs/eval/cable.json
@@ -15,6 +18,7 @@ import argparse
 import json
 import os
 import platform
+import tempfile
 import time
 from collections import defaultdict
 from pathlib import Path
@@ -49,39 +53,89 @@ def _from_run(path: Path) -> dict:
     }
 
 
+def _per_stage(result, key: str) -> dict[str, float]:
+    """Mean seconds per trial of each stage (wall: 'stage_s', CPU: 'stage_cpu_s')."""
+    n = len(result.trials)
+    out: dict[str, float] = defaultdict(float)
+    for t in result.trials:
+        for stage, s in getattr(t, key).items():
+            out[stage] += s / n
+        for g in t.groups.values():
+            for stage, s in getattr(g, key).items():
+                out[f"{stage}/{g.group}"] += s / n
+    return dict(out)
+
+
+def _evaluate(config) -> dict:
+    from lemmo.eval.runner import evaluate
+
+    wall, cpu = time.perf_counter(), time.process_time()
+    result = evaluate(config)
+    per_trial = _per_stage(result, "stage_s")
+    return {
+        "wall_s": time.perf_counter() - wall,
+        "cpu_s": time.process_time() - cpu,
+        "per_trial_s": per_trial,
+        "per_trial_cpu_s": _per_stage(result, "stage_cpu_s"),
+        "trial_s": sum(per_trial.values()),
+        "condition_trials_s": sum(c.wall_s for c in result.condition_trials),
+        "condition_trials": len(result.condition_trials),
+        "cached": [t.demonstration.get("cached", False) for t in result.trials],
+        "groups": list(result.config.groups),
+    }
+
+
 def _run_here(trials: int, goals: str, condition_trials: int) -> dict:
-    from lemmo.eval.runner import EvalConfig, evaluate
+    """The same small evaluation twice in this process: before (every demonstration recorded, as without a cache)
+    and after (the same seeds again: each demonstration and segmentation taken from the content cache)."""
+    from lemmo.eval.runner import EvalConfig
 
     os.environ.setdefault("MUJOCO_GL", "egl")
     lo, _, hi = goals.partition("-")
-    started = time.perf_counter()
-    result = evaluate(
-        EvalConfig(task="cable", trials=trials, goals=(int(lo), int(hi or lo)), condition_trials=condition_trials)
-    )
-    wall = time.perf_counter() - started
-    per_trial: dict[str, float] = defaultdict(float)
-    condition_s = sum(c.wall_s for c in result.condition_trials)
-    for t in result.trials:
-        for stage, s in t.stage_s.items():
-            per_trial[stage] += s / trials
-        for g in t.groups.values():
-            for stage, s in g.stage_s.items():
-                per_trial[f"{stage}/{g.group}"] += s / trials
-    trial_s = sum(per_trial.values())
+    with tempfile.TemporaryDirectory(prefix="bench-eval-cache-") as cache:
+        config = EvalConfig(
+            task="cable", trials=trials, goals=(int(lo), int(hi or lo)), condition_trials=condition_trials,
+            cache_dir=cache,
+        )  # fmt: skip
+        before = _evaluate(config)
+        after = _evaluate(config)
     return {
         "source": "this process",
         "task": "cable",
         "trials": trials,
-        "groups": list(result.config.groups),
+        "groups": before["groups"],
         "workers": 1,
-        "wall_s": wall,
-        "per_trial_s": dict(per_trial),
-        "trial_s": trial_s,
-        "table2_estimated_wall_s": trial_s * trials,
-        "table1_estimated_wall_s": wall - trial_s * trials,
-        "condition_trials_s": condition_s,
-        "condition_trials": len(result.condition_trials),
+        "before": before,
+        "after": after,
+        "wall_s": before["wall_s"],
+        "per_trial_s": before["per_trial_s"],
+        "trial_s": before["trial_s"],
+        "table2_estimated_wall_s": before["trial_s"] * trials,
+        "table1_estimated_wall_s": before["wall_s"] - before["trial_s"] * trials,
+        "condition_trials_s": before["condition_trials_s"],
+        "condition_trials": before["condition_trials"],
     }
+
+
+def _rounded(value):
+    if isinstance(value, dict):
+        return {k: _rounded(v) for k, v in value.items()}
+    return round(value, 2) if isinstance(value, float) else value
+
+
+def _before_after(before: dict, after: dict) -> None:
+    """The per-stage table: mean seconds per trial, wall and CPU, before and after."""
+    stages = sorted(
+        set(before["per_trial_s"]) | set(after["per_trial_s"]), key=lambda k: -before["per_trial_s"].get(k, 0)
+    )
+    print(f"{'stage (mean per trial)':<24}{'before wall':>12}{'cpu':>8}{'after wall':>12}{'cpu':>8}")
+    for k in stages:
+        cells = [d[key].get(k) for d in (before, after) for key in ("per_trial_s", "per_trial_cpu_s")]
+        print(f"{k:<24}" + "".join(f"{'-' if c is None else f'{c:.1f}':>{w}}" for c, w in zip(cells, (12, 8, 12, 8))))
+    for name, d in (("before", before), ("after", after)):
+        print(
+            f"{name}: {d['wall_s']:.0f} s wall, {d['cpu_s']:.0f} s CPU for the run; demonstrations cached: {d['cached']}"
+        )
 
 
 def main() -> None:
@@ -95,20 +149,18 @@ def main() -> None:
     twenty = 20 * out["trial_s"]
     out.update({
         "machine": f"{platform.node()} ({os.cpu_count()} cores), load average {os.getloadavg()[0]:.1f} at the end",
-        "extrapolated_20x5_s": {"sequential": round(twenty), "workers_2": round(twenty / 2)}, "target_s": TARGET_S,
+        "extrapolated_20_trials_s": {"sequential": round(twenty), "workers_2": round(twenty / 2)}, "target_s": TARGET_S,
         "per_condition_trial_s": None if out["condition_trials_s"] is None else round(out["condition_trials_s"] / max(out["condition_trials"], 1), 1),
     })  # fmt: skip
-    out = {
-        k: (
-            {s: round(x, 2) for s, x in v.items()} if k == "per_trial_s" else round(v, 1) if isinstance(v, float) else v
-        )
-        for k, v in out.items()
-    }
+    out = _rounded(out)
     RESULTS.parent.mkdir(exist_ok=True)
     RESULTS.write_text(json.dumps(out, indent=1) + "\n")
-    print(f"{'stage (mean per trial)':<28}{'wall s':>10}   share")
-    for k, v in sorted(out["per_trial_s"].items(), key=lambda kv: -kv[1]):
-        print(f"{k:<28}{v:>10.1f}   {v / out['trial_s']:6.1%}")
+    if "before" in out:
+        _before_after(out["before"], out["after"])
+    else:
+        print(f"{'stage (mean per trial)':<28}{'wall s':>10}   share")
+        for k, v in sorted(out["per_trial_s"].items(), key=lambda kv: -kv[1]):
+            print(f"{k:<28}{v:>10.1f}   {v / out['trial_s']:6.1%}")
     print(f"{'one trial, all groups':<28}{out['trial_s']:>10.1f}")
     print(
         f"run: {out['wall_s']:.0f} s wall for {out['trials']} trials with {out['workers']} worker(s); Table II part "
@@ -116,7 +168,7 @@ def main() -> None:
         f"({out['condition_trials']} condition trials, {out['per_condition_trial_s'] or 'unrecorded'} s each)"
     )
     print(
-        f"20 x 5: {twenty / 60:.1f} min sequential, {twenty / 120:.1f} min with 2 workers (target {TARGET_S / 60:.0f} min)"
+        f"20 trials: {twenty / 60:.1f} min sequential, {twenty / 120:.1f} min with 2 workers (target {TARGET_S / 60:.0f} min)"
     )
     print(f"written: {RESULTS}")
 

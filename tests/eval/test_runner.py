@@ -1,4 +1,8 @@
 import importlib.util
+import os
+import sys
+from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
@@ -13,23 +17,26 @@ def config(**kwargs):
     return EvalConfig(task="cable", trials=2, groups=("ours", "C"), seed=3, scenes=scenes, condition_trials=0, **kwargs)
 
 
+def _comparable(results):
+    """All of each trial's result but wall and CPU times and the demonstration task plan's creation time."""
+    out = []
+    for r in results:
+        d = r.model_dump(exclude={"stage_s", "stage_cpu_s"})
+        d["groups"] = {
+            g: {k: v for k, v in t.items() if k not in ("stage_s", "stage_cpu_s")} for g, t in d["groups"].items()
+        }
+        for plan in d["demo_plans"].values():
+            plan["provenance"].pop("created_utc")
+        out.append(d)
+    return out
+
+
 def test_sequential_and_two_workers_give_identical_results():
     specs = trial_specs(config())
     sequential = map_tasks(stubs.stub_trial, specs)
     seen = []
     parallel = map_tasks(stubs.stub_trial, specs, workers=2, on_result=lambda r: seen.append(r.index))
-
-    def comparable(results):  # all but wall times and the demonstration task plan's creation time
-        out = []
-        for r in results:
-            d = r.model_dump(exclude={"stage_s"})
-            d["groups"] = {g: {k: v for k, v in t.items() if k != "stage_s"} for g, t in d["groups"].items()}
-            for plan in d["demo_plans"].values():
-                plan["provenance"].pop("created_utc")
-            out.append(d)
-        return out
-
-    assert comparable(sequential) == comparable(parallel)
+    assert _comparable(sequential) == _comparable(parallel)
     assert sorted(seen) == [0, 1] and [r.index for r in parallel] == [0, 1]
 
 
@@ -56,19 +63,69 @@ def test_bad_configurations_name_the_option(monkeypatch):
         EvalConfig(task="cable", workers=2, ray_address="local").check()
 
 
-@pytest.mark.slow
-@pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="ray is not installed")
-def test_ray_tasks_give_the_same_results_as_the_sequential_run():
+@pytest.mark.slow  # a Ray cluster takes tens of seconds to start on a loaded 2-core host (165 s once)
+@pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="ray is not installed (the 'scale' extra)")
+def test_a_local_ray_cluster_gives_the_same_per_trial_results_as_worker_processes():
     import ray
 
-    ray.init(num_cpus=1, include_dashboard=False)
+    tests = str(Path(__file__).resolve().parents[1])  # the stand-ins' package, for Ray's worker processes
+    ray.init(
+        num_cpus=2, include_dashboard=False, _node_ip_address="127.0.0.1", log_to_driver=False,
+        runtime_env={"env_vars": {"PYTHONPATH": os.pathsep.join([tests, os.environ.get("PYTHONPATH", "")])}},
+    )  # fmt: skip
     try:
         specs = trial_specs(config())
-        assert [r.groups["ours"].executed for r in map_tasks(stubs.stub_trial, specs, ray_address="local")] == [
-            r.groups["ours"].executed for r in map_tasks(stubs.stub_trial, specs)
-        ]
+        seen = []
+        on_ray = map_tasks(stubs.stub_trial, specs, ray_address="local", on_result=lambda r: seen.append(r.index))
+        assert ray.is_initialized()  # a cluster the caller started is left running
     finally:
         ray.shutdown()
+    assert _comparable(on_ray) == _comparable(map_tasks(stubs.stub_trial, specs, workers=2))
+    assert sorted(seen) == [0, 1]
+
+
+class _Ref:
+    """An object reference: hashable by identity, as Ray's are."""
+
+    def __init__(self, value):
+        self.value = value
+
+
+class _InProcessRay:
+    """Ray's API as `_ray_map` uses it, run in this process; tasks finish in reverse order of submission."""
+
+    def __init__(self):
+        self.started = self.stopped = 0
+        self.running = False
+
+    def is_initialized(self):
+        return self.running
+
+    def init(self, address=None, **kwargs):
+        self.started, self.running = self.started + 1, True
+
+    def shutdown(self):
+        self.stopped, self.running = self.stopped + 1, False
+
+    def remote(self, fn):
+        return SimpleNamespace(remote=lambda item: _Ref(fn(item)))
+
+    def wait(self, pending, num_returns=1):
+        return pending[-num_returns:], pending[:-num_returns]
+
+    def get(self, ref):
+        return ref.value
+
+
+def test_ray_results_come_back_in_trial_order_and_a_cluster_started_here_is_shut_down(monkeypatch):
+    fake = _InProcessRay()
+    monkeypatch.setitem(sys.modules, "ray", fake)
+    seen = []
+    assert map_tasks(lambda i: i * 10, [1, 2, 3], ray_address="local", on_result=seen.append) == [10, 20, 30]
+    assert seen == [30, 20, 10] and (fake.started, fake.stopped) == (1, 1)
+    fake.running = True  # a cluster the caller started is used and left running
+    map_tasks(lambda i: i, [1], ray_address="ray://head:10001")
+    assert (fake.started, fake.stopped, fake.running) == (1, 1, True)
 
 
 def test_without_ray_installed_the_error_says_so():

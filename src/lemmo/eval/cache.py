@@ -12,12 +12,12 @@ from __future__ import annotations
 
 import hashlib
 import json
-import time
 from functools import cache
 from pathlib import Path
 from typing import Any
 
 from lemmo import pipeline
+from lemmo.eval.timing import timed
 from lemmo.scene import default_scene_path, load_scene
 from lemmo.tactile.segment import Segmentation
 from lemmo.utils.atomic import write_text_atomic
@@ -65,10 +65,16 @@ class Recorded:
 
 
 def record_and_segment(
-    task: str, seed: int, folder: Path, stage_s: dict[str, float] | None = None, keep: bool = True
+    task: str,
+    seed: int,
+    folder: Path,
+    stage_s: dict[str, float] | None = None,
+    keep: bool = True,
+    stage_cpu_s: dict[str, float] | None = None,
 ) -> Recorded:
     """Record and segment `task`'s demonstration with `seed` into `folder`, or (with `keep`: `folder` is a cache)
-    take it from there when a file of the same key is present. `stage_s` gets the stages' wall times."""
+    take it from there when a file of the same key is present. `stage_s` and `stage_cpu_s` get the wall and CPU
+    seconds of the stages run ('record', 'segment')."""
     folder.mkdir(parents=True, exist_ok=True)
     key = demonstration_key(task, seed)
     demo = folder / f"{task}-{seed}-{key}.h5"
@@ -78,14 +84,13 @@ def record_and_segment(
         report = json.loads(report_file.read_text())
         segmentation = Segmentation.model_validate_json(segmentation_file.read_text())
         return Recorded(demo, report, segmentation, cached=True)
-    times = stage_s if stage_s is not None else {}
-    started = time.perf_counter()
-    recorded = pipeline.record_demonstration(task, demo, seed)  # the writer renames a finished file into place
-    times["record"] = time.perf_counter() - started
+    wall = stage_s if stage_s is not None else {}
+    cpu = stage_cpu_s if stage_cpu_s is not None else {}
+    with timed("record", wall, cpu):
+        recorded = pipeline.record_demonstration(task, demo, seed)  # the writer renames a finished file into place
     report = {"simulated_s": round(recorded.duration_s, 3), "seated": dict(recorded.seated)}
-    started = time.perf_counter()
-    segmentation = pipeline.segment(demo)
-    times["segment"] = time.perf_counter() - started
+    with timed("segment", wall, cpu):
+        segmentation = pipeline.segment(demo)
     if keep:
         write_text_atomic(segmentation_file, segmentation.model_dump_json())
         write_text_atomic(report_file, json.dumps(report))

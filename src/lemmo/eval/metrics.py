@@ -51,6 +51,7 @@ class GroupTrial(BaseModel):
         default=None, description="the group whose identical plan's execution this is"
     )
     stage_s: dict[str, float] = Field(default_factory=dict)
+    stage_cpu_s: dict[str, float] = Field(default_factory=dict)
 
     @property
     def overall(self) -> float:

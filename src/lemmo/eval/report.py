@@ -66,10 +66,13 @@ def results_json(result: EvalResult) -> dict[str, Any]:
         entry["n"] = max((v["n"] for v in entry.values()), default=0)
         conditions[row] = entry
     stage_s: Counter = Counter({"condition_trials": sum(c.wall_s for c in result.condition_trials)})
+    stage_cpu_s: Counter = Counter()
     for t in result.trials:
         stage_s.update(t.stage_s)
+        stage_cpu_s.update(t.stage_cpu_s)
         for g in t.groups.values():
             stage_s.update({f"{k}/{g.group}": v for k, v in g.stage_s.items()})
+            stage_cpu_s.update({f"{k}/{g.group}": v for k, v in g.stage_cpu_s.items()})
     return {
         "task": config.task, "reasoner": config.reasoner, "stateful": config.stateful, "seed": config.seed, "trials": config.trials,
         "commit": result.commit, "fingerprint": result.fingerprint,
@@ -77,10 +80,11 @@ def results_json(result: EvalResult) -> dict[str, Any]:
         "seat_rates": seat_rates(result.trials, "ours") if "ours" in config.groups else {},
         "seat_rates_by_group": {g: seat_rates(result.trials, g) for g in config.groups},
         "wall_s": round(result.wall_s, 1), "stage_s_total": {k: round(v, 1) for k, v in sorted(stage_s.items())},
+        "stage_cpu_s_total": {k: round(v, 1) for k, v in sorted(stage_cpu_s.items())},
         "goals": None if config.goals is None else list(config.goals), "workers": config.workers, "ray": config.ray_address,
         "per_trial": [{"index": t.index, "seeds": t.seeds, "objects": [f"{o['name']}:{o.get('kind') or o.get('role') or o['type']}" for o in t.scene["objects"]],
                        "error": t.error, "shared_executions": shared_executions(t.groups),
-                       "groups": {g: gt.model_dump(mode="json", exclude={"stage_s"}) for g, gt in t.groups.items()}}
+                       "groups": {g: gt.model_dump(mode="json", exclude={"stage_s", "stage_cpu_s"}) for g, gt in t.groups.items()}}
                       for t in result.trials],
     }  # fmt: skip
 

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import tempfile
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -27,6 +26,7 @@ from lemmo.eval import world as sim
 from lemmo.eval.cache import record_and_segment
 from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.reference import Step, judge
+from lemmo.eval.timing import timed
 from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
 
@@ -89,6 +89,7 @@ class TrialResult(BaseModel):
     demonstration: dict[str, Any] = Field(default_factory=dict, description="simulated_s and per clip seated")
     error: str | None = Field(default=None, description="a shared stage (record, segment) that failed")
     stage_s: dict[str, float] = Field(default_factory=dict)
+    stage_cpu_s: dict[str, float] = Field(default_factory=dict, description="the shared stages' CPU seconds")
     groups: dict[str, GroupTrial]
     demo_plans: dict[str, dict[str, Any]] = Field(
         default_factory=dict, description="with keep_demo_plan: ours' and ours_plain's demonstration task plans"
@@ -125,7 +126,12 @@ def run_trial(spec: TrialSpec) -> TrialResult:
         try:
             folder = Path(spec.cache_dir) if spec.cache_dir else Path(tmp)
             recorded = record_and_segment(
-                spec.task, seeds["demonstration"], folder, result.stage_s, keep=spec.cache_dir is not None
+                spec.task,
+                seeds["demonstration"],
+                folder,
+                result.stage_s,
+                spec.cache_dir is not None,
+                result.stage_cpu_s,
             )
             result.demonstration = {**recorded.report, "cached": recorded.cached}
         except Exception as err:  # noqa: BLE001 - the trial records what went wrong and goes on
@@ -156,21 +162,20 @@ def _group(
     from lemmo.sim.session import scene_image
 
     stage_s: dict[str, float] = {}
+    cpu_s: dict[str, float] = {}
     stage = "analyze"
     demo_plan = None
     try:
-        started = time.perf_counter()
-        given = GROUPS[group]
-        stateful = spec.stateful and not given.plain
-        demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, stateful, given.ablation, segmentation)
-        stage_s["analyze"] = time.perf_counter() - started
+        with timed("analyze", stage_s, cpu_s):
+            given = GROUPS[group]
+            stateful = spec.stateful and not given.plain
+            demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, stateful, given.ablation, segmentation)
         stage = "plan"
-        started = time.perf_counter()
-        image = scene_image(scene, execution_seed) if spec.reasoner.startswith("llm:") else None
-        plan, planner = pipeline.plan_scene(demo_plan, scene, spec.reasoner, image)
-        stage_s["plan"] = time.perf_counter() - started
+        with timed("plan", stage_s, cpu_s):
+            image = scene_image(scene, execution_seed) if spec.reasoner.startswith("llm:") else None
+            plan, planner = pipeline.plan_scene(demo_plan, scene, spec.reasoner, image)
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
-        return _failed(group, f"{stage}: {_why(err)}", stage_s=stage_s), demo_plan
+        return _failed(group, f"{stage}: {_why(err)}", stage_s=stage_s, stage_cpu_s=cpu_s), demo_plan
     verdict = judge(scene, [Step(s.skill, s.target, s.context) for s in plan.steps])
     planned = [str(s) for s in plan.steps]
     key = json.dumps(
@@ -178,12 +183,12 @@ def _group(
     )  # the steps and the planner's knowledge: what decides the execution
     if spec.reasoner == "symbolic" and key in executions:
         first, shared = executions[key]
-        return shared.model_copy(update={"group": group, "stage_s": stage_s, "shared_execution_with": first}), demo_plan
+        update = {"group": group, "stage_s": stage_s, "stage_cpu_s": cpu_s, "shared_execution_with": first}
+        return shared.model_copy(update=update), demo_plan
     try:
-        started = time.perf_counter()
-        execution = pipeline.execute_in_sim(plan, scene, planner, execution_seed)
+        with timed("execute", stage_s, cpu_s):
+            execution = pipeline.execute_in_sim(plan, scene, planner, execution_seed)
         log, done = execution.log, dict(execution.outcome.done)
-        stage_s["execute"] = time.perf_counter() - started
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
         return _failed(
             group,
@@ -192,6 +197,7 @@ def _group(
             reason=verdict.reason,
             plan=planned,
             stage_s=stage_s,
+            stage_cpu_s=cpu_s,
         ), demo_plan
     expected = simulated_task(spec.task).simulator.expected_returns
     errors = [
@@ -203,7 +209,7 @@ def _group(
         group=group, reasonable=verdict.reasonable, reason=verdict.reason, executable=bool(log.skills) and not errors and log.status == "completed",
         success=bool(done) and all(done.values()), plan=planned, executed=[f"{s.step}: {s.outcome}" for s in log.skills],
         skill_errors=errors, execution_status=log.status + (f": {log.reason}" if log.reason else ""), done=done,
-        stage_s=stage_s,
+        stage_s=stage_s, stage_cpu_s=cpu_s,
     )  # fmt: skip
     if spec.reasoner == "symbolic":
         executions[key] = (group, trial)
