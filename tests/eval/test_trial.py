@@ -97,3 +97,10 @@ def test_a_trial_with_a_cache_folder_records_its_seed_once(monkeypatch, tmp_path
     first, second = run_trial(cached), run_trial(cached)
     assert len(recorded) == 1 and not first.demonstration["cached"] and second.demonstration["cached"]
     assert first.groups["ours"].executed == second.groups["ours"].executed
+
+
+def test_a_fixed_demonstration_seed_changes_the_demonstration_only():
+    fixed = spec(index=1).model_copy(update={"demonstration_seed": 42}).seeds()
+    assert fixed["demonstration"] == 42 and {k: v for k, v in fixed.items() if k != "demonstration"} == {
+        k: v for k, v in spec(index=1).seeds().items() if k != "demonstration"
+    }

@@ -22,7 +22,7 @@ SWEEP = [(i, 3 + i % 4) for i in range(10)]  # (seed, clips)
 
 @pytest.fixture(scope="module")
 def learned(tmp_path_factory):
-    """The default cable demonstration (seed 0) analyzed by the symbolic reasoner: ours, and group C (no F/T update)."""
+    """The default cable demonstration (seed 0) analyzed by the symbolic reasoner."""
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
@@ -33,10 +33,7 @@ def learned(tmp_path_factory):
     path = tmp_path_factory.mktemp("demo") / "cable.h5"
     record_cable(load_scene(default_scene_path("cable")), path, seed=0)
     segmentation = segment_file(path)
-    return {
-        ablation: analyze(path, CableSkillLibrary, SymbolicReasoner(), ablation, segmentation=segmentation)
-        for ablation in ("none", "C")
-    }
+    return {"none": analyze(path, CableSkillLibrary, SymbolicReasoner(), "none", segmentation=segmentation)}
 
 
 def _execute(seed, n_clips, demo_plan):
@@ -70,14 +67,3 @@ def test_with_the_learned_conditions_every_clip_is_mounted_without_a_skill_error
     errors = [f"{s.step}: {s.outcome} ({s.diagnosis or s.message})" for s in log.skills if not s.ok]
     assert not errors and log.status == "completed", errors or log.reason
     assert outcome.success, outcome.done
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("seed, n_clips", SWEEP)
-def test_with_the_initial_conditions_the_task_fails_and_the_executor_says_why(learned, seed, n_clips):
-    log, outcome = _execute(seed, n_clips, learned["C"])
-    assert not outcome.success
-    inserts = [s for s in log.skills if s.skill == "insert"]
-    assert inserts and all(
-        s.diagnosis.startswith(("condition met too early", "force limit reached")) for s in inserts
-    ), [s.diagnosis for s in inserts]

@@ -42,6 +42,9 @@ class EvalConfig(BaseModel):
     ray_address: str | None = Field(default=None, description="'local' for a local cluster, else a cluster address")
     workdir: str | None = None
     cache_dir: str | None = Field(default=None, description="demonstrations cached by content in this folder")
+    demonstration_seed: int | None = Field(
+        default=None, description="every trial learns from the demonstration of this seed (scenes stay per trial)"
+    )
 
     def check(self) -> None:
         check_task(self.task)
@@ -86,7 +89,8 @@ def trial_specs(config: EvalConfig) -> list[TrialSpec]:
         TrialSpec(task=config.task, index=i, seed=config.seed, groups=config.groups, reasoner=config.reasoner, stateful=config.stateful,
                   scene=config.scenes[i % len(config.scenes)] if config.scenes else None,
                   goals=config.goals if config.goals is not None else simulated_task(config.task).eval_goals,
-                  workdir=config.workdir, cache_dir=config.cache_dir, keep_demo_plan=i == 0)
+                  workdir=config.workdir, cache_dir=config.cache_dir, keep_demo_plan=i == 0,
+                  demonstration_seed=config.demonstration_seed)
         for i in range(config.trials)
     ]  # fmt: skip
 

@@ -70,12 +70,17 @@ class TrialSpec(BaseModel):
         default=None, description="demonstrations cached by content here (kept); None: a temporary folder"
     )
     keep_demo_plan: bool = Field(default=False, description="return ours' (and ours_plain's) demonstration task plans")
+    demonstration_seed: int | None = Field(
+        default=None, description="one demonstration seed for every trial (the sensitivity study); None: per trial"
+    )
 
     def seeds(self) -> dict[str, int]:
         """Independent seeds of the demonstration, the new scene and the executions."""
         demo, scene, execution = (
             int(s) for s in np.random.SeedSequence([self.seed, self.index]).generate_state(3) % 2**31
         )
+        if self.demonstration_seed is not None:
+            demo = self.demonstration_seed
         return {"demonstration": demo, "scene": scene, "execution": execution}
 
 

@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# The reported run (docs/eval.md, "The frozen protocol"): both tasks, 20 trials, every group, on the reporting
+# seed, made once after the last change to anything the results depend on; then the README's results section.
+#
+#     scripts/reported_run.sh            # writes docs/results/seed7001/{cable,cap}.json, tables, charts, section.md
+#
+# Refuses to overwrite an earlier reported run: a run made after a parameter changed goes beside the first, so both
+# numbers are kept. WORKERS (default 2) and CACHE (a demonstration cache folder, default none) may be set.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+SEED=7001  # the reporting seed: never used to choose any parameter (the tuning seeds are 0, 1 and 3)
+OUT=docs/results/seed$SEED
+WORKERS=${WORKERS:-2}
+LEMMO=${LEMMO:-.venv/bin/lemmo}
+PYTHON=${PYTHON:-.venv/bin/python}
+if [ -e "$OUT" ]; then
+  echo "scripts/reported_run.sh: $OUT exists: the reported run was made; keep it and report beside it" >&2
+  exit 1
+fi
+if [ -n "$(git status --porcelain --untracked-files=no)" ]; then
+  echo "scripts/reported_run.sh: the working tree has uncommitted changes: commit first, so the run names its code" >&2
+  exit 1
+fi
+mkdir -p "$OUT"
+cache=()
+if [ -n "${CACHE:-}" ]; then cache=(--cache "$CACHE"); fi
+for task in cable cap; do
+  OMP_NUM_THREADS=1 "$LEMMO" eval --task "$task" --trials 20 --workers "$WORKERS" --seed "$SEED" "${cache[@]}" \
+    --json "$OUT/$task.json" --report "$OUT/report_$task"
+done
+"$PYTHON" scripts/results_tables.py "$OUT/cable.json" "$OUT/cap.json" --out "$OUT/section.md" --charts "$OUT"
+echo "reported run: $OUT (README section: $OUT/section.md)"
