@@ -1,7 +1,7 @@
 """The method's sensitivity to its one demonstration: per demonstration seed, the value each learned threshold takes
 and the whole-task success with it.
 
-For each of `--demos` demonstration seeds (the reporting stream: seeds `--demo-base`, `--demo-base` + 1, ...), every
+For each of `--demos` demonstration seeds (`--demo-base`, `--demo-base` + 1, ...; reporting: 7100-7109), every
 trial of one evaluation learns from that demonstration alone (`EvalConfig.demonstration_seed`); the trials' scenes
 and execution seeds are the same for every demonstration (from `--seed`), so the rows differ only in what was
 demonstrated. Groups: ours (stateful) and ours_plain (the paper's plain threshold). Prints one row per
@@ -73,9 +73,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--task", default="cable")
     parser.add_argument("--demos", type=int, default=10, help="demonstration seeds (default 10)")
-    parser.add_argument("--demo-base", type=int, default=1000, help="the first demonstration seed")
+    parser.add_argument("--demo-base", type=int, default=7100, help="the first demonstration seed (reporting: 7100)")
     parser.add_argument("--trials", type=int, default=10, help="whole-task trials per demonstration")
-    parser.add_argument("--seed", type=int, default=1000, help="seed of the trials' scenes and executions")
+    parser.add_argument(
+        "--seed", type=int, default=7001, help="seed of the trials' scenes and executions (reporting: 7001)"
+    )
     parser.add_argument("--goals", help="goal objects per scene, N or MIN-MAX (default: the task's)")
     parser.add_argument("--cache", help="demonstration cache folder (kept; 0.3-1 GB per demonstration)")
     parser.add_argument("--json", type=Path, required=True, help="write the rows here")
