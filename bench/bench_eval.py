@@ -9,6 +9,7 @@ trials parallelise perfectly) against the 30 min target, and writes bench/result
 host includes other processes' load (the load average is printed); CPU time is this process's own.
 
     python bench/bench_eval.py [--trials 1] [--goals 2-4] [--condition-trials 1]
+    python bench/bench_eval.py --profile --goals 2          # where the CPU goes inside the stages (cProfile)
     python bench/bench_eval.py --from runs/eval/cable.json
 """
 
@@ -85,6 +86,28 @@ def _evaluate(config) -> dict:
     }
 
 
+def profile(trials: int, goals: str, groups: tuple[str, ...]) -> None:
+    """Where the CPU goes inside the stages: a cProfile of one small evaluation, the functions by their own time."""
+    import cProfile
+    import pstats
+
+    from lemmo.eval.runner import EvalConfig, evaluate
+
+    os.environ.setdefault("MUJOCO_GL", "egl")
+    lo, _, hi = goals.partition("-")
+    config = EvalConfig(task="cable", trials=trials, goals=(int(lo), int(hi or lo)), condition_trials=0, groups=groups)
+    profiler = cProfile.Profile()
+    profiler.runcall(evaluate, config)
+    stats = pstats.Stats(profiler)
+    total = stats.total_tt
+    print(f"profiled: {total:.0f} s (cProfile adds overhead to every Python call)")
+    print(f"{'function':<64}{'own s':>8}{'share':>8}{'with callees s':>16}")
+    rows = sorted(stats.stats.items(), key=lambda kv: -kv[1][2])[:15]
+    for (file, line, name), (_, _, own, cum, _) in rows:
+        where = f"{Path(file).name}:{line}({name})" if line else name
+        print(f"{where[:63]:<64}{own:>8.1f}{own / total:>8.1%}{cum:>16.1f}")
+
+
 def _run_here(trials: int, goals: str, condition_trials: int) -> dict:
     """The same small evaluation twice in this process: before (every demonstration recorded, as without a cache)
     and after (the same seeds again: each demonstration and segmentation taken from the content cache)."""
@@ -144,7 +167,13 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=1)
     parser.add_argument("--goals", "--clips", default="2-4")
     parser.add_argument("--condition-trials", type=int, default=1)
+    parser.add_argument(
+        "--profile", action="store_true", help="profile one evaluation (groups ours and A) instead; writes nothing"
+    )
     args = parser.parse_args()
+    if args.profile:
+        profile(args.trials, args.goals, ("ours", "A"))
+        return
     out = _from_run(args.source) if args.source else _run_here(args.trials, args.goals, args.condition_trials)
     twenty = 20 * out["trial_s"]
     out.update({
