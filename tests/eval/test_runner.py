@@ -35,8 +35,8 @@ def test_sequential_and_two_workers_give_identical_results():
     specs = trial_specs(config())
     sequential = map_tasks(stubs.stub_trial, specs)
     seen = []
-    parallel = map_tasks(stubs.stub_trial, specs, workers=2, on_result=lambda r: seen.append(r.index))
-    assert _comparable(sequential) == _comparable(parallel)
+    parallel = map_tasks(stubs.stub_trial, specs, workers=2, on_result=lambda r: seen.append(r.index), cost=[1, 2])
+    assert _comparable(sequential) == _comparable(parallel)  # started costliest first, returned in trial order
     assert sorted(seen) == [0, 1] and [r.index for r in parallel] == [0, 1]
 
 

@@ -15,8 +15,9 @@ from pydantic import BaseModel, ConfigDict, Field
 from lemmo.errors import LemmoError
 from lemmo.eval import protocol, table1
 from lemmo.eval.trial import GROUPS, TrialResult, TrialSpec, check_groups, run_trial
-from lemmo.eval.world import check_task
+from lemmo.eval.world import check_task, new_scene
 from lemmo.reasoning.demo_plan import DemoTaskPlan
+from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
 
 
@@ -101,8 +102,11 @@ def map_tasks(
     workers: int = 1,
     ray_address: str | None = None,
     on_result: Callable[[Any], None] | None = None,
+    cost: Sequence[float] | None = None,
 ) -> list:
-    """fn over items, in order of items: in this process, in `workers` processes, or as Ray tasks."""
+    """fn over items, the results in order of items: in this process, in `workers` processes, or as Ray tasks.
+    With `cost` (an estimate per item) the costliest are started first, so that in parallel no long one is left
+    to run alone at the end."""
     done = on_result or (lambda result: None)
     if ray_address is not None:
         return _ray_map(fn, items, ray_address, done)
@@ -113,8 +117,9 @@ def map_tasks(
             done(results[-1])
         return results
     out: list = [None] * len(items)
+    order = sorted(range(len(items)), key=lambda i: -cost[i]) if cost is not None else range(len(items))
     with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = {pool.submit(fn, item): i for i, item in enumerate(items)}
+        futures = {pool.submit(fn, items[i]): i for i in order}
         for future in as_completed(futures):
             out[futures[future]] = future.result()
             done(out[futures[future]])
@@ -143,6 +148,16 @@ def _ray_map(fn: Callable, items: Sequence, address: str, done: Callable[[Any], 
     finally:
         if started_here:
             ray.shutdown()
+
+
+def _goals(spec: TrialSpec) -> float:
+    """A trial's cost estimate: its scene's goal objects (each one carried, grasped, stretched and inserted)."""
+    scene = (
+        Scene.model_validate(spec.scene)
+        if spec.scene is not None
+        else new_scene(spec.task, spec.seeds()["scene"], spec.goals)
+    )
+    return float(len(scene.goal_order))
 
 
 class Tally:
@@ -181,7 +196,7 @@ def evaluate(
     specs = trial_specs(config)
     if on_phase:
         on_phase("trials", len(specs))
-    trials = map_tasks(run_trial, specs, config.workers, config.ray_address, on_result)
+    trials = map_tasks(run_trial, specs, config.workers, config.ray_address, on_result, [_goals(s) for s in specs])
     result = EvalResult(config=config, trials=trials, commit=protocol.commit(), fingerprint=protocol.fingerprint())
     if config.condition_trials:
         plans = {g: DemoTaskPlan.model_validate(p) for g, p in trials[0].demo_plans.items()}
