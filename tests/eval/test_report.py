@@ -3,6 +3,7 @@ import runpy
 import sys
 from pathlib import Path
 
+import pytest
 from typer.testing import CliRunner
 
 from eval import stubs
@@ -18,7 +19,19 @@ REQUIRED = {"task", "reasoner", "seed", "trials", "groups", "conditions"}
 GROUP_KEYS = {"reasonableness", "executability", "success", "overall", "n", "ci95"}
 
 
-def result(monkeypatch):
+@pytest.fixture(scope="module")
+def evaluated():
+    """Two stand-in trials of ours, ours_plain, A and C, and Table I trials (run once for the module)."""
+    with pytest.MonkeyPatch.context() as patch:
+        return _evaluate(patch)
+
+
+def result(evaluated):
+    """A copy of the module's evaluation, for a test to change."""
+    return evaluated.model_copy(deep=True)
+
+
+def _evaluate(monkeypatch):
     stubs.install(monkeypatch)
     config = EvalConfig(
         task="cable",
@@ -44,8 +57,8 @@ def result(monkeypatch):
     return out
 
 
-def test_the_json_has_the_required_keys_and_consistent_values(monkeypatch):
-    out = results_json(result(monkeypatch))
+def test_the_json_has_the_required_keys_and_consistent_values(evaluated):
+    out = results_json(result(evaluated))
     assert REQUIRED <= set(out) and (out["task"], out["trials"]) == ("cable", 2)
     assert set(out["groups"]) == {"ours", "ours_plain", "A", "C"}
     for g in out["groups"].values():
@@ -60,8 +73,8 @@ def test_the_json_has_the_required_keys_and_consistent_values(monkeypatch):
     )  # the summaries follow from the per-trial records
 
 
-def test_report_files_and_readme_section(monkeypatch, tmp_path):
-    out = results_json(result(monkeypatch))
+def test_report_files_and_readme_section(evaluated, tmp_path):
+    out = results_json(result(evaluated))
     page = write_report(out, tmp_path)
     assert page.read_text().count("<table>") == 4
     assert {p.name for p in tmp_path.iterdir()} == {"report.html", "tables.md", "table2_cable.png", "table1_cable.png"}
@@ -127,9 +140,9 @@ def test_a_completed_run_that_left_parts_undone_counts_by_how_many_not_which():
     }
 
 
-def test_the_results_script_writes_the_readme_section_and_the_charts(monkeypatch, tmp_path):
+def test_the_results_script_writes_the_readme_section_and_the_charts(evaluated, monkeypatch, tmp_path):
     results = tmp_path / "cable.json"
-    results.write_text(json.dumps(results_json(result(monkeypatch))))
+    results.write_text(json.dumps(results_json(result(evaluated))))
     script = Path(__file__).parents[2] / "scripts" / "results_tables.py"
     monkeypatch.setattr(
         sys,
@@ -141,8 +154,8 @@ def test_the_results_script_writes_the_readme_section_and_the_charts(monkeypatch
     assert {p.name for p in (tmp_path / "charts").iterdir()} == {"table2_cable.png", "table1_cable.png"}
 
 
-def test_each_groups_row_counts_its_distinct_executions_and_each_trial_names_who_shared(monkeypatch):
-    out = results_json(result(monkeypatch))  # the stand-in gives ours and ours_plain one plan; A fails to analyze
+def test_each_groups_row_counts_its_distinct_executions_and_each_trial_names_who_shared(evaluated):
+    out = results_json(result(evaluated))  # the stand-in gives ours and ours_plain one plan; A fails to analyze
     assert [t["shared_executions"] for t in out["per_trial"]] == [[["ours", "ours_plain"]]] * 2
     distinct = {g: s["distinct_executions"] for g, s in out["groups"].items()}
     assert distinct == {"ours": 0, "ours_plain": 0, "A": 2, "C": 2}
@@ -171,7 +184,7 @@ def test_seat_rates_count_the_goals_an_execution_worked_on_by_kind_and_position(
     assert sum(r["n"] for r in rates.values()) == 3
 
 
-def test_a_table_i_version_with_the_conditions_of_another_is_run_once_and_reported_with_its_trials(monkeypatch):
+def test_a_table_i_version_with_the_conditions_of_another_is_run_once_and_reported_with_its_trials(evaluated):
     from lemmo.eval import table1
     from planning.fixtures import cable_demo_plan
 
@@ -179,7 +192,7 @@ def test_a_table_i_version_with_the_conditions_of_another_is_run_once_and_report
     specs = table1.specs(plan, plan, ("insert_U",), trials=3, seed=0)  # ours_plain learned the same conditions
     assert sorted({s.version for s in specs}) == ["after", "before"] and len(specs) == 6
     assert {s.seed for s in specs if s.version == "before"} == {s.seed for s in specs if s.version == "after"}
-    done = result(monkeypatch)
+    done = result(evaluated)
     done.condition_texts = {"insert_U": table1.texts(plan, plan, "insert_U")}
     done.condition_same = {"insert_U": table1.same_as(plan, plan, "insert_U")}
     done.condition_trials = [
