@@ -159,29 +159,25 @@ def test_each_groups_row_counts_its_distinct_executions_and_each_trial_names_who
     assert [t["shared_executions"] for t in out["per_trial"]] == [[["ours", "ours_plain"]]] * 2
     distinct = {g: s["distinct_executions"] for g, s in out["groups"].items()}
     assert distinct == {"ours": 0, "ours_plain": 0, "A": 2, "C": 2}
-    assert regroup(json.loads(json.dumps(out)))["groups"] == out["groups"]
+    again = regroup(json.loads(json.dumps(out)))
+    assert again["groups"] == out["groups"] and again["seat_rates_by_group"] == out["seat_rates_by_group"]
 
 
 def test_seat_rates_count_the_goals_an_execution_worked_on_by_kind_and_position():
     from lemmo.eval.report import seat_rates
-    from lemmo.eval.trial import TrialResult
 
-    scene = random_cable_scene(4, 2)
-    kinds = [scene.object(g).kind for g in scene.goal_order]
-    first, second = scene.goal_order
-    worked_both = GroupTrial(group="C", reasonable=True, executable=True, success=False, done={first: True, second: False},
-                             executed=[f"(insert cable {first}): success", f"(insert cable {second}): success"])  # fmt: skip
-    ended_early = worked_both.model_copy(update={"executed": [f"(move_object cable {first}): success"],
-                                                 "done": {first: False, second: False}})  # fmt: skip
-    trials = [
-        TrialResult(index=i, seed=0, seeds={}, scene=scene.model_dump(mode="json"), groups={"C": t})
-        for i, t in enumerate((worked_both, ended_early))
-    ]
-    rates = seat_rates(trials, "C")
-    by_kind_position = {(k, p): v for k, r in rates.items() for p, v in r["by_position"].items()}
-    assert by_kind_position[(kinds[0], "1")] == {"rate": 0.5, "n": 2}  # seated once in two trials
-    assert by_kind_position[(kinds[1], "2")] == {"rate": 0.0, "n": 1}  # the early end never reached it: not counted
-    assert sum(r["n"] for r in rates.values()) == 3
+    def record(executed, done):
+        trial = GroupTrial(group="C", reasonable=True, executable=True, success=False, executed=executed, done=done)
+        return {"objects": ["cable:cable", "clip1:U", "clip2:C"], "groups": {"C": trial.model_dump()}}
+
+    worked_both = record(
+        ["(insert cable clip1): success", "(insert cable clip2): success"], {"clip1": True, "clip2": False}
+    )
+    ended_early = record(["(move_object cable clip1): success"], {"clip1": False, "clip2": False})
+    rates = seat_rates([worked_both, ended_early], "C")
+    assert rates["U"]["by_position"] == {"1": {"rate": 0.5, "n": 2}}  # seated once in two trials
+    assert rates["C"]["by_position"] == {"2": {"rate": 0.0, "n": 1}}  # the early end never reached it: not counted
+    assert (rates["U"]["n"], rates["C"]["n"]) == (2, 1)
 
 
 def test_a_table_i_version_with_the_conditions_of_another_is_run_once_and_reported_with_its_trials(evaluated):

@@ -15,8 +15,6 @@ from lemmo.eval import paper
 from lemmo.eval.metrics import METRICS, GroupTrial, rate, summarize
 from lemmo.eval.runner import EvalResult
 from lemmo.eval.table1 import VERSIONS, condition_rows
-from lemmo.eval.trial import TrialResult
-from lemmo.scene import Scene
 
 GROUP_NAMES = {
     "ours": "Ours (stateful)",
@@ -73,19 +71,22 @@ def results_json(result: EvalResult) -> dict[str, Any]:
         for g in t.groups.values():
             stage_s.update({f"{k}/{g.group}": v for k, v in g.stage_s.items()})
             stage_cpu_s.update({f"{k}/{g.group}": v for k, v in g.stage_cpu_s.items()})
+    per_trial = [
+        {"index": t.index, "seeds": t.seeds, "objects": [f"{o['name']}:{o.get('kind') or o.get('role') or o['type']}" for o in t.scene["objects"]],
+         "error": t.error, "shared_executions": shared_executions(t.groups),
+         "groups": {g: gt.model_dump(mode="json", exclude={"stage_s", "stage_cpu_s"}) for g, gt in t.groups.items()}}
+        for t in result.trials
+    ]  # fmt: skip
     return {
         "task": config.task, "reasoner": config.reasoner, "stateful": config.stateful, "seed": config.seed, "trials": config.trials,
         "commit": result.commit, "fingerprint": result.fingerprint,
         "groups": groups, "conditions": conditions, "condition_note": result.condition_note,
-        "seat_rates": seat_rates(result.trials, "ours") if "ours" in config.groups else {},
-        "seat_rates_by_group": {g: seat_rates(result.trials, g) for g in config.groups},
+        "seat_rates": seat_rates(per_trial, "ours") if "ours" in config.groups else {},
+        "seat_rates_by_group": {g: seat_rates(per_trial, g) for g in config.groups},
         "wall_s": round(result.wall_s, 1), "stage_s_total": {k: round(v, 1) for k, v in sorted(stage_s.items())},
         "stage_cpu_s_total": {k: round(v, 1) for k, v in sorted(stage_cpu_s.items())},
         "goals": None if config.goals is None else list(config.goals), "workers": config.workers, "ray": config.ray_address,
-        "per_trial": [{"index": t.index, "seeds": t.seeds, "objects": [f"{o['name']}:{o.get('kind') or o.get('role') or o['type']}" for o in t.scene["objects"]],
-                       "error": t.error, "shared_executions": shared_executions(t.groups),
-                       "groups": {g: gt.model_dump(mode="json", exclude={"stage_s", "stage_cpu_s"}) for g, gt in t.groups.items()}}
-                      for t in result.trials],
+        "per_trial": per_trial,
     }  # fmt: skip
 
 
@@ -106,26 +107,25 @@ def _shared_groups(groups: dict[str, GroupTrial]) -> set[str]:
 _STEP_OBJECT = re.compile(r"\(\w+((?: [\w-]+)*)\)")
 
 
-def seat_rates(trials: list[TrialResult], group: str) -> dict[str, dict[str, Any]]:
-    """Per goal-object kind (cable: U, C; cap: inner, outer), how often a goal object that `group`'s execution
-    worked on ended done (seated) per the simulator, over the whole-task trials; and the same by its position in
-    the scene's goal order ('by_position': '1', '2', ...). A goal the execution never reached (it ended before
-    any step named it) is not counted."""
+def seat_rates(per_trial: list[dict[str, Any]], group: str) -> dict[str, dict[str, Any]]:
+    """Per goal-object kind (cable: U, C; cap: inner, outer), how often a goal that `group`'s execution worked on
+    (a step named it) ended done (seated) per the simulator, over the whole-task trials of the results file's
+    `per_trial` records; and the same by its position in the goal order ('by_position': '1', '2', ...: the order
+    of `done`, the scene's goal order). A goal the execution never reached (it ended before any step named it) is
+    not counted."""
     counts: dict[str, dict[str, list[int]]] = {}
-    for t in trials:
-        trial = t.groups.get(group)
-        if trial is None or not trial.done:
+    for t in per_trial:
+        trial = t["groups"].get(group)
+        if trial is None or not trial.get("done"):
             continue
-        scene = Scene.model_validate(t.scene)
-        named = {name for step in trial.executed if (m := _STEP_OBJECT.match(step)) for name in m.group(1).split()}
-        for position, goal in enumerate(scene.goal_order, start=1):
-            if goal not in named or goal not in trial.done:
+        kinds = dict(o.split(":", 1) for o in t["objects"])
+        named = {n for step in trial["executed"] if (m := _STEP_OBJECT.match(step)) for n in m.group(1).split()}
+        for position, (goal, done) in enumerate(trial["done"].items(), start=1):
+            if goal not in named:
                 continue
-            obj = scene.object(goal)
-            kind = getattr(obj, "kind", None) or getattr(obj, "role", None) or obj.type
             for key in ("all", str(position)):
-                k = counts.setdefault(kind, {}).setdefault(key, [0, 0])
-                k[0] += trial.done[goal]
+                k = counts.setdefault(kinds.get(goal, "?"), {}).setdefault(key, [0, 0])
+                k[0] += bool(done)
                 k[1] += 1
     out = {}
     for kind, by in sorted(counts.items()):
@@ -153,11 +153,15 @@ def _group_entry(group: str, per_trial: list[dict[str, GroupTrial]]) -> dict[str
 
 
 def regroup(data: dict[str, Any]) -> dict[str, Any]:
-    """A results object with its group summaries recomputed from its per-trial records (by this version's
-    aggregation: rates, intervals, causes), e.g. for a file written before the summaries gained a field."""
+    """A results object with its group summaries and seat rates recomputed from its per-trial records (by this
+    version's aggregation: rates, intervals, causes), e.g. for a file written before the summaries gained a field."""
     per_trial = [{g: GroupTrial.model_validate(r) for g, r in t["groups"].items()} for t in data["per_trial"]]
     names = dict.fromkeys(g for t in per_trial for g in t)
-    return {**data, "groups": {g: _group_entry(g, per_trial) for g in names}}
+    rates = (
+        {g: seat_rates(data["per_trial"], g) for g in names} if all("objects" in t for t in data["per_trial"]) else {}
+    )
+    return {**data, "groups": {g: _group_entry(g, per_trial) for g in names}, "seat_rates_by_group": rates,
+            "seat_rates": rates.get("ours", {})}  # fmt: skip
 
 
 def _causes(trials) -> dict[str, dict[str, int]]:
@@ -246,11 +250,7 @@ def seat_table(results: dict[str, dict]) -> str:
     by position in the goal order, to set beside Table I's single-clip trials."""
     lines = ["| task | group | kind | seated (n) | by position: seated (n) |", "|---|---|---|---:|---|"]
     for task in sorted(results):
-        by_group = results[task].get("seat_rates_by_group")
-        if by_group is None:
-            lines.append(f"| {task} | - | - | - | not in this results file (written before seat rates were) |")
-            continue
-        for g, kinds in by_group.items():
+        for g, kinds in results[task].get("seat_rates_by_group", {}).items():
             for kind, r in kinds.items():
                 where = ", ".join(f"{p}: {v['rate']:.2f} ({v['n']})" for p, v in r["by_position"].items())
                 lines.append(f"| {task} | {GROUP_NAMES[g]} | {kind} | {r['rate']:.2f} ({r['n']}) | {where} |")
