@@ -128,8 +128,7 @@ def test_ray_results_come_back_in_trial_order_and_a_cluster_started_here_is_shut
     assert (fake.started, fake.stopped, fake.running) == (1, 1, True)
 
 
-def test_without_ray_installed_the_error_says_so():
-    if importlib.util.find_spec("ray") is not None:
-        pytest.skip("ray is installed")
+def test_without_ray_installed_the_error_says_so(monkeypatch):
+    monkeypatch.setitem(sys.modules, "ray", None)  # as if ray were not installed: importing it fails
     with pytest.raises(LemmoError, match="'ray' package is not installed"):
         map_tasks(stubs.stub_trial, [], ray_address="local")
