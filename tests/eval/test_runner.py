@@ -63,7 +63,7 @@ def test_bad_configurations_name_the_option(monkeypatch):
         EvalConfig(task="cable", workers=2, ray_address="local").check()
 
 
-@pytest.mark.slow  # a Ray cluster takes tens of seconds to start on a loaded 2-core host (165 s once)
+@pytest.mark.slow  # a Ray cluster takes tens of seconds to start on the 2-core host (the test: 45-165 s)
 @pytest.mark.skipif(importlib.util.find_spec("ray") is None, reason="ray is not installed (the 'scale' extra)")
 def test_a_local_ray_cluster_gives_the_same_per_trial_results_as_worker_processes():
     import ray
