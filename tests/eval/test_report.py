@@ -3,6 +3,7 @@ import runpy
 import sys
 from pathlib import Path
 
+import pytest
 from typer.testing import CliRunner
 
 from eval import stubs
@@ -18,12 +19,24 @@ REQUIRED = {"task", "reasoner", "seed", "trials", "groups", "conditions"}
 GROUP_KEYS = {"reasonableness", "executability", "success", "overall", "n", "ci95"}
 
 
-def result(monkeypatch):
+@pytest.fixture(scope="module")
+def evaluated():
+    """Two stand-in trials of ours, ours_plain, A and C, and Table I trials (run once for the module)."""
+    with pytest.MonkeyPatch.context() as patch:
+        return _evaluate(patch)
+
+
+def result(evaluated):
+    """A copy of the module's evaluation, for a test to change."""
+    return evaluated.model_copy(deep=True)
+
+
+def _evaluate(monkeypatch):
     stubs.install(monkeypatch)
     config = EvalConfig(
         task="cable",
         trials=2,
-        groups=("ours", "A", "C"),
+        groups=("ours", "ours_plain", "A", "C"),
         scenes=[random_cable_scene(4, 2).model_dump(mode="json")],
         condition_trials=0,
     )
@@ -44,10 +57,10 @@ def result(monkeypatch):
     return out
 
 
-def test_the_json_has_the_required_keys_and_consistent_values(monkeypatch):
-    out = results_json(result(monkeypatch))
+def test_the_json_has_the_required_keys_and_consistent_values(evaluated):
+    out = results_json(result(evaluated))
     assert REQUIRED <= set(out) and (out["task"], out["trials"]) == ("cable", 2)
-    assert set(out["groups"]) == {"ours", "A", "C"}
+    assert set(out["groups"]) == {"ours", "ours_plain", "A", "C"}
     for g in out["groups"].values():
         assert GROUP_KEYS <= set(g) and set(g["ci95"]) >= {"success"} and g["n"] == 2
         assert g["overall"] == round((g["reasonableness"] + g["executability"] + g["success"]) / 3, 4)
@@ -60,13 +73,16 @@ def test_the_json_has_the_required_keys_and_consistent_values(monkeypatch):
     )  # the summaries follow from the per-trial records
 
 
-def test_report_files_and_readme_section(monkeypatch, tmp_path):
-    out = results_json(result(monkeypatch))
+def test_report_files_and_readme_section(evaluated, tmp_path):
+    out = results_json(result(evaluated))
     page = write_report(out, tmp_path)
-    assert page.read_text().count("<table>") == 3
+    assert page.read_text().count("<table>") == 4
     assert {p.name for p in tmp_path.iterdir()} == {"report.html", "tables.md", "table2_cable.png", "table1_cable.png"}
     section = readme_section({"cable": out})
-    assert f"({paper.table_ii('cable')['ours']['overall']:.2f})" in section  # the paper's 0.94 beside ours
+    rows = {line.split("|")[1].strip(): line for line in section.splitlines() if line.startswith("| ")}
+    paper_overall = f"({paper.table_ii('cable')['ours']['overall']:.2f})"  # the paper's 0.94
+    assert paper_overall in rows["Ours (paper: plain thresholds)"]  # beside the paper's method, plain thresholds
+    assert paper_overall not in rows["Ours (stateful)"] and "(-)" in rows["Ours (stateful)"]  # the extension: none
     assert "cable, Group A, reasonableness" not in section  # 0.00 is inside our interval around 0.00
     assert "Table I" not in section.split("Where we differ")[1]  # 0.00 and 0.90 lie inside our intervals
     assert (
@@ -124,9 +140,9 @@ def test_a_completed_run_that_left_parts_undone_counts_by_how_many_not_which():
     }
 
 
-def test_the_results_script_writes_the_readme_section_and_the_charts(monkeypatch, tmp_path):
+def test_the_results_script_writes_the_readme_section_and_the_charts(evaluated, monkeypatch, tmp_path):
     results = tmp_path / "cable.json"
-    results.write_text(json.dumps(results_json(result(monkeypatch))))
+    results.write_text(json.dumps(results_json(result(evaluated))))
     script = Path(__file__).parents[2] / "scripts" / "results_tables.py"
     monkeypatch.setattr(
         sys,
@@ -136,3 +152,48 @@ def test_the_results_script_writes_the_readme_section_and_the_charts(monkeypatch
     runpy.run_path(str(script), run_name="__main__")
     assert "**Table II - task planning**" in (tmp_path / "section.md").read_text()
     assert {p.name for p in (tmp_path / "charts").iterdir()} == {"table2_cable.png", "table1_cable.png"}
+
+
+def test_each_groups_row_counts_its_distinct_executions_and_each_trial_names_who_shared(evaluated):
+    out = results_json(result(evaluated))  # the stand-in gives ours and ours_plain one plan; A fails to analyze
+    assert [t["shared_executions"] for t in out["per_trial"]] == [[["ours", "ours_plain"]]] * 2
+    distinct = {g: s["distinct_executions"] for g, s in out["groups"].items()}
+    assert distinct == {"ours": 0, "ours_plain": 0, "A": 2, "C": 2}
+    again = regroup(json.loads(json.dumps(out)))
+    assert again["groups"] == out["groups"] and again["seat_rates_by_group"] == out["seat_rates_by_group"]
+
+
+def test_seat_rates_count_the_goals_an_execution_worked_on_by_kind_and_position():
+    from lemmo.eval.report import seat_rates
+
+    def record(executed, done):
+        trial = GroupTrial(group="C", reasonable=True, executable=True, success=False, executed=executed, done=done)
+        return {"objects": ["cable:cable", "clip1:U", "clip2:C"], "groups": {"C": trial.model_dump()}}
+
+    worked_both = record(
+        ["(insert cable clip1): success", "(insert cable clip2): success"], {"clip1": True, "clip2": False}
+    )
+    ended_early = record(["(move_object cable clip1): success"], {"clip1": False, "clip2": False})
+    rates = seat_rates([worked_both, ended_early], "C")
+    assert rates["U"]["by_position"] == {"1": {"rate": 0.5, "n": 2}}  # seated once in two trials
+    assert rates["C"]["by_position"] == {"2": {"rate": 0.0, "n": 1}}  # the early end never reached it: not counted
+    assert (rates["U"]["n"], rates["C"]["n"]) == (2, 1)
+
+
+def test_a_table_i_version_with_the_conditions_of_another_is_run_once_and_reported_with_its_trials(evaluated):
+    from lemmo.eval import table1
+    from planning.fixtures import cable_demo_plan
+
+    plan = cable_demo_plan()
+    specs = table1.specs(plan, plan, ("insert_U",), trials=3, seed=0)  # ours_plain learned the same conditions
+    assert sorted({s.version for s in specs}) == ["after", "before"] and len(specs) == 6
+    assert {s.seed for s in specs if s.version == "before"} == {s.seed for s in specs if s.version == "after"}
+    done = result(evaluated)
+    done.condition_texts = {"insert_U": table1.texts(plan, plan, "insert_U")}
+    done.condition_same = {"insert_U": table1.same_as(plan, plan, "insert_U")}
+    done.condition_trials = [
+        table1.ConditionTrial(row="insert_U", version=s.version, index=s.index, success=s.version == "after")
+        for s in specs
+    ]
+    entry = results_json(done)["conditions"]["insert_U"]
+    assert entry["after_plain"]["same_trials_as"] == "after" and entry["after_plain"]["success"] == 1.0

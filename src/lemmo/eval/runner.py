@@ -13,10 +13,11 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.errors import LemmoError
-from lemmo.eval import table1
+from lemmo.eval import protocol, table1
 from lemmo.eval.trial import GROUPS, TrialResult, TrialSpec, check_groups, run_trial
-from lemmo.eval.world import check_task
+from lemmo.eval.world import check_task, new_scene
 from lemmo.reasoning.demo_plan import DemoTaskPlan
+from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
 
 
@@ -41,6 +42,10 @@ class EvalConfig(BaseModel):
     workers: int = Field(1, ge=1)
     ray_address: str | None = Field(default=None, description="'local' for a local cluster, else a cluster address")
     workdir: str | None = None
+    cache_dir: str | None = Field(default=None, description="demonstrations cached by content in this folder")
+    demonstration_seed: int | None = Field(
+        default=None, description="every trial learns from the demonstration of this seed (scenes stay per trial)"
+    )
 
     def check(self) -> None:
         check_task(self.task)
@@ -70,8 +75,13 @@ class EvalResult(BaseModel):
     trials: list[TrialResult]
     condition_texts: dict[str, dict[str, str]] = Field(default_factory=dict, description="row -> version -> condition")
     condition_trials: list[table1.ConditionTrial] = Field(default_factory=list)
+    condition_same: dict[str, dict[str, str]] = Field(
+        default_factory=dict, description="row -> version -> the version whose trials it shares (the same conditions)"
+    )
     condition_note: str = ""
     wall_s: float = 0.0
+    commit: str = Field("", description="the code's git commit (lemmo.eval.protocol.commit)")
+    fingerprint: str = Field("", description="the hash of every tunable parameter (lemmo.eval.protocol.fingerprint)")
 
 
 def trial_specs(config: EvalConfig) -> list[TrialSpec]:
@@ -80,7 +90,8 @@ def trial_specs(config: EvalConfig) -> list[TrialSpec]:
         TrialSpec(task=config.task, index=i, seed=config.seed, groups=config.groups, reasoner=config.reasoner, stateful=config.stateful,
                   scene=config.scenes[i % len(config.scenes)] if config.scenes else None,
                   goals=config.goals if config.goals is not None else simulated_task(config.task).eval_goals,
-                  workdir=config.workdir, keep_demo_plan=i == 0)
+                  workdir=config.workdir, cache_dir=config.cache_dir, keep_demo_plan=i == 0,
+                  demonstration_seed=config.demonstration_seed)
         for i in range(config.trials)
     ]  # fmt: skip
 
@@ -91,8 +102,11 @@ def map_tasks(
     workers: int = 1,
     ray_address: str | None = None,
     on_result: Callable[[Any], None] | None = None,
+    cost: Sequence[float] | None = None,
 ) -> list:
-    """fn over items, in order of items: in this process, in `workers` processes, or as Ray tasks."""
+    """fn over items, the results in order of items: in this process, in `workers` processes, or as Ray tasks.
+    With `cost` (an estimate per item) the costliest are started first, so that in parallel no long one is left
+    to run alone at the end."""
     done = on_result or (lambda result: None)
     if ray_address is not None:
         return _ray_map(fn, items, ray_address, done)
@@ -103,8 +117,9 @@ def map_tasks(
             done(results[-1])
         return results
     out: list = [None] * len(items)
+    order = sorted(range(len(items)), key=lambda i: -cost[i]) if cost is not None else range(len(items))
     with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-        futures = {pool.submit(fn, item): i for i, item in enumerate(items)}
+        futures = {pool.submit(fn, items[i]): i for i in order}
         for future in as_completed(futures):
             out[futures[future]] = future.result()
             done(out[futures[future]])
@@ -133,6 +148,16 @@ def _ray_map(fn: Callable, items: Sequence, address: str, done: Callable[[Any], 
     finally:
         if started_here:
             ray.shutdown()
+
+
+def _goals(spec: TrialSpec) -> float:
+    """A trial's cost estimate: its scene's goal objects (each one carried, grasped, stretched and inserted)."""
+    scene = (
+        Scene.model_validate(spec.scene)
+        if spec.scene is not None
+        else new_scene(spec.task, spec.seeds()["scene"], spec.goals)
+    )
+    return float(len(scene.goal_order))
 
 
 class Tally:
@@ -171,20 +196,19 @@ def evaluate(
     specs = trial_specs(config)
     if on_phase:
         on_phase("trials", len(specs))
-    trials = map_tasks(run_trial, specs, config.workers, config.ray_address, on_result)
-    result = EvalResult(config=config, trials=trials)
+    trials = map_tasks(run_trial, specs, config.workers, config.ray_address, on_result, [_goals(s) for s in specs])
+    result = EvalResult(config=config, trials=trials, commit=protocol.commit(), fingerprint=protocol.fingerprint())
     if config.condition_trials:
-        demo_plan = trials[0].demo_plan
-        if demo_plan is None:
+        plans = {g: DemoTaskPlan.model_validate(p) for g, p in trials[0].demo_plans.items()}
+        if "ours" not in plans:
             why = trials[0].groups["ours"].error if "ours" in trials[0].groups else "the ours group is not evaluated"
             result.condition_note = f"Table I not run: trial 0 gave no demonstration task plan ({why})"
         else:
-            plan = DemoTaskPlan.model_validate(demo_plan)
             rows = tuple(table1.condition_rows(config.task))
             for row in rows:
-                texts = {v: found[0] for v in table1.VERSIONS if (found := table1.condition_text(plan, row, v))}
-                result.condition_texts[row] = texts
-            cspecs = table1.specs(plan, rows, config.condition_trials, config.seed)
+                result.condition_texts[row] = table1.texts(plans["ours"], plans.get("ours_plain"), row)
+                result.condition_same[row] = table1.same_as(plans["ours"], plans.get("ours_plain"), row)
+            cspecs = table1.specs(plans["ours"], plans.get("ours_plain"), rows, config.condition_trials, config.seed)
             if on_phase:
                 on_phase("conditions", len(cspecs))
             result.condition_trials = map_tasks(

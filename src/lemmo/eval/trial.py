@@ -5,14 +5,15 @@ groups is paired. A failure inside one group (the reasoner, the planner, the exe
 recorded with the stage and the reason; it never ends the trial. With the symbolic reasoner a plan identical to
 an earlier group's (its steps and the demonstration task plan it carries, ignoring provenance) is not executed
 again: the world, its seed and the planner's knowledge are the same, so the execution is too, and the group records
-whose it shares.
+whose it shares. With a cache folder (`--cache`) a demonstration recorded before with the same seed and code is
+taken from it instead of recorded again (`lemmo.eval.cache`).
 """
 
 from __future__ import annotations
 
 import json
 import tempfile
-import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -22,12 +23,31 @@ from pydantic import BaseModel, ConfigDict, Field
 from lemmo import pipeline
 from lemmo.errors import LemmoError
 from lemmo.eval import world as sim
+from lemmo.eval.cache import record_and_segment
 from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.reference import Step, judge
+from lemmo.eval.timing import timed
 from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
 
-GROUPS: dict[str, str] = {"ours": "none", "A": "A", "B": "B", "C": "C", "D": "D"}  # group -> analyzer ablation
+
+@dataclass(frozen=True)
+class Group:
+    """What a group's analyzer is given: its ablation (docs/reasoning.md), and whether its insert conditions are the
+    paper's plain thresholds whatever the run's `stateful` (`ours_plain`: the paper's own method)."""
+
+    ablation: str
+    plain: bool = False
+
+
+GROUPS: dict[str, Group] = {
+    "ours": Group("none"),
+    "ours_plain": Group("none", plain=True),
+    "A": Group("A"),
+    "B": Group("B"),
+    "C": Group("C"),
+    "D": Group("D"),
+}
 
 
 class TrialSpec(BaseModel):
@@ -46,13 +66,21 @@ class TrialSpec(BaseModel):
         default=None, description="goal objects of a random scene; None: the task's own draw"
     )
     workdir: str | None = Field(default=None, description="where the demonstration file is written (then removed)")
-    keep_demo_plan: bool = Field(default=False, description="return the ours group's demonstration task plan")
+    cache_dir: str | None = Field(
+        default=None, description="demonstrations cached by content here (kept); None: a temporary folder"
+    )
+    keep_demo_plan: bool = Field(default=False, description="return ours' (and ours_plain's) demonstration task plans")
+    demonstration_seed: int | None = Field(
+        default=None, description="one demonstration seed for every trial (the sensitivity study); None: per trial"
+    )
 
     def seeds(self) -> dict[str, int]:
         """Independent seeds of the demonstration, the new scene and the executions."""
         demo, scene, execution = (
             int(s) for s in np.random.SeedSequence([self.seed, self.index]).generate_state(3) % 2**31
         )
+        if self.demonstration_seed is not None:
+            demo = self.demonstration_seed
         return {"demonstration": demo, "scene": scene, "execution": execution}
 
 
@@ -66,8 +94,11 @@ class TrialResult(BaseModel):
     demonstration: dict[str, Any] = Field(default_factory=dict, description="simulated_s and per clip seated")
     error: str | None = Field(default=None, description="a shared stage (record, segment) that failed")
     stage_s: dict[str, float] = Field(default_factory=dict)
+    stage_cpu_s: dict[str, float] = Field(default_factory=dict, description="the shared stages' CPU seconds")
     groups: dict[str, GroupTrial]
-    demo_plan: dict[str, Any] | None = None
+    demo_plans: dict[str, dict[str, Any]] = Field(
+        default_factory=dict, description="with keep_demo_plan: ours' and ours_plain's demonstration task plans"
+    )
 
 
 def check_groups(groups: tuple[str, ...]) -> None:
@@ -97,25 +128,29 @@ def run_trial(spec: TrialSpec) -> TrialResult:
     )
     result = TrialResult(index=spec.index, seed=spec.seed, seeds=seeds, scene=scene.model_dump(mode="json"), groups={})
     with tempfile.TemporaryDirectory(prefix="lemmo-eval-", dir=spec.workdir) as tmp:
-        demo_file = Path(tmp) / "demonstration.h5"
         try:
-            started = time.perf_counter()
-            report = pipeline.record_demonstration(spec.task, demo_file, seeds["demonstration"])
-            result.stage_s["record"] = time.perf_counter() - started
-            result.demonstration = {"simulated_s": round(report.duration_s, 3), "seated": dict(report.seated)}
-            started = time.perf_counter()
-            segmentation = pipeline.segment(demo_file)
-            result.stage_s["segment"] = time.perf_counter() - started
+            folder = Path(spec.cache_dir) if spec.cache_dir else Path(tmp)
+            recorded = record_and_segment(
+                spec.task,
+                seeds["demonstration"],
+                folder,
+                result.stage_s,
+                spec.cache_dir is not None,
+                result.stage_cpu_s,
+            )
+            result.demonstration = {**recorded.report, "cached": recorded.cached}
         except Exception as err:  # noqa: BLE001 - the trial records what went wrong and goes on
             result.error = f"record: {_why(err)}"
             result.groups = {g: _failed(g, result.error) for g in spec.groups}
             return result
         executions: dict[str, tuple[str, GroupTrial]] = {}
         for group in spec.groups:
-            trial, demo_plan = _group(spec, group, scene, demo_file, segmentation, seeds["execution"], executions)
+            trial, demo_plan = _group(
+                spec, group, scene, recorded.path, recorded.segmentation, seeds["execution"], executions
+            )
             result.groups[group] = trial
-            if group == "ours" and spec.keep_demo_plan and demo_plan is not None:
-                result.demo_plan = demo_plan.model_dump(mode="json")
+            if group in ("ours", "ours_plain") and spec.keep_demo_plan and demo_plan is not None:
+                result.demo_plans[group] = demo_plan.model_dump(mode="json")
     return result
 
 
@@ -132,19 +167,20 @@ def _group(
     from lemmo.sim.session import scene_image
 
     stage_s: dict[str, float] = {}
+    cpu_s: dict[str, float] = {}
     stage = "analyze"
     demo_plan = None
     try:
-        started = time.perf_counter()
-        demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, spec.stateful, GROUPS[group], segmentation)
-        stage_s["analyze"] = time.perf_counter() - started
+        with timed("analyze", stage_s, cpu_s):
+            given = GROUPS[group]
+            stateful = spec.stateful and not given.plain
+            demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, stateful, given.ablation, segmentation)
         stage = "plan"
-        started = time.perf_counter()
-        image = scene_image(scene, execution_seed) if spec.reasoner.startswith("llm:") else None
-        plan, planner = pipeline.plan_scene(demo_plan, scene, spec.reasoner, image)
-        stage_s["plan"] = time.perf_counter() - started
+        with timed("plan", stage_s, cpu_s):
+            image = scene_image(scene, execution_seed) if spec.reasoner.startswith("llm:") else None
+            plan, planner = pipeline.plan_scene(demo_plan, scene, spec.reasoner, image)
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
-        return _failed(group, f"{stage}: {_why(err)}", stage_s=stage_s), demo_plan
+        return _failed(group, f"{stage}: {_why(err)}", stage_s=stage_s, stage_cpu_s=cpu_s), demo_plan
     verdict = judge(scene, [Step(s.skill, s.target, s.context) for s in plan.steps])
     planned = [str(s) for s in plan.steps]
     key = json.dumps(
@@ -152,12 +188,12 @@ def _group(
     )  # the steps and the planner's knowledge: what decides the execution
     if spec.reasoner == "symbolic" and key in executions:
         first, shared = executions[key]
-        return shared.model_copy(update={"group": group, "stage_s": stage_s, "shared_execution_with": first}), demo_plan
+        update = {"group": group, "stage_s": stage_s, "stage_cpu_s": cpu_s, "shared_execution_with": first}
+        return shared.model_copy(update=update), demo_plan
     try:
-        started = time.perf_counter()
-        execution = pipeline.execute_in_sim(plan, scene, planner, execution_seed)
+        with timed("execute", stage_s, cpu_s):
+            execution = pipeline.execute_in_sim(plan, scene, planner, execution_seed)
         log, done = execution.log, dict(execution.outcome.done)
-        stage_s["execute"] = time.perf_counter() - started
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
         return _failed(
             group,
@@ -166,6 +202,7 @@ def _group(
             reason=verdict.reason,
             plan=planned,
             stage_s=stage_s,
+            stage_cpu_s=cpu_s,
         ), demo_plan
     expected = simulated_task(spec.task).simulator.expected_returns
     errors = [
@@ -177,7 +214,7 @@ def _group(
         group=group, reasonable=verdict.reasonable, reason=verdict.reason, executable=bool(log.skills) and not errors and log.status == "completed",
         success=bool(done) and all(done.values()), plan=planned, executed=[f"{s.step}: {s.outcome}" for s in log.skills],
         skill_errors=errors, execution_status=log.status + (f": {log.reason}" if log.reason else ""), done=done,
-        stage_s=stage_s,
+        stage_s=stage_s, stage_cpu_s=cpu_s,
     )  # fmt: skip
     if spec.reasoner == "symbolic":
         executions[key] = (group, trial)
