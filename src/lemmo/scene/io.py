@@ -10,6 +10,7 @@ from pydantic import ValidationError
 from lemmo.errors import SceneError
 from lemmo.scene.model import Scene, object_type_name
 from lemmo.utils.atomic import write_text_atomic
+from lemmo.utils.yamlio import YamlProblem, load_yaml
 
 
 def _field_path(loc: tuple) -> str:
@@ -62,9 +63,9 @@ def load_scene(path: str | Path) -> Scene:
     if not path.is_file():
         raise SceneError(path, "no such file")
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as err:
-        raise SceneError(path, f"not valid YAML: {err}") from None
+        data = load_yaml(path)
+    except (YamlProblem, OSError) as err:
+        raise SceneError(path, str(err)) from None
     return scene_from_dict(data, path)
 
 

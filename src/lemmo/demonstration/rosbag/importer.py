@@ -6,6 +6,7 @@ Messages are read in receive order with `rosbags` (no ROS install), converted, a
 
 from __future__ import annotations
 
+import struct
 import time
 import warnings
 from collections import deque
@@ -51,6 +52,7 @@ from lemmo.demonstration.rosbag.messages import (
     wrench_array,
 )
 from lemmo.scene import load_scene
+from lemmo.utils.yamlio import YamlProblem, load_yaml
 
 ACCEPTED_TYPES: dict[str, tuple[str, ...]] = {
     "camera": (IMAGE, COMPRESSED_IMAGE),
@@ -64,7 +66,8 @@ ACCEPTED_TYPES: dict[str, tuple[str, ...]] = {
     "command": (JOINT_STATE,),
 }
 _PROGRESS_EVERY = 64  # messages between progress callbacks
-_ROS_ERRORS = (AnyReaderError, Ros1ReaderError, Ros2ReaderError)
+# rosbags' own errors, and what its decoders raise on damaged bytes (a corrupt record, random bytes named .bag)
+_ROS_ERRORS = (AnyReaderError, Ros1ReaderError, Ros2ReaderError, UnicodeDecodeError, struct.error, EOFError)
 
 
 @dataclass
@@ -101,6 +104,11 @@ def open_bag(path: str | Path) -> Iterator[AnyReader]:
         raise BagError(path, "(bag)", "a ROS 2 bag is a folder with metadata.yaml; this folder has none")
     if path.is_file() and path.suffix != ".bag":
         raise BagError(path, "(bag)", "expected a ROS 1 .bag file or a ROS 2 bag folder (metadata.yaml + .db3/.mcap)")
+    if path.is_dir():
+        try:  # rosbags parses it unguarded: refuse what would crash its YAML reader
+            load_yaml(path / "metadata.yaml")
+        except (YamlProblem, OSError) as err:
+            raise BagError(path, "metadata.yaml", str(err)) from None
     try:
         reader = AnyReader([path], default_typestore=get_typestore(Stores.LATEST))
         reader.open()

@@ -15,6 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from lemmo.demonstration.meta import CameraCalibration
 from lemmo.demonstration.rosbag.errors import MappingError
 from lemmo.utils.atomic import write_text_atomic
+from lemmo.utils.yamlio import YamlProblem, load_yaml
 
 MAPPING_VERSION = 1
 Disorder = Literal["error", "drop"]
@@ -204,9 +205,9 @@ def load_mapping(path: str | Path) -> BagMapping:
     if not path.is_file():
         raise MappingError(path, "(file)", "no such file")
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    except yaml.YAMLError as err:
-        raise MappingError(path, "(file)", f"not valid YAML: {err}") from None
+        data = load_yaml(path)
+    except (YamlProblem, OSError) as err:
+        raise MappingError(path, "(file)", str(err)) from None
     mapping = mapping_from_dict(data, path)
     if mapping.scene is not None and not mapping.scene.is_absolute():
         mapping = mapping.model_copy(update={"scene": path.parent / mapping.scene})
