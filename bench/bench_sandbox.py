@@ -1,7 +1,8 @@
 """µs per evaluation of sandboxed success conditions on a 1 kHz F/T stream (target: at most 20 µs per sample).
 
 Compares a threshold and a stateful condition (peak-then-drop, rate, held) compiled by the sandbox with the same
-threshold as a plain Python callable. Prints a table and writes bench/results/sandbox.json.
+threshold as a plain Python callable, and times the costliest condition the sandbox's size limits let through
+(as many end-effector pose readings, the costliest call, as MAX_CALLS and MAX_SYNTAX_NODES allow). Prints a table and writes bench/results/sandbox.json.
 """
 
 from __future__ import annotations
@@ -14,7 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from lemmo.conditions.builtin import ForceAbove
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox import ConditionRejected, compile_condition
 from lemmo.geometry import Pose
 
 SAMPLES = 20_000
@@ -32,6 +33,19 @@ def is_inserted(p, s):
     dropped = s.dropped_from_peak("f", f, 0.5)
     return p.is_grasped() and s.held("drop", pressed and (dropped or falling), 0.005, t)
 """
+
+
+def largest_allowed() -> str:
+    """A sum of pose readings, grown term by term until the sandbox rejects it."""
+    terms: list[str] = []
+    while True:
+        term = f"p.ee_pose()[{len(terms) % 7}] ** 2.0 / 3.0"
+        source = "def largest(p, s):\n    return " + " + ".join([*terms, term]) + " > 1e300\n"
+        try:
+            compile_condition(source)
+        except ConditionRejected:
+            return "def largest(p, s):\n    return " + " + ".join(terms) + " > 1e300\n"
+        terms.append(term)
 
 
 class StreamPerception:
@@ -85,13 +99,14 @@ def main() -> None:
         ("threshold, plain Python callable", ForceAbove(30.0)),
         ("threshold, sandboxed", compile_condition(THRESHOLD, name="threshold")),
         ("peak/rate/held, sandboxed", compile_condition(STATEFUL)),
+        ("largest allowed (pose readings), sandboxed", compile_condition(largest_allowed())),
     ]
     results = []
-    print(f"{'condition':36s} {'µs/eval':>9s}  target ≤ {TARGET_US:g} µs")
+    print(f"{'condition':42s} {'µs/eval':>9s}  target ≤ {TARGET_US:g} µs")
     for label, cond in rows:
         us = us_per_eval(cond, perception)
         results.append({"condition": label, "us_per_eval": round(us, 3), "within_target": us <= TARGET_US})
-        print(f"{label:36s} {us:9.2f}  {'ok' if us <= TARGET_US else 'OVER'}")
+        print(f"{label:42s} {us:9.2f}  {'ok' if us <= TARGET_US else 'OVER'}")
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(
         json.dumps(

@@ -8,6 +8,9 @@ import pytest
 
 from lemmo.conditions.sandbox import (
     BARE_FUNCTIONS,
+    MAX_CALLS,
+    MAX_SYNTAX_DEPTH,
+    MAX_SYNTAX_NODES,
     PERCEPTION_METHODS,
     STATE_HELPERS,
     CompiledCondition,
@@ -270,10 +273,47 @@ def near(p, s):
 
 
 def test_integer_arithmetic_cannot_run_away():
-    squaring = "def f(p, s):\n    a = 1000000\n" + "".join("    a = a * a\n" for _ in range(40)) + "    return a > 0"
-    assert compile_condition(squaring)(ScriptedPerception()) is True  # floats: inf after a few lines, not 2**40 digits
+    squaring = "def f(p, s):\n    a = 1000000\n" + "".join("    a = a * a\n" for _ in range(20)) + "    return a > 0"
+    assert compile_condition(squaring)(ScriptedPerception()) is True  # floats: inf after a few lines, not 2**20 digits
     with pytest.raises(ConditionError, match="OverflowError"):
         compile_condition("10 ** 10 ** 10 > 1", name="power")(ScriptedPerception())
+
+
+def test_arithmetic_on_booleans_is_float_arithmetic():
+    two = "((p.time_s() >= 0) + (p.time_s() >= 0))"
+    tower = " ** ".join([two] * 6)  # as integers: 2 ** 2 ** 2 ** 2 ** 2 ** 2, millions of digits
+    with pytest.raises(ConditionError, match="OverflowError"):
+        compile_condition(f"{tower} > 0", name="tower")(ScriptedPerception())
+    counted = compile_condition("def f(p, s):\n    n = p.time_s() >= 0\n    n **= n + n\n    return n == 1.0")
+    assert counted(ScriptedPerception()) is True
+
+
+@pytest.mark.parametrize(
+    "source",
+    ["not " * 1900 + "True", "-" * 3000 + "1.0 > 0", "def f(p, s):\n    return " + "not " * 1900 + "True"],
+)
+def test_deep_nesting_is_rejected_at_compile_time_not_a_recursion_error(source):
+    with pytest.raises(ConditionRejected):
+        compile_condition(source, name="deep")
+
+
+def test_nesting_beyond_the_depth_limit_is_named_with_its_level():
+    source = "not " * (MAX_SYNTAX_DEPTH + 2) + "True"
+    with pytest.raises(ConditionRejected, match=f"levels deep, more than the {MAX_SYNTAX_DEPTH} allowed"):
+        compile_condition(source)
+
+
+def test_a_tree_beyond_the_node_limit_is_rejected():
+    source = " + ".join(["p.time_s()"] * 100) + " > 0"
+    with pytest.raises(ConditionRejected, match=f"syntax nodes, more than the {MAX_SYNTAX_NODES} allowed"):
+        compile_condition(source)
+
+
+def test_more_calls_than_the_limit_are_rejected():
+    at_limit = " + ".join(["p.time_s()"] * MAX_CALLS) + " > 0"
+    compile_condition(at_limit)
+    with pytest.raises(ConditionRejected, match=f"{MAX_CALLS + 1} calls, more than the {MAX_CALLS}"):
+        compile_condition(at_limit + " and p.time_s() > 0")
 
 
 def test_a_pose_does_not_grow_under_arithmetic():

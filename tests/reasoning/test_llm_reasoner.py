@@ -122,6 +122,25 @@ def test_a_condition_escaping_the_sandbox_is_repaired_then_refused(chat_server):
     assert "conditions cannot import modules" in chat_server.requests[1].body["messages"][-1]["content"]
 
 
+def test_a_deeply_nested_condition_triggers_the_repair_round(chat_server):
+    nested = (
+        "def stretch(p, s):\n    threshold_n = 10.0\n    return "
+        + "not " * 1500
+        + "p.resistance_force_n() > threshold_n\n"
+    )
+    good = "def stretch(p, s):\n    threshold_n = 10.0\n    return p.resistance_force_n() > threshold_n\n"
+    chat_server.script(
+        Reply.answer({"signal": "resistance_force_n", "source": nested}),
+        Reply.answer({"signal": "resistance_force_n", "source": good}),
+    )
+    from lemmo.reasoning.condition_source import slots
+
+    slot = next(s for s in slots(CableSkillLibrary) if s.skill == "stretch")
+    initial = _reasoner(chat_server).initial_condition(CableSkillLibrary, domain_from_library(CableSkillLibrary), slot)
+    assert initial.version.thresholds == {"threshold_n": 10.0}
+    assert "syntax nodes, more than" in chat_server.requests[1].body["messages"][-1]["content"]
+
+
 def test_a_domain_that_does_not_match_the_library_is_repaired(chat_server):
     broken = domain_from_library(CableSkillLibrary).to_pddl().replace("(:action stretch", "(:action stretchh")
     chat_server.script(Reply.answer({"pddl": broken}), _domain_reply())

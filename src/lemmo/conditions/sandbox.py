@@ -7,9 +7,11 @@ from peak, rate of change, held-for-a-duration) give the stateful indicators a p
 outside the allow-list (imports, attribute walks, dunder names, loops, strings, lambdas, ...) is rejected with the
 line, the column and the reason, so a reasoner can repair its answer.
 
-Evaluation cannot run away: there are no loops, every integer literal outside an index becomes a float (no huge
-integer arithmetic), values from the perception are plain floats, bools and a 7-item pose that supports only
-indexing and unpacking, so the work per sample is bounded by the length of the source.
+Evaluation cannot run away: there are no loops, every arithmetic operation works on floats (integer literals
+outside an index become floats, and the left operand of every operator is made a float, so a sum of booleans
+cannot grow into a huge integer), values from the perception are plain floats, bools and a 7-item pose that
+supports only indexing and unpacking, and the syntax tree is bounded in size and depth, so the work per sample
+is bounded (bench/bench_sandbox.py times the costliest condition the limits let through).
 """
 
 from __future__ import annotations
@@ -31,6 +33,16 @@ if TYPE_CHECKING:  # lemmo.skills imports these conditions: only the type, to ke
 
 MAX_SOURCE_CHARS = 8_000
 """Longer sources are rejected: a success condition is a few lines."""
+MAX_SYNTAX_NODES = 300
+"""Largest syntax tree a condition may have (the library's stateful indicator has 47 nodes); it bounds the
+operations run per sample."""
+MAX_CALLS = 12
+"""Most calls (perception readings, state helpers, math functions) a condition may make: a call costs 0.1-1 µs,
+arithmetic 0.02 µs, so this and the node limit keep a sample within the 20 µs budget (bench/bench_sandbox.py
+measures the costliest condition the limits let through)."""
+MAX_SYNTAX_DEPTH = 24
+"""Deepest nesting of the syntax tree (8 in the library's stateful indicator); deeper trees are rejected before
+the checker or Python's compiler would recurse into them."""
 
 
 class SandboxError(LemmoError):
@@ -178,7 +190,8 @@ class SandboxPerception:
         return float(self._p.gripper_width_m(robot))
 
     def ee_pose(self, robot: str | None = None) -> SandboxPose:
-        return SandboxPose(tuple(float(v) for v in self._p.ee_pose(robot).as_array()))
+        pose = self._p.ee_pose(robot)
+        return SandboxPose((*pose.position_m.tolist(), *pose.quat_wxyz.tolist()))
 
 
 def _public_methods(cls: type) -> dict[str, inspect.Signature]:
@@ -642,6 +655,54 @@ def _parse(source: str, name: str) -> tuple[ast.FunctionDef, bool]:
     raise ConditionRejected(name, problems)
 
 
+def _check_size(fn: ast.FunctionDef, name: str) -> None:
+    """Reject a syntax tree larger or deeper than the limits, walking it without recursion."""
+    nodes, calls, deepest = 0, 0, (0, fn)
+    stack = [(fn, 1)]
+    while stack:
+        node, depth = stack.pop()
+        nodes += 1
+        calls += isinstance(node, ast.Call)
+        if depth > deepest[0]:
+            deepest = (depth, node)
+        stack.extend((child, depth + 1) for child in ast.iter_child_nodes(node))
+    problems = []
+    if nodes > MAX_SYNTAX_NODES:
+        problems.append(
+            SourceProblem(
+                fn.lineno, fn.col_offset, "source", f"{nodes} syntax nodes, more than the {MAX_SYNTAX_NODES} allowed"
+            )
+        )
+    if calls > MAX_CALLS:
+        problems.append(
+            SourceProblem(
+                fn.lineno, fn.col_offset, "source", f"{calls} calls, more than the {MAX_CALLS} a condition may make"
+            )
+        )
+    if deepest[0] > MAX_SYNTAX_DEPTH:
+        node = deepest[1]
+        problems.append(
+            SourceProblem(
+                getattr(node, "lineno", fn.lineno),
+                getattr(node, "col_offset", 0),
+                "nesting",
+                f"{deepest[0]} levels deep, more than the {MAX_SYNTAX_DEPTH} allowed: split it into local variables",
+            )
+        )
+    if problems:
+        raise ConditionRejected(name, problems)
+
+
+def _float_arithmetic(fn: ast.FunctionDef) -> None:
+    """Make the left operand of every arithmetic operator a float (`0.0 + x`), so its result is a float: booleans
+    are integers, and `((a > b) + (c > d)) ** ...` would otherwise build integers of millions of digits."""
+    for node in ast.walk(fn):
+        if isinstance(node, ast.BinOp):
+            node.left = ast.copy_location(ast.BinOp(ast.Constant(0.0), ast.Add(), node.left), node.left)
+        elif isinstance(node, ast.AugAssign):
+            node.value = ast.copy_location(ast.BinOp(ast.Constant(0.0), ast.Add(), node.value), node.value)
+
+
 def _float_literals(fn: ast.FunctionDef) -> None:
     """Turn integer literals outside indices into floats, so no arithmetic in a condition works on big ints."""
     indices = {id(n.slice) for n in ast.walk(fn) if isinstance(n, ast.Subscript)}
@@ -678,6 +739,7 @@ def compile_condition(source: str, name: str = "condition") -> CompiledCondition
             ],
         )
     fn, is_expression = _parse(source, name)
+    _check_size(fn, name)
     name = fn.name
     checker = _Checker()
     arity = checker.function(fn, is_expression)
@@ -689,6 +751,7 @@ def compile_condition(source: str, name: str = "condition") -> CompiledCondition
     )
     spans = tuple(span for _, span, _ in checker.constants)
     _float_literals(fn)
+    _float_arithmetic(fn)
     module = ast.fix_missing_locations(ast.Module(body=[fn], type_ignores=[]))
     try:
         code = compile(module, filename=f"<condition {name}>", mode="exec")
