@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from lemmo.demonstration import DemonstrationMeta, DemonstrationWriter, load, save
+from lemmo.demonstration.frames import LazyFrames
 from lemmo.demonstration.ground_truth import GroundTruth, Segment, read_ground_truth
 from lemmo.errors import DemonstrationError
 
@@ -29,7 +30,7 @@ def test_every_stream_round_trips_exactly(tmp_path, make_demonstration):
 def test_frames_stay_on_disk_until_indexed(demo_file):
     with load(demo_file) as demo:
         frames = demo.cameras["top"].frames
-        assert isinstance(frames, h5py.Dataset)
+        assert isinstance(frames, LazyFrames) and isinstance(frames.dataset, h5py.Dataset)
         assert frames[3].shape == (24, 32, 3)
         assert isinstance(demo.wrench["leader"].wrench, np.ndarray)  # small streams are read and checked
 
@@ -188,8 +189,8 @@ def test_image_compression_is_a_choice_and_lossless(tmp_path, compression):
     smooth = np.broadcast_to(np.linspace(0, 255, 32, dtype=np.uint8)[None, :, None], (4, 24, 32, 3)).copy()
     with load(_write_camera(tmp_path / "d.h5", smooth, compression)) as demo:
         frames = demo.cameras["top"].frames
-        assert frames.compression == (None if compression == "none" else compression)
-        assert frames.chunks == (1, 24, 32, 3)
+        assert frames.dataset.compression == (None if compression == "none" else compression)
+        assert frames.dataset.chunks == (1, 24, 32, 3)
         np.testing.assert_array_equal(frames[:], smooth)
     with pytest.raises(ValueError, match="image_compression must be"):
         DemonstrationWriter(tmp_path / "x.h5", DemonstrationMeta(task="cable"), image_compression="zstd")
@@ -199,5 +200,14 @@ def test_images_that_do_not_compress_are_stored_raw(tmp_path):
     noise = np.random.default_rng(0).integers(0, 256, (4, 24, 32, 3), dtype=np.uint8)
     with load(_write_camera(tmp_path / "d.h5", noise, "lzf")) as demo:
         frames = demo.cameras["top"].frames
-        assert frames.compression is None
+        assert frames.dataset.compression is None
         np.testing.assert_array_equal(frames[:], noise)
+
+
+def test_a_failing_final_flush_leaves_the_previous_file_untouched(tmp_path, demo_file):
+    before = demo_file.read_bytes()
+    with pytest.raises(DemonstrationError, match="NaN or inf"):
+        with DemonstrationWriter(demo_file, DemonstrationMeta(task="cable")) as w:
+            w.append("wrench/leader", 0.0, wrench=np.full(6, np.nan))  # buffered: refused only at the final flush
+    assert demo_file.read_bytes() == before
+    assert [p.name for p in tmp_path.iterdir()] == ["demo.h5"]

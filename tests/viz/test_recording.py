@@ -73,3 +73,19 @@ def test_view_command_writes_the_rrd_file(tmp_path, grasp_file):
     result = CliRunner().invoke(app, ["view", str(grasp_file), "--no-markers", "--save", str(tmp_path / "v.rrd")])
     assert result.exit_code == 0, result.output
     assert "wrote" in result.output and "camera/top" in _contents(tmp_path / "v.rrd")
+
+
+def test_a_view_that_fails_midway_leaves_an_existing_rrd_untouched(tmp_path, make_demonstration, monkeypatch):
+    demo_file = save(make_demonstration(seconds=0.5), tmp_path / "demo.h5")
+    target = tmp_path / "demo.rrd"
+    view_demonstration(demo_file, save=target, markers=False)
+    before = target.read_bytes()
+
+    def fail(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr("lemmo.viz.recording.log_demonstration", fail)
+    with pytest.raises(OSError, match="No space left"):
+        view_demonstration(demo_file, save=target, markers=False)
+    assert target.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["demo.h5", "demo.rrd"]

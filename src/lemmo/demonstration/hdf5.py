@@ -10,6 +10,8 @@ import h5py
 import numpy as np
 from pydantic import ValidationError
 
+from lemmo.demonstration import limits
+from lemmo.demonstration.frames import LazyFrames
 from lemmo.demonstration.ground_truth import GROUP as GROUND_TRUTH_GROUP
 from lemmo.demonstration.ground_truth import GroundTruth, write_ground_truth
 from lemmo.demonstration.meta import DemonstrationMeta
@@ -86,6 +88,7 @@ def _read(path: Path, h5: h5py.File) -> Demonstration:
             f"unknown schema version {version!r}; this lemmo reads {list(SUPPORTED_VERSIONS)}",
         )
     meta = _read_meta(path, h5)
+    limits.check_rates(path, meta.rates_hz)
     streams = StreamSet()
     for group in h5:
         if group in (GROUND_TRUTH_GROUP, EXTRAS_GROUP, "meta"):
@@ -134,15 +137,19 @@ def _read_stream(path: Path, cls: type[Stream], name: str, grp: h5py.Group) -> S
     where = grp.name
     if "t_s" not in grp:
         raise DemonstrationError(path, f"{where}/t_s", "missing dataset: every stream needs its timestamps")
+    limits.check_samples(path, f"{where}/t_s", grp["t_s"].shape, read_whole=True)
     t_s = _check_time(path, f"{where}/t_s", grp["t_s"])
+    limits.check_times(path, f"{where}/t_s", t_s)
     fields: dict[str, Any] = {}
     for key, spec in cls.FIELDS.items():
         if key not in grp:
             raise DemonstrationError(path, f"{where}/{key}", f"missing dataset of stream {cls.GROUP}/{name}")
         ds = grp[key]
         _check_field(path, f"{where}/{key}", ds.dtype, ds.shape, spec, len(t_s))
+        if spec.image:
+            limits.check_frames(path, f"{where}/{key}", ds.shape, ds.chunks)
         # Small arrays are read now (and checked for NaN); images stay on disk.
-        fields[key] = ds if spec.image else _check_finite(path, f"{where}/{key}", ds[()])
+        fields[key] = LazyFrames(path, ds) if spec.image else _check_finite(path, f"{where}/{key}", ds[()])
     kwargs = {k: str(v) for k, v in grp.attrs.items() if k in cls.__dataclass_fields__}
     stream = cls(name=name, t_s=t_s, **fields, **kwargs)
     if isinstance(stream, TactileStream) and "reference" in grp:
@@ -236,16 +243,28 @@ class DemonstrationWriter:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
-        try:
-            if exc_type is None:
+        """Finish and close the file; it is renamed into place only if the block, the last flush and the close
+        all succeeded (otherwise the temporary file is removed and the first error raised)."""
+        error = exc
+        if error is None:
+            try:
                 for buf in self._buffers.values():
                     buf.flush()
                 self._h5.create_dataset("meta", data=self.meta.model_dump_json())
                 if self._ground_truth is not None:
                     write_ground_truth(self._h5, self._ground_truth)
-        finally:
+            except BaseException as err:  # noqa: BLE001 - re-raised below, after the temporary file is removed
+                error = err
+        try:
             self._h5.close()
-            self._atomic.__exit__(exc_type, exc, tb)
+        except BaseException as err:  # noqa: BLE001 - as above
+            error = error or err
+        if error is None:
+            self._atomic.__exit__(None, None, None)
+            return
+        self._atomic.__exit__(type(error), error, error.__traceback__)
+        if error is not exc:
+            raise error
 
     def append(self, stream_path: str, t_s: float, **values: Any) -> None:
         """Add one sample to a stream ('camera/top', 'tactile/leader/left', 'wrench/leader', ...)."""

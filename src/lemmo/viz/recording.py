@@ -14,6 +14,7 @@ Under a `prefix` (e.g. 'demonstration' in a run's recording) every path starts w
 from __future__ import annotations
 
 from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -26,6 +27,7 @@ from lemmo.demonstration.streams import Stream
 from lemmo.tactile.markers import MarkerField, marker_field
 from lemmo.tactile.pipeline import segment_demonstration
 from lemmo.tactile.segment import Segmentation
+from lemmo.utils.atomic import atomic_path
 
 TIMELINE = "time"
 APPLICATION_ID = "lemmo"
@@ -49,16 +51,28 @@ def under(prefix: str, entity: str) -> str:
     return f"{prefix}/{entity}" if prefix else entity
 
 
-def open_recording(name: str, save: str | Path | None) -> rr.RecordingStream:
-    """A recording named `name`, sent to the `.rrd` file `save`, or to a viewer it spawns."""
+@contextmanager
+def recording(name: str, save: str | Path | None) -> Iterator[rr.RecordingStream]:
+    """A recording named `name`, sent to a viewer it spawns, or to the `.rrd` file `save`: written beside it and
+    renamed into place once every row is flushed, so a failed view never replaces an existing file."""
     rec = rr.RecordingStream(APPLICATION_ID)
-    if save is not None:
-        Path(save).parent.mkdir(parents=True, exist_ok=True)
-        rec.save(save)
-    else:
+    if save is None:
         rec.spawn()
-    rec.send_recording_name(name)
-    return rec
+        rec.send_recording_name(name)
+        try:
+            yield rec
+            rec.flush()
+        finally:
+            rec.disconnect()
+        return
+    with atomic_path(save) as tmp:
+        rec.save(tmp)
+        rec.send_recording_name(name)
+        try:
+            yield rec
+            rec.flush()
+        finally:
+            rec.disconnect()
 
 
 def _times(t_s: np.ndarray) -> list[rr.TimeColumn]:
@@ -182,8 +196,6 @@ def view_demonstration(
     """
     with load(path) as demo:
         segmentation = segment_demonstration(demo) if events else None
-        rec = open_recording(f"{demo.meta.task}: {Path(path).name}", save)
-        logged = log_demonstration(rec, demo, markers=markers, segmentation=segmentation)
-        rec.flush()
-        rec.disconnect()
+        with recording(f"{demo.meta.task}: {Path(path).name}", save) as rec:
+            logged = log_demonstration(rec, demo, markers=markers, segmentation=segmentation)
     return logged

@@ -27,7 +27,7 @@ from lemmo.planning.log import ActionRecord, ExecutionLog, SkillRecord, load_exe
 from lemmo.planning.plan import Plan, load_plan
 from lemmo.tactile.segment import Segmentation
 from lemmo.utils.jsonio import read_json_model
-from lemmo.viz.recording import TIMELINE, Logged, log_demonstration, open_recording
+from lemmo.viz.recording import TIMELINE, Logged, log_demonstration, recording
 
 EXECUTION_LOG = "execution_log.json"
 PLAN = "plan.json"
@@ -243,8 +243,6 @@ def view_run(
     """Log the run folder `run_dir` to a Rerun viewer it spawns, or to the `.rrd` file `save`."""
     run_dir = Path(run_dir)
     log = _execution_log(run_dir)  # before a viewer is spawned or a file written
-    rec = open_recording(f"{log.task} run: {run_dir.resolve().name}", save)
-    logged = _log_run(rec, run_dir, log, demonstration, markers)
-    rec.flush()
-    rec.disconnect()
+    with recording(f"{log.task} run: {run_dir.resolve().name}", save) as rec:
+        logged = _log_run(rec, run_dir, log, demonstration, markers)
     return logged

@@ -1,0 +1,84 @@
+"""What a demonstration file may claim: sample counts, frame sizes, times and rates, checked on load.
+
+HDF5 stores unwritten chunks sparse, so a file of a few KB can claim 3e9 samples or 100000x100000 frames; each
+check here looks at the claim (a dataset's shape and chunking, the timestamps) before anything is read that size,
+so every later step works within bounded memory. Limits and their reasons: docs/formats.md ("Load limits").
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from lemmo.errors import DemonstrationError
+
+MAX_SAMPLES = 4_000_000
+"""Samples per stream: one hour of 1 kHz wrench is 3.6 million."""
+MAX_DURATION_S = 3600.0
+"""Span of a stream's timestamps: a demonstration is one task, minutes long."""
+MAX_ABS_TIME_S = 1e10
+"""Largest |t_s|: room for Unix-epoch stamps (1.7e9 s), far from where viewers and resampling overflow."""
+MAX_RATE_HZ = 100_000.0
+"""Highest nominal rate in meta.rates_hz (F/T sensors run at 1-7 kHz)."""
+MAX_FRAME_SIDE_PX = 8192
+"""Longest side of a camera or tactile frame (an 8K camera is 7680 px wide)."""
+MAX_FRAME_BYTES = 64 * 2**20
+"""Largest frame (8192 x 2730 RGB), and the largest HDF5 chunk lemmo decompresses at once."""
+
+
+MAX_VALUES_PER_SAMPLE = 16
+"""Values in one sample of a dataset that is read whole (t_s, wrench, pose: at most 7)."""
+
+
+def check_samples(path: str | Path, where: str, shape: tuple[int, ...], read_whole: bool) -> None:
+    """A dataset's sample count (its first dimension) and, for one read whole, its size, before it is read."""
+    n = shape[0] if shape else 0
+    if n == 0:
+        raise DemonstrationError(path, where, "empty: a stream has at least one sample")
+    if n > MAX_SAMPLES:
+        raise DemonstrationError(path, where, f"claims {n} samples; a stream has at most {MAX_SAMPLES}")
+    values = int(np.prod(shape, dtype=np.int64))
+    if read_whole and values > MAX_VALUES_PER_SAMPLE * n:
+        raise DemonstrationError(
+            path, where, f"shape {tuple(shape)}: more than {MAX_VALUES_PER_SAMPLE} values a sample"
+        )
+
+
+def check_frames(path: str | Path, where: str, shape: tuple[int, ...], chunks: tuple[int, ...] | None) -> None:
+    """An image dataset's frame size and chunking, before a frame is read."""
+    height, width = shape[1], shape[2]
+    if height == 0 or width == 0:
+        raise DemonstrationError(path, where, f"zero-size frames {tuple(shape[1:])}: a frame has pixels")
+    if max(height, width) > MAX_FRAME_SIDE_PX:
+        raise DemonstrationError(
+            path, where, f"frames of {height}x{width} px; a frame side has at most {MAX_FRAME_SIDE_PX} px"
+        )
+    frame_bytes = int(np.prod(shape[1:], dtype=np.int64))
+    if frame_bytes > MAX_FRAME_BYTES:
+        raise DemonstrationError(path, where, f"frames of {frame_bytes} bytes; at most {MAX_FRAME_BYTES}")
+    if chunks is not None and int(np.prod(chunks, dtype=np.int64)) > MAX_FRAME_BYTES:
+        raise DemonstrationError(
+            path, where, f"HDF5 chunks {chunks} of more than {MAX_FRAME_BYTES} bytes; store one frame per chunk"
+        )
+
+
+def check_times(path: str | Path, where: str, t_s: np.ndarray) -> None:
+    """Finite, strictly increasing timestamps have been checked; here: their magnitude and span."""
+    if np.abs(t_s).max() > MAX_ABS_TIME_S:
+        i = int(np.argmax(np.abs(t_s)))
+        raise DemonstrationError(path, where, f"t_s[{i}] = {t_s[i]:g} s; timestamps lie within ±{MAX_ABS_TIME_S:g} s")
+    span = float(t_s[-1] - t_s[0])
+    if span > MAX_DURATION_S:
+        raise DemonstrationError(
+            path, where, f"timestamps span {span:g} s; a stream lasts at most {MAX_DURATION_S:g} s"
+        )
+
+
+def check_rates(path: str | Path, rates_hz: dict[str, float]) -> None:
+    """meta.rates_hz: each nominal rate positive, finite and at most MAX_RATE_HZ."""
+    for stream, rate in rates_hz.items():
+        if not (np.isfinite(rate) and 0 < rate <= MAX_RATE_HZ):
+            raise DemonstrationError(
+                path, f"/meta (rates_hz['{stream}'])", f"{rate!r} Hz; a rate is in (0, {MAX_RATE_HZ:g}] Hz"
+            )
