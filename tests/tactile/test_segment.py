@@ -9,7 +9,15 @@ from lemmo.sim.tactile import GelPadConfig, status_changes
 from lemmo.tactile.errors import TactileError
 from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
 from lemmo.tactile.pipeline import sensor_patterns
-from lemmo.tactile.segment import EventStatus, ObjectStatus, Segmentation, SegmentParams, score_events, segment
+from lemmo.tactile.segment import (
+    MAX_GRID_POINTS,
+    EventStatus,
+    ObjectStatus,
+    Segmentation,
+    SegmentParams,
+    score_events,
+    segment,
+)
 
 
 def _patterns(recordings) -> dict[str, PatternStream]:
@@ -171,3 +179,12 @@ def test_a_load_shorter_than_a_change_window_is_no_event_and_one_inside_another_
     ]  # fmt: skip
     seg = segment({"r/a": _stream([Pattern.NO_CONTACT] * 20 + grasp + [Pattern.TWISTED_FLOW] * 8 + pull + grasp)})
     assert [(round(e.t_s, 3), e.status) for e in seg.events][1] == (round(58 / 30, 3), EventStatus.UNDER_LINEAR_FORCE)
+
+
+def test_a_grid_larger_than_the_limit_is_refused_before_it_is_allocated():
+    fast = _stream([Pattern.NO_CONTACT] * 10)
+    fast = PatternStream(np.arange(10) * 1e-6, fast.probabilities)  # 1 MHz frames ...
+    slow = _stream([Pattern.NO_CONTACT] * 2)
+    slow = PatternStream(np.array([0.0, 3000.0]), slow.probabilities)  # ... and a stream lasting 50 minutes
+    with pytest.raises(TactileError, match=f"segmentation resamples onto at most {MAX_GRID_POINTS}"):
+        segment({"r/a": fast, "r/b": slow})

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from lemmo.demonstration.limits import MAX_SAMPLES
 from lemmo.tactile.errors import SegmentationFileError, TactileError
 from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
 from lemmo.utils.jsonio import read_json_model
@@ -121,12 +122,23 @@ class _Run:
     end: int  # grid index, exclusive
 
 
+MAX_GRID_POINTS = MAX_SAMPLES
+"""Most points of the common time grid: as many as a demonstration's stream may have samples."""
+
+
 def _grid(streams: list[PatternStream]) -> np.ndarray:
     """A common time grid at the fastest median frame period, over the union of the streams' spans."""
     periods = [float(np.median(np.diff(s.t_s))) for s in streams if len(s) > 1]
     period = min(periods) if periods else 1.0 / 30.0
     t0 = min(float(s.t_s[0]) for s in streams if len(s))
     t1 = max(float(s.t_s[-1]) for s in streams if len(s))
+    points = (t1 - t0) / period + 1
+    if points > MAX_GRID_POINTS:
+        raise TactileError(
+            "tactile streams",
+            f"a common grid at their fastest frame period ({period:g} s) over {t1 - t0:g} s has {points:.3g} points; "
+            f"segmentation resamples onto at most {MAX_GRID_POINTS}",
+        )
     return t0 + period * np.arange(int(round((t1 - t0) / period)) + 1)
 
 
