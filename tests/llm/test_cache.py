@@ -36,3 +36,11 @@ def test_a_corrupt_or_mismatched_entry_is_a_miss(tmp_path):
     cache.path(other).parent.mkdir(parents=True, exist_ok=True)
     cache.path(other).write_text(entry(key).model_dump_json())  # an entry filed under the wrong key
     assert cache.get(other) is None
+
+
+def test_an_entry_that_is_not_utf8_is_a_miss(tmp_path):
+    cache = ResponseCache(tmp_path)
+    key = request_key({"q": 3})
+    cache.put(entry(key))
+    cache.path(key).write_bytes(b"\xff\xfe{\x00" + bytes(range(128, 256)))
+    assert cache.get(key) is None

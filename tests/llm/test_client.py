@@ -297,3 +297,52 @@ def test_usage_is_booked_per_stage_with_a_total(chat_server, make_client):
     total = client.ledger.total()
     assert (total.prompt_tokens, total.completion_tokens, total.requests, total.images) == (130, 25, 2, 2)
     assert total.latency_s == pytest.approx(1.75)
+
+
+def test_a_server_trickling_its_answer_is_cut_off_at_the_overall_deadline(chat_server, make_client, sleeps):
+    chat_server.script(
+        Reply.answer(GOOD, trickle_s=0.05),  # each byte well within a per-read timeout; the whole far beyond 0.5 s
+        Reply.answer({"skill": "grasp", "target": "cable"}),
+    )
+    client = make_client(timeout_s=0.5)
+    started = time.monotonic()
+    assert ask(client) == SkillChoice(skill="grasp", target="cable")  # the retry's answer
+    assert time.monotonic() - started < 2.0
+    assert client.ledger.stage("skills").retries == 1
+
+
+def test_every_attempt_trickling_ends_in_a_named_error_within_the_deadlines(chat_server, make_client, sleeps):
+    chat_server.script(*[Reply.answer(GOOD, trickle_s=0.05)] * 3)
+    started = time.monotonic()
+    with pytest.raises(LLMError, match=r"failed 3 attempts .*no complete answer within timeout_s=0.3 s"):
+        ask(make_client(timeout_s=0.3))
+    assert time.monotonic() - started < 3 * 0.3 + 1.0
+
+
+def test_an_oversized_answer_is_an_error_not_repaired(chat_server, make_client):
+    from lemmo.llm.client import MAX_ANSWER_BYTES
+
+    chat_server.script(Reply.answer("x" * (MAX_ANSWER_BYTES + 1)))
+    with pytest.raises(LLMError, match=f"an answer of more than {MAX_ANSWER_BYTES} bytes"):
+        ask(make_client(timeout_s=10.0))
+    assert len(chat_server.requests) == 1  # never posted back in a repair round
+
+
+@pytest.mark.parametrize("tokens", ['"many"', "null", "-5", "1e400", "[1]", "true"])
+def test_a_non_numeric_token_count_is_booked_as_zero(chat_server, make_client, tokens):
+    body = json.dumps(
+        {"choices": [{"message": {"content": json.dumps(GOOD)}, "finish_reason": "stop"}], "usage": {}}
+    ).replace('"usage": {}', f'"usage": {{"prompt_tokens": {tokens}, "completion_tokens": 3}}')
+    chat_server.script(Reply.raw(body))
+    client = make_client()
+    assert ask(client) == SkillChoice(**GOOD)
+    assert client.ledger.stage("skills").prompt_tokens == 0 and client.ledger.stage("skills").completion_tokens == 3
+
+
+def test_the_deadline_comes_from_the_environment():
+    from lemmo.llm.config import ENV_TIMEOUT
+
+    assert LLMConfig.from_environment({ENV_TIMEOUT: "7.5"}, model="m").timeout_s == 7.5
+    assert LLMConfig.from_environment({ENV_TIMEOUT: "7.5"}, model="m", timeout_s=2.0).timeout_s == 2.0
+    with pytest.raises(LLMError, match="timeout_s"):
+        LLMConfig.from_environment({ENV_TIMEOUT: "soon"}, model="m")

@@ -30,6 +30,7 @@ class Reply:
     completion_tokens: int = 7
     finish_reason: str = "stop"
     raw_body: str | None = None
+    trickle_s: float = 0.0  # send the body one byte every trickle_s seconds
 
     @classmethod
     def answer(cls, content: str | dict, **kwargs) -> Reply:
@@ -64,6 +65,7 @@ class ChatServer:
         self.requests: list[RecordedRequest] = []
         self._replies: deque[Reply] = deque()
         self._lock = threading.Lock()
+        self.stopped = threading.Event()
         self._httpd = ThreadingHTTPServer(("127.0.0.1", 0), _handler(self))
         self._httpd.daemon_threads = True
         self._thread = threading.Thread(
@@ -89,6 +91,7 @@ class ChatServer:
         return self
 
     def __exit__(self, *exc: object) -> None:
+        self.stopped.set()
         self._httpd.shutdown()
         self._httpd.server_close()
         self._thread.join(timeout=5)
@@ -120,7 +123,15 @@ def _handler(server: ChatServer) -> type[BaseHTTPRequestHandler]:
                 for name, value in reply.headers.items():
                     self.send_header(name, value)
                 self.end_headers()
-                self.wfile.write(payload)
+                if reply.trickle_s:
+                    for k in range(len(payload)):
+                        if server.stopped.is_set():
+                            return
+                        self.wfile.write(payload[k : k + 1])
+                        self.wfile.flush()
+                        time.sleep(reply.trickle_s)
+                else:
+                    self.wfile.write(payload)
             except (BrokenPipeError, ConnectionResetError):
                 pass  # the client gave up waiting (a timeout test)
 

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import typer
 
+from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
+
 
 def register(app: typer.Typer) -> None:
     @app.command("analyze")
@@ -13,6 +15,7 @@ def register(app: typer.Typer) -> None:
         demo: Path = typer.Argument(..., help="Demonstration file (HDF5)."),
         out: Path = typer.Option(..., "--out", "-o", help="DemoTaskPlan JSON to write."),
         reasoner: str = typer.Option("symbolic", "--reasoner", help="symbolic | llm:MODEL"),
+        llm_timeout: float | None = llm_timeout_option(),
         ablation: str = typer.Option("none", "--ablation", help="none | A | B | C | D (the paper's control groups)."),
         library: str | None = typer.Option(
             None, "--library", help="Skill library (default: the demonstration's task)."
@@ -29,6 +32,7 @@ def register(app: typer.Typer) -> None:
         ),
     ) -> None:
         """Segment, reason the skill sequence and the success conditions, and write the task plan."""
+        apply_llm_timeout(llm_timeout)
         from lemmo.demonstration import load
         from lemmo.reasoning.analyzer import analyze
         from lemmo.reasoning.reasoner import make_reasoner

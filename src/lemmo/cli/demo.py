@@ -17,6 +17,7 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.pddl.domain import Atom, Literal
 from lemmo.tasks import DEFAULT_TASK
 
@@ -44,6 +45,7 @@ def register(app: typer.Typer) -> None:
     def demo(
         task: str = typer.Option(DEFAULT_TASK, "--task", help="A task with a simulator (lemmo task list)."),
         reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' (default, no network) or 'llm:MODEL'."),
+        llm_timeout: float | None = llm_timeout_option(),
         seed: int = typer.Option(0, "--seed", help="Seed of the new scene and of the simulated noise."),
         goals: int | None = typer.Option(
             None,
@@ -61,6 +63,7 @@ def register(app: typer.Typer) -> None:
         ),
     ) -> None:
         """Record, segment, analyze, plan a new scene, execute it and write runs/<time>/report.html."""
+        apply_llm_timeout(llm_timeout)
         from lemmo.cli.execute import print_record
         from lemmo.demonstration import load
         from lemmo.pipeline import PipelineConfig, run_pipeline

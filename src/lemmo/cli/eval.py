@@ -9,6 +9,7 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
+from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.errors import LemmoError
 
 
@@ -35,6 +36,7 @@ def register(app: typer.Typer) -> None:
         reasoner: str = typer.Option(
             "symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL' (analyzer and planner)."
         ),
+        llm_timeout: float | None = llm_timeout_option(),
         stateful: bool = typer.Option(
             True,
             "--stateful/--plain",
@@ -61,6 +63,7 @@ def register(app: typer.Typer) -> None:
         report: Path | None = typer.Option(None, "--report", help="Folder for tables.md, bar charts and report.html."),
     ) -> None:
         """Evaluate groups ours/A-D on new scenes (Table II) and the learned conditions (Table I)."""
+        apply_llm_timeout(llm_timeout)
         from lemmo.eval.report import results_json, write_report
         from lemmo.eval.runner import EvalConfig, Tally, evaluate
         from lemmo.scene import load_scene

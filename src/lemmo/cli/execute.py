@@ -12,6 +12,8 @@ from pathlib import Path
 import typer
 from rich.console import Console
 
+from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
+
 
 def print_record(console: Console, record) -> None:
     """One line per executed skill; a demonstrated recovery (an expected end) in yellow, a skill error in red."""
@@ -66,9 +68,11 @@ def register(app: typer.Typer) -> None:
         reasoner: str | None = typer.Option(
             None, "--reasoner", help="Planner monitoring the returns (default: the plan's)."
         ),
+        llm_timeout: float | None = llm_timeout_option(),
         log_out: Path | None = typer.Option(None, "--log", help="Also write the execution log (JSON)."),
     ) -> None:
         """Execute a plan in the simulator; each skill's return goes to the planner (continue/retry/re-plan)."""
+        apply_llm_timeout(llm_timeout)
         from lemmo.planning import execute as run_plan
         from lemmo.planning import load_plan, planner_for
         from lemmo.scene import load_scene

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import typer
 
+from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
+
 
 def register(app: typer.Typer) -> None:
     @app.command("plan")
@@ -14,10 +16,12 @@ def register(app: typer.Typer) -> None:
         scene: Path = typer.Option(..., "--scene", help="The new scene (YAML)."),
         out: Path = typer.Option(..., "--out", help="Plan file to write (JSON)."),
         reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL'."),
+        llm_timeout: float | None = llm_timeout_option(),
         max_rounds: int = typer.Option(3, "--max-rounds", min=1, help="LLM planner: answers checked before giving up."),
         engine: str = typer.Option("auto", "--engine", help="Symbolic planner engine: auto, fast-downward, pyperplan."),
     ) -> None:
         """Plan a new scene from one demonstration; the plan is validated against the learned domain."""
+        apply_llm_timeout(llm_timeout)
         from lemmo.planning import make_planner
         from lemmo.reasoning.demo_plan import load_demo_plan
         from lemmo.scene import load_scene

@@ -38,7 +38,7 @@ def request_key(request: dict) -> str:
 
 
 class ResponseCache:
-    """Entries as `<dir>/<key[:2]>/<key>.json`, written atomically; an unreadable entry counts as a miss."""
+    """Entries as `<dir>/<key[:2]>/<key>.json`, written atomically; an unreadable entry (damaged, not UTF-8, not an entry) counts as a miss."""
 
     def __init__(self, directory: str | Path):
         self.directory = Path(directory)
@@ -52,7 +52,7 @@ class ResponseCache:
             return None
         try:
             entry = CacheEntry.model_validate_json(path.read_text(encoding="utf-8"))
-        except (OSError, ValidationError) as exc:
+        except (OSError, ValidationError, UnicodeDecodeError) as exc:
             log.warning("ignoring unreadable cache entry %s: %s", path, exc)
             return None
         return entry if entry.key == key and entry.format == CACHE_FORMAT else None

@@ -2,8 +2,9 @@
 
 Per request: the schema goes in the prompt and, where the endpoint supports it, in `response_format` as a JSON
 schema (else JSON mode); the answer is validated with pydantic and an optional caller check, and a rejected answer
-gets one repair round that quotes the reason. 429, 5xx and timeouts are retried with exponential backoff (or the
-server's Retry-After). Accepted answers are cached on disk by the exact request; usage is booked per stage.
+gets one repair round that quotes the reason. Each HTTP request has an overall deadline (`timeout_s`, however
+slowly the server sends) and a size cap on the answer. 429, 5xx and timeouts are retried with exponential backoff
+(or the server's Retry-After). Accepted answers are cached on disk by the exact request; usage is booked per stage.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import json
 import logging
 import re
+import threading
 import time
 from collections.abc import Callable, Sequence
 from typing import TypeVar
@@ -30,6 +32,17 @@ T = TypeVar("T", bound=BaseModel)
 Validate = Callable[[T], str | None]
 """A caller's semantic check of a parsed answer: None accepts it, a reason rejects it (and goes to the repair)."""
 _FENCE = re.compile(r"^\s*```(?:json)?\s*\n(.*?)\n\s*```\s*$", re.DOTALL)
+MAX_ANSWER_BYTES = 4 * 2**20
+"""Largest response body read (a plan or a condition is a few KB); a larger one is an error, never repaired, so it
+is neither held whole nor posted back."""
+
+
+class DeadlineExceeded(Exception):  # noqa: N818 - retried like a timeout, never shown as is
+    """A request did not complete within its overall deadline."""
+
+
+class AnswerTooLarge(Exception):  # noqa: N818 - turned into an LLMError naming the endpoint
+    """A response body exceeded MAX_ANSWER_BYTES."""
 
 
 class LLMClient:
@@ -158,7 +171,7 @@ class LLMClient:
                 usage.requests += 1
                 usage.images += images
                 try:
-                    completion = self._sdk.chat.completions.create(**body)
+                    completion = self._post(body)
                 except openai.BadRequestError as exc:
                     if self._may_fall_back(exc):
                         self._json_schema_refused = True
@@ -169,7 +182,12 @@ class LLMClient:
                     raise LLMError(
                         f"stage {stage!r}: {self.config.base_url} rejected the request (HTTP 400): {exc.message}"
                     ) from None
-                except (openai.APITimeoutError, openai.RateLimitError, openai.InternalServerError) as exc:
+                except (
+                    openai.APITimeoutError,
+                    openai.RateLimitError,
+                    openai.InternalServerError,
+                    DeadlineExceeded,
+                ) as exc:
                     if attempt >= self.config.max_retries:
                         raise LLMError(
                             f"stage {stage!r}: {self.config.base_url} failed {attempt + 1} attempts "
@@ -190,7 +208,9 @@ class LLMClient:
                         f"stage {stage!r}: cannot reach {self.config.base_url} ({exc.message}); is the "
                         f"server running and the base URL right?"
                     ) from None
-                except (openai.OpenAIError, ValueError) as exc:  # the SDK lets a non-JSON body's JSONDecodeError out
+                except AnswerTooLarge as exc:
+                    raise LLMError(f"stage {stage!r}: {self.config.base_url} {exc}") from None
+                except (openai.OpenAIError, ValueError) as exc:  # a body that is not JSON
                     raise LLMError(
                         f"stage {stage!r}: {self.config.base_url} sent a malformed response "
                         f"({type(exc).__name__}: {exc})"
@@ -198,21 +218,58 @@ class LLMClient:
                 break
         finally:
             usage.latency_s += self._clock() - started
-        try:  # the SDK does not check a 200 body's shape; a broken server must not surface as an AttributeError
-            tokens = (0, 0)
-            if completion.usage is not None:
-                tokens = (completion.usage.prompt_tokens or 0, completion.usage.completion_tokens or 0)
-            choice = completion.choices[0]
-            content = choice.message.content or choice.message.refusal or ""
-            finish_reason = choice.finish_reason
+        try:  # nothing checks a 200 body's shape; a broken server must not surface as an AttributeError
+            choice = completion["choices"][0]
+            message = choice["message"]
+            content = message.get("content") or message.get("refusal") or ""
+            finish_reason = choice.get("finish_reason")
+            if not isinstance(content, str):
+                raise TypeError(f"message.content is {type(content).__name__}, not text")
         except (AttributeError, IndexError, TypeError, KeyError) as exc:
             raise LLMError(
                 f"stage {stage!r}: {self.config.base_url} sent a malformed chat completion "
                 f"({type(exc).__name__}: {exc}); expected choices[0].message.content"
             ) from None
-        usage.prompt_tokens += int(tokens[0])
-        usage.completion_tokens += int(tokens[1])
-        return str(content), finish_reason, tokens
+        tokens = _token_counts(completion.get("usage"))
+        usage.prompt_tokens += tokens[0]
+        usage.completion_tokens += tokens[1]
+        return content, finish_reason if isinstance(finish_reason, str) else None, tokens
+
+    def _post(self, body: dict) -> dict:
+        """One HTTP request within `timeout_s` overall (connecting, waiting and every byte of the answer), its body
+        at most MAX_ANSWER_BYTES; the parsed JSON body. The request runs on a worker thread so the deadline holds
+        however slowly the server trickles its answer; an abandoned worker stops at its next chunk."""
+        outcome: dict[str, object] = {}
+        abandoned = threading.Event()
+        sdk = self._sdk.with_options(timeout=self.config.timeout_s)
+
+        def run() -> None:
+            try:
+                with sdk.chat.completions.with_streaming_response.create(**body) as response:
+                    chunks, size = [], 0
+                    for chunk in response.iter_bytes():
+                        if abandoned.is_set():
+                            return
+                        size += len(chunk)
+                        if size > MAX_ANSWER_BYTES:
+                            raise AnswerTooLarge(f"sent an answer of more than {MAX_ANSWER_BYTES} bytes")
+                        chunks.append(chunk)
+                outcome["body"] = b"".join(chunks)
+            except BaseException as exc:  # noqa: BLE001 - handed to the caller's thread and raised there
+                outcome["error"] = exc
+
+        worker = threading.Thread(target=run, name="lemmo-llm-request", daemon=True)
+        worker.start()
+        worker.join(self.config.timeout_s)
+        if worker.is_alive():
+            abandoned.set()
+            raise DeadlineExceeded(f"no complete answer within timeout_s={self.config.timeout_s:g} s")
+        if "error" in outcome:
+            raise outcome["error"]
+        parsed = json.loads(outcome["body"])
+        if not isinstance(parsed, dict):
+            raise ValueError(f"the body is a JSON {type(parsed).__name__}, not an object")
+        return parsed
 
     def _may_fall_back(self, exc: openai.BadRequestError) -> bool:
         text = f"{exc.message} {json.dumps(exc.body, default=str)}"
@@ -277,7 +334,19 @@ def _check(
     return answer, None
 
 
-def _describe(exc: openai.APIError) -> str:
+def _token_counts(usage: object) -> tuple[int, int]:
+    """(prompt, completion) tokens of a body's `usage`; a count that is missing or not a whole number is 0."""
+
+    def count(key: str) -> int:
+        value = usage.get(key) if isinstance(usage, dict) else None
+        return value if isinstance(value, int) and not isinstance(value, bool) and 0 <= value < 2**53 else 0
+
+    return count("prompt_tokens"), count("completion_tokens")
+
+
+def _describe(exc: openai.APIError | DeadlineExceeded) -> str:
+    if isinstance(exc, DeadlineExceeded):
+        return str(exc)
     if isinstance(exc, openai.APIStatusError):
         return f"HTTP {exc.status_code}: {exc.message}"
     return exc.message

@@ -22,6 +22,7 @@ ENV_BASE_URL = "LEMMO_LLM_BASE_URL"
 ENV_MODEL = "LEMMO_LLM_MODEL"
 ENV_API_KEYS = ("LEMMO_LLM_API_KEY", "OPENAI_API_KEY")
 ENV_CACHE_DIR = "LEMMO_LLM_CACHE_DIR"
+ENV_TIMEOUT = "LEMMO_LLM_TIMEOUT_S"
 
 StructuredMode = Literal["auto", "json_schema", "json_object"]
 """`json_schema`: the endpoint enforces the schema; `json_object`: JSON mode, the schema goes in the prompt;
@@ -36,7 +37,7 @@ class LLMConfig(BaseModel):
     model: str = Field(min_length=1)
     base_url: str = DEFAULT_BASE_URL
     api_key: SecretStr | None = None
-    timeout_s: float = Field(60.0, gt=0)
+    timeout_s: float = Field(60.0, gt=0, le=3600, description="overall deadline of one HTTP request, seconds")
     max_retries: int = Field(4, ge=0, le=20)
     backoff_s: float = Field(1.0, ge=0)
     backoff_max_s: float = Field(30.0, ge=0)
@@ -56,7 +57,7 @@ class LLMConfig(BaseModel):
     @classmethod
     def from_environment(cls, environ: Mapping[str, str] | None = None, **options: object) -> LLMConfig:
         """Options win; missing ones come from LEMMO_LLM_BASE_URL, LEMMO_LLM_MODEL, LEMMO_LLM_API_KEY (else
-        OPENAI_API_KEY) and LEMMO_LLM_CACHE_DIR. Options set to None count as missing."""
+        OPENAI_API_KEY), LEMMO_LLM_CACHE_DIR and LEMMO_LLM_TIMEOUT_S. Options set to None count as missing."""
         env = os.environ if environ is None else environ
         values = {k: v for k, v in options.items() if v is not None}
         fallbacks = {
@@ -64,6 +65,7 @@ class LLMConfig(BaseModel):
             "model": env.get(ENV_MODEL),
             "api_key": next((env[k] for k in ENV_API_KEYS if env.get(k)), None),
             "cache_dir": env.get(ENV_CACHE_DIR),
+            "timeout_s": env.get(ENV_TIMEOUT),
         }
         for key, value in fallbacks.items():
             if key not in values and value:
