@@ -59,7 +59,29 @@ def test_round_trip_through_yaml(tmp_path):
         ("task: cable ", "task: knot ", r"task: task 'knot' is not registered; registered tasks: cable, cap$"),
         ("goal: [clip1, clip2]", "goal: [clip1, clip9]", r"goal\[1\] names 'clip9', which is not an object"),
         ("goal: [clip1, clip2]", "goal: [cable]", r"goal\[0\] names 'cable' of type 'cable'; goals are clips"),
-        ("name: clip2", "name: clip1", r"object names must be unique; repeated: \['clip1'\]"),
+        ("name: clip2", "name: clip1", r"object names must be unique, ignoring case .*; repeated: \['clip1'\]"),
+        (
+            "name: clip2",
+            "name: CLIP1",
+            r"object names must be unique, ignoring case .*; repeated: \['CLIP1', 'clip1'\]",
+        ),
+        ("yaw_deg: 10}", "yaw_deg: .nan}", r"objects\[2\]\.yaw_deg: Input should be a finite number"),
+        ("yaw_deg: 10}", "yaw_deg: -.inf}", r"objects\[2\]\.yaw_deg: Input should be a finite number"),
+        (
+            "physics: {seed: 7}",
+            "physics: {seed: 7, clip_c_stiffness_n_per_m: 1000000000}",
+            r"'clip_c_stiffness_n_per_m' is 1e\+09 N/m; its documented range is 3000 to 6000 N/m",
+        ),
+        (
+            "physics: {seed: 7}",
+            "physics: {seed: 7, cable_friction: true}",
+            r"'cable_friction' must be a finite number, got True",
+        ),
+        (
+            "physics: {seed: 7}",
+            "physics: {seed: 7, cable_friction: [0.4, 0.5]}",
+            r"'cable_friction' must be a finite number, got \[0.4, 0.5\]",
+        ),
         ("physics: {seed: 7}", "physics: {seed: 7, gravity: 3}", r"physics: .*unknown physics parameter 'gravity'"),
         (
             "{name: cable, type: cable}",

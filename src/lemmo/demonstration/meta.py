@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from datetime import UTC, datetime
-from typing import Any
+from typing import Annotated, Any
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, FiniteFloat
 
 from lemmo import __version__
 from lemmo.scene.model import Scene
@@ -22,7 +22,7 @@ class CameraCalibration(BaseModel):
     fy_px: float = Field(gt=0)
     cx_px: float
     cy_px: float
-    table_from_camera: list[list[float]] = Field(
+    table_from_camera: list[Annotated[list[FiniteFloat], Field(min_length=4, max_length=4)]] = Field(
         min_length=4, max_length=4, description="4x4 homogeneous transform, camera frame -> table frame, metres"
     )
 

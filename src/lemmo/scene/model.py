@@ -7,6 +7,7 @@ Field names are fixed (tools outside lemmo read them); see docs/formats.md. `tas
 from __future__ import annotations
 
 import math
+import reprlib
 from functools import cache
 from typing import Annotated, Any, Literal, Union
 
@@ -45,7 +46,7 @@ class PlacedObject(SceneObject):
     """An object standing on the table at `position` (metres, table frame), turned by `yaw_deg` about z."""
 
     position: Position
-    yaw_deg: float = 0.0
+    yaw_deg: float = Field(0.0, allow_inf_nan=False)
 
     @field_validator("position")
     @classmethod
@@ -69,8 +70,14 @@ class PhysicsSpec(BaseModel):
         for name, value in (self.model_extra or {}).items():
             if name not in PHYSICS_RANGES:
                 raise ValueError(f"unknown physics parameter '{name}'; known: {', '.join(sorted(PHYSICS_RANGES))}")
-            if not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ValueError(f"physics parameter '{name}' must be a finite number, got {value!r}")
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+                raise ValueError(f"physics parameter '{name}' must be a finite number, got {reprlib.repr(value)}")
+            rng = PHYSICS_RANGES[name]
+            if not rng.low <= value <= rng.high:
+                raise ValueError(
+                    f"physics parameter '{name}' is {value:g} {rng.unit}; its documented range is "
+                    f"{rng.low:g} to {rng.high:g} {rng.unit}"
+                )
         return self
 
     @property
@@ -143,10 +150,10 @@ class Scene(BaseModel):
         from lemmo.tasks import get_task
 
         spec = get_task(self.task)
-        names = [o.name for o in self.objects]
-        duplicates = sorted({n for n in names if names.count(n) > 1})
+        folded = [o.name.lower() for o in self.objects]  # PDDL names ignore case: clip1 and Clip1 are one object
+        duplicates = sorted({o.name for o in self.objects if folded.count(o.name.lower()) > 1})
         if duplicates:
-            raise ValueError(f"object names must be unique; repeated: {duplicates}")
+            raise ValueError(f"object names must be unique, ignoring case (PDDL does); repeated: {duplicates}")
         if self.goal is not None:
             by_name = {o.name: o for o in self.objects}
             for i, name in enumerate(self.goal):

@@ -1,8 +1,10 @@
 import numpy as np
 import pytest
 
+from lemmo.errors import SceneError
+from lemmo.scene.io import scene_from_dict
 from lemmo.tasks.cable.scene import random_cable_scene
-from lemmo.tasks.cable.world import CableWorld, world_spec
+from lemmo.tasks.cable.world import world_spec
 
 
 def test_world_follows_the_scene_and_starts_with_the_leader_holding_the_cable(demo_scene, robot):
@@ -36,9 +38,19 @@ def test_physics_parameters_are_drawn_per_scene_from_their_ranges():
         assert c.gap_m < s.cable.diameter_m and u.gap_m < s.cable.diameter_m
 
 
-def test_a_cable_too_short_for_the_route_is_refused(demo_scene):
+def test_a_cable_too_short_for_the_route_is_refused_by_the_scene_check(demo_scene):
     data = demo_scene.model_dump()
     data["objects"][0]["length_m"] = 0.4
-    scene = type(demo_scene).model_validate(data)
-    with pytest.raises(ValueError, match="too short"):
-        CableWorld(world_spec(scene))
+    with pytest.raises(SceneError, match=r"the cable \(0.4 m\) is too short for the clips' route"):
+        scene_from_dict(data)
+
+
+def test_eight_clips_a_tenth_of_a_metre_apart_need_more_than_a_metre_of_cable():
+    clips = [
+        {"name": f"clip{i}", "type": "clip", "kind": "U", "position": [0.55, -0.35 + 0.10 * i, 0.0]} for i in range(8)
+    ]
+    data = {"version": 1, "task": "cable", "objects": [{"name": "cable", "type": "cable"}, *clips]}
+    with pytest.raises(SceneError, match=r"the cable \(1.0 m\) is too short .*\(0.96 m needed"):
+        scene_from_dict(data)
+    data["objects"][0]["length_m"] = 1.1
+    assert len(world_spec(scene_from_dict(data)).clips) == 8  # long enough: the world is built from it

@@ -22,6 +22,8 @@ CLIP_MIN_SPACING_M = 0.14  # centre to centre, along y: the leader's hand fits b
 MAX_RANDOM_CLIPS = 1 + int((CABLE_CLIP_REGION.y_m[1] - CABLE_CLIP_REGION.y_m[0]) / CLIP_MIN_SPACING_M + 1e-9)
 FIXTURE_BEFORE_FIRST_CLIP_M = 0.20  # the cable's fixture stands this far before the first clip, in line with its slot
 FIXTURE_HEIGHT_M = 0.04  # it holds the cable's end at about the height of a clip's lips
+HOLD_MARGIN_M = 0.06  # the leader holds the cable this far beyond the last clip (along the route)
+ROUTE_SPARE_M = 0.05  # cable the simulated world keeps beyond the route and the hold
 CABLE_SPARE_M = 0.35  # cable beyond the route over the clips: the leader's hold and a free end
 MAX_CABLE_LENGTH_M = 2.0
 CABLE_DESCRIPTION = (
@@ -53,11 +55,36 @@ class ClipObject(PlacedObject):
 
 
 def check_cable_scene(scene: Scene) -> None:
-    """Exactly one cable and at least one clip."""
+    """Exactly one cable, at least one clip, and a cable long enough for the route over the goal clips (what the
+    simulated world needs, checked here so `lemmo scene check` refuses what `lemmo execute` could not build)."""
     if len(scene.of_type("cable")) != 1:
         raise ValueError("a cable scene needs exactly one object of type 'cable'")
     if not scene.of_type("clip"):
         raise ValueError("a cable scene needs at least one object of type 'clip'")
+    cable = scene.of_type("cable")[0]
+    needed = route_needed_m(scene)
+    if needed > cable.length_m - ROUTE_SPARE_M:
+        raise ValueError(
+            f"the cable ({cable.length_m} m) is too short for the clips' route ({needed:.2f} m needed, "
+            f"and {ROUTE_SPARE_M} m to spare)"
+        )
+
+
+def route_needed_m(scene: Scene) -> float:
+    """Cable length the route takes in the table plane: from the fixture (given, or FIXTURE_BEFORE_FIRST_CLIP_M
+    before the first goal clip along its slot) over each goal clip in order, plus the leader's hold beyond the last."""
+    cable = scene.of_type("cable")[0]
+    goals = scene.goal_order
+    first = scene.object(goals[0])
+    if cable.fixture_position is not None:
+        anchor_xy = np.array(cable.fixture_position[:2], dtype=float)
+    else:
+        yaw = math.radians(first.yaw_deg)
+        anchor_xy = np.array(first.position[:2]) - FIXTURE_BEFORE_FIRST_CLIP_M * np.array(
+            [-math.sin(yaw), math.cos(yaw)]
+        )
+    route = np.array([anchor_xy] + [scene.object(n).position[:2] for n in goals])
+    return float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()) + HOLD_MARGIN_M
 
 
 def random_cable_scene(

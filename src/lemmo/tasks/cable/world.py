@@ -28,17 +28,16 @@ from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
 from lemmo.tasks.cable.body import CableIds, CableSpec, add_cable
 from lemmo.tasks.cable.clips import ClipIds, ClipSpec, add_clip
 from lemmo.tasks.cable.grip import GripWelds, add_grip_welds
+from lemmo.tasks.cable.scene import FIXTURE_BEFORE_FIRST_CLIP_M
 
 ROBOTS = ("leader", "follower")
 WELDED = (
     ROBOTS  # a firm grip is welded (`lemmo.tasks.cable.grip`); the pads report the weld's load (`CableWorld.pad_loads`)
 )
-ANCHOR_BEFORE_FIRST_CLIP_M = 0.20  # the fixture stands this far before the first clip, along its slot
 LAY_DIRECTION = (-0.5, 1.0)  # the cable first lies from the fixture diagonally in front of the clip row
 SETTLE_S = 0.6
 GRIP_OFFSET_M = 0.03  # at a clip, each hand holds the cable this far from the clip's centre, along the slot
 HOVER_M = 0.008  # before inserting, the cable's centre line is this far above the closed lips
-HOLD_MARGIN_M = 0.06  # the leader holds the cable this far beyond the last clip (along the route)
 FOLLOWER_WAIT_BEHIND_M = 0.08  # the follower waits this far behind the fixture (away from the first clip) ...
 FOLLOWER_WAIT_HEIGHT_M = 0.20  # ... this high: clear of the leader's hand and of the cable it carries
 LEADER_HOME_M = (0.40, 0.30, 0.15)
@@ -82,16 +81,9 @@ def world_spec(scene: Scene) -> CableWorldSpec:
         anchor = tuple(float(v) for v in cable_obj.fixture_position)
     else:  # before the first clip, in line with its slot, HOVER_M above its lips
         slot = np.array([-math.sin(first.yaw_rad), math.cos(first.yaw_rad)])
-        xy = np.array(first.position_m[:2]) - ANCHOR_BEFORE_FIRST_CLIP_M * slot
+        xy = np.array(first.position_m[:2]) - FIXTURE_BEFORE_FIRST_CLIP_M * slot
         anchor = (float(xy[0]), float(xy[1]), first.entry_height_m + HOVER_M)
-    anchor_xy = np.array(anchor[:2])
-    # The route the cable will take: fixture -> each goal clip in order; the leader must reach beyond the last one.
-    route = np.array([anchor_xy] + [scene.object(n).position[:2] for n in scene.goal_order])
-    needed = float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()) + HOLD_MARGIN_M
-    if needed > cable_obj.length_m - 0.05:
-        raise ValueError(
-            f"the cable ({cable_obj.length_m} m) is too short for the clips' route ({needed:.2f} m needed)"
-        )
+    anchor_xy = np.array(anchor[:2])  # the scene check made sure the cable reaches over the route from here
     hold = float(np.linalg.norm(np.array(first.position_m[:2]) - anchor_xy)) + GRIP_OFFSET_M + LEADER_SLACK_M
     lay = np.r_[LAY_DIRECTION, 0.0] / np.linalg.norm(LAY_DIRECTION)
     cable = CableSpec(
@@ -126,11 +118,11 @@ def over_clip(
     c = next(c for c in spec.clips if c.name == clip)
     along = np.array([-math.sin(c.yaw_rad), math.cos(c.yaw_rad), 0.0])
     height = c.entry_height_m + hover_m
-    anchor = np.r_[np.array(c.position_m[:2]) - ANCHOR_BEFORE_FIRST_CLIP_M * along[:2], height]
+    anchor = np.r_[np.array(c.position_m[:2]) - FIXTURE_BEFORE_FIRST_CLIP_M * along[:2], height]
     cable = replace(spec.cable, anchor_m=tuple(anchor), direction=tuple(along))
-    arcs = {"leader": ANCHOR_BEFORE_FIRST_CLIP_M + grip_offset_m + slack_m}
+    arcs = {"leader": FIXTURE_BEFORE_FIRST_CLIP_M + grip_offset_m + slack_m}
     if stretched:
-        arcs["follower"] = ANCHOR_BEFORE_FIRST_CLIP_M - grip_offset_m
+        arcs["follower"] = FIXTURE_BEFORE_FIRST_CLIP_M - grip_offset_m
     return replace(spec, cable=cable, grasp_arcs_m=arcs)
 
 
