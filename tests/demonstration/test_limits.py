@@ -136,3 +136,22 @@ def test_a_damaged_compressed_frame_is_named_when_it_is_read(tmp_path):
             frames[0]
         assert err.value.where == "/camera/top/frames"
         assert frames[2].shape == (48, 64, 3)
+
+
+def test_an_all_zero_quaternion_is_refused_on_load_naming_the_sample(demo_file):
+    def zero(h5):
+        h5["ee_pose/leader/pose"][5, 3:] = 0.0
+
+    _damage(demo_file, zero)
+    with pytest.raises(DemonstrationError, match=r"sample 5: quaternion \[0.0, 0.0, 0.0, 0.0\] has norm 0") as err:
+        load(demo_file)
+    assert err.value.where == "/ee_pose/leader/pose"
+
+
+def test_the_writer_refuses_an_all_zero_quaternion(tmp_path):
+    from lemmo.demonstration import DemonstrationMeta, DemonstrationWriter
+
+    with pytest.raises(DemonstrationError, match="expected a unit quaternion"):
+        with DemonstrationWriter(tmp_path / "d.h5", DemonstrationMeta(task="cable")) as writer:
+            writer.append("ee_pose/leader", 0.0, pose=np.zeros(7))
+    assert list(tmp_path.iterdir()) == []

@@ -150,6 +150,8 @@ def _read_stream(path: Path, cls: type[Stream], name: str, grp: h5py.Group) -> S
             limits.check_frames(path, f"{where}/{key}", ds.shape, ds.chunks)
         # Small arrays are read now (and checked for NaN); images stay on disk.
         fields[key] = LazyFrames(path, ds) if spec.image else _check_finite(path, f"{where}/{key}", ds[()])
+        if key == "pose":
+            limits.check_quaternions(path, f"{where}/{key}", fields[key])
     kwargs = {k: str(v) for k, v in grp.attrs.items() if k in cls.__dataclass_fields__}
     stream = cls(name=name, t_s=t_s, **fields, **kwargs)
     if isinstance(stream, TactileStream) and "reference" in grp:
@@ -403,6 +405,8 @@ class _StreamBuffer:
                     )
             else:
                 _check_finite(self.file_path, where, block.astype(np.float64))
+                if key == "pose":
+                    limits.check_quaternions(self.file_path, where, block)
             ds.resize((n0 + n, *ds.shape[1:]))
             ds[n0:] = block
         self.datasets["t_s"].resize((n0 + n,))

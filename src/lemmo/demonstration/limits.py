@@ -82,3 +82,21 @@ def check_rates(path: str | Path, rates_hz: dict[str, float]) -> None:
             raise DemonstrationError(
                 path, f"/meta (rates_hz['{stream}'])", f"{rate!r} Hz; a rate is in (0, {MAX_RATE_HZ:g}] Hz"
             )
+
+
+QUATERNION_NORM_TOLERANCE = 0.01
+"""How far from 1 the norm of a stored orientation (w, x, y, z) may be (float32 round trips stay within 1e-6)."""
+
+
+def check_quaternions(path: str | Path, where: str, pose: np.ndarray) -> None:
+    """(N, 7) poses: each orientation a unit quaternion (an all-zero one has no rotation to normalise to)."""
+    norms = np.linalg.norm(np.asarray(pose)[:, 3:7], axis=1)
+    bad = np.flatnonzero(np.abs(norms - 1.0) > QUATERNION_NORM_TOLERANCE)
+    if bad.size:
+        i = int(bad[0])
+        raise DemonstrationError(
+            path,
+            where,
+            f"sample {i}: quaternion {np.asarray(pose)[i, 3:7].tolist()} has norm {norms[i]:.3g}; "
+            f"expected a unit quaternion (w, x, y, z)",
+        )
