@@ -13,6 +13,7 @@ import pytest
 from lemmo.demonstration import load
 from lemmo.demonstration.limits import (
     MAX_ABS_TIME_S,
+    MAX_CHUNKS_PER_READ,
     MAX_DURATION_S,
     MAX_FRAME_SIDE_PX,
     MAX_RATE_HZ,
@@ -155,3 +156,18 @@ def test_the_writer_refuses_an_all_zero_quaternion(tmp_path):
         with DemonstrationWriter(tmp_path / "d.h5", DemonstrationMeta(task="cable")) as writer:
             writer.append("ee_pose/leader", 0.0, pose=np.zeros(7))
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_dataset_split_into_more_chunks_than_a_read_may_touch_is_refused(demo_file):
+    # found by the fuzzing round: 600000 one-element chunks took 2.2 GB to read
+    _damage(demo_file, lambda h5: _replace_sparse(h5, "wrench/leader/t_s", (600_000,), np.float64, (1,)))
+    before = _peak_rss_mb()
+    with pytest.raises(DemonstrationError, match=f"into 600000 chunks; at most {MAX_CHUNKS_PER_READ}"):
+        load(demo_file)
+    assert _peak_rss_mb() - before < 200
+
+
+def test_frames_split_into_more_chunks_than_a_read_may_touch_are_refused(demo_file):
+    _damage(demo_file, lambda h5: _replace_sparse(h5, "camera/top/frames", (20, 2000, 2000, 3), np.uint8, (1, 4, 4, 3)))
+    with pytest.raises(DemonstrationError, match="split a read of"):
+        load(demo_file)

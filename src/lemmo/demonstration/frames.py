@@ -40,7 +40,7 @@ class LazyFrames:
     def __getitem__(self, key: Any) -> np.ndarray:
         try:
             return self.dataset[key]
-        except OSError as err:
+        except (OSError, RuntimeError) as err:  # h5py's errors of a damaged chunk or heap
             raise DemonstrationError(
                 self.path, self.dataset.name, f"frame(s) {_describe(key)} cannot be decoded (damaged chunk?): {err}"
             ) from None

@@ -67,7 +67,7 @@ def load(path: str | Path) -> Demonstration:
     except DemonstrationError:
         h5.close()
         raise
-    except (OSError, KeyError, ValueError, TypeError) as err:  # damage inside a structurally valid file
+    except (OSError, KeyError, ValueError, TypeError, RuntimeError) as err:  # damage inside a valid-looking file
         h5.close()
         raise DemonstrationError(path, "(file)", f"cannot be read: {err}") from None
     return demo
@@ -126,7 +126,10 @@ def _stream_groups(group: h5py.Group, depth: int, prefix: str = ""):
     for key, item in group.items():
         name = f"{prefix}{key}"
         if not isinstance(item, h5py.Group):
-            raise DemonstrationError(group.file.filename, item.name, "expected a stream group, found a dataset")
+            found = "a dataset" if isinstance(item, h5py.Dataset) else "an unreadable link"
+            raise DemonstrationError(
+                group.file.filename, f"{group.name}/{key}", f"expected a stream group, found {found}"
+            )
         if depth == 1:
             yield name, item
         else:
@@ -138,6 +141,7 @@ def _read_stream(path: Path, cls: type[Stream], name: str, grp: h5py.Group) -> S
     if "t_s" not in grp:
         raise DemonstrationError(path, f"{where}/t_s", "missing dataset: every stream needs its timestamps")
     limits.check_samples(path, f"{where}/t_s", grp["t_s"].shape, read_whole=True)
+    limits.check_chunks(path, f"{where}/t_s", grp["t_s"].shape, grp["t_s"].chunks)
     t_s = _check_time(path, f"{where}/t_s", grp["t_s"])
     limits.check_times(path, f"{where}/t_s", t_s)
     fields: dict[str, Any] = {}
@@ -148,6 +152,8 @@ def _read_stream(path: Path, cls: type[Stream], name: str, grp: h5py.Group) -> S
         _check_field(path, f"{where}/{key}", ds.dtype, ds.shape, spec, len(t_s))
         if spec.image:
             limits.check_frames(path, f"{where}/{key}", ds.shape, ds.chunks)
+        else:
+            limits.check_chunks(path, f"{where}/{key}", ds.shape, ds.chunks)
         # Small arrays are read now (and checked for NaN); images stay on disk.
         fields[key] = LazyFrames(path, ds) if spec.image else _check_finite(path, f"{where}/{key}", ds[()])
         if key == "pose":
@@ -162,6 +168,7 @@ def _read_stream(path: Path, cls: type[Stream], name: str, grp: h5py.Group) -> S
                 f"{where}/reference",
                 f"expected uint8 {fields['frames'].shape[1:]} like one frame, got {ref.dtype} {ref.shape}",
             )
+        limits.check_chunks(path, f"{where}/reference", ref.shape, ref.chunks)
         stream.reference = ref[()]
     return stream
 

@@ -45,6 +45,28 @@ def check_samples(path: str | Path, where: str, shape: tuple[int, ...], read_who
         )
 
 
+MAX_CHUNKS_PER_READ = 65_536
+"""HDF5 chunks one read may touch (a dataset read whole, or one frame): HDF5 keeps kilobytes per chunk it reads,
+so a 600000-element dataset stored one element per chunk took 2.2 GB to read. lemmo writes 4096 samples per chunk
+and one frame per chunk."""
+
+
+def check_chunks(path: str | Path, where: str, shape: tuple[int, ...], chunks: tuple[int, ...] | None) -> None:
+    """A dataset's chunking, before it is read: `shape` is what one read takes (the dataset, or one frame)."""
+    if chunks is None:
+        return
+    count = 1
+    for size, chunk in zip(shape, chunks, strict=False):
+        count *= -(-size // max(chunk, 1))
+    if count > MAX_CHUNKS_PER_READ:
+        raise DemonstrationError(
+            path,
+            where,
+            f"HDF5 chunks {tuple(chunks)} split a read of {tuple(shape)} into {count} chunks; at most "
+            f"{MAX_CHUNKS_PER_READ} (rewrite it with larger chunks)",
+        )
+
+
 def check_frames(path: str | Path, where: str, shape: tuple[int, ...], chunks: tuple[int, ...] | None) -> None:
     """An image dataset's frame size and chunking, before a frame is read."""
     height, width = shape[1], shape[2]
@@ -61,6 +83,7 @@ def check_frames(path: str | Path, where: str, shape: tuple[int, ...], chunks: t
         raise DemonstrationError(
             path, where, f"HDF5 chunks {chunks} of more than {MAX_FRAME_BYTES} bytes; store one frame per chunk"
         )
+    check_chunks(path, where, (1, *shape[1:]), chunks)
 
 
 def check_times(path: str | Path, where: str, t_s: np.ndarray) -> None:
@@ -90,7 +113,8 @@ QUATERNION_NORM_TOLERANCE = 0.01
 
 def check_quaternions(path: str | Path, where: str, pose: np.ndarray) -> None:
     """(N, 7) poses: each orientation a unit quaternion (an all-zero one has no rotation to normalise to)."""
-    norms = np.linalg.norm(np.asarray(pose)[:, 3:7], axis=1)
+    with np.errstate(over="ignore"):  # a norm that overflows is inf, and refused
+        norms = np.linalg.norm(np.asarray(pose)[:, 3:7], axis=1)
     bad = np.flatnonzero(np.abs(norms - 1.0) > QUATERNION_NORM_TOLERANCE)
     if bad.size:
         i = int(bad[0])

@@ -10,6 +10,7 @@ from pydantic import BaseModel
 
 from lemmo.demonstration.ground_truth import GROUP as GROUND_TRUTH_GROUP
 from lemmo.demonstration.hdf5 import load
+from lemmo.errors import DemonstrationError
 
 
 class StreamSummary(BaseModel):
@@ -39,7 +40,12 @@ class DemonstrationSummary(BaseModel):
 
 
 def _stored_bytes(ds) -> int:
-    return int(ds.id.get_storage_size()) if isinstance(ds, h5py.Dataset) else int(np.asarray(ds).nbytes)
+    if not isinstance(ds, h5py.Dataset):
+        return int(np.asarray(ds).nbytes)
+    try:
+        return int(ds.id.get_storage_size())
+    except (OSError, RuntimeError) as err:  # a damaged chunk index
+        raise DemonstrationError(ds.file.filename, ds.name, f"storage cannot be read (damaged file?): {err}") from None
 
 
 def summarize(path: str | Path) -> DemonstrationSummary:

@@ -1,0 +1,85 @@
+"""The fuzzing round's shared parts: each input is tried through `Tally.attempt`, which accepts a result or one of
+lemmo's errors (a one-line message naming the file) and fails on anything else; the counts are printed at the end
+of the run ("fuzz: N inputs tried, N handled").
+
+Hypothesis runs few examples in the default run (FAST_EXAMPLES) and many behind `-m slow` (LONG_EXAMPLES).
+"""
+
+from __future__ import annotations
+
+import resource
+import traceback
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import pytest
+
+from lemmo.errors import LemmoError
+
+FAST_EXAMPLES = 12
+LONG_EXAMPLES = 300
+EXAMPLES = [
+    pytest.param(FAST_EXAMPLES, id="fast"),
+    pytest.param(LONG_EXAMPLES, id="long", marks=pytest.mark.slow),
+]
+MAX_MESSAGE_CHARS = 2000
+"""An error message is one line naming the file and field; it never prints an expanded input."""
+MAX_GROWTH_MB = 1024
+"""Peak memory an input may add to the process (the issue's bound is 4 GB)."""
+
+
+@dataclass
+class Tally:
+    """Inputs tried and how each ended, by fuzz target."""
+
+    tried: Counter = field(default_factory=Counter)
+    accepted: Counter = field(default_factory=Counter)
+    named_errors: Counter = field(default_factory=Counter)
+
+    def attempt(self, target: str, run: Callable[[], object], source: str | None = None) -> LemmoError | None:
+        """Run one input: return None if it was accepted, the LemmoError if it was refused; any other exception,
+        an over-long message, a message not naming `source`, or memory growth beyond the bound fails the test."""
+        self.tried[target] += 1
+        before = _peak_rss_mb()
+        try:
+            run()
+        except LemmoError as err:
+            text = str(err)
+            assert len(text) <= MAX_MESSAGE_CHARS, f"{target}: error message of {len(text)} chars: {text[:300]}..."
+            assert source is None or source in text, f"{target}: error does not name {source}: {text}"
+            self.named_errors[target] += 1
+            return err
+        except Exception:  # noqa: BLE001 - the finding: reported with its traceback
+            pytest.fail(f"{target}: not one of lemmo's errors:\n{traceback.format_exc()}")
+        finally:
+            growth = _peak_rss_mb() - before
+            assert growth < MAX_GROWTH_MB, f"{target}: the input grew memory by {growth:.0f} MB"
+        self.accepted[target] += 1
+        return None
+
+
+def _peak_rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+_TALLY = Tally()
+
+
+@pytest.fixture
+def tally() -> Tally:
+    return _TALLY
+
+
+def pytest_terminal_summary(terminalreporter) -> None:
+    if not _TALLY.tried:
+        return
+    terminalreporter.section("fuzz")
+    for target in sorted(_TALLY.tried):
+        terminalreporter.write_line(
+            f"{target:28s} tried {_TALLY.tried[target]:5d}  accepted {_TALLY.accepted[target]:5d}  "
+            f"named error {_TALLY.named_errors[target]:5d}"
+        )
+    total = sum(_TALLY.tried.values())
+    handled = sum(_TALLY.accepted.values()) + sum(_TALLY.named_errors.values())
+    terminalreporter.write_line(f"fuzz: {total} inputs tried, {handled} handled")
