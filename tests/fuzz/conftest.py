@@ -37,9 +37,12 @@ class Tally:
     accepted: Counter = field(default_factory=Counter)
     named_errors: Counter = field(default_factory=Counter)
 
-    def attempt(self, target: str, run: Callable[[], object], source: str | None = None) -> LemmoError | None:
+    def attempt(
+        self, target: str, run: Callable[[], object], source: str | tuple[str, ...] | None = None
+    ) -> LemmoError | None:
         """Run one input: return None if it was accepted, the LemmoError if it was refused; any other exception,
-        an over-long message, a message not naming `source`, or memory growth beyond the bound fails the test."""
+        an over-long message, a message naming none of `source`, or memory growth beyond the bound fails the test."""
+        sources = (source,) if isinstance(source, str) else source
         self.tried[target] += 1
         before = _peak_rss_mb()
         try:
@@ -47,7 +50,9 @@ class Tally:
         except LemmoError as err:
             text = str(err)
             assert len(text) <= MAX_MESSAGE_CHARS, f"{target}: error message of {len(text)} chars: {text[:300]}..."
-            assert source is None or source in text, f"{target}: error does not name {source}: {text}"
+            assert sources is None or any(s in text for s in sources), (
+                f"{target}: error names none of {sources}: {text}"
+            )
             self.named_errors[target] += 1
             return err
         except Exception:  # noqa: BLE001 - the finding: reported with its traceback
