@@ -7,11 +7,13 @@ Hypothesis runs few examples in the default run (FAST_EXAMPLES) and many behind 
 
 from __future__ import annotations
 
+import importlib.util
 import resource
 import traceback
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import pytest
 
@@ -62,6 +64,15 @@ class Tally:
             assert growth < MAX_GROWTH_MB, f"{target}: the input grew memory by {growth:.0f} MB"
         self.accepted[target] += 1
         return None
+
+
+def rosbag_writers():
+    """The rosbag tests' bag writers (tests/demonstration/rosbag/conftest.py), loaded under a name of their own."""
+    path = Path(__file__).resolve().parents[1] / "demonstration" / "rosbag" / "conftest.py"
+    spec = importlib.util.spec_from_file_location("rosbag_bag_writers", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 def _peak_rss_mb() -> float:

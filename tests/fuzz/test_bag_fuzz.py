@@ -4,8 +4,6 @@ or the mapping, and a failed import leaves nothing under the output's name (nor 
 from __future__ import annotations
 
 import shutil
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,12 +11,11 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from fuzz.conftest import EXAMPLES
+from fuzz.conftest import EXAMPLES, rosbag_writers
 from lemmo.demonstration import load
 from lemmo.demonstration.rosbag import MessageFactory, import_bag, mapping_from_dict
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "demonstration" / "rosbag"))
-from conftest import ROS2, _write_ros2_bag  # noqa: E402 - the rosbag tests' bag writer
+BAGS = rosbag_writers()
 
 MAPPING = {
     "task": "cable",
@@ -46,7 +43,7 @@ FIELDS = [
 
 @pytest.fixture(scope="module")
 def pristine_bag(tmp_path_factory):
-    factory = MessageFactory(ROS2)
+    factory = MessageFactory(BAGS.ROS2)
     pose = np.array([0.5, 0.0, 0.2, 1.0, 0.0, 0.0, 0.0])
     messages = []
     for k in range(12):
@@ -55,7 +52,7 @@ def pristine_bag(tmp_path_factory):
         messages.append(("/tf", factory.tf(t, "world", "hand", pose)))
         if k % 4 == 0:
             messages.append(("/cam", factory.image(t, "cam", np.full((4, 6, 3), 10 * k, np.uint8))))
-    return _write_ros2_bag(tmp_path_factory.mktemp("fuzz-bag") / "bag", messages)
+    return BAGS._write_ros2_bag(tmp_path_factory.mktemp("fuzz-bag") / "bag", messages)
 
 
 def _import_and_read(bag, mapping, out) -> None:

@@ -67,7 +67,15 @@ ACCEPTED_TYPES: dict[str, tuple[str, ...]] = {
 }
 _PROGRESS_EVERY = 64  # messages between progress callbacks
 # rosbags' own errors, and what its decoders raise on damaged bytes (a corrupt record, random bytes named .bag)
-_ROS_ERRORS = (AnyReaderError, Ros1ReaderError, Ros2ReaderError, UnicodeDecodeError, struct.error, EOFError)
+_ROS_ERRORS = (
+    AnyReaderError,
+    Ros1ReaderError,
+    Ros2ReaderError,
+    UnicodeDecodeError,
+    struct.error,
+    EOFError,
+    OverflowError,
+)
 
 
 @dataclass

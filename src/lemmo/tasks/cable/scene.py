@@ -75,6 +75,8 @@ def route_needed_m(scene: Scene) -> float:
     before the first goal clip along its slot) over each goal clip in order, plus the leader's hold beyond the last."""
     cable = scene.of_type("cable")[0]
     goals = scene.goal_order
+    if not goals:  # nothing to route over
+        return 0.0
     first = scene.object(goals[0])
     if cable.fixture_position is not None:
         anchor_xy = np.array(cable.fixture_position[:2], dtype=float)
