@@ -66,7 +66,8 @@ ACCEPTED_TYPES: dict[str, tuple[str, ...]] = {
     "command": (JOINT_STATE,),
 }
 _PROGRESS_EVERY = 64  # messages between progress callbacks
-# rosbags' own errors, and what its decoders raise on damaged bytes (a corrupt record, random bytes named .bag)
+# rosbags' own errors, and what its decoders raise on damaged bytes: a corrupt record, random bytes named .bag, a
+# record size beyond the file (an OverflowError, or a MemoryError from the one buffer rosbags allocates for it)
 _ROS_ERRORS = (
     AnyReaderError,
     Ros1ReaderError,
@@ -75,6 +76,7 @@ _ROS_ERRORS = (
     struct.error,
     EOFError,
     OverflowError,
+    MemoryError,
 )
 
 
