@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 
+from lemmo.conditions.sandbox import ConditionRejected
 from lemmo.errors import LemmoError
 
 FAST_EXAMPLES = 12
@@ -26,7 +27,8 @@ EXAMPLES = [
     pytest.param(LONG_EXAMPLES, id="long", marks=pytest.mark.slow),
 ]
 MAX_MESSAGE_CHARS = 2000
-"""An error message is one line naming the file and field; it never prints an expanded input."""
+"""An error message is one line naming the file and field (a sandbox rejection lists one problem a line); it never
+prints an expanded input."""
 MAX_GROWTH_MB = 1024
 """Peak memory an input may add to the process (the issue's bound is 4 GB)."""
 
@@ -52,6 +54,7 @@ class Tally:
         except LemmoError as err:
             text = str(err)
             assert len(text) <= MAX_MESSAGE_CHARS, f"{target}: error message of {len(text)} chars: {text[:300]}..."
+            assert "\n" not in text or isinstance(err, ConditionRejected), f"{target}: not one line: {text[:300]}"
             assert sources is None or any(s in text for s in sources), (
                 f"{target}: error names none of {sources}: {text}"
             )

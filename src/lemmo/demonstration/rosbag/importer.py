@@ -79,6 +79,14 @@ _ROS_ERRORS = (
     MemoryError,
 )
 
+_REASON_CHARS = 300  # rosbags quotes a whole damaged message definition in its errors
+
+
+def _reason(err: Exception) -> str:
+    """A reader's error as one line of at most _REASON_CHARS characters."""
+    text = " ".join(str(err).split()) or type(err).__name__
+    return text if len(text) <= _REASON_CHARS else text[: _REASON_CHARS - 3] + "..."
+
 
 @dataclass
 class BagImport:
@@ -123,7 +131,7 @@ def open_bag(path: str | Path) -> Iterator[AnyReader]:
         reader = AnyReader([path], default_typestore=get_typestore(Stores.LATEST))
         reader.open()
     except _ROS_ERRORS as err:
-        raise BagError(path, "(bag)", f"cannot be read: {err}") from None
+        raise BagError(path, "(bag)", f"cannot be read: {_reason(err)}") from None
     try:
         yield reader
     finally:
@@ -500,7 +508,7 @@ def import_bag(
                     if progress is not None and total % _PROGRESS_EVERY == 0:
                         progress(total, expected)
             except _ROS_ERRORS as err:
-                raise BagError(bag, "(bag)", f"cannot be read after {total} messages: {err}") from None
+                raise BagError(bag, "(bag)", f"cannot be read after {total} messages: {_reason(err)}") from None
             for sink in sinks:
                 if isinstance(sink, _GripperSink):
                     sink.finish()
