@@ -29,8 +29,10 @@ EXAMPLES = [
 MAX_MESSAGE_CHARS = 2000
 """An error message is one line naming the file and field (a sandbox rejection lists one problem a line); it never
 prints an expanded input."""
-MAX_GROWTH_MB = 1024
-"""Peak memory an input may add to the process (the issue's bound is 4 GB)."""
+MAX_GROWTH_MB = 4096
+"""Peak memory an input may add to the process: the bound lemmo promises (docs/bad_input.md). Load limits keep
+claimed sizes far below it; the largest growth the fuzzing found is HDF5's own, 1.6 GB for a damaged global heap
+collection (the meta record's storage) before it reports the damage."""
 
 
 @dataclass

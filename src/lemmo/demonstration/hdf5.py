@@ -67,7 +67,7 @@ def load(path: str | Path) -> Demonstration:
     except DemonstrationError:
         h5.close()
         raise
-    except (OSError, KeyError, ValueError, TypeError, RuntimeError) as err:  # damage inside a valid-looking file
+    except (OSError, KeyError, ValueError, TypeError, RuntimeError, MemoryError) as err:  # damage inside the file
         h5.close()
         raise DemonstrationError(path, "(file)", f"cannot be read: {err}") from None
     return demo
