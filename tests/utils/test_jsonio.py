@@ -33,3 +33,17 @@ def test_bad_files_are_named(tmp_path, text, message):
         (tmp_path / "t.json").write_text(text)
     with pytest.raises(LemmoError, match=message):
         read_json_model(tmp_path / "t.json", Thing, LemmoError, "a thing")
+
+
+@pytest.mark.parametrize(
+    ("raw", "message"),
+    [
+        (b'{"name": "cap", "mass_kg": 1' + b"0" * 5000 + b"}", r"not valid JSON \(a thing\): Exceeds the limit"),
+        (b"[" * 100_000 + b"]" * 100_000, r"not valid JSON \(a thing\): nested too deep"),
+        ('{"name": "caf\xe9"}'.encode("latin-1"), r"not valid JSON \(a thing\): 'utf-8' codec"),
+    ],
+)
+def test_hostile_json_is_named_not_a_traceback(tmp_path, raw, message):
+    (tmp_path / "t.json").write_bytes(raw)
+    with pytest.raises(LemmoError, match=message):
+        read_json_model(tmp_path / "t.json", Thing, LemmoError, "a thing")

@@ -25,8 +25,9 @@ def read_json_model(path: str | Path, model: type[M], error: type[LemmoError], w
         raise error(f"{path}: no such file (expected {what})")
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise error(f"{path}: not valid JSON ({what}): {err}") from None
+    except (ValueError, RecursionError) as err:  # not JSON, not UTF-8, an integer past Python's digit limit, too deep
+        reason = "nested too deep" if isinstance(err, RecursionError) else " ".join(str(err).split())[:300]
+        raise error(f"{path}: not valid JSON ({what}): {reason}") from None
     try:
         return model.model_validate(data)
     except ValidationError as err:
