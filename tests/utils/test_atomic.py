@@ -11,7 +11,7 @@ import textwrap
 
 import pytest
 
-from lemmo.utils.atomic import TEMP_SUFFIX, atomic_path, write_text_atomic
+from lemmo.utils.atomic import TEMP_SUFFIX, atomic_dir, atomic_path, write_text_atomic
 
 
 def test_success_replaces_and_leaves_no_temporary(tmp_path):
@@ -103,3 +103,17 @@ def test_an_error_while_closing_keeps_the_old_file(tmp_path):
             out.close()
     assert target.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["out.txt"]
+
+
+def test_a_folder_appears_only_when_complete_and_stale_folders_are_removed(tmp_path):
+    target = tmp_path / "bag"
+    stale = tmp_path / f".bag.{_dead_pid()}.0123abcd{TEMP_SUFFIX}"
+    (stale / "inner").mkdir(parents=True)
+    with pytest.raises(RuntimeError):
+        with atomic_dir(target) as tmp:
+            (tmp / "part.mcap").write_bytes(b"half")
+            raise RuntimeError("export failed")
+    assert list(tmp_path.iterdir()) == []  # the failed folder and the stale one are gone
+    with atomic_dir(target) as tmp:
+        (tmp / "bag.mcap").write_bytes(b"whole")
+    assert [p.name for p in tmp_path.iterdir()] == ["bag"] and (target / "bag.mcap").read_bytes() == b"whole"

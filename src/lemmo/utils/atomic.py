@@ -1,6 +1,6 @@
 """Atomic writes: a crash never leaves a half-written file under the final name, nor a temporary file for good.
 
-Each output is written to `.<name>.<pid>.<random>.lemmo-tmp` beside it, made durable (fsync), given the mode a
+Each output (a file, or a folder with `atomic_dir`) is written to `.<name>.<pid>.<random>.lemmo-tmp` beside it, made durable (fsync), given the mode a
 plainly created file would have (0666 less the umask), and renamed onto the final name only once everything
 succeeded. A temporary file is removed when the write fails, when the process gets SIGTERM, and, if the process
 was killed outright (SIGKILL, power loss), by the next write beside it once its process is gone.
@@ -12,6 +12,7 @@ import contextlib
 import os
 import re
 import secrets
+import shutil
 import signal
 import threading
 from collections.abc import Iterator
@@ -48,9 +49,17 @@ def remove_stale(final: Path) -> list[Path]:
             match = _TEMP_NAME.match(entry.name)
             if match and match["name"] == final.name and not _alive(int(match["pid"])):
                 with contextlib.suppress(OSError):
-                    entry.unlink()
+                    _remove(entry)
                     removed.append(entry)
     return removed
+
+
+def _remove(path: Path) -> None:
+    """A temporary file, or a temporary folder with everything in it."""
+    if path.is_dir() and not path.is_symlink():
+        shutil.rmtree(path)
+    else:
+        path.unlink()
 
 
 def _umask() -> int:
@@ -69,7 +78,7 @@ def _on_sigterm(signum, frame) -> None:
     """Remove every temporary file being written, then do what SIGTERM did before (by default: terminate)."""
     for tmp in list(_live):
         with contextlib.suppress(OSError):
-            tmp.unlink()
+            _remove(tmp)
     if callable(_previous_sigterm):
         _previous_sigterm(signum, frame)
         return
@@ -113,6 +122,26 @@ def atomic_path(final: str | Path) -> Iterator[Path]:
         _live.discard(tmp)
         if tmp.exists():
             tmp.unlink()
+
+
+@contextlib.contextmanager
+def atomic_dir(final: str | Path) -> Iterator[Path]:
+    """Yield an empty temporary folder beside `final` (which must not exist); when the block succeeds it is renamed
+    onto `final`. On an exception, SIGTERM, or (by the next run) after the process was killed, it is removed."""
+    final = Path(final)
+    final.parent.mkdir(parents=True, exist_ok=True)
+    remove_stale(final)
+    _install_sigterm_handler()
+    tmp = temp_path(final)
+    tmp.mkdir(mode=0o777)  # the umask applies, as to any folder the user creates
+    _live.add(tmp)
+    try:
+        yield tmp
+        os.rename(tmp, final)
+    finally:
+        _live.discard(tmp)
+        if tmp.exists():
+            shutil.rmtree(tmp, ignore_errors=True)
 
 
 def write_text_atomic(path: str | Path, text: str) -> Path:

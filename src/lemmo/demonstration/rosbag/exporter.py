@@ -7,9 +7,6 @@ demonstration has a scene), so `import_bag(out, out / MAPPING_NAME, ...)` restor
 from __future__ import annotations
 
 import heapq
-import os
-import shutil
-import tempfile
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -45,6 +42,7 @@ from lemmo.demonstration.rosbag.messages import (
 )
 from lemmo.demonstration.streams import Stream
 from lemmo.scene import save_scene
+from lemmo.utils.atomic import atomic_dir
 
 MAPPING_NAME = "lemmo_mapping.yaml"
 SCENE_NAME = "scene.yaml"
@@ -186,13 +184,11 @@ def export_bag(
         negative = [s.path for s in streams if len(s) and float(s.t_s[0]) < 0]
         if negative:
             raise BagError(out, "(output)", f"ROS stamps cannot be negative; streams starting before t=0: {negative}")
-        out.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{out.name}.", dir=out.parent))
-        try:
+        with atomic_dir(out) as tmp:  # rosbags creates the bag folder itself: written one level down
             result = _write(demo, streams, tmp / out.name, storage, images)
-            os.replace(tmp / out.name, out)
-        finally:
-            shutil.rmtree(tmp, ignore_errors=True)
+            for entry in (tmp / out.name).iterdir():
+                entry.rename(tmp / entry.name)
+            (tmp / out.name).rmdir()
     finally:
         if owned:
             demo.close()
