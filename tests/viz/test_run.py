@@ -3,6 +3,8 @@ condition at each stop, the learned thresholds, the execution video and the run'
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 from rerun.chunk import RrdReader
@@ -243,3 +245,13 @@ def test_view_command_takes_a_run_folder_or_a_demonstration_file(tmp_path, run_d
     assert "camera/top" in _read(tmp_path / "d.rrd")
     result = CliRunner().invoke(app, ["view", str(run_dir / "plan.json")])
     assert "expected a demonstration file (.h5) or a run folder" in str(result.exception)
+
+
+def test_a_log_time_beyond_what_the_viewer_holds_is_named_before_anything_is_written(tmp_path, run_dir):
+    log_path = run_dir / "execution_log.json"
+    log = json.loads(log_path.read_text())
+    log["skills"][1]["end_s"] = 1e300
+    log_path.write_text(json.dumps(log))
+    with pytest.raises(RunFolderError, match=r"skills\[1\]\.end_s: 1e\+300 s; times lie within"):
+        view_run(run_dir, save=tmp_path / "run.rrd")
+    assert not (tmp_path / "run.rrd").exists()

@@ -16,12 +16,14 @@ The execution is on the controller's clock; the run's demonstration keeps its ow
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 import rerun as rr
 
 from lemmo.demonstration.hdf5 import load
+from lemmo.demonstration.limits import MAX_ABS_TIME_S
 from lemmo.errors import LemmoError
 from lemmo.planning.log import ActionRecord, ExecutionLog, SkillRecord, load_execution_log
 from lemmo.planning.plan import Plan, load_plan
@@ -198,7 +200,27 @@ def _execution_log(run_dir: Path) -> ExecutionLog:
         raise RunFolderError(f"{run_dir}: not a folder")
     if not path.is_file():
         raise RunFolderError(f"{run_dir}: not a run folder: it has no {EXECUTION_LOG}")
-    return load_execution_log(path)
+    log = load_execution_log(path)
+    for where, t_s in _times_in(log.model_dump()):
+        if not (math.isfinite(t_s) and abs(t_s) <= MAX_ABS_TIME_S):  # Rerun's nanosecond time columns overflow
+            raise RunFolderError(f"{path}: {where}: {t_s:g} s; times lie within ±{MAX_ABS_TIME_S:g} s")
+    return log
+
+
+def _times_in(data: object, where: str = ""):
+    """(field path, value) of every time in a dumped log: fields named *_s, and the items of lists named *t_s."""
+    if isinstance(data, dict):
+        for key, value in data.items():
+            path = f"{where}.{key}" if where else key
+            if key.endswith("_s") and isinstance(value, float | int) and not isinstance(value, bool):
+                yield path, float(value)
+            elif key.endswith("t_s") and isinstance(value, list):
+                yield from ((f"{path}[{i}]", float(v)) for i, v in enumerate(value))
+            else:
+                yield from _times_in(value, path)
+    elif isinstance(data, list):
+        for i, value in enumerate(data):
+            yield from _times_in(value, f"{where}[{i}]")
 
 
 def log_run(
