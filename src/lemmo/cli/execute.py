@@ -13,6 +13,7 @@ from pathlib import Path
 import typer
 from rich.console import Console
 
+from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.robots import DEFAULT_ROBOT
 
 
@@ -69,6 +70,7 @@ def register(app: typer.Typer) -> None:
         reasoner: str | None = typer.Option(
             None, "--reasoner", help="Planner monitoring the returns (default: the plan's)."
         ),
+        llm_timeout: float | None = llm_timeout_option(),
         log_out: Path | None = typer.Option(None, "--log", help="Also write the execution log (JSON)."),
         robot: str = typer.Option(
             DEFAULT_ROBOT,
@@ -78,6 +80,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Execute a plan on a robot (the simulator by default); each skill's return goes to the planner
         (continue/retry/re-plan). Exit 1 when the task failed, 3 when the link to a remote robot dropped."""
+        apply_llm_timeout(llm_timeout)
         from lemmo.planning import execute as run_plan
         from lemmo.planning import load_plan, planner_for
         from lemmo.robots import open_robot

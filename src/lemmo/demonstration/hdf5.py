@@ -10,6 +10,8 @@ import h5py
 import numpy as np
 from pydantic import ValidationError
 
+from lemmo.demonstration import limits
+from lemmo.demonstration.frames import LazyFrames
 from lemmo.demonstration.ground_truth import GROUP as GROUND_TRUTH_GROUP
 from lemmo.demonstration.ground_truth import GroundTruth, write_ground_truth
 from lemmo.demonstration.meta import DemonstrationMeta
@@ -66,7 +68,7 @@ def load(path: str | Path) -> Demonstration:
     except DemonstrationError:
         h5.close()
         raise
-    except (OSError, KeyError, ValueError, TypeError) as err:  # damage inside a structurally valid file
+    except (OSError, KeyError, ValueError, TypeError, RuntimeError, MemoryError) as err:  # damage inside the file
         h5.close()
         raise DemonstrationError(path, "(file)", f"cannot be read: {err}") from None
     return demo
@@ -87,6 +89,7 @@ def _read(path: Path, h5: h5py.File) -> Demonstration:
             f"unknown schema version {version!r}; this lemmo reads {list(SUPPORTED_VERSIONS)}",
         )
     meta = _read_meta(path, h5)
+    limits.check_rates(path, meta.rates_hz)
     streams = StreamSet()
     for group in h5:
         if group in (GROUND_TRUTH_GROUP, EXTRAS_GROUP, "meta"):
@@ -124,7 +127,10 @@ def _stream_groups(group: h5py.Group, depth: int, prefix: str = ""):
     for key, item in group.items():
         name = f"{prefix}{key}"
         if not isinstance(item, h5py.Group):
-            raise DemonstrationError(group.file.filename, item.name, "expected a stream group, found a dataset")
+            found = "a dataset" if isinstance(item, h5py.Dataset) else "an unreadable link"
+            raise DemonstrationError(
+                group.file.filename, f"{group.name}/{key}", f"expected a stream group, found {found}"
+            )
         if depth == 1:
             yield name, item
         else:
@@ -135,15 +141,29 @@ def _read_stream(path: Path, cls: type[Stream], name: str, grp: h5py.Group) -> S
     where = grp.name
     if "t_s" not in grp:
         raise DemonstrationError(path, f"{where}/t_s", "missing dataset: every stream needs its timestamps")
+    limits.check_samples(path, f"{where}/t_s", grp["t_s"].shape, read_whole=True)
+    limits.check_chunks(path, f"{where}/t_s", grp["t_s"].shape, grp["t_s"].chunks)
     t_s = _check_time(path, f"{where}/t_s", grp["t_s"])
+    limits.check_times(path, f"{where}/t_s", t_s)
     fields: dict[str, Any] = {}
     for key, spec in cls.FIELDS.items():
         if key not in grp:
             raise DemonstrationError(path, f"{where}/{key}", f"missing dataset of stream {cls.GROUP}/{name}")
-        ds = open_video(path, grp[key], len(t_s)) if spec.image and isinstance(grp[key], h5py.Group) else grp[key]
+        video = spec.image and isinstance(grp[key], h5py.Group)  # video-coded: decoded a group of pictures at a time
+        ds = open_video(path, grp[key], len(t_s)) if video else grp[key]
+        chunks = None if video else ds.chunks
         _check_field(path, f"{where}/{key}", ds.dtype, ds.shape, spec, len(t_s))
+        if spec.image:
+            limits.check_frames(path, f"{where}/{key}", ds.shape, chunks)
+        else:
+            limits.check_chunks(path, f"{where}/{key}", ds.shape, chunks)
         # Small arrays are read now (and checked for NaN); images stay on disk.
-        fields[key] = ds if spec.image else _check_finite(path, f"{where}/{key}", ds[()])
+        if not spec.image:
+            fields[key] = _check_finite(path, f"{where}/{key}", ds[()])
+        else:
+            fields[key] = ds if video else LazyFrames(path, ds)
+        if key == "pose":
+            limits.check_quaternions(path, f"{where}/{key}", fields[key])
     kwargs = {k: str(v) for k, v in grp.attrs.items() if k in cls.__dataclass_fields__}
     stream = cls(name=name, t_s=t_s, **fields, **kwargs)
     if isinstance(stream, TactileStream) and "reference" in grp:
@@ -154,6 +174,7 @@ def _read_stream(path: Path, cls: type[Stream], name: str, grp: h5py.Group) -> S
                 f"{where}/reference",
                 f"expected uint8 {fields['frames'].shape[1:]} like one frame, got {ref.dtype} {ref.shape}",
             )
+        limits.check_chunks(path, f"{where}/reference", ref.shape, ref.chunks)
         stream.reference = ref[()]
     return stream
 
@@ -248,8 +269,11 @@ class DemonstrationWriter:
         return self
 
     def __exit__(self, exc_type, exc, tb) -> None:
-        try:
-            if exc_type is None:
+        """Finish and close the file; it is renamed into place only if the block, the last flush and the close
+        all succeeded (otherwise the temporary file is removed and the first error raised)."""
+        error = exc
+        if error is None:
+            try:
                 for buf in self._buffers.values():
                     buf.close()
                 if any(buf.videos for buf in self._buffers.values()):
@@ -257,9 +281,18 @@ class DemonstrationWriter:
                 self._h5.create_dataset("meta", data=self.meta.model_dump_json())
                 if self._ground_truth is not None:
                     write_ground_truth(self._h5, self._ground_truth)
-        finally:
+            except BaseException as err:  # noqa: BLE001 - re-raised below, after the temporary file is removed
+                error = err
+        try:
             self._h5.close()
-            self._atomic.__exit__(exc_type, exc, tb)
+        except BaseException as err:  # noqa: BLE001 - as above
+            error = error or err
+        if error is None:
+            self._atomic.__exit__(None, None, None)
+            return
+        self._atomic.__exit__(type(error), error, error.__traceback__)
+        if error is not exc:
+            raise error
 
     def append(self, stream_path: str, t_s: float, **values: Any) -> None:
         """Add one sample to a stream ('camera/top', 'tactile/leader/left', 'wrench/leader', ...)."""
@@ -406,6 +439,8 @@ class _StreamBuffer:
                     )
             else:
                 _check_finite(self.file_path, where, block.astype(np.float64))
+                if key == "pose":
+                    limits.check_quaternions(self.file_path, where, block)
             if video:
                 video.append(block)
                 continue

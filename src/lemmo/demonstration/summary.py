@@ -10,6 +10,7 @@ from pydantic import BaseModel
 
 from lemmo.demonstration.ground_truth import GROUP as GROUND_TRUTH_GROUP
 from lemmo.demonstration.hdf5 import load
+from lemmo.errors import DemonstrationError
 
 
 class StreamSummary(BaseModel):
@@ -41,9 +42,15 @@ class DemonstrationSummary(BaseModel):
 def _stored_bytes(ds) -> int:
     if isinstance(ds, h5py.Group):  # a video-coded image field: its packets and keyframe flags
         return sum(_stored_bytes(item) for item in ds.values())
-    if isinstance(ds, h5py.Dataset) and h5py.check_vlen_dtype(ds.dtype) is not None:  # data in the file's heap
-        return int(ds.id.get_storage_size()) + sum(len(packet) for packet in ds[()])
-    return int(ds.id.get_storage_size()) if isinstance(ds, h5py.Dataset) else int(np.asarray(ds).nbytes)
+    if not isinstance(ds, h5py.Dataset):
+        return int(np.asarray(ds).nbytes)
+    try:
+        stored = int(ds.id.get_storage_size())
+    except (OSError, RuntimeError) as err:  # a damaged chunk index
+        raise DemonstrationError(ds.file.filename, ds.name, f"storage cannot be read (damaged file?): {err}") from None
+    if h5py.check_vlen_dtype(ds.dtype) is not None:  # data in the file's heap
+        stored += sum(len(packet) for packet in ds[()])
+    return stored
 
 
 def _field(stored, value) -> dict:

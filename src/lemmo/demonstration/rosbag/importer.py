@@ -6,6 +6,7 @@ Messages are read in receive order with `rosbags` (no ROS install), converted, a
 
 from __future__ import annotations
 
+import struct
 import time
 import warnings
 from collections import deque
@@ -61,6 +62,7 @@ from lemmo.demonstration.rosbag.messages import (
     wrench_array,
 )
 from lemmo.scene import load_scene
+from lemmo.utils.yamlio import YamlProblem, load_yaml
 
 ACCEPTED_TYPES: dict[str, tuple[str, ...]] = {
     "camera": (IMAGE, COMPRESSED_IMAGE),
@@ -74,7 +76,26 @@ ACCEPTED_TYPES: dict[str, tuple[str, ...]] = {
     "command": (JOINT_STATE,),
 }
 _PROGRESS_EVERY = 64  # messages between progress callbacks
-_ROS_ERRORS = (AnyReaderError, Ros1ReaderError, Ros2ReaderError)
+# rosbags' own errors, and what its decoders raise on damaged bytes: a corrupt record, random bytes named .bag, a
+# record size beyond the file (an OverflowError, or a MemoryError from the one buffer rosbags allocates for it)
+_ROS_ERRORS = (
+    AnyReaderError,
+    Ros1ReaderError,
+    Ros2ReaderError,
+    UnicodeDecodeError,
+    struct.error,
+    EOFError,
+    OverflowError,
+    MemoryError,
+)
+
+_REASON_CHARS = 300  # rosbags quotes a whole damaged message definition in its errors
+
+
+def _reason(err: Exception) -> str:
+    """A reader's error as one line of at most _REASON_CHARS characters."""
+    text = " ".join(str(err).split()) or type(err).__name__
+    return text if len(text) <= _REASON_CHARS else text[: _REASON_CHARS - 3] + "..."
 
 
 @dataclass
@@ -114,11 +135,16 @@ def open_bag(path: str | Path, typestore: Typestore | None = None) -> Iterator[A
         raise BagError(path, "(bag)", "a ROS 2 bag is a folder with metadata.yaml; this folder has none")
     if path.is_file() and path.suffix != ".bag":
         raise BagError(path, "(bag)", "expected a ROS 1 .bag file or a ROS 2 bag folder (metadata.yaml + .db3/.mcap)")
+    if path.is_dir():
+        try:  # rosbags parses it unguarded: refuse what would crash its YAML reader
+            load_yaml(path / "metadata.yaml")
+        except (YamlProblem, OSError) as err:
+            raise BagError(path, "metadata.yaml", str(err)) from None
     try:
         reader = AnyReader([path], default_typestore=typestore or get_typestore(BUILT_IN))
         reader.open()
     except _ROS_ERRORS as err:
-        raise BagError(path, "(bag)", f"cannot be read: {err}") from None
+        raise BagError(path, "(bag)", f"cannot be read: {_reason(err)}") from None
     try:
         yield reader
     finally:
@@ -561,7 +587,7 @@ def import_bag(
                     if progress is not None and total % _PROGRESS_EVERY == 0:
                         progress(total, expected)
             except _ROS_ERRORS as err:
-                raise BagError(bag, "(bag)", f"cannot be read after {total} messages: {err}") from None
+                raise BagError(bag, "(bag)", f"cannot be read after {total} messages: {_reason(err)}") from None
             for sink in sinks:
                 if isinstance(sink, _GripperSink):
                     sink.finish()
