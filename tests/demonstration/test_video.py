@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from lemmo.demonstration import CameraStream, Demonstration, DemonstrationMeta, TactileStream, load, save
+from lemmo.demonstration.frames import LazyFrames
 from lemmo.demonstration.video import GOP_FRAMES, VideoFrames
 from lemmo.errors import DemonstrationError
 
@@ -94,7 +95,7 @@ def test_a_video_saved_raw_is_decoded_and_reads_like_any_older_file(files, tmp_p
     with load(paths["video"]) as video:
         again = save(video, tmp_path / "raw_again.h5", images="raw")
         with load(again) as raw:
-            assert isinstance(raw.cameras["top"].frames, h5py.Dataset)
+            assert isinstance(raw.cameras["top"].frames, LazyFrames)  # raw frames, read from their dataset
             np.testing.assert_array_equal(raw.cameras["top"].frames[:], video.cameras["top"].frames[:])
 
 
@@ -108,6 +109,11 @@ def _damaged(src, tmp_path, action) -> str:
 
 def _garble_first_packet(grp):
     grp["packets"][0] = np.frombuffer(b"\x00\x00\x00\x01not h264 at all" * 4, dtype=np.uint8)
+
+
+def _no_packets(grp):
+    grp["packets"].resize((0,))
+    grp["keyframe"].resize((0,))
 
 
 def _empty(grp):
@@ -124,7 +130,8 @@ def _empty(grp):
             _garble_first_packet,
             r"/camera/top/frames/packets: frames 0-24 \(a group of pictures\) cannot be decoded as h264",
         ),
-        (_empty, r"/camera/top/frames/packets: empty stream: expected at least one encoded frame"),
+        (_no_packets, r"/camera/top/frames/packets: shape mismatch: \(0,\), expected \(\d+,\) like t_s"),
+        (_empty, r"/camera/top/t_s: empty: a stream has at least one sample"),  # refused before the video is opened
         (lambda g: g.attrs.__setitem__("codec", "vp9"), r"/camera/top/frames \(attribute 'codec'\): expected one of"),
         (lambda g: g["keyframe"].__setitem__(0, False), r"/camera/top/frames/keyframe: frame 0 is not a keyframe"),
         (lambda g: g.__delitem__("keyframe"), r"/camera/top/frames/keyframe: missing dataset"),

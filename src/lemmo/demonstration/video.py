@@ -296,8 +296,6 @@ def open_video(file_path: Path | str, grp: h5py.Group, count: int) -> VideoFrame
             raise DemonstrationError(
                 file_path, f"{where}/{key}", f"shape mismatch: {grp[key].shape}, expected ({count},) like t_s"
             )
-    if count == 0:
-        raise DemonstrationError(file_path, f"{where}/{PACKETS}", "empty stream: expected at least one encoded frame")
     if not grp[KEYFRAMES][0]:
         raise DemonstrationError(file_path, f"{where}/{KEYFRAMES}", "frame 0 is not a keyframe; decoding starts there")
     frames = VideoFrames(file_path, grp, count)
