@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from lemmo.scene.physics import PHYSICS_RANGES, draw_physics
+from lemmo.scene.physics import PHYSICS_RANGES, Range, draw_physics
 
 
 def test_draws_fall_in_their_ranges_and_vary_with_the_seed():
@@ -26,3 +26,13 @@ def test_same_seed_same_world_and_overrides_win():
 def test_unknown_override_is_named():
     with pytest.raises(KeyError, match="unknown physics parameter"):
         draw_physics(0, {"gravity": 1.0})
+
+
+def test_a_task_draws_its_own_ranges_the_same_way():
+    ranges = {"spring_n_per_m": Range(10.0, 20.0, "N/m", "a task's own spring")}
+    drawn = draw_physics(3, ranges=ranges)
+    assert set(drawn) == {"spring_n_per_m"} and 10.0 <= drawn["spring_n_per_m"] <= 20.0
+    assert draw_physics(3, ranges=ranges) == drawn
+    assert draw_physics(3, {"spring_n_per_m": 12.0}, ranges) == {"spring_n_per_m": 12.0}
+    with pytest.raises(KeyError, match="cable_friction"):
+        draw_physics(3, {"cable_friction": 0.4}, ranges)

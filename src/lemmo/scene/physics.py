@@ -46,14 +46,18 @@ def _unit_draw(seed: int, name: str) -> float:
     return float(np.random.default_rng(int.from_bytes(digest[:8], "little")).random())
 
 
-def draw_physics(seed: int, overrides: dict[str, float] | None = None) -> dict[str, float]:
-    """Every parameter of PHYSICS_RANGES, drawn from its range by `seed`, with `overrides` taking precedence."""
+def draw_physics(
+    seed: int, overrides: dict[str, float] | None = None, ranges: dict[str, Range] | None = None
+) -> dict[str, float]:
+    """Every parameter of `ranges` (PHYSICS_RANGES unless a task brings its own), drawn from its range by `seed`,
+    with `overrides` taking precedence."""
     overrides = overrides or {}
-    unknown = sorted(set(overrides) - set(PHYSICS_RANGES))
+    ranges = PHYSICS_RANGES if ranges is None else ranges
+    unknown = sorted(set(overrides) - set(ranges))
     if unknown:
-        raise KeyError(f"unknown physics parameter(s) {unknown}; known: {sorted(PHYSICS_RANGES)}")
+        raise KeyError(f"unknown physics parameter(s) {unknown}; known: {sorted(ranges)}")
     drawn = {}
-    for name, rng in PHYSICS_RANGES.items():
+    for name, rng in ranges.items():
         drawn[name] = (
             float(overrides[name]) if name in overrides else rng.low + (rng.high - rng.low) * _unit_draw(seed, name)
         )
