@@ -49,7 +49,7 @@ def test_the_search_goes_over_one_end_presses_down_and_sweeps_along_the_pads(one
     _over(lib, one_robot)
     over = one_robot.perception.ee_pose("robot").position_m
     one_robot.profiles["robot"] = [0.3, 0.5, 0.4, 6.0]  # sliding on the board, then the hole's wall
-    assert lib.search("peg1", "hole1").ok
+    assert lib.search("peg1").ok
     end, press, sweep, ease = one_robot.calls
     grip = scene.object("peg1").length_m - PegGraspParams.below_top_m
     assert np.allclose(end.args["pose"].position_m, over + [0, 0.0035, 0])  # in the air, over one end
@@ -64,7 +64,7 @@ def test_a_sweep_that_never_feels_the_wall_says_so(one_robot, scene):
     lib = PegSkillLibrary(one_robot, scene)
     _over(lib, one_robot)
     one_robot.profiles["robot"] = [0.3] * 7
-    assert lib.search("peg1", "hole1").outcome is Outcome.CONDITION_NEVER_MET
+    assert lib.search("peg1").outcome is Outcome.CONDITION_NEVER_MET
 
 
 def test_the_insert_is_done_only_once_the_peg_is_deep_and_its_condition_holds(one_robot, scene):

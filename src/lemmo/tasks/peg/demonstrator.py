@@ -51,7 +51,7 @@ class PegDemonstrator:
         home = lambda p: world.inserted(peg, hole) and p.resistance_force_n() > FIRM_N  # noqa: E731
         self.library.set_condition("search", dropped)
         self.library.set_condition("insert", home, obj.kind)
-        steps = [("grasp", peg), ("move_object", peg, hole), *([("search", peg, hole)] if obj.kind == "tight" else []),
+        steps = [("grasp", peg), ("move_object", peg, hole), *([("search", peg)] if obj.kind == "tight" else []),
                  ("insert", peg, hole), ("release", peg)]  # fmt: skip
         for step in steps:
             if not self._run(*step).ok and step[0] != "search":

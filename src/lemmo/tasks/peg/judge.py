@@ -45,7 +45,7 @@ def reference(scene: Scene, steps: Sequence[Step]) -> None:
             need(scene.object(s.context).peg == s.target, f"'{s.target}' is not the peg of '{s.context}'")
             over = (s.target, s.context)
         elif s.skill == "search":
-            need(over == (s.target, s.context), f"search '{s.context}' with '{s.target}' not carried over it")
+            need(over is not None and over[0] == s.target, f"search with '{s.target}', which is over no hole")
             searched.add(over)
         elif s.skill == "insert":
             need(over == (s.target, s.context), f"insert '{s.target}' into '{s.context}' without carrying it there")

@@ -5,6 +5,9 @@ above the board (`move_object`), and pushes it down until it bottoms (`insert`).
 axis by more than the rim's chamfer and the clearance catches on the rim of a tight hole: it needs a `search`
 first, a sweep along the pads (the axis along which a grasped peg may sit off in the hand) under a light downward
 force, which ends when the peg drops into the hole and its side meets the wall (the sideways resistance rises).
+`search` takes no contextual object: it searches where `move_object` left the peg, and its force runs across the
+table, as a skill without a contextual object's does for plan recognition (`lemmo.reasoning.recognition`), while
+the insert pushes down onto the hole.
 
 The author-declared domain lacks "searched before insert" on purpose: a loose hole takes the straight push, and
 which inserts need the search is for the demonstration to teach.
@@ -93,11 +96,12 @@ class PegSkillLibrary(ObjectSkillLibrary):
 
     NAME = "peg"
     TYPES = {"peg": "thing", "hole": "thing"}
-    PREDICATES = ("(found ?p - peg ?h - hole)", "(inserted ?p - peg ?h - hole)")
+    PREDICATES = ("(found ?p - peg)", "(inserted ?p - peg ?h - hole)")
 
     def __init__(self, controller, scene):
         super().__init__(controller, scene)
         self._grip_m: dict[str, float] = {}  # peg -> how far above its tip the TCP holds it
+        self._over: dict[str, str] = {}  # peg -> the hole it was carried over
 
     @classmethod
     def goal_atoms(cls, scene: Scene) -> tuple[str, ...]:
@@ -131,24 +135,26 @@ class PegSkillLibrary(ObjectSkillLibrary):
         hover = hole + (BOARD_TOP_M + p.hover_m + self._grip_m[target]) * _UP
         for position in (np.r_[here.position_m[:2], travel_z], np.r_[hole[:2], travel_z], hover):
             self.act(self.controller.move_to(hand, Pose(position, here.quat_wxyz), p.speed_m_s, p.timeout_s))
+        self._over[target] = context
 
     @skill(
         target="peg",
-        context="hole",
-        pre=("(at ?target ?context)", "(grasped ?target)"),
-        effect=("(found ?target ?context)",),
+        pre=("(placed ?target)", "(grasped ?target)", "(not (found ?target))"),
+        effect=("(found ?target)",),
         params=SearchParams,
         success=ForceAbove(3.5),
     )
-    def search(self, target, context, p):
+    def search(self, target, p):
         """Over one end of the sweep, press the peg lightly onto the board and sweep it along the pads until the
         success condition holds (its side has met the hole's wall); then ease off the wall."""
         hand = self.hand("search")
-        self.require(target in self._grip_m, f"search: '{target}' was not grasped by this library")
+        self.require(target in self._over, f"search: '{target}' was not carried over a hole by this library")
         here = self.controller.perception.ee_pose(hand)
         # The set-point goes `press_depth_m` below where the tip meets the board: the compliant hand presses the peg
         # on with its stiffness times that, wherever the set-point then moves at that height.
-        pressed_z = self.scene.object(context).position[2] + BOARD_TOP_M + self._grip_m[target] - p.press_depth_m
+        pressed_z = (
+            self.scene.object(self._over[target]).position[2] + BOARD_TOP_M + self._grip_m[target] - p.press_depth_m
+        )
         end = here.position_m + p.sweep_m * _PADS  # in the air, so the sweep starts with no sideways load on it
         for position, speed in ((end, p.sweep_speed_m_s), (np.r_[end[:2], pressed_z], p.press_speed_m_s)):
             self.act(self.controller.move_to(hand, Pose(position, here.quat_wxyz), speed, p.timeout_s))
