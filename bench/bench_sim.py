@@ -1,5 +1,8 @@
 """Simulation speed: physics with every sensor but the camera (real-time factor), and recording the default demo.
 
+Per task: the world idle with the hands holding; for the peg task also the physics while the peg library grasps a
+peg, carries it, searches the tight hole and pushes it home (contacts in the hole, SimRobot's control loop).
+
 Run: .venv/bin/python bench/bench_sim.py [--skip-record]. Prints a table and writes bench/results/bench_sim.json.
 """
 
@@ -14,17 +17,15 @@ from pathlib import Path
 
 from lemmo.scene import default_scene_path, load_scene
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.tasks.cable.demonstrator import record_cable
-from lemmo.tasks.cable.world import CableWorld, world_spec
-from lemmo.tasks.cap import world as cap_world
-from lemmo.tasks.cap.demonstrator import record_cap
+from lemmo.tasks import get_task
+from lemmo.tasks.peg.skills import PegSkillLibrary
 
 SIM_S = 5.0
 
 
 def physics_realtime_factor(scene) -> float:
     """Simulated seconds per wall second, hands holding, F/T + state + pad loads (no images) published."""
-    world = CableWorld(world_spec(scene)) if scene.task == "cable" else cap_world.CapWorld(cap_world.world_spec(scene))
+    world = get_task(scene.task).simulator.world(scene, 0)
     SimRobot(world)
     world.tactile_enabled = True  # pad loads computed at 25 Hz; image synthesis is the recorder's cost
     start = time.perf_counter()
@@ -32,22 +33,35 @@ def physics_realtime_factor(scene) -> float:
     return SIM_S / (time.perf_counter() - start)
 
 
+def peg_insert_realtime_factor(scene) -> float:
+    """Simulated seconds per wall second while the peg library puts the demo scene's first peg into its (tight) hole:
+    grasp, carry, search, insert, with F/T, state and pad loads published (no images)."""
+    world = get_task("peg").simulator.world(scene, 0)
+    library = PegSkillLibrary(SimRobot(world), scene)
+    world.tactile_enabled = True
+    hole = scene.goal_order[0]
+    peg = scene.object(hole).peg
+    t0, start = world.t_s, time.perf_counter()
+    for step in (("grasp", peg), ("move_object", peg, hole), ("search", peg), ("insert", peg, hole)):
+        library.run(*step)
+    return (world.t_s - t0) / (time.perf_counter() - start)
+
+
 def main() -> None:
-    scene = load_scene(default_scene_path("cable"))
-    cap_scene = load_scene(default_scene_path("cap"))
+    scenes = {task: load_scene(default_scene_path(task)) for task in ("cable", "cap", "peg")}
     load_start = os.getloadavg()
     rows = {
-        "physics_realtime_factor": physics_realtime_factor(scene),
-        "cap_physics_realtime_factor": physics_realtime_factor(cap_scene),
+        "physics_realtime_factor": physics_realtime_factor(scenes["cable"]),
+        "cap_physics_realtime_factor": physics_realtime_factor(scenes["cap"]),
+        "peg_physics_realtime_factor": physics_realtime_factor(scenes["peg"]),
+        "peg_insert_realtime_factor": peg_insert_realtime_factor(scenes["peg"]),
     }
     if "--skip-record" not in sys.argv:
         with tempfile.TemporaryDirectory() as tmp:
-            report = record_cable(scene, Path(tmp) / "demo.h5", seed=3)
-            rows["record_wall_s"] = report.wall_s
-            rows["record_simulated_s"] = report.duration_s
-            report = record_cap(cap_scene, Path(tmp) / "cap.h5", seed=3)
-            rows["cap_record_wall_s"] = report.wall_s
-            rows["cap_record_simulated_s"] = report.duration_s
+            for task, prefix in (("cable", ""), ("cap", "cap_"), ("peg", "peg_")):
+                report = get_task(task).simulator.record(scenes[task], Path(tmp) / f"{task}.h5", seed=3)
+                rows[f"{prefix}record_wall_s"] = report.wall_s
+                rows[f"{prefix}record_simulated_s"] = report.duration_s
     print(f"{'measure':28s} value")
     for key, value in rows.items():
         print(f"{key:28s} {value:8.2f}")

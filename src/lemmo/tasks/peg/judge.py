@@ -15,13 +15,13 @@ from lemmo.sim.outcome import TaskOutcome
 
 
 def outcome(world, scene: Scene) -> TaskOutcome:
-    """Per goal hole, whether its peg is in it and bottomed, and each peg's depth below the board top (m)."""
+    """Per goal hole, whether its peg is in it and bottomed, and how deep its peg's tip is below the board top (m)."""
     seated = world.seated()
     states = world.peg_states()
     return TaskOutcome(
         scene.task,
         {hole: bool(seated[hole]) for hole in scene.goal_order},
-        {"depth_m": {scene.object(h).peg: float(states[scene.object(h).peg]["depth_m"]) for h in scene.goal_order}},
+        {"depth_m": {h: float(states[scene.object(h).peg]["depth_m"]) for h in scene.goal_order}},
     )
 
 
