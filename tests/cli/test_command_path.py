@@ -78,3 +78,10 @@ def test_a_cap_scene_that_needs_several_strokes_runs_the_same_from_the_files(tmp
 def test_a_cable_scene_runs_the_same_from_the_files(tmp_path):
     log = _same_run(tmp_path, "cable", 0, ("--seed", "5", "--clips", "2"))
     assert [s.step for s in log.skills if s.skill == "insert"] == ["(insert cable clip1)", "(insert cable clip2)"]
+
+
+@pytest.mark.slow
+def test_a_peg_board_runs_the_same_from_the_files(tmp_path):
+    log = _same_run(tmp_path, "peg", 0, ("--seed", "1", "--goals", "2"))
+    inserted = {s.context for s in log.skills if s.skill == "insert"}
+    assert inserted == set(load_scene(tmp_path / "scene.yaml").goal_order)

@@ -20,7 +20,7 @@ from lemmo.tasks.peg.scene import (
     random_peg_scene,
 )
 from lemmo.tasks.peg.skills import PegSkillLibrary
-from lemmo.tasks.spec import TaskSimulator, TaskSpec, lazy
+from lemmo.tasks.spec import ConditionRow, TaskSimulator, TaskSpec, lazy
 
 TASK = TaskSpec(
     name="peg",
@@ -45,5 +45,16 @@ TASK = TaskSpec(
         record=lazy("lemmo.tasks.peg.demonstrator:record_peg"),
         outcome=lazy("lemmo.tasks.peg.judge:outcome"),
         reference=lazy("lemmo.tasks.peg.judge:reference"),
+        condition_rows={
+            "insert_tight": ConditionRow(
+                "Search + Insert tight",
+                (("search", ""), ("insert", "tight")),
+                lazy("lemmo.tasks.peg.table1:peg_trial"),
+                seed_stream=0,
+            ),
+            "insert_loose": ConditionRow(
+                "Insert loose", (("insert", "loose"),), lazy("lemmo.tasks.peg.table1:peg_trial"), seed_stream=1
+            ),
+        },
     ),
 )

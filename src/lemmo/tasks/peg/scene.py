@@ -7,6 +7,7 @@ Every hole names the peg that goes into it (`peg`), of its own shape. The board 
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -66,13 +67,16 @@ def check_peg_scene(scene: Scene) -> None:
             raise ValueError(f"'{obj.name}': yaw_deg is {obj.yaw_deg}; the board and the tray stand at yaw 0")
 
 
-def random_peg_scene(seed: int, holes: int | None = None) -> Scene:
-    """A board of `holes` holes (2-5 drawn when None), each tight or loose, round or square at random, in random
-    slots along the board; a peg for each in the tray, in random slots, of random length."""
+def random_peg_scene(seed: int, holes: int | None = None, kinds: Sequence[str] | None = None) -> Scene:
+    """A board of `holes` holes (2-5 drawn when None; as many as `kinds` where given), each tight or loose (or the
+    kind `kinds` gives it), round or square at random, in random slots along the board; a peg for each in the tray,
+    in random slots, of random length."""
     rng = np.random.default_rng(seed)
+    if kinds is not None:
+        holes = len(kinds)
     count = int(rng.integers(HOLE_COUNTS[0], HOLE_COUNTS[1] + 1)) if holes is None else holes
-    if not HOLE_COUNTS[0] <= count <= HOLE_COUNTS[1]:
-        raise ValueError(f"holes: {count}; a board has {HOLE_COUNTS[0]} to {HOLE_COUNTS[1]}")
+    if not 1 <= count <= HOLE_COUNTS[1]:
+        raise ValueError(f"holes: {count}; a board has 1 to {HOLE_COUNTS[1]}")
     slots = HOLE_COUNTS[1]
     ys = np.linspace(-(slots - 1) / 2, (slots - 1) / 2, slots) * HOLE_SPACING_M
     hole_y = sorted(rng.choice(ys, size=count, replace=False))
@@ -83,8 +87,9 @@ def random_peg_scene(seed: int, holes: int | None = None) -> Scene:
     objects: list[dict] = []
     for i, y in enumerate(hole_y):
         shape = str(rng.choice(["round", "square"]))
+        kind = str(rng.choice(["tight", "loose"])) if kinds is None else kinds[i]
         objects.append(
-            {"name": f"hole{i + 1}", "type": "hole", "kind": str(rng.choice(["tight", "loose"])), "shape": shape,
+            {"name": f"hole{i + 1}", "type": "hole", "kind": kind, "shape": shape,
              "peg": f"peg{i + 1}", "position": [x, round(float(y), 4), 0.0]}
         )  # fmt: skip
         objects.append(
