@@ -4,7 +4,9 @@ where the hole is tight, push it home, let go.
 Like a person at the haptic device it sees the scene (it reads the simulated pegs' state, which only `sim/` may):
 it ends the search once the peg has dropped past the rim's chamfer into the hole, and the push once the peg is at the bottom and
 the push feels firm (`FIRM_N`). It acts through the peg library's own skills on a `SimRobot`, so each skill
-becomes one ground-truth `Segment`. Reuses the cable demonstrator's recording (`record_demonstration`).
+becomes one ground-truth `Segment`. It does not vary its motions with the seed, as the cable's and the cap's
+demonstrators do; the seed draws the sensors' noise. Reuses the cable demonstrator's recording
+(`record_demonstration`).
 """
 
 from __future__ import annotations

@@ -4,8 +4,8 @@ Each hole is a static block (`BLOCK_HALF_M` square, `HOLE_DEPTH_M` tall, on the 
 for a square hole, a ring of `ROUND_SEGMENTS` for a round one (a polygon whose inscribed circle is the hole). Each
 wall carries a 45 degree chamfer of `chamfer_m` at the rim, an inclined box whose face runs from the hole's wall
 outwards and up, so that no geom reaches inside the hole's clearance. Pegs are free bodies standing upright in the
-tray. Contacts use the settings measured for a peg in a hole (/work/shared/notes: solref 0.002 s, solimp
-0.95 0.99 0.0005, elliptic cones, impratio 10).
+tray. Contacts use the settings measured for a peg in a hole (solref 0.002 s, solimp 0.95 0.99 0.0005, elliptic
+cones, impratio 10: with them a peg bottoms in a 0.1 mm clearance with 0.011 mm penetration; docs/tasks/peg.md).
 
 Drawn per scene (`PEG_PHYSICS_RANGES`, from the scene's physics seed): the clearance per side of tight and loose
 holes, the chamfer, peg-board friction, the board's compliance (its contacts' time constant) and where each peg
