@@ -77,3 +77,12 @@ def test_the_insert_is_done_only_once_the_peg_is_deep_and_its_condition_holds(on
     lib.set_condition("insert", ForceAbove(5.0), "loose")
     one_robot.profiles["robot"] = [0.5] * 26 + [8.0]  # free travel down the hole's depth, then the bottom
     assert lib.insert("peg2", "hole2").ok
+
+
+def test_a_peg_let_go_is_taken_again_where_it_was_let_go(one_robot, scene):
+    lib = PegSkillLibrary(one_robot, scene)
+    _over(lib, one_robot)
+    released_at = one_robot.perception.ee_pose("robot").position_m.copy()
+    assert lib.release("peg1").ok and lib.grasp("peg1").ok
+    closing = [c for c in one_robot.calls if c.action == "move_to"][-1]
+    assert np.allclose(closing.args["pose"].position_m, released_at)

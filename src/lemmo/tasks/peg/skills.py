@@ -109,12 +109,12 @@ class PegSkillLibrary(ObjectSkillLibrary):
 
     @skill(target="peg", pre=("(not (holding))",), effect=("(grasped ?target)", "(holding)"), params=PegGraspParams)
     def grasp(self, target, p):
-        """Come down on the peg from above and close on it below its top."""
+        """Come down on the peg from above and close on it below its top: in the tray, or where it was let go."""
         peg = self.scene.object(target)
         grip = peg.length_m - p.below_top_m
-        at = np.asarray(peg.position, dtype=float) + grip * _UP
-        self.grasp_at(self.hand("grasp"), target, top_down(at, 0.0), p)
-        self._grip_m[target] = grip
+        at = self._grasp_pose.get(target) or top_down(np.asarray(peg.position, dtype=float) + grip * _UP, 0.0)
+        self.grasp_at(self.hand("grasp"), target, at, p)
+        self._grip_m.setdefault(target, grip)
 
     @skill(
         target="peg",
