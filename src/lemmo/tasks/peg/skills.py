@@ -68,7 +68,7 @@ class InsertParams:
     """The push home: down until the success condition holds, consulted once the peg's tip is `depth_tolerance_m`
     short of the hole's depth (a peg stopped higher resists, but it is not in)."""
 
-    depth_tolerance_m: float = 0.002
+    depth_tolerance_m: float = 0.001  # the evaluation counts a peg within 1 mm of the bottom as inserted
     # a peg pushed on the rim of a tight hole this hard stays there: at 25 N the compliant wrist rolled a peg 1 mm
     # off the rim's edge into the hole (docs/tasks/peg.md)
     force_limit_n: float = 15.0
