@@ -72,7 +72,7 @@ def test_execute_json_on_a_cap_scene_seats_the_cap_stroke_by_stroke(tmp_path):
 
 def test_demo_refuses_an_unknown_task():
     result = runner.invoke(app, ["demo", "--task", "knot"])
-    assert result.exit_code != 0 and "task 'knot' is not registered; registered tasks: cable, cap" in str(
+    assert result.exit_code != 0 and "task 'knot' is not registered; registered tasks: cable, cap, peg" in str(
         result.exception
     )
 

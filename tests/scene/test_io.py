@@ -56,7 +56,7 @@ def test_round_trip_through_yaml(tmp_path):
         ),
         ("yaw_deg: 10}", "yaw_deg: ten}", r"objects\[2\]\.yaw_deg: Input should be a valid number"),
         ("version: 1", "version: 2", r"version: Input should be 1"),
-        ("task: cable ", "task: knot ", r"task: task 'knot' is not registered; registered tasks: cable, cap$"),
+        ("task: cable ", "task: knot ", r"task: task 'knot' is not registered; registered tasks: cable, cap, peg$"),
         ("goal: [clip1, clip2]", "goal: [clip1, clip9]", r"goal\[1\] names 'clip9', which is not an object"),
         ("goal: [clip1, clip2]", "goal: [cable]", r"goal\[0\] names 'cable' of type 'cable'; goals are clips"),
         ("name: clip2", "name: clip1", r"object names must be unique; repeated: \['clip1'\]"),
