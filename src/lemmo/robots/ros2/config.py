@@ -1,0 +1,127 @@
+"""The YAML file of `--robot ros2:CONFIG.yaml`: where rosbridge is, and each arm's topic and action names.
+
+Validated as a pydantic model; a wrong file is a `RobotError` naming the file and each bad field.
+`fr3.yaml` beside this module is the Franka FR3 example (docs/robots.md).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from lemmo.scene.workspace import Box
+from lemmo.utils.jsonio import validation_problems
+from lemmo.utils.yamlio import YamlProblem, load_yaml
+
+FR3_EXAMPLE = Path(__file__).with_name("fr3.yaml")
+
+
+class _Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class Rosbridge(_Strict):
+    """The rosbridge websocket server (`ros2 launch rosbridge_server rosbridge_websocket_launch.xml`)."""
+
+    host: str = "localhost"
+    port: int = Field(9090, gt=0, lt=65536)
+    connect_timeout_s: float = Field(5.0, gt=0)
+
+
+class Reach(_Strict):
+    """What the arm's TCP reaches, a box in the pose frame (metres): a target outside it is `UNREACHABLE`."""
+
+    x_m: tuple[float, float]
+    y_m: tuple[float, float]
+    z_m: tuple[float, float]
+
+    @model_validator(mode="after")
+    def _ordered(self) -> Reach:
+        for axis in ("x_m", "y_m", "z_m"):
+            low, high = getattr(self, axis)
+            if low >= high:
+                raise ValueError(f"{axis}: expected [low, high] with low < high, got [{low}, {high}]")
+        return self
+
+    def box(self) -> Box:
+        return Box(x_m=self.x_m, y_m=self.y_m, z_m=self.z_m)
+
+
+class FrankaGripper(_Strict):
+    """The Franka Hand through franka_gripper's actions: `franka_msgs/action/Move` opens, `Grasp` closes."""
+
+    kind: Literal["franka"]
+    move_action: str
+    grasp_action: str
+    state_topic: str
+    """sensor_msgs/JointState of the fingers; the width is the sum of the finger joints' positions (metres)."""
+    speed_m_s: float = Field(0.05, gt=0)
+    grasp_width_m: float = Field(0.0, ge=0)
+    """The width a grasp closes towards; with `grasp_epsilon_m` it says which widths count as holding something."""
+    grasp_epsilon_inner_m: float = Field(0.005, ge=0)
+    grasp_epsilon_outer_m: float = Field(0.08, ge=0)
+
+
+class GripperCommandGripper(_Strict):
+    """A gripper behind a `control_msgs/action/GripperCommand` action (position in metres, max_effort in newtons)."""
+
+    kind: Literal["gripper_command"]
+    command_action: str
+    state_topic: str
+    """sensor_msgs/JointState of the fingers; the width is the sum of the finger joints' positions (metres)."""
+    closed_position_m: float = Field(0.0, ge=0)
+
+
+class Arm(_Strict):
+    """One arm: the names lemmo's skills use for it (`leader`, `follower`, ...) and its ROS 2 interfaces."""
+
+    name: str = Field(min_length=1)
+    target_pose_topic: str
+    """geometry_msgs/PoseStamped published to the Cartesian impedance controller: the TCP's target."""
+    pose_topic: str
+    """geometry_msgs/PoseStamped the robot publishes: the TCP's measured pose."""
+    wrench_topic: str
+    """geometry_msgs/WrenchStamped the robot publishes: the wrench the environment applies to the hand."""
+    wrench_in: Literal["pose_frame", "tcp"] = "pose_frame"
+    """The frame the wrench is expressed in: the poses' frame, or the TCP's (rotated into the poses' frame here)."""
+    reach: Reach
+    gripper: FrankaGripper | GripperCommandGripper = Field(discriminator="kind")
+
+
+class Ros2Config(_Strict):
+    """The whole file: rosbridge, the frame the poses are in, the link timeout, and the arms."""
+
+    rosbridge: Rosbridge = Rosbridge()
+    frame_id: str = Field(min_length=1)
+    """The `header.frame_id` of the targets sent: lemmo's table frame, which the robot side must know (tf)."""
+    link_timeout_s: float = Field(0.1, gt=0)
+    """No wrench sample for this long during an action means the link dropped: `RobotLinkError`."""
+    filter_samples: int = Field(10, ge=1)
+    """Resistance is the mean of the last this many tared wrench samples (the simulator averages 10)."""
+    arms: list[Arm] = Field(min_length=1)
+
+    @model_validator(mode="after")
+    def _unique_names(self) -> Ros2Config:
+        names = [arm.name for arm in self.arms]
+        if len(set(names)) != len(names):
+            raise ValueError(f"arms: names must be unique, got {names}")
+        return self
+
+
+def load_config(path: str | Path) -> Ros2Config:
+    """Read and validate a ros2 robot's YAML file; RobotError naming the file and each bad field."""
+    from lemmo.robots import RobotError
+
+    path = Path(path)
+    if not path.is_file():
+        raise RobotError(f"{path}: no such file (expected a ros2 robot's YAML, e.g. {FR3_EXAMPLE})")
+    try:
+        data = load_yaml(path)
+    except YamlProblem as err:
+        raise RobotError(f"{path}: {err}") from None
+    try:
+        return Ros2Config.model_validate(data)
+    except ValidationError as err:
+        raise RobotError(f"{path}: not a ros2 robot configuration: {validation_problems(err)}") from None

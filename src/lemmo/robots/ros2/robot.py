@@ -1,0 +1,523 @@
+"""A ROS 2 arm through rosbridge (`roslibpy`): the `RobotController` and `Perception` of `--robot ros2:CONFIG.yaml`.
+
+Each motion streams Cartesian impedance targets (geometry_msgs/PoseStamped) and is clocked by the wrist wrench
+(geometry_msgs/WrenchStamped): on every wrench sample the target advances, the success condition is evaluated and
+the limits are checked, so the condition sees every sample on the robot's own clock (the samples' stamps). The
+gripper goes through its actions (franka_msgs Move/Grasp or control_msgs GripperCommand). No sample for the
+configured link timeout during an action is a `RobotLinkError`, never a hang.
+"""
+
+from __future__ import annotations
+
+import queue
+import threading
+from collections import deque
+from collections.abc import Iterator
+
+import numpy as np
+from scipy.spatial.transform import Rotation, Slerp
+
+from lemmo.errors import LemmoError
+from lemmo.geometry import Pose
+from lemmo.robots.remote.client import RobotLinkError
+from lemmo.robots.ros2.config import Arm, FrankaGripper, Ros2Config
+from lemmo.skills.controller import ActionResult, Condition, MotionStopped, Outcome
+
+POSITION_TOLERANCE_M = 0.002  # a move ends once the measured TCP is this close to its target
+TURN_SPEED_RAD_S = 0.5  # a move turns the hand at most this fast (as the simulator's)
+MIN_OBJECT_WIDTH_M = 0.002  # fingers that close narrower than this hold nothing
+GRIPPER_STATE_WAIT_S = 1.0  # after a gripper action, how long to wait for the finger state that follows it
+GOAL_SUCCEEDED = 4  # action_msgs/GoalStatus.STATUS_SUCCEEDED
+
+
+def _stamp_s(header: dict) -> float:
+    stamp = header.get("stamp", {})
+    return float(stamp.get("sec", 0)) + 1e-9 * float(stamp.get("nanosec", 0))
+
+
+def _pose_from_msg(pose: dict) -> Pose:
+    p, q = pose["position"], pose["orientation"]
+    return Pose(np.array([p["x"], p["y"], p["z"]], dtype=float), np.array([q["w"], q["x"], q["y"], q["z"]]))
+
+
+def _rotation(pose: Pose) -> Rotation:
+    w, x, y, z = pose.quat_wxyz
+    return Rotation.from_quat([x, y, z, w])
+
+
+def _quat_wxyz(rotation: Rotation) -> np.ndarray:
+    x, y, z, w = rotation.as_quat()
+    return np.array([w, x, y, z])
+
+
+class _ArmState:
+    """One arm's topics and what they last said (written by roslibpy's thread, read by the action's)."""
+
+    def __init__(self, ros, config: Arm, filter_samples: int):
+        import roslibpy
+
+        self.config = config
+        self.lock = threading.Lock()
+        self.pose: Pose | None = None
+        self.recent: deque = deque(maxlen=filter_samples)  # (t_s, force (3,), torque (3,)), pose frame
+        self.samples: queue.Queue | None = None  # set while an action of this arm runs
+        self.width_m: float | None = None
+        self.width_count = 0
+        self.grasped = False
+        self.direction = np.array([0.0, 0.0, 1.0])  # of the last action: what resistance opposes
+        self.bias = (np.zeros(3), np.zeros(3))
+        self.target = roslibpy.Topic(ros, config.target_pose_topic, "geometry_msgs/msg/PoseStamped")
+        self.target.advertise()
+        self._subscriptions = [
+            roslibpy.Topic(ros, config.pose_topic, "geometry_msgs/msg/PoseStamped"),
+            roslibpy.Topic(ros, config.wrench_topic, "geometry_msgs/msg/WrenchStamped"),
+            roslibpy.Topic(ros, config.gripper.state_topic, "sensor_msgs/msg/JointState"),
+        ]
+        for topic, callback in zip(self._subscriptions, (self._on_pose, self._on_wrench, self._on_fingers)):
+            topic.subscribe(callback)
+        gripper = config.gripper
+        if isinstance(gripper, FrankaGripper):
+            self.open_action = roslibpy.ActionClient(ros, gripper.move_action, "franka_msgs/action/Move")
+            self.close_action = roslibpy.ActionClient(ros, gripper.grasp_action, "franka_msgs/action/Grasp")
+        else:
+            command = roslibpy.ActionClient(ros, gripper.command_action, "control_msgs/action/GripperCommand")
+            self.open_action = self.close_action = command
+
+    def _on_pose(self, message: dict) -> None:
+        pose = _pose_from_msg(message["pose"])
+        with self.lock:
+            self.pose = pose
+
+    def _on_wrench(self, message: dict) -> None:
+        wrench = message["wrench"]
+        force = np.array([wrench["force"][k] for k in "xyz"], dtype=float)
+        torque = np.array([wrench["torque"][k] for k in "xyz"], dtype=float)
+        with self.lock:
+            if self.config.wrench_in == "tcp" and self.pose is not None:
+                rotation = _rotation(self.pose)
+                force, torque = rotation.apply(force), rotation.apply(torque)
+            sample = (_stamp_s(message["header"]), force, torque)
+            self.recent.append(sample)
+            if self.samples is not None:
+                self.samples.put(sample)
+
+    def _on_fingers(self, message: dict) -> None:
+        with self.lock:
+            self.width_m = float(sum(message.get("position", [])))
+            self.width_count += 1
+
+    def publish_target(self, pose: Pose, frame_id: str) -> None:
+        import roslibpy
+
+        (x, y, z), (qw, qx, qy, qz) = pose.position_m.tolist(), pose.quat_wxyz.tolist()
+        self.target.publish(
+            roslibpy.Message(
+                {
+                    "header": {"frame_id": frame_id},
+                    "pose": {
+                        "position": {"x": x, "y": y, "z": z},
+                        "orientation": {"w": qw, "x": qx, "y": qy, "z": qz},
+                    },
+                }
+            )
+        )
+
+    def close(self) -> None:
+        for topic in self._subscriptions:
+            topic.unsubscribe()
+        self.target.unadvertise()
+
+
+class Ros2Robot:
+    """`RobotController`, `Perception` and `Stoppable` of the arms a `Ros2Config` names (it is its own perception)."""
+
+    def __init__(self, ros, config: Ros2Config, address: str):
+        self.config = config
+        self.address = address
+        self._ros = ros
+        self._arms = {arm.name: _ArmState(ros, arm, config.filter_samples) for arm in config.arms}
+        self._current = config.arms[0].name
+        self._sample: tuple | None = None  # the wrench sample the running action is on
+        self._window: deque = deque(maxlen=config.filter_samples)  # its tared samples
+        self._stop = threading.Event()
+
+    # --- perception ---
+
+    def _arm(self, robot: str | None) -> _ArmState:
+        name = self._current if robot is None else robot
+        if name not in self._arms:
+            raise LemmoError(f"robot '{name}' is not one of {', '.join(self._arms)} ({self.address})")
+        return self._arms[name]
+
+    def time_s(self) -> float:
+        if self._sample is not None:
+            return self._sample[0]
+        stamps = [arm.recent[-1][0] for arm in self._arms.values() if arm.recent]
+        return max(stamps) if stamps else 0.0
+
+    def _tared(self, robot: str | None) -> tuple[np.ndarray, np.ndarray, _ArmState]:
+        arm = self._arm(robot)
+        if self._sample is not None and arm.config.name == self._current:
+            window = list(self._window)
+        else:
+            with arm.lock:
+                window = [(f - arm.bias[0], tau - arm.bias[1]) for _, f, tau in arm.recent]
+        if not window:
+            return np.zeros(3), np.zeros(3), arm
+        return np.mean([f for f, _ in window], axis=0), np.mean([tau for _, tau in window], axis=0), arm
+
+    def resistance_force_n(self, robot: str | None = None) -> float:
+        force, _, arm = self._tared(robot)
+        return float(-(force @ arm.direction))
+
+    def resistance_torque_nm(self, robot: str | None = None) -> float:
+        _, torque, arm = self._tared(robot)
+        return float(-(torque @ arm.direction))
+
+    def is_grasped(self, robot: str | None = None) -> bool:
+        arm = self._arm(robot)
+        return bool(arm.grasped and (arm.width_m or 0.0) > MIN_OBJECT_WIDTH_M)
+
+    def gripper_width_m(self, robot: str | None = None) -> float:
+        width = self._arm(robot).width_m
+        if width is None:
+            raise RobotLinkError(f"rosbridge at {self.address}: no finger state on {self._arm(robot).config.gripper.state_topic} yet")
+        return width
+
+    def ee_pose(self, robot: str | None = None) -> Pose:
+        arm = self._arm(robot)
+        with arm.lock:
+            pose = arm.pose
+        if pose is None:
+            raise RobotLinkError(f"rosbridge at {self.address}: no pose on {arm.config.pose_topic} yet")
+        return pose
+
+    # --- actions ---
+
+    @property
+    def robots(self) -> tuple[str, ...]:
+        return tuple(self._arms)
+
+    @property
+    def perception(self) -> Ros2Robot:
+        return self
+
+    def stop(self) -> None:
+        """End the running action at once, the hand holding where it is (`MotionStopped`)."""
+        self._stop.set()
+
+    def _begin(self, robot: str, direction: np.ndarray) -> tuple[_ArmState, float, Pose]:
+        """Start an action of `robot`: tare the wrench on what it last read, and stream its samples from now."""
+        arm = self._arm(robot)
+        self._stop.clear()
+        self._current = arm.config.name
+        with arm.lock:
+            if not arm.recent or arm.pose is None:
+                raise RobotLinkError(
+                    f"rosbridge at {self.address}: {robot}: no wrench on {arm.config.wrench_topic} or no pose on "
+                    f"{arm.config.pose_topic} yet (is the robot publishing?)"
+                )
+            arm.bias = (np.mean([f for _, f, _ in arm.recent], axis=0), np.mean([t for _, _, t in arm.recent], axis=0))
+            arm.direction = direction
+            arm.samples = queue.Queue()
+            t0, start = arm.recent[-1][0], arm.pose
+        self._window.clear()
+        return arm, t0, start
+
+    def _stream(self, arm: _ArmState, action: str) -> Iterator[float]:
+        """The running action's wrench samples, each made current (its time yielded); an error once none comes."""
+        while True:
+            if self._stop.is_set():
+                self._hold(arm)
+                raise MotionStopped(f"{arm.config.name}: {action} stopped from outside")
+            try:
+                sample = arm.samples.get(timeout=self.config.link_timeout_s)
+            except queue.Empty:
+                self._sample = None
+                raise RobotLinkError(
+                    f"rosbridge at {self.address}: no wrench sample on {arm.config.wrench_topic} for "
+                    f"{self.config.link_timeout_s * 1000:.0f} ms during {action}: the link dropped"
+                ) from None
+            self._sample = sample
+            self._window.append((sample[1] - arm.bias[0], sample[2] - arm.bias[1]))
+            yield sample[0]
+
+    def _end(self, arm: _ArmState, outcome: Outcome, message: str, t0: float, **extra) -> ActionResult:
+        result = ActionResult(
+            outcome=outcome,
+            message=message,
+            duration_s=self.time_s() - t0,
+            resistance_force_n=self.resistance_force_n(),
+            resistance_torque_nm=self.resistance_torque_nm(),
+            extra=extra,
+        )
+        with arm.lock:
+            arm.samples = None
+        self._sample = None
+        return result
+
+    def _hold(self, arm: _ArmState) -> None:
+        with arm.lock:
+            arm.samples = None
+            pose = arm.pose
+        self._sample = None
+        if pose is not None:
+            arm.publish_target(pose, self.config.frame_id)
+
+    def _lost(self, arm: _ArmState) -> bool:
+        return arm.grasped and (arm.width_m or 0.0) <= MIN_OBJECT_WIDTH_M
+
+    def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult:
+        """Stream targets along the straight line to `pose` at `speed_m_s`, the orientation slerped on the way."""
+        reach = self._arm(robot).config.reach.box()
+        if not reach.contains(pose.position_m):
+            return ActionResult(
+                Outcome.UNREACHABLE, f"{robot}: {np.round(pose.position_m, 3).tolist()} is outside {reach.describe()}"
+            )
+        if speed_m_s <= 0:
+            raise ValueError(f"speed_m_s must be > 0, got {speed_m_s}")
+        offset = pose.position_m - self.ee_pose(robot).position_m
+        arm, t0, start = self._begin(robot, offset / max(float(np.linalg.norm(offset)), 1e-9))
+        turn = Slerp([0.0, 1.0], Rotation.concatenate([_rotation(start), _rotation(pose)]))
+        angle = float((_rotation(pose) * _rotation(start).inv()).magnitude())
+        duration = max(float(np.linalg.norm(offset)) / speed_m_s, angle / TURN_SPEED_RAD_S, 1e-3)
+        for t in self._stream(arm, "move_to"):
+            s = min((t - t0) / duration, 1.0)
+            arm.publish_target(
+                Pose(start.position_m + s * offset, _quat_wxyz(turn([s])[0])), self.config.frame_id
+            )
+            if self._lost(arm):
+                return self._end(arm, Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0)
+            error = float(np.linalg.norm(self.ee_pose(robot).position_m - pose.position_m))
+            if s >= 1.0 and error < POSITION_TOLERANCE_M:
+                return self._end(arm, Outcome.SUCCESS, "", t0, offset_m=error)
+            if t - t0 > timeout_s:
+                return self._end(
+                    arm, Outcome.TIMEOUT, f"{robot}: {error * 1000:.1f} mm from the target after {timeout_s} s", t0
+                )
+
+    def push(
+        self,
+        robot: str,
+        direction: np.ndarray,
+        until: Condition,
+        force_limit_n: float,
+        speed_m_s: float = 0.01,
+        max_distance_m: float = 0.05,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
+        """Stream targets along `direction` until `until` holds on a wrench sample, stopping at `force_limit_n`."""
+        d = np.asarray(direction, dtype=float)
+        if np.linalg.norm(d) < 1e-9:
+            raise ValueError(f"direction must be non-zero, got {direction}")
+        arm, t0, start = self._begin(robot, d / np.linalg.norm(d))
+        for t in self._stream(arm, "push"):
+            travelled = min((t - t0) * speed_m_s, max_distance_m)
+            arm.publish_target(Pose(start.position_m + travelled * arm.direction, start.quat_wxyz), self.config.frame_id)
+            if self._lost(arm):
+                return self._end(arm, Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0)
+            if until(self):
+                return self._end(arm, Outcome.SUCCESS, "", t0, distance_m=travelled)
+            force = self.resistance_force_n()
+            if force >= force_limit_n:
+                self._hold(arm)
+                return self._end(
+                    arm,
+                    Outcome.FORCE_LIMIT,
+                    f"{robot}: resistance {force:.1f} N reached the limit {force_limit_n} N",
+                    t0,
+                    distance_m=travelled,
+                )
+            if travelled >= max_distance_m:
+                return self._end(
+                    arm,
+                    Outcome.CONDITION_NEVER_MET,
+                    f"moved {max_distance_m * 1000:.0f} mm without the condition",
+                    t0,
+                    distance_m=travelled,
+                )
+            if t - t0 > timeout_s:
+                return self._end(arm, Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, distance_m=travelled)
+
+    def twist(
+        self,
+        robot: str,
+        axis: np.ndarray,
+        until: Condition,
+        torque_limit_nm: float,
+        speed_rad_s: float = 0.5,
+        max_angle_rad: float = 1.5,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
+        """Stream targets turning the TCP about `axis` until `until` holds on a wrench sample."""
+        a = np.asarray(axis, dtype=float)
+        if np.linalg.norm(a) < 1e-9:
+            raise ValueError(f"axis must be non-zero, got {axis}")
+        arm, t0, start = self._begin(robot, a / np.linalg.norm(a))
+        for t in self._stream(arm, "twist"):
+            angle = min((t - t0) * speed_rad_s, max_angle_rad)
+            turned = Rotation.from_rotvec(arm.direction * angle) * _rotation(start)
+            arm.publish_target(Pose(start.position_m, _quat_wxyz(turned)), self.config.frame_id)
+            if self._lost(arm):
+                return self._end(arm, Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0)
+            if until(self):
+                return self._end(arm, Outcome.SUCCESS, "", t0, angle_rad=angle)
+            torque = self.resistance_torque_nm()
+            if torque >= torque_limit_nm:
+                self._hold(arm)
+                return self._end(
+                    arm,
+                    Outcome.TORQUE_LIMIT,
+                    f"{robot}: resistance torque {torque:.2f} N*m reached the limit {torque_limit_nm} N*m",
+                    t0,
+                    angle_rad=angle,
+                )
+            if angle >= max_angle_rad:
+                return self._end(
+                    arm,
+                    Outcome.CONDITION_NEVER_MET,
+                    f"turned {max_angle_rad:.2f} rad without the condition",
+                    t0,
+                    angle_rad=angle,
+                )
+            if t - t0 > timeout_s:
+                return self._end(arm, Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, angle_rad=angle)
+
+    def _gripper_goal(self, arm: _ArmState, client, goal: dict, what: str, timeout_s: float) -> dict | None:
+        """Send one gripper goal and wait for its result: the result's values, None when `timeout_s` ran out."""
+        import roslibpy
+
+        done = threading.Event()
+        answer: dict = {}
+
+        def finish(result) -> None:
+            answer.update(status=int(result["status"]), values=dict(result["values"]))
+            done.set()
+
+        self._stop.clear()
+        goal_id = client.send_goal(roslibpy.Goal(goal), finish, lambda feedback: None, finish)
+        waited = 0.0
+        while not done.wait(self.config.link_timeout_s):
+            waited += self.config.link_timeout_s
+            if self._stop.is_set():
+                client.cancel_goal(goal_id)
+                raise MotionStopped(f"{arm.config.name}: {what} stopped from outside")
+            if not self._ros.is_connected:
+                raise RobotLinkError(f"rosbridge at {self.address}: the link dropped during {what}")
+            if waited > timeout_s:
+                client.cancel_goal(goal_id)
+                return None
+        seen = arm.width_count
+        for _ in range(int(GRIPPER_STATE_WAIT_S / 0.01)):
+            if arm.width_count > seen:
+                break
+            threading.Event().wait(0.01)
+        return answer
+
+    def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult:
+        """Close the fingers with `force_n`; GRASP_LOST when they close on nothing."""
+        arm = self._arm(robot)
+        gripper = arm.config.gripper
+        t0 = self.time_s()
+        if isinstance(gripper, FrankaGripper):
+            goal = {
+                "width": gripper.grasp_width_m,
+                "epsilon": {"inner": gripper.grasp_epsilon_inner_m, "outer": gripper.grasp_epsilon_outer_m},
+                "speed": gripper.speed_m_s,
+                "force": float(force_n),
+            }
+        else:
+            goal = {"command": {"position": gripper.closed_position_m, "max_effort": float(force_n)}}
+        answer = self._gripper_goal(arm, arm.close_action, goal, "grasp", timeout_s)
+        if answer is None:
+            return ActionResult(Outcome.TIMEOUT, f"{robot}: the grasp did not end in {timeout_s} s")
+        width = arm.width_m or 0.0
+        succeeded = answer["status"] == GOAL_SUCCEEDED and answer["values"].get("success", True)
+        duration = self.time_s() - t0
+        if not succeeded or width <= MIN_OBJECT_WIDTH_M:
+            arm.grasped = False
+            why = answer["values"].get("error") or f"the fingers closed to {width * 1000:.1f} mm: on nothing"
+            return ActionResult(Outcome.GRASP_LOST, f"{robot}: {why}", duration)
+        arm.grasped = True
+        return ActionResult(Outcome.SUCCESS, "", duration, extra={"width_m": width})
+
+    def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult:
+        """Open the fingers to `width_m`."""
+        arm = self._arm(robot)
+        gripper = arm.config.gripper
+        t0 = self.time_s()
+        if isinstance(gripper, FrankaGripper):
+            goal = {"width": float(width_m), "speed": gripper.speed_m_s}
+        else:
+            goal = {"command": {"position": float(width_m), "max_effort": 0.0}}
+        answer = self._gripper_goal(arm, arm.open_action, goal, "release", timeout_s)
+        arm.grasped = False
+        if answer is None:
+            return ActionResult(Outcome.TIMEOUT, f"{robot}: the fingers did not reach {width_m * 1000:.0f} mm in {timeout_s} s")
+        if answer["status"] != GOAL_SUCCEEDED or not answer["values"].get("success", True):
+            return ActionResult(
+                Outcome.TIMEOUT, f"{robot}: opening failed: {answer['values'].get('error', answer['status'])}"
+            )
+        return ActionResult(Outcome.SUCCESS, "", self.time_s() - t0)
+
+    def close(self) -> None:
+        for arm in self._arms.values():
+            arm.close()
+
+
+class Ros2Session:
+    """A session on the arms of a `Ros2Config` through rosbridge: no camera lemmo reads, no world truth."""
+
+    def __init__(self, config: Ros2Config):
+        import roslibpy
+
+        bridge = config.rosbridge
+        address = f"{bridge.host}:{bridge.port}"
+        self._ros = roslibpy.Ros(host=bridge.host, port=bridge.port)
+        try:
+            self._ros.run(timeout=bridge.connect_timeout_s)
+        except Exception as err:  # roslibpy raises its own RosTimeoutError, or the socket's error
+            self._ros.close()
+            raise RobotLinkError(
+                f"rosbridge at {address}: no connection in {bridge.connect_timeout_s} s ({type(err).__name__}): "
+                "is rosbridge_server running there?"
+            ) from None
+        self.robot = Ros2Robot(self._ros, config, address)
+        self._wait_for_state(config, address)
+
+    def _wait_for_state(self, config: Ros2Config, address: str) -> None:
+        """Wait until every arm has said where it is, its wrench and its fingers (within the connect timeout)."""
+        waited, step = 0.0, 0.01
+        while waited < config.rosbridge.connect_timeout_s:
+            missing = [
+                name
+                for name, arm in self.robot._arms.items()
+                if arm.pose is None or not arm.recent or arm.width_m is None
+            ]
+            if not missing:
+                return
+            threading.Event().wait(step)
+            waited += step
+        self.close()
+        raise RobotLinkError(
+            f"rosbridge at {address}: {', '.join(missing)}: no pose, wrench or finger state in "
+            f"{config.rosbridge.connect_timeout_s} s (are the topics in the configuration published?)"
+        )
+
+    def image(self) -> np.ndarray | None:
+        return None
+
+    def outcome(self):
+        return None
+
+    def close(self) -> None:
+        try:
+            self.robot.close()
+        finally:
+            self._ros.close()
+
+    def __enter__(self) -> Ros2Session:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
