@@ -391,7 +391,8 @@ class Ros2Robot:
         answer: dict = {}
 
         def finish(result) -> None:
-            answer.update(status=int(result["status"]), values=dict(result["values"]))
+            status = result["status"]  # roslibpy's GoalStatus
+            answer.update(status=int(getattr(status, "value", status)), values=dict(result["values"]))
             done.set()
 
         self._stop.clear()

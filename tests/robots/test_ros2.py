@@ -1,0 +1,147 @@
+"""The ros2 robot against a loopback rosbridge (tests/support/rosbridge_server.py) in front of a kinematic
+stand-in: moves reach their target, a push stops on its condition from the streamed wrench, the gripper goes
+through its actions, a dropped link is a `RobotLinkError` (exit status 3), never a hang."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+from lemmo.conditions.sandbox import compile_condition
+from lemmo.geometry import Pose
+from lemmo.planning.monitor import ActionTrace, Probe
+from lemmo.robots import RobotError, open_robot
+from lemmo.robots.remote.client import EXIT_LINK_LOST, RobotLinkError
+from lemmo.robots.ros2.config import FR3_EXAMPLE, load_config
+from lemmo.skills.controller import Outcome
+from lemmo.skills.object_skills import top_down
+from lemmo.tasks.cap.scene import random_cap_scene
+
+pytest.importorskip("roslibpy")
+pytest.importorskip("websockets")
+from support.rosbridge_server import LoopbackRosbridge  # noqa: E402
+
+START = top_down(np.array([0.45, 0.0, 0.20]), 0.0)
+SURFACE_Z_M = 0.15  # the stand-in's surface, 5 cm below where the hand starts
+
+
+def _config_file(tmp_path, port: int, **changes) -> str:
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    data["rosbridge"]["port"] = port
+    data["rosbridge"]["connect_timeout_s"] = 3.0
+    data["link_timeout_s"] = 0.5  # the test machine's cores are shared: a 100 ms silence there is the scheduler's
+    data.update(changes)
+    path = tmp_path / "fr3.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+@pytest.fixture
+def bridge():
+    server = LoopbackRosbridge(load_config(FR3_EXAMPLE), {"arm": START}, surface_z_m=SURFACE_Z_M).start()
+    yield server
+    if server._running.is_set():
+        server.drop()
+
+
+@pytest.fixture
+def session(bridge, tmp_path):
+    with open_robot(f"ros2:{_config_file(tmp_path, bridge.port)}", random_cap_scene(0)) as s:
+        yield s
+
+
+def _probe(source: str, perception) -> Probe:
+    return Probe(compile_condition(source, "test"), ActionTrace("push", ("arm",), perception.time_s()))
+
+
+def test_a_move_streams_targets_until_the_measured_pose_reaches_the_target(session):
+    robot = session.robot
+    target = top_down(np.array([0.50, 0.05, 0.22]), 0.3)
+    result = robot.move_to("arm", target, speed_m_s=0.1)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    reached = robot.ee_pose("arm")
+    assert np.linalg.norm(reached.position_m - target.position_m) < 0.002
+    assert abs(abs(float(reached.quat_wxyz @ target.quat_wxyz)) - 1.0) < 1e-6
+    assert result.duration_s >= np.linalg.norm(target.position_m - START.position_m) / 0.1
+
+
+def test_a_target_outside_the_configured_reach_is_unreachable_and_nothing_moves(session):
+    before = session.robot.ee_pose("arm")
+    result = session.robot.move_to("arm", Pose(np.array([2.0, 0.0, 0.2]), START.quat_wxyz))
+    assert result.outcome is Outcome.UNREACHABLE
+    assert np.allclose(session.robot.ee_pose("arm").position_m, before.position_m)
+
+
+def test_a_push_stops_on_the_wrench_sample_where_its_condition_first_holds(session, bridge):
+    robot = session.robot
+    probe = _probe("p.resistance_force_n() > 5.0", robot)
+    result = robot.push("arm", np.array([0.0, 0.0, -1.0]), probe, force_limit_n=30.0, speed_m_s=0.05, max_distance_m=0.1)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    values, forces = probe.trace.value, probe.trace.force_n
+    assert values[-1] and not any(values[:-1])  # nothing evaluated after it held
+    assert forces[-1] > 5.0 and all(f <= 5.0 for f in forces[:-1])
+    t = probe.trace.t_s
+    assert all(b > a for a, b in zip(t, t[1:]))
+    assert (len(t) - 1) / (t[-1] - t[0]) > 400  # every 2 ms sample of the stand-in's 500 Hz stream
+    assert robot.ee_pose("arm").position_m[2] < SURFACE_Z_M  # it pressed into the surface
+
+
+def test_a_push_into_the_surface_stops_at_its_force_limit(session):
+    probe = _probe("p.time_s() < 0.0", session.robot)
+    result = session.robot.push("arm", np.array([0.0, 0.0, -1.0]), probe, force_limit_n=8.0, speed_m_s=0.05, max_distance_m=0.1)
+    assert result.outcome is Outcome.FORCE_LIMIT
+    assert 8.0 <= result.resistance_force_n < 12.0
+
+
+def test_the_gripper_goes_through_the_franka_actions(session, bridge):
+    robot = session.robot
+    assert robot.release("arm", 0.06).ok
+    assert abs(robot.gripper_width_m("arm") - 0.06) < 1e-9
+    bridge.object_width_m = None
+    grasp = robot.grasp("arm", force_n=15.0)
+    assert grasp.outcome is Outcome.GRASP_LOST  # closed on nothing
+    bridge.object_width_m = 0.03
+    robot.release("arm", 0.06)
+    grasp = robot.grasp("arm", force_n=15.0)
+    assert grasp.ok and robot.is_grasped("arm")
+    assert abs(robot.gripper_width_m("arm") - 0.03) < 1e-9
+    names = [name for name, _ in bridge.goals]
+    assert names == ["/fr3_gripper/move", "/fr3_gripper/grasp", "/fr3_gripper/move", "/fr3_gripper/grasp"]
+    assert bridge.goals[-1][1]["force"] == 15.0
+
+
+def test_a_dropped_rosbridge_link_during_a_push_is_a_link_error_not_a_hang(session, bridge):
+    probe = _probe("p.time_s() < 0.0", session.robot)
+    start = time.monotonic()
+    import threading
+
+    threading.Timer(0.2, bridge.drop).start()
+    with pytest.raises(RobotLinkError, match="no wrench sample .* the link dropped") as raised:
+        session.robot.push("arm", np.array([0.0, 0.0, 1.0]), probe, 20.0, speed_m_s=0.001, max_distance_m=0.05)
+    assert raised.value.exit_code == EXIT_LINK_LOST
+    assert time.monotonic() - start < 5.0
+
+
+def test_no_rosbridge_there_is_a_link_error_naming_the_address(tmp_path):
+    from robots.conftest import free_port
+
+    port = free_port()
+    with pytest.raises(RobotLinkError, match=f"127.0.0.1:{port}|localhost:{port}"):
+        open_robot(f"ros2:{_config_file(tmp_path, port)}", random_cap_scene(0))
+
+
+def test_a_wrong_configuration_names_the_file_and_the_field(tmp_path):
+    path = tmp_path / "bad.yaml"
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    del data["arms"][0]["wrench_topic"]
+    data["arms"][0]["gripper"]["kind"] = "suction"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(RobotError) as raised:
+        load_config(path)
+    message = str(raised.value)
+    assert str(path) in message and "arms.0.wrench_topic" in message and "arms.0.gripper" in message
+    with pytest.raises(RobotError, match="ros2:CONFIG.yaml"):
+        open_robot("ros2", random_cap_scene(0))
