@@ -22,7 +22,7 @@ from lemmo.tasks.cap.scene import random_cap_scene
 
 pytest.importorskip("roslibpy")
 pytest.importorskip("websockets")
-from support.rosbridge_server import LoopbackRosbridge  # noqa: E402
+from support.rosbridge_server import STEP_S, LoopbackRosbridge  # noqa: E402
 
 START = top_down(np.array([0.45, 0.0, 0.20]), 0.0)
 SURFACE_Z_M = 0.15  # the stand-in's surface, 5 cm below where the hand starts
@@ -78,20 +78,22 @@ def test_a_target_outside_the_configured_reach_is_unreachable_and_nothing_moves(
 def test_a_push_stops_on_the_wrench_sample_where_its_condition_first_holds(session, bridge):
     robot = session.robot
     probe = _probe("p.resistance_force_n() > 5.0", robot)
-    result = robot.push("arm", np.array([0.0, 0.0, -1.0]), probe, force_limit_n=30.0, speed_m_s=0.05, max_distance_m=0.1)
+    result = robot.push(
+        "arm", np.array([0.0, 0.0, -1.0]), probe, force_limit_n=30.0, speed_m_s=0.05, max_distance_m=0.1
+    )
     assert result.outcome is Outcome.SUCCESS, result.message
     values, forces = probe.trace.value, probe.trace.force_n
     assert values[-1] and not any(values[:-1])  # nothing evaluated after it held
     assert forces[-1] > 5.0 and all(f <= 5.0 for f in forces[:-1])
-    t = probe.trace.t_s
-    assert all(b > a for a, b in zip(t, t[1:]))
-    assert (len(t) - 1) / (t[-1] - t[0]) > 400  # every 2 ms sample of the stand-in's 500 Hz stream
+    assert np.allclose(np.diff(probe.trace.t_s), STEP_S, atol=1e-6)  # every sample of the 500 Hz stream, none skipped
     assert robot.ee_pose("arm").position_m[2] < SURFACE_Z_M  # it pressed into the surface
 
 
 def test_a_push_into_the_surface_stops_at_its_force_limit(session):
     probe = _probe("p.time_s() < 0.0", session.robot)
-    result = session.robot.push("arm", np.array([0.0, 0.0, -1.0]), probe, force_limit_n=8.0, speed_m_s=0.05, max_distance_m=0.1)
+    result = session.robot.push(
+        "arm", np.array([0.0, 0.0, -1.0]), probe, force_limit_n=8.0, speed_m_s=0.05, max_distance_m=0.1
+    )
     assert result.outcome is Outcome.FORCE_LIMIT
     assert 8.0 <= result.resistance_force_n < 12.0
 
@@ -145,3 +147,73 @@ def test_a_wrong_configuration_names_the_file_and_the_field(tmp_path):
     assert str(path) in message and "arms.0.wrench_topic" in message and "arms.0.gripper" in message
     with pytest.raises(RobotError, match="ros2:CONFIG.yaml"):
         open_robot("ros2", random_cap_scene(0))
+
+
+def test_lemmo_robot_check_passes_the_ros2_robot_on_the_loopback_rosbridge(bridge, tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    from lemmo.cli.main import app
+    from lemmo.scene import default_scene_path
+
+    config = _config_file(tmp_path, bridge.port)
+    result = CliRunner().invoke(
+        app, ["robot", "check", f"ros2:{config}", "--scene", str(default_scene_path("cap")), "--json"]
+    )
+    report = json.loads(result.output)
+    assert result.exit_code == 0, [c for c in report["checks"] if not c["passed"]]
+    assert len(report["checks"]) == 12  # every check but push_together, which one arm does not offer
+
+
+def test_served_behind_lemmo_robot_serve_the_condition_runs_beside_the_robot(bridge, tmp_path):
+    pytest.importorskip("zmq")
+    import threading
+
+    from lemmo.robots import get_robot
+    from lemmo.robots.remote import serve
+    from robots.conftest import free_port
+
+    port = free_port()
+    server = serve(get_robot("ros2"), _config_file(tmp_path, bridge.port), port, "127.0.0.1", link_timeout_s=2.0)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        with open_robot(f"remote:127.0.0.1:{port}", random_cap_scene(0)) as remote:
+            robot = remote.robot
+            assert robot.robots == ("arm",)
+            probe = _probe("p.resistance_force_n() > 5.0", robot)
+            result = robot.push("arm", np.array([0.0, 0.0, -1.0]), probe, 30.0, speed_m_s=0.05, max_distance_m=0.1)
+            assert result.outcome is Outcome.SUCCESS, result.message
+            assert probe.trace.value[-1] and not any(probe.trace.value[:-1])
+            assert len(probe.trace.t_s) > 20  # the samples came back from the robot's side
+            assert remote.outcome() is None
+    finally:
+        server.shutdown()
+        thread.join(timeout=10)
+
+
+def test_the_gripper_goes_through_a_control_msgs_gripper_command_action(tmp_path):
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    data["arms"][0]["gripper"] = {
+        "kind": "gripper_command",
+        "command_action": "/gripper_controller/gripper_cmd",
+        "state_topic": "/gripper/joint_states",
+    }
+    source = tmp_path / "command.yaml"
+    source.write_text(yaml.safe_dump(data))
+    server = LoopbackRosbridge(load_config(source), {"arm": START}, object_width_m=0.025).start()
+    try:
+        data["rosbridge"]["port"] = server.port
+        source.write_text(yaml.safe_dump(data))
+        with open_robot(f"ros2:{source}", random_cap_scene(0)) as session:
+            robot = session.robot
+            assert robot.release("arm", 0.05).ok and abs(robot.gripper_width_m("arm") - 0.05) < 1e-9
+            grasp = robot.grasp("arm", force_n=12.0)
+            assert grasp.ok and robot.is_grasped("arm"), grasp.message
+        assert [goal for _, goal in server.goals] == [
+            {"command": {"position": 0.05, "max_effort": 0.0}},
+            {"command": {"position": 0.0, "max_effort": 12.0}},
+        ]
+    finally:
+        server.drop()

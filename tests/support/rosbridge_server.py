@@ -185,9 +185,29 @@ class LoopbackRosbridge:
             else:
                 values = None
         if values is None:
-            self._send(ws, {"op": "action_result", "id": message["id"], "action": name, "values": {}, "status": 6, "result": False})
+            self._send(
+                ws,
+                {
+                    "op": "action_result",
+                    "id": message["id"],
+                    "action": name,
+                    "values": {},
+                    "status": 6,
+                    "result": False,
+                },
+            )
         else:
-            self._send(ws, {"op": "action_result", "id": message["id"], "action": name, "values": values, "status": 4, "result": True})
+            self._send(
+                ws,
+                {
+                    "op": "action_result",
+                    "id": message["id"],
+                    "action": name,
+                    "values": values,
+                    "status": 4,
+                    "result": True,
+                },
+            )
 
 
 def _xyz(v: np.ndarray) -> dict:

@@ -181,7 +181,9 @@ class Ros2Robot:
     def gripper_width_m(self, robot: str | None = None) -> float:
         width = self._arm(robot).width_m
         if width is None:
-            raise RobotLinkError(f"rosbridge at {self.address}: no finger state on {self._arm(robot).config.gripper.state_topic} yet")
+            raise RobotLinkError(
+                f"rosbridge at {self.address}: no finger state on {self._arm(robot).config.gripper.state_topic} yet"
+            )
         return width
 
     def ee_pose(self, robot: str | None = None) -> Pose:
@@ -283,9 +285,7 @@ class Ros2Robot:
         duration = max(float(np.linalg.norm(offset)) / speed_m_s, angle / TURN_SPEED_RAD_S, 1e-3)
         for t in self._stream(arm, "move_to"):
             s = min((t - t0) / duration, 1.0)
-            arm.publish_target(
-                Pose(start.position_m + s * offset, _quat_wxyz(turn([s])[0])), self.config.frame_id
-            )
+            arm.publish_target(Pose(start.position_m + s * offset, _quat_wxyz(turn([s])[0])), self.config.frame_id)
             if self._lost(arm):
                 return self._end(arm, Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0)
             error = float(np.linalg.norm(self.ee_pose(robot).position_m - pose.position_m))
@@ -313,7 +313,9 @@ class Ros2Robot:
         arm, t0, start = self._begin(robot, d / np.linalg.norm(d))
         for t in self._stream(arm, "push"):
             travelled = min((t - t0) * speed_m_s, max_distance_m)
-            arm.publish_target(Pose(start.position_m + travelled * arm.direction, start.quat_wxyz), self.config.frame_id)
+            arm.publish_target(
+                Pose(start.position_m + travelled * arm.direction, start.quat_wxyz), self.config.frame_id
+            )
             if self._lost(arm):
                 return self._end(arm, Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0)
             if until(self):
@@ -454,7 +456,9 @@ class Ros2Robot:
         answer = self._gripper_goal(arm, arm.open_action, goal, "release", timeout_s)
         arm.grasped = False
         if answer is None:
-            return ActionResult(Outcome.TIMEOUT, f"{robot}: the fingers did not reach {width_m * 1000:.0f} mm in {timeout_s} s")
+            return ActionResult(
+                Outcome.TIMEOUT, f"{robot}: the fingers did not reach {width_m * 1000:.0f} mm in {timeout_s} s"
+            )
         if answer["status"] != GOAL_SUCCEEDED or not answer["values"].get("success", True):
             return ActionResult(
                 Outcome.TIMEOUT, f"{robot}: opening failed: {answer['values'].get('error', answer['status'])}"
