@@ -46,7 +46,7 @@ def test_robot_options_follow_the_first_colon():
 
 
 def test_bad_robot_names_and_options_are_named():
-    with pytest.raises(RobotError, match="robot 'arm' is not registered; registered robots: remote, sim"):
+    with pytest.raises(RobotError, match="robot 'arm' is not registered; registered robots: remote, ros2, sim"):
         parse_robot("arm")
     with pytest.raises(RobotError, match="robot 'sim' takes no options, got 'fast'"):
         parse_robot("sim:fast")
@@ -85,4 +85,4 @@ def test_lemmo_execute_names_an_unknown_robot(tmp_path):
     args = ["execute", str(tmp_path / "plan.json"), "--scene", str(tmp_path / "scene.yaml"), "--robot", "arm:fast"]
     result = CliRunner().invoke(app, args)
     assert isinstance(result.exception, RobotError)
-    assert "robot 'arm' is not registered; registered robots: remote, sim" in str(result.exception)
+    assert "robot 'arm' is not registered; registered robots: remote, ros2, sim" in str(result.exception)

@@ -64,7 +64,7 @@ def test_a_move_streams_targets_until_the_measured_pose_reaches_the_target(sessi
     assert result.outcome is Outcome.SUCCESS, result.message
     reached = robot.ee_pose("arm")
     assert np.linalg.norm(reached.position_m - target.position_m) < 0.002
-    assert abs(abs(float(reached.quat_wxyz @ target.quat_wxyz)) - 1.0) < 1e-6
+    assert 2 * np.arccos(min(1.0, abs(float(reached.quat_wxyz @ target.quat_wxyz)))) < 0.01  # rad
     assert result.duration_s >= np.linalg.norm(target.position_m - START.position_m) / 0.1
 
 

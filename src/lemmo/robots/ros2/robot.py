@@ -24,6 +24,7 @@ from lemmo.robots.ros2.config import Arm, FrankaGripper, Ros2Config
 from lemmo.skills.controller import ActionResult, Condition, MotionStopped, Outcome
 
 POSITION_TOLERANCE_M = 0.002  # a move ends once the measured TCP is this close to its target
+ANGLE_TOLERANCE_RAD = 0.01  # ... and turned this close to its orientation
 TURN_SPEED_RAD_S = 0.5  # a move turns the hand at most this fast (as the simulator's)
 MIN_OBJECT_WIDTH_M = 0.002  # fingers that close narrower than this hold nothing
 GRIPPER_STATE_WAIT_S = 1.0  # after a gripper action, how long to wait for the finger state that follows it
@@ -236,6 +237,8 @@ class Ros2Robot:
                 sample = arm.samples.get(timeout=self.config.link_timeout_s)
             except queue.Empty:
                 self._sample = None
+                with arm.lock:
+                    arm.samples = None
                 raise RobotLinkError(
                     f"rosbridge at {self.address}: no wrench sample on {arm.config.wrench_topic} for "
                     f"{self.config.link_timeout_s * 1000:.0f} ms during {action}: the link dropped"
@@ -288,8 +291,10 @@ class Ros2Robot:
             arm.publish_target(Pose(start.position_m + s * offset, _quat_wxyz(turn([s])[0])), self.config.frame_id)
             if self._lost(arm):
                 return self._end(arm, Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0)
-            error = float(np.linalg.norm(self.ee_pose(robot).position_m - pose.position_m))
-            if s >= 1.0 and error < POSITION_TOLERANCE_M:
+            measured = self.ee_pose(robot)
+            error = float(np.linalg.norm(measured.position_m - pose.position_m))
+            turn_left = float((_rotation(pose) * _rotation(measured).inv()).magnitude())
+            if s >= 1.0 and error < POSITION_TOLERANCE_M and turn_left < ANGLE_TOLERANCE_RAD:
                 return self._end(arm, Outcome.SUCCESS, "", t0, offset_m=error)
             if t - t0 > timeout_s:
                 return self._end(
