@@ -98,6 +98,40 @@ def test_a_push_into_the_surface_stops_at_its_force_limit(session):
     assert 8.0 <= result.resistance_force_n < 12.0
 
 
+def test_a_twist_stops_on_its_torque_condition_and_at_its_torque_limit(tmp_path):
+    server = LoopbackRosbridge(load_config(FR3_EXAMPLE), {"arm": START}, torsion_nm_rad=2.0).start()
+    try:
+        with open_robot(f"ros2:{_config_file(tmp_path, server.port)}", random_cap_scene(0)) as session:
+            robot = session.robot
+            probe = _probe("p.resistance_torque_nm() > 0.2", robot)
+            result = robot.twist("arm", np.array([0.0, 0.0, 1.0]), probe, torque_limit_nm=5.0, speed_rad_s=0.5)
+            assert result.outcome is Outcome.SUCCESS, result.message
+            torques = probe.trace.torque_nm
+            assert torques[-1] > 0.2 and all(t <= 0.2 for t in torques[:-1])
+            assert 0.1 <= result.extra["angle_rad"] < 0.2  # 0.2 N*m of a 2 N*m/rad spring, the filter's lag past it
+            never = _probe("p.time_s() < 0.0", robot)
+            result = robot.twist("arm", np.array([0.0, 0.0, 1.0]), never, torque_limit_nm=0.5, speed_rad_s=0.5)
+            assert result.outcome is Outcome.TORQUE_LIMIT, result.message
+    finally:
+        server.drop()
+
+
+def test_stop_ends_a_running_push_with_the_hand_holding_where_it_is(session, bridge):
+    import threading
+
+    from lemmo.skills.controller import MotionStopped
+
+    robot = session.robot
+    probe = _probe("p.time_s() < 0.0", robot)
+    threading.Timer(0.3, robot.stop).start()
+    with pytest.raises(MotionStopped):
+        robot.push("arm", np.array([0.0, 0.0, 1.0]), probe, 20.0, speed_m_s=0.01, max_distance_m=0.05)
+    time.sleep(0.1)
+    held = bridge.arms["arm"].target.position_m
+    assert abs(held[2] - START.position_m[2]) < 0.01  # stopped well before the 5 cm it was sent
+    assert np.linalg.norm(held - robot.ee_pose("arm").position_m) < 0.001
+
+
 def test_the_gripper_goes_through_the_franka_actions(session, bridge):
     robot = session.robot
     assert robot.release("arm", 0.06).ok

@@ -3,7 +3,8 @@ stand-in of the arms a ros2 configuration names.
 
 Each arm's TCP follows the last PoseStamped target first-order (an impedance controller's settling, a fifth of the
 way per 2 ms step); the environment is a flat surface at `surface_z_m` pushing the hand up with `stiffness_n_m`
-per metre it is pressed below it (the wrench the environment applies to the hand, in the poses' frame). The
+per metre it is pressed below it, and a torsion spring turning the hand back to its start orientation with
+`torsion_nm_rad` per radian (the wrench the environment applies to the hand, in the poses' frame). The
 fingers answer franka_msgs Move/Grasp or control_msgs GripperCommand goals, closing on an object of
 `object_width_m` (None: on nothing). Its clock steps 2 ms per tick, and every tick publishes each arm's pose and
 wrench stamped with it (500 Hz of robot time); the fingers' JointState every 10 ticks.
@@ -16,6 +17,7 @@ import threading
 import time
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 from websockets.exceptions import ConnectionClosed
 from websockets.sync.server import serve
 
@@ -46,11 +48,14 @@ class LoopbackRosbridge:
         surface_z_m: float = 0.0,
         stiffness_n_m: float = 2000.0,
         object_width_m: float | None = None,
+        torsion_nm_rad: float = 0.0,
     ):
         self.arms = {arm.name: _StandInArm(arm, start_poses[arm.name]) for arm in config.arms}
         self.surface_z_m = surface_z_m
         self.stiffness_n_m = stiffness_n_m
         self.object_width_m = object_width_m
+        self.torsion_nm_rad = torsion_nm_rad
+        self._start_rotations = {name: _rotation(pose) for name, pose in start_poses.items()}
         self.t_s = 0.0
         self.goals: list[tuple[str, dict]] = []  # (action name, goal args) as received
         self._subscribers: dict[str, set] = {}
@@ -86,9 +91,11 @@ class LoopbackRosbridge:
 
     # --- the kinematic stand-in ---
 
-    def wrench(self, arm: _StandInArm) -> np.ndarray:
+    def wrench(self, arm: _StandInArm) -> tuple[np.ndarray, np.ndarray]:
+        """(force, torque) the environment applies to the hand."""
         pressed_m = max(0.0, self.surface_z_m - float(arm.pose.position_m[2]))
-        return np.array([0.0, 0.0, self.stiffness_n_m * pressed_m])
+        turned = (_rotation(arm.pose) * self._start_rotations[arm.config.name].inv()).as_rotvec()
+        return np.array([0.0, 0.0, self.stiffness_n_m * pressed_m]), -self.torsion_nm_rad * turned
 
     def _tick_forever(self) -> None:
         tick = 0
@@ -100,10 +107,10 @@ class LoopbackRosbridge:
                     arm.pose = Pose(position, arm.target.quat_wxyz)
                     header = self._header()
                     self._publish(arm.config.pose_topic, {"header": header, "pose": _pose_msg(arm.pose)})
-                    force = self.wrench(arm)
+                    force, torque = self.wrench(arm)
                     self._publish(
                         arm.config.wrench_topic,
-                        {"header": header, "wrench": {"force": _xyz(force), "torque": _xyz(np.zeros(3))}},
+                        {"header": header, "wrench": {"force": _xyz(force), "torque": _xyz(torque)}},
                     )
                     if tick % STATE_EVERY == 0:
                         self._publish_fingers(arm)
@@ -217,3 +224,8 @@ def _xyz(v: np.ndarray) -> dict:
 def _pose_msg(pose: Pose) -> dict:
     w, x, y, z = pose.quat_wxyz.tolist()
     return {"position": _xyz(pose.position_m), "orientation": {"w": w, "x": x, "y": y, "z": z}}
+
+
+def _rotation(pose: Pose) -> Rotation:
+    w, x, y, z = pose.quat_wxyz
+    return Rotation.from_quat([x, y, z, w])
