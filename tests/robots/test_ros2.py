@@ -197,7 +197,7 @@ def test_lemmo_robot_check_passes_the_ros2_robot_on_the_loopback_rosbridge(bridg
     )
     report = json.loads(result.output)
     assert result.exit_code == 0, [c for c in report["checks"] if not c["passed"]]
-    assert len(report["checks"]) == 12  # every check but push_together, which one arm does not offer
+    assert len(report["checks"]) == 13 and report["checks"][-1]["name"] == "push_together"
 
 
 def test_served_behind_lemmo_robot_serve_the_condition_runs_beside_the_robot(bridge, tmp_path):
@@ -249,5 +249,50 @@ def test_the_gripper_goes_through_a_control_msgs_gripper_command_action(tmp_path
             {"command": {"position": 0.05, "max_effort": 0.0}},
             {"command": {"position": 0.0, "max_effort": 12.0}},
         ]
+    finally:
+        server.drop()
+
+
+def _two_arms(tmp_path, port: int = 9090) -> str:
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    arm = data["arms"][0]
+    data["arms"] = []
+    for name in ("follower", "leader"):
+        renamed = {
+            k: v.replace("/", f"/{name}/", 1) if isinstance(v, str) and v.startswith("/") else v for k, v in arm.items()
+        }
+        gripper = {
+            k: v.replace("/", f"/{name}/", 1) if isinstance(v, str) and v.startswith("/") else v
+            for k, v in arm["gripper"].items()
+        }
+        data["arms"].append({**renamed, "name": name, "gripper": gripper})
+    data["rosbridge"]["port"] = port
+    data["link_timeout_s"] = 0.5
+    path = tmp_path / "two.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def test_two_arms_push_together_clocked_by_the_first_and_limited_for_each(tmp_path):
+    leader_start = top_down(np.array([0.45, 0.20, 0.20]), 0.0)
+    config = load_config(_two_arms(tmp_path))
+    server = LoopbackRosbridge(config, {"follower": START, "leader": leader_start}, surface_z_m=SURFACE_Z_M).start()
+    try:
+        with open_robot(f"ros2:{_two_arms(tmp_path, server.port)}", random_cap_scene(0)) as session:
+            robot = session.robot
+            assert robot.robots == ("follower", "leader")
+            probe = _probe("p.resistance_force_n() > 5.0", robot)
+            down = np.array([0.0, 0.0, -1.0])
+            result = robot.push_together(("follower", "leader"), down, probe, 30.0, speed_m_s=0.05, max_distance_m=0.1)
+            assert result.outcome is Outcome.SUCCESS, result.message
+            follower, leader = (robot.ee_pose(r).position_m for r in ("follower", "leader"))
+            assert abs((START.position_m[2] - follower[2]) - (leader_start.position_m[2] - leader[2])) < 0.002
+            assert robot.resistance_force_n("leader") > 3.0  # pressed into the surface beside the follower
+            assert robot.move_to("follower", Pose(START.position_m + [0.0, 0.0, 0.05], START.quat_wxyz)).ok
+            assert robot.move_to("leader", leader_start).ok
+            server.surface_z_m = 0.19  # 1 cm below the leader, 6 cm below the follower: only the leader meets it
+            never = _probe("p.time_s() < 0.0", robot)
+            result = robot.push_together(("follower", "leader"), down, never, 8.0, speed_m_s=0.05, max_distance_m=0.1)
+            assert result.outcome is Outcome.FORCE_LIMIT and result.message.startswith("leader:"), result.message
     finally:
         server.drop()

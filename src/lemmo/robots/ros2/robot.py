@@ -209,8 +209,9 @@ class Ros2Robot:
         """End the running action at once, the hand holding where it is (`MotionStopped`)."""
         self._stop.set()
 
-    def _begin(self, robot: str, direction: np.ndarray) -> tuple[_ArmState, float, Pose]:
-        """Start an action of `robot`: tare the wrench on what it last read, and stream its samples from now."""
+    def _begin(self, robot: str, direction: np.ndarray, stream: bool = True) -> tuple[_ArmState, float, Pose]:
+        """Start an action of `robot`: tare the wrench on what it last read, and (`stream`) queue its samples from
+        now on: the action is clocked by them."""
         arm = self._arm(robot)
         self._stop.clear()
         self._current = arm.config.name
@@ -222,16 +223,18 @@ class Ros2Robot:
                 )
             arm.bias = (np.mean([f for _, f, _ in arm.recent], axis=0), np.mean([t for _, _, t in arm.recent], axis=0))
             arm.direction = direction
-            arm.samples = queue.Queue()
+            arm.samples = queue.Queue() if stream else None
             t0, start = arm.recent[-1][0], arm.pose
         self._window.clear()
         return arm, t0, start
 
-    def _stream(self, arm: _ArmState, action: str) -> Iterator[float]:
-        """The running action's wrench samples, each made current (its time yielded); an error once none comes."""
+    def _stream(self, arm: _ArmState, action: str, moving: list[_ArmState] | None = None) -> Iterator[float]:
+        """The running action's wrench samples, each made current (its time yielded); an error once none comes.
+        `stop()` holds every arm in `moving` (default: `arm`) where it is."""
         while True:
             if self._stop.is_set():
-                self._hold(arm)
+                for each in moving or [arm]:
+                    self._hold(each)
                 raise MotionStopped(f"{arm.config.name}: {action} stopped from outside")
             try:
                 sample = arm.samples.get(timeout=self.config.link_timeout_s)
@@ -312,29 +315,50 @@ class Ros2Robot:
         timeout_s: float = 10.0,
     ) -> ActionResult:
         """Stream targets along `direction` until `until` holds on a wrench sample, stopping at `force_limit_n`."""
-        d = np.asarray(direction, dtype=float)
-        if np.linalg.norm(d) < 1e-9:
+        return self.push_together((robot,), direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s)
+
+    def push_together(
+        self,
+        robots: tuple[str, ...],
+        direction: np.ndarray,
+        until: Condition,
+        force_limit_n: float,
+        speed_m_s: float = 0.01,
+        max_distance_m: float = 0.05,
+        timeout_s: float = 10.0,
+    ) -> ActionResult:
+        """`push` with several arms at once, clocked by the first one's wrench (the condition's current robot);
+        `direction` is one unit vector for all or one per robot, (len(robots), 3); the force limit holds for each."""
+        directions = np.broadcast_to(np.asarray(direction, dtype=float), (len(robots), 3)).copy()
+        norms = np.linalg.norm(directions, axis=1)
+        if (norms < 1e-9).any():
             raise ValueError(f"direction must be non-zero, got {direction}")
-        arm, t0, start = self._begin(robot, d / np.linalg.norm(d))
-        for t in self._stream(arm, "push"):
+        directions /= norms[:, None]
+        others = [self._begin(r, d, stream=False) for r, d in zip(robots[1:], directions[1:])]
+        arm, t0, start = self._begin(robots[0], directions[0])
+        moving = [(arm, start), *((a, s) for a, _, s in others)]
+        for t in self._stream(arm, "push", [a for a, _ in moving]):
             travelled = min((t - t0) * speed_m_s, max_distance_m)
-            arm.publish_target(
-                Pose(start.position_m + travelled * arm.direction, start.quat_wxyz), self.config.frame_id
-            )
-            if self._lost(arm):
-                return self._end(arm, Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0)
+            for each, begun in moving:
+                each.publish_target(
+                    Pose(begun.position_m + travelled * each.direction, begun.quat_wxyz), self.config.frame_id
+                )
+            if (lost := next((a for a, _ in moving if self._lost(a)), None)) is not None:
+                return self._end(arm, Outcome.GRASP_LOST, f"{lost.config.name}: the object slipped out of the hand", t0)
             if until(self):
                 return self._end(arm, Outcome.SUCCESS, "", t0, distance_m=travelled)
-            force = self.resistance_force_n()
-            if force >= force_limit_n:
-                self._hold(arm)
-                return self._end(
-                    arm,
-                    Outcome.FORCE_LIMIT,
-                    f"{robot}: resistance {force:.1f} N reached the limit {force_limit_n} N",
-                    t0,
-                    distance_m=travelled,
-                )
+            for name in robots:
+                force = self.resistance_force_n(name)
+                if force >= force_limit_n:
+                    for each, _ in moving:
+                        self._hold(each)
+                    return self._end(
+                        arm,
+                        Outcome.FORCE_LIMIT,
+                        f"{name}: resistance {force:.1f} N reached the limit {force_limit_n} N",
+                        t0,
+                        distance_m=travelled,
+                    )
             if travelled >= max_distance_m:
                 return self._end(
                     arm,
