@@ -28,12 +28,11 @@ START = top_down(np.array([0.45, 0.0, 0.20]), 0.0)
 SURFACE_Z_M = 0.15  # the stand-in's surface, 5 cm below where the hand starts
 
 
-def _config_file(tmp_path, port: int, **changes) -> str:
+def _config_file(tmp_path, port: int, connect_timeout_s: float = 3.0) -> str:
     data = yaml.safe_load(FR3_EXAMPLE.read_text())
     data["rosbridge"]["port"] = port
-    data["rosbridge"]["connect_timeout_s"] = 3.0
+    data["rosbridge"]["connect_timeout_s"] = connect_timeout_s
     data["link_timeout_s"] = 0.5  # the test machine's cores are shared: a 100 ms silence there is the scheduler's
-    data.update(changes)
     path = tmp_path / "fr3.yaml"
     path.write_text(yaml.safe_dump(data))
     return str(path)
@@ -161,12 +160,22 @@ def test_a_dropped_rosbridge_link_during_a_push_is_a_link_error_not_a_hang(sessi
     assert time.monotonic() - start < 5.0
 
 
+def test_after_the_link_drops_perception_is_a_link_error_not_the_last_message(session, bridge):
+    assert session.robot.ee_pose("arm") is not None
+    bridge.drop()
+    deadline = time.monotonic() + 2.0
+    with pytest.raises(RobotLinkError, match="the link dropped"):
+        while time.monotonic() < deadline:
+            session.robot.ee_pose("arm")
+            time.sleep(0.01)
+
+
 def test_no_rosbridge_there_is_a_link_error_naming_the_address(tmp_path):
     from robots.conftest import free_port
 
     port = free_port()
     with pytest.raises(RobotLinkError, match=f"127.0.0.1:{port}|localhost:{port}"):
-        open_robot(f"ros2:{_config_file(tmp_path, port)}", random_cap_scene(0))
+        open_robot(f"ros2:{_config_file(tmp_path, port, connect_timeout_s=1.0)}", random_cap_scene(0))
 
 
 def test_a_wrong_configuration_names_the_file_and_the_field(tmp_path):

@@ -145,6 +145,10 @@ class Ros2Robot:
     # --- perception ---
 
     def _arm(self, robot: str | None) -> _ArmState:
+        """The arm `robot` names (None: the acting one); RobotLinkError once the rosbridge connection is gone, so
+        that no perception call answers from a dropped link's last message."""
+        if not self._ros.is_connected:
+            raise RobotLinkError(f"rosbridge at {self.address}: the link dropped")
         name = self._current if robot is None else robot
         if name not in self._arms:
             raise LemmoError(f"robot '{name}' is not one of {', '.join(self._arms)} ({self.address})")
