@@ -23,3 +23,10 @@ def test_the_conformance_tolerances_are_the_codes():
     assert f"at least {conformance.MIN_CONDITION_RATE_HZ:.0f} Hz" in DOC
     assert f"under {conformance.FREE_RESISTANCE_N:.0f} N in a" in DOC
     assert f"*(checked: {conformance.POSITION_TOLERANCE_M * 1000:.0f} mm)*" in DOC
+
+
+def test_the_ros2_robots_tolerances_are_the_codes():
+    from lemmo.robots.ros2 import robot
+
+    assert f"within {robot.POSITION_TOLERANCE_M * 1000:.0f} mm and {robot.ANGLE_TOLERANCE_RAD} rad of the target" in DOC
+    assert f"narrower than {robot.MIN_OBJECT_WIDTH_M * 1000:.0f} mm closed on nothing" in DOC

@@ -148,6 +148,17 @@ def test_the_gripper_goes_through_the_franka_actions(session, bridge):
     assert bridge.goals[-1][1]["force"] == 15.0
 
 
+def test_a_held_object_slipping_out_during_a_push_is_grasp_lost(session, bridge):
+    robot = session.robot
+    bridge.object_width_m = 0.03
+    assert robot.grasp("arm", force_n=15.0).ok
+    bridge.arms["arm"].width_m = 0.0  # the fingers close on the object's place: it slipped out
+    probe = _probe("p.time_s() < 0.0", robot)
+    result = robot.push("arm", np.array([0.0, 0.0, 1.0]), probe, 20.0, speed_m_s=0.01, max_distance_m=0.05)
+    assert result.outcome is Outcome.GRASP_LOST, result.message
+    assert not robot.is_grasped("arm")
+
+
 def test_a_dropped_rosbridge_link_during_a_push_is_a_link_error_not_a_hang(session, bridge):
     probe = _probe("p.time_s() < 0.0", session.robot)
     start = time.monotonic()
@@ -215,6 +226,7 @@ def test_served_behind_lemmo_robot_serve_the_condition_runs_beside_the_robot(bri
 
     from lemmo.robots import get_robot
     from lemmo.robots.remote import serve
+    from lemmo.robots.remote.client import RemoteRobotError
     from robots.conftest import free_port
 
     port = free_port()
@@ -231,6 +243,9 @@ def test_served_behind_lemmo_robot_serve_the_condition_runs_beside_the_robot(bri
             assert probe.trace.value[-1] and not any(probe.trace.value[:-1])
             assert len(probe.trace.t_s) > 20  # the samples came back from the robot's side
             assert remote.outcome() is None
+            bridge.drop()
+            with pytest.raises(RemoteRobotError, match="push: RobotLinkError: rosbridge at .* the link dropped"):
+                robot.push("arm", np.array([0.0, 0.0, 1.0]), _probe("p.time_s() < 0.0", robot), 30.0)
     finally:
         server.shutdown()
         thread.join(timeout=10)
