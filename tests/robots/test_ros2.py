@@ -9,6 +9,7 @@ import time
 import numpy as np
 import pytest
 import yaml
+from scipy.spatial.transform import Rotation
 
 from lemmo.conditions.sandbox import compile_condition
 from lemmo.geometry import Pose
@@ -320,3 +321,31 @@ def test_two_arms_push_together_clocked_by_the_first_and_limited_for_each(tmp_pa
             assert result.outcome is Outcome.FORCE_LIMIT and result.message.startswith("leader:"), result.message
     finally:
         server.drop()
+
+
+def test_a_wrench_published_in_the_tcp_frame_is_rotated_into_the_poses_frame(tmp_path):
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    data["arms"][0]["wrench_in"] = "tcp"
+    source = tmp_path / "tcp.yaml"
+    source.write_text(yaml.safe_dump(data))
+    tilted = Pose(START.position_m, (_rotation_of(START) * Rotation.from_euler("x", 0.4)).as_quat(scalar_first=True))
+    server = LoopbackRosbridge(load_config(source), {"arm": tilted}, surface_z_m=SURFACE_Z_M, torsion_nm_rad=2.0)
+    server.start()
+    try:
+        data["rosbridge"]["port"], data["link_timeout_s"] = server.port, 0.5
+        source.write_text(yaml.safe_dump(data))
+        with open_robot(f"ros2:{source}", random_cap_scene(0)) as session:
+            robot = session.robot
+            probe = _probe("p.resistance_force_n() > 5.0", robot)
+            result = robot.push("arm", np.array([0.0, 0.0, -1.0]), probe, 30.0, speed_m_s=0.05, max_distance_m=0.1)
+            assert result.outcome is Outcome.SUCCESS, result.message
+            pressed_m = SURFACE_Z_M - robot.ee_pose("arm").position_m[2]
+            assert 5.0 / 2000.0 <= pressed_m < 8.0 / 2000.0  # the surface's force, seen along the push
+            probe = _probe("p.resistance_torque_nm() > 0.2", robot)
+            assert robot.twist("arm", np.array([0.0, 0.0, 1.0]), probe, 5.0, speed_rad_s=0.5).ok
+    finally:
+        server.drop()
+
+
+def _rotation_of(pose: Pose) -> Rotation:
+    return Rotation.from_quat(pose.quat_wxyz, scalar_first=True)

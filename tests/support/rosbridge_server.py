@@ -4,7 +4,8 @@ stand-in of the arms a ros2 configuration names.
 Each arm's TCP follows the last PoseStamped target first-order (an impedance controller's settling, a fifth of the
 way per 2 ms step); the environment is a flat surface at `surface_z_m` pushing the hand up with `stiffness_n_m`
 per metre it is pressed below it, and a torsion spring turning the hand back to its start orientation with
-`torsion_nm_rad` per radian (the wrench the environment applies to the hand, in the poses' frame). The
+`torsion_nm_rad` per radian (the wrench the environment applies to the hand, in the frame the arm's
+`wrench_in` names). The
 fingers answer franka_msgs Move/Grasp or control_msgs GripperCommand goals, closing on an object of
 `object_width_m` (None: on nothing). Its clock steps 2 ms per tick, and every tick publishes each arm's pose and
 wrench stamped with it (500 Hz of robot time); the fingers' JointState every 10 ticks.
@@ -108,6 +109,8 @@ class LoopbackRosbridge:
                     header = self._header()
                     self._publish(arm.config.pose_topic, {"header": header, "pose": _pose_msg(arm.pose)})
                     force, torque = self.wrench(arm)
+                    if arm.config.wrench_in == "tcp":  # as the configuration says the robot publishes it
+                        force, torque = _rotation(arm.pose).inv().apply([force, torque])
                     self._publish(
                         arm.config.wrench_topic,
                         {"header": header, "wrench": {"force": _xyz(force), "torque": _xyz(torque)}},
