@@ -149,6 +149,19 @@ def test_the_gripper_goes_through_the_franka_actions(session, bridge):
     assert bridge.goals[-1][1]["force"] == 15.0
 
 
+def test_a_gripper_goal_never_answered_times_out_and_a_dropped_link_during_one_is_a_link_error(session, bridge):
+    import threading
+
+    bridge.answer_goals = False
+    result = session.robot.release("arm", 0.06, timeout_s=0.3)
+    assert result.outcome is Outcome.TIMEOUT
+    threading.Timer(0.2, bridge.drop).start()
+    start = time.monotonic()
+    with pytest.raises(RobotLinkError, match="the link dropped during grasp"):
+        session.robot.grasp("arm", timeout_s=30.0)
+    assert time.monotonic() - start < 5.0
+
+
 def test_a_held_object_slipping_out_during_a_push_is_grasp_lost(session, bridge):
     robot = session.robot
     bridge.object_width_m = 0.03

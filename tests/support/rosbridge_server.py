@@ -59,6 +59,7 @@ class LoopbackRosbridge:
         self._start_rotations = {name: _rotation(pose) for name, pose in start_poses.items()}
         self.t_s = 0.0
         self.goals: list[tuple[str, dict]] = []  # (action name, goal args) as received
+        self.answer_goals = True  # False: goals are taken and never answered (fingers that never stop)
         self._subscribers: dict[str, set] = {}
         self._lock = threading.Lock()
         self._send_locks: dict = {}
@@ -174,6 +175,8 @@ class LoopbackRosbridge:
         name, args = message["action"], message["args"]
         with self._lock:
             self.goals.append((name, args))
+            if not self.answer_goals:
+                return
             for arm in self.arms.values():
                 gripper = arm.config.gripper
                 if isinstance(gripper, FrankaGripper) and name == gripper.move_action:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import queue
 import threading
+import time
 from collections import deque
 from collections.abc import Iterator
 
@@ -198,6 +199,10 @@ class Ros2Robot:
         if pose is None:
             raise RobotLinkError(f"rosbridge at {self.address}: no pose on {arm.config.pose_topic} yet")
         return pose
+
+    def silent_arms(self) -> list[str]:
+        """The arms that have not yet published a pose, a wrench and a finger state."""
+        return [n for n, a in self._arms.items() if a.pose is None or not a.recent or a.width_m is None]
 
     # --- actions ---
 
@@ -443,11 +448,9 @@ class Ros2Robot:
             if waited > timeout_s:
                 client.cancel_goal(goal_id)
                 return None
-        seen = arm.width_count
-        for _ in range(int(GRIPPER_STATE_WAIT_S / 0.01)):
-            if arm.width_count > seen:
-                break
-            threading.Event().wait(0.01)
+        seen, deadline = arm.width_count, time.monotonic() + GRIPPER_STATE_WAIT_S
+        while arm.width_count == seen and time.monotonic() < deadline:
+            time.sleep(0.01)
         return answer
 
     def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult:
@@ -525,17 +528,13 @@ class Ros2Session:
 
     def _wait_for_state(self, config: Ros2Config, address: str) -> None:
         """Wait until every arm has said where it is, its wrench and its fingers (within the connect timeout)."""
-        waited, step = 0.0, 0.01
-        while waited < config.rosbridge.connect_timeout_s:
-            missing = [
-                name
-                for name, arm in self.robot._arms.items()
-                if arm.pose is None or not arm.recent or arm.width_m is None
-            ]
-            if not missing:
-                return
-            threading.Event().wait(step)
-            waited += step
+        deadline = time.monotonic() + config.rosbridge.connect_timeout_s
+        while missing := self.robot.silent_arms():
+            if time.monotonic() > deadline:
+                break
+            time.sleep(0.01)
+        else:
+            return
         self.close()
         raise RobotLinkError(
             f"rosbridge at {address}: {', '.join(missing)}: no pose, wrench or finger state in "
