@@ -362,3 +362,33 @@ def test_a_wrench_published_in_the_tcp_frame_is_rotated_into_the_poses_frame(tmp
 
 def _rotation_of(pose: Pose) -> Rotation:
     return Rotation.from_quat(pose.quat_wxyz, scalar_first=True)
+
+
+def test_lemmo_execute_on_ros2_ends_with_exit_code_3_when_rosbridge_drops_mid_plan(tmp_path, monkeypatch):
+    """`lemmo execute` in this process (its console entry, `run`) on the stand-in, which drops its link mid-plan."""
+    import sys
+    import threading
+
+    from lemmo.cli.main import run
+    from lemmo.planning import SymbolicPlanner
+    from lemmo.scene import save_scene
+    from planning.fixtures import cap_demo_plan
+
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    data["arms"][0]["reach"] = {"x_m": [0.1, 0.9], "y_m": [-0.7, 0.7], "z_m": [0.0, 0.5]}  # the scene's workspace
+    config = tmp_path / "wide.yaml"
+    config.write_text(yaml.safe_dump(data))
+    server = LoopbackRosbridge(load_config(config), {"arm": START}, object_width_m=0.03).start()
+    data["rosbridge"]["port"], data["link_timeout_s"] = server.port, 0.5
+    config.write_text(yaml.safe_dump(data))
+    scene = random_cap_scene(3, roles=("inner",))
+    SymbolicPlanner(cap_demo_plan()).plan(scene).save(tmp_path / "plan.json")
+    save_scene(scene, tmp_path / "scene.yaml")
+    threading.Timer(1.0, server.drop).start()
+    argv = ["lemmo", "execute", str(tmp_path / "plan.json"), "--scene", str(tmp_path / "scene.yaml")]
+    monkeypatch.setattr(sys, "argv", [*argv, "--robot", f"ros2:{config}"])
+    with pytest.raises(SystemExit) as exit:
+        run()
+    assert exit.value.code == 3
+    moved_m = np.linalg.norm(server.arms["arm"].target.position_m - START.position_m)
+    assert moved_m > 0.01  # the plan was driving the arm when the link dropped
