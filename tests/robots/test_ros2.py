@@ -1,0 +1,394 @@
+"""The ros2 robot against a loopback rosbridge (tests/support/rosbridge_server.py) in front of a kinematic
+stand-in: moves reach their target, a push stops on its condition from the streamed wrench, the gripper goes
+through its actions, a dropped link is a `RobotLinkError` (exit status 3), never a hang."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+import yaml
+from scipy.spatial.transform import Rotation
+
+from lemmo.conditions.sandbox import compile_condition
+from lemmo.geometry import Pose
+from lemmo.planning.monitor import ActionTrace, Probe
+from lemmo.robots import RobotError, open_robot
+from lemmo.robots.remote.client import EXIT_LINK_LOST, RobotLinkError
+from lemmo.robots.ros2.config import FR3_EXAMPLE, load_config
+from lemmo.skills.controller import Outcome
+from lemmo.skills.object_skills import top_down
+from lemmo.tasks.cap.scene import random_cap_scene
+
+pytest.importorskip("roslibpy")
+pytest.importorskip("websockets")
+from support.rosbridge_server import STEP_S, LoopbackRosbridge  # noqa: E402
+
+START = top_down(np.array([0.45, 0.0, 0.20]), 0.0)
+SURFACE_Z_M = 0.15  # the stand-in's surface, 5 cm below where the hand starts
+
+
+def _config_file(tmp_path, port: int, connect_timeout_s: float = 3.0) -> str:
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    data["rosbridge"]["port"] = port
+    data["rosbridge"]["connect_timeout_s"] = connect_timeout_s
+    data["link_timeout_s"] = 0.5  # the test machine's cores are shared: a 100 ms silence there is the scheduler's
+    path = tmp_path / "fr3.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+@pytest.fixture
+def bridge():
+    server = LoopbackRosbridge(load_config(FR3_EXAMPLE), {"arm": START}, surface_z_m=SURFACE_Z_M).start()
+    yield server
+    if server._running.is_set():
+        server.drop()
+
+
+@pytest.fixture
+def session(bridge, tmp_path):
+    with open_robot(f"ros2:{_config_file(tmp_path, bridge.port)}", random_cap_scene(0)) as s:
+        yield s
+
+
+def _probe(source: str, perception) -> Probe:
+    return Probe(compile_condition(source, "test"), ActionTrace("push", ("arm",), perception.time_s()))
+
+
+def test_a_move_streams_targets_until_the_measured_pose_reaches_the_target(session):
+    robot = session.robot
+    target = top_down(np.array([0.50, 0.05, 0.22]), 0.3)
+    result = robot.move_to("arm", target, speed_m_s=0.1)
+    assert result.outcome is Outcome.SUCCESS, result.message
+    reached = robot.ee_pose("arm")
+    assert np.linalg.norm(reached.position_m - target.position_m) < 0.002
+    assert 2 * np.arccos(min(1.0, abs(float(reached.quat_wxyz @ target.quat_wxyz)))) < 0.01  # rad
+    assert result.duration_s >= np.linalg.norm(target.position_m - START.position_m) / 0.1
+
+
+def test_a_target_outside_the_configured_reach_is_unreachable_and_nothing_moves(session):
+    before = session.robot.ee_pose("arm")
+    result = session.robot.move_to("arm", Pose(np.array([2.0, 0.0, 0.2]), START.quat_wxyz))
+    assert result.outcome is Outcome.UNREACHABLE
+    assert np.allclose(session.robot.ee_pose("arm").position_m, before.position_m)
+
+
+def test_a_push_stops_on_the_wrench_sample_where_its_condition_first_holds(session, bridge):
+    robot = session.robot
+    probe = _probe("p.resistance_force_n() > 5.0", robot)
+    result = robot.push(
+        "arm", np.array([0.0, 0.0, -1.0]), probe, force_limit_n=30.0, speed_m_s=0.05, max_distance_m=0.1
+    )
+    assert result.outcome is Outcome.SUCCESS, result.message
+    values, forces = probe.trace.value, probe.trace.force_n
+    assert values[-1] and not any(values[:-1])  # nothing evaluated after it held
+    assert forces[-1] > 5.0 and all(f <= 5.0 for f in forces[:-1])
+    assert np.allclose(np.diff(probe.trace.t_s), STEP_S, atol=1e-6)  # every sample of the 500 Hz stream, none skipped
+    assert robot.ee_pose("arm").position_m[2] < SURFACE_Z_M  # it pressed into the surface
+
+
+def test_a_push_into_the_surface_stops_at_its_force_limit(session):
+    probe = _probe("p.time_s() < 0.0", session.robot)
+    result = session.robot.push(
+        "arm", np.array([0.0, 0.0, -1.0]), probe, force_limit_n=8.0, speed_m_s=0.05, max_distance_m=0.1
+    )
+    assert result.outcome is Outcome.FORCE_LIMIT
+    assert 8.0 <= result.resistance_force_n < 12.0
+
+
+def test_a_twist_stops_on_its_torque_condition_and_at_its_torque_limit(tmp_path):
+    server = LoopbackRosbridge(load_config(FR3_EXAMPLE), {"arm": START}, torsion_nm_rad=2.0).start()
+    try:
+        with open_robot(f"ros2:{_config_file(tmp_path, server.port)}", random_cap_scene(0)) as session:
+            robot = session.robot
+            probe = _probe("p.resistance_torque_nm() > 0.2", robot)
+            result = robot.twist("arm", np.array([0.0, 0.0, 1.0]), probe, torque_limit_nm=5.0, speed_rad_s=0.5)
+            assert result.outcome is Outcome.SUCCESS, result.message
+            torques = probe.trace.torque_nm
+            assert torques[-1] > 0.2 and all(t <= 0.2 for t in torques[:-1])
+            assert 0.1 <= result.extra["angle_rad"] < 0.2  # 0.2 N*m of a 2 N*m/rad spring, the filter's lag past it
+            never = _probe("p.time_s() < 0.0", robot)
+            result = robot.twist("arm", np.array([0.0, 0.0, 1.0]), never, torque_limit_nm=0.5, speed_rad_s=0.5)
+            assert result.outcome is Outcome.TORQUE_LIMIT, result.message
+    finally:
+        server.drop()
+
+
+def test_stop_ends_a_running_push_with_the_hand_holding_where_it_is(session, bridge):
+    import threading
+
+    from lemmo.skills.controller import MotionStopped
+
+    robot = session.robot
+    probe = _probe("p.time_s() < 0.0", robot)
+    threading.Timer(0.3, robot.stop).start()
+    with pytest.raises(MotionStopped):
+        robot.push("arm", np.array([0.0, 0.0, 1.0]), probe, 20.0, speed_m_s=0.01, max_distance_m=0.05)
+    time.sleep(0.1)
+    held = bridge.arms["arm"].target.position_m
+    assert abs(held[2] - START.position_m[2]) < 0.01  # stopped well before the 5 cm it was sent
+    assert np.linalg.norm(held - robot.ee_pose("arm").position_m) < 0.001
+
+
+def test_the_gripper_goes_through_the_franka_actions(session, bridge):
+    robot = session.robot
+    assert robot.release("arm", 0.06).ok
+    assert abs(robot.gripper_width_m("arm") - 0.06) < 1e-9
+    bridge.object_width_m = None
+    grasp = robot.grasp("arm", force_n=15.0)
+    assert grasp.outcome is Outcome.GRASP_LOST  # closed on nothing
+    bridge.object_width_m = 0.03
+    robot.release("arm", 0.06)
+    grasp = robot.grasp("arm", force_n=15.0)
+    assert grasp.ok and robot.is_grasped("arm")
+    assert abs(robot.gripper_width_m("arm") - 0.03) < 1e-9
+    names = [name for name, _ in bridge.goals]
+    assert names == ["/fr3_gripper/move", "/fr3_gripper/grasp", "/fr3_gripper/move", "/fr3_gripper/grasp"]
+    assert bridge.goals[-1][1]["force"] == 15.0
+
+
+def test_a_gripper_goal_never_answered_times_out_and_a_dropped_link_during_one_is_a_link_error(session, bridge):
+    import threading
+
+    bridge.answer_goals = False
+    result = session.robot.release("arm", 0.06, timeout_s=0.3)
+    assert result.outcome is Outcome.TIMEOUT
+    threading.Timer(0.2, bridge.drop).start()
+    start = time.monotonic()
+    with pytest.raises(RobotLinkError, match="the link dropped during grasp"):
+        session.robot.grasp("arm", timeout_s=30.0)
+    assert time.monotonic() - start < 5.0
+
+
+def test_a_held_object_slipping_out_during_a_push_is_grasp_lost(session, bridge):
+    robot = session.robot
+    bridge.object_width_m = 0.03
+    assert robot.grasp("arm", force_n=15.0).ok
+    bridge.arms["arm"].width_m = 0.0  # the fingers close on the object's place: it slipped out
+    probe = _probe("p.time_s() < 0.0", robot)
+    result = robot.push("arm", np.array([0.0, 0.0, 1.0]), probe, 20.0, speed_m_s=0.01, max_distance_m=0.05)
+    assert result.outcome is Outcome.GRASP_LOST, result.message
+    assert not robot.is_grasped("arm")
+
+
+def test_a_dropped_rosbridge_link_during_a_push_is_a_link_error_not_a_hang(session, bridge):
+    probe = _probe("p.time_s() < 0.0", session.robot)
+    start = time.monotonic()
+    import threading
+
+    threading.Timer(0.2, bridge.drop).start()
+    with pytest.raises(RobotLinkError, match="no wrench sample .* the link dropped") as raised:
+        session.robot.push("arm", np.array([0.0, 0.0, 1.0]), probe, 20.0, speed_m_s=0.001, max_distance_m=0.05)
+    assert raised.value.exit_code == EXIT_LINK_LOST
+    assert time.monotonic() - start < 5.0
+
+
+def test_after_the_link_drops_perception_is_a_link_error_not_the_last_message(session, bridge):
+    assert session.robot.ee_pose("arm") is not None
+    bridge.drop()
+    deadline = time.monotonic() + 2.0
+    with pytest.raises(RobotLinkError, match="the link dropped"):
+        while time.monotonic() < deadline:
+            session.robot.ee_pose("arm")
+            time.sleep(0.01)
+
+
+def test_no_rosbridge_there_is_a_link_error_naming_the_address(tmp_path):
+    from robots.conftest import free_port
+
+    port = free_port()
+    with pytest.raises(RobotLinkError, match=f"127.0.0.1:{port}|localhost:{port}"):
+        open_robot(f"ros2:{_config_file(tmp_path, port, connect_timeout_s=1.0)}", random_cap_scene(0))
+
+
+def test_a_wrong_configuration_names_the_file_and_the_field(tmp_path):
+    path = tmp_path / "bad.yaml"
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    del data["arms"][0]["wrench_topic"]
+    data["arms"][0]["gripper"]["kind"] = "suction"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(RobotError) as raised:
+        load_config(path)
+    message = str(raised.value)
+    assert str(path) in message and "arms.0.wrench_topic" in message and "arms.0.gripper" in message
+    with pytest.raises(RobotError, match="ros2:CONFIG.yaml"):
+        open_robot("ros2", random_cap_scene(0))
+
+
+def test_lemmo_robot_check_passes_the_ros2_robot_on_the_loopback_rosbridge(bridge, tmp_path):
+    import json
+
+    from typer.testing import CliRunner
+
+    from lemmo.cli.main import app
+    from lemmo.scene import default_scene_path
+
+    config = _config_file(tmp_path, bridge.port)
+    result = CliRunner().invoke(
+        app, ["robot", "check", f"ros2:{config}", "--scene", str(default_scene_path("cap")), "--json"]
+    )
+    report = json.loads(result.output)
+    assert result.exit_code == 0, [c for c in report["checks"] if not c["passed"]]
+    assert len(report["checks"]) == 13 and report["checks"][-1]["name"] == "push_together"
+
+
+def test_served_behind_lemmo_robot_serve_the_condition_runs_beside_the_robot(bridge, tmp_path):
+    pytest.importorskip("zmq")
+    import threading
+
+    from lemmo.robots import get_robot
+    from lemmo.robots.remote import serve
+    from lemmo.robots.remote.client import RemoteRobotError
+    from robots.conftest import free_port
+
+    port = free_port()
+    server = serve(get_robot("ros2"), _config_file(tmp_path, bridge.port), port, "127.0.0.1", link_timeout_s=2.0)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        with open_robot(f"remote:127.0.0.1:{port}", random_cap_scene(0)) as remote:
+            robot = remote.robot
+            assert robot.robots == ("arm",)
+            probe = _probe("p.resistance_force_n() > 5.0", robot)
+            result = robot.push("arm", np.array([0.0, 0.0, -1.0]), probe, 30.0, speed_m_s=0.05, max_distance_m=0.1)
+            assert result.outcome is Outcome.SUCCESS, result.message
+            assert probe.trace.value[-1] and not any(probe.trace.value[:-1])
+            assert len(probe.trace.t_s) > 20  # the samples came back from the robot's side
+            assert remote.outcome() is None
+            bridge.drop()
+            with pytest.raises(RemoteRobotError, match="push: RobotLinkError: rosbridge at .* the link dropped"):
+                robot.push("arm", np.array([0.0, 0.0, 1.0]), _probe("p.time_s() < 0.0", robot), 30.0)
+    finally:
+        server.shutdown()
+        thread.join(timeout=10)
+
+
+def test_the_gripper_goes_through_a_control_msgs_gripper_command_action(tmp_path):
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    data["arms"][0]["gripper"] = {
+        "kind": "gripper_command",
+        "command_action": "/gripper_controller/gripper_cmd",
+        "state_topic": "/gripper/joint_states",
+    }
+    source = tmp_path / "command.yaml"
+    source.write_text(yaml.safe_dump(data))
+    server = LoopbackRosbridge(load_config(source), {"arm": START}, object_width_m=0.025).start()
+    try:
+        data["rosbridge"]["port"] = server.port
+        source.write_text(yaml.safe_dump(data))
+        with open_robot(f"ros2:{source}", random_cap_scene(0)) as session:
+            robot = session.robot
+            assert robot.release("arm", 0.05).ok and abs(robot.gripper_width_m("arm") - 0.05) < 1e-9
+            grasp = robot.grasp("arm", force_n=12.0)
+            assert grasp.ok and robot.is_grasped("arm"), grasp.message
+        assert [goal for _, goal in server.goals] == [
+            {"command": {"position": 0.05, "max_effort": 0.0}},
+            {"command": {"position": 0.0, "max_effort": 12.0}},
+        ]
+    finally:
+        server.drop()
+
+
+def _two_arms(tmp_path, port: int = 9090) -> str:
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    arm = data["arms"][0]
+    data["arms"] = []
+    for name in ("follower", "leader"):
+        renamed = {
+            k: v.replace("/", f"/{name}/", 1) if isinstance(v, str) and v.startswith("/") else v for k, v in arm.items()
+        }
+        gripper = {
+            k: v.replace("/", f"/{name}/", 1) if isinstance(v, str) and v.startswith("/") else v
+            for k, v in arm["gripper"].items()
+        }
+        data["arms"].append({**renamed, "name": name, "gripper": gripper})
+    data["rosbridge"]["port"] = port
+    data["link_timeout_s"] = 0.5
+    path = tmp_path / "two.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return str(path)
+
+
+def test_two_arms_push_together_clocked_by_the_first_and_limited_for_each(tmp_path):
+    leader_start = top_down(np.array([0.45, 0.20, 0.20]), 0.0)
+    config = load_config(_two_arms(tmp_path))
+    server = LoopbackRosbridge(config, {"follower": START, "leader": leader_start}, surface_z_m=SURFACE_Z_M).start()
+    try:
+        with open_robot(f"ros2:{_two_arms(tmp_path, server.port)}", random_cap_scene(0)) as session:
+            robot = session.robot
+            assert robot.robots == ("follower", "leader")
+            probe = _probe("p.resistance_force_n() > 5.0", robot)
+            down = np.array([0.0, 0.0, -1.0])
+            result = robot.push_together(("follower", "leader"), down, probe, 30.0, speed_m_s=0.05, max_distance_m=0.1)
+            assert result.outcome is Outcome.SUCCESS, result.message
+            follower, leader = (robot.ee_pose(r).position_m for r in ("follower", "leader"))
+            assert abs((START.position_m[2] - follower[2]) - (leader_start.position_m[2] - leader[2])) < 0.002
+            assert robot.resistance_force_n("leader") > 3.0  # pressed into the surface beside the follower
+            assert robot.move_to("follower", Pose(START.position_m + [0.0, 0.0, 0.05], START.quat_wxyz)).ok
+            assert robot.move_to("leader", leader_start).ok
+            server.surface_z_m = 0.19  # 1 cm below the leader, 6 cm below the follower: only the leader meets it
+            never = _probe("p.time_s() < 0.0", robot)
+            result = robot.push_together(("follower", "leader"), down, never, 8.0, speed_m_s=0.05, max_distance_m=0.1)
+            assert result.outcome is Outcome.FORCE_LIMIT and result.message.startswith("leader:"), result.message
+    finally:
+        server.drop()
+
+
+def test_a_wrench_published_in_the_tcp_frame_is_rotated_into_the_poses_frame(tmp_path):
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    data["arms"][0]["wrench_in"] = "tcp"
+    source = tmp_path / "tcp.yaml"
+    source.write_text(yaml.safe_dump(data))
+    tilted = Pose(START.position_m, (_rotation_of(START) * Rotation.from_euler("x", 0.4)).as_quat(scalar_first=True))
+    server = LoopbackRosbridge(load_config(source), {"arm": tilted}, surface_z_m=SURFACE_Z_M, torsion_nm_rad=2.0)
+    server.start()
+    try:
+        data["rosbridge"]["port"], data["link_timeout_s"] = server.port, 0.5
+        source.write_text(yaml.safe_dump(data))
+        with open_robot(f"ros2:{source}", random_cap_scene(0)) as session:
+            robot = session.robot
+            probe = _probe("p.resistance_force_n() > 5.0", robot)
+            result = robot.push("arm", np.array([0.0, 0.0, -1.0]), probe, 30.0, speed_m_s=0.05, max_distance_m=0.1)
+            assert result.outcome is Outcome.SUCCESS, result.message
+            pressed_m = SURFACE_Z_M - robot.ee_pose("arm").position_m[2]
+            assert 5.0 / 2000.0 <= pressed_m < 8.0 / 2000.0  # the surface's force, seen along the push
+            probe = _probe("p.resistance_torque_nm() > 0.2", robot)
+            assert robot.twist("arm", np.array([0.0, 0.0, 1.0]), probe, 5.0, speed_rad_s=0.5).ok
+    finally:
+        server.drop()
+
+
+def _rotation_of(pose: Pose) -> Rotation:
+    return Rotation.from_quat(pose.quat_wxyz, scalar_first=True)
+
+
+def test_lemmo_execute_on_ros2_ends_with_exit_code_3_when_rosbridge_drops_mid_plan(tmp_path, monkeypatch):
+    """`lemmo execute` in this process (its console entry, `run`) on the stand-in, which drops its link mid-plan."""
+    import sys
+    import threading
+
+    from lemmo.cli.main import run
+    from lemmo.planning import SymbolicPlanner
+    from lemmo.scene import save_scene
+    from planning.fixtures import cap_demo_plan
+
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    data["arms"][0]["reach"] = {"x_m": [0.1, 0.9], "y_m": [-0.7, 0.7], "z_m": [0.0, 0.5]}  # the scene's workspace
+    config = tmp_path / "wide.yaml"
+    config.write_text(yaml.safe_dump(data))
+    server = LoopbackRosbridge(load_config(config), {"arm": START}, object_width_m=0.03).start()
+    data["rosbridge"]["port"], data["link_timeout_s"] = server.port, 0.5
+    config.write_text(yaml.safe_dump(data))
+    scene = random_cap_scene(3, roles=("inner",))
+    SymbolicPlanner(cap_demo_plan()).plan(scene).save(tmp_path / "plan.json")
+    save_scene(scene, tmp_path / "scene.yaml")
+    threading.Timer(1.0, server.drop).start()
+    argv = ["lemmo", "execute", str(tmp_path / "plan.json"), "--scene", str(tmp_path / "scene.yaml")]
+    monkeypatch.setattr(sys, "argv", [*argv, "--robot", f"ros2:{config}"])
+    with pytest.raises(SystemExit) as exit:
+        run()
+    assert exit.value.code == 3
+    moved_m = np.linalg.norm(server.arms["arm"].target.position_m - START.position_m)
+    assert moved_m > 0.01  # the plan was driving the arm when the link dropped
