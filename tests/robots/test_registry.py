@@ -9,6 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 import lemmo.robots as registry
+import lemmo.utils.plugins as plugins
 from lemmo.cli.main import app
 from lemmo.robots import RobotError, RobotSpec, get_robot, parse_robot, robot_names
 
@@ -25,7 +26,7 @@ def registered(monkeypatch):
         found = [
             EntryPoint(name, value, registry.ENTRY_POINT_GROUP) for name, values in points.items() for value in values
         ]
-        monkeypatch.setattr(registry, "entry_points", lambda group: [p for p in found if p.group == group])
+        monkeypatch.setattr(plugins, "entry_points", lambda group: [p for p in found if p.group == group])
         registry.refresh()
 
     yield register

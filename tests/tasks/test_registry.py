@@ -8,6 +8,7 @@ from typing import Literal
 import pytest
 
 import lemmo.tasks as registry
+import lemmo.utils.plugins as plugins
 from lemmo.scene.model import PlacedObject
 from lemmo.skills import ObjectSkillLibrary
 from lemmo.tasks import TaskError, TaskSpec, get_task, task_names
@@ -44,7 +45,7 @@ def registered(monkeypatch):
         found = [
             EntryPoint(name, value, registry.ENTRY_POINT_GROUP) for name, values in points.items() for value in values
         ]
-        monkeypatch.setattr(registry, "entry_points", lambda group: [p for p in found if p.group == group])
+        monkeypatch.setattr(plugins, "entry_points", lambda group: [p for p in found if p.group == group])
         registry.refresh()
 
     yield register

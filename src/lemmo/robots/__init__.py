@@ -8,12 +8,11 @@ the default; `remote` runs a plan on a robot served by `lemmo robot serve` on an
 
 from __future__ import annotations
 
-from functools import cache
-from importlib.metadata import entry_points
 from typing import TYPE_CHECKING
 
 from lemmo.errors import LemmoError
 from lemmo.robots.spec import RobotSession, RobotSpec, Stoppable
+from lemmo.utils.plugins import PluginRegistry
 
 if TYPE_CHECKING:
     from lemmo.scene.model import Scene
@@ -26,52 +25,22 @@ class RobotError(LemmoError):
     """A robot is not registered, its registration is broken, or its options are wrong."""
 
 
-@cache
-def _entry_points() -> dict[str, list]:
-    found: dict[str, list] = {}
-    for point in entry_points(group=ENTRY_POINT_GROUP):
-        if point.value not in (p.value for p in found.get(point.name, [])):
-            found.setdefault(point.name, []).append(point)
-    return found
+_REGISTRY = PluginRegistry(ENTRY_POINT_GROUP, "robot", RobotSpec, RobotError)
 
 
 def refresh() -> None:
     """Forget what was found, so that robots installed since (`pip install -e`) are found."""
-    _entry_points.cache_clear()
-    get_robot.cache_clear()
+    _REGISTRY.refresh()
 
 
-@cache
 def get_robot(name: str) -> RobotSpec:
     """The registered robot called `name`; RobotError naming the registered ones otherwise."""
-    points = _entry_points().get(name)
-    if not points:
-        known = ", ".join(robot_names()) or "none (is lemmo installed, e.g. `pip install -e .`?)"
-        raise RobotError(f"robot '{name}' is not registered; registered robots: {known}")
-    if len(points) > 1:
-        raise RobotError(
-            f"robot '{name}' is registered twice, by {' and '.join(repr(p.value) for p in points)}: "
-            f"uninstall one, or rename it"
-        )
-    point = points[0]
-    try:
-        spec = point.load()
-    except Exception as err:
-        raise RobotError(
-            f"robot '{name}': loading its entry point '{point.value}' failed: {type(err).__name__}: {err}"
-        ) from None
-    if not isinstance(spec, RobotSpec):
-        raise RobotError(
-            f"robot '{name}': entry point '{point.value}' is a {type(spec).__name__}, expected a RobotSpec"
-        )
-    if spec.name != name:
-        raise RobotError(f"robot '{name}': entry point '{point.value}' holds the robot '{spec.name}'")
-    return spec
+    return _REGISTRY.get(name)
 
 
 def robot_names() -> list[str]:
     """Every registered robot's name, sorted."""
-    return sorted(_entry_points())
+    return _REGISTRY.names()
 
 
 def parse_robot(text: str) -> tuple[RobotSpec, str]:

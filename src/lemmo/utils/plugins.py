@@ -1,0 +1,86 @@
+"""Plugins found by name through an entry-point group: what the task and robot registries share.
+
+A registry names its kind ("task", "robot") in every error, refuses a name two packages register, a load that
+fails, an object of the wrong type and an entry point whose object carries another name.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from importlib.metadata import EntryPoint, entry_points
+from typing import Generic, TypeVar
+
+from lemmo.errors import LemmoError
+
+Spec = TypeVar("Spec")
+
+
+class PluginRegistry(Generic[Spec]):
+    """The `spec_type` objects registered under the entry-point group `group`, found by name and kept once loaded.
+
+    `check(spec)` returns what is wrong with a loaded spec ('' for nothing), raised as `error`."""
+
+    def __init__(
+        self,
+        group: str,
+        kind: str,
+        spec_type: type[Spec],
+        error: type[LemmoError],
+        check: Callable[[Spec], str] | None = None,
+    ):
+        self.group, self.kind, self.spec_type, self.error, self.check = group, kind, spec_type, error, check
+        self._points: dict[str, list[EntryPoint]] | None = None
+        self._loaded: dict[str, Spec] = {}
+
+    def refresh(self) -> None:
+        """Forget what was found, so that plugins installed since (`pip install -e`) are found."""
+        self._points = None
+        self._loaded.clear()
+
+    def names(self) -> list[str]:
+        """Every registered name, sorted."""
+        return sorted(self._entry_points())
+
+    def get(self, name: str) -> Spec:
+        """The plugin registered as `name`; `error` naming the registered ones otherwise."""
+        if name not in self._loaded:
+            self._loaded[name] = self._load(name)
+        return self._loaded[name]
+
+    def _entry_points(self) -> dict[str, list[EntryPoint]]:
+        if self._points is None:
+            found: dict[str, list[EntryPoint]] = {}
+            for point in entry_points(group=self.group):
+                if point.value not in (p.value for p in found.get(point.name, [])):
+                    found.setdefault(point.name, []).append(point)
+            self._points = found
+        return self._points
+
+    def _load(self, name: str) -> Spec:
+        kind, points = self.kind, self._entry_points().get(name)
+        if not points:
+            known = ", ".join(self.names()) or "none (is lemmo installed, e.g. `pip install -e .`?)"
+            raise self.error(f"{kind} '{name}' is not registered; registered {kind}s: {known}")
+        if len(points) > 1:
+            raise self.error(
+                f"{kind} '{name}' is registered twice, by {' and '.join(repr(p.value) for p in points)}: "
+                f"uninstall one, or rename it"
+            )
+        point = points[0]
+        try:
+            spec = point.load()
+        except Exception as err:
+            raise self.error(
+                f"{kind} '{name}': loading its entry point '{point.value}' failed: {type(err).__name__}: {err}"
+            ) from None
+        expected = self.spec_type.__name__
+        if not isinstance(spec, self.spec_type):
+            raise self.error(
+                f"{kind} '{name}': entry point '{point.value}' is a {type(spec).__name__}, expected a {expected}"
+            )
+        if spec.name != name:
+            raise self.error(f"{kind} '{name}': entry point '{point.value}' holds the {kind} '{spec.name}'")
+        problem = self.check(spec) if self.check else ""
+        if problem:
+            raise self.error(f"{kind} '{name}' ({point.value}): {problem}")
+        return spec
