@@ -264,6 +264,21 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     twist_share = _logistic((share_ratio - shear_ratio) / s)
     q_twist, q_shear = p_twist * twist_share, p_shear * (1.0 - twist_share)
 
+    touch = _touches(stats, p_contact > 0.5, params)
+    return pattern_stream(stats, p_sink, p_load, p_contact, q_twist, q_shear, touch)
+
+
+def pattern_stream(
+    stats: FieldStats,
+    p_sink: np.ndarray,
+    p_load: np.ndarray,
+    p_contact: np.ndarray,
+    q_twist: np.ndarray,
+    q_shear: np.ndarray,
+    touch: np.ndarray,
+) -> PatternStream:
+    """Per-frame pattern probabilities from the event and flow probabilities: a change of load first (sinking, then
+    sourcing), else in contact the flow that dominates; frames that only touch are no contact, invalid ones NaN."""
     probs = np.empty((len(stats), len(PATTERNS)))
     column = {p: PATTERNS.index(p) for p in PATTERNS}
     settled = (1.0 - p_sink) * (1.0 - p_load)
@@ -272,7 +287,6 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     probs[:, column[Pattern.TWISTED_FLOW]] = settled * p_contact * q_twist
     probs[:, column[Pattern.UNIFORM_FLOW]] = settled * p_contact * q_shear
     probs[:, column[Pattern.SOURCING]] = (1.0 - p_sink) * p_load + settled * p_contact * (1.0 - q_twist - q_shear)
-    touch = _touches(stats, p_contact > 0.5, params)
     probs[touch] = 0.0
     probs[touch, column[Pattern.NO_CONTACT]] = 1.0
     probs[~stats.valid] = np.nan

@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lemmo.tactile.analytic import AnalyticParams, _despiked, _logistic, _touches, _window_ends
+from lemmo.tactile.analytic import AnalyticParams, _despiked, _logistic, _touches, _window_ends, pattern_stream
 from lemmo.tactile.field import FieldStats
-from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
+from lemmo.tactile.patterns import Pattern, PatternStream
 
 
 @dataclass(frozen=True)
@@ -71,19 +71,8 @@ def classify_real(stats: FieldStats, params: RealPatternParams = RealPatternPara
     q_shear = _logistic((shear_ratio - 1.0) / s)
     q_twist = _logistic((twist_ratio - 1.0) / s) * (1.0 - q_shear)
 
-    probs = np.empty((len(stats), len(PATTERNS)))
-    column = {p: PATTERNS.index(p) for p in PATTERNS}
-    settled = (1.0 - p_sink) * (1.0 - p_load)
-    probs[:, column[Pattern.SINKING]] = p_sink
-    probs[:, column[Pattern.NO_CONTACT]] = settled * (1.0 - p_contact)
-    probs[:, column[Pattern.TWISTED_FLOW]] = settled * p_contact * q_twist
-    probs[:, column[Pattern.UNIFORM_FLOW]] = settled * p_contact * q_shear
-    probs[:, column[Pattern.SOURCING]] = (1.0 - p_sink) * p_load + settled * p_contact * (1.0 - q_twist - q_shear)
     touch = _touches(stats, p_contact > 0.5, shared)
-    probs[touch] = 0.0
-    probs[touch, column[Pattern.NO_CONTACT]] = 1.0
-    probs[~stats.valid] = np.nan
-    return PatternStream(stats.t_s, probs)
+    return pattern_stream(stats, p_sink, p_load, p_contact, q_twist, q_shear, touch)
 
 
 def window_pattern(stats: FieldStats, params: RealPatternParams = RealPatternParams()) -> Pattern:
