@@ -11,6 +11,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from lemmo.demonstration.streams import stream_type
 from lemmo.interop.lerobot.errors import LeRobotError
 from lemmo.utils.atomic import write_text_atomic
+from lemmo.utils.yamlio import YamlProblem, load_yaml
 
 
 class StreamMapping(BaseModel):
@@ -63,9 +64,11 @@ def load_mapping(path: str | Path) -> LeRobotMapping:
     if not path.is_file():
         raise LeRobotError(path, "no such mapping file; expected YAML with `streams:` (docs/formats.md)")
     try:
-        return LeRobotMapping.model_validate(yaml.safe_load(path.read_text(encoding="utf-8")))
-    except yaml.YAMLError as err:
-        raise LeRobotError(path, f"not valid YAML: {err}") from None
+        data = load_yaml(path)
+    except (YamlProblem, OSError) as err:
+        raise LeRobotError(path, str(err)) from None
+    try:
+        return LeRobotMapping.model_validate(data)
     except ValidationError as err:
         problems = "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in err.errors())
         raise LeRobotError(path, problems) from None
