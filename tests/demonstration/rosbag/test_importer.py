@@ -207,6 +207,16 @@ def test_a_path_that_is_no_bag_is_an_error(tmp_path):
         import_bag(tmp_path / "empty", _mapping(wrench={"leader": {"topic": "/ft"}}), tmp_path / "out.h5")
 
 
+def test_an_mcap_schema_with_a_damaged_encoding_name_is_named(tmp_path, wrench_bag):
+    bag = wrench_bag(np.arange(3) / 100)
+    mcap = next(bag.glob("*.mcap"))
+    data = mcap.read_bytes()
+    assert b"ros2msg" in data
+    mcap.write_bytes(data.replace(b"ros2msg", b"\x00os2msg"))
+    with pytest.raises(BagError, match=re.escape(str(bag))):
+        import_bag(bag, _mapping(wrench={"leader": {"topic": "/ft"}}), tmp_path / "out.h5")
+
+
 def test_progress_reports_every_mapped_message(tmp_path, wrench_bag):
     bag = wrench_bag(np.arange(100) / 100)
     calls = []

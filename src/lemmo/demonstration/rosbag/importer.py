@@ -77,7 +77,8 @@ ACCEPTED_TYPES: dict[str, tuple[str, ...]] = {
 }
 _PROGRESS_EVERY = 64  # messages between progress callbacks
 # rosbags' own errors, and what its decoders raise on damaged bytes: a corrupt record, random bytes named .bag, a
-# record size beyond the file (an OverflowError, or a MemoryError from the one buffer rosbags allocates for it)
+# record size beyond the file (an OverflowError, or a MemoryError from the one buffer rosbags allocates for it), an
+# MCAP schema whose encoding name is damaged (a KeyError from rosbags' table of encodings)
 _ROS_ERRORS = (
     AnyReaderError,
     Ros1ReaderError,
@@ -87,6 +88,7 @@ _ROS_ERRORS = (
     EOFError,
     OverflowError,
     MemoryError,
+    KeyError,
 )
 
 _REASON_CHARS = 300  # rosbags quotes a whole damaged message definition in its errors
