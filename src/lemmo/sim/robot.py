@@ -135,6 +135,13 @@ def add_hand(spec: mujoco.MjSpec, name: str, home: Pose, hand: HandSpec = HandSp
     )
 
 
+def _span(indices: np.ndarray) -> slice | np.ndarray:
+    """`indices` as a slice where they are consecutive, else as they are."""
+    first = int(indices[0])
+    consecutive = np.array_equal(indices, np.arange(first, first + len(indices)))
+    return slice(first, first + len(indices)) if consecutive else indices
+
+
 def resolve_hand(model: mujoco.MjModel, name: str) -> HandIds:
     """Look up the indices of hand `name` in a compiled model."""
     jid = lambda j: model.joint(j).id  # noqa: E731
@@ -182,6 +189,10 @@ class ImpedanceHand:
         m_eff = 0.5 + hand.hand_mass_kg + 2 * (hand.finger_mass_kg + 0.005) + 0.05
         self._d_t = 2.0 * hand.damping_ratio * np.sqrt(hand.translational_stiffness_n_per_m * m_eff)
         self._d_r = 2.0 * hand.damping_ratio * np.sqrt(hand.rotational_stiffness_nm_per_rad * 0.02)
+        self._k_t, self._k_r = hand.translational_stiffness_n_per_m, hand.rotational_stiffness_nm_per_rad
+        self._wrist = _span(self.ids.wrist_dofs)  # a slice where the dofs are contiguous: views, not copies
+        self._finger_dofs = tuple(int(i) for i in self.ids.finger_dofs)
+        self._finger_qpos = tuple(int(i) for i in self.ids.finger_qpos)
 
     def hold_current(self, data: mujoco.MjData) -> None:
         """Track the pose the hand has now, fingers keeping their current mode (or the current width)."""
@@ -208,26 +219,26 @@ class ImpedanceHand:
         return float(data.qpos[self.ids.finger_qpos].sum())
 
     def apply(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
-        """Write this step's wrist and finger forces into data.qfrc_applied."""
+        """Write this step's wrist and finger forces into data.qfrc_applied (every physics step: kept lean)."""
         cmd = self.command
-        dofs = self.ids.wrist_dofs
-        mujoco.mj_jacSite(model, data, self._jacp, self._jacr, self.ids.tcp_site)
-        jp, jr = self._jacp[:, dofs], self._jacr[:, dofs]
-        qvel = data.qvel[dofs]
-        k_t, k_r = self.spec.translational_stiffness_n_per_m, self.spec.rotational_stiffness_nm_per_rad
-        force = k_t * (cmd.position_m - self.tcp_position(data)) + self._d_t * (cmd.velocity_m_s - jp @ qvel)
-        torque = k_r * rotation_error(cmd.rotation, self.tcp_rotation(data)) - self._d_r * (jr @ qvel)
-        data.qfrc_applied[dofs] = jp.T @ force + jr.T @ torque
-        fdofs = self.ids.finger_dofs
-        q = data.qpos[self.ids.finger_qpos]
+        wrist, site = self._wrist, self.ids.tcp_site
+        mujoco.mj_jacSite(model, data, self._jacp, self._jacr, site)
+        jp, jr = np.asfortranarray(self._jacp[:, wrist]), np.asfortranarray(self._jacr[:, wrist])
+        qvel = data.qvel[wrist]
+        force = self._k_t * (cmd.position_m - data.site_xpos[site]) + self._d_t * (cmd.velocity_m_s - jp @ qvel)
+        rotation = data.site_xmat[site].reshape(3, 3)
+        torque = self._k_r * rotation_error(cmd.rotation, rotation) - self._d_r * (jr @ qvel)
+        data.qfrc_applied[wrist] = jp.T @ force + jr.T @ torque
+        left, right = self._finger_dofs
+        max_force = self.spec.finger_max_force_n
         if cmd.grasp_force_n is not None:
             # Against the fingers' (implicit) joint damping this closes at force / damping; stopped, it squeezes.
-            per_finger = -np.full(2, min(cmd.grasp_force_n, self.spec.finger_max_force_n))
-        else:
-            target = np.clip(cmd.width_m, 0.0, self.spec.max_width_m) / 2.0
-            raw = self.spec.finger_position_gain_n_per_m * (target - q)
-            per_finger = np.clip(raw, -self.spec.finger_max_force_n, self.spec.finger_max_force_n)
-        data.qfrc_applied[fdofs] = per_finger
+            data.qfrc_applied[left] = data.qfrc_applied[right] = -min(cmd.grasp_force_n, max_force)
+            return
+        target = min(max(cmd.width_m, 0.0), self.spec.max_width_m) / 2.0
+        gain = self.spec.finger_position_gain_n_per_m
+        for dof, qpos in zip(self._finger_dofs, self._finger_qpos, strict=True):
+            data.qfrc_applied[dof] = min(max(gain * (target - data.qpos[qpos]), -max_force), max_force)
 
 
 def rotation_error(target: np.ndarray, current: np.ndarray) -> np.ndarray:
