@@ -3,15 +3,13 @@
 All groups of a trial share its demonstration (and its segmentation) and its new scene, so the comparison between
 groups is paired. A failure inside one group (the reasoner, the planner, the executor) is that group's failure,
 recorded with the stage and the reason; it never ends the trial. With the symbolic reasoner a plan identical to
-an earlier group's (its steps and the demonstration task plan it carries, ignoring provenance) is not executed
-again: the world, its seed and the planner's knowledge are the same, so the execution is too, and the group records
-whose it shares. With a cache folder (`--cache`) a demonstration recorded before with the same seed and code is
+an earlier group's whose planner would decide every step as the earlier planner did is not executed again: it would
+run the same execution (`lemmo.eval.sharing`), and the group records whose it shares. With a cache folder (`--cache`) a demonstration recorded before with the same seed and code is
 taken from it instead of recorded again (`lemmo.eval.cache`).
 """
 
 from __future__ import annotations
 
-import json
 import tempfile
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,6 +24,7 @@ from lemmo.eval import world as sim
 from lemmo.eval.cache import record_and_segment
 from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.reference import Step, judge
+from lemmo.eval.sharing import RecordingPlanner, decides_alike, plan_key
 from lemmo.eval.timing import timed
 from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
@@ -48,6 +47,15 @@ GROUPS: dict[str, Group] = {
     "C": Group("C"),
     "D": Group("D"),
 }
+
+
+@dataclass(frozen=True)
+class _Executed:
+    """A group's execution in this trial: its planner's recorded decisions and the result."""
+
+    group: str
+    planner: RecordingPlanner
+    trial: GroupTrial
 
 
 class TrialSpec(BaseModel):
@@ -143,7 +151,7 @@ def run_trial(spec: TrialSpec) -> TrialResult:
             result.error = f"record: {_why(err)}"
             result.groups = {g: _failed(g, result.error) for g in spec.groups}
             return result
-        executions: dict[str, tuple[str, GroupTrial]] = {}
+        executions: dict[str, list[_Executed]] = {}
         for group in spec.groups:
             trial, demo_plan = _group(
                 spec, group, scene, recorded.path, recorded.segmentation, seeds["execution"], executions
@@ -161,7 +169,7 @@ def _group(
     demo_file: Path,
     segmentation,
     execution_seed: int,
-    executions: dict[str, tuple[str, GroupTrial]],
+    executions: dict[str, list[_Executed]],
 ):
     """One group: analyze under its ablation, plan the scene, judge the plan, execute it. Never raises."""
     from lemmo.sim.session import scene_image
@@ -183,16 +191,17 @@ def _group(
         return _failed(group, f"{stage}: {_why(err)}", stage_s=stage_s, stage_cpu_s=cpu_s), demo_plan
     verdict = judge(scene, [Step(s.skill, s.target, s.context) for s in plan.steps])
     planned = [str(s) for s in plan.steps]
-    key = json.dumps(
-        plan.model_dump(mode="json", exclude={"provenance": True, "demonstration": {"provenance"}}), sort_keys=True
-    )  # the steps and the planner's knowledge: what decides the execution
-    if spec.reasoner == "symbolic" and key in executions:
-        first, shared = executions[key]
-        update = {"group": group, "stage_s": stage_s, "stage_cpu_s": cpu_s, "shared_execution_with": first}
-        return shared.model_copy(update=update), demo_plan
+    key = plan_key(plan)
+    if spec.reasoner == "symbolic":
+        with timed("share", stage_s, cpu_s):
+            earlier = next((e for e in executions.get(key, []) if decides_alike(e.planner, planner, scene)), None)
+        if earlier is not None:
+            update = {"group": group, "stage_s": stage_s, "stage_cpu_s": cpu_s, "shared_execution_with": earlier.group}
+            return earlier.trial.model_copy(update=update), demo_plan
+    recording = RecordingPlanner(planner)
     try:
         with timed("execute", stage_s, cpu_s):
-            execution = pipeline.execute_in_sim(plan, scene, planner, execution_seed)
+            execution = pipeline.execute_in_sim(plan, scene, recording, execution_seed)
         log, done = execution.log, dict(execution.outcome.done)
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
         return _failed(
@@ -217,5 +226,5 @@ def _group(
         stage_s=stage_s, stage_cpu_s=cpu_s,
     )  # fmt: skip
     if spec.reasoner == "symbolic":
-        executions[key] = (group, trial)
+        executions.setdefault(key, []).append(_Executed(group, recording, trial))
     return trial, demo_plan

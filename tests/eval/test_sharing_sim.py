@@ -1,0 +1,28 @@
+"""On the simulator: an execution shared with an earlier group is the execution the group runs on its own."""
+
+from __future__ import annotations
+
+import pytest
+
+from lemmo.eval import trial as trial_module
+from lemmo.eval.trial import TrialSpec, run_trial
+
+pytestmark = pytest.mark.slow
+
+
+def test_groups_sharing_an_execution_get_what_executing_on_their_own_gives(monkeypatch, tmp_path):
+    spec = TrialSpec(task="cable", index=0, seed=0, groups=("A", "B", "D"), goals=(2, 2), cache_dir=str(tmp_path))
+    shared = run_trial(spec)
+    assert {g.shared_execution_with for g in shared.groups.values()} - {None}, "no group shared: nothing compared"
+    monkeypatch.setattr(trial_module, "decides_alike", lambda *args: False)
+    alone = run_trial(spec)
+    assert all(g.shared_execution_with is None for g in alone.groups.values())
+    for group in spec.groups:
+        a, b = shared.groups[group], alone.groups[group]
+        assert (a.plan, a.executed, a.done, a.execution_status, a.skill_errors) == (
+            b.plan,
+            b.executed,
+            b.done,
+            b.execution_status,
+            b.skill_errors,
+        ), group
