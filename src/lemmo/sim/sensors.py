@@ -61,7 +61,7 @@ class WrenchSensor:
         """The noiseless wrench (6,) in the sensor frame."""
         f = data.sensordata[self.force_adr : self.force_adr + 3]
         t = data.sensordata[self.torque_adr : self.torque_adr + 3]
-        return -np.r_[f, t]
+        return -np.concatenate((f, t))
 
     def read(self, data: mujoco.MjData) -> np.ndarray:
         """One sample as the device gives it: true wrench + bias + noise, (6,)."""

@@ -183,7 +183,5 @@ class GripWelds:
         if link is None:
             return None
         eq = self.eqs[hand, self.mode[hand]][link]
-        rows = np.flatnonzero(
-            (data.efc_type[: data.nefc] == mujoco.mjtConstraint.mjCNSTR_EQUALITY) & (data.efc_id[: data.nefc] == eq)
-        )
+        rows = np.flatnonzero(data.efc_id[: data.ne] == eq)  # MuJoCo puts the equality rows first, `ne` of them
         return np.array(data.efc_force[rows[:3]]) if len(rows) >= 3 else None
