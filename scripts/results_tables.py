@@ -26,9 +26,9 @@ def main() -> None:
     parser.add_argument("--charts", type=Path, help="also write each task's bar charts (PNG) into this folder")
     args = parser.parse_args()
     results = {}
-    code = fingerprint()
     for path in args.results:
         data = json.loads(path.read_text())
+        code = fingerprint(data.get("task"))
         if data.get("fingerprint") and data["fingerprint"] != code:
             raise LemmoError(
                 f"{path}: fingerprint {data['fingerprint']} (commit {data.get('commit', '?')}) differs from the code's "

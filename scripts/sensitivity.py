@@ -99,7 +99,7 @@ def main() -> None:
         print(f"demonstration seed {r['demonstration_seed']}: {values} | success {success}", flush=True)
     out = {
         "task": args.task, "demos": args.demos, "demo_base": args.demo_base, "trials": args.trials, "seed": args.seed,
-        "goals": args.goals, "commit": protocol.commit(), "fingerprint": protocol.fingerprint(),
+        "goals": args.goals, "commit": protocol.commit(), "fingerprint": protocol.fingerprint(args.task),
         "rows": rows, "spread": spread(rows), "wall_s": round(time.perf_counter() - started, 1),
     }  # fmt: skip
     for name, s in out["spread"].items():

@@ -40,6 +40,13 @@ def test_the_fingerprint_changes_with_any_tunable_parameter(monkeypatch, target,
     assert protocol.fingerprint() != before
 
 
+def test_a_tasks_fingerprint_follows_its_own_skills_not_another_tasks(monkeypatch):
+    cable, cap = protocol.fingerprint("cable"), protocol.fingerprint("cap")
+    assert "skills/cap/tighten" not in protocol.tunable_parameters("cable")
+    monkeypatch.setattr(InsertParams.__dataclass_fields__["push_on_m"], "default", 0.005)
+    assert protocol.fingerprint("cable") != cable and protocol.fingerprint("cap") == cap
+
+
 def _run_script(monkeypatch, tmp_path, data):
     results = tmp_path / "cable.json"
     results.write_text(json.dumps(data))
@@ -61,8 +68,8 @@ def test_a_results_file_of_other_parameters_is_refused_in_one_line(monkeypatch, 
 
 
 def test_a_results_file_of_the_codes_parameters_is_rendered_with_its_commit(monkeypatch, tmp_path):
-    section = _run_script(monkeypatch, tmp_path, _results(protocol.fingerprint()))
-    assert f"fingerprint {protocol.fingerprint()}" in section and "predates" not in section
+    section = _run_script(monkeypatch, tmp_path, _results(protocol.fingerprint("cable")))
+    assert f"fingerprint {protocol.fingerprint('cable')}" in section and "predates" not in section
 
 
 def test_a_results_file_from_before_the_protocol_is_rendered_marked(monkeypatch, tmp_path):

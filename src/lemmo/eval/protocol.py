@@ -4,7 +4,8 @@
 simulated task's skill parameters (every skill's parameter dataclass at its defaults) and default success
 conditions, the reasoner's constants (thresholds, plan recognition, signals, observed states), the planner's and the
 executor's constants and bounds, and the tactile stage's thresholds (the analytic classifier's and the marker detector's
-parameters). `fingerprint()` is a hash of them; `lemmo eval` writes it and `commit()` into every results file, and
+parameters). `fingerprint(task)` is a hash of them (one task's skills: a change to another task's leaves its
+results valid); `lemmo eval` writes it and `commit()` into every results file, and
 `scripts/results_tables.py` refuses a results file whose fingerprint differs from the code's. docs/eval.md names the
 tuning and the reporting seeds.
 """
@@ -51,18 +52,21 @@ def _defaults(params_type: type) -> dict[str, Any]:
     return {f.name: f.default for f in dataclasses.fields(params_type) if f.default is not dataclasses.MISSING}
 
 
-def tunable_parameters() -> dict[str, Any]:
-    """Every tunable parameter by where it is defined: 'skills/<task>/<skill>', 'constants/<module>', 'tactile/...'."""
+def tunable_parameters(task: str | None = None) -> dict[str, Any]:
+    """Every tunable parameter by where it is defined: 'skills/<task>/<skill>', 'constants/<module>', 'tactile/...'.
+
+    With `task`, the skills of that task only (with the shared stages' constants): another task's parameters do not
+    change its results, so a change to them leaves its results files valid."""
     from lemmo.planning import ExecutionBounds
     from lemmo.tactile.analytic import AnalyticParams
     from lemmo.tactile.markers import MarkerParams
 
     out: dict[str, Any] = {}
-    for task in simulated_task_names():
-        library = simulated_task(task).library
-        for name, spec in sorted(library.skill_specs().items()):
-            out[f"skills/{task}/{name}"] = {
-                "params": {**_defaults(spec.params_type), **dict(library.PARAM_DEFAULTS.get(name, {}))},
+    for name in simulated_task_names() if task is None else [task]:
+        library = simulated_task(name).library
+        for skill, spec in sorted(library.skill_specs().items()):
+            out[f"skills/{name}/{skill}"] = {
+                "params": {**_defaults(spec.params_type), **dict(library.PARAM_DEFAULTS.get(skill, {}))},
                 "success": {variant: repr(c) for variant, c in sorted(spec.success.items())},
             }
     for module in CONSTANT_MODULES:
@@ -73,9 +77,9 @@ def tunable_parameters() -> dict[str, Any]:
     return out
 
 
-def fingerprint(parameters: dict[str, Any] | None = None) -> str:
-    """A short hash of `tunable_parameters()` (or of `parameters`): equal exactly when every value is equal."""
-    text = json.dumps(parameters if parameters is not None else tunable_parameters(), sort_keys=True, default=repr)
+def fingerprint(task: str | None = None, parameters: dict[str, Any] | None = None) -> str:
+    """A short hash of `tunable_parameters(task)` (or of `parameters`): equal exactly when every value is equal."""
+    text = json.dumps(parameters if parameters is not None else tunable_parameters(task), sort_keys=True, default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 

@@ -197,7 +197,9 @@ def evaluate(
     if on_phase:
         on_phase("trials", len(specs))
     trials = map_tasks(run_trial, specs, config.workers, config.ray_address, on_result, [_goals(s) for s in specs])
-    result = EvalResult(config=config, trials=trials, commit=protocol.commit(), fingerprint=protocol.fingerprint())
+    result = EvalResult(
+        config=config, trials=trials, commit=protocol.commit(), fingerprint=protocol.fingerprint(config.task)
+    )
     if config.condition_trials:
         plans = {g: DemoTaskPlan.model_validate(p) for g, p in trials[0].demo_plans.items()}
         if "ours" not in plans:
