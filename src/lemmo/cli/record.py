@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 from enum import Enum
 from pathlib import Path
 
@@ -40,7 +39,6 @@ def register(app: typer.Typer) -> None:
         lossless: bool = typer.Option(False, "--lossless", help="Shorthand for --images lossless."),
     ) -> None:
         """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
-        os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the recorder renders offscreen
         from lemmo.errors import SceneError
         from lemmo.tasks import simulated_task
 

@@ -19,7 +19,6 @@ Detected events are matched one-to-one to true events of the same robot and kind
 
 from __future__ import annotations
 
-import os
 import tempfile
 from collections.abc import Callable, Iterable
 from dataclasses import asdict, dataclass
@@ -502,7 +501,6 @@ def held_out_demonstration(task: str, seed: int, demos_dir: Path) -> Path:
         truth = read_ground_truth(path)
         if truth is not None and truth.tactile_loads:
             return path
-    os.environ.setdefault("MUJOCO_GL", "egl")
     from lemmo.scene import default_scene_path, load_scene
 
     simulated_task(task).simulator.record(load_scene(default_scene_path(task)), path, seed=seed)

@@ -7,8 +7,6 @@ renderer with a pinhole calibration written into `meta.cameras`.
 
 from __future__ import annotations
 
-import os
-
 import mujoco
 import numpy as np
 
@@ -78,7 +76,6 @@ class Recorder:
             writer.set_attr(f"wrench/{robot}", "frame", f"{robot}_flange")
             writer.set_attr(f"ee_pose/{robot}", "frame", "table")
         self.width, self.height = camera_size_px
-        os.environ.setdefault("MUJOCO_GL", "egl")
         self.renderer = mujoco.Renderer(world.model, height=self.height, width=self.width)
         self.loads: dict[str, list] = {}  # tactile loads as recorded, for the preview's arrows and the ground truth
         world.listeners.append(self._on_sample)

@@ -6,8 +6,6 @@ drives `robot` only; `outcome()` is simulator truth, for reports and evaluation.
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 
 from lemmo.scene.model import Scene
@@ -23,7 +21,6 @@ class SimSession:
     camera frames are kept at VIDEO_RATE_HZ of simulated time (`frames`, to play at `fps`)."""
 
     def __init__(self, scene: Scene, seed: int = 0, video: bool = False):
-        os.environ.setdefault("MUJOCO_GL", "egl")  # before mujoco is imported: the camera renders offscreen
         import mujoco
 
         from lemmo.sim.recorder import CAMERA_NAME
