@@ -3,12 +3,15 @@ and per group analyze, plan and execute (an execution shared with an identical p
 small evaluation in this process twice, before and after on one host in one run (default: 1 trial, every group,
 1 condition trial per Table I row and version; before: every demonstration recorded and segmented; after: the same
 seeds again, each demonstration taken from the content cache `--cache` keeps), with wall and CPU seconds per stage,
-or reads a finished run's results file (`--from runs/eval/cable.json`, the 20-trial run itself). Prints a table,
+or, with `--before REV`, the same small evaluation by the code of git revision REV (in a subprocess, from
+`git archive`) and by the working tree's, every demonstration recorded in both, or reads a finished run's results
+file (`--from runs/eval/cable.json`, the 20-trial run itself). Prints a table,
 the 20-trial figure (measured, or extrapolated from the mean trial: sequential, and with 2 workers assuming the
 trials parallelise perfectly) against the 30 min target, and writes bench/results/eval.json. Wall time on a shared
 host includes other processes' load (the load average is printed); CPU time is this process's own.
 
     python bench/bench_eval.py [--trials 1] [--goals 2-4] [--condition-trials 1]
+    python bench/bench_eval.py --before 1aefbde --goals 3   # that commit's code against the working tree's
     python bench/bench_eval.py --profile --goals 2          # where the CPU goes inside the stages (cProfile)
     python bench/bench_eval.py --from runs/eval/cable.json
 """
@@ -19,6 +22,8 @@ import argparse
 import json
 import os
 import platform
+import subprocess
+import sys
 import tempfile
 import time
 from collections import defaultdict
@@ -93,7 +98,6 @@ def profile(trials: int, goals: str, groups: tuple[str, ...]) -> None:
 
     from lemmo.eval.runner import EvalConfig, evaluate
 
-    os.environ.setdefault("MUJOCO_GL", "egl")
     lo, _, hi = goals.partition("-")
     config = EvalConfig(task="cable", trials=trials, goals=(int(lo), int(hi or lo)), condition_trials=0, groups=groups)
     profiler = cProfile.Profile()
@@ -111,15 +115,8 @@ def profile(trials: int, goals: str, groups: tuple[str, ...]) -> None:
 def _run_here(trials: int, goals: str, condition_trials: int) -> dict:
     """The same small evaluation twice in this process: before (every demonstration recorded, as without a cache)
     and after (the same seeds again: each demonstration and segmentation taken from the content cache)."""
-    from lemmo.eval.runner import EvalConfig
-
-    os.environ.setdefault("MUJOCO_GL", "egl")
-    lo, _, hi = goals.partition("-")
     with tempfile.TemporaryDirectory(prefix="bench-eval-cache-") as cache:
-        config = EvalConfig(
-            task="cable", trials=trials, goals=(int(lo), int(hi or lo)), condition_trials=condition_trials,
-            cache_dir=cache,
-        )  # fmt: skip
+        config = _config(trials, goals, condition_trials, cache)
         before = _evaluate(config)
         after = _evaluate(config)
     return {
@@ -137,6 +134,48 @@ def _run_here(trials: int, goals: str, condition_trials: int) -> dict:
         "table1_estimated_wall_s": before["wall_s"] - before["trial_s"] * trials,
         "condition_trials_s": before["condition_trials_s"],
         "condition_trials": before["condition_trials"],
+    }
+
+
+def _config(trials: int, goals: str, condition_trials: int, cache: str | None = None):
+    from lemmo.eval.runner import EvalConfig
+
+    lo, _, hi = goals.partition("-")
+    return EvalConfig(
+        task="cable", trials=trials, goals=(int(lo), int(hi or lo)), condition_trials=condition_trials, cache_dir=cache
+    )
+
+
+def _run_revisions(revision: str, trials: int, goals: str, condition_trials: int) -> dict:
+    """The same small evaluation by the code of `revision` (a subprocess importing its `git archive`d src) and by
+    the working tree's (this process), one after the other on this host."""
+    root = Path(__file__).resolve().parents[1]
+    with tempfile.TemporaryDirectory(prefix="bench-eval-rev-") as tmp:
+        archive = subprocess.run(["git", "archive", revision, "src"], cwd=root, capture_output=True, check=True)
+        subprocess.run(["tar", "-x", "-C", tmp], input=archive.stdout, check=True)
+        measured = Path(tmp) / "before.json"
+        command = [sys.executable, __file__, "--measure", str(measured), "--trials", str(trials), "--goals", goals]
+        command += ["--condition-trials", str(condition_trials)]
+        env = {**os.environ, "PYTHONPATH": str(Path(tmp) / "src"), "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+        subprocess.run(command, env=env, check=True)
+        before = json.loads(measured.read_text())
+    after = _evaluate(_config(trials, goals, condition_trials))
+    return {
+        "source": f"this process (after: the working tree) and a subprocess (before: {revision})",
+        "before_revision": revision,
+        "task": "cable",
+        "trials": trials,
+        "groups": after["groups"],
+        "workers": 1,
+        "before": before,
+        "after": after,
+        "wall_s": after["wall_s"],
+        "per_trial_s": after["per_trial_s"],
+        "trial_s": after["trial_s"],
+        "table2_estimated_wall_s": after["trial_s"] * trials,
+        "table1_estimated_wall_s": after["wall_s"] - after["trial_s"] * trials,
+        "condition_trials_s": after["condition_trials_s"],
+        "condition_trials": after["condition_trials"],
     }
 
 
@@ -170,11 +209,22 @@ def main() -> None:
     parser.add_argument(
         "--profile", action="store_true", help="profile one evaluation (groups ours and A) instead; writes nothing"
     )
+    parser.add_argument("--before", metavar="REV", help="compare the code of git revision REV with the working tree")
+    parser.add_argument("--measure", type=Path, help=argparse.SUPPRESS)  # --before's subprocess: write and stop
     args = parser.parse_args()
     if args.profile:
         profile(args.trials, args.goals, ("ours", "A"))
         return
-    out = _from_run(args.source) if args.source else _run_here(args.trials, args.goals, args.condition_trials)
+    if args.measure:
+        measured = _evaluate(_config(args.trials, args.goals, args.condition_trials))
+        args.measure.write_text(json.dumps(measured))
+        return
+    if args.source:
+        out = _from_run(args.source)
+    elif args.before:
+        out = _run_revisions(args.before, args.trials, args.goals, args.condition_trials)
+    else:
+        out = _run_here(args.trials, args.goals, args.condition_trials)
     twenty = 20 * out["trial_s"]
     out.update({
         "machine": f"{platform.node()} ({os.cpu_count()} cores), load average {os.getloadavg()[0]:.1f} at the end",

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import time
 from pathlib import Path
 
@@ -38,11 +37,13 @@ def learned_thresholds(plan: DemoTaskPlan) -> dict[str, float]:
     return out
 
 
-def one_demonstration(task: str, demo_seed: int, trials: int, seed: int, goals, cache: str | None) -> dict:
+def one_demonstration(
+    task: str, demo_seed: int, trials: int, seed: int, goals, cache: str | None, workers: int = 1
+) -> dict:
     """Trials of ours and ours_plain that all learn from the demonstration with `demo_seed`."""
     config = EvalConfig(
         task=task, trials=trials, groups=GROUPS, seed=seed, goals=goals, condition_trials=0,
-        demonstration_seed=demo_seed, cache_dir=cache,
+        demonstration_seed=demo_seed, cache_dir=cache, workers=workers,
     )  # fmt: skip
     result = evaluate(config)
     plans = result.trials[0].demo_plans
@@ -80,9 +81,9 @@ def main() -> None:
     )
     parser.add_argument("--goals", help="goal objects per scene, N or MIN-MAX (default: the task's)")
     parser.add_argument("--cache", help="demonstration cache folder (kept; 0.3-1 GB per demonstration)")
+    parser.add_argument("--workers", type=int, default=1, help="trials run at once (processes)")
     parser.add_argument("--json", type=Path, required=True, help="write the rows here")
     args = parser.parse_args()
-    os.environ.setdefault("MUJOCO_GL", "egl")
     goals = None
     if args.goals:
         lo, _, hi = args.goals.partition("-")
@@ -90,7 +91,9 @@ def main() -> None:
     started = time.perf_counter()
     rows = []
     for i in range(args.demos):
-        rows.append(one_demonstration(args.task, args.demo_base + i, args.trials, args.seed, goals, args.cache))
+        rows.append(
+            one_demonstration(args.task, args.demo_base + i, args.trials, args.seed, goals, args.cache, args.workers)
+        )
         r = rows[-1]
         values = "; ".join(
             f"{g}: " + ", ".join(f"{k} = {v:.3g}" for k, v in r["thresholds"][g].items()) for g in GROUPS
