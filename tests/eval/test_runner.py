@@ -132,3 +132,21 @@ def test_without_ray_installed_the_error_says_so(monkeypatch):
     monkeypatch.setitem(sys.modules, "ray", None)  # as if ray were not installed: importing it fails
     with pytest.raises(LemmoError, match="'ray' package is not installed"):
         map_tasks(stubs.stub_trial, [], ray_address="local")
+
+
+def test_the_results_name_the_commit_the_run_started_from(monkeypatch):
+    from lemmo.eval import protocol, runner
+
+    stubs.install(monkeypatch)
+    head = {"commit": "started-here"}
+    monkeypatch.setattr(protocol, "commit", lambda: head["commit"])
+    trial = runner.run_trial
+
+    def trial_then_a_commit(spec):
+        out = trial(spec)
+        head["commit"] = "changed-since"  # someone commits while the run goes on
+        return out
+
+    monkeypatch.setattr(runner, "run_trial", trial_then_a_commit)
+    result = runner.evaluate(config())
+    assert result.commit == "started-here" and result.fingerprint == protocol.fingerprint("cable")
