@@ -119,21 +119,26 @@ def _run_here(trials: int, goals: str, condition_trials: int) -> dict:
         config = _config(trials, goals, condition_trials, cache)
         before = _evaluate(config)
         after = _evaluate(config)
+    return _compared("this process", before, after, before, trials)
+
+
+def _compared(source: str, before: dict, after: dict, summarised: dict, trials: int) -> dict:
+    """A before/after pair of small evaluations, with the run figures of `summarised` (one of the two)."""
     return {
-        "source": "this process",
+        "source": source,
         "task": "cable",
         "trials": trials,
-        "groups": before["groups"],
+        "groups": summarised["groups"],
         "workers": 1,
         "before": before,
         "after": after,
-        "wall_s": before["wall_s"],
-        "per_trial_s": before["per_trial_s"],
-        "trial_s": before["trial_s"],
-        "table2_estimated_wall_s": before["trial_s"] * trials,
-        "table1_estimated_wall_s": before["wall_s"] - before["trial_s"] * trials,
-        "condition_trials_s": before["condition_trials_s"],
-        "condition_trials": before["condition_trials"],
+        "wall_s": summarised["wall_s"],
+        "per_trial_s": summarised["per_trial_s"],
+        "trial_s": summarised["trial_s"],
+        "table2_estimated_wall_s": summarised["trial_s"] * trials,
+        "table1_estimated_wall_s": summarised["wall_s"] - summarised["trial_s"] * trials,
+        "condition_trials_s": summarised["condition_trials_s"],
+        "condition_trials": summarised["condition_trials"],
     }
 
 
@@ -160,23 +165,8 @@ def _run_revisions(revision: str, trials: int, goals: str, condition_trials: int
         subprocess.run(command, env=env, check=True)
         before = json.loads(measured.read_text())
     after = _evaluate(_config(trials, goals, condition_trials))
-    return {
-        "source": f"this process (after: the working tree) and a subprocess (before: {revision})",
-        "before_revision": revision,
-        "task": "cable",
-        "trials": trials,
-        "groups": after["groups"],
-        "workers": 1,
-        "before": before,
-        "after": after,
-        "wall_s": after["wall_s"],
-        "per_trial_s": after["per_trial_s"],
-        "trial_s": after["trial_s"],
-        "table2_estimated_wall_s": after["trial_s"] * trials,
-        "table1_estimated_wall_s": after["wall_s"] - after["trial_s"] * trials,
-        "condition_trials_s": after["condition_trials_s"],
-        "condition_trials": after["condition_trials"],
-    }
+    source = f"this process (after: the working tree) and a subprocess (before: {revision})"
+    return {**_compared(source, before, after, after, trials), "before_revision": revision}
 
 
 def _rounded(value):
