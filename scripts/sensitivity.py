@@ -20,6 +20,7 @@ import time
 from pathlib import Path
 
 from lemmo.eval import protocol
+from lemmo.eval.cache import record_and_segment
 from lemmo.eval.runner import EvalConfig, evaluate
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.utils.atomic import write_text_atomic
@@ -41,6 +42,8 @@ def one_demonstration(
     task: str, demo_seed: int, trials: int, seed: int, goals, cache: str | None, workers: int = 1
 ) -> dict:
     """Trials of ours and ours_plain that all learn from the demonstration with `demo_seed`."""
+    if cache and workers > 1:  # recorded once before the trials, not by every worker at once
+        record_and_segment(task, demo_seed, Path(cache))
     config = EvalConfig(
         task=task, trials=trials, groups=GROUPS, seed=seed, goals=goals, condition_trials=0,
         demonstration_seed=demo_seed, cache_dir=cache, workers=workers,
