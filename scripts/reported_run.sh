@@ -4,8 +4,9 @@
 #
 #     scripts/reported_run.sh            # writes docs/results/seed7001/{cable,cap}.json, tables, charts, section.md
 #
-# Refuses to overwrite an earlier reported run: a run made after a parameter changed goes beside the first, so both
-# numbers are kept. WORKERS (default 2) and CACHE (a demonstration cache folder, default none) may be set.
+# Never overwrites a task's results: a run made after a parameter changed goes beside the first, so both numbers are
+# kept. A run that was cut off goes on with the tasks that have no results file yet (each file names its own commit).
+# WORKERS (default 2) and CACHE (a demonstration cache folder, default none) may be set.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SEED=7001  # the reporting seed: never used to choose any parameter (the tuning seeds are 0, 1 and 3)
@@ -13,8 +14,8 @@ OUT=docs/results/seed$SEED
 WORKERS=${WORKERS:-2}
 LEMMO=${LEMMO:-.venv/bin/lemmo}
 PYTHON=${PYTHON:-.venv/bin/python}
-if [ -e "$OUT" ]; then
-  echo "scripts/reported_run.sh: $OUT exists: the reported run was made; keep it and report beside it" >&2
+if [ -e "$OUT/section.md" ]; then
+  echo "scripts/reported_run.sh: $OUT/section.md exists: the reported run was made; keep it and report beside it" >&2
   exit 1
 fi
 if [ -n "$(git status --porcelain --untracked-files=no)" ]; then
@@ -25,6 +26,10 @@ mkdir -p "$OUT"
 cache=()
 if [ -n "${CACHE:-}" ]; then cache=(--cache "$CACHE"); fi
 for task in cable cap; do
+  if [ -e "$OUT/$task.json" ]; then
+    echo "scripts/reported_run.sh: keeping $OUT/$task.json (made by commit $(grep -o '"commit": "[^"]*"' "$OUT/$task.json"))"
+    continue
+  fi
   OMP_NUM_THREADS=1 "$LEMMO" eval --task "$task" --trials 20 --workers "$WORKERS" --seed "$SEED" "${cache[@]}" \
     --json "$OUT/$task.json" --report "$OUT/report_$task"
 done

@@ -150,3 +150,14 @@ def test_the_results_name_the_commit_the_run_started_from(monkeypatch):
     monkeypatch.setattr(runner, "run_trial", trial_then_a_commit)
     result = runner.evaluate(config())
     assert result.commit == "started-here" and result.fingerprint == protocol.fingerprint("cable")
+
+
+def test_the_results_name_the_physics_engine_version_they_were_made_with(monkeypatch):
+    from importlib import metadata
+
+    from lemmo.eval import runner
+
+    stubs.install(monkeypatch)
+    result = runner.evaluate(config())
+    assert result.environment["mujoco"] == metadata.version("mujoco")
+    assert result.environment["python"].count(".") == 2

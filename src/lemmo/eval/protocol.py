@@ -5,7 +5,7 @@ simulated task's skill parameters (every skill's parameter dataclass at its defa
 conditions, the reasoner's constants (thresholds, plan recognition, signals, observed states), the planner's and the
 executor's constants and bounds, and the tactile stage's thresholds (the analytic classifier's and the marker detector's
 parameters). `fingerprint(task)` is a hash of them (one task's skills: a change to another task's leaves its
-results valid); `lemmo eval` writes it and `commit()` into every results file, and
+results valid); `lemmo eval` writes it, `commit()` and `environment()` into every results file, and
 `scripts/results_tables.py` refuses a results file whose fingerprint differs from the code's. docs/eval.md names the
 tuning and the reporting seeds.
 """
@@ -16,7 +16,9 @@ import dataclasses
 import hashlib
 import importlib
 import json
+import platform
 import subprocess
+from importlib import metadata
 from pathlib import Path
 from typing import Any
 
@@ -102,3 +104,21 @@ def commit() -> str:
     except (OSError, subprocess.SubprocessError):
         return "unknown"
     return head + ("-dirty" if dirty else "")
+
+
+ENVIRONMENT_PACKAGES = ("mujoco", "numpy", "scipy", "opencv-python-headless", "torch")
+
+
+def environment() -> dict[str, str]:
+    """The software a run used: Python, the machine and the versions of the packages whose numbers can change a
+    result (the physics above all); a package that is not installed is named 'absent'."""
+
+    def version(name: str) -> str:
+        try:
+            return metadata.version(name)
+        except metadata.PackageNotFoundError:
+            return "absent"
+
+    return {"python": platform.python_version(), "machine": f"{platform.system()} {platform.machine()}"} | {
+        name: version(name) for name in ENVIRONMENT_PACKAGES
+    }

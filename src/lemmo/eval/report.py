@@ -79,7 +79,7 @@ def results_json(result: EvalResult) -> dict[str, Any]:
     ]  # fmt: skip
     return {
         "task": config.task, "reasoner": config.reasoner, "stateful": config.stateful, "seed": config.seed, "trials": config.trials,
-        "commit": result.commit, "fingerprint": result.fingerprint,
+        "commit": result.commit, "fingerprint": result.fingerprint, "environment": result.environment,
         "groups": groups, "conditions": conditions, "condition_note": result.condition_note,
         "seat_rates": seat_rates(per_trial, "ours") if "ours" in config.groups else {},
         "seat_rates_by_group": {g: seat_rates(per_trial, g) for g in config.groups},

@@ -82,6 +82,7 @@ class EvalResult(BaseModel):
     wall_s: float = 0.0
     commit: str = Field("", description="the code's git commit (lemmo.eval.protocol.commit)")
     fingerprint: str = Field("", description="the hash of every tunable parameter (lemmo.eval.protocol.fingerprint)")
+    environment: dict[str, str] = Field(default_factory=dict, description="lemmo.eval.protocol.environment()")
 
 
 def trial_specs(config: EvalConfig) -> list[TrialSpec]:
@@ -194,11 +195,12 @@ def evaluate(
     config.check()
     started = time.perf_counter()
     commit, fingerprint = protocol.commit(), protocol.fingerprint(config.task)  # before the code can change
+    environment = protocol.environment()
     specs = trial_specs(config)
     if on_phase:
         on_phase("trials", len(specs))
     trials = map_tasks(run_trial, specs, config.workers, config.ray_address, on_result, [_goals(s) for s in specs])
-    result = EvalResult(config=config, trials=trials, commit=commit, fingerprint=fingerprint)
+    result = EvalResult(config=config, trials=trials, commit=commit, fingerprint=fingerprint, environment=environment)
     if config.condition_trials:
         plans = {g: DemoTaskPlan.model_validate(p) for g, p in trials[0].demo_plans.items()}
         if "ours" not in plans:
