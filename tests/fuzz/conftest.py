@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import importlib.util
 import resource
+import time
 import traceback
 from collections import Counter
 from collections.abc import Callable
@@ -33,6 +34,8 @@ MAX_GROWTH_MB = 4096
 """Peak memory an input may add to the process: the bound lemmo promises (docs/bad_input.md). Load limits keep
 claimed sizes far below it; the largest growth the fuzzing found is HDF5's own, 1.6 GB for a damaged global heap
 collection (the meta record's storage) before it reports the damage."""
+MAX_SECONDS = 60.0
+"""Wall time an input may take to be accepted or refused (docs/bad_input.md): no input hangs."""
 
 
 @dataclass
@@ -42,15 +45,17 @@ class Tally:
     tried: Counter = field(default_factory=Counter)
     accepted: Counter = field(default_factory=Counter)
     named_errors: Counter = field(default_factory=Counter)
+    slowest_s: dict[str, float] = field(default_factory=dict)
 
     def attempt(
         self, target: str, run: Callable[[], object], source: str | tuple[str, ...] | None = None
     ) -> LemmoError | None:
         """Run one input: return None if it was accepted, the LemmoError if it was refused; any other exception,
-        an over-long message, a message naming none of `source`, or memory growth beyond the bound fails the test."""
+        an over-long message, a message naming none of `source`, memory growth or wall time beyond its bound fails the
+        test."""
         sources = (source,) if isinstance(source, str) else source
         self.tried[target] += 1
-        before = _peak_rss_mb()
+        before, started = _peak_rss_mb(), time.perf_counter()
         try:
             run()
         except LemmoError as err:
@@ -65,8 +70,10 @@ class Tally:
         except Exception:  # noqa: BLE001 - the finding: reported with its traceback
             pytest.fail(f"{target}: not one of lemmo's errors:\n{traceback.format_exc()}")
         finally:
-            growth = _peak_rss_mb() - before
+            growth, seconds = _peak_rss_mb() - before, time.perf_counter() - started
+            self.slowest_s[target] = max(self.slowest_s.get(target, 0.0), seconds)
             assert growth < MAX_GROWTH_MB, f"{target}: the input grew memory by {growth:.0f} MB"
+            assert seconds < MAX_SECONDS, f"{target}: the input took {seconds:.1f} s"
         self.accepted[target] += 1
         return None
 
@@ -99,7 +106,7 @@ def pytest_terminal_summary(terminalreporter) -> None:
     for target in sorted(_TALLY.tried):
         terminalreporter.write_line(
             f"{target:28s} tried {_TALLY.tried[target]:5d}  accepted {_TALLY.accepted[target]:5d}  "
-            f"named error {_TALLY.named_errors[target]:5d}"
+            f"named error {_TALLY.named_errors[target]:5d}  slowest {_TALLY.slowest_s[target]:6.2f} s"
         )
     total = sum(_TALLY.tried.values())
     handled = sum(_TALLY.accepted.values()) + sum(_TALLY.named_errors.values())

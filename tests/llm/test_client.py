@@ -155,11 +155,11 @@ def test_500_is_retried_with_backoff(chat_server, make_client, sleeps):
     assert sleeps == [0.5]
 
 
-def test_a_timeout_is_retried(chat_server, make_client, sleeps):
+def test_a_request_past_its_deadline_is_not_retried(chat_server, make_client, sleeps):
     chat_server.script(Reply.answer(GOOD, delay_s=1.0), Reply.answer({"skill": "grasp", "target": "cable"}))
-    client = make_client(timeout_s=0.2)
-    assert ask(client) == SkillChoice(skill="grasp", target="cable")  # the answer of the retry
-    assert len(sleeps) == 1 and client.ledger.stage("skills").retries == 1
+    with pytest.raises(LLMError, match=r"no complete answer within timeout_s=0.2 s"):
+        ask(make_client(timeout_s=0.2))
+    assert sleeps == [] and len(chat_server.requests) == 1  # a second request would wait as long again
 
 
 def test_exhausted_retries_give_a_clear_error_with_exponential_backoff(chat_server, make_client, sleeps):
@@ -299,24 +299,16 @@ def test_usage_is_booked_per_stage_with_a_total(chat_server, make_client):
     assert total.latency_s == pytest.approx(1.75)
 
 
-def test_a_server_trickling_its_answer_is_cut_off_at_the_overall_deadline(chat_server, make_client, sleeps):
+def test_a_server_trickling_its_answer_ends_in_a_named_error_at_the_overall_deadline(chat_server, make_client, sleeps):
     chat_server.script(
         Reply.answer(GOOD, trickle_s=0.05),  # each byte well within a per-read timeout; the whole far beyond 0.5 s
         Reply.answer({"skill": "grasp", "target": "cable"}),
     )
-    client = make_client(timeout_s=0.5)
     started = time.monotonic()
-    assert ask(client) == SkillChoice(skill="grasp", target="cable")  # the retry's answer
-    assert time.monotonic() - started < 2.0
-    assert client.ledger.stage("skills").retries == 1
-
-
-def test_every_attempt_trickling_ends_in_a_named_error_within_the_deadlines(chat_server, make_client, sleeps):
-    chat_server.script(*[Reply.answer(GOOD, trickle_s=0.05)] * 3)
-    started = time.monotonic()
-    with pytest.raises(LLMError, match=r"failed 3 attempts .*no complete answer within timeout_s=0.3 s"):
-        ask(make_client(timeout_s=0.3))
-    assert time.monotonic() - started < 3 * 0.3 + 1.0
+    with pytest.raises(LLMError, match=r"sent no complete answer within timeout_s=0.5 s; raise --llm-timeout"):
+        ask(make_client(timeout_s=0.5))
+    assert time.monotonic() - started < 0.5 + 0.5
+    assert len(chat_server.requests) == 1 and sleeps == []
 
 
 def test_an_oversized_answer_is_an_error_not_repaired(chat_server, make_client):

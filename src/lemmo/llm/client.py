@@ -3,8 +3,8 @@
 Per request: the schema goes in the prompt and, where the endpoint supports it, in `response_format` as a JSON
 schema (else JSON mode); the answer is validated with pydantic and an optional caller check, and a rejected answer
 gets one repair round that quotes the reason. Each HTTP request has an overall deadline (`timeout_s`, however
-slowly the server sends) and a size cap on the answer. 429, 5xx and timeouts are retried with exponential backoff
-(or the server's Retry-After). Accepted answers are cached on disk by the exact request; usage is booked per stage.
+slowly the server sends) and a size cap on the answer; a request that runs past it is not retried (a second would
+wait as long again). 429 and 5xx are retried with exponential backoff (or the server's Retry-After). Accepted answers are cached on disk by the exact request; usage is booked per stage.
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ MAX_ANSWER_BYTES = 4 * 2**20
 is neither held whole nor posted back."""
 
 
-class DeadlineExceeded(Exception):  # noqa: N818 - retried like a timeout, never shown as is
+class DeadlineExceeded(Exception):  # noqa: N818 - an LLMError naming the deadline, never shown as is
     """A request did not complete within its overall deadline."""
 
 
@@ -182,12 +182,13 @@ class LLMClient:
                     raise LLMError(
                         f"stage {stage!r}: {self.config.base_url} rejected the request (HTTP 400): {exc.message}"
                     ) from None
-                except (
-                    openai.APITimeoutError,
-                    openai.RateLimitError,
-                    openai.InternalServerError,
-                    DeadlineExceeded,
-                ) as exc:
+                except (openai.APITimeoutError, DeadlineExceeded):
+                    raise LLMError(
+                        f"stage {stage!r}: {self.config.base_url} sent no complete answer within "
+                        f"timeout_s={self.config.timeout_s:g} s; raise --llm-timeout (LEMMO_LLM_TIMEOUT_S) for a "
+                        f"slow model"
+                    ) from None
+                except (openai.RateLimitError, openai.InternalServerError) as exc:
                     if attempt >= self.config.max_retries:
                         raise LLMError(
                             f"stage {stage!r}: {self.config.base_url} failed {attempt + 1} attempts "
@@ -344,9 +345,7 @@ def _token_counts(usage: object) -> tuple[int, int]:
     return count("prompt_tokens"), count("completion_tokens")
 
 
-def _describe(exc: openai.APIError | DeadlineExceeded) -> str:
-    if isinstance(exc, DeadlineExceeded):
-        return str(exc)
+def _describe(exc: openai.APIError) -> str:
     if isinstance(exc, openai.APIStatusError):
         return f"HTTP {exc.status_code}: {exc.message}"
     return exc.message
