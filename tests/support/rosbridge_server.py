@@ -1,5 +1,5 @@
-"""A loopback rosbridge (v2 JSON protocol over a websocket, the `websockets` library) in front of a kinematic
-stand-in of the arms a ros2 configuration names.
+"""A loopback rosbridge (`lemmo.robots.ros2.bridge_server`, the protocol) in front of a kinematic stand-in of the
+arms a ros2 configuration names (the simulator's own backend is `lemmo.sim.rosbridge`).
 
 Each arm's TCP follows the last PoseStamped target first-order (an impedance controller's settling, a fifth of the
 way per 2 ms step); the environment is a flat surface at `surface_z_m` pushing the hand up with `stiffness_n_m`
@@ -13,16 +13,23 @@ wrench stamped with it (500 Hz of robot time); the fingers' JointState every 10 
 
 from __future__ import annotations
 
-import json
 import threading
 import time
 
 import numpy as np
 from scipy.spatial.transform import Rotation
-from websockets.exceptions import ConnectionClosed
-from websockets.sync.server import serve
 
 from lemmo.geometry import Pose
+from lemmo.robots.ros2.bridge_server import (
+    GOAL_ABORTED,
+    ActionGoal,
+    RosbridgeServer,
+    header,
+    joint_state,
+    pose_from_msg,
+    pose_msg,
+    wrench_stamped,
+)
 from lemmo.robots.ros2.config import FrankaGripper, Ros2Config
 
 STEP_S = 0.002  # robot time per tick
@@ -40,7 +47,7 @@ class _StandInArm:
 
 
 class LoopbackRosbridge:
-    """`start()` serves on 127.0.0.1:`port` (free when 0); `drop()` cuts every link and stops publishing."""
+    """`start()` serves on 127.0.0.1 (a free `port`); `drop()` cuts every link and stops publishing."""
 
     def __init__(
         self,
@@ -60,34 +67,23 @@ class LoopbackRosbridge:
         self.t_s = 0.0
         self.goals: list[tuple[str, dict]] = []  # (action name, goal args) as received
         self.answer_goals = True  # False: goals are taken and never answered (fingers that never stop)
-        self._subscribers: dict[str, set] = {}
         self._lock = threading.Lock()
-        self._send_locks: dict = {}
         self._running = threading.Event()
-        self._server = serve(self._handle, "127.0.0.1", 0)
-        self.port = self._server.socket.getsockname()[1]
+        self._server = RosbridgeServer(self)
+        self.port = self._server.port
 
     def start(self) -> LoopbackRosbridge:
         self._running.set()
-        self._threads = [
-            threading.Thread(target=self._server.serve_forever, daemon=True),
-            threading.Thread(target=self._tick_forever, daemon=True),
-        ]
-        for thread in self._threads:
-            thread.start()
+        self._server.start()
+        self._ticker = threading.Thread(target=self._tick_forever, daemon=True)
+        self._ticker.start()
         return self
 
     def drop(self) -> None:
         """The link drops: the server goes, every connection is cut, nothing more is published."""
         self._running.clear()
-        self._server.shutdown()
-        with self._lock:
-            connections = {ws for subscribers in self._subscribers.values() for ws in subscribers}
-            self._subscribers.clear()
-        for ws in connections:
-            ws.close()
-        for thread in self._threads:
-            thread.join(timeout=5)
+        self._server.close()
+        self._ticker.join(timeout=5)
 
     close = drop
 
@@ -107,72 +103,37 @@ class LoopbackRosbridge:
                 for arm in self.arms.values():
                     position = arm.pose.position_m + FOLLOW * (arm.target.position_m - arm.pose.position_m)
                     arm.pose = Pose(position, arm.target.quat_wxyz)
-                    header = self._header()
-                    self._publish(arm.config.pose_topic, {"header": header, "pose": _pose_msg(arm.pose)})
+                    self._server.publish(
+                        arm.config.pose_topic, {"header": header(self.t_s, "table"), "pose": pose_msg(arm.pose)}
+                    )
                     force, torque = self.wrench(arm)
                     if arm.config.wrench_in == "tcp":  # as the configuration says the robot publishes it
                         force, torque = _rotation(arm.pose).inv().apply([force, torque])
-                    self._publish(
-                        arm.config.wrench_topic,
-                        {"header": header, "wrench": {"force": _xyz(force), "torque": _xyz(torque)}},
-                    )
+                    self._server.publish(arm.config.wrench_topic, wrench_stamped(self.t_s, "table", force, torque))
                     if tick % STATE_EVERY == 0:
                         self._publish_fingers(arm)
             tick += 1
             time.sleep(TICK_WALL_S)
 
-    def _header(self) -> dict:
-        sec = int(self.t_s)
-        return {"stamp": {"sec": sec, "nanosec": int(round((self.t_s - sec) * 1e9))}, "frame_id": "table"}
-
     def _publish_fingers(self, arm: _StandInArm) -> None:
         half = arm.width_m / 2
-        self._publish(
-            arm.config.gripper.state_topic,
-            {"header": self._header(), "name": ["finger_joint1", "finger_joint2"], "position": [half, half]},
+        self._server.publish(
+            arm.config.gripper.state_topic, joint_state(self.t_s, ["finger_joint1", "finger_joint2"], [half, half])
         )
 
-    def _publish(self, topic: str, msg: dict) -> None:
-        for ws in list(self._subscribers.get(topic, ())):
-            self._send(ws, {"op": "publish", "topic": topic, "msg": msg})
+    # --- what the rosbridge server hands over ---
 
-    def _send(self, ws, message: dict) -> None:
-        try:
-            with self._send_locks.setdefault(ws, threading.Lock()):
-                ws.send(json.dumps(message))
-        except ConnectionClosed:
-            for subscribers in self._subscribers.values():
-                subscribers.discard(ws)
-
-    # --- the rosbridge protocol ---
-
-    def _handle(self, ws) -> None:
-        try:
-            for raw in ws:
-                message = json.loads(raw)
-                op = message.get("op")
-                if op == "subscribe":
-                    with self._lock:
-                        self._subscribers.setdefault(message["topic"], set()).add(ws)
-                elif op == "unsubscribe":
-                    with self._lock:
-                        self._subscribers.get(message["topic"], set()).discard(ws)
-                elif op == "publish":
-                    self._on_target(message["topic"], message["msg"])
-                elif op == "send_action_goal":
-                    self._on_goal(ws, message)
-        except ConnectionClosed:
-            pass
-
-    def _on_target(self, topic: str, msg: dict) -> None:
-        p, q = msg["pose"]["position"], msg["pose"]["orientation"]
+    def on_publish(self, topic: str, msg: dict) -> None:
         with self._lock:
             for arm in self.arms.values():
                 if arm.config.target_pose_topic == topic:
-                    arm.target = Pose(np.array([p["x"], p["y"], p["z"]]), np.array([q["w"], q["x"], q["y"], q["z"]]))
+                    arm.target = pose_from_msg(msg["pose"])
 
-    def _on_goal(self, ws, message: dict) -> None:
-        name, args = message["action"], message["args"]
+    def on_cancel(self, goal_id: str, action: str) -> None:
+        pass  # the stand-in's goals end at once, or never (answer_goals False)
+
+    def on_goal(self, goal: ActionGoal) -> None:
+        name, args = goal.action, goal.args
         with self._lock:
             self.goals.append((name, args))
             if not self.answer_goals:
@@ -198,38 +159,9 @@ class LoopbackRosbridge:
             else:
                 values = None
         if values is None:
-            self._send(
-                ws,
-                {
-                    "op": "action_result",
-                    "id": message["id"],
-                    "action": name,
-                    "values": {},
-                    "status": 6,
-                    "result": False,
-                },
-            )
+            self._server.answer(goal, {}, GOAL_ABORTED)
         else:
-            self._send(
-                ws,
-                {
-                    "op": "action_result",
-                    "id": message["id"],
-                    "action": name,
-                    "values": values,
-                    "status": 4,
-                    "result": True,
-                },
-            )
-
-
-def _xyz(v: np.ndarray) -> dict:
-    return {"x": float(v[0]), "y": float(v[1]), "z": float(v[2])}
-
-
-def _pose_msg(pose: Pose) -> dict:
-    w, x, y, z = pose.quat_wxyz.tolist()
-    return {"position": _xyz(pose.position_m), "orientation": {"w": w, "x": x, "y": y, "z": z}}
+            self._server.answer(goal, values)
 
 
 def _rotation(pose: Pose) -> Rotation:
