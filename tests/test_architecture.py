@@ -114,8 +114,15 @@ def test_interchange_formats_are_used_only_by_the_command_line():
     assert not offenders, "\n".join(offenders)
 
 
+# The world side playing a robot's other end: the simulator behind a rosbridge (`lemmo robot serve-rosbridge-sim`)
+# reads a ros2 robot's configuration (its topic and action names) and speaks the protocol; it is no stage, and it
+# imports nothing that drives a robot (not lemmo.robots.ros2.robot).
+ROBOT_SIDE_OF = {"sim/rosbridge.py": ("lemmo.robots.ros2.config", "lemmo.robots.ros2.bridge_server")}
+
+
 def test_the_stages_reach_a_robot_only_through_the_registry():
-    """A robot is a plugin too: outside robots/ and the command line nothing imports a robot implementation."""
+    """A robot is a plugin too: outside robots/ and the command line nothing imports a robot implementation (but
+    the robot-side pieces ROBOT_SIDE_OF names)."""
     robots = PACKAGE / "robots"
     implementations = {p.stem for p in robots.iterdir() if p.stem not in ("__init__", "spec", "__pycache__")}
     assert {"remote", "conformance"} <= implementations
@@ -125,6 +132,9 @@ def test_the_stages_reach_a_robot_only_through_the_registry():
             continue
         for name in _imports(path):
             parts = name.split(".")
+            allowed = ROBOT_SIDE_OF.get(path.relative_to(PACKAGE).as_posix(), ())
+            if any(name == a or name.startswith(a + ".") for a in allowed):
+                continue
             if parts[:2] == ["lemmo", "robots"] and len(parts) > 2 and parts[2] in implementations:
                 offenders.append(f"{path.relative_to(PACKAGE)} imports {name}")
     assert not offenders, "\n".join(offenders)

@@ -1,5 +1,6 @@
-"""`lemmo robot ...`: the registered robots (`lemmo.robots`), the conformance suite, and serving a robot to a
-planning computer (`lemmo robot serve`, the other end of `--robot remote:HOST:PORT`)."""
+"""`lemmo robot ...`: the registered robots (`lemmo.robots`), the conformance suite, serving a robot to a
+planning computer (`lemmo robot serve`, the other end of `--robot remote:HOST:PORT`), and the simulator behind a
+rosbridge (`lemmo robot serve-rosbridge-sim`, the other end of `--robot ros2:CONFIG.yaml` without a robot)."""
 
 from __future__ import annotations
 
@@ -15,7 +16,8 @@ from lemmo.robots import RobotError, get_robot, robot_names
 from lemmo.tasks import DEFAULT_TASK
 
 app = typer.Typer(
-    help="Robots: list the registered ones, check one against the conformance suite, serve one to a planning computer.",
+    help="Robots: list the registered ones, check one against the conformance suite, serve one to a planning computer, "
+    "simulate a ROS 2 robot behind rosbridge.",
     no_args_is_help=True,
 )
 
@@ -100,3 +102,63 @@ def serve_cmd(
         server.serve_forever()
     except KeyboardInterrupt:
         console.print("stopped")
+
+
+@app.command("serve-rosbridge-sim")
+def serve_rosbridge_sim_cmd(
+    config: Path = typer.Argument(..., help="The ros2 robot's YAML (e.g. lemmo/robots/ros2/fr3.yaml)."),
+    scene: Path | None = typer.Option(
+        None, "--scene", help="The scene to simulate (YAML; default: the default task's demonstration scene)."
+    ),
+    seed: int = typer.Option(0, "--seed", help="Seed of the simulated sensors' noise."),
+    real_time_factor: float = typer.Option(
+        1.0, "--real-time-factor", min=0.01, help="Simulated seconds per wall-clock second (at most)."
+    ),
+    host: str | None = typer.Option(
+        None, "--host", help="Interface to listen on (default: the file's rosbridge.host)."
+    ),
+    port: int | None = typer.Option(
+        None, "--port", min=0, max=65535, help="Port to listen on (default: the file's rosbridge.port)."
+    ),
+) -> None:
+    """Play the robot side of a ros2 configuration with the simulator: a rosbridge whose topics and actions move
+    the scene's simulated world, so that `--robot ros2:CONFIG.yaml` runs without a robot (docs/robots.md).
+    Ctrl-C (or SIGTERM) stops and prints the world's outcome."""
+    import signal
+
+    from lemmo.robots.ros2.config import load_config
+    from lemmo.sim.rosbridge import SimRosbridge
+
+    loaded = load_config(config)
+    console = Console(highlight=False)
+    bridge = SimRosbridge(
+        loaded,
+        _scene(scene),
+        seed,
+        real_time_factor,
+        host if host is not None else loaded.rosbridge.host,
+        port if port is not None else loaded.rosbridge.port,
+        say=lambda message: console.print(escape(message)),
+    )
+    arms = ", ".join(f"{name} (hand {arm.hand.name})" for name, arm in bridge.arms.items())
+    console.print(
+        f"simulated rosbridge for {escape(str(config))} on ws://{bridge.server.host}:{bridge.port}: {arms}, "
+        f"{real_time_factor:g}x real time; Ctrl-C stops"
+    )
+    signal.signal(signal.SIGTERM, _interrupt)
+    bridge.start()
+    try:
+        while bridge.error is None:
+            bridge.wait(1.0)
+    except KeyboardInterrupt:
+        pass
+    finally:
+        outcome = bridge.outcome()
+        bridge.close()
+    console.print(f"stopped at t = {bridge.t_s:.2f} s simulated; outcome: {escape(json.dumps(outcome.to_dict()))}")
+    if bridge.error is not None:
+        raise RobotError(f"the simulation stopped: {bridge.error}")
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt

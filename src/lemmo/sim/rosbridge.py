@@ -1,0 +1,333 @@
+"""The simulator as the robot behind a rosbridge: a scene's task world plays the robot side of a ros2 configuration
+(`lemmo robot serve-rosbridge-sim`), so that `--robot ros2:CONFIG.yaml` can be tried, plan and all, with no robot
+and no ROS install.
+
+The world is the one `lemmo execute --robot sim` builds (`SimSession`). Each arm of the configuration is one of
+its hands. A PoseStamped on an arm's `target_pose_topic` becomes its hand's impedance target (the control loop on
+the robot's side, as on an FR3: a pose target, no velocity feed-forward). The physics steps in real time, or
+`real_time_factor` times it (never faster: a step late is not made up in a burst), and on each wrist F/T sample
+(500 Hz of simulated time) it publishes the arm's TCP pose (PoseStamped, `frame_id`) and the simulated sensor's
+reading, noise and bias included, as WrenchStamped: the wrench the environment applies to the hand, in `frame_id`
+(`wrench_in: pose_frame`) or the TCP's axes (`tcp`); pressing down on the table reads +z in the table frame. The
+fingers' JointState follows at the state rate (100 Hz). Gripper goals move the simulated fingers and are answered
+once the fingers have stopped: franka_msgs Move (position control to `width`), Grasp (squeeze with `force`; a
+success when the width ends within `epsilon` of `width`), control_msgs GripperCommand (a `position` narrower than
+the fingers with `max_effort` > 0 squeezes with it, anything else is position control).
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from lemmo.robots.ros2.bridge_server import (
+    GOAL_ABORTED,
+    GOAL_CANCELED,
+    ActionGoal,
+    RosbridgeServer,
+    header,
+    joint_state,
+    pose_from_msg,
+    pose_msg,
+    wrench_stamped,
+)
+from lemmo.robots.ros2.config import Arm, FrankaGripper, Ros2Config
+from lemmo.scene.model import Scene
+from lemmo.sim.robot import ImpedanceHand, quat_to_mat
+from lemmo.sim.sim_robot import GRASP_SETTLE_M, GRASP_SETTLE_S
+from lemmo.sim.world import Sample
+
+WIDTH_TOLERANCE_M = 0.001  # position-controlled fingers have arrived this close to their width (as SimRobot's)
+MAX_LAG_S = 0.05  # the physics this far behind the wall clock gives up catching up (no burst of steps)
+FINGER_JOINTS = ("finger_joint1", "finger_joint2")
+
+
+@dataclass
+class _FingerGoal:
+    """A gripper goal the fingers are carrying out."""
+
+    goal: ActionGoal
+    kind: str  # "move", "grasp", "command"
+    target_width_m: float
+    widths_m: deque = field(default_factory=deque)
+
+
+@dataclass
+class _SimArm:
+    config: Arm
+    hand: ImpedanceHand
+    finger_goal: _FingerGoal | None = None
+
+
+def match_arms(config: Ros2Config, hands: tuple[str, ...]) -> dict[str, str]:
+    """Arm name -> the world's hand it is: by name when every arm is named as a hand, else in order when there are
+    as many arms as hands."""
+    names = [arm.name for arm in config.arms]
+    if all(name in hands for name in names):
+        return {name: name for name in names}
+    if len(names) == len(hands) and not any(name in hands for name in names):
+        return dict(zip(names, hands))
+    from lemmo.robots import RobotError
+
+    raise RobotError(
+        f"the configuration's arms {names} do not match the simulated world's hands {list(hands)}: expected the "
+        "arms named as the hands, or as many arms as hands (taken in order)"
+    )
+
+
+class SimRosbridge:
+    """A rosbridge on `host`:`port` (0: a free port; `port` says which) in front of `scene`'s simulated world.
+
+    `start()` begins the physics and the streams; `close()` stops both and cuts every link. `outcome()` is the
+    world's truth about the scene's goals (the simulator's, never sent over the link).
+    """
+
+    def __init__(
+        self,
+        config: Ros2Config,
+        scene: Scene,
+        seed: int = 0,
+        real_time_factor: float = 1.0,
+        host: str = "127.0.0.1",
+        port: int = 0,
+        say: Callable[[str], None] | None = None,
+    ):
+        from lemmo.sim.session import SimSession
+
+        try:
+            import websockets  # noqa: F401
+        except ImportError:
+            from lemmo.robots import RobotError
+
+            raise RobotError("a simulated rosbridge needs websockets: pip install 'lemmo[robot]'") from None
+        if real_time_factor <= 0:
+            raise ValueError(f"real_time_factor must be > 0, got {real_time_factor}")
+        self.config = config
+        self.real_time_factor = real_time_factor
+        self.session = SimSession(scene, seed)
+        self.world = self.session.world
+        hands = match_arms(config, tuple(self.world.hands))
+        self.arms = {name: _SimArm(arm, self.world.hands[hands[name]]) for name, arm in _by_name(config).items()}
+        self._by_hand = {hands[name]: arm for name, arm in self.arms.items()}
+        self._by_target = {arm.config.target_pose_topic: arm for arm in self.arms.values()}
+        self._say = say or (lambda message: None)
+        self._targets: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # arm -> (position, rotation) to apply
+        self._goals: list[ActionGoal] = []  # received, not yet started
+        self._cancels: list[str] = []
+        self._inbox = threading.Lock()  # targets, goals and cancels from the connection threads
+        self._world_lock = threading.Lock()  # the physics thread steps under it; outcome() reads under it
+        self._running = threading.Event()
+        self._thread: threading.Thread | None = None
+        self.error: BaseException | None = None  # what stopped the physics, if anything did
+        self.targets_received = 0
+        self.last_published: dict[str, dict] = {}  # topic -> its last message (for a test or a look)
+        self._goal_window = max(1, int(round(GRASP_SETTLE_S / self.world.model.opt.timestep)))
+        self.world.listeners.append(self._on_sample)
+        self.server = RosbridgeServer(self, host, port)
+        self.port = self.server.port
+
+    # --- running ---
+
+    def start(self) -> SimRosbridge:
+        self._running.set()
+        self.server.start()
+        self._thread = threading.Thread(target=self._physics, daemon=True, name="sim-rosbridge physics")
+        self._thread.start()
+        return self
+
+    def close(self) -> None:
+        """Stop the physics and the streams, and cut every link."""
+        self._running.clear()
+        if self._thread is not None:
+            self._thread.join(timeout=10)
+        self.server.close()
+        self.session.close()
+
+    def __enter__(self) -> SimRosbridge:
+        return self.start()
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def wait(self, timeout_s: float) -> bool:
+        """Wait up to `timeout_s` for the physics to stop (False while it runs)."""
+        if self._thread is None:
+            return True
+        self._thread.join(timeout_s)
+        return not self._thread.is_alive()
+
+    @property
+    def t_s(self) -> float:
+        return self.world.t_s
+
+    def outcome(self):
+        """The simulated world's truth about the scene's goals now (`TaskOutcome`)."""
+        with self._world_lock:
+            return self.session.outcome()
+
+    def _physics(self) -> None:
+        wall0, sim0 = time.monotonic(), self.world.t_s
+        try:
+            while self._running.is_set():
+                with self._world_lock:
+                    self._take_inbox()
+                    self.world.step()  # its samples are published by _on_sample
+                    for arm in self.arms.values():
+                        self._advance_fingers(arm)
+                ahead_s = (self.world.t_s - sim0) / self.real_time_factor - (time.monotonic() - wall0)
+                if ahead_s > 0.002:
+                    time.sleep(ahead_s)
+                elif ahead_s < -MAX_LAG_S:
+                    wall0, sim0 = time.monotonic(), self.world.t_s
+        except Exception as err:  # a diverged simulation: the streams stop, as a robot's would on a fault
+            self.error = err
+            self._say(f"the simulation stopped: {type(err).__name__}: {err}")
+            self._running.clear()
+            self.server.close()
+
+    # --- the streams ---
+
+    def _on_sample(self, sample: Sample) -> None:
+        kind, _, hand = sample.stream.partition("/")
+        arm = self._by_hand.get(hand)
+        if arm is None:
+            return
+        if kind == "wrench":
+            config, data = arm.config, self.world.data
+            self._publish(
+                config.pose_topic,
+                {"header": header(sample.t_s, self.config.frame_id), "pose": pose_msg(arm.hand.pose(data))},
+            )
+            reading = np.asarray(sample.fields["wrench"])  # the load on the tool, in the sensor's (= the hand's) axes
+            force_n, torque_nm = reading[:3], reading[3:]
+            frame = f"{config.name}_tcp"
+            if config.wrench_in == "pose_frame":
+                rotation = arm.hand.tcp_rotation(data)
+                force_n, torque_nm, frame = rotation @ force_n, rotation @ torque_nm, self.config.frame_id
+            self._publish(config.wrench_topic, wrench_stamped(sample.t_s, frame, force_n, torque_nm))
+        elif kind == "gripper":
+            positions = self.world.data.qpos[arm.hand.ids.finger_qpos]
+            names = [f"{arm.config.name}_{joint}" for joint in FINGER_JOINTS]
+            self._publish(arm.config.gripper.state_topic, joint_state(sample.t_s, names, list(positions)))
+
+    def _publish(self, topic: str, msg: dict) -> None:
+        self.last_published[topic] = msg
+        self.server.publish(topic, msg)
+
+    # --- what the rosbridge server hands over (connection threads) ---
+
+    def on_publish(self, topic: str, msg: dict) -> None:
+        arm = self._by_target.get(topic)
+        if arm is None:
+            return
+        frame_id = msg.get("header", {}).get("frame_id", "")
+        if frame_id != self.config.frame_id:
+            self._say(f"{topic}: a target in frame '{frame_id}' ignored (expected '{self.config.frame_id}')")
+            return
+        pose = pose_from_msg(msg["pose"])
+        with self._inbox:
+            self._targets[arm.config.name] = (
+                pose.position_m,
+                quat_to_mat(pose.quat_wxyz / np.linalg.norm(pose.quat_wxyz)),
+            )
+            self.targets_received += 1
+
+    def on_goal(self, goal: ActionGoal) -> None:
+        with self._inbox:
+            self._goals.append(goal)
+
+    def on_cancel(self, goal_id: str, action: str) -> None:
+        with self._inbox:
+            self._cancels.append(goal_id)
+
+    # --- the physics thread's side ---
+
+    def _take_inbox(self) -> None:
+        with self._inbox:
+            targets, self._targets = self._targets, {}
+            goals, self._goals = self._goals, []
+            cancels, self._cancels = self._cancels, []
+        for name, (position_m, rotation) in targets.items():
+            command = self.arms[name].hand.command
+            command.position_m, command.rotation, command.velocity_m_s = position_m, rotation, np.zeros(3)
+        for goal in goals:
+            self._start_goal(goal)
+        for goal_id in cancels:
+            for arm in self.arms.values():
+                if arm.finger_goal is not None and arm.finger_goal.goal.id == goal_id:
+                    self.server.answer(arm.finger_goal.goal, {}, GOAL_CANCELED)
+                    arm.finger_goal = None
+
+    def _start_goal(self, goal: ActionGoal) -> None:
+        for arm in self.arms.values():
+            gripper, command = arm.config.gripper, arm.hand.command
+            width_m = arm.hand.width_m(self.world.data)
+            if isinstance(gripper, FrankaGripper) and goal.action == gripper.move_action:
+                kind, target_m = "move", float(goal.args["width"])
+                command.grasp_force_n, command.width_m = None, target_m
+            elif isinstance(gripper, FrankaGripper) and goal.action == gripper.grasp_action:
+                kind, target_m = "grasp", float(goal.args["width"])
+                command.grasp_force_n = float(goal.args["force"])
+            elif not isinstance(gripper, FrankaGripper) and goal.action == gripper.command_action:
+                kind, target_m = "command", float(goal.args["command"]["position"])
+                effort_n = float(goal.args["command"].get("max_effort", 0.0))
+                if effort_n > 0 and target_m < width_m:
+                    command.grasp_force_n = effort_n
+                else:
+                    command.grasp_force_n, command.width_m = None, target_m
+            else:
+                continue
+            if arm.finger_goal is not None:  # a new goal preempts the running one
+                self.server.answer(arm.finger_goal.goal, {}, GOAL_ABORTED)
+            arm.finger_goal = _FingerGoal(goal, kind, target_m, deque([width_m], maxlen=self._goal_window + 1))
+            return
+        self._say(f"{goal.action}: no gripper of the configuration has this action: goal aborted")
+        self.server.answer(goal, {}, GOAL_ABORTED)
+
+    def _advance_fingers(self, arm: _SimArm) -> None:
+        """End a gripper goal once its fingers have arrived (position control) or stopped."""
+        running = arm.finger_goal
+        if running is None:
+            return
+        hand = arm.hand
+        width_m = hand.width_m(self.world.data)
+        running.widths_m.append(width_m)
+        still = len(running.widths_m) > self._goal_window and abs(width_m - running.widths_m[0]) < GRASP_SETTLE_M
+        squeezing = hand.command.grasp_force_n is not None
+        arrived = (
+            not squeezing and abs(width_m - min(running.target_width_m, hand.spec.max_width_m)) < WIDTH_TOLERANCE_M
+        )
+        if not (arrived or still):
+            return
+        goal, args = running.goal, running.goal.args
+        if running.kind == "move":
+            error = (
+                ""
+                if arrived
+                else f"the fingers stopped at {width_m * 1000:.1f} mm, not {running.target_width_m * 1000:.1f} mm"
+            )
+            values = {"success": arrived, "error": error}
+        elif running.kind == "grasp":
+            epsilon = args.get("epsilon", {"inner": 0.005, "outer": 0.005})
+            within = -float(epsilon["inner"]) <= width_m - running.target_width_m <= float(epsilon["outer"])
+            error = (
+                ""
+                if within
+                else f"grasp failed: the fingers stopped at {width_m * 1000:.1f} mm, outside width ± epsilon"
+            )
+            values = {"success": within, "error": error}
+        else:
+            reached = abs(width_m - running.target_width_m) < WIDTH_TOLERANCE_M
+            effort_n = hand.command.grasp_force_n or 0.0
+            values = {"position": width_m, "effort": effort_n, "stalled": not reached, "reached_goal": reached}
+        arm.finger_goal = None
+        self.server.answer(goal, values)
+
+
+def _by_name(config: Ros2Config) -> dict[str, Arm]:
+    return {arm.name: arm for arm in config.arms}
