@@ -128,7 +128,13 @@ class SimRosbridge:
         self.last_published: dict[str, dict] = {}  # topic -> its last message (for a test or a look)
         self._goal_window = max(1, int(round(GRASP_SETTLE_S / self.world.model.opt.timestep)))
         self.world.listeners.append(self._on_sample)
-        self.server = RosbridgeServer(self, host, port)
+        try:
+            self.server = RosbridgeServer(self, host, port)
+        except OSError as err:
+            from lemmo.robots import RobotError
+
+            self.session.close()
+            raise RobotError(f"a simulated rosbridge cannot listen on {host}:{port}: {err.strerror or err}") from None
         self.port = self.server.port
 
     # --- running ---

@@ -69,6 +69,9 @@ class RosbridgeServer:
 
     def close(self) -> None:
         """Stop serving and cut every connection (a client sees its link drop)."""
+        if self._thread is None:  # never served: shutdown() would wait for serve_forever() to let go of the socket
+            self._server.socket.close()
+            return
         self._server.shutdown()
         with self._lock:
             links = set(self._links)
