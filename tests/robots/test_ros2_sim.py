@@ -91,6 +91,23 @@ def test_a_pose_target_moves_the_simulated_hand_and_the_gripper_goals_move_its_f
         bridge.close()
 
 
+def test_a_control_msgs_gripper_command_moves_the_simulated_fingers_and_reports_its_result(tmp_path):
+    scene = random_cap_scene(3, roles=("inner",))
+    command = {"kind": "gripper_command", "command_action": "/gripper/gripper_cmd", "state_topic": "/gripper/joints"}
+    bridge, robot_name = _serve(_fr3(gripper=command), scene, tmp_path)
+    try:
+        with open_robot(robot_name, scene) as session:
+            robot = session.robot
+            assert robot.release("arm", 0.03).ok  # position control, narrower than the open hand
+            assert abs(bridge.world.hands["robot"].width_m(bridge.world.data) - 0.03) < 0.001
+            assert abs(robot.gripper_width_m("arm") - 0.03) < 0.0015
+            grasp = robot.grasp("arm", force_n=15.0)  # squeezes towards closed_position_m: on nothing
+            assert grasp.outcome is Outcome.GRASP_LOST, grasp.message
+            assert bridge.world.hands["robot"].command.grasp_force_n == 15.0  # max_effort became the squeeze
+    finally:
+        bridge.close()
+
+
 @pytest.mark.parametrize("wrench_in", ["pose_frame", "tcp"])
 def test_pressing_the_fingers_onto_the_table_reads_as_wrenchstamped_force_up(tmp_path, wrench_in):
     """The wrench the environment applies to the hand: +z in the table frame, -z in the TCP's (the hand points
