@@ -92,6 +92,11 @@ def main() -> None:
         lo, _, hi = args.goals.partition("-")
         goals = (int(lo), int(hi or lo))
     started = time.perf_counter()
+    code = {
+        "commit": protocol.commit(),
+        "fingerprint": protocol.fingerprint(args.task),
+        "environment": protocol.environment(),
+    }  # taken as the run starts: the code may change while it runs
     rows = []
     for i in range(args.demos):
         rows.append(
@@ -105,8 +110,7 @@ def main() -> None:
         print(f"demonstration seed {r['demonstration_seed']}: {values} | success {success}", flush=True)
     out = {
         "task": args.task, "demos": args.demos, "demo_base": args.demo_base, "trials": args.trials, "seed": args.seed,
-        "goals": args.goals, "commit": protocol.commit(), "fingerprint": protocol.fingerprint(args.task),
-        "rows": rows, "spread": spread(rows), "wall_s": round(time.perf_counter() - started, 1),
+        "goals": args.goals, **code, "rows": rows, "spread": spread(rows), "wall_s": round(time.perf_counter() - started, 1),
     }  # fmt: skip
     for name, s in out["spread"].items():
         print(f"{name}: {s['min']:.3g} .. {s['max']:.3g} ({s['distinct']} distinct of {len(rows)})")
