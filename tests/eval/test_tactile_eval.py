@@ -299,3 +299,34 @@ def test_a_grasp_between_a_torque_and_the_release_counts_only_if_it_is_held():
 
     assert statuses(0.1) == ["grasped", "under_torque", "released", "contact_ended"]
     assert statuses(0.5) == ["grasped", "under_torque", "grasped", "released", "contact_ended"]
+
+
+def test_event_patterns_label_each_frame_with_the_status_the_true_events_give():
+    from lemmo.eval.tactile import event_patterns
+
+    loads = {f"leader/{finger}": track for finger, track in fingers("pull").items()}
+    labels = event_patterns(loads)
+    events = true_events("leader", fingers("pull"))
+    t = np.asarray(loads["leader/left"].t_s)
+    for finger in ("left", "right"):
+        got = labels[f"leader/{finger}"]
+        assert len(got) == len(t)
+        assert got[0] is Pattern.NO_CONTACT and got[-1] is Pattern.NO_CONTACT
+        for event in events:  # a little after each event, the frame's label is the pattern of its status
+            k = int(np.searchsorted(t, event.t_s + 0.2))
+            expected = {"grasped": Pattern.SOURCING, "under_linear_force": Pattern.UNIFORM_FLOW,
+                        "released": Pattern.SINKING, "contact_ended": Pattern.NO_CONTACT}[event.status.value]  # fmt: skip
+            if event.status.value == "released":
+                k = int(np.searchsorted(t, event.t_s))
+            assert got[k] is expected, (event, k, got[k])
+
+
+def test_event_patterns_call_a_touch_and_a_grip_let_go_of_its_pull_what_the_events_do():
+    from lemmo.eval.tactile import event_patterns
+
+    # a two-frame touch, then a grip whose 5 N pull falls to a 1.2 N residual (let go: grasped again)
+    normal = [0.0] * 10 + [5.0] * 2 + [0.0] * 10 + [20.0] * 80 + [0.0] * 10
+    shear = [0.0] * 42 + [5.0] * 20 + [1.2] * 40 + [0.0] * 10
+    labels = event_patterns({"r/left": _array_track(normal, shear)})["r/left"]
+    assert set(labels[8:14]) == {Pattern.NO_CONTACT}
+    assert labels[50] is Pattern.UNIFORM_FLOW and labels[80] is Pattern.SOURCING

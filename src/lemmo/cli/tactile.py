@@ -10,7 +10,7 @@ from rich.console import Console
 from rich.table import Table
 
 from lemmo.eval.tactile import HELD_OUT_SEEDS, TactileEvalReport
-from lemmo.tactile.segment import Segmentation
+from lemmo.tactile.segment import EventStatus, Segmentation
 
 console = Console() if sys.stdout.isatty() else Console(width=140)
 app = typer.Typer(help="Tactile perception: per-sensor patterns; the classifier's data set and training.",
@@ -156,23 +156,43 @@ def classify(
 @app.command("dataset")
 def dataset(
     out: Path = typer.Argument(..., help="Data set file to write (.npz)."),
-    episodes: int = typer.Option(80, min=2, help="Randomised synthetic sensor recordings."),
+    episodes: int = typer.Option(80, min=0, help="Randomised synthetic sensor recordings (random load scripts)."),
     seed: int = typer.Option(0, help="Seed of the randomisation."),
+    demos: list[Path] = typer.Option(
+        [],
+        help="Simulated recordings (.h5, or folders of them) whose pad loads are rendered again with randomised "
+        "physics and sensors (the demonstrator's own episodes).",
+    ),  # fmt: skip
+    copies: int = typer.Option(1, min=1, help="Randomised copies of each recording's pads."),
+    workers: int = typer.Option(1, min=1, max=8, help="Processes rendering the recordings."),
 ) -> None:
-    """Labelled clips for the TimeSformer: synthesised recordings (random loads and imaging) through the marker field."""
+    """Labelled clips for the TimeSformer: synthesised recordings (random loads and imaging, and the demonstrator's
+    own loads with randomised physics) through the marker field."""
     import numpy as np
 
     from lemmo.sim.tactile import random_episode
+    from lemmo.sim.tactile_episodes import demonstration_fields
     from lemmo.tactile.markers import marker_field
     from lemmo.tactile.timesformer import build_dataset
 
+    paths = sorted(p for d in demos for p in (sorted(d.glob("*.h5")) if d.is_dir() else [d]))
+    if demos and not paths:
+        raise typer.BadParameter(f"no .h5 recording in {', '.join(map(str, demos))}", param_hint="--demos")
+    if episodes + len(paths) < 2:
+        raise typer.BadParameter(
+            "expected at least 2 episodes in all (training holds one out)", param_hint="--episodes"
+        )
     rng = np.random.default_rng(seed)
     labelled = []
     for k in range(episodes):
         t_s, frames, reference, labels = random_episode(rng)
         labelled.append((marker_field(t_s, frames, reference, where=f"episode {k}"), labels))
-    build_dataset(labelled, out, source=f"lemmo tactile dataset {out.name} --episodes {episodes} --seed {seed}")
-    typer.echo(f"wrote {out}: {episodes} episodes, {sum(len(lab) for _, lab in labelled)} frames")
+    labelled += demonstration_fields(paths, seed, copies, workers)
+    source = f"lemmo tactile dataset {out.name} --episodes {episodes} --seed {seed}"
+    if paths:
+        source += f" --demos {' --demos '.join(sorted({str(p.parent) for p in paths}))} --copies {copies}"
+    build_dataset(labelled, out, source=source)
+    typer.echo(f"wrote {out}: {len(labelled)} episodes, {sum(len(lab) for _, lab in labelled)} frames")
 
 
 @app.command("train")
@@ -187,11 +207,23 @@ def train(
     learning_rate: float = typer.Option(2e-3),
     threads: int = typer.Option(2, min=1, help="CPU threads for torch."),
     seed: int = typer.Option(0),
+    num_frames: int | None = typer.Option(None, min=2, help="Frames per clip (default: the data set's)."),
+    frame_stride: int | None = typer.Option(None, min=1, help="Frames between clip frames (default: the data set's)."),
+    by_frame_share: float = typer.Option(
+        0.5, min=0.0, max=1.0, help="Share of each pattern's sampling weight spread by frame (the rest by event)."
+    ),
+    max_minutes: float | None = typer.Option(None, min=0.1, help="Stop training after this long."),
 ) -> None:
     """Train the TimeSformer pattern classifier (or fine-tune a checkpoint); writes the model and its model card."""
+    from lemmo.tactile.timesformer import ClipDataset, ClipSettings
     from lemmo.tactile.timesformer import train as train_model
 
-    report = train_model(data, out, init, epochs, batch_size, learning_rate, seed=seed, threads=threads)
+    clip = None
+    if num_frames is not None or frame_stride is not None:
+        own = ClipDataset.load(data).settings
+        clip = ClipSettings(num_frames or own.num_frames, frame_stride or own.frame_stride, own.image_size)
+    report = train_model(data, out, init, epochs, batch_size, learning_rate, seed=seed, threads=threads, clip=clip,
+                         by_frame_share=by_frame_share, max_seconds=max_minutes * 60 if max_minutes else None)  # fmt: skip
     typer.echo(report.model_dump_json(indent=2))
 
 
@@ -230,6 +262,7 @@ def eval_(
     ),  # fmt: skip
     json_out: Path | None = typer.Option(None, "--json", help="Write the report (JSON) here."),
     tolerance_s: float = typer.Option(0.3, min=0.0, help="Event match window, +- seconds."),
+    checkpoint: Path | None = typer.Option(None, help="TimeSformer checkpoint directory (default: the shipped one)."),
 ) -> None:
     """Measured quality on held-out simulated demonstrations: clip-level confusion and event precision/recall/F1."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
@@ -255,7 +288,9 @@ def eval_(
             started.append(description)
             bar.update(job, description=description)
 
-        report = evaluate_tactile(tasks, classifiers, seed_list, demos, tolerance_s, progress=progress)
+        report = evaluate_tactile(
+            tasks, classifiers, seed_list, demos, tolerance_s, progress=progress, checkpoint=checkpoint
+        )
         bar.advance(job)
     _print_report(report)
     if json_out is not None:
@@ -274,6 +309,13 @@ def _print_report(report: TactileEvalReport) -> None:
                       str(r.events.detected), f"{r.events.precision:.3f}", f"{r.events.recall:.3f}", f"{r.events.f1:.3f}",
                       f"{r.clip_accuracy:.3f}")  # fmt: skip
     console.print(table)
+    kinds = Table(title="events by kind: true / detected / F1", pad_edge=False)
+    for col in ("task", "classifier", *(s.value for s in EventStatus)):
+        kinds.add_column(col, justify="left" if col in ("task", "classifier") else "right", no_wrap=True)
+    for r in report.results:
+        kinds.add_row(r.task, r.classifier, *(f"{e.true_events} / {e.detected} / {e.f1:.2f}"
+                                              for e in (r.by_status[s.value] for s in EventStatus)))  # fmt: skip
+    console.print(kinds)
     for r in report.results:
         confusion = Table(title=f"{r.task} / {r.classifier}: clips, true (rows) x predicted", pad_edge=False)
         confusion.add_column("true", no_wrap=True)

@@ -91,16 +91,24 @@ def _columns(track: PadLoadTrack) -> tuple[np.ndarray, np.ndarray, np.ndarray, n
     return a[:, 0], np.maximum(a[:, 1], 0.0), np.hypot(a[:, 2], a[:, 3]), np.abs(a[:, 4])
 
 
+def _load_change(t: np.ndarray, normal: np.ndarray, params: TruthParams) -> tuple[np.ndarray, np.ndarray]:
+    """Per frame, whether the normal force halves (sinking) or doubles (sourcing) across the clip window."""
+    before = np.interp(t - params.window_s / 2, t, normal)
+    after = np.interp(t + params.window_s / 2, t, normal)
+    sinking = (before >= params.contact_n) & (after < params.release_fraction * before)
+    sourcing = ~sinking & (after >= params.contact_n) & (before < params.release_fraction * after)
+    return sinking, sourcing
+
+
 def true_patterns(track: PadLoadTrack, params: TruthParams = TruthParams()) -> list[Pattern]:
     """The true pattern of the clip centred on each frame of one pad's load track."""
     t, normal, shear, torsion = _columns(track)
-    before = np.interp(t - params.window_s / 2, t, normal)
-    after = np.interp(t + params.window_s / 2, t, normal)
+    sinking, sourcing = _load_change(t, normal, params)
     out = []
     for k in range(len(t)):
-        if before[k] >= params.contact_n and after[k] < params.release_fraction * before[k]:
+        if sinking[k]:
             out.append(Pattern.SINKING)
-        elif after[k] >= params.contact_n and before[k] < params.release_fraction * after[k]:
+        elif sourcing[k]:
             out.append(Pattern.SOURCING)
         elif normal[k] < params.contact_n:
             out.append(Pattern.NO_CONTACT)
@@ -207,14 +215,27 @@ def _drop_short_loads(levels: np.ndarray, min_load_len: int) -> np.ndarray:
         levels[runs[k][1] : runs[k][2]] = value
 
 
-def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParams = TruthParams()) -> list[TrueEvent]:
-    """The true events of one robot from its fingers' pad loads (keyed by finger), fingers merged."""
+@dataclass(frozen=True)
+class _Contact:
+    """One contact of a robot's merged fingers: frames [start, end), the release from `fall`, and the status level
+    of each held frame [start, fall)."""
+
+    start: int
+    fall: int
+    end: int
+    levels: np.ndarray
+
+
+def _robot_contacts(
+    robot: str, fingers: dict[str, PadLoadTrack], params: TruthParams
+) -> tuple[np.ndarray, list[_Contact]]:
+    """The time grid of a robot's first finger and its contacts, fingers merged (the larger load counts)."""
     if not fingers:
         raise LemmoError(f"ground truth of robot {robot}: no pad-load track; expected one per finger")
     tracks = [_columns(track) for track in fingers.values()]
     t = tracks[0][0]
     if len(t) < 2:
-        return []
+        return t, []
     on_grid = [
         [np.interp(t, tt, column) for column in (normal, shear, torsion)] for tt, normal, shear, torsion in tracks
     ]
@@ -225,12 +246,10 @@ def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParam
     held = 2 * (min_len // 2) + 1
     shear, torsion = _held_load(shear, held), _held_load(torsion, held)
     contact = _drop_short((normal >= params.contact_n).astype(np.int64), min_len)
-    events = []
+    contacts = []
     for value, start, end in _runs(contact):
         if not value:
             continue
-        if start > 0:  # a contact already there as the recording starts was grasped before it: no event
-            events.append(TrueEvent(t_s=float(t[start]), robot=robot, status=EventStatus.GRASPED))
         fall = end  # still in contact as the recording ends: held to the end
         if end < len(t):
             fall = end - 1
@@ -239,15 +258,70 @@ def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParam
         # The statuses while the contact is held (the release is a status of its own, so a load let go less than
         # `min_hold_s` before the release leaves no grasp between them)
         levels = _drop_short_loads(_levels(shear[start:fall], torsion[start:fall], params), min_load_len)
-        levels = _drop_short(levels, min_len)
-        for level, s, _ in _runs(levels):
-            if s > 0 or (level != _GRASPED and start > 0):
-                events.append(TrueEvent(t_s=float(t[start + s]), robot=robot, status=_LEVEL_EVENT[level]))
-        if end == len(t):
+        contacts.append(_Contact(start, fall, end, _drop_short(levels, min_len)))
+    return t, contacts
+
+
+def true_events(robot: str, fingers: dict[str, PadLoadTrack], params: TruthParams = TruthParams()) -> list[TrueEvent]:
+    """The true events of one robot from its fingers' pad loads (keyed by finger), fingers merged."""
+    t, contacts = _robot_contacts(robot, fingers, params)
+    events = []
+    for c in contacts:
+        if c.start > 0:  # a contact already there as the recording starts was grasped before it: no event
+            events.append(TrueEvent(t_s=float(t[c.start]), robot=robot, status=EventStatus.GRASPED))
+        for level, s, _ in _runs(c.levels):
+            if s > 0 or (level != _GRASPED and c.start > 0):
+                events.append(TrueEvent(t_s=float(t[c.start + s]), robot=robot, status=_LEVEL_EVENT[level]))
+        if c.end == len(t):
             continue
-        events.append(TrueEvent(t_s=float(t[fall]), robot=robot, status=EventStatus.RELEASED))
-        events.append(TrueEvent(t_s=float(t[end]), robot=robot, status=EventStatus.CONTACT_ENDED))
+        events.append(TrueEvent(t_s=float(t[c.fall]), robot=robot, status=EventStatus.RELEASED))
+        events.append(TrueEvent(t_s=float(t[c.end]), robot=robot, status=EventStatus.CONTACT_ENDED))
     return events
+
+
+_PATTERN_OF_LEVEL = {_GRASPED: Pattern.SOURCING, _LINEAR: Pattern.UNIFORM_FLOW, _TORQUE: Pattern.TWISTED_FLOW}
+
+
+def event_patterns(loads: dict[str, PadLoadTrack], params: TruthParams = TruthParams()) -> dict[str, list[Pattern]]:
+    """Per sensor and frame, the pattern of the status the true events put the object in (labels for a learned
+    classifier, so that its statuses are the events' own; keyed '<robot>/<finger>' as `loads`).
+
+    Near a contact the robot's events count, the sensor's own normal force halving or doubling across the clip
+    window is sinking or sourcing (as in `true_patterns`); otherwise the robot's status (fingers merged, as for the
+    events): grasped, under linear force, under torque as sourcing, uniform and twisted flow, the release (normal
+    force falling to nothing) as sinking; no contact where the sensor or its robot has none (a touch too short to
+    count is none).
+    """
+    by_robot: dict[str, dict[str, PadLoadTrack]] = {}
+    for name, track in loads.items():
+        robot, _, finger = name.partition("/")
+        by_robot.setdefault(robot, {})[finger] = track
+    out = {}
+    for robot, fingers in by_robot.items():
+        t, contacts = _robot_contacts(robot, fingers, params)
+        status = np.full(len(t), PATTERNS.index(Pattern.NO_CONTACT))
+        counted = np.zeros(len(t), bool)
+        for c in contacts:
+            status[c.start : c.fall] = [PATTERNS.index(_PATTERN_OF_LEVEL[int(v)]) for v in c.levels]
+            status[c.fall : c.end] = PATTERNS.index(Pattern.SINKING)
+            near = (t >= t[c.start] - params.window_s / 2) & (t <= t[min(c.end, len(t) - 1)] + params.window_s / 2)
+            counted |= near
+        for finger, track in fingers.items():
+            own_t, normal, _, _ = _columns(track)
+            sinking, sourcing = _load_change(own_t, normal, params)
+            k = np.clip(np.searchsorted(t, own_t), 0, max(len(t) - 1, 0))
+            labels = []
+            for i in range(len(own_t)):
+                if len(t) and counted[k[i]] and sinking[i]:
+                    labels.append(Pattern.SINKING)
+                elif len(t) and counted[k[i]] and sourcing[i]:
+                    labels.append(Pattern.SOURCING)
+                elif normal[i] < params.contact_n or not len(t):
+                    labels.append(Pattern.NO_CONTACT)
+                else:
+                    labels.append(PATTERNS[int(status[k[i]])])
+            out[f"{robot}/{finger}"] = labels
+    return out
 
 
 def demonstration_truth(
@@ -429,8 +503,10 @@ def evaluate_demonstration(
     classifier: str,
     tolerance_s: float = 0.3,
     params: TruthParams = TruthParams(),
+    checkpoint: str | Path | None = None,
 ) -> DemoResult:
-    """Segment the demonstration at `path` with `classifier` and score it against its pad-load ground truth."""
+    """Segment the demonstration at `path` with `classifier` (the TimeSformer from `checkpoint`, default the
+    shipped one) and score it against its pad-load ground truth."""
     from lemmo.demonstration import load
     from lemmo.tactile.pipeline import demonstration_patterns
     from lemmo.tactile.segment import segment
@@ -441,7 +517,7 @@ def evaluate_demonstration(
                          "(record it again with this version of lemmo)")  # fmt: skip
     true_ev, true_pat = demonstration_truth(truth.tactile_loads, params)
     with load(path) as demo:
-        streams = demonstration_patterns(demo, classifier)
+        streams = demonstration_patterns(demo, classifier, checkpoint if classifier == "timesformer" else None)
         duration = max(float(s.t_s[-1]) - float(s.t_s[0]) for s in demo.tactile.values())
     missing = sorted(set(streams) ^ set(true_pat))
     if missing:
@@ -517,10 +593,12 @@ def evaluate_tactile(
     tolerance_s: float = 0.3,
     params: TruthParams = TruthParams(),
     progress: Callable[[str], None] | None = None,
+    checkpoint: str | Path | None = None,
 ) -> TactileEvalReport:
     """Record (or reuse from `demos_dir`) each task's held-out demonstrations and score each classifier on them.
 
-    `progress(description)` is called before each step (recording or segmenting one demonstration). Without
+    `progress(description)` is called before each step (recording or segmenting one demonstration); `checkpoint`
+    is the TimeSformer's (default: the shipped one). Without
     `demos_dir` the recordings go to a temporary folder that is removed afterwards.
     """
     tasks, classifiers, seeds = list(tasks or simulated_task_names()), list(classifiers), list(seeds)
@@ -539,5 +617,5 @@ def evaluate_tactile(
                 for classifier in classifiers:
                     if progress:
                         progress(f"{task} seed {seed}: {classifier}")
-                    demos.append(evaluate_demonstration(path, task, seed, classifier, tolerance_s, params))
+                    demos.append(evaluate_demonstration(path, task, seed, classifier, tolerance_s, params, checkpoint))
     return summarise(demos, tolerance_s, params)

@@ -150,6 +150,30 @@ class TrainReport(BaseModel):
     init: str
 
 
+def event_balanced_weights(labels: np.ndarray, episode: np.ndarray, by_frame_share: float = 0.5) -> np.ndarray:
+    """Sampling weights (summing to 1) that balance the patterns by event, not by frame.
+
+    An event is a run of equal labels within an episode (a grasp and its hold, a release, one pull). Every pattern
+    gets the same total weight; within a pattern, `1 - by_frame_share` of it is shared equally among its runs (a
+    0.3 s release counts as much as a minute-long hold) and `by_frame_share` equally among its frames (so that long
+    holds, where false events arise, are still seen in proportion).
+    """
+    labels, episode = np.asarray(labels), np.asarray(episode)
+    if not len(labels):
+        return np.zeros(0)
+    starts = np.r_[True, (np.diff(labels) != 0) | (np.diff(episode) != 0)]
+    run_id = np.cumsum(starts) - 1
+    run_len = np.bincount(run_id)[run_id].astype(float)
+    run_label = labels[starts]
+    weights = np.zeros(len(labels))
+    present = np.unique(labels)
+    for k in present:
+        mine = labels == k
+        runs_k = np.count_nonzero(run_label == k)
+        weights[mine] = (1.0 - by_frame_share) / (runs_k * run_len[mine]) + by_frame_share / np.count_nonzero(mine)
+    return weights / weights.sum()
+
+
 def train(
     dataset: str | Path,
     out_dir: str | Path,
@@ -160,10 +184,15 @@ def train(
     validation_fraction: float = 0.2,
     seed: int = 0,
     threads: int = 2,
+    clip: ClipSettings | None = None,
+    by_frame_share: float = 0.5,
+    max_seconds: float | None = None,
 ) -> TrainReport:
     """Train (from scratch, or fine-tune the checkpoint at `init`) and save the model with a model card in `out_dir`.
 
-    Classes are balanced by sampling each epoch's clips with weights 1/frequency.
+    Each epoch's clips are sampled with `event_balanced_weights`. `clip` (frames per clip and stride; the data
+    set's own by default) sets the temporal context of a model trained from scratch. `max_seconds` stops training
+    early (the learning-rate schedule is planned for all epochs).
     """
     import torch
     from transformers import TimesformerForVideoClassification
@@ -176,9 +205,11 @@ def train(
     rng = np.random.default_rng(seed)
     order = rng.permutation(data.episodes)
     n_val = max(1, int(round(validation_fraction * data.episodes)))
+
+    if clip is not None and init is None:
+        data.settings = ClipSettings(clip.num_frames, clip.frame_stride, data.settings.image_size)
     train_idx, train_y = data.clip_frames(order[n_val:])
     val_idx, val_y = data.clip_frames(order[:n_val])
-
     if init is None:
         model = TimesformerForVideoClassification(small_config(data.settings))
     else:
@@ -193,17 +224,20 @@ def train(
     def batch(index: np.ndarray) -> torch.Tensor:
         return video[torch.from_numpy(index)]  # (B, T, 3, s, s)
 
-    frequency = np.bincount(train_y, minlength=len(PATTERNS)).astype(float)
-    weights = 1.0 / np.maximum(frequency[train_y], 1.0)
-    weights /= weights.sum()
+    episode_of = np.searchsorted(data.episode_starts, train_idx[:, data.settings.num_frames // 2], side="right")
+    weights = event_balanced_weights(train_y, episode_of, by_frame_share)
     optimiser = torch.optim.AdamW(model.parameters(), lr=learning_rate, weight_decay=0.01)
     steps_per_epoch = max(1, len(train_idx) // batch_size)
     scheduler = torch.optim.lr_scheduler.OneCycleLR(optimiser, learning_rate, total_steps=epochs * steps_per_epoch)
     start, loss_value = time.perf_counter(), float("nan")
     model.train()
+    done = False
     for _ in range(epochs):
         picks = rng.choice(len(train_idx), size=steps_per_epoch * batch_size, p=weights)
         for step in range(steps_per_epoch):
+            if max_seconds is not None and time.perf_counter() - start > max_seconds:
+                done = True
+                break
             chosen = picks[step * batch_size : (step + 1) * batch_size]
             out = model(pixel_values=batch(train_idx[chosen]), labels=torch.from_numpy(train_y[chosen]))
             out.loss.backward()
@@ -211,6 +245,8 @@ def train(
             optimiser.zero_grad()
             scheduler.step()
             loss_value = out.loss.item()
+        if done:
+            break
     seconds = time.perf_counter() - start
 
     predicted = _predict(model, lambda i: batch(val_idx[i]), len(val_idx), batch_size)
@@ -290,7 +326,7 @@ Classifies a short clip of a GelSight-style sensor's marker field into one of {"
 class TimesformerClassifier:
     """Pattern stream of a marker field from a trained checkpoint (callable like the analytic classifier)."""
 
-    def __init__(self, checkpoint: str | Path | None = None, batch_size: int = 256, threads: int = 2):
+    def __init__(self, checkpoint: str | Path | None = None, batch_size: int = 256, threads: int | None = None):
         import torch
         from transformers import TimesformerForVideoClassification
 
@@ -298,7 +334,8 @@ class TimesformerClassifier:
         if not (path / "config.json").is_file() or not (path / LEMMO_SETTINGS).is_file():
             raise TactileError(str(path), f"no TimeSformer checkpoint here (config.json and {LEMMO_SETTINGS}); "
                                "train one with `lemmo tactile train`")  # fmt: skip
-        torch.set_num_threads(threads)
+        if threads is not None:  # else torch's own default (all cores, or OMP_NUM_THREADS)
+            torch.set_num_threads(threads)
         self.model = TimesformerForVideoClassification.from_pretrained(str(path))
         stored = json.loads((path / LEMMO_SETTINGS).read_text())
         self.settings = ClipSettings(stored["num_frames"], stored["frame_stride"], stored["image_size"])
