@@ -20,6 +20,7 @@ from lemmo.tactile.timesformer import (  # noqa: E402
     TimesformerClassifier,
     build_dataset,
     clip_index,
+    event_balanced_weights,
     field_video,
     train,
 )
@@ -47,6 +48,23 @@ def test_clips_are_centred_on_their_frame_and_clamped():
     assert index.shape == (10, 4)
     assert index[5].tolist() == [1, 3, 5, 7]
     assert index[0].tolist() == [0, 0, 0, 2] and index[9].tolist() == [5, 7, 9, 9]
+
+
+def test_sampling_balances_patterns_and_their_events_not_frames():
+    # one episode: a long hold (100 frames of 0), a short event (5 frames of 1), another short one (5 of 1), 20 of 2
+    labels = np.array([0] * 100 + [1] * 5 + [0] * 3 + [1] * 5 + [2] * 20)
+    episode = np.zeros(len(labels), int)
+    w = event_balanced_weights(labels, episode, by_frame_share=0.0)
+    assert w.sum() == pytest.approx(1.0)
+    for k in range(3):  # every pattern the same total
+        assert w[labels == k].sum() == pytest.approx(1 / 3)
+    assert w[100:105].sum() == pytest.approx(w[108:113].sum())  # each event of a pattern alike
+    assert w[105:108].sum() == pytest.approx(w[:100].sum())  # a 3-frame run of 0 weighs what the 100-frame one does
+    by_frame = event_balanced_weights(labels, episode, by_frame_share=1.0)
+    assert by_frame[0] == pytest.approx(by_frame[50]) and by_frame[100] == pytest.approx(1 / 3 / 10)
+    # the same labels in two episodes are two events
+    split = event_balanced_weights(np.array([0, 0, 0, 0]), np.array([0, 0, 0, 1]), by_frame_share=0.0)
+    assert split[3] == pytest.approx(0.5)
 
 
 def test_field_video_holds_u_v_and_magnitude(episodes):

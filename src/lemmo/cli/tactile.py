@@ -134,14 +134,26 @@ def classify(
     json_out: Path | None = typer.Option(None, "--json", help="Write the runs and the dominant pattern (JSON) here."),
     no_reference: bool = typer.Option(False, "--no-reference", help=_NO_REFERENCE_HELP),
     window: bool = typer.Option(False, "--window", help="Classify the whole clip as one window (a short clip)."),
+    classifier: str = typer.Option("analytic", help="analytic (the real-clip rules) | timesformer"),
+    checkpoint: Path | None = typer.Option(None, help="TimeSformer checkpoint directory (default: the shipped one)."),
 ) -> None:
     """Patterns of a real clip (no_contact, sourcing, sinking, uniform_flow, twisted_flow) over time."""
     from lemmo.tactile.clip import classify_track, open_clip, track_clip
     from lemmo.tactile.realclip import Reference
     from lemmo.utils.atomic import write_text_atomic
 
+    if classifier not in ("analytic", "timesformer"):
+        raise typer.BadParameter(f"expected 'analytic' or 'timesformer', got '{classifier}'", param_hint="--classifier")
+    if classifier == "timesformer" and window:
+        raise typer.BadParameter("--window classifies with the real-clip rules only", param_hint="--window")
+    learned = None
+    if classifier == "timesformer":
+        from lemmo.tactile.timesformer import timesformer_classifier
+
+        learned = timesformer_classifier(checkpoint)
     with open_clip(clip) as opened:
-        result = classify_track(track_clip(opened, Reference.LATTICE if no_reference else Reference.AT_REST), window)
+        track = track_clip(opened, Reference.LATTICE if no_reference else Reference.AT_REST)
+        result = classify_track(track, window, classifier=learned)
     table = Table(title=f"{clip}: dominant pattern {result.pattern.value}", pad_edge=False)
     for col in ("from s", "to s", "pattern"):
         table.add_column(col, justify="left" if col == "pattern" else "right", no_wrap=True)

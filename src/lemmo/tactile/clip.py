@@ -7,15 +7,17 @@ it; inside lemmo (OpenCV) the centre of the top-left pixel is (0, 0).
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import replace
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
+from lemmo.tactile.errors import TactileError
 from lemmo.tactile.field import field_stats
-from lemmo.tactile.patterns import Pattern
+from lemmo.tactile.markers import MarkerField
+from lemmo.tactile.patterns import Pattern, PatternStream
 from lemmo.tactile.realclip import RealTrack, Reference, track_real
 from lemmo.tactile.realpatterns import RealPatternParams, classify_real, window_pattern
 from lemmo.tactile.segment import STATUS_OF_PATTERN, ObjectStatus, segment
@@ -93,15 +95,23 @@ def tracked_clip(clip: TactileClip, track: RealTrack) -> TrackedClip:
 
 
 def classify_track(
-    track: RealTrack, window: bool = False, params: RealPatternParams = RealPatternParams()
+    track: RealTrack,
+    window: bool = False,
+    params: RealPatternParams = RealPatternParams(),
+    classifier: Callable[[MarkerField], PatternStream] | None = None,
 ) -> ClipPatterns:
     """Pattern runs of a tracked clip (debounced as a demonstration's statuses are) and its dominant pattern.
 
     The dominant pattern is the contact pattern the runs spend the most time in (no contact only for a clip
     without contact); `window` classifies the whole clip as one window instead (`window_pattern`). Against an
     estimated lattice, the contact level is raised by the lattice's own residual: the printed grid is regular only
-    to about 1.5 px (GelSight Mini), which the field then shows at rest.
+    to about 1.5 px (GelSight Mini), which the field then shows at rest. `classifier` (e.g. the TimeSformer) takes
+    the place of the real-clip rules for the runs.
     """
+    if classifier is not None:
+        if window:
+            raise TactileError("classify --window", "is the real-clip rules' own; a learned classifier gives runs")
+        return _runs_and_pattern(classifier(track.seen_field()))
     if track.reference is Reference.LATTICE:
         params = replace(params, contact_px=params.contact_px + track.lattice.residual_px)
     stats = field_stats(track.seen_field())
@@ -109,7 +119,11 @@ def classify_track(
     if window:
         pattern = window_pattern(stats, params)
         return ClipPatterns(runs=[ClipRun(pattern=pattern, start_s=t0, end_s=t1)], pattern=pattern)
-    seg = segment({CLIP_SENSOR: classify_real(stats, params)}, "real")
+    return _runs_and_pattern(classify_real(stats, params))
+
+
+def _runs_and_pattern(stream: PatternStream) -> ClipPatterns:
+    seg = segment({CLIP_SENSOR: stream}, "real")
     runs = [ClipRun(pattern=PATTERN_OF_STATUS[i.status], start_s=i.start_s, end_s=i.end_s)
             for i in seg.timeline if i.status is not ObjectStatus.GAP]  # fmt: skip
     time: dict[Pattern, float] = {}

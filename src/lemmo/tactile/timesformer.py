@@ -148,6 +148,9 @@ class TrainReport(BaseModel):
     validation_accuracy: float
     per_pattern_recall: dict[str, float]
     init: str
+    seed: int = 0
+    steps: int = 0  # optimiser steps taken (fewer than planned where the time limit stopped training)
+    by_frame_share: float = 0.5
 
 
 def event_balanced_weights(labels: np.ndarray, episode: np.ndarray, by_frame_share: float = 0.5) -> np.ndarray:
@@ -231,7 +234,7 @@ def train(
     scheduler = torch.optim.lr_scheduler.OneCycleLR(optimiser, learning_rate, total_steps=epochs * steps_per_epoch)
     start, loss_value = time.perf_counter(), float("nan")
     model.train()
-    done = False
+    done, steps = False, 0
     for _ in range(epochs):
         picks = rng.choice(len(train_idx), size=steps_per_epoch * batch_size, p=weights)
         for step in range(steps_per_epoch):
@@ -244,6 +247,7 @@ def train(
             optimiser.step()
             optimiser.zero_grad()
             scheduler.step()
+            steps += 1
             loss_value = out.loss.item()
         if done:
             break
@@ -254,7 +258,7 @@ def train(
     report = TrainReport(
         epochs=epochs, train_clips=len(train_idx), validation_clips=len(val_idx), seconds=seconds,
         final_loss=loss_value, validation_accuracy=float(np.mean(predicted == val_y)), per_pattern_recall=recall,
-        init=str(init) if init else "scratch",
+        init=str(init) if init else "scratch", seed=seed, steps=steps, by_frame_share=by_frame_share,
     )  # fmt: skip
     save_checkpoint(model, settings, report, out_dir, data, Path(dataset).name)
     return report
@@ -296,6 +300,7 @@ def save_checkpoint(
                                                              "train_report": report.model_dump()}, indent=2))  # fmt: skip
     params = sum(p.numel() for p in model.parameters())
     recall = ", ".join(f"{k} {v:.2f}" for k, v in report.per_pattern_recall.items())
+    source = data.source or f"lemmo tactile dataset {data_name}"
     write_text_atomic(
         out_dir / "README.md",
         f"""# lemmo tactile TimeSformer
@@ -307,14 +312,19 @@ Classifies a short clip of a GelSight-style sensor's marker field into one of {"
 - Input: `pixel_values` (batch, {settings.num_frames}, 3, {settings.image_size}, {settings.image_size}): clips of frames
   {settings.frame_stride} apart, centred on the frame classified; channels are the dense marker displacement u, v and its
   magnitude, in px / {DISPLACEMENT_SCALE_PX} (`lemmo.tactile.timesformer.field_video`).
-- Training data: `{data_name}`, {data.episodes} episodes synthesised by `lemmo.sim.tactile` (random grasp / pull / twist /
-  release scripts, random gel gains, noise, blur and illumination drift; `lemmo tactile dataset`), labels from the
-  scripted loads; {report.train_clips} training clips, {report.epochs} epochs, {report.seconds:.0f} s on CPU.
-- Held-out episodes: {report.validation_clips} clips, accuracy {report.validation_accuracy:.3f}; recall per pattern: {recall}.
-- Reproduce: `{data.source or "lemmo tactile dataset " + data_name}`, then
-  `lemmo tactile train {data_name} --out DIR --epochs {report.epochs}` (`--init CHECKPOINT` fine-tunes instead).
-- Limits: trained only on synthesised images; not validated on a real sensor. Use with `lemmo segment FILE
-  --classifier timesformer`.
+- Training data: `{data_name}`, {data.episodes} sensor episodes synthesised by `lemmo.sim` (`{source}`): random grasp / pull / twist / release scripts (`lemmo.sim.tactile.random_episode`) and, with
+  `--demos`, the pad loads of the scripted demonstrator's recordings rendered again with randomised physics and
+  sensors and augmented images (`lemmo.sim.tactile_episodes`), labelled with the tactile evaluation's truth
+  (`lemmo.eval.tactile.event_patterns`).
+- Training: {report.train_clips} training clips, sampled balanced by event ({report.by_frame_share:g} of each pattern's
+  weight by frame), {report.steps} steps of batch 64 ({report.epochs} epochs planned), seed {report.seed}, {report.seconds:.0f}
+  s on CPU.
+- Held-out episodes of the data set: {report.validation_clips} clips, accuracy {report.validation_accuracy:.3f}; recall per
+  pattern: {recall}.
+- Reproduce: the data set as above, then `lemmo tactile train {data_name} --out DIR --epochs {report.epochs} --seed
+  {report.seed} --num-frames {settings.num_frames} --frame-stride {settings.frame_stride} --by-frame-share
+  {report.by_frame_share:g}` (`--init CHECKPOINT` fine-tunes instead).
+- Limits: trained only on synthesised images. Use with `lemmo segment FILE --classifier timesformer`.
 """,
     )
     return out_dir
