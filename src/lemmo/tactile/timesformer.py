@@ -194,8 +194,9 @@ def train(
     """Train (from scratch, or fine-tune the checkpoint at `init`) and save the model with a model card in `out_dir`.
 
     Each epoch's clips are sampled with `event_balanced_weights`. `clip` (frames per clip and stride; the data
-    set's own by default) sets the temporal context of a model trained from scratch. `max_seconds` stops training
-    early (the learning-rate schedule is planned for all epochs).
+    set's own by default) sets the temporal context of a model trained from scratch. `max_seconds` limits the
+    training's wall time: the one-cycle learning-rate schedule then runs its course over whichever of the epochs'
+    steps and the time comes first.
     """
     import torch
     from transformers import TimesformerForVideoClassification
@@ -231,22 +232,26 @@ def train(
     weights = event_balanced_weights(train_y, episode_of, by_frame_share)
     optimiser = torch.optim.AdamW(model.parameters(), lr=learning_rate, weight_decay=0.01)
     steps_per_epoch = max(1, len(train_idx) // batch_size)
-    scheduler = torch.optim.lr_scheduler.OneCycleLR(optimiser, learning_rate, total_steps=epochs * steps_per_epoch)
+    total_steps = epochs * steps_per_epoch
     start, loss_value = time.perf_counter(), float("nan")
     model.train()
     done, steps = False, 0
     for _ in range(epochs):
         picks = rng.choice(len(train_idx), size=steps_per_epoch * batch_size, p=weights)
         for step in range(steps_per_epoch):
-            if max_seconds is not None and time.perf_counter() - start > max_seconds:
+            progress = steps / total_steps
+            if max_seconds is not None:  # the schedule runs its course within the time limit, however fast steps are
+                progress = max(progress, (time.perf_counter() - start) / max_seconds)
+            if progress >= 1.0:
                 done = True
                 break
+            for group in optimiser.param_groups:
+                group["lr"] = learning_rate * _one_cycle(progress)
             chosen = picks[step * batch_size : (step + 1) * batch_size]
             out = model(pixel_values=batch(train_idx[chosen]), labels=torch.from_numpy(train_y[chosen]))
             out.loss.backward()
             optimiser.step()
             optimiser.zero_grad()
-            scheduler.step()
             steps += 1
             loss_value = out.loss.item()
         if done:
@@ -262,6 +267,14 @@ def train(
     )  # fmt: skip
     save_checkpoint(model, settings, report, out_dir, data, Path(dataset).name)
     return report
+
+
+def _one_cycle(progress: float, warm_up: float = 0.3) -> float:
+    """The learning rate's share of its peak at `progress` (0..1) through training: cosine warm-up from 4 % to the
+    peak over the first `warm_up`, then cosine annealing to nearly nothing (as torch's OneCycleLR)."""
+    if progress < warm_up:
+        return 0.04 + 0.96 * (1.0 - np.cos(np.pi * progress / warm_up)) / 2.0
+    return 1e-4 + (1.0 - 1e-4) * (1.0 + np.cos(np.pi * (progress - warm_up) / (1.0 - warm_up))) / 2.0
 
 
 def _resize_video(video: np.ndarray, size: int) -> np.ndarray:
