@@ -16,11 +16,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import time
 from pathlib import Path
 
 from lemmo.eval import protocol
+from lemmo.eval.cache import record_and_segment
 from lemmo.eval.runner import EvalConfig, evaluate
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.utils.atomic import write_text_atomic
@@ -38,11 +38,15 @@ def learned_thresholds(plan: DemoTaskPlan) -> dict[str, float]:
     return out
 
 
-def one_demonstration(task: str, demo_seed: int, trials: int, seed: int, goals, cache: str | None) -> dict:
+def one_demonstration(
+    task: str, demo_seed: int, trials: int, seed: int, goals, cache: str | None, workers: int = 1
+) -> dict:
     """Trials of ours and ours_plain that all learn from the demonstration with `demo_seed`."""
+    if cache and workers > 1:  # recorded once before the trials, not by every worker at once
+        record_and_segment(task, demo_seed, Path(cache))
     config = EvalConfig(
         task=task, trials=trials, groups=GROUPS, seed=seed, goals=goals, condition_trials=0,
-        demonstration_seed=demo_seed, cache_dir=cache,
+        demonstration_seed=demo_seed, cache_dir=cache, workers=workers,
     )  # fmt: skip
     result = evaluate(config)
     plans = result.trials[0].demo_plans
@@ -80,9 +84,9 @@ def main() -> None:
     )
     parser.add_argument("--goals", help="goal objects per scene, N or MIN-MAX (default: the task's)")
     parser.add_argument("--cache", help="demonstration cache folder (kept; 0.3-1 GB per demonstration)")
+    parser.add_argument("--workers", type=int, default=1, help="trials run at once (processes)")
     parser.add_argument("--json", type=Path, required=True, help="write the rows here")
     args = parser.parse_args()
-    os.environ.setdefault("MUJOCO_GL", "egl")
     goals = None
     if args.goals:
         lo, _, hi = args.goals.partition("-")
@@ -90,7 +94,9 @@ def main() -> None:
     started = time.perf_counter()
     rows = []
     for i in range(args.demos):
-        rows.append(one_demonstration(args.task, args.demo_base + i, args.trials, args.seed, goals, args.cache))
+        rows.append(
+            one_demonstration(args.task, args.demo_base + i, args.trials, args.seed, goals, args.cache, args.workers)
+        )
         r = rows[-1]
         values = "; ".join(
             f"{g}: " + ", ".join(f"{k} = {v:.3g}" for k, v in r["thresholds"][g].items()) for g in GROUPS
@@ -99,7 +105,7 @@ def main() -> None:
         print(f"demonstration seed {r['demonstration_seed']}: {values} | success {success}", flush=True)
     out = {
         "task": args.task, "demos": args.demos, "demo_base": args.demo_base, "trials": args.trials, "seed": args.seed,
-        "goals": args.goals, "commit": protocol.commit(), "fingerprint": protocol.fingerprint(),
+        "goals": args.goals, "commit": protocol.commit(), "fingerprint": protocol.fingerprint(args.task),
         "rows": rows, "spread": spread(rows), "wall_s": round(time.perf_counter() - started, 1),
     }  # fmt: skip
     for name, s in out["spread"].items():
