@@ -148,6 +148,33 @@ class TrainReport(BaseModel):
     validation_accuracy: float
     per_pattern_recall: dict[str, float]
     init: str
+    seed: int = 0
+    steps: int = 0  # optimiser steps taken (fewer than planned where the time limit stopped training)
+    by_frame_share: float = 0.5
+
+
+def event_balanced_weights(labels: np.ndarray, episode: np.ndarray, by_frame_share: float = 0.5) -> np.ndarray:
+    """Sampling weights (summing to 1) that balance the patterns by event, not by frame.
+
+    An event is a run of equal labels within an episode (a grasp and its hold, a release, one pull). Every pattern
+    gets the same total weight; within a pattern, `1 - by_frame_share` of it is shared equally among its runs (a
+    0.3 s release counts as much as a minute-long hold) and `by_frame_share` equally among its frames (so that long
+    holds, where false events arise, are still seen in proportion).
+    """
+    labels, episode = np.asarray(labels), np.asarray(episode)
+    if not len(labels):
+        return np.zeros(0)
+    starts = np.r_[True, (np.diff(labels) != 0) | (np.diff(episode) != 0)]
+    run_id = np.cumsum(starts) - 1
+    run_len = np.bincount(run_id)[run_id].astype(float)
+    run_label = labels[starts]
+    weights = np.zeros(len(labels))
+    present = np.unique(labels)
+    for k in present:
+        mine = labels == k
+        runs_k = np.count_nonzero(run_label == k)
+        weights[mine] = (1.0 - by_frame_share) / (runs_k * run_len[mine]) + by_frame_share / np.count_nonzero(mine)
+    return weights / weights.sum()
 
 
 def train(
@@ -160,10 +187,16 @@ def train(
     validation_fraction: float = 0.2,
     seed: int = 0,
     threads: int = 2,
+    clip: ClipSettings | None = None,
+    by_frame_share: float = 0.5,
+    max_seconds: float | None = None,
 ) -> TrainReport:
     """Train (from scratch, or fine-tune the checkpoint at `init`) and save the model with a model card in `out_dir`.
 
-    Classes are balanced by sampling each epoch's clips with weights 1/frequency.
+    Each epoch's clips are sampled with `event_balanced_weights`. `clip` (frames per clip and stride; the data
+    set's own by default) sets the temporal context of a model trained from scratch. `max_seconds` limits the
+    training's wall time: the one-cycle learning-rate schedule then runs its course over whichever of the epochs'
+    steps and the time comes first.
     """
     import torch
     from transformers import TimesformerForVideoClassification
@@ -176,9 +209,11 @@ def train(
     rng = np.random.default_rng(seed)
     order = rng.permutation(data.episodes)
     n_val = max(1, int(round(validation_fraction * data.episodes)))
+
+    if clip is not None and init is None:
+        data.settings = ClipSettings(clip.num_frames, clip.frame_stride, data.settings.image_size)
     train_idx, train_y = data.clip_frames(order[n_val:])
     val_idx, val_y = data.clip_frames(order[:n_val])
-
     if init is None:
         model = TimesformerForVideoClassification(small_config(data.settings))
     else:
@@ -193,24 +228,34 @@ def train(
     def batch(index: np.ndarray) -> torch.Tensor:
         return video[torch.from_numpy(index)]  # (B, T, 3, s, s)
 
-    frequency = np.bincount(train_y, minlength=len(PATTERNS)).astype(float)
-    weights = 1.0 / np.maximum(frequency[train_y], 1.0)
-    weights /= weights.sum()
+    episode_of = np.searchsorted(data.episode_starts, train_idx[:, data.settings.num_frames // 2], side="right")
+    weights = event_balanced_weights(train_y, episode_of, by_frame_share)
     optimiser = torch.optim.AdamW(model.parameters(), lr=learning_rate, weight_decay=0.01)
     steps_per_epoch = max(1, len(train_idx) // batch_size)
-    scheduler = torch.optim.lr_scheduler.OneCycleLR(optimiser, learning_rate, total_steps=epochs * steps_per_epoch)
+    total_steps = epochs * steps_per_epoch
     start, loss_value = time.perf_counter(), float("nan")
     model.train()
+    done, steps = False, 0
     for _ in range(epochs):
         picks = rng.choice(len(train_idx), size=steps_per_epoch * batch_size, p=weights)
         for step in range(steps_per_epoch):
+            progress = steps / total_steps
+            if max_seconds is not None:  # the schedule runs its course within the time limit, however fast steps are
+                progress = max(progress, (time.perf_counter() - start) / max_seconds)
+            if progress >= 1.0:
+                done = True
+                break
+            for group in optimiser.param_groups:
+                group["lr"] = learning_rate * _one_cycle(progress)
             chosen = picks[step * batch_size : (step + 1) * batch_size]
             out = model(pixel_values=batch(train_idx[chosen]), labels=torch.from_numpy(train_y[chosen]))
             out.loss.backward()
             optimiser.step()
             optimiser.zero_grad()
-            scheduler.step()
+            steps += 1
             loss_value = out.loss.item()
+        if done:
+            break
     seconds = time.perf_counter() - start
 
     predicted = _predict(model, lambda i: batch(val_idx[i]), len(val_idx), batch_size)
@@ -218,10 +263,18 @@ def train(
     report = TrainReport(
         epochs=epochs, train_clips=len(train_idx), validation_clips=len(val_idx), seconds=seconds,
         final_loss=loss_value, validation_accuracy=float(np.mean(predicted == val_y)), per_pattern_recall=recall,
-        init=str(init) if init else "scratch",
+        init=str(init) if init else "scratch", seed=seed, steps=steps, by_frame_share=by_frame_share,
     )  # fmt: skip
     save_checkpoint(model, settings, report, out_dir, data, Path(dataset).name)
     return report
+
+
+def _one_cycle(progress: float, warm_up: float = 0.3) -> float:
+    """The learning rate's share of its peak at `progress` (0..1) through training: cosine warm-up from 4 % to the
+    peak over the first `warm_up`, then cosine annealing to nearly nothing (as torch's OneCycleLR)."""
+    if progress < warm_up:
+        return 0.04 + 0.96 * (1.0 - np.cos(np.pi * progress / warm_up)) / 2.0
+    return 1e-4 + (1.0 - 1e-4) * (1.0 + np.cos(np.pi * (progress - warm_up) / (1.0 - warm_up))) / 2.0
 
 
 def _resize_video(video: np.ndarray, size: int) -> np.ndarray:
@@ -260,6 +313,7 @@ def save_checkpoint(
                                                              "train_report": report.model_dump()}, indent=2))  # fmt: skip
     params = sum(p.numel() for p in model.parameters())
     recall = ", ".join(f"{k} {v:.2f}" for k, v in report.per_pattern_recall.items())
+    source = data.source or f"lemmo tactile dataset {data_name}"
     write_text_atomic(
         out_dir / "README.md",
         f"""# lemmo tactile TimeSformer
@@ -271,14 +325,19 @@ Classifies a short clip of a GelSight-style sensor's marker field into one of {"
 - Input: `pixel_values` (batch, {settings.num_frames}, 3, {settings.image_size}, {settings.image_size}): clips of frames
   {settings.frame_stride} apart, centred on the frame classified; channels are the dense marker displacement u, v and its
   magnitude, in px / {DISPLACEMENT_SCALE_PX} (`lemmo.tactile.timesformer.field_video`).
-- Training data: `{data_name}`, {data.episodes} episodes synthesised by `lemmo.sim.tactile` (random grasp / pull / twist /
-  release scripts, random gel gains, noise, blur and illumination drift; `lemmo tactile dataset`), labels from the
-  scripted loads; {report.train_clips} training clips, {report.epochs} epochs, {report.seconds:.0f} s on CPU.
-- Held-out episodes: {report.validation_clips} clips, accuracy {report.validation_accuracy:.3f}; recall per pattern: {recall}.
-- Reproduce: `{data.source or "lemmo tactile dataset " + data_name}`, then
-  `lemmo tactile train {data_name} --out DIR --epochs {report.epochs}` (`--init CHECKPOINT` fine-tunes instead).
-- Limits: trained only on synthesised images; not validated on a real sensor. Use with `lemmo segment FILE
-  --classifier timesformer`.
+- Training data: `{data_name}`, {data.episodes} sensor episodes synthesised by `lemmo.sim` (`{source}`): random grasp / pull / twist / release scripts (`lemmo.sim.tactile.random_episode`) and, with
+  `--demos`, the pad loads of the scripted demonstrator's recordings rendered again with randomised physics and
+  sensors and augmented images (`lemmo.sim.tactile_episodes`), labelled with the tactile evaluation's truth
+  (`lemmo.eval.tactile.event_patterns`).
+- Training: {report.train_clips} training clips, sampled balanced by event ({report.by_frame_share:g} of each pattern's
+  weight by frame), {report.steps} steps of batch 64 ({report.epochs} epochs planned), seed {report.seed}, {report.seconds:.0f}
+  s on CPU.
+- Held-out episodes of the data set: {report.validation_clips} clips, accuracy {report.validation_accuracy:.3f}; recall per
+  pattern: {recall}.
+- Reproduce: the data set as above, then `lemmo tactile train {data_name} --out DIR --epochs {report.epochs} --seed
+  {report.seed} --num-frames {settings.num_frames} --frame-stride {settings.frame_stride} --by-frame-share
+  {report.by_frame_share:g}` (`--init CHECKPOINT` fine-tunes instead).
+- Limits: trained only on synthesised images. Use with `lemmo segment FILE --classifier timesformer`.
 """,
     )
     return out_dir
@@ -290,7 +349,7 @@ Classifies a short clip of a GelSight-style sensor's marker field into one of {"
 class TimesformerClassifier:
     """Pattern stream of a marker field from a trained checkpoint (callable like the analytic classifier)."""
 
-    def __init__(self, checkpoint: str | Path | None = None, batch_size: int = 256, threads: int = 2):
+    def __init__(self, checkpoint: str | Path | None = None, batch_size: int = 256, threads: int | None = None):
         import torch
         from transformers import TimesformerForVideoClassification
 
@@ -298,7 +357,8 @@ class TimesformerClassifier:
         if not (path / "config.json").is_file() or not (path / LEMMO_SETTINGS).is_file():
             raise TactileError(str(path), f"no TimeSformer checkpoint here (config.json and {LEMMO_SETTINGS}); "
                                "train one with `lemmo tactile train`")  # fmt: skip
-        torch.set_num_threads(threads)
+        if threads is not None:  # else torch's own default (all cores, or OMP_NUM_THREADS)
+            torch.set_num_threads(threads)
         self.model = TimesformerForVideoClassification.from_pretrained(str(path))
         stored = json.loads((path / LEMMO_SETTINGS).read_text())
         self.settings = ClipSettings(stored["num_frames"], stored["frame_stride"], stored["image_size"])
