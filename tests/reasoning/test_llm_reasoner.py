@@ -154,6 +154,6 @@ def test_a_429_is_retried_and_a_timeout_ends_in_a_named_error(chat_server):
     reasoner = _reasoner(chat_server)
     assert reasoner.translate(CableSkillLibrary).name == "cable"
     assert reasoner.usage()["translate"].requests == 2
-    chat_server.script(*[Reply.answer({"pddl": "x"}, delay_s=1.0)] * 3)
-    with pytest.raises(LLMError, match="failed 3 attempts"):
+    chat_server.script(Reply.answer({"pddl": "x"}, delay_s=1.0))  # not retried: a second would wait as long
+    with pytest.raises(LLMError, match=r"stage 'translate': .* no complete answer within timeout_s=0.2 s"):
         _reasoner(chat_server, timeout_s=0.2).translate(CableSkillLibrary)
