@@ -5,6 +5,18 @@ from __future__ import annotations
 from pathlib import Path
 
 
+def field_part(part: object) -> str:
+    """One key of a field path as an error names it: as written, or quoted where it holds a line break or another
+    character that does not print (a hostile key must not break the one-line message)."""
+    text = str(part)
+    return text if text.isprintable() else repr(text)
+
+
+def field_path(loc: tuple | list, top: str = "(top level)") -> str:
+    """A validation error's location ('streams.camera/top.topic'), `top` for the document itself."""
+    return ".".join(field_part(p) for p in loc) or top
+
+
 class LemmoError(Exception):
     """Base class of every error lemmo raises for bad input or a failed step; the CLI prints it without a traceback."""
 

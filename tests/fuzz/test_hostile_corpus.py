@@ -173,6 +173,12 @@ CORPUS = [
         "more than 100000 values",
     ),
     Case("mapping nesting bomb", _mapping_text("task: " + "[" * 50_000), MappingError, "nested deeper"),
+    Case(  # found by the long mapping-field fuzzing: the key went into the message as it was, line break and all
+        "mapping key with a line break",
+        _mapping_text('task: cable\nwrench:\n  leader: {topic: /ft}\ncamera:\n  "\\n": 5\n'),
+        MappingError,
+        r"camera\.'\\n': Input should be a valid dictionary",  # the key quoted: one line
+    ),
     # validation gaps: scene
     Case(
         "names differing in case",

@@ -18,7 +18,7 @@ from lemmo.demonstration.meta import DemonstrationMeta
 from lemmo.demonstration.model import Demonstration
 from lemmo.demonstration.streams import STREAM_TYPES, FieldSpec, Stream, StreamSet, TactileStream, stream_type
 from lemmo.demonstration.video import IMAGE_STORAGES, ImageStorage, VideoSink, open_video
-from lemmo.errors import DemonstrationError
+from lemmo.errors import DemonstrationError, field_path
 from lemmo.utils.atomic import atomic_path
 
 FORMAT = "lemmo.demonstration"
@@ -118,7 +118,7 @@ def _read_meta(path: Path, h5: h5py.File) -> DemonstrationMeta:
     except json.JSONDecodeError as err:
         raise DemonstrationError(path, "/meta", f"not valid JSON: {err}") from None
     except ValidationError as err:
-        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in err.errors())
+        problems = "; ".join(f"{field_path(e['loc'])}: {e['msg']}" for e in err.errors())
         raise DemonstrationError(path, "/meta", problems) from None
 
 

@@ -20,6 +20,7 @@ from typing import TypeVar
 import openai
 from pydantic import BaseModel, ValidationError
 
+from lemmo.errors import field_path
 from lemmo.llm import prompts
 from lemmo.llm.cache import CacheEntry, ResponseCache, request_key
 from lemmo.llm.config import LLMConfig
@@ -323,9 +324,7 @@ def _check(
     try:
         answer = schema.model_validate_json(text)
     except ValidationError as exc:
-        problems = "; ".join(
-            f"{'.'.join(map(str, e['loc'])) or 'answer'}: {e['msg']}" for e in exc.errors(include_url=False)
-        )
+        problems = "; ".join(f"{field_path(e['loc'], top='answer')}: {e['msg']}" for e in exc.errors(include_url=False))
         cut = " (the answer was cut off at max_tokens)" if finish_reason == "length" else ""
         return None, f"not a valid {schema.__name__}{cut}: {problems}"
     if validate is not None:

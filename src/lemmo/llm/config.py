@@ -15,6 +15,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, SecretStr, ValidationError, field_validator
 
+from lemmo.errors import field_path
 from lemmo.llm.errors import LLMConfigError
 
 DEFAULT_BASE_URL = "https://api.openai.com/v1"
@@ -77,7 +78,7 @@ class LLMConfig(BaseModel):
         try:
             return cls(**values)
         except ValidationError as exc:
-            problems = "; ".join(f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in exc.errors())
+            problems = "; ".join(f"{field_path(e['loc'])}: {e['msg']}" for e in exc.errors())
             raise LLMConfigError(f"bad LLM configuration: {problems}") from None
 
     def key_value(self) -> str:

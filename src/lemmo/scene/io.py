@@ -7,7 +7,7 @@ from pathlib import Path
 import yaml
 from pydantic import ValidationError
 
-from lemmo.errors import SceneError
+from lemmo.errors import SceneError, field_part
 from lemmo.scene.model import Scene, object_type_name
 from lemmo.utils.atomic import write_text_atomic
 from lemmo.utils.yamlio import YamlProblem, load_yaml
@@ -21,7 +21,7 @@ def _field_path(loc: tuple) -> str:
         elif part in _object_type_names() or part == "function-after[_consistent(), Scene]":
             continue  # pydantic's union tag, not a field of the file
         else:
-            out += f".{part}" if out else str(part)
+            out += f".{field_part(part)}" if out else field_part(part)
     return out or "(scene)"
 
 

@@ -8,14 +8,14 @@ from typing import TypeVar
 
 from pydantic import BaseModel, ValidationError
 
-from lemmo.errors import LemmoError
+from lemmo.errors import LemmoError, field_path
 
 M = TypeVar("M", bound=BaseModel)
 
 
 def validation_problems(err: ValidationError) -> str:
     """'field.path: what was expected' for each problem, joined by '; '."""
-    return "; ".join(f"{'.'.join(str(p) for p in e['loc']) or '(top level)'}: {e['msg']}" for e in err.errors())
+    return "; ".join(f"{field_path(e['loc'])}: {e['msg']}" for e in err.errors())
 
 
 def read_json_model(path: str | Path, model: type[M], error: type[LemmoError], what: str) -> M:

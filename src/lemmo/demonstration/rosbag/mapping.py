@@ -15,6 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 from lemmo.demonstration.meta import CameraCalibration
 from lemmo.demonstration.rosbag.errors import MappingError
 from lemmo.demonstration.rosbag.fields import Layout, parse_field
+from lemmo.errors import field_path
 from lemmo.utils.atomic import write_text_atomic
 from lemmo.utils.yamlio import YamlProblem, load_yaml
 
@@ -208,10 +209,6 @@ class BagMapping(_Strict):
         return list(dict.fromkeys(names))
 
 
-def _field(loc: tuple) -> str:
-    return ".".join(str(p) for p in loc) or "(top level)"
-
-
 def mapping_from_dict(data: object, source: str | Path | None = None) -> BagMapping:
     """Validate a parsed mapping; MappingError names the (first bad) field and what was expected."""
     if not isinstance(data, dict):
@@ -223,9 +220,9 @@ def mapping_from_dict(data: object, source: str | Path | None = None) -> BagMapp
         problem = first["msg"].removeprefix("Value error, ")
         if more:
             problem += "; also " + "; ".join(
-                f"{_field(e['loc'])}: {e['msg'].removeprefix('Value error, ')}" for e in more
+                f"{field_path(e['loc'])}: {e['msg'].removeprefix('Value error, ')}" for e in more
             )
-        raise MappingError(source, _field(first["loc"]), problem) from None
+        raise MappingError(source, field_path(first["loc"]), problem) from None
 
 
 def load_mapping(path: str | Path) -> BagMapping:

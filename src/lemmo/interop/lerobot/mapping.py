@@ -9,6 +9,7 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from lemmo.demonstration.streams import stream_type
+from lemmo.errors import field_path
 from lemmo.interop.lerobot.errors import LeRobotError
 from lemmo.utils.atomic import write_text_atomic
 from lemmo.utils.yamlio import YamlProblem, load_yaml
@@ -70,7 +71,7 @@ def load_mapping(path: str | Path) -> LeRobotMapping:
     try:
         return LeRobotMapping.model_validate(data)
     except ValidationError as err:
-        problems = "; ".join(f"{'.'.join(str(p) for p in e['loc'])}: {e['msg']}" for e in err.errors())
+        problems = "; ".join(f"{field_path(e['loc'])}: {e['msg']}" for e in err.errors())
         raise LeRobotError(path, problems) from None
 
 
