@@ -92,11 +92,7 @@ def main() -> None:
         lo, _, hi = args.goals.partition("-")
         goals = (int(lo), int(hi or lo))
     started = time.perf_counter()
-    code = {
-        "commit": protocol.commit(),
-        "fingerprint": protocol.fingerprint(args.task),
-        "environment": protocol.environment(),
-    }  # taken as the run starts: the code may change while it runs
+    code = protocol.provenance(args.task)  # as the run starts: the code may change while it runs
     rows = []
     for i in range(args.demos):
         rows.append(

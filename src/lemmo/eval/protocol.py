@@ -122,3 +122,9 @@ def environment() -> dict[str, str]:
     return {"python": platform.python_version(), "machine": f"{platform.system()} {platform.machine()}"} | {
         name: version(name) for name in ENVIRONMENT_PACKAGES
     }
+
+
+def provenance(task: str) -> dict[str, Any]:
+    """What a results file records of the code it was made with: `commit()`, `fingerprint(task)` and
+    `environment()`, taken together as a run starts (the code may change while it runs)."""
+    return {"commit": commit(), "fingerprint": fingerprint(task), "environment": environment()}

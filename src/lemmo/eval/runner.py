@@ -194,13 +194,12 @@ def evaluate(
     """Run the evaluation: the trials, then (from trial 0's demonstration task plan) Table I's condition trials."""
     config.check()
     started = time.perf_counter()
-    commit, fingerprint = protocol.commit(), protocol.fingerprint(config.task)  # before the code can change
-    environment = protocol.environment()
+    code = protocol.provenance(config.task)  # before the code can change
     specs = trial_specs(config)
     if on_phase:
         on_phase("trials", len(specs))
     trials = map_tasks(run_trial, specs, config.workers, config.ray_address, on_result, [_goals(s) for s in specs])
-    result = EvalResult(config=config, trials=trials, commit=commit, fingerprint=fingerprint, environment=environment)
+    result = EvalResult(config=config, trials=trials, **code)
     if config.condition_trials:
         plans = {g: DemoTaskPlan.model_validate(p) for g, p in trials[0].demo_plans.items()}
         if "ours" not in plans:
