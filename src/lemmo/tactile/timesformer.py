@@ -149,6 +149,7 @@ class TrainReport(BaseModel):
     per_pattern_recall: dict[str, float]
     init: str
     seed: int = 0
+    batch_size: int = 64
     steps: int = 0  # optimiser steps taken (fewer than planned where the time limit stopped training)
     by_frame_share: float = 0.5
 
@@ -263,7 +264,7 @@ def train(
     report = TrainReport(
         epochs=epochs, train_clips=len(train_idx), validation_clips=len(val_idx), seconds=seconds,
         final_loss=loss_value, validation_accuracy=float(np.mean(predicted == val_y)), per_pattern_recall=recall,
-        init=str(init) if init else "scratch", seed=seed, steps=steps, by_frame_share=by_frame_share,
+        init=str(init) if init else "scratch", seed=seed, batch_size=batch_size, steps=steps, by_frame_share=by_frame_share,
     )  # fmt: skip
     save_checkpoint(model, settings, report, out_dir, data, Path(dataset).name)
     return report
@@ -330,7 +331,7 @@ Classifies a short clip of a GelSight-style sensor's marker field into one of {"
   sensors and augmented images (`lemmo.sim.tactile_episodes`), labelled with the tactile evaluation's truth
   (`lemmo.eval.tactile.event_patterns`).
 - Training: {report.train_clips} training clips, sampled balanced by event ({report.by_frame_share:g} of each pattern's
-  weight by frame), {report.steps} steps of batch 64 ({report.epochs} epochs planned), seed {report.seed}, {report.seconds:.0f}
+  weight by frame), {report.steps} steps of batch {report.batch_size} ({report.epochs} epochs planned), seed {report.seed}, {report.seconds:.0f}
   s on CPU.
 - Held-out episodes of the data set: {report.validation_clips} clips, accuracy {report.validation_accuracy:.3f}; recall per
   pattern: {recall}.
