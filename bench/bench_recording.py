@@ -24,7 +24,7 @@ from lemmo.demonstration import DemonstrationWriter, load
 from lemmo.demonstration.ground_truth import read_ground_truth
 from lemmo.eval.tactile import evaluate_demonstration
 from lemmo.tactile.markers import marker_field
-from lemmo.tactile.pipeline import segment_demonstration
+from lemmo.tactile.pipeline import segment_demonstration, tracker_input
 
 RESULTS = Path(__file__).parent / "results" / "recording.json"
 TASK, SEED = "cable", 3
@@ -55,7 +55,8 @@ def marker_error_px(raw: Path, other: Path) -> dict:
     with load(raw) as a, load(other) as b:
         for name, stream in a.tactile.items():
             fa = marker_field(stream.t_s, stream.frames, stream.reference, where=name)
-            fb = marker_field(stream.t_s, b.tactile[name].frames, b.tactile[name].reference, where=name)
+            frames, reference = tracker_input(b.tactile[name], b.tactile[name].reference, name)  # as segment reads
+            fb = marker_field(stream.t_s, frames, reference, where=name)
             d = np.linalg.norm(fa.displacement_px - fb.displacement_px, axis=-1)
             errors.append(d[fa.tracked & fb.tracked])
             tracked[0] += int(fa.tracked.sum())

@@ -3,19 +3,20 @@
 # seed, made once after the last change to anything the results depend on; then the README's results section.
 #
 #     scripts/reported_run.sh            # writes docs/results/seed7001/{cable,cap}.json, tables, charts, section.md
+#     RUN=seed7001-r2 scripts/reported_run.sh   # a later reported run, beside the first: docs/results/seed7001-r2/
 #
-# Never overwrites a task's results: a run made after a parameter changed goes beside the first, so both numbers are
-# kept. A run that was cut off goes on with the tasks that have no results file yet (each file names its own commit).
+# Never overwrites a task's results: a run made after a parameter changed goes beside the first (RUN names its
+# folder), so both numbers are kept. A run that was cut off goes on with the tasks that have no results file yet (each file names its own commit).
 # WORKERS (default 2) and CACHE (a demonstration cache folder, default none) may be set.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SEED=7001  # the reporting seed: never used to choose any parameter (the tuning seeds are 0, 1 and 3)
-OUT=docs/results/seed$SEED
+OUT=docs/results/${RUN:-seed$SEED}
 WORKERS=${WORKERS:-2}
 LEMMO=${LEMMO:-.venv/bin/lemmo}
 PYTHON=${PYTHON:-.venv/bin/python}
 if [ -e "$OUT/section.md" ]; then
-  echo "scripts/reported_run.sh: $OUT/section.md exists: the reported run was made; keep it and report beside it" >&2
+  echo "scripts/reported_run.sh: $OUT/section.md exists: that reported run was made; keep it and report beside it (RUN=NAME)" >&2
   exit 1
 fi
 if [ -n "$(git status --porcelain --untracked-files=no)" ]; then

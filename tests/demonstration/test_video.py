@@ -3,6 +3,7 @@ time, a reader that iterates holds only a few frames decoded, and a stream that 
 
 from __future__ import annotations
 
+import cv2
 import h5py
 import numpy as np
 import pytest
@@ -73,7 +74,21 @@ def test_any_frame_is_found_exactly_by_index_or_time(files):
         np.testing.assert_array_equal(stream.frames[40:3:-9], in_order[40:3:-9])
 
 
-def test_a_reader_that_iterates_holds_at_most_five_groups_decoded(tmp_path):
+def test_a_colour_stream_read_as_grey_is_opencvs_grey_of_its_colour_frames(files):
+    _, paths = files
+    for images, most_levels in (("lossless", 0), ("video", 2)):
+        with load(paths[images]) as back:
+            frames = back.cameras["top"].frames
+            colour_to_grey = np.stack([cv2.cvtColor(f, cv2.COLOR_RGB2GRAY) for f in frames[:]])
+            grey = frames.as_grey()
+            assert grey.shape == colour_to_grey.shape
+            assert np.abs(grey[:].astype(int) - colour_to_grey).max() <= most_levels
+            np.testing.assert_array_equal(grey[17], grey[:][17])
+            tactile = back.tactile["leader/left"].frames
+            assert tactile.as_grey() is tactile  # grey already
+
+
+def test_a_reader_that_iterates_holds_at_most_eight_groups_decoded(tmp_path):
     n = 12 * GOP_FRAMES
     demo = Demonstration(meta=DemonstrationMeta(task="cable"))
     demo.add(CameraStream("top", np.arange(n) / 25.0, frames=_scene_frames(n, 16, 24)))
@@ -81,7 +96,7 @@ def test_a_reader_that_iterates_holds_at_most_five_groups_decoded(tmp_path):
         frames = back.cameras["top"].frames
         for start in range(0, n, 64):
             frames[start : start + 64]
-            assert frames.frames_held <= 5 * GOP_FRAMES < n
+            assert frames.frames_held <= 8 * GOP_FRAMES < n  # four kept, four decoding ahead
 
 
 def test_files_with_video_say_version_2_and_raw_files_stay_version_1(files):

@@ -5,10 +5,17 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lemmo.demonstration import CameraStream, Demonstration, DemonstrationMeta, TactileStream, WrenchStream, save
+from lemmo.demonstration import CameraStream, Demonstration, DemonstrationMeta, TactileStream, WrenchStream, load, save
 from lemmo.sim.tactile import status_changes
 from lemmo.tactile.errors import TactileError
-from lemmo.tactile.pipeline import classifier_by_name, demonstration_patterns, segment_demonstration, segment_file
+from lemmo.tactile.markers import marker_field
+from lemmo.tactile.pipeline import (
+    classifier_by_name,
+    demonstration_patterns,
+    segment_demonstration,
+    segment_file,
+    tracker_input,
+)
 from lemmo.tactile.segment import score_events
 
 
@@ -39,6 +46,27 @@ def test_a_demonstration_file_is_segmented_like_its_arrays(cable_pair, cable_fil
     assert seg.sensors == ["leader/left", "leader/right"] and seg.classifier == "analytic"
     assert segment_demonstration(tactile_demonstration(cable_pair)) == seg
     assert segment_file(cable_file, workers=2) == seg
+
+
+def test_a_video_coded_file_is_tracked_on_its_luma_like_its_colour_frames(cable_pair, tmp_path):
+    path = save(tactile_demonstration(cable_pair), tmp_path / "video.h5", images="video")
+    with load(path) as demo:
+        stream = demo.tactile["leader/left"]
+        frames, reference = tracker_input(stream, stream.reference)
+        assert frames.shape == stream.frames.shape[:3] and reference.shape == stream.reference.shape[:2]
+        grey = marker_field(stream.t_s, frames, reference)
+        colour = marker_field(stream.t_s, stream.frames, stream.reference)
+    moved = np.linalg.norm(grey.displacement_px - colour.displacement_px, axis=-1)
+    assert np.array_equal(grey.tracked, colour.tracked) and np.nanmax(moved) < 0.5  # px
+    truth = status_changes(cable_pair["leader/left"].script)
+    assert score_events([(e.t_s, e.status.value) for e in segment_file(path).events], truth) == (1.0, 1.0)
+
+
+def test_raw_frames_are_tracked_as_stored(cable_file):
+    with load(cable_file) as demo:
+        stream = demo.tactile["leader/left"]
+        frames, reference = tracker_input(stream, stream.reference)
+        assert frames is stream.frames and reference is stream.reference
 
 
 def test_a_missing_reference_is_an_error_unless_the_first_frame_may_stand_in(cable_pair):

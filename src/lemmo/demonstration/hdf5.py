@@ -372,8 +372,8 @@ class _StreamBuffer:
             raise DemonstrationError(
                 self.file_path, where, f"timestamps must be finite, got {t_s[~np.isfinite(t_s)][:3]}"
             )
-        steps = np.diff(np.r_[self.last_t, t_s])
-        if (steps <= 0).any():
+        if len(t_s) and (t_s[0] <= self.last_t or (len(t_s) > 1 and (t_s[1:] <= t_s[:-1]).any())):
+            steps = np.diff(np.concatenate(([self.last_t], t_s)))
             i = int(np.flatnonzero(steps <= 0)[0])
             before = self.last_t if i == 0 else t_s[i - 1]
             raise DemonstrationError(

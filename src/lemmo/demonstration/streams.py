@@ -88,6 +88,13 @@ class TactileStream(Stream):
     def finger(self) -> str:
         return self.name.split("/")[1]
 
+    @property
+    def grey_frames(self) -> ArrayLike:
+        """The frames as a marker tracker reads them: grey where the storage gives grey cheaply (a video-coded
+        stream decodes its luma), otherwise the frames as stored (the tracker converts each)."""
+        as_grey = getattr(self.frames, "as_grey", None)
+        return as_grey() if as_grey is not None else self.frames
+
 
 @dataclass
 class WrenchStream(Stream):

@@ -2,7 +2,7 @@
 pictures at a time, so frame *i* (or the frame shown at time *t*) is found exactly and a reader that iterates holds
 only a few frames decoded.
 
-'video' (what `lemmo record` writes): H.264 (libx264, x264's default quality, no B-frames, so packets are in frame
+'video' (what `lemmo record` writes): H.264 (libx264 at `X264_CRF`, no B-frames, so packets are in frame
 order), a keyframe every `GOP_FRAMES` frames. 'lossless': FFV1, every frame a keyframe, bit-exact. Layout and
 measurements: docs/formats.md.
 """
@@ -28,13 +28,16 @@ IMAGE_STORAGES: tuple[str, ...] = ("video", "lossless", "raw")
 PACKETS = "packets"  # (N,) variable-length uint8: the encoded frame i
 KEYFRAMES = "keyframe"  # (N,) bool: decoding may start at frame i
 GOP_FRAMES = 25  # frames per group of pictures: seeking decodes at most 24 frames it does not return
-X264_CRF = 23  # x264's own default quality
+X264_CRF = 18  # quality (x264's own default: 23); chosen on the cap's tuning seeds, docs/formats.md
 X264_PRESET = "veryfast"
 X264_TUNE = "fastdecode"  # decoding is what `lemmo segment` waits for; see docs/formats.md for what it costs
 _CACHED_GROUPS = (
     4  # decoded groups kept per stream: a reader that iterates in chunks of up to 3 groups decodes each once
 )
 _DECODERS = {"libx264": "h264", "ffv1": "ffv1"}  # encoder -> the decoder of its bit stream
+_LUMA_PLANES = ("yuv420p", "yuv444p")
+LUMA_TO_GREY = np.clip(np.round((np.arange(256) - 16) * 255 / 219), 0, 255).astype(np.uint8)
+"""Limited-range BT.601 luma (what FFmpeg makes of RGB frames) to OpenCV's full-range RGB-to-grey weights."""
 
 
 @dataclass(frozen=True)
@@ -120,11 +123,17 @@ class VideoSink:
         n0 = self.stored
         self.packets.resize((n0 + len(packets),))
         self.keyframes.resize((n0 + len(packets),))
+        data = np.empty(len(packets), dtype=object)
         for i, packet in enumerate(packets):
             if packet.pts != n0 + i:  # no B-frames: the encoder returns frames in order, one packet each
                 raise RuntimeError(f"{self.format.encoder} returned frame {packet.pts} where {n0 + i} was expected")
-            self.packets[n0 + i] = np.frombuffer(bytes(packet), dtype=np.uint8)
-            self.keyframes[n0 + i] = packet.is_keyframe
+            data[i] = np.frombuffer(bytes(packet), dtype=np.uint8)
+        if len({len(d) for d in data}) > 1:
+            self.packets[n0:] = data  # one write: h5py takes a ragged object array as variable-length rows
+        else:  # rows of one length would be taken as a 2-D array
+            for i, row in enumerate(data):
+                self.packets[n0 + i] = row
+        self.keyframes[n0:] = [packet.is_keyframe for packet in packets]
         self.stored += len(packets)
 
 
@@ -134,13 +143,13 @@ class VideoFrames:
     Frames are decoded a group of pictures at a time (from a keyframe to the next) and the last
     `_CACHED_GROUPS` groups are kept, so iterating in order decodes every frame once and holds at most a few
     seconds of frames. A packet that cannot be decoded raises DemonstrationError naming the file, the frame and
-    the codec.
+    the codec. `grey` reads a colour stream as (N, H, W) grey frames (`as_grey`).
     """
 
     dtype = np.dtype(np.uint8)
 
-    def __init__(self, file_path: Path | str, grp: h5py.Group, count: int):
-        self.file_path, self.where = file_path, grp.name
+    def __init__(self, file_path: Path | str, grp: h5py.Group, count: int, grey: bool = False):
+        self.file_path, self.where, self.grp, self.grey = file_path, grp.name, grp, grey
         self.packets = grp[PACKETS]
         self.codec = str(grp.attrs["codec"])
         self.channels = int(grp.attrs["channels"])
@@ -149,10 +158,16 @@ class VideoFrames:
         self.extradata = bytes(grp.attrs["extradata"].tobytes()) if "extradata" in grp.attrs else None
         keyframes = np.asarray(grp[KEYFRAMES][()], dtype=bool)
         self.group_starts = np.flatnonzero(keyframes)
-        self.shape = (count, height, width) if self.channels == 1 else (count, height, width, 3)
+        self.shape = (count, height, width) if self.channels == 1 or grey else (count, height, width, 3)
         self._groups: OrderedDict[int, np.ndarray] = OrderedDict()
-        self._pending: dict[int, Future] = {}  # the next group, decoding on the worker
+        self._pending: dict[int, Future] = {}  # groups ahead of the reader, decoding on the worker
         self._worker: ThreadPoolExecutor | None = None
+
+    def as_grey(self) -> VideoFrames:
+        """The same frames as grey images, the way a marker tracker reads them. An H.264 colour stream gives its
+        luma plane (rescaled to full range) without a colour conversion: three times less work a frame than RGB and
+        then grey, and within rounding of OpenCV's RGB-to-grey of the RGB frames (docs/formats.md)."""
+        return self if self.channels == 1 else VideoFrames(self.file_path, self.grp, len(self), grey=True)
 
     @property
     def frames_held(self) -> int:
@@ -192,7 +207,9 @@ class VideoFrames:
         return out
 
     def _range(self, start: int, stop: int) -> np.ndarray:
-        """Frames start..stop-1, copied out of the groups that hold them."""
+        """Frames start..stop-1, copied out of the groups that hold them; the groups of the next as many frames
+        are then decoded on the worker thread, so a reader that iterates in chunks analyses one while the next
+        decodes."""
         out = np.empty((stop - start, *self.shape[1:]), dtype=np.uint8)
         i = start
         while i < stop:
@@ -201,6 +218,7 @@ class VideoFrames:
             n = min(stop, first + len(group)) - i
             out[i - start : i - start + n] = group[i - first : i - first + n]
             i += n
+        self._prefetch(stop, stop - start)
         return out
 
     def _group_start(self, i: int) -> int:
@@ -222,15 +240,32 @@ class VideoFrames:
             self._groups[start] = frames
             while len(self._groups) > _CACHED_GROUPS:
                 self._groups.popitem(last=False)
-        nxt = self._group_stop(start)
-        if nxt < len(self) and nxt not in self._groups and nxt not in self._pending:
-            if self._worker is None:
-                self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="lemmo-video")
-            self._pending = {nxt: self._worker.submit(self._decode, nxt, self._group_stop(nxt))}
+        self._prefetch(self._group_stop(start), 1)
         return frames
+
+    def _prefetch(self, first: int, count: int) -> None:
+        """Queue the groups holding frames first..first+count-1 for decoding on the worker thread (at most
+        `_CACHED_GROUPS` pending); groups pending behind `first` are dropped."""
+        if first >= len(self):
+            return
+        start = self._group_start(first)
+        for behind in [g for g in self._pending if g < start]:
+            self._pending.pop(behind).cancel()
+        while start < min(len(self), first + count) and len(self._pending) < _CACHED_GROUPS:
+            if start not in self._groups and start not in self._pending:
+                if self._worker is None:
+                    self._worker = ThreadPoolExecutor(max_workers=1, thread_name_prefix="lemmo-video")
+                self._pending[start] = self._worker.submit(self._decode, start, self._group_stop(start))
+            start = self._group_stop(start)
 
     def _image(self, frame: av.VideoFrame) -> np.ndarray:
         """A decoded picture as uint8 grey or RGB (4:2:0 to RGB by OpenCV, faster than FFmpeg's conversion)."""
+        if self.grey and self.channels == 3:
+            if frame.format.name in _LUMA_PLANES:
+                plane = frame.planes[0]
+                luma = np.frombuffer(plane, np.uint8).reshape(-1, plane.line_size)[: self.shape[1], : self.shape[2]]
+                return cv2.LUT(luma, LUMA_TO_GREY)
+            return cv2.cvtColor(frame.reformat(format="rgb24").to_ndarray(), cv2.COLOR_RGB2GRAY)
         if frame.format.name == "yuv420p" and self.channels == 3:
             return cv2.cvtColor(frame.to_ndarray(), cv2.COLOR_YUV2RGB_I420)
         return frame.reformat(format="gray" if self.channels == 1 else "rgb24").to_ndarray()
@@ -241,7 +276,9 @@ class VideoFrames:
         try:
             codec = av.CodecContext.create(self.codec, "r")
             codec.width, codec.height = self.shape[2], self.shape[1]  # FFV1 takes the size from outside its bit stream
-            codec.thread_type = "AUTO"  # a group is decoded to its end anyway, so frame threads cost no latency
+            # H.264 on one thread: readers decode several streams at once (a worker each), and FFmpeg's frame threads
+            # took 2-4x the CPU of a single-threaded decode. FFV1 (6 ms a frame) gains from them (docs/formats.md).
+            codec.thread_type = "AUTO" if self.lossless else "NONE"
             if self.extradata:
                 codec.extradata = self.extradata
             for i, packet in enumerate(self.packets[start:stop], start):

@@ -2,7 +2,7 @@
 
 `tunable_parameters()` gathers, from where each is defined, every value someone could tune between runs: each
 simulated task's skill parameters (every skill's parameter dataclass at its defaults) and default success
-conditions, the reasoner's constants (thresholds, plan recognition, signals, observed states), the planner's and the
+conditions, how recordings store their images (the video quality), the reasoner's constants (thresholds, plan recognition, signals, observed states), the planner's and the
 executor's constants and bounds, and the tactile stage's thresholds (the analytic classifier's and the marker detector's
 parameters). `fingerprint(task)` is a hash of them (one task's skills: a change to another task's leaves its
 results valid); `lemmo eval` writes it, `commit()` and `environment()` into every results file, and
@@ -25,6 +25,7 @@ from typing import Any
 from lemmo.tasks import simulated_task, simulated_task_names
 
 CONSTANT_MODULES = (
+    "lemmo.demonstration.video",
     "lemmo.reasoning.thresholds",
     "lemmo.reasoning.recognition",
     "lemmo.reasoning.signals",

@@ -11,7 +11,7 @@ import numpy as np
 from lemmo.tactile.analytic import AnalyticParams, classify_analytic
 from lemmo.tactile.errors import TactileError
 from lemmo.tactile.field import field_stats
-from lemmo.tactile.markers import MarkerField, MarkerParams, marker_field
+from lemmo.tactile.markers import MarkerField, MarkerParams, marker_field, to_gray
 from lemmo.tactile.patterns import PatternStream
 from lemmo.tactile.segment import Segmentation, SegmentParams, segment
 
@@ -47,6 +47,15 @@ def sensor_patterns(
     return (classifier or analytic_classifier())(field)
 
 
+def tracker_input(stream, reference: np.ndarray, where: str = "tactile"):
+    """The frames and the reference image the marker tracker reads for a TactileStream: grey where the storage
+    decodes grey cheaply (a video-coded stream's luma), the frames as stored otherwise."""
+    frames = stream.grey_frames
+    if len(frames.shape) == 3:  # (N, H, W) grey frames: a grey reference
+        reference = to_gray(reference, f"{where}: reference")
+    return frames, reference
+
+
 def demonstration_patterns(
     demo,
     classifier: str = "analytic",
@@ -77,7 +86,8 @@ def demonstration_patterns(
             if len(stream) == 0:
                 raise TactileError(f"{where}: frames", "empty, so there is no first frame to use as the reference")
             reference = np.asarray(stream.frames[0])
-        return sensor_patterns(np.asarray(stream.t_s), stream.frames, reference, run, where=where)
+        frames, reference = tracker_input(stream, reference, where)
+        return sensor_patterns(np.asarray(stream.t_s), frames, reference, run, where=where)
 
     names = sorted(demo.tactile)
     if workers > 1:
