@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from lemmo.demonstration import video
 from lemmo.errors import LemmoError
 from lemmo.eval import protocol
 from lemmo.reasoning import thresholds
@@ -23,12 +24,18 @@ def test_the_parameters_are_gathered_from_where_they_are_defined():
     assert found["skills/cable/insert"]["params"]["push_on_m"] == InsertParams.push_on_m
     assert "U" in found["skills/cable/insert"]["success"]  # the library's default condition per variant
     assert found["tactile/analytic"]["contact_px"] == AnalyticParams.contact_px
+    assert found["constants/lemmo.demonstration.video"]["X264_CRF"] == video.X264_CRF  # what the demonstration keeps
     assert {"skills/cap/tighten", "planning/ExecutionBounds", "tactile/markers"} <= set(found)
 
 
 @pytest.mark.parametrize(
     "target, name, value",
-    [(thresholds, "PEAK_FRACTION", 0.3), (thresholds, "MAX_DROP_FRACTION", 0.6), (InsertParams, "push_on_m", 0.005)],
+    [
+        (thresholds, "PEAK_FRACTION", 0.3),
+        (thresholds, "MAX_DROP_FRACTION", 0.6),
+        (InsertParams, "push_on_m", 0.005),
+        (video, "X264_CRF", 23),
+    ],
 )
 def test_the_fingerprint_changes_with_any_tunable_parameter(monkeypatch, target, name, value):
     before = protocol.fingerprint()
