@@ -18,8 +18,9 @@ from lemmo.demonstration.meta import DemonstrationMeta
 from lemmo.demonstration.model import Demonstration
 from lemmo.demonstration.streams import STREAM_TYPES, FieldSpec, Stream, StreamSet, TactileStream, stream_type
 from lemmo.demonstration.video import IMAGE_STORAGES, ImageStorage, VideoSink, open_video
-from lemmo.errors import DemonstrationError, field_path
+from lemmo.errors import DemonstrationError
 from lemmo.utils.atomic import atomic_path
+from lemmo.utils.jsonio import validation_problems
 
 FORMAT = "lemmo.demonstration"
 SCHEMA_VERSION = 2  # 2: image fields may be video-coded; a file without video is written as version 1
@@ -118,8 +119,7 @@ def _read_meta(path: Path, h5: h5py.File) -> DemonstrationMeta:
     except json.JSONDecodeError as err:
         raise DemonstrationError(path, "/meta", f"not valid JSON: {err}") from None
     except ValidationError as err:
-        problems = "; ".join(f"{field_path(e['loc'])}: {e['msg']}" for e in err.errors())
-        raise DemonstrationError(path, "/meta", problems) from None
+        raise DemonstrationError(path, "/meta", validation_problems(err)) from None
 
 
 def _stream_groups(group: h5py.Group, depth: int, prefix: str = ""):

@@ -171,7 +171,7 @@ class VideoFrames:
 
     @property
     def frames_held(self) -> int:
-        """How many decoded frames are held in memory now (at most `_CACHED_GROUPS` groups and the next one)."""
+        """How many decoded frames are held in memory now (at most `_CACHED_GROUPS` groups kept and as many ahead)."""
         return sum(len(g) for g in self._groups.values()) + sum(
             len(p.result()) for p in self._pending.values() if p.done() and p.exception() is None
         )

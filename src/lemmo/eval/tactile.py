@@ -516,7 +516,7 @@ def evaluate_demonstration(
                          "(record it again with this version of lemmo)")  # fmt: skip
     true_ev, true_pat = demonstration_truth(truth.tactile_loads, params)
     with load(path) as demo:
-        streams = demonstration_patterns(demo, classifier, checkpoint if classifier == "timesformer" else None)
+        streams = demonstration_patterns(demo, classifier, checkpoint)
         duration = max(float(s.t_s[-1]) - float(s.t_s[0]) for s in demo.tactile.values())
     missing = sorted(set(streams) ^ set(true_pat))
     if missing:

@@ -20,13 +20,13 @@ from typing import TypeVar
 import openai
 from pydantic import BaseModel, ValidationError
 
-from lemmo.errors import field_path
 from lemmo.llm import prompts
 from lemmo.llm.cache import CacheEntry, ResponseCache, request_key
 from lemmo.llm.config import LLMConfig
 from lemmo.llm.errors import LLMAnswerError, LLMError
 from lemmo.llm.messages import Message, assistant, system, user
 from lemmo.llm.usage import StageUsage, UsageLedger
+from lemmo.utils.jsonio import validation_problems
 
 log = logging.getLogger(__name__)
 T = TypeVar("T", bound=BaseModel)
@@ -324,7 +324,7 @@ def _check(
     try:
         answer = schema.model_validate_json(text)
     except ValidationError as exc:
-        problems = "; ".join(f"{field_path(e['loc'], top='answer')}: {e['msg']}" for e in exc.errors(include_url=False))
+        problems = validation_problems(exc, top="answer")
         cut = " (the answer was cut off at max_tokens)" if finish_reason == "length" else ""
         return None, f"not a valid {schema.__name__}{cut}: {problems}"
     if validate is not None:

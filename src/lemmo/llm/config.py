@@ -15,8 +15,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, SecretStr, ValidationError, field_validator
 
-from lemmo.errors import field_path
 from lemmo.llm.errors import LLMConfigError
+from lemmo.utils.jsonio import validation_problems
 
 DEFAULT_BASE_URL = "https://api.openai.com/v1"
 ENV_BASE_URL = "LEMMO_LLM_BASE_URL"
@@ -78,8 +78,7 @@ class LLMConfig(BaseModel):
         try:
             return cls(**values)
         except ValidationError as exc:
-            problems = "; ".join(f"{field_path(e['loc'])}: {e['msg']}" for e in exc.errors())
-            raise LLMConfigError(f"bad LLM configuration: {problems}") from None
+            raise LLMConfigError(f"bad LLM configuration: {validation_problems(exc)}") from None
 
     def key_value(self) -> str:
         """The key to send; servers that check none (Ollama, llama.cpp, vLLM by default) get a placeholder."""

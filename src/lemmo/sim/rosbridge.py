@@ -39,10 +39,9 @@ from lemmo.robots.ros2.bridge_server import (
 from lemmo.robots.ros2.config import Arm, FrankaGripper, Ros2Config
 from lemmo.scene.model import Scene
 from lemmo.sim.robot import ImpedanceHand, quat_to_mat
-from lemmo.sim.sim_robot import GRASP_SETTLE_M, GRASP_SETTLE_S
+from lemmo.sim.sim_robot import GRASP_SETTLE_M, GRASP_SETTLE_S, WIDTH_TOLERANCE_M
 from lemmo.sim.world import Sample
 
-WIDTH_TOLERANCE_M = 0.001  # position-controlled fingers have arrived this close to their width (as SimRobot's)
 MAX_LAG_S = 0.05  # the physics this far behind the wall clock gives up catching up (no burst of steps)
 FINGER_JOINTS = ("finger_joint1", "finger_joint2")
 
@@ -112,7 +111,7 @@ class SimRosbridge:
         self.session = SimSession(scene, seed)
         self.world = self.session.world
         hands = match_arms(config, tuple(self.world.hands))
-        self.arms = {name: _SimArm(arm, self.world.hands[hands[name]]) for name, arm in _by_name(config).items()}
+        self.arms = {arm.name: _SimArm(arm, self.world.hands[hands[arm.name]]) for arm in config.arms}
         self._by_hand = {hands[name]: arm for name, arm in self.arms.items()}
         self._by_target = {arm.config.target_pose_topic: arm for arm in self.arms.values()}
         self._say = say or (lambda message: None)
@@ -333,7 +332,3 @@ class SimRosbridge:
             values = {"position": width_m, "effort": effort_n, "stalled": not reached, "reached_goal": reached}
         arm.finger_goal = None
         self.server.answer(goal, values)
-
-
-def _by_name(config: Ros2Config) -> dict[str, Arm]:
-    return {arm.name: arm for arm in config.arms}

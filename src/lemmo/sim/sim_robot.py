@@ -32,6 +32,7 @@ SETTLE_SPEED_M_S = 0.002
 FT_AVERAGE_SAMPLES = 10  # 20 ms at 500 Hz
 GRASP_SETTLE_S = 0.05  # the fingers have stopped when the width changed less than GRASP_SETTLE_M in this time
 GRASP_SETTLE_M = 0.0002
+WIDTH_TOLERANCE_M = 0.001  # position-controlled fingers have arrived this close to their width
 
 
 @dataclass
@@ -224,7 +225,7 @@ class SimRobot:
         hand.command.width_m = float(width_m)
         while self.world.t_s - t0 < timeout_s:
             self._step()
-            if abs(hand.width_m(self.world.data) - min(width_m, hand.spec.max_width_m)) < 0.001:
+            if abs(hand.width_m(self.world.data) - min(width_m, hand.spec.max_width_m)) < WIDTH_TOLERANCE_M:
                 return self._result(Outcome.SUCCESS, "", t0, robot)
         return self._result(
             Outcome.TIMEOUT, f"{robot}: the fingers did not reach {width_m * 1000:.0f} mm in {timeout_s} s", t0, robot

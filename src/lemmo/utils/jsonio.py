@@ -13,9 +13,9 @@ from lemmo.errors import LemmoError, field_path
 M = TypeVar("M", bound=BaseModel)
 
 
-def validation_problems(err: ValidationError) -> str:
-    """'field.path: what was expected' for each problem, joined by '; '."""
-    return "; ".join(f"{field_path(e['loc'])}: {e['msg']}" for e in err.errors())
+def validation_problems(err: ValidationError, top: str = "(top level)") -> str:
+    """'field.path: what was expected' for each problem, joined by '; ' (`top` names the document itself)."""
+    return "; ".join(f"{field_path(e['loc'], top)}: {e['msg']}" for e in err.errors(include_url=False))
 
 
 def read_json_model(path: str | Path, model: type[M], error: type[LemmoError], what: str) -> M:

@@ -9,9 +9,9 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from lemmo.demonstration.streams import stream_type
-from lemmo.errors import field_path
 from lemmo.interop.lerobot.errors import LeRobotError
 from lemmo.utils.atomic import write_text_atomic
+from lemmo.utils.jsonio import validation_problems
 from lemmo.utils.yamlio import YamlProblem, load_yaml
 
 
@@ -71,8 +71,7 @@ def load_mapping(path: str | Path) -> LeRobotMapping:
     try:
         return LeRobotMapping.model_validate(data)
     except ValidationError as err:
-        problems = "; ".join(f"{field_path(e['loc'])}: {e['msg']}" for e in err.errors())
-        raise LeRobotError(path, problems) from None
+        raise LeRobotError(path, validation_problems(err)) from None
 
 
 def save_mapping(mapping: LeRobotMapping, path: str | Path) -> Path:

@@ -79,8 +79,7 @@ class RosbridgeServer:
             self._links.clear()
         for link in links:
             link.close()
-        if self._thread is not None:
-            self._thread.join(timeout=5)
+        self._thread.join(timeout=5)
 
     def subscribed(self, topic: str) -> bool:
         with self._lock:
