@@ -78,3 +78,21 @@ def test_check_names_actions_that_are_no_skill_of_the_library(learned_domain):
     result = runner.invoke(app, ["check", str(learned_domain), "-l", "cap"])
     assert isinstance(result.exception, PddlError)
     assert "action 'stretch': names no skill of library 'cap'" in str(result.exception)
+
+
+def test_domain_adds_a_precondition_for_one_variant_and_plans_with_it(tmp_path):
+    path = tmp_path / "cable.pddl"
+    result = runner.invoke(app, ["domain", "cable", "-p", "insert[C]:(stretched ?target)", "-o", str(path)])
+    assert result.exit_code == 0, result.output
+    assert "(imply (kind-C ?context) (stretched ?target))" in path.read_text()
+    # clip1 is a U clip, clip2 a C clip; pyperplan's plan is the shortest here (lama-first may stretch at a U clip too)
+    plan = runner.invoke(app, ["plan", str(path), CABLE_SCENE, "--engine", "pyperplan"])
+    assert plan.exit_code == 0, plan.output
+    steps = plan.output.split("\n")
+    assert steps.index("(stretch cable)") == steps.index("(insert cable clip2)") - 1
+    assert steps.count("(stretch cable)") == 1
+
+
+def test_a_malformed_variant_precondition_is_named():
+    result = runner.invoke(app, ["domain", "cable", "-p", "insert[C:(stretched ?target)"])
+    assert isinstance(result.exception, PddlError) and "ACTION[VARIANT]:LITERAL" in str(result.exception)

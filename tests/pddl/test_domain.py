@@ -86,3 +86,21 @@ def test_the_text_parses_with_the_pddl_package(domain):
     assert parsed.name == "demo"
     assert {a.name for a in parsed.actions} == {"insert"}
     assert dict(parsed.types) == {"thing": None, "cable": "thing", "clip": "thing"}
+
+
+def test_a_precondition_for_one_variant_is_an_implication_on_the_contextual_objects_kind(domain):
+    learned = domain.with_precondition("insert", "(stretched ?target)", "C")
+    insert = learned.action("insert")
+    assert insert.precondition == domain.action("insert").precondition  # every grounding's are unchanged
+    assert "(imply (kind-C ?context) (stretched ?target))" in learned.to_pddl()
+    assert learned.predicate("kind-C") == Predicate("kind-C", (Parameter("o", "clip"),))
+    assert learned.requirements == (":strips", ":typing", ":disjunctive-preconditions")
+    assert learned.with_precondition("insert", "(stretched ?target)", "C") == learned
+    DomainParser()(learned.to_pddl())  # the pddl package reads it
+
+
+def test_a_skill_without_a_contextual_object_has_no_variants(domain):
+    stretch = Action("stretch", (Parameter("target", "cable"),), (), (Literal.parse("(stretched ?target)"),))
+    with_stretch = Domain(domain.name, domain.types, domain.predicates, (*domain.actions, stretch))
+    with pytest.raises(PddlError, match="no contextual object"):
+        with_stretch.with_precondition("stretch", "(at ?target ?target)", "C")

@@ -129,3 +129,14 @@ def test_engines_run_in_a_private_working_directory_so_parallel_solves_do_not_sh
     assert solve(LEARNED, problem_from_scene(scene, LEARNED), engine)
     assert seen and all(d != str(tmp_path) and not os.path.exists(d) for d in seen)  # a fresh directory, removed after
     assert os.getcwd() == str(tmp_path) and not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("engine", ENGINES_HERE)
+def test_a_precondition_for_one_variant_is_planned_for_that_kind_only(engine):
+    domain = CABLE.with_precondition("insert", "(stretched ?target)", "C")
+    scene = random_cable_scene(14, n_clips=4)
+    problem = problem_from_scene(scene, domain)
+    plan = solve(domain, problem, engine)
+    assert validate_plan(domain, problem, plan).ok
+    stretched_before = {plan[i + 1].args[1] for i, s in enumerate(plan[:-1]) if s.name == "stretch"}
+    assert stretched_before == {c for c in scene.goal_order if scene.object(c).kind == "C"}

@@ -66,3 +66,14 @@ def test_the_problem_text_parses_with_the_pddl_package(cable_domain, tmp_path):
     parsed = parse_problem(path)
     assert {o.name for o in parsed.objects} == {"cable", "clip1", "clip2"}
     assert {str(a) for a in parsed.init} == {"(grasped cable)"}
+
+
+def test_kinds_the_domain_names_are_static_facts_of_every_state(cable_domain):
+    scene = load_scene(default_scene_path("cable"))
+    assert problem_from_scene(scene, cable_domain).static == frozenset()  # a domain without variants: none
+    domain = cable_domain.with_precondition("insert", "(stretched ?target)", "C")
+    problem = problem_from_scene(scene, domain)
+    assert problem.static == {Atom("kind-C", ("clip2",))}
+    later = problem.with_state({Atom("grasped", ("cable",))})
+    assert later.init == {Atom("grasped", ("cable",)), Atom("kind-C", ("clip2",))}
+    assert "(kind-C clip2)" in later.to_pddl()

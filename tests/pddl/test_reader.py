@@ -144,3 +144,17 @@ def test_a_domain_file_is_read_and_checked(tmp_path):
     assert read_domain(path, CableSkillLibrary).name == "cable"
     with pytest.raises(PddlError, match="missing.pddl: no such file"):
         read_domain(tmp_path / "missing.pddl")
+
+
+def test_a_precondition_for_one_variant_survives_text_and_back():
+    domain = domain_from_library(CableSkillLibrary).with_precondition("insert", "(stretched ?target)", "C")
+    assert parse_domain(domain.to_pddl(), CableSkillLibrary) == domain
+
+
+def test_an_implication_other_than_on_a_kind_is_not_taken():
+    text = LLM_DOMAIN.replace(
+        ":precondition (and (at ?c ?k) (grasped ?c) (stretched ?c))",
+        ":precondition (and (at ?c ?k) (grasped ?c) (imply (placed ?c) (stretched ?c)))",
+    ).replace(":negative-preconditions)", ":negative-preconditions :disjunctive-preconditions)")
+    (issue,) = _issues(text).issues
+    assert "'imply'" in issue.reason and "kind-VARIANT" in issue.reason and issue.action == "insert"

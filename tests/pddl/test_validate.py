@@ -146,3 +146,15 @@ def test_unified_plannings_validator_agrees_on_valid_and_invalid_plans(cable, le
             assert up_valid == validate_plan(domain, problem, plan, ordered_goals=False).ok
     finally:
         env.error_used_name = saved
+
+
+def test_a_variant_precondition_holds_only_for_objects_of_that_kind():
+    domain = domain_from_library(CableSkillLibrary).with_precondition("insert", "(stretched ?target)", "C")
+    scene = load_scene(default_scene_path("cable"))  # clip1 is a U clip, clip2 a C clip
+    assert [scene.object(c).kind for c in ("clip1", "clip2")] == ["U", "C"]
+    problem = problem_from_scene(scene, domain)
+    unstretched = DEMO_PLAN.replace("(stretch cable)\n", "")
+    check = validate_plan(domain, problem, parse_plan(unstretched))
+    assert check.failure.index == 7 and check.failure.unmet == (Literal(Atom("stretched", ("cable",))),)
+    stretched_at_c_only = DEMO_PLAN.replace("(stretch cable)\n(insert cable clip1)", "(insert cable clip1)")
+    assert validate_plan(domain, problem, parse_plan(stretched_at_c_only)).ok

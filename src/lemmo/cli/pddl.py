@@ -24,13 +24,18 @@ _LIBRARY_HELP = "a library by name (a registered task's, or 'objects'), a .py fi
 
 
 def _with_preconditions(domain: Domain, added: list[str]) -> Domain:
+    """ACTION:LITERAL for every grounding, ACTION[VARIANT]:LITERAL where the contextual object is of that kind."""
     for item in added:
-        action, sep, literal = item.partition(":")
-        if not sep:
+        head, sep, literal = item.partition(":")
+        action, bracket, variant = head.strip().partition("[")
+        if not sep or (bracket and not variant.endswith("]")):
             raise PddlError(
-                Issue(f"--precondition '{item}': expected ACTION:LITERAL, e.g. 'insert:(stretched ?target)'")
+                Issue(
+                    f"--precondition '{item}': expected ACTION:LITERAL or ACTION[VARIANT]:LITERAL, "
+                    "e.g. 'insert:(stretched ?target)' or 'insert[tight]:(found ?target)'"
+                )
             )
-        domain = domain.with_precondition(action.strip(), literal.strip())
+        domain = domain.with_precondition(action.strip(), literal.strip(), variant.removesuffix("]").strip())
     return domain
 
 
@@ -45,7 +50,10 @@ def _emit(text: str, output: Path | None) -> None:
 def domain_cmd(
     library: str = typer.Argument(..., help=_LIBRARY_HELP),
     precondition: list[str] = typer.Option(
-        [], "--precondition", "-p", help="add ACTION:LITERAL (repeatable), e.g. a learned one"
+        [],
+        "--precondition",
+        "-p",
+        help="add ACTION:LITERAL, or ACTION[VARIANT]:LITERAL for one kind of contextual object (repeatable)",
     ),
     output: Path | None = typer.Option(None, "--output", "-o", help="write the domain here instead of printing it"),
 ) -> None:

@@ -3,7 +3,9 @@
 This is the one representation every path shares: a skill library's declarations build it, a reasoner's PDDL text
 is parsed into it (`lemmo.pddl.reader`), a learned precondition is added to it (`Domain.with_precondition`), and
 `to_pddl()` writes it back as text. Conditions are conjunctions of literals (STRIPS with negative preconditions),
-which is what both planners lemmo drives accept and what plan validation can explain atom by atom.
+which is what both planners lemmo drives accept and what plan validation can explain atom by atom. The one
+exception is a precondition for one variant of a contextual object (a tight hole, not a loose one), learned from a
+demonstration: `(imply (kind-tight ?context) (found ?target))`, whose guard is a static fact of the scene.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from dataclasses import dataclass, replace
 
 from lemmo.pddl.errors import Issue, PddlError
 
+VARIANT_PREFIX = "kind-"  # (kind-tight ?h): the object's `kind` is 'tight' (a static fact the scene gives)
 ROOT_TYPE = "object"  # PDDL's implicit root; never written in parameter lists (the `pddl` parser rejects it there)
 
 _NAME = r"[A-Za-z][A-Za-z0-9_\-]*"
@@ -120,6 +123,27 @@ class Literal:
         return self.to_pddl()
 
 
+def variant_predicate(variant: str) -> str:
+    """The static predicate that says an object is of `variant` (its kind)."""
+    return f"{VARIANT_PREFIX}{variant}"
+
+
+@dataclass(frozen=True)
+class VariantPrecondition:
+    """A precondition literal that applies only where the action's `parameter` is of `variant`."""
+
+    variant: str
+    parameter: str
+    literal: Literal
+
+    @property
+    def guard(self) -> Atom:
+        return Atom(variant_predicate(self.variant), (f"?{self.parameter}",))
+
+    def to_pddl(self) -> str:
+        return f"(imply {self.guard.to_pddl()} {self.literal.to_pddl()})"
+
+
 def _literals(values: Iterable[Literal | str]) -> tuple[Literal, ...]:
     return tuple(v if isinstance(v, Literal) else Literal.parse(v) for v in values)
 
@@ -132,26 +156,39 @@ class Action:
     parameters: tuple[Parameter, ...]
     precondition: tuple[Literal, ...] = ()
     effect: tuple[Literal, ...] = ()
+    variant_preconditions: tuple[VariantPrecondition, ...] = ()
 
     def parameter(self, name: str) -> Parameter | None:
         return next((p for p in self.parameters if p.name == name), None)
 
-    def with_precondition(self, literal: Literal | str) -> Action:
-        """This action with one more precondition literal (no change if it already has it)."""
+    @property
+    def context(self) -> Parameter | None:
+        """The contextual object's parameter (O_e), which a variant is of; None for a skill without one."""
+        return self.parameters[1] if len(self.parameters) > 1 else None
+
+    def with_precondition(self, literal: Literal | str, variant: str = "") -> Action:
+        """This action with one more precondition literal, for every grounding or (`variant`) only where its
+        contextual object is of that variant; no change if it already has it."""
         (literal,) = _literals([literal])
-        if literal in self.precondition:
+        if not variant:
+            return self if literal in self.precondition else replace(self, precondition=(*self.precondition, literal))
+        if self.context is None:
+            raise PddlError(Issue(f"'{self.name}' has no contextual object, so it has no variants", action=self.name))
+        added = VariantPrecondition(variant, self.context.name, literal)
+        if added in self.variant_preconditions:
             return self
-        return replace(self, precondition=(*self.precondition, literal))
+        return replace(self, variant_preconditions=(*self.variant_preconditions, added))
 
     def to_pddl(self) -> str:
-        def conj(literals: tuple[Literal, ...]) -> str:
-            return "(and " + " ".join(lit.to_pddl() for lit in literals) + ")" if literals else "(and)"
+        def conj(parts: list[str]) -> str:
+            return "(and " + " ".join(parts) + ")" if parts else "(and)"
 
+        pre = [lit.to_pddl() for lit in self.precondition] + [v.to_pddl() for v in self.variant_preconditions]
         return (
             f"  (:action {self.name}\n"
             f"    :parameters ({' '.join(p.to_pddl() for p in self.parameters)})\n"
-            f"    :precondition {conj(self.precondition)}\n"
-            f"    :effect {conj(self.effect)})"
+            f"    :precondition {conj(pre)}\n"
+            f"    :effect {conj([lit.to_pddl() for lit in self.effect])})"
         )
 
 
@@ -187,23 +224,35 @@ class Domain:
 
     @property
     def requirements(self) -> tuple[str, ...]:
-        """What the domain uses: always STRIPS with typing; negative preconditions when any precondition is negated."""
+        """What the domain uses: always STRIPS with typing; negative preconditions when any precondition is negated,
+        disjunctive ones when a precondition is for one variant (an `imply`)."""
         reqs = [":strips", ":typing"]
-        if any(not lit.positive for a in self.actions for lit in a.precondition):
+        negated = [not lit.positive for a in self.actions for lit in a.precondition]
+        negated += [not v.literal.positive for a in self.actions for v in a.variant_preconditions]
+        if any(negated):
             reqs.append(":negative-preconditions")
+        if any(a.variant_preconditions for a in self.actions):
+            reqs.append(":disjunctive-preconditions")
         return tuple(reqs)
 
-    def with_precondition(self, action: str, literal: Literal | str) -> Domain:
-        """This domain with one more precondition on `action`, e.g. a precondition learned from a demonstration."""
-        if self.action(action) is None:
+    def with_precondition(self, action: str, literal: Literal | str, variant: str = "") -> Domain:
+        """This domain with one more precondition on `action`, e.g. a precondition learned from a demonstration;
+        with `variant`, only where the action's contextual object is of that variant (its predicate is declared)."""
+        found = self.action(action)
+        if found is None:
             raise PddlError(
                 Issue(
                     f"no action '{action}' in domain '{self.name}'; actions: {[a.name for a in self.actions]}",
                     action=action,
                 )
             )
+        changed = found.with_precondition(literal, variant)
+        predicates = self.predicates
+        if variant and self.predicate(variant_predicate(variant)) is None:
+            kind = Predicate(variant_predicate(variant), (Parameter("o", found.context.type),))  # type: ignore[union-attr]
+            predicates = (*predicates, kind)
         return replace(
-            self, actions=tuple(a.with_precondition(literal) if a.name == action else a for a in self.actions)
+            self, predicates=predicates, actions=tuple(changed if a.name == action else a for a in self.actions)
         )
 
     def to_pddl(self) -> str:

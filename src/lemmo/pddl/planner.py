@@ -2,7 +2,8 @@
 
 Engines: "fast-downward" (`up-fast-downward`, lama-first) is preferred when installed; "pyperplan" (greedy
 best-first search with the FF heuristic, in process) is the fallback; "auto" picks the first available. Pyperplan
-takes no negative preconditions, so for it unified-planning compiles them away and maps the plan back.
+takes no negative or disjunctive preconditions (a variant's `imply`), so for it unified-planning compiles them away
+and maps the plan back.
 
 Goals are reached in the problem's order (the scene's goal order): the order is compiled into the task the
 engine sees (`lemmo.pddl.goal_order`), so one engine call plans the whole scene. The plan is then validated step by
@@ -98,12 +99,16 @@ def _solve_once(domain: Domain, problem: Problem, engine: str, timeout_s: float)
         warnings.filterwarnings("ignore", message=".*already (defined|used)")  # allowed: see _environment
         warnings.filterwarnings("ignore", message="Pyperplan does not support timeout")
         up_problem = PDDLReader(env).parse_problem_string(domain.to_pddl(), problem.to_pddl())
-        compiled = None
-        if engine == "pyperplan" and up_problem.kind.has_negative_conditions():
-            kind = CompilationKind.NEGATIVE_CONDITIONS_REMOVING
+        compiled = []
+        for kind, present in (
+            (CompilationKind.DISJUNCTIVE_CONDITIONS_REMOVING, up_problem.kind.has_disjunctive_conditions),
+            (CompilationKind.NEGATIVE_CONDITIONS_REMOVING, up_problem.kind.has_negative_conditions),
+        ):
+            if engine != "pyperplan" or not present():
+                continue
             with env.factory.Compiler(problem_kind=up_problem.kind, compilation_kind=kind) as compiler:
-                compiled = compiler.compile(up_problem, kind)
-            up_problem = compiled.problem
+                compiled.append(compiler.compile(up_problem, kind))
+            up_problem = compiled[-1].problem
         with _private_cwd(), env.factory.OneshotPlanner(name=engine, params=_ENGINE_PARAMS[engine]) as planner:
             result = planner.solve(up_problem, timeout=timeout_s)
     if result.status not in (
@@ -113,8 +118,8 @@ def _solve_once(domain: Domain, problem: Problem, engine: str, timeout_s: float)
         goals = " ".join(g.to_pddl() for g in problem.goal)
         raise PlanningError(f"{engine} found no plan for {goals}: {result.status.name.lower()}")
     plan = result.plan
-    if compiled is not None:
-        plan = plan.replace_action_instances(compiled.map_back_action_instance)
+    for step in reversed(compiled):
+        plan = plan.replace_action_instances(step.map_back_action_instance)
     return [
         GroundedSkill(original_action(ai.action.name), tuple(str(p.object()) for p in ai.actual_parameters))
         for ai in plan.actions

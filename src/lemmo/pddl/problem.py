@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from lemmo.pddl.domain import Atom, Domain
+from lemmo.pddl.domain import VARIANT_PREFIX, Atom, Domain
 from lemmo.pddl.errors import Issue, PddlError
 from lemmo.scene.model import Scene
 from lemmo.skills.library import SkillLibrary
@@ -19,20 +19,26 @@ from lemmo.skills.loading import load_library
 
 @dataclass(frozen=True)
 class Problem:
-    """Objects (name -> type), the facts that hold now, and goal atoms in the order they are to be reached."""
+    """Objects (name -> type), the facts that hold now, and goal atoms in the order they are to be reached.
+    `static` facts (which variant each object is: `(kind-tight hole1)`) are part of `init` in every state."""
 
     name: str
     domain: str
     objects: tuple[tuple[str, str], ...]
     init: frozenset[Atom]
     goal: tuple[Atom, ...]
+    static: frozenset[Atom] = frozenset()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "init", frozenset(self.init) | self.static)
 
     def object_type(self, name: str) -> str | None:
         return next((t for n, t in self.objects if n == name), None)
 
     def with_state(self, facts: Iterable[Atom], goal: tuple[Atom, ...] | None = None) -> Problem:
         """The same objects from another state (and optionally fewer goals): one step of re-planning."""
-        return Problem(self.name, self.domain, self.objects, frozenset(facts), self.goal if goal is None else goal)
+        goal = self.goal if goal is None else goal
+        return Problem(self.name, self.domain, self.objects, frozenset(facts), goal, self.static)
 
     def to_pddl(self) -> str:
         by_type: dict[str, list[str]] = {}
@@ -93,9 +99,16 @@ def problem_from_scene(
     ]
     init = [_atom(f) for f in facts]
     goal = [_atom(g) for g in library.goal_atoms(scene)]
+    static = {
+        Atom(pred.name, (o.name,))
+        for pred in domain.predicates
+        if pred.name.startswith(VARIANT_PREFIX) and pred.arity == 1
+        for o in scene.objects
+        if getattr(o, "kind", None) == pred.name.removeprefix(VARIANT_PREFIX) and o.name in objects
+    }
     if not issues:
         issues += [i for a in init if (i := check_atom(domain, objects, a, "fact")) is not None]
         issues += [i for a in goal if (i := check_atom(domain, objects, a, "goal")) is not None]
     if issues:
         raise PddlError(issues, source=f"problem for {scene.task} scene")
-    return Problem(name, domain.name, tuple(objects.items()), frozenset(init), tuple(goal))
+    return Problem(name, domain.name, tuple(objects.items()), frozenset(init), tuple(goal), frozenset(static))

@@ -1,7 +1,8 @@
 """PDDL domain text (written by a reasoner, or read from a file) parsed with the `pddl` package into a `Domain`.
 
 Every problem found is reported with the line of the text and the action it is in: syntax errors, constructs lemmo
-domains do not take (disjunctions, quantifiers, conditional effects: conditions are conjunctions of literals),
+domains do not take (disjunctions, quantifiers, conditional effects: conditions are conjunctions of literals, and a
+precondition may hold one variant's literal, `(imply (kind-tight ?context) (found ?target))`),
 untyped parameters, undeclared predicates or types, wrong arity, variables that are not parameters, and — given a
 skill library — actions that name no skill or whose parameters do not fit the skill's target and contextual object.
 """
@@ -12,12 +13,22 @@ import re
 from pathlib import Path
 
 from pddl.exceptions import PDDLValidationError
-from pddl.logic.base import And, Not
+from pddl.logic.base import And, Imply, Not
 from pddl.logic.predicates import Predicate as PddlPredicate
 from pddl.logic.terms import Variable
 from pddl.parser.domain import DomainParser
 
-from lemmo.pddl.domain import ROOT_TYPE, Action, Atom, Domain, Literal, Parameter, Predicate
+from lemmo.pddl.domain import (
+    ROOT_TYPE,
+    VARIANT_PREFIX,
+    Action,
+    Atom,
+    Domain,
+    Literal,
+    Parameter,
+    Predicate,
+    VariantPrecondition,
+)
 from lemmo.pddl.errors import Issue, PddlError
 from lemmo.pddl.skill_domain import consistency_issues, library_issues
 from lemmo.skills.library import SkillLibrary
@@ -81,27 +92,56 @@ def _typed(name: str, tags, what: str, line: int | None, action: str | None, iss
     return Parameter(name, tags[0])
 
 
-def _literals(formula, part: str, action: str, lines: _Lines, issues: list[Issue]) -> tuple[Literal, ...]:
+def _literal(formula) -> Literal | None:
+    """An atom or a negated atom, else None."""
+    positive = not isinstance(formula, Not)
+    inner = formula if positive else formula.argument
+    if isinstance(inner, PddlPredicate):
+        return Literal(Atom(str(inner.name), tuple(_term(t) for t in inner.terms)), positive)
+    return None
+
+
+def _variant_precondition(formula) -> VariantPrecondition | None:
+    """`(imply (kind-V ?p) LITERAL)`, the one implication lemmo domains take, else None."""
+    if not isinstance(formula, Imply) or len(formula.operands) != 2:
+        return None
+    guard, then = (_literal(f) for f in formula.operands)
+    if guard is None or then is None or not guard.positive or len(guard.atom.args) != 1:
+        return None
+    if not guard.atom.predicate.startswith(VARIANT_PREFIX) or not guard.atom.args[0].startswith("?"):
+        return None
+    return VariantPrecondition(guard.atom.predicate.removeprefix(VARIANT_PREFIX), guard.atom.args[0][1:], then)
+
+
+def _literals(
+    formula, part: str, action: str, lines: _Lines, issues: list[Issue]
+) -> tuple[tuple[Literal, ...], tuple[VariantPrecondition, ...]]:
+    """The conjunction's literals, and (in a precondition) its variant preconditions."""
     if formula is None:
-        return ()
+        return (), ()
     conjuncts = formula.operands if isinstance(formula, And) else (formula,)
-    literals = []
+    literals, variants = [], []
     for c in conjuncts:
-        positive = not isinstance(c, Not)
-        inner = c if positive else c.argument
-        if isinstance(inner, PddlPredicate):
-            literals.append(Literal(Atom(str(inner.name), tuple(_term(t) for t in inner.terms)), positive))
+        literal = _literal(c)
+        if literal is not None:
+            literals.append(literal)
             continue
+        variant = _variant_precondition(c) if part == "precondition" else None
+        if variant is not None:
+            variants.append(variant)
+            continue
+        inner = c if not isinstance(c, Not) else c.argument
         construct = _CONSTRUCT_NAMES.get(type(inner).__name__, f"'{type(inner).__name__}'")
         keyword = construct.strip("'")
         issues.append(
             Issue(
-                f"{part} uses {construct}; lemmo domains take a conjunction of literals (atoms and negated atoms) only",
+                f"{part} uses {construct}; lemmo domains take a conjunction of literals (atoms and negated atoms) "
+                f"and, in a precondition, '(imply ({VARIANT_PREFIX}VARIANT ?param) LITERAL)' only",
                 lines(action, keyword),
                 action,
             )
         )
-    return tuple(literals)
+    return tuple(literals), tuple(variants)
 
 
 def _syntax_issue(err: Exception, lines: _Lines) -> Issue:
@@ -149,9 +189,9 @@ def parse_domain(text: str, library: type[SkillLibrary] | None = None, source: s
         name = str(act.name)
         line = lines(name, None)
         params = tuple(_typed(v.name, v.type_tags, "parameter", line, name, issues) for v in act.parameters)
-        precondition = _literals(act.precondition, "precondition", name, lines, issues)
-        effect = _literals(act.effect, "effect", name, lines, issues)
-        actions.append((line or 0, Action(name, params, precondition, effect)))
+        precondition, variants = _literals(act.precondition, "precondition", name, lines, issues)
+        effect, _ = _literals(act.effect, "effect", name, lines, issues)
+        actions.append((line or 0, Action(name, params, precondition, effect, variants)))
     domain = Domain(
         str(parsed.name),
         types,

@@ -67,7 +67,12 @@ def consistency_issues(domain: Domain, lines: Callable[[str, str | None], int | 
                         action.name,
                     )
                 )
-        for part, literals in (("precondition", action.precondition), ("effect", action.effect)):
+        guards = [Literal(v.guard) for v in action.variant_preconditions]
+        variant_literals = [v.literal for v in action.variant_preconditions]
+        for part, literals in (
+            ("precondition", (*action.precondition, *guards, *variant_literals)),
+            ("effect", action.effect),
+        ):
             for lit in literals:
                 issues.extend(_literal_issues(domain, action, part, lit, where))
     return issues

@@ -74,9 +74,10 @@ def bind(domain: Domain, problem: Problem, step: GroundedSkill) -> tuple[Action,
 
 
 def unmet_preconditions(action: Action, binding: dict[str, str], state: frozenset[Atom]) -> tuple[Literal, ...]:
-    """The grounded precondition literals that do not hold in `state`."""
+    """The grounded precondition literals that do not hold in `state` (a variant's only where its guard holds)."""
     unmet = []
-    for lit in action.precondition:
+    guarded = [v.literal for v in action.variant_preconditions if v.guard.ground(binding) in state]
+    for lit in (*action.precondition, *guarded):
         ground = lit.ground(binding)
         if (ground.atom in state) != ground.positive:
             unmet.append(ground)

@@ -21,7 +21,14 @@ from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.reasoning import recognition
 from lemmo.reasoning.condition_source import ConditionSlot, slots
-from lemmo.reasoning.demo_plan import DemoStep, DemoTaskPlan, LearnedCondition, Provenance, StageUsage
+from lemmo.reasoning.demo_plan import (
+    DemoStep,
+    DemoTaskPlan,
+    LearnedCondition,
+    LearnedPrecondition,
+    Provenance,
+    StageUsage,
+)
 from lemmo.reasoning.errors import ReasoningError
 from lemmo.reasoning.frames import key_frames, uniform_times
 from lemmo.reasoning.observed_state import observe
@@ -80,11 +87,13 @@ def analyze(
         if ablation != "D":
             problem = problem_from_scene(scene, domain, lib)
             sequence = [GroundedSkill(s.skill, (s.target, *([s.context] if s.context else []))) for s in steps]
-            learned = recognition.learned_preconditions(domain, problem, sequence)
+            learned = recognition.learned_preconditions(
+                domain, problem, sequence, partial(recognition.step_variant, lib, scene)
+            )
             for pre in learned:
-                domain = domain.with_precondition(pre.action, pre.literal)
+                domain = domain.with_precondition(pre.action, pre.literal, pre.variant)
         durations["skills"] = time.perf_counter() - started
-        say(f"skills: {' '.join(s.to_pddl() for s in steps)}; learned {[f'{p.action}: {p.literal}' for p in learned]}")
+        say(f"skills: {' '.join(s.to_pddl() for s in steps)}; learned {[_said(p) for p in learned]}")
 
         started = time.perf_counter()
         conditions = [_condition(d, lib, domain, reasoner, slot, steps, ablation, say) for slot in slots(lib)]
@@ -102,6 +111,10 @@ def analyze(
         provenance=Provenance(reasoner=reasoner.name, model=reasoner.model, ablation=ablation,
                               demonstration=None if ablation == "D" else where, stages=stages),
     )  # fmt: skip
+
+
+def _said(pre: LearnedPrecondition) -> str:
+    return f"{pre.action}{f' [{pre.variant}]' if pre.variant else ''}: {pre.literal}"
 
 
 def _evidence(
@@ -206,7 +219,9 @@ def _condition(
         )
     kind = "torque" if initial.signal == "resistance_torque_nm" else "force"
     robots = [step.robot] if step.robot else sorted(d.wrench)
-    signals = [s for s in (resistance(d, r, step.start_s, step.end_s, kind) for r in robots) if s is not None]
+    along = step.resistance_along
+    read = [resistance(d, r, step.start_s, step.end_s, kind, along) for r in robots]
+    signals = [s for s in read if s is not None]
     if not signals:
         say(f"conditions: {slot.name}: the hand did not move in its segment; the initial condition stays")
         return learned

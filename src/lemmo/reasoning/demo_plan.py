@@ -43,6 +43,11 @@ class DemoStep(_Model):
     start_s: float | None = Field(default=None, description="time span in the demonstration (None under ablation D)")
     end_s: float | None = None
     status: str | None = Field(default=None, description="target object status at this step's event, if seen")
+    resistance_along: tuple[float, float, float] | None = Field(
+        default=None,
+        description="unit vector (table frame) the step's resistance is read along: the motion its load began with "
+        "(a peg swept, then fallen into its hole); None: the hand's motion over the span",
+    )
     observed: bool = Field(default=True, description="False: not seen in the demonstration, inferred to fill a gap")
 
     def to_pddl(self) -> str:
@@ -77,6 +82,7 @@ class LearnedPrecondition(_Model):
 
     action: str
     literal: str = Field(description="PDDL literal over the action's parameters, e.g. '(stretched ?target)'")
+    variant: str = Field(default="", description="only where the contextual object is of this kind ('' for all)")
     evidence: str = ""
 
 

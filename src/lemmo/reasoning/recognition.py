@@ -13,16 +13,26 @@ teaches.
    where it lets go and takes hold again further along (the cable's leader when the cable in hand runs short). An
    observation lasts until that hand's own state changes, not until the other hand's next event. A holding hand's
    move spans its carry (its motion since it left the old object), not the key timestamp where its arrival shows.
+   Where no skill of the library shows torque, a torque status is a force's: the pads twist under a load that acts
+   off their centre (a peg swept across a board by its tip). Such a twist is one force skill, named (down or
+   across) by the motion it began with, and its resistance is read along that motion. A force the hand holds still
+   under is the start of the load status that follows it where one does (a peg pressed on, then swept); else the
+   push down that brought the hand there, from where that motion began (a peg pushed home until it bottoms).
 2. Skills. Each skill's signature comes from its declarations: an effect that adds the library's held predicate
    (`SkillLibrary.HELD_PREDICATE`, e.g. (grasped ?target)) is a grasp,
    one that deletes it a release, a default success condition on the resistance force (torque) a force (torque)
    skill, a contextual object without any of these a move.
 3. Gaps. Skills whose target is at the object the hand is at come first, then those whose target it is. For each observation, breadth-first search over the domain's grounded actions finds the shortest sequence
    that makes a matching skill applicable from the state so far; the skills on the way are inferred (not seen).
-   After the last observation the scene's goal is reached the same way.
+   An observation that the last observed skill fits, by the same hand, where no fitting skill can start, is that
+   skill carrying on (a peg slides down a chamfer, then bottoms: one push). After the last observation the scene's
+   goal is reached the same way.
 4. Learned preconditions. When every occurrence of a skill is immediately preceded by the same skill, that skill's
    positive effects over the follower's parameters become the follower's preconditions, unless the precondition
-   already has them or implies them (added and deleted by exactly the same actions as one of its atoms).
+   already has them or implies them (added and deleted by exactly the same actions as one of its atoms). When the
+   occurrences follow different skills but are of several variants (their contextual objects' kinds, where the
+   skill declares conditions per kind), the rule applies to each variant's occurrences: a search before the insert
+   into a tight hole, none before a loose one, gives the insert a precondition for tight holes only.
 """
 
 from __future__ import annotations
@@ -30,7 +40,7 @@ from __future__ import annotations
 import itertools
 from collections import deque
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Literal as TypingLiteral
 
 import numpy as np
@@ -68,6 +78,7 @@ class Observation:
     kind: Kind
     near: str | None = None
     toward_context: bool | None = None  # force skills: the hand pushed down onto `near`
+    along: tuple[float, float, float] | None = None  # force skills: read the resistance along this (None: the motion)
 
 
 @dataclass(frozen=True)
@@ -207,14 +218,40 @@ def _carry(
     return (pieces[0][0], pieces[-1][1]) if pieces else (states[k].t_s, states[k].t_s)
 
 
+def _force_follows(states: list[ObservedState], k: int, robot: str, until_s: float, forces: tuple[str, ...]) -> bool:
+    """Whether the robot's state that ends at `until_s` gives way to another of its force statuses `forces` (a peg
+    pressed onto a board, still, before it is swept across it under a twist)."""
+    later = next((s for s in states[k + 1 :] if s.t_s >= until_s), None)
+    return later is not None and later.hands[robot].status in forces
+
+
+def _arrival(
+    states: list[ObservedState], k: int, robot: str, until_s: float, tracks: Callable[[str, float, float], Track]
+) -> tuple[float, float, bool]:
+    """The piece of a force the hand holds still under: a push down that brought the hand there (a peg pushed home
+    until it bottoms) is the push, from where that motion began; else the force itself, across the table."""
+    pieces = motion_pieces(tracks(robot, states[k - 1].t_s, states[k].t_s))
+    if pieces and pieces[-1][2]:
+        return (pieces[-1][0], until_s, True)
+    return (states[k].t_s, until_s, False)
+
+
 def observations(
-    states: list[ObservedState], end_s: float, tracks: Callable[[str, float, float], Track], scene: Scene | None
+    states: list[ObservedState],
+    end_s: float,
+    tracks: Callable[[str, float, float], Track],
+    scene: Scene | None,
+    torque_skills: bool = True,
 ) -> list[Observation]:
     """Observations between consecutive abstract states (see the module docstring); `states[0]` is the start. Each
-    observation lasts until the hand's own state changes."""
+    observation lasts until the hand's own state changes. Without `torque_skills` (a library none of whose skills
+    shows torque) a torque status is a linear force's: the pads twist under a force that acts off their centre, as
+    on a held peg's tip dragged across a board."""
     acting = acting_hands(states)
     turned = _turn_observations(states, acting, end_s, tracks, scene)
     found: list[Observation] = list(turned)
+    forces = ("under_linear_force",) if torque_skills else ("under_linear_force", "under_torque")
+    still: set[str] = set()  # robots whose still force the next force status carries on
     for k in range(1, len(states)):
         before, now = states[k - 1], states[k]
         for robot, hand in sorted(now.hands.items()):
@@ -228,15 +265,28 @@ def observations(
                 found.append(Observation(start, stop, robot, "move", hand.near))
             if robot not in acting or not held or hand.status == prev.status:
                 continue
-            if hand.status == "under_torque":
+            if hand.status == "under_torque" and torque_skills:
                 if not any(o.robot == robot and o.t_s - TURN_GAP_S <= now.t_s <= o.end_s for o in turned):
                     found.append(Observation(now.t_s, until, robot, "torque", hand.near))
-            elif hand.status == "under_linear_force":
-                pieces = motion_pieces(tracks(robot, now.t_s, until)) or [(now.t_s, until, False)]
+            elif hand.status in forces:
+                along = None
+                pieces = motion_pieces(tracks(robot, now.t_s, until))
+                if not pieces and _force_follows(states, k, robot, until, forces):
+                    still.add(robot)
+                    continue
+                if not pieces:
+                    pieces = [_arrival(states, k, robot, until, tracks)]
+                elif hand.status == "under_torque":  # a twist is one skill's load, named by the motion it began with
+                    began = tracks(robot, pieces[0][0], pieces[0][1]).displacement_m()
+                    along = tuple(float(v) for v in began / np.linalg.norm(began))
+                    pieces = [(now.t_s, until, pieces[0][2])]
+                if robot in still:  # the load that began still goes on here: the skill's load changed now
+                    still.discard(robot)
+                    pieces[0] = (now.t_s, *pieces[0][1:])
                 for i, (start, end, down) in enumerate(pieces):
                     near = nearest_object(scene, tracks(robot, start, end).position_m[-1]) if down else None
                     lasts = pieces[i + 1][0] if i + 1 < len(pieces) else until  # the force holds on after the motion
-                    found.append(Observation(start, lasts, robot, "force", near, down))
+                    found.append(Observation(start, lasts, robot, "force", near, down, along))
     return sorted(found, key=lambda o: o.t_s)
 
 
@@ -352,6 +402,10 @@ def recognize(
     steps: list[RecognizedStep] = []
     for obs in observed:
         options = sorted(candidates(obs, kinds, domain, stepper.bound), key=lambda c: _at_hand(c, obs, state))
+        last = steps[-1] if steps else None
+        if last is not None and _continues(last, obs, options, lambda c: stepper.applicable(c, state)):  # noqa: B023
+            steps[-1] = RecognizedStep(last.skill, replace(last.observation, end_s=obs.end_s))
+            continue
         path = stepper.shortest(state, lambda s: next((c for c in options if stepper.applicable(c, s)), None), MAX_GAP)  # noqa: B023 - used within this iteration
         if path is None:
             continue  # nothing in the domain explains it from here: a spurious observation
@@ -366,25 +420,72 @@ def recognize(
     return steps
 
 
-def learned_preconditions(domain: Domain, problem: Problem, sequence: list[GroundedSkill]) -> list[LearnedPrecondition]:
+def _continues(
+    last: RecognizedStep,
+    observation: Observation,
+    options: list[GroundedSkill],
+    applicable: Callable[[GroundedSkill], bool],
+) -> bool:
+    """Whether the observation is the last observed skill carrying on: that skill fits it, by the same hand, and no
+    skill that fits it can start now (a peg that slid down a chamfer, then bottoms: one push, not two)."""
+    return (
+        last.observation is not None
+        and last.observation.robot == observation.robot
+        and last.skill in options
+        and not any(applicable(c) for c in options)
+    )
+
+
+def step_variant(library: type[SkillLibrary], scene: Scene, step: GroundedSkill) -> str:
+    """The variant of a step: its contextual object's kind where the skill declares conditions per kind, else ''."""
+    if len(step.args) < 2 or step.name not in library.skill_specs():
+        return ""
+    kind = getattr(scene.object(step.args[1]), "kind", "") or ""
+    return kind if kind in library.spec(step.name).success else ""
+
+
+def learned_preconditions(
+    domain: Domain,
+    problem: Problem,
+    sequence: list[GroundedSkill],
+    variant_of: Callable[[GroundedSkill], str] = lambda step: "",
+) -> list[LearnedPrecondition]:
     """Preconditions taught by the order of skills in the sequence (rule 4 of the module docstring)."""
     stepper = _Stepper(domain, problem)
     learned = []
     for action in domain.actions:
         at = [i for i, s in enumerate(sequence) if s.name == action.name]
-        before = {sequence[i - 1].name if i > 0 else None for i in at}
-        if not at or len(before) != 1 or None in before:
-            continue
-        (previous,) = before
-        for literal in _lifted_effects(domain, sequence, at, action):
-            if literal in action.precondition or _implied(stepper, sequence, at, action, literal):
-                continue
-            learned.append(LearnedPrecondition(
-                action=action.name, literal=literal.to_pddl(),
-                evidence=f"each of the {len(at)} '{action.name}' in the demonstration directly follows '{previous}', "
-                         f"whose effect {literal.to_pddl()} it then finds",
-            ))  # fmt: skip
+        for variant, group in _follower_groups(sequence, at, variant_of):
+            previous = sequence[group[0] - 1].name
+            for literal in _lifted_effects(domain, sequence, group, action):
+                if literal in action.precondition or _implied(stepper, sequence, group, action, literal):
+                    continue
+                which = f"'{action.name}' into a '{variant}' {action.context.type}" if variant else f"'{action.name}'"  # type: ignore[union-attr]
+                learned.append(LearnedPrecondition(
+                    action=action.name, literal=literal.to_pddl(), variant=variant,
+                    evidence=f"each of the {len(group)} {which} in the demonstration directly follows '{previous}', "
+                             f"whose effect {literal.to_pddl()} it then finds",
+                ))  # fmt: skip
     return learned
+
+
+def _follower_groups(
+    sequence: list[GroundedSkill], at: list[int], variant_of: Callable[[GroundedSkill], str]
+) -> list[tuple[str, list[int]]]:
+    """The occurrences that teach a precondition: all of them ('' variant) when they follow one skill; else, where
+    they are of several variants, each variant's whose occurrences follow one skill."""
+
+    def one_before(group: list[int]) -> bool:
+        return len({sequence[i - 1].name if i > 0 else None for i in group} - {None}) == 1 and 0 not in group
+
+    if not at or one_before(at):
+        return [("", at)] if at else []
+    by_variant: dict[str, list[int]] = {}
+    for i in at:
+        by_variant.setdefault(variant_of(sequence[i]), []).append(i)
+    if len(by_variant) < 2 or "" in by_variant:
+        return []
+    return [(v, group) for v, group in sorted(by_variant.items()) if one_before(group)]
 
 
 def _lifted_effects(domain: Domain, sequence: list[GroundedSkill], at: list[int], action: Action) -> list[Literal]:

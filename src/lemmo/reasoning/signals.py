@@ -8,6 +8,7 @@ signed positive when it opposes the motion.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal
 
@@ -96,13 +97,24 @@ def rotation_axis(hand: Track) -> np.ndarray | None:
     return rotvec / n if n >= MIN_ROTATION_RAD else None
 
 
-def resistance(demo, robot: str, t0_s: float, t1_s: float, kind: Literal["force", "torque"]) -> ResistanceSignal | None:
-    """The resistance signal over [t0_s, t1_s], or None when the hand did not move (or turn) enough to tell."""
+def resistance(
+    demo,
+    robot: str,
+    t0_s: float,
+    t1_s: float,
+    kind: Literal["force", "torque"],
+    along: Sequence[float] | None = None,
+) -> ResistanceSignal | None:
+    """The resistance signal over [t0_s, t1_s] (along `along`, else along the hand's motion over the span), or None
+    when the hand did not move (or turn) enough to tell."""
     stream = demo.wrench.get(robot)
     if stream is None:
         raise ReasoningError(f"{_where(demo)}: wrench/{robot}: no such stream; the resistance signal needs it")
     hand = track(demo, robot, t0_s, t1_s)
-    direction = motion_direction(hand) if kind == "force" else rotation_axis(hand)
+    if along is not None:
+        direction = np.asarray(along, dtype=float)
+    else:
+        direction = motion_direction(hand) if kind == "force" else rotation_axis(hand)
     if direction is None:
         return None
     t = np.asarray(stream.t_s)

@@ -42,7 +42,10 @@ class SymbolicReasoner:
                 )
                 for s in solve(evidence.domain, problem)
             ]
-        observed = recognition.observations(evidence.states, evidence.end_s, evidence.tracks, evidence.scene)
+        torque_skills = any("torque" in kinds for kinds in recognition.skill_kinds(evidence.library).values())
+        observed = recognition.observations(
+            evidence.states, evidence.end_s, evidence.tracks, evidence.scene, torque_skills
+        )
         steps = []
         for found in recognition.recognize(evidence.domain, problem, evidence.library, observed):
             obs = found.observation
@@ -50,7 +53,7 @@ class SymbolicReasoner:
             steps.append(DemoStep(
                 skill=skill.name, target=skill.args[0], context=skill.args[1] if len(skill.args) > 1 else None,
                 robot=obs.robot if obs else None, start_s=obs.t_s if obs else None, end_s=obs.end_s if obs else None,
-                status=_status(evidence, obs),
+                status=_status(evidence, obs), resistance_along=obs.along if obs else None,
                 observed=obs is not None,
             ))  # fmt: skip
         return steps
