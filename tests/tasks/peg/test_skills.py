@@ -48,7 +48,7 @@ def test_the_search_goes_over_one_end_presses_down_and_sweeps_along_the_pads(one
     lib = PegSkillLibrary(one_robot, scene)
     _over(lib, one_robot)
     over = one_robot.perception.ee_pose("robot").position_m
-    one_robot.profiles["robot"] = [0.3, 0.5, 0.4, 6.0]  # sliding on the board, then the hole's wall
+    one_robot.profiles["robot"] = [0.3, 1.5, 2.0, 0.2]  # sliding on the board, then its friction falls away
     assert lib.search("peg1").ok
     end, press, sweep, ease = one_robot.calls
     grip = scene.object("peg1").length_m - PegGraspParams.below_top_m
@@ -57,13 +57,20 @@ def test_the_search_goes_over_one_end_presses_down_and_sweeps_along_the_pads(one
     assert press.action == "move_to" and np.allclose(press.args["pose"].position_m, pressed)
     assert sweep.action == "push" and np.allclose(sweep.args["direction"], [0, -1, 0])
     assert sweep.args["max_distance_m"] == pytest.approx(0.007)
-    assert ease.action == "move_to"  # back over the peg, off the wall
+    assert ease.action == "move_to"  # the set-point back over the peg
 
 
-def test_a_sweep_that_never_feels_the_wall_says_so(one_robot, scene):
+def test_the_search_does_not_stop_before_the_peg_slides(one_robot, scene):
     lib = PegSkillLibrary(one_robot, scene)
     _over(lib, one_robot)
-    one_robot.profiles["robot"] = [0.3] * 7
+    one_robot.profiles["robot"] = [0.0] * 7  # never pressed on anything: the friction never passed `engage_n`
+    assert lib.search("peg1").outcome is Outcome.CONDITION_NEVER_MET
+
+
+def test_a_sweep_that_never_finds_the_hole_says_so(one_robot, scene):
+    lib = PegSkillLibrary(one_robot, scene)
+    _over(lib, one_robot)
+    one_robot.profiles["robot"] = [0.3] + [1.8] * 6  # sliding on the board all the way
     assert lib.search("peg1").outcome is Outcome.CONDITION_NEVER_MET
 
 

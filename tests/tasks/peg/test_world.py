@@ -48,7 +48,7 @@ def test_a_straight_push_into_a_tight_hole_off_axis_jams_and_the_resistance_rise
 def test_the_search_then_the_push_seats_the_peg_in_the_tight_hole():
     world, lib = _carried("tight", "round")
     search = lib.search("peg1")
-    assert search.ok, search.message  # the library's default condition: the sideways resistance rose
+    assert search.ok, search.message  # the library's default condition: the sliding friction fell away
     assert world.hole_of("peg1") == "hole1" and world.depth_m("peg1") > 0.0  # the peg dropped into the opening
     assert lib.insert("peg1", "hole1").ok
     assert world.inserted("peg1", "hole1")

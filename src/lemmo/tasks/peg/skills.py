@@ -4,7 +4,7 @@ The robot grasps a peg standing in the tray near its top (`grasp`), carries it o
 above the board (`move_object`), and pushes it down until it bottoms (`insert`). A peg that arrives off the hole's
 axis by more than the rim's chamfer and the clearance catches on the rim of a tight hole: it needs a `search`
 first, a sweep along the pads (the axis along which a grasped peg may sit off in the hand) under a light downward
-force, which ends when the peg drops into the hole and its side meets the wall (the sideways resistance rises).
+force, which ends when the peg drops into the hole's chamfer (the sliding friction on the board falls away).
 `search` takes no contextual object: it searches where `move_object` left the peg, and its force runs across the
 table, as a skill without a contextual object's does for plan recognition (`lemmo.reasoning.recognition`), while
 the insert pushes down onto the hole.
@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lemmo.conditions.builtin import AllOf, ForceAbove
+from lemmo.conditions.builtin import AllOf, Engaged, ForceAbove, ForceBelow
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.skills.controller import Perception
@@ -52,13 +52,15 @@ class CarryParams:
 @dataclass(frozen=True)
 class SearchParams:
     """The search: over one end of the sweep, down onto the board pressing on, then along the pads to the other
-    end, until the sideways resistance rises (the success condition). One way only: a sweep that turned back on
-    the board read the friction's reversal (twice its sliding value) as a rise."""
+    end, until the sliding friction falls away (the success condition, consulted once the friction has passed
+    `engage_n`: the peg slides on the board). One way only: a sweep that turned back on the board read the
+    friction's reversal (twice its sliding value) as a change."""
 
     press_depth_m: float = 0.0025  # the set-point this far below the board: about 5 N on a 2000 N/m hand
     press_speed_m_s: float = 0.005
     sweep_m: float = 0.0035  # each way from where the peg met the board (it arrives up to 1.3 mm off)
     sweep_speed_m_s: float = 0.002
+    engage_n: float = 1.0  # the peg slides: friction 0.3-0.5 times the press's 5 N
     force_limit_n: float = 12.0
     timeout_s: float = 10.0
 
@@ -142,11 +144,12 @@ class PegSkillLibrary(ObjectSkillLibrary):
         pre=("(placed ?target)", "(grasped ?target)", "(not (found ?target))"),
         effect=("(found ?target)",),
         params=SearchParams,
-        success=ForceAbove(3.5),
+        success=ForceBelow(0.5),
     )
     def search(self, target, p):
         """Over one end of the sweep, press the peg lightly onto the board and sweep it along the pads until the
-        success condition holds (its side has met the hole's wall); then ease off the wall."""
+        success condition holds once the peg slides (its friction fell away: it dropped into the chamfer); then
+        bring the set-point back over the peg."""
         hand = self.hand("search")
         self.require(target in self._over, f"search: '{target}' was not carried over a hole by this library")
         here = self.controller.perception.ee_pose(hand)
@@ -158,12 +161,13 @@ class PegSkillLibrary(ObjectSkillLibrary):
         end = here.position_m + p.sweep_m * _PADS  # in the air, so the sweep starts with no sideways load on it
         for position, speed in ((end, p.sweep_speed_m_s), (np.r_[end[:2], pressed_z], p.press_speed_m_s)):
             self.act(self.controller.move_to(hand, Pose(position, here.quat_wxyz), speed, p.timeout_s))
+        until = Engaged(self.condition("search"), p.engage_n)
         sweep = self.controller.push(
-            hand, -_PADS, self.condition("search"), p.force_limit_n, p.sweep_speed_m_s, 2 * p.sweep_m, p.timeout_s
+            hand, -_PADS, until, p.force_limit_n, p.sweep_speed_m_s, 2 * p.sweep_m, p.timeout_s
         )
         self.act(sweep)
-        # The set-point leads the peg, which the wall holds: bring it back over the peg, so that the push home does
-        # not drive the peg sideways against the wall (pressed so, it wedged 7 mm down).
+        # The set-point leads the peg: bring it back over the peg, so that the push home does not drive the peg
+        # sideways against the wall (pressed so, it wedged 7 mm down).
         found = self.controller.perception.ee_pose(hand).position_m
         self.act(
             self.controller.move_to(
