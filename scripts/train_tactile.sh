@@ -1,17 +1,20 @@
 #!/usr/bin/env bash
 # The shipped TimeSformer's training (docs/tactile.md, "Learned classifier"): the demonstrators' own recordings on
 # the tactile tuning seeds, their pad loads rendered again with randomised physics and sensors, random load scripts
-# beside them, training within a time limit, then one measurement on the held-out seeds 201-203.
+# beside them, training within a time limit, a measurement on the validation seeds 501-503 (which choose between
+# models), then one on the held-out seeds 201-203.
 #
-#     scripts/train_tactile.sh OUT      # OUT/demos, OUT/data.npz, OUT/model (checkpoint + model card), OUT/eval.json
+#     scripts/train_tactile.sh OUT      # OUT/demos, OUT/data.npz, OUT/model (checkpoint + model card),
+#                                       # OUT/validation.json, OUT/eval.json
 #
-# SEEDS (default "11 12 13": tuning seeds, never held out), COPIES (randomised copies of each recording, default 2),
+# SEEDS (default "11 12 13 14 15 16 17 18": tuning seeds, never held out), COPIES (randomised copies of each recording, default 2),
 # EPISODES (random load scripts, default 40), MINUTES (training time limit, default 18) and WORKERS (default 2)
-# may be set. The held-out recordings are cached in OUT/heldout, so a second measurement scores the same files.
+# may be set. The validation and held-out recordings are cached in OUT/validation and OUT/heldout, so a second
+# measurement scores the same files.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${1:?usage: scripts/train_tactile.sh OUT}
-SEEDS=${SEEDS:-11 12 13}
+SEEDS=${SEEDS:-11 12 13 14 15 16 17 18}
 COPIES=${COPIES:-2}
 EPISODES=${EPISODES:-40}
 MINUTES=${MINUTES:-18}
@@ -32,5 +35,7 @@ done | xargs -P "$WORKERS" -I{} sh -c '{} > /dev/null'
 unset OMP_NUM_THREADS
 "$LEMMO" tactile train "$OUT/data.npz" --out "$OUT/model" --epochs 8 --seed 0 --threads "$WORKERS" \
   --max-minutes "$MINUTES"
+"$LEMMO" tactile eval --classifier timesformer --checkpoint "$OUT/model" --seeds 501,502,503 \
+  --demos "$OUT/validation" --json "$OUT/validation.json"
 "$LEMMO" tactile eval --classifier both --checkpoint "$OUT/model" --demos "$OUT/heldout" --json "$OUT/eval.json"
-echo "trained: $OUT/model (measured on the held-out seeds: $OUT/eval.json)"
+echo "trained: $OUT/model (validation seeds: $OUT/validation.json; held-out seeds: $OUT/eval.json)"
