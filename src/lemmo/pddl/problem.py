@@ -104,7 +104,8 @@ def problem_from_scene(
         for pred in domain.predicates
         if pred.name.startswith(VARIANT_PREFIX) and pred.arity == 1
         for o in scene.objects
-        if getattr(o, "kind", None) == pred.name.removeprefix(VARIANT_PREFIX) and o.name in objects
+        if getattr(o, "kind", None) == pred.name.removeprefix(VARIANT_PREFIX)
+        and domain.is_subtype(o.type, pred.parameters[0].type)
     }
     if not issues:
         issues += [i for a in init if (i := check_atom(domain, objects, a, "fact")) is not None]

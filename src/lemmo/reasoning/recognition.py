@@ -53,7 +53,7 @@ from lemmo.pddl.problem import Problem
 from lemmo.pddl.validate import apply, bind, unmet_preconditions
 from lemmo.reasoning.demo_plan import LearnedPrecondition
 from lemmo.reasoning.observed_state import HandState, ObservedState, nearest_object
-from lemmo.reasoning.signals import Track
+from lemmo.reasoning.signals import Track, motion_direction
 from lemmo.scene.model import Scene
 from lemmo.skills.library import SkillLibrary
 
@@ -277,8 +277,8 @@ def observations(
                 if not pieces:
                     pieces = [_arrival(states, k, robot, until, tracks)]
                 elif hand.status == "under_torque":  # a twist is one skill's load, named by the motion it began with
-                    began = tracks(robot, pieces[0][0], pieces[0][1]).displacement_m()
-                    along = tuple(float(v) for v in began / np.linalg.norm(began))
+                    began = motion_direction(tracks(robot, pieces[0][0], pieces[0][1]))  # a piece moved >= 1 mm
+                    along = tuple(float(v) for v in began)  # type: ignore[union-attr]
                     pieces = [(now.t_s, until, pieces[0][2])]
                 if robot in still:  # the load that began still goes on here: the skill's load changed now
                     still.discard(robot)
@@ -476,7 +476,7 @@ def _follower_groups(
     they are of several variants, each variant's whose occurrences follow one skill."""
 
     def one_before(group: list[int]) -> bool:
-        return len({sequence[i - 1].name if i > 0 else None for i in group} - {None}) == 1 and 0 not in group
+        return 0 not in group and len({sequence[i - 1].name for i in group}) == 1
 
     if not at or one_before(at):
         return [("", at)] if at else []
