@@ -36,7 +36,8 @@ def sleeps():
 
 @pytest.fixture
 def make_client(chat_server, tmp_path, sleeps):
-    """A client on the loopback server with a cache under tmp_path; sleeps are recorded, not waited."""
+    """A client on the loopback server with a cache under tmp_path; sleeps are recorded, not waited. The default
+    timeout is far above a loopback answer on a loaded host; tests of the timeout set their own."""
     clients = []
 
     def make(clock=time.monotonic, **options) -> LLMClient:
@@ -45,7 +46,7 @@ def make_client(chat_server, tmp_path, sleeps):
                 "model": "test-model",
                 "base_url": chat_server.base_url,
                 "api_key": KEY,
-                "timeout_s": 0.3,
+                "timeout_s": 10.0,
                 "max_retries": 2,
                 "cache_dir": tmp_path / "cache",
                 **options,
