@@ -95,3 +95,14 @@ def test_bad_input_is_named(cable_demo):
     demo.meta.scene = None
     with pytest.raises(ReasoningError, match="meta.scene: missing"):
         analyze(demo, "cable", SymbolicReasoner(), segmentation=segmentation)
+
+
+@pytest.mark.parametrize("ablation", ["A", "B"])
+def test_without_statuses_an_inferred_insert_is_updated_on_the_hold_it_must_have_run_in(cable_demo, ablation):
+    demo, segmentation = cable_demo
+    plan = analyze(demo, "cable", SymbolicReasoner(), ablation, segmentation=segmentation)
+    inserts = [s for s in plan.steps if s.skill == "insert"]
+    assert inserts and not any(s.observed for s in inserts)  # nothing in the hand's motion alone shows the push
+    for kind in ("U", "C"):
+        assert plan.condition("insert", kind).updated is not None  # the F/T update still sees the skill
+    assert plan.condition("stretch").updated is None  # not in the sequence: nothing to update

@@ -191,6 +191,32 @@ def _segment_step(lib: type[SkillLibrary], scene, slot: ConditionSlot, steps: li
     return chosen
 
 
+def _held_segment(lib: type[SkillLibrary], scene, slot: ConditionSlot, steps: list[DemoStep]) -> DemoStep | None:
+    """The first inferred step of the slot's skill (and variant) that needs its target held, given the span of the
+    latest observed grasp of that target before it: the hold it must have run in (without tactile statuses a hold
+    is one observation from the grasp to the release, and a skill seen by its force alone is inferred)."""
+    kinds = recognition.skill_kinds(lib)
+    held = f"({lib.HELD_PREDICATE} ?target)"
+    if held not in lib.spec(slot.skill).precondition:
+        return None
+    for i, step in enumerate(steps):
+        if step.skill != slot.skill or step.observed:
+            continue
+        if slot.variant and (getattr(scene.object(step.context), "kind", "") if step.context else "") != slot.variant:
+            continue
+        hold = next(
+            (
+                s
+                for s in reversed(steps[:i])
+                if s.observed and "grasp" in kinds.get(s.skill, set()) and s.target == step.target
+            ),
+            None,
+        )
+        if hold is not None and hold.start_s is not None and hold.end_s is not None:
+            return step.model_copy(update={"robot": hold.robot, "start_s": hold.start_s, "end_s": hold.end_s})
+    return None
+
+
 def _condition(
     d: Demonstration,
     lib: type[SkillLibrary],
@@ -211,7 +237,7 @@ def _condition(
     )
     if ablation in ("C", "D"):
         return learned
-    step = _segment_step(lib, d.meta.scene, slot, steps)
+    step = _segment_step(lib, d.meta.scene, slot, steps) or _held_segment(lib, d.meta.scene, slot, steps)
     if step is None:
         say(f"conditions: {slot.name}: no demonstrated segment; the initial condition stays")
         return learned.model_copy(
