@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from lemmo.planning import ExecutionLog, Plan, Planner, execute, make_planner
+from lemmo.planning import ExecutionLog, Plan, Planner, SkillMemory, execute, make_planner
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.report.run import RunFolder
 from lemmo.robots import DEFAULT_ROBOT, open_robot
@@ -81,17 +81,26 @@ class Execution:
 
 
 def execute_in_sim(
-    plan: Plan, scene: Scene, planner: Planner, seed: int = 0, video: bool = False, progress: Callable | None = None
+    plan: Plan,
+    scene: Scene,
+    planner: Planner,
+    seed: int = 0,
+    video: bool = False,
+    progress: Callable | None = None,
+    memory: Callable[[Any], SkillMemory | None] | None = None,
 ) -> Execution:
-    """Execute `plan` in a simulated session of `scene`, the planner monitoring each return."""
+    """Execute `plan` in a simulated session of `scene`, the planner monitoring each return; `memory`, given the
+    session's robot, recalls skills executions before this one ran from the same start (`lemmo.eval.sharing`)."""
     from lemmo.sim.session import SimSession
 
     with SimSession(scene, seed=seed, video=video) as session:
-        return _execute(plan, scene, planner, session, progress)
+        return _execute(plan, scene, planner, session, progress, memory(session.robot) if memory else None)
 
 
-def _execute(plan: Plan, scene: Scene, planner: Planner, session, progress: Callable | None) -> Execution:
-    log = execute(plan, session.robot, scene, planner, progress=progress)
+def _execute(
+    plan: Plan, scene: Scene, planner: Planner, session, progress: Callable | None, memory: SkillMemory | None = None
+) -> Execution:
+    log = execute(plan, session.robot, scene, planner, progress=progress, memory=memory)
     frames = getattr(session, "frames", [])  # a simulated session's video; a robot's camera stays on its side
     return Execution(log, session.outcome(), frames, getattr(session, "fps", 0.0))
 

@@ -1,4 +1,5 @@
-"""On the simulator: an execution shared with an earlier group is the execution the group runs on its own."""
+"""On the simulator: an execution shared with an earlier group, or the skills recalled from one, give what the group
+gets executing on its own."""
 
 from __future__ import annotations
 
@@ -26,3 +27,18 @@ def test_groups_sharing_an_execution_get_what_executing_on_their_own_gives(monke
             b.execution_status,
             b.skill_errors,
         ), group
+
+
+def _result(g):
+    return g.plan, g.executed, g.done, g.execution_status, g.skill_errors, g.success
+
+
+def test_a_group_recalling_the_skills_an_earlier_group_ran_gets_what_it_gets_alone(tmp_path):
+    together = run_trial(
+        TrialSpec(task="cable", index=0, seed=0, groups=("ours", "C"), goals=(2, 2), cache_dir=str(tmp_path))
+    )
+    alone = run_trial(TrialSpec(task="cable", index=0, seed=0, groups=("C",), goals=(2, 2), cache_dir=str(tmp_path)))
+    c = together.groups["C"]
+    assert c.shared_execution_with is None and c.recalled_skills >= 2 and c.recalled_s > 1.0
+    assert alone.groups["C"].recalled_skills == 0
+    assert _result(c) == _result(alone.groups["C"])

@@ -92,3 +92,24 @@ def test_stop_from_another_thread_ends_the_running_action_with_the_hand_holding_
         robot.push("follower", np.array([0.0, 0.0, -1.0]), lambda p: False, 30.0, 0.02, 0.005).outcome
         is Outcome.CONDITION_NEVER_MET
     )  # a later action runs as usual
+
+
+def test_a_snapshot_restored_into_another_robot_of_the_same_world_goes_on_bit_for_bit(robot, demo_scene):
+    from lemmo.sim.sim_robot import SimRobot
+    from lemmo.tasks.cable.world import CableWorld, world_spec
+
+    def pull(r: SimRobot) -> tuple:
+        result = r.push("leader", np.array([0.0, 1.0, 0.0]), until=lambda p: False, force_limit_n=30.0,
+                        max_distance_m=0.01)  # fmt: skip
+        return r.time_s(), r.ee_pose("leader").position_m.tolist(), r.wrench_table("leader")[0].tolist(), result.outcome
+
+    start = robot.ee_pose("follower")
+    assert robot.move_to("follower", Pose(start.position_m + np.array([0.0, 0.02, 0.0]), start.quat_wxyz)).ok
+    snapshot = robot.snapshot()
+    expected = pull(robot)
+    other = SimRobot(CableWorld(world_spec(demo_scene), seed=1))
+    other.restore(snapshot)
+    assert pull(other) == expected  # the same physics, the same F/T noise draws
+    other.restore(snapshot)  # a snapshot can be restored again
+    assert pull(other) == expected
+    assert other.world.listeners == [other._on_sample]  # the listeners stay the restoring robot's

@@ -50,6 +50,10 @@ class GroupTrial(BaseModel):
     shared_execution_with: str | None = Field(
         default=None, description="the group whose identical plan's execution this is"
     )
+    recalled_skills: int = Field(
+        default=0, description="skills recalled from an earlier group's execution of this trial, not simulated again"
+    )
+    recalled_s: float = Field(default=0.0, description="the simulated seconds those recalled skills stand for")
     stage_s: dict[str, float] = Field(default_factory=dict)
     stage_cpu_s: dict[str, float] = Field(default_factory=dict)
 

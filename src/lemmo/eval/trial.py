@@ -6,7 +6,8 @@ recorded with the stage and the reason; it never ends the trial. With the symbol
 an earlier group's whose planner would decide every step as the earlier planner did is not executed again: it would
 run the same execution (`lemmo.eval.sharing`), and the group records whose it shares. With a cache folder
 (`--cache`) a demonstration recorded before with the same seed and code is taken from it instead of recorded again
-(`lemmo.eval.cache`).
+(`lemmo.eval.cache`). Groups whose executions differ still share the skills they run from the same state (the
+same skills before them): a later execution recalls them from the trial's `TrialSkills`.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from lemmo.eval import world as sim
 from lemmo.eval.cache import record_and_segment
 from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.reference import Step, judge
-from lemmo.eval.sharing import RecordingPlanner, decides_alike, plan_key
+from lemmo.eval.sharing import RecordingPlanner, TrialSkills, decides_alike, plan_key
 from lemmo.eval.timing import timed
 from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
@@ -153,9 +154,10 @@ def run_trial(spec: TrialSpec) -> TrialResult:
             result.groups = {g: _failed(g, result.error) for g in spec.groups}
             return result
         executions: dict[str, list[_Executed]] = {}
+        skills = TrialSkills()
         for group in spec.groups:
             trial, demo_plan = _group(
-                spec, group, scene, recorded.path, recorded.segmentation, seeds["execution"], executions
+                spec, group, scene, recorded.path, recorded.segmentation, seeds["execution"], executions, skills
             )
             result.groups[group] = trial
             if group in ("ours", "ours_plain") and spec.keep_demo_plan and demo_plan is not None:
@@ -171,6 +173,7 @@ def _group(
     segmentation,
     execution_seed: int,
     executions: dict[str, list[_Executed]],
+    skills: TrialSkills,
 ):
     """One group: analyze under its ablation, plan the scene, judge the plan, execute it. Never raises."""
     from lemmo.sim.session import scene_image
@@ -200,9 +203,10 @@ def _group(
             update = {"group": group, "stage_s": stage_s, "stage_cpu_s": cpu_s, "shared_execution_with": earlier.group}
             return earlier.trial.model_copy(update=update), demo_plan
     recording = RecordingPlanner(planner)
+    recalled, recalled_s = skills.recalled, skills.recalled_s
     try:
         with timed("execute", stage_s, cpu_s):
-            execution = pipeline.execute_in_sim(plan, scene, recording, execution_seed)
+            execution = pipeline.execute_in_sim(plan, scene, recording, execution_seed, memory=skills.for_robot)
         log, done = execution.log, dict(execution.outcome.done)
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
         return _failed(
@@ -224,6 +228,7 @@ def _group(
         group=group, reasonable=verdict.reasonable, reason=verdict.reason, executable=bool(log.skills) and not errors and log.status == "completed",
         success=bool(done) and all(done.values()), plan=planned, executed=[f"{s.step}: {s.outcome}" for s in log.skills],
         skill_errors=errors, execution_status=log.status + (f": {log.reason}" if log.reason else ""), done=done,
+        recalled_skills=skills.recalled - recalled, recalled_s=round(skills.recalled_s - recalled_s, 3),
         stage_s=stage_s, stage_cpu_s=cpu_s,
     )  # fmt: skip
     if spec.reasoner == "symbolic":

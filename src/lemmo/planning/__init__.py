@@ -6,7 +6,7 @@ records every action; `executor` the skill-by-skill loop; `log` the execution lo
 """
 
 from lemmo.planning.errors import PlanError, PlanningFailed
-from lemmo.planning.executor import ExecutionBounds, ExecutionError, Executor, execute
+from lemmo.planning.executor import ExecutionBounds, ExecutionError, Executor, SkillMemory, execute
 from lemmo.planning.log import ExecutionLog, SkillRecord, load_execution_log
 from lemmo.planning.plan import Plan, PlanStep, load_plan
 from lemmo.planning.planner import LLMPlanner, Planner, StepDecision, SymbolicPlanner, make_planner, planner_for
@@ -22,6 +22,7 @@ __all__ = [
     "PlanStep",
     "Planner",
     "PlanningFailed",
+    "SkillMemory",
     "SkillRecord",
     "StepDecision",
     "SymbolicPlanner",

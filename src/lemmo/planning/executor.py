@@ -9,10 +9,12 @@ its perception.
 
 from __future__ import annotations
 
+import json
 import math
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from typing import Protocol
 
 from lemmo.conditions.builtin import ThresholdCondition
 from lemmo.conditions.sandbox import CompiledCondition, SandboxError, compile_condition
@@ -46,6 +48,19 @@ class ExecutionBounds:
 
 
 Progress = Callable[[SkillRecord], None]
+
+
+class SkillMemory(Protocol):
+    """Skills run before from the same start, keyed by every skill run up to and including them (`Executor.key`).
+
+    `recall` puts the robot and `library` where the remembered skill left them and returns its record and return
+    (None: never run); `keep` remembers a skill just run. An execution that recalls a skill runs on from the same
+    state as if it had run the skill itself: its physics is never simulated twice.
+    """
+
+    def recall(self, key: tuple[str, ...], library: SkillLibrary) -> tuple[SkillRecord, SkillReturn] | None: ...
+
+    def keep(self, key: tuple[str, ...], library: SkillLibrary, record: SkillRecord, ret: SkillReturn) -> None: ...
 
 
 def compile_conditions(plan: Plan) -> dict[tuple[str, str], CompiledCondition]:
@@ -167,6 +182,7 @@ class Executor:
         planner: Planner,
         bounds: ExecutionBounds = ExecutionBounds(),
         progress: Progress | None = None,
+        memory: SkillMemory | None = None,
     ):
         plan.check_scene(scene)
         self.plan = plan
@@ -174,7 +190,12 @@ class Executor:
         self.planner = planner
         self.bounds = bounds
         self.progress = progress
+        self.memory = memory
         self.conditions = compile_conditions(plan)
+        self._sources = {
+            (s.condition.skill, s.condition.variant): s.condition.source for s in plan.steps if s.condition
+        }
+        self._ran: tuple[str, ...] = ()
         learned = {id(c) for c in self.conditions.values()}
         self.controller: MonitoredController = monitored(
             controller, lambda c: any(id(inner) in learned for inner in _unwrapped(c))
@@ -187,7 +208,27 @@ class Executor:
         for (skill, variant), condition in self.conditions.items():
             self.library.set_condition(skill, condition, variant)
 
+    def key(self, step: PlanStep) -> tuple[str, ...]:
+        """What running `step` now depends on: the skills run before it and the step as the library runs it (its
+        objects, variant and parameters, and every condition the plan gives its skill)."""
+        sources = sorted((variant, src) for (skill, variant), src in self._sources.items() if skill == step.skill)
+        runs = {"library": self.plan.library, "step": step.model_dump(mode="json", exclude={"condition"})}
+        return (*self._ran, json.dumps({**runs, "conditions": sources}, sort_keys=True))
+
     def _run_step(self, step: PlanStep, index: int, attempt: int) -> tuple[SkillRecord, SkillReturn]:
+        """Run `step` (or recall it from the memory), the record numbered `index` and `attempt`."""
+        key = self.key(step)
+        self._ran = key
+        recalled = self.memory.recall(key, self.library) if self.memory is not None else None
+        if recalled is not None:
+            record, ret = recalled
+            return record.model_copy(update={"index": index, "attempt": attempt}, deep=True), ret
+        record, ret = self._run_live(step, index, attempt)
+        if self.memory is not None:
+            self.memory.keep(key, self.library, record.model_copy(deep=True), ret)
+        return record, ret
+
+    def _run_live(self, step: PlanStep, index: int, attempt: int) -> tuple[SkillRecord, SkillReturn]:
         perception = self.controller.perception
         first = len(self.controller.traces)
         start = perception.time_s()
@@ -302,6 +343,8 @@ def execute(
     planner: Planner,
     bounds: ExecutionBounds = ExecutionBounds(),
     progress: Progress | None = None,
+    memory: SkillMemory | None = None,
 ) -> ExecutionLog:
-    """Run `plan` on `controller` in `scene`, `planner` monitoring each skill's return."""
-    return Executor(plan, controller, scene, planner, bounds, progress).run()
+    """Run `plan` on `controller` in `scene`, `planner` monitoring each skill's return (skills run before from the
+    same start recalled from `memory`)."""
+    return Executor(plan, controller, scene, planner, bounds, progress, memory).run()

@@ -27,8 +27,7 @@ class SimSession:
         from lemmo.sim.sim_robot import SimRobot
 
         self.scene = scene
-        self.world = simulated_task(scene.task).simulator.world(scene, seed)
-        self.robot = SimRobot(self.world)
+        self.robot = SimRobot(simulated_task(scene.task).simulator.world(scene, seed))
         self.fps = VIDEO_RATE_HZ * VIDEO_SPEEDUP
         self.frames: list[np.ndarray] = []
         self._next_frame_s = 0.0
@@ -37,6 +36,11 @@ class SimSession:
         self._mujoco = mujoco
         if video:
             self.world.camera_listeners.append(self._on_camera)
+
+    @property
+    def world(self):
+        """The simulated world the robot acts in (`lemmo.sim.world.SimWorld`; a restored snapshot's, after one)."""
+        return self.robot.world
 
     def _on_camera(self, sample) -> None:
         if sample.t_s >= self._next_frame_s:

@@ -9,9 +9,11 @@ width and the TCP pose - never the simulator's ground truth.
 
 from __future__ import annotations
 
+import copy
 import threading
 from collections import deque
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
@@ -33,6 +35,7 @@ FT_AVERAGE_SAMPLES = 10  # 20 ms at 500 Hz
 GRASP_SETTLE_S = 0.05  # the fingers have stopped when the width changed less than GRASP_SETTLE_M in this time
 GRASP_SETTLE_M = 0.0002
 WIDTH_TOLERANCE_M = 0.001  # position-controlled fingers have arrived this close to their width
+_STAND_INS = (object(), object(), object())  # in snapshots: the robot, its world's listeners and camera listeners
 
 
 @dataclass
@@ -56,6 +59,28 @@ class SimRobot:
         world.listeners.append(self._on_sample)
         while len(self._wrench[self.robots[0]]) < FT_AVERAGE_SAMPLES:
             world.step()
+
+    # ----------------------------------------------------------------------------------------------- snapshots
+
+    def snapshot(self) -> dict[str, Any]:
+        """Everything the robot's next physics step depends on, copied: the world (model, data, the hands'
+        commands, the sensors' noise generators, the task's own state), the F/T window and the running motions.
+        It holds no reference to this robot: any SimRobot of the same scene and seed can `restore` it."""
+        live = self._live()
+        return copy.deepcopy(self._state(), {id(x): stand_in for stand_in, x in zip(_STAND_INS, live, strict=True)})
+
+    def restore(self, snapshot: dict[str, Any]) -> None:
+        """Put this robot and its world where `snapshot` was taken (the snapshot stays usable again). The world's
+        listeners are observers, not state: they stay this robot's."""
+        live = self._live()
+        vars(self).update(copy.deepcopy(snapshot, {id(s): x for s, x in zip(_STAND_INS, live, strict=True)}))
+
+    def _state(self) -> dict[str, Any]:
+        return {k: v for k, v in vars(self).items() if k != "_stop_requested"}
+
+    def _live(self) -> tuple[Any, ...]:
+        """What a snapshot refers to by a stand-in: this robot and its world's listener lists."""
+        return (self, self.world.listeners, self.world.camera_listeners)
 
     # ---------------------------------------------------------------------------------------------- perception
 

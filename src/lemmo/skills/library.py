@@ -13,6 +13,7 @@ Declarations are plain strings here; `lemmo.pddl.skill_domain` turns a library i
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import functools
 import inspect
@@ -134,6 +135,9 @@ def skill(
     return decorate
 
 
+_CONFIGURATION = ("controller", "scene", "_conditions", "_params")  # what `SkillLibrary.memory` leaves out
+
+
 class SkillLibrary:
     """Base of every skill library: declarations are read from the class, execution needs a controller and a scene.
 
@@ -253,6 +257,17 @@ class SkillLibrary:
         if unknown:
             raise SkillError(f"skill '{spec.name}' has no parameter(s) {unknown}; parameters: {sorted(known)}")
         return spec.params_type(**values)
+
+    # --- what a library remembers between skills ---
+
+    def memory(self) -> dict[str, Any]:
+        """A copy of what this instance learnt while running skills (which hand holds what, where an object was
+        placed, ...): everything but its controller, scene, conditions and parameters."""
+        return copy.deepcopy({k: v for k, v in vars(self).items() if k not in _CONFIGURATION})
+
+    def recall(self, memory: dict[str, Any]) -> None:
+        """Take `memory` (from `memory()` of a library of the same class) as this instance's own."""
+        vars(self).update(copy.deepcopy(memory))
 
     # --- execution ---
 
