@@ -128,7 +128,7 @@ class _RobotMemory:
         library.recall(ran.library)
         self.skills.recalled += 1
         self.skills.recalled_s += ran.record.end_s - ran.record.start_s
-        return ran.record.model_copy(deep=True), ran.ret
+        return ran.record, ran.ret  # the executor numbers and decides on a copy
 
     def keep(self, key: tuple[str, ...], library: SkillLibrary, record: SkillRecord, ret: SkillReturn) -> None:
         self.skills._ran[key] = _Ran(record, ret, self.robot.snapshot(), library.memory())

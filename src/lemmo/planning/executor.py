@@ -54,7 +54,7 @@ class SkillMemory(Protocol):
     """Skills run before from the same start, keyed by every skill run up to and including them (`Executor.key`).
 
     `recall` puts the robot and `library` where the remembered skill left them and returns its record and return
-    (None: never run); `keep` remembers a skill just run. An execution that recalls a skill runs on from the same
+    (None: never run; the executor works on a copy of the record); `keep` remembers a skill just run (a copy). An execution that recalls a skill runs on from the same
     state as if it had run the skill itself: its physics is never simulated twice.
     """
 
@@ -192,9 +192,6 @@ class Executor:
         self.progress = progress
         self.memory = memory
         self.conditions = compile_conditions(plan)
-        self._sources = {
-            (s.condition.skill, s.condition.variant): s.condition.source for s in plan.steps if s.condition
-        }
         self._ran: tuple[str, ...] = ()
         learned = {id(c) for c in self.conditions.values()}
         self.controller: MonitoredController = monitored(
@@ -211,7 +208,7 @@ class Executor:
     def key(self, step: PlanStep) -> tuple[str, ...]:
         """What running `step` now depends on: the skills run before it and the step as the library runs it (its
         objects, variant and parameters, and every condition the plan gives its skill)."""
-        sources = sorted((variant, src) for (skill, variant), src in self._sources.items() if skill == step.skill)
+        sources = sorted((variant, c.source) for (skill, variant), c in self.conditions.items() if skill == step.skill)
         runs = {"library": self.plan.library, "step": step.model_dump(mode="json", exclude={"condition"})}
         return (*self._ran, json.dumps({**runs, "conditions": sources}, sort_keys=True))
 

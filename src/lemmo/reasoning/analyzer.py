@@ -167,6 +167,13 @@ def _check_segmentation(d: Demonstration, segmentation: Segmentation) -> None:
         )
 
 
+def _of_slot(scene, slot: ConditionSlot, step: DemoStep) -> bool:
+    """Whether `step` runs the slot's skill, and its variant (the contextual object's kind) where the slot has one."""
+    if step.skill != slot.skill:
+        return False
+    return not slot.variant or (getattr(scene.object(step.context), "kind", "") if step.context else "") == slot.variant
+
+
 def _segment_step(lib: type[SkillLibrary], scene, slot: ConditionSlot, steps: list[DemoStep]) -> DemoStep | None:
     """The observed step of the slot's skill (and variant: the contextual object's kind) that ended on its condition:
     the first such step, or its last repetition on the same objects with only grasps and releases in between
@@ -175,10 +182,7 @@ def _segment_step(lib: type[SkillLibrary], scene, slot: ConditionSlot, steps: li
     chosen: DemoStep | None = None
     between: set[str] = set()
     for step in steps:
-        matches = step.skill == slot.skill and step.start_s is not None and step.end_s is not None
-        if matches and slot.variant:
-            matches = (getattr(scene.object(step.context), "kind", "") if step.context else "") == slot.variant
-        if not matches:
+        if not (_of_slot(scene, slot, step) and step.start_s is not None and step.end_s is not None):
             between |= kinds.get(step.skill, {"other"}) if chosen is not None else set()
             continue
         if chosen is None:
@@ -200,9 +204,7 @@ def _held_segment(lib: type[SkillLibrary], scene, slot: ConditionSlot, steps: li
     if held not in lib.spec(slot.skill).precondition:
         return None
     for i, step in enumerate(steps):
-        if step.skill != slot.skill or step.observed:
-            continue
-        if slot.variant and (getattr(scene.object(step.context), "kind", "") if step.context else "") != slot.variant:
+        if step.observed or not _of_slot(scene, slot, step):
             continue
         hold = next(
             (
