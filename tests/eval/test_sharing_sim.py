@@ -12,10 +12,12 @@ pytestmark = pytest.mark.slow
 
 
 def test_groups_sharing_an_execution_get_what_executing_on_their_own_gives(monkeypatch, tmp_path):
-    spec = TrialSpec(task="cable", index=0, seed=0, groups=("A", "B", "D"), goals=(2, 2), cache_dir=str(tmp_path))
+    # The cap: ours, ours_plain, A and B plan alike there (in the cable no two groups' plans are alike any more).
+    spec = TrialSpec(task="cap", index=0, seed=0, groups=("ours", "ours_plain", "A", "B"), cache_dir=str(tmp_path))
     shared = run_trial(spec)
     assert {g.shared_execution_with for g in shared.groups.values()} - {None}, "no group shared: nothing compared"
     monkeypatch.setattr(trial_module, "decides_alike", lambda *args: False)
+    monkeypatch.setattr(trial_module.TrialSkills, "for_robot", lambda self, robot: None)  # nor recalls a skill
     alone = run_trial(spec)
     assert all(g.shared_execution_with is None for g in alone.groups.values())
     for group in spec.groups:
