@@ -32,9 +32,10 @@ def _plain(name: str, what: str, call: Callable[[], Any]) -> Any:
     return call()
 
 
-def record_demonstration(task: str, out: str | Path, seed: int = 0):
-    """Record `task`'s scripted demonstration in its shipped scene into `out`; the recorder's report."""
-    return simulated_task(task).simulator.record(load_scene(default_scene_path(task)), out, seed=seed)
+def record_demonstration(task: str, out: str | Path, seed: int = 0, camera: bool = True):
+    """Record `task`'s scripted demonstration in its shipped scene into `out` (without the camera stream where
+    `camera` is False); the recorder's report."""
+    return simulated_task(task).simulator.record(load_scene(default_scene_path(task)), out, seed=seed, camera=camera)
 
 
 def segment(demo_file: str | Path) -> Segmentation:

@@ -21,6 +21,7 @@ def lemmo(*args: str) -> subprocess.CompletedProcess:
     (("tactile", "eval", "--json"), "Option '--json' requires an argument"),
     (("eval", "--task", "cap", "--json", "o.json", "--ray", "extra"), "Got unexpected extra argument(s) (extra)"),
     (("scene", "random", "--goals", "many"), "Invalid value for '--goals'"),
+    (("record", "--out", "d.h5", "--no-camera", "--preview", "p"), "a preview shows the camera"),
 ])  # fmt: skip
 def test_a_usage_error_prints_the_usage_and_the_problem_and_exits_2(args, problem):
     done = lemmo(*args)

@@ -45,7 +45,7 @@ class BenchWorld:
         return None
 
 
-def fake_record(task, out, seed=0):
+def fake_record(task, out, seed=0, camera=True):
     out.write_bytes(b"")
     return SimpleNamespace(duration_s=1.0, seated={"clip1": True})
 

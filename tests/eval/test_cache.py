@@ -10,7 +10,7 @@ from lemmo.tactile.segment import Segmentation
 def _stand_ins(monkeypatch):
     calls = []
 
-    def record(task, out, seed=0):
+    def record(task, out, seed=0, camera=True):
         calls.append(seed)
         out.write_bytes(b"h5")
         return SimpleNamespace(duration_s=12.5, seated={"clip1": True})
@@ -34,10 +34,11 @@ def test_a_seed_recorded_once_is_taken_from_the_cache_with_its_segmentation(monk
     assert calls == [7, 8]
 
 
-def test_the_key_is_the_content_scene_seed_and_code(monkeypatch):
+def test_the_key_is_the_content_scene_seed_camera_and_code(monkeypatch):
     key = cache.demonstration_key("cable", 7)
     assert key == cache.demonstration_key("cable", 7) != cache.demonstration_key("cable", 8)
     assert key != cache.demonstration_key("cap", 7)
+    assert key != cache.demonstration_key("cable", 7, camera=False)
     monkeypatch.setattr(cache, "code_digest", lambda: "other code")
     assert cache.demonstration_key("cable", 7) != key
 

@@ -99,6 +99,20 @@ def test_a_trial_with_a_cache_folder_records_its_seed_once(monkeypatch, tmp_path
     assert first.groups["ours"].executed == second.groups["ours"].executed
 
 
+def test_the_camera_is_recorded_only_for_a_reasoner_that_reads_images(monkeypatch, tmp_path):
+    """The symbolic reasoner reads statuses and F/T, no key frame: its trials' demonstrations skip the camera."""
+    stubs.install(monkeypatch)
+    cameras = []
+    monkeypatch.setattr(
+        "lemmo.pipeline.record_demonstration",
+        lambda task, out, seed, camera: cameras.append(camera) or stubs.fake_record(task, out, seed),
+    )
+    monkeypatch.setattr("lemmo.pipeline.segment", lambda path: stubs.empty_segmentation())
+    run_trial(spec(("ours",)))
+    run_trial(spec(("ours",)).model_copy(update={"reasoner": "llm:a-model"}))
+    assert cameras == [False, True]
+
+
 def test_a_fixed_demonstration_seed_changes_the_demonstration_only():
     fixed = spec(index=1).model_copy(update={"demonstration_seed": 42}).seeds()
     assert fixed["demonstration"] == 42 and {k: v for k, v in fixed.items() if k != "demonstration"} == {

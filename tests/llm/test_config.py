@@ -83,3 +83,12 @@ def test_reasoner_specs_parse(spec, expected):
 def test_bad_reasoner_specs_say_what_is_expected(spec):
     with pytest.raises(LLMConfigError, match="expected 'symbolic' or 'llm:MODEL'"):
         parse_reasoner_spec(spec)
+
+
+def test_a_reasoner_spec_says_whether_its_reasoner_reads_images():
+    """The evaluation records the camera only for a reasoner that looks at key frames: the spec and the class agree."""
+    from lemmo.reasoning.llm_reasoner import LLMReasoner
+    from lemmo.reasoning.symbolic import SymbolicReasoner
+
+    assert parse_reasoner_spec("symbolic").reads_images is SymbolicReasoner.reads_images is False
+    assert parse_reasoner_spec("llm:llava:13b").reads_images is LLMReasoner.reads_images is True

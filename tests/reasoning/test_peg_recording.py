@@ -82,3 +82,64 @@ def test_a_new_board_is_planned_with_a_search_before_each_tight_hole(peg_recordi
     straight = [s for s in plan.steps if s.skill != "search"]
     check = validate_plan(domain, problem, [s.grounded() for s in straight])
     assert not check.ok and "(found " in check.failure.reason  # a tight hole without its search is rejected
+
+
+@pytest.fixture(scope="module")
+def bare_recording(peg_recording, tmp_path_factory):
+    """The same demonstration recorded without the camera (as the evaluation records it for the symbolic reasoner)."""
+    from lemmo.tasks.peg.demonstrator import record_peg
+
+    path = tmp_path_factory.mktemp("peg-bare") / "no-camera.h5"
+    record_peg(peg_recording[1], path, seed=3, camera=False)
+    return path
+
+
+def _datasets(path) -> dict[str, list[bytes]]:
+    """Every dataset of an HDF5 file as the bytes of its rows (video packets are variable-length rows)."""
+    import h5py
+    import numpy as np
+
+    found = {}
+
+    def rows(name, obj):
+        if isinstance(obj, h5py.Dataset):
+            value = np.asarray(obj[()])
+            found[name] = [np.asarray(r).tobytes() for r in value] if value.dtype == object else [value.tobytes()]
+
+    with h5py.File(path) as f:
+        f.visititems(rows)
+    return found
+
+
+def test_a_recording_without_the_camera_holds_every_other_stream_bit_for_bit(peg_recording, bare_recording):
+    """The symbolic reasoner reads no image, so the evaluation records without the camera: nothing else may change."""
+    from lemmo.demonstration import load
+
+    path, _, plans = peg_recording
+    with_camera, without = _datasets(path), _datasets(bare_recording)
+    assert any(n.startswith("camera/") for n in with_camera) and not any(n.startswith("camera/") for n in without)
+    assert set(without) == {n for n in with_camera if not n.startswith("camera/")}
+    for name, value in without.items():
+        if name != "meta":
+            assert value == with_camera[name], name
+    demo = load(bare_recording)
+    assert not demo.cameras and not demo.meta.cameras and not any(s.startswith("camera/") for s in demo.meta.rates_hz)
+    again = analyze(bare_recording, PegSkillLibrary, make_reasoner("symbolic"), "none",
+                    segmentation=segment_file(bare_recording))  # fmt: skip
+    assert again.steps == plans["none"].steps and again.conditions == plans["none"].conditions
+
+
+def test_key_frames_need_the_camera_and_say_so(bare_recording):
+    from lemmo.demonstration import load
+    from lemmo.reasoning.errors import ReasoningError
+    from lemmo.reasoning.frames import key_frames
+
+    with pytest.raises(ReasoningError, match="no camera stream; key frames need one"):
+        key_frames(load(bare_recording), [1.0], [None])
+
+
+def test_a_preview_needs_the_camera(peg_recording, tmp_path):
+    from lemmo.tasks.peg.demonstrator import record_peg
+
+    with pytest.raises(ValueError, match="a preview shows the camera"):
+        record_peg(peg_recording[1], tmp_path / "x.h5", seed=3, preview_dir=tmp_path, camera=False)

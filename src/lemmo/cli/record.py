@@ -37,6 +37,11 @@ def register(app: typer.Typer) -> None:
             help="Image streams as video (H.264, lossy, small), lossless (FFV1, exact) or raw frames (exact, large).",
         ),
         lossless: bool = typer.Option(False, "--lossless", help="Shorthand for --images lossless."),
+        camera: bool = typer.Option(
+            True,
+            "--camera/--no-camera",
+            help="Record the camera (the symbolic reasoner reads none; about a quarter of a recording's time).",
+        ),
     ) -> None:
         """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
         from lemmo.errors import SceneError
@@ -47,7 +52,11 @@ def register(app: typer.Typer) -> None:
         if loaded.task != task:
             raise SceneError(scene, f"task: the scene is a '{loaded.task}' scene, --task asked for '{task}'")
         storage = "lossless" if lossless else images.value
-        report = simulator.record(loaded, out, seed=seed, preview_dir=preview, images=storage)
+        if preview is not None and not camera:
+            raise typer.BadParameter(
+                "a preview shows the camera: drop --no-camera or --preview", param_hint="--preview"
+            )
+        report = simulator.record(loaded, out, seed=seed, preview_dir=preview, images=storage, camera=camera)
         seated = ", ".join(f"{k}: {'seated' if v else 'not seated'}" for k, v in report.seated.items())
         typer.echo(f"wrote {report.path} ({report.duration_s:.1f} s simulated in {report.wall_s:.1f} s; {seated})")
         if report.preview is not None:

@@ -1,7 +1,8 @@
 """Demonstrations recorded once per seed: a content-addressed cache of a trial's recording and its segmentation.
 
-A trial's demonstration depends only on the task's shipped demonstration scene, the demonstration seed and the code
-that records and segments it. The key is a hash of exactly that (the scene's content, the seed, and the source of
+A trial's demonstration depends only on the task's shipped demonstration scene, the demonstration seed, whether it
+holds the camera stream and the code that records and segments it. The key is a hash of exactly that (the scene's
+content, the seed, the camera, and the source of
 every package the recording and the segmentation run through), so a cached file is reused only where recording
 again would write the same file; any change to that code makes new keys. Files are written atomically (a crash
 leaves no half file under a key; the report and the segmentation are written after the file, and a key counts as
@@ -47,10 +48,12 @@ def code_digest() -> str:
     return digest.hexdigest()
 
 
-def demonstration_key(task: str, seed: int) -> str:
-    """The content key of `task`'s demonstration with `seed`."""
+def demonstration_key(task: str, seed: int, camera: bool = True) -> str:
+    """The content key of `task`'s demonstration with `seed` (and the camera stream, or without it)."""
     scene = load_scene(default_scene_path(task)).model_dump(mode="json")
-    text = json.dumps({"task": task, "scene": scene, "seed": seed, "code": code_digest()}, sort_keys=True)
+    text = json.dumps(
+        {"task": task, "scene": scene, "seed": seed, "camera": camera, "code": code_digest()}, sort_keys=True
+    )
     return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
@@ -71,13 +74,15 @@ def record_and_segment(
     stage_s: dict[str, float] | None = None,
     keep: bool = True,
     stage_cpu_s: dict[str, float] | None = None,
+    camera: bool = True,
 ) -> Recorded:
     """Record and segment `task`'s demonstration with `seed` into `folder`, or (with `keep`: `folder` is a cache)
-    take it from there when a file of the same key is present. `stage_s` and `stage_cpu_s` get the wall and CPU
-    seconds of the stages run ('record', 'segment')."""
+    take it from there when a file of the same key is present; `camera` False records no camera stream (for
+    reasoners that read no image). `stage_s` and `stage_cpu_s` get the wall and CPU seconds of the stages run
+    ('record', 'segment')."""
     folder.mkdir(parents=True, exist_ok=True)
-    key = demonstration_key(task, seed)
-    demo = folder / f"{task}-{seed}-{key}.h5"
+    key = demonstration_key(task, seed, camera)
+    demo = folder / f"{task}-{seed}-{key}{'' if camera else '-nocamera'}.h5"
     report_file = demo.with_suffix(".report.json")
     segmentation_file = demo.with_suffix(".segmentation.json")
     if keep and demo.is_file() and report_file.is_file() and segmentation_file.is_file():
@@ -87,7 +92,9 @@ def record_and_segment(
     wall = stage_s if stage_s is not None else {}
     cpu = stage_cpu_s if stage_cpu_s is not None else {}
     with timed("record", wall, cpu):
-        recorded = pipeline.record_demonstration(task, demo, seed)  # the writer renames a finished file into place
+        recorded = pipeline.record_demonstration(
+            task, demo, seed, camera
+        )  # the writer renames a finished file into place
     report = {"simulated_s": round(recorded.duration_s, 3), "seated": dict(recorded.seated)}
     with timed("segment", wall, cpu):
         segmentation = pipeline.segment(demo)

@@ -28,6 +28,7 @@ from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.reference import Step, judge
 from lemmo.eval.sharing import RecordingPlanner, TrialSkills, decides_alike, plan_key
 from lemmo.eval.timing import timed
+from lemmo.llm.config import parse_reasoner_spec
 from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
 
@@ -147,6 +148,7 @@ def run_trial(spec: TrialSpec) -> TrialResult:
                 result.stage_s,
                 spec.cache_dir is not None,
                 result.stage_cpu_s,
+                camera=parse_reasoner_spec(spec.reasoner).reads_images,
             )
             result.demonstration = {**recorded.report, "cached": recorded.cached}
         except Exception as err:  # noqa: BLE001 - the trial records what went wrong and goes on

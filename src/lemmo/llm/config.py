@@ -92,6 +92,12 @@ class ReasonerSpec:
     kind: Literal["symbolic", "llm"]
     model: str | None = None
 
+    @property
+    def reads_images(self) -> bool:
+        """Whether this reasoner looks at camera key frames (`Reasoner.reads_images`): a demonstration for it needs a
+        camera stream, one for the symbolic reasoner none."""
+        return self.kind == "llm"
+
     def __str__(self) -> str:
         return self.kind if self.model is None else f"{self.kind}:{self.model}"
 

@@ -80,8 +80,10 @@ def analyze(
         durations["translate"] = time.perf_counter() - started
 
         started = time.perf_counter()
-        evidence = _evidence(d, lib, domain, ablation, segmentation, say)
-        say(f"skills: {len(evidence.frames)} frame(s) to the {reasoner.name} reasoner")
+        evidence = _evidence(d, lib, domain, ablation, segmentation, say, reasoner.reads_images)
+        say(
+            f"skills: {len(evidence.states[1:])} key state(s), {len(evidence.frames)} frame(s) to the {reasoner.name} reasoner"
+        )
         steps = reasoner.skill_sequence(evidence)
         learned = []
         if ablation != "D":
@@ -124,6 +126,7 @@ def _evidence(
     ablation: str,
     segmentation: Segmentation | None,
     say: Progress,
+    reads_images: bool,
 ) -> SkillEvidence:
     scene = d.meta.scene
     base = dict(
@@ -146,7 +149,7 @@ def _evidence(
     with_status = ablation in ("none", "C")
     times = keys if ablation != "B" else uniform_times(d.t_start_s, d.t_end_s, max(len(keys), 1))
     states = observe(d, [d.t_start_s, *times], segmentation if with_status else None)
-    frames = key_frames(d, times, [s.statuses() for s in states[1:]])
+    frames = key_frames(d, times, [s.statuses() for s in states[1:]]) if reads_images else []
     return SkillEvidence(**base, frames=frames, states=states, end_s=d.t_end_s, tracks=partial(track, d))
 
 

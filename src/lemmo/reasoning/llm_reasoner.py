@@ -83,6 +83,7 @@ class LLMReasoner:
     """The stages as prompts to an OpenAI-compatible endpoint (any model that reads images)."""
 
     name = "llm"
+    reads_images = True
 
     def __init__(self, config: LLMConfig, client: LLMClient | None = None):
         self.model = config.model

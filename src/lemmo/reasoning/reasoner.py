@@ -55,6 +55,8 @@ class Reasoner(Protocol):
 
     name: str
     model: str | None
+    reads_images: bool
+    """Whether the skill-sequence stage looks at the key frames (a demonstration for it needs a camera stream)."""
 
     def translate(self, library: type[SkillLibrary]) -> Domain: ...
 

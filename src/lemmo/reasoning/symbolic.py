@@ -26,6 +26,7 @@ class SymbolicReasoner:
 
     name = "symbolic"
     model = None
+    reads_images = False  # it reads the statuses and the F/T at the key timestamps
 
     def __init__(self, stateful: bool = True):
         self.stateful = stateful

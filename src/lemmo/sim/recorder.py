@@ -2,7 +2,8 @@
 
 Wrench, gripper and pose samples are written as they are published; tactile pad loads are turned into GelSight
 images by `TactileImageSynth` (one synthesiser per pad, its own seed); camera frames come from an offscreen MuJoCo
-renderer with a pinhole calibration written into `meta.cameras`.
+renderer with a pinhole calibration written into `meta.cameras` (a recording without the camera, for stages that
+read no image, renders none).
 """
 
 from __future__ import annotations
@@ -54,13 +55,14 @@ def camera_calibration(model: mujoco.MjModel, data: mujoco.MjData, width_px: int
 
 
 class Recorder:
-    """Listens to a SimWorld and streams every sample into a DemonstrationWriter."""
+    """Listens to a SimWorld and streams every sample into a DemonstrationWriter; `camera_size_px` None records no
+    camera (its rendering is most of a recording's time after the physics)."""
 
     def __init__(
         self,
         world: SimWorld,
         writer: DemonstrationWriter,
-        camera_size_px: tuple[int, int] = (320, 240),
+        camera_size_px: tuple[int, int] | None = (320, 240),
         seed: int = 0,
         pad: GelPadConfig = GelPadConfig(),
     ):
@@ -75,11 +77,13 @@ class Recorder:
         for robot in world.hands:
             writer.set_attr(f"wrench/{robot}", "frame", f"{robot}_flange")
             writer.set_attr(f"ee_pose/{robot}", "frame", "table")
-        self.width, self.height = camera_size_px
-        self.renderer = mujoco.Renderer(world.model, height=self.height, width=self.width)
+        self.renderer = None
+        if camera_size_px is not None:
+            width, height = camera_size_px
+            self.renderer = mujoco.Renderer(world.model, height=height, width=width)
+            world.camera_listeners.append(self._on_camera)
         self.loads: dict[str, list] = {}  # tactile loads as recorded, for the preview's arrows and the ground truth
         world.listeners.append(self._on_sample)
-        world.camera_listeners.append(self._on_camera)
         world.tactile_enabled = True
 
     def _on_sample(self, sample: Sample) -> None:
@@ -110,16 +114,18 @@ class Recorder:
         }
 
     def close(self) -> None:
-        self.renderer.close()
         self.world.listeners.remove(self._on_sample)
-        self.world.camera_listeners.remove(self._on_camera)
+        if self.renderer is not None:
+            self.renderer.close()
+            self.world.camera_listeners.remove(self._on_camera)
         self.world.tactile_enabled = False
 
 
 def demonstration_meta(
-    scene: Scene, world: SimWorld, calibration: CameraCalibration, pad: GelPadConfig = GelPadConfig()
+    scene: Scene, world: SimWorld, calibration: CameraCalibration | None, pad: GelPadConfig = GelPadConfig()
 ) -> DemonstrationMeta:
-    """The meta record of a simulated recording: scene, robots, each stream's rate, calibration, sensor details."""
+    """The meta record of a simulated recording: scene, robots, each stream's rate, the camera's calibration (None:
+    recorded without the camera), sensor details."""
     robots = list(world.hands)
     rates = {}
     sensors = {}
@@ -140,9 +146,11 @@ def demonstration_meta(
                 "marker_rows": pad.marker_rows,
                 "marker_cols": pad.marker_cols,
             }
-    rates[f"camera/{CAMERA_NAME}"] = world.rate_hz("camera")
+    if calibration is not None:
+        rates[f"camera/{CAMERA_NAME}"] = world.rate_hz("camera")
     return DemonstrationMeta(
         task=scene.task, task_description=scene.description,
         object_descriptions={o.name: o.description for o in scene.objects if o.description},
-        scene=scene, robots=robots, rates_hz=rates, cameras={CAMERA_NAME: calibration}, sensors=sensors, source="sim",
+        scene=scene, robots=robots, rates_hz=rates,
+        cameras={CAMERA_NAME: calibration} if calibration is not None else {}, sensors=sensors, source="sim",
     )  # fmt: skip

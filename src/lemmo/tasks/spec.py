@@ -81,7 +81,8 @@ class TaskSimulator:
     """A task's simulated rig, and what only the evaluation may read of it (ground truth).
 
     `world(scene, seed)` builds the MuJoCo world a plan runs in (a `lemmo.sim.world.SimWorld`); `record(scene, out,
-    seed, preview_dir, images)` runs the scripted demonstrator and writes a demonstration file; `outcome(world, scene)`
+    seed, preview_dir, images, camera)` runs the scripted demonstrator and writes a demonstration file (`camera`
+    False: without the camera stream, for stages that read no image); `outcome(world, scene)`
     says which goals are done (a `TaskOutcome`); `reference(scene, steps)` judges a planned
     sequence as reasonable or not (`lemmo.eval.reference`); `condition_rows` are its Table I rows.
     """

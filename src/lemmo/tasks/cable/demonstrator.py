@@ -327,17 +327,21 @@ def record_demonstration(
     seed: int = 0,
     preview_dir: str | Path | None = None,
     images: ImageStorage = "video",
+    camera: bool = True,
 ) -> RecordReport:
-    """Record a scripted demonstration of `scene` in the world `make_world` builds (every sensor, camera included)
-    into `out` (HDF5, images stored as `images`), ground truth beside it; with `preview_dir`, also a contact sheet and
-    a video there."""
+    """Record a scripted demonstration of `scene` in the world `make_world` builds (every sensor, the camera unless
+    `camera` is False) into `out` (HDF5, images stored as `images`), ground truth beside it; with `preview_dir`, also
+    a contact sheet and a video there (which need the camera)."""
+    if preview_dir is not None and not camera:
+        raise ValueError("a preview shows the camera: record with the camera to write one")
     started = time.perf_counter()
     world = make_world()
     robot = SimRobot(world)
     demonstrator = demonstrator_type(world, robot, seed=seed)
-    calibration = camera_calibration(world.model, world.data, 320, 240)
+    size = (320, 240) if camera else None
+    calibration = camera_calibration(world.model, world.data, *size) if size else None
     with DemonstrationWriter(out, demonstration_meta(scene, world, calibration), images=images) as writer:
-        recorder = Recorder(world, writer, seed=seed)
+        recorder = Recorder(world, writer, camera_size_px=size, seed=seed)
         t0 = world.t_s
         demonstrator.demonstrate(scene.goal_order)
         recorder.close()
@@ -362,8 +366,9 @@ def record_cable(
     seed: int = 0,
     preview_dir: str | Path | None = None,
     images: ImageStorage = "video",
+    camera: bool = True,
 ) -> RecordReport:
     """Record the paper's cable demonstration in `scene` into `out` (see `record_demonstration`)."""
     return record_demonstration(
-        scene, out, lambda: build_world(scene, seed), CableDemonstrator, seed, preview_dir, images
+        scene, out, lambda: build_world(scene, seed), CableDemonstrator, seed, preview_dir, images, camera
     )

@@ -182,8 +182,9 @@ def record_cap(
     seed: int = 0,
     preview_dir: str | Path | None = None,
     images: ImageStorage = "video",
+    camera: bool = True,
 ) -> RecordReport:
     """Record the cap demonstration in `scene` into `out` (see `record_demonstration`)."""
     return record_demonstration(
-        scene, out, lambda: build_world(scene, seed), CapDemonstrator, seed, preview_dir, images
+        scene, out, lambda: build_world(scene, seed), CapDemonstrator, seed, preview_dir, images, camera
     )

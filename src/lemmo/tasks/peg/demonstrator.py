@@ -80,6 +80,7 @@ def record_peg(
     seed: int = 0,
     preview_dir: str | Path | None = None,
     images: ImageStorage = "video",
+    camera: bool = True,
 ) -> RecordReport:
     """Record the peg demonstration in `scene` into `out` (see `record_demonstration`)."""
     return record_demonstration(
@@ -90,4 +91,5 @@ def record_peg(
         seed,
         preview_dir,
         images,
+        camera,
     )
