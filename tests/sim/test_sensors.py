@@ -53,3 +53,24 @@ def test_world_publishes_each_stream_at_its_rate(robot):
     assert counts["wrench/leader"] == pytest.approx(0.2 * world.rate_hz("wrench"), abs=1)
     assert counts["gripper/follower"] == pytest.approx(0.2 * world.rate_hz("state"), abs=1)
     assert all(s.t_s > t0 for s in seen)
+
+
+def test_a_robots_perception_hears_only_the_wrench_and_nothing_else_is_made_for_it(robot):
+    """A robot reads the F/T and nothing else: with no other listener the world makes no pose or gripper sample."""
+    world = robot.world
+    assert world.wrench_listeners == [robot._on_wrench] and world.listeners == []
+    heard: list[Sample] = []
+    world.wrench_listeners.append(heard.append)
+    world.run(0.02)
+    assert {s.stream for s in heard} == {"wrench/leader", "wrench/follower"}
+    assert len(heard) == 2 * 0.02 * world.rate_hz("wrench")
+
+
+def test_a_diverged_simulation_raises_instead_of_going_on_from_its_reset(robot, tmp_path, monkeypatch):
+    """MuJoCo resets diverged data (a bad velocity here); the world says so rather than carry on from the start."""
+    monkeypatch.chdir(tmp_path)  # MuJoCo logs its warning to MUJOCO_LOG.TXT in the working directory
+    world = robot.world
+    world.run(0.01)
+    world.data.qvel[:] = np.nan
+    with pytest.raises(FloatingPointError, match=r"simulation diverged at t = 0\.\d+ s"):
+        world.step()

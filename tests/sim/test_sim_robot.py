@@ -112,4 +112,4 @@ def test_a_snapshot_restored_into_another_robot_of_the_same_world_goes_on_bit_fo
     assert pull(other) == expected  # the same physics, the same F/T noise draws
     other.restore(snapshot)  # a snapshot can be restored again
     assert pull(other) == expected
-    assert other.world.listeners == [other._on_sample]  # the listeners stay the restoring robot's
+    assert other.world.wrench_listeners == [other._on_wrench]  # the listeners stay the restoring robot's

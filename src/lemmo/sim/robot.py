@@ -216,7 +216,8 @@ class ImpedanceHand:
         return Pose(data.site_xpos[self.ids.tcp_site].copy(), quat)
 
     def width_m(self, data: mujoco.MjData) -> float:
-        return float(data.qpos[self.ids.finger_qpos].sum())
+        left, right = self._finger_qpos
+        return float(data.qpos[left] + data.qpos[right])
 
     def apply(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
         """Write this step's wrist and finger forces into data.qfrc_applied (every physics step: kept lean)."""

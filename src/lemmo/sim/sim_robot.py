@@ -10,6 +10,7 @@ width and the TCP pose - never the simulator's ground truth.
 from __future__ import annotations
 
 import copy
+import math
 import threading
 from collections import deque
 from dataclasses import dataclass
@@ -35,7 +36,7 @@ FT_AVERAGE_SAMPLES = 10  # 20 ms at 500 Hz
 GRASP_SETTLE_S = 0.05  # the fingers have stopped when the width changed less than GRASP_SETTLE_M in this time
 GRASP_SETTLE_M = 0.0002
 WIDTH_TOLERANCE_M = 0.001  # position-controlled fingers have arrived this close to their width
-_STAND_INS = (object(), object(), object())  # in snapshots: the robot, its world's listeners and camera listeners
+_STAND_INS = (object(), object(), object(), object())  # in snapshots: the robot, its world's listener lists
 
 
 @dataclass
@@ -53,10 +54,11 @@ class SimRobot:
     def __init__(self, world: SimWorld):
         self.world = world
         self._wrench = {name: deque(maxlen=FT_AVERAGE_SAMPLES) for name in world.hands}
+        self._wrench_mean: dict[str, np.ndarray] = {}  # each window's mean, until its next sample
         self._motion: dict[str, _Motion] = {}
         self._current: str | None = None
         self._stop_requested = threading.Event()
-        world.listeners.append(self._on_sample)
+        world.wrench_listeners.append(self._on_wrench)
         while len(self._wrench[self.robots[0]]) < FT_AVERAGE_SAMPLES:
             world.step()
 
@@ -80,13 +82,14 @@ class SimRobot:
 
     def _live(self) -> tuple[Any, ...]:
         """What a snapshot refers to by a stand-in: this robot and its world's listener lists."""
-        return (self, self.world.listeners, self.world.camera_listeners)
+        return (self, self.world.listeners, self.world.wrench_listeners, self.world.camera_listeners)
 
     # ---------------------------------------------------------------------------------------------- perception
 
-    def _on_sample(self, sample: Sample) -> None:
-        if sample.stream.startswith("wrench/"):
-            self._wrench[sample.stream.split("/", 1)[1]].append(sample.fields["wrench"])
+    def _on_wrench(self, sample: Sample) -> None:
+        name = sample.stream.removeprefix("wrench/")
+        self._wrench[name].append(sample.fields["wrench"])
+        self._wrench_mean.pop(name, None)
 
     def _robot(self, robot: str | None) -> str:
         name = robot or self._current or self.robots[0]
@@ -98,7 +101,9 @@ class SimRobot:
         """The F/T (load on the tool, averaged over the last samples) rotated into the table frame: force N, torque N*m."""
         name = self._robot(robot)
         r = self.world.hands[name].tcp_rotation(self.world.data)  # the flange shares the hand's axes
-        w = np.mean(self._wrench[name], axis=0)
+        w = self._wrench_mean.get(name)
+        if w is None:  # once per sample: a condition, its probe and the force limit all read it
+            w = self._wrench_mean[name] = np.mean(self._wrench[name], axis=0)
         return r @ w[:3], r @ w[3:]
 
     def time_s(self) -> float:
@@ -199,17 +204,21 @@ class SimRobot:
         duration = max(np.linalg.norm(pose.position_m - start_pos) / speed_m_s, np.linalg.norm(rot_vec) / 0.5, 1e-3)
         dt = self.world.model.opt.timestep
         velocity = (pose.position_m - start_pos) / duration
+        data, translation_dofs = self.world.data, hand.ids.wrist_dofs[:3]
+        arrived = False  # the set-point has reached `pose`: it stays there while the hand settles
         while True:
             elapsed = self.world.t_s - t0
             s = min(elapsed / duration, 1.0)
-            hand.command.position_m = start_pos + s * (pose.position_m - start_pos)
-            hand.command.rotation = _rotate(rot_vec * s) @ start_rot
-            hand.command.velocity_m_s = velocity if s < 1.0 else np.zeros(3)
+            if not arrived:
+                hand.command.position_m = start_pos + s * (pose.position_m - start_pos)
+                hand.command.rotation = _rotate(rot_vec * s) @ start_rot
+                hand.command.velocity_m_s = velocity if s < 1.0 else np.zeros(3)
+                arrived = s >= 1.0
             self._step()
             if (lost := self._grasp_lost((robot,))) is not None:
                 return self._result(Outcome.GRASP_LOST, f"{lost}: the object slipped out of the hand", t0, robot)
-            error = np.linalg.norm(hand.tcp_position(self.world.data) - pose.position_m)
-            speed = np.linalg.norm(self.world.data.qvel[hand.ids.wrist_dofs[:3]])
+            error = _norm(hand.tcp_position(data) - pose.position_m)
+            speed = _norm(data.qvel[translation_dofs])
             if s >= 1.0 and speed < SETTLE_SPEED_M_S:
                 if error < POSITION_TOLERANCE_M or (
                     error < LOADED_TOLERANCE_M and elapsed - duration > LOADED_SETTLE_S
@@ -400,6 +409,12 @@ class SimRobot:
                 return self._stop(
                     [hand], Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, robot, angle_rad=angle
                 )
+
+
+def _norm(vector: np.ndarray) -> float:
+    """The Euclidean norm as `np.linalg.norm` computes it for a vector (the root of its dot with itself), without its
+    call overhead: the control loops take it every physics step."""
+    return math.sqrt(vector.dot(vector))
 
 
 def _rotate(rot_vec: np.ndarray) -> np.ndarray:

@@ -2,7 +2,8 @@
 
 A task module (e.g. `cable_world`) builds the MjSpec and the task's objects; `SimWorld` steps it. Every physics
 step applies each hand's impedance law; sensors are decimated to their own rates and each sample goes to the
-listeners (a recorder, a robot's perception) as a `Sample`. Only `sim/` sees this class.
+listeners (a recorder, a bridge) as a `Sample`, the wrench samples also to the wrench listeners (a robot's
+perception, which reads nothing else: without other listeners no other sample is made). Only `sim/` sees this class.
 """
 
 from __future__ import annotations
@@ -84,6 +85,7 @@ class SimWorld:
         self._camera_rate = Rate.of(rates.camera_hz, dt)
         self.step_count = 0
         self.listeners: list[Listener] = []
+        self.wrench_listeners: list[Listener] = []
         self.camera_listeners: list[Listener] = []
         self.tactile_enabled = False
         mujoco.mj_forward(model, self.data)
@@ -105,20 +107,25 @@ class SimWorld:
 
     def step(self) -> bool:
         """One physics step; returns True when a wrench sample was published this step."""
+        model, data = self.model, self.data
         for hand in self.hands.values():
-            hand.apply(self.model, self.data)
-        mujoco.mj_step(self.model, self.data)
-        if not np.isfinite(self.data.qacc).all():
-            raise FloatingPointError(f"simulation diverged at t = {self.t_s:.3f} s")
+            hand.apply(model, data)
+        t_before = data.time
+        mujoco.mj_step(model, data)
+        if data.time <= t_before:  # MuJoCo resets diverged data (a bad position, velocity or acceleration)
+            raise FloatingPointError(f"simulation diverged at t = {t_before:.3f} s (MuJoCo reset its data)")
         self.step_count += 1
         k = self.step_count
-        t = self.t_s
-        wrench_due = self._wrench_rate.due(k)
+        t = float(data.time)
+        wrench_due = k % self._wrench_rate.every == 0
+        if wrench_due and (self.listeners or self.wrench_listeners):
+            for name, sensor in self.wrench_sensors.items():
+                sample = Sample(f"wrench/{name}", t, {"wrench": sensor.read(data)})
+                for listener in self.wrench_listeners:
+                    listener(sample)
+                self._publish(sample)
         if not self.listeners:
             return wrench_due
-        if wrench_due:
-            for name, sensor in self.wrench_sensors.items():
-                self._publish(Sample(f"wrench/{name}", t, {"wrench": sensor.read(self.data)}))
         if self._state_rate.due(k):
             for name, hand in self.hands.items():
                 cmd = hand.command
