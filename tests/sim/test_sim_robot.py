@@ -113,3 +113,17 @@ def test_a_snapshot_restored_into_another_robot_of_the_same_world_goes_on_bit_fo
     other.restore(snapshot)  # a snapshot can be restored again
     assert pull(other) == expected
     assert other.world.wrench_listeners == [other._on_wrench]  # the listeners stay the restoring robot's
+
+
+def test_the_wrench_read_is_the_mean_of_the_last_samples_in_the_table_frame(robot):
+    """Several readers of one sample (a condition, its probe, the force limit) get the window's mean, taken once."""
+    world = robot.world
+    for _ in range(2):
+        while not world.step():
+            pass
+        window = np.array(robot._wrench["leader"])
+        rotation = world.hands["leader"].tcp_rotation(world.data)
+        force, torque = robot.wrench_table("leader")
+        assert np.array_equal(force, rotation @ window.mean(axis=0)[:3])
+        assert np.array_equal(torque, rotation @ window.mean(axis=0)[3:])
+        assert np.array_equal(robot.wrench_table("leader")[0], force)  # asked again before the next sample
