@@ -123,8 +123,8 @@ def test_a_recording_without_the_camera_holds_every_other_sample_bit_for_bit(peg
         if name == "meta":
             continue
         if name.endswith("/frames/packets"):
-            # The images' H.264 packets: once, in a loaded CI run, one stream's came out other bytes (its samples,
-            # loads and the learned plan the same); not reproduced since. The frames are counted here.
+            # The images' H.264 packets: once, in a loaded CI run, one stream's came out as other bytes (the streams
+            # compared before it the same); not reproduced since (docs/eval.md). The frames are counted here.
             assert len(value) == len(with_camera[name]), name
         else:
             assert value == with_camera[name], name
