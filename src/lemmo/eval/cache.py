@@ -91,10 +91,8 @@ def record_and_segment(
         return Recorded(demo, report, segmentation, cached=True)
     wall = stage_s if stage_s is not None else {}
     cpu = stage_cpu_s if stage_cpu_s is not None else {}
-    with timed("record", wall, cpu):
-        recorded = pipeline.record_demonstration(
-            task, demo, seed, camera
-        )  # the writer renames a finished file into place
+    with timed("record", wall, cpu):  # the writer renames a finished file into place
+        recorded = pipeline.record_demonstration(task, demo, seed, camera)
     report = {"simulated_s": round(recorded.duration_s, 3), "seated": dict(recorded.seated)}
     with timed("segment", wall, cpu):
         segmentation = pipeline.segment(demo)

@@ -22,6 +22,7 @@ CAMERA_NAME = "scene"
 CAMERA_POS_M = (1.25, 0.0, 0.75)  # beyond the table, looking back at the clips and the robots
 CAMERA_TARGET_M = (0.5, 0.0, 0.0)
 CAMERA_FOVY_DEG = 45.0
+CAMERA_SIZE_PX = (320, 240)  # width, height
 
 
 def add_scene_camera(spec: mujoco.MjSpec) -> None:
@@ -62,7 +63,7 @@ class Recorder:
         self,
         world: SimWorld,
         writer: DemonstrationWriter,
-        camera_size_px: tuple[int, int] | None = (320, 240),
+        camera_size_px: tuple[int, int] | None = CAMERA_SIZE_PX,
         seed: int = 0,
         pad: GelPadConfig = GelPadConfig(),
     ):

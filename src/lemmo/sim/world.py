@@ -117,7 +117,7 @@ class SimWorld:
         self.step_count += 1
         k = self.step_count
         t = float(data.time)
-        wrench_due = k % self._wrench_rate.every == 0
+        wrench_due = self._wrench_rate.due(k)
         if wrench_due and (self.listeners or self.wrench_listeners):
             for name, sensor in self.wrench_sensors.items():
                 sample = Sample(f"wrench/{name}", t, {"wrench": sensor.read(data)})

@@ -22,7 +22,7 @@ from lemmo.demonstration.video import ImageStorage
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.sim.preview import write_preview
-from lemmo.sim.recorder import Recorder, camera_calibration, demonstration_meta
+from lemmo.sim.recorder import CAMERA_SIZE_PX, Recorder, camera_calibration, demonstration_meta
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import REACH, SimRobot
 from lemmo.sim.world import SimWorld
@@ -338,7 +338,7 @@ def record_demonstration(
     world = make_world()
     robot = SimRobot(world)
     demonstrator = demonstrator_type(world, robot, seed=seed)
-    size = (320, 240) if camera else None
+    size = CAMERA_SIZE_PX if camera else None
     calibration = camera_calibration(world.model, world.data, *size) if size else None
     with DemonstrationWriter(out, demonstration_meta(scene, world, calibration), images=images) as writer:
         recorder = Recorder(world, writer, camera_size_px=size, seed=seed)
