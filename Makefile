@@ -1,4 +1,4 @@
-# Two commands on a fresh machine: `make demo` (the end-to-end job) and `make test` (ruff, then the suite).
+# Two commands on a fresh machine: `make demo` (the end-to-end job) and `make test` (ruff, the docs, then the suite).
 # Both create .venv if it is absent and install what they need into it.
 
 PYTHON ?= python3
@@ -8,7 +8,7 @@ PIP    := $(PY) -m pip
 export MUJOCO_GL ?= egl
 export PYOPENGL_PLATFORM ?= egl
 
-.PHONY: demo test test-all lint format bench install clean
+.PHONY: demo test test-all lint docs format bench install clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -42,7 +42,11 @@ format: $(VENV)/.installed-all
 	$(VENV)/bin/ruff format src tests bench scripts
 	$(VENV)/bin/ruff check --fix src tests bench scripts
 
-test: lint
+# the guides and the API reference (mkdocs.yml), every link and docstring reference checked (--strict)
+docs: $(VENV)/.installed-all
+	$(VENV)/bin/mkdocs build --strict --site-dir site
+
+test: lint docs
 	$(PY) -m pytest
 
 test-all: $(VENV)/.installed-all
@@ -52,4 +56,4 @@ bench: $(VENV)/.installed-all
 	@for b in bench/bench_*.py; do echo "== $$b"; $(PY) $$b || exit 1; done
 
 clean:
-	rm -rf $(VENV) .pytest_cache build dist src/*.egg-info
+	rm -rf $(VENV) .pytest_cache build dist site src/*.egg-info

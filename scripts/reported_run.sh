@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # The reported run (docs/eval.md, "The frozen protocol"): both tasks, 20 trials, every group, on the reporting
-# seed, made once after the last change to anything the results depend on; then the README's results section.
+# seed, made once after the last change to anything the results depend on; then its section of docs/results.md.
 #
 #     scripts/reported_run.sh            # writes docs/results/seed7001/{cable,cap}.json, tables, charts, section.md
-#     RUN=seed7001-r2 scripts/reported_run.sh   # a later reported run, beside the first: docs/results/seed7001-r2/
+#     RUN=seed7001-r6 scripts/reported_run.sh   # a later reported run, beside the others: docs/results/seed7001-r6/
 #
 # Never overwrites a task's results: a run made after a parameter changed goes beside the first (RUN names its
 # folder), so both numbers are kept. A run that was cut off goes on with the tasks that have no results file yet (each file names its own commit).
@@ -35,4 +35,4 @@ for task in cable cap; do
     --json "$OUT/$task.json" --report "$OUT/report_$task"
 done
 "$PYTHON" scripts/results_tables.py "$OUT/cable.json" "$OUT/cap.json" --out "$OUT/section.md" --charts "$OUT"
-echo "reported run: $OUT (README section: $OUT/section.md)"
+echo "reported run: $OUT (the section of docs/results.md: $OUT/section.md)"

@@ -1,4 +1,4 @@
-"""The README's results section from `lemmo eval` results files: our Tables I and II beside the paper's, and where
+"""The results section of docs/results.md from `lemmo eval` results files: our Tables I and II beside the paper's, and where
 they differ (the paper's value outside our 95 % interval) with the most common cause in our trials.
 
 A results file measured with other tunable parameters than the code's (its `fingerprint` differs from

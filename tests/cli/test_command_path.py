@@ -23,7 +23,7 @@ def _invoke(*args: str) -> str:
 
 
 def _command_path(tmp, task: str, record_seed: int, scene_args: tuple[str, ...]):
-    """The README's table, command by command; each stage reads only the previous stage's file."""
+    """The README's five steps, command by command; each stage reads only the previous stage's file."""
     _invoke("record", "--task", task, "--seed", str(record_seed), "--out", str(tmp / "demo.h5"))
     _invoke("analyze", str(tmp / "demo.h5"), "--out", str(tmp / "demo_plan.json"))
     _invoke("scene", "random", "--task", task, *scene_args, "--out", str(tmp / "scene.yaml"))
