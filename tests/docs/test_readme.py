@@ -7,16 +7,10 @@ import json
 import re
 from pathlib import Path
 
+from lemmo.eval.report import GROUP_NAMES as GROUP_ROWS
+
 ROOT = Path(__file__).parents[2]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
-GROUP_ROWS = {
-    "ours": "Ours (stateful)",
-    "ours_plain": "Ours (paper: plain thresholds)",
-    "A": "Group A",
-    "B": "Group B",
-    "C": "Group C",
-    "D": "Group D",
-}
 
 
 def _results_files() -> dict[str, dict]:
