@@ -14,30 +14,12 @@ import numpy as np
 from lemmo.demonstration import CameraCalibration, DemonstrationMeta, DemonstrationWriter
 from lemmo.demonstration.ground_truth import PadLoadTrack
 from lemmo.scene.model import Scene
+from lemmo.sim.entities import CAMERA_NAME
 from lemmo.sim.robot import FINGERS
 from lemmo.sim.tactile import GelPadConfig, TactileImageSynth
 from lemmo.sim.world import Sample, SimWorld
 
-CAMERA_NAME = "scene"
-CAMERA_POS_M = (1.25, 0.0, 0.75)  # beyond the table, looking back at the clips and the robots
-CAMERA_TARGET_M = (0.5, 0.0, 0.0)
-CAMERA_FOVY_DEG = 45.0
 CAMERA_SIZE_PX = (320, 240)  # width, height
-
-
-def add_scene_camera(spec: mujoco.MjSpec) -> None:
-    """The third-person camera (a RealSense in front of the table), looking at the workspace."""
-    pos = np.array(CAMERA_POS_M)
-    forward = np.array(CAMERA_TARGET_M) - pos
-    forward /= np.linalg.norm(forward)
-    right = np.cross(forward, [0.0, 0.0, 1.0])
-    right /= np.linalg.norm(right)
-    up = np.cross(right, forward)
-    # MuJoCo cameras look along -z with y up.
-    mat = np.column_stack([right, up, -forward])
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, mat.reshape(-1))
-    spec.worldbody.add_camera(name=CAMERA_NAME, pos=pos.tolist(), quat=quat.tolist(), fovy=CAMERA_FOVY_DEG)
 
 
 def camera_calibration(model: mujoco.MjModel, data: mujoco.MjData, width_px: int, height_px: int) -> CameraCalibration:

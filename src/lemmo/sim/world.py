@@ -1,6 +1,6 @@
 """The physics loop shared by every simulated task: model, hands, sensors at their rates, listeners for samples.
 
-A task module (e.g. `cable_world`) builds the MjSpec and the task's objects; `SimWorld` steps it. Every physics
+A task's world is composed from entities (`lemmo.sim.builder`): the MjSpec and the task's objects; `SimWorld` steps it. Every physics
 step applies each hand's impedance law; sensors are decimated to their own rates and each sample goes to the
 listeners (a recorder, a bridge) as a `Sample`, the wrench samples also to the wrench listeners (a robot's
 perception, which reads nothing else: without other listeners no other sample is made). Only `sim/` sees this class.
@@ -14,31 +14,9 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from lemmo.sim.robot import CONTACT_BIT_CABLE, CONTACT_BIT_RIGID, FINGERS, ImpedanceHand
+from lemmo.sim.robot import FINGERS, ImpedanceHand
 from lemmo.sim.sensors import Rate, WrenchSensor, pad_load
 from lemmo.sim.tactile import PadLoad
-
-DT_S = 0.001
-
-
-def new_mjspec(model_name: str, table_friction: float = 0.5) -> mujoco.MjSpec:
-    """An MjSpec with the physics options every task world uses (1 ms, implicitfast, elliptic cones), a light
-    and the table (top at z = 0, the table frame). The light casts no shadow: a shadow map made a 320 x 240 camera
-    frame cost 83 ms instead of 18 ms in Mesa's software renderer, most of a recording's time."""
-    mj = mujoco.MjSpec()
-    mj.modelname = model_name
-    mj.option.timestep = DT_S
-    mj.option.integrator = mujoco.mjtIntegrator.mjINT_IMPLICITFAST
-    mj.option.cone = mujoco.mjtCone.mjCONE_ELLIPTIC
-    mj.option.impratio = 1.0
-    mj.visual.global_.offwidth = 640
-    mj.visual.global_.offheight = 480
-    mj.worldbody.add_light(pos=[0.5, 0.0, 1.5], dir=[0, 0, -1], diffuse=[0.8, 0.8, 0.8], castshadow=False)
-    mj.worldbody.add_geom(
-        name="table", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.6, 0.8, 0.02], pos=[0.45, 0.0, -0.02], rgba=[0.78, 0.74, 0.68, 1],
-        friction=[table_friction, 0.005, 0.0001], contype=CONTACT_BIT_RIGID, conaffinity=CONTACT_BIT_RIGID | CONTACT_BIT_CABLE,
-    )  # fmt: skip
-    return mj
 
 
 @dataclass(frozen=True)

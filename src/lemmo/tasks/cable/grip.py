@@ -1,6 +1,6 @@
 """A grasp holds the cable between the pads with an equality constraint, as many manipulation simulators model grasps.
 
-The cable world constrains both hands' grips (`cable_world.WELDED`).
+The cable world constrains both hands' grips (`lemmo.tasks.cable.world.WELDED`).
 
 Friction alone lets the coarse, light cable links roll and ride up out of the pads when the hand moves the cable
 against the table or a clip just seated. So, once a hand closes on the cable (both pads touch the same link and
@@ -17,7 +17,7 @@ link, switched on with `eq_active`):
 
 Opening the hand frees the cable. Contacts still press on the pads, so the tactile signals stay; the wrist F/T still
 measures the cable's tension, carried through the constraint. What it carries is load the pads would carry by
-friction: `force_on_hand` gives it, and the cable world reports it on the pads (`CableWorld.pad_loads`).
+friction: `force_on_hand` gives it, and the cable world reports it on the pads (`lemmo.tasks.cable.world.Cable.pad_loads`).
 """
 
 from __future__ import annotations

@@ -11,6 +11,7 @@ along to lay it over the first clip (`grasp_arcs_m`); for each later clip it tak
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 import mujoco
@@ -19,21 +20,21 @@ import numpy as np
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.scene.physics import draw_physics
-from lemmo.sim.recorder import add_scene_camera
-from lemmo.sim.robot import FINGERS, HandSpec, ImpedanceHand, add_hand, downward_grasp_rotation, mat_to_quat
-from lemmo.sim.sensors import WrenchNoise, WrenchSensor, pad_load
+from lemmo.sim.builder import ComposedWorld, WorldBuilder
+from lemmo.sim.entities import FingerStart, Hand, Prop
+from lemmo.sim.robot import FINGERS, HandSpec, ImpedanceHand, downward_grasp_rotation, mat_to_quat
+from lemmo.sim.sensors import WrenchNoise, pad_load, wrench_noise_from_physics
 from lemmo.sim.sim_robot import REACH
 from lemmo.sim.tactile import PadLoad
-from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
+from lemmo.sim.world import SensorRates
 from lemmo.tasks.cable.body import CableIds, CableSpec, add_cable
 from lemmo.tasks.cable.clips import ClipIds, ClipSpec, add_clip
 from lemmo.tasks.cable.grip import GripWelds, add_grip_welds
 from lemmo.tasks.cable.scene import FIXTURE_BEFORE_FIRST_CLIP_M
 
 ROBOTS = ("leader", "follower")
-WELDED = (
-    ROBOTS  # a firm grip is welded (`lemmo.tasks.cable.grip`); the pads report the weld's load (`CableWorld.pad_loads`)
-)
+# A firm grip is welded (`lemmo.tasks.cable.grip`); the pads report the weld's load (`Cable.pad_loads`).
+WELDED = ROBOTS
 LAY_DIRECTION = (-0.5, 1.0)  # the cable first lies from the fixture diagonally in front of the clip row
 SETTLE_S = 0.6
 GRIP_OFFSET_M = 0.03  # at a clip, each hand holds the cable this far from the clip's centre, along the slot
@@ -43,6 +44,9 @@ FOLLOWER_WAIT_HEIGHT_M = 0.20  # ... this high: clear of the leader's hand and o
 LEADER_HOME_M = (0.40, 0.30, 0.15)
 LEADER_SLACK_M = 0.03  # the leader's hold leaves this much cable beyond the straight line over the clip
 GRASP_FORCE_N = 40.0  # per pad: holds the stretch tension at the lowest cable friction
+GRASP_SQUEEZE_M = 0.0001  # a holding hand's fingers start this far inside the cable's radius: pressed on it
+# Each wrist F/T's bias factors are cos(1.7 axis + phase) (`wrench_noise_from_physics`): the two sensors differ.
+WRENCH_BIAS_PHASE_RAD = {"leader": 0.0, "follower": 2.3}
 
 
 @dataclass(frozen=True)
@@ -90,15 +94,7 @@ def world_spec(scene: Scene) -> CableWorldSpec:
         length_m=cable_obj.length_m, diameter_m=diameter, bend_stiffness_nm_per_rad=p["cable_bend_stiffness"],
         friction=p["cable_friction"], anchor_m=anchor, direction=tuple(lay),
     )  # fmt: skip
-    noise = {
-        robot: WrenchNoise(
-            force_bias_n=tuple(p["wrench_force_bias_n"] * _axis_signs(robot, i) for i in range(3)),
-            torque_bias_nm=tuple(p["wrench_torque_bias_nm"] * _axis_signs(robot, i + 3) for i in range(3)),
-            force_std_n=p["wrench_force_noise_n"],
-            torque_std_nm=p["wrench_torque_noise_nm"],
-        )  # fmt: skip
-        for robot in ROBOTS
-    }
+    noise = {robot: wrench_noise_from_physics(p, WRENCH_BIAS_PHASE_RAD[robot]) for robot in ROBOTS}
     slot = np.array([-math.sin(first.yaw_rad), math.cos(first.yaw_rad)])
     wait = np.clip(
         anchor_xy - FOLLOWER_WAIT_BEHIND_M * slot, [REACH.x_m[0], REACH.y_m[0]], [REACH.x_m[1], REACH.y_m[1]]
@@ -126,60 +122,70 @@ def over_clip(
     return replace(spec, cable=cable, grasp_arcs_m=arcs)
 
 
-def _axis_signs(robot: str, axis: int) -> float:
-    """A fixed per-robot, per-axis factor in [-1, 1] so the two sensors' biases differ (the range bounds the size)."""
-    return math.cos(1.7 * axis + (0.0 if robot == "leader" else 2.3))
+class Cable(Prop):
+    """The cable on its fixture, and the hands' grips on it (`lemmo.tasks.cable.grip`): the grip constraints are
+    switched every step, and while one holds, its force is felt on the pads."""
 
+    name = "cable"
 
-class CableWorld(SimWorld):
-    """The cable task's SimWorld, with the cable's and the clips' state for the ground truth."""
-
-    def __init__(
-        self, spec: CableWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()
-    ):
-        mj = build_mjspec(spec, hand)
-        model = mj.compile()
-        hands = {name: ImpedanceHand(model, name, hand) for name in ROBOTS}
-        rng = np.random.default_rng(seed)
-        sensors = {
-            name: WrenchSensor(h.ids.force_sensor_adr, h.ids.torque_sensor_adr, spec.wrench_noise[name], rng)
-            for name, h in hands.items()
-        }
-        super().__init__(model, hands, sensors, rates)
+    def __init__(self, spec: CableSpec, welded: tuple[str, ...]):
         self.spec = spec
-        self.cable = CableIds(model, spec.cable)
-        self.clips = {c.name: ClipIds(model, c) for c in spec.clips}
-        self.grip = GripWelds(model, {r: hands[r] for r in WELDED}, spec.cable.n_links)
-        self._grasp_initial()
+        self.welded = welded
+        self.ids: CableIds | None = None
+        self.grip: GripWelds | None = None
 
-    def step(self) -> bool:
-        """One physics step, a firm grasp welding the cable link between the pads (`lemmo.tasks.cable.grip`)."""
-        self.grip.update(self.model, self.data)
-        return super().step()
+    def add_to(self, mj: mujoco.MjSpec) -> None:
+        add_cable(mj, self.spec)
 
-    def pad_loads(self, hand: ImpedanceHand) -> dict[str, PadLoad]:
+    def couple(self, mj: mujoco.MjSpec, hands: tuple[str, ...]) -> None:
+        """Per welded hand and cable link, the (inactive) grip constraints."""
+        add_grip_welds(mj, self.welded, self.spec.n_links)
+
+    def bind(self, model: mujoco.MjModel, hands: Mapping[str, ImpedanceHand]) -> None:
+        self.ids = CableIds(model, self.spec)
+        self.grip = GripWelds(model, {r: hands[r] for r in self.welded}, self.spec.n_links)
+
+    def before_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """A firm grasp welds the cable link between the pads (`lemmo.tasks.cable.grip`)."""
+        self.grip.update(model, data)
+
+    def pad_loads(
+        self, model: mujoco.MjModel, data: mujoco.MjData, hand: ImpedanceHand, loads: dict[str, PadLoad]
+    ) -> dict[str, PadLoad]:
         """The pads' loads from their contacts, plus, while the grip is welded, the weld's force on the hand split
         evenly between the two pads: the load friction would carry, so the tactile images show what the hand feels."""
-        name = next(n for n, h in self.hands.items() if h is hand)
-        held = self.grip.force_on_hand(self.data, name) if name in self.grip.hands else None
-        share = None if held is None else held / len(FINGERS)
-        return {
-            f: pad_load(self.model, self.data, hand.ids.pad_geoms[f], hand.ids.pad_sites[f], share) for f in FINGERS
-        }
+        held = self.grip.force_on_hand(data, hand.name) if hand.name in self.grip.hands else None
+        if held is None:
+            return loads
+        share = held / len(FINGERS)
+        return {f: pad_load(model, data, hand.ids.pad_geoms[f], hand.ids.pad_sites[f], share) for f in FINGERS}
 
-    def _grasp_initial(self) -> None:
-        """Start with the holding hands' fingers closed on the cable, then let the cable settle."""
-        for robot in self.spec.grasp_arcs_m:
-            hand = self.hands[robot]
-            self.data.qpos[hand.ids.finger_qpos] = self.spec.cable.radius_m - 0.0001
-            hand.command.grasp_force_n = GRASP_FORCE_N
-        mujoco.mj_forward(self.model, self.data)
-        self.run(SETTLE_S)
+    def seated(self, data: mujoco.MjData) -> dict[str, bool]:
+        """No goal names the cable (its clips are the goals)."""
+        return {}
 
-    def seated(self) -> dict[str, bool]:
+
+class Clips(Prop):
+    """The snap-fit clips, and whether the cable is seated in each."""
+
+    name = "clips"
+
+    def __init__(self, clips: tuple[ClipSpec, ...], cable: Cable):
+        self.specs = clips
+        self.cable = cable
+        self.ids: dict[str, ClipIds] = {}
+
+    def add_to(self, mj: mujoco.MjSpec) -> None:
+        for clip in self.specs:
+            add_clip(mj, clip)
+
+    def bind(self, model: mujoco.MjModel, hands: Mapping[str, ImpedanceHand]) -> None:
+        self.ids = {c.name: ClipIds(model, c) for c in self.specs}
+
+    def seated(self, data: mujoco.MjData) -> dict[str, bool]:
         """Per clip: is the cable seated in it now?"""
-        pts = self.cable.points(self.data)
-        return {name: ids.seated(self.data, pts) for name, ids in self.clips.items()}
+        pts = self.cable.ids.points(data)
+        return {name: ids.seated(data, pts) for name, ids in self.ids.items()}
 
 
 def hold_pose(spec: CableWorldSpec, arc_m: float) -> Pose:
@@ -190,22 +196,38 @@ def hold_pose(spec: CableWorldSpec, arc_m: float) -> Pose:
     return Pose(pos, mat_to_quat(downward_grasp_rotation(yaw)))
 
 
-def build_mjspec(spec: CableWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.MjSpec:
-    """The MjSpec of the cable world: options, table, light, cable, clips, hands."""
-    mj = new_mjspec("lemmo_cable")
-    add_scene_camera(mj)
-    add_cable(mj, spec.cable)
-    for clip in spec.clips:
-        add_clip(mj, clip)
+def world_builder(spec: CableWorldSpec, cable: Cable, clips: Clips, hand: HandSpec = HandSpec()) -> WorldBuilder:
+    """The cable world's entities: the two robots (a holding hand starts closed on the cable at its arc, squeezing),
+    the cable, the clips."""
+    builder = WorldBuilder("lemmo_cable")
     homes = {
         "leader": Pose(np.array(LEADER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0))),
         "follower": Pose(np.array(spec.follower_home_m), mat_to_quat(downward_grasp_rotation(0.0))),
     }
     for robot in ROBOTS:
         arc = spec.grasp_arcs_m.get(robot)
-        add_hand(mj, robot, hold_pose(spec, arc) if arc is not None else homes[robot], hand)
-    add_grip_welds(mj, WELDED, spec.cable.n_links)
-    return mj
+        if arc is None:
+            builder.add_hand(Hand(robot, homes[robot], hand, spec.wrench_noise[robot]))
+            continue
+        start = FingerStart.squeezing(spec.cable.radius_m - GRASP_SQUEEZE_M, GRASP_FORCE_N)
+        builder.add_hand(Hand(robot, hold_pose(spec, arc), hand, spec.wrench_noise[robot], start))
+    return builder.add_prop(cable).add_prop(clips)
+
+
+class CableWorld(ComposedWorld):
+    """The cable task's world: two robots, the `Cable` and the `Clips`; the cable's and the clips' ids (`cable`,
+    `clips`) and the grips (`grip`) for the demonstrator and the ground truth."""
+
+    def __init__(
+        self, spec: CableWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()
+    ):
+        self.spec = spec
+        cable = Cable(spec.cable, WELDED)
+        clips = Clips(spec.clips, cable)
+        super().__init__(world_builder(spec, cable, clips, hand), rates, seed, SETTLE_S)
+        self.cable = cable.ids
+        self.clips = clips.ids
+        self.grip = cable.grip
 
 
 def build_world(scene: Scene, seed: int = 0) -> CableWorld:

@@ -7,7 +7,7 @@ one, and only once the inner cap is seated; set over a loose inner cap it sits o
 drawn per scene from `lemmo.scene.physics`.
 
 Pads and twist: a cap held by its sides resists a twist of the hand with a couple of tangential forces on the two
-pads (along each pad's u axis, the same sense in both pad frames). `CapWorld.pad_loads` reports that couple as
+pads (along each pad's u axis, the same sense in both pad frames). `Caps.pad_loads` reports that couple as
 torsion of the pad's contact patch (force x the cap's radius) instead of shear, so tightening shows the twisted
 marker flow a GelSight shows on a turned cap; the part of the shear that differs between the pads (a linear load)
 stays shear.
@@ -16,6 +16,7 @@ stays shear.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 import mujoco
@@ -24,19 +25,12 @@ import numpy as np
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.scene.physics import draw_physics
-from lemmo.sim.recorder import add_scene_camera
-from lemmo.sim.robot import (
-    CONTACT_BIT_RIGID,
-    FINGERS,
-    HandSpec,
-    ImpedanceHand,
-    add_hand,
-    downward_grasp_rotation,
-    mat_to_quat,
-)
-from lemmo.sim.sensors import WrenchNoise, WrenchSensor, wrench_noise_from_physics
+from lemmo.sim.builder import ComposedWorld, WorldBuilder
+from lemmo.sim.entities import FingerStart, Hand, Prop
+from lemmo.sim.robot import CONTACT_BIT_RIGID, FINGERS, HandSpec, ImpedanceHand, downward_grasp_rotation, mat_to_quat
+from lemmo.sim.sensors import WrenchNoise, wrench_noise_from_physics
 from lemmo.sim.tactile import PadLoad
-from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
+from lemmo.sim.world import SensorRates
 from lemmo.tasks.cap.threads import CapSpec, ThreadedCap, ThreadSpec, add_cap
 
 ROBOT = "robot"
@@ -45,6 +39,11 @@ BOTTLE_RADIUS_M = 0.032
 SHOULDER_Z_M = 0.085  # top of the bottle's body
 NECK_RADIUS_M = 0.0125
 NECK_TOP_Z_M = 0.103
+BOTTLE_PARTS_M = (  # (name, radius, bottom, top): the body, then the neck the caps thread onto
+    ("bottle", BOTTLE_RADIUS_M, 0.0, SHOULDER_Z_M),
+    ("bottle_neck", NECK_RADIUS_M, SHOULDER_Z_M, NECK_TOP_Z_M),
+)
+BOTTLE_RGBA = [0.55, 0.8, 0.6, 0.9]
 # (radius, height, base height once seated) per role: the outer cap covers the seated inner cap.
 CAP_GEOMETRY_M = {"inner": (0.015, 0.018, 0.087), "outer": (0.019, 0.024, 0.086)}
 SETTLE_S = 0.2
@@ -85,111 +84,101 @@ def world_spec(scene: Scene) -> CapWorldSpec:
     return CapWorldSpec((bottle.position[0], bottle.position[1]), tuple(caps), thread, wrench_noise_from_physics(p), p)
 
 
-def build_mjspec(spec: CapWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.MjSpec:
-    """The MjSpec of the cap world: options, table, camera, bottle, caps, the robot."""
-    mj = new_mjspec("lemmo_cap")
-    add_scene_camera(mj)
-    bx, by = spec.bottle_xy_m
-    bottle = mj.worldbody.add_body(name="bottle", pos=[bx, by, 0.0])
-    # Static; the hand can touch it, the caps cannot (their threads are the constraints in threads.py).
-    for name, radius, z0, z1 in (
-        ("bottle", BOTTLE_RADIUS_M, 0.0, SHOULDER_Z_M),
-        ("bottle_neck", NECK_RADIUS_M, SHOULDER_Z_M, NECK_TOP_Z_M),
-    ):
-        bottle.add_geom(
-            name=name, type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[radius, (z1 - z0) / 2, 0], pos=[0, 0, (z0 + z1) / 2],
-            rgba=[0.55, 0.8, 0.6, 0.9], contype=CONTACT_BIT_RIGID, conaffinity=0,
-        )  # fmt: skip
-    for cap in spec.caps:
-        add_cap(mj, cap)
-    add_hand(mj, ROBOT, Pose(np.array(HOME_M), mat_to_quat(downward_grasp_rotation(0.0))), hand)
-    return mj
+class Bottle(Prop):
+    """The bottle: a static body and its neck, which the hand can touch and the caps cannot (their threads are the
+    constraints in threads.py)."""
+
+    name = "bottle"
+
+    def __init__(self, xy_m: tuple[float, float]):
+        self.xy_m = xy_m
+
+    def add_to(self, mj: mujoco.MjSpec) -> None:
+        bottle = mj.worldbody.add_body(name="bottle", pos=[self.xy_m[0], self.xy_m[1], 0.0])
+        for name, radius, z0, z1 in BOTTLE_PARTS_M:
+            bottle.add_geom(
+                name=name,
+                type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+                size=[radius, (z1 - z0) / 2, 0],
+                pos=[0, 0, (z0 + z1) / 2],
+                rgba=BOTTLE_RGBA,
+                contype=CONTACT_BIT_RIGID,
+                conaffinity=0,
+            )
+
+    def seated(self, data: mujoco.MjData) -> dict[str, bool]:
+        """No goal names the bottle."""
+        return {}
 
 
-class CapWorld(SimWorld):
-    """The cap task's SimWorld: threads stepped with the physics, caps' state for the ground truth."""
+class Caps(Prop):
+    """The caps on the table and their threads on the bottle (`threads.py`): stepped with the physics, felt as a
+    twisting couple on the pads that hold one, and read for the ground truth."""
 
-    def __init__(
-        self, spec: CapWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()
-    ):
-        model = build_mjspec(spec, hand).compile()
-        hands = {ROBOT: ImpedanceHand(model, ROBOT, hand)}
-        sensor = WrenchSensor(
-            hands[ROBOT].ids.force_sensor_adr,
-            hands[ROBOT].ids.torque_sensor_adr,
-            spec.wrench_noise,
-            np.random.default_rng(seed),
-        )
-        super().__init__(model, hands, {ROBOT: sensor}, rates)
+    name = "caps"
+
+    def __init__(self, spec: CapWorldSpec):
         self.spec = spec
-        self.caps = {c.name: ThreadedCap(model, c, spec.thread, spec.bottle_xy_m) for c in spec.caps}
-        self._cap_by_geom = {cap.geom: cap for cap in self.caps.values()}
-        robot = self.hands[ROBOT]  # waits at home with the hand open
-        self.data.qpos[robot.ids.finger_qpos] = hand.max_width_m / 2
-        robot.command.width_m = hand.max_width_m
-        mujoco.mj_forward(self.model, self.data)
-        self.run(SETTLE_S)
+        self.caps: dict[str, ThreadedCap] = {}
+        self._cap_by_geom: dict[int, ThreadedCap] = {}
 
-    def _host_ready(self, cap: ThreadedCap) -> bool:
+    def add_to(self, mj: mujoco.MjSpec) -> None:
+        for cap in self.spec.caps:
+            add_cap(mj, cap)
+
+    def bind(self, model: mujoco.MjModel, hands: Mapping[str, ImpedanceHand]) -> None:
+        self.caps = {c.name: ThreadedCap(model, c, self.spec.thread, self.spec.bottle_xy_m) for c in self.spec.caps}
+        self._cap_by_geom = {cap.geom: cap for cap in self.caps.values()}
+
+    def _host_ready(self, data: mujoco.MjData, cap: ThreadedCap) -> bool:
         """The neck takes an inner cap; an outer cap threads over a seated inner cap."""
         if cap.cap.role == "inner":
             return True
-        return any(c.cap.role == "inner" and c.seated(self.data) for c in self.caps.values())
+        return any(c.cap.role == "inner" and c.seated(data) for c in self.caps.values())
 
-    def _loose_host(self, cap: ThreadedCap) -> ThreadedCap | None:
+    def _loose_host(self, data: mujoco.MjData, cap: ThreadedCap) -> ThreadedCap | None:
         """The inner cap an outer cap would sit on without threading: on the neck's thread, not seated."""
         if cap.cap.role != "outer":
             return None
-        return next(
-            (c for c in self.caps.values() if c.cap.role == "inner" and c.engaged and not c.seated(self.data)), None
-        )
+        return next((c for c in self.caps.values() if c.cap.role == "inner" and c.engaged and not c.seated(data)), None)
 
-    def step(self) -> bool:
+    def before_step(self, model: mujoco.MjModel, data: mujoco.MjData) -> None:
+        """Engage or rest each cap on its host, then apply its thread's resistance."""
         for cap in self.caps.values():
-            ready = self._host_ready(cap)
+            ready = self._host_ready(data, cap)
             if (
-                not cap.try_engage(self.model, self.data, ready)
+                not cap.try_engage(model, data, ready)
                 and not ready
-                and (host := self._loose_host(cap)) is not None
+                and (host := self._loose_host(data, cap)) is not None
             ):
-                cap.try_rest(self.model, self.data, host)
-            cap.apply(self.model, self.data)
-        return super().step()
+                cap.try_rest(model, data, host)
+            cap.apply(model, data)
 
-    def seated(self) -> dict[str, bool]:
+    def seated(self, data: mujoco.MjData) -> dict[str, bool]:
         """Per cap: turned down onto its seat?"""
-        return {name: cap.seated(self.data) for name, cap in self.caps.items()}
+        return {name: cap.seated(data) for name, cap in self.caps.items()}
 
-    def cap_states(self) -> dict[str, dict]:
+    def states(self, model: mujoco.MjModel, data: mujoco.MjData) -> dict[str, dict]:
         """Per cap: engaged on its thread, resting on a loose inner cap, seated, turn left to the seat (rad) and the
         torque to turn it on (N*m)."""
-        return {
-            name: {
-                "engaged": cap.engaged, "resting": cap.resting, "seated": cap.seated(self.data),
-                "to_seat_rad": round(cap.to_seat_rad(self.data), 4) if cap.engaged else None,
-                "final_torque_nm": round(cap.torque_to_turn_nm(self.model, self.data), 4),
-            }
-            for name, cap in self.caps.items()
-        }  # fmt: skip
+        return {name: _cap_state(model, data, cap) for name, cap in self.caps.items()}
 
-    def pad_loads(self, hand: ImpedanceHand) -> dict[str, PadLoad]:
+    def pad_loads(
+        self, model: mujoco.MjModel, data: mujoco.MjData, hand: ImpedanceHand, loads: dict[str, PadLoad]
+    ) -> dict[str, PadLoad]:
         """The pads' loads, with a held cap's twisting couple reported as torsion of each pad's contact patch."""
-        loads = super().pad_loads(hand)
-        cap = self._held_cap(hand)
+        cap = self._held_cap(data, hand)
         if cap is None:
             return loads
         couple_n = 0.5 * sum(loads[f].shear_force_n[0] for f in FINGERS)  # u-shear common to both pad frames
-        return {
-            f: replace(load, shear_force_n=(load.shear_force_n[0] - couple_n, load.shear_force_n[1]), torsion_nm=load.torsion_nm + couple_n * cap.cap.radius_m)
-            for f, load in loads.items()
-        }  # fmt: skip
+        return {f: _as_torsion(load, couple_n, cap.cap.radius_m) for f, load in loads.items()}
 
-    def _held_cap(self, hand: ImpedanceHand) -> ThreadedCap | None:
+    def _held_cap(self, data: mujoco.MjData, hand: ImpedanceHand) -> ThreadedCap | None:
         """The cap both pads of `hand` touch, if any."""
         touching: dict[int, set[str]] = {}
         pads = {g: f for f, g in hand.ids.pad_geoms.items()}
-        for i in range(self.data.ncon):
-            con = self.data.contact[i]
+        for i in range(data.ncon):
+            con = data.contact[i]
             for pad, other in ((con.geom1, con.geom2), (con.geom2, con.geom1)):
                 if pad in pads and other in self._cap_by_geom:
                     touching.setdefault(other, set()).add(pads[pad])
@@ -197,6 +186,46 @@ class CapWorld(SimWorld):
             if len(fingers) == len(FINGERS):
                 return self._cap_by_geom[geom]
         return None
+
+
+def _cap_state(model: mujoco.MjModel, data: mujoco.MjData, cap: ThreadedCap) -> dict:
+    return {
+        "engaged": cap.engaged,
+        "resting": cap.resting,
+        "seated": cap.seated(data),
+        "to_seat_rad": round(cap.to_seat_rad(data), 4) if cap.engaged else None,
+        "final_torque_nm": round(cap.torque_to_turn_nm(model, data), 4),
+    }
+
+
+def _as_torsion(load: PadLoad, couple_n: float, radius_m: float) -> PadLoad:
+    """`load` with the couple's u-shear taken off and reported as torsion about the cap's axis, at `radius_m`."""
+    shear = (load.shear_force_n[0] - couple_n, load.shear_force_n[1])
+    return replace(load, shear_force_n=shear, torsion_nm=load.torsion_nm + couple_n * radius_m)
+
+
+def world_builder(spec: CapWorldSpec, bottle: Bottle, caps: Caps, hand: HandSpec = HandSpec()) -> WorldBuilder:
+    """The cap world's entities: the robot waiting open at home, the bottle, the caps."""
+    home = Pose(np.array(HOME_M), mat_to_quat(downward_grasp_rotation(0.0)))
+    robot = Hand(ROBOT, home, hand, spec.wrench_noise, FingerStart.open(hand))
+    return WorldBuilder("lemmo_cap").add_hand(robot).add_prop(bottle).add_prop(caps)
+
+
+class CapWorld(ComposedWorld):
+    """The cap task's world: one robot, the `Bottle` and the `Caps`, whose readers give the caps' state."""
+
+    def __init__(
+        self, spec: CapWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()
+    ):
+        self.spec = spec
+        self.bottle = Bottle(spec.bottle_xy_m)
+        self.cap_set = Caps(spec)
+        super().__init__(world_builder(spec, self.bottle, self.cap_set, hand), rates, seed, SETTLE_S)
+        self.caps = self.cap_set.caps
+
+    def cap_states(self) -> dict[str, dict]:
+        """Per cap: its thread's state and the torque to turn it on (`Caps.states`)."""
+        return self.object_states()
 
 
 def build_world(scene: Scene, seed: int = 0) -> CapWorld:

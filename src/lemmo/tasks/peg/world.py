@@ -17,6 +17,7 @@ that offset is how far off the hole's axis a carried peg arrives.
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import mujoco
@@ -25,10 +26,11 @@ import numpy as np
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.scene.physics import Range, draw_physics
-from lemmo.sim.recorder import add_scene_camera
-from lemmo.sim.robot import CONTACT_BIT_RIGID, HandSpec, ImpedanceHand, add_hand, downward_grasp_rotation, mat_to_quat
-from lemmo.sim.sensors import WrenchNoise, WrenchSensor, wrench_noise_from_physics
-from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
+from lemmo.sim.builder import ComposedWorld, WorldBuilder
+from lemmo.sim.entities import FingerStart, Hand, PhysicsOptions, Prop
+from lemmo.sim.robot import CONTACT_BIT_RIGID, HandSpec, ImpedanceHand, downward_grasp_rotation, mat_to_quat
+from lemmo.sim.sensors import WrenchNoise, wrench_noise_from_physics
+from lemmo.sim.world import SensorRates
 from lemmo.tasks.peg.scene import PEG_WIDTH_M
 
 ROBOT = "robot"
@@ -41,6 +43,7 @@ CONTACT_SOLIMP = (0.95, 0.99, 0.0005)
 PEG_SOLREF_S = 0.002
 BOTTOMED_M = 0.001  # a peg whose tip is within this of the hole's bottom is inserted
 SETTLE_S = 0.2
+PEG_IMPRATIO = 10.0  # elliptic cones' frictional-to-normal impedance ratio for a peg in its hole (see above)
 # MuJoCo's soft friction lets a held peg creep round in the pads under a steady load: swept over the board with its
 # tip dragging (about 0.1 N*m), it turned 64 mrad in the fingers in 2 s, and a peg tilted so jams. The noslip
 # solver removes that creep (1.6 mrad), as the gel's grip does (docs/tasks/peg.md).
@@ -166,22 +169,76 @@ def add_peg(mj: mujoco.MjSpec, peg: PegSpec, spec: PegWorldSpec) -> None:
     )  # fmt: skip
 
 
-def build_mjspec(spec: PegWorldSpec, hand: HandSpec = HandSpec()) -> mujoco.MjSpec:
-    """The MjSpec of the peg world: options, table, camera, hole blocks, pegs, the robot."""
-    mj = new_mjspec("lemmo_peg")
-    mj.option.impratio = 10.0
-    mj.option.noslip_iterations = NOSLIP_ITERATIONS
-    add_scene_camera(mj)
-    for hole in spec.holes:
-        add_hole(mj, hole, spec)
-    for peg in spec.pegs:
-        add_peg(mj, peg, spec)
-    add_hand(mj, ROBOT, Pose(np.array(HOME_M), mat_to_quat(downward_grasp_rotation(0.0))), hand)
-    return mj
+class PegBoard(Prop):
+    """The board's hole blocks and the pegs standing in their tray, and the truth about where each peg is."""
+
+    name = "peg_board"
+
+    def __init__(self, spec: PegWorldSpec):
+        self.spec = spec
+        self._peg_body: dict[str, int] = {}
+        self._length = {p.name: p.length_m for p in spec.pegs}
+
+    def add_to(self, mj: mujoco.MjSpec) -> None:
+        """The hole blocks, then the pegs."""
+        for hole in self.spec.holes:
+            add_hole(mj, hole, self.spec)
+        for peg in self.spec.pegs:
+            add_peg(mj, peg, self.spec)
+
+    def bind(self, model: mujoco.MjModel, hands: Mapping[str, ImpedanceHand]) -> None:
+        self._peg_body = {p.name: model.body(p.name).id for p in self.spec.pegs}
+
+    def peg_tip_m(self, data: mujoco.MjData, peg: str) -> np.ndarray:
+        """Where the peg's lower end centre is now (its axis taken as the body's z)."""
+        body = self._peg_body[peg]
+        axis = data.xmat[body].reshape(3, 3)[:, 2]
+        return data.xpos[body] - axis * self._length[peg] / 2
+
+    def hole_of(self, data: mujoco.MjData, peg: str) -> str | None:
+        """The hole whose opening the peg's tip is inside, if any."""
+        tip = self.peg_tip_m(data, peg)
+        for hole in self.spec.holes:
+            if np.linalg.norm(tip[:2] - hole.xy_m) < PEG_WIDTH_M / 2 and tip[2] < HOLE_DEPTH_M:
+                return hole.name
+        return None
+
+    def depth_m(self, data: mujoco.MjData, peg: str) -> float:
+        """How far the peg's tip is below the board's top (negative above it)."""
+        return HOLE_DEPTH_M - float(self.peg_tip_m(data, peg)[2])
+
+    def bottomed(self, data: mujoco.MjData, peg: str) -> bool:
+        """The peg's tip is within `BOTTOMED_M` of a hole's bottom."""
+        return self.depth_m(data, peg) >= HOLE_DEPTH_M - BOTTOMED_M
+
+    def inserted(self, data: mujoco.MjData, peg: str, hole: str) -> bool:
+        """The peg is in `hole` and bottomed there."""
+        return self.hole_of(data, peg) == hole and self.bottomed(data, peg)
+
+    def seated(self, data: mujoco.MjData) -> dict[str, bool]:
+        """Per hole: its peg inserted and bottomed in it."""
+        return {h.name: any(self.inserted(data, p, h.name) for p in self._peg_body) for h in self.spec.holes}
+
+    def states(self, model: mujoco.MjModel, data: mujoco.MjData) -> dict[str, dict]:
+        """Per peg: the hole it is in (or None), its tip's depth below the board top (m), bottomed or not."""
+        return {peg: self._state(data, peg) for peg in self._peg_body}
+
+    def _state(self, data: mujoco.MjData, peg: str) -> dict:
+        depth = round(self.depth_m(data, peg), 5)
+        return {"hole": self.hole_of(data, peg), "depth_m": depth, "bottomed": self.bottomed(data, peg)}
 
 
-class PegWorld(SimWorld):
-    """The peg task's SimWorld; pegs' state (depth, which hole) for the ground truth."""
+def world_builder(spec: PegWorldSpec, board: PegBoard, hand: HandSpec = HandSpec()) -> WorldBuilder:
+    """The peg world's entities: the solver settings a peg in a hole needs, the robot waiting open at home, the
+    board."""
+    home = Pose(np.array(HOME_M), mat_to_quat(downward_grasp_rotation(0.0)))
+    options = PhysicsOptions(impratio=PEG_IMPRATIO, noslip_iterations=NOSLIP_ITERATIONS)
+    robot = Hand(ROBOT, home, hand, spec.wrench_noise, FingerStart.open(hand))
+    return WorldBuilder("lemmo_peg", options).add_hand(robot).add_prop(board)
+
+
+class PegWorld(ComposedWorld):
+    """The peg task's world: one robot and the `PegBoard`, whose readers give the pegs' state for the ground truth."""
 
     def __init__(
         self,
@@ -191,58 +248,30 @@ class PegWorld(SimWorld):
         hand: HandSpec = HandSpec(),
         scene: Scene | None = None,
     ):
-        model = build_mjspec(spec, hand).compile()
-        hands = {ROBOT: ImpedanceHand(model, ROBOT, hand)}
-        sensor = WrenchSensor(
-            hands[ROBOT].ids.force_sensor_adr,
-            hands[ROBOT].ids.torque_sensor_adr,
-            spec.wrench_noise,
-            np.random.default_rng(seed),
-        )
-        super().__init__(model, hands, {ROBOT: sensor}, rates)
         self.spec = spec
         self.scene = scene
-        self._peg_body = {p.name: model.body(p.name).id for p in spec.pegs}
-        self._length = {p.name: p.length_m for p in spec.pegs}
-        robot = self.hands[ROBOT]  # waits at home with the hand open
-        self.data.qpos[robot.ids.finger_qpos] = hand.max_width_m / 2
-        robot.command.width_m = hand.max_width_m
-        mujoco.mj_forward(self.model, self.data)
-        self.run(SETTLE_S)
+        self.board = PegBoard(spec)
+        super().__init__(world_builder(spec, self.board, hand), rates, seed, SETTLE_S)
 
     def peg_tip_m(self, peg: str) -> np.ndarray:
-        """Where the peg's lower end centre is now (its axis taken as the body's z)."""
-        body = self._peg_body[peg]
-        axis = self.data.xmat[body].reshape(3, 3)[:, 2]
-        return self.data.xpos[body] - axis * self._length[peg] / 2
+        """Where the peg's lower end centre is now (`PegBoard.peg_tip_m`)."""
+        return self.board.peg_tip_m(self.data, peg)
 
     def hole_of(self, peg: str) -> str | None:
-        """The hole whose opening the peg's tip is inside, if any."""
-        tip = self.peg_tip_m(peg)
-        for hole in self.spec.holes:
-            if np.linalg.norm(tip[:2] - hole.xy_m) < PEG_WIDTH_M / 2 and tip[2] < HOLE_DEPTH_M:
-                return hole.name
-        return None
+        """The hole whose opening the peg's tip is inside, if any (`PegBoard.hole_of`)."""
+        return self.board.hole_of(self.data, peg)
 
     def depth_m(self, peg: str) -> float:
-        """How far the peg's tip is below the board's top (negative above it)."""
-        return HOLE_DEPTH_M - float(self.peg_tip_m(peg)[2])
+        """How far the peg's tip is below the board's top (`PegBoard.depth_m`)."""
+        return self.board.depth_m(self.data, peg)
 
     def inserted(self, peg: str, hole: str) -> bool:
-        """The peg is in `hole` and bottomed there."""
-        return self.hole_of(peg) == hole and self.depth_m(peg) >= HOLE_DEPTH_M - BOTTOMED_M
-
-    def seated(self) -> dict[str, bool]:
-        """Per hole: its peg inserted and bottomed in it."""
-        return {h.name: any(self.inserted(p, h.name) for p in self._peg_body) for h in self.spec.holes}
+        """The peg is in `hole` and bottomed there (`PegBoard.inserted`)."""
+        return self.board.inserted(self.data, peg, hole)
 
     def peg_states(self) -> dict[str, dict]:
-        """Per peg: the hole it is in (or None), its tip's depth below the board top (m), bottomed or not."""
-        return {
-            peg: {"hole": self.hole_of(peg), "depth_m": round(self.depth_m(peg), 5),
-                  "bottomed": self.depth_m(peg) >= HOLE_DEPTH_M - BOTTOMED_M}
-            for peg in self._peg_body
-        }  # fmt: skip
+        """Per peg: its hole, depth and whether it is bottomed (`PegBoard.states`)."""
+        return self.object_states()
 
 
 def build_world(scene: Scene, seed: int = 0) -> PegWorld:
