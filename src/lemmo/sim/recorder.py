@@ -32,9 +32,14 @@ def camera_calibration(model: mujoco.MjModel, data: mujoco.MjData, width_px: int
     transform[:3, :3] = r_cv
     transform[:3, 3] = data.cam_xpos[cam]
     return CameraCalibration(
-        width_px=width_px, height_px=height_px, fx_px=float(fy), fy_px=float(fy), cx_px=width_px / 2, cy_px=height_px / 2,
+        width_px=width_px,
+        height_px=height_px,
+        fx_px=float(fy),
+        fy_px=float(fy),
+        cx_px=width_px / 2,
+        cy_px=height_px / 2,
         table_from_camera=transform.tolist(),
-    )  # fmt: skip
+    )
 
 
 class Recorder:
@@ -92,7 +97,7 @@ class Recorder:
                 torsion_nm=[p.torsion_nm for _, p in samples],
                 center_u_m=[p.center_m[0] for _, p in samples],
                 center_v_m=[p.center_m[1] for _, p in samples],
-            )  # fmt: skip
+            )
             for stream, samples in self.loads.items()
         }
 
@@ -132,8 +137,13 @@ def demonstration_meta(
     if calibration is not None:
         rates[f"camera/{CAMERA_NAME}"] = world.rate_hz("camera")
     return DemonstrationMeta(
-        task=scene.task, task_description=scene.description,
+        task=scene.task,
+        task_description=scene.description,
         object_descriptions={o.name: o.description for o in scene.objects if o.description},
-        scene=scene, robots=robots, rates_hz=rates,
-        cameras={CAMERA_NAME: calibration} if calibration is not None else {}, sensors=sensors, source="sim",
-    )  # fmt: skip
+        scene=scene,
+        robots=robots,
+        rates_hz=rates,
+        cameras={CAMERA_NAME: calibration} if calibration is not None else {},
+        sensors=sensors,
+        source="sim",
+    )

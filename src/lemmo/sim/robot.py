@@ -95,23 +95,39 @@ def add_hand(spec: mujoco.MjSpec, name: str, home: Pose, hand: HandSpec = HandSp
     for finger, sign in zip(FINGERS, (1.0, -1.0)):
         fb = body.add_body(name=f"{name}_{finger}_finger", gravcomp=1.0)
         fb.add_joint(
-            name=f"{name}_{finger}_finger", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[0, sign, 0],
-            range=[0.0, hand.max_width_m / 2], limited=1, armature=0.05, damping=hand.finger_damping_n_s_per_m,
-            solref_limit=[0.004, 1.0], solimp_limit=[0.99, 0.999, 0.0005, 0.5, 2.0],
-        )  # fmt: skip
+            name=f"{name}_{finger}_finger",
+            type=mujoco.mjtJoint.mjJNT_SLIDE,
+            axis=[0, sign, 0],
+            range=[0.0, hand.max_width_m / 2],
+            limited=1,
+            armature=0.05,
+            damping=hand.finger_damping_n_s_per_m,
+            solref_limit=[0.004, 1.0],
+            solimp_limit=[0.99, 0.999, 0.0005, 0.5, 2.0],
+        )
         half_t = hand.pad_thickness_m / 2
         # Finger beam (no contact with the cable's slot) and the gel pad at its tip; pad surface at q along ±y.
         fb.add_geom(
-            type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.01, 0.004, finger_len / 2],
-            pos=[0, sign * (hand.pad_thickness_m + 0.004), 0.06 + finger_len / 2], mass=hand.finger_mass_kg,
-            rgba=[0.2, 0.2, 0.22, 1], contype=0, conaffinity=0,
-        )  # fmt: skip
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[0.01, 0.004, finger_len / 2],
+            pos=[0, sign * (hand.pad_thickness_m + 0.004), 0.06 + finger_len / 2],
+            mass=hand.finger_mass_kg,
+            rgba=[0.2, 0.2, 0.22, 1],
+            contype=0,
+            conaffinity=0,
+        )
         fb.add_geom(
-            name=f"{name}_{finger}_pad", type=mujoco.mjtGeom.mjGEOM_BOX,
-            size=[hand.pad_width_m / 2, half_t, hand.pad_height_m / 2], pos=[0, sign * half_t, hand.tcp_offset_m],
-            mass=0.005, friction=[hand.pad_friction, 0.005, 0.0001], condim=4, rgba=[0.3, 0.3, 0.35, 1],
-            contype=CONTACT_BIT_RIGID, conaffinity=CONTACT_BIT_RIGID | CONTACT_BIT_CABLE,
-        )  # fmt: skip
+            name=f"{name}_{finger}_pad",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[hand.pad_width_m / 2, half_t, hand.pad_height_m / 2],
+            pos=[0, sign * half_t, hand.tcp_offset_m],
+            mass=0.005,
+            friction=[hand.pad_friction, 0.005, 0.0001],
+            condim=4,
+            rgba=[0.3, 0.3, 0.35, 1],
+            contype=CONTACT_BIT_RIGID,
+            conaffinity=CONTACT_BIT_RIGID | CONTACT_BIT_CABLE,
+        )
         # Pad frame: columns (u, v, n) in hand coordinates; n = u x v points from the gel towards the object.
         u = np.array([sign, 0.0, 0.0])
         v = np.array([0.0, 0.0, 1.0])

@@ -126,5 +126,6 @@ def wrench_noise_from_physics(physics: dict[str, float], phase_rad: float = 0.0)
     return WrenchNoise(
         force_bias_n=tuple(physics["wrench_force_bias_n"] * f for f in factors[:3]),
         torque_bias_nm=tuple(physics["wrench_torque_bias_nm"] * f for f in factors[3:]),
-        force_std_n=physics["wrench_force_noise_n"], torque_std_nm=physics["wrench_torque_noise_nm"],
-    )  # fmt: skip
+        force_std_n=physics["wrench_force_noise_n"],
+        torque_std_nm=physics["wrench_torque_noise_nm"],
+    )

@@ -29,6 +29,32 @@ from lemmo.tactile.errors import TactileError
 
 _SHADING_DOWNSCALE = 4  # smooth parts of the image (lighting, contact shading) are computed at 1/4 resolution
 _NOISE_MARGIN_PX = 16  # the temporal noise tile is this much larger than the image; each frame crops at random
+# The fields of `GelPadConfig` that must be finite and > 0, and those that must be finite and >= 0.
+_POSITIVE_FIELDS = (
+    "pad_width_m",
+    "pad_height_m",
+    "marker_radius_px",
+    "normal_saturation_n",
+    "contact_radius_m",
+    "contact_radius_ref_n",
+    "shear_falloff_m",
+    "torsion_falloff_m",
+    "torsion_slip_radius_m",
+    "illumination_period_s",
+)
+_NON_NEGATIVE_FIELDS = (
+    "marker_jitter_px",
+    "grid_rotation_deg",
+    "normal_gain_px_per_n",
+    "shear_gain_px_per_n",
+    "friction_coefficient",
+    "torsion_gain_rad_per_nm",
+    "contact_shading_gray",
+    "blur_sigma_px",
+    "noise_std_gray",
+    "texture_std_gray",
+    "illumination_drift",
+)
 
 
 @dataclass(frozen=True)
@@ -72,21 +98,11 @@ class GelPadConfig:
                 "GelPadConfig.width_px/height_px",
                 f"got {self.width_px}x{self.height_px}, expected multiples of {_SHADING_DOWNSCALE}",
             )
-        positive = (
-            "pad_width_m", "pad_height_m", "marker_radius_px", "normal_saturation_n", "contact_radius_m",
-            "contact_radius_ref_n", "shear_falloff_m", "torsion_falloff_m", "torsion_slip_radius_m",
-            "illumination_period_s",
-        )  # fmt: skip
-        for name in positive:
+        for name in _POSITIVE_FIELDS:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise TactileError(f"GelPadConfig.{name}", f"got {value!r}, expected a finite value > 0")
-        non_negative = (
-            "marker_jitter_px", "grid_rotation_deg", "normal_gain_px_per_n", "shear_gain_px_per_n",
-            "friction_coefficient", "torsion_gain_rad_per_nm", "contact_shading_gray", "blur_sigma_px",
-            "noise_std_gray", "texture_std_gray", "illumination_drift",
-        )  # fmt: skip
-        for name in non_negative:
+        for name in _NON_NEGATIVE_FIELDS:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise TactileError(f"GelPadConfig.{name}", f"got {value!r}, expected a finite value >= 0")
@@ -471,8 +487,11 @@ def random_task_script(rng: np.random.Generator) -> LoadScript:
     grip_n = float(rng.uniform(6.0, 28.0))
     grip = PadLoad(grip_n, center_m=centre)
     free = PadLoad(0.0, center_m=centre)
-    phases = [LoadPhase(float(rng.uniform(0.3, 0.8)), free, "idle"), LoadPhase(float(rng.uniform(0.2, 0.6)), grip, "grasp"),
-              LoadPhase(float(rng.uniform(0.3, 1.0)), grip, "hold")]  # fmt: skip
+    phases = [
+        _phase(rng, (0.3, 0.8), free, "idle"),
+        _phase(rng, (0.2, 0.6), grip, "grasp"),
+        _phase(rng, (0.3, 1.0), grip, "hold"),
+    ]
     for _ in range(int(rng.integers(1, 4))):
         if rng.random() < 0.5:
             angle = rng.uniform(0.0, 2.0 * math.pi)
@@ -484,13 +503,19 @@ def random_task_script(rng: np.random.Generator) -> LoadScript:
                 grip_n, torsion_nm=float(rng.choice([-1.0, 1.0]) * rng.uniform(0.05, 0.2)), center_m=centre
             )
             action, undo = "twist", "untwist"
-        phases += [LoadPhase(float(rng.uniform(0.3, 0.8)), loaded, action), LoadPhase(float(rng.uniform(0.2, 0.8)), loaded, "hold"),
-                   LoadPhase(float(rng.uniform(0.2, 0.5)), grip, undo), LoadPhase(float(rng.uniform(0.3, 0.8)), grip, "hold")]  # fmt: skip
-    phases += [
-        LoadPhase(float(rng.uniform(0.15, 0.5)), free, "release"),
-        LoadPhase(float(rng.uniform(0.3, 0.8)), free, "idle"),
-    ]
+        phases += [
+            _phase(rng, (0.3, 0.8), loaded, action),
+            _phase(rng, (0.2, 0.8), loaded, "hold"),
+            _phase(rng, (0.2, 0.5), grip, undo),
+            _phase(rng, (0.3, 0.8), grip, "hold"),
+        ]
+    phases += [_phase(rng, (0.15, 0.5), free, "release"), _phase(rng, (0.3, 0.8), free, "idle")]
     return LoadScript(tuple(phases), start=free)
+
+
+def _phase(rng: np.random.Generator, duration_s: tuple[float, float], end: PadLoad, label: str) -> LoadPhase:
+    """A phase of a duration drawn uniformly from `duration_s` (one draw of `rng`)."""
+    return LoadPhase(float(rng.uniform(*duration_s)), end, label)
 
 
 def random_episode(rng: np.random.Generator, fps: float = 30.0) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str]]:

@@ -62,7 +62,7 @@ def perturbed_loads(
         a[:, 4] *= torsion
         a[:, 5:7] += rng.uniform(-ranges.centre_shift_m, ranges.centre_shift_m, 2)
         out[name] = PadLoadTrack.from_array(a)
-    return out  # fmt: skip
+    return out
 
 
 class _Augment:
@@ -113,7 +113,7 @@ def render_episode(
             )
             dropout = rest[picked] + synth.marker_displacement_px(load)[picked]
         frames[k] = aug(image, dropout)
-    return a[:, 0], frames, aug(reference), [p.value for p in labels]  # fmt: skip
+    return a[:, 0], frames, aug(reference), [p.value for p in labels]
 
 
 def demonstration_episodes(
@@ -127,8 +127,10 @@ def demonstration_episodes(
     copy with its own physics and sensors."""
     truth = read_ground_truth(path)
     if truth is None or not truth.tactile_loads:
-        raise LemmoError(f"{path}: ground_truth/tactile_loads: missing; expected the pad loads of a simulated "
-                         f"recording ({', '.join(LOAD_COLUMNS)})")  # fmt: skip
+        raise LemmoError(
+            f"{path}: ground_truth/tactile_loads: missing; expected the pad loads of a simulated "
+            f"recording ({', '.join(LOAD_COLUMNS)})"
+        )
     for _ in range(copies):
         loads = perturbed_loads(truth.tactile_loads, rng, physics)
         labels = event_patterns(loads)

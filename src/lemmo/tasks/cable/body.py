@@ -56,9 +56,13 @@ def add_cable(spec: mujoco.MjSpec, cable: CableSpec) -> None:
     anchor = np.asarray(cable.anchor_m, dtype=float)
     fixture = spec.worldbody.add_body(name="cable_fixture", pos=anchor.tolist())
     fixture.add_geom(
-        type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.015, 0.015, 0.012], pos=[0, 0, 0.0], rgba=[0.35, 0.35, 0.38, 1],
-        contype=0, conaffinity=0,
-    )  # fmt: skip
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[0.015, 0.015, 0.012],
+        pos=[0, 0, 0.0],
+        rgba=[0.35, 0.35, 0.38, 1],
+        contype=0,
+        conaffinity=0,
+    )
     parent = fixture
     quat = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
     for i in range(cable.n_links):
@@ -69,16 +73,28 @@ def add_cable(spec: mujoco.MjSpec, cable: CableSpec) -> None:
         )
         stiffness = cable.bend_stiffness_nm_per_rad
         body.add_joint(
-            name=f"cable_joint{i:02d}", type=mujoco.mjtJoint.mjJNT_BALL, stiffness=stiffness,
-            damping=stiffness * cable.damping_ratio_s, armature=1e-5,
-        )  # fmt: skip
+            name=f"cable_joint{i:02d}",
+            type=mujoco.mjtJoint.mjJNT_BALL,
+            stiffness=stiffness,
+            damping=stiffness * cable.damping_ratio_s,
+            armature=1e-5,
+        )
         body.add_geom(
             # Each capsule reaches a radius into its neighbours, so the surface stays cylindrical over a joint.
-            name=f"cable_geom{i:02d}", type=mujoco.mjtGeom.mjGEOM_CAPSULE, size=[cable.radius_m, link_len / 2 + cable.radius_m, 0],
-            pos=[link_len / 2, 0, 0], quat=[np.cos(np.pi / 4), 0, np.sin(np.pi / 4), 0], density=cable.density_kg_m3,
-            friction=[cable.friction, 0.005, 0.0001], solref=list(CABLE_SOLREF), solimp=list(CABLE_SOLIMP),
-            contype=CONTACT_BIT_CABLE, conaffinity=CONTACT_BIT_RIGID, priority=1, rgba=[0.1, 0.35, 0.85, 1],
-        )  # fmt: skip
+            name=f"cable_geom{i:02d}",
+            type=mujoco.mjtGeom.mjGEOM_CAPSULE,
+            size=[cable.radius_m, link_len / 2 + cable.radius_m, 0],
+            pos=[link_len / 2, 0, 0],
+            quat=[np.cos(np.pi / 4), 0, np.sin(np.pi / 4), 0],
+            density=cable.density_kg_m3,
+            friction=[cable.friction, 0.005, 0.0001],
+            solref=list(CABLE_SOLREF),
+            solimp=list(CABLE_SOLIMP),
+            contype=CONTACT_BIT_CABLE,
+            conaffinity=CONTACT_BIT_RIGID,
+            priority=1,
+            rgba=[0.1, 0.35, 0.85, 1],
+        )
         parent = body
 
 

@@ -71,28 +71,41 @@ def add_clip(spec: mujoco.MjSpec, clip: ClipSpec) -> None:
     rigid = {"contype": CONTACT_BIT_RIGID, "conaffinity": CONTACT_BIT_RIGID | CONTACT_BIT_CABLE}
     colour = [0.85, 0.55, 0.15, 1] if clip.kind == "U" else [0.75, 0.2, 0.2, 1]
     body.add_geom(
-        name=f"{clip.name}_floor", type=mujoco.mjtGeom.mjGEOM_BOX, size=[0.012, BASE_HALF_LENGTH_M, FLOOR_HEIGHT_M / 2],
-        pos=[0, 0, FLOOR_HEIGHT_M / 2], rgba=colour, **rigid,
-    )  # fmt: skip
+        name=f"{clip.name}_floor",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[0.012, BASE_HALF_LENGTH_M, FLOOR_HEIGHT_M / 2],
+        pos=[0, 0, FLOOR_HEIGHT_M / 2],
+        rgba=colour,
+        **rigid,
+    )
     wall_top = LIP_HEIGHT_M - LIP_RADIUS_M
     wall_half_h = (wall_top - FLOOR_HEIGHT_M) / 2
     for side in (-1.0, 1.0):
         body.add_geom(
-            name=f"{clip.name}_wall{'L' if side < 0 else 'R'}", type=mujoco.mjtGeom.mjGEOM_BOX,
+            name=f"{clip.name}_wall{'L' if side < 0 else 'R'}",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
             size=[0.003, BASE_HALF_LENGTH_M, wall_half_h],
-            pos=[side * (CHANNEL_HALF_WIDTH_M + 0.003), 0, FLOOR_HEIGHT_M + wall_half_h], rgba=colour, **rigid,
-        )  # fmt: skip
+            pos=[side * (CHANNEL_HALF_WIDTH_M + 0.003), 0, FLOOR_HEIGHT_M + wall_half_h],
+            rgba=colour,
+            **rigid,
+        )
         lip = body.add_body(
             name=f"{clip.name}_lip{'L' if side < 0 else 'R'}",
             pos=[side * (clip.gap_m / 2 + LIP_RADIUS_M), 0, LIP_HEIGHT_M],
         )
         lip.add_joint(
-            name=f"{clip.name}_lip{'L' if side < 0 else 'R'}", type=mujoco.mjtJoint.mjJNT_SLIDE, axis=[side, 0, 0],
-            range=[0.0, LIP_TRAVEL_M], limited=1, stiffness=clip.stiffness_n_per_m,
+            name=f"{clip.name}_lip{'L' if side < 0 else 'R'}",
+            type=mujoco.mjtJoint.mjJNT_SLIDE,
+            axis=[side, 0, 0],
+            range=[0.0, LIP_TRAVEL_M],
+            limited=1,
+            stiffness=clip.stiffness_n_per_m,
             springref=-clip.preload_n / clip.stiffness_n_per_m,
-            damping=0.5 * 2.0 * np.sqrt(clip.stiffness_n_per_m * LIP_MASS_KG), armature=LIP_MASS_KG,
-            solref_limit=[0.004, 1.0], solimp_limit=[0.99, 0.999, 0.0005, 0.5, 2.0],
-        )  # fmt: skip
+            damping=0.5 * 2.0 * np.sqrt(clip.stiffness_n_per_m * LIP_MASS_KG),
+            armature=LIP_MASS_KG,
+            solref_limit=[0.004, 1.0],
+            solimp_limit=[0.99, 0.999, 0.0005, 0.5, 2.0],
+        )
         if clip.kind == "U":  # a rounded bar: the push rises and falls smoothly
             shape = {
                 "type": mujoco.mjtGeom.mjGEOM_CAPSULE,
@@ -107,8 +120,13 @@ def add_clip(spec: mujoco.MjSpec, clip: ClipSpec) -> None:
                 "quat": [np.cos(np.pi / 8), 0, np.sin(np.pi / 8), 0],
             }
         lip.add_geom(
-            name=f"{clip.name}_lipgeom{'L' if side < 0 else 'R'}", mass=0.002, friction=[0.3, 0.005, 0.0001], rgba=colour, **shape, **rigid,
-        )  # fmt: skip
+            name=f"{clip.name}_lipgeom{'L' if side < 0 else 'R'}",
+            mass=0.002,
+            friction=[0.3, 0.005, 0.0001],
+            rgba=colour,
+            **shape,
+            **rigid,
+        )
 
 
 class ClipIds:

@@ -66,8 +66,9 @@ class GripWelds:
         self.hands = hands
         self.eqs = {
             (h, mode): np.array([model.equality(grip_weld_name(h, i, mode)).id for i in range(n_links)])
-            for h in hands for mode in (FIRM, LIGHT)
-        }  # fmt: skip
+            for h in hands
+            for mode in (FIRM, LIGHT)
+        }
         self.links = np.array([model.body(link_name(i)).id for i in range(n_links)])
         self.link_length_m = float(np.linalg.norm(model.body_pos[self.links[1]])) if n_links > 1 else 0.0
         self.hand_body = {h: model.body(f"{h}_hand").id for h in hands}

@@ -74,12 +74,16 @@ def world_spec(scene: Scene) -> CableWorldSpec:
         kind = c.kind
         clips.append(
             ClipSpec(
-                name=c.name, kind=kind, position_m=tuple(c.position), yaw_rad=math.radians(c.yaw_deg),
+                name=c.name,
+                kind=kind,
+                position_m=tuple(c.position),
+                yaw_rad=math.radians(c.yaw_deg),
                 stiffness_n_per_m=p[f"clip_{kind.lower()}_stiffness_n_per_m"],
                 interference_m=p[f"clip_{kind.lower()}_interference_m"],
-                preload_n=p["clip_c_preload_n"] if kind == "C" else 0.0, cable_diameter_m=diameter,
+                preload_n=p["clip_c_preload_n"] if kind == "C" else 0.0,
+                cable_diameter_m=diameter,
             )
-        )  # fmt: skip
+        )
     first = clips[0]
     if cable_obj.fixture_position is not None:  # where the scene says the harness is clamped
         anchor = tuple(float(v) for v in cable_obj.fixture_position)
@@ -91,18 +95,26 @@ def world_spec(scene: Scene) -> CableWorldSpec:
     hold = float(np.linalg.norm(np.array(first.position_m[:2]) - anchor_xy)) + GRIP_OFFSET_M + LEADER_SLACK_M
     lay = np.r_[LAY_DIRECTION, 0.0] / np.linalg.norm(LAY_DIRECTION)
     cable = CableSpec(
-        length_m=cable_obj.length_m, diameter_m=diameter, bend_stiffness_nm_per_rad=p["cable_bend_stiffness"],
-        friction=p["cable_friction"], anchor_m=anchor, direction=tuple(lay),
-    )  # fmt: skip
+        length_m=cable_obj.length_m,
+        diameter_m=diameter,
+        bend_stiffness_nm_per_rad=p["cable_bend_stiffness"],
+        friction=p["cable_friction"],
+        anchor_m=anchor,
+        direction=tuple(lay),
+    )
     noise = {robot: wrench_noise_from_physics(p, WRENCH_BIAS_PHASE_RAD[robot]) for robot in ROBOTS}
     slot = np.array([-math.sin(first.yaw_rad), math.cos(first.yaw_rad)])
     wait = np.clip(
         anchor_xy - FOLLOWER_WAIT_BEHIND_M * slot, [REACH.x_m[0], REACH.y_m[0]], [REACH.x_m[1], REACH.y_m[1]]
     )
     return CableWorldSpec(
-        cable=cable, clips=tuple(clips), grasp_arcs_m={"leader": hold}, wrench_noise=noise, physics=p,
+        cable=cable,
+        clips=tuple(clips),
+        grasp_arcs_m={"leader": hold},
+        wrench_noise=noise,
+        physics=p,
         follower_home_m=(float(wait[0]), float(wait[1]), FOLLOWER_WAIT_HEIGHT_M),
-    )  # fmt: skip
+    )
 
 
 def over_clip(

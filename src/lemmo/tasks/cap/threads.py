@@ -83,15 +83,29 @@ def add_cap(spec: mujoco.MjSpec, cap: CapSpec) -> None:
         vec = {"x": [1, 0, 0], "y": [0, 1, 0], "z": [0, 0, 1]}[axis]
         local = _rotate_z(np.array(vec, dtype=float), -cap.yaw_rad).tolist() if kind == "slide" else [0, 0, 1]
         body.add_joint(
-            name=f"cap_{cap.name}_{kind}_{axis}", type=mujoco.mjtJoint.mjJNT_SLIDE if kind == "slide" else mujoco.mjtJoint.mjJNT_HINGE,
-            axis=local, armature=0.002 if kind == "slide" else 2e-5, damping=0.01 if kind == "slide" else 1e-4,
-            solref_friction=list(THREAD_SOLREF), solimp_friction=list(THREAD_SOLIMP),
-        )  # fmt: skip
+            name=f"cap_{cap.name}_{kind}_{axis}",
+            type=mujoco.mjtJoint.mjJNT_SLIDE if kind == "slide" else mujoco.mjtJoint.mjJNT_HINGE,
+            axis=local,
+            armature=0.002 if kind == "slide" else 2e-5,
+            damping=0.01 if kind == "slide" else 1e-4,
+            solref_friction=list(THREAD_SOLREF),
+            solimp_friction=list(THREAD_SOLIMP),
+        )
     body.add_geom(
-        name=f"cap_{cap.name}", type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[cap.radius_m, cap.height_m / 2, 0], pos=[0, 0, cap.height_m / 2],
-        mass=cap.mass_kg, friction=[cap.friction, 0.005, 0.0001], condim=4, priority=1, solref=list(CAP_SOLREF), solimp=list(CAP_SOLIMP), rgba=[0.85, 0.25, 0.2, 1] if cap.role == "inner" else [0.2, 0.45, 0.85, 1],
-        contype=CONTACT_BIT_RIGID, conaffinity=0,  # touches the table and the hand, not the bottle or the other cap
-    )  # fmt: skip
+        name=f"cap_{cap.name}",
+        type=mujoco.mjtGeom.mjGEOM_CYLINDER,
+        size=[cap.radius_m, cap.height_m / 2, 0],
+        pos=[0, 0, cap.height_m / 2],
+        mass=cap.mass_kg,
+        friction=[cap.friction, 0.005, 0.0001],
+        condim=4,
+        priority=1,
+        solref=list(CAP_SOLREF),
+        solimp=list(CAP_SOLIMP),
+        rgba=[0.85, 0.25, 0.2, 1] if cap.role == "inner" else [0.2, 0.45, 0.85, 1],
+        contype=CONTACT_BIT_RIGID,
+        conaffinity=0,  # touches the table and the hand, not the bottle or the other cap
+    )
     pairs = [(f"on_axis_{a}", f"cap_{cap.name}_slide_{a}", "") for a in ("x", "y")] + [
         ("screw", f"cap_{cap.name}_slide_z", f"cap_{cap.name}_hinge_z")
     ]

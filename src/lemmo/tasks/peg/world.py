@@ -106,9 +106,14 @@ def world_spec(scene: Scene, overrides: dict[str, float] | None = None) -> PegWo
         PegSpec(g.name, g.shape, g.length_m, (g.position[0], g.position[1] + offset)) for g in scene.of_type("peg")
     )
     return PegWorldSpec(
-        holes, pegs, p["chamfer_m"], p["peg_friction"], p["board_timeconst_s"], wrench_noise_from_physics(shared),
+        holes,
+        pegs,
+        p["chamfer_m"],
+        p["peg_friction"],
+        p["board_timeconst_s"],
+        wrench_noise_from_physics(shared),
         {**shared, **p},
-    )  # fmt: skip
+    )
 
 
 def _add_wall(body, name: str, angle_rad: float, inner_m: float, half_along_m: float, spec: PegWorldSpec) -> None:
@@ -119,24 +124,36 @@ def _add_wall(body, name: str, angle_rad: float, inner_m: float, half_along_m: f
     along = np.array([-math.sin(angle_rad), math.cos(angle_rad), 0.0])
     top = HOLE_DEPTH_M
     contact = dict(
-        contype=CONTACT_BIT_RIGID, conaffinity=CONTACT_BIT_RIGID, friction=[spec.friction, 0.005, 0.0001],
-        solref=[spec.board_timeconst_s, 1.0], solimp=[*CONTACT_SOLIMP, 0.5, 2.0], rgba=[0.55, 0.45, 0.35, 1],
-    )  # fmt: skip
+        contype=CONTACT_BIT_RIGID,
+        conaffinity=CONTACT_BIT_RIGID,
+        friction=[spec.friction, 0.005, 0.0001],
+        solref=[spec.board_timeconst_s, 1.0],
+        solimp=[*CONTACT_SOLIMP, 0.5, 2.0],
+        rgba=[0.55, 0.45, 0.35, 1],
+    )
     yaw = mat_to_quat(np.column_stack([out, along, [0.0, 0.0, 1.0]])).tolist()
     for part, r0, z1 in (("low", inner_m, top - c), ("high", inner_m + c, top)):
         thick = BLOCK_HALF_M * 1.5 - r0
         body.add_geom(
-            name=f"{name}_{part}", type=mujoco.mjtGeom.mjGEOM_BOX, size=[thick / 2, half_along_m, z1 / 2],
-            pos=((r0 + thick / 2) * out + [0, 0, z1 / 2]).tolist(), quat=yaw, **contact,
-        )  # fmt: skip
+            name=f"{name}_{part}",
+            type=mujoco.mjtGeom.mjGEOM_BOX,
+            size=[thick / 2, half_along_m, z1 / 2],
+            pos=((r0 + thick / 2) * out + [0, 0, z1 / 2]).tolist(),
+            quat=yaw,
+            **contact,
+        )
     # Chamfer: face from (inner, top - c) to (inner + c, top); the box lies behind it (outwards and down).
     u = (out + np.array([0.0, 0.0, 1.0])) / math.sqrt(2.0)
     n = np.cross(u, along)  # into the hole and up
     centre = (inner_m + c / 2) * out + np.array([0.0, 0.0, top - c / 2]) - (c / 2) * n
     body.add_geom(
-        name=f"{name}_chamfer", type=mujoco.mjtGeom.mjGEOM_BOX, size=[c / math.sqrt(2.0), half_along_m, c / 2],
-        pos=centre.tolist(), quat=mat_to_quat(np.column_stack([u, along, n])).tolist(), **contact,
-    )  # fmt: skip
+        name=f"{name}_chamfer",
+        type=mujoco.mjtGeom.mjGEOM_BOX,
+        size=[c / math.sqrt(2.0), half_along_m, c / 2],
+        pos=centre.tolist(),
+        quat=mat_to_quat(np.column_stack([u, along, n])).tolist(),
+        **contact,
+    )
 
 
 def add_hole(mj: mujoco.MjSpec, hole: HoleSpec, spec: PegWorldSpec) -> None:
@@ -163,10 +180,17 @@ def add_peg(mj: mujoco.MjSpec, peg: PegSpec, spec: PegWorldSpec) -> None:
         else dict(type=mujoco.mjtGeom.mjGEOM_CYLINDER, size=[half, peg.length_m / 2, 0])
     )
     body.add_geom(
-        name=peg.name, mass=PEG_MASS_KG, friction=[spec.friction, 0.005, 0.0001], condim=4,
-        solref=[PEG_SOLREF_S, 1.0], solimp=[*CONTACT_SOLIMP, 0.5, 2.0], rgba=[0.2, 0.45, 0.8, 1],
-        contype=CONTACT_BIT_RIGID, conaffinity=CONTACT_BIT_RIGID, **shape,
-    )  # fmt: skip
+        name=peg.name,
+        mass=PEG_MASS_KG,
+        friction=[spec.friction, 0.005, 0.0001],
+        condim=4,
+        solref=[PEG_SOLREF_S, 1.0],
+        solimp=[*CONTACT_SOLIMP, 0.5, 2.0],
+        rgba=[0.2, 0.45, 0.8, 1],
+        contype=CONTACT_BIT_RIGID,
+        conaffinity=CONTACT_BIT_RIGID,
+        **shape,
+    )
 
 
 class PegBoard(Prop):
