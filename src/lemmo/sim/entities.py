@@ -186,7 +186,8 @@ class FingerStart:
         """Closed on an object, squeezing it (a hand that starts holding it).
 
         Args:
-            finger_m: Each finger's slide from closed (the object's half width less the pads' give).
+            finger_m: Each finger's slide from closed (a little less than the object's half width: the pads press
+                on it).
             grasp_force_n: The squeeze per pad.
 
         Returns:

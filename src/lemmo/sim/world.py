@@ -1,9 +1,10 @@
 """The physics loop shared by every simulated task: model, hands, sensors at their rates, listeners for samples.
 
-A task's world is composed from entities (`lemmo.sim.builder`): the MjSpec and the task's objects; `SimWorld` steps it. Every physics
-step applies each hand's impedance law; sensors are decimated to their own rates and each sample goes to the
-listeners (a recorder, a bridge) as a `Sample`, the wrench samples also to the wrench listeners (a robot's
-perception, which reads nothing else: without other listeners no other sample is made). Only `sim/` sees this class.
+A task's world is composed from entities (`lemmo.sim.builder`: the rig's hands, camera and table, the task's props);
+`SimWorld` steps it. Every physics step applies each hand's impedance law; sensors are decimated to their own rates
+and each sample goes to the listeners (a recorder, a bridge) as a `Sample`, the wrench samples also to the wrench
+listeners (a robot's perception, which reads nothing else: without other listeners no other sample is made). Only
+`sim/` sees this class.
 """
 
 from __future__ import annotations
@@ -126,7 +127,7 @@ class SimWorld:
         return wrench_due
 
     def pad_loads(self, hand: ImpedanceHand) -> dict[str, PadLoad]:
-        """The load on each gel pad of `hand` now (a task world may refine how contacts load the gel)."""
+        """The load on each gel pad of `hand` now, from its contacts (a `ComposedWorld`'s props may refine it)."""
         return {f: pad_load(self.model, self.data, hand.ids.pad_geoms[f], hand.ids.pad_sites[f]) for f in FINGERS}
 
     def _publish(self, sample: Sample) -> None:

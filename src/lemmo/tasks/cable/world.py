@@ -136,7 +136,12 @@ def over_clip(
 
 class Cable(Prop):
     """The cable on its fixture, and the hands' grips on it (`lemmo.tasks.cable.grip`): the grip constraints are
-    switched every step, and while one holds, its force is felt on the pads."""
+    switched every step, and while one holds, its force is felt on the pads.
+
+    Args:
+        spec: The cable's geometry and mechanics.
+        welded: The hands whose grips are constraints.
+    """
 
     name = "cable"
 
@@ -178,7 +183,12 @@ class Cable(Prop):
 
 
 class Clips(Prop):
-    """The snap-fit clips, and whether the cable is seated in each."""
+    """The snap-fit clips, and whether the cable is seated in each.
+
+    Args:
+        clips: The clips, in the route's order.
+        cable: The cable prop, whose centre line the clips' readers test.
+    """
 
     name = "clips"
 
@@ -210,7 +220,17 @@ def hold_pose(spec: CableWorldSpec, arc_m: float) -> Pose:
 
 def world_builder(spec: CableWorldSpec, cable: Cable, clips: Clips, hand: HandSpec = HandSpec()) -> WorldBuilder:
     """The cable world's entities: the two robots (a holding hand starts closed on the cable at its arc, squeezing),
-    the cable, the clips."""
+    the cable, the clips.
+
+    Args:
+        spec: The world's geometry and drawn physics.
+        cable: The cable prop.
+        clips: The clips prop.
+        hand: Both robots' hand.
+
+    Returns:
+        The builder, ready for `ComposedWorld`.
+    """
     builder = WorldBuilder("lemmo_cable")
     homes = {
         "leader": Pose(np.array(LEADER_HOME_M), mat_to_quat(downward_grasp_rotation(0.0))),
@@ -228,7 +248,14 @@ def world_builder(spec: CableWorldSpec, cable: Cable, clips: Clips, hand: HandSp
 
 class CableWorld(ComposedWorld):
     """The cable task's world: two robots, the `Cable` and the `Clips`; the cable's and the clips' ids (`cable`,
-    `clips`) and the grips (`grip`) for the demonstrator and the ground truth."""
+    `clips`) and the grips (`grip`) for the demonstrator and the ground truth.
+
+    Args:
+        spec: The world's geometry and drawn physics (`world_spec`, `over_clip`).
+        rates: The sensors' rates.
+        seed: Seeds both F/T sensors' noise.
+        hand: Both robots' hand.
+    """
 
     def __init__(
         self, spec: CableWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()

@@ -86,7 +86,11 @@ def world_spec(scene: Scene) -> CapWorldSpec:
 
 class Bottle(Prop):
     """The bottle: a static body and its neck, which the hand can touch and the caps cannot (their threads are the
-    constraints in threads.py)."""
+    constraints in threads.py).
+
+    Args:
+        xy_m: Where it stands on the table.
+    """
 
     name = "bottle"
 
@@ -113,7 +117,11 @@ class Bottle(Prop):
 
 class Caps(Prop):
     """The caps on the table and their threads on the bottle (`threads.py`): stepped with the physics, felt as a
-    twisting couple on the pads that hold one, and read for the ground truth."""
+    twisting couple on the pads that hold one, and read for the ground truth.
+
+    Args:
+        spec: The caps, their thread and the bottle's axis.
+    """
 
     name = "caps"
 
@@ -205,14 +213,31 @@ def _as_torsion(load: PadLoad, couple_n: float, radius_m: float) -> PadLoad:
 
 
 def world_builder(spec: CapWorldSpec, bottle: Bottle, caps: Caps, hand: HandSpec = HandSpec()) -> WorldBuilder:
-    """The cap world's entities: the robot waiting open at home, the bottle, the caps."""
+    """The cap world's entities: the robot waiting open at home, the bottle, the caps.
+
+    Args:
+        spec: The world's geometry and drawn physics.
+        bottle: The bottle prop.
+        caps: The caps prop (the world keeps it to read the caps).
+        hand: The robot's hand.
+
+    Returns:
+        The builder, ready for `ComposedWorld`.
+    """
     home = Pose(np.array(HOME_M), mat_to_quat(downward_grasp_rotation(0.0)))
     robot = Hand(ROBOT, home, hand, spec.wrench_noise, FingerStart.open(hand))
     return WorldBuilder("lemmo_cap").add_hand(robot).add_prop(bottle).add_prop(caps)
 
 
 class CapWorld(ComposedWorld):
-    """The cap task's world: one robot, the `Bottle` and the `Caps`, whose readers give the caps' state."""
+    """The cap task's world: one robot, the `Bottle` and the `Caps`, whose readers give the caps' state.
+
+    Args:
+        spec: The world's geometry and drawn physics (`world_spec`).
+        rates: The sensors' rates.
+        seed: Seeds the F/T sensor's noise.
+        hand: The robot's hand.
+    """
 
     def __init__(
         self, spec: CapWorldSpec, rates: SensorRates = SensorRates(), seed: int = 0, hand: HandSpec = HandSpec()

@@ -194,7 +194,11 @@ def add_peg(mj: mujoco.MjSpec, peg: PegSpec, spec: PegWorldSpec) -> None:
 
 
 class PegBoard(Prop):
-    """The board's hole blocks and the pegs standing in their tray, and the truth about where each peg is."""
+    """The board's hole blocks and the pegs standing in their tray, and the truth about where each peg is.
+
+    Args:
+        spec: The holes, the pegs and the drawn contact physics.
+    """
 
     name = "peg_board"
 
@@ -254,7 +258,16 @@ class PegBoard(Prop):
 
 def world_builder(spec: PegWorldSpec, board: PegBoard, hand: HandSpec = HandSpec()) -> WorldBuilder:
     """The peg world's entities: the solver settings a peg in a hole needs, the robot waiting open at home, the
-    board."""
+    board.
+
+    Args:
+        spec: The world's geometry and drawn physics.
+        board: The board prop (the world keeps it to read the pegs).
+        hand: The robot's hand.
+
+    Returns:
+        The builder, ready for `ComposedWorld`.
+    """
     home = Pose(np.array(HOME_M), mat_to_quat(downward_grasp_rotation(0.0)))
     options = PhysicsOptions(impratio=PEG_IMPRATIO, noslip_iterations=NOSLIP_ITERATIONS)
     robot = Hand(ROBOT, home, hand, spec.wrench_noise, FingerStart.open(hand))
@@ -262,7 +275,15 @@ def world_builder(spec: PegWorldSpec, board: PegBoard, hand: HandSpec = HandSpec
 
 
 class PegWorld(ComposedWorld):
-    """The peg task's world: one robot and the `PegBoard`, whose readers give the pegs' state for the ground truth."""
+    """The peg task's world: one robot and the `PegBoard`, whose readers give the pegs' state for the ground truth.
+
+    Args:
+        spec: The world's geometry and drawn physics (`world_spec`).
+        rates: The sensors' rates.
+        seed: Seeds the F/T sensor's noise.
+        hand: The robot's hand.
+        scene: The scene the world was built from, kept for its readers.
+    """
 
     def __init__(
         self,
@@ -276,10 +297,6 @@ class PegWorld(ComposedWorld):
         self.scene = scene
         self.board = PegBoard(spec)
         super().__init__(world_builder(spec, self.board, hand), rates, seed, SETTLE_S)
-
-    def peg_tip_m(self, peg: str) -> np.ndarray:
-        """Where the peg's lower end centre is now (`PegBoard.peg_tip_m`)."""
-        return self.board.peg_tip_m(self.data, peg)
 
     def hole_of(self, peg: str) -> str | None:
         """The hole whose opening the peg's tip is inside, if any (`PegBoard.hole_of`)."""
