@@ -8,7 +8,7 @@ import pytest
 
 from lemmo.geometry import Pose
 from lemmo.sim.builder import ComposedWorld, WorldBuilder, WorldError
-from lemmo.sim.entities import CAMERA_NAME, FingerStart, Hand, Prop
+from lemmo.sim.entities import CAMERA_NAME, Hand, Prop
 from lemmo.sim.robot import CONTACT_BIT_RIGID, HandSpec, downward_grasp_rotation, mat_to_quat
 
 HOME = Pose(np.array([0.45, 0.0, 0.20]), mat_to_quat(downward_grasp_rotation(0.0)))
@@ -56,8 +56,7 @@ class Mute(Prop):
 
 
 def one_hand_world(block: SlidingBlock, settle_s: float = 0.05) -> ComposedWorld:
-    hand = HandSpec()
-    builder = WorldBuilder("test_block").add_hand(Hand("robot", HOME, hand, start=FingerStart.open(hand)))
+    builder = WorldBuilder("test_block").add_hand(Hand.waiting_open("robot", (0.45, 0.0, 0.20)))
     return ComposedWorld(builder.add_prop(block), seed=0, settle_s=settle_s)
 
 
@@ -69,6 +68,7 @@ def test_a_world_of_one_hand_and_a_prop_on_a_joint_builds_steps_and_answers_its_
     assert world.model.opt.timestep == 0.001
     assert block.steps == 50  # the prop acted before every settling step
     assert world.hands["robot"].width_m(world.data) == pytest.approx(HandSpec().max_width_m, abs=1e-3)  # open
+    assert world.hands["robot"].tcp_position(world.data) == pytest.approx([0.45, 0.0, 0.20], abs=1e-3)  # at home
     assert world.seated() == {"block": False}
     world.run(0.01)
     assert block.steps == 60

@@ -15,7 +15,15 @@ import mujoco
 import numpy as np
 
 from lemmo.geometry import Pose
-from lemmo.sim.robot import CONTACT_BIT_CABLE, CONTACT_BIT_RIGID, HandSpec, ImpedanceHand, add_hand
+from lemmo.sim.robot import (
+    CONTACT_BIT_CABLE,
+    CONTACT_BIT_RIGID,
+    HandSpec,
+    ImpedanceHand,
+    add_hand,
+    downward_grasp_rotation,
+    mat_to_quat,
+)
 from lemmo.sim.sensors import WrenchNoise
 from lemmo.sim.tactile import PadLoad
 
@@ -220,6 +228,28 @@ class Hand:
     spec: HandSpec = HandSpec()
     wrench_noise: WrenchNoise = WrenchNoise()
     start: FingerStart | None = None
+
+    @classmethod
+    def waiting_open(
+        cls,
+        name: str,
+        home_m: tuple[float, float, float],
+        spec: HandSpec = HandSpec(),
+        wrench_noise: WrenchNoise = WrenchNoise(),
+    ) -> Hand:
+        """A robot whose TCP waits at `home_m` pointing down, the fingers closing along table y, the hand open.
+
+        Args:
+            name: The robot's name.
+            home_m: Its TCP's home position, table frame.
+            spec: Its geometry, masses and gains.
+            wrench_noise: Its F/T sensor's imperfections.
+
+        Returns:
+            The hand entity.
+        """
+        home = Pose(np.array(home_m), mat_to_quat(downward_grasp_rotation(0.0)))
+        return cls(name, home, spec, wrench_noise, FingerStart.open(spec))
 
     def add_to(self, mj: mujoco.MjSpec) -> None:
         """Add the wrist, hand, fingers, pads and F/T sensor to `mj`.

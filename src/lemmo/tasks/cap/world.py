@@ -20,14 +20,12 @@ from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 import mujoco
-import numpy as np
 
-from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.scene.physics import draw_physics
 from lemmo.sim.builder import ComposedWorld, WorldBuilder
-from lemmo.sim.entities import FingerStart, Hand, Prop
-from lemmo.sim.robot import CONTACT_BIT_RIGID, FINGERS, HandSpec, ImpedanceHand, downward_grasp_rotation, mat_to_quat
+from lemmo.sim.entities import Hand, Prop
+from lemmo.sim.robot import CONTACT_BIT_RIGID, FINGERS, HandSpec, ImpedanceHand
 from lemmo.sim.sensors import WrenchNoise, wrench_noise_from_physics
 from lemmo.sim.tactile import PadLoad
 from lemmo.sim.world import SensorRates
@@ -224,8 +222,7 @@ def world_builder(spec: CapWorldSpec, bottle: Bottle, caps: Caps, hand: HandSpec
     Returns:
         The builder, ready for `ComposedWorld`.
     """
-    home = Pose(np.array(HOME_M), mat_to_quat(downward_grasp_rotation(0.0)))
-    robot = Hand(ROBOT, home, hand, spec.wrench_noise, FingerStart.open(hand))
+    robot = Hand.waiting_open(ROBOT, HOME_M, hand, spec.wrench_noise)
     return WorldBuilder("lemmo_cap").add_hand(robot).add_prop(bottle).add_prop(caps)
 
 

@@ -23,12 +23,11 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
 from lemmo.scene.physics import Range, draw_physics
 from lemmo.sim.builder import ComposedWorld, WorldBuilder
-from lemmo.sim.entities import FingerStart, Hand, PhysicsOptions, Prop
-from lemmo.sim.robot import CONTACT_BIT_RIGID, HandSpec, ImpedanceHand, downward_grasp_rotation, mat_to_quat
+from lemmo.sim.entities import Hand, PhysicsOptions, Prop
+from lemmo.sim.robot import CONTACT_BIT_RIGID, HandSpec, ImpedanceHand, mat_to_quat
 from lemmo.sim.sensors import WrenchNoise, wrench_noise_from_physics
 from lemmo.sim.world import SensorRates
 from lemmo.tasks.peg.scene import PEG_WIDTH_M
@@ -268,9 +267,8 @@ def world_builder(spec: PegWorldSpec, board: PegBoard, hand: HandSpec = HandSpec
     Returns:
         The builder, ready for `ComposedWorld`.
     """
-    home = Pose(np.array(HOME_M), mat_to_quat(downward_grasp_rotation(0.0)))
     options = PhysicsOptions(impratio=PEG_IMPRATIO, noslip_iterations=NOSLIP_ITERATIONS)
-    robot = Hand(ROBOT, home, hand, spec.wrench_noise, FingerStart.open(hand))
+    robot = Hand.waiting_open(ROBOT, HOME_M, hand, spec.wrench_noise)
     return WorldBuilder("lemmo_peg", options).add_hand(robot).add_prop(board)
 
 
