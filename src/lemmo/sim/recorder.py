@@ -14,30 +14,12 @@ import numpy as np
 from lemmo.demonstration import CameraCalibration, DemonstrationMeta, DemonstrationWriter
 from lemmo.demonstration.ground_truth import PadLoadTrack
 from lemmo.scene.model import Scene
+from lemmo.sim.entities import CAMERA_NAME
 from lemmo.sim.robot import FINGERS
 from lemmo.sim.tactile import GelPadConfig, TactileImageSynth
 from lemmo.sim.world import Sample, SimWorld
 
-CAMERA_NAME = "scene"
-CAMERA_POS_M = (1.25, 0.0, 0.75)  # beyond the table, looking back at the clips and the robots
-CAMERA_TARGET_M = (0.5, 0.0, 0.0)
-CAMERA_FOVY_DEG = 45.0
 CAMERA_SIZE_PX = (320, 240)  # width, height
-
-
-def add_scene_camera(spec: mujoco.MjSpec) -> None:
-    """The third-person camera (a RealSense in front of the table), looking at the workspace."""
-    pos = np.array(CAMERA_POS_M)
-    forward = np.array(CAMERA_TARGET_M) - pos
-    forward /= np.linalg.norm(forward)
-    right = np.cross(forward, [0.0, 0.0, 1.0])
-    right /= np.linalg.norm(right)
-    up = np.cross(right, forward)
-    # MuJoCo cameras look along -z with y up.
-    mat = np.column_stack([right, up, -forward])
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, mat.reshape(-1))
-    spec.worldbody.add_camera(name=CAMERA_NAME, pos=pos.tolist(), quat=quat.tolist(), fovy=CAMERA_FOVY_DEG)
 
 
 def camera_calibration(model: mujoco.MjModel, data: mujoco.MjData, width_px: int, height_px: int) -> CameraCalibration:
@@ -50,9 +32,14 @@ def camera_calibration(model: mujoco.MjModel, data: mujoco.MjData, width_px: int
     transform[:3, :3] = r_cv
     transform[:3, 3] = data.cam_xpos[cam]
     return CameraCalibration(
-        width_px=width_px, height_px=height_px, fx_px=float(fy), fy_px=float(fy), cx_px=width_px / 2, cy_px=height_px / 2,
+        width_px=width_px,
+        height_px=height_px,
+        fx_px=float(fy),
+        fy_px=float(fy),
+        cx_px=width_px / 2,
+        cy_px=height_px / 2,
         table_from_camera=transform.tolist(),
-    )  # fmt: skip
+    )
 
 
 class Recorder:
@@ -110,7 +97,7 @@ class Recorder:
                 torsion_nm=[p.torsion_nm for _, p in samples],
                 center_u_m=[p.center_m[0] for _, p in samples],
                 center_v_m=[p.center_m[1] for _, p in samples],
-            )  # fmt: skip
+            )
             for stream, samples in self.loads.items()
         }
 
@@ -150,8 +137,13 @@ def demonstration_meta(
     if calibration is not None:
         rates[f"camera/{CAMERA_NAME}"] = world.rate_hz("camera")
     return DemonstrationMeta(
-        task=scene.task, task_description=scene.description,
+        task=scene.task,
+        task_description=scene.description,
         object_descriptions={o.name: o.description for o in scene.objects if o.description},
-        scene=scene, robots=robots, rates_hz=rates,
-        cameras={CAMERA_NAME: calibration} if calibration is not None else {}, sensors=sensors, source="sim",
-    )  # fmt: skip
+        scene=scene,
+        robots=robots,
+        rates_hz=rates,
+        cameras={CAMERA_NAME: calibration} if calibration is not None else {},
+        sensors=sensors,
+        source="sim",
+    )
