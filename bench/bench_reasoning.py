@@ -121,6 +121,7 @@ def main() -> None:
     from lemmo.conditions.sandbox import compile_condition
     from lemmo.eval.metrics import wilson
     from lemmo.reasoning.analyzer import analyze
+    from lemmo.reasoning.registry import ConditionStyle
     from lemmo.reasoning.symbolic import SymbolicReasoner
     from lemmo.scene import default_scene_path, load_scene
     from lemmo.tactile.pipeline import segment_file
@@ -134,8 +135,8 @@ def main() -> None:
         record_cable(load_scene(default_scene_path("cable")), demo, seed=args.demo_seed)
         segmentation = segment_file(demo)
         plans = {
-            name: analyze(demo, CableSkillLibrary, SymbolicReasoner(stateful=stateful), segmentation=segmentation)
-            for name, stateful in (("plain", False), ("stateful", True))
+            name: analyze(demo, CableSkillLibrary, SymbolicReasoner(style), segmentation=segmentation)
+            for name, style in (("plain", ConditionStyle.PLAIN), ("stateful", ConditionStyle.STATEFUL))
         }
     record_s = time.perf_counter() - started
     traces_from = "recorded in this run"

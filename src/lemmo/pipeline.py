@@ -18,6 +18,7 @@ import numpy as np
 
 from lemmo.planning import ExecutionLog, Plan, Planner, SkillMemory, execute, make_planner
 from lemmo.reasoning.demo_plan import DemoTaskPlan
+from lemmo.reasoning.registry import ConditionStyle
 from lemmo.report.run import RunFolder
 from lemmo.robots import DEFAULT_ROBOT, open_robot
 from lemmo.scene import Scene, default_scene_path, load_scene, random_scene, scene_to_yaml
@@ -49,16 +50,17 @@ def learn(
     demo_file: str | Path,
     task: str,
     reasoner: str = "symbolic",
-    stateful: bool = True,
+    conditions: ConditionStyle = ConditionStyle.STATEFUL,
     ablation: str = "none",
     segmentation: Segmentation | None = None,
 ) -> DemoTaskPlan:
-    """The demonstration task plan of `demo_file`, learned with the task's skill library."""
+    """The demonstration task plan of `demo_file`, learned with the task's skill library by the registered
+    `reasoner`, its "force below" conditions written in the style `conditions`."""
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.reasoner import make_reasoner
 
     return analyze(
-        demo_file, task, make_reasoner(reasoner, stateful=stateful), ablation=ablation, segmentation=segmentation
+        demo_file, task, make_reasoner(reasoner, conditions=conditions), ablation=ablation, segmentation=segmentation
     )
 
 
@@ -108,11 +110,12 @@ def _execute(
 
 @dataclass(frozen=True)
 class PipelineConfig:
-    """One end-to-end run: the task, the reasoner, the seed of the demonstration, the new scene and the noise."""
+    """One end-to-end run: the task, the reasoner (and how it writes "force below" conditions), the seed of the
+    demonstration, the new scene and the noise."""
 
     task: str
     reasoner: str = "symbolic"
-    stateful: bool = True
+    conditions: ConditionStyle = ConditionStyle.STATEFUL
     seed: int = 0
     goals: int | None = None
     video: bool = False
@@ -165,7 +168,7 @@ def run_pipeline(
     demo_plan = timed(
         "analyze",
         f"demonstration -> task plan ({config.reasoner} reasoner)",
-        lambda: learn(demo_file, config.task, config.reasoner, config.stateful, segmentation=segmentation),
+        lambda: learn(demo_file, config.task, config.reasoner, config.conditions, segmentation=segmentation),
     )
     run.write_model("demo_plan.json", demo_plan)
     scene = random_scene(config.task, config.seed, config.goals)

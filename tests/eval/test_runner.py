@@ -9,6 +9,7 @@ import pytest
 from eval import stubs
 from lemmo.errors import LemmoError
 from lemmo.eval.runner import EvalConfig, Tally, map_tasks, trial_specs
+from lemmo.reasoning.registry import ConditionStyle
 from lemmo.tasks.cable.scene import random_cable_scene
 
 
@@ -41,8 +42,9 @@ def test_sequential_and_two_workers_give_identical_results():
 
 
 def test_every_trial_analyzes_with_the_runs_kind_of_insert_condition():
-    assert all(s.stateful for s in trial_specs(config()))  # the stateful indicator by default
-    assert not any(s.stateful for s in trial_specs(config(stateful=False)))  # --plain: the paper's threshold
+    assert all(s.conditions is ConditionStyle.STATEFUL for s in trial_specs(config()))  # the indicator by default
+    plain = trial_specs(config(conditions=ConditionStyle.PLAIN))  # --conditions plain: the paper's threshold
+    assert all(s.conditions is ConditionStyle.PLAIN for s in plain)
 
 
 def test_tallies_count_successes_per_group():

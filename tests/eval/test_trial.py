@@ -3,6 +3,7 @@ import pytest
 from eval import stubs
 from lemmo.errors import LemmoError
 from lemmo.eval.trial import TrialSpec, run_trial
+from lemmo.reasoning.registry import ConditionStyle
 from lemmo.tasks.cable.scene import random_cable_scene
 
 
@@ -69,12 +70,13 @@ def test_ours_plain_analyzes_with_the_papers_plain_threshold_whatever_the_runs_k
     seen = []
     monkeypatch.setattr(
         "lemmo.pipeline.learn",
-        lambda demo, task, reasoner, stateful, ablation, segmentation: (
-            seen.append((ablation, stateful)) or stubs.cable_demo_plan()
+        lambda demo, task, reasoner, conditions, ablation, segmentation: (
+            seen.append((ablation, conditions)) or stubs.cable_demo_plan()
         ),
     )
     run_trial(spec(("ours", "ours_plain", "C")))
-    assert seen == [("none", True), ("none", False), ("C", True)]  # A-D: the run's kind, as ours
+    stateful, plain = ConditionStyle.STATEFUL, ConditionStyle.PLAIN
+    assert seen == [("none", stateful), ("none", plain), ("C", stateful)]  # A-D: the run's style, as ours
 
 
 def test_groups_with_one_plan_are_one_execution_and_say_so(monkeypatch):

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from lemmo.llm import LLMConfig, LLMConfigError, ReasonerSpec, parse_reasoner_spec
+from lemmo.llm import LLMConfig, LLMConfigError
 from lemmo.llm.config import DEFAULT_BASE_URL
 
 
@@ -63,32 +63,3 @@ def test_a_missing_model_is_an_error_that_says_how_to_give_one():
 def test_bad_options_are_errors_naming_the_field(options, message):
     with pytest.raises(LLMConfigError, match=message):
         LLMConfig.from_environment({}, model="m", **options)
-
-
-@pytest.mark.parametrize(
-    "spec,expected",
-    [
-        ("symbolic", ReasonerSpec("symbolic")),
-        ("llm:gpt-4o", ReasonerSpec("llm", "gpt-4o")),
-        ("llm:llava:13b", ReasonerSpec("llm", "llava:13b")),
-        (" llm:qwen2-vl ", ReasonerSpec("llm", "qwen2-vl")),
-    ],
-)
-def test_reasoner_specs_parse(spec, expected):
-    parsed = parse_reasoner_spec(spec)
-    assert parsed == expected and parse_reasoner_spec(str(parsed)) == parsed
-
-
-@pytest.mark.parametrize("spec", ["llm", "llm:", "gpt-4o", "symbolic:x", "", None])
-def test_bad_reasoner_specs_say_what_is_expected(spec):
-    with pytest.raises(LLMConfigError, match="expected 'symbolic' or 'llm:MODEL'"):
-        parse_reasoner_spec(spec)
-
-
-def test_a_reasoner_spec_says_whether_its_reasoner_reads_images():
-    """The evaluation records the camera only for a reasoner that looks at key frames: the spec and the class agree."""
-    from lemmo.reasoning.llm_reasoner import LLMReasoner
-    from lemmo.reasoning.symbolic import SymbolicReasoner
-
-    assert parse_reasoner_spec("symbolic").reads_images is SymbolicReasoner.reads_images is False
-    assert parse_reasoner_spec("llm:llava:13b").reads_images is LLMReasoner.reads_images is True

@@ -9,9 +9,9 @@ import math
 import numpy as np
 import pytest
 
-from lemmo.llm import LLMConfigError
 from lemmo.pddl.validate import validate_plan
 from lemmo.planning import LLMPlanner, PlanningFailed, SymbolicPlanner, make_planner
+from lemmo.planning.registry import PlannerError
 from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.tasks.cap.scene import random_cap_scene
 from planning.fixtures import cable_demo_plan, cap_demo_plan, llm_client
@@ -122,5 +122,5 @@ def test_unknown_objects_and_parameters_are_rejected_too(chat_server):
 
 def test_the_reasoner_spec_picks_the_planner():
     assert isinstance(make_planner("symbolic", cable_demo_plan()), SymbolicPlanner)
-    with pytest.raises(LLMConfigError, match="bad reasoner 'gpt'"):
+    with pytest.raises(PlannerError, match="planner 'gpt' is not registered; registered planners: llm, symbolic"):
         make_planner("gpt", cable_demo_plan())

@@ -6,6 +6,7 @@ import pytest
 
 from lemmo.reasoning.analyzer import analyze
 from lemmo.reasoning.errors import ReasoningError
+from lemmo.reasoning.registry import ConditionStyle
 from lemmo.reasoning.symbolic import SymbolicReasoner
 
 PER_CLIP = ["move_object", "grasp", "stretch", "insert", "release"]
@@ -33,7 +34,7 @@ def test_the_full_pipeline_recognises_the_cable_sequence_and_learns_stretch_befo
 
 def test_plain_thresholds_move_from_the_defaults_onto_the_demonstrated_signal(cable_demo):
     demo, segmentation = cable_demo
-    plan = analyze(demo, "cable", SymbolicReasoner(stateful=False), segmentation=segmentation)
+    plan = analyze(demo, "cable", SymbolicReasoner(ConditionStyle.PLAIN), segmentation=segmentation)
     stretch, insert_u, insert_c = (
         plan.condition("stretch"),
         plan.condition("insert", "U"),

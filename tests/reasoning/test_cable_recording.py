@@ -11,6 +11,7 @@ import pytest
 from lemmo.demonstration import load
 from lemmo.demonstration.ground_truth import read_ground_truth
 from lemmo.reasoning.analyzer import analyze
+from lemmo.reasoning.registry import ConditionStyle
 from lemmo.reasoning.signals import resistance
 from lemmo.reasoning.symbolic import SymbolicReasoner
 from lemmo.scene import default_scene_path, load_scene
@@ -31,7 +32,7 @@ def cable_recording(tmp_path_factory):
     path = tmp_path_factory.mktemp("cable") / "cable.h5"
     report = record_cable(load_scene(default_scene_path("cable")), path, seed=0)
     segmentation = segment_file(path)
-    plain = analyze(path, CableSkillLibrary, SymbolicReasoner(stateful=False), segmentation=segmentation)
+    plain = analyze(path, CableSkillLibrary, SymbolicReasoner(ConditionStyle.PLAIN), segmentation=segmentation)
     stateful = analyze(path, CableSkillLibrary, SymbolicReasoner(), segmentation=segmentation)
     return path, report, plain, stateful
 

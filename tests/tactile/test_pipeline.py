@@ -16,6 +16,7 @@ from lemmo.tactile.pipeline import (
     segment_file,
     tracker_input,
 )
+from lemmo.tactile.registry import ClassifierError
 from lemmo.tactile.segment import score_events
 
 
@@ -94,7 +95,7 @@ def test_a_demonstration_without_tactile_streams_is_refused():
 
 
 def test_an_unknown_classifier_is_refused():
-    with pytest.raises(TactileError, match="'svm' is unknown"):
+    with pytest.raises(ClassifierError, match="'svm' is not registered; registered tactile classifiers: analytic, "):
         classifier_by_name("svm")
 
 

@@ -6,7 +6,9 @@ from pathlib import Path
 
 import typer
 
+from lemmo.cli.condition_options import conditions_option, deprecated_stateful_option, resolve_conditions
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
+from lemmo.reasoning.registry import ConditionStyle
 
 
 def register(app: typer.Typer) -> None:
@@ -14,17 +16,19 @@ def register(app: typer.Typer) -> None:
     def analyze_cmd(
         demo: Path = typer.Argument(..., help="Demonstration file (HDF5)."),
         out: Path = typer.Option(..., "--out", "-o", help="DemoTaskPlan JSON to write."),
-        reasoner: str = typer.Option("symbolic", "--reasoner", help="symbolic | llm:MODEL"),
+        reasoner: str = typer.Option(
+            "symbolic", "--reasoner", help="A registered reasoner: symbolic, llm:MODEL, or one a package registers."
+        ),
         llm_timeout: float | None = llm_timeout_option(),
         ablation: str = typer.Option("none", "--ablation", help="none | A | B | C | D (the paper's control groups)."),
         library: str | None = typer.Option(
             None, "--library", help="Skill library (default: the demonstration's task)."
         ),
-        stateful: bool = typer.Option(
-            True,
-            "--stateful/--plain",
-            help="Symbolic: peak-then-drop indicator for 'force below' conditions (default), or the paper's plain threshold.",
+        conditions: ConditionStyle | None = conditions_option(
+            "Symbolic: 'force below' conditions as the peak-then-drop indicator (stateful), or the paper's plain "
+            "threshold (plain)."
         ),
+        stateful: bool | None = deprecated_stateful_option(),
         segmentation: Path | None = typer.Option(
             None,
             "--segmentation",
@@ -33,6 +37,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Segment, reason the skill sequence and the success conditions, and write the task plan."""
         apply_llm_timeout(llm_timeout)
+        style = resolve_conditions(conditions, stateful)
         from lemmo.demonstration import load
         from lemmo.reasoning.analyzer import analyze
         from lemmo.reasoning.reasoner import make_reasoner
@@ -43,7 +48,7 @@ def register(app: typer.Typer) -> None:
             plan = analyze(
                 loaded,
                 library or loaded.meta.task,
-                make_reasoner(reasoner, stateful=stateful),
+                make_reasoner(reasoner, conditions=style),
                 ablation,
                 segmentation=given,
                 progress=typer.echo,

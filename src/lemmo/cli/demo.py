@@ -17,8 +17,10 @@ import typer
 from rich.console import Console
 from rich.table import Table
 
+from lemmo.cli.condition_options import conditions_option, deprecated_stateful_option, resolve_conditions
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.pddl.domain import Atom, Literal
+from lemmo.reasoning.registry import ConditionStyle
 from lemmo.robots import DEFAULT_ROBOT
 from lemmo.tasks import DEFAULT_TASK
 
@@ -45,7 +47,9 @@ def register(app: typer.Typer) -> None:
     @app.command("demo")
     def demo(
         task: str = typer.Option(DEFAULT_TASK, "--task", help="A task with a simulator (lemmo task list)."),
-        reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' (default, no network) or 'llm:MODEL'."),
+        reasoner: str = typer.Option(
+            "symbolic", "--reasoner", help="'symbolic' (default, no network), 'llm:MODEL', or another registered one."
+        ),
         llm_timeout: float | None = llm_timeout_option(),
         seed: int = typer.Option(0, "--seed", help="Seed of the new scene and of the simulated noise."),
         goals: int | None = typer.Option(
@@ -62,14 +66,15 @@ def register(app: typer.Typer) -> None:
             "--robot",
             help="NAME[:OPTIONS] of the robot the new scene runs on (lemmo robot list): sim, remote:HOST:PORT.",
         ),
-        stateful: bool = typer.Option(
-            True,
-            "--stateful/--plain",
-            help="Symbolic: 'force below' conditions (insert) as peak-then-drop (default; a plain threshold stops at the engage force).",
+        conditions: ConditionStyle | None = conditions_option(
+            "Symbolic: 'force below' conditions (insert) as peak-then-drop (stateful), or the paper's plain threshold "
+            "(plain: it stops at the engage force)."
         ),
+        stateful: bool | None = deprecated_stateful_option(),
     ) -> None:
         """Record, segment, analyze, plan a new scene, execute it and write runs/<time>/report.html."""
         apply_llm_timeout(llm_timeout)
+        style = resolve_conditions(conditions, stateful)
         from lemmo.cli.execute import print_record
         from lemmo.demonstration import load
         from lemmo.pipeline import PipelineConfig, run_pipeline
@@ -88,7 +93,7 @@ def register(app: typer.Typer) -> None:
         console.print(f"run folder: {run.path}", highlight=False)
         stages = _Stages(console)
         config = PipelineConfig(
-            task=task, reasoner=reasoner, stateful=stateful, seed=seed, goals=goals, video=video, robot=robot
+            task=task, reasoner=reasoner, conditions=style, seed=seed, goals=goals, video=video, robot=robot
         )
         result = run_pipeline(config, run, stages.run, progress=lambda r: print_record(console, r))
         console.print(
@@ -150,7 +155,7 @@ def register(app: typer.Typer) -> None:
                     "task": task,
                     "reasoner": reasoner,
                     "robot": robot,
-                    "stateful": stateful,
+                    "stateful": style is ConditionStyle.STATEFUL,
                     "seed": seed,
                     "goals": len(scene.goal_order),
                     "stage_wall_s": {k: round(v, 2) for k, v in stages.seconds.items()},

@@ -9,8 +9,10 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
+from lemmo.cli.condition_options import conditions_option, deprecated_stateful_option, resolve_conditions
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.errors import LemmoError
+from lemmo.reasoning.registry import ConditionStyle
 
 
 def _goals(text: str | None) -> tuple[int, int] | None:
@@ -38,15 +40,14 @@ def register(app: typer.Typer) -> None:
             help="Comma-separated: ours (stateful), ours_plain (the paper's plain thresholds), A, B, C, D.",
         ),
         reasoner: str = typer.Option(
-            "symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL' (analyzer and planner)."
+            "symbolic", "--reasoner", help="'symbolic', 'llm:MODEL' or another registered one (analyzer and planner)."
         ),
         llm_timeout: float | None = llm_timeout_option(),
-        stateful: bool = typer.Option(
-            True,
-            "--stateful/--plain",
-            help="Symbolic: ours' and A-D's insert conditions as peak-then-drop (default) or the paper's plain "
-            "threshold (ours_plain has the plain one either way).",
+        conditions: ConditionStyle | None = conditions_option(
+            "Symbolic: ours' and A-D's insert conditions as peak-then-drop (stateful) or the paper's plain "
+            "threshold (plain; ours_plain has the plain one either way)."
         ),
+        stateful: bool | None = deprecated_stateful_option(),
         seed: int = typer.Option(0, "--seed", help="Seed every trial's seeds are derived from."),
         scenes: Path | None = typer.Option(
             None, "--scenes", help="Folder of scene files (YAML) used instead of random scenes."
@@ -75,6 +76,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Evaluate groups ours, ours_plain and A-D on new scenes (Table II) and the learned conditions (Table I)."""
         apply_llm_timeout(llm_timeout)
+        style = resolve_conditions(conditions, stateful)
         from lemmo.eval.report import results_json, write_report
         from lemmo.eval.runner import EvalConfig, Tally, evaluate
         from lemmo.scene import load_scene
@@ -88,7 +90,7 @@ def register(app: typer.Typer) -> None:
         n = trials if trials is not None else (len(scene_dicts) if scene_dicts else 20)
         config = EvalConfig(
             task=task, trials=n, groups=tuple(g.strip() for g in groups.split(",") if g.strip()), reasoner=reasoner,
-            stateful=stateful, seed=seed, scenes=scene_dicts, goals=_goals(goals), condition_trials=n if condition_trials is None else condition_trials,
+            conditions=style, seed=seed, scenes=scene_dicts, goals=_goals(goals), condition_trials=n if condition_trials is None else condition_trials,
             workers=workers, ray_address=(ray_address or "local") if ray or ray_address else None,
             cache_dir=None if cache is None else str(cache.resolve()),
         )  # fmt: skip

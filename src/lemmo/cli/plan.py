@@ -20,7 +20,9 @@ def register(app: typer.Typer) -> None:
             "--format",
             help="json (for lemmo execute) or python (a script calling the skill library, one line per step).",
         ),
-        reasoner: str = typer.Option("symbolic", "--reasoner", help="'symbolic' or 'llm:MODEL'."),
+        reasoner: str = typer.Option(
+            "symbolic", "--reasoner", help="A registered planner: 'symbolic', 'llm:MODEL', or one a package registers."
+        ),
         llm_timeout: float | None = llm_timeout_option(),
         max_rounds: int = typer.Option(3, "--max-rounds", min=1, help="LLM planner: answers checked before giving up."),
         engine: str = typer.Option("auto", "--engine", help="Symbolic planner engine: auto, fast-downward, pyperplan."),
@@ -28,6 +30,7 @@ def register(app: typer.Typer) -> None:
         """Plan a new scene from one demonstration; the plan is validated against the learned domain."""
         apply_llm_timeout(llm_timeout)
         from lemmo.planning import make_planner
+        from lemmo.planning.registry import parse_planner
         from lemmo.reasoning.demo_plan import load_demo_plan
         from lemmo.scene import load_scene
         from lemmo.sim.session import scene_image
@@ -36,7 +39,7 @@ def register(app: typer.Typer) -> None:
             raise typer.BadParameter(f"'{format_}': expected json or python", param_hint="--format")
         loaded = load_scene(scene)
         planner = make_planner(reasoner, load_demo_plan(demo_plan), engine=engine, max_rounds=max_rounds)
-        image = scene_image(loaded) if reasoner != "symbolic" else None
+        image = scene_image(loaded) if parse_planner(reasoner)[0].reads_images else None
         result = planner.plan(loaded, image=image)
         if format_ == "python":
             from lemmo.planning.script import plan_script

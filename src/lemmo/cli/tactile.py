@@ -12,9 +12,20 @@ from rich.table import Table
 from lemmo.eval.tactile import HELD_OUT_SEEDS, TactileEvalReport
 from lemmo.tactile.segment import EventStatus, Segmentation
 
+_CLASSIFIER_HELP = "A registered tactile classifier: analytic, timesformer, or one a package registers"
 console = Console() if sys.stdout.isatty() else Console(width=140)
 app = typer.Typer(help="Tactile perception: per-sensor patterns; the classifier's data set and training.",
                   no_args_is_help=True)  # fmt: skip
+
+
+def _registered(classifier: str):
+    """The registered tactile classifier `--classifier` names; a usage error listing the registered ones otherwise."""
+    from lemmo.tactile.registry import ClassifierError, get_classifier
+
+    try:
+        return get_classifier(classifier)
+    except ClassifierError as err:
+        raise typer.BadParameter(str(err), param_hint="--classifier") from None
 
 
 def _print_segmentation(seg: Segmentation) -> None:
@@ -36,7 +47,7 @@ def _print_segmentation(seg: Segmentation) -> None:
 
 def segment(
     file: Path = typer.Argument(..., help="A demonstration file (.h5) with tactile streams."),
-    classifier: str = typer.Option("analytic", help="analytic | timesformer"),
+    classifier: str = typer.Option("analytic", help=_CLASSIFIER_HELP),
     checkpoint: Path | None = typer.Option(None, help="TimeSformer checkpoint directory (default: the shipped one)."),
     as_json: bool = typer.Option(False, "--json", help="Print the segmentation as one JSON object."),
     preview: Path | None = typer.Option(None, help="Write timeline.png and the camera key frames into this folder."),
@@ -49,8 +60,7 @@ def segment(
     from lemmo.demonstration import load
     from lemmo.tactile.pipeline import segment_demonstration
 
-    if classifier not in ("analytic", "timesformer"):
-        raise typer.BadParameter(f"expected 'analytic' or 'timesformer', got '{classifier}'", param_hint="--classifier")
+    _registered(classifier)
     with load(file) as demo:
         seg = segment_demonstration(demo, classifier, checkpoint, first_frame_reference, workers=workers)
         written = []
@@ -69,7 +79,7 @@ def segment(
 @app.command("patterns")
 def patterns(
     file: Path = typer.Argument(..., help="A demonstration file (.h5) with tactile streams."),
-    classifier: str = typer.Option("analytic", help="analytic | timesformer"),
+    classifier: str = typer.Option("analytic", help=_CLASSIFIER_HELP),
     checkpoint: Path | None = typer.Option(None, help="TimeSformer checkpoint directory (default: the shipped one)."),
     as_json: bool = typer.Option(False, "--json", help="Print {sensor: [runs]} as one JSON object."),
     first_frame_reference: bool = typer.Option(
@@ -134,7 +144,7 @@ def classify(
     json_out: Path | None = typer.Option(None, "--json", help="Write the runs and the dominant pattern (JSON) here."),
     no_reference: bool = typer.Option(False, "--no-reference", help=_NO_REFERENCE_HELP),
     window: bool = typer.Option(False, "--window", help="Classify the whole clip as one window (a short clip)."),
-    classifier: str = typer.Option("analytic", help="analytic (the real-clip rules) | timesformer"),
+    classifier: str = typer.Option("analytic", help=_CLASSIFIER_HELP + " (analytic: the real-clip rules)"),
     checkpoint: Path | None = typer.Option(None, help="TimeSformer checkpoint directory (default: the shipped one)."),
 ) -> None:
     """Patterns of a real clip (no_contact, sourcing, sinking, uniform_flow, twisted_flow) over time."""
@@ -142,15 +152,10 @@ def classify(
     from lemmo.tactile.realclip import Reference
     from lemmo.utils.atomic import write_text_atomic
 
-    if classifier not in ("analytic", "timesformer"):
-        raise typer.BadParameter(f"expected 'analytic' or 'timesformer', got '{classifier}'", param_hint="--classifier")
-    if classifier == "timesformer" and window:
+    spec = _registered(classifier)
+    if not spec.clip_rules and window:
         raise typer.BadParameter("--window classifies with the real-clip rules only", param_hint="--window")
-    learned = None
-    if classifier == "timesformer":
-        from lemmo.tactile.timesformer import timesformer_classifier
-
-        learned = timesformer_classifier(checkpoint)
+    learned = None if spec.clip_rules else spec.build(checkpoint)
     with open_clip(clip) as opened:
         track = track_clip(opened, Reference.LATTICE if no_reference else Reference.AT_REST)
         result = classify_track(track, window, classifier=learned)
@@ -240,7 +245,7 @@ def train(
 
 
 def _choice(value: str, options: tuple[str, ...], flag: str) -> list[str]:
-    """'both' or one of `options`, as a list."""
+    """'both' (every one) or one of `options`, as a list."""
     if value == "both":
         return list(options)
     if value not in options:
@@ -262,7 +267,7 @@ def _seeds(text: str) -> list[int]:
 
 @app.command("eval")
 def eval_(
-    classifier: str = typer.Option("both", help="analytic | timesformer | both"),
+    classifier: str = typer.Option("both", help=_CLASSIFIER_HELP + ", or both: every registered one"),
     task: str = typer.Option("both", help="a task with a simulator (lemmo task list), or both: every one"),
     seeds: str = typer.Option(
         ",".join(map(str, HELD_OUT_SEEDS)),
@@ -279,12 +284,13 @@ def eval_(
     """Measured quality on held-out simulated demonstrations: clip-level confusion and event precision/recall/F1."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-    from lemmo.eval.tactile import CLASSIFIERS, evaluate_tactile
+    from lemmo.eval.tactile import evaluate_tactile
+    from lemmo.tactile.registry import classifier_names
     from lemmo.tasks import simulated_task_names
     from lemmo.utils.atomic import write_text_atomic
 
     classifiers, tasks, seed_list = (
-        _choice(classifier, CLASSIFIERS, "--classifier"),
+        _choice(classifier, tuple(classifier_names()), "--classifier"),
         _choice(task, tuple(simulated_task_names()), "--task"),
         _seeds(seeds),
     )

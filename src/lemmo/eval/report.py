@@ -15,6 +15,7 @@ from lemmo.eval import paper
 from lemmo.eval.metrics import METRICS, GroupTrial, rate, summarize
 from lemmo.eval.runner import EvalResult
 from lemmo.eval.table1 import VERSIONS, condition_rows
+from lemmo.reasoning.registry import ConditionStyle
 
 GROUP_NAMES = {
     "ours": "Ours (stateful)",
@@ -34,7 +35,9 @@ PREDATES = "predates the frozen protocol (no fingerprint)"
 
 
 def results_json(result: EvalResult) -> dict[str, Any]:
-    """The results object: the required keys, plus intervals of every rate, failure reasons and stage times."""
+    """The results object: the required keys, plus intervals of every rate, failure reasons and stage times.
+
+    The condition style is written as `"stateful": true | false`, the field every results file has carried."""
     config = result.config
     groups = {g: _group_entry(g, [t.groups for t in result.trials]) for g in config.groups}
     conditions: dict[str, Any] = {}
@@ -78,7 +81,7 @@ def results_json(result: EvalResult) -> dict[str, Any]:
         for t in result.trials
     ]  # fmt: skip
     return {
-        "task": config.task, "reasoner": config.reasoner, "stateful": config.stateful, "seed": config.seed, "trials": config.trials,
+        "task": config.task, "reasoner": config.reasoner, "stateful": config.conditions is ConditionStyle.STATEFUL, "seed": config.seed, "trials": config.trials,
         "commit": result.commit, "fingerprint": result.fingerprint, "environment": result.environment,
         "groups": groups, "conditions": conditions, "condition_note": result.condition_note,
         "seat_rates": seat_rates(per_trial, "ours") if "ours" in config.groups else {},

@@ -17,6 +17,7 @@ from lemmo.eval import protocol, table1
 from lemmo.eval.trial import GROUPS, TrialResult, TrialSpec, check_groups, run_trial
 from lemmo.eval.world import check_task, new_scene
 from lemmo.reasoning.demo_plan import DemoTaskPlan
+from lemmo.reasoning.registry import ConditionStyle
 from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
 
@@ -30,7 +31,10 @@ class EvalConfig(BaseModel):
     trials: int = Field(20, ge=1)
     groups: tuple[str, ...] = tuple(GROUPS)
     reasoner: str = "symbolic"
-    stateful: bool = Field(True, description="symbolic: peak-then-drop insert conditions (False: plain thresholds)")
+    conditions: ConditionStyle = Field(
+        ConditionStyle.STATEFUL,
+        description="symbolic: peak-then-drop insert conditions (plain: the paper's thresholds)",
+    )
     seed: int = 0
     scenes: list[dict[str, Any]] | None = Field(
         default=None, description="scene files' contents: trial i uses scene i mod n"
@@ -88,7 +92,7 @@ class EvalResult(BaseModel):
 def trial_specs(config: EvalConfig) -> list[TrialSpec]:
     """The trials of a run; trial 0 keeps its demonstration task plan (Table I's conditions)."""
     return [
-        TrialSpec(task=config.task, index=i, seed=config.seed, groups=config.groups, reasoner=config.reasoner, stateful=config.stateful,
+        TrialSpec(task=config.task, index=i, seed=config.seed, groups=config.groups, reasoner=config.reasoner, conditions=config.conditions,
                   scene=config.scenes[i % len(config.scenes)] if config.scenes else None,
                   goals=config.goals if config.goals is not None else simulated_task(config.task).eval_goals,
                   workdir=config.workdir, cache_dir=config.cache_dir, keep_demo_plan=i == 0,

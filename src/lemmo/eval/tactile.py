@@ -30,11 +30,11 @@ from pydantic import BaseModel, ConfigDict, Field
 from lemmo.demonstration.ground_truth import PadLoadTrack, read_ground_truth
 from lemmo.errors import LemmoError
 from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
+from lemmo.tactile.registry import classifier_names, get_classifier
 from lemmo.tactile.segment import EventStatus
 from lemmo.tasks import simulated_task, simulated_task_names
 
 POOLED = "all"  # the report's totals over every task (the default classifier is the better one here)
-CLASSIFIERS = ("analytic", "timesformer")
 # Never used to train the shipped TimeSformer (trained on synthetic episodes only, `lemmo tactile dataset --seed 0`)
 # nor to set the analytic thresholds (set on the simulator recordings of seed 0, seeds 1-3 and 11-18 of the cable and
 # 1-2 and 11-16 of the cap; seeds 101-103 measured the classifier while it was being changed, so they are no clean
@@ -549,7 +549,7 @@ def summarise(demos: list[DemoResult], tolerance_s: float, params: TruthParams) 
     better classifier of each."""
     results = []
     for task in (*sorted({d.task for d in demos}), POOLED):
-        for classifier in CLASSIFIERS:
+        for classifier in classifier_names():
             mine = [d for d in demos if task in (d.task, POOLED) and d.classifier == classifier]
             if not mine or (task == POOLED and len({d.task for d in mine}) < 2):
                 continue
@@ -585,7 +585,7 @@ def held_out_demonstration(task: str, seed: int, demos_dir: Path) -> Path:
 
 def evaluate_tactile(
     tasks: Iterable[str] | None = None,
-    classifiers: Iterable[str] = CLASSIFIERS,
+    classifiers: Iterable[str] | None = None,
     seeds: Iterable[int] = HELD_OUT_SEEDS,
     demos_dir: str | Path | None = None,
     tolerance_s: float = 0.3,
@@ -593,16 +593,17 @@ def evaluate_tactile(
     progress: Callable[[str], None] | None = None,
     checkpoint: str | Path | None = None,
 ) -> TactileEvalReport:
-    """Record (or reuse from `demos_dir`) each task's held-out demonstrations and score each classifier on them.
+    """Record (or reuse from `demos_dir`) each task's held-out demonstrations and score each classifier on them
+    (None: every registered one).
 
     `progress(description)` is called before each step (recording or segmenting one demonstration); `checkpoint`
     is the TimeSformer's (default: the shipped one). Without
     `demos_dir` the recordings go to a temporary folder that is removed afterwards.
     """
-    tasks, classifiers, seeds = list(tasks or simulated_task_names()), list(classifiers), list(seeds)
+    classifiers = classifier_names() if classifiers is None else list(classifiers)
+    tasks, seeds = list(tasks or simulated_task_names()), list(seeds)
     for classifier in classifiers:
-        if classifier not in CLASSIFIERS:
-            raise LemmoError(f"--classifier {classifier!r}: expected one of {list(CLASSIFIERS)}")
+        get_classifier(classifier)  # an unknown name is refused before anything is recorded
     with tempfile.TemporaryDirectory(prefix="lemmo-tactile-eval-") as scratch:
         folder = Path(demos_dir) if demos_dir is not None else Path(scratch)
         folder.mkdir(parents=True, exist_ok=True)

@@ -2,9 +2,9 @@
 
 All groups of a trial share its demonstration (and its segmentation) and its new scene, so the comparison between
 groups is paired. A failure inside one group (the reasoner, the planner, the executor) is that group's failure,
-recorded with the stage and the reason; it never ends the trial. With the symbolic reasoner a plan identical to
-an earlier group's whose planner would decide every step as the earlier planner did is not executed again: it would
-run the same execution (`lemmo.eval.sharing`), and the group records whose it shares. With a cache folder
+recorded with the stage and the reason; it never ends the trial. With a deterministic planner (the symbolic one)
+a plan identical to an earlier group's whose planner would decide every step as the earlier planner did is not
+executed again: it would run the same execution (`lemmo.eval.sharing`), and the group records whose it shares. With a cache folder
 (`--cache`) a demonstration recorded before with the same seed and code is taken from it instead of recorded again
 (`lemmo.eval.cache`). Groups whose executions differ still share the skills they run from the same state (the
 same skills before them): a later execution recalls them from the trial's `TrialSkills`.
@@ -28,23 +28,24 @@ from lemmo.eval.metrics import GroupTrial
 from lemmo.eval.reference import Step, judge
 from lemmo.eval.sharing import RecordingPlanner, TrialSkills, decides_alike, plan_key
 from lemmo.eval.timing import timed
-from lemmo.llm.config import parse_reasoner_spec
+from lemmo.planning.registry import parse_planner
+from lemmo.reasoning.registry import ConditionStyle, parse_reasoner
 from lemmo.scene import Scene
 from lemmo.tasks import simulated_task
 
 
 @dataclass(frozen=True)
 class Group:
-    """What a group's analyzer is given: its ablation (docs/reasoning.md), and whether its insert conditions are the
-    paper's plain thresholds whatever the run's `stateful` (`ours_plain`: the paper's own method)."""
+    """What a group's analyzer is given: its ablation (docs/reasoning.md), and the style of its insert conditions
+    whatever the run's (`ours_plain`: the paper's plain thresholds, its own method); None: the run's."""
 
     ablation: str
-    plain: bool = False
+    conditions: ConditionStyle | None = None
 
 
 GROUPS: dict[str, Group] = {
     "ours": Group("none"),
-    "ours_plain": Group("none", plain=True),
+    "ours_plain": Group("none", ConditionStyle.PLAIN),
     "A": Group("A"),
     "B": Group("B"),
     "C": Group("C"),
@@ -71,7 +72,7 @@ class TrialSpec(BaseModel):
     seed: int = Field(description="the trial's own seed, derived from the run's --seed")
     groups: tuple[str, ...]
     reasoner: str = "symbolic"
-    stateful: bool = True
+    conditions: ConditionStyle = ConditionStyle.STATEFUL
     scene: dict[str, Any] | None = Field(default=None, description="a scene file's content; None: drawn at random")
     goals: tuple[int, int] | None = Field(
         default=None, description="goal objects of a random scene; None: the task's own draw"
@@ -148,7 +149,7 @@ def run_trial(spec: TrialSpec) -> TrialResult:
                 result.stage_s,
                 spec.cache_dir is not None,
                 result.stage_cpu_s,
-                camera=parse_reasoner_spec(spec.reasoner).reads_images,
+                camera=parse_reasoner(spec.reasoner)[0].reads_images,
             )
             result.demonstration = {**recorded.report, "cached": recorded.cached}
         except Exception as err:  # noqa: BLE001 - the trial records what went wrong and goes on
@@ -187,18 +188,19 @@ def _group(
     try:
         with timed("analyze", stage_s, cpu_s):
             given = GROUPS[group]
-            stateful = spec.stateful and not given.plain
-            demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, stateful, given.ablation, segmentation)
+            conditions = given.conditions or spec.conditions
+            demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, conditions, given.ablation, segmentation)
         stage = "plan"
         with timed("plan", stage_s, cpu_s):
-            image = scene_image(scene, execution_seed) if spec.reasoner.startswith("llm:") else None
+            planner_spec, _ = parse_planner(spec.reasoner)
+            image = scene_image(scene, execution_seed) if planner_spec.reads_images else None
             plan, planner = pipeline.plan_scene(demo_plan, scene, spec.reasoner, image)
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
         return _failed(group, f"{stage}: {_why(err)}", stage_s=stage_s, stage_cpu_s=cpu_s), demo_plan
     verdict = judge(scene, [Step(s.skill, s.target, s.context) for s in plan.steps])
     planned = [str(s) for s in plan.steps]
     key = plan_key(plan)
-    if spec.reasoner == "symbolic":
+    if planner_spec.deterministic:
         with timed("share", stage_s, cpu_s):
             earlier = next((e for e in executions.get(key, []) if decides_alike(e.planner, planner, scene)), None)
         if earlier is not None:
@@ -233,6 +235,6 @@ def _group(
         recalled_skills=skills.recalled - recalled, recalled_s=round(skills.recalled_s - recalled_s, 3),
         stage_s=stage_s, stage_cpu_s=cpu_s,
     )  # fmt: skip
-    if spec.reasoner == "symbolic":
+    if planner_spec.deterministic:
         executions.setdefault(key, []).append(_Executed(group, recording, trial))
     return trial, demo_plan

@@ -3,7 +3,7 @@ answers, retries, an on-disk cache and a usage ledger; messages with images; pro
 
 from lemmo.llm.cache import CacheEntry, ResponseCache, request_key
 from lemmo.llm.client import LLMClient, Validate
-from lemmo.llm.config import LLMConfig, ReasonerSpec, StructuredMode, parse_reasoner_spec
+from lemmo.llm.config import LLMConfig, StructuredMode
 from lemmo.llm.errors import LLMAnswerError, LLMConfigError, LLMError
 from lemmo.llm.messages import Message, assistant, image_data_url, system, user
 from lemmo.llm.usage import StageUsage, UsageLedger
@@ -16,7 +16,6 @@ __all__ = [
     "LLMConfigError",
     "LLMError",
     "Message",
-    "ReasonerSpec",
     "ResponseCache",
     "StageUsage",
     "StructuredMode",
@@ -24,7 +23,6 @@ __all__ = [
     "Validate",
     "assistant",
     "image_data_url",
-    "parse_reasoner_spec",
     "request_key",
     "system",
     "user",

@@ -1,4 +1,4 @@
-"""Which endpoint and model the LLM reasoner talks to, from options or the environment, and the reasoner spec string.
+"""Which endpoint and model the LLM reasoner talks to, from options or the environment.
 
 Any OpenAI-compatible chat endpoint works (OpenAI, vLLM, Ollama, llama.cpp server, LM Studio, ...): only
 `base_url`, `model` and, where the server checks one, the key differ. The key is a `SecretStr`, so it never shows
@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Literal
 
@@ -83,31 +82,3 @@ class LLMConfig(BaseModel):
     def key_value(self) -> str:
         """The key to send; servers that check none (Ollama, llama.cpp, vLLM by default) get a placeholder."""
         return self.api_key.get_secret_value() if self.api_key else "no-key"
-
-
-@dataclass(frozen=True)
-class ReasonerSpec:
-    """A parsed reasoner choice: `symbolic` (no model) or `llm:MODEL`."""
-
-    kind: Literal["symbolic", "llm"]
-    model: str | None = None
-
-    @property
-    def reads_images(self) -> bool:
-        """Whether this reasoner looks at camera key frames (`Reasoner.reads_images`): a demonstration for it needs a
-        camera stream, one for the symbolic reasoner none."""
-        return self.kind == "llm"
-
-    def __str__(self) -> str:
-        return self.kind if self.model is None else f"{self.kind}:{self.model}"
-
-
-def parse_reasoner_spec(spec: str) -> ReasonerSpec:
-    """`symbolic` or `llm:MODEL` (the model may itself hold colons, as Ollama tags do: `llm:llava:13b`)."""
-    text = spec.strip() if isinstance(spec, str) else ""
-    kind, sep, model = text.partition(":")
-    if kind == "symbolic" and not sep:
-        return ReasonerSpec("symbolic")
-    if kind == "llm" and model.strip():
-        return ReasonerSpec("llm", model.strip())
-    raise LLMConfigError(f"bad reasoner {spec!r}: expected 'symbolic' or 'llm:MODEL' (e.g. llm:gpt-4o, llm:llava:13b)")

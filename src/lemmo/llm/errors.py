@@ -10,7 +10,7 @@ class LLMError(LemmoError):
 
 
 class LLMConfigError(LLMError):
-    """The LLM options or environment are incomplete or malformed (a missing model, a bad reasoner spec, ...)."""
+    """The LLM options or environment are incomplete or malformed (a missing model, a malformed URL, ...)."""
 
 
 class LLMAnswerError(LLMError):

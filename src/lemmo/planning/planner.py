@@ -10,8 +10,8 @@
   validator's reason, for at most `max_rounds` rounds, and is never returned. After a failed skill it gets the
   skill's return and the state and decides; its new steps are validated the same way.
 
-`make_planner(spec, demo_plan, ...)` picks one from a reasoner spec (`symbolic`, `llm:MODEL`); `planner_for(plan)`
-rebuilds the planner that made a plan from what the plan carries (its demonstration task plan and settings).
+`make_planner(spec, demo_plan, ...)` builds the registered planner `spec` names (`symbolic`, `llm:MODEL`,
+`lemmo.planning.registry`); `planner_for(plan)` rebuilds the planner that made a plan from what the plan carries (its demonstration task plan and settings).
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.errors import LemmoError
-from lemmo.llm import LLMClient, LLMConfig, LLMError, assistant, parse_reasoner_spec, system, user
+from lemmo.llm import LLMClient, LLMConfig, LLMError, assistant, system, user
 from lemmo.llm.prompts import PromptLibrary
 from lemmo.pddl.domain import Domain
 from lemmo.pddl.grounded import GroundedSkill
@@ -38,6 +38,7 @@ from lemmo.planning.errors import PlanningFailed
 from lemmo.planning.grounding import ground_steps
 from lemmo.planning.log import Decision, SkillRecord
 from lemmo.planning.plan import Plan, PlanProvenance, PlanStep
+from lemmo.planning.registry import PlannerOptions, parse_planner
 from lemmo.planning.state import AbstractState
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.scene.model import Scene
@@ -423,12 +424,35 @@ def make_planner(
     llm: LLMConfig | None = None,
     max_rounds: int = DEFAULT_MAX_ROUNDS,
 ) -> Planner:
-    """`symbolic` -> SymbolicPlanner; `llm:MODEL` -> LLMPlanner on `llm` (default: from the environment)."""
-    reasoner = parse_reasoner_spec(spec)
-    if reasoner.kind == "symbolic":
-        return SymbolicPlanner(demo_plan, engine)
-    config = llm if llm is not None else LLMConfig.from_environment(model=reasoner.model)
-    return LLMPlanner(demo_plan, LLMClient(config), max_rounds)
+    """The registered planner `spec` names, for `demo_plan`.
+
+    Args:
+        spec: `NAME` or `NAME:ARGUMENT` of a registered planner: `symbolic` (a `SymbolicPlanner`), `llm:MODEL` (an
+            `LLMPlanner`), or another registered one (`lemmo.planning.registry`).
+        demo_plan: the demonstration task plan the planner plans from.
+        engine: the symbolic planner's engine.
+        llm: the LLM planner's endpoint and model; None: from the model in `spec` and the environment.
+        max_rounds: the LLM planner's answers checked before it gives up.
+
+    Returns:
+        The planner.
+
+    Raises:
+        PlannerError: `spec` names no registered planner, or its argument is missing or unexpected.
+    """
+    registered, argument = parse_planner(spec)
+    return registered.load()(argument, demo_plan, PlannerOptions(engine, llm, max_rounds))
+
+
+def symbolic_planner(argument: str, demo_plan: DemoTaskPlan, options: PlannerOptions) -> SymbolicPlanner:
+    """The registered `symbolic` planner (it takes no argument) on `options.engine`."""
+    return SymbolicPlanner(demo_plan, options.engine)
+
+
+def llm_planner(model: str, demo_plan: DemoTaskPlan, options: PlannerOptions) -> LLMPlanner:
+    """The registered `llm:MODEL` planner: on `options.llm`, else on `model` and the environment."""
+    config = options.llm if options.llm is not None else LLMConfig.from_environment(model=model)
+    return LLMPlanner(demo_plan, LLMClient(config), options.max_rounds)
 
 
 def planner_for(plan: Plan, spec: str | None = None, *, llm: LLMConfig | None = None) -> Planner:

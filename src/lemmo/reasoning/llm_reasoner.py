@@ -27,6 +27,7 @@ from lemmo.reasoning.condition_source import ConditionSlot, version, with_thresh
 from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
 from lemmo.reasoning.plots import signal_png
 from lemmo.reasoning.reasoner import InitialCondition, SkillEvidence
+from lemmo.reasoning.registry import LLM, ReasonerOptions
 from lemmo.reasoning.signals import ResistanceSignal
 from lemmo.skills.library import SkillLibrary
 
@@ -82,8 +83,8 @@ def library_source(library: type[SkillLibrary]) -> str:
 class LLMReasoner:
     """The stages as prompts to an OpenAI-compatible endpoint (any model that reads images)."""
 
-    name = "llm"
-    reads_images = True
+    name = LLM.name
+    reads_images = LLM.reads_images
 
     def __init__(self, config: LLMConfig, client: LLMClient | None = None):
         self.model = config.model
@@ -257,3 +258,13 @@ class LLMReasoner:
                 prompt_hashes=self._hashes.get(stage, []),
             )
         return out
+
+
+def llm_reasoner(model: str, options: ReasonerOptions) -> LLMReasoner:
+    """The registered `llm:MODEL` reasoner: on `options.llm_config`, else on `model` and the environment.
+
+    Raises:
+        LLMConfigError: the configuration from the environment is incomplete or malformed.
+    """
+    config = options.llm_config or LLMConfig.from_environment(model=model, **options.llm_options)
+    return LLMReasoner(config)

@@ -2,24 +2,28 @@
 
 Stages: `translate` (skill library -> PDDL domain), `skill_sequence` (what the demonstrator did, from key frames
 and abstract states), `initial_condition` and `update_condition` (a success condition per skill variant, then its
-thresholds from the demonstrated F/T signal). `make_reasoner('symbolic' | 'llm:MODEL')` builds one.
+thresholds from the demonstrated F/T signal). `make_reasoner('symbolic' | 'llm:MODEL' | another registered
+reasoner)` builds one (`lemmo.reasoning.registry`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
-from lemmo.llm import LLMConfig, parse_reasoner_spec
 from lemmo.pddl.domain import Domain
 from lemmo.reasoning.condition_source import ConditionSlot
 from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
 from lemmo.reasoning.frames import KeyFrame
 from lemmo.reasoning.observed_state import ObservedState
+from lemmo.reasoning.registry import ConditionStyle, ReasonerOptions, parse_reasoner
 from lemmo.reasoning.signals import ResistanceSignal, Track
 from lemmo.scene.model import Scene
 from lemmo.skills.library import SkillLibrary
+
+if TYPE_CHECKING:
+    from lemmo.llm import LLMConfig
 
 STAGES = ("translate", "skills", "conditions")
 
@@ -75,15 +79,27 @@ class Reasoner(Protocol):
         ...
 
 
-def make_reasoner(spec: str, *, stateful: bool = True, llm_config: LLMConfig | None = None, **llm_options) -> Reasoner:
-    """'symbolic' or 'llm:MODEL'. `stateful` (default) gives the symbolic reasoner the peak-then-drop indicator
-    for "force below" conditions (False: the paper's plain threshold); `llm_config` (or options for `LLMConfig.from_environment`) configures the LLM one."""
-    parsed = parse_reasoner_spec(spec)
-    if parsed.kind == "symbolic":
-        from lemmo.reasoning.symbolic import SymbolicReasoner
+def make_reasoner(
+    spec: str,
+    *,
+    conditions: ConditionStyle = ConditionStyle.STATEFUL,
+    llm_config: LLMConfig | None = None,
+    **llm_options,
+) -> Reasoner:
+    """The registered reasoner `spec` names (`symbolic`, `llm:MODEL`, ...), built by its factory.
 
-        return SymbolicReasoner(stateful=stateful)
-    from lemmo.reasoning.llm_reasoner import LLMReasoner
+    Args:
+        spec: `NAME` or `NAME:ARGUMENT` of a registered reasoner (`lemmo.reasoning.registry`).
+        conditions: how the symbolic reasoner writes "force below" conditions: the peak-then-drop indicator
+            (`stateful`, the default) or the paper's plain threshold (`plain`).
+        llm_config: the LLM reasoner's endpoint and model; None: from the model in `spec` and the environment.
+        **llm_options: options for `LLMConfig.from_environment` where `llm_config` is None.
 
-    config = llm_config or LLMConfig.from_environment(model=parsed.model, **llm_options)
-    return LLMReasoner(config)
+    Returns:
+        The reasoner.
+
+    Raises:
+        ReasonerError: `spec` names no registered reasoner, or its argument is missing or unexpected.
+    """
+    registered, argument = parse_reasoner(spec)
+    return registered.load()(argument, ReasonerOptions(conditions, llm_config, llm_options))

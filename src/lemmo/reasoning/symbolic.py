@@ -16,20 +16,22 @@ from lemmo.reasoning import recognition, thresholds
 from lemmo.reasoning.condition_source import ConditionSlot, peak_drop_source, threshold_source, version, with_thresholds
 from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
 from lemmo.reasoning.reasoner import InitialCondition, SkillEvidence
+from lemmo.reasoning.registry import SYMBOLIC, ConditionStyle, ReasonerOptions
 from lemmo.reasoning.signals import ResistanceSignal
 from lemmo.skills.library import SkillLibrary
 
 
 class SymbolicReasoner:
-    """Plan recognition and change-point thresholds; `stateful` (the default) writes "force below" conditions as
-    peak-then-drop, else as the paper's plain threshold."""
+    """Plan recognition and change-point thresholds; `conditions` says how "force below" conditions are written:
+    peak-then-drop (`ConditionStyle.STATEFUL`, the default) or the paper's plain threshold (`PLAIN`). It reads the
+    statuses and the F/T at the key timestamps, no key frames."""
 
-    name = "symbolic"
+    name = SYMBOLIC.name
     model = None
-    reads_images = False  # it reads the statuses and the F/T at the key timestamps
+    reads_images = SYMBOLIC.reads_images
 
-    def __init__(self, stateful: bool = True):
-        self.stateful = stateful
+    def __init__(self, conditions: ConditionStyle = ConditionStyle.STATEFUL):
+        self.conditions = ConditionStyle(conditions)
 
     def translate(self, library: type[SkillLibrary]) -> Domain:
         return domain_from_library(library)
@@ -71,7 +73,7 @@ class SymbolicReasoner:
             placed = thresholds.rise(signal.t_s, signal.values)
             (name,) = initial.version.thresholds
             return with_thresholds(initial.version, slot.name, {name: round(placed.threshold, 4)})
-        if self.stateful:
+        if self.conditions is ConditionStyle.STATEFUL:
             peak_n, fraction = thresholds.peak_drop(signal.t_s, signal.values)
             return version(peak_drop_source(slot, round(peak_n, 4), round(fraction, 4)), slot.name)
         placed = thresholds.drop(signal.t_s, signal.values)
@@ -80,6 +82,11 @@ class SymbolicReasoner:
 
     def usage(self) -> dict[str, StageUsage]:
         return {}
+
+
+def symbolic_reasoner(argument: str, options: ReasonerOptions) -> SymbolicReasoner:
+    """The registered `symbolic` reasoner (it takes no argument) writing conditions in `options.conditions`."""
+    return SymbolicReasoner(options.conditions)
 
 
 def _status(evidence: SkillEvidence, obs: recognition.Observation | None) -> str | None:

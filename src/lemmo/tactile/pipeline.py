@@ -13,6 +13,7 @@ from lemmo.tactile.errors import TactileError
 from lemmo.tactile.field import field_stats
 from lemmo.tactile.markers import MarkerField, MarkerParams, marker_field, to_gray
 from lemmo.tactile.patterns import PatternStream
+from lemmo.tactile.registry import DEFAULT_CLASSIFIER, get_classifier
 from lemmo.tactile.segment import Segmentation, SegmentParams, segment
 
 Classifier = Callable[[MarkerField], PatternStream]
@@ -24,14 +25,13 @@ def analytic_classifier(params: AnalyticParams = AnalyticParams()) -> Classifier
 
 
 def classifier_by_name(name: str, checkpoint: str | Path | None = None) -> Classifier:
-    """'analytic' or 'timesformer' (the latter loads `checkpoint`, or the shipped one)."""
-    if name == "analytic":
-        return analytic_classifier()
-    if name == "timesformer":
-        from lemmo.tactile.timesformer import timesformer_classifier  # torch is optional: import only when asked
+    """The registered tactile classifier `name` (`lemmo.tactile.registry`), built: one that needs weights loads
+    `checkpoint`, or its shipped one.
 
-        return timesformer_classifier(checkpoint)
-    raise TactileError("classifier", f"'{name}' is unknown; expected 'analytic' or 'timesformer'")
+    Raises:
+        ClassifierError: `name` is not registered (the message lists the registered ones).
+    """
+    return get_classifier(name).build(checkpoint)
 
 
 def sensor_patterns(
@@ -58,7 +58,7 @@ def tracker_input(stream, reference: np.ndarray, where: str = "tactile"):
 
 def demonstration_patterns(
     demo,
-    classifier: str = "analytic",
+    classifier: str = DEFAULT_CLASSIFIER,
     checkpoint: str | Path | None = None,
     first_frame_reference: bool = False,
     workers: int = 1,
@@ -98,7 +98,7 @@ def demonstration_patterns(
 
 def segment_demonstration(
     demo,
-    classifier: str = "analytic",
+    classifier: str = DEFAULT_CLASSIFIER,
     checkpoint: str | Path | None = None,
     first_frame_reference: bool = False,
     params: SegmentParams = SegmentParams(),

@@ -22,6 +22,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from lemmo.demonstration.limits import MAX_SAMPLES
 from lemmo.tactile.errors import SegmentationFileError, TactileError
 from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
+from lemmo.tactile.registry import DEFAULT_CLASSIFIER
 from lemmo.utils.jsonio import read_json_model
 
 
@@ -294,7 +295,7 @@ def segment_robot(
 
 
 def segment(
-    streams: dict[str, PatternStream], classifier: str = "analytic", params: SegmentParams = SegmentParams()
+    streams: dict[str, PatternStream], classifier: str = DEFAULT_CLASSIFIER, params: SegmentParams = SegmentParams()
 ) -> Segmentation:
     """Segmentation of pattern streams keyed '<robot>/<finger>'."""
     by_robot: dict[str, dict[str, PatternStream]] = {}

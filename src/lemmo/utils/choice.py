@@ -1,0 +1,81 @@
+"""A registered choice (a reasoner, a planner, a tactile classifier): a name, what it needs, and a factory that is
+imported only when the choice is built, so that finding and listing choices imports no optional library.
+
+A choice is written `NAME` or `NAME:ARGUMENT` (`llm:gpt-4o`): the part before the first ':' is the registered name,
+the rest its argument (which may itself hold colons, as Ollama tags do: `llm:llava:13b`).
+"""
+
+from __future__ import annotations
+
+import importlib
+import re
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, TypeVar
+
+from lemmo.utils.plugins import PluginRegistry
+
+_REFERENCE = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_][\w.]*$")
+
+
+@dataclass(frozen=True, kw_only=True)
+class ChoiceSpec:
+    """What every registered choice declares.
+
+    `factory` is a 'module:attribute' reference rather than the callable itself: the module (which may import
+    openai, torch or transformers) is imported when the choice is first built, never when it is looked up.
+    """
+
+    name: str
+    description: str
+    factory: str
+    """'module:attribute' of the callable that builds the choice (its arguments are the registry's to say)."""
+    argument: str = ""
+    """What follows `NAME:`, in words ('MODEL'); '' when the choice takes no argument."""
+    example: str = ""
+    """A filled-in example of `NAME:ARGUMENT` for error messages ('llm:gpt-4o'); '' for none."""
+
+    def problem(self) -> str:
+        """What is wrong with this registration ('' for nothing): a factory that is no 'module:attribute'."""
+        if not _REFERENCE.match(self.factory):
+            return f"factory {self.factory!r}: expected 'module:attribute', e.g. 'mypackage.reasoner:build'"
+        return ""
+
+    def load(self) -> Callable[..., Any]:
+        """The factory, its module imported now.
+
+        Raises:
+            ImportError: the factory's module or attribute does not exist (a broken registration).
+        """
+        module, _, attribute = self.factory.partition(":")
+        target: Any = importlib.import_module(module)
+        for part in attribute.split("."):
+            try:
+                target = getattr(target, part)
+            except AttributeError:
+                raise ImportError(f"{self.name}: factory {self.factory!r}: {module} has no {attribute!r}") from None
+        return target
+
+
+Spec = TypeVar("Spec", bound=ChoiceSpec)
+
+
+def parse_choice(text: str, registry: PluginRegistry[Spec]) -> tuple[Spec, str]:
+    """The registered choice `text` names (`NAME` or `NAME:ARGUMENT`, surrounding blanks ignored) and its argument
+    ('' for none).
+
+    Raises:
+        LemmoError: (the registry's error type) the name is not registered (the message lists the registered ones),
+            a choice that takes an argument has none, or one that takes none has one.
+    """
+    written = text.strip() if isinstance(text, str) else ""
+    name, sep, argument = written.partition(":")
+    spec = registry.get(name)
+    argument = argument.strip()
+    kind = registry.kind
+    if spec.argument and not argument:
+        example = f" (e.g. {spec.example})" if spec.example else ""
+        raise registry.error(f"bad {kind} {text!r}: expected '{name}:{spec.argument}'{example}")
+    if sep and not spec.argument:
+        raise registry.error(f"bad {kind} {text!r}: '{name}' takes no argument; expected '{name}'")
+    return spec, argument
