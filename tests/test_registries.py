@@ -77,7 +77,8 @@ def test_finding_and_listing_the_registries_imports_no_optional_library():
     script = (
         "import json, sys\n"
         "import lemmo.planning.registry as p, lemmo.reasoning.registry as r, lemmo.tactile.registry as t\n"
-        "found = [r.parse_reasoner('llm:m')[0].name, p.parse_planner('llm:m')[0].name, t.get_classifier('timesformer').name]\n"
+        "found = [r.parse_reasoner('llm:m')[0].name, p.parse_planner('llm:m')[0].name]\n"
+        "found.append(t.get_classifier('timesformer').name)\n"
         "names = r.reasoner_names() + p.planner_names() + t.classifier_names()\n"
         "heavy = [m for m in ('openai', 'torch', 'transformers', 'unified_planning', 'mujoco') if m in sys.modules]\n"
         "print(json.dumps([found, heavy]))\n"

@@ -6,19 +6,21 @@ from __future__ import annotations
 import pytest
 
 from lemmo.errors import LemmoError
-from lemmo.utils.choice import ChoiceSpec, parse_choice
+from lemmo.utils.choice import ChoiceRegistry, ChoiceSpec
 
 
-class _Registry:
-    """A registry of two choices, as `PluginRegistry.get` answers."""
+class _Registry(ChoiceRegistry):
+    """A registry of two choices, without entry points."""
 
-    kind, error = "widget", LemmoError
     specs = {
         "plain": ChoiceSpec(name="plain", description="no argument", factory="builtins:dict"),
         "sized": ChoiceSpec(
             name="sized", description="one", factory="builtins:dict", argument="SIZE", example="sized:3"
         ),
     }
+
+    def __init__(self):
+        super().__init__("lemmo.widgets", "widget", ChoiceSpec, LemmoError)
 
     def get(self, name: str) -> ChoiceSpec:
         if name not in self.specs:
@@ -31,7 +33,7 @@ class _Registry:
     [("plain", "plain", ""), ("sized:3", "sized", "3"), (" sized:a:b ", "sized", "a:b"), ("sized: 4 ", "sized", "4")],
 )
 def test_the_part_before_the_first_colon_is_the_name_the_rest_its_argument(text, name, argument):
-    spec, parsed = parse_choice(text, _Registry())
+    spec, parsed = _Registry().parse(text)
     assert (spec.name, parsed) == (name, argument)
 
 
@@ -47,7 +49,7 @@ def test_the_part_before_the_first_colon_is_the_name_the_rest_its_argument(text,
 )
 def test_a_missing_or_unexpected_argument_names_the_form(text, message):
     with pytest.raises(LemmoError, match=message):
-        parse_choice(text, _Registry())
+        _Registry().parse(text)
 
 
 def test_the_factory_is_imported_when_loaded_and_a_bad_reference_is_named():

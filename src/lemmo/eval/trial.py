@@ -4,9 +4,9 @@ All groups of a trial share its demonstration (and its segmentation) and its new
 groups is paired. A failure inside one group (the reasoner, the planner, the executor) is that group's failure,
 recorded with the stage and the reason; it never ends the trial. With a deterministic planner (the symbolic one)
 a plan identical to an earlier group's whose planner would decide every step as the earlier planner did is not
-executed again: it would run the same execution (`lemmo.eval.sharing`), and the group records whose it shares. With a cache folder
-(`--cache`) a demonstration recorded before with the same seed and code is taken from it instead of recorded again
-(`lemmo.eval.cache`). Groups whose executions differ still share the skills they run from the same state (the
+executed again: it would run the same execution (`lemmo.eval.sharing`), and the group records whose it shares.
+With a cache folder (`--cache`) a demonstration recorded before with the same seed and code is taken from it
+instead of recorded again (`lemmo.eval.cache`). Groups whose executions differ still share the skills they run from the same state (the
 same skills before them): a later execution recalls them from the trial's `TrialSkills`.
 """
 

@@ -11,7 +11,8 @@
   skill's return and the state and decides; its new steps are validated the same way.
 
 `make_planner(spec, demo_plan, ...)` builds the registered planner `spec` names (`symbolic`, `llm:MODEL`,
-`lemmo.planning.registry`); `planner_for(plan)` rebuilds the planner that made a plan from what the plan carries (its demonstration task plan and settings).
+`lemmo.planning.registry`); `planner_for(plan)` rebuilds the planner that made a plan from what the plan carries
+(its demonstration task plan and settings).
 """
 
 from __future__ import annotations

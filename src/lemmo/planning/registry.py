@@ -13,8 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from lemmo.errors import LemmoError
-from lemmo.utils.choice import ChoiceSpec, parse_choice
-from lemmo.utils.plugins import PluginRegistry
+from lemmo.utils.choice import ChoiceRegistry, ChoiceSpec
 
 ENTRY_POINT_GROUP = "lemmo.planners"
 
@@ -52,7 +51,7 @@ class PlannerOptions:
     max_rounds: int = 3
 
 
-_REGISTRY = PluginRegistry(ENTRY_POINT_GROUP, "planner", PlannerSpec, PlannerError, check=PlannerSpec.problem)
+_REGISTRY = ChoiceRegistry(ENTRY_POINT_GROUP, "planner", PlannerSpec, PlannerError, check=PlannerSpec.problem)
 
 SYMBOLIC = PlannerSpec(
     name="symbolic",
@@ -72,29 +71,12 @@ LLM = PlannerSpec(
 )
 
 
-def refresh() -> None:
-    """Forget what was found, so that planners installed since (`pip install -e`) are found."""
-    _REGISTRY.refresh()
-
-
-def planner_names() -> list[str]:
-    """Every registered planner's name, sorted."""
-    return _REGISTRY.names()
-
-
-def get_planner(name: str) -> PlannerSpec:
-    """The planner registered as `name` (no argument: `llm`, not `llm:gpt-4o`).
-
-    Raises:
-        PlannerError: it is not registered (the message lists the registered ones) or its registration is broken.
-    """
-    return _REGISTRY.get(name)
-
-
-def parse_planner(text: str) -> tuple[PlannerSpec, str]:
-    """`NAME` or `NAME:ARGUMENT` (as `--reasoner` takes it): the registered planner and its argument ('' for none).
-
-    Raises:
-        PlannerError: the name is not registered, or the argument is missing (`llm`) or unexpected (`symbolic:x`).
-    """
-    return parse_choice(text, _REGISTRY)
+refresh = _REGISTRY.refresh
+"""Forget what was found, so that planners installed since (`pip install -e`) are found."""
+planner_names = _REGISTRY.names
+"""Every registered planner's name, sorted."""
+get_planner = _REGISTRY.get
+"""`get_planner(name)`: the planner registered as `name`; PlannerError listing the registered ones otherwise."""
+parse_planner = _REGISTRY.parse
+"""`parse_planner(text)`: the registered planner and its argument ('' for none) of `NAME` or `NAME:ARGUMENT`;
+PlannerError naming the expected form otherwise."""

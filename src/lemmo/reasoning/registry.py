@@ -14,8 +14,7 @@ from enum import Enum
 from typing import Any
 
 from lemmo.errors import LemmoError
-from lemmo.utils.choice import ChoiceSpec, parse_choice
-from lemmo.utils.plugins import PluginRegistry
+from lemmo.utils.choice import ChoiceRegistry, ChoiceSpec
 
 ENTRY_POINT_GROUP = "lemmo.reasoners"
 DEFAULT_REASONER = "symbolic"
@@ -59,7 +58,7 @@ class ReasonerOptions:
     llm_options: dict[str, Any] = field(default_factory=dict)
 
 
-_REGISTRY = PluginRegistry(ENTRY_POINT_GROUP, "reasoner", ReasonerSpec, ReasonerError, check=ReasonerSpec.problem)
+_REGISTRY = ChoiceRegistry(ENTRY_POINT_GROUP, "reasoner", ReasonerSpec, ReasonerError, check=ReasonerSpec.problem)
 
 SYMBOLIC = ReasonerSpec(
     name="symbolic",
@@ -77,29 +76,12 @@ LLM = ReasonerSpec(
 )
 
 
-def refresh() -> None:
-    """Forget what was found, so that reasoners installed since (`pip install -e`) are found."""
-    _REGISTRY.refresh()
-
-
-def reasoner_names() -> list[str]:
-    """Every registered reasoner's name, sorted."""
-    return _REGISTRY.names()
-
-
-def get_reasoner(name: str) -> ReasonerSpec:
-    """The reasoner registered as `name` (no argument: `llm`, not `llm:gpt-4o`).
-
-    Raises:
-        ReasonerError: it is not registered (the message lists the registered ones) or its registration is broken.
-    """
-    return _REGISTRY.get(name)
-
-
-def parse_reasoner(text: str) -> tuple[ReasonerSpec, str]:
-    """`NAME` or `NAME:ARGUMENT` (as `--reasoner` takes it): the registered reasoner and its argument ('' for none).
-
-    Raises:
-        ReasonerError: the name is not registered, or the argument is missing (`llm`) or unexpected (`symbolic:x`).
-    """
-    return parse_choice(text, _REGISTRY)
+refresh = _REGISTRY.refresh
+"""Forget what was found, so that reasoners installed since (`pip install -e`) are found."""
+reasoner_names = _REGISTRY.names
+"""Every registered reasoner's name, sorted."""
+get_reasoner = _REGISTRY.get
+"""`get_reasoner(name)`: the reasoner registered as `name`; ReasonerError listing the registered ones otherwise."""
+parse_reasoner = _REGISTRY.parse
+"""`parse_reasoner(text)`: the registered reasoner and its argument ('' for none) of `NAME` or `NAME:ARGUMENT`;
+ReasonerError naming the expected form otherwise."""

@@ -17,8 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from lemmo.errors import LemmoError
-from lemmo.utils.choice import ChoiceSpec
-from lemmo.utils.plugins import PluginRegistry
+from lemmo.utils.choice import ChoiceRegistry, ChoiceSpec
 
 ENTRY_POINT_GROUP = "lemmo.tactile_classifiers"
 DEFAULT_CLASSIFIER = "analytic"
@@ -46,7 +45,7 @@ class ClassifierSpec(ChoiceSpec):
         return factory(checkpoint) if self.needs_weights else factory()
 
 
-_REGISTRY = PluginRegistry(
+_REGISTRY = ChoiceRegistry(
     ENTRY_POINT_GROUP, "tactile classifier", ClassifierSpec, ClassifierError, check=ClassifierSpec.problem
 )
 
@@ -65,20 +64,10 @@ TIMESFORMER = ClassifierSpec(
 )
 
 
-def refresh() -> None:
-    """Forget what was found, so that classifiers installed since (`pip install -e`) are found."""
-    _REGISTRY.refresh()
-
-
-def classifier_names() -> list[str]:
-    """Every registered tactile classifier's name, sorted."""
-    return _REGISTRY.names()
-
-
-def get_classifier(name: str) -> ClassifierSpec:
-    """The tactile classifier registered as `name`.
-
-    Raises:
-        ClassifierError: it is not registered (the message lists the registered ones) or its registration is broken.
-    """
-    return _REGISTRY.get(name)
+refresh = _REGISTRY.refresh
+"""Forget what was found, so that tactile classifiers installed since (`pip install -e`) are found."""
+classifier_names = _REGISTRY.names
+"""Every registered tactile classifier's name, sorted."""
+get_classifier = _REGISTRY.get
+"""`get_classifier(name)`: the tactile classifier registered as `name`; ClassifierError listing the registered ones
+otherwise."""

@@ -60,22 +60,24 @@ class ChoiceSpec:
 Spec = TypeVar("Spec", bound=ChoiceSpec)
 
 
-def parse_choice(text: str, registry: PluginRegistry[Spec]) -> tuple[Spec, str]:
-    """The registered choice `text` names (`NAME` or `NAME:ARGUMENT`, surrounding blanks ignored) and its argument
-    ('' for none).
+class ChoiceRegistry(PluginRegistry[Spec]):
+    """A `PluginRegistry` of choices, which also parses `NAME[:ARGUMENT]`."""
 
-    Raises:
-        LemmoError: (the registry's error type) the name is not registered (the message lists the registered ones),
-            a choice that takes an argument has none, or one that takes none has one.
-    """
-    written = text.strip() if isinstance(text, str) else ""
-    name, sep, argument = written.partition(":")
-    spec = registry.get(name)
-    argument = argument.strip()
-    kind = registry.kind
-    if spec.argument and not argument:
-        example = f" (e.g. {spec.example})" if spec.example else ""
-        raise registry.error(f"bad {kind} {text!r}: expected '{name}:{spec.argument}'{example}")
-    if sep and not spec.argument:
-        raise registry.error(f"bad {kind} {text!r}: '{name}' takes no argument; expected '{name}'")
-    return spec, argument
+    def parse(self, text: str) -> tuple[Spec, str]:
+        """The registered choice `text` names (`NAME` or `NAME:ARGUMENT`, surrounding blanks ignored) and its
+        argument ('' for none).
+
+        Raises:
+            LemmoError: (this registry's `error` type) the name is not registered (the message lists the registered
+                ones), a choice that takes an argument has none, or one that takes none has one.
+        """
+        written = text.strip() if isinstance(text, str) else ""
+        name, sep, argument = written.partition(":")
+        spec = self.get(name)
+        argument = argument.strip()
+        if spec.argument and not argument:
+            example = f" (e.g. {spec.example})" if spec.example else ""
+            raise self.error(f"bad {self.kind} {text!r}: expected '{name}:{spec.argument}'{example}")
+        if sep and not spec.argument:
+            raise self.error(f"bad {self.kind} {text!r}: '{name}' takes no argument; expected '{name}'")
+        return spec, argument
