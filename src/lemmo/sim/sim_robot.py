@@ -23,7 +23,8 @@ from lemmo.geometry import Pose
 from lemmo.scene.workspace import Box
 from lemmo.sim.robot import quat_to_mat, rotation_error
 from lemmo.sim.world import Sample, SimWorld
-from lemmo.skills.controller import ActionResult, Condition, MotionStopped, Outcome
+from lemmo.skills.controller import ActionResult, MotionStopped, Outcome
+from lemmo.skills.motion import GuardedMotionsTogether, MotionSpec, run_motion
 
 # What each 6-DoF wrist reaches, table frame (the arm's workspace with the hand pointing down, with a margin).
 REACH = Box(x_m=(0.15, 0.90), y_m=(-0.70, 0.70), z_m=(0.0, 0.50))
@@ -48,8 +49,9 @@ class _Motion:
     torque_tare_nm: np.ndarray
 
 
-class SimRobot:
-    """Both protocols of lemmo.skills.controller over one SimWorld (it is its own `perception`)."""
+class SimRobot(GuardedMotionsTogether):
+    """Both protocols of lemmo.skills.controller over one SimWorld (it is its own `perception`); its guarded
+    motions (push, push_together, twist) are `lemmo.skills.motion.run_motion` on a `_SimPush` or `_SimTwist`."""
 
     def __init__(self, world: SimWorld):
         self.world = world
@@ -169,6 +171,10 @@ class SimRobot:
             self._motion[name] = _Motion(direction, force.copy(), torque.copy())
         self._current = robots[0]
 
+    def guarded(self, spec: MotionSpec) -> ActionResult:
+        """Run a guarded motion on this world: the guards checked at every F/T sample (`run_motion`)."""
+        return run_motion(spec, (_SimTwist if spec.twists else _SimPush)(self))
+
     def _result(self, outcome: Outcome, message: str, t0: float, robot: str, **extra) -> ActionResult:
         return ActionResult(
             outcome=outcome, message=message, duration_s=self.world.t_s - t0,
@@ -265,150 +271,75 @@ class SimRobot:
             Outcome.TIMEOUT, f"{robot}: the fingers did not reach {width_m * 1000:.0f} mm in {timeout_s} s", t0, robot
         )
 
-    def push(
-        self,
-        robot: str,
-        direction: np.ndarray,
-        until: Condition,
-        force_limit_n: float,
-        speed_m_s: float = 0.01,
-        max_distance_m: float = 0.05,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        """Move along `direction` until `until` holds (checked at every F/T sample), stopping at `force_limit_n`."""
-        return self.push_together((robot,), direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s)
 
-    def push_together(
-        self,
-        robots: tuple[str, ...],
-        direction: np.ndarray,
-        until: Condition,
-        force_limit_n: float,
-        speed_m_s: float = 0.01,
-        max_distance_m: float = 0.05,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        """`push` with several robots moving together (e.g. both hands inserting a stretched cable).
+class _SimMotion:
+    """SimRobot's part of a guarded motion (`lemmo.skills.motion.MotionDriver`): its clock is the world's, each
+    control step one physics step, a guard checked at the steps that bring an F/T sample; the time budget ends the
+    motion before a step that would pass it."""
 
-        `direction` is one unit vector for all or one per robot, (len(robots), 3). The condition sees the first
-        robot as the current one; the force limit holds for each.
-        """
-        robots = tuple(self._robot(r) for r in robots)
-        dirs = np.broadcast_to(np.asarray(direction, dtype=float), (len(robots), 3)).copy()
-        norms = np.linalg.norm(dirs, axis=1)
-        if (norms < 1e-9).any():
-            raise ValueError(f"direction must be non-zero, got {direction}")
-        dirs /= norms[:, None]
-        t0 = self.world.t_s
-        for name, d in zip(robots, dirs):
-            self._start((name,), d)
-        self._current = robots[0]
-        hands = [self.world.hands[n] for n in robots]
-        starts = [h.command.position_m.copy() for h in hands]
-        dt = self.world.model.opt.timestep
-        while True:
-            elapsed = self.world.t_s - t0
-            travelled = min(elapsed * speed_m_s, max_distance_m)
-            for hand, start, d in zip(hands, starts, dirs):
-                hand.command.position_m = start + travelled * d
-                hand.command.velocity_m_s = d * speed_m_s if travelled < max_distance_m else np.zeros(3)
-            if not self._step():
-                continue
-            if (lost := self._grasp_lost(robots)) is not None:
-                return self._stop(
-                    hands, Outcome.GRASP_LOST, f"{lost}: the object slipped out of the hand", t0, robots[0]
-                )
-            if until(self):
-                return self._stop(hands, Outcome.SUCCESS, "", t0, robots[0], distance_m=travelled)
-            for name in robots:
-                f_r = self.resistance_force_n(name)
-                if f_r >= force_limit_n:
-                    return self._stop(
-                        hands,
-                        Outcome.FORCE_LIMIT,
-                        f"{name}: resistance {f_r:.1f} N reached the limit {force_limit_n} N",
-                        t0,
-                        robots[0],
-                        distance_m=travelled,
-                    )
-            if travelled >= max_distance_m:
-                return self._stop(
-                    hands,
-                    Outcome.CONDITION_NEVER_MET,
-                    f"moved {max_distance_m * 1000:.0f} mm without the condition",
-                    t0,
-                    robots[0],
-                    distance_m=travelled,
-                )
-            if elapsed + dt > timeout_s:
-                return self._stop(
-                    hands, Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, robots[0], distance_m=travelled
-                )
+    def __init__(self, robot: SimRobot):
+        self.robot = robot
+        self.perception = robot
+        self.timeout_margin_s = robot.world.model.opt.timestep
 
-    def _stop(self, hands, outcome: Outcome, message: str, t0: float, robot: str, **extra) -> ActionResult:
-        """End a motion: a force-limited stop backs the set-point onto the TCP (the arm's safety stop); others hold."""
-        result = self._result(outcome, message, t0, robot, **extra)
-        for hand in hands:
+    def begin(self, spec: MotionSpec, directions: np.ndarray) -> float:
+        robot = self.robot
+        robots = tuple(robot._robot(r) for r in spec.robots)
+        t0 = robot.world.t_s
+        for name, d in zip(robots, directions):
+            robot._start((name,), d)
+        robot._current = robots[0]
+        self.robots = robots
+        self.spec = spec
+        self.directions = directions
+        self.hands = [robot.world.hands[n] for n in robots]
+        return t0
+
+    def clock_s(self) -> float:
+        return self.robot.world.t_s
+
+    def next_sample(self) -> bool:
+        return self.robot._step()
+
+    def grasp_lost(self) -> str | None:
+        return self.robot._grasp_lost(self.robots)
+
+    def end(self, outcome: Outcome) -> None:
+        """A force-limited stop backs the set-point onto the TCP (the arm's safety stop); others hold."""
+        data = self.robot.world.data
+        for hand in self.hands:
             hand.command.velocity_m_s = np.zeros(3)
             if outcome is Outcome.FORCE_LIMIT or outcome is Outcome.TORQUE_LIMIT:
-                hand.command.position_m = hand.tcp_position(self.world.data).copy()
-                hand.command.rotation = hand.tcp_rotation(self.world.data).copy()
-        return result
+                hand.command.position_m = hand.tcp_position(data).copy()
+                hand.command.rotation = hand.tcp_rotation(data).copy()
 
-    def twist(
-        self,
-        robot: str,
-        axis: np.ndarray,
-        until: Condition,
-        torque_limit_nm: float,
-        speed_rad_s: float = 0.5,
-        max_angle_rad: float = 1.5,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        """Rotate the TCP about `axis` (table frame, through the TCP) until `until` holds, stopping at the limit."""
-        robot = self._robot(robot)
-        axis = np.asarray(axis, dtype=float)
-        if np.linalg.norm(axis) < 1e-9:
-            raise ValueError(f"axis must be non-zero, got {axis}")
-        axis = axis / np.linalg.norm(axis)
-        t0 = self.world.t_s
-        self._start((robot,), axis)
-        hand = self.world.hands[robot]
-        start_rot = hand.command.rotation.copy()
-        dt = self.world.model.opt.timestep
-        while True:
-            elapsed = self.world.t_s - t0
-            angle = min(elapsed * speed_rad_s, max_angle_rad)
-            hand.command.rotation = _rotate(axis * angle) @ start_rot
-            if not self._step():
-                continue
-            if self._grasp_lost((robot,)) is not None:
-                return self._stop([hand], Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0, robot)
-            if until(self):
-                return self._stop([hand], Outcome.SUCCESS, "", t0, robot, angle_rad=angle)
-            tau = self.resistance_torque_nm(robot)
-            if tau >= torque_limit_nm:
-                return self._stop(
-                    [hand],
-                    Outcome.TORQUE_LIMIT,
-                    f"{robot}: resistance torque {tau:.2f} N*m reached the limit {torque_limit_nm} N*m",
-                    t0,
-                    robot,
-                    angle_rad=angle,
-                )
-            if angle >= max_angle_rad:
-                return self._stop(
-                    [hand],
-                    Outcome.CONDITION_NEVER_MET,
-                    f"turned {max_angle_rad:.2f} rad without the condition",
-                    t0,
-                    robot,
-                    angle_rad=angle,
-                )
-            if elapsed + dt > timeout_s:
-                return self._stop(
-                    [hand], Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, robot, angle_rad=angle
-                )
+
+class _SimPush(_SimMotion):
+    """Each hand's impedance set-point along its direction, with the push's speed as velocity feed-forward until
+    the distance budget is spent."""
+
+    def begin(self, spec: MotionSpec, directions: np.ndarray) -> float:
+        t0 = super().begin(spec, directions)
+        self.starts = [h.command.position_m.copy() for h in self.hands]
+        return t0
+
+    def advance(self, progress: float) -> None:
+        speed_m_s, max_distance_m = self.spec.speed_m_s, self.spec.max_distance_m
+        for hand, start, d in zip(self.hands, self.starts, self.directions):
+            hand.command.position_m = start + progress * d
+            hand.command.velocity_m_s = d * speed_m_s if progress < max_distance_m else np.zeros(3)
+
+
+class _SimTwist(_SimMotion):
+    """The hand's set-point orientation turned about the axis through the TCP."""
+
+    def begin(self, spec: MotionSpec, directions: np.ndarray) -> float:
+        t0 = super().begin(spec, directions)
+        self.start_rot = self.hands[0].command.rotation.copy()
+        return t0
+
+    def advance(self, progress: float) -> None:
+        self.hands[0].command.rotation = _rotate(self.directions[0] * progress) @ self.start_rot
 
 
 def _norm(vector: np.ndarray) -> float:

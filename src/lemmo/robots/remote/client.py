@@ -12,11 +12,11 @@ from __future__ import annotations
 import base64
 import itertools
 import time
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
-from lemmo.conditions.wire import to_wire
 from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
 from lemmo.planning.monitor import Probe
@@ -26,6 +26,7 @@ from lemmo.robots.remote.protocol import (
     ActionReply,
     Heartbeat,
     ImageReply,
+    MotionParams,
     Opened,
     Reply,
     Request,
@@ -37,6 +38,7 @@ from lemmo.robots.remote.protocol import (
 from lemmo.scene.io import scene_to_yaml
 from lemmo.scene.model import Scene
 from lemmo.skills.controller import ActionResult, Condition
+from lemmo.skills.motion import GuardedMotions, GuardedMotionsTogether, MotionSpec
 from lemmo.tasks.spec import TaskOutcome
 
 EXIT_LINK_LOST = 3
@@ -102,7 +104,7 @@ class RobotLink:
         self._context.destroy(linger=0)
 
 
-class RemoteRobot:
+class RemoteRobot(GuardedMotions):
     """`RobotController` and `Perception` of the robot a `lemmo robot serve` serves (it is its own `perception`)."""
 
     def __init__(self, link: RobotLink, opened: Opened):
@@ -149,11 +151,6 @@ class RemoteRobot:
             until.take(**reply.samples.unpacked())
         return reply.result()
 
-    @staticmethod
-    def _wire(until: Condition):
-        """What is sent of the condition: the executor's probe is not, the condition it watches is."""
-        return to_wire(until.condition if isinstance(until, Probe) else until).model_dump()
-
     def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult:
         position, quat = pose_to_lists(pose)
         params = {"robot": robot, "position_m": position, "quat_wxyz": quat, "speed_m_s": speed_m_s}
@@ -165,67 +162,17 @@ class RemoteRobot:
     def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult:
         return self._act("release", {"robot": robot, "width_m": width_m, "timeout_s": timeout_s})
 
-    def push(
-        self,
-        robot: str,
-        direction: np.ndarray,
-        until: Condition,
-        force_limit_n: float,
-        speed_m_s: float = 0.01,
-        max_distance_m: float = 0.05,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        return self._push((robot,), False, direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s)
-
-    def _push(self, robots, together, direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s):
-        params = {
-            "robots": list(robots),
-            "together": together,
-            "direction": np.asarray(direction, dtype=float).tolist(),
-            "until": self._wire(until),
-            "force_limit_n": force_limit_n,
-            "speed_m_s": speed_m_s,
-            "max_distance_m": max_distance_m,
-            "timeout_s": timeout_s,
-        }
-        return self._act("push", params, until)
-
-    def twist(
-        self,
-        robot: str,
-        axis: np.ndarray,
-        until: Condition,
-        torque_limit_nm: float,
-        speed_rad_s: float = 0.5,
-        max_angle_rad: float = 1.5,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        params = {
-            "robot": robot,
-            "axis": np.asarray(axis, dtype=float).tolist(),
-            "until": self._wire(until),
-            "torque_limit_nm": torque_limit_nm,
-            "speed_rad_s": speed_rad_s,
-            "max_angle_rad": max_angle_rad,
-            "timeout_s": timeout_s,
-        }
-        return self._act("twist", params, until)
+    def guarded(self, spec: MotionSpec) -> ActionResult:
+        """Send the motion with its condition as data; the executor's probe, if `spec.until` is one, is not sent
+        (the condition it watches is) and takes the samples the robot side evaluated."""
+        until = spec.until
+        sent = replace(spec, until=until.condition if isinstance(until, Probe) else until)
+        params = MotionParams.of(sent)
+        return self._act(params.request, params.model_dump(), until)
 
 
-class RemoteTogetherRobot(RemoteRobot):
+class RemoteTogetherRobot(RemoteRobot, GuardedMotionsTogether):
     """A remote robot whose server pushes several robots at once (`PushesTogether`)."""
-
-    def push_together(
-        self,
-        robots: tuple[str, ...],
-        direction: np.ndarray,
-        until: Condition,
-        force_limit_n: float,
-        speed_m_s: float = 0.01,
-        max_distance_m: float = 0.05,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        return self._push(robots, True, direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s)
 
 
 class RemoteSession:

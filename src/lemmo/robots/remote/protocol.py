@@ -14,9 +14,10 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
-from lemmo.conditions.wire import ConditionWire
+from lemmo.conditions.wire import ConditionWire, to_wire
 from lemmo.geometry import Pose
-from lemmo.skills.controller import ActionResult, Outcome
+from lemmo.skills.controller import ActionResult, Condition, Outcome
+from lemmo.skills.motion import MotionKind, MotionSpec
 
 HEARTBEAT_S = 0.01
 LINK_TIMEOUT_S = 0.05
@@ -88,27 +89,50 @@ class ReleaseParams(_Message):
     timeout_s: float
 
 
-class PushParams(_Message):
-    """`push` (one robot) or `push_together` (several): `direction` one unit vector or one per robot."""
+class MotionParams(_Message):
+    """A guarded motion (`lemmo.skills.motion.MotionSpec`) on the wire, sent as the `push` (one robot or several
+    together) or `twist` request: its condition as data, every number as given."""
 
+    kind: MotionKind
     robots: list[str]
-    together: bool
     direction: list[float] | list[list[float]]
     until: ConditionWire
-    force_limit_n: float
-    speed_m_s: float
-    max_distance_m: float
     timeout_s: float
+    force_limit_n: float | None = None
+    speed_m_s: float | None = None
+    max_distance_m: float | None = None
+    torque_limit_nm: float | None = None
+    speed_rad_s: float | None = None
+    max_angle_rad: float | None = None
+
+    @classmethod
+    def of(cls, spec: MotionSpec) -> MotionParams:
+        """`spec` as sent; its condition must have a wire form (`lemmo.conditions.wire.to_wire`)."""
+        fields = {name: getattr(spec, name) for name in _MOTION_NUMBERS}
+        direction = np.asarray(spec.direction, dtype=float).tolist()
+        return cls(kind=spec.kind, robots=list(spec.robots), direction=direction, until=to_wire(spec.until), **fields)
+
+    @property
+    def request(self) -> str:
+        """The request it is sent as: `twist`, or `push` for one robot or several."""
+        return "twist" if self.kind == "twist" else "push"
+
+    def spec(self, until: Condition) -> MotionSpec:
+        """The motion as the planning side asked for it, with `until` (the condition rebuilt from its wire form)."""
+        fields = {name: getattr(self, name) for name in _MOTION_NUMBERS}
+        direction = np.asarray(self.direction, dtype=float)
+        return MotionSpec(self.kind, tuple(self.robots), direction, until, **fields)
 
 
-class TwistParams(_Message):
-    robot: str
-    axis: list[float]
-    until: ConditionWire
-    torque_limit_nm: float
-    speed_rad_s: float
-    max_angle_rad: float
-    timeout_s: float
+_MOTION_NUMBERS = (
+    "timeout_s",
+    "force_limit_n",
+    "speed_m_s",
+    "max_distance_m",
+    "torque_limit_nm",
+    "speed_rad_s",
+    "max_angle_rad",
+)
 
 
 class ConditionSamples(_Message):

@@ -32,15 +32,14 @@ from lemmo.robots.remote.protocol import (
     GraspParams,
     Heartbeat,
     ImageReply,
+    MotionParams,
     MoveToParams,
     Opened,
     OpenParams,
     PerceiveParams,
-    PushParams,
     ReleaseParams,
     Reply,
     Request,
-    TwistParams,
     decode,
     encode,
     pose_from_lists,
@@ -245,8 +244,8 @@ class RobotServer:
             "move_to": self._move_to,
             "grasp": self._grasp,
             "release": self._release,
-            "push": self._push,
-            "twist": self._twist,
+            "push": self._motion,
+            "twist": self._motion,
         }.get(method)
         if handler is None:
             raise LemmoError(f"no request '{method}'")
@@ -304,25 +303,14 @@ class RobotServer:
         p = ReleaseParams.model_validate(params)
         return ActionReply.of(self._robot().release(p.robot, p.width_m, p.timeout_s)).model_dump()
 
-    def _push(self, params: dict) -> dict:
-        p = PushParams.model_validate(params)
+    def _motion(self, params: dict) -> dict:
+        """A guarded motion (`push` or `twist`), run by the served robot's own engine on this side."""
+        p = MotionParams.model_validate(params)
         robot = self._robot()
-        probe = self._probe("push_together" if p.together else "push", p.robots, p.until)
-        direction = np.asarray(p.direction, dtype=float)
-        limits = (p.force_limit_n, p.speed_m_s, p.max_distance_m, p.timeout_s)
-        if not p.together:
-            result = robot.push(p.robots[0], direction, probe, *limits)
-        elif isinstance(robot, PushesTogether):
-            result = robot.push_together(tuple(p.robots), direction, probe, *limits)
-        else:
+        if p.kind == "push_together" and not isinstance(robot, PushesTogether):
             raise LemmoError(f"robot '{self.name}' cannot push several robots at once")
-        return ActionReply.of(result, _samples(probe.trace)).model_dump()
-
-    def _twist(self, params: dict) -> dict:
-        p = TwistParams.model_validate(params)
-        probe = self._probe("twist", [p.robot], p.until)
-        limits = (p.torque_limit_nm, p.speed_rad_s, p.max_angle_rad, p.timeout_s)
-        result = self._robot().twist(p.robot, np.asarray(p.axis, dtype=float), probe, *limits)
+        probe = self._probe(p.kind, p.robots, p.until)
+        result = p.spec(probe).perform(robot)
         return ActionReply.of(result, _samples(probe.trace)).model_dump()
 
     def _probe(self, kind: str, robots: list[str], until) -> Probe:

@@ -22,7 +22,8 @@ from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
 from lemmo.robots.remote.client import RobotLinkError
 from lemmo.robots.ros2.config import Arm, FrankaGripper, Ros2Config
-from lemmo.skills.controller import ActionResult, Condition, MotionStopped, Outcome
+from lemmo.skills.controller import ActionResult, MotionStopped, Outcome
+from lemmo.skills.motion import GuardedMotionsTogether, MotionSpec, run_motion
 
 POSITION_TOLERANCE_M = 0.002  # a move ends once the measured TCP is this close to its target
 ANGLE_TOLERANCE_RAD = 0.01  # ... and turned this close to its orientation
@@ -130,7 +131,7 @@ class _ArmState:
         self.target.unadvertise()
 
 
-class Ros2Robot:
+class Ros2Robot(GuardedMotionsTogether):
     """`RobotController`, `Perception` and `Stoppable` of the arms a `Ros2Config` names (it is its own perception)."""
 
     def __init__(self, ros, config: Ros2Config, address: str):
@@ -313,115 +314,9 @@ class Ros2Robot:
                     arm, Outcome.TIMEOUT, f"{robot}: {error * 1000:.1f} mm from the target after {timeout_s} s", t0
                 )
 
-    def push(
-        self,
-        robot: str,
-        direction: np.ndarray,
-        until: Condition,
-        force_limit_n: float,
-        speed_m_s: float = 0.01,
-        max_distance_m: float = 0.05,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        """Stream targets along `direction` until `until` holds on a wrench sample, stopping at `force_limit_n`."""
-        return self.push_together((robot,), direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s)
-
-    def push_together(
-        self,
-        robots: tuple[str, ...],
-        direction: np.ndarray,
-        until: Condition,
-        force_limit_n: float,
-        speed_m_s: float = 0.01,
-        max_distance_m: float = 0.05,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        """`push` with several arms at once, clocked by the first one's wrench (the condition's current robot);
-        `direction` is one unit vector for all or one per robot, (len(robots), 3); the force limit holds for each."""
-        directions = np.broadcast_to(np.asarray(direction, dtype=float), (len(robots), 3)).copy()
-        norms = np.linalg.norm(directions, axis=1)
-        if (norms < 1e-9).any():
-            raise ValueError(f"direction must be non-zero, got {direction}")
-        directions /= norms[:, None]
-        others = [self._begin(r, d, stream=False) for r, d in zip(robots[1:], directions[1:])]
-        arm, t0, start = self._begin(robots[0], directions[0])
-        moving = [(arm, start), *((a, s) for a, _, s in others)]
-        for t in self._stream(arm, "push", [a for a, _ in moving]):
-            travelled = min((t - t0) * speed_m_s, max_distance_m)
-            for each, begun in moving:
-                each.publish_target(
-                    Pose(begun.position_m + travelled * each.direction, begun.quat_wxyz), self.config.frame_id
-                )
-            if (lost := next((a for a, _ in moving if self._lost(a)), None)) is not None:
-                return self._end(arm, Outcome.GRASP_LOST, f"{lost.config.name}: the object slipped out of the hand", t0)
-            if until(self):
-                return self._end(arm, Outcome.SUCCESS, "", t0, distance_m=travelled)
-            for name in robots:
-                force = self.resistance_force_n(name)
-                if force >= force_limit_n:
-                    for each, _ in moving:
-                        self._hold(each)
-                    return self._end(
-                        arm,
-                        Outcome.FORCE_LIMIT,
-                        f"{name}: resistance {force:.1f} N reached the limit {force_limit_n} N",
-                        t0,
-                        distance_m=travelled,
-                    )
-            if travelled >= max_distance_m:
-                return self._end(
-                    arm,
-                    Outcome.CONDITION_NEVER_MET,
-                    f"moved {max_distance_m * 1000:.0f} mm without the condition",
-                    t0,
-                    distance_m=travelled,
-                )
-            if t - t0 > timeout_s:
-                return self._end(arm, Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, distance_m=travelled)
-
-    def twist(
-        self,
-        robot: str,
-        axis: np.ndarray,
-        until: Condition,
-        torque_limit_nm: float,
-        speed_rad_s: float = 0.5,
-        max_angle_rad: float = 1.5,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        """Stream targets turning the TCP about `axis` until `until` holds on a wrench sample."""
-        a = np.asarray(axis, dtype=float)
-        if np.linalg.norm(a) < 1e-9:
-            raise ValueError(f"axis must be non-zero, got {axis}")
-        arm, t0, start = self._begin(robot, a / np.linalg.norm(a))
-        for t in self._stream(arm, "twist"):
-            angle = min((t - t0) * speed_rad_s, max_angle_rad)
-            turned = Rotation.from_rotvec(arm.direction * angle) * _rotation(start)
-            arm.publish_target(Pose(start.position_m, _quat_wxyz(turned)), self.config.frame_id)
-            if self._lost(arm):
-                return self._end(arm, Outcome.GRASP_LOST, f"{robot}: the object slipped out of the hand", t0)
-            if until(self):
-                return self._end(arm, Outcome.SUCCESS, "", t0, angle_rad=angle)
-            torque = self.resistance_torque_nm()
-            if torque >= torque_limit_nm:
-                self._hold(arm)
-                return self._end(
-                    arm,
-                    Outcome.TORQUE_LIMIT,
-                    f"{robot}: resistance torque {torque:.2f} N*m reached the limit {torque_limit_nm} N*m",
-                    t0,
-                    angle_rad=angle,
-                )
-            if angle >= max_angle_rad:
-                return self._end(
-                    arm,
-                    Outcome.CONDITION_NEVER_MET,
-                    f"turned {max_angle_rad:.2f} rad without the condition",
-                    t0,
-                    angle_rad=angle,
-                )
-            if t - t0 > timeout_s:
-                return self._end(arm, Outcome.TIMEOUT, f"condition not met in {timeout_s} s", t0, angle_rad=angle)
+    def guarded(self, spec: MotionSpec) -> ActionResult:
+        """Run a guarded motion, clocked by the first arm's wrench samples (`run_motion` on a `_Ros2Motion`)."""
+        return run_motion(spec, _Ros2Motion(self))
 
     def _gripper_goal(self, arm: _ArmState, client, goal: dict, what: str, timeout_s: float) -> dict | None:
         """Send one gripper goal and wait for its result: the result's values, None when `timeout_s` ran out."""
@@ -504,6 +399,56 @@ class Ros2Robot:
     def close(self) -> None:
         for arm in self._arms.values():
             arm.close()
+
+
+class _Ros2Motion:
+    """Ros2Robot's part of a guarded motion (`lemmo.skills.motion.MotionDriver`): every wrench sample of the first
+    arm is one control step, its stamp the clock; the targets of every acting arm are published on it (a push:
+    along each arm's direction; a twist: turned about the axis), and a limit stop sends each measured pose as the
+    new target."""
+
+    timeout_margin_s = 0.0
+
+    def __init__(self, robot: Ros2Robot):
+        self.robot = robot
+        self.perception = robot
+
+    def begin(self, spec: MotionSpec, directions: np.ndarray) -> float:
+        robot = self.robot
+        others = [robot._begin(r, d, stream=False) for r, d in zip(spec.robots[1:], directions[1:])]
+        arm, t0, start = robot._begin(spec.robots[0], directions[0])
+        self.twists = spec.twists
+        self.moving = [(arm, start), *((a, s) for a, _, s in others)]
+        self.samples = robot._stream(arm, "twist" if spec.twists else "push", [a for a, _ in self.moving])
+        return t0
+
+    def clock_s(self) -> float:
+        return next(self.samples)
+
+    def advance(self, progress: float) -> None:
+        frame_id = self.robot.config.frame_id
+        if self.twists:
+            arm, start = self.moving[0]
+            turned = Rotation.from_rotvec(arm.direction * progress) * _rotation(start)
+            arm.publish_target(Pose(start.position_m, _quat_wxyz(turned)), frame_id)
+            return
+        for each, begun in self.moving:
+            each.publish_target(Pose(begun.position_m + progress * each.direction, begun.quat_wxyz), frame_id)
+
+    def next_sample(self) -> bool:
+        return True  # each control step is a sample
+
+    def grasp_lost(self) -> str | None:
+        return next((a.config.name for a, _ in self.moving if self.robot._lost(a)), None)
+
+    def end(self, outcome: Outcome) -> None:
+        if outcome is Outcome.FORCE_LIMIT or outcome is Outcome.TORQUE_LIMIT:
+            for each, _ in self.moving:
+                self.robot._hold(each)
+        arm = self.moving[0][0]
+        with arm.lock:
+            arm.samples = None
+        self.robot._sample = None
 
 
 class Ros2Session:
