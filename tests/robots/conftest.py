@@ -23,7 +23,7 @@ def served_sim():
     from lemmo.robots.remote import serve
 
     port = free_port()
-    server = serve(get_robot("sim"), "", port, "127.0.0.1", link_timeout_s=2.0)
+    server = serve(get_robot("sim"), None, port, "127.0.0.1", link_timeout_s=2.0)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     yield port, server

@@ -12,6 +12,8 @@ import lemmo.robots as registry
 import lemmo.utils.plugins as plugins
 from lemmo.cli.main import app
 from lemmo.robots import RobotError, RobotSpec, get_robot, parse_robot, robot_names
+from lemmo.robots.remote import RemoteOptions
+from lemmo.robots.ros2 import Ros2Options
 
 GOOD = RobotSpec(name="arm", description="an arm", connect=lambda scene, options, seed, video: None)
 MISNAMED = RobotSpec(name="other", description="an arm", connect=lambda scene, options, seed, video: None)
@@ -40,10 +42,25 @@ def test_the_shipped_robots_are_found_by_name_and_sim_is_the_default():
     assert get_robot("remote").options.startswith("HOST:PORT")
 
 
-def test_robot_options_follow_the_first_colon():
+def test_robot_options_follow_the_first_colon_and_are_parsed_into_the_robots_model():
     spec, options = parse_robot("remote:192.168.1.20:5555")
-    assert spec.name == "remote" and options == "192.168.1.20:5555"
-    assert parse_robot("sim") == (get_robot("sim"), "")
+    assert spec.name == "remote" and options == RemoteOptions(host="192.168.1.20", port=5555)
+    assert str(options) == "192.168.1.20:5555" and parse_robot("remote:[::1]:5555")[1].host == "[::1]"
+    assert parse_robot("ros2:arm.yaml")[1] == Ros2Options(config_path="arm.yaml")
+    assert parse_robot("sim") == (get_robot("sim"), None)
+
+
+def test_a_wrong_option_names_the_robot_the_option_and_what_was_expected():
+    with pytest.raises(
+        RobotError, match=r"robot 'remote': option 'port': Input should be less than 65536 \(got 99999\)"
+    ):
+        parse_robot("remote:host:99999")
+    with pytest.raises(
+        RobotError, match="option 'port': Input should be a valid integer .got '[+]5'.; expected remote"
+    ):
+        parse_robot("remote:host:+5")
+    with pytest.raises(RobotError, match="robot 'ros2': option 'config_path' is missing; expected ros2:CONFIG.yaml"):
+        parse_robot("ros2")
 
 
 def test_bad_robot_names_and_options_are_named():

@@ -131,7 +131,7 @@ def test_a_server_gone_mid_action_ends_lemmo_execute_with_the_link_error_and_exi
     plan.save(tmp_path / "plan.json")
     save_scene(scene, tmp_path / "scene.yaml")
     port = free_port()
-    server = serve(get_robot("sim"), "", port, "127.0.0.1", link_timeout_s=0.5)
+    server = serve(get_robot("sim"), None, port, "127.0.0.1", link_timeout_s=0.5)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     threading.Timer(2.0, server.shutdown).start()  # the plan takes ~15 s; it is in an action nearly all that time
@@ -199,7 +199,7 @@ def test_the_robot_side_stops_the_motion_within_100_ms_of_the_last_word_from_a_k
     from lemmo.robots.remote import serve
 
     port = free_port()
-    server = serve(get_robot("sim"), "", port, "127.0.0.1")
+    server = serve(get_robot("sim"), None, port, "127.0.0.1")
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     script = tmp_path / "client.py"

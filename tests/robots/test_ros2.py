@@ -238,13 +238,14 @@ def test_served_behind_lemmo_robot_serve_the_condition_runs_beside_the_robot(bri
     pytest.importorskip("zmq")
     import threading
 
-    from lemmo.robots import get_robot
+    from lemmo.robots import parse_robot
     from lemmo.robots.remote import serve
     from lemmo.robots.remote.client import RemoteRobotError
     from robots.conftest import free_port
 
     port = free_port()
-    server = serve(get_robot("ros2"), _config_file(tmp_path, bridge.port), port, "127.0.0.1", link_timeout_s=2.0)
+    spec, options = parse_robot(f"ros2:{_config_file(tmp_path, bridge.port)}")
+    server = serve(spec, options, port, "127.0.0.1", link_timeout_s=2.0)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     try:

@@ -13,13 +13,12 @@ once and the action returns `CONDITION_ERROR`.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
-
-import numpy as np
+from dataclasses import dataclass, field, replace
 
 from lemmo.conditions.sandbox import ConditionError
 from lemmo.geometry import Pose
 from lemmo.skills.controller import ActionResult, Condition, Outcome, Perception, PushesTogether, RobotController
+from lemmo.skills.motion import GuardedMotions, GuardedMotionsTogether, MotionSpec
 
 
 @dataclass
@@ -89,7 +88,7 @@ class Probe:
             trace.error = error
 
 
-class MonitoredController:
+class MonitoredController(GuardedMotions):
     """A `RobotController` that records every action into `traces` and passes it on to `inner`."""
 
     def __init__(self, inner: RobotController, learned: Callable[[Condition], bool] = lambda c: False):
@@ -142,57 +141,14 @@ class MonitoredController:
         trace = self._begin("release", (robot,))
         return self._end(trace, self.inner.release(robot, width_m, timeout_s))
 
-    def push(
-        self,
-        robot: str,
-        direction: np.ndarray,
-        until: Condition,
-        force_limit_n: float,
-        speed_m_s: float = 0.01,
-        max_distance_m: float = 0.05,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        trace = self._begin("push", (robot,), until)
-        result = self.inner.push(
-            robot, direction, Probe(until, trace), force_limit_n, speed_m_s, max_distance_m, timeout_s
-        )
-        return self._end(trace, result)
-
-    def twist(
-        self,
-        robot: str,
-        axis: np.ndarray,
-        until: Condition,
-        torque_limit_nm: float,
-        speed_rad_s: float = 0.5,
-        max_angle_rad: float = 1.5,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        trace = self._begin("twist", (robot,), until)
-        result = self.inner.twist(
-            robot, axis, Probe(until, trace), torque_limit_nm, speed_rad_s, max_angle_rad, timeout_s
-        )
-        return self._end(trace, result)
+    def guarded(self, spec: MotionSpec) -> ActionResult:
+        """Pass the push, twist or push_together on with its condition in a `Probe` recording into its trace."""
+        trace = self._begin(spec.kind, spec.robots, spec.until)
+        return self._end(trace, replace(spec, until=Probe(spec.until, trace)).perform(self.inner))
 
 
-class MonitoredTogetherController(MonitoredController):
+class MonitoredTogetherController(MonitoredController, GuardedMotionsTogether):
     """The monitor for a controller that also pushes several robots at once (`PushesTogether`)."""
-
-    def push_together(
-        self,
-        robots: tuple[str, ...],
-        direction: np.ndarray,
-        until: Condition,
-        force_limit_n: float,
-        speed_m_s: float = 0.01,
-        max_distance_m: float = 0.05,
-        timeout_s: float = 10.0,
-    ) -> ActionResult:
-        trace = self._begin("push_together", tuple(robots), until)
-        result = self.inner.push_together(
-            robots, direction, Probe(until, trace), force_limit_n, speed_m_s, max_distance_m, timeout_s
-        )
-        return self._end(trace, result)
 
 
 def monitored(inner: RobotController, learned: Callable[[Condition], bool] = lambda c: False) -> MonitoredController:

@@ -3,7 +3,8 @@
 lemmo's own robots register the same way a user's package does, in its pyproject:
 `[project.entry-points."lemmo.robots"] myarm = "mypkg.robot:ROBOT"`. `sim` (the simulator, `lemmo.sim.plugin`) is
 the default; `remote` runs a plan on a robot served by `lemmo robot serve` on another computer. `--robot` takes
-`NAME` or `NAME:OPTIONS` (`remote:HOST:PORT`). docs/robots.md says what an implementation must meet.
+`NAME` or `NAME:OPTIONS` (`remote:HOST:PORT`): OPTIONS is parsed here, once, into the robot's `lemmo.robots.options.RobotOptions` model,
+and its `connect` gets the typed options. docs/robots.md says what an implementation must meet.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from lemmo.robots.spec import RobotSession, RobotSpec, Stoppable
 from lemmo.utils.plugins import PluginRegistry
 
 if TYPE_CHECKING:
+    from lemmo.robots.options import RobotOptions
     from lemmo.scene.model import Scene
 
 ENTRY_POINT_GROUP = "lemmo.robots"
@@ -43,17 +45,44 @@ def robot_names() -> list[str]:
     return _REGISTRY.names()
 
 
-def parse_robot(text: str) -> tuple[RobotSpec, str]:
-    """`NAME` or `NAME:OPTIONS` (as `--robot` takes it): the registered robot and its options ('' for none)."""
+def parse_robot(text: str) -> tuple[RobotSpec, RobotOptions | None]:
+    """The registered robot and its typed options, from `NAME` or `NAME:OPTIONS` as `--robot` takes it.
+
+    Args:
+        text: `NAME[:OPTIONS]`; OPTIONS is everything after the first colon.
+
+    Returns:
+        The robot's spec and its `options_model` parsed from OPTIONS (None for a robot that takes none).
+
+    Raises:
+        RobotError: the robot is not registered, takes no options and got some, or an option is wrong (naming
+            the robot, the option and what was expected).
+    """
+    from pydantic import ValidationError
+
     name, _, options = text.partition(":")
     spec = get_robot(name)
-    if options and not spec.options:
-        raise RobotError(f"--robot {text}: robot '{name}' takes no options, got '{options}'")
-    return spec, options
+    model = spec.options_model
+    if model is None:
+        if options:
+            raise RobotError(f"--robot {text}: robot '{name}' takes no options, got '{options}'")
+        return spec, None
+    try:
+        return spec, model.model_validate(model.fields_of(options))
+    except ValidationError as err:
+        problems = "; ".join(
+            f"option '{'.'.join(map(str, e['loc'])) or '-'}': {e['msg']} (got {e['input']!r})"
+            if e["type"] != "missing"
+            else f"option '{'.'.join(map(str, e['loc']))}' is missing"
+            for e in err.errors()
+        )
+        raise RobotError(
+            f"--robot {text}: robot '{name}': {problems}; expected {name}:{model.SPELLING} (e.g. {model.EXAMPLE})"
+        ) from None
 
 
 def open_robot(text: str, scene: Scene, seed: int = 0, video: bool = False) -> RobotSession:
-    """A session on the robot `text` names (`NAME[:OPTIONS]`) for `scene`."""
+    """A session on the robot `text` names (`NAME[:OPTIONS]`) for `scene`; RobotError as `parse_robot` raises."""
     spec, options = parse_robot(text)
     return spec.connect(scene, options, seed, video)
 

@@ -14,6 +14,7 @@ from typing import TYPE_CHECKING, Protocol, runtime_checkable
 if TYPE_CHECKING:
     import numpy as np
 
+    from lemmo.robots.options import RobotOptions
     from lemmo.skills.controller import RobotController
     from lemmo.tasks.spec import TaskOutcome
 
@@ -51,12 +52,21 @@ class Stoppable(Protocol):
 
 @dataclass(frozen=True)
 class RobotSpec:
-    """One robot implementation: its name, what it is, the OPTIONS of `--robot NAME:OPTIONS`, and how a session on
-    it is opened: `connect(scene, options, seed, video)` (options '' when none were given; `seed` draws a
-    simulator's noise, `video` asks a simulator to keep camera frames; a real robot ignores both)."""
+    """One robot implementation: its name, what it is, its options and how a session on it is opened:
+    `connect(scene, options, seed, video)`, `options` the robot's `options_model` parsed from `--robot
+    NAME:OPTIONS` (None for a robot that takes none); `seed` draws a simulator's noise, `video` asks a simulator
+    to keep camera frames; a real robot ignores both.
+
+    Attributes:
+        name: the NAME of `--robot NAME[:OPTIONS]`.
+        description: what the robot is, for `lemmo robot list`.
+        connect: opens a `RobotSession`.
+        options: the OPTIONS the robot takes, in words ('' when it takes none).
+        options_model: the `RobotOptions` model OPTIONS is parsed into (None: the robot refuses any).
+    """
 
     name: str
     description: str
     connect: Callable[..., RobotSession]
     options: str = ""
-    """The OPTIONS the robot takes, in words ('' when it takes none)."""
+    options_model: type[RobotOptions] | None = None

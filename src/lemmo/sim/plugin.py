@@ -6,8 +6,9 @@ from lemmo.robots.spec import RobotSpec
 from lemmo.scene.model import Scene
 
 
-def connect(scene: Scene, options: str, seed: int = 0, video: bool = False):
-    """A simulated session of `scene` (its task's MuJoCo world; `seed` draws the sensors' noise)."""
+def connect(scene: Scene, options: None, seed: int = 0, video: bool = False):
+    """A simulated session of `scene` (its task's MuJoCo world; `seed` draws the sensors' noise; the simulator
+    takes no options)."""
     from lemmo.sim.session import SimSession
 
     return SimSession(scene, seed=seed, video=video)

@@ -274,8 +274,8 @@ class SimRobot(GuardedMotionsTogether):
 
 class _SimMotion:
     """SimRobot's part of a guarded motion (`lemmo.skills.motion.MotionDriver`): its clock is the world's, each
-    control step one physics step, a guard checked at the steps that bring an F/T sample; the time budget ends the
-    motion before a step that would pass it."""
+    control step one physics step, the guards checked at the steps that bring an F/T sample; the time budget
+    counts the physics step just taken."""
 
     def __init__(self, robot: SimRobot):
         self.robot = robot

@@ -99,8 +99,9 @@ class MotionDriver(Protocol):
 
     Attributes:
         perception: what the condition is evaluated on and the result's resistance is read from.
-        timeout_margin_s: added to the elapsed time before it is compared with `timeout_s` (a simulator's physics
-            step: the motion ends before a step that would pass the budget; 0 for a robot clocked by its samples).
+        timeout_margin_s: added to the elapsed time (read before the control step) when it is compared with
+            `timeout_s`: a simulator's physics step, so that the step just taken counts; 0 for a robot whose
+            clock is its samples' stamps.
     """
 
     perception: Perception
@@ -254,16 +255,7 @@ class GuardedMotions:
     ) -> ActionResult:
         """Move along `direction` until `until` holds (checked at every F/T sample), stopping at `force_limit_n`."""
         return self.guarded(
-            MotionSpec(
-                "push",
-                (robot,),
-                np.asarray(direction, dtype=float),
-                until,
-                timeout_s,
-                force_limit_n=force_limit_n,
-                speed_m_s=speed_m_s,
-                max_distance_m=max_distance_m,
-            )
+            _push_spec("push", (robot,), direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s)
         )
 
     def twist(
@@ -310,14 +302,21 @@ class GuardedMotionsTogether(GuardedMotions):
         the current one; the force limit holds for each.
         """
         return self.guarded(
-            MotionSpec(
-                "push_together",
-                tuple(robots),
-                np.asarray(direction, dtype=float),
-                until,
-                timeout_s,
-                force_limit_n=force_limit_n,
-                speed_m_s=speed_m_s,
-                max_distance_m=max_distance_m,
+            _push_spec(
+                "push_together", tuple(robots), direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s
             )
         )
+
+
+def _push_spec(kind: MotionKind, robots, direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s):
+    """The MotionSpec of a push or push_together call."""
+    return MotionSpec(
+        kind,
+        robots,
+        np.asarray(direction, dtype=float),
+        until,
+        timeout_s,
+        force_limit_n=force_limit_n,
+        speed_m_s=speed_m_s,
+        max_distance_m=max_distance_m,
+    )

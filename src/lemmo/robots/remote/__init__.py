@@ -7,17 +7,38 @@ Needs the `robot` extra (pyzmq).
 
 from __future__ import annotations
 
+from typing import Any
+
+from pydantic import Field
+
+from lemmo.robots.options import RobotOptions
 from lemmo.robots.spec import RobotSpec
 from lemmo.scene.model import Scene
 
 
-def _address(options: str) -> tuple[str, int]:
-    from lemmo.robots import RobotError
+class RemoteOptions(RobotOptions):
+    """Where `lemmo robot serve` listens: `--robot remote:HOST:PORT` (HOST may hold colons, PORT follows the last).
 
-    host, _, port = options.rpartition(":")
-    if not host or not port.isdigit() or not 0 < int(port) < 65536:
-        raise RobotError(f"--robot remote:{options}: expected remote:HOST:PORT (e.g. remote:192.168.1.20:5555)")
-    return host, int(port)
+    Attributes:
+        host: the serving computer's name or address.
+        port: its TCP port.
+    """
+
+    SPELLING = "HOST:PORT"
+    EXAMPLE = "remote:192.168.1.20:5555"
+
+    host: str = Field(min_length=1)
+    port: int = Field(gt=0, lt=65536)
+
+    @classmethod
+    def fields_of(cls, text: str) -> dict[str, Any]:
+        if not text:
+            return {}
+        host, _, port = text.rpartition(":")
+        return {"host": host, "port": int(port) if port.isdigit() else port}
+
+    def __str__(self) -> str:
+        return f"{self.host}:{self.port}"
 
 
 def _zmq_needed() -> None:
@@ -29,13 +50,12 @@ def _zmq_needed() -> None:
         raise RobotError("the remote robot needs pyzmq: pip install 'lemmo[robot]'") from None
 
 
-def connect(scene: Scene, options: str, seed: int = 0, video: bool = False):
-    """A session on the robot served at `options` = HOST:PORT (`video` is the served robot's affair: not kept)."""
-    host, port = _address(options)
+def connect(scene: Scene, options: RemoteOptions, seed: int = 0, video: bool = False):
+    """A session on the robot served at `options` (`video` is the served robot's affair: not kept)."""
     _zmq_needed()
     from lemmo.robots.remote.client import RemoteSession
 
-    return RemoteSession(host, port, scene, seed)
+    return RemoteSession(options.host, options.port, scene, seed)
 
 
 ROBOT = RobotSpec(
@@ -44,18 +64,27 @@ ROBOT = RobotSpec(
     "condition run there, on every F/T sample",
     connect=connect,
     options="HOST:PORT of the computer running `lemmo robot serve --robot NAME --port PORT`",
+    options_model=RemoteOptions,
 )
 
 
-def serve(spec: RobotSpec, options: str, port: int, host: str = "*", link_timeout_s: float | None = None, say=None):
-    """A server for the robot `spec` (with its `options`) on HOST:PORT; `serve_forever()` runs it."""
+def serve(
+    spec: RobotSpec,
+    options: RobotOptions | None,
+    port: int,
+    host: str = "*",
+    link_timeout_s: float | None = None,
+    say=None,
+):
+    """A server for the robot `spec` (with its typed `options`, as `lemmo.robots.parse_robot` gives them) on
+    HOST:PORT; `serve_forever()` runs it."""
     _zmq_needed()
     from lemmo.robots.remote.protocol import LINK_TIMEOUT_S
     from lemmo.robots.remote.server import RobotServer
 
     return RobotServer(
         lambda scene, seed: spec.connect(scene, options, seed, False),
-        f"{spec.name}:{options}" if options else spec.name,
+        spec.name if options is None else f"{spec.name}:{options}",
         port,
         host,
         LINK_TIMEOUT_S if link_timeout_s is None else link_timeout_s,

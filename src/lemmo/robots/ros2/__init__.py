@@ -8,18 +8,42 @@ the success condition run next to the wrench stream.
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any
+
+from pydantic import Field
+
+from lemmo.robots.options import RobotOptions
 from lemmo.robots.spec import RobotSpec
 from lemmo.scene.model import Scene
 
 
-def connect(scene: Scene, options: str, seed: int = 0, video: bool = False):
-    """A session on the arms the YAML file `options` names (`seed` and `video` are a simulator's: ignored)."""
-    from lemmo.robots import RobotError
-    from lemmo.robots.ros2.config import FR3_EXAMPLE, load_config
+class Ros2Options(RobotOptions):
+    """The robot's configuration file: `--robot ros2:CONFIG.yaml` (`lemmo.robots.ros2.config.Ros2Config`).
 
-    if not options:
-        raise RobotError(f"--robot ros2 needs its configuration: --robot ros2:CONFIG.yaml (e.g. {FR3_EXAMPLE})")
-    config = load_config(options)
+    Attributes:
+        config_path: the YAML file, as written (read when the session opens).
+    """
+
+    SPELLING = "CONFIG.yaml"
+    EXAMPLE = f"ros2:{Path(__file__).with_name('fr3.yaml')}"
+
+    config_path: str = Field(min_length=1)
+
+    @classmethod
+    def fields_of(cls, text: str) -> dict[str, Any]:
+        return {"config_path": text} if text else {}
+
+    def __str__(self) -> str:
+        return self.config_path
+
+
+def connect(scene: Scene, options: Ros2Options, seed: int = 0, video: bool = False):
+    """A session on the arms the YAML file of `options` names (`seed` and `video` are a simulator's: ignored)."""
+    from lemmo.robots import RobotError
+    from lemmo.robots.ros2.config import load_config
+
+    config = load_config(options.config_path)
     try:
         import roslibpy  # noqa: F401
     except ImportError:
@@ -35,4 +59,5 @@ ROBOT = RobotSpec(
     "franka_msgs or control_msgs gripper actions; not yet run on a real robot",
     connect=connect,
     options="CONFIG.yaml: rosbridge address, topic and action names (Franka FR3 example: lemmo/robots/ros2/fr3.yaml)",
+    options_model=Ros2Options,
 )
