@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from lemmo.skills.controller import Outcome, PushesTogether
-from lemmo.skills.motion import GuardedMotions, GuardedMotionsTogether, MotionSpec, run_motion
+from lemmo.skills.motion import GuardedMotions, GuardedMotionsTogether, MotionLimits, MotionSpec, run_motion
 
 
 class ScriptedDriver:
@@ -56,7 +56,7 @@ class ScriptedDriver:
 
 def _push(until=lambda p: False, **numbers):
     numbers = {"force_limit_n": 10.0, "speed_m_s": 0.01, "max_distance_m": 0.05, "timeout_s": 10.0, **numbers}
-    return MotionSpec("push", ("arm",), np.array([0.0, 0.0, 2.0]), until, **numbers)
+    return MotionSpec("push", ("arm",), np.array([0.0, 0.0, 2.0]), until, MotionLimits(**numbers))
 
 
 def test_a_push_stops_on_the_first_sample_its_condition_holds_with_the_distance_travelled():
@@ -100,16 +100,8 @@ def test_the_result_is_read_before_the_driver_ends_the_motion():
 
 
 def test_a_twist_turns_at_its_rate_and_stops_at_its_torque_limit():
-    spec = MotionSpec(
-        "twist",
-        ("arm",),
-        np.array([0.0, 0.0, -3.0]),
-        lambda p: False,
-        10.0,
-        torque_limit_nm=1.0,
-        speed_rad_s=0.5,
-        max_angle_rad=1.5,
-    )
+    limits = MotionLimits(10.0, torque_limit_nm=1.0, speed_rad_s=0.5, max_angle_rad=1.5)
+    spec = MotionSpec("twist", ("arm",), np.array([0.0, 0.0, -3.0]), lambda p: False, limits)
     driver = ScriptedDriver(resistance=lambda t: 1.25 if t >= 0.2 else 0.0)
     result = run_motion(spec, driver)
     assert result.outcome is Outcome.TORQUE_LIMIT
@@ -121,7 +113,7 @@ def test_a_twist_turns_at_its_rate_and_stops_at_its_torque_limit():
 def test_a_zero_direction_is_refused_before_anything_moves():
     driver = ScriptedDriver()
     with pytest.raises(ValueError, match="direction must be non-zero"):
-        run_motion(MotionSpec("push", ("a", "b"), np.array([[1.0, 0, 0], [0, 0, 0]]), bool, 1.0), driver)
+        run_motion(MotionSpec("push", ("a", "b"), np.array([[1.0, 0, 0], [0, 0, 0]]), bool, MotionLimits(1.0)), driver)
     assert driver.advanced == []
 
 
@@ -134,10 +126,14 @@ class Recorder(GuardedMotionsTogether):
 def test_the_controller_calls_become_motion_specs_with_every_number_as_given():
     robot = Recorder()
     robot.push("arm", [0, 0, 1], bool, 20, 0.02)
-    assert robot.spec.kind == "push" and robot.spec.robots == ("arm",) and robot.spec.force_limit_n == 20
-    assert (robot.spec.speed_m_s, robot.spec.max_distance_m, robot.spec.timeout_s) == (0.02, 0.05, 10.0)
+    assert robot.spec.kind == "push" and robot.spec.robots == ("arm",) and robot.spec.limits.force_limit_n == 20
+    assert (robot.spec.limits.speed_m_s, robot.spec.limits.max_distance_m, robot.spec.limits.timeout_s) == (
+        0.02,
+        0.05,
+        10.0,
+    )
     robot.twist("arm", [0, 0, 1], bool, 2.0, max_angle_rad=0.2)
-    assert (robot.spec.kind, robot.spec.torque_limit_nm, robot.spec.speed_rad_s) == ("twist", 2.0, 0.5)
+    assert (robot.spec.kind, robot.spec.limits.torque_limit_nm, robot.spec.limits.speed_rad_s) == ("twist", 2.0, 0.5)
     robot.push_together(["a", "b"], [[0, 0, 1], [0, 0, 1]], bool, 5.0)
     assert robot.spec.robots == ("a", "b") and robot.spec.direction.shape == (2, 3)
     assert isinstance(robot, PushesTogether) and not isinstance(GuardedMotions(), PushesTogether)
@@ -156,5 +152,5 @@ def test_a_spec_is_performed_as_the_controllers_own_call():
 
     spec = _push()
     assert spec.perform(Plain()) == ("push", ("arm", spec.direction, spec.until, 10.0, 0.01, 0.05, 10.0))
-    together = MotionSpec("push_together", ("a", "b"), spec.direction, bool, 1.0, 5.0, 0.01, 0.02)
+    together = MotionSpec("push_together", ("a", "b"), spec.direction, bool, MotionLimits(1.0, 5.0, 0.01, 0.02))
     assert together.perform(Plain())[0] == "push_together"

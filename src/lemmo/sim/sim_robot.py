@@ -324,7 +324,7 @@ class _SimPush(_SimMotion):
         return t0
 
     def advance(self, progress: float) -> None:
-        speed_m_s, max_distance_m = self.spec.speed_m_s, self.spec.max_distance_m
+        speed_m_s, max_distance_m = self.spec.limits.speed_m_s, self.spec.limits.max_distance_m
         for hand, start, d in zip(self.hands, self.starts, self.directions):
             hand.command.position_m = start + progress * d
             hand.command.velocity_m_s = d * speed_m_s if progress < max_distance_m else np.zeros(3)

@@ -1,6 +1,7 @@
 """Object-centric skills and the robot interfaces they act through.
 
-`controller` holds the interfaces (RobotController, Perception); `library` the skill formulation and base class;
+`controller` holds the interfaces (RobotController, Perception); `motion` the one guarded-motion engine every robot's
+push and twist run on (MotionSpec, MotionDriver, run_motion); `library` the skill formulation and base class;
 `object_skills` the generic object-centric library (each task's own is in its folder under `lemmo.tasks`);
 `load_library` finds one by name or path.
 """

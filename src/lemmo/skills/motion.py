@@ -20,21 +20,10 @@ MotionKind = Literal["push", "push_together", "twist"]
 
 
 @dataclass(frozen=True)
-class MotionSpec:
-    """A guarded motion, as the `RobotController` call that asked for it.
-
-    A push moves each robot's set-point along `direction` (table frame; one vector for all robots, or one row per
-    robot) at `speed_m_s` for at most `max_distance_m`, stopping when a robot's resistance reaches
-    `force_limit_n`. A twist turns the one robot's set-point about `direction` (the axis, table frame, right hand,
-    through the TCP) at `speed_rad_s` for at most `max_angle_rad`, stopping at `torque_limit_nm`. Either stops on
-    the first F/T sample where `until` holds, and after `timeout_s`. `direction` is kept as given (not normalised):
-    the robot normalises it once, as its motion starts.
+class MotionLimits:
+    """How fast, how far, how hard and how long a guarded motion may go: a push's fields or a twist's.
 
     Attributes:
-        kind: "push" (one robot), "push_together" (several, moving alike) or "twist".
-        robots: the acting robots; the first is the condition's current robot.
-        direction: push direction(s) or twist axis, table frame, any non-zero length.
-        until: the success condition, evaluated on every F/T sample.
         timeout_s: the time budget on the robot's clock.
         force_limit_n: a push's limit on each robot's resistance force.
         speed_m_s: a push's set-point speed.
@@ -44,10 +33,6 @@ class MotionSpec:
         max_angle_rad: a twist's angle budget.
     """
 
-    kind: MotionKind
-    robots: tuple[str, ...]
-    direction: np.ndarray
-    until: Condition
     timeout_s: float
     force_limit_n: float | None = None
     speed_m_s: float | None = None
@@ -55,6 +40,33 @@ class MotionSpec:
     torque_limit_nm: float | None = None
     speed_rad_s: float | None = None
     max_angle_rad: float | None = None
+
+
+@dataclass(frozen=True)
+class MotionSpec:
+    """A guarded motion, as the `RobotController` call that asked for it.
+
+    A push moves each robot's set-point along `direction` (table frame; one vector for all robots, or one row per
+    robot) at `limits.speed_m_s` for at most `limits.max_distance_m`, stopping when a robot's resistance reaches
+    `limits.force_limit_n`. A twist turns the one robot's set-point about `direction` (the axis, table frame, right
+    hand, through the TCP) at `limits.speed_rad_s` for at most `limits.max_angle_rad`, stopping at
+    `limits.torque_limit_nm`. Either stops on the first F/T sample where `until` holds, and after
+    `limits.timeout_s`. `direction` is kept as given (not normalised): the robot normalises it once, as its motion
+    starts. Every number is kept as given too (the messages write them so).
+
+    Attributes:
+        kind: "push" (one robot), "push_together" (several, moving alike) or "twist".
+        robots: the acting robots; the first is the condition's current robot.
+        direction: push direction(s) or twist axis, table frame, any non-zero length.
+        until: the success condition, evaluated on every F/T sample.
+        limits: speed, budgets and limits.
+    """
+
+    kind: MotionKind
+    robots: tuple[str, ...]
+    direction: np.ndarray
+    until: Condition
+    limits: MotionLimits
 
     @property
     def twists(self) -> bool:
@@ -77,17 +89,18 @@ class MotionSpec:
     def perform(self, controller: RobotController) -> ActionResult:
         """This motion as the `controller`'s own push, push_together or twist call (for a controller that is not
         a `GuardedMotions`, e.g. one a server wraps)."""
+        n = self.limits
         if self.kind == "twist":
             return controller.twist(
                 self.robots[0],
                 self.direction,
                 self.until,
-                self.torque_limit_nm,
-                self.speed_rad_s,
-                self.max_angle_rad,
-                self.timeout_s,
+                n.torque_limit_nm,
+                n.speed_rad_s,
+                n.max_angle_rad,
+                n.timeout_s,
             )
-        limits = (self.force_limit_n, self.speed_m_s, self.max_distance_m, self.timeout_s)
+        limits = (n.force_limit_n, n.speed_m_s, n.max_distance_m, n.timeout_s)
         if self.kind == "push":
             return controller.push(self.robots[0], self.direction, self.until, *limits)
         return controller.push_together(self.robots, self.direction, self.until, *limits)
@@ -170,7 +183,10 @@ def run_motion(spec: MotionSpec, driver: MotionDriver) -> ActionResult:
     directions = spec.unit_directions()
     t0 = driver.begin(spec, directions)
     perception = driver.perception
-    speed, budget = (spec.speed_rad_s, spec.max_angle_rad) if spec.twists else (spec.speed_m_s, spec.max_distance_m)
+    limits = spec.limits
+    speed, budget = (
+        (limits.speed_rad_s, limits.max_angle_rad) if spec.twists else (limits.speed_m_s, limits.max_distance_m)
+    )
     key = "angle_rad" if spec.twists else "distance_m"
     while True:
         elapsed = driver.clock_s() - t0
@@ -187,30 +203,31 @@ def run_motion(spec: MotionSpec, driver: MotionDriver) -> ActionResult:
             return _end(driver, spec, t0, outcome, message, **{key: progress})
         if progress >= budget:
             return _end(driver, spec, t0, Outcome.CONDITION_NEVER_MET, _budget_spent(spec), **{key: progress})
-        if elapsed + driver.timeout_margin_s > spec.timeout_s:
-            message = f"condition not met in {spec.timeout_s} s"
+        if elapsed + driver.timeout_margin_s > limits.timeout_s:
+            message = f"condition not met in {limits.timeout_s} s"
             return _end(driver, spec, t0, Outcome.TIMEOUT, message, **{key: progress})
 
 
 def _limit_reached(spec: MotionSpec, perception: Perception) -> tuple[Outcome, str] | None:
     """The torque limit of a twist, or the first robot of a push whose resistance reached the force limit."""
     if spec.twists:
-        robot, limit = spec.robots[0], spec.torque_limit_nm
+        robot, limit = spec.robots[0], spec.limits.torque_limit_nm
         tau = perception.resistance_torque_nm(robot)
         if tau >= limit:
             return Outcome.TORQUE_LIMIT, f"{robot}: resistance torque {tau:.2f} N*m reached the limit {limit} N*m"
         return None
+    limit = spec.limits.force_limit_n
     for name in spec.robots:
         f_r = perception.resistance_force_n(name)
-        if f_r >= spec.force_limit_n:
-            return Outcome.FORCE_LIMIT, f"{name}: resistance {f_r:.1f} N reached the limit {spec.force_limit_n} N"
+        if f_r >= limit:
+            return Outcome.FORCE_LIMIT, f"{name}: resistance {f_r:.1f} N reached the limit {limit} N"
     return None
 
 
 def _budget_spent(spec: MotionSpec) -> str:
     if spec.twists:
-        return f"turned {spec.max_angle_rad:.2f} rad without the condition"
-    return f"moved {spec.max_distance_m * 1000:.0f} mm without the condition"
+        return f"turned {spec.limits.max_angle_rad:.2f} rad without the condition"
+    return f"moved {spec.limits.max_distance_m * 1000:.0f} mm without the condition"
 
 
 def _end(driver: MotionDriver, spec: MotionSpec, t0: float, outcome: Outcome, message: str, **extra) -> ActionResult:
@@ -275,10 +292,9 @@ class GuardedMotions:
                 (robot,),
                 np.asarray(axis, dtype=float),
                 until,
-                timeout_s,
-                torque_limit_nm=torque_limit_nm,
-                speed_rad_s=speed_rad_s,
-                max_angle_rad=max_angle_rad,
+                MotionLimits(
+                    timeout_s, torque_limit_nm=torque_limit_nm, speed_rad_s=speed_rad_s, max_angle_rad=max_angle_rad
+                ),
             )
         )
 
@@ -315,8 +331,5 @@ def _push_spec(kind: MotionKind, robots, direction, until, force_limit_n, speed_
         robots,
         np.asarray(direction, dtype=float),
         until,
-        timeout_s,
-        force_limit_n=force_limit_n,
-        speed_m_s=speed_m_s,
-        max_distance_m=max_distance_m,
+        MotionLimits(timeout_s, force_limit_n=force_limit_n, speed_m_s=speed_m_s, max_distance_m=max_distance_m),
     )

@@ -17,7 +17,7 @@ from pydantic import BaseModel, ConfigDict
 from lemmo.conditions.wire import ConditionWire, to_wire
 from lemmo.geometry import Pose
 from lemmo.skills.controller import ActionResult, Condition, Outcome
-from lemmo.skills.motion import MotionKind, MotionSpec
+from lemmo.skills.motion import MotionKind, MotionLimits, MotionSpec
 
 HEARTBEAT_S = 0.01
 LINK_TIMEOUT_S = 0.05
@@ -97,20 +97,15 @@ class MotionParams(_Message):
     robots: list[str]
     direction: list[float] | list[list[float]]
     until: ConditionWire
-    timeout_s: float
-    force_limit_n: float | None = None
-    speed_m_s: float | None = None
-    max_distance_m: float | None = None
-    torque_limit_nm: float | None = None
-    speed_rad_s: float | None = None
-    max_angle_rad: float | None = None
+    limits: MotionLimits
 
     @classmethod
     def of(cls, spec: MotionSpec) -> MotionParams:
         """`spec` as sent; its condition must have a wire form (`lemmo.conditions.wire.to_wire`)."""
-        fields = {name: getattr(spec, name) for name in _MOTION_NUMBERS}
         direction = np.asarray(spec.direction, dtype=float).tolist()
-        return cls(kind=spec.kind, robots=list(spec.robots), direction=direction, until=to_wire(spec.until), **fields)
+        return cls(
+            kind=spec.kind, robots=list(spec.robots), direction=direction, until=to_wire(spec.until), limits=spec.limits
+        )
 
     @property
     def request(self) -> str:
@@ -119,20 +114,7 @@ class MotionParams(_Message):
 
     def spec(self, until: Condition) -> MotionSpec:
         """The motion as the planning side asked for it, with `until` (the condition rebuilt from its wire form)."""
-        fields = {name: getattr(self, name) for name in _MOTION_NUMBERS}
-        direction = np.asarray(self.direction, dtype=float)
-        return MotionSpec(self.kind, tuple(self.robots), direction, until, **fields)
-
-
-_MOTION_NUMBERS = (
-    "timeout_s",
-    "force_limit_n",
-    "speed_m_s",
-    "max_distance_m",
-    "torque_limit_nm",
-    "speed_rad_s",
-    "max_angle_rad",
-)
+        return MotionSpec(self.kind, tuple(self.robots), np.asarray(self.direction, dtype=float), until, self.limits)
 
 
 class ConditionSamples(_Message):
