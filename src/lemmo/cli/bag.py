@@ -8,10 +8,11 @@ from pathlib import Path
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-from lemmo.demonstration.rosbag import MAPPING_NAME, MappingError, export_bag, import_bag
+from lemmo.cli import lerobot
 
+# `lemmo.demonstration.rosbag.MAPPING_NAME`, written out so that the help needs no rosbags import.
+MAPPING_NAME = "lemmo_mapping.yaml"
 import_app = typer.Typer(help="Bring recordings made with other tools into lemmo.", no_args_is_help=True)
 export_app = typer.Typer(help="Write lemmo files for other tools.", no_args_is_help=True)
 err_console = Console(stderr=True)
@@ -34,6 +35,8 @@ class Images(str, Enum):
 
 
 def _mapping_for(bag: Path, mapping: Path | None) -> Path:
+    from lemmo.demonstration.rosbag import MappingError
+
     if mapping is not None:
         return mapping
     if (bag / MAPPING_NAME).is_file():
@@ -56,6 +59,10 @@ def import_bag_command(
     ),
 ) -> None:
     """Convert a ROS bag into a demonstration file, streaming message by message."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from lemmo.demonstration.rosbag import import_bag
+
     columns = (TextColumn("reading"), BarColumn(), MofNCompleteColumn(), TextColumn("messages"), TimeRemainingColumn())
     with warnings.catch_warnings(record=True) as caught, Progress(*columns, console=err_console, transient=True) as bar:
         warnings.simplefilter("always")
@@ -85,6 +92,8 @@ def export_bag_command(
     images: Images = typer.Option(Images.raw, "--images", help="raw Image (exact), png (exact) or jpeg (lossy)."),
 ) -> None:
     """Write a demonstration as a ROS 2 bag, with the mapping that imports it back."""
+    from lemmo.demonstration.rosbag import export_bag
+
     result = export_bag(file, out, storage=storage.value, images=images.value)
     typer.echo(
         f"wrote {result.out}: {result.messages} messages on {len(result.topics)} topics; mapping {result.mapping_path}"
@@ -92,5 +101,7 @@ def export_bag_command(
 
 
 def register(app: typer.Typer) -> None:
+    """Add the `import` and `export` groups to the main app: bags, and LeRobot data sets (`lemmo.cli.lerobot`)."""
+    lerobot.register(import_app, export_app)
     app.add_typer(import_app, name="import")
     app.add_typer(export_app, name="export")

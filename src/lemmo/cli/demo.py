@@ -15,10 +15,8 @@ from pathlib import Path
 
 import typer
 from rich.console import Console
-from rich.table import Table
 
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
-from lemmo.pddl.domain import Atom, Literal
 from lemmo.robots import DEFAULT_ROBOT
 from lemmo.tasks import DEFAULT_TASK
 
@@ -176,6 +174,8 @@ def register(app: typer.Typer) -> None:
 
 
 def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, float], scene) -> None:
+    from rich.table import Table
+
     goal = spec.goal_type
     measured = sorted(outcome.measures) if outcome is not None else []
     per_goal = Table(title=f"new scene: per {goal}")
@@ -228,6 +228,8 @@ def _runs(returns: list[str]) -> str:
 
 def _reaching(library, atom: str) -> set[str]:
     """The skills whose effects make a goal atom's predicate true (a cable's insert, a cap's tighten)."""
+    from lemmo.pddl.domain import Atom, Literal
+
     predicate = Atom.parse(atom).predicate
     return {
         name

@@ -7,7 +7,6 @@ from pathlib import Path
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.errors import LemmoError
@@ -75,6 +74,8 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Evaluate groups ours, ours_plain and A-D on new scenes (Table II) and the learned conditions (Table I)."""
         apply_llm_timeout(llm_timeout)
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
         from lemmo.eval.report import results_json, write_report
         from lemmo.eval.runner import EvalConfig, Tally, evaluate
         from lemmo.scene import load_scene

@@ -5,14 +5,16 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 from rich.console import Console
 from rich.table import Table
 
-from lemmo.demonstration.summary import DemonstrationSummary, summarize
-from lemmo.scene import load_scene, scene_to_yaml
 from lemmo.utils.units import format_bytes
+
+if TYPE_CHECKING:
+    from lemmo.demonstration.summary import DemonstrationSummary
 
 # Piped output gets a wide table instead of rich's 80-column default.
 console = Console() if sys.stdout.isatty() else Console(width=140)
@@ -59,9 +61,13 @@ def inspect(
 ) -> None:
     """Streams, rates, durations, shapes and sizes of a demonstration; or the validated content of a scene file."""
     if file.suffix.lower() in (".yaml", ".yml"):
+        from lemmo.scene import load_scene, scene_to_yaml
+
         scene = load_scene(file)
         typer.echo(json.dumps(scene.model_dump(mode="json")) if as_json else scene_to_yaml(scene).rstrip())
         return
+    from lemmo.demonstration.summary import summarize
+
     summary = summarize(file)
     if as_json:
         typer.echo(summary.model_dump_json())

@@ -7,7 +7,8 @@ import os
 
 import typer
 
-from lemmo.llm.config import ENV_TIMEOUT
+# `lemmo.llm.config.ENV_TIMEOUT`, written out so that a command's help needs no LLM client import.
+ENV_TIMEOUT = "LEMMO_LLM_TIMEOUT_S"
 
 
 def llm_timeout_option():

@@ -1,15 +1,38 @@
-"""Entry point of the `lemmo` command. Each stage adds its commands here; the work is done by library calls."""
+"""Entry point of the `lemmo` command. Each command module adds its commands here; the work is done by library calls.
+
+Every module in `COMMANDS` has a `register(app)` that adds its commands (module-level functions) or its command
+group (a module-level `typer.Typer` named `app`) to the root. A module imports only typer, rich and light lemmo
+modules at its top; what a command needs to run (numpy, h5py, MuJoCo, the LLM client, rosbags, ...) it imports in
+its body, so that `lemmo --help` and `lemmo --version` start fast (tests/cli/test_import_cost.py).
+"""
 
 from __future__ import annotations
 
 import sys
 
 import typer
-from rich.console import Console
-from rich.markup import escape
 
 from lemmo import __version__
+from lemmo.cli import (
+    analyze,
+    bag,
+    demo,
+    eval,
+    execute,
+    inspect,
+    pddl,
+    plan,
+    record,
+    robot,
+    scene,
+    tactile,
+    task,
+    view,
+)
 from lemmo.errors import LemmoError
+
+# The order `lemmo --help` lists the commands in.
+COMMANDS = (inspect, scene, tactile, pddl, bag, record, view, analyze, plan, execute, demo, eval, task, robot)
 
 app = typer.Typer(
     name="lemmo",
@@ -18,7 +41,6 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     add_completion=False,
 )
-err_console = Console(stderr=True)
 
 
 def _version(value: bool) -> None:
@@ -34,38 +56,8 @@ def _root(
     """lemmo command line."""
 
 
-from lemmo.cli import analyze as _analyze  # noqa: E402
-from lemmo.cli import bag as _bag  # noqa: E402
-from lemmo.cli import demo as _demo  # noqa: E402
-from lemmo.cli import eval as _eval  # noqa: E402
-from lemmo.cli import execute as _execute  # noqa: E402
-from lemmo.cli import inspect as _inspect  # noqa: E402
-from lemmo.cli import lerobot as _lerobot  # noqa: E402
-from lemmo.cli import pddl as _pddl  # noqa: E402
-from lemmo.cli import plan as _plan  # noqa: E402
-from lemmo.cli import record as _record  # noqa: E402
-from lemmo.cli import robot as _robot  # noqa: E402
-from lemmo.cli import scene as _scene  # noqa: E402
-from lemmo.cli import tactile as _tactile  # noqa: E402
-from lemmo.cli import task as _task  # noqa: E402
-from lemmo.cli import view as _view  # noqa: E402
-
-_inspect.register(app)
-app.add_typer(_scene.app, name="scene")
-_tactile.register(app)
-app.add_typer(_tactile.app, name="tactile")
-app.add_typer(_pddl.app, name="pddl")
-_bag.register(app)
-_lerobot.register(_bag.import_app, _bag.export_app)
-_record.register(app)
-_view.register(app)
-_analyze.register(app)
-_plan.register(app)
-_execute.register(app)
-_demo.register(app)
-_eval.register(app)
-app.add_typer(_task.app, name="task")
-app.add_typer(_robot.app, name="robot")
+for _module in COMMANDS:
+    _module.register(app)
 
 
 def run() -> None:
@@ -75,5 +67,8 @@ def run() -> None:
     try:
         app()
     except LemmoError as err:
-        err_console.print(f"[bold red]error:[/bold red] {escape(str(err))}", highlight=False)
+        from rich.console import Console
+        from rich.markup import escape
+
+        Console(stderr=True).print(f"[bold red]error:[/bold red] {escape(str(err))}", highlight=False)
         sys.exit(getattr(err, "exit_code", 1))

@@ -3,28 +3,24 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 
-from lemmo.pddl.domain import Domain
-from lemmo.pddl.errors import Issue, PddlError
-from lemmo.pddl.grounded import plan_to_text, read_plan
-from lemmo.pddl.planner import ENGINES, solve
-from lemmo.pddl.problem import problem_from_scene
-from lemmo.pddl.reader import read_domain
-from lemmo.pddl.skill_domain import domain_from_library
-from lemmo.pddl.validate import validate_plan
-from lemmo.scene import load_scene
-from lemmo.skills import load_library
-from lemmo.utils.atomic import write_text_atomic
+if TYPE_CHECKING:
+    from lemmo.pddl.domain import Domain
 
 app = typer.Typer(help="PDDL domains from skill libraries, planning and plan validation.", no_args_is_help=True)
 
+# The engines of `lemmo.pddl.planner.ENGINES`, named here so that the help needs no planner import.
+ENGINES_HELP = "auto, fast-downward, pyperplan"
 _LIBRARY_HELP = "a library by name (a registered task's, or 'objects'), a .py file or a module, optionally ':ClassName'"
 
 
 def _with_preconditions(domain: Domain, added: list[str]) -> Domain:
     """ACTION:LITERAL for every grounding, ACTION[VARIANT]:LITERAL where the contextual object is of that kind."""
+    from lemmo.pddl.errors import Issue, PddlError
+
     for item in added:
         head, sep, literal = item.partition(":")
         action, bracket, variant = head.strip().partition("[")
@@ -40,6 +36,8 @@ def _with_preconditions(domain: Domain, added: list[str]) -> Domain:
 
 
 def _emit(text: str, output: Path | None) -> None:
+    from lemmo.utils.atomic import write_text_atomic
+
     if output is None:
         typer.echo(text, nl=False)
     else:
@@ -58,6 +56,9 @@ def domain_cmd(
     output: Path | None = typer.Option(None, "--output", "-o", help="write the domain here instead of printing it"),
 ) -> None:
     """Print the PDDL domain a skill library declares."""
+    from lemmo.pddl.skill_domain import domain_from_library
+    from lemmo.skills import load_library
+
     domain = _with_preconditions(domain_from_library(load_library(library)), precondition)
     _emit(domain.to_pddl(), output)
 
@@ -68,6 +69,9 @@ def check_cmd(
     library: str = typer.Option(..., "--library", "-l", help=_LIBRARY_HELP),
 ) -> None:
     """Check a domain file: it parses, and every action is a skill of the library with typed parameters."""
+    from lemmo.pddl.reader import read_domain
+    from lemmo.skills import load_library
+
     domain = read_domain(domain_file, load_library(library))
     typer.echo(f"{domain_file}: domain '{domain.name}' matches library '{library}' ({len(domain.actions)} actions)")
 
@@ -78,11 +82,19 @@ def plan_cmd(
     scene_file: Path = typer.Argument(..., help="scene YAML"),
     library: str | None = typer.Option(None, "--library", "-l", help=f"{_LIBRARY_HELP}; default: the scene's task"),
     fact: list[str] = typer.Option([], "--fact", help="a fact that holds now, e.g. '(grasped cable)' (repeatable)"),
-    engine: str = typer.Option("auto", "--engine", "-e", help=f"auto, {', '.join(ENGINES)}"),
+    engine: str = typer.Option("auto", "--engine", "-e", help=ENGINES_HELP),
     output: Path | None = typer.Option(None, "--output", "-o", help="write the plan here instead of printing it"),
     problem_out: Path | None = typer.Option(None, "--problem-out", help="also write the PDDL problem here"),
 ) -> None:
     """Plan a scene: print one grounded skill per line."""
+    from lemmo.pddl.grounded import plan_to_text
+    from lemmo.pddl.planner import solve
+    from lemmo.pddl.problem import problem_from_scene
+    from lemmo.pddl.reader import read_domain
+    from lemmo.scene import load_scene
+    from lemmo.skills import load_library
+    from lemmo.utils.atomic import write_text_atomic
+
     scene = load_scene(scene_file)
     lib = load_library(library or scene.task)
     domain = read_domain(domain_file, lib)
@@ -101,6 +113,13 @@ def validate_cmd(
     fact: list[str] = typer.Option([], "--fact", help="a fact that holds now (repeatable)"),
 ) -> None:
     """Validate a plan step by step; exit 1 naming the failing step and the unmet precondition."""
+    from lemmo.pddl.grounded import read_plan
+    from lemmo.pddl.problem import problem_from_scene
+    from lemmo.pddl.reader import read_domain
+    from lemmo.pddl.validate import validate_plan
+    from lemmo.scene import load_scene
+    from lemmo.skills import load_library
+
     scene = load_scene(scene_file)
     lib = load_library(library or scene.task)
     domain = read_domain(domain_file, lib)
@@ -108,3 +127,8 @@ def validate_cmd(
     check = validate_plan(domain, problem_from_scene(scene, domain, lib, fact), plan)
     check.raise_if_failed()
     typer.echo(f"{plan_file}: valid ({len(plan)} steps)")
+
+
+def register(main: typer.Typer) -> None:
+    """Add the `pddl` group to the main app."""
+    main.add_typer(app, name="pddl")

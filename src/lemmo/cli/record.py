@@ -7,7 +7,6 @@ from pathlib import Path
 
 import typer
 
-from lemmo.scene import default_scene_path, load_scene
 from lemmo.tasks import DEFAULT_TASK
 
 
@@ -45,6 +44,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
         from lemmo.errors import SceneError
+        from lemmo.scene import default_scene_path, load_scene
         from lemmo.tasks import simulated_task
 
         simulator = simulated_task(task).simulator

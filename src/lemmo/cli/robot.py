@@ -162,3 +162,8 @@ def serve_rosbridge_sim_cmd(
 
 def _interrupt(signum, frame) -> None:
     raise KeyboardInterrupt
+
+
+def register(main: typer.Typer) -> None:
+    """Add the `robot` group to the main app."""
+    main.add_typer(app, name="robot")

@@ -6,7 +6,6 @@ from pathlib import Path
 
 import typer
 
-from lemmo.scene import load_scene, random_scene, save_scene, scene_to_yaml
 from lemmo.tasks import DEFAULT_TASK
 
 app = typer.Typer(help="Scene files: check one, or draw a random new-task scene.", no_args_is_help=True)
@@ -15,6 +14,8 @@ app = typer.Typer(help="Scene files: check one, or draw a random new-task scene.
 @app.command("check")
 def check(file: Path = typer.Argument(..., help="Scene YAML file.")) -> None:
     """Validate a scene file; prints what is wrong, field by field, or 'ok'."""
+    from lemmo.scene import load_scene
+
     scene = load_scene(file)
     typer.echo(f"ok: {scene.task} scene, {len(scene.objects)} objects, goal {' -> '.join(scene.goal_order)}")
 
@@ -32,6 +33,8 @@ def random(
     out: Path | None = typer.Option(None, help="Write the scene here instead of printing it."),
 ) -> None:
     """A random new-task scene inside the workspace (`lemmo task show TASK` gives the ranges)."""
+    from lemmo.scene import random_scene, save_scene, scene_to_yaml
+
     scene = random_scene(task, seed, goals)
     if out is None:
         typer.echo(scene_to_yaml(scene), nl=False)
@@ -60,3 +63,8 @@ def ranges(markdown: bool = typer.Option(False, "--markdown", help="Print the ta
     for row in rows:
         table.add_row(*row)
     Console().print(table)
+
+
+def register(main: typer.Typer) -> None:
+    """Add the `scene` group to the main app."""
+    main.add_typer(app, name="scene")

@@ -4,13 +4,18 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 from rich.console import Console
 from rich.table import Table
 
-from lemmo.eval.tactile import HELD_OUT_SEEDS, TactileEvalReport
-from lemmo.tactile.segment import EventStatus, Segmentation
+if TYPE_CHECKING:
+    from lemmo.eval.tactile import TactileEvalReport
+    from lemmo.tactile.segment import Segmentation
+
+# `lemmo.eval.tactile.HELD_OUT_SEEDS` as the `--seeds` default, written out so that the help needs no evaluation import.
+HELD_OUT_SEEDS_TEXT = "201,202,203"
 
 console = Console() if sys.stdout.isatty() else Console(width=140)
 app = typer.Typer(help="Tactile perception: per-sensor patterns; the classifier's data set and training.",
@@ -265,7 +270,7 @@ def eval_(
     classifier: str = typer.Option("both", help="analytic | timesformer | both"),
     task: str = typer.Option("both", help="a task with a simulator (lemmo task list), or both: every one"),
     seeds: str = typer.Option(
-        ",".join(map(str, HELD_OUT_SEEDS)),
+        HELD_OUT_SEEDS_TEXT,
         help="Held-out demonstration seeds, comma-separated (never used for "
         "training the shipped TimeSformer or setting the analytic thresholds).",
     ),  # fmt: skip
@@ -311,6 +316,8 @@ def eval_(
 
 
 def _print_report(report: TactileEvalReport) -> None:
+    from lemmo.tactile.segment import EventStatus
+
     table = Table(title=f"tactile events (match +-{report.tolerance_s:g} s) and clips, held-out simulated demonstrations",
                   pad_edge=False)  # fmt: skip
     for col in ("task", "classifier", "seeds", "true", "detected", "precision", "recall", "F1", "clip accuracy"):
@@ -340,5 +347,6 @@ def _print_report(report: TactileEvalReport) -> None:
 
 
 def register(main: typer.Typer) -> None:
-    """Add `segment` to the main app (the `tactile` sub-app is added as `app`)."""
+    """Add `segment` and the `tactile` group to the main app."""
     main.command("segment")(segment)
+    main.add_typer(app, name="tactile")

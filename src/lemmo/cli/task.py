@@ -14,17 +14,20 @@ from importlib.resources import files
 from importlib.resources.abc import Traversable
 from pathlib import Path
 from types import UnionType
-from typing import Annotated, Any, Literal, Union, get_args, get_origin
+from typing import TYPE_CHECKING, Annotated, Any, Literal, Union, get_args, get_origin
 
 import typer
-from pydantic.fields import FieldInfo
 from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
 from lemmo.errors import LemmoError
-from lemmo.scene.model import SceneObject, object_type_name
 from lemmo.tasks import TaskError, TaskSpec, get_task, task_names
+
+if TYPE_CHECKING:
+    from pydantic.fields import FieldInfo
+
+    from lemmo.scene.model import SceneObject
 
 app = typer.Typer(
     help="Tasks: list the registered ones, show one, write a skeleton package for a new one.", no_args_is_help=True
@@ -98,6 +101,8 @@ def _field(name: str, info: FieldInfo) -> dict[str, Any]:
 
 
 def _object_type(cls: type[SceneObject]) -> dict[str, Any]:
+    from lemmo.scene.model import SceneObject, object_type_name
+
     base = SceneObject.model_fields  # name, type, description: every object has them
     return {
         "type": object_type_name(cls),
@@ -276,3 +281,8 @@ def new_cmd(
         f"\nnext: pip install -e {out}  (then: lemmo task show {name}; lemmo pddl domain {name}; "
         f"README.md says what to fill in)"
     )
+
+
+def register(main: typer.Typer) -> None:
+    """Add the `task` group to the main app."""
+    main.add_typer(app, name="task")

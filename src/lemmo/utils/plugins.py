@@ -7,10 +7,12 @@ fails, an object of the wrong type and an entry point whose object carries anoth
 from __future__ import annotations
 
 from collections.abc import Callable
-from importlib.metadata import EntryPoint, entry_points
-from typing import Generic, TypeVar
+from typing import TYPE_CHECKING, Generic, TypeVar
 
 from lemmo.errors import LemmoError
+
+if TYPE_CHECKING:
+    from importlib.metadata import EntryPoint
 
 Spec = TypeVar("Spec")
 
@@ -49,6 +51,8 @@ class PluginRegistry(Generic[Spec]):
 
     def _entry_points(self) -> dict[str, list[EntryPoint]]:
         if self._points is None:
+            from importlib.metadata import entry_points  # a tenth of a second: only when a plugin is asked for
+
             found: dict[str, list[EntryPoint]] = {}
             for point in entry_points(group=self.group):
                 if point.value not in (p.value for p in found.get(point.name, [])):
