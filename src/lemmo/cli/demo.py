@@ -2,7 +2,7 @@
 
 The stages are `lemmo.pipeline.run_pipeline` (record the task's demonstration, segment, analyze, plan a new random
 scene, execute it with the planner monitoring); this command shows each with a spinner and writes the report
-(`lemmo.report`). Every number printed is one computed in this run.
+(`lemmo.report.demo`). Every number printed is one computed in this run.
 """
 
 from __future__ import annotations
@@ -19,8 +19,6 @@ from rich.console import Console
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.robots import DEFAULT_ROBOT
 from lemmo.tasks import DEFAULT_TASK
-
-KEY_FRAMES_MAX = 8
 
 
 class _Stages:
@@ -69,11 +67,8 @@ def register(app: typer.Typer) -> None:
         """Record, segment, analyze, plan a new scene, execute it and write runs/<time>/report.html."""
         apply_llm_timeout(llm_timeout)
         from lemmo.cli.execute import print_record
-        from lemmo.demonstration import load
         from lemmo.pipeline import PipelineConfig, run_pipeline
-        from lemmo.reasoning.frames import key_frames
-        from lemmo.report import plots
-        from lemmo.report.html import ReportInputs, render_report
+        from lemmo.report.demo import write_demo_report
         from lemmo.report.run import create_run
         from lemmo.scene import random_scene
         from lemmo.sim.session import VIDEO_RATE_HZ, VIDEO_SPEEDUP
@@ -100,44 +95,21 @@ def register(app: typer.Typer) -> None:
         )
 
         def report() -> Path:
-            skill_plots = {}
-            for record in log.skills:
-                figure = plots.skill_signal_png(record)
-                if figure is not None:
-                    name = f"plots/skill_{record.index + 1:03d}.png"
-                    run.write_bytes(name, figure)
-                    skill_plots[record.index] = name
-            run.write_bytes("plots/segmentation.png", plots.segmentation_png(segmentation))
-            times = segmentation.key_timestamps_s[:KEY_FRAMES_MAX]
-            frames_out = []
-            with load(result.demonstration) as d:
-                for i, kf in enumerate(key_frames(d, times, [None] * len(times))):
-                    run.write_bytes(f"frames/key_{i + 1:02d}.png", plots.png(kf.image))
-                    frames_out.append((f"frames/key_{i + 1:02d}.png", f"t = {kf.t_s:.2f} s"))
-            video_name = None
-            if result.execution.frames:
-                plots.write_video(result.execution.frames, result.execution.fps, run.file("execution.mp4"))
-                video_name = "execution.mp4"
-            return run.write_text(
-                "report.html",
-                render_report(
-                    ReportInputs(
-                        title=f"lemmo demo: {task}, {len(scene.goal_order)} {spec.goals_label}, {reasoner} reasoner",
-                        scene_description=scene.description,
-                        demo_plan=result.demo_plan,
-                        plan=result.plan,
-                        log=log,
-                        outcome=None if outcome is None else outcome.to_dict(),
-                        demonstration_file="demonstration.h5",
-                        key_frames=frames_out,
-                        timeline_png="plots/segmentation.png",
-                        skill_plots=skill_plots,
-                        video=video_name,
-                        video_note=f"{VIDEO_RATE_HZ:g} frames per simulated second, played {VIDEO_SPEEDUP:g}x faster",
-                        scene_image=None if result.scene_image is None else "scene.png",
-                        stage_seconds=dict(stages.seconds),
-                    )
-                ),
+            return write_demo_report(
+                run,
+                title=f"lemmo demo: {task}, {len(scene.goal_order)} {spec.goals_label}, {reasoner} reasoner",
+                demonstration=result.demonstration,
+                segmentation=segmentation,
+                demo_plan=result.demo_plan,
+                scene=scene,
+                plan=result.plan,
+                log=log,
+                outcome=None if outcome is None else outcome.to_dict(),
+                video_frames=result.execution.frames,
+                video_fps=result.execution.fps,
+                video_note=f"{VIDEO_RATE_HZ:g} frames per simulated second, played {VIDEO_SPEEDUP:g}x faster",
+                scene_image=None if result.scene_image is None else "scene.png",
+                stage_seconds=stages.seconds,
             )
 
         page = stages.run("report", "plots, key frames, video, report.html", report)
