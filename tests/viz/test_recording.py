@@ -89,3 +89,15 @@ def test_a_view_that_fails_midway_leaves_an_existing_rrd_untouched(tmp_path, mak
         view_demonstration(demo_file, save=target, markers=False)
     assert target.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["demo.h5", "demo.rrd"]
+
+
+def test_streams_stored_as_h264_are_saved_as_their_video_not_as_frames(tmp_path, make_demonstration):
+    """The .rrd holds each stored H.264 stream once, as a video asset with a frame reference per timestamp."""
+    demo_file = save(make_demonstration(seconds=4.0), tmp_path / "demo.h5", images="video")
+    logged = view_demonstration(demo_file, save=tmp_path / "demo.rrd", markers=False)
+    contents = _contents(tmp_path / "demo.rrd")
+    for entity, frames in (("camera/top", 40), ("tactile/leader/left", 120)):
+        assert {"AssetVideo:blob", "VideoFrameReference:timestamp"} <= contents[entity], entity
+        assert logged.rows[entity] == frames
+    assert not any("Image:buffer" in columns for columns in contents.values())
+    assert (tmp_path / "demo.rrd").stat().st_size < demo_file.stat().st_size

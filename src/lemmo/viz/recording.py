@@ -3,6 +3,9 @@
 Entity paths follow the file's stream paths:
   camera/<name>                         RGB frames (Image)
   tactile/<robot>/<finger>              marker images (Image); .../markers: marker displacement (Arrows2D)
+An image stream the file stores as H.264 is logged as that video instead of its frames: one AssetVideo (the stored
+packets in an MP4, not re-encoded) and a VideoFrameReference per timestamp, so an .rrd file is about as small as the
+demonstration file (docs/formats.md).
   wrench/<robot>/force, .../torque      F/T in N and N*m (Scalars, three series each)
   gripper/<robot>/width, .../command    measured and commanded width in m (Scalars)
   ee_pose/<robot>, objects/<name>       poses (Transform3D)
@@ -24,10 +27,12 @@ import rerun as rr
 from lemmo.demonstration.hdf5 import load
 from lemmo.demonstration.model import Demonstration
 from lemmo.demonstration.streams import Stream
+from lemmo.errors import LemmoError
 from lemmo.tactile.markers import MarkerField, marker_field
 from lemmo.tactile.pipeline import segment_demonstration
 from lemmo.tactile.segment import Segmentation
 from lemmo.utils.atomic import atomic_path
+from lemmo.viz.video import is_h264, mp4_of
 
 TIMELINE = "time"
 APPLICATION_ID = "lemmo"
@@ -87,10 +92,24 @@ def _frames(stream: Stream) -> Iterator[tuple[int, float, np.ndarray]]:
 
 
 def _log_images(rec: rr.RecordingStream, entity: str, stream: Stream, logged: Logged) -> None:
-    for _, t, frame in _frames(stream):
-        rec.set_time(TIMELINE, duration=t)
-        rec.log(entity, rr.Image(frame))
+    """An image stream: its H.264 video as it is stored where it is one, else every frame as an Image."""
+    if is_h264(stream):
+        _log_video(rec, entity, stream)
+    else:
+        for _, t, frame in _frames(stream):
+            rec.set_time(TIMELINE, duration=t)
+            rec.log(entity, rr.Image(frame))
     logged.add(entity, len(stream))
+
+
+def _log_video(rec: rr.RecordingStream, entity: str, stream: Stream) -> None:
+    """The stream's MP4 as a static AssetVideo, and at each timestamp a VideoFrameReference to its frame."""
+    video = rr.AssetVideo(contents=mp4_of(stream.frames, stream.t_s), media_type="video/mp4")
+    rec.log(entity, video, static=True)
+    frames_ns = video.read_frame_timestamps_nanos()
+    if len(frames_ns) != len(stream):
+        raise LemmoError(f"{entity}: its MP4 presents {len(frames_ns)} frames, the stream has {len(stream)}")
+    rec.send_columns(entity, indexes=_times(stream.t_s), columns=rr.VideoFrameReference.columns_nanos(frames_ns))
 
 
 def log_marker_field(rec: rr.RecordingStream, entity: str, markers: MarkerField, logged: Logged) -> None:
