@@ -11,11 +11,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import platform
 import statistics
 import subprocess
 import sys
 from pathlib import Path
+
+from machine import machine
 
 from lemmo.utils.atomic import write_text_atomic
 
@@ -79,13 +80,9 @@ def main() -> None:
         if r["case"] in TARGETED:
             verdict = "meets" if r["median_s"] <= TARGET_S else "MISSES"
             print(f"{r['case']}: median {r['median_s']:.3f} s of imports, {verdict} the {TARGET_S:g} s target")
-    machine = {
-        "platform": platform.platform(),
-        "python": platform.python_version(),
-        "cpus": os.cpu_count(),
-        "load_1min": os.getloadavg()[0],
-    }
-    write_text_atomic(RESULTS, json.dumps({"machine": machine, "repeats": args.repeats, "rows": rows}, indent=2) + "\n")
+    write_text_atomic(
+        RESULTS, json.dumps({"machine": machine(), "repeats": args.repeats, "rows": rows}, indent=2) + "\n"
+    )
     print(f"wrote {RESULTS}")
 
 

@@ -9,11 +9,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import platform
 import statistics
 import time
 from pathlib import Path
+
+from machine import machine
 
 from lemmo.pddl.planner import available_engines, solve
 from lemmo.pddl.problem import problem_from_scene
@@ -67,13 +67,9 @@ def main() -> None:
     for r in eight:
         verdict = "meets" if r["max_s"] <= TARGET_8_CLIPS_S else "MISSES"
         print(f"{r['engine']}: 8 clips worst {r['max_s']:.3f} s, {verdict} the {TARGET_8_CLIPS_S:g} s target")
-    machine = {
-        "platform": platform.platform(),
-        "python": platform.python_version(),
-        "cpus": os.cpu_count(),
-        "load_1min": os.getloadavg()[0],
-    }
-    write_text_atomic(RESULTS, json.dumps({"machine": machine, "repeats": args.repeats, "rows": rows}, indent=2) + "\n")
+    write_text_atomic(
+        RESULTS, json.dumps({"machine": machine(), "repeats": args.repeats, "rows": rows}, indent=2) + "\n"
+    )
     print(f"wrote {RESULTS}")
 
 

@@ -13,6 +13,7 @@ from lemmo.cli import lerobot
 
 # `lemmo.demonstration.rosbag.MAPPING_NAME`, written out so that the help needs no rosbags import.
 MAPPING_NAME = "lemmo_mapping.yaml"
+
 import_app = typer.Typer(help="Bring recordings made with other tools into lemmo.", no_args_is_help=True)
 export_app = typer.Typer(help="Write lemmo files for other tools.", no_args_is_help=True)
 err_console = Console(stderr=True)
