@@ -6,7 +6,7 @@ fails, an object of the wrong type and an entry point whose object carries anoth
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING, Generic, TypeVar
 
 from lemmo.errors import LemmoError
@@ -15,6 +15,14 @@ if TYPE_CHECKING:
     from importlib.metadata import EntryPoint
 
 Spec = TypeVar("Spec")
+
+
+def entry_points(group: str) -> Iterable[EntryPoint]:
+    """The installed entry points of `group`. importlib.metadata is imported here, when a plugin is first asked for:
+    it takes about a tenth of a second, which `lemmo --help` does not wait for."""
+    from importlib import metadata
+
+    return metadata.entry_points(group=group)
 
 
 class PluginRegistry(Generic[Spec]):
@@ -51,8 +59,6 @@ class PluginRegistry(Generic[Spec]):
 
     def _entry_points(self) -> dict[str, list[EntryPoint]]:
         if self._points is None:
-            from importlib.metadata import entry_points  # a tenth of a second: only when a plugin is asked for
-
             found: dict[str, list[EntryPoint]] = {}
             for point in entry_points(group=self.group):
                 if point.value not in (p.value for p in found.get(point.name, [])):
