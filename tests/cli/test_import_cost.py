@@ -32,10 +32,16 @@ BUILD_EVERY_COMMAND = "import typer.main; from lemmo.cli.main import app; typer.
 LEMMO = "import sys; sys.argv[0] = 'lemmo'; from lemmo.cli.main import run; run()"
 
 
+# Run first: at the interpreter's exit, print which of HEAVY were imported (one JSON line on stderr).
+REPORT_AT_EXIT = (
+    "import atexit, json, sys\n"
+    f"atexit.register(lambda: print(json.dumps([m for m in {HEAVY!r} if m in sys.modules]), file=sys.stderr))\n"
+)
+
+
 def _heavy_after(code: str, *args: str) -> list[str]:
     """The heavy modules in sys.modules once `code` ran (with `args`) in a fresh interpreter, at its exit."""
-    report = f"import atexit, json, sys; atexit.register(lambda: print(json.dumps([m for m in {HEAVY!r} if m in sys.modules]), file=sys.stderr))"
-    done = subprocess.run([sys.executable, "-c", f"{report}\n{code}", *args], capture_output=True, text=True)
+    done = subprocess.run([sys.executable, "-c", REPORT_AT_EXIT + code, *args], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     return json.loads(done.stderr.strip().splitlines()[-1])
 
@@ -49,12 +55,10 @@ def test_starting_the_command_line_imports_no_heavy_stack(code, args):
     assert _heavy_after(code, *args) == []
 
 
-def test_a_command_imports_its_stack_when_it_runs(tmp_path):
-    scene = tmp_path / "scene.yaml"
-    scene.write_text("not: a scene\n")
-    assert "pydantic" in _heavy_after(
-        f"{LEMMO.replace('run()', '')}\ntry:\n    run()\nexcept SystemExit:\n    pass", "scene", "check", str(scene)
-    )
+def test_a_command_imports_its_stack_when_it_runs():
+    from lemmo.scene import default_scene_path
+
+    assert {"numpy", "pydantic", "yaml"} <= set(_heavy_after(LEMMO, "scene", "check", str(default_scene_path("cable"))))
 
 
 def _option_help(*path: str) -> dict[str, str]:

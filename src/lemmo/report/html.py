@@ -11,7 +11,7 @@ from functools import cache
 import jinja2
 
 from lemmo.planning.log import ExecutionLog, SkillRecord
-from lemmo.planning.plan import Plan
+from lemmo.planning.plan import ObjectPose, Plan
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.report.plots import FORCE, signal_caption, skill_signal
 
@@ -49,7 +49,7 @@ def _at_stop_and_peak(record: SkillRecord) -> list[str]:
     return [_f(stop and stop.resistance_torque_nm, " N*m"), _f(stop and stop.peak_torque_nm, " N*m")]
 
 
-def _pose(pose) -> str:
+def _pose(pose: ObjectPose | None) -> str:
     """A plan step's object pose: position in m and yaw in rad ('' where the step has none)."""
     if pose is None:
         return ""
