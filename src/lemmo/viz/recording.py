@@ -93,7 +93,7 @@ def _frames(stream: Stream) -> Iterator[tuple[int, float, np.ndarray]]:
 
 def _log_images(rec: rr.RecordingStream, entity: str, stream: Stream, logged: Logged) -> None:
     """An image stream: its H.264 video as it is stored where it is one, else every frame as an Image."""
-    if is_h264(stream):
+    if is_h264(stream) and len(stream):
         _log_video(rec, entity, stream)
     else:
         for _, t, frame in _frames(stream):
