@@ -9,16 +9,13 @@ bench/results/cli.json. The target: `lemmo --help` and `lemmo --version` import 
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import statistics
 import subprocess
 import sys
 from pathlib import Path
 
-from machine import machine
-
-from lemmo.utils.atomic import write_text_atomic
+from machine import write_results
 
 RESULTS = Path(__file__).parent / "results" / "cli.json"
 TARGET_S = 0.3
@@ -80,10 +77,7 @@ def main() -> None:
         if r["case"] in TARGETED:
             verdict = "meets" if r["median_s"] <= TARGET_S else "MISSES"
             print(f"{r['case']}: median {r['median_s']:.3f} s of imports, {verdict} the {TARGET_S:g} s target")
-    write_text_atomic(
-        RESULTS, json.dumps({"machine": machine(), "repeats": args.repeats, "rows": rows}, indent=2) + "\n"
-    )
-    print(f"wrote {RESULTS}")
+    write_results(RESULTS, repeats=args.repeats, rows=rows)
 
 
 if __name__ == "__main__":

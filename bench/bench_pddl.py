@@ -8,12 +8,11 @@ bench/results/pddl.json. The target: an 8-clip cable scene plans in at most 1 s.
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import time
 from pathlib import Path
 
-from machine import machine
+from machine import write_results
 
 from lemmo.pddl.planner import available_engines, solve
 from lemmo.pddl.problem import problem_from_scene
@@ -23,7 +22,6 @@ from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.tasks.cap.scene import random_cap_scene
 from lemmo.tasks.cap.skills import CapSkillLibrary
-from lemmo.utils.atomic import write_text_atomic
 
 RESULTS = Path(__file__).parent / "results" / "pddl.json"
 TARGET_8_CLIPS_S = 1.0
@@ -67,10 +65,7 @@ def main() -> None:
     for r in eight:
         verdict = "meets" if r["max_s"] <= TARGET_8_CLIPS_S else "MISSES"
         print(f"{r['engine']}: 8 clips worst {r['max_s']:.3f} s, {verdict} the {TARGET_8_CLIPS_S:g} s target")
-    write_text_atomic(
-        RESULTS, json.dumps({"machine": machine(), "repeats": args.repeats, "rows": rows}, indent=2) + "\n"
-    )
-    print(f"wrote {RESULTS}")
+    write_results(RESULTS, repeats=args.repeats, rows=rows)
 
 
 if __name__ == "__main__":

@@ -1,9 +1,13 @@
-"""What a bench result was measured on, written beside its numbers."""
+"""A bench result file: the numbers, and what they were measured on."""
 
 from __future__ import annotations
 
+import json
 import os
 import platform
+from pathlib import Path
+
+from lemmo.utils.atomic import write_text_atomic
 
 
 def machine() -> dict:
@@ -14,3 +18,9 @@ def machine() -> dict:
         "cpus": os.cpu_count(),
         "load_1min": os.getloadavg()[0],
     }
+
+
+def write_results(path: Path, **fields) -> None:
+    """`{"machine": ..., **fields}` as indented JSON at `path` (written atomically), and say so."""
+    write_text_atomic(path, json.dumps({"machine": machine(), **fields}, indent=2) + "\n")
+    print(f"wrote {path}")
