@@ -7,7 +7,6 @@ from pathlib import Path
 
 import typer
 from rich.console import Console
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from lemmo.cli.condition_options import conditions_option, deprecated_stateful_option, resolve_conditions
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
@@ -77,6 +76,8 @@ def register(app: typer.Typer) -> None:
         """Evaluate groups ours, ours_plain and A-D on new scenes (Table II) and the learned conditions (Table I)."""
         apply_llm_timeout(llm_timeout)
         style = resolve_conditions(conditions, stateful)
+        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
         from lemmo.eval.report import results_json, write_report
         from lemmo.eval.runner import EvalConfig, Tally, evaluate
         from lemmo.scene import load_scene

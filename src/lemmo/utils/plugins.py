@@ -6,13 +6,23 @@ fails, an object of the wrong type and an entry point whose object carries anoth
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from importlib.metadata import EntryPoint, entry_points
-from typing import Generic, TypeVar
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING, Generic, TypeVar
 
 from lemmo.errors import LemmoError
 
+if TYPE_CHECKING:
+    from importlib.metadata import EntryPoint
+
 Spec = TypeVar("Spec")
+
+
+def entry_points(group: str) -> Iterable[EntryPoint]:
+    """The installed entry points of `group`. importlib.metadata is imported here, when a plugin is first asked for:
+    it takes about a tenth of a second, which `lemmo --help` does not wait for."""
+    from importlib import metadata
+
+    return metadata.entry_points(group=group)
 
 
 class PluginRegistry(Generic[Spec]):
