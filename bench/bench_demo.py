@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from lemmo.conditions.builtin import ForceAbove
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.planning.monitor import monitored
 
 TARGET_S = 300.0

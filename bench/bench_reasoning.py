@@ -118,7 +118,7 @@ def main() -> None:
     parser.add_argument("--traces", type=Path, default=None, help="cache of the insert traces (JSON)")
     args = parser.parse_args()
 
-    from lemmo.conditions.sandbox import compile_condition
+    from lemmo.conditions.sandbox.compiled import compile_condition
     from lemmo.eval.metrics import wilson
     from lemmo.reasoning.analyzer import analyze
     from lemmo.reasoning.symbolic import SymbolicReasoner

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from lemmo.conditions.builtin import Engaged
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.conditions.wire import from_wire, to_wire
 from lemmo.geometry import Pose
 from lemmo.planning.monitor import ActionTrace, Probe

@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 
 from lemmo.conditions.builtin import ForceAbove
-from lemmo.conditions.sandbox import ConditionRejected, compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
+from lemmo.conditions.sandbox.errors import ConditionRejected
 from lemmo.geometry import Pose
 
 SAMPLES = 20_000

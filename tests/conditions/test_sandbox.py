@@ -6,20 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lemmo.conditions.sandbox import (
-    BARE_FUNCTIONS,
-    MAX_CALLS,
-    MAX_SYNTAX_DEPTH,
-    MAX_SYNTAX_NODES,
-    PERCEPTION_METHODS,
-    STATE_HELPERS,
-    CompiledCondition,
-    ConditionError,
-    ConditionRejected,
-    SandboxError,
-    allowed_interface,
-    compile_condition,
-)
+from lemmo.conditions.sandbox.bounds import MAX_CALLS, MAX_SYNTAX_DEPTH, MAX_SYNTAX_NODES
+from lemmo.conditions.sandbox.compiled import CompiledCondition, compile_condition
+from lemmo.conditions.sandbox.errors import ConditionError, ConditionRejected, SandboxError
+from lemmo.conditions.sandbox.interface import BARE_FUNCTIONS, PERCEPTION_METHODS, STATE_HELPERS, allowed_interface
 from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
 from lemmo.skills.controller import Perception

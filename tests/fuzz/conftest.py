@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from lemmo.conditions.sandbox import ConditionRejected
+from lemmo.conditions.sandbox.errors import ConditionRejected
 from lemmo.errors import LemmoError
 
 FAST_EXAMPLES = 12

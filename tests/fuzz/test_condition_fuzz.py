@@ -9,7 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fuzz.conftest import EXAMPLES
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.geometry import Pose
 
 LEAVES = st.sampled_from(

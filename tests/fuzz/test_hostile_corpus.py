@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from fuzz.conftest import rosbag_writers
-from lemmo.conditions.sandbox import ConditionError, ConditionRejected, compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
+from lemmo.conditions.sandbox.errors import ConditionError, ConditionRejected
 from lemmo.demonstration import load, save
 from lemmo.demonstration.rosbag import BagError, MappingError, import_bag, load_mapping, mapping_from_dict
 from lemmo.errors import DemonstrationError, LemmoError, SceneError

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from lemmo.conditions.builtin import ForceAbove, ForceBelow
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.planning.monitor import MonitoredTogetherController, monitored
 from lemmo.skills.controller import Outcome, PushesTogether
 from lemmo.tasks.cable.scene import random_cable_scene

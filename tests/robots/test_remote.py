@@ -13,7 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.planning import SymbolicPlanner, execute
 from lemmo.reasoning.demo_plan import ConditionVersion
 from lemmo.robots import open_robot

@@ -11,7 +11,7 @@ import pytest
 import yaml
 from scipy.spatial.transform import Rotation
 
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.geometry import Pose
 from lemmo.planning.monitor import ActionTrace, Probe
 from lemmo.robots import RobotError, open_robot

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 import yaml
 
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.planning.monitor import ActionTrace, Probe
 from lemmo.robots import RobotError, open_robot
 from lemmo.robots.ros2.config import FR3_EXAMPLE, Ros2Config

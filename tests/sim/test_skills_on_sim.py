@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.reasoning.condition_source import ConditionSlot, peak_drop_source
 from lemmo.reasoning.thresholds import peak_drop
 from lemmo.sim.sim_robot import SimRobot

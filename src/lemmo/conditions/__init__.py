@@ -14,13 +14,8 @@ from lemmo.conditions.builtin import (
     TorqueAbove,
     Travelled,
 )
-from lemmo.conditions.sandbox import (
-    CompiledCondition,
-    ConditionError,
-    ConditionRejected,
-    SandboxError,
-    compile_condition,
-)
+from lemmo.conditions.sandbox.compiled import CompiledCondition, compile_condition
+from lemmo.conditions.sandbox.errors import ConditionError, ConditionRejected, SandboxError
 
 __all__ = [
     "FORCE_SIGNAL",

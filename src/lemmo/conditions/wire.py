@@ -14,7 +14,8 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.conditions.builtin import AllOf, AnyOf, Engaged, ForceAbove, ForceBelow, TorqueAbove, Travelled
-from lemmo.conditions.sandbox import CompiledCondition, SandboxError, compile_condition
+from lemmo.conditions.sandbox.compiled import CompiledCondition, compile_condition
+from lemmo.conditions.sandbox.errors import SandboxError
 
 Condition = Callable[..., bool]
 

@@ -152,6 +152,6 @@ def run_condition_trial(spec: ConditionSpec) -> ConditionTrial:
 
 def row_condition(spec: ConditionSpec, skill: str, variant: str = ""):
     """The trial's condition for a skill (and variant), compiled through the sandbox."""
-    from lemmo.conditions.sandbox import compile_condition
+    from lemmo.conditions.sandbox.compiled import compile_condition
 
     return compile_condition(spec.conditions[_key(skill, variant)], f"{skill}{'_' + variant if variant else ''}")

@@ -17,7 +17,8 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from lemmo.conditions.builtin import ThresholdCondition
-from lemmo.conditions.sandbox import CompiledCondition, SandboxError, compile_condition
+from lemmo.conditions.sandbox.compiled import CompiledCondition, compile_condition
+from lemmo.conditions.sandbox.errors import SandboxError
 from lemmo.errors import LemmoError
 from lemmo.pddl.problem import Problem
 from lemmo.planning.log import ActionRecord, ExecutionLog, SkillRecord, learned_action

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from lemmo.conditions.sandbox import ConditionError
+from lemmo.conditions.sandbox.errors import ConditionError
 from lemmo.geometry import Pose
 from lemmo.skills.controller import ActionResult, Condition, Outcome, Perception, PushesTogether, RobotController
 

@@ -16,7 +16,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.planning.plan import Plan
 from lemmo.skills.library import SkillLibrary
 from lemmo.skills.loading import load_library

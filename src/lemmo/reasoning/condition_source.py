@@ -9,7 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from lemmo.conditions.builtin import FORCE_SIGNAL, TORQUE_SIGNAL, ThresholdCondition
-from lemmo.conditions.sandbox import CompiledCondition, compile_condition
+from lemmo.conditions.sandbox.compiled import CompiledCondition, compile_condition
 from lemmo.reasoning.demo_plan import ConditionVersion
 from lemmo.reasoning.errors import ReasoningError
 from lemmo.skills.library import SkillLibrary

@@ -13,7 +13,8 @@ from typing import Literal
 
 from pydantic import BaseModel, Field
 
-from lemmo.conditions.sandbox import SandboxError, allowed_interface
+from lemmo.conditions.sandbox.errors import SandboxError
+from lemmo.conditions.sandbox.interface import allowed_interface
 from lemmo.errors import LemmoError
 from lemmo.llm import LLMClient, LLMConfig, Message, system, user
 from lemmo.llm.prompts import PromptLibrary

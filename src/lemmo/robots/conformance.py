@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
 from lemmo.planning.monitor import ActionTrace, Probe

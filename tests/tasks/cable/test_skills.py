@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from lemmo.conditions.builtin import AllOf, AnyOf, Travelled
-from lemmo.conditions.sandbox import compile_condition
+from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.geometry import Pose
 from lemmo.reasoning.condition_source import ConditionSlot, peak_drop_source
 from lemmo.scene import default_scene_path, load_scene
