@@ -1,7 +1,9 @@
 """The frozen protocol (`lemmo.eval.protocol`): the fingerprint follows every tunable parameter, and the results
 script refuses a results file measured with other parameters than the code's."""
 
+import importlib
 import json
+import pkgutil
 import runpy
 import sys
 from pathlib import Path
@@ -26,6 +28,17 @@ def test_the_parameters_are_gathered_from_where_they_are_defined():
     assert found["tactile/analytic"]["contact_px"] == AnalyticParams.contact_px
     assert found["constants/lemmo.demonstration.video"]["X264_CRF"] == video.X264_CRF  # what the demonstration keeps
     assert {"skills/cap/tighten", "planning/ExecutionBounds", "tactile/markers"} <= set(found)
+
+
+def test_a_constant_module_that_is_a_package_gathers_every_constant_of_its_modules():
+    for name in protocol.CONSTANT_MODULES:
+        package = importlib.import_module(name)
+        if not hasattr(package, "__path__"):
+            continue
+        gathered = protocol._constants(name)
+        for module in pkgutil.iter_modules(package.__path__, f"{name}."):
+            missing = set(protocol._constants(module.name)) - set(gathered)
+            assert not missing, f"{module.name} defines {sorted(missing)}, which {name} does not re-export"
 
 
 @pytest.mark.parametrize(

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from lemmo.reasoning.recognition import turns
+from lemmo.reasoning.recognition.motion import turns
 from lemmo.reasoning.signals import Track
 
 

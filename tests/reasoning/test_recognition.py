@@ -5,7 +5,10 @@ from __future__ import annotations
 from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.pddl.skill_domain import domain_from_library
-from lemmo.reasoning.recognition import Observation, learned_preconditions, recognize, skill_kinds, step_variant
+from lemmo.reasoning.recognition.kinds import skill_kinds
+from lemmo.reasoning.recognition.observing import Observation
+from lemmo.reasoning.recognition.preconditions import learned_preconditions, step_variant
+from lemmo.reasoning.recognition.search import recognize
 from lemmo.scene import default_scene_path, load_scene
 from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.tasks.cap.skills import CapSkillLibrary

@@ -7,7 +7,8 @@ from __future__ import annotations
 import numpy as np
 
 from lemmo.reasoning.observed_state import HandState, ObservedState
-from lemmo.reasoning.recognition import acting_hands, motion_pieces, observations
+from lemmo.reasoning.recognition.motion import motion_pieces
+from lemmo.reasoning.recognition.observing import acting_hands, observations
 from lemmo.reasoning.signals import Track
 
 HZ = 100.0
