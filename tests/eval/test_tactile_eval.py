@@ -10,14 +10,8 @@ from typer.testing import CliRunner
 
 from lemmo.demonstration import DemonstrationMeta, DemonstrationWriter, load
 from lemmo.demonstration.ground_truth import GroundTruth, PadLoadTrack, read_ground_truth
-from lemmo.eval.tactile import (
-    Confusion,
-    TruthParams,
-    demonstration_truth,
-    match_events,
-    true_events,
-    true_patterns,
-)
+from lemmo.eval.tactile_scores import Confusion, match_events
+from lemmo.eval.tactile_truth import TruthParams, demonstration_truth, true_events, true_patterns
 from lemmo.sim.tactile import (
     LoadPhase,
     LoadScript,
@@ -302,7 +296,7 @@ def test_a_grasp_between_a_torque_and_the_release_counts_only_if_it_is_held():
 
 
 def test_event_patterns_label_each_frame_with_the_status_the_true_events_give():
-    from lemmo.eval.tactile import event_patterns
+    from lemmo.eval.tactile_truth import event_patterns
 
     loads = {f"leader/{finger}": track for finger, track in fingers("pull").items()}
     labels = event_patterns(loads)
@@ -322,7 +316,7 @@ def test_event_patterns_label_each_frame_with_the_status_the_true_events_give():
 
 
 def test_event_patterns_call_a_touch_and_a_grip_let_go_of_its_pull_what_the_events_do():
-    from lemmo.eval.tactile import event_patterns
+    from lemmo.eval.tactile_truth import event_patterns
 
     # a two-frame touch, then a grip whose 5 N pull falls to a 1.2 N residual (let go: grasped again)
     normal = [0.0] * 10 + [5.0] * 2 + [0.0] * 10 + [20.0] * 80 + [0.0] * 10

@@ -9,7 +9,7 @@ import pytest
 from lemmo.demonstration import DemonstrationMeta, DemonstrationWriter
 from lemmo.demonstration.ground_truth import GroundTruth, PadLoadTrack
 from lemmo.errors import LemmoError
-from lemmo.eval.tactile import event_patterns
+from lemmo.eval.tactile_truth import event_patterns
 from lemmo.sim.tactile import task_script
 from lemmo.sim.tactile_episodes import (
     PhysicsRanges,

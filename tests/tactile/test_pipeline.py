@@ -109,7 +109,7 @@ def test_a_simulated_cable_demonstration_has_events_at_its_grasps_stretches_and_
 
     os.environ.setdefault("MUJOCO_GL", "egl")
     from lemmo.demonstration.ground_truth import read_ground_truth
-    from lemmo.eval.tactile import demonstration_truth
+    from lemmo.eval.tactile_truth import demonstration_truth
     from lemmo.scene import default_scene_path, load_scene
     from lemmo.tasks.cable.demonstrator import record_cable
 

@@ -21,7 +21,7 @@ Two kinds of evidence, because the patterns are about how markers move and a hel
   so that a pull or twist is seen as it starts (and as it eases off), not only once the load is large. A pull let
   go (its translation since the grip falls below a fraction of its peak: the follower opens and the leader keeps
   only a seated cable's residual pull) leaves a grip: what is left is the grip's own, as in the truth of
-  `lemmo.eval.tactile`.
+  `lemmo.eval.tactile_truth`.
 
 The field statistics are first median-filtered over three frames: the simulator's contacts jolt for a single
 frame as the fingers settle, and a load held for one frame is no pattern.

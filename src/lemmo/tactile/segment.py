@@ -68,7 +68,7 @@ class SegmentParams:
 
     min_run_s: float = 0.15  # a status must hold this long to count
     min_load_run_s: float = 0.3  # a linear force or torque must hold this long to count: a contact that jolts
-    # or settles turns the field for one change window (0.3 s) and is no load (nor is it in `lemmo.eval.tactile`)
+    # or settles turns the field for one change window (0.3 s) and is no load (nor is it in `lemmo.eval.tactile_truth`)
     bridge_gap_s: float = 0.2  # shorter gaps (a few blank frames) are bridged
     max_sample_age_s: float = 0.1  # a finger's frame farther than this from a grid time leaves it without data
 

@@ -329,7 +329,7 @@ Classifies a short clip of a GelSight-style sensor's marker field into one of {"
 - Training data: `{data_name}`, {data.episodes} sensor episodes synthesised by `lemmo.sim` (`{source}`): random grasp / pull / twist / release scripts (`lemmo.sim.tactile.random_episode`) and, with
   `--demos`, the pad loads of the scripted demonstrator's recordings rendered again with randomised physics and
   sensors and augmented images (`lemmo.sim.tactile_episodes`), labelled with the tactile evaluation's truth
-  (`lemmo.eval.tactile.event_patterns`).
+  (`lemmo.eval.tactile_truth.event_patterns`).
 - Training: {report.train_clips} training clips, sampled balanced by event ({report.by_frame_share:g} of each pattern's
   weight by frame), {report.steps} steps of batch {report.batch_size} ({report.epochs} epochs planned), seed {report.seed}, {report.seconds:.0f}
   s on CPU.
