@@ -25,9 +25,9 @@ from rosbags.rosbag1 import Writer as Writer1
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-from lemmo.demonstration.rosbag import BagWarning, MessageFactory, import_bag, mapping_from_dict
-from lemmo.demonstration.rosbag.importer import bag_bytes, open_bag
-from lemmo.demonstration.rosbag.messages import COMPRESSED_IMAGE, IMAGE, decode_image
+from lemmo.interop.rosbag import BagWarning, MessageFactory, import_bag, mapping_from_dict
+from lemmo.interop.rosbag.importer import bag_bytes, open_bag
+from lemmo.interop.rosbag.messages import COMPRESSED_IMAGE, IMAGE, decode_image
 from lemmo.sim.tactile import PadLoad, TactileImageSynth
 
 RESULTS = Path(__file__).parent / "results" / "bag_import.json"

@@ -83,34 +83,53 @@ def _lemmo_packages(path: Path) -> set[str]:
     return {".".join(name.split(".")[:2]) for name in _imports(path) if name == "lemmo" or name.startswith("lemmo.")}
 
 
+DEPRECATED_PATHS = {"demonstration/rosbag.py": "lemmo.interop"}
+"""Deprecation shims and the package they forward to: the one import each may make against the layering."""
+
+
+def _shim_forwards_only(path: Path) -> set[str]:
+    """What a deprecation shim may import beyond the rules: the package it forwards to."""
+    shim = path.relative_to(PACKAGE).as_posix()
+    return {DEPRECATED_PATHS[shim]} if shim in DEPRECATED_PATHS else set()
+
+
 def test_the_demonstration_format_depends_on_no_stage():
-    """Recordings are read and written below every stage; video coding and bag conversion live there too."""
+    """Recordings are read and written below every stage; video coding lives there too."""
     allowed = {"lemmo", "lemmo.demonstration", "lemmo.errors", "lemmo.utils", "lemmo.scene", "lemmo.__version__"}
     offenders = [
-        f"{path.relative_to(PACKAGE)} imports {sorted(_lemmo_packages(path) - allowed)}"
+        f"{path.relative_to(PACKAGE)} imports {sorted(_lemmo_packages(path) - allowed - _shim_forwards_only(path))}"
         for path in (PACKAGE / "demonstration").rglob("*.py")
-        if _lemmo_packages(path) - allowed
+        if _lemmo_packages(path) - allowed - _shim_forwards_only(path)
     ]
     assert not offenders, "\n".join(offenders)
 
 
+INTEROP_BELOW = {
+    "lerobot": {"lemmo.demonstration", "lemmo.tactile", "lemmo.errors", "lemmo.utils"},
+    "rosbag": {"lemmo.demonstration", "lemmo.scene", "lemmo.errors", "lemmo.utils"},
+}
+"""What each interchange format may import: the demonstration format and what it is written from (a bag carries
+its scene; a LeRobot episode the tactile patterns)."""
+
+
 def test_interchange_formats_are_used_only_by_the_command_line():
-    """lemmo.interop (LeRobot data sets) sits above the format and the tactile stage; only the CLI reaches it."""
+    """lemmo.interop (LeRobot data sets, ROS bags) sits above the format; only the CLI reaches it (and the shim of
+    its deprecated path)."""
+    assert {p.name for p in (PACKAGE / "interop").iterdir() if p.is_dir() and p.name != "__pycache__"} == set(
+        INTEROP_BELOW
+    )
     offenders = []
     for path in PACKAGE.rglob("*.py"):
         top = path.relative_to(PACKAGE).parts[0]
-        if top not in ("interop", "cli") and "lemmo.interop" in _lemmo_packages(path):
+        if top in ("interop", "cli") or "lemmo.interop" in _shim_forwards_only(path):
+            continue
+        if "lemmo.interop" in _lemmo_packages(path):
             offenders.append(f"{path.relative_to(PACKAGE)} imports lemmo.interop")
-    for path in (PACKAGE / "interop").rglob("*.py"):
-        below = _lemmo_packages(path) - {
-            "lemmo.interop",
-            "lemmo.demonstration",
-            "lemmo.tactile",
-            "lemmo.errors",
-            "lemmo.utils",
-        }
-        if below:
-            offenders.append(f"{path.relative_to(PACKAGE)} imports {sorted(below)}")
+    for name, allowed in INTEROP_BELOW.items():
+        for path in (PACKAGE / "interop" / name).rglob("*.py"):
+            below = _lemmo_packages(path) - {"lemmo.interop"} - allowed
+            if below:
+                offenders.append(f"{path.relative_to(PACKAGE)} imports {sorted(below)}")
     assert not offenders, "\n".join(offenders)
 
 

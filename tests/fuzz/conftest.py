@@ -79,8 +79,8 @@ class Tally:
 
 
 def rosbag_writers():
-    """The rosbag tests' bag writers (tests/demonstration/rosbag/conftest.py), loaded under a name of their own."""
-    path = Path(__file__).resolve().parents[1] / "demonstration" / "rosbag" / "conftest.py"
+    """The rosbag tests' bag writers (tests/interop/rosbag/conftest.py), loaded under a name of their own."""
+    path = Path(__file__).resolve().parents[1] / "interop" / "rosbag" / "conftest.py"
     spec = importlib.util.spec_from_file_location("rosbag_bag_writers", path)
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)

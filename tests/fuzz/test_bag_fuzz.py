@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 
 from fuzz.conftest import EXAMPLES, rosbag_writers
 from lemmo.demonstration import load
-from lemmo.demonstration.rosbag import MessageFactory, import_bag, mapping_from_dict
+from lemmo.interop.rosbag import MessageFactory, import_bag, mapping_from_dict
 
 BAGS = rosbag_writers()
 

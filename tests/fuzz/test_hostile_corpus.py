@@ -17,8 +17,8 @@ from fuzz.conftest import rosbag_writers
 from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.conditions.sandbox.errors import ConditionError, ConditionRejected
 from lemmo.demonstration import load, save
-from lemmo.demonstration.rosbag import BagError, MappingError, import_bag, load_mapping, mapping_from_dict
 from lemmo.errors import DemonstrationError, LemmoError, SceneError
+from lemmo.interop.rosbag import BagError, MappingError, import_bag, load_mapping, mapping_from_dict
 from lemmo.scene import default_scene_path, load_scene
 
 SCENE = default_scene_path("cable").read_text(encoding="utf-8")
@@ -83,7 +83,7 @@ def _bag_folder(metadata: bytes | None, mcap: bytes) -> Callable[[Path], Callabl
 
 def _garbage_mcap(folder: Path) -> Callable[[], object]:
     """A real ROS 2 bag folder whose .mcap is overwritten with random bytes of the same length."""
-    from lemmo.demonstration.rosbag import MessageFactory
+    from lemmo.interop.rosbag import MessageFactory
 
     bags = rosbag_writers()
     factory = MessageFactory(bags.ROS2)

@@ -10,7 +10,7 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-from lemmo.demonstration.rosbag import MAPPING_NAME, MappingError, export_bag, import_bag
+from lemmo.interop.rosbag import MAPPING_NAME, MappingError, export_bag, import_bag
 
 import_app = typer.Typer(help="Bring recordings made with other tools into lemmo.", no_args_is_help=True)
 export_app = typer.Typer(help="Write lemmo files for other tools.", no_args_is_help=True)

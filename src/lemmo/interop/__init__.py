@@ -1,1 +1,2 @@
-"""Interchange with other tools' data sets (LeRobot): above the demonstration format and the tactile stage."""
+"""Interchange with other tools' data: LeRobot data sets (`lerobot`) and ROS bags (`rosbag`), above the demonstration
+format; only the command line (and the library calls it makes) reaches it."""

@@ -18,8 +18,9 @@ from rosbags.typesys import Stores, get_typestore
 
 from lemmo.demonstration.hdf5 import load
 from lemmo.demonstration.model import Demonstration
-from lemmo.demonstration.rosbag.errors import BagError
-from lemmo.demonstration.rosbag.mapping import (
+from lemmo.demonstration.streams import Stream
+from lemmo.interop.rosbag.errors import BagError
+from lemmo.interop.rosbag.mapping import (
     BagMapping,
     CameraSource,
     GripperSource,
@@ -29,7 +30,7 @@ from lemmo.demonstration.rosbag.mapping import (
     WrenchSource,
     save_mapping,
 )
-from lemmo.demonstration.rosbag.messages import (
+from lemmo.interop.rosbag.messages import (
     CAMERA_INFO,
     COMPRESSED_IMAGE,
     IMAGE,
@@ -40,7 +41,6 @@ from lemmo.demonstration.rosbag.messages import (
     MessageFactory,
     to_ns,
 )
-from lemmo.demonstration.streams import Stream
 from lemmo.scene import save_scene
 from lemmo.utils.atomic import atomic_dir
 

@@ -24,16 +24,16 @@ from rosbags.typesys.store import Typestore
 
 from lemmo.demonstration.hdf5 import DemonstrationWriter
 from lemmo.demonstration.meta import CameraCalibration, DemonstrationMeta
-from lemmo.demonstration.rosbag.definitions import (
+from lemmo.interop.rosbag.definitions import (
     BUILT_IN,
     complete,
     msg_dir_types,
     typestore_with,
     undefined_types,
 )
-from lemmo.demonstration.rosbag.errors import BagError, BagWarning, DisorderError, MessageTypeError, MissingTopicError
-from lemmo.demonstration.rosbag.fields import FieldReader, resolve_field
-from lemmo.demonstration.rosbag.mapping import (
+from lemmo.interop.rosbag.errors import BagError, BagWarning, DisorderError, MessageTypeError, MissingTopicError
+from lemmo.interop.rosbag.fields import FieldReader, resolve_field
+from lemmo.interop.rosbag.mapping import (
     BagMapping,
     CameraSource,
     Disorder,
@@ -45,7 +45,7 @@ from lemmo.demonstration.rosbag.mapping import (
     WrenchSource,
     load_mapping,
 )
-from lemmo.demonstration.rosbag.messages import (
+from lemmo.interop.rosbag.messages import (
     CAMERA_INFO,
     COMPRESSED_IMAGE,
     IMAGE,

@@ -13,7 +13,7 @@ from rosbags.rosbag1 import Writer as Writer1
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-from lemmo.demonstration.rosbag import MessageFactory
+from lemmo.interop.rosbag import MessageFactory
 
 # Trimmed Franka messages: franka_ros's FrankaState (plain arrays, libfranka's names) and franka_ros2's
 # FrankaRobotState (stamped geometry messages), each with a nested custom type.

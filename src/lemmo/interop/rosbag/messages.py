@@ -14,7 +14,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation
 
 from lemmo.demonstration.meta import CameraCalibration
-from lemmo.demonstration.rosbag.errors import BagError, EncodingError
+from lemmo.interop.rosbag.errors import BagError, EncodingError
 
 IMAGE = "sensor_msgs/msg/Image"
 COMPRESSED_IMAGE = "sensor_msgs/msg/CompressedImage"

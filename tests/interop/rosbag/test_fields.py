@@ -7,8 +7,8 @@ from pathlib import Path
 import pytest
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
-from lemmo.demonstration.rosbag import MessageTypeError
-from lemmo.demonstration.rosbag.fields import Step, parse_field, resolve_field
+from lemmo.interop.rosbag import MessageTypeError
+from lemmo.interop.rosbag.fields import Step, parse_field, resolve_field
 
 STORE = get_typestore(Stores.ROS2_HUMBLE)
 STORE.register(

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from lemmo.demonstration.rosbag import BagMapping, MappingError, load_mapping, mapping_from_dict, save_mapping
+from lemmo.interop.rosbag import BagMapping, MappingError, load_mapping, mapping_from_dict, save_mapping
 
 MINIMAL = """
 task: cable

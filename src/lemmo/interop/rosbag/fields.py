@@ -20,8 +20,8 @@ from typing import Any, Literal
 import numpy as np
 from rosbags.typesys.base import Nodetype
 
-from lemmo.demonstration.rosbag.errors import BagError, MessageTypeError
-from lemmo.demonstration.rosbag.messages import (
+from lemmo.interop.rosbag.errors import BagError, MessageTypeError
+from lemmo.interop.rosbag.messages import (
     HEADER,
     pose_array,
     pose_from_column_major,

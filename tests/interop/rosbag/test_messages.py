@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from lemmo.demonstration.rosbag.messages import pose_from_column_major
+from lemmo.interop.rosbag.messages import pose_from_column_major
 
 
 def test_a_column_major_matrix_gives_the_translation_and_the_w_first_quaternion():

@@ -13,9 +13,9 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from lemmo.demonstration.meta import CameraCalibration
-from lemmo.demonstration.rosbag.errors import MappingError
-from lemmo.demonstration.rosbag.fields import Layout, parse_field
 from lemmo.errors import field_path
+from lemmo.interop.rosbag.errors import MappingError
+from lemmo.interop.rosbag.fields import Layout, parse_field
 from lemmo.utils.atomic import write_text_atomic
 from lemmo.utils.yamlio import YamlProblem, load_yaml
 

@@ -11,7 +11,7 @@ import pytest
 import yaml
 
 from lemmo.demonstration import load
-from lemmo.demonstration.rosbag import (
+from lemmo.interop.rosbag import (
     BagError,
     BagWarning,
     DisorderError,

@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 from rosbags.typesys import Stores, get_typestore
 
-from lemmo.demonstration.rosbag import DefinitionError
-from lemmo.demonstration.rosbag.definitions import complete, msg_dir_types, typestore_with, undefined_types
+from lemmo.interop.rosbag import DefinitionError
+from lemmo.interop.rosbag.definitions import complete, msg_dir_types, typestore_with, undefined_types
 
 
 def _msg(root, name, text):

@@ -7,7 +7,7 @@ import pytest
 from rosbags.highlevel import AnyReader
 
 from lemmo.demonstration import TactileStream, load, save
-from lemmo.demonstration.rosbag import MAPPING_NAME, BagError, export_bag, import_bag
+from lemmo.interop.rosbag import MAPPING_NAME, BagError, export_bag, import_bag
 
 META_SKIPPED = {"created_utc", "source", "lemmo_version"}
 

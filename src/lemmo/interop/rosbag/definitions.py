@@ -13,7 +13,7 @@ from rosbags.typesys import Stores, TypesysError, get_types_from_msg, get_typest
 from rosbags.typesys.base import Nodetype
 from rosbags.typesys.store import Typestore
 
-from lemmo.demonstration.rosbag.errors import DefinitionError
+from lemmo.interop.rosbag.errors import DefinitionError
 
 Typesdict = dict[str, tuple[list, list]]
 BUILT_IN = Stores.LATEST  # standard message definitions for bags that carry none
