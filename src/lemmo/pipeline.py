@@ -1,9 +1,11 @@
 """The method end to end as library calls: record -> segment -> analyze -> plan -> execute (the demonstration in
 the simulator, the new scene on any registered robot, the simulator by default).
 
-`run_pipeline(config, run)` is what `lemmo demo` does (the report is the CLI's last stage); the stage functions
-(`record_demonstration`, `segment`, `learn`, `plan_scene`, `execute_in_sim`) are what the evaluation runs per trial
-and group (`lemmo.eval.trial`). Each artifact of `run_pipeline` is written into the run folder as it is made.
+`record`, `segment`, `analyze`, `plan` and `execute` are the library calls a user makes (`from lemmo import ...`),
+each the code path of its command (`lemmo record`, `analyze`, `plan`, `execute`). `run_pipeline(config, run)` is
+what `lemmo demo` does (the report is the CLI's last stage); the stage functions (`record_demonstration`,
+`segment`, `analyze`, `plan_scene`, `execute_in_sim`) are what the evaluation runs per trial and group
+(`lemmo.eval.trial`). Each artifact of `run_pipeline` is written into the run folder as it is made.
 """
 
 from __future__ import annotations
@@ -16,8 +18,12 @@ from typing import Any
 
 import numpy as np
 
-from lemmo.planning import ExecutionLog, Plan, Planner, SkillMemory, execute, make_planner
-from lemmo.reasoning.demo_plan import DemoTaskPlan
+from lemmo.demonstration.model import Demonstration
+from lemmo.errors import SceneError
+from lemmo.planning import ExecutionLog, Plan, Planner, SkillMemory, load_plan, make_planner, planner_for
+from lemmo.planning import execute as execute_plan
+from lemmo.planning.planner import DEFAULT_MAX_ROUNDS
+from lemmo.reasoning.demo_plan import DemoTaskPlan, load_demo_plan
 from lemmo.report.run import RunFolder
 from lemmo.robots import DEFAULT_ROBOT, open_robot
 from lemmo.scene import Scene, default_scene_path, load_scene, random_scene, scene_to_yaml
@@ -32,42 +38,160 @@ def _plain(name: str, what: str, call: Callable[[], Any]) -> Any:
     return call()
 
 
+def record(
+    task: str,
+    out: str | Path,
+    scene: Scene | str | Path | None = None,
+    seed: int = 0,
+    camera: bool = True,
+    images: str = "video",
+    preview_dir: str | Path | None = None,
+) -> Any:
+    """Record a simulated demonstration: the task's scripted demonstrator in its MuJoCo world, every sensor stream
+    and the ground truth for evaluation (`lemmo record`).
+
+    Args:
+        task: A registered task with a simulator (`lemmo task list`).
+        out: The demonstration file to write (HDF5).
+        scene: The scene to demonstrate in, or its YAML file; default the task's shipped demonstration scene.
+        seed: Seed of the demonstrator's variation and the sensor noise.
+        camera: Record the camera stream (the symbolic reasoner reads none).
+        images: How image streams are stored: "video" (H.264), "lossless" (FFV1) or "raw" frames.
+        preview_dir: Also write a contact sheet (PNG) and a video (MP4) into this folder.
+
+    Returns:
+        The recorder's report: the file written, simulated and wall time, which goals were reached.
+
+    Raises:
+        SceneError: The scene file is invalid, or it is a scene of another task.
+        LemmoError: The task is not registered or has no simulator.
+    """
+    simulator = simulated_task(task).simulator
+    source = scene if isinstance(scene, str | Path) else None
+    loaded = scene if isinstance(scene, Scene) else load_scene(scene or default_scene_path(task))
+    if loaded.task != task:
+        raise SceneError(source, f"task: the scene is a '{loaded.task}' scene, --task asked for '{task}'")
+    return simulator.record(loaded, out, seed=seed, preview_dir=preview_dir, images=images, camera=camera)
+
+
 def record_demonstration(task: str, out: str | Path, seed: int = 0, camera: bool = True):
     """Record `task`'s scripted demonstration in its shipped scene into `out` (without the camera stream where
     `camera` is False); the recorder's report."""
-    return simulated_task(task).simulator.record(load_scene(default_scene_path(task)), out, seed=seed, camera=camera)
+    return record(task, out, seed=seed, camera=camera)
 
 
 def segment(demo_file: str | Path) -> Segmentation:
-    """The tactile segmentation of a demonstration file (the analytic classifier)."""
+    """The tactile segmentation of a demonstration file with the analytic classifier: per robot, the object status
+    events (grasped, under linear force, under torque, released) the tactile patterns show.
+
+    Args:
+        demo_file: A demonstration file (HDF5) with tactile streams.
+
+    Returns:
+        The segmentation: every sensor's pattern stream and the events per robot.
+
+    Raises:
+        DemonstrationError: The file cannot be read as a demonstration.
+    """
     from lemmo.tactile.pipeline import segment_file
 
     return segment_file(demo_file)
 
 
-def learn(
-    demo_file: str | Path,
-    task: str,
+def analyze(
+    demo: str | Path | Demonstration,
+    task: str | None = None,
     reasoner: str = "symbolic",
     stateful: bool = True,
     ablation: str = "none",
     segmentation: Segmentation | None = None,
+    progress: Callable[[str], None] | None = None,
 ) -> DemoTaskPlan:
-    """The demonstration task plan of `demo_file`, learned with the task's skill library."""
-    from lemmo.reasoning.analyzer import analyze
+    """Learn the demonstration task plan of one demonstration: its skill sequence, the PDDL domain and problem, and
+    each skill's success condition (`lemmo analyze`).
+
+    Args:
+        demo: The demonstration, or its file (HDF5).
+        task: The skill library's task; default the demonstration's own (its `meta.task`).
+        reasoner: "symbolic" or "llm:MODEL".
+        stateful: Symbolic reasoner: "force below" conditions as a peak-then-drop indicator (else a plain threshold).
+        ablation: "none", or one of the paper's control groups "A" to "D".
+        segmentation: A segmentation to use instead of segmenting the tactile streams (analytic classifier).
+        progress: Called with one line per reasoning step.
+
+    Returns:
+        The demonstration task plan (save it with `.save(path)`).
+
+    Raises:
+        DemonstrationError: The file cannot be read as a demonstration.
+        ReasoningError: The demonstration cannot be analyzed (no scene in its metadata, an unknown ablation, ...).
+    """
+    from lemmo.demonstration import load
+    from lemmo.reasoning.analyzer import analyze as analyze_demonstration
     from lemmo.reasoning.reasoner import make_reasoner
 
-    return analyze(
-        demo_file, task, make_reasoner(reasoner, stateful=stateful), ablation=ablation, segmentation=segmentation
-    )
+    if task is not None:
+        return analyze_demonstration(
+            demo,
+            task,
+            make_reasoner(reasoner, stateful=stateful),
+            ablation,
+            segmentation=segmentation,
+            progress=progress,
+        )
+    if isinstance(demo, Demonstration):
+        return analyze(demo, demo.meta.task, reasoner, stateful, ablation, segmentation, progress)
+    with load(demo) as loaded:
+        return analyze(loaded, loaded.meta.task, reasoner, stateful, ablation, segmentation, progress)
 
 
 def plan_scene(
-    demo_plan: DemoTaskPlan, scene: Scene, reasoner: str = "symbolic", image: np.ndarray | None = None
+    demo_plan: DemoTaskPlan,
+    scene: Scene,
+    reasoner: str = "symbolic",
+    image: np.ndarray | None = None,
+    engine: str = "auto",
+    max_rounds: int = DEFAULT_MAX_ROUNDS,
 ) -> tuple[Plan, Planner]:
     """A validated plan for `scene` from the demonstration task plan, and the planner that monitors its execution."""
-    planner = make_planner(reasoner, demo_plan)
+    planner = make_planner(reasoner, demo_plan, engine=engine, max_rounds=max_rounds)
     return planner.plan(scene, image=image), planner
+
+
+def plan(
+    demo_plan: DemoTaskPlan | str | Path,
+    scene: Scene | str | Path,
+    reasoner: str = "symbolic",
+    engine: str = "auto",
+    max_rounds: int = DEFAULT_MAX_ROUNDS,
+    image: np.ndarray | None = None,
+) -> Plan:
+    """Plan a new scene from one demonstration: a plan validated against the learned domain (`lemmo plan`).
+
+    Args:
+        demo_plan: The demonstration task plan, or its JSON file (from `analyze`).
+        scene: The new scene, or its YAML file.
+        reasoner: The planner: "symbolic" or "llm:MODEL".
+        engine: Symbolic planner engine: "auto", "fast-downward" or "pyperplan".
+        max_rounds: LLM planner: answers checked before giving up.
+        image: The scene's camera image for an LLM planner; default rendered from the scene where its task has a
+            simulator (the symbolic planner reads none).
+
+    Returns:
+        The plan (save it with `.save(path)`; execute it with `execute`).
+
+    Raises:
+        SceneError: The scene file is invalid.
+        ReasoningError: The demonstration task plan file is invalid.
+        PlanningFailed: No valid plan was found.
+    """
+    loaded = load_scene(scene) if isinstance(scene, str | Path) else scene
+    learned = load_demo_plan(demo_plan) if isinstance(demo_plan, str | Path) else demo_plan
+    if image is None and reasoner != "symbolic":
+        from lemmo.sim.session import scene_image
+
+        image = scene_image(loaded)
+    return plan_scene(learned, loaded, reasoner, image, engine, max_rounds)[0]
 
 
 @dataclass
@@ -98,10 +222,47 @@ def execute_in_sim(
         return _execute(plan, scene, planner, session, progress, memory(session.robot) if memory else None)
 
 
+def execute(
+    plan: Plan | str | Path,
+    scene: Scene | str | Path,
+    robot: str = DEFAULT_ROBOT,
+    seed: int = 0,
+    reasoner: str | None = None,
+    progress: Callable | None = None,
+    video: bool = False,
+) -> Execution:
+    """Execute a plan on a registered robot, skill by skill, the planner monitoring each return (continue, retry or
+    re-plan; `lemmo execute`).
+
+    Args:
+        plan: The plan, or its JSON file (from `plan`).
+        scene: The scene the plan was made for, or its YAML file.
+        robot: NAME[:OPTIONS] of a registered robot (`lemmo robot list`): "sim" (default), "remote:HOST:PORT", ...
+        seed: Seed of the simulated sensors' noise.
+        reasoner: The planner monitoring the returns; default the plan's own.
+        progress: Called with each executed skill's record.
+        video: Keep the camera frames where the robot's session records them (the simulator).
+
+    Returns:
+        The execution: its log, the world's truth about the goals where the robot knows it (else None), the frames.
+
+    Raises:
+        PlanError: The plan file is invalid, or the plan was made for another scene.
+        SceneError: The scene file is invalid.
+    """
+    source = plan if isinstance(plan, str | Path) else None
+    loaded_plan = load_plan(plan) if source is not None else plan
+    loaded = load_scene(scene) if isinstance(scene, str | Path) else scene
+    loaded_plan.check_scene(loaded, source)
+    planner = planner_for(loaded_plan, reasoner)
+    with open_robot(robot, loaded, seed, video=video) as session:
+        return _execute(loaded_plan, loaded, planner, session, progress)
+
+
 def _execute(
     plan: Plan, scene: Scene, planner: Planner, session, progress: Callable | None, memory: SkillMemory | None = None
 ) -> Execution:
-    log = execute(plan, session.robot, scene, planner, progress=progress, memory=memory)
+    log = execute_plan(plan, session.robot, scene, planner, progress=progress, memory=memory)
     frames = getattr(session, "frames", [])  # a simulated session's video; a robot's camera stays on its side
     return Execution(log, session.outcome(), frames, getattr(session, "fps", 0.0))
 
@@ -165,7 +326,7 @@ def run_pipeline(
     demo_plan = timed(
         "analyze",
         f"demonstration -> task plan ({config.reasoner} reasoner)",
-        lambda: learn(demo_file, config.task, config.reasoner, config.stateful, segmentation=segmentation),
+        lambda: analyze(demo_file, config.task, config.reasoner, config.stateful, segmentation=segmentation),
     )
     run.write_model("demo_plan.json", demo_plan)
     scene = random_scene(config.task, config.seed, config.goals)

@@ -48,7 +48,7 @@ def _command_path(tmp, task: str, record_seed: int, scene_args: tuple[str, ...])
 def _library_path(tmp, task: str):
     """What `lemmo demo` does in memory (`lemmo.pipeline`'s stages) with the same demonstration file, scene and seed."""
     demo_file, scene = tmp / "demo.h5", load_scene(tmp / "scene.yaml")
-    demo_plan = pipeline.learn(demo_file, task, segmentation=pipeline.segment(demo_file))
+    demo_plan = pipeline.analyze(demo_file, task, segmentation=pipeline.segment(demo_file))
     plan, planner = pipeline.plan_scene(demo_plan, scene)
     return demo_plan, plan, pipeline.execute_in_sim(plan, scene, planner, EXECUTION_SEED).log
 

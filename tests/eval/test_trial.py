@@ -68,7 +68,7 @@ def test_ours_plain_analyzes_with_the_papers_plain_threshold_whatever_the_runs_k
     stubs.install(monkeypatch)
     seen = []
     monkeypatch.setattr(
-        "lemmo.pipeline.learn",
+        "lemmo.pipeline.analyze",
         lambda demo, task, reasoner, stateful, ablation, segmentation: (
             seen.append((ablation, stateful)) or stubs.cable_demo_plan()
         ),

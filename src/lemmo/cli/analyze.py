@@ -33,20 +33,10 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Segment, reason the skill sequence and the success conditions, and write the task plan."""
         apply_llm_timeout(llm_timeout)
-        from lemmo.demonstration import load
-        from lemmo.reasoning.analyzer import analyze
-        from lemmo.reasoning.reasoner import make_reasoner
+        from lemmo.pipeline import analyze
         from lemmo.tactile.segment import load_segmentation
 
         given = load_segmentation(segmentation) if segmentation is not None else None
-        with load(demo) as loaded:
-            plan = analyze(
-                loaded,
-                library or loaded.meta.task,
-                make_reasoner(reasoner, stateful=stateful),
-                ablation,
-                segmentation=given,
-                progress=typer.echo,
-            )
+        plan = analyze(demo, library, reasoner, stateful, ablation, segmentation=given, progress=typer.echo)
         plan.save(out)
         typer.echo(f"wrote {out}: {len(plan.steps)} steps, {len(plan.conditions)} conditions")

@@ -81,25 +81,12 @@ def register(app: typer.Typer) -> None:
         """Execute a plan on a robot (the simulator by default); each skill's return goes to the planner
         (continue/retry/re-plan). Exit 1 when the task failed, 3 when the link to a remote robot dropped."""
         apply_llm_timeout(llm_timeout)
-        from lemmo.planning import execute as run_plan
-        from lemmo.planning import load_plan, planner_for
-        from lemmo.robots import open_robot
-        from lemmo.scene import load_scene
+        from lemmo.pipeline import execute as execute_plan
 
-        loaded_plan = load_plan(plan)
-        loaded = load_scene(scene)
-        loaded_plan.check_scene(loaded, plan)
-        planner = planner_for(loaded_plan, reasoner)
         console = Console()
-        with open_robot(robot, loaded, seed) as session:
-            log = run_plan(
-                loaded_plan,
-                session.robot,
-                loaded,
-                planner,
-                progress=None if as_json else (lambda r: print_record(console, r)),
-            )
-            outcome = session.outcome()
+        progress = None if as_json else (lambda r: print_record(console, r))
+        execution = execute_plan(plan, scene, robot, seed, reasoner, progress=progress)
+        log, outcome = execution.log, execution.outcome
         if log_out is not None:
             log.save(log_out)
         if as_json:

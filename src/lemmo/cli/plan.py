@@ -27,17 +27,11 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Plan a new scene from one demonstration; the plan is validated against the learned domain."""
         apply_llm_timeout(llm_timeout)
-        from lemmo.planning import make_planner
-        from lemmo.reasoning.demo_plan import load_demo_plan
-        from lemmo.scene import load_scene
-        from lemmo.sim.session import scene_image
+        from lemmo.pipeline import plan as plan_scene
 
         if format_ not in ("json", "python"):
             raise typer.BadParameter(f"'{format_}': expected json or python", param_hint="--format")
-        loaded = load_scene(scene)
-        planner = make_planner(reasoner, load_demo_plan(demo_plan), engine=engine, max_rounds=max_rounds)
-        image = scene_image(loaded) if reasoner != "symbolic" else None
-        result = planner.plan(loaded, image=image)
+        result = plan_scene(demo_plan, scene, reasoner, engine=engine, max_rounds=max_rounds)
         if format_ == "python":
             from lemmo.planning.script import plan_script
             from lemmo.utils.atomic import write_text_atomic

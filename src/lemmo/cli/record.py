@@ -7,7 +7,6 @@ from pathlib import Path
 
 import typer
 
-from lemmo.scene import default_scene_path, load_scene
 from lemmo.tasks import DEFAULT_TASK
 
 
@@ -44,19 +43,14 @@ def register(app: typer.Typer) -> None:
         ),
     ) -> None:
         """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
-        from lemmo.errors import SceneError
-        from lemmo.tasks import simulated_task
+        from lemmo.pipeline import record as record_demonstration
 
-        simulator = simulated_task(task).simulator
-        loaded = load_scene(scene or default_scene_path(task))
-        if loaded.task != task:
-            raise SceneError(scene, f"task: the scene is a '{loaded.task}' scene, --task asked for '{task}'")
         storage = "lossless" if lossless else images.value
         if preview is not None and not camera:
             raise typer.BadParameter(
                 "a preview shows the camera: drop --no-camera or --preview", param_hint="--preview"
             )
-        report = simulator.record(loaded, out, seed=seed, preview_dir=preview, images=storage, camera=camera)
+        report = record_demonstration(task, out, scene, seed, camera, storage, preview)
         seated = ", ".join(f"{k}: {'seated' if v else 'not seated'}" for k, v in report.seated.items())
         typer.echo(f"wrote {report.path} ({report.duration_s:.1f} s simulated in {report.wall_s:.1f} s; {seated})")
         if report.preview is not None:

@@ -188,7 +188,7 @@ def _group(
         with timed("analyze", stage_s, cpu_s):
             given = GROUPS[group]
             stateful = spec.stateful and not given.plain
-            demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, stateful, given.ablation, segmentation)
+            demo_plan = pipeline.analyze(demo_file, spec.task, spec.reasoner, stateful, given.ablation, segmentation)
         stage = "plan"
         with timed("plan", stage_s, cpu_s):
             image = scene_image(scene, execution_seed) if spec.reasoner.startswith("llm:") else None
