@@ -13,9 +13,10 @@ Each name loads its module on first use (PEP 562), so `import lemmo` (and `lemmo
 numerical stack.
 """
 
-import importlib
 import os
 from typing import TYPE_CHECKING
+
+from lemmo.utils.lazy import lazy_names
 
 # lemmo renders only offscreen (the recorder's camera, videos, scene images): MuJoCo's EGL backend, unless the user
 # chose another. Set here, before any lemmo module imports mujoco, which reads it once at import.
@@ -78,13 +79,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> object:
-    if name not in _EXPORTS:
-        raise AttributeError(f"module 'lemmo' has no attribute {name!r}")
-    value = getattr(importlib.import_module(_EXPORTS[name]), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_names(globals(), _EXPORTS)

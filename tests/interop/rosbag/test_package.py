@@ -22,7 +22,7 @@ def _modules_after(statement: str) -> set[str]:
 @pytest.mark.parametrize("name", rosbag.__all__)
 def test_every_public_name_resolves_to_the_module_that_defines_it(name):
     value = getattr(rosbag, name)
-    home = importlib.import_module(f"lemmo.interop.rosbag.{rosbag._HOMES[name]}")
+    home = importlib.import_module(rosbag._HOMES[name])
     assert getattr(home, name) is value
 
 

@@ -5,8 +5,9 @@ The names load on first use (PEP 562), so importing this package imports neither
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING
+
+from lemmo.utils.lazy import lazy_names
 
 if TYPE_CHECKING:
     from lemmo.interop.rosbag.errors import (
@@ -25,24 +26,24 @@ if TYPE_CHECKING:
     from lemmo.interop.rosbag.messages import MessageFactory
 
 _HOMES = {
-    "BagError": "errors",
-    "BagWarning": "errors",
-    "DefinitionError": "errors",
-    "DisorderError": "errors",
-    "EncodingError": "errors",
-    "MappingError": "errors",
-    "MessageTypeError": "errors",
-    "MissingTopicError": "errors",
-    "MAPPING_NAME": "exporter",
-    "BagExport": "exporter",
-    "export_bag": "exporter",
-    "BagImport": "importer",
-    "import_bag": "importer",
-    "BagMapping": "mapping",
-    "load_mapping": "mapping",
-    "mapping_from_dict": "mapping",
-    "save_mapping": "mapping",
-    "MessageFactory": "messages",
+    "BagError": "lemmo.interop.rosbag.errors",
+    "BagWarning": "lemmo.interop.rosbag.errors",
+    "DefinitionError": "lemmo.interop.rosbag.errors",
+    "DisorderError": "lemmo.interop.rosbag.errors",
+    "EncodingError": "lemmo.interop.rosbag.errors",
+    "MappingError": "lemmo.interop.rosbag.errors",
+    "MessageTypeError": "lemmo.interop.rosbag.errors",
+    "MissingTopicError": "lemmo.interop.rosbag.errors",
+    "MAPPING_NAME": "lemmo.interop.rosbag.exporter",
+    "BagExport": "lemmo.interop.rosbag.exporter",
+    "export_bag": "lemmo.interop.rosbag.exporter",
+    "BagImport": "lemmo.interop.rosbag.importer",
+    "import_bag": "lemmo.interop.rosbag.importer",
+    "BagMapping": "lemmo.interop.rosbag.mapping",
+    "load_mapping": "lemmo.interop.rosbag.mapping",
+    "mapping_from_dict": "lemmo.interop.rosbag.mapping",
+    "save_mapping": "lemmo.interop.rosbag.mapping",
+    "MessageFactory": "lemmo.interop.rosbag.messages",
 }
 """Each public name and the module of this package that defines it."""
 
@@ -68,13 +69,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> object:
-    if name not in _HOMES:
-        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module(f"{__name__}.{_HOMES[name]}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_names(globals(), _HOMES)
