@@ -216,11 +216,16 @@ def main() -> None:
     else:
         out = _run_here(args.trials, args.goals, args.condition_trials)
     twenty = 20 * out["trial_s"]
-    out.update({
-        "machine": f"{platform.node()} ({os.cpu_count()} cores), load average {os.getloadavg()[0]:.1f} at the end",
-        "extrapolated_20_trials_s": {"sequential": round(twenty), "workers_2": round(twenty / 2)}, "target_s": TARGET_S,
-        "per_condition_trial_s": None if out["condition_trials_s"] is None else round(out["condition_trials_s"] / max(out["condition_trials"], 1), 1),
-    })  # fmt: skip
+    out.update(
+        {
+            "machine": f"{platform.node()} ({os.cpu_count()} cores), load average {os.getloadavg()[0]:.1f} at the end",
+            "extrapolated_20_trials_s": {"sequential": round(twenty), "workers_2": round(twenty / 2)},
+            "target_s": TARGET_S,
+            "per_condition_trial_s": None
+            if out["condition_trials_s"] is None
+            else round(out["condition_trials_s"] / max(out["condition_trials"], 1), 1),
+        }
+    )
     out = _rounded(out)
     RESULTS.parent.mkdir(exist_ok=True)
     RESULTS.write_text(json.dumps(out, indent=1) + "\n")

@@ -60,12 +60,17 @@ def mount(seed: int, demo_plan_json: str) -> dict:
     done = dict(task_outcome(robot, scene).done)
     inserted = {s.context for s in log.skills if s.skill == "insert" and s.ok}
     return {
-        "seed": seed, "kinds": "".join(scene.object(c).kind for c in scene.goal_order), "done": done,
-        "seated": sum(done.values()), "clips": len(done), "status": log.status,
+        "seed": seed,
+        "kinds": "".join(scene.object(c).kind for c in scene.goal_order),
+        "done": done,
+        "seated": sum(done.values()),
+        "clips": len(done),
+        "status": log.status,
         "inserted_not_seated": sorted(c for c in inserted if not done.get(c, False)),
         "failed_skills": [f"{s.step}: {s.outcome} ({s.diagnosis or s.message})" for s in log.skills if not s.ok],
-        "simulated_s": round(robot.world.t_s, 1), "wall_s": round(time.perf_counter() - started, 1),
-    }  # fmt: skip
+        "simulated_s": round(robot.world.t_s, 1),
+        "wall_s": round(time.perf_counter() - started, 1),
+    }
 
 
 def main() -> None:
@@ -108,10 +113,15 @@ def main() -> None:
     wall = time.perf_counter() - started
     print(f"clips seated {seated}/{clips}, scenes complete {complete}/{len(rows)}, {wall:.0f} s")
     results = {
-        "demo_plan": source, "scenes": rows, "clips_seated": seated, "clips": clips, "scenes_complete": complete,
-        "wall_s": round(wall, 1), "workers": args.workers,
+        "demo_plan": source,
+        "scenes": rows,
+        "clips_seated": seated,
+        "clips": clips,
+        "scenes_complete": complete,
+        "wall_s": round(wall, 1),
+        "workers": args.workers,
         "machine": {"cpus": os.cpu_count(), "python": platform.python_version(), "load_avg_end": list(os.getloadavg())},
-    }  # fmt: skip
+    }
     write_text_atomic(args.out, json.dumps(results, indent=2) + "\n")
 
 

@@ -48,12 +48,15 @@ def bench_clip(video: Path) -> dict:
     track = track_clip(clip)
     ms = (time.perf_counter() - start) / len(clip.t_s) * 1e3
     row = {
-        "clip": video.name, "frames": len(clip.t_s), "grid": f"{track.rows}x{track.cols}",
-        "drawn_share": track.drawn_fraction, "ms_per_frame": ms,
+        "clip": video.name,
+        "frames": len(clip.t_s),
+        "grid": f"{track.rows}x{track.cols}",
+        "drawn_share": track.drawn_fraction,
+        "ms_per_frame": ms,
         "runs": [r.pattern.value for r in classify_track(track).runs],
         "window": classify_track(track, window=True).pattern.value,
         "lattice_from_contact": lattice_from_contact(clip, track),
-    }  # fmt: skip
+    }
     csv = video.with_name(video.stem.replace("video", "marker_locations") + ".csv")
     if csv.is_file():
         reference = read_marker_locations(csv)
@@ -67,20 +70,31 @@ def main() -> None:
     parser.add_argument("--data", type=Path, default=DATA)
     args = parser.parse_args()
     rows = [bench_clip(video) for video in sorted(args.data.glob("*.avi"))]
-    print(f"{'clip':<17} {'frames':>6} {'grid':>5} {'drawn':>6} {'ms/fr':>6} {'found min':>9} {'median px':>9} "
-          f"{'p95 px':>6} {'rest px':>7} {'lattice rest px':>15}  runs (window)")  # fmt: skip
+    print(
+        f"{'clip':<17} {'frames':>6} {'grid':>5} {'drawn':>6} {'ms/fr':>6} {'found min':>9} {'median px':>9} "
+        f"{'p95 px':>6} {'rest px':>7} {'lattice rest px':>15}  runs (window)"
+    )
     for r in rows:
         a, lat = r.get("first_frame"), r.get("lattice")
-        cells = (f"{a['min_found_share']:9.3f} {a['median_error_px']:9.2f} {a['p95_error_px']:6.2f} "
-                 f"{a['median_rest_error_px']:7.2f} {lat['median_rest_error_px']:15.2f}") if a else \
-            f"{'-':>9} {'-':>9} {'-':>6} {'-':>7} {'-':>15}"  # fmt: skip
-        print(f"{r['clip']:<17} {r['frames']:>6} {r['grid']:>5} {r['drawn_share']:6.3f} {r['ms_per_frame']:6.2f} "
-              f"{cells}  {' > '.join(r['runs'])} ({r['window']})")  # fmt: skip
+        cells = (
+            (
+                f"{a['min_found_share']:9.3f} {a['median_error_px']:9.2f} {a['p95_error_px']:6.2f} "
+                f"{a['median_rest_error_px']:7.2f} {lat['median_rest_error_px']:15.2f}"
+            )
+            if a
+            else f"{'-':>9} {'-':>9} {'-':>6} {'-':>7} {'-':>15}"
+        )
+        print(
+            f"{r['clip']:<17} {r['frames']:>6} {r['grid']:>5} {r['drawn_share']:6.3f} {r['ms_per_frame']:6.2f} "
+            f"{cells}  {' > '.join(r['runs'])} ({r['window']})"
+        )
     for r in rows:
         if r["lattice_from_contact"]:
             errors = r["lattice_from_contact"]["median_rest_error_px"]
-            print(f"{r['clip']}: lattice from one frame in contact vs the first frame's rest positions, median "
-                  f"{min(errors):.2f}-{max(errors):.2f} px over {len(errors)} frames")  # fmt: skip
+            print(
+                f"{r['clip']}: lattice from one frame in contact vs the first frame's rest positions, median "
+                f"{min(errors):.2f}-{max(errors):.2f} px over {len(errors)} frames"
+            )
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     meta = {"host": platform.node(), "cpus": os.cpu_count(), "load_avg": os.getloadavg()[0]}
     RESULTS.write_text(json.dumps({"meta": meta, "clips": rows}, indent=2))

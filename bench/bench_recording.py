@@ -62,8 +62,14 @@ def marker_error_px(raw: Path, other: Path) -> dict:
             tracked[0] += int(fa.tracked.sum())
             tracked[1] += int(fb.tracked.sum())
     e = np.concatenate(errors)
-    return {"median_px": float(np.median(e)), "p95_px": float(np.percentile(e, 95)), "max_px": float(e.max()),
-            "markers_compared": int(e.size), "tracked_raw": tracked[0], "tracked": tracked[1]}  # fmt: skip
+    return {
+        "median_px": float(np.median(e)),
+        "p95_px": float(np.percentile(e, 95)),
+        "max_px": float(e.max()),
+        "markers_compared": int(e.size),
+        "tracked_raw": tracked[0],
+        "tracked": tracked[1],
+    }
 
 
 def segment_s(path: Path) -> tuple[float, float]:
@@ -96,9 +102,14 @@ def main() -> None:
         for images in STORAGES:
             size_mb = files[images].stat().st_size / 1e6
             result = evaluate_demonstration(files[images], TASK, SEED, "analytic")
-            rows[images] |= {"size_mb": size_mb, "mb_per_min": size_mb / duration_min, "event_f1": result.events.f1,
-                             "event_precision": result.events.precision, "event_recall": result.events.recall,
-                             "clip_accuracy": result.clip_accuracy}  # fmt: skip
+            rows[images] |= {
+                "size_mb": size_mb,
+                "mb_per_min": size_mb / duration_min,
+                "event_f1": result.events.f1,
+                "event_precision": result.events.precision,
+                "event_recall": result.events.recall,
+                "clip_accuracy": result.clip_accuracy,
+            }
             if images != "raw":
                 rows[images]["marker_error"] = marker_error_px(raw, files[images])
         runs = {images: [] for images in STORAGES}
@@ -118,9 +129,21 @@ def main() -> None:
             f"{images:10} {r['size_mb']:8.1f} {r['mb_per_min']:8.1f} {r['event_f1']:6.3f} {r['segment_s']:7.2f} {r['segment_cpu_s']:7.2f} {err:>30}"
         )
     RESULTS.parent.mkdir(exist_ok=True)
-    RESULTS.write_text(json.dumps({"task": TASK, "seed": SEED, "duration_s": duration_min * 60, "repeats": args.repeats,
-                                   "machine": platform.platform(), "cpus": os.cpu_count(),
-                                   "load_average_1_5_15_min": os.getloadavg(), "storages": rows}, indent=2))  # fmt: skip
+    RESULTS.write_text(
+        json.dumps(
+            {
+                "task": TASK,
+                "seed": SEED,
+                "duration_s": duration_min * 60,
+                "repeats": args.repeats,
+                "machine": platform.platform(),
+                "cpus": os.cpu_count(),
+                "load_average_1_5_15_min": os.getloadavg(),
+                "storages": rows,
+            },
+            indent=2,
+        )
+    )
     print(f"wrote {RESULTS}")
 
 

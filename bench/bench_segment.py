@@ -63,15 +63,21 @@ def main() -> None:
         load_start = os.getloadavg()
         runs = [bench_segment(path, c, args.workers) for c in args.classifiers.split(",")]
     result = {
-        "machine": {"cpus": os.cpu_count(), "python": platform.python_version(), "load_avg_start": load_start,
-                    "load_avg_end": os.getloadavg()},
+        "machine": {
+            "cpus": os.cpu_count(),
+            "python": platform.python_version(),
+            "load_avg_start": load_start,
+            "load_avg_end": os.getloadavg(),
+        },
         "demo": str(args.demo or "cable seed 0 (recorded for the run)"),
         "runs": runs,
-    }  # fmt: skip
+    }
     for r in runs:
-        print(f"{r['classifier']:<12} {r['sensors']} sensors at {r['fps']:.0f} fps, {r['recorded_s']:.1f} s recorded: "
-              f"{r['wall_s']:.1f} s wall, {r['ms_per_frame']:.2f} ms/frame, {r['realtime_factor']:.2f}x real time "
-              f"({r['workers']} workers, {r['events']} events)")  # fmt: skip
+        print(
+            f"{r['classifier']:<12} {r['sensors']} sensors at {r['fps']:.0f} fps, {r['recorded_s']:.1f} s recorded: "
+            f"{r['wall_s']:.1f} s wall, {r['ms_per_frame']:.2f} ms/frame, {r['realtime_factor']:.2f}x real time "
+            f"({r['workers']} workers, {r['events']} events)"
+        )
     print(f"load average {result['machine']['load_avg_start']} -> {result['machine']['load_avg_end']}")
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(json.dumps(result, indent=2))

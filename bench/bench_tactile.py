@@ -86,8 +86,9 @@ def bench_events(episodes: int, classifier: str) -> dict:
             illumination_drift=float(rng.uniform(0.02, 0.12)),
             illumination_period_s=float(rng.uniform(4.0, 30.0)),
         )
-        script = dict(grip_n=float(rng.uniform(8.0, 25.0)), load=float(rng.uniform(0.6, 1.5)),
-                      hold_s=float(rng.uniform(0.5, 1.2)))  # fmt: skip
+        script = dict(
+            grip_n=float(rng.uniform(8.0, 25.0)), load=float(rng.uniform(0.6, 1.5)), hold_s=float(rng.uniform(0.5, 1.2))
+        )
         sensors = _four_sensors(seed=100 + k, config=config, centre_spread_m=0.003, **script)
         seg = segment({name: sensor_patterns(t, fr, ref, run) for name, (t, fr, ref, _) in sensors.items()})
         episode = {}
@@ -118,8 +119,13 @@ def main() -> None:
     parser.add_argument("--classifiers", default="analytic,timesformer", help="comma-separated")
     args = parser.parse_args()
     synth = bench_synth()
-    rows = [("synthesiser", f"{synth['ms_per_image']:.3f} ms/image",
-             f"{synth['realtime_factor_4_sensors_30fps']:.1f}x real time (4 sensors, 30 fps)")]  # fmt: skip
+    rows = [
+        (
+            "synthesiser",
+            f"{synth['ms_per_image']:.3f} ms/image",
+            f"{synth['realtime_factor_4_sensors_30fps']:.1f}x real time (4 sensors, 30 fps)",
+        )
+    ]
     result = {
         "machine": {"cpus": os.cpu_count(), "python": platform.python_version(), "load_avg_start": os.getloadavg()},
         "synthesiser": synth,
@@ -128,11 +134,17 @@ def main() -> None:
         perception = bench_perception(classifier)
         events = bench_events(args.episodes, classifier)
         rows += [
-            (f"{classifier} path", f"{perception['ms_per_frame']:.3f} ms/frame",
-             f"{perception['realtime_factor']:.1f}x real time ({perception['sensors']} sensors, {perception['recorded_s']:.1f} s)"),
-            (f"{classifier} events +-0.3 s", f"P {events['precision']:.3f} R {events['recall']:.3f}",
-             f"{events['events_true']} true, {events['events_detected']} detected, {events['episodes']} episodes x 2 robots"),
-        ]  # fmt: skip
+            (
+                f"{classifier} path",
+                f"{perception['ms_per_frame']:.3f} ms/frame",
+                f"{perception['realtime_factor']:.1f}x real time ({perception['sensors']} sensors, {perception['recorded_s']:.1f} s)",
+            ),
+            (
+                f"{classifier} events +-0.3 s",
+                f"P {events['precision']:.3f} R {events['recall']:.3f}",
+                f"{events['events_true']} true, {events['events_detected']} detected, {events['episodes']} episodes x 2 robots",
+            ),
+        ]
         result[classifier] = {"perception": perception, "events": events}
     result["machine"]["load_avg_end"] = os.getloadavg()
     width = max(len(r[0]) for r in rows)

@@ -45,9 +45,16 @@ def one_demonstration(
     if cache and workers > 1:  # recorded once before the trials, not by every worker at once
         record_and_segment(task, demo_seed, Path(cache))
     config = EvalConfig(
-        task=task, trials=trials, groups=GROUPS, seed=seed, goals=goals, condition_trials=0,
-        demonstration_seed=demo_seed, cache_dir=cache, workers=workers,
-    )  # fmt: skip
+        task=task,
+        trials=trials,
+        groups=GROUPS,
+        seed=seed,
+        goals=goals,
+        condition_trials=0,
+        demonstration_seed=demo_seed,
+        cache_dir=cache,
+        workers=workers,
+    )
     result = evaluate(config)
     plans = result.trials[0].demo_plans
     return {
@@ -105,9 +112,17 @@ def main() -> None:
         success = ", ".join(f"{g} {r['success'][g]}/{r['trials']}" for g in GROUPS)
         print(f"demonstration seed {r['demonstration_seed']}: {values} | success {success}", flush=True)
     out = {
-        "task": args.task, "demos": args.demos, "demo_base": args.demo_base, "trials": args.trials, "seed": args.seed,
-        "goals": args.goals, **code, "rows": rows, "spread": spread(rows), "wall_s": round(time.perf_counter() - started, 1),
-    }  # fmt: skip
+        "task": args.task,
+        "demos": args.demos,
+        "demo_base": args.demo_base,
+        "trials": args.trials,
+        "seed": args.seed,
+        "goals": args.goals,
+        **code,
+        "rows": rows,
+        "spread": spread(rows),
+        "wall_s": round(time.perf_counter() - started, 1),
+    }
     for name, s in out["spread"].items():
         print(f"{name}: {s['min']:.3g} .. {s['max']:.3g} ({s['distinct']} distinct of {len(rows)})")
     args.json.parent.mkdir(parents=True, exist_ok=True)

@@ -12,17 +12,21 @@ LEMMO = [sys.executable, "-c", "from lemmo.cli.main import run; run()"]
 
 
 def lemmo(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([*LEMMO, *args], capture_output=True, text=True, timeout=120, env={"COLUMNS": "120",
-                          "PATH": "/usr/bin:/bin"})  # fmt: skip
+    return subprocess.run(
+        [*LEMMO, *args], capture_output=True, text=True, timeout=120, env={"COLUMNS": "120", "PATH": "/usr/bin:/bin"}
+    )
 
 
-@pytest.mark.parametrize(("args", "problem"), [
-    (("segment",), "Missing argument 'file'"),
-    (("tactile", "eval", "--json"), "Option '--json' requires an argument"),
-    (("eval", "--task", "cap", "--json", "o.json", "--ray", "extra"), "Got unexpected extra argument(s) (extra)"),
-    (("scene", "random", "--goals", "many"), "Invalid value for '--goals'"),
-    (("record", "--out", "d.h5", "--no-camera", "--preview", "p"), "a preview shows the camera"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    ("args", "problem"),
+    [
+        (("segment",), "Missing argument 'file'"),
+        (("tactile", "eval", "--json"), "Option '--json' requires an argument"),
+        (("eval", "--task", "cap", "--json", "o.json", "--ray", "extra"), "Got unexpected extra argument(s) (extra)"),
+        (("scene", "random", "--goals", "many"), "Invalid value for '--goals'"),
+        (("record", "--out", "d.h5", "--no-camera", "--preview", "p"), "a preview shows the camera"),
+    ],
+)
 def test_a_usage_error_prints_the_usage_and_the_problem_and_exits_2(args, problem):
     done = lemmo(*args)
     assert done.returncode == 2, done.stderr

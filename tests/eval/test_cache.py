@@ -15,8 +15,9 @@ def _stand_ins(monkeypatch):
         out.write_bytes(b"h5")
         return SimpleNamespace(duration_s=12.5, seated={"clip1": True})
 
-    segmentation = Segmentation(classifier="analytic", sensors=["leader/left"], events=[], timeline=[],
-                                key_timestamps_s=[1.0])  # fmt: skip
+    segmentation = Segmentation(
+        classifier="analytic", sensors=["leader/left"], events=[], timeline=[], key_timestamps_s=[1.0]
+    )
     monkeypatch.setattr("lemmo.pipeline.record_demonstration", record)
     monkeypatch.setattr("lemmo.pipeline.segment", lambda path: segmentation)
     return calls, segmentation

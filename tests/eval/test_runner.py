@@ -70,9 +70,12 @@ def test_a_local_ray_cluster_gives_the_same_per_trial_results_as_worker_processe
 
     tests = str(Path(__file__).resolve().parents[1])  # the stand-ins' package, for Ray's worker processes
     ray.init(
-        num_cpus=2, include_dashboard=False, _node_ip_address="127.0.0.1", log_to_driver=False,
+        num_cpus=2,
+        include_dashboard=False,
+        _node_ip_address="127.0.0.1",
+        log_to_driver=False,
         runtime_env={"env_vars": {"PYTHONPATH": os.pathsep.join([tests, os.environ.get("PYTHONPATH", "")])}},
-    )  # fmt: skip
+    )
     try:
         specs = trial_specs(config())
         seen = []

@@ -31,10 +31,14 @@ def track(script: LoadScript, fps: float = FPS) -> PadLoadTrack:
     t_s = np.arange(0.0, script.duration_s, 1.0 / fps)
     loads = [script.load_at(float(t)) for t in t_s]
     return PadLoadTrack(
-        t_s=t_s.tolist(), normal_force_n=[p.normal_force_n for p in loads], shear_u_n=[p.shear_force_n[0] for p in loads],
-        shear_v_n=[p.shear_force_n[1] for p in loads], torsion_nm=[p.torsion_nm for p in loads],
-        center_u_m=[p.center_m[0] for p in loads], center_v_m=[p.center_m[1] for p in loads],
-    )  # fmt: skip
+        t_s=t_s.tolist(),
+        normal_force_n=[p.normal_force_n for p in loads],
+        shear_u_n=[p.shear_force_n[0] for p in loads],
+        shear_v_n=[p.shear_force_n[1] for p in loads],
+        torsion_nm=[p.torsion_nm for p in loads],
+        center_u_m=[p.center_m[0] for p in loads],
+        center_v_m=[p.center_m[1] for p in loads],
+    )
 
 
 def fingers(kind: str, **script) -> dict[str, PadLoadTrack]:
@@ -55,10 +59,16 @@ def test_a_contact_at_the_start_is_no_grasp_and_a_one_frame_jolt_is_no_event():
     grip = PadLoad(20.0)
     jolt = PadLoad(20.0, shear_force_n=(6.0, 0.0), torsion_nm=0.05)
     script = LoadScript(
-        (LoadPhase(1.0, grip), LoadPhase(0.04, jolt), LoadPhase(0.04, grip), LoadPhase(1.0, grip),
-         LoadPhase(0.1, PadLoad()), LoadPhase(0.5, PadLoad())),
+        (
+            LoadPhase(1.0, grip),
+            LoadPhase(0.04, jolt),
+            LoadPhase(0.04, grip),
+            LoadPhase(1.0, grip),
+            LoadPhase(0.1, PadLoad()),
+            LoadPhase(0.5, PadLoad()),
+        ),
         start=grip,
-    )  # fmt: skip
+    )
     events = true_events("robot", {"left": track(script)})
     assert [e.status.value for e in events] == ["released", "contact_ended"]
     assert events[0].t_s == pytest.approx(2.08, abs=0.05)
@@ -74,9 +84,17 @@ def test_fingers_are_merged_contact_on_one_finger_is_contact():
 def test_a_torque_below_the_threshold_is_no_event_and_above_it_is():
     def events(torsion_nm: float) -> list[str]:
         grip = PadLoad(30.0)
-        script = LoadScript((LoadPhase(0.5, PadLoad()), LoadPhase(0.1, grip), LoadPhase(1.0, grip),
-                             LoadPhase(0.04, PadLoad(30.0, torsion_nm=torsion_nm)), LoadPhase(1.0, PadLoad(30.0, torsion_nm=torsion_nm)),
-                             LoadPhase(0.04, grip), LoadPhase(1.0, grip)))  # fmt: skip
+        script = LoadScript(
+            (
+                LoadPhase(0.5, PadLoad()),
+                LoadPhase(0.1, grip),
+                LoadPhase(1.0, grip),
+                LoadPhase(0.04, PadLoad(30.0, torsion_nm=torsion_nm)),
+                LoadPhase(1.0, PadLoad(30.0, torsion_nm=torsion_nm)),
+                LoadPhase(0.04, grip),
+                LoadPhase(1.0, grip),
+            )
+        )
         return [e.status.value for e in true_events("robot", {"left": track(script)})]
 
     threshold = TruthParams().torsion_nm
@@ -179,8 +197,15 @@ def test_pad_loads_round_trip_through_the_ground_truth_and_stay_out_of_the_demon
 
 def test_unequal_load_columns_are_refused():
     with pytest.raises(ValueError, match="unequal lengths"):
-        PadLoadTrack(t_s=[0.0, 0.1], normal_force_n=[1.0], shear_u_n=[0, 0], shear_v_n=[0, 0], torsion_nm=[0, 0],
-                     center_u_m=[0, 0], center_v_m=[0, 0])  # fmt: skip
+        PadLoadTrack(
+            t_s=[0.0, 0.1],
+            normal_force_n=[1.0],
+            shear_u_n=[0, 0],
+            shear_v_n=[0, 0],
+            torsion_nm=[0, 0],
+            center_u_m=[0, 0],
+            center_v_m=[0, 0],
+        )
 
 
 def test_cli_scores_a_cached_recording_and_writes_the_report(tmp_path):
@@ -188,8 +213,8 @@ def test_cli_scores_a_cached_recording_and_writes_the_report(tmp_path):
 
     _write_demo(tmp_path / "cap_seed7.h5")
     out = tmp_path / "report.json"
-    result = CliRunner().invoke(app, ["tactile", "eval", "--task", "cap", "--classifier", "analytic", "--seeds", "7",
-                                      "--demos", str(tmp_path), "--json", str(out)])  # fmt: skip
+    scored = ["tactile", "eval", "--task", "cap", "--classifier", "analytic", "--seeds", "7"]
+    result = CliRunner().invoke(app, [*scored, "--demos", str(tmp_path), "--json", str(out)])
     assert result.exit_code == 0, result.output
     report = json.loads(out.read_text())
     (cap,) = report["results"]
@@ -230,8 +255,15 @@ def _array_track(normal, shear_u=0.0, torsion=0.0, fps: float = FPS) -> PadLoadT
     n = len(normal)
     shear_u, torsion = (np.broadcast_to(np.asarray(v, float), (n,)) for v in (shear_u, torsion))
     zeros = [0.0] * n
-    return PadLoadTrack(t_s=(np.arange(n) / fps).tolist(), normal_force_n=normal.tolist(), shear_u_n=shear_u.tolist(),
-                        shear_v_n=zeros, torsion_nm=torsion.tolist(), center_u_m=zeros, center_v_m=zeros)  # fmt: skip
+    return PadLoadTrack(
+        t_s=(np.arange(n) / fps).tolist(),
+        normal_force_n=normal.tolist(),
+        shear_u_n=shear_u.tolist(),
+        shear_v_n=zeros,
+        torsion_nm=torsion.tolist(),
+        center_u_m=zeros,
+        center_v_m=zeros,
+    )
 
 
 def _held(seconds: float) -> int:
@@ -241,8 +273,13 @@ def _held(seconds: float) -> int:
 def test_a_pull_let_go_to_a_residual_ends_where_it_drops_and_a_new_pull_needs_the_threshold_above_the_residual():
     """The follower lets go: the leader's 6 N falls to a seated cable's 1.1 N residual, which is no pull (it would
     be above the 1 N threshold on its own); a later rise of 2 N on top of it is."""
-    shear = np.r_[np.zeros(_held(1.0)), np.full(_held(1.0), 6.0), np.full(_held(1.0), 1.1), np.full(_held(1.0), 3.1),
-                  np.full(_held(1.0), 1.1)]  # fmt: skip
+    shear = np.r_[
+        np.zeros(_held(1.0)),
+        np.full(_held(1.0), 6.0),
+        np.full(_held(1.0), 1.1),
+        np.full(_held(1.0), 3.1),
+        np.full(_held(1.0), 1.1),
+    ]
     normal = np.r_[np.zeros(_held(0.5)), np.full(len(shear) - _held(0.5), 40.0)]
     events = [(round(e.t_s, 2), e.status.value) for e in true_events("leader", {"left": _array_track(normal, shear)})]
     assert [s for _, s in events] == ["grasped", "under_linear_force", "grasped", "under_linear_force", "grasped"]
@@ -285,8 +322,12 @@ def test_a_grasp_between_a_torque_and_the_release_counts_only_if_it_is_held():
 
     def statuses(grip_s: float) -> list[str]:
         n_twist, n_grip, n_open = _held(1.0), _held(grip_s), 5
-        normal = np.r_[np.zeros(_held(0.5)), np.full(_held(0.5) + n_twist + n_grip, 40.0), np.geomspace(30.0, 2.0, n_open),
-                       np.zeros(_held(0.5))]  # fmt: skip
+        normal = np.r_[
+            np.zeros(_held(0.5)),
+            np.full(_held(0.5) + n_twist + n_grip, 40.0),
+            np.geomspace(30.0, 2.0, n_open),
+            np.zeros(_held(0.5)),
+        ]
         torsion = np.zeros(len(normal))
         torsion[_held(1.0) : _held(1.0) + n_twist] = 0.1
         return [e.status.value for e in true_events("robot", {"left": _array_track(normal, torsion=torsion)})]
@@ -308,8 +349,12 @@ def test_event_patterns_label_each_frame_with_the_status_the_true_events_give():
         assert got[0] is Pattern.NO_CONTACT and got[-1] is Pattern.NO_CONTACT
         for event in events:  # a little after each event, the frame's label is the pattern of its status
             k = int(np.searchsorted(t, event.t_s + 0.2))
-            expected = {"grasped": Pattern.SOURCING, "under_linear_force": Pattern.UNIFORM_FLOW,
-                        "released": Pattern.SINKING, "contact_ended": Pattern.NO_CONTACT}[event.status.value]  # fmt: skip
+            expected = {
+                "grasped": Pattern.SOURCING,
+                "under_linear_force": Pattern.UNIFORM_FLOW,
+                "released": Pattern.SINKING,
+                "contact_ended": Pattern.NO_CONTACT,
+            }[event.status.value]
             if event.status.value == "released":
                 k = int(np.searchsorted(t, event.t_s))
             assert got[k] is expected, (event, k, got[k])

@@ -60,8 +60,12 @@ def test_the_generated_script_runs_its_steps_on_the_simulator(tmp_path):
     first = plan.model_copy(update={"steps": plan.steps[:2]})  # grasp the cap, set it on the bottle
     run = subprocess.run(
         [sys.executable, str(_script(tmp_path, first, scene)), "--robot", "sim"],
-        cwd=REPO, env=ENV, capture_output=True, text=True, timeout=300,
-    )  # fmt: skip
+        cwd=REPO,
+        env=ENV,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert run.returncode == 0, run.stdout + run.stderr
     assert "  1 (grasp inner_cap)" in run.stdout and "  2 (move_object inner_cap bottle)" in run.stdout
     assert "ground truth from sim: failure (inner_cap: not done)" in run.stdout  # not tightened: not in the plan
@@ -88,7 +92,11 @@ def test_a_one_clip_cable_script_seats_the_clip_on_the_simulator(tmp_path):
     plan = SymbolicPlanner(cable_demo_plan(updated=True)).plan(scene)
     run = subprocess.run(
         [sys.executable, str(_script(tmp_path, plan, scene))],
-        cwd=REPO, env=ENV, capture_output=True, text=True, timeout=600,
-    )  # fmt: skip
+        cwd=REPO,
+        env=ENV,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert run.returncode == 0, run.stdout + run.stderr
     assert "ground truth from sim: success (clip1: done)" in run.stdout

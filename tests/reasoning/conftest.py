@@ -101,13 +101,24 @@ def build_cable_demonstration(seed: int = 0, peak_drop: bool = True) -> tuple[De
     script = cable_script(scene, peak_drop)
     end = script.t
     meta = DemonstrationMeta(
-        task="cable", task_description=scene.description,
-        object_descriptions={o.name: o.description for o in scene.objects if o.description}, scene=scene,
+        task="cable",
+        task_description=scene.description,
+        object_descriptions={o.name: o.description for o in scene.objects if o.description},
+        scene=scene,
         robots=["leader", "follower"],
-        cameras={"scene": CameraCalibration(width_px=64, height_px=48, fx_px=58, fy_px=58, cx_px=32, cy_px=24,
-                 table_from_camera=[[0, 0.7071, -0.7071, 1.25], [1, 0, 0, 0], [0, -0.7071, -0.7071, 0.75], [0, 0, 0, 1]])},
+        cameras={
+            "scene": CameraCalibration(
+                width_px=64,
+                height_px=48,
+                fx_px=58,
+                fy_px=58,
+                cx_px=32,
+                cy_px=24,
+                table_from_camera=[[0, 0.7071, -0.7071, 1.25], [1, 0, 0, 0], [0, -0.7071, -0.7071, 0.75], [0, 0, 0, 1]],
+            )
+        },
         source="test",
-    )  # fmt: skip
+    )
     demo = Demonstration(meta=meta)
     t_cam = np.arange(0, end, 1 / CAMERA_HZ)
     demo.add(CameraStream("scene", t_cam, frames=rng.integers(0, 255, (len(t_cam), 48, 64, 3), dtype=np.uint8)))

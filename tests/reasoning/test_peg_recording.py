@@ -54,8 +54,10 @@ def test_the_search_is_learned_before_the_insert_into_a_tight_hole_only(peg_reco
     _, _, plans = peg_recording
     learned = {(p.action, p.variant, p.literal) for p in plans["none"].learned_preconditions}
     assert ("insert", "tight", "(found ?target)") in learned
-    assert not any(action == "insert" and variant in ("", "loose") and literal == "(found ?target)"
-                   for action, variant, literal in learned)  # fmt: skip
+    assert not any(
+        action == "insert" and variant in ("", "loose") and literal == "(found ?target)"
+        for action, variant, literal in learned
+    )
     assert "(imply (kind-tight ?context) (found ?target))" in plans["none"].domain_pddl
     # Without tactile statuses (A) nothing shows the search's force: it is not learned.
     assert not any(p.literal == "(found ?target)" for p in plans["A"].learned_preconditions)
@@ -130,8 +132,9 @@ def test_a_recording_without_the_camera_holds_every_other_sample_bit_for_bit(peg
             assert value == with_camera[name], name
     demo = load(bare_recording)
     assert not demo.cameras and not demo.meta.cameras and not any(s.startswith("camera/") for s in demo.meta.rates_hz)
-    again = analyze(bare_recording, PegSkillLibrary, make_reasoner("symbolic"), "none",
-                    segmentation=segment_file(bare_recording))  # fmt: skip
+    again = analyze(
+        bare_recording, PegSkillLibrary, make_reasoner("symbolic"), "none", segmentation=segment_file(bare_recording)
+    )
     assert again.steps == plans["none"].steps and again.conditions == plans["none"].conditions
 
 

@@ -94,8 +94,10 @@ def test_a_skill_that_follows_another_for_one_variant_only_learns_it_for_that_va
     assert ("insert", "C", "(stretched ?target)") in learned
     assert not any(a == "insert" and v in ("", "U") and lit == "(stretched ?target)" for a, v, lit in learned)
     # Without variants the same sequence teaches the insert nothing: its occurrences follow different skills.
-    assert not any(a == "insert" for a, _, _ in {(p.action, p.variant, p.literal) for p in
-                                                 learned_preconditions(domain, problem, sequence)})  # fmt: skip
+    assert not any(
+        a == "insert"
+        for a, _, _ in {(p.action, p.variant, p.literal) for p in learned_preconditions(domain, problem, sequence)}
+    )
 
 
 def test_an_observation_of_the_skill_just_seen_that_cannot_start_again_carries_it_on():

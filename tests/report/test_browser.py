@@ -35,12 +35,21 @@ CHECK = """<script>window.addEventListener("load", () => {
 def _timeline(robots: list[str]) -> Segmentation:
     intervals, events = [], []
     for robot in robots:
-        for start, end, status in ((0.0, 1.0, "no_contact"), (1.0, 4.0, "grasped"), (4.0, 6.0, "under_torque"),
-                                   (6.0, 7.0, "released")):  # fmt: skip
+        for start, end, status in (
+            (0.0, 1.0, "no_contact"),
+            (1.0, 4.0, "grasped"),
+            (4.0, 6.0, "under_torque"),
+            (6.0, 7.0, "released"),
+        ):
             intervals.append(StatusInterval(robot=robot, status=ObjectStatus(status), start_s=start, end_s=end))
         events.append(TactileEvent(t_s=1.0, robot=robot, status=EventStatus.GRASPED, fingers=["left"], confidence=0.9))
-    return Segmentation(classifier="analytic", sensors=[f"{r}/left" for r in robots], events=events,
-                        timeline=intervals, key_timestamps_s=[1.0, 4.0, 6.0])  # fmt: skip
+    return Segmentation(
+        classifier="analytic",
+        sensors=[f"{r}/left" for r in robots],
+        events=events,
+        timeline=intervals,
+        key_timestamps_s=[1.0, 4.0, 6.0],
+    )
 
 
 def _report(tmp_path, name: str, run, robots: list[str]) -> tuple:
@@ -54,24 +63,46 @@ def _report(tmp_path, name: str, run, robots: list[str]) -> tuple:
             folder.write_bytes(skill_plots[record.index], figure)
     folder.write_bytes("plots/segmentation.png", plots.segmentation_png(_timeline(robots)))
     folder.write_bytes("scene.png", plots.png(np.full((240, 320, 3), 120, np.uint8)))
-    page = render_report(ReportInputs(
-        title=f"lemmo demo: {name}", scene_description=scene.description, demo_plan=demo, plan=plan, log=log,
-        outcome={"success": True, "done": {g: True for g in scene.goal_order}}, timeline_png="plots/segmentation.png",
-        skill_plots=skill_plots, scene_image="scene.png"))  # fmt: skip
+    page = render_report(
+        ReportInputs(
+            title=f"lemmo demo: {name}",
+            scene_description=scene.description,
+            demo_plan=demo,
+            plan=plan,
+            log=log,
+            outcome={"success": True, "done": {g: True for g in scene.goal_order}},
+            timeline_png="plots/segmentation.png",
+            skill_plots=skill_plots,
+            scene_image="scene.png",
+        )
+    )
     report = folder.write_text("report.html", page)
     checked = folder.write_text("checked.html", page.replace("</body>", CHECK + "</body>"))
     return report, checked, skill_plots
 
 
 def _chromium(*args: str) -> str:
-    done = subprocess.run([CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars",
-                           f"--window-size={WIDTH_PX},2400", *args], capture_output=True, text=True, timeout=120)  # fmt: skip
+    done = subprocess.run(
+        [
+            CHROMIUM,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--hide-scrollbars",
+            f"--window-size={WIDTH_PX},2400",
+            *args,
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert done.returncode == 0, done.stderr[-2000:]
     return done.stdout
 
 
-@pytest.mark.parametrize(("name", "fixture", "robots"), [("cable", "executed", ["follower", "leader"]),
-                                                         ("cap", "tightened", ["robot"])])  # fmt: skip
+@pytest.mark.parametrize(
+    ("name", "fixture", "robots"), [("cable", "executed", ["follower", "leader"]), ("cap", "tightened", ["robot"])]
+)
 def test_the_report_renders_with_every_image_and_nothing_wider_than_the_page(tmp_path, request, name, fixture, robots):
     report, checked, skill_plots = _report(tmp_path, name, request.getfixturevalue(fixture), robots)
     dom = _chromium("--virtual-time-budget=10000", "--dump-dom", checked.as_uri())

@@ -33,8 +33,16 @@ def test_a_tighten_plot_shows_the_torque_its_condition_reads(tightened):
 def test_the_report_tells_demonstrated_recoveries_from_skill_errors(tightened):
     scene, demo, plan, log = tightened
     assert log.recoveries and not log.skill_errors
-    page = render_report(ReportInputs(title="cap", scene_description="", demo_plan=demo, plan=plan, log=log,
-                                      skill_plots={log.recoveries[0].index: "plots/skill.png"}))  # fmt: skip
+    page = render_report(
+        ReportInputs(
+            title="cap",
+            scene_description="",
+            demo_plan=demo,
+            plan=plan,
+            log=log,
+            skill_plots={log.recoveries[0].index: "plots/skill.png"},
+        )
+    )
     assert f"{len(log.recoveries)} ended as the demonstrated recovery expects" in page and "0 skill error(s)" in page
     assert page.count("<i>demonstrated recovery</i>") == len(log.recoveries)
     assert "<figcaption>resistance torque tau_r (N*m) in each monitored action" in page

@@ -54,10 +54,24 @@ def _returns(log) -> list:
             s.start_s,
             s.end_s,
             s.diagnosis,
-            [(a.kind, a.outcome, a.message, a.start_s, a.end_s, a.samples_t_s, a.samples_force_n, a.samples_torque_nm, a.condition_first_held_s, a.condition_consulted_s) for a in s.actions],
+            [
+                (
+                    a.kind,
+                    a.outcome,
+                    a.message,
+                    a.start_s,
+                    a.end_s,
+                    a.samples_t_s,
+                    a.samples_force_n,
+                    a.samples_torque_nm,
+                    a.condition_first_held_s,
+                    a.condition_consulted_s,
+                )
+                for a in s.actions
+            ],
         )
         for s in log.skills
-    ]  # fmt: skip
+    ]
 
 
 def test_a_cap_plan_run_remotely_ends_exactly_as_it_does_locally(served_sim):

@@ -99,8 +99,9 @@ def test_a_snapshot_restored_into_another_robot_of_the_same_world_goes_on_bit_fo
     from lemmo.tasks.cable.world import CableWorld, world_spec
 
     def pull(r: SimRobot) -> tuple:
-        result = r.push("leader", np.array([0.0, 1.0, 0.0]), until=lambda p: False, force_limit_n=30.0,
-                        max_distance_m=0.01)  # fmt: skip
+        result = r.push(
+            "leader", np.array([0.0, 1.0, 0.0]), until=lambda p: False, force_limit_n=30.0, max_distance_m=0.01
+        )
         return r.time_s(), r.ee_pose("leader").position_m.tolist(), r.wrench_table("leader")[0].tolist(), result.outcome
 
     start = robot.ee_pose("follower")

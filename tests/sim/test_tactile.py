@@ -204,11 +204,18 @@ def test_task_scripts_list_the_status_changes_they_make():
 
 def test_pattern_labels_follow_the_phases_and_what_they_leave_held():
     script = task_script("twist", hold_s=0.7)  # idle .6, grasp .4, hold .7, twist .6, hold .6, untwist .3, hold .7, ...
-    times = [0.3, 0.8, 1.4, 2.0, 2.6, 3.1, 3.5, 4.0, 4.5]
-    assert pattern_labels(script, times) == [
-        "no_contact", "sourcing", "sourcing", "twisted_flow", "twisted_flow", "twisted_flow", "sourcing", "sinking",
-        "no_contact",
-    ]  # fmt: skip
+    expected = {
+        0.3: "no_contact",
+        0.8: "sourcing",
+        1.4: "sourcing",
+        2.0: "twisted_flow",
+        2.6: "twisted_flow",
+        3.1: "twisted_flow",
+        3.5: "sourcing",
+        4.0: "sinking",
+        4.5: "no_contact",
+    }
+    assert pattern_labels(script, list(expected)) == list(expected.values())
     with pytest.raises(TactileError, match="'wiggle' is not one of"):
         pattern_labels(LoadScript((LoadPhase(1.0, PadLoad(), "wiggle"),)), [0.5])
 

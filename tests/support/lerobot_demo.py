@@ -32,13 +32,22 @@ def tiny_demonstration() -> Demonstration:
     t_s = 3.25 + np.arange(FRAMES) / FPS
     pose = np.tile([0.5, 0.0, 0.2, 1.0, 0.0, 0.0, 0.0], (FRAMES, 1))
     pose[:, 0] += np.linspace(0.0, 0.05, FRAMES)
-    calibration = CameraCalibration(width_px=48, height_px=32, fx_px=40, fy_px=40, cx_px=24, cy_px=16,
-                                    table_from_camera=np.eye(4).tolist())  # fmt: skip
+    calibration = CameraCalibration(
+        width_px=48, height_px=32, fx_px=40, fy_px=40, cx_px=24, cy_px=16, table_from_camera=np.eye(4).tolist()
+    )
     rates = dict.fromkeys(
         ["camera/top", "tactile/leader/left", "wrench/leader", "gripper/leader", "ee_pose/leader"], FPS
     )
-    demo = Demonstration(meta=DemonstrationMeta(task="cable", task_description="mount the cable", robots=["leader"],
-                                                rates_hz=rates, cameras={"top": calibration}, source="test"))  # fmt: skip
+    demo = Demonstration(
+        meta=DemonstrationMeta(
+            task="cable",
+            task_description="mount the cable",
+            robots=["leader"],
+            rates_hz=rates,
+            cameras={"top": calibration},
+            source="test",
+        )
+    )
     demo.add(CameraStream("top", t_s, frames=smooth_frames(FRAMES)))
     grey = smooth_frames(FRAMES, grey=True)
     demo.add(TactileStream("leader/left", t_s, frames=grey, reference=grey[0]))

@@ -65,8 +65,9 @@ def test_a_twist_near_the_pads_edge_is_what_both_rotations_show(contact_rotation
     translation = np.outer(expansion / 3.0, [0.0, -3.5])
     turned = np.where(frames >= 12, 1.0, 0.0)
     magnitude = np.hypot(expansion, translation[:, 1])
-    stats = FieldStats(frames / 30.0, translation, expansion, 0.8 * turned, magnitude, np.ones(N, bool),
-                       contact_rotation * turned)  # fmt: skip
+    stats = FieldStats(
+        frames / 30.0, translation, expansion, 0.8 * turned, magnitude, np.ones(N, bool), contact_rotation * turned
+    )
     got = classify_analytic(stats, AnalyticParams(edge_offset_px=1.0)).patterns()[24]
     assert got is (Pattern.TWISTED_FLOW if contact_rotation else Pattern.SOURCING)
 
@@ -80,8 +81,15 @@ def test_a_rotation_bounded_near_the_edge_leaves_no_pull_behind():
     translation = np.outer(expansion / 3.0, [0.0, -3.5])
     jumped = np.where(frames >= 12, 1.0, 0.0)
     translation[:, 0] += jumped
-    stats = FieldStats(frames / 30.0, translation, expansion, 1.2 * jumped, np.hypot(expansion, translation[:, 1]),
-                       np.ones(N, bool), np.zeros(N))  # fmt: skip
+    stats = FieldStats(
+        frames / 30.0,
+        translation,
+        expansion,
+        1.2 * jumped,
+        np.hypot(expansion, translation[:, 1]),
+        np.ones(N, bool),
+        np.zeros(N),
+    )
     patterns = classify_analytic(stats, AnalyticParams(edge_offset_px=1.0)).patterns()[8:]
     assert set(patterns) == {Pattern.SOURCING}
 
@@ -128,11 +136,18 @@ def test_images_of_each_phase_give_its_pattern():
     )
     got = _phase_patterns(script, seed=3)
     assert got == {
-        "rest": Pattern.NO_CONTACT, "grasp": Pattern.SOURCING, "hold": Pattern.SOURCING,
-        "pull": Pattern.UNIFORM_FLOW, "ease": Pattern.UNIFORM_FLOW, "hold2": Pattern.SOURCING,
-        "twist": Pattern.TWISTED_FLOW, "untwist": Pattern.TWISTED_FLOW, "hold3": Pattern.SOURCING,
-        "release": Pattern.SINKING, "rest2": Pattern.NO_CONTACT,
-    }  # fmt: skip
+        "rest": Pattern.NO_CONTACT,
+        "grasp": Pattern.SOURCING,
+        "hold": Pattern.SOURCING,
+        "pull": Pattern.UNIFORM_FLOW,
+        "ease": Pattern.UNIFORM_FLOW,
+        "hold2": Pattern.SOURCING,
+        "twist": Pattern.TWISTED_FLOW,
+        "untwist": Pattern.TWISTED_FLOW,
+        "hold3": Pattern.SOURCING,
+        "release": Pattern.SINKING,
+        "rest2": Pattern.NO_CONTACT,
+    }
 
 
 def test_a_grip_sliding_along_the_pads_edge_is_not_a_twist_but_a_twist_there_is():

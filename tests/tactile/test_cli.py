@@ -28,9 +28,7 @@ def test_segment_json_lists_events_and_key_timestamps(cap_file):
     result = runner.invoke(app, ["segment", str(cap_file), "--json"])
     assert result.exit_code == 0, result.output
     data = json.loads(result.output)
-    assert [e["status"] for e in data["events"]] == [
-        "grasped", "under_torque", "grasped", "released", "contact_ended"
-    ]  # fmt: skip
+    assert [e["status"] for e in data["events"]] == ["grasped", "under_torque", "grasped", "released", "contact_ended"]
     assert data["key_timestamps_s"] == sorted(e["t_s"] for e in data["events"])
 
 
@@ -54,8 +52,11 @@ def test_a_missing_reference_is_a_one_line_error(tmp_path):
     frames = np.full((3, 24, 32, 3), 100, np.uint8)
     demo.add(TactileStream("leader/left", np.arange(3) / 30.0, frames=frames))
     path = save(demo, tmp_path / "noref.h5")
-    proc = subprocess.run([sys.executable, "-c", "from lemmo.cli.main import run; run()", "segment", str(path)],
-                          capture_output=True, text=True)  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-c", "from lemmo.cli.main import run; run()", "segment", str(path)],
+        capture_output=True,
+        text=True,
+    )
     assert proc.returncode == 1
     assert "tactile/leader/left: reference: missing" in proc.stderr and "Traceback" not in proc.stderr
 
@@ -73,8 +74,10 @@ def test_dataset_then_train_writes_a_checkpoint(tmp_path):
     pytest.importorskip("transformers")
     result = runner.invoke(app, ["tactile", "dataset", str(tmp_path / "d.npz"), "--episodes", "2", "--seed", "3"])
     assert result.exit_code == 0, result.output
-    result = runner.invoke(app, ["tactile", "train", str(tmp_path / "d.npz"), "--out", str(tmp_path / "ck"),
-                                 "--epochs", "1", "--threads", "1"])  # fmt: skip
+    result = runner.invoke(
+        app,
+        ["tactile", "train", str(tmp_path / "d.npz"), "--out", str(tmp_path / "ck"), "--epochs", "1", "--threads", "1"],
+    )
     assert result.exit_code == 0, result.output
     assert "--episodes 2 --seed 3" in (tmp_path / "ck" / "README.md").read_text()
 

@@ -75,8 +75,12 @@ def test_classify_a_video_writes_runs_and_the_dominant_pattern(cap_pair, tmp_pat
 
 def _cli(*args: str) -> tuple[int, str]:
     """Exit code and stderr, unwrapped (the console wraps long lines at its width)."""
-    proc = subprocess.run([sys.executable, "-c", "from lemmo.cli.main import run; run()", *args],
-                          capture_output=True, text=True, env={**os.environ, "COLUMNS": "400"})  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "-c", "from lemmo.cli.main import run; run()", *args],
+        capture_output=True,
+        text=True,
+        env={**os.environ, "COLUMNS": "400"},
+    )
     return proc.returncode, proc.stderr
 
 

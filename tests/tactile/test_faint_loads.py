@@ -25,9 +25,18 @@ def firm_grip_then(load: PadLoad, centre_m=(0.0005, -0.0005)) -> LoadScript:
     """Idle, a fast 40 N grasp, a hold, then `load` (on the same grip) held, then release."""
     grip = PadLoad(40.0, center_m=centre_m)
     loaded = PadLoad(40.0, load.shear_force_n, load.torsion_nm, centre_m)
-    return LoadScript((LoadPhase(0.5, PadLoad(center_m=centre_m)), LoadPhase(0.08, grip), LoadPhase(0.8, grip),
-                       LoadPhase(0.04, loaded), LoadPhase(1.5, loaded), LoadPhase(0.04, PadLoad(center_m=centre_m)),
-                       LoadPhase(0.5, PadLoad(center_m=centre_m))), start=PadLoad(center_m=centre_m))  # fmt: skip
+    return LoadScript(
+        (
+            LoadPhase(0.5, PadLoad(center_m=centre_m)),
+            LoadPhase(0.08, grip),
+            LoadPhase(0.8, grip),
+            LoadPhase(0.04, loaded),
+            LoadPhase(1.5, loaded),
+            LoadPhase(0.04, PadLoad(center_m=centre_m)),
+            LoadPhase(0.5, PadLoad(center_m=centre_m)),
+        ),
+        start=PadLoad(center_m=centre_m),
+    )
 
 
 @pytest.mark.parametrize("torsion_nm", [0.006, -0.006])
@@ -87,10 +96,18 @@ def test_a_contact_sliding_along_the_pads_edge_is_no_twist():
     offset keeps it a grip; without it, it is twisted flow unless the rotation near the edge is bounded by the one
     about the contact's centre (`edge_offset_px`)."""
     c0, c1 = (-0.0009, 0.006), (-0.0002, 0.006)
-    script = LoadScript((LoadPhase(0.5, PadLoad(center_m=c0)), LoadPhase(0.08, PadLoad(40.0, center_m=c0)),
-                         LoadPhase(0.8, PadLoad(40.0, center_m=c0)), LoadPhase(1.0, PadLoad(40.0, center_m=c1)),
-                         LoadPhase(0.5, PadLoad(40.0, center_m=c1)), LoadPhase(0.04, PadLoad(center_m=c1)),
-                         LoadPhase(0.5, PadLoad(center_m=c1))), start=PadLoad(center_m=c0))  # fmt: skip
+    script = LoadScript(
+        (
+            LoadPhase(0.5, PadLoad(center_m=c0)),
+            LoadPhase(0.08, PadLoad(40.0, center_m=c0)),
+            LoadPhase(0.8, PadLoad(40.0, center_m=c0)),
+            LoadPhase(1.0, PadLoad(40.0, center_m=c1)),
+            LoadPhase(0.5, PadLoad(40.0, center_m=c1)),
+            LoadPhase(0.04, PadLoad(center_m=c1)),
+            LoadPhase(0.5, PadLoad(center_m=c1)),
+        ),
+        start=PadLoad(center_m=c0),
+    )
     synth = TactileImageSynth(seed=5)
     t_s, frames = script.render(synth, FPS)
     stats = field_stats(marker_field(t_s, frames, synth.reference_image()))

@@ -118,10 +118,12 @@ def test_flicker_shorter_than_the_minimum_run_is_no_event():
 
 
 def test_contact_on_one_finger_is_contact():
-    seg = segment({
-        "r/a": _stream([Pattern.NO_CONTACT] * 60),
-        "r/b": _stream([Pattern.NO_CONTACT] * 20 + [Pattern.SOURCING] * 40),
-    })  # fmt: skip
+    seg = segment(
+        {
+            "r/a": _stream([Pattern.NO_CONTACT] * 60),
+            "r/b": _stream([Pattern.NO_CONTACT] * 20 + [Pattern.SOURCING] * 40),
+        }
+    )
     assert [e.status for e in seg.events] == [EventStatus.GRASPED]
     assert seg.events[0].fingers == ["b"]
 
@@ -175,8 +177,10 @@ def test_a_load_shorter_than_a_change_window_is_no_event_and_one_inside_another_
     ]
     pull = [Pattern.UNIFORM_FLOW] * 20
     assert events(grasp + pull + [Pattern.TWISTED_FLOW] * 8 + pull) == [
-        EventStatus.GRASPED, EventStatus.UNDER_LINEAR_FORCE, EventStatus.GRASPED
-    ]  # fmt: skip
+        EventStatus.GRASPED,
+        EventStatus.UNDER_LINEAR_FORCE,
+        EventStatus.GRASPED,
+    ]
     seg = segment({"r/a": _stream([Pattern.NO_CONTACT] * 20 + grasp + [Pattern.TWISTED_FLOW] * 8 + pull + grasp)})
     assert [(round(e.t_s, 3), e.status) for e in seg.events][1] == (round(58 / 30, 3), EventStatus.UNDER_LINEAR_FORCE)
 

@@ -13,8 +13,9 @@ from lemmo.eval.tactile import HELD_OUT_SEEDS, TactileEvalReport
 from lemmo.tactile.segment import EventStatus, Segmentation
 
 console = Console() if sys.stdout.isatty() else Console(width=140)
-app = typer.Typer(help="Tactile perception: per-sensor patterns; the classifier's data set and training.",
-                  no_args_is_help=True)  # fmt: skip
+app = typer.Typer(
+    help="Tactile perception: per-sensor patterns; the classifier's data set and training.", no_args_is_help=True
+)
 
 
 def _print_segmentation(seg: Segmentation) -> None:
@@ -23,8 +24,14 @@ def _print_segmentation(seg: Segmentation) -> None:
     for col in ("t s", "robot", "status", "fingers", "confidence", "note"):
         events.add_column(col, justify="right" if col in ("t s", "confidence") else "left", no_wrap=True)
     for e in seg.events:
-        events.add_row(f"{e.t_s:.3f}", e.robot, e.status.value, ", ".join(e.fingers) or "-", f"{e.confidence:.2f}",
-                       "after a gap" if e.after_gap else "")  # fmt: skip
+        events.add_row(
+            f"{e.t_s:.3f}",
+            e.robot,
+            e.status.value,
+            ", ".join(e.fingers) or "-",
+            f"{e.confidence:.2f}",
+            "after a gap" if e.after_gap else "",
+        )
     console.print(events)
     timeline = Table(title="object status", pad_edge=False)
     for col in ("robot", "from s", "to s", "status"):
@@ -93,8 +100,13 @@ def patterns(
         for col in ("from s", "to s", "frames", "pattern", "confidence"):
             table.add_column(col, justify="left" if col == "pattern" else "right", no_wrap=True)
         for r in rs:
-            table.add_row(f"{r.start_s:.3f}", f"{r.end_s:.3f}", str(r.frames), r.pattern.value if r.pattern else "gap",
-                          "-" if r.mean_confidence is None else f"{r.mean_confidence:.2f}")  # fmt: skip
+            table.add_row(
+                f"{r.start_s:.3f}",
+                f"{r.end_s:.3f}",
+                str(r.frames),
+                r.pattern.value if r.pattern else "gap",
+                "-" if r.mean_confidence is None else f"{r.mean_confidence:.2f}",
+            )
         console.print(table)
 
 
@@ -120,9 +132,11 @@ def track(
         result = track_clip(opened, Reference.LATTICE if no_reference else Reference.AT_REST)
         tracked = tracked_clip(opened, result)
     found = result.field.tracked[:, result.seen_first].sum(1)
-    console.print(f"{clip}: {len(tracked.frames)} frames at {tracked.fps:g} fps, {tracked.width_px}x"
-                  f"{tracked.height_px} px; grid {result.rows} x {result.cols} (rows x columns); markers found per "
-                  f"frame {found.min()}-{found.max()} of {int(result.seen_first.sum())}")  # fmt: skip
+    console.print(
+        f"{clip}: {len(tracked.frames)} frames at {tracked.fps:g} fps, {tracked.width_px}x"
+        f"{tracked.height_px} px; grid {result.rows} x {result.cols} (rows x columns); markers found per "
+        f"frame {found.min()}-{found.max()} of {int(result.seen_first.sum())}"
+    )
     if json_out is not None:
         write_text_atomic(json_out, tracked.model_dump_json())
         console.print(f"wrote {json_out}")
@@ -174,7 +188,7 @@ def dataset(
         [],
         help="Simulated recordings (.h5, or folders of them) whose pad loads are rendered again with randomised "
         "physics and sensors (the demonstrator's own episodes).",
-    ),  # fmt: skip
+    ),
     copies: int = typer.Option(1, min=1, help="Randomised copies of each recording's pads."),
     workers: int = typer.Option(1, min=1, max=8, help="Processes rendering the recordings."),
 ) -> None:
@@ -234,8 +248,19 @@ def train(
     if num_frames is not None or frame_stride is not None:
         own = ClipDataset.load(data).settings
         clip = ClipSettings(num_frames or own.num_frames, frame_stride or own.frame_stride, own.image_size)
-    report = train_model(data, out, init, epochs, batch_size, learning_rate, seed=seed, threads=threads, clip=clip,
-                         by_frame_share=by_frame_share, max_seconds=max_minutes * 60 if max_minutes else None)  # fmt: skip
+    report = train_model(
+        data,
+        out,
+        init,
+        epochs,
+        batch_size,
+        learning_rate,
+        seed=seed,
+        threads=threads,
+        clip=clip,
+        by_frame_share=by_frame_share,
+        max_seconds=max_minutes * 60 if max_minutes else None,
+    )
     typer.echo(report.model_dump_json(indent=2))
 
 
@@ -268,10 +293,10 @@ def eval_(
         ",".join(map(str, HELD_OUT_SEEDS)),
         help="Held-out demonstration seeds, comma-separated (never used for "
         "training the shipped TimeSformer or setting the analytic thresholds).",
-    ),  # fmt: skip
+    ),
     demos: Path | None = typer.Option(
         None, help="Folder caching the recordings by task and seed (default: a temporary folder, removed afterwards)."
-    ),  # fmt: skip
+    ),
     json_out: Path | None = typer.Option(None, "--json", help="Write the report (JSON) here."),
     tolerance_s: float = typer.Option(0.3, min=0.0, help="Event match window, +- seconds."),
     checkpoint: Path | None = typer.Option(None, help="TimeSformer checkpoint directory (default: the shipped one)."),
@@ -289,8 +314,13 @@ def eval_(
         _seeds(seeds),
     )
     steps = len(tasks) * len(seed_list) * (1 + len(classifiers))
-    with Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(),
-                  console=Console(stderr=True)) as bar:  # fmt: skip
+    with Progress(
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=Console(stderr=True),
+    ) as bar:
         job = bar.add_task("tactile eval", total=steps)
         started = []
 
@@ -311,22 +341,35 @@ def eval_(
 
 
 def _print_report(report: TactileEvalReport) -> None:
-    table = Table(title=f"tactile events (match +-{report.tolerance_s:g} s) and clips, held-out simulated demonstrations",
-                  pad_edge=False)  # fmt: skip
+    table = Table(
+        title=f"tactile events (match +-{report.tolerance_s:g} s) and clips, held-out simulated demonstrations",
+        pad_edge=False,
+    )
     for col in ("task", "classifier", "seeds", "true", "detected", "precision", "recall", "F1", "clip accuracy"):
         table.add_column(col, justify="left" if col in ("task", "classifier", "seeds") else "right", no_wrap=True)
     for r in report.results:
         best = report.best_classifier.get(r.task) == r.classifier
-        table.add_row(r.task, r.classifier + (" *" if best else ""), ",".join(map(str, r.seeds)), str(r.events.true_events),
-                      str(r.events.detected), f"{r.events.precision:.3f}", f"{r.events.recall:.3f}", f"{r.events.f1:.3f}",
-                      f"{r.clip_accuracy:.3f}")  # fmt: skip
+        table.add_row(
+            r.task,
+            r.classifier + (" *" if best else ""),
+            ",".join(map(str, r.seeds)),
+            str(r.events.true_events),
+            str(r.events.detected),
+            f"{r.events.precision:.3f}",
+            f"{r.events.recall:.3f}",
+            f"{r.events.f1:.3f}",
+            f"{r.clip_accuracy:.3f}",
+        )
     console.print(table)
     kinds = Table(title="events by kind: true / detected / F1", pad_edge=False)
     for col in ("task", "classifier", *(s.value for s in EventStatus)):
         kinds.add_column(col, justify="left" if col in ("task", "classifier") else "right", no_wrap=True)
     for r in report.results:
-        kinds.add_row(r.task, r.classifier, *(f"{e.true_events} / {e.detected} / {e.f1:.2f}"
-                                              for e in (r.by_status[s.value] for s in EventStatus)))  # fmt: skip
+        kinds.add_row(
+            r.task,
+            r.classifier,
+            *(f"{e.true_events} / {e.detected} / {e.f1:.2f}" for e in (r.by_status[s.value] for s in EventStatus)),
+        )
     console.print(kinds)
     for r in report.results:
         confusion = Table(title=f"{r.task} / {r.classifier}: clips, true (rows) x predicted", pad_edge=False)

@@ -72,22 +72,38 @@ def results_json(result: EvalResult) -> dict[str, Any]:
             stage_s.update({f"{k}/{g.group}": v for k, v in g.stage_s.items()})
             stage_cpu_s.update({f"{k}/{g.group}": v for k, v in g.stage_cpu_s.items()})
     per_trial = [
-        {"index": t.index, "seeds": t.seeds, "objects": [f"{o['name']}:{o.get('kind') or o.get('role') or o['type']}" for o in t.scene["objects"]],
-         "error": t.error, "shared_executions": shared_executions(t.groups),
-         "groups": {g: gt.model_dump(mode="json", exclude={"stage_s", "stage_cpu_s"}) for g, gt in t.groups.items()}}
+        {
+            "index": t.index,
+            "seeds": t.seeds,
+            "objects": [f"{o['name']}:{o.get('kind') or o.get('role') or o['type']}" for o in t.scene["objects"]],
+            "error": t.error,
+            "shared_executions": shared_executions(t.groups),
+            "groups": {g: gt.model_dump(mode="json", exclude={"stage_s", "stage_cpu_s"}) for g, gt in t.groups.items()},
+        }
         for t in result.trials
-    ]  # fmt: skip
+    ]
     return {
-        "task": config.task, "reasoner": config.reasoner, "stateful": config.stateful, "seed": config.seed, "trials": config.trials,
-        "commit": result.commit, "fingerprint": result.fingerprint, "environment": result.environment,
-        "groups": groups, "conditions": conditions, "condition_note": result.condition_note,
+        "task": config.task,
+        "reasoner": config.reasoner,
+        "stateful": config.stateful,
+        "seed": config.seed,
+        "trials": config.trials,
+        "commit": result.commit,
+        "fingerprint": result.fingerprint,
+        "environment": result.environment,
+        "groups": groups,
+        "conditions": conditions,
+        "condition_note": result.condition_note,
         "seat_rates": seat_rates(per_trial, "ours") if "ours" in config.groups else {},
         "seat_rates_by_group": {g: seat_rates(per_trial, g) for g in config.groups},
-        "wall_s": round(result.wall_s, 1), "stage_s_total": {k: round(v, 1) for k, v in sorted(stage_s.items())},
+        "wall_s": round(result.wall_s, 1),
+        "stage_s_total": {k: round(v, 1) for k, v in sorted(stage_s.items())},
         "stage_cpu_s_total": {k: round(v, 1) for k, v in sorted(stage_cpu_s.items())},
-        "goals": None if config.goals is None else list(config.goals), "workers": config.workers, "ray": config.ray_address,
+        "goals": None if config.goals is None else list(config.goals),
+        "workers": config.workers,
+        "ray": config.ray_address,
         "per_trial": per_trial,
-    }  # fmt: skip
+    }
 
 
 def shared_executions(groups: dict[str, GroupTrial]) -> list[list[str]]:
@@ -132,9 +148,13 @@ def seat_rates(per_trial: list[dict[str, Any]], group: str) -> dict[str, dict[st
         k, n = by.pop("all")
         r = rate(k, n)
         out[kind] = {
-            "rate": round(r.rate, 4), "n": n, "ci95": [round(x, 4) for x in r.ci95],
-            "by_position": {p: {"rate": round(v[0] / v[1], 4), "n": v[1]} for p, v in sorted(by.items(), key=lambda kv: int(kv[0]))},
-        }  # fmt: skip
+            "rate": round(r.rate, 4),
+            "n": n,
+            "ci95": [round(x, 4) for x in r.ci95],
+            "by_position": {
+                p: {"rate": round(v[0] / v[1], 4), "n": v[1]} for p, v in sorted(by.items(), key=lambda kv: int(kv[0]))
+            },
+        }
     return out
 
 
@@ -145,11 +165,15 @@ def _group_entry(group: str, per_trial: list[dict[str, GroupTrial]]) -> dict[str
     s = summarize(group, trials)
     return {
         "distinct_executions": sum(group in t and group not in _shared_groups(t) for t in per_trial),
-        "reasonableness": round(s.reasonableness.rate, 4), "executability": round(s.executability.rate, 4),
-        "success": round(s.success.rate, 4), "overall": round(s.overall, 4), "n": s.n,
+        "reasonableness": round(s.reasonableness.rate, 4),
+        "executability": round(s.executability.rate, 4),
+        "success": round(s.success.rate, 4),
+        "overall": round(s.overall, 4),
+        "n": s.n,
         "ci95": {m: [round(x, 4) for x in getattr(s, m).ci95] for m in METRICS},
-        "errors": s.errors, "causes": _causes(trials),
-    }  # fmt: skip
+        "errors": s.errors,
+        "causes": _causes(trials),
+    }
 
 
 def regroup(data: dict[str, Any]) -> dict[str, Any]:
@@ -160,8 +184,12 @@ def regroup(data: dict[str, Any]) -> dict[str, Any]:
     rates = (
         {g: seat_rates(data["per_trial"], g) for g in names} if all("objects" in t for t in data["per_trial"]) else {}
     )
-    return {**data, "groups": {g: _group_entry(g, per_trial) for g in names}, "seat_rates_by_group": rates,
-            "seat_rates": rates.get("ours", {})}  # fmt: skip
+    return {
+        **data,
+        "groups": {g: _group_entry(g, per_trial) for g in names},
+        "seat_rates_by_group": rates,
+        "seat_rates": rates.get("ours", {}),
+    }
 
 
 def _causes(trials) -> dict[str, dict[str, int]]:

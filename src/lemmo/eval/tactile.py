@@ -28,10 +28,8 @@ from lemmo.tasks import simulated_task, simulated_task_names
 
 POOLED = "all"  # the report's totals over every task (the default classifier is the better one here)
 CLASSIFIERS = ("analytic", "timesformer")
-# Never used to train the shipped TimeSformer (trained on synthetic episodes only, `lemmo tactile dataset --seed 0`)
-# nor to set the analytic thresholds (set on the simulator recordings of seed 0, seeds 1-3 and 11-18 of the cable and
-# 1-2 and 11-16 of the cap; seeds 101-103 measured the classifier while it was being changed, so they are no clean
-# held-out seeds; 301-305 and 401-405 are further held-out sets, docs/tactile.md).
+# Never used to train the shipped TimeSformer nor to set the analytic thresholds (docs/tactile.md, "Measured
+# quality", names the seeds that were, and the further held-out sets).
 HELD_OUT_SEEDS = (201, 202, 203)
 
 __all__ = [

@@ -43,8 +43,9 @@ def read_marker_locations(path: str | Path) -> np.ndarray:
     except (OSError, ValueError) as err:
         raise TactileError(str(path), f"unreadable ({err}); expected lines of frame, row, col, x0, y0, x, y") from None
     if table.shape[1] != REFERENCE_COLUMNS or not len(table):
-        raise TactileError(str(path), f"{table.shape[1]} columns, expected {REFERENCE_COLUMNS}: frame, row, col, x0, "
-                           "y0, x, y")  # fmt: skip
+        raise TactileError(
+            str(path), f"{table.shape[1]} columns, expected {REFERENCE_COLUMNS}: frame, row, col, x0, y0, x, y"
+        )
     frames = np.unique(table[:, 0])
     per_frame = len(table) // len(frames)
     if per_frame * len(frames) != len(table):
@@ -70,9 +71,13 @@ def agreement(track: RealTrack, reference: np.ndarray) -> ReferenceAgreement:
     share = found.mean(axis=1)
     errors, signed = error[found], delta[found]
     return ReferenceAgreement(
-        frames=len(reference), reference_markers=reference.shape[1], paired_markers=int(paired.sum()),
-        median_error_px=float(np.median(errors)), p95_error_px=float(np.percentile(errors, 95)),
+        frames=len(reference),
+        reference_markers=reference.shape[1],
+        paired_markers=int(paired.sum()),
+        median_error_px=float(np.median(errors)),
+        p95_error_px=float(np.percentile(errors, 95)),
         median_rest_error_px=float(np.median(d[np.arange(len(nearest)), nearest][paired])),
-        min_found_share=float(share.min()), mean_found_share=float(share.mean()),
+        min_found_share=float(share.min()),
+        mean_found_share=float(share.mean()),
         median_signed_error_px=tuple(float(v) for v in np.median(signed, axis=0)),
-    )  # fmt: skip
+    )

@@ -75,8 +75,8 @@ class AnalyticParams:
     # centre turns the fitted field a little)
     edge_offset_px: float = math.inf  # a grip whose own translation is at least this (near the pad's edge: the
     # leader's on the cable 3.4-3.6 px, a cap's at most 0.5) has its rotation bounded by the one about the contact's
-    # centre. Off by default: 1.0 takes the cable's false twists away on the tuning seeds (F1 0.961 -> 0.990) but
-    # not on the held-out ones (0.942 -> 0.941, other errors in their place; docs/tactile.md)
+    # centre. Off by default: it does not carry over to the held-out seeds (docs/tactile.md, "Rotation about the
+    # contact's centre")
     share_grid_weight: float = 0.6  # which of twist and pull stands out more is judged on this blend of the grid
     # fit's rotation with the rotation about the contact's centre: a shear off the contact's centre turns the two
     # opposite ways, by about 0.4 : 0.6 (a 3 N pull 2 mm off centre: -0.42 and +0.53 px), a twist both alike
@@ -127,10 +127,13 @@ def _despiked(stats: FieldStats, frames: int) -> FieldStats:
         return out
 
     return replace(
-        stats, translation_px=median(stats.translation_px), expansion_px=median(stats.expansion_px),
-        rotation_px=median(stats.rotation_px), magnitude_px=median(stats.magnitude_px),
+        stats,
+        translation_px=median(stats.translation_px),
+        expansion_px=median(stats.expansion_px),
+        rotation_px=median(stats.rotation_px),
+        magnitude_px=median(stats.magnitude_px),
         contact_rotation_px=median(stats.contact_rotation_px),
-    )  # fmt: skip
+    )
 
 
 def _since_grip(
@@ -229,16 +232,21 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     )
 
     def torsion_ratio(since_grip: np.ndarray, raw: np.ndarray, change: np.ndarray) -> np.ndarray:
-        grip = np.abs(since_grip) / (
-            params.grip_torsion_px + params.grip_torsion_per_expansion * load
-            + params.grip_torsion_per_offset * grip_offset**2 + params.grip_torsion_per_shear * grip_shear
-        )  # fmt: skip
-        state = np.where(seen, grip, np.fmax(grip, np.abs(raw) / (
-            params.torsion_px + params.torsion_per_expansion * load + params.torsion_per_shear * shear
-        )))  # fmt: skip
-        return np.fmax(state, np.nan_to_num(np.abs(change)) / (
-            params.torsion_change_px + params.torsion_per_expansion * load_change + params.torsion_per_shear * shear_change
-        ))  # fmt: skip
+        grip_scale = (
+            params.grip_torsion_px
+            + params.grip_torsion_per_expansion * load
+            + params.grip_torsion_per_offset * grip_offset**2
+            + params.grip_torsion_per_shear * grip_shear
+        )
+        raw_scale = params.torsion_px + params.torsion_per_expansion * load + params.torsion_per_shear * shear
+        change_scale = (
+            params.torsion_change_px
+            + params.torsion_per_expansion * load_change
+            + params.torsion_per_shear * shear_change
+        )
+        grip = np.abs(since_grip) / grip_scale
+        state = np.where(seen, grip, np.fmax(grip, np.abs(raw) / raw_scale))
+        return np.fmax(state, np.nan_to_num(np.abs(change)) / change_scale)
 
     def bounded(grid: np.ndarray, contact: np.ndarray) -> np.ndarray:
         return _both_turn(grid, contact, grip_offset, params)
@@ -251,15 +259,17 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     # bounding a rotation turns one into the other.
     if np.isfinite(params.edge_offset_px):  # off by default
         torsion = torsion_ratio(
-            bounded(grip_rotation, grip_contact_rotation), bounded(stats.rotation_px, stats.contact_rotation_px),
+            bounded(grip_rotation, grip_contact_rotation),
+            bounded(stats.rotation_px, stats.contact_rotation_px),
             bounded(r_after - r_before, c_after - c_before),
-        )  # fmt: skip
+        )
     else:
         torsion = torsion_ratio(grip_rotation, stats.rotation_px, r_after - r_before)
     share_ratio = torsion_ratio(
-        blended(grip_rotation, grip_contact_rotation), blended(stats.rotation_px, stats.contact_rotation_px),
+        blended(grip_rotation, grip_contact_rotation),
+        blended(stats.rotation_px, stats.contact_rotation_px),
         blended(r_after - r_before, c_after - c_before),
-    )  # fmt: skip
+    )
     p_shear, p_twist = _logistic((shear_ratio - 1.0) / s), _logistic((torsion - 1.0) / s)
     twist_share = _logistic((share_ratio - shear_ratio) / s)
     q_twist, q_shear = p_twist * twist_share, p_shear * (1.0 - twist_share)

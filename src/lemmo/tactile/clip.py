@@ -124,8 +124,11 @@ def classify_track(
 
 def _runs_and_pattern(stream: PatternStream) -> ClipPatterns:
     seg = segment({CLIP_SENSOR: stream}, "real")
-    runs = [ClipRun(pattern=PATTERN_OF_STATUS[i.status], start_s=i.start_s, end_s=i.end_s)
-            for i in seg.timeline if i.status is not ObjectStatus.GAP]  # fmt: skip
+    runs = [
+        ClipRun(pattern=PATTERN_OF_STATUS[i.status], start_s=i.start_s, end_s=i.end_s)
+        for i in seg.timeline
+        if i.status is not ObjectStatus.GAP
+    ]
     time: dict[Pattern, float] = {}
     for run in runs:
         if run.pattern is not Pattern.NO_CONTACT:

@@ -75,8 +75,9 @@ def detect_grid(centroids_px: np.ndarray, where: str, tolerance: float = 0.3) ->
     """
     points = np.asarray(centroids_px, dtype=np.float64)
     if len(points) < MIN_GRID_MARKERS:
-        raise TactileError(where, f"found {len(points)} markers, expected a grid of at least {MIN_GRID_MARKERS} dark "
-                           "markers")  # fmt: skip
+        raise TactileError(
+            where, f"found {len(points)} markers, expected a grid of at least {MIN_GRID_MARKERS} dark markers"
+        )
     col_step, row_step, pitch = _directions(points)
     index = np.zeros((len(points), 2), dtype=np.int64)
     found = np.zeros(len(points), bool)
@@ -101,8 +102,14 @@ def detect_grid(centroids_px: np.ndarray, where: str, tolerance: float = 0.3) ->
             queue.append(j)
     index[found] -= index[found].min(axis=0)
     rows, cols = (index[found].max(axis=0) + 1).tolist()
-    return Grid(index=np.where(found[:, None], index, -1), rows=int(rows), cols=int(cols), pitch_px=pitch,
-                step_col_px=col_step, step_row_px=row_step)  # fmt: skip
+    return Grid(
+        index=np.where(found[:, None], index, -1),
+        rows=int(rows),
+        cols=int(cols),
+        pitch_px=pitch,
+        step_col_px=col_step,
+        step_row_px=row_step,
+    )
 
 
 TUKEY_C = 3.0  # Tukey's biweight cut-off, in robust standard deviations of the residual: a hard one, since a

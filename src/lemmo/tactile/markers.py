@@ -211,8 +211,11 @@ class MarkerTracker:
         for frame, where in zip(frames, wheres):
             gray = to_gray(frame, where)
             if gray.shape != self.shape:
-                raise TactileError(where, f"image size {gray.shape[1]}x{gray.shape[0]}, expected the reference's "
-                                   f"{self.shape[1]}x{self.shape[0]}")  # fmt: skip
+                raise TactileError(
+                    where,
+                    f"image size {gray.shape[1]}x{gray.shape[0]}, expected the reference's "
+                    f"{self.shape[1]}x{self.shape[0]}",
+                )
             issue = _frame_issue(gray, self.params)
             issues.append(issue)
             contours.append(() if issue else _contours(gray, self.params))

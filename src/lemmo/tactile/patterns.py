@@ -76,7 +76,14 @@ class PatternStream:
             if k == len(labels) or labels[k] != labels[start]:
                 pattern = PATTERNS[labels[start]] if labels[start] >= 0 else None
                 mean = float(np.mean(confidence[start:k])) if pattern is not None else None
-                runs.append(PatternRun(pattern=pattern, start_s=float(self.t_s[start]), end_s=float(self.t_s[k - 1]),
-                                       frames=k - start, mean_confidence=mean))  # fmt: skip
+                runs.append(
+                    PatternRun(
+                        pattern=pattern,
+                        start_s=float(self.t_s[start]),
+                        end_s=float(self.t_s[k - 1]),
+                        frames=k - start,
+                        mean_confidence=mean,
+                    )
+                )
                 start = k
         return runs

@@ -80,9 +80,10 @@ def demonstration_patterns(
         if reference is None:
             if not first_frame_reference:
                 raise TactileError(
-                    f"{where}: reference", "missing; record the no-contact image, or use the first frame as the "
+                    f"{where}: reference",
+                    "missing; record the no-contact image, or use the first frame as the "
                     "reference (--first-frame-reference) if the recording starts without contact",
-                )  # fmt: skip
+                )
             if len(stream) == 0:
                 raise TactileError(f"{where}: frames", "empty, so there is no first frame to use as the reference")
             reference = np.asarray(stream.frames[0])

@@ -38,15 +38,30 @@ def plot_timeline(demo, segmentation: Segmentation, path: Path) -> Path:
             twin.set_ylabel("|torque| N*m", color="0.5")
         ax.set_ylabel(f"{robot}\n|force| N")
         for interval in (i for i in segmentation.timeline if i.robot == robot):
-            ax.axvspan(interval.start_s, interval.end_s, color=STATUS_COLOURS[interval.status], alpha=0.35, lw=0,
-                       hatch="//" if interval.status is ObjectStatus.GAP else None)  # fmt: skip
+            ax.axvspan(
+                interval.start_s,
+                interval.end_s,
+                color=STATUS_COLOURS[interval.status],
+                alpha=0.35,
+                lw=0,
+                hatch="//" if interval.status is ObjectStatus.GAP else None,
+            )
         for event in (e for e in segmentation.events if e.robot == robot):
             ax.axvline(event.t_s, color="crimson", lw=1.0, ls="--" if event.after_gap else "-")
-            ax.annotate(event.status.value, (event.t_s, 1.0), xycoords=("data", "axes fraction"), rotation=90,
-                        va="top", ha="right", fontsize=7, color="crimson")  # fmt: skip
+            ax.annotate(
+                event.status.value,
+                (event.t_s, 1.0),
+                xycoords=("data", "axes fraction"),
+                rotation=90,
+                va="top",
+                ha="right",
+                fontsize=7,
+                color="crimson",
+            )
     handles = [plt.Rectangle((0, 0), 1, 1, color=c, alpha=0.35) for c in STATUS_COLOURS.values()]
-    axes[0, 0].legend(handles, [s.value for s in STATUS_COLOURS], ncol=6, fontsize=7, loc="lower left",
-                      bbox_to_anchor=(0, 1.02))  # fmt: skip
+    axes[0, 0].legend(
+        handles, [s.value for s in STATUS_COLOURS], ncol=6, fontsize=7, loc="lower left", bbox_to_anchor=(0, 1.02)
+    )
     axes[-1, 0].set_xlabel("t [s]")
     fig.tight_layout()
     with atomic_path(path) as tmp:

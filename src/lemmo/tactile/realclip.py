@@ -56,8 +56,9 @@ class RealTrack:
         """The field of the markers the reference showed (the ring outside the image left out): what the patterns
         are measured on, since an entering marker's rest position is extrapolated, not seen."""
         f, seen = self.field, self.seen_first
-        return MarkerField(f.t_s, f.reference_px[seen], f.pitch_px, f.displacement_px[:, seen], f.frame_issue,
-                           f.image_size_px)  # fmt: skip
+        return MarkerField(
+            f.t_s, f.reference_px[seen], f.pitch_px, f.displacement_px[:, seen], f.frame_issue, f.image_size_px
+        )
 
 
 class FlowMarkerTracker(MarkerTracker):
@@ -80,8 +81,9 @@ class FlowMarkerTracker(MarkerTracker):
             return guess
         window = int(self.pitch_px) | 1
         start = self._last.astype(np.float32).reshape(-1, 1, 2)
-        moved, status, _ = cv2.calcOpticalFlowPyrLK(previous, gray, start, None, winSize=(window, window),
-                                                    maxLevel=FLOW_PYRAMID_LEVELS)  # fmt: skip
+        moved, status, _ = cv2.calcOpticalFlowPyrLK(
+            previous, gray, start, None, winSize=(window, window), maxLevel=FLOW_PYRAMID_LEVELS
+        )
         ok = status.ravel() == 1
         guess[ok] = moved.reshape(-1, 2)[ok]
         return guess
@@ -117,8 +119,9 @@ def _grid_nodes(
     grid = detect_grid(blobs_px, where)
     on = grid.on_grid
     lattice = fit_lattice(blobs_px[on], grid.index[on], grid.pitch_px)
-    rows, cols = np.meshgrid(np.arange(-EDGE_RING, grid.rows + EDGE_RING),
-                             np.arange(-EDGE_RING, grid.cols + EDGE_RING), indexing="ij")  # fmt: skip
+    rows, cols = np.meshgrid(
+        np.arange(-EDGE_RING, grid.rows + EDGE_RING), np.arange(-EDGE_RING, grid.cols + EDGE_RING), indexing="ij"
+    )
     index = np.stack([rows.ravel(), cols.ravel()], 1)
     seen = np.full((len(index), 2), np.nan)
     flat = (grid.index[on, 0] + EDGE_RING) * (grid.cols + 2 * EDGE_RING) + grid.index[on, 1] + EDGE_RING
@@ -181,5 +184,13 @@ def track_real(
         displacement[start : start + len(block)] = positions - reference_px
     height, width = first.shape
     field = MarkerField(t_s, reference_px, tracker.pitch_px, displacement, issues, (width, height))
-    return RealTrack(field=field, index=index, seen_first=seen_first, rows=grid.rows, cols=grid.cols,
-                     lattice=lattice, reference=reference, drawn_fraction=float(np.mean(drawn)))  # fmt: skip
+    return RealTrack(
+        field=field,
+        index=index,
+        seen_first=seen_first,
+        rows=grid.rows,
+        cols=grid.cols,
+        lattice=lattice,
+        reference=reference,
+        drawn_fraction=float(np.mean(drawn)),
+    )

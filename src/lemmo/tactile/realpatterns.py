@@ -41,8 +41,12 @@ class RealPatternParams:
 
 def _as_analytic(params: RealPatternParams) -> AnalyticParams:
     """The shared helpers' settings (window, holes, touches) in the simulator classifier's parameter type."""
-    return AnalyticParams(window_s=params.window_s, max_hole_s=params.max_hole_s, contact_px=params.contact_px,
-                          min_contact_s=params.min_contact_s)  # fmt: skip
+    return AnalyticParams(
+        window_s=params.window_s,
+        max_hole_s=params.max_hole_s,
+        contact_px=params.contact_px,
+        min_contact_s=params.min_contact_s,
+    )
 
 
 def classify_real(stats: FieldStats, params: RealPatternParams = RealPatternParams()) -> PatternStream:

@@ -288,7 +288,7 @@ def segment_robot(
                 fingers=agree,
                 confidence=min(max(confidence, 0.0), 1.0),
                 after_gap=after_gap,
-            )  # fmt: skip
+            )
         )
     return events, timeline
 

@@ -57,11 +57,19 @@ def small_config(settings: ClipSettings = ClipSettings()):
     from transformers import TimesformerConfig
 
     return TimesformerConfig(
-        image_size=settings.image_size, patch_size=4, num_channels=3, num_frames=settings.num_frames,
-        hidden_size=64, num_hidden_layers=2, num_attention_heads=4, intermediate_size=128,
-        attention_type="divided_space_time", num_labels=len(PATTERNS),
-        id2label={k: p.value for k, p in enumerate(PATTERNS)}, label2id={p.value: k for k, p in enumerate(PATTERNS)},
-    )  # fmt: skip
+        image_size=settings.image_size,
+        patch_size=4,
+        num_channels=3,
+        num_frames=settings.num_frames,
+        hidden_size=64,
+        num_hidden_layers=2,
+        num_attention_heads=4,
+        intermediate_size=128,
+        attention_type="divided_space_time",
+        num_labels=len(PATTERNS),
+        id2label={k: p.value for k, p in enumerate(PATTERNS)},
+        label2id={p.value: k for k, p in enumerate(PATTERNS)},
+    )
 
 
 # --- data set ------------------------------------------------------------------------------------------------------
@@ -92,9 +100,13 @@ def build_dataset(
     with atomic_path(path) as tmp:
         with open(tmp, "wb") as fh:
             np.savez_compressed(
-                fh, video=np.concatenate(videos), labels=np.concatenate(labels), episode_starts=np.array(starts),
-                settings=np.array(json.dumps(settings.__dict__)), source=np.array(source),
-            )  # fmt: skip
+                fh,
+                video=np.concatenate(videos),
+                labels=np.concatenate(labels),
+                episode_starts=np.array(starts),
+                settings=np.array(json.dumps(settings.__dict__)),
+                source=np.array(source),
+            )
     return Path(path)
 
 
@@ -113,8 +125,13 @@ class ClipDataset:
         try:
             data = np.load(path)
             source = str(data["source"]) if "source" in data else ""
-            return cls(data["video"], data["labels"].astype(np.int64), data["episode_starts"],
-                       ClipSettings(**json.loads(str(data["settings"]))), source)  # fmt: skip
+            return cls(
+                data["video"],
+                data["labels"].astype(np.int64),
+                data["episode_starts"],
+                ClipSettings(**json.loads(str(data["settings"]))),
+                source,
+            )
         except (OSError, KeyError, ValueError) as err:
             raise TactileError(
                 str(path), f"not a tactile clip data set ({err}); make one with `lemmo tactile dataset`"
@@ -219,9 +236,12 @@ def train(
         model = TimesformerForVideoClassification(small_config(data.settings))
     else:
         model = TimesformerForVideoClassification.from_pretrained(
-            str(init), num_labels=len(PATTERNS), ignore_mismatched_sizes=True,
-            id2label={k: p.value for k, p in enumerate(PATTERNS)}, label2id={p.value: k for k, p in enumerate(PATTERNS)},
-        )  # fmt: skip
+            str(init),
+            num_labels=len(PATTERNS),
+            ignore_mismatched_sizes=True,
+            id2label={k: p.value for k, p in enumerate(PATTERNS)},
+            label2id={p.value: k for k, p in enumerate(PATTERNS)},
+        )
     cfg = model.config
     settings = ClipSettings(cfg.num_frames, data.settings.frame_stride, cfg.image_size)
     video = torch.from_numpy(_resize_video(data.video, cfg.image_size).astype(np.float32))
@@ -262,10 +282,19 @@ def train(
     predicted = _predict(model, lambda i: batch(val_idx[i]), len(val_idx), batch_size)
     recall = {p.value: float(np.mean(predicted[val_y == k] == k)) for k, p in enumerate(PATTERNS) if np.any(val_y == k)}
     report = TrainReport(
-        epochs=epochs, train_clips=len(train_idx), validation_clips=len(val_idx), seconds=seconds,
-        final_loss=loss_value, validation_accuracy=float(np.mean(predicted == val_y)), per_pattern_recall=recall,
-        init=str(init) if init else "scratch", seed=seed, batch_size=batch_size, steps=steps, by_frame_share=by_frame_share,
-    )  # fmt: skip
+        epochs=epochs,
+        train_clips=len(train_idx),
+        validation_clips=len(val_idx),
+        seconds=seconds,
+        final_loss=loss_value,
+        validation_accuracy=float(np.mean(predicted == val_y)),
+        per_pattern_recall=recall,
+        init=str(init) if init else "scratch",
+        seed=seed,
+        batch_size=batch_size,
+        steps=steps,
+        by_frame_share=by_frame_share,
+    )
     save_checkpoint(model, settings, report, out_dir, data, Path(dataset).name)
     return report
 
@@ -310,8 +339,13 @@ def save_checkpoint(
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     model.save_pretrained(out_dir, safe_serialization=True)
-    write_text_atomic(out_dir / LEMMO_SETTINGS, json.dumps({**settings.__dict__, "displacement_scale_px": DISPLACEMENT_SCALE_PX,
-                                                             "train_report": report.model_dump()}, indent=2))  # fmt: skip
+    write_text_atomic(
+        out_dir / LEMMO_SETTINGS,
+        json.dumps(
+            {**settings.__dict__, "displacement_scale_px": DISPLACEMENT_SCALE_PX, "train_report": report.model_dump()},
+            indent=2,
+        ),
+    )
     params = sum(p.numel() for p in model.parameters())
     recall = ", ".join(f"{k} {v:.2f}" for k, v in report.per_pattern_recall.items())
     source = data.source or f"lemmo tactile dataset {data_name}"
@@ -356,8 +390,11 @@ class TimesformerClassifier:
 
         path = Path(checkpoint) if checkpoint else SHIPPED_CHECKPOINT
         if not (path / "config.json").is_file() or not (path / LEMMO_SETTINGS).is_file():
-            raise TactileError(str(path), f"no TimeSformer checkpoint here (config.json and {LEMMO_SETTINGS}); "
-                               "train one with `lemmo tactile train`")  # fmt: skip
+            raise TactileError(
+                str(path),
+                f"no TimeSformer checkpoint here (config.json and {LEMMO_SETTINGS}); "
+                "train one with `lemmo tactile train`",
+            )
         if threads is not None:  # else torch's own default (all cores, or OMP_NUM_THREADS)
             torch.set_num_threads(threads)
         self.model = TimesformerForVideoClassification.from_pretrained(str(path))

@@ -23,9 +23,10 @@ def test_the_folder_has_the_v3_layout(tiny):
     assert info["video_path"] == "videos/{video_key}/chunk-{chunk_index:03d}/file-{file_index:03d}.mp4"
     features = info["features"]
     assert features["observation.wrench.leader"] == {
-        "dtype": "float32", "shape": [6],
+        "dtype": "float32",
+        "shape": [6],
         "names": ["force_x_n", "force_y_n", "force_z_n", "torque_x_nm", "torque_y_nm", "torque_z_nm"],
-    }  # fmt: skip
+    }
     for key in ("observation.images.top", "observation.images.tactile_leader_left"):
         assert features[key]["dtype"] == "video" and features[key]["shape"] == [32, 48, 3]
         assert features[key]["info"]["video.codec"] == "h264" and features[key]["info"]["video.fps"] == FPS
@@ -63,10 +64,12 @@ def test_a_faster_stream_is_sampled_at_the_last_sample_before_each_frame(tmp_pat
 def test_events_become_per_frame_annotations(tmp_path):
     path = save(tiny_demonstration(), tmp_path / "d.h5")
     seg = Segmentation(
-        classifier="analytic", sensors=["leader/left"], key_timestamps_s=[3.5],
+        classifier="analytic",
+        sensors=["leader/left"],
+        key_timestamps_s=[3.5],
         events=[TactileEvent(t_s=3.5, robot="leader", status=EventStatus.GRASPED, fingers=["left"], confidence=0.9)],
         timeline=[StatusInterval(robot="leader", status=ObjectStatus.GRASPED, start_s=3.5, end_s=4.0)],
-    )  # fmt: skip
+    )
     export_lerobot(path, tmp_path / "ds", segmentation=seg)
     data = pq.read_table(tmp_path / "ds/data/chunk-000/file-000.parquet")
     events = data["annotation.leader.event"].to_pylist()

@@ -20,10 +20,23 @@ FIRM_N = 10.0  # an insert condition well above the friction of a peg sliding in
 def _carried(kind: str, shape: str, off_axis_m: float = OFF_AXIS_M, seed: int = 0, **physics: float):
     """A peg grasped from the tray, standing `off_axis_m` off its pocket's centre, carried over its hole; `physics`
     fixes drawn parameters by name."""
-    scene = Scene.model_validate({"task": "peg", "physics": {"seed": seed}, "objects": [
-        {"name": "hole1", "type": "hole", "kind": kind, "shape": shape, "peg": "peg1", "position": [0.59, 0.0, 0.0]},
-        {"name": "peg1", "type": "peg", "shape": shape, "length_m": 0.05, "position": [0.42, 0.0, 0.0]},
-    ]})  # fmt: skip
+    scene = Scene.model_validate(
+        {
+            "task": "peg",
+            "physics": {"seed": seed},
+            "objects": [
+                {
+                    "name": "hole1",
+                    "type": "hole",
+                    "kind": kind,
+                    "shape": shape,
+                    "peg": "peg1",
+                    "position": [0.59, 0.0, 0.0],
+                },
+                {"name": "peg1", "type": "peg", "shape": shape, "length_m": 0.05, "position": [0.42, 0.0, 0.0]},
+            ],
+        }
+    )
     world = PegWorld(world_spec(scene, {"peg_tray_offset_m": off_axis_m, "peg_tray_side": 1.0, **physics}), seed=seed)
     lib = PegSkillLibrary(SimRobot(world), scene)
     lib.set_condition("insert", ForceAbove(FIRM_N), "tight")

@@ -85,8 +85,13 @@ def _frame_rate(demo: Demonstration, fps: float | None) -> float:
 
 
 def _stats(values: np.ndarray) -> dict[str, Any]:
-    return {"min": values.min(0).tolist(), "max": values.max(0).tolist(), "mean": values.mean(0).tolist(),
-            "std": values.std(0).tolist(), "count": [len(values)]}  # fmt: skip
+    return {
+        "min": values.min(0).tolist(),
+        "max": values.max(0).tolist(),
+        "mean": values.mean(0).tolist(),
+        "std": values.std(0).tolist(),
+        "count": [len(values)],
+    }
 
 
 def _image_stats(samples: list[np.ndarray]) -> dict[str, Any]:
@@ -119,15 +124,28 @@ def _tasks_table(task: str) -> pa.Table:
     table = pa.table({"task_index": pa.array([0], pa.int64()), "task": pa.array([task], pa.string())})
     pandas = {
         "index_columns": ["task"],
-        "column_indexes": [{"name": None, "field_name": None, "pandas_type": "unicode", "numpy_type": "object",
-                            "metadata": {"encoding": "UTF-8"}}],
+        "column_indexes": [
+            {
+                "name": None,
+                "field_name": None,
+                "pandas_type": "unicode",
+                "numpy_type": "object",
+                "metadata": {"encoding": "UTF-8"},
+            }
+        ],
         "columns": [
-            {"name": "task_index", "field_name": "task_index", "pandas_type": "int64", "numpy_type": "int64", "metadata": None},
+            {
+                "name": "task_index",
+                "field_name": "task_index",
+                "pandas_type": "int64",
+                "numpy_type": "int64",
+                "metadata": None,
+            },
             {"name": "task", "field_name": "task", "pandas_type": "unicode", "numpy_type": "object", "metadata": None},
         ],
         "creator": {"library": "pyarrow", "version": pa.__version__},
         "pandas_version": "2.2.3",
-    }  # fmt: skip
+    }
     return table.replace_schema_metadata({b"pandas": json.dumps(pandas).encode()})
 
 
@@ -206,12 +224,12 @@ def _write(demo: Demonstration, root: Path, fps: float, seg: Segmentation | None
         "chunks_size": layout.CHUNKS_SIZE,
         "data_files_size_in_mb": layout.DATA_FILES_SIZE_MB,
         "video_files_size_in_mb": layout.VIDEO_FILES_SIZE_MB,
-        "fps": int(fps) if fps.is_integer() else fps,
+        "fps": int(fps) if fps.is_integer() else fps,  # lerobot's fps is an int
         "splits": {"train": "0:1"},
         "data_path": layout.DATA_PATH,
         "video_path": layout.VIDEO_PATH if videos else None,
         "features": features,
-    }  # fmt: skip; lerobot's fps is an int
+    }
     (root / layout.INFO).write_text(json.dumps(info, indent=2), encoding="utf-8")
     (root / layout.STATS).write_text(json.dumps(stats, indent=2), encoding="utf-8")
     lemmo_meta = {"t_start_s": t0, "meta": demo.meta.model_dump(mode="json")}
@@ -236,10 +254,20 @@ def _write_video(stream: Stream, rows: np.ndarray, path: Path, fps: float, root:
     finally:
         writer.close()
     feature = {
-        "dtype": "video", "shape": [height, width, 3], "names": ["height", "width", "channels"],
-        "info": {"video.height": height, "video.width": width, "video.codec": CODEC, "video.pix_fmt": PIX_FMT,
-                 "video.is_depth_map": False, "video.fps": fps, "video.channels": 3, "has_audio": False},
-    }  # fmt: skip
+        "dtype": "video",
+        "shape": [height, width, 3],
+        "names": ["height", "width", "channels"],
+        "info": {
+            "video.height": height,
+            "video.width": width,
+            "video.codec": CODEC,
+            "video.pix_fmt": PIX_FMT,
+            "video.is_depth_map": False,
+            "video.fps": fps,
+            "video.channels": 3,
+            "has_audio": False,
+        },
+    }
     entry = StreamMapping(feature=feature_key(stream), channels=1 if len(shape) == 2 else 3)
     if isinstance(stream, TactileStream) and stream.reference is not None:
         reference = Path("meta") / "lemmo_references" / f"{feature_key(stream)}.png"

@@ -103,15 +103,21 @@ def import_lerobot(
     features = info["features"]
     for path, entry in plan.streams.items():
         if entry.feature not in features:
-            raise LeRobotError(info_path, f"features: no feature '{entry.feature}' (mapped to {path}); "
-                                          f"features: {sorted(features)}")  # fmt: skip
+            raise LeRobotError(
+                info_path, f"features: no feature '{entry.feature}' (mapped to {path}); features: {sorted(features)}"
+            )
         if features[entry.feature]["dtype"] == "image":
-            raise LeRobotError(info_path, f"features.{entry.feature}: an image feature (PNG frames); this lemmo "
-                                          "reads camera and tactile streams from video features")  # fmt: skip
+            raise LeRobotError(
+                info_path,
+                f"features.{entry.feature}: an image feature (PNG frames); this lemmo "
+                "reads camera and tactile streams from video features",
+            )
         is_video = features[entry.feature]["dtype"] == "video"
         if is_video != (stream_type(path) in (CameraStream, TactileStream)):
-            raise LeRobotError(info_path, f"features.{entry.feature}: a {features[entry.feature]['dtype']} feature "
-                                          f"cannot become {path}")  # fmt: skip
+            raise LeRobotError(
+                info_path,
+                f"features.{entry.feature}: a {features[entry.feature]['dtype']} feature cannot become {path}",
+            )
     fps = float(info["fps"])
     row = _episode(root, plan.episode)
     data_path = root / info.get("data_path", layout.DATA_PATH).format(
@@ -155,14 +161,18 @@ def _fields(info_path: Path, path: str, key: str, values: np.ndarray) -> dict[st
     cls = stream_type(path)
     if cls is GripperStream:
         if values.shape[1] != 2:
-            raise LeRobotError(info_path, f"features.{key}: {values.shape[1]} values for {path}; expected 2 "
-                                          "(width_m, command_width_m): pick them with `names:`")  # fmt: skip
+            raise LeRobotError(
+                info_path,
+                f"features.{key}: {values.shape[1]} values for {path}; expected 2 "
+                "(width_m, command_width_m): pick them with `names:`",
+            )
         return {"width_m": values[:, 0], "command_width_m": values[:, 1]}
     ((name, spec),) = cls.FIELDS.items()
     size = spec.sample_shapes[0][0]
     if values.shape[1] != size:
-        raise LeRobotError(info_path, f"features.{key}: {values.shape[1]} values for {path}; expected {size}: "
-                                      "pick them with `names:`")  # fmt: skip
+        raise LeRobotError(
+            info_path, f"features.{key}: {values.shape[1]} values for {path}; expected {size}: pick them with `names:`"
+        )
     return {name: values}
 
 
@@ -195,13 +205,21 @@ def _meta(exported: DemonstrationMeta | None, plan: LeRobotMapping, row: dict[st
     """The exported meta record (rates set to the data set's) or a new one from the mapping and the episode's task."""
     rates = dict.fromkeys(plan.streams, fps)
     if exported is not None:
-        return exported.model_copy(update={
-            "rates_hz": rates, "sensors": {k: v for k, v in exported.sensors.items() if k in rates},
-            "cameras": {k: v for k, v in exported.cameras.items() if f"camera/{k}" in rates},
-        })  # fmt: skip
+        return exported.model_copy(
+            update={
+                "rates_hz": rates,
+                "sensors": {k: v for k, v in exported.sensors.items() if k in rates},
+                "cameras": {k: v for k, v in exported.cameras.items() if f"camera/{k}" in rates},
+            }
+        )
     tasks = row.get("tasks") or []
     robots = sorted(
         {p.split("/")[1] for p in plan.streams if p.split("/")[0] in ("wrench", "gripper", "ee_pose", "tactile")}
     )
-    return DemonstrationMeta(task=plan.task, task_description=tasks[0] if tasks else "", robots=robots,
-                             rates_hz=rates, source="lerobot dataset")  # fmt: skip
+    return DemonstrationMeta(
+        task=plan.task,
+        task_description=tasks[0] if tasks else "",
+        robots=robots,
+        rates_hz=rates,
+        source="lerobot dataset",
+    )
