@@ -11,12 +11,7 @@ from lemmo.demonstration.ground_truth import GroundTruth, PadLoadTrack
 from lemmo.errors import LemmoError
 from lemmo.eval.tactile_truth import event_patterns
 from lemmo.sim.tactile import task_script
-from lemmo.sim.tactile_episodes import (
-    PhysicsRanges,
-    demonstration_episodes,
-    demonstration_fields,
-    perturbed_loads,
-)
+from lemmo.sim.tactile_episodes import PhysicsRanges, demonstration_episodes, demonstration_fields, perturbed_loads
 from lemmo.tactile.patterns import Pattern
 
 FPS = 25.0

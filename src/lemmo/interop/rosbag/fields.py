@@ -21,14 +21,7 @@ import numpy as np
 from rosbags.typesys.base import Nodetype
 
 from lemmo.interop.rosbag.errors import BagError, MessageTypeError
-from lemmo.interop.rosbag.messages import (
-    HEADER,
-    pose_array,
-    pose_from_column_major,
-    short_type,
-    stamp_ns,
-    wrench_array,
-)
+from lemmo.interop.rosbag.messages import HEADER, pose_array, pose_from_column_major, short_type, stamp_ns, wrench_array
 
 Kind = Literal["wrench", "pose"]
 Layout = Literal["wrench6", "column_major_4x4"]

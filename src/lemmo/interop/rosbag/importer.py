@@ -24,13 +24,7 @@ from rosbags.typesys.store import Typestore
 
 from lemmo.demonstration.hdf5 import DemonstrationWriter
 from lemmo.demonstration.meta import CameraCalibration, DemonstrationMeta
-from lemmo.interop.rosbag.definitions import (
-    BUILT_IN,
-    complete,
-    msg_dir_types,
-    typestore_with,
-    undefined_types,
-)
+from lemmo.interop.rosbag.definitions import BUILT_IN, complete, msg_dir_types, typestore_with, undefined_types
 from lemmo.interop.rosbag.errors import BagError, BagWarning, DisorderError, MessageTypeError, MissingTopicError
 from lemmo.interop.rosbag.fields import FieldReader, resolve_field
 from lemmo.interop.rosbag.mapping import (

@@ -1,48 +1,16 @@
-"""Tactile evaluation: truth from pad loads, the one-to-one event matcher, the ground-truth record, `lemmo tactile eval`."""
+"""The tactile truth from pad loads: true events per robot (fingers merged, short loads and chatter none) and true
+patterns per sensor and frame."""
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 import pytest
-from typer.testing import CliRunner
 
-from lemmo.demonstration import DemonstrationMeta, DemonstrationWriter, load
-from lemmo.demonstration.ground_truth import GroundTruth, PadLoadTrack, read_ground_truth
-from lemmo.eval.tactile_scores import Confusion, match_events
-from lemmo.eval.tactile_truth import TruthParams, demonstration_truth, true_events, true_patterns
-from lemmo.sim.tactile import (
-    LoadPhase,
-    LoadScript,
-    PadLoad,
-    TactileImageSynth,
-    pattern_labels,
-    status_changes,
-    task_script,
-)
-from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
-
-FPS = 25.0
-
-
-def track(script: LoadScript, fps: float = FPS) -> PadLoadTrack:
-    """The load track of a script sampled as the simulator's recorder keeps it."""
-    t_s = np.arange(0.0, script.duration_s, 1.0 / fps)
-    loads = [script.load_at(float(t)) for t in t_s]
-    return PadLoadTrack(
-        t_s=t_s.tolist(),
-        normal_force_n=[p.normal_force_n for p in loads],
-        shear_u_n=[p.shear_force_n[0] for p in loads],
-        shear_v_n=[p.shear_force_n[1] for p in loads],
-        torsion_nm=[p.torsion_nm for p in loads],
-        center_u_m=[p.center_m[0] for p in loads],
-        center_v_m=[p.center_m[1] for p in loads],
-    )
-
-
-def fingers(kind: str, **script) -> dict[str, PadLoadTrack]:
-    return {"left": track(task_script(kind, **script)), "right": track(task_script(kind, mirror=True, **script))}
+from lemmo.demonstration.ground_truth import PadLoadTrack
+from lemmo.eval.tactile_truth import TruthParams, true_events, true_patterns
+from lemmo.sim.tactile import LoadPhase, LoadScript, PadLoad, pattern_labels, status_changes, task_script
+from lemmo.tactile.patterns import Pattern
+from support.pad_loads import FPS, fingers, track
 
 
 @pytest.mark.parametrize("kind", ["pull", "twist"])
@@ -120,133 +88,6 @@ def test_true_patterns_follow_the_scripts_phases():
         k = int(np.argmin(np.abs(t_s - mid)))
         assert truth[k] is expected and labels[k] == expected.value, (phase, truth[k], labels[k])
     assert np.mean([a.value == b for a, b in zip(truth, labels)]) > 0.8
-
-
-def test_matcher_counts_true_and_false_positives_and_misses_within_the_window():
-    truth = [
-        (1.0, "leader", "grasped"),
-        (3.0, "leader", "released"),
-        (5.0, "follower", "grasped"),
-        (7.0, "leader", "grasped"),
-    ]
-    detected = [
-        (1.29, "leader", "grasped"),  # inside +-0.3 s: TP
-        (1.1, "leader", "grasped"),  # a second detection of the same event: FP (one-to-one)
-        (3.31, "leader", "released"),  # just outside: FP, and the release is missed
-        (5.0, "leader", "grasped"),  # right time, wrong robot: FP, and the follower's grasp is missed
-        (7.0, "leader", "released"),  # right time, wrong status: FP, and the grasp at 7 s is missed
-    ]
-    m = match_events(truth, detected, 0.3)
-    assert m.pairs == [(0, 1)]  # the earliest detection in the window is taken
-    assert sorted(m.missed) == [1, 2, 3] and sorted(m.spurious) == [0, 2, 3, 4]
-    score = m.score()
-    assert (score.tp, score.fp, score.fn) == (1, 4, 3)
-    assert score.precision == pytest.approx(0.2) and score.recall == pytest.approx(0.25)
-    assert score.f1 == pytest.approx(2 * 0.2 * 0.25 / 0.45)
-
-
-def test_matcher_finds_the_most_pairs_when_windows_overlap():
-    truth = [(1.0, "r", "grasped"), (1.4, "r", "grasped")]
-    detected = [(1.2, "r", "grasped"), (1.65, "r", "grasped")]
-    assert match_events(truth, detected, 0.3).pairs == [(0, 0), (1, 1)]
-    assert match_events(truth, [], 0.3).score().recall == 0.0
-    assert match_events([], [], 0.3).score().f1 == 1.0
-
-
-def test_confusion_counts_true_rows_predicted_columns_and_gaps_apart():
-    probs = np.zeros((3, len(PATTERNS)))
-    probs[0, PATTERNS.index(Pattern.SOURCING)] = 1.0
-    probs[1, PATTERNS.index(Pattern.TWISTED_FLOW)] = 1.0
-    probs[2] = np.nan
-    confusion = Confusion()
-    confusion.add([Pattern.SOURCING, Pattern.SOURCING, Pattern.SINKING], PatternStream(np.arange(3.0), probs))
-    src, tw = PATTERNS.index(Pattern.SOURCING), PATTERNS.index(Pattern.TWISTED_FLOW)
-    assert confusion.counts[src][src] == 1 and confusion.counts[src][tw] == 1 and confusion.unclassified == 1
-    assert confusion.accuracy == 0.5
-
-
-def _write_demo(path, task: str = "cap") -> None:
-    """A short two-finger recording of a cap-like script with its pad loads as ground truth."""
-    robot = "robot"
-    loads = {}
-    with DemonstrationWriter(path, DemonstrationMeta(task=task, robots=[robot], source="test")) as writer:
-        for k, (finger, mirror) in enumerate((("left", False), ("right", True))):
-            script = task_script("twist", mirror=mirror)
-            synth = TactileImageSynth(seed=40 + k)
-            name = f"tactile/{robot}/{finger}"
-            writer.set_reference(name, synth.reference_image())
-            t_s = np.arange(0.0, script.duration_s, 1.0 / FPS)
-            writer.extend(name, t_s, frames=np.stack([synth.render(script.load_at(float(t)), float(t)) for t in t_s]))
-            loads[f"{robot}/{finger}"] = track(script)
-        writer.set_ground_truth(GroundTruth(tactile_loads=loads))
-
-
-def test_pad_loads_round_trip_through_the_ground_truth_and_stay_out_of_the_demonstration(tmp_path):
-    path = tmp_path / "cap_seed7.h5"
-    _write_demo(path)
-    truth = read_ground_truth(path)
-    assert sorted(truth.tactile_loads) == ["robot/left", "robot/right"]
-    expected = track(task_script("twist"))
-    np.testing.assert_allclose(truth.tactile_loads["robot/left"].array(), expected.array())
-    with load(path) as demo:
-        assert sorted(demo.tactile) == ["robot/left", "robot/right"]
-    events, patterns = demonstration_truth(truth.tactile_loads)
-    assert [e.status.value for e in events] == [s for _, s in status_changes(task_script("twist"))]
-    assert len(patterns["robot/left"]) == len(expected.t_s)
-
-
-def test_unequal_load_columns_are_refused():
-    with pytest.raises(ValueError, match="unequal lengths"):
-        PadLoadTrack(
-            t_s=[0.0, 0.1],
-            normal_force_n=[1.0],
-            shear_u_n=[0, 0],
-            shear_v_n=[0, 0],
-            torsion_nm=[0, 0],
-            center_u_m=[0, 0],
-            center_v_m=[0, 0],
-        )
-
-
-def test_cli_scores_a_cached_recording_and_writes_the_report(tmp_path):
-    from lemmo.cli.main import app
-
-    _write_demo(tmp_path / "cap_seed7.h5")
-    out = tmp_path / "report.json"
-    scored = ["tactile", "eval", "--task", "cap", "--classifier", "analytic", "--seeds", "7"]
-    result = CliRunner().invoke(app, [*scored, "--demos", str(tmp_path), "--json", str(out)])
-    assert result.exit_code == 0, result.output
-    report = json.loads(out.read_text())
-    (cap,) = report["results"]
-    assert cap["task"] == "cap" and cap["classifier"] == "analytic" and cap["seeds"] == [7]
-    assert cap["events"]["true_events"] == len(status_changes(task_script("twist")))
-    assert cap["events"]["f1"] == 1.0  # a clean scripted grasp-twist-untwist-release
-    assert sum(map(sum, cap["confusion"]["counts"])) == 2 * len(
-        np.arange(0.0, task_script("twist").duration_s, 1 / FPS)
-    )
-    assert report["best_classifier"] == {"cap": "analytic"}
-    assert "under_torque" in json.dumps(report["demos"][0]["by_status"])
-
-
-def test_cli_refuses_an_unknown_classifier_and_bad_seeds(tmp_path):
-    from lemmo.cli.main import app
-
-    result = CliRunner().invoke(app, ["tactile", "eval", "--classifier", "svm", "--demos", str(tmp_path)])
-    assert result.exit_code != 0 and "svm" in result.output
-    result = CliRunner().invoke(app, ["tactile", "eval", "--seeds", "a,b", "--demos", str(tmp_path)])
-    assert result.exit_code != 0 and "comma-separated integers" in result.output
-
-
-@pytest.mark.slow
-def test_a_recorded_cap_demonstration_is_scored_against_its_pad_loads(tmp_path):
-    """Records a simulated cap demonstration (about 1 min) and scores the analytic classifier on it."""
-    from lemmo.eval.tactile import evaluate_tactile
-
-    report = evaluate_tactile(["cap"], ["analytic"], [104], tmp_path)
-    (cap,) = report.results
-    assert read_ground_truth(tmp_path / "cap_seed104.h5").tactile_loads
-    assert cap.events.true_events >= 12  # grasp, torque, release and contact end for each of several strokes
-    assert cap.events.f1 >= 0.9
 
 
 def _array_track(normal, shear_u=0.0, torsion=0.0, fps: float = FPS) -> PadLoadTrack:
