@@ -110,7 +110,7 @@ def test_a_simulated_cable_demonstration_has_events_at_its_grasps_stretches_and_
 
     os.environ.setdefault("MUJOCO_GL", "egl")
     from lemmo.demonstration.ground_truth import read_ground_truth
-    from lemmo.eval.tactile import demonstration_truth
+    from lemmo.eval.tactile_truth import demonstration_truth
     from lemmo.scene import default_scene_path, load_scene
     from lemmo.tasks.cable.demonstrator import record_cable
 
@@ -124,8 +124,13 @@ def test_a_simulated_cable_demonstration_has_events_at_its_grasps_stretches_and_
         if skill.skill in expected:
 
             def within(events, skill=skill):
-                return [e for e in events if e.robot == skill.robot and e.status.value == expected[skill.skill]
-                        and skill.start_s - 0.3 <= e.t_s <= skill.end_s + 0.3]  # fmt: skip
+                return [
+                    e
+                    for e in events
+                    if e.robot == skill.robot
+                    and e.status.value == expected[skill.skill]
+                    and skill.start_s - 0.3 <= e.t_s <= skill.end_s + 0.3
+                ]
 
             where = f"'{expected[skill.skill]}' event for {skill.robot} {skill.skill} at {skill.start_s:.2f} s"
             if within(felt):

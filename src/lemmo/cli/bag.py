@@ -11,7 +11,7 @@ from rich.console import Console
 
 from lemmo.cli import lerobot
 
-# `lemmo.demonstration.rosbag.MAPPING_NAME`, written out so that the help needs no rosbags import.
+# `lemmo.interop.rosbag.MAPPING_NAME`, written out so that the help needs no rosbags import.
 MAPPING_NAME = "lemmo_mapping.yaml"
 
 import_app = typer.Typer(help="Bring recordings made with other tools into lemmo.", no_args_is_help=True)
@@ -36,7 +36,7 @@ class Images(str, Enum):
 
 
 def _mapping_for(bag: Path, mapping: Path | None) -> Path:
-    from lemmo.demonstration.rosbag import MappingError
+    from lemmo.interop.rosbag import MappingError
 
     if mapping is not None:
         return mapping
@@ -62,7 +62,7 @@ def import_bag_command(
     """Convert a ROS bag into a demonstration file, streaming message by message."""
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-    from lemmo.demonstration.rosbag import import_bag
+    from lemmo.interop.rosbag import import_bag
 
     columns = (TextColumn("reading"), BarColumn(), MofNCompleteColumn(), TextColumn("messages"), TimeRemainingColumn())
     with warnings.catch_warnings(record=True) as caught, Progress(*columns, console=err_console, transient=True) as bar:
@@ -93,7 +93,7 @@ def export_bag_command(
     images: Images = typer.Option(Images.raw, "--images", help="raw Image (exact), png (exact) or jpeg (lossy)."),
 ) -> None:
     """Write a demonstration as a ROS 2 bag, with the mapping that imports it back."""
-    from lemmo.demonstration.rosbag import export_bag
+    from lemmo.interop.rosbag import export_bag
 
     result = export_bag(file, out, storage=storage.value, images=images.value)
     typer.echo(

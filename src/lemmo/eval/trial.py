@@ -189,7 +189,7 @@ def _group(
         with timed("analyze", stage_s, cpu_s):
             given = GROUPS[group]
             conditions = given.conditions or spec.conditions
-            demo_plan = pipeline.learn(demo_file, spec.task, spec.reasoner, conditions, given.ablation, segmentation)
+            demo_plan = pipeline.analyze(demo_file, spec.task, spec.reasoner, conditions, given.ablation, segmentation)
         stage = "plan"
         with timed("plan", stage_s, cpu_s):
             planner_spec, _ = parse_planner(spec.reasoner)

@@ -15,7 +15,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
-from lemmo.conditions.sandbox import ConditionError
+from lemmo.conditions.sandbox.errors import ConditionError
 from lemmo.geometry import Pose
 from lemmo.skills.controller import ActionResult, Condition, Outcome, Perception, PushesTogether, RobotController
 from lemmo.skills.motion import GuardedMotions, GuardedMotionsTogether, MotionSpec
