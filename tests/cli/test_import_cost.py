@@ -74,7 +74,7 @@ def _option_help(*path: str) -> dict[str, str]:
 
 def test_the_help_names_what_the_library_defines():
     """The values a help text spells out (so that it needs no import) are the library's."""
-    from lemmo.demonstration.rosbag import MAPPING_NAME
+    from lemmo.interop.rosbag import MAPPING_NAME
     from lemmo.eval.tactile import HELD_OUT_SEEDS
     from lemmo.llm.config import ENV_TIMEOUT
     from lemmo.pddl.planner import ENGINES
