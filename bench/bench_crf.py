@@ -28,8 +28,8 @@ RESULTS = Path(__file__).parent / "results" / "crf.json"
 
 def record_raw(task: str, seed: int, out: Path) -> None:
     os.environ.setdefault("MUJOCO_GL", "egl")
+    from lemmo.registry import simulated_task
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.tasks import simulated_task
 
     simulated_task(task).simulator.record(load_scene(default_scene_path(task)), out, seed=seed, images="raw")
 

@@ -33,8 +33,8 @@ STORAGES = ("raw", "video", "lossless")
 
 def record_raw(out: Path) -> None:
     os.environ.setdefault("MUJOCO_GL", "egl")
+    from lemmo.registry import simulated_task
     from lemmo.scene import default_scene_path, load_scene
-    from lemmo.tasks import simulated_task
 
     simulated_task(TASK).simulator.record(load_scene(default_scene_path(TASK)), out, seed=SEED, images="raw")
 

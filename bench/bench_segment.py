@@ -55,8 +55,8 @@ def main() -> None:
         path = args.demo
         if path is None:
             os.environ.setdefault("MUJOCO_GL", "egl")
+            from lemmo.registry import simulated_task
             from lemmo.scene import default_scene_path, load_scene
-            from lemmo.tasks import simulated_task
 
             path = Path(scratch) / "cable_seed0.h5"
             simulated_task("cable").simulator.record(load_scene(default_scene_path("cable")), path, seed=0)

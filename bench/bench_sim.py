@@ -15,9 +15,9 @@ import tempfile
 import time
 from pathlib import Path
 
+from lemmo.registry import get_task
 from lemmo.scene import default_scene_path, load_scene
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.tasks import get_task
 from lemmo.tasks.peg.skills import PegSkillLibrary
 
 SIM_S = 5.0

@@ -23,7 +23,7 @@ LEMMO=${LEMMO:-.venv/bin/lemmo}
 PYTHON=${PYTHON:-.venv/bin/python}
 export OMP_NUM_THREADS=1
 mkdir -p "$OUT/demos"
-tasks=$("$PYTHON" -c "from lemmo.tasks import simulated_task_names; print(*simulated_task_names())")
+tasks=$("$PYTHON" -c "from lemmo.registry import simulated_task_names; print(*simulated_task_names())")
 for task in $tasks; do
   for seed in $SEEDS; do
     file="$OUT/demos/$task-$seed.h5"

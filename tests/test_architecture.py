@@ -17,7 +17,8 @@ FORBIDDEN = {
 }
 # The CLI and the end-to-end pipeline may name these (they drive the simulator, as a user would).
 ALLOWED_ELSEWHERE = {"cli", "pipeline.py"}
-REGISTRY = {"lemmo.tasks", "lemmo.tasks.spec"}  # what the core may import of lemmo.tasks
+TASK_SHIMS = {"tasks/__init__.py", "tasks/spec.py"}  # the deprecated names of the task API, for one release
+DEFAULT_TASK = ("registry.py", "cable")  # the core's one choice of a task: what runs when none is named
 
 
 def _imports(path: Path) -> set[str]:
@@ -53,20 +54,24 @@ def _core_modules():
 
 
 def test_the_core_imports_no_task():
+    """Outside the task packages nothing imports lemmo.tasks at all: the core finds tasks through lemmo.registry."""
     offenders = []
     for path in _core_modules():
         for name in _imports(path):
-            if (
-                name.startswith("lemmo.tasks.")
-                and not any(name == r or name.startswith(r + ".") for r in REGISTRY)
-                and name.rsplit(".", 1)[0] not in REGISTRY
-            ):
+            if name == "lemmo.tasks" or name.startswith("lemmo.tasks."):
                 offenders.append(f"{path.relative_to(PACKAGE)} imports {name}")
     assert not offenders, "\n".join(offenders)
 
 
+def test_the_task_shims_only_re_export_the_core():
+    """lemmo/tasks/__init__.py and spec.py hold the deprecated names: they import the core, never a task."""
+    for shim in TASK_SHIMS:
+        tasks = {n for n in _imports(PACKAGE / shim) if n.startswith("lemmo.tasks.") and n != "lemmo.tasks.spec"}
+        assert not tasks, f"{shim} imports {sorted(tasks)}"
+
+
 def test_the_core_names_no_registered_task():
-    from lemmo.tasks import task_names
+    from lemmo.registry import task_names
 
     names = set(task_names())
     assert {"cable", "cap"} <= names  # the shipped tasks are registered, through their entry points
@@ -74,8 +79,89 @@ def test_the_core_names_no_registered_task():
     for path in _core_modules():
         for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
             if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in names:
-                offenders.append(f"{path.relative_to(PACKAGE)}:{node.lineno} names the task '{node.value}'")
+                if (path.relative_to(PACKAGE).as_posix(), node.value) != DEFAULT_TASK:
+                    offenders.append(f"{path.relative_to(PACKAGE)}:{node.lineno} names the task '{node.value}'")
     assert not offenders, "\n".join(offenders)
+
+
+def _module_name(path: Path) -> str:
+    parts = path.relative_to(PACKAGE.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def _type_checking_nodes(tree: ast.Module) -> set[int]:
+    """The ids of every node under an `if TYPE_CHECKING:` (imports for annotations only, never run)."""
+    inside = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and (
+            (isinstance(node.test, ast.Name) and node.test.id == "TYPE_CHECKING")
+            or (isinstance(node.test, ast.Attribute) and node.test.attr == "TYPE_CHECKING")
+        ):
+            inside.update(id(n) for statement in node.body for n in ast.walk(statement))
+    return inside
+
+
+def _module_imports(path: Path, modules: set[str]) -> set[str]:
+    """The lemmo modules `path` imports anywhere in it, function-local imports included (not TYPE_CHECKING ones):
+    `from lemmo.x import y` is the module lemmo.x.y where that is a module, else lemmo.x."""
+    tree = ast.parse(path.read_text(), filename=str(path))
+    skipped = _type_checking_nodes(tree)
+    name = _module_name(path)
+    package = name if path.name == "__init__.py" else name.rpartition(".")[0]
+    found = set()
+    for node in ast.walk(tree):
+        if id(node) in skipped:
+            continue
+        if isinstance(node, ast.Import):
+            found.update(a.name for a in node.names if a.name in modules)
+        elif isinstance(node, ast.ImportFrom):
+            base = node.module or ""
+            if node.level:
+                parent = package.split(".")[: len(package.split(".")) - node.level + 1]
+                base = ".".join([*parent, base] if base else parent)
+            for alias in node.names:
+                full = f"{base}.{alias.name}"
+                if full in modules:
+                    found.add(full)
+                elif base in modules:
+                    found.add(base)
+    return found - {name}
+
+
+def _cycle(graph: dict[str, set[str]]) -> list[str]:
+    """One cycle of `graph` (its modules in import order, the first repeated at the end); [] when it has none."""
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+    path: list[str] = []
+
+    def visit(module: str) -> list[str]:
+        state[module] = 1
+        path.append(module)
+        for imported in sorted(graph[module]):
+            if state.get(imported) == 1:
+                return [*path[path.index(imported) :], imported]
+            if imported not in state and (found := visit(imported)):
+                return found
+        state[module] = 2
+        path.pop()
+        return []
+
+    for module in sorted(graph):
+        if module not in state and (found := visit(module)):
+            return found
+    return []
+
+
+def test_cycle_finder_finds_a_cycle():
+    assert _cycle({"a": {"b"}, "b": {"c"}, "c": {"a"}, "d": set()}) == ["a", "b", "c", "a"]
+    assert _cycle({"a": {"b"}, "b": set()}) == []
+
+
+def test_the_import_graph_is_acyclic_function_local_imports_included():
+    """No module imports, at module level or inside a function, a module that leads back to it."""
+    paths = {_module_name(p): p for p in PACKAGE.rglob("*.py")}
+    graph = {name: _module_imports(path, set(paths)) for name, path in paths.items()}
+    cycle = _cycle(graph)
+    assert not cycle, "import cycle: " + " -> ".join(cycle)
 
 
 def _lemmo_packages(path: Path) -> set[str]:

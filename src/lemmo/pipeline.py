@@ -18,11 +18,11 @@ import numpy as np
 
 from lemmo.planning import ExecutionLog, Plan, Planner, SkillMemory, execute, make_planner
 from lemmo.reasoning.demo_plan import DemoTaskPlan
+from lemmo.registry import simulated_task
 from lemmo.report.run import RunFolder
 from lemmo.robots import DEFAULT_ROBOT, open_robot
 from lemmo.scene import Scene, default_scene_path, load_scene, random_scene, scene_to_yaml
 from lemmo.tactile.segment import Segmentation
-from lemmo.tasks import simulated_task
 
 Stage = Callable[[str, str, Callable[[], Any]], Any]
 """Runs one stage: (name, what it does, the call) -> the call's result (a progress display, a timer)."""

@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 from lemmo.cli.main import app
 from lemmo.cli.task import describe
 from lemmo.errors import LemmoError
-from lemmo.tasks import ENTRY_POINT_GROUP, TaskError, get_task
+from lemmo.registry import ENTRY_POINT_GROUP, TaskError, get_task
 
 runner = CliRunner()
 WIDE = {"COLUMNS": "200"}  # rich wraps tables at the terminal's width
@@ -135,7 +135,7 @@ _RUN_PRESS = """
 from lemmo.geometry import Pose
 from lemmo.scene import load_scene
 from lemmo.skills.controller import ActionResult, Outcome
-from lemmo.tasks import get_task
+from lemmo.registry import get_task
 
 class Perception:
     def time_s(self): return 0.0

@@ -1,11 +1,12 @@
-"""docs/formats.md states the physics ranges the simulator draws from; the table must match the code."""
+"""docs/formats.md states the physics ranges the simulator draws from (every registered task's); the table must
+match the code."""
 
 from __future__ import annotations
 
 import re
 from pathlib import Path
 
-from lemmo.scene.physics import PHYSICS_RANGES
+from lemmo.registry import get_task, task_names
 
 DOC = Path(__file__).parents[2] / "docs" / "formats.md"
 
@@ -17,5 +18,6 @@ def test_physics_table_matches_the_code():
         m[0]: (float(m[1]), float(m[2]), m[3].strip())
         for m in re.findall(r"^\| `(\w+)` \| ([-\d.e]+) \| ([-\d.e]+) \| ([^|]+) \|", table, flags=re.M)
     }
-    expected = {name: (r.low, r.high, r.unit) for name, r in PHYSICS_RANGES.items()}
+    ranges = {name: r for task in task_names() for name, r in get_task(task).physics_ranges.items()}
+    expected = {name: (r.low, r.high, r.unit) for name, r in ranges.items()}
     assert rows == expected, "regenerate the table with `lemmo scene ranges --markdown`"

@@ -9,7 +9,7 @@ import pytest
 from typer.testing import CliRunner
 
 import lemmo.robots as registry
-import lemmo.utils.plugins as plugins
+import lemmo.registry as plugins
 from lemmo.cli.main import app
 from lemmo.robots import RobotError, RobotSpec, get_robot, parse_robot, robot_names
 

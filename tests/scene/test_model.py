@@ -43,6 +43,16 @@ def test_physics_overrides_must_be_known_numbers():
         Scene.model_validate({**CAP, "physics": {"thread_pitch_m": "fine"}})
 
 
+def test_a_scene_fixes_only_its_own_tasks_physics():
+    """The physics a scene may fix are its task's (`Task.physics_ranges`), not another task's."""
+    with pytest.raises(
+        ValidationError, match="unknown physics parameter 'cable_diameter_m' for a cap scene; known: .*thread_pitch_m"
+    ):
+        Scene.model_validate({**CAP, "physics": {"cable_diameter_m": 0.006}})
+    with pytest.raises(ValidationError, match="'thread_pitch_m' is 0.01 m; its documented range is 0.0025 to 0.004 m"):
+        Scene.model_validate({**CAP, "physics": {"thread_pitch_m": 0.01}})
+
+
 def test_cable_fixture_is_optional_and_must_be_finite():
     cable = {
         "task": "cable",

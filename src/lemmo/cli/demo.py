@@ -19,8 +19,8 @@ from rich.table import Table
 
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.pddl.domain import Atom, Literal
+from lemmo.registry import DEFAULT_TASK
 from lemmo.robots import DEFAULT_ROBOT
-from lemmo.tasks import DEFAULT_TASK
 
 KEY_FRAMES_MAX = 8
 
@@ -74,12 +74,12 @@ def register(app: typer.Typer) -> None:
         from lemmo.demonstration import load
         from lemmo.pipeline import PipelineConfig, run_pipeline
         from lemmo.reasoning.frames import key_frames
+        from lemmo.registry import simulated_task
         from lemmo.report import plots
         from lemmo.report.html import ReportInputs, render_report
         from lemmo.report.run import create_run
         from lemmo.scene import random_scene
         from lemmo.sim.session import VIDEO_RATE_HZ, VIDEO_SPEEDUP
-        from lemmo.tasks import simulated_task
 
         spec = simulated_task(task)
         random_scene(task, seed, goals)  # a bad --goals is refused before anything is recorded

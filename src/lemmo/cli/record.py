@@ -7,8 +7,8 @@ from pathlib import Path
 
 import typer
 
+from lemmo.registry import DEFAULT_TASK
 from lemmo.scene import default_scene_path, load_scene
-from lemmo.tasks import DEFAULT_TASK
 
 
 class ImageStorageOption(str, Enum):
@@ -45,7 +45,7 @@ def register(app: typer.Typer) -> None:
     ) -> None:
         """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
         from lemmo.errors import SceneError
-        from lemmo.tasks import simulated_task
+        from lemmo.registry import simulated_task
 
         simulator = simulated_task(task).simulator
         loaded = load_scene(scene or default_scene_path(task))

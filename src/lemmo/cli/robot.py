@@ -12,8 +12,8 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
+from lemmo.registry import DEFAULT_TASK
 from lemmo.robots import RobotError, get_robot, robot_names
-from lemmo.tasks import DEFAULT_TASK
 
 app = typer.Typer(
     help="Robots: list the registered ones, check one against the conformance suite, serve one to a planning computer, "

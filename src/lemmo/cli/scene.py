@@ -6,8 +6,9 @@ from pathlib import Path
 
 import typer
 
+from lemmo.errors import LemmoError
+from lemmo.registry import DEFAULT_TASK, TaskError, get_task, task_names
 from lemmo.scene import load_scene, random_scene, save_scene, scene_to_yaml
-from lemmo.tasks import DEFAULT_TASK
 
 app = typer.Typer(help="Scene files: check one, or draw a random new-task scene.", no_args_is_help=True)
 
@@ -41,22 +42,29 @@ def random(
 
 
 @app.command("ranges")
-def ranges(markdown: bool = typer.Option(False, "--markdown", help="Print the table docs/formats.md holds.")) -> None:
+def ranges(
+    task: str | None = typer.Option(None, "--task", help="One registered task's ranges (default: every task's)."),
+    markdown: bool = typer.Option(False, "--markdown", help="Print the table docs/formats.md holds."),
+) -> None:
     """The ranges the simulator draws each physical parameter from (fix one in a scene's `physics:` block)."""
-    from lemmo.scene.physics import PHYSICS_RANGES
-
-    rows = [
-        (f"`{n}`" if markdown else n, f"{r.low:g}", f"{r.high:g}", r.unit, r.doc) for n, r in PHYSICS_RANGES.items()
-    ]
+    try:
+        tasks = [get_task(name) for name in ([task] if task is not None else task_names())]
+    except TaskError as err:
+        raise LemmoError(f"--task: {err}") from None
+    drawn = {
+        name: (rng, [t.name for t in tasks if name in t.physics_ranges])
+        for t in tasks
+        for name, rng in t.physics_ranges.items()
+    }
     if markdown:
         typer.echo("| parameter | low | high | unit | meaning |\n| --- | --- | --- | --- | --- |")
-        for row in rows:
-            typer.echo("| " + " | ".join(row) + " |")
+        for n, (r, _) in drawn.items():
+            typer.echo(f"| `{n}` | {r.low:g} | {r.high:g} | {r.unit} | {r.doc} |")
         return
     from rich.console import Console
     from rich.table import Table
 
-    table = Table("parameter", "low", "high", "unit", "meaning")
-    for row in rows:
-        table.add_row(*row)
+    table = Table("parameter", "low", "high", "unit", "meaning", "tasks")
+    for n, (r, names) in drawn.items():
+        table.add_row(n, f"{r.low:g}", f"{r.high:g}", r.unit, r.doc, ", ".join(names))
     Console().print(table)

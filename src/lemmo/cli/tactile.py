@@ -280,7 +280,7 @@ def eval_(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from lemmo.eval.tactile import CLASSIFIERS, evaluate_tactile
-    from lemmo.tasks import simulated_task_names
+    from lemmo.registry import simulated_task_names
     from lemmo.utils.atomic import write_text_atomic
 
     classifiers, tasks, seed_list = (

@@ -1,4 +1,4 @@
-"""`lemmo task ...`: the registered tasks (`lemmo.tasks`), what one declares, and a skeleton package for a new one.
+"""`lemmo task ...`: the registered tasks (`lemmo.registry`), what one declares, and a skeleton package for a new one.
 
 `task new` copies the templates in `task_skeleton/` (every file ends in `.txt`, so none is taken for lemmo's own
 code, docs or scenes): `{{name}}`, `{{package}}` and `{{Class}}` are filled in, `.txt` dropped, and `package/`
@@ -23,8 +23,10 @@ from rich.markup import escape
 from rich.table import Table
 
 from lemmo.errors import LemmoError
+from lemmo.eval.benchmark import benchmark
+from lemmo.registry import TaskError, get_task, task_names
 from lemmo.scene.model import SceneObject, object_type_name
-from lemmo.tasks import TaskError, TaskSpec, get_task, task_names
+from lemmo.task import Task
 
 app = typer.Typer(
     help="Tasks: list the registered ones, show one, write a skeleton package for a new one.", no_args_is_help=True
@@ -50,7 +52,7 @@ def list_cmd() -> None:
             broken.append(name)
             table.add_row(name, "?", f"[red]{escape(str(err))}[/red]")
             continue
-        table.add_row(name, "yes" if spec.simulator is not None else "no", escape(spec.description))
+        table.add_row(name, "yes" if spec.has_simulator else "no", escape(spec.description))
     _console().print(table)
     if broken:
         raise TaskError(f"registered but not loadable: {', '.join(broken)}")
@@ -106,10 +108,10 @@ def _object_type(cls: type[SceneObject]) -> dict[str, Any]:
     }
 
 
-def describe(spec: TaskSpec) -> dict[str, Any]:
+def describe(spec: Task) -> dict[str, Any]:
     """What a task declares, as plain data (`lemmo task show --json`)."""
     lib = spec.library
-    sim = spec.simulator
+    rows = benchmark(spec.name).rows if spec.has_simulator else {}
     return {
         "name": spec.name,
         "description": spec.description,
@@ -131,7 +133,10 @@ def describe(spec: TaskSpec) -> dict[str, Any]:
         "eval_goals": list(spec.eval_goals) if spec.eval_goals else None,
         "scene_ranges": dict(spec.scene_ranges),
         "demo_scene": str(spec.demo_scene) if spec.demo_scene is not None else None,
-        "simulator": sim is not None,
+        "physics_ranges": {
+            n: {"low": r.low, "high": r.high, "unit": r.unit, "doc": r.doc} for n, r in spec.physics_ranges.items()
+        },
+        "simulator": spec.has_simulator,
         "condition_rows": [
             {
                 "row": key,
@@ -140,7 +145,7 @@ def describe(spec: TaskSpec) -> dict[str, Any]:
                 "seed_stream": row.seed_stream,
                 "paper": {v: {"condition": c, "success": s} for v, (c, s) in row.paper.items()},
             }
-            for key, row in (sim.condition_rows.items() if sim is not None else ())
+            for key, row in rows.items()
         ],
     }
 

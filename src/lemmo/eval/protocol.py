@@ -22,7 +22,7 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-from lemmo.tasks import simulated_task, simulated_task_names
+from lemmo.registry import simulated_task, simulated_task_names
 
 CONSTANT_MODULES = (
     "lemmo.demonstration.video",

@@ -11,8 +11,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from lemmo.errors import LemmoError
+from lemmo.registry import simulated_task
 from lemmo.scene.model import Scene
-from lemmo.tasks import simulated_task
 
 
 @dataclass(frozen=True)
@@ -48,9 +48,10 @@ def need(ok: bool, why: str) -> None:
 
 def judge(scene: Scene, steps: Sequence[Step]) -> Judgement:
     """Judge a planned sequence against the task's physical needs, assuming every skill succeeds."""
-    check = simulated_task(scene.task).simulator.reference
-    if check is None:
-        raise LemmoError(f"task: '{scene.task}' has no reference model (its TaskSimulator.reference is None)")
+    simulator = simulated_task(scene.task).simulator
+    if not simulator.judges_plans:
+        raise LemmoError(f"task: '{scene.task}' has no reference model (its TaskSimulator has no `reference`)")
+    check = simulator.reference
     if not steps:
         return Judgement(False, "the plan is empty")
     counted = _Counted(steps)

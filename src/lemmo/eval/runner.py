@@ -17,8 +17,8 @@ from lemmo.eval import protocol, table1
 from lemmo.eval.trial import GROUPS, TrialResult, TrialSpec, check_groups, run_trial
 from lemmo.eval.world import check_task, new_scene
 from lemmo.reasoning.demo_plan import DemoTaskPlan
+from lemmo.registry import simulated_task
 from lemmo.scene import Scene
-from lemmo.tasks import simulated_task
 
 
 class EvalConfig(BaseModel):

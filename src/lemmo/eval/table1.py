@@ -1,7 +1,7 @@
 """The paper's Table I: success of skills under their learned success conditions, before and after the F/T update.
 
-A task's simulator declares its rows (`TaskSimulator.condition_rows`: the skills judged together and the trial
-that judges them; the cable task's stretch + insert at a U and at a C clip, the cap task's tighten). "before" is
+A task's benchmark declares its rows (`lemmo.eval.benchmark`: the skills judged together; its simulator's
+`condition_trial` judges them: the cable task's stretch + insert at a U and at a C clip, the cap task's tighten). "before" is
 each condition as first written (group C keeps it), "after" the one updated on the demonstrated F/T signal. A
 trial succeeds when every skill of the row returns success and the simulator says the goal is done: "met too
 early" (success returned, goal not done) and "force limit" (an error) both fail.
@@ -15,8 +15,9 @@ import numpy as np
 from pydantic import BaseModel, Field
 
 from lemmo.errors import LemmoError
+from lemmo.eval.benchmark import ConditionRow, benchmark
 from lemmo.reasoning.demo_plan import DemoTaskPlan
-from lemmo.tasks import ConditionRow, simulated_task
+from lemmo.registry import simulated_task
 
 VERSIONS = ("before", "after", "after_plain")
 """before: each condition as first written (what group C keeps); after: updated on the demonstrated F/T by ours
@@ -53,8 +54,9 @@ def _key(skill: str, variant: str) -> str:
 
 
 def condition_rows(task: str) -> dict[str, ConditionRow]:
-    """The task's Table I rows by name."""
-    return dict(simulated_task(task).simulator.condition_rows)
+    """The task's Table I rows by name (its benchmark's, `lemmo.eval.benchmark`; the task must have a simulator)."""
+    simulated_task(task)
+    return dict(benchmark(task).rows)
 
 
 def condition_text(demo_plan: DemoTaskPlan, row: str, version: str) -> tuple[str, dict[str, str]] | None:
@@ -138,7 +140,7 @@ def run_condition_trial(spec: ConditionSpec) -> ConditionTrial:
     started = time.perf_counter()
     try:
         row = condition_rows(spec.task)[spec.row]
-        trial = row.run(spec, row)
+        trial = simulated_task(spec.task).simulator.condition_trial(spec, row)
     except Exception as err:  # noqa: BLE001 - recorded as this trial's failure
         trial = ConditionTrial(
             row=spec.row,

@@ -29,9 +29,9 @@ from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.demonstration.ground_truth import PadLoadTrack, read_ground_truth
 from lemmo.errors import LemmoError
+from lemmo.registry import simulated_task, simulated_task_names
 from lemmo.tactile.patterns import PATTERNS, Pattern, PatternStream
 from lemmo.tactile.segment import EventStatus
-from lemmo.tasks import simulated_task, simulated_task_names
 
 POOLED = "all"  # the report's totals over every task (the default classifier is the better one here)
 CLASSIFIERS = ("analytic", "timesformer")

@@ -29,8 +29,8 @@ from lemmo.eval.reference import Step, judge
 from lemmo.eval.sharing import RecordingPlanner, TrialSkills, decides_alike, plan_key
 from lemmo.eval.timing import timed
 from lemmo.llm.config import parse_reasoner_spec
+from lemmo.registry import simulated_task
 from lemmo.scene import Scene
-from lemmo.tasks import simulated_task
 
 
 @dataclass(frozen=True)

@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from lemmo.errors import LemmoError
+from lemmo.registry import TaskError, simulated_task
 from lemmo.scene import Scene, random_scene
-from lemmo.tasks import TaskError, simulated_task
 
 
 def check_task(task: str) -> None:

@@ -25,8 +25,8 @@ from lemmo.pddl.reader import parse_domain
 from lemmo.pddl.validate import bind
 from lemmo.reasoning.condition_source import ConditionSlot, version, with_thresholds
 from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
+from lemmo.reasoning.evidence import InitialCondition, SkillEvidence
 from lemmo.reasoning.plots import signal_png
-from lemmo.reasoning.reasoner import InitialCondition, SkillEvidence
 from lemmo.reasoning.signals import ResistanceSignal
 from lemmo.skills.library import SkillLibrary
 

@@ -7,47 +7,19 @@ thresholds from the demonstrated F/T signal). `make_reasoner('symbolic' | 'llm:M
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Protocol
 
 from lemmo.llm import LLMConfig, parse_reasoner_spec
 from lemmo.pddl.domain import Domain
 from lemmo.reasoning.condition_source import ConditionSlot
 from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
-from lemmo.reasoning.frames import KeyFrame
-from lemmo.reasoning.observed_state import ObservedState
-from lemmo.reasoning.signals import ResistanceSignal, Track
-from lemmo.scene.model import Scene
+from lemmo.reasoning.evidence import InitialCondition, SkillEvidence
+from lemmo.reasoning.signals import ResistanceSignal
 from lemmo.skills.library import SkillLibrary
 
+__all__ = ["STAGES", "InitialCondition", "Reasoner", "SkillEvidence", "make_reasoner"]
+
 STAGES = ("translate", "skills", "conditions")
-
-
-@dataclass(frozen=True)
-class SkillEvidence:
-    """What the skill-sequence stage sees. Under ablation D `frames` and `states` are empty and `tracks` is None."""
-
-    library: type[SkillLibrary]
-    domain: Domain
-    scene: Scene
-    task_description: str
-    object_descriptions: dict[str, str]
-    frames: list[KeyFrame] = field(default_factory=list)
-    states: list[ObservedState] = field(default_factory=list)  # the start state, then one per frame
-    end_s: float | None = None
-    tracks: Callable[[str, float, float], Track] | None = None
-
-    @property
-    def has_demonstration(self) -> bool:
-        return bool(self.states)
-
-
-@dataclass(frozen=True)
-class InitialCondition:
-    version: ConditionVersion
-    signal: str  # 'resistance_force_n' or 'resistance_torque_nm'
-    rationale: str = ""
 
 
 class Reasoner(Protocol):

@@ -15,7 +15,7 @@ from lemmo.pddl.skill_domain import domain_from_library
 from lemmo.reasoning import recognition, thresholds
 from lemmo.reasoning.condition_source import ConditionSlot, peak_drop_source, threshold_source, version, with_thresholds
 from lemmo.reasoning.demo_plan import ConditionVersion, DemoStep, StageUsage
-from lemmo.reasoning.reasoner import InitialCondition, SkillEvidence
+from lemmo.reasoning.evidence import InitialCondition, SkillEvidence
 from lemmo.reasoning.signals import ResistanceSignal
 from lemmo.skills.library import SkillLibrary
 

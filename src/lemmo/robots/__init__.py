@@ -11,8 +11,8 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from lemmo.errors import LemmoError
+from lemmo.registry import PluginRegistry
 from lemmo.robots.spec import RobotSession, RobotSpec, Stoppable
-from lemmo.utils.plugins import PluginRegistry
 
 if TYPE_CHECKING:
     from lemmo.scene.model import Scene

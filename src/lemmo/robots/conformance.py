@@ -19,10 +19,10 @@ from lemmo.conditions.sandbox import compile_condition
 from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
 from lemmo.planning.monitor import ActionTrace, Probe
+from lemmo.registry import get_task
 from lemmo.scene.model import Scene
 from lemmo.skills.controller import Outcome, PushesTogether, RobotController
 from lemmo.skills.object_skills import top_down
-from lemmo.tasks import get_task
 
 STEP_M = 0.02  # each hand moves this far up and back
 PUSH_M = 0.01  # ... pushes this far up

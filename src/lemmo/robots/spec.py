@@ -15,7 +15,7 @@ if TYPE_CHECKING:
     import numpy as np
 
     from lemmo.skills.controller import RobotController
-    from lemmo.tasks.spec import TaskOutcome
+    from lemmo.task import TaskOutcome
 
 
 @runtime_checkable

@@ -8,6 +8,7 @@ import yaml
 from pydantic import ValidationError
 
 from lemmo.errors import SceneError, field_part
+from lemmo.registry import TaskError, get_task, task_names
 from lemmo.scene.model import Scene, object_type_name
 from lemmo.utils.atomic import write_text_atomic
 from lemmo.utils.yamlio import YamlProblem, load_yaml
@@ -27,8 +28,6 @@ def _field_path(loc: tuple) -> str:
 
 def _object_type_names() -> set[str]:
     """Every registered task's object type names (a task whose registration is broken has none here)."""
-    from lemmo.tasks import TaskError, get_task, task_names
-
     names = set()
     for task in task_names():
         try:
@@ -92,9 +91,7 @@ def save_scene(scene: Scene, path: str | Path) -> Path:
 
 
 def default_scene_path(task: str) -> Path:
-    """The shipped scene file of `task`'s demonstration (its TaskSpec's `demo_scene`)."""
-    from lemmo.tasks import TaskError, get_task
-
+    """The shipped scene file of `task`'s demonstration (its Task's `demo_scene`)."""
     try:
         path = get_task(task).demo_scene
     except TaskError as err:
@@ -105,9 +102,7 @@ def default_scene_path(task: str) -> Path:
 
 
 def random_scene(task: str, seed: int, goals: int | None = None) -> Scene:
-    """A new random scene of `task` (its TaskSpec's generator): `goals` goal objects where the task takes a number."""
-    from lemmo.tasks import get_task
-
+    """A new random scene of `task` (its Task's generator): `goals` goal objects where the task takes a number."""
     spec = get_task(task)
     if goals is not None:
         if spec.goal_counts is None:

@@ -1,13 +1,15 @@
 """The scene file (YAML): which objects stand where on the table, what the task is, and optional physics.
 
-Field names are fixed (tools outside lemmo read them); see docs/formats.md. `task` is any registered task
-(`lemmo.tasks`); the task declares the object types its scenes take and any rules beyond them.
+Field names are fixed (tools outside lemmo read them); see docs/formats.md. `task` is any registered task; the
+task (`lemmo.task.Task`, found through `lemmo.registry`) declares the object types its scenes take, the rules
+beyond them and the physical parameters a scene's `physics:` block may fix. Nothing here names a task.
 """
 
 from __future__ import annotations
 
 import math
 import reprlib
+from collections.abc import Mapping
 from functools import cache
 from typing import Annotated, Any, Literal, Union
 
@@ -22,40 +24,11 @@ from pydantic import (
     model_validator,
 )
 
-from lemmo.scene.physics import PHYSICS_RANGES
-from lemmo.scene.workspace import REACHABLE
+from lemmo.registry import TaskError, get_task
+from lemmo.scene.objects import PlacedObject, Position, SceneObject, object_type_name
+from lemmo.scene.physics import Range
 
-Position = Annotated[list[float], Field(min_length=3, max_length=3, description="metres, table frame")]
-
-
-class SceneObject(BaseModel):
-    """Base of every scene object type; a task's types set `type` to a Literal of their name and add fields."""
-
-    model_config = ConfigDict(extra="forbid")
-
-    name: str = Field(pattern=r"^[A-Za-z][A-Za-z0-9_]*$", description="unique; a PDDL object name")
-    type: str
-    description: str | None = Field(default=None, description="free text for the planner, e.g. 'the blue cable'")
-
-    def summary(self) -> str:
-        """The object in a word, for tables (a clip's kind, a cap's role); its name unless a type says more."""
-        return self.name
-
-
-class PlacedObject(SceneObject):
-    """An object standing on the table at `position` (metres, table frame), turned by `yaw_deg` about z."""
-
-    position: Position
-    yaw_deg: float = Field(0.0, allow_inf_nan=False)
-
-    @field_validator("position")
-    @classmethod
-    def _finite_and_reachable(cls, value: list[float]) -> list[float]:
-        if not all(math.isfinite(v) for v in value):
-            raise ValueError(f"position must be finite, got {value}")
-        if not REACHABLE.contains(value):
-            raise ValueError(f"position {value} is outside the reachable workspace ({REACHABLE.describe()})")
-        return value
+__all__ = ["PhysicsSpec", "PlacedObject", "Position", "Scene", "SceneObject", "object_type_name"]
 
 
 class PhysicsSpec(BaseModel):
@@ -66,35 +39,39 @@ class PhysicsSpec(BaseModel):
     seed: int = 0
 
     @model_validator(mode="after")
-    def _known_parameters(self) -> PhysicsSpec:
+    def _numbers(self) -> PhysicsSpec:
         for name, value in (self.model_extra or {}).items():
-            if name not in PHYSICS_RANGES:
-                raise ValueError(f"unknown physics parameter '{name}'; known: {', '.join(sorted(PHYSICS_RANGES))}")
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
                 raise ValueError(f"physics parameter '{name}' must be a finite number, got {reprlib.repr(value)}")
-            rng = PHYSICS_RANGES[name]
+        return self
+
+    def check_ranges(self, task: str, ranges: Mapping[str, Range]) -> None:
+        """Every fixed parameter is one `task`'s world draws, within its documented range.
+
+        Raises:
+            ValueError: a parameter the task does not know (the message names the ones it does), or one outside
+                its range.
+        """
+        for name, value in (self.model_extra or {}).items():
+            if name not in ranges:
+                known = ", ".join(sorted(ranges)) or "none (its world draws no parameter)"
+                raise ValueError(f"unknown physics parameter '{name}' for a {task} scene; known: {known}")
+            rng = ranges[name]
             if not rng.low <= value <= rng.high:
                 raise ValueError(
                     f"physics parameter '{name}' is {value:g} {rng.unit}; its documented range is "
                     f"{rng.low:g} to {rng.high:g} {rng.unit}"
                 )
-        return self
 
     @property
     def overrides(self) -> dict[str, float]:
         return {k: float(v) for k, v in (self.model_extra or {}).items()}
 
 
-def object_type_name(object_type: type[SceneObject]) -> str:
-    """The `type:` value a scene object type takes (its `type: Literal["..."]`)."""
-    return object_type.model_fields["type"].annotation.__args__[0]
-
-
 @cache
-def _objects_of(task: str) -> TypeAdapter:
-    from lemmo.tasks import get_task
-
-    types = get_task(task).object_types
+def _objects_of(types: tuple[type[SceneObject], ...]) -> TypeAdapter:
+    """The validator of a list of objects of `types` (kept per tuple of types: a task registered anew with other
+    types gets its own)."""
     union = types[0] if len(types) == 1 else Annotated[Union[types], Field(discriminator="type")]  # noqa: UP007
     return TypeAdapter(list[union])
 
@@ -120,8 +97,6 @@ class Scene(BaseModel):
     @field_validator("task")
     @classmethod
     def _registered(cls, value: str) -> str:
-        from lemmo.tasks import TaskError, get_task
-
         try:
             get_task(value)
         except TaskError as err:
@@ -136,19 +111,24 @@ class Scene(BaseModel):
             return value
         if task is None:  # the task is not registered (said once, for `task`): the objects cannot be judged
             return [SceneObject.model_construct(**o) if isinstance(o, dict) else o for o in value]
-        from lemmo.tasks import get_task
-
-        allowed = sorted(object_type_name(t) for t in get_task(task).object_types)
+        types = get_task(task).object_types
+        allowed = sorted(object_type_name(t) for t in types)
         for i, obj in enumerate(value):
             kind = obj.get("type") if isinstance(obj, dict) else getattr(obj, "type", None)
             if isinstance(kind, str) and kind not in allowed:
                 raise ValueError(f"objects[{i}] ('{_name_of(obj)}') has type '{kind}', a {task} scene takes {allowed}")
-        return _objects_of(task).validate_python(value)
+        return _objects_of(types).validate_python(value)
+
+    @field_validator("physics")
+    @classmethod
+    def _task_physics(cls, value: PhysicsSpec, info: ValidationInfo) -> PhysicsSpec:
+        task = info.data.get("task")
+        if task is not None:  # an unregistered task is said once, for `task`
+            value.check_ranges(task, get_task(task).physics_ranges)
+        return value
 
     @model_validator(mode="after")
     def _consistent(self) -> Scene:
-        from lemmo.tasks import get_task
-
         spec = get_task(self.task)
         folded = [o.name.lower() for o in self.objects]  # PDDL names ignore case: clip1 and Clip1 are one object
         duplicates = sorted({o.name for o in self.objects if folded.count(o.name.lower()) > 1})
@@ -185,6 +165,4 @@ class Scene(BaseModel):
         """Goal object names in order: `goal` if given, else the task's goal type in file order."""
         if self.goal is not None:
             return list(self.goal)
-        from lemmo.tasks import get_task
-
         return [o.name for o in self.of_type(get_task(self.task).goal_type)]

@@ -8,9 +8,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from lemmo.registry import simulated_task
 from lemmo.scene.model import Scene
-from lemmo.tasks import simulated_task
-from lemmo.tasks.spec import TaskOutcome
+from lemmo.task import TaskOutcome
 
 if TYPE_CHECKING:
     from lemmo.sim.sim_robot import SimRobot

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from lemmo.registry import get_task, simulated_task
 from lemmo.scene.model import Scene
-from lemmo.tasks import get_task, simulated_task
 
 VIDEO_SIZE_PX = (320, 240)
 VIDEO_RATE_HZ = 2.0  # frames per simulated second: offscreen rendering costs ~0.14 s a frame on a 2-core machine
@@ -75,7 +75,7 @@ class SimSession:
 
 def scene_image(scene: Scene, seed: int = 0) -> np.ndarray | None:
     """The camera image of a new scene for an LLM planner (None where its task has no simulator)."""
-    if get_task(scene.task).simulator is None:
+    if not get_task(scene.task).has_simulator:
         return None
     with SimSession(scene, seed) as session:
         return session.image()

@@ -19,14 +19,16 @@ import functools
 import inspect
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
 from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
-from lemmo.scene.model import Scene
 from lemmo.skills.controller import ActionResult, Condition, Outcome, RobotController
+
+if TYPE_CHECKING:
+    from lemmo.scene.model import Scene
 
 ROOT_TYPE = "thing"  # the type every object of a scene has; object-agnostic skills take it
 

@@ -21,7 +21,7 @@ GENERIC: dict[str, type[SkillLibrary]] = {"objects": ObjectSkillLibrary}
 
 def named_libraries() -> list[str]:
     """The libraries found by name: the generic ones and every registered task's."""
-    from lemmo.tasks import task_names
+    from lemmo.registry import task_names
 
     return sorted({*GENERIC, *task_names()})
 
@@ -29,7 +29,7 @@ def named_libraries() -> list[str]:
 def _by_name(name: str) -> type[SkillLibrary] | None:
     if name in GENERIC:
         return GENERIC[name]
-    from lemmo.tasks import get_task, task_names
+    from lemmo.registry import get_task, task_names
 
     return get_task(name).library if name in task_names() else None
 

@@ -10,8 +10,9 @@ from lemmo.conditions.builtin import ForceAbove
 from lemmo.scene.model import Scene
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.skills.controller import Outcome
+from lemmo.tasks.peg.physics import PEG_PHYSICS_RANGES
 from lemmo.tasks.peg.skills import InsertParams, PegSkillLibrary
-from lemmo.tasks.peg.world import HOLE_DEPTH_M, PEG_PHYSICS_RANGES, PegWorld, world_spec
+from lemmo.tasks.peg.world import HOLE_DEPTH_M, PegWorld, world_spec
 
 OFF_AXIS_M = 0.001
 FIRM_N = 10.0  # an insert condition well above the friction of a peg sliding in its hole

@@ -37,7 +37,7 @@ from lemmo.robots.remote.protocol import (
 from lemmo.scene.io import scene_to_yaml
 from lemmo.scene.model import Scene
 from lemmo.skills.controller import ActionResult, Condition
-from lemmo.tasks.spec import TaskOutcome
+from lemmo.task import TaskOutcome
 
 EXIT_LINK_LOST = 3
 """The exit status of a `lemmo` command whose robot link dropped (docs/robots.md)."""

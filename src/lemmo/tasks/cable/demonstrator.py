@@ -9,23 +9,20 @@ goes through `SimRobot`, and each becomes a ground-truth `Segment`.
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from lemmo.demonstration import DemonstrationWriter
 from lemmo.demonstration.ground_truth import GroundTruth, Segment
 from lemmo.demonstration.video import ImageStorage
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.sim.preview import write_preview
-from lemmo.sim.recorder import CAMERA_SIZE_PX, Recorder, camera_calibration, demonstration_meta
+from lemmo.sim.demonstrator import RecordReport, span
+from lemmo.sim.demonstrator import record_demonstration as _record_demonstration
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import REACH, SimRobot
-from lemmo.sim.world import SimWorld
 from lemmo.skills.controller import ActionResult
 from lemmo.tasks.cable.world import GRASP_FORCE_N, GRIP_OFFSET_M, HOVER_M, CableWorld, build_world
 
@@ -167,7 +164,7 @@ class CableDemonstrator:
             result = self.robot.move_to(
                 robot, self._pose(grasp_at, yaw), speed_m_s=self._speed(0.05), timeout_s=MOVE_TIMEOUT_S
             )
-        self._log("move", robot, _span(result, self.world.t_s - t0), context=context)
+        self._log("move", robot, span(result, self.world.t_s - t0), context=context)
         if not result.ok:
             return result
         self.pause()
@@ -208,7 +205,7 @@ class CableDemonstrator:
             result = step()
             if not result.ok:
                 break
-        return self._log("move_object", "leader", _span(result, self.world.t_s - t0), target="cable", context=clip)
+        return self._log("move_object", "leader", span(result, self.world.t_s - t0), target="cable", context=clip)
 
     def _draw_taut(self, along: np.ndarray) -> ActionResult:
         """Leader: draw the cable on along the slot until it pulls back lightly (the slack taken up)."""
@@ -300,66 +297,6 @@ class CableDemonstrator:
         )
 
 
-def _span(result: ActionResult, duration_s: float) -> ActionResult:
-    """`result` with its duration replaced by the span of a composite step."""
-    return ActionResult(
-        outcome=result.outcome, message=result.message, duration_s=duration_s, resistance_force_n=result.resistance_force_n,
-        resistance_torque_nm=result.resistance_torque_nm, extra=result.extra,
-    )  # fmt: skip
-
-
-@dataclass(frozen=True)
-class RecordReport:
-    """What a recording did: the file, the simulated and wall durations, each clip's final state."""
-
-    path: Path
-    duration_s: float
-    wall_s: float
-    seated: dict[str, bool]
-    preview: tuple[Path, Path] | None = None
-
-
-def record_demonstration(
-    scene: Scene,
-    out: str | Path,
-    make_world: Callable[[], SimWorld],
-    demonstrator_type: type,
-    seed: int = 0,
-    preview_dir: str | Path | None = None,
-    images: ImageStorage = "video",
-    camera: bool = True,
-) -> RecordReport:
-    """Record a scripted demonstration of `scene` in the world `make_world` builds (every sensor, the camera unless
-    `camera` is False) into `out` (HDF5, images stored as `images`), ground truth beside it; with `preview_dir`, also
-    a contact sheet and a video there (which need the camera)."""
-    if preview_dir is not None and not camera:
-        raise ValueError("a preview shows the camera: record with the camera to write one")
-    started = time.perf_counter()
-    world = make_world()
-    robot = SimRobot(world)
-    demonstrator = demonstrator_type(world, robot, seed=seed)
-    size = CAMERA_SIZE_PX if camera else None
-    calibration = camera_calibration(world.model, world.data, *size) if size else None
-    with DemonstrationWriter(out, demonstration_meta(scene, world, calibration), images=images) as writer:
-        recorder = Recorder(world, writer, camera_size_px=size, seed=seed)
-        t0 = world.t_s
-        demonstrator.demonstrate(scene.goal_order)
-        recorder.close()
-        truth = demonstrator.ground_truth()
-        truth.tactile_loads = recorder.load_tracks()
-        writer.set_ground_truth(truth)
-    preview = (
-        write_preview(out, preview_dir, truth, recorder.loads, recorder.synths) if preview_dir is not None else None
-    )
-    return RecordReport(
-        path=Path(out),
-        duration_s=world.t_s - t0,
-        wall_s=time.perf_counter() - started,
-        seated=world.seated(),
-        preview=preview,
-    )
-
-
 def record_cable(
     scene: Scene,
     out: str | Path,
@@ -369,6 +306,20 @@ def record_cable(
     camera: bool = True,
 ) -> RecordReport:
     """Record the paper's cable demonstration in `scene` into `out` (see `record_demonstration`)."""
-    return record_demonstration(
+    return _record_demonstration(
         scene, out, lambda: build_world(scene, seed), CableDemonstrator, seed, preview_dir, images, camera
     )
+
+
+def __getattr__(name: str):
+    """`record_demonstration`, the generic recorder that lived here, for one release: it is
+    `lemmo.sim.demonstrator.record_demonstration` now."""
+    if name == "record_demonstration":
+        warnings.warn(
+            "lemmo.tasks.cable.demonstrator.record_demonstration is deprecated: use "
+            "lemmo.sim.demonstrator.record_demonstration",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return _record_demonstration
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -3,9 +3,9 @@ trials start (`lemmo.tasks.cable.world.over_clip`)."""
 
 from __future__ import annotations
 
+from lemmo.eval.benchmark import ConditionRow
 from lemmo.eval.table1 import ConditionSpec, ConditionTrial, row_condition
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.tasks import ConditionRow
 from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.tasks.cable.trials import GRIP_OFFSET_M, HOVER_M

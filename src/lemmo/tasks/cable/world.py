@@ -5,7 +5,7 @@ Layout (table frame): the cable's fixture (a connector on a bracket) stands wher
 above the clip's lips; the cable starts straight and level from it,
 diagonally in front of the clip row (it then settles onto the table), and the *leader* holds it just far enough
 along to lay it over the first clip (`grasp_arcs_m`); for each later clip it takes the cable again further along. The *follower* waits high behind the fixture, out of the route. Physical parameters are drawn per scene from
-`lemmo.scene.physics` (the scene's `physics.seed` and overrides).
+`lemmo.tasks.cable.physics` (the scene's `physics.seed` and overrides).
 """
 
 from __future__ import annotations
@@ -28,6 +28,7 @@ from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
 from lemmo.tasks.cable.body import CableIds, CableSpec, add_cable
 from lemmo.tasks.cable.clips import ClipIds, ClipSpec, add_clip
 from lemmo.tasks.cable.grip import GripWelds, add_grip_welds
+from lemmo.tasks.cable.physics import PHYSICS_RANGES
 from lemmo.tasks.cable.scene import FIXTURE_BEFORE_FIRST_CLIP_M
 
 ROBOTS = ("leader", "follower")
@@ -61,7 +62,7 @@ def world_spec(scene: Scene) -> CableWorldSpec:
     """Geometry and physics of a cable scene (parameters from its physics seed and overrides)."""
     if scene.task != "cable":
         raise ValueError(f"a cable world needs a cable scene, got task '{scene.task}'")
-    p = draw_physics(scene.physics.seed, scene.physics.overrides)
+    p = draw_physics(scene.physics.seed, scene.physics.overrides, PHYSICS_RANGES)
     cable_obj = scene.of_type("cable")[0]
     diameter = p["cable_diameter_m"]
     clips = []

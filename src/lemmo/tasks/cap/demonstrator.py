@@ -17,10 +17,10 @@ from lemmo.demonstration.ground_truth import GroundTruth, Segment
 from lemmo.demonstration.video import ImageStorage
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
+from lemmo.sim.demonstrator import RecordReport, record_demonstration, span
 from lemmo.sim.robot import downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.skills.controller import ActionResult
-from lemmo.tasks.cable.demonstrator import RecordReport, _span, record_demonstration
 from lemmo.tasks.cap.world import ROBOT, CapWorld, build_world
 
 GRASP_Z_M = 0.01  # grasp point above the cap's base
@@ -84,7 +84,7 @@ class CapDemonstrator:
             result = step()
             if not result.ok:
                 break
-        return self._log(skill, _span(result, self.world.t_s - t0), target=target, context=context)
+        return self._log(skill, span(result, self.world.t_s - t0), target=target, context=context)
 
     def pick(self, cap: str, at_m: np.ndarray, yaw_rad: float) -> ActionResult:
         """Open, come down over the cap (a little off, as a person aims) and close on it."""

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import math
 
+from lemmo.eval.benchmark import ConditionRow
 from lemmo.eval.table1 import ConditionSpec, ConditionTrial, row_condition
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.tasks import ConditionRow
 from lemmo.tasks.cap.scene import CAP_YAW_DEG, random_cap_scene
 from lemmo.tasks.cap.skills import CapSkillLibrary, TightenParams
 from lemmo.tasks.cap.threads import ThreadSpec

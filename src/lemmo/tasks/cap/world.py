@@ -4,7 +4,7 @@ The bottle stands at its scene position; the caps lie upright on the table at th
 angle from the thread start). The inner cap threads onto the bottle's neck; the outer cap threads over the inner
 one, and only once the inner cap is seated; set over a loose inner cap it sits on it without threading
 (`threads.py`). Thread pitch, seating stiffness and running friction are
-drawn per scene from `lemmo.scene.physics`.
+drawn per scene (`lemmo.tasks.cap.physics`, from the scene's physics seed and overrides).
 
 Pads and twist: a cap held by its sides resists a twist of the hand with a couple of tangential forces on the two
 pads (along each pad's u axis, the same sense in both pad frames). `CapWorld.pad_loads` reports that couple as
@@ -37,6 +37,7 @@ from lemmo.sim.robot import (
 from lemmo.sim.sensors import WrenchNoise, WrenchSensor, wrench_noise_from_physics
 from lemmo.sim.tactile import PadLoad
 from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
+from lemmo.tasks.cap.physics import PHYSICS_RANGES
 from lemmo.tasks.cap.threads import CapSpec, ThreadedCap, ThreadSpec, add_cap
 
 ROBOT = "robot"
@@ -65,7 +66,7 @@ def world_spec(scene: Scene) -> CapWorldSpec:
     """Geometry and physics of a cap scene (parameters from its physics seed and overrides)."""
     if scene.task != "cap":
         raise ValueError(f"a cap world needs a cap scene, got task '{scene.task}'")
-    p = draw_physics(scene.physics.seed, scene.physics.overrides)
+    p = draw_physics(scene.physics.seed, scene.physics.overrides, PHYSICS_RANGES)
     bottle = scene.of_type("bottle")[0]
     caps = []
     for obj in scene.of_type("cap"):

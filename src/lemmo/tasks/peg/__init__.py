@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from lemmo.task import Task, TaskSimulator
+from lemmo.tasks.peg.physics import PHYSICS_RANGES
 from lemmo.tasks.peg.scene import (
     HOLE_COUNTS,
     HOLE_REGION,
@@ -20,9 +22,16 @@ from lemmo.tasks.peg.scene import (
     random_peg_scene,
 )
 from lemmo.tasks.peg.skills import PegSkillLibrary
-from lemmo.tasks.spec import ConditionRow, TaskSimulator, TaskSpec, lazy
 
-TASK = TaskSpec(
+
+def _simulator() -> TaskSimulator:
+    """The peg simulator, imported when a stage first uses it (it imports MuJoCo)."""
+    from lemmo.tasks.peg.simulator import PegSimulator
+
+    return PegSimulator()
+
+
+TASK = Task(
     name="peg",
     description=PEG_DESCRIPTION,
     library=PegSkillLibrary,
@@ -37,24 +46,9 @@ TASK = TaskSpec(
         "board": f"x {HOLE_REGION.x_m} m, holes in slots {HOLE_SPACING_M} m apart along y",
         "tray": f"x {TRAY_X_M} m, pegs in slots {TRAY_SPACING_M} m apart along y",
         "pegs": f"{PEG_WIDTH_M * 1000:g} mm across, {PEG_LENGTH_M} m long",
-        "physics": "clearance, chamfer, friction, board compliance, peg offset in its pocket: lemmo.tasks.peg.world",
+        "physics": "clearance, chamfer, friction, board compliance, peg offset in its pocket: lemmo scene ranges",
     },
     demo_scene=Path(__file__).parent / "demo_scene.yaml",
-    simulator=TaskSimulator(
-        world=lazy("lemmo.tasks.peg.world:build_world"),
-        record=lazy("lemmo.tasks.peg.demonstrator:record_peg"),
-        outcome=lazy("lemmo.tasks.peg.judge:outcome"),
-        reference=lazy("lemmo.tasks.peg.judge:reference"),
-        condition_rows={
-            "insert_tight": ConditionRow(
-                "Search + Insert tight",
-                (("search", ""), ("insert", "tight")),
-                lazy("lemmo.tasks.peg.table1:peg_trial"),
-                seed_stream=0,
-            ),
-            "insert_loose": ConditionRow(
-                "Insert loose", (("insert", "loose"),), lazy("lemmo.tasks.peg.table1:peg_trial"), seed_stream=1
-            ),
-        },
-    ),
+    physics_ranges=PHYSICS_RANGES,
+    load_simulator=_simulator,
 )

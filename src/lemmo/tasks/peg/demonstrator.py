@@ -16,9 +16,9 @@ from pathlib import Path
 from lemmo.demonstration.ground_truth import GroundTruth, Segment
 from lemmo.demonstration.video import ImageStorage
 from lemmo.scene.model import Scene
+from lemmo.sim.demonstrator import RecordReport, record_demonstration
 from lemmo.sim.sim_robot import SimRobot
 from lemmo.skills.library import SkillReturn
-from lemmo.tasks.cable.demonstrator import RecordReport, record_demonstration
 from lemmo.tasks.peg.skills import PegSkillLibrary
 from lemmo.tasks.peg.world import ROBOT, PegWorld, world_spec
 

@@ -3,9 +3,9 @@ under the conditions judged: search and insert for a tight hole, insert for a lo
 
 from __future__ import annotations
 
+from lemmo.eval.benchmark import ConditionRow
 from lemmo.eval.table1 import ConditionSpec, ConditionTrial, row_condition
 from lemmo.sim.sim_robot import SimRobot
-from lemmo.tasks import ConditionRow
 from lemmo.tasks.peg.scene import random_peg_scene
 from lemmo.tasks.peg.skills import PegSkillLibrary
 from lemmo.tasks.peg.world import build_world

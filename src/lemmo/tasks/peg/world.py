@@ -7,8 +7,8 @@ outwards and up, so that no geom reaches inside the hole's clearance. Pegs are f
 tray. Contacts use the settings measured for a peg in a hole (solref 0.002 s, solimp 0.95 0.99 0.0005, elliptic
 cones, impratio 10: with them a peg bottoms in a 0.1 mm clearance with 0.011 mm penetration; docs/tasks/peg.md).
 
-Drawn per scene (`PEG_PHYSICS_RANGES`, from the scene's physics seed): the clearance per side of tight and loose
-holes, the chamfer, peg-board friction, the board's compliance (its contacts' time constant) and where each peg
+Drawn per scene (`lemmo.tasks.peg.physics`, from the scene's physics seed and overrides): the clearance per side of
+tight and loose holes, the chamfer, peg-board friction, the board's compliance (its contacts' time constant) and where each peg
 stands in its tray pocket: off its scene position along the pocket's length (table y, the hand's pad axis) by
 `peg_tray_offset_m`, to the side `peg_tray_side` gives. The fingers centre a peg across the pads, not along them, so
 that offset is how far off the hole's axis a carried peg arrives.
@@ -24,11 +24,12 @@ import numpy as np
 
 from lemmo.geometry import Pose
 from lemmo.scene.model import Scene
-from lemmo.scene.physics import Range, draw_physics
+from lemmo.scene.physics import draw_physics
 from lemmo.sim.recorder import add_scene_camera
 from lemmo.sim.robot import CONTACT_BIT_RIGID, HandSpec, ImpedanceHand, add_hand, downward_grasp_rotation, mat_to_quat
 from lemmo.sim.sensors import WrenchNoise, WrenchSensor, wrench_noise_from_physics
 from lemmo.sim.world import SensorRates, SimWorld, new_mjspec
+from lemmo.tasks.peg.physics import PHYSICS_RANGES
 from lemmo.tasks.peg.scene import PEG_WIDTH_M
 
 ROBOT = "robot"
@@ -45,17 +46,6 @@ SETTLE_S = 0.2
 # tip dragging (about 0.1 N*m), it turned 64 mrad in the fingers in 2 s, and a peg tilted so jams. The noslip
 # solver removes that creep (1.6 mrad), as the gel's grip does (docs/tasks/peg.md).
 NOSLIP_ITERATIONS = 3
-
-PEG_PHYSICS_RANGES: dict[str, Range] = {
-    "tight_clearance_m": Range(0.0001, 0.0003, "m", "clearance per side between a peg and a tight hole"),
-    "loose_clearance_m": Range(0.0010, 0.0013, "m", "clearance per side between a peg and a loose hole"),
-    "chamfer_m": Range(0.0002, 0.0004, "m", "45 degree chamfer at every hole's rim (width and depth)"),
-    "peg_friction": Range(0.3, 0.5, "-", "sliding friction between pegs and the board"),
-    "board_timeconst_s": Range(0.002, 0.004, "s", "time constant of the board's contacts (its compliance)"),
-    "peg_tray_offset_m": Range(0.0010, 0.0013, "m", "how far a peg stands off its scene position in its pocket"),
-    "peg_tray_side": Range(-1.0, 1.0, "-", "the side it stands off to: sign of this draw, along table y"),
-}
-
 
 @dataclass(frozen=True)
 class HoleSpec:
@@ -88,12 +78,11 @@ class PegWorldSpec:
 
 
 def world_spec(scene: Scene, overrides: dict[str, float] | None = None) -> PegWorldSpec:
-    """Geometry and physics of a peg scene: the task's parameters from its physics seed (`overrides` fixing any of
-    `PEG_PHYSICS_RANGES` by name), the wrist's noise from the shared ranges."""
+    """Geometry and physics of a peg scene: its parameters (`PHYSICS_RANGES`) from its physics seed, the scene's
+    overrides and `overrides` fixing any by name (`overrides` taking precedence)."""
     if scene.task != "peg":
         raise ValueError(f"a peg world needs a peg scene, got task '{scene.task}'")
-    p = draw_physics(scene.physics.seed, overrides, PEG_PHYSICS_RANGES)
-    shared = draw_physics(scene.physics.seed, scene.physics.overrides)
+    p = draw_physics(scene.physics.seed, {**scene.physics.overrides, **(overrides or {})}, PHYSICS_RANGES)
     offset = math.copysign(p["peg_tray_offset_m"], p["peg_tray_side"])
     holes = tuple(
         HoleSpec(h.name, (h.position[0], h.position[1]), h.kind, h.shape, p[f"{h.kind}_clearance_m"])
@@ -102,10 +91,8 @@ def world_spec(scene: Scene, overrides: dict[str, float] | None = None) -> PegWo
     pegs = tuple(
         PegSpec(g.name, g.shape, g.length_m, (g.position[0], g.position[1] + offset)) for g in scene.of_type("peg")
     )
-    return PegWorldSpec(
-        holes, pegs, p["chamfer_m"], p["peg_friction"], p["board_timeconst_s"], wrench_noise_from_physics(shared),
-        {**shared, **p},
-    )  # fmt: skip
+    noise = wrench_noise_from_physics(p)
+    return PegWorldSpec(holes, pegs, p["chamfer_m"], p["peg_friction"], p["board_timeconst_s"], noise, p)
 
 
 def _add_wall(body, name: str, angle_rad: float, inner_m: float, half_along_m: float, spec: PegWorldSpec) -> None:

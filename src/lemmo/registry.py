@@ -1,7 +1,12 @@
-"""Plugins found by name through an entry-point group: what the task and robot registries share.
+"""The core's registry: plugins found by name through an entry-point group, and the task registry built on it.
 
-A registry names its kind ("task", "robot") in every error, refuses a name two packages register, a load that
-fails, an object of the wrong type and an entry point whose object carries another name.
+A `PluginRegistry` names its kind ("task", "robot") in every error, refuses a name two packages register, a load
+that fails, an object of the wrong type and an entry point whose object carries another name. Tasks are plugins:
+each is a `lemmo.task.Task` registered under the entry-point group `lemmo.tasks`; lemmo's own tasks register the
+same way a user's package does, in its pyproject: `[project.entry-points."lemmo.tasks"] mytask = "mypkg.task:TASK"`.
+
+This module is a leaf: it imports the plugin types (`lemmo.task`) and nothing of a stage, so that the data model
+(`lemmo.scene`) may ask it for a task's scene model. docs/tasks.md says how to write a task.
 """
 
 from __future__ import annotations
@@ -11,6 +16,7 @@ from importlib.metadata import EntryPoint, entry_points
 from typing import Generic, TypeVar
 
 from lemmo.errors import LemmoError
+from lemmo.task import Task
 
 Spec = TypeVar("Spec")
 
@@ -84,3 +90,54 @@ class PluginRegistry(Generic[Spec]):
         if problem:
             raise self.error(f"{kind} '{name}' ({point.value}): {problem}")
         return spec
+
+
+ENTRY_POINT_GROUP = "lemmo.tasks"
+DEFAULT_TASK = "cable"
+"""What `lemmo demo`, `lemmo record` and `lemmo scene random` run when no task is named: the paper's first."""
+
+
+class TaskError(LemmoError):
+    """A task is not registered, or its registration is broken."""
+
+
+_TASKS = PluginRegistry(ENTRY_POINT_GROUP, "task", Task, TaskError, check=Task.problem)
+
+
+def refresh() -> None:
+    """Forget what was found, so that tasks installed since (`pip install -e`) are found."""
+    _TASKS.refresh()
+
+
+def get_task(name: str) -> Task:
+    """The registered task called `name`.
+
+    Raises:
+        TaskError: no task, or a broken one, is registered as `name` (the message names the registered ones).
+    """
+    return _TASKS.get(name)
+
+
+def task_names() -> list[str]:
+    """Every registered task's name, sorted."""
+    return _TASKS.names()
+
+
+def simulated_task_names() -> list[str]:
+    """The registered tasks that have a simulator, sorted."""
+    return [name for name in task_names() if get_task(name).has_simulator]
+
+
+def simulated_task(name: str) -> Task:
+    """The registered task `name`, which must have a simulator.
+
+    Raises:
+        TaskError: `name` is not registered, or has no simulator (the message says which tasks have one).
+    """
+    task = get_task(name)
+    if not task.has_simulator:
+        raise TaskError(
+            f"task '{name}' has no simulator: it can be analyzed and planned from a real recording, "
+            f"not recorded or executed here; simulated tasks: {', '.join(simulated_task_names())}"
+        )
+    return task

@@ -7,18 +7,25 @@ from typing import Literal
 
 import pytest
 
-import lemmo.tasks as registry
-import lemmo.utils.plugins as plugins
+import lemmo.registry as registry
+from lemmo.errors import SceneError
+from lemmo.registry import TaskError, get_task, task_names
+from lemmo.scene import scene_from_dict
 from lemmo.scene.model import PlacedObject
+from lemmo.scene.physics import Range
 from lemmo.skills import ObjectSkillLibrary
-from lemmo.tasks import TaskError, TaskSpec, get_task, task_names
+from lemmo.task import Task
 
 
 class Widget(PlacedObject):
     type: Literal["widget"]
 
 
-def _spec(name: str = "widgets", **changes) -> TaskSpec:
+class Gadget(PlacedObject):
+    type: Literal["gadget"]
+
+
+def _spec(name: str = "widgets", **changes) -> Task:
     fields = dict(
         name=name,
         description="put widgets down",
@@ -27,7 +34,7 @@ def _spec(name: str = "widgets", **changes) -> TaskSpec:
         goal_type="widget",
         random_scene=lambda seed, goals=None: None,
     )
-    return TaskSpec(**{**fields, **changes})
+    return Task(**{**fields, **changes})
 
 
 GOOD = _spec()
@@ -35,6 +42,8 @@ NO_SUCH_GOAL = _spec(goal_type="gadget")
 NOT_A_LIBRARY = _spec(library=dict)
 MISNAMED = _spec(name="gadgets")
 NOT_A_SPEC = object()
+BAD_RANGES = _spec(physics_ranges={"spring_n_per_m": (1.0, 2.0)})
+GADGETS = _spec(object_types=(Gadget,), goal_type="gadget", physics_ranges={"spring_n_per_m": Range(1, 2, "N/m", "")})
 
 
 @pytest.fixture
@@ -45,7 +54,7 @@ def registered(monkeypatch):
         found = [
             EntryPoint(name, value, registry.ENTRY_POINT_GROUP) for name, values in points.items() for value in values
         ]
-        monkeypatch.setattr(plugins, "entry_points", lambda group: [p for p in found if p.group == group])
+        monkeypatch.setattr(registry, "entry_points", lambda group: [p for p in found if p.group == group])
         registry.refresh()
 
     yield register
@@ -56,7 +65,7 @@ def registered(monkeypatch):
 def test_the_shipped_tasks_are_found_by_name_through_their_entry_points():
     assert {"cable", "cap"} <= set(task_names())
     cable = get_task("cable")
-    assert cable.name == "cable" and cable.goal_type == "clip" and cable.simulator is not None
+    assert cable.name == "cable" and cable.goal_type == "clip" and cable.has_simulator
     assert get_task("cap").library.NAME != cable.library.NAME
 
 
@@ -77,7 +86,8 @@ def test_an_unknown_task_names_the_registered_ones(registered):
         ("NO_SUCH_GOAL", r"goal_type: 'gadget' is not one of the task's object types \['widget'\]"),
         ("NOT_A_LIBRARY", "library: .* is not a SkillLibrary subclass"),
         ("MISNAMED", "holds the task 'gadgets'"),
-        ("NOT_A_SPEC", "is a object, expected a TaskSpec"),
+        ("NOT_A_SPEC", "is a object, expected a Task"),
+        ("BAD_RANGES", "physics_ranges: 'spring_n_per_m' is a tuple, expected a lemmo.scene.physics.Range"),
         ("NO_SUCH_ATTRIBUTE", "loading its entry point .* failed: AttributeError"),
     ],
 )
@@ -91,3 +101,24 @@ def test_two_packages_registering_one_name_are_refused(registered):
     registered({"widgets": [f"{__name__}:GOOD", "someone_else.tasks:TASK"]})
     with pytest.raises(TaskError, match="task 'widgets' is registered twice, by .*GOOD' and 'someone_else.tasks:TASK'"):
         get_task("widgets")
+
+
+def _widget_scene(kind: str, **physics) -> dict:
+    return {
+        "task": "widgets",
+        "objects": [{"name": "w1", "type": kind, "position": [0.5, 0.0, 0.0]}],
+        "physics": {"seed": 0, **physics},
+    }
+
+
+def test_refresh_leaves_no_stale_scene_model(registered):
+    """A task registered anew under the same name brings its own object types and physics: scenes validate against
+    those, not the ones the first registration had."""
+    registered({"widgets": [f"{__name__}:GOOD"]})
+    assert scene_from_dict(_widget_scene("widget")).objects[0].type == "widget"
+    with pytest.raises(SceneError, match="unknown physics parameter 'spring_n_per_m' for a widgets scene"):
+        scene_from_dict(_widget_scene("widget", spring_n_per_m=1.5))
+    registered({"widgets": [f"{__name__}:GADGETS"]})
+    assert isinstance(scene_from_dict(_widget_scene("gadget", spring_n_per_m=1.5)).objects[0], Gadget)
+    with pytest.raises(SceneError, match="has type 'widget', a widgets scene takes \\['gadget'\\]"):
+        scene_from_dict(_widget_scene("widget"))
