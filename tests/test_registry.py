@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
 from importlib.metadata import EntryPoint
 from typing import Literal
 
@@ -122,3 +124,18 @@ def test_refresh_leaves_no_stale_scene_model(registered):
     assert isinstance(scene_from_dict(_widget_scene("gadget", spring_n_per_m=1.5)).objects[0], Gadget)
     with pytest.raises(SceneError, match="has type 'widget', a widgets scene takes \\['gadget'\\]"):
         scene_from_dict(_widget_scene("widget"))
+
+
+def test_finding_a_task_and_reading_its_scenes_imports_no_simulator():
+    """A task's simulator (MuJoCo) is imported when a stage first uses it, not when the task is found."""
+    code = (
+        "import sys\n"
+        "from lemmo.registry import get_task, simulated_task_names\n"
+        "from lemmo.scene import default_scene_path, load_scene\n"
+        "for name in simulated_task_names():\n"
+        "    load_scene(default_scene_path(name)); get_task(name).physics_ranges\n"
+        "print(sorted(m for m in sys.modules if m == 'mujoco' or m.endswith('.simulator')))\n"
+    )
+    ran = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert ran.returncode == 0, ran.stderr
+    assert ran.stdout.strip() == "[]"
