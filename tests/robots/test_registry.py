@@ -8,8 +8,8 @@ from importlib.metadata import EntryPoint
 import pytest
 from typer.testing import CliRunner
 
-import lemmo.robots as registry
 import lemmo.registry as plugins
+import lemmo.robots as registry
 from lemmo.cli.main import app
 from lemmo.robots import RobotError, RobotSpec, get_robot, parse_robot, robot_names
 

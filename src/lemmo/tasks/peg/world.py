@@ -47,6 +47,7 @@ SETTLE_S = 0.2
 # solver removes that creep (1.6 mrad), as the gel's grip does (docs/tasks/peg.md).
 NOSLIP_ITERATIONS = 3
 
+
 @dataclass(frozen=True)
 class HoleSpec:
     name: str
