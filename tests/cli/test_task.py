@@ -256,3 +256,9 @@ def test_a_task_without_a_simulator_is_analyzed_and_planned_not_recorded(install
     recorded = lemmo("record", "--task", "mytask", "--out", str(tmp_path / "d.h5"), cwd=tmp_path)
     assert recorded.returncode != 0 and "task 'mytask' has no simulator" in recorded.stderr + recorded.stdout
     assert not (tmp_path / "d.h5").exists()
+
+
+def test_show_prints_each_rows_variants_as_written():
+    result = runner.invoke(app, ["task", "show", "peg"])
+    assert result.exit_code == 0, result.output
+    assert "search, insert[tight]" in result.output and "insert[loose]" in result.output

@@ -205,7 +205,7 @@ def _print(info: dict[str, Any]) -> None:
         for r in info["condition_rows"]:
             judged = ", ".join(f"{s}[{v}]" if v else s for s, v in r["skills"])
             paper = "\n".join(f"{v}: {p['condition']} -> {p['success']:.2f}" for v, p in r["paper"].items())
-            rows.add_row(r["row"], escape(r["title"]), judged, escape(paper))
+            rows.add_row(r["row"], escape(r["title"]), escape(judged), escape(paper))
         tables.append(rows)
     for table in tables:
         console.print()
