@@ -26,11 +26,11 @@ from lemmo.planning.planner import DEFAULT_MAX_ROUNDS
 from lemmo.planning.registry import parse_planner
 from lemmo.reasoning.demo_plan import DemoTaskPlan, load_demo_plan
 from lemmo.reasoning.registry import ConditionStyle
+from lemmo.registry import simulated_task
 from lemmo.report.run import RunFolder
 from lemmo.robots import DEFAULT_ROBOT, open_robot
 from lemmo.scene import Scene, default_scene_path, load_scene, random_scene, scene_to_yaml
 from lemmo.tactile.segment import Segmentation
-from lemmo.tasks import simulated_task
 
 Stage = Callable[[str, str, Callable[[], Any]], Any]
 """Runs one stage: (name, what it does, the call) -> the call's result (a progress display, a timer)."""

@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 from lemmo.cli.main import app
 from lemmo.cli.task import describe
 from lemmo.errors import LemmoError
-from lemmo.tasks import ENTRY_POINT_GROUP, TaskError, get_task
+from lemmo.registry import ENTRY_POINT_GROUP, TaskError, get_task
 
 runner = CliRunner()
 WIDE = {"COLUMNS": "200"}  # rich wraps tables at the terminal's width
@@ -135,7 +135,7 @@ _RUN_PRESS = """
 from lemmo.geometry import Pose
 from lemmo.scene import load_scene
 from lemmo.skills.controller import ActionResult, Outcome
-from lemmo.tasks import get_task
+from lemmo.registry import get_task
 
 class Perception:
     def time_s(self): return 0.0
@@ -256,3 +256,9 @@ def test_a_task_without_a_simulator_is_analyzed_and_planned_not_recorded(install
     recorded = lemmo("record", "--task", "mytask", "--out", str(tmp_path / "d.h5"), cwd=tmp_path)
     assert recorded.returncode != 0 and "task 'mytask' has no simulator" in recorded.stderr + recorded.stdout
     assert not (tmp_path / "d.h5").exists()
+
+
+def test_show_prints_each_rows_variants_as_written():
+    result = runner.invoke(app, ["task", "show", "peg"])
+    assert result.exit_code == 0, result.output
+    assert "search, insert[tight]" in result.output and "insert[loose]" in result.output

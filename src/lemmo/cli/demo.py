@@ -19,8 +19,8 @@ from rich.console import Console
 from lemmo.cli.condition_options import conditions_option, deprecated_stateful_option, resolve_conditions
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.reasoning.registry import ConditionStyle
+from lemmo.registry import DEFAULT_TASK
 from lemmo.robots import DEFAULT_ROBOT
-from lemmo.tasks import DEFAULT_TASK
 
 
 class _Stages:
@@ -73,11 +73,11 @@ def register(app: typer.Typer) -> None:
         style = resolve_conditions(conditions, stateful)
         from lemmo.cli.execute import print_record
         from lemmo.pipeline import PipelineConfig, run_pipeline
+        from lemmo.registry import simulated_task
         from lemmo.report.demo import write_demo_report
         from lemmo.report.run import create_run
         from lemmo.scene import random_scene
         from lemmo.sim.session import VIDEO_RATE_HZ, VIDEO_SPEEDUP
-        from lemmo.tasks import simulated_task
 
         spec = simulated_task(task)
         random_scene(task, seed, goals)  # a bad --goals is refused before anything is recorded

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from lemmo.tasks import DEFAULT_TASK
+from lemmo.registry import DEFAULT_TASK
 
 
 class ImageStorageOption(str, Enum):

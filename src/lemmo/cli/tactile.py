@@ -315,8 +315,8 @@ def eval_(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
     from lemmo.eval.tactile import evaluate_tactile
+    from lemmo.registry import simulated_task_names
     from lemmo.tactile.registry import classifier_names
-    from lemmo.tasks import simulated_task_names
     from lemmo.utils.atomic import write_text_atomic
 
     classifiers, tasks, seed_list = (

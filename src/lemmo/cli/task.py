@@ -1,4 +1,4 @@
-"""`lemmo task ...`: the registered tasks (`lemmo.tasks`), what one declares, and a skeleton package for a new one.
+"""`lemmo task ...`: the registered tasks (`lemmo.registry`), what one declares, and a skeleton package for a new one.
 
 `task new` copies the templates in `task_skeleton/` (every file ends in `.txt`, so none is taken for lemmo's own
 code, docs or scenes): `{{name}}`, `{{package}}` and `{{Class}}` are filled in, `.txt` dropped, and `package/`
@@ -22,12 +22,13 @@ from rich.markup import escape
 from rich.table import Table
 
 from lemmo.errors import LemmoError
-from lemmo.tasks import TaskError, TaskSpec, get_task, task_names
+from lemmo.registry import TaskError, get_task, task_names
 
 if TYPE_CHECKING:
     from pydantic.fields import FieldInfo
 
     from lemmo.scene.model import SceneObject
+    from lemmo.task import Task
 
 app = typer.Typer(
     help="Tasks: list the registered ones, show one, write a skeleton package for a new one.", no_args_is_help=True
@@ -53,7 +54,7 @@ def list_cmd() -> None:
             broken.append(name)
             table.add_row(name, "?", f"[red]{escape(str(err))}[/red]")
             continue
-        table.add_row(name, "yes" if spec.simulator is not None else "no", escape(spec.description))
+        table.add_row(name, "yes" if spec.has_simulator else "no", escape(spec.description))
     _console().print(table)
     if broken:
         raise TaskError(f"registered but not loadable: {', '.join(broken)}")
@@ -111,10 +112,12 @@ def _object_type(cls: type[SceneObject]) -> dict[str, Any]:
     }
 
 
-def describe(spec: TaskSpec) -> dict[str, Any]:
+def describe(spec: Task) -> dict[str, Any]:
     """What a task declares, as plain data (`lemmo task show --json`)."""
+    from lemmo.eval.benchmark import benchmark
+
     lib = spec.library
-    sim = spec.simulator
+    rows = benchmark(spec.name).rows if spec.has_simulator else {}
     return {
         "name": spec.name,
         "description": spec.description,
@@ -136,7 +139,10 @@ def describe(spec: TaskSpec) -> dict[str, Any]:
         "eval_goals": list(spec.eval_goals) if spec.eval_goals else None,
         "scene_ranges": dict(spec.scene_ranges),
         "demo_scene": str(spec.demo_scene) if spec.demo_scene is not None else None,
-        "simulator": sim is not None,
+        "physics_ranges": {
+            n: {"low": r.low, "high": r.high, "unit": r.unit, "doc": r.doc} for n, r in spec.physics_ranges.items()
+        },
+        "simulator": spec.has_simulator,
         "condition_rows": [
             {
                 "row": key,
@@ -145,7 +151,7 @@ def describe(spec: TaskSpec) -> dict[str, Any]:
                 "seed_stream": row.seed_stream,
                 "paper": {v: {"condition": c, "success": s} for v, (c, s) in row.paper.items()},
             }
-            for key, row in (sim.condition_rows.items() if sim is not None else ())
+            for key, row in rows.items()
         ],
     }
 
@@ -205,7 +211,7 @@ def _print(info: dict[str, Any]) -> None:
         for r in info["condition_rows"]:
             judged = ", ".join(f"{s}[{v}]" if v else s for s, v in r["skills"])
             paper = "\n".join(f"{v}: {p['condition']} -> {p['success']:.2f}" for v, p in r["paper"].items())
-            rows.add_row(r["row"], escape(r["title"]), judged, escape(paper))
+            rows.add_row(r["row"], escape(r["title"]), escape(judged), escape(paper))
         tables.append(rows)
     for table in tables:
         console.print()

@@ -18,8 +18,8 @@ from lemmo.eval.trial import GROUPS, TrialResult, TrialSpec, check_groups, run_t
 from lemmo.eval.world import check_task, new_scene
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.reasoning.registry import ConditionStyle
+from lemmo.registry import simulated_task
 from lemmo.scene import Scene
-from lemmo.tasks import simulated_task
 
 
 class EvalConfig(BaseModel):

@@ -23,9 +23,9 @@ from lemmo.eval.tactile_truth import (
     true_events,
     true_patterns,
 )
+from lemmo.registry import simulated_task, simulated_task_names
 from lemmo.tactile.registry import classifier_names, get_classifier
 from lemmo.tactile.segment import EventStatus
-from lemmo.tasks import simulated_task, simulated_task_names
 
 POOLED = "all"  # the report's totals over every task (the default classifier is the better one here)
 # Never used to train the shipped TimeSformer nor to set the analytic thresholds (docs/tactile.md, "Measured

@@ -30,8 +30,8 @@ from lemmo.eval.sharing import RecordingPlanner, TrialSkills, decides_alike, pla
 from lemmo.eval.timing import timed
 from lemmo.planning.registry import parse_planner
 from lemmo.reasoning.registry import ConditionStyle, parse_reasoner
+from lemmo.registry import simulated_task
 from lemmo.scene import Scene
-from lemmo.tasks import simulated_task
 
 
 @dataclass(frozen=True)

@@ -16,7 +16,7 @@ if TYPE_CHECKING:
 
     from lemmo.robots.options import RobotOptions
     from lemmo.skills.controller import RobotController
-    from lemmo.tasks.spec import TaskOutcome
+    from lemmo.task import TaskOutcome
 
 
 @runtime_checkable
