@@ -95,3 +95,15 @@ def test_a_name_taken_twice_is_refused():
         builder.add_hand(Hand("robot", HOME))
     with pytest.raises(WorldError, match="prop 'block' is added twice"):
         builder.add_prop(SlidingBlock(0.02))
+
+
+def test_a_camera_listener_alone_hears_the_camera():
+    """An execution's video (`lemmo demo`) listens to the camera only: it is served without any general listener."""
+    world = one_hand_world(SlidingBlock(goal_m=1.0))
+    heard = []
+    world.camera_listeners.append(heard.append)
+    assert not world.listeners
+    for _ in range(int(round(1.0 / world.model.opt.timestep))):
+        world.step()
+    assert heard and all(sample.stream == "camera" for sample in heard)
+    assert len(heard) == pytest.approx(world.rate_hz("camera"), abs=1)

@@ -103,8 +103,15 @@ class SimWorld:
                 for listener in self.wrench_listeners:
                     listener(sample)
                 self._publish(sample)
-        if not self.listeners:
-            return wrench_due
+        if self.listeners:
+            self._publish_state_and_tactile(k, t)
+        if self.camera_listeners and self._camera_rate.due(k):
+            for listener in self.camera_listeners:
+                listener(Sample("camera", t))
+        return wrench_due
+
+    def _publish_state_and_tactile(self, k: int, t: float) -> None:
+        """The gripper, pose and tactile samples due at step `k` (time `t`), for the general listeners."""
         if self._state_rate.due(k):
             for name, hand in self.hands.items():
                 cmd = hand.command
@@ -121,10 +128,6 @@ class SimWorld:
             for name, hand in self.hands.items():
                 for finger, load in self.pad_loads(hand).items():
                     self._publish(Sample(f"tactile/{name}/{finger}", t, {"load": load}))
-        if self.camera_listeners and self._camera_rate.due(k):
-            for listener in self.camera_listeners:
-                listener(Sample("camera", t))
-        return wrench_due
 
     def pad_loads(self, hand: ImpedanceHand) -> dict[str, PadLoad]:
         """The load on each gel pad of `hand` now, from its contacts (a `ComposedWorld`'s props may refine it)."""
