@@ -85,9 +85,13 @@ class VideoSink:
         self.grp = group.create_group(key)
         height, width = self.sample_shape[:2]
         self.grp.attrs.update(
-            codec=self.format.decoder, pix_fmt=self.format.pix_fmt, width_px=width, height_px=height,
-            channels=1 if len(self.sample_shape) == 2 else 3, lossless=self.format.lossless,
-        )  # fmt: skip
+            codec=self.format.decoder,
+            pix_fmt=self.format.pix_fmt,
+            width_px=width,
+            height_px=height,
+            channels=1 if len(self.sample_shape) == 2 else 3,
+            lossless=self.format.lossless,
+        )
         self.packets = self.grp.create_dataset(
             PACKETS, shape=(0,), maxshape=(None,), dtype=h5py.vlen_dtype(np.uint8), chunks=(64,)
         )

@@ -130,7 +130,7 @@ def specs(
                         seed=trial_seed,
                         conditions=sources,
                         params=params,
-                    )  # fmt: skip
+                    )
                 )
     return out
 

@@ -107,12 +107,21 @@ def analyze(
         for name in durations
     }
     return DemoTaskPlan(
-        task=scene.task, task_description=d.meta.task_description or scene.description,
-        library=library if isinstance(library, str) else lib.NAME, domain_pddl=domain.to_pddl(),
-        learned_preconditions=learned, steps=steps, conditions=conditions,
-        provenance=Provenance(reasoner=reasoner.name, model=reasoner.model, ablation=ablation,
-                              demonstration=None if ablation == "D" else where, stages=stages),
-    )  # fmt: skip
+        task=scene.task,
+        task_description=d.meta.task_description or scene.description,
+        library=library if isinstance(library, str) else lib.NAME,
+        domain_pddl=domain.to_pddl(),
+        learned_preconditions=learned,
+        steps=steps,
+        conditions=conditions,
+        provenance=Provenance(
+            reasoner=reasoner.name,
+            model=reasoner.model,
+            ablation=ablation,
+            demonstration=None if ablation == "D" else where,
+            stages=stages,
+        ),
+    )
 
 
 def _said(pre: LearnedPrecondition) -> str:

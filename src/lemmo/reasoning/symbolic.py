@@ -53,12 +53,19 @@ class SymbolicReasoner:
         for found in recognition.recognize(evidence.domain, problem, evidence.library, observed):
             obs = found.observation
             skill = found.skill
-            steps.append(DemoStep(
-                skill=skill.name, target=skill.args[0], context=skill.args[1] if len(skill.args) > 1 else None,
-                robot=obs.robot if obs else None, start_s=obs.t_s if obs else None, end_s=obs.end_s if obs else None,
-                status=_status(evidence, obs), resistance_along=obs.along if obs else None,
-                observed=obs is not None,
-            ))  # fmt: skip
+            steps.append(
+                DemoStep(
+                    skill=skill.name,
+                    target=skill.args[0],
+                    context=skill.args[1] if len(skill.args) > 1 else None,
+                    robot=obs.robot if obs else None,
+                    start_s=obs.t_s if obs else None,
+                    end_s=obs.end_s if obs else None,
+                    status=_status(evidence, obs),
+                    resistance_along=obs.along if obs else None,
+                    observed=obs is not None,
+                )
+            )
         return steps
 
     def initial_condition(self, library: type[SkillLibrary], domain: Domain, slot: ConditionSlot) -> InitialCondition:

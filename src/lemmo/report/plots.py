@@ -111,8 +111,13 @@ def skill_signal_png(record: SkillRecord) -> bytes | None:
             ax.plot(a.samples_t_s[k], values[k], "v", color=line.get_color(), ms=6)
     for name, value in signal_thresholds(record).items():
         ax.axhline(value, ls="--", lw=1, color="crimson")
-        ax.annotate(f"{name} = {value:g} {signal.unit}", (actions[0].samples_t_s[0], value), color="crimson",
-                    fontsize=8, va="bottom")  # fmt: skip
+        ax.annotate(
+            f"{name} = {value:g} {signal.unit}",
+            (actions[0].samples_t_s[0], value),
+            color="crimson",
+            fontsize=8,
+            va="bottom",
+        )
     ax.set_xlabel("time (s)")
     ax.set_ylabel(f"{signal.label} ({signal.unit})")
     ax.set_title(f"{record.step} attempt {record.attempt}: {record.outcome}", fontsize=10)

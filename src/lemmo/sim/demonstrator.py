@@ -22,9 +22,13 @@ from lemmo.skills.controller import ActionResult
 def span(result: ActionResult, duration_s: float) -> ActionResult:
     """`result` with its duration replaced by the span of a composite step."""
     return ActionResult(
-        outcome=result.outcome, message=result.message, duration_s=duration_s, resistance_force_n=result.resistance_force_n,
-        resistance_torque_nm=result.resistance_torque_nm, extra=result.extra,
-    )  # fmt: skip
+        outcome=result.outcome,
+        message=result.message,
+        duration_s=duration_s,
+        resistance_force_n=result.resistance_force_n,
+        resistance_torque_nm=result.resistance_torque_nm,
+        extra=result.extra,
+    )
 
 
 @dataclass(frozen=True)

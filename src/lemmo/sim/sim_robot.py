@@ -177,9 +177,13 @@ class SimRobot(GuardedMotionsTogether):
 
     def _result(self, outcome: Outcome, message: str, t0: float, robot: str, **extra) -> ActionResult:
         return ActionResult(
-            outcome=outcome, message=message, duration_s=self.world.t_s - t0,
-            resistance_force_n=self.resistance_force_n(robot), resistance_torque_nm=self.resistance_torque_nm(robot), extra=extra,
-        )  # fmt: skip
+            outcome=outcome,
+            message=message,
+            duration_s=self.world.t_s - t0,
+            resistance_force_n=self.resistance_force_n(robot),
+            resistance_torque_nm=self.resistance_torque_nm(robot),
+            extra=extra,
+        )
 
     def _grasp_lost(self, robots: tuple[str, ...]) -> str | None:
         for name in robots:

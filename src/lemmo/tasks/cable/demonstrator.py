@@ -210,9 +210,13 @@ class CableDemonstrator:
     def _draw_taut(self, along: np.ndarray) -> ActionResult:
         """Leader: draw the cable on along the slot until it pulls back lightly (the slack taken up)."""
         return self.robot.push(
-            "leader", along, until=lambda p: p.resistance_force_n() >= TAUT_N, force_limit_n=SNAG_N,
-            speed_m_s=self._speed(0.03), max_distance_m=0.12,
-        )  # fmt: skip
+            "leader",
+            along,
+            until=lambda p: p.resistance_force_n() >= TAUT_N,
+            force_limit_n=SNAG_N,
+            speed_m_s=self._speed(0.03),
+            max_distance_m=0.12,
+        )
 
     def follower_grasp(self, clip: str) -> ActionResult:
         """Follower: come down over the cable on the fixture's side of the clip and close on it."""
@@ -227,9 +231,13 @@ class CableDemonstrator:
         _, along, _ = self.clip_frame(clip)
         tension = self._u(self.var.tension_n)
         result = self.robot.push(
-            "follower", -along, until=lambda p: p.resistance_force_n() >= tension, force_limit_n=STRETCH_LIMIT_N,
-            speed_m_s=self._speed(0.01), max_distance_m=0.04,
-        )  # fmt: skip
+            "follower",
+            -along,
+            until=lambda p: p.resistance_force_n() >= tension,
+            force_limit_n=STRETCH_LIMIT_N,
+            speed_m_s=self._speed(0.01),
+            max_distance_m=0.04,
+        )
         return self._log("stretch", "follower", result, target="cable", context=clip)
 
     def insert(self, clip: str) -> ActionResult:
@@ -244,9 +252,13 @@ class CableDemonstrator:
             return bool(seated_at) and (self.world.t_s - seated_at[0]) * speed >= overpush
 
         result = self.robot.push_together(
-            ("leader", "follower"), np.array([0.0, 0.0, -1.0]), until=done, force_limit_n=INSERT_LIMIT_N, speed_m_s=speed,
+            ("leader", "follower"),
+            np.array([0.0, 0.0, -1.0]),
+            until=done,
+            force_limit_n=INSERT_LIMIT_N,
+            speed_m_s=speed,
             max_distance_m=0.04,
-        )  # fmt: skip
+        )
         self._log("insert", "leader", result, target="cable", context=clip)
         self._log("insert", "follower", result, target="cable", context=clip)
         return result

@@ -126,9 +126,13 @@ def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0)
     if config.stretched:
         robots = ("leader", "follower")
         stretch = robot.push(
-            "follower", -along, until=lambda p: p.resistance_force_n() >= config.tension_n, force_limit_n=config.tension_n * 2.5,
-            speed_m_s=0.01, max_distance_m=0.03,
-        )  # fmt: skip
+            "follower",
+            -along,
+            until=lambda p: p.resistance_force_n() >= config.tension_n,
+            force_limit_n=config.tension_n * 2.5,
+            speed_m_s=0.01,
+            max_distance_m=0.03,
+        )
     else:
         pose = robot.ee_pose("leader")
         back = pose.position_m - config.slack_m * along + config.lateral_offset_m * across
@@ -146,11 +150,20 @@ def insertion_trial(scene: Scene, clip: str, config: TrialConfig, seed: int = 0)
         return config.stop_when_seated and seated[-1]
 
     result = robot.push_together(
-        robots, np.array([0.0, 0.0, -1.0]), until=record, force_limit_n=config.force_limit_n, speed_m_s=config.speed_m_s,
+        robots,
+        np.array([0.0, 0.0, -1.0]),
+        until=record,
+        force_limit_n=config.force_limit_n,
+        speed_m_s=config.speed_m_s,
         max_distance_m=config.max_distance_m,
-    )  # fmt: skip
+    )
     return InsertionTrace(
-        t_s=np.array(times), resistance_n=np.array(forces), seated=np.array(seated, dtype=bool), cable_height_m=np.array(depth),
-        result=result, stretch=stretch,
-        cable_motion_m=float(np.linalg.norm(after - before)), stretch_loads=loads,
-    )  # fmt: skip
+        t_s=np.array(times),
+        resistance_n=np.array(forces),
+        seated=np.array(seated, dtype=bool),
+        cable_height_m=np.array(depth),
+        result=result,
+        stretch=stretch,
+        cable_motion_m=float(np.linalg.norm(after - before)),
+        stretch_loads=loads,
+    )

@@ -91,9 +91,14 @@ class CapDemonstrator:
         noise = np.r_[self.rng.normal(0.0, self.var.approach_std_m, 2), 0.0]
         grasp_at = np.asarray(at_m) + noise
         move = self._steps(
-            "move", [lambda: self.robot.release(ROBOT, width_m=0.06), lambda: self._move(grasp_at + [0, 0, 0.04], yaw_rad, 0.15), lambda: self._move(grasp_at, yaw_rad, 0.05)],
+            "move",
+            [
+                lambda: self.robot.release(ROBOT, width_m=0.06),
+                lambda: self._move(grasp_at + [0, 0, 0.04], yaw_rad, 0.15),
+                lambda: self._move(grasp_at, yaw_rad, 0.05),
+            ],
             target=cap,
-        )  # fmt: skip
+        )
         if not move.ok:
             return move
         self.pause()
@@ -107,10 +112,15 @@ class CapDemonstrator:
         press_z = ids.cap.seat_z_m + GRASP_Z_M - PLACE_PRESS_M
         return self._steps(
             "move_object",
-            [lambda: self._move(np.r_[here[:2], 0.17], yaw_rad, 0.15), lambda: self._move(bottle + [0, 0, 0.17], yaw_rad, 0.15),
-             lambda: self._move(bottle + [0, 0, press_z + 0.02], yaw_rad, 0.08), lambda: self._move(bottle + [0, 0, press_z], yaw_rad, 0.02)],
-            target=cap, context="bottle",
-        )  # fmt: skip
+            [
+                lambda: self._move(np.r_[here[:2], 0.17], yaw_rad, 0.15),
+                lambda: self._move(bottle + [0, 0, 0.17], yaw_rad, 0.15),
+                lambda: self._move(bottle + [0, 0, press_z + 0.02], yaw_rad, 0.08),
+                lambda: self._move(bottle + [0, 0, press_z], yaw_rad, 0.02),
+            ],
+            target=cap,
+            context="bottle",
+        )
 
     def stroke(self, cap: str) -> ActionResult:
         """One wrist stroke clockwise seen from above; stops once the seated cap feels firm."""

@@ -40,9 +40,15 @@ class PegDemonstrator:
         start = self.world.t_s
         result = self.library.run(skill, *args)
         self.segments.append(
-            Segment(skill=skill, robot=ROBOT, start_s=start, end_s=self.world.t_s, target=args[0],
-                    context=args[1] if len(args) > 1 else None)
-        )  # fmt: skip
+            Segment(
+                skill=skill,
+                robot=ROBOT,
+                start_s=start,
+                end_s=self.world.t_s,
+                target=args[0],
+                context=args[1] if len(args) > 1 else None,
+            )
+        )
         self.world.run(PAUSE_S)
         return result
 
@@ -54,8 +60,13 @@ class PegDemonstrator:
         home = lambda p: world.inserted(peg, hole) and p.resistance_force_n() > FIRM_N  # noqa: E731
         self.library.set_condition("search", dropped)
         self.library.set_condition("insert", home, obj.kind)
-        steps = [("grasp", peg), ("move_object", peg, hole), *([("search", peg)] if obj.kind == "tight" else []),
-                 ("insert", peg, hole), ("release", peg)]  # fmt: skip
+        steps = [
+            ("grasp", peg),
+            ("move_object", peg, hole),
+            *([("search", peg)] if obj.kind == "tight" else []),
+            ("insert", peg, hole),
+            ("release", peg),
+        ]
         for step in steps:
             if not self._run(*step).ok and step[0] != "search":
                 break

@@ -89,13 +89,24 @@ def random_peg_scene(seed: int, holes: int | None = None, kinds: Sequence[str] |
         shape = str(rng.choice(["round", "square"]))
         kind = str(rng.choice(["tight", "loose"])) if kinds is None else kinds[i]
         objects.append(
-            {"name": f"hole{i + 1}", "type": "hole", "kind": kind, "shape": shape,
-             "peg": f"peg{i + 1}", "position": [x, round(float(y), 4), 0.0]}
-        )  # fmt: skip
+            {
+                "name": f"hole{i + 1}",
+                "type": "hole",
+                "kind": kind,
+                "shape": shape,
+                "peg": f"peg{i + 1}",
+                "position": [x, round(float(y), 4), 0.0],
+            }
+        )
         objects.append(
-            {"name": f"peg{i + 1}", "type": "peg", "shape": shape,
-             "length_m": round(float(rng.uniform(*PEG_LENGTH_M)), 4), "position": [TRAY_X_M, round(float(peg_y[i]), 4), 0.0]}
-        )  # fmt: skip
+            {
+                "name": f"peg{i + 1}",
+                "type": "peg",
+                "shape": shape,
+                "length_m": round(float(rng.uniform(*PEG_LENGTH_M)), 4),
+                "position": [TRAY_X_M, round(float(peg_y[i]), 4), 0.0],
+            }
+        )
     return Scene.model_validate(
         {"task": "peg", "description": PEG_DESCRIPTION, "objects": objects, "physics": {"seed": seed}}
     )
