@@ -24,8 +24,17 @@ Spec = TypeVar("Spec")
 
 
 def entry_points(group: str) -> Iterable[EntryPoint]:
-    """The installed entry points of `group`. importlib.metadata is imported here, when a plugin is first asked for:
-    it takes about a tenth of a second, which `lemmo --help` does not wait for."""
+    """The installed entry points of `group`.
+
+    importlib.metadata is imported here, when a plugin is first asked for: it takes about a tenth of a second, which
+    `lemmo --help` does not wait for.
+
+    Args:
+        group: the entry-point group (`lemmo.tasks`, `lemmo.robots`, ...).
+
+    Returns:
+        The entry points installed packages declare in `group`.
+    """
     from importlib import metadata
 
     return metadata.entry_points(group=group)
@@ -34,7 +43,15 @@ def entry_points(group: str) -> Iterable[EntryPoint]:
 class PluginRegistry(Generic[Spec]):
     """The `spec_type` objects registered under the entry-point group `group`, found by name and kept once loaded.
 
-    `check(spec)` returns what is wrong with a loaded spec ('' for nothing), raised as `error`."""
+    `check(spec)` returns what is wrong with a loaded spec ('' for nothing), raised as `error`.
+
+    Args:
+        group: the entry-point group the plugins are registered under.
+        kind: what a plugin is called in messages ("task", "robot").
+        spec_type: the type every loaded entry point must be an instance of.
+        error: the error raised for a plugin that is not registered or is broken.
+        check: what is wrong with a loaded spec ('' for nothing); None: no check beyond type and name.
+    """
 
     def __init__(
         self,
@@ -58,7 +75,18 @@ class PluginRegistry(Generic[Spec]):
         return sorted(self._entry_points())
 
     def get(self, name: str) -> Spec:
-        """The plugin registered as `name`; `error` naming the registered ones otherwise."""
+        """The plugin registered as `name`, loaded on first use and kept.
+
+        Args:
+            name: the entry point's name.
+
+        Returns:
+            The loaded plugin.
+
+        Raises:
+            LemmoError: (the registry's `error` type) `name` is not registered (naming the registered ones), is
+                registered twice, fails to load, is not a `spec_type`, carries another name or fails `check`.
+        """
         if name not in self._loaded:
             self._loaded[name] = self._load(name)
         return self._loaded[name]
@@ -122,6 +150,12 @@ def refresh() -> None:
 def get_task(name: str) -> Task:
     """The registered task called `name`.
 
+    Args:
+        name: the task's registered name (`cable`, `cap`, `peg`, a user's).
+
+    Returns:
+        The task, loaded on first use.
+
     Raises:
         TaskError: no task, or a broken one, is registered as `name` (the message names the registered ones).
     """
@@ -140,6 +174,12 @@ def simulated_task_names() -> list[str]:
 
 def simulated_task(name: str) -> Task:
     """The registered task `name`, which must have a simulator.
+
+    Args:
+        name: the task's registered name.
+
+    Returns:
+        The task (its `simulator` is not None).
 
     Raises:
         TaskError: `name` is not registered, or has no simulator (the message says which tasks have one).

@@ -39,16 +39,25 @@ class TaskOutcome:
 
     @property
     def success(self) -> bool:
+        """Whether every goal object is done."""
         return all(self.done.values())
 
     def to_dict(self) -> dict:
+        """The outcome as a JSON-ready dictionary: task, success, done and each measure under its name."""
         out = {"task": self.task, "success": self.success, "done": dict(self.done)}
         out.update({name: dict(values) for name, values in self.measures.items()})
         return out
 
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> TaskOutcome:
-        """The outcome `to_dict` wrote (every key but task, success and done is a measure)."""
+        """The outcome `to_dict` wrote (every key but task, success and done is a measure).
+
+        Args:
+            data: the dictionary `to_dict` returned (e.g. read back from JSON).
+
+        Returns:
+            The outcome it describes.
+        """
         measures = {k: dict(v) for k, v in data.items() if k not in ("task", "success", "done")}
         return cls(str(data["task"]), {k: bool(v) for k, v in data["done"].items()}, measures)
 
@@ -71,7 +80,18 @@ class TaskSimulator:
     ends before the cap seats, after which release, grasp and another stroke follow)."""
 
     def world(self, scene: Scene, seed: int) -> Any:
-        """The MuJoCo world a plan of `scene` runs in (a `lemmo.sim.world.SimWorld`), its noise seeded by `seed`."""
+        """The MuJoCo world a plan of `scene` runs in, its noise seeded by `seed`.
+
+        Args:
+            scene: the scene the world is built from.
+            seed: the seed of the world's sensor noise.
+
+        Returns:
+            The world (a `lemmo.sim.world.SimWorld`).
+
+        Raises:
+            NotImplementedError: the subclass builds no world.
+        """
         raise NotImplementedError(f"{type(self).__name__} builds no world")
 
     def record(
@@ -95,16 +115,38 @@ class TaskSimulator:
 
         Returns:
             The recorder's report (`lemmo.sim.demonstrator.RecordReport`).
+
+        Raises:
+            NotImplementedError: the subclass records no demonstration.
         """
         raise NotImplementedError(f"{type(self).__name__} records no demonstration")
 
     def outcome(self, world: Any, scene: Scene) -> TaskOutcome:
-        """Which goals of `scene` the simulated `world` says are done."""
+        """Which goals of `scene` the simulated `world` says are done.
+
+        Args:
+            world: the simulated world the plan ran in (what `world` built).
+            scene: the scene the world was built from.
+
+        Returns:
+            Per goal object whether it is done.
+
+        Raises:
+            NotImplementedError: the subclass judges no outcome.
+        """
         raise NotImplementedError(f"{type(self).__name__} judges no outcome")
 
     def reference(self, scene: Scene, steps: Sequence[Any]) -> None:
         """Judge a planned sequence of `scene` as reasonable (`lemmo.eval.reference`); a task that has no judge
-        of its plans leaves this as it is."""
+        of its plans leaves this as it is.
+
+        Args:
+            scene: the scene the sequence was planned for.
+            steps: the planned steps, in order.
+
+        Raises:
+            NotImplementedError: the subclass judges no planned sequence.
+        """
         raise NotImplementedError(f"{type(self).__name__} judges no planned sequence")
 
     @property
@@ -113,8 +155,18 @@ class TaskSimulator:
         return type(self).reference is not TaskSimulator.reference
 
     def condition_trial(self, spec: Any, row: Any) -> Any:
-        """One trial of a Table I row (`lemmo.eval.benchmark.ConditionRow`) under the conditions `spec` gives
-        (a `lemmo.eval.table1.ConditionSpec`; returns a `lemmo.eval.table1.ConditionTrial`)."""
+        """One trial of a Table I row under the conditions `spec` gives.
+
+        Args:
+            spec: the trial's conditions and seed (a `lemmo.eval.table1.ConditionSpec`).
+            row: the Table I row (a `lemmo.eval.benchmark.ConditionRow`).
+
+        Returns:
+            The trial's result (a `lemmo.eval.table1.ConditionTrial`).
+
+        Raises:
+            NotImplementedError: the subclass runs no condition trial.
+        """
         raise NotImplementedError(f"{type(self).__name__} runs no condition trial")
 
 
@@ -151,6 +203,7 @@ class Task:
 
     @property
     def has_simulator(self) -> bool:
+        """Whether the task has a simulator (`load_simulator` is set)."""
         return self.load_simulator is not None
 
     @cached_property

@@ -55,7 +55,17 @@ ImageCompression = Literal["lzf", "gzip", "none"]
 def load(path: str | Path) -> Demonstration:
     """Open a demonstration file, check it against the schema, and return it with frames left on disk.
 
-    Ground truth, if any, is not read. DemonstrationError names the file, the HDF5 path and what was expected.
+    Ground truth, if any, is not read.
+
+    Args:
+        path: the demonstration file (HDF5).
+
+    Returns:
+        The demonstration; its image frames are read from the open file as they are asked for.
+
+    Raises:
+        DemonstrationError: no such file, not a readable HDF5 file, or one that does not meet the schema (naming
+            the file, the HDF5 path and what was expected).
     """
     path = Path(path)
     if not path.is_file():
@@ -239,6 +249,15 @@ class DemonstrationWriter:
     read by h5py everywhere), 'gzip' (slower, read by every HDF5 tool) or 'none'. A raw stream whose first frame does
     not compress (`compresses`: sensor noise, as in the simulated tactile images, which lzf shrank by 2 % at 3.6 ms a
     frame) is stored uncompressed.
+
+    Args:
+        path: the demonstration file written on success.
+        meta: the demonstration's metadata, written when the file is finished.
+        image_compression: how raw image frames are compressed ('lzf', 'gzip' or 'none').
+        images: how image streams are stored ('raw', 'video' or 'lossless').
+
+    Raises:
+        ValueError: `image_compression` or `images` is none of the names above.
     """
 
     def __init__(
@@ -295,13 +314,33 @@ class DemonstrationWriter:
             raise error
 
     def append(self, stream_path: str, t_s: float, **values: Any) -> None:
-        """Add one sample to a stream ('camera/top', 'tactile/leader/left', 'wrench/leader', ...)."""
+        """Add one sample to a stream.
+
+        Args:
+            stream_path: the stream ('camera/top', 'tactile/leader/left', 'wrench/leader', ...).
+            t_s: the sample's time stamp (s).
+            **values: the sample's fields by name (`wrench=`, `frames=`, ...), each one sample's value.
+
+        Raises:
+            KeyError: the path is in no stream group.
+            DemonstrationError: the path or a field does not fit the stream's type.
+        """
         self.extend(
             stream_path, np.array([t_s], dtype=np.float64), **{k: np.asarray(v)[None] for k, v in values.items()}
         )
 
     def extend(self, stream_path: str, t_s: np.ndarray, **values: np.ndarray) -> None:
-        """Add a block of samples to a stream: `t_s` (N,) and each field (N, ...)."""
+        """Add a block of samples to a stream.
+
+        Args:
+            stream_path: the stream, as for `append`.
+            t_s: the samples' time stamps (s), shape (N,).
+            **values: the samples' fields by name, each of shape (N, ...).
+
+        Raises:
+            KeyError: the path is in no stream group.
+            DemonstrationError: the path or a field does not fit the stream's type.
+        """
         buf = self._buffers.get(stream_path)
         if buf is None:
             buf = self._buffers[stream_path] = _StreamBuffer(
@@ -310,22 +349,42 @@ class DemonstrationWriter:
         buf.extend(np.asarray(t_s, dtype=np.float64).reshape(-1), values)
 
     def set_attr(self, stream_path: str, key: str, value: str) -> None:
-        """A string attribute of a stream, e.g. set_attr('wrench/leader', 'frame', 'leader_wrist')."""
+        """A string attribute of a stream, e.g. set_attr('wrench/leader', 'frame', 'leader_wrist').
+
+        Args:
+            stream_path: the stream.
+            key: the attribute's name.
+            value: its value.
+        """
         self._h5.require_group(stream_path).attrs[key] = value
 
     def set_reference(self, stream_path: str, image: np.ndarray) -> None:
-        """The no-contact reference image of a tactile stream."""
+        """The no-contact reference image of a tactile stream (replacing one set before).
+
+        Args:
+            stream_path: the tactile stream ('tactile/leader/left', ...).
+            image: the reference image, stored as uint8.
+        """
         grp = self._h5.require_group(stream_path)
         if "reference" in grp:
             del grp["reference"]
         grp.create_dataset("reference", data=np.asarray(image, dtype=np.uint8))
 
     def set_ground_truth(self, truth: GroundTruth) -> None:
-        """Simulator ground truth, for evaluation only."""
+        """Simulator ground truth, for evaluation only; written when the file is finished.
+
+        Args:
+            truth: the ground truth of the recorded world.
+        """
         self._ground_truth = truth
 
     def write_stream(self, stream: Stream, chunk_samples: int = _FLUSH_SAMPLES) -> None:
-        """Copy a whole stream (numpy- or h5py-backed), a chunk at a time."""
+        """Copy a whole stream (numpy- or h5py-backed), a chunk at a time.
+
+        Args:
+            stream: the stream copied, with its attributes (and a tactile stream's reference image).
+            chunk_samples: samples read and written at a time.
+        """
         for key, value in stream.attrs().items():
             self.set_attr(stream.path, key, value)
         if isinstance(stream, TactileStream) and stream.reference is not None:
@@ -465,8 +524,21 @@ class _StreamBuffer:
 def save(
     demo: Demonstration, path: str | Path, image_compression: ImageCompression = "lzf", images: ImageStorage = "raw"
 ) -> Path:
-    """Write `demo` to `path` atomically (a crash never leaves a half-written file under that name); `images` as in
-    `DemonstrationWriter` (a video-coded demonstration saved with 'raw' is decoded, one saved with 'video' re-encoded)."""
+    """Write `demo` to `path` atomically (a crash never leaves a half-written file under that name).
+
+    Args:
+        demo: the demonstration written.
+        path: the file written.
+        image_compression: how raw image frames are compressed, as in `DemonstrationWriter`.
+        images: how image streams are stored, as in `DemonstrationWriter` (a video-coded demonstration saved with
+            'raw' is decoded, one saved with 'video' re-encoded).
+
+    Returns:
+        The path written.
+
+    Raises:
+        ValueError: `image_compression` or `images` is none of `DemonstrationWriter`'s names.
+    """
     with DemonstrationWriter(path, demo.meta, image_compression=image_compression, images=images) as writer:
         for stream in demo.streams.all():
             writer.write_stream(stream)

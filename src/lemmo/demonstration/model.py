@@ -55,6 +55,14 @@ class Demonstration:
         return self.streams.objects
 
     def add(self, stream: Stream) -> Demonstration:
+        """Add a stream to its group, under its name.
+
+        Args:
+            stream: the stream added.
+
+        Returns:
+            This demonstration, so that adds chain.
+        """
         self.streams.add(stream)
         return self
 
@@ -71,7 +79,14 @@ class Demonstration:
         return self.t_end_s - self.t_start_s
 
     def require(self, group: str) -> None:
-        """Raise DemonstrationError unless the demonstration has at least one stream of `group` (e.g. 'tactile')."""
+        """Check that the demonstration has at least one stream of `group`.
+
+        Args:
+            group: the stream group a step needs (e.g. 'tactile').
+
+        Raises:
+            DemonstrationError: no stream of `group` (naming the file and the group).
+        """
         if not any(s.GROUP == group for s in self.streams.all()):
             where = str(self.path) if self.path else "(in memory)"
             raise DemonstrationError(where, group, f"no {group} stream; this step needs at least one ({group}/<name>)")

@@ -42,7 +42,15 @@ class Stream:
 
     def index_at(self, t_s: float) -> int:
         """The sample shown at time `t_s`: the last one stamped at or before it (the first, before the stream starts).
-        With video-coded frames, `frames[stream.index_at(t)]` decodes exactly that frame."""
+
+        With video-coded frames, `frames[stream.index_at(t)]` decodes exactly that frame.
+
+        Args:
+            t_s: the time (s, on the demonstration's clock).
+
+        Returns:
+            The sample's index.
+        """
         return max(0, int(np.searchsorted(self.t_s, t_s, side="right")) - 1)
 
     def arrays(self) -> dict[str, ArrayLike]:

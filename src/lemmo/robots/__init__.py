@@ -36,7 +36,17 @@ def refresh() -> None:
 
 
 def get_robot(name: str) -> RobotSpec:
-    """The registered robot called `name`; RobotError naming the registered ones otherwise."""
+    """The registered robot called `name`.
+
+    Args:
+        name: the robot's registered name (`sim`, `remote`, `ros2`, a user's).
+
+    Returns:
+        The robot's spec, loaded on first use.
+
+    Raises:
+        RobotError: no robot, or a broken one, is registered as `name` (naming the registered ones).
+    """
     return _REGISTRY.get(name)
 
 
@@ -82,7 +92,20 @@ def parse_robot(text: str) -> tuple[RobotSpec, RobotOptions | None]:
 
 
 def open_robot(text: str, scene: Scene, seed: int = 0, video: bool = False) -> RobotSession:
-    """A session on the robot `text` names (`NAME[:OPTIONS]`) for `scene`; RobotError as `parse_robot` raises."""
+    """A session on the robot `text` names, for `scene`.
+
+    Args:
+        text: `NAME[:OPTIONS]`, as `--robot` takes it.
+        scene: the scene the plan runs in.
+        seed: the seed of a simulator's noise (a real robot ignores it).
+        video: whether a simulator keeps camera frames (a real robot ignores it).
+
+    Returns:
+        The open session (a context manager; close it when the plan is done).
+
+    Raises:
+        RobotError: as `parse_robot` raises.
+    """
     spec, options = parse_robot(text)
     return spec.connect(scene, options, seed, video)
 

@@ -47,7 +47,18 @@ def format_validation_error(err: ValidationError) -> str:
 
 
 def scene_from_dict(data: object, source: str | Path | None = None) -> Scene:
-    """Validate a parsed scene mapping; SceneError names the field and what was expected."""
+    """Validate a parsed scene mapping.
+
+    Args:
+        data: the parsed mapping (e.g. a YAML file's top level).
+        source: where it came from, named in errors (None: nowhere).
+
+    Returns:
+        The validated scene.
+
+    Raises:
+        SceneError: `data` is not a mapping, or a field is wrong (naming the field and what was expected).
+    """
     if not isinstance(data, dict):
         raise SceneError(source, f"expected a mapping at the top level, got {type(data).__name__}")
     try:
@@ -57,7 +68,18 @@ def scene_from_dict(data: object, source: str | Path | None = None) -> Scene:
 
 
 def load_scene(path: str | Path) -> Scene:
-    """Read and validate a scene YAML file."""
+    """Read and validate a scene YAML file.
+
+    Args:
+        path: the scene file.
+
+    Returns:
+        The validated scene.
+
+    Raises:
+        SceneError: no such file, a file that is no readable YAML, or a scene field that is wrong (naming the file,
+            the field and what was expected).
+    """
     path = Path(path)
     if not path.is_file():
         raise SceneError(path, "no such file")
@@ -81,17 +103,42 @@ _SceneDumper.add_representer(list, _represent_list)
 
 
 def scene_to_yaml(scene: Scene) -> str:
-    """The scene as YAML text, fields in schema order; unset optional fields left out."""
+    """The scene as YAML text, fields in schema order; unset optional fields left out.
+
+    Args:
+        scene: the scene written.
+
+    Returns:
+        The YAML text (numbers' lists inline).
+    """
     return yaml.dump(scene.model_dump(mode="json", exclude_none=True), Dumper=_SceneDumper, sort_keys=False, width=120)
 
 
 def save_scene(scene: Scene, path: str | Path) -> Path:
-    """Write a scene YAML file atomically."""
+    """Write a scene YAML file atomically.
+
+    Args:
+        scene: the scene written.
+        path: the file written (replaced if it exists).
+
+    Returns:
+        The path written.
+    """
     return write_text_atomic(path, scene_to_yaml(scene))
 
 
 def default_scene_path(task: str) -> Path:
-    """The shipped scene file of `task`'s demonstration (its Task's `demo_scene`)."""
+    """The shipped scene file of `task`'s demonstration (its Task's `demo_scene`).
+
+    Args:
+        task: the registered task's name.
+
+    Returns:
+        The scene file's path.
+
+    Raises:
+        SceneError: the task is not registered, or ships no demonstration scene.
+    """
     try:
         path = get_task(task).demo_scene
     except TaskError as err:
@@ -102,7 +149,20 @@ def default_scene_path(task: str) -> Path:
 
 
 def random_scene(task: str, seed: int, goals: int | None = None) -> Scene:
-    """A new random scene of `task` (its Task's generator): `goals` goal objects where the task takes a number."""
+    """A new random scene of `task` (its Task's generator).
+
+    Args:
+        task: the registered task's name.
+        seed: the seed the scene is drawn from (the same seed gives the same scene).
+        goals: the number of goal objects, where the task takes a number (None: the task's own draw).
+
+    Returns:
+        The drawn scene.
+
+    Raises:
+        SceneError: `goals` was given to a task that draws its own number, or is outside the task's range.
+        TaskError: the task is not registered.
+    """
     spec = get_task(task)
     if goals is not None:
         if spec.goal_counts is None:

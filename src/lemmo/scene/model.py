@@ -48,6 +48,10 @@ class PhysicsSpec(BaseModel):
     def check_ranges(self, task: str, ranges: Mapping[str, Range]) -> None:
         """Every fixed parameter is one `task`'s world draws, within its documented range.
 
+        Args:
+            task: the scene's task, named in errors.
+            ranges: the task's physics ranges (`Task.physics_ranges`).
+
         Raises:
             ValueError: a parameter the task does not know (the message names the ones it does), or one outside
                 its range.
@@ -65,6 +69,7 @@ class PhysicsSpec(BaseModel):
 
     @property
     def overrides(self) -> dict[str, float]:
+        """The parameters the scene fixes, name -> value."""
         return {k: float(v) for k, v in (self.model_extra or {}).items()}
 
 
@@ -150,11 +155,28 @@ class Scene(BaseModel):
         return self
 
     def of_type(self, type_: str) -> list:
-        """The objects of one type, in file order."""
+        """The objects of one type, in file order.
+
+        Args:
+            type_: the object type's name (`clip`, `cap`, ...).
+
+        Returns:
+            The scene's objects of that type (empty if none).
+        """
         return [o for o in self.objects if o.type == type_]
 
     def object(self, name: str):
-        """The object called `name`; KeyError naming the known ones otherwise."""
+        """The object called `name`.
+
+        Args:
+            name: the object's name in the scene.
+
+        Returns:
+            The object.
+
+        Raises:
+            KeyError: no object is called `name` (the message names the scene's objects).
+        """
         for o in self.objects:
             if o.name == name:
                 return o

@@ -49,6 +49,7 @@ class ActionResult:
 
     @property
     def ok(self) -> bool:
+        """Whether the action succeeded."""
         return self.outcome is Outcome.SUCCESS
 
 
@@ -61,17 +62,49 @@ class Perception(Protocol):
     (positive when opposing), with sensor bias removed at the start of the action.
     """
 
-    def time_s(self) -> float: ...
+    def time_s(self) -> float:
+        """The robot's clock now (s)."""
+        ...
 
-    def resistance_force_n(self, robot: str | None = None) -> float: ...
+    def resistance_force_n(self, robot: str | None = None) -> float:
+        """The resistance force (N): the wrist force opposing the commanded motion, positive when opposing.
 
-    def resistance_torque_nm(self, robot: str | None = None) -> float: ...
+        Args:
+            robot: the robot asked about (None: the one whose action is running).
+        """
+        ...
 
-    def is_grasped(self, robot: str | None = None) -> bool: ...
+    def resistance_torque_nm(self, robot: str | None = None) -> float:
+        """The resistance torque (N*m): the wrist torque opposing the commanded rotation, positive when opposing.
 
-    def gripper_width_m(self, robot: str | None = None) -> float: ...
+        Args:
+            robot: the robot asked about (None: the one whose action is running).
+        """
+        ...
 
-    def ee_pose(self, robot: str | None = None) -> Pose: ...
+    def is_grasped(self, robot: str | None = None) -> bool:
+        """Whether the robot's gripper holds an object.
+
+        Args:
+            robot: the robot asked about (None: the one whose action is running).
+        """
+        ...
+
+    def gripper_width_m(self, robot: str | None = None) -> float:
+        """The robot's gripper opening (m).
+
+        Args:
+            robot: the robot asked about (None: the one whose action is running).
+        """
+        ...
+
+    def ee_pose(self, robot: str | None = None) -> Pose:
+        """The robot's end-effector pose, table frame.
+
+        Args:
+            robot: the robot asked about (None: the one whose action is running).
+        """
+        ...
 
 
 Condition = Callable[[Perception], bool]
@@ -88,11 +121,45 @@ class RobotController(Protocol):
     @property
     def perception(self) -> Perception: ...
 
-    def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult: ...
+    def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult:
+        """Move the robot's end effector to `pose`.
 
-    def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult: ...
+        Args:
+            robot: the acting robot.
+            pose: the target pose, table frame.
+            speed_m_s: the motion's speed.
+            timeout_s: the time budget.
 
-    def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult: ...
+        Returns:
+            How the motion ended (`UNREACHABLE` for a pose outside what the arm reaches).
+        """
+        ...
+
+    def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult:
+        """Close the robot's gripper on what is between its fingers.
+
+        Args:
+            robot: the acting robot.
+            force_n: the grip force.
+            timeout_s: the time budget.
+
+        Returns:
+            How the grasp ended.
+        """
+        ...
+
+    def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult:
+        """Open the robot's gripper.
+
+        Args:
+            robot: the acting robot.
+            width_m: the opening the fingers go to.
+            timeout_s: the time budget.
+
+        Returns:
+            How the release ended.
+        """
+        ...
 
     def push(
         self,
@@ -104,7 +171,20 @@ class RobotController(Protocol):
         max_distance_m: float = 0.05,
         timeout_s: float = 10.0,
     ) -> ActionResult:
-        """Move along `direction` (table frame; pulling is a push away from the object) until `until` holds."""
+        """Move along `direction` (table frame; pulling is a push away from the object) until `until` holds.
+
+        Args:
+            robot: the acting robot.
+            direction: the push direction, table frame, any non-zero length (pulling is a push away from the object).
+            until: the success condition, evaluated on every F/T sample.
+            force_limit_n: the motion stops when the resistance force reaches this.
+            speed_m_s: the set-point's speed.
+            max_distance_m: the distance budget: the motion stops, the condition not met, after this far.
+            timeout_s: the time budget on the robot's clock.
+
+        Returns:
+            How the motion ended (`extra["distance_m"]`: how far the set-point went).
+        """
         ...
 
     def twist(
@@ -117,7 +197,20 @@ class RobotController(Protocol):
         max_angle_rad: float = 1.5,
         timeout_s: float = 10.0,
     ) -> ActionResult:
-        """Rotate about `axis` (table frame, right hand) until `until` holds."""
+        """Rotate about `axis` (table frame, right hand) until `until` holds.
+
+        Args:
+            robot: the acting robot.
+            axis: the rotation axis, table frame, right hand, through the TCP, any non-zero length.
+            until: the success condition, evaluated on every F/T sample.
+            torque_limit_nm: the motion stops when the resistance torque reaches this.
+            speed_rad_s: the set-point's turn rate.
+            max_angle_rad: the angle budget: the motion stops, the condition not met, after this far.
+            timeout_s: the time budget on the robot's clock.
+
+        Returns:
+            How the motion ended (`extra["angle_rad"]`: how far the set-point turned).
+        """
         ...
 
 

@@ -70,6 +70,7 @@ class MotionSpec:
 
     @property
     def twists(self) -> bool:
+        """Whether the motion is a twist (else a push)."""
         return self.kind == "twist"
 
     def unit_directions(self) -> np.ndarray:
@@ -88,7 +89,14 @@ class MotionSpec:
 
     def perform(self, controller: RobotController) -> ActionResult:
         """This motion as the `controller`'s own push, push_together or twist call (for a controller that is not
-        a `GuardedMotions`, e.g. one a server wraps)."""
+        a `GuardedMotions`, e.g. one a server wraps).
+
+        Args:
+            controller: the controller that runs the call.
+
+        Returns:
+            The call's result.
+        """
         n = self.limits
         if self.kind == "twist":
             return controller.twist(
@@ -142,8 +150,11 @@ class MotionDriver(Protocol):
         ...
 
     def advance(self, progress: float) -> None:
-        """Command the set-point `progress` along the motion: metres along each robot's direction (a push) or
-        radians about the axis (a twist), from where it started."""
+        """Command the set-point `progress` along the motion, from where it started.
+
+        Args:
+            progress: metres along each robot's direction (a push) or radians about the axis (a twist).
+        """
         ...
 
     def next_sample(self) -> bool:
@@ -161,7 +172,11 @@ class MotionDriver(Protocol):
 
     def end(self, outcome: Outcome) -> None:
         """The motion ended with `outcome` (its result already read): stop commanding motion, and after a force or
-        torque limit hold each hand where it is."""
+        torque limit hold each hand where it is.
+
+        Args:
+            outcome: how the motion ended.
+        """
         ...
 
 
@@ -270,7 +285,23 @@ class GuardedMotions:
         max_distance_m: float = 0.05,
         timeout_s: float = 10.0,
     ) -> ActionResult:
-        """Move along `direction` until `until` holds (checked at every F/T sample), stopping at `force_limit_n`."""
+        """Move along `direction` until `until` holds (checked at every F/T sample), stopping at `force_limit_n`.
+
+        Args:
+            robot: the acting robot.
+            direction: the push direction, table frame, any non-zero length (pulling is a push away from the object).
+            until: the success condition, evaluated on every F/T sample.
+            force_limit_n: the motion stops when the resistance force reaches this.
+            speed_m_s: the set-point's speed.
+            max_distance_m: the distance budget: the motion stops, the condition not met, after this far.
+            timeout_s: the time budget on the robot's clock.
+
+        Returns:
+            How the motion ended (`extra["distance_m"]`: how far the set-point went).
+
+        Raises:
+            ValueError: a zero direction.
+        """
         return self.guarded(
             _push_spec("push", (robot,), direction, until, force_limit_n, speed_m_s, max_distance_m, timeout_s)
         )
@@ -285,7 +316,23 @@ class GuardedMotions:
         max_angle_rad: float = 1.5,
         timeout_s: float = 10.0,
     ) -> ActionResult:
-        """Rotate the TCP about `axis` (table frame, through the TCP) until `until` holds, stopping at the limit."""
+        """Rotate the TCP about `axis` (table frame, through the TCP) until `until` holds, stopping at the limit.
+
+        Args:
+            robot: the acting robot.
+            axis: the rotation axis, table frame, right hand, through the TCP, any non-zero length.
+            until: the success condition, evaluated on every F/T sample.
+            torque_limit_nm: the motion stops when the resistance torque reaches this.
+            speed_rad_s: the set-point's turn rate.
+            max_angle_rad: the angle budget: the motion stops, the condition not met, after this far.
+            timeout_s: the time budget on the robot's clock.
+
+        Returns:
+            How the motion ended (`extra["angle_rad"]`: how far the set-point turned).
+
+        Raises:
+            ValueError: a zero axis.
+        """
         return self.guarded(
             MotionSpec(
                 "twist",
@@ -314,8 +361,22 @@ class GuardedMotionsTogether(GuardedMotions):
     ) -> ActionResult:
         """`push` with several robots moving together (e.g. both hands inserting a stretched cable).
 
-        `direction` is one vector for all or one per robot, (len(robots), 3). The condition sees the first robot as
-        the current one; the force limit holds for each.
+        The condition sees the first robot as the current one; the force limit holds for each.
+
+        Args:
+            robots: the acting robots, the first the condition's current one.
+            direction: one push direction for all robots or one per robot, (len(robots), 3), table frame.
+            until: the success condition, evaluated on every F/T sample.
+            force_limit_n: the motion stops when any robot's resistance force reaches this.
+            speed_m_s: the set-points' speed.
+            max_distance_m: the distance budget.
+            timeout_s: the time budget on the robot's clock.
+
+        Returns:
+            How the motion ended, the resistance read for the first robot.
+
+        Raises:
+            ValueError: a zero direction.
         """
         return self.guarded(
             _push_spec(

@@ -66,8 +66,16 @@ def _sandbox_globals() -> dict[str, object]:
 def compile_condition(source: str, name: str = "condition") -> CompiledCondition:
     """Check `source` against the allow-list and compile it once.
 
-    `source` is one `def NAME(p, s): ...` (its name wins over `name`) or one expression on `p` and `s` (called
-    `name`). Raises `ConditionRejected` listing every violation with its line, column and reason.
+    Args:
+        source: one `def NAME(p, s): ...` (its name wins over `name`) or one expression on `p` and `s`.
+        name: the condition's name where `source` is an expression.
+
+    Returns:
+        The compiled condition, with fresh state.
+
+    Raises:
+        ConditionRejected: `source` is not text, does not parse or compile, or uses something outside the
+            allow-list (listing every violation with its line, column and reason).
     """
     if not isinstance(source, str):
         raise ConditionRejected(
@@ -109,6 +117,15 @@ class CompiledCondition:
     """A checked, compiled success condition: `cond(perception) -> bool`, with fresh state after `reset()`.
 
     Call `reset()` at the start of every action execution; the stateful helpers remember samples until then.
+    Built by `compile_condition`, not by hand.
+
+    Args:
+        name: the condition's name.
+        source: its checked source text.
+        constants: its numeric constants, in source order.
+        spans: where each constant stands in `source`.
+        function: the compiled function, called with the perception (and the state when `arity` is 2).
+        arity: how many arguments the function takes (1: `p`, 2: `p, s`).
     """
 
     def __init__(
@@ -148,8 +165,19 @@ class CompiledCondition:
         raise ConditionError(self.name, f"returned {result!r} ({type(result).__name__}), expected True or False")
 
     def with_constants(self, values: Mapping[int | str, float]) -> CompiledCondition:
-        """A new condition with constants replaced, by position in `constants` or by the local they are assigned
-        to; the source keeps its layout and comments, and is checked and compiled again."""
+        """A new condition with constants replaced; the source keeps its layout and comments, and is checked and
+        compiled again.
+
+        Args:
+            values: the new values, keyed by position in `constants` or by the local they are assigned to.
+
+        Returns:
+            The new compiled condition (this one is unchanged).
+
+        Raises:
+            SandboxError: a value is not a finite number, or a key names no constant.
+            ConditionRejected: the source with the new values is rejected.
+        """
         replacements: dict[int, float] = {}
         for key, value in values.items():
             if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):

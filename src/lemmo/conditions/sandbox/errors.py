@@ -25,7 +25,12 @@ class SourceProblem:
 
 
 class ConditionRejected(SandboxError):
-    """The source uses something outside the allow-list (or does not parse); `problems` lists every violation."""
+    """The source uses something outside the allow-list (or does not parse); `problems` lists every violation.
+
+    Args:
+        name: the condition's name.
+        problems: every violation found, with its line, column and reason.
+    """
 
     def __init__(self, name: str, problems: list[SourceProblem]):
         self.name = name
@@ -35,7 +40,13 @@ class ConditionRejected(SandboxError):
 
 
 class ConditionError(SandboxError):
-    """An accepted condition failed while evaluated (an exception inside it, or a result that is not a bool)."""
+    """An accepted condition failed while evaluated (an exception inside it, or a result that is not a bool).
+
+    Args:
+        name: the condition's name.
+        problem: what went wrong (the exception, or the result returned).
+        line: the line of the condition's source where it went wrong (None: not known).
+    """
 
     def __init__(self, name: str, problem: str, line: int | None = None):
         self.name = name
