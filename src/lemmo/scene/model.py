@@ -165,7 +165,7 @@ class Scene(BaseModel):
         """
         return [o for o in self.objects if o.type == type_]
 
-    def object(self, name: str):
+    def object(self, name: str) -> SceneObject:
         """The object called `name`.
 
         Args:

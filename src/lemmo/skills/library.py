@@ -98,7 +98,25 @@ def skill(
     params: type = NoParams,
     success: Condition | Mapping[str, Condition] | None = None,
 ) -> Callable:
-    """Declare a method of a `SkillLibrary` as a skill (see the module docstring for what each argument is)."""
+    """Declare a method of a `SkillLibrary` as a skill (the module docstring says what each part of a skill is).
+
+    The method takes `(self, target, p)`, or `(self, target, context, p)` where the skill has a contextual object;
+    its docstring is the skill's description.
+
+    Args:
+        target: O_t, the type of the target object.
+        context: O_e, the type of the contextual object (None: the skill takes none).
+        pre: C_p, PDDL literals over `?target` and `?context`.
+        effect: the skill's PDDL effects over `?target` and `?context`.
+        params: P, a dataclass type of the skill's parameters with the author's defaults.
+        success: the default success condition C_s, or one per variant (e.g. per clip kind; '' for all).
+
+    Returns:
+        The decorator; the decorated method runs the skill (`SkillLibrary.run`).
+
+    Raises:
+        SkillError: `params` is not a dataclass type, or the method's arguments are not the expected ones.
+    """
     if not (dataclasses.is_dataclass(params) and isinstance(params, type)):
         raise SkillError(f"params= must be a dataclass type, got {params!r}")
     if success is None:
@@ -147,6 +165,10 @@ class SkillLibrary:
     make a skill a grasp or a release, for recognition), `TYPES` (type -> parent, merged along the
     class hierarchy), `PREDICATES` (PDDL declarations, merged likewise), `PARAM_DEFAULTS` (skill -> parameter
     values that replace the skill's dataclass defaults in this library, e.g. a cap library's placing height).
+
+    Args:
+        controller: the robot the skills act through (its `perception` is what conditions read).
+        scene: the scene the skills' objects are named in.
     """
 
     NAME: ClassVar[str] = "skills"
@@ -177,6 +199,17 @@ class SkillLibrary:
 
     @classmethod
     def spec(cls, name: str) -> SkillSpec:
+        """The declaration of one skill.
+
+        Args:
+            name: the skill's name.
+
+        Returns:
+            Its spec.
+
+        Raises:
+            SkillError: the library has no skill `name` (naming its skills).
+        """
         specs = cls.skill_specs()
         if name not in specs:
             raise SkillError(f"library '{cls.NAME}' has no skill '{name}'; skills: {sorted(specs)}")
@@ -201,13 +234,32 @@ class SkillLibrary:
 
     @classmethod
     def goal_atoms(cls, scene: Scene) -> tuple[str, ...]:
-        """The scene's goal as ground atoms, in the scene's goal order; a task library overrides this."""
+        """The scene's goal as ground atoms, in the scene's goal order; a task library overrides this.
+
+        Args:
+            scene: the scene whose goal is asked for.
+
+        Returns:
+            The goal atoms, e.g. `("(inserted cable clip1)", ...)`.
+
+        Raises:
+            SkillError: the library defines no goal (the base and generic libraries).
+        """
         raise SkillError(f"library '{cls.NAME}' defines no goal; a task library (cable, cap) does")
 
     # --- run-time configuration ---
 
     def set_condition(self, skill_name: str, condition: Condition, variant: str = "") -> None:
-        """Replace a skill's success condition (for one variant, e.g. a clip kind, or all with '')."""
+        """Replace a skill's success condition.
+
+        Args:
+            skill_name: the skill.
+            condition: the new success condition, called on a `Perception`.
+            variant: the variant it is for (e.g. a clip kind), or '' for all.
+
+        Raises:
+            SkillError: no such skill, or `condition` is not callable.
+        """
         self.spec(skill_name)
         if not callable(condition):
             raise SkillError(
@@ -217,7 +269,18 @@ class SkillLibrary:
 
     def condition(self, skill_name: str, variant: str = "") -> Condition:
         """The success condition in force for the action a skill starts now: set at run time (variant, then all)
-        before the author's default; a stateful one is reset, so it starts every action fresh, whoever runs the skill."""
+        before the author's default; a stateful one is reset, so it starts every action fresh, whoever runs the skill.
+
+        Args:
+            skill_name: the skill.
+            variant: the variant asked for (e.g. a clip kind; '' for none).
+
+        Returns:
+            The condition, reset.
+
+        Raises:
+            SkillError: no such skill, or it has no condition for `variant`.
+        """
         spec = self.spec(skill_name)
         for found in (
             self._conditions.get((skill_name, variant)),
@@ -233,12 +296,31 @@ class SkillLibrary:
         raise SkillError(f"skill '{skill_name}' has no success condition for variant '{variant}'")
 
     def set_params(self, skill_name: str, **values: Any) -> None:
-        """Change a skill's parameter defaults for this library instance (checked against its parameter type)."""
+        """Change a skill's parameter defaults for this library instance (checked against its parameter type).
+
+        Args:
+            skill_name: the skill.
+            **values: parameter name -> new default.
+
+        Raises:
+            SkillError: no such skill, or a name that is none of its parameters.
+        """
         self._resolve_params(self.spec(skill_name), values)
         self._params.setdefault(skill_name, {}).update(values)
 
     def params(self, skill_name: str, **overrides: Any) -> Any:
-        """The parameters a run of the skill uses: the author's defaults, then `set_params`, then `overrides`."""
+        """The parameters a run of the skill uses: the author's defaults, then `set_params`, then `overrides`.
+
+        Args:
+            skill_name: the skill.
+            **overrides: parameter name -> value for this run.
+
+        Returns:
+            An instance of the skill's parameter dataclass.
+
+        Raises:
+            SkillError: no such skill, or a name that is none of its parameters.
+        """
         spec = self.spec(skill_name)
         return self._resolve_params(
             spec, {**self.param_defaults(skill_name), **self._params.get(skill_name, {}), **overrides}
@@ -246,7 +328,14 @@ class SkillLibrary:
 
     @classmethod
     def param_defaults(cls, skill_name: str) -> dict[str, Any]:
-        """PARAM_DEFAULTS for one skill, merged along the class hierarchy."""
+        """PARAM_DEFAULTS for one skill, merged along the class hierarchy.
+
+        Args:
+            skill_name: the skill.
+
+        Returns:
+            Parameter name -> value, the subclasses' winning.
+        """
         merged: dict[str, Any] = {}
         for klass in reversed(cls.__mro__):
             merged.update(vars(klass).get("PARAM_DEFAULTS", {}).get(skill_name, {}))
@@ -268,13 +357,32 @@ class SkillLibrary:
         return copy.deepcopy({k: v for k, v in vars(self).items() if k not in _CONFIGURATION})
 
     def recall(self, memory: dict[str, Any]) -> None:
-        """Take `memory` (from `memory()` of a library of the same class) as this instance's own."""
+        """Take `memory` as this instance's own (a copy of it).
+
+        Args:
+            memory: what `memory()` of a library of the same class returned.
+        """
         vars(self).update(copy.deepcopy(memory))
 
     # --- execution ---
 
     def run(self, skill_name: str, target: str, context: str | None = None, **overrides: Any) -> SkillReturn:
-        """Execute a skill on `target` (and `context`); R says how it ended. Objects are scene object names."""
+        """Execute a skill on `target` (and `context`); R says how it ended.
+
+        Args:
+            skill_name: the skill.
+            target: the target object's name in the scene.
+            context: the contextual object's name, for a skill that takes one.
+            **overrides: parameter name -> value for this run.
+
+        Returns:
+            R: success, or the outcome and reason of the first failed action or pre-condition, with every action's
+            result.
+
+        Raises:
+            SkillError: no such skill, an object not in the scene or of the wrong type, a contextual object missing
+                or given to a skill that takes none, or an unknown parameter.
+        """
         spec = self.spec(skill_name)
         self._check_object(spec, "target", target, spec.target_type)
         if spec.context_type is None:
@@ -306,7 +414,12 @@ class SkillLibrary:
 
     @classmethod
     def is_a(cls, type_: str, ancestor: str) -> bool:
-        """True when `type_` is `ancestor` or below it in the library's type hierarchy."""
+        """True when `type_` is `ancestor` or below it in the library's type hierarchy.
+
+        Args:
+            type_: the type asked about.
+            ancestor: the type it may be or derive from (ROOT_TYPE: every type).
+        """
         types = cls.types()
         while True:
             if type_ == ancestor or ancestor == ROOT_TYPE:
@@ -316,25 +429,53 @@ class SkillLibrary:
             type_ = types[type_]
 
     def act(self, result: ActionResult) -> ActionResult:
-        """Record an action's result; a failed action ends the skill with that result as its return."""
+        """Record an action's result; a failed action ends the skill with that result as its return.
+
+        Args:
+            result: what a `RobotController` call returned.
+
+        Returns:
+            `result`, when it succeeded.
+        """
         self._actions.append(result)
         if not result.ok:
             raise _Stop(result)
         return result
 
     def require(self, holds: bool, message: str) -> None:
-        """End the skill with PRECONDITION_FAILED unless `holds` (a check of its pre-condition on perception)."""
+        """End the skill with PRECONDITION_FAILED unless `holds`.
+
+        Args:
+            holds: a check of the skill's pre-condition on perception.
+            message: the reason the skill's return gives when it does not hold.
+        """
         if not holds:
             self.fail(Outcome.PRECONDITION_FAILED, message)
 
     def fail(self, outcome: Outcome, message: str) -> None:
-        """End the skill now with `outcome` (e.g. GRASP_LOST when perception shows the hand closed on nothing)."""
+        """End the skill now with `outcome`.
+
+        Args:
+            outcome: how the skill ends (e.g. GRASP_LOST when perception shows the hand closed on nothing).
+            message: the reason its return gives.
+        """
         raise _Stop(ActionResult(outcome, message))
 
     # --- where things are: the scene, and what this library did with them ---
 
     def object_pose(self, name: str) -> Pose:
-        """Pose of a placed scene object (position and yaw as the scene file gives them)."""
+        """Pose of a placed scene object (position and yaw as the scene file gives them).
+
+        Args:
+            name: the object's name in the scene.
+
+        Returns:
+            Its pose, table frame.
+
+        Raises:
+            KeyError: no object `name` in the scene.
+            SkillError: the object has no position (it is held, not placed).
+        """
         obj = self.scene.object(name)
         if not hasattr(obj, "position"):
             raise SkillError(f"object '{name}' ({obj.type}) has no position in the scene; it is held, not placed")

@@ -51,7 +51,19 @@ def _module_from_file(path: Path) -> ModuleType:
 
 
 def load_library(name_or_path: str) -> type[SkillLibrary]:
-    """The SkillLibrary class for a shipped name, a file path or a module name (each with optional ':Class')."""
+    """The SkillLibrary class for a shipped name, a file path or a module name.
+
+    Args:
+        name_or_path: a library's name (`named_libraries()`), a `.py` file or an importable module, each with an
+            optional `:ClassName` (needed where the module defines more than one library).
+
+    Returns:
+        The library class.
+
+    Raises:
+        SkillError: no such file, a module that cannot be imported, no library class of that name, or several
+            where none was named.
+    """
     named = _by_name(name_or_path)
     if named is not None:
         return named

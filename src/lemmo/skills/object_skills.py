@@ -73,7 +73,16 @@ class ReleaseParams:
 
 
 class ObjectSkillLibrary(SkillLibrary):
-    """Skills that apply to any object: move it to another object, grasp it, release it (one hand)."""
+    """Skills that apply to any object: move it to another object, grasp it, release it (one hand).
+
+    Args:
+        controller (RobotController): the robot the skills act through; it must have every robot `robots_needed`
+            names.
+        scene (Scene): the scene the skills' objects are named in.
+
+    Raises:
+        SkillError: the controller lacks a robot the library acts with.
+    """
 
     NAME = "objects"
     PREDICATES = (
@@ -98,7 +107,14 @@ class ObjectSkillLibrary(SkillLibrary):
         return (self.controller.robots[0],)
 
     def hand(self, skill_name: str) -> str:
-        """The robot that performs `skill_name`: the only one here; a two-robot library assigns them."""
+        """The robot that performs `skill_name`: the only one here; a two-robot library assigns them.
+
+        Args:
+            skill_name: the skill.
+
+        Returns:
+            The robot's name.
+        """
         return self.robots_needed()[0]
 
     @skill(target=ROOT_TYPE, pre=("(not (holding))",), effect=("(grasped ?target)", "(holding)"), params=GraspParams)
@@ -145,7 +161,14 @@ class ObjectSkillLibrary(SkillLibrary):
     # --- action sequences the skills (and task libraries' skills) share ---
 
     def grasp_at(self, hand: str, target: str, at: Pose, p: GraspParams) -> None:
-        """Approach `at` from above, close the hand, and check perception that something is held."""
+        """Approach `at` from above, close the hand, and check perception that something is held.
+
+        Args:
+            hand: the robot that grasps.
+            target: the object grasped (remembered as held by `hand`).
+            at: the grasp pose, table frame.
+            p: the grasp's parameters.
+        """
         above = Pose(at.position_m + p.approach_height_m * _UP, at.quat_wxyz)
         self.act(self.controller.move_to(hand, above, p.travel_speed_m_s, p.timeout_s))
         self.act(self.controller.move_to(hand, at, p.speed_m_s, p.timeout_s))
@@ -155,7 +178,14 @@ class ObjectSkillLibrary(SkillLibrary):
         self._held[hand] = target
 
     def carry_to(self, hand: str, target: str, context: str, p: MoveParams) -> None:
-        """Lift to the travel height, go over `context`, come down to the placing height; remember the grasp pose."""
+        """Lift to the travel height, go over `context`, come down to the placing height; remember the grasp pose.
+
+        Args:
+            hand: the robot that carries (it must hold something, the pre-condition checked).
+            target: the object carried.
+            context: the object it is carried to.
+            p: the carry's parameters.
+        """
         perception = self.controller.perception
         self.require(perception.is_grasped(hand), f"move_object: {hand} holds nothing, so it cannot carry '{target}'")
         here = perception.ee_pose(hand)
@@ -170,7 +200,13 @@ class ObjectSkillLibrary(SkillLibrary):
         self._grasp_pose[target] = Pose(dest + p.place_height_m * _UP, here.quat_wxyz)
 
     def release_from(self, hand: str, target: str, p: ReleaseParams) -> None:
-        """Open `hand`, remember where `target` was let go, and rise by the retreat height."""
+        """Open `hand`, remember where `target` was let go, and rise by the retreat height.
+
+        Args:
+            hand: the robot that lets go.
+            target: the object let go.
+            p: the release's parameters.
+        """
         self.act(self.controller.release(hand, p.width_m, p.timeout_s))
         self._held.pop(hand, None)
         here = self.controller.perception.ee_pose(hand)
