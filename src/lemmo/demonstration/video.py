@@ -31,9 +31,8 @@ GOP_FRAMES = 25  # frames per group of pictures: seeking decodes at most 24 fram
 X264_CRF = 18  # quality (x264's own default: 23); chosen on the cap's tuning seeds, docs/formats.md
 X264_PRESET = "veryfast"
 X264_TUNE = "fastdecode"  # decoding is what `lemmo segment` waits for; see docs/formats.md for what it costs
-_CACHED_GROUPS = (
-    4  # decoded groups kept per stream: a reader that iterates in chunks of up to 3 groups decodes each once
-)
+# decoded groups kept per stream: a reader that iterates in chunks of up to 3 groups decodes each once
+_CACHED_GROUPS = 4
 _DECODERS = {"libx264": "h264", "ffv1": "ffv1"}  # encoder -> the decoder of its bit stream
 _LUMA_PLANES = ("yuv420p", "yuv444p")
 LUMA_TO_GREY = np.clip(np.round((np.arange(256) - 16) * 255 / 219), 0, 255).astype(np.uint8)

@@ -29,9 +29,8 @@ PUSH_M = 0.01  # ... pushes this far up
 TURN_RAD = 0.2  # ... and turns this much about the vertical
 POSITION_TOLERANCE_M = 0.003  # a move ends this close to its target
 ANGLE_TOLERANCE_RAD = 0.05
-MIN_CONDITION_RATE_HZ = (
-    250.0  # a condition is evaluated on every F/T sample: the simulator's 500 Hz, a robot's 0.5-1 kHz
-)
+# a condition is evaluated on every F/T sample: the simulator's 500 Hz, a robot's 0.5-1 kHz
+MIN_CONDITION_RATE_HZ = 250.0
 FREE_RESISTANCE_N = 2.0  # a push through free air meets less than this (the wrench is tared at the action's start)
 MAX_GRIPPER_WIDTH_M = 0.2
 OPEN_WIDTH_M = 0.06

@@ -44,9 +44,8 @@ class CarryParams:
     # ... gently, so the cable already seated is not pulled out: where the tail catches on a pad's edge the damped
     # fingers open at about 6 mm/s under the load, and at 40 mm/s the hand dragged the last clip's cable out first
     feed_speed_m_s: float = 0.02
-    feed_rise_deg: float = (
-        20.0  # the feed rises this steeply away from the clip: the cable taken in hangs below the hand
-    )
+    # the feed rises this steeply away from the clip: the cable taken in hangs below the hand
+    feed_rise_deg: float = 20.0
     hold_force_n: float = 40.0  # grip per pad otherwise: holds the stretch tension
     feed_margin_m: float = 0.03  # cable fed beyond the reach to the lifted hand: the draw taut takes it up
     feed_min_m: float = 0.02  # fed at least this much, so the cable always lies where a feed leaves it
