@@ -29,6 +29,7 @@ nav:
   - Results: results.md
   - History: history.md
   - API reference:
+      - lemmo.registry, lemmo.task: api/registry.md
       - lemmo.scene: api/scene.md
       - lemmo.demonstration: api/demonstration.md
       - lemmo.tactile: api/tactile.md
