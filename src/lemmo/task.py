@@ -31,7 +31,13 @@ if TYPE_CHECKING:
 class TaskOutcome:
     """Per goal object (in the scene's goal order) whether it is done, and whether all are; a task may add
     per-goal measures (name with its unit -> goal -> value: the cap task's `final_torque_nm`, the torque to turn
-    each cap on now)."""
+    each cap on now).
+
+    Attributes:
+        task: the task's name.
+        done: goal object -> whether it is done, in the scene's goal order.
+        measures: measure name (with its unit) -> goal object -> value.
+    """
 
     task: str
     done: dict[str, bool]
@@ -65,7 +71,17 @@ class TaskOutcome:
 class RandomScene(Protocol):
     """A new scene drawn from `seed`; `goals` goal objects where the task takes a number, else the task's own."""
 
-    def __call__(self, seed: int, goals: int | None = None) -> Scene: ...
+    def __call__(self, seed: int, goals: int | None = None) -> Scene:
+        """Draw the scene.
+
+        Args:
+            seed: the seed the scene is drawn from (the same seed gives the same scene).
+            goals: the number of goal objects (None: the task's own draw).
+
+        Returns:
+            The new scene.
+        """
+        ...
 
 
 class TaskSimulator:

@@ -38,7 +38,16 @@ class MotionStopped(LemmoError):
 
 @dataclass(frozen=True)
 class ActionResult:
-    """The return R of an action: success, or an error with its reason, plus what was sensed when it stopped."""
+    """The return R of an action: success, or an error with its reason, plus what was sensed when it stopped.
+
+    Attributes:
+        outcome: how the action ended.
+        message: the reason, for an error ('' on success).
+        duration_s: how long the action ran, on the robot's clock.
+        resistance_force_n: the resistance force when it stopped (NaN: not read).
+        resistance_torque_nm: the resistance torque when it stopped (NaN: not read).
+        extra: what the action adds (a guarded motion: `distance_m` or `angle_rad`).
+    """
 
     outcome: Outcome
     message: str = ""

@@ -39,7 +39,18 @@ class SkillError(LemmoError):
 
 @dataclass(frozen=True)
 class SkillSpec:
-    """Everything a skill declares besides its body; `success` maps a variant ('' for all) to its default C_s."""
+    """Everything a skill declares besides its body (what `@skill` was given).
+
+    Attributes:
+        name: the skill's name (its method's).
+        target_type: O_t, the target object's type.
+        context_type: O_e, the contextual object's type (None: the skill takes none).
+        precondition: C_p, PDDL literals over `?target` and `?context`.
+        effect: PDDL effects over `?target` and `?context`.
+        params_type: P, the dataclass of the skill's parameters.
+        success: variant ('' for all) -> the default success condition C_s.
+        doc: the skill method's docstring, its description.
+    """
 
     name: str
     target_type: str
@@ -64,7 +75,16 @@ class NoParams:
 
 @dataclass(frozen=True)
 class SkillReturn:
-    """R: how a skill ended (its last action's outcome, or a failed pre-condition) and every action it ran."""
+    """R: how a skill ended (its last action's outcome, or a failed pre-condition) and every action it ran.
+
+    Attributes:
+        skill: the skill's name.
+        target: the target object's name.
+        context: the contextual object's name (None: none).
+        outcome: SUCCESS, or the outcome of the first failed action or pre-condition.
+        message: the reason it failed ('' on success).
+        actions: every action's result, in order.
+    """
 
     skill: str
     target: str
@@ -75,10 +95,12 @@ class SkillReturn:
 
     @property
     def ok(self) -> bool:
+        """Whether the skill succeeded."""
         return self.outcome is Outcome.SUCCESS
 
     @property
     def duration_s(self) -> float:
+        """The actions' summed duration (s)."""
         return float(sum(a.duration_s for a in self.actions))
 
 
