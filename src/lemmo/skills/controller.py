@@ -76,43 +76,23 @@ class Perception(Protocol):
         ...
 
     def resistance_force_n(self, robot: str | None = None) -> float:
-        """The resistance force (N): the wrist force opposing the commanded motion, positive when opposing.
-
-        Args:
-            robot: the robot asked about (None: the one whose action is running).
-        """
+        """The resistance force (N) on `robot`: the wrist force opposing the commanded motion."""
         ...
 
     def resistance_torque_nm(self, robot: str | None = None) -> float:
-        """The resistance torque (N*m): the wrist torque opposing the commanded rotation, positive when opposing.
-
-        Args:
-            robot: the robot asked about (None: the one whose action is running).
-        """
+        """The resistance torque (N*m) on `robot`: the wrist torque opposing the commanded rotation."""
         ...
 
     def is_grasped(self, robot: str | None = None) -> bool:
-        """Whether the robot's gripper holds an object.
-
-        Args:
-            robot: the robot asked about (None: the one whose action is running).
-        """
+        """Whether `robot`'s gripper holds an object."""
         ...
 
     def gripper_width_m(self, robot: str | None = None) -> float:
-        """The robot's gripper opening (m).
-
-        Args:
-            robot: the robot asked about (None: the one whose action is running).
-        """
+        """`robot`'s gripper opening (m)."""
         ...
 
     def ee_pose(self, robot: str | None = None) -> Pose:
-        """The robot's end-effector pose, table frame.
-
-        Args:
-            robot: the robot asked about (None: the one whose action is running).
-        """
+        """`robot`'s end-effector pose, table frame."""
         ...
 
 
@@ -240,4 +220,19 @@ class PushesTogether(Protocol):
         speed_m_s: float = 0.01,
         max_distance_m: float = 0.05,
         timeout_s: float = 10.0,
-    ) -> ActionResult: ...
+    ) -> ActionResult:
+        """`RobotController.push` with several robots moving together.
+
+        Args:
+            robots: the acting robots, the first the condition's current one.
+            direction: one push direction for all robots or one per robot, (len(robots), 3), table frame.
+            until: the success condition, evaluated on every F/T sample.
+            force_limit_n: the motion stops when any robot's resistance force reaches this.
+            speed_m_s: the set-points' speed.
+            max_distance_m: the distance budget.
+            timeout_s: the time budget on the robot's clock.
+
+        Returns:
+            How the motion ended, the resistance read for the first robot.
+        """
+        ...

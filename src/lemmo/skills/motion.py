@@ -287,17 +287,8 @@ class GuardedMotions:
     ) -> ActionResult:
         """Move along `direction` until `until` holds (checked at every F/T sample), stopping at `force_limit_n`.
 
-        Args:
-            robot: the acting robot.
-            direction: the push direction, table frame, any non-zero length (pulling is a push away from the object).
-            until: the success condition, evaluated on every F/T sample.
-            force_limit_n: the motion stops when the resistance force reaches this.
-            speed_m_s: the set-point's speed.
-            max_distance_m: the distance budget: the motion stops, the condition not met, after this far.
-            timeout_s: the time budget on the robot's clock.
-
-        Returns:
-            How the motion ended (`extra["distance_m"]`: how far the set-point went).
+        `lemmo.skills.controller.RobotController.push` as a `MotionSpec` run by `guarded`: the arguments and the
+        result are as there.
 
         Raises:
             ValueError: a zero direction.
@@ -318,17 +309,8 @@ class GuardedMotions:
     ) -> ActionResult:
         """Rotate the TCP about `axis` (table frame, through the TCP) until `until` holds, stopping at the limit.
 
-        Args:
-            robot: the acting robot.
-            axis: the rotation axis, table frame, right hand, through the TCP, any non-zero length.
-            until: the success condition, evaluated on every F/T sample.
-            torque_limit_nm: the motion stops when the resistance torque reaches this.
-            speed_rad_s: the set-point's turn rate.
-            max_angle_rad: the angle budget: the motion stops, the condition not met, after this far.
-            timeout_s: the time budget on the robot's clock.
-
-        Returns:
-            How the motion ended (`extra["angle_rad"]`: how far the set-point turned).
+        `lemmo.skills.controller.RobotController.twist` as a `MotionSpec` run by `guarded`: the arguments and the
+        result are as there.
 
         Raises:
             ValueError: a zero axis.
@@ -361,19 +343,8 @@ class GuardedMotionsTogether(GuardedMotions):
     ) -> ActionResult:
         """`push` with several robots moving together (e.g. both hands inserting a stretched cable).
 
-        The condition sees the first robot as the current one; the force limit holds for each.
-
-        Args:
-            robots: the acting robots, the first the condition's current one.
-            direction: one push direction for all robots or one per robot, (len(robots), 3), table frame.
-            until: the success condition, evaluated on every F/T sample.
-            force_limit_n: the motion stops when any robot's resistance force reaches this.
-            speed_m_s: the set-points' speed.
-            max_distance_m: the distance budget.
-            timeout_s: the time budget on the robot's clock.
-
-        Returns:
-            How the motion ended, the resistance read for the first robot.
+        `lemmo.skills.controller.PushesTogether.push_together` as a `MotionSpec` run by `guarded`: the arguments
+        and the result are as there.
 
         Raises:
             ValueError: a zero direction.
