@@ -38,7 +38,16 @@ class MotionStopped(LemmoError):
 
 @dataclass(frozen=True)
 class ActionResult:
-    """The return R of an action: success, or an error with its reason, plus what was sensed when it stopped."""
+    """The return R of an action: success, or an error with its reason, plus what was sensed when it stopped.
+
+    Attributes:
+        outcome: how the action ended.
+        message: the reason, for an error ('' on success).
+        duration_s: how long the action ran, on the robot's clock.
+        resistance_force_n: the resistance force when it stopped (NaN: not read).
+        resistance_torque_nm: the resistance torque when it stopped (NaN: not read).
+        extra: what the action adds (a guarded motion: `distance_m` or `angle_rad`).
+    """
 
     outcome: Outcome
     message: str = ""
@@ -49,6 +58,7 @@ class ActionResult:
 
     @property
     def ok(self) -> bool:
+        """Whether the action succeeded."""
         return self.outcome is Outcome.SUCCESS
 
 
@@ -61,17 +71,29 @@ class Perception(Protocol):
     (positive when opposing), with sensor bias removed at the start of the action.
     """
 
-    def time_s(self) -> float: ...
+    def time_s(self) -> float:
+        """The robot's clock now (s)."""
+        ...
 
-    def resistance_force_n(self, robot: str | None = None) -> float: ...
+    def resistance_force_n(self, robot: str | None = None) -> float:
+        """The resistance force (N) on `robot`: the wrist force opposing the commanded motion."""
+        ...
 
-    def resistance_torque_nm(self, robot: str | None = None) -> float: ...
+    def resistance_torque_nm(self, robot: str | None = None) -> float:
+        """The resistance torque (N*m) on `robot`: the wrist torque opposing the commanded rotation."""
+        ...
 
-    def is_grasped(self, robot: str | None = None) -> bool: ...
+    def is_grasped(self, robot: str | None = None) -> bool:
+        """Whether `robot`'s gripper holds an object."""
+        ...
 
-    def gripper_width_m(self, robot: str | None = None) -> float: ...
+    def gripper_width_m(self, robot: str | None = None) -> float:
+        """`robot`'s gripper opening (m)."""
+        ...
 
-    def ee_pose(self, robot: str | None = None) -> Pose: ...
+    def ee_pose(self, robot: str | None = None) -> Pose:
+        """`robot`'s end-effector pose, table frame."""
+        ...
 
 
 Condition = Callable[[Perception], bool]
@@ -88,11 +110,45 @@ class RobotController(Protocol):
     @property
     def perception(self) -> Perception: ...
 
-    def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult: ...
+    def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult:
+        """Move the robot's end effector to `pose`.
 
-    def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult: ...
+        Args:
+            robot: the acting robot.
+            pose: the target pose, table frame.
+            speed_m_s: the motion's speed.
+            timeout_s: the time budget.
 
-    def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult: ...
+        Returns:
+            How the motion ended (`UNREACHABLE` for a pose outside what the arm reaches).
+        """
+        ...
+
+    def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult:
+        """Close the robot's gripper on what is between its fingers.
+
+        Args:
+            robot: the acting robot.
+            force_n: the grip force.
+            timeout_s: the time budget.
+
+        Returns:
+            How the grasp ended.
+        """
+        ...
+
+    def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult:
+        """Open the robot's gripper.
+
+        Args:
+            robot: the acting robot.
+            width_m: the opening the fingers go to.
+            timeout_s: the time budget.
+
+        Returns:
+            How the release ended.
+        """
+        ...
 
     def push(
         self,
@@ -104,7 +160,20 @@ class RobotController(Protocol):
         max_distance_m: float = 0.05,
         timeout_s: float = 10.0,
     ) -> ActionResult:
-        """Move along `direction` (table frame; pulling is a push away from the object) until `until` holds."""
+        """Move along `direction` (table frame; pulling is a push away from the object) until `until` holds.
+
+        Args:
+            robot: the acting robot.
+            direction: the push direction, table frame, any non-zero length (pulling is a push away from the object).
+            until: the success condition, evaluated on every F/T sample.
+            force_limit_n: the motion stops when the resistance force reaches this.
+            speed_m_s: the set-point's speed.
+            max_distance_m: the distance budget: the motion stops, the condition not met, after this far.
+            timeout_s: the time budget on the robot's clock.
+
+        Returns:
+            How the motion ended (`extra["distance_m"]`: how far the set-point went).
+        """
         ...
 
     def twist(
@@ -117,7 +186,20 @@ class RobotController(Protocol):
         max_angle_rad: float = 1.5,
         timeout_s: float = 10.0,
     ) -> ActionResult:
-        """Rotate about `axis` (table frame, right hand) until `until` holds."""
+        """Rotate about `axis` (table frame, right hand) until `until` holds.
+
+        Args:
+            robot: the acting robot.
+            axis: the rotation axis, table frame, right hand, through the TCP, any non-zero length.
+            until: the success condition, evaluated on every F/T sample.
+            torque_limit_nm: the motion stops when the resistance torque reaches this.
+            speed_rad_s: the set-point's turn rate.
+            max_angle_rad: the angle budget: the motion stops, the condition not met, after this far.
+            timeout_s: the time budget on the robot's clock.
+
+        Returns:
+            How the motion ended (`extra["angle_rad"]`: how far the set-point turned).
+        """
         ...
 
 
@@ -138,4 +220,19 @@ class PushesTogether(Protocol):
         speed_m_s: float = 0.01,
         max_distance_m: float = 0.05,
         timeout_s: float = 10.0,
-    ) -> ActionResult: ...
+    ) -> ActionResult:
+        """`RobotController.push` with several robots moving together.
+
+        Args:
+            robots: the acting robots, the first the condition's current one.
+            direction: one push direction for all robots or one per robot, (len(robots), 3), table frame.
+            until: the success condition, evaluated on every F/T sample.
+            force_limit_n: the motion stops when any robot's resistance force reaches this.
+            speed_m_s: the set-points' speed.
+            max_distance_m: the distance budget.
+            timeout_s: the time budget on the robot's clock.
+
+        Returns:
+            How the motion ended, the resistance read for the first robot.
+        """
+        ...
