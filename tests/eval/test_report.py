@@ -91,6 +91,14 @@ def test_report_files_and_readme_section(evaluated, tmp_path):
     ) in section
 
 
+def test_report_html_escapes_every_value_and_keeps_the_table_line_breaks(evaluated, tmp_path):
+    out = {**results_json(result(evaluated)), "condition_note": "<b>a & b</b>"}
+    page = write_report(out, tmp_path).read_text()
+    assert "<b>a & b</b>" not in page and "&lt;b&gt;a &amp; b&lt;/b&gt;" in page
+    assert "stretch: f &lt; 9.5" in page  # a condition in Table I
+    assert "<br>paper: " in page and "&lt;br&gt;" not in page  # Table I's "paper: ..." line stays a line break
+
+
 def test_lemmo_eval_writes_the_json_and_the_report(monkeypatch, tmp_path):
     stubs.install(monkeypatch)
     scenes = tmp_path / "scenes"

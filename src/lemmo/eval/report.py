@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import html
 import io
 import json
 import re
@@ -16,6 +15,7 @@ from lemmo.eval.metrics import METRICS, GroupTrial, rate, summarize
 from lemmo.eval.runner import EvalResult
 from lemmo.eval.table1 import VERSIONS, condition_rows
 from lemmo.reasoning.registry import ConditionStyle
+from lemmo.report.html import template
 
 GROUP_NAMES = {
     "ours": "Ours (stateful)",
@@ -419,38 +419,27 @@ def write_report(result: dict, out: Path) -> Path:
     )
     (out / "tables.md").write_text(markdown + "\n")
     images = bar_charts(result, out)
-    body = [
-        f"<h1>lemmo eval: {html.escape(result['task'])}</h1>",
-        f"<p>{result['trials']} trials, {html.escape(result['reasoner'])} reasoner, seed {result['seed']}, "
-        f"wall {result['wall_s']} s. {html.escape(result['condition_note'])}</p>",
-    ]
-    for title, table in sections.items():
-        body += [f"<h2>{html.escape(title)}</h2>", _html_table(table)]
-    body += [
-        "<h2>Where ours differs from the paper</h2>",
-        "<ul>" + "".join(f"<li>{html.escape(d)}</li>" for d in diffs) + "</ul>",
-    ]
-    body += [f'<p><img src="{p.name}" alt="{p.stem}"></p>' for p in images]
-    body += ["<h2>Trials</h2>", "<pre>" + html.escape(json.dumps(result["per_trial"], indent=1)[:200_000]) + "</pre>"]
     page = out / "report.html"
     page.write_text(
-        "<!doctype html><meta charset=utf-8><title>lemmo eval</title>"
-        "<style>body{font-family:sans-serif;max-width:70em;margin:auto}td,th{border:1px solid #ccc;padding:3px 6px}"
-        "table{border-collapse:collapse}</style>\n" + "\n".join(body) + "\n"
+        template("eval_report.html.j2").render(
+            result=result,
+            tables={title: _table_cells(table) for title, table in sections.items()},
+            differences=diffs,
+            images=images,
+            trials=json.dumps(result["per_trial"], indent=1)[:200_000],
+        )
     )
     return page
 
 
-def _html_table(markdown: str) -> str:
-    rows = [line.strip("|").split("|") for line in markdown.splitlines() if not line.startswith("|---")]
-    cell = lambda c, tag: f"<{tag}>{html.escape(c.strip()).replace('&lt;br&gt;', '<br>')}</{tag}>"  # noqa: E731
-    return (
-        "<table><tr>"
-        + "".join(cell(c, "th") for c in rows[0])
-        + "</tr>"
-        + "".join("<tr>" + "".join(cell(c, "td") for c in r) + "</tr>" for r in rows[1:])
-        + "</table>"
-    )
+def _table_cells(markdown: str) -> tuple[list[list[str]], list[list[list[str]]]]:
+    """A Markdown table as (header, rows), each cell the lines of its text (a `<br>` in the Markdown breaks one)."""
+    rows = [
+        [c.strip().split("<br>") for c in line.strip("|").split("|")]
+        for line in markdown.splitlines()
+        if not line.startswith("|---")
+    ]
+    return rows[0], rows[1:]
 
 
 def readme_section(results: dict[str, dict]) -> str:

@@ -57,7 +57,15 @@ def _pose(pose: ObjectPose | None) -> str:
 
 
 @cache
-def _template() -> jinja2.Template:
+def template(name: str) -> jinja2.Template:
+    """A page template of `templates/`, rendered with every value escaped.
+
+    Args:
+        name: the template's file name, e.g. "report.html.j2".
+
+    Returns:
+        The template (loaded once per name).
+    """
     environment = jinja2.Environment(
         loader=jinja2.PackageLoader("lemmo.report", "templates"),
         autoescape=True,
@@ -65,7 +73,7 @@ def _template() -> jinja2.Template:
         keep_trailing_newline=True,
     )
     environment.globals.update(at_stop_and_peak=_at_stop_and_peak, pose=_pose, signal_caption=signal_caption)
-    return environment.get_template("report.html.j2")
+    return environment.get_template(name)
 
 
 def render_report(r: ReportInputs) -> str:
@@ -77,4 +85,4 @@ def render_report(r: ReportInputs) -> str:
     Returns:
         The whole report.html, every value from the run escaped.
     """
-    return _template().render(r=r, demo=r.demo_plan, plan=r.plan, log=r.log)
+    return template("report.html.j2").render(r=r, demo=r.demo_plan, plan=r.plan, log=r.log)
