@@ -300,6 +300,39 @@ class PipelineResult:
     execution: Execution
     stage_seconds: dict[str, float] = field(default_factory=dict)
 
+    def summary(self, stage_seconds: dict[str, float]) -> dict[str, Any]:
+        """The run's record (a run folder's run.json): its configuration, the stages' wall times, the
+        demonstration, how the execution went and the world's ground truth.
+
+        Args:
+            stage_seconds: the wall time of each stage (s), in the order they ran.
+
+        Returns:
+            A JSON-ready object, times rounded.
+        """
+        log, outcome = self.execution.log, self.execution.outcome
+        return {
+            "task": self.config.task,
+            "reasoner": self.config.reasoner,
+            "robot": self.config.robot,
+            "stateful": self.config.conditions is ConditionStyle.STATEFUL,
+            "seed": self.config.seed,
+            "goals": len(self.scene.goal_order),
+            "stage_wall_s": {k: round(v, 2) for k, v in stage_seconds.items()},
+            "demonstration": {
+                "simulated_s": round(self.recorded.duration_s, 2),
+                "seated": self.recorded.seated,
+            },
+            "execution": {
+                "status": log.status,
+                "skills": len(log.skills),
+                "skill_errors": len(log.skill_errors),
+                "demonstrated_recoveries": len(log.recoveries),
+                "simulated_s": round(log.duration_s, 2),
+            },
+            "outcome": None if outcome is None else outcome.to_dict(),
+        }
+
 
 def run_pipeline(
     config: PipelineConfig, run: RunFolder, stage: Stage = _plain, progress: Callable | None = None

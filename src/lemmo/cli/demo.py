@@ -12,6 +12,7 @@ import json
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import typer
 from rich.console import Console
@@ -21,6 +22,10 @@ from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.reasoning.registry import ConditionStyle
 from lemmo.registry import DEFAULT_TASK
 from lemmo.robots import DEFAULT_ROBOT
+
+if TYPE_CHECKING:
+    from lemmo.pipeline import PipelineResult
+    from lemmo.report.run import RunFolder
 
 
 class _Stages:
@@ -39,115 +44,61 @@ class _Stages:
         return result
 
 
-def register(app: typer.Typer) -> None:
-    @app.command("demo")
-    def demo(
-        task: str = typer.Option(DEFAULT_TASK, "--task", help="A task with a simulator (lemmo task list)."),
-        reasoner: str = typer.Option(
-            "symbolic", "--reasoner", help="'symbolic' (default, no network), 'llm:MODEL', or another registered one."
-        ),
-        llm_timeout: float | None = llm_timeout_option(),
-        seed: int = typer.Option(0, "--seed", help="Seed of the new scene and of the simulated noise."),
-        goals: int | None = typer.Option(
-            None,
-            "--goals",
-            "--clips",
-            min=1,
-            help="Goal objects in the new scene (a cable scene's clips, U and C mixed; default: the task's).",
-        ),
-        runs: Path = typer.Option(Path("runs"), "--runs", help="Folder the run folder is created in."),
-        video: bool = typer.Option(True, "--video/--no-video", help="Record the execution camera video."),
-        robot: str = typer.Option(
-            DEFAULT_ROBOT,
-            "--robot",
-            help="NAME[:OPTIONS] of the robot the new scene runs on (lemmo robot list): sim, remote:HOST:PORT.",
-        ),
-        conditions: ConditionStyle | None = conditions_option(
-            "Symbolic: 'force below' conditions (insert) as peak-then-drop (stateful), or the paper's plain threshold "
-            "(plain: it stops at the engage force)."
-        ),
-        stateful: bool | None = deprecated_stateful_option(),
-    ) -> None:
-        """Record, segment, analyze, plan a new scene, execute it and write runs/<time>/report.html."""
-        apply_llm_timeout(llm_timeout)
-        style = resolve_conditions(conditions, stateful)
-        from lemmo.cli.execute import print_record
-        from lemmo.pipeline import PipelineConfig, run_pipeline
-        from lemmo.registry import simulated_task
-        from lemmo.report.demo import write_demo_report
-        from lemmo.report.run import create_run
-        from lemmo.scene import random_scene
-        from lemmo.sim.session import VIDEO_RATE_HZ, VIDEO_SPEEDUP
+def demo(
+    task: str = typer.Option(DEFAULT_TASK, "--task", help="A task with a simulator (lemmo task list)."),
+    reasoner: str = typer.Option(
+        "symbolic", "--reasoner", help="'symbolic' (default, no network), 'llm:MODEL', or another registered one."
+    ),
+    llm_timeout: float | None = llm_timeout_option(),
+    seed: int = typer.Option(0, "--seed", help="Seed of the new scene and of the simulated noise."),
+    goals: int | None = typer.Option(
+        None,
+        "--goals",
+        "--clips",
+        min=1,
+        help="Goal objects in the new scene (a cable scene's clips, U and C mixed; default: the task's).",
+    ),
+    runs: Path = typer.Option(Path("runs"), "--runs", help="Folder the run folder is created in."),
+    video: bool = typer.Option(True, "--video/--no-video", help="Record the execution camera video."),
+    robot: str = typer.Option(
+        DEFAULT_ROBOT,
+        "--robot",
+        help="NAME[:OPTIONS] of the robot the new scene runs on (lemmo robot list): sim, remote:HOST:PORT.",
+    ),
+    conditions: ConditionStyle | None = conditions_option(
+        "Symbolic: 'force below' conditions (insert) as peak-then-drop (stateful), or the paper's plain threshold "
+        "(plain: it stops at the engage force)."
+    ),
+    stateful: bool | None = deprecated_stateful_option(),
+) -> None:
+    """Record, segment, analyze, plan a new scene, execute it and write runs/<time>/report.html."""
+    apply_llm_timeout(llm_timeout)
+    style = resolve_conditions(conditions, stateful)
+    from lemmo.cli.execute import print_record
+    from lemmo.pipeline import PipelineConfig, run_pipeline
+    from lemmo.registry import simulated_task
+    from lemmo.report.run import create_run
+    from lemmo.scene import random_scene
 
-        spec = simulated_task(task)
-        random_scene(task, seed, goals)  # a bad --goals is refused before anything is recorded
-        console = Console()
-        run = create_run(runs)
-        console.print(f"run folder: {run.path}", highlight=False)
-        stages = _Stages(console)
-        config = PipelineConfig(
-            task=task, reasoner=reasoner, conditions=style, seed=seed, goals=goals, video=video, robot=robot
-        )
-        result = run_pipeline(config, run, stages.run, progress=lambda r: print_record(console, r))
-        console.print(
-            f"plan: {len(result.plan.steps)} steps, {result.plan.provenance.rounds} round(s)", highlight=False
-        )
-        scene, log, outcome, segmentation = (
-            result.scene,
-            result.execution.log,
-            result.execution.outcome,
-            result.segmentation,
-        )
-
-        def report() -> Path:
-            return write_demo_report(
-                run,
-                title=f"lemmo demo: {task}, {len(scene.goal_order)} {spec.goals_label}, {reasoner} reasoner",
-                demonstration=result.demonstration,
-                segmentation=segmentation,
-                demo_plan=result.demo_plan,
-                scene=scene,
-                plan=result.plan,
-                log=log,
-                outcome=None if outcome is None else outcome.to_dict(),
-                video_frames=result.execution.frames,
-                video_fps=result.execution.fps,
-                video_note=f"{VIDEO_RATE_HZ:g} frames per simulated second, played {VIDEO_SPEEDUP:g}x faster",
-                scene_image=None if result.scene_image is None else "scene.png",
-                stage_seconds=stages.seconds,
-            )
-
-        page = stages.run("report", "plots, key frames, video, report.html", report)
-        run.write_text(
-            "run.json",
-            json.dumps(
-                {
-                    "task": task,
-                    "reasoner": reasoner,
-                    "robot": robot,
-                    "stateful": style is ConditionStyle.STATEFUL,
-                    "seed": seed,
-                    "goals": len(scene.goal_order),
-                    "stage_wall_s": {k: round(v, 2) for k, v in stages.seconds.items()},
-                    "demonstration": {
-                        "simulated_s": round(result.recorded.duration_s, 2),
-                        "seated": result.recorded.seated,
-                    },
-                    "execution": {
-                        "status": log.status,
-                        "skills": len(log.skills),
-                        "skill_errors": len(log.skill_errors),
-                        "demonstrated_recoveries": len(log.recoveries),
-                        "simulated_s": round(log.duration_s, 2),
-                    },
-                    "outcome": None if outcome is None else outcome.to_dict(),
-                },
-                indent=1,
-            )
-            + "\n",
-        )
-        _summary(console, spec, log, outcome, result.recorded, stages.seconds, scene)
-        console.print(f"report: {page}", highlight=False)
+    spec = simulated_task(task)
+    random_scene(task, seed, goals)  # a bad --goals is refused before anything is recorded
+    console = Console()
+    run = create_run(runs)
+    console.print(f"run folder: {run.path}", highlight=False)
+    stages = _Stages(console)
+    config = PipelineConfig(
+        task=task, reasoner=reasoner, conditions=style, seed=seed, goals=goals, video=video, robot=robot
+    )
+    result = run_pipeline(config, run, stages.run, progress=lambda r: print_record(console, r))
+    console.print(f"plan: {len(result.plan.steps)} steps, {result.plan.provenance.rounds} round(s)", highlight=False)
+    scene, log, outcome = result.scene, result.execution.log, result.execution.outcome
+    title = f"lemmo demo: {task}, {len(scene.goal_order)} {spec.goals_label}, {reasoner} reasoner"
+    page = stages.run(
+        "report", "plots, key frames, video, report.html", lambda: _write_report(run, result, title, stages.seconds)
+    )
+    run.write_text("run.json", json.dumps(result.summary(stages.seconds), indent=1) + "\n")
+    _summary(console, spec, log, outcome, result.recorded, stages.seconds, scene)
+    console.print(f"report: {page}", highlight=False)
 
 
 def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, float], scene) -> None:
@@ -213,3 +164,31 @@ def _reaching(library, atom: str) -> set[str]:
         for name, skill in library.skill_specs().items()
         if any(lit.positive and lit.atom.predicate == predicate for lit in map(Literal.parse, skill.effect))
     }
+
+
+def _write_report(run: RunFolder, result: PipelineResult, title: str, stage_seconds: dict[str, float]) -> Path:
+    """The run's report.html and its pictures (`lemmo.report.demo`), from what the pipeline produced."""
+    from lemmo.report.demo import write_demo_report
+    from lemmo.sim.session import VIDEO_RATE_HZ, VIDEO_SPEEDUP
+
+    outcome = result.execution.outcome
+    return write_demo_report(
+        run,
+        title=title,
+        demonstration=result.demonstration,
+        segmentation=result.segmentation,
+        demo_plan=result.demo_plan,
+        scene=result.scene,
+        plan=result.plan,
+        log=result.execution.log,
+        outcome=None if outcome is None else outcome.to_dict(),
+        video_frames=result.execution.frames,
+        video_fps=result.execution.fps,
+        video_note=f"{VIDEO_RATE_HZ:g} frames per simulated second, played {VIDEO_SPEEDUP:g}x faster",
+        scene_image=None if result.scene_image is None else "scene.png",
+        stage_seconds=stage_seconds,
+    )
+
+
+def register(app: typer.Typer) -> None:
+    app.command("demo")(demo)

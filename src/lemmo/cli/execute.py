@@ -60,47 +60,49 @@ def summary_json(log, outcome) -> dict:
     }
 
 
-def register(app: typer.Typer) -> None:
-    @app.command("execute")
-    def execute(
-        plan: Path = typer.Argument(..., help="Plan file (JSON, from `lemmo plan`)."),
-        scene: Path = typer.Option(..., "--scene", help="The scene the plan was made for (YAML)."),
-        seed: int = typer.Option(0, "--seed", help="Seed of the simulated sensors' noise."),
-        as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of progress lines."),
-        reasoner: str | None = typer.Option(
-            None, "--reasoner", help="Planner monitoring the returns (default: the plan's)."
-        ),
-        llm_timeout: float | None = llm_timeout_option(),
-        log_out: Path | None = typer.Option(None, "--log", help="Also write the execution log (JSON)."),
-        robot: str = typer.Option(
-            DEFAULT_ROBOT,
-            "--robot",
-            help="NAME[:OPTIONS] of a registered robot (lemmo robot list): sim, remote:HOST:PORT.",
-        ),
-    ) -> None:
-        """Execute a plan on a robot (the simulator by default); each skill's return goes to the planner
-        (continue/retry/re-plan). Exit 1 when the task failed, 3 when the link to a remote robot dropped."""
-        apply_llm_timeout(llm_timeout)
-        from lemmo.pipeline import execute as execute_plan
+def execute(
+    plan: Path = typer.Argument(..., help="Plan file (JSON, from `lemmo plan`)."),
+    scene: Path = typer.Option(..., "--scene", help="The scene the plan was made for (YAML)."),
+    seed: int = typer.Option(0, "--seed", help="Seed of the simulated sensors' noise."),
+    as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of progress lines."),
+    reasoner: str | None = typer.Option(
+        None, "--reasoner", help="Planner monitoring the returns (default: the plan's)."
+    ),
+    llm_timeout: float | None = llm_timeout_option(),
+    log_out: Path | None = typer.Option(None, "--log", help="Also write the execution log (JSON)."),
+    robot: str = typer.Option(
+        DEFAULT_ROBOT,
+        "--robot",
+        help="NAME[:OPTIONS] of a registered robot (lemmo robot list): sim, remote:HOST:PORT.",
+    ),
+) -> None:
+    """Execute a plan on a robot (the simulator by default); each skill's return goes to the planner
+    (continue/retry/re-plan). Exit 1 when the task failed, 3 when the link to a remote robot dropped."""
+    apply_llm_timeout(llm_timeout)
+    from lemmo.pipeline import execute as execute_plan
 
-        console = Console()
-        progress = None if as_json else (lambda r: print_record(console, r))
-        execution = execute_plan(plan, scene, robot, seed, reasoner, progress=progress)
-        log, outcome = execution.log, execution.outcome
-        if log_out is not None:
-            log.save(log_out)
-        if as_json:
-            typer.echo(json.dumps(summary_json(log, outcome), indent=1))
-            return
-        console.print(
-            f"execution {log.status}{': ' + log.reason if log.reason else ''}; {log.summary()}; "
-            + (f"{robot}: no ground truth" if outcome is None else f"ground truth from {robot}: " + _truth(outcome)),
-            highlight=False,
-        )
-        if not (log.status == "completed" if outcome is None else outcome.success):
-            raise typer.Exit(1)
+    console = Console()
+    progress = None if as_json else (lambda r: print_record(console, r))
+    execution = execute_plan(plan, scene, robot, seed, reasoner, progress=progress)
+    log, outcome = execution.log, execution.outcome
+    if log_out is not None:
+        log.save(log_out)
+    if as_json:
+        typer.echo(json.dumps(summary_json(log, outcome), indent=1))
+        return
+    console.print(
+        f"execution {log.status}{': ' + log.reason if log.reason else ''}; {log.summary()}; "
+        + (f"{robot}: no ground truth" if outcome is None else f"ground truth from {robot}: " + _truth(outcome)),
+        highlight=False,
+    )
+    if not (log.status == "completed" if outcome is None else outcome.success):
+        raise typer.Exit(1)
 
 
 def _truth(outcome) -> str:
     done = ", ".join(f"{k}: {'done' if v else 'not done'}" for k, v in outcome.done.items())
     return f"{'success' if outcome.success else 'failure'} ({done})"
+
+
+def register(app: typer.Typer) -> None:
+    app.command("execute")(execute)

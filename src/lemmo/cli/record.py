@@ -16,42 +16,42 @@ class ImageStorageOption(str, Enum):
     raw = "raw"
 
 
-def register(app: typer.Typer) -> None:
-    @app.command("record")
-    def record(
-        out: Path = typer.Option(..., "--out", help="Demonstration file to write (HDF5)."),
-        task: str = typer.Option(
-            DEFAULT_TASK, "--task", help="Task to demonstrate: a task with a simulator (lemmo task list)."
-        ),
-        scene: Path | None = typer.Option(
-            None, "--scene", help="Scene file (default: the task's shipped demonstration scene)."
-        ),
-        seed: int = typer.Option(0, "--seed", help="Seed of the demonstrator's variation and the sensor noise."),
-        preview: Path | None = typer.Option(
-            None, "--preview", help="Also write a contact sheet (PNG) and a video (MP4) into this folder."
-        ),
-        images: ImageStorageOption = typer.Option(
-            ImageStorageOption.video,
-            "--images",
-            help="Image streams as video (H.264, lossy, small), lossless (FFV1, exact) or raw frames (exact, large).",
-        ),
-        lossless: bool = typer.Option(False, "--lossless", help="Shorthand for --images lossless."),
-        camera: bool = typer.Option(
-            True,
-            "--camera/--no-camera",
-            help="Record the camera (the symbolic reasoner reads none; about a quarter of a recording's time).",
-        ),
-    ) -> None:
-        """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
-        from lemmo.pipeline import record as record_demonstration
+def record(
+    out: Path = typer.Option(..., "--out", help="Demonstration file to write (HDF5)."),
+    task: str = typer.Option(
+        DEFAULT_TASK, "--task", help="Task to demonstrate: a task with a simulator (lemmo task list)."
+    ),
+    scene: Path | None = typer.Option(
+        None, "--scene", help="Scene file (default: the task's shipped demonstration scene)."
+    ),
+    seed: int = typer.Option(0, "--seed", help="Seed of the demonstrator's variation and the sensor noise."),
+    preview: Path | None = typer.Option(
+        None, "--preview", help="Also write a contact sheet (PNG) and a video (MP4) into this folder."
+    ),
+    images: ImageStorageOption = typer.Option(
+        ImageStorageOption.video,
+        "--images",
+        help="Image streams as video (H.264, lossy, small), lossless (FFV1, exact) or raw frames (exact, large).",
+    ),
+    lossless: bool = typer.Option(False, "--lossless", help="Shorthand for --images lossless."),
+    camera: bool = typer.Option(
+        True,
+        "--camera/--no-camera",
+        help="Record the camera (the symbolic reasoner reads none; about a quarter of a recording's time).",
+    ),
+) -> None:
+    """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
+    from lemmo.pipeline import record as record_demonstration
 
-        storage = "lossless" if lossless else images.value
-        if preview is not None and not camera:
-            raise typer.BadParameter(
-                "a preview shows the camera: drop --no-camera or --preview", param_hint="--preview"
-            )
-        report = record_demonstration(task, out, scene, seed, camera, storage, preview)
-        seated = ", ".join(f"{k}: {'seated' if v else 'not seated'}" for k, v in report.seated.items())
-        typer.echo(f"wrote {report.path} ({report.duration_s:.1f} s simulated in {report.wall_s:.1f} s; {seated})")
-        if report.preview is not None:
-            typer.echo(f"preview: {report.preview[0]}, {report.preview[1]}")
+    storage = "lossless" if lossless else images.value
+    if preview is not None and not camera:
+        raise typer.BadParameter("a preview shows the camera: drop --no-camera or --preview", param_hint="--preview")
+    report = record_demonstration(task, out, scene, seed, camera, storage, preview)
+    seated = ", ".join(f"{k}: {'seated' if v else 'not seated'}" for k, v in report.seated.items())
+    typer.echo(f"wrote {report.path} ({report.duration_s:.1f} s simulated in {report.wall_s:.1f} s; {seated})")
+    if report.preview is not None:
+        typer.echo(f"preview: {report.preview[0]}, {report.preview[1]}")
+
+
+def register(app: typer.Typer) -> None:
+    app.command("record")(record)
