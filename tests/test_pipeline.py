@@ -1,0 +1,51 @@
+"""A run's record (run.json): what the run was configured with, how long each stage took and how it ended."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from types import SimpleNamespace
+
+from lemmo.pipeline import Execution, PipelineConfig, PipelineResult
+from lemmo.reasoning.registry import ConditionStyle
+
+
+def _result(outcome) -> PipelineResult:
+    log = SimpleNamespace(status="completed", skills=[1, 2, 3], skill_errors=[], recoveries=[2], duration_s=41.23456)
+    return PipelineResult(
+        config=PipelineConfig(task="cap", reasoner="symbolic", conditions=ConditionStyle.PLAIN, seed=5, robot="sim"),
+        demonstration=Path("demonstration.h5"),
+        recorded=SimpleNamespace(duration_s=30.126, seated={"cap": True}),
+        segmentation=None,
+        demo_plan=None,
+        scene=SimpleNamespace(goal_order=["inner_cap", "outer_cap"]),
+        scene_image=None,
+        plan=None,
+        execution=Execution(log, outcome, [], 0.0),
+    )
+
+
+def test_the_summary_records_the_configuration_the_stage_times_and_the_ending():
+    outcome = SimpleNamespace(to_dict=lambda: {"success": True, "done": {"inner_cap": True, "outer_cap": True}})
+    summary = _result(outcome).summary({"record": 12.3456, "report": 1.0})
+    assert summary == {
+        "task": "cap",
+        "reasoner": "symbolic",
+        "robot": "sim",
+        "stateful": False,
+        "seed": 5,
+        "goals": 2,
+        "stage_wall_s": {"record": 12.35, "report": 1.0},
+        "demonstration": {"simulated_s": 30.13, "seated": {"cap": True}},
+        "execution": {
+            "status": "completed",
+            "skills": 3,
+            "skill_errors": 0,
+            "demonstrated_recoveries": 1,
+            "simulated_s": 41.23,
+        },
+        "outcome": {"success": True, "done": {"inner_cap": True, "outer_cap": True}},
+    }
+
+
+def test_a_robot_without_ground_truth_has_no_outcome():
+    assert _result(None).summary({})["outcome"] is None
