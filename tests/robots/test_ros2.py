@@ -365,6 +365,20 @@ def _rotation_of(pose: Pose) -> Rotation:
     return Rotation.from_quat(pose.quat_wxyz, scalar_first=True)
 
 
+def _drop_once_driving(server: LoopbackRosbridge, after_s: float = 0.5, give_up_s: float = 60.0) -> None:
+    """Drop the link `after_s` after the plan first moved the arm's target (the command's start-up, its imports
+    included, takes what it takes on a loaded machine); drop anyway after `give_up_s`."""
+    import time
+
+    deadline = time.monotonic() + give_up_s
+    while time.monotonic() < deadline:
+        if np.linalg.norm(server.arms["arm"].target.position_m - START.position_m) > 0.01:
+            break
+        time.sleep(0.01)
+    time.sleep(after_s)
+    server.drop()
+
+
 def test_lemmo_execute_on_ros2_ends_with_exit_code_3_when_rosbridge_drops_mid_plan(tmp_path, monkeypatch):
     """`lemmo execute` in this process (its console entry, `run`) on the stand-in, which drops its link mid-plan."""
     import sys
@@ -385,7 +399,7 @@ def test_lemmo_execute_on_ros2_ends_with_exit_code_3_when_rosbridge_drops_mid_pl
     scene = random_cap_scene(3, roles=("inner",))
     SymbolicPlanner(cap_demo_plan()).plan(scene).save(tmp_path / "plan.json")
     save_scene(scene, tmp_path / "scene.yaml")
-    threading.Timer(1.0, server.drop).start()
+    threading.Thread(target=_drop_once_driving, args=(server,), daemon=True).start()
     argv = ["lemmo", "execute", str(tmp_path / "plan.json"), "--scene", str(tmp_path / "scene.yaml")]
     monkeypatch.setattr(sys, "argv", [*argv, "--robot", f"ros2:{config}"])
     with pytest.raises(SystemExit) as exit:
