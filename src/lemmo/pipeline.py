@@ -20,7 +20,7 @@ import numpy as np
 
 from lemmo.demonstration.model import Demonstration
 from lemmo.errors import SceneError
-from lemmo.planning import ExecutionLog, Plan, Planner, SkillMemory, load_plan, make_planner, planner_for
+from lemmo.planning import ExecutionLog, Plan, Planner, StepRunner, load_plan, make_planner, planner_for, run_step
 from lemmo.planning import execute as execute_plan
 from lemmo.planning.planner import DEFAULT_MAX_ROUNDS
 from lemmo.planning.registry import parse_planner
@@ -215,14 +215,15 @@ def execute_in_sim(
     seed: int = 0,
     video: bool = False,
     progress: Callable | None = None,
-    memory: Callable[[Any], SkillMemory | None] | None = None,
+    step_runner_for: Callable[[Any], StepRunner] | None = None,
 ) -> Execution:
-    """Execute `plan` in a simulated session of `scene`, the planner monitoring each return; `memory`, given the
-    session's robot, recalls skills executions before this one ran from the same start (`lemmo.eval.sharing`)."""
+    """Execute `plan` in a simulated session of `scene`, the planner monitoring each return; `step_runner_for`,
+    given the session's robot, gives the executor's `StepRunner` (default: each step is run)."""
     from lemmo.sim.session import SimSession
 
     with SimSession(scene, seed=seed, video=video) as session:
-        return _execute(plan, scene, planner, session, progress, memory(session.robot) if memory else None)
+        step_runner = step_runner_for(session.robot) if step_runner_for else run_step
+        return _execute(plan, scene, planner, session, progress, step_runner)
 
 
 def execute(
@@ -263,9 +264,9 @@ def execute(
 
 
 def _execute(
-    plan: Plan, scene: Scene, planner: Planner, session, progress: Callable | None, memory: SkillMemory | None = None
+    plan: Plan, scene: Scene, planner: Planner, session, progress: Callable | None, step_runner: StepRunner = run_step
 ) -> Execution:
-    log = execute_plan(plan, session.robot, scene, planner, progress=progress, memory=memory)
+    log = execute_plan(plan, session.robot, scene, planner, progress=progress, step_runner=step_runner)
     frames = getattr(session, "frames", [])  # a simulated session's video; a robot's camera stays on its side
     return Execution(log, session.outcome(), frames, getattr(session, "fps", 0.0))
 

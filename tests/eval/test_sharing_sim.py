@@ -7,6 +7,7 @@ import pytest
 
 from lemmo.eval import trial as trial_module
 from lemmo.eval.trial import TrialSpec, run_trial
+from lemmo.planning import run_step
 
 pytestmark = pytest.mark.slow
 
@@ -17,7 +18,7 @@ def test_groups_sharing_an_execution_get_what_executing_on_their_own_gives(monke
     shared = run_trial(spec)
     assert {g.shared_execution_with for g in shared.groups.values()} - {None}, "no group shared: nothing compared"
     monkeypatch.setattr(trial_module, "decides_alike", lambda *args: False)
-    monkeypatch.setattr(trial_module.TrialSkills, "for_robot", lambda self, robot: None)  # nor recalls a skill
+    monkeypatch.setattr(trial_module.TrialSkills, "runner_for", lambda self, robot: run_step)  # nor recalls a skill
     alone = run_trial(spec)
     assert all(g.shared_execution_with is None for g in alone.groups.values())
     for group in spec.groups:

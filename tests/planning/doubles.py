@@ -1,6 +1,7 @@
 """Kinematic test doubles of the robot (`RobotController` + `Perception`) with simple contact models.
 
-`CableBench`: a two-hand cable bench. `CapBench`: one hand tightening caps on a bottle.
+`CableBench`: a two-hand cable bench. `CapBench`: one hand tightening caps on a bottle. `execute_on_bench`: a
+plan executed on one.
 
 Not the simulator: hands jump to their targets (the clock advances by distance / speed); pushes move the pushing
 hands along at their speed, sample by sample, and produce resistance forces from a few springs, sampled at 500 Hz
@@ -14,11 +15,13 @@ Resistance is tared at the start of every action, as `Perception` says. `seated`
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
 
 from lemmo.geometry import Pose
+from lemmo.planning import SymbolicPlanner, execute, run_step
 from lemmo.scene.model import Scene
 from lemmo.skills.controller import ActionResult, Outcome
 
@@ -260,3 +263,17 @@ class CapBench:
             else:
                 continue
             return ActionResult(outcome, message, self.t - t0, 0.0, self.resistance_torque_nm(), {"angle_rad": angle})
+
+
+def execute_on_bench(demo, scene: Scene, runner_for=lambda bench: run_step, bench_type=CableBench):
+    """The symbolic planner's plan of `scene` from `demo`, executed on a fresh `bench_type` with the step runner
+    `runner_for` gives for it: the log and the bench."""
+    planner = SymbolicPlanner(demo)
+    plan = planner.plan(scene)
+    bench = bench_type(scene)
+    return execute(plan, bench, scene, planner, step_runner=runner_for(bench)), bench
+
+
+def comparable(log) -> str:
+    """An execution log as JSON, without its wall-clock time: equal for executions that went alike."""
+    return json.dumps(log.model_dump(mode="json", exclude={"wall_s"}), sort_keys=True)

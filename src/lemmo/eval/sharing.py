@@ -1,5 +1,4 @@
-"""When a group's execution is an earlier group's: the same plan, and a planner that would decide every step alike;
-and, where it is not, the skills it runs from a state an earlier execution of the trial already simulated.
+"""When a group's execution is an earlier group's: the same plan, and a planner that would decide every step alike.
 
 The executor reads the plan (its steps, their conditions, the library and the domain), the planner's domain and
 problem, and after every skill the planner's decision; the simulated world is deterministic for a scene and a seed.
@@ -8,10 +7,7 @@ has the same domain and problem, and which, asked after each skill what the earl
 time the same, would run exactly the earlier execution: it shares it instead of running it again. The question is
 put to a copy of the later planner, so that a planner that answers differently executes from its own fresh state.
 
-Executions that differ part of the way (ours and C move and grasp alike, then insert under other conditions) share
-the skills up to where they part: `TrialSkills` keeps every skill a trial's executions ran, with the robot's world
-and the library's memory after it, and a later execution recalls a skill it would run after the same skills
-(`lemmo.planning.executor.SkillMemory`) instead of simulating it again.
+Executions that differ part of the way share the skills up to where they part (`lemmo.eval.recall`).
 """
 
 from __future__ import annotations
@@ -20,12 +16,10 @@ import copy
 import json
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Protocol, runtime_checkable
 
 from lemmo.planning import Plan, Planner, PlanStep, SkillRecord, StepDecision
 from lemmo.planning.state import AbstractState
 from lemmo.scene import Scene
-from lemmo.skills.library import SkillLibrary, SkillReturn
 
 
 def plan_key(plan: Plan) -> str:
@@ -78,57 +72,3 @@ def decides_alike(recorded: RecordingPlanner, planner: Planner, scene: Scene) ->
         fresh.next_step(scene, asked.state, list(asked.history), list(asked.remaining)) == asked.decision
         for asked in recorded.asked
     )
-
-
-@runtime_checkable
-class Restorable(Protocol):
-    """A robot whose whole state can be copied and put back (the simulator's `SimRobot`; no real robot)."""
-
-    def snapshot(self) -> dict[str, Any]: ...
-
-    def restore(self, snapshot: dict[str, Any]) -> None: ...
-
-
-@dataclass(frozen=True)
-class _Ran:
-    """One skill as an execution ran it, and where it left the robot and the library."""
-
-    record: SkillRecord
-    ret: SkillReturn
-    robot: dict[str, Any]  # `SimRobot.snapshot()`
-    library: dict[str, Any]  # `SkillLibrary.memory()`
-
-
-class TrialSkills:
-    """The skills one trial's executions ran (one scene, one execution seed, each from a fresh world), by what they
-    ran after: `for_robot` gives an execution's `SkillMemory`. `recalled` and `recalled_s` count the skills recalled
-    and the simulated seconds they stand for, over the trial."""
-
-    def __init__(self) -> None:
-        self._ran: dict[tuple[str, ...], _Ran] = {}
-        self.recalled = 0
-        self.recalled_s = 0.0
-
-    def for_robot(self, robot) -> _RobotMemory | None:
-        """The memory of an execution on `robot` (a fresh `SimRobot` of the trial's scene and seed); None for a
-        robot that cannot be put back where a skill left it."""
-        return _RobotMemory(self, robot) if isinstance(robot, Restorable) else None
-
-
-class _RobotMemory:
-    def __init__(self, skills: TrialSkills, robot: Restorable):
-        self.skills = skills
-        self.robot = robot
-
-    def recall(self, key: tuple[str, ...], library: SkillLibrary) -> tuple[SkillRecord, SkillReturn] | None:
-        ran = self.skills._ran.get(key)
-        if ran is None:
-            return None
-        self.robot.restore(ran.robot)
-        library.recall(ran.library)
-        self.skills.recalled += 1
-        self.skills.recalled_s += ran.record.end_s - ran.record.start_s
-        return ran.record, ran.ret  # the executor numbers and decides on a copy
-
-    def keep(self, key: tuple[str, ...], library: SkillLibrary, record: SkillRecord, ret: SkillReturn) -> None:
-        self.skills._ran[key] = _Ran(record, ret, self.robot.snapshot(), library.memory())

@@ -7,7 +7,7 @@ a plan identical to an earlier group's whose planner would decide every step as 
 executed again: it would run the same execution (`lemmo.eval.sharing`), and the group records whose it shares.
 With a cache folder (`--cache`) a demonstration recorded before with the same seed and code is taken from it
 instead of recorded again (`lemmo.eval.cache`). Groups whose executions differ still share the skills they run from the same state (the
-same skills before them): a later execution recalls them from the trial's `TrialSkills`.
+same skills before them): a later execution recalls them from the trial's `TrialSkills` (`lemmo.eval.recall`).
 """
 
 from __future__ import annotations
@@ -25,8 +25,9 @@ from lemmo.errors import LemmoError
 from lemmo.eval import world as sim
 from lemmo.eval.cache import record_and_segment
 from lemmo.eval.metrics import GroupTrial
+from lemmo.eval.recall import TrialSkills
 from lemmo.eval.reference import Step, judge
-from lemmo.eval.sharing import RecordingPlanner, TrialSkills, decides_alike, plan_key
+from lemmo.eval.sharing import RecordingPlanner, decides_alike, plan_key
 from lemmo.eval.timing import timed
 from lemmo.planning.registry import parse_planner
 from lemmo.reasoning.registry import ConditionStyle, parse_reasoner
@@ -210,7 +211,9 @@ def _group(
     recalled, recalled_s = skills.recalled, skills.recalled_s
     try:
         with timed("execute", stage_s, cpu_s):
-            execution = pipeline.execute_in_sim(plan, scene, recording, execution_seed, memory=skills.for_robot)
+            execution = pipeline.execute_in_sim(
+                plan, scene, recording, execution_seed, step_runner_for=skills.runner_for
+            )
         log, done = execution.log, dict(execution.outcome.done)
     except Exception as err:  # noqa: BLE001 - recorded as this group's failure
         return _failed(

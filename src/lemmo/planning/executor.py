@@ -9,12 +9,13 @@ its perception.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 from lemmo.conditions.builtin import ThresholdCondition
 from lemmo.conditions.sandbox.compiled import CompiledCondition, compile_condition
@@ -51,17 +52,57 @@ class ExecutionBounds:
 Progress = Callable[[SkillRecord], None]
 
 
-class SkillMemory(Protocol):
-    """Skills run before from the same start, keyed by every skill run up to and including them (`Executor.key`).
+class StepResult(NamedTuple):
+    """One step run: its record in the log and the library's return to the planner."""
 
-    `recall` puts the robot and `library` where the remembered skill left them and returns its record and return
-    (None: never run; the executor works on a copy of the record); `keep` remembers a skill just run (a copy). An execution that recalls a skill runs on from the same
-    state as if it had run the skill itself: its physics is never simulated twice.
+    record: SkillRecord
+    ret: SkillReturn
+
+
+@dataclass(frozen=True)
+class StepRun:
+    """One step the executor is about to run, handed to its `StepRunner`.
+
+    Attributes:
+        step: The plan step.
+        index: Its number in the execution's log (records before it).
+        attempt: How many times this step has been tried, this one included.
+        depends_on: What running it depends on: every step run before it in this execution and the step as the
+            library runs it (`Executor.depends_on`); two runs with equal `depends_on`, on robots started alike,
+            leave the robot and the library alike.
+        library: The library that runs it, on the executor's monitored controller.
+        run: Runs the step on `library` now and returns its result, numbered `index` and `attempt`.
     """
 
-    def recall(self, key: tuple[str, ...], library: SkillLibrary) -> tuple[SkillRecord, SkillReturn] | None: ...
+    step: PlanStep
+    index: int
+    attempt: int
+    depends_on: tuple[str, ...]
+    library: SkillLibrary
+    run: Callable[[], StepResult]
 
-    def keep(self, key: tuple[str, ...], library: SkillLibrary, record: SkillRecord, ret: SkillReturn) -> None: ...
+
+class StepRunner(Protocol):
+    """How the executor gets each step's result: the seam between choosing a step and running it.
+
+    The default, `run_step`, runs it. A runner that gives a result without running the step must first put the
+    robot and `StepRun.library` where running it would leave them, and give a record the executor may change (a
+    copy, numbered as the `StepRun` is): the execution then goes on as if the step had run.
+    """
+
+    def __call__(self, run: StepRun) -> StepResult: ...
+
+
+def run_step(run: StepRun) -> StepResult:
+    """The default `StepRunner`: the library runs the step.
+
+    Args:
+        run: The step to run.
+
+    Returns:
+        Its record and return.
+    """
+    return run.run()
 
 
 def compile_conditions(plan: Plan) -> dict[tuple[str, str], CompiledCondition]:
@@ -173,7 +214,8 @@ def diagnose(ret: SkillReturn, actions: list[ActionRecord]) -> str | None:
 
 
 class Executor:
-    """Runs one plan on one controller for one scene, with a planner deciding after every skill."""
+    """Runs one plan on one controller for one scene, with a planner deciding after every skill (the arguments are
+    `execute`'s)."""
 
     def __init__(
         self,
@@ -183,7 +225,7 @@ class Executor:
         planner: Planner,
         bounds: ExecutionBounds = ExecutionBounds(),
         progress: Progress | None = None,
-        memory: SkillMemory | None = None,
+        step_runner: StepRunner = run_step,
     ):
         plan.check_scene(scene)
         self.plan = plan
@@ -191,7 +233,7 @@ class Executor:
         self.planner = planner
         self.bounds = bounds
         self.progress = progress
-        self.memory = memory
+        self.step_runner = step_runner
         self.conditions = compile_conditions(plan)
         self._ran: tuple[str, ...] = ()
         learned = {id(c) for c in self.conditions.values()}
@@ -206,27 +248,21 @@ class Executor:
         for (skill, variant), condition in self.conditions.items():
             self.library.set_condition(skill, condition, variant)
 
-    def key(self, step: PlanStep) -> tuple[str, ...]:
+    def depends_on(self, step: PlanStep) -> tuple[str, ...]:
         """What running `step` now depends on: the skills run before it and the step as the library runs it (its
         objects, variant and parameters, and every condition the plan gives its skill)."""
         sources = sorted((variant, c.source) for (skill, variant), c in self.conditions.items() if skill == step.skill)
         runs = {"library": self.plan.library, "step": step.model_dump(mode="json", exclude={"condition"})}
         return (*self._ran, json.dumps({**runs, "conditions": sources}, sort_keys=True))
 
-    def _run_step(self, step: PlanStep, index: int, attempt: int) -> tuple[SkillRecord, SkillReturn]:
-        """Run `step` (or recall it from the memory), the record numbered `index` and `attempt`."""
-        key = self.key(step)
-        self._ran = key
-        recalled = self.memory.recall(key, self.library) if self.memory is not None else None
-        if recalled is not None:
-            record, ret = recalled
-            return record.model_copy(update={"index": index, "attempt": attempt}, deep=True), ret
-        record, ret = self._run_live(step, index, attempt)
-        if self.memory is not None:
-            self.memory.keep(key, self.library, record.model_copy(deep=True), ret)
-        return record, ret
+    def _run_step(self, step: PlanStep, index: int, attempt: int) -> StepResult:
+        """Hand `step`, the record numbered `index` and `attempt`, to the step runner."""
+        depends_on = self.depends_on(step)
+        self._ran = depends_on
+        live = functools.partial(self._run_live, step, index, attempt)
+        return self.step_runner(StepRun(step, index, attempt, depends_on, self.library, live))
 
-    def _run_live(self, step: PlanStep, index: int, attempt: int) -> tuple[SkillRecord, SkillReturn]:
+    def _run_live(self, step: PlanStep, index: int, attempt: int) -> StepResult:
         perception = self.controller.perception
         first = len(self.controller.traces)
         start = perception.time_s()
@@ -254,7 +290,7 @@ class Executor:
             diagnosis=diagnose(ret, actions),
             actions=actions,
         )
-        return record, ret
+        return StepResult(record, ret)
 
     def run(self) -> ExecutionLog:
         """Execute until the plan is done, the planner aborts, or a bound is reached."""
@@ -341,8 +377,24 @@ def execute(
     planner: Planner,
     bounds: ExecutionBounds = ExecutionBounds(),
     progress: Progress | None = None,
-    memory: SkillMemory | None = None,
+    step_runner: StepRunner = run_step,
 ) -> ExecutionLog:
-    """Run `plan` on `controller` in `scene`, `planner` monitoring each skill's return (skills run before from the
-    same start recalled from `memory`)."""
-    return Executor(plan, controller, scene, planner, bounds, progress, memory).run()
+    """Run `plan` on `controller` in `scene`, `planner` monitoring each skill's return.
+
+    Args:
+        plan: The plan to run.
+        controller: The robot it runs on.
+        scene: The scene the plan was made for.
+        planner: The planner deciding after each skill (continue, retry, re-plan, abort).
+        bounds: How far the execution may deviate from the plan.
+        progress: Called with each skill's record once the planner has decided.
+        step_runner: Gives each step's result (`StepRunner`); the default runs the step.
+
+    Returns:
+        The execution log.
+
+    Raises:
+        ExecutionError: A condition does not compile, or the controller lacks a robot the library needs.
+        PlanError: The plan was made for another scene.
+    """
+    return Executor(plan, controller, scene, planner, bounds, progress, step_runner).run()
