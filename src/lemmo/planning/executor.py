@@ -3,8 +3,9 @@
 Conditions are compiled once through the sandbox and set on the library per skill and variant; the controller is
 wrapped in a `MonitoredController`, so every action's F/T samples, as the condition saw them, go into the log.
 After each skill its return R goes to the planner's `next_step`, which continues, retries or re-plans (within
-`ExecutionBounds`). The same code runs on the simulator and on a robot bridge: it uses only the controller and
-its perception.
+`ExecutionBounds`). Each step goes through a `StepRunner`, which runs it by default; a caller's runner may give
+a step's result without running it, having put the robot where the step would leave it. The same code runs on the
+simulator and on a robot bridge: it uses only the controller and its perception.
 """
 
 from __future__ import annotations
