@@ -91,14 +91,24 @@ class EvalResult(BaseModel):
 
 def trial_specs(config: EvalConfig) -> list[TrialSpec]:
     """The trials of a run; trial 0 keeps its demonstration task plan (Table I's conditions)."""
+    goals = config.goals if config.goals is not None else simulated_task(config.task).eval_goals
     return [
-        TrialSpec(task=config.task, index=i, seed=config.seed, groups=config.groups, reasoner=config.reasoner, conditions=config.conditions,
-                  scene=config.scenes[i % len(config.scenes)] if config.scenes else None,
-                  goals=config.goals if config.goals is not None else simulated_task(config.task).eval_goals,
-                  workdir=config.workdir, cache_dir=config.cache_dir, keep_demo_plan=i == 0,
-                  demonstration_seed=config.demonstration_seed)
+        TrialSpec(
+            task=config.task,
+            index=i,
+            seed=config.seed,
+            groups=config.groups,
+            reasoner=config.reasoner,
+            conditions=config.conditions,
+            scene=config.scenes[i % len(config.scenes)] if config.scenes else None,
+            goals=goals,
+            workdir=config.workdir,
+            cache_dir=config.cache_dir,
+            keep_demo_plan=i == 0,
+            demonstration_seed=config.demonstration_seed,
+        )
         for i in range(config.trials)
-    ]  # fmt: skip
+    ]
 
 
 def map_tasks(

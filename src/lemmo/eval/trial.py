@@ -232,12 +232,21 @@ def _group(
         if not s.ok and (s.skill, s.outcome) not in expected
     ]
     trial = GroupTrial(
-        group=group, reasonable=verdict.reasonable, reason=verdict.reason, executable=bool(log.skills) and not errors and log.status == "completed",
-        success=bool(done) and all(done.values()), plan=planned, executed=[f"{s.step}: {s.outcome}" for s in log.skills],
-        skill_errors=errors, execution_status=log.status + (f": {log.reason}" if log.reason else ""), done=done,
-        recalled_skills=skills.recalled - recalled, recalled_s=round(skills.recalled_s - recalled_s, 3),
-        stage_s=stage_s, stage_cpu_s=cpu_s,
-    )  # fmt: skip
+        group=group,
+        reasonable=verdict.reasonable,
+        reason=verdict.reason,
+        executable=bool(log.skills) and not errors and log.status == "completed",
+        success=bool(done) and all(done.values()),
+        plan=planned,
+        executed=[f"{s.step}: {s.outcome}" for s in log.skills],
+        skill_errors=errors,
+        execution_status=log.status + (f": {log.reason}" if log.reason else ""),
+        done=done,
+        recalled_skills=skills.recalled - recalled,
+        recalled_s=round(skills.recalled_s - recalled_s, 3),
+        stage_s=stage_s,
+        stage_cpu_s=cpu_s,
+    )
     if planner_spec.deterministic:
         executions.setdefault(key, []).append(_Executed(group, recording, trial))
     return trial, demo_plan
