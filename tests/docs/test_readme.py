@@ -7,6 +7,8 @@ import json
 import re
 from pathlib import Path
 
+import pytest
+
 from lemmo.eval.report import GROUP_NAMES as GROUP_ROWS
 
 ROOT = Path(__file__).parents[2]
@@ -85,3 +87,39 @@ def test_the_results_page_holds_the_named_runs_sections():
     page = (ROOT / "docs" / "results.md").read_text(encoding="utf-8")
     for folder in sorted(set(re.findall(r"`(docs/results/[\w.-]+)/`", README))):
         assert (ROOT / folder / "section.md").read_text(encoding="utf-8").strip() in page, folder
+
+
+def _library_example() -> str:
+    """The README's library example (its one ```python block)."""
+    blocks = re.findall(r"```python\n(.*?)```", README, flags=re.S)
+    assert len(blocks) == 1, f"the README has {len(blocks)} python examples, expected the one library example"
+    return blocks[0]
+
+
+def test_the_library_example_calls_the_public_surface_as_it_is_declared():
+    """Every name the example imports is exported by `lemmo`, and every call to one binds to its signature."""
+    import ast
+    import inspect
+
+    import lemmo
+
+    tree = ast.parse(_library_example())
+    imported = {
+        a.name for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and n.module == "lemmo" for a in n.names
+    }
+    assert imported and imported <= set(lemmo.__all__), sorted(imported - set(lemmo.__all__))
+    calls = [n for n in ast.walk(tree) if isinstance(n, ast.Call) and getattr(n.func, "id", None) in imported]
+    assert imported <= {c.func.id for c in calls}, "the example imports a name it does not use"
+    for call in calls:
+        signature = inspect.signature(getattr(lemmo, call.func.id))
+        args = [None] * len(call.args)
+        kwargs = {k.arg: None for k in call.keywords}
+        signature.bind(*args, **kwargs)  # raises TypeError where the example calls it wrongly
+
+
+@pytest.mark.slow
+def test_the_library_example_runs(tmp_path, monkeypatch):
+    """The example as a newcomer pastes it: it records, learns, plans and executes (about a minute)."""
+    monkeypatch.chdir(tmp_path)
+    exec(compile(_library_example(), "README.md", "exec"), {})  # noqa: S102 - the README's own example
+    assert (tmp_path / "demo.h5").is_file()

@@ -132,6 +132,18 @@ def _serve(port: int) -> subprocess.Popen:
     return subprocess.Popen(command, cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
 
 
+def _shutdown_mid_plan(server, requests: int = 3, after_s: float = 1.0, give_up_s: float = 60.0) -> None:
+    """Shut the server down `after_s` after it has served `requests` (the session is open and the plan under way:
+    it takes ~15 s and is in an action nearly all that time), however long the command's start-up took."""
+    import time
+
+    deadline = time.monotonic() + give_up_s
+    while server.log.served < requests and time.monotonic() < deadline:
+        time.sleep(0.01)
+    time.sleep(after_s)
+    server.shutdown()
+
+
 def test_a_server_gone_mid_action_ends_lemmo_execute_with_the_link_error_and_exit_code_3(tmp_path, monkeypatch):
     """`lemmo execute` in this process (its console entry, `run`), the server stopping under it mid-plan."""
     import threading
@@ -148,7 +160,7 @@ def test_a_server_gone_mid_action_ends_lemmo_execute_with_the_link_error_and_exi
     server = serve(get_robot("sim"), None, port, "127.0.0.1", link_timeout_s=0.5)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
-    threading.Timer(2.0, server.shutdown).start()  # the plan takes ~15 s; it is in an action nearly all that time
+    threading.Thread(target=_shutdown_mid_plan, args=(server,), daemon=True).start()
     argv = ["lemmo", "execute", str(tmp_path / "plan.json"), "--scene", str(tmp_path / "scene.yaml")]
     monkeypatch.setattr(sys, "argv", [*argv, "--robot", f"remote:127.0.0.1:{port}"])
     with pytest.raises(SystemExit) as exit:
