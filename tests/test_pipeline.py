@@ -5,8 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 from types import SimpleNamespace
 
-from lemmo.pipeline import Execution, PipelineConfig, PipelineResult
+import pytest
+
+from lemmo.demonstration import Demonstration, DemonstrationMeta
+from lemmo.pipeline import Execution, PipelineConfig, PipelineResult, analyze
 from lemmo.reasoning.registry import ConditionStyle
+from lemmo.skills import SkillError
 
 
 def _result(outcome) -> PipelineResult:
@@ -49,3 +53,11 @@ def test_the_summary_records_the_configuration_the_stage_times_and_the_ending():
 
 def test_a_robot_without_ground_truth_has_no_outcome():
     assert _result(None).summary({})["outcome"] is None
+
+
+def test_a_demonstration_naming_a_library_file_as_its_task_is_refused_without_running_it(tmp_path):
+    (tmp_path / "skills.py").write_text(f"import pathlib\npathlib.Path({str(tmp_path / 'marker')!r}).touch()\n")
+    meta = DemonstrationMeta(task=str(tmp_path / "skills.py"), task_description="x", robots=["leader"], source="test")
+    with pytest.raises(SkillError, match="demonstration: meta.task: .*skills.py.* is not a registered library"):
+        analyze(Demonstration(meta=meta))
+    assert not (tmp_path / "marker").exists()

@@ -10,6 +10,8 @@ what `lemmo demo` does (the report is the CLI's last stage); the stage functions
 
 from __future__ import annotations
 
+import os
+import sys
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -20,6 +22,7 @@ import numpy as np
 
 from lemmo.demonstration.model import Demonstration
 from lemmo.errors import SceneError
+from lemmo.llm.config import ENV_BASE_URL
 from lemmo.planning import ExecutionLog, Plan, Planner, StepRunner, load_plan, make_planner, planner_for, run_step
 from lemmo.planning import execute as execute_plan
 from lemmo.planning.planner import DEFAULT_MAX_ROUNDS
@@ -30,6 +33,8 @@ from lemmo.registry import simulated_task
 from lemmo.report.run import RunFolder
 from lemmo.robots import DEFAULT_ROBOT, open_robot
 from lemmo.scene import Scene, default_scene_path, load_scene, random_scene, scene_to_yaml
+from lemmo.skills.library import SkillLibrary
+from lemmo.skills.loading import library_by_name, load_library
 from lemmo.tactile.segment import Segmentation
 
 Stage = Callable[[str, str, Callable[[], Any]], Any]
@@ -114,7 +119,8 @@ def analyze(
 
     Args:
         demo: The demonstration, or its file (HDF5).
-        task: The skill library's task; default the demonstration's own (its `meta.task`).
+        task: The skill library, the user's choice (`--library PATH`): a library's name, a `.py` file or a module
+            (imported, so its code runs); default the demonstration's own task (its `meta.task`), by name only.
         reasoner: A registered reasoner, "NAME[:ARGUMENT]" ('symbolic', 'llm:MODEL').
         conditions: How "force below" conditions are written: the peak-then-drop indicator (stateful) or the
             paper's plain threshold.
@@ -128,6 +134,7 @@ def analyze(
     Raises:
         DemonstrationError: The file cannot be read as a demonstration.
         ReasoningError: The demonstration cannot be analyzed (no scene in its metadata, an unknown ablation, ...).
+        SkillError: The demonstration's `meta.task` names no registered library (and `task` is None).
     """
     from lemmo.demonstration import load
     from lemmo.reasoning.analyzer import analyze as analyze_demonstration
@@ -143,9 +150,10 @@ def analyze(
             progress=progress,
         )
     if isinstance(demo, Demonstration):
+        library_by_name(demo.meta.task, demo.path or "demonstration", "meta.task")  # a file's name: no code runs
         return analyze(demo, demo.meta.task, reasoner, conditions, ablation, segmentation, progress)
     with load(demo) as loaded:
-        return analyze(loaded, loaded.meta.task, reasoner, conditions, ablation, segmentation, progress)
+        return analyze(loaded, None, reasoner, conditions, ablation, segmentation, progress)
 
 
 def plan_scene(
@@ -155,9 +163,11 @@ def plan_scene(
     image: np.ndarray | None = None,
     engine: str = "auto",
     max_rounds: int = DEFAULT_MAX_ROUNDS,
+    library: type[SkillLibrary] | None = None,
 ) -> tuple[Plan, Planner]:
-    """A validated plan for `scene` from the demonstration task plan, and the planner that monitors its execution."""
-    planner = make_planner(reasoner, demo_plan, engine=engine, max_rounds=max_rounds)
+    """A validated plan for `scene` from the demonstration task plan, and the planner that monitors its execution
+    (with `library`, the command line's, instead of the one the demonstration task plan names)."""
+    planner = make_planner(reasoner, demo_plan, engine=engine, max_rounds=max_rounds, library=library)
     return planner.plan(scene, image=image), planner
 
 
@@ -168,6 +178,7 @@ def plan(
     engine: str = "auto",
     max_rounds: int = DEFAULT_MAX_ROUNDS,
     image: np.ndarray | None = None,
+    library: str | None = None,
 ) -> Plan:
     """Plan a new scene from one demonstration: a plan validated against the learned domain (`lemmo plan`).
 
@@ -179,6 +190,8 @@ def plan(
         max_rounds: LLM planner: answers checked before giving up.
         image: The scene's camera image for an LLM planner; default rendered from the scene where its task has a
             simulator (the symbolic planner reads none).
+        library: The skill library, the user's choice (`--library PATH`): a library's name, a `.py` file or a
+            module (imported, so its code runs); default the one the demonstration task plan names, by name only.
 
     Returns:
         The plan (save it with `.save(path)`; execute it with `execute`).
@@ -186,15 +199,40 @@ def plan(
     Raises:
         SceneError: The scene file is invalid.
         ReasoningError: The demonstration task plan file is invalid.
+        SkillError: The demonstration task plan names no registered library (and `library` is None).
         PlanningFailed: No valid plan was found.
     """
     loaded = load_scene(scene) if isinstance(scene, str | Path) else scene
+    source = demo_plan if isinstance(demo_plan, str | Path) else "demonstration task plan"
     learned = load_demo_plan(demo_plan) if isinstance(demo_plan, str | Path) else demo_plan
+    chosen = _library(learned.library, source, library)
     if image is None and parse_planner(reasoner)[0].reads_images:
         from lemmo.sim.session import scene_image
 
         image = scene_image(loaded)
-    return plan_scene(learned, loaded, reasoner, image, engine, max_rounds)[0]
+    return plan_scene(learned, loaded, reasoner, image, engine, max_rounds, chosen)[0]
+
+
+def _library(named: str, source: object, given: str | None) -> type[SkillLibrary]:
+    """The command line's library where one is `given`, else the one a file names, found by name only."""
+    return load_library(given) if given is not None else library_by_name(named, source)
+
+
+def _monitor(plan: Plan, reasoner: str | None, say: Callable[[str], None]) -> str:
+    """The planner monitoring an execution: a plan never chooses an LLM endpoint, so one that calls the network
+    needs both an explicit `reasoner` and LEMMO_LLM_BASE_URL; without them the symbolic planner monitors."""
+    chosen = reasoner or plan.provenance.reasoner
+    if not parse_planner(chosen)[0].needs_network or (reasoner is not None and os.environ.get(ENV_BASE_URL)):
+        return chosen
+    say(
+        f"monitoring with the symbolic planner, not '{chosen}': an LLM monitor needs an explicit "
+        f"--reasoner llm:MODEL and {ENV_BASE_URL} set"
+    )
+    return "symbolic"
+
+
+def _stderr(line: str) -> None:
+    print(line, file=sys.stderr)
 
 
 @dataclass
@@ -234,6 +272,8 @@ def execute(
     reasoner: str | None = None,
     progress: Callable | None = None,
     video: bool = False,
+    library: str | None = None,
+    say: Callable[[str], None] = _stderr,
 ) -> Execution:
     """Execute a plan on a registered robot, skill by skill, the planner monitoring each return (continue, retry or
     re-plan; `lemmo execute`).
@@ -243,9 +283,14 @@ def execute(
         scene: The scene the plan was made for, or its YAML file.
         robot: NAME[:OPTIONS] of a registered robot (`lemmo robot list`): "sim" (default), "remote:HOST:PORT", ...
         seed: Seed of the simulated sensors' noise.
-        reasoner: The planner monitoring the returns; default the plan's own.
+        reasoner: The planner monitoring the returns; default the plan's own. An LLM planner monitors only when
+            named here and LEMMO_LLM_BASE_URL is set (a plan never chooses an endpoint); otherwise the symbolic
+            planner monitors and `say` is told so.
         progress: Called with each executed skill's record.
         video: Keep the camera frames where the robot's session records them (the simulator).
+        library: The skill library, the user's choice (`--library PATH`): a library's name, a `.py` file or a
+            module (imported, so its code runs); default the one the plan names, by name only.
+        say: Gets the line saying the symbolic planner monitors instead of the plan's LLM planner (default: stderr).
 
     Returns:
         The execution: its log, the world's truth about the goals where the robot knows it (else None), the frames.
@@ -253,20 +298,28 @@ def execute(
     Raises:
         PlanError: The plan file is invalid, or the plan was made for another scene.
         SceneError: The scene file is invalid.
+        SkillError: The plan names no registered library (and `library` is None).
     """
     source = plan if isinstance(plan, str | Path) else None
     loaded_plan = load_plan(plan) if source is not None else plan
     loaded = load_scene(scene) if isinstance(scene, str | Path) else scene
     loaded_plan.check_scene(loaded, source)
-    planner = planner_for(loaded_plan, reasoner)
+    chosen = _library(loaded_plan.library, source or "plan", library)
+    planner = planner_for(loaded_plan, _monitor(loaded_plan, reasoner, say), library=chosen)
     with open_robot(robot, loaded, seed, video=video) as session:
-        return _execute(loaded_plan, loaded, planner, session, progress)
+        return _execute(loaded_plan, loaded, planner, session, progress, library=chosen)
 
 
 def _execute(
-    plan: Plan, scene: Scene, planner: Planner, session, progress: Callable | None, step_runner: StepRunner = run_step
+    plan: Plan,
+    scene: Scene,
+    planner: Planner,
+    session,
+    progress: Callable | None,
+    step_runner: StepRunner = run_step,
+    library: type[SkillLibrary] | None = None,
 ) -> Execution:
-    log = execute_plan(plan, session.robot, scene, planner, progress=progress, step_runner=step_runner)
+    log = execute_plan(plan, session.robot, scene, planner, progress=progress, step_runner=step_runner, library=library)
     frames = getattr(session, "frames", [])  # a simulated session's video; a robot's camera stays on its side
     return Execution(log, session.outcome(), frames, getattr(session, "fps", 0.0))
 

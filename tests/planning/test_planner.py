@@ -124,3 +124,14 @@ def test_the_reasoner_spec_picks_the_planner():
     assert isinstance(make_planner("symbolic", cable_demo_plan()), SymbolicPlanner)
     with pytest.raises(PlannerError, match="planner 'gpt' is not registered; registered planners: llm, symbolic"):
         make_planner("gpt", cable_demo_plan())
+
+
+def test_both_planners_find_the_library_by_name_only_and_import_no_file_the_task_plan_names(tmp_path):
+    from lemmo.skills import SkillError
+
+    (tmp_path / "skills.py").write_text(f"import pathlib\npathlib.Path({str(tmp_path / 'marker')!r}).touch()\n")
+    demo = cable_demo_plan().model_copy(update={"library": str(tmp_path / "skills.py")})
+    for build in (lambda: SymbolicPlanner(demo), lambda: LLMPlanner(demo, client=None)):
+        with pytest.raises(SkillError, match="demonstration task plan: library: .* is not a registered library"):
+            build()
+    assert not (tmp_path / "marker").exists()

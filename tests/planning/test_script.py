@@ -71,6 +71,42 @@ def test_the_generated_script_runs_its_steps_on_the_simulator(tmp_path):
     assert "ground truth from sim: failure (inner_cap: not done)" in run.stdout  # not tightened: not in the plan
 
 
+INJECTED = "\"\"\"'\n__import__('os').system('touch marker')\n#\"'"
+
+
+def test_every_string_the_script_embeds_is_a_literal_so_names_cannot_inject_code(tmp_path):
+    scene = random_cable_scene(41, 1)
+    plan = SymbolicPlanner(cable_demo_plan()).plan(scene)
+    provenance = plan.provenance.model_copy(update={"reasoner": f"llm:model{INJECTED}"})
+    hostile = plan.model_copy(update={"provenance": provenance})
+    scene_file = save_scene(scene, tmp_path / f"scene{INJECTED}.yaml")
+    script = tmp_path / "plan.py"
+    script.write_text(plan_script(hostile, scene_file))
+    module = ast.parse(script.read_text())
+    calls = {ast.unparse(n.func) for n in ast.walk(module) if isinstance(n, ast.Call)}
+    steps = {f"cable_skill_library.{step.skill}" for step in plan.steps}
+    assert calls == {"run_script", "SystemExit", *steps}
+    strings = {n.value for n in ast.walk(module) if isinstance(n, ast.Constant) and isinstance(n.value, str)}
+    assert str(scene_file.resolve()) in strings and f"llm:model{INJECTED}" in strings
+    env = {**ENV, "PYTHONPATH": str(REPO / "src")}
+    run = subprocess.run(
+        [sys.executable, str(script), "--help"], cwd=tmp_path, env=env, capture_output=True, text=True, timeout=120
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert not (tmp_path / "marker").exists()
+
+
+def test_a_script_finds_its_library_by_name_only(tmp_path):
+    from lemmo.planning.script import run_script
+    from lemmo.skills import SkillError
+
+    scene_file = save_scene(random_cap_scene(3, roles=("inner",)), tmp_path / "scene.yaml")
+    (tmp_path / "skills.py").write_text(f"import pathlib\npathlib.Path({str(tmp_path / 'marker')!r}).touch()\n")
+    with pytest.raises(SkillError, match="LIBRARY: .*skills.py.* is not a registered library"):
+        run_script(lambda skills: None, str(scene_file), str(tmp_path / "skills.py"), [], argv=[])
+    assert not (tmp_path / "marker").exists()
+
+
 def test_a_script_stops_at_the_first_skill_that_fails_and_returns_1(tmp_path):
     from lemmo.planning.script import run_script
 

@@ -1,4 +1,5 @@
-"""Libraries are found by shipped name, by file path, or by module name, with ':ClassName' to pick one."""
+"""Libraries are found by shipped name, by file path, or by module name, with ':ClassName' to pick one; a name read
+from a file is looked up by name only."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ import textwrap
 
 import pytest
 
-from lemmo.skills import ObjectSkillLibrary, SkillError, load_library, named_libraries
+from lemmo.skills import ObjectSkillLibrary, SkillError, library_by_name, load_library, named_libraries
 from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.tasks.cap.skills import CapSkillLibrary
 
@@ -74,3 +75,20 @@ def test_unknown_names_and_broken_files_are_reported(tmp_path):
     )
     with pytest.raises(SkillError, match=r"broken.py: skill 'bad': its method takes \(self, target\)"):
         load_library(str(broken))
+
+
+def test_a_name_from_a_file_finds_every_named_library_as_the_command_line_does():
+    for name in named_libraries():
+        assert library_by_name(name) is load_library(name)
+
+
+@pytest.mark.parametrize("name", ["skills.py", "skills", "skills:WipeLibrary", "os:path"])
+def test_a_file_or_module_named_in_a_file_is_refused_without_importing_it(tmp_path, monkeypatch, name):
+    (tmp_path / "skills.py").write_text(f"import pathlib\npathlib.Path({str(tmp_path / 'marker')!r}).touch()\n")
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    with pytest.raises(SkillError) as refused:
+        library_by_name(name, "plan.json")
+    assert str(refused.value).startswith(f"plan.json: library: {name!r} is not a registered library")
+    assert "--library PATH on the command line" in str(refused.value)
+    assert not (tmp_path / "marker").exists()

@@ -13,6 +13,7 @@ from pathlib import Path
 import typer
 from rich.console import Console
 
+from lemmo.cli.library_option import library_option
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.robots import DEFAULT_ROBOT
 
@@ -66,7 +67,10 @@ def execute(
     seed: int = typer.Option(0, "--seed", help="Seed of the simulated sensors' noise."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of progress lines."),
     reasoner: str | None = typer.Option(
-        None, "--reasoner", help="Planner monitoring the returns (default: the plan's)."
+        None,
+        "--reasoner",
+        help="Planner monitoring the returns (default: the plan's; an LLM planner only when named here and "
+        "LEMMO_LLM_BASE_URL is set, the symbolic planner otherwise).",
     ),
     llm_timeout: float | None = llm_timeout_option(),
     log_out: Path | None = typer.Option(None, "--log", help="Also write the execution log (JSON)."),
@@ -75,6 +79,7 @@ def execute(
         "--robot",
         help="NAME[:OPTIONS] of a registered robot (lemmo robot list): sim, remote:HOST:PORT.",
     ),
+    library: str | None = library_option("the plan's"),
 ) -> None:
     """Execute a plan on a robot (the simulator by default); each skill's return goes to the planner
     (continue/retry/re-plan). Exit 1 when the task failed, 3 when the link to a remote robot dropped."""
@@ -83,7 +88,9 @@ def execute(
 
     console = Console()
     progress = None if as_json else (lambda r: print_record(console, r))
-    execution = execute_plan(plan, scene, robot, seed, reasoner, progress=progress)
+    execution = execute_plan(
+        plan, scene, robot, seed, reasoner, progress=progress, library=library, say=lambda m: typer.echo(m, err=True)
+    )
     log, outcome = execution.log, execution.outcome
     if log_out is not None:
         log.save(log_out)

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import typer
 
+from lemmo.cli.library_option import library_option
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 
 
@@ -24,6 +25,7 @@ def plan(
     llm_timeout: float | None = llm_timeout_option(),
     max_rounds: int = typer.Option(3, "--max-rounds", min=1, help="LLM planner: answers checked before giving up."),
     engine: str = typer.Option("auto", "--engine", help="Symbolic planner engine: auto, fast-downward, pyperplan."),
+    library: str | None = library_option("the task plan's"),
 ) -> None:
     """Plan a new scene from one demonstration; the plan is validated against the learned domain."""
     apply_llm_timeout(llm_timeout)
@@ -31,12 +33,13 @@ def plan(
 
     if format_ not in ("json", "python"):
         raise typer.BadParameter(f"'{format_}': expected json or python", param_hint="--format")
-    result = plan_scene(demo_plan, scene, reasoner, engine=engine, max_rounds=max_rounds)
+    result = plan_scene(demo_plan, scene, reasoner, engine=engine, max_rounds=max_rounds, library=library)
     if format_ == "python":
         from lemmo.planning.script import plan_script
+        from lemmo.skills.loading import load_library
         from lemmo.utils.atomic import write_text_atomic
 
-        write_text_atomic(out, plan_script(result, scene))
+        write_text_atomic(out, plan_script(result, scene, load_library(library) if library else None))
     else:
         result.save(out)
     typer.echo(

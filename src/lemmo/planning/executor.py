@@ -31,7 +31,7 @@ from lemmo.planning.state import after_skill, initial_state, perceived
 from lemmo.scene.model import Scene
 from lemmo.skills.controller import RobotController
 from lemmo.skills.library import SkillLibrary, SkillReturn
-from lemmo.skills.loading import load_library
+from lemmo.skills.loading import library_by_name
 
 SAMPLES_KEPT = 2000  # per action in the log: longer traces are thinned evenly (plots need no more)
 EARLY_S = 0.05  # a condition that holds this soon after it was first consulted was met before the contact could change
@@ -227,6 +227,7 @@ class Executor:
         bounds: ExecutionBounds = ExecutionBounds(),
         progress: Progress | None = None,
         step_runner: StepRunner = run_step,
+        library: type[SkillLibrary] | None = None,
     ):
         plan.check_scene(scene)
         self.plan = plan
@@ -241,7 +242,7 @@ class Executor:
         self.controller: MonitoredController = monitored(
             controller, lambda c: any(id(inner) in learned for inner in _unwrapped(c))
         )
-        library_type: type[SkillLibrary] = load_library(plan.library)
+        library_type: type[SkillLibrary] = library or library_by_name(plan.library, "plan")
         try:
             self.library = library_type(self.controller, scene)
         except LemmoError as err:
@@ -379,6 +380,7 @@ def execute(
     bounds: ExecutionBounds = ExecutionBounds(),
     progress: Progress | None = None,
     step_runner: StepRunner = run_step,
+    library: type[SkillLibrary] | None = None,
 ) -> ExecutionLog:
     """Run `plan` on `controller` in `scene`, `planner` monitoring each skill's return.
 
@@ -390,6 +392,8 @@ def execute(
         bounds: How far the execution may deviate from the plan.
         progress: Called with each skill's record once the planner has decided.
         step_runner: Gives each step's result (`StepRunner`); the default runs the step.
+        library: The skill library the command line chose (`--library PATH`); None: the one the plan names, found
+            by name only.
 
     Returns:
         The execution log.
@@ -397,5 +401,6 @@ def execute(
     Raises:
         ExecutionError: A condition does not compile, or the controller lacks a robot the library needs.
         PlanError: The plan was made for another scene.
+        SkillError: The plan's library is not a registered library's name (and none was given).
     """
-    return Executor(plan, controller, scene, planner, bounds, progress, step_runner).run()
+    return Executor(plan, controller, scene, planner, bounds, progress, step_runner, library).run()

@@ -44,7 +44,7 @@ from lemmo.planning.state import AbstractState
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.scene.model import Scene
 from lemmo.skills.library import SkillLibrary
-from lemmo.skills.loading import load_library
+from lemmo.skills.loading import library_by_name
 
 PROMPTS = PromptLibrary(Path(__file__).parent / "prompts")
 DEFAULT_MAX_ROUNDS = 3
@@ -134,9 +134,9 @@ class _FromDemonstration:
     name = "planner"
     settings: dict[str, Any] = {}  # what the plan's provenance records of how this planner plans
 
-    def __init__(self, demo_plan: DemoTaskPlan):
+    def __init__(self, demo_plan: DemoTaskPlan, library: type[SkillLibrary] | None = None):
         self.demo_plan = demo_plan
-        self.library: type[SkillLibrary] = load_library(demo_plan.library)
+        self.library: type[SkillLibrary] = library or library_by_name(demo_plan.library, "demonstration task plan")
         self.domain: Domain = parse_domain(
             demo_plan.domain_pddl, self.library, source="demonstration task plan: domain_pddl"
         )
@@ -183,8 +183,8 @@ class SymbolicPlanner(_FromDemonstration):
 
     name = "symbolic"
 
-    def __init__(self, demo_plan: DemoTaskPlan, engine: str = "auto"):
-        super().__init__(demo_plan)
+    def __init__(self, demo_plan: DemoTaskPlan, engine: str = "auto", library: type[SkillLibrary] | None = None):
+        super().__init__(demo_plan, library)
         self.engine = engine
         self.settings = {"engine": engine}
         self.cycles = recovery_cycles(demo_plan)
@@ -310,8 +310,14 @@ def _scene_text(scene: Scene) -> str:
 class LLMPlanner(_FromDemonstration):
     """Plans by asking a chat model; every answer is validated against the domain before it is used."""
 
-    def __init__(self, demo_plan: DemoTaskPlan, client: LLMClient, max_rounds: int = DEFAULT_MAX_ROUNDS):
-        super().__init__(demo_plan)
+    def __init__(
+        self,
+        demo_plan: DemoTaskPlan,
+        client: LLMClient,
+        max_rounds: int = DEFAULT_MAX_ROUNDS,
+        library: type[SkillLibrary] | None = None,
+    ):
+        super().__init__(demo_plan, library)
         if max_rounds < 1:
             raise LemmoError(f"max_rounds must be at least 1, got {max_rounds}")
         self.client = client
@@ -424,6 +430,7 @@ def make_planner(
     engine: str = "auto",
     llm: LLMConfig | None = None,
     max_rounds: int = DEFAULT_MAX_ROUNDS,
+    library: type[SkillLibrary] | None = None,
 ) -> Planner:
     """The registered planner `spec` names, for `demo_plan`.
 
@@ -434,6 +441,8 @@ def make_planner(
         engine: the symbolic planner's engine.
         llm: the LLM planner's endpoint and model; None: from the model in `spec` and the environment.
         max_rounds: the LLM planner's answers checked before it gives up.
+        library: the skill library the command line chose (`--library PATH`); None: the one `demo_plan` names,
+            found by name only (`library_by_name`).
 
     Returns:
         The planner.
@@ -442,23 +451,26 @@ def make_planner(
         PlannerError: `spec` names no registered planner, or its argument is missing or unexpected.
     """
     registered, argument = parse_planner(spec)
-    return registered.load()(argument, demo_plan, PlannerOptions(engine, llm, max_rounds))
+    return registered.load()(argument, demo_plan, PlannerOptions(engine, llm, max_rounds, library))
 
 
 def symbolic_planner(argument: str, demo_plan: DemoTaskPlan, options: PlannerOptions) -> SymbolicPlanner:
     """The registered `symbolic` planner (it takes no argument) on `options.engine`."""
-    return SymbolicPlanner(demo_plan, options.engine)
+    return SymbolicPlanner(demo_plan, options.engine, options.library)
 
 
 def llm_planner(model: str, demo_plan: DemoTaskPlan, options: PlannerOptions) -> LLMPlanner:
     """The registered `llm:MODEL` planner: on `options.llm`, else on `model` and the environment."""
     config = options.llm if options.llm is not None else LLMConfig.from_environment(model=model)
-    return LLMPlanner(demo_plan, LLMClient(config), options.max_rounds)
+    return LLMPlanner(demo_plan, LLMClient(config), options.max_rounds, options.library)
 
 
-def planner_for(plan: Plan, spec: str | None = None, *, llm: LLMConfig | None = None) -> Planner:
+def planner_for(
+    plan: Plan, spec: str | None = None, *, llm: LLMConfig | None = None, library: type[SkillLibrary] | None = None
+) -> Planner:
     """The planner that made `plan`, from the demonstration task plan and settings the plan carries; `spec` monitors
-    with another reasoner instead (its settings then take their defaults)."""
+    with another reasoner instead (its settings then take their defaults); `library` is the command line's
+    (`--library PATH`), else the demonstration task plan's by name."""
     same = spec is None or spec == plan.provenance.reasoner
     settings = plan.provenance if same else PlanProvenance(reasoner=spec)
     return make_planner(
@@ -467,4 +479,5 @@ def planner_for(plan: Plan, spec: str | None = None, *, llm: LLMConfig | None = 
         llm=llm,
         engine=settings.engine or "auto",
         max_rounds=settings.max_rounds or DEFAULT_MAX_ROUNDS,
+        library=library,
     )

@@ -44,11 +44,14 @@ class PlannerOptions:
         llm: the LLM planner's endpoint and model (`lemmo.llm.LLMConfig`); None: from the argument and the
             environment.
         max_rounds: the LLM planner's answers checked before it gives up.
+        library: the skill library (a `SkillLibrary` subclass) the command line chose (`--library PATH`); None: the
+            one the demonstration task plan names, found by name only.
     """
 
     engine: str = "auto"
     llm: Any = None
     max_rounds: int = 3
+    library: Any = None
 
 
 _REGISTRY = ChoiceRegistry(ENTRY_POINT_GROUP, "planner", PlannerSpec, PlannerError, check=PlannerSpec.problem)

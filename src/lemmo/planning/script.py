@@ -5,8 +5,10 @@
 `run_script`, which opens the robot (`--robot NAME[:OPTIONS]`, default the simulator), sets the plan's learned
 success conditions (compiled through the sandbox), and runs the steps in order, stopping at the first skill that
 fails. It neither monitors nor re-plans: that is `lemmo execute`. Only validated plan content goes into the text,
-and only as literals: skill names (identifiers of the library's methods), object names and parameter values
-(`repr`), condition sources as strings that the sandbox compiles at run time.
+and only as literals: skill names (identifiers of the library's methods), object names, parameter values, the
+scene file, the task and the planner's name (`repr`), condition sources as strings that the sandbox compiles at run
+time. The docstring is fixed text: nothing from the plan or the command line is written into it. The script finds
+its library by name (`LIBRARY`) unless its own command line gives `--library PATH`.
 """
 
 from __future__ import annotations
@@ -19,14 +21,28 @@ from typing import Any
 from lemmo.conditions.sandbox.compiled import compile_condition
 from lemmo.planning.plan import Plan
 from lemmo.skills.library import SkillLibrary
-from lemmo.skills.loading import load_library
+from lemmo.skills.loading import library_by_name, load_library
 
 EXIT_SKILL_FAILED = 1
 
 
-def plan_script(plan: Plan, scene_path: str | Path) -> str:
-    """The script of `plan` for the scene file at `scene_path` (kept as an absolute path; `--scene` overrides)."""
-    library = load_library(plan.library)
+def plan_script(plan: Plan, scene_path: str | Path, library: type[SkillLibrary] | None = None) -> str:
+    """The script of `plan` for the scene file at `scene_path` (kept as an absolute path; `--scene` overrides).
+
+    Args:
+        plan: the validated plan.
+        scene_path: the scene file it was made for.
+        library: the skill library the command line chose (`--library PATH`); None: the one the plan names, found
+            by name only.
+
+    Returns:
+        The script's text.
+
+    Raises:
+        SkillError: the plan names no registered library (and `library` is None), or a step's skill is not one of
+            the library's.
+    """
+    library = library or library_by_name(plan.library, "plan")
     name = f"{plan.library}_skill_library"
     if not name.isidentifier():
         name = "skill_library"
@@ -45,14 +61,17 @@ def plan_script(plan: Plan, scene_path: str | Path) -> str:
     scene = str(Path(scene_path).resolve())
     return "\n".join(
         [
-            f'"""The plan for {Path(scene_path).name} (task {plan.task}, planned by {plan.provenance.reasoner}), one',
-            "skill call per step. Written by `lemmo plan --format python`; run it on any registered robot:",
-            "`python THIS_FILE [--robot NAME[:OPTIONS]] [--scene SCENE] [--seed N]` (default: the simulator).",
+            '"""The plan for SCENE (task TASK, planned by PLANNER), one skill call per step. Written by',
+            "`lemmo plan --format python`; run it on any registered robot:",
+            "`python THIS_FILE [--robot NAME[:OPTIONS]] [--scene SCENE] [--seed N] [--library PATH]` (default: the",
+            "simulator, and the library named LIBRARY).",
             '"""',
             "",
             "from lemmo.planning.script import run_script",
             "",
             f"SCENE = {scene!r}",
+            f"TASK = {plan.task!r}",
+            f"PLANNER = {plan.provenance.reasoner!r}",
             f"LIBRARY = {plan.library!r}",
             "CONDITIONS = [  # (skill, variant, the learned success condition: compiled by lemmo's sandbox)",
             *condition_lines,
@@ -115,10 +134,12 @@ def run_script(
     parser.add_argument("--robot", default=DEFAULT_ROBOT, help="NAME[:OPTIONS] of a registered robot")
     parser.add_argument("--scene", default=scene, help="the scene file (default: the one it was planned for)")
     parser.add_argument("--seed", type=int, default=0, help="seed of a simulator's noise")
+    parser.add_argument("--library", help="a skill library file or module to use (default: LIBRARY, by name)")
     args = parser.parse_args(argv)
+    library_type = load_library(args.library) if args.library else library_by_name(library, "the script's LIBRARY")
     loaded = load_scene(args.scene)
     with open_robot(args.robot, loaded, seed=args.seed) as session:
-        skills = load_library(library)(session.robot, loaded)
+        skills = library_type(session.robot, loaded)
         for skill, variant, source in conditions:
             skills.set_condition(
                 skill, compile_condition(source, f"{skill}{'_' + variant if variant else ''}"), variant

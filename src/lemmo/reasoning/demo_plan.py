@@ -114,7 +114,10 @@ class DemoTaskPlan(_Model):
     version: Literal[1] = DEMO_PLAN_VERSION
     task: str
     task_description: str = ""
-    library: str = Field(description="the skill library: a shipped name ('cable', 'cap') or a module path")
+    library: str = Field(
+        description="the skill library, by a registered task's name ('cable', 'cap'); a library file or module is "
+        "given on the command line (--library PATH), never by the file"
+    )
     domain_pddl: str = Field(description="the PDDL domain, learned preconditions included")
     learned_preconditions: list[LearnedPrecondition] = Field(default_factory=list)
     steps: list[DemoStep] = Field(default_factory=list)

@@ -1,7 +1,9 @@
 """Finding a skill library by name: a registered task's (`lemmo task list`), the generic 'objects', or a user's module.
 
 A user's library is a Python file (`my_skills.py`) or an importable module (`mypkg.skills`), optionally followed
-by `:ClassName` when the module defines more than one `SkillLibrary` subclass.
+by `:ClassName` when the module defines more than one `SkillLibrary` subclass. Loading one runs its code, so it is
+the user's own choice on the command line (`load_library`); a library named in a file's content (a plan, a
+demonstration task plan) is looked up by name only (`library_by_name`) and nothing is imported for it.
 """
 
 from __future__ import annotations
@@ -34,6 +36,32 @@ def _by_name(name: str) -> type[SkillLibrary] | None:
     return get_task(name).library if name in task_names() else None
 
 
+def library_by_name(name: str, source: object = None, field: str = "library") -> type[SkillLibrary]:
+    """The library a file's content names: a registered task's or a generic one, found by name only.
+
+    Nothing is imported or executed for a name that is not registered: a file path or a module in a file is refused.
+
+    Args:
+        name: the library's name as the file gives it.
+        source: the file (or what else holds the name), for the error.
+        field: the field that holds the name, for the error.
+
+    Returns:
+        The library class.
+
+    Raises:
+        SkillError: `name` is not a registered library's name.
+    """
+    named = _by_name(name) if isinstance(name, str) else None
+    if named is not None:
+        return named
+    where = f"{source}: " if source is not None else ""
+    raise SkillError(
+        f"{where}{field}: {name!r} is not a registered library; expected a registered task name "
+        f"({', '.join(named_libraries())}), or a library file or module given as --library PATH on the command line"
+    )
+
+
 def _module_from_file(path: Path) -> ModuleType:
     name = f"lemmo_user_library_{path.stem}"
     spec = importlib.util.spec_from_file_location(name, path)
@@ -51,7 +79,8 @@ def _module_from_file(path: Path) -> ModuleType:
 
 
 def load_library(name_or_path: str) -> type[SkillLibrary]:
-    """The SkillLibrary class for a shipped name, a file path or a module name.
+    """The SkillLibrary class for a shipped name, a file path or a module name: the user's choice on the command
+    line (a file or module is imported, so its code runs), never a name read from a file (`library_by_name`).
 
     Args:
         name_or_path: a library's name (`named_libraries()`), a `.py` file or an importable module, each with an
