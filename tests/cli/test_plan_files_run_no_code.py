@@ -77,7 +77,8 @@ def test_a_library_file_on_the_command_line_is_the_users_choice(tmp_path, scene,
     assert (tmp_path / "marker").exists() and len(load_plan(out).steps) == 4
 
 
-def test_a_plan_naming_an_llm_planner_is_monitored_symbolically_and_says_so(tmp_path, scene, monkeypatch):
+@pytest.mark.parametrize("given", [[], ["--reasoner", "llm:some-model"]], ids=["the plan's", "no endpoint set"])
+def test_a_plan_naming_an_llm_planner_is_monitored_symbolically_and_says_so(tmp_path, scene, monkeypatch, given):
     plan = SymbolicPlanner(cable_demo_plan()).plan(random_cable_scene(41, 1))
     provenance = plan.provenance.model_copy(update={"reasoner": "llm:some-model"})
     file = plan.model_copy(update={"provenance": provenance}).save(tmp_path / "plan.json")
@@ -87,7 +88,24 @@ def test_a_plan_naming_an_llm_planner_is_monitored_symbolically_and_says_so(tmp_
         pytest.fail("a plan file made lemmo build an LLM client")
 
     monkeypatch.setattr("lemmo.planning.planner.LLMClient", no_client)
-    result = runner.invoke(app, ["execute", str(file), "--scene", str(scene), "--json"])
+    result = runner.invoke(app, ["execute", str(file), "--scene", str(scene), "--json", *given])
     assert result.exit_code == 0, result.output
     assert "monitoring with the symbolic planner, not 'llm:some-model'" in result.stderr
     assert '"planner": "symbolic"' in result.stdout
+
+
+def test_an_llm_monitor_is_the_command_lines_choice_with_an_endpoint_set(tmp_path, scene, monkeypatch):
+    plan = SymbolicPlanner(cable_demo_plan()).plan(random_cable_scene(41, 1))
+    file = plan.save(tmp_path / "plan.json")
+    monkeypatch.setenv("LEMMO_LLM_BASE_URL", "http://127.0.0.1:9/v1")
+
+    class Built(Exception):
+        pass
+
+    def client(config):
+        raise Built(config.base_url, config.model)
+
+    monkeypatch.setattr("lemmo.planning.planner.LLMClient", client)
+    result = runner.invoke(app, ["execute", str(file), "--scene", str(scene), "--reasoner", "llm:some-model"])
+    assert isinstance(result.exception, Built)
+    assert result.exception.args == ("http://127.0.0.1:9/v1", "some-model")
