@@ -77,6 +77,16 @@ def test_a_library_file_on_the_command_line_is_the_users_choice(tmp_path, scene,
     assert (tmp_path / "marker").exists() and len(load_plan(out).steps) == 4
 
 
+def test_a_plan_naming_a_library_file_runs_with_that_file_given_on_the_command_line(tmp_path, scene, monkeypatch):
+    library = _libraries(tmp_path, monkeypatch)[0]
+    plan = SymbolicPlanner(cable_demo_plan()).plan(random_cable_scene(41, 1))
+    demonstration = plan.demonstration.model_copy(update={"library": library})
+    file = plan.model_copy(update={"library": library, "demonstration": demonstration}).save(tmp_path / "plan.json")
+    result = runner.invoke(app, ["execute", str(file), "--scene", str(scene), "--json", "--library", library])
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "marker").exists() and '"status": "completed"' in result.stdout
+
+
 @pytest.mark.parametrize("given", [[], ["--reasoner", "llm:some-model"]], ids=["the plan's", "no endpoint set"])
 def test_a_plan_naming_an_llm_planner_is_monitored_symbolically_and_says_so(tmp_path, scene, monkeypatch, given):
     plan = SymbolicPlanner(cable_demo_plan()).plan(random_cable_scene(41, 1))
