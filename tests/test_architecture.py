@@ -18,7 +18,6 @@ FORBIDDEN = {
 # The CLI and the end-to-end pipeline may name these (they drive the simulator, as a user would).
 ALLOWED_ELSEWHERE = {"cli", "pipeline.py"}
 TASK_SHIMS = {"tasks/__init__.py", "tasks/spec.py"}  # the deprecated names of the task API, for one release
-DEFAULT_TASK = ("registry.py", "cable")  # the core's one choice of a task: what runs when none is named
 
 
 def _imports(path: Path) -> set[str]:
@@ -79,8 +78,7 @@ def test_the_core_names_no_registered_task():
     for path in _core_modules():
         for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
             if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in names:
-                if (path.relative_to(PACKAGE).as_posix(), node.value) != DEFAULT_TASK:
-                    offenders.append(f"{path.relative_to(PACKAGE)}:{node.lineno} names the task '{node.value}'")
+                offenders.append(f"{path.relative_to(PACKAGE)}:{node.lineno} names the task '{node.value}'")
     assert not offenders, "\n".join(offenders)
 
 

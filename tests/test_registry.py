@@ -45,6 +45,8 @@ NOT_A_LIBRARY = _spec(library=dict)
 MISNAMED = _spec(name="gadgets")
 NOT_A_SPEC = object()
 BAD_RANGES = _spec(physics_ranges={"spring_n_per_m": (1.0, 2.0)})
+DEFAULT_WIDGETS = _spec(default=True)
+DEFAULT_GADGETS = _spec(name="gadgets", default=True)
 GADGETS = _spec(object_types=(Gadget,), goal_type="gadget", physics_ranges={"spring_n_per_m": Range(1, 2, "N/m", "")})
 
 
@@ -69,6 +71,24 @@ def test_the_shipped_tasks_are_found_by_name_through_their_entry_points():
     cable = get_task("cable")
     assert cable.name == "cable" and cable.goal_type == "clip" and cable.has_simulator
     assert get_task("cap").library.NAME != cable.library.NAME
+
+
+def test_the_default_task_is_the_one_that_declares_itself_so():
+    assert registry.default_task() == next(name for name in task_names() if get_task(name).default)
+
+
+def test_without_a_declared_default_the_only_task_is_the_default(registered):
+    registered({"widgets": [f"{__name__}:GOOD"]})
+    assert registry.default_task() == "widgets"
+
+
+def test_no_default_among_several_or_two_declared_defaults_is_an_error_naming_the_tasks(registered):
+    registered({"widgets": [f"{__name__}:GOOD"], "gadgets": [f"{__name__}:MISNAMED"]})
+    with pytest.raises(TaskError, match="none is the default.*gadgets, widgets.*--task"):
+        registry.default_task()
+    registered({"widgets": [f"{__name__}:DEFAULT_WIDGETS"], "gadgets": [f"{__name__}:DEFAULT_GADGETS"]})
+    with pytest.raises(TaskError, match="gadgets, widgets each declare themselves the default"):
+        registry.default_task()
 
 
 def test_a_users_task_registers_like_the_shipped_ones(registered):

@@ -131,8 +131,6 @@ class PluginRegistry(Generic[Spec]):
 
 
 ENTRY_POINT_GROUP = "lemmo.tasks"
-DEFAULT_TASK = "cable"
-"""What `lemmo demo`, `lemmo record` and `lemmo scene random` run when no task is named: the paper's first."""
 
 
 class TaskError(LemmoError):
@@ -145,6 +143,26 @@ _TASKS = PluginRegistry(ENTRY_POINT_GROUP, "task", Task, TaskError, check=Task.p
 def refresh() -> None:
     """Forget what was found, so that tasks installed since (`pip install -e`) are found."""
     _TASKS.refresh()
+
+
+def default_task() -> str:
+    """The task a command runs when it names none: the registered task that declares itself the default
+    (`Task.default`), or the only registered task.
+
+    Returns:
+        The task's registered name.
+
+    Raises:
+        TaskError: several tasks declare themselves the default, or none does and more than one is registered.
+    """
+    names = task_names()
+    declared = [name for name in names if get_task(name).default]
+    if len(declared) == 1:
+        return declared[0]
+    if not declared and len(names) == 1:
+        return names[0]
+    why = f"{', '.join(declared)} each declare themselves the default" if declared else "none is the default"
+    raise TaskError(f"no default task ({why}); registered tasks: {', '.join(names) or 'none'}: name one with --task")
 
 
 def get_task(name: str) -> Task:

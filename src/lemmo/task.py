@@ -216,6 +216,9 @@ class Task:
     demo_scene: Path | None = None
     """The shipped scene the task's demonstration is recorded in."""
     load_simulator: Callable[[], TaskSimulator] | None = None
+    default: bool = False
+    """The task a command runs when it names none (`lemmo demo`, `lemmo record`, `lemmo scene random`); at most one
+    registered task declares it (`lemmo.registry.default_task`)."""
 
     @property
     def has_simulator(self) -> bool:

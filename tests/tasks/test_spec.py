@@ -86,12 +86,21 @@ def test_each_old_name_warns_with_its_new_spelling(name, new):
         getattr(spec, name)
 
 
-@pytest.mark.parametrize("name", ["get_task", "task_names", "simulated_task", "TaskError", "DEFAULT_TASK", "refresh"])
+@pytest.mark.parametrize("name", ["get_task", "task_names", "simulated_task", "TaskError", "refresh"])
 def test_the_old_registry_names_warn_and_are_the_core_ones(name):
     import lemmo.tasks
 
     with pytest.warns(DeprecationWarning, match=f"lemmo.tasks.{name} is deprecated: use lemmo.registry.{name}"):
         assert getattr(lemmo.tasks, name) is getattr(registry, name)
+
+
+def test_the_old_default_task_warns_and_is_the_declared_default():
+    import lemmo.tasks
+
+    with pytest.warns(
+        DeprecationWarning, match=r"lemmo.tasks.DEFAULT_TASK is deprecated: use lemmo.registry.default_task\(\)"
+    ):
+        assert lemmo.tasks.DEFAULT_TASK == registry.default_task()
 
 
 def test_the_recorders_old_path_warns_and_is_the_generic_recorder():

@@ -20,7 +20,6 @@ from rich.console import Console
 from lemmo.cli.condition_options import conditions_option, deprecated_stateful_option, resolve_conditions
 from lemmo.cli.llm_options import apply_llm_timeout, llm_timeout_option
 from lemmo.reasoning.registry import ConditionStyle
-from lemmo.registry import DEFAULT_TASK
 from lemmo.robots import DEFAULT_ROBOT
 
 if TYPE_CHECKING:
@@ -45,7 +44,9 @@ class _Stages:
 
 
 def demo(
-    task: str = typer.Option(DEFAULT_TASK, "--task", help="A task with a simulator (lemmo task list)."),
+    task: str | None = typer.Option(
+        None, "--task", help="A task with a simulator (lemmo task list) (default: the registered default task)."
+    ),
     reasoner: str = typer.Option(
         "symbolic", "--reasoner", help="'symbolic' (default, no network), 'llm:MODEL', or another registered one."
     ),
@@ -76,10 +77,11 @@ def demo(
     style = resolve_conditions(conditions, stateful)
     from lemmo.cli.execute import print_record
     from lemmo.pipeline import PipelineConfig, run_pipeline
-    from lemmo.registry import simulated_task
+    from lemmo.registry import default_task, simulated_task
     from lemmo.report.run import create_run
     from lemmo.scene import random_scene
 
+    task = task if task is not None else default_task()
     spec = simulated_task(task)
     random_scene(task, seed, goals)  # a bad --goals is refused before anything is recorded
     console = Console()

@@ -7,8 +7,6 @@ from pathlib import Path
 
 import typer
 
-from lemmo.registry import DEFAULT_TASK
-
 
 class ImageStorageOption(str, Enum):
     video = "video"
@@ -18,8 +16,10 @@ class ImageStorageOption(str, Enum):
 
 def record(
     out: Path = typer.Option(..., "--out", help="Demonstration file to write (HDF5)."),
-    task: str = typer.Option(
-        DEFAULT_TASK, "--task", help="Task to demonstrate: a task with a simulator (lemmo task list)."
+    task: str | None = typer.Option(
+        None,
+        "--task",
+        help="Task to demonstrate: a task with a simulator (lemmo task list) (default: the registered default task).",
     ),
     scene: Path | None = typer.Option(
         None, "--scene", help="Scene file (default: the task's shipped demonstration scene)."
@@ -42,7 +42,9 @@ def record(
 ) -> None:
     """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
     from lemmo.pipeline import record as record_demonstration
+    from lemmo.registry import default_task
 
+    task = task if task is not None else default_task()
     storage = "lossless" if lossless else images.value
     if preview is not None and not camera:
         raise typer.BadParameter("a preview shows the camera: drop --no-camera or --preview", param_hint="--preview")

@@ -12,7 +12,6 @@ from rich.console import Console
 from rich.markup import escape
 from rich.table import Table
 
-from lemmo.registry import DEFAULT_TASK
 from lemmo.robots import RobotError, get_robot, robot_names
 
 app = typer.Typer(
@@ -25,9 +24,10 @@ ROBOT_HELP = "NAME or NAME:OPTIONS of a registered robot (lemmo robot list), e.g
 
 
 def _scene(scene: Path | None):
+    from lemmo.registry import default_task
     from lemmo.scene import default_scene_path, load_scene
 
-    return load_scene(scene if scene is not None else default_scene_path(DEFAULT_TASK))
+    return load_scene(scene if scene is not None else default_scene_path(default_task()))
 
 
 @app.command("list")

@@ -6,8 +6,6 @@ from pathlib import Path
 
 import typer
 
-from lemmo.registry import DEFAULT_TASK
-
 app = typer.Typer(help="Scene files: check one, or draw a random new-task scene.", no_args_is_help=True)
 
 
@@ -22,7 +20,9 @@ def check(file: Path = typer.Argument(..., help="Scene YAML file.")) -> None:
 
 @app.command("random")
 def random(
-    task: str = typer.Option(DEFAULT_TASK, help="A registered task (lemmo task list)."),
+    task: str | None = typer.Option(
+        None, help="A registered task (lemmo task list) (default: the registered default task)."
+    ),
     seed: int = typer.Option(0, help="Seed of the draw (positions, kinds, physics)."),
     goals: int | None = typer.Option(
         None,
@@ -33,9 +33,10 @@ def random(
     out: Path | None = typer.Option(None, help="Write the scene here instead of printing it."),
 ) -> None:
     """A random new-task scene inside the workspace (`lemmo task show TASK` gives the ranges)."""
+    from lemmo.registry import default_task
     from lemmo.scene import random_scene, save_scene, scene_to_yaml
 
-    scene = random_scene(task, seed, goals)
+    scene = random_scene(task if task is not None else default_task(), seed, goals)
     if out is None:
         typer.echo(scene_to_yaml(scene), nl=False)
     else:

@@ -14,7 +14,6 @@ from lemmo import registry
 from lemmo.tasks import spec
 
 _REGISTRY_NAMES = (
-    "DEFAULT_TASK",
     "ENTRY_POINT_GROUP",
     "TaskError",
     "get_task",
@@ -27,6 +26,13 @@ _SPEC_NAMES = ("ConditionRow", "RandomScene", "TaskSimulator", "TaskSpec")
 
 
 def __getattr__(name: str) -> Any:
+    if name == "DEFAULT_TASK":
+        warnings.warn(
+            "lemmo.tasks.DEFAULT_TASK is deprecated: use lemmo.registry.default_task()",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return registry.default_task()
     if name in _REGISTRY_NAMES:
         warnings.warn(f"lemmo.tasks.{name} is deprecated: use lemmo.registry.{name}", DeprecationWarning, stacklevel=2)
         return getattr(registry, name)
