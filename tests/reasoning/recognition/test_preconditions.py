@@ -7,6 +7,7 @@ from lemmo.pddl.grounded import GroundedSkill
 from lemmo.reasoning.recognition.preconditions import learned_preconditions, step_variant
 from lemmo.scene import default_scene_path, load_scene
 from lemmo.tasks.cable.skills import CableSkillLibrary
+from lemmo.tasks.peg.skills import PegSkillLibrary
 from support.recognition import domain_and_problem
 
 
@@ -40,3 +41,13 @@ def test_a_skill_that_follows_another_for_one_variant_only_learns_it_for_that_va
         a == "insert"
         for a, _, _ in {(p.action, p.variant, p.literal) for p in learned_preconditions(domain, problem, sequence)}
     )
+
+
+def test_an_effect_whose_predicate_does_not_take_the_followers_type_is_not_learned():
+    domain, problem = domain_and_problem(PegSkillLibrary, "peg")
+    steps = ["grasp {p}", "move_object {p} {h}", "search {p}", "release {p}"]
+    pairs = (("peg1", "hole1"), ("peg2", "hole2"))
+    sequence = [GroundedSkill.parse(f"({s.format(p=p, h=h)})") for p, h in pairs for s in steps]
+    learned = {(p.action, p.literal) for p in learned_preconditions(domain, problem, sequence)}
+    # every release follows a search, whose effect (found ?p - peg) takes a peg; release takes any thing
+    assert ("release", "(found ?target)") not in learned

@@ -75,7 +75,9 @@ def _follower_groups(
 
 
 def _lifted_effects(domain: Domain, sequence: list[GroundedSkill], at: list[int], action: Action) -> list[Literal]:
-    """Positive effects of the preceding skill, written over `action`'s parameters, common to every occurrence."""
+    """Positive effects of the preceding skill, written over `action`'s parameters, common to every occurrence; only
+    those whose predicate takes the types of `action`'s parameters (a release of any `thing` after every slide of
+    a `slider` learns no `(slid ?target)`: the predicate takes a slider, the release's target may be anything)."""
     common: set[Literal] | None = None
     for i in at:
         previous, current = sequence[i - 1], sequence[i]
@@ -88,7 +90,16 @@ def _lifted_effects(domain: Domain, sequence: list[GroundedSkill], at: list[int]
             if lit.positive and all(a in variable for a in ground.atom.args):
                 lifted.add(Literal(Atom(ground.atom.predicate, tuple(variable[a] for a in ground.atom.args))))
         common = lifted if common is None else common & lifted
-    return sorted(common or (), key=lambda lit: lit.to_pddl())
+    return sorted((lit for lit in common or () if _typed(domain, action, lit)), key=lambda lit: lit.to_pddl())
+
+
+def _typed(domain: Domain, action: Action, literal: Literal) -> bool:
+    """Whether every argument of `literal` (a parameter of `action`) has a type its predicate takes there."""
+    predicate = domain.predicate(literal.atom.predicate)
+    if predicate is None:
+        return True
+    types = {f"?{p.name}": p.type for p in action.parameters}
+    return all(domain.is_subtype(types[a], p.type) for a, p in zip(literal.atom.args, predicate.parameters))
 
 
 def _implied(stepper: Stepper, sequence: list[GroundedSkill], at: list[int], action: Action, literal: Literal) -> bool:
