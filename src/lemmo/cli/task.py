@@ -1,15 +1,18 @@
 """`lemmo task ...`: the registered tasks (`lemmo.registry`), what one declares, and a skeleton package for a new one.
 
 `task new` copies the templates in `task_skeleton/` (every file ends in `.txt`, so none is taken for lemmo's own
-code, docs or scenes): `{{name}}`, `{{package}}` and `{{Class}}` are filled in, `.txt` dropped, and `package/`
-becomes `src/<package>/`.
+code, docs or scenes): those of `common/`, then those of `plain/` (a task without a simulator) or, with
+`--simulated`, of `simulated/` (a single-arm MuJoCo world, demonstrator, judge and reference model); `{{name}}`,
+`{{package}}` and `{{Class}}` are filled in, `.txt` dropped, and `package/` becomes `src/<package>/`.
 """
 
 from __future__ import annotations
 
 import json
 import keyword
+import os
 import re
+import shutil
 from importlib.resources import files
 from importlib.resources.abc import Traversable
 from pathlib import Path
@@ -34,7 +37,8 @@ app = typer.Typer(
     help="Tasks: list the registered ones, show one, write a skeleton package for a new one.", no_args_is_help=True
 )
 
-_NAME = re.compile(r"^[a-z][a-z0-9_]*$")
+_NAME = re.compile(r"[a-z][a-z0-9_]*")  # matched whole (`fullmatch`): a trailing newline is no part of a name
+MAX_NAME_CHARS = 40  # the package `lemmo_task_<name>` and its files' paths stay well within every file system's limits
 _PDDL_WORDS = {"define", "domain", "problem", "object", "either", "forall", "exists", "when", "imply"}
 
 
@@ -234,9 +238,20 @@ def show_cmd(
 # --- new ---
 
 
-def _check_name(name: str) -> None:
+def check_name(name: str) -> None:
+    """Refuse a name that cannot be a task's, before anything is written.
+
+    Args:
+        name: the new task's name.
+
+    Raises:
+        LemmoError: the name is not lowercase letters, digits and '_' starting with a letter (the whole of it), is
+            longer than `MAX_NAME_CHARS`, is a Python or PDDL keyword, or is taken.
+    """
     why = None
-    if not _NAME.match(name):
+    if len(name) > MAX_NAME_CHARS:
+        why = f"{len(name)} characters; at most {MAX_NAME_CHARS}"
+    elif not _NAME.fullmatch(name):
         why = "lowercase letters, digits and '_', starting with a letter (a Python identifier and a PDDL name)"
     elif keyword.iskeyword(name) or keyword.issoftkeyword(name) or name in _PDDL_WORDS:
         why = "a Python or PDDL keyword; pick another name"
@@ -245,7 +260,8 @@ def _check_name(name: str) -> None:
     elif name == "objects":
         why = "the name of lemmo's generic skill library; pick another name"
     if why:
-        raise LemmoError(f"task name '{name}': {why}")
+        shown = name if len(name) <= MAX_NAME_CHARS else f"{name[:MAX_NAME_CHARS]}..."
+        raise LemmoError(f"task name {shown!r}: {why}")
 
 
 def _templates(folder: Traversable, under: tuple[str, ...] = ()):
@@ -256,19 +272,46 @@ def _templates(folder: Traversable, under: tuple[str, ...] = ()):
             yield (*under, item.name.removesuffix(".txt")), item
 
 
-def write_skeleton(name: str, out: Path) -> list[Path]:
-    """Write the skeleton package of task `name` into `out` (new or empty); the files written."""
+def write_skeleton(name: str, out: Path, simulated: bool = False) -> list[Path]:
+    """Write the skeleton package of task `name` into `out` (new or empty).
+
+    Args:
+        name: the task's name (checked: `check_name`).
+        out: the folder written into.
+        simulated: with a simulator (a MuJoCo world, demonstrator, judge, reference model), else without.
+
+    Returns:
+        The files written.
+
+    Raises:
+        LemmoError: `name` is not a task name (`check_name`), or the folder cannot be written (nothing is left
+            behind: the package is written beside `out` and moved into place whole).
+    """
+    check_name(name)
     package = f"lemmo_task_{name}"
     values = {"name": name, "package": package, "Class": "".join(part.capitalize() for part in name.split("_"))}
+    root = files("lemmo.cli") / "task_skeleton"
+    out = out.absolute()
+    staging = out.parent / f".{out.name}.partial-{os.getpid()}"
     written = []
-    for parts, template in _templates(files("lemmo.cli") / "task_skeleton"):
-        text = template.read_text(encoding="utf-8")
-        for key, value in values.items():
-            text = text.replace("{{" + key + "}}", value)
-        path = out.joinpath("src", package, *parts[1:]) if parts[0] == "package" else out.joinpath(*parts)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(text, encoding="utf-8")
-        written.append(path)
+    try:
+        staging.mkdir(parents=True)
+        for folder in (root / "common", root / ("simulated" if simulated else "plain")):
+            for parts, template in _templates(folder):
+                text = template.read_text(encoding="utf-8")
+                for key, value in values.items():
+                    text = text.replace("{{" + key + "}}", value)
+                where = ("src", package, *parts[1:]) if parts[0] == "package" else parts
+                path = staging.joinpath(*where)
+                path.parent.mkdir(parents=True, exist_ok=True)
+                path.write_text(text, encoding="utf-8")
+                written.append(out.joinpath(*where))
+        if out.is_dir():
+            out.rmdir()  # new or empty: checked by the caller (rmdir refuses a folder that is not empty)
+        os.replace(staging, out)
+    except OSError as err:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise LemmoError(f"--out {out}: cannot write the package there: {err.strerror or err}") from None
     return written
 
 
@@ -276,17 +319,25 @@ def write_skeleton(name: str, out: Path) -> list[Path]:
 def new_cmd(
     name: str = typer.Argument(..., help="the new task's name, e.g. 'press_fit': a Python identifier and PDDL name"),
     out: Path = typer.Option(..., "--out", "-o", help="folder to write the package into: new or empty"),
+    simulated: bool = typer.Option(
+        False,
+        "--simulated",
+        help="with a simulator: a single-arm MuJoCo world (sliders on rails), a scripted demonstrator, a judge and a "
+        "reference model, so that lemmo demo and lemmo eval run it as it stands",
+    ),
 ) -> None:
-    """Write a skeleton package of a new task into a folder: it installs and works as it stands (one skill)."""
-    _check_name(name)
+    """Write a skeleton package of a new task into a folder: it installs and works as it stands."""
+    check_name(name)
     if out.exists() and (not out.is_dir() or any(out.iterdir())):
         raise LemmoError(f"--out {out}: exists and is not an empty folder; give a new or empty one")
-    for path in write_skeleton(name, out):
+    for path in write_skeleton(name, out, simulated):
         typer.echo(f"wrote {path}")
-    typer.echo(
-        f"\nnext: pip install -e {out}  (then: lemmo task show {name}; lemmo pddl domain {name}; "
-        f"README.md says what to fill in)"
+    then = (
+        f"lemmo demo --task {name}; lemmo eval --task {name} --trials 2 --json results.json"
+        if simulated
+        else (f"lemmo task show {name}; lemmo pddl domain {name}")
     )
+    typer.echo(f"\nnext: pip install -e {out}  (then: {then}; README.md says what to fill in)")
 
 
 def register(main: typer.Typer) -> None:
