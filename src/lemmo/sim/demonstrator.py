@@ -1,6 +1,15 @@
 """The generic demonstration recorder: a task's scripted demonstrator run in its simulated world, every sensor
 recorded into a demonstration file with the ground truth beside it (each task's demonstrator supplies the script:
-`lemmo.tasks.<task>.demonstrator`)."""
+`lemmo.tasks.<task>.demonstrator`, or a task package's own).
+
+What it needs, checked before anything is recorded (`RecorderError` naming what is missing):
+- the world (what `make_world` returns) is a `lemmo.sim.world.SimWorld` (a `lemmo.sim.builder.ComposedWorld` is
+  one) with a truth reader `seated()`: per goal object, whether it is done (a `ComposedWorld` asks its props);
+- the demonstrator type is constructed as `demonstrator_type(world, robot, seed=seed)` (robot: a
+  `lemmo.sim.sim_robot.SimRobot` on the world) and has `demonstrate(goals)`, which performs the demonstration of
+  the scene's goal objects in their goal order, and `ground_truth()`, which returns its
+  `lemmo.demonstration.ground_truth.GroundTruth` (the segments it performed, the objects' final states).
+"""
 
 from __future__ import annotations
 
@@ -11,6 +20,7 @@ from pathlib import Path
 
 from lemmo.demonstration import DemonstrationWriter
 from lemmo.demonstration.video import ImageStorage
+from lemmo.errors import LemmoError
 from lemmo.scene.model import Scene
 from lemmo.sim.preview import write_preview
 from lemmo.sim.recorder import CAMERA_SIZE_PX, Recorder, camera_calibration, demonstration_meta
@@ -31,9 +41,59 @@ def span(result: ActionResult, duration_s: float) -> ActionResult:
     )
 
 
+class RecorderError(LemmoError):
+    """A world or demonstrator lacks what the recorder needs (the module docstring lists it)."""
+
+
+WORLD_NEEDS = ("seated",)
+"""Methods the recorder calls on a world beyond a `SimWorld`'s own."""
+DEMONSTRATOR_NEEDS = ("demonstrate", "ground_truth")
+"""Methods the recorder calls on a demonstrator."""
+
+
+def check_world(world: object) -> None:
+    """Refuse a world the recorder cannot record.
+
+    Args:
+        world: what the task's `make_world` built.
+
+    Raises:
+        RecorderError: it is not a `SimWorld`, or lacks a method of `WORLD_NEEDS` (naming it).
+    """
+    name = type(world).__name__
+    if not isinstance(world, SimWorld):
+        raise RecorderError(
+            f"world {name}: not a lemmo.sim.world.SimWorld; build it as a lemmo.sim.builder.ComposedWorld"
+        )
+    for method in WORLD_NEEDS:
+        if not callable(getattr(world, method, None)):
+            raise RecorderError(
+                f"world {name} has no {method}(); the recorder needs it (per goal object, whether it is done): "
+                "build the world as a lemmo.sim.builder.ComposedWorld, whose props answer it"
+            )
+
+
+def check_demonstrator(demonstrator_type: type) -> None:
+    """Refuse a demonstrator type the recorder cannot run.
+
+    Args:
+        demonstrator_type: the task's demonstrator class.
+
+    Raises:
+        RecorderError: it lacks a method of `DEMONSTRATOR_NEEDS` (naming it).
+    """
+    for method in DEMONSTRATOR_NEEDS:
+        if not callable(getattr(demonstrator_type, method, None)):
+            raise RecorderError(
+                f"demonstrator {demonstrator_type.__name__} has no {method}(); the recorder calls "
+                "demonstrate(goals) and then ground_truth() (lemmo.sim.demonstrator)"
+            )
+
+
 @dataclass(frozen=True)
 class RecordReport:
-    """What a recording did: the file, the simulated and wall durations, each clip's final state."""
+    """What a recording did: the file, the simulated and wall durations, per goal object whether it is done (the
+    world's `seated()`: the field keeps the name results files carry)."""
 
     path: Path
     duration_s: float
@@ -54,11 +114,32 @@ def record_demonstration(
 ) -> RecordReport:
     """Record a scripted demonstration of `scene` in the world `make_world` builds (every sensor, the camera unless
     `camera` is False) into `out` (HDF5, images stored as `images`), ground truth beside it; with `preview_dir`, also
-    a contact sheet and a video there (which need the camera)."""
+    a contact sheet and a video there (which need the camera).
+
+    Args:
+        scene: the scene demonstrated.
+        out: the demonstration file written.
+        make_world: builds the world (what it must have: the module docstring).
+        demonstrator_type: the task's demonstrator (what it must have: the module docstring).
+        seed: the demonstrator's seed.
+        preview_dir: where a contact sheet and a video are written too (None: none).
+        images: how the file stores images.
+        camera: False: record without the camera.
+
+    Returns:
+        What the recording did.
+
+    Raises:
+        ValueError: a preview without the camera.
+        RecorderError: the world or the demonstrator lacks what the recorder needs; checked before anything is
+            written.
+    """
     if preview_dir is not None and not camera:
         raise ValueError("a preview shows the camera: record with the camera to write one")
+    check_demonstrator(demonstrator_type)
     started = time.perf_counter()
     world = make_world()
+    check_world(world)
     robot = SimRobot(world)
     demonstrator = demonstrator_type(world, robot, seed=seed)
     size = CAMERA_SIZE_PX if camera else None
