@@ -216,6 +216,9 @@ class Task:
     demo_scene: Path | None = None
     """The shipped scene the task's demonstration is recorded in."""
     load_simulator: Callable[[], TaskSimulator] | None = None
+    done_word: str = "done"
+    """What per-goal output calls a goal object that is done ('done'; the cable's clips: 'seated'), and, with 'not ',
+    one that is not."""
     default: bool = False
     """The task a command runs when it names none (`lemmo demo`, `lemmo record`, `lemmo scene random`); at most one
     registered task declares it (`lemmo.registry.default_task`)."""
@@ -254,6 +257,8 @@ class Task:
             return f"goal_type: '{self.goal_type}' is not one of the task's object types {names}"
         if self.goal_counts is not None and not 1 <= self.goal_counts[0] <= self.goal_counts[1]:
             return f"goal_counts: {self.goal_counts}; expected (lowest, highest) with 1 <= lowest <= highest"
+        if not self.done_word or not self.done_word.isprintable() or len(self.done_word) > 20:
+            return f"done_word: {self.done_word!r}; expected a word of 1-20 printable characters, e.g. 'done'"
         for name, rng in self.physics_ranges.items():
             if not isinstance(rng, Range):
                 return f"physics_ranges: '{name}' is a {type(rng).__name__}, expected a lemmo.scene.physics.Range"

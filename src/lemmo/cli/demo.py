@@ -139,7 +139,7 @@ def _summary(console: Console, spec, log, outcome, recorded, seconds: dict[str, 
     stages.add_row("total", f"{sum(seconds.values()):.1f}")
     console.print(stages)
     console.print(
-        f"demonstration: {recorded.duration_s:.1f} s simulated, {spec.goals_label} seated "
+        f"demonstration: {recorded.duration_s:.1f} s simulated, {spec.goals_label} {spec.done_word} "
         f"{sum(recorded.seated.values())}/{len(recorded.seated)}; execution {log.status}, {log.summary()}; "
         + (
             "no ground truth from the robot"

@@ -42,15 +42,16 @@ def record(
 ) -> None:
     """Record the paper's demonstration in simulation: every sensor stream, plus ground truth for evaluation."""
     from lemmo.pipeline import record as record_demonstration
-    from lemmo.registry import default_task
+    from lemmo.registry import default_task, get_task
 
     task = task if task is not None else default_task()
     storage = "lossless" if lossless else images.value
     if preview is not None and not camera:
         raise typer.BadParameter("a preview shows the camera: drop --no-camera or --preview", param_hint="--preview")
     report = record_demonstration(task, out, scene, seed, camera, storage, preview)
-    seated = ", ".join(f"{k}: {'seated' if v else 'not seated'}" for k, v in report.seated.items())
-    typer.echo(f"wrote {report.path} ({report.duration_s:.1f} s simulated in {report.wall_s:.1f} s; {seated})")
+    word = get_task(task).done_word
+    done = ", ".join(f"{k}: {word if v else f'not {word}'}" for k, v in report.seated.items())
+    typer.echo(f"wrote {report.path} ({report.duration_s:.1f} s simulated in {report.wall_s:.1f} s; {done})")
     if report.preview is not None:
         typer.echo(f"preview: {report.preview[0]}, {report.preview[1]}")
 

@@ -49,5 +49,6 @@ TASK = Task(
     demo_scene=Path(__file__).parent / "demo_scene.yaml",
     physics_ranges=PHYSICS_RANGES,
     load_simulator=_simulator,
+    done_word="seated",  # a clip with the cable in it
     default=True,  # the paper's first task: what `lemmo demo` runs when no task is named
 )
