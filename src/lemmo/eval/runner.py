@@ -52,7 +52,7 @@ class EvalConfig(BaseModel):
     )
 
     def check(self) -> None:
-        check_task(self.task)
+        check_task(self.task, self.condition_trials > 0)
         check_groups(self.groups)
         counts = simulated_task(self.task).goal_counts
         if self.goals is not None:
