@@ -3,16 +3,18 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import tomllib
 from importlib.metadata import entry_points
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
 
 from lemmo.cli.main import app
-from lemmo.cli.task import describe
+from lemmo.cli.task import describe, write_skeleton
 from lemmo.errors import LemmoError
 from lemmo.registry import ENTRY_POINT_GROUP, TaskError, get_task
 
@@ -86,13 +88,30 @@ def test_show_unknown_task_names_the_registered_ones():
     assert "error: task 'nope' is not registered; registered tasks:" in said and "cable" in said and "cap" in said
 
 
-@pytest.mark.parametrize("bad", ["My-Task", "MyTask", "2fast", "class", "either", "cable", "objects"])
+@pytest.mark.parametrize("bad", ["My-Task", "MyTask", "2fast", "class", "either", "cable", "objects", "mytask\n"])
 def test_new_refuses_a_bad_name(tmp_path, bad):
     out = tmp_path / "pkg"
     result = runner.invoke(app, ["task", "new", bad, "--out", str(out)])
     assert result.exit_code == 1 and isinstance(result.exception, LemmoError), result.output
-    assert str(result.exception).startswith(f"task name '{bad}': ")
+    assert str(result.exception).startswith(f"task name {bad!r}: ")
     assert not out.exists()
+
+
+def test_new_refuses_a_long_name_before_writing_anything(tmp_path):
+    out = tmp_path / "pkg"
+    name = "a" * 300  # its package folder's name would pass the file system's limit
+    result = runner.invoke(app, ["task", "new", name, "--out", str(out)])
+    assert result.exit_code == 1 and isinstance(result.exception, LemmoError), result.output
+    assert str(result.exception) == f"task name '{'a' * 40}...': 300 characters; at most 40"
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_package_that_cannot_be_written_leaves_nothing_behind(tmp_path):
+    (tmp_path / "file").write_text("not a folder")
+    out = tmp_path / "file" / "pkg"  # its parent is a file
+    with pytest.raises(LemmoError, match=r"--out .*/file/pkg: cannot write the package there: "):
+        write_skeleton("mytask", out)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["file"]
 
 
 def test_new_says_what_a_name_must_be():
@@ -262,3 +281,62 @@ def test_show_prints_each_rows_variants_as_written():
     result = runner.invoke(app, ["task", "show", "peg"])
     assert result.exit_code == 0, result.output
     assert "search, insert[tight]" in result.output and "insert[loose]" in result.output
+
+
+_SIMULATED = """
+from lemmo.eval.reference import Step, judge
+from lemmo.eval.world import missing_for_eval
+from lemmo.registry import get_task
+from lemmo.scene import load_scene
+
+spec = get_task("simtask")
+scene = load_scene(spec.demo_scene)
+world = spec.simulator.world(scene, 0)
+steps = [Step(skill, name) for name in scene.goal_order for skill in ("grasp", "slide", "release")]
+print(
+    sorted(spec.library.skill_specs()),
+    spec.simulator.outcome(world, scene).done,
+    judge(scene, steps).reasonable,
+    judge(scene, steps[:-3]).reason,
+    missing_for_eval("simtask"),
+    sep="; ",
+)
+"""
+
+
+def _registered(package: Path, name: str) -> Path:
+    """A folder that registers the generated package `name` as an installed distribution would (its entry point in
+    a .dist-info beside the package), for a fresh interpreter that has it on its path."""
+    site = package.parent / "site"
+    info = site / f"lemmo_task_{name}-0.1.0.dist-info"
+    info.mkdir(parents=True)
+    (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: lemmo-task-{name}\nVersion: 0.1.0\n")
+    (info / "entry_points.txt").write_text(f"[lemmo.tasks]\n{name} = lemmo_task_{name}:TASK\n")
+    (site / f"lemmo_task_{name}").symlink_to(package / "src" / f"lemmo_task_{name}")
+    return site
+
+
+def test_new_simulated_writes_a_package_whose_world_judge_and_reference_model_load(tmp_path):
+    out = tmp_path / "simtask"
+    result = runner.invoke(app, ["task", "new", "simtask", "--simulated", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "lemmo demo --task simtask" in result.output
+    package = "src/lemmo_task_simtask"
+    files = sorted(p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file())
+    modules = ("__init__", "demonstrator", "judge", "physics", "scene", "simulator", "skills", "world")
+    assert files == sorted(
+        ["README.md", "pyproject.toml", f"{package}/demo_scene.yaml", *(f"{package}/{m}.py" for m in modules)]
+    )
+    for path in out.rglob("*.*"):
+        assert "{{" not in path.read_text(), path
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(_registered(out, "simtask")), *sys.path])}
+    shown = subprocess.run([*LEMMO, "task", "show", "simtask", "--json"], capture_output=True, text=True, env=env)
+    assert shown.returncode == 0, shown.stderr
+    info = json.loads(shown.stdout)
+    assert info["simulator"] is True and info["goal_type"] == "slider"
+    ran = subprocess.run([sys.executable, "-c", _SIMULATED], capture_output=True, text=True, env=env, timeout=120)
+    assert ran.returncode == 0, ran.stderr
+    assert ran.stdout.strip() == (
+        "['grasp', 'move_object', 'release', 'slide']; {'slider1': False, 'slider2': False}; True; "
+        "the plan ends with slider2 not slid; []"
+    )
