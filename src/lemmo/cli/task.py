@@ -291,7 +291,7 @@ def write_skeleton(name: str, out: Path, simulated: bool = False) -> list[Path]:
     package = f"lemmo_task_{name}"
     values = {"name": name, "package": package, "Class": "".join(part.capitalize() for part in name.split("_"))}
     root = files("lemmo.cli") / "task_skeleton"
-    out = out.absolute()
+    given, out = out, out.absolute()
     staging = out.parent / f".{out.name}.partial-{os.getpid()}"
     written = []
     try:
@@ -305,7 +305,7 @@ def write_skeleton(name: str, out: Path, simulated: bool = False) -> list[Path]:
                 path = staging.joinpath(*where)
                 path.parent.mkdir(parents=True, exist_ok=True)
                 path.write_text(text, encoding="utf-8")
-                written.append(out.joinpath(*where))
+                written.append(given.joinpath(*where))
         if out.is_dir():
             out.rmdir()  # new or empty: checked by the caller (rmdir refuses a folder that is not empty)
         os.replace(staging, out)
