@@ -182,13 +182,13 @@ print(result.outcome.value, *controller.calls, sep="; ")
 """
 
 
-@pytest.fixture
-def installed_skeleton(tmp_path):
-    """`lemmo task new mytask`, installed editable into this interpreter; uninstalled again, whatever happens."""
-    if any(point.name == "mytask" for point in entry_points(group=ENTRY_POINT_GROUP)):  # read afresh, not cached
-        pytest.skip("a task 'mytask' is installed already")
-    out = tmp_path / "lemmo-task-mytask"
-    result = runner.invoke(app, ["task", "new", "mytask", "--out", str(out)])
+def _installed(tmp_path, name: str, *options: str):
+    """`lemmo task new NAME [OPTIONS]`, installed editable into this interpreter; uninstalled again, whatever
+    happens (a generator for a fixture)."""
+    if any(point.name == name for point in entry_points(group=ENTRY_POINT_GROUP)):  # read afresh, not cached
+        pytest.skip(f"a task '{name}' is installed already")
+    out = tmp_path / f"lemmo-task-{name}"
+    result = runner.invoke(app, ["task", "new", name, *options, "--out", str(out)])
     assert result.exit_code == 0, result.output
     pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
     try:
@@ -201,7 +201,19 @@ def installed_skeleton(tmp_path):
         )
         yield out
     finally:
-        subprocess.run([*pip, "uninstall", "-y", "lemmo-task-mytask"], capture_output=True, timeout=300)
+        subprocess.run([*pip, "uninstall", "-y", f"lemmo-task-{name}"], capture_output=True, timeout=300)
+
+
+@pytest.fixture
+def installed_skeleton(tmp_path):
+    """`lemmo task new mytask`, installed editable into this interpreter."""
+    yield from _installed(tmp_path, "mytask")
+
+
+@pytest.fixture
+def installed_simulated_skeleton(tmp_path):
+    """`lemmo task new mysimtask --simulated`, installed editable into this interpreter."""
+    yield from _installed(tmp_path, "mysimtask", "--simulated")
 
 
 def test_new_task_installs_and_the_commands_take_it(installed_skeleton, tmp_path):
@@ -340,3 +352,35 @@ def test_new_simulated_writes_a_package_whose_world_judge_and_reference_model_lo
         "['grasp', 'move_object', 'release', 'slide']; {'slider1': False, 'slider2': False}; True; "
         "the plan ends with slider2 not slid; []"
     )
+
+
+@pytest.mark.slow
+def test_a_new_simulated_task_installs_and_lemmo_demo_and_eval_run_it_as_it_stands(
+    installed_simulated_skeleton, tmp_path
+):
+    env = {**os.environ, "OMP_NUM_THREADS": "1", "PYTHONPATH": os.pathsep.join(sys.path)}  # this lemmo, in any cwd
+    demo = subprocess.run(
+        [*LEMMO, "demo", "--task", "mysimtask", "--runs", str(tmp_path / "runs"), "--no-video"],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=env,
+        timeout=900,
+    )
+    assert demo.returncode == 0, demo.stderr + demo.stdout
+    said = " ".join(demo.stdout.split())
+    assert "sliders done 2/2" in said and "task succeeded per the simulator" in said, said
+    results = tmp_path / "results.json"
+    evaluated = subprocess.run(
+        [*LEMMO, "eval", "--task", "mysimtask", "--trials", "2", "--json", str(results)],
+        capture_output=True,
+        text=True,
+        cwd=tmp_path,
+        env=env,
+        timeout=900,
+    )
+    assert evaluated.returncode == 0, evaluated.stderr
+    groups = json.loads(results.read_text())["groups"]
+    assert set(groups) == {"ours", "ours_plain", "A", "B", "C", "D"}
+    assert all(g["n"] == 2 and g["errors"] == 0 for g in groups.values()), groups
+    assert groups["ours"]["success"] == 1.0, groups["ours"]
