@@ -5,8 +5,7 @@ Like a person at the haptic device it sees the scene (it reads the simulated peg
 it ends the search once the peg has dropped past the rim's chamfer into the hole, and the push once the peg is at the bottom and
 the push feels firm (`FIRM_N`). It acts through the peg library's own skills on a `SimRobot`, so each skill
 becomes one ground-truth `Segment`. It does not vary its motions with the seed, as the cable's and the cap's
-demonstrators do; the seed draws the sensors' noise. Reuses the cable demonstrator's recording
-(`record_demonstration`).
+demonstrators do; the seed draws the sensors' noise. The generic recorder (`lemmo.sim.demonstrator`) records it.
 """
 
 from __future__ import annotations
