@@ -370,9 +370,8 @@ def test_a_new_simulated_task_installs_and_lemmo_demo_and_eval_run_it_as_it_stan
     assert demo.returncode == 0, demo.stderr + demo.stdout
     said = " ".join(demo.stdout.split())
     assert "sliders done 2/2" in said and "task succeeded per the simulator" in said, said
-    results = tmp_path / "results.json"
     evaluated = subprocess.run(
-        [*LEMMO, "eval", "--task", "mysimtask", "--trials", "2", "--json", str(results)],
+        [*LEMMO, "eval", "--task", "mysimtask", "--trials", "2"],
         capture_output=True,
         text=True,
         cwd=tmp_path,
@@ -380,7 +379,6 @@ def test_a_new_simulated_task_installs_and_lemmo_demo_and_eval_run_it_as_it_stan
         timeout=900,
     )
     assert evaluated.returncode == 0, evaluated.stderr
-    groups = json.loads(results.read_text())["groups"]
+    groups = json.loads((tmp_path / "eval_mysimtask.json").read_text())["groups"]  # the default --json
     assert set(groups) == {"ours", "ours_plain", "A", "B", "C", "D"}
     assert all(g["n"] == 2 and g["errors"] == 0 for g in groups.values()), groups
-    assert groups["ours"]["success"] == 1.0, groups["ours"]

@@ -31,7 +31,9 @@ def _goals(text: str | None) -> tuple[int, int] | None:
 
 def eval_(
     task: str = typer.Option(..., "--task", help="A task with a simulator (lemmo task list)."),
-    json_out: Path = typer.Option(..., "--json", help="Write the results (JSON) here."),
+    json_out: Path | None = typer.Option(
+        None, "--json", help="Write the results (JSON) here (default: eval_TASK.json in the current folder)."
+    ),
     trials: int | None = typer.Option(
         None, "--trials", help="Trials per group (default 20, or one per --scenes file)."
     ),
@@ -78,6 +80,7 @@ def eval_(
     style = resolve_conditions(conditions, stateful)
     from lemmo.eval.report import results_json, write_report
     from lemmo.eval.runner import EvalConfig
+    from lemmo.utils.atomic import write_text_atomic
 
     scene_dicts = _scene_dicts(scenes)
     n = trials if trials is not None else (len(scene_dicts) if scene_dicts else 20)
@@ -98,8 +101,9 @@ def eval_(
     console = Console(stderr=True)
     result = _evaluate_with_progress(config, console)
     out = results_json(result)
+    json_out = json_out if json_out is not None else Path(f"eval_{task}.json")
     json_out.parent.mkdir(parents=True, exist_ok=True)
-    json_out.write_text(json.dumps(out, indent=1) + "\n")
+    write_text_atomic(json_out, json.dumps(out, indent=1) + "\n")
     console.print(f"results: {json_out} ({result.wall_s:.0f} s)", highlight=False)
     if report is not None:
         console.print(f"report: {write_report(out, report)}", highlight=False)
