@@ -1,5 +1,6 @@
-"""A plan executed on `--robot remote:HOST:PORT`, the simulator behind `lemmo robot serve` on loopback, ends as it
-does on the simulator itself; a dropped link is an error on the planning side and a stop on the robot side."""
+"""A plan executed on `--robot remote:HOST:PORT,KEYS`, the simulator behind `lemmo robot serve --keys` on loopback,
+ends as it does on the simulator itself; a dropped link is an error on the planning side and a stop on the robot
+side (those tests serve without keys, as loopback allows)."""
 
 from __future__ import annotations
 
@@ -74,11 +75,10 @@ def _returns(log) -> list:
     ]
 
 
-def test_a_cap_plan_run_remotely_ends_exactly_as_it_does_locally(served_sim):
-    port, server = served_sim
+def test_a_cap_plan_run_remotely_ends_exactly_as_it_does_locally(remote_sim):
     plan, scene, planner = _cap_plan()
     local_log, local_outcome = _run("sim", plan, scene, planner)
-    remote_log, remote_outcome = _run(f"remote:127.0.0.1:{port}", plan, scene, planner)
+    remote_log, remote_outcome = _run(remote_sim, plan, scene, planner)
     assert remote_outcome == local_outcome and remote_outcome.done == {"inner_cap": True}
     assert remote_log.status == local_log.status == "completed"
     assert _returns(remote_log) == _returns(local_log)
@@ -87,27 +87,25 @@ def test_a_cap_plan_run_remotely_ends_exactly_as_it_does_locally(served_sim):
 
 
 @pytest.mark.slow
-def test_a_cable_clip_run_remotely_ends_exactly_as_it_does_locally(served_sim):
+def test_a_cable_clip_run_remotely_ends_exactly_as_it_does_locally(remote_sim):
     """The cable task sends every kind of condition: the learned (sandboxed) one inside the insert's gate, the
     built-in ones combined, and both hands pushing together."""
-    port, _ = served_sim
     scene = random_cable_scene(7, 1)
     planner = SymbolicPlanner(cable_demo_plan(updated=True))
     plan = planner.plan(scene)
     local_log, local_outcome = _run("sim", plan, scene, planner)
-    remote_log, remote_outcome = _run(f"remote:127.0.0.1:{port}", plan, scene, planner)
+    remote_log, remote_outcome = _run(remote_sim, plan, scene, planner)
     assert remote_outcome == local_outcome
     assert remote_log.status == local_log.status
     assert _returns(remote_log) == _returns(local_log)
     assert any(a.kind == "push_together" for s in remote_log.skills for a in s.actions)
 
 
-def test_a_condition_that_fails_on_the_robot_side_stops_the_motion_and_returns_condition_error(served_sim):
+def test_a_condition_that_fails_on_the_robot_side_stops_the_motion_and_returns_condition_error(remote_sim):
     from lemmo.planning.monitor import monitored
 
-    port, _ = served_sim
     _, scene, _ = _cap_plan()
-    with open_robot(f"remote:127.0.0.1:{port}", scene) as session:
+    with open_robot(remote_sim, scene) as session:
         robot = monitored(session.robot)
         broken = compile_condition("p.resistance_force_n() / 0.0 > 1.0", "broken")
         result = robot.push(robot.robots[0], np.array([0.0, 0.0, 1.0]), broken, 20.0, 0.01, 0.01, 5.0)
@@ -115,12 +113,11 @@ def test_a_condition_that_fails_on_the_robot_side_stops_the_motion_and_returns_c
     assert len(robot.traces[0].t_s) == 1
 
 
-def test_a_plain_python_condition_cannot_travel_and_says_so(served_sim):
+def test_a_plain_python_condition_cannot_travel_and_says_so(remote_sim):
     from lemmo.conditions.wire import ConditionWireError
 
-    port, _ = served_sim
     _, scene, _ = _cap_plan()
-    with open_robot(f"remote:127.0.0.1:{port}", scene) as session:
+    with open_robot(remote_sim, scene) as session:
         with pytest.raises(ConditionWireError, match="cannot be sent to a robot"):
             session.robot.push(session.robot.robots[0], np.array([0.0, 0.0, 1.0]), lambda p: True, 20.0)
 
@@ -250,28 +247,27 @@ def test_the_robot_side_stops_the_motion_within_100_ms_of_the_last_word_from_a_k
     assert loss.stopped_after_silence_s < 0.1
 
 
-def test_a_served_robot_passes_the_conformance_suite_over_the_link(served_sim):
+def test_a_served_robot_passes_the_conformance_suite_over_the_link(remote_sim):
     from lemmo.robots.conformance import run_checks
     from lemmo.scene import default_scene_path, load_scene
 
-    port, _ = served_sim
     scene = load_scene(default_scene_path("cap"))
-    with open_robot(f"remote:127.0.0.1:{port}", scene) as session:
+    with open_robot(remote_sim, scene) as session:
         results = run_checks(session.robot, scene)
     assert [f"{r.name}: {r.detail}" for r in results if not r.passed] == []
     assert "push_together" in [r.name for r in results]
 
 
 @pytest.mark.slow
-def test_the_cap_demo_runs_its_new_scene_on_a_served_robot(served_sim, tmp_path):
+def test_the_cap_demo_runs_its_new_scene_on_a_served_robot(served_sim, remote_sim, tmp_path):
     import json
 
     from typer.testing import CliRunner
 
     from lemmo.cli.main import app
 
-    port, server = served_sim
-    robot = f"remote:127.0.0.1:{port}"
+    _, server = served_sim
+    robot = remote_sim
     result = CliRunner().invoke(app, ["demo", "--task", "cap", "--runs", str(tmp_path), "--no-video", "--robot", robot])
     assert result.exit_code == 0, result.output
     (run,) = list(tmp_path.iterdir())

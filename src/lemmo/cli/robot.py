@@ -80,28 +80,70 @@ def check_cmd(
         raise typer.Exit(1)
 
 
+@app.command("keygen")
+def keygen_cmd(
+    directory: Path = typer.Argument(..., help="Folder for the keys (made if missing)."),
+    force: bool = typer.Option(False, "--force", help="Replace keys already there (their clients are then refused)."),
+) -> None:
+    """Write the CURVE keys of a served robot: a server and a client key pair, readable by you only
+    (docs/bad_input.md#security). Serve with `--keys DIR`; copy `client.key_secret` and `server.key` to the planning
+    computer and give it `--robot remote:HOST:PORT,DIR`."""
+    from lemmo.robots.remote.keys import generate
+
+    written = generate(directory, force)
+    typer.echo(f"wrote {', '.join(path.name for path in written)} to {directory}")
+    typer.echo(
+        f"robot's computer: lemmo robot serve --keys {directory} ...; planning computer: copy "
+        f"{directory}/client.key_secret and {directory}/server.key into a folder KEYS of its own (mode 600) and "
+        "use --robot remote:HOST:PORT,KEYS"
+    )
+
+
 @app.command("serve")
 def serve_cmd(
     robot: str = typer.Option(..., "--robot", help=ROBOT_HELP + " The robot this computer drives."),
     port: int = typer.Option(..., "--port", min=1, max=65535, help="TCP port to listen on."),
-    host: str = typer.Option("*", "--host", help="Interface to listen on (* for all)."),
+    host: str = typer.Option(
+        "127.0.0.1",
+        "--host",
+        help="Interface to listen on: loopback by default; another (an address, or * for all) needs --keys or "
+        "--insecure, and is named in a warning.",
+    ),
+    keys: Path | None = typer.Option(
+        None, "--keys", help="Folder from `lemmo robot keygen`: only the holder of its client key is served."
+    ),
+    insecure: bool = typer.Option(
+        False, "--insecure", help="Listen beyond loopback without keys: anyone who reaches the port commands the robot."
+    ),
     link_timeout_ms: float = typer.Option(
-        50.0, "--link-timeout-ms", min=1.0, help="Stop a motion when the planning side is silent this long."
+        50.0,
+        "--link-timeout-ms",
+        min=1.0,
+        max=60_000.0,
+        help="Stop a motion when the planning side is silent this long.",
     ),
 ) -> None:
-    """Serve a robot to a planning computer (`--robot remote:HOST:PORT` there); the control loop and the success
-    condition run here. Ctrl-C stops."""
+    """Serve a robot to a planning computer (`--robot remote:HOST:PORT[,KEYS_DIR]` there); the control loop and the
+    success condition run here. Ctrl-C (or SIGTERM) stops."""
+    import signal
+
     from lemmo.robots import parse_robot
     from lemmo.robots.remote import serve
 
     spec, options = parse_robot(robot)
     console = Console(highlight=False)
-    server = serve(spec, options, port, host, link_timeout_ms / 1000.0, say=console.print)
-    console.print(f"serving robot '{robot}' on {host}:{port} (link timeout {link_timeout_ms:g} ms); Ctrl-C stops")
+
+    def say(line: str) -> None:
+        console.print(escape(line))  # what a client sends is text, never markup
+
+    server = serve(spec, options, port, host, link_timeout_ms / 1000.0, say, keys, insecure)
+    auth = f"clients need the keys of {keys}" if keys is not None else "no keys"
+    say(f"serving robot '{robot}' on {host}:{port} ({auth}; link timeout {link_timeout_ms:g} ms); Ctrl-C stops")
+    signal.signal(signal.SIGTERM, _interrupt)
     try:
         server.serve_forever()
     except KeyboardInterrupt:
-        console.print("stopped")
+        say("stopped")
 
 
 @app.command("serve-rosbridge-sim")

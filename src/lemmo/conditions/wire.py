@@ -14,6 +14,7 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.conditions.builtin import AllOf, AnyOf, Engaged, ForceAbove, ForceBelow, TorqueAbove, Travelled
+from lemmo.conditions.sandbox.bounds import MAX_SOURCE_CHARS, MAX_SYNTAX_NODES
 from lemmo.conditions.sandbox.compiled import CompiledCondition, compile_condition
 from lemmo.conditions.sandbox.errors import SandboxError
 
@@ -28,13 +29,18 @@ class _Wire(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
 
+MAX_NAME_CHARS = 200
+"""A condition's name on the wire is at most this long (the sandbox keeps what it compiled, name included, for the
+sources it saw last: long names would make that cache large)."""
+
+
 class SandboxWire(_Wire):
     """A sandboxed condition: its source and, to check the robot side compiled the same one, its constants."""
 
     kind: Literal["sandbox"] = "sandbox"
-    name: str
-    source: str
-    constants: list[float]
+    name: str = Field(max_length=MAX_NAME_CHARS)
+    source: str = Field(max_length=MAX_SOURCE_CHARS)
+    constants: list[float] = Field(max_length=MAX_SYNTAX_NODES)
 
 
 class ThresholdWire(_Wire):

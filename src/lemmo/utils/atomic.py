@@ -98,11 +98,12 @@ def _install_sigterm_handler() -> None:
 
 
 @contextlib.contextmanager
-def atomic_path(final: str | Path) -> Iterator[Path]:
+def atomic_path(final: str | Path, mode: int | None = None) -> Iterator[Path]:
     """Yield a temporary path beside `final`; when the block succeeds it is flushed to disk and renamed onto `final`.
 
     On an exception (one raised while closing or flushing included) the temporary file is removed and `final` is
-    left as it was.
+    left as it was. The file gets the permissions a new file gets (0666 less the umask), or `mode` (e.g. 0600 for a
+    secret key: the file is never readable by others, not even while it is written).
     """
     final = Path(final)
     final.parent.mkdir(parents=True, exist_ok=True)
@@ -116,7 +117,7 @@ def atomic_path(final: str | Path) -> Iterator[Path]:
         yield tmp
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, 0o666 & ~_umask() if mode is None else mode)
         os.replace(tmp, final)
     finally:
         _live.discard(tmp)

@@ -1,29 +1,48 @@
 """The messages between the planning side and `lemmo robot serve`, as pydantic models sent as JSON over ZeroMQ.
 
-Every request carries an `id` its reply repeats; while a request is being served both sides send `Heartbeat`s
-every `HEARTBEAT_S`, so each notices within the server's link timeout that the other is gone. Floats travel as
-JSON numbers (exact: Python writes the shortest repr that reads back to the same double), NaN included.
+Every request carries an `id` its reply repeats, larger than any the same client sent before (a replayed request
+is refused), and, once a session is open, the session's `nonce` (`Opened.session`): only the client that opened
+the session may act in it. While a request is being served both sides send `Heartbeat`s every `HEARTBEAT_S`, so
+each notices within the server's link timeout that the other is gone. Floats travel as JSON numbers (exact: Python
+writes the shortest repr that reads back to the same double), NaN included. A frame is at most `MAX_REQUEST_BYTES`
+towards the server and `MAX_REPLY_BYTES` back (ZeroMQ's MAXMSGSIZE: a longer one drops the connection before it is
+read).
 """
 
 from __future__ import annotations
 
 import base64
 import json
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.conditions.wire import ConditionWire, to_wire
 from lemmo.geometry import Pose
 from lemmo.skills.controller import ActionResult, Condition, Outcome
 from lemmo.skills.motion import MotionKind, MotionLimits, MotionSpec
+from lemmo.utils.yamlio import MAX_FILE_BYTES
 
 HEARTBEAT_S = 0.01
 LINK_TIMEOUT_S = 0.05
 """The server's default: a motion is stopped when the planning side has been silent this long."""
-CONNECT_TIMEOUT_S = 5.0
-"""How long the planning side waits for the server's first word (it may be building a simulated world)."""
+MAX_LINK_TIMEOUT_S = 60.0
+"""The longest link timeout a server may announce (and `--link-timeout-ms` may set): a motion must stop within it."""
+CONNECT_TIMEOUT_S = 15.0
+"""How long the planning side waits for the server's first word (its first session may be importing a simulator and
+building a world, on a loaded computer for several seconds without a heartbeat)."""
+MAX_REQUEST_BYTES = 8 * 2**20
+"""The largest frame the server reads: room for the largest scene a file may hold (`lemmo.utils.yamlio`, 4 MiB) as
+JSON text; every other request is a few KB."""
+MAX_REPLY_BYTES = 64 * 2**20
+"""The largest frame the planning side reads: a camera image or an action's samples (25 bytes each as base64: a
+1 kHz motion of 20 minutes is 40 MB)."""
+MAX_ERROR_CHARS = 500
+"""An error sent or shown is one line of at most this many characters."""
+MAX_ROBOTS = 16
+MAX_NAME_CHARS = 200
+"""A robot, a method or a served robot's name is at most this long."""
 
 
 class _Message(BaseModel):
@@ -35,10 +54,14 @@ class Heartbeat(_Message):
 
 
 class Request(_Message):
+    """One request: `id` larger than the client's previous one, `session` the nonce of the session it acts in
+    (None for `open`, and for `perceive` from a client that does not own the session)."""
+
     kind: Literal["request"] = "request"
-    id: int
-    method: str
+    id: int = Field(ge=1, lt=2**63)
+    method: str = Field(max_length=MAX_NAME_CHARS)
     params: dict[str, Any] = {}
+    session: str | None = Field(None, max_length=64)
 
 
 class Reply(_Message):
@@ -52,16 +75,23 @@ class Reply(_Message):
 class OpenParams(_Message):
     """Open a session: the scene (its YAML text) and the seed, as `RobotSpec.connect` takes them."""
 
-    scene_yaml: str
-    seed: int = 0
+    scene_yaml: str = Field(max_length=MAX_FILE_BYTES)
+    seed: int = Field(0, ge=0, lt=2**63)
+
+
+RobotName = Annotated[str, Field(min_length=1, max_length=MAX_NAME_CHARS)]
 
 
 class Opened(_Message):
-    robots: list[str]
+    """A session opened: the served robot's hands, whether it pushes them together, the link timeout the server
+    keeps (finite and at most `MAX_LINK_TIMEOUT_S`: a client refuses any other), the served robot as `--robot` named
+    it there, and the session's nonce, which every later request of its owner carries."""
+
+    robots: list[RobotName] = Field(min_length=1, max_length=MAX_ROBOTS)
     pushes_together: bool
-    link_timeout_s: float
-    robot: str
-    """The served robot, as `--robot` named it on the server."""
+    link_timeout_s: float = Field(gt=0.0, le=MAX_LINK_TIMEOUT_S, allow_inf_nan=False)
+    robot: str = Field(max_length=MAX_NAME_CHARS)
+    session: str = Field(min_length=16, max_length=64)
 
 
 class PerceiveParams(_Message):
@@ -75,6 +105,16 @@ class MoveToParams(_Message):
     quat_wxyz: list[float]
     speed_m_s: float
     timeout_s: float
+
+
+FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+
+
+class PoseReply(_Message):
+    """A hand's pose as `perceive ee_pose` answers it: finite numbers, three and four of them."""
+
+    position_m: list[FiniteFloat] = Field(min_length=3, max_length=3)
+    quat_wxyz: list[FiniteFloat] = Field(min_length=4, max_length=4)
 
 
 class GraspParams(_Message):
@@ -144,19 +184,20 @@ class ConditionSamples(_Message):
         )
 
     def unpacked(self) -> dict[str, Any]:
-        """The samples as the lists `Probe.take` takes."""
+        """The samples as the lists `Probe.take` takes; ValueError if they are not base64 or not one per sample."""
 
         def values(text: str, dtype) -> list:
-            return np.frombuffer(base64.b64decode(text), dtype=dtype).tolist()
+            return np.frombuffer(base64.b64decode(text, validate=True), dtype=dtype).tolist()
 
-        return {
+        streams = {
             "t_s": values(self.t_s, "<f8"),
             "force_n": values(self.force_n, "<f8"),
             "torque_nm": values(self.torque_nm, "<f8"),
             "value": [bool(v) for v in values(self.value, "u1")],
-            "consulted_from_s": self.consulted_from_s,
-            "error": self.error,
         }
+        if len({len(v) for v in streams.values()}) > 1:
+            raise ValueError(f"streams of different lengths: { ({k: len(v) for k, v in streams.items()}) }")
+        return {**streams, "consulted_from_s": self.consulted_from_s, "error": self.error}
 
 
 class ActionReply(_Message):
@@ -206,13 +247,28 @@ def encode(message: _Message) -> bytes:
 
 
 def decode(payload: bytes) -> Heartbeat | Request | Reply:
-    """A message from its JSON; ValueError naming the problem for anything else."""
-    data = json.loads(payload)
+    """A message from its JSON; ValueError naming the problem (in one line) for anything else: not JSON, nested
+    deeper than the parser goes, an integer of thousands of digits, not one of the messages."""
+    try:
+        data = json.loads(payload)
+    except RecursionError:
+        raise ValueError("not a lemmo robot message: nested too deeply") from None
+    except ValueError as err:  # JSONDecodeError, UnicodeDecodeError, an integer beyond Python's digit limit
+        raise ValueError(f"not a lemmo robot message: {one_line(str(err), 200)}") from None
     kind = data.get("kind") if isinstance(data, dict) else None
-    model = {"heartbeat": Heartbeat, "request": Request, "reply": Reply}.get(kind)
+    model = {"heartbeat": Heartbeat, "request": Request, "reply": Reply}.get(kind) if isinstance(kind, str) else None
     if model is None:
-        raise ValueError(f"not a lemmo robot message (kind {kind!r})")
-    return model.model_validate(data)
+        raise ValueError(f"not a lemmo robot message (kind {one_line(repr(kind), 60)})")
+    try:
+        return model.model_validate(data)
+    except ValueError as err:  # pydantic's ValidationError, listing each wrong field
+        raise ValueError(f"a {kind} that is not lemmo's: {one_line(str(err), 300)}") from None
+
+
+def one_line(text: str, limit: int = MAX_ERROR_CHARS) -> str:
+    """`text` on one line (every run of whitespace one space), cut to `limit` characters with an ellipsis."""
+    text = " ".join(text.split())
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 def pose_to_lists(pose: Pose) -> tuple[list[float], list[float]]:
