@@ -108,13 +108,10 @@ class InstantRobot:
 
 
 class InstantSession:
-    """A session on an `InstantRobot`, whatever the scene; `opened` counts the sessions the server opened."""
-
-    opened = 0
+    """A session on an `InstantRobot`, whatever the scene."""
 
     def __init__(self, scene, seed):
         self.robot = InstantRobot()
-        InstantSession.opened += 1
 
     def image(self):
         return None
@@ -142,3 +139,56 @@ def served_instant(robot_keys):
     server = RobotServer(InstantSession, "instant", port, "127.0.0.1", 2.0, keys=server_keys(robot_keys))
     with serving(server):
         yield port, server
+
+
+class FakeServer:
+    """A ROUTER on loopback that answers each request with what `respond(request)` returns: a list of raw frames
+    to send back (heartbeats, replies, anything), for the tests of what the planning side accepts."""
+
+    def __init__(self, respond):
+        import zmq
+
+        self.respond = respond
+        self.port = free_port()
+        self._context = zmq.Context()
+        self._socket = self._context.socket(zmq.ROUTER)
+        self._socket.setsockopt(zmq.LINGER, 0)
+        self._socket.bind(f"tcp://127.0.0.1:{self.port}")
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._serve, daemon=True)
+        self._thread.start()
+
+    def _serve(self) -> None:
+        import json
+
+        while not self._stop.is_set():
+            if not self._socket.poll(10):
+                continue
+            identity, payload = self._socket.recv_multipart()
+            message = json.loads(payload)
+            if message.get("kind") == "request":
+                for frame in self.respond(message):
+                    self._socket.send_multipart([identity, frame])
+
+    def close(self) -> None:
+        self._stop.set()
+        self._thread.join(timeout=5)
+        self._context.destroy(linger=0)
+
+
+def reply(request: dict, result=None, **fields) -> bytes:
+    """The raw reply to `request` with `result` (and any other fields, e.g. a wrong `id`)."""
+    import json
+
+    return json.dumps({"kind": "reply", "id": request["id"], "result": result, **fields}).encode()
+
+
+def opened(link_timeout_s=1.0, robots=("arm",)) -> dict:
+    """What a server's `open` answers, with the link timeout it announces."""
+    return {
+        "robots": list(robots),
+        "pushes_together": False,
+        "link_timeout_s": link_timeout_s,
+        "robot": "fake",
+        "session": "0" * 32,
+    }

@@ -78,14 +78,8 @@ class RemoteRobotError(LemmoError):
     cannot read."""
 
 
-_HANDSHAKE_FAILURES = {
-    "EVENT_HANDSHAKE_FAILED_AUTH": "the server refused this client's key (it is not the client key the server's "
-    "--keys folder holds)",
-    "EVENT_HANDSHAKE_FAILED_PROTOCOL": "the handshake failed: one side uses keys and the other does not (the server "
-    "needs --robot remote:HOST:PORT,KEYS_DIR when it runs with --keys, and no keys without)",
-    "EVENT_HANDSHAKE_FAILED_NO_DETAIL": "the handshake failed: the server does not hold the secret of the server key "
-    "this client has (a server.key from another keygen?)",
-}
+_HANDSHAKE_FAILURES = ("EVENT_HANDSHAKE_FAILED_AUTH", "EVENT_HANDSHAKE_FAILED_PROTOCOL", "EVENT_HANDSHAKE_FAILED_NO_DETAIL")
+"""The ZeroMQ monitor events of a failed handshake (which one a mismatch gives depends on which side notices first)."""
 
 
 def deadline_for(timeout_s: float) -> float:
@@ -120,8 +114,7 @@ class RobotLink:
             self._socket.curve_publickey = keys.public
             self._socket.curve_secretkey = keys.secret
             self._socket.curve_serverkey = keys.server_public
-        failures = [getattr(zmq, name) for name in _HANDSHAKE_FAILURES]
-        self._monitor = self._socket.get_monitor_socket(events=sum(failures))
+        self._monitor = self._socket.get_monitor_socket(events=sum(getattr(zmq, e) for e in _HANDSHAKE_FAILURES))
         self._socket.connect(f"tcp://{host}:{port}")
         self._poller = zmq.Poller()
         self._poller.register(self._socket, zmq.POLLIN)
@@ -189,12 +182,17 @@ class RobotLink:
             raise RemoteRobotError(f"robot at {self.address}: {method}: a reply lemmo cannot read: {err}") from None
 
     def _handshake_event(self) -> None:
+        """RobotAuthError for a failed handshake, saying which keys to look at."""
         from zmq.utils.monitor import recv_monitor_message
 
         event = recv_monitor_message(self._monitor)["event"]
-        for name, problem in _HANDSHAKE_FAILURES.items():
-            if event == getattr(self._zmq, name):
-                raise RobotAuthError(f"robot at {self.address}: {problem}")
+        if self.keys is None:
+            problem = "the server requires keys: give them as --robot remote:HOST:PORT,KEYS_DIR (lemmo robot keygen)"
+        elif event == self._zmq.EVENT_HANDSHAKE_FAILED_AUTH:
+            problem = "the server refused this client's key (it is not the client key of the server's --keys folder)"
+        else:
+            problem = "the server does not hold the secret of this side's server.key, or it runs without keys"
+        raise RobotAuthError(f"robot at {self.address}: the handshake failed: {problem}")
 
     def read(self, model: type[BaseModel], value: Any, method: str) -> Any:
         """`value` (a reply's result) validated as `model`; RemoteRobotError in one line if it is not one."""
