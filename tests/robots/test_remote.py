@@ -179,7 +179,8 @@ def test_killing_the_server_mid_action_is_a_link_error_with_exit_code_3(tmp_path
         command = [LEMMO, "execute", str(tmp_path / "plan.json")]
         command += ["--scene", str(tmp_path / "scene.yaml"), "--robot", f"remote:127.0.0.1:{port}"]
         planning = subprocess.Popen(command, cwd=REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        assert "session opened" in server.stdout.readline() + server.stdout.readline()
+        said = [server.stdout.readline() for _ in range(3)]  # the exposure, the address, then the session
+        assert "session opened" in said[2] and "may command the robot" in said[0], said
         time.sleep(1.0)  # into the plan: nearly all of its time is spent in actions
         server.send_signal(signal.SIGKILL)
         out, err = planning.communicate(timeout=30)

@@ -131,7 +131,7 @@ def serve_cmd(
     from lemmo.robots.remote import serve
 
     spec, options = parse_robot(robot)
-    console = Console(highlight=False)
+    console = Console(highlight=False, soft_wrap=True)  # one line per note, whatever the terminal's width
 
     def say(line: str) -> None:
         console.print(escape(line))  # what a client sends is text, never markup

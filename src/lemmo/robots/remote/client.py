@@ -78,7 +78,11 @@ class RemoteRobotError(LemmoError):
     cannot read."""
 
 
-_HANDSHAKE_FAILURES = ("EVENT_HANDSHAKE_FAILED_AUTH", "EVENT_HANDSHAKE_FAILED_PROTOCOL", "EVENT_HANDSHAKE_FAILED_NO_DETAIL")
+_HANDSHAKE_FAILURES = (
+    "EVENT_HANDSHAKE_FAILED_AUTH",
+    "EVENT_HANDSHAKE_FAILED_PROTOCOL",
+    "EVENT_HANDSHAKE_FAILED_NO_DETAIL",
+)
 """The ZeroMQ monitor events of a failed handshake (which one a mismatch gives depends on which side notices first)."""
 
 

@@ -125,10 +125,7 @@ def server_keys(directory: str | Path) -> ServerKeys:
     Raises:
         RobotKeyError: a file is missing, readable by others, or not a certificate (naming it).
     """
-    directory = Path(directory).expanduser()
-    public, secret = _read(directory / f"{SERVER}{SECRET_SUFFIX}", secret=True)
-    client_public, _ = _read(directory / f"{CLIENT}{PUBLIC_SUFFIX}", secret=False)
-    return ServerKeys(public, secret, client_public)
+    return ServerKeys(*_pair(directory, SERVER, CLIENT))
 
 
 def client_keys(directory: str | Path) -> ClientKeys:
@@ -137,10 +134,15 @@ def client_keys(directory: str | Path) -> ClientKeys:
     Raises:
         RobotKeyError: a file is missing, readable by others, or not a certificate (naming it).
     """
+    return ClientKeys(*_pair(directory, CLIENT, SERVER))
+
+
+def _pair(directory: str | Path, own: str, peer: str) -> tuple[bytes, bytes, bytes]:
+    """(public, secret) of `own`'s key pair and `peer`'s public key, from their files in `directory`."""
     directory = Path(directory).expanduser()
-    public, secret = _read(directory / f"{CLIENT}{SECRET_SUFFIX}", secret=True)
-    server_public, _ = _read(directory / f"{SERVER}{PUBLIC_SUFFIX}", secret=False)
-    return ClientKeys(public, secret, server_public)
+    public, secret = _read(directory / f"{own}{SECRET_SUFFIX}", secret=True)
+    peer_public, _ = _read(directory / f"{peer}{PUBLIC_SUFFIX}", secret=False)
+    return public, secret, peer_public
 
 
 def _read(path: Path, secret: bool) -> tuple[bytes, bytes]:
