@@ -42,7 +42,9 @@ MAX_ERROR_CHARS = 500
 """An error sent or shown is one line of at most this many characters."""
 MAX_ROBOTS = 16
 MAX_NAME_CHARS = 200
-"""A robot, a method or a served robot's name is at most this long."""
+"""A robot's or a method's name is at most this long."""
+MAX_SERVED_CHARS = 4096
+"""The served robot's `--robot` text, which may hold a configuration file's path, is at most this long."""
 
 
 class _Message(BaseModel):
@@ -90,7 +92,7 @@ class Opened(_Message):
     robots: list[RobotName] = Field(min_length=1, max_length=MAX_ROBOTS)
     pushes_together: bool
     link_timeout_s: float = Field(gt=0.0, le=MAX_LINK_TIMEOUT_S, allow_inf_nan=False)
-    robot: str = Field(max_length=MAX_NAME_CHARS)
+    robot: str = Field(max_length=MAX_SERVED_CHARS)
     session: str = Field(min_length=16, max_length=64)
 
 
@@ -195,8 +197,9 @@ class ConditionSamples(_Message):
             "torque_nm": values(self.torque_nm, "<f8"),
             "value": [bool(v) for v in values(self.value, "u1")],
         }
-        if len({len(v) for v in streams.values()}) > 1:
-            raise ValueError(f"streams of different lengths: { ({k: len(v) for k, v in streams.items()}) }")
+        lengths = {name: len(values) for name, values in streams.items()}
+        if len(set(lengths.values())) > 1:
+            raise ValueError(f"streams of different lengths: {lengths}")
         return {**streams, "consulted_from_s": self.consulted_from_s, "error": self.error}
 
 
