@@ -48,14 +48,15 @@ class RawClient:
         self.send(raw)
         return raw
 
-    def reply(self, timeout_s: float = 10.0) -> dict:
-        """The next reply (heartbeats skipped)."""
+    def reply(self, timeout_s: float = 60.0) -> dict:
+        """The next reply (heartbeats skipped); a bound, not a wait: a first simulated world may take seconds."""
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
-            if self.socket.poll(50):
+            if self.socket.poll(10):
                 message = json.loads(self.socket.recv())
                 if message["kind"] == "reply":
                     return message
+            self.socket.send(b'{"kind": "heartbeat"}')  # as a client does while it waits (else the link is lost)
         raise AssertionError("no reply")
 
     def close(self) -> None:
