@@ -127,13 +127,13 @@ class RobotLink:
         self.link_timeout_s: float | None = None  # the server's, once it has said it
         self.session: str | None = None  # the nonce of the session this client opened
 
-    def call(self, method: str, params: dict[str, Any] | None = None, deadline_s: float = REPLY_DEADLINE_S) -> Any:
+    def call(self, method: str, params: dict[str, Any] | None = None, deadline_s: float | None = None) -> Any:
         """Send one request and wait for its reply.
 
         Args:
             method: the request.
             params: its parameters.
-            deadline_s: the longest the reply may take, heartbeats or not.
+            deadline_s: the longest the reply may take, heartbeats or not (None: REPLY_DEADLINE_S).
 
         Returns:
             The reply's result.
@@ -145,6 +145,7 @@ class RobotLink:
         """
         request = Request(id=next(self._ids), method=method, params=params or {}, session=self.session)
         self._socket.send(encode(request))
+        deadline_s = REPLY_DEADLINE_S if deadline_s is None else deadline_s
         silent_limit = CONNECT_TIMEOUT_S if self.link_timeout_s is None else self.link_timeout_s
         heard = sent = started = time.monotonic()
         while True:
