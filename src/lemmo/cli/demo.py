@@ -51,7 +51,7 @@ def demo(
         "symbolic", "--reasoner", help="'symbolic' (default, no network), 'llm:MODEL', or another registered one."
     ),
     llm_timeout: float | None = llm_timeout_option(),
-    seed: int = typer.Option(0, "--seed", help="Seed of the new scene and of the simulated noise."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of the new scene and of the simulated noise."),
     goals: int | None = typer.Option(
         None,
         "--goals",

@@ -49,7 +49,7 @@ def eval_(
         "threshold (plain; ours_plain has the plain one either way)."
     ),
     stateful: bool | None = deprecated_stateful_option(),
-    seed: int = typer.Option(0, "--seed", help="Seed every trial's seeds are derived from."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed every trial's seeds are derived from."),
     scenes: Path | None = typer.Option(
         None, "--scenes", help="Folder of scene files (YAML) used instead of random scenes."
     ),

@@ -64,7 +64,7 @@ def summary_json(log, outcome) -> dict:
 def execute(
     plan: Path = typer.Argument(..., help="Plan file (JSON, from `lemmo plan`)."),
     scene: Path = typer.Option(..., "--scene", help="The scene the plan was made for (YAML)."),
-    seed: int = typer.Option(0, "--seed", help="Seed of the simulated sensors' noise."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of the simulated sensors' noise."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of progress lines."),
     reasoner: str | None = typer.Option(
         None,

@@ -24,7 +24,7 @@ def record(
     scene: Path | None = typer.Option(
         None, "--scene", help="Scene file (default: the task's shipped demonstration scene)."
     ),
-    seed: int = typer.Option(0, "--seed", help="Seed of the demonstrator's variation and the sensor noise."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of the demonstrator's variation and the sensor noise."),
     preview: Path | None = typer.Option(
         None, "--preview", help="Also write a contact sheet (PNG) and a video (MP4) into this folder."
     ),

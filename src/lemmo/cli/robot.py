@@ -54,7 +54,7 @@ def check_cmd(
     scene: Path | None = typer.Option(
         None, "--scene", help="The scene the robot stands in (YAML; default: the default task's demonstration scene)."
     ),
-    seed: int = typer.Option(0, "--seed", help="Seed of a simulator's noise."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of a simulator's noise."),
     as_json: bool = typer.Option(False, "--json", help="Print one JSON object instead of a table."),
 ) -> None:
     """Run the conformance suite on a robot: small moves from where each hand is (docs/robots.md); exit 1 on a failure."""
@@ -110,7 +110,7 @@ def serve_rosbridge_sim_cmd(
     scene: Path | None = typer.Option(
         None, "--scene", help="The scene to simulate (YAML; default: the default task's demonstration scene)."
     ),
-    seed: int = typer.Option(0, "--seed", help="Seed of the simulated sensors' noise."),
+    seed: int = typer.Option(0, "--seed", min=0, help="Seed of the simulated sensors' noise."),
     real_time_factor: float = typer.Option(
         1.0, "--real-time-factor", min=0.01, help="Simulated seconds per wall-clock second (at most)."
     ),

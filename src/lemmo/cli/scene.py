@@ -23,7 +23,7 @@ def random(
     task: str | None = typer.Option(
         None, help="A registered task (lemmo task list) (default: the registered default task)."
     ),
-    seed: int = typer.Option(0, help="Seed of the draw (positions, kinds, physics)."),
+    seed: int = typer.Option(0, min=0, help="Seed of the draw (positions, kinds, physics)."),
     goals: int | None = typer.Option(
         None,
         "--goals",

@@ -193,7 +193,7 @@ def classify(
 def dataset(
     out: Path = typer.Argument(..., help="Data set file to write (.npz)."),
     episodes: int = typer.Option(80, min=0, help="Randomised synthetic sensor recordings (random load scripts)."),
-    seed: int = typer.Option(0, help="Seed of the randomisation."),
+    seed: int = typer.Option(0, min=0, help="Seed of the randomisation."),
     demos: list[Path] = typer.Option(
         [],
         help="Simulated recordings (.h5, or folders of them) whose pad loads are rendered again with randomised "
@@ -242,7 +242,7 @@ def train(
     batch_size: int = typer.Option(64, min=1),
     learning_rate: float = typer.Option(2e-3),
     threads: int = typer.Option(2, min=1, help="CPU threads for torch."),
-    seed: int = typer.Option(0),
+    seed: int = typer.Option(0, min=0),
     num_frames: int | None = typer.Option(None, min=2, help="Frames per clip (default: the data set's)."),
     frame_stride: int | None = typer.Option(None, min=1, help="Frames between clip frames (default: the data set's)."),
     by_frame_share: float = typer.Option(
@@ -292,6 +292,9 @@ def _seeds(text: str) -> list[int]:
         ) from None
     if not seeds:
         raise typer.BadParameter("expected at least one seed", param_hint="--seeds")
+    negative = [seed for seed in seeds if seed < 0]
+    if negative:
+        raise typer.BadParameter(f"seeds are >= 0, got {negative[0]}", param_hint="--seeds")
     return seeds
 
 
