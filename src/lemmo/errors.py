@@ -2,7 +2,15 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from pathlib import Path
+from typing import TypeVar
+
+T = TypeVar("T")
+
+MAX_PROBLEMS = 10
+"""Problems an error message lists; the rest are counted ("... and 19990 more"), so that a file with thousands of
+bad fields gets a message of a line, not megabytes."""
 
 
 def field_part(part: object) -> str:
@@ -15,6 +23,22 @@ def field_part(part: object) -> str:
 def field_path(loc: tuple | list, top: str = "(top level)") -> str:
     """A validation error's location ('streams.camera/top.topic'), `top` for the document itself."""
     return ".".join(field_part(p) for p in loc) or top
+
+
+def join_problems(problems: Sequence[T], describe: Callable[[T], str] = str, limit: int = MAX_PROBLEMS) -> str:
+    """The first `limit` problems described and joined by '; ', and how many more there are (those are not
+    described: a list of 20 000 costs no more than one of 10).
+
+    Args:
+        problems: the problems, in the order found.
+        describe: one problem's message.
+        limit: how many are written out.
+
+    Returns:
+        'a; b; c', or 'a; b; ... and K more' when there are more than `limit`.
+    """
+    more = len(problems) - limit
+    return "; ".join(describe(p) for p in problems[:limit]) + (f"; ... and {more} more" if more > 0 else "")
 
 
 class LemmoError(Exception):

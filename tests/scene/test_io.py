@@ -120,3 +120,12 @@ def test_unreadable_files_are_named(tmp_path):
 def test_unknown_default_task_is_named():
     with pytest.raises(SceneError, match="task 'knot' is not registered"):
         default_scene_path("knot")
+
+
+def test_a_scene_with_thousands_of_bad_objects_names_the_first_and_counts_the_rest(tmp_path):
+    objects = "".join("  - {name: clip, type: clip, kind: U, position: [9, 9, 9]}\n" for _ in range(5000))
+    path = _write(tmp_path, ISSUE_EXAMPLE.split("objects:")[0] + "objects:\n" + objects)
+    with pytest.raises(SceneError) as err:
+        load_scene(path)
+    message = str(err.value)
+    assert len(message) < 3000 and "\n" not in message and message.endswith("more"), message[-200:]

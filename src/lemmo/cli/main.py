@@ -34,6 +34,10 @@ from lemmo.errors import LemmoError
 # The order `lemmo --help` lists the commands in.
 COMMANDS = (inspect, scene, tactile, pddl, bag, record, view, analyze, plan, execute, demo, eval, task, robot)
 
+MAX_MESSAGE_CHARS = 4000
+"""The most characters of an error message the command prints: the messages list at most `MAX_PROBLEMS` problems
+(`lemmo.errors`), and this bounds what a value quoted in one of them can add."""
+
 app = typer.Typer(
     name="lemmo",
     help="Learn a task plan for contact-rich manipulation from one multi-modal demonstration, and plan new scenes.",
@@ -70,5 +74,22 @@ def run() -> None:
         from rich.console import Console
         from rich.markup import escape
 
-        Console(stderr=True).print(f"[bold red]error:[/bold red] {escape(str(err))}", highlight=False)
+        # soft_wrap: the line is written whole, never broken at the console's width (80 columns where stderr is a
+        # file or a pipe), so that a log or a script sees the message as one line
+        Console(stderr=True, soft_wrap=True).print(
+            f"[bold red]error:[/bold red] {escape(bounded_message(str(err)))}", highlight=False
+        )
         sys.exit(getattr(err, "exit_code", 1))
+
+
+def bounded_message(text: str, limit: int = MAX_MESSAGE_CHARS) -> str:
+    """`text` cut to `limit` characters, saying how many were left out.
+
+    Args:
+        text: an error's message.
+        limit: the most characters printed of it.
+
+    Returns:
+        `text`, or its first `limit` characters and '... (N more characters)'.
+    """
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text) - limit} more characters)"

@@ -20,8 +20,10 @@ from typing import Any
 from lemmo import pipeline
 from lemmo.eval.timing import timed
 from lemmo.scene import default_scene_path, load_scene
+from lemmo.tactile.errors import SegmentationFileError
 from lemmo.tactile.segment import Segmentation
 from lemmo.utils.atomic import write_text_atomic
+from lemmo.utils.jsonio import read_json, read_json_model
 
 RECORDING_PACKAGES = (
     "conditions",
@@ -86,8 +88,8 @@ def record_and_segment(
     report_file = demo.with_suffix(".report.json")
     segmentation_file = demo.with_suffix(".segmentation.json")
     if keep and demo.is_file() and report_file.is_file() and segmentation_file.is_file():
-        report = json.loads(report_file.read_text())
-        segmentation = Segmentation.model_validate_json(segmentation_file.read_text())
+        report = read_json(report_file, SegmentationFileError, "a recording's report")
+        segmentation = read_json_model(segmentation_file, Segmentation, SegmentationFileError, "a segmentation")
         return Recorded(demo, report, segmentation, cached=True)
     wall = stage_s if stage_s is not None else {}
     cpu = stage_cpu_s if stage_cpu_s is not None else {}

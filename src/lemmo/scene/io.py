@@ -7,7 +7,7 @@ from pathlib import Path
 import yaml
 from pydantic import ValidationError
 
-from lemmo.errors import SceneError, field_part
+from lemmo.errors import SceneError, field_part, join_problems
 from lemmo.registry import TaskError, get_task, task_names
 from lemmo.scene.model import Scene, object_type_name
 from lemmo.utils.atomic import write_text_atomic
@@ -38,12 +38,11 @@ def _object_type_names() -> set[str]:
 
 
 def format_validation_error(err: ValidationError) -> str:
-    """One line per problem: the field path as written in the file, and what was expected."""
-    lines = []
-    for e in err.errors():
-        msg = e["msg"].removeprefix("Value error, ")
-        lines.append(f"{_field_path(tuple(e['loc']))}: {msg}")
-    return "; ".join(lines)
+    """One entry per problem: the field path as written in the file, and what was expected; past `MAX_PROBLEMS` they
+    are counted, not listed."""
+    return join_problems(
+        err.errors(), lambda e: f"{_field_path(tuple(e['loc']))}: {e['msg'].removeprefix('Value error, ')}"
+    )
 
 
 def scene_from_dict(data: object, source: str | Path | None = None) -> Scene:
