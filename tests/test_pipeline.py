@@ -61,3 +61,21 @@ def test_a_demonstration_naming_a_library_file_as_its_task_is_refused_without_ru
     with pytest.raises(SkillError, match="demonstration: meta.task: .*skills.py.* is not a registered library"):
         analyze(Demonstration(meta=meta))
     assert not (tmp_path / "marker").exists()
+
+
+def test_a_plan_files_bad_parameter_is_refused_before_the_robot_is_opened(tmp_path, monkeypatch):
+    from lemmo import pipeline
+    from lemmo.planning import PlanError, SymbolicPlanner
+    from lemmo.tasks.cable.scene import random_cable_scene
+    from planning.fixtures import cable_demo_plan
+
+    scene = random_cable_scene(21, 2)
+    plan = SymbolicPlanner(cable_demo_plan()).plan(scene)
+    hand_edited = plan.model_copy(
+        update={"steps": [plan.steps[0].model_copy(update={"params": {"speed_m_s": 0.5}}), *plan.steps[1:]]}
+    )
+    path = tmp_path / "plan.json"
+    path.write_text(hand_edited.model_dump_json().replace('"speed_m_s":0.5', '"speed_m_s":NaN'))
+    monkeypatch.setattr(pipeline, "open_robot", lambda *a, **k: pytest.fail("the robot was opened"))
+    with pytest.raises(PlanError, match=rf"^{path}: steps\.0\.params\.speed_m_s \(move_object\): .* got nan$"):
+        pipeline.execute(path, scene)

@@ -296,7 +296,8 @@ def execute(
         The execution: its log, the world's truth about the goals where the robot knows it (else None), the frames.
 
     Raises:
-        PlanError: The plan file is invalid, or the plan was made for another scene.
+        PlanError: The plan file is invalid, a step's parameter is not one its skill allows (checked before the
+            robot is opened), or the plan was made for another scene.
         SceneError: The scene file is invalid.
         SkillError: The plan names no registered library (and `library` is None).
     """
@@ -305,6 +306,7 @@ def execute(
     loaded = load_scene(scene) if isinstance(scene, str | Path) else scene
     loaded_plan.check_scene(loaded, source)
     chosen = _library(loaded_plan.library, source or "plan", library)
+    loaded_plan.check_params(chosen, source)
     planner = planner_for(loaded_plan, _monitor(loaded_plan, reasoner, say), library=chosen)
     with open_robot(robot, loaded, seed, video=video) as session:
         return _execute(loaded_plan, loaded, planner, session, progress, library=chosen)

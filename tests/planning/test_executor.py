@@ -7,7 +7,15 @@ import math
 
 import pytest
 
-from lemmo.planning import ExecutionBounds, ExecutionError, LLMPlanner, PlanningFailed, SymbolicPlanner, execute
+from lemmo.planning import (
+    ExecutionBounds,
+    ExecutionError,
+    LLMPlanner,
+    PlanError,
+    PlanningFailed,
+    SymbolicPlanner,
+    execute,
+)
 from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.tasks.cap.scene import random_cap_scene
 from planning.doubles import SEAT_N_M_PER_RAD, THREAD_N_M, CableBench, CapBench
@@ -161,3 +169,14 @@ def test_an_llm_endpoint_that_fails_during_execution_stops_it_cleanly(chat_serve
         )
     assert log.status == "aborted" and [r.step for r in log.skills] == ["(move_object cable clip1)", "(grasp cable)"]
     assert "(grasp cable) returned grasp_lost; the LLM planner gave no decision" in log.reason
+
+
+def test_a_step_parameter_out_of_its_range_stops_before_anything_moves():
+    scene = random_cable_scene(21, 2)
+    planner = SymbolicPlanner(cable_demo_plan())
+    plan = planner.plan(scene)
+    steps = [s.model_copy(update={"params": {"speed_m_s": 1e-300}}) if s.skill == "stretch" else s for s in plan.steps]
+    bench = CableBench(scene)
+    with pytest.raises(PlanError, match=r"steps\.2\.params\.speed_m_s \(stretch\): expected a number in .* 1e-300"):
+        execute(plan.model_copy(update={"steps": steps}), bench, scene, planner)
+    assert bench.t == 0.0

@@ -1,15 +1,19 @@
-"""The Plan file: a round trip, named errors for bad files, and the check that a plan fits the scene it runs in."""
+"""The Plan file: a round trip, named errors for bad files, the check that a plan fits the scene it runs in, and the
+check of its steps' parameters against their skills' declarations."""
 
 from __future__ import annotations
 
 import json
+import re
 
 import pytest
 
+from lemmo.errors import MAX_PROBLEMS
 from lemmo.planning import PlanError, SymbolicPlanner, load_plan, planner_for
 from lemmo.planning.planner import recovery_cycles
 from lemmo.reasoning.demo_plan import DemoStep
 from lemmo.tasks.cable.scene import random_cable_scene
+from lemmo.tasks.cable.skills import CableSkillLibrary
 from lemmo.tasks.cap.scene import random_cap_scene
 from planning.fixtures import cable_demo_plan, cap_demo_plan
 
@@ -109,3 +113,50 @@ def test_a_plan_of_the_first_format_is_refused_by_name(tmp_path, plan_and_scene)
     path.write_text(json.dumps(data))
     with pytest.raises(PlanError, match=r"plan\.json: not a plan: version: Input should be 2"):
         load_plan(path)
+
+
+@pytest.mark.parametrize(
+    ("raw", "expected"),
+    [
+        ('"fast"', r"expected a number in \[0.0001, 1.7\] m/s, got str 'fast'"),
+        ("[0.1, 0.2]", r"got list \[0.1, 0.2\]"),
+        ("NaN", r"got nan"),
+        ("1" + "0" * 4000, r"got an integer of about 4001 digits"),
+        ("1e-300", r"expected a number in \[0.0001, 1.7\] m/s, got 1e-300"),
+    ],
+)
+def test_a_plan_files_bad_parameter_is_named_with_its_step_value_and_range(tmp_path, plan_and_scene, raw, expected):
+    plan, _ = plan_and_scene
+    text = plan.model_dump_json(indent=2)
+    step = next(i for i, s in enumerate(plan.steps) if s.skill == "stretch")
+    data = json.loads(text)
+    data["steps"][step]["params"] = {"speed_m_s": "PLACEHOLDER"}
+    path = tmp_path / "plan.json"
+    path.write_text(json.dumps(data).replace('"PLACEHOLDER"', raw))
+    with pytest.raises(PlanError) as err:
+        load_plan(path).check_params(CableSkillLibrary, path)
+    message = str(err.value)
+    assert message.startswith(f"{path}: steps.{step}.params.speed_m_s (stretch): ")
+    assert re.search(expected, message) and "\n" not in message and len(message) < 300
+
+
+def test_a_plan_with_thousands_of_bad_parameters_names_the_first_and_counts_the_rest(plan_and_scene):
+    plan, _ = plan_and_scene
+    bad = plan.model_copy(
+        update={"steps": [s.model_copy(update={"params": {"timeout_s": -1.0}}) for s in plan.steps * 1000]}
+    )
+    with pytest.raises(PlanError, match=rf"\.\.\. and {len(bad.steps) - MAX_PROBLEMS} more$"):
+        bad.check_params(CableSkillLibrary)
+
+
+def test_a_plan_naming_a_parameter_its_skill_lacks_is_named(plan_and_scene):
+    plan, _ = plan_and_scene
+    bad = plan.model_copy(update={"steps": [plan.steps[0].model_copy(update={"params": {"speed": 0.1}})]})
+    with pytest.raises(
+        PlanError, match=r"plan.json: steps.0.params: skill 'move_object' has no parameter\(s\) \['speed'\]"
+    ):
+        bad.check_params(CableSkillLibrary, "plan.json")
+
+
+def test_the_shipped_plans_parameters_pass(plan_and_scene):
+    plan_and_scene[0].check_params(CableSkillLibrary)

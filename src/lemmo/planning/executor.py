@@ -243,6 +243,7 @@ class Executor:
             controller, lambda c: any(id(inner) in learned for inner in _unwrapped(c))
         )
         library_type: type[SkillLibrary] = library or library_by_name(plan.library, "plan")
+        plan.check_params(library_type)
         try:
             self.library = library_type(self.controller, scene)
         except LemmoError as err:
@@ -400,7 +401,7 @@ def execute(
 
     Raises:
         ExecutionError: A condition does not compile, or the controller lacks a robot the library needs.
-        PlanError: The plan was made for another scene.
+        PlanError: The plan was made for another scene, or a step's parameter is not one its skill allows.
         SkillError: The plan's library is not a registered library's name (and none was given).
     """
     return Executor(plan, controller, scene, planner, bounds, progress, step_runner, library).run()

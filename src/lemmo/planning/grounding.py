@@ -2,7 +2,8 @@
 demonstration task plan.
 
 Parameters P of a step are the ones the demonstration task plan recorded for the first demonstrated step of the
-same skill (the demonstrated way of doing it), checked against the skill's parameter type. The condition variant
+same skill (the demonstrated way of doing it), with the planner's overrides, checked against the skill's declaration
+(each value's type and range, `SkillLibrary.param_problems`). The condition variant
 of a step is its contextual object's `kind` (a clip's U or C) where the skill has conditions per variant.
 """
 
@@ -13,12 +14,13 @@ import math
 from collections.abc import Iterable
 from typing import Any
 
+from lemmo.errors import field_part, join_problems
 from lemmo.pddl.grounded import GroundedSkill
 from lemmo.planning.errors import PlanError
 from lemmo.planning.plan import ObjectPose, PlanStep, StepCondition
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.scene.model import Scene
-from lemmo.skills.library import SkillLibrary
+from lemmo.skills.library import SkillError, SkillLibrary
 
 
 def object_pose(scene: Scene, name: str) -> ObjectPose | None:
@@ -84,7 +86,7 @@ def ground_steps(
         target, context = grounded.args[0], (grounded.args[1] if len(grounded.args) > 1 else None)
         variant = variant_of(library, demo_plan, scene, grounded.name, context)
         merged = {**demonstrated_params(library, demo_plan, grounded.name), **(params or {}).get(i, {})}
-        _check_params(library, grounded.name, merged)
+        _check_params(library, i, grounded.name, merged)
         steps.append(
             PlanStep(
                 skill=grounded.name,
@@ -100,11 +102,10 @@ def ground_steps(
     return steps
 
 
-def _check_params(library: type[SkillLibrary], skill: str, values: dict[str, Any]) -> None:
-    fields = {f.name: f for f in dataclasses.fields(library.spec(skill).params_type)}
-    unknown = sorted(set(values) - set(fields))
-    if unknown:
-        raise PlanError(f"step '{skill}': no parameter(s) {unknown}; parameters: {sorted(fields)}")
-    for name, value in values.items():
-        if isinstance(value, bool) or not isinstance(value, int | float) or not math.isfinite(value):
-            raise PlanError(f"step '{skill}': parameter '{name}' must be a finite number, got {value!r}")
+def _check_params(library: type[SkillLibrary], index: int, skill: str, values: dict[str, Any]) -> None:
+    try:
+        problems = library.param_problems(skill, values)
+    except SkillError as err:  # a name the skill does not take
+        raise PlanError(f"steps.{index} ({skill}): {err}") from None
+    if problems:
+        raise PlanError(join_problems(problems, lambda p: f"steps.{index}.params.{field_part(p[0])} ({skill}): {p[1]}"))

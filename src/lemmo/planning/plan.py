@@ -11,17 +11,21 @@ from __future__ import annotations
 import math
 from datetime import UTC, datetime
 from pathlib import Path
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from lemmo import __version__
+from lemmo.errors import LemmoError, field_part, join_problems
 from lemmo.pddl.grounded import GroundedSkill
 from lemmo.planning.errors import PlanError
 from lemmo.reasoning.demo_plan import DemoTaskPlan
 from lemmo.scene.model import Scene
 from lemmo.utils.atomic import write_text_atomic
 from lemmo.utils.jsonio import read_json_model
+
+if TYPE_CHECKING:
+    from lemmo.skills.library import SkillLibrary
 
 PLAN_VERSION = 2
 POSE_TOLERANCE_M = 0.001  # a plan's object poses must match the scene it runs in to within this
@@ -133,6 +137,29 @@ class Plan(_Model):
                         f"the scene, the plan expected {pose.position_m} (yaw {math.degrees(pose.yaw_rad):.2f} deg): "
                         f"the plan was made for another scene"
                     )
+
+    def check_params(self, library: type[SkillLibrary], source: str | Path | None = None) -> None:
+        """PlanError unless every step's parameters are ones its skill declares, of their type and in their range
+        (`SkillLibrary.param_problems`): checked before anything moves.
+
+        Args:
+            library: the library the plan runs with.
+            source: the plan's file, named in the error (None: none).
+
+        Raises:
+            PlanError: naming the file, each bad step's parameter, its value and what was expected (the first
+                `MAX_PROBLEMS`, the rest counted).
+        """
+        problems: list[str] = []
+        for i, step in enumerate(self.steps):
+            try:
+                found = library.param_problems(step.skill, step.params)
+            except LemmoError as err:  # a skill the library lacks, or a parameter its skill does not take
+                problems.append(f"steps.{i}.params: {err}")
+                continue
+            problems += [f"steps.{i}.params.{field_part(name)} ({step.skill}): {problem}" for name, problem in found]
+        if problems:
+            raise PlanError(f"{source}: {join_problems(problems)}" if source else join_problems(problems))
 
 
 def load_plan(path: str | Path) -> Plan:

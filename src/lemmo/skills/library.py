@@ -23,9 +23,10 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from lemmo.errors import LemmoError
+from lemmo.errors import LemmoError, join_problems
 from lemmo.geometry import Pose
 from lemmo.skills.controller import ActionResult, Condition, Outcome, RobotController
+from lemmo.skills.params import param_problem
 
 if TYPE_CHECKING:
     from lemmo.scene.model import Scene
@@ -325,7 +326,8 @@ class SkillLibrary:
             **values: parameter name -> new default.
 
         Raises:
-            SkillError: no such skill, or a name that is none of its parameters.
+            SkillError: no such skill, a name that is none of its parameters, or a value its declaration does
+                not allow (type or range, `param_problems`).
         """
         self._resolve_params(self.spec(skill_name), values)
         self._params.setdefault(skill_name, {}).update(values)
@@ -341,7 +343,8 @@ class SkillLibrary:
             An instance of the skill's parameter dataclass.
 
         Raises:
-            SkillError: no such skill, or a name that is none of its parameters.
+            SkillError: no such skill, a name that is none of its parameters, or a value its declaration does
+                not allow (type or range, `param_problems`).
         """
         spec = self.spec(skill_name)
         return self._resolve_params(
@@ -363,12 +366,41 @@ class SkillLibrary:
             merged.update(vars(klass).get("PARAM_DEFAULTS", {}).get(skill_name, {}))
         return merged
 
+    @classmethod
+    def param_problems(cls, skill_name: str, values: Mapping[str, Any]) -> list[tuple[str, str]]:
+        """What is wrong with parameter values for a skill, by its declaration: each value's type, and the range
+        its field or unit declares (`lemmo.skills.params`).
+
+        Args:
+            skill_name: the skill.
+            values: parameter name -> value (a plan step's, a planner's answer's, a caller's).
+
+        Returns:
+            (parameter, 'expected ..., got ...') for each bad value, in `values`' order; empty when all are allowed.
+
+        Raises:
+            SkillError: no such skill, a name that is none of its parameters, or a value its declaration does
+                not allow (type or range, `param_problems`).
+        """
+        spec = cls.spec(skill_name)
+        cls._check_names(spec, values)
+        found = ((name, param_problem(spec.params_type, name, value)) for name, value in values.items())
+        return [(name, problem) for name, problem in found if problem is not None]
+
     @staticmethod
-    def _resolve_params(spec: SkillSpec, values: Mapping[str, Any]) -> Any:
+    def _check_names(spec: SkillSpec, values: Mapping[str, Any]) -> None:
         known = {f.name for f in dataclasses.fields(spec.params_type)}
         unknown = sorted(set(values) - known)
         if unknown:
             raise SkillError(f"skill '{spec.name}' has no parameter(s) {unknown}; parameters: {sorted(known)}")
+
+    @classmethod
+    def _resolve_params(cls, spec: SkillSpec, values: Mapping[str, Any]) -> Any:
+        problems = cls.param_problems(spec.name, values)
+        if problems:
+            raise SkillError(
+                f"skill '{spec.name}': " + join_problems(problems, lambda p: f"parameter '{p[0]}': {p[1]}")
+            )
         return spec.params_type(**values)
 
     # --- what a library remembers between skills ---
@@ -403,7 +435,7 @@ class SkillLibrary:
 
         Raises:
             SkillError: no such skill, an object not in the scene or of the wrong type, a contextual object missing
-                or given to a skill that takes none, or an unknown parameter.
+                or given to a skill that takes none, or an unknown parameter or one its declaration does not allow.
         """
         spec = self.spec(skill_name)
         self._check_object(spec, "target", target, spec.target_type)

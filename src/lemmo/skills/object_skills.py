@@ -10,13 +10,14 @@ table's -z and the fingers closing across the object's slot, turned by the objec
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from lemmo.geometry import Pose
 from lemmo.skills.controller import Outcome
 from lemmo.skills.library import ROOT_TYPE, SkillError, SkillLibrary, skill
+from lemmo.skills.params import HAND_OPENING, RANGE
 
 _UP = np.array([0.0, 0.0, 1.0])
 
@@ -66,7 +67,7 @@ class MoveParams:
 class ReleaseParams:
     """How the hand lets go and backs off."""
 
-    width_m: float = 0.04
+    width_m: float = field(default=0.04, metadata={RANGE: HAND_OPENING})
     retreat_height_m: float = 0.05  # the hand rises this far after opening
     speed_m_s: float = 0.05
     timeout_s: float = 10.0

@@ -11,7 +11,7 @@ demonstration, and added with `Domain.with_precondition("insert", "(stretched ?t
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -21,6 +21,7 @@ from lemmo.scene.model import Scene
 from lemmo.skills.controller import ActionResult, PushesTogether
 from lemmo.skills.library import skill
 from lemmo.skills.object_skills import GraspParams, ObjectSkillLibrary, ReleaseParams, top_down, yaw_of
+from lemmo.skills.params import HAND_OPENING, RANGE
 
 LEADER = "leader"
 FOLLOWER = "follower"
@@ -66,7 +67,7 @@ class JoinParams(GraspParams):
 
     join_m: float = 0.03
     below_run_m: float = 0.005  # the cable sags below its straight run; the follower closes this much lower
-    open_width_m: float = 0.05  # the fingers open this wide before coming down over the cable
+    open_width_m: float = field(default=0.05, metadata={RANGE: HAND_OPENING})  # open this wide above the cable
     force_n: float = 40.0
 
 
