@@ -56,12 +56,19 @@ class ClipObject(PlacedObject):
 
 def check_cable_scene(scene: Scene) -> None:
     """Exactly one cable, at least one clip, and a cable long enough for the route over the goal clips (what the
-    simulated world needs, checked here so `lemmo scene check` refuses what `lemmo execute` could not build)."""
+    simulated world needs, checked here so `lemmo scene check` refuses what `lemmo execute` could not build).
+
+    A cable without a `fixture_position` gets the default one written into the scene (`default_fixture`): the
+    fixture the length check measures the route from is then the one the skills lay the cable from and the world
+    clamps it at, and a saved scene states it."""
     if len(scene.of_type("cable")) != 1:
         raise ValueError("a cable scene needs exactly one object of type 'cable'")
     if not scene.of_type("clip"):
         raise ValueError("a cable scene needs at least one object of type 'clip'")
     cable = scene.of_type("cable")[0]
+    if cable.fixture_position is None:
+        first = (scene.goal_order or [c.name for c in scene.of_type("clip")])[0]
+        cable.fixture_position = default_fixture(scene.object(first))
     needed = route_needed_m(scene)
     if needed > cable.length_m - ROUTE_SPARE_M:
         raise ValueError(
@@ -70,21 +77,29 @@ def check_cable_scene(scene: Scene) -> None:
         )
 
 
+def default_fixture(first: ClipObject) -> list[float]:
+    """Where a cable scene's fixture stands when the scene gives none: FIXTURE_BEFORE_FIRST_CLIP_M before the first
+    goal clip along its slot, FIXTURE_HEIGHT_M high (as random scenes place it).
+
+    Args:
+        first: the first goal clip.
+
+    Returns:
+        The fixture's position [x, y, z], metres, table frame.
+    """
+    yaw = math.radians(first.yaw_deg)
+    x, y = np.array(first.position[:2]) - FIXTURE_BEFORE_FIRST_CLIP_M * np.array([-math.sin(yaw), math.cos(yaw)])
+    return [round(float(x), 4), round(float(y), 4), FIXTURE_HEIGHT_M]
+
+
 def route_needed_m(scene: Scene) -> float:
-    """Cable length the route takes in the table plane: from the fixture (given, or FIXTURE_BEFORE_FIRST_CLIP_M
-    before the first goal clip along its slot) over each goal clip in order, plus the leader's hold beyond the last."""
+    """Cable length the route takes in the table plane: from the fixture over each goal clip in order, plus the
+    leader's hold beyond the last."""
     cable = scene.of_type("cable")[0]
     goals = scene.goal_order
     if not goals:  # nothing to route over
         return 0.0
-    first = scene.object(goals[0])
-    if cable.fixture_position is not None:
-        anchor_xy = np.array(cable.fixture_position[:2], dtype=float)
-    else:
-        yaw = math.radians(first.yaw_deg)
-        anchor_xy = np.array(first.position[:2]) - FIXTURE_BEFORE_FIRST_CLIP_M * np.array(
-            [-math.sin(yaw), math.cos(yaw)]
-        )
+    anchor_xy = np.array(cable.fixture_position[:2], dtype=float)
     route = np.array([anchor_xy] + [scene.object(n).position[:2] for n in goals])
     return float(np.linalg.norm(np.diff(route, axis=0), axis=1).sum()) + HOLD_MARGIN_M
 

@@ -1,8 +1,8 @@
 """The cable-mounting world built from a Scene: table, cable fixed at one end, clips at the scene's poses, two hands.
 
 Layout (table frame): the cable's fixture (a connector on a bracket) stands where the scene's cable
-`fixture_position` says, or else before the first goal clip, in line with its slot, holding the cable's end HOVER_M
-above the clip's lips; the cable starts straight and level from it,
+`fixture_position` says (a scene that gives none has the default written in by its check: 0.2 m before the first
+goal clip, in line with its slot, `lemmo.tasks.cable.scene.default_fixture`); the cable starts straight and level from it,
 diagonally in front of the clip row (it then settles onto the table), and the *leader* holds it just far enough
 along to lay it over the first clip (`grasp_arcs_m`); for each later clip it takes the cable again further along. The *follower* waits high behind the fixture, out of the route. Physical parameters are drawn per scene from
 `lemmo.tasks.cable.physics` (the scene's `physics.seed` and overrides).
@@ -86,12 +86,7 @@ def world_spec(scene: Scene) -> CableWorldSpec:
             )
         )
     first = clips[0]
-    if cable_obj.fixture_position is not None:  # where the scene says the harness is clamped
-        anchor = tuple(float(v) for v in cable_obj.fixture_position)
-    else:  # before the first clip, in line with its slot, HOVER_M above its lips
-        slot = np.array([-math.sin(first.yaw_rad), math.cos(first.yaw_rad)])
-        xy = np.array(first.position_m[:2]) - FIXTURE_BEFORE_FIRST_CLIP_M * slot
-        anchor = (float(xy[0]), float(xy[1]), first.entry_height_m + HOVER_M)
+    anchor = tuple(float(v) for v in cable_obj.fixture_position)  # the scene check gave it one where it had none
     anchor_xy = np.array(anchor[:2])  # the scene check made sure the cable reaches over the route from here
     hold = float(np.linalg.norm(np.array(first.position_m[:2]) - anchor_xy)) + GRIP_OFFSET_M + LEADER_SLACK_M
     lay = np.r_[LAY_DIRECTION, 0.0] / np.linalg.norm(LAY_DIRECTION)
