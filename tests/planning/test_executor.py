@@ -180,3 +180,13 @@ def test_a_step_parameter_out_of_its_range_stops_before_anything_moves():
     with pytest.raises(PlanError, match=r"steps\.2\.params\.speed_m_s \(stretch\): expected a number in .* 1e-300"):
         execute(plan.model_copy(update={"steps": steps}), bench, scene, planner)
     assert bench.t == 0.0
+
+
+def test_a_precondition_no_action_of_the_domain_changes_is_not_retried():
+    scene = random_cable_scene(21, 2)
+    bench = CableBench(scene)
+    bench.closed["leader"] = False  # the leader dropped the cable: no skill of the domain takes it again
+    log, _ = _run(scene, cable_demo_plan(), bench=bench)
+    assert [(r.skill, r.outcome) for r in log.skills] == [("move_object", "precondition_failed")]
+    assert log.status == "aborted" and log.retries == 0
+    assert "leader holds nothing" in log.reason and "which no action of the domain changes" in log.reason

@@ -29,7 +29,7 @@ from lemmo.planning.plan import Plan, PlanStep
 from lemmo.planning.planner import Planner, StepDecision
 from lemmo.planning.state import after_skill, initial_state, perceived
 from lemmo.scene.model import Scene
-from lemmo.skills.controller import RobotController
+from lemmo.skills.controller import Outcome, RobotController
 from lemmo.skills.library import SkillLibrary, SkillReturn
 from lemmo.skills.loading import library_by_name
 
@@ -320,7 +320,7 @@ class Executor:
             state = perceived(state, domain, problem, self.library.observed_facts())
             history.append(record)
             decision = self.planner.next_step(self.scene, state, history, queue)
-            decision = self._bounded(decision, step, attempts, replans)
+            decision = self._bounded(decision, step, record, attempts, replans)
             record.decision, record.decision_reason = decision.decision, decision.reason
             record.recovery = decision.cycle
             if self.progress is not None:
@@ -356,8 +356,24 @@ class Executor:
         condition = success.get(step.variant, success.get(""))
         return condition.signal if isinstance(condition, ThresholdCondition) else None
 
-    def _bounded(self, decision: StepDecision, step: PlanStep, attempts: dict[str, int], replans: int) -> StepDecision:
-        """The planner's decision, or an abort once it would pass a bound."""
+    def _bounded(
+        self, decision: StepDecision, step: PlanStep, record: SkillRecord, attempts: dict[str, int], replans: int
+    ) -> StepDecision:
+        """The planner's decision, or an abort once it would pass a bound, or where it would run a step that failed
+        its precondition again first: the planner chose it from the perceived state, so the domain's precondition
+        holds there and the skill's own check, which failed, is one no action of the domain changes."""
+        if (
+            record.outcome == Outcome.PRECONDITION_FAILED.value
+            and decision.decision in ("retry", "replan")
+            and not decision.cycle
+            and decision.steps
+            and str(decision.steps[0]) == str(step)
+        ):
+            return StepDecision(
+                "abort",
+                f"{step} failed its precondition ({record.message}), which no action of the domain changes: the "
+                f"plan from the perceived state starts with {step} again, so it is not retried",
+            )
         if (
             decision.decision == "retry"
             and not decision.cycle
