@@ -13,6 +13,9 @@ import pytest
 import lemmo.planning.registry as planners
 import lemmo.reasoning.registry as reasoners
 import lemmo.tactile.registry as classifiers
+from lemmo.errors import LemmoError
+from lemmo.registry import PluginWarning
+from lemmo.utils.choice import ChoiceRegistry, ChoiceSpec
 from support.distribution import install_distribution
 
 THIRD_PARTY = """
@@ -87,3 +90,51 @@ def test_finding_and_listing_the_registries_imports_no_optional_library():
     out = subprocess.run([sys.executable, "-c", script], env=env, capture_output=True, text=True, check=True).stdout
     found, heavy = json.loads(out)
     assert found == ["llm", "llm", "timesformer"] and heavy == []
+
+
+BROKEN_CHOICES = """
+from lemmo.tactile.registry import ClassifierSpec
+from lemmo.utils.choice import ChoiceSpec
+
+CLASSIFIER = ClassifierSpec(name="broken", description="x", factory="lemmo_broken_factory:build")
+CHOICE = ChoiceSpec(name="broken", description="x", factory="lemmo_broken_factory:build")
+"""
+
+
+@pytest.fixture
+def broken_choices(tmp_path, monkeypatch):
+    """A package registering a tactile classifier and a test choice 'broken' whose factory's module imports a module
+    that is missing (a dependency not installed)."""
+    install_distribution(
+        tmp_path,
+        "lemmo_broken_choices",
+        BROKEN_CHOICES,
+        {
+            classifiers.ENTRY_POINT_GROUP: {"broken": "lemmo_broken_choices:CLASSIFIER"},
+            "lemmo.test_choices": {"broken": "lemmo_broken_choices:CHOICE"},
+        },
+    )
+    (tmp_path / "lemmo_broken_factory.py").write_text("import lemmo_no_such_dependency\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    classifiers.refresh()
+    yield
+    monkeypatch.undo()
+    classifiers.refresh()
+
+
+def test_a_choice_whose_factory_does_not_import_is_named_when_it_is_built(broken_choices):
+    from lemmo.tactile.pipeline import classifier_by_name
+
+    with pytest.raises(
+        LemmoError,
+        match=r"^tactile classifier 'broken': its factory 'lemmo_broken_factory:build' does not import: "
+        r"ModuleNotFoundError: No module named 'lemmo_no_such_dependency'$",
+    ):
+        classifier_by_name("broken")
+
+
+def test_a_choice_whose_factory_does_not_import_is_skipped_with_a_warning_where_every_one_is_used(broken_choices):
+    registry = ChoiceRegistry("lemmo.test_choices", "test choice", ChoiceSpec, LemmoError)
+    assert registry.names() == ["broken"]
+    with pytest.warns(PluginWarning, match=r"choice 'broken': its factory .* No module named .*; skipped"):
+        assert registry.loadable() == []

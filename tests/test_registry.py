@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from importlib.metadata import EntryPoint
@@ -159,3 +160,46 @@ def test_finding_a_task_and_reading_its_scenes_imports_no_simulator():
     ran = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert ran.returncode == 0, ran.stderr
     assert ran.stdout.strip() == "[]"
+
+
+def test_a_task_that_does_not_load_is_skipped_with_a_warning_naming_it_by_what_goes_through_every_task(registered):
+    registered({"widgets": [f"{__name__}:DEFAULT_WIDGETS"], "broken": ["lemmo_no_such_module:TASK"]})
+    with pytest.warns(
+        registry.PluginWarning, match=r"task 'broken': loading .* No module named 'lemmo_no_such_module'"
+    ):
+        assert registry.default_task() == "widgets"
+    assert registry.simulated_task_names() == []  # warned once only: pytest's filter turns a second one into an error
+    with pytest.raises(TaskError, match=r"task 'broken': loading its entry point .* No module named"):
+        get_task("broken")  # a command that names it gets the error
+
+
+def test_a_skipped_plugin_is_one_line_on_the_command_line(tmp_path):
+    from support.distribution import install_distribution
+
+    install_distribution(
+        tmp_path, "lemmo_broken", "import lemmo_no_such_module\n", {"lemmo.tasks": {"x": "lemmo_broken:T"}}
+    )
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "from lemmo.cli.main import run; run()",
+            "scene",
+            "random",
+            "--out",
+            str(tmp_path / "s.yaml"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+        env={
+            "PATH": "/usr/bin",
+            "PYTHONPATH": os.pathsep.join(filter(None, [os.environ.get("PYTHONPATH"), str(tmp_path)])),
+            "MUJOCO_GL": "egl",
+        },
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stderr == (
+        "warning: task 'x': loading its entry point 'lemmo_broken:T' failed: ModuleNotFoundError: "
+        "No module named 'lemmo_no_such_module'; skipped\n"
+    )

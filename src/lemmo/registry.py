@@ -11,6 +11,7 @@ This module is a leaf: it imports the plugin types (`lemmo.task`) and nothing of
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable, Iterable
 from typing import TYPE_CHECKING, Generic, TypeVar
 
@@ -21,6 +22,10 @@ if TYPE_CHECKING:
     from importlib.metadata import EntryPoint
 
 Spec = TypeVar("Spec")
+
+
+class PluginWarning(UserWarning):
+    """A registered plugin that does not load, skipped by a command that does not need it (the message names it)."""
 
 
 def entry_points(group: str) -> Iterable[EntryPoint]:
@@ -64,15 +69,46 @@ class PluginRegistry(Generic[Spec]):
         self.group, self.kind, self.spec_type, self.error, self.check = group, kind, spec_type, error, check
         self._points: dict[str, list[EntryPoint]] | None = None
         self._loaded: dict[str, Spec] = {}
+        self._warned: set[str] = set()
 
     def refresh(self) -> None:
         """Forget what was found, so that plugins installed since (`pip install -e`) are found."""
         self._points = None
         self._loaded.clear()
+        self._warned.clear()
 
     def names(self) -> list[str]:
         """Every registered name, sorted."""
         return sorted(self._entry_points())
+
+    def loadable(self) -> list[str]:
+        """Every registered name whose plugin loads, sorted: what a command that goes through all of them (the
+        default task, every simulated task) uses. Each that does not load is skipped with a `PluginWarning` naming
+        it and why, once; a command that names it still gets the error.
+
+        Returns:
+            The names `get` loads without an error.
+        """
+        found = []
+        for name in self.names():
+            try:
+                self.usable(name)
+            except self.error as err:
+                if name not in self._warned:
+                    self._warned.add(name)
+                    warnings.warn(PluginWarning(f"{err}; skipped"), stacklevel=2)
+                continue
+            found.append(name)
+        return found
+
+    def usable(self, name: str) -> Spec:
+        """The plugin `name`, loaded and ready to be used (here: `get`; a registry whose plugins load more when
+        they are used checks that too).
+
+        Raises:
+            LemmoError: (the registry's `error` type) what `get` raises.
+        """
+        return self.get(name)
 
     def get(self, name: str) -> Spec:
         """The plugin registered as `name`, loaded on first use and kept.
@@ -153,9 +189,10 @@ def default_task() -> str:
         The task's registered name.
 
     Raises:
-        TaskError: several tasks declare themselves the default, or none does and more than one is registered.
+        TaskError: several tasks declare themselves the default, or none does and more than one is registered (a
+            task that does not load is skipped, with a `PluginWarning`).
     """
-    names = task_names()
+    names = _TASKS.loadable()
     declared = [name for name in names if get_task(name).default]
     if len(declared) == 1:
         return declared[0]
@@ -186,8 +223,9 @@ def task_names() -> list[str]:
 
 
 def simulated_task_names() -> list[str]:
-    """The registered tasks that have a simulator, sorted."""
-    return [name for name in task_names() if get_task(name).has_simulator]
+    """The registered tasks that have a simulator, sorted (a task that does not load is skipped, with a
+    `PluginWarning` naming it)."""
+    return [name for name in _TASKS.loadable() if get_task(name).has_simulator]
 
 
 def simulated_task(name: str) -> Task:

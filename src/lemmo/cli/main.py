@@ -9,6 +9,7 @@ its body, so that `lemmo --help` and `lemmo --version` start fast (tests/cli/tes
 from __future__ import annotations
 
 import sys
+import warnings
 
 import typer
 
@@ -30,6 +31,7 @@ from lemmo.cli import (
     view,
 )
 from lemmo.errors import LemmoError
+from lemmo.registry import PluginWarning
 
 # The order `lemmo --help` lists the commands in.
 COMMANDS = (inspect, scene, tactile, pddl, bag, record, view, analyze, plan, execute, demo, eval, task, robot)
@@ -68,6 +70,7 @@ def run() -> None:
     """Console-script entry: usage errors print the usage and the problem and exit 2 (typer's own handling);
     lemmo's errors print in colour, without a traceback, and exit 1 (or the error's own `exit_code`: 3 when the
     link to a remote robot dropped, docs/robots.md)."""
+    warnings.showwarning = _show_warning
     try:
         app()
     except LemmoError as err:
@@ -80,6 +83,18 @@ def run() -> None:
             f"[bold red]error:[/bold red] {escape(bounded_message(str(err)))}", highlight=False
         )
         sys.exit(getattr(err, "exit_code", 1))
+
+
+_SHOW_WARNING = warnings.showwarning
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A `PluginWarning` as one line, 'warning: ...' (a plugin skipped, named with why); others as Python shows
+    them."""
+    if issubclass(category, PluginWarning):
+        print(f"warning: {bounded_message(str(message))}", file=file or sys.stderr)
+    else:
+        _SHOW_WARNING(message, category, filename, lineno, file, line)
 
 
 def bounded_message(text: str, limit: int = MAX_MESSAGE_CHARS) -> str:

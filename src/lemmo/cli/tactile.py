@@ -319,11 +319,11 @@ def eval_(
 
     from lemmo.eval.tactile import evaluate_tactile
     from lemmo.registry import simulated_task_names
-    from lemmo.tactile.registry import classifier_names
+    from lemmo.tactile.registry import loadable_classifier_names
     from lemmo.utils.atomic import write_text_atomic
 
-    classifiers, tasks, seed_list = (
-        _choice(classifier, tuple(classifier_names()), "--classifier"),
+    classifiers, tasks, seed_list = (  # a plugin that does not load is skipped, with a warning naming it
+        _choice(classifier, tuple(loadable_classifier_names()), "--classifier"),
         _choice(task, tuple(simulated_task_names()), "--task"),
         _seeds(seeds),
     )

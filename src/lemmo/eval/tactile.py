@@ -24,7 +24,7 @@ from lemmo.eval.tactile_truth import (
     true_patterns,
 )
 from lemmo.registry import simulated_task, simulated_task_names
-from lemmo.tactile.registry import classifier_names, get_classifier
+from lemmo.tactile.registry import classifier_names, get_classifier, loadable_classifier_names
 from lemmo.tactile.segment import EventStatus
 
 POOLED = "all"  # the report's totals over every task (the default classifier is the better one here)
@@ -228,7 +228,7 @@ def evaluate_tactile(
     is the TimeSformer's (default: the shipped one). Without
     `demos_dir` the recordings go to a temporary folder that is removed afterwards.
     """
-    classifiers = classifier_names() if classifiers is None else list(classifiers)
+    classifiers = loadable_classifier_names() if classifiers is None else list(classifiers)
     tasks, seeds = list(tasks or simulated_task_names()), list(seeds)
     for classifier in classifiers:
         get_classifier(classifier)  # an unknown name is refused before anything is recorded

@@ -10,7 +10,7 @@ Looking a planner up imports only this module: the factory's module is imported 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 from lemmo.errors import LemmoError
 from lemmo.utils.choice import ChoiceRegistry, ChoiceSpec
@@ -25,6 +25,8 @@ class PlannerError(LemmoError):
 @dataclass(frozen=True, kw_only=True)
 class PlannerSpec(ChoiceSpec):
     """One registered planner and what it needs."""
+
+    kind: ClassVar[str] = "planner"
 
     needs_network: bool = False
     """It calls a remote service (an LLM endpoint) while planning or monitoring."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import Enum
-from typing import Any
+from typing import Any, ClassVar
 
 from lemmo.errors import LemmoError
 from lemmo.utils.choice import ChoiceRegistry, ChoiceSpec
@@ -37,6 +37,8 @@ class ReasonerSpec(ChoiceSpec):
     """One registered reasoner and what it needs. `reads_images` is the one statement of whether its skill-sequence
     stage looks at camera key frames (a demonstration for it needs a camera stream); the shipped reasoners' classes
     take their `Reasoner.reads_images` from their spec."""
+
+    kind: ClassVar[str] = "reasoner"
 
     needs_network: bool = False
     """It calls a remote service (an LLM endpoint) while reasoning."""

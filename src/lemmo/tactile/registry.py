@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 from lemmo.errors import LemmoError
 from lemmo.utils.choice import ChoiceRegistry, ChoiceSpec
@@ -30,6 +30,8 @@ class ClassifierError(LemmoError):
 @dataclass(frozen=True, kw_only=True)
 class ClassifierSpec(ChoiceSpec):
     """One registered tactile classifier and what it needs."""
+
+    kind: ClassVar[str] = "tactile classifier"
 
     needs_weights: bool = False
     """It loads trained weights: its factory takes the checkpoint folder (None: the shipped one)."""
@@ -68,6 +70,9 @@ refresh = _REGISTRY.refresh
 """Forget what was found, so that tactile classifiers installed since (`pip install -e`) are found."""
 classifier_names = _REGISTRY.names
 """Every registered tactile classifier's name, sorted."""
+loadable_classifier_names = _REGISTRY.loadable
+"""Every registered tactile classifier whose factory imports, sorted; each that does not is skipped with a
+`PluginWarning` naming it and why."""
 get_classifier = _REGISTRY.get
 """`get_classifier(name)`: the tactile classifier registered as `name`; ClassifierError listing the registered ones
 otherwise."""

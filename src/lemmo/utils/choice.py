@@ -11,11 +11,16 @@ import importlib
 import re
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, TypeVar
+from typing import Any, ClassVar, TypeVar
 
+from lemmo.errors import LemmoError
 from lemmo.registry import PluginRegistry
 
 _REFERENCE = re.compile(r"^[A-Za-z_][\w.]*:[A-Za-z_][\w.]*$")
+
+
+class FactoryError(LemmoError, ImportError):
+    """A registered choice's factory does not import (its module or a dependency is missing, or raises)."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -25,6 +30,9 @@ class ChoiceSpec:
     `factory` is a 'module:attribute' reference rather than the callable itself: the module (which may import
     openai, torch or transformers) is imported when the choice is first built, never when it is looked up.
     """
+
+    kind: ClassVar[str] = "choice"
+    """What the choice is called in messages ("reasoner", "planner", "tactile classifier")."""
 
     name: str
     description: str
@@ -45,15 +53,23 @@ class ChoiceSpec:
         """The factory, its module imported now.
 
         Raises:
-            ImportError: the factory's module or attribute does not exist (a broken registration).
+            FactoryError: the factory's module does not import (naming the choice, its factory and why: a missing
+                dependency's "No module named ..."), or has no such attribute (a broken registration).
         """
         module, _, attribute = self.factory.partition(":")
-        target: Any = importlib.import_module(module)
+        try:
+            target: Any = importlib.import_module(module)
+        except Exception as err:  # whatever the module raises as it is imported
+            raise FactoryError(
+                f"{self.kind} '{self.name}': its factory {self.factory!r} does not import: {type(err).__name__}: {err}"
+            ) from None
         for part in attribute.split("."):
             try:
                 target = getattr(target, part)
             except AttributeError:
-                raise ImportError(f"{self.name}: factory {self.factory!r}: {module} has no {attribute!r}") from None
+                raise FactoryError(
+                    f"{self.kind} '{self.name}': factory {self.factory!r}: {module} has no {attribute!r}"
+                ) from None
         return target
 
 
@@ -61,7 +77,21 @@ Spec = TypeVar("Spec", bound=ChoiceSpec)
 
 
 class ChoiceRegistry(PluginRegistry[Spec]):
-    """A `PluginRegistry` of choices, which also parses `NAME[:ARGUMENT]`."""
+    """A `PluginRegistry` of choices, which also parses `NAME[:ARGUMENT]`; a choice is `usable` once its factory's
+    module imports too."""
+
+    def usable(self, name: str) -> Spec:
+        """The choice `name`, its factory imported.
+
+        Raises:
+            LemmoError: (this registry's `error` type) its registration or its factory is broken (naming it).
+        """
+        spec = self.get(name)
+        try:
+            spec.load()
+        except FactoryError as err:
+            raise self.error(str(err)) from None
+        return spec
 
     def parse(self, text: str) -> tuple[Spec, str]:
         """The registered choice `text` names (`NAME` or `NAME:ARGUMENT`, surrounding blanks ignored) and its
