@@ -5,7 +5,8 @@
 `run_script`, which opens the robot (`--robot NAME[:OPTIONS]`, default the simulator), sets the plan's learned
 success conditions (compiled through the sandbox), and runs the steps in order, stopping at the first skill that
 fails. It neither monitors nor re-plans: that is `lemmo execute`. Only validated plan content goes into the text,
-and only as literals: skill names (identifiers of the library's methods), object names, parameter values, the
+and only as literals: skill names (identifiers of the library's methods), object names, parameter values (numbers
+in their declared ranges, `Plan.check_params`), the
 scene file, the task and the planner's name (`repr`), condition sources as strings that the sandbox compiles at run
 time. The docstring is fixed text: nothing from the plan or the command line is written into it. The script finds
 its library by name (`LIBRARY`) unless its own command line gives `--library PATH`.
@@ -41,8 +42,10 @@ def plan_script(plan: Plan, scene_path: str | Path, library: type[SkillLibrary] 
     Raises:
         SkillError: the plan names no registered library (and `library` is None), or a step's skill is not one of
             the library's.
+        PlanError: a step's parameter is not one its skill allows (`Plan.check_params`).
     """
     library = library or library_by_name(plan.library, "plan")
+    plan.check_params(library)  # every value a number of its range: its repr is a literal (not nan or inf)
     name = f"{plan.library}_skill_library"
     if not name.isidentifier():
         name = "skill_library"
