@@ -18,6 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fuzz.conftest import EXAMPLES
+from fuzz.test_scene_fuzz import VALUES
 from lemmo.planning import PlanError, SymbolicPlanner, load_plan
 from lemmo.planning.script import plan_script
 from lemmo.skills.params import param_problem
@@ -29,15 +30,7 @@ PLAN = SymbolicPlanner(cable_demo_plan()).plan(random_cable_scene(41, 2))
 PARAMETERS = sorted(
     {f for step in PLAN.steps for f in CableSkillLibrary.spec(step.skill).params_type.__dataclass_fields__}
 )
-JSON_VALUES = st.recursive(
-    st.none()
-    | st.booleans()
-    | st.integers(-(10**30), 10**30)
-    | st.floats(allow_nan=True, allow_infinity=True)
-    | st.text(max_size=12),
-    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=6), inner, max_size=3),
-    max_leaves=8,
-)
+JSON_VALUES = VALUES  # any YAML value of the scene fuzzing is a JSON value too
 NUMBER_TEXTS = st.sampled_from(["1e-300", "1e400", "-1e400", "NaN", "Infinity", "-0", "1" + "0" * 4000, "0.05", "7"])
 STRINGS = st.text(max_size=40)
 

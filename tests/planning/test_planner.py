@@ -120,6 +120,20 @@ def test_unknown_objects_and_parameters_are_rejected_too(chat_server):
     assert "no parameter(s) ['wiggle_m']" in plan.provenance.rejected[1]
 
 
+def test_an_llm_plans_parameter_out_of_its_range_goes_back_with_the_range(chat_server):
+    scene = random_cable_scene(7, 2)
+    good = _steps(SymbolicPlanner(cable_demo_plan()).plan(scene))
+    slow = [dict(s) for s in good]
+    slow[0]["params"] = {"speed_m_s": 1e-300}  # a move that would never arrive
+    chat_server.script(_answer(slow), _answer(good))
+    with llm_client(chat_server) as client:
+        plan = LLMPlanner(cable_demo_plan(), client).plan(scene)
+    assert plan.provenance.rejected == [
+        "steps.0.params.speed_m_s (move_object): expected a number in [0.0001, 1.7] m/s, got 1e-300"
+    ]
+    assert plan.steps[0].params == {}
+
+
 def test_the_reasoner_spec_picks_the_planner():
     assert isinstance(make_planner("symbolic", cable_demo_plan()), SymbolicPlanner)
     with pytest.raises(PlannerError, match="planner 'gpt' is not registered; registered planners: llm, symbolic"):
