@@ -320,7 +320,7 @@ class Executor:
             state = perceived(state, domain, problem, self.library.observed_facts())
             history.append(record)
             decision = self.planner.next_step(self.scene, state, history, queue)
-            decision = self._bounded(decision, step, record, attempts, replans)
+            decision = self._bounded(self._not_again(decision, step, record), step, attempts, replans)
             record.decision, record.decision_reason = decision.decision, decision.reason
             record.recovery = decision.cycle
             if self.progress is not None:
@@ -356,12 +356,11 @@ class Executor:
         condition = success.get(step.variant, success.get(""))
         return condition.signal if isinstance(condition, ThresholdCondition) else None
 
-    def _bounded(
-        self, decision: StepDecision, step: PlanStep, record: SkillRecord, attempts: dict[str, int], replans: int
-    ) -> StepDecision:
-        """The planner's decision, or an abort once it would pass a bound, or where it would run a step that failed
-        its precondition again first: the planner chose it from the perceived state, so the domain's precondition
-        holds there and the skill's own check, which failed, is one no action of the domain changes."""
+    @staticmethod
+    def _not_again(decision: StepDecision, step: PlanStep, record: SkillRecord) -> StepDecision:
+        """The planner's decision, or an abort where it would run a step that failed its precondition again first:
+        the planner chose it from the perceived state, so the domain's precondition holds there and the skill's own
+        check, which failed, is one no action of the domain changes."""
         if (
             record.outcome == Outcome.PRECONDITION_FAILED.value
             and decision.decision in ("retry", "replan")
@@ -374,6 +373,10 @@ class Executor:
                 f"{step} failed its precondition ({record.message}), which no action of the domain changes: the "
                 f"plan from the perceived state starts with {step} again, so it is not retried",
             )
+        return decision
+
+    def _bounded(self, decision: StepDecision, step: PlanStep, attempts: dict[str, int], replans: int) -> StepDecision:
+        """The planner's decision, or an abort once it would pass a bound."""
         if (
             decision.decision == "retry"
             and not decision.cycle
