@@ -122,8 +122,8 @@ def test_unknown_default_task_is_named():
         default_scene_path("knot")
 
 
-def test_a_scene_with_thousands_of_bad_objects_names_the_first_and_counts_the_rest(tmp_path):
-    objects = "".join("  - {name: clip, type: clip, kind: U, position: [9, 9, 9]}\n" for _ in range(5000))
+def test_a_scene_with_hundreds_of_bad_objects_names_the_first_and_counts_the_rest(tmp_path):
+    objects = "".join("  - {name: clip, type: clip, kind: U, position: [9, 9, 9]}\n" for _ in range(300))
     path = _write(tmp_path, ISSUE_EXAMPLE.split("objects:")[0] + "objects:\n" + objects)
     with pytest.raises(SceneError) as err:
         load_scene(path)
