@@ -9,6 +9,7 @@ its body, so that `lemmo --help` and `lemmo --version` start fast (tests/cli/tes
 from __future__ import annotations
 
 import sys
+import warnings
 
 import typer
 
@@ -30,9 +31,14 @@ from lemmo.cli import (
     view,
 )
 from lemmo.errors import LemmoError
+from lemmo.registry import PluginWarning
 
 # The order `lemmo --help` lists the commands in.
 COMMANDS = (inspect, scene, tactile, pddl, bag, record, view, analyze, plan, execute, demo, eval, task, robot)
+
+MAX_MESSAGE_CHARS = 4000
+"""The most characters of an error message the command prints: the messages list at most `MAX_PROBLEMS` problems
+(`lemmo.errors`), and this bounds what a value quoted in one of them can add."""
 
 app = typer.Typer(
     name="lemmo",
@@ -64,11 +70,41 @@ def run() -> None:
     """Console-script entry: usage errors print the usage and the problem and exit 2 (typer's own handling);
     lemmo's errors print in colour, without a traceback, and exit 1 (or the error's own `exit_code`: 3 when the
     link to a remote robot dropped, docs/robots.md)."""
+    warnings.showwarning = _show_warning
     try:
         app()
     except LemmoError as err:
         from rich.console import Console
         from rich.markup import escape
 
-        Console(stderr=True).print(f"[bold red]error:[/bold red] {escape(str(err))}", highlight=False)
+        # soft_wrap: the line is written whole, never broken at the console's width (80 columns where stderr is a
+        # file or a pipe), so that a log or a script sees the message as one line
+        Console(stderr=True, soft_wrap=True).print(
+            f"[bold red]error:[/bold red] {escape(bounded_message(str(err)))}", highlight=False
+        )
         sys.exit(getattr(err, "exit_code", 1))
+
+
+_SHOW_WARNING = warnings.showwarning
+
+
+def _show_warning(message, category, filename, lineno, file=None, line=None) -> None:
+    """A `PluginWarning` as one line, 'warning: ...' (a plugin skipped, named with why); others as Python shows
+    them."""
+    if issubclass(category, PluginWarning):
+        print(f"warning: {bounded_message(str(message))}", file=file or sys.stderr)
+    else:
+        _SHOW_WARNING(message, category, filename, lineno, file, line)
+
+
+def bounded_message(text: str, limit: int = MAX_MESSAGE_CHARS) -> str:
+    """`text` cut to `limit` characters, saying how many were left out.
+
+    Args:
+        text: an error's message.
+        limit: the most characters printed of it.
+
+    Returns:
+        `text`, or its first `limit` characters and '... (N more characters)'.
+    """
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text) - limit} more characters)"

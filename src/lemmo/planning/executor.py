@@ -29,7 +29,7 @@ from lemmo.planning.plan import Plan, PlanStep
 from lemmo.planning.planner import Planner, StepDecision
 from lemmo.planning.state import after_skill, initial_state, perceived
 from lemmo.scene.model import Scene
-from lemmo.skills.controller import RobotController
+from lemmo.skills.controller import Outcome, RobotController
 from lemmo.skills.library import SkillLibrary, SkillReturn
 from lemmo.skills.loading import library_by_name
 
@@ -243,6 +243,7 @@ class Executor:
             controller, lambda c: any(id(inner) in learned for inner in _unwrapped(c))
         )
         library_type: type[SkillLibrary] = library or library_by_name(plan.library, "plan")
+        plan.check_params(library_type)
         try:
             self.library = library_type(self.controller, scene)
         except LemmoError as err:
@@ -319,7 +320,7 @@ class Executor:
             state = perceived(state, domain, problem, self.library.observed_facts())
             history.append(record)
             decision = self.planner.next_step(self.scene, state, history, queue)
-            decision = self._bounded(decision, step, attempts, replans)
+            decision = self._bounded(self._not_again(decision, step, record), step, attempts, replans)
             record.decision, record.decision_reason = decision.decision, decision.reason
             record.recovery = decision.cycle
             if self.progress is not None:
@@ -354,6 +355,25 @@ class Executor:
         success = self.library.spec(step.skill).success
         condition = success.get(step.variant, success.get(""))
         return condition.signal if isinstance(condition, ThresholdCondition) else None
+
+    @staticmethod
+    def _not_again(decision: StepDecision, step: PlanStep, record: SkillRecord) -> StepDecision:
+        """The planner's decision, or an abort where it would run a step that failed its precondition again first:
+        the planner chose it from the perceived state, so the domain's precondition holds there and the skill's own
+        check, which failed, is one no action of the domain changes."""
+        if (
+            record.outcome == Outcome.PRECONDITION_FAILED.value
+            and decision.decision in ("retry", "replan")
+            and not decision.cycle
+            and decision.steps
+            and str(decision.steps[0]) == str(step)
+        ):
+            return StepDecision(
+                "abort",
+                f"{step} failed its precondition ({record.message}), which no action of the domain changes: the "
+                f"plan from the perceived state starts with {step} again, so it is not retried",
+            )
+        return decision
 
     def _bounded(self, decision: StepDecision, step: PlanStep, attempts: dict[str, int], replans: int) -> StepDecision:
         """The planner's decision, or an abort once it would pass a bound."""
@@ -400,7 +420,7 @@ def execute(
 
     Raises:
         ExecutionError: A condition does not compile, or the controller lacks a robot the library needs.
-        PlanError: The plan was made for another scene.
+        PlanError: The plan was made for another scene, or a step's parameter is not one its skill allows.
         SkillError: The plan's library is not a registered library's name (and none was given).
     """
     return Executor(plan, controller, scene, planner, bounds, progress, step_runner, library).run()
