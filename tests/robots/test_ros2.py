@@ -12,6 +12,7 @@ import yaml
 from scipy.spatial.transform import Rotation
 
 from lemmo.conditions.sandbox.compiled import compile_condition
+from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
 from lemmo.planning.monitor import ActionTrace, Probe
 from lemmo.robots import RobotError, open_robot
@@ -190,6 +191,41 @@ def test_after_the_link_drops_perception_is_a_link_error_not_the_last_message(se
     bridge.drop()
     deadline = time.monotonic() + 2.0
     with pytest.raises(RobotLinkError, match="the link dropped"):
+        while time.monotonic() < deadline:
+            session.robot.ee_pose("arm")
+            time.sleep(0.01)
+
+
+def test_a_push_or_push_together_leaving_the_configured_reach_is_unreachable_and_no_target_is_sent(session, bridge):
+    """The FR3 example reaches up to z = 0.50 m: a push 0.4 m up from z = 0.20 m would stream targets to 0.60 m."""
+    robot, arm = session.robot, bridge.arms["arm"]
+    never = _probe("p.time_s() < 0.0", robot)
+    up = np.array([0.0, 0.0, 1.0])
+    result = robot.push("arm", up, never, 20.0, speed_m_s=0.5, max_distance_m=0.4)
+    assert result.outcome is Outcome.UNREACHABLE and "z in [0.0, 0.5]" in result.message, result.message
+    together = robot.push_together(("arm",), up, never, 20.0, speed_m_s=0.5, max_distance_m=0.4)
+    assert together.outcome is Outcome.UNREACHABLE, together.message
+    assert arm.target is START and np.allclose(robot.ee_pose("arm").position_m, START.position_m)
+
+
+def test_commands_over_the_configured_limits_are_refused_and_nothing_is_sent(session, bridge):
+    robot = session.robot
+    with pytest.raises(ValueError, match=r"grasp arm: force_n = nan"):
+        robot.grasp("arm", force_n=float("nan"))
+    with pytest.raises(ValueError, match=r"release arm: width_m = 0.5, expected in \[0.0, 0.08\]"):
+        robot.release("arm", 0.5)
+    with pytest.raises(ValueError, match=r"push arm: force_limit_n = 500.0"):
+        robot.push("arm", np.array([0.0, 0.0, -1.0]), _probe("p.time_s() < 0.0", robot), 500.0)
+    assert bridge.goals == [] and bridge.arms["arm"].target is START
+
+
+def test_a_pose_message_that_is_not_a_pose_is_a_robot_fault_not_the_last_good_pose(session, bridge):
+    bridge._running.clear()  # the stand-in stops publishing its good poses
+    bridge._ticker.join(timeout=5)
+    bad = {"position": {"x": 0.45, "y": 0.0, "z": 0.2}, "orientation": {"w": 0.0, "x": 0.0, "y": 0.0, "z": 0.0}}
+    bridge._server.publish("/franka_robot_state_broadcaster/current_pose", {"header": {}, "pose": bad})
+    deadline = time.monotonic() + 2.0
+    with pytest.raises(LemmoError, match="current_pose is not a pose"):  # lemmo.robots.limits.RobotFault
         while time.monotonic() < deadline:
             session.robot.ee_pose("arm")
             time.sleep(0.01)

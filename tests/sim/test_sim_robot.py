@@ -1,6 +1,10 @@
+import math
+
 import numpy as np
+import pytest
 
 from lemmo.geometry import Pose
+from lemmo.robots.remote.protocol import pose_from_lists
 from lemmo.skills.controller import Outcome, Perception, RobotController
 
 
@@ -128,3 +132,45 @@ def test_the_wrench_read_is_the_mean_of_the_last_samples_in_the_table_frame(robo
         assert np.array_equal(force, rotation @ window.mean(axis=0)[:3])
         assert np.array_equal(torque, rotation @ window.mean(axis=0)[3:])
         assert np.array_equal(robot.wrench_table("leader")[0], force)  # asked again before the next sample
+
+
+def test_a_push_whose_distance_budget_leaves_the_reach_box_is_unreachable_and_nothing_moves(robot):
+    """The hostile round's push up by 0.5 m (to z = 0.70 m, over the reach box's 0.50 m) is refused before it runs,
+    for one robot and for several pushing together."""
+    before = {r: robot.ee_pose(r).position_m for r in robot.robots}
+    t0 = robot.time_s()
+    up = np.array([0.0, 0.0, 1.0])
+    result = robot.push("follower", up, until=lambda p: False, force_limit_n=20.0, max_distance_m=0.5)
+    assert result.outcome is Outcome.UNREACHABLE, result.message
+    assert "max_distance_m = 0.5" in result.message and "z in [0.0, 0.5]" in result.message
+    together = robot.push_together(robot.robots, up, lambda p: False, 20.0, max_distance_m=0.5)
+    assert together.outcome is Outcome.UNREACHABLE, together.message
+    assert robot.time_s() == t0
+    for r in robot.robots:
+        assert np.array_equal(robot.ee_pose(r).position_m, before[r])
+
+
+REFUSED = [
+    (lambda r: r.grasp("follower", force_n=math.nan), "grasp follower: force_n = nan"),
+    (lambda r: r.grasp("follower", force_n=1e6), "grasp follower: force_n = 1000000.0"),
+    (lambda r: r.release("follower", width_m=math.inf), "release follower: width_m = inf"),
+    (lambda r: r.move_to("follower", r.ee_pose("follower"), speed_m_s=50.0), "move_to follower: speed_m_s = 50.0"),
+    (lambda r: r.move_to("follower", r.ee_pose("follower"), timeout_s=1e300), "timeout_s = 1e+300"),
+    (lambda r: r.twist("follower", np.array([0.0, 0.0, 1.0]), lambda p: False, math.nan), "torque_limit_nm = nan"),
+    (lambda r: r.push("follower", np.array([math.nan, 0.0, 1.0]), lambda p: False, 20.0), "direction = [nan"),
+    (
+        lambda r: r.move_to("follower", pose_from_lists([0.5, -0.4, 0.1], [math.nan, 0.0, 0.0, 0.0])),
+        "move_to follower: quat_wxyz = [nan",
+    ),
+    (lambda r: r.move_to("follower", pose_from_lists([0.5, -0.4, 0.1], [0.0] * 4)), "has norm 0.0"),
+]
+
+
+def test_a_command_with_a_non_finite_or_over_limit_number_is_refused_before_the_hand_moves(robot):
+    """A served robot gets its poses off the wire unnormalised: a NaN quaternion there ran to SUCCESS."""
+    before, t0 = robot.ee_pose("follower").position_m, robot.time_s()
+    for command, named in REFUSED:
+        with pytest.raises(ValueError) as refused:
+            command(robot)
+        assert named in str(refused.value)
+        assert robot.time_s() == t0 and np.array_equal(robot.ee_pose("follower").position_m, before), named

@@ -20,14 +20,31 @@ import mujoco
 import numpy as np
 
 from lemmo.geometry import Pose
+from lemmo.robots.limits import RobotLimits, check_motion
 from lemmo.scene.workspace import Box
-from lemmo.sim.robot import quat_to_mat, rotation_error
+from lemmo.sim.robot import HandSpec, quat_to_mat, rotation_error
 from lemmo.sim.world import Sample, SimWorld
 from lemmo.skills.controller import ActionResult, MotionStopped, Outcome
 from lemmo.skills.motion import GuardedMotionsTogether, MotionSpec, run_motion
 
 # What each 6-DoF wrist reaches, table frame (the arm's workspace with the hand pointing down, with a margin).
 REACH = Box(x_m=(0.15, 0.90), y_m=(-0.70, 0.70), z_m=(0.0, 0.50))
+MAX_FORCE_LIMIT_N = 100.0
+LIMITS = RobotLimits(
+    reach=REACH,
+    max_speed_m_s=1.0,
+    max_turn_rad_s=2.5,
+    max_force_n=MAX_FORCE_LIMIT_N,
+    max_torque_nm=10.0,
+    max_grasp_force_n=HandSpec.finger_max_force_n,
+    max_width_m=HandSpec.max_width_m,
+    max_timeout_s=300.0,
+    press_margin_m=MAX_FORCE_LIMIT_N / HandSpec.translational_stiffness_n_per_m,
+)
+"""What every simulated hand may be commanded (`lemmo.robots.limits`): the Franka Hand's grasp force and opening,
+speeds and limits a few times what any shipped task commands, a time budget of 5 minutes, and a push's set-point
+at most as far past the reach box (0.05 m) as the highest force limit presses the hand's impedance (100 N at
+2000 N/m): the cable's insert pushes its set-point 12 mm under the table's surface."""
 MIN_GRASP_WIDTH_M = 0.0015  # below this the fingers have closed on nothing
 POSITION_TOLERANCE_M = 0.002
 LOADED_TOLERANCE_M = 0.006  # under a load the compliant TCP settles off its set-point (F / stiffness): still arrived
@@ -52,6 +69,8 @@ class _Motion:
 class SimRobot(GuardedMotionsTogether):
     """Both protocols of lemmo.skills.controller over one SimWorld (it is its own `perception`); its guarded
     motions (push, push_together, twist) are `lemmo.skills.motion.run_motion` on a `_SimPush` or `_SimTwist`."""
+
+    limits = LIMITS
 
     def __init__(self, world: SimWorld):
         self.world = world
@@ -172,7 +191,12 @@ class SimRobot(GuardedMotionsTogether):
         self._current = robots[0]
 
     def guarded(self, spec: MotionSpec) -> ActionResult:
-        """Run a guarded motion on this world: the guards checked at every F/T sample (`run_motion`)."""
+        """Run a guarded motion on this world: the guards checked at every F/T sample (`run_motion`), once its numbers
+        are within `limits` (`CommandRefused`) and a push's distance budget ends within reach (else UNREACHABLE)."""
+        arms = {r: (self.limits, self.world.hands[self._robot(r)].command.position_m) for r in spec.robots}
+        unreachable = check_motion(spec, arms)
+        if unreachable is not None:
+            return self._result(Outcome.UNREACHABLE, unreachable, self.world.t_s, self._robot(spec.robots[0]))
         return run_motion(spec, (_SimTwist if spec.twists else _SimPush)(self))
 
     def _result(self, outcome: Outcome, message: str, t0: float, robot: str, **extra) -> ActionResult:
@@ -195,15 +219,9 @@ class SimRobot(GuardedMotionsTogether):
     def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult:
         """Move the TCP to `pose` along a straight line at `speed_m_s`, the orientation interpolated on the way."""
         t0 = self.world.t_s
-        if not REACH.contains(pose.position_m):
-            return self._result(
-                Outcome.UNREACHABLE,
-                f"{robot}: {np.round(pose.position_m, 3).tolist()} is outside {REACH.describe()}",
-                t0,
-                robot,
-            )
-        if speed_m_s <= 0:
-            raise ValueError(f"speed_m_s must be > 0, got {speed_m_s}")
+        unreachable = self.limits.check_move_to(robot, pose, speed_m_s, timeout_s)
+        if unreachable is not None:
+            return self._result(Outcome.UNREACHABLE, unreachable, t0, robot)
         hand = self.world.hands[self._robot(robot)]
         direction = pose.position_m - hand.command.position_m
         self._start((robot,), direction / max(np.linalg.norm(direction), 1e-9))
@@ -241,6 +259,7 @@ class SimRobot(GuardedMotionsTogether):
 
     def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult:
         """Close the fingers with `force_n` until they stop; fails if they close on nothing."""
+        self.limits.check_grasp(robot, force_n, timeout_s)
         t0 = self.world.t_s
         hand = self.world.hands[self._robot(robot)]
         self._start((robot,), np.array([0.0, 0.0, 1.0]))
@@ -262,6 +281,7 @@ class SimRobot(GuardedMotionsTogether):
 
     def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult:
         """Open the fingers to `width_m`."""
+        self.limits.check_release(robot, width_m, timeout_s)
         t0 = self.world.t_s
         hand = self.world.hands[self._robot(robot)]
         self._start((robot,), np.array([0.0, 0.0, 1.0]))

@@ -1,16 +1,18 @@
 """The YAML file of `--robot ros2:CONFIG.yaml`: where rosbridge is, and each arm's topic and action names.
 
-Validated as a pydantic model; a wrong file is a `RobotError` naming the file and each bad field.
-`fr3.yaml` beside this module is the Franka FR3 example (docs/robots.md).
+Validated as a pydantic model; a wrong file is a `RobotError` naming the file and each bad field. Every number
+must be finite and within its field's range (no `inf`, `.nan` or 1e300 timeout). `fr3.yaml` beside this module is
+the Franka FR3 example (docs/robots.md).
 """
 
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import Annotated, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
+from lemmo.robots.limits import RobotLimits
 from lemmo.scene.workspace import Box
 from lemmo.utils.jsonio import validation_problems
 from lemmo.utils.yamlio import YamlProblem, load_yaml
@@ -18,8 +20,13 @@ from lemmo.utils.yamlio import YamlProblem, load_yaml
 FR3_EXAMPLE = Path(__file__).with_name("fr3.yaml")
 
 
+MAX_COORDINATE_M = 10.0  # a reach box beyond 10 m of the frame's origin is no arm's
+MAX_TIMEOUT_S = 3600.0
+MAX_WIDTH_M = 1.0
+
+
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Rosbridge(_Strict):
@@ -27,15 +34,18 @@ class Rosbridge(_Strict):
 
     host: str = "localhost"
     port: int = Field(9090, gt=0, lt=65536)
-    connect_timeout_s: float = Field(5.0, gt=0)
+    connect_timeout_s: float = Field(5.0, gt=0, le=MAX_TIMEOUT_S)
+
+
+_Coordinate = Annotated[float, Field(ge=-MAX_COORDINATE_M, le=MAX_COORDINATE_M)]
 
 
 class Reach(_Strict):
     """What the arm's TCP reaches, a box in the pose frame (metres): a target outside it is `UNREACHABLE`."""
 
-    x_m: tuple[float, float]
-    y_m: tuple[float, float]
-    z_m: tuple[float, float]
+    x_m: tuple[_Coordinate, _Coordinate]
+    y_m: tuple[_Coordinate, _Coordinate]
+    z_m: tuple[_Coordinate, _Coordinate]
 
     @model_validator(mode="after")
     def _ordered(self) -> Reach:
@@ -57,11 +67,11 @@ class FrankaGripper(_Strict):
     grasp_action: str
     state_topic: str
     """sensor_msgs/JointState of the fingers; the width is the sum of the finger joints' positions (metres)."""
-    speed_m_s: float = Field(0.05, gt=0)
-    grasp_width_m: float = Field(0.0, ge=0)
+    speed_m_s: float = Field(0.05, gt=0, le=1.0)
+    grasp_width_m: float = Field(0.0, ge=0, le=MAX_WIDTH_M)
     """The width a grasp closes towards; with `grasp_epsilon_m` it says which widths count as holding something."""
-    grasp_epsilon_inner_m: float = Field(0.005, ge=0)
-    grasp_epsilon_outer_m: float = Field(0.08, ge=0)
+    grasp_epsilon_inner_m: float = Field(0.005, ge=0, le=MAX_WIDTH_M)
+    grasp_epsilon_outer_m: float = Field(0.08, ge=0, le=MAX_WIDTH_M)
 
 
 class GripperCommandGripper(_Strict):
@@ -71,7 +81,29 @@ class GripperCommandGripper(_Strict):
     command_action: str
     state_topic: str
     """sensor_msgs/JointState of the fingers; the width is the sum of the finger joints' positions (metres)."""
-    closed_position_m: float = Field(0.0, ge=0)
+    closed_position_m: float = Field(0.0, ge=0, le=MAX_WIDTH_M)
+
+
+class Limits(_Strict):
+    """What every arm of the file may be commanded (`lemmo.robots.limits.RobotLimits`, with each arm's `reach`): a
+    command over one of these is refused before anything is sent. The defaults are lemmo's conservative ones for a
+    first run beside a person, well under an FR3's own limits (1.7 m/s, 2.5 rad/s; its hand grips with 70 N
+    continuously) and a few times what the shipped tasks command (at most 0.24 m/s, 40 N limits, 44 N grasps)."""
+
+    max_speed_m_s: float = Field(0.5, gt=0, le=3.0)
+    max_turn_rad_s: float = Field(1.0, gt=0, le=5.0)
+    max_force_n: float = Field(60.0, gt=0, le=1000.0)
+    max_torque_nm: float = Field(5.0, gt=0, le=100.0)
+    max_grasp_force_n: float = Field(70.0, gt=0, le=1000.0)
+    max_width_m: float = Field(0.08, gt=0, le=MAX_WIDTH_M)
+    max_timeout_s: float = Field(300.0, gt=0, le=MAX_TIMEOUT_S)
+    press_margin_m: float = Field(0.03, ge=0, le=0.2)
+    """How far past an arm's `reach` a push's set-point may end: `max_force_n` over the impedance controller's
+    stiffness (60 N at 2000 N/m), the lag of a hand pressed onto a surface at the box's edge."""
+
+    def of(self, reach: Reach) -> RobotLimits:
+        """These limits for an arm that reaches `reach`."""
+        return RobotLimits(reach=reach.box(), **self.model_dump())
 
 
 class Arm(_Strict):
@@ -96,11 +128,13 @@ class Ros2Config(_Strict):
     rosbridge: Rosbridge = Rosbridge()
     frame_id: str = Field(min_length=1)
     """The `header.frame_id` of the targets sent: lemmo's table frame, which the robot side must know (tf)."""
-    link_timeout_s: float = Field(0.1, gt=0)
+    link_timeout_s: float = Field(0.1, gt=0, le=10.0)
     """No wrench sample for this long during an action means the link dropped: `RobotLinkError`."""
-    filter_samples: int = Field(10, ge=1)
+    filter_samples: int = Field(10, ge=1, le=10_000)
     """Resistance is the mean of the last this many tared wrench samples (the simulator averages 10)."""
-    arms: list[Arm] = Field(min_length=1)
+    limits: Limits = Limits()
+    """What every arm may be commanded (its `reach` apart)."""
+    arms: list[Arm] = Field(min_length=1, max_length=16)
 
     @model_validator(mode="after")
     def _unique_names(self) -> Ros2Config:

@@ -20,6 +20,7 @@ from scipy.spatial.transform import Rotation, Slerp
 
 from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
+from lemmo.robots.limits import RobotFault, check_motion
 from lemmo.robots.remote.client import RobotLinkError
 from lemmo.robots.ros2.config import Arm, FrankaGripper, Ros2Config
 from lemmo.skills.controller import ActionResult, MotionStopped, Outcome
@@ -62,6 +63,7 @@ class _ArmState:
         self.config = config
         self.lock = threading.Lock()
         self.pose: Pose | None = None
+        self.pose_fault: str | None = None  # why the last pose message was not a pose
         self.recent: deque = deque(maxlen=filter_samples)  # (t_s, force (3,), torque (3,)), pose frame
         self.samples: queue.Queue | None = None  # set while an action of this arm runs
         self.width_m: float | None = None
@@ -87,9 +89,14 @@ class _ArmState:
             self.open_action = self.close_action = command
 
     def _on_pose(self, message: dict) -> None:
-        pose = _pose_from_msg(message["pose"])
+        try:
+            pose, fault = _pose_from_msg(message["pose"]), None
+        except (KeyError, TypeError, ValueError) as err:
+            pose, fault = None, f"{type(err).__name__}: {err}"
         with self.lock:
-            self.pose = pose
+            if fault is None:
+                self.pose = pose
+            self.pose_fault = fault
 
     def _on_wrench(self, message: dict) -> None:
         wrench = message["wrench"]
@@ -139,6 +146,7 @@ class Ros2Robot(GuardedMotionsTogether):
         self.address = address
         self._ros = ros
         self._arms = {arm.name: _ArmState(ros, arm, config.filter_samples) for arm in config.arms}
+        self.limits = {arm.name: config.limits.of(arm.reach) for arm in config.arms}
         self._current = config.arms[0].name
         self._sample: tuple | None = None  # the wrench sample the running action is on
         self._window: deque = deque(maxlen=config.filter_samples)  # its tared samples
@@ -196,7 +204,12 @@ class Ros2Robot(GuardedMotionsTogether):
     def ee_pose(self, robot: str | None = None) -> Pose:
         arm = self._arm(robot)
         with arm.lock:
-            pose = arm.pose
+            pose, fault = arm.pose, arm.pose_fault
+        if fault is not None:
+            raise RobotFault(
+                f"rosbridge at {self.address}: {arm.config.name}: the last message on {arm.config.pose_topic} is not "
+                f"a pose ({fault})"
+            )
         if pose is None:
             raise RobotLinkError(f"rosbridge at {self.address}: no pose on {arm.config.pose_topic} yet")
         return pose
@@ -287,13 +300,10 @@ class Ros2Robot(GuardedMotionsTogether):
 
     def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult:
         """Stream targets along the straight line to `pose` at `speed_m_s`, the orientation slerped on the way."""
-        reach = self._arm(robot).config.reach.box()
-        if not reach.contains(pose.position_m):
-            return ActionResult(
-                Outcome.UNREACHABLE, f"{robot}: {np.round(pose.position_m, 3).tolist()} is outside {reach.describe()}"
-            )
-        if speed_m_s <= 0:
-            raise ValueError(f"speed_m_s must be > 0, got {speed_m_s}")
+        self._arm(robot)
+        unreachable = self.limits[robot].check_move_to(robot, pose, speed_m_s, timeout_s)
+        if unreachable is not None:
+            return ActionResult(Outcome.UNREACHABLE, unreachable)
         offset = pose.position_m - self.ee_pose(robot).position_m
         arm, t0, start = self._begin(robot, offset / max(float(np.linalg.norm(offset)), 1e-9))
         turn = Slerp([0.0, 1.0], Rotation.concatenate([_rotation(start), _rotation(pose)]))
@@ -315,7 +325,13 @@ class Ros2Robot(GuardedMotionsTogether):
                 )
 
     def guarded(self, spec: MotionSpec) -> ActionResult:
-        """Run a guarded motion, clocked by the first arm's wrench samples (`run_motion` on a `_Ros2Motion`)."""
+        """Run a guarded motion, clocked by the first arm's wrench samples (`run_motion` on a `_Ros2Motion`), once its
+        numbers are within the arms' limits (`CommandRefused`) and a push's distance budget ends within each arm's
+        reach (else UNREACHABLE, and nothing is sent)."""
+        arms = {r: (self.limits[self._arm(r).config.name], self.ee_pose(r).position_m) for r in spec.robots}
+        unreachable = check_motion(spec, arms)
+        if unreachable is not None:
+            return ActionResult(Outcome.UNREACHABLE, unreachable)
         return run_motion(spec, _Ros2Motion(self))
 
     def _gripper_goal(self, arm: _ArmState, client, goal: dict, what: str, timeout_s: float) -> dict | None:
@@ -351,6 +367,7 @@ class Ros2Robot(GuardedMotionsTogether):
     def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult:
         """Close the fingers with `force_n`; GRASP_LOST when they close on nothing."""
         arm = self._arm(robot)
+        self.limits[robot].check_grasp(robot, force_n, timeout_s)
         gripper = arm.config.gripper
         t0 = self.time_s()
         if isinstance(gripper, FrankaGripper):
@@ -378,6 +395,7 @@ class Ros2Robot(GuardedMotionsTogether):
     def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult:
         """Open the fingers to `width_m`."""
         arm = self._arm(robot)
+        self.limits[robot].check_release(robot, width_m, timeout_s)
         gripper = arm.config.gripper
         t0 = self.time_s()
         if isinstance(gripper, FrankaGripper):
