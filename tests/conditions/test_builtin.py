@@ -88,3 +88,58 @@ def test_all_of_holds_once_every_one_holds_on_the_same_sample_and_keeps_every_st
     taut.reset()
     assert not taut(sensed)  # a new action: a new start
     assert str(taut) == "moved > 3 mm and f_r > 1.5 N"
+
+
+def _largest_sandboxed():
+    """A sandboxed condition at the call limit, with as many nodes as those calls take."""
+    from lemmo.conditions.sandbox.bounds import MAX_CALLS
+    from lemmo.conditions.sandbox.compiled import compile_condition
+
+    return compile_condition(" + ".join(["p.resistance_force_n()"] * MAX_CALLS) + " > 1.0", "largest")
+
+
+def test_a_composite_over_the_summed_call_bound_is_refused_when_built_naming_the_bound():
+    """The hostile round's any_of of 20 000 thresholds took 210 ms per sample."""
+    import pytest
+
+    from lemmo.conditions.sandbox.bounds import MAX_COMPOSITE_CALLS
+    from lemmo.conditions.sandbox.errors import ConditionTooLarge
+
+    with pytest.raises(
+        ConditionTooLarge, match=f"any_of of 20000 conditions: .* MAX_COMPOSITE_CALLS = {MAX_COMPOSITE_CALLS}"
+    ):
+        AnyOf(tuple(ForceAbove(float(i)) for i in range(20_000)))
+    with pytest.raises(ConditionTooLarge, match="all_of of 4 conditions: .* calls"):
+        AllOf((_largest_sandboxed(),) * 4)
+
+
+def test_composites_nested_deeper_than_the_bound_are_refused():
+    import pytest
+
+    from lemmo.conditions.builtin import Engaged
+    from lemmo.conditions.sandbox.bounds import MAX_COMPOSITE_DEPTH
+    from lemmo.conditions.sandbox.errors import ConditionTooLarge
+
+    condition = ForceAbove(1.0)
+    for _ in range(MAX_COMPOSITE_DEPTH):
+        condition = Engaged(condition, 0.5)
+    assert condition.size.depth == MAX_COMPOSITE_DEPTH
+    with pytest.raises(ConditionTooLarge, match=f"nested {MAX_COMPOSITE_DEPTH + 1} deep"):
+        AnyOf((condition,))
+
+
+def test_the_libraries_composites_over_the_largest_sandboxed_condition_stay_within_the_bounds():
+    """The shipped skills wrap a learned condition in `engaged`, in an `all_of` with a travel, and combine built-in
+    ones (peg, cable): each stays within the bounds with the largest condition the sandbox lets through."""
+    from lemmo.conditions.builtin import Engaged
+
+    largest = _largest_sandboxed()
+    for composite in (
+        Engaged(largest, 0.8, 0.0005),
+        AllOf((Travelled(0.003, "leader"), largest)),
+        Engaged(AllOf((Travelled(0.003), largest)), 0.8),
+        AnyOf((Travelled(0.0035), ForceAbove(6.0))),
+        AllOf((Travelled(0.01, "leader"), ForceAbove(1.5))),
+        AnyOf((largest, largest, Engaged(ForceBelow(1.0), 0.5))),
+    ):
+        assert composite.size.calls > 0

@@ -56,3 +56,21 @@ def test_generated_code_outside_the_allow_list_is_rejected_on_arrival():
 
     with pytest.raises(ConditionRejected):
         from_wire(SandboxWire(name="c", source="__import__('os').system('true')", constants=[]))
+
+
+def test_a_composite_over_the_bounds_is_refused_on_arrival_before_anything_in_it_is_compiled():
+    from lemmo.conditions.sandbox.bounds import MAX_COMPOSITE_DEPTH, MAX_COMPOSITE_NODES
+    from lemmo.conditions.sandbox.errors import ConditionTooLarge
+    from lemmo.conditions.wire import CombinedWire, ThresholdWire
+
+    wide = CombinedWire(kind="any_of", conditions=[ThresholdWire(kind="force_above", threshold=1.0)] * 20_000)
+    with pytest.raises(ConditionTooLarge, match=f"MAX_COMPOSITE_NODES = {MAX_COMPOSITE_NODES}"):
+        from_wire(wide)
+    deep = ThresholdWire(kind="force_above", threshold=1.0)
+    for _ in range(5_000):  # deeper than Python's recursion limit: refused without recursing
+        deep = CombinedWire(kind="all_of", conditions=[deep])
+    with pytest.raises(ConditionTooLarge, match=f"MAX_COMPOSITE_DEPTH = {MAX_COMPOSITE_DEPTH}"):
+        from_wire(deep)
+    few = CombinedWire(kind="any_of", conditions=[ThresholdWire(kind="force_above", threshold=1.0)] * 100)
+    with pytest.raises(ConditionTooLarge, match="any_of of 100 conditions: 101 calls"):
+        from_wire(few)

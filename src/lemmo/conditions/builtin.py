@@ -2,7 +2,9 @@
 
 Each is a small frozen dataclass, so a condition prints as what it tests (`f_r > 10 N`) in logs and prompts, and
 compares equal to another with the same threshold. A reasoner replaces them with learned ones through
-`SkillLibrary.set_condition`; any callable on a `Perception` will do. `Engaged` gates a condition on a contact. A threshold condition declares what it reads
+`SkillLibrary.set_condition`; any callable on a `Perception` will do. `Engaged` gates a condition on a contact.
+`AnyOf`, `AllOf` and `Engaged` are composites: each states its `size` (nodes and calls summed over what it holds,
+`lemmo.conditions.sandbox.bounds`) and is refused when it is built over the composite bounds. A threshold condition declares what it reads
 (`signal`, a Perception method), which way it fires (`rises`) and its `threshold`: that is what the reasoners learn
 from, so a library's own threshold condition needs only these three to be learned too (`ThresholdCondition`).
 """
@@ -14,6 +16,8 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
+
+from lemmo.conditions.sandbox.bounds import ConditionSize, composite_size
 
 if TYPE_CHECKING:  # lemmo.skills imports these conditions: only the type, to keep the packages acyclic
     from lemmo.skills.controller import Perception
@@ -104,6 +108,7 @@ class Travelled:
     distance_m: float
     robot: str | None = None
     _start: list = field(default_factory=lambda: [None], compare=False, repr=False)
+    size: ClassVar[ConditionSize] = ConditionSize(nodes=1, calls=2)  # the pose reading and the distance
 
     def reset(self) -> None:
         self._start[0] = None
@@ -121,9 +126,14 @@ class Travelled:
 @dataclass(frozen=True)
 class _Combined:
     """Conditions combined sample by sample. Every one is consulted on every sample, so stateful ones keep their
-    state; `reset` resets each."""
+    state; `reset` resets each. Refused (`ConditionTooLarge`) over the composite bounds."""
 
     conditions: tuple
+    size: ConditionSize = field(init=False, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        kind = "any_of" if isinstance(self, AnyOf) else "all_of"
+        object.__setattr__(self, "size", composite_size(kind, tuple(self.conditions)))
 
     def reset(self) -> None:
         for condition in self.conditions:
@@ -168,6 +178,11 @@ class Engaged:
     engage_n: float
     bump_m: float = 0.0
     _state: dict = field(default_factory=dict, compare=False, repr=False)
+    size: ConditionSize = field(init=False, compare=False, repr=False)
+
+    def __post_init__(self) -> None:
+        # itself, its force reading and its pose reading
+        object.__setattr__(self, "size", composite_size("engaged", (self.condition,), ConditionSize(1, 3)))
 
     def reset(self) -> None:
         self._state.clear()

@@ -3,7 +3,8 @@
 A sandboxed condition travels as its source and its numeric constants; the robot side compiles the source through
 the sandbox again (no other code is run) and checks that it finds the same constants. lemmo's built-in conditions
 travel as their kind and fields and are rebuilt from lemmo's own classes. Any other callable cannot travel:
-`ConditionWireError` says which.
+`ConditionWireError` says which. A composite that arrives is held to the composite bounds
+(`lemmo.conditions.sandbox.bounds`): its shape before anything in it is compiled, its summed size as it is rebuilt.
 """
 
 from __future__ import annotations
@@ -14,8 +15,9 @@ from typing import Annotated, Literal
 from pydantic import BaseModel, ConfigDict, Field
 
 from lemmo.conditions.builtin import AllOf, AnyOf, Engaged, ForceAbove, ForceBelow, TorqueAbove, Travelled
+from lemmo.conditions.sandbox.bounds import MAX_COMPOSITE_DEPTH, MAX_COMPOSITE_NODES
 from lemmo.conditions.sandbox.compiled import CompiledCondition, compile_condition
-from lemmo.conditions.sandbox.errors import SandboxError
+from lemmo.conditions.sandbox.errors import ConditionTooLarge, SandboxError
 
 Condition = Callable[..., bool]
 
@@ -93,7 +95,49 @@ def to_wire(condition: Condition) -> ConditionWire:
 
 
 def from_wire(wire: ConditionWire) -> Condition:
-    """The condition `to_wire` described, rebuilt: a sandboxed one compiled through the sandbox again."""
+    """The condition `to_wire` described, rebuilt: a sandboxed one compiled through the sandbox again.
+
+    Args:
+        wire: the condition as it arrived.
+
+    Returns:
+        The condition.
+
+    Raises:
+        ConditionTooLarge: a composite over the composite bounds (refused before anything in it is compiled).
+        ConditionRejected: a sandboxed source outside the allow-list.
+        ConditionWireError: a sandboxed source compiled with other constants than were sent.
+    """
+    _check_shape(wire)
+    return _rebuilt(wire)
+
+
+def _check_shape(wire: ConditionWire) -> None:
+    """Count the conditions in `wire` and how deeply composites nest, without recursion: each counts at least one
+    node, so more than `MAX_COMPOSITE_NODES` of them, or deeper nesting than the bound, is refused at once."""
+    count, stack = 0, [(wire, 0)]
+    while stack:
+        node, depth = stack.pop()
+        count += 1
+        inner = (
+            node.conditions
+            if isinstance(node, CombinedWire)
+            else [node.condition]
+            if isinstance(node, EngagedWire)
+            else []
+        )
+        if inner and depth + 1 > MAX_COMPOSITE_DEPTH:
+            raise ConditionTooLarge(
+                f"{node.kind}: composites nested more than MAX_COMPOSITE_DEPTH = {MAX_COMPOSITE_DEPTH} deep"
+            )
+        if count + len(stack) + len(inner) > MAX_COMPOSITE_NODES:
+            raise ConditionTooLarge(
+                f"{wire.kind}: more than MAX_COMPOSITE_NODES = {MAX_COMPOSITE_NODES} conditions in one composite"
+            )
+        stack.extend((c, depth + 1) for c in inner)
+
+
+def _rebuilt(wire: ConditionWire) -> Condition:
     if isinstance(wire, SandboxWire):
         compiled = compile_condition(wire.source, wire.name)
         found = [c.value for c in compiled.constants]
@@ -107,5 +151,5 @@ def from_wire(wire: ConditionWire) -> Condition:
     if isinstance(wire, TravelledWire):
         return Travelled(wire.distance_m, wire.robot)
     if isinstance(wire, CombinedWire):
-        return (AnyOf if wire.kind == "any_of" else AllOf)(tuple(from_wire(c) for c in wire.conditions))
-    return Engaged(from_wire(wire.condition), wire.engage_n, wire.bump_m)
+        return (AnyOf if wire.kind == "any_of" else AllOf)(tuple(_rebuilt(c) for c in wire.conditions))
+    return Engaged(_rebuilt(wire.condition), wire.engage_n, wire.bump_m)

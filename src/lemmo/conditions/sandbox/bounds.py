@@ -1,10 +1,12 @@
-"""The bounds on a condition's source and syntax tree, which bound the work it does per sample."""
+"""The bounds on a condition's source and syntax tree, which bound the work it does per sample, and on a composite
+condition (`any_of`, `all_of`, `engaged` over others): its nodes and calls summed over all it holds."""
 
 from __future__ import annotations
 
 import ast
+from dataclasses import dataclass
 
-from lemmo.conditions.sandbox.errors import ConditionRejected, SourceProblem
+from lemmo.conditions.sandbox.errors import ConditionRejected, ConditionTooLarge, SourceProblem
 
 MAX_SOURCE_CHARS = 8_000
 """Longer sources are rejected: a success condition is a few lines."""
@@ -20,6 +22,79 @@ MAX_SYNTAX_DEPTH = 24
 the checker or Python's compiler would recurse into them."""
 
 
+MAX_COMPOSITE_NODES = 3 * MAX_SYNTAX_NODES
+"""Most syntax nodes summed over a composite condition: three of the largest single conditions (a composite counts
+one node for itself, a built-in condition one)."""
+MAX_COMPOSITE_CALLS = 3 * MAX_CALLS
+"""Most calls summed over a composite condition (a composite counts one for itself, a built-in condition the
+perception readings it makes): a sample of the largest composite allowed costs about what three of the largest
+single conditions cost (bench/bench_sandbox.py times it)."""
+MAX_COMPOSITE_DEPTH = 8
+"""Deepest nesting of composites in a composite (the library's deepest, an `engaged` over an `all_of`, is 2)."""
+
+
+@dataclass(frozen=True)
+class ConditionSize:
+    """The work one evaluation of a condition does, as the bounds count it.
+
+    Attributes:
+        nodes: syntax nodes (a sandboxed condition's tree; one per built-in or composite), summed over a composite.
+        calls: calls made (perception readings, helpers, the composite's own), summed over a composite.
+        depth: how deeply composites nest in it (0: not a composite).
+    """
+
+    nodes: int
+    calls: int
+    depth: int = 0
+
+
+BUILT_IN_SIZE = ConditionSize(nodes=1, calls=1)
+"""A built-in threshold condition (one perception reading), and any condition that states no `size`."""
+
+
+def size_of(condition: object) -> ConditionSize:
+    """What `condition` counts: its `size` (a sandboxed or composite condition states it), else `BUILT_IN_SIZE`."""
+    size = getattr(condition, "size", None)
+    return size if isinstance(size, ConditionSize) else BUILT_IN_SIZE
+
+
+def composite_size(kind: str, parts: tuple, own: ConditionSize = ConditionSize(1, 1)) -> ConditionSize:
+    """The size of the composite `kind` over `parts`: `own` plus theirs, one level deeper than the deepest.
+
+    Args:
+        kind: the composite, as the error names it (`any_of`, `all_of`, `engaged`).
+        parts: the conditions it combines (each already within the bounds).
+        own: what the composite itself counts.
+
+    Returns:
+        Its size.
+
+    Raises:
+        ConditionTooLarge: the summed nodes, calls or the nesting is over its bound (naming the bound).
+    """
+    sizes = [size_of(part) for part in parts]
+    size = ConditionSize(
+        own.nodes + sum(s.nodes for s in sizes),
+        own.calls + sum(s.calls for s in sizes),
+        1 + max((s.depth for s in sizes), default=0),
+    )
+    what = f"{kind} of {len(parts)} condition{'s' if len(parts) != 1 else ''}"
+    if size.depth > MAX_COMPOSITE_DEPTH:
+        raise ConditionTooLarge(
+            f"{what}: composites nested {size.depth} deep, more than MAX_COMPOSITE_DEPTH = {MAX_COMPOSITE_DEPTH}"
+        )
+    if size.calls > MAX_COMPOSITE_CALLS:
+        raise ConditionTooLarge(
+            f"{what}: {size.calls} calls per sample summed over it, more than MAX_COMPOSITE_CALLS = "
+            f"{MAX_COMPOSITE_CALLS}"
+        )
+    if size.nodes > MAX_COMPOSITE_NODES:
+        raise ConditionTooLarge(
+            f"{what}: {size.nodes} syntax nodes summed over it, more than MAX_COMPOSITE_NODES = {MAX_COMPOSITE_NODES}"
+        )
+    return size
+
+
 def check_source_length(source: str, name: str) -> None:
     """Reject a source longer than `MAX_SOURCE_CHARS`."""
     if len(source) > MAX_SOURCE_CHARS:
@@ -33,8 +108,15 @@ def check_source_length(source: str, name: str) -> None:
         )
 
 
-def check_size(fn: ast.FunctionDef, name: str) -> None:
-    """Reject a syntax tree larger or deeper than the limits, walking it without recursion."""
+def check_size(fn: ast.FunctionDef, name: str) -> ConditionSize:
+    """Reject a syntax tree larger or deeper than the limits, walking it without recursion.
+
+    Returns:
+        Its nodes and calls.
+
+    Raises:
+        ConditionRejected: over a limit (naming it).
+    """
     nodes, calls, deepest = 0, 0, (0, fn)
     stack = [(fn, 1)]
     while stack:
@@ -69,3 +151,4 @@ def check_size(fn: ast.FunctionDef, name: str) -> None:
         )
     if problems:
         raise ConditionRejected(name, problems)
+    return ConditionSize(nodes, calls)

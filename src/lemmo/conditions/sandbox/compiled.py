@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from types import SimpleNamespace, TracebackType
 from typing import TYPE_CHECKING
 
-from lemmo.conditions.sandbox.bounds import check_size, check_source_length
+from lemmo.conditions.sandbox.bounds import ConditionSize, check_size, check_source_length
 from lemmo.conditions.sandbox.checker import Checker, Span, parse_condition
 from lemmo.conditions.sandbox.errors import ConditionError, ConditionRejected, SandboxError, SourceProblem
 from lemmo.conditions.sandbox.interface import BARE_FUNCTIONS, MATH_FUNCTIONS
@@ -90,7 +90,7 @@ def _checked_and_compiled(source: str, name: str) -> tuple:
     condition with every action), each `CompiledCondition` built on them keeps its own state."""
     check_source_length(source, name)
     fn, is_expression = parse_condition(source, name)
-    check_size(fn, name)
+    size = check_size(fn, name)
     name = fn.name
     checker = Checker()
     arity = checker.function(fn, is_expression)
@@ -110,7 +110,7 @@ def _checked_and_compiled(source: str, name: str) -> tuple:
         raise ConditionRejected(name, [SourceProblem(1, 0, "source", f"cannot be compiled: {exc}")]) from None
     namespace = _sandbox_globals()
     exec(code, namespace)  # the checked definition only: binds the function, runs none of its body
-    return name, source, constants, spans, namespace[name], arity
+    return name, source, constants, spans, namespace[name], arity, size
 
 
 class CompiledCondition:
@@ -126,6 +126,7 @@ class CompiledCondition:
         spans: where each constant stands in `source`.
         function: the compiled function, called with the perception (and the state when `arity` is 2).
         arity: how many arguments the function takes (1: `p`, 2: `p, s`).
+        size: its syntax nodes and calls (what a composite holding it counts).
     """
 
     def __init__(
@@ -136,6 +137,7 @@ class CompiledCondition:
         spans: tuple[Span, ...],
         function: Callable[..., object],
         arity: int,
+        size: ConditionSize,
     ):
         self.name = name
         self.source = source
@@ -143,6 +145,7 @@ class CompiledCondition:
         self._spans = spans
         self._function = function
         self._arity = arity
+        self.size = size
         self._raw: Perception | None = None
         self._view: SandboxPerception | None = None
         self.state = ConditionState()

@@ -54,3 +54,8 @@ class ConditionError(SandboxError):
         self.line = line
         where = f" (line {line})" if line is not None else ""
         super().__init__(f"condition {name!r} failed{where}: {problem}")
+
+
+class ConditionTooLarge(SandboxError):
+    """A composite condition (`any_of`, `all_of`, `engaged`) holds more work per sample than its bounds allow, or
+    nests deeper: refused when it is built, before it is evaluated once."""
