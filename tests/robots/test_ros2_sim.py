@@ -91,6 +91,68 @@ def test_a_pose_target_moves_the_simulated_hand_and_the_gripper_goals_move_its_f
         bridge.close()
 
 
+TARGET_TOPIC = "/cartesian_impedance_controller/target_pose"
+BAD_MESSAGES = [
+    ("{", None),
+    ("[" * 100_000, None),
+    ("[1, 2]", None),
+    ('{"op": "subscribe"}', None),
+    ('{"op": "send_action_goal", "id": "g1", "action": "/fr3_gripper/grasp", "args": {"width": 0.0}}', "g1"),
+    (
+        '{"op": "send_action_goal", "id": "g2", "action": "/fr3_gripper/grasp", "args": {"width": 0.0, "force": NaN}}',
+        "g2",
+    ),
+    ('{"op": "send_action_goal", "id": "g3", "action": "/fr3_gripper/move", "args": {"width": "wide"}}', "g3"),
+    ('{"op": "send_action_goal", "id": "g4", "action": "/fr3_gripper/move", "args": {"width": 1e308}}', "g4"),
+    ('{"op": "send_action_goal", "id": "g5", "action": "/fr3_gripper/move", "args": []}', "g5"),
+]
+
+
+def _target(position, quat) -> str:
+    import json
+
+    pose = {"position": dict(zip("xyz", position)), "orientation": dict(zip("wxyz", quat))}
+    return json.dumps(
+        {"op": "publish", "topic": TARGET_TOPIC, "msg": {"header": {"frame_id": "fr3_link0"}, "pose": pose}}
+    )
+
+
+def test_bad_goals_targets_and_malformed_json_get_a_status_reply_and_the_simulation_goes_on(tmp_path, capfd):
+    """One bad action goal stopped the simulated rosbridge; malformed JSON printed tracebacks."""
+    import json
+
+    from websockets.sync.client import connect
+
+    scene = random_cap_scene(3, roles=("inner",))
+    bridge = SimRosbridge(Ros2Config.model_validate(_fr3()), scene).start()
+    bad = [
+        *BAD_MESSAGES,
+        (_target([0.45, 0.0, float("nan")], [1.0, 0.0, 0.0, 0.0]), None),
+        (_target([0.45, 0.0, 0.2], [0.0, 0.0, 0.0, 0.0]), None),
+        (_target([0.45, 0.0, 0.9], [0.0, 1.0, 0.0, 0.0]), None),  # above the FR3 example's reach
+    ]
+    try:
+        hand = bridge.world.hands["robot"]
+        with connect(f"ws://127.0.0.1:{bridge.port}", max_size=None) as link:
+            for text, message_id in bad:
+                link.send(text)
+                status = json.loads(link.recv(timeout=5))
+                assert status["op"] == "status" and status["level"] == "error", (text[:60], status)
+                assert status.get("id") == message_id
+            assert bridge.targets_received == 0 and hand.command.grasp_force_n is None
+            link.send(
+                json.dumps(
+                    {"op": "send_action_goal", "id": "ok", "action": "/fr3_gripper/move", "args": {"width": 0.05}}
+                )
+            )
+            result = json.loads(link.recv(timeout=10))
+            assert result["op"] == "action_result" and result["id"] == "ok" and result["values"]["success"]
+        assert bridge.error is None and not bridge.wait(0.0)  # the physics still runs
+    finally:
+        bridge.close()
+    assert "Traceback" not in capfd.readouterr().err
+
+
 def test_a_control_msgs_gripper_command_moves_the_simulated_fingers_and_reports_its_result(tmp_path):
     scene = random_cap_scene(3, roles=("inner",))
     command = {"kind": "gripper_command", "command_action": "/gripper/gripper_cmd", "state_topic": "/gripper/joints"}

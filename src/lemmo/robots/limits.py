@@ -68,6 +68,11 @@ class RobotLimits:
     max_timeout_s: float
     press_margin_m: float = 0.0
 
+    def pressed_reach(self) -> Box:
+        """`reach` widened by `press_margin_m` on every side: where a push's set-point may go."""
+        m, box = self.press_margin_m, self.reach
+        return Box((box.x_m[0] - m, box.x_m[1] + m), (box.y_m[0] - m, box.y_m[1] + m), (box.z_m[0] - m, box.z_m[1] + m))
+
     def check_move_to(self, robot: str, pose: Pose, speed_m_s: float, timeout_s: float) -> str | None:
         """Check a `move_to` before it runs.
 

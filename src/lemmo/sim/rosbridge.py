@@ -13,10 +13,17 @@ fingers' JointState follows at the state rate (100 Hz). Gripper goals move the s
 once the fingers have stopped: franka_msgs Move (position control to `width`), Grasp (squeeze with `force`; a
 success when the width ends within `epsilon` of `width`), control_msgs GripperCommand (a `position` narrower than
 the fingers with `max_effort` > 0 squeezes with it, anything else is position control).
+
+The simulator checks what it is sent against the configuration's `limits`, as a robot's side would: a target that
+is not a pose (a field missing, a number not finite, a quaternion not of unit length) or lies outside its arm's
+`reach` (widened by `press_margin_m`), and a gripper goal whose width, force or epsilon is missing, not finite or
+out of range, is refused with a rosbridge `status` message to the client that sent it; nothing moves, and the
+simulation goes on.
 """
 
 from __future__ import annotations
 
+import math
 import threading
 import time
 from collections import deque
@@ -25,6 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lemmo.robots.limits import QUAT_TOLERANCE, RobotLimits
 from lemmo.robots.ros2.bridge_server import (
     GOAL_ABORTED,
     GOAL_CANCELED,
@@ -46,6 +54,19 @@ MAX_LAG_S = 0.05  # the physics this far behind the wall clock gives up catching
 FINGER_JOINTS = ("finger_joint1", "finger_joint2")
 
 
+@dataclass(frozen=True)
+class _GripperGoal:
+    """A gripper goal as received, its numbers checked: which arm, what kind, the width it goes to, the force it
+    squeezes with (None: position control; a GripperCommand decides when it starts) and a grasp's epsilon."""
+
+    goal: ActionGoal
+    arm: str | None  # None: no gripper of the configuration has this action
+    kind: str = ""  # "move", "grasp", "command"
+    target_m: float = 0.0
+    force_n: float | None = None
+    epsilon_m: tuple[float, float] = (0.005, 0.005)
+
+
 @dataclass
 class _FingerGoal:
     """A gripper goal the fingers are carrying out."""
@@ -53,6 +74,7 @@ class _FingerGoal:
     goal: ActionGoal
     kind: str  # "move", "grasp", "command"
     target_width_m: float
+    epsilon_m: tuple[float, float]
     widths_m: deque = field(default_factory=deque)
 
 
@@ -60,6 +82,7 @@ class _FingerGoal:
 class _SimArm:
     config: Arm
     hand: ImpedanceHand
+    limits: RobotLimits
     finger_goal: _FingerGoal | None = None
 
 
@@ -111,12 +134,15 @@ class SimRosbridge:
         self.session = SimSession(scene, seed)
         self.world = self.session.world
         hands = match_arms(config, tuple(self.world.hands))
-        self.arms = {arm.name: _SimArm(arm, self.world.hands[hands[arm.name]]) for arm in config.arms}
+        self.arms = {
+            arm.name: _SimArm(arm, self.world.hands[hands[arm.name]], config.limits.of(arm.reach))
+            for arm in config.arms
+        }
         self._by_hand = {hands[name]: arm for name, arm in self.arms.items()}
         self._by_target = {arm.config.target_pose_topic: arm for arm in self.arms.values()}
         self._say = say or (lambda message: None)
         self._targets: dict[str, tuple[np.ndarray, np.ndarray]] = {}  # arm -> (position, rotation) to apply
-        self._goals: list[ActionGoal] = []  # received, not yet started
+        self._goals: list[_GripperGoal] = []  # received, not yet started
         self._cancels: list[str] = []
         self._inbox = threading.Lock()  # targets, goals and cancels from the connection threads
         self._world_lock = threading.Lock()  # the physics thread steps under it; outcome() reads under it
@@ -234,7 +260,7 @@ class SimRosbridge:
         if frame_id != self.config.frame_id:
             self._say(f"{topic}: a target in frame '{frame_id}' ignored (expected '{self.config.frame_id}')")
             return
-        pose = pose_from_msg(msg["pose"])
+        pose = self._target(topic, arm, msg)
         with self._inbox:
             self._targets[arm.config.name] = (
                 pose.position_m,
@@ -242,9 +268,57 @@ class SimRosbridge:
             )
             self.targets_received += 1
 
+    def _target(self, topic: str, arm: _SimArm, msg: dict):
+        """The target pose of `msg`; ValueError when it is not a pose of unit quaternion within the arm's reach."""
+        orientation = msg["pose"]["orientation"]
+        quat = np.array([_finite(orientation, k, topic) for k in "wxyz"])
+        norm = float(np.linalg.norm(quat))
+        if abs(norm - 1.0) > QUAT_TOLERANCE:
+            raise ValueError(f"{topic}: orientation of norm {norm!r}, expected a unit quaternion")
+        position = msg["pose"]["position"]
+        for k in "xyz":
+            _finite(position, k, topic)
+        pose = pose_from_msg(msg["pose"])
+        reach = arm.limits.pressed_reach()
+        if not reach.contains(pose.position_m):
+            raise ValueError(
+                f"{topic}: position {np.round(pose.position_m, 3).tolist()} is outside {reach.describe()} "
+                f"({arm.config.name}'s reach with its press margin)"
+            )
+        return pose
+
     def on_goal(self, goal: ActionGoal) -> None:
+        parsed = self._gripper_goal(goal)
         with self._inbox:
-            self._goals.append(goal)
+            self._goals.append(parsed)
+
+    def _gripper_goal(self, goal: ActionGoal) -> _GripperGoal:
+        """`goal` with its numbers checked; ValueError naming the action, the field and what was expected."""
+        args = goal.args
+        for arm in self.arms.values():
+            gripper, limits, name = arm.config.gripper, arm.limits, goal.action
+            if isinstance(gripper, FrankaGripper) and name == gripper.move_action:
+                return _GripperGoal(goal, arm.config.name, "move", _width(args, "width", name, limits))
+            if isinstance(gripper, FrankaGripper) and name == gripper.grasp_action:
+                epsilon = _field(args, "epsilon", name, dict) if "epsilon" in args else {"inner": 0.005, "outer": 0.005}
+                inner, outer = (_finite(epsilon, k, f"{name} epsilon") for k in ("inner", "outer"))
+                if min(inner, outer) < 0.0:
+                    raise ValueError(f"{name}: epsilon = {epsilon}, expected inner and outer >= 0 m")
+                force_n = _finite(args, "force", name)
+                if not 0.0 < force_n <= limits.max_grasp_force_n:
+                    raise ValueError(f"{name}: force = {force_n!r}, expected in (0, {limits.max_grasp_force_n}] N")
+                target_m = _width(args, "width", name, limits)
+                return _GripperGoal(goal, arm.config.name, "grasp", target_m, force_n, (inner, outer))
+            if not isinstance(gripper, FrankaGripper) and name == gripper.command_action:
+                command = _field(args, "command", name, dict)
+                target_m = _width(command, "position", name, limits)
+                effort_n = _finite(command, "max_effort", name) if "max_effort" in command else 0.0
+                if not 0.0 <= effort_n <= limits.max_grasp_force_n:
+                    raise ValueError(
+                        f"{name}: max_effort = {effort_n!r}, expected in [0, {limits.max_grasp_force_n}] N"
+                    )
+                return _GripperGoal(goal, arm.config.name, "command", target_m, effort_n)
+        return _GripperGoal(goal, None)
 
     def on_cancel(self, goal_id: str, action: str) -> None:
         with self._inbox:
@@ -268,31 +342,27 @@ class SimRosbridge:
                     self.server.answer(arm.finger_goal.goal, {}, GOAL_CANCELED)
                     arm.finger_goal = None
 
-    def _start_goal(self, goal: ActionGoal) -> None:
-        for arm in self.arms.values():
-            gripper, command = arm.config.gripper, arm.hand.command
-            width_m = arm.hand.width_m(self.world.data)
-            if isinstance(gripper, FrankaGripper) and goal.action == gripper.move_action:
-                kind, target_m = "move", float(goal.args["width"])
-                command.grasp_force_n, command.width_m = None, target_m
-            elif isinstance(gripper, FrankaGripper) and goal.action == gripper.grasp_action:
-                kind, target_m = "grasp", float(goal.args["width"])
-                command.grasp_force_n = float(goal.args["force"])
-            elif not isinstance(gripper, FrankaGripper) and goal.action == gripper.command_action:
-                kind, target_m = "command", float(goal.args["command"]["position"])
-                effort_n = float(goal.args["command"].get("max_effort", 0.0))
-                if effort_n > 0 and target_m < width_m:
-                    command.grasp_force_n = effort_n
-                else:
-                    command.grasp_force_n, command.width_m = None, target_m
-            else:
-                continue
-            if arm.finger_goal is not None:  # a new goal preempts the running one
-                self.server.answer(arm.finger_goal.goal, {}, GOAL_ABORTED)
-            arm.finger_goal = _FingerGoal(goal, kind, target_m, deque([width_m], maxlen=self._goal_window + 1))
+    def _start_goal(self, parsed: _GripperGoal) -> None:
+        goal = parsed.goal
+        if parsed.arm is None:
+            self._say(f"{goal.action}: no gripper of the configuration has this action: goal aborted")
+            self.server.answer(goal, {}, GOAL_ABORTED)
             return
-        self._say(f"{goal.action}: no gripper of the configuration has this action: goal aborted")
-        self.server.answer(goal, {}, GOAL_ABORTED)
+        arm = self.arms[parsed.arm]
+        command, target_m = arm.hand.command, parsed.target_m
+        width_m = arm.hand.width_m(self.world.data)
+        if parsed.kind == "move":
+            command.grasp_force_n, command.width_m = None, target_m
+        elif parsed.kind == "grasp":
+            command.grasp_force_n = parsed.force_n
+        elif parsed.force_n > 0 and target_m < width_m:
+            command.grasp_force_n = parsed.force_n
+        else:
+            command.grasp_force_n, command.width_m = None, target_m
+        if arm.finger_goal is not None:  # a new goal preempts the running one
+            self.server.answer(arm.finger_goal.goal, {}, GOAL_ABORTED)
+        window = deque([width_m], maxlen=self._goal_window + 1)
+        arm.finger_goal = _FingerGoal(goal, parsed.kind, target_m, parsed.epsilon_m, window)
 
     def _advance_fingers(self, arm: _SimArm) -> None:
         """End a gripper goal once its fingers have arrived (position control) or stopped."""
@@ -309,7 +379,7 @@ class SimRosbridge:
         )
         if not (arrived or still):
             return
-        goal, args = running.goal, running.goal.args
+        goal = running.goal
         if running.kind == "move":
             error = (
                 ""
@@ -318,8 +388,8 @@ class SimRosbridge:
             )
             values = {"success": arrived, "error": error}
         elif running.kind == "grasp":
-            epsilon = args.get("epsilon", {"inner": 0.005, "outer": 0.005})
-            within = -float(epsilon["inner"]) <= width_m - running.target_width_m <= float(epsilon["outer"])
+            inner_m, outer_m = running.epsilon_m
+            within = -inner_m <= width_m - running.target_width_m <= outer_m
             error = (
                 ""
                 if within
@@ -332,3 +402,28 @@ class SimRosbridge:
             values = {"position": width_m, "effort": effort_n, "stalled": not reached, "reached_goal": reached}
         arm.finger_goal = None
         self.server.answer(goal, values)
+
+
+def _field(values: object, key: str, action: str, kind: type) -> object:
+    if not isinstance(values, dict) or key not in values:
+        raise ValueError(f"{action}: {key} is missing")
+    value = values[key]
+    if kind is float and (isinstance(value, bool) or not isinstance(value, int | float)):
+        raise ValueError(f"{action}: {key} = {str(value)[:40]!r}, expected a number")
+    if kind is dict and not isinstance(value, dict):
+        raise ValueError(f"{action}: {key} = {str(value)[:40]!r}, expected an object")
+    return value
+
+
+def _finite(values: object, key: str, action: str) -> float:
+    value = float(_field(values, key, action, float))
+    if not math.isfinite(value):
+        raise ValueError(f"{action}: {key} = {value!r}, expected a finite number")
+    return value
+
+
+def _width(values: object, key: str, action: str, limits: RobotLimits) -> float:
+    value = _finite(values, key, action)
+    if not 0.0 <= value <= limits.max_width_m:
+        raise ValueError(f"{action}: {key} = {value!r}, expected in [0, {limits.max_width_m}] m")
+    return value

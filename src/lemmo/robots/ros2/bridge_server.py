@@ -4,7 +4,10 @@
 `RosbridgeServer` speaks the protocol the `ros2` robot uses (`subscribe`, `unsubscribe`, `advertise`, `publish`,
 `send_action_goal`, `cancel_action_goal`, `action_result`) and hands what arrives to a backend that plays the
 robot side: the simulator (`lemmo.sim.rosbridge`, `lemmo robot serve-rosbridge-sim`) or the tests' kinematic
-stand-in. The message helpers build the geometry_msgs and sensor_msgs dictionaries both publish.
+stand-in. The message helpers build the geometry_msgs and sensor_msgs dictionaries both publish. A message that is
+not JSON, not an operation, or that the backend refuses (a goal or a target it cannot take: it raises ValueError,
+KeyError or TypeError) is answered with a rosbridge `status` message (level `error`, the message's `id` when it
+has one) to the client that sent it; the server goes on serving.
 """
 
 from __future__ import annotations
@@ -122,6 +125,13 @@ class RosbridgeServer:
                 subscribers.discard(link)
         self._send_locks.pop(link, None)
 
+    def status(self, link, text: str, message_id: object = None) -> None:
+        """Send a rosbridge `status` message (level `error`) to `link`: what was wrong with what it sent."""
+        status = {"op": "status", "level": "error", "msg": text}
+        if isinstance(message_id, str | int) and not isinstance(message_id, bool):
+            status["id"] = message_id
+        self._send(link, json.dumps(status))
+
     def _handle(self, link) -> None:
         from websockets.exceptions import ConnectionClosed
 
@@ -129,25 +139,54 @@ class RosbridgeServer:
             self._links.add(link)
         try:
             for raw in link:
-                message = json.loads(raw)
-                op = message.get("op")
-                if op == "subscribe":
-                    with self._lock:
-                        self._subscribers.setdefault(message["topic"], set()).add(link)
-                elif op == "unsubscribe":
-                    with self._lock:
-                        self._subscribers.get(message["topic"], set()).discard(link)
-                elif op == "publish":
-                    self.backend.on_publish(message["topic"], message["msg"])
-                elif op == "send_action_goal":
-                    goal = ActionGoal(str(message["id"]), message["action"], message.get("args", {}), link)
-                    self.backend.on_goal(goal)
-                elif op == "cancel_action_goal":
-                    self.backend.on_cancel(str(message["id"]), message.get("action", ""))
+                try:
+                    message = json.loads(raw)
+                except (ValueError, RecursionError) as err:
+                    self.status(link, f"not a JSON message: {type(err).__name__}: {str(err)[:200]}")
+                    continue
+                if not isinstance(message, dict):
+                    self.status(link, f"not a rosbridge operation: a JSON {type(message).__name__}, expected an object")
+                    continue
+                try:
+                    self._operation(link, message)
+                except (KeyError, TypeError, ValueError, AttributeError) as err:
+                    what = f"{type(err).__name__}: {str(err)[:200]}" if not isinstance(err, KeyError) else f"missing {err}"
+                    op = str(message.get("op"))[:40]
+                    self.status(link, f"{op}: refused ({what})", message.get("id"))
         except ConnectionClosed:
             pass
         finally:
             self._forget(link)
+
+    def _operation(self, link, message: dict) -> None:
+        """Carry out one operation (one the robot side does not take, as `advertise`, is let be)."""
+        op = message.get("op")
+        if op == "subscribe":
+            with self._lock:
+                self._subscribers.setdefault(_text(message["topic"]), set()).add(link)
+        elif op == "unsubscribe":
+            with self._lock:
+                self._subscribers.get(_text(message["topic"]), set()).discard(link)
+        elif op == "publish":
+            self.backend.on_publish(_text(message["topic"]), _object(message["msg"], "msg"))
+        elif op == "send_action_goal":
+            args = _object(message.get("args", {}), "args")
+            goal = ActionGoal(str(message["id"]), _text(message["action"]), args, link)
+            self.backend.on_goal(goal)
+        elif op == "cancel_action_goal":
+            self.backend.on_cancel(str(message["id"]), str(message.get("action", "")))
+
+
+def _text(value: object) -> str:
+    if not isinstance(value, str):
+        raise TypeError(f"expected a name, got {type(value).__name__}")
+    return value
+
+
+def _object(value: object, field: str) -> dict:
+    if not isinstance(value, dict):
+        raise TypeError(f"{field}: expected an object, got {type(value).__name__}")
+    return value
 
 
 # --- the messages ---
