@@ -253,6 +253,26 @@ def test_a_wrong_configuration_names_the_file_and_the_field(tmp_path):
         open_robot("ros2", random_cap_scene(0))
 
 
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        (lambda d: d.update(link_timeout_s=float("inf")), "link_timeout_s"),
+        (lambda d: d["rosbridge"].update(connect_timeout_s=1e300), "rosbridge.connect_timeout_s"),
+        (lambda d: d.update(filter_samples=10**12), "filter_samples"),
+        (lambda d: d["arms"][0]["reach"].update(x_m=[0.25, float("inf")]), "arms.0.reach.x_m.1"),
+        (lambda d: d["arms"][0]["gripper"].update(speed_m_s=float("nan")), "arms.0.gripper.franka.speed_m_s"),
+        (lambda d: d.update(limits={"max_force_n": 1e9}), "limits.max_force_n"),
+    ],
+)
+def test_a_configuration_with_an_infinite_or_huge_number_is_refused_naming_the_field(tmp_path, change, field):
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    change(data)
+    path = tmp_path / "huge.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(RobotError, match=f"{path}: not a ros2 robot configuration: .*{field}"):
+        load_config(path)
+
+
 def test_lemmo_robot_check_passes_the_ros2_robot_on_the_loopback_rosbridge(bridge, tmp_path):
     import json
 
