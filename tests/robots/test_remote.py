@@ -125,6 +125,23 @@ def test_a_plain_python_condition_cannot_travel_and_says_so(served_sim):
             session.robot.push(session.robot.robots[0], np.array([0.0, 0.0, 1.0]), lambda p: True, 20.0)
 
 
+def test_a_command_over_the_served_robots_limits_gets_an_error_reply_and_the_server_goes_on(served_sim):
+    """A hand-edited plan's `force_n: NaN`, run remotely, is refused on the robot's side, naming the field; a push
+    past the reach box comes back UNREACHABLE; the session goes on serving."""
+    from lemmo.robots.remote.client import RemoteRobotError
+
+    port, _ = served_sim
+    _, scene, _ = _cap_plan()
+    with open_robot(f"remote:127.0.0.1:{port}", scene) as session:
+        robot = session.robot
+        hand = robot.robots[0]
+        with pytest.raises(RemoteRobotError, match=f"grasp: .*grasp {hand}: force_n = nan"):
+            robot.grasp(hand, float("nan"))
+        up = robot.push(hand, np.array([0.0, 0.0, 1.0]), compile_condition("p.time_s() < 0.0"), 20.0, 0.01, 0.5, 5.0)
+        assert up.outcome.value == "unreachable" and "max_distance_m = 0.5" in up.message, up.message
+        assert robot.release(hand, 0.06).ok
+
+
 def _serve(port: int) -> subprocess.Popen:
     env = {**os.environ, "MUJOCO_GL": "egl", "PYTHONUNBUFFERED": "1"}
     command = [LEMMO, "robot", "serve", "--robot", "sim", "--port", str(port)]
