@@ -2,7 +2,9 @@
 
 Compares a threshold and a stateful condition (peak-then-drop, rate, held) compiled by the sandbox with the same
 threshold as a plain Python callable, and times the costliest condition the sandbox's size limits let through
-(as many end-effector pose readings, the costliest call, as MAX_CALLS and MAX_SYNTAX_NODES allow). Prints a table and writes bench/results/sandbox.json.
+(as many end-effector pose readings, the costliest call, as MAX_CALLS and MAX_SYNTAX_NODES allow), and the
+costliest composite the composite bounds let through (an all_of of one of those and as many force thresholds as
+MAX_COMPOSITE_CALLS allows). Prints a table and writes bench/results/sandbox.json.
 """
 
 from __future__ import annotations
@@ -14,9 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from lemmo.conditions.builtin import ForceAbove
+from lemmo.conditions.builtin import AllOf, ForceAbove
 from lemmo.conditions.sandbox.compiled import compile_condition
-from lemmo.conditions.sandbox.errors import ConditionRejected
+from lemmo.conditions.sandbox.errors import ConditionRejected, ConditionTooLarge
 from lemmo.geometry import Pose
 
 SAMPLES = 20_000
@@ -47,6 +49,17 @@ def largest_allowed() -> str:
         except ConditionRejected:
             return "def largest(p, s):\n    return " + " + ".join(terms) + " > 1e300\n"
         terms.append(term)
+
+
+def largest_composite() -> AllOf:
+    """The largest sandboxed condition and force thresholds, grown one by one until the composite bounds refuse it."""
+    parts = [compile_condition(largest_allowed())]
+    while True:
+        try:
+            AllOf((*parts, ForceAbove(30.0)))
+        except ConditionTooLarge:
+            return AllOf(tuple(parts))
+        parts.append(ForceAbove(30.0))
 
 
 class StreamPerception:
@@ -101,6 +114,7 @@ def main() -> None:
         ("threshold, sandboxed", compile_condition(THRESHOLD, name="threshold")),
         ("peak/rate/held, sandboxed", compile_condition(STATEFUL)),
         ("largest allowed (pose readings), sandboxed", compile_condition(largest_allowed())),
+        ("largest composite allowed (all_of)", largest_composite()),
     ]
     results = []
     print(f"{'condition':42s} {'µs/eval':>9s}  target ≤ {TARGET_US:g} µs")

@@ -109,8 +109,8 @@ def test_a_composite_over_the_summed_call_bound_is_refused_when_built_naming_the
         ConditionTooLarge, match=f"any_of of 20000 conditions: .* MAX_COMPOSITE_CALLS = {MAX_COMPOSITE_CALLS}"
     ):
         AnyOf(tuple(ForceAbove(float(i)) for i in range(20_000)))
-    with pytest.raises(ConditionTooLarge, match="all_of of 4 conditions: .* calls"):
-        AllOf((_largest_sandboxed(),) * 4)
+    with pytest.raises(ConditionTooLarge, match="all_of of 2 conditions: .* calls"):
+        AllOf((_largest_sandboxed(),) * 2)
 
 
 def test_composites_nested_deeper_than_the_bound_are_refused():
@@ -121,8 +121,9 @@ def test_composites_nested_deeper_than_the_bound_are_refused():
     from lemmo.conditions.sandbox.errors import ConditionTooLarge
 
     condition = ForceAbove(1.0)
-    for _ in range(MAX_COMPOSITE_DEPTH):
-        condition = Engaged(condition, 0.5)
+    for _ in range(MAX_COMPOSITE_DEPTH - 1):
+        condition = AllOf((condition,))
+    condition = Engaged(condition, 0.5)
     assert condition.size.depth == MAX_COMPOSITE_DEPTH
     with pytest.raises(ConditionTooLarge, match=f"nested {MAX_COMPOSITE_DEPTH + 1} deep"):
         AnyOf((condition,))
@@ -140,6 +141,6 @@ def test_the_libraries_composites_over_the_largest_sandboxed_condition_stay_with
         Engaged(AllOf((Travelled(0.003), largest)), 0.8),
         AnyOf((Travelled(0.0035), ForceAbove(6.0))),
         AllOf((Travelled(0.01, "leader"), ForceAbove(1.5))),
-        AnyOf((largest, largest, Engaged(ForceBelow(1.0), 0.5))),
+        AnyOf((largest, Engaged(ForceBelow(1.0), 0.5))),
     ):
         assert composite.size.calls > 0

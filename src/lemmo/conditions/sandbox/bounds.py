@@ -22,13 +22,14 @@ MAX_SYNTAX_DEPTH = 24
 the checker or Python's compiler would recurse into them."""
 
 
-MAX_COMPOSITE_NODES = 3 * MAX_SYNTAX_NODES
-"""Most syntax nodes summed over a composite condition: three of the largest single conditions (a composite counts
-one node for itself, a built-in condition one)."""
-MAX_COMPOSITE_CALLS = 3 * MAX_CALLS
-"""Most calls summed over a composite condition (a composite counts one for itself, a built-in condition the
-perception readings it makes): a sample of the largest composite allowed costs about what three of the largest
-single conditions cost (bench/bench_sandbox.py times it)."""
+MAX_COMPOSITE_NODES = MAX_SYNTAX_NODES + 32
+"""Most syntax nodes summed over a composite condition (`any_of`, `all_of`, `engaged`; each counts one node for
+itself, a built-in condition one): one of the largest sandboxed conditions and the few built-in conditions and
+composites around it (the libraries wrap one learned condition in an `engaged`, or an `all_of` with a travel)."""
+MAX_COMPOSITE_CALLS = MAX_CALLS + 8
+"""Most calls summed over a composite condition (each counts one for itself, a built-in condition the readings it
+makes): one of the largest sandboxed conditions and eight more, so a sample of the costliest composite allowed
+costs about what the costliest single condition does (bench/bench_sandbox.py times both)."""
 MAX_COMPOSITE_DEPTH = 8
 """Deepest nesting of composites in a composite (the library's deepest, an `engaged` over an `all_of`, is 2)."""
 
