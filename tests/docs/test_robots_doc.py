@@ -30,3 +30,15 @@ def test_the_ros2_robots_tolerances_are_the_codes():
 
     assert f"within {robot.POSITION_TOLERANCE_M * 1000:.0f} mm and {robot.ANGLE_TOLERANCE_RAD} rad of the target" in DOC
     assert f"narrower than {robot.MIN_OBJECT_WIDTH_M * 1000:.0f} mm closed on nothing" in DOC
+
+
+def test_the_declared_limits_table_is_the_codes():
+    """Each row of the declared limits table gives the simulator's value and the ros2 default."""
+    from lemmo.robots.ros2.config import Limits
+    from lemmo.sim.sim_robot import LIMITS
+
+    defaults = Limits()
+    for field in Limits.model_fields:
+        row = next(line for line in DOC.splitlines() if line.startswith(f"| `{field}` |"))
+        sim, ros2 = (cell.strip().split()[0] for cell in row.strip("|").split("|")[2:4])
+        assert float(sim) == getattr(LIMITS, field) and float(ros2) == getattr(defaults, field), row
