@@ -287,7 +287,7 @@ def test_lemmo_robot_check_passes_the_ros2_robot_on_the_loopback_rosbridge(bridg
     )
     report = json.loads(result.output)
     assert result.exit_code == 0, [c for c in report["checks"] if not c["passed"]]
-    assert len(report["checks"]) == 13 and report["checks"][-1]["name"] == "push_together"
+    assert len(report["checks"]) == 14 and report["checks"][-1]["name"] == "push_together"
 
 
 def test_served_behind_lemmo_robot_serve_the_condition_runs_beside_the_robot(bridge, tmp_path):

@@ -3,7 +3,8 @@
 Each check drives the robot through the `RobotController` a plan uses, with small motions from where each hand is
 (2 cm up and back, a 1 cm push up, a 0.2 rad turn about the vertical), and compares what perception reports with
 what was commanded: names, clock, units, the TCP frame of `object_skills.top_down`, the rate and the stop of the
-success condition, the returns of failed actions. A hand that holds something keeps it: its gripper and its
+success condition, the returns of failed actions, and that commands over any robot's limits are refused before
+the hand moves (`lemmo.robots.limits`). A hand that holds something keeps it: its gripper and its
 free-space resistance are not checked. Conditions are the sandboxed or built-in kinds, so a remote robot is
 checked the same way (they travel). docs/robots.md lists what each check asserts.
 """
@@ -26,6 +27,7 @@ from lemmo.skills.object_skills import top_down
 
 STEP_M = 0.02  # each hand moves this far up and back
 PUSH_M = 0.01  # ... pushes this far up
+FAR_M = 10.0  # a push this far up leaves any arm's reach: refused before it starts
 TURN_RAD = 0.2  # ... and turns this much about the vertical
 POSITION_TOLERANCE_M = 0.003  # a move ends this close to its target
 ANGLE_TOLERANCE_RAD = 0.05
@@ -94,6 +96,7 @@ class _Suite:
         yield "condition_stops", self.condition_stops
         yield "condition_error", self.condition_error
         yield "twist", self.twist
+        yield "limits", self.limits
         yield "gripper", self.gripper
         if isinstance(self.c, PushesTogether):
             yield "push_together", self.push_together
@@ -250,6 +253,22 @@ class _Suite:
             )
             self.c.move_to(r, self.start[r], speed_m_s=0.05)
         return f"{TURN_RAD} rad about table +z (right hand): CONDITION_NEVER_MET at the angle"
+
+    def limits(self) -> str:
+        r = self.robots[0]
+        try:
+            self.c.grasp(r, float("nan"))
+        except (LemmoError, ValueError) as err:
+            refused = str(err)
+        else:
+            raise _Failed("a grasp with force_n = NaN was not refused")
+        _expect("force_n" in refused, f"the refusal of a NaN grasp force does not name force_n: {refused}")
+        probe = _probe("push", (r,), NEVER, self.p)
+        result = self.c.push(r, np.array([0.0, 0.0, 1.0]), probe, 20.0, 0.02, FAR_M, 5.0)
+        _expect(result.outcome is Outcome.UNREACHABLE, f"a push {FAR_M:.0f} m up returned {result.outcome.value}")
+        moved = float(np.linalg.norm(self.p.ee_pose(r).position_m - self.start[r].position_m))
+        _expect(moved < POSITION_TOLERANCE_M, f"the hand moved {moved * 1000:.1f} mm on refused commands")
+        return f"a NaN grasp force refused ({refused}); a push {FAR_M:.0f} m up UNREACHABLE; the hand unmoved"
 
     def gripper(self) -> str:
         free = [r for r in self.robots if not self.holding[r]]
