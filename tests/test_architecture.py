@@ -225,9 +225,11 @@ ROBOT_SIDE_OF = {"sim/rosbridge.py": ("lemmo.robots.ros2.config", "lemmo.robots.
 
 def test_the_stages_reach_a_robot_only_through_the_registry():
     """A robot is a plugin too: outside robots/ and the command line nothing imports a robot implementation (but
-    the robot-side pieces ROBOT_SIDE_OF names)."""
+    the robot-side pieces ROBOT_SIDE_OF names). What a robot is (`spec`) and the limits every robot checks its
+    commands against (`limits`) are the robot core, not an implementation."""
     robots = PACKAGE / "robots"
-    implementations = {p.stem for p in robots.iterdir() if p.stem not in ("__init__", "spec", "__pycache__")}
+    core = ("__init__", "spec", "limits", "__pycache__")
+    implementations = {p.stem for p in robots.iterdir() if p.stem not in core}
     assert {"remote", "conformance"} <= implementations
     offenders = []
     for path in PACKAGE.rglob("*.py"):
