@@ -129,7 +129,7 @@ def test_bad_goals_targets_and_malformed_json_get_a_status_reply_and_the_simulat
         *BAD_MESSAGES,
         (_target([0.45, 0.0, float("nan")], [1.0, 0.0, 0.0, 0.0]), None),
         (_target([0.45, 0.0, 0.2], [0.0, 0.0, 0.0, 0.0]), None),
-        (_target([0.45, 0.0, 0.9], [0.0, 1.0, 0.0, 0.0]), None),  # above the FR3 example's reach
+        (_target([0.45, 0.0, 0.2], [2.0, 0.0, 0.0, 0.0]), None),
     ]
     try:
         hand = bridge.world.hands["robot"]

@@ -14,11 +14,11 @@ once the fingers have stopped: franka_msgs Move (position control to `width`), G
 success when the width ends within `epsilon` of `width`), control_msgs GripperCommand (a `position` narrower than
 the fingers with `max_effort` > 0 squeezes with it, anything else is position control).
 
-The simulator checks what it is sent against the configuration's `limits`, as a robot's side would: a target that
-is not a pose (a field missing, a number not finite, a quaternion not of unit length) or lies outside its arm's
-`reach` (widened by `press_margin_m`), and a gripper goal whose width, force or epsilon is missing, not finite or
-out of range, is refused with a rosbridge `status` message to the client that sent it; nothing moves, and the
-simulation goes on.
+The simulator checks what it is sent, as a robot's side would: a target that is not a pose (a field missing, a
+number not finite, a quaternion not of unit length), and a gripper goal whose width, force or epsilon is missing,
+not finite or out of the configuration's `limits`, is refused with a rosbridge `status` message to the client that
+sent it; nothing moves, and the simulation goes on. (Where a target may be sent is the ros2 robot's check, before
+it sends one: `lemmo.robots.limits`.)
 """
 
 from __future__ import annotations
@@ -260,7 +260,7 @@ class SimRosbridge:
         if frame_id != self.config.frame_id:
             self._say(f"{topic}: a target in frame '{frame_id}' ignored (expected '{self.config.frame_id}')")
             return
-        pose = self._target(topic, arm, msg)
+        pose = self._target(topic, msg)
         with self._inbox:
             self._targets[arm.config.name] = (
                 pose.position_m,
@@ -268,8 +268,8 @@ class SimRosbridge:
             )
             self.targets_received += 1
 
-    def _target(self, topic: str, arm: _SimArm, msg: dict):
-        """The target pose of `msg`; ValueError when it is not a pose of unit quaternion within the arm's reach."""
+    def _target(self, topic: str, msg: dict):
+        """The target pose of `msg`; ValueError when it is not a pose of finite numbers and a unit quaternion."""
         orientation = msg["pose"]["orientation"]
         quat = np.array([_finite(orientation, k, topic) for k in "wxyz"])
         norm = float(np.linalg.norm(quat))
@@ -278,14 +278,7 @@ class SimRosbridge:
         position = msg["pose"]["position"]
         for k in "xyz":
             _finite(position, k, topic)
-        pose = pose_from_msg(msg["pose"])
-        reach = arm.limits.pressed_reach()
-        if not reach.contains(pose.position_m):
-            raise ValueError(
-                f"{topic}: position {np.round(pose.position_m, 3).tolist()} is outside {reach.describe()} "
-                f"({arm.config.name}'s reach with its press margin)"
-            )
-        return pose
+        return pose_from_msg(msg["pose"])
 
     def on_goal(self, goal: ActionGoal) -> None:
         parsed = self._gripper_goal(goal)
