@@ -3,10 +3,11 @@
 Each is a small frozen dataclass, so a condition prints as what it tests (`f_r > 10 N`) in logs and prompts, and
 compares equal to another with the same threshold. A reasoner replaces them with learned ones through
 `SkillLibrary.set_condition`; any callable on a `Perception` will do. `Engaged` gates a condition on a contact.
-`AnyOf`, `AllOf` and `Engaged` are composites: each states its `size` (nodes and calls summed over what it holds,
-`lemmo.conditions.sandbox.bounds`) and is refused when it is built over the composite bounds. A threshold condition declares what it reads
-(`signal`, a Perception method), which way it fires (`rises`) and its `threshold`: that is what the reasoners learn
-from, so a library's own threshold condition needs only these three to be learned too (`ThresholdCondition`).
+A threshold condition declares what it reads (`signal`, a Perception method), which way it fires (`rises`) and its
+`threshold`: that is what the reasoners learn from, so a library's own threshold condition needs only these three
+to be learned too (`ThresholdCondition`). `AnyOf`, `AllOf` and `Engaged` are composites: each states its `size`
+(nodes and calls summed over what it holds, `lemmo.conditions.sandbox.bounds`) and is refused when it is built
+over the composite bounds.
 """
 
 from __future__ import annotations

@@ -44,7 +44,7 @@ LIMITS = RobotLimits(
 """What every simulated hand may be commanded (`lemmo.robots.limits`): the Franka Hand's grasp force and opening,
 speeds and limits a few times what any shipped task commands, a time budget of 5 minutes, and a push's set-point
 at most as far past the reach box (0.05 m) as the highest force limit presses the hand's impedance (100 N at
-2000 N/m): the cable's insert pushes its set-point 12 mm under the table's surface."""
+2000 N/m): a force-limited push onto the table commands its set-point under the table's surface."""
 MIN_GRASP_WIDTH_M = 0.0015  # below this the fingers have closed on nothing
 POSITION_TOLERANCE_M = 0.002
 LOADED_TOLERANCE_M = 0.006  # under a load the compliant TCP settles off its set-point (F / stiffness): still arrived

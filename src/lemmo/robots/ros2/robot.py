@@ -300,8 +300,7 @@ class Ros2Robot(GuardedMotionsTogether):
 
     def move_to(self, robot: str, pose: Pose, speed_m_s: float = 0.1, timeout_s: float = 10.0) -> ActionResult:
         """Stream targets along the straight line to `pose` at `speed_m_s`, the orientation slerped on the way."""
-        self._arm(robot)
-        unreachable = self.limits[robot].check_move_to(robot, pose, speed_m_s, timeout_s)
+        unreachable = self.limits[self._arm(robot).config.name].check_move_to(robot, pose, speed_m_s, timeout_s)
         if unreachable is not None:
             return ActionResult(Outcome.UNREACHABLE, unreachable)
         offset = pose.position_m - self.ee_pose(robot).position_m
@@ -367,7 +366,7 @@ class Ros2Robot(GuardedMotionsTogether):
     def grasp(self, robot: str, force_n: float = 20.0, timeout_s: float = 3.0) -> ActionResult:
         """Close the fingers with `force_n`; GRASP_LOST when they close on nothing."""
         arm = self._arm(robot)
-        self.limits[robot].check_grasp(robot, force_n, timeout_s)
+        self.limits[arm.config.name].check_grasp(robot, force_n, timeout_s)
         gripper = arm.config.gripper
         t0 = self.time_s()
         if isinstance(gripper, FrankaGripper):
@@ -395,7 +394,7 @@ class Ros2Robot(GuardedMotionsTogether):
     def release(self, robot: str, width_m: float = 0.04, timeout_s: float = 3.0) -> ActionResult:
         """Open the fingers to `width_m`."""
         arm = self._arm(robot)
-        self.limits[robot].check_release(robot, width_m, timeout_s)
+        self.limits[arm.config.name].check_release(robot, width_m, timeout_s)
         gripper = arm.config.gripper
         t0 = self.time_s()
         if isinstance(gripper, FrankaGripper):
