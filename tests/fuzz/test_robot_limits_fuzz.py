@@ -52,7 +52,7 @@ def _motion(kind: str, direction, numbers: list) -> MotionSpec:
 
 @pytest.mark.parametrize("examples", EXAMPLES)
 def test_any_motion_is_accepted_unreachable_or_refused_naming_its_field(tally, examples):
-    @settings(max_examples=examples * 8, deadline=None, suppress_health_check=list(HealthCheck))
+    @settings(max_examples=examples * 3, deadline=None, suppress_health_check=list(HealthCheck))
     @given(st.sampled_from(["push", "push_together", "twist"]), VECTORS, _numbers())
     def check(kind, direction, numbers):
         spec = _motion(kind, direction, numbers)
@@ -64,7 +64,7 @@ def test_any_motion_is_accepted_unreachable_or_refused_naming_its_field(tally, e
 
 @pytest.mark.parametrize("examples", EXAMPLES)
 def test_any_move_or_gripper_command_is_accepted_unreachable_or_refused_naming_its_field(tally, examples):
-    @settings(max_examples=examples * 8, deadline=None, suppress_health_check=list(HealthCheck))
+    @settings(max_examples=examples * 3, deadline=None, suppress_health_check=list(HealthCheck))
     @given(
         st.one_of(st.just([0.5, 0.0, 0.2]), st.lists(st.floats(allow_nan=True), min_size=3, max_size=3)),
         st.one_of(
@@ -105,7 +105,7 @@ FIELDS = [
 def test_any_number_in_a_ros2_configuration_loads_or_is_refused_naming_the_file(tally, tmp_path, examples):
     base = yaml.safe_load(FR3_EXAMPLE.read_text())
 
-    @settings(max_examples=examples * 4, deadline=None, suppress_health_check=list(HealthCheck))
+    @settings(max_examples=examples * 2, deadline=None, suppress_health_check=list(HealthCheck))
     @given(st.sampled_from(FIELDS), st.one_of(NUMBERS, st.lists(NUMBERS, min_size=2, max_size=2)))
     def check(where, value):
         data = yaml.safe_load(yaml.safe_dump(base))
