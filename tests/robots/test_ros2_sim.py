@@ -130,6 +130,7 @@ def test_bad_goals_targets_and_malformed_json_get_a_status_reply_and_the_simulat
         (_target([0.45, 0.0, float("nan")], [1.0, 0.0, 0.0, 0.0]), None),
         (_target([0.45, 0.0, 0.2], [0.0, 0.0, 0.0, 0.0]), None),
         (_target([0.45, 0.0, 0.2], [2.0, 0.0, 0.0, 0.0]), None),
+        (_target([0.45, 0.0, 1e300], [0.0, 1.0, 0.0, 0.0]), None),  # far above the FR3 example's reach
     ]
     try:
         hand = bridge.world.hands["robot"]

@@ -91,7 +91,8 @@ class RobotLimits:
         command = f"move_to {robot}"
         position = _vector(command, "position_m", pose.position_m, 3)
         quat = _vector(command, "quat_wxyz", pose.quat_wxyz, 4)
-        norm = float(np.linalg.norm(quat))
+        with np.errstate(over="ignore"):  # a huge component's norm is inf: refused below
+            norm = float(np.linalg.norm(quat))
         if abs(norm - 1.0) > QUAT_TOLERANCE:
             raise CommandRefused(
                 f"{command}: quat_wxyz = {quat.tolist()} has norm {norm!r}, expected a unit quaternion "
@@ -168,7 +169,9 @@ def check_motion(spec: MotionSpec, arms: Mapping[str, tuple[RobotLimits, np.ndar
     if direction is None or direction.shape not in {(3,), (rows, 3)} or (spec.twists and direction.shape != (3,)):
         shape = "(3,)" if rows == 1 else f"(3,) or ({rows}, 3)"
         raise CommandRefused(f"{command}: {field} = {_shown(spec.direction)}, expected numbers of shape {shape}")
-    if not np.isfinite(direction).all() or (np.linalg.norm(direction.reshape(-1, 3), axis=1) < 1e-9).any():
+    with np.errstate(over="ignore"):  # a huge direction's norm is inf: it is finite, and normalised below
+        norms = np.linalg.norm(direction.reshape(-1, 3), axis=1)
+    if not np.isfinite(direction).all() or not np.isfinite(norms).all() or (norms < 1e-9).any():
         raise CommandRefused(f"{command}: {field} = {direction.tolist()}, expected a finite, non-zero vector")
     if spec.twists:
         return None

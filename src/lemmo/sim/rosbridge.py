@@ -15,10 +15,9 @@ success when the width ends within `epsilon` of `width`), control_msgs GripperCo
 the fingers with `max_effort` > 0 squeezes with it, anything else is position control).
 
 The simulator checks what it is sent, as a robot's side would: a target that is not a pose (a field missing, a
-number not finite, a quaternion not of unit length), and a gripper goal whose width, force or epsilon is missing,
-not finite or out of the configuration's `limits`, is refused with a rosbridge `status` message to the client that
-sent it; nothing moves, and the simulation goes on. (Where a target may be sent is the ros2 robot's check, before
-it sends one: `lemmo.robots.limits`.)
+number not finite, a quaternion not of unit length) or lies outside its arm's `reach` widened by `press_margin_m`,
+and a gripper goal whose width, force or epsilon is missing, not finite or out of the configuration's `limits`, is
+refused with a rosbridge `status` message to the client that sent it; nothing moves, and the simulation goes on.
 """
 
 from __future__ import annotations
@@ -260,7 +259,7 @@ class SimRosbridge:
         if frame_id != self.config.frame_id:
             self._say(f"{topic}: a target in frame '{frame_id}' ignored (expected '{self.config.frame_id}')")
             return
-        pose = self._target(topic, msg)
+        pose = self._target(topic, arm, msg)
         with self._inbox:
             self._targets[arm.config.name] = (
                 pose.position_m,
@@ -268,17 +267,27 @@ class SimRosbridge:
             )
             self.targets_received += 1
 
-    def _target(self, topic: str, msg: dict):
-        """The target pose of `msg`; ValueError when it is not a pose of finite numbers and a unit quaternion."""
+    def _target(self, topic: str, arm: _SimArm, msg: dict):
+        """The target pose of `msg`; ValueError when it is not a pose of finite numbers and a unit quaternion, or lies
+        outside the arm's reach widened by its press margin (where the ros2 robot sends targets: its hand, a move's
+        line, a push's set-point)."""
         orientation = msg["pose"]["orientation"]
         quat = np.array([_finite(orientation, k, topic) for k in "wxyz"])
-        norm = float(np.linalg.norm(quat))
+        with np.errstate(over="ignore"):  # a huge component's norm is inf: refused below
+            norm = float(np.linalg.norm(quat))
         if abs(norm - 1.0) > QUAT_TOLERANCE:
             raise ValueError(f"{topic}: orientation of norm {norm!r}, expected a unit quaternion")
         position = msg["pose"]["position"]
         for k in "xyz":
             _finite(position, k, topic)
-        return pose_from_msg(msg["pose"])
+        pose = pose_from_msg(msg["pose"])
+        reach = arm.limits.pressed_reach()
+        if not reach.contains(pose.position_m):
+            raise ValueError(
+                f"{topic}: position {np.round(pose.position_m, 3).tolist()} is outside {reach.describe()} "
+                f"({arm.config.name}'s reach with its press margin)"
+            )
+        return pose
 
     def on_goal(self, goal: ActionGoal) -> None:
         parsed = self._gripper_goal(goal)
