@@ -12,6 +12,7 @@ import yaml
 from scipy.spatial.transform import Rotation
 
 from lemmo.conditions.sandbox.compiled import compile_condition
+from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
 from lemmo.planning.monitor import ActionTrace, Probe
 from lemmo.robots import RobotError, open_robot
@@ -195,6 +196,41 @@ def test_after_the_link_drops_perception_is_a_link_error_not_the_last_message(se
             time.sleep(0.01)
 
 
+def test_a_push_or_push_together_leaving_the_configured_reach_is_unreachable_and_no_target_is_sent(session, bridge):
+    """The FR3 example reaches up to z = 0.50 m: a push 0.4 m up from z = 0.20 m would stream targets to 0.60 m."""
+    robot, arm = session.robot, bridge.arms["arm"]
+    never = _probe("p.time_s() < 0.0", robot)
+    up = np.array([0.0, 0.0, 1.0])
+    result = robot.push("arm", up, never, 20.0, speed_m_s=0.5, max_distance_m=0.4)
+    assert result.outcome is Outcome.UNREACHABLE and "z in [0.0, 0.5]" in result.message, result.message
+    together = robot.push_together(("arm",), up, never, 20.0, speed_m_s=0.5, max_distance_m=0.4)
+    assert together.outcome is Outcome.UNREACHABLE, together.message
+    assert arm.target is START and np.allclose(robot.ee_pose("arm").position_m, START.position_m)
+
+
+def test_commands_over_the_configured_limits_are_refused_and_nothing_is_sent(session, bridge):
+    robot = session.robot
+    with pytest.raises(ValueError, match=r"grasp arm: force_n = nan"):
+        robot.grasp("arm", force_n=float("nan"))
+    with pytest.raises(ValueError, match=r"release arm: width_m = 0.5, expected in \[0.0, 0.08\]"):
+        robot.release("arm", 0.5)
+    with pytest.raises(ValueError, match=r"push arm: force_limit_n = 500.0"):
+        robot.push("arm", np.array([0.0, 0.0, -1.0]), _probe("p.time_s() < 0.0", robot), 500.0)
+    assert bridge.goals == [] and bridge.arms["arm"].target is START
+
+
+def test_a_pose_message_that_is_not_a_pose_is_a_robot_fault_not_the_last_good_pose(session, bridge):
+    bridge._running.clear()  # the stand-in stops publishing its good poses
+    bridge._ticker.join(timeout=5)
+    bad = {"position": {"x": 0.45, "y": 0.0, "z": 0.2}, "orientation": {"w": 0.0, "x": 0.0, "y": 0.0, "z": 0.0}}
+    bridge._server.publish("/franka_robot_state_broadcaster/current_pose", {"header": {}, "pose": bad})
+    deadline = time.monotonic() + 2.0
+    with pytest.raises(LemmoError, match="current_pose is not a pose"):  # lemmo.robots.limits.RobotFault
+        while time.monotonic() < deadline:
+            session.robot.ee_pose("arm")
+            time.sleep(0.01)
+
+
 def test_no_rosbridge_there_is_a_link_error_naming_the_address(tmp_path):
     from robots.conftest import free_port
 
@@ -217,6 +253,26 @@ def test_a_wrong_configuration_names_the_file_and_the_field(tmp_path):
         open_robot("ros2", random_cap_scene(0))
 
 
+@pytest.mark.parametrize(
+    ("change", "field"),
+    [
+        (lambda d: d.update(link_timeout_s=float("inf")), "link_timeout_s"),
+        (lambda d: d["rosbridge"].update(connect_timeout_s=1e300), "rosbridge.connect_timeout_s"),
+        (lambda d: d.update(filter_samples=10**12), "filter_samples"),
+        (lambda d: d["arms"][0]["reach"].update(x_m=[0.25, float("inf")]), "arms.0.reach.x_m.1"),
+        (lambda d: d["arms"][0]["gripper"].update(speed_m_s=float("nan")), "arms.0.gripper.franka.speed_m_s"),
+        (lambda d: d.update(limits={"max_force_n": 1e9}), "limits.max_force_n"),
+    ],
+)
+def test_a_configuration_with_an_infinite_or_huge_number_is_refused_naming_the_field(tmp_path, change, field):
+    data = yaml.safe_load(FR3_EXAMPLE.read_text())
+    change(data)
+    path = tmp_path / "huge.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(RobotError, match=f"{path}: not a ros2 robot configuration: .*{field}"):
+        load_config(path)
+
+
 def test_lemmo_robot_check_passes_the_ros2_robot_on_the_loopback_rosbridge(bridge, tmp_path):
     import json
 
@@ -231,7 +287,7 @@ def test_lemmo_robot_check_passes_the_ros2_robot_on_the_loopback_rosbridge(bridg
     )
     report = json.loads(result.output)
     assert result.exit_code == 0, [c for c in report["checks"] if not c["passed"]]
-    assert len(report["checks"]) == 13 and report["checks"][-1]["name"] == "push_together"
+    assert len(report["checks"]) == 14 and report["checks"][-1]["name"] == "push_together"
 
 
 def test_served_behind_lemmo_robot_serve_the_condition_runs_beside_the_robot(bridge, tmp_path):
