@@ -85,6 +85,18 @@ def load(path: str | Path) -> Demonstration:
     return demo
 
 
+def read_back(path: str | Path) -> None:
+    """Load a demonstration file and read every stream's first and last sample (a frame decoded, where it is video).
+
+    Raises:
+        DemonstrationError: the file does not load, or a stream does not read.
+    """
+    with load(path) as demo:
+        for stream in demo.streams.all():
+            for array in stream.arrays().values():
+                np.asarray(array[0]), np.asarray(array[len(array) - 1])
+
+
 def _read(path: Path, h5: h5py.File) -> Demonstration:
     fmt = h5.attrs.get("format")
     if fmt != FORMAT:
@@ -255,6 +267,8 @@ class DemonstrationWriter:
         meta: the demonstration's metadata, written when the file is finished.
         image_compression: how raw image frames are compressed ('lzf', 'gzip' or 'none').
         images: how image streams are stored ('raw', 'video' or 'lossless').
+        verify: load the finished file back (the schema's checks, every stream's first and last sample) before it
+            is renamed into place: a file that does not load raises DemonstrationError and `path` is left as it was.
 
     Raises:
         ValueError: `image_compression` or `images` is none of the names above.
@@ -266,6 +280,7 @@ class DemonstrationWriter:
         meta: DemonstrationMeta,
         image_compression: ImageCompression = "lzf",
         images: ImageStorage = "raw",
+        verify: bool = False,
     ):
         if image_compression not in ("lzf", "gzip", "none"):
             raise ValueError(f"image_compression must be 'lzf', 'gzip' or 'none', got {image_compression!r}")
@@ -275,13 +290,15 @@ class DemonstrationWriter:
         self.meta = meta
         self.image_compression = image_compression
         self.images = images
+        self.verify = verify
         self._atomic = atomic_path(self.path)
+        self._tmp: Path | None = None
         self._h5: h5py.File | None = None
         self._buffers: dict[str, _StreamBuffer] = {}
         self._ground_truth: GroundTruth | None = None
 
     def __enter__(self) -> DemonstrationWriter:
-        tmp = self._atomic.__enter__()
+        tmp = self._tmp = self._atomic.__enter__()
         self._h5 = h5py.File(tmp, "w")
         self._h5.attrs["format"] = FORMAT
         self._h5.attrs["version"] = 1
@@ -306,6 +323,11 @@ class DemonstrationWriter:
             self._h5.close()
         except BaseException as err:  # noqa: BLE001 - as above
             error = error or err
+        if error is None and self.verify:
+            try:
+                read_back(self._tmp)
+            except DemonstrationError as err:
+                error = DemonstrationError(self.path, err.where, f"{err.problem} (so it was not written)")
         if error is None:
             self._atomic.__exit__(None, None, None)
             return

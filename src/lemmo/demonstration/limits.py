@@ -1,8 +1,10 @@
-"""What a demonstration file may claim: sample counts, frame sizes, times and rates, checked on load.
+"""What a demonstration file may claim: sample counts, frame sizes, times and rates, checked on load; and what the
+inputs that become or feed demonstrations may claim (imported data sets, videos, the marker tracker's images).
 
 HDF5 stores unwritten chunks sparse, so a file of a few KB can claim 3e9 samples or 100000x100000 frames; each
 check here looks at the claim (a dataset's shape and chunking, the timestamps) before anything is read that size,
-so every later step works within bounded memory. Limits and their reasons: docs/formats.md ("Load limits").
+so every later step works within bounded memory. Limits and their reasons: docs/formats.md ("Load limits") and
+docs/bad_input.md.
 """
 
 from __future__ import annotations
@@ -69,16 +71,9 @@ def check_chunks(path: str | Path, where: str, shape: tuple[int, ...], chunks: t
 
 def check_frames(path: str | Path, where: str, shape: tuple[int, ...], chunks: tuple[int, ...] | None) -> None:
     """An image dataset's frame size and chunking, before a frame is read."""
-    height, width = shape[1], shape[2]
-    if height == 0 or width == 0:
-        raise DemonstrationError(path, where, f"zero-size frames {tuple(shape[1:])}: a frame has pixels")
-    if max(height, width) > MAX_FRAME_SIDE_PX:
-        raise DemonstrationError(
-            path, where, f"frames of {height}x{width} px; a frame side has at most {MAX_FRAME_SIDE_PX} px"
-        )
-    frame_bytes = int(np.prod(shape[1:], dtype=np.int64))
-    if frame_bytes > MAX_FRAME_BYTES:
-        raise DemonstrationError(path, where, f"frames of {frame_bytes} bytes; at most {MAX_FRAME_BYTES}")
+    problem = frame_size_problem(tuple(shape[1:]))
+    if problem is not None:
+        raise DemonstrationError(path, where, problem)
     if chunks is not None and int(np.prod(chunks, dtype=np.int64)) > MAX_FRAME_BYTES:
         raise DemonstrationError(
             path, where, f"HDF5 chunks {chunks} of more than {MAX_FRAME_BYTES} bytes; store one frame per chunk"
@@ -124,3 +119,60 @@ def check_quaternions(path: str | Path, where: str, pose: np.ndarray) -> None:
             f"sample {i}: quaternion {np.asarray(pose)[i, 3:7].tolist()} has norm {norms[i]:.3g}; "
             f"expected a unit quaternion (w, x, y, z)",
         )
+
+
+MAX_GROUP_BYTES = 2 * 2**30
+"""Decoded size of one group of pictures of a video-coded stream (decoded at once): lemmo writes 25 frames a group,
+25 of the largest frames are 1.6 GB."""
+
+
+def check_video_groups(path: str | Path, where: str, group_starts: np.ndarray, count: int, frame_bytes: int) -> None:
+    """A video-coded stream's longest group of pictures (from a keyframe, at `group_starts`, to the next), before one
+    is decoded: a group is decoded at once."""
+    if not len(group_starts):
+        return
+    longest = int(np.diff(np.r_[group_starts, count]).max())
+    if longest * frame_bytes > MAX_GROUP_BYTES:
+        raise DemonstrationError(
+            path,
+            where,
+            f"a group of pictures of {longest} frames ({longest * frame_bytes} bytes decoded); at most "
+            f"{MAX_GROUP_BYTES} bytes (a keyframe at least every {max(1, MAX_GROUP_BYTES // frame_bytes)} frames)",
+        )
+
+
+def frame_size_problem(sample_shape: tuple[int, ...]) -> str | None:
+    """What is wrong with frames of `sample_shape` ((H, W) or (H, W, C)) by the limits above; None if nothing. For
+    frames whose size a header claims before one is decoded, as for an image dataset's shape."""
+    height, width = sample_shape[0], sample_shape[1]
+    if height <= 0 or width <= 0:
+        return f"zero-size frames {tuple(sample_shape)}: a frame has pixels"
+    if max(height, width) > MAX_FRAME_SIDE_PX:
+        return f"frames of {height}x{width} px; a frame side has at most {MAX_FRAME_SIDE_PX} px"
+    frame_bytes = int(np.prod(sample_shape, dtype=np.int64))
+    if frame_bytes > MAX_FRAME_BYTES:
+        return f"frames of {frame_bytes} bytes; at most {MAX_FRAME_BYTES}"
+    return None
+
+
+# Imported data sets (`lemmo import lerobot`): the claims of a folder lemmo did not write.
+
+MAX_METADATA_BYTES = 16 * 2**20
+"""A JSON record read whole (a LeRobot meta/info.json, lemmo's meta record): info.json lists features, kilobytes."""
+MAX_TABLE_BYTES = 2**30
+"""Uncompressed bytes of the parquet columns one import reads (what the file's footer claims): 4 million rows of a
+dozen values are 200 MB."""
+FRAME_BLOCK_BYTES = 512 * 2**20
+"""Decoded frames held at once while an import writes them (64 frames of 1080p RGB are 400 MB)."""
+
+# The marker tracker (`lemmo tactile track`, the marker field): its pairwise steps take memory quadratic in markers.
+
+MAX_MARKERS = 2048
+"""Markers of one gel (a 45 x 45 grid; a GelSight Mini prints 8 x 10): the pairwise distances of this many take
+100 MB."""
+MAX_BLOBS_PER_FRAME = 4 * MAX_MARKERS
+"""Dark blobs of one frame matched against the markers (markers, and specks of noise beside them)."""
+MAX_GRID_NODES = 16 * MAX_MARKERS
+"""Rows x columns of a marker grid walked from at most MAX_MARKERS markers (a grid fills its rectangle)."""
+MAX_FIELD_VALUES = 2**26
+"""Frames x markers of one marker field (its displacements take 8 bytes each: 512 MB)."""

@@ -21,6 +21,7 @@ import cv2
 import h5py
 import numpy as np
 
+from lemmo.demonstration import limits
 from lemmo.errors import DemonstrationError
 
 ImageStorage = Literal["video", "lossless", "raw"]
@@ -273,6 +274,18 @@ class VideoFrames:
             return cv2.cvtColor(frame.to_ndarray(), cv2.COLOR_YUV2RGB_I420)
         return frame.reformat(format="gray" if self.channels == 1 else "rgb24").to_ndarray()
 
+    def _sized(self, frame: av.VideoFrame, i: int) -> av.VideoFrame:
+        """A decoded picture of the size the attributes give, checked before it is converted and kept (a bit stream
+        may claim any size)."""
+        if (frame.height, frame.width) != self.shape[1:3]:
+            raise DemonstrationError(
+                self.file_path,
+                f"{self.where}/{PACKETS}",
+                f"frame {i} decodes to {frame.height}x{frame.width} px, the attributes say "
+                f"{self.shape[1]}x{self.shape[2]}",
+            )
+        return frame
+
     def _decode(self, start: int, stop: int) -> np.ndarray:
         decoded: list[np.ndarray] = []
         i = start
@@ -288,8 +301,8 @@ class VideoFrames:
                 data = packet.tobytes()
                 if not data:
                     raise DemonstrationError(self.file_path, f"{self.where}/{PACKETS}", f"frame {i} is empty")
-                decoded += [self._image(f) for f in codec.decode(av.Packet(data))]
-            decoded += [self._image(f) for f in codec.decode(None)]
+                decoded += [self._image(self._sized(f, i)) for f in codec.decode(av.Packet(data))]
+            decoded += [self._image(self._sized(f, i)) for f in codec.decode(None)]
         except (av.FFmpegError, ValueError) as err:
             raise DemonstrationError(
                 self.file_path,
@@ -339,5 +352,8 @@ def open_video(file_path: Path | str, grp: h5py.Group, count: int) -> VideoFrame
     if not grp[KEYFRAMES][0]:
         raise DemonstrationError(file_path, f"{where}/{KEYFRAMES}", "frame 0 is not a keyframe; decoding starts there")
     frames = VideoFrames(file_path, grp, count)
+    limits.check_frames(file_path, where, frames.shape, None)
+    frame_bytes = int(np.prod(frames.shape[1:], dtype=np.int64))
+    limits.check_video_groups(file_path, f"{where}/{KEYFRAMES}", frames.group_starts, count, frame_bytes)
     frames[0]  # a stream that does not decode is refused on load, not in the middle of an analysis
     return frames

@@ -19,6 +19,7 @@ import cv2
 import numpy as np
 
 from lemmo.tactile.errors import TactileError
+from lemmo.tactile.markers import check_marker_count
 
 MIN_GRID_MARKERS = 9  # fewer markers cannot show two grid directions and a lattice
 
@@ -78,6 +79,7 @@ def detect_grid(centroids_px: np.ndarray, where: str, tolerance: float = 0.3) ->
         raise TactileError(
             where, f"found {len(points)} markers, expected a grid of at least {MIN_GRID_MARKERS} dark markers"
         )
+    check_marker_count(len(points), where)
     col_step, row_step, pitch = _directions(points)
     index = np.zeros((len(points), 2), dtype=np.int64)
     found = np.zeros(len(points), bool)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 
+from lemmo.demonstration.limits import FRAME_BLOCK_BYTES, MAX_BLOBS_PER_FRAME, MAX_FIELD_VALUES, MAX_MARKERS
 from lemmo.tactile.errors import TactileError
 
 
@@ -193,6 +194,7 @@ class MarkerTracker:
         self.reference_px = np.asarray(reference_px, dtype=np.float64)
         self.marker_area_px = marker_area_px
         self.counted = np.ones(len(self.reference_px), bool) if counted is None else np.asarray(counted, bool)
+        check_marker_count(len(self.reference_px), f"{where}: reference")
         d2 = np.sum((self.reference_px[:, None] - self.reference_px[None]) ** 2, axis=2)
         np.fill_diagonal(d2, np.inf)
         self.pitch_px = float(np.median(np.sqrt(d2.min(axis=1))))
@@ -222,6 +224,12 @@ class MarkerTracker:
             grays.append(gray)
         positions = np.full((len(issues), len(self.reference_px), 2), np.nan)
         for k, blobs in enumerate(_blobs_from_contours(contours, self.params)):
+            if len(blobs.areas_px) > MAX_BLOBS_PER_FRAME:
+                raise TactileError(
+                    wheres[k],
+                    f"{len(blobs.areas_px)} dark blobs; the tracker matches at most {MAX_BLOBS_PER_FRAME} a frame "
+                    "(expected an image of a marker grid)",
+                )
             if not issues[k]:
                 positions[k], issues[k] = self._follow(blobs, grays[k])
         return positions, issues
@@ -256,6 +264,28 @@ class MarkerTracker:
         return self._last + self._velocity
 
 
+def check_marker_count(markers: int, where: str) -> None:
+    """Markers (or blobs taken for markers) before a step pairs every one with every other: at most MAX_MARKERS."""
+    if markers > MAX_MARKERS:
+        raise TactileError(
+            where, f"{markers} markers; the tracker follows at most {MAX_MARKERS} (expected an image of a marker grid)"
+        )
+
+
+def check_field_size(frames: int, markers: int, where: str) -> None:
+    """A marker field's frames x markers, before its displacements are allocated: at most MAX_FIELD_VALUES."""
+    if frames * markers > MAX_FIELD_VALUES:
+        raise TactileError(
+            where,
+            f"{frames} frames of {markers} markers; a marker field holds at most {MAX_FIELD_VALUES} (a shorter clip)",
+        )
+
+
+def frames_per_block(sample_shape: tuple[int, ...], frames: int) -> int:
+    """Frames read at a time from a lazily stored stream: `frames`, fewer where they would pass FRAME_BLOCK_BYTES."""
+    return max(1, min(frames, FRAME_BLOCK_BYTES // max(1, int(np.prod(sample_shape, dtype=np.int64)))))
+
+
 def marker_field(
     t_s: np.ndarray,
     frames: Sequence[np.ndarray] | np.ndarray,
@@ -273,9 +303,10 @@ def marker_field(
         raise TactileError(f"{where}: t_s", "times must be strictly increasing")
     tracker = MarkerTracker(reference, params, where)
     ref_shape = np.asarray(reference).shape
+    check_field_size(len(t_s), len(tracker.reference_px), where)
     displacement = np.full((len(t_s), len(tracker.reference_px), 2), np.nan, dtype=np.float32)
     issues: list[str] = []
-    chunk = 64  # read a lazily stored stream a chunk at a time
+    chunk = frames_per_block(ref_shape, 64)  # read a lazily stored stream a chunk at a time
     for start in range(0, len(t_s), chunk):
         block = np.asarray(frames[start : start + chunk])
         if block.shape[1:] != ref_shape:

@@ -21,9 +21,19 @@ from enum import Enum
 import cv2
 import numpy as np
 
+from lemmo.demonstration.limits import MAX_GRID_NODES
 from lemmo.tactile.errors import TactileError
 from lemmo.tactile.lattice import Grid, Lattice, detect_grid, fit_lattice
-from lemmo.tactile.markers import MarkerField, MarkerParams, MarkerTracker, _frame_issue, detect_blobs
+from lemmo.tactile.markers import (
+    MarkerField,
+    MarkerParams,
+    MarkerTracker,
+    _frame_issue,
+    check_field_size,
+    check_marker_count,
+    detect_blobs,
+    frames_per_block,
+)
 from lemmo.tactile.overlay import gray_without_overlay
 
 REAL_MARKER_PARAMS = MarkerParams()  # the simulator's detection settings suit a real GelSight Mini's 320x240 frames
@@ -119,6 +129,11 @@ def _grid_nodes(
     grid = detect_grid(blobs_px, where)
     on = grid.on_grid
     lattice = fit_lattice(blobs_px[on], grid.index[on], grid.pitch_px)
+    nodes = (grid.rows + 2 * EDGE_RING) * (grid.cols + 2 * EDGE_RING)
+    if nodes > MAX_GRID_NODES:
+        raise TactileError(
+            where, f"a grid of {grid.rows} x {grid.cols} from {int(on.sum())} markers; expected a marker grid"
+        )
     rows, cols = np.meshgrid(
         np.arange(-EDGE_RING, grid.rows + EDGE_RING), np.arange(-EDGE_RING, grid.cols + EDGE_RING), indexing="ij"
     )
@@ -132,6 +147,7 @@ def _grid_nodes(
     near_image = (at_rest[:, 0] > -margin) & (at_rest[:, 0] < width + margin)
     near_image &= (at_rest[:, 1] > -margin) & (at_rest[:, 1] < height + margin)
     keep = np.isfinite(seen[:, 0]) | near_image
+    check_marker_count(int(keep.sum()), where)
     return index[keep], seen[keep], at_rest[keep], grid, lattice, float(np.median(areas[on]))
 
 
@@ -169,13 +185,13 @@ def track_real(
             nearest = seen_k[np.argmin(np.abs(index[seen_k] - index[k]).sum(1))]
             reference_px[k] = at_rest[k] + seen[nearest] - at_rest[nearest]
     tracker = FlowMarkerTracker.from_positions(first.shape, reference_px, seen, area, params, where, counted=seen_first)
+    check_field_size(len(t_s), len(reference_px), where)
     displacement = np.full((len(t_s), len(reference_px), 2), np.nan, dtype=np.float32)
     issues: list[str] = []
     drawn = []
-    for start in range(0, len(t_s), CHUNK_FRAMES):
-        block = [
-            clean_gray(f, f"{where}: frame {start + k}") for k, f in enumerate(frames[start : start + CHUNK_FRAMES])
-        ]
+    chunk = frames_per_block((*first.shape, 3), CHUNK_FRAMES)  # frames are grey or RGB, as large as the first
+    for start in range(0, len(t_s), chunk):
+        block = [clean_gray(f, f"{where}: frame {start + k}") for k, f in enumerate(frames[start : start + chunk])]
         drawn += [d for _, d in block]
         positions, block_issues = tracker.track_many(
             [g for g, _ in block], [f"{where}: frame {k}" for k in range(start, start + len(block))]

@@ -10,6 +10,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
+from lemmo.demonstration.limits import frame_size_problem
 from lemmo.tactile.errors import TactileError
 
 H5_STREAM_PREFIX = "tactile/"
@@ -54,6 +55,23 @@ def _pyav_frames(path: Path) -> Iterator[np.ndarray]:
             yield frame.to_ndarray(format="rgb24")
 
 
+def _opencv_size(path: Path) -> tuple[int, int]:
+    """(height, width) of the video's frames as its header gives them (0 where it gives none)."""
+    capture = cv2.VideoCapture(str(path))
+    try:
+        return int(capture.get(cv2.CAP_PROP_FRAME_HEIGHT)), int(capture.get(cv2.CAP_PROP_FRAME_WIDTH))
+    finally:
+        capture.release()
+
+
+def _pyav_size(path: Path) -> tuple[int, int]:
+    import av
+
+    with av.open(str(path)) as container:
+        context = container.streams.video[0].codec_context
+        return int(context.height), int(context.width)
+
+
 def _opencv_fps(path: Path) -> float:
     capture = cv2.VideoCapture(str(path))
     try:
@@ -76,8 +94,10 @@ class VideoFrames:
     Supports `len`, an index and a slice without step; going backwards decodes from the start again.
     """
 
-    def __init__(self, path: Path, decode: Callable[[Path], Iterator[np.ndarray]], count: int):
-        self.path, self._decode, self._count = path, decode, count
+    def __init__(
+        self, path: Path, decode: Callable[[Path], Iterator[np.ndarray]], count: int, size_px: tuple[int, int]
+    ):
+        self.path, self._decode, self._count, self.size_px = path, decode, count, size_px
         self._frames: Iterator[np.ndarray] | None = None
         self._position = 0
 
@@ -90,6 +110,12 @@ class VideoFrames:
         out = []
         for frame in self._frames:
             self._position += 1
+            if frame.shape[:2] != self.size_px:
+                raise TactileError(
+                    str(self.path),
+                    f"frame {self._position - 1} is {frame.shape[1]}x{frame.shape[0]} px, the first "
+                    f"{self.size_px[1]}x{self.size_px[0]}; expected frames of one size",
+                )
             if self._position > start:
                 out.append(frame)
             if self._position >= stop:
@@ -109,36 +135,61 @@ class VideoFrames:
         return self._read(index, index + 1)[0]
 
 
-def _count(decode: Callable[[Path], Iterator[np.ndarray]], path: Path) -> int:
-    """Frames a decoder gets out of a video (0 where it cannot open or decode it)."""
+def _count(decode: Callable[[Path], Iterator[np.ndarray]], path: Path) -> tuple[int, tuple[int, int]]:
+    """Frames a decoder gets out of a video (0 where it cannot open or decode it) and the (height, width) of the
+    first; a frame over the frame limits (`lemmo.demonstration.limits`) is a TactileError."""
+    count, size = 0, (0, 0)
+    try:
+        for frame in decode(path):
+            if not count:
+                size = frame.shape[:2]
+                _check_size(path, (*size, 3), "its first frame is")
+            count += 1
+    except _decoder_failures():
+        return 0, size
+    return count, size
+
+
+def _decoder_failures() -> tuple[type[BaseException], ...]:
+    """What OpenCV and PyAV raise for a file they cannot open or decode."""
     failures: tuple[type[BaseException], ...] = (OSError, ValueError, IndexError, cv2.error)
     if importlib.util.find_spec("av") is not None:
         import av
 
         failures += (av.FFmpegError,)
-    try:
-        return sum(1 for _ in decode(path))
-    except failures:
-        return 0
+    return failures
+
+
+def _check_size(path: Path, sample_shape: tuple[int, ...], claim: str) -> None:
+    problem = frame_size_problem(sample_shape)
+    if problem is not None:
+        raise TactileError(str(path), f"{claim} {problem}")
 
 
 def read_video(path: str | Path) -> TactileClip:
-    """A video OpenCV (or else PyAV) decodes, timed by its frame rate; frames decoded as they are read."""
+    """A video OpenCV (or else PyAV) decodes, timed by its frame rate; frames decoded as they are read. The frame size
+    its header gives is checked against the frame limits before a frame is decoded."""
     path = Path(path)
     if not path.is_file():
         raise TactileError(
             str(path), "no such file; expected a video (e.g. .avi, .mp4) or FILE.h5:tactile/<robot>/<finger>"
         )
-    decoders = [(_opencv_frames, _opencv_fps)]
+    decoders = [(_opencv_frames, _opencv_fps, _opencv_size)]
     if importlib.util.find_spec("av") is not None:
-        decoders.append((_pyav_frames, _pyav_fps))
-    for decode, fps_of in decoders:
-        count = _count(decode, path)
+        decoders.append((_pyav_frames, _pyav_fps, _pyav_size))
+    for decode, fps_of, size_of in decoders:
+        try:
+            header = size_of(path)
+        except _decoder_failures():  # a header this decoder cannot read: the next decoder is tried
+            continue
+        if min(header) > 0:  # a size the header gives (OpenCV gives 0, PyAV -1 where it has none)
+            _check_size(path, (*header, 3), "its header claims")
+        count, size = _count(decode, path)
         if count:
             fps = fps_of(path)
             if not fps > 0:
                 raise TactileError(str(path), f"frame rate {fps}, expected a positive frame rate in the video's header")
-            return TactileClip(str(path), np.arange(count) / fps, VideoFrames(path, decode, count), fps)
+            return TactileClip(str(path), np.arange(count) / fps, VideoFrames(path, decode, count, size), fps)
     raise TactileError(
         str(path), "OpenCV (and PyAV) cannot decode a frame of it; expected a video such as .avi or .mp4"
     )

@@ -1,12 +1,22 @@
 """The LeRobotDataset v3.0 layout as lerobot documents it: paths, the default per-frame columns, and the checks of
-`meta/info.json` a reader makes before it trusts the rest. One lemmo demonstration is one episode."""
+`meta/info.json` a reader makes before it trusts the rest. One lemmo demonstration is one episode.
+
+Every path a data set names (the `data_path` and `video_path` templates filled in, a mapping's `reference`, the
+feature keys a template puts in a path) is taken relative to the data set's folder and must stay inside it: no
+absolute path, no '..', no symlink that leads out (`inside`).
+"""
 
 from __future__ import annotations
 
 import json
-from pathlib import Path
+import math
+import re
+import string
+from pathlib import Path, PurePosixPath
 from typing import Any
 
+from lemmo.demonstration.limits import MAX_METADATA_BYTES, MAX_RATE_HZ
+from lemmo.errors import field_part
 from lemmo.interop.lerobot.errors import LeRobotError
 
 CODEBASE_VERSION = "v3.0"
@@ -36,31 +46,124 @@ def video_path(key: str) -> str:
     return VIDEO_PATH.format(video_key=key, chunk_index=0, file_index=0)
 
 
+def inside(root: Path, relative: object, source: Path, field: str) -> Path:
+    """`root / relative` for a path the data set names (`field` of the file `source`), refused unless it lies within
+    `root`: relative, without '..', and inside `root` still with every symlink resolved.
+
+    Raises:
+        LeRobotError: naming `source` and `field`, for a path that is not a string or leads out of `root`.
+    """
+    if not isinstance(relative, str) or not relative or "\x00" in relative:
+        raise LeRobotError(source, f"{field}: expected a relative path inside the data set, got {relative!r}")
+    pure = PurePosixPath(relative)
+    if pure.is_absolute() or ".." in pure.parts or "\\" in relative:
+        raise LeRobotError(
+            source, f"{field}: {relative!r} leads out of the data set; expected a relative path without '..'"
+        )
+    path = root / pure
+    try:
+        real, top = path.resolve(), root.resolve()
+    except (OSError, RuntimeError) as err:  # a symlink loop
+        raise LeRobotError(path, f"cannot be resolved ({field}): {err}") from None
+    if not real.is_relative_to(top):
+        raise LeRobotError(path, f"{field}: a symlink to {real}, outside the data set {top}")
+    return path
+
+
+_INDEX_SPEC = re.compile(r"0?[1-9]?d?")  # lerobot's own `{chunk_index:03d}`: a width of at most 9 digits
+
+
+def fill(template: object, source: Path, field: str, **values: int | str) -> str:
+    """A path template of info.json (`data_path`, `video_path`) with `values` put in: only the named fields, an
+    integer with at most a zero-padded width (`:03d`), a string as it is; nothing else str.format would do.
+
+    Raises:
+        LeRobotError: naming `source` and `field`, for a template that is not a string or asks for anything else.
+    """
+    if not isinstance(template, str) or len(template) > 4096:
+        raise LeRobotError(source, f"{field}: expected a path template (a string), got {_short(template)}")
+    try:
+        parts = list(string.Formatter().parse(template))
+    except ValueError as err:
+        raise LeRobotError(source, f"{field}: {template!r} is not a path template: {err}") from None
+    out = []
+    for literal, name, spec, conversion in parts:
+        out.append(literal)
+        if name is None:
+            continue
+        if name not in values or conversion is not None:
+            raise LeRobotError(
+                source, f"{field}: {template!r} asks for {{{name}}}; a template names only {sorted(values)}"
+            )
+        value = values[name]
+        if spec and not (isinstance(value, int) and _INDEX_SPEC.fullmatch(spec)):
+            raise LeRobotError(
+                source, f"{field}: {template!r} formats {{{name}}} as {spec!r}; expected a width such as ':03d'"
+            )
+        out.append(format(value, spec))
+    return "".join(out)
+
+
+def _short(value: object) -> str:
+    text = repr(value)
+    return text if len(text) <= 80 else f"{text[:77]}..."
+
+
+def read_json(path: Path, what: str) -> Any:
+    """A JSON record of the data set, read whole (at most MAX_METADATA_BYTES)."""
+    if not path.is_file():
+        raise LeRobotError(path, f"missing; expected {what}")
+    size = path.stat().st_size
+    if size > MAX_METADATA_BYTES:
+        raise LeRobotError(path, f"{size} bytes; {what} has at most {MAX_METADATA_BYTES}")
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, RecursionError) as err:  # not JSON, not UTF-8, too deep
+        reason = "nested too deep" if isinstance(err, RecursionError) else " ".join(str(err).split())[:300]
+        raise LeRobotError(path, f"not valid JSON: {reason}") from None
+
+
 def read_info(root: Path) -> dict[str, Any]:
-    """`meta/info.json` of the data set at `root`, checked: a v3.0 data set with `fps` and `features`."""
-    path = root / INFO
+    """`meta/info.json` of the data set at `root`, checked: a v3.0 data set with `fps` and `features`, each feature
+    a `dtype` name and a `shape` of positive integers."""
     if not root.is_dir():
         raise LeRobotError(root, "no such folder; expected a LeRobotDataset (meta/info.json, data/, videos/)")
-    if not path.is_file():
-        raise LeRobotError(path, f"missing; expected the info record of a LeRobotDataset {CODEBASE_VERSION}")
-    try:
-        info = json.loads(path.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as err:
-        raise LeRobotError(path, f"not valid JSON: {err}") from None
+    path = inside(root, INFO, root, "meta/info.json")
+    info = read_json(path, f"the info record of a LeRobotDataset {CODEBASE_VERSION}")
     if not isinstance(info, dict):
         raise LeRobotError(path, f"expected a JSON object, got {type(info).__name__}")
     version = info.get("codebase_version")
     if version != CODEBASE_VERSION:
         raise LeRobotError(
-            path, f"codebase_version: unknown version {version!r}; this lemmo reads {CODEBASE_VERSION!r}"
+            path, f"codebase_version: unknown version {_short(version)}; this lemmo reads {CODEBASE_VERSION!r}"
         )
     fps = info.get("fps")
-    if not isinstance(fps, (int, float)) or isinstance(fps, bool) or fps <= 0:
-        raise LeRobotError(path, f"fps: expected a positive number, got {fps!r}")
+    if not is_number(fps) or not 0 < fps <= MAX_RATE_HZ:
+        raise LeRobotError(path, f"fps: expected a positive number of at most {MAX_RATE_HZ:g}, got {_short(fps)}")
     features = info.get("features")
     if not isinstance(features, dict) or not features:
         raise LeRobotError(path, "features: expected an object of features (dtype, shape, names)")
     for key, feature in features.items():
+        where = f"features.{field_part(key)}"
         if not isinstance(feature, dict) or "dtype" not in feature or "shape" not in feature:
-            raise LeRobotError(path, f"features.{key}: expected dtype and shape, got {feature!r}")
+            raise LeRobotError(path, f"{where}: expected dtype and shape, got {_short(feature)}")
+        if not isinstance(feature["dtype"], str):
+            raise LeRobotError(
+                path, f"{where}.dtype: expected a type name such as 'float32', got {_short(feature['dtype'])}"
+            )
+        shape = feature["shape"]
+        if not isinstance(shape, list) or not all(
+            isinstance(d, int) and not isinstance(d, bool) and 0 < d < 2**31 for d in shape
+        ):
+            raise LeRobotError(path, f"{where}.shape: expected a list of positive integers, got {_short(shape)}")
+        names = feature.get("names")
+        if names is not None and not isinstance(names, (list, dict)):
+            raise LeRobotError(path, f"{where}.names: expected a list of names, got {_short(names)}")
     return info
+
+
+def is_number(value: object) -> bool:
+    """A finite JSON or parquet number (not a bool, not a string of digits)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return False
+    return -(2**63) <= value < 2**63 if isinstance(value, int) else math.isfinite(value)

@@ -9,6 +9,7 @@ from pathlib import Path
 import av
 import numpy as np
 
+from lemmo.demonstration.limits import MAX_SAMPLES, frame_size_problem
 from lemmo.demonstration.video import GOP_FRAMES, X264_CRF, X264_PRESET
 from lemmo.interop.lerobot.errors import LeRobotError
 
@@ -44,18 +45,47 @@ class Mp4Writer:
         self.container.close()
 
 
-def read_frames(path: Path, from_s: float, count: int, fps: float, grey: bool) -> Iterator[np.ndarray]:
-    """`count` frames of the MP4 at `path` from time `from_s` on (an episode's frames in a shared file), in order."""
+def frame_size(path: Path, channels: int) -> tuple[int, int]:
+    """(height, width) of the MP4's frames as its header claims them, checked against the frame limits before a
+    frame is decoded."""
     if not path.is_file():
         raise LeRobotError(path, "missing; expected the video of a video feature (info.json's video_path)")
-    taken = 0
+    try:
+        with av.open(str(path)) as container:
+            if not container.streams.video:
+                raise LeRobotError(path, "holds no video stream")
+            stream = container.streams.video[0]
+            height, width = int(stream.codec_context.height), int(stream.codec_context.width)
+    except av.FFmpegError as err:
+        raise LeRobotError(path, f"cannot be decoded (expected an MP4 video PyAV reads): {err}") from None
+    problem = frame_size_problem((height, width, channels))
+    if problem is not None:
+        raise LeRobotError(path, f"its header claims {problem}")
+    return height, width
+
+
+def read_frames(
+    path: Path, from_s: float, count: int, fps: float, grey: bool, size_px: tuple[int, int]
+) -> Iterator[np.ndarray]:
+    """`count` frames of the MP4 at `path` from time `from_s` on (an episode's frames in a shared file), in order,
+    each of `size_px` (height, width: `frame_size`); at most MAX_SAMPLES frames before `from_s` are skipped."""
+    taken = skipped = 0
     half_frame_s = 0.5 / fps
     try:
         with av.open(str(path)) as container:
             if not container.streams.video:
                 raise LeRobotError(path, "holds no video stream")
             for frame in container.decode(video=0):
+                if (frame.height, frame.width) != size_px:
+                    raise LeRobotError(
+                        path,
+                        f"frame {taken + skipped} is {frame.height}x{frame.width} px, the header's "
+                        f"{size_px[0]}x{size_px[1]}; expected frames of one size",
+                    )
                 if frame.time is not None and frame.time < from_s - half_frame_s:
+                    skipped += 1
+                    if skipped > MAX_SAMPLES:
+                        raise LeRobotError(path, f"more than {MAX_SAMPLES} frames before the episode's {from_s:.3f} s")
                     continue
                 yield frame.to_ndarray(format="gray" if grey else "rgb24")
                 taken += 1
