@@ -168,3 +168,50 @@ def test_a_summary_counts_the_encoded_frames_and_names_the_codec(files):
         encoded = sum(len(p) for p in h5["camera/top/frames/packets"][()])
     assert stream.stored_bytes > encoded > 0
     assert stream.fields["frames"] == {"shape": [48, 64, 3], "dtype": "uint8", "codec": "h264"}
+
+
+def _packets_of(side: int, n: int) -> list[np.ndarray]:
+    """H.264 packets of `n` frames of `side` x `side` px, as lemmo encodes them."""
+    from lemmo.demonstration.video import VideoSink
+
+    with h5py.File("memory.h5", "w", driver="core", backing_store=False) as h5:
+        sink = VideoSink(h5, "frames", (side, side, 3), "video")
+        sink.append(np.zeros((n, side, side, 3), np.uint8))
+        sink.close()
+        return [np.asarray(p) for p in h5["frames/packets"][()]]
+
+
+def test_a_bit_stream_of_larger_frames_than_its_attributes_is_refused_at_its_first_frame(files, tmp_path):
+    _, paths = files
+    big = _packets_of(96, FRAMES)
+
+    def larger(grp):
+        for i, packet in enumerate(big):
+            grp["packets"][i] = packet
+        grp["keyframe"][:] = np.arange(FRAMES) == 0  # one group: the whole stream would be decoded at once
+
+    path = _damaged(paths["video"], tmp_path, larger)
+    with pytest.raises(
+        DemonstrationError, match=r"frames/packets: frame 0 decodes to 96x96 px, the attributes say 48x64"
+    ):
+        load(path)
+
+
+def test_frame_sizes_the_attributes_claim_are_checked_before_a_frame_is_decoded(files, tmp_path, monkeypatch):
+    _, paths = files
+    path = _damaged(paths["lossless"], tmp_path, lambda g: g.attrs.update(width_px=9000, height_px=9000))
+    # FFV1 takes the frame size from the attributes: decoding would make 9000 x 9000 frames (70 s, 320 MB each)
+    monkeypatch.setattr(VideoFrames, "_decode", lambda self, start, stop: pytest.fail("a frame was decoded"))
+    with pytest.raises(
+        DemonstrationError, match=r"/camera/top/frames: frames of 9000x9000 px; a frame side has at most"
+    ):
+        load(path)
+
+
+def test_a_group_of_pictures_longer_than_the_limit_is_refused_before_it_is_decoded(files, tmp_path, monkeypatch):
+    _, paths = files
+    monkeypatch.setattr("lemmo.demonstration.limits.MAX_GROUP_BYTES", 30 * 48 * 64 * 3)
+    path = _damaged(paths["video"], tmp_path, lambda g: g["keyframe"].__setitem__(slice(1, None), False))
+    with pytest.raises(DemonstrationError, match=rf"frames/keyframe: a group of pictures of {FRAMES} frames"):
+        load(path)
+    load(paths["video"]).close()  # lemmo's own groups of 25 frames are within it

@@ -63,3 +63,11 @@ def test_the_lattice_of_a_frame_in_contact_ignores_the_markers_the_contact_moved
     assert not lattice.inliers[inside].any()
     error = np.linalg.norm(lattice.positions(grid.index) - rest, axis=1)
     assert np.median(error[inside]) < 1.5  # the contact's nodes as printed (the points jitter by 0.7 px)
+
+
+def test_more_blobs_than_a_grid_may_have_are_refused_before_they_are_paired():
+    from lemmo.demonstration.limits import MAX_MARKERS
+
+    points = _grid_points(50, 50, pitch=10.0)  # the pairwise offsets of 14 904 blobs took 5 GB
+    with pytest.raises(TactileError, match=rf"^test: 2500 markers; the tracker follows at most {MAX_MARKERS}"):
+        detect_grid(points, "test")

@@ -135,3 +135,52 @@ def test_blob_detection_ignores_specks():
     blobs = detect_blobs(gray)
     assert len(blobs.centroids_px) == 1
     assert np.allclose(blobs.centroids_px[0], (20, 30), atol=0.3)
+
+
+def _dots(rows: int, cols: int, pitch_px: int = 10) -> np.ndarray:
+    """A grey image of rows x cols dark dots on a lit gel."""
+    gray = np.full((rows * pitch_px, cols * pitch_px), 200, np.uint8)
+    for r in range(rows):
+        for c in range(cols):
+            cv2.circle(gray, (pitch_px // 2 + c * pitch_px, pitch_px // 2 + r * pitch_px), 3, 40, -1)
+    return gray
+
+
+def test_more_markers_than_the_tracker_follows_are_refused_before_they_are_paired():
+    from lemmo.demonstration.limits import MAX_MARKERS
+
+    reference = _dots(50, 50)  # 2500 markers; the pairwise distances of 14 904 took 5 GB
+    with pytest.raises(TactileError, match=rf"reference: 2500 markers; the tracker follows at most {MAX_MARKERS}"):
+        marker_field([0.0], reference[None], reference)
+
+
+def test_a_frame_of_more_blobs_than_the_tracker_matches_is_refused_naming_the_frame():
+    from lemmo.demonstration.limits import MAX_BLOBS_PER_FRAME
+
+    reference = np.full((1000, 1000), 200, np.uint8)
+    reference[:100, :100] = _dots(10, 10)
+    speckled = _dots(100, 100)  # 10 000 blobs
+    with pytest.raises(
+        TactileError, match=rf"pad: frame 1: 10000 dark blobs; the tracker matches at most {MAX_BLOBS_PER_FRAME}"
+    ):
+        marker_field([0.0, 0.1], np.stack([reference, speckled]), reference, where="pad")
+
+
+class _Unread:
+    """A clip of `n` frames that fails the test if a frame is read."""
+
+    def __init__(self, n: int):
+        self.n = n
+
+    def __len__(self) -> int:
+        return self.n
+
+    def __getitem__(self, index):
+        pytest.fail("a frame was read")
+
+
+def test_a_field_of_more_frames_x_markers_than_the_limit_is_refused_before_it_is_allocated():
+    reference = _dots(10, 10)
+    frames = 1_000_000  # 100 markers: 800 MB of displacements
+    with pytest.raises(TactileError, match=r"1000000 frames of 100 markers; a marker field holds at most"):
+        marker_field(np.arange(frames) / 30.0, _Unread(frames), reference)

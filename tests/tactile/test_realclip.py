@@ -78,3 +78,14 @@ def test_a_clip_without_markers_is_a_one_line_error():
     noise = np.random.default_rng(0).integers(100, 140, (3, H, W, 3)).astype(np.uint8)
     with pytest.raises(TactileError, match=r"^clip.avi: frame 0: found \d+ markers, expected a grid"):
         track_real(np.arange(3) / 25.0, noise, where="clip.avi")
+
+
+def test_a_clip_of_many_dots_is_refused_before_its_grid_is_walked():
+    from lemmo.demonstration.limits import MAX_MARKERS
+
+    sheet = np.full((600, 600, 3), 180, np.uint8)
+    for r in range(60):
+        for c in range(60):
+            cv2.circle(sheet, (5 + c * 10, 5 + r * 10), 3, (30, 30, 30), -1)
+    with pytest.raises(TactileError, match=rf"clip: frame 0: 3600 markers; the tracker follows at most {MAX_MARKERS}"):
+        track_real(np.zeros(1), sheet[None])
