@@ -69,7 +69,7 @@ def _pyav_size(path: Path) -> tuple[int, int]:
 
     with av.open(str(path)) as container:
         context = container.streams.video[0].codec_context
-        return int(context.height), int(context.width)
+        return (0, 0) if context is None else (int(context.height), int(context.width))
 
 
 def _opencv_fps(path: Path) -> float:

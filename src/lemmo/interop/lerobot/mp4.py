@@ -54,8 +54,10 @@ def frame_size(path: Path, channels: int) -> tuple[int, int]:
         with av.open(str(path)) as container:
             if not container.streams.video:
                 raise LeRobotError(path, "holds no video stream")
-            stream = container.streams.video[0]
-            height, width = int(stream.codec_context.height), int(stream.codec_context.width)
+            context = container.streams.video[0].codec_context
+            if context is None:
+                raise LeRobotError(path, "its video stream has a codec PyAV cannot decode")
+            height, width = int(context.height), int(context.width)
     except av.FFmpegError as err:
         raise LeRobotError(path, f"cannot be decoded (expected an MP4 video PyAV reads): {err}") from None
     problem = frame_size_problem((height, width, channels))
