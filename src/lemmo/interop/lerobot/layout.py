@@ -54,11 +54,11 @@ def inside(root: Path, relative: object, source: Path, field: str) -> Path:
         LeRobotError: naming `source` and `field`, for a path that is not a string or leads out of `root`.
     """
     if not isinstance(relative, str) or not relative or "\x00" in relative:
-        raise LeRobotError(source, f"{field}: expected a relative path inside the data set, got {relative!r}")
+        raise LeRobotError(source, f"{field}: expected a relative path inside the data set, got {_short(relative)}")
     pure = PurePosixPath(relative)
     if pure.is_absolute() or ".." in pure.parts or "\\" in relative:
         raise LeRobotError(
-            source, f"{field}: {relative!r} leads out of the data set; expected a relative path without '..'"
+            source, f"{field}: {_short(relative)} leads out of the data set; expected a relative path without '..'"
         )
     path = root / pure
     try:
@@ -85,7 +85,7 @@ def fill(template: object, source: Path, field: str, **values: int | str) -> str
     try:
         parts = list(string.Formatter().parse(template))
     except ValueError as err:
-        raise LeRobotError(source, f"{field}: {template!r} is not a path template: {err}") from None
+        raise LeRobotError(source, f"{field}: {_short(template)} is not a path template: {err}") from None
     out = []
     for literal, name, spec, conversion in parts:
         out.append(literal)
@@ -93,12 +93,14 @@ def fill(template: object, source: Path, field: str, **values: int | str) -> str
             continue
         if name not in values or conversion is not None:
             raise LeRobotError(
-                source, f"{field}: {template!r} asks for {{{name}}}; a template names only {sorted(values)}"
+                source,
+                f"{field}: {_short(template)} asks for {{{name[:80]}}}; a template names only {sorted(values)}",
             )
         value = values[name]
         if spec and not (isinstance(value, int) and _INDEX_SPEC.fullmatch(spec)):
             raise LeRobotError(
-                source, f"{field}: {template!r} formats {{{name}}} as {spec!r}; expected a width such as ':03d'"
+                source,
+                f"{field}: {_short(template)} formats {{{name}}} as {_short(spec)}; expected a width such as ':03d'",
             )
         out.append(format(value, spec))
     return "".join(out)
