@@ -12,6 +12,7 @@ from lemmo.demonstration import CameraStream, Demonstration, DemonstrationMeta, 
 from lemmo.demonstration.frames import LazyFrames
 from lemmo.demonstration.video import GOP_FRAMES, VideoFrames
 from lemmo.errors import DemonstrationError
+from support.video import h264_packets
 
 FRAMES = 2 * GOP_FRAMES + 7  # three groups of pictures, the last one short
 
@@ -170,20 +171,9 @@ def test_a_summary_counts_the_encoded_frames_and_names_the_codec(files):
     assert stream.fields["frames"] == {"shape": [48, 64, 3], "dtype": "uint8", "codec": "h264"}
 
 
-def _packets_of(side: int, n: int) -> list[np.ndarray]:
-    """H.264 packets of `n` frames of `side` x `side` px, as lemmo encodes them."""
-    from lemmo.demonstration.video import VideoSink
-
-    with h5py.File("memory.h5", "w", driver="core", backing_store=False) as h5:
-        sink = VideoSink(h5, "frames", (side, side, 3), "video")
-        sink.append(np.zeros((n, side, side, 3), np.uint8))
-        sink.close()
-        return [np.asarray(p) for p in h5["frames/packets"][()]]
-
-
 def test_a_bit_stream_of_larger_frames_than_its_attributes_is_refused_at_its_first_frame(files, tmp_path):
     _, paths = files
-    big = _packets_of(96, FRAMES)
+    big = h264_packets(96, FRAMES)
 
     def larger(grp):
         for i, packet in enumerate(big):

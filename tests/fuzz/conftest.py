@@ -78,6 +78,16 @@ class Tally:
         return None
 
 
+def damaged_copy(source: Path, patches: list[tuple[int, bytes]], folder: Path) -> Path:
+    """`source` copied into `folder` with each (offset, bytes) patch written over it, its length kept."""
+    data = bytearray(source.read_bytes())
+    for offset, patch in patches:
+        data[offset : offset + len(patch)] = patch
+    path = folder / source.name
+    path.write_bytes(bytes(data[: source.stat().st_size]))
+    return path
+
+
 def rosbag_writers():
     """The rosbag tests' bag writers (tests/interop/rosbag/conftest.py), loaded under a name of their own."""
     path = Path(__file__).resolve().parents[1] / "interop" / "rosbag" / "conftest.py"

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
-from fuzz.conftest import EXAMPLES
+from fuzz.conftest import EXAMPLES, damaged_copy
 from lemmo.demonstration import load, save
 from lemmo.demonstration.summary import summarize
 
@@ -136,11 +136,7 @@ def test_damaged_bytes_load_or_are_named(pristine, tmp_path_factory, tally, exam
     @settings(max_examples=examples, deadline=None, suppress_health_check=list(HealthCheck))
     @given(st.lists(st.tuples(st.integers(0, size - 1), st.binary(min_size=1, max_size=64)), min_size=1, max_size=8))
     def check(patches):
-        path = tmp_path_factory.mktemp("damaged") / "demo.h5"
-        data = bytearray(pristine.read_bytes())
-        for offset, patch in patches:
-            data[offset : offset + len(patch)] = patch
-        path.write_bytes(bytes(data[:size]))
+        path = damaged_copy(pristine, patches, tmp_path_factory.mktemp("damaged"))
         tally.attempt("demonstration bytes", lambda: _read_everything(path), source=str(path))
 
     check()

@@ -13,26 +13,18 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from fuzz.conftest import EXAMPLES
+from fuzz.conftest import EXAMPLES, damaged_copy
 from lemmo.demonstration import CameraStream, Demonstration, DemonstrationMeta, load, save
-from lemmo.demonstration.video import VideoSink
 from lemmo.interop.lerobot.mp4 import Mp4Writer
 from lemmo.tactile.clip import track_clip
 from lemmo.tactile.realclip import track_real
 from lemmo.tactile.video import read_video
 from support.lerobot_demo import smooth_frames
+from support.video import h264_packets
 
 FRAMES = 30
 ATTRS = ["width_px", "height_px", "channels", "codec", "lossless", "pix_fmt"]
 ATTR_VALUES = st.integers(-3, 10**6) | st.sampled_from([0, 1, 2, 3, 8192, 8193, 100_000]) | st.text(max_size=5)
-
-
-def _packets(side: int, n: int) -> list[np.ndarray]:
-    with h5py.File("packets.h5", "w", driver="core", backing_store=False) as h5:
-        sink = VideoSink(h5, "frames", (side, side, 3), "video")
-        sink.append(np.zeros((n, side, side, 3), np.uint8))
-        sink.close()
-        return [np.asarray(p) for p in h5["frames/packets"][()]]
 
 
 @pytest.fixture(scope="module")
@@ -42,7 +34,7 @@ def pristine(tmp_path_factory):
     demo = Demonstration(meta=DemonstrationMeta(task="cable", rates_hz={"camera/top": 20.0}))
     demo.add(CameraStream("top", 1.0 + np.arange(FRAMES) / 20.0, frames=smooth_frames(FRAMES)))
     files = {images: save(demo, folder / f"{images}.h5", images=images) for images in ("video", "lossless")}
-    return files, {side: _packets(side, FRAMES) for side in (2, 16, 96)}
+    return files, {side: h264_packets(side, FRAMES) for side in (2, 16, 96)}
 
 
 MUTATIONS = st.one_of(
@@ -119,11 +111,7 @@ def test_damaged_tactile_videos_are_tracked_or_named(clip, tmp_path_factory, tal
     @settings(max_examples=examples, deadline=None, suppress_health_check=list(HealthCheck))
     @given(st.lists(st.tuples(st.integers(0, size - 1), st.binary(min_size=1, max_size=32)), min_size=1, max_size=6))
     def check(patches):
-        path = tmp_path_factory.mktemp("clip-damaged") / "clip.mp4"
-        data = bytearray(clip.read_bytes())
-        for offset, patch in patches:
-            data[offset : offset + len(patch)] = patch
-        path.write_bytes(bytes(data[:size]))
+        path = damaged_copy(clip, patches, tmp_path_factory.mktemp("clip-damaged"))
         tally.attempt("tactile video", lambda: track_clip(read_video(path)), source=str(path))
 
     check()

@@ -146,7 +146,7 @@ def _index(row: dict[str, Any], key: str) -> int:
     value = _need(row, key)
     if not isinstance(value, int) or isinstance(value, bool) or not 0 <= value < 2**31:
         raise LeRobotError(
-            row["_file"], f"column '{key}': {value!r} for episode {row['episode_index']}; expected an index"
+            row["_file"], f"column '{key}': {layout.short(value)} for episode {row['episode_index']}; expected an index"
         )
     return value
 
@@ -155,7 +155,7 @@ def _seconds(row: dict[str, Any], key: str) -> float:
     value = _need(row, key)
     if not layout.is_number(value):
         raise LeRobotError(
-            row["_file"], f"column '{key}': {value!r} for episode {row['episode_index']}; expected seconds"
+            row["_file"], f"column '{key}': {layout.short(value)} for episode {row['episode_index']}; expected seconds"
         )
     return float(value)
 

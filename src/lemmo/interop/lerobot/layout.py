@@ -54,11 +54,11 @@ def inside(root: Path, relative: object, source: Path, field: str) -> Path:
         LeRobotError: naming `source` and `field`, for a path that is not a string or leads out of `root`.
     """
     if not isinstance(relative, str) or not relative or "\x00" in relative:
-        raise LeRobotError(source, f"{field}: expected a relative path inside the data set, got {_short(relative)}")
+        raise LeRobotError(source, f"{field}: expected a relative path inside the data set, got {short(relative)}")
     pure = PurePosixPath(relative)
     if pure.is_absolute() or ".." in pure.parts or "\\" in relative:
         raise LeRobotError(
-            source, f"{field}: {_short(relative)} leads out of the data set; expected a relative path without '..'"
+            source, f"{field}: {short(relative)} leads out of the data set; expected a relative path without '..'"
         )
     path = root / pure
     try:
@@ -81,11 +81,11 @@ def fill(template: object, source: Path, field: str, **values: int | str) -> str
         LeRobotError: naming `source` and `field`, for a template that is not a string or asks for anything else.
     """
     if not isinstance(template, str) or len(template) > 4096:
-        raise LeRobotError(source, f"{field}: expected a path template (a string), got {_short(template)}")
+        raise LeRobotError(source, f"{field}: expected a path template (a string), got {short(template)}")
     try:
         parts = list(string.Formatter().parse(template))
     except ValueError as err:
-        raise LeRobotError(source, f"{field}: {_short(template)} is not a path template: {err}") from None
+        raise LeRobotError(source, f"{field}: {short(template)} is not a path template: {err}") from None
     out = []
     for literal, name, spec, conversion in parts:
         out.append(literal)
@@ -94,19 +94,20 @@ def fill(template: object, source: Path, field: str, **values: int | str) -> str
         if name not in values or conversion is not None:
             raise LeRobotError(
                 source,
-                f"{field}: {_short(template)} asks for {{{name[:80]}}}; a template names only {sorted(values)}",
+                f"{field}: {short(template)} asks for {{{name[:80]}}}; a template names only {sorted(values)}",
             )
         value = values[name]
         if spec and not (isinstance(value, int) and _INDEX_SPEC.fullmatch(spec)):
             raise LeRobotError(
                 source,
-                f"{field}: {_short(template)} formats {{{name}}} as {_short(spec)}; expected a width such as ':03d'",
+                f"{field}: {short(template)} formats {{{name}}} as {short(spec)}; expected a width such as ':03d'",
             )
         out.append(format(value, spec))
     return "".join(out)
 
 
-def _short(value: object) -> str:
+def short(value: object) -> str:
+    """`value` as an error quotes it: its repr, cut to 80 characters."""
     text = repr(value)
     return text if len(text) <= 80 else f"{text[:77]}..."
 
@@ -137,30 +138,30 @@ def read_info(root: Path) -> dict[str, Any]:
     version = info.get("codebase_version")
     if version != CODEBASE_VERSION:
         raise LeRobotError(
-            path, f"codebase_version: unknown version {_short(version)}; this lemmo reads {CODEBASE_VERSION!r}"
+            path, f"codebase_version: unknown version {short(version)}; this lemmo reads {CODEBASE_VERSION!r}"
         )
     fps = info.get("fps")
     if not is_number(fps) or not 0 < fps <= MAX_RATE_HZ:
-        raise LeRobotError(path, f"fps: expected a positive number of at most {MAX_RATE_HZ:g}, got {_short(fps)}")
+        raise LeRobotError(path, f"fps: expected a positive number of at most {MAX_RATE_HZ:g}, got {short(fps)}")
     features = info.get("features")
     if not isinstance(features, dict) or not features:
         raise LeRobotError(path, "features: expected an object of features (dtype, shape, names)")
     for key, feature in features.items():
         where = f"features.{field_part(key)}"
         if not isinstance(feature, dict) or "dtype" not in feature or "shape" not in feature:
-            raise LeRobotError(path, f"{where}: expected dtype and shape, got {_short(feature)}")
+            raise LeRobotError(path, f"{where}: expected dtype and shape, got {short(feature)}")
         if not isinstance(feature["dtype"], str):
             raise LeRobotError(
-                path, f"{where}.dtype: expected a type name such as 'float32', got {_short(feature['dtype'])}"
+                path, f"{where}.dtype: expected a type name such as 'float32', got {short(feature['dtype'])}"
             )
         shape = feature["shape"]
         if not isinstance(shape, list) or not all(
             isinstance(d, int) and not isinstance(d, bool) and 0 < d < 2**31 for d in shape
         ):
-            raise LeRobotError(path, f"{where}.shape: expected a list of positive integers, got {_short(shape)}")
+            raise LeRobotError(path, f"{where}.shape: expected a list of positive integers, got {short(shape)}")
         names = feature.get("names")
         if names is not None and not isinstance(names, (list, dict)):
-            raise LeRobotError(path, f"{where}.names: expected a list of names, got {_short(names)}")
+            raise LeRobotError(path, f"{where}.names: expected a list of names, got {short(names)}")
     return info
 
 
