@@ -205,3 +205,13 @@ def test_a_group_of_pictures_longer_than_the_limit_is_refused_before_it_is_decod
     with pytest.raises(DemonstrationError, match=rf"frames/keyframe: a group of pictures of {FRAMES} frames"):
         load(path)
     load(paths["video"]).close()  # lemmo's own groups of 25 frames are within it
+
+
+def test_attributes_claiming_an_odd_side_of_a_4_2_0_stream_give_frames_of_that_size_not_a_decoder_assertion(tmp_path):
+    from support.lerobot_demo import smooth_frames
+
+    demo = Demonstration(meta=DemonstrationMeta(task="cable"))
+    demo.add(CameraStream("top", np.arange(30) / 20.0, frames=smooth_frames(30)))  # 32 x 48 px
+    path = _damaged(save(demo, tmp_path / "video.h5", images="video"), tmp_path, lambda g: g.attrs.update(height_px=17))
+    with load(path) as back:  # found by the fuzzing: the decoder crops to the 17 rows it is given
+        assert back.cameras["top"].frames[0].shape == (17, 48, 3)

@@ -263,14 +263,15 @@ class VideoFrames:
             start = self._group_stop(start)
 
     def _image(self, frame: av.VideoFrame) -> np.ndarray:
-        """A decoded picture as uint8 grey or RGB (4:2:0 to RGB by OpenCV, faster than FFmpeg's conversion)."""
+        """A decoded picture as uint8 grey or RGB (4:2:0 of even sides to RGB by OpenCV, faster than FFmpeg's
+        conversion; lemmo stores odd sides as 4:4:4, a damaged stream may decode to anything)."""
         if self.grey and self.channels == 3:
             if frame.format.name in _LUMA_PLANES:
                 plane = frame.planes[0]
                 luma = np.frombuffer(plane, np.uint8).reshape(-1, plane.line_size)[: self.shape[1], : self.shape[2]]
                 return cv2.LUT(luma, LUMA_TO_GREY)
             return cv2.cvtColor(frame.reformat(format="rgb24").to_ndarray(), cv2.COLOR_RGB2GRAY)
-        if frame.format.name == "yuv420p" and self.channels == 3:
+        if frame.format.name == "yuv420p" and self.channels == 3 and frame.width % 2 == frame.height % 2 == 0:
             return cv2.cvtColor(frame.to_ndarray(), cv2.COLOR_YUV2RGB_I420)
         return frame.reformat(format="gray" if self.channels == 1 else "rgb24").to_ndarray()
 

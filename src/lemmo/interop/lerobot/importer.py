@@ -348,7 +348,10 @@ def _reference(
 ) -> np.ndarray:
     """The tactile reference PNG of a mapping: its size read from its header and required to be the video's."""
     path = layout.inside(root, entry.reference, mapping, f"streams.{stream}.reference")
-    head = path.read_bytes()[:24] if path.is_file() else b""
+    head = b""
+    if path.is_file():
+        with path.open("rb") as file:
+            head = file.read(24)
     if len(head) < 24 or not head.startswith(_PNG_SIGNATURE) or head[12:16] != b"IHDR":
         raise LeRobotError(path, "not a PNG image; expected the tactile reference (PNG)")
     width, height = struct.unpack(">II", head[16:24])
