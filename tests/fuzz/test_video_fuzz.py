@@ -24,7 +24,9 @@ from support.video import h264_packets
 
 FRAMES = 30
 ATTRS = ["width_px", "height_px", "channels", "codec", "lossless", "pix_fmt"]
-ATTR_VALUES = st.integers(-3, 10**6) | st.sampled_from([0, 1, 2, 3, 8192, 8193, 100_000]) | st.text(max_size=5)
+# Sizes within the frame limits stay small: FFV1 takes the frame size from the attributes and decodes a damaged
+# stream at that size (about a second a 16-Mpx frame), bounded in memory but not in time (docs/bad_input.md).
+ATTR_VALUES = st.integers(-3, 1024) | st.sampled_from([0, 1, 2, 3, 8193, 100_000, 10**9]) | st.text(max_size=5)
 
 
 @pytest.fixture(scope="module")

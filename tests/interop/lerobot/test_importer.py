@@ -359,6 +359,15 @@ def test_a_field_of_the_wrong_type_is_one_line_naming_file_and_field(hostile, ca
     _refused(copy, out, says)
 
 
+def test_a_parquet_file_whose_values_are_damaged_is_named(hostile):
+    copy, _, out = hostile
+    episodes = copy / "meta/episodes/chunk-000/file-000.parquet"
+    data = bytearray(episodes.read_bytes())
+    data[121] = 0x80  # found by the fuzzing: a string value no longer UTF-8, which the footer does not show
+    episodes.write_bytes(bytes(data))
+    _refused(copy, out, r"episodes/chunk-000/file-000.parquet: not a readable parquet file: .*utf-8")
+
+
 def test_a_demonstration_lemmo_cannot_load_never_replaces_a_good_file(hostile):
     copy, _, out = hostile
     # timestamps 3000 x apart: every check of the data set passes, the demonstration spans 4350 s (at most 3600)

@@ -110,7 +110,11 @@ def _read_parquet(path: Path, columns: list[str] | None = None, episode: int | N
             raise LeRobotError(path, f"its columns claim {claimed} bytes; an import reads at most {MAX_TABLE_BYTES}")
         return file.read_row_groups(groups, columns=columns)
     except (pa.ArrowException, OSError) as err:
-        raise LeRobotError(path, f"not a readable parquet file: {' '.join(str(err).split())[:300]}") from None
+        raise LeRobotError(path, f"not a readable parquet file: {_reason(err)}") from None
+
+
+def _reason(err: Exception) -> str:
+    return " ".join(str(err).split())[:300]
 
 
 def _check_integer_column(path: Path, table: pa.Table | pa.Schema, column: str) -> None:
@@ -130,7 +134,10 @@ def _episode(root: Path, episode: int) -> dict[str, Any]:
         if "episode_index" not in table.column_names:
             raise LeRobotError(path, f"no column 'episode_index'; columns: {_listed(table.column_names)}")
         _check_integer_column(path, table, "episode_index")
-        rows = table.filter(pc.equal(table["episode_index"], episode)).slice(0, 1).to_pylist()
+        try:
+            rows = table.filter(pc.equal(table["episode_index"], episode)).slice(0, 1).to_pylist()
+        except (pa.ArrowException, UnicodeDecodeError) as err:  # damage the footer did not show
+            raise LeRobotError(path, f"not a readable parquet file: {_reason(err)}") from None
         if rows:
             return rows[0] | {"_file": path}
     raise LeRobotError(files[0].parent.parent, f"no episode {episode} in the episodes metadata")
@@ -257,7 +264,10 @@ def import_lerobot(
     table = _episode_rows(data_path, plan)
     n = table.num_rows
     t0, meta = _exported_meta(root)
-    t_s = t0 + np.asarray(table["timestamp"].to_numpy(zero_copy_only=False), dtype=np.float64)
+    try:
+        t_s = t0 + np.asarray(table["timestamp"].to_numpy(zero_copy_only=False), dtype=np.float64)
+    except pa.ArrowException as err:
+        raise LeRobotError(data_path, f"not a readable parquet file: {_reason(err)}") from None
     meta = _meta(meta, plan, row, fps)
     try:
         with DemonstrationWriter(out, meta, images=images, verify=True) as writer:
@@ -274,6 +284,8 @@ def import_lerobot(
                 writer.extend(path, t_s, **_fields(info_path, path, entry.feature, values))
     except DemonstrationError as err:
         raise LeRobotError(root, f"makes no demonstration lemmo can load: {err}") from None
+    except pa.ArrowException as err:  # values damaged in a way the footer did not show
+        raise LeRobotError(data_path, f"not a readable parquet file: {_reason(err)}") from None
     return LeRobotImport(out=Path(out), episode=plan.episode, frames=n, fps=fps, streams=list(plan.streams))
 
 
@@ -284,7 +296,7 @@ def _episode_rows(data_path: Path, plan: LeRobotMapping) -> pa.Table:
     try:
         schema = pq.read_schema(data_path)
     except (pa.ArrowException, OSError) as err:
-        raise LeRobotError(data_path, f"not a readable parquet file: {' '.join(str(err).split())[:300]}") from None
+        raise LeRobotError(data_path, f"not a readable parquet file: {_reason(err)}") from None
     columns = ["episode_index", "frame_index", "timestamp"]
     for column in columns:
         if column not in schema.names:
@@ -300,8 +312,11 @@ def _episode_rows(data_path: Path, plan: LeRobotMapping) -> pa.Table:
             raise LeRobotError(data_path, f"no column {field_part(entry.feature)!r} (the feature mapped to {path})")
         columns.append(entry.feature)
     table = _read_parquet(data_path, list(dict.fromkeys(columns)), episode=plan.episode)
-    table = table.filter(pc.equal(table["episode_index"], plan.episode))
-    table = table.take(pc.sort_indices(table["frame_index"]))
+    try:
+        table = table.filter(pc.equal(table["episode_index"], plan.episode))
+        table = table.take(pc.sort_indices(table["frame_index"]))
+    except pa.ArrowException as err:  # damage the footer did not show
+        raise LeRobotError(data_path, f"not a readable parquet file: {_reason(err)}") from None
     if table.num_rows == 0:
         raise LeRobotError(data_path, f"no frame of episode {plan.episode}")
     if table["timestamp"].null_count:
