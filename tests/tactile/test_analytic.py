@@ -192,3 +192,35 @@ def test_a_pull_let_go_to_a_residual_is_a_grip_again_and_a_new_pull_on_top_of_it
     assert at(1.6) is Pattern.UNIFORM_FLOW
     assert at(3.0) is Pattern.SOURCING and at(3.8) is Pattern.SOURCING
     assert at(5.0) is Pattern.UNIFORM_FLOW
+
+
+def _grip_with_rotation(rotation_at) -> FieldStats:
+    """A grip closing at 0.4 s, held until 4 s at 25 fps, the rotation `rotation_at(frame)` px on top of it."""
+    t_s = np.arange(100) / 25.0
+    expansion = np.clip((t_s - 0.4) / 0.3, 0.0, 1.0) * 7.4
+    rotation = np.array([rotation_at(k) for k in range(len(t_s))], float)
+    magnitude = np.hypot(expansion, rotation)
+    translation = np.zeros((len(t_s), 2))
+    return FieldStats(t_s, translation, expansion, rotation, magnitude, np.ones(len(t_s), bool))
+
+
+def _events(stats: FieldStats) -> list[str]:
+    from lemmo.tactile.segment import segment
+
+    return [e.status.value for e in segment({"robot/left": classify_analytic(stats)}).events]
+
+
+def test_a_twist_chattering_from_frame_to_frame_is_a_twist():
+    """A peg catching on a hole's rim as it is searched for: its pads carry 25 mN*m in one frame of four (0.65 px),
+    nothing between, for 1.2 s; the truth counts that by its mean over 0.15 s (6 mN*m), so the classifier does."""
+    stats = _grip_with_rotation(lambda k: 0.65 if 40 <= k < 70 and k % 4 == 0 else 0.0)
+    assert classify_analytic(stats).patterns()[55] is Pattern.TWISTED_FLOW
+    assert _events(stats) == ["grasped", "under_torque", "grasped"]
+
+
+@pytest.mark.parametrize("frames", [1, 2])
+def test_a_jolt_of_one_or_two_frames_is_no_twist(frames):
+    """A contact jolting for a frame or two (1 px) is no torque held: neither the state nor the change over the
+    window makes it one."""
+    stats = _grip_with_rotation(lambda k: 1.0 if 50 <= k < 50 + frames else 0.0)
+    assert _events(stats) == ["grasped"]

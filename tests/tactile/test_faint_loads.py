@@ -55,9 +55,9 @@ def test_a_cap_running_down_its_thread_is_twisted_flow_under_a_firm_grip(torsion
 
 
 def test_the_same_faint_torque_is_missed_against_the_reference_alone():
-    """Without the since-the-grip evidence (its thresholds out of reach) the faint torque is not seen: the test
-    above rests on it."""
-    blind = AnalyticParams(grip_torsion_px=1e3, grip_shear_px=1e3)
+    """Without the since-the-grip evidence (its thresholds, held and chattering loads' too, out of reach) the faint
+    torque is not seen: the test above rests on it."""
+    blind = AnalyticParams(grip_torsion_px=1e3, grip_shear_px=1e3, held_torsion_px=1e3)
     stream = patterns(firm_grip_then(PadLoad(torsion_nm=0.006)), params=blind)
     held = (stream.t_s > 1.8) & (stream.t_s < 2.8)
     assert not any(p is Pattern.TWISTED_FLOW for p, h in zip(stream.patterns(), held) if h)
@@ -121,14 +121,15 @@ def test_a_contact_sliding_along_the_pads_edge_is_no_twist():
 
 
 def test_fingers_chattering_on_a_missed_grasp_are_touches_not_grasps():
-    """Two-frame contacts (the simulator's fingers chatter on a cable they miss) are shorter than a grasp can be:
-    no events, where without the touch rule each would be a grasp and a release."""
+    """Contacts of a few frames (the simulator's fingers chatter on a cable they miss; here 0.12 s, longer than the
+    median filter takes away) are shorter than a grasp can be: no events, where without the touch rule each would
+    be a grasp and a release."""
     touch = PadLoad(35.0)
     phases = [LoadPhase(0.5, PadLoad())]
     for _ in range(3):
         phases += [
             LoadPhase(0.02, touch),
-            LoadPhase(0.04, touch),
+            LoadPhase(0.1, touch),
             LoadPhase(0.02, PadLoad()),
             LoadPhase(0.4, PadLoad()),
         ]

@@ -1,14 +1,16 @@
 """On real GelSight Mini clips (../shared/data/real/gelsight-mini): the grid found, the recording tool's drawn arrows
-taken off, every reference marker followed, and a press by hand read as loading and unloading only."""
+taken off, every reference marker followed, a press by hand read as loading and unloading only, and a clip of a
+release read as a release."""
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from lemmo.tactile.agreement import agreement, read_marker_locations
 from lemmo.tactile.clip import classify_track, track_clip
 from lemmo.tactile.patterns import Pattern
-from lemmo.tactile.video import read_video
+from lemmo.tactile.video import TactileClip, read_video
 
 
 @pytest.fixture(scope="module")
@@ -35,3 +37,28 @@ def test_a_press_by_hand_shows_no_pull_and_no_twist(press):
     assert patterns <= {Pattern.NO_CONTACT, Pattern.SOURCING, Pattern.SINKING}
     assert {Pattern.SOURCING, Pattern.SINKING} <= patterns
     assert classify_track(press, window=True).pattern is Pattern.SOURCING
+
+
+def _part(clip: TactileClip, start: int, stop: int) -> TactileClip:
+    return TactileClip(f"{clip.source}[{start}:{stop}]", clip.t_s[start:stop], clip.frames[start:stop], clip.fps)
+
+
+@pytest.fixture(scope="module")
+def presses(real_gelsight) -> TactileClip:
+    clip = read_video(real_gelsight / "mini_example.avi")
+    return TactileClip(clip.source, clip.t_s, np.asarray(list(clip.frames)), clip.fps)
+
+
+@pytest.mark.parametrize("start", [70, 140, 190], ids=["first", "second", "third"])
+def test_a_clip_of_a_release_that_starts_in_contact_reads_as_a_release(presses, start):
+    """A clip cut from the pressed gel to after its release (1 s; its first frame, in contact, is the reference):
+    the gel going back is a field growing inward, which is sinking, for the clip as one window and in its runs."""
+    track = track_clip(_part(presses, start, start + 25))
+    assert classify_track(track, window=True).pattern is Pattern.SINKING
+    assert Pattern.SINKING in {run.pattern for run in classify_track(track).runs}
+
+
+def test_a_clip_of_a_press_from_rest_is_still_a_press(presses):
+    track = track_clip(_part(presses, 45, 70))
+    assert classify_track(track, window=True).pattern is Pattern.SOURCING
+    assert Pattern.SINKING not in {run.pattern for run in classify_track(track).runs}

@@ -83,7 +83,15 @@ class AnalyticParams:
     let_go_fraction: float = 0.3  # a pull whose translation since the grip falls below this fraction of its peak
     # was let go; what is left is the grip's own
     grip_frames: int = 3  # the grip's own field is the median of its first frames (the contact still settles)
-    spike_frames: int = 3  # field statistics are median-filtered over this many frames: a one-frame jolt is no pattern
+    spike_frames: int = 5  # field statistics are median-filtered over this many frames: a jolt of one or two frames is
+    # no pattern
+    held_s: float = 0.15  # ... but a twist chattering from frame to frame (a peg catching on a hole's rim as it is
+    # searched for: 20-30 mN*m in one frame of four or five, nothing between) counts by the mean of its rotation since
+    # the grip over this window, as the truth's load does (`TruthParams.min_hold_s`); 0: off ...
+    held_torsion_px: float = 0.13  # ... against this threshold in place of `grip_torsion_px`: the truth's 5 mN*m at the
+    # 0.026 px per mN*m of a peg's pads (a spike must carry the truth's threshold on average, not a faint held twist's),
+    # and once reached, down to this fraction of it (the truth's hysteresis, `TruthParams.off_fraction`)
+    held_off_fraction: float = 0.7
     softness: float = 0.25  # logistic width, relative to the threshold
 
 
@@ -134,6 +142,35 @@ def _despiked(stats: FieldStats, frames: int) -> FieldStats:
         magnitude_px=median(stats.magnitude_px),
         contact_rotation_px=median(stats.contact_rotation_px),
     )
+
+
+def _held(values: np.ndarray, t_s: np.ndarray, params: AnalyticParams) -> np.ndarray:
+    """(N,) running mean of |values| over `held_s` (an odd number of frames, NaN frames counting as none, NaN where
+    the frame itself is), so that a load chattering from frame to frame counts by what it carries on average and a
+    one-frame jolt by a fraction of itself; zeros where `held_s` is 0 (off)."""
+    if params.held_s <= 0:
+        return np.zeros(len(values))
+    period = float(np.median(np.diff(t_s))) if len(t_s) > 1 else 0.0
+    frames = 2 * (int(round(params.held_s / period)) // 2) + 1 if period > 0 else 1
+    magnitude = np.abs(values)
+    if frames <= 1 or len(values) < frames:
+        return magnitude
+    known = np.isfinite(magnitude)
+    kernel = np.full(frames, 1.0 / frames)
+    out = np.convolve(np.where(known, magnitude, 0.0), kernel, mode="same")
+    return np.where(known, out, np.nan)
+
+
+def _hysteresis(ratio: np.ndarray, off_fraction: float) -> np.ndarray:
+    """(N,) `ratio` (to a threshold) divided by `off_fraction` from where it reaches 1 for as long as it stays at
+    least `off_fraction`: once reached, a threshold holds down to that fraction of itself. NaN frames end a hold."""
+    out = ratio.copy()
+    on = False
+    for k, value in enumerate(ratio):
+        on = bool(value >= 1.0 or (on and value >= off_fraction))
+        if on:
+            out[k] = value / off_fraction
+    return out
 
 
 def _since_grip(
@@ -193,6 +230,7 @@ def _both_turn(grid: np.ndarray, contact: np.ndarray, offset: np.ndarray, params
 
 def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams()) -> PatternStream:
     """Per-frame pattern probabilities of one sensor from its field statistics."""
+    raw = stats
     stats = _despiked(stats, params.spike_frames)
     s = params.softness
     e_before, e_after = _window_ends(stats, stats.expansion_px, params)
@@ -220,6 +258,7 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
     grip_translation, grip_rotation, grip_contact_rotation, grip_offset, seen = _since_grip(
         stats, p_contact > 0.5, p_load > 0.5, params
     )
+    _, raw_rotation, raw_contact_rotation, _, _ = _since_grip(raw, p_contact > 0.5, p_load > 0.5, params)
     pull_px = params.grip_shear_px + params.grip_shear_per_expansion * load
     grip_shear = np.linalg.norm(grip_translation, axis=1)
     pull = _let_go(grip_shear, pull_px, params)
@@ -231,7 +270,7 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
         shear_state, shear_change / (params.shear_change_px + params.shear_per_expansion * load_change)
     )
 
-    def torsion_ratio(since_grip: np.ndarray, raw: np.ndarray, change: np.ndarray) -> np.ndarray:
+    def torsion_ratio(since_grip: np.ndarray, raw: np.ndarray, change: np.ndarray, chatter: np.ndarray) -> np.ndarray:
         grip_scale = (
             params.grip_torsion_px
             + params.grip_torsion_per_expansion * load
@@ -244,7 +283,9 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
             + params.torsion_per_expansion * load_change
             + params.torsion_per_shear * shear_change
         )
-        grip = np.abs(since_grip) / grip_scale
+        held_scale = grip_scale - params.grip_torsion_px + params.held_torsion_px
+        held = _hysteresis(_held(chatter, stats.t_s, params) / held_scale, params.held_off_fraction)
+        grip = np.fmax(np.abs(since_grip) / grip_scale, held)
         state = np.where(seen, grip, np.fmax(grip, np.abs(raw) / raw_scale))
         return np.fmax(state, np.nan_to_num(np.abs(change)) / change_scale)
 
@@ -262,13 +303,15 @@ def classify_analytic(stats: FieldStats, params: AnalyticParams = AnalyticParams
             bounded(grip_rotation, grip_contact_rotation),
             bounded(stats.rotation_px, stats.contact_rotation_px),
             bounded(r_after - r_before, c_after - c_before),
+            bounded(raw_rotation, raw_contact_rotation),
         )
     else:
-        torsion = torsion_ratio(grip_rotation, stats.rotation_px, r_after - r_before)
+        torsion = torsion_ratio(grip_rotation, stats.rotation_px, r_after - r_before, raw_rotation)
     share_ratio = torsion_ratio(
         blended(grip_rotation, grip_contact_rotation),
         blended(stats.rotation_px, stats.contact_rotation_px),
         blended(r_after - r_before, c_after - c_before),
+        blended(raw_rotation, raw_contact_rotation),
     )
     p_shear, p_twist = _logistic((shear_ratio - 1.0) / s), _logistic((torsion - 1.0) / s)
     twist_share = _logistic((share_ratio - shear_ratio) / s)

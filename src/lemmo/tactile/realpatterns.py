@@ -9,6 +9,13 @@ the translation is larger than both the radial expansion and the rotation (and a
 where the rotation is (and at least `torsion_px`), sourcing otherwise. All statistics are against the clip's
 reference (no grip baseline: a real clip's first frames need not show the grip closing).
 
+A clip that starts in contact and is taken at rest (its first frame the reference) shows a release the other way
+round: the gel going back from the load the first frame carried is a field that grows *inward* (the negative of the
+press's outward field), where a release seen from rest empties an outward one. Markers converging is what the paper
+calls sinking, so an expansion that falls below zero (by the thresholds a rising one needs to be sourcing) is
+sinking, and so is a contact whose inward expansion dominates its field: the mirror of the sourcing rules, with no
+setting of its own.
+
 `RealPatternParams` are this path's own settings; the simulator's `AnalyticParams` are not touched.
 """
 
@@ -63,7 +70,10 @@ def classify_real(stats: FieldStats, params: RealPatternParams = RealPatternPara
         floor, params.load_change_fraction * np.nan_to_num(m_before)
     )
     e_rise = e_change / np.maximum(floor, params.load_change_fraction * np.abs(np.nan_to_num(e_after)))
-    p_sink = _logistic((np.minimum(e_drop, m_drop) - 1.0) / s)
+    inward_end = np.nan_to_num(e_after) < 0.0  # the field at the window's end converges: a load let go of
+    p_sink = np.fmax(
+        _logistic((np.minimum(e_drop, m_drop) - 1.0) / s), np.where(inward_end, _logistic((-e_rise - 1.0) / s), 0.0)
+    )
     p_load = _logistic((e_rise - 1.0) / s)
     p_contact = _logistic((stats.magnitude_px / params.contact_px - 1.0) / s)
 
@@ -74,19 +84,33 @@ def classify_real(stats: FieldStats, params: RealPatternParams = RealPatternPara
     twist_ratio = rotation / np.maximum.reduce([np.full(len(stats), params.torsion_px), expansion, shear])
     q_shear = _logistic((shear_ratio - 1.0) / s)
     q_twist = _logistic((twist_ratio - 1.0) / s) * (1.0 - q_shear)
+    # A contact whose field converges (against a reference that carried a load) is one let go of: sinking.
+    converging = _inward(stats, params) & (expansion >= np.maximum(shear, rotation))
+    p_sink = np.where(converging & (p_contact > 0.5), np.fmax(p_sink, 1.0 - q_shear - q_twist), p_sink)
 
     touch = _touches(stats, p_contact > 0.5, shared)
     return pattern_stream(stats, p_sink, p_load, p_contact, q_twist, q_shear, touch)
 
 
+def _inward(stats: FieldStats, params: RealPatternParams) -> np.ndarray:
+    """(N,) frames whose field converges: the expansion at least `load_change_px` below zero and at least
+    `load_change_fraction` of the rms field (as a rising one must be to be sourcing)."""
+    expansion = np.nan_to_num(stats.expansion_px)
+    least = np.maximum(params.load_change_px, params.load_change_fraction * np.nan_to_num(stats.magnitude_px))
+    return stats.valid & (-expansion >= least)
+
+
 def window_pattern(stats: FieldStats, params: RealPatternParams = RealPatternParams()) -> Pattern:
-    """The whole clip as one window (the paper classifies short clips so): the flow that dominates over the clip's
-    contact frames (median translation, expansion and rotation over the frames whose rms field reaches
-    `contact_px`); a clip without such a flow is sinking where it starts loaded and ends unloaded (it shows a
-    release), sourcing otherwise; no contact where no frame is in contact."""
+    """The whole clip as one window (the paper classifies short clips so): a clip whose field turns inward (a
+    decompression: the gel going back from a load its first frame carried) is sinking; otherwise the flow that
+    dominates over the clip's contact frames (median translation, expansion and rotation over the frames whose rms
+    field reaches `contact_px`); a clip without such a flow is sinking where it starts loaded and ends unloaded (it
+    shows a release), sourcing otherwise; no contact where no frame is in contact."""
     contact = stats.valid & (np.nan_to_num(stats.magnitude_px) >= params.contact_px)
     if not contact.any():
         return Pattern.NO_CONTACT
+    if (_inward(stats, params) & contact).any():
+        return Pattern.SINKING
     shear = float(np.median(np.linalg.norm(stats.translation_px[contact], axis=1)))
     expansion = float(np.median(np.abs(stats.expansion_px[contact])))
     rotation = float(np.median(np.abs(stats.rotation_px[contact])))
