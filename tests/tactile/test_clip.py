@@ -50,7 +50,7 @@ def test_track_a_demonstrations_stream_writes_the_markers_of_every_frame(cap_h5,
     rec = cap_pair["leader/left"]
     assert len(data["frames"]) == len(rec.t_s)
     frame = data["frames"][0]
-    assert set(frame) == {"t_s", "markers"} and len(frame["markers"]) == 63
+    assert set(frame) == {"t_s", "markers", "dropped"} and len(frame["markers"]) == 63 and frame["dropped"] == []
     assert all(len(m) == 4 for m in frame["markers"])
     x0, y0, x, y = np.array(frame["markers"]).T
     assert np.allclose(x0, x, atol=0.5) and np.allclose(y0, y, atol=0.5)  # the start is at rest (image noise)

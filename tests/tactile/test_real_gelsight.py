@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from lemmo.tactile.agreement import agreement, read_marker_locations
-from lemmo.tactile.clip import classify_track, track_clip
+from lemmo.tactile.clip import classify_track, track_clip, tracked_clip
+from lemmo.tactile.dropped import Dropped, drop_reasons, found_in_image_share
 from lemmo.tactile.patterns import Pattern
 from lemmo.tactile.video import TactileClip, read_video
 
@@ -62,3 +63,19 @@ def test_a_clip_of_a_press_from_rest_is_still_a_press(presses):
     track = track_clip(_part(presses, 45, 70))
     assert classify_track(track, window=True).pattern is Pattern.SOURCING
     assert Pattern.SINKING not in {run.pattern for run in classify_track(track).runs}
+
+
+def test_each_marker_missing_from_a_frame_says_why_and_those_in_the_image_are_found(press, real_gelsight):
+    """The raw press's top row rests 1.6-2.5 px below the image's edge, half a marker cut off, and the press carries
+    it out of the image: every marker missing from a frame has a reason, the top row's the border (cut by it or
+    beyond it), and among the markers whose centre is in the image a frame keeps at least 97 %."""
+    reasons = drop_reasons(press)
+    assert len(reasons) == len(press.field.t_s)
+    top = {m for m in range(len(press.index)) if press.index[m][0] == 0}
+    for frame, missing in zip(press.field.tracked, reasons):
+        assert set(missing) == set(np.flatnonzero(press.seen_first & ~frame))
+    border = [why for missing in reasons for m, why in missing.items() if m in top]
+    assert border and set(border) <= {Dropped.CUT_BY_BORDER, Dropped.OUTSIDE_IMAGE}
+    assert np.nanmin(found_in_image_share(press)) >= 0.97
+    frame = tracked_clip(read_video(real_gelsight / "mini_example.avi"), press).frames[80]
+    assert frame.dropped and all(len(d) == 5 and d[4] in {w.value for w in Dropped} for d in frame.dropped)

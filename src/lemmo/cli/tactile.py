@@ -139,6 +139,8 @@ def track(
     no_reference: bool = typer.Option(False, "--no-reference", help=_NO_REFERENCE_HELP),
 ) -> None:
     """Marker positions in every frame of a real clip: rest and current position of each marker found."""
+    from collections import Counter
+
     from lemmo.tactile.clip import open_clip, track_clip, tracked_clip
     from lemmo.tactile.realclip import Reference
     from lemmo.utils.atomic import write_text_atomic
@@ -147,10 +149,12 @@ def track(
         result = track_clip(opened, Reference.LATTICE if no_reference else Reference.AT_REST)
         tracked = tracked_clip(opened, result)
     found = result.field.tracked[:, result.seen_first].sum(1)
+    why = Counter(marker[-1] for frame in tracked.frames for marker in frame.dropped)
     console.print(
         f"{clip}: {len(tracked.frames)} frames at {tracked.fps:g} fps, {tracked.width_px}x"
         f"{tracked.height_px} px; grid {result.rows} x {result.cols} (rows x columns); markers found per "
         f"frame {found.min()}-{found.max()} of {int(result.seen_first.sum())}"
+        + (f"; not found (marker-frames): {', '.join(f'{n} {w}' for w, n in sorted(why.items()))}" if why else "")
     )
     if json_out is not None:
         write_text_atomic(json_out, tracked.model_dump_json())

@@ -14,6 +14,7 @@ from dataclasses import replace
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
+from lemmo.tactile.dropped import drop_reasons, expected_positions
 from lemmo.tactile.errors import TactileError
 from lemmo.tactile.field import field_stats
 from lemmo.tactile.markers import MarkerField
@@ -33,6 +34,8 @@ class TrackedFrame(BaseModel):
 
     t_s: float
     markers: list[list[float]]  # [x0, y0, x, y] of each marker found: rest and current position, px
+    dropped: list[list[float | str | None]] = []  # [x0, y0, x, y, why] of each grid marker not found: rest and expected
+    # position (null in a frame with no marker found), px, and why it has none (`lemmo.tactile.dropped.Dropped`)
 
 
 class TrackedClip(BaseModel):
@@ -82,16 +85,28 @@ def track_clip(clip: TactileClip, reference: Reference = Reference.AT_REST) -> R
 
 
 def tracked_clip(clip: TactileClip, track: RealTrack) -> TrackedClip:
-    """The JSON layout of a tracked clip: per frame, [x0, y0, x, y] of each marker found."""
+    """The JSON layout of a tracked clip: per frame, [x0, y0, x, y] of each marker found, and [x0, y0, x, y, why]
+    of each marker of the grid not found (its expected position, `lemmo.tactile.dropped`)."""
     field = track.field
+    expected = expected_positions(track) + PIXEL_CORNER_ORIGIN_PX
     frames = []
-    for k, t in enumerate(field.t_s):
+    for k, (t, reasons) in enumerate(zip(field.t_s, drop_reasons(track))):
         found = field.tracked[k] & field.frame_ok[k]
         rest = field.reference_px[found] + PIXEL_CORNER_ORIGIN_PX
         now = rest + field.displacement_px[k, found]
-        frames.append(TrackedFrame(t_s=float(t), markers=np.concatenate([rest, now], 1).round(3).tolist()))
+        dropped = [
+            [*_px(field.reference_px[m] + PIXEL_CORNER_ORIGIN_PX), *_px(expected[k, m]), why.value]
+            for m, why in sorted(reasons.items())
+        ]
+        frames.append(
+            TrackedFrame(t_s=float(t), markers=np.concatenate([rest, now], 1).round(3).tolist(), dropped=dropped)
+        )
     width, height = field.image_size_px
     return TrackedClip(fps=clip.fps, width_px=width, height_px=height, frames=frames)
+
+
+def _px(position: np.ndarray) -> list[float | None]:
+    return [None if not np.isfinite(v) else round(float(v), 3) for v in position]
 
 
 def classify_track(

@@ -51,6 +51,12 @@ class RealTrack:
     lattice: Lattice
     reference: Reference
     drawn_fraction: float  # mean share of pixels an overlay covered (0 for raw frames)
+    marker_area_px: float  # a whole marker's median blob area in the grid's first frame
+
+    @property
+    def marker_radius_px(self) -> float:
+        """The radius of a disc of a marker's area."""
+        return float(np.sqrt(self.marker_area_px / np.pi))
 
     def seen_field(self) -> MarkerField:
         """The field of the markers the reference showed (the ring outside the image left out): what the patterns
@@ -193,4 +199,5 @@ def track_real(
         lattice=lattice,
         reference=reference,
         drawn_fraction=float(np.mean(drawn)),
+        marker_area_px=area,
     )
