@@ -23,8 +23,11 @@ Two kinds of evidence, because the patterns are about how markers move and a hel
   only a seated cable's residual pull) leaves a grip: what is left is the grip's own, as in the truth of
   `lemmo.eval.tactile_truth`.
 
-The field statistics are first median-filtered over three frames: the simulator's contacts jolt for a single
-frame as the fingers settle, and a load held for one frame is no pattern.
+The field statistics are first median-filtered over five frames: the simulator's contacts jolt for a frame or two
+as the fingers settle or a contact jumps, and a load held for so short a time is no pattern. A twist that chatters
+from frame to frame (a peg catching on a hole's rim as it is searched for: a twist in one frame of four or five,
+nothing between) is not lost to the filter: the unfiltered rotation since the grip is also averaged over
+`held_s`, as the truth averages its loads, and is a twist above its own threshold, with the truth's hysteresis.
 
 Each test is a soft threshold (a logistic of the ratio to the threshold, with width `softness`), and the
 probabilities multiply along a decision tree: sinking, then loading, then contact or not, then twisted / uniform /
@@ -86,7 +89,7 @@ class AnalyticParams:
     spike_frames: int = 5  # field statistics are median-filtered over this many frames: a jolt of one or two frames is
     # no pattern
     held_s: float = 0.15  # ... but a twist chattering from frame to frame (a peg catching on a hole's rim as it is
-    # searched for: 20-30 mN*m in one frame of four or five, nothing between) counts by the mean of its rotation since
+    # searched for: 20-40 mN*m in one frame of four or five, nothing between) counts by the mean of its rotation since
     # the grip over this window, as the truth's load does (`TruthParams.min_hold_s`); 0: off ...
     held_torsion_px: float = 0.13  # ... against this threshold in place of `grip_torsion_px`: the truth's 5 mN*m at the
     # 0.026 px per mN*m of a peg's pads (a spike must carry the truth's threshold on average, not a faint held twist's),
@@ -120,7 +123,7 @@ def _window_ends(stats: FieldStats, values: np.ndarray, params: AnalyticParams) 
 
 def _despiked(stats: FieldStats, frames: int) -> FieldStats:
     """`stats` with each statistic replaced by its running median over `frames` usable frames (odd; 1: unchanged),
-    so that a load held for a single frame (a jolt as the fingers settle) moves nothing."""
+    so that a load held for fewer than half of them (a jolt as the fingers settle) moves nothing."""
     if frames <= 1 or stats.valid.sum() < frames:
         return stats
     ok = np.flatnonzero(stats.valid)

@@ -1,10 +1,10 @@
 """Why a real clip's marker is missing from a frame, and the share of markers found among those the image shows.
 
-A gel pushed by a press carries the row of markers nearest the image's edge out of it: on mini_example the top row
-rests 1.6-2.5 px below the edge (a marker's radius is about 5 px), so its markers are cut in half at rest, and a
-press takes them out of the image, leaving a sliver of a pixel or two, or nothing. The tracker follows a cut marker
-as long as its visible part is a blob (`MarkerParams.min_area_px`); a sliver's centroid says nothing of where the
-marker's centre is, so it is not matched, and each missing marker is given a reason here instead:
+A gel pushed by a press can carry the row of markers nearest the image's edge out of it (a row that rests within a
+marker's radius of the edge is cut at rest already), leaving a sliver of a pixel or two, or nothing. The tracker
+follows a cut marker as long as its visible part is a blob (`MarkerParams.min_area_px`); a sliver's centroid says
+nothing of where the marker's centre is, so it is not matched, and each missing marker is given a reason here
+instead (measured on real clips: docs/tactile.md, "Markers at the image's border"):
 
 - `outside_image`: its expected centre (where its found neighbours' displacement takes its rest position) is at
   least one marker radius beyond the image's edge: no part of it is in the image;
