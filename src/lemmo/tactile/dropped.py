@@ -38,9 +38,16 @@ class Dropped(str, Enum):
 
 
 def expected_positions(track: RealTrack) -> np.ndarray:
-    """(N, M, 2) px, OpenCV's pixel-centre convention: each marker's tracked position where found; elsewhere its
-    rest position moved as the found markers within `NEIGHBOUR_PITCHES` of it moved (their median displacement; all
-    found markers' where none is that near); NaN in frames where none is found."""
+    """Where each marker is, or should be, in each frame.
+
+    Args:
+        track: A tracked real clip (`lemmo.tactile.realclip.track_real`).
+
+    Returns:
+        (N, M, 2) px, OpenCV's pixel-centre convention: each marker's tracked position where found; elsewhere its
+        rest position moved as the found markers within `NEIGHBOUR_PITCHES` of it moved (their median displacement;
+        all found markers' where none is that near); NaN in frames where none is found.
+    """
     field = track.field
     rest = field.reference_px
     found = field.tracked & field.frame_ok[:, None]
@@ -66,7 +73,14 @@ def _edge_distance_px(position: np.ndarray, size_px: tuple[int, int]) -> np.ndar
 
 
 def drop_reasons(track: RealTrack) -> list[dict[int, Dropped]]:
-    """Per frame, each marker of the grid the reference showed that has no position, with why (`Dropped`)."""
+    """Why each marker of the grid is missing from each frame.
+
+    Args:
+        track: A tracked real clip.
+
+    Returns:
+        Per frame, {marker index: `Dropped`} for each marker the reference showed that has no position there.
+    """
     field = track.field
     expected = expected_positions(track)
     inside = _edge_distance_px(expected, field.image_size_px)
@@ -88,8 +102,15 @@ def drop_reasons(track: RealTrack) -> list[dict[int, Dropped]]:
 
 
 def found_in_image_share(track: RealTrack) -> np.ndarray:
-    """(N,) per frame: the share of the grid's markers (those the reference showed) found, among those whose
-    expected centre is in the image; NaN in an unusable frame."""
+    """The share of markers found among those the image shows.
+
+    Args:
+        track: A tracked real clip.
+
+    Returns:
+        (N,) per frame: the share of the grid's markers (those the reference showed) found, among those whose
+        expected centre is in the image; NaN in an unusable frame.
+    """
     field = track.field
     inside = _edge_distance_px(expected_positions(track), field.image_size_px) > 0.0
     grid = track.seen_first[None] & inside
