@@ -41,7 +41,7 @@ def _four_sensors(seed: int, config: GelPadConfig = GelPadConfig(), centre_sprea
     """
     out = {}
     rng = np.random.default_rng(seed)
-    for r, (robot, kind) in enumerate((("leader", "cable"), ("follower", "cap"))):
+    for r, (robot, kind) in enumerate((("leader", "pull"), ("follower", "twist"))):
         for f, finger in enumerate(("left", "right")):
             synth = TactileImageSynth(config, seed=seed * 10 + 2 * r + f)
             centre = tuple(rng.uniform(-centre_spread_m, centre_spread_m, 2))
