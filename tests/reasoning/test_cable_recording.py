@@ -73,3 +73,8 @@ def test_thresholds_sit_on_the_follower_pull_and_push(cable_recording):
             assert 0.0 < placed[("insert", kind)]["peak_n"] < push
             assert 0.0 < placed[("insert", kind)]["drop_fraction"] < 1.0
         assert peak("insert", "C") > peak("insert", "U")  # the C clip resists harder than the U clip
+
+
+def test_every_demonstrated_span_maps_to_a_step(cable_recording):
+    *_, plain, stateful = cable_recording
+    assert plain.unexplained == [] and stateful.unexplained == []

@@ -93,3 +93,8 @@ def test_the_learned_plan_seats_both_caps_of_a_new_scene(cap_recording):
     strokes = [s for s in log.skills if s.skill == "tighten"]
     assert len(strokes) > 2 and all(s.outcome in ("success", "condition_never_met") for s in strokes)
     assert not any((s.diagnosis or "").startswith("condition met too early") for s in strokes)
+
+
+def test_every_demonstrated_span_maps_to_a_step(cap_recording):
+    *_, plan = cap_recording
+    assert plan.unexplained == []

@@ -152,3 +152,8 @@ def test_a_preview_needs_the_camera(peg_recording, tmp_path):
 
     with pytest.raises(ValueError, match="a preview shows the camera"):
         record_peg(peg_recording[1], tmp_path / "x.h5", seed=3, preview_dir=tmp_path, camera=False)
+
+
+def test_every_demonstrated_span_maps_to_a_step(peg_recording):
+    _, _, plans = peg_recording
+    assert plans["none"].unexplained == []

@@ -30,8 +30,14 @@ def analyze(
         "--segmentation",
         help="Use this segmentation (JSON, from `lemmo segment --json`) instead of segmenting with the analytic classifier.",
     ),
+    strict: bool = typer.Option(
+        False,
+        "--strict",
+        help="Refuse (exit 1, no plan written) when a demonstrated span maps to no step: one line per span.",
+    ),
 ) -> None:
-    """Segment, reason the skill sequence and the success conditions, and write the task plan."""
+    """Segment, reason the skill sequence and the success conditions, and write the task plan; every demonstrated
+    span no step explains is listed (and kept in the plan's `unexplained`)."""
     apply_llm_timeout(llm_timeout)
     style = resolve_conditions(conditions, stateful)
     from lemmo.pipeline import analyze as analyze_demonstration
@@ -39,8 +45,14 @@ def analyze(
 
     given = load_segmentation(segmentation) if segmentation is not None else None
     plan = analyze_demonstration(demo, library, reasoner, style, ablation, segmentation=given, progress=typer.echo)
+    if strict and plan.unexplained:
+        for span in plan.unexplained:
+            typer.echo(f"unexplained: {span.line()}", err=True)
+        typer.echo(f"{demo}: {len(plan.unexplained)} demonstrated span(s) map to no step (--strict)", err=True)
+        raise typer.Exit(1)
     plan.save(out)
-    typer.echo(f"wrote {out}: {len(plan.steps)} steps, {len(plan.conditions)} conditions")
+    unexplained = f", {len(plan.unexplained)} unexplained span(s)" if plan.unexplained else ""
+    typer.echo(f"wrote {out}: {len(plan.steps)} steps, {len(plan.conditions)} conditions{unexplained}")
 
 
 def register(app: typer.Typer) -> None:

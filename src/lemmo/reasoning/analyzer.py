@@ -28,6 +28,7 @@ from lemmo.reasoning.demo_plan import (
     LearnedPrecondition,
     Provenance,
     StageUsage,
+    UnexplainedSpan,
 )
 from lemmo.reasoning.errors import ReasoningError
 from lemmo.reasoning.frames import key_frames, uniform_times
@@ -86,8 +87,12 @@ def analyze(
         )
         steps = reasoner.skill_sequence(evidence)
         learned = []
+        unexplained: list[UnexplainedSpan] = []
         if ablation != "D":
             problem = problem_from_scene(scene, domain, lib)
+            unexplained = _unexplained(evidence, steps, problem)
+            for span in unexplained:
+                say(f"skills: unexplained: {span.line()}")
             sequence = [GroundedSkill(s.skill, (s.target, *([s.context] if s.context else []))) for s in steps]
             learned = recognition.learned_preconditions(
                 domain, problem, sequence, partial(recognition.step_variant, lib, scene)
@@ -114,6 +119,7 @@ def analyze(
         learned_preconditions=learned,
         steps=steps,
         conditions=conditions,
+        unexplained=unexplained,
         provenance=Provenance(
             reasoner=reasoner.name,
             model=reasoner.model,
@@ -121,6 +127,15 @@ def analyze(
             demonstration=None if ablation == "D" else where,
             stages=stages,
         ),
+    )
+
+
+def _unexplained(evidence: SkillEvidence, steps: list[DemoStep], problem) -> list[UnexplainedSpan]:
+    """The demonstrated spans no step of `steps` explains (`recognition.unexplained_spans`)."""
+    e = evidence
+    observed = recognition.observations(e.states, e.end_s, e.tracks, e.scene, recognition.shows_torque(e.library))
+    return recognition.unexplained_spans(
+        observed, steps, e.library, e.domain, problem, e.states, e.end_s, e.tracks, e.scene
     )
 
 

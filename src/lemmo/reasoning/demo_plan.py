@@ -86,6 +86,22 @@ class LearnedPrecondition(_Model):
     evidence: str = ""
 
 
+class UnexplainedSpan(_Model):
+    """A stretch of the demonstration that shows a skill (a held object moved, a status change, a force episode)
+    which no step of the task plan explains, and why no skill of the library fitted it."""
+
+    robot: str
+    t_start_s: float
+    t_end_s: float
+    kind: str = Field(description="what it showed: grasp, release, force, torque, move, or carry (a held object moved)")
+    observed: str = Field(description="what the demonstration showed, in words")
+    reason: str = Field(description="why no skill of the library fitted it")
+
+    def line(self) -> str:
+        """The span in one line: robot, time span, what was observed and why no skill fitted."""
+        return f"{self.robot} {self.t_start_s:.2f}-{self.t_end_s:.2f} s: {self.observed}; {self.reason}"
+
+
 class StageUsage(_Model):
     """What one reasoning stage cost."""
 
@@ -122,6 +138,10 @@ class DemoTaskPlan(_Model):
     learned_preconditions: list[LearnedPrecondition] = Field(default_factory=list)
     steps: list[DemoStep] = Field(default_factory=list)
     conditions: list[LearnedCondition] = Field(default_factory=list)
+    unexplained: list[UnexplainedSpan] = Field(
+        default_factory=list,
+        description="demonstrated spans no step explains (`lemmo analyze --strict` refuses a plan with any)",
+    )
     provenance: Provenance
 
     @model_validator(mode="after")

@@ -45,9 +45,8 @@ class SymbolicReasoner:
                 )
                 for s in solve(evidence.domain, problem)
             ]
-        torque_skills = any("torque" in kinds for kinds in recognition.skill_kinds(evidence.library).values())
         observed = recognition.observations(
-            evidence.states, evidence.end_s, evidence.tracks, evidence.scene, torque_skills
+            evidence.states, evidence.end_s, evidence.tracks, evidence.scene, recognition.shows_torque(evidence.library)
         )
         steps = []
         for found in recognition.recognize(evidence.domain, problem, evidence.library, observed):

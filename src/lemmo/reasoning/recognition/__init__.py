@@ -34,11 +34,17 @@ teaches.
    skill declares conditions per kind), the rule applies to each variant's occurrences: a search before the insert
    into a tight hole, none before a loose one, gives the insert a precondition for tight holes only.
 
-The parts: `motion` (motion pieces and turns of a track), `observing` (rule 1), `kinds` (rule 2), `search` (rule 3)
-and `preconditions` (rule 4).
+5. Unexplained spans. Every observation maps to an observed step of the task plan (the same robot, a skill of its
+   kind, overlapping spans; an observation of a kind no skill shows is part of the step it overlaps), and every
+   carry of an acting hand (what it holds taken MIN_CARRY_M or more, with no move, force or torque observed over
+   it) shows one; what does not is an unexplained span, with why no skill fitted (no skill of its kind, or the
+   unmet preconditions of those that fit, in the state the plan reaches there).
+
+The parts: `motion` (motion pieces and turns of a track), `observing` (rule 1), `kinds` (rule 2), `search` (rule 3),
+`preconditions` (rule 4) and `unexplained` (rule 5).
 """
 
-from lemmo.reasoning.recognition.kinds import candidates, skill_kinds
+from lemmo.reasoning.recognition.kinds import candidates, shows_torque, skill_kinds
 from lemmo.reasoning.recognition.motion import (
     MIN_PIECE_M,
     MIN_SPEED_M_S,
@@ -49,14 +55,23 @@ from lemmo.reasoning.recognition.motion import (
     motion_pieces,
     turns,
 )
-from lemmo.reasoning.recognition.observing import HELD_STATUSES, Kind, Observation, acting_hands, observations
+from lemmo.reasoning.recognition.observing import (
+    HELD_STATUSES,
+    Kind,
+    Observation,
+    acting_hands,
+    held_spans,
+    observations,
+)
 from lemmo.reasoning.recognition.preconditions import learned_preconditions, step_variant
 from lemmo.reasoning.recognition.search import MAX_GAP, MAX_GOAL_STEPS, RecognizedStep, grounded_actions, recognize
+from lemmo.reasoning.recognition.unexplained import MIN_CARRY_M, explains, unexplained_spans
 
 __all__ = [
     "HELD_STATUSES",
     "MAX_GAP",
     "MAX_GOAL_STEPS",
+    "MIN_CARRY_M",
     "MIN_PIECE_M",
     "MIN_SPEED_M_S",
     "MIN_STEP_M",
@@ -68,12 +83,16 @@ __all__ = [
     "RecognizedStep",
     "acting_hands",
     "candidates",
+    "explains",
+    "held_spans",
     "grounded_actions",
     "learned_preconditions",
     "motion_pieces",
     "observations",
     "recognize",
+    "shows_torque",
     "skill_kinds",
     "step_variant",
     "turns",
+    "unexplained_spans",
 ]

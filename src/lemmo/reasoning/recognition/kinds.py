@@ -34,6 +34,11 @@ def skill_kinds(library: type[SkillLibrary]) -> dict[str, set[str]]:
     return kinds
 
 
+def shows_torque(library: type[SkillLibrary]) -> bool:
+    """Whether any skill of the library shows torque (else a torque status is a force's, rule 1)."""
+    return any("torque" in kinds for kinds in skill_kinds(library).values())
+
+
 def candidates(
     observation: Observation, kinds: dict[str, set[str]], domain: Domain, steps: Iterable[GroundedSkill]
 ) -> list[GroundedSkill]:

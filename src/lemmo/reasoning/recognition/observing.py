@@ -46,7 +46,7 @@ def _held(hand: HandState) -> bool:
     return hand.holding if hand.status is None else hand.status in HELD_STATUSES
 
 
-def _held_spans(states: list[ObservedState], robot: str, end_s: float) -> list[tuple[float, float]]:
+def held_spans(states: list[ObservedState], robot: str, end_s: float) -> list[tuple[float, float]]:
     """(start_s, end_s) of each stretch between consecutive states over which the robot holds something."""
     spans: list[tuple[float, float]] = []
     for k in range(1, len(states)):
@@ -70,7 +70,7 @@ def _turn_observations(
     """A torque observation for each turn of an acting hand while it holds, at the object it turns at."""
     found = []
     for robot in acting:
-        for start_s, until_s in _held_spans(states, robot, end_s):
+        for start_s, until_s in held_spans(states, robot, end_s):
             for t0, t1 in turns(tracks(robot, start_s, until_s)):
                 found.append(
                     Observation(t0, t1, robot, "torque", nearest_object(scene, tracks(robot, t0, t1).position_m[-1]))
