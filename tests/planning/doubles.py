@@ -19,6 +19,7 @@ import json
 import math
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from lemmo.geometry import Pose
 from lemmo.planning import SymbolicPlanner, execute, run_step
@@ -187,6 +188,7 @@ class CapBench:
         self.hand = Pose(np.array([0.4, 0.0, 0.3]))
         self.closed = False
         self.held: str | None = None
+        self.let_go: str | None = None
         self.where = {c.name: np.array(c.position, dtype=float) for c in scene.of_type("cap")}
         self.remaining_rad = {c.name: math.radians(c.yaw_deg) for c in scene.of_type("cap")}
         self.tight = {c.name: False for c in scene.of_type("cap")}
@@ -229,14 +231,21 @@ class CapBench:
 
     def grasp(self, robot, force_n=20.0, timeout_s=3.0):
         self.t += 0.3
-        near = min(self.where, key=lambda c: float(np.linalg.norm(self.where[c][:2] - self.hand.position_m[:2])))
+
+        def off(c):  # caps on the same bottle: the one let go last sits on top
+            return (float(np.linalg.norm(self.where[c][:2] - self.hand.position_m[:2])) >= 0.01, c != self.let_go)
+
+        near = min(
+            self.where, key=lambda c: (*off(c), float(np.linalg.norm(self.where[c][:2] - self.hand.position_m[:2])))
+        )
         self.closed = True
-        if float(np.linalg.norm(self.where[near][:2] - self.hand.position_m[:2])) < 0.01:
+        if not off(near)[0]:
             self.held = near
         return ActionResult(Outcome.SUCCESS, "", 0.3)
 
     def release(self, robot, width_m=0.04, timeout_s=3.0):
         self.t += 0.3
+        self.let_go = self.held or self.let_go
         self.closed, self.held = False, None
         return ActionResult(Outcome.SUCCESS, "", 0.3)
 
@@ -245,12 +254,15 @@ class CapBench:
 
     def twist(self, robot, axis, until, torque_limit_nm, speed_rad_s=0.5, max_angle_rad=1.5, timeout_s=10.0):
         cap, t0 = self.held, self.t
-        start = self.remaining_rad[cap]
+        start, held_at = self.remaining_rad[cap], self.hand
+        unit_axis = np.asarray(axis, dtype=float) / np.linalg.norm(axis)
         self._torque = self._tare = 0.0
         while True:
             self.t += 1.0 / RATE_HZ
             angle = min((self.t - t0) * speed_rad_s, max_angle_rad)
             self.remaining_rad[cap] = start - angle
+            turned = Rotation.from_rotvec(angle * unit_axis) * Rotation.from_quat(held_at.quat_wxyz, scalar_first=True)
+            self.hand = Pose(held_at.position_m, turned.as_quat(scalar_first=True))  # the hand turns with the cap
             over = -self.remaining_rad[cap]
             self._torque = THREAD_N_M * (1.0 - math.exp(-angle / 0.005)) + SEAT_N_M_PER_RAD * max(0.0, over)
             self.tight[cap] = over > 0.0 and self._torque >= SEATED_N_M

@@ -8,6 +8,7 @@ import math
 import pytest
 
 from lemmo.planning import ExecutionBounds, ExecutionError, LLMPlanner, PlanningFailed, SymbolicPlanner, execute
+from lemmo.reasoning.demo_plan import ConditionArming
 from lemmo.tasks.cable.scene import random_cable_scene
 from lemmo.tasks.cap.scene import random_cap_scene
 from planning.doubles import SEAT_N_M_PER_RAD, THREAD_N_M, CableBench, CapBench
@@ -137,12 +138,24 @@ def test_caps_are_tightened_stroke_by_stroke_inner_first(seed):
     )
 
 
-def test_with_the_initial_tighten_condition_the_caps_stay_loose_and_the_executor_says_why():
+def test_the_initial_tighten_condition_holds_on_the_start_of_the_turn_a_condition_error_and_the_caps_stay_loose():
+    demo = cap_demo_plan()
+    demo.conditions[0].updated = None  # "tau_r > 0.02 N*m": the thread's friction passes it within the first degree
+    log, bench, _ = _run_cap(1, demo)
+    assert log.status == "aborted" and not any(bench.tight.values())
+    (tighten,) = [r for r in log.skills if r.skill == "tighten"]
+    assert tighten.outcome == "condition_error" and not tighten.ok
+    assert "condition held before the twist acted" in tighten.diagnosis and "of the 0.050 rad" in tighten.diagnosis
+    assert "the success condition of (tighten inner_cap bottle) failed" in log.reason
+
+
+def test_a_learned_arming_in_the_plan_reaches_the_monitor():
     demo = cap_demo_plan()
     demo.conditions[0].updated = None
+    demo.conditions[0].arming = ConditionArming(distance_m=0.001, force_n=2.0, angle_rad=0.0, torque_nm=0.05)
     log, bench, _ = _run_cap(1, demo)
-    assert log.status == "completed" and not any(bench.tight.values())
-    assert all(r.diagnosis.startswith("condition met too early") for r in log.skills if r.skill == "tighten")
+    assert log.status == "completed" and not any(bench.tight.values())  # as group C without the acting check
+    assert all(r.ok and r.diagnosis.startswith("condition met too early") for r in log.skills if r.skill == "tighten")
 
 
 def test_an_llm_endpoint_that_fails_during_execution_stops_it_cleanly(chat_server):

@@ -29,6 +29,7 @@ from lemmo.planning.plan import Plan, PlanStep
 from lemmo.planning.planner import Planner, StepDecision
 from lemmo.planning.state import after_skill, initial_state, perceived
 from lemmo.scene.model import Scene
+from lemmo.skills.acting import Arming
 from lemmo.skills.controller import RobotController
 from lemmo.skills.library import SkillLibrary, SkillReturn
 from lemmo.skills.loading import library_by_name
@@ -120,6 +121,19 @@ def compile_conditions(plan: Plan) -> dict[tuple[str, str], CompiledCondition]:
         except SandboxError as err:
             raise ExecutionError(f"plan steps.{i}.condition: {err}") from None
     return compiled
+
+
+def _armings(plan: Plan) -> dict[tuple[str, str], Arming]:
+    """Each attached condition's arming, keyed as `compile_conditions` keys them: the learned one where the step's
+    condition has one, else the default (`lemmo.skills.acting`)."""
+    armings: dict[tuple[str, str], Arming] = {}
+    for step in plan.steps:
+        c = step.condition
+        if c is None or (c.skill, c.variant) in armings:
+            continue
+        a = c.arming
+        armings[(c.skill, c.variant)] = Arming(a.distance_m, a.force_n, a.angle_rad, a.torque_nm) if a else Arming()
+    return armings
 
 
 def _unwrapped(condition: object) -> Iterator[object]:
@@ -238,9 +252,11 @@ class Executor:
         self.step_runner = step_runner
         self.conditions = compile_conditions(plan)
         self._ran: tuple[str, ...] = ()
-        learned = {id(c) for c in self.conditions.values()}
+        armings = {id(self.conditions[key]): arming for key, arming in _armings(plan).items()}
         self.controller: MonitoredController = monitored(
-            controller, lambda c: any(id(inner) in learned for inner in _unwrapped(c))
+            controller,
+            lambda c: any(id(inner) in armings for inner in _unwrapped(c)),
+            lambda c: next((armings[id(inner)] for inner in _unwrapped(c) if id(inner) in armings), None),
         )
         library_type: type[SkillLibrary] = library or library_by_name(plan.library, "plan")
         try:

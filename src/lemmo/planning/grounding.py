@@ -68,6 +68,7 @@ def attached_condition(demo_plan: DemoTaskPlan, skill: str, variant: str) -> Ste
         source=active.source,
         thresholds=dict(active.thresholds),
         version="updated" if learned.updated else "initial",
+        arming=learned.arming,
     )
 
 

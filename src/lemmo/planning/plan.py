@@ -18,7 +18,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from lemmo import __version__
 from lemmo.pddl.grounded import GroundedSkill
 from lemmo.planning.errors import PlanError
-from lemmo.reasoning.demo_plan import DemoTaskPlan
+from lemmo.reasoning.demo_plan import ConditionArming, DemoTaskPlan
 from lemmo.scene.model import Scene
 from lemmo.utils.atomic import write_text_atomic
 from lemmo.utils.jsonio import read_json_model
@@ -47,6 +47,7 @@ class StepCondition(_Model):
     source: str
     thresholds: dict[str, float] = Field(default_factory=dict)
     version: Literal["updated", "initial"] = Field(description="'initial' when the F/T update gave none (group C)")
+    arming: ConditionArming | None = Field(default=None, description="the learned arming; None: the default")
 
 
 class PlanStep(_Model):

@@ -20,6 +20,7 @@ from lemmo.pddl.domain import Domain
 from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.reasoning import recognition
+from lemmo.reasoning.arming import learned_arming
 from lemmo.reasoning.condition_source import ConditionSlot, slots
 from lemmo.reasoning.demo_plan import (
     DemoStep,
@@ -283,4 +284,7 @@ def _condition(
     signal = max(signals, key=lambda s: float(s.values.max() - s.values.min()))
     updated = reasoner.update_condition(slot, initial, signal)
     say(f"conditions: {slot.name}: {initial.version.thresholds} -> {updated.thresholds}")
-    return learned.model_copy(update={"updated": updated})
+    arming = learned_arming(d, signal, updated, slot.name) if slot.rises else None
+    if arming is not None:
+        say(f"conditions: {slot.name}: armed at {arming.distance_m} m / {arming.angle_rad} rad ({arming.evidence})")
+    return learned.model_copy(update={"updated": updated, "arming": arming})

@@ -61,6 +61,18 @@ class ConditionVersion(_Model):
     thresholds: dict[str, float] = Field(default_factory=dict)
 
 
+class ConditionArming(_Model):
+    """How far the skill's action must move its hand, or how hard it must push (turn), before the learned
+    condition's hold counts; either arms it (the default where a condition has none: `lemmo.skills.acting`),
+    learned where the demonstration shows the action's condition holding after less than that."""
+
+    distance_m: float = Field(ge=0.0, description="a push's travel from where it started")
+    force_n: float = Field(ge=0.0, description="a push's peak resistance force")
+    angle_rad: float = Field(ge=0.0, description="a twist's turn")
+    torque_nm: float = Field(ge=0.0, description="a twist's peak resistance torque")
+    evidence: str = ""
+
+
 class LearnedCondition(_Model):
     """The success condition C_s of one skill (and variant, e.g. the clip kind), before and after the F/T update."""
 
@@ -69,6 +81,9 @@ class LearnedCondition(_Model):
     signal: str = Field(description="the perception signal it is built on, e.g. 'resistance_force_n'")
     initial: ConditionVersion
     updated: ConditionVersion | None = Field(default=None, description="after the F/T update; None under ablation C")
+    arming: ConditionArming | None = Field(
+        default=None, description="learned from the demonstration where needed; None: the default arming"
+    )
     rationale: str = ""
 
     @property

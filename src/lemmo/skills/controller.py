@@ -28,7 +28,8 @@ class Outcome(str, Enum):
     CONDITION_NEVER_MET = "condition_never_met"  # the motion ended (distance/angle budget) without the condition
     UNREACHABLE = "unreachable"  # the target pose is outside what the arm reaches
     PRECONDITION_FAILED = "precondition_failed"  # the skill's pre-condition did not hold when it was called
-    CONDITION_ERROR = "condition_error"  # the success condition itself failed while evaluated (the motion stopped)
+    CONDITION_ERROR = "condition_error"  # the success condition failed while evaluated, or a learned one held
+    # before its action acted (lemmo.skills.acting): the motion stopped
 
 
 class MotionStopped(LemmoError):
