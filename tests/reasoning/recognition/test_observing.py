@@ -10,8 +10,7 @@ from lemmo.reasoning.observed_state import HandState, ObservedState
 from lemmo.reasoning.recognition.motion import motion_pieces
 from lemmo.reasoning.recognition.observing import acting_hands, observations
 from lemmo.reasoning.signals import Track
-
-HZ = 100.0
+from support.recognition import piecewise_track
 
 
 def _hand(robot, status, holding, near=None):
@@ -20,14 +19,6 @@ def _hand(robot, status, holding, near=None):
 
 def _state(t, leader, follower):
     return ObservedState(t, {"leader": _hand("leader", *leader), "follower": _hand("follower", *follower)})
-
-
-def _track(keys):
-    """Piecewise-linear positions through (t, xyz) keys, sampled at HZ."""
-    t = np.arange(keys[0][0], keys[-1][0] + 1e-9, 1 / HZ)
-    times, points = np.array([k[0] for k in keys]), np.array([k[1] for k in keys], float)
-    position = np.stack([np.interp(t, times, points[:, i]) for i in range(3)], axis=1)
-    return Track(t, position, np.tile([1.0, 0, 0, 0], (len(t), 1)))
 
 
 def _tracks(paths):
@@ -59,7 +50,7 @@ def test_a_hand_holding_at_the_start_is_not_acting_even_when_it_regrasps():
 def test_the_follower_force_is_not_cut_by_the_leader_event_and_splits_into_pull_and_push():
     # The follower pulls along -y (9.3-10.5 s), rests, then pushes down 1.7 mm in jerks with stops (10.8-12.6 s);
     # the leader's status changes at 9.32 s (it feels the pull), inside the follower's force.
-    follower = _track(
+    follower = piecewise_track(
         [
             (8.0, (0.55, -0.18, 0.028)),
             (9.3, (0.55, -0.18, 0.028)),
@@ -73,7 +64,7 @@ def test_the_follower_force_is_not_cut_by_the_leader_event_and_splits_into_pull_
             (14.0, (0.55, -0.19, 0.0263)),
         ]
     )
-    leader = _track([(0.0, (0.55, -0.09, 0.04)), (14.0, (0.55, -0.09, 0.04))])
+    leader = piecewise_track([(0.0, (0.55, -0.09, 0.04)), (14.0, (0.55, -0.09, 0.04))])
     states = [
         _state(0.0, ("grasped", True, "clip1"), ("no_contact", False)),
         _state(8.9, ("grasped", True, "clip1"), ("grasped", True, "clip1")),
@@ -96,7 +87,7 @@ def test_the_follower_force_is_not_cut_by_the_leader_event_and_splits_into_pull_
 
 def test_a_carry_is_timed_by_the_hand_motion_not_by_the_next_event():
     # The leader carries the cable over clip1 (1-4 s); the next key timestamp is the follower's grasp at 8.9 s.
-    leader = _track(
+    leader = piecewise_track(
         [
             (0.0, (0.43, -0.12, 0.04)),
             (1.0, (0.43, -0.12, 0.04)),
@@ -104,7 +95,7 @@ def test_a_carry_is_timed_by_the_hand_motion_not_by_the_next_event():
             (10.0, (0.55, -0.09, 0.04)),
         ]
     )
-    follower = _track([(0.0, (0.55, -0.43, 0.2)), (10.0, (0.55, -0.43, 0.2))])
+    follower = piecewise_track([(0.0, (0.55, -0.43, 0.2)), (10.0, (0.55, -0.43, 0.2))])
     states = [
         _state(0.0, ("grasped", True, None), ("no_contact", False)),
         _state(8.9, ("grasped", True, "clip1"), ("grasped", True, "clip1")),
@@ -116,7 +107,7 @@ def test_a_carry_is_timed_by_the_hand_motion_not_by_the_next_event():
 
 
 def test_motion_pieces_join_the_jerks_of_a_stiff_push_and_ignore_jitter():
-    jerky = _track(
+    jerky = piecewise_track(
         [
             (0.0, (0, 0, 0.03)),
             (0.2, (0, 0, 0.03)),
@@ -132,5 +123,5 @@ def test_motion_pieces_join_the_jerks_of_a_stiff_push_and_ignore_jitter():
     )
     (piece,) = motion_pieces(jerky)
     assert piece[2] and abs(piece[0] - 0.2) < 0.02 and abs(piece[1] - 1.6) < 0.02
-    still = _track([(0.0, (0, 0, 0.03)), (0.5, (0, 0, 0.0296)), (1.0, (0, 0, 0.0296))])  # 0.4 mm: no piece
+    still = piecewise_track([(0.0, (0, 0, 0.03)), (0.5, (0, 0, 0.0296)), (1.0, (0, 0, 0.0296))])  # 0.4 mm: no piece
     assert motion_pieces(still) == []

@@ -4,8 +4,6 @@ steps explain is not."""
 
 from __future__ import annotations
 
-import numpy as np
-
 from lemmo.reasoning.demo_plan import DemoStep
 from lemmo.reasoning.observed_state import HandState, ObservedState
 from lemmo.reasoning.recognition import observations, recognize, unexplained_spans
@@ -15,9 +13,8 @@ from lemmo.scene import default_scene_path, load_scene
 from lemmo.skills.library import skill
 from lemmo.tasks.cap.skills import CapSkillLibrary
 from lemmo.tasks.peg.skills import CarryParams, PegSkillLibrary
-from support.recognition import domain_and_problem
+from support.recognition import domain_and_problem, piecewise_track
 
-HZ = 100.0
 TRAY = (0.42, -0.06, 0.1)  # over peg1
 HOLE = (0.59, -0.04, 0.1)  # over hole1
 NOWHERE = (0.42, 0.25, 0.1)  # over no object of the peg scene
@@ -39,13 +36,6 @@ class CarryNeedsFound(PegSkillLibrary):
         """Carry the held peg over the hole (declarations only: nothing here runs)."""
 
 
-def _track(keys):
-    t = np.arange(keys[0][0], keys[-1][0] + 1e-9, 1 / HZ)
-    times, points = np.array([k[0] for k in keys]), np.array([k[1] for k in keys], float)
-    position = np.stack([np.interp(t, times, points[:, i]) for i in range(3)], axis=1)
-    return Track(t, position, np.tile([1.0, 0, 0, 0], (len(t), 1)))
-
-
 def _tracks(full):
     def get(robot, t0, t1):
         inside = (full.t_s >= t0 - 1e-9) & (full.t_s <= t1 + 1e-9)
@@ -60,7 +50,7 @@ def _state(t, status, holding, position, near):
 
 def _grasp_carry_release(to, near_to):
     """The robot closes on peg1 at 1 s, carries it (2-4 s) to `to` and lets go there at 5 s."""
-    track = _track([(0.0, TRAY), (2.0, TRAY), (4.0, to), (6.0, to)])
+    track = piecewise_track([(0.0, TRAY), (2.0, TRAY), (4.0, to), (6.0, to)])
     states = [
         _state(0.0, "no_contact", False, TRAY, "peg1"),
         _state(1.0, "grasped", True, TRAY, "peg1"),
