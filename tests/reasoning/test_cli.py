@@ -79,7 +79,7 @@ class NoInsert(CableSkillLibrary):
         pre=("(at ?target ?context)", "(grasped ?target)", "(inserted ?target ?context)"),
         effect=("(inserted ?target ?context)",),
         params=InsertParams,
-        success={"U": CableSkillLibrary.spec("insert").success["U"], "C": CableSkillLibrary.spec("insert").success["C"]},
+        success=dict(CableSkillLibrary.spec("insert").success),
     )
     def insert(self, target, context, p):
         """An insert that needs the cable inserted already (declarations only)."""

@@ -30,8 +30,10 @@ CONSTANT_MODULES = (
     "lemmo.reasoning.recognition",
     "lemmo.reasoning.signals",
     "lemmo.reasoning.observed_state",
+    "lemmo.reasoning.arming",
     "lemmo.planning.planner",
     "lemmo.planning.executor",
+    "lemmo.skills.acting",
     "lemmo.tactile.field",
 )
 """Modules whose upper-case numeric constants are tunable parameters."""

@@ -65,9 +65,10 @@ from lemmo.reasoning.recognition.observing import (
 )
 from lemmo.reasoning.recognition.preconditions import learned_preconditions, step_variant
 from lemmo.reasoning.recognition.search import MAX_GAP, MAX_GOAL_STEPS, RecognizedStep, grounded_actions, recognize
-from lemmo.reasoning.recognition.unexplained import MIN_CARRY_M, explains, unexplained_spans
+from lemmo.reasoning.recognition.unexplained import EPS_S, MIN_CARRY_M, SHOWN_OPTIONS, explains, unexplained_spans
 
 __all__ = [
+    "EPS_S",
     "HELD_STATUSES",
     "MAX_GAP",
     "MAX_GOAL_STEPS",
@@ -77,6 +78,7 @@ __all__ = [
     "MIN_STEP_M",
     "MIN_TURN_RAD",
     "MIN_TURN_SPEED_RAD_S",
+    "SHOWN_OPTIONS",
     "TURN_GAP_S",
     "Kind",
     "Observation",

@@ -11,8 +11,9 @@ from lemmo.pddl.domain import Atom, Domain
 from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import Problem
 from lemmo.pddl.validate import unmet_preconditions
+from lemmo.reasoning import observed_state
 from lemmo.reasoning.demo_plan import DemoStep, UnexplainedSpan
-from lemmo.reasoning.observed_state import NEAR_RADIUS_M, ObservedState, nearest_object
+from lemmo.reasoning.observed_state import ObservedState, nearest_object
 from lemmo.reasoning.recognition.kinds import candidates, skill_kinds
 from lemmo.reasoning.recognition.observing import Observation, acting_hands, held_spans
 from lemmo.reasoning.recognition.search import MAX_GAP, Stepper
@@ -172,9 +173,10 @@ def _unseen_carries(
             if float(away.max()) < MIN_CARRY_M:
                 continue
             came, went = (nearest_object(scene, hand.position_m[i]) for i in (0, -1))
-            where = f"'{went}'" if went else f"no scene object within {NEAR_RADIUS_M} m"
+            radius_m = observed_state.NEAR_RADIUS_M
+            where = f"'{went}'" if went else f"no scene object within {radius_m} m"
             reason = (
-                f"it ended at {where} (an object is where the hand is when within {NEAR_RADIUS_M} m of its scene "
+                f"it ended at {where} (an object is where the hand is when within {radius_m} m of its scene "
                 "position in the table plane), so no move was seen"
                 if went is None or went == came
                 else "no move was seen"
