@@ -138,10 +138,28 @@ def test_caps_are_tightened_stroke_by_stroke_inner_first(seed):
     )
 
 
-def test_the_initial_tighten_condition_holds_on_the_start_of_the_turn_a_condition_error_and_the_caps_stay_loose():
+def test_with_the_initial_tighten_condition_the_caps_stay_loose_and_the_executor_says_why():
     demo = cap_demo_plan()
-    demo.conditions[0].updated = None  # "tau_r > 0.02 N*m": the thread's friction passes it within the first degree
+    demo.conditions[0].updated = None  # group C: the library's "tau_r > 0.02 N*m", not learned, judged as the paper
     log, bench, _ = _run_cap(1, demo)
+    assert log.status == "completed" and not any(bench.tight.values())
+    assert all(r.diagnosis.startswith("condition met too early") for r in log.skills if r.skill == "tighten")
+
+
+def _learned_at_the_turns_start(arming=None):
+    """The cap plan whose learned tighten condition is "tau_r > 0.02 N*m": the thread's friction passes it within
+    the first degree of every stroke."""
+    demo = cap_demo_plan()
+    learned = demo.conditions[0]
+    learned.updated = learned.updated.model_copy(
+        update={"source": learned.initial.source, "thresholds": dict(learned.initial.thresholds)}
+    )
+    learned.arming = arming
+    return demo
+
+
+def test_a_learned_condition_that_holds_on_the_start_of_the_turn_is_a_condition_error_and_the_caps_stay_loose():
+    log, bench, _ = _run_cap(1, _learned_at_the_turns_start())
     assert log.status == "aborted" and not any(bench.tight.values())
     (tighten,) = [r for r in log.skills if r.skill == "tighten"]
     assert tighten.outcome == "condition_error" and not tighten.ok
@@ -150,11 +168,9 @@ def test_the_initial_tighten_condition_holds_on_the_start_of_the_turn_a_conditio
 
 
 def test_a_learned_arming_in_the_plan_reaches_the_monitor():
-    demo = cap_demo_plan()
-    demo.conditions[0].updated = None
-    demo.conditions[0].arming = ConditionArming(distance_m=0.001, force_n=2.0, angle_rad=0.0, torque_nm=0.05)
-    log, bench, _ = _run_cap(1, demo)
-    assert log.status == "completed" and not any(bench.tight.values())  # as group C without the acting check
+    nothing = ConditionArming(distance_m=0.001, force_n=2.0, angle_rad=0.0, torque_nm=0.05)  # a turn of 0 arms it
+    log, bench, _ = _run_cap(1, _learned_at_the_turns_start(nothing))
+    assert log.status == "completed" and not any(bench.tight.values())  # as without the acting check
     assert all(r.ok and r.diagnosis.startswith("condition met too early") for r in log.skills if r.skill == "tighten")
 
 

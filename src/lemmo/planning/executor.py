@@ -124,12 +124,14 @@ def compile_conditions(plan: Plan) -> dict[tuple[str, str], CompiledCondition]:
 
 
 def _armings(plan: Plan) -> dict[tuple[str, str], Arming]:
-    """Each attached condition's arming, keyed as `compile_conditions` keys them: the learned one where the step's
-    condition has one, else the default (`lemmo.skills.acting`)."""
+    """Each learned condition's arming (a step condition of version "updated"), keyed as `compile_conditions` keys
+    them: the one learned with it where it has one, else the default (`lemmo.skills.acting`). An initial condition
+    (the library's default threshold, not learned: the paper's group C and D) has none, and is judged as the paper
+    judges it (held at once, it is "met too early" and a success)."""
     armings: dict[tuple[str, str], Arming] = {}
     for step in plan.steps:
         c = step.condition
-        if c is None or (c.skill, c.variant) in armings:
+        if c is None or c.version != "updated" or (c.skill, c.variant) in armings:
             continue
         a = c.arming
         armings[(c.skill, c.variant)] = Arming(a.distance_m, a.force_n, a.angle_rad, a.torque_nm) if a else Arming()
@@ -252,10 +254,11 @@ class Executor:
         self.step_runner = step_runner
         self.conditions = compile_conditions(plan)
         self._ran: tuple[str, ...] = ()
+        learned = {id(c) for c in self.conditions.values()}
         armings = {id(self.conditions[key]): arming for key, arming in _armings(plan).items()}
         self.controller: MonitoredController = monitored(
             controller,
-            lambda c: any(id(inner) in armings for inner in _unwrapped(c)),
+            lambda c: any(id(inner) in learned for inner in _unwrapped(c)),
             lambda c: next((armings[id(inner)] for inner in _unwrapped(c) if id(inner) in armings), None),
         )
         library_type: type[SkillLibrary] = library or library_by_name(plan.library, "plan")
