@@ -3,14 +3,13 @@
 A success condition is judged on what the action did, not on its start-up: a hand that starts a push accelerates
 its own mass while its controller lags, so the wrist reads a force before anything was pushed (the cable leader's
 draw at 30 mm/s reads 1.5 N within 20 ms), and a twist meets the thread's breakaway torque in its first
-milliseconds (0.022-0.025 N*m in the simulated cap world, 10-15 ms into the stroke, before the hand has turned
-0.001 rad: `lemmo eval --task cap --trials 4 --seed 3`, group C). A push (or push together) has acted once one of
-its hands is ACTED_M from where it started or its resistance force has reached ACTED_N; a twist once its hand has
-turned ACTED_RAD or its resistance torque has reached ACTED_NM (a cap that seats a few degrees into its last stroke
-acts by torque, not by turning: 0.161 N*m after 0.040 rad in the same run). The force and torque levels lie above
-the start-ups' readings and below the conditions learned on the shipped demonstrations (stretch 9.9 N, tighten
-0.16-0.27 N*m). A learned condition may carry its own arming (`Arming`, learned from the demonstration where its
-action acts with less). The executor's monitor applies it to learned conditions (`lemmo.planning.monitor`).
+milliseconds (0.03 N*m 9 ms into a stroke in the simulated cap world). A push (or push together) has acted once one
+of its hands is ACTED_M from where it started or its resistance force has peaked at ACTED_N; a twist once its hand
+has turned ACTED_RAD or its resistance torque has peaked at ACTED_NM (a cap that seats a few degrees into its last
+stroke acts by torque, not by turning). The levels lie above the start-ups' readings and below the conditions
+learned on the shipped demonstrations (stretch 9.9 N, tighten 0.16-0.27 N*m); docs/planning.md says where each was
+measured. A learned condition may carry its own arming (`Arming`, learned from the demonstration where its action
+acts with less). The executor's monitor applies it to learned conditions (`lemmo.planning.monitor`).
 """
 
 from __future__ import annotations
