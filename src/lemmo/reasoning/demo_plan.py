@@ -61,6 +61,18 @@ class ConditionVersion(_Model):
     thresholds: dict[str, float] = Field(default_factory=dict)
 
 
+class ConditionArming(_Model):
+    """How far the skill's action must move its hand, or how hard it must push (turn), before the learned
+    condition's hold counts; either arms it (the default where a condition has none: `lemmo.skills.acting`),
+    learned where the demonstration shows the action's condition holding after less than that."""
+
+    distance_m: float = Field(ge=0.0, description="a push's travel from where it started")
+    force_n: float = Field(ge=0.0, description="a push's peak resistance force")
+    angle_rad: float = Field(ge=0.0, description="a twist's turn")
+    torque_nm: float = Field(ge=0.0, description="a twist's peak resistance torque")
+    evidence: str = ""
+
+
 class LearnedCondition(_Model):
     """The success condition C_s of one skill (and variant, e.g. the clip kind), before and after the F/T update."""
 
@@ -69,6 +81,9 @@ class LearnedCondition(_Model):
     signal: str = Field(description="the perception signal it is built on, e.g. 'resistance_force_n'")
     initial: ConditionVersion
     updated: ConditionVersion | None = Field(default=None, description="after the F/T update; None under ablation C")
+    arming: ConditionArming | None = Field(
+        default=None, description="learned from the demonstration where needed; None: the default arming"
+    )
     rationale: str = ""
 
     @property
@@ -84,6 +99,22 @@ class LearnedPrecondition(_Model):
     literal: str = Field(description="PDDL literal over the action's parameters, e.g. '(stretched ?target)'")
     variant: str = Field(default="", description="only where the contextual object is of this kind ('' for all)")
     evidence: str = ""
+
+
+class UnexplainedSpan(_Model):
+    """A stretch of the demonstration that shows a skill (a held object moved, a status change, a force episode)
+    which no step of the task plan explains, and why no skill of the library fitted it."""
+
+    robot: str
+    t_start_s: float
+    t_end_s: float
+    kind: str = Field(description="what it showed: grasp, release, force, torque, move, or carry (a held object moved)")
+    observed: str = Field(description="what the demonstration showed, in words")
+    reason: str = Field(description="why no skill of the library fitted it")
+
+    def line(self) -> str:
+        """The span in one line: robot, time span, what was observed and why no skill fitted."""
+        return f"{self.robot} {self.t_start_s:.2f}-{self.t_end_s:.2f} s: {self.observed}; {self.reason}"
 
 
 class StageUsage(_Model):
@@ -122,6 +153,10 @@ class DemoTaskPlan(_Model):
     learned_preconditions: list[LearnedPrecondition] = Field(default_factory=list)
     steps: list[DemoStep] = Field(default_factory=list)
     conditions: list[LearnedCondition] = Field(default_factory=list)
+    unexplained: list[UnexplainedSpan] = Field(
+        default_factory=list,
+        description="demonstrated spans no step explains (`lemmo analyze --strict` refuses a plan with any)",
+    )
     provenance: Provenance
 
     @model_validator(mode="after")
