@@ -150,7 +150,9 @@ class RosbridgeServer:
                 try:
                     self._operation(link, message)
                 except (KeyError, TypeError, ValueError, AttributeError) as err:
-                    what = f"{type(err).__name__}: {str(err)[:200]}" if not isinstance(err, KeyError) else f"missing {err}"
+                    what = (
+                        f"{type(err).__name__}: {str(err)[:200]}" if not isinstance(err, KeyError) else f"missing {err}"
+                    )
                     op = str(message.get("op"))[:40]
                     self.status(link, f"{op}: refused ({what})", message.get("id"))
         except ConnectionClosed:
