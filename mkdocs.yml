@@ -21,6 +21,7 @@ nav:
       - LLM client and sandbox: llm.md
       - Planning and execution: planning.md
       - Robots: robots.md
+      - "Tutorial: a new task": tutorial_task.md
       - Tasks: tasks.md
       - Task commands: task_cli.md
       - The peg task: tasks/peg.md
