@@ -102,7 +102,6 @@ def eval_(
     result = _evaluate_with_progress(config, console)
     out = results_json(result)
     json_out = json_out if json_out is not None else Path(f"eval_{task}.json")
-    json_out.parent.mkdir(parents=True, exist_ok=True)
     write_text_atomic(json_out, json.dumps(out, indent=1) + "\n")
     console.print(f"results: {json_out} ({result.wall_s:.0f} s)", highlight=False)
     if report is not None:

@@ -15,7 +15,6 @@ _SIMULATOR_NEEDS = (
     ("world", "a world (TaskSimulator.world)"),
     ("record", "a scripted demonstrator (TaskSimulator.record)"),
     ("outcome", "a judge of the outcome (TaskSimulator.outcome)"),
-    ("reference", "a reference model (TaskSimulator.reference, lemmo.eval.reference)"),
 )
 """What every trial of an evaluation calls on the task's simulator, and how a missing one is named."""
 
@@ -45,6 +44,8 @@ def missing_for_eval(task: str, condition_trials: bool = True) -> list[str]:
         raise LemmoError(f"--task {task!r}: its simulator does not load: {type(err).__name__}: {err}") from None
     kind = type(simulator)
     missing = [what for name, what in _SIMULATOR_NEEDS if getattr(kind, name) is getattr(TaskSimulator, name)]
+    if not simulator.judges_plans:
+        missing.append("a reference model (TaskSimulator.reference, lemmo.eval.reference)")
     if spec.demo_scene is None:
         missing.append("a demonstration scene (Task.demo_scene)")
     else:

@@ -179,14 +179,11 @@ def check_motion(spec: MotionSpec, arms: Mapping[str, tuple[RobotLimits, np.ndar
     for robot, unit in zip(spec.robots, units, strict=True):
         limits, start = arms[robot]
         end = np.asarray(start, dtype=float) + spec.limits.max_distance_m * unit
-        m, box = limits.press_margin_m, limits.reach
-        pressed = Box(
-            (box.x_m[0] - m, box.x_m[1] + m), (box.y_m[0] - m, box.y_m[1] + m), (box.z_m[0] - m, box.z_m[1] + m)
-        )
-        if not pressed.contains(end):
+        if not limits.pressed_reach().contains(end):
             return (
                 f"{robot}: max_distance_m = {spec.limits.max_distance_m} along {np.round(unit, 3).tolist()} ends at "
-                f"{np.round(end, 3).tolist()}, more than press_margin_m = {m} outside {box.describe()}"
+                f"{np.round(end, 3).tolist()}, more than press_margin_m = {limits.press_margin_m} outside "
+                f"{limits.reach.describe()}"
             )
     return None
 

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from lemmo.demonstration import DemonstrationWriter
@@ -31,14 +31,7 @@ from lemmo.skills.controller import ActionResult
 
 def span(result: ActionResult, duration_s: float) -> ActionResult:
     """`result` with its duration replaced by the span of a composite step."""
-    return ActionResult(
-        outcome=result.outcome,
-        message=result.message,
-        duration_s=duration_s,
-        resistance_force_n=result.resistance_force_n,
-        resistance_torque_nm=result.resistance_torque_nm,
-        extra=result.extra,
-    )
+    return replace(result, duration_s=duration_s)
 
 
 class RecorderError(LemmoError):

@@ -88,14 +88,18 @@ def tracked_clip(clip: TactileClip, track: RealTrack) -> TrackedClip:
     """The JSON layout of a tracked clip: per frame, [x0, y0, x, y] of each marker found, and [x0, y0, x, y, why]
     of each marker of the grid not found (its expected position, `lemmo.tactile.dropped`)."""
     field = track.field
-    expected = expected_positions(track) + PIXEL_CORNER_ORIGIN_PX
+    expected = expected_positions(track)
     frames = []
-    for k, (t, reasons) in enumerate(zip(field.t_s, drop_reasons(track))):
+    for k, (t, reasons) in enumerate(zip(field.t_s, drop_reasons(track, expected))):
         found = field.tracked[k] & field.frame_ok[k]
         rest = field.reference_px[found] + PIXEL_CORNER_ORIGIN_PX
         now = rest + field.displacement_px[k, found]
         dropped = [
-            [*_px(field.reference_px[m] + PIXEL_CORNER_ORIGIN_PX), *_px(expected[k, m]), why.value]
+            [
+                *_px(field.reference_px[m] + PIXEL_CORNER_ORIGIN_PX),
+                *_px(expected[k, m] + PIXEL_CORNER_ORIGIN_PX),
+                why.value,
+            ]
             for m, why in sorted(reasons.items())
         ]
         frames.append(

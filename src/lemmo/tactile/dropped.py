@@ -72,25 +72,26 @@ def _edge_distance_px(position: np.ndarray, size_px: tuple[int, int]) -> np.ndar
     return np.minimum.reduce([u + 0.5, width - 0.5 - u, v + 0.5, height - 0.5 - v])
 
 
-def drop_reasons(track: RealTrack) -> list[dict[int, Dropped]]:
+def drop_reasons(track: RealTrack, expected: np.ndarray | None = None) -> list[dict[int, Dropped]]:
     """Why each marker of the grid is missing from each frame.
 
     Args:
         track: A tracked real clip.
+        expected: `expected_positions(track)` where the caller has it already (computed here otherwise).
 
     Returns:
         Per frame, {marker index: `Dropped`} for each marker the reference showed that has no position there.
     """
     field = track.field
-    expected = expected_positions(track)
+    expected = expected_positions(track) if expected is None else expected
     inside = _edge_distance_px(expected, field.image_size_px)
     radius = track.marker_radius_px
     out = []
     for k in range(len(field.t_s)):
-        missing = np.flatnonzero(track.seen_first & ~field.tracked[k])
         if not field.frame_ok[k]:
             out.append({int(m): Dropped.FRAME_UNUSABLE for m in np.flatnonzero(track.seen_first)})
             continue
+        missing = np.flatnonzero(track.seen_first & ~field.tracked[k])
         reasons = {}
         for m in missing:
             d = inside[k, m]

@@ -64,8 +64,9 @@ def _leaf_columns(schema: pa.Schema) -> dict[str, range]:
 
     out, first = {}, 0
     for name, kind in zip(schema.names, schema.types, strict=True):
-        out[name] = range(first, first + leaves(kind))
-        first += leaves(kind)
+        n = leaves(kind)
+        out[name] = range(first, first + n)
+        first += n
     return out
 
 
@@ -118,7 +119,7 @@ def _reason(err: Exception) -> str:
 
 
 def _check_integer_column(path: Path, table: pa.Table | pa.Schema, column: str) -> None:
-    kind = table.schema.field(column).type if isinstance(table, pa.Table) else table.field(column).type
+    kind = table.field(column).type
     if not pa.types.is_integer(kind):
         raise LeRobotError(path, f"column '{column}': {kind} values; expected integers")
 

@@ -22,6 +22,7 @@ from lemmo.errors import LemmoError
 from lemmo.geometry import Pose
 from lemmo.robots.limits import RobotFault, check_motion
 from lemmo.robots.remote.client import RobotLinkError
+from lemmo.robots.ros2.bridge_server import pose_from_msg
 from lemmo.robots.ros2.config import Arm, FrankaGripper, Ros2Config
 from lemmo.skills.controller import ActionResult, MotionStopped, Outcome
 from lemmo.skills.motion import GuardedMotionsTogether, MotionSpec, run_motion
@@ -37,11 +38,6 @@ GOAL_SUCCEEDED = 4  # action_msgs/GoalStatus.STATUS_SUCCEEDED
 def _stamp_s(header: dict) -> float:
     stamp = header.get("stamp", {})
     return float(stamp.get("sec", 0)) + 1e-9 * float(stamp.get("nanosec", 0))
-
-
-def _pose_from_msg(pose: dict) -> Pose:
-    p, q = pose["position"], pose["orientation"]
-    return Pose(np.array([p["x"], p["y"], p["z"]], dtype=float), np.array([q["w"], q["x"], q["y"], q["z"]]))
 
 
 def _rotation(pose: Pose) -> Rotation:
@@ -90,7 +86,7 @@ class _ArmState:
 
     def _on_pose(self, message: dict) -> None:
         try:
-            pose, fault = _pose_from_msg(message["pose"]), None
+            pose, fault = pose_from_msg(message["pose"]), None
         except (KeyError, TypeError, ValueError) as err:
             pose, fault = None, f"{type(err).__name__}: {err}"
         with self.lock:
