@@ -31,6 +31,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from lemmo.geometry import Pose
 from lemmo.robots.limits import QUAT_TOLERANCE, RobotLimits
 from lemmo.robots.ros2.bridge_server import (
     GOAL_ABORTED,
@@ -39,7 +40,6 @@ from lemmo.robots.ros2.bridge_server import (
     RosbridgeServer,
     header,
     joint_state,
-    pose_from_msg,
     pose_msg,
     wrench_stamped,
 )
@@ -278,9 +278,7 @@ class SimRosbridge:
         if abs(norm - 1.0) > QUAT_TOLERANCE:
             raise ValueError(f"{topic}: orientation of norm {norm!r}, expected a unit quaternion")
         position = msg["pose"]["position"]
-        for k in "xyz":
-            _finite(position, k, topic)
-        pose = pose_from_msg(msg["pose"])
+        pose = Pose(np.array([_finite(position, k, topic) for k in "xyz"]), quat)
         reach = arm.limits.pressed_reach()
         if not reach.contains(pose.position_m):
             raise ValueError(
