@@ -178,7 +178,7 @@ def plan(
     engine: str = "auto",
     max_rounds: int = DEFAULT_MAX_ROUNDS,
     image: np.ndarray | None = None,
-    library: str | None = None,
+    library: str | type[SkillLibrary] | None = None,
 ) -> Plan:
     """Plan a new scene from one demonstration: a plan validated against the learned domain (`lemmo plan`).
 
@@ -191,7 +191,8 @@ def plan(
         image: The scene's camera image for an LLM planner; default rendered from the scene where its task has a
             simulator (the symbolic planner reads none).
         library: The skill library, the user's choice (`--library PATH`): a library's name, a `.py` file or a
-            module (imported, so its code runs); default the one the demonstration task plan names, by name only.
+            module (imported, so its code runs), or a library class already loaded; default the one the
+            demonstration task plan names, by name only.
 
     Returns:
         The plan (save it with `.save(path)`; execute it with `execute`).
@@ -213,8 +214,11 @@ def plan(
     return plan_scene(learned, loaded, reasoner, image, engine, max_rounds, chosen)[0]
 
 
-def _library(named: str, source: object, given: str | None) -> type[SkillLibrary]:
-    """The command line's library where one is `given`, else the one a file names, found by name only."""
+def _library(named: str, source: object, given: str | type[SkillLibrary] | None) -> type[SkillLibrary]:
+    """The command line's library where one is `given` (loaded, or a class already loaded), else the one a file
+    names, found by name only."""
+    if isinstance(given, type):
+        return given
     return load_library(given) if given is not None else library_by_name(named, source)
 
 

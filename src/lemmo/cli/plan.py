@@ -33,13 +33,17 @@ def plan(
 
     if format_ not in ("json", "python"):
         raise typer.BadParameter(f"'{format_}': expected json or python", param_hint="--format")
-    result = plan_scene(demo_plan, scene, reasoner, engine=engine, max_rounds=max_rounds, library=library)
+    from lemmo.scene import load_scene
+    from lemmo.skills.loading import load_library
+
+    loaded = load_scene(scene)
+    chosen = load_library(library) if library else None  # loaded once: a library file's code runs once
+    result = plan_scene(demo_plan, loaded, reasoner, engine=engine, max_rounds=max_rounds, library=chosen)
     if format_ == "python":
         from lemmo.planning.script import plan_script
-        from lemmo.skills.loading import load_library
         from lemmo.utils.atomic import write_text_atomic
 
-        write_text_atomic(out, plan_script(result, scene, load_library(library) if library else None))
+        write_text_atomic(out, plan_script(result, scene, chosen))
     else:
         result.save(out)
     typer.echo(
