@@ -134,9 +134,8 @@ def analyze(
 def _unexplained(evidence: SkillEvidence, steps: list[DemoStep], problem) -> list[UnexplainedSpan]:
     """The demonstrated spans no step of `steps` explains (`recognition.unexplained_spans`)."""
     e = evidence
-    observed = recognition.observations(e.states, e.end_s, e.tracks, e.scene, recognition.shows_torque(e.library))
     return recognition.unexplained_spans(
-        observed, steps, e.library, e.domain, problem, e.states, e.end_s, e.tracks, e.scene
+        e.observed, steps, e.library, e.domain, problem, e.states, e.end_s, e.tracks, e.scene
     )
 
 

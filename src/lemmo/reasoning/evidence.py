@@ -5,11 +5,14 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 
 from lemmo.pddl.domain import Domain
+from lemmo.reasoning import recognition
 from lemmo.reasoning.demo_plan import ConditionVersion
 from lemmo.reasoning.frames import KeyFrame
 from lemmo.reasoning.observed_state import ObservedState
+from lemmo.reasoning.recognition import Observation
 from lemmo.reasoning.signals import Track
 from lemmo.scene.model import Scene
 from lemmo.skills.library import SkillLibrary
@@ -32,6 +35,13 @@ class SkillEvidence:
     @property
     def has_demonstration(self) -> bool:
         return bool(self.states)
+
+    @cached_property
+    def observed(self) -> list[Observation]:
+        """The demonstrated observations (`recognition.observations`), found once for every stage that reads them."""
+        return recognition.observations(
+            self.states, self.end_s, self.tracks, self.scene, recognition.shows_torque(self.library)
+        )
 
 
 @dataclass(frozen=True)

@@ -45,9 +45,7 @@ class SymbolicReasoner:
                 )
                 for s in solve(evidence.domain, problem)
             ]
-        observed = recognition.observations(
-            evidence.states, evidence.end_s, evidence.tracks, evidence.scene, recognition.shows_torque(evidence.library)
-        )
+        observed = evidence.observed
         steps = []
         for found in recognition.recognize(evidence.domain, problem, evidence.library, observed):
             obs = found.observation
