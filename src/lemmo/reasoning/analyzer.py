@@ -17,7 +17,6 @@ from pathlib import Path
 
 from lemmo.demonstration import Demonstration, load
 from lemmo.pddl.domain import Domain
-from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import problem_from_scene
 from lemmo.reasoning import recognition
 from lemmo.reasoning.arming import learned_arming
@@ -94,7 +93,7 @@ def analyze(
             unexplained = _unexplained(evidence, steps, problem)
             for span in unexplained:
                 say(f"skills: unexplained: {span.line()}")
-            sequence = [GroundedSkill(s.skill, (s.target, *([s.context] if s.context else []))) for s in steps]
+            sequence = [s.grounded() for s in steps]
             learned = recognition.learned_preconditions(
                 domain, problem, sequence, partial(recognition.step_variant, lib, scene)
             )

@@ -15,6 +15,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from lemmo import __version__
 from lemmo.errors import LemmoError
+from lemmo.pddl.grounded import GroundedSkill
 from lemmo.utils.atomic import write_text_atomic
 from lemmo.utils.jsonio import read_json_model
 
@@ -49,6 +50,9 @@ class DemoStep(_Model):
         "(a peg swept, then fallen into its hole); None: the hand's motion over the span",
     )
     observed: bool = Field(default=True, description="False: not seen in the demonstration, inferred to fill a gap")
+
+    def grounded(self) -> GroundedSkill:
+        return GroundedSkill(self.skill, (self.target, *([self.context] if self.context else [])))
 
     def to_pddl(self) -> str:
         return "(" + " ".join([self.skill, self.target, *([self.context] if self.context else [])]) + ")"

@@ -379,8 +379,8 @@ class SkillLibrary:
             (parameter, 'expected ..., got ...') for each bad value, in `values`' order; empty when all are allowed.
 
         Raises:
-            SkillError: no such skill, a name that is none of its parameters, or a value its declaration does
-                not allow (type or range, `param_problems`).
+            SkillError: no such skill, or a name that is none of its parameters (a value its declaration does not
+                allow is returned, not raised).
         """
         spec = cls.spec(skill_name)
         cls._check_names(spec, values)

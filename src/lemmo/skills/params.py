@@ -148,9 +148,7 @@ def param_problem(params_type: type, name: str, value: object) -> str | None:
             or (expected is int and isinstance(value, float))
         ):
             return f"expected {where}, got {type(value).__name__} {shown(value)}"
-        if not _finite(value):
-            return f"expected {where}, got {shown(value)}"
-        if allowed is not None and not allowed.contains(value):
+        if not _finite(value) or (allowed is not None and not allowed.contains(value)):
             return f"expected {where}, got {shown(value)}"
         return None
     if expected is bool and not isinstance(value, bool):

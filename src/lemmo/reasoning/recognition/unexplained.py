@@ -8,7 +8,6 @@ from collections.abc import Callable
 import numpy as np
 
 from lemmo.pddl.domain import Atom, Domain
-from lemmo.pddl.grounded import GroundedSkill
 from lemmo.pddl.problem import Problem
 from lemmo.pddl.validate import unmet_preconditions
 from lemmo.reasoning import observed_state
@@ -116,7 +115,7 @@ def _state_before(steps: list[DemoStep], t_s: float, problem: Problem, stepper: 
     for step in steps:
         if step.observed and step.start_s is not None and step.start_s > t_s + EPS_S:
             break
-        grounded = GroundedSkill(step.skill, (step.target, *([step.context] if step.context else [])))
+        grounded = step.grounded()
         if grounded in stepper.bound and stepper.applicable(grounded, state):
             state = stepper.apply(grounded, state)
     return state
