@@ -10,9 +10,7 @@ from __future__ import annotations
 
 import json
 import keyword
-import os
 import re
-import shutil
 from importlib.resources import files
 from importlib.resources.abc import Traversable
 from pathlib import Path
@@ -285,32 +283,31 @@ def write_skeleton(name: str, out: Path, simulated: bool = False) -> list[Path]:
 
     Raises:
         LemmoError: `name` is not a task name (`check_name`), or the folder cannot be written (nothing is left
-            behind: the package is written beside `out` and moved into place whole).
+            behind: the package is written beside `out` and moved into place whole, `lemmo.utils.atomic.atomic_dir`).
     """
     check_name(name)
     package = f"lemmo_task_{name}"
     values = {"name": name, "package": package, "Class": "".join(part.capitalize() for part in name.split("_"))}
     root = files("lemmo.cli") / "task_skeleton"
+    from lemmo.utils.atomic import atomic_dir
+
     given, out = out, out.absolute()
-    staging = out.parent / f".{out.name}.partial-{os.getpid()}"
     written = []
     try:
-        staging.mkdir(parents=True)
-        for folder in (root / "common", root / ("simulated" if simulated else "plain")):
-            for parts, template in _templates(folder):
-                text = template.read_text(encoding="utf-8")
-                for key, value in values.items():
-                    text = text.replace("{{" + key + "}}", value)
-                where = ("src", package, *parts[1:]) if parts[0] == "package" else parts
-                path = staging.joinpath(*where)
-                path.parent.mkdir(parents=True, exist_ok=True)
-                path.write_text(text, encoding="utf-8")
-                written.append(given.joinpath(*where))
-        if out.is_dir():
-            out.rmdir()  # new or empty: checked by the caller (rmdir refuses a folder that is not empty)
-        os.replace(staging, out)
+        with atomic_dir(out) as staging:
+            for folder in (root / "common", root / ("simulated" if simulated else "plain")):
+                for parts, template in _templates(folder):
+                    text = template.read_text(encoding="utf-8")
+                    for key, value in values.items():
+                        text = text.replace("{{" + key + "}}", value)
+                    where = ("src", package, *parts[1:]) if parts[0] == "package" else parts
+                    path = staging.joinpath(*where)
+                    path.parent.mkdir(parents=True, exist_ok=True)
+                    path.write_text(text, encoding="utf-8")
+                    written.append(given.joinpath(*where))
+            if out.is_dir():
+                out.rmdir()  # new or empty: checked by the caller (rmdir refuses a folder that is not empty)
     except OSError as err:
-        shutil.rmtree(staging, ignore_errors=True)
         raise LemmoError(f"--out {out}: cannot write the package there: {err.strerror or err}") from None
     return written
 
